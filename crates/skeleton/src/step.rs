@@ -1,0 +1,167 @@
+//! One simulation step (semi-implicit Euler), top-down:
+//!
+//! 1. forward kinematics (link poses, body velocities);
+//! 2. external forces: the caller's, plus penalty ground contact ([`crate::contact`]);
+//! 3. passive joint forces: damping and limit penalties, implicit ([`crate::passive`]);
+//! 4. forward dynamics by ABA with the implicit armature ([`crate::aba`]);
+//! 5. `v ← v + h q̈`, then `q ← q ⊕ h v` on the manifold ([`crate::configuration`]);
+//! 6. the new state is checked: a non-finite or exploding coordinate is an error.
+
+use crate::aba::aba_from_kinematics;
+use crate::configuration::integrate_in_place;
+use crate::contact::{ContactParams, Ground, contact_forces};
+use crate::data::Data;
+use crate::kinematics::forward_kinematics;
+use crate::model::Model;
+use crate::passive::{LimitParams, passive_forces};
+use crate::spatial::Force;
+use thiserror::Error;
+
+/// Settings of the stepping function.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepConfig {
+    /// Time step, s (default 1/480).
+    pub h: f64,
+    /// Ground plane; `None` disables contact.
+    pub ground: Option<Ground>,
+    /// Contact law.
+    pub contact: ContactParams,
+    /// Joint-limit penalties; `None` disables them.
+    pub limits: Option<LimitParams>,
+    /// Largest admissible |v| component (rad/s or m/s) before the state is declared exploded.
+    pub max_speed: f64,
+}
+
+impl Default for StepConfig {
+    fn default() -> Self {
+        StepConfig { h: 1.0 / 480.0, ground: Some(Ground::default()), contact: ContactParams::default(), limits: Some(LimitParams::default()), max_speed: 500.0 }
+    }
+}
+
+/// A simulation failure, naming where it happened.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum SimError {
+    /// An input or state value is NaN or infinite.
+    #[error("non-finite {quantity} at DoF {dof} ({dof_name}, body '{body}'): {value}")]
+    NonFinite {
+        /// `position`, `velocity` or `joint force`.
+        quantity: &'static str,
+        /// Body name.
+        body: String,
+        /// DoF index.
+        dof: usize,
+        /// DoF name.
+        dof_name: String,
+        /// The value.
+        value: f64,
+    },
+    /// A velocity exceeded `max_speed`: the simulation blew up.
+    #[error("simulation exploded: velocity {value} at DoF {dof} ({dof_name}, body '{body}') exceeds {limit}")]
+    Exploded {
+        /// Body name.
+        body: String,
+        /// DoF index.
+        dof: usize,
+        /// DoF name.
+        dof_name: String,
+        /// The velocity.
+        value: f64,
+        /// The bound.
+        limit: f64,
+    },
+    /// An input has the wrong length.
+    #[error("{what} has length {got}, expected {expected}")]
+    Shape {
+        /// Which argument.
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// The expected length.
+        expected: usize,
+    },
+}
+
+fn non_finite(model: &Model, quantity: &'static str, dof: usize, value: f64) -> SimError {
+    SimError::NonFinite { quantity, body: model.bodies[model.dof_body[dof]].name.clone(), dof, dof_name: model.dof_name(dof), value }
+}
+
+/// Checks that `v` is finite and below `max_speed`, and `q` finite.
+pub fn check_state(model: &Model, q: &[f64], v: &[f64], max_speed: f64) -> Result<(), SimError> {
+    for b in &model.bodies {
+        for k in 0..b.joint.nq() {
+            let x = q[b.idx_q + k];
+            if !x.is_finite() {
+                let dof = b.idx_v + k.min(b.joint.nv().saturating_sub(1));
+                return Err(non_finite(model, "position", dof, x));
+            }
+        }
+    }
+    for (k, &x) in v.iter().enumerate() {
+        if !x.is_finite() {
+            return Err(non_finite(model, "velocity", k, x));
+        }
+        if x.abs() > max_speed {
+            return Err(SimError::Exploded { body: model.bodies[model.dof_body[k]].name.clone(), dof: k, dof_name: model.dof_name(k), value: x, limit: max_speed });
+        }
+    }
+    Ok(())
+}
+
+/// Advances (q, v) by one step of `cfg.h` under joint forces `tau` (length nv)
+/// and optional external spatial forces `fext` (per body, link frame).
+/// After the call `data` holds the step's contact forces
+/// (`data.contact.bodies`) and passive forces (`data.tau_passive`). On error
+/// (q, v) are left as they were before the step.
+pub fn step(model: &Model, data: &mut Data, q: &mut [f64], v: &mut [f64], tau: &[f64], fext: Option<&[Force]>, cfg: &StepConfig) -> Result<(), SimError> {
+    let nv = model.nv;
+    for (what, got, expected) in [("q", q.len(), model.nq), ("v", v.len(), nv), ("tau", tau.len(), nv)] {
+        if got != expected {
+            return Err(SimError::Shape { what, got, expected });
+        }
+    }
+    if let Some(f) = fext
+        && f.len() != model.nbodies()
+    {
+        return Err(SimError::Shape { what: "fext", got: f.len(), expected: model.nbodies() });
+    }
+    if let Some(k) = tau.iter().position(|t| !t.is_finite()) {
+        return Err(non_finite(model, "joint force", k, tau[k]));
+    }
+    // 1. Kinematics.
+    forward_kinematics(model, data, q, v);
+    // 2. External forces.
+    match fext {
+        Some(f) => data.fext.copy_from_slice(f),
+        None => data.fext.iter_mut().for_each(|f| *f = Force::ZERO),
+    }
+    if let Some(ground) = &cfg.ground {
+        contact_forces(data, ground, &cfg.contact);
+    }
+    // 3. Passive forces and their implicit armature.
+    let mut tau_passive = std::mem::take(&mut data.tau_passive);
+    let mut armature = std::mem::take(&mut data.armature);
+    passive_forces(model, q, v, cfg.h, cfg.limits.as_ref(), &mut tau_passive, &mut armature);
+    let mut rhs = std::mem::take(&mut data.scratch_nv);
+    for k in 0..nv {
+        rhs[k] = tau[k] + tau_passive[k];
+    }
+    // 4. Forward dynamics.
+    let fext_all = std::mem::take(&mut data.fext);
+    aba_from_kinematics(model, data, v, &rhs, Some(&fext_all), Some(&armature));
+    data.fext = fext_all;
+    data.scratch_nv = rhs;
+    data.tau_passive = tau_passive;
+    data.armature = armature;
+    // 5. Semi-implicit Euler on the manifold.
+    let mut v_new = v.to_vec();
+    for k in 0..nv {
+        v_new[k] += cfg.h * data.ddq[k];
+    }
+    let mut q_new = q.to_vec();
+    integrate_in_place(model, &mut q_new, &v_new, cfg.h);
+    // 6. Check.
+    check_state(model, &q_new, &v_new, cfg.max_speed)?;
+    q.copy_from_slice(&q_new);
+    v.copy_from_slice(&v_new);
+    Ok(())
+}
