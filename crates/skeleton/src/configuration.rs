@@ -3,9 +3,10 @@
 //!
 //! Ball and free joints store unit quaternions `(x, y, z, w)`; their velocity
 //! coordinates are body-frame angular velocities, so integration uses the
-//! exponential map: `R ← R exp([ω] dt)`. The root's position is integrated
-//! as `p ← p + R v dt` with `v` its body-frame linear velocity (first order,
-//! like the rest of the semi-implicit Euler step).
+//! exponential map: `R ← R exp([ω] dt)`. The root moves along the screw of
+//! its body-frame twist `(v, ω)` held constant over `dt` (the SE(3)
+//! exponential): `p ← p + R V(ω dt) v dt`, `V(θ) = I + (1 − cos|θ|)/|θ|² [θ]×
+//! + (|θ| − sin|θ|)/|θ|³ [θ]×²`.
 
 use crate::model::{JointKind, Model, quat_exp, quat_log};
 use glam::{DQuat, DVec3};
@@ -37,11 +38,11 @@ pub fn integrate_in_place(model: &Model, q: &mut [f64], v: &[f64], dt: f64) {
         match b.joint {
             JointKind::Free => {
                 let r = read_quat(&q[iq + 3..]);
-                let lin = r * DVec3::new(v[iv], v[iv + 1], v[iv + 2]) * dt;
+                let w = DVec3::new(v[iv + 3], v[iv + 4], v[iv + 5]) * dt;
+                let lin = r * screw_translation(w, DVec3::new(v[iv], v[iv + 1], v[iv + 2]) * dt);
                 q[iq] += lin.x;
                 q[iq + 1] += lin.y;
                 q[iq + 2] += lin.z;
-                let w = DVec3::new(v[iv + 3], v[iv + 4], v[iv + 5]) * dt;
                 write_quat(&mut q[iq + 3..], (r * quat_exp(w)).normalize());
             }
             JointKind::Ball => {
@@ -55,9 +56,37 @@ pub fn integrate_in_place(model: &Model, q: &mut [f64], v: &[f64], dt: f64) {
     }
 }
 
+/// `V(θ) d`: the displacement, in the starting body frame, after moving with
+/// constant body twist whose rotation is `theta` and translation `d` (SE(3) exponential).
+fn screw_translation(theta: DVec3, d: DVec3) -> DVec3 {
+    let a2 = theta.length_squared();
+    let (c1, c2) = if a2 < 1e-10 {
+        (0.5 - a2 / 24.0, 1.0 / 6.0 - a2 / 120.0)
+    } else {
+        let a = a2.sqrt();
+        ((1.0 - a.cos()) / a2, (a - a.sin()) / (a2 * a))
+    };
+    let td = theta.cross(d);
+    d + td * c1 + theta.cross(td) * c2
+}
+
+/// Inverse of [`screw_translation`]: `V(θ)⁻¹ p`.
+fn screw_translation_inverse(theta: DVec3, p: DVec3) -> DVec3 {
+    let a2 = theta.length_squared();
+    let c = if a2 < 1e-10 {
+        1.0 / 12.0 + a2 / 720.0
+    } else {
+        let a = a2.sqrt();
+        (1.0 - a * a.sin() / (2.0 * (1.0 - a.cos()))) / a2
+    };
+    let tp = theta.cross(p);
+    p - tp * 0.5 + theta.cross(tp) * c
+}
+
 /// `out = q1 ⊖ q0`: the constant velocity that moves `q0` to `q1` in one
 /// second (rotation vectors in the body frame of `q0` for ball and free
-/// joints; the root's translation difference in the body frame of `q0`).
+/// joints; for the root the body-frame twist, the SE(3) logarithm), so that
+/// `integrate(q0, q1 ⊖ q0, 1) = q1`.
 pub fn difference(model: &Model, q0: &[f64], q1: &[f64], out: &mut [f64]) {
     for b in &model.bodies {
         let (iq, iv) = (b.idx_q, b.idx_v);
@@ -65,8 +94,8 @@ pub fn difference(model: &Model, q0: &[f64], q1: &[f64], out: &mut [f64]) {
             JointKind::Free => {
                 let r0 = read_quat(&q0[iq + 3..]);
                 let r1 = read_quat(&q1[iq + 3..]);
-                let d = r0.inverse() * DVec3::new(q1[iq] - q0[iq], q1[iq + 1] - q0[iq + 1], q1[iq + 2] - q0[iq + 2]);
                 let w = quat_log(r0.inverse() * r1);
+                let d = screw_translation_inverse(w, r0.inverse() * DVec3::new(q1[iq] - q0[iq], q1[iq + 1] - q0[iq + 1], q1[iq + 2] - q0[iq + 2]));
                 out[iv..iv + 3].copy_from_slice(&d.to_array());
                 out[iv + 3..iv + 6].copy_from_slice(&w.to_array());
             }
@@ -143,4 +172,26 @@ pub fn random_configuration(model: &Model, rng: &mut SplitMix64, max_angle: f64)
 /// A random vector of `n` entries uniform in ±`scale`.
 pub fn random_vector(rng: &mut SplitMix64, n: usize, scale: f64) -> Vec<f64> {
     (0..n).map(|_| rng.uniform(-scale, scale)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn difference_inverts_integrate() {
+        let model = crate::builtin::humanoid();
+        let mut rng = SplitMix64::new(1);
+        for _ in 0..20 {
+            let q0 = random_configuration(&model, &mut rng, 1.2);
+            let v = random_vector(&mut rng, model.nv, 2.0);
+            let mut q1 = vec![0.0; model.nq];
+            integrate(&model, &q0, &v, 0.7, &mut q1);
+            let mut d = vec![0.0; model.nv];
+            difference(&model, &q0, &q1, &mut d);
+            for k in 0..model.nv {
+                assert!((d[k] - 0.7 * v[k]).abs() < 1e-10, "DoF {k}: {} vs {}", d[k], 0.7 * v[k]);
+            }
+        }
+    }
 }
