@@ -13,7 +13,7 @@ use glam::{DMat3, DVec3};
 /// link origin). Gravity is `model.gravity`.
 pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], v: &[f64], tau: &[f64], fext: Option<&[Force]>) -> &'a [f64] {
     link_velocities(model, data, q, v);
-    aba_from_kinematics(model, data, v, tau, fext, None);
+    aba_from_kinematics(model, data, v, tau, fext, None, None);
     &data.ddq
 }
 
@@ -30,7 +30,7 @@ pub fn aba_with_armature<'a>(
     armature: &[f64],
 ) -> &'a [f64] {
     link_velocities(model, data, q, v);
-    aba_from_kinematics(model, data, v, tau, fext, Some(armature));
+    aba_from_kinematics(model, data, v, tau, fext, Some(armature), None);
     &data.ddq
 }
 
@@ -48,7 +48,18 @@ fn link_velocities(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
 }
 
 /// The ABA passes 2 and 3, given `data.x_parent` and `data.vel` for (q, v).
-pub(crate) fn aba_from_kinematics(model: &Model, data: &mut Data, v: &[f64], tau: &[f64], fext: Option<&[Force]>, armature: Option<&[f64]>) {
+/// `added_inertia` (per body, link frame) is added to the rigid-body
+/// inertias: the implicit contact stiffness. Afterwards `data.c[i]` holds
+/// body `i`'s spatial acceleration offset by gravity (`a − X·(0, g)`).
+pub(crate) fn aba_from_kinematics(
+    model: &Model,
+    data: &mut Data,
+    v: &[f64],
+    tau: &[f64],
+    fext: Option<&[Force]>,
+    armature: Option<&[f64]>,
+    added_inertia: Option<&[SpatialMatrix]>,
+) {
     let arm = |k: usize| armature.map_or(0.0, |a| a[k]);
     // Pass 1 (rest): bias accelerations, rigid-body inertias and bias forces.
     for (i, b) in model.bodies.iter().enumerate() {
@@ -56,7 +67,10 @@ pub(crate) fn aba_from_kinematics(model: &Model, data: &mut Data, v: &[f64], tau
         let vj = joint_velocity(&b.joint, &v[b.idx_v..]);
         data.c[i] = vel.cross_motion(&vj);
         let inertia = &data.body_inertia[i];
-        data.ia[i] = *inertia;
+        data.ia[i] = match added_inertia {
+            Some(extra) => *inertia + extra[i],
+            None => *inertia,
+        };
         let mut pa = vel.cross_force(&inertia.mul_motion(&vel));
         if let Some(f) = fext {
             pa -= f[i];

@@ -1,5 +1,14 @@
 //! Penalty ground contact on the corners of the bodies' contact boxes.
 //!
+//! The springs are integrated **implicitly**: the force at the end of the
+//! step is linearised in the touching point's acceleration, `f = f₀ − C a`
+//! with `C = k h² + d h` along the loaded directions, and `C` enters the
+//! articulated-body solve as an added point inertia of the body. The
+//! dynamics solve thus accounts for the springs exactly to first order, so
+//! stiff contact stays stable on light segments (toes of 0.1 kg) at 480 Hz.
+//! The normal force is not clamped after the solve; a point is active for a
+//! step when its explicit trial force is compressive.
+//!
 //! Normal law (linear Kelvin–Voigt spring–damper, one-sided):
 //! `f_n = max(0, k δ − d v_n)`, with `δ` the penetration depth below the
 //! ground plane and `v_n` the point's separating velocity.
@@ -14,8 +23,8 @@
 
 use crate::data::Data;
 use crate::model::Model;
-use crate::spatial::Force;
-use glam::DVec3;
+use crate::spatial::{Force, SpatialMatrix, outer, skew};
+use glam::{DMat3, DVec3};
 
 /// The ground: the plane `{x : normal · x = offset}` with `normal` pointing out of it.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -57,7 +66,7 @@ pub struct ContactParams {
 
 impl Default for ContactParams {
     fn default() -> Self {
-        ContactParams { stiffness: 2.0e4, damping: 40.0, friction: 1.0, tangential_stiffness: 2.0e4, tangential_damping: 40.0 }
+        ContactParams { stiffness: 5.0e4, damping: 300.0, friction: 1.0, tangential_stiffness: 5.0e4, tangential_damping: 300.0 }
     }
 }
 
@@ -93,8 +102,20 @@ pub struct ContactState {
     anchors: Vec<Option<DVec3>>,
     point_entry: Vec<usize>,
     cop_weight: Vec<f64>,
+    active: Vec<ActivePoint>,
+    /// Linearised contact stiffness of each body for the implicit solve (link frames).
+    pub(crate) added_inertia: Vec<SpatialMatrix>,
     /// Per contact body results of the last evaluation.
     pub bodies: Vec<BodyContact>,
+}
+
+/// A touching point of the current step.
+#[derive(Clone, Copy, Debug)]
+struct ActivePoint {
+    point: usize,
+    c_world: DMat3,
+    f_known: DVec3,
+    depth: f64,
 }
 
 impl ContactState {
@@ -115,7 +136,15 @@ impl ContactState {
             }
             bodies.push(BodyContact { body: i, ..Default::default() });
         }
-        ContactState { anchors: vec![None; points.len()], points, point_entry, cop_weight: vec![0.0; bodies.len()], bodies }
+        ContactState {
+            anchors: vec![None; points.len()],
+            points,
+            point_entry,
+            cop_weight: vec![0.0; bodies.len()],
+            active: Vec::new(),
+            added_inertia: vec![SpatialMatrix::ZERO; model.nbodies()],
+            bodies,
+        }
     }
 
     /// Forgets all stick anchors (after a reset or teleport).
@@ -132,50 +161,98 @@ impl ContactState {
     }
 }
 
-/// Evaluates the contact forces for the poses and velocities in `data`
-/// (from [`crate::forward_kinematics`]), adds them to `data.fext` (link
-/// frames) and records them in `data.contact.bodies`. Updates stick anchors.
-pub fn contact_forces(data: &mut Data, ground: &Ground, params: &ContactParams) {
+/// Stage 1 of the implicit contact evaluation, after forward kinematics:
+/// decides which points touch and whether they stick, adds the
+/// acceleration-independent part of their forces to `data.fext` (link frames)
+/// and their linearised stiffness to `data.contact.added_inertia`. Updates
+/// stick anchors. `gravity` is the model's, `h` the step.
+pub fn prepare_contact(data: &mut Data, ground: &Ground, params: &ContactParams, gravity: DVec3, h: f64) {
+    let cs = &mut data.contact;
+    cs.active.clear();
+    for b in &cs.bodies {
+        cs.added_inertia[b.body] = SpatialMatrix::ZERO;
+    }
+    let n = ground.normal;
+    let nn = outer(n, n);
+    let tangent_projector = DMat3::IDENTITY - nn;
+    let (k, d, kt, dt) = (params.stiffness, params.damping, params.tangential_stiffness, params.tangential_damping);
+    for (idx, pt) in cs.points.iter().enumerate() {
+        let x = &data.pose[pt.body];
+        let p = x.point_to_parent(pt.local);
+        let depth = ground.offset - n.dot(p);
+        let vb = &data.vel[pt.body];
+        let vel_local = vb.v + vb.w.cross(pt.local);
+        let vel = x.rot * vel_local;
+        let vn = n.dot(vel);
+        let fn_trial = k * depth - d * vn;
+        if depth <= 0.0 || fn_trial <= 0.0 {
+            cs.anchors[idx] = None;
+            continue;
+        }
+        let anchor = *cs.anchors[idx].get_or_insert(p);
+        let delta = p - anchor;
+        let delta_t = delta - n * n.dot(delta);
+        let vel_t = vel - n * vn;
+        let ft_trial = -delta_t * kt - vel_t * dt;
+        let cap = params.friction * fn_trial;
+        let stick = ft_trial.length() <= cap;
+        // Forces at the end of the step, linear in the point's acceleration a:
+        // f = f_known − C a, with C = (k h² + d h) on the constrained directions.
+        let mut c_world = nn * (k * h * h + d * h);
+        let mut f_known = n * (k * depth - (k * h + d) * vn);
+        if stick {
+            c_world += tangent_projector * (kt * h * h + dt * h);
+            f_known += -delta_t * kt - vel_t * (kt * h + dt);
+        } else {
+            let ft = ft_trial * (cap / ft_trial.length());
+            // Slip: drag the anchor so the spring sits on the friction cone.
+            cs.anchors[idx] = Some(p + ft / kt);
+            f_known += ft;
+        }
+        // The velocity-product and gravity parts of the point's acceleration are known now.
+        let known_acc = gravity + x.rot * vb.w.cross(vel_local);
+        f_known -= c_world * known_acc;
+        let rt = x.rot.transpose();
+        data.fext[pt.body] += Force::at_point(pt.local, rt * f_known);
+        cs.added_inertia[pt.body] += point_inertia(rt * c_world * x.rot, pt.local);
+        cs.active.push(ActivePoint { point: idx, c_world, f_known, depth });
+    }
+}
+
+/// The spatial "added mass" of a 3×3 matrix `c` acting at point `r` (link frame):
+/// the spatial force `−(this) a` is the point force `−c a_p` with `a_p = a.v + a.w × r`.
+fn point_inertia(c: DMat3, r: DVec3) -> SpatialMatrix {
+    let rx = skew(r);
+    SpatialMatrix { a: -(rx * c * rx), b: rx * c, c }
+}
+
+/// Stage 2, after the dynamics solve: the actual contact forces from the
+/// bodies' accelerations `acc` (link frames, offset by gravity as ABA
+/// computes them), added to `data.fext` and recorded in `data.contact.bodies`.
+pub(crate) fn finish_contact(data: &mut Data, acc: &[crate::spatial::Motion], ground: &Ground) {
     let cs = &mut data.contact;
     cs.cop_weight.iter_mut().for_each(|w| *w = 0.0);
     for b in cs.bodies.iter_mut() {
         *b = BodyContact { body: b.body, ..Default::default() };
     }
     let n = ground.normal;
-    for (k, pt) in cs.points.iter().enumerate() {
+    for ap in &cs.active {
+        let pt = cs.points[ap.point];
         let x = &data.pose[pt.body];
+        let a = &acc[pt.body];
+        let a_point = x.rot * (a.v + a.w.cross(pt.local));
+        let correction = -(ap.c_world * a_point);
+        data.fext[pt.body] += Force::at_point(pt.local, x.rot.transpose() * correction);
+        let f = ap.f_known + correction;
         let p = x.point_to_parent(pt.local);
-        let depth = ground.offset - n.dot(p);
-        if depth <= 0.0 {
-            cs.anchors[k] = None;
-            continue;
-        }
-        let vb = &data.vel[pt.body];
-        let vel = x.rot * (vb.v + vb.w.cross(pt.local));
-        let vn = n.dot(vel);
-        let fn_ = (params.stiffness * depth - params.damping * vn).max(0.0);
-        let anchor = *cs.anchors[k].get_or_insert(p);
-        let delta = p - anchor;
-        let delta_t = delta - n * n.dot(delta);
-        let vel_t = vel - n * vn;
-        let mut ft = -delta_t * params.tangential_stiffness - vel_t * params.tangential_damping;
-        let cap = params.friction * fn_;
-        let ft_len = ft.length();
-        if ft_len > cap {
-            ft *= if ft_len > 0.0 { cap / ft_len } else { 0.0 };
-            // Slip: drag the anchor so the spring sits on the friction cone.
-            cs.anchors[k] = Some(p + ft / params.tangential_stiffness);
-        }
-        let f = n * fn_ + ft;
-        let local_f = x.rot.transpose() * f;
-        data.fext[pt.body] += Force::at_point(pt.local, local_f);
-        let e = cs.point_entry[k];
+        let e = cs.point_entry[ap.point];
         let bc = &mut cs.bodies[e];
         bc.force += f;
         bc.points += 1;
-        bc.max_penetration = bc.max_penetration.max(depth);
-        bc.cop += (p + n * depth) * fn_;
-        cs.cop_weight[e] += fn_;
+        bc.max_penetration = bc.max_penetration.max(ap.depth);
+        let w = n.dot(f).max(0.0);
+        bc.cop += (p + n * ap.depth) * w;
+        cs.cop_weight[e] += w;
     }
     for (b, &w) in cs.bodies.iter_mut().zip(&cs.cop_weight) {
         if w > 0.0 {

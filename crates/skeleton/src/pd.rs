@@ -5,27 +5,53 @@
 //!
 //! ```text
 //! τ = −Kp (q ⊕ h q̇ ⊖ q̂) − Kd q̇ − h Kd q̈,
-//! q̈ = (M + h Kd)⁻¹ (−C + τ_p + τ_d + τ_other)
+//! q̈ = (M + h Kd + A)⁻¹ (−C + τ_p + τ_d + τ_other + Jᵀ f_ext)
 //! ```
 //!
 //! with `⊖` the manifold difference (rotation vectors for ball joints), a zero
-//! target velocity (as the paper and the original use it) and the root's
-//! six entries set to zero (it is unactuated). `(M + h Kd)⁻¹` is applied
-//! exactly, by the articulated-body algorithm with `h Kd` as armature, which
-//! costs one ABA instead of a mass matrix and its factorisation.
+//! target velocity (as the paper and the original use it) and the root's six
+//! entries set to zero (it is unactuated). `A` and `f_ext` are what the step
+//! itself will use: the implicit armature of damping and limits, and the
+//! contact forces with their implicit stiffness ([`stable_pd_prepared`]), so
+//! the prediction `q̈` matches the step. `(M + h Kd + A)⁻¹` is applied exactly
+//! by the articulated-body algorithm with `h Kd + A` as armature: one ABA
+//! instead of a mass matrix and its factorisation.
 
-use crate::aba::aba_with_armature;
+use crate::aba::aba_from_kinematics;
 use crate::configuration::{difference, integrate};
 use crate::data::Data;
+use crate::kinematics::forward_kinematics;
 use crate::model::Model;
 use crate::spatial::Force;
 
-/// Stable-PD joint torques toward the target configuration `q_target` for a
-/// step of `h` seconds. `tau_other` are the other joint forces that will act
-/// during the step (e.g. `data.tau_passive` of the last step, or empty for none) and `fext` the external
-/// forces (e.g. the last step's contact forces). Gains come from
-/// `model.dofs.kp`/`kv`. Returns a vector of length nv with zero root entries.
+/// Stable-PD joint torques toward `q_target` for a step of `h` seconds from
+/// (q, v), with `tau_other` (length nv, or empty) other joint forces and
+/// `fext` external forces held constant over the step, joint damping treated
+/// implicitly. Gains come from `model.dofs.kp`/`kv`. Returns a vector of
+/// length nv with zero root entries.
 pub fn stable_pd(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], h: f64, tau_other: &[f64], fext: Option<&[Force]>) -> Vec<f64> {
+    forward_kinematics(model, data, q, v);
+    for k in 0..model.nv {
+        data.armature[k] = h * model.dofs.damping[k];
+        data.tau_passive[k] = tau_other.get(k).copied().unwrap_or(0.0);
+    }
+    match fext {
+        Some(f) => data.fext.copy_from_slice(f),
+        None => data.fext.iter_mut().for_each(|f| *f = Force::ZERO),
+    }
+    spd_torques(model, data, q, v, q_target, h, false)
+}
+
+/// Stable-PD torques for the step that [`crate::prepare_step`] has just set up
+/// in `data` (kinematics, external and contact forces, passive forces and
+/// their implicit armature), toward `q_target`.
+pub fn stable_pd_prepared(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], h: f64) -> Vec<f64> {
+    spd_torques(model, data, q, v, q_target, h, true)
+}
+
+/// Needs `data.x_parent`, `data.vel`, `data.fext`, `data.tau_passive` and
+/// `data.armature` set for the step.
+fn spd_torques(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], h: f64, with_contact: bool) -> Vec<f64> {
     let nv = model.nv;
     let mut q_pred = vec![0.0; model.nq];
     integrate(model, q, v, h, &mut q_pred);
@@ -33,19 +59,22 @@ pub fn stable_pd(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target:
     difference(model, q_target, &q_pred, &mut err);
     let (kp, kv) = (&model.dofs.kp, &model.dofs.kv);
     let mut tau: Vec<f64> = (0..nv).map(|k| -kp[k] * err[k] - kv[k] * v[k]).collect();
-    let mut arm = std::mem::take(&mut data.armature);
+    let mut arm = vec![0.0; nv];
+    let mut rhs = vec![0.0; nv];
     for k in 0..nv {
-        // The step treats joint damping implicitly too (see `crate::step`).
-        arm[k] = h * (kv[k] + model.dofs.damping[k]);
-        data.scratch_nv[k] = tau[k] + tau_other.get(k).copied().unwrap_or(0.0);
+        arm[k] = data.armature[k] + h * kv[k];
+        rhs[k] = tau[k] + data.tau_passive[k];
     }
-    let rhs = std::mem::take(&mut data.scratch_nv);
-    let qdd = aba_with_armature(model, data, q, v, &rhs, fext, &arm);
+    let fext = std::mem::take(&mut data.fext);
+    let added = with_contact.then(|| std::mem::take(&mut data.contact.added_inertia));
+    aba_from_kinematics(model, data, v, &rhs, Some(&fext), Some(&arm), added.as_deref());
+    data.fext = fext;
+    if let Some(a) = added {
+        data.contact.added_inertia = a;
+    }
     for k in 0..nv {
-        tau[k] -= h * kv[k] * qdd[k];
+        tau[k] -= h * kv[k] * data.ddq[k];
     }
-    data.scratch_nv = rhs;
-    data.armature = arm;
     for t in tau.iter_mut().take(model.bodies[0].joint.nv()) {
         *t = 0.0;
     }

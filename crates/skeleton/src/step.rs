@@ -1,15 +1,16 @@
 //! One simulation step (semi-implicit Euler), top-down:
 //!
 //! 1. forward kinematics (link poses, body velocities);
-//! 2. external forces: the caller's, plus penalty ground contact ([`crate::contact`]);
+//! 2. external forces: the caller's, plus implicit penalty ground contact ([`crate::contact`]);
 //! 3. passive joint forces: damping and limit penalties, implicit ([`crate::passive`]);
-//! 4. forward dynamics by ABA with the implicit armature ([`crate::aba`]);
+//! 4. forward dynamics by ABA with the implicit armature and the contact
+//!    stiffness as added inertia ([`crate::aba`]); then the actual contact forces;
 //! 5. `v ← v + h q̈`, then `q ← q ⊕ h v` on the manifold ([`crate::configuration`]);
 //! 6. the new state is checked: a non-finite or exploding coordinate is an error.
 
 use crate::aba::aba_from_kinematics;
 use crate::configuration::integrate_in_place;
-use crate::contact::{ContactParams, Ground, contact_forces};
+use crate::contact::{ContactParams, Ground, finish_contact, prepare_contact};
 use crate::data::Data;
 use crate::kinematics::forward_kinematics;
 use crate::model::Model;
@@ -108,13 +109,21 @@ pub fn check_state(model: &Model, q: &[f64], v: &[f64], max_speed: f64) -> Resul
 }
 
 /// Advances (q, v) by one step of `cfg.h` under joint forces `tau` (length nv)
-/// and optional external spatial forces `fext` (per body, link frame).
-/// After the call `data` holds the step's contact forces
-/// (`data.contact.bodies`) and passive forces (`data.tau_passive`). On error
-/// (q, v) are left as they were before the step.
+/// and optional external spatial forces `fext` (per body, link frame):
+/// [`prepare_step`] then [`finish_step`]. After the call `data` holds the
+/// step's contact forces (`data.contact.bodies`, and in `data.fext` with the
+/// caller's) and passive forces (`data.tau_passive`). On error (q, v) are left
+/// as they were before the step.
 pub fn step(model: &Model, data: &mut Data, q: &mut [f64], v: &mut [f64], tau: &[f64], fext: Option<&[Force]>, cfg: &StepConfig) -> Result<(), SimError> {
-    let nv = model.nv;
-    for (what, got, expected) in [("q", q.len(), model.nq), ("v", v.len(), nv), ("tau", tau.len(), nv)] {
+    prepare_step(model, data, q, v, fext, cfg)?;
+    finish_step(model, data, q, v, tau, cfg)
+}
+
+/// Stages 1–3 of a step: kinematics, external and contact forces, passive
+/// forces. Controllers that need the step's forces (stable PD, muscle
+/// coordination) run between this and [`finish_step`].
+pub fn prepare_step(model: &Model, data: &mut Data, q: &[f64], v: &[f64], fext: Option<&[Force]>, cfg: &StepConfig) -> Result<(), SimError> {
+    for (what, got, expected) in [("q", q.len(), model.nq), ("v", v.len(), model.nv)] {
         if got != expected {
             return Err(SimError::Shape { what, got, expected });
         }
@@ -124,9 +133,7 @@ pub fn step(model: &Model, data: &mut Data, q: &mut [f64], v: &mut [f64], tau: &
     {
         return Err(SimError::Shape { what: "fext", got: f.len(), expected: model.nbodies() });
     }
-    if let Some(k) = tau.iter().position(|t| !t.is_finite()) {
-        return Err(non_finite(model, "joint force", k, tau[k]));
-    }
+    check_state(model, q, v, f64::INFINITY)?;
     // 1. Kinematics.
     forward_kinematics(model, data, q, v);
     // 2. External forces.
@@ -135,23 +142,42 @@ pub fn step(model: &Model, data: &mut Data, q: &mut [f64], v: &mut [f64], tau: &
         None => data.fext.iter_mut().for_each(|f| *f = Force::ZERO),
     }
     if let Some(ground) = &cfg.ground {
-        contact_forces(data, ground, &cfg.contact);
+        prepare_contact(data, ground, &cfg.contact, model.gravity, cfg.h);
     }
     // 3. Passive forces and their implicit armature.
-    let mut tau_passive = std::mem::take(&mut data.tau_passive);
-    let mut armature = std::mem::take(&mut data.armature);
-    passive_forces(model, q, v, cfg.h, cfg.limits.as_ref(), &mut tau_passive, &mut armature);
+    passive_forces(model, q, v, cfg.h, cfg.limits.as_ref(), &mut data.tau_passive, &mut data.armature);
+    Ok(())
+}
+
+/// Stages 4–6 of a step set up by [`prepare_step`] with the same (q, v) and
+/// `cfg`: forward dynamics under joint forces `tau`, contact forces,
+/// integration and the state check.
+pub fn finish_step(model: &Model, data: &mut Data, q: &mut [f64], v: &mut [f64], tau: &[f64], cfg: &StepConfig) -> Result<(), SimError> {
+    let nv = model.nv;
+    if tau.len() != nv {
+        return Err(SimError::Shape { what: "tau", got: tau.len(), expected: nv });
+    }
+    if let Some(k) = tau.iter().position(|t| !t.is_finite()) {
+        return Err(non_finite(model, "joint force", k, tau[k]));
+    }
     let mut rhs = std::mem::take(&mut data.scratch_nv);
     for k in 0..nv {
-        rhs[k] = tau[k] + tau_passive[k];
+        rhs[k] = tau[k] + data.tau_passive[k];
     }
-    // 4. Forward dynamics.
+    // 4. Forward dynamics, then the actual contact forces.
     let fext_all = std::mem::take(&mut data.fext);
-    aba_from_kinematics(model, data, v, &rhs, Some(&fext_all), Some(&armature));
+    let armature = std::mem::take(&mut data.armature);
+    let added = cfg.ground.is_some().then(|| std::mem::take(&mut data.contact.added_inertia));
+    aba_from_kinematics(model, data, v, &rhs, Some(&fext_all), Some(&armature), added.as_deref());
     data.fext = fext_all;
-    data.scratch_nv = rhs;
-    data.tau_passive = tau_passive;
     data.armature = armature;
+    data.scratch_nv = rhs;
+    if let (Some(ground), Some(added)) = (&cfg.ground, added) {
+        data.contact.added_inertia = added;
+        let acc = std::mem::take(&mut data.c);
+        finish_contact(data, &acc, ground);
+        data.c = acc;
+    }
     // 5. Semi-implicit Euler on the manifold.
     let mut v_new = v.to_vec();
     for k in 0..nv {
