@@ -130,7 +130,7 @@ impl Engine {
         Ok(self.with_data(|m, d| skeleton::rnea(m, d, q, v, a, fext.as_deref()).to_vec()))
     }
 
-    /// The mass matrix by CRBA, row-major nv × nv (full, symmetric).
+    /// The mass matrix by CRBA, row-major nv × nv (both triangles filled; symmetric up to rounding).
     pub fn crba(&self, q: &Arg) -> Result<Vec<f64>, ArgError> {
         let q = self.configuration(q)?;
         Ok(self.with_data(|m, d| skeleton::crba(m, d, q).to_vec()))
@@ -257,7 +257,7 @@ mod tests {
         let m = e.crba(&q).unwrap();
         for i in 0..nv {
             for j in 0..nv {
-                assert_eq!(m[i * nv + j], m[j * nv + i]);
+                assert!((m[i * nv + j] - m[j * nv + i]).abs() < 1e-12, "M[{i},{j}]");
             }
         }
     }

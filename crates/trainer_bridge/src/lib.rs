@@ -1,0 +1,46 @@
+//! # trainer_bridge — the `gaitnet` Python module
+//!
+//! Python bindings (pyo3 + numpy, built with maturin) to the [`skeleton`]
+//! dynamics crate, for training and for cross-checking against other
+//! libraries. Module layout:
+//!
+//! - [`model`]: the `gaitnet.Model` class (loading, properties, stateless
+//!   dynamics: `fk`, `fk_velocity`, `aba`, `rnea`, `crba`, `stable_pd`,
+//!   `center_of_mass`, `step`, `mirror`);
+//! - [`simulator`]: the `gaitnet.Simulator` class (state stepped in place);
+//! - [`description`]: `Model.description()`, the per-body dicts;
+//! - [`engine`]: the validated operations, independent of Python;
+//! - [`args`]: argument shape and finiteness checks;
+//! - [`convert`]: numpy ⇄ Rust array conversions;
+//! - [`errors`]: error types and their Python exceptions.
+//!
+//! Conventions are the skeleton crate's (y up, +z forward, x left; free-root
+//! `q` = world position + quaternion (x, y, z, w), `v` = body-frame linear
+//! then angular velocity; spatial vectors `[angular; linear]`).
+
+pub mod args;
+pub mod convert;
+pub mod description;
+pub mod engine;
+pub mod errors;
+pub mod model;
+pub mod simulator;
+
+use pyo3::prelude::*;
+
+/// Articulated rigid-body dynamics of the Generative GaitNet simulator
+/// (Rust ``skeleton`` crate) with numpy arrays.
+///
+/// Classes: ``Model`` (immutable model and stateless dynamics), ``Simulator``
+/// (stateful stepping). Exceptions: ``SimulationError`` (a ``RuntimeError``).
+/// SI units; y up, +z forward, x to the subject's left; see ``Model`` for the
+/// ``q``/``v`` layouts and frames.
+#[pymodule]
+fn gaitnet(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<model::PyModel>()?;
+    m.add_class::<simulator::Simulator>()?;
+    m.add("SimulationError", m.py().get_type::<errors::SimulationError>())?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("DEFAULT_TIME_STEP", 1.0 / 480.0)?;
+    Ok(())
+}

@@ -1,0 +1,34 @@
+//! `gaitnet`: the command-line front end of the gait simulator.
+
+mod bench;
+mod models;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "gaitnet", version, about = "Predictive gait simulator: benchmarks and tools")]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Time the dynamics kernels (µs per call, median and minimum over interleaved rounds).
+    Bench(bench::BenchArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Bench(args) => bench::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("gaitnet: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -1,0 +1,25 @@
+//! Where the command finds models.
+
+use skeleton::{Model, builtin, load_model};
+use std::path::{Path, PathBuf};
+
+/// The GaitNet reference skeleton in the shared reference folder, searched
+/// next to the working directory and next to the source checkout.
+pub fn shared_gaitnet_skeleton() -> Option<PathBuf> {
+    let rel = Path::new("shared/anchors/gaitnet/skeleton_v11.xml");
+    let candidates = [PathBuf::from("..").join(rel), PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../..").join(rel)];
+    candidates.into_iter().find(|p| p.exists())
+}
+
+/// Loads `path` (MASS XML or the project's JSON), or the default: the
+/// GaitNet skeleton when the shared folder is present, else the built-in humanoid.
+/// Returns the model and a label for reports.
+pub fn load_or_default(path: Option<&Path>) -> Result<(Model, String), String> {
+    match path {
+        Some(p) => Ok((load_model(p).map_err(|e| e.to_string())?, p.display().to_string())),
+        None => match shared_gaitnet_skeleton() {
+            Some(p) => Ok((load_model(&p).map_err(|e| e.to_string())?, p.display().to_string())),
+            None => Ok((builtin::humanoid(), "built-in humanoid".to_string())),
+        },
+    }
+}
