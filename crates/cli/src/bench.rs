@@ -30,6 +30,9 @@ pub struct BenchArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+    /// Run only the kernels with these keys (e.g. `--only crba`), for profiling.
+    #[arg(long, value_delimiter = ',')]
+    only: Vec<String>,
 }
 
 /// A named kernel: runs one call on input `i`.
@@ -132,6 +135,13 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         }),
     });
 
+    if !args.only.is_empty() {
+        if let Some(k) = args.only.iter().find(|k| !kernels.iter().any(|x| x.key == k.as_str())) {
+            let keys: Vec<&str> = kernels.iter().map(|x| x.key).collect();
+            return Err(format!("--only: unknown kernel '{k}' (known: {})", keys.join(", ")));
+        }
+        kernels.retain(|k| args.only.iter().any(|o| o == k.key));
+    }
     let mut samples: Vec<Vec<f64>> = vec![Vec::with_capacity(args.rounds); kernels.len()];
     // One warm-up round, then the timed ones.
     for round in 0..=args.rounds {

@@ -3,42 +3,110 @@
 //! which exploits the branch-induced sparsity of kinematic trees.
 
 use crate::data::Data;
-use crate::kinematics::motion_subspace;
-use crate::model::Model;
+use crate::kinematics::{joint_force, motion_subspace};
+use crate::model::{JointKind, Model};
+use crate::spatial::{Force, Motion, OriginInertia, Transform, skew};
+use glam::DVec3;
+
+/// The three columns of a ball joint's DoFs, propagated to the root as one
+/// 6×3 block `(n, f)` of force columns: cheaper than three single columns.
+fn ball_columns(model: &Model, x_parent: &[Transform], m: &mut [f64], i: usize, ic: &OriginInertia) {
+    let nv = model.nv;
+    let b = &model.bodies[i];
+    // Ic S for S = [I; 0]: moments I_o, forces −[h]×.
+    let mut fn_ = ic.i_o;
+    let mut ff = -skew(ic.h);
+    let c0 = b.idx_v;
+    let put = |m: &mut [f64], row: usize, k: usize, val: f64, sym: bool| {
+        m[row * nv + c0 + k] = val;
+        if sym {
+            m[(c0 + k) * nv + row] = val;
+        }
+    };
+    for k in 0..3 {
+        let col = fn_.col(k);
+        for k2 in 0..3 {
+            put(m, c0 + k2, k, col[k2], false);
+        }
+    }
+    let mut j = i;
+    while let Some(p) = model.bodies[j].parent {
+        let x = &x_parent[j];
+        j = p;
+        ff = x.rot * ff;
+        fn_ = x.rot * fn_ + skew(x.pos) * ff;
+        let bj = &model.bodies[j];
+        let r0 = bj.idx_v;
+        for k in 0..3 {
+            let (n, f) = (fn_.col(k), ff.col(k));
+            match bj.joint {
+                JointKind::Ball => (0..3).for_each(|k2| put(m, r0 + k2, k, n[k2], true)),
+                JointKind::Revolute { axis } => put(m, r0, k, axis.dot(n), true),
+                JointKind::Free => {
+                    (0..3).for_each(|k2| put(m, r0 + k2, k, f[k2], true));
+                    (0..3).for_each(|k2| put(m, r0 + 3 + k2, k, n[k2], true));
+                }
+                JointKind::Fixed => {}
+            }
+        }
+    }
+}
 
 /// Computes the mass matrix `M(q)` into `data.mass_matrix` (row-major, nv × nv) and returns it.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
     let nv = model.nv;
-    for i in 0..model.nbodies() {
+    let nb = model.nbodies();
+    for i in 0..nb {
         data.x_parent[i] = model.joint_transform(i, q);
-        data.ia[i] = data.body_inertia[i];
     }
-    for i in (1..model.nbodies()).rev() {
+    // Composite inertias, leaves to root.
+    let ic = &mut data.composite;
+    ic.copy_from_slice(&data.body_origin_inertia);
+    for i in (1..nb).rev() {
         if let Some(p) = model.bodies[i].parent {
-            let ic = data.ia[i].to_parent(&data.x_parent[i]);
-            data.ia[p] += ic;
+            let c = ic[i].to_parent(&data.x_parent[i]);
+            ic[p] += c;
         }
     }
     let m = &mut data.mass_matrix;
+    let mut col_forces = [Force::ZERO; 6];
+    let mut rows = [0.0f64; 6];
     for (i, b) in model.bodies.iter().enumerate() {
-        let (s, n) = motion_subspace(&b.joint);
+        let n = b.joint.nv();
+        if n == 0 {
+            continue;
+        }
+        if b.joint == JointKind::Ball {
+            ball_columns(model, &data.x_parent, m, i, &ic[i]);
+            continue;
+        }
         for k in 0..n {
-            let col = b.idx_v + k;
-            let mut f = data.ia[i].mul_motion(&s[k]);
-            for (k2, s2) in s.iter().enumerate().take(n) {
-                m[(b.idx_v + k2) * nv + col] = s2.dot(&f);
+            col_forces[k] = ic[i].mul_motion(&match b.joint {
+                JointKind::Revolute { axis } => Motion::new(axis, DVec3::ZERO),
+                _ => motion_subspace(&b.joint).0[k],
+            });
+            joint_force(&b.joint, &col_forces[k], &mut rows);
+            for (k2, r) in rows.iter().enumerate().take(n) {
+                m[(b.idx_v + k2) * nv + b.idx_v + k] = *r;
             }
-            let mut j = i;
-            while let Some(p) = model.bodies[j].parent {
-                f = data.x_parent[j].force_to_parent(&f);
-                j = p;
-                let bj = &model.bodies[j];
-                let (sj, nj) = motion_subspace(&bj.joint);
-                for (k2, s2) in sj.iter().enumerate().take(nj) {
+        }
+        let mut j = i;
+        while let Some(p) = model.bodies[j].parent {
+            let x = &data.x_parent[j];
+            j = p;
+            let bj = &model.bodies[j];
+            let nj = bj.joint.nv();
+            for k in 0..n {
+                col_forces[k] = x.force_to_parent(&col_forces[k]);
+                if nj == 0 {
+                    continue;
+                }
+                joint_force(&bj.joint, &col_forces[k], &mut rows);
+                let col = b.idx_v + k;
+                for (k2, r) in rows.iter().enumerate().take(nj) {
                     let row = bj.idx_v + k2;
-                    let val = s2.dot(&f);
-                    m[row * nv + col] = val;
-                    m[col * nv + row] = val;
+                    m[row * nv + col] = *r;
+                    m[col * nv + row] = *r;
                 }
             }
         }

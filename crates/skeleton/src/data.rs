@@ -2,7 +2,7 @@
 
 use crate::contact::ContactState;
 use crate::model::Model;
-use crate::spatial::{Force, Motion, SpatialMatrix, Transform};
+use crate::spatial::{Force, Motion, OriginInertia, SpatialMatrix, Transform};
 use glam::{DMat3, DVec3};
 
 /// Per-joint intermediate quantities of the articulated-body algorithm.
@@ -49,6 +49,8 @@ pub struct Data {
     pub contact: ContactState,
     pub(crate) body_inertia: Vec<SpatialMatrix>,
     pub(crate) ia: Vec<SpatialMatrix>,
+    pub(crate) composite: Vec<OriginInertia>,
+    pub(crate) body_origin_inertia: Vec<OriginInertia>,
     pub(crate) pa: Vec<Force>,
     pub(crate) c: Vec<Motion>,
     pub(crate) aba_joint: Vec<AbaJoint>,
@@ -76,6 +78,8 @@ impl Data {
             contact: ContactState::new(model),
             body_inertia: model.bodies.iter().map(|b| b.inertia.to_matrix()).collect(),
             ia: vec![SpatialMatrix::ZERO; nb],
+            composite: model.bodies.iter().map(|b| OriginInertia::from_rigid(&b.inertia)).collect(),
+            body_origin_inertia: model.bodies.iter().map(|b| OriginInertia::from_rigid(&b.inertia)).collect(),
             pa: vec![Force::ZERO; nb],
             c: vec![Motion::ZERO; nb],
             aba_joint: vec![AbaJoint::default(); nb],

@@ -267,6 +267,53 @@ impl RigidInertia {
     }
 }
 
+/// A rigid-body (or composite rigid-body) inertia about the frame origin:
+/// mass (kg), first moment `h = m c` (kg·m) and rotational inertia about the
+/// origin (kg·m²). Sums of rigid bodies keep this form, and it re-expresses in
+/// another frame more cheaply than a general [`SpatialMatrix`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OriginInertia {
+    /// Mass, kg.
+    pub mass: f64,
+    /// First moment of mass `m c`, kg·m.
+    pub h: DVec3,
+    /// Rotational inertia about the frame origin, kg·m².
+    pub i_o: DMat3,
+}
+
+impl OriginInertia {
+    /// From mass, centre of mass and inertia about the centre of mass.
+    pub fn from_rigid(r: &RigidInertia) -> Self {
+        let cx = skew(r.com);
+        OriginInertia { mass: r.mass, h: r.com * r.mass, i_o: r.inertia_com - cx * cx * r.mass }
+    }
+
+    /// Momentum `I m` of a motion.
+    #[inline]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force { n: self.i_o * m.w + self.h.cross(m.v), f: m.v * self.mass - self.h.cross(m.w) }
+    }
+
+    /// Re-expresses a child-frame inertia in the parent frame (`x`: the child's pose in the parent).
+    #[inline]
+    pub fn to_parent(&self, x: &Transform) -> OriginInertia {
+        let (r, p) = (x.rot, x.pos);
+        let rh = r * self.h;
+        let diag = self.mass * p.length_squared() + 2.0 * p.dot(rh);
+        let i_o = r * self.i_o * r.transpose() + DMat3::from_diagonal(DVec3::splat(diag)) - outer(p, p) * self.mass - outer(rh, p) - outer(p, rh);
+        OriginInertia { mass: self.mass, h: rh + p * self.mass, i_o }
+    }
+}
+
+impl AddAssign for OriginInertia {
+    #[inline]
+    fn add_assign(&mut self, o: OriginInertia) {
+        self.mass += o.mass;
+        self.h += o.h;
+        self.i_o += o.i_o;
+    }
+}
+
 /// A symmetric 6×6 spatial matrix (rigid, composite or articulated inertia)
 /// in block form `[[a, b], [bᵀ, c]]`, mapping motions to forces:
 /// `n = a ω + b v`, `f = bᵀ ω + c v`.
@@ -387,6 +434,8 @@ mod tests {
         let direct = x.force_to_parent(&body.mul_motion(&x.motion_to_child(&m)));
         let via = ip.mul_motion(&m);
         assert!(close(direct.n, via.n) && close(direct.f, via.f));
+        let oi = OriginInertia::from_rigid(&body).to_parent(&x).mul_motion(&m);
+        assert!(close(oi.n, via.n) && close(oi.f, via.f));
         let dm = body.to_matrix().mul_motion(&m);
         let dr = body.mul_motion(&m);
         assert!(close(dm.n, dr.n) && close(dm.f, dr.f));
