@@ -1,0 +1,95 @@
+//! The stepping function: determinism, limits, and failure reporting.
+
+mod common;
+use skeleton::*;
+
+fn run(model: &Model, steps: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut data = Data::new(model);
+    let mut rng = SplitMix64::new(99);
+    let mut q = model.neutral();
+    q[1] += 0.05;
+    let mut v = random_vector(&mut rng, model.nv, 0.5);
+    let target = model.neutral();
+    let cfg = StepConfig::default();
+    for _ in 0..steps {
+        prepare_step(model, &mut data, &q, &v, None, &cfg).unwrap();
+        let tau = stable_pd_prepared(model, &mut data, &q, &v, &target, cfg.h);
+        finish_step(model, &mut data, &mut q, &mut v, &tau, &cfg).unwrap();
+    }
+    (q, v)
+}
+
+#[test]
+fn same_inputs_give_bit_identical_trajectories() {
+    let model = builtin::humanoid();
+    let (q1, v1) = run(&model, 300);
+    let (q2, v2) = run(&model, 300);
+    assert!(q1.iter().zip(&q2).all(|(a, b)| a.to_bits() == b.to_bits()));
+    assert!(v1.iter().zip(&v2).all(|(a, b)| a.to_bits() == b.to_bits()));
+}
+
+#[test]
+fn joint_limit_stops_a_driven_knee() {
+    let mut model = builtin::humanoid();
+    model.gravity = glam::DVec3::ZERO;
+    let mut data = Data::new(&model);
+    let knee = model.bodies[model.body_index("TibiaR").unwrap()].idx_v;
+    let upper = model.dofs.upper[knee];
+    let mut q = model.neutral();
+    let mut v = vec![0.0; model.nv];
+    let mut tau = vec![0.0; model.nv];
+    // A constant 20 N·m flexion torque against the 1000 N·m/rad limit spring: rests 0.02 rad beyond.
+    tau[knee] = 20.0;
+    let cfg = StepConfig { ground: None, ..Default::default() };
+    for _ in 0..2400 {
+        step(&model, &mut data, &mut q, &mut v, &tau, None, &cfg).unwrap();
+    }
+    let angle = q[model.bodies[model.body_index("TibiaR").unwrap()].idx_q];
+    let expected = upper + 20.0 / LimitParams::default().stiffness;
+    assert!((angle - expected).abs() < 2e-3, "knee at {angle}, expected ≈ {expected}");
+    assert!(v[knee].abs() < 1e-3);
+}
+
+#[test]
+fn non_finite_torque_is_reported_with_body_and_dof() {
+    let model = builtin::humanoid();
+    let mut data = Data::new(&model);
+    let mut q = model.neutral();
+    let mut v = vec![0.0; model.nv];
+    let mut tau = vec![0.0; model.nv];
+    let knee = model.bodies[model.body_index("TibiaL").unwrap()].idx_v;
+    tau[knee] = f64::NAN;
+    let q0 = q.clone();
+    let e = step(&model, &mut data, &mut q, &mut v, &tau, None, &StepConfig::default()).unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("TibiaL") && msg.contains(&format!("DoF {knee}")) && msg.contains("NaN"), "{msg}");
+    assert_eq!(q, q0, "state untouched on error");
+}
+
+#[test]
+fn exploding_state_is_detected() {
+    let model = builtin::humanoid();
+    let mut data = Data::new(&model);
+    let mut q = model.neutral();
+    let mut v = vec![0.0; model.nv];
+    let mut tau = vec![0.0; model.nv];
+    let hand = model.bodies[model.body_index("HandR").unwrap()].idx_v;
+    tau[hand] = 1e9;
+    let e = step(&model, &mut data, &mut q, &mut v, &tau, None, &StepConfig::default()).unwrap_err();
+    assert!(matches!(e, SimError::Exploded { .. }), "{e}");
+    assert!(e.to_string().contains("exceeds 500") && e.to_string().contains("body '"), "{e}");
+    // A NaN state given as input is rejected before stepping.
+    v[3] = f64::INFINITY;
+    let e = step(&model, &mut data, &mut q, &mut v, &vec![0.0; model.nv], None, &StepConfig::default()).unwrap_err();
+    assert!(e.to_string().contains("Pelvis"), "{e}");
+}
+
+#[test]
+fn wrong_lengths_are_errors() {
+    let model = builtin::humanoid();
+    let mut data = Data::new(&model);
+    let mut q = model.neutral();
+    let mut v = vec![0.0; model.nv];
+    let e = step(&model, &mut data, &mut q, &mut v, &[0.0; 3], None, &StepConfig::default()).unwrap_err();
+    assert_eq!(e, SimError::Shape { what: "tau", got: 3, expected: model.nv });
+}
