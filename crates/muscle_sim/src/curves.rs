@@ -1,0 +1,190 @@
+//! Dimensionless Hill-type muscle curves.
+//!
+//! All curves take the **normalised fibre length** `l̃ = l_M / l_opt` (fibre
+//! length over optimal fibre length) or the **normalised fibre velocity**
+//! `ṽ = v_M / (v_max · l_opt)` (positive = lengthening) and return a force as
+//! a fraction of the maximal isometric force.
+//!
+//! Two families:
+//! - [`GaitNetCurves`]: the curves of the Generative GaitNet code (Park et al.
+//!   2022; see the crate docs), a Gaussian active force–length curve and an
+//!   exponential passive curve, no force–velocity relation.
+//! - [`DeGrooteCurves`]: the smooth curves of De Groote, Kinney, Rao & Fregly
+//!   (2016), "Evaluation of direct collocation optimal control problem
+//!   formulations for solving the muscle redundancy problem", Ann. Biomed.
+//!   Eng. 44(10):2922–2936, supplementary material (Eqs. S2–S4), with the two
+//!   normalising corrections used by OpenSim's `DeGrooteFregly2016Muscle`
+//!   (b11 chosen so that `f_L(1) = 1`; d1 and d4 re-solved so that the
+//!   force–velocity curve passes exactly through (−1, 0) and (0, 1)).
+
+/// The GaitNet force–length curves (no force–velocity relation).
+///
+/// - active: `f_L(x) = exp(−(x − 1)² / γ)`;
+/// - passive: `f_P(x) = (exp(k_pe (x − 1) / e_mo) − 1) / (exp(k_pe) − 1)` for
+///   `x ≥ 1`, else 0, so `f_P(1 + e_mo) = 1`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GaitNetCurves {
+    /// Width γ of the active Gaussian (0.45 in GaitNet, 0.5 in MASS).
+    pub gamma: f64,
+    /// Passive shape factor k_pe (5.5 in GaitNet, 4.0 in MASS).
+    pub k_pe: f64,
+    /// Passive strain e_mo at which the passive force equals f_max (0.3 in GaitNet, 0.6 in MASS).
+    pub e_mo: f64,
+}
+
+impl Default for GaitNetCurves {
+    /// The Generative GaitNet constants: γ = 0.45, k_pe = 5.5, e_mo = 0.3.
+    fn default() -> Self {
+        GaitNetCurves { gamma: 0.45, k_pe: 5.5, e_mo: 0.3 }
+    }
+}
+
+impl GaitNetCurves {
+    /// Active force–length multiplier at normalised fibre length `x`.
+    #[inline]
+    pub fn active_force_length(&self, x: f64) -> f64 {
+        let d = x - 1.0;
+        (-d * d / self.gamma).exp()
+    }
+
+    /// Passive force multiplier at normalised fibre length `x` (0 below 1).
+    #[inline]
+    pub fn passive_force_length(&self, x: f64) -> f64 {
+        if x < 1.0 { 0.0 } else { ((self.k_pe * (x - 1.0) / self.e_mo).exp() - 1.0) / (self.k_pe.exp() - 1.0) }
+    }
+
+    /// Checks that the constants are positive and finite.
+    pub(crate) fn validate(&self) -> Result<(), String> {
+        for (name, v) in [("gamma", self.gamma), ("k_pe", self.k_pe), ("e_mo", self.e_mo)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("GaitNet curve constant {name} must be positive and finite, got {v}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Parameters of one Gaussian-like term `b1 exp(−½ (x − b2)² / (b3 + b4 x)²)`.
+struct Gauss {
+    b1: f64,
+    b2: f64,
+    b3: f64,
+    b4: f64,
+}
+
+impl Gauss {
+    #[inline]
+    fn eval(&self, x: f64) -> f64 {
+        let num = x - self.b2;
+        let den = self.b3 + self.b4 * x;
+        self.b1 * (-0.5 * num * num / (den * den)).exp()
+    }
+}
+
+/// De Groote et al. (2016) active force–length terms (supplement, Eq. S2);
+/// b11 normalised so that the sum is exactly 1 at `l̃ = 1` (as in OpenSim).
+const DE_GROOTE_FL: [Gauss; 3] = [
+    Gauss { b1: 0.815_067_113_424_354_2, b2: 1.055_033_428_970_575, b3: 0.162_384_573_599_574, b4: 0.063_303_448_465_465 },
+    Gauss { b1: 0.433_004_984_392_647, b2: 0.716_775_413_397_760, b3: -0.029_947_116_970_696, b4: 0.200_356_847_296_188 },
+    Gauss { b1: 0.1, b2: 1.0, b3: 0.353_553_390_593_274, b4: 0.0 },
+];
+
+/// De Groote et al. (2016) force–velocity constants (Eq. S4): d2, d3 as
+/// published; d1, d4 re-solved (OpenSim) so that `f_V(−1) = 0`, `f_V(0) = 1`.
+const DE_GROOTE_FV: [f64; 4] = [-0.321_134_612_798_980_8, -8.149, -0.374, 0.882_532_773_324_991_2];
+
+/// The De Groote et al. (2016) curves.
+///
+/// - active force–length: a sum of three Gaussian-like terms, `f_L(1) = 1`;
+/// - passive: `f_P(l̃) = (exp(k_pe (l̃ − 1) / e0) − 1) / (exp(k_pe) − 1)` for
+///   `l̃ ≥ 1`, so `f_P(1 + e0) = 1`. The published expression is negative below
+///   `l̃ = 1` (a pushing fibre); here it is 0 there;
+/// - force–velocity: `f_V(ṽ) = d1 ln(d2 ṽ + d3 + √((d2 ṽ + d3)² + 1)) + d4`,
+///   0 at `ṽ = −1` (maximal shortening speed), 1 at `ṽ = 0`, about 1.79 at `ṽ = 1`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeGrooteCurves {
+    /// Passive shape factor k_pe (4.0 in De Groote et al. 2016).
+    pub k_pe: f64,
+    /// Passive fibre strain e0 at which the passive force equals f_max (0.6).
+    pub e0: f64,
+}
+
+impl Default for DeGrooteCurves {
+    /// k_pe = 4, e0 = 0.6 (De Groote et al. 2016, Eq. S3).
+    fn default() -> Self {
+        DeGrooteCurves { k_pe: 4.0, e0: 0.6 }
+    }
+}
+
+impl DeGrooteCurves {
+    /// Active force–length multiplier at normalised fibre length `l̃`.
+    #[inline]
+    pub fn active_force_length(&self, l: f64) -> f64 {
+        DE_GROOTE_FL[0].eval(l) + DE_GROOTE_FL[1].eval(l) + DE_GROOTE_FL[2].eval(l)
+    }
+
+    /// Passive force multiplier at normalised fibre length `l̃` (0 below 1).
+    #[inline]
+    pub fn passive_force_length(&self, l: f64) -> f64 {
+        if l < 1.0 { 0.0 } else { ((self.k_pe * (l - 1.0) / self.e0).exp() - 1.0) / (self.k_pe.exp() - 1.0) }
+    }
+
+    /// Force–velocity multiplier at normalised fibre velocity `ṽ` (lengthening positive).
+    #[inline]
+    pub fn force_velocity(&self, v: f64) -> f64 {
+        let [d1, d2, d3, d4] = DE_GROOTE_FV;
+        d1 * (d2 * v + d3).asinh() + d4
+    }
+
+    /// Checks that the constants are positive and finite.
+    pub(crate) fn validate(&self) -> Result<(), String> {
+        for (name, v) in [("k_pe", self.k_pe), ("e0", self.e0)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(format!("De Groote curve constant {name} must be positive and finite, got {v}"));
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gaitnet_anchor_points() {
+        let c = GaitNetCurves::default();
+        assert!((c.active_force_length(1.0) - 1.0).abs() < 1e-15);
+        // One "standard width" away the Gaussian falls to 1/e.
+        let w = c.gamma.sqrt();
+        assert!((c.active_force_length(1.0 + w) - (-1.0f64).exp()).abs() < 1e-15);
+        assert!((c.active_force_length(1.0 - w) - (-1.0f64).exp()).abs() < 1e-15);
+        assert_eq!(c.passive_force_length(0.9), 0.0);
+        assert_eq!(c.passive_force_length(1.0), 0.0);
+        assert!((c.passive_force_length(1.3) - 1.0).abs() < 1e-14);
+        // MASS constants reach f_max at 1.6.
+        let m = GaitNetCurves { gamma: 0.5, k_pe: 4.0, e_mo: 0.6 };
+        assert!((m.passive_force_length(1.6) - 1.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn de_groote_anchor_points() {
+        let c = DeGrooteCurves::default();
+        assert!((c.active_force_length(1.0) - 1.0).abs() < 1e-12, "f_L(1) = {}", c.active_force_length(1.0));
+        // The curve peaks near 1 and is small at 0.5 and 1.5 (published shape).
+        assert!(c.active_force_length(0.5) < 0.3 && c.active_force_length(1.5) < 0.3);
+        assert!((c.force_velocity(0.0) - 1.0).abs() < 1e-12, "f_V(0) = {}", c.force_velocity(0.0));
+        assert!(c.force_velocity(-1.0).abs() < 1e-12, "f_V(-1) = {}", c.force_velocity(-1.0));
+        let ecc = c.force_velocity(1.0);
+        assert!((ecc - 1.794).abs() < 5e-3, "eccentric plateau {ecc}");
+        assert_eq!(c.passive_force_length(0.95), 0.0);
+        assert!((c.passive_force_length(1.6) - 1.0).abs() < 1e-14);
+        // Monotone force–velocity.
+        let mut prev = c.force_velocity(-1.0);
+        for i in 1..=40 {
+            let f = c.force_velocity(-1.0 + i as f64 * 0.05);
+            assert!(f > prev);
+            prev = f;
+        }
+    }
+}

@@ -1,0 +1,122 @@
+//! The mutable workspace of the muscle computations, sized once for one
+//! [`MuscleModel`] so that the per-step calls never allocate.
+
+use crate::law::FiberState;
+use crate::model::MuscleModel;
+use crate::solver::SolverWorkspace;
+use glam::DVec3;
+use skeleton::{Force, Motion, Transform};
+
+/// How far the per-state computations have progressed.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Stage {
+    /// Nothing computed yet for the current state.
+    Empty,
+    /// Geometry, forces and fext are current ([`crate::update()`]).
+    Updated,
+    /// J^c, F^p and s_joint are current as well ([`crate::coordination_data`]).
+    Coordinated,
+}
+
+/// Mutable buffers for one [`MuscleModel`]; create one per thread with [`MuscleData::new`].
+#[derive(Clone, Debug)]
+pub struct MuscleData {
+    /// World pose of each link (copied from the skeleton data at update).
+    pub(crate) pose: Vec<Transform>,
+    /// World spatial velocity of each body about the world origin.
+    pub(crate) twist: Vec<Motion>,
+    /// Muscle wrench on each body, world frame, about the world origin.
+    pub(crate) wrench: Vec<Force>,
+    /// Muscle wrench on each body in its link frame, about the link origin.
+    pub(crate) fext: Vec<Force>,
+    /// World position of each anchor, m.
+    pub(crate) points: Vec<DVec3>,
+    /// World positions of a blended anchor's images on its two bodies, m (unused for rigid anchors).
+    pub(crate) images: Vec<[DVec3; 2]>,
+    /// Unit direction from each anchor to the next of its unit (zero for the last).
+    pub(crate) seg_dir: Vec<DVec3>,
+    /// Wrench per unit tension on each touched-body slot (world, about the origin).
+    pub(crate) unit_wrench: Vec<Force>,
+    pub(crate) length: Vec<f64>,
+    pub(crate) velocity: Vec<f64>,
+    pub(crate) fiber: Vec<FiberState>,
+    pub(crate) activation: Vec<f64>,
+    pub(crate) force: Vec<f64>,
+    /// `−∂L/∂q` per related-DoF slot, m (or m/rad).
+    pub(crate) moment_arm: Vec<f64>,
+    /// J^c per related-DoF slot, N·m per unit activation.
+    pub(crate) jc: Vec<f64>,
+    /// F^p, length nv.
+    pub(crate) passive: Vec<f64>,
+    /// (F^c_min, F^c_max, F^p) per actuated DoF.
+    pub(crate) s_joint: Vec<[f64; 3]>,
+    pub(crate) stage: Stage,
+    pub(crate) solver: SolverWorkspace,
+}
+
+impl MuscleData {
+    /// Allocates the workspace for `model`.
+    pub fn new(model: &MuscleModel) -> MuscleData {
+        let nb = model.skeleton.nbodies();
+        let na = model.anchors.len();
+        let m = model.units.len();
+        let slots = model.slot_dofs.len();
+        MuscleData {
+            pose: vec![Transform::IDENTITY; nb],
+            twist: vec![Motion::ZERO; nb],
+            wrench: vec![Force::ZERO; nb],
+            fext: vec![Force::ZERO; nb],
+            points: vec![DVec3::ZERO; na],
+            images: vec![[DVec3::ZERO; 2]; na],
+            seg_dir: vec![DVec3::ZERO; na],
+            unit_wrench: vec![Force::ZERO; model.touched.len()],
+            length: vec![0.0; m],
+            velocity: vec![0.0; m],
+            fiber: vec![FiberState::default(); m],
+            activation: vec![0.0; m],
+            force: vec![0.0; m],
+            moment_arm: vec![0.0; slots],
+            jc: vec![0.0; slots],
+            passive: vec![0.0; model.skeleton.nv],
+            s_joint: vec![[0.0; 3]; model.n_actuated()],
+            stage: Stage::Empty,
+            solver: SolverWorkspace::new(model),
+        }
+    }
+
+    /// Path length L of each unit at the last update, m.
+    pub fn lengths(&self) -> &[f64] {
+        &self.length
+    }
+
+    /// Lengthening velocity L̇ of each unit at the last update, m/s.
+    pub fn velocities(&self) -> &[f64] {
+        &self.velocity
+    }
+
+    /// Tendon force of each unit at the last update, N (tension positive).
+    pub fn forces(&self) -> &[f64] {
+        &self.force
+    }
+
+    /// The activations of the last update.
+    pub fn activations(&self) -> &[f64] {
+        &self.activation
+    }
+
+    /// Fibre state of each unit at the last update.
+    pub fn fiber_states(&self) -> &[FiberState] {
+        &self.fiber
+    }
+
+    /// World position of each anchor at the last update, m (see [`MuscleModel::anchors`]).
+    pub fn anchor_points(&self) -> &[DVec3] {
+        &self.points
+    }
+
+    /// The muscle forces on each body at the last update, in its link frame
+    /// about the link origin: the `fext` argument of `skeleton::aba`/`step`.
+    pub fn fext(&self) -> &[Force] {
+        &self.fext
+    }
+}

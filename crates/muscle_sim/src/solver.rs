@@ -1,0 +1,404 @@
+//! Exact muscle coordination (paper Eq. 10):
+//! `min_a f(a) = ½‖J a − b‖² + ½ w ‖a‖²` subject to `0 ≤ a ≤ 1`, with
+//! `J` = the actuated rows of J^c (n × M, n = 50 DoFs, M = 304 units for the
+//! GaitNet model) and `b = τ_des − F^p` (actuated rows). The factor ½ leaves
+//! the minimiser of Eq. 10 unchanged.
+//!
+//! ## Method: primal active set on an n × n reduced system
+//! The active-set method for convex QP (Nocedal & Wright 2006, "Numerical
+//! Optimization", 2nd ed., Alg. 16.3) specialised to bounds:
+//! - a working set W of units held at a bound (0 or 1); the minimiser on its
+//!   face is, by the Woodbury identity, `a_F = J_Fᵀ y` with
+//!   `(w I + J_F J_Fᵀ) y = b − J_W a_W`: an n × n system whatever the number
+//!   of free units, factorised by the `cholesky` module, which skips the
+//!   structural zeros of the limb/trunk coupling (one such factorisation is
+//!   one *iteration*);
+//! - when the face minimiser leaves the box, the step goes either to its
+//!   projection on the box (which can fix many units at once) or to the first
+//!   bound on the way (the classical step), whichever lowers f more;
+//! - at a face minimiser the solve ends when the KKT residual is below the
+//!   tolerance; otherwise every held unit whose gradient points into the box
+//!   is freed (one at a time, the most violating first, after a freed unit
+//!   blocked at once, which excludes cycling).
+//!
+//! f decreases monotonically and no face repeats, so the method terminates.
+//! A cold start begins at the unconstrained minimiser clipped to the box; a
+//! warm start at the previous solution and its working set, which after one
+//! 480 Hz step of the state typically needs one or two iterations.
+//!
+//! ## Convergence measure
+//! The KKT residual in activation units: with `g = Jᵀ(J a − b) + w a` and the
+//! diagonal `h_m = ‖J_m‖² + w`, `π_m = |a_m − clip(a_m − g_m / h_m, 0, 1)|`,
+//! zero exactly at the KKT point (free units have `g_m = 0`, units at 0 have
+//! `g_m ≥ 0`, units at 1 have `g_m ≤ 0`). It is reported and tested relative
+//! to the size of the terms of `g_m`, `max_m π_m / (1 + ‖J_m‖ ‖J a − b‖ / h_m)`,
+//! so that an infeasible instance with a large residual torque is held to the
+//! rounding level of its gradient rather than to an unreachable absolute
+//! level. Default tolerance 1e-9.
+//!
+//! ## Regularisation
+//! `w = w_rel · ‖J‖_F² / M`: relative to the mean squared column norm, so the
+//! trade-off does not depend on the units or on the number of muscles. With
+//! the default `w_rel = 1e-4`, feasible instances (τ_des = J^c a + F^p for some
+//! a in the box) keep a residual of 1e-4 to 2e-3 of ‖b‖ (measured on the test
+//! muscles and the GaitNet model). With all columns zero, `w = w_rel`.
+
+use crate::cholesky::CholeskyPattern;
+use crate::data::{MuscleData, Stage};
+use crate::error::MuscleError;
+use crate::model::{MuscleModel, MuscleUnit};
+
+/// Settings of the coordination solver.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverOptions {
+    /// Relative regularisation `w_rel` (w = w_rel · ‖J‖_F² / M); must be positive.
+    pub regularization: f64,
+    /// Tolerance on the scaled KKT residual, activation units.
+    pub tolerance: f64,
+    /// Safety cap on the iterations (face solves); the method terminates finitely.
+    pub max_iterations: usize,
+    /// Start from the previous solve's activations when there is one.
+    pub warm_start: bool,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions { regularization: 1e-4, tolerance: 1e-9, max_iterations: 1000, warm_start: true }
+    }
+}
+
+/// What a solve did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolveReport {
+    /// Newton iterations (matrix factorisations).
+    pub iterations: usize,
+    /// Final scaled KKT residual (see the module docs), activation units.
+    pub kkt_residual: f64,
+    /// `‖τ_des − (J^c a + F^p)‖₂` over the actuated DoFs, N·m.
+    pub residual_torque: f64,
+    /// The absolute regularisation weight w used, (N·m)².
+    pub regularization: f64,
+    /// Units at a = 0.
+    pub at_lower: usize,
+    /// Units at a = 1.
+    pub at_upper: usize,
+    /// True when the KKT residual reached the tolerance.
+    pub converged: bool,
+    /// True when the solve started from the previous solution.
+    pub warm_started: bool,
+}
+
+/// Preallocated buffers of the solver (vectors of length n are in the
+/// Cholesky pattern's permuted order).
+#[derive(Clone, Debug)]
+pub(crate) struct SolverWorkspace {
+    b: Vec<f64>,
+    r: Vec<f64>,
+    rhs: Vec<f64>,
+    a: Vec<f64>,
+    grad: Vec<f64>,
+    dir: Vec<f64>,
+    trial: Vec<f64>,
+    h: Vec<f64>,
+    fixed: Vec<bool>,
+    dropped: Vec<bool>,
+    g: Vec<f64>,
+    /// Permuted position of each related-DoF slot's actuated DoF.
+    slot_pos: Vec<usize>,
+    warm: bool,
+}
+
+impl SolverWorkspace {
+    pub(crate) fn new(model: &MuscleModel) -> SolverWorkspace {
+        let n = model.pattern.n();
+        let m = model.units.len();
+        let root = model.root_nv;
+        SolverWorkspace {
+            b: vec![0.0; n],
+            r: vec![0.0; n],
+            rhs: vec![0.0; n],
+            a: vec![0.0; m],
+            grad: vec![0.0; m],
+            dir: vec![0.0; m],
+            trial: vec![0.0; m],
+            h: vec![0.0; m],
+            fixed: vec![false; m],
+            dropped: vec![false; m],
+            g: vec![0.0; n * n],
+            slot_pos: model.slot_dofs.iter().map(|&d| model.pattern.position(d - root)).collect(),
+            warm: false,
+        }
+    }
+}
+
+/// Solves Eq. 10 for the desired generalised forces `tau_des` (length nv; the
+/// root's entries are ignored) with the coordination data of the current state
+/// (after [`crate::coordination_data`]). The activations are then in
+/// [`MuscleData::coordination_solution`]. Allocation-free.
+pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: &SolverOptions) -> Result<SolveReport, MuscleError> {
+    let nv = model.skeleton.nv;
+    if tau_des.len() != nv {
+        return Err(MuscleError::Shape { what: "tau_des", got: tau_des.len(), expected: nv });
+    }
+    if let Some(i) = tau_des.iter().position(|x| !x.is_finite()) {
+        return Err(MuscleError::Value { what: "tau_des", index: i, value: tau_des[i], reason: "not finite" });
+    }
+    if !(opts.regularization.is_finite() && opts.regularization > 0.0) {
+        return Err(MuscleError::Usage(format!("the regularisation must be positive and finite, got {}", opts.regularization)));
+    }
+    if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
+        return Err(MuscleError::Usage(format!("the KKT tolerance must be positive and finite, got {}", opts.tolerance)));
+    }
+    if data.stage != Stage::Coordinated {
+        return Err(MuscleError::Usage("solve needs the coordination data: call update, then coordination_data".into()));
+    }
+    let pattern = &model.pattern;
+    let n = pattern.n();
+    let m = model.units.len();
+    let root = model.root_nv;
+    let ws = &mut data.solver;
+    let p = Problem { units: &model.units, jc: &data.jc, pos: &ws.slot_pos, n };
+    for k in 0..n {
+        ws.b[pattern.position(k)] = tau_des[root + k] - data.passive[root + k];
+    }
+    // Column norms and the regularisation weight.
+    let mut frob = 0.0;
+    for mi in 0..m {
+        let c: f64 = p.jc[p.units[mi].slots.clone()].iter().map(|v| v * v).sum();
+        ws.h[mi] = c;
+        frob += c;
+    }
+    let w = if frob > 0.0 { opts.regularization * frob / m.max(1) as f64 } else { opts.regularization };
+    ws.h.iter_mut().for_each(|h| *h += w);
+    let warm_started = opts.warm_start && ws.warm;
+    let pivot_error = |k: usize| MuscleError::Usage(format!("coordination solve: non-positive pivot at DoF {}", root + pattern.original(k)));
+    if !warm_started {
+        // Cold start: the unconstrained minimiser clipped to the box.
+        ws.fixed.iter_mut().for_each(|f| *f = false);
+        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.a, &mut ws.rhs, &mut ws.g).map_err(pivot_error)?;
+        ws.a.iter_mut().for_each(|a| *a = a.clamp(0.0, 1.0));
+    }
+    // The working set: units held at a bound.
+    for mi in 0..m {
+        ws.fixed[mi] = ws.a[mi] == 0.0 || ws.a[mi] == 1.0;
+    }
+    let mut iterations = 0;
+    let mut kkt;
+    let mut single_drop = false;
+    loop {
+        // Minimiser on the current face, then the ratio test towards it.
+        iterations += 1;
+        ws.dir.copy_from_slice(&ws.a);
+        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.g).map_err(pivot_error)?;
+        let mut alpha = 1.0f64;
+        for mi in 0..m {
+            if ws.fixed[mi] {
+                continue;
+            }
+            let (a, c) = (ws.a[mi], ws.dir[mi]);
+            if c < 0.0 {
+                alpha = alpha.min(a / (a - c));
+            } else if c > 1.0 {
+                alpha = alpha.min((1.0 - a) / (c - a));
+            }
+        }
+        if alpha < 1.0 {
+            // Either the projection of the face minimiser on the box (which can
+            // fix many units at once) or, when that does not decrease f more,
+            // the classical step to the first bound.
+            for mi in 0..m {
+                ws.trial[mi] = if ws.fixed[mi] { ws.a[mi] } else { ws.dir[mi].clamp(0.0, 1.0) };
+            }
+            let f_proj = p.objective(&ws.trial, &ws.b, w, &mut ws.r);
+            let mut blocked_dropped = false;
+            for mi in 0..m {
+                if ws.fixed[mi] {
+                    continue;
+                }
+                let (a, c) = (ws.a[mi], ws.dir[mi]);
+                let blocks = (c < 0.0 && a / (a - c) <= alpha) || (c > 1.0 && (1.0 - a) / (c - a) <= alpha);
+                if blocks {
+                    ws.dir[mi] = if c < 0.0 { 0.0 } else { 1.0 };
+                    blocked_dropped |= ws.dropped[mi] && alpha <= 1e-14;
+                } else {
+                    ws.dir[mi] = a + alpha * (c - a);
+                }
+            }
+            let f_step = p.objective(&ws.dir, &ws.b, w, &mut ws.r);
+            let take = if f_proj < f_step { &ws.trial } else { &ws.dir };
+            for ((a, fixed), &t) in ws.a.iter_mut().zip(ws.fixed.iter_mut()).zip(take) {
+                if !*fixed {
+                    *a = t;
+                    *fixed = t == 0.0 || t == 1.0;
+                }
+            }
+            ws.dropped.iter_mut().for_each(|d| *d = false);
+            // A unit freed at this point blocked at once: free one unit at a time from now on.
+            single_drop |= blocked_dropped && f_proj >= f_step;
+            if iterations >= opts.max_iterations {
+                kkt = p.kkt(&ws.a, &ws.b, w, &ws.h, &mut ws.r, &mut ws.grad);
+                break;
+            }
+            continue;
+        }
+        for mi in 0..m {
+            if !ws.fixed[mi] {
+                ws.a[mi] = ws.dir[mi];
+            }
+        }
+        ws.dropped.iter_mut().for_each(|d| *d = false);
+        // At the face minimiser: optimal when no held unit wants to leave its bound.
+        kkt = p.kkt(&ws.a, &ws.b, w, &ws.h, &mut ws.r, &mut ws.grad);
+        if kkt <= opts.tolerance || iterations >= opts.max_iterations {
+            break;
+        }
+        // How far a held unit's gradient points into the box, on the KKT residual's scale.
+        let r_norm = ws.r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let wrong = |mi: usize| -> f64 {
+            let (a, h) = (ws.a[mi], ws.h[mi]);
+            let g = ws.grad[mi] / h / (1.0 + (h - w).max(0.0).sqrt() * r_norm / h);
+            if a == 0.0 { -g } else { g }
+        };
+        let mut dropped = 0;
+        if single_drop {
+            let best = (0..m).filter(|&mi| ws.fixed[mi]).max_by(|&x, &y| wrong(x).total_cmp(&wrong(y)));
+            if let Some(mi) = best.filter(|&mi| wrong(mi) > opts.tolerance) {
+                ws.fixed[mi] = false;
+                ws.dropped[mi] = true;
+                dropped = 1;
+            }
+        } else {
+            for mi in 0..m {
+                if ws.fixed[mi] && wrong(mi) > opts.tolerance {
+                    ws.fixed[mi] = false;
+                    ws.dropped[mi] = true;
+                    dropped += 1;
+                }
+            }
+        }
+        if dropped == 0 {
+            // The free units are as optimal as rounding allows.
+            break;
+        }
+    }
+    ws.warm = true;
+    let residual_torque = ws.r.iter().map(|x| x * x).sum::<f64>().sqrt();
+    Ok(SolveReport {
+        iterations,
+        kkt_residual: kkt,
+        residual_torque,
+        regularization: w,
+        at_lower: ws.a.iter().filter(|&&a| a == 0.0).count(),
+        at_upper: ws.a.iter().filter(|&&a| a == 1.0).count(),
+        converged: kkt <= opts.tolerance,
+        warm_started,
+    })
+}
+
+/// The sparse J (columns over related-DoF slots, rows in permuted order).
+struct Problem<'a> {
+    units: &'a [MuscleUnit],
+    jc: &'a [f64],
+    pos: &'a [usize],
+    n: usize,
+}
+
+impl Problem<'_> {
+    /// The values and permuted rows of column `mi`.
+    #[inline]
+    fn column(&self, mi: usize) -> (&[f64], &[usize]) {
+        let r = self.units[mi].slots.clone();
+        (&self.jc[r.clone()], &self.pos[r])
+    }
+
+    /// `J_mᵀ x`.
+    #[inline]
+    fn col_dot(&self, mi: usize, x: &[f64]) -> f64 {
+        let (v, p) = self.column(mi);
+        v.iter().zip(p).map(|(v, &p)| v * x[p]).sum()
+    }
+
+    /// `r = J a − b`; returns `f = ½‖r‖² + ½ w ‖a‖²`.
+    fn objective(&self, a: &[f64], b: &[f64], w: f64, r: &mut [f64]) -> f64 {
+        self.residual(a, b, r);
+        0.5 * (r.iter().map(|x| x * x).sum::<f64>() + w * a.iter().map(|x| x * x).sum::<f64>())
+    }
+
+    /// `r = J a − b`.
+    fn residual(&self, a: &[f64], b: &[f64], r: &mut [f64]) {
+        r.iter_mut().zip(b).for_each(|(r, b)| *r = -b);
+        for (mi, &am) in a.iter().enumerate() {
+            if am != 0.0 {
+                let (v, p) = self.column(mi);
+                for (v, &p) in v.iter().zip(p) {
+                    r[p] += v * am;
+                }
+            }
+        }
+    }
+
+    /// `r = J a − b`, the gradient `g = Jᵀ r + w a` and the scaled KKT
+    /// residual `max |a − clip(a − g/h)| / (1 + ‖J_m‖ ‖r‖ / h_m)`.
+    fn kkt(&self, a: &[f64], b: &[f64], w: f64, h: &[f64], r: &mut [f64], g: &mut [f64]) -> f64 {
+        self.residual(a, b, r);
+        let r_norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let mut kkt = 0.0f64;
+        for (mi, (gm, (&am, &hm))) in g.iter_mut().zip(a.iter().zip(h)).enumerate() {
+            *gm = self.col_dot(mi, r) + w * am;
+            let scale = 1.0 + (hm - w).max(0.0).sqrt() * r_norm / hm;
+            kkt = kkt.max((am - (am - *gm / hm).clamp(0.0, 1.0)).abs() / scale);
+        }
+        kkt
+    }
+
+    /// The minimiser over the free units with the fixed ones at their values in
+    /// `a` (`fixed[m]`): `a_F = J_Fᵀ y`, `(w I + J_F J_Fᵀ) y = b − J_B a_B`,
+    /// written into the free entries of `a`. `y` and `g` are scratch (n, n × n).
+    #[allow(clippy::too_many_arguments)]
+    fn face_newton(&self, pattern: &CholeskyPattern, w: f64, b: &[f64], fixed: &[bool], a: &mut [f64], y: &mut [f64], g: &mut [f64]) -> Result<(), usize> {
+        let n = self.n;
+        y.copy_from_slice(b);
+        g.iter_mut().for_each(|x| *x = 0.0);
+        for k in 0..n {
+            g[k * n + k] = w;
+        }
+        for (mi, &fx) in fixed.iter().enumerate() {
+            let (v, p) = self.column(mi);
+            if fx {
+                let am = a[mi];
+                if am != 0.0 {
+                    for (v, &p) in v.iter().zip(p) {
+                        y[p] -= v * am;
+                    }
+                }
+                continue;
+            }
+            for (i, (&v1, &p1)) in v.iter().zip(p).enumerate() {
+                for (&v2, &p2) in v[..=i].iter().zip(&p[..=i]) {
+                    let idx = if p1 >= p2 { p1 * n + p2 } else { p2 * n + p1 };
+                    g[idx] += v1 * v2;
+                }
+            }
+        }
+        pattern.factor(g)?;
+        pattern.solve(g, y);
+        for (mi, (am, &fx)) in a.iter_mut().zip(fixed).enumerate() {
+            if !fx {
+                *am = self.col_dot(mi, y);
+            }
+        }
+        Ok(())
+    }
+}
+
+impl MuscleData {
+    /// The activations of the last [`solve`] (length M).
+    pub fn coordination_solution(&self) -> &[f64] {
+        &self.solver.a
+    }
+
+    /// Forgets the warm start, so the next [`solve`] starts cold.
+    pub fn reset_warm_start(&mut self) {
+        self.solver.warm = false;
+    }
+}

@@ -1,0 +1,163 @@
+//! The per-step muscle update: path geometry, lengths and lengthening
+//! velocities, tendon forces, and the resulting external forces on the bodies.
+//!
+//! For a unit with anchors `p₀ … p_{n−1}` (world) and segment directions
+//! `uᵢ = (pᵢ₊₁ − pᵢ)/|pᵢ₊₁ − pᵢ|`, a tension F pulls anchor i with `F dᵢ`,
+//! `dᵢ = uᵢ − uᵢ₋₁` (missing terms at the path ends are 0): each segment
+//! carries equal and opposite point forces on its two anchors. A force `F dᵢ`
+//! at `p` on body b is the world wrench `F (p × dᵢ, dᵢ)` about the world
+//! origin; the per-unit-tension wrench of each force-bearing body is kept for
+//! [`crate::coordination_data`]. The lengthening velocity uses the true
+//! velocity of every anchor (blended anchors: the weighted velocities of both
+//! bodies): `L̇ = −Σᵢ vᵢ · dᵢ`, with `vᵢ · dᵢ = V_b · (p × dᵢ, dᵢ)` for the
+//! body's world twist `V_b`. Coincident anchors (segment shorter than 1e-12 m)
+//! carry no force.
+
+use crate::data::{MuscleData, Stage};
+use crate::error::MuscleError;
+use crate::model::{MuscleModel, ViaPointForces, check_unit_interval};
+use glam::DVec3;
+use skeleton::Force;
+
+#[inline]
+fn wrench(p: DVec3, d: DVec3) -> Force {
+    Force { n: p.cross(d), f: d }
+}
+
+/// Updates the muscle state from a skeleton workspace whose poses and
+/// velocities are current (after `skeleton::forward_kinematics` at the state),
+/// with `activations` (length M, each in [0, 1]). Returns the per-body
+/// external forces (link frame, about the link origin) to pass to
+/// `skeleton::aba` or `skeleton::step`. Allocation-free. A non-finite tendon
+/// force (an overflowing passive curve) is an error naming the unit's index.
+pub fn update_from_kinematics<'a>(model: &MuscleModel, data: &'a mut MuscleData, sk: &skeleton::Data, activations: &[f64]) -> Result<&'a [Force], MuscleError> {
+    let m = model.units.len();
+    if activations.len() != m {
+        return Err(MuscleError::Shape { what: "activations", got: activations.len(), expected: m });
+    }
+    let nb = model.skeleton.nbodies();
+    if sk.pose.len() != nb || sk.vel.len() != nb {
+        return Err(MuscleError::Shape { what: "skeleton data bodies", got: sk.pose.len(), expected: nb });
+    }
+    check_unit_interval("activations", activations)?;
+    data.stage = Stage::Empty;
+    for b in 0..nb {
+        data.pose[b] = sk.pose[b];
+        data.twist[b] = sk.pose[b].motion_to_parent(&sk.vel[b]);
+        data.wrench[b] = Force::ZERO;
+    }
+    let blended_forces = model.options.via_point_forces == ViaPointForces::Blended;
+    let law = &model.law;
+    // Anchor points (and the blended anchors' two images): independent of each other.
+    for (ai, a) in model.anchors.iter().enumerate() {
+        let p0 = data.pose[a.body].point_to_parent(a.local);
+        data.points[ai] = match &a.blend {
+            None => p0,
+            Some(bl) => {
+                let p1 = data.pose[bl.body].point_to_parent(bl.local);
+                data.images[ai] = [p0, p1];
+                p0 * bl.weight + p1 * (1.0 - bl.weight)
+            }
+        };
+    }
+    // Segment directions (the last anchor of a unit gets zero) and path lengths.
+    for (mi, unit) in model.units.iter().enumerate() {
+        let ar = unit.anchors.clone();
+        let mut length = 0.0;
+        for ai in ar.start..ar.end - 1 {
+            let d = data.points[ai + 1] - data.points[ai];
+            let l = d.length();
+            length += l;
+            data.seg_dir[ai] = if l > 1e-12 { d * l.recip() } else { DVec3::ZERO };
+        }
+        data.seg_dir[ar.end - 1] = DVec3::ZERO;
+        data.length[mi] = length;
+    }
+    for (mi, unit) in model.units.iter().enumerate() {
+        let ar = unit.anchors.clone();
+        let length = data.length[mi];
+        // Per-unit-tension wrenches and the lengthening velocity.
+        let slots = &mut data.unit_wrench[unit.touched.clone()];
+        slots.iter_mut().for_each(|w| *w = Force::ZERO);
+        let mut power = 0.0;
+        let mut prev = DVec3::ZERO;
+        for ai in ar.clone() {
+            let a = &model.anchors[ai];
+            let next = data.seg_dir[ai];
+            let d = next - prev;
+            prev = next;
+            let [s0, s1] = model.anchor_slots[ai];
+            match &a.blend {
+                None => {
+                    let w = wrench(data.points[ai], d);
+                    power += data.twist[a.body].dot(&w);
+                    slots[s0] += w;
+                }
+                Some(bl) => {
+                    let [p0, p1] = data.images[ai];
+                    let w0 = wrench(p0, d) * bl.weight;
+                    let w1 = wrench(p1, d) * (1.0 - bl.weight);
+                    power += data.twist[a.body].dot(&w0) + data.twist[bl.body].dot(&w1);
+                    if blended_forces {
+                        slots[s0] += w0;
+                        slots[s1] += w1;
+                    } else {
+                        slots[s0] += wrench(data.points[ai], d);
+                    }
+                }
+            }
+        }
+        let velocity = -power;
+        let fiber = law.evaluate(&unit.params, length, velocity);
+        let a = activations[mi];
+        let force = a * fiber.active_force + fiber.passive_force;
+        if !force.is_finite() {
+            return Err(MuscleError::Value {
+                what: "muscle force (unit index)",
+                index: mi,
+                value: force,
+                reason: "not finite: the path is stretched far beyond its rest length",
+            });
+        }
+        for (&b, w) in model.touched[unit.touched.clone()].iter().zip(slots.iter()) {
+            data.wrench[b] += *w * force;
+        }
+        data.velocity[mi] = velocity;
+        data.fiber[mi] = fiber;
+        data.activation[mi] = a;
+        data.force[mi] = force;
+    }
+    for b in 0..nb {
+        data.fext[b] = data.pose[b].force_to_child(&data.wrench[b]);
+    }
+    data.stage = Stage::Updated;
+    Ok(&data.fext)
+}
+
+/// Runs `skeleton::forward_kinematics` on the model's skeleton at (q, v) into
+/// `sk`, then [`update_from_kinematics`]. Returns the per-body external forces.
+pub fn update<'a>(
+    model: &MuscleModel,
+    data: &'a mut MuscleData,
+    sk: &mut skeleton::Data,
+    q: &[f64],
+    v: &[f64],
+    activations: &[f64],
+) -> Result<&'a [Force], MuscleError> {
+    let skel = &model.skeleton;
+    if q.len() != skel.nq {
+        return Err(MuscleError::Shape { what: "q", got: q.len(), expected: skel.nq });
+    }
+    if v.len() != skel.nv {
+        return Err(MuscleError::Shape { what: "v", got: v.len(), expected: skel.nv });
+    }
+    if let Some(i) = q.iter().chain(v).position(|x| !x.is_finite()) {
+        let (what, index, value) = if i < q.len() { ("q", i, q[i]) } else { ("v", i - q.len(), v[i - q.len()]) };
+        return Err(MuscleError::Value { what, index, value, reason: "not finite" });
+    }
+    if sk.pose.len() != skel.nbodies() {
+        return Err(MuscleError::Shape { what: "skeleton data bodies", got: sk.pose.len(), expected: skel.nbodies() });
+    }
+    skeleton::forward_kinematics(skel, sk, q, v);
+    update_from_kinematics(model, data, sk, activations)
+}
