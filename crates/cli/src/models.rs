@@ -6,8 +6,17 @@ use std::path::{Path, PathBuf};
 /// The GaitNet reference skeleton in the shared reference folder, searched
 /// next to the working directory and next to the source checkout.
 pub fn shared_gaitnet_skeleton() -> Option<PathBuf> {
-    let rel = Path::new("shared/anchors/gaitnet/skeleton_v11.xml");
-    let candidates = [PathBuf::from("..").join(rel), PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../..").join(rel)];
+    shared_gaitnet_file("skeleton_v11.xml")
+}
+
+/// The GaitNet reference muscles (304 units), searched like [`shared_gaitnet_skeleton`].
+pub fn shared_gaitnet_muscles() -> Option<PathBuf> {
+    shared_gaitnet_file("muscle_v6.xml")
+}
+
+fn shared_gaitnet_file(name: &str) -> Option<PathBuf> {
+    let rel = Path::new("shared/anchors/gaitnet").join(name);
+    let candidates = [PathBuf::from("..").join(&rel), PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../..").join(&rel)];
     candidates.into_iter().find(|p| p.exists())
 }
 

@@ -1,0 +1,156 @@
+//! `gaitnet bench`: microbenchmarks of the simulation kernels.
+//!
+//! Every kernel runs in each round, one after the other (interleaved), on
+//! pre-generated inputs (fixed seed). A round times `calls` calls of a kernel
+//! (kernels with untimed per-call set-up are timed call by call) and records
+//! µs per call; the report gives the median and the minimum over rounds.
+//! Single-threaded, release build.
+
+mod muscle_kernels;
+mod skeleton_kernels;
+
+use crate::models::{load_or_default, shared_gaitnet_muscles};
+use clap::Args;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Model file (MASS XML or the project's JSON); default: the GaitNet
+    /// skeleton from the shared reference folder when present, else the built-in humanoid.
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// MASS-XML muscle file for the model; default: the GaitNet muscles when
+    /// the default GaitNet skeleton is used. Without muscles the muscle kernels are skipped.
+    #[arg(long)]
+    muscles: Option<PathBuf>,
+    /// Number of interleaved rounds.
+    #[arg(long, default_value_t = 31)]
+    rounds: usize,
+    /// Calls per kernel per round (slow kernels use a fixed fraction).
+    #[arg(long, default_value_t = 2000)]
+    calls: usize,
+    /// Seed of the random states.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Print one JSON object instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Run only the kernels with these keys (e.g. `--only crba,aba`), for profiling.
+    #[arg(long, value_delimiter = ',')]
+    only: Vec<String>,
+}
+
+/// Number of pre-generated inputs the kernels cycle through.
+pub const INPUTS: usize = 64;
+
+/// One timed operation.
+pub trait Kernel {
+    /// JSON key stem (`KEY_us`, `KEY_min_us`).
+    fn key(&self) -> &'static str;
+    /// Human-readable name.
+    fn name(&self) -> &'static str;
+    /// Untimed set-up before call `i`; kernels that override it return true from `has_prepare`.
+    fn prepare(&mut self, _i: usize) {}
+    /// Whether `prepare` does anything (then calls are timed one by one).
+    fn has_prepare(&self) -> bool {
+        false
+    }
+    /// Divides `--calls` for slow kernels.
+    fn calls_divisor(&self) -> usize {
+        1
+    }
+    /// The timed call on input `i`.
+    fn run(&mut self, i: usize);
+}
+
+fn time_round(k: &mut dyn Kernel, calls: usize) -> f64 {
+    let calls = (calls / k.calls_divisor()).max(1);
+    if k.has_prepare() {
+        let mut total = 0.0;
+        for c in 0..calls {
+            k.prepare(c % INPUTS);
+            let t = Instant::now();
+            k.run(c % INPUTS);
+            total += t.elapsed().as_secs_f64();
+        }
+        total * 1e6 / calls as f64
+    } else {
+        let t = Instant::now();
+        for c in 0..calls {
+            k.run(c % INPUTS);
+        }
+        t.elapsed().as_secs_f64() * 1e6 / calls as f64
+    }
+}
+
+pub fn run(args: &BenchArgs) -> Result<(), String> {
+    if args.rounds == 0 || args.calls == 0 {
+        return Err("--rounds and --calls must be positive".into());
+    }
+    let (model, label) = load_or_default(args.model.as_deref())?;
+    let muscle_path = match (&args.muscles, &args.model) {
+        (Some(p), _) => Some(p.clone()),
+        (None, None) => shared_gaitnet_muscles(),
+        (None, Some(_)) => None,
+    };
+    let muscles = match &muscle_path {
+        Some(p) => Some(muscle_sim::load_mass_muscles(p, &model, Default::default()).map_err(|e| e.to_string())?),
+        None => None,
+    };
+    let mut kernels: Vec<Box<dyn Kernel + '_>> = skeleton_kernels::kernels(&model, args.seed)?;
+    if let Some(m) = &muscles {
+        kernels.extend(muscle_kernels::kernels(&model, m, args.seed)?);
+    }
+    if !args.only.is_empty() {
+        if let Some(k) = args.only.iter().find(|k| !kernels.iter().any(|x| x.key() == k.as_str())) {
+            let keys: Vec<&str> = kernels.iter().map(|x| x.key()).collect();
+            return Err(format!("--only: unknown kernel '{k}' (known: {})", keys.join(", ")));
+        }
+        kernels.retain(|k| args.only.iter().any(|o| o == k.key()));
+    }
+    let mut samples: Vec<Vec<f64>> = vec![Vec::with_capacity(args.rounds); kernels.len()];
+    // One warm-up round, then the timed ones.
+    for round in 0..=args.rounds {
+        for (k, kernel) in kernels.iter_mut().enumerate() {
+            let us = time_round(kernel.as_mut(), args.calls);
+            if round > 0 {
+                samples[k].push(us);
+            }
+        }
+    }
+    let stats: Vec<(f64, f64)> = samples
+        .iter_mut()
+        .map(|s| {
+            s.sort_by(f64::total_cmp);
+            (s[s.len() / 2], s[0])
+        })
+        .collect();
+    let muscle_label = match (&muscle_path, &muscles) {
+        (Some(p), Some(m)) => format!("{} ({} units)", p.display(), m.len()),
+        _ => "none".to_string(),
+    };
+    if args.json {
+        let mut obj = serde_json::Map::new();
+        obj.insert("model".into(), label.into());
+        obj.insert("muscles".into(), muscle_label.into());
+        obj.insert("nq".into(), model.nq.into());
+        obj.insert("nv".into(), model.nv.into());
+        obj.insert("rounds".into(), args.rounds.into());
+        obj.insert("calls".into(), args.calls.into());
+        for (kernel, (median, min)) in kernels.iter().zip(&stats) {
+            obj.insert(format!("{}_us", kernel.key()), (*median).into());
+            obj.insert(format!("{}_min_us", kernel.key()), (*min).into());
+        }
+        println!("{}", serde_json::Value::Object(obj));
+    } else {
+        println!("model: {label} (nq = {}, nv = {}, {} bodies)", model.nq, model.nv, model.nbodies());
+        println!("muscles: {muscle_label}");
+        println!("{} interleaved rounds × {} calls, one thread\n", args.rounds, args.calls);
+        println!("{:<58} {:>20} {:>11} {:>11}", "kernel", "key", "median µs", "min µs");
+        for (kernel, (median, min)) in kernels.iter().zip(&stats) {
+            println!("{:<58} {:>20} {:>11.3} {:>11.3}", kernel.name(), kernel.key(), median, min);
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,162 @@
+//! Kernels of the muscle layer: update, coordination data, the coordination
+//! QP (warm and cold), and the full 480 Hz step with muscles and contact.
+
+use super::skeleton_kernels::Standing;
+use super::{INPUTS, Kernel};
+use muscle_sim::{MuscleData, MuscleModel, SolverOptions};
+use skeleton::*;
+use std::hint::black_box;
+use std::rc::Rc;
+
+/// A 480 Hz trajectory of `INPUTS` states with activations and desired torques
+/// (30 % beyond what a random activation pattern produces, so some bounds bind).
+struct Trajectory {
+    q: Vec<Vec<f64>>,
+    v: Vec<f64>,
+    a: Vec<f64>,
+    tau_des: Vec<Vec<f64>>,
+}
+
+impl Trajectory {
+    fn new(model: &Model, muscles: &MuscleModel, seed: u64) -> Result<Trajectory, String> {
+        let mut rng = SplitMix64::new(seed);
+        let v = random_vector(&mut rng, model.nv, 0.5);
+        let a: Vec<f64> = (0..muscles.len()).map(|_| rng.uniform(0.0, 0.3)).collect();
+        let a_true: Vec<f64> = (0..muscles.len()).map(|_| rng.uniform(0.0, 1.0)).collect();
+        let mut q = vec![random_configuration(model, &mut rng, 0.3)];
+        for k in 1..INPUTS {
+            let mut next = vec![0.0; model.nq];
+            integrate(model, &q[k - 1], &v, 1.0 / 480.0, &mut next);
+            q.push(next);
+        }
+        let (mut md, mut sd) = (MuscleData::new(muscles), Data::new(model));
+        let mut tau_des = Vec::with_capacity(INPUTS);
+        for qk in &q {
+            muscle_sim::update(muscles, &mut md, &mut sd, qk, &v, &a).map_err(|e| e.to_string())?;
+            let c = muscle_sim::coordination_data(muscles, &mut md).map_err(|e| e.to_string())?;
+            let mut tau = vec![0.0; model.nv];
+            c.torque(&a_true, &mut tau).map_err(|e| e.to_string())?;
+            tau_des.push(tau.iter().map(|t| 1.3 * t).collect());
+        }
+        Ok(Trajectory { q, v, a, tau_des })
+    }
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum Stage {
+    Update,
+    Jacobian,
+    SolveWarm,
+    SolveCold,
+}
+
+/// One stage of the muscle pipeline on trajectory state `i`; the earlier stages run untimed in `prepare`.
+struct MuscleStage<'a> {
+    stage: Stage,
+    model: &'a Model,
+    muscles: &'a MuscleModel,
+    md: MuscleData,
+    sd: Data,
+    traj: Rc<Trajectory>,
+}
+
+impl Kernel for MuscleStage<'_> {
+    fn key(&self) -> &'static str {
+        match self.stage {
+            Stage::Update => "muscle_update",
+            Stage::Jacobian => "muscle_jacobian",
+            Stage::SolveWarm => "coordination",
+            Stage::SolveCold => "coordination_cold",
+        }
+    }
+    fn name(&self) -> &'static str {
+        match self.stage {
+            Stage::Update => "muscle update (lengths, velocities, forces, wrenches)",
+            Stage::Jacobian => "J^c + F^p + s_joint",
+            Stage::SolveWarm => "coordination QP, warm-started along a trajectory",
+            Stage::SolveCold => "coordination QP, cold start",
+        }
+    }
+    fn has_prepare(&self) -> bool {
+        true
+    }
+    fn calls_divisor(&self) -> usize {
+        if self.stage == Stage::SolveCold { 50 } else { 1 }
+    }
+    fn prepare(&mut self, i: usize) {
+        let t = &self.traj;
+        forward_kinematics(self.model, &mut self.sd, &t.q[i], &t.v);
+        if self.stage != Stage::Update {
+            muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a).expect("muscle update");
+        }
+        if matches!(self.stage, Stage::SolveWarm | Stage::SolveCold) {
+            muscle_sim::coordination_data(self.muscles, &mut self.md).expect("coordination data");
+        }
+        if self.stage == Stage::SolveCold {
+            self.md.reset_warm_start();
+        }
+    }
+    fn run(&mut self, i: usize) {
+        let t = &self.traj;
+        match self.stage {
+            Stage::Update => {
+                black_box(muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a).expect("muscle update"));
+            }
+            Stage::Jacobian => {
+                black_box(muscle_sim::coordination_data(self.muscles, &mut self.md).expect("coordination data"));
+            }
+            Stage::SolveWarm | Stage::SolveCold => {
+                black_box(muscle_sim::solve(self.muscles, &mut self.md, &t.tau_des[i], &SolverOptions::default()).expect("coordination solve"));
+            }
+        }
+    }
+}
+
+/// The full 480 Hz step standing on both feet with every muscle at a fixed
+/// activation: kinematics, contact, muscle forces, ABA, integration.
+struct MuscleStep<'a> {
+    model: &'a Model,
+    muscles: &'a MuscleModel,
+    md: MuscleData,
+    sd: Data,
+    standing: Standing,
+    a: Vec<f64>,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    cfg: StepConfig,
+}
+
+impl Kernel for MuscleStep<'_> {
+    fn key(&self) -> &'static str {
+        "step_muscles"
+    }
+    fn name(&self) -> &'static str {
+        "480 Hz step standing with all muscles (+ contact)"
+    }
+    fn run(&mut self, _i: usize) {
+        self.q.copy_from_slice(&self.standing.q);
+        self.v.copy_from_slice(&self.standing.v);
+        let zero = &self.standing.tau;
+        prepare_step(self.model, &mut self.sd, &self.q, &self.v, None, &self.cfg).expect("prepare");
+        let fm = muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &self.a).expect("muscle update");
+        for (f, m) in self.sd.fext.iter_mut().zip(fm) {
+            *f += *m;
+        }
+        finish_step(self.model, &mut self.sd, &mut self.q, &mut self.v, zero, &self.cfg).expect("muscle step");
+    }
+}
+
+pub fn kernels<'a>(model: &'a Model, muscles: &'a MuscleModel, seed: u64) -> Result<Vec<Box<dyn Kernel + 'a>>, String> {
+    let traj = Rc::new(Trajectory::new(model, muscles, seed)?);
+    let stage = |stage| -> Box<dyn Kernel + 'a> { Box::new(MuscleStage { stage, model, muscles, md: MuscleData::new(muscles), sd: Data::new(model), traj: traj.clone() }) };
+    let mut out = vec![stage(Stage::Update), stage(Stage::Jacobian), stage(Stage::SolveWarm), stage(Stage::SolveCold)];
+    let cfg = StepConfig::default();
+    let mut standing = Standing::settle(model, &cfg)?;
+    // Joint torques are zero in muscle mode: the muscles are the only actuators.
+    standing.tau.iter_mut().for_each(|t| *t = 0.0);
+    let mut rng = SplitMix64::new(seed ^ 0x5eed);
+    let a = (0..muscles.len()).map(|_| rng.uniform(0.0, 0.1)).collect();
+    let (q, v) = (standing.q.clone(), standing.v.clone());
+    out.push(Box::new(MuscleStep { model, muscles, md: MuscleData::new(muscles), sd: Data::new(model), standing, a, q, v, cfg }));
+    Ok(out)
+}
