@@ -1,0 +1,200 @@
+//! Conditions (paper §3): the gait goal and per-muscle deficits, their names,
+//! ranges, validation and seeded sampling for training.
+//!
+//! Gait conditions are ratios to the reference gait (stride and cadence, the
+//! paper's ±25 % domain). Muscle conditions follow the muscle engine:
+//! weakness `c_w ∈ (0, 1]` scales f_max, contracture `c_c ∈ [0.5, 1]` the
+//! optimal fibre and tendon slack lengths. Body-proportion parameters are not
+//! part of this version.
+
+use skeleton::SplitMix64;
+use thiserror::Error;
+
+/// An out-of-range or malformed condition.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("condition `{name}`: {message}")]
+pub struct ConditionError {
+    /// Stable name of the condition (e.g. `gait.stride`, `weakness.L_Soleus`).
+    pub name: String,
+    /// What is wrong, with the value.
+    pub message: String,
+}
+
+/// A closed interval of admissible values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Range {
+    /// Lower bound.
+    pub lo: f64,
+    /// Upper bound.
+    pub hi: f64,
+}
+
+impl Range {
+    /// The interval [lo, hi].
+    pub const fn new(lo: f64, hi: f64) -> Range {
+        Range { lo, hi }
+    }
+
+    fn check(&self, name: &str, v: f64) -> Result<(), ConditionError> {
+        if v.is_finite() && v >= self.lo && v <= self.hi {
+            Ok(())
+        } else {
+            Err(ConditionError { name: name.to_string(), message: format!("{v} is outside [{}, {}]", self.lo, self.hi) })
+        }
+    }
+}
+
+/// Admissible stride ratio (paper §6: ±25 %).
+pub const STRIDE_RANGE: Range = Range::new(0.75, 1.25);
+/// Admissible cadence ratio (paper §6: ±25 %).
+pub const CADENCE_RANGE: Range = Range::new(0.75, 1.25);
+/// Admissible weakness (the lower bound keeps f_max > 0, as the paper notes).
+pub const WEAKNESS_RANGE: Range = Range::new(0.05, 1.0);
+/// Admissible contracture.
+pub const CONTRACTURE_RANGE: Range = Range::new(0.5, 1.0);
+
+/// The conditions of one episode.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Conditions {
+    /// Stride length as a ratio of the reference stride.
+    pub stride: f64,
+    /// Cadence as a ratio of the reference cadence.
+    pub cadence: f64,
+    /// Weakness per muscle unit.
+    pub weakness: Vec<f64>,
+    /// Contracture per muscle unit.
+    pub contracture: Vec<f64>,
+}
+
+impl Conditions {
+    /// Healthy conditions at the reference gait for `n_units` muscles.
+    pub fn healthy(n_units: usize) -> Conditions {
+        Conditions { stride: 1.0, cadence: 1.0, weakness: vec![1.0; n_units], contracture: vec![1.0; n_units] }
+    }
+
+    /// Checks every value against its range; `unit_names` names the muscles.
+    pub fn validate(&self, unit_names: &[String]) -> Result<(), ConditionError> {
+        STRIDE_RANGE.check("gait.stride", self.stride)?;
+        CADENCE_RANGE.check("gait.cadence", self.cadence)?;
+        for (what, values, range) in [("weakness", &self.weakness, WEAKNESS_RANGE), ("contracture", &self.contracture, CONTRACTURE_RANGE)] {
+            if values.len() != unit_names.len() {
+                return Err(ConditionError { name: what.to_string(), message: format!("{} values for {} muscle units", values.len(), unit_names.len()) });
+            }
+            for (v, n) in values.iter().zip(unit_names) {
+                range.check(&format!("{what}.{n}"), *v)?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Stable names of all conditions in vector order: `gait.stride`,
+    /// `gait.cadence`, then `weakness.<unit>` and `contracture.<unit>`.
+    pub fn names(unit_names: &[String]) -> Vec<String> {
+        let mut out = vec!["gait.stride".to_string(), "gait.cadence".to_string()];
+        out.extend(unit_names.iter().map(|n| format!("weakness.{n}")));
+        out.extend(unit_names.iter().map(|n| format!("contracture.{n}")));
+        out
+    }
+}
+
+/// The part of the condition space a network is trained on: which muscle
+/// units vary, and the ranges sampled.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Domain {
+    /// Stride ratio range.
+    pub stride: Range,
+    /// Cadence ratio range.
+    pub cadence: Range,
+    /// Indices of the muscle units whose conditions vary (the rest stay healthy).
+    pub muscles: Vec<usize>,
+    /// Weakness range of the varying units.
+    pub weakness: Range,
+    /// Contracture range of the varying units.
+    pub contracture: Range,
+}
+
+impl Domain {
+    /// The base network's domain: gait goals only, healthy muscles.
+    pub fn gait_only() -> Domain {
+        Domain { stride: STRIDE_RANGE, cadence: CADENCE_RANGE, muscles: vec![], weakness: WEAKNESS_RANGE, contracture: CONTRACTURE_RANGE }
+    }
+}
+
+/// How training samples conditions from a domain.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Sampling {
+    /// Uniform over every range.
+    Uniform,
+    /// The original's scheme: each varying value at one end of its range
+    /// (chosen with equal probability) plus Gaussian noise of `sd`, kept inside the range.
+    CornersPlusNoise {
+        /// Standard deviation of the noise.
+        sd: f64,
+    },
+    /// Always these conditions.
+    Fixed(Conditions),
+}
+
+fn gaussian(rng: &mut SplitMix64) -> f64 {
+    // Box–Muller.
+    let u1 = rng.uniform(f64::MIN_POSITIVE, 1.0);
+    let u2 = rng.uniform(0.0, 1.0);
+    (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
+}
+
+fn draw(r: &Range, rng: &mut SplitMix64, sampling: &Sampling) -> f64 {
+    match sampling {
+        Sampling::CornersPlusNoise { sd } => {
+            let end = if rng.next_u64() & 1 == 0 { r.lo } else { r.hi };
+            (end + sd * gaussian(rng)).clamp(r.lo, r.hi)
+        }
+        _ => rng.uniform(r.lo, r.hi),
+    }
+}
+
+impl Domain {
+    /// Samples conditions for `n_units` muscles (seeded, deterministic).
+    pub fn sample(&self, n_units: usize, rng: &mut SplitMix64, sampling: &Sampling) -> Conditions {
+        if let Sampling::Fixed(c) = sampling {
+            return c.clone();
+        }
+        let mut c = Conditions::healthy(n_units);
+        c.stride = draw(&self.stride, rng, sampling);
+        c.cadence = draw(&self.cadence, rng, sampling);
+        for &m in &self.muscles {
+            c.weakness[m] = draw(&self.weakness, rng, sampling);
+            c.contracture[m] = draw(&self.contracture, rng, sampling);
+        }
+        c
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn out_of_range_values_are_named() {
+        let names = vec!["L_Soleus".to_string(), "R_Soleus".to_string()];
+        let mut c = Conditions::healthy(2);
+        c.weakness[1] = 0.0;
+        let e = c.validate(&names).unwrap_err();
+        assert_eq!(e.name, "weakness.R_Soleus");
+        c.weakness[1] = 1.0;
+        c.stride = 1.4;
+        assert_eq!(c.validate(&names).unwrap_err().name, "gait.stride");
+    }
+
+    #[test]
+    fn sampling_is_seeded_and_in_range() {
+        let d = Domain { muscles: vec![0, 3], ..Domain::gait_only() };
+        for s in [Sampling::Uniform, Sampling::CornersPlusNoise { sd: 0.025 }] {
+            let a = d.sample(5, &mut SplitMix64::new(4), &s);
+            let b = d.sample(5, &mut SplitMix64::new(4), &s);
+            assert_eq!(a, b);
+            let names: Vec<String> = (0..5).map(|i| format!("m{i}")).collect();
+            a.validate(&names).unwrap();
+            assert_eq!(a.weakness[1], 1.0);
+        }
+    }
+}

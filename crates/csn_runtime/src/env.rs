@@ -1,0 +1,407 @@
+//! The GaitNet environment: one 30 Hz control step of the 480 Hz simulation,
+//! read top-down in [`Env::step`].
+//!
+//! Per control step: the action's phase increment advances the phase clock;
+//! the PD target is the reference pose at the new phase displaced by the
+//! action; then for each of the 16 simulation steps: kinematics and contact
+//! (`skeleton::prepare_step`); every `coordination_every` steps, stable PD
+//! gives τ_des and the exact QP the activations (muscle mode); the muscles'
+//! forces (or, in torque mode, the stable-PD torques) drive the skeleton
+//! (`skeleton::finish_step`). The reward and the next state follow.
+
+use crate::conditions::{ConditionError, Conditions, Domain};
+use crate::config::{Actuation, EnvConfig};
+use crate::phase::PhaseClock;
+use crate::reward::{RewardInputs, RewardTerms};
+use crate::state::{StateLayout, StateWriter};
+use crate::target::displace;
+use glam::DVec3;
+use muscle_sim::{MuscleData, MuscleModel, SolverOptions};
+use skeleton::reference_gait::{GaitParams, ReferenceCycle, reference_cycle};
+use skeleton::{Data, Model, StepConfig, center_of_mass, center_of_mass_velocity, forward_kinematics};
+use std::collections::VecDeque;
+use thiserror::Error;
+
+/// Why an episode ended early.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Termination {
+    /// The centre of mass fell below the configured height.
+    Fall {
+        /// COM height, m.
+        com_height: f64,
+    },
+    /// The simulation became unstable (the message names body and DoF).
+    Instability(String),
+}
+
+/// Errors of the environment's API (bad input or set-up).
+#[derive(Debug, Error)]
+pub enum EnvError {
+    /// An argument has the wrong shape or a non-finite entry.
+    #[error("{0}")]
+    Input(String),
+    /// An out-of-range condition.
+    #[error(transparent)]
+    Condition(#[from] ConditionError),
+    /// The reference gait could not be generated.
+    #[error("reference gait: {0}")]
+    Reference(String),
+    /// Configuration problem.
+    #[error("configuration: {0}")]
+    Config(String),
+    /// `step` after the episode ended, or before `reset`.
+    #[error("the episode has ended (or was never started): call reset")]
+    NotRunning,
+}
+
+/// The result of one control step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepOutcome {
+    /// The next state (layout: [`Env::layout`]).
+    pub state: Vec<f64>,
+    /// The reward, term by term.
+    pub reward: RewardTerms,
+    /// Set when the episode ended by failure.
+    pub terminated: Option<Termination>,
+    /// True when the horizon was reached (not a failure: bootstrap the value).
+    pub truncated: bool,
+}
+
+/// The environment. Owns the model, the muscles and all simulation state.
+pub struct Env {
+    model: Model,
+    muscles: Option<MuscleModel>,
+    config: EnvConfig,
+    step_config: StepConfig,
+    substeps: usize,
+    domain: Domain,
+    layout: StateLayout,
+    data: Data,
+    muscle_data: Option<MuscleData>,
+    reference: Option<ReferenceCycle>,
+    conditions: Conditions,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    activations: Vec<f64>,
+    clock: PhaseClock,
+    time: f64,
+    running: bool,
+    head: usize,
+    feet: [usize; 2],
+    head_velocity: DVec3,
+    com_history: VecDeque<DVec3>,
+    foothold_target: DVec3,
+    next_foothold: DVec3,
+    stance_left: bool,
+}
+
+impl Env {
+    /// Creates the environment for `model` with optional `muscles` (needed in
+    /// muscle mode) and the network `domain` (whose varying muscles enter the state).
+    pub fn new(model: Model, muscles: Option<MuscleModel>, config: EnvConfig, domain: Domain) -> Result<Env, EnvError> {
+        let substeps = config.substeps().map_err(EnvError::Config)?;
+        if config.actuation == Actuation::Muscles && muscles.is_none() {
+            return Err(EnvError::Config("muscle actuation needs a muscle model".into()));
+        }
+        let n_units = muscles.as_ref().map_or(0, |m| m.len());
+        if let Some(&m) = domain.muscles.iter().find(|&&m| m >= n_units) {
+            return Err(EnvError::Config(format!("domain names muscle unit {m}, the model has {n_units}")));
+        }
+        let body = |name: &str| model.body_index(name).ok_or_else(|| EnvError::Config(format!("{}: no body named '{name}'", model.source)));
+        let head = body("Head")?;
+        let feet = [body("TalusL")?, body("TalusR")?];
+        let layout = StateLayout::new(model.nbodies(), model.n_actuated(), domain.muscles.len());
+        let step_config = StepConfig { h: 1.0 / config.sim_hz, ..config.step };
+        Ok(Env {
+            data: Data::new(&model),
+            muscle_data: muscles.as_ref().map(MuscleData::new),
+            activations: vec![0.0; n_units],
+            conditions: Conditions::healthy(n_units),
+            q: model.neutral(),
+            v: vec![0.0; model.nv],
+            model,
+            muscles,
+            config,
+            step_config,
+            substeps,
+            domain,
+            layout,
+            reference: None,
+            clock: PhaseClock::new(0.0),
+            time: 0.0,
+            running: false,
+            head,
+            feet,
+            head_velocity: DVec3::ZERO,
+            com_history: VecDeque::new(),
+            foothold_target: DVec3::ZERO,
+            next_foothold: DVec3::ZERO,
+            stance_left: true,
+        })
+    }
+
+    /// The state layout.
+    pub fn layout(&self) -> &StateLayout {
+        &self.layout
+    }
+
+    /// Action dimension: one displacement per actuated DoF, then the phase increment.
+    pub fn action_dim(&self) -> usize {
+        self.model.n_actuated() + 1
+    }
+
+    /// The skeleton model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// Current configuration and velocity.
+    pub fn state_qv(&self) -> (&[f64], &[f64]) {
+        (&self.q, &self.v)
+    }
+
+    /// The current activations (muscle mode).
+    pub fn activations(&self) -> &[f64] {
+        &self.activations
+    }
+
+    /// The phase clock.
+    pub fn clock(&self) -> PhaseClock {
+        self.clock
+    }
+
+    /// The reference cycle of the current episode.
+    pub fn reference(&self) -> Option<&ReferenceCycle> {
+        self.reference.as_ref()
+    }
+
+    /// Simulated time since the episode started, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    fn unit_names(&self) -> Vec<String> {
+        self.muscles.as_ref().map_or(vec![], |m| m.units().iter().map(|u| u.name.clone()).collect())
+    }
+
+    /// Target walking speed, m/s.
+    pub fn target_speed(&self) -> f64 {
+        self.stride() * self.cadence() / 120.0
+    }
+
+    fn stride(&self) -> f64 {
+        self.config.reference_stride * self.conditions.stride
+    }
+
+    fn cadence(&self) -> f64 {
+        self.config.reference_cadence * self.conditions.cadence
+    }
+
+    /// Starts an episode with `conditions` at reference phase `phase` ∈ [0, 1):
+    /// the reference pose and velocity there, placed on the ground.
+    pub fn reset(&mut self, conditions: Conditions, phase: f64) -> Result<Vec<f64>, EnvError> {
+        conditions.validate(&self.unit_names())?;
+        if !(0.0..1.0).contains(&phase) {
+            return Err(EnvError::Input(format!("start phase {phase} is outside [0, 1)")));
+        }
+        if let Some(m) = &mut self.muscles {
+            m.set_conditions(&conditions.weakness, &conditions.contracture).map_err(|e| EnvError::Input(e.to_string()))?;
+            self.muscle_data = Some(MuscleData::new(m));
+        }
+        self.conditions = conditions;
+        let params = GaitParams { cadence: self.cadence(), stride_length: self.stride(), ..Default::default() };
+        let reference = reference_cycle(&self.model, &params).map_err(|e| EnvError::Reference(e.to_string()))?;
+        self.q = reference.pose_at(&self.model, phase);
+        self.v = reference.velocity_at(&self.model, phase);
+        self.reference = Some(reference);
+        self.place_on_ground();
+        self.data.contact.reset();
+        self.clock = PhaseClock::new(phase);
+        self.time = 0.0;
+        self.activations.iter_mut().for_each(|a| *a = 0.0);
+        forward_kinematics(&self.model, &mut self.data, &self.q, &self.v);
+        self.head_velocity = self.body_com_velocity(self.head);
+        self.com_history.clear();
+        self.com_history.push_back(center_of_mass(&self.model, &self.data));
+        self.stance_left = phase < 0.5;
+        let stance = self.foot_position(self.stance_left);
+        self.foothold_target = DVec3::new(stance.x, 0.0, stance.z);
+        self.next_foothold = self.foothold_after(stance, !self.stance_left);
+        self.running = true;
+        self.refresh_muscles()?;
+        Ok(self.observe())
+    }
+
+    /// Shifts the root vertically so the lowest contact point touches the ground.
+    fn place_on_ground(&mut self) {
+        skeleton::forward_kinematics_positions(&self.model, &mut self.data, &self.q);
+        let lowest = self.data.contact.points.iter().map(|p| self.data.pose[p.body].point_to_parent(p.local).y).fold(f64::INFINITY, f64::min);
+        if lowest.is_finite() {
+            self.q[1] -= lowest;
+        }
+    }
+
+    fn body_com_velocity(&self, b: usize) -> DVec3 {
+        let (x, vel, c) = (&self.data.pose[b], &self.data.vel[b], self.model.bodies[b].inertia.com);
+        x.rot * (vel.v + vel.w.cross(c))
+    }
+
+    /// World COM of foot `left` (talus), m.
+    fn foot_position(&self, left: bool) -> DVec3 {
+        let b = self.feet[if left { 0 } else { 1 }];
+        self.data.pose[b].point_to_parent(self.model.bodies[b].inertia.com)
+    }
+
+    /// The desired foothold of foot `left` after the other foot landed at `from`:
+    /// one step (half a stride) ahead, at the foot's own lateral position in the reference.
+    fn foothold_after(&self, from: DVec3, left: bool) -> DVec3 {
+        let lateral = self.foot_position(left).x;
+        DVec3::new(lateral, 0.0, from.z + 0.5 * self.stride())
+    }
+
+    /// Updates the muscle state (forces for the current activations,
+    /// coordination data for s_joint) at the current kinematics.
+    fn refresh_muscles(&mut self) -> Result<(), EnvError> {
+        if let (Some(m), Some(md)) = (&self.muscles, &mut self.muscle_data) {
+            muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| EnvError::Input(e.to_string()))?;
+            muscle_sim::coordination_data(m, md).map_err(|e| EnvError::Input(e.to_string()))?;
+        }
+        Ok(())
+    }
+
+    /// One control step with `action` (length [`Env::action_dim`]).
+    pub fn step(&mut self, action: &[f64]) -> Result<StepOutcome, EnvError> {
+        if !self.running {
+            return Err(EnvError::NotRunning);
+        }
+        let n_act = self.model.n_actuated();
+        if action.len() != n_act + 1 {
+            return Err(EnvError::Input(format!("action has length {}, expected {}", action.len(), n_act + 1)));
+        }
+        if let Some(k) = action.iter().position(|a| !a.is_finite()) {
+            return Err(EnvError::Input(format!("action[{k}] is {}", action[k])));
+        }
+        let dt = 1.0 / self.config.control_hz;
+        let period = 120.0 / self.cadence();
+        // 1. Phase and PD target.
+        self.clock.advance(dt / period, action[n_act] * self.config.phase_scale);
+        let reference = self.reference.as_ref().ok_or(EnvError::NotRunning)?;
+        let mut target = reference.pose_at(&self.model, self.clock.reference_phase());
+        let delta: Vec<f64> = action[..n_act].iter().map(|a| a * self.config.action_scale).collect();
+        displace(&self.model, &mut target, &delta, 1.0);
+        // 2. The simulation steps.
+        let mut activation_sq = 0.0;
+        let mut failure = None;
+        for s in 0..self.substeps {
+            if let Err(e) = self.simulation_step(&target, s) {
+                failure = Some(Termination::Instability(e));
+                break;
+            }
+            let m = self.activations.len().max(1) as f64;
+            activation_sq += self.activations.iter().map(|a| a * a).sum::<f64>() / m;
+        }
+        self.time += dt;
+        // 3. Reward and termination.
+        forward_kinematics(&self.model, &mut self.data, &self.q, &self.v);
+        let reward = self.reward(dt, activation_sq / self.substeps as f64);
+        let com = center_of_mass(&self.model, &self.data);
+        let terminated = failure.or_else(|| (com.y < self.config.fall_height).then_some(Termination::Fall { com_height: com.y }));
+        let truncated = terminated.is_none() && self.time >= self.config.horizon - 1e-9;
+        self.running = terminated.is_none() && !truncated;
+        if terminated.is_none() {
+            self.refresh_muscles()?;
+        }
+        Ok(StepOutcome { state: self.observe(), reward, terminated, truncated })
+    }
+
+    /// One 480 Hz step toward the PD target; `s` counts the control step's sub-steps.
+    fn simulation_step(&mut self, target: &[f64], s: usize) -> Result<(), String> {
+        let (model, cfg) = (&self.model, &self.step_config);
+        skeleton::prepare_step(model, &mut self.data, &self.q, &self.v, None, cfg).map_err(|e| e.to_string())?;
+        let tau = match (self.config.actuation, &self.muscles, &mut self.muscle_data) {
+            (Actuation::Muscles, Some(m), Some(md)) => {
+                if s % self.config.coordination_every == 0 {
+                    let tau_des = skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h);
+                    muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| e.to_string())?;
+                    muscle_sim::coordination_data(m, md).map_err(|e| e.to_string())?;
+                    muscle_sim::solve(m, md, &tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?;
+                    self.activations.copy_from_slice(md.coordination_solution());
+                }
+                let fm = muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| e.to_string())?;
+                for (f, g) in self.data.fext.iter_mut().zip(fm) {
+                    *f += *g;
+                }
+                vec![0.0; model.nv]
+            }
+            _ => skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h),
+        };
+        skeleton::finish_step(model, &mut self.data, &mut self.q, &mut self.v, &tau, cfg).map_err(|e| e.to_string())
+    }
+
+    /// Reward terms at the end of a control step (needs kinematics of the new state).
+    fn reward(&mut self, dt: f64, activation_sq: f64) -> RewardTerms {
+        let head_velocity = self.body_com_velocity(self.head);
+        let head_acceleration = (head_velocity - self.head_velocity) / dt;
+        self.head_velocity = head_velocity;
+        let head_angle = skeleton::model::rotation_log(self.data.pose[self.head].rot).length();
+        // Foot placement: the stance foot of the current half cycle against its target.
+        let left = self.clock.phi < 0.5;
+        if left != self.stance_left {
+            self.stance_left = left;
+            self.foothold_target = self.next_foothold;
+            let landed = self.foot_position(left);
+            self.next_foothold = self.foothold_after(landed, !left);
+        }
+        let foot = self.foot_position(left);
+        let in_contact = self.data.contact.bodies.iter().any(|b| b.body == self.feet[if left { 0 } else { 1 }] && b.points > 0);
+        let mut foothold_error = foot - self.foothold_target;
+        foothold_error.x = 0.0;
+        if in_contact {
+            foothold_error.y = 0.0;
+        }
+        // Speed: COM displacement over the last gait cycle (or since the start, once a quarter cycle has passed).
+        let com = center_of_mass(&self.model, &self.data);
+        self.com_history.push_back(com);
+        let window = (120.0 / self.cadence() / dt).round() as usize;
+        while self.com_history.len() > window + 1 {
+            self.com_history.pop_front();
+        }
+        let samples = self.com_history.len() - 1;
+        let velocity_error = if samples as f64 >= 0.25 * window as f64 {
+            let v_avg = (com - self.com_history[0]) / (samples as f64 * dt);
+            v_avg - DVec3::new(0.0, 0.0, self.target_speed())
+        } else {
+            DVec3::ZERO
+        };
+        let activation_sq = (self.config.actuation == Actuation::Muscles).then_some(activation_sq);
+        self.config.reward.evaluate(&RewardInputs { head_acceleration, head_angle, foothold_error, velocity_error, activation_sq })
+    }
+
+    /// The state vector at the current kinematics and muscle state.
+    fn observe(&self) -> Vec<f64> {
+        let (model, data) = (&self.model, &self.data);
+        let com = center_of_mass(model, data);
+        let com_vel = center_of_mass_velocity(model, data);
+        let mut w = StateWriter::new(&self.layout);
+        w.block("com_velocity", com_vel.to_array());
+        w.block("com_height", [com.y]);
+        let coms: Vec<DVec3> = (0..model.nbodies()).map(|b| data.pose[b].point_to_parent(model.bodies[b].inertia.com)).collect();
+        w.block("body_positions", coms.iter().flat_map(|c| (*c - com).to_array()));
+        w.block("body_orientations", data.pose.iter().flat_map(|x| x.rot.x_axis.to_array().into_iter().chain(x.rot.y_axis.to_array())));
+        w.block("body_velocities", (0..model.nbodies()).flat_map(|b| (self.body_com_velocity(b) - com_vel).to_array()));
+        w.block("body_angular_velocities", data.pose.iter().zip(&data.vel).flat_map(|(x, v)| (x.rot * v.w).to_array()));
+        let capacity: Vec<f64> = match (&self.muscles, &self.muscle_data) {
+            (Some(m), Some(md)) => match muscle_sim::Coordination::of(m, md) {
+                Ok(c) => c.s_joint().iter().flat_map(|s| *s).collect(),
+                Err(_) => vec![0.0; 3 * model.n_actuated()],
+            },
+            _ => vec![0.0; 3 * model.n_actuated()],
+        };
+        w.block("joint_capacity", capacity);
+        let h = self.next_foothold - com;
+        w.block("gait", [self.clock.phi, self.clock.t_hat, self.stride(), self.cadence() / 60.0, self.target_speed(), h.x, h.y, h.z]);
+        let c = &self.conditions;
+        w.block("conditions", self.domain.muscles.iter().map(|&m| c.weakness[m]).chain(self.domain.muscles.iter().map(|&m| c.contracture[m])));
+        w.finish()
+    }
+}

@@ -1,0 +1,35 @@
+//! # csn_runtime — the Generative GaitNet environment
+//!
+//! The environment of Park et al. (SIGGRAPH 2022) §4: conditions, the state
+//! (Eq. 3, [`state`]), the action `u = (ΔM, Δφ)` and its PD target (Eq. 5,
+//! [`target`]), variable phase stepping ([`phase`]), the reward (Eq. 6–9,
+//! [`reward`]) and the 30 Hz / 480 Hz loop ([`env`]), in muscle mode (exact
+//! coordination QP every `coordination_every` simulation steps) or torque
+//! mode (stable PD every step). Conventions are the skeleton crate's (SI, y
+//! up, walking along +z, x to the subject's left).
+//!
+//! ## Decisions on the original's quirks
+//! - Phase: the paper's clipping rule, the phase never runs backwards
+//!   (original: time step floored), no hard clamp of local time.
+//! - Reward: the paper's product form with the original's constants as
+//!   widths; the energy term averages over sub-steps (rate independent).
+//! - Speed: the COM displacement over the last cycle, all three axes,
+//!   judged once a quarter cycle has passed (the original waited 1.5 cycles).
+//! - Fall: COM below 0.6 m, as the original.
+//! - Initial state: the reference pose and velocity at the start phase,
+//!   lowered onto the ground.
+
+pub mod conditions;
+pub mod config;
+pub mod env;
+pub mod phase;
+pub mod reward;
+pub mod state;
+pub mod target;
+
+pub use conditions::{Conditions, Domain, Range, Sampling};
+pub use config::{Actuation, EnvConfig};
+pub use env::{Env, EnvError, StepOutcome, Termination};
+pub use phase::PhaseClock;
+pub use reward::{RewardConfig, RewardTerms};
+pub use state::StateLayout;

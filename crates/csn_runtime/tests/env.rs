@@ -1,0 +1,126 @@
+//! The environment end to end: layout, determinism, termination, errors.
+
+use csn_runtime::*;
+use std::path::PathBuf;
+
+fn torque_env(horizon: f64) -> Env {
+    let cfg = EnvConfig { actuation: Actuation::Torques, horizon, ..Default::default() };
+    Env::new(skeleton::builtin::humanoid(), None, cfg, Domain::gait_only()).unwrap()
+}
+
+fn rollout(env: &mut Env, steps: usize) -> (Vec<Vec<f64>>, Vec<RewardTerms>) {
+    let zero = vec![0.0; env.action_dim()];
+    let mut states = vec![env.reset(Conditions::healthy(0), 0.1).unwrap()];
+    let mut rewards = vec![];
+    for _ in 0..steps {
+        let out = env.step(&zero).unwrap();
+        states.push(out.state);
+        rewards.push(out.reward);
+        if out.terminated.is_some() || out.truncated {
+            break;
+        }
+    }
+    (states, rewards)
+}
+
+#[test]
+fn state_matches_its_layout_and_rewards_are_bounded() {
+    let mut env = torque_env(10.0);
+    let (states, rewards) = rollout(&mut env, 15);
+    let layout = env.layout();
+    let mut next = 0;
+    for b in &layout.blocks {
+        assert_eq!(b.offset, next, "block {} is not contiguous", b.name);
+        next += b.len;
+    }
+    assert_eq!(layout.dim(), 3 + 1 + 15 * 23 + 3 * 50 + 8);
+    for s in &states {
+        assert_eq!(s.len(), layout.dim());
+        assert!(s.iter().all(|x| x.is_finite()));
+    }
+    let gait = layout.block("gait").unwrap().offset;
+    assert!((states[0][gait] - 0.1).abs() < 1e-12, "phase enters the state");
+    for r in &rewards {
+        for t in [r.head, r.stride, r.velocity, r.energy] {
+            assert!((0.0..=1.0).contains(&t));
+        }
+        assert!((r.total - (r.head * r.stride * r.velocity + r.energy)).abs() < 1e-12);
+    }
+}
+
+#[test]
+fn same_seed_same_trajectory() {
+    let (a, _) = rollout(&mut torque_env(10.0), 10);
+    let (b, _) = rollout(&mut torque_env(10.0), 10);
+    assert!(a.iter().flatten().zip(b.iter().flatten()).all(|(x, y)| x.to_bits() == y.to_bits()));
+}
+
+#[test]
+fn horizon_truncates_and_then_step_is_refused() {
+    let mut env = torque_env(0.2);
+    let zero = vec![0.0; env.action_dim()];
+    env.reset(Conditions::healthy(0), 0.6).unwrap();
+    let mut last = None;
+    for _ in 0..6 {
+        last = Some(env.step(&zero).unwrap());
+    }
+    let last = last.unwrap();
+    assert!(last.truncated && last.terminated.is_none());
+    assert!(matches!(env.step(&zero), Err(EnvError::NotRunning)));
+}
+
+#[test]
+fn bad_inputs_are_errors() {
+    let mut env = torque_env(10.0);
+    assert!(matches!(env.step(&[0.0; 3]), Err(EnvError::NotRunning)));
+    let mut c = Conditions::healthy(0);
+    c.cadence = 2.0;
+    let e = env.reset(c, 0.0).unwrap_err().to_string();
+    assert!(e.contains("gait.cadence") && e.contains('2'), "{e}");
+    env.reset(Conditions::healthy(0), 0.0).unwrap();
+    let e = env.step(&[0.0; 3]).unwrap_err().to_string();
+    assert!(e.contains("length 3") && e.contains("51"), "{e}");
+    let mut a = vec![0.0; env.action_dim()];
+    a[4] = f64::NAN;
+    assert!(env.step(&a).unwrap_err().to_string().contains("action[4]"));
+}
+
+fn gaitnet() -> Option<(skeleton::Model, muscle_sim::MuscleModel)> {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/anchors/gaitnet");
+    if !dir.join("muscle_v6.xml").exists() {
+        eprintln!("skipping the GaitNet-muscle part: {} is absent", dir.display());
+        return None;
+    }
+    let sk = skeleton::mass_xml::load_mass_skeleton(&dir.join("skeleton_v11.xml"), &Default::default()).unwrap();
+    let m = muscle_sim::load_mass_muscles(&dir.join("muscle_v6.xml"), &sk, Default::default()).unwrap();
+    Some((sk, m))
+}
+
+#[test]
+fn muscle_mode_drives_the_skeleton_with_bounded_activations() {
+    // The reference gait generator needs the built-in humanoid's arm pose, so
+    // muscle mode is exercised on the GaitNet skeleton with its own muscles
+    // only when the generator accepts that skeleton.
+    let Some((sk, muscles)) = gaitnet() else { return };
+    let n = muscles.len();
+    let mut env = match Env::new(sk, Some(muscles), EnvConfig::default(), Domain::gait_only()) {
+        Ok(e) => e,
+        Err(e) => panic!("{e}"),
+    };
+    match env.reset(Conditions::healthy(n), 0.1) {
+        Ok(_) => {}
+        Err(EnvError::Reference(msg)) => {
+            eprintln!("skipping muscle mode on the GaitNet skeleton: {msg}");
+            return;
+        }
+        Err(e) => panic!("{e}"),
+    }
+    let zero = vec![0.0; env.action_dim()];
+    for _ in 0..5 {
+        let out = env.step(&zero).unwrap();
+        assert!(out.terminated.is_none(), "{:?}", out.terminated);
+        assert!(env.activations().iter().all(|a| (0.0..=1.0).contains(a)));
+        assert!(env.activations().iter().any(|a| *a > 1e-3), "muscles are used");
+        assert!(out.reward.energy < 1.0);
+    }
+}
