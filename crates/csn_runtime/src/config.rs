@@ -37,6 +37,8 @@ pub struct EnvConfig {
     pub horizon: f64,
     /// The episode terminates when the centre of mass falls below this height, m (original: 0.6 m).
     pub fall_height: f64,
+    /// Phase-based mirroring: the policy sees only φ ∈ [0, 0.5) (see [`crate::mirroring`]).
+    pub mirror: bool,
     /// Reward weights and widths.
     pub reward: RewardConfig,
     /// Simulation step settings (`h` is overwritten with `1 / sim_hz`).
@@ -56,6 +58,7 @@ impl Default for EnvConfig {
             reference_stride: 1.35,
             horizon: 10.0,
             fall_height: 0.6,
+            mirror: true,
             reward: RewardConfig::default(),
             step: StepConfig::default(),
         }

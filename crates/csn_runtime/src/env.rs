@@ -11,6 +11,7 @@
 
 use crate::conditions::{ConditionError, Conditions, Domain};
 use crate::config::{Actuation, EnvConfig};
+use crate::mirroring::Mirror;
 use crate::phase::PhaseClock;
 use crate::reward::{RewardInputs, RewardTerms};
 use crate::state::{StateLayout, StateWriter};
@@ -54,6 +55,16 @@ pub enum EnvError {
     NotRunning,
 }
 
+/// The non-kinematic parts of a state, possibly mirrored.
+struct View<'a> {
+    capacity: &'a [[f64; 3]],
+    phi: f64,
+    t_hat: f64,
+    foothold: DVec3,
+    weakness: &'a [f64],
+    contracture: &'a [f64],
+}
+
 /// The result of one control step.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepOutcome {
@@ -93,6 +104,9 @@ pub struct Env {
     foothold_target: DVec3,
     next_foothold: DVec3,
     stance_left: bool,
+    mirror: Option<Mirror>,
+    mirrored_view: bool,
+    mirror_data: Data,
 }
 
 impl Env {
@@ -112,6 +126,9 @@ impl Env {
         let feet = [body("TalusL")?, body("TalusR")?];
         let layout = StateLayout::new(model.nbodies(), model.n_actuated(), domain.muscles.len());
         let step_config = StepConfig { h: 1.0 / config.sim_hz, ..config.step };
+        let unit_names: Vec<String> = muscles.as_ref().map_or(vec![], |m| m.units().iter().map(|u| u.name.clone()).collect());
+        let mirror = if config.mirror { Some(Mirror::new(&model, &unit_names).map_err(|e| EnvError::Config(format!("phase-based mirroring: {e}")))?) } else { None };
+        let mirror_data = Data::new(&model);
         Ok(Env {
             data: Data::new(&model),
             muscle_data: muscles.as_ref().map(MuscleData::new),
@@ -137,6 +154,9 @@ impl Env {
             foothold_target: DVec3::ZERO,
             next_foothold: DVec3::ZERO,
             stance_left: true,
+            mirror,
+            mirrored_view: false,
+            mirror_data,
         })
     }
 
@@ -287,7 +307,11 @@ impl Env {
         self.clock.advance(dt / period, action[n_act] * self.config.phase_scale);
         let reference = self.reference.as_ref().ok_or(EnvError::NotRunning)?;
         let mut target = reference.pose_at(&self.model, self.clock.reference_phase());
-        let delta: Vec<f64> = action[..n_act].iter().map(|a| a * self.config.action_scale).collect();
+        let mut delta: Vec<f64> = action[..n_act].iter().map(|a| a * self.config.action_scale).collect();
+        if let (true, Some(m)) = (self.mirrored_view, &self.mirror) {
+            // The policy acted on the mirrored state: reflect its displacement back.
+            delta = m.actuated(&delta);
+        }
         displace(&self.model, &mut target, &delta, 1.0);
         // 2. The simulation steps.
         let mut activation_sq = 0.0;
@@ -311,7 +335,8 @@ impl Env {
         if terminated.is_none() {
             self.refresh_muscles()?;
         }
-        Ok(StepOutcome { state: self.observe(), reward, terminated, truncated })
+        let state = self.observe();
+        Ok(StepOutcome { state, reward, terminated, truncated })
     }
 
     /// One 480 Hz step toward the PD target; `s` counts the control step's sub-steps.
@@ -377,31 +402,83 @@ impl Env {
         self.config.reward.evaluate(&RewardInputs { head_acceleration, head_angle, foothold_error, velocity_error, activation_sq })
     }
 
-    /// The state vector at the current kinematics and muscle state.
-    fn observe(&self) -> Vec<f64> {
-        let (model, data) = (&self.model, &self.data);
+    /// The state vector the policy sees: the body's own for φ < 0.5, its
+    /// mirror image half a cycle earlier otherwise (with mirroring on).
+    fn observe(&mut self) -> Vec<f64> {
+        self.mirrored_view = self.mirror.is_some() && self.clock.phi >= 0.5;
+        let capacity: Vec<[f64; 3]> = match (&self.muscles, &self.muscle_data) {
+            (Some(m), Some(md)) => muscle_sim::Coordination::of(m, md).map(|c| c.s_joint().to_vec()).unwrap_or_else(|_| vec![[0.0; 3]; self.model.n_actuated()]),
+            _ => vec![[0.0; 3]; self.model.n_actuated()],
+        };
+        let c = &self.conditions;
+        let weakness: Vec<f64> = self.domain.muscles.iter().map(|&m| c.weakness[m]).collect();
+        let contracture: Vec<f64> = self.domain.muscles.iter().map(|&m| c.contracture[m]).collect();
+        let foothold = self.next_foothold;
+        let (phi, t_hat) = (self.clock.phi, self.clock.t_hat);
+        match (&self.mirror, self.mirrored_view) {
+            (Some(m), true) => {
+                let q = self.model.mirror(&self.q, skeleton::JointVector::Configuration).expect("mirror checked at construction");
+                let v = self.model.mirror(&self.v, skeleton::JointVector::Tangent).expect("mirror checked at construction");
+                forward_kinematics(&self.model, &mut self.mirror_data, &q, &v);
+                let w_all = m.units(&c.weakness);
+                let c_all = m.units(&c.contracture);
+                let weakness: Vec<f64> = self.domain.muscles.iter().map(|&u| w_all[u]).collect();
+                let contracture: Vec<f64> = self.domain.muscles.iter().map(|&u| c_all[u]).collect();
+                let f = glam::DVec3::new(-foothold.x, foothold.y, foothold.z);
+                let view = View { capacity: &m.capacity(&capacity), phi: phi - 0.5, t_hat: (t_hat + 0.5).rem_euclid(1.0), foothold: f, weakness: &weakness, contracture: &contracture };
+                self.state_vector(&self.mirror_data, &view)
+            }
+            _ => {
+                let view = View { capacity: &capacity, phi, t_hat, foothold, weakness: &weakness, contracture: &contracture };
+                self.state_vector(&self.data, &view)
+            }
+        }
+    }
+
+    /// Assembles the state from kinematics in `data` and the non-kinematic parts in `view`.
+    fn state_vector(&self, data: &Data, view: &View) -> Vec<f64> {
+        let model = &self.model;
         let com = center_of_mass(model, data);
         let com_vel = center_of_mass_velocity(model, data);
+        let body_vel = |b: usize| {
+            let (x, vel, c) = (&data.pose[b], &data.vel[b], model.bodies[b].inertia.com);
+            x.rot * (vel.v + vel.w.cross(c))
+        };
         let mut w = StateWriter::new(&self.layout);
         w.block("com_velocity", com_vel.to_array());
         w.block("com_height", [com.y]);
         let coms: Vec<DVec3> = (0..model.nbodies()).map(|b| data.pose[b].point_to_parent(model.bodies[b].inertia.com)).collect();
         w.block("body_positions", coms.iter().flat_map(|c| (*c - com).to_array()));
         w.block("body_orientations", data.pose.iter().flat_map(|x| x.rot.x_axis.to_array().into_iter().chain(x.rot.y_axis.to_array())));
-        w.block("body_velocities", (0..model.nbodies()).flat_map(|b| (self.body_com_velocity(b) - com_vel).to_array()));
+        w.block("body_velocities", (0..model.nbodies()).flat_map(|b| (body_vel(b) - com_vel).to_array()));
         w.block("body_angular_velocities", data.pose.iter().zip(&data.vel).flat_map(|(x, v)| (x.rot * v.w).to_array()));
-        let capacity: Vec<f64> = match (&self.muscles, &self.muscle_data) {
-            (Some(m), Some(md)) => match muscle_sim::Coordination::of(m, md) {
-                Ok(c) => c.s_joint().iter().flat_map(|s| *s).collect(),
-                Err(_) => vec![0.0; 3 * model.n_actuated()],
-            },
-            _ => vec![0.0; 3 * model.n_actuated()],
-        };
-        w.block("joint_capacity", capacity);
-        let h = self.next_foothold - com;
-        w.block("gait", [self.clock.phi, self.clock.t_hat, self.stride(), self.cadence() / 60.0, self.target_speed(), h.x, h.y, h.z]);
-        let c = &self.conditions;
-        w.block("conditions", self.domain.muscles.iter().map(|&m| c.weakness[m]).chain(self.domain.muscles.iter().map(|&m| c.contracture[m])));
+        w.block("joint_capacity", view.capacity.iter().flat_map(|s| *s));
+        let h = view.foothold - com;
+        w.block("gait", [view.phi, view.t_hat, self.stride(), self.cadence() / 60.0, self.target_speed(), h.x, h.y, h.z]);
+        w.block("conditions", view.weakness.iter().chain(view.contracture).copied());
         w.finish()
+    }
+
+    /// Sets the simulation state directly (configuration, velocity, phase
+    /// clock) and returns the state vector: for tests and interactive tools.
+    pub fn set_state(&mut self, q: &[f64], v: &[f64], clock: PhaseClock) -> Result<Vec<f64>, EnvError> {
+        if !self.running {
+            return Err(EnvError::NotRunning);
+        }
+        self.model.check_configuration(q).map_err(EnvError::Input)?;
+        if v.len() != self.model.nv || v.iter().any(|x| !x.is_finite()) {
+            return Err(EnvError::Input(format!("velocity must have {} finite entries", self.model.nv)));
+        }
+        self.q.copy_from_slice(q);
+        self.v.copy_from_slice(v);
+        self.clock = clock;
+        forward_kinematics(&self.model, &mut self.data, &self.q, &self.v);
+        self.refresh_muscles()?;
+        Ok(self.observe())
+    }
+
+    /// The desired foothold of the next step (world), m.
+    pub fn next_foothold(&self) -> DVec3 {
+        self.next_foothold
     }
 }

@@ -16,12 +16,16 @@
 //! - Speed: the COM displacement over the last cycle, all three axes,
 //!   judged once a quarter cycle has passed (the original waited 1.5 cycles).
 //! - Fall: COM below 0.6 m, as the original.
+//! - Mirroring: on by default; the state of the mirrored body half a cycle
+//!   earlier for φ ≥ 0.5, joint capacities and conditions reflected with
+//!   their twins, the action's joint part reflected back.
 //! - Initial state: the reference pose and velocity at the start phase,
 //!   lowered onto the ground.
 
 pub mod conditions;
 pub mod config;
 pub mod env;
+pub mod mirroring;
 pub mod phase;
 pub mod reward;
 pub mod state;

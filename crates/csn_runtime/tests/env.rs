@@ -124,3 +124,31 @@ fn muscle_mode_drives_the_skeleton_with_bounded_activations() {
         assert!(out.reward.energy < 1.0);
     }
 }
+
+/// Phase-based mirroring: the state seen at (mirror(q), mirror(v), φ + 0.5)
+/// equals the state at (q, v, φ), apart from the foothold target, which is
+/// the environment's own bookkeeping.
+#[test]
+fn mirrored_pose_half_a_cycle_later_gives_the_same_state() {
+    let mut env = torque_env(10.0);
+    env.reset(Conditions::healthy(0), 0.1).unwrap();
+    let model = env.model().clone();
+    let mut rng = skeleton::SplitMix64::new(5);
+    let q = skeleton::random_configuration(&model, &mut rng, 0.4);
+    let v = skeleton::random_vector(&mut rng, model.nv, 1.0);
+    let a = env.set_state(&q, &v, PhaseClock { cycle: 0, t_hat: 0.25, phi: 0.2 }).unwrap();
+    let qm = model.mirror(&q, skeleton::JointVector::Configuration).unwrap();
+    let vm = model.mirror(&v, skeleton::JointVector::Tangent).unwrap();
+    let b = env.set_state(&qm, &vm, PhaseClock { cycle: 0, t_hat: 0.75, phi: 0.7 }).unwrap();
+    let foothold = env.layout().block("gait").unwrap().offset + 5;
+    let mut worst = 0.0f64;
+    for k in 0..a.len() {
+        if (foothold..foothold + 3).contains(&k) {
+            continue;
+        }
+        worst = worst.max((a[k] - b[k]).abs());
+    }
+    assert!(worst < 1e-12, "mirrored state differs by {worst}");
+    // Without mirroring the two states differ.
+    assert!(a.iter().zip(&env.set_state(&qm, &vm, PhaseClock { cycle: 0, t_hat: 0.25, phi: 0.2 }).unwrap()).any(|(x, y)| (x - y).abs() > 1e-3));
+}
