@@ -2,6 +2,7 @@
 //! (480 Hz simulation, 30 Hz control, coordination every 2 simulation
 //! steps, action scale 0.04 rad) where the paper is silent.
 
+use crate::initial_pose::PoseOptimization;
 use crate::reward::RewardConfig;
 use skeleton::StepConfig;
 
@@ -37,6 +38,8 @@ pub struct EnvConfig {
     pub horizon: f64,
     /// The episode terminates when the centre of mass falls below this height, m (original: 0.6 m).
     pub fall_height: f64,
+    /// Initial-pose optimisation at reset (paper Eq. 11); `None` starts from the reference pose.
+    pub pose_optimization: Option<PoseOptimization>,
     /// Phase-based mirroring: the policy sees only φ ∈ [0, 0.5) (see [`crate::mirroring`]).
     pub mirror: bool,
     /// Reward weights and widths.
@@ -59,6 +62,7 @@ impl Default for EnvConfig {
             horizon: 10.0,
             fall_height: 0.6,
             mirror: true,
+            pose_optimization: Some(PoseOptimization::default()),
             reward: RewardConfig::default(),
             step: StepConfig::default(),
         }

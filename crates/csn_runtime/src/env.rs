@@ -11,6 +11,7 @@
 
 use crate::conditions::{ConditionError, Conditions, Domain};
 use crate::config::{Actuation, EnvConfig};
+use crate::initial_pose::PoseProblem;
 use crate::mirroring::Mirror;
 use crate::phase::PhaseClock;
 use crate::reward::{RewardInputs, RewardTerms};
@@ -234,6 +235,12 @@ impl Env {
         self.q = reference.pose_at(&self.model, phase);
         self.v = reference.velocity_at(&self.model, phase);
         self.reference = Some(reference);
+        if let Some(opts) = self.config.pose_optimization {
+            let stance = self.feet[if phase < 0.5 { 0 } else { 1 }];
+            let muscles = self.muscles.as_ref().zip(self.muscle_data.as_mut());
+            let (q, _, _) = PoseProblem::new(&self.model, muscles, stance, opts).solve(&self.q);
+            self.q = q;
+        }
         self.place_on_ground();
         self.data.contact.reset();
         self.clock = PhaseClock::new(phase);

@@ -20,11 +20,14 @@
 //!   earlier for φ ≥ 0.5, joint capacities and conditions reflected with
 //!   their twins, the action's joint part reflected back.
 //! - Initial state: the reference pose and velocity at the start phase,
+//!   the pose optimised by Eq. 11 ([`initial_pose`]: passive forces, lower body
+//!   weighted 10×, and the COM over the stance foot, within the ROM), then
 //!   lowered onto the ground.
 
 pub mod conditions;
 pub mod config;
 pub mod env;
+pub mod initial_pose;
 pub mod mirroring;
 pub mod phase;
 pub mod reward;

@@ -152,3 +152,21 @@ fn mirrored_pose_half_a_cycle_later_gives_the_same_state() {
     // Without mirroring the two states differ.
     assert!(a.iter().zip(&env.set_state(&qm, &vm, PhaseClock { cycle: 0, t_hat: 0.25, phi: 0.2 }).unwrap()).any(|(x, y)| (x - y).abs() > 1e-3));
 }
+
+#[test]
+fn pose_optimisation_lowers_the_objective_within_the_rom() {
+    use csn_runtime::initial_pose::{PoseOptimization, PoseProblem};
+    let model = skeleton::builtin::humanoid();
+    let reference = skeleton::reference_gait::reference_cycle(&model, &Default::default()).unwrap();
+    let foot = model.body_index("TalusL").unwrap();
+    for phase in [0.1, 0.3, 0.6] {
+        let q0 = reference.pose_at(&model, phase);
+        let mut p = PoseProblem::new(&model, None, foot, PoseOptimization::default());
+        let (q, f0, f1) = p.solve(&q0);
+        assert!(f1 < f0, "phase {phase}: objective {f0} -> {f1}");
+        let mut projected = q.clone();
+        p.project(&mut projected);
+        assert_eq!(projected, q, "left the ROM");
+        model.check_configuration(&q).unwrap();
+    }
+}
