@@ -6,6 +6,7 @@
 //! µs per call; the report gives the median and the minimum over rounds.
 //! Single-threaded, release build.
 
+mod env_kernels;
 mod muscle_kernels;
 mod skeleton_kernels;
 
@@ -101,6 +102,16 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     let mut kernels: Vec<Box<dyn Kernel + '_>> = skeleton_kernels::kernels(&model, args.seed)?;
     if let Some(m) = &muscles {
         kernels.extend(muscle_kernels::kernels(&model, m, args.seed)?);
+    }
+    // The environment needs a model the reference-gait generator accepts (the
+    // humanoid's joint layout with arms down); the GaitNet T-pose skeleton is not.
+    match env_kernels::kernels(&model, muscles.as_ref()) {
+        Ok(k) => kernels.extend(k),
+        Err(e) => {
+            let humanoid = skeleton::builtin::humanoid();
+            eprintln!("bench: environment on {label}: {e}; timing it on the built-in humanoid (torque mode) instead");
+            kernels.extend(env_kernels::kernels(&humanoid, None)?);
+        }
     }
     if !args.only.is_empty() {
         if let Some(k) = args.only.iter().find(|k| !kernels.iter().any(|x| x.key() == k.as_str())) {

@@ -1,0 +1,54 @@
+//! Kernels of the environment: one 30 Hz control step (16 simulation steps)
+//! with a zero action, restarting from the same reset state on each call.
+
+use super::Kernel;
+use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig};
+use std::hint::black_box;
+
+struct ControlStep {
+    key: &'static str,
+    name: &'static str,
+    env: Env,
+    conditions: Conditions,
+    action: Vec<f64>,
+}
+
+impl Kernel for ControlStep {
+    fn key(&self) -> &'static str {
+        self.key
+    }
+    fn name(&self) -> &'static str {
+        self.name
+    }
+    fn has_prepare(&self) -> bool {
+        true
+    }
+    fn calls_divisor(&self) -> usize {
+        20
+    }
+    fn prepare(&mut self, _i: usize) {
+        self.env.reset(self.conditions.clone(), 0.1).expect("reset");
+    }
+    fn run(&mut self, _i: usize) {
+        black_box(self.env.step(&self.action).expect("control step"));
+    }
+}
+
+/// The torque-mode control step on `model`, and the muscle-mode one when `muscles` are given.
+pub fn kernels(model: &skeleton::Model, muscles: Option<&muscle_sim::MuscleModel>) -> Result<Vec<Box<dyn Kernel>>, String> {
+    let mut out: Vec<Box<dyn Kernel>> = Vec::new();
+    let mut add = |key, name, actuation, muscles: Option<muscle_sim::MuscleModel>| -> Result<(), String> {
+        let n = muscles.as_ref().map_or(0, |m| m.len());
+        let cfg = EnvConfig { actuation, pose_optimization: None, ..Default::default() };
+        let mut env = Env::new(model.clone(), muscles, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
+        env.reset(Conditions::healthy(n), 0.1).map_err(|e| e.to_string())?;
+        let action = vec![0.0; env.action_dim()];
+        out.push(Box::new(ControlStep { key, name, env, conditions: Conditions::healthy(n), action }));
+        Ok(())
+    };
+    add("env_step_torque", "env control step, torque mode (16 × stable PD + step)", Actuation::Torques, None)?;
+    if let Some(m) = muscles {
+        add("env_step_muscle", "env control step, muscle mode (16 steps, 8 QPs)", Actuation::Muscles, Some(m.clone()))?;
+    }
+    Ok(out)
+}
