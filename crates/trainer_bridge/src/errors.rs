@@ -5,7 +5,12 @@
 //! - A failed simulation step (non-finite joint force, exploded state) is a
 //!   [`skeleton::SimError`] and raises `gaitnet.SimulationError`, a subclass of
 //!   `RuntimeError`, with the simulator's message.
+//! - A failed muscle computation (a non-finite tendon force of an overstretched
+//!   path, a singular coordination system) is a [`muscle_sim::MuscleError`]
+//!   wrapped in [`MuscleCallError::Muscle`] and raises `gaitnet.SimulationError`
+//!   as well.
 
+use muscle_sim::MuscleError;
 use pyo3::PyErr;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use skeleton::SimError;
@@ -15,8 +20,9 @@ pyo3::create_exception!(
     gaitnet,
     SimulationError,
     PyRuntimeError,
-    "A simulation step failed (non-finite joint force, or the state became non-finite or exploded). \
-     Subclass of RuntimeError; the message names the DoF and body concerned. The state is left as it was before the step."
+    "A simulation step failed (non-finite joint force, or the state became non-finite or exploded), \
+     or a muscle computation failed (non-finite tendon force of an overstretched path, singular coordination system). \
+     Subclass of RuntimeError; the message names the DoF, body or muscle concerned. The state is left as it was before the step."
 );
 
 /// An invalid argument: which one, and what is wrong with it.
@@ -84,6 +90,45 @@ impl From<StepError> for PyErr {
         match e {
             StepError::Arg(a) => a.into(),
             StepError::Sim(s) => SimulationError::new_err(s.to_string()),
+        }
+    }
+}
+
+/// The failure of a muscle computation: a bad argument or a numerical failure.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MuscleCallError {
+    /// An argument was invalid (raised as `ValueError`).
+    Arg(ArgError),
+    /// The muscle computation failed (raised as `SimulationError`).
+    Muscle(MuscleError),
+}
+
+impl From<ArgError> for MuscleCallError {
+    fn from(e: ArgError) -> Self {
+        MuscleCallError::Arg(e)
+    }
+}
+
+impl From<MuscleError> for MuscleCallError {
+    fn from(e: MuscleError) -> Self {
+        MuscleCallError::Muscle(e)
+    }
+}
+
+impl fmt::Display for MuscleCallError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MuscleCallError::Arg(e) => e.fmt(f),
+            MuscleCallError::Muscle(e) => e.fmt(f),
+        }
+    }
+}
+
+impl From<MuscleCallError> for PyErr {
+    fn from(e: MuscleCallError) -> PyErr {
+        match e {
+            MuscleCallError::Arg(a) => a.into(),
+            MuscleCallError::Muscle(m) => SimulationError::new_err(m.to_string()),
         }
     }
 }

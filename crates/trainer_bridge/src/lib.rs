@@ -1,15 +1,18 @@
 //! # trainer_bridge — the `gaitnet` Python module
 //!
 //! Python bindings (pyo3 + numpy, built with maturin) to the [`skeleton`]
-//! dynamics crate, for training and for cross-checking against other
-//! libraries. Module layout:
+//! dynamics crate and the [`muscle_sim`] muscle layer, for training and for
+//! cross-checking against other libraries. Module layout:
 //!
 //! - [`model`]: the `gaitnet.Model` class (loading, properties, stateless
 //!   dynamics: `fk`, `fk_velocity`, `aba`, `rnea`, `crba`, `stable_pd`,
 //!   `center_of_mass`, `step`, `mirror`);
 //! - [`simulator`]: the `gaitnet.Simulator` class (state stepped in place);
+//! - [`muscles`]: the `gaitnet.Muscles` class (MASS muscle files, forces,
+//!   coordination data J^c/F^p/s_joint, the coordination QP, energy);
 //! - [`description`]: `Model.description()`, the per-body dicts;
 //! - [`engine`]: the validated operations, independent of Python;
+//! - [`muscle_engine`]: the validated muscle operations, independent of Python;
 //! - [`args`]: argument shape and finiteness checks;
 //! - [`convert`]: numpy ⇄ Rust array conversions;
 //! - [`errors`]: error types and their Python exceptions.
@@ -24,6 +27,8 @@ pub mod description;
 pub mod engine;
 pub mod errors;
 pub mod model;
+pub mod muscle_engine;
+pub mod muscles;
 pub mod simulator;
 
 use pyo3::prelude::*;
@@ -32,13 +37,15 @@ use pyo3::prelude::*;
 /// (Rust ``skeleton`` crate) with numpy arrays.
 ///
 /// Classes: ``Model`` (immutable model and stateless dynamics), ``Simulator``
-/// (stateful stepping). Exceptions: ``SimulationError`` (a ``RuntimeError``).
+/// (stateful stepping), ``Muscles`` (musculotendon units of a ``Model``:
+/// forces, coordination data and the coordination QP). Exceptions: ``SimulationError`` (a ``RuntimeError``).
 /// SI units; y up, +z forward, x to the subject's left; see ``Model`` for the
 /// ``q``/``v`` layouts and frames.
 #[pymodule]
 fn gaitnet(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::PyModel>()?;
     m.add_class::<simulator::Simulator>()?;
+    m.add_class::<muscles::PyMuscles>()?;
     m.add("SimulationError", m.py().get_type::<errors::SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("DEFAULT_TIME_STEP", 1.0 / 480.0)?;
