@@ -82,7 +82,7 @@ pub struct MuscleOptions {
 }
 
 impl Default for MuscleOptions {
-    /// The GaitNet law, primary-body via-point forces, a 0.08 m blend radius.
+    /// The GaitNet law, blended via-point forces, a 0.08 m blend radius.
     fn default() -> Self {
         MuscleOptions { law: ForceLaw::default(), via_point_forces: ViaPointForces::default(), blend_radius: DEFAULT_BLEND_RADIUS }
     }
