@@ -11,7 +11,9 @@ use skeleton::StepConfig;
 pub enum Actuation {
     /// Muscles driven by the exact coordination QP (paper §4.3); no joint torques.
     Muscles,
-    /// Stable-PD torques applied directly at every simulation step (curricula, debugging).
+    /// Stable-PD torques applied directly at every simulation step (curricula,
+    /// debugging), clipped per DoF to the muscles' capacity `[F_min + F_p,
+    /// F_max + F_p]` when the environment has muscles.
     Torques,
 }
 

@@ -365,6 +365,17 @@ impl Env {
                 }
                 vec![0.0; model.nv]
             }
+            (_, Some(m), Some(md)) => {
+                // Torque mode with muscles: stable PD clipped to what the muscles could produce.
+                let mut tau = skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h);
+                muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| e.to_string())?;
+                let c = muscle_sim::coordination_data(m, md).map_err(|e| e.to_string())?;
+                let root = model.bodies[0].joint.nv();
+                for (t, [lo, hi, p]) in tau[root..].iter_mut().zip(c.s_joint()) {
+                    *t = t.clamp(lo + p, hi + p);
+                }
+                tau
+            }
             _ => skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h),
         };
         skeleton::finish_step(model, &mut self.data, &mut self.q, &mut self.v, &tau, cfg).map_err(|e| e.to_string())
