@@ -2,6 +2,7 @@
 
 mod bench;
 mod models;
+mod simulate;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -17,12 +18,15 @@ struct Cli {
 enum Command {
     /// Time the dynamics kernels (µs per call, median and minimum over interleaved rounds).
     Bench(bench::BenchArgs),
+    /// Run the environment headless and write the trajectory, contacts, activations and rewards.
+    Simulate(simulate::SimulateArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Bench(args) => bench::run(&args),
+        Command::Simulate(args) => simulate::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

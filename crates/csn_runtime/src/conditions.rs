@@ -97,6 +97,39 @@ impl Conditions {
     }
 }
 
+impl Conditions {
+    /// Reads conditions from JSON text naming only what differs from healthy:
+    /// `{"gait": {"stride": 1.1, "cadence": 0.9}, "weakness": {"L_Soleus": 0.5},
+    /// "contracture": {"R_Gastrocnemius_Medial": 0.8}}`. Unknown keys or
+    /// muscles and out-of-range values are errors naming the file and entry.
+    pub fn from_json(text: &str, file: &str, unit_names: &[String]) -> Result<Conditions, ConditionError> {
+        let err = |name: &str, message: String| ConditionError { name: format!("{file}: {name}"), message };
+        let v: serde_json::Value = serde_json::from_str(text).map_err(|e| err("(file)", format!("invalid JSON: {e}")))?;
+        let obj = v.as_object().ok_or_else(|| err("(file)", "expected a JSON object".into()))?;
+        let mut c = Conditions::healthy(unit_names.len());
+        for (key, val) in obj {
+            let entries = val.as_object().ok_or_else(|| err(key, "expected an object of name: value".into()))?;
+            for (name, x) in entries {
+                let x = x.as_f64().ok_or_else(|| err(&format!("{key}.{name}"), format!("expected a number, got {x}")))?;
+                match key.as_str() {
+                    "gait" => match name.as_str() {
+                        "stride" => c.stride = x,
+                        "cadence" => c.cadence = x,
+                        _ => return Err(err(&format!("gait.{name}"), "unknown gait condition (expected stride or cadence)".into())),
+                    },
+                    "weakness" | "contracture" => {
+                        let m = unit_names.iter().position(|n| n == name).ok_or_else(|| err(&format!("{key}.{name}"), "no muscle unit of that name".into()))?;
+                        if key == "weakness" { c.weakness[m] = x } else { c.contracture[m] = x }
+                    }
+                    _ => return Err(err(key, "unknown section (expected gait, weakness or contracture)".into())),
+                }
+            }
+        }
+        c.validate(unit_names).map_err(|e| ConditionError { name: format!("{file}: {}", e.name), message: e.message })?;
+        Ok(c)
+    }
+}
+
 /// The part of the condition space a network is trained on: which muscle
 /// units vary, and the ranges sampled.
 #[derive(Clone, Debug, PartialEq)]
@@ -183,6 +216,17 @@ mod tests {
         c.weakness[1] = 1.0;
         c.stride = 1.4;
         assert_eq!(c.validate(&names).unwrap_err().name, "gait.stride");
+    }
+
+    #[test]
+    fn json_conditions_name_their_errors() {
+        let names = vec!["L_Soleus".to_string(), "R_Soleus".to_string()];
+        let c = Conditions::from_json(r#"{"gait": {"stride": 1.1}, "weakness": {"R_Soleus": 0.5}}"#, "c.json", &names).unwrap();
+        assert_eq!((c.stride, c.cadence, c.weakness[1], c.weakness[0]), (1.1, 1.0, 0.5, 1.0));
+        let e = Conditions::from_json(r#"{"weakness": {"R_Solus": 0.5}}"#, "c.json", &names).unwrap_err();
+        assert_eq!(e.name, "c.json: weakness.R_Solus");
+        let e = Conditions::from_json(r#"{"contracture": {"L_Soleus": 0.2}}"#, "c.json", &names).unwrap_err();
+        assert!(e.name.ends_with("contracture.L_Soleus") && e.message.contains("0.2"), "{e}");
     }
 
     #[test]

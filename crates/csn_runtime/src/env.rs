@@ -186,6 +186,16 @@ impl Env {
         &self.activations
     }
 
+    /// Ground contact of the last simulation step, per contact body.
+    pub fn contacts(&self) -> &[skeleton::BodyContact] {
+        &self.data.contact.bodies
+    }
+
+    /// Names of the muscle units (empty without muscles).
+    pub fn muscle_names(&self) -> Vec<String> {
+        self.unit_names()
+    }
+
     /// The phase clock.
     pub fn clock(&self) -> PhaseClock {
         self.clock
