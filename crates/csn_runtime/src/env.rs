@@ -433,14 +433,29 @@ impl Env {
     /// The state vector the policy sees: the body's own for φ < 0.5, its
     /// mirror image half a cycle earlier otherwise (with mirroring on).
     fn observe(&mut self) -> Vec<f64> {
+        let domain = std::mem::replace(&mut self.domain, Domain::gait_only());
+        let layout = std::mem::replace(&mut self.layout, StateLayout { blocks: vec![] });
+        let out = self.observe_with(&domain, &layout);
+        self.domain = domain;
+        self.layout = layout;
+        out
+    }
+
+    /// The state a network with `domain` sees now (its conditions block holds that domain's units).
+    pub fn state_for(&mut self, domain: &Domain) -> Vec<f64> {
+        let layout = StateLayout::new(self.model.nbodies(), self.model.n_actuated(), domain.muscles.len());
+        self.observe_with(domain, &layout)
+    }
+
+    fn observe_with(&mut self, domain: &Domain, layout: &StateLayout) -> Vec<f64> {
         self.mirrored_view = self.mirror.is_some() && self.clock.phi >= 0.5;
         let capacity: Vec<[f64; 3]> = match (&self.muscles, &self.muscle_data) {
             (Some(m), Some(md)) => muscle_sim::Coordination::of(m, md).map(|c| c.s_joint().to_vec()).unwrap_or_else(|_| vec![[0.0; 3]; self.model.n_actuated()]),
             _ => vec![[0.0; 3]; self.model.n_actuated()],
         };
         let c = &self.conditions;
-        let weakness: Vec<f64> = self.domain.muscles.iter().map(|&m| c.weakness[m]).collect();
-        let contracture: Vec<f64> = self.domain.muscles.iter().map(|&m| c.contracture[m]).collect();
+        let weakness: Vec<f64> = domain.muscles.iter().map(|&m| c.weakness[m]).collect();
+        let contracture: Vec<f64> = domain.muscles.iter().map(|&m| c.contracture[m]).collect();
         let foothold = self.next_foothold;
         let (phi, t_hat) = (self.clock.phi, self.clock.t_hat);
         match (&self.mirror, self.mirrored_view) {
@@ -450,21 +465,21 @@ impl Env {
                 forward_kinematics(&self.model, &mut self.mirror_data, &q, &v);
                 let w_all = m.units(&c.weakness);
                 let c_all = m.units(&c.contracture);
-                let weakness: Vec<f64> = self.domain.muscles.iter().map(|&u| w_all[u]).collect();
-                let contracture: Vec<f64> = self.domain.muscles.iter().map(|&u| c_all[u]).collect();
+                let weakness: Vec<f64> = domain.muscles.iter().map(|&u| w_all[u]).collect();
+                let contracture: Vec<f64> = domain.muscles.iter().map(|&u| c_all[u]).collect();
                 let f = glam::DVec3::new(-foothold.x, foothold.y, foothold.z);
                 let view = View { capacity: &m.capacity(&capacity), phi: phi - 0.5, t_hat: (t_hat + 0.5).rem_euclid(1.0), foothold: f, weakness: &weakness, contracture: &contracture };
-                self.state_vector(&self.mirror_data, &view)
+                self.state_vector(&self.mirror_data, &view, layout)
             }
             _ => {
                 let view = View { capacity: &capacity, phi, t_hat, foothold, weakness: &weakness, contracture: &contracture };
-                self.state_vector(&self.data, &view)
+                self.state_vector(&self.data, &view, layout)
             }
         }
     }
 
     /// Assembles the state from kinematics in `data` and the non-kinematic parts in `view`.
-    fn state_vector(&self, data: &Data, view: &View) -> Vec<f64> {
+    fn state_vector(&self, data: &Data, view: &View, layout: &StateLayout) -> Vec<f64> {
         let model = &self.model;
         let com = center_of_mass(model, data);
         let com_vel = center_of_mass_velocity(model, data);
@@ -472,7 +487,7 @@ impl Env {
             let (x, vel, c) = (&data.pose[b], &data.vel[b], model.bodies[b].inertia.com);
             x.rot * (vel.v + vel.w.cross(c))
         };
-        let mut w = StateWriter::new(&self.layout);
+        let mut w = StateWriter::new(layout);
         w.block("com_velocity", com_vel.to_array());
         w.block("com_height", [com.y]);
         let coms: Vec<DVec3> = (0..model.nbodies()).map(|b| data.pose[b].point_to_parent(model.bodies[b].inertia.com)).collect();
@@ -503,6 +518,62 @@ impl Env {
         forward_kinematics(&self.model, &mut self.data, &self.q, &self.v);
         self.refresh_muscles()?;
         Ok(self.observe())
+    }
+
+    /// Algorithm 1's distance of a network with domain `parent` to its child
+    /// with domain `child`: `Δs_jointᵀ Δs_joint` (uniform DoF weights) between the
+    /// joint capacity at the current state and the capacity with the parent's
+    /// extra muscles (`parent \ child`) reset to healthy. Zero without muscles.
+    pub fn capacity_distance(&mut self, parent: &Domain, child: &Domain) -> Result<f64, EnvError> {
+        let (Some(m), Some(md)) = (&mut self.muscles, &mut self.muscle_data) else { return Ok(0.0) };
+        let err = |e: muscle_sim::MuscleError| EnvError::Input(e.to_string());
+        let extra: Vec<usize> = parent.muscles.iter().copied().filter(|u| !child.muscles.contains(u)).collect();
+        if extra.is_empty() {
+            return Ok(0.0);
+        }
+        let zero = vec![0.0; m.len()];
+        muscle_sim::update_from_kinematics(m, md, &self.data, &zero).map_err(err)?;
+        let full = muscle_sim::coordination_data(m, md).map_err(err)?.s_joint().to_vec();
+        let saved: Vec<muscle_sim::Condition> = extra.iter().map(|&u| m.units()[u].condition()).collect();
+        for &u in &extra {
+            m.set_condition(u, muscle_sim::Condition { weakness: 1.0, contracture: 1.0 }).map_err(err)?;
+        }
+        muscle_sim::update_from_kinematics(m, md, &self.data, &zero).map_err(err)?;
+        let without = muscle_sim::coordination_data(m, md).map_err(err)?.s_joint().to_vec();
+        for (&u, c) in extra.iter().zip(saved) {
+            m.set_condition(u, c).map_err(err)?;
+        }
+        // Leave the muscle state as the simulation expects it.
+        muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(err)?;
+        muscle_sim::coordination_data(m, md).map_err(err)?;
+        Ok(crate::csn::capacity_distance(&full, &without, &vec![1.0; full.len()]))
+    }
+
+    /// One control step driven by the cascade `csn`, whose node `i` has domain `domains[i]`:
+    /// every node sees its own state, confidences by Algorithm 1, actions composed by Eq. 13.
+    pub fn step_csn(&mut self, csn: &mut crate::Csn, domains: &[Domain]) -> Result<(StepOutcome, crate::Decision), EnvError> {
+        if domains.len() != csn.len() {
+            return Err(EnvError::Input(format!("{} domains for {} networks", domains.len(), csn.len())));
+        }
+        let states: Vec<Vec<f64>> = domains.iter().map(|d| self.state_for(d)).collect();
+        let mut failure = None;
+        let decision = {
+            let env = &mut *self;
+            csn.decide(&states, |i, c| match env.capacity_distance(&domains[i], &domains[c]) {
+                Ok(d) => d,
+                Err(e) => {
+                    failure = Some(e);
+                    0.0
+                }
+            })
+            .map_err(|e| EnvError::Input(e.to_string()))?
+        };
+        if let Some(e) = failure {
+            return Err(e);
+        }
+        let mut action = decision.joint.clone();
+        action.push(decision.phase);
+        Ok((self.step(&action)?, decision))
     }
 
     /// The desired foothold of the next step (world), m.

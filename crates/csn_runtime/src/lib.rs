@@ -25,6 +25,7 @@
 //!   lowered onto the ground.
 
 pub mod conditions;
+pub mod csn;
 pub mod config;
 pub mod env;
 pub mod initial_pose;
@@ -35,6 +36,7 @@ pub mod state;
 pub mod target;
 
 pub use conditions::{Conditions, Domain, Range, Sampling};
+pub use csn::{Csn, Decision, Network, Node};
 pub use config::{Actuation, EnvConfig};
 pub use env::{Env, EnvError, StepOutcome, Termination};
 pub use phase::PhaseClock;

@@ -170,3 +170,51 @@ fn pose_optimisation_lowers_the_objective_within_the_rom() {
         model.check_configuration(&q).unwrap();
     }
 }
+
+/// A linear policy `out = W s` with a fixed pseudo-random W.
+struct Linear {
+    input: usize,
+    output: usize,
+    w: Vec<f64>,
+}
+
+impl Network for Linear {
+    fn input_dim(&self) -> usize {
+        self.input
+    }
+    fn output_dim(&self) -> usize {
+        self.output
+    }
+    fn forward(&mut self, s: &[f64]) -> Result<Vec<f64>, String> {
+        Ok((0..self.output).map(|o| (0..self.input).map(|i| self.w[o * self.input + i] * s[i]).sum()).collect())
+    }
+}
+
+fn linear(input: usize, output: usize, seed: u64) -> Linear {
+    let mut rng = skeleton::SplitMix64::new(seed);
+    Linear { input, output, w: (0..input * output).map(|_| rng.uniform(-0.01, 0.01)).collect() }
+}
+
+/// A one-network cascade is exactly its base network driving the environment.
+#[test]
+fn one_network_cascade_equals_its_base_policy() {
+    let mut a = torque_env(10.0);
+    let mut b = torque_env(10.0);
+    let dim = a.layout().dim();
+    let n_act = a.model().n_actuated();
+    let mut policy = linear(dim, n_act + 1, 9);
+    let mut csn = Csn::new(vec![Node { name: "base".into(), children: vec![], policy: Box::new(linear(dim, n_act + 1, 9)) }], n_act, Default::default()).unwrap();
+    let mut sa = a.reset(Conditions::healthy(0), 0.1).unwrap();
+    b.reset(Conditions::healthy(0), 0.1).unwrap();
+    for _ in 0..8 {
+        let act = policy.forward(&sa).unwrap();
+        let oa = a.step(&act).unwrap();
+        let (ob, decision) = b.step_csn(&mut csn, &[Domain::gait_only()]).unwrap();
+        assert_eq!(decision.alpha, vec![1.0]);
+        assert!(oa.state.iter().zip(&ob.state).all(|(x, y)| x.to_bits() == y.to_bits()));
+        sa = oa.state;
+        if oa.terminated.is_some() {
+            break;
+        }
+    }
+}

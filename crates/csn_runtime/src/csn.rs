@@ -1,0 +1,278 @@
+//! The cascaded subsumption network (paper §5): a DAG of policies, each with
+//! its parameter domain, composed into one action.
+//!
+//! - **Confidence** (Algorithm 1): for a network with children, `Δc_i` are the
+//!   muscle conditions it covers beyond child `i`; `d_i = Δs_jointᵀ W Δs_joint`
+//!   is the change in joint force capacity those conditions cause (capacity
+//!   with the network's conditions minus capacity with `Δc_i` reset to
+//!   healthy). The network's confidence is `α = sigmoid(k (d − β))` with `d`
+//!   the smallest `d_i` — the distance to the *nearest* child, as the
+//!   original computes it (the pseudo-code's comparison reads as a maximum,
+//!   which contradicts its variable name `d_min`) — and `β` the threshold
+//!   the network outputs, mapped as the original: `β = clip(0.25 + 0.05 u, 0.05, 1)`,
+//!   `k = 200`. The base network (no children) always has `α = 1`.
+//! - **Actions** (Eq. 13, any number of levels): phase increments add,
+//!   `Δφ = Σ α_n Δφ_n`; joint displacements are summed in the tangent space,
+//!   `ΔM = Σ α_n ΔM_n`, and applied once to the reference pose, so siblings
+//!   commute (Eq. 13 chains `⊕`, which differs only at second order).
+//! - **Muscle networks**: pre-sigmoid outputs weighted by the same `α` and
+//!   summed, then one sigmoid (§5).
+
+use thiserror::Error;
+
+/// A network evaluated on a state vector (ONNX, or anything else).
+pub trait Network {
+    /// Input dimension.
+    fn input_dim(&self) -> usize;
+    /// Output dimension.
+    fn output_dim(&self) -> usize;
+    /// Evaluates the network on one input.
+    fn forward(&mut self, input: &[f64]) -> Result<Vec<f64>, String>;
+}
+
+/// Errors of the cascade.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum CsnError {
+    /// The DAG or a network's shape is inconsistent.
+    #[error("CSN node '{node}': {message}")]
+    Structure {
+        /// Node name.
+        node: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A network failed to evaluate.
+    #[error("CSN node '{node}': evaluation failed: {message}")]
+    Evaluation {
+        /// Node name.
+        node: String,
+        /// The network's message.
+        message: String,
+    },
+}
+
+/// One policy of the cascade.
+pub struct Node {
+    /// Name (unique).
+    pub name: String,
+    /// Indices of its child nodes (the networks it subsumes); empty for the base.
+    pub children: Vec<usize>,
+    /// The policy: outputs ΔM (actuated DoFs), Δφ and, for nodes with children, β.
+    pub policy: Box<dyn Network>,
+}
+
+/// Confidence parameters.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Confidence {
+    /// Sigmoid slope k.
+    pub slope: f64,
+    /// β = clip(offset + scale · u, lo, hi) for the network's raw output u.
+    pub beta_offset: f64,
+    /// See `beta_offset`.
+    pub beta_scale: f64,
+    /// Lower clip of β.
+    pub beta_min: f64,
+    /// Upper clip of β.
+    pub beta_max: f64,
+}
+
+impl Default for Confidence {
+    fn default() -> Self {
+        Confidence { slope: 200.0, beta_offset: 0.25, beta_scale: 0.05, beta_min: 0.05, beta_max: 1.0 }
+    }
+}
+
+/// The composed decision of a cascade.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Decision {
+    /// Summed joint displacement (actuated DoFs, action units), weighted by confidence.
+    pub joint: Vec<f64>,
+    /// Summed phase increment (action units).
+    pub phase: f64,
+    /// Confidence of every node (1 for the base).
+    pub alpha: Vec<f64>,
+}
+
+/// A cascade of networks in topological order (children before parents; node 0 the base).
+pub struct Csn {
+    nodes: Vec<Node>,
+    n_joint: usize,
+    confidence: Confidence,
+}
+
+fn sigmoid(x: f64) -> f64 {
+    1.0 / (1.0 + (-x).exp())
+}
+
+impl Csn {
+    /// Builds the cascade; `n_joint` is the number of actuated DoFs.
+    pub fn new(nodes: Vec<Node>, n_joint: usize, confidence: Confidence) -> Result<Csn, CsnError> {
+        if nodes.is_empty() {
+            return Err(CsnError::Structure { node: "(none)".into(), message: "a cascade needs at least a base network".into() });
+        }
+        for (i, n) in nodes.iter().enumerate() {
+            let err = |m: String| CsnError::Structure { node: n.name.clone(), message: m };
+            if (i == 0) != n.children.is_empty() {
+                return Err(err("the first node must be the base (no children) and the only one without children".into()));
+            }
+            if let Some(c) = n.children.iter().find(|&&c| c >= i) {
+                return Err(err(format!("child index {c} does not come before the node (nodes must be in topological order)")));
+            }
+            let expected = n_joint + 1 + usize::from(i > 0);
+            if n.policy.output_dim() != expected {
+                return Err(err(format!("policy outputs {} values, expected {expected} (ΔM {n_joint}, Δφ 1{})", n.policy.output_dim(), if i > 0 { ", β 1" } else { "" })));
+            }
+            if nodes[..i].iter().any(|m| m.name == n.name) {
+                return Err(err("duplicate node name".into()));
+            }
+        }
+        Ok(Csn { nodes, n_joint, confidence })
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// True when there are no nodes (never, after construction).
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// The nodes.
+    pub fn nodes(&self) -> &[Node] {
+        &self.nodes
+    }
+
+    /// Evaluates every node on its own state (`states[i]` for node `i`) and
+    /// composes the action. `distance(i, child)` returns `d` of Algorithm 1
+    /// for node `i` against its child `child`.
+    pub fn decide(&mut self, states: &[Vec<f64>], mut distance: impl FnMut(usize, usize) -> f64) -> Result<Decision, CsnError> {
+        if states.len() != self.nodes.len() {
+            return Err(CsnError::Structure { node: "(cascade)".into(), message: format!("{} states for {} nodes", states.len(), self.nodes.len()) });
+        }
+        let mut joint = vec![0.0; self.n_joint];
+        let mut phase = 0.0;
+        let mut alpha = vec![1.0; self.nodes.len()];
+        let c = self.confidence;
+        for (i, node) in self.nodes.iter_mut().enumerate() {
+            if node.policy.input_dim() != states[i].len() {
+                return Err(CsnError::Structure { node: node.name.clone(), message: format!("state has {} entries, the policy takes {}", states[i].len(), node.policy.input_dim()) });
+            }
+            let out = node.policy.forward(&states[i]).map_err(|m| CsnError::Evaluation { node: node.name.clone(), message: m })?;
+            if out.len() != node.policy.output_dim() || out.iter().any(|x| !x.is_finite()) {
+                return Err(CsnError::Evaluation { node: node.name.clone(), message: format!("returned {} values (non-finite or wrong count)", out.len()) });
+            }
+            if i > 0 {
+                let beta = (c.beta_offset + c.beta_scale * out[self.n_joint + 1]).clamp(c.beta_min, c.beta_max);
+                let d = node.children.iter().map(|&ch| distance(i, ch)).fold(f64::INFINITY, f64::min);
+                alpha[i] = sigmoid(c.slope * (d - beta));
+            }
+            for (j, o) in joint.iter_mut().zip(&out[..self.n_joint]) {
+                *j += alpha[i] * o;
+            }
+            phase += alpha[i] * out[self.n_joint];
+        }
+        Ok(Decision { joint, phase, alpha })
+    }
+}
+
+/// Composes muscle-network outputs: `sigmoid(Σ α_n z_n)` of the pre-sigmoid outputs `z_n`.
+pub fn compose_activations(pre_sigmoid: &[Vec<f64>], alpha: &[f64]) -> Vec<f64> {
+    let m = pre_sigmoid.first().map_or(0, Vec::len);
+    (0..m).map(|k| sigmoid(pre_sigmoid.iter().zip(alpha).map(|(z, a)| a * z[k]).sum())).collect()
+}
+
+/// `Δs_jointᵀ W Δs_joint` for capacities `a` and `b` (per actuated DoF) and DoF weights `w`.
+pub fn capacity_distance(a: &[[f64; 3]], b: &[[f64; 3]], w: &[f64]) -> f64 {
+    a.iter().zip(b).zip(w).map(|((x, y), w)| w * (0..3).map(|k| (x[k] - y[k]).powi(2)).sum::<f64>()).sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A network with fixed outputs that checks its input length.
+    struct Constant {
+        input: usize,
+        out: Vec<f64>,
+    }
+
+    impl Network for Constant {
+        fn input_dim(&self) -> usize {
+            self.input
+        }
+        fn output_dim(&self) -> usize {
+            self.out.len()
+        }
+        fn forward(&mut self, input: &[f64]) -> Result<Vec<f64>, String> {
+            assert_eq!(input.len(), self.input);
+            Ok(self.out.clone())
+        }
+    }
+
+    fn node(name: &str, children: Vec<usize>, out: Vec<f64>) -> Node {
+        Node { name: name.into(), children, policy: Box::new(Constant { input: 4, out }) }
+    }
+
+    fn states(n: usize) -> Vec<Vec<f64>> {
+        vec![vec![0.0; 4]; n]
+    }
+
+    #[test]
+    fn base_alone_is_its_own_action() {
+        let mut csn = Csn::new(vec![node("base", vec![], vec![0.1, -0.2, 0.3])], 2, Confidence::default()).unwrap();
+        let d = csn.decide(&states(1), |_, _| unreachable!()).unwrap();
+        assert_eq!((d.joint, d.phase, d.alpha), (vec![0.1, -0.2], 0.3, vec![1.0]));
+    }
+
+    #[test]
+    fn children_with_zero_confidence_leave_the_base_action() {
+        let nodes = vec![node("base", vec![], vec![0.1, -0.2, 0.3]), node("hip", vec![0], vec![5.0, 5.0, 5.0, 0.0])];
+        let mut csn = Csn::new(nodes, 2, Confidence::default()).unwrap();
+        // d = 0 below β = 0.25: α = sigmoid(−50) ≈ 2e-22.
+        let d = csn.decide(&states(2), |_, _| 0.0).unwrap();
+        assert!(d.alpha[1] < 1e-20);
+        assert!((d.joint[0] - 0.1).abs() < 1e-19 && (d.phase - 0.3).abs() < 1e-19);
+        // Far from its child the network is fully confident.
+        let d = csn.decide(&states(2), |_, _| 1.0).unwrap();
+        assert!((d.alpha[1] - 1.0).abs() < 1e-12);
+        assert!((d.joint[0] - 5.1).abs() < 1e-9);
+    }
+
+    #[test]
+    fn sibling_order_does_not_matter() {
+        let mk = |a: Vec<f64>, b: Vec<f64>| vec![node("base", vec![], vec![0.1, 0.2, 0.0]), node("s1", vec![0], a), node("s2", vec![0], b)];
+        let dist = |i: usize, _| if i == 1 { 0.3 } else { 0.27 };
+        let mut x = Csn::new(mk(vec![1.0, 0.0, 0.5, 0.0], vec![0.0, 2.0, -0.5, 1.0]), 2, Confidence::default()).unwrap();
+        let mut y = Csn::new(mk(vec![0.0, 2.0, -0.5, 1.0], vec![1.0, 0.0, 0.5, 0.0]), 2, Confidence::default()).unwrap();
+        let dx = x.decide(&states(3), dist).unwrap();
+        let dy = y.decide(&states(3), |i, c| dist(3 - i, c)).unwrap();
+        assert!((dx.joint[0] - dy.joint[0]).abs() < 1e-15 && (dx.joint[1] - dy.joint[1]).abs() < 1e-15 && (dx.phase - dy.phase).abs() < 1e-15);
+    }
+
+    #[test]
+    fn confidence_uses_the_nearest_child() {
+        let nodes = vec![node("base", vec![], vec![0.0; 3]), node("a", vec![0], vec![0.0; 4]), node("b", vec![0], vec![0.0; 4]), node("top", vec![1, 2], vec![0.0; 4])];
+        let mut csn = Csn::new(nodes, 2, Confidence::default()).unwrap();
+        let d = csn.decide(&states(4), |i, c| if i == 3 { if c == 1 { 0.25 } else { 2.0 } } else { 1.0 }).unwrap();
+        assert!((d.alpha[3] - 0.5).abs() < 1e-12, "α = sigmoid(k (min d − β)) = sigmoid(0)");
+    }
+
+    #[test]
+    fn structure_errors_are_named() {
+        let e = Csn::new(vec![node("base", vec![], vec![0.0; 2])], 2, Confidence::default()).err().unwrap().to_string();
+        assert!(e.contains("'base'") && e.contains("outputs 2") && e.contains("expected 3"), "{e}");
+        let e = Csn::new(vec![node("base", vec![], vec![0.0; 3]), node("x", vec![1], vec![0.0; 4])], 2, Confidence::default()).err().unwrap().to_string();
+        assert!(e.contains("'x'") && e.contains("topological"), "{e}");
+        let mut csn = Csn::new(vec![node("base", vec![], vec![0.0; 3])], 2, Confidence::default()).unwrap();
+        let e = csn.decide(&[vec![0.0; 3]], |_, _| 0.0).unwrap_err().to_string();
+        assert!(e.contains("3 entries") && e.contains("takes 4"), "{e}");
+    }
+
+    #[test]
+    fn muscle_outputs_compose_before_the_sigmoid() {
+        let a = compose_activations(&[vec![0.0, 2.0], vec![1.0, -2.0]], &[1.0, 0.5]);
+        assert!((a[0] - sigmoid(0.5)).abs() < 1e-15 && (a[1] - sigmoid(1.0)).abs() < 1e-15);
+    }
+}
