@@ -62,6 +62,9 @@ pub struct GaitParams {
     /// Steps per minute (two steps per cycle). Perry & Burnfield (2010): ≈ 113 in healthy adults.
     pub cadence: f64,
     /// Forward root displacement per cycle (two steps), m. Perry & Burnfield (2010): ≈ 1.41 m.
+    /// With the default curves the built-in humanoid's feet stay planted
+    /// (slide < 1 cm) for strides of about 1.15 to 1.7 m; shorter strides
+    /// shrink the hip excursion so much that the trailing toe slides in double support.
     pub stride_length: f64,
     /// Nominal frame rate, Hz; the frame time is adjusted so that an even
     /// number of frames spans the cycle exactly.
@@ -164,11 +167,11 @@ impl PeriodicSpline {
             row[n] = 6.0 * (slope(i) - slope(prev));
         }
         for c in 0..n {
-            for r in c + 1..n {
-                let f = a[r][c] / a[c][c];
-                for k in c..=n {
-                    a[r][k] -= f * a[c][k];
-                }
+            let (done, rest) = a.split_at_mut(c + 1);
+            let pivot = &done[c];
+            for row in rest {
+                let f = row[c] / pivot[c];
+                row[c..].iter_mut().zip(&pivot[c..]).for_each(|(x, p)| *x -= f * p);
             }
         }
         let mut m = vec![0.0; n];
@@ -248,14 +251,14 @@ impl Default for GaitCurves {
     /// foot clears the ground by more than 1 cm.
     fn default() -> Self {
         GaitCurves {
-            hip_flexion: vec![(0.0, 28.0), (10.0, 24.5), (20.0, 18.0), (30.0, 8.0), (40.0, 0.0), (52.0, -6.0), (62.0, -0.5), (75.0, 24.5), (88.0, 35.5)],
+            hip_flexion: vec![(0.0, 27.5), (10.0, 24.0), (20.0, 18.0), (30.0, 8.0), (40.0, 0.0), (52.0, -7.5), (62.0, -2.5), (75.0, 24.5), (88.0, 36.0)],
             hip_adduction: vec![(0.0, 1.5), (18.0, 8.0), (30.0, 7.5), (40.0, 4.0), (50.0, 1.5), (58.0, -2.5), (68.0, -6.0), (88.0, 0.0)],
-            knee_flexion: vec![(0.0, 3.5), (14.0, 18.5), (40.0, 7.5), (50.0, 19.0), (60.0, 40.5), (72.0, 62.0), (80.0, 53.0), (88.0, 29.5), (96.0, 2.5)],
-            ankle_dorsiflexion: vec![(0.0, -0.5), (6.0, -5.0), (20.0, 3.0), (30.0, 9.0), (42.0, 6.5), (52.0, 2.5), (57.0, -5.5), (62.0, -18.0), (72.0, -5.0), (80.0, 5.0), (90.0, 2.5)],
-            toe_extension: vec![(0.0, 0.0), (30.0, 2.0), (45.0, 13.5), (57.0, 29.0), (65.0, 20.0), (80.0, 5.0), (92.0, 0.0)],
+            knee_flexion: vec![(0.0, 4.0), (14.0, 20.0), (40.0, 9.5), (50.0, 19.5), (60.0, 41.0), (72.0, 62.0), (80.0, 53.0), (88.0, 29.0), (96.0, 2.5)],
+            ankle_dorsiflexion: vec![(0.0, -1.5), (6.0, -4.5), (20.0, 2.5), (30.0, 7.5), (42.0, 4.5), (52.0, 4.5), (57.0, -4.0), (62.0, -17.5), (72.0, -5.0), (80.0, 5.5), (90.0, 2.5)],
+            toe_extension: vec![(0.0, 0.0), (30.0, 1.0), (45.0, 13.0), (57.0, 29.5), (65.0, 20.0), (80.0, 5.0), (92.0, 0.5)],
             pelvic_obliquity: vec![(0.0, 0.0), (17.0, 4.5), (35.0, 1.5)],
             pelvis_rotation: vec![(0.0, 4.5), (25.0, 0.0)],
-            pelvic_tilt: vec![(0.0, 8.5), (20.0, 7.5), (35.0, 11.0), (45.0, 10.5)],
+            pelvic_tilt: vec![(0.0, 8.0), (20.0, 7.0), (35.0, 11.0), (45.0, 10.0)],
             shoulder_flexion: vec![(0.0, -18.0), (25.0, -6.0), (50.0, 6.0), (75.0, -6.0)],
             elbow_flexion: vec![(0.0, 12.0), (25.0, 20.0), (50.0, 28.0), (75.0, 20.0)],
         }
@@ -364,10 +367,10 @@ impl Rig {
             if b.joint.name() != kind {
                 return Err(fail(format!("body '{name}' has a {} joint, the reference gait needs {kind}", b.joint.name())));
             }
-            if let JointKind::Revolute { axis } = b.joint {
-                if (axis.x.abs() - 1.0).abs() > 1e-9 {
-                    return Err(fail(format!("body '{name}': revolute axis {axis} is not along ±x")));
-                }
+            if let JointKind::Revolute { axis } = b.joint
+                && (axis.x.abs() - 1.0).abs() > 1e-9
+            {
+                return Err(fail(format!("body '{name}': revolute axis {axis} is not along ±x")));
             }
             Ok(i)
         };

@@ -169,7 +169,7 @@ fn model_round_trip_and_forward_kinematics() {
         difference(&model, q, qb, &mut d);
         worst_q = d.iter().fold(worst_q, |m, x| m.max(x.abs()));
         forward_kinematics_positions(&model, &mut data, q);
-        for (t, b) in clip.world_transforms(f, CENTIMETRE).iter().zip(&clip.joints()[..]) {
+        for (t, b) in clip.world_transforms(f, CENTIMETRE).iter().zip(clip.joints()) {
             let i = model.body_index(&b.name).unwrap();
             worst_x = worst_x.max((t.pos - data.pose[i].pos).length());
             worst_x = worst_x.max((t.rot - data.pose[i].rot).to_cols_array().iter().fold(0.0f64, |m, v| m.max(v.abs())));

@@ -29,15 +29,24 @@ fn corners(model: &Model, data: &mut Data, cycle: &ReferenceCycle, k: i64) -> Ve
     data.contact.points.iter().map(|p| data.pose[p.body].point_to_parent(p.local)).collect()
 }
 
-/// Over two unrolled cycles, every stance is seen whole: for each contact corner and
-/// each run of frames in which it touches the ground, the largest horizontal
-/// distance from where the run began (slide), and the deepest penetration.
-#[test]
-fn stance_feet_stay_planted() {
-    let (model, cycle) = default_cycle();
-    let mut data = Data::new(&model);
+/// Three walking speeds used across the tests: default, slow and fast.
+fn speeds() -> [GaitParams; 3] {
+    [
+        GaitParams::default(),
+        GaitParams { cadence: 100.0, stride_length: 1.2, frame_rate: 100.0, ..Default::default() },
+        GaitParams { cadence: 118.0, stride_length: 1.45, frame_rate: 240.0, ..Default::default() },
+    ]
+}
+
+/// Over two unrolled cycles, so that every stance is seen whole: for each
+/// contact corner and each run of frames in which it touches the ground, the
+/// largest horizontal distance from where the run began (slide, m); the
+/// number of runs; the deepest penetration (m); the largest height of the
+/// lowest corner (m).
+fn contact_kinematics(model: &Model, cycle: &ReferenceCycle) -> (f64, usize, f64, f64) {
+    let mut data = Data::new(model);
     let n = cycle.frames.len() as i64;
-    let track: Vec<Vec<DVec3>> = (0..2 * n).map(|k| corners(&model, &mut data, &cycle, k)).collect();
+    let track: Vec<Vec<DVec3>> = (0..2 * n).map(|k| corners(model, &mut data, cycle, k)).collect();
     let (mut slide, mut penetration, mut runs) = (0.0f64, 0.0f64, 0);
     for c in 0..track[0].len() {
         let mut start: Option<DVec3> = None;
@@ -55,13 +64,29 @@ fn stance_feet_stay_planted() {
             }
         }
     }
-    // Every frame has a corner on the ground.
     let ground_gap = track.iter().map(|f| f.iter().map(|p| p.y).fold(f64::INFINITY, f64::min)).fold(0.0f64, |m, y| m.max(y.abs()));
-    eprintln!("reference gait: max stance slide {:.2} mm over {runs} touching runs, max penetration {:.2e} m, max |lowest corner height| {ground_gap:.1e} m", slide * 1e3, penetration);
-    assert!(runs >= 8, "{runs}");
-    assert!(slide <= 0.02, "stance slide {slide} m");
-    assert!(penetration <= 0.01, "penetration {penetration} m");
-    assert!(ground_gap < 1e-9, "{ground_gap}");
+    (slide, runs, penetration, ground_gap)
+}
+
+/// Touching corners slide at most 2 cm per stance, nothing sinks more than
+/// 1 cm into the ground, and some corner is on the ground in every frame.
+#[test]
+fn stance_feet_stay_planted() {
+    let model = builtin::humanoid();
+    for params in speeds() {
+        let cycle = reference_cycle(&model, &params).unwrap();
+        let (slide, runs, penetration, ground_gap) = contact_kinematics(&model, &cycle);
+        eprintln!(
+            "reference gait at {} steps/min, {} m: max stance slide {:.2} mm over {runs} touching runs, max penetration {penetration:.1e} m, max |lowest corner height| {ground_gap:.1e} m",
+            params.cadence,
+            params.stride_length,
+            slide * 1e3
+        );
+        assert!(runs >= 8, "{runs}");
+        assert!(slide <= 0.02, "stance slide {slide} m");
+        assert!(penetration <= 0.01, "penetration {penetration} m");
+        assert!(ground_gap < 1e-9, "{ground_gap}");
+    }
 }
 
 /// The swing foot clears the ground in mid-swing.
@@ -86,7 +111,7 @@ fn swing_foot_clears_the_ground() {
 #[test]
 fn speed_matches_stride_and_cadence() {
     let model = builtin::humanoid();
-    for params in [GaitParams::default(), GaitParams { cadence: 100.0, stride_length: 1.2, frame_rate: 100.0, ..Default::default() }, GaitParams { cadence: 118.0, stride_length: 1.45, frame_rate: 240.0, ..Default::default() }] {
+    for params in speeds() {
         let cycle = reference_cycle(&model, &params).unwrap();
         let expected = params.stride_length * params.cadence / 120.0;
         // Measured from the configurations: the root one cycle later, over the period.
