@@ -8,6 +8,10 @@
 //! mode (stable PD every step). Conventions are the skeleton crate's (SI, y
 //! up, walking along +z, x to the subject's left).
 //!
+//! The cascade ([`csn`]) composes any number of networks (Algorithm 1,
+//! Eq. 13); [`onnx`] runs policies exported to ONNX through ONNX Runtime,
+//! checking the input/output contract on load.
+//!
 //! ## Decisions on the original's quirks
 //! - Phase: the paper's clipping rule, the phase never runs backwards
 //!   (original: time step floored), no hard clamp of local time.
@@ -30,6 +34,7 @@ pub mod config;
 pub mod env;
 pub mod initial_pose;
 pub mod mirroring;
+pub mod onnx;
 pub mod phase;
 pub mod reward;
 pub mod state;

@@ -1,0 +1,175 @@
+//! Policies in ONNX, run by ONNX Runtime through `ort` (library loaded at run time).
+//!
+//! **Contract, version 1**: one `float32` input named `obs` of shape
+//! `[batch, n_in]` (batch dynamic or 1), one `float32` output named `action`
+//! of shape `[batch, n_out]`; any observation normalisation is inside the
+//! graph. [`OnnxNetwork::load`] checks names, element types and dims and
+//! names the file and the expected and actual values on a mismatch.
+//!
+//! The runtime library is the one of the PyPI wheel `onnxruntime`
+//! (`onnxruntime/capi/libonnxruntime.so.<version>`, there is no unversioned
+//! name): taken from `ORT_DYLIB_PATH`, else searched in the project's `.venv`.
+
+use crate::csn::Network;
+use ort::session::Session;
+use ort::value::{TensorRef, ValueType};
+use std::path::{Path, PathBuf};
+use std::sync::{Mutex, OnceLock};
+use thiserror::Error;
+
+/// Version of the input/output contract this runtime checks.
+pub const CONTRACT_VERSION: u32 = 1;
+/// Name of the input tensor.
+pub const INPUT_NAME: &str = "obs";
+/// Name of the output tensor.
+pub const OUTPUT_NAME: &str = "action";
+
+/// Errors loading or running an ONNX network.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum OnnxError {
+    /// The ONNX Runtime library is missing or failed to load.
+    #[error("ONNX Runtime: {0}")]
+    Runtime(String),
+    /// The file is unreadable or not a valid model.
+    #[error("{file}: {message}")]
+    File {
+        /// Model file.
+        file: String,
+        /// What went wrong.
+        message: String,
+    },
+    /// The model does not follow the contract.
+    #[error("{file}: {what}: expected {expected}, got {actual}")]
+    Contract {
+        /// Model file.
+        file: String,
+        /// Which part of the contract.
+        what: String,
+        /// What the contract requires.
+        expected: String,
+        /// What the file has.
+        actual: String,
+    },
+}
+
+fn find_library() -> Result<PathBuf, OnnxError> {
+    if let Ok(p) = std::env::var("ORT_DYLIB_PATH") {
+        let p = PathBuf::from(p);
+        return if p.exists() { Ok(p) } else { Err(OnnxError::Runtime(format!("ORT_DYLIB_PATH={} does not exist", p.display()))) };
+    }
+    let roots = [PathBuf::from("."), PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")];
+    for root in roots {
+        let lib = root.join(".venv/lib");
+        let Ok(pythons) = std::fs::read_dir(&lib) else { continue };
+        for py in pythons.flatten() {
+            let capi = py.path().join("site-packages/onnxruntime/capi");
+            let Ok(files) = std::fs::read_dir(&capi) else { continue };
+            let mut found: Vec<PathBuf> = files.flatten().map(|f| f.path()).filter(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("libonnxruntime.so."))).collect();
+            found.sort();
+            if let Some(p) = found.pop() {
+                return Ok(p);
+            }
+        }
+    }
+    Err(OnnxError::Runtime(
+        "libonnxruntime.so.* not found: install the onnxruntime wheel (scripts/setup.sh does, into .venv) or set ORT_DYLIB_PATH to site-packages/onnxruntime/capi/libonnxruntime.so.<version>".into(),
+    ))
+}
+
+fn environment() -> Result<&'static ort::environment::Environment, OnnxError> {
+    static ENV: OnceLock<Result<ort::environment::Environment, OnnxError>> = OnceLock::new();
+    ENV.get_or_init(|| {
+        let lib = find_library()?;
+        ort::init_from(&lib)
+            .map_err(|e| OnnxError::Runtime(format!("{}: {e}", lib.display())))?
+            .with_name("gaitnet")
+            .build()
+            .map_err(|e| OnnxError::Runtime(e.to_string()))
+    })
+    .as_ref()
+    .map_err(Clone::clone)
+}
+
+/// True when the ONNX Runtime library can be found and loaded.
+pub fn runtime_available() -> Result<(), OnnxError> {
+    environment().map(|_| ())
+}
+
+/// An ONNX policy following the contract, evaluated one state at a time (single intra-op thread).
+pub struct OnnxNetwork {
+    session: Mutex<Session>,
+    file: String,
+    n_in: usize,
+    n_out: usize,
+}
+
+fn tensor_dims(file: &str, what: &str, t: &ValueType) -> Result<Vec<i64>, OnnxError> {
+    match t {
+        ValueType::Tensor { ty, shape, .. } => {
+            if *ty != ort::value::TensorElementType::Float32 {
+                return Err(OnnxError::Contract { file: file.into(), what: format!("{what} element type"), expected: "float32".into(), actual: format!("{ty:?}") });
+            }
+            Ok(shape.to_vec())
+        }
+        other => Err(OnnxError::Contract { file: file.into(), what: what.into(), expected: "a tensor".into(), actual: format!("{other:?}") }),
+    }
+}
+
+impl OnnxNetwork {
+    /// Loads `path` and checks it against the contract with `n_in` inputs and `n_out` outputs.
+    pub fn load(path: &Path, n_in: usize, n_out: usize) -> Result<OnnxNetwork, OnnxError> {
+        let file = path.display().to_string();
+        let env = environment()?;
+        let ferr = |e: ort::Error| OnnxError::File { file: file.clone(), message: e.to_string() };
+        if !path.exists() {
+            return Err(OnnxError::File { file, message: "no such file".into() });
+        }
+        let session = Session::builder(env).map_err(ferr)?.with_intra_threads(1).map_err(|e| ferr(e.into()))?.commit_from_file(path).map_err(ferr)?;
+        let contract = |what: &str, expected: String, actual: String| OnnxError::Contract { file: file.clone(), what: what.into(), expected, actual };
+        let names = |outlets: &[ort::value::Outlet]| outlets.iter().map(|o| o.name().to_string()).collect::<Vec<_>>().join(", ");
+        if session.inputs().len() != 1 || session.inputs()[0].name() != INPUT_NAME {
+            return Err(contract("inputs", format!("one input named `{INPUT_NAME}`"), names(session.inputs())));
+        }
+        if session.outputs().len() != 1 || session.outputs()[0].name() != OUTPUT_NAME {
+            return Err(contract("outputs", format!("one output named `{OUTPUT_NAME}`"), names(session.outputs())));
+        }
+        for (what, outlet, n) in [("input `obs` dims", &session.inputs()[0], n_in), ("output `action` dims", &session.outputs()[0], n_out)] {
+            let dims = tensor_dims(&file, what, outlet.dtype())?;
+            let ok = dims.len() == 2 && (dims[0] == -1 || dims[0] == 1) && dims[1] == n as i64;
+            if !ok {
+                return Err(contract(what, format!("[batch, {n}]"), format!("{dims:?}")));
+            }
+        }
+        Ok(OnnxNetwork { session: Mutex::new(session), file, n_in, n_out })
+    }
+
+    /// The model file.
+    pub fn file(&self) -> &str {
+        &self.file
+    }
+}
+
+impl Network for OnnxNetwork {
+    fn input_dim(&self) -> usize {
+        self.n_in
+    }
+
+    fn output_dim(&self) -> usize {
+        self.n_out
+    }
+
+    fn forward(&mut self, input: &[f64]) -> Result<Vec<f64>, String> {
+        if input.len() != self.n_in {
+            return Err(format!("{}: input has {} entries, expected {}", self.file, input.len(), self.n_in));
+        }
+        let x: Vec<f32> = input.iter().map(|v| *v as f32).collect();
+        let session = self.session.get_mut().map_err(|_| "session lock poisoned".to_string())?;
+        let tensor = TensorRef::from_array_view(([1usize, self.n_in], x.as_slice())).map_err(|e| e.to_string())?;
+        let outputs = session.run(ort::inputs![INPUT_NAME => tensor]).map_err(|e| format!("{}: {e}", self.file))?;
+        let (_, y) = outputs[OUTPUT_NAME].try_extract_tensor::<f32>().map_err(|e| e.to_string())?;
+        if y.len() != self.n_out {
+            return Err(format!("{}: output has {} entries, expected {}", self.file, y.len(), self.n_out));
+        }
+        Ok(y.iter().map(|v| *v as f64).collect())
+    }
+}

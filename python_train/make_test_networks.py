@@ -1,0 +1,59 @@
+"""Writes small ONNX networks for the runtime's contract tests.
+
+Usage: python make_test_networks.py OUT_DIR
+
+Files written (seeded, deterministic):
+- mlp.onnx: obs [batch, 7] -> Gemm -> tanh -> Gemm -> action [batch, 4], and
+  mlp.expected.json with inputs and the outputs numpy computes for them;
+- wrong_input_name.onnx (input named `x`), wrong_input_dim.onnx (obs [batch, 6]),
+  wrong_output_dim.onnx (action [batch, 5]).
+"""
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import onnx
+from onnx import TensorProto, helper, numpy_helper
+
+
+def mlp(n_in, n_hidden, n_out, rng, input_name="obs", output_name="action"):
+    w1 = rng.normal(0, 0.5, (n_in, n_hidden)).astype(np.float32)
+    b1 = rng.normal(0, 0.1, n_hidden).astype(np.float32)
+    w2 = rng.normal(0, 0.5, (n_hidden, n_out)).astype(np.float32)
+    b2 = rng.normal(0, 0.1, n_out).astype(np.float32)
+    inits = [numpy_helper.from_array(a, name) for a, name in [(w1, "w1"), (b1, "b1"), (w2, "w2"), (b2, "b2")]]
+    nodes = [
+        helper.make_node("Gemm", [input_name, "w1", "b1"], ["h"]),
+        helper.make_node("Tanh", ["h"], ["t"]),
+        helper.make_node("Gemm", ["t", "w2", "b2"], [output_name]),
+    ]
+    graph = helper.make_graph(
+        nodes,
+        "policy",
+        [helper.make_tensor_value_info(input_name, TensorProto.FLOAT, ["batch", n_in])],
+        [helper.make_tensor_value_info(output_name, TensorProto.FLOAT, ["batch", n_out])],
+        inits,
+    )
+    model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 17)])
+    model.ir_version = 8
+    onnx.checker.check_model(model)
+    return model, (w1, b1, w2, b2)
+
+
+def main(out):
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rng = np.random.default_rng(7)
+    model, (w1, b1, w2, b2) = mlp(7, 16, 4, rng)
+    onnx.save(model, out / "mlp.onnx")
+    x = rng.normal(0, 1, (5, 7)).astype(np.float32)
+    y = np.tanh(x @ w1 + b1) @ w2 + b2
+    (out / "mlp.expected.json").write_text(json.dumps({"inputs": x.astype(float).tolist(), "outputs": y.astype(float).tolist()}))
+    onnx.save(mlp(7, 8, 4, rng, input_name="x")[0], out / "wrong_input_name.onnx")
+    onnx.save(mlp(6, 8, 4, rng)[0], out / "wrong_input_dim.onnx")
+    onnx.save(mlp(7, 8, 5, rng)[0], out / "wrong_output_dim.onnx")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1])
