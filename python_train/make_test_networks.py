@@ -1,12 +1,14 @@
 """Writes small ONNX networks for the runtime's contract tests.
 
-Usage: python make_test_networks.py OUT_DIR
+Usage: python make_test_networks.py OUT_DIR [--csn N_STATE N_ACTUATED]
 
 Files written (seeded, deterministic):
 - mlp.onnx: obs [batch, 7] -> Gemm -> tanh -> Gemm -> action [batch, 4], and
   mlp.expected.json with inputs and the outputs numpy computes for them;
 - wrong_input_name.onnx (input named `x`), wrong_input_dim.onnx (obs [batch, 6]),
-  wrong_output_dim.onnx (action [batch, 5]).
+  wrong_output_dim.onnx (action [batch, 5]);
+- with --csn: base.onnx (N_STATE -> N_ACTUATED + 1), child.onnx (N_STATE ->
+  N_ACTUATED + 2, with β) and csn.json, a two-network cascade manifest.
 """
 import json
 import sys
@@ -18,7 +20,7 @@ from onnx import TensorProto, helper, numpy_helper
 
 
 def mlp(n_in, n_hidden, n_out, rng, input_name="obs", output_name="action"):
-    w1 = rng.normal(0, 0.5, (n_in, n_hidden)).astype(np.float32)
+    w1 = rng.normal(0, 0.5 / np.sqrt(n_in), (n_in, n_hidden)).astype(np.float32)
     b1 = rng.normal(0, 0.1, n_hidden).astype(np.float32)
     w2 = rng.normal(0, 0.5, (n_hidden, n_out)).astype(np.float32)
     b2 = rng.normal(0, 0.1, n_out).astype(np.float32)
@@ -55,5 +57,24 @@ def main(out):
     onnx.save(mlp(7, 8, 5, rng)[0], out / "wrong_output_dim.onnx")
 
 
+def cascade(out, n_state, n_act):
+    out = Path(out)
+    rng = np.random.default_rng(11)
+    # Small weights keep the untrained policies' displacements small.
+    onnx.save(mlp(n_state, 32, n_act + 1, rng)[0], out / "base.onnx")
+    onnx.save(mlp(n_state, 32, n_act + 2, rng)[0], out / "child.onnx")
+    manifest = {
+        "format": "gaitnet-csn",
+        "contract_version": 1,
+        "networks": [
+            {"name": "base", "policy": "base.onnx", "children": []},
+            {"name": "child", "policy": "child.onnx", "children": ["base"], "muscles": []},
+        ],
+    }
+    (out / "csn.json").write_text(json.dumps(manifest, indent=2))
+
+
 if __name__ == "__main__":
     main(sys.argv[1])
+    if len(sys.argv) == 5 and sys.argv[2] == "--csn":
+        cascade(sys.argv[1], int(sys.argv[3]), int(sys.argv[4]))

@@ -33,6 +33,7 @@ pub mod csn;
 pub mod config;
 pub mod env;
 pub mod initial_pose;
+pub mod manifest;
 pub mod mirroring;
 pub mod onnx;
 pub mod phase;
