@@ -1,6 +1,7 @@
 """Writes small ONNX networks for the runtime's contract tests.
 
 Usage: python make_test_networks.py OUT_DIR [--csn N_STATE N_ACTUATED]
+       python make_test_networks.py OUT_DIR --paper-csn N_STATE N_ACTUATED
 
 Files written (seeded, deterministic):
 - mlp.onnx: obs [batch, 7] -> Gemm -> tanh -> Gemm -> action [batch, 4], and
@@ -8,7 +9,10 @@ Files written (seeded, deterministic):
 - wrong_input_name.onnx (input named `x`), wrong_input_dim.onnx (obs [batch, 6]),
   wrong_output_dim.onnx (action [batch, 5]);
 - with --csn: base.onnx (N_STATE -> N_ACTUATED + 1), child.onnx (N_STATE ->
-  N_ACTUATED + 2, with β) and csn.json, a two-network cascade manifest.
+  N_ACTUATED + 2, with β) and csn.json, a two-network cascade manifest;
+- with --paper-csn: the paper's Figure 3 cascade shape (base; hip and
+  knee–ankle children; lower body; full body), policies 3 × 512 as in the
+  paper's Table 1, random weights, for timing (paper_csn.json).
 """
 import json
 import sys
@@ -17,6 +21,44 @@ from pathlib import Path
 import numpy as np
 import onnx
 from onnx import TensorProto, helper, numpy_helper
+
+
+def deep_mlp(n_in, widths, n_out, rng):
+    """obs -> (Gemm -> ReLU) per hidden width -> Gemm -> action."""
+    inits, nodes, prev, n_prev = [], [], "obs", n_in
+    for k, w in enumerate(list(widths) + [n_out]):
+        wk = rng.normal(0, 1 / np.sqrt(n_prev), (n_prev, w)).astype(np.float32)
+        inits += [numpy_helper.from_array(wk, f"w{k}"), numpy_helper.from_array(np.zeros(w, np.float32), f"b{k}")]
+        last = k == len(widths)
+        out = "action" if last else f"h{k}"
+        nodes.append(helper.make_node("Gemm", [prev, f"w{k}", f"b{k}"], [out if last else f"g{k}"]))
+        if not last:
+            nodes.append(helper.make_node("Relu", [f"g{k}"], [out]))
+        prev, n_prev = out, w
+    graph = helper.make_graph(
+        nodes,
+        "policy",
+        [helper.make_tensor_value_info("obs", TensorProto.FLOAT, ["batch", n_in])],
+        [helper.make_tensor_value_info("action", TensorProto.FLOAT, ["batch", n_out])],
+        inits,
+    )
+    model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 17)])
+    model.ir_version = 8
+    onnx.checker.check_model(model)
+    return model
+
+
+def paper_cascade(out, n_state, n_act):
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rng = np.random.default_rng(5)
+    spec = [("base", []), ("hip", ["base"]), ("knee_ankle", ["base"]), ("lower_body", ["hip", "knee_ankle"])]
+    nets = []
+    for name, children in spec:
+        n_out = n_act + 1 + (1 if children else 0)
+        onnx.save(deep_mlp(n_state, [512, 512, 512], n_out, rng), out / f"{name}.onnx")
+        nets.append({"name": name, "policy": f"{name}.onnx", "children": children, "muscles": []})
+    (out / "paper_csn.json").write_text(json.dumps({"format": "gaitnet-csn", "contract_version": 1, "networks": nets}, indent=2))
 
 
 def mlp(n_in, n_hidden, n_out, rng, input_name="obs", output_name="action"):
@@ -75,6 +117,9 @@ def cascade(out, n_state, n_act):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1])
-    if len(sys.argv) == 5 and sys.argv[2] == "--csn":
-        cascade(sys.argv[1], int(sys.argv[3]), int(sys.argv[4]))
+    if len(sys.argv) == 5 and sys.argv[2] == "--paper-csn":
+        paper_cascade(sys.argv[1], int(sys.argv[3]), int(sys.argv[4]))
+    else:
+        main(sys.argv[1])
+        if len(sys.argv) == 5 and sys.argv[2] == "--csn":
+            cascade(sys.argv[1], int(sys.argv[3]), int(sys.argv[4]))

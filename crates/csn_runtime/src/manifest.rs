@@ -28,8 +28,9 @@ pub struct LoadedCsn {
     pub domains: Vec<Domain>,
 }
 
-/// Loads `path`; `model` and `unit_names` give the state and action sizes and resolve muscle names.
-pub fn load_csn(path: &Path, model: &skeleton::Model, unit_names: &[String]) -> Result<LoadedCsn, String> {
+/// Loads `path`; `model` and `unit_names` give the state and action sizes and
+/// resolve muscle names; each network runs with `threads` intra-op threads.
+pub fn load_csn(path: &Path, model: &skeleton::Model, unit_names: &[String], threads: usize) -> Result<LoadedCsn, String> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: cannot read: {e}"))?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{file}: invalid JSON: {e}"))?;
@@ -77,7 +78,7 @@ pub fn load_csn(path: &Path, model: &skeleton::Model, unit_names: &[String]) -> 
         };
         let n_in = StateLayout::new(model.nbodies(), n_act, muscles.len()).dim();
         let n_out = n_act + 1 + usize::from(!children.is_empty());
-        let net = OnnxNetwork::load(&dir.join(&policy), n_in, n_out).map_err(|e| format!("{file}: {entry}: {e}"))?;
+        let net = OnnxNetwork::load(&dir.join(&policy), n_in, n_out, threads).map_err(|e| format!("{file}: {entry}: {e}"))?;
         nodes.push(Node { name: name.clone(), children, policy: Box::new(net) });
         domains.push(Domain { muscles, ..Domain::gait_only() });
         names.push(name);

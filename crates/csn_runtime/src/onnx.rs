@@ -95,7 +95,7 @@ pub fn runtime_available() -> Result<(), OnnxError> {
     environment().map(|_| ())
 }
 
-/// An ONNX policy following the contract, evaluated one state at a time (single intra-op thread).
+/// An ONNX policy following the contract, evaluated one state at a time.
 pub struct OnnxNetwork {
     session: Mutex<Session>,
     file: String,
@@ -116,15 +116,17 @@ fn tensor_dims(file: &str, what: &str, t: &ValueType) -> Result<Vec<i64>, OnnxEr
 }
 
 impl OnnxNetwork {
-    /// Loads `path` and checks it against the contract with `n_in` inputs and `n_out` outputs.
-    pub fn load(path: &Path, n_in: usize, n_out: usize) -> Result<OnnxNetwork, OnnxError> {
+    /// Loads `path` and checks it against the contract with `n_in` inputs and
+    /// `n_out` outputs; `threads` intra-op threads (1 where many environments
+    /// run in parallel, more for a single interactive simulation).
+    pub fn load(path: &Path, n_in: usize, n_out: usize, threads: usize) -> Result<OnnxNetwork, OnnxError> {
         let file = path.display().to_string();
         let env = environment()?;
         let ferr = |e: ort::Error| OnnxError::File { file: file.clone(), message: e.to_string() };
         if !path.exists() {
             return Err(OnnxError::File { file, message: "no such file".into() });
         }
-        let session = Session::builder(env).map_err(ferr)?.with_intra_threads(1).map_err(|e| ferr(e.into()))?.commit_from_file(path).map_err(ferr)?;
+        let session = Session::builder(env).map_err(ferr)?.with_intra_threads(threads.max(1)).map_err(|e| ferr(e.into()))?.commit_from_file(path).map_err(ferr)?;
         let contract = |what: &str, expected: String, actual: String| OnnxError::Contract { file: file.clone(), what: what.into(), expected, actual };
         let names = |outlets: &[ort::value::Outlet]| outlets.iter().map(|o| o.name().to_string()).collect::<Vec<_>>().join(", ");
         if session.inputs().len() != 1 || session.inputs()[0].name() != INPUT_NAME {

@@ -28,7 +28,7 @@ fn networks(extra: &[String]) -> Option<PathBuf> {
 #[test]
 fn onnx_policy_matches_numpy_and_checks_its_contract() {
     let Some(dir) = networks(&[]) else { return };
-    let mut net = OnnxNetwork::load(&dir.join("mlp.onnx"), 7, 4).unwrap();
+    let mut net = OnnxNetwork::load(&dir.join("mlp.onnx"), 7, 4, 1).unwrap();
     let expected: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("mlp.expected.json")).unwrap()).unwrap();
     let mut worst = 0.0f64;
     for (x, y) in expected["inputs"].as_array().unwrap().iter().zip(expected["outputs"].as_array().unwrap()) {
@@ -42,7 +42,7 @@ fn onnx_policy_matches_numpy_and_checks_its_contract() {
     assert!(worst < 1e-5, "{worst}");
     assert!(net.forward(&[0.0; 3]).unwrap_err().contains("expected 7"));
 
-    let err = |file: &str, n_in, n_out| match OnnxNetwork::load(&dir.join(file), n_in, n_out) {
+    let err = |file: &str, n_in, n_out| match OnnxNetwork::load(&dir.join(file), n_in, n_out, 1) {
         Err(e) => e,
         Ok(_) => panic!("{file} should violate the contract"),
     };
@@ -66,7 +66,7 @@ fn manifest_cascade_drives_the_environment() {
     let model = skeleton::builtin::humanoid();
     let n_state = StateLayout::new(model.nbodies(), model.n_actuated(), 0).dim();
     let Some(dir) = networks(&["--csn".into(), n_state.to_string(), model.n_actuated().to_string()]) else { return };
-    let mut loaded = csn_runtime::manifest::load_csn(&dir.join("csn.json"), &model, &[]).unwrap();
+    let mut loaded = csn_runtime::manifest::load_csn(&dir.join("csn.json"), &model, &[], 1).unwrap();
     assert_eq!(loaded.csn.len(), 2);
     let cfg = EnvConfig { actuation: Actuation::Torques, ..Default::default() };
     let mut env = Env::new(model.clone(), None, cfg, Domain::gait_only()).unwrap();
@@ -81,7 +81,7 @@ fn manifest_cascade_drives_the_environment() {
     let mut bad: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("csn.json")).unwrap()).unwrap();
     bad["networks"][1]["children"] = serde_json::json!(["nope"]);
     std::fs::write(dir.join("bad.json"), bad.to_string()).unwrap();
-    let e = csn_runtime::manifest::load_csn(&dir.join("bad.json"), &model, &[]).err().unwrap();
+    let e = csn_runtime::manifest::load_csn(&dir.join("bad.json"), &model, &[], 1).err().unwrap();
     assert!(e.contains("bad.json") && e.contains("network 'child'") && e.contains("'nope'"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }

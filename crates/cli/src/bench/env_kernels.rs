@@ -52,3 +52,35 @@ pub fn kernels(model: &skeleton::Model, muscles: Option<&muscle_sim::MuscleModel
     }
     Ok(out)
 }
+
+/// One decision of a cascade loaded from a manifest: every network evaluated
+/// on its state (ONNX Runtime, batch 1, one thread) and the actions composed.
+struct CsnDecision {
+    csn: csn_runtime::Csn,
+    states: Vec<Vec<f64>>,
+}
+
+impl Kernel for CsnDecision {
+    fn key(&self) -> &'static str {
+        "csn_decision"
+    }
+    fn name(&self) -> &'static str {
+        "CSN decision (all networks, batch 1, ONNX Runtime)"
+    }
+    fn calls_divisor(&self) -> usize {
+        20
+    }
+    fn run(&mut self, _i: usize) {
+        black_box(self.csn.decide(&self.states, |_, _| 0.0).expect("CSN decision"));
+    }
+}
+
+/// The CSN decision kernel for the manifest at `path`, with states of an environment on `model`.
+pub fn csn_kernel(path: &std::path::Path, model: &skeleton::Model, threads: usize) -> Result<Box<dyn Kernel>, String> {
+    let loaded = csn_runtime::manifest::load_csn(path, model, &[], threads)?;
+    let cfg = EnvConfig { actuation: Actuation::Torques, pose_optimization: None, ..Default::default() };
+    let mut env = Env::new(model.clone(), None, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
+    env.reset(Conditions::healthy(0), 0.1).map_err(|e| e.to_string())?;
+    let states = loaded.domains.iter().map(|d| env.state_for(d)).collect();
+    Ok(Box::new(CsnDecision { csn: loaded.csn, states }))
+}

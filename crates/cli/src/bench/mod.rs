@@ -37,6 +37,13 @@ pub struct BenchArgs {
     /// Print one JSON object instead of a table.
     #[arg(long)]
     json: bool,
+    /// CSN manifest to time one cascade decision (the networks must take the
+    /// state of the environment's model without muscle conditions).
+    #[arg(long)]
+    csn: Option<PathBuf>,
+    /// ONNX Runtime intra-op threads per network for `--csn`.
+    #[arg(long, default_value_t = 1)]
+    onnx_threads: usize,
     /// Run only the kernels with these keys (e.g. `--only crba,aba`), for profiling.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
@@ -105,13 +112,20 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     }
     // The environment needs a model the reference-gait generator accepts (the
     // humanoid's joint layout with arms down); the GaitNet T-pose skeleton is not.
-    match env_kernels::kernels(&model, muscles.as_ref()) {
-        Ok(k) => kernels.extend(k),
+    let humanoid = skeleton::builtin::humanoid();
+    let env_model = match env_kernels::kernels(&model, muscles.as_ref()) {
+        Ok(k) => {
+            kernels.extend(k);
+            &model
+        }
         Err(e) => {
-            let humanoid = skeleton::builtin::humanoid();
             eprintln!("bench: environment on {label}: {e}; timing it on the built-in humanoid (torque mode) instead");
             kernels.extend(env_kernels::kernels(&humanoid, None)?);
+            &humanoid
         }
+    };
+    if let Some(path) = &args.csn {
+        kernels.push(env_kernels::csn_kernel(path, env_model, args.onnx_threads)?);
     }
     if !args.only.is_empty() {
         if let Some(k) = args.only.iter().find(|k| !kernels.iter().any(|x| x.key() == k.as_str())) {
