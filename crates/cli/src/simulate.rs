@@ -1,7 +1,8 @@
 //! `gaitnet simulate`: a headless run of the environment, written to a folder.
 //!
-//! Without a policy the controller tracks the reference gait (zero action),
-//! so a fresh clone can simulate. Files (one row per 30 Hz control step):
+//! The controller is a cascade of ONNX policies (`--policy MANIFEST`);
+//! without one it tracks the reference gait (zero action), so a fresh clone
+//! can simulate. Files (one row per 30 Hz control step):
 //! `trajectory.csv` (time, phase, cycle, q by DoF coordinate),
 //! `contacts.csv` (ground force and centre of pressure per contact body),
 //! `activations.csv` (muscle mode), `rewards.csv` (each term), and
@@ -26,6 +27,12 @@ pub struct SimulateArgs {
     /// Conditions file (JSON: gait, weakness, contracture entries that differ from healthy).
     #[arg(long)]
     conditions: Option<PathBuf>,
+    /// CSN manifest of the controller; without it the controller tracks the reference (zero action).
+    #[arg(long)]
+    policy: Option<PathBuf>,
+    /// ONNX Runtime intra-op threads per network.
+    #[arg(long, default_value_t = 1)]
+    onnx_threads: usize,
     /// Stable-PD torques instead of muscles (clipped to the muscles' capacity when muscles are given).
     #[arg(long)]
     torque: bool,
@@ -90,6 +97,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     };
     let cfg = EnvConfig { actuation, horizon: args.seconds, ..Default::default() };
     let control_hz = cfg.control_hz;
+    let mut cascade = match &args.policy {
+        Some(p) => Some(csn_runtime::manifest::load_csn(p, &model, &unit_names, args.onnx_threads)?),
+        None => None,
+    };
     let mut env = Env::new(model.clone(), muscles, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
     env.reset(conditions.clone(), args.phase).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: cannot create: {e}", args.out.display()))?;
@@ -110,7 +121,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let (mut ended, mut reward_sum, mut n) = (None, 0.0, 0u64);
     let t0 = Instant::now();
     for _ in 0..steps {
-        let out = env.step(&zero).map_err(|e| e.to_string())?;
+        let out = match &mut cascade {
+            Some(c) => env.step_csn(&mut c.csn, &c.domains).map_err(|e| e.to_string())?.0,
+            None => env.step(&zero).map_err(|e| e.to_string())?,
+        };
         let t = env.time();
         let clock = env.clock();
         let (q, _) = env.state_qv();
@@ -148,6 +162,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     };
     let summary = serde_json::json!({
         "model": model.source,
+        "policy": args.policy.as_ref().map(|p| p.display().to_string()),
         "actuation": if actuation == Actuation::Muscles { "muscles" } else { "torques" },
         "muscles": unit_names.len(),
         "conditions": { "stride": conditions.stride, "cadence": conditions.cadence },

@@ -1,0 +1,34 @@
+//! `gaitnet simulate` end to end on the built-in humanoid.
+
+use std::process::Command;
+
+#[test]
+fn simulate_writes_its_files() {
+    let out = std::env::temp_dir().join(format!("gaitnet-sim-test-{}", std::process::id()));
+    let status = Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--seconds", "0.3", "--out"]).arg(&out).status().unwrap();
+    assert!(status.success());
+    let traj = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
+    let header = traj.lines().next().unwrap();
+    assert!(header.starts_with("time,phase,cycle,Pelvis.x,Pelvis.y,Pelvis.z,Pelvis.qx"), "{header}");
+    assert_eq!(header.split(',').count(), 3 + 71);
+    let rows = traj.lines().count() - 1;
+    assert!((1..=9).contains(&rows), "{rows} rows for 0.3 s at 30 Hz");
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["control_steps"].as_u64().unwrap() as usize, rows);
+    assert!(std::fs::read_to_string(out.join("contacts.csv")).unwrap().lines().next().unwrap().contains("TalusR.fy"));
+    assert!(std::fs::read_to_string(out.join("rewards.csv")).unwrap().starts_with("time,head,stride,velocity,energy,total"));
+    let _ = std::fs::remove_dir_all(&out);
+}
+
+#[test]
+fn bad_arguments_are_reported() {
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--seconds", "-1", "--out", "/tmp/x"]).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--seconds must be positive"));
+    let cond = std::env::temp_dir().join(format!("gaitnet-cond-{}.json", std::process::id()));
+    std::fs::write(&cond, r#"{"gait": {"stride": 3.0}}"#).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--out", "/tmp/x", "--conditions"]).arg(&cond).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("gait.stride") && err.contains('3'), "{err}");
+    let _ = std::fs::remove_file(&cond);
+}
