@@ -22,7 +22,7 @@ fn simulate_writes_its_files() {
 
 #[test]
 fn bad_arguments_are_reported() {
-    let out = Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--seconds", "-1", "--out", "/tmp/x"]).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--seconds=-1", "--out", "/tmp/x"]).output().unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("--seconds must be positive"));
     let cond = std::env::temp_dir().join(format!("gaitnet-cond-{}.json", std::process::id()));
