@@ -1,6 +1,8 @@
 //! `gaitnet`: the command-line front end of the gait simulator.
 
 mod bench;
+mod convert;
+mod model_cmd;
 mod models;
 mod simulate;
 
@@ -20,12 +22,18 @@ enum Command {
     Bench(bench::BenchArgs),
     /// Run the environment headless and write the trajectory, contacts, activations and rewards.
     Simulate(simulate::SimulateArgs),
+    /// Describe (`info`) or compare (`compare`) musculoskeletal models.
+    Model(model_cmd::ModelArgs),
+    /// Convert a MASS-XML model (skeleton + muscles) to the project's model file.
+    Convert(convert::ConvertArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Bench(args) => bench::run(&args),
+        Command::Model(args) => model_cmd::run(&args),
+        Command::Convert(args) => convert::run(&args),
         Command::Simulate(args) => simulate::run(&args),
     };
     match result {

@@ -1,5 +1,6 @@
 //! Where the command finds models.
 
+use anatomy::Anatomy;
 use skeleton::{Model, builtin, load_model};
 use std::path::{Path, PathBuf};
 
@@ -30,5 +31,26 @@ pub fn load_or_default(path: Option<&Path>) -> Result<(Model, String), String> {
             Some(p) => Ok((load_model(&p).map_err(|e| e.to_string())?, p.display().to_string())),
             None => Ok((builtin::humanoid(), "built-in humanoid".to_string())),
         },
+    }
+}
+
+/// Loads a musculoskeletal model for `gaitnet model`: a model file path, the
+/// word `gaitnet` for the GaitNet MASS files of the shared reference folder
+/// (converted in memory), or, when `None`, the shipped `assets/model.json`.
+/// Returns the model and a label for reports.
+pub fn load_anatomy(arg: Option<&str>) -> Result<(Anatomy, String), String> {
+    match arg {
+        None => {
+            let path = anatomy::shipped_model_path();
+            Ok((Anatomy::load(&path).map_err(|e| e.to_string())?, "shipped model".to_string()))
+        }
+        Some("gaitnet") => {
+            let (Some(s), Some(m)) = (shared_gaitnet_skeleton(), shared_gaitnet_muscles()) else {
+                return Err("the GaitNet files (shared/anchors/gaitnet) are not present".into());
+            };
+            let file = anatomy::convert::convert_mass(&s, &m).map_err(|e| e.to_string())?;
+            Ok((Anatomy::from_file(file, &m.display().to_string()).map_err(|e| e.to_string())?, "GaitNet".to_string()))
+        }
+        Some(p) => Ok((Anatomy::load(Path::new(p)).map_err(|e| e.to_string())?, p.to_string())),
     }
 }

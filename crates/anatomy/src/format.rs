@@ -1,0 +1,132 @@
+//! The project's musculoskeletal model file: versioned, human-readable JSON
+//! holding the skeleton and the musculotendon units (MTUs).
+//!
+//! ```json
+//! { "format": "gaitnet-musculoskeletal-model", "version": 1,
+//!   "description": "...", "gravity": [0, -9.81, 0], "via_point_blend_radius": 0.0,
+//!   "bodies": [ { "name": "Pelvis", "parent": null, "joint": { ... }, ... } ],
+//!   "muscles": [ { "name": "R_soleus_1", "side": "right", "muscle": "soleus",
+//!                  "f_max_n": 946.3, "optimal_fibre_length_m": 0.041,
+//!                  "tendon_slack_length_m": 0.27, "pennation_rad": 0.436,
+//!                  "type1_fraction": 0.8, "source": "...",
+//!                  "functions": ["ankle: plantarflexion"],
+//!                  "waypoints": [ { "body": "TibiaR", "point": [0.01, -0.1, -0.02] }, ... ] } ] }
+//! ```
+//!
+//! - `bodies`: the skeleton crate's [`BodySpec`]s (see `skeleton::model_file`
+//!   for their fields and units).
+//! - Muscle `waypoints` are in the **link frame of their body** (metres),
+//!   origin first, insertion last, via points in between.
+//! - Lengths are **in metres** (not fractions): the optimal fibre length
+//!   `l_opt` and the tendon slack length `l_s`. The muscle engine takes them
+//!   as fractions of the zero-pose path length L0; [`crate::Anatomy`]
+//!   converts at load (`lm = l_opt / L0`, `lt = l_s / L0`).
+//! - `pennation_rad` is the pennation angle at optimal fibre length;
+//!   `type1_fraction` the slow-twitch fibre fraction (metabolic model).
+//! - `functions`: annotations `"joint: action"` (vocabulary in [`crate::functions`]).
+//! - `via_point_blend_radius` (m) is passed to the muscle engine: via points
+//!   closer than this to a joint origin are blended between the two bodies
+//!   (the MASS rule); 0 keeps every via point rigid on its body, as the
+//!   shipped model's via points are placed as bone-fixed wrapping points.
+//!
+//! Unknown fields are errors.
+
+use serde::{Deserialize, Serialize};
+use skeleton::BodySpec;
+
+/// Identifier in the `format` field.
+pub const FORMAT: &str = "gaitnet-musculoskeletal-model";
+/// The version this code reads and writes.
+pub const VERSION: u32 = 1;
+
+/// The side of a unit.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Side {
+    /// Left (its bodies at positive x).
+    Left,
+    /// Right.
+    Right,
+    /// Unpaired (only in converted files whose units do not follow the L/R naming).
+    Midline,
+}
+
+impl Side {
+    /// The side a unit name implies: `L_`/`R_` prefix, else a final `L`/`R`.
+    pub fn of_name(name: &str) -> Side {
+        if name.starts_with("L_") || (!name.starts_with("R_") && name.ends_with('L')) {
+            Side::Left
+        } else if name.starts_with("R_") || name.ends_with('R') {
+            Side::Right
+        } else {
+            Side::Midline
+        }
+    }
+}
+
+/// One waypoint: a body and a point in its link frame.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WaypointEntry {
+    /// Body name.
+    pub body: String,
+    /// Point in the body's link frame, m.
+    pub point: [f64; 3],
+}
+
+/// One musculotendon unit.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MuscleEntry {
+    /// Unique unit name; the `L_`/`R_` prefix pairs mirror twins.
+    pub name: String,
+    /// Side; must agree with the name's prefix.
+    pub side: Side,
+    /// The anatomical muscle this unit is a line of (e.g. `gluteus maximus`).
+    pub muscle: String,
+    /// Maximal isometric force, N.
+    pub f_max_n: f64,
+    /// Optimal fibre length, m.
+    pub optimal_fibre_length_m: f64,
+    /// Tendon slack length, m.
+    pub tendon_slack_length_m: f64,
+    /// Pennation angle at optimal fibre length, rad, in [0, π/2).
+    pub pennation_rad: f64,
+    /// Slow-twitch fibre fraction in [0, 1].
+    pub type1_fraction: f64,
+    /// Literature source of the parameters and how they were adapted.
+    pub source: String,
+    /// Function annotations, `"joint: action"`.
+    pub functions: Vec<String>,
+    /// Origin, via points, insertion.
+    pub waypoints: Vec<WaypointEntry>,
+}
+
+/// The top-level object of a model file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ModelFile {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// Format version, [`VERSION`].
+    pub version: u32,
+    /// Free text: the subject, the sources, how the file was made.
+    pub description: String,
+    /// Gravity in world coordinates, m/s².
+    pub gravity: [f64; 3],
+    /// Via-point blend radius for the muscle engine, m (0: rigid via points).
+    pub via_point_blend_radius: f64,
+    /// Bodies, parents first.
+    pub bodies: Vec<BodySpec>,
+    /// Musculotendon units.
+    pub muscles: Vec<MuscleEntry>,
+}
+
+impl ModelFile {
+    /// Serialises to pretty JSON (with a final newline).
+    pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string_pretty(self).expect("model files serialise");
+        s.push('\n');
+        s
+    }
+}

@@ -1,0 +1,29 @@
+//! # anatomy — the project's full-body musculoskeletal model
+//!
+//! - [`format`]: the model file (versioned JSON: skeleton bodies and
+//!   musculotendon units with link-frame waypoints, parameters in SI units,
+//!   sources and function annotations).
+//! - [`model`]: loading a file into a skeleton and a muscle model
+//!   ([`Anatomy`]), with errors that name the file, entry and field.
+//! - [`convert`]: MASS-XML (skeleton + muscles) to the file format.
+//! - [`generator`]: the shipped model, generated from readable landmark
+//!   tables (one module per region) on the built-in skeleton.
+//! - [`functions`]: the vocabulary of function annotations and their signs.
+//! - [`analysis`]: moment arms, maximal isometric and passive joint torques,
+//!   segment masses: what the validation tests and `gaitnet model` report.
+//!
+//! Conventions are the skeleton crate's (SI units, y up, z forward, x to the
+//! subject's left).
+
+pub mod analysis;
+pub mod convert;
+pub mod error;
+pub mod format;
+pub mod functions;
+pub mod generator;
+pub mod model;
+
+pub use error::AnatomyError;
+pub use format::{ModelFile, MuscleEntry, Side};
+pub use functions::Function;
+pub use model::{Anatomy, UnitInfo, shipped_model_path};

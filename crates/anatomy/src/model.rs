@@ -1,0 +1,223 @@
+//! A loaded musculoskeletal model: the skeleton, the muscle engine's model
+//! and each unit's side, anatomical muscle, functions and source.
+
+use crate::error::AnatomyError;
+use crate::format::{FORMAT, ModelFile, MuscleEntry, Side, VERSION};
+use crate::functions::Function;
+use glam::DVec3;
+use muscle_sim::{MuscleModel, MuscleOptions, MuscleSpec, WaypointSpec};
+use skeleton::{Data, Model, model::Solid};
+use std::path::{Path, PathBuf};
+
+/// What the file says about one unit beyond its engine parameters.
+#[derive(Clone, Debug, PartialEq)]
+pub struct UnitInfo {
+    /// Side of the body.
+    pub side: Side,
+    /// The anatomical muscle the unit is a line of.
+    pub muscle: String,
+    /// Parsed function annotations.
+    pub functions: Vec<Function>,
+    /// Literature source of the parameters.
+    pub source: String,
+}
+
+/// A musculoskeletal model ready to simulate.
+#[derive(Clone, Debug)]
+pub struct Anatomy {
+    /// The file it was built from.
+    pub file: ModelFile,
+    /// The skeleton.
+    pub skeleton: Model,
+    /// The engine's unit descriptions (world waypoints at the neutral pose, lengths as fractions of L0).
+    pub specs: Vec<MuscleSpec>,
+    /// The muscle model (GaitNet force law, the file's blend radius).
+    pub muscles: MuscleModel,
+    /// Per unit, in the order of `muscles`.
+    pub units: Vec<UnitInfo>,
+}
+
+/// Path of the shipped model, `assets/model.json` in the source checkout.
+pub fn shipped_model_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/model.json")
+}
+
+impl Anatomy {
+    /// Loads a model file.
+    pub fn load(path: &Path) -> Result<Anatomy, AnatomyError> {
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| AnatomyError::File { file: file.clone(), message: format!("cannot read: {e}") })?;
+        Anatomy::parse(&text, &file)
+    }
+
+    /// Loads the shipped model.
+    pub fn shipped() -> Result<Anatomy, AnatomyError> {
+        Anatomy::load(&shipped_model_path())
+    }
+
+    /// Parses file text; `file` names it in errors.
+    pub fn parse(text: &str, file: &str) -> Result<Anatomy, AnatomyError> {
+        let mf: ModelFile =
+            serde_json::from_str(text).map_err(|e| AnatomyError::File { file: file.to_string(), message: format!("invalid model file: {e}") })?;
+        Anatomy::from_file(mf, file)
+    }
+
+    /// Checks a parsed file and builds the skeleton and muscle models.
+    pub fn from_file(mf: ModelFile, file: &str) -> Result<Anatomy, AnatomyError> {
+        let bad = |entry: &str, field: &str, msg: String| AnatomyError::invalid(file, entry, field, msg);
+        if mf.format != FORMAT {
+            return Err(bad("model", "format", format!("expected \"{FORMAT}\", got \"{}\"", mf.format)));
+        }
+        if mf.version != VERSION {
+            return Err(bad("model", "version", format!("unsupported version {} (this build reads {VERSION})", mf.version)));
+        }
+        if !(mf.via_point_blend_radius.is_finite() && mf.via_point_blend_radius >= 0.0) {
+            return Err(bad("model", "via_point_blend_radius", format!("must be finite and ≥ 0 m, got {}", mf.via_point_blend_radius)));
+        }
+        if !DVec3::from_array(mf.gravity).is_finite() {
+            return Err(bad("model", "gravity", format!("non-finite gravity {:?}", mf.gravity)));
+        }
+        let skeleton = Model::from_specs(&mf.bodies, DVec3::from_array(mf.gravity), file)?;
+        let mut data = Data::new(&skeleton);
+        skeleton::forward_kinematics_positions(&skeleton, &mut data, &skeleton.neutral());
+        let mut specs = Vec::with_capacity(mf.muscles.len());
+        let mut units = Vec::with_capacity(mf.muscles.len());
+        for (i, m) in mf.muscles.iter().enumerate() {
+            let entry = if m.name.is_empty() { format!("muscle #{}", i + 1) } else { format!("muscle '{}'", m.name) };
+            if let Some(j) = mf.muscles[..i].iter().position(|o| o.name == m.name) {
+                return Err(bad(&entry, "name", format!("duplicate name (also muscle #{})", j + 1)));
+            }
+            let (spec, info) = check_entry(m, &entry, &skeleton, &data, file)?;
+            specs.push(spec);
+            units.push(info);
+        }
+        let options = MuscleOptions { blend_radius: mf.via_point_blend_radius, ..MuscleOptions::default() };
+        let muscles = MuscleModel::new(&skeleton, &specs, options, file)?;
+        for (m, info) in units.iter().enumerate() {
+            let related = muscles.related_dofs(m);
+            for (k, f) in info.functions.iter().enumerate() {
+                let body = skeleton.body_index(&f.body(info.side)).ok_or_else(|| {
+                    bad(&format!("muscle '{}'", specs[m].name), &format!("functions[{k}]"), format!("the skeleton has no body '{}' for \"{}\"", f.body(info.side), f.text()))
+                })?;
+                if !related.contains(&(skeleton.bodies[body].idx_v + f.dof)) {
+                    return Err(bad(&format!("muscle '{}'", specs[m].name), &format!("functions[{k}]"), format!("the unit does not cross the joint of \"{}\"", f.text())));
+                }
+            }
+        }
+        Ok(Anatomy { file: mf, skeleton, specs, muscles, units })
+    }
+
+    /// Indices of the leg units: those with a waypoint on a body (not the
+    /// root) whose subtree carries contact boxes, i.e. on a leg segment.
+    pub fn leg_units(&self) -> Vec<usize> {
+        let n = self.skeleton.nbodies();
+        let mut has_contact: Vec<bool> = self.skeleton.bodies.iter().map(|b| !b.contact_boxes.is_empty()).collect();
+        for b in (1..n).rev() {
+            if let Some(p) = self.skeleton.bodies[b].parent
+                && has_contact[b]
+            {
+                has_contact[p] = true;
+            }
+        }
+        has_contact[0] = false;
+        let leg = |name: &str| self.skeleton.body_index(name).is_some_and(|b| has_contact[b]);
+        (0..self.specs.len()).filter(|&m| self.specs[m].waypoints.iter().any(|w| leg(&w.body))).collect()
+    }
+
+    /// Standing height at the neutral pose: the vertical extent of all solids and contact boxes, m.
+    pub fn height(&self) -> f64 {
+        body_extent(&self.skeleton)
+    }
+}
+
+/// Vertical extent (max y − min y) of the solids and contact boxes at the neutral pose, m.
+pub fn body_extent(skeleton: &Model) -> f64 {
+    let mut data = Data::new(skeleton);
+    skeleton::forward_kinematics_positions(skeleton, &mut data, &skeleton.neutral());
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    let mut add = |y: f64| {
+        lo = lo.min(y);
+        hi = hi.max(y);
+    };
+    for (b, body) in skeleton.bodies.iter().enumerate() {
+        let pose = &data.pose[b];
+        for c in body.contact_boxes.iter().flat_map(|bx| bx.corners()) {
+            add(pose.point_to_parent(c).y);
+        }
+        if let Some((solid, sp)) = &body.solid {
+            let centre = pose.point_to_parent(sp.pos);
+            let half = match *solid {
+                Solid::Box { size } => {
+                    let axes = pose.rot * sp.rot;
+                    (0..3).map(|k| (axes.col(k) * size[k] * 0.5).y.abs()).sum::<f64>()
+                }
+                Solid::Sphere { radius } => radius,
+                Solid::Capsule { radius, height } => radius + 0.5 * height * (pose.rot * sp.rot).col(1).y.abs(),
+            };
+            add(centre.y - half);
+            add(centre.y + half);
+        }
+    }
+    hi - lo
+}
+
+fn check_entry(m: &MuscleEntry, entry: &str, skeleton: &Model, data: &Data, file: &str) -> Result<(MuscleSpec, UnitInfo), AnatomyError> {
+    let bad = |field: &str, msg: String| AnatomyError::invalid(file, entry, field, msg);
+    if m.name.is_empty() {
+        return Err(bad("name", "empty name".into()));
+    }
+    let implied = Side::of_name(&m.name);
+    if implied != m.side {
+        return Err(bad("side", format!("{:?} disagrees with the name, which implies {:?}", m.side, implied)));
+    }
+    let positive = |v: f64, field: &str| if v.is_finite() && v > 0.0 { Ok(()) } else { Err(bad(field, format!("must be positive and finite, got {v}"))) };
+    positive(m.f_max_n, "f_max_n")?;
+    positive(m.optimal_fibre_length_m, "optimal_fibre_length_m")?;
+    if !(m.tendon_slack_length_m.is_finite() && m.tendon_slack_length_m >= 0.0) {
+        return Err(bad("tendon_slack_length_m", format!("must be finite and ≥ 0, got {}", m.tendon_slack_length_m)));
+    }
+    if !(m.pennation_rad >= 0.0 && m.pennation_rad < std::f64::consts::FRAC_PI_2) {
+        return Err(bad("pennation_rad", format!("must be in [0, π/2), got {}", m.pennation_rad)));
+    }
+    if !(0.0..=1.0).contains(&m.type1_fraction) {
+        return Err(bad("type1_fraction", format!("must be in [0, 1], got {}", m.type1_fraction)));
+    }
+    let functions = m
+        .functions
+        .iter()
+        .enumerate()
+        .map(|(k, f)| Function::parse(f).map_err(|e| bad(&format!("functions[{k}]"), e)))
+        .collect::<Result<Vec<_>, _>>()?;
+    if m.waypoints.len() < 2 {
+        return Err(bad("waypoints", format!("a unit needs at least 2 waypoints, got {}", m.waypoints.len())));
+    }
+    let mut waypoints: Vec<WaypointSpec> = Vec::with_capacity(m.waypoints.len());
+    let mut rest_length = 0.0;
+    for (k, w) in m.waypoints.iter().enumerate() {
+        let b = skeleton.body_index(&w.body).ok_or_else(|| bad(&format!("waypoints[{k}].body"), format!("unknown body '{}'", w.body)))?;
+        let local = DVec3::from_array(w.point);
+        if !local.is_finite() {
+            return Err(bad(&format!("waypoints[{k}].point"), format!("non-finite point {:?}", w.point)));
+        }
+        let world = data.pose[b].point_to_parent(local);
+        if let Some(prev) = waypoints.last() {
+            let d = (world - prev.position).length();
+            if d < 1e-6 {
+                return Err(bad(&format!("waypoints[{k}].point"), format!("coincides with waypoint {} at the neutral pose ({d:.2e} m apart)", k - 1)));
+            }
+            rest_length += d;
+        }
+        waypoints.push(WaypointSpec { body: w.body.clone(), position: world, line: None });
+    }
+    let spec = MuscleSpec {
+        name: m.name.clone(),
+        f_max: m.f_max_n,
+        lm: m.optimal_fibre_length_m / rest_length,
+        lt: m.tendon_slack_length_m / rest_length,
+        pennation: m.pennation_rad,
+        type1_fraction: m.type1_fraction,
+        waypoints,
+        line: None,
+    };
+    Ok((spec, UnitInfo { side: m.side, muscle: m.muscle.clone(), functions, source: m.source.clone() }))
+}

@@ -1,0 +1,202 @@
+//! Validation of the shipped model's muscle mechanics against its own
+//! annotations and against published human data.
+
+use anatomy::analysis::{Evaluator, capacity, function_dof, max_active_torque, moment_arm, single_dof_pose};
+use anatomy::format::Side;
+use anatomy::generator::functional_range;
+use anatomy::{Anatomy, Function};
+
+fn shipped() -> Anatomy {
+    Anatomy::shipped().expect("assets/model.json loads")
+}
+
+/// For every annotated function of every unit (both sides), the moment arm has
+/// the annotated sign at the neutral pose (and is at least 1 mm) and at 41
+/// angles across the DoF's range of motion (the skeleton's limits, or the
+/// narrower range the annotation states). A stated range must still cover the
+/// normative gait range of the DoF, so it cannot hide a reversal in walking.
+#[test]
+fn every_function_has_the_right_sign_across_its_range() {
+    let a = shipped();
+    let skel = &a.skeleton;
+    let mut ev = Evaluator::new(&a);
+    let (mut checks, mut qualified, mut weakest) = (0, 0, f64::INFINITY);
+    for m in 0..a.muscles.len() {
+        let info = &a.units[m];
+        for f in &info.functions {
+            let b = skel.body_index(&f.body(info.side)).unwrap();
+            let dof = skel.bodies[b].idx_v + f.dof;
+            let s = f.sign(info.side);
+            let name = &a.specs[m].name;
+            let c = ev.at(&skel.neutral()).unwrap();
+            let r0 = moment_arm(&c, &a, m, dof) * s;
+            assert!(r0 > 1e-3, "{name}: {} has moment arm {r0:.4} m at the neutral pose", f.text());
+            if let Some((lo, hi)) = f.range_deg {
+                qualified += 1;
+                let (glo, ghi) = functional_range(f.joint.body, f.dof);
+                assert!(lo <= glo.to_degrees() + 1e-9 && hi >= ghi.to_degrees() - 1e-9, "{name}: range of {} does not cover the gait range", f.text());
+            }
+            let (lo, hi) = f.range(info.side, skel.dofs.lower[dof], skel.dofs.upper[dof]);
+            for i in 0..=40 {
+                let angle = lo + (hi - lo) * i as f64 / 40.0;
+                let c = ev.at(&single_dof_pose(skel, b, f.dof, angle)).unwrap();
+                let r = moment_arm(&c, &a, m, dof) * s;
+                assert!(r > 0.0, "{name}: {} has moment arm {r:.4} m at {:.1}°", f.text(), angle.to_degrees());
+                weakest = weakest.min(r);
+            }
+            checks += 1;
+        }
+    }
+    eprintln!("{checks} function annotations checked ({qualified} with a stated range); smallest signed moment arm {:.2} mm", weakest * 1e3);
+    assert!(checks >= 500, "{checks} checks");
+}
+
+/// Moment arm of the right unit `unit` for `action` with its DoF at `angle_deg`, m (signed by the action).
+fn arm(a: &Anatomy, ev: &mut Evaluator, unit: &str, action: &str, angle_deg: f64) -> f64 {
+    let f = Function::parse(action).unwrap();
+    let m = a.muscles.unit_index(&format!("R_{unit}")).unwrap_or_else(|| panic!("no unit R_{unit}"));
+    let skel = &a.skeleton;
+    let b = skel.body_index(&f.body(Side::Right)).unwrap();
+    let dof = skel.bodies[b].idx_v + f.dof;
+    let c = ev.at(&single_dof_pose(skel, b, f.dof, angle_deg.to_radians())).unwrap();
+    moment_arm(&c, a, m, dof) * f.sign(Side::Right)
+}
+
+/// Moment arms of 24 key muscles fall in published ranges (human cadaver and
+/// imaging data; angles in the DoF's coordinate: hip flexion negative, knee
+/// flexion positive, ankle plantarflexion positive).
+#[test]
+fn key_moment_arms_are_in_published_ranges() {
+    let a = shipped();
+    let mut ev = Evaluator::new(&a);
+    #[rustfmt::skip]
+    let table: &[(&str, &str, f64, f64, f64, &str)] = &[
+        // unit, action, angle (deg), low (m), high (m), source
+        ("gluteus_maximus_3", "hip: extension", 0.0, 0.04, 0.09, "Németh & Ohlsén 1985 J Biomech 18:129; Dostal et al. 1986 Phys Ther 66:351"),
+        ("gluteus_maximus_4", "hip: extension", 0.0, 0.04, 0.09, "Németh & Ohlsén 1985; Dostal et al. 1986"),
+        ("psoas_1", "hip: flexion", 0.0, 0.015, 0.05, "Dostal et al. 1986; Arnold et al. 2000 J Biomech 33:1229 (psoas 1.5-4 cm)"),
+        ("iliacus_1", "hip: flexion", 0.0, 0.015, 0.05, "Dostal et al. 1986; Blemker & Delp 2005"),
+        ("gluteus_medius_2", "hip: abduction", 0.0, 0.04, 0.08, "Dostal et al. 1986; Delp et al. 1999 J Biomech 32:493 (4-7 cm)"),
+        ("gluteus_minimus_2", "hip: abduction", 0.0, 0.03, 0.07, "Dostal et al. 1986"),
+        ("adductor_longus_1", "hip: adduction", 0.0, 0.03, 0.09, "Dostal et al. 1986; Arnold et al. 2000"),
+        ("rectus_femoris_1", "hip: flexion", 0.0, 0.03, 0.06, "Németh & Ohlsén 1985 (RF 3.5-5 cm at 0°)"),
+        ("rectus_femoris_1", "knee: extension", 45.0, 0.03, 0.06, "Buford et al. 1997 IEEE TRE 5:367; Herzog & Read 1993 J Anat 182:213"),
+        ("vastus_lateralis_2", "knee: extension", 0.0, 0.025, 0.055, "Buford et al. 1997; Spoor & van Leeuwen 1992 J Biomech 25:201"),
+        ("vastus_lateralis_2", "knee: extension", 60.0, 0.03, 0.06, "Buford et al. 1997; Herzog & Read 1993 (peak 4-5 cm)"),
+        ("vastus_medialis_1", "knee: extension", 90.0, 0.02, 0.055, "Buford et al. 1997"),
+        ("semimembranosus_1", "knee: flexion", 45.0, 0.02, 0.06, "Herzog & Read 1993; Buford et al. 1997"),
+        ("semitendinosus", "knee: flexion", 45.0, 0.025, 0.07, "Herzog & Read 1993; Buford et al. 1997"),
+        ("biceps_femoris_long", "knee: flexion", 45.0, 0.015, 0.05, "Herzog & Read 1993; Buford et al. 1997"),
+        ("biceps_femoris_long", "hip: extension", 0.0, 0.04, 0.08, "Németh & Ohlsén 1985 (hamstrings 5-7 cm)"),
+        ("gastrocnemius_medial_1", "knee: flexion", 0.0, 0.01, 0.035, "Spoor et al. 1990 J Biomech 23:1247; Buford et al. 1997"),
+        ("gastrocnemius_medial_1", "ankle: plantarflexion", 0.0, 0.04, 0.065, "Rugg et al. 1990 J Biomech 23:495; Maganaris et al. 1998 J Physiol 510:977"),
+        ("soleus_2", "ankle: plantarflexion", 0.0, 0.04, 0.065, "Rugg et al. 1990; Maganaris et al. 1998"),
+        ("soleus_2", "ankle: plantarflexion", 30.0, 0.035, 0.065, "Maganaris et al. 1998 (4.5-5.5 cm in plantarflexion)"),
+        ("tibialis_anterior_1", "ankle: dorsiflexion", 0.0, 0.03, 0.05, "Maganaris et al. 1999 J Biomech 32:975; Spoor et al. 1990"),
+        ("tibialis_posterior", "ankle: inversion", 0.0, 0.005, 0.03, "Klein et al. 1996 J Biomech 29:21 (subtalar)"),
+        ("peroneus_longus", "ankle: eversion", 0.0, 0.005, 0.03, "Klein et al. 1996"),
+        ("extensor_digitorum_longus_1", "ankle: dorsiflexion", 0.0, 0.02, 0.05, "Spoor et al. 1990"),
+        ("biceps_brachii_long", "elbow: flexion", 90.0, 0.03, 0.05, "Murray et al. 1995 J Biomech 28:513; Pigeon et al. 1996"),
+        ("brachialis_1", "elbow: flexion", 90.0, 0.015, 0.035, "Murray et al. 1995"),
+        ("brachioradialis", "elbow: flexion", 90.0, 0.04, 0.08, "Murray et al. 1995"),
+        ("triceps_lateral", "elbow: extension", 45.0, 0.015, 0.03, "Murray et al. 1995"),
+    ];
+    let mut failures = Vec::new();
+    for &(unit, action, angle, lo, hi, source) in table {
+        let r = arm(&a, &mut ev, unit, action, angle);
+        eprintln!("{unit:30} {action:24} at {angle:5.1}°: {:5.1} mm (published {:.0}–{:.0} mm; {source})", r * 1e3, lo * 1e3, hi * 1e3);
+        if !(lo..=hi).contains(&r) {
+            failures.push(format!("{unit} {action} at {angle}°: {r:.4} m outside [{lo}, {hi}] ({source})"));
+        }
+    }
+    assert!(table.len() >= 20);
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Maximal isometric joint torques (all agonists of the right side at a = 1,
+/// peak over the angles of the published protocols) fall in published ranges
+/// for healthy adult men. Sources: Anderson et al. 2007 J Biomech 40:3105
+/// (hip, knee, ankle flexion/extension of young men); Cahalan et al. 1989
+/// Clin Orthop 246:136 (hip); Marsh et al. 1981 J Appl Physiol 51:160 and
+/// Sale et al. 1982 (ankle); Hintermann et al. 1994 Foot Ankle 15:386 and
+/// Lin et al. 2009 (ankle inversion/eversion); Murray et al. 1995 (elbow);
+/// the hip adduction/abduction ratio of healthy adults is 1.0–1.5 (Thorborg
+/// et al. 2010 Scand J Med Sci Sports 20:493).
+#[test]
+fn maximal_isometric_torques_are_in_published_ranges() {
+    let a = shipped();
+    #[rustfmt::skip]
+    let table: &[(&str, (f64, f64), f64, f64)] = &[
+        // action, swept angle range (deg), published low, high (N·m)
+        ("hip: flexion", (-90.0, 15.0), 100.0, 260.0),
+        ("hip: extension", (-90.0, 15.0), 150.0, 420.0),
+        ("hip: abduction", (-10.0, 10.0), 80.0, 220.0),
+        ("hip: adduction", (-10.0, 10.0), 80.0, 300.0),
+        ("knee: flexion", (0.0, 90.0), 70.0, 200.0),
+        ("knee: extension", (0.0, 90.0), 150.0, 350.0),
+        ("ankle: plantarflexion", (-20.0, 30.0), 100.0, 260.0),
+        ("ankle: dorsiflexion", (-20.0, 30.0), 30.0, 80.0),
+        ("ankle: inversion", (-10.0, 10.0), 20.0, 70.0),
+        ("ankle: eversion", (-10.0, 10.0), 15.0, 60.0),
+        ("elbow: flexion", (0.0, 120.0), 50.0, 110.0),
+        ("elbow: extension", (0.0, 120.0), 35.0, 85.0),
+    ];
+    let mut failures = Vec::new();
+    for &(action, range, lo, hi) in table {
+        let c = capacity(&a, action, Side::Right, Some(range), 40).unwrap();
+        let l = capacity(&a, action, Side::Left, Some(range), 40).unwrap();
+        assert!((c.peak_nm - l.peak_nm).abs() < 1e-6 * c.peak_nm, "{action}: left {} vs right {}", l.peak_nm, c.peak_nm);
+        eprintln!("{action:24} {:6.1} N·m at {:6.1}° (published {lo:.0}–{hi:.0})", c.peak_nm, c.at_deg);
+        if !(lo..=hi).contains(&c.peak_nm) {
+            failures.push(format!("{action}: {:.1} N·m outside [{lo}, {hi}]", c.peak_nm));
+        }
+    }
+    let ratio = capacity(&a, "hip: adduction", Side::Right, Some((-10.0, 10.0)), 40).unwrap().peak_nm
+        / capacity(&a, "hip: abduction", Side::Right, Some((-10.0, 10.0)), 40).unwrap().peak_nm;
+    eprintln!("hip adduction/abduction ratio {ratio:.2}");
+    assert!((1.0..=1.5).contains(&ratio), "hip adduction/abduction ratio {ratio}");
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// Passive joint torques (F^p) are small at the standing pose and rise
+/// towards the ends of the range of motion.
+#[test]
+fn passive_torques_small_standing_rising_to_rom_ends() {
+    let a = shipped();
+    let skel = &a.skeleton;
+    let mut ev = Evaluator::new(&a);
+    let c = ev.at(&skel.neutral()).unwrap();
+    let standing = c.passive().iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    eprintln!("largest passive torque at the standing pose: {standing:.3} N·m");
+    assert!(standing < 1.0, "passive torque {standing} N·m at standing");
+    // Sagittal DoFs of the right hip, knee, ankle, lumbar spine, shoulder and
+    // elbow, and hip ab/adduction: the passive torque at 90 % of each range
+    // end (ends beyond 10°; hyperextension is left to the joint limits)
+    // opposes the motion by more than 0.1 N·m and exceeds the torque at 45 %.
+    for (body, dof) in [("FemurR", 0), ("TibiaR", 0), ("TalusR", 0), ("Spine", 0), ("FemurR", 2), ("ArmR", 0), ("ForeArmR", 0)] {
+        let b = skel.body_index(body).unwrap();
+        let v = skel.bodies[b].idx_v + dof;
+        for end in [skel.dofs.lower[v], skel.dofs.upper[v]] {
+            if end.abs() < 10f64.to_radians() {
+                continue;
+            }
+            let at = |x: f64, ev: &mut Evaluator| ev.at(&single_dof_pose(skel, b, dof, x)).unwrap().passive()[v];
+            let (mid, far) = (at(0.45 * end, &mut ev), at(0.9 * end, &mut ev));
+            eprintln!("{body} DoF {dof} towards {:6.1}°: passive {mid:9.2} N·m at 45 %, {far:9.2} N·m at 90 %", end.to_degrees());
+            assert!(-far * end.signum() > 0.1, "{body} DoF {dof}: passive torque {far} at 90 % of {end} does not resist");
+            assert!(-far * end.signum() > -mid * end.signum(), "{body} DoF {dof}: passive torque does not rise towards {end}");
+        }
+    }
+}
+
+/// The function DoF lookup agrees with the skeleton's body layout.
+#[test]
+fn function_dofs_resolve_on_both_sides() {
+    let a = shipped();
+    let f = Function::parse("ankle: inversion").unwrap();
+    let r = function_dof(&a.skeleton, &f, Side::Right).unwrap();
+    let l = function_dof(&a.skeleton, &f, Side::Left).unwrap();
+    assert_eq!(a.skeleton.dof_name(r).replace('R', "L"), a.skeleton.dof_name(l));
+    let c = Evaluator::new(&a).at(&a.skeleton.neutral()).map(|c| max_active_torque(&c, &a, r, 1.0)).unwrap();
+    assert!(c > 10.0, "inversion capacity at neutral {c}");
+}

@@ -1,0 +1,23 @@
+//! `gaitnet convert`: MASS-XML skeleton and muscles to the project's model file.
+
+use clap::Args;
+use std::path::PathBuf;
+
+#[derive(Args)]
+pub struct ConvertArgs {
+    /// MASS skeleton XML.
+    skeleton: PathBuf,
+    /// MASS muscle XML.
+    muscles: PathBuf,
+    /// Output model file (JSON).
+    out: PathBuf,
+}
+
+pub fn run(args: &ConvertArgs) -> Result<(), String> {
+    let file = anatomy::convert::convert_mass(&args.skeleton, &args.muscles).map_err(|e| e.to_string())?;
+    // Check that the result loads before writing it.
+    let model = anatomy::Anatomy::from_file(file.clone(), &args.out.display().to_string()).map_err(|e| e.to_string())?;
+    std::fs::write(&args.out, file.to_json()).map_err(|e| format!("{}: cannot write: {e}", args.out.display()))?;
+    println!("wrote {} ({} bodies, {} MTUs)", args.out.display(), model.skeleton.nbodies(), model.muscles.len());
+    Ok(())
+}
