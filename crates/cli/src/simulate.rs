@@ -18,12 +18,10 @@ use std::time::Instant;
 
 #[derive(Args)]
 pub struct SimulateArgs {
-    /// Skeleton file (MASS XML or the project's JSON); default: the built-in humanoid.
+    /// Musculoskeletal model file (the project's JSON; `gaitnet convert` brings
+    /// MASS-XML files), or `gaitnet` for the reference files; default: the shipped model.
     #[arg(long)]
-    model: Option<PathBuf>,
-    /// MASS-XML muscle file for the skeleton; without it the run is in torque mode.
-    #[arg(long)]
-    muscles: Option<PathBuf>,
+    model: Option<String>,
     /// Conditions file (JSON: gait, weakness, contracture entries that differ from healthy).
     #[arg(long)]
     conditions: Option<PathBuf>,
@@ -33,7 +31,7 @@ pub struct SimulateArgs {
     /// ONNX Runtime intra-op threads per network.
     #[arg(long, default_value_t = 1)]
     onnx_threads: usize,
-    /// Stable-PD torques instead of muscles (clipped to the muscles' capacity when muscles are given).
+    /// Stable-PD torques (clipped to the muscles' capacity) instead of muscles.
     #[arg(long)]
     torque: bool,
     /// Simulated seconds.
@@ -78,15 +76,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     if !(args.seconds.is_finite() && args.seconds > 0.0) {
         return Err(format!("--seconds must be positive, got {}", args.seconds));
     }
-    let model = match &args.model {
-        Some(p) => skeleton::load_model(p).map_err(|e| e.to_string())?,
-        None => skeleton::builtin::humanoid(),
-    };
-    let muscles = match &args.muscles {
-        Some(p) => Some(muscle_sim::load_mass_muscles(p, &model, Default::default()).map_err(|e| e.to_string())?),
-        None => None,
-    };
-    let actuation = if args.torque || muscles.is_none() { Actuation::Torques } else { Actuation::Muscles };
+    let (anatomy, _) = crate::models::load_anatomy(args.model.as_deref())?;
+    let model = anatomy.skeleton;
+    let muscles = Some(anatomy.muscles);
+    let actuation = if args.torque { Actuation::Torques } else { Actuation::Muscles };
     let unit_names: Vec<String> = muscles.as_ref().map_or(vec![], |m| m.units().iter().map(|u| u.name.clone()).collect());
     let conditions = match &args.conditions {
         Some(p) => {

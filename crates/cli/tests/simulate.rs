@@ -1,4 +1,4 @@
-//! `gaitnet simulate` end to end on the built-in humanoid.
+//! `gaitnet simulate` end to end on the shipped model.
 
 use std::process::Command;
 
@@ -17,6 +17,9 @@ fn simulate_writes_its_files() {
     assert_eq!(summary["control_steps"].as_u64().unwrap() as usize, rows);
     assert!(std::fs::read_to_string(out.join("contacts.csv")).unwrap().lines().next().unwrap().contains("TalusR.fy"));
     assert!(std::fs::read_to_string(out.join("rewards.csv")).unwrap().starts_with("time,head,stride,velocity,energy,total"));
+    let acts = std::fs::read_to_string(out.join("activations.csv")).unwrap();
+    assert_eq!(acts.lines().next().unwrap().split(',').count(), 1 + 316);
+    assert_eq!(summary["actuation"], "muscles");
     let _ = std::fs::remove_dir_all(&out);
 }
 

@@ -85,43 +85,23 @@ fn bad_inputs_are_errors() {
     assert!(env.step(&a).unwrap_err().to_string().contains("action[4]"));
 }
 
-fn gaitnet() -> Option<(skeleton::Model, muscle_sim::MuscleModel)> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/anchors/gaitnet");
-    if !dir.join("muscle_v6.xml").exists() {
-        eprintln!("skipping the GaitNet-muscle part: {} is absent", dir.display());
-        return None;
-    }
-    let sk = skeleton::mass_xml::load_mass_skeleton(&dir.join("skeleton_v11.xml"), &Default::default()).unwrap();
-    let m = muscle_sim::load_mass_muscles(&dir.join("muscle_v6.xml"), &sk, Default::default()).unwrap();
-    Some((sk, m))
-}
-
+/// Muscle mode on the shipped model: the exact QP drives 316 muscles.
 #[test]
 fn muscle_mode_drives_the_skeleton_with_bounded_activations() {
-    // The reference gait generator needs the built-in humanoid's arm pose, so
-    // muscle mode is exercised on the GaitNet skeleton with its own muscles
-    // only when the generator accepts that skeleton.
-    let Some((sk, muscles)) = gaitnet() else { return };
-    let n = muscles.len();
-    let mut env = match Env::new(sk, Some(muscles), EnvConfig::default(), Domain::gait_only()) {
-        Ok(e) => e,
-        Err(e) => panic!("{e}"),
-    };
-    match env.reset(Conditions::healthy(n), 0.1) {
-        Ok(_) => {}
-        Err(EnvError::Reference(msg)) => {
-            eprintln!("skipping muscle mode on the GaitNet skeleton: {msg}");
-            return;
-        }
-        Err(e) => panic!("{e}"),
-    }
+    let a = anatomy::Anatomy::shipped().unwrap();
+    let n = a.muscles.len();
+    let mut env = Env::new(a.skeleton.clone(), Some(a.muscles.clone()), EnvConfig::default(), Domain::gait_only()).unwrap();
+    env.reset(Conditions::healthy(n), 0.1).unwrap();
     let zero = vec![0.0; env.action_dim()];
+    let capacity = env.layout().block("joint_capacity").unwrap().clone();
     for _ in 0..5 {
         let out = env.step(&zero).unwrap();
         assert!(out.terminated.is_none(), "{:?}", out.terminated);
         assert!(env.activations().iter().all(|a| (0.0..=1.0).contains(a)));
-        assert!(env.activations().iter().any(|a| *a > 1e-3), "muscles are used");
+        assert!(env.activations().iter().any(|a| *a > 1e-2), "muscles are used");
         assert!(out.reward.energy < 1.0);
+        // The joint capacity block is filled from the muscles.
+        assert!(out.state[capacity.offset..capacity.offset + capacity.len].iter().any(|x| x.abs() > 0.1));
     }
 }
 

@@ -1,5 +1,7 @@
 //! Kernels of the environment: one 30 Hz control step (16 simulation steps)
-//! with a zero action, restarting from the same reset state on each call.
+//! with a zero action. Calls continue the episode (so the coordination QP is
+//! warm-started as in use); every 8 control steps, or when the untrained
+//! controller falls, the episode is reset outside the timed region.
 
 use super::Kernel;
 use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig};
@@ -11,6 +13,8 @@ struct ControlStep {
     env: Env,
     conditions: Conditions,
     action: Vec<f64>,
+    steps_since_reset: usize,
+    ended: bool,
 }
 
 impl Kernel for ControlStep {
@@ -27,10 +31,18 @@ impl Kernel for ControlStep {
         20
     }
     fn prepare(&mut self, _i: usize) {
-        self.env.reset(self.conditions.clone(), 0.1).expect("reset");
+        if self.ended || self.steps_since_reset >= 8 {
+            self.env.reset(self.conditions.clone(), 0.1).expect("reset");
+            // The first step after a reset solves the QP cold: keep it untimed.
+            self.env.step(&self.action).expect("control step");
+            self.steps_since_reset = 1;
+            self.ended = false;
+        }
     }
     fn run(&mut self, _i: usize) {
-        black_box(self.env.step(&self.action).expect("control step"));
+        let out = black_box(self.env.step(&self.action).expect("control step"));
+        self.steps_since_reset += 1;
+        self.ended = out.terminated.is_some() || out.truncated;
     }
 }
 
@@ -43,7 +55,7 @@ pub fn kernels(model: &skeleton::Model, muscles: Option<&muscle_sim::MuscleModel
         let mut env = Env::new(model.clone(), muscles, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
         env.reset(Conditions::healthy(n), 0.1).map_err(|e| e.to_string())?;
         let action = vec![0.0; env.action_dim()];
-        out.push(Box::new(ControlStep { key, name, env, conditions: Conditions::healthy(n), action }));
+        out.push(Box::new(ControlStep { key, name, env, conditions: Conditions::healthy(n), action, steps_since_reset: usize::MAX, ended: true }));
         Ok(())
     };
     add("env_step_torque", "env control step, torque mode (16 × stable PD + step)", Actuation::Torques, None)?;

@@ -110,20 +110,12 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     if let Some(m) = &muscles {
         kernels.extend(muscle_kernels::kernels(&model, m, args.seed)?);
     }
-    // The environment needs a model the reference-gait generator accepts (the
-    // humanoid's joint layout with arms down); the GaitNet T-pose skeleton is not.
-    let humanoid = skeleton::builtin::humanoid();
-    let env_model = match env_kernels::kernels(&model, muscles.as_ref()) {
-        Ok(k) => {
-            kernels.extend(k);
-            &model
-        }
-        Err(e) => {
-            eprintln!("bench: environment on {label}: {e}; timing it on the built-in humanoid (torque mode) instead");
-            kernels.extend(env_kernels::kernels(&humanoid, None)?);
-            &humanoid
-        }
-    };
+    // The environment runs on the shipped musculoskeletal model (the
+    // reference-gait generator needs its joint layout; the GaitNet T-pose
+    // skeleton is not accepted).
+    let shipped = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
+    kernels.extend(env_kernels::kernels(&shipped.skeleton, Some(&shipped.muscles))?);
+    let env_model = &shipped.skeleton;
     if let Some(path) = &args.csn {
         kernels.push(env_kernels::csn_kernel(path, env_model, args.onnx_threads)?);
     }
@@ -151,6 +143,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             (s[s.len() / 2], s[0])
         })
         .collect();
+    let env_label = format!("shipped model ({} units)", shipped.muscles.len());
     let muscle_label = match (&muscle_path, &muscles) {
         (Some(p), Some(m)) => format!("{} ({} units)", p.display(), m.len()),
         _ => "none".to_string(),
@@ -159,6 +152,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         let mut obj = serde_json::Map::new();
         obj.insert("model".into(), label.into());
         obj.insert("muscles".into(), muscle_label.into());
+        obj.insert("env_model".into(), env_label.into());
         obj.insert("nq".into(), model.nq.into());
         obj.insert("nv".into(), model.nv.into());
         obj.insert("rounds".into(), args.rounds.into());
@@ -171,6 +165,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     } else {
         println!("model: {label} (nq = {}, nv = {}, {} bodies)", model.nq, model.nv, model.nbodies());
         println!("muscles: {muscle_label}");
+        println!("environment kernels: {env_label}");
         println!("{} interleaved rounds × {} calls, one thread\n", args.rounds, args.calls);
         println!("{:<58} {:>20} {:>11} {:>11}", "kernel", "key", "median µs", "min µs");
         for (kernel, (median, min)) in kernels.iter().zip(&stats) {
