@@ -20,7 +20,7 @@ use std::path::Path;
 pub fn convert_mass(skeleton_xml: &Path, muscle_xml: &Path) -> Result<ModelFile, AnatomyError> {
     let skel = skeleton::mass_xml::load_mass_skeleton(skeleton_xml, &Default::default())?;
     let file = muscle_xml.display().to_string();
-    let text = std::fs::read_to_string(muscle_xml).map_err(|e| AnatomyError::File { file: file.clone(), message: format!("cannot read: {e}") })?;
+    let text = std::fs::read_to_string(muscle_xml).map_err(|e| AnatomyError::file(&file, format!("cannot read: {e}")))?;
     let specs = muscle_sim::parse_mass_muscles(&text, &file)?;
     let mut data = Data::new(&skel);
     skeleton::forward_kinematics_positions(&skel, &mut data, &skel.neutral());

@@ -6,29 +6,10 @@ use thiserror::Error;
 /// Errors of reading, converting or building a musculoskeletal model.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum AnatomyError {
-    /// The file could not be read or is not valid JSON of the schema.
-    #[error("{file}: {message}")]
-    File {
-        /// File name (`<memory>` for text not read from a file).
-        file: String,
-        /// What went wrong (for JSON errors: line, column and the field serde names).
-        message: String,
-    },
-    /// A value in the file is invalid.
-    #[error("{file}: {entry}: field `{field}`: {message}")]
-    Invalid {
-        /// File name.
-        file: String,
-        /// The entry concerned, e.g. `muscle 'R_soleus_1'` or `model`.
-        entry: String,
-        /// The field concerned, e.g. `waypoints[1].body`.
-        field: String,
-        /// What is wrong, with the offending value.
-        message: String,
-    },
-    /// The skeleton part is invalid (the error names file, body and field).
+    /// The file is unreadable, or a value in it (skeleton or muscle entry) is
+    /// invalid: the error names the file, the entry and the field.
     #[error(transparent)]
-    Skeleton(#[from] skeleton::ModelError),
+    Model(#[from] skeleton::ModelError),
     /// The muscle part is invalid (the error names file, unit and attribute).
     #[error(transparent)]
     Muscle(#[from] muscle_sim::MuscleError),
@@ -36,6 +17,10 @@ pub enum AnatomyError {
 
 impl AnatomyError {
     pub(crate) fn invalid(file: &str, entry: impl Into<String>, field: impl Into<String>, message: impl Into<String>) -> Self {
-        AnatomyError::Invalid { file: file.to_string(), entry: entry.into(), field: field.into(), message: message.into() }
+        AnatomyError::Model(skeleton::ModelError::Invalid { file: file.to_string(), entry: entry.into(), field: field.into(), message: message.into() })
+    }
+
+    pub(crate) fn file(file: &str, message: impl Into<String>) -> Self {
+        AnatomyError::Model(skeleton::ModelError::File { file: file.to_string(), message: message.into() })
     }
 }

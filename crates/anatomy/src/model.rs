@@ -46,7 +46,7 @@ impl Anatomy {
     /// Loads a model file.
     pub fn load(path: &Path) -> Result<Anatomy, AnatomyError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| AnatomyError::File { file: file.clone(), message: format!("cannot read: {e}") })?;
+        let text = std::fs::read_to_string(path).map_err(|e| AnatomyError::file(&file, format!("cannot read: {e}")))?;
         Anatomy::parse(&text, &file)
     }
 
@@ -58,7 +58,7 @@ impl Anatomy {
     /// Parses file text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Anatomy, AnatomyError> {
         let mf: ModelFile =
-            serde_json::from_str(text).map_err(|e| AnatomyError::File { file: file.to_string(), message: format!("invalid model file: {e}") })?;
+            serde_json::from_str(text).map_err(|e| AnatomyError::file(file, format!("invalid model file: {e}")))?;
         Anatomy::from_file(mf, file)
     }
 
