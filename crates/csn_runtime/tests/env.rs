@@ -1,7 +1,6 @@
 //! The environment end to end: layout, determinism, termination, errors.
 
 use csn_runtime::*;
-use std::path::PathBuf;
 
 fn torque_env(horizon: f64) -> Env {
     let cfg = EnvConfig { actuation: Actuation::Torques, horizon, ..Default::default() };
