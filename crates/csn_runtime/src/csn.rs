@@ -21,7 +21,7 @@
 use thiserror::Error;
 
 /// A network evaluated on a state vector (ONNX, or anything else).
-pub trait Network {
+pub trait Network: Send {
     /// Input dimension.
     fn input_dim(&self) -> usize;
     /// Output dimension.
@@ -98,6 +98,7 @@ pub struct Csn {
     nodes: Vec<Node>,
     n_joint: usize,
     confidence: Confidence,
+    threads: usize,
 }
 
 fn sigmoid(x: f64) -> f64 {
@@ -126,7 +127,12 @@ impl Csn {
                 return Err(err("duplicate node name".into()));
             }
         }
-        Ok(Csn { nodes, n_joint, confidence })
+        Ok(Csn { nodes, n_joint, confidence, threads: 1 })
+    }
+
+    /// Evaluates the networks of a decision on up to `threads` threads (default 1).
+    pub fn set_threads(&mut self, threads: usize) {
+        self.threads = threads.max(1);
     }
 
     /// Number of nodes.
@@ -155,11 +161,15 @@ impl Csn {
         let mut phase = 0.0;
         let mut alpha = vec![1.0; self.nodes.len()];
         let c = self.confidence;
-        for (i, node) in self.nodes.iter_mut().enumerate() {
-            if node.policy.input_dim() != states[i].len() {
-                return Err(CsnError::Structure { node: node.name.clone(), message: format!("state has {} entries, the policy takes {}", states[i].len(), node.policy.input_dim()) });
+        for (node, state) in self.nodes.iter().zip(states) {
+            if node.policy.input_dim() != state.len() {
+                return Err(CsnError::Structure { node: node.name.clone(), message: format!("state has {} entries, the policy takes {}", state.len(), node.policy.input_dim()) });
             }
-            let out = node.policy.forward(&states[i]).map_err(|m| CsnError::Evaluation { node: node.name.clone(), message: m })?;
+        }
+        // The networks are independent: evaluate them on up to `threads` threads.
+        let outputs = evaluate_all(&mut self.nodes, states, self.threads);
+        for (i, (node, out)) in self.nodes.iter().zip(outputs).enumerate() {
+            let out = out.map_err(|m| CsnError::Evaluation { node: node.name.clone(), message: m })?;
             if out.len() != node.policy.output_dim() || out.iter().any(|x| !x.is_finite()) {
                 return Err(CsnError::Evaluation { node: node.name.clone(), message: format!("returned {} values (non-finite or wrong count)", out.len()) });
             }
@@ -175,6 +185,22 @@ impl Csn {
         }
         Ok(Decision { joint, phase, alpha })
     }
+}
+
+/// Evaluates every node on its state, splitting the nodes over `threads` scoped threads.
+fn evaluate_all(nodes: &mut [Node], states: &[Vec<f64>], threads: usize) -> Vec<Result<Vec<f64>, String>> {
+    let chunk = nodes.len().div_ceil(threads.clamp(1, nodes.len().max(1)));
+    if chunk >= nodes.len() {
+        return nodes.iter_mut().zip(states).map(|(n, s)| n.policy.forward(s)).collect();
+    }
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = nodes
+            .chunks_mut(chunk)
+            .zip(states.chunks(chunk))
+            .map(|(ns, ss)| scope.spawn(move || ns.iter_mut().zip(ss).map(|(n, s)| n.policy.forward(s)).collect::<Vec<_>>()))
+            .collect();
+        handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|_| vec![Err("network evaluation panicked".to_string())])).collect()
+    })
 }
 
 /// Composes muscle-network outputs: `sigmoid(Σ α_n z_n)` of the pre-sigmoid outputs `z_n`.
@@ -268,6 +294,17 @@ mod tests {
         let mut csn = Csn::new(vec![node("base", vec![], vec![0.0; 3])], 2, Confidence::default()).unwrap();
         let e = csn.decide(&[vec![0.0; 3]], |_, _| 0.0).unwrap_err().to_string();
         assert!(e.contains("3 entries") && e.contains("takes 4"), "{e}");
+    }
+
+    #[test]
+    fn threaded_evaluation_gives_the_same_decision() {
+        let mk = || vec![node("base", vec![], vec![0.1, 0.2, 0.3]), node("a", vec![0], vec![1.0, 0.0, 0.5, 0.0]), node("b", vec![0], vec![0.0, 2.0, -0.5, 1.0])];
+        let mut one = Csn::new(mk(), 2, Confidence::default()).unwrap();
+        let mut two = Csn::new(mk(), 2, Confidence::default()).unwrap();
+        two.set_threads(2);
+        let d1 = one.decide(&states(3), |i, _| 0.2 + 0.05 * i as f64).unwrap();
+        let d2 = two.decide(&states(3), |i, _| 0.2 + 0.05 * i as f64).unwrap();
+        assert_eq!(d1, d2);
     }
 
     #[test]

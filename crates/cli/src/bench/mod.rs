@@ -44,6 +44,9 @@ pub struct BenchArgs {
     /// ONNX Runtime intra-op threads per network for `--csn`.
     #[arg(long, default_value_t = 1)]
     onnx_threads: usize,
+    /// Threads over which a CSN decision spreads its networks for `--csn`.
+    #[arg(long, default_value_t = 1)]
+    csn_threads: usize,
     /// Run only the kernels with these keys (e.g. `--only crba,aba`), for profiling.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
@@ -117,7 +120,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     kernels.extend(env_kernels::kernels(&shipped.skeleton, Some(&shipped.muscles))?);
     let env_model = &shipped.skeleton;
     if let Some(path) = &args.csn {
-        kernels.push(env_kernels::csn_kernel(path, env_model, args.onnx_threads)?);
+        kernels.push(env_kernels::csn_kernel(path, env_model, args.onnx_threads, args.csn_threads)?);
     }
     if !args.only.is_empty() {
         if let Some(k) = args.only.iter().find(|k| !kernels.iter().any(|x| x.key() == k.as_str())) {
