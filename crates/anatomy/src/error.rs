@@ -13,6 +13,24 @@ pub enum AnatomyError {
     /// The muscle part is invalid (the error names file, unit and attribute).
     #[error(transparent)]
     Muscle(#[from] muscle_sim::MuscleError),
+    /// A condition or body parameter is outside its range (the error names it).
+    #[error("parameter `{name}` = {value} is outside [{lo}, {hi}]")]
+    Parameter {
+        /// Stable name, e.g. `body.thigh_l`.
+        name: String,
+        /// The rejected value.
+        value: f64,
+        /// Lower bound.
+        lo: f64,
+        /// Upper bound.
+        hi: f64,
+    },
+    /// No condition or body parameter has this name.
+    #[error("unknown parameter `{0}`")]
+    UnknownParameter(String),
+    /// The reference gait cycle (the retargeting poses) could not be generated.
+    #[error(transparent)]
+    Gait(#[from] skeleton::reference_gait::GaitError),
 }
 
 impl AnatomyError {

@@ -11,19 +11,28 @@
 //! - [`functions`]: the vocabulary of function annotations and their signs.
 //! - [`analysis`]: moment arms, maximal isometric and passive joint torques,
 //!   segment masses: what the validation tests and `gaitnet model` report.
+//! - [`scaling`]: body parameters C_body and the scaling of a model by them.
+//! - [`retarget`]: musculature retargeting of a scaled model ([`Retargeter`]).
+//! - [`conditions`]: the condition vector (C_anatomy, C_gait): names, ranges, defaults.
 //!
 //! Conventions are the skeleton crate's (SI units, y up, z forward, x to the
 //! subject's left).
 
 pub mod analysis;
+pub mod conditions;
 pub mod convert;
 pub mod error;
 pub mod format;
 pub mod functions;
 pub mod generator;
 pub mod model;
+pub mod retarget;
+pub mod scaling;
 
 pub use error::AnatomyError;
 pub use format::{ModelFile, MuscleEntry, Side};
 pub use functions::Function;
+pub use conditions::{ConditionEntry, Range, anatomy_conditions, gait_conditions};
 pub use model::{Anatomy, UnitInfo, shipped_model_path};
+pub use retarget::Retargeter;
+pub use scaling::{BODY_PARAMETERS, BodyParameter, BodyParameters};

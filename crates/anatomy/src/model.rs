@@ -91,8 +91,7 @@ impl Anatomy {
             specs.push(spec);
             units.push(info);
         }
-        let options = MuscleOptions { blend_radius: mf.via_point_blend_radius, ..MuscleOptions::default() };
-        let muscles = MuscleModel::new(&skeleton, &specs, options, file)?;
+        let muscles = MuscleModel::new(&skeleton, &specs, muscle_options(&mf), file)?;
         for (m, info) in units.iter().enumerate() {
             let related = muscles.related_dofs(m);
             for (k, f) in info.functions.iter().enumerate() {
@@ -159,6 +158,11 @@ pub fn body_extent(skeleton: &Model) -> f64 {
         }
     }
     hi - lo
+}
+
+/// The muscle engine's options for a file: the GaitNet force law and the file's blend radius.
+pub(crate) fn muscle_options(mf: &ModelFile) -> MuscleOptions {
+    MuscleOptions { blend_radius: mf.via_point_blend_radius, ..MuscleOptions::default() }
 }
 
 fn check_entry(m: &MuscleEntry, entry: &str, skeleton: &Model, data: &Data, file: &str) -> Result<(MuscleSpec, UnitInfo), AnatomyError> {
