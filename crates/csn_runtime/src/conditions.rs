@@ -1,8 +1,8 @@
 //! Conditions (paper §3): the gait goal and per-muscle deficits, their names,
 //! ranges, validation and seeded sampling for training.
 //!
-//! Gait conditions are ratios to the reference gait (stride and cadence, the
-//! paper's ±25 % domain). Muscle conditions follow the muscle engine:
+//! Names and ranges are the model's (`anatomy::conditions`). Gait conditions
+//! are ratios to the reference gait (stride and cadence, the paper's ±25 % domain). Muscle conditions follow the muscle engine:
 //! weakness `c_w ∈ (0, 1]` scales f_max, contracture `c_c ∈ [0.5, 1]` the
 //! optimal fibre and tendon slack lengths. Body-proportion parameters are not
 //! part of this version.
@@ -20,38 +20,15 @@ pub struct ConditionError {
     pub message: String,
 }
 
-/// A closed interval of admissible values.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Range {
-    /// Lower bound.
-    pub lo: f64,
-    /// Upper bound.
-    pub hi: f64,
-}
+pub use anatomy::conditions::{CADENCE_RANGE, CONTRACTURE_RANGE, Range, STRIDE_RANGE, WEAKNESS_RANGE};
 
-impl Range {
-    /// The interval [lo, hi].
-    pub const fn new(lo: f64, hi: f64) -> Range {
-        Range { lo, hi }
-    }
-
-    fn check(&self, name: &str, v: f64) -> Result<(), ConditionError> {
-        if v.is_finite() && v >= self.lo && v <= self.hi {
-            Ok(())
-        } else {
-            Err(ConditionError { name: name.to_string(), message: format!("{v} is outside [{}, {}]", self.lo, self.hi) })
-        }
+fn check(range: &Range, name: &str, v: f64) -> Result<(), ConditionError> {
+    if v.is_finite() && v >= range.lo && v <= range.hi {
+        Ok(())
+    } else {
+        Err(ConditionError { name: name.to_string(), message: format!("{v} is outside [{}, {}]", range.lo, range.hi) })
     }
 }
-
-/// Admissible stride ratio (paper §6: ±25 %).
-pub const STRIDE_RANGE: Range = Range::new(0.75, 1.25);
-/// Admissible cadence ratio (paper §6: ±25 %).
-pub const CADENCE_RANGE: Range = Range::new(0.75, 1.25);
-/// Admissible weakness (the lower bound keeps f_max > 0, as the paper notes).
-pub const WEAKNESS_RANGE: Range = Range::new(0.05, 1.0);
-/// Admissible contracture.
-pub const CONTRACTURE_RANGE: Range = Range::new(0.5, 1.0);
 
 /// The conditions of one episode.
 #[derive(Clone, Debug, PartialEq)]
@@ -74,14 +51,14 @@ impl Conditions {
 
     /// Checks every value against its range; `unit_names` names the muscles.
     pub fn validate(&self, unit_names: &[String]) -> Result<(), ConditionError> {
-        STRIDE_RANGE.check("gait.stride", self.stride)?;
-        CADENCE_RANGE.check("gait.cadence", self.cadence)?;
+        check(&STRIDE_RANGE, "gait.stride", self.stride)?;
+        check(&CADENCE_RANGE, "gait.cadence", self.cadence)?;
         for (what, values, range) in [("weakness", &self.weakness, WEAKNESS_RANGE), ("contracture", &self.contracture, CONTRACTURE_RANGE)] {
             if values.len() != unit_names.len() {
                 return Err(ConditionError { name: what.to_string(), message: format!("{} values for {} muscle units", values.len(), unit_names.len()) });
             }
             for (v, n) in values.iter().zip(unit_names) {
-                range.check(&format!("{what}.{n}"), *v)?;
+                check(&range, &format!("{what}.{n}"), *v)?;
             }
         }
         Ok(())
