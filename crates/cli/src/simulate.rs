@@ -77,10 +77,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         return Err(format!("--seconds must be positive, got {}", args.seconds));
     }
     let (anatomy, _) = crate::models::load_anatomy(args.model.as_deref())?;
-    let model = anatomy.skeleton;
-    let muscles = Some(anatomy.muscles);
+    let model = anatomy.skeleton.clone();
     let actuation = if args.torque { Actuation::Torques } else { Actuation::Muscles };
-    let unit_names: Vec<String> = muscles.as_ref().map_or(vec![], |m| m.units().iter().map(|u| u.name.clone()).collect());
+    let unit_names: Vec<String> = anatomy.muscles.units().iter().map(|u| u.name.clone()).collect();
     let conditions = match &args.conditions {
         Some(p) => {
             let text = std::fs::read_to_string(p).map_err(|e| format!("{}: cannot read: {e}", p.display()))?;
@@ -94,7 +93,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         Some(p) => Some(csn_runtime::manifest::load_csn(p, &model, &unit_names, args.onnx_threads)?),
         None => None,
     };
-    let mut env = Env::new(model.clone(), muscles, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
+    let mut env = Env::with_anatomy(anatomy, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
     env.reset(conditions.clone(), args.phase).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: cannot create: {e}", args.out.display()))?;
 

@@ -4,8 +4,8 @@
 //! Names and ranges are the model's (`anatomy::conditions`). Gait conditions
 //! are ratios to the reference gait (stride and cadence, the paper's ±25 % domain). Muscle conditions follow the muscle engine:
 //! weakness `c_w ∈ (0, 1]` scales f_max, contracture `c_c ∈ [0.5, 1]` the
-//! optimal fibre and tendon slack lengths. Body-proportion parameters are not
-//! part of this version.
+//! optimal fibre and tendon slack lengths. Body proportions are the model's
+//! ten ratios, applied by scaling and musculature retargeting at reset.
 
 use skeleton::SplitMix64;
 use thiserror::Error;
@@ -21,6 +21,7 @@ pub struct ConditionError {
 }
 
 pub use anatomy::conditions::{CADENCE_RANGE, CONTRACTURE_RANGE, Range, STRIDE_RANGE, WEAKNESS_RANGE};
+use anatomy::scaling::{BODY_PARAMETERS, BodyParameters};
 
 fn check(range: &Range, name: &str, v: f64) -> Result<(), ConditionError> {
     if v.is_finite() && v >= range.lo && v <= range.hi {
@@ -33,6 +34,8 @@ fn check(range: &Range, name: &str, v: f64) -> Result<(), ConditionError> {
 /// The conditions of one episode.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Conditions {
+    /// The ten body-proportion ratios C_body (paper Eq. 2; see `anatomy::scaling`).
+    pub body: BodyParameters,
     /// Stride length as a ratio of the reference stride.
     pub stride: f64,
     /// Cadence as a ratio of the reference cadence.
@@ -46,11 +49,14 @@ pub struct Conditions {
 impl Conditions {
     /// Healthy conditions at the reference gait for `n_units` muscles.
     pub fn healthy(n_units: usize) -> Conditions {
-        Conditions { stride: 1.0, cadence: 1.0, weakness: vec![1.0; n_units], contracture: vec![1.0; n_units] }
+        Conditions { body: BodyParameters::default(), stride: 1.0, cadence: 1.0, weakness: vec![1.0; n_units], contracture: vec![1.0; n_units] }
     }
 
     /// Checks every value against its range; `unit_names` names the muscles.
     pub fn validate(&self, unit_names: &[String]) -> Result<(), ConditionError> {
+        for (p, v) in BODY_PARAMETERS.iter().zip(self.body.values) {
+            check(&p.range, p.name, v)?;
+        }
         check(&STRIDE_RANGE, "gait.stride", self.stride)?;
         check(&CADENCE_RANGE, "gait.cadence", self.cadence)?;
         for (what, values, range) in [("weakness", &self.weakness, WEAKNESS_RANGE), ("contracture", &self.contracture, CONTRACTURE_RANGE)] {
@@ -65,9 +71,10 @@ impl Conditions {
     }
 
     /// Stable names of all conditions in vector order: `gait.stride`,
-    /// `gait.cadence`, then `weakness.<unit>` and `contracture.<unit>`.
+    /// `gait.cadence`, the ten `body.*`, then `weakness.<unit>` and `contracture.<unit>`.
     pub fn names(unit_names: &[String]) -> Vec<String> {
         let mut out = vec!["gait.stride".to_string(), "gait.cadence".to_string()];
+        out.extend(BODY_PARAMETERS.iter().map(|p| p.name.to_string()));
         out.extend(unit_names.iter().map(|n| format!("weakness.{n}")));
         out.extend(unit_names.iter().map(|n| format!("contracture.{n}")));
         out
@@ -76,8 +83,8 @@ impl Conditions {
 
 impl Conditions {
     /// Reads conditions from JSON text naming only what differs from healthy:
-    /// `{"gait": {"stride": 1.1, "cadence": 0.9}, "weakness": {"L_Soleus": 0.5},
-    /// "contracture": {"R_Gastrocnemius_Medial": 0.8}}`. Unknown keys or
+    /// `{"gait": {"stride": 1.1, "cadence": 0.9}, "body": {"thigh_l": 0.95},
+    /// "weakness": {"L_Soleus": 0.5}, "contracture": {"R_Gastrocnemius_Medial": 0.8}}`. Unknown keys or
     /// muscles and out-of-range values are errors naming the file and entry.
     pub fn from_json(text: &str, file: &str, unit_names: &[String]) -> Result<Conditions, ConditionError> {
         let err = |name: &str, message: String| ConditionError { name: format!("{file}: {name}"), message };
@@ -94,11 +101,16 @@ impl Conditions {
                         "cadence" => c.cadence = x,
                         _ => return Err(err(&format!("gait.{name}"), "unknown gait condition (expected stride or cadence)".into())),
                     },
+                    "body" => {
+                        let full = format!("body.{name}");
+                        let k = BODY_PARAMETERS.iter().position(|p| p.name == full).ok_or_else(|| err(&full, "unknown body parameter".into()))?;
+                        c.body.values[k] = x;
+                    }
                     "weakness" | "contracture" => {
                         let m = unit_names.iter().position(|n| n == name).ok_or_else(|| err(&format!("{key}.{name}"), "no muscle unit of that name".into()))?;
                         if key == "weakness" { c.weakness[m] = x } else { c.contracture[m] = x }
                     }
-                    _ => return Err(err(key, "unknown section (expected gait, weakness or contracture)".into())),
+                    _ => return Err(err(key, "unknown section (expected gait, body, weakness or contracture)".into())),
                 }
             }
         }
@@ -111,6 +123,8 @@ impl Conditions {
 /// units vary, and the ranges sampled.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Domain {
+    /// Whether the body proportions vary (each over its range in `anatomy::scaling::BODY_PARAMETERS`).
+    pub body: bool,
     /// Stride ratio range.
     pub stride: Range,
     /// Cadence ratio range.
@@ -124,9 +138,14 @@ pub struct Domain {
 }
 
 impl Domain {
-    /// The base network's domain: gait goals only, healthy muscles.
+    /// The base network's domain in the paper: body and gait, healthy muscles.
+    pub fn body_and_gait() -> Domain {
+        Domain { body: true, ..Domain::gait_only() }
+    }
+
+    /// Gait goals only: reference body, healthy muscles.
     pub fn gait_only() -> Domain {
-        Domain { stride: STRIDE_RANGE, cadence: CADENCE_RANGE, muscles: vec![], weakness: WEAKNESS_RANGE, contracture: CONTRACTURE_RANGE }
+        Domain { body: false, stride: STRIDE_RANGE, cadence: CADENCE_RANGE, muscles: vec![], weakness: WEAKNESS_RANGE, contracture: CONTRACTURE_RANGE }
     }
 }
 
@@ -169,6 +188,11 @@ impl Domain {
             return c.clone();
         }
         let mut c = Conditions::healthy(n_units);
+        if self.body {
+            for (v, p) in c.body.values.iter_mut().zip(BODY_PARAMETERS.iter()) {
+                *v = draw(&p.range, rng, sampling);
+            }
+        }
         c.stride = draw(&self.stride, rng, sampling);
         c.cadence = draw(&self.cadence, rng, sampling);
         for &m in &self.muscles {
@@ -198,8 +222,11 @@ mod tests {
     #[test]
     fn json_conditions_name_their_errors() {
         let names = vec!["L_Soleus".to_string(), "R_Soleus".to_string()];
-        let c = Conditions::from_json(r#"{"gait": {"stride": 1.1}, "weakness": {"R_Soleus": 0.5}}"#, "c.json", &names).unwrap();
+        let c = Conditions::from_json(r#"{"gait": {"stride": 1.1}, "body": {"thigh_l": 0.95}, "weakness": {"R_Soleus": 0.5}}"#, "c.json", &names).unwrap();
         assert_eq!((c.stride, c.cadence, c.weakness[1], c.weakness[0]), (1.1, 1.0, 0.5, 1.0));
+        assert_eq!(c.body.get("body.thigh_l").unwrap(), 0.95);
+        let e = Conditions::from_json(r#"{"body": {"thigh_l": 1.3}}"#, "c.json", &names).unwrap_err();
+        assert!(e.name.ends_with("body.thigh_l") && e.message.contains("1.3"), "{e}");
         let e = Conditions::from_json(r#"{"weakness": {"R_Solus": 0.5}}"#, "c.json", &names).unwrap_err();
         assert_eq!(e.name, "c.json: weakness.R_Solus");
         let e = Conditions::from_json(r#"{"contracture": {"L_Soleus": 0.2}}"#, "c.json", &names).unwrap_err();

@@ -64,6 +64,16 @@ struct View<'a> {
     foothold: DVec3,
     weakness: &'a [f64],
     contracture: &'a [f64],
+    body: [f64; 10],
+}
+
+/// Body ratios of the mirrored body: left and right parameters swapped.
+fn mirrored_body(b: &anatomy::BodyParameters) -> [f64; 10] {
+    let names = anatomy::scaling::BODY_PARAMETERS.map(|p| p.name);
+    names.map(|n| {
+        let twin = n.strip_suffix("_l").map(|s| format!("{s}_r")).or_else(|| n.strip_suffix("_r").map(|s| format!("{s}_l"))).unwrap_or_else(|| n.to_string());
+        b.values[names.iter().position(|x| *x == twin).unwrap_or(0)]
+    })
 }
 
 /// The result of one control step.
@@ -108,6 +118,7 @@ pub struct Env {
     mirror: Option<Mirror>,
     mirrored_view: bool,
     mirror_data: Data,
+    retargeter: Option<anatomy::Retargeter>,
 }
 
 impl Env {
@@ -158,7 +169,33 @@ impl Env {
             mirror,
             mirrored_view: false,
             mirror_data,
+            retargeter: None,
         })
+    }
+
+    /// Creates the environment for a musculoskeletal model whose body
+    /// proportions the conditions may change: at reset the model is scaled
+    /// and its muscles retargeted (`anatomy::Retargeter`, a few ms).
+    pub fn with_anatomy(anatomy: anatomy::Anatomy, config: EnvConfig, domain: Domain) -> Result<Env, EnvError> {
+        let mut env = Env::new(anatomy.skeleton.clone(), Some(anatomy.muscles.clone()), config, domain)?;
+        env.retargeter = Some(anatomy::Retargeter::new(anatomy).map_err(|e| EnvError::Config(e.to_string()))?);
+        Ok(env)
+    }
+
+    /// Rebuilds the model for body proportions `body` (no-op when unchanged).
+    fn apply_body(&mut self, body: &anatomy::BodyParameters) -> Result<(), EnvError> {
+        if *body == self.conditions.body {
+            return Ok(());
+        }
+        let Some(r) = &self.retargeter else {
+            return Err(EnvError::Input("body-proportion conditions need an environment made with Env::with_anatomy".into()));
+        };
+        let scaled = r.scale(body).map_err(|e| EnvError::Input(e.to_string()))?;
+        self.model = scaled.skeleton;
+        self.muscles = Some(scaled.muscles);
+        self.data = Data::new(&self.model);
+        self.mirror_data = Data::new(&self.model);
+        Ok(())
     }
 
     /// The state layout.
@@ -220,8 +257,15 @@ impl Env {
         self.stride() * self.cadence() / 120.0
     }
 
+    /// Desired stride, m: the reference stride × the stride ratio × the leg-length scale.
     fn stride(&self) -> f64 {
-        self.config.reference_stride * self.conditions.stride
+        self.config.reference_stride * self.conditions.stride * self.leg_scale()
+    }
+
+    /// Mean of the four leg-segment ratios: longer legs take proportionally longer strides.
+    fn leg_scale(&self) -> f64 {
+        let b = &self.conditions.body;
+        ["body.thigh_l", "body.thigh_r", "body.shank_l", "body.shank_r"].iter().map(|n| b.get(n).unwrap_or(1.0)).sum::<f64>() / 4.0
     }
 
     fn cadence(&self) -> f64 {
@@ -235,13 +279,23 @@ impl Env {
         if !(0.0..1.0).contains(&phase) {
             return Err(EnvError::Input(format!("start phase {phase} is outside [0, 1)")));
         }
+        self.apply_body(&conditions.body)?;
         if let Some(m) = &mut self.muscles {
             m.set_conditions(&conditions.weakness, &conditions.contracture).map_err(|e| EnvError::Input(e.to_string()))?;
             self.muscle_data = Some(MuscleData::new(m));
         }
         self.conditions = conditions;
-        let params = GaitParams { cadence: self.cadence(), stride_length: self.stride(), ..Default::default() };
-        let reference = reference_cycle(&self.model, &params).map_err(|e| EnvError::Reference(e.to_string()))?;
+        // The reference cycle is generated on the reference body (the generator
+        // needs a symmetric model) and its root path scaled by the leg-length scale.
+        let params = GaitParams { cadence: self.cadence(), stride_length: self.config.reference_stride * self.conditions.stride, ..Default::default() };
+        let base = self.retargeter.as_ref().map_or(&self.model, |r| &r.base().skeleton);
+        let mut reference = reference_cycle(base, &params).map_err(|e| EnvError::Reference(e.to_string()))?;
+        let scale = self.leg_scale();
+        for f in &mut reference.frames {
+            f[0] *= scale;
+            f[2] *= scale;
+        }
+        reference.stride *= scale;
         self.q = reference.pose_at(&self.model, phase);
         self.v = reference.velocity_at(&self.model, phase);
         self.reference = Some(reference);
@@ -468,11 +522,19 @@ impl Env {
                 let weakness: Vec<f64> = domain.muscles.iter().map(|&u| w_all[u]).collect();
                 let contracture: Vec<f64> = domain.muscles.iter().map(|&u| c_all[u]).collect();
                 let f = glam::DVec3::new(-foothold.x, foothold.y, foothold.z);
-                let view = View { capacity: &m.capacity(&capacity), phi: phi - 0.5, t_hat: (t_hat + 0.5).rem_euclid(1.0), foothold: f, weakness: &weakness, contracture: &contracture };
+                let view = View {
+                    capacity: &m.capacity(&capacity),
+                    phi: phi - 0.5,
+                    t_hat: (t_hat + 0.5).rem_euclid(1.0),
+                    foothold: f,
+                    weakness: &weakness,
+                    contracture: &contracture,
+                    body: mirrored_body(&c.body),
+                };
                 self.state_vector(&self.mirror_data, &view, layout)
             }
             _ => {
-                let view = View { capacity: &capacity, phi, t_hat, foothold, weakness: &weakness, contracture: &contracture };
+                let view = View { capacity: &capacity, phi, t_hat, foothold, weakness: &weakness, contracture: &contracture, body: c.body.values };
                 self.state_vector(&self.data, &view, layout)
             }
         }
@@ -498,6 +560,7 @@ impl Env {
         w.block("joint_capacity", view.capacity.iter().flat_map(|s| *s));
         let h = view.foothold - com;
         w.block("gait", [view.phi, view.t_hat, self.stride(), self.cadence() / 60.0, self.target_speed(), h.x, h.y, h.z]);
+        w.block("body", view.body.iter().copied());
         w.block("conditions", view.weakness.iter().chain(view.contracture).copied());
         w.finish()
     }

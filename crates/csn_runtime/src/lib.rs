@@ -23,6 +23,10 @@
 //! - Mirroring: on by default; the state of the mirrored body half a cycle
 //!   earlier for φ ≥ 0.5, joint capacities and conditions reflected with
 //!   their twins, the action's joint part reflected back.
+//! - Body proportions: at reset the model is scaled and its muscles
+//!   retargeted (`Env::with_anatomy`); the reference cycle is generated on the
+//!   reference body and its root path scaled by the mean leg-segment ratio,
+//!   which also scales the desired stride (longer legs, longer strides).
 //! - Initial state: the reference pose and velocity at the start phase,
 //!   the pose optimised by Eq. 11 ([`initial_pose`]: passive forces, lower body
 //!   weighted 10×, and the COM over the stance foot, within the ROM), then

@@ -10,6 +10,7 @@
 //! | `body_angular_velocities` | 3 × bodies | each body's angular velocity, rad/s | 0.2 |
 //! | `joint_capacity` | 3 × actuated DoFs | s_joint = (F^c_min, F^c_max, F^p) per DoF, N·m (zeros without muscles) | 0.008 |
 //! | `gait` | 8 | φ, t̂, stride (m), cadence (steps/s), target speed (m/s), next foothold − COM (3, m) | 1 |
+//! | `body` | 10 | the body-proportion ratios C_body | 1 |
 //! | `conditions` | 2 × domain units | weakness then contracture of the domain's varying units | 1 |
 //!
 //! The scales (the original's) bring the entries to order one; the trainer
@@ -43,7 +44,7 @@ pub const CAPACITY_SCALE: f64 = 0.008;
 impl StateLayout {
     /// The layout for `bodies` bodies, `actuated` actuated DoFs and `domain_units` varying muscle units.
     pub fn new(bodies: usize, actuated: usize, domain_units: usize) -> StateLayout {
-        let spec: [(&'static str, usize, f64); 9] = [
+        let spec: [(&'static str, usize, f64); 10] = [
             ("com_velocity", 3, 1.0),
             ("com_height", 1, 1.0),
             ("body_positions", 3 * bodies, 1.0),
@@ -52,6 +53,7 @@ impl StateLayout {
             ("body_angular_velocities", 3 * bodies, ANGULAR_VELOCITY_SCALE),
             ("joint_capacity", 3 * actuated, CAPACITY_SCALE),
             ("gait", 8, 1.0),
+            ("body", anatomy::scaling::BODY_PARAMETERS.len(), 1.0),
             ("conditions", 2 * domain_units, 1.0),
         ];
         let mut offset = 0;

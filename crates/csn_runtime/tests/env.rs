@@ -32,7 +32,7 @@ fn state_matches_its_layout_and_rewards_are_bounded() {
         assert_eq!(b.offset, next, "block {} is not contiguous", b.name);
         next += b.len;
     }
-    assert_eq!(layout.dim(), 3 + 1 + 15 * 23 + 3 * 50 + 8);
+    assert_eq!(layout.dim(), 3 + 1 + 15 * 23 + 3 * 50 + 8 + 10);
     for s in &states {
         assert_eq!(s.len(), layout.dim());
         assert!(s.iter().all(|x| x.is_finite()));
@@ -196,4 +196,37 @@ fn one_network_cascade_equals_its_base_policy() {
             break;
         }
     }
+}
+
+/// Body-proportion conditions rescale and retarget the model at reset.
+#[test]
+fn body_conditions_rescale_the_model() {
+    let a = anatomy::Anatomy::shipped().unwrap();
+    let n = a.muscles.len();
+    let cfg = EnvConfig { actuation: Actuation::Torques, pose_optimization: None, ..Default::default() };
+    let mut env = Env::with_anatomy(a, cfg.clone(), Domain::body_and_gait()).unwrap();
+    let com_height = |env: &mut Env, c: Conditions| {
+        let s = env.reset(c, 0.1).unwrap();
+        let body = env.layout().block("body").unwrap().clone();
+        (s[env.layout().block("com_height").unwrap().offset], s[body.offset..body.offset + body.len].to_vec())
+    };
+    let (h0, b0) = com_height(&mut env, Conditions::healthy(n));
+    assert!(b0.iter().all(|x| *x == 1.0));
+    let mut tall = Conditions::healthy(n);
+    for p in ["body.thigh_l", "body.thigh_r", "body.shank_l", "body.shank_r"] {
+        tall.body.set(p, 1.1).unwrap();
+    }
+    let (h1, b1) = com_height(&mut env, tall);
+    assert!(h1 > h0 + 0.03, "COM {h0} -> {h1}");
+    assert_eq!(b1.iter().filter(|x| **x == 1.1).count(), 4);
+    let zero = vec![0.0; env.action_dim()];
+    assert!(env.step(&zero).unwrap().state.iter().all(|x| x.is_finite()));
+    // Back to the reference body.
+    let (h2, _) = com_height(&mut env, Conditions::healthy(n));
+    assert!((h2 - h0).abs() < 1e-12);
+    // An environment without a retargeter refuses body conditions.
+    let mut plain = torque_env(10.0);
+    let mut c = Conditions::healthy(0);
+    c.body.set("body.head", 0.9).unwrap();
+    assert!(plain.reset(c, 0.1).unwrap_err().to_string().contains("with_anatomy"));
 }
