@@ -28,6 +28,20 @@ pub struct LoadedCsn {
     pub domains: Vec<Domain>,
 }
 
+/// Resolves an optional JSON list of names against `known`; the error is
+/// `Some(message)` for an unknown name and `None` when the value is not a list of strings.
+fn indices(list: Option<&serde_json::Value>, known: &[String], unknown: impl Fn(&str) -> String) -> Result<Vec<usize>, Option<String>> {
+    let Some(list) = list else { return Ok(vec![]) };
+    list.as_array()
+        .ok_or(None)?
+        .iter()
+        .map(|v| {
+            let name = v.as_str().ok_or(None)?;
+            known.iter().position(|n| n == name).ok_or_else(|| Some(unknown(name)))
+        })
+        .collect()
+}
+
 /// Loads `path`; `model` and `unit_names` give the state and action sizes and
 /// resolve muscle names; each network runs with `threads` intra-op threads.
 pub fn load_csn(path: &Path, model: &skeleton::Model, unit_names: &[String], threads: usize) -> Result<LoadedCsn, String> {
@@ -52,30 +66,8 @@ pub fn load_csn(path: &Path, model: &skeleton::Model, unit_names: &[String], thr
         let name = field(net, "name", &entry)?.as_str().ok_or_else(|| format!("{file}: {entry}: `name` must be a string"))?.to_string();
         let entry = format!("network '{name}'");
         let policy = field(net, "policy", &entry)?.as_str().ok_or_else(|| format!("{file}: {entry}: `policy` must be a file name"))?.to_string();
-        let children: Vec<usize> = match net.get("children") {
-            None => vec![],
-            Some(c) => c
-                .as_array()
-                .ok_or_else(|| format!("{file}: {entry}: `children` must be a list of names"))?
-                .iter()
-                .map(|c| {
-                    let c = c.as_str().unwrap_or_default();
-                    names.iter().position(|n| n == c).ok_or_else(|| format!("{file}: {entry}: child '{c}' is not listed before it"))
-                })
-                .collect::<Result<_, _>>()?,
-        };
-        let muscles: Vec<usize> = match net.get("muscles") {
-            None => vec![],
-            Some(m) => m
-                .as_array()
-                .ok_or_else(|| format!("{file}: {entry}: `muscles` must be a list of unit names"))?
-                .iter()
-                .map(|m| {
-                    let m = m.as_str().unwrap_or_default();
-                    unit_names.iter().position(|n| n == m).ok_or_else(|| format!("{file}: {entry}: unknown muscle unit '{m}'"))
-                })
-                .collect::<Result<_, _>>()?,
-        };
+        let children = indices(net.get("children"), &names, |c| format!("{file}: {entry}: child '{c}' is not listed before it")).map_err(|e| e.unwrap_or_else(|| format!("{file}: {entry}: `children` must be a list of names")))?;
+        let muscles = indices(net.get("muscles"), unit_names, |m| format!("{file}: {entry}: unknown muscle unit '{m}'")).map_err(|e| e.unwrap_or_else(|| format!("{file}: {entry}: `muscles` must be a list of unit names")))?;
         let n_in = StateLayout::new(model.nbodies(), n_act, muscles.len()).dim();
         let n_out = n_act + 1 + usize::from(!children.is_empty());
         let net = OnnxNetwork::load(&dir.join(&policy), n_in, n_out, threads).map_err(|e| format!("{file}: {entry}: {e}"))?;
