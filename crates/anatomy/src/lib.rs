@@ -9,6 +9,8 @@
 //! - [`generator`]: the shipped model, generated from readable landmark
 //!   tables (one module per region) on the built-in skeleton.
 //! - [`functions`]: the vocabulary of function annotations and their signs.
+//! - [`meshes`]: procedural bone meshes for display, per body in its link frame.
+//! - [`glb`]: the glTF binary writer of the meshes (`assets/bones.glb`).
 //! - [`analysis`]: moment arms, maximal isometric and passive joint torques,
 //!   segment masses: what the validation tests and `gaitnet model` report.
 //! - [`scaling`]: body parameters C_body and the scaling of a model by them.
@@ -25,6 +27,8 @@ pub mod error;
 pub mod format;
 pub mod functions;
 pub mod generator;
+pub mod glb;
+pub mod meshes;
 pub mod model;
 pub mod retarget;
 pub mod scaling;
@@ -33,6 +37,8 @@ pub use error::AnatomyError;
 pub use format::{ModelFile, MuscleEntry, Side};
 pub use functions::Function;
 pub use conditions::{ConditionEntry, Range, anatomy_conditions, gait_conditions};
+pub use glb::{shipped_meshes_path, to_glb, write_glb};
+pub use meshes::{BoneMesh, bone_meshes};
 pub use model::{Anatomy, UnitInfo, shipped_model_path};
 pub use retarget::Retargeter;
 pub use scaling::{BODY_PARAMETERS, BodyParameter, BodyParameters};

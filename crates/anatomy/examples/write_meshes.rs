@@ -1,0 +1,18 @@
+//! Regenerates the shipped bone meshes `assets/bones.glb` from the shipped
+//! model: `cargo run -p anatomy --release --example write_meshes`.
+fn main() {
+    if let Err(e) = run() {
+        eprintln!("{e}");
+        std::process::exit(1);
+    }
+}
+
+fn run() -> Result<(), anatomy::AnatomyError> {
+    let model = anatomy::Anatomy::shipped()?;
+    let meshes = anatomy::bone_meshes(&model.skeleton, &anatomy::shipped_model_path().display().to_string())?;
+    let path = anatomy::shipped_meshes_path();
+    anatomy::write_glb(&meshes, &path)?;
+    let triangles: usize = meshes.iter().map(anatomy::BoneMesh::triangles).sum();
+    println!("wrote {} ({} meshes, {triangles} triangles)", path.display(), meshes.len());
+    Ok(())
+}
