@@ -457,3 +457,18 @@ def test_condition_shapes(small):
         mus.set_conditions(weakness=np.ones(mus.n - 1))
     with pytest.raises(ValueError, match="argument 'contracture'"):
         mus.set_conditions(contracture=np.ones((mus.n, 1)))
+
+
+def test_shipped_musculoskeletal_model_loads_and_coordinates():
+    model, muscles = gaitnet.load_musculoskeletal()
+    assert (model.nbodies, model.nq, model.nv) == (23, 71, 56)
+    assert muscles.n == 316
+    assert abs(model.total_mass - 72.9) < 1e-9
+    q = model.neutral()
+    v = np.zeros(model.nv)
+    c = muscles.coordination(q, v)
+    assert c["Jc"].shape == (50, 316)
+    # Every actuated DoF of the legs is spanned by some muscle.
+    assert np.all(np.abs(c["Jc"][:18]).sum(axis=1) > 0)
+    with pytest.raises(FileNotFoundError):
+        gaitnet.load_musculoskeletal("/nonexistent/model.json")

@@ -10,6 +10,8 @@
 //! - [`simulator`]: the `gaitnet.Simulator` class (state stepped in place);
 //! - [`muscles`]: the `gaitnet.Muscles` class (MASS muscle files, forces,
 //!   coordination data J^c/F^p/s_joint, the coordination QP, energy);
+//! - [`musculoskeletal`]: `gaitnet.load_musculoskeletal()`, the project's
+//!   model files (default: the shipped model) as a `Model` and its `Muscles`;
 //! - [`description`]: `Model.description()`, the per-body dicts;
 //! - [`engine`]: the validated operations, independent of Python;
 //! - [`muscle_engine`]: the validated muscle operations, independent of Python;
@@ -29,6 +31,7 @@ pub mod errors;
 pub mod model;
 pub mod muscle_engine;
 pub mod muscles;
+pub mod musculoskeletal;
 pub mod simulator;
 
 use pyo3::prelude::*;
@@ -38,7 +41,8 @@ use pyo3::prelude::*;
 ///
 /// Classes: ``Model`` (immutable model and stateless dynamics), ``Simulator``
 /// (stateful stepping), ``Muscles`` (musculotendon units of a ``Model``:
-/// forces, coordination data and the coordination QP). Exceptions: ``SimulationError`` (a ``RuntimeError``).
+/// forces, coordination data and the coordination QP); ``load_musculoskeletal()``
+/// returns the shipped model as ``(Model, Muscles)``. Exceptions: ``SimulationError`` (a ``RuntimeError``).
 /// SI units; y up, +z forward, x to the subject's left; see ``Model`` for the
 /// ``q``/``v`` layouts and frames.
 #[pymodule]
@@ -46,6 +50,7 @@ fn gaitnet(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::PyModel>()?;
     m.add_class::<simulator::Simulator>()?;
     m.add_class::<muscles::PyMuscles>()?;
+    m.add_function(wrap_pyfunction!(musculoskeletal::load_musculoskeletal, m)?)?;
     m.add("SimulationError", m.py().get_type::<errors::SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("DEFAULT_TIME_STEP", 1.0 / 480.0)?;

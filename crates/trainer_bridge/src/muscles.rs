@@ -37,6 +37,13 @@ pub struct PyMuscles {
     engine: MuscleEngine,
 }
 
+impl PyMuscles {
+    /// Wraps an engine (for loaders outside this module).
+    pub(crate) fn from_engine(engine: MuscleEngine) -> PyMuscles {
+        PyMuscles { engine }
+    }
+}
+
 /// A dict of named float64 arrays and scalars.
 fn dict<'py>(py: Python<'py>) -> Bound<'py, PyDict> {
     PyDict::new(py)
