@@ -25,6 +25,10 @@ pub struct SimulateArgs {
     /// Conditions file (JSON: gait, weakness, contracture entries that differ from healthy).
     #[arg(long)]
     conditions: Option<PathBuf>,
+    /// Pathology preset (paper §6.1): healthy, foot_drop, equinus, lumbar_hyperlordosis,
+    /// stiff_knee, crouch, trendelenburg, waddling, leg_length_4cm, leg_length_8cm.
+    #[arg(long, conflicts_with = "conditions")]
+    preset: Option<String>,
     /// CSN manifest of the controller; without it the controller tracks the reference (zero action).
     #[arg(long)]
     policy: Option<PathBuf>,
@@ -80,12 +84,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let model = anatomy.skeleton.clone();
     let actuation = if args.torque { Actuation::Torques } else { Actuation::Muscles };
     let unit_names: Vec<String> = anatomy.muscles.units().iter().map(|u| u.name.clone()).collect();
-    let conditions = match &args.conditions {
-        Some(p) => {
+    let conditions = match (&args.conditions, &args.preset) {
+        (_, Some(name)) => csn_runtime::presets::preset(name, &anatomy)?,
+        (Some(p), None) => {
             let text = std::fs::read_to_string(p).map_err(|e| format!("{}: cannot read: {e}", p.display()))?;
             Conditions::from_json(&text, &p.display().to_string(), &unit_names).map_err(|e| e.to_string())?
         }
-        None => Conditions::healthy(unit_names.len()),
+        (None, None) => Conditions::healthy(unit_names.len()),
     };
     let cfg = EnvConfig { actuation, horizon: args.seconds, ..Default::default() };
     let control_hz = cfg.control_hz;

@@ -41,6 +41,7 @@ pub mod manifest;
 pub mod mirroring;
 pub mod onnx;
 pub mod phase;
+pub mod presets;
 pub mod reward;
 pub mod state;
 pub mod target;

@@ -1,0 +1,97 @@
+//! Pathology presets (paper §6.1) as conditions for a musculoskeletal model.
+//!
+//! Muscles are selected by their anatomical name in the model file, so the
+//! presets work on any model with those muscles. Values the paper gives are
+//! used as such (foot drop: dorsiflexor weakness 0.05; equinus: triceps surae
+//! contracture 0.8; lumbar hyperlordosis: psoas contracture 0.65); the
+//! others are documented choices: stiff knee = rectus femoris contracture 0.8
+//! (the spastic rectus of stiff-knee gait), crouch = hamstring contracture
+//! 0.75, Trendelenburg = left gluteus medius/minimus weakness 0.1, waddling =
+//! the same on both sides, leg-length discrepancy = the left shank (4 cm) or
+//! left thigh and shank (8 cm) at ratio 0.9 (about 4.2 and 8.3 cm on the
+//! shipped model).
+
+use crate::conditions::Conditions;
+use anatomy::{Anatomy, Side};
+
+/// One preset: which muscles, what change.
+struct Change {
+    muscles: &'static [&'static str],
+    side: Option<Side>,
+    weakness: Option<f64>,
+    contracture: Option<f64>,
+}
+
+const DORSIFLEXORS: &[&str] = &["tibialis anterior", "extensor digitorum longus", "extensor hallucis longus", "peroneus tertius"];
+const TRICEPS_SURAE: &[&str] = &["gastrocnemius medial head", "gastrocnemius lateral head", "soleus"];
+const HAMSTRINGS: &[&str] = &["semimembranosus", "semitendinosus", "biceps femoris long head"];
+const HIP_ABDUCTORS: &[&str] = &["gluteus medius", "gluteus minimus"];
+
+/// Names of the presets.
+pub const PRESETS: [&str; 9] = ["healthy", "foot_drop", "equinus", "lumbar_hyperlordosis", "stiff_knee", "crouch", "trendelenburg", "waddling", "leg_length_4cm"];
+
+/// The conditions of preset `name` for `anatomy` (gait at the reference).
+pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
+    let change = |muscles, side, weakness, contracture| vec![Change { muscles, side, weakness, contracture }];
+    let changes: Vec<Change> = match name {
+        "healthy" => vec![],
+        "foot_drop" => change(DORSIFLEXORS, None, Some(0.05), None),
+        "equinus" => change(TRICEPS_SURAE, None, None, Some(0.8)),
+        "lumbar_hyperlordosis" => change(&["psoas major"], None, None, Some(0.65)),
+        "stiff_knee" => change(&["rectus femoris"], None, None, Some(0.8)),
+        "crouch" => change(HAMSTRINGS, None, None, Some(0.75)),
+        "trendelenburg" => change(HIP_ABDUCTORS, Some(Side::Left), Some(0.1), None),
+        "waddling" => change(HIP_ABDUCTORS, None, Some(0.1), None),
+        "leg_length_4cm" | "leg_length_8cm" => vec![],
+        _ => return Err(format!("unknown preset '{name}' (known: {}, leg_length_8cm)", PRESETS.join(", "))),
+    };
+    let mut c = Conditions::healthy(anatomy.units.len());
+    for ch in &changes {
+        let mut matched = 0;
+        for (m, unit) in anatomy.units.iter().enumerate() {
+            if ch.muscles.contains(&unit.muscle.as_str()) && ch.side.is_none_or(|s| s == unit.side) {
+                if let Some(w) = ch.weakness {
+                    c.weakness[m] = w;
+                }
+                if let Some(x) = ch.contracture {
+                    c.contracture[m] = x;
+                }
+                matched += 1;
+            }
+        }
+        if matched == 0 {
+            return Err(format!("preset '{name}': the model has none of the muscles {:?}", ch.muscles));
+        }
+    }
+    let shorter: &[&str] = match name {
+        "leg_length_4cm" => &["body.shank_l"],
+        "leg_length_8cm" => &["body.thigh_l", "body.shank_l"],
+        _ => &[],
+    };
+    for p in shorter {
+        c.body.set(p, 0.9).map_err(|e| e.to_string())?;
+    }
+    Ok(c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_change_the_documented_units() {
+        let a = Anatomy::shipped().unwrap();
+        for name in PRESETS.iter().chain(&["leg_length_8cm"]) {
+            let c = preset(name, &a).unwrap();
+            let names: Vec<String> = a.muscles.units().iter().map(|u| u.name.clone()).collect();
+            c.validate(&names).unwrap();
+        }
+        let fd = preset("foot_drop", &a).unwrap();
+        let weak: Vec<&str> = a.units.iter().zip(&fd.weakness).filter(|(_, w)| **w == 0.05).map(|(u, _)| u.muscle.as_str()).collect();
+        assert!(!weak.is_empty() && weak.iter().all(|m| DORSIFLEXORS.contains(m)));
+        let t = preset("trendelenburg", &a).unwrap();
+        assert!(a.units.iter().zip(&t.weakness).all(|(u, w)| (*w < 1.0) == (HIP_ABDUCTORS.contains(&u.muscle.as_str()) && u.side == Side::Left)));
+        assert_eq!(preset("leg_length_8cm", &a).unwrap().body.get("body.thigh_l").unwrap(), 0.9);
+        assert!(preset("nope", &a).unwrap_err().contains("unknown preset"));
+    }
+}
