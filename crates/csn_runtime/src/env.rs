@@ -416,7 +416,7 @@ impl Env {
         skeleton::prepare_step(model, &mut self.data, &self.q, &self.v, None, cfg).map_err(|e| e.to_string())?;
         let tau = match (self.config.actuation, &self.muscles, &mut self.muscle_data) {
             (Actuation::Muscles, Some(m), Some(md)) => {
-                if s % self.config.coordination_every == 0 {
+                if s.is_multiple_of(self.config.coordination_every) {
                     let tau_des = skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h);
                     muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| e.to_string())?;
                     muscle_sim::coordination_data(m, md).map_err(|e| e.to_string())?;

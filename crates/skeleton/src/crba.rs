@@ -127,7 +127,7 @@ pub fn factorize_mass_matrix(model: &Model, data: &mut Data, extra: &[f64]) -> R
     let lambda = &model.dof_parent;
     for k in (0..nv).rev() {
         let hkk = h[k * nv + k];
-        if !(hkk > 0.0) {
+        if hkk.is_nan() || hkk <= 0.0 {
             return Err(k);
         }
         let mut i = lambda[k];

@@ -29,6 +29,7 @@ use crate::spatial::Force;
 /// `fext` external forces held constant over the step, joint damping treated
 /// implicitly. Gains come from `model.dofs.kp`/`kv`. Returns a vector of
 /// length nv with zero root entries.
+#[allow(clippy::too_many_arguments)]
 pub fn stable_pd(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], h: f64, tau_other: &[f64], fext: Option<&[Force]>) -> Vec<f64> {
     forward_kinematics(model, data, q, v);
     for k in 0..model.nv {

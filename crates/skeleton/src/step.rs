@@ -180,8 +180,8 @@ pub fn finish_step(model: &Model, data: &mut Data, q: &mut [f64], v: &mut [f64],
     }
     // 5. Semi-implicit Euler on the manifold.
     let mut v_new = v.to_vec();
-    for k in 0..nv {
-        v_new[k] += cfg.h * data.ddq[k];
+    for (x, a) in v_new.iter_mut().zip(&data.ddq) {
+        *x += cfg.h * a;
     }
     let mut q_new = q.to_vec();
     integrate_in_place(model, &mut q_new, &v_new, cfg.h);
