@@ -416,14 +416,16 @@ impl Env {
         skeleton::prepare_step(model, &mut self.data, &self.q, &self.v, None, cfg).map_err(|e| e.to_string())?;
         let tau = match (self.config.actuation, &self.muscles, &mut self.muscle_data) {
             (Actuation::Muscles, Some(m), Some(md)) => {
+                muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| e.to_string())?;
                 if s.is_multiple_of(self.config.coordination_every) {
                     let tau_des = skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h);
-                    muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| e.to_string())?;
                     muscle_sim::coordination_data(m, md).map_err(|e| e.to_string())?;
                     muscle_sim::solve(m, md, &tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?;
                     self.activations.copy_from_slice(md.coordination_solution());
+                    // The new activations act at this state: no second path update.
+                    muscle_sim::set_activations(m, md, &self.activations).map_err(|e| e.to_string())?;
                 }
-                let fm = muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| e.to_string())?;
+                let fm = md.fext();
                 for (f, g) in self.data.fext.iter_mut().zip(fm) {
                     *f += *g;
                 }

@@ -99,4 +99,4 @@ pub use law::{FiberState, ForceLaw, MtuParams, PhysiologicalLaw};
 pub use mass_xml::{load_mass_muscles, parse_mass_muscles};
 pub use model::{Condition, MuscleModel, MuscleOptions, MuscleSpec, MuscleUnit, ViaPointForces, WaypointSpec};
 pub use solver::{SolveReport, SolverOptions, solve};
-pub use update::{update, update_from_kinematics};
+pub use update::{set_activations, update, update_from_kinematics};

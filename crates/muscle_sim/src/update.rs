@@ -44,7 +44,6 @@ pub fn update_from_kinematics<'a>(model: &MuscleModel, data: &'a mut MuscleData,
     for b in 0..nb {
         data.pose[b] = sk.pose[b];
         data.twist[b] = sk.pose[b].motion_to_parent(&sk.vel[b]);
-        data.wrench[b] = Force::ZERO;
     }
     let blended_forces = model.options.via_point_forces == ViaPointForces::Blended;
     let law = &model.law;
@@ -108,7 +107,40 @@ pub fn update_from_kinematics<'a>(model: &MuscleModel, data: &'a mut MuscleData,
             }
         }
         let velocity = -power;
-        let fiber = law.evaluate(&unit.params, length, velocity);
+        data.velocity[mi] = velocity;
+        data.fiber[mi] = law.evaluate(&unit.params, length, velocity);
+    }
+    apply_activations(model, data, activations)?;
+    data.stage = Stage::Updated;
+    Ok(&data.fext)
+}
+
+/// Replaces the activations of the last [`update_from_kinematics`] at the same
+/// state: tendon forces and body forces from the stored geometry and fibre
+/// states, without recomputing paths (for a coordination step, whose new
+/// activations act at the state just updated). Coordination data stay valid.
+pub fn set_activations<'a>(model: &MuscleModel, data: &'a mut MuscleData, activations: &[f64]) -> Result<&'a [Force], MuscleError> {
+    let m = model.units.len();
+    if activations.len() != m {
+        return Err(MuscleError::Shape { what: "activations", got: activations.len(), expected: m });
+    }
+    check_unit_interval("activations", activations)?;
+    if data.stage == Stage::Empty {
+        return Err(MuscleError::Usage("set_activations needs the geometry of the current state: call update first".into()));
+    }
+    if let Err(e) = apply_activations(model, data, activations) {
+        data.stage = Stage::Empty;
+        return Err(e);
+    }
+    Ok(&data.fext)
+}
+
+/// Tendon forces `a f_active + f_passive` from the stored fibre states, and
+/// the resulting link-frame body forces from the stored per-unit-tension wrenches.
+fn apply_activations(model: &MuscleModel, data: &mut MuscleData, activations: &[f64]) -> Result<(), MuscleError> {
+    data.wrench.iter_mut().for_each(|w| *w = Force::ZERO);
+    for (mi, unit) in model.units.iter().enumerate() {
+        let fiber = &data.fiber[mi];
         let a = activations[mi];
         let force = a * fiber.active_force + fiber.passive_force;
         if !force.is_finite() {
@@ -119,19 +151,16 @@ pub fn update_from_kinematics<'a>(model: &MuscleModel, data: &'a mut MuscleData,
                 reason: "not finite: the path is stretched far beyond its rest length",
             });
         }
-        for (&b, w) in model.touched[unit.touched.clone()].iter().zip(slots.iter()) {
+        for (&b, w) in model.touched[unit.touched.clone()].iter().zip(&data.unit_wrench[unit.touched.clone()]) {
             data.wrench[b] += *w * force;
         }
-        data.velocity[mi] = velocity;
-        data.fiber[mi] = fiber;
         data.activation[mi] = a;
         data.force[mi] = force;
     }
-    for b in 0..nb {
+    for b in 0..model.skeleton.nbodies() {
         data.fext[b] = data.pose[b].force_to_child(&data.wrench[b]);
     }
-    data.stage = Stage::Updated;
-    Ok(&data.fext)
+    Ok(())
 }
 
 /// Runs `skeleton::forward_kinematics` on the model's skeleton at (q, v) into

@@ -223,3 +223,25 @@ fn momentum_rate_is_zero() {
         assert!(rate.f.length() < 1e-9 * scale && rate.n.length() < 1e-9 * scale, "{rate:?}");
     }
 }
+
+/// New activations at the same state give exactly what a full update with them gives.
+#[test]
+fn set_activations_equals_a_full_update() {
+    let (skel, muscles) = humanoid(MuscleOptions::default());
+    let mut rng = SplitMix64::new(31);
+    let (mut md1, mut md2) = (MuscleData::new(&muscles), MuscleData::new(&muscles));
+    let mut sd = skeleton::Data::new(&skel);
+    assert!(muscle_sim::set_activations(&muscles, &mut md1, &vec![0.5; muscles.len()]).is_err(), "needs an update first");
+    for _ in 0..5 {
+        let q = skeleton::random_configuration(&skel, &mut rng, 0.6);
+        let v = skeleton::random_vector(&mut rng, skel.nv, 1.0);
+        let (a0, a1) = (activations(&mut rng, muscles.len(), 0.0, 1.0), activations(&mut rng, muscles.len(), 0.0, 1.0));
+        muscle_sim::update(&muscles, &mut md1, &mut sd, &q, &v, &a0).unwrap();
+        muscle_sim::coordination_data(&muscles, &mut md1).unwrap();
+        let f1 = muscle_sim::set_activations(&muscles, &mut md1, &a1).unwrap().to_vec();
+        let f2 = muscle_sim::update(&muscles, &mut md2, &mut sd, &q, &v, &a1).unwrap().to_vec();
+        assert_eq!(f1, f2);
+        assert_eq!(md1.forces(), md2.forces());
+        assert!(Coordination::of(&muscles, &md1).is_ok(), "coordination data stay valid");
+    }
+}
