@@ -150,6 +150,11 @@ impl Csn {
         &self.nodes
     }
 
+    /// The nodes, taken out (to build a larger cascade on them).
+    pub fn into_nodes(self) -> Vec<Node> {
+        self.nodes
+    }
+
     /// Evaluates every node on its own state (`states[i]` for node `i`) and
     /// composes the action. `distance(i, child)` returns `d` of Algorithm 1
     /// for node `i` against its child `child`.

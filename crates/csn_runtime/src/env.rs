@@ -11,6 +11,7 @@
 
 use crate::conditions::{ConditionError, Conditions, Domain};
 use crate::config::{Actuation, EnvConfig};
+use crate::coordination_log::{CoordinationLog, CoordinationSample};
 use crate::initial_pose::PoseProblem;
 use crate::mirroring::Mirror;
 use crate::phase::PhaseClock;
@@ -119,6 +120,7 @@ pub struct Env {
     mirrored_view: bool,
     mirror_data: Data,
     retargeter: Option<anatomy::Retargeter>,
+    coordination_log: Option<CoordinationLog>,
 }
 
 impl Env {
@@ -170,6 +172,7 @@ impl Env {
             mirrored_view: false,
             mirror_data,
             retargeter: None,
+            coordination_log: None,
         })
     }
 
@@ -421,6 +424,10 @@ impl Env {
                     let tau_des = skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h);
                     muscle_sim::coordination_data(m, md).map_err(|e| e.to_string())?;
                     muscle_sim::solve(m, md, &tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?;
+                    if let Some(log) = &mut self.coordination_log {
+                        let c = muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?;
+                        log.offer(c, &tau_des, md.coordination_solution(), model.bodies[0].joint.nv());
+                    }
                     self.activations.copy_from_slice(md.coordination_solution());
                     // The new activations act at this state: no second path update.
                     muscle_sim::set_activations(m, md, &self.activations).map_err(|e| e.to_string())?;
@@ -639,6 +646,18 @@ impl Env {
         let mut action = decision.joint.clone();
         action.push(decision.phase);
         Ok((self.step(&action)?, decision))
+    }
+
+    /// Records every `every`-th coordination problem of the muscle-mode steps
+    /// (`None` stops recording and drops what was kept): the muscle regression
+    /// network's training tuples, collected with [`Env::take_coordination_samples`].
+    pub fn record_coordination(&mut self, every: Option<usize>) {
+        self.coordination_log = every.map(CoordinationLog::new);
+    }
+
+    /// The coordination problems recorded since the last call (empty when not recording).
+    pub fn take_coordination_samples(&mut self) -> Vec<CoordinationSample> {
+        self.coordination_log.as_mut().map_or(vec![], CoordinationLog::take)
     }
 
     /// The desired foothold of the next step (world), m.

@@ -35,6 +35,7 @@
 pub mod conditions;
 pub mod csn;
 pub mod config;
+pub mod coordination_log;
 pub mod env;
 pub mod initial_pose;
 pub mod manifest;
@@ -49,6 +50,7 @@ pub mod target;
 pub use conditions::{Conditions, Domain, Range, Sampling};
 pub use csn::{Csn, Decision, Network, Node};
 pub use config::{Actuation, EnvConfig};
+pub use coordination_log::CoordinationSample;
 pub use env::{Env, EnvError, StepOutcome, Termination};
 pub use phase::PhaseClock;
 pub use reward::{RewardConfig, RewardTerms};

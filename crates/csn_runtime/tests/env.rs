@@ -104,6 +104,32 @@ fn muscle_mode_drives_the_skeleton_with_bounded_activations() {
     }
 }
 
+/// The coordination problems of muscle mode are recorded one in `every`,
+/// the last kept one being the step's final solve.
+#[test]
+fn coordination_problems_are_recorded() {
+    let a = anatomy::Anatomy::shipped().unwrap();
+    let (n, packed) = (a.muscles.len(), a.muscles.total_related_dofs());
+    let mut env = Env::new(a.skeleton.clone(), Some(a.muscles.clone()), EnvConfig::default(), Domain::gait_only()).unwrap();
+    env.reset(Conditions::healthy(n), 0.1).unwrap();
+    let zero = vec![0.0; env.action_dim()];
+    env.record_coordination(Some(3));
+    // Two control steps of 16 simulation steps, a QP every 2: solves 1..=16, kept 1, 4, ..., 16.
+    env.step(&zero).unwrap();
+    env.step(&zero).unwrap();
+    let samples = env.take_coordination_samples();
+    assert_eq!(samples.len(), 6);
+    let n_act = env.action_dim() - 1;
+    for s in &samples {
+        assert_eq!((s.jc_packed.len(), s.passive.len(), s.tau_des.len(), s.activations.len()), (packed, n_act, n_act, n));
+    }
+    assert_eq!(samples[5].activations, env.activations());
+    assert!(env.take_coordination_samples().is_empty());
+    env.record_coordination(None);
+    env.step(&zero).unwrap();
+    assert!(env.take_coordination_samples().is_empty());
+}
+
 /// Phase-based mirroring: the state seen at (mirror(q), mirror(v), φ + 0.5)
 /// equals the state at (q, v, φ), apart from the foothold target, which is
 /// the environment's own bookkeeping.
