@@ -288,17 +288,7 @@ impl Env {
             self.muscle_data = Some(MuscleData::new(m));
         }
         self.conditions = conditions;
-        // The reference cycle is generated on the reference body (the generator
-        // needs a symmetric model) and its root path scaled by the leg-length scale.
-        let params = GaitParams { cadence: self.cadence(), stride_length: self.config.reference_stride * self.conditions.stride, ..Default::default() };
-        let base = self.retargeter.as_ref().map_or(&self.model, |r| &r.base().skeleton);
-        let mut reference = reference_cycle(base, &params).map_err(|e| EnvError::Reference(e.to_string()))?;
-        let scale = self.leg_scale();
-        for f in &mut reference.frames {
-            f[0] *= scale;
-            f[2] *= scale;
-        }
-        reference.stride *= scale;
+        let reference = self.make_reference()?;
         self.q = reference.pose_at(&self.model, phase);
         self.v = reference.velocity_at(&self.model, phase);
         self.reference = Some(reference);
@@ -326,13 +316,81 @@ impl Env {
         Ok(self.observe())
     }
 
+    /// The reference cycle for the current conditions: generated on the
+    /// reference body (the generator needs a symmetric model), its root path
+    /// scaled by the leg-length scale.
+    fn make_reference(&self) -> Result<ReferenceCycle, EnvError> {
+        let params = GaitParams { cadence: self.cadence(), stride_length: self.config.reference_stride * self.conditions.stride, ..Default::default() };
+        let base = self.retargeter.as_ref().map_or(&self.model, |r| &r.base().skeleton);
+        let mut reference = reference_cycle(base, &params).map_err(|e| EnvError::Reference(e.to_string()))?;
+        let scale = self.leg_scale();
+        for f in &mut reference.frames {
+            f[0] *= scale;
+            f[2] *= scale;
+        }
+        reference.stride *= scale;
+        Ok(reference)
+    }
+
+    /// Height of the lowest contact point at the current configuration, m.
+    fn lowest_contact_point(&mut self) -> f64 {
+        skeleton::forward_kinematics_positions(&self.model, &mut self.data, &self.q);
+        self.data.contact.points.iter().map(|p| self.data.pose[p.body].point_to_parent(p.local).y).fold(f64::INFINITY, f64::min)
+    }
+
     /// Shifts the root vertically so the lowest contact point touches the ground.
     fn place_on_ground(&mut self) {
-        skeleton::forward_kinematics_positions(&self.model, &mut self.data, &self.q);
-        let lowest = self.data.contact.points.iter().map(|p| self.data.pose[p.body].point_to_parent(p.local).y).fold(f64::INFINITY, f64::min);
+        let lowest = self.lowest_contact_point();
         if lowest.is_finite() {
             self.q[1] -= lowest;
         }
+    }
+
+    /// Changes the conditions of the running episode in place (interactive
+    /// tools): configuration, velocity, phase and time are kept. A body change
+    /// rescales and retargets the model and shifts the root vertically so the
+    /// lowest contact point stays at its height; gait or body changes
+    /// regenerate the reference cycle; muscle deficits take effect at once.
+    pub fn set_conditions(&mut self, conditions: Conditions) -> Result<(), EnvError> {
+        if !self.running {
+            return Err(EnvError::NotRunning);
+        }
+        conditions.validate(&self.unit_names())?;
+        let body_changed = conditions.body != self.conditions.body;
+        let gait_changed = body_changed || conditions.stride != self.conditions.stride || conditions.cadence != self.conditions.cadence;
+        if body_changed {
+            let before = self.lowest_contact_point();
+            self.apply_body(&conditions.body)?;
+            self.q[1] += before - self.lowest_contact_point();
+        }
+        if let Some(m) = &mut self.muscles {
+            m.set_conditions(&conditions.weakness, &conditions.contracture).map_err(|e| EnvError::Input(e.to_string()))?;
+            if body_changed {
+                self.muscle_data = Some(MuscleData::new(m));
+            }
+        }
+        self.conditions = conditions;
+        if gait_changed {
+            self.reference = Some(self.make_reference()?);
+        }
+        forward_kinematics(&self.model, &mut self.data, &self.q, &self.v);
+        self.refresh_muscles()
+    }
+
+    /// The conditions in effect.
+    pub fn conditions(&self) -> &Conditions {
+        &self.conditions
+    }
+
+    /// The muscle model in effect (scaled, with the current conditions); `None` without muscles.
+    pub fn muscles(&self) -> Option<&MuscleModel> {
+        self.muscles.as_ref()
+    }
+
+    /// The muscle state of the last update (lengths, forces, fibre states,
+    /// world anchor points); `None` without muscles.
+    pub fn muscle_data(&self) -> Option<&MuscleData> {
+        self.muscle_data.as_ref()
     }
 
     fn body_com_velocity(&self, b: usize) -> DVec3 {

@@ -256,3 +256,38 @@ fn body_conditions_rescale_the_model() {
     c.body.set("body.head", 0.9).unwrap();
     assert!(plain.reset(c, 0.1).unwrap_err().to_string().contains("with_anatomy"));
 }
+
+/// Conditions changed during an episode take effect in place: the state is
+/// kept, a body change rescales the model and keeps the feet on the ground.
+#[test]
+fn conditions_change_in_place() {
+    let a = anatomy::Anatomy::shipped().unwrap();
+    let n = a.muscles.len();
+    let soleus = a.muscles.unit_index("L_soleus_1").unwrap();
+    let cfg = EnvConfig { actuation: Actuation::Torques, pose_optimization: None, ..Default::default() };
+    let mut env = Env::with_anatomy(a, cfg, Domain::body_and_gait()).unwrap();
+    assert!(matches!(env.set_conditions(Conditions::healthy(n)), Err(EnvError::NotRunning)));
+    env.reset(Conditions::healthy(n), 0.1).unwrap();
+    let zero = vec![0.0; env.action_dim()];
+    env.step(&zero).unwrap();
+    let (q0, v0) = (env.state_qv().0.to_vec(), env.state_qv().1.to_vec());
+    let (t0, stride0) = (env.time(), env.reference().unwrap().stride);
+    let f_max0 = env.muscles().unwrap().units()[soleus].params().f_max;
+    let mut c = Conditions::healthy(n);
+    c.weakness[soleus] = 0.5;
+    env.set_conditions(c.clone()).unwrap();
+    assert_eq!(env.muscles().unwrap().units()[soleus].params().f_max, 0.5 * f_max0);
+    assert_eq!((env.state_qv().0, env.state_qv().1, env.time()), (&q0[..], &v0[..], t0));
+    let tibia = env.model().body_index("TibiaL").unwrap();
+    let thigh0 = env.model().bodies[tibia].placement.pos.length();
+    c.body.set("body.thigh_l", 0.9).unwrap();
+    c.body.set("body.thigh_r", 0.9).unwrap();
+    env.set_conditions(c.clone()).unwrap();
+    assert!((env.model().bodies[tibia].placement.pos.length() - 0.9 * thigh0).abs() < 1e-12);
+    assert!(env.state_qv().0[1] < q0[1] - 0.02, "root lowered with the shorter thighs");
+    assert!(env.reference().unwrap().stride < stride0);
+    assert_eq!(env.conditions(), &c);
+    assert!(env.step(&zero).unwrap().state.iter().all(|x| x.is_finite()));
+    c.stride = 2.0;
+    assert!(env.set_conditions(c).unwrap_err().to_string().contains("gait.stride"));
+}
