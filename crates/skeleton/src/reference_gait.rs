@@ -139,7 +139,8 @@ pub struct ReferenceCycle {
 }
 
 /// A periodic C² cubic spline through knots `(phase in cycles, value)`.
-struct PeriodicSpline {
+#[derive(Clone, Debug, PartialEq)]
+pub struct PeriodicSpline {
     /// Knot phases in [0, 1), increasing.
     x: Vec<f64>,
     /// Knot values.
@@ -149,8 +150,9 @@ struct PeriodicSpline {
 }
 
 impl PeriodicSpline {
-    /// Spline through `(percent of cycle, value)` knots, percent increasing in [0, 100).
-    fn new(knots: &[(f64, f64)]) -> PeriodicSpline {
+    /// Spline through `(percent of cycle, value)` knots, percent increasing in [0, 100)
+    /// (at least one knot; callers check the order).
+    pub fn new(knots: &[(f64, f64)]) -> PeriodicSpline {
         let x: Vec<f64> = knots.iter().map(|k| k.0 / 100.0).collect();
         let y: Vec<f64> = knots.iter().map(|k| k.1).collect();
         let n = x.len();
@@ -183,7 +185,7 @@ impl PeriodicSpline {
     }
 
     /// Value at `phase` (cycles, any real).
-    fn eval(&self, phase: f64) -> f64 {
+    pub fn eval(&self, phase: f64) -> f64 {
         let n = self.x.len();
         let t = phase.rem_euclid(1.0);
         // Interval [x_i, x_{i+1}) containing t, wrapping past the last knot.

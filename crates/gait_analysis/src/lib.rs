@@ -1,0 +1,123 @@
+//! # gait_analysis — clinical gait analysis of simulated trajectories
+//!
+//! Pure analysis of a recorded motion ([`Trajectory`]: time, `q`, ground
+//! contact per contact body, activations, muscle forces, metabolic power),
+//! the way a gait laboratory reads it, and the files other tools open.
+//! Used by `gaitnet report`, the desktop viewer and the Python module.
+//! Conventions are the skeleton crate's (SI, y up, walking along +z, x to
+//! the subject's left); angles are reported in degrees, in the clinical
+//! conventions of [`angles`].
+//!
+//! ## Pipeline (batch, [`report::analyse`])
+//! 1. [`feet`]: contact bodies summed per foot; [`events`]: initial contact
+//!    and toe-off per side from the vertical force (20 N threshold, crossings
+//!    interpolated between samples); [`cycles`]: strides from IC to the next
+//!    ipsilateral IC, normalised to 101 points (51 for indices).
+//! 2. [`angles`]: pelvis, hip, knee, ankle, foot progression and trunk
+//!    angles per side and frame.
+//! 3. [`spatiotemporal`]: speed, cadence, stride/step length and time,
+//!    stance/swing, double/single support, step width, symmetry indices.
+//! 4. [`kinetics`]: GRF (% body weight) and COP per foot; joint moments
+//!    (N·m/kg) and powers (W/kg) by inverse dynamics (`skeleton::rnea`)
+//!    with the contact forces.
+//! 5. [`muscles`]: activation and force per anatomical muscle (MTU lines
+//!    grouped), on/off timing against EMG windows, cost of transport.
+//! 6. [`norms`]: the shipped normative reference (`assets/gait_norms.json`);
+//!    [`gps`]: GVS/GPS (Baker et al. 2009).
+//! 7. [`plots`]: PNG figures in the clinical layout; [`report`]: the report
+//!    folder (`report.json`, CSVs, PNGs, `index.html`).
+//! 8. Exports: [`export`] (BVH, CSV), [`opensim`] (`.mot`, `.sto`), glTF
+//!    binary with node animation (`anatomy::glb::to_glb_animated`, via [`export::write_glb`]).
+//!
+//! [`playback`] turns the kinematic reference gait into a trajectory (no
+//! physics; contact from foot height, forces from the centre-of-mass
+//! acceleration), so the whole pipeline can be checked on known data.
+//!
+//! ## Live use (viewer)
+//! Feed samples one at a time: [`events::EventDetector::push`] (time and the
+//! two feet's vertical forces) returns confirmed events;
+//! [`cycles::CycleTracker::push`] turns them into completed [`cycles::Cycle`]s;
+//! [`angles::ClinicalRig::angles`] gives the angles of a pose;
+//! [`cycles::normalise`] resamples a buffered signal over a cycle; and
+//! [`norms::Norms::band`] gives the normative mean ± SD on the same grid.
+//!
+//! ```no_run
+//! use gait_analysis::{cycles::{CycleTracker, normalise, PLOT_POINTS}, events::{EventDetector, EventOptions}, norms::Norms, angles::Variable};
+//! let norms = Norms::shipped().unwrap();
+//! let (mut detector, mut tracker) = (EventDetector::new(EventOptions::default()), CycleTracker::new());
+//! let (mut times, mut knee) = (Vec::new(), Vec::new());
+//! # let samples: Vec<(f64, [f64; 2], f64)> = vec![];
+//! for (t, vertical_force, knee_flexion_deg) in samples {
+//!     times.push(t);
+//!     knee.push(knee_flexion_deg);
+//!     for event in detector.push(t, vertical_force) {
+//!         if let Some(cycle) = tracker.push(event) {
+//!             let curve = normalise(&times, &knee, cycle.start, cycle.end, PLOT_POINTS).unwrap();
+//!             let band = norms.band(Variable::KneeFlexion, PLOT_POINTS).unwrap();
+//!             # let _ = (curve, band);
+//!         }
+//!     }
+//! }
+//! ```
+
+pub mod angles;
+pub mod cycles;
+pub mod error;
+pub mod events;
+pub mod feet;
+pub mod gps;
+pub mod kinetics;
+pub mod muscles;
+pub mod norms;
+pub mod playback;
+pub mod spatiotemporal;
+pub mod trajectory;
+
+pub use error::AnalysisError;
+pub use trajectory::Trajectory;
+
+use serde::Serialize;
+
+/// A side of the body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
+    /// The subject's left (+x).
+    Left,
+    /// The subject's right (−x).
+    Right,
+}
+
+impl Side {
+    /// Left, then right.
+    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
+
+    /// 0 for left, 1 for right.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// +1 on the left (x > 0), −1 on the right.
+    pub fn lateral(self) -> f64 {
+        match self {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
+        }
+    }
+
+    /// The other side.
+    pub fn opposite(self) -> Side {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+        }
+    }
+
+    /// `left` or `right`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        }
+    }
+}

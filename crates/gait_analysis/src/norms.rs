@@ -1,0 +1,209 @@
+//! The normative reference: mean ± SD curves of the kinematic variables,
+//! spatiotemporal norms and EMG on/off windows, from the shipped
+//! `assets/gait_norms.json` (sources cited in the file) or any file of the
+//! same format:
+//!
+//! ```json
+//! { "format": "gaitnet-gait-norms", "version": 1, "description": "…", "sources": { "key": "citation" },
+//!   "kinematics": { "knee_flexion": { "sources": ["key"], "knots": [[percent, mean_deg, sd_deg], …] } },
+//!   "spatiotemporal": { "speed": { "mean": 1.37, "sd": 0.14, "unit": "m/s", "source": "key" } },
+//!   "emg": [ { "muscle": "soleus", "model_muscles": ["soleus"], "on": [[7, 52]], "phases": "…", "source": "key" } ] }
+//! ```
+//! Curves are periodic cubic splines through the knots (percent strictly
+//! increasing in [0, 100)), the SD likewise; the nine GPS variables are required.
+
+use crate::angles::Variable;
+use crate::error::AnalysisError;
+use serde::{Deserialize, Serialize};
+use skeleton::reference_gait::PeriodicSpline;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// Identifier in the `format` field.
+pub const FORMAT: &str = "gaitnet-gait-norms";
+
+/// Path of the shipped file, `assets/gait_norms.json` in the source checkout.
+pub fn shipped_norms_path() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/gait_norms.json")
+}
+
+/// One normative curve in the file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CurveEntry {
+    /// Keys into `sources`.
+    pub sources: Vec<String>,
+    /// `[percent of cycle, mean, sd]`, degrees.
+    pub knots: Vec<[f64; 3]>,
+}
+
+/// One spatiotemporal norm.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScalarNorm {
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation (see the file's description for how it was set).
+    pub sd: f64,
+    /// Unit.
+    pub unit: String,
+    /// Source key, with a note.
+    pub source: String,
+}
+
+/// EMG on windows of one muscle.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EmgNorm {
+    /// Muscle (group) name.
+    pub muscle: String,
+    /// Anatomical muscle names of the model that make it up (see [`crate::muscles`]).
+    pub model_muscles: Vec<String>,
+    /// On windows `[from, to]`, percent of the cycle.
+    pub on: Vec<[f64; 2]>,
+    /// The gait phases the windows stand for.
+    pub phases: String,
+    /// Source key.
+    pub source: String,
+}
+
+/// The file's top level.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NormsFile {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// Version, 1.
+    pub version: u32,
+    /// How the data were authored.
+    pub description: String,
+    /// Citations by key.
+    pub sources: BTreeMap<String, String>,
+    /// Curves by variable name ([`Variable::name`]).
+    pub kinematics: BTreeMap<String, CurveEntry>,
+    /// Spatiotemporal norms by parameter name ([`crate::spatiotemporal::PARAMETERS`]).
+    pub spatiotemporal: BTreeMap<String, ScalarNorm>,
+    /// EMG timing.
+    pub emg: Vec<EmgNorm>,
+}
+
+/// A normative mean ± SD on a cycle grid.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Band {
+    /// Mean, per grid point.
+    pub mean: Vec<f64>,
+    /// Standard deviation, per grid point.
+    pub sd: Vec<f64>,
+}
+
+/// The loaded normative reference.
+#[derive(Clone, Debug)]
+pub struct Norms {
+    /// The file's content.
+    pub file: NormsFile,
+    curves: BTreeMap<Variable, (PeriodicSpline, PeriodicSpline)>,
+}
+
+impl Norms {
+    /// The shipped reference.
+    pub fn shipped() -> Result<Norms, AnalysisError> {
+        Norms::load(&shipped_norms_path())
+    }
+
+    /// Loads a norms file.
+    pub fn load(path: &Path) -> Result<Norms, AnalysisError> {
+        let text = std::fs::read_to_string(path).map_err(|e| AnalysisError::file(path.display(), format!("cannot read: {e}")))?;
+        Norms::parse(&text, &path.display().to_string())
+    }
+
+    /// Parses and checks norms text; `file` names it in errors.
+    pub fn parse(text: &str, file: &str) -> Result<Norms, AnalysisError> {
+        let f: NormsFile = serde_json::from_str(text).map_err(|e| AnalysisError::file(file, format!("invalid norms file: {e}")))?;
+        if f.format != FORMAT || f.version != 1 {
+            return Err(AnalysisError::file(file, format!("format/version: expected \"{FORMAT}\" 1, got \"{}\" {}", f.format, f.version)));
+        }
+        let mut curves = BTreeMap::new();
+        for (name, c) in &f.kinematics {
+            let v = Variable::from_name(name).ok_or_else(|| AnalysisError::file(file, format!("kinematics.{name}: unknown variable")))?;
+            if let Some(s) = c.sources.iter().find(|s| !f.sources.contains_key(*s)) {
+                return Err(AnalysisError::file(file, format!("kinematics.{name}.sources: '{s}' is not in sources")));
+            }
+            if c.knots.is_empty() {
+                return Err(AnalysisError::file(file, format!("kinematics.{name}.knots: empty")));
+            }
+            for (i, k) in c.knots.iter().enumerate() {
+                let ordered = i == 0 || k[0] > c.knots[i - 1][0];
+                if !(0.0..100.0).contains(&k[0]) || !ordered || !k.iter().all(|x| x.is_finite()) || k[2] <= 0.0 {
+                    return Err(AnalysisError::file(
+                        file,
+                        format!("kinematics.{name}.knots[{i}] = {k:?}: percent must increase within [0, 100), values be finite, sd positive"),
+                    ));
+                }
+            }
+            let mean: Vec<(f64, f64)> = c.knots.iter().map(|k| (k[0], k[1])).collect();
+            let sd: Vec<(f64, f64)> = c.knots.iter().map(|k| (k[0], k[2])).collect();
+            curves.insert(v, (PeriodicSpline::new(&mean), PeriodicSpline::new(&sd)));
+        }
+        if let Some(v) = Variable::GPS.iter().find(|v| !curves.contains_key(v)) {
+            return Err(AnalysisError::file(file, format!("kinematics: the GPS variable '{}' is missing", v.name())));
+        }
+        for (name, s) in &f.spatiotemporal {
+            if !crate::spatiotemporal::PARAMETERS.iter().any(|p| p.0 == name) || !s.mean.is_finite() || !(s.sd.is_finite() && s.sd > 0.0) {
+                return Err(AnalysisError::file(file, format!("spatiotemporal.{name}: unknown parameter, or mean {} / sd {} not finite and positive", s.mean, s.sd)));
+            }
+        }
+        for (i, e) in f.emg.iter().enumerate() {
+            if let Some(w) = e.on.iter().find(|w| !(0.0 <= w[0] && w[0] < w[1] && w[1] <= 100.0)) {
+                return Err(AnalysisError::file(file, format!("emg[{i}] ({}): window {w:?} must satisfy 0 <= from < to <= 100", e.muscle)));
+            }
+            if e.model_muscles.is_empty() {
+                return Err(AnalysisError::file(file, format!("emg[{i}] ({}): model_muscles is empty", e.muscle)));
+            }
+        }
+        Ok(Norms { file: f, curves })
+    }
+
+    /// The variables with a normative curve.
+    pub fn variables(&self) -> impl Iterator<Item = Variable> + '_ {
+        self.curves.keys().copied()
+    }
+
+    /// Mean ± SD of `variable` at `points` evenly spaced cycle percents
+    /// from 0 to 100 inclusive (`None` without a curve for it).
+    pub fn band(&self, variable: Variable, points: usize) -> Option<Band> {
+        let (m, s) = self.curves.get(&variable)?;
+        let at = |k: usize| k as f64 / (points.max(2) - 1) as f64;
+        Some(Band { mean: (0..points).map(|k| m.eval(at(k))).collect(), sd: (0..points).map(|k| s.eval(at(k))).collect() })
+    }
+
+    /// The spatiotemporal norm of parameter `name`.
+    pub fn scalar(&self, name: &str) -> Option<&ScalarNorm> {
+        self.file.spatiotemporal.get(name)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_shipped_norms_load_and_pass_through_their_knots() {
+        let n = Norms::shipped().unwrap();
+        let knee = n.band(Variable::KneeFlexion, 101).unwrap();
+        assert!((knee.mean[72] - 62.0).abs() < 1e-9, "{}", knee.mean[72]);
+        assert!((knee.mean[0] - knee.mean[100]).abs() < 1e-9, "periodic");
+        assert!(knee.sd.iter().all(|&s| s > 0.0));
+        assert_eq!(n.scalar("cadence").unwrap().mean, 113.0);
+        assert!(n.file.emg.len() >= 10);
+    }
+
+    #[test]
+    fn bad_entries_name_the_field() {
+        let text = std::fs::read_to_string(shipped_norms_path()).unwrap();
+        let bad = text.replace("[72, 62.0, 5.5]", "[72, 62.0, -1]");
+        let e = Norms::parse(&bad, "n.json").unwrap_err().to_string();
+        assert!(e.contains("n.json") && e.contains("kinematics.knee_flexion.knots[7]"), "{e}");
+        let bad = text.replace("\"foot_progression\": {", "\"foot_progressio\": {");
+        assert!(Norms::parse(&bad, "n.json").unwrap_err().to_string().contains("foot_progressio"));
+    }
+}

@@ -1,0 +1,170 @@
+//! Kinematic playback of a reference gait cycle as a [`Trajectory`] (no
+//! physics), so the analysis can be checked on a motion whose stride,
+//! cadence and contact pattern are known.
+//!
+//! - **Contact** from foot height: a foot is in contact while its lowest
+//!   contact-box corner is within [`PlaybackOptions::contact_height`] of the ground.
+//! - **Ground force**: the whole body's external force from Newton's law,
+//!   `F = M (a_com − g)`, with the centre-of-mass acceleration by central
+//!   differences of the unrolled cycle. In single support the stance foot
+//!   carries it all; in double support it passes linearly in time from the
+//!   trailing to the leading foot (the linear transfer of the "smooth
+//!   transition assumption", Ren, Jones & Howard 2008, J. Biomech. 41:2750).
+//! - **Centre of pressure**: the mean of the foot's corners within the
+//!   contact height, on the ground. The force is attributed to the foot's
+//!   talus; with a purely kinematic motion, the moments about the COM need
+//!   not balance: the inverse dynamics reports that as a root residual.
+
+use crate::Side;
+use crate::angles::ClinicalRig;
+use crate::error::AnalysisError;
+use crate::trajectory::{ContactTrack, Trajectory};
+use glam::DVec3;
+use skeleton::reference_gait::ReferenceCycle;
+use skeleton::{Data, Model, center_of_mass, forward_kinematics_positions};
+
+/// Options of the playback.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlaybackOptions {
+    /// Height, m, of a foot's lowest corner below which the foot is in contact.
+    pub contact_height: f64,
+}
+
+impl Default for PlaybackOptions {
+    fn default() -> Self {
+        PlaybackOptions { contact_height: 0.005 }
+    }
+}
+
+/// Contact corners (indices into `Data::contact.points`) of each foot.
+fn foot_points(model: &Model, rig: &ClinicalRig) -> [Vec<usize>; 2] {
+    let data = Data::new(model);
+    let below = |mut b: usize, foot: usize| loop {
+        if b == foot {
+            return true;
+        }
+        match model.bodies[b].parent {
+            Some(p) => b = p,
+            None => return false,
+        }
+    };
+    Side::BOTH.map(|s| data.contact.points.iter().enumerate().filter(|(_, p)| below(p.body, rig.foot(s))).map(|(i, _)| i).collect())
+}
+
+/// Per-frame foot state of one cycle: contact flag and COP per foot, and the COM.
+struct CycleFrame {
+    contact: [bool; 2],
+    cop: [DVec3; 2],
+    com: DVec3,
+}
+
+/// Plays `cycle` (made for `model`) for `seconds` from its frame 0 (left initial contact).
+pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: PlaybackOptions) -> Result<Trajectory, AnalysisError> {
+    if !(seconds.is_finite() && seconds > 0.0) {
+        return Err(AnalysisError::Input(format!("playback: seconds must be positive, got {seconds}")));
+    }
+    if !(options.contact_height.is_finite() && options.contact_height > 0.0) {
+        return Err(AnalysisError::Input(format!("playback: contact_height must be positive, got {} m", options.contact_height)));
+    }
+    let rig = ClinicalRig::new(model)?;
+    let points = foot_points(model, &rig);
+    if let Some(s) = Side::BOTH.into_iter().find(|s| points[s.index()].is_empty()) {
+        return Err(AnalysisError::Input(format!("{}: the {} foot has no contact boxes", model.source, s.name())));
+    }
+    let n = cycle.frames.len();
+    let mut data = Data::new(model);
+    // One cycle plus a frame on each side (unrolled), for the central differences.
+    let frames: Vec<CycleFrame> = (-1..=n as i64)
+        .map(|k| {
+            let q = cycle.frame(k);
+            forward_kinematics_positions(model, &mut data, &q);
+            let mut contact = [false; 2];
+            let mut cop = [DVec3::ZERO; 2];
+            for s in Side::BOTH {
+                let corners: Vec<DVec3> = points[s.index()].iter().map(|&i| data.pose[data.contact.points[i].body].point_to_parent(data.contact.points[i].local)).collect();
+                let low: Vec<&DVec3> = corners.iter().filter(|p| p.y <= options.contact_height).collect();
+                contact[s.index()] = !low.is_empty();
+                if !low.is_empty() {
+                    let c = low.iter().fold(DVec3::ZERO, |a, p| a + **p) / low.len() as f64;
+                    cop[s.index()] = DVec3::new(c.x, 0.0, c.z);
+                }
+            }
+            CycleFrame { contact, cop, com: center_of_mass(model, &data) }
+        })
+        .collect();
+    let at = |k: usize| &frames[k + 1];
+    let weights = support_weights(&(0..n).map(|k| at(k).contact).collect::<Vec<_>>())?;
+    let mass = model.total_mass();
+    let h = cycle.frame_time;
+    let total = (seconds / h).round() as usize + 1;
+    let mut t = Trajectory::new(&[model.bodies[rig.foot(Side::Left)].name.clone(), model.bodies[rig.foot(Side::Right)].name.clone()], None, false, false);
+    for k in 0..total {
+        let j = k % n;
+        let acc = (frames[j + 2].com - 2.0 * frames[j + 1].com + frames[j].com) / (h * h);
+        let force = (acc - model.gravity) * mass;
+        t.time.push(k as f64 * h);
+        t.phase.push(j as f64 / n as f64);
+        t.cycle.push((k / n) as u64);
+        t.q.push(cycle.frame(k as i64));
+        let shift = DVec3::new(0.0, 0.0, cycle.stride * (k / n) as f64);
+        for s in Side::BOTH {
+            let c: &mut ContactTrack = &mut t.contacts[s.index()];
+            let w = weights[j][s.index()];
+            c.force.push(force * w);
+            c.cop.push(if at(j).contact[s.index()] { at(j).cop[s.index()] + shift } else { DVec3::ZERO });
+        }
+    }
+    Ok(t)
+}
+
+/// Share of the body's ground force carried by each foot over one periodic
+/// cycle of contact flags: all on the only foot in contact; in double
+/// support passed linearly from the trailing foot (in contact before) to the leading one.
+fn support_weights(contact: &[[bool; 2]]) -> Result<Vec<[f64; 2]>, AnalysisError> {
+    let n = contact.len();
+    let both = |k: usize| contact[k % n][0] && contact[k % n][1];
+    if (0..n).all(both) {
+        return Err(AnalysisError::Input("playback: both feet touch the ground over the whole cycle; lower the contact height".into()));
+    }
+    let mut w = vec![[0.0; 2]; n];
+    for k in 0..n {
+        match contact[k] {
+            [true, false] => w[k] = [1.0, 0.0],
+            [false, true] => w[k] = [0.0, 1.0],
+            [false, false] => {}
+            [true, true] => {
+                // The double-support run around k: frames s..=e (periodic).
+                let s = (0..n).map(|d| (k + n - d) % n).take_while(|&i| both(i)).last().unwrap_or(k);
+                let e = (0..n).map(|d| (k + d) % n).take_while(|&i| both(i)).last().unwrap_or(k);
+                let before = contact[(s + n - 1) % n];
+                let len = (e + n - s) % n + 2;
+                let pos = (k + n - s) % n + 1;
+                let trailing_share = 1.0 - pos as f64 / len as f64;
+                w[k] = match before {
+                    [true, false] => [trailing_share, 1.0 - trailing_share],
+                    [false, true] => [1.0 - trailing_share, trailing_share],
+                    _ => [0.5, 0.5],
+                };
+            }
+        }
+    }
+    Ok(w)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn double_support_passes_the_load_linearly_to_the_leading_foot() {
+        // L alone, then both for three frames, then R alone.
+        let c = [[true, false], [true, true], [true, true], [true, true], [false, true], [false, true]];
+        let w = support_weights(&c).unwrap();
+        assert_eq!(w[0], [1.0, 0.0]);
+        assert_eq!(w[1], [0.75, 0.25]);
+        assert_eq!(w[2], [0.5, 0.5]);
+        assert_eq!(w[3], [0.25, 0.75]);
+        assert_eq!(w[4], [0.0, 1.0]);
+        assert!(support_weights(&[[true, true]; 4]).is_err());
+    }
+}
