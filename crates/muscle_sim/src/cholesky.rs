@@ -22,6 +22,9 @@ pub(crate) struct CholeskyPattern {
     /// Row i of L (permuted): columns `cols[row_start[i]..row_start[i+1]]`, all < i, ascending.
     row_start: Vec<usize>,
     cols: Vec<usize>,
+    /// Column k of L (permuted): rows `col_rows[col_start[k]..col_start[k+1]]`, all > k, ascending.
+    col_start: Vec<usize>,
+    col_rows: Vec<usize>,
 }
 
 impl CholeskyPattern {
@@ -70,7 +73,17 @@ impl CholeskyPattern {
             }
             row_start.push(cols.len());
         }
-        CholeskyPattern { n, perm, inv, row_start, cols }
+        let mut col_start = vec![0];
+        let mut col_rows = Vec::new();
+        for k in 0..n {
+            for i in k + 1..n {
+                if adj[perm[i]][perm[k]] {
+                    col_rows.push(i);
+                }
+            }
+            col_start.push(col_rows.len());
+        }
+        CholeskyPattern { n, perm, inv, row_start, cols, col_start, col_rows }
     }
 
     /// Matrix size.
@@ -134,6 +147,40 @@ impl CholeskyPattern {
         }
     }
 
+    /// Rank-one modification of a factor in place: `L Lᵀ ± x xᵀ` (`add`
+    /// selects the sign), where the non-zeros of `x` (permuted order, length
+    /// n, overwritten) are a clique of the pattern, such as one muscle's
+    /// DoFs, so the result keeps the pattern (Gill, Golub, Murray & Saunders
+    /// 1974, "Methods for modifying matrix factorizations", Math. Comp. 28).
+    /// Visits only the columns on the elimination path of `x`. Returns the
+    /// position of a pivot that a downdate would make non-positive; `l` is
+    /// then partly modified and must be factorised afresh.
+    pub(crate) fn modify(&self, l: &mut [f64], x: &mut [f64], add: bool) -> Result<(), usize> {
+        let n = self.n;
+        let sign = if add { 1.0 } else { -1.0 };
+        for k in 0..n {
+            let xk = x[k];
+            if xk == 0.0 {
+                continue;
+            }
+            let lkk = l[k * n + k];
+            let r2 = lkk * lkk + sign * xk * xk;
+            if r2.is_nan() || r2 <= 0.0 {
+                return Err(k);
+            }
+            let r = r2.sqrt();
+            let (c, s) = (r / lkk, xk / lkk);
+            l[k * n + k] = r;
+            x[k] = 0.0;
+            for &i in &self.col_rows[self.col_start[k]..self.col_start[k + 1]] {
+                let lik = (l[i * n + k] + sign * s * x[i]) / c;
+                l[i * n + k] = lik;
+                x[i] = c * x[i] - s * lik;
+            }
+        }
+        Ok(())
+    }
+
     /// The original index at permuted position `k`.
     #[inline]
     pub(crate) fn original(&self, k: usize) -> usize {
@@ -188,5 +235,34 @@ mod tests {
         }
         // The shared index is eliminated last.
         assert_eq!(p.original(n - 1), 6);
+        // Adding then removing a clique's column x xᵀ: the factor of G + x xᵀ,
+        // then back to that of G.
+        let clique = &cliques[2];
+        let column = |scale: f64| {
+            let mut x = vec![0.0; n];
+            for (a, &i) in clique.iter().enumerate() {
+                x[p.position(i)] = scale * (0.5 + a as f64);
+            }
+            x
+        };
+        let factor0 = a.clone();
+        p.modify(&mut a, &mut column(3.0), true).unwrap();
+        let mut x = vec![0.0; n];
+        for i in 0..n {
+            x[p.position(i)] = b[i];
+        }
+        p.solve(&a, &mut x);
+        let xc = column(3.0);
+        let xtx: f64 = (0..n).map(|k| xc[k] * x[k]).sum();
+        for i in 0..n {
+            let gx: f64 = (0..n).map(|j| g[i * n + j] * x[p.position(j)]).sum::<f64>() + xc[p.position(i)] * xtx;
+            assert!((gx - b[i]).abs() < 1e-10, "updated row {i}: {gx} vs {}", b[i]);
+        }
+        p.modify(&mut a, &mut column(3.0), false).unwrap();
+        for (u, v) in a.iter().zip(&factor0) {
+            assert!((u - v).abs() < 1e-12, "downdate: {u} vs {v}");
+        }
+        // A downdate that removes more than the matrix holds is refused.
+        assert!(p.modify(&mut a, &mut column(1e3), false).is_err());
     }
 }

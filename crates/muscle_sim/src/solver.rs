@@ -102,7 +102,7 @@ pub(crate) struct SolverWorkspace {
     h: Vec<f64>,
     fixed: Vec<bool>,
     dropped: Vec<bool>,
-    g: Vec<f64>,
+    face: FaceFactor,
     /// Permuted position of each related-DoF slot's actuated DoF.
     slot_pos: Vec<usize>,
     warm: bool,
@@ -124,10 +124,105 @@ impl SolverWorkspace {
             h: vec![0.0; m],
             fixed: vec![false; m],
             dropped: vec![false; m],
-            g: vec![0.0; n * n],
+            face: FaceFactor::new(n, m),
             slot_pos: model.slot_dofs.iter().map(|&d| model.pattern.position(d - root)).collect(),
             warm: false,
         }
+    }
+}
+
+/// The factor of the face matrix `w I + J_F J_Fᵀ` for a free set F, kept
+/// across the iterations of one solve and brought to the next face by
+/// rank-one modifications when few units change.
+#[derive(Clone, Debug)]
+struct FaceFactor {
+    /// L (permuted, row-major n × n).
+    l: Vec<f64>,
+    /// The free set L belongs to (M).
+    free: Vec<bool>,
+    /// False until the first factorisation of a solve.
+    valid: bool,
+    /// Rank-one modifications since the last factorisation.
+    modifications: usize,
+    /// Scratch column (n).
+    x: Vec<f64>,
+}
+
+/// Most units changed by modifications instead of a factorisation.
+const MODIFY_AT_MOST: usize = 8;
+/// Modifications after which the factor is computed afresh (bounds rounding drift).
+const REFACTOR_AFTER: usize = 64;
+
+impl FaceFactor {
+    fn new(n: usize, m: usize) -> FaceFactor {
+        FaceFactor { l: vec![0.0; n * n], free: vec![false; m], valid: false, modifications: 0, x: vec![0.0; n] }
+    }
+
+    /// True when L was factorised afresh since its last modification.
+    fn fresh(&self) -> bool {
+        self.valid && self.modifications == 0
+    }
+
+    /// Brings L to the free set `!fixed`: by rank-one modifications when at
+    /// most [`MODIFY_AT_MOST`] units change, else (or when a downdate fails) by
+    /// assembling and factorising the matrix.
+    fn prepare(&mut self, p: &Problem, pattern: &CholeskyPattern, w: f64, fixed: &[bool]) -> Result<(), usize> {
+        if self.valid {
+            let changes = fixed.iter().zip(&self.free).filter(|(f, fr)| **f == **fr).count();
+            if changes <= MODIFY_AT_MOST && self.modifications + changes <= REFACTOR_AFTER && self.modify(p, pattern, fixed).is_ok() {
+                return Ok(());
+            }
+        }
+        let n = p.n;
+        let g = &mut self.l;
+        g.iter_mut().for_each(|x| *x = 0.0);
+        for k in 0..n {
+            g[k * n + k] = w;
+        }
+        for (mi, &fx) in fixed.iter().enumerate() {
+            self.free[mi] = !fx;
+            if fx {
+                continue;
+            }
+            let (v, pos) = p.column(mi);
+            for (i, (&v1, &p1)) in v.iter().zip(pos).enumerate() {
+                for (&v2, &p2) in v[..=i].iter().zip(&pos[..=i]) {
+                    let idx = if p1 >= p2 { p1 * n + p2 } else { p2 * n + p1 };
+                    g[idx] += v1 * v2;
+                }
+            }
+        }
+        self.valid = false;
+        pattern.factor(g)?;
+        self.valid = true;
+        self.modifications = 0;
+        Ok(())
+    }
+
+    /// Adds the columns of newly freed units and removes those of newly held ones.
+    fn modify(&mut self, p: &Problem, pattern: &CholeskyPattern, fixed: &[bool]) -> Result<(), usize> {
+        for (mi, &fx) in fixed.iter().enumerate() {
+            if fx != self.free[mi] {
+                continue;
+            }
+            let (v, pos) = p.column(mi);
+            for (&v, &k) in v.iter().zip(pos) {
+                self.x[k] = v;
+            }
+            self.free[mi] = !fx;
+            self.modifications += 1;
+            if let Err(k) = pattern.modify(&mut self.l, &mut self.x, !fx) {
+                self.x.iter_mut().for_each(|x| *x = 0.0);
+                self.valid = false;
+                return Err(k);
+            }
+        }
+        Ok(())
+    }
+
+    /// Forgets the factor (the next [`FaceFactor::prepare`] factorises).
+    fn invalidate(&mut self) {
+        self.valid = false;
     }
 }
 
@@ -171,11 +266,13 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
     let w = if frob > 0.0 { opts.regularization * frob / m.max(1) as f64 } else { opts.regularization };
     ws.h.iter_mut().for_each(|h| *h += w);
     let warm_started = opts.warm_start && ws.warm;
+    // J and w change between solves: the first face of this one is factorised afresh.
+    ws.face.invalidate();
     let pivot_error = |k: usize| MuscleError::Usage(format!("coordination solve: non-positive pivot at DoF {}", root + pattern.original(k)));
     if !warm_started {
         // Cold start: the unconstrained minimiser clipped to the box.
         ws.fixed.iter_mut().for_each(|f| *f = false);
-        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.a, &mut ws.rhs, &mut ws.g).map_err(pivot_error)?;
+        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.a, &mut ws.rhs, &mut ws.face).map_err(pivot_error)?;
         ws.a.iter_mut().for_each(|a| *a = a.clamp(0.0, 1.0));
     }
     // The working set: units held at a bound.
@@ -189,7 +286,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         // Minimiser on the current face, then the ratio test towards it.
         iterations += 1;
         ws.dir.copy_from_slice(&ws.a);
-        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.g).map_err(pivot_error)?;
+        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.face).map_err(pivot_error)?;
         let mut alpha = 1.0f64;
         for mi in 0..m {
             if ws.fixed[mi] {
@@ -254,10 +351,18 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         }
         // How far a held unit's gradient points into the box, on the KKT residual's scale.
         let r_norm = ws.r.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let scaled_grad = |mi: usize| -> f64 {
+            let h = ws.h[mi];
+            ws.grad[mi] / h / (1.0 + (h - w).max(0.0).sqrt() * r_norm / h)
+        };
+        if !ws.face.fresh() && (0..m).any(|mi| !ws.fixed[mi] && scaled_grad(mi).abs() > opts.tolerance) {
+            // The modified factor drifted by rounding: solve this face again with a fresh one.
+            ws.face.invalidate();
+            continue;
+        }
         let wrong = |mi: usize| -> f64 {
-            let (a, h) = (ws.a[mi], ws.h[mi]);
-            let g = ws.grad[mi] / h / (1.0 + (h - w).max(0.0).sqrt() * r_norm / h);
-            if a == 0.0 { -g } else { g }
+            let g = scaled_grad(mi);
+            if ws.a[mi] == 0.0 { -g } else { g }
         };
         let mut dropped = 0;
         if single_drop {
@@ -353,35 +458,22 @@ impl Problem<'_> {
 
     /// The minimiser over the free units with the fixed ones at their values in
     /// `a` (`fixed[m]`): `a_F = J_Fᵀ y`, `(w I + J_F J_Fᵀ) y = b − J_B a_B`,
-    /// written into the free entries of `a`. `y` and `g` are scratch (n, n × n).
+    /// written into the free entries of `a`. `y` is scratch (n); `face` holds
+    /// the factor of the matrix, brought to this face.
     #[allow(clippy::too_many_arguments)]
-    fn face_newton(&self, pattern: &CholeskyPattern, w: f64, b: &[f64], fixed: &[bool], a: &mut [f64], y: &mut [f64], g: &mut [f64]) -> Result<(), usize> {
-        let n = self.n;
+    fn face_newton(&self, pattern: &CholeskyPattern, w: f64, b: &[f64], fixed: &[bool], a: &mut [f64], y: &mut [f64], face: &mut FaceFactor) -> Result<(), usize> {
+        face.prepare(self, pattern, w, fixed)?;
         y.copy_from_slice(b);
-        g.iter_mut().for_each(|x| *x = 0.0);
-        for k in 0..n {
-            g[k * n + k] = w;
-        }
         for (mi, &fx) in fixed.iter().enumerate() {
-            let (v, p) = self.column(mi);
-            if fx {
-                let am = a[mi];
-                if am != 0.0 {
-                    for (v, &p) in v.iter().zip(p) {
-                        y[p] -= v * am;
-                    }
-                }
-                continue;
-            }
-            for (i, (&v1, &p1)) in v.iter().zip(p).enumerate() {
-                for (&v2, &p2) in v[..=i].iter().zip(&p[..=i]) {
-                    let idx = if p1 >= p2 { p1 * n + p2 } else { p2 * n + p1 };
-                    g[idx] += v1 * v2;
+            let am = a[mi];
+            if fx && am != 0.0 {
+                let (v, p) = self.column(mi);
+                for (v, &p) in v.iter().zip(p) {
+                    y[p] -= v * am;
                 }
             }
         }
-        pattern.factor(g)?;
-        pattern.solve(g, y);
+        pattern.solve(&face.l, y);
         for (mi, (am, &fx)) in a.iter_mut().zip(fixed).enumerate() {
             if !fx {
                 *am = self.col_dot(mi, y);
