@@ -11,8 +11,13 @@
 //!   face is, by the Woodbury identity, `a_F = J_Fᵀ y` with
 //!   `(w I + J_F J_Fᵀ) y = b − J_W a_W`: an n × n system whatever the number
 //!   of free units, factorised by the `cholesky` module, which skips the
-//!   structural zeros of the limb/trunk coupling (one such factorisation is
-//!   one *iteration*);
+//!   structural zeros of the limb/trunk coupling (one such face solve is one
+//!   *iteration*); within a solve the factor follows the working set by
+//!   rank-one updates and downdates of the changed units' columns (at most 8
+//!   per iteration, 64 in a row, else it is refactorised; a face whose free
+//!   units are left with a gradient above the tolerance after modifications
+//!   is solved again with a fresh factor, so rounding drift never changes the
+//!   answer);
 //! - when the face minimiser leaves the box, the step goes either to its
 //!   projection on the box (which can fix many units at once) or to the first
 //!   bound on the way (the classical step), whichever lowers f more;
