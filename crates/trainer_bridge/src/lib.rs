@@ -12,6 +12,11 @@
 //!   coordination data J^c/F^p/s_joint, the coordination QP, energy);
 //! - [`musculoskeletal`]: `gaitnet.load_musculoskeletal()`, the project's
 //!   model files (default: the shipped model) as a `Model` and its `Muscles`;
+//! - [`vec_env`]: the `gaitnet.VecEnv` class, a batch of GaitNet environments
+//!   stepped in parallel with the GIL released (engine: [`batch`], its
+//!   configuration: [`batch_config`]);
+//! - [`onnx_policy`]: the `gaitnet.OnnxPolicy` class, an ONNX policy run by
+//!   the Rust runtime (to check exports against the trainer);
 //! - [`description`]: `Model.description()`, the per-body dicts;
 //! - [`engine`]: the validated operations, independent of Python;
 //! - [`muscle_engine`]: the validated muscle operations, independent of Python;
@@ -24,6 +29,8 @@
 //! then angular velocity; spatial vectors `[angular; linear]`).
 
 pub mod args;
+pub mod batch;
+pub mod batch_config;
 pub mod convert;
 pub mod description;
 pub mod engine;
@@ -31,8 +38,10 @@ pub mod errors;
 pub mod model;
 pub mod muscle_engine;
 pub mod muscles;
+pub mod onnx_policy;
 pub mod musculoskeletal;
 pub mod simulator;
+pub mod vec_env;
 
 use pyo3::prelude::*;
 
@@ -42,7 +51,9 @@ use pyo3::prelude::*;
 /// Classes: ``Model`` (immutable model and stateless dynamics), ``Simulator``
 /// (stateful stepping), ``Muscles`` (musculotendon units of a ``Model``:
 /// forces, coordination data and the coordination QP); ``load_musculoskeletal()``
-/// returns the shipped model as ``(Model, Muscles)``. Exceptions: ``SimulationError`` (a ``RuntimeError``).
+/// returns the shipped model as ``(Model, Muscles)``; ``VecEnv`` (parallel
+/// GaitNet environments for training), ``OnnxPolicy`` (an exported policy
+/// run by the Rust runtime). Exceptions: ``SimulationError`` (a ``RuntimeError``).
 /// SI units; y up, +z forward, x to the subject's left; see ``Model`` for the
 /// ``q``/``v`` layouts and frames.
 #[pymodule]
@@ -50,6 +61,8 @@ fn gaitnet(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<model::PyModel>()?;
     m.add_class::<simulator::Simulator>()?;
     m.add_class::<muscles::PyMuscles>()?;
+    m.add_class::<vec_env::PyVecEnv>()?;
+    m.add_class::<onnx_policy::PyOnnxPolicy>()?;
     m.add_function(wrap_pyfunction!(musculoskeletal::load_musculoskeletal, m)?)?;
     m.add("SimulationError", m.py().get_type::<errors::SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;

@@ -1,0 +1,315 @@
+//! A batch of GaitNet environments stepped in parallel, independent of
+//! Python: the engine of `gaitnet.VecEnv`.
+//!
+//! Each environment owns its random stream (derived from the reset seed and
+//! its index), so results do not depend on the number of threads or their
+//! scheduling. **Auto-reset** (Gymnasium's "same-step" mode): when an
+//! episode ends in a step, the state it ended in is written to that row of
+//! `final_obs` and the environment is reset at once with new conditions
+//! sampled from the domain and a start phase uniform in [0, 1); the row of
+//! `obs` then holds the first state of the new episode.
+//!
+//! With a cascade, the frozen networks of a CSN manifest run inside every
+//! environment (ONNX Runtime, one intra-op thread) and the trained network's
+//! action joins theirs as one more node of the cascade (Algorithm 1, Eq. 13).
+
+use crate::batch_config::BatchConfig;
+use csn_runtime::csn::{Confidence, Network, Node};
+use csn_runtime::{Csn, Domain, Env, EnvError, RewardTerms, Sampling, Termination};
+use rayon::prelude::*;
+use skeleton::SplitMix64;
+use std::sync::{Arc, Mutex};
+
+/// The trained network's node in a cascade: returns the action the trainer supplied.
+struct Supplied {
+    n_in: usize,
+    action: Arc<Mutex<Vec<f64>>>,
+}
+
+impl Network for Supplied {
+    fn input_dim(&self) -> usize {
+        self.n_in
+    }
+
+    fn output_dim(&self) -> usize {
+        self.action.lock().map_or(0, |a| a.len())
+    }
+
+    fn forward(&mut self, _input: &[f64]) -> Result<Vec<f64>, String> {
+        self.action.lock().map(|a| a.clone()).map_err(|_| "supplied action lock poisoned".to_string())
+    }
+}
+
+/// The cascade of one environment: frozen nodes, then the trained node last.
+struct Cascade {
+    csn: Csn,
+    domains: Vec<Domain>,
+    supplied: Arc<Mutex<Vec<f64>>>,
+}
+
+/// One environment and its bookkeeping.
+struct Slot {
+    env: Env,
+    rng: SplitMix64,
+    cascade: Option<Cascade>,
+    episode_return: f64,
+    episode_length: u64,
+}
+
+/// What one environment reports for a step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct StepInfo {
+    /// The reward, term by term.
+    pub reward: RewardTerms,
+    /// Why the episode failed, if it did in this step.
+    pub termination: Option<Termination>,
+    /// True when the horizon was reached in this step.
+    pub truncated: bool,
+    /// Return and length (control steps) of the episode that ended in this step.
+    pub episode: Option<(f64, u64)>,
+    /// Confidence α of the trained node (cascade only).
+    pub alpha: Option<f64>,
+}
+
+/// The rows one environment writes.
+pub struct Row<'a> {
+    /// Observation after the step (after the auto-reset when the episode ended).
+    pub obs: &'a mut [f32],
+    /// The state the episode ended in (left untouched when it goes on).
+    pub final_obs: &'a mut [f32],
+    /// Total reward.
+    pub reward: &'a mut f32,
+    /// Ended by failure.
+    pub terminated: &'a mut bool,
+    /// Ended by the horizon.
+    pub truncated: &'a mut bool,
+}
+
+/// A batch of environments.
+pub struct EnvBatch {
+    slots: Vec<Slot>,
+    pool: rayon::ThreadPool,
+    domain: Domain,
+    sampling: Sampling,
+    obs_dim: usize,
+    action_dim: usize,
+    n_actuated: usize,
+    /// (unit, actuated DoF) of each packed J^c entry.
+    pattern: Vec<(usize, usize)>,
+    unit_names: Vec<String>,
+    started: bool,
+}
+
+fn env_err(i: usize, e: impl std::fmt::Display) -> String {
+    format!("environment {i}: {e}")
+}
+
+fn write_row(dst: &mut [f32], src: &[f64]) {
+    for (d, s) in dst.iter_mut().zip(src) {
+        *d = *s as f32;
+    }
+}
+
+impl EnvBatch {
+    /// Builds `n` environments for `config` (model loaded once, each
+    /// environment its own copy). Call [`EnvBatch::reset`] before stepping.
+    pub fn new(n: usize, config: &BatchConfig) -> Result<EnvBatch, String> {
+        if n == 0 {
+            return Err("VecEnv: the number of environments must be at least 1".into());
+        }
+        let path = config.model.clone().unwrap_or_else(anatomy::shipped_model_path);
+        let anatomy = anatomy::Anatomy::load(&path).map_err(|e| e.to_string())?;
+        let unit_names: Vec<String> = anatomy.muscles.units().iter().map(|u| u.name.clone()).collect();
+        let mut domain = config.domain.clone();
+        domain.muscles = config
+            .domain_muscles
+            .iter()
+            .map(|m| unit_names.iter().position(|u| u == m).ok_or_else(|| format!("VecEnv config: field `domain.muscles`: {}: no muscle unit named '{m}'", path.display())))
+            .collect::<Result<_, _>>()?;
+        let sampling = config.sampling.resolve(&unit_names)?;
+        let muscles = &anatomy.muscles;
+        let root = muscles.root_dofs();
+        let pattern = (0..muscles.len()).flat_map(|m| muscles.related_dofs(m).iter().map(move |d| (m, d - root))).collect();
+        let threads = if config.threads == 0 { std::thread::available_parallelism().map_or(1, |t| t.get()) } else { config.threads };
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| format!("VecEnv: thread pool: {e}"))?;
+        let n_actuated = anatomy.skeleton.n_actuated();
+        let slots: Vec<Slot> = pool.install(|| {
+            (0..n)
+                .into_par_iter()
+                .map(|i| {
+                    let env = Env::with_anatomy(anatomy.clone(), config.env.clone(), domain.clone()).map_err(|e| env_err(i, e))?;
+                    let cascade = match &config.cascade {
+                        None => None,
+                        Some(c) => Some(Self::cascade(&env, c, &domain, &unit_names).map_err(|e| env_err(i, e))?),
+                    };
+                    Ok(Slot { env, rng: SplitMix64::new(0), cascade, episode_return: 0.0, episode_length: 0 })
+                })
+                .collect::<Result<_, String>>()
+        })?;
+        let mut slots = slots;
+        if config.record_coordination > 0 {
+            slots.iter_mut().for_each(|s| s.env.record_coordination(Some(config.record_coordination)));
+        }
+        let obs_dim = slots[0].env.layout().dim();
+        let action_dim = n_actuated + 1 + usize::from(config.cascade.is_some());
+        Ok(EnvBatch { slots, pool, domain, sampling, obs_dim, action_dim, n_actuated, pattern, unit_names, started: false })
+    }
+
+    /// The frozen networks of the manifest plus the trained node subsuming `children`.
+    fn cascade(env: &Env, c: &crate::batch_config::CascadeConfig, domain: &Domain, unit_names: &[String]) -> Result<Cascade, String> {
+        let loaded = csn_runtime::manifest::load_csn(&c.manifest, env.model(), unit_names, 1)?;
+        let frozen: Vec<String> = loaded.csn.nodes().iter().map(|n| n.name.clone()).collect();
+        let children = c
+            .children
+            .iter()
+            .map(|name| frozen.iter().position(|f| f == name).ok_or_else(|| format!("VecEnv config: field `cascade.children`: '{name}' is not a network of {} (it has {})", c.manifest.display(), frozen.join(", "))))
+            .collect::<Result<Vec<_>, _>>()?;
+        let n_act = env.model().n_actuated();
+        let supplied = Arc::new(Mutex::new(vec![0.0; n_act + 2]));
+        let mut nodes = loaded.csn.into_nodes();
+        nodes.push(Node { name: "trained".into(), children, policy: Box::new(Supplied { n_in: env.layout().dim(), action: supplied.clone() }) });
+        let csn = Csn::new(nodes, n_act, Confidence::default()).map_err(|e| e.to_string())?;
+        let mut domains = loaded.domains;
+        domains.push(domain.clone());
+        Ok(Cascade { csn, domains, supplied })
+    }
+
+    /// Number of environments.
+    pub fn len(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// True for an empty batch (never: construction needs n ≥ 1).
+    pub fn is_empty(&self) -> bool {
+        self.slots.is_empty()
+    }
+
+    /// Observation (state) dimension.
+    pub fn obs_dim(&self) -> usize {
+        self.obs_dim
+    }
+
+    /// Dimension of the trained network's action: ΔM (actuated DoFs), Δφ, and β in a cascade.
+    pub fn action_dim(&self) -> usize {
+        self.action_dim
+    }
+
+    /// Number of actuated DoFs.
+    pub fn n_actuated(&self) -> usize {
+        self.n_actuated
+    }
+
+    /// Muscle unit names of the model.
+    pub fn unit_names(&self) -> &[String] {
+        &self.unit_names
+    }
+
+    /// (unit, actuated DoF) of each entry of a packed J^c.
+    pub fn coordination_pattern(&self) -> &[(usize, usize)] {
+        &self.pattern
+    }
+
+    /// The state layout (shared by all environments).
+    pub fn layout(&self) -> &csn_runtime::StateLayout {
+        self.slots[0].env.layout()
+    }
+
+    /// The environments' parameter domain.
+    pub fn domain(&self) -> &Domain {
+        &self.domain
+    }
+
+    /// Resets every environment: environment i's random stream is the i-th
+    /// draw of `SplitMix64(seed)`; conditions from the domain, start phase uniform. `obs` is n × obs_dim.
+    pub fn reset(&mut self, seed: u64, obs: &mut [f32]) -> Result<(), String> {
+        self.check_len("obs", obs.len(), self.slots.len() * self.obs_dim)?;
+        let mut master = SplitMix64::new(seed);
+        for s in &mut self.slots {
+            s.rng = SplitMix64::new(master.next_u64());
+        }
+        let (domain, sampling, d) = (&self.domain, &self.sampling, self.obs_dim);
+        self.pool.install(|| {
+            self.slots.par_iter_mut().zip(obs.par_chunks_mut(d)).enumerate().try_for_each(|(i, (s, row))| {
+                let state = s.begin(domain, sampling).map_err(|e| env_err(i, e))?;
+                write_row(row, &state);
+                Ok::<(), String>(())
+            })
+        })?;
+        self.started = true;
+        Ok(())
+    }
+
+    fn check_len(&self, what: &str, got: usize, expected: usize) -> Result<(), String> {
+        if got == expected { Ok(()) } else { Err(format!("{what} has {got} entries, expected {expected}")) }
+    }
+
+    /// Steps every environment with its row of `actions` (n × action_dim)
+    /// in parallel, writing `rows` (one per environment) and auto-resetting
+    /// ended episodes.
+    pub fn step(&mut self, actions: &[f32], rows: Vec<Row<'_>>) -> Result<Vec<StepInfo>, String> {
+        if !self.started {
+            return Err("VecEnv.step before reset: call reset(seed) first".into());
+        }
+        let (n, a) = (self.slots.len(), self.action_dim);
+        self.check_len("actions", actions.len(), n * a)?;
+        if rows.len() != n {
+            return Err(format!("{} output rows for {n} environments", rows.len()));
+        }
+        if let Some(k) = actions.iter().position(|x| !x.is_finite()) {
+            return Err(format!("actions[{}, {}] is {} (actions must be finite)", k / a, k % a, actions[k]));
+        }
+        let (domain, sampling) = (&self.domain, &self.sampling);
+        self.pool.install(|| {
+            self.slots
+                .par_iter_mut()
+                .zip(rows)
+                .zip(actions.par_chunks(a))
+                .enumerate()
+                .map(|(i, ((s, row), act))| s.step(act, row, domain, sampling).map_err(|e| env_err(i, e)))
+                .collect()
+        })
+    }
+
+    /// The coordination problems recorded since the last call, environment by environment.
+    pub fn take_coordination_samples(&mut self) -> Vec<csn_runtime::CoordinationSample> {
+        self.slots.iter_mut().flat_map(|s| s.env.take_coordination_samples()).collect()
+    }
+}
+
+impl Slot {
+    /// Starts a new episode with conditions from the domain and a random start phase.
+    fn begin(&mut self, domain: &Domain, sampling: &Sampling) -> Result<Vec<f64>, EnvError> {
+        let conditions = domain.sample(self.env.muscle_names().len(), &mut self.rng, sampling);
+        let phase = self.rng.uniform(0.0, 1.0).min(1.0 - 1e-12);
+        self.episode_return = 0.0;
+        self.episode_length = 0;
+        self.env.reset(conditions, phase)
+    }
+
+    fn step(&mut self, action: &[f32], row: Row<'_>, domain: &Domain, sampling: &Sampling) -> Result<StepInfo, EnvError> {
+        let action: Vec<f64> = action.iter().map(|&x| f64::from(x)).collect();
+        let (out, alpha) = match &mut self.cascade {
+            Some(c) => {
+                *c.supplied.lock().map_err(|_| EnvError::Input("supplied action lock poisoned".into()))? = action;
+                let (out, decision) = self.env.step_csn(&mut c.csn, &c.domains)?;
+                (out, decision.alpha.last().copied())
+            }
+            None => (self.env.step(&action)?, None),
+        };
+        self.episode_return += out.reward.total;
+        self.episode_length += 1;
+        *row.reward = out.reward.total as f32;
+        *row.terminated = out.terminated.is_some();
+        *row.truncated = out.truncated;
+        let done = out.terminated.is_some() || out.truncated;
+        let episode = done.then_some((self.episode_return, self.episode_length));
+        if done {
+            write_row(row.final_obs, &out.state);
+            let first = self.begin(domain, sampling)?;
+            write_row(row.obs, &first);
+        } else {
+            write_row(row.obs, &out.state);
+        }
+        Ok(StepInfo { reward: out.reward, termination: out.terminated, truncated: out.truncated, episode, alpha })
+    }
+}

@@ -1,0 +1,251 @@
+//! The configuration of a batch of environments ([`crate::batch::EnvBatch`]),
+//! read from JSON (a Python dict is converted with `json.dumps`).
+//!
+//! ```json
+//! { "actuation": "torques",            // or "muscles" (default)
+//!   "model": null,                     // project-format model file; default: the shipped model
+//!   "horizon": 10.0,                   // episode length, s (a truncation)
+//!   "sim_hz": 480, "control_hz": 30, "coordination_every": 2,
+//!   "mirror": true, "pose_optimization": true,
+//!   "domain": { "body": false, "stride": [0.75, 1.25], "cadence": [0.75, 1.25],
+//!               "muscles": ["L_Soleus", "R_Soleus"], "weakness": [0.2, 1.0], "contracture": [0.7, 1.0] },
+//!   "sampling": "uniform",             // or {"corners_plus_noise": 0.025} or {"fixed": <conditions JSON>}
+//!   "cascade": { "manifest": "runs/pi0/csn.json", "children": ["base"] },
+//!   "threads": 0,                      // worker threads; 0: one per core
+//!   "record_coordination": 0 }         // keep every k-th coordination problem (muscle mode); 0: off
+//! ```
+//!
+//! Every key is optional; omitted ones take the environment's defaults
+//! (`csn_runtime::EnvConfig::default()`, the gait-only domain, uniform
+//! sampling). `cascade` freezes the networks of a CSN manifest: the trained
+//! network joins them as a new node subsuming `children` (names in the
+//! manifest), its action composed with theirs by Eq. 13 with its own β.
+//! Errors name the field and the value.
+
+use csn_runtime::{Actuation, Conditions, Domain, EnvConfig, Range, Sampling};
+use serde_json::{Map, Value};
+use std::path::PathBuf;
+
+/// Frozen networks under the trained one.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CascadeConfig {
+    /// The CSN manifest of the frozen networks.
+    pub manifest: PathBuf,
+    /// Names (in the manifest) of the networks the trained one subsumes.
+    pub children: Vec<String>,
+}
+
+/// Everything a batch needs besides its size.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BatchConfig {
+    /// Model file; `None`: the shipped model.
+    pub model: Option<PathBuf>,
+    /// The environment settings.
+    pub env: EnvConfig,
+    /// Muscle units named by the domain (resolved against the model at construction).
+    pub domain_muscles: Vec<String>,
+    /// The domain, `muscles` still empty (see `domain_muscles`).
+    pub domain: Domain,
+    /// Sampling scheme; `Fixed` conditions are parsed once the muscle names are known.
+    pub sampling: SamplingConfig,
+    /// Frozen networks, if the trained network is a cascade child.
+    pub cascade: Option<CascadeConfig>,
+    /// Worker threads (0: one per core).
+    pub threads: usize,
+    /// Keep every k-th coordination problem (0: off).
+    pub record_coordination: usize,
+}
+
+/// The sampling scheme as configured.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SamplingConfig {
+    /// A sampling that needs no model data.
+    Ready(Sampling),
+    /// Fixed conditions, as JSON text in `Conditions::from_json`'s format.
+    Fixed(String),
+}
+
+impl SamplingConfig {
+    /// The sampling for a model with muscle units `unit_names`.
+    pub fn resolve(&self, unit_names: &[String]) -> Result<Sampling, String> {
+        match self {
+            SamplingConfig::Ready(s) => Ok(s.clone()),
+            SamplingConfig::Fixed(text) => Conditions::from_json(text, "VecEnv config field `sampling.fixed`", unit_names).map(Sampling::Fixed).map_err(|e| e.to_string()),
+        }
+    }
+}
+
+fn err(field: &str, message: impl std::fmt::Display) -> String {
+    format!("VecEnv config: field `{field}`: {message}")
+}
+
+fn number(v: &Value, field: &str) -> Result<f64, String> {
+    v.as_f64().filter(|x| x.is_finite()).ok_or_else(|| err(field, format!("expected a finite number, got {v}")))
+}
+
+fn boolean(v: &Value, field: &str) -> Result<bool, String> {
+    v.as_bool().ok_or_else(|| err(field, format!("expected true or false, got {v}")))
+}
+
+fn count(v: &Value, field: &str) -> Result<usize, String> {
+    v.as_u64().map(|x| x as usize).ok_or_else(|| err(field, format!("expected a non-negative integer, got {v}")))
+}
+
+fn string(v: &Value, field: &str) -> Result<String, String> {
+    v.as_str().map(str::to_string).ok_or_else(|| err(field, format!("expected a string, got {v}")))
+}
+
+fn names(v: &Value, field: &str) -> Result<Vec<String>, String> {
+    let list = v.as_array().ok_or_else(|| err(field, format!("expected a list of names, got {v}")))?;
+    list.iter().enumerate().map(|(i, x)| string(x, &format!("{field}[{i}]"))).collect()
+}
+
+/// A `[lo, hi]` range inside `allowed`.
+fn range(v: &Value, field: &str, allowed: Range) -> Result<Range, String> {
+    let pair = v.as_array().filter(|a| a.len() == 2).ok_or_else(|| err(field, format!("expected [lo, hi], got {v}")))?;
+    let (lo, hi) = (number(&pair[0], field)?, number(&pair[1], field)?);
+    if !(lo <= hi && lo >= allowed.lo && hi <= allowed.hi) {
+        return Err(err(field, format!("[{lo}, {hi}] is not an interval inside [{}, {}]", allowed.lo, allowed.hi)));
+    }
+    Ok(Range { lo, hi })
+}
+
+/// Calls `f` for each key of `obj`, refusing keys outside `known`.
+fn fields(obj: &Map<String, Value>, prefix: &str, known: &[&str], mut f: impl FnMut(&str, &Value, &str) -> Result<(), String>) -> Result<(), String> {
+    for (key, value) in obj {
+        let field = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
+        if !known.contains(&key.as_str()) {
+            return Err(err(&field, format!("unknown key (known: {})", known.join(", "))));
+        }
+        f(key, value, &field)?;
+    }
+    Ok(())
+}
+
+fn domain(v: &Value, d: &mut Domain, muscles: &mut Vec<String>) -> Result<(), String> {
+    let obj = v.as_object().ok_or_else(|| err("domain", format!("expected an object, got {v}")))?;
+    fields(obj, "domain", &["body", "stride", "cadence", "muscles", "weakness", "contracture"], |key, value, field| {
+        match key {
+            "body" => d.body = boolean(value, field)?,
+            "stride" => d.stride = range(value, field, csn_runtime::conditions::STRIDE_RANGE)?,
+            "cadence" => d.cadence = range(value, field, csn_runtime::conditions::CADENCE_RANGE)?,
+            "weakness" => d.weakness = range(value, field, csn_runtime::conditions::WEAKNESS_RANGE)?,
+            "contracture" => d.contracture = range(value, field, csn_runtime::conditions::CONTRACTURE_RANGE)?,
+            _ => *muscles = names(value, field)?,
+        }
+        Ok(())
+    })
+}
+
+fn sampling(v: &Value) -> Result<SamplingConfig, String> {
+    match v {
+        Value::String(s) if s == "uniform" => Ok(SamplingConfig::Ready(Sampling::Uniform)),
+        Value::Object(o) if o.len() == 1 && o.contains_key("corners_plus_noise") => {
+            let sd = number(&o["corners_plus_noise"], "sampling.corners_plus_noise")?;
+            if sd < 0.0 {
+                return Err(err("sampling.corners_plus_noise", format!("the noise sd must be >= 0, got {sd}")));
+            }
+            Ok(SamplingConfig::Ready(Sampling::CornersPlusNoise { sd }))
+        }
+        Value::Object(o) if o.len() == 1 && o.contains_key("fixed") => Ok(SamplingConfig::Fixed(o["fixed"].to_string())),
+        other => Err(err("sampling", format!("expected \"uniform\", {{\"corners_plus_noise\": sd}} or {{\"fixed\": conditions}}, got {other}"))),
+    }
+}
+
+fn cascade(v: &Value) -> Result<CascadeConfig, String> {
+    let obj = v.as_object().ok_or_else(|| err("cascade", format!("expected an object, got {v}")))?;
+    let (mut manifest, mut children) = (None, None);
+    fields(obj, "cascade", &["manifest", "children"], |key, value, field| {
+        match key {
+            "manifest" => manifest = Some(PathBuf::from(string(value, field)?)),
+            _ => children = Some(names(value, field)?),
+        }
+        Ok(())
+    })?;
+    let manifest = manifest.ok_or_else(|| err("cascade.manifest", "missing (the CSN manifest of the frozen networks)"))?;
+    let children = children.ok_or_else(|| err("cascade.children", "missing (names of the frozen networks the trained one subsumes)"))?;
+    if children.is_empty() {
+        return Err(err("cascade.children", "must name at least one frozen network"));
+    }
+    Ok(CascadeConfig { manifest, children })
+}
+
+impl BatchConfig {
+    /// Parses the JSON text of a configuration.
+    pub fn from_json(text: &str) -> Result<BatchConfig, String> {
+        let v: Value = serde_json::from_str(text).map_err(|e| format!("VecEnv config: invalid JSON: {e}"))?;
+        let obj = v.as_object().ok_or_else(|| format!("VecEnv config: expected an object, got {v}"))?;
+        let mut c = BatchConfig {
+            model: None,
+            env: EnvConfig::default(),
+            domain_muscles: vec![],
+            domain: Domain::gait_only(),
+            sampling: SamplingConfig::Ready(Sampling::Uniform),
+            cascade: None,
+            threads: 0,
+            record_coordination: 0,
+        };
+        let known = [
+            "actuation", "model", "horizon", "sim_hz", "control_hz", "coordination_every", "mirror", "pose_optimization", "domain", "sampling", "cascade", "threads",
+            "record_coordination",
+        ];
+        fields(obj, "", &known, |key, value, field| {
+            match key {
+                "actuation" => {
+                    c.env.actuation = match value.as_str() {
+                        Some("muscles") => Actuation::Muscles,
+                        Some("torques") => Actuation::Torques,
+                        _ => return Err(err(field, format!("expected \"muscles\" or \"torques\", got {value}"))),
+                    }
+                }
+                "model" => c.model = if value.is_null() { None } else { Some(PathBuf::from(string(value, field)?)) },
+                "horizon" => c.env.horizon = number(value, field).and_then(|h| if h > 0.0 { Ok(h) } else { Err(err(field, format!("must be > 0, got {h}"))) })?,
+                "sim_hz" => c.env.sim_hz = number(value, field)?,
+                "control_hz" => c.env.control_hz = number(value, field)?,
+                "coordination_every" => c.env.coordination_every = count(value, field)?,
+                "mirror" => c.env.mirror = boolean(value, field)?,
+                "pose_optimization" => c.env.pose_optimization = boolean(value, field)?.then(Default::default),
+                "domain" => domain(value, &mut c.domain, &mut c.domain_muscles)?,
+                "sampling" => c.sampling = sampling(value)?,
+                "cascade" => c.cascade = if value.is_null() { None } else { Some(cascade(value)?) },
+                "threads" => c.threads = count(value, field)?,
+                _ => c.record_coordination = count(value, field)?,
+            }
+            Ok(())
+        })?;
+        c.env.substeps().map_err(|e| format!("VecEnv config: {e}"))?;
+        Ok(c)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_and_fields() {
+        let c = BatchConfig::from_json("{}").unwrap();
+        assert_eq!((c.env.clone(), c.domain.clone(), c.threads), (EnvConfig::default(), Domain::gait_only(), 0));
+        let c = BatchConfig::from_json(r#"{"actuation": "torques", "horizon": 4, "domain": {"stride": [0.9, 1.1], "muscles": ["L_Soleus"]}, "sampling": {"corners_plus_noise": 0.02}}"#).unwrap();
+        assert_eq!(c.env.actuation, Actuation::Torques);
+        assert_eq!((c.env.horizon, c.domain.stride.lo, c.domain.stride.hi), (4.0, 0.9, 1.1));
+        assert_eq!(c.domain_muscles, vec!["L_Soleus".to_string()]);
+        assert_eq!(c.sampling, SamplingConfig::Ready(Sampling::CornersPlusNoise { sd: 0.02 }));
+    }
+
+    #[test]
+    fn errors_name_field_and_value() {
+        let e = BatchConfig::from_json(r#"{"actuaton": "torques"}"#).unwrap_err();
+        assert!(e.contains("`actuaton`") && e.contains("unknown key"), "{e}");
+        let e = BatchConfig::from_json(r#"{"domain": {"stride": [0.5, 1.0]}}"#).unwrap_err();
+        assert!(e.contains("`domain.stride`") && e.contains("[0.5, 1]"), "{e}");
+        let e = BatchConfig::from_json(r#"{"horizon": -1}"#).unwrap_err();
+        assert!(e.contains("`horizon`") && e.contains("-1"), "{e}");
+        let e = BatchConfig::from_json(r#"{"control_hz": 7}"#).unwrap_err();
+        assert!(e.contains("whole number"), "{e}");
+        let e = BatchConfig::from_json(r#"{"cascade": {"manifest": "csn.json"}}"#).unwrap_err();
+        assert!(e.contains("`cascade.children`"), "{e}");
+        let e = BatchConfig::from_json(r#"{"sampling": "corners"}"#).unwrap_err();
+        assert!(e.contains("`sampling`") && e.contains("\"corners\""), "{e}");
+    }
+}

@@ -1,0 +1,91 @@
+"""Training a cascade (paper §5) level by level from a cascade config.
+
+    python -m gaitnet_train.cascade --config configs/cascade_figure3.json --out runs/cascade [--only NAME]
+
+The config lists the networks children first. Each has a ``name``,
+``children`` (names listed before it), ``muscles`` (shell patterns over the
+model's unit names: its domain's varying units) and ``experiment`` (an
+experiment config for ``gaitnet_train.train``, relative to the cascade
+config) with optional ``overrides`` merged into it. The base network
+(no children) trains alone; every other network trains with the networks
+before it frozen in the environment (their exported manifest), its action
+overlaid per Eq. 13 with its own β; its export appends it to the manifest,
+which the next network freezes in turn. The last manifest is the cascade."""
+import argparse
+import copy
+import fnmatch
+import json
+import sys
+from pathlib import Path
+
+import gaitnet
+
+from . import train
+
+
+def expand_muscles(patterns, names):
+    """Unit names matching any of ``patterns`` (in model order); a pattern matching nothing is an error."""
+    out = []
+    for p in patterns:
+        hits = fnmatch.filter(names, p)
+        if not hits:
+            raise ValueError(f"cascade config: muscle pattern '{p}' matches no unit of the model")
+        out += [h for h in hits if h not in out]
+    return [n for n in names if n in out]
+
+
+def merge(base, overrides):
+    """``base`` with ``overrides`` merged in, dicts recursively."""
+    out = copy.deepcopy(base)
+    for k, v in overrides.items():
+        out[k] = merge(out[k], v) if isinstance(v, dict) and isinstance(out.get(k), dict) else copy.deepcopy(v)
+    return out
+
+
+def level_configs(cascade_path, out):
+    """The experiment config of each network of the cascade, in order, with its run folder."""
+    cascade_path = Path(cascade_path)
+    doc = json.loads(cascade_path.read_text())
+    names = gaitnet.load_musculoskeletal(doc.get("model"))[1].names
+    seen, levels, manifest = [], [], None
+    for i, net in enumerate(doc["networks"]):
+        name = net["name"]
+        children = net.get("children", [])
+        missing = [c for c in children if c not in seen]
+        if missing:
+            raise ValueError(f"{cascade_path}: networks[{i}] '{name}': children {missing} are not listed before it")
+        if (not children) != (i == 0):
+            raise ValueError(f"{cascade_path}: networks[{i}] '{name}': the first network, and only it, is the base (no children)")
+        cfg = merge(train.load_config(cascade_path.parent / net["experiment"]), net.get("overrides", {}))
+        env = cfg["env"]
+        env.setdefault("domain", {})["muscles"] = expand_muscles(net.get("muscles", []), names)
+        if doc.get("model"):
+            env["model"] = doc["model"]
+        if children:
+            env["cascade"] = {"manifest": str(manifest), "children": children}
+        cfg["network"] = {"name": name, "children": children, "muscles": env["domain"]["muscles"]}
+        run_dir = Path(out) / name
+        levels.append((name, cfg, run_dir))
+        manifest = run_dir / "onnx" / "csn.json"
+        seen.append(name)
+    return levels
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--config", required=True, help="cascade config (JSON)")
+    ap.add_argument("--out", required=True, help="folder of the runs, one per network")
+    ap.add_argument("--only", help="train only this network (the ones before it must have been exported)")
+    ap.add_argument("--resume", action="store_true", help="continue each run from its checkpoint")
+    ap.add_argument("--minutes", type=float, help="wall-time limit per network")
+    a = ap.parse_args(argv)
+    for name, cfg, run_dir in level_configs(a.config, a.out):
+        if a.only and name != a.only:
+            continue
+        trainer = train.run(cfg, run_dir, resume=a.resume, minutes=a.minutes)
+        print(f"{name}: wrote {trainer.export()}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,107 @@
+"""The muscle regression network (paper §4.3): activations from the
+coordination problem ``(vec(J^c), F^p, tau_des)``, 3 x 256 with a sigmoid
+output, fitted by supervised learning to the exact QP's solutions recorded
+in muscle-mode rollouts (``VecEnv`` config ``record_coordination``).
+
+Loss: mean squared activation error against the QP plus the squared torque
+error ``|J^c a + F^p - tau_des|^2`` (weight ``torque_weight``, torques scaled
+by ``torque_scale``). Accuracy is reported against the exact QP: activation
+error and the torque residual of the network next to the QP's own residual
+(the QP trades residual for effort, so its residual is the floor)."""
+import numpy as np
+import torch
+from torch import nn
+
+from .networks import ObsNormalizer, mlp
+
+FIELDS = ("jc_packed", "passive", "tau_des", "activations")
+
+
+class MuscleNet(nn.Module):
+    """(vec(J^c), F^p, tau_des) -> activations in (0, 1)."""
+
+    def __init__(self, n_packed, n_dofs, n_units, widths=(256, 256, 256)):
+        super().__init__()
+        n_in = n_packed + 2 * n_dofs
+        self.normalizer = ObsNormalizer(n_in)
+        self.net = mlp(n_in, widths, n_units)
+
+    @staticmethod
+    def features(jc, passive, tau_des):
+        return torch.cat([jc, passive, tau_des], dim=-1)
+
+    def forward(self, jc, passive, tau_des):
+        return torch.sigmoid(self.net(self.normalizer(self.features(jc, passive, tau_des))))
+
+
+def torque(jc, passive, activations, units, dofs):
+    """``J^c a + F^p`` on the actuated DoFs from packed J^c (``units``,
+    ``dofs``: the pattern of ``VecEnv.coordination_pattern``)."""
+    contrib = jc * activations[:, units]
+    return passive.index_add(1, dofs, contrib)
+
+
+class MuscleTrainer:
+    """Fits a ``MuscleNet`` to a bounded buffer of recorded QP solutions."""
+
+    def __init__(self, pattern, n_dofs, n_units, lr=1e-4, capacity=20000, torque_weight=1.0, torque_scale=10.0, minibatch=128):
+        self.units, self.dofs = (torch.as_tensor(p, dtype=torch.long) for p in pattern)
+        self.net = MuscleNet(len(self.units), n_dofs, n_units)
+        self.optimizer = torch.optim.Adam(self.net.parameters(), lr=lr)
+        self.capacity, self.torque_weight, self.torque_scale, self.minibatch = capacity, torque_weight, torque_scale, minibatch
+        self.buffer = {k: np.zeros((0, 0), np.float32) for k in FIELDS}
+
+    def add(self, samples):
+        """Appends recorded samples (dict of arrays, ``FIELDS``), dropping the oldest beyond capacity."""
+        for k in FIELDS:
+            new = np.asarray(samples[k], np.float32)
+            old = self.buffer[k] if self.buffer[k].size else np.zeros((0, new.shape[1]), np.float32)
+            self.buffer[k] = np.concatenate([old, new])[-self.capacity:]
+        self.net.normalizer.update(MuscleNet.features(*(torch.from_numpy(np.asarray(samples[k], np.float32)) for k in FIELDS[:3])))
+
+    def __len__(self):
+        return self.buffer["activations"].shape[0]
+
+    def loss(self, jc, passive, tau_des, target):
+        a = self.net(jc, passive, tau_des)
+        act = (a - target).square().mean()
+        tq = ((torque(jc, passive, a, self.units, self.dofs) - tau_des) / self.torque_scale).square().mean()
+        return act + self.torque_weight * tq
+
+    def fit(self, epochs, rng):
+        """``epochs`` passes of minibatch Adam over the buffer; the mean loss of the last pass."""
+        t = {k: torch.from_numpy(v) for k, v in self.buffer.items()}
+        n, last = len(self), []
+        for _ in range(epochs):
+            order, last = rng.permutation(n), []
+            for s in range(0, n, self.minibatch):
+                i = torch.as_tensor(order[s:s + self.minibatch])
+                loss = self.loss(t["jc_packed"][i], t["passive"][i], t["tau_des"][i], t["activations"][i])
+                self.optimizer.zero_grad()
+                loss.backward()
+                self.optimizer.step()
+                last.append(loss.item())
+        return float(np.mean(last)) if last else float("nan")
+
+    @torch.no_grad()
+    def accuracy(self, samples):
+        """Against the exact QP on ``samples``: mean and max absolute activation
+        error, the network's torque residual RMS and the QP's, N·m."""
+        jc, passive, tau_des, target = (torch.as_tensor(np.asarray(samples[k], np.float32)) for k in FIELDS)
+        a = self.net(jc, passive, tau_des)
+        err = (a - target).abs()
+        rms = lambda x: float(x.square().mean().sqrt())
+        return {
+            "activation_error_mean": float(err.mean()),
+            "activation_error_max": float(err.max()),
+            "torque_residual_rms_net": rms(torque(jc, passive, a, self.units, self.dofs) - tau_des),
+            "torque_residual_rms_qp": rms(torque(jc, passive, target, self.units, self.dofs) - tau_des),
+        }
+
+    def state_dict(self):
+        return {"net": self.net.state_dict(), "optimizer": self.optimizer.state_dict(), "buffer": self.buffer}
+
+    def load_state_dict(self, d):
+        self.net.load_state_dict(d["net"])
+        self.optimizer.load_state_dict(d["optimizer"])
+        self.buffer = d["buffer"]

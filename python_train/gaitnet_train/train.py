@@ -1,0 +1,252 @@
+"""A training run: PPO on ``gaitnet.VecEnv`` from an experiment config file,
+resumable after a kill, logged to CSV and TensorBoard, exported to ONNX.
+
+    python -m gaitnet_train.train --config configs/torque_pi0.json --out runs/torque_pi0 [--resume]
+        [--ray-address auto --ray-workers 4] [--minutes 20] [--export-only]
+
+Run folder: ``config.json`` (the config used), ``progress.csv``,
+``tensorboard/``, ``checkpoint.pt`` (the last finished iteration, written
+atomically), ``best.pt`` (highest mean episode length, then return), and on
+export ``onnx/<name>.onnx`` with ``onnx/csn.json``, the manifest that
+``gaitnet simulate --policy`` plays (frozen networks of a cascade included).
+
+Experiment config (JSON): ``seed``, ``num_envs``, ``steps_per_env`` (control
+steps per environment and iteration), ``iterations``, ``env`` (the
+``VecEnv`` config), ``ppo`` (``ppo.PPOConfig`` fields), ``policy``
+(``widths``, ``log_std``), ``torch_threads``, ``muscle_net`` (``null`` or
+``every_qp``, ``epochs``, ``lr``, ``capacity``), ``network`` (``name``,
+``children`` and ``muscles`` for the manifest).
+"""
+import argparse
+import copy
+import json
+import math
+import shutil
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+from tqdm import tqdm
+
+import gaitnet
+
+from . import checkpoint, export
+from .logs import RunLog
+from .muscle_net import MuscleTrainer
+from .networks import Policy, Value
+from .ppo import PPO, PPOConfig, gae
+from .rollout import REWARD_TERMS, LocalSampler, RaySampler
+
+DEFAULTS = {
+    "seed": 0,
+    "num_envs": 16,
+    "steps_per_env": 128,
+    "iterations": 100,
+    "env": {},
+    "ppo": {},
+    "policy": {"widths": [512, 512, 512], "log_std": 0.0},
+    "torch_threads": 1,
+    "muscle_net": None,
+    "network": {"name": "base", "children": [], "muscles": []},
+}
+
+COLUMNS = ["iteration", "samples", "wall_s", "samples_per_s", "env_steps_per_s", "episodes", "episode_return_mean", "episode_length_mean",
+           "reward_mean", *[f"{k}_mean" for k in REWARD_TERMS], "terminations_fall", "terminations_instability", "terminations_horizon",
+           "alpha_mean", "policy_loss", "value_loss", "entropy", "approx_kl", "kl_coef", "loss_before", "loss_after", "action_std",
+           "muscle_loss", "muscle_activation_error_mean", "muscle_activation_error_max", "muscle_torque_residual_rms_net", "muscle_torque_residual_rms_qp"]
+
+
+def load_config(path):
+    """The experiment config of ``path`` with defaults filled in; unknown keys are an error."""
+    return load_config_dict(json.loads(Path(path).read_text()), str(path))
+
+
+def load_config_dict(cfg, source="experiment config"):
+    """``cfg`` with defaults filled in; unknown keys are an error naming ``source``."""
+    unknown = set(cfg) - set(DEFAULTS)
+    if unknown:
+        raise ValueError(f"{source}: unknown keys {sorted(unknown)} (known: {sorted(DEFAULTS)})")
+    out = copy.deepcopy(DEFAULTS)
+    out.update(copy.deepcopy(cfg))
+    return out
+
+
+class Trainer:
+    """The state of a run: networks, optimiser, muscle network, counters."""
+
+    def __init__(self, config, out, ray_address=None, ray_workers=1, ray_num_cpus=None):
+        self.cfg, self.out = config, Path(out)
+        torch.set_num_threads(config["torch_threads"])
+        env_cfg = dict(config["env"])
+        if config["muscle_net"]:
+            env_cfg["record_coordination"] = config["muscle_net"]["every_qp"]
+        if ray_address:
+            self.sampler = RaySampler(ray_address, ray_workers, config["num_envs"], env_cfg, num_cpus=ray_num_cpus)
+        else:
+            self.sampler = LocalSampler(config["num_envs"], env_cfg)
+        obs_dim, action_dim = self.sampler.spaces()
+        torch.manual_seed(config["seed"])
+        pc = config["policy"]
+        self.policy_args = (obs_dim, action_dim, tuple(pc["widths"]), pc["log_std"])
+        self.value_args = (obs_dim, tuple(pc["widths"]))
+        self.policy, self.value = Policy(*self.policy_args), Value(*self.value_args)
+        if ray_address:
+            self.sampler.start(self.policy_args, self.value_args)
+        self.ppo = PPO(self.policy, self.value, PPOConfig.from_dict(config["ppo"]))
+        self.muscle = None
+        if config["muscle_net"]:
+            probe = self.sampler.env if isinstance(self.sampler, LocalSampler) else gaitnet.VecEnv(1, dict(env_cfg, threads=1))
+            m = config["muscle_net"]
+            self.muscle = MuscleTrainer(probe.coordination_pattern, probe.n_actuated, len(probe.muscle_names), lr=m.get("lr", 1e-4), capacity=m.get("capacity", 20000))
+        self.iteration, self.samples, self.wall = 0, 0, 0.0
+        self.best = (-math.inf, -math.inf)
+
+    # --- checkpoints -------------------------------------------------------
+    def state(self):
+        return {
+            "config": self.cfg, "iteration": self.iteration, "samples": self.samples, "wall": self.wall, "best": self.best,
+            "policy": self.policy.state_dict(), "value": self.value.state_dict(), "ppo": self.ppo.state_dict(),
+            "muscle": self.muscle.state_dict() if self.muscle else None,
+        }
+
+    def load_state(self, s):
+        self.iteration, self.samples, self.wall, self.best = s["iteration"], s["samples"], s["wall"], tuple(s["best"])
+        self.policy.load_state_dict(s["policy"])
+        self.value.load_state_dict(s["value"])
+        self.ppo.load_state_dict(s["ppo"])
+        if self.muscle and s["muscle"]:
+            self.muscle.load_state_dict(s["muscle"])
+
+    def save(self):
+        checkpoint.save_atomic(self.state(), self.out / "checkpoint.pt")
+
+    # --- one iteration -----------------------------------------------------
+    def step(self):
+        """Rollouts, the PPO update, the observation statistics, the muscle
+        network; returns the iteration's log row."""
+        cfg, ppo_cfg = self.cfg, self.ppo.cfg
+        t0 = time.perf_counter()
+        rollouts = self.sampler.sample(self.policy, self.value, cfg["steps_per_env"], ppo_cfg.gamma, cfg["seed"], self.iteration)
+        t_env = max(r["env_seconds"] for r in rollouts)
+        batch = {k: [] for k in ("obs", "actions", "logp", "adv", "returns")}
+        for r in rollouts:
+            adv, ret = gae(r["rewards"], r["values"], r["dones"], r["last_value"], ppo_cfg.gamma, ppo_cfg.lam)
+            for k, v in (("obs", r["obs"]), ("actions", r["actions"]), ("logp", r["logp"]), ("adv", adv), ("returns", ret)):
+                batch[k].append(v.reshape(-1, *v.shape[2:]))
+        batch = {k: np.concatenate(v).astype(np.float32) for k, v in batch.items()}
+        rng = np.random.default_rng([cfg["seed"], self.iteration, 1])
+        stats = self.ppo.update(batch, rng)
+        # Statistics change only after the update: the rollout's log-probabilities stay valid for it.
+        self.policy.normalizer.update(batch["obs"])
+        n = batch["obs"].shape[0]
+        row = {"iteration": self.iteration + 1, **stats, "action_std": float(self.policy.log_std.detach().exp().mean())}
+        returns = [x for r in rollouts for x in r["episode_returns"]]
+        lengths = [x for r in rollouts for x in r["episode_lengths"]]
+        row["episodes"] = len(lengths)
+        row["episode_return_mean"] = float(np.mean(returns)) if returns else float("nan")
+        row["episode_length_mean"] = float(np.mean(lengths)) if lengths else float(cfg["steps_per_env"])
+        row["reward_mean"] = float(batch_reward_mean(rollouts))
+        for k in REWARD_TERMS:
+            row[f"{k}_mean"] = float(np.mean([r["terms"][k] for r in rollouts]))
+        for why in ("fall", "instability", "horizon"):
+            row[f"terminations_{why}"] = sum(r["terminations"].get(why, 0) for r in rollouts)
+        alphas = [r["alpha"] for r in rollouts if r["alpha"] is not None]
+        row["alpha_mean"] = float(np.mean(alphas)) if alphas else ""
+        if self.muscle:
+            samples = [r["coordination"] for r in rollouts if r["coordination"] is not None]
+            if samples:
+                merged = {k: np.concatenate([s[k] for s in samples]) for k in samples[0]}
+                # Held out before training on them: accuracy on problems the network has not seen.
+                if len(self.muscle):
+                    row.update({f"muscle_{k}": v for k, v in self.muscle.accuracy(merged).items()})
+                self.muscle.add(merged)
+                row["muscle_loss"] = self.muscle.fit(cfg["muscle_net"].get("epochs", 2), rng)
+        self.iteration += 1
+        self.samples += n
+        dt = time.perf_counter() - t0
+        self.wall += dt
+        row.update(samples=self.samples, wall_s=round(self.wall, 2), samples_per_s=n / dt, env_steps_per_s=n / t_env)
+        score = (row["episode_length_mean"], row["episode_return_mean"] if returns else -math.inf)
+        if score > self.best:
+            self.best = score
+            checkpoint.save_atomic(self.state(), self.out / "best.pt")
+        return row
+
+    # --- export ------------------------------------------------------------
+    def export(self, which="best.pt"):
+        """ONNX of the policy in ``which`` and the manifest: the frozen
+        networks of the env's cascade (copied) followed by this network."""
+        state = checkpoint.load(self.out / which)
+        policy = Policy(*self.policy_args)
+        policy.load_state_dict(state["policy"])
+        onnx_dir = self.out / "onnx"
+        onnx_dir.mkdir(parents=True, exist_ok=True)
+        net = self.cfg["network"]
+        networks = []
+        cascade = self.cfg["env"].get("cascade")
+        if cascade:
+            src = Path(cascade["manifest"])
+            for frozen in export.read_manifest(src):
+                shutil.copyfile(src.parent / frozen["policy"], onnx_dir / frozen["policy"])
+                networks.append(frozen)
+        export.export_policy(policy, onnx_dir / f"{net['name']}.onnx")
+        networks.append({"name": net["name"], "policy": f"{net['name']}.onnx", "children": list(net.get("children", [])), "muscles": list(self.cfg["env"].get("domain", {}).get("muscles", []))})
+        export.write_manifest(onnx_dir / "csn.json", networks)
+        return onnx_dir / "csn.json"
+
+
+def batch_reward_mean(rollouts):
+    return np.mean([r["rewards"].mean() for r in rollouts])
+
+
+def run(config, out, resume=False, minutes=None, ray_address=None, ray_workers=1, ray_num_cpus=None, progress=True):
+    """Trains until ``config["iterations"]`` or ``minutes`` of wall time; returns the trainer."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    trainer = Trainer(config, out, ray_address, ray_workers, ray_num_cpus)
+    resume_iteration = None
+    if resume and (out / "checkpoint.pt").exists():
+        trainer.load_state(checkpoint.load(out / "checkpoint.pt"))
+        resume_iteration = trainer.iteration
+    (out / "config.json").write_text(json.dumps(config, indent=2) + "\n")
+    log = RunLog(out, COLUMNS, resume_iteration)
+    deadline = time.monotonic() + 60 * minutes if minutes else math.inf
+    bar = tqdm(total=config["iterations"], initial=trainer.iteration, disable=not progress, unit="it", dynamic_ncols=True)
+    while trainer.iteration < config["iterations"] and time.monotonic() < deadline:
+        row = trainer.step()
+        log.write(row)
+        trainer.save()
+        bar.update(1)
+        bar.set_postfix(len=f"{row['episode_length_mean']:.1f}", ret=f"{row['episode_return_mean']:.2f}", sps=f"{row['samples_per_s']:.0f}")
+    bar.close()
+    log.close()
+    return trainer
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--config", required=True, help="experiment config (JSON)")
+    ap.add_argument("--out", required=True, help="run folder")
+    ap.add_argument("--resume", action="store_true", help="continue from the run folder's checkpoint.pt")
+    ap.add_argument("--minutes", type=float, help="stop after this much wall time (the iteration in progress finishes)")
+    ap.add_argument("--ray-address", help="Ray cluster address (auto, host:port) or 'local'; rollouts run in Ray actors")
+    ap.add_argument("--ray-workers", type=int, default=1, help="rollout workers (Ray actors), each with a VecEnv of num_envs")
+    ap.add_argument("--ray-num-cpus", type=int, help="CPUs of a 'local' Ray instance")
+    ap.add_argument("--export-only", action="store_true", help="export best.pt of an existing run and stop")
+    ap.add_argument("--no-export", action="store_true", help="do not export at the end")
+    a = ap.parse_args(argv)
+    config = load_config(a.config)
+    if a.export_only:
+        trainer = Trainer(config, a.out)
+        print(f"wrote {trainer.export()}")
+        return 0
+    trainer = run(config, a.out, a.resume, a.minutes, a.ray_address, a.ray_workers, a.ray_num_cpus)
+    if not a.no_export and (Path(a.out) / "best.pt").exists():
+        print(f"wrote {trainer.export()}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,151 @@
+"""python_train: PPO reduces its loss, the muscle network fits QP targets,
+ONNX export equals torch through the Rust runtime, a cascade child runs on a
+frozen parent, checkpoints resume to the same next update, and the Ray path
+with two local workers."""
+import json
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+import torch
+
+import gaitnet
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python_train"))
+from gaitnet_train import checkpoint, export, train  # noqa: E402
+from gaitnet_train.muscle_net import MuscleTrainer  # noqa: E402
+from gaitnet_train.networks import Policy, Value  # noqa: E402
+from gaitnet_train.ppo import PPO, PPOConfig, gae  # noqa: E402
+from gaitnet_train.rollout import collect  # noqa: E402
+
+TORQUE = {"actuation": "torques", "horizon": 0.5, "pose_optimization": False, "threads": 2}
+
+
+def tiny_config(**over):
+    cfg = train.load_config_dict({
+        "seed": 3, "num_envs": 2, "steps_per_env": 8, "iterations": 2, "env": TORQUE,
+        "ppo": {"minibatch": 8, "epochs": 2, "lr": 1e-3}, "policy": {"widths": [32, 32], "log_std": -0.5},
+    })
+    cfg.update(over)
+    return cfg
+
+
+def test_gae_matches_the_recursion_by_hand():
+    r = np.array([[1.0], [2.0], [3.0]], np.float32)
+    v = np.array([[0.5], [0.2], [0.1]], np.float32)
+    d = np.array([[0.0], [1.0], [0.0]], np.float32)
+    adv, ret = gae(r, v, d, np.array([0.4], np.float32), gamma=0.9, lam=0.8)
+    a2 = 3 + 0.9 * 0.4 - 0.1
+    a1 = 2 - 0.2  # episode ends: no bootstrap
+    a0 = 1 + 0.9 * 0.2 - 0.5 + 0.9 * 0.8 * a1
+    assert np.allclose(adv[:, 0], [a0, a1, a2]) and np.allclose(ret, adv + v)
+
+
+def test_ppo_update_reduces_its_loss():
+    torch.manual_seed(0)
+    env = gaitnet.VecEnv(4, TORQUE)
+    policy, value = Policy(env.obs_dim, env.action_dim, (64, 64)), Value(env.obs_dim, (64, 64))
+    r = collect(env, policy, value, steps=16, gamma=0.99, seed=1)
+    assert r["obs"].shape == (16, 4, env.obs_dim) and np.isfinite(r["rewards"]).all()
+    adv, ret = gae(r["rewards"], r["values"], r["dones"], r["last_value"], 0.99, 0.95)
+    batch = {"obs": r["obs"].reshape(64, -1), "actions": r["actions"].reshape(64, -1), "logp": r["logp"].reshape(-1), "adv": adv.reshape(-1), "returns": ret.reshape(-1)}
+    stats = PPO(policy, value, PPOConfig(lr=1e-3, minibatch=16, epochs=4)).update(batch, np.random.default_rng(0))
+    assert stats["loss_after"] < stats["loss_before"], stats
+
+
+def test_muscle_network_fits_qp_targets():
+    env = gaitnet.VecEnv(2, {"actuation": "muscles", "pose_optimization": False, "record_coordination": 1, "threads": 2})
+    env.reset(0)
+    for _ in range(3):
+        env.step(np.zeros((2, env.action_dim), np.float32))
+    samples = env.coordination_samples()
+    n = samples["activations"].shape[0]
+    assert n == 2 * 3 * 8, "every QP of 3 control steps (8 per step) in 2 environments"
+    torch.manual_seed(0)
+    m = MuscleTrainer(env.coordination_pattern, env.n_actuated, len(env.muscle_names), lr=1e-3, minibatch=16)
+    m.add(samples)
+    before = m.accuracy(samples)
+    # The QP's own residual, from its activations, is what the network is compared with.
+    assert before["torque_residual_rms_qp"] < before["torque_residual_rms_net"]
+    m.fit(150, np.random.default_rng(0))
+    after = m.accuracy(samples)
+    assert after["activation_error_mean"] < 0.3 * before["activation_error_mean"], (before, after)
+    assert after["torque_residual_rms_net"] < 0.5 * before["torque_residual_rms_net"], (before, after)
+
+
+def test_export_runs_in_the_rust_runtime_equal_to_torch(tmp_path):
+    env = gaitnet.VecEnv(3, TORQUE)
+    torch.manual_seed(1)
+    policy = Policy(env.obs_dim, env.action_dim)
+    obs, _ = env.reset(2)
+    rows = [obs.copy()]
+    for _ in range(3):
+        obs, *_ = env.step(np.zeros((3, env.action_dim), np.float32))
+        rows.append(obs.copy())
+    states = np.concatenate(rows)
+    policy.normalizer.update(states)
+    path = export.export_policy(policy, tmp_path / "base.onnx")
+    rust = gaitnet.OnnxPolicy(str(path), env.obs_dim, env.action_dim).forward(states.astype(np.float64))
+    with torch.no_grad():
+        ours = policy(torch.from_numpy(states)).numpy()
+    assert np.abs(rust - ours).max() <= 1e-5
+    with pytest.raises(ValueError, match="base.onnx.*input `obs` dims"):
+        gaitnet.OnnxPolicy(str(path), env.obs_dim + 1, env.action_dim)
+
+
+def test_cascade_child_trains_over_a_frozen_parent(tmp_path):
+    base_env = gaitnet.VecEnv(1, TORQUE)
+    torch.manual_seed(2)
+    base = Policy(base_env.obs_dim, base_env.action_dim, (32,))
+    export.export_policy(base, tmp_path / "base.onnx")
+    export.write_manifest(tmp_path / "csn.json", [{"name": "base", "policy": "base.onnx", "children": [], "muscles": []}])
+    muscles = ["L_soleus_1", "R_soleus_1"]
+    cascade = {"manifest": str(tmp_path / "csn.json"), "children": ["base"]}
+    cfg = dict(TORQUE, domain={"muscles": muscles}, cascade=cascade)
+    env = gaitnet.VecEnv(2, cfg)
+    assert env.action_dim == base_env.action_dim + 1 and env.domain_muscles == muscles
+    assert env.obs_dim == base_env.obs_dim + 2 * len(muscles)
+    # Algorithm 1: healthy domain muscles leave the child no capacity change to act on (alpha ~ 0);
+    # weak ones change the joints' capacity far beyond beta, and the child takes over (alpha ~ 1).
+    for weakness, check in ((1.0, lambda a: a < 1e-6), (0.2, lambda a: a > 0.99)):
+        fixed = {"weakness": {m: weakness for m in muscles}}
+        env = gaitnet.VecEnv(2, dict(cfg, sampling={"fixed": fixed}))
+        env.reset(0)
+        _, _, _, _, info = env.step(np.zeros((2, env.action_dim), np.float32))
+        assert check(info["alpha"]).all(), (weakness, info["alpha"])
+    with pytest.raises(ValueError, match="'knee' is not a network of"):
+        gaitnet.VecEnv(1, dict(cfg, cascade={"manifest": str(tmp_path / "csn.json"), "children": ["knee"]}))
+
+
+def test_checkpoint_resume_gives_the_same_next_update(tmp_path):
+    cfg = tiny_config()
+    straight = train.run(cfg, tmp_path / "a", progress=False)
+    rows_a = (tmp_path / "a" / "progress.csv").read_text().splitlines()
+    first = train.run(dict(cfg, iterations=1), tmp_path / "b", progress=False)
+    assert first.iteration == 1 and not list((tmp_path / "b").glob("*.tmp"))
+    resumed = train.run(cfg, tmp_path / "b", resume=True, progress=False)
+    rows_b = (tmp_path / "b" / "progress.csv").read_text().splitlines()
+    assert resumed.iteration == 2 and len(rows_b) == 3
+    # Same losses in the resumed iteration (wall-clock columns aside) and the same weights after it.
+    cols = rows_a[0].split(",")
+    keep = [i for i, c in enumerate(cols) if c in ("policy_loss", "value_loss", "loss_before", "loss_after", "episode_return_mean", "reward_mean")]
+    pick = lambda row: [row.split(",")[i] for i in keep]
+    assert pick(rows_a[2]) == pick(rows_b[2])
+    for (k, x), y in zip(straight.policy.state_dict().items(), resumed.policy.state_dict().values()):
+        assert torch.equal(x, y), k
+    state = checkpoint.load(tmp_path / "b" / "checkpoint.pt")
+    assert state["iteration"] == 2
+    manifest = resumed.export("checkpoint.pt")
+    assert json.loads(manifest.read_text())["networks"][0]["policy"] == "base.onnx"
+
+
+def test_ray_rollouts_with_two_local_workers(tmp_path):
+    ray = pytest.importorskip("ray")
+    try:
+        trainer = train.Trainer(tiny_config(), tmp_path, ray_address="local", ray_workers=2, ray_num_cpus=2)
+        row = trainer.step()
+        assert row["samples"] == 2 * 2 * 8, "two workers, two environments each, eight steps"
+        assert np.isfinite(row["loss_after"])
+    finally:
+        ray.shutdown()
