@@ -66,7 +66,7 @@ pub fn normalise(time: &[f64], values: &[f64], start: f64, end: f64, n: usize) -
     if time.len() != values.len() || time.len() < 2 {
         return Err(AnalysisError::Input(format!("normalise: {} times and {} values (need equal lengths, at least 2)", time.len(), values.len())));
     }
-    if !(end > start) || n < 2 || start < time[0] || end > time[time.len() - 1] {
+    if end.is_nan() || end <= start || n < 2 || start < time[0] || end > time[time.len() - 1] {
         return Err(AnalysisError::Input(format!("normalise: interval [{start}, {end}] s is not inside the samples [{}, {}] s", time[0], time[time.len() - 1])));
     }
     let mut k = 0;

@@ -64,12 +64,16 @@ pub mod angles;
 pub mod cycles;
 pub mod error;
 pub mod events;
+pub mod export;
 pub mod feet;
 pub mod gps;
 pub mod kinetics;
 pub mod muscles;
 pub mod norms;
+pub mod opensim;
 pub mod playback;
+pub mod plots;
+pub mod report;
 pub mod spatiotemporal;
 pub mod trajectory;
 

@@ -102,7 +102,7 @@ pub fn agreement(a: &[bool], b: &[bool]) -> f64 {
 /// Metabolic cost of transport, J/(kg·m): the energy of `power` (W, at
 /// `time`, trapezoidal) over `distance` (m) and `mass` (kg).
 pub fn cost_of_transport(time: &[f64], power: &[f64], mass: f64, distance: f64) -> Option<f64> {
-    if time.len() < 2 || !(distance > 0.0) {
+    if time.len() < 2 || distance.is_nan() || distance <= 0.0 {
         return None;
     }
     let energy: f64 = time.windows(2).zip(power.windows(2)).map(|(t, p)| 0.5 * (p[0] + p[1]) * (t[1] - t[0])).sum();

@@ -3,7 +3,9 @@
 //! cadence and contact pattern are known.
 //!
 //! - **Contact** from foot height: a foot is in contact while its lowest
-//!   contact-box corner is within [`PlaybackOptions::contact_height`] of the ground.
+//!   contact-box corner is within [`PlaybackOptions::contact_height`] of the
+//!   ground (default: the generator's own double-support band,
+//!   `skeleton::reference_gait::BLEND_HEIGHT`, 1 cm).
 //! - **Ground force**: the whole body's external force from Newton's law,
 //!   `F = M (a_com − g)`, with the centre-of-mass acceleration by central
 //!   differences of the unrolled cycle. In single support the stance foot
@@ -32,7 +34,7 @@ pub struct PlaybackOptions {
 
 impl Default for PlaybackOptions {
     fn default() -> Self {
-        PlaybackOptions { contact_height: 0.005 }
+        PlaybackOptions { contact_height: skeleton::reference_gait::BLEND_HEIGHT }
     }
 }
 

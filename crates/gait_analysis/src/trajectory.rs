@@ -115,7 +115,7 @@ impl Trajectory {
                 return Err(bad(what, got));
             }
         }
-        if let Some(k) = self.time.windows(2).position(|w| !(w[1] > w[0])) {
+        if let Some(k) = self.time.windows(2).position(|w| w[1].is_nan() || w[1] <= w[0]) {
             return Err(AnalysisError::file(source, format!("time does not increase at frame {}: {} then {}", k + 1, self.time[k], self.time[k + 1])));
         }
         if let Some((k, q)) = self.q.iter().enumerate().find(|(_, q)| q.len() != model.nq) {

@@ -1,0 +1,77 @@
+//! Motion exports of a trajectory into a report folder: BVH
+//! (`motion.bvh`, via `skeleton::bvh`, centimetres), glTF binary with one
+//! animated node per body and its bone mesh (`motion.glb`, via
+//! `anatomy::glb`), OpenSim `kinematics.mot`, `grf.sto` and
+//! `activations.sto` ([`crate::opensim`]), and the per-frame clinical angles
+//! as CSV (`angles.csv`: `time`, then `<variable>_<side>` in degrees).
+
+use crate::Side;
+use crate::angles::{ClinicalRig, Variable};
+use crate::error::AnalysisError;
+use crate::feet::foot_contacts;
+use crate::opensim::{activations_sto, grf_sto, kinematics_mot};
+use crate::trajectory::Trajectory;
+use anatomy::glb::NodeAnimation;
+use skeleton::bvh::{CENTIMETRE, configurations_to_bvh};
+use skeleton::{Data, Model, forward_kinematics_positions};
+use std::fmt::Write as _;
+use std::path::Path;
+
+/// The glTF binary of `trajectory`: bone meshes of `model` moved through its frames.
+pub fn glb_bytes(model: &Model, trajectory: &Trajectory) -> Result<Vec<u8>, AnalysisError> {
+    let meshes = anatomy::meshes::bone_meshes(model, &model.source).map_err(|e| AnalysisError::Input(e.to_string()))?;
+    let mut data = Data::new(model);
+    let poses = trajectory
+        .q
+        .iter()
+        .map(|q| {
+            forward_kinematics_positions(model, &mut data, q);
+            data.pose.clone()
+        })
+        .collect();
+    anatomy::glb::to_glb_animated(&meshes, &NodeAnimation { times: trajectory.time.clone(), poses }).map_err(|e| AnalysisError::Input(e.to_string()))
+}
+
+/// The per-frame clinical angles as CSV.
+pub fn angles_csv(model: &Model, trajectory: &Trajectory) -> Result<String, AnalysisError> {
+    let rig = ClinicalRig::new(model)?;
+    let mut data = Data::new(model);
+    let mut s = String::from("time");
+    for side in Side::BOTH {
+        for v in Variable::ALL {
+            let _ = write!(s, ",{}_{}", v.name(), side.name());
+        }
+    }
+    s.push('\n');
+    for (t, q) in trajectory.time.iter().zip(&trajectory.q) {
+        let a = rig.angles_at(model, &mut data, q);
+        let _ = write!(s, "{t}");
+        for x in a.iter().flatten() {
+            let _ = write!(s, ",{x}");
+        }
+        s.push('\n');
+    }
+    Ok(s)
+}
+
+/// Writes every export into `dir`; returns the file names.
+pub fn write_exports(model: &Model, trajectory: &Trajectory, dir: &Path) -> Result<Vec<String>, AnalysisError> {
+    let write = |name: &str, bytes: &[u8]| {
+        let p = dir.join(name);
+        std::fs::write(&p, bytes).map_err(|e| AnalysisError::file(p.display(), format!("cannot write: {e}")))
+    };
+    let h = crate::kinetics::frame_step(&trajectory.time)?;
+    let bvh = configurations_to_bvh(model, &trajectory.q, h, CENTIMETRE).map_err(|e| AnalysisError::Input(e.to_string()))?;
+    write("motion.bvh", bvh.to_text(5).as_bytes())?;
+    write("motion.glb", &glb_bytes(model, trajectory)?)?;
+    write("kinematics.mot", kinematics_mot(model, &trajectory.time, &trajectory.q).as_bytes())?;
+    let rig = ClinicalRig::new(model)?;
+    write("grf.sto", grf_sto(&trajectory.time, &foot_contacts(model, &rig, trajectory)?).as_bytes())?;
+    write("angles.csv", angles_csv(model, trajectory)?.as_bytes())?;
+    let mut names: Vec<String> = ["motion.bvh", "motion.glb", "kinematics.mot", "grf.sto", "angles.csv"].map(String::from).to_vec();
+    if let Some(m) = &trajectory.muscles {
+        write("activations.sto", activations_sto(&trajectory.time, m).as_bytes())?;
+        names.push("activations.sto".into());
+    }
+    Ok(names)
+}

@@ -1,0 +1,196 @@
+//! OpenSim storage files: `.mot` (kinematics, angles in degrees) and
+//! `.sto` (activations, ground reaction forces), tab-separated with the
+//! OpenSim header (`name`, `version=1`, `nRows`, `nColumns`, `inDegrees`,
+//! `endheader`), and a reader for them.
+//!
+//! - [`kinematics_mot`]: the model's generalised coordinates, one column
+//!   per velocity DoF ([`Model::dof_name`]): root translation (m), root and
+//!   ball-joint rotation vectors (exponential map, the model's limit
+//!   convention) and revolute angles, in degrees. [`configurations_from_mot`] inverts it.
+//! - [`activations_sto`]: one column per muscle unit.
+//! - [`grf_sto`]: per foot (`l_`, `r_` prefixes) `ground_force_v{x,y,z}`
+//!   (N), `ground_force_p{x,y,z}` (COP, m) and `ground_torque_{x,y,z}`
+//!   (N·m, zero: the force acts at the COP), OpenSim's external-loads
+//!   column names; world frame y up, as OpenSim's ground.
+
+use crate::Side;
+use crate::error::AnalysisError;
+use crate::feet::FootContact;
+use crate::trajectory::MuscleTracks;
+use glam::{DQuat, DVec3};
+use skeleton::{JointKind, Model};
+use std::fmt::Write as _;
+
+/// A parsed storage file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Storage {
+    /// The first header line.
+    pub name: String,
+    /// Whether angles are in degrees (`inDegrees=yes`).
+    pub in_degrees: bool,
+    /// Column labels, `time` first.
+    pub columns: Vec<String>,
+    /// Rows of values.
+    pub rows: Vec<Vec<f64>>,
+}
+
+fn write_storage(name: &str, in_degrees: bool, columns: &[String], rows: &[Vec<f64>]) -> String {
+    let mut s = format!("{name}\nversion=1\nnRows={}\nnColumns={}\ninDegrees={}\nendheader\n", rows.len(), columns.len(), if in_degrees { "yes" } else { "no" });
+    s.push_str(&columns.join("\t"));
+    s.push('\n');
+    for r in rows {
+        let cells: Vec<String> = r.iter().map(|v| format!("{v}")).collect();
+        s.push_str(&cells.join("\t"));
+        s.push('\n');
+    }
+    s
+}
+
+/// Parses `.mot`/`.sto` text; `file` names it in errors. Checks `nRows` and `nColumns`.
+pub fn read_storage(text: &str, file: &str) -> Result<Storage, AnalysisError> {
+    let mut lines = text.lines();
+    let name = lines.next().ok_or_else(|| AnalysisError::file(file, "empty file"))?.trim().to_string();
+    let (mut rows_n, mut cols_n, mut in_degrees) = (None, None, false);
+    for line in lines.by_ref() {
+        let line = line.trim();
+        if line == "endheader" {
+            break;
+        }
+        if let Some((k, v)) = line.split_once('=') {
+            let int = || v.trim().parse::<usize>().map_err(|_| AnalysisError::file(file, format!("header {k}: '{v}' is not a count")));
+            match k.trim() {
+                "nRows" => rows_n = Some(int()?),
+                "nColumns" => cols_n = Some(int()?),
+                "inDegrees" => in_degrees = v.trim() == "yes",
+                _ => {}
+            }
+        }
+    }
+    let columns: Vec<String> = lines.next().ok_or_else(|| AnalysisError::file(file, "no column labels after endheader"))?.split('\t').map(|s| s.trim().to_string()).collect();
+    let mut rows = Vec::new();
+    for (i, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
+        let r: Vec<f64> = line.split('\t').map(|c| c.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|e| AnalysisError::file(file, format!("data row {i}: {e}")))?;
+        if r.len() != columns.len() {
+            return Err(AnalysisError::file(file, format!("data row {i}: {} values for {} columns", r.len(), columns.len())));
+        }
+        rows.push(r);
+    }
+    if rows_n != Some(rows.len()) || cols_n != Some(columns.len()) {
+        return Err(AnalysisError::file(file, format!("header nRows={rows_n:?} nColumns={cols_n:?}, the data have {} rows of {} columns", rows.len(), columns.len())));
+    }
+    Ok(Storage { name, in_degrees, columns, rows })
+}
+
+/// The `.mot` text of configurations `q` at `time` (see the module docs).
+pub fn kinematics_mot(model: &Model, time: &[f64], q: &[Vec<f64>]) -> String {
+    let mut columns = vec!["time".to_string()];
+    columns.extend((0..model.nv).map(|i| model.dof_name(i)));
+    let rows: Vec<Vec<f64>> = time
+        .iter()
+        .zip(q)
+        .map(|(t, q)| {
+            let mut r = vec![*t];
+            for b in &model.bodies {
+                let k = b.idx_q;
+                let rv = |s: &[f64]| skeleton::model::quat_log(DQuat::from_slice(s)).to_array().map(f64::to_degrees);
+                match b.joint {
+                    JointKind::Free => {
+                        r.extend_from_slice(&q[k..k + 3]);
+                        r.extend(rv(&q[k + 3..k + 7]));
+                    }
+                    JointKind::Ball => r.extend(rv(&q[k..k + 4])),
+                    JointKind::Revolute { .. } => r.push(q[k].to_degrees()),
+                    JointKind::Fixed => {}
+                }
+            }
+            r
+        })
+        .collect();
+    write_storage("kinematics", true, &columns, &rows)
+}
+
+/// Configurations back from a [`kinematics_mot`] storage of `model`.
+pub fn configurations_from_mot(model: &Model, s: &Storage, file: &str) -> Result<Vec<Vec<f64>>, AnalysisError> {
+    let expected: Vec<String> = std::iter::once("time".to_string()).chain((0..model.nv).map(|i| model.dof_name(i))).collect();
+    if s.columns != expected || !s.in_degrees {
+        return Err(AnalysisError::file(file, format!("columns (and inDegrees=yes) must be the model's DoFs: {}", expected.join(", "))));
+    }
+    Ok(s.rows
+        .iter()
+        .map(|r| {
+            let mut q = model.neutral();
+            for b in &model.bodies {
+                let (k, v) = (b.idx_q, 1 + b.idx_v);
+                let quat = |c: &[f64]| skeleton::model::quat_exp(DVec3::new(c[0], c[1], c[2]) * std::f64::consts::PI / 180.0).to_array();
+                match b.joint {
+                    JointKind::Free => {
+                        q[k..k + 3].copy_from_slice(&r[v..v + 3]);
+                        q[k + 3..k + 7].copy_from_slice(&quat(&r[v + 3..v + 6]));
+                    }
+                    JointKind::Ball => q[k..k + 4].copy_from_slice(&quat(&r[v..v + 3])),
+                    JointKind::Revolute { .. } => q[k] = r[v].to_radians(),
+                    JointKind::Fixed => {}
+                }
+            }
+            q
+        })
+        .collect())
+}
+
+/// The `.sto` text of muscle activations.
+pub fn activations_sto(time: &[f64], m: &MuscleTracks) -> String {
+    let columns: Vec<String> = std::iter::once("time".to_string()).chain(m.names.iter().cloned()).collect();
+    let rows: Vec<Vec<f64>> = time.iter().zip(&m.activation).map(|(t, a)| std::iter::once(*t).chain(a.iter().copied()).collect()).collect();
+    write_storage("activations", false, &columns, &rows)
+}
+
+/// The `.sto` text of both feet's ground reaction forces.
+pub fn grf_sto(time: &[f64], feet: &[FootContact; 2]) -> String {
+    let mut columns = vec!["time".to_string()];
+    for s in Side::BOTH {
+        let p = &s.name()[..1];
+        for q in ["ground_force_vx", "ground_force_vy", "ground_force_vz", "ground_force_px", "ground_force_py", "ground_force_pz", "ground_torque_x", "ground_torque_y", "ground_torque_z"] {
+            let mut c = String::new();
+            let _ = write!(c, "{p}_{q}");
+            columns.push(c);
+        }
+    }
+    let rows: Vec<Vec<f64>> = (0..time.len())
+        .map(|k| {
+            let mut r = vec![time[k]];
+            for f in feet {
+                r.extend(f.force[k].to_array());
+                r.extend(f.cop[k].to_array());
+                r.extend([0.0; 3]);
+            }
+            r
+        })
+        .collect();
+    write_storage("ground_reaction_forces", false, &columns, &rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn kinematics_round_trip_through_a_mot_file() {
+        let model = anatomy::Anatomy::shipped().unwrap().skeleton;
+        let cycle = skeleton::reference_gait::reference_cycle(&model, &Default::default()).unwrap();
+        let time: Vec<f64> = (0..cycle.frames.len()).map(|k| k as f64 * cycle.frame_time).collect();
+        let text = kinematics_mot(&model, &time, &cycle.frames);
+        let s = read_storage(&text, "k.mot").unwrap();
+        assert_eq!(s.columns.len(), 1 + model.nv);
+        assert_eq!(s.columns[0], "time");
+        assert_eq!(s.rows.len(), cycle.frames.len());
+        assert!(s.in_degrees);
+        let back = configurations_from_mot(&model, &s, "k.mot").unwrap();
+        for (a, b) in back.iter().zip(&cycle.frames) {
+            let mut d = vec![0.0; model.nv];
+            skeleton::difference(&model, a, b, &mut d);
+            assert!(d.iter().all(|x| x.abs() < 1e-9), "{d:?}");
+        }
+        let broken = text.replacen("nRows=", "nRows=1", 1);
+        assert!(read_storage(&broken, "k.mot").unwrap_err().to_string().contains("nRows"));
+    }
+}
