@@ -22,14 +22,19 @@
 //!   projection on the box (which can fix many units at once) or to the first
 //!   bound on the way (the classical step), whichever lowers f more;
 //! - at a face minimiser the solve ends when the KKT residual is below the
-//!   tolerance; otherwise every held unit whose gradient points into the box
-//!   is freed (one at a time, the most violating first, after a freed unit
-//!   blocked at once, which excludes cycling).
+//!   tolerance; otherwise the held units whose gradient points into the box
+//!   are freed, the most violating first, at most a limit at once: the limit
+//!   starts at M, halves whenever a freed unit blocks at once (a step of zero
+//!   length) and doubles again after a drop that reaches the next face
+//!   minimiser unblocked, at most 32 times per solve, so that it ends at
+//!   one-at-a-time freeing, which excludes cycling.
 //!
 //! f decreases monotonically and no face repeats, so the method terminates.
 //! A cold start begins at the unconstrained minimiser clipped to the box; a
-//! warm start at the previous solution and its working set, which after one
-//! 480 Hz step of the state typically needs one or two iterations.
+//! warm start at the previous solution and its working set. In the
+//! environment's muscle mode (a solve every two 480 Hz steps, shipped model)
+//! a warm solve took a median of 9 and a mean of 21 iterations (40 solves
+//! measured); an unchanged problem takes one.
 //!
 //! ## Convergence measure
 //! The KKT residual in activation units: with `g = Jᵀ(J a − b) + w a` and the
@@ -52,6 +57,9 @@ use crate::cholesky::CholeskyPattern;
 use crate::data::{MuscleData, Stage};
 use crate::error::MuscleError;
 use crate::model::{MuscleModel, MuscleUnit};
+
+/// Times per solve the number of units freed at once may double again.
+const MAX_DOUBLINGS: usize = 32;
 
 /// Settings of the coordination solver.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -107,6 +115,8 @@ pub(crate) struct SolverWorkspace {
     h: Vec<f64>,
     fixed: Vec<bool>,
     dropped: Vec<bool>,
+    /// Held units freed at a face minimiser (capacity M).
+    order: Vec<usize>,
     face: FaceFactor,
     /// Permuted position of each related-DoF slot's actuated DoF.
     slot_pos: Vec<usize>,
@@ -129,6 +139,7 @@ impl SolverWorkspace {
             h: vec![0.0; m],
             fixed: vec![false; m],
             dropped: vec![false; m],
+            order: Vec::with_capacity(m),
             face: FaceFactor::new(n, m),
             slot_pos: model.slot_dofs.iter().map(|&d| model.pattern.position(d - root)).collect(),
             warm: false,
@@ -286,7 +297,10 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
     }
     let mut iterations = 0;
     let mut kkt;
-    let mut single_drop = false;
+    let mut drop_limit = m;
+    let mut last_dropped = m;
+    let mut doublings = 0;
+    let mut blocked_since_drop = false;
     loop {
         // Minimiser on the current face, then the ratio test towards it.
         iterations += 1;
@@ -336,7 +350,10 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
             }
             ws.dropped.iter_mut().for_each(|d| *d = false);
             // A unit freed at this point blocked at once: free one unit at a time from now on.
-            single_drop |= blocked_dropped && f_proj >= f_step;
+            if blocked_dropped && f_proj >= f_step {
+                drop_limit = (last_dropped.min(drop_limit) / 2).max(1);
+            }
+            blocked_since_drop = true;
             if iterations >= opts.max_iterations {
                 kkt = p.kkt(&ws.a, &ws.b, w, &ws.h, &mut ws.r, &mut ws.grad);
                 break;
@@ -369,23 +386,23 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
             let g = scaled_grad(mi);
             if ws.a[mi] == 0.0 { -g } else { g }
         };
-        let mut dropped = 0;
-        if single_drop {
-            let best = (0..m).filter(|&mi| ws.fixed[mi]).max_by(|&x, &y| wrong(x).total_cmp(&wrong(y)));
-            if let Some(mi) = best.filter(|&mi| wrong(mi) > opts.tolerance) {
-                ws.fixed[mi] = false;
-                ws.dropped[mi] = true;
-                dropped = 1;
-            }
-        } else {
-            for mi in 0..m {
-                if ws.fixed[mi] && wrong(mi) > opts.tolerance {
-                    ws.fixed[mi] = false;
-                    ws.dropped[mi] = true;
-                    dropped += 1;
-                }
-            }
+        if !blocked_since_drop && doublings < MAX_DOUBLINGS && drop_limit < m {
+            drop_limit = (2 * drop_limit).min(m);
+            doublings += 1;
         }
+        blocked_since_drop = false;
+        ws.order.clear();
+        ws.order.extend((0..m).filter(|&mi| ws.fixed[mi] && wrong(mi) > opts.tolerance));
+        if ws.order.len() > drop_limit {
+            ws.order.select_nth_unstable_by(drop_limit - 1, |&x, &y| wrong(y).total_cmp(&wrong(x)));
+            ws.order.truncate(drop_limit);
+        }
+        let dropped = ws.order.len();
+        for &mi in &ws.order {
+            ws.fixed[mi] = false;
+            ws.dropped[mi] = true;
+        }
+        last_dropped = dropped.max(1);
         if dropped == 0 {
             // The free units are as optimal as rounding allows.
             break;
