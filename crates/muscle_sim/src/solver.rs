@@ -112,7 +112,9 @@ pub(crate) struct SolverWorkspace {
     grad: Vec<f64>,
     dir: Vec<f64>,
     trial: Vec<f64>,
-    h: Vec<f64>,
+    /// The KKT residual's per-unit scales, and the scaled gradient (M).
+    units: UnitScales,
+    scaled: Vec<f64>,
     fixed: Vec<bool>,
     dropped: Vec<bool>,
     /// Held units freed at a face minimiser (capacity M).
@@ -136,7 +138,8 @@ impl SolverWorkspace {
             grad: vec![0.0; m],
             dir: vec![0.0; m],
             trial: vec![0.0; m],
-            h: vec![0.0; m],
+            units: UnitScales { inv_h: vec![0.0; m], col_norm: vec![0.0; m] },
+            scaled: vec![0.0; m],
             fixed: vec![false; m],
             dropped: vec![false; m],
             order: Vec::with_capacity(m),
@@ -276,11 +279,13 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
     let mut frob = 0.0;
     for mi in 0..m {
         let c: f64 = p.jc[p.units[mi].slots.clone()].iter().map(|v| v * v).sum();
-        ws.h[mi] = c;
+        ws.units.col_norm[mi] = c.sqrt();
         frob += c;
     }
     let w = if frob > 0.0 { opts.regularization * frob / m.max(1) as f64 } else { opts.regularization };
-    ws.h.iter_mut().for_each(|h| *h += w);
+    for (inv_h, &norm) in ws.units.inv_h.iter_mut().zip(&ws.units.col_norm) {
+        *inv_h = 1.0 / (norm * norm + w);
+    }
     let warm_started = opts.warm_start && ws.warm;
     // J and w change between solves: the first face of this one is factorised afresh.
     ws.face.invalidate();
@@ -355,7 +360,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
             }
             blocked_since_drop = true;
             if iterations >= opts.max_iterations {
-                kkt = p.kkt(&ws.a, &ws.b, w, &ws.h, &mut ws.r, &mut ws.grad);
+                kkt = p.kkt(&ws.a, &ws.b, w, &ws.units, &mut ws.r, &mut ws.grad, &mut ws.scaled);
                 break;
             }
             continue;
@@ -367,16 +372,12 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         }
         ws.dropped.iter_mut().for_each(|d| *d = false);
         // At the face minimiser: optimal when no held unit wants to leave its bound.
-        kkt = p.kkt(&ws.a, &ws.b, w, &ws.h, &mut ws.r, &mut ws.grad);
+        kkt = p.kkt(&ws.a, &ws.b, w, &ws.units, &mut ws.r, &mut ws.grad, &mut ws.scaled);
         if kkt <= opts.tolerance || iterations >= opts.max_iterations {
             break;
         }
         // How far a held unit's gradient points into the box, on the KKT residual's scale.
-        let r_norm = ws.r.iter().map(|x| x * x).sum::<f64>().sqrt();
-        let scaled_grad = |mi: usize| -> f64 {
-            let h = ws.h[mi];
-            ws.grad[mi] / h / (1.0 + (h - w).max(0.0).sqrt() * r_norm / h)
-        };
+        let scaled_grad = |mi: usize| ws.scaled[mi];
         if !ws.face.fresh() && (0..m).any(|mi| !ws.fixed[mi] && scaled_grad(mi).abs() > opts.tolerance) {
             // The modified factor drifted by rounding: solve this face again with a fresh one.
             ws.face.invalidate();
@@ -420,6 +421,13 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         converged: kkt <= opts.tolerance,
         warm_started,
     })
+}
+
+/// Per-unit scales of the KKT residual: `1 / h_m` with `h_m = ‖J_m‖² + w`, and `‖J_m‖`.
+#[derive(Clone, Debug)]
+struct UnitScales {
+    inv_h: Vec<f64>,
+    col_norm: Vec<f64>,
 }
 
 /// The sparse J (columns over related-DoF slots, rows in permuted order).
@@ -466,14 +474,19 @@ impl Problem<'_> {
 
     /// `r = J a − b`, the gradient `g = Jᵀ r + w a` and the scaled KKT
     /// residual `max |a − clip(a − g/h)| / (1 + ‖J_m‖ ‖r‖ / h_m)`.
-    fn kkt(&self, a: &[f64], b: &[f64], w: f64, h: &[f64], r: &mut [f64], g: &mut [f64]) -> f64 {
+    /// `scaled` receives `g_m / h_m / (1 + ‖J_m‖ ‖r‖ / h_m)`.
+    #[allow(clippy::too_many_arguments)]
+    fn kkt(&self, a: &[f64], b: &[f64], w: f64, units: &UnitScales, r: &mut [f64], g: &mut [f64], scaled: &mut [f64]) -> f64 {
         self.residual(a, b, r);
         let r_norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
         let mut kkt = 0.0f64;
-        for (mi, (gm, (&am, &hm))) in g.iter_mut().zip(a.iter().zip(h)).enumerate() {
+        for (mi, (gm, &am)) in g.iter_mut().zip(a).enumerate() {
             *gm = self.col_dot(mi, r) + w * am;
-            let scale = 1.0 + (hm - w).max(0.0).sqrt() * r_norm / hm;
-            kkt = kkt.max((am - (am - *gm / hm).clamp(0.0, 1.0)).abs() / scale);
+            let inv_h = units.inv_h[mi];
+            let inv_scale = 1.0 / (1.0 + units.col_norm[mi] * r_norm * inv_h);
+            let step = *gm * inv_h;
+            scaled[mi] = step * inv_scale;
+            kkt = kkt.max((am - (am - step).clamp(0.0, 1.0)).abs() * inv_scale);
         }
         kkt
     }
