@@ -4,6 +4,7 @@ mod bench;
 mod convert;
 mod model_cmd;
 mod models;
+mod report;
 mod simulate;
 
 use clap::{Parser, Subcommand};
@@ -26,6 +27,8 @@ enum Command {
     Model(model_cmd::ModelArgs),
     /// Convert a MASS-XML model (skeleton + muscles) to the project's model file.
     Convert(convert::ConvertArgs),
+    /// Clinical gait report of a run folder: events, spatiotemporal table, kinematics against norms, kinetics, muscles, GPS, exports.
+    Report(report::ReportArgs),
 }
 
 fn main() -> ExitCode {
@@ -35,6 +38,7 @@ fn main() -> ExitCode {
         Command::Model(args) => model_cmd::run(&args),
         Command::Convert(args) => convert::run(&args),
         Command::Simulate(args) => simulate::run(&args),
+        Command::Report(args) => report::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

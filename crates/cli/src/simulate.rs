@@ -2,16 +2,24 @@
 //!
 //! The controller is a cascade of ONNX policies (`--policy MANIFEST`);
 //! without one it tracks the reference gait (zero action), so a fresh clone
-//! can simulate. Files (one row per 30 Hz control step):
-//! `trajectory.csv` (time, phase, cycle, q by DoF coordinate),
-//! `contacts.csv` (ground force and centre of pressure per contact body),
-//! `activations.csv` (muscle mode), `rewards.csv` (each term), and
-//! `summary.json`.
+//! can simulate. The run folder is `gait_analysis::trajectory`'s (one row per
+//! 30 Hz control step): `trajectory.csv` (time, phase, cycle, q by DoF
+//! coordinate), `contacts.csv` (ground force and centre of pressure per
+//! contact body), in muscle mode `activations.csv`, `muscle_forces.csv` and
+//! `metabolic.csv` (Bhargava et al. 2004 model), `model.json` (the simulated
+//! skeleton), plus `rewards.csv` (each term) and `summary.json`.
+//!
+//! `--playback` plays the kinematic reference gait instead (no physics;
+//! contact from foot height, `gait_analysis::playback`); `--report` writes
+//! the clinical gait report into `OUT/report` afterwards (`gaitnet report`).
 
 use clap::Args;
 use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig, Termination};
 use indicatif::{ProgressBar, ProgressStyle};
-use skeleton::{JointKind, Model};
+use gait_analysis::Trajectory;
+use gait_analysis::playback::{PlaybackOptions, playback};
+use muscle_sim::{Bhargava2004, EnergyRate};
+use skeleton::reference_gait::{GaitParams, reference_cycle};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -47,33 +55,12 @@ pub struct SimulateArgs {
     /// Output folder (created).
     #[arg(long)]
     out: PathBuf,
-}
-
-/// Column names of the configuration vector, e.g. `FemurR.qx`, `TibiaR.angle`, `Pelvis.z`.
-fn q_names(model: &Model) -> Vec<String> {
-    let mut out = Vec::with_capacity(model.nq);
-    for b in &model.bodies {
-        let parts: &[&str] = match b.joint {
-            JointKind::Free => &["x", "y", "z", "qx", "qy", "qz", "qw"],
-            JointKind::Ball => &["qx", "qy", "qz", "qw"],
-            JointKind::Revolute { .. } => &["angle"],
-            JointKind::Fixed => &[],
-        };
-        out.extend(parts.iter().map(|p| format!("{}.{p}", b.name)));
-    }
-    out
-}
-
-fn row(values: impl IntoIterator<Item = f64>) -> String {
-    let mut s = String::new();
-    for (i, v) in values.into_iter().enumerate() {
-        if i > 0 {
-            s.push(',');
-        }
-        let _ = write!(s, "{v}");
-    }
-    s.push('\n');
-    s
+    /// Play the kinematic reference gait (no physics, contact from foot height) instead of simulating.
+    #[arg(long, conflicts_with_all = ["policy", "torque"])]
+    playback: bool,
+    /// Write the clinical gait report into OUT/report afterwards.
+    #[arg(long)]
+    report: bool,
 }
 
 pub fn run(args: &SimulateArgs) -> Result<(), String> {
@@ -93,6 +80,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         (None, None) => Conditions::healthy(unit_names.len()),
     };
     let cfg = EnvConfig { actuation, horizon: args.seconds, ..Default::default() };
+    if args.playback {
+        return play(args, &model, &conditions, &cfg);
+    }
     let control_hz = cfg.control_hz;
     let mut cascade = match &args.policy {
         Some(p) => Some(csn_runtime::manifest::load_csn(p, &model, &unit_names, args.onnx_threads)?),
@@ -103,13 +93,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: cannot create: {e}", args.out.display()))?;
 
     let contact_names: Vec<String> = env.contacts().iter().map(|c| model.bodies[c.body].name.clone()).collect();
-    let mut traj = format!("time,phase,cycle,{}\n", q_names(&model).join(","));
-    let mut contacts = String::from("time");
-    for n in &contact_names {
-        let _ = write!(contacts, ",{n}.fx,{n}.fy,{n}.fz,{n}.cop_x,{n}.cop_z");
-    }
-    contacts.push('\n');
-    let mut acts = format!("time,{}\n", unit_names.join(","));
+    let muscles = !unit_names.is_empty();
+    let mut traj = Trajectory::new(&contact_names, muscles.then(|| unit_names.clone()), muscles, muscles);
+    let energy = Bhargava2004::default();
+    let mut rates = vec![EnergyRate::default(); unit_names.len()];
     let mut rewards = String::from("time,head,stride,velocity,energy,total\n");
     let steps = (args.seconds * control_hz).round() as u64;
     let bar = ProgressBar::new(steps);
@@ -125,13 +112,22 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         let t = env.time();
         let clock = env.clock();
         let (q, _) = env.state_qv();
-        traj.push_str(&row([t, clock.phi, clock.cycle as f64].into_iter().chain(q.iter().copied())));
-        contacts.push_str(&row(std::iter::once(t).chain(env.contacts().iter().flat_map(|c| [c.force.x, c.force.y, c.force.z, c.cop.x, c.cop.z]))));
-        if !unit_names.is_empty() {
-            acts.push_str(&row(std::iter::once(t).chain(env.activations().iter().copied())));
+        traj.time.push(t);
+        traj.phase.push(clock.phi);
+        traj.cycle.push(clock.cycle);
+        traj.q.push(q.to_vec());
+        for (track, c) in traj.contacts.iter_mut().zip(env.contacts()) {
+            track.force.push(c.force);
+            track.cop.push(c.cop);
+        }
+        if let (Some(m), Some(md), Some(tracks)) = (env.muscles(), env.muscle_data(), traj.muscles.as_mut()) {
+            tracks.activation.push(env.activations().to_vec());
+            tracks.force.get_or_insert_with(Vec::new).push(md.forces().to_vec());
+            let power = energy.rates(m, md, None, &mut rates).map_err(|e| e.to_string())?;
+            traj.metabolic_power.get_or_insert_with(Vec::new).push(power);
         }
         let r = out.reward;
-        rewards.push_str(&row([t, r.head, r.stride, r.velocity, r.energy, r.total]));
+        let _ = writeln!(rewards, "{t},{},{},{},{},{}", r.head, r.stride, r.velocity, r.energy, r.total);
         reward_sum += r.total;
         n += 1;
         bar.inc(1);
@@ -146,12 +142,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     bar.finish_and_clear();
     let wall = t0.elapsed().as_secs_f64();
     let write = |name: &str, text: &str| std::fs::write(args.out.join(name), text).map_err(|e| format!("{}: {e}", args.out.join(name).display()));
-    write("trajectory.csv", &traj)?;
-    write("contacts.csv", &contacts)?;
+    traj.write(env.model(), &args.out).map_err(|e| e.to_string())?;
     write("rewards.csv", &rewards)?;
-    if !unit_names.is_empty() {
-        write("activations.csv", &acts)?;
-    }
     let termination = match &ended {
         None => "horizon".to_string(),
         Some(Termination::Fall { com_height }) => format!("fall (COM at {com_height:.3} m)"),
@@ -171,5 +163,33 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     });
     write("summary.json", &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?)?;
     println!("simulated {:.2} s in {wall:.2} s ({:.1}x real time), ended by {termination}; wrote {}", env.time(), env.time() / wall, args.out.display());
-    Ok(())
+    finish(args)
+}
+
+/// `--report`: the gait report of the run just written.
+fn finish(args: &SimulateArgs) -> Result<(), String> {
+    if args.report { crate::report::report(&args.out, &args.out.join("report"), None) } else { Ok(()) }
+}
+
+/// `--playback`: the reference gait of the conditions' stride and cadence, played kinematically.
+fn play(args: &SimulateArgs, model: &skeleton::Model, conditions: &Conditions, cfg: &EnvConfig) -> Result<(), String> {
+    if conditions.body != anatomy::BodyParameters::default() {
+        return Err("--playback plays the reference body: body-proportion conditions need the simulation".into());
+    }
+    let params = GaitParams { cadence: cfg.reference_cadence * conditions.cadence, stride_length: cfg.reference_stride * conditions.stride, ..Default::default() };
+    let cycle = reference_cycle(model, &params).map_err(|e| e.to_string())?;
+    let traj = playback(model, &cycle, args.seconds, PlaybackOptions::default()).map_err(|e| e.to_string())?;
+    traj.write(model, &args.out).map_err(|e| e.to_string())?;
+    let summary = serde_json::json!({
+        "model": model.source,
+        "playback": "kinematic reference gait",
+        "conditions": { "stride": conditions.stride, "cadence": conditions.cadence },
+        "reference": { "stride_m": cycle.stride, "cadence_steps_per_min": params.cadence, "speed_m_s": cycle.speed(), "frame_time_s": cycle.frame_time },
+        "simulated_s": traj.duration(),
+        "frames": traj.len(),
+    });
+    let path = args.out.join("summary.json");
+    std::fs::write(&path, serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?).map_err(|e| format!("{}: {e}", path.display()))?;
+    println!("played {:.2} s of the reference gait ({} frames); wrote {}", traj.duration(), traj.len(), args.out.display());
+    finish(args)
 }

@@ -35,3 +35,23 @@ fn bad_arguments_are_reported() {
     assert!(!out.status.success() && err.contains("gait.stride") && err.contains('3'), "{err}");
     let _ = std::fs::remove_file(&cond);
 }
+
+#[test]
+fn playback_with_report_writes_the_report_folder() {
+    let out = std::env::temp_dir().join(format!("gaitnet-playback-test-{}", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--playback", "--seconds", "4", "--report", "--out"]).arg(&out).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    for f in ["trajectory.csv", "contacts.csv", "model.json", "report/report.json", "report/kinematics.png", "report/index.html", "report/motion.glb"] {
+        assert!(out.join(f).exists(), "{f} missing");
+    }
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report/report.json")).unwrap()).unwrap();
+    let cadence = r["spatiotemporal"]["rows"].as_array().unwrap().iter().find(|x| x["name"] == "cadence").unwrap()["both"]["mean"].as_f64().unwrap();
+    assert!((cadence - 110.0).abs() < 2.2, "{cadence}");
+    // `gaitnet report` on the same folder, elsewhere; a folder without a run is a named error.
+    let again = out.join("again");
+    assert!(Command::new(env!("CARGO_BIN_EXE_gaitnet")).arg("report").arg(&out).arg("--out").arg(&again).status().unwrap().success());
+    assert!(again.join("spatiotemporal.csv").exists());
+    let bad = Command::new(env!("CARGO_BIN_EXE_gaitnet")).arg("report").arg(out.join("report")).output().unwrap();
+    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("model.json"));
+    let _ = std::fs::remove_dir_all(&out);
+}

@@ -106,7 +106,7 @@ pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: Pl
         let force = (acc - model.gravity) * mass;
         t.time.push(k as f64 * h);
         t.phase.push(j as f64 / n as f64);
-        t.cycle.push((k / n) as u64);
+        t.cycle.push((k / n) as i64);
         t.q.push(cycle.frame(k as i64));
         let shift = DVec3::new(0.0, 0.0, cycle.stride * (k / n) as f64);
         for s in Side::BOTH {

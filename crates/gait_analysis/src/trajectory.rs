@@ -50,7 +50,7 @@ pub struct Trajectory {
     /// Reference phase per frame, cycles in [0, 1).
     pub phase: Vec<f64>,
     /// Completed reference cycles per frame.
-    pub cycle: Vec<u64>,
+    pub cycle: Vec<i64>,
     /// Configuration per frame (layout of the model's `q`).
     pub q: Vec<Vec<f64>>,
     /// Ground contact per contact body.
@@ -212,7 +212,7 @@ impl Trajectory {
         let mut t = Trajectory {
             time: traj_table.column(0),
             phase: traj_table.column(1),
-            cycle: traj_table.rows.iter().map(|r| r[2] as u64).collect(),
+            cycle: traj_table.rows.iter().map(|r| r[2] as i64).collect(),
             q: traj_table.rows.iter().map(|r| r[3..].to_vec()).collect(),
             ..Default::default()
         };

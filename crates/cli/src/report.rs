@@ -1,0 +1,51 @@
+//! `gaitnet report RUN_DIR`: the clinical gait report of a run folder
+//! (written by `gaitnet simulate`, with or without `--playback`) into
+//! `RUN_DIR/report` or `--out`: `report.json`, CSV tables, PNG figures,
+//! motion exports and `index.html` (see the `gait_analysis` crate).
+
+use clap::Args;
+use gait_analysis::Trajectory;
+use gait_analysis::norms::Norms;
+use gait_analysis::report::{analyse, write_report};
+use std::path::{Path, PathBuf};
+
+#[derive(Args)]
+pub struct ReportArgs {
+    /// Run folder (trajectory.csv, contacts.csv, model.json, …).
+    run_dir: PathBuf,
+    /// Output folder; default RUN_DIR/report.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Normative reference file; default the shipped assets/gait_norms.json.
+    #[arg(long)]
+    norms: Option<PathBuf>,
+}
+
+/// Analyses `run_dir` and writes the report into `out`; prints a summary line.
+pub fn report(run_dir: &Path, out: &Path, norms: Option<&Path>) -> Result<(), String> {
+    let (trajectory, model) = Trajectory::read(run_dir).map_err(|e| e.to_string())?;
+    let norms = match norms {
+        Some(p) => Norms::load(p),
+        None => Norms::shipped(),
+    }
+    .map_err(|e| e.to_string())?;
+    let analysis = analyse(&model, &trajectory, &norms, &run_dir.display().to_string()).map_err(|e| e.to_string())?;
+    write_report(&analysis, &model, &trajectory, &norms, out).map_err(|e| e.to_string())?;
+    let st = |n: &str| analysis.spatiotemporal.get(n).and_then(|r| r.both).map_or(f64::NAN, |s| s.mean);
+    println!(
+        "{} cycles: speed {:.2} m/s, cadence {:.1} steps/min, stride {:.3} m, stance {:.1} %, GPS {:.2} deg; wrote {}",
+        analysis.cycles.len(),
+        st("speed"),
+        st("cadence"),
+        st("stride_length"),
+        st("stance"),
+        analysis.gps.overall,
+        out.join("index.html").display()
+    );
+    Ok(())
+}
+
+pub fn run(args: &ReportArgs) -> Result<(), String> {
+    let out = args.out.clone().unwrap_or_else(|| args.run_dir.join("report"));
+    report(&args.run_dir, &out, args.norms.as_deref())
+}
