@@ -7,8 +7,11 @@
 //!   ground (default: the generator's own double-support band,
 //!   `skeleton::reference_gait::BLEND_HEIGHT`, 1 cm).
 //! - **Ground force**: the whole body's external force from Newton's law,
-//!   `F = M (a_com − g)`, with the centre-of-mass acceleration by central
-//!   differences of the unrolled cycle. In single support the stance foot
+//!   `F = M (a_com − g)`. The centre-of-mass acceleration is that of the
+//!   cycle's COM path (forward progression removed, so it is periodic)
+//!   low-pass filtered at [`PlaybackOptions::cutoff`] (default 6 Hz, the
+//!   usual cut-off for gait kinematics, Winter 2009 §2.2) by truncating its
+//!   Fourier series: zero phase lag, exact second derivative. In single support the stance foot
 //!   carries it all; in double support it passes linearly in time from the
 //!   trailing to the leading foot (the linear transfer of the "smooth
 //!   transition assumption", Ren, Jones & Howard 2008, J. Biomech. 41:2750).
@@ -30,11 +33,13 @@ use skeleton::{Data, Model, center_of_mass, forward_kinematics_positions};
 pub struct PlaybackOptions {
     /// Height, m, of a foot's lowest corner below which the foot is in contact.
     pub contact_height: f64,
+    /// Low-pass cut-off of the centre-of-mass path, Hz.
+    pub cutoff: f64,
 }
 
 impl Default for PlaybackOptions {
     fn default() -> Self {
-        PlaybackOptions { contact_height: skeleton::reference_gait::BLEND_HEIGHT }
+        PlaybackOptions { contact_height: skeleton::reference_gait::BLEND_HEIGHT, cutoff: 6.0 }
     }
 }
 
@@ -65,6 +70,9 @@ pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: Pl
     if !(seconds.is_finite() && seconds > 0.0) {
         return Err(AnalysisError::Input(format!("playback: seconds must be positive, got {seconds}")));
     }
+    if !options.cutoff.is_finite() || options.cutoff <= 0.0 {
+        return Err(AnalysisError::Input(format!("playback: cutoff must be positive, got {} Hz", options.cutoff)));
+    }
     if !(options.contact_height.is_finite() && options.contact_height > 0.0) {
         return Err(AnalysisError::Input(format!("playback: contact_height must be positive, got {} m", options.contact_height)));
     }
@@ -75,8 +83,7 @@ pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: Pl
     }
     let n = cycle.frames.len();
     let mut data = Data::new(model);
-    // One cycle plus a frame on each side (unrolled), for the central differences.
-    let frames: Vec<CycleFrame> = (-1..=n as i64)
+    let frames: Vec<CycleFrame> = (0..n as i64)
         .map(|k| {
             let q = cycle.frame(k);
             forward_kinematics_positions(model, &mut data, &q);
@@ -94,16 +101,17 @@ pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: Pl
             CycleFrame { contact, cop, com: center_of_mass(model, &data) }
         })
         .collect();
-    let at = |k: usize| &frames[k + 1];
+    let at = |k: usize| &frames[k];
     let weights = support_weights(&(0..n).map(|k| at(k).contact).collect::<Vec<_>>())?;
     let mass = model.total_mass();
     let h = cycle.frame_time;
+    let com: Vec<DVec3> = frames.iter().map(|f| f.com).collect();
+    let com_acc = filtered_acceleration(&com, DVec3::new(0.0, 0.0, cycle.stride), h, options.cutoff);
     let total = (seconds / h).round() as usize + 1;
     let mut t = Trajectory::new(&[model.bodies[rig.foot(Side::Left)].name.clone(), model.bodies[rig.foot(Side::Right)].name.clone()], None, false, false);
     for k in 0..total {
         let j = k % n;
-        let acc = (frames[j + 2].com - 2.0 * frames[j + 1].com + frames[j].com) / (h * h);
-        let force = (acc - model.gravity) * mass;
+        let force = (com_acc[j] - model.gravity) * mass;
         t.time.push(k as f64 * h);
         t.phase.push(j as f64 / n as f64);
         t.cycle.push((k / n) as i64);
@@ -117,6 +125,30 @@ pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: Pl
         }
     }
     Ok(t)
+}
+
+/// Second derivative of the periodic path `x` (one cycle of frames `h` s
+/// apart, advancing by `advance` per cycle), keeping the Fourier harmonics up to `cutoff` Hz.
+fn filtered_acceleration(x: &[DVec3], advance: DVec3, h: f64, cutoff: f64) -> Vec<DVec3> {
+    let n = x.len();
+    let period = n as f64 * h;
+    let detrended: Vec<DVec3> = x.iter().enumerate().map(|(k, p)| *p - advance * (k as f64 / n as f64)).collect();
+    let harmonics = ((cutoff * period).floor() as usize).min((n - 1) / 2);
+    let mut acc = vec![DVec3::ZERO; n];
+    for m in 1..=harmonics {
+        let w = 2.0 * std::f64::consts::PI * m as f64 / n as f64;
+        let (mut a, mut b) = (DVec3::ZERO, DVec3::ZERO);
+        for (k, d) in detrended.iter().enumerate() {
+            a += *d * (w * k as f64).cos();
+            b += *d * (w * k as f64).sin();
+        }
+        let (a, b) = (a * (2.0 / n as f64), b * (2.0 / n as f64));
+        let omega = 2.0 * std::f64::consts::PI * m as f64 / period;
+        for (k, out) in acc.iter_mut().enumerate() {
+            *out -= (a * (w * k as f64).cos() + b * (w * k as f64).sin()) * (omega * omega);
+        }
+    }
+    acc
 }
 
 /// Share of the body's ground force carried by each foot over one periodic
@@ -156,6 +188,24 @@ fn support_weights(contact: &[[bool; 2]]) -> Result<Vec<[f64; 2]>, AnalysisError
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_filtered_acceleration_of_a_slow_sine_is_exact_and_fast_ripple_is_removed() {
+        // 1 Hz sine of 2 cm plus a 20 Hz ripple, 100 frames over 1 s, advancing 1.3 m.
+        let (n, h) = (100, 0.01);
+        let x: Vec<DVec3> = (0..n)
+            .map(|k| {
+                let t = k as f64 * h;
+                let tau = 2.0 * std::f64::consts::PI;
+                DVec3::new(0.0, 0.02 * (tau * t).sin() + 0.001 * (20.0 * tau * t).sin(), 1.3 * t)
+            })
+            .collect();
+        let a = filtered_acceleration(&x, DVec3::new(0.0, 0.0, 1.3), h, 6.0);
+        for (k, a) in a.iter().enumerate() {
+            let want = -0.02 * (2.0 * std::f64::consts::PI).powi(2) * (2.0 * std::f64::consts::PI * k as f64 * h).sin();
+            assert!((a.y - want).abs() < 1e-9 && a.z.abs() < 1e-9, "frame {k}: {a} vs {want}");
+        }
+    }
 
     #[test]
     fn double_support_passes_the_load_linearly_to_the_leading_foot() {

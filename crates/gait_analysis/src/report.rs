@@ -90,10 +90,10 @@ pub struct Analysis {
     pub residual_force_rms: f64,
 }
 
-/// Per-frame foot kinematics: ankle centres and foot progression.
+/// Per-frame foot kinematics: heels and foot progression.
 struct Feet<'a> {
     time: &'a [f64],
-    ankle: [Vec<[f64; 3]>; 2],
+    heel: [Vec<[f64; 3]>; 2],
     progression: [Vec<f64>; 2],
 }
 
@@ -105,9 +105,9 @@ impl Feet<'_> {
 }
 
 impl FootKinematics for Feet<'_> {
-    fn ankle(&self, side: Side, t: f64) -> [f64; 3] {
+    fn heel(&self, side: Side, t: f64) -> [f64; 3] {
         let (k, s) = self.interp(t);
-        let a = &self.ankle[side.index()];
+        let a = &self.heel[side.index()];
         std::array::from_fn(|i| a[k][i] + s * (a[k + 1][i] - a[k][i]))
     }
 
@@ -116,6 +116,18 @@ impl FootKinematics for Feet<'_> {
         let inside: Vec<f64> = self.time.iter().zip(p).filter(|(t, _)| (t0..=t1).contains(*t)).map(|(_, v)| *v).collect();
         if inside.is_empty() { p[self.interp(t0).0] } else { inside.iter().sum::<f64>() / inside.len() as f64 }
     }
+}
+
+/// The heel of foot body `talus`, in its link frame: the mean of its
+/// rearmost (smallest world z at the neutral pose) contact corners; the link origin without corners.
+fn heel_point(model: &Model, talus: usize) -> glam::DVec3 {
+    let mut data = Data::new(model);
+    forward_kinematics_positions(model, &mut data, &model.neutral());
+    let corners: Vec<glam::DVec3> = data.contact.points.iter().filter(|p| p.body == talus).map(|p| p.local).collect();
+    let rot = data.pose[talus].rot;
+    let back = corners.iter().map(|c| (rot * *c).z).fold(f64::INFINITY, f64::min);
+    let rear: Vec<&glam::DVec3> = corners.iter().filter(|c| (rot * **c).z <= back + 1e-6).collect();
+    if rear.is_empty() { glam::DVec3::ZERO } else { rear.iter().fold(glam::DVec3::ZERO, |a, c| a + **c) / rear.len() as f64 }
 }
 
 /// Leg length, m: height of the hip joint centres above the lowest contact point at the neutral pose.
@@ -149,16 +161,17 @@ pub fn analyse(model: &Model, trajectory: &Trajectory, norms: &Norms, source: &s
     // Per-frame kinematics.
     let mut data = Data::new(model);
     let mut angles: Vec<[Angles; 2]> = Vec::with_capacity(trajectory.len());
-    let mut ankle = [vec![], vec![]];
+    let heels = Side::BOTH.map(|s| heel_point(model, rig.foot(s)));
+    let mut heel = [vec![], vec![]];
     for q in &trajectory.q {
         angles.push(rig.angles_at(model, &mut data, q));
         for s in Side::BOTH {
-            ankle[s.index()].push(data.pose[rig.foot(s)].pos.to_array());
+            heel[s.index()].push(data.pose[rig.foot(s)].point_to_parent(heels[s.index()]).to_array());
         }
     }
     let per_side = |v: Variable, s: Side| -> Vec<f64> { angles.iter().map(|a| a[s.index()][v.index()]).collect() };
     let progression = Side::BOTH.map(|s| per_side(Variable::FootProgression, s));
-    let foot_kin = Feet { time, ankle, progression };
+    let foot_kin = Feet { time, heel, progression };
     let table = spatiotemporal(&cycles, &foot_kin, model.gravity.length(), leg_length(model, &rig))?;
 
     let mut kinematics = Vec::new();
@@ -351,7 +364,8 @@ fn index_html(a: &Analysis, figures: &[String], exports: &[String]) -> String {
         let _ = writeln!(h, "<h2>{}</h2><img src=\"{fig}\" alt=\"{fig}\">", fig.trim_end_matches(".png").replace('_', " "));
     }
     h.push_str("<h2>Files</h2><ul>");
-    for f in ["report.json", "spatiotemporal.csv", "kinematics.csv", "kinetics.csv", "muscles.csv", "events.csv"].iter().map(|s| s.to_string()).chain(exports.iter().cloned()) {
+    let tables = ["report.json", "spatiotemporal.csv", "kinematics.csv", "kinetics.csv", "muscles.csv", "events.csv"];
+    for f in tables.iter().filter(|f| **f != "muscles.csv" || !a.muscles.is_empty()).map(|s| s.to_string()).chain(exports.iter().cloned()) {
         let _ = write!(h, "<li><a href=\"{f}\">{f}</a></li>");
     }
     h.push_str("</ul></body></html>\n");

@@ -1,12 +1,13 @@
 //! Spatiotemporal parameters per cycle, per side (mean and cycle-to-cycle
 //! SD), both sides together, and left/right symmetry indices.
 //!
-//! Foot positions are the ankle joint centres (talus origins) at the events,
-//! on the ground plane. Per cycle of side S from its initial contact:
-//! stride length = forward (+z) travel of S's ankle from this IC to the
-//! next; step length = forward distance from the opposite ankle to S's at
-//! S's IC; step width = lateral distance between the ankles at S's IC; step
-//! time = from the opposite IC before to S's IC; stance = IC to TO; initial
+//! Foot positions are footprints: each foot's heel (the rearmost contact
+//! corner of its talus) at its own initial contact, as on a walkway. Per
+//! cycle of side S from its initial contact: stride length = forward (+z)
+//! distance between S's consecutive footprints; step length = forward
+//! distance from the opposite foot's previous footprint to S's; step width
+//! = lateral distance between those two footprints; step time = from the
+//! opposite IC before to S's IC; stance = IC to TO; initial
 //! double support = IC to opposite TO; single support = opposite TO to
 //! opposite IC; terminal double support = opposite IC to TO; cadence = 120 /
 //! stride time (steps/min); speed = stride length / stride time. Foot angle
@@ -99,10 +100,10 @@ impl Spatiotemporal {
     }
 }
 
-/// What the table needs at any time: ankle positions (world, m) and foot progression (deg) per side.
+/// What the table needs at any time: heel positions (world, m) and foot progression (deg) per side.
 pub trait FootKinematics {
-    /// Ankle centre of `side` at time `t`, s.
-    fn ankle(&self, side: Side, t: f64) -> [f64; 3];
+    /// Heel of `side` at time `t`, s.
+    fn heel(&self, side: Side, t: f64) -> [f64; 3];
     /// Mean foot progression of `side` over [t0, t1], deg.
     fn mean_foot_progression(&self, side: Side, t0: f64, t1: f64) -> f64;
 }
@@ -123,17 +124,19 @@ pub fn spatiotemporal(cycles: &[Cycle], feet: &dyn FootKinematics, g: f64, leg_l
         let (s, o) = (c.side, c.side.opposite());
         let t = c.duration();
         let pct = |a: f64, b: f64| 100.0 * (b - a) / t;
-        let (a0, a1, other) = (feet.ankle(s, c.start), feet.ankle(s, c.end), feet.ankle(o, c.start));
+        let (a0, a1) = (feet.heel(s, c.start), feet.heel(s, c.end));
         let stride = a1[2] - a0[2];
-        let step = a0[2] - other[2];
         let mut put = |k: &'static str, v: f64| values[s.index()].entry(k).or_default().push(v);
         put("speed", stride / t);
         put("cadence", 120.0 / t);
         put("stride_length", stride);
-        put("step_length", step);
         put("stride_time", t);
         if let Some(prev) = previous_contact(cycles, o, c.start) {
+            let other = feet.heel(o, prev);
             put("step_time", c.start - prev);
+            put("step_length", a0[2] - other[2]);
+            put("step_length_per_leg_length", (a0[2] - other[2]) / leg_length);
+            put("step_width", (a0[0] - other[0]).abs());
         }
         put("stance", pct(c.start, c.toe_off));
         put("swing", pct(c.toe_off, c.end));
@@ -141,10 +144,8 @@ pub fn spatiotemporal(cycles: &[Cycle], feet: &dyn FootKinematics, g: f64, leg_l
         put("terminal_double_support", pct(c.opposite_contact, c.toe_off));
         put("double_support", pct(c.start, c.opposite_toe_off) + pct(c.opposite_contact, c.toe_off));
         put("single_support", pct(c.opposite_toe_off, c.opposite_contact));
-        put("step_width", (a0[0] - other[0]).abs());
         put("foot_angle", feet.mean_foot_progression(s, c.start, c.toe_off));
         put("stride_length_per_leg_length", stride / leg_length);
-        put("step_length_per_leg_length", step / leg_length);
         put("nondimensional_speed", stride / t / (g * leg_length).sqrt());
     }
     let rows = PARAMETERS
@@ -171,7 +172,7 @@ mod tests {
     /// Feet walking at 1.2 m/s, each stepping half a stride in front of the other, 8 cm apart.
     struct Walker;
     impl FootKinematics for Walker {
-        fn ankle(&self, side: Side, t: f64) -> [f64; 3] {
+        fn heel(&self, side: Side, t: f64) -> [f64; 3] {
             // Foot positions jump forward by a stride during swing; at its own IC (t = k, or k + 0.5 for right) a foot
             // lands at 1.2 (t); the other foot is half a stride behind.
             let phase = if side == Side::Left { t } else { t - 0.5 };

@@ -52,6 +52,8 @@ fn the_reference_gait_is_recovered_within_two_percent() {
     within(mean("stride_length"), params.stride_length, "stride");
     within(mean("cadence"), params.cadence, "cadence");
     within(mean("speed"), params.stride_length * params.cadence / 120.0, "speed");
+    within(mean("step_length"), params.stride_length / 2.0, "step length");
+    within(mean("step_time"), 60.0 / params.cadence, "step time");
     let stance = stance_from_frames(&model, &cycle, options.contact_height);
     within(mean("stance"), stance, "stance");
     assert!(a.cycles.iter().filter(|c| c.side == Side::Left).count() >= 4);
