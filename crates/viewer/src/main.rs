@@ -1,0 +1,142 @@
+//! `viewer`: the real-time musculoskeletal gait viewer.
+//!
+//! ```sh
+//! viewer                                   # the window (wgpu), healthy conditions
+//! viewer --preset crouch --renderer glow   # OpenGL window, 3D view rendered offscreen
+//! viewer --headless --preset crouch --seconds 3 --screenshot out.png
+//! viewer --seconds 20 --measure            # scripted run: prints FPS, real-time factor, latencies
+//! ```
+
+use clap::{Parser, ValueEnum};
+use csn_runtime::Actuation;
+use std::path::PathBuf;
+use viewer::app::{ViewBackend, ViewerApp, preset_names, shipped_bone_meshes};
+use viewer::offscreen::Offscreen;
+use viewer::scene::ViewOptions;
+use viewer::script::{Script, ScriptedApp};
+use viewer::simulation::Simulation;
+use viewer::viewport::WgpuViewport;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum RendererKind {
+    /// eframe on wgpu; the 3D view is a paint callback.
+    Wgpu,
+    /// eframe on OpenGL (glow); the 3D view is rendered offscreen with wgpu.
+    Glow,
+}
+
+#[derive(Parser, Debug)]
+#[command(name = "viewer", about = "Real-time musculoskeletal gait viewer (GaitNet-rs)")]
+struct Args {
+    /// Start with a pathology preset (paper §6.1).
+    #[arg(long, conflicts_with = "conditions")]
+    preset: Option<String>,
+    /// Start with conditions from a file (the format of `gaitnet simulate --conditions`).
+    #[arg(long)]
+    conditions: Option<PathBuf>,
+    /// A CSN manifest of ONNX policies; without one the zero-action controller runs.
+    #[arg(long)]
+    policy: Option<PathBuf>,
+    /// Window renderer.
+    #[arg(long, value_enum, default_value = "wgpu")]
+    renderer: RendererKind,
+    /// No window: simulate --seconds and write the 3D view to --screenshot.
+    #[arg(long, requires = "screenshot")]
+    headless: bool,
+    /// Simulated seconds (headless) or wall seconds before the screenshot or report (window).
+    #[arg(long)]
+    seconds: Option<f64>,
+    /// PNG to write: the 3D view (headless) or the whole window (after --seconds).
+    #[arg(long)]
+    screenshot: Option<PathBuf>,
+    /// Window run: change a body parameter twice a second and print measurements as JSON at the end.
+    #[arg(long, requires = "seconds")]
+    measure: bool,
+    /// Image or window width, pixels.
+    #[arg(long, default_value_t = 1280)]
+    width: u32,
+    /// Image or window height, pixels.
+    #[arg(long, default_value_t = 720)]
+    height: u32,
+}
+
+fn main() {
+    if let Err(e) = run(Args::parse()) {
+        eprintln!("viewer: {e}");
+        std::process::exit(1);
+    }
+}
+
+fn run(args: Args) -> Result<(), String> {
+    let anatomy = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
+    let names: Vec<String> = anatomy.muscles.units().iter().map(|u| u.name.clone()).collect();
+    let preset_name = args.preset.clone().unwrap_or_else(|| "healthy".into());
+    let conditions = match &args.conditions {
+        Some(p) => viewer::export::load_conditions(p, &names)?,
+        None => {
+            if !preset_names().contains(&preset_name.as_str()) {
+                return Err(format!("unknown preset '{preset_name}' (known: {})", preset_names().join(", ")));
+            }
+            csn_runtime::presets::preset(&preset_name, &anatomy)?
+        }
+    };
+    let mut sim = Simulation::new(anatomy.clone(), conditions.clone(), Actuation::Muscles)?;
+    if let Some(p) = &args.policy {
+        sim.load_policy(p)?;
+    }
+    let bones = shipped_bone_meshes(&anatomy)?;
+    if args.headless {
+        let seconds = args.seconds.unwrap_or(3.0);
+        let path = args.screenshot.as_ref().ok_or("--headless needs --screenshot")?;
+        let snapshot = viewer::headless::simulate(&mut sim, seconds)?;
+        let mut renderer = Offscreen::new(&bones)?;
+        let image = viewer::headless::render(&mut renderer, &snapshot, &ViewOptions::default(), args.width, args.height)?;
+        viewer::export::save_png(&image, path)?;
+        eprintln!(
+            "viewer: {} after {:.2} s simulated ({:.1}× real time), rendered with {}, wrote {}",
+            snapshot.controller,
+            snapshot.time,
+            snapshot.compute_factor,
+            renderer.adapter,
+            path.display()
+        );
+        return Ok(());
+    }
+    let options = eframe::NativeOptions {
+        viewport: eframe::egui::ViewportBuilder::default().with_inner_size([args.width as f32, args.height as f32]).with_title("GaitNet-rs viewer"),
+        renderer: match args.renderer {
+            RendererKind::Wgpu => eframe::Renderer::Wgpu,
+            RendererKind::Glow => eframe::Renderer::Glow,
+        },
+        multisampling: 0,
+        depth_buffer: 0,
+        ..Default::default()
+    };
+    let renderer_kind = args.renderer;
+    let script = args.seconds.map(|seconds| Script { seconds, screenshot: args.screenshot.clone(), change_body: args.measure, renderer: format!("{renderer_kind:?}").to_lowercase() });
+    eframe::run_native(
+        "GaitNet-rs viewer",
+        options,
+        Box::new(move |cc| {
+            let backend = match renderer_kind {
+                RendererKind::Wgpu => match &cc.wgpu_render_state {
+                    Some(state) => {
+                        WgpuViewport::install(state, &bones);
+                        ViewBackend::Wgpu
+                    }
+                    None => ViewBackend::Unavailable("eframe started without a wgpu render state".into()),
+                },
+                RendererKind::Glow => match Offscreen::new(&bones) {
+                    Ok(r) => ViewBackend::Offscreen { renderer: Box::new(r), texture: None },
+                    Err(e) => ViewBackend::Unavailable(e),
+                },
+            };
+            let app = ViewerApp::new(&anatomy, conditions, sim, backend, &preset_name);
+            Ok(match script {
+                Some(s) => Box::new(ScriptedApp::new(app, s)) as Box<dyn eframe::App>,
+                None => Box::new(app),
+            })
+        }),
+    )
+    .map_err(|e| format!("cannot open the window: {e}"))
+}

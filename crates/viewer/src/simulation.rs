@@ -1,0 +1,405 @@
+//! The simulation the viewer shows: the GaitNet environment on the shipped
+//! model, driven by a loaded CSN policy, by the zero-action controller (the
+//! reference tracked by stable PD and the coordination QP, no policy), or
+//! replaying the reference gait kinematically. One call of
+//! [`Simulation::advance`] is one 30 Hz control step; [`Simulation::snapshot`]
+//! turns the state into what the UI draws. Deterministic: the same
+//! conditions and commands give the same snapshots bit for bit.
+
+use crate::export::Recording;
+use crate::snapshot::{BodyPose, ContactForce, JointTorque, MusclePath, Rewards, SideAngles, Snapshot};
+use anatomy::{Anatomy, BODY_PARAMETERS};
+use csn_runtime::manifest::{LoadedCsn, load_csn};
+use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig, PhaseClock, StepOutcome};
+use glam::{DMat3, Vec3};
+use skeleton::{Data, Model};
+use std::path::Path;
+
+/// What drives the body.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Drive {
+    /// Physics: the loaded policy, or the zero-action controller without one.
+    Simulate,
+    /// Kinematic playback of the reference gait (no physics, zero activations).
+    Playback,
+}
+
+/// Bodies the readouts need, by name in the shipped model.
+struct Rig {
+    pelvis: usize,
+    /// Femur, tibia, talus of the left then the right leg.
+    legs: [[usize; 3]; 2],
+    /// For each body: 0 = left foot, 1 = right foot, 2 = neither.
+    foot_of: Vec<usize>,
+}
+
+impl Rig {
+    fn new(model: &Model) -> Result<Rig, String> {
+        let body = |n: &str| model.body_index(n).ok_or_else(|| format!("{}: no body named '{n}' (the viewer needs it for its readouts)", model.source));
+        let legs = [[body("FemurL")?, body("TibiaL")?, body("TalusL")?], [body("FemurR")?, body("TibiaR")?, body("TalusR")?]];
+        let foot_of = (0..model.nbodies())
+            .map(|b| {
+                let mut c = Some(b);
+                while let Some(i) = c {
+                    if let Some(side) = legs.iter().position(|l| l[2] == i) {
+                        return side;
+                    }
+                    c = model.bodies[i].parent;
+                }
+                2
+            })
+            .collect();
+        Ok(Rig { pelvis: body("Pelvis")?, legs, foot_of })
+    }
+}
+
+/// Rotation about +x of a frame rotated by `r`, degrees (the sagittal angle).
+fn sagittal_deg(r: DMat3) -> f64 {
+    r.y_axis.z.atan2(r.y_axis.y).to_degrees()
+}
+
+/// Display placement of every body at FK `data`, scaled by `scales`.
+fn poses(data: &Data, scales: &[f32]) -> Vec<BodyPose> {
+    data.pose.iter().zip(scales).map(|(x, &scale)| BodyPose { rot: x.rot.as_mat3(), pos: x.pos.as_vec3(), scale }).collect()
+}
+
+/// The environment with the viewer's controller and its readouts.
+pub struct Simulation {
+    env: Env,
+    anatomy: Anatomy,
+    conditions: Conditions,
+    conditions_version: u64,
+    policy: Option<(String, LoadedCsn)>,
+    drive: Drive,
+    actuation: Actuation,
+    rig: Rig,
+    data: Data,
+    ghost_data: Data,
+    scales: Vec<f32>,
+    mass: f64,
+    height: f64,
+    /// Simulated time of this run (not reset by falls), s.
+    time: f64,
+    /// Playback phase, cycles since the run started.
+    playback_phase: f64,
+    last_rewards: Rewards,
+    message: String,
+    falls: usize,
+    recording: Recording,
+}
+
+/// The environment settings of the viewer: the library defaults in the given
+/// actuation mode, without a horizon (the run goes on until the user resets).
+pub fn env_config(actuation: Actuation) -> EnvConfig {
+    EnvConfig { actuation, horizon: f64::INFINITY, ..EnvConfig::default() }
+}
+
+impl Simulation {
+    /// A simulation of `anatomy` with `conditions`, started at phase 0.
+    pub fn new(anatomy: Anatomy, conditions: Conditions, actuation: Actuation) -> Result<Simulation, String> {
+        let env = Env::with_anatomy(anatomy.clone(), env_config(actuation), Domain::body_and_gait()).map_err(|e| e.to_string())?;
+        let rig = Rig::new(&anatomy.skeleton)?;
+        let data = Data::new(&anatomy.skeleton);
+        let ghost_data = Data::new(&anatomy.skeleton);
+        let mut sim = Simulation {
+            env,
+            anatomy,
+            conditions,
+            conditions_version: 0,
+            policy: None,
+            drive: Drive::Simulate,
+            actuation,
+            rig,
+            data,
+            ghost_data,
+            scales: vec![],
+            mass: 0.0,
+            height: 0.0,
+            time: 0.0,
+            playback_phase: 0.0,
+            last_rewards: Rewards::default(),
+            message: String::new(),
+            falls: 0,
+            recording: Recording::default(),
+        };
+        sim.restart()?;
+        Ok(sim)
+    }
+
+    /// Starts the episode again with the current conditions (time back to 0).
+    pub fn reset(&mut self) -> Result<(), String> {
+        self.time = 0.0;
+        self.recording = Recording::default();
+        self.playback_phase = 0.0;
+        self.falls = 0;
+        self.message.clear();
+        self.restart()
+    }
+
+    /// A new episode at phase 0 with the current conditions, the run's time kept.
+    fn restart(&mut self) -> Result<(), String> {
+        self.env.reset(self.conditions.clone(), 0.0).map_err(|e| e.to_string())?;
+        self.last_rewards = Rewards::default();
+        self.model_changed();
+        Ok(())
+    }
+
+    /// Refreshes what depends on the model's proportions.
+    fn model_changed(&mut self) {
+        let model = self.env.model();
+        self.data = Data::new(model);
+        self.ghost_data = Data::new(model);
+        self.mass = model.total_mass();
+        self.height = anatomy::model::body_extent(model);
+        let mut scales = vec![1.0f32; model.nbodies()];
+        for (p, &r) in BODY_PARAMETERS.iter().zip(&self.conditions.body.values) {
+            for b in p.bodies.iter().filter_map(|n| model.body_index(n)) {
+                scales[b] = r as f32;
+            }
+        }
+        self.scales = scales;
+    }
+
+    /// The musculoskeletal model (unscaled, healthy).
+    pub fn anatomy(&self) -> &Anatomy {
+        &self.anatomy
+    }
+
+    /// The conditions in effect.
+    pub fn conditions(&self) -> &Conditions {
+        &self.conditions
+    }
+
+    /// Simulated time of this run, s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// The environment (for exports and tests).
+    pub fn env(&self) -> &Env {
+        &self.env
+    }
+
+    /// Applies `conditions` to the running simulation at once (body changes
+    /// rescale and retarget in place); `version` is echoed in the snapshots.
+    pub fn set_conditions(&mut self, conditions: Conditions, version: u64) -> Result<(), String> {
+        let body_changed = conditions.body != self.conditions.body;
+        self.env.set_conditions(conditions.clone()).map_err(|e| e.to_string())?;
+        self.conditions = conditions;
+        self.conditions_version = version;
+        if body_changed {
+            self.model_changed();
+        }
+        Ok(())
+    }
+
+    /// Switches between physics and reference playback.
+    pub fn set_drive(&mut self, drive: Drive) -> Result<(), String> {
+        if drive != self.drive {
+            self.drive = drive;
+            self.playback_phase = self.env.clock().reference_phase().rem_euclid(1.0);
+            if drive == Drive::Simulate {
+                self.restart()?;
+            }
+        }
+        Ok(())
+    }
+
+    /// Rebuilds the environment in another actuation mode (muscles with the
+    /// exact coordination QP, or capacity-clipped joint torques) and restarts.
+    pub fn set_actuation(&mut self, actuation: Actuation) -> Result<(), String> {
+        if actuation != self.actuation {
+            self.env = Env::with_anatomy(self.anatomy.clone(), env_config(actuation), Domain::body_and_gait()).map_err(|e| e.to_string())?;
+            self.actuation = actuation;
+            self.restart()?;
+        }
+        Ok(())
+    }
+
+    /// Loads a CSN manifest (ONNX policies) and restarts with it.
+    pub fn load_policy(&mut self, path: &Path) -> Result<(), String> {
+        let names = self.env.muscle_names();
+        let loaded = load_csn(path, &self.anatomy.skeleton, &names, 1)?;
+        self.policy = Some((path.display().to_string(), loaded));
+        self.restart()
+    }
+
+    /// Drops the policy: the zero-action controller drives the body.
+    pub fn unload_policy(&mut self) -> Result<(), String> {
+        self.policy = None;
+        self.restart()
+    }
+
+    /// What drives the body, in words.
+    pub fn controller(&self) -> String {
+        match (self.drive, &self.policy) {
+            (Drive::Playback, _) => "kinematic playback of the reference gait (no physics)".to_string(),
+            (Drive::Simulate, Some((path, _))) => format!("CSN policy {path}"),
+            (Drive::Simulate, None) => "no policy loaded: zero-action controller (reference tracked by stable PD; falls within about a second, then restarts)".to_string(),
+        }
+    }
+
+    /// Control-step duration, s.
+    pub fn dt(&self) -> f64 {
+        1.0 / env_config(self.actuation).control_hz
+    }
+
+    /// Advances one control step. A fall or instability restarts the episode
+    /// with the same conditions and says so in the message.
+    pub fn advance(&mut self) -> Result<(), String> {
+        let dt = self.dt();
+        self.time += dt;
+        let result = match self.drive {
+            Drive::Playback => self.playback(dt),
+            Drive::Simulate => {
+                let outcome: StepOutcome = match &mut self.policy {
+                    Some((_, loaded)) => self.env.step_csn(&mut loaded.csn, &loaded.domains).map(|(o, _)| o),
+                    None => self.env.step(&vec![0.0; self.env.action_dim()]),
+                }
+                .map_err(|e| e.to_string())?;
+                let r = outcome.reward;
+                self.last_rewards = Rewards { head: r.head, stride: r.stride, velocity: r.velocity, energy: r.energy, total: r.total };
+                if let Some(t) = outcome.terminated {
+                    self.falls += 1;
+                    self.message = format!("t = {:.2} s: episode ended ({t:?}); restarted (ended {} times)", self.time, self.falls);
+                    self.restart()?;
+                }
+                Ok(())
+            }
+        };
+        self.recording.push(self.env.state_qv().0, dt);
+        result
+    }
+
+    /// Writes the run so far (the latest [`Recording::MAX_FRAMES`] control steps) as BVH.
+    pub fn save_bvh(&self, path: &Path) -> Result<(), String> {
+        self.recording.save_bvh(self.env.model(), path)
+    }
+
+    /// One control step of kinematic playback: the reference pose at the
+    /// advanced phase, lowered so its lowest contact point touches the ground.
+    fn playback(&mut self, dt: f64) -> Result<(), String> {
+        let reference = self.env.reference().ok_or("no reference cycle (the episode was not started)")?;
+        self.playback_phase += dt / reference.period();
+        let model = self.env.model();
+        let mut q = reference.pose_at(model, self.playback_phase);
+        let v = reference.velocity_at(model, self.playback_phase);
+        skeleton::forward_kinematics_positions(model, &mut self.data, &q);
+        let lowest = self.data.contact.points.iter().map(|p| self.data.pose[p.body].point_to_parent(p.local).y).fold(f64::INFINITY, f64::min);
+        if lowest.is_finite() {
+            q[1] -= lowest;
+        }
+        let clock = PhaseClock { cycle: self.playback_phase.floor() as i64, t_hat: self.playback_phase.rem_euclid(1.0), phi: self.playback_phase.rem_euclid(1.0) };
+        self.env.set_state(&q, &v, clock).map_err(|e| e.to_string())?;
+        self.last_rewards = Rewards::default();
+        Ok(())
+    }
+
+    /// The current state as the UI draws it; `real_time_factor` and
+    /// `compute_factor` are the caller's pacing measurements.
+    pub fn snapshot(&mut self, real_time_factor: f64, compute_factor: f64) -> Snapshot {
+        let model = self.env.model();
+        let (q, _) = self.env.state_qv();
+        skeleton::forward_kinematics_positions(model, &mut self.data, q);
+        let clock = self.env.clock();
+        let ghost = match self.env.reference() {
+            Some(r) => {
+                let mut g = r.pose_at(model, clock.reference_phase());
+                g[0] = q[0];
+                g[2] = q[2];
+                skeleton::forward_kinematics_positions(model, &mut self.ghost_data, &g);
+                poses(&self.ghost_data, &self.scales)
+            }
+            None => vec![],
+        };
+        let muscles = match (self.env.muscles(), self.env.muscle_data()) {
+            (Some(m), Some(md)) => {
+                let points = md.anchor_points();
+                let fibres = md.fiber_states();
+                let a = self.env.activations();
+                m.units()
+                    .iter()
+                    .enumerate()
+                    .map(|(i, u)| MusclePath {
+                        points: points[u.anchors.clone()].iter().map(|p| p.as_vec3()).collect(),
+                        activation: a[i] as f32,
+                        passive: (fibres[i].passive_force / u.params().f_max).max(0.0) as f32,
+                    })
+                    .collect()
+            }
+            _ => vec![],
+        };
+        let mut grf = [0.0; 2];
+        let contacts = self
+            .env
+            .contacts()
+            .iter()
+            .filter(|c| c.points > 0)
+            .map(|c| {
+                if let Some(g) = grf.get_mut(self.rig.foot_of[c.body]) {
+                    *g += c.force.y;
+                }
+                ContactForce { cop: c.cop.as_vec3(), force: c.force.as_vec3() }
+            })
+            .collect();
+        let rel = |p: usize, c: usize| self.data.pose[p].rot.transpose() * self.data.pose[c].rot;
+        let angles = self.rig.legs.map(|[femur, tibia, talus]| SideAngles {
+            hip: -sagittal_deg(rel(self.rig.pelvis, femur)),
+            knee: sagittal_deg(rel(femur, tibia)),
+            ankle: -sagittal_deg(rel(tibia, talus)),
+        });
+        let foothold = self.env.next_foothold().as_vec3();
+        Snapshot {
+            time: self.time,
+            phase: clock.phi,
+            cycle: clock.cycle,
+            bodies: poses(&self.data, &self.scales),
+            ghost,
+            muscles,
+            contacts,
+            com: skeleton::center_of_mass(model, &self.data).as_vec3(),
+            foothold: Vec3::new(foothold.x, 0.0, foothold.z),
+            angles,
+            pelvic_tilt: sagittal_deg(self.data.pose[self.rig.pelvis].rot),
+            grf,
+            torques: self.torques(),
+            rewards: self.last_rewards,
+            mass: self.mass,
+            height: self.height,
+            real_time_factor,
+            compute_factor,
+            conditions_version: self.conditions_version,
+            controller: self.controller(),
+            message: self.message.clone(),
+        }
+    }
+
+    /// Sagittal (about +x) capacity and production at hip, knee and ankle.
+    fn torques(&self) -> Vec<JointTorque> {
+        const NAMES: [[&str; 3]; 2] = [["hip L", "knee L", "ankle L"], ["hip R", "knee R", "ankle R"]];
+        let (Some(m), Some(md)) = (self.env.muscles(), self.env.muscle_data()) else { return vec![] };
+        let Ok(c) = muscle_sim::Coordination::of(m, md) else { return vec![] };
+        let model = self.env.model();
+        let mut tau = vec![0.0; model.nv];
+        if c.torque(self.env.activations(), &mut tau).is_err() {
+            return vec![];
+        }
+        let root = model.bodies[0].joint.nv();
+        let s = c.s_joint();
+        let mut out = vec![];
+        for (leg, names) in self.rig.legs.iter().zip(NAMES) {
+            for (&b, name) in leg.iter().zip(names) {
+                // The sagittal DoF is the first of the joint (ball: local x; revolute: its ±x axis).
+                let dof = model.bodies[b].idx_v;
+                let sign = match model.bodies[b].joint {
+                    skeleton::JointKind::Revolute { axis } => axis.x.signum(),
+                    _ => 1.0,
+                };
+                let [lo, hi, p] = s[dof - root];
+                let (lo, hi) = if sign > 0.0 { (lo + p, hi + p) } else { (-(hi + p), -(lo + p)) };
+                out.push(JointTorque { name, min: lo, max: hi, actual: sign * tau[dof] });
+            }
+        }
+        out
+    }
+}
