@@ -93,7 +93,6 @@ class LocalSampler:
 
     def __init__(self, num_envs, env_config):
         self.env = gaitnet.VecEnv(num_envs, env_config)
-        self.workers = 1
 
     def spaces(self):
         return self.env.obs_dim, self.env.action_dim

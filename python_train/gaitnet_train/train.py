@@ -108,7 +108,7 @@ class Trainer:
         return {
             "config": self.cfg, "iteration": self.iteration, "samples": self.samples, "wall": self.wall, "best": self.best,
             "policy": self.policy.state_dict(), "value": self.value.state_dict(), "ppo": self.ppo.state_dict(),
-            "muscle": self.muscle.state_dict() if self.muscle else None,
+            "muscle": self.muscle.state_dict() if self.muscle is not None else None,
         }
 
     def load_state(self, s):
@@ -116,7 +116,7 @@ class Trainer:
         self.policy.load_state_dict(s["policy"])
         self.value.load_state_dict(s["value"])
         self.ppo.load_state_dict(s["ppo"])
-        if self.muscle and s["muscle"]:
+        if self.muscle is not None and s["muscle"]:
             self.muscle.load_state_dict(s["muscle"])
 
     def save(self):
@@ -154,7 +154,7 @@ class Trainer:
             row[f"terminations_{why}"] = sum(r["terminations"].get(why, 0) for r in rollouts)
         alphas = [r["alpha"] for r in rollouts if r["alpha"] is not None]
         row["alpha_mean"] = float(np.mean(alphas)) if alphas else ""
-        if self.muscle:
+        if self.muscle is not None:
             samples = [r["coordination"] for r in rollouts if r["coordination"] is not None]
             if samples:
                 merged = {k: np.concatenate([s[k] for s in samples]) for k in samples[0]}

@@ -149,3 +149,16 @@ def test_ray_rollouts_with_two_local_workers(tmp_path):
         assert np.isfinite(row["loss_after"])
     finally:
         ray.shutdown()
+
+
+def test_muscle_mode_run_trains_the_muscle_network(tmp_path):
+    env = {"actuation": "muscles", "horizon": 0.5, "pose_optimization": False, "threads": 2}
+    cfg = tiny_config(env=env, steps_per_env=3, muscle_net={"every_qp": 4, "epochs": 1, "capacity": 100})
+    trainer = train.Trainer(cfg, tmp_path)
+    first, second = trainer.step(), trainer.step()
+    # 2 environments x 3 control steps x 8 QPs, one in 4 kept: 12 problems per iteration.
+    assert len(trainer.muscle) == 24 and np.isfinite(first["muscle_loss"])
+    # From the second iteration on, accuracy is measured on the new problems before fitting them.
+    assert "muscle_activation_error_mean" not in first
+    assert 0 <= second["muscle_activation_error_mean"] <= second["muscle_activation_error_max"] <= 1
+    assert np.isfinite(second["muscle_torque_residual_rms_net"]) and np.isfinite(second["muscle_torque_residual_rms_qp"])

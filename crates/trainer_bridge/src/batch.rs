@@ -280,7 +280,7 @@ impl Slot {
     /// Starts a new episode with conditions from the domain and a random start phase.
     fn begin(&mut self, domain: &Domain, sampling: &Sampling) -> Result<Vec<f64>, EnvError> {
         let conditions = domain.sample(self.env.muscle_names().len(), &mut self.rng, sampling);
-        let phase = self.rng.uniform(0.0, 1.0).min(1.0 - 1e-12);
+        let phase = self.rng.uniform(0.0, 1.0);
         self.episode_return = 0.0;
         self.episode_length = 0;
         self.env.reset(conditions, phase)
