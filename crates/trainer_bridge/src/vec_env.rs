@@ -48,6 +48,11 @@ pub struct PyVecEnv {
     truncated: Py<PyArray1<bool>>,
 }
 
+/// One reward term of a step's info.
+type Term = fn(&StepInfo) -> f64;
+/// One array of a coordination sample.
+type SampleField = fn(&csn_runtime::CoordinationSample) -> &[f64];
+
 /// What the getters report, fixed at construction.
 struct Meta {
     num_envs: usize,
@@ -235,7 +240,7 @@ impl PyVecEnv {
             py.detach(|| batch.step(actions, rows)).map_err(value_error)?
         };
         let info = PyDict::new(py);
-        let terms: [(&str, fn(&StepInfo) -> f64); 4] =
+        let terms: [(&str, Term); 4] =
             [("reward_head", |i| i.reward.head), ("reward_stride", |i| i.reward.stride), ("reward_velocity", |i| i.reward.velocity), ("reward_energy", |i| i.reward.energy)];
         for (name, f) in terms {
             info.set_item(name, PyArray1::from_iter(py, infos.iter().map(f)))?;
@@ -261,7 +266,7 @@ impl PyVecEnv {
         let samples = self.batch_mut().take_coordination_samples();
         let (p, k, m) = (self.meta.pattern.len(), self.meta.n_actuated, self.meta.muscle_names.len());
         let out = PyDict::new(py);
-        let fields: [(&str, usize, fn(&csn_runtime::CoordinationSample) -> &[f64]); 4] =
+        let fields: [(&str, usize, SampleField); 4] =
             [("jc_packed", p, |s| &s.jc_packed), ("passive", k, |s| &s.passive), ("tau_des", k, |s| &s.tau_des), ("activations", m, |s| &s.activations)];
         for (name, cols, f) in fields {
             let flat: Vec<f64> = samples.iter().flat_map(|s| f(s).iter().copied()).collect();
