@@ -2,10 +2,17 @@
 //! its parameter domain, composed into one action.
 //!
 //! - **Confidence** (Algorithm 1): for a network with children, `Δc_i` are the
-//!   muscle conditions it covers beyond child `i`; `d_i = Δs_jointᵀ W Δs_joint`
-//!   is the change in joint force capacity those conditions cause (capacity
-//!   with the network's conditions minus capacity with `Δc_i` reset to
-//!   healthy). The network's confidence is `α = sigmoid(k (d − β))` with `d`
+//!   muscle conditions it covers beyond child `i`; `d_i = ‖W^{1/2} Δs_joint‖`
+//!   is the size of the change in joint force capacity those conditions cause
+//!   (capacity with the network's conditions minus capacity with `Δc_i` reset
+//!   to healthy), taken on the state's scaled `s_joint` entries (× 0.008 per
+//!   N·m, [`crate::state::CAPACITY_SCALE`]) with uniform DoF weights. Decision:
+//!   as the original, the Euclidean norm of the *scaled* state difference
+//!   (the paper's `‖Δsᵀ W Δs‖` would square it, and raw N·m would dwarf the
+//!   thresholds): the threshold range below was set on that scale, so a
+//!   change of about 30 N·m at one DoF reaches the middle of it. The
+//!   original's 0.4 down-weighting of three index ranges hits body positions
+//!   through an indexing bug and is not reproduced. The network's confidence is `α = sigmoid(k (d − β))` with `d`
 //!   the smallest `d_i` — the distance to the *nearest* child, as the
 //!   original computes it (the pseudo-code's comparison reads as a maximum,
 //!   which contradicts its variable name `d_min`) — and `β` the threshold
@@ -214,14 +221,24 @@ pub fn compose_activations(pre_sigmoid: &[Vec<f64>], alpha: &[f64]) -> Vec<f64> 
     (0..m).map(|k| sigmoid(pre_sigmoid.iter().zip(alpha).map(|(z, a)| a * z[k]).sum())).collect()
 }
 
-/// `Δs_jointᵀ W Δs_joint` for capacities `a` and `b` (per actuated DoF) and DoF weights `w`.
-pub fn capacity_distance(a: &[[f64; 3]], b: &[[f64; 3]], w: &[f64]) -> f64 {
-    a.iter().zip(b).zip(w).map(|((x, y), w)| w * (0..3).map(|k| (x[k] - y[k]).powi(2)).sum::<f64>()).sum()
+/// `‖W^{1/2} s (a − b)‖` for capacities `a` and `b` (per actuated DoF, N·m),
+/// DoF weights `w` and the state's capacity scale `s` (1/(N·m)).
+pub fn capacity_distance(a: &[[f64; 3]], b: &[[f64; 3]], w: &[f64], scale: f64) -> f64 {
+    a.iter().zip(b).zip(w).map(|((x, y), w)| w * (0..3).map(|k| (scale * (x[k] - y[k])).powi(2)).sum::<f64>()).sum::<f64>().sqrt()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn capacity_distance_is_the_weighted_norm_of_the_scaled_change() {
+        let a = [[10.0, 20.0, 5.0], [0.0, 0.0, 0.0]];
+        let b = [[10.0, 14.0, 5.0], [-8.0, 0.0, 0.0]];
+        // √(1 · (0.5·6)² + 4 · (0.5·8)²) = √(9 + 64)
+        assert!((capacity_distance(&a, &b, &[1.0, 4.0], 0.5) - 73f64.sqrt()).abs() < 1e-12);
+        assert_eq!(capacity_distance(&a, &a, &[1.0, 4.0], 0.5), 0.0);
+    }
 
     /// A network with fixed outputs that checks its input length.
     struct Constant {

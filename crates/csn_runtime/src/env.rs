@@ -651,7 +651,8 @@ impl Env {
     }
 
     /// Algorithm 1's distance of a network with domain `parent` to its child
-    /// with domain `child`: `Δs_jointᵀ Δs_joint` (uniform DoF weights) between the
+    /// with domain `child` (see [`crate::csn`]): the norm of the scaled
+    /// `Δs_joint` (uniform DoF weights) between the
     /// joint capacity at the current state and the capacity with the parent's
     /// extra muscles (`parent \ child`) reset to healthy. Zero without muscles.
     pub fn capacity_distance(&mut self, parent: &Domain, child: &Domain) -> Result<f64, EnvError> {
@@ -676,7 +677,7 @@ impl Env {
         // Leave the muscle state as the simulation expects it.
         muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(err)?;
         muscle_sim::coordination_data(m, md).map_err(err)?;
-        Ok(crate::csn::capacity_distance(&full, &without, &vec![1.0; full.len()]))
+        Ok(crate::csn::capacity_distance(&full, &without, &vec![1.0; full.len()], crate::state::CAPACITY_SCALE))
     }
 
     /// One control step driven by the cascade `csn`, whose node `i` has domain `domains[i]`:
