@@ -115,6 +115,7 @@ pub struct ViewerApp {
 impl ViewerApp {
     /// The app around a running simulation of `anatomy` started with `conditions`.
     pub fn new(anatomy: &Anatomy, conditions: Conditions, sim: Simulation, backend: ViewBackend, preset: &str) -> ViewerApp {
+        let drive = sim.drive();
         ViewerApp {
             sim: SimThread::spawn(sim),
             anatomy: anatomy.clone(),
@@ -129,7 +130,7 @@ impl ViewerApp {
             backend,
             playing: true,
             speed: 1.0,
-            drive: Drive::Simulate,
+            drive,
             actuation: Actuation::Muscles,
             preset: preset.to_string(),
             policy_path: String::new(),
@@ -233,6 +234,7 @@ impl ViewerApp {
             if ui.button("load policy").clicked() {
                 self.sim.send(Command::LoadPolicy(PathBuf::from(&self.policy_path)));
                 self.policy_loaded = true;
+                self.drive = Drive::Simulate;
             }
             if ui.add_enabled(self.policy_loaded, egui::Button::new("unload")).clicked() {
                 self.sim.send(Command::UnloadPolicy);

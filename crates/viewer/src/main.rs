@@ -89,7 +89,7 @@ fn run(args: Args) -> Result<(), String> {
         let seconds = args.seconds.unwrap_or(3.0);
         let path = args.screenshot.as_ref().ok_or("--headless needs --screenshot")?;
         let snapshot = viewer::headless::simulate(&mut sim, seconds)?;
-        let mut renderer = Offscreen::new(&bones)?;
+        let mut renderer = Offscreen::new(&bones, false)?;
         let image = viewer::headless::render(&mut renderer, &snapshot, &ViewOptions::default(), args.width, args.height)?;
         viewer::export::save_png(&image, path)?;
         eprintln!(
@@ -126,7 +126,7 @@ fn run(args: Args) -> Result<(), String> {
                     }
                     None => ViewBackend::Unavailable("eframe started without a wgpu render state".into()),
                 },
-                RendererKind::Glow => match Offscreen::new(&bones) {
+                RendererKind::Glow => match Offscreen::new(&bones, true) {
                     Ok(r) => ViewBackend::Offscreen { renderer: Box::new(r), texture: None },
                     Err(e) => ViewBackend::Unavailable(e),
                 },

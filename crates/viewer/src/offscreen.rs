@@ -18,10 +18,16 @@ pub struct Offscreen {
 }
 
 impl Offscreen {
-    /// Opens the default adapter (honouring `WGPU_BACKEND` and friends).
-    /// Errs, saying so, when the machine has none.
-    pub fn new(bones: &[MeshData]) -> Result<Offscreen, String> {
-        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor::new_without_display_handle_from_env());
+    /// Opens the default adapter (honouring `WGPU_BACKEND` and friends);
+    /// `primary_only` leaves out the OpenGL backend (needed next to a glow
+    /// window, whose GL context is current on this thread). Errs, saying so,
+    /// when the machine has no adapter.
+    pub fn new(bones: &[MeshData], primary_only: bool) -> Result<Offscreen, String> {
+        let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
+        if primary_only {
+            desc.backends &= wgpu::Backends::PRIMARY;
+        }
+        let instance = wgpu::Instance::new(desc);
         let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions { power_preference: wgpu::PowerPreference::HighPerformance, ..Default::default() }))
             .map_err(|e| format!("no wgpu adapter ({e}); on a machine without a GPU install lavapipe: apt-get install mesa-vulkan-drivers libvulkan1"))?;
         let info = adapter.get_info();

@@ -95,7 +95,9 @@ pub fn env_config(actuation: Actuation) -> EnvConfig {
 }
 
 impl Simulation {
-    /// A simulation of `anatomy` with `conditions`, started at phase 0.
+    /// A simulation of `anatomy` with `conditions`, started at phase 0 in
+    /// kinematic playback (no policy is loaded yet; [`Simulation::load_policy`]
+    /// switches to physics).
     pub fn new(anatomy: Anatomy, conditions: Conditions, actuation: Actuation) -> Result<Simulation, String> {
         let env = Env::with_anatomy(anatomy.clone(), env_config(actuation), Domain::body_and_gait()).map_err(|e| e.to_string())?;
         let rig = Rig::new(&anatomy.skeleton)?;
@@ -107,7 +109,7 @@ impl Simulation {
             conditions,
             conditions_version: 0,
             policy: None,
-            drive: Drive::Simulate,
+            drive: Drive::Playback,
             actuation,
             rig,
             data,
@@ -193,6 +195,11 @@ impl Simulation {
         Ok(())
     }
 
+    /// What drives the body now.
+    pub fn drive(&self) -> Drive {
+        self.drive
+    }
+
     /// Switches between physics and reference playback.
     pub fn set_drive(&mut self, drive: Drive) -> Result<(), String> {
         if drive != self.drive {
@@ -221,6 +228,7 @@ impl Simulation {
         let names = self.env.muscle_names();
         let loaded = load_csn(path, &self.anatomy.skeleton, &names, 1)?;
         self.policy = Some((path.display().to_string(), loaded));
+        self.drive = Drive::Simulate;
         self.restart()
     }
 
@@ -233,7 +241,8 @@ impl Simulation {
     /// What drives the body, in words.
     pub fn controller(&self) -> String {
         match (self.drive, &self.policy) {
-            (Drive::Playback, _) => "kinematic playback of the reference gait (no physics)".to_string(),
+            (Drive::Playback, None) => "no policy loaded: kinematic playback of the reference gait (no physics, zero activations; \"simulate\" runs the zero-action controller)".to_string(),
+            (Drive::Playback, Some(_)) => "kinematic playback of the reference gait (no physics)".to_string(),
             (Drive::Simulate, Some((path, _))) => format!("CSN policy {path}"),
             (Drive::Simulate, None) => "no policy loaded: zero-action controller (reference tracked by stable PD; falls within about a second, then restarts)".to_string(),
         }

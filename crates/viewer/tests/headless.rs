@@ -20,7 +20,7 @@ fn is_sky(p: &image::Rgba<u8>) -> bool {
 fn the_view_shows_the_body_and_muscle_colour_follows_activation() {
     let a = anatomy::Anatomy::shipped().unwrap();
     let bones = shipped_bone_meshes(&a).unwrap();
-    let mut renderer = match Offscreen::new(&bones) {
+    let mut renderer = match Offscreen::new(&bones, false) {
         Ok(r) => r,
         Err(e) => {
             println!("skipped: {e}");
