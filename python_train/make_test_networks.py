@@ -2,6 +2,7 @@
 
 Usage: python make_test_networks.py OUT_DIR [--csn N_STATE N_ACTUATED]
        python make_test_networks.py OUT_DIR --paper-csn N_STATE N_ACTUATED
+       python make_test_networks.py OUT_DIR --muscle N_STATE N_ACTUATED N_COORDINATION N_UNITS
 
 Files written (seeded, deterministic):
 - mlp.onnx: obs [batch, 7] -> Gemm -> tanh -> Gemm -> action [batch, 4], and
@@ -12,7 +13,16 @@ Files written (seeded, deterministic):
   N_ACTUATED + 2, with β) and csn.json, a two-network cascade manifest;
 - with --paper-csn: the paper's Figure 3 cascade shape (base; hip and
   knee–ankle children; lower body; full body), policies 3 × 512 as in the
-  paper's Table 1, random weights, for timing (paper_csn.json).
+  paper's Table 1, random weights, for timing (paper_csn.json);
+- with --muscle: the muscle-network contract (crates/csn_runtime/src/muscle_net.rs:
+  input `coordination` [batch, N_COORDINATION], output `pre_activation`
+  [batch, N_UNITS]): muscle_base.onnx and muscle_child.onnx, zero weights
+  and seeded biases, so their pre-sigmoid outputs are known for any input
+  (muscle.expected.json: `base`, `child`); muscle_wrong_dim.onnx (input
+  [batch, N_COORDINATION + 1]); muscle_csn.json, a two-network cascade
+  manifest of contract version 2 with a `muscle` network per node; and
+  muscle_timing.onnx with muscle_timing_csn.json, one base policy with a
+  3 x 256 muscle network of random weights (the trainer's shape), for timing.
 """
 import json
 import sys
@@ -59,6 +69,50 @@ def paper_cascade(out, n_state, n_act):
         onnx.save(deep_mlp(n_state, [512, 512, 512], n_out, rng), out / f"{name}.onnx")
         nets.append({"name": name, "policy": f"{name}.onnx", "children": children, "muscles": []})
     (out / "paper_csn.json").write_text(json.dumps({"format": "gaitnet-csn", "contract_version": 1, "networks": nets}, indent=2))
+
+
+def constant(n_in, bias, input_name="coordination", output_name="pre_activation"):
+    """input [batch, n_in] -> Gemm with zero weights -> output = bias for every row."""
+    inits = [numpy_helper.from_array(np.zeros((n_in, bias.size), np.float32), "w"), numpy_helper.from_array(bias.astype(np.float32), "b")]
+    graph = helper.make_graph(
+        [helper.make_node("Gemm", [input_name, "w", "b"], [output_name])],
+        "muscle",
+        [helper.make_tensor_value_info(input_name, TensorProto.FLOAT, ["batch", n_in])],
+        [helper.make_tensor_value_info(output_name, TensorProto.FLOAT, ["batch", bias.size])],
+        inits,
+    )
+    model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 17)])
+    model.ir_version = 8
+    onnx.checker.check_model(model)
+    return model
+
+
+def muscle_networks(out, n_state, n_act, n_in, n_units):
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    rng = np.random.default_rng(13)
+    base = rng.uniform(-3.0, 0.0, n_units).astype(np.float32)
+    child = rng.uniform(-1.0, 1.0, n_units).astype(np.float32)
+    onnx.save(constant(n_in, base), out / "muscle_base.onnx")
+    onnx.save(constant(n_in, child), out / "muscle_child.onnx")
+    onnx.save(constant(n_in + 1, base), out / "muscle_wrong_dim.onnx")
+    (out / "muscle.expected.json").write_text(json.dumps({"base": base.astype(float).tolist(), "child": child.astype(float).tolist()}))
+    onnx.save(mlp(n_state, 32, n_act + 1, rng)[0], out / "policy_base.onnx")
+    onnx.save(mlp(n_state, 32, n_act + 2, rng)[0], out / "policy_child.onnx")
+    networks = [
+        {"name": "base", "policy": "policy_base.onnx", "children": [], "muscle": "muscle_base.onnx"},
+        {"name": "child", "policy": "policy_child.onnx", "children": ["base"], "muscles": [], "muscle": "muscle_child.onnx"},
+    ]
+    (out / "muscle_csn.json").write_text(json.dumps({"format": "gaitnet-csn", "contract_version": 2, "networks": networks}, indent=2))
+    timing = deep_mlp(n_in, [256, 256, 256], n_units, rng)
+    timing.graph.input[0].name = "coordination"
+    timing.graph.node[0].input[0] = "coordination"
+    timing.graph.output[0].name = "pre_activation"
+    timing.graph.node[-1].output[0] = "pre_activation"
+    onnx.checker.check_model(timing)
+    onnx.save(timing, out / "muscle_timing.onnx")
+    timing_nets = [{"name": "base", "policy": "policy_base.onnx", "children": [], "muscle": "muscle_timing.onnx"}]
+    (out / "muscle_timing_csn.json").write_text(json.dumps({"format": "gaitnet-csn", "contract_version": 2, "networks": timing_nets}, indent=2))
 
 
 def mlp(n_in, n_hidden, n_out, rng, input_name="obs", output_name="action"):
@@ -119,6 +173,8 @@ def cascade(out, n_state, n_act):
 if __name__ == "__main__":
     if len(sys.argv) == 5 and sys.argv[2] == "--paper-csn":
         paper_cascade(sys.argv[1], int(sys.argv[3]), int(sys.argv[4]))
+    elif len(sys.argv) == 7 and sys.argv[2] == "--muscle":
+        muscle_networks(sys.argv[1], *map(int, sys.argv[3:7]))
     else:
         main(sys.argv[1])
         if len(sys.argv) == 5 and sys.argv[2] == "--csn":

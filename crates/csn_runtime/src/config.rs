@@ -17,6 +17,17 @@ pub enum Actuation {
     Torques,
 }
 
+/// Who solves the muscle coordination problem in muscle mode.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Coordinator {
+    /// The exact coordination QP (paper Eq. 10, `muscle_sim::solve`).
+    #[default]
+    ExactQp,
+    /// The muscle regression networks (paper §4.3, §5) installed with
+    /// `Env::set_muscle_networks` ([`crate::muscle_net`]).
+    Network,
+}
+
 /// Settings of [`crate::Env`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnvConfig {
@@ -28,6 +39,8 @@ pub struct EnvConfig {
     pub coordination_every: usize,
     /// Actuation mode.
     pub actuation: Actuation,
+    /// The coordinator of muscle mode (ignored in torque mode).
+    pub coordinator: Coordinator,
     /// Joint displacement per unit of action, rad.
     pub action_scale: f64,
     /// Phase increment per unit of action, cycles per control step.
@@ -57,6 +70,7 @@ impl Default for EnvConfig {
             control_hz: 30.0,
             coordination_every: 2,
             actuation: Actuation::Muscles,
+            coordinator: Coordinator::ExactQp,
             action_scale: 0.04,
             phase_scale: 0.01,
             reference_cadence: 110.0,

@@ -5,15 +5,17 @@
 //! the PD target is the reference pose at the new phase displaced by the
 //! action; then for each of the 16 simulation steps: kinematics and contact
 //! (`skeleton::prepare_step`); every `coordination_every` steps, stable PD
-//! gives τ_des and the exact QP the activations (muscle mode); the muscles'
+//! gives τ_des and the coordinator the activations (muscle mode: the exact
+//! QP, or the muscle networks of [`crate::muscle_net`]); the muscles'
 //! forces (or, in torque mode, the stable-PD torques) drive the skeleton
 //! (`skeleton::finish_step`). The reward and the next state follow.
 
 use crate::conditions::{ConditionError, Conditions, Domain};
-use crate::config::{Actuation, EnvConfig};
+use crate::config::{Actuation, Coordinator, EnvConfig};
 use crate::coordination_log::{CoordinationLog, CoordinationSample};
 use crate::initial_pose::PoseProblem;
 use crate::mirroring::Mirror;
+use crate::muscle_net::MuscleNetworks;
 use crate::phase::PhaseClock;
 use crate::reward::{RewardInputs, RewardTerms};
 use crate::state::{StateLayout, StateWriter};
@@ -121,6 +123,7 @@ pub struct Env {
     mirror_data: Data,
     retargeter: Option<anatomy::Retargeter>,
     coordination_log: Option<CoordinationLog>,
+    muscle_networks: Option<MuscleNetworks>,
 }
 
 impl Env {
@@ -173,6 +176,7 @@ impl Env {
             mirror_data,
             retargeter: None,
             coordination_log: None,
+            muscle_networks: None,
         })
     }
 
@@ -433,6 +437,9 @@ impl Env {
         if let Some(k) = action.iter().position(|a| !a.is_finite()) {
             return Err(EnvError::Input(format!("action[{k}] is {}", action[k])));
         }
+        if self.config.actuation == Actuation::Muscles && self.config.coordinator == Coordinator::Network && self.muscle_networks.is_none() {
+            return Err(EnvError::Config("the network coordinator needs muscle networks: Env::set_muscle_networks".into()));
+        }
         let dt = 1.0 / self.config.control_hz;
         let period = 120.0 / self.cadence();
         // 1. Phase and PD target.
@@ -480,13 +487,18 @@ impl Env {
                 muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| e.to_string())?;
                 if s.is_multiple_of(self.config.coordination_every) {
                     let tau_des = skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h);
-                    muscle_sim::coordination_data(m, md).map_err(|e| e.to_string())?;
-                    muscle_sim::solve(m, md, &tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?;
-                    if let Some(log) = &mut self.coordination_log {
-                        let c = muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?;
-                        log.offer(c, &tau_des, md.coordination_solution(), model.bodies[0].joint.nv());
+                    let root = model.bodies[0].joint.nv();
+                    let c = muscle_sim::coordination_data(m, md).map_err(|e| e.to_string())?;
+                    match (self.config.coordinator, &mut self.muscle_networks) {
+                        (Coordinator::Network, Some(nets)) => nets.evaluate(c, &tau_des, root, &mut self.activations)?,
+                        _ => {
+                            muscle_sim::solve(m, md, &tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?;
+                            if let Some(log) = &mut self.coordination_log {
+                                log.offer(muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?, &tau_des, md.coordination_solution(), root);
+                            }
+                            self.activations.copy_from_slice(md.coordination_solution());
+                        }
                     }
-                    self.activations.copy_from_slice(md.coordination_solution());
                     // The new activations act at this state: no second path update.
                     muscle_sim::set_activations(m, md, &self.activations).map_err(|e| e.to_string())?;
                 }
@@ -702,14 +714,32 @@ impl Env {
         if let Some(e) = failure {
             return Err(e);
         }
+        if let Some(nets) = &mut self.muscle_networks {
+            nets.set_alpha(&decision.alpha).map_err(EnvError::Config)?;
+        }
         let mut action = decision.joint.clone();
         action.push(decision.phase);
         Ok((self.step(&action)?, decision))
     }
 
+    /// Installs the muscle networks of the network coordinator
+    /// ([`Coordinator::Network`]); their input and output dims must fit the
+    /// muscle model ([`crate::muscle_net::input_dim`], one output per unit).
+    /// [`Env::step_csn`] composes them with its decision's confidences.
+    pub fn set_muscle_networks(&mut self, networks: MuscleNetworks) -> Result<(), EnvError> {
+        let Some(m) = &self.muscles else { return Err(EnvError::Config("muscle networks need a muscle model".into())) };
+        let (n_in, n_out) = (crate::muscle_net::input_dim(m), m.len());
+        if (networks.input_dim(), networks.output_dim()) != (n_in, n_out) {
+            return Err(EnvError::Config(format!("muscle networks take {} inputs and give {} activations, the model needs {n_in} and {n_out}", networks.input_dim(), networks.output_dim())));
+        }
+        self.muscle_networks = Some(networks);
+        Ok(())
+    }
+
     /// Records every `every`-th coordination problem of the muscle-mode steps
     /// (`None` stops recording and drops what was kept): the muscle regression
     /// network's training tuples, collected with [`Env::take_coordination_samples`].
+    /// Only the exact QP's problems are recorded (none under the network coordinator).
     pub fn record_coordination(&mut self, every: Option<usize>) {
         self.coordination_log = every.map(CoordinationLog::new);
     }

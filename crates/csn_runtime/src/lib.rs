@@ -12,6 +12,13 @@
 //! Eq. 13); [`onnx`] runs policies exported to ONNX through ONNX Runtime,
 //! checking the input/output contract on load.
 //!
+//! Muscle mode has two coordinators ([`Coordinator`], in [`EnvConfig`]):
+//! the exact QP (default) or the muscle regression networks of
+//! [`muscle_net`] (one per cascade node, listed in the manifest's optional
+//! per-network `muscle` field, [`manifest`]), fed the same packed
+//! `(vec(J^c), F^p, τ_des)` as their training tuples and composed with the
+//! cascade's confidences before one sigmoid.
+//!
 //! ## Decisions on the original's quirks
 //! - Phase: the paper's clipping rule, the phase never runs backwards
 //!   (original: time step floored), no hard clamp of local time.
@@ -40,6 +47,7 @@ pub mod env;
 pub mod initial_pose;
 pub mod manifest;
 pub mod mirroring;
+pub mod muscle_net;
 pub mod onnx;
 pub mod phase;
 pub mod presets;
@@ -49,9 +57,10 @@ pub mod target;
 
 pub use conditions::{Conditions, Domain, Range, Sampling};
 pub use csn::{Csn, Decision, Network, Node};
-pub use config::{Actuation, EnvConfig};
+pub use config::{Actuation, Coordinator, EnvConfig};
 pub use coordination_log::CoordinationSample;
 pub use env::{Env, EnvError, StepOutcome, Termination};
+pub use muscle_net::MuscleNetworks;
 pub use phase::PhaseClock;
 pub use reward::{RewardConfig, RewardTerms};
 pub use state::StateLayout;

@@ -1,14 +1,17 @@
 //! The CSN manifest: which networks form the cascade, their domains and edges.
 //!
 //! ```json
-//! { "format": "gaitnet-csn", "contract_version": 1,
+//! { "format": "gaitnet-csn", "contract_version": 2,
 //!   "networks": [
-//!     { "name": "base", "policy": "base.onnx", "children": [] },
+//!     { "name": "base", "policy": "base.onnx", "children": [], "muscle": "base.muscle.onnx" },
 //!     { "name": "ankle", "policy": "ankle.onnx", "children": ["base"],
-//!       "muscles": ["L_Soleus", "R_Soleus"] } ] }
+//!       "muscles": ["L_Soleus", "R_Soleus"], "muscle": "ankle.muscle.onnx" } ] }
 //! ```
 //!
-//! Paths are relative to the manifest. Networks are listed children first;
+//! Versions: 1, the policies only; 2 adds the optional per-network `muscle`,
+//! the node's muscle regression network ([`crate::muscle_net`] contract),
+//! given for every network or for none. Version-1 manifests load unchanged;
+//! `muscle` in one is an error. Paths are relative to the manifest. Networks are listed children first;
 //! `muscles` names the units whose conditions the network sees and varies
 //! (its domain; gait conditions are always part of it). Each policy must
 //! follow the ONNX contract ([`crate::onnx`]) with the state dimension of its
@@ -16,7 +19,8 @@
 
 use crate::conditions::Domain;
 use crate::csn::{Confidence, Csn, Node};
-use crate::onnx::{CONTRACT_VERSION, OnnxNetwork};
+use crate::muscle_net::MuscleNetworks;
+use crate::onnx::OnnxNetwork;
 use crate::state::StateLayout;
 use std::path::Path;
 
@@ -42,9 +46,22 @@ fn indices(list: Option<&serde_json::Value>, known: &[String], unknown: impl Fn(
         .collect()
 }
 
-/// Loads `path`; `model` and `unit_names` give the state and action sizes and
-/// resolve muscle names; each network runs with `threads` intra-op threads.
-pub fn load_csn(path: &Path, model: &skeleton::Model, unit_names: &[String], threads: usize) -> Result<LoadedCsn, String> {
+/// The newest manifest version this runtime reads (it reads 1 ..= this).
+pub const MANIFEST_VERSION: u64 = 2;
+
+/// One network entry of a manifest, its fields checked for type.
+struct Entry {
+    entry: String,
+    name: String,
+    policy: String,
+    children: Option<serde_json::Value>,
+    muscles: Option<serde_json::Value>,
+    muscle: Option<String>,
+}
+
+/// Reads `path`, checks format and version, and returns the file name for
+/// messages and the network entries.
+fn read_entries(path: &Path) -> Result<(String, Vec<Entry>), String> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: cannot read: {e}"))?;
     let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{file}: invalid JSON: {e}"))?;
@@ -53,21 +70,41 @@ pub fn load_csn(path: &Path, model: &skeleton::Model, unit_names: &[String], thr
         return Err(format!("{file}: manifest: field `format` must be \"gaitnet-csn\""));
     }
     let version = field(&v, "contract_version", "manifest")?.as_u64().ok_or_else(|| format!("{file}: manifest: `contract_version` must be an integer"))?;
-    if version != u64::from(CONTRACT_VERSION) {
-        return Err(format!("{file}: manifest: contract_version {version} is not supported (this runtime checks version {CONTRACT_VERSION})"));
+    if !(1..=MANIFEST_VERSION).contains(&version) {
+        return Err(format!("{file}: manifest: contract_version {version} is not supported (this runtime reads versions 1 to {MANIFEST_VERSION})"));
     }
     let networks = field(&v, "networks", "manifest")?;
     let networks = networks.as_array().ok_or_else(|| format!("{file}: manifest: `networks` must be a list"))?;
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let n_act = model.n_actuated();
-    let (mut nodes, mut domains, mut names): (Vec<Node>, Vec<Domain>, Vec<String>) = (vec![], vec![], vec![]);
+    let mut entries = vec![];
     for (i, net) in networks.iter().enumerate() {
         let entry = format!("networks[{i}]");
         let name = field(net, "name", &entry)?.as_str().ok_or_else(|| format!("{file}: {entry}: `name` must be a string"))?.to_string();
         let entry = format!("network '{name}'");
         let policy = field(net, "policy", &entry)?.as_str().ok_or_else(|| format!("{file}: {entry}: `policy` must be a file name"))?.to_string();
-        let children = indices(net.get("children"), &names, |c| format!("{file}: {entry}: child '{c}' is not listed before it")).map_err(|e| e.unwrap_or_else(|| format!("{file}: {entry}: `children` must be a list of names")))?;
-        let muscles = indices(net.get("muscles"), unit_names, |m| format!("{file}: {entry}: unknown muscle unit '{m}'")).map_err(|e| e.unwrap_or_else(|| format!("{file}: {entry}: `muscles` must be a list of unit names")))?;
+        let muscle = match net.get("muscle") {
+            None => None,
+            Some(_) if version < 2 => return Err(format!("{file}: {entry}: field `muscle` needs contract_version 2, the manifest has {version}")),
+            Some(m) => Some(m.as_str().ok_or_else(|| format!("{file}: {entry}: `muscle` must be a file name, got {m}"))?.to_string()),
+        };
+        entries.push(Entry { entry, name, policy, children: net.get("children").cloned(), muscles: net.get("muscles").cloned(), muscle });
+    }
+    if let (Some(with), Some(without)) = (entries.iter().find(|e| e.muscle.is_some()), entries.iter().find(|e| e.muscle.is_none())) {
+        return Err(format!("{file}: {}: no field `muscle`, but {} has one (give every network a muscle network, or none)", without.entry, with.entry));
+    }
+    Ok((file, entries))
+}
+
+/// Loads `path`; `model` and `unit_names` give the state and action sizes and
+/// resolve muscle names; each network runs with `threads` intra-op threads.
+/// Muscle networks, if listed, are loaded by [`load_muscle_networks`].
+pub fn load_csn(path: &Path, model: &skeleton::Model, unit_names: &[String], threads: usize) -> Result<LoadedCsn, String> {
+    let (file, entries) = read_entries(path)?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let n_act = model.n_actuated();
+    let (mut nodes, mut domains, mut names): (Vec<Node>, Vec<Domain>, Vec<String>) = (vec![], vec![], vec![]);
+    for Entry { entry, name, policy, children, muscles, .. } in entries {
+        let children = indices(children.as_ref(), &names, |c| format!("{file}: {entry}: child '{c}' is not listed before it")).map_err(|e| e.unwrap_or_else(|| format!("{file}: {entry}: `children` must be a list of names")))?;
+        let muscles = indices(muscles.as_ref(), unit_names, |m| format!("{file}: {entry}: unknown muscle unit '{m}'")).map_err(|e| e.unwrap_or_else(|| format!("{file}: {entry}: `muscles` must be a list of unit names")))?;
         let n_in = StateLayout::new(model.nbodies(), n_act, muscles.len()).dim();
         let n_out = n_act + 1 + usize::from(!children.is_empty());
         let net = OnnxNetwork::load(&dir.join(&policy), n_in, n_out, threads).map_err(|e| format!("{file}: {entry}: {e}"))?;
@@ -77,4 +114,21 @@ pub fn load_csn(path: &Path, model: &skeleton::Model, unit_names: &[String], thr
     }
     let csn = Csn::new(nodes, n_act, Confidence::default()).map_err(|e| format!("{file}: {e}"))?;
     Ok(LoadedCsn { csn, domains })
+}
+
+/// The muscle networks of the manifest `path` in node order, checked against
+/// `muscles` (packed input and unit count, [`crate::muscle_net`]); an error
+/// when the manifest lists none.
+pub fn load_muscle_networks(path: &Path, muscles: &muscle_sim::MuscleModel, threads: usize) -> Result<MuscleNetworks, String> {
+    let (file, entries) = read_entries(path)?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut networks: Vec<Box<dyn crate::csn::Network>> = vec![];
+    for e in &entries {
+        let Some(muscle) = &e.muscle else {
+            return Err(format!("{file}: lists no muscle networks (field `muscle` of each network, contract_version 2): the network coordinator needs them"));
+        };
+        let net = crate::muscle_net::load(&dir.join(muscle), muscles, threads).map_err(|err| format!("{file}: {}: muscle network: {err}", e.entry))?;
+        networks.push(Box::new(net));
+    }
+    MuscleNetworks::new(networks).map_err(|e| format!("{file}: {e}"))
 }

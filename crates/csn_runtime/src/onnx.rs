@@ -5,6 +5,8 @@
 //! of shape `[batch, n_out]`; any observation normalisation is inside the
 //! graph. [`OnnxNetwork::load`] checks names, element types and dims and
 //! names the file and the expected and actual values on a mismatch.
+//! Muscle networks follow the same rules with their own tensor names
+//! ([`crate::muscle_net`], loaded by [`OnnxNetwork::load_named`]).
 //!
 //! The runtime library is the one of the PyPI wheel `onnxruntime`
 //! (`onnxruntime/capi/libonnxruntime.so.<version>`, there is no unversioned
@@ -95,10 +97,12 @@ pub fn runtime_available() -> Result<(), OnnxError> {
     environment().map(|_| ())
 }
 
-/// An ONNX policy following the contract, evaluated one state at a time.
+/// An ONNX network following the contract, evaluated one input at a time.
 pub struct OnnxNetwork {
     session: Mutex<Session>,
     file: String,
+    input: &'static str,
+    output: &'static str,
     n_in: usize,
     n_out: usize,
 }
@@ -120,6 +124,11 @@ impl OnnxNetwork {
     /// `n_out` outputs; `threads` intra-op threads (1 where many environments
     /// run in parallel, more for a single interactive simulation).
     pub fn load(path: &Path, n_in: usize, n_out: usize, threads: usize) -> Result<OnnxNetwork, OnnxError> {
+        OnnxNetwork::load_named(path, INPUT_NAME, OUTPUT_NAME, n_in, n_out, threads)
+    }
+
+    /// As [`OnnxNetwork::load`], with the input tensor named `input` and the output `output`.
+    pub fn load_named(path: &Path, input: &'static str, output: &'static str, n_in: usize, n_out: usize, threads: usize) -> Result<OnnxNetwork, OnnxError> {
         let file = path.display().to_string();
         let env = environment()?;
         let ferr = |e: ort::Error| OnnxError::File { file: file.clone(), message: e.to_string() };
@@ -129,20 +138,20 @@ impl OnnxNetwork {
         let session = Session::builder(env).map_err(ferr)?.with_intra_threads(threads.max(1)).map_err(|e| ferr(e.into()))?.commit_from_file(path).map_err(ferr)?;
         let contract = |what: &str, expected: String, actual: String| OnnxError::Contract { file: file.clone(), what: what.into(), expected, actual };
         let names = |outlets: &[ort::value::Outlet]| outlets.iter().map(|o| o.name().to_string()).collect::<Vec<_>>().join(", ");
-        if session.inputs().len() != 1 || session.inputs()[0].name() != INPUT_NAME {
-            return Err(contract("inputs", format!("one input named `{INPUT_NAME}`"), names(session.inputs())));
+        if session.inputs().len() != 1 || session.inputs()[0].name() != input {
+            return Err(contract("inputs", format!("one input named `{input}`"), names(session.inputs())));
         }
-        if session.outputs().len() != 1 || session.outputs()[0].name() != OUTPUT_NAME {
-            return Err(contract("outputs", format!("one output named `{OUTPUT_NAME}`"), names(session.outputs())));
+        if session.outputs().len() != 1 || session.outputs()[0].name() != output {
+            return Err(contract("outputs", format!("one output named `{output}`"), names(session.outputs())));
         }
-        for (what, outlet, n) in [("input `obs` dims", &session.inputs()[0], n_in), ("output `action` dims", &session.outputs()[0], n_out)] {
-            let dims = tensor_dims(&file, what, outlet.dtype())?;
+        for (what, outlet, n) in [(format!("input `{input}` dims"), &session.inputs()[0], n_in), (format!("output `{output}` dims"), &session.outputs()[0], n_out)] {
+            let dims = tensor_dims(&file, &what, outlet.dtype())?;
             let ok = dims.len() == 2 && (dims[0] == -1 || dims[0] == 1) && dims[1] == n as i64;
             if !ok {
-                return Err(contract(what, format!("[batch, {n}]"), format!("{dims:?}")));
+                return Err(contract(&what, format!("[batch, {n}]"), format!("{dims:?}")));
             }
         }
-        Ok(OnnxNetwork { session: Mutex::new(session), file, n_in, n_out })
+        Ok(OnnxNetwork { session: Mutex::new(session), file, input, output, n_in, n_out })
     }
 
     /// The model file.
@@ -167,8 +176,8 @@ impl Network for OnnxNetwork {
         let x: Vec<f32> = input.iter().map(|v| *v as f32).collect();
         let session = self.session.get_mut().map_err(|_| "session lock poisoned".to_string())?;
         let tensor = TensorRef::from_array_view(([1usize, self.n_in], x.as_slice())).map_err(|e| e.to_string())?;
-        let outputs = session.run(ort::inputs![INPUT_NAME => tensor]).map_err(|e| format!("{}: {e}", self.file))?;
-        let (_, y) = outputs[OUTPUT_NAME].try_extract_tensor::<f32>().map_err(|e| e.to_string())?;
+        let outputs = session.run(ort::inputs![self.input => tensor]).map_err(|e| format!("{}: {e}", self.file))?;
+        let (_, y) = outputs[self.output].try_extract_tensor::<f32>().map_err(|e| e.to_string())?;
         if y.len() != self.n_out {
             return Err(format!("{}: output has {} entries, expected {}", self.file, y.len(), self.n_out));
         }

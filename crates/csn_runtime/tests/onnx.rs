@@ -85,3 +85,77 @@ fn manifest_cascade_drives_the_environment() {
     assert!(e.contains("bad.json") && e.contains("network 'child'") && e.contains("'nope'"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The network coordinator: a cascade whose muscle networks reproduce known
+/// pre-sigmoid outputs sets exactly those activations (composed with the
+/// decision's α); the contract and manifest errors name file, field and dims.
+#[test]
+fn muscle_networks_drive_the_environment() {
+    use csn_runtime::*;
+    let anatomy = anatomy::Anatomy::shipped().unwrap();
+    let model = anatomy.skeleton.clone();
+    let muscles = anatomy.muscles.clone();
+    let names: Vec<String> = muscles.units().iter().map(|u| u.name.clone()).collect();
+    let (n_state, n_act) = (StateLayout::new(model.nbodies(), model.n_actuated(), 0).dim(), model.n_actuated());
+    let n_in = muscle_net::input_dim(&muscles);
+    let args = ["--muscle".to_string(), n_state.to_string(), n_act.to_string(), n_in.to_string(), muscles.len().to_string()];
+    let Some(dir) = networks(&args) else { return };
+    let expected: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("muscle.expected.json")).unwrap()).unwrap();
+    let pre = |k: &str| expected[k].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect::<Vec<f64>>();
+    let (base, child) = (pre("base"), pre("child"));
+
+    let manifest = dir.join("muscle_csn.json");
+    let mut loaded = manifest::load_csn(&manifest, &model, &names, 1).unwrap();
+    let nets = manifest::load_muscle_networks(&manifest, &muscles, 1).unwrap();
+    assert_eq!(nets.len(), 2);
+    let cfg = EnvConfig { coordinator: Coordinator::Network, pose_optimization: None, ..Default::default() };
+    let mut env = Env::with_anatomy(anatomy, cfg, Domain::gait_only()).unwrap();
+    env.reset(Conditions::healthy(names.len()), 0.1).unwrap();
+    let e = env.step(&vec![0.0; n_act + 1]).unwrap_err().to_string();
+    assert!(e.contains("network coordinator needs muscle networks"), "{e}");
+    env.set_muscle_networks(nets).unwrap();
+    let q0 = env.state_qv().0.to_vec();
+    for _ in 0..3 {
+        let (out, decision) = env.step_csn(&mut loaded.csn, &loaded.domains).unwrap();
+        assert!(out.terminated.is_none() && out.state.iter().all(|x| x.is_finite()));
+        let want = csn::compose_activations(&[base.clone(), child.clone()], &decision.alpha);
+        let worst = env.activations().iter().zip(&want).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        assert!(worst < 1e-6, "activations off the networks' by {worst}");
+    }
+    // The muscles were driven: the body moved, and the activations are the base network's (child α ≈ 0).
+    assert!(env.state_qv().0.iter().zip(&q0).any(|(a, b)| (a - b).abs() > 1e-4));
+    let sig = |z: f64| 1.0 / (1.0 + (-z).exp());
+    assert!(env.activations().iter().zip(&base).all(|(a, z)| (a - sig(*z)).abs() < 1e-3));
+
+    // Contract errors name the file, the expected and the actual dims.
+    let e = muscle_net::load(&dir.join("muscle_wrong_dim.onnx"), &muscles, 1).err().unwrap().to_string();
+    assert!(e.contains("muscle_wrong_dim.onnx") && e.contains("input `coordination` dims") && e.contains(&format!("[batch, {n_in}]")) && e.contains(&(n_in + 1).to_string()), "{e}");
+    let e = muscle_net::load(&dir.join("policy_base.onnx"), &muscles, 1).err().unwrap().to_string();
+    assert!(e.contains("policy_base.onnx") && e.contains("one input named `coordination`") && e.contains("obs"), "{e}");
+    let edit = |f: &dyn Fn(&mut serde_json::Value)| {
+        let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&manifest).unwrap()).unwrap();
+        f(&mut v);
+        std::fs::write(dir.join("edited.json"), v.to_string()).unwrap();
+        dir.join("edited.json")
+    };
+    let wrong = edit(&|v| v["networks"][1]["muscle"] = "muscle_wrong_dim.onnx".into());
+    let e = manifest::load_muscle_networks(&wrong, &muscles, 1).err().unwrap();
+    assert!(e.contains("edited.json") && e.contains("network 'child'") && e.contains("muscle_wrong_dim.onnx") && e.contains(&format!("[batch, {n_in}]")), "{e}");
+    let v1 = edit(&|v| v["contract_version"] = 1.into());
+    let e = manifest::load_csn(&v1, &model, &names, 1).err().unwrap();
+    assert!(e.contains("network 'base'") && e.contains("`muscle` needs contract_version 2"), "{e}");
+    let mixed = edit(&|v| drop(v["networks"][1].as_object_mut().unwrap().remove("muscle")));
+    let e = manifest::load_csn(&mixed, &model, &names, 1).err().unwrap();
+    assert!(e.contains("network 'child': no field `muscle`") && e.contains("network 'base' has one"), "{e}");
+    // A policy-only manifest (version 1) still loads, and has no muscle networks.
+    let plain = edit(&|v| {
+        v["contract_version"] = 1.into();
+        for n in v["networks"].as_array_mut().unwrap() {
+            n.as_object_mut().unwrap().remove("muscle");
+        }
+    });
+    assert_eq!(manifest::load_csn(&plain, &model, &names, 1).unwrap().csn.len(), 2);
+    let e = manifest::load_muscle_networks(&plain, &muscles, 1).err().unwrap();
+    assert!(e.contains("lists no muscle networks"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
