@@ -23,6 +23,10 @@ use eframe::egui;
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
+use std::sync::mpsc::{Receiver, Sender};
+
+/// Outcome of writing a window screenshot.
+type ScreenshotResult = Result<(), String>;
 use std::time::Instant;
 
 /// How the 3D view reaches the screen.
@@ -82,7 +86,7 @@ pub struct ViewerApp {
     sim: SimThread,
     /// The unscaled model (presets select its muscles by anatomical name).
     anatomy: Anatomy,
-    screenshots: (std::sync::mpsc::Sender<Result<(), String>>, std::sync::mpsc::Receiver<Result<(), String>>),
+    screenshots: (Sender<ScreenshotResult>, Receiver<ScreenshotResult>),
     /// The conditions panel (its conditions are what was last sent).
     pub editor: ConditionsEditor,
     version: u64,
@@ -447,7 +451,7 @@ impl ViewerApp {
 }
 
 /// Asks the window for a screenshot, written as PNG to `path`; `done` is set once written.
-pub fn request_screenshot(ctx: &egui::Context, path: PathBuf, done: Option<std::sync::mpsc::Sender<Result<(), String>>>) {
+pub fn request_screenshot(ctx: &egui::Context, path: PathBuf, done: Option<Sender<ScreenshotResult>>) {
     ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(egui::ScreenshotCallback::new(move |img| {
         let rgba: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
         let result = image::RgbaImage::from_raw(img.size[0] as u32, img.size[1] as u32, rgba).ok_or_else(|| "screenshot has the wrong size".to_string()).and_then(|i| {
