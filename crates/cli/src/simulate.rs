@@ -2,7 +2,9 @@
 //!
 //! The controller is a cascade of ONNX policies (`--policy MANIFEST`);
 //! without one it tracks the reference gait (zero action), so a fresh clone
-//! can simulate. The run folder is `gait_analysis::trajectory`'s (one row per
+//! can simulate. `--coordinator network` replaces the exact coordination QP
+//! by the manifest's muscle regression networks (its `muscle` entries,
+//! `csn_runtime::muscle_net`). The run folder is `gait_analysis::trajectory`'s (one row per
 //! 30 Hz control step): `trajectory.csv` (time, phase, cycle, q by DoF
 //! coordinate), `contacts.csv` (ground force and centre of pressure per
 //! contact body), in muscle mode `activations.csv`, `muscle_forces.csv` and
@@ -13,8 +15,8 @@
 //! contact from foot height, `gait_analysis::playback`); `--report` writes
 //! the clinical gait report into `OUT/report` afterwards (`gaitnet report`).
 
-use clap::Args;
-use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig, Termination};
+use clap::{Args, ValueEnum};
+use csn_runtime::{Actuation, Conditions, Coordinator, Domain, Env, EnvConfig, Termination};
 use indicatif::{ProgressBar, ProgressStyle};
 use gait_analysis::Trajectory;
 use gait_analysis::playback::{PlaybackOptions, playback};
@@ -23,6 +25,15 @@ use skeleton::reference_gait::{GaitParams, reference_cycle};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
+
+/// `--coordinator`: who sets the activations in muscle mode.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum CoordinatorArg {
+    /// The exact coordination QP.
+    Qp,
+    /// The muscle regression networks of the `--policy` manifest.
+    Network,
+}
 
 #[derive(Args)]
 pub struct SimulateArgs {
@@ -40,6 +51,9 @@ pub struct SimulateArgs {
     /// CSN manifest of the controller; without it the controller tracks the reference (zero action).
     #[arg(long)]
     policy: Option<PathBuf>,
+    /// Muscle coordinator: `qp` (exact QP) or `network` (the manifest's muscle networks; needs --policy).
+    #[arg(long, value_enum, default_value_t = CoordinatorArg::Qp, conflicts_with = "torque")]
+    coordinator: CoordinatorArg,
     /// ONNX Runtime intra-op threads per network.
     #[arg(long, default_value_t = 1)]
     onnx_threads: usize,
@@ -79,7 +93,11 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         }
         (None, None) => Conditions::healthy(unit_names.len()),
     };
-    let cfg = EnvConfig { actuation, horizon: args.seconds, ..Default::default() };
+    let coordinator = match args.coordinator {
+        CoordinatorArg::Qp => Coordinator::ExactQp,
+        CoordinatorArg::Network => Coordinator::Network,
+    };
+    let cfg = EnvConfig { actuation, coordinator, horizon: args.seconds, ..Default::default() };
     if args.playback {
         return play(args, &model, &conditions, &cfg);
     }
@@ -88,7 +106,15 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         Some(p) => Some(csn_runtime::manifest::load_csn(p, &model, &unit_names, args.onnx_threads)?),
         None => None,
     };
+    let muscle_networks = match (coordinator, &args.policy) {
+        (Coordinator::ExactQp, _) => None,
+        (Coordinator::Network, None) => return Err("--coordinator network needs --policy MANIFEST whose networks list muscle networks (field `muscle`)".into()),
+        (Coordinator::Network, Some(p)) => Some(csn_runtime::manifest::load_muscle_networks(p, &anatomy.muscles, args.onnx_threads)?),
+    };
     let mut env = Env::with_anatomy(anatomy, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
+    if let Some(nets) = muscle_networks {
+        env.set_muscle_networks(nets).map_err(|e| e.to_string())?;
+    }
     env.reset(conditions.clone(), args.phase).map_err(|e| e.to_string())?;
     std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: cannot create: {e}", args.out.display()))?;
 
@@ -153,6 +179,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         "model": model.source,
         "policy": args.policy.as_ref().map(|p| p.display().to_string()),
         "actuation": if actuation == Actuation::Muscles { "muscles" } else { "torques" },
+        "coordinator": if coordinator == Coordinator::Network { "network" } else { "qp" },
         "muscles": unit_names.len(),
         "conditions": { "stride": conditions.stride, "cadence": conditions.cadence },
         "simulated_s": env.time(),

@@ -34,6 +34,9 @@ fn bad_arguments_are_reported() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("gait.stride") && err.contains('3'), "{err}");
     let _ = std::fs::remove_file(&cond);
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--coordinator", "network", "--out", "/tmp/x"]).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(!out.status.success() && err.contains("--coordinator network needs --policy"), "{err}");
 }
 
 #[test]
