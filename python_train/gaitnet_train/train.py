@@ -16,6 +16,11 @@ steps per environment and iteration), ``iterations``, ``env`` (the
 (``widths``, ``log_std``), ``torch_threads``, ``muscle_net`` (``null`` or
 ``every_qp``, ``epochs``, ``lr``, ``capacity``), ``network`` (``name``,
 ``children`` and ``muscles`` for the manifest).
+
+With ``muscle_net`` the export also writes ``onnx/<name>.muscle.onnx``, the
+muscle regression network, listed as the network's ``muscle`` in the
+manifest when every frozen network of the cascade has one too (what
+``gaitnet simulate --coordinator network`` needs).
 """
 import argparse
 import copy
@@ -189,10 +194,22 @@ class Trainer:
         if cascade:
             src = Path(cascade["manifest"])
             for frozen in export.read_manifest(src):
-                shutil.copyfile(src.parent / frozen["policy"], onnx_dir / frozen["policy"])
+                for key in ("policy", "muscle"):
+                    if key in frozen:
+                        shutil.copyfile(src.parent / frozen[key], onnx_dir / frozen[key])
                 networks.append(frozen)
         export.export_policy(policy, onnx_dir / f"{net['name']}.onnx")
-        networks.append({"name": net["name"], "policy": f"{net['name']}.onnx", "children": list(net.get("children", [])), "muscles": list(self.cfg["env"].get("domain", {}).get("muscles", []))})
+        entry = {"name": net["name"], "policy": f"{net['name']}.onnx", "children": list(net.get("children", [])), "muscles": list(self.cfg["env"].get("domain", {}).get("muscles", []))}
+        if self.muscle is not None and state["muscle"]:
+            # The muscle network of the same checkpoint as the policy.
+            muscle = copy.deepcopy(self.muscle.net)
+            muscle.load_state_dict(state["muscle"]["net"])
+            export.export_muscle_net(muscle, onnx_dir / f"{net['name']}.muscle.onnx")
+            if all("muscle" in n for n in networks):
+                entry["muscle"] = f"{net['name']}.muscle.onnx"
+            else:
+                print(f"{net['name']}.muscle.onnx written but not listed: the frozen networks have no muscle networks")
+        networks.append(entry)
         export.write_manifest(onnx_dir / "csn.json", networks)
         return onnx_dir / "csn.json"
 

@@ -2,6 +2,7 @@
 ONNX export equals torch through the Rust runtime, a cascade child runs on a
 frozen parent, checkpoints resume to the same next update, and the Ray path
 with two local workers."""
+import copy
 import json
 import sys
 from pathlib import Path
@@ -162,3 +163,20 @@ def test_muscle_mode_run_trains_the_muscle_network(tmp_path):
     assert "muscle_activation_error_mean" not in first
     assert 0 <= second["muscle_activation_error_mean"] <= second["muscle_activation_error_max"] <= 1
     assert np.isfinite(second["muscle_torque_residual_rms_net"]) and np.isfinite(second["muscle_torque_residual_rms_qp"])
+    # The export lists the muscle network (manifest version 2); the Rust coordinator, packing the
+    # recorded problems as the environment does, gives torch's activations.
+    manifest = trainer.export()
+    doc = json.loads(manifest.read_text())
+    assert doc["contract_version"] == 2 and doc["networks"][0]["muscle"] == "base.muscle.onnx"
+    state = checkpoint.load(tmp_path / "best.pt")
+    net = copy.deepcopy(trainer.muscle.net)
+    net.load_state_dict(state["muscle"]["net"])
+    buf = trainer.muscle.buffer
+    n_packed, n_act, n_units = buf["jc_packed"].shape[1], buf["passive"].shape[1], buf["activations"].shape[1]
+    rust_net = gaitnet.OnnxMuscleNetwork(str(manifest.parent / "base.muscle.onnx"), n_packed, n_act, n_units)
+    rust = rust_net.activations(buf["jc_packed"], buf["passive"], buf["tau_des"])
+    with torch.no_grad():
+        ours = net(*(torch.from_numpy(buf[k]) for k in ("jc_packed", "passive", "tau_des"))).numpy()
+    assert rust.shape == (24, n_units) and np.abs(rust - ours).max() <= 1e-5
+    with pytest.raises(ValueError, match="base.muscle.onnx.*input `coordination` dims"):
+        gaitnet.OnnxMuscleNetwork(str(manifest.parent / "base.muscle.onnx"), n_packed + 1, n_act, n_units)

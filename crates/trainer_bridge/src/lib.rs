@@ -17,6 +17,8 @@
 //!   configuration: [`batch_config`]);
 //! - [`onnx_policy`]: the `gaitnet.OnnxPolicy` class, an ONNX policy run by
 //!   the Rust runtime (to check exports against the trainer);
+//! - [`onnx_muscle`]: the `gaitnet.OnnxMuscleNetwork` class, an exported
+//!   muscle network run by the Rust network coordinator;
 //! - [`description`]: `Model.description()`, the per-body dicts;
 //! - [`engine`]: the validated operations, independent of Python;
 //! - [`muscle_engine`]: the validated muscle operations, independent of Python;
@@ -38,6 +40,7 @@ pub mod errors;
 pub mod model;
 pub mod muscle_engine;
 pub mod muscles;
+pub mod onnx_muscle;
 pub mod onnx_policy;
 pub mod musculoskeletal;
 pub mod simulator;
@@ -53,7 +56,8 @@ use pyo3::prelude::*;
 /// forces, coordination data and the coordination QP); ``load_musculoskeletal()``
 /// returns the shipped model as ``(Model, Muscles)``; ``VecEnv`` (parallel
 /// GaitNet environments for training), ``OnnxPolicy`` (an exported policy
-/// run by the Rust runtime). Exceptions: ``SimulationError`` (a ``RuntimeError``).
+/// run by the Rust runtime), ``OnnxMuscleNetwork`` (an exported muscle
+/// network run by the Rust network coordinator). Exceptions: ``SimulationError`` (a ``RuntimeError``).
 /// SI units; y up, +z forward, x to the subject's left; see ``Model`` for the
 /// ``q``/``v`` layouts and frames.
 #[pymodule]
@@ -63,6 +67,7 @@ fn gaitnet(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<muscles::PyMuscles>()?;
     m.add_class::<vec_env::PyVecEnv>()?;
     m.add_class::<onnx_policy::PyOnnxPolicy>()?;
+    m.add_class::<onnx_muscle::PyOnnxMuscleNetwork>()?;
     m.add_function(wrap_pyfunction!(musculoskeletal::load_musculoskeletal, m)?)?;
     m.add("SimulationError", m.py().get_type::<errors::SimulationError>())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
