@@ -101,14 +101,16 @@ def test_cascade_child_trains_over_a_frozen_parent(tmp_path):
     base = Policy(base_env.obs_dim, base_env.action_dim, (32,))
     export.export_policy(base, tmp_path / "base.onnx")
     export.write_manifest(tmp_path / "csn.json", [{"name": "base", "policy": "base.onnx", "children": [], "muscles": []}])
-    muscles = ["L_soleus_1", "R_soleus_1"]
+    # The ankle plantarflexors: weakening them all changes the ankle capacity far beyond β.
+    muscles = [f"{s}_{m}" for s in "LR" for m in ("soleus_1", "soleus_2", "soleus_3", "gastrocnemius_medial_1", "gastrocnemius_lateral_1")]
     cascade = {"manifest": str(tmp_path / "csn.json"), "children": ["base"]}
     cfg = dict(TORQUE, domain={"muscles": muscles}, cascade=cascade)
     env = gaitnet.VecEnv(2, cfg)
     assert env.action_dim == base_env.action_dim + 1 and env.domain_muscles == muscles
     assert env.obs_dim == base_env.obs_dim + 2 * len(muscles)
     # Algorithm 1: healthy domain muscles leave the child no capacity change to act on (alpha ~ 0);
-    # weak ones change the joints' capacity far beyond beta, and the child takes over (alpha ~ 1).
+    # weak ones change the joints' capacity (scaled s_joint, as in the state) far beyond beta, and
+    # the child takes over (alpha ~ 1).
     for weakness, check in ((1.0, lambda a: a < 1e-6), (0.2, lambda a: a > 0.99)):
         fixed = {"weakness": {m: weakness for m in muscles}}
         env = gaitnet.VecEnv(2, dict(cfg, sampling={"fixed": fixed}))
