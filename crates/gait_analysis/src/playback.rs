@@ -43,8 +43,8 @@ impl Default for PlaybackOptions {
     }
 }
 
-/// Contact corners (indices into `Data::contact.points`) of each foot.
-fn foot_points(model: &Model, rig: &ClinicalRig) -> [Vec<usize>; 2] {
+/// Contact corners (indices into `Data::contact.points`) of each foot (left, right).
+pub fn foot_points(model: &Model, rig: &ClinicalRig) -> [Vec<usize>; 2] {
     let data = Data::new(model);
     let below = |mut b: usize, foot: usize| loop {
         if b == foot {
@@ -56,6 +56,13 @@ fn foot_points(model: &Model, rig: &ClinicalRig) -> [Vec<usize>; 2] {
         }
     };
     Side::BOTH.map(|s| data.contact.points.iter().enumerate().filter(|(_, p)| below(p.body, rig.foot(s))).map(|(i, _)| i).collect())
+}
+
+/// The world positions, m, of the contact corners `points` (from
+/// [`foot_points`]) within `contact_height` of the ground at the poses in
+/// `data` (after forward kinematics): the foot is in contact when there is any.
+pub fn low_corners(data: &Data, points: &[usize], contact_height: f64) -> Vec<DVec3> {
+    points.iter().map(|&i| data.pose[data.contact.points[i].body].point_to_parent(data.contact.points[i].local)).filter(|p| p.y <= contact_height).collect()
 }
 
 /// Per-frame foot state of one cycle: contact flag and COP per foot, and the COM.
@@ -90,11 +97,10 @@ pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: Pl
             let mut contact = [false; 2];
             let mut cop = [DVec3::ZERO; 2];
             for s in Side::BOTH {
-                let corners: Vec<DVec3> = points[s.index()].iter().map(|&i| data.pose[data.contact.points[i].body].point_to_parent(data.contact.points[i].local)).collect();
-                let low: Vec<&DVec3> = corners.iter().filter(|p| p.y <= options.contact_height).collect();
+                let low = low_corners(&data, &points[s.index()], options.contact_height);
                 contact[s.index()] = !low.is_empty();
                 if !low.is_empty() {
-                    let c = low.iter().fold(DVec3::ZERO, |a, p| a + **p) / low.len() as f64;
+                    let c = low.iter().fold(DVec3::ZERO, |a, p| a + *p) / low.len() as f64;
                     cop[s.index()] = DVec3::new(c.x, 0.0, c.z);
                 }
             }

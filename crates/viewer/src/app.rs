@@ -19,6 +19,7 @@ use crate::viewport::ViewportCallback;
 use anatomy::{Anatomy, Side};
 use csn_runtime::presets::{PRESETS, preset};
 use csn_runtime::{Actuation, Conditions};
+use gait_analysis::norms::Norms;
 use eframe::egui;
 use std::collections::VecDeque;
 use std::path::PathBuf;
@@ -94,6 +95,8 @@ pub struct ViewerApp {
     /// The latest snapshot from the simulation.
     pub latest: Option<Snapshot>,
     cycles: GaitCycles,
+    /// The normative reference (`assets/gait_norms.json`) of the plots and the report.
+    norms: Norms,
     /// The 3D camera.
     pub camera: Camera,
     /// The 3D view's toggles.
@@ -118,9 +121,11 @@ pub struct ViewerApp {
 
 impl ViewerApp {
     /// The app around a running simulation of `anatomy` started with `conditions`.
-    pub fn new(anatomy: &Anatomy, conditions: Conditions, sim: Simulation, backend: ViewBackend, preset: &str) -> ViewerApp {
+    /// Fails when the shipped gait norms cannot be read (the message names the file).
+    pub fn new(anatomy: &Anatomy, conditions: Conditions, sim: Simulation, backend: ViewBackend, preset: &str) -> Result<ViewerApp, String> {
         let drive = sim.drive();
-        ViewerApp {
+        let norms = Norms::shipped().map_err(|e| e.to_string())?;
+        Ok(ViewerApp {
             sim: SimThread::spawn(sim),
             anatomy: anatomy.clone(),
             screenshots: std::sync::mpsc::channel(),
@@ -128,7 +133,8 @@ impl ViewerApp {
             version: 0,
             sent: VecDeque::new(),
             latest: None,
-            cycles: GaitCycles::default(),
+            cycles: GaitCycles::new(&norms)?,
+            norms,
             camera: Camera::default(),
             options: ViewOptions::default(),
             backend,
@@ -146,7 +152,7 @@ impl ViewerApp {
             stats: Stats::default(),
             muscle_of_unit: anatomy.units.iter().map(|u| (u.muscle.clone(), u.side == Side::Left)).collect(),
             view_size: [0, 0],
-        }
+        })
     }
 
     /// Sends the editor's conditions to the simulation (a new version).
@@ -317,18 +323,14 @@ impl ViewerApp {
             ui.label("export folder");
             ui.text_edit_singleline(&mut self.export_dir);
         });
-        if ui.button("export run: BVH + report").clicked() {
+        if ui.button("export run: report, BVH, glTF").clicked() {
             let dir = PathBuf::from(&self.export_dir);
             let result = std::fs::create_dir_all(&dir).map_err(|e| format!("{}: cannot create: {e}", dir.display())).and_then(|()| {
-                self.sim.send(Command::SaveBvh(dir.join("run.bvh")));
-                let (mass, height) = self.latest.as_ref().map_or((0.0, 0.0), |s| (s.mass, s.height));
-                let report = export::report_json(&self.editor.conditions, self.editor.unit_names(), &self.cycles, mass, height);
-                let path = dir.join("report.json");
-                std::fs::write(&path, serde_json::to_string_pretty(&report).map_err(|e| e.to_string())? + "\n").map_err(|e| format!("{}: cannot write: {e}", path.display()))?;
+                self.sim.send(Command::Export(dir.clone(), Box::new(self.norms.clone())));
                 export::save_conditions(&self.editor.conditions, self.editor.unit_names(), &dir.join("conditions.json"))
             });
             match result {
-                Ok(()) => self.notice = format!("wrote run.bvh, report.json and conditions.json to {}", dir.display()),
+                Ok(()) => self.notice = format!("exporting the run to {} (index.html, report.json, motion.bvh, motion.glb, conditions.json; errors show here)", dir.display()),
                 Err(e) => self.error = e,
             }
         }

@@ -1,13 +1,11 @@
 //! Files the viewer writes: conditions in the command line's format
 //! (`csn_runtime::Conditions::from_json` reads them back), screenshots as
-//! PNG, the current run as BVH (centimetres, the model's body names) and a
-//! JSON report of the last complete gait cycles.
+//! PNG. The run itself is exported by `Simulation::export` through
+//! `gait_analysis` (BVH, animated glTF, report folder).
 
-use crate::gait_cycle::{GaitCycles, QUANTITIES, Quantity};
 use anatomy::BODY_PARAMETERS;
 use csn_runtime::Conditions;
 use serde_json::{Map, Value, json};
-use skeleton::Model;
 use std::path::Path;
 
 /// Conditions as JSON naming only what differs from healthy (the format of `gaitnet simulate --conditions`).
@@ -45,77 +43,6 @@ pub fn load_conditions(path: &Path, unit_names: &[String]) -> Result<Conditions,
 /// Writes an RGBA image as PNG.
 pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<(), String> {
     image.save_with_format(path, image::ImageFormat::Png).map_err(|e| format!("{}: cannot write PNG: {e}", path.display()))
-}
-
-/// The configurations of a run, one per control step, for BVH export.
-#[derive(Clone, Debug, Default)]
-pub struct Recording {
-    frames: Vec<Vec<f64>>,
-    /// Time between frames, s.
-    pub frame_time: f64,
-}
-
-impl Recording {
-    /// Most frames kept (the latest ones): 10 minutes at 30 Hz.
-    pub const MAX_FRAMES: usize = 18_000;
-
-    /// Appends a configuration (dropping the oldest beyond [`Recording::MAX_FRAMES`]).
-    pub fn push(&mut self, q: &[f64], frame_time: f64) {
-        if self.frames.len() == Self::MAX_FRAMES {
-            self.frames.remove(0);
-        }
-        self.frames.push(q.to_vec());
-        self.frame_time = frame_time;
-    }
-
-    /// Number of frames.
-    pub fn len(&self) -> usize {
-        self.frames.len()
-    }
-
-    /// True without frames.
-    pub fn is_empty(&self) -> bool {
-        self.frames.is_empty()
-    }
-
-    /// Writes the run as BVH in centimetres for `model`.
-    pub fn save_bvh(&self, model: &Model, path: &Path) -> Result<(), String> {
-        if self.frames.is_empty() {
-            return Err("nothing recorded yet".into());
-        }
-        let bvh = skeleton::bvh::configurations_to_bvh(model, &self.frames, self.frame_time, skeleton::bvh::CENTIMETRE).map_err(|e| e.to_string())?;
-        bvh.save(path, 4).map_err(|e| e.to_string())
-    }
-}
-
-/// A JSON report: conditions, body mass and height, and the last complete
-/// cycle of each side at 0, 2, …, 100 % with the normative values.
-pub fn report_json(c: &Conditions, unit_names: &[String], cycles: &GaitCycles, mass: f64, height: f64) -> Value {
-    let side = |s: usize| match cycles.normalised(s) {
-        Some(rows) => {
-            let mut m = Map::new();
-            m.insert("percent".into(), json!((0..=50).map(|i| 2 * i).collect::<Vec<_>>()));
-            for (k, q) in QUANTITIES.iter().enumerate() {
-                m.insert(q.title().into(), json!(rows.iter().map(|r| r[k]).collect::<Vec<_>>()));
-            }
-            Value::Object(m)
-        }
-        None => Value::Null,
-    };
-    let normative: Map<String, Value> = [Quantity::Hip, Quantity::Knee, Quantity::Ankle, Quantity::PelvicTilt]
-        .iter()
-        .map(|q| (q.title().to_string(), json!((0..=50).filter_map(|i| q.normative(2.0 * i as f64)).collect::<Vec<_>>())))
-        .collect();
-    json!({
-        "conditions": conditions_json(c, unit_names),
-        "mass_kg": mass,
-        "height_m": height,
-        "cycles_completed": { "left": cycles.completed[0], "right": cycles.completed[1] },
-        "left": side(0),
-        "right": side(1),
-        "normative": normative,
-        "normative_band_deg": crate::gait_cycle::BAND_DEG,
-    })
 }
 
 #[cfg(test)]

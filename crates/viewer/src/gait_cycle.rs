@@ -1,171 +1,187 @@
-//! Live gait-cycle curves: each snapshot's sagittal angles and vertical
-//! ground force filed under the percent of its side's gait cycle, and the
-//! normative band to compare them with.
-//!
-//! The crate `gait_analysis` (event detection from forces, cycle
-//! normalisation, normative bands) was not yet in the workspace when this
-//! viewer was written, so this small module does what the live plots need:
-//! cycles are cut by the phase clock (left initial contact at φ = 0, right
-//! at φ = 0.5, the reference gait's events), which also works for kinematic
-//! playback where there are no forces; the normative curve is the project's
-//! healthy reference (`skeleton::reference_gait::GaitCurves::default()`,
-//! after Winter 2009, Kadaba et al. 1990 and Perry & Burnfield 2010),
-//! linearly interpolated between its knots, with a ±5° band, about one
-//! between-subject standard deviation of sagittal hip, knee and ankle angles
-//! in healthy adults (Kadaba et al. 1989, J. Orthop. Res. 7:849).
+//! Live gait-cycle curves with `gait_analysis`: gait events detected on
+//! each snapshot's vertical foot forces ([`EventDetector`]), strides cut
+//! from initial contact to the next ipsilateral one ([`CycleTracker`]), the
+//! clinical angles of the last complete stride of each side resampled over
+//! 0–100 % ([`normalise`]), and the normative mean ± SD of
+//! `assets/gait_norms.json` ([`Norms::band`]) on the same grid.
 
 use crate::snapshot::Snapshot;
-use skeleton::reference_gait::GaitCurves;
+use gait_analysis::Side;
+use gait_analysis::angles::Variable;
+use gait_analysis::cycles::{CycleTracker, PLOT_POINTS, normalise};
+use gait_analysis::events::{EventDetector, EventKind, EventOptions};
+use gait_analysis::norms::{Band, Norms};
 
-/// Half width of the normative band, degrees.
-pub const BAND_DEG: f64 = 5.0;
+/// The variables plotted over the cycle (degrees, clinical conventions of `gait_analysis::angles`).
+pub const VARIABLES: [Variable; 4] = [Variable::HipFlexion, Variable::KneeFlexion, Variable::AnkleDorsiflexion, Variable::PelvisTilt];
 
-/// The quantities plotted over the cycle.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Quantity {
-    /// Hip flexion, degrees.
-    Hip,
-    /// Knee flexion, degrees.
-    Knee,
-    /// Ankle dorsiflexion, degrees.
-    Ankle,
-    /// Anterior pelvic tilt, degrees.
-    PelvicTilt,
-    /// Vertical ground force under the foot, N.
-    Grf,
-}
+/// Longest history kept while no stride completes (standing, falling), s.
+const MAX_HISTORY: f64 = 10.0;
 
-/// Every plotted quantity.
-pub const QUANTITIES: [Quantity; 5] = [Quantity::Hip, Quantity::Knee, Quantity::Ankle, Quantity::PelvicTilt, Quantity::Grf];
-
-impl Quantity {
-    /// Plot title with unit.
-    pub fn title(self) -> &'static str {
-        match self {
-            Quantity::Hip => "hip flexion (°)",
-            Quantity::Knee => "knee flexion (°)",
-            Quantity::Ankle => "ankle dorsiflexion (°)",
-            Quantity::PelvicTilt => "pelvic tilt, anterior (°)",
-            Quantity::Grf => "vertical GRF (N)",
-        }
-    }
-
-    fn of(self, s: &Snapshot, side: usize) -> f64 {
-        let a = &s.angles[side];
-        match self {
-            Quantity::Hip => a.hip,
-            Quantity::Knee => a.knee,
-            Quantity::Ankle => a.ankle,
-            Quantity::PelvicTilt => s.pelvic_tilt,
-            Quantity::Grf => s.grf[side],
-        }
-    }
-
-    /// Normative value at `percent` of the cycle, if the quantity has one.
-    pub fn normative(self, percent: f64) -> Option<f64> {
-        let c = GaitCurves::default();
-        let (knots, period) = match self {
-            Quantity::Hip => (c.hip_flexion, 100.0),
-            Quantity::Knee => (c.knee_flexion, 100.0),
-            Quantity::Ankle => (c.ankle_dorsiflexion, 100.0),
-            Quantity::PelvicTilt => (c.pelvic_tilt, 50.0),
-            Quantity::Grf => return None,
-        };
-        Some(periodic_linear(&knots, period, percent))
-    }
-}
-
-/// Periodic piecewise-linear interpolation of (x, y) knots with period `period`.
-fn periodic_linear(knots: &[(f64, f64)], period: f64, x: f64) -> f64 {
-    let x = x.rem_euclid(period);
-    let n = knots.len();
-    for k in 0..n {
-        let (x0, y0) = knots[k];
-        let (x1, y1) = if k + 1 < n { knots[k + 1] } else { (knots[0].0 + period, knots[0].1) };
-        let xx = if x < x0 { x + period } else { x };
-        if xx >= x0 && xx <= x1 {
-            return y0 + (y1 - y0) * (xx - x0) / (x1 - x0);
-        }
-    }
-    knots[0].1
-}
-
-/// One side's samples of one cycle: (percent, value per quantity).
-type Samples = Vec<(f64, [f64; 5])>;
-
-/// The cycles of both sides: the one in progress and the last complete one.
-#[derive(Clone, Debug, Default)]
+/// Strides of both sides as they complete, and the normative bands.
+#[derive(Clone, Debug)]
 pub struct GaitCycles {
-    current: [Samples; 2],
-    last: [Samples; 2],
-    previous_percent: [f64; 2],
-    /// Completed cycles per side.
+    detector: EventDetector,
+    tracker: CycleTracker,
+    /// Sample times, s.
+    times: Vec<f64>,
+    /// Per side, per entry of [`VARIABLES`]: the samples, degrees.
+    values: [[Vec<f64>; 4]; 2],
+    /// Latest initial contact per side, s.
+    last_contact: [Option<f64>; 2],
+    /// Per side: the last complete stride, [`PLOT_POINTS`] samples per variable.
+    last: [Option<[Vec<f64>; 4]>; 2],
+    /// Completed strides per side.
     pub completed: [usize; 2],
+    bands: Vec<Band>,
 }
 
 impl GaitCycles {
-    /// Files a snapshot; side 0 (left) starts its cycle at φ = 0, side 1 at φ = 0.5.
+    /// Empty, with the normative bands of `norms` (errors name a variable the file lacks).
+    pub fn new(norms: &Norms) -> Result<GaitCycles, String> {
+        let bands = VARIABLES
+            .iter()
+            .map(|&v| norms.band(v, PLOT_POINTS).ok_or_else(|| format!("the gait norms have no curve '{}'", v.name())))
+            .collect::<Result<_, _>>()?;
+        Ok(GaitCycles::with_bands(bands))
+    }
+
+    /// Files a snapshot (times must increase; see [`GaitCycles::clear`]).
     pub fn push(&mut self, s: &Snapshot) {
-        for side in 0..2 {
-            let percent = 100.0 * (s.phase - 0.5 * side as f64).rem_euclid(1.0);
-            if percent < self.previous_percent[side] && !self.current[side].is_empty() {
-                self.last[side] = std::mem::take(&mut self.current[side]);
-                self.completed[side] += 1;
+        self.times.push(s.time);
+        for side in Side::BOTH {
+            for (k, v) in VARIABLES.iter().enumerate() {
+                self.values[side.index()][k].push(s.angles[side.index()][v.index()]);
             }
-            self.previous_percent[side] = percent;
-            self.current[side].push((percent, QUANTITIES.map(|q| q.of(s, side))));
+        }
+        for event in self.detector.push(s.time, s.vertical_force) {
+            if event.kind == EventKind::InitialContact {
+                self.last_contact[event.side.index()] = Some(event.time);
+            }
+            if let Some(cycle) = self.tracker.push(event) {
+                let side = cycle.side.index();
+                let curves: Result<Vec<Vec<f64>>, _> = self.values[side].iter().map(|v| normalise(&self.times, v, cycle.start, cycle.end, PLOT_POINTS)).collect();
+                // A stride that started before the kept history (after trimming) cannot be resampled and is skipped.
+                if let Ok(c) = curves
+                    && let Ok(c) = <[Vec<f64>; 4]>::try_from(c)
+                {
+                    self.last[side] = Some(c);
+                    self.completed[side] += 1;
+                }
+            }
+        }
+        self.trim(s.time);
+    }
+
+    /// Drops samples no open stride needs: before the older of the two
+    /// latest initial contacts (keeping one sample before it), and beyond [`MAX_HISTORY`].
+    fn trim(&mut self, now: f64) {
+        let open = match self.last_contact {
+            [Some(a), Some(b)] => a.min(b),
+            _ => f64::NEG_INFINITY,
+        };
+        let from = open.max(now - MAX_HISTORY);
+        let k = self.times.partition_point(|&t| t < from).saturating_sub(1);
+        if k > 0 {
+            self.times.drain(..k);
+            for v in self.values.iter_mut().flatten() {
+                v.drain(..k);
+            }
         }
     }
 
-    /// Forgets all cycles (after a reset or a condition change that restarts).
+    /// Forgets all strides (after a reset or a condition change that restarts).
     pub fn clear(&mut self) {
-        *self = GaitCycles::default();
+        *self = GaitCycles::with_bands(std::mem::take(&mut self.bands));
     }
 
-    /// Points (percent, value) of `q` on `side` (0 left, 1 right): the last
-    /// complete cycle if there is one, else the cycle so far.
-    pub fn curve(&self, q: Quantity, side: usize) -> Vec<[f64; 2]> {
-        let k = QUANTITIES.iter().position(|x| *x == q).unwrap_or(0);
-        let samples = if self.last[side].is_empty() { &self.current[side] } else { &self.last[side] };
-        samples.iter().map(|(p, v)| [*p, v[k]]).collect()
-    }
-
-    /// The last complete cycle of `side` resampled at 0, 2, …, 100 % (linear
-    /// interpolation), per quantity; `None` before the first complete cycle.
-    pub fn normalised(&self, side: usize) -> Option<Vec<[f64; 5]>> {
-        let s = &self.last[side];
-        if s.len() < 2 {
-            return None;
+    fn with_bands(bands: Vec<Band>) -> GaitCycles {
+        GaitCycles {
+            detector: EventDetector::new(EventOptions::default()),
+            tracker: CycleTracker::new(),
+            times: vec![],
+            values: Default::default(),
+            last_contact: [None; 2],
+            last: [None, None],
+            completed: [0; 2],
+            bands,
         }
-        Some(
-            (0..=50)
-                .map(|i| {
-                    let p = 2.0 * i as f64;
-                    let j = s.partition_point(|(x, _)| *x < p).clamp(1, s.len() - 1);
-                    let ((x0, a), (x1, b)) = (s[j - 1], s[j]);
-                    let t = if x1 > x0 { ((p - x0) / (x1 - x0)).clamp(0.0, 1.0) } else { 0.0 };
-                    std::array::from_fn(|k| a[k] + t * (b[k] - a[k]))
-                })
-                .collect(),
-        )
     }
+
+    /// Points (percent, degrees) of `VARIABLES[k]` over the last complete stride of `side`; empty before one.
+    pub fn curve(&self, k: usize, side: Side) -> Vec<[f64; 2]> {
+        self.last[side.index()].as_ref().map_or_else(Vec::new, |c| c[k].iter().enumerate().map(|(i, &y)| [percent(i), y]).collect())
+    }
+
+    /// The normative band of `VARIABLES[k]` on the [`PLOT_POINTS`] grid.
+    pub fn band(&self, k: usize) -> &Band {
+        &self.bands[k]
+    }
+}
+
+/// Percent of the cycle at grid point `i` of [`PLOT_POINTS`].
+pub fn percent(i: usize) -> f64 {
+    100.0 * i as f64 / (PLOT_POINTS - 1) as f64
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::simulation::Simulation;
+
+    /// Reference playback of the healthy model for `seconds`, every snapshot filed.
+    fn playback(seconds: f64) -> (Simulation, GaitCycles) {
+        let a = anatomy::Anatomy::shipped().unwrap();
+        let c = csn_runtime::Conditions::healthy(a.units.len());
+        let mut sim = Simulation::new(a, c, csn_runtime::Actuation::Muscles).unwrap();
+        let mut cycles = GaitCycles::new(&Norms::shipped().unwrap()).unwrap();
+        while sim.time() < seconds {
+            sim.advance().unwrap();
+            cycles.push(&sim.snapshot(1.0, 1.0));
+        }
+        (sim, cycles)
+    }
 
     #[test]
-    fn normative_curves_pass_through_their_knots_and_wrap() {
-        let c = GaitCurves::default();
-        for &(x, y) in &c.knee_flexion {
-            assert!((Quantity::Knee.normative(x).unwrap() - y).abs() < 1e-9);
+    fn playback_strides_come_from_the_contact_events_and_follow_the_norms() {
+        let (sim, cycles) = playback(4.0);
+        let period = sim.env().reference().unwrap().period();
+        // Strides complete once the first initial contact after the start has a successor.
+        let expected = (4.0 / period).floor() as usize - 1;
+        for side in 0..2 {
+            assert!(cycles.completed[side] >= expected, "side {side}: {} strides in 4 s of a {period:.2} s cycle", cycles.completed[side]);
         }
-        let (x0, y0) = c.knee_flexion[c.knee_flexion.len() - 1];
-        let (x1, y1) = (c.knee_flexion[0].0 + 100.0, c.knee_flexion[0].1);
-        let mid = 0.5 * (x0 + x1);
-        assert!((Quantity::Knee.normative(mid).unwrap() - 0.5 * (y0 + y1)).abs() < 1e-9);
-        assert_eq!(Quantity::PelvicTilt.normative(10.0), Quantity::PelvicTilt.normative(60.0));
-        assert!(Quantity::Grf.normative(10.0).is_none());
+        for side in Side::BOTH {
+            let knee = cycles.curve(1, side);
+            assert_eq!(knee.len(), PLOT_POINTS);
+            assert_eq!((knee[0][0], knee[PLOT_POINTS - 1][0]), (0.0, 100.0));
+            // Peak swing knee flexion of the reference gait lies in the second half of the stride, near the norm's peak.
+            let band = cycles.band(1);
+            let (i_peak, _) = knee.iter().enumerate().max_by(|a, b| a.1[1].total_cmp(&b.1[1])).unwrap();
+            let (i_norm, _) = band.mean.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap();
+            assert!(i_peak.abs_diff(i_norm) <= 10, "{side:?}: knee peak at {i_peak} %, norm at {i_norm} %");
+            let rms = (knee.iter().zip(&band.mean).map(|(k, m)| (k[1] - m).powi(2)).sum::<f64>() / PLOT_POINTS as f64).sqrt();
+            assert!(rms < 10.0, "{side:?}: knee RMS {rms:.1}° from the norm");
+        }
+        let mut cleared = cycles.clone();
+        cleared.clear();
+        assert_eq!(cleared.completed, [0, 0]);
+        assert!(cleared.curve(0, Side::Left).is_empty());
+        assert_eq!(cleared.band(0), cycles.band(0));
+    }
+
+    #[test]
+    fn the_run_exports_a_report_folder_with_bvh_and_gltf() {
+        let (sim, _) = playback(3.0);
+        let dir = std::env::temp_dir().join(format!("viewer-export-{}", std::process::id()));
+        sim.export(&dir, &Norms::shipped().unwrap()).unwrap();
+        for f in ["index.html", "report.json", "kinematics.csv", "events.csv", "motion.bvh", "motion.glb"] {
+            assert!(std::fs::metadata(dir.join(f)).is_ok_and(|m| m.len() > 0), "{f} missing");
+        }
+        let glb = std::fs::read(dir.join("motion.glb")).unwrap();
+        assert_eq!(&glb[..4], b"glTF");
+        let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+        assert!(report["cycles"].as_array().is_some_and(|c| !c.is_empty()), "no cycles in the report");
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -131,7 +131,7 @@ fn run(args: Args) -> Result<(), String> {
                     Err(e) => ViewBackend::Unavailable(e),
                 },
             };
-            let app = ViewerApp::new(&anatomy, conditions, sim, backend, &preset_name);
+            let app = ViewerApp::new(&anatomy, conditions, sim, backend, &preset_name)?;
             Ok(match script {
                 Some(s) => Box::new(ScriptedApp::new(app, s)) as Box<dyn eframe::App>,
                 None => Box::new(app),

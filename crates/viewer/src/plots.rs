@@ -1,10 +1,11 @@
 //! The live plots (egui_plot): gait-cycle curves left vs right against the
-//! normative band, the vertical ground force, activation bars of the main
+//! normative band, activation bars of the main
 //! leg muscles, and sagittal joint torque capacity vs the muscles' torque.
 
-use crate::gait_cycle::{BAND_DEG, GaitCycles, QUANTITIES, Quantity};
+use crate::gait_cycle::{GaitCycles, VARIABLES, percent};
 use crate::snapshot::Snapshot;
 use eframe::egui::{self, Color32};
+use gait_analysis::Side;
 use egui_plot::{Bar, BarChart, FilledArea, Legend, Line, Plot, PlotPoints};
 
 const LEFT: Color32 = Color32::from_rgb(220, 60, 50);
@@ -25,27 +26,30 @@ pub const MAIN_MUSCLES: [&str; 10] = [
     "soleus",
 ];
 
-/// One gait-cycle plot of `q`.
-pub fn cycle_plot(ui: &mut egui::Ui, cycles: &GaitCycles, q: Quantity, height: f32) {
-    ui.label(q.title());
-    Plot::new(q.title()).height(height).legend(Legend::default()).allow_scroll(false).include_x(0.0).include_x(100.0).show(ui, |p| {
-        if q.normative(0.0).is_some() {
-            let xs: Vec<f64> = (0..=100).map(f64::from).collect();
-            let mid: Vec<f64> = xs.iter().filter_map(|&x| q.normative(x)).collect();
-            let lo: Vec<f64> = mid.iter().map(|y| y - BAND_DEG).collect();
-            let hi: Vec<f64> = mid.iter().map(|y| y + BAND_DEG).collect();
-            p.add(FilledArea::new("normative ±5°", &xs, &lo, &hi).fill_color(BAND));
-        }
-        p.line(Line::new("left", PlotPoints::from(cycles.curve(q, 0))).color(LEFT));
-        p.line(Line::new("right", PlotPoints::from(cycles.curve(q, 1))).color(RIGHT));
+/// One gait-cycle plot of `VARIABLES[k]`: the last complete stride of each
+/// side against the normative mean ± 1 SD.
+pub fn cycle_plot(ui: &mut egui::Ui, cycles: &GaitCycles, k: usize, height: f32) {
+    let title = format!("{} (°)", VARIABLES[k].label());
+    ui.label(&title);
+    Plot::new(&title).height(height).legend(Legend::default()).allow_scroll(false).include_x(0.0).include_x(100.0).show(ui, |p| {
+        let band = cycles.band(k);
+        let xs: Vec<f64> = (0..band.mean.len()).map(percent).collect();
+        let lo: Vec<f64> = band.mean.iter().zip(&band.sd).map(|(m, s)| m - s).collect();
+        let hi: Vec<f64> = band.mean.iter().zip(&band.sd).map(|(m, s)| m + s).collect();
+        p.add(FilledArea::new("normative mean ± SD", &xs, &lo, &hi).fill_color(BAND));
+        p.line(Line::new("left", PlotPoints::from(cycles.curve(k, Side::Left))).color(LEFT));
+        p.line(Line::new("right", PlotPoints::from(cycles.curve(k, Side::Right))).color(RIGHT));
     });
 }
 
 /// Every gait-cycle plot.
 pub fn cycle_plots(ui: &mut egui::Ui, cycles: &GaitCycles) {
-    ui.label(format!("% gait cycle (completed cycles: left {}, right {})", cycles.completed[0], cycles.completed[1]));
-    for q in QUANTITIES {
-        cycle_plot(ui, cycles, q, 110.0);
+    ui.label(format!(
+        "% gait cycle, initial contact to initial contact (strides from the foot forces: left {}, right {}); grey: normative mean ± SD",
+        cycles.completed[0], cycles.completed[1]
+    ));
+    for k in 0..VARIABLES.len() {
+        cycle_plot(ui, cycles, k, 110.0);
     }
 }
 

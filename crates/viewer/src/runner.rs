@@ -38,8 +38,8 @@ pub enum Command {
     LoadPolicy(PathBuf),
     /// Drop the policy (zero-action controller).
     UnloadPolicy,
-    /// Write the run so far as BVH.
-    SaveBvh(PathBuf),
+    /// Write the run so far into a folder: motion exports and report (`Simulation::export`) against the given norms.
+    Export(PathBuf, Box<gait_analysis::norms::Norms>),
 }
 
 /// A report from the simulation thread.
@@ -184,7 +184,7 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
                 Command::Actuation(a) => sim.set_actuation(a),
                 Command::LoadPolicy(p) => sim.load_policy(&p),
                 Command::UnloadPolicy => sim.unload_policy(),
-                Command::SaveBvh(p) => sim.save_bvh(&p),
+                Command::Export(dir, norms) => sim.export(&dir, &norms),
             };
             if let Err(e) = result {
                 let _ = events.send(Event::Error(e));

@@ -6,12 +6,16 @@
 //! turns the state into what the UI draws. Deterministic: the same
 //! conditions and commands give the same snapshots bit for bit.
 
-use crate::export::Recording;
-use crate::snapshot::{BodyPose, ContactForce, JointTorque, MusclePath, Rewards, SideAngles, Snapshot};
+use crate::snapshot::{BodyPose, ContactForce, JointTorque, MusclePath, Rewards, Snapshot};
 use anatomy::{Anatomy, BODY_PARAMETERS};
 use csn_runtime::manifest::{LoadedCsn, load_csn};
 use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig, PhaseClock, StepOutcome};
-use glam::{DMat3, Vec3};
+use gait_analysis::norms::Norms;
+use gait_analysis::report::{analyse, write_report};
+use gait_analysis::{Side, Trajectory};
+use gait_analysis::angles::ClinicalRig;
+use gait_analysis::playback::{PlaybackOptions, foot_points, low_corners};
+use glam::{DVec3, Vec3};
 use skeleton::{Data, Model};
 use std::path::Path;
 
@@ -24,38 +28,34 @@ pub enum Drive {
     Playback,
 }
 
-/// Bodies the readouts need, by name in the shipped model.
+/// The segments the readouts need.
 struct Rig {
-    pelvis: usize,
-    /// Femur, tibia, talus of the left then the right leg.
-    legs: [[usize; 3]; 2],
+    /// Clinical angles and the legs' bodies.
+    clinical: ClinicalRig,
     /// For each body: 0 = left foot, 1 = right foot, 2 = neither.
     foot_of: Vec<usize>,
+    /// Contact corners of each foot (for the playback contact rule).
+    foot_points: [Vec<usize>; 2],
 }
 
 impl Rig {
     fn new(model: &Model) -> Result<Rig, String> {
-        let body = |n: &str| model.body_index(n).ok_or_else(|| format!("{}: no body named '{n}' (the viewer needs it for its readouts)", model.source));
-        let legs = [[body("FemurL")?, body("TibiaL")?, body("TalusL")?], [body("FemurR")?, body("TibiaR")?, body("TalusR")?]];
+        let clinical = ClinicalRig::new(model).map_err(|e| e.to_string())?;
         let foot_of = (0..model.nbodies())
             .map(|b| {
                 let mut c = Some(b);
                 while let Some(i) = c {
-                    if let Some(side) = legs.iter().position(|l| l[2] == i) {
-                        return side;
+                    if let Some(side) = Side::BOTH.iter().find(|&&s| clinical.foot(s) == i) {
+                        return side.index();
                     }
                     c = model.bodies[i].parent;
                 }
                 2
             })
             .collect();
-        Ok(Rig { pelvis: body("Pelvis")?, legs, foot_of })
+        let foot_points = foot_points(model, &clinical);
+        Ok(Rig { clinical, foot_of, foot_points })
     }
-}
-
-/// Rotation about +x of a frame rotated by `r`, degrees (the sagittal angle).
-fn sagittal_deg(r: DMat3) -> f64 {
-    r.y_axis.z.atan2(r.y_axis.y).to_degrees()
 }
 
 /// Display placement of every body at FK `data`, scaled by `scales`.
@@ -85,8 +85,12 @@ pub struct Simulation {
     last_rewards: Rewards,
     message: String,
     falls: usize,
-    recording: Recording,
+    /// The run so far (the latest [`MAX_FRAMES`] control steps) in `gait_analysis`'s form.
+    recording: Trajectory,
 }
+
+/// Most control steps kept in the recording (the latest ones): 10 minutes at 30 Hz.
+pub const MAX_FRAMES: usize = 18_000;
 
 /// The environment settings of the viewer: the library defaults in the given
 /// actuation mode, without a horizon (the run goes on until the user resets).
@@ -122,20 +126,22 @@ impl Simulation {
             last_rewards: Rewards::default(),
             message: String::new(),
             falls: 0,
-            recording: Recording::default(),
+            recording: Trajectory::default(),
         };
         sim.restart()?;
+        sim.recording = sim.new_recording();
         Ok(sim)
     }
 
     /// Starts the episode again with the current conditions (time back to 0).
     pub fn reset(&mut self) -> Result<(), String> {
         self.time = 0.0;
-        self.recording = Recording::default();
         self.playback_phase = 0.0;
         self.falls = 0;
         self.message.clear();
-        self.restart()
+        self.restart()?;
+        self.recording = self.new_recording();
+        Ok(())
     }
 
     /// A new episode at phase 0 with the current conditions, the run's time kept.
@@ -208,6 +214,7 @@ impl Simulation {
             if drive == Drive::Simulate {
                 self.restart()?;
             }
+            self.recording = self.new_recording();
         }
         Ok(())
     }
@@ -219,6 +226,7 @@ impl Simulation {
             self.env = Env::with_anatomy(self.anatomy.clone(), env_config(actuation), Domain::body_and_gait()).map_err(|e| e.to_string())?;
             self.actuation = actuation;
             self.restart()?;
+            self.recording = self.new_recording();
         }
         Ok(())
     }
@@ -229,7 +237,9 @@ impl Simulation {
         let loaded = load_csn(path, &self.anatomy.skeleton, &names, 1)?;
         self.policy = Some((path.display().to_string(), loaded));
         self.drive = Drive::Simulate;
-        self.restart()
+        self.restart()?;
+        self.recording = self.new_recording();
+        Ok(())
     }
 
     /// Drops the policy: the zero-action controller drives the body.
@@ -276,13 +286,100 @@ impl Simulation {
                 Ok(())
             }
         };
-        self.recording.push(self.env.state_qv().0, dt);
-        result
+        result?;
+        self.record();
+        Ok(())
     }
 
-    /// Writes the run so far (the latest [`Recording::MAX_FRAMES`] control steps) as BVH.
-    pub fn save_bvh(&self, path: &Path) -> Result<(), String> {
-        self.recording.save_bvh(self.env.model(), path)
+    /// An empty recording for the current drive: contact tracks of the
+    /// environment's contact bodies when simulating, of the two feet (tali)
+    /// in playback; activations and forces of the muscle units when the run has muscles.
+    fn new_recording(&self) -> Trajectory {
+        let model = self.env.model();
+        let contacts: Vec<String> = match self.drive {
+            Drive::Simulate => self.env.contacts().iter().map(|c| model.bodies[c.body].name.clone()).collect(),
+            Drive::Playback => Side::BOTH.map(|s| model.bodies[self.rig.clinical.foot(s)].name.clone()).to_vec(),
+        };
+        let muscles = self.env.muscles().is_some();
+        Trajectory::new(&contacts, muscles.then(|| self.env.muscle_names()), muscles, false)
+    }
+
+    /// Appends the current state to the recording (dropping the oldest second beyond [`MAX_FRAMES`]).
+    fn record(&mut self) {
+        let per_second = self.dt().recip().round() as usize;
+        let r = &mut self.recording;
+        if r.len() >= MAX_FRAMES {
+            let k = per_second.clamp(1, r.len());
+            r.time.drain(..k);
+            r.phase.drain(..k);
+            r.cycle.drain(..k);
+            r.q.drain(..k);
+            for c in &mut r.contacts {
+                c.force.drain(..k);
+                c.cop.drain(..k);
+            }
+            if let Some(m) = &mut r.muscles {
+                m.activation.drain(..k);
+                if let Some(f) = &mut m.force {
+                    f.drain(..k);
+                }
+            }
+        }
+        let clock = self.env.clock();
+        let (q, _) = self.env.state_qv();
+        r.time.push(self.time);
+        r.phase.push(clock.phi);
+        r.cycle.push(clock.cycle);
+        r.q.push(q.to_vec());
+        match self.drive {
+            Drive::Simulate => {
+                for (track, c) in r.contacts.iter_mut().zip(self.env.contacts()) {
+                    track.force.push(c.force);
+                    track.cop.push(c.cop);
+                }
+            }
+            Drive::Playback => {
+                let model = self.env.model();
+                skeleton::forward_kinematics_positions(model, &mut self.data, q);
+                let force = self.playback_contact_force();
+                let height = PlaybackOptions::default().contact_height;
+                for (side, track) in Side::BOTH.into_iter().zip(&mut self.recording.contacts) {
+                    let low = low_corners(&self.data, &self.rig.foot_points[side.index()], height);
+                    let cop = if low.is_empty() { DVec3::ZERO } else { low.iter().sum::<DVec3>() / low.len() as f64 };
+                    track.force.push(DVec3::new(0.0, force[side.index()], 0.0));
+                    track.cop.push(DVec3::new(cop.x, 0.0, cop.z));
+                }
+            }
+        }
+        let r = &mut self.recording;
+        if let (Some(md), Some(m)) = (self.env.muscle_data(), &mut r.muscles) {
+            m.activation.push(self.env.activations().to_vec());
+            m.force.get_or_insert_with(Vec::new).push(md.forces().to_vec());
+        }
+    }
+
+    /// Frames recorded so far.
+    pub fn recorded_frames(&self) -> usize {
+        self.recording.len()
+    }
+
+    /// Writes the run so far into `dir` (created) through `gait_analysis`:
+    /// the motion exports (BVH, animated glTF, OpenSim files, angles CSV) and,
+    /// when the run has complete gait cycles, the full report folder
+    /// (`report.json`, CSVs, figures, `index.html`) against `norms`.
+    pub fn export(&self, dir: &Path, norms: &Norms) -> Result<(), String> {
+        if self.recording.len() < 2 {
+            return Err("nothing recorded yet".into());
+        }
+        let model = self.env.model();
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+        match analyse(model, &self.recording, norms, "viewer run") {
+            Ok(analysis) => write_report(&analysis, model, &self.recording, norms, dir).map_err(|e| e.to_string()),
+            Err(e) => {
+                gait_analysis::export::write_exports(model, &self.recording, dir).map_err(|e| e.to_string())?;
+                Err(format!("{}: wrote the motion exports but no report: {e}", dir.display()))
+            }
+        }
     }
 
     /// One control step of kinematic playback: the reference pose at the
@@ -351,12 +448,10 @@ impl Simulation {
                 ContactForce { cop: c.cop.as_vec3(), force: c.force.as_vec3() }
             })
             .collect();
-        let rel = |p: usize, c: usize| self.data.pose[p].rot.transpose() * self.data.pose[c].rot;
-        let angles = self.rig.legs.map(|[femur, tibia, talus]| SideAngles {
-            hip: -sagittal_deg(rel(self.rig.pelvis, femur)),
-            knee: sagittal_deg(rel(femur, tibia)),
-            ankle: -sagittal_deg(rel(tibia, talus)),
-        });
+        let vertical_force = match self.drive {
+            Drive::Simulate => grf,
+            Drive::Playback => self.playback_contact_force(),
+        };
         let foothold = self.env.next_foothold().as_vec3();
         Snapshot {
             time: self.time,
@@ -368,9 +463,8 @@ impl Simulation {
             contacts,
             com: skeleton::center_of_mass(model, &self.data).as_vec3(),
             foothold: Vec3::new(foothold.x, 0.0, foothold.z),
-            angles,
-            pelvic_tilt: sagittal_deg(self.data.pose[self.rig.pelvis].rot),
-            grf,
+            angles: self.rig.clinical.angles(&self.data),
+            vertical_force,
             torques: self.torques(),
             rewards: self.last_rewards,
             mass: self.mass,
@@ -381,6 +475,18 @@ impl Simulation {
             controller: self.controller(),
             message: self.message.clone(),
         }
+    }
+
+    /// Vertical force per foot in playback (poses in `self.data`): the
+    /// contact rule of `gait_analysis::playback` (a foot touches while a
+    /// contact corner is within its contact height of the ground), the body
+    /// weight shared equally by the feet in contact, N.
+    fn playback_contact_force(&self) -> [f64; 2] {
+        let height = PlaybackOptions::default().contact_height;
+        let contact = self.rig.foot_points.each_ref().map(|p| !low_corners(&self.data, p, height).is_empty());
+        let n = contact.iter().filter(|&&c| c).count().max(1) as f64;
+        let weight = -self.mass * self.env.model().gravity.y;
+        contact.map(|c| if c { weight / n } else { 0.0 })
     }
 
     /// Sagittal (about +x) capacity and production at hip, knee and ankle.
@@ -396,7 +502,7 @@ impl Simulation {
         let root = model.bodies[0].joint.nv();
         let s = c.s_joint();
         let mut out = vec![];
-        for (leg, names) in self.rig.legs.iter().zip(NAMES) {
+        for (leg, names) in Side::BOTH.map(|s| self.rig.clinical.leg(s)).iter().zip(NAMES) {
             for (&b, name) in leg.iter().zip(names) {
                 // The sagittal DoF is the first of the joint (ball: local x; revolute: its ±x axis).
                 let dof = model.bodies[b].idx_v;

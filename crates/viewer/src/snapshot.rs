@@ -36,18 +36,6 @@ pub struct ContactForce {
     pub force: Vec3,
 }
 
-/// Sagittal joint angles of one side, degrees (conventions of
-/// `skeleton::reference_gait::GaitCurves`: flexion and dorsiflexion positive).
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct SideAngles {
-    /// Hip flexion (+) of the femur relative to the pelvis.
-    pub hip: f64,
-    /// Knee flexion (+).
-    pub knee: f64,
-    /// Ankle dorsiflexion (+).
-    pub ankle: f64,
-}
-
 /// One sagittal joint's muscle torque capacity and the torque the muscles produce, N·m (about the left axis +x).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct JointTorque {
@@ -97,12 +85,12 @@ pub struct Snapshot {
     pub com: Vec3,
     /// Target of the next foot placement, m.
     pub foothold: Vec3,
-    /// Left and right sagittal joint angles.
-    pub angles: [SideAngles; 2],
-    /// Anterior pelvic tilt (+), degrees.
-    pub pelvic_tilt: f64,
-    /// Vertical ground force under the left and right foot, N.
-    pub grf: [f64; 2],
+    /// Left and right clinical joint angles, degrees (`gait_analysis::angles`, indexed by `Variable::index`).
+    pub angles: [gait_analysis::angles::Angles; 2],
+    /// Vertical ground force under the left and right foot, N, the gait
+    /// events are detected on: simulated contact forces, or in reference
+    /// playback the body weight shared by the feet in contact.
+    pub vertical_force: [f64; 2],
     /// Sagittal torque capacity and production of hip, knee and ankle, left then right.
     pub torques: Vec<JointTorque>,
     /// Reward terms of the last step (zero in playback).

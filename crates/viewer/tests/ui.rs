@@ -24,7 +24,7 @@ fn dragging_a_body_slider_rescales_the_running_model() {
     let a = anatomy::Anatomy::shipped().unwrap();
     let c = csn_runtime::Conditions::healthy(a.units.len());
     let sim = Simulation::new(a.clone(), c.clone(), csn_runtime::Actuation::Muscles).unwrap();
-    let app = ViewerApp::new(&a, c, sim, ViewBackend::Unavailable("UI test".into()), "healthy");
+    let app = ViewerApp::new(&a, c, sim, ViewBackend::Unavailable("UI test".into()), "healthy").unwrap();
     let mut h = Harness::builder().with_size(egui::vec2(1280.0, 1400.0)).build_ui_state(|ui, app: &mut ViewerApp| app.draw(ui), app);
     step_until(&mut h, "the first snapshot", |app| app.latest.is_some());
     let mass0 = h.state().latest.as_ref().unwrap().mass;
