@@ -33,7 +33,7 @@ impl Offscreen {
         let info = adapter.get_info();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor { label: Some("viewer offscreen"), ..Default::default() }))
             .map_err(|e| format!("wgpu adapter {}: cannot open a device: {e}", info.name))?;
-        let renderer = Renderer::new(&device, bones);
+        let renderer = Renderer::new(&device, bones, crate::render::samples_for(&info));
         Ok(Offscreen { device, queue, renderer, adapter: format!("{} ({:?})", info.name, info.backend) })
     }
 

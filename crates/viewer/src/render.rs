@@ -1,5 +1,7 @@
 //! The wgpu renderer of the 3D view. It draws a [`Scene`] into its own
-//! colour + depth target (4× MSAA, resolved into an `Rgba8Unorm` texture),
+//! colour + depth target (4× MSAA resolved into an `Rgba8Unorm` texture on a
+//! GPU; on a software adapter, where multisampling costs the CPU in full,
+//! one sample drawn straight into that texture, see [`samples_for`]),
 //! which the window shows through a paint callback ([`crate::viewport`]) and
 //! the headless path reads back ([`crate::offscreen`]). One renderer per
 //! device; it knows nothing of windows.
@@ -13,7 +15,14 @@ use wgpu::util::DeviceExt;
 /// Format of the resolved image (display-space colours).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8Unorm;
 const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
-const SAMPLES: u32 = 4;
+/// Multisampling on hardware adapters.
+const GPU_SAMPLES: u32 = 4;
+
+/// Samples per pixel for an adapter: [`GPU_SAMPLES`], or 1 on a software
+/// rasteriser (`DeviceType::Cpu`, e.g. lavapipe or llvmpipe).
+pub fn samples_for(info: &wgpu::AdapterInfo) -> u32 {
+    if info.device_type == wgpu::DeviceType::Cpu { 1 } else { GPU_SAMPLES }
+}
 /// Direction toward the light (world), normalised in the shader's use.
 const LIGHT: Vec3 = Vec3::new(-0.35, 0.85, 0.4);
 
@@ -51,7 +60,8 @@ impl GpuMesh {
 /// The render target of one size.
 struct Target {
     size: [u32; 2],
-    msaa: wgpu::TextureView,
+    /// The multisampled colour target (`None` with one sample: the pass draws into `resolved`).
+    msaa: Option<wgpu::TextureView>,
     depth: wgpu::TextureView,
     resolved: wgpu::Texture,
     resolved_view: wgpu::TextureView,
@@ -96,11 +106,13 @@ pub struct Renderer {
     line_count: u32,
     target: Option<Target>,
     generation: u64,
+    samples: u32,
 }
 
 impl Renderer {
-    /// A renderer for `device` with one bone mesh per body (model order).
-    pub fn new(device: &wgpu::Device, bones: &[MeshData]) -> Renderer {
+    /// A renderer for `device` with one bone mesh per body (model order),
+    /// drawing with `samples` per pixel (see [`samples_for`]).
+    pub fn new(device: &wgpu::Device, bones: &[MeshData], samples: u32) -> Renderer {
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some("viewer scene"), source: wgpu::ShaderSource::Wgsl(include_str!("shader.wgsl").into()) });
         let globals = device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("globals"),
@@ -146,7 +158,7 @@ impl Renderer {
                     stencil: Default::default(),
                     bias: Default::default(),
                 }),
-                multisample: wgpu::MultisampleState { count: SAMPLES, mask: !0, alpha_to_coverage_enabled: false },
+                multisample: wgpu::MultisampleState { count: samples, mask: !0, alpha_to_coverage_enabled: false },
                 fragment: Some(wgpu::FragmentState {
                     module: &module,
                     entry_point: Some("fs_main"),
@@ -176,6 +188,7 @@ impl Renderer {
             line_count: 0,
             target: None,
             generation: 0,
+            samples,
         }
     }
 
@@ -194,7 +207,7 @@ impl Renderer {
     pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene, camera: &Camera, size: [u32; 2]) {
         let size = [size[0].max(1), size[1].max(1)];
         if self.target.as_ref().is_none_or(|t| t.size != size) {
-            self.target = Some(create_target(device, size));
+            self.target = Some(create_target(device, size, self.samples));
             self.generation += 1;
         }
         let view_proj = camera.view_proj(size[0] as f32 / size[1] as f32);
@@ -225,10 +238,10 @@ impl Renderer {
         let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
             label: Some("viewer scene"),
             color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                view: &t.msaa,
+                view: t.msaa.as_ref().unwrap_or(&t.resolved_view),
                 depth_slice: None,
-                resolve_target: Some(&t.resolved_view),
-                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }), store: wgpu::StoreOp::Discard },
+                resolve_target: t.msaa.as_ref().map(|_| &t.resolved_view),
+                ops: wgpu::Operations { load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }), store: if t.msaa.is_some() { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store } },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &t.depth,
@@ -262,13 +275,13 @@ impl Renderer {
     }
 }
 
-fn create_target(device: &wgpu::Device, size: [u32; 2]) -> Target {
+fn create_target(device: &wgpu::Device, size: [u32; 2], samples: u32) -> Target {
     let extent = wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 };
     let texture = |label, format, samples, usage| {
         device.create_texture(&wgpu::TextureDescriptor { label: Some(label), size: extent, mip_level_count: 1, sample_count: samples, dimension: wgpu::TextureDimension::D2, format, usage, view_formats: &[] })
     };
-    let msaa = texture("scene msaa", COLOR_FORMAT, SAMPLES, wgpu::TextureUsages::RENDER_ATTACHMENT).create_view(&Default::default());
-    let depth = texture("scene depth", DEPTH_FORMAT, SAMPLES, wgpu::TextureUsages::RENDER_ATTACHMENT).create_view(&Default::default());
+    let msaa = (samples > 1).then(|| texture("scene msaa", COLOR_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT).create_view(&Default::default()));
+    let depth = texture("scene depth", DEPTH_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT).create_view(&Default::default());
     let resolved = texture("scene", COLOR_FORMAT, 1, wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC);
     let resolved_view = resolved.create_view(&Default::default());
     Target { size, msaa, depth, resolved, resolved_view }

@@ -55,7 +55,7 @@ impl WgpuViewport {
             cache: None,
         });
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor { label: Some("viewer blit"), ..Default::default() });
-        let resources = WgpuViewport { renderer: Renderer::new(device, bones), blit, layout, sampler, group: None };
+        let resources = WgpuViewport { renderer: Renderer::new(device, bones, crate::render::samples_for(&state.adapter.get_info())), blit, layout, sampler, group: None };
         state.renderer.write().callback_resources.insert(resources);
     }
 }
