@@ -24,8 +24,8 @@ Files written (seeded, deterministic):
   muscle_timing.onnx with muscle_timing_csn.json, one base policy with a
   3 x 256 muscle network of random weights (the trainer's shape), for timing.
 """
+import argparse
 import json
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -171,11 +171,18 @@ def cascade(out, n_state, n_act):
 
 
 if __name__ == "__main__":
-    if len(sys.argv) == 5 and sys.argv[2] == "--paper-csn":
-        paper_cascade(sys.argv[1], int(sys.argv[3]), int(sys.argv[4]))
-    elif len(sys.argv) == 7 and sys.argv[2] == "--muscle":
-        muscle_networks(sys.argv[1], *map(int, sys.argv[3:7]))
+    ap = argparse.ArgumentParser(description="Writes small ONNX networks for the runtime's contract tests.")
+    ap.add_argument("out_dir")
+    shape = ap.add_mutually_exclusive_group()
+    shape.add_argument("--csn", nargs=2, type=int, metavar=("N_STATE", "N_ACTUATED"), help="also a two-network cascade")
+    shape.add_argument("--paper-csn", nargs=2, type=int, metavar=("N_STATE", "N_ACTUATED"), help="only the paper's Figure 3 cascade (3 x 512 policies)")
+    shape.add_argument("--muscle", nargs=4, type=int, metavar=("N_STATE", "N_ACTUATED", "N_COORDINATION", "N_UNITS"), help="only the muscle-network contract files")
+    args = ap.parse_args()
+    if args.paper_csn:
+        paper_cascade(args.out_dir, *args.paper_csn)
+    elif args.muscle:
+        muscle_networks(args.out_dir, *args.muscle)
     else:
-        main(sys.argv[1])
-        if len(sys.argv) == 5 and sys.argv[2] == "--csn":
-            cascade(sys.argv[1], int(sys.argv[3]), int(sys.argv[4]))
+        main(args.out_dir)
+        if args.csn:
+            cascade(args.out_dir, *args.csn)
