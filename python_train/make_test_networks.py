@@ -1,7 +1,7 @@
 """Writes small ONNX networks for the runtime's contract tests.
 
 Usage: python make_test_networks.py OUT_DIR [--csn N_STATE N_ACTUATED]
-       python make_test_networks.py OUT_DIR --paper-csn N_STATE N_ACTUATED
+       python make_test_networks.py OUT_DIR --paper-csn N_STATE N_ACTUATED [--quantize int8]
        python make_test_networks.py OUT_DIR --muscle N_STATE N_ACTUATED N_COORDINATION N_UNITS
 
 Files written (seeded, deterministic):
@@ -13,7 +13,9 @@ Files written (seeded, deterministic):
   N_ACTUATED + 2, with β) and csn.json, a two-network cascade manifest;
 - with --paper-csn: the paper's Figure 3 cascade shape (base; hip and
   knee–ankle children; lower body; full body), policies 3 × 512 as in the
-  paper's Table 1, random weights, for timing (paper_csn.json);
+  paper's Table 1, random weights, for timing (paper_csn.json); with
+  --quantize int8 the same networks with int8 weights
+  (gaitnet_train/quantize.py);
 - with --muscle: the muscle-network contract (crates/csn_runtime/src/muscle_net.rs:
   input `coordination` [batch, N_COORDINATION], output `pre_activation`
   [batch, N_UNITS]): muscle_base.onnx and muscle_child.onnx, zero weights
@@ -31,6 +33,8 @@ from pathlib import Path
 import numpy as np
 import onnx
 from onnx import TensorProto, helper, numpy_helper
+
+from gaitnet_train import quantize as quantization
 
 
 def deep_mlp(n_in, widths, n_out, rng):
@@ -58,7 +62,7 @@ def deep_mlp(n_in, widths, n_out, rng):
     return model
 
 
-def paper_cascade(out, n_state, n_act):
+def paper_cascade(out, n_state, n_act, quantize=None):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     rng = np.random.default_rng(5)
@@ -67,6 +71,8 @@ def paper_cascade(out, n_state, n_act):
     for name, children in spec:
         n_out = n_act + 1 + (1 if children else 0)
         onnx.save(deep_mlp(n_state, [512, 512, 512], n_out, rng), out / f"{name}.onnx")
+        if quantize:
+            quantization.quantize(out / f"{name}.onnx", quantize)
         nets.append({"name": name, "policy": f"{name}.onnx", "children": children, "muscles": []})
     (out / "paper_csn.json").write_text(json.dumps({"format": "gaitnet-csn", "contract_version": 1, "networks": nets}, indent=2))
 
@@ -177,9 +183,12 @@ if __name__ == "__main__":
     shape.add_argument("--csn", nargs=2, type=int, metavar=("N_STATE", "N_ACTUATED"), help="also a two-network cascade")
     shape.add_argument("--paper-csn", nargs=2, type=int, metavar=("N_STATE", "N_ACTUATED"), help="only the paper's Figure 3 cascade (3 x 512 policies)")
     shape.add_argument("--muscle", nargs=4, type=int, metavar=("N_STATE", "N_ACTUATED", "N_COORDINATION", "N_UNITS"), help="only the muscle-network contract files")
+    ap.add_argument("--quantize", choices=quantization.SCHEMES, help="with --paper-csn: weights in this format (dynamic quantisation)")
     args = ap.parse_args()
+    if args.quantize and not args.paper_csn:
+        ap.error("--quantize applies to --paper-csn only")
     if args.paper_csn:
-        paper_cascade(args.out_dir, *args.paper_csn)
+        paper_cascade(args.out_dir, *args.paper_csn, args.quantize)
     elif args.muscle:
         muscle_networks(args.out_dir, *args.muscle)
     else:

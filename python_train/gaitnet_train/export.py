@@ -7,12 +7,16 @@ muscle networks (crates/csn_runtime/src/muscle_net.rs): one float32 input
 [batch, n_units], the activations before the sigmoid, the input
 normalisation inside the graph; and the CSN manifest
 (crates/csn_runtime/src/manifest.rs) listing the networks children first,
-contract version 2 when they carry muscle networks (field ``muscle``)."""
+contract version 2 when they carry muscle networks (field ``muscle``).
+Policies can be written with int8 weights (``quantize="int8"``,
+``gaitnet_train.quantize``) under the same contract."""
 import json
 import logging
 from pathlib import Path
 
 import torch
+
+from . import quantize as quantization
 
 # The exporter warns about torchvision operators it cannot register; policies use none.
 logging.getLogger("torch.onnx._internal.exporter._registration").setLevel(logging.ERROR)
@@ -33,8 +37,9 @@ class _Deterministic(torch.nn.Module):
         return self.policy(obs)
 
 
-def export_policy(policy, path):
-    """Writes ``policy`` (a ``networks.Policy``) to ``path`` as ONNX."""
+def export_policy(policy, path, quantize=None):
+    """Writes ``policy`` (a ``networks.Policy``) to ``path`` as ONNX, float32,
+    or with ``quantize`` (one of ``quantize.SCHEMES``) weights."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     n_in = policy.normalizer.mean.numel()
@@ -43,6 +48,8 @@ def export_policy(policy, path):
     batch = torch.export.Dim("batch", min=1)
     torch.onnx.export(module, (example,), str(path), input_names=["obs"], output_names=["action"],
                       dynamic_shapes={"obs": {0: batch}}, dynamo=True, external_data=False, verbose=False)
+    if quantize:
+        quantization.quantize(path, quantize)
     return path
 
 

@@ -2,13 +2,14 @@
 resumable after a kill, logged to CSV and TensorBoard, exported to ONNX.
 
     python -m gaitnet_train.train --config configs/torque_pi0.json --out runs/torque_pi0 [--resume]
-        [--ray-address auto --ray-workers 4] [--minutes 20] [--export-only]
+        [--ray-address auto --ray-workers 4] [--minutes 20] [--export-only] [--quantize int8]
 
 Run folder: ``config.json`` (the config used), ``progress.csv``,
 ``tensorboard/``, ``checkpoint.pt`` (the last finished iteration, written
 atomically), ``best.pt`` (highest mean episode length, then return), and on
 export ``onnx/<name>.onnx`` with ``onnx/csn.json``, the manifest that
-``gaitnet simulate --policy`` plays (frozen networks of a cascade included).
+``gaitnet simulate --policy`` plays (frozen networks of a cascade included);
+``--quantize int8`` writes the policy with int8 weights (``quantize``).
 
 Experiment config (JSON): ``seed``, ``num_envs``, ``steps_per_env`` (control
 steps per environment and iteration), ``iterations``, ``env`` (the
@@ -38,6 +39,7 @@ from tqdm import tqdm
 import gaitnet
 
 from . import checkpoint, export
+from . import quantize as quantization
 from .logs import RunLog
 from .muscle_net import MuscleTrainer
 from .networks import Policy, Value
@@ -180,8 +182,9 @@ class Trainer:
         return row
 
     # --- export ------------------------------------------------------------
-    def export(self, which="best.pt"):
-        """ONNX of the policy in ``which`` and the manifest: the frozen
+    def export(self, which="best.pt", quantize=None):
+        """ONNX of the policy in ``which`` (float32, or with ``quantize``
+        weights, see ``export.export_policy``) and the manifest: the frozen
         networks of the env's cascade (copied) followed by this network."""
         state = checkpoint.load(self.out / which)
         policy = Policy(*self.policy_args)
@@ -198,7 +201,7 @@ class Trainer:
                     if key in frozen:
                         shutil.copyfile(src.parent / frozen[key], onnx_dir / frozen[key])
                 networks.append(frozen)
-        export.export_policy(policy, onnx_dir / f"{net['name']}.onnx")
+        export.export_policy(policy, onnx_dir / f"{net['name']}.onnx", quantize)
         entry = {"name": net["name"], "policy": f"{net['name']}.onnx", "children": list(net.get("children", [])), "muscles": list(self.cfg["env"].get("domain", {}).get("muscles", []))}
         if self.muscle is not None and state["muscle"]:
             # The muscle network of the same checkpoint as the policy.
@@ -253,15 +256,16 @@ def main(argv=None):
     ap.add_argument("--ray-num-cpus", type=int, help="CPUs of a 'local' Ray instance")
     ap.add_argument("--export-only", action="store_true", help="export best.pt of an existing run and stop")
     ap.add_argument("--no-export", action="store_true", help="do not export at the end")
+    ap.add_argument("--quantize", choices=quantization.SCHEMES, help="export the policy with weights in this format (dynamic quantisation; the muscle network stays float32)")
     a = ap.parse_args(argv)
     config = load_config(a.config)
     if a.export_only:
         trainer = Trainer(config, a.out)
-        print(f"wrote {trainer.export()}")
+        print(f"wrote {trainer.export(quantize=a.quantize)}")
         return 0
     trainer = run(config, a.out, a.resume, a.minutes, a.ray_address, a.ray_workers, a.ray_num_cpus)
     if not a.no_export and (Path(a.out) / "best.pt").exists():
-        print(f"wrote {trainer.export()}")
+        print(f"wrote {trainer.export(quantize=a.quantize)}")
     return 0
 
 
