@@ -8,6 +8,20 @@
 //! Muscle networks follow the same rules with their own tensor names
 //! ([`crate::muscle_net`], loaded by [`OnnxNetwork::load_named`]).
 //!
+//! **Int8 networks** (`python_train/gaitnet_train/quantize.py`, export with
+//! `--quantize int8`: ONNX Runtime's dynamic quantisation, int8 weights,
+//! float32 normalisation, input and output) follow the same contract and load
+//! unchanged; the session's default graph optimisation (ONNX Runtime's "all";
+//! "extended" or above is needed) fuses each quantised layer into one
+//! `DynamicQuantizeMatMul` kernel. Activations are quantised per call from
+//! the call's own range, so a row's output depends on its batch; this runtime
+//! evaluates one row at a time. On 300 random normalised states the int8
+//! action of a 3 × 512 policy differs from the float32 one by at most 1.5 %
+//! (RMS 0.34 %) of each action dimension's range (random weights,
+//! tests/python/test_quantize.py; the trained torque-mode π⁰ of
+//! `python_train/runs`: 1.4 %, RMS 0.27 %), and this runtime's int8 output
+//! equals onnxruntime's in Python to 1e-5.
+//!
 //! The runtime library is the one of the PyPI wheel `onnxruntime`
 //! (`onnxruntime/capi/libonnxruntime.so.<version>`, there is no unversioned
 //! name): taken from `ORT_DYLIB_PATH`, else searched in the project's `.venv`.
