@@ -14,6 +14,7 @@
 //! - [`analysis`]: moment arms, maximal isometric and passive joint torques,
 //!   segment masses: what the validation tests and `gaitnet model` report.
 //! - [`scaling`]: body parameters C_body and the scaling of a model by them.
+//! - [`footwear`]: insoles under the feet (leg-length compensation).
 //! - [`retarget`]: musculature retargeting of a scaled model ([`Retargeter`]).
 //! - [`conditions`]: the condition vector (C_anatomy, C_gait): names, ranges, defaults.
 //!
@@ -24,6 +25,7 @@ pub mod analysis;
 pub mod conditions;
 pub mod convert;
 pub mod error;
+pub mod footwear;
 pub mod format;
 pub mod functions;
 pub mod generator;
@@ -34,6 +36,7 @@ pub mod retarget;
 pub mod scaling;
 
 pub use error::AnatomyError;
+pub use footwear::Footwear;
 pub use format::{ModelFile, MuscleEntry, Side};
 pub use functions::Function;
 pub use conditions::{ConditionEntry, Range, anatomy_conditions, gait_conditions};

@@ -32,6 +32,7 @@
 
 use crate::analysis::Evaluator;
 use crate::error::AnatomyError;
+use crate::footwear::Footwear;
 use crate::model::{Anatomy, muscle_options};
 use crate::scaling::{BodyParameters, scale_file};
 use muscle_sim::MuscleModel;
@@ -76,10 +77,11 @@ impl Retargeter {
         &self.poses
     }
 
-    /// The base model scaled to `params`, with retargeted muscles.
-    pub fn scale(&self, params: &BodyParameters) -> Result<Anatomy, AnatomyError> {
+    /// The base model scaled to `params` and shod with `footwear`, with
+    /// retargeted muscles (the insoles change no muscle path).
+    pub fn scale(&self, params: &BodyParameters, footwear: &Footwear) -> Result<Anatomy, AnatomyError> {
         let source = self.base.skeleton.source.as_str();
-        let mut scaled = Anatomy::from_file(scale_file(&self.base.file, params, source)?, source)?;
+        let mut scaled = Anatomy::from_file(scale_file(&self.base.file, params, footwear, source)?, source)?;
         let lengths = path_lengths(&scaled, &self.poses)?;
         for (m, unit) in self.base.muscles.units().iter().enumerate() {
             let rest = scaled.muscles.units()[m].rest_length;

@@ -19,13 +19,15 @@
 //! neck and the shoulders sit on the scaled torso); each limb ratio scales its
 //! one segment (`ArmL/R`, `ForeArmL/R`, `FemurL/R`, `TibiaL/R`). The root is
 //! then moved vertically so that the lowest contact-box point at the neutral
-//! pose stays where it was: the subject keeps standing on the ground.
+//! pose stays where it was: the subject keeps standing on the ground (on the
+//! lower sole when [`crate::footwear`] adds insoles).
 //!
 //! Muscle parameters (f_max, l_opt, l_s) are not touched here; see
 //! [`crate::retarget`].
 
 use crate::conditions::Range;
 use crate::error::AnatomyError;
+use crate::footwear::{Footwear, add_insoles};
 use crate::format::ModelFile;
 use glam::DVec3;
 use skeleton::model::Solid;
@@ -101,9 +103,9 @@ impl BodyParameters {
 }
 
 /// The file with its skeleton and muscle waypoints scaled by `params` (see
-/// the module doc); `source` names the file in errors. Muscle parameters are
-/// copied unchanged.
-pub fn scale_file(mf: &ModelFile, params: &BodyParameters, source: &str) -> Result<ModelFile, AnatomyError> {
+/// the module doc) and its feet shod with `footwear` ([`crate::footwear`]);
+/// `source` names the file in errors. Muscle parameters are copied unchanged.
+pub fn scale_file(mf: &ModelFile, params: &BodyParameters, footwear: &Footwear, source: &str) -> Result<ModelFile, AnatomyError> {
     params.validate()?;
     let index = |name: &str| mf.bodies.iter().position(|b| b.name == name);
     let mut ratio = vec![1.0; mf.bodies.len()];
@@ -126,6 +128,7 @@ pub fn scale_file(mf: &ModelFile, params: &BodyParameters, source: &str) -> Resu
         }
     }
     let gravity = DVec3::from_array(mf.gravity);
+    add_insoles(&mut out.bodies, footwear, gravity, source)?;
     let before = lowest_contact_point(&Model::from_specs(&mf.bodies, gravity, source)?);
     let after = lowest_contact_point(&Model::from_specs(&out.bodies, gravity, source)?);
     if let (Some(before), Some(after)) = (before, after) {

@@ -1,7 +1,7 @@
 //! Body parameters C_body, musculature retargeting and the condition vector.
 
 use anatomy::analysis::Evaluator;
-use anatomy::{Anatomy, AnatomyError, BODY_PARAMETERS, BodyParameters, Retargeter, anatomy_conditions, gait_conditions};
+use anatomy::{Anatomy, AnatomyError, BODY_PARAMETERS, BodyParameters, Footwear, Retargeter, anatomy_conditions, gait_conditions};
 use std::sync::OnceLock;
 use std::time::Instant;
 
@@ -46,7 +46,7 @@ fn retargeting_at_every_bound_keeps_normalised_fibre_lengths_within_5_percent() 
     let mut slowest = 0.0f64;
     for params in &cases {
         let t = Instant::now();
-        let scaled = r.scale(params).unwrap();
+        let scaled = r.scale(params, &Footwear::default()).unwrap();
         slowest = slowest.max(t.elapsed().as_secs_f64());
         let now = fibre_lengths(&scaled, r.poses());
         for (k, (a, b)) in base.iter().zip(&now).enumerate() {
@@ -80,7 +80,7 @@ fn retargeting_time() {
     let n = 10;
     let t = Instant::now();
     for _ in 0..n {
-        r.scale(&params).unwrap();
+        r.scale(&params, &Footwear::default()).unwrap();
     }
     eprintln!("scaling + retargeting the shipped model: {:.2} ms per call (target ≤ 20 ms)", t.elapsed().as_secs_f64() * 1e3 / n as f64);
 }
@@ -89,7 +89,7 @@ fn retargeting_time() {
 fn masses_follow_volume_and_inertias_r5() {
     let r = retargeter();
     let base = &r.base().skeleton;
-    let scaled = r.scale(&with(&[("body.thigh_l", 1.1), ("body.head", 0.85)])).unwrap();
+    let scaled = r.scale(&with(&[("body.thigh_l", 1.1), ("body.head", 0.85)]), &Footwear::default()).unwrap();
     let s = &scaled.skeleton;
     for (b, (b0, b1)) in base.bodies.iter().zip(&s.bodies).enumerate() {
         let k = match b0.name.as_str() {
@@ -119,7 +119,7 @@ fn equal_left_and_right_ratios_keep_the_model_symmetric() {
         p.set(&format!("body.{name}_r"), v).unwrap();
     }
     p.set("body.torso", 1.15).unwrap();
-    let scaled = r.scale(&p).unwrap();
+    let scaled = r.scale(&p, &Footwear::default()).unwrap();
     scaled.skeleton.mirror_available().unwrap();
     let units = scaled.muscles.units();
     for u in units {
@@ -137,7 +137,7 @@ fn equal_left_and_right_ratios_keep_the_model_symmetric() {
         assert!((b.inertia.mass - s.bodies[t].inertia.mass).abs() < 1e-12, "{} mass", b.name);
     }
     // Unequal ratios make the twins differ.
-    let one = r.scale(&with(&[("body.thigh_l", 1.05)])).unwrap();
+    let one = r.scale(&with(&[("body.thigh_l", 1.05)]), &Footwear::default()).unwrap();
     let f = |name: &str| one.muscles.units().iter().find(|u| u.name == name).unwrap().f_max;
     assert!(f("L_vastus_lateralis_1") > 1.05 * f("R_vastus_lateralis_1"));
 }
@@ -150,7 +150,7 @@ fn height_changes_with_leg_segments_and_the_feet_stay_on_the_ground() {
     for name in ["body.thigh_l", "body.thigh_r", "body.shank_l", "body.shank_r"] {
         p.set(name, 1.1).unwrap();
     }
-    let scaled = r.scale(&p).unwrap();
+    let scaled = r.scale(&p, &Footwear::default()).unwrap();
     let s = &base.skeleton;
     let thigh = s.bodies[s.body_index("TibiaR").unwrap()].placement.pos.length();
     let shank = s.bodies[s.body_index("TalusR").unwrap()].placement.pos.length();
@@ -160,7 +160,7 @@ fn height_changes_with_leg_segments_and_the_feet_stay_on_the_ground() {
     assert!((dh - expected).abs() < 1e-9, "height change {dh} m, expected {expected} m");
     assert!((expected - 0.0828).abs() < 1e-3);
     // A shorter left shank only: the right foot stays on the ground, the left one (shank 0.9) is lifted 4.15 cm.
-    let short = r.scale(&with(&[("body.shank_l", 0.9)])).unwrap();
+    let short = r.scale(&with(&[("body.shank_l", 0.9)]), &Footwear::default()).unwrap();
     let dh = short.height() - base.height();
     assert!(dh.abs() < 1e-9, "height change {dh} m with one shorter shank");
     // Scaling a body scales its muscles: a longer thigh makes the vasti stronger (f_max ∝ s³ l_opt/l_opt').
@@ -180,7 +180,7 @@ fn out_of_range_and_unknown_parameters_are_named_errors() {
     assert_eq!(p.set("body.tail", 1.0).unwrap_err(), AnatomyError::UnknownParameter("body.tail".into()));
     let mut bad = BodyParameters::default();
     bad.values[BodyParameters::index("body.shank_r").unwrap()] = 0.89;
-    let e = retargeter().scale(&bad).unwrap_err();
+    let e = retargeter().scale(&bad, &Footwear::default()).unwrap_err();
     assert!(e.to_string().contains("body.shank_r") && e.to_string().contains("0.89"), "{e}");
 }
 
@@ -188,7 +188,7 @@ fn out_of_range_and_unknown_parameters_are_named_errors() {
 fn identity_parameters_reproduce_the_unscaled_model() {
     let r = retargeter();
     let base = r.base();
-    let same = r.scale(&BodyParameters::default()).unwrap();
+    let same = r.scale(&BodyParameters::default(), &Footwear::default()).unwrap();
     assert_eq!(same.file.bodies, base.file.bodies);
     for (a, b) in same.file.muscles.iter().zip(&base.file.muscles) {
         assert_eq!(a.waypoints, b.waypoints);
@@ -228,4 +228,44 @@ fn condition_vector_names_ranges_and_defaults() {
     all.sort();
     all.dedup();
     assert_eq!(all.len(), 12 + 2 * m);
+}
+
+/// World height of the lowest contact-box corner of each foot (left, right) at the neutral pose, m.
+fn sole_heights(a: &Anatomy) -> [f64; 2] {
+    let s = &a.skeleton;
+    let mut data = skeleton::Data::new(s);
+    skeleton::forward_kinematics_positions(s, &mut data, &s.neutral());
+    ["L", "R"].map(|side| {
+        let feet = ["Talus", "FootThumb", "FootPinky"].map(|b| s.body_index(&format!("{b}{side}")).unwrap());
+        feet.iter().flat_map(|&b| s.bodies[b].contact_boxes.iter().flat_map(move |bx| bx.corners()).map(move |c| (b, c))).map(|(b, c)| data.pose[b].point_to_parent(c).y).fold(f64::INFINITY, f64::min)
+    })
+}
+
+#[test]
+fn an_insole_lifts_its_foot_and_compensates_a_shorter_leg() {
+    let r = retargeter();
+    let base = r.base();
+    let barefoot = sole_heights(base);
+    assert!((barefoot[0] - barefoot[1]).abs() < 1e-12, "{barefoot:?}");
+    // A 3 cm insole under the left foot: that sole is the ground, the right foot hangs 3 cm above it, the body is 3 cm taller.
+    let shod = r.scale(&BodyParameters::default(), &Footwear { insole: [0.03, 0.0] }).unwrap();
+    let [left, right] = sole_heights(&shod);
+    assert!((left - barefoot[0]).abs() < 1e-12 && (right - left - 0.03).abs() < 1e-12, "soles at {left} and {right} m");
+    assert!((shod.height() - base.height() - 0.03).abs() < 1e-12);
+    for (a, b) in shod.file.muscles.iter().zip(&base.file.muscles) {
+        assert_eq!(a.waypoints, b.waypoints);
+        let relative = |x: f64, y: f64| (x - y).abs() / y.abs().max(1e-3);
+        let change = relative(a.f_max_n, b.f_max_n).max(relative(a.optimal_fibre_length_m, b.optimal_fibre_length_m)).max(relative(a.tendon_slack_length_m, b.tendon_slack_length_m));
+        assert!(change < 1e-12, "{}: an insole changed the muscle by {change:e}", a.name);
+    }
+    // Left thigh and shank at 0.9 (8.28 cm shorter) with an insole of that thickness: both feet stand on the ground again.
+    let short = with(&[("body.thigh_l", 0.9), ("body.shank_l", 0.9)]);
+    let s = &base.skeleton;
+    let leg = s.bodies[s.body_index("TibiaL").unwrap()].placement.pos.length() + s.bodies[s.body_index("TalusL").unwrap()].placement.pos.length();
+    let [left, right] = sole_heights(&r.scale(&short, &Footwear::default()).unwrap());
+    assert!((left - right - 0.1 * leg).abs() < 1e-9, "the short leg's sole is {} m above the other", left - right);
+    let [left, right] = sole_heights(&r.scale(&short, &Footwear { insole: [0.1 * leg, 0.0] }).unwrap());
+    assert!((left - right).abs() < 1e-9, "compensated soles at {left} and {right} m");
+    let e = r.scale(&short, &Footwear { insole: [0.0, 0.2] }).unwrap_err();
+    assert_eq!(e, AnatomyError::Parameter { name: "footwear.insole_r".into(), value: 0.2, lo: 0.0, hi: 0.1 });
 }

@@ -200,8 +200,8 @@ fn finish(args: &SimulateArgs) -> Result<(), String> {
 
 /// `--playback`: the reference gait of the conditions' stride and cadence, played kinematically.
 fn play(args: &SimulateArgs, model: &skeleton::Model, conditions: &Conditions, cfg: &EnvConfig) -> Result<(), String> {
-    if conditions.body != anatomy::BodyParameters::default() {
-        return Err("--playback plays the reference body: body-proportion conditions need the simulation".into());
+    if conditions.body != anatomy::BodyParameters::default() || !conditions.footwear.is_barefoot() {
+        return Err("--playback plays the reference body: body-proportion and footwear conditions need the simulation".into());
     }
     let params = GaitParams { cadence: cfg.reference_cadence * conditions.cadence, stride_length: cfg.reference_stride * conditions.stride, ..Default::default() };
     let cycle = reference_cycle(model, &params).map_err(|e| e.to_string())?;

@@ -6,6 +6,9 @@
 //! weakness `c_w ∈ (0, 1]` scales f_max, contracture `c_c ∈ [0.5, 1]` the
 //! optimal fibre and tendon slack lengths. Body proportions are the model's
 //! ten ratios, applied by scaling and musculature retargeting at reset.
+//! Footwear (an insole under either foot, `anatomy::footwear`) is part of the
+//! conditions of an episode and of condition files, but not of the paper's
+//! condition vector: no network sees it as an input.
 
 use skeleton::SplitMix64;
 use thiserror::Error;
@@ -21,6 +24,8 @@ pub struct ConditionError {
 }
 
 pub use anatomy::conditions::{CADENCE_RANGE, CONTRACTURE_RANGE, Range, STRIDE_RANGE, WEAKNESS_RANGE};
+use anatomy::Footwear;
+use anatomy::footwear::{INSOLE_NAMES, INSOLE_RANGE};
 use anatomy::scaling::{BODY_PARAMETERS, BodyParameters};
 
 fn check(range: &Range, name: &str, v: f64) -> Result<(), ConditionError> {
@@ -44,18 +49,23 @@ pub struct Conditions {
     pub weakness: Vec<f64>,
     /// Contracture per muscle unit.
     pub contracture: Vec<f64>,
+    /// Insoles under the feet (not in the condition vector).
+    pub footwear: Footwear,
 }
 
 impl Conditions {
     /// Healthy conditions at the reference gait for `n_units` muscles.
     pub fn healthy(n_units: usize) -> Conditions {
-        Conditions { body: BodyParameters::default(), stride: 1.0, cadence: 1.0, weakness: vec![1.0; n_units], contracture: vec![1.0; n_units] }
+        Conditions { body: BodyParameters::default(), stride: 1.0, cadence: 1.0, weakness: vec![1.0; n_units], contracture: vec![1.0; n_units], footwear: Footwear::default() }
     }
 
     /// Checks every value against its range; `unit_names` names the muscles.
     pub fn validate(&self, unit_names: &[String]) -> Result<(), ConditionError> {
         for (p, v) in BODY_PARAMETERS.iter().zip(self.body.values) {
             check(&p.range, p.name, v)?;
+        }
+        for (name, t) in INSOLE_NAMES.iter().zip(self.footwear.insole) {
+            check(&INSOLE_RANGE, name, t)?;
         }
         check(&STRIDE_RANGE, "gait.stride", self.stride)?;
         check(&CADENCE_RANGE, "gait.cadence", self.cadence)?;
@@ -84,7 +94,8 @@ impl Conditions {
 impl Conditions {
     /// Reads conditions from JSON text naming only what differs from healthy:
     /// `{"gait": {"stride": 1.1, "cadence": 0.9}, "body": {"thigh_l": 0.95},
-    /// "weakness": {"L_Soleus": 0.5}, "contracture": {"R_Gastrocnemius_Medial": 0.8}}`. Unknown keys or
+    /// "weakness": {"L_Soleus": 0.5}, "contracture": {"R_Gastrocnemius_Medial": 0.8},
+    /// "footwear": {"insole_l": 0.08}}` (insole thickness in m). Unknown keys or
     /// muscles and out-of-range values are errors naming the file and entry.
     pub fn from_json(text: &str, file: &str, unit_names: &[String]) -> Result<Conditions, ConditionError> {
         let err = |name: &str, message: String| ConditionError { name: format!("{file}: {name}"), message };
@@ -106,16 +117,38 @@ impl Conditions {
                         let k = BODY_PARAMETERS.iter().position(|p| p.name == full).ok_or_else(|| err(&full, "unknown body parameter".into()))?;
                         c.body.values[k] = x;
                     }
+                    "footwear" => {
+                        let full = format!("footwear.{name}");
+                        let side = INSOLE_NAMES.iter().position(|n| *n == full).ok_or_else(|| err(&full, "unknown footwear entry (expected insole_l or insole_r)".into()))?;
+                        c.footwear.insole[side] = x;
+                    }
                     "weakness" | "contracture" => {
                         let m = unit_names.iter().position(|n| n == name).ok_or_else(|| err(&format!("{key}.{name}"), "no muscle unit of that name".into()))?;
                         if key == "weakness" { c.weakness[m] = x } else { c.contracture[m] = x }
                     }
-                    _ => return Err(err(key, "unknown section (expected gait, body, weakness or contracture)".into())),
+                    _ => return Err(err(key, "unknown section (expected gait, body, weakness, contracture or footwear)".into())),
                 }
             }
         }
         c.validate(unit_names).map_err(|e| ConditionError { name: format!("{file}: {}", e.name), message: e.message })?;
         Ok(c)
+    }
+
+    /// The conditions as JSON in the format [`Conditions::from_json`] reads,
+    /// naming only what differs from healthy.
+    pub fn to_json(&self, unit_names: &[String]) -> serde_json::Value {
+        use serde_json::{Map, Value, json};
+        let differs = |pairs: Vec<(String, f64)>, default: f64| -> Map<String, Value> { pairs.into_iter().filter(|(_, v)| *v != default).map(|(n, v)| (n, json!(v))).collect() };
+        let short = |name: &str| name.split_once('.').map_or(name, |(_, n)| n).to_string();
+        let units = |values: &[f64]| differs(unit_names.iter().cloned().zip(values.iter().copied()).collect(), 1.0);
+        let sections = [
+            ("gait", differs(vec![("stride".into(), self.stride), ("cadence".into(), self.cadence)], 1.0)),
+            ("body", differs(BODY_PARAMETERS.iter().map(|p| short(p.name)).zip(self.body.values).collect(), 1.0)),
+            ("weakness", units(&self.weakness)),
+            ("contracture", units(&self.contracture)),
+            ("footwear", differs(INSOLE_NAMES.iter().map(|n| short(n)).zip(self.footwear.insole).collect(), 0.0)),
+        ];
+        Value::Object(sections.into_iter().filter(|(_, m)| !m.is_empty()).map(|(k, m)| (k.to_string(), Value::Object(m))).collect())
     }
 }
 
@@ -231,6 +264,25 @@ mod tests {
         assert_eq!(e.name, "c.json: weakness.R_Solus");
         let e = Conditions::from_json(r#"{"contracture": {"L_Soleus": 0.2}}"#, "c.json", &names).unwrap_err();
         assert!(e.name.ends_with("contracture.L_Soleus") && e.message.contains("0.2"), "{e}");
+        let e = Conditions::from_json(r#"{"footwear": {"insole_r": -0.01}}"#, "c.json", &names).unwrap_err();
+        assert!(e.name == "c.json: footwear.insole_r" && e.message.contains("-0.01"), "{e}");
+        let e = Conditions::from_json(r#"{"footwear": {"heel_l": 0.01}}"#, "c.json", &names).unwrap_err();
+        assert_eq!(e.name, "c.json: footwear.heel_l");
+    }
+
+    #[test]
+    fn json_conditions_round_trip() {
+        let names = vec!["L_Soleus".to_string(), "R_Soleus".to_string()];
+        let mut c = Conditions::healthy(2);
+        assert_eq!(c.to_json(&names), serde_json::json!({}));
+        c.cadence = 0.9;
+        c.body.set("body.shank_l", 0.92).unwrap();
+        c.weakness[1] = 0.3;
+        c.contracture[0] = 0.8;
+        c.footwear.insole[0] = 0.04;
+        let text = c.to_json(&names).to_string();
+        assert_eq!(Conditions::from_json(&text, "c.json", &names).unwrap(), c);
+        assert!(text.contains(r#""footwear":{"insole_l":0.04}"#) && text.contains(r#""body":{"shank_l":0.92}"#), "{text}");
     }
 
     #[test]

@@ -189,15 +189,15 @@ impl Env {
         Ok(env)
     }
 
-    /// Rebuilds the model for body proportions `body` (no-op when unchanged).
-    fn apply_body(&mut self, body: &anatomy::BodyParameters) -> Result<(), EnvError> {
-        if *body == self.conditions.body {
+    /// Rebuilds the model for the body proportions and footwear of `c` (no-op when unchanged).
+    fn apply_body(&mut self, c: &Conditions) -> Result<(), EnvError> {
+        if c.body == self.conditions.body && c.footwear == self.conditions.footwear {
             return Ok(());
         }
         let Some(r) = &self.retargeter else {
-            return Err(EnvError::Input("body-proportion conditions need an environment made with Env::with_anatomy".into()));
+            return Err(EnvError::Input("body-proportion and footwear conditions need an environment made with Env::with_anatomy".into()));
         };
-        let scaled = r.scale(body).map_err(|e| EnvError::Input(e.to_string()))?;
+        let scaled = r.scale(&c.body, &c.footwear).map_err(|e| EnvError::Input(e.to_string()))?;
         self.model = scaled.skeleton;
         self.muscles = Some(scaled.muscles);
         self.data = Data::new(&self.model);
@@ -286,7 +286,7 @@ impl Env {
         if !(0.0..1.0).contains(&phase) {
             return Err(EnvError::Input(format!("start phase {phase} is outside [0, 1)")));
         }
-        self.apply_body(&conditions.body)?;
+        self.apply_body(&conditions)?;
         if let Some(m) = &mut self.muscles {
             m.set_conditions(&conditions.weakness, &conditions.contracture).map_err(|e| EnvError::Input(e.to_string()))?;
             self.muscle_data = Some(MuscleData::new(m));
@@ -360,11 +360,11 @@ impl Env {
             return Err(EnvError::NotRunning);
         }
         conditions.validate(&self.unit_names())?;
-        let body_changed = conditions.body != self.conditions.body;
-        let gait_changed = body_changed || conditions.stride != self.conditions.stride || conditions.cadence != self.conditions.cadence;
+        let body_changed = conditions.body != self.conditions.body || conditions.footwear != self.conditions.footwear;
+        let gait_changed = conditions.body != self.conditions.body || conditions.stride != self.conditions.stride || conditions.cadence != self.conditions.cadence;
         if body_changed {
             let before = self.lowest_contact_point();
-            self.apply_body(&conditions.body)?;
+            self.apply_body(&conditions)?;
             self.q[1] += before - self.lowest_contact_point();
         }
         if let Some(m) = &mut self.muscles {

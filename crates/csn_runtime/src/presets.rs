@@ -9,7 +9,9 @@
 //! 0.75, Trendelenburg = left gluteus medius/minimus weakness 0.1, waddling =
 //! the same on both sides, leg-length discrepancy = the left shank (4 cm) or
 //! left thigh and shank (8 cm) at ratio 0.9 (about 4.2 and 8.3 cm on the
-//! shipped model).
+//! shipped model), and the 8 cm case compensated by an insole under the left
+//! foot as thick as the discrepancy (the vertical shortening of the knee and
+//! ankle joints at the neutral pose, 8.28 cm on the shipped model).
 
 use crate::conditions::Conditions;
 use anatomy::{Anatomy, Side};
@@ -28,7 +30,11 @@ const HAMSTRINGS: &[&str] = &["semimembranosus", "semitendinosus", "biceps femor
 const HIP_ABDUCTORS: &[&str] = &["gluteus medius", "gluteus minimus"];
 
 /// Names of the presets.
-pub const PRESETS: [&str; 9] = ["healthy", "foot_drop", "equinus", "lumbar_hyperlordosis", "stiff_knee", "crouch", "trendelenburg", "waddling", "leg_length_4cm"];
+pub const PRESETS: [&str; 11] =
+    ["healthy", "foot_drop", "equinus", "lumbar_hyperlordosis", "stiff_knee", "crouch", "trendelenburg", "waddling", "leg_length_4cm", "leg_length_8cm", "leg_length_8cm_insole"];
+
+/// Ratio of the shortened segments in the leg-length presets.
+const SHORTER: f64 = 0.9;
 
 /// The conditions of preset `name` for `anatomy` (gait at the reference).
 pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
@@ -42,8 +48,8 @@ pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
         "crouch" => change(HAMSTRINGS, None, None, Some(0.75)),
         "trendelenburg" => change(HIP_ABDUCTORS, Some(Side::Left), Some(0.1), None),
         "waddling" => change(HIP_ABDUCTORS, None, Some(0.1), None),
-        "leg_length_4cm" | "leg_length_8cm" => vec![],
-        _ => return Err(format!("unknown preset '{name}' (known: {}, leg_length_8cm)", PRESETS.join(", "))),
+        "leg_length_4cm" | "leg_length_8cm" | "leg_length_8cm_insole" => vec![],
+        _ => return Err(format!("unknown preset '{name}' (known: {})", PRESETS.join(", "))),
     };
     let mut c = Conditions::healthy(anatomy.units.len());
     for ch in &changes {
@@ -65,13 +71,24 @@ pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
     }
     let shorter: &[&str] = match name {
         "leg_length_4cm" => &["body.shank_l"],
-        "leg_length_8cm" => &["body.thigh_l", "body.shank_l"],
+        "leg_length_8cm" | "leg_length_8cm_insole" => &["body.thigh_l", "body.shank_l"],
         _ => &[],
     };
     for p in shorter {
-        c.body.set(p, 0.9).map_err(|e| e.to_string())?;
+        c.body.set(p, SHORTER).map_err(|e| e.to_string())?;
+    }
+    if name == "leg_length_8cm_insole" {
+        c.footwear.insole[0] = (1.0 - SHORTER) * (joint_drop(anatomy, "TibiaL")? + joint_drop(anatomy, "TalusL")?);
     }
     Ok(c)
+}
+
+/// How far the joint of `body` lies below its parent's origin at the neutral pose, m
+/// (the vertical length of the parent segment: the thigh for `TibiaL`).
+fn joint_drop(anatomy: &Anatomy, body: &str) -> Result<f64, String> {
+    let model = &anatomy.skeleton;
+    let b = model.body_index(body).ok_or_else(|| format!("the leg-length presets need a body '{body}'"))?;
+    Ok(-model.bodies[b].placement.pos.y)
 }
 
 #[cfg(test)]
@@ -81,7 +98,7 @@ mod tests {
     #[test]
     fn presets_change_the_documented_units() {
         let a = Anatomy::shipped().unwrap();
-        for name in PRESETS.iter().chain(&["leg_length_8cm"]) {
+        for name in PRESETS {
             let c = preset(name, &a).unwrap();
             let names: Vec<String> = a.muscles.units().iter().map(|u| u.name.clone()).collect();
             c.validate(&names).unwrap();
@@ -92,6 +109,9 @@ mod tests {
         let t = preset("trendelenburg", &a).unwrap();
         assert!(a.units.iter().zip(&t.weakness).all(|(u, w)| (*w < 1.0) == (HIP_ABDUCTORS.contains(&u.muscle.as_str()) && u.side == Side::Left)));
         assert_eq!(preset("leg_length_8cm", &a).unwrap().body.get("body.thigh_l").unwrap(), 0.9);
+        let insole = preset("leg_length_8cm_insole", &a).unwrap();
+        assert_eq!(insole.body, preset("leg_length_8cm", &a).unwrap().body);
+        assert!((insole.footwear.insole[0] - 0.0828).abs() < 1e-3 && insole.footwear.insole[1] == 0.0, "{:?}", insole.footwear);
         assert!(preset("nope", &a).unwrap_err().contains("unknown preset"));
     }
 }

@@ -288,6 +288,15 @@ fn conditions_change_in_place() {
     assert!(env.reference().unwrap().stride < stride0);
     assert_eq!(env.conditions(), &c);
     assert!(env.step(&zero).unwrap().state.iter().all(|x| x.is_finite()));
+    // An insole under the left foot: the reference is kept, the left foot's contact boxes grow 4 cm downward.
+    let talus = env.model().body_index("TalusL").unwrap();
+    let box_height = |env: &Env| env.model().bodies[talus].contact_boxes[0].size.y;
+    let (before, stride) = (box_height(&env), env.reference().unwrap().stride);
+    c.footwear.insole[0] = 0.04;
+    env.set_conditions(c.clone()).unwrap();
+    assert!((box_height(&env) - before - 0.04).abs() < 1e-12);
+    assert_eq!(env.reference().unwrap().stride, stride);
+    assert!(env.step(&zero).unwrap().state.iter().all(|x| x.is_finite()));
     c.stride = 2.0;
     assert!(env.set_conditions(c).unwrap_err().to_string().contains("gait.stride"));
 }

@@ -77,11 +77,6 @@ impl Stats {
     }
 }
 
-/// Names of the presets the app offers: the library's and the 8 cm leg-length discrepancy.
-pub fn preset_names() -> Vec<&'static str> {
-    PRESETS.iter().copied().chain(["leg_length_8cm"]).collect()
-}
-
 /// The viewer application.
 pub struct ViewerApp {
     sim: SimThread,
@@ -276,7 +271,7 @@ impl ViewerApp {
         ui.heading("Presets (paper §6.1)");
         let mut chosen = None;
         egui::ComboBox::from_label("preset").selected_text(&self.preset).show_ui(ui, |ui| {
-            for name in preset_names() {
+            for name in PRESETS {
                 if ui.selectable_label(self.preset == name, name).clicked() {
                     chosen = Some(name);
                 }

@@ -5,6 +5,7 @@
 //! on sliders or typed in the number fields; the panel reports whether
 //! anything changed so the app can send the new conditions at once.
 
+use anatomy::footwear::{INSOLE_NAMES, INSOLE_RANGE};
 use anatomy::{Anatomy, BODY_PARAMETERS, Side};
 use csn_runtime::conditions::{CADENCE_RANGE, CONTRACTURE_RANGE, STRIDE_RANGE, WEAKNESS_RANGE};
 use csn_runtime::{Conditions, Range};
@@ -95,6 +96,10 @@ impl ConditionsEditor {
         ui.label("Body (segment ratios; the model is rescaled and retargeted in place)");
         for (p, v) in BODY_PARAMETERS.iter().zip(self.conditions.body.values.iter_mut()) {
             changed |= slider(ui, p.name.trim_start_matches("body."), v, p.range);
+        }
+        ui.label("Footwear (insole thickness under each foot, m)");
+        for (name, t) in INSOLE_NAMES.iter().zip(self.conditions.footwear.insole.iter_mut()) {
+            changed |= slider(ui, name.trim_start_matches("footwear."), t, INSOLE_RANGE);
         }
         changed
     }

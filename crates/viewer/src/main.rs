@@ -10,7 +10,8 @@
 use clap::{Parser, ValueEnum};
 use csn_runtime::Actuation;
 use std::path::PathBuf;
-use viewer::app::{ViewBackend, ViewerApp, preset_names, shipped_bone_meshes};
+use csn_runtime::presets::PRESETS;
+use viewer::app::{ViewBackend, ViewerApp, shipped_bone_meshes};
 use viewer::offscreen::Offscreen;
 use viewer::scene::ViewOptions;
 use viewer::script::{Script, ScriptedApp};
@@ -74,8 +75,8 @@ fn run(args: Args) -> Result<(), String> {
     let conditions = match &args.conditions {
         Some(p) => viewer::export::load_conditions(p, &names)?,
         None => {
-            if !preset_names().contains(&preset_name.as_str()) {
-                return Err(format!("unknown preset '{preset_name}' (known: {})", preset_names().join(", ")));
+            if !PRESETS.contains(&preset_name.as_str()) {
+                return Err(format!("unknown preset '{preset_name}' (known: {})", PRESETS.join(", ")));
             }
             csn_runtime::presets::preset(&preset_name, &anatomy)?
         }

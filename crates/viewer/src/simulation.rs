@@ -191,7 +191,7 @@ impl Simulation {
     /// Applies `conditions` to the running simulation at once (body changes
     /// rescale and retarget in place); `version` is echoed in the snapshots.
     pub fn set_conditions(&mut self, conditions: Conditions, version: u64) -> Result<(), String> {
-        let body_changed = conditions.body != self.conditions.body;
+        let body_changed = conditions.body != self.conditions.body || conditions.footwear != self.conditions.footwear;
         self.env.set_conditions(conditions.clone()).map_err(|e| e.to_string())?;
         self.conditions = conditions;
         self.conditions_version = version;
