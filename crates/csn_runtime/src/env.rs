@@ -104,6 +104,8 @@ pub struct Env {
     data: Data,
     muscle_data: Option<MuscleData>,
     reference: Option<ReferenceCycle>,
+    /// The last generated cycle on the base body, before the leg scale, and its (stride, cadence) ratios.
+    base_reference: Option<((f64, f64), ReferenceCycle)>,
     conditions: Conditions,
     q: Vec<f64>,
     v: Vec<f64>,
@@ -161,6 +163,7 @@ impl Env {
             domain,
             layout,
             reference: None,
+            base_reference: None,
             clock: PhaseClock::new(0.0),
             time: 0.0,
             running: false,
@@ -322,11 +325,20 @@ impl Env {
 
     /// The reference cycle for the current conditions: generated on the
     /// reference body (the generator needs a symmetric model), its root path
-    /// scaled by the leg-length scale.
-    fn make_reference(&self) -> Result<ReferenceCycle, EnvError> {
-        let params = GaitParams { cadence: self.cadence(), stride_length: self.config.reference_stride * self.conditions.stride, ..Default::default() };
-        let base = self.retargeter.as_ref().map_or(&self.model, |r| &r.base().skeleton);
-        let mut reference = reference_cycle(base, &params).map_err(|e| EnvError::Reference(e.to_string()))?;
+    /// scaled by the leg-length scale. The base body's cycle is kept, so a
+    /// body change alone does not generate it again.
+    fn make_reference(&mut self) -> Result<ReferenceCycle, EnvError> {
+        let key = (self.conditions.stride, self.conditions.cadence);
+        let mut reference = match &self.base_reference {
+            Some((k, cycle)) if *k == key => cycle.clone(),
+            _ => {
+                let params = GaitParams { cadence: self.cadence(), stride_length: self.config.reference_stride * self.conditions.stride, ..Default::default() };
+                let base = self.retargeter.as_ref().map_or(&self.model, |r| &r.base().skeleton);
+                let cycle = reference_cycle(base, &params).map_err(|e| EnvError::Reference(e.to_string()))?;
+                self.base_reference = Some((key, cycle.clone()));
+                cycle
+            }
+        };
         let scale = self.leg_scale();
         for f in &mut reference.frames {
             f[0] *= scale;

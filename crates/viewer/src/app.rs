@@ -56,6 +56,8 @@ pub struct Stats {
     pub latencies: Vec<f64>,
     /// Time the simulation spent applying each change (rescale and retarget included), s.
     pub apply_times: Vec<f64>,
+    /// The simulation thread's CPU time in each change, s (where the platform measures it).
+    pub apply_cpu_times: Vec<f64>,
 }
 
 impl Stats {
@@ -179,7 +181,7 @@ impl ViewerApp {
                     self.camera.track(s.com);
                     self.latest = Some(*s);
                 }
-                Event::Applied { version, seconds } => {
+                Event::Applied { version, seconds, cpu_seconds } => {
                     while let Some(&(v, t)) = self.sent.front() {
                         if v > version {
                             break;
@@ -188,6 +190,7 @@ impl ViewerApp {
                         if v == version {
                             self.stats.latencies.push(t.elapsed().as_secs_f64());
                             self.stats.apply_times.push(seconds);
+                            self.stats.apply_cpu_times.extend(cpu_seconds);
                         }
                     }
                 }

@@ -51,8 +51,11 @@ pub enum Event {
     Applied {
         /// The version sent with the conditions.
         version: u64,
-        /// Time spent in `Simulation::set_conditions`, s.
+        /// Time spent in `Simulation::set_conditions`, s (wall clock).
         seconds: f64,
+        /// CPU time of the simulation thread in it, s: the compute without
+        /// the waits for a core (`None` where the platform has no thread clock).
+        cpu_seconds: Option<f64>,
     },
     /// A command failed (the message names what and why).
     Error(String),
@@ -161,9 +164,10 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
         for c in pending {
             let result = match c {
                 Command::SetConditions(conditions, version) => {
-                    let t = Instant::now();
+                    let (t, cpu) = (Instant::now(), thread_cpu_time());
                     sim.set_conditions(conditions, version).map(|()| {
-                        let _ = events.send(Event::Applied { version, seconds: t.elapsed().as_secs_f64() });
+                        let cpu_seconds = thread_cpu_time().zip(cpu).map(|(b, a)| b - a);
+                        let _ = events.send(Event::Applied { version, seconds: t.elapsed().as_secs_f64(), cpu_seconds });
                     })
                 }
                 Command::Play(p) => {
@@ -217,4 +221,19 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
             return;
         }
     }
+}
+
+/// CPU time consumed by the calling thread, s.
+#[cfg(unix)]
+fn thread_cpu_time() -> Option<f64> {
+    let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    // SAFETY: `t` is a valid, writable timespec; the call only writes it.
+    let ok = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0;
+    ok.then(|| t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
+}
+
+/// CPU time consumed by the calling thread (no thread clock on this platform).
+#[cfg(not(unix))]
+fn thread_cpu_time() -> Option<f64> {
+    None
 }

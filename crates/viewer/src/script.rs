@@ -68,6 +68,8 @@ impl ScriptedApp {
             "change_latency_ms_max": 1e3 * max(&s.latencies),
             "rescale_ms_mean": 1e3 * mean(&s.apply_times),
             "rescale_ms_max": 1e3 * max(&s.apply_times),
+            "rescale_cpu_ms_mean": 1e3 * mean(&s.apply_cpu_times),
+            "rescale_cpu_ms_max": 1e3 * max(&s.apply_cpu_times),
             "frame_ms_mean": 1e3 * (elapsed - WARM_UP) / self.frames.max(1) as f64,
         })
     }
