@@ -52,8 +52,10 @@ pub struct Stats {
     /// Recent frame intervals, s.
     pub frame_times: VecDeque<f64>,
     last_frame: Option<Instant>,
-    /// Slider change → conditions in effect in the simulation, s (the latest).
+    /// Slider change → conditions in effect in the simulation, s.
     pub latencies: Vec<f64>,
+    /// Slider change → the UI frame that learns the change took effect, s.
+    pub shown_latencies: Vec<f64>,
     /// Time the simulation spent applying each change (rescale and retarget included), s.
     pub apply_times: Vec<f64>,
     /// The simulation thread's CPU time in each change, s (where the platform measures it).
@@ -181,14 +183,15 @@ impl ViewerApp {
                     self.camera.track(s.com);
                     self.latest = Some(*s);
                 }
-                Event::Applied { version, seconds, cpu_seconds } => {
+                Event::Applied { version, seconds, cpu_seconds, at } => {
                     while let Some(&(v, t)) = self.sent.front() {
                         if v > version {
                             break;
                         }
                         self.sent.pop_front();
                         if v == version {
-                            self.stats.latencies.push(t.elapsed().as_secs_f64());
+                            self.stats.latencies.push(at.duration_since(t).as_secs_f64());
+                            self.stats.shown_latencies.push(t.elapsed().as_secs_f64());
                             self.stats.apply_times.push(seconds);
                             self.stats.apply_cpu_times.extend(cpu_seconds);
                         }

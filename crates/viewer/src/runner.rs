@@ -56,6 +56,8 @@ pub enum Event {
         /// CPU time of the simulation thread in it, s: the compute without
         /// the waits for a core (`None` where the platform has no thread clock).
         cpu_seconds: Option<f64>,
+        /// When the change took effect in the simulation.
+        at: Instant,
     },
     /// A command failed (the message names what and why).
     Error(String),
@@ -167,7 +169,7 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
                     let (t, cpu) = (Instant::now(), thread_cpu_time());
                     sim.set_conditions(conditions, version).map(|()| {
                         let cpu_seconds = thread_cpu_time().zip(cpu).map(|(b, a)| b - a);
-                        let _ = events.send(Event::Applied { version, seconds: t.elapsed().as_secs_f64(), cpu_seconds });
+                        let _ = events.send(Event::Applied { version, seconds: t.elapsed().as_secs_f64(), cpu_seconds, at: Instant::now() });
                     })
                 }
                 Command::Play(p) => {

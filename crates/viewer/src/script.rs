@@ -66,6 +66,8 @@ impl ScriptedApp {
             "changes": s.latencies.len(),
             "change_latency_ms_mean": 1e3 * mean(&s.latencies),
             "change_latency_ms_max": 1e3 * max(&s.latencies),
+            "change_shown_ms_mean": 1e3 * mean(&s.shown_latencies),
+            "change_shown_ms_max": 1e3 * max(&s.shown_latencies),
             "rescale_ms_mean": 1e3 * mean(&s.apply_times),
             "rescale_ms_max": 1e3 * max(&s.apply_times),
             "rescale_cpu_ms_mean": 1e3 * mean(&s.apply_cpu_times),
