@@ -15,6 +15,8 @@ use crate::conditions::Range;
 use crate::error::AnatomyError;
 use crate::scaling::BODY_PARAMETERS;
 use glam::{DMat3, DVec3};
+use skeleton::model::BoxShape;
+use skeleton::spatial::Transform;
 use skeleton::{BodySpec, Data, Model};
 
 /// Admissible insole thickness, m.
@@ -54,27 +56,17 @@ pub(crate) fn add_insoles(bodies: &mut [BodySpec], footwear: &Footwear, gravity:
         return Ok(());
     }
     let model = Model::from_specs(bodies, gravity, source)?;
-    let mut data = Data::new(&model);
-    skeleton::forward_kinematics_positions(&model, &mut data, &model.neutral());
-    for (shank, t) in SHANKS.iter().zip(footwear.insole) {
+    let neutral = neutral_poses(&model);
+    for (side, t) in footwear.insole.into_iter().enumerate() {
         if t == 0.0 {
             continue;
         }
-        let shank_body = BODY_PARAMETERS.iter().find(|p| p.name == *shank).map(|p| p.bodies[0]).expect("shank parameters are body parameters");
-        let root = model.body_index(shank_body).ok_or_else(|| AnatomyError::invalid(source, shank_body, "bodies", "an insole needs this shank body"))?;
-        let foot: Vec<usize> = (0..model.nbodies()).filter(|&b| is_below(&model, b, root) && !model.bodies[b].contact_boxes.is_empty()).collect();
-        if foot.is_empty() {
-            return Err(AnatomyError::invalid(source, shank_body, "contact_boxes", "an insole needs contact boxes below the shank"));
-        }
-        for b in foot {
-            let body_rot = data.pose[b].rot;
+        for b in foot_bodies(&model, side, source)? {
             for (k, bx) in bodies[b].contact_boxes.iter_mut().enumerate() {
                 let box_rot = DMat3::from_cols_array_2d(&bx.pose.rotation).transpose();
-                let world = body_rot * box_rot;
-                let axis = (0..3).find(|&i| world.col(i).y.abs() > 1.0 - 1e-9).ok_or_else(|| {
+                let (axis, up) = vertical_axis(neutral[b].rot * box_rot).ok_or_else(|| {
                     AnatomyError::invalid(source, &model.bodies[b].name, format!("contact_boxes[{k}].pose"), "an insole needs a box with one axis vertical at the neutral pose")
                 })?;
-                let up = world.col(axis).y.signum();
                 bx.size[axis] += t;
                 let shift = box_rot.col(axis) * (-up * 0.5 * t);
                 bx.pose.translation = (DVec3::from_array(bx.pose.translation) + shift).to_array();
@@ -82,6 +74,53 @@ pub(crate) fn add_insoles(bodies: &mut [BodySpec], footwear: &Footwear, gravity:
         }
     }
     Ok(())
+}
+
+/// The insoles of a model shod with `footwear`, for display: per contact box
+/// of a shod foot, its body and the bottom slab of the box as thick as the
+/// insole, in the body's link frame. Boxes without a vertical axis are skipped.
+pub fn insole_slabs(model: &Model, footwear: &Footwear) -> Result<Vec<(usize, BoxShape)>, AnatomyError> {
+    let neutral = neutral_poses(model);
+    let mut out = Vec::new();
+    for (side, t) in footwear.insole.into_iter().enumerate() {
+        if t == 0.0 {
+            continue;
+        }
+        for b in foot_bodies(model, side, &model.source)? {
+            for bx in &model.bodies[b].contact_boxes {
+                if let Some((axis, up)) = vertical_axis(neutral[b].rot * bx.pose.rot) {
+                    let mut size = bx.size;
+                    size[axis] = t;
+                    let pos = bx.pose.pos + bx.pose.rot.col(axis) * (-up * 0.5 * (bx.size[axis] - t));
+                    out.push((b, BoxShape { pose: Transform { rot: bx.pose.rot, pos }, size }));
+                }
+            }
+        }
+    }
+    Ok(out)
+}
+
+/// World poses of the bodies at the neutral pose.
+fn neutral_poses(model: &Model) -> Vec<Transform> {
+    let mut data = Data::new(model);
+    skeleton::forward_kinematics_positions(model, &mut data, &model.neutral());
+    data.pose
+}
+
+/// The bodies with contact boxes at or below the shank of `side` (0 left, 1 right).
+fn foot_bodies(model: &Model, side: usize, source: &str) -> Result<Vec<usize>, AnatomyError> {
+    let shank = BODY_PARAMETERS.iter().find(|p| p.name == SHANKS[side]).map(|p| p.bodies[0]).expect("shank parameters are body parameters");
+    let root = model.body_index(shank).ok_or_else(|| AnatomyError::invalid(source, shank, "bodies", "an insole needs this shank body"))?;
+    let foot: Vec<usize> = (0..model.nbodies()).filter(|&b| is_below(model, b, root) && !model.bodies[b].contact_boxes.is_empty()).collect();
+    if foot.is_empty() {
+        return Err(AnatomyError::invalid(source, shank, "contact_boxes", "an insole needs contact boxes below the shank"));
+    }
+    Ok(foot)
+}
+
+/// The box axis (index, and +1 if it points up, −1 if down) that is vertical for box-to-world rotation `world`.
+fn vertical_axis(world: DMat3) -> Option<(usize, f64)> {
+    (0..3).find(|&i| world.col(i).y.abs() > 1.0 - 1e-9).map(|i| (i, world.col(i).y.signum()))
 }
 
 /// Whether body `b` is `root` or one of its descendants.

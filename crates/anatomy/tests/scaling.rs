@@ -252,6 +252,17 @@ fn an_insole_lifts_its_foot_and_compensates_a_shorter_leg() {
     let [left, right] = sole_heights(&shod);
     assert!((left - barefoot[0]).abs() < 1e-12 && (right - left - 0.03).abs() < 1e-12, "soles at {left} and {right} m");
     assert!((shod.height() - base.height() - 0.03).abs() < 1e-12);
+    // The insole as drawn: a 3 cm slab at the bottom of each of the left foot's three contact boxes.
+    let slabs = anatomy::footwear::insole_slabs(&shod.skeleton, &Footwear { insole: [0.03, 0.0] }).unwrap();
+    let mut data = skeleton::Data::new(&shod.skeleton);
+    skeleton::forward_kinematics_positions(&shod.skeleton, &mut data, &shod.skeleton.neutral());
+    assert_eq!(slabs.len(), 3);
+    for (b, slab) in &slabs {
+        assert!(shod.skeleton.bodies[*b].name.ends_with('L'));
+        let ys: Vec<f64> = slab.corners().iter().map(|c| data.pose[*b].point_to_parent(*c).y).collect();
+        let (lo, hi) = (ys.iter().copied().fold(f64::INFINITY, f64::min), ys.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        assert!((lo - left).abs() < 1e-12 && (hi - lo - 0.03).abs() < 1e-12, "slab from {lo} to {hi} m");
+    }
     for (a, b) in shod.file.muscles.iter().zip(&base.file.muscles) {
         assert_eq!(a.waypoints, b.waypoints);
         let relative = |x: f64, y: f64| (x - y).abs() / y.abs().max(1e-3);

@@ -1,6 +1,6 @@
 //! Triangle meshes the renderer draws: the bone meshes of `assets/bones.glb`
 //! (one per body, in its link frame, m; written by `anatomy::glb`) and unit
-//! primitives (cylinder, sphere, cone, ground quad) placed by instance transforms.
+//! primitives (cylinder, sphere, cone, box, ground quad) placed by instance transforms.
 
 use std::f32::consts::TAU;
 use std::path::Path;
@@ -130,6 +130,31 @@ pub fn sphere() -> MeshData {
     m
 }
 
+/// Unit cube, x, y, z ∈ [−½, ½], with flat faces.
+pub fn cube() -> MeshData {
+    let mut m = MeshData::default();
+    for axis in 0..3 {
+        for sign in [-1.0f32, 1.0] {
+            let mut n = [0.0f32; 3];
+            n[axis] = sign;
+            let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+            let base = m.positions.len() as u32;
+            for (du, dv) in [(-0.5f32, -0.5f32), (0.5, -0.5), (0.5, 0.5), (-0.5, 0.5)] {
+                let mut p = [0.0f32; 3];
+                p[axis] = 0.5 * sign;
+                p[u] = du;
+                p[v] = dv;
+                m.positions.push(p);
+                m.normals.push(n);
+            }
+            // (u, v, axis) is right-handed: counter-clockwise in (u, v) faces +axis.
+            let quad = if sign > 0.0 { [0, 1, 2, 0, 2, 3] } else { [0, 2, 1, 0, 3, 2] };
+            m.indices.extend(quad.iter().map(|k| base + k));
+        }
+    }
+    m
+}
+
 /// Unit square in the ground plane, x, z ∈ [−1, 1], normal +y.
 pub fn quad() -> MeshData {
     MeshData {
@@ -162,7 +187,8 @@ mod tests {
         outward(&cylinder(), |p| Vec3::new(0.0, 0.0, p.z.clamp(0.01, 0.99)));
         outward(&sphere(), |_| Vec3::ZERO);
         outward(&cone(), |_| Vec3::new(0.0, 0.0, 0.25));
-        for m in [cylinder(), sphere(), cone(), quad()] {
+        outward(&cube(), |_| Vec3::ZERO);
+        for m in [cylinder(), sphere(), cone(), cube(), quad()] {
             assert_eq!(m.positions.len(), m.normals.len());
             assert!(m.indices.iter().all(|&i| (i as usize) < m.positions.len()));
         }

@@ -172,7 +172,7 @@ impl Renderer {
         let triangles = pipeline(wgpu::PrimitiveTopology::TriangleList, "vs_main", &[Some(vertex_layout.clone()), Some(instance_layout)], "viewer triangles");
         let lines = pipeline(wgpu::PrimitiveTopology::LineList, "vs_line", &[Some(vertex_layout)], "viewer lines");
         let mut meshes: Vec<GpuMesh> = bones.iter().map(|m| GpuMesh::new(device, m)).collect();
-        for m in [meshes::cylinder(), meshes::sphere(), meshes::cone(), meshes::quad()] {
+        for m in [meshes::cylinder(), meshes::sphere(), meshes::cone(), meshes::cube(), meshes::quad()] {
             meshes.push(GpuMesh::new(device, &m));
         }
         Renderer {
@@ -198,7 +198,8 @@ impl Renderer {
             Shape::Cylinder => Some(self.bones),
             Shape::Sphere => Some(self.bones + 1),
             Shape::Cone => Some(self.bones + 2),
-            Shape::Quad => Some(self.bones + 3),
+            Shape::Cube => Some(self.bones + 3),
+            Shape::Quad => Some(self.bones + 4),
         }
     }
 

@@ -1,7 +1,7 @@
 //! What one frame of the 3D view shows, as instances of the renderer's
 //! meshes: bones, the reference ghost, muscle tubes coloured by activation
-//! (or passive force), contact-force arrows, the next foothold, the centre of
-//! mass, the ground and its grid. Pure CPU data, built from a [`Snapshot`].
+//! (or passive force), insoles, contact-force arrows, the next foothold, the
+//! centre of mass, the ground and its grid. Pure CPU data, built from a [`Snapshot`].
 
 use crate::snapshot::{BodyPose, Snapshot};
 use glam::{Mat4, Quat, Vec3};
@@ -33,6 +33,8 @@ pub enum Shape {
     Sphere,
     /// Unit cone along +z.
     Cone,
+    /// Unit cube centred at the origin.
+    Cube,
     /// Ground quad.
     Quad,
 }
@@ -77,6 +79,8 @@ const GRID: [f32; 4] = [0.45, 0.45, 0.42, 0.0];
 const ARROW: [f32; 4] = [0.15, 0.75, 0.25, 1.0];
 const COM: [f32; 4] = [1.0, 0.55, 0.0, 1.0];
 const FOOTHOLD: [f32; 4] = [0.1, 0.45, 0.95, 1.0];
+/// Insoles (dark rubber).
+const SOLE: [f32; 4] = [0.25, 0.22, 0.20, 1.0];
 /// Muscle tube radius, m.
 const MUSCLE_RADIUS: f32 = 0.006;
 /// Arrow length per newton, m/N (1 m per 1000 N).
@@ -136,6 +140,9 @@ impl Scene {
             for (b, p) in s.bodies.iter().enumerate() {
                 scene.push(Shape::Bone(b), body_matrix(p), BONE);
             }
+        }
+        for sole in &s.soles {
+            scene.push(Shape::Cube, Mat4::from_cols(sole.rot.x_axis.extend(0.0), sole.rot.y_axis.extend(0.0), sole.rot.z_axis.extend(0.0), sole.centre.extend(1.0)) * Mat4::from_scale(sole.size), SOLE);
         }
         if options.ghost {
             for (b, p) in s.ghost.iter().enumerate() {

@@ -6,7 +6,7 @@
 //! turns the state into what the UI draws. Deterministic: the same
 //! conditions and commands give the same snapshots bit for bit.
 
-use crate::snapshot::{BodyPose, ContactForce, JointTorque, MusclePath, Rewards, Snapshot};
+use crate::snapshot::{BodyPose, ContactForce, JointTorque, MusclePath, Rewards, Snapshot, Sole};
 use anatomy::{Anatomy, BODY_PARAMETERS};
 use csn_runtime::manifest::{LoadedCsn, load_csn};
 use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig, PhaseClock, StepOutcome};
@@ -76,6 +76,8 @@ pub struct Simulation {
     data: Data,
     ghost_data: Data,
     scales: Vec<f32>,
+    /// Insole slabs in their bodies' link frames.
+    soles: Vec<(usize, skeleton::model::BoxShape)>,
     mass: f64,
     height: f64,
     /// Simulated time of this run (not reset by falls), s.
@@ -119,6 +121,7 @@ impl Simulation {
             data,
             ghost_data,
             scales: vec![],
+            soles: vec![],
             mass: 0.0,
             height: 0.0,
             time: 0.0,
@@ -148,13 +151,13 @@ impl Simulation {
     fn restart(&mut self) -> Result<(), String> {
         self.env.reset(self.conditions.clone(), 0.0).map_err(|e| e.to_string())?;
         self.last_rewards = Rewards::default();
-        self.model_changed();
-        Ok(())
+        self.model_changed()
     }
 
-    /// Refreshes what depends on the model's proportions.
-    fn model_changed(&mut self) {
+    /// Refreshes what depends on the model's proportions and footwear.
+    fn model_changed(&mut self) -> Result<(), String> {
         let model = self.env.model();
+        self.soles = anatomy::footwear::insole_slabs(model, &self.conditions.footwear).map_err(|e| e.to_string())?;
         self.data = Data::new(model);
         self.ghost_data = Data::new(model);
         self.mass = model.total_mass();
@@ -166,6 +169,7 @@ impl Simulation {
             }
         }
         self.scales = scales;
+        Ok(())
     }
 
     /// The musculoskeletal model (unscaled, healthy).
@@ -196,7 +200,7 @@ impl Simulation {
         self.conditions = conditions;
         self.conditions_version = version;
         if body_changed {
-            self.model_changed();
+            self.model_changed()?;
         }
         Ok(())
     }
@@ -460,6 +464,14 @@ impl Simulation {
             bodies: poses(&self.data, &self.scales),
             ghost,
             muscles,
+            soles: self
+                .soles
+                .iter()
+                .map(|(b, slab)| {
+                    let x = &self.data.pose[*b];
+                    Sole { rot: (x.rot * slab.pose.rot).as_mat3(), centre: x.point_to_parent(slab.pose.pos).as_vec3(), size: slab.size.as_vec3() }
+                })
+                .collect(),
             contacts,
             com: skeleton::center_of_mass(model, &self.data).as_vec3(),
             foothold: Vec3::new(foothold.x, 0.0, foothold.z),

@@ -16,6 +16,17 @@ pub struct BodyPose {
     pub scale: f32,
 }
 
+/// An insole slab as drawn (`anatomy::footwear::insole_slabs`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Sole {
+    /// Orientation of the slab's axes in the world.
+    pub rot: Mat3,
+    /// World centre, m.
+    pub centre: Vec3,
+    /// Full extents along its axes, m.
+    pub size: Vec3,
+}
+
 /// One musculotendon unit as drawn: its path and what colours it.
 #[derive(Clone, Debug, PartialEq)]
 pub struct MusclePath {
@@ -79,6 +90,8 @@ pub struct Snapshot {
     pub ghost: Vec<BodyPose>,
     /// Muscle units in model order.
     pub muscles: Vec<MusclePath>,
+    /// Insoles under the feet (none barefoot).
+    pub soles: Vec<Sole>,
     /// Ground forces of the contact bodies in touch.
     pub contacts: Vec<ContactForce>,
     /// Whole-body centre of mass, m.
