@@ -18,9 +18,12 @@
 //!   units are left with a gradient above the tolerance after modifications
 //!   is solved again with a fresh factor, so rounding drift never changes the
 //!   answer);
-//! - when the face minimiser leaves the box, the step goes either to its
-//!   projection on the box (which can fix many units at once) or to the first
-//!   bound on the way (the classical step), whichever lowers f more;
+//! - when the face minimiser leaves the box, the step goes to the first
+//!   minimiser of f along the *projected path* towards it (found exactly over
+//!   the path's breakpoints, the generalised Cauchy point), which holds every
+//!   unit whose bound it passes, or to the path's end, the face minimiser's
+//!   projection on the box, when that is lower; both lower f at least as much
+//!   as the classical step to the first bound, which holds one unit;
 //! - at a face minimiser the solve ends when the KKT residual is below the
 //!   tolerance; otherwise the held units whose gradient points into the box
 //!   are freed, the most violating first, at most a limit at once: the limit
@@ -32,9 +35,11 @@
 //! f decreases monotonically and no face repeats, so the method terminates.
 //! A cold start begins at the unconstrained minimiser clipped to the box; a
 //! warm start at the previous solution and its working set. In the
-//! environment's muscle mode (a solve every two 480 Hz steps, shipped model)
-//! a warm solve took a median of 9 and a mean of 21 iterations (40 solves
-//! measured); an unchanged problem takes one.
+//! environment's muscle mode (a solve every two 480 Hz steps, shipped model,
+//! the benchmark's run: 24 solves, 3 control steps) a solve took a mean of
+//! 10.7 iterations, at most 31 (the first solve of a control step, when the
+//! PD target moves); with the classical step instead of the path search it
+//! took a mean of 25.3, at most 114. An unchanged problem takes one.
 //!
 //! ## Convergence measure
 //! The KKT residual in activation units: with `g = Jᵀ(J a − b) + w a` and the
@@ -119,6 +124,8 @@ pub(crate) struct SolverWorkspace {
     dropped: Vec<bool>,
     /// Held units freed at a face minimiser (capacity M).
     order: Vec<usize>,
+    /// Breakpoints of the projected path: (t, unit) (capacity M).
+    breaks: Vec<(f64, usize)>,
     face: FaceFactor,
     /// Permuted position of each related-DoF slot's actuated DoF.
     slot_pos: Vec<usize>,
@@ -143,6 +150,7 @@ impl SolverWorkspace {
             fixed: vec![false; m],
             dropped: vec![false; m],
             order: Vec::with_capacity(m),
+            breaks: Vec::with_capacity(m),
             face: FaceFactor::new(n, m),
             slot_pos: model.slot_dofs.iter().map(|&d| model.pattern.position(d - root)).collect(),
             warm: false,
@@ -324,29 +332,16 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
             }
         }
         if alpha < 1.0 {
-            // Either the projection of the face minimiser on the box (which can
-            // fix many units at once) or, when that does not decrease f more,
-            // the classical step to the first bound.
+            // The first minimiser of f along the projected path from a towards
+            // the face minimiser (which fixes every unit whose bound it passes),
+            // or the path's end, the projection of the face minimiser, when lower.
             for mi in 0..m {
                 ws.trial[mi] = if ws.fixed[mi] { ws.a[mi] } else { ws.dir[mi].clamp(0.0, 1.0) };
             }
-            let f_proj = p.objective(&ws.trial, &ws.b, w, &mut ws.r);
-            let mut blocked_dropped = false;
-            for mi in 0..m {
-                if ws.fixed[mi] {
-                    continue;
-                }
-                let (a, c) = (ws.a[mi], ws.dir[mi]);
-                let blocks = (c < 0.0 && a / (a - c) <= alpha) || (c > 1.0 && (1.0 - a) / (c - a) <= alpha);
-                if blocks {
-                    ws.dir[mi] = if c < 0.0 { 0.0 } else { 1.0 };
-                    blocked_dropped |= ws.dropped[mi] && alpha <= 1e-14;
-                } else {
-                    ws.dir[mi] = a + alpha * (c - a);
-                }
-            }
-            let f_step = p.objective(&ws.dir, &ws.b, w, &mut ws.r);
-            let take = if f_proj < f_step { &ws.trial } else { &ws.dir };
+            let (t_star, blocked_dropped) = p.path_search(w, &ws.b, &ws.fixed, &ws.dropped, &ws.a, &mut ws.dir, &mut ws.breaks, &mut ws.r, &mut ws.rhs);
+            let f_path = p.objective(&ws.dir, &ws.b, w, &mut ws.r);
+            let f_proj = if t_star < 1.0 { p.objective(&ws.trial, &ws.b, w, &mut ws.r) } else { f64::INFINITY };
+            let take = if f_proj < f_path { &ws.trial } else { &ws.dir };
             for ((a, fixed), &t) in ws.a.iter_mut().zip(ws.fixed.iter_mut()).zip(take) {
                 if !*fixed {
                     *a = t;
@@ -354,8 +349,8 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
                 }
             }
             ws.dropped.iter_mut().for_each(|d| *d = false);
-            // A unit freed at this point blocked at once: free one unit at a time from now on.
-            if blocked_dropped && f_proj >= f_step {
+            // A unit freed at this point blocked at once and nothing moved: free fewer at a time.
+            if blocked_dropped && t_star <= 1e-14 && f_proj >= f_path {
                 drop_limit = (last_dropped.min(drop_limit) / 2).max(1);
             }
             blocked_since_drop = true;
@@ -457,6 +452,85 @@ impl Problem<'_> {
     fn objective(&self, a: &[f64], b: &[f64], w: f64, r: &mut [f64]) -> f64 {
         self.residual(a, b, r);
         0.5 * (r.iter().map(|x| x * x).sum::<f64>() + w * a.iter().map(|x| x * x).sum::<f64>())
+    }
+
+    /// The first local minimiser of f along the projected path
+    /// `a(t) = clip(a + t (c − a))`, t ∈ [0, 1], of the free units (held units
+    /// stay), found exactly: f is quadratic between the breakpoints where units
+    /// reach a bound, and its slope and curvature follow by sparse column
+    /// updates as units stop (the generalised Cauchy point of Conn, Gould &
+    /// Toint 1988, Math. Comp. 50:399; Moré & Toraldo 1991, SIAM J. Optim. 1:93).
+    /// `c` comes in `dir`, which receives a(t*) (units passed at their bound
+    /// exactly). Returns t* and whether a unit marked `dropped` stopped at
+    /// t = 0. `breaks`, `r` and `q` are scratch.
+    #[allow(clippy::too_many_arguments)]
+    fn path_search(&self, w: f64, b: &[f64], fixed: &[bool], dropped: &[bool], a: &[f64], dir: &mut [f64], breaks: &mut Vec<(f64, usize)>, r: &mut [f64], q: &mut [f64]) -> (f64, bool) {
+        breaks.clear();
+        q.iter_mut().for_each(|x| *x = 0.0);
+        // Over the moving units: Σ a_m(t) d_m and Σ d_m², with d = c − a.
+        let (mut ad, mut dd) = (0.0, 0.0);
+        for mi in 0..a.len() {
+            if fixed[mi] {
+                continue;
+            }
+            let d = dir[mi] - a[mi];
+            dir[mi] = d;
+            if d == 0.0 {
+                continue;
+            }
+            let t = if d < 0.0 { a[mi] / -d } else { (1.0 - a[mi]) / d };
+            if t < 1.0 {
+                breaks.push((t, mi));
+            }
+            ad += a[mi] * d;
+            dd += d * d;
+            let (v, p) = self.column(mi);
+            for (v, &p) in v.iter().zip(p) {
+                q[p] += v * d;
+            }
+        }
+        breaks.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+        self.residual(a, b, r);
+        let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(x, y)| x * y).sum::<f64>();
+        let (mut t, mut passed, mut blocked) = (0.0, 0, false);
+        let t_star = loop {
+            let slope = dot(r, q) + w * ad;
+            if slope >= 0.0 {
+                break t;
+            }
+            let next = breaks.get(passed).map_or(1.0, |bk| bk.0);
+            let curvature = dot(q, q) + w * dd;
+            if curvature > 0.0 && t - slope / curvature < next {
+                break t - slope / curvature;
+            }
+            if passed == breaks.len() {
+                break 1.0;
+            }
+            let dt = next - t;
+            r.iter_mut().zip(q.iter()).for_each(|(r, q)| *r += dt * q);
+            ad += dt * dd;
+            t = next;
+            while let Some(&(tb, mi)) = breaks.get(passed)
+                && tb <= t
+            {
+                let d = dir[mi];
+                ad -= if d < 0.0 { 0.0 } else { d };
+                dd -= d * d;
+                let (v, p) = self.column(mi);
+                for (v, &p) in v.iter().zip(p) {
+                    q[p] -= v * d;
+                }
+                blocked |= dropped[mi] && t <= 1e-14;
+                passed += 1;
+            }
+        };
+        for mi in 0..a.len() {
+            dir[mi] = if fixed[mi] { a[mi] } else { (a[mi] + t_star * dir[mi]).clamp(0.0, 1.0) };
+        }
+        for &(_, mi) in &breaks[..passed] {
+            dir[mi] = dir[mi].round();
+        }
+        (t_star, blocked)
     }
 
     /// `r = J a − b`.
