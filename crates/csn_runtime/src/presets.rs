@@ -8,10 +8,9 @@
 //! (the spastic rectus of stiff-knee gait), crouch = hamstring contracture
 //! 0.75, Trendelenburg = left gluteus medius/minimus weakness 0.1, waddling =
 //! the same on both sides, leg-length discrepancy = the left shank (4 cm) or
-//! left thigh and shank (8 cm) at ratio 0.9 (about 4.2 and 8.3 cm on the
-//! shipped model), and the 8 cm case compensated by an insole under the left
-//! foot as thick as the discrepancy (the vertical shortening of the knee and
-//! ankle joints at the neutral pose, 8.28 cm on the shipped model).
+//! the left thigh and shank (8 cm) scaled so that the leg is exactly that much
+//! shorter at the neutral pose (ratios 0.904 and 0.903 on the shipped model),
+//! and the 8 cm case compensated by an 8 cm insole under the left foot.
 
 use crate::conditions::Conditions;
 use anatomy::{Anatomy, Side};
@@ -33,8 +32,6 @@ const HIP_ABDUCTORS: &[&str] = &["gluteus medius", "gluteus minimus"];
 pub const PRESETS: [&str; 11] =
     ["healthy", "foot_drop", "equinus", "lumbar_hyperlordosis", "stiff_knee", "crouch", "trendelenburg", "waddling", "leg_length_4cm", "leg_length_8cm", "leg_length_8cm_insole"];
 
-/// Ratio of the shortened segments in the leg-length presets.
-const SHORTER: f64 = 0.9;
 
 /// The conditions of preset `name` for `anatomy` (gait at the reference).
 pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
@@ -69,22 +66,26 @@ pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
             return Err(format!("preset '{name}': the model has none of the muscles {:?}", ch.muscles));
         }
     }
-    let shorter: &[&str] = match name {
-        "leg_length_4cm" => &["body.shank_l"],
-        "leg_length_8cm" | "leg_length_8cm_insole" => &["body.thigh_l", "body.shank_l"],
-        _ => &[],
+    // The shortened segments (body parameter, and the body whose joint ends the segment) and by how much, m.
+    let (segments, shortening): (&[(&str, &str)], f64) = match name {
+        "leg_length_4cm" => (&[("body.shank_l", "TalusL")], 0.04),
+        "leg_length_8cm" | "leg_length_8cm_insole" => (&[("body.thigh_l", "TibiaL"), ("body.shank_l", "TalusL")], 0.08),
+        _ => (&[], 0.0),
     };
-    for p in shorter {
-        c.body.set(p, SHORTER).map_err(|e| e.to_string())?;
+    if !segments.is_empty() {
+        let length = segments.iter().map(|(_, end)| joint_drop(anatomy, end)).sum::<Result<f64, String>>()?;
+        for (p, _) in segments {
+            c.body.set(p, 1.0 - shortening / length).map_err(|e| format!("preset '{name}': {e}"))?;
+        }
     }
     if name == "leg_length_8cm_insole" {
-        c.footwear.insole[0] = (1.0 - SHORTER) * (joint_drop(anatomy, "TibiaL")? + joint_drop(anatomy, "TalusL")?);
+        c.footwear.insole[0] = shortening;
     }
     Ok(c)
 }
 
 /// How far the joint of `body` lies below its parent's origin at the neutral pose, m
-/// (the vertical length of the parent segment: the thigh for `TibiaL`).
+/// (the vertical length of the segment it ends: the thigh for `TibiaL`).
 fn joint_drop(anatomy: &Anatomy, body: &str) -> Result<f64, String> {
     let model = &anatomy.skeleton;
     let b = model.body_index(body).ok_or_else(|| format!("the leg-length presets need a body '{body}'"))?;
@@ -108,10 +109,17 @@ mod tests {
         assert!(!weak.is_empty() && weak.iter().all(|m| DORSIFLEXORS.contains(m)));
         let t = preset("trendelenburg", &a).unwrap();
         assert!(a.units.iter().zip(&t.weakness).all(|(u, w)| (*w < 1.0) == (HIP_ABDUCTORS.contains(&u.muscle.as_str()) && u.side == Side::Left)));
-        assert_eq!(preset("leg_length_8cm", &a).unwrap().body.get("body.thigh_l").unwrap(), 0.9);
+        // The shortening in metres: (1 − ratio) × the segments' vertical lengths.
+        let drop = |b: &str| -a.skeleton.bodies[a.skeleton.body_index(b).unwrap()].placement.pos.y;
+        let short = |c: &Conditions, p: &str| 1.0 - c.body.get(p).unwrap();
+        let four = preset("leg_length_4cm", &a).unwrap();
+        assert!((short(&four, "body.shank_l") * drop("TalusL") - 0.04).abs() < 1e-12);
+        let eight = preset("leg_length_8cm", &a).unwrap();
+        let shortening = short(&eight, "body.thigh_l") * drop("TibiaL") + short(&eight, "body.shank_l") * drop("TalusL");
+        assert!((shortening - 0.08).abs() < 1e-12, "{shortening}");
         let insole = preset("leg_length_8cm_insole", &a).unwrap();
-        assert_eq!(insole.body, preset("leg_length_8cm", &a).unwrap().body);
-        assert!((insole.footwear.insole[0] - 0.0828).abs() < 1e-3 && insole.footwear.insole[1] == 0.0, "{:?}", insole.footwear);
+        assert_eq!(insole.body, eight.body);
+        assert_eq!(insole.footwear.insole, [0.08, 0.0]);
         assert!(preset("nope", &a).unwrap_err().contains("unknown preset"));
     }
 }
