@@ -21,9 +21,8 @@
 //! - when the face minimiser leaves the box, the step goes to the first
 //!   minimiser of f along the *projected path* towards it (found exactly over
 //!   the path's breakpoints, the generalised Cauchy point), which holds every
-//!   unit whose bound it passes, or to the path's end, the face minimiser's
-//!   projection on the box, when that is lower; both lower f at least as much
-//!   as the classical step to the first bound, which holds one unit;
+//!   unit whose bound it passes and lowers f at least as much as the classical
+//!   step to the first bound (which holds one unit);
 //! - at a face minimiser the solve ends when the KKT residual is below the
 //!   tolerance; otherwise the held units whose gradient points into the box
 //!   are freed, the most violating first, at most a limit at once: the limit
@@ -36,10 +35,11 @@
 //! A cold start begins at the unconstrained minimiser clipped to the box; a
 //! warm start at the previous solution and its working set. In the
 //! environment's muscle mode (a solve every two 480 Hz steps, shipped model,
-//! the benchmark's run: 24 solves, 3 control steps) a solve took a mean of
-//! 10.7 iterations, at most 31 (the first solve of a control step, when the
-//! PD target moves); with the classical step instead of the path search it
-//! took a mean of 25.3, at most 114. An unchanged problem takes one.
+//! the benchmark's run) the first 24 solves took a mean of 10.7 iterations,
+//! at most 32 (the first solve of a control step, when the PD target moves),
+//! against a mean of 25.3 and at most 114 with the classical step instead of
+//! the path search; 96 solves a mean of 9.1, median 7. An unchanged problem
+//! takes one.
 //!
 //! ## Convergence measure
 //! The KKT residual in activation units: with `g = Jᵀ(J a − b) + w a` and the
@@ -116,7 +116,6 @@ pub(crate) struct SolverWorkspace {
     a: Vec<f64>,
     grad: Vec<f64>,
     dir: Vec<f64>,
-    trial: Vec<f64>,
     /// The KKT residual's per-unit scales, and the scaled gradient (M).
     units: UnitScales,
     scaled: Vec<f64>,
@@ -144,7 +143,6 @@ impl SolverWorkspace {
             a: vec![0.0; m],
             grad: vec![0.0; m],
             dir: vec![0.0; m],
-            trial: vec![0.0; m],
             units: UnitScales { inv_h: vec![0.0; m], col_norm: vec![0.0; m] },
             scaled: vec![0.0; m],
             fixed: vec![false; m],
@@ -333,16 +331,9 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         }
         if alpha < 1.0 {
             // The first minimiser of f along the projected path from a towards
-            // the face minimiser (which fixes every unit whose bound it passes),
-            // or the path's end, the projection of the face minimiser, when lower.
-            for mi in 0..m {
-                ws.trial[mi] = if ws.fixed[mi] { ws.a[mi] } else { ws.dir[mi].clamp(0.0, 1.0) };
-            }
+            // the face minimiser: it holds every unit whose bound it passes.
             let (t_star, blocked_dropped) = p.path_search(w, &ws.b, &ws.fixed, &ws.dropped, &ws.a, &mut ws.dir, &mut ws.breaks, &mut ws.r, &mut ws.rhs);
-            let f_path = p.objective(&ws.dir, &ws.b, w, &mut ws.r);
-            let f_proj = if t_star < 1.0 { p.objective(&ws.trial, &ws.b, w, &mut ws.r) } else { f64::INFINITY };
-            let take = if f_proj < f_path { &ws.trial } else { &ws.dir };
-            for ((a, fixed), &t) in ws.a.iter_mut().zip(ws.fixed.iter_mut()).zip(take) {
+            for ((a, fixed), &t) in ws.a.iter_mut().zip(ws.fixed.iter_mut()).zip(&ws.dir) {
                 if !*fixed {
                     *a = t;
                     *fixed = t == 0.0 || t == 1.0;
@@ -350,7 +341,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
             }
             ws.dropped.iter_mut().for_each(|d| *d = false);
             // A unit freed at this point blocked at once and nothing moved: free fewer at a time.
-            if blocked_dropped && t_star <= 1e-14 && f_proj >= f_path {
+            if blocked_dropped && t_star <= 1e-14 {
                 drop_limit = (last_dropped.min(drop_limit) / 2).max(1);
             }
             blocked_since_drop = true;
@@ -446,12 +437,6 @@ impl Problem<'_> {
     fn col_dot(&self, mi: usize, x: &[f64]) -> f64 {
         let (v, p) = self.column(mi);
         v.iter().zip(p).map(|(v, &p)| v * x[p]).sum()
-    }
-
-    /// `r = J a − b`; returns `f = ½‖r‖² + ½ w ‖a‖²`.
-    fn objective(&self, a: &[f64], b: &[f64], w: f64, r: &mut [f64]) -> f64 {
-        self.residual(a, b, r);
-        0.5 * (r.iter().map(|x| x * x).sum::<f64>() + w * a.iter().map(|x| x * x).sum::<f64>())
     }
 
     /// The first local minimiser of f along the projected path
