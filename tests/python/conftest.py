@@ -13,6 +13,7 @@ pytest with ``-s`` to see them) and, when the environment variable
 
 import json
 import os
+import sys
 from pathlib import Path
 
 import pytest
@@ -42,6 +43,33 @@ def load_model(name):
 def named_model(request):
     """(name, gaitnet.Model) for each model under test."""
     return request.param, load_model(request.param)
+
+
+@pytest.fixture(scope="session")
+def policy_on_env_states():
+    """Factory ``make(env, torch_seed, reset_seed, steps) -> (policy, states)``: a
+    3 x 512 policy (``gaitnet_train.networks.Policy``, weights from ``torch_seed``)
+    for the VecEnv ``env`` and the observations of a reset with ``reset_seed``
+    followed by ``steps`` zero-action steps, which its normaliser has seen."""
+    import numpy as np
+    import torch
+
+    sys.path.insert(0, str(REPO_ROOT / "python_train"))
+    from gaitnet_train.networks import Policy
+
+    def make(env, torch_seed, reset_seed, steps):
+        torch.manual_seed(torch_seed)
+        policy = Policy(env.obs_dim, env.action_dim)
+        obs, _ = env.reset(reset_seed)
+        rows = [obs.copy()]
+        for _ in range(steps):
+            obs, *_ = env.step(np.zeros((env.num_envs, env.action_dim), np.float32))
+            rows.append(obs.copy())
+        states = np.concatenate(rows)
+        policy.normalizer.update(states)
+        return policy, states
+
+    return make
 
 
 @pytest.fixture(scope="session")

@@ -9,14 +9,12 @@ import numpy as np
 import onnx
 import onnxruntime
 import pytest
-import torch
 from onnx import TensorProto, helper, numpy_helper
 
 import gaitnet
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python_train"))
 from gaitnet_train import export, quantize  # noqa: E402
-from gaitnet_train.networks import Policy  # noqa: E402
 
 TORQUE = {"actuation": "torques", "horizon": 0.5, "pose_optimization": False, "threads": 2}
 # Measured on this policy (3 x 512, 517 -> 51, 300 states, per-tensor int8 weights): the
@@ -38,20 +36,13 @@ def batch_one(path, states):
 
 
 @pytest.fixture(scope="module")
-def exported(tmp_path_factory):
+def exported(tmp_path_factory, policy_on_env_states):
     """(env, states, float32 path, int8 path) for a 3 x 512 policy whose
     normaliser has seen real states; the states are random in the normalised
     space (N(0, 1) per entry) mapped back to raw observations."""
     tmp = tmp_path_factory.mktemp("quantize")
     env = gaitnet.VecEnv(2, TORQUE)
-    torch.manual_seed(4)
-    policy = Policy(env.obs_dim, env.action_dim)
-    obs, _ = env.reset(5)
-    rows = [obs.copy()]
-    for _ in range(4):
-        obs, *_ = env.step(np.zeros((2, env.action_dim), np.float32))
-        rows.append(obs.copy())
-    policy.normalizer.update(np.concatenate(rows))
+    policy, _ = policy_on_env_states(env, 4, 5, 4)
     mean, std = policy.normalizer.mean.numpy(), np.sqrt(policy.normalizer.var.numpy() + policy.normalizer.eps)
     z = np.random.default_rng(6).normal(0.0, 1.0, (300, env.obs_dim))
     states = (mean + z * std).astype(np.float32)

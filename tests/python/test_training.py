@@ -75,17 +75,9 @@ def test_muscle_network_fits_qp_targets():
     assert after["torque_residual_rms_net"] < 0.5 * before["torque_residual_rms_net"], (before, after)
 
 
-def test_export_runs_in_the_rust_runtime_equal_to_torch(tmp_path):
+def test_export_runs_in_the_rust_runtime_equal_to_torch(tmp_path, policy_on_env_states):
     env = gaitnet.VecEnv(3, TORQUE)
-    torch.manual_seed(1)
-    policy = Policy(env.obs_dim, env.action_dim)
-    obs, _ = env.reset(2)
-    rows = [obs.copy()]
-    for _ in range(3):
-        obs, *_ = env.step(np.zeros((3, env.action_dim), np.float32))
-        rows.append(obs.copy())
-    states = np.concatenate(rows)
-    policy.normalizer.update(states)
+    policy, states = policy_on_env_states(env, 1, 2, 3)
     path = export.export_policy(policy, tmp_path / "base.onnx")
     rust = gaitnet.OnnxPolicy(str(path), env.obs_dim, env.action_dim).forward(states.astype(np.float64))
     with torch.no_grad():
