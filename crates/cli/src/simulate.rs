@@ -41,12 +41,11 @@ pub struct SimulateArgs {
     /// MASS-XML files), or `gaitnet` for the reference files; default: the shipped model.
     #[arg(long)]
     model: Option<String>,
-    /// Conditions file (JSON: gait, weakness, contracture entries that differ from healthy).
+    /// Conditions file (JSON: gait, body, weakness, contracture and footwear entries that differ from healthy).
     #[arg(long)]
     conditions: Option<PathBuf>,
-    /// Pathology preset (paper §6.1): healthy, foot_drop, equinus, lumbar_hyperlordosis,
-    /// stiff_knee, crouch, trendelenburg, waddling, leg_length_4cm, leg_length_8cm.
-    #[arg(long, conflicts_with = "conditions")]
+    /// Pathology preset (paper §6.1).
+    #[arg(long, conflicts_with = "conditions", value_parser = clap::builder::PossibleValuesParser::new(csn_runtime::presets::PRESETS))]
     preset: Option<String>,
     /// CSN manifest of the controller; without it the controller tracks the reference (zero action).
     #[arg(long)]
