@@ -56,6 +56,14 @@ pub enum CsnError {
         /// The network's message.
         message: String,
     },
+    /// The worker threads of [`Csn::set_threads`] could not be started.
+    #[error("CSN: cannot start {threads} network threads: {message}")]
+    Threads {
+        /// Threads asked for.
+        threads: usize,
+        /// The system's message.
+        message: String,
+    },
 }
 
 /// One policy of the cascade.
@@ -105,7 +113,8 @@ pub struct Csn {
     nodes: Vec<Node>,
     n_joint: usize,
     confidence: Confidence,
-    threads: usize,
+    /// Worker threads the networks of a decision are spread over (none: the caller's thread).
+    pool: Option<rayon::ThreadPool>,
 }
 
 fn sigmoid(x: f64) -> f64 {
@@ -134,12 +143,17 @@ impl Csn {
                 return Err(err("duplicate node name".into()));
             }
         }
-        Ok(Csn { nodes, n_joint, confidence, threads: 1 })
+        Ok(Csn { nodes, n_joint, confidence, pool: None })
     }
 
-    /// Evaluates the networks of a decision on up to `threads` threads (default 1).
-    pub fn set_threads(&mut self, threads: usize) {
-        self.threads = threads.max(1);
+    /// Evaluates the networks of a decision on `threads` worker threads kept
+    /// for the cascade's lifetime (1, the default: on the caller's thread).
+    pub fn set_threads(&mut self, threads: usize) -> Result<(), CsnError> {
+        self.pool = match threads {
+            0 | 1 => None,
+            n => Some(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| CsnError::Threads { threads: n, message: e.to_string() })?),
+        };
+        Ok(())
     }
 
     /// Number of nodes.
@@ -179,7 +193,7 @@ impl Csn {
             }
         }
         // The networks are independent: evaluate them on up to `threads` threads.
-        let outputs = evaluate_all(&mut self.nodes, states, self.threads);
+        let outputs = evaluate_all(&mut self.nodes, states, self.pool.as_ref());
         for (i, (node, out)) in self.nodes.iter().zip(outputs).enumerate() {
             let out = out.map_err(|m| CsnError::Evaluation { node: node.name.clone(), message: m })?;
             if out.len() != node.policy.output_dim() || out.iter().any(|x| !x.is_finite()) {
@@ -199,20 +213,13 @@ impl Csn {
     }
 }
 
-/// Evaluates every node on its state, splitting the nodes over `threads` scoped threads.
-fn evaluate_all(nodes: &mut [Node], states: &[Vec<f64>], threads: usize) -> Vec<Result<Vec<f64>, String>> {
-    let chunk = nodes.len().div_ceil(threads.clamp(1, nodes.len().max(1)));
-    if chunk >= nodes.len() {
-        return nodes.iter_mut().zip(states).map(|(n, s)| n.policy.forward(s)).collect();
+/// Evaluates every node on its state, on the threads of `pool` when there is one.
+fn evaluate_all(nodes: &mut [Node], states: &[Vec<f64>], pool: Option<&rayon::ThreadPool>) -> Vec<Result<Vec<f64>, String>> {
+    use rayon::prelude::*;
+    match pool {
+        None => nodes.iter_mut().zip(states).map(|(n, s)| n.policy.forward(s)).collect(),
+        Some(pool) => pool.install(|| nodes.par_iter_mut().zip(states).with_max_len(1).map(|(n, s)| n.policy.forward(s)).collect()),
     }
-    std::thread::scope(|scope| {
-        let handles: Vec<_> = nodes
-            .chunks_mut(chunk)
-            .zip(states.chunks(chunk))
-            .map(|(ns, ss)| scope.spawn(move || ns.iter_mut().zip(ss).map(|(n, s)| n.policy.forward(s)).collect::<Vec<_>>()))
-            .collect();
-        handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|_| vec![Err("network evaluation panicked".to_string())])).collect()
-    })
 }
 
 /// Composes muscle-network outputs: `sigmoid(Σ α_n z_n)` of the pre-sigmoid outputs `z_n`.
@@ -323,7 +330,7 @@ mod tests {
         let mk = || vec![node("base", vec![], vec![0.1, 0.2, 0.3]), node("a", vec![0], vec![1.0, 0.0, 0.5, 0.0]), node("b", vec![0], vec![0.0, 2.0, -0.5, 1.0])];
         let mut one = Csn::new(mk(), 2, Confidence::default()).unwrap();
         let mut two = Csn::new(mk(), 2, Confidence::default()).unwrap();
-        two.set_threads(2);
+        two.set_threads(2).unwrap();
         let d1 = one.decide(&states(3), |i, _| 0.2 + 0.05 * i as f64).unwrap();
         let d2 = two.decide(&states(3), |i, _| 0.2 + 0.05 * i as f64).unwrap();
         assert_eq!(d1, d2);

@@ -90,7 +90,7 @@ impl Kernel for CsnDecision {
 /// The CSN decision kernel for the manifest at `path`, with states of an environment on `model`.
 pub fn csn_kernel(path: &std::path::Path, model: &skeleton::Model, onnx_threads: usize, network_threads: usize) -> Result<Box<dyn Kernel>, String> {
     let mut loaded = csn_runtime::manifest::load_csn(path, model, &[], onnx_threads)?;
-    loaded.csn.set_threads(network_threads);
+    loaded.csn.set_threads(network_threads).map_err(|e| e.to_string())?;
     let cfg = EnvConfig { actuation: Actuation::Torques, pose_optimization: None, ..Default::default() };
     let mut env = Env::new(model.clone(), None, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
     env.reset(Conditions::healthy(0), 0.1).map_err(|e| e.to_string())?;
