@@ -372,16 +372,17 @@ impl Env {
             return Err(EnvError::NotRunning);
         }
         conditions.validate(&self.unit_names())?;
-        let body_changed = conditions.body != self.conditions.body || conditions.footwear != self.conditions.footwear;
-        let gait_changed = conditions.body != self.conditions.body || conditions.stride != self.conditions.stride || conditions.cadence != self.conditions.cadence;
-        if body_changed {
+        let proportions_changed = conditions.body != self.conditions.body;
+        let shape_changed = proportions_changed || conditions.footwear != self.conditions.footwear;
+        let gait_changed = proportions_changed || conditions.stride != self.conditions.stride || conditions.cadence != self.conditions.cadence;
+        if shape_changed {
             let before = self.lowest_contact_point();
             self.apply_body(&conditions)?;
             self.q[1] += before - self.lowest_contact_point();
         }
         if let Some(m) = &mut self.muscles {
             m.set_conditions(&conditions.weakness, &conditions.contracture).map_err(|e| EnvError::Input(e.to_string()))?;
-            if body_changed {
+            if shape_changed {
                 self.muscle_data = Some(MuscleData::new(m));
             }
         }

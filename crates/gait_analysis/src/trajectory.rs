@@ -97,6 +97,28 @@ impl Trajectory {
         self.time.is_empty()
     }
 
+    /// Drops the oldest `k` frames (at most all of them) from every series.
+    pub fn drop_oldest(&mut self, k: usize) {
+        let k = k.min(self.len());
+        self.time.drain(..k);
+        self.phase.drain(..k);
+        self.cycle.drain(..k);
+        self.q.drain(..k);
+        for c in &mut self.contacts {
+            c.force.drain(..k);
+            c.cop.drain(..k);
+        }
+        if let Some(m) = &mut self.muscles {
+            m.activation.drain(..k);
+            if let Some(f) = &mut m.force {
+                f.drain(..k);
+            }
+        }
+        if let Some(p) = &mut self.metabolic_power {
+            p.drain(..k);
+        }
+    }
+
     /// Total simulated duration, s (last minus first frame time).
     pub fn duration(&self) -> f64 {
         match (self.time.first(), self.time.last()) {

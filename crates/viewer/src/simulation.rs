@@ -195,11 +195,11 @@ impl Simulation {
     /// Applies `conditions` to the running simulation at once (body changes
     /// rescale and retarget in place); `version` is echoed in the snapshots.
     pub fn set_conditions(&mut self, conditions: Conditions, version: u64) -> Result<(), String> {
-        let body_changed = conditions.body != self.conditions.body || conditions.footwear != self.conditions.footwear;
+        let shape_changed = conditions.body != self.conditions.body || conditions.footwear != self.conditions.footwear;
         self.env.set_conditions(conditions.clone()).map_err(|e| e.to_string())?;
         self.conditions = conditions;
         self.conditions_version = version;
-        if body_changed {
+        if shape_changed {
             self.model_changed()?;
         }
         Ok(())
@@ -313,21 +313,7 @@ impl Simulation {
         let per_second = self.dt().recip().round() as usize;
         let r = &mut self.recording;
         if r.len() >= MAX_FRAMES {
-            let k = per_second.clamp(1, r.len());
-            r.time.drain(..k);
-            r.phase.drain(..k);
-            r.cycle.drain(..k);
-            r.q.drain(..k);
-            for c in &mut r.contacts {
-                c.force.drain(..k);
-                c.cop.drain(..k);
-            }
-            if let Some(m) = &mut r.muscles {
-                m.activation.drain(..k);
-                if let Some(f) = &mut m.force {
-                    f.drain(..k);
-                }
-            }
+            r.drop_oldest(per_second.max(1));
         }
         let clock = self.env.clock();
         let (q, _) = self.env.state_qv();
