@@ -4,42 +4,55 @@
 //! GaitNet model) and `b = τ_des − F^p` (actuated rows). The factor ½ leaves
 //! the minimiser of Eq. 10 unchanged.
 //!
-//! ## Method: primal active set on an n × n reduced system
-//! The active-set method for convex QP (Nocedal & Wright 2006, "Numerical
-//! Optimization", 2nd ed., Alg. 16.3) specialised to bounds:
-//! - a working set W of units held at a bound (0 or 1); the minimiser on its
-//!   face is, by the Woodbury identity, `a_F = J_Fᵀ y` with
-//!   `(w I + J_F J_Fᵀ) y = b − J_W a_W`: an n × n system whatever the number
-//!   of free units, factorised by the `cholesky` module, which skips the
-//!   structural zeros of the limb/trunk coupling (one such face solve is one
-//!   *iteration*); within a solve the factor follows the working set by
-//!   rank-one updates and downdates of the changed units' columns (at most 8
-//!   per iteration, 64 in a row, else it is refactorised; a face whose free
-//!   units are left with a gradient above the tolerance after modifications
-//!   is solved again with a fresh factor, so rounding drift never changes the
-//!   answer);
-//! - when the face minimiser leaves the box, the step goes to the first
-//!   minimiser of f along the *projected path* towards it (found exactly over
-//!   the path's breakpoints, the generalised Cauchy point), which holds every
-//!   unit whose bound it passes and lowers f at least as much as the classical
-//!   step to the first bound (which holds one unit);
-//! - at a face minimiser the solve ends when the KKT residual is below the
-//!   tolerance; otherwise the held units whose gradient points into the box
-//!   are freed, the most violating first, at most a limit at once: the limit
-//!   starts at M, halves whenever a freed unit blocks at once (a step of zero
-//!   length) and doubles again after a drop that reaches the next face
-//!   minimiser unblocked, at most 32 times per solve, so that it ends at
-//!   one-at-a-time freeing, which excludes cycling.
+//! ## Method: block pivoting, then a primal active set, on an n × n reduced system
+//! Both phases work with a working set W of units held at a bound (0 or 1)
+//! and the minimiser on its face, by the Woodbury identity `a_F = J_Fᵀ y` with
+//! `(w I + J_F J_Fᵀ) y = b − J_W a_W`: an n × n system whatever the number of
+//! free units, factorised by the `cholesky` module, which skips the structural
+//! zeros of the limb/trunk coupling (one such face solve is one *iteration*).
+//! Within a solve the factor follows the working set by rank-one updates and
+//! downdates of the changed units' columns (at most 8 per iteration, 64 in a
+//! row, else it is refactorised; a face whose free units are left with a
+//! gradient above the tolerance after modifications is solved again with a
+//! fresh factor, so rounding drift never changes the answer).
 //!
-//! f decreases monotonically and no face repeats, so the method terminates.
+//! 1. **Block pivoting** (the infeasible primal–dual active-set iteration;
+//!    Kunisch & Rendl 2003, SIAM J. Optim. 14:35, safeguarded after
+//!    Júdice & Pires 1994, Comput. Oper. Res. 21:587): at the face minimiser
+//!    c, every free unit outside the box is held at the bound it passes and
+//!    every held unit whose gradient points into the box is freed, all at
+//!    once. It ends at the KKT point when nothing changes, and hands over to
+//!    phase 2 at the feasible point clip(c) as soon as the number of changes
+//!    stops falling (the iteration can cycle on a Hessian such as `JᵀJ + wI`,
+//!    which is not an M-matrix), so it takes at most M + 1 face solves.
+//! 2. **Primal active set** (Nocedal & Wright 2006, "Numerical Optimization",
+//!    2nd ed., Alg. 16.3, specialised to bounds), which terminates from any
+//!    feasible point:
+//!    - when the face minimiser leaves the box, the step goes to the first
+//!      minimiser of f along the *projected path* towards it (found exactly
+//!      over the path's breakpoints, the generalised Cauchy point), which
+//!      holds every unit whose bound it passes and lowers f at least as much
+//!      as the classical step to the first bound (which holds one unit);
+//!    - at a face minimiser the solve ends when the KKT residual is below the
+//!      tolerance; otherwise the held units whose gradient points into the
+//!      box are freed, the most violating first, at most a limit at once: the
+//!      limit starts at M, halves whenever a freed unit blocks at once (a step
+//!      of zero length) and doubles again after a drop that reaches the next
+//!      face minimiser unblocked, at most 32 times per solve, so that it ends
+//!      at one-at-a-time freeing, which excludes cycling. f decreases
+//!      monotonically and no face repeats, so the phase terminates.
+//!
 //! A cold start begins at the unconstrained minimiser clipped to the box; a
-//! warm start at the previous solution and its working set. In the
-//! environment's muscle mode (a solve every two 480 Hz steps, shipped model,
-//! the benchmark's run) the first 24 solves took a mean of 10.7 iterations,
-//! at most 32 (the first solve of a control step, when the PD target moves),
-//! against a mean of 25.3 and at most 114 with the classical step instead of
-//! the path search; 96 solves a mean of 9.1, median 7. An unchanged problem
-//! takes one.
+//! warm start at the previous solution and its working set. The residual
+//! `J a − b` is carried through the iterations: each face solve yields it at
+//! its minimiser, and the path search updates it as it goes, so no iteration
+//! makes a separate pass over J for it. In the environment's muscle mode (a
+//! solve every two 480 Hz steps, shipped model, the benchmark's run of 368
+//! solves) a solve took a mean of 7.1 iterations (median 5, at most 24), and
+//! 56 % ended in phase 1; the first solve of a control step, when the PD
+//! target moves, a mean of 8.5 (at most 14). The primal method alone took a
+//! mean of 8.6 over the same run and 19.5 (at most 32) on the first solves.
+//! An unchanged problem takes one.
 //!
 //! ## Convergence measure
 //! The KKT residual in activation units: with `g = Jᵀ(J a − b) + w a` and the
@@ -77,19 +90,24 @@ pub struct SolverOptions {
     pub max_iterations: usize,
     /// Start from the previous solve's activations when there is one.
     pub warm_start: bool,
+    /// Begin with the block-pivoting phase (see the module docs); without it
+    /// the primal active-set method alone solves, to the same answer.
+    pub block_pivoting: bool,
 }
 
 impl Default for SolverOptions {
     fn default() -> Self {
-        SolverOptions { regularization: 1e-4, tolerance: 1e-9, max_iterations: 1000, warm_start: true }
+        SolverOptions { regularization: 1e-4, tolerance: 1e-9, max_iterations: 1000, warm_start: true, block_pivoting: true }
     }
 }
 
 /// What a solve did.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SolveReport {
-    /// Newton iterations (matrix factorisations).
+    /// Face solves, both phases.
     pub iterations: usize,
+    /// Face solves of the block-pivoting phase (the rest are the primal method's).
+    pub pivoting_iterations: usize,
     /// Final scaled KKT residual (see the module docs), activation units.
     pub kkt_residual: f64,
     /// `‖τ_des − (J^c a + F^p)‖₂` over the actuated DoFs, N·m.
@@ -111,10 +129,12 @@ pub struct SolveReport {
 #[derive(Clone, Debug)]
 pub(crate) struct SolverWorkspace {
     b: Vec<f64>,
+    /// `J a − b` at the current activations.
     r: Vec<f64>,
+    /// `J c − b` at the face minimiser c, then the path direction `J (c − a)`.
+    r_face: Vec<f64>,
     rhs: Vec<f64>,
     a: Vec<f64>,
-    grad: Vec<f64>,
     dir: Vec<f64>,
     /// The KKT residual's per-unit scales, and the scaled gradient (M).
     units: UnitScales,
@@ -139,9 +159,9 @@ impl SolverWorkspace {
         SolverWorkspace {
             b: vec![0.0; n],
             r: vec![0.0; n],
+            r_face: vec![0.0; n],
             rhs: vec![0.0; n],
             a: vec![0.0; m],
-            grad: vec![0.0; m],
             dir: vec![0.0; m],
             units: UnitScales { inv_h: vec![0.0; m], col_norm: vec![0.0; m] },
             scaled: vec![0.0; m],
@@ -299,7 +319,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
     if !warm_started {
         // Cold start: the unconstrained minimiser clipped to the box.
         ws.fixed.iter_mut().for_each(|f| *f = false);
-        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.a, &mut ws.rhs, &mut ws.face).map_err(pivot_error)?;
+        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.a, &mut ws.rhs, &mut ws.r_face, &mut ws.face).map_err(pivot_error)?;
         ws.a.iter_mut().for_each(|a| *a = a.clamp(0.0, 1.0));
     }
     // The working set: units held at a bound.
@@ -307,16 +327,72 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         ws.fixed[mi] = ws.a[mi] == 0.0 || ws.a[mi] == 1.0;
     }
     let mut iterations = 0;
-    let mut kkt;
+    let mut kkt = f64::INFINITY;
+    // Phase 1, block pivoting: every unit whose status is wrong at the face
+    // minimiser c changes at once, while the number of changes falls (so at
+    // most M + 1 times).
+    let mut solved = false;
+    let mut last_changes = usize::MAX;
+    while opts.block_pivoting && iterations < opts.max_iterations {
+        iterations += 1;
+        ws.dir.copy_from_slice(&ws.a);
+        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.r_face, &mut ws.face).map_err(pivot_error)?;
+        // The held units' gradients first: the free ones matter only once nothing changes.
+        let kkt_held = p.kkt(&ws.dir, w, &ws.units, &ws.r_face, &mut ws.scaled, |mi| ws.fixed[mi]);
+        let mut changes = 0;
+        for mi in 0..m {
+            if ws.fixed[mi] {
+                // Freed when its gradient points into the box (on the KKT residual's scale).
+                let g = ws.scaled[mi];
+                if (if ws.a[mi] == 0.0 { -g } else { g }) > opts.tolerance {
+                    ws.fixed[mi] = false;
+                    changes += 1;
+                }
+            } else {
+                // Held at the bound it passes; a keeps the feasible point clip(c).
+                let c = ws.dir[mi];
+                ws.a[mi] = c.clamp(0.0, 1.0);
+                if !(0.0..=1.0).contains(&c) {
+                    ws.fixed[mi] = true;
+                    changes += 1;
+                }
+            }
+        }
+        if changes == 0 {
+            // c is in the box and no held unit wants to leave: the KKT point
+            // unless the factor drifted (then phase 2 solves the face again).
+            std::mem::swap(&mut ws.r, &mut ws.r_face);
+            kkt = kkt_held.max(p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |mi| !ws.fixed[mi]));
+            solved = kkt <= opts.tolerance;
+            break;
+        }
+        if changes >= last_changes {
+            break;
+        }
+        last_changes = changes;
+    }
+    let pivoting_iterations = iterations;
+    if !solved {
+        // Phase 2 starts at the feasible point clip(c) with the units at a bound held.
+        for mi in 0..m {
+            ws.fixed[mi] = ws.a[mi] == 0.0 || ws.a[mi] == 1.0;
+        }
+        p.residual(&ws.a, &ws.b, &mut ws.r);
+        if iterations >= opts.max_iterations {
+            kkt = p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |_| true);
+        }
+    }
+    // Phase 2, the primal active-set method; from here on `r` follows a:
+    // recomputed at face minimisers, carried along the path steps.
     let mut drop_limit = m;
     let mut last_dropped = m;
     let mut doublings = 0;
     let mut blocked_since_drop = false;
-    loop {
+    while !solved && iterations < opts.max_iterations {
         // Minimiser on the current face, then the ratio test towards it.
         iterations += 1;
         ws.dir.copy_from_slice(&ws.a);
-        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.face).map_err(pivot_error)?;
+        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.r_face, &mut ws.face).map_err(pivot_error)?;
         let mut alpha = 1.0f64;
         for mi in 0..m {
             if ws.fixed[mi] {
@@ -332,7 +408,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         if alpha < 1.0 {
             // The first minimiser of f along the projected path from a towards
             // the face minimiser: it holds every unit whose bound it passes.
-            let (t_star, blocked_dropped) = p.path_search(w, &ws.b, &ws.fixed, &ws.dropped, &ws.a, &mut ws.dir, &mut ws.breaks, &mut ws.r, &mut ws.rhs);
+            let (t_star, blocked_dropped) = p.path_search(w, &ws.fixed, &ws.dropped, &ws.a, &mut ws.dir, &mut ws.breaks, &mut ws.r, &mut ws.r_face);
             for ((a, fixed), &t) in ws.a.iter_mut().zip(ws.fixed.iter_mut()).zip(&ws.dir) {
                 if !*fixed {
                     *a = t;
@@ -346,7 +422,8 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
             }
             blocked_since_drop = true;
             if iterations >= opts.max_iterations {
-                kkt = p.kkt(&ws.a, &ws.b, w, &ws.units, &mut ws.r, &mut ws.grad, &mut ws.scaled);
+                p.residual(&ws.a, &ws.b, &mut ws.r);
+                kkt = p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |_| true);
                 break;
             }
             continue;
@@ -356,9 +433,10 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
                 ws.a[mi] = ws.dir[mi];
             }
         }
+        std::mem::swap(&mut ws.r, &mut ws.r_face);
         ws.dropped.iter_mut().for_each(|d| *d = false);
         // At the face minimiser: optimal when no held unit wants to leave its bound.
-        kkt = p.kkt(&ws.a, &ws.b, w, &ws.units, &mut ws.r, &mut ws.grad, &mut ws.scaled);
+        kkt = p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |_| true);
         if kkt <= opts.tolerance || iterations >= opts.max_iterations {
             break;
         }
@@ -399,6 +477,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
     let residual_torque = ws.r.iter().map(|x| x * x).sum::<f64>().sqrt();
     Ok(SolveReport {
         iterations,
+        pivoting_iterations,
         kkt_residual: kkt,
         residual_torque,
         regularization: w,
@@ -446,12 +525,14 @@ impl Problem<'_> {
     /// updates as units stop (the generalised Cauchy point of Conn, Gould &
     /// Toint 1988, Math. Comp. 50:399; Moré & Toraldo 1991, SIAM J. Optim. 1:93).
     /// `c` comes in `dir`, which receives a(t*) (units passed at their bound
-    /// exactly). Returns t* and whether a unit marked `dropped` stopped at
-    /// t = 0. `breaks`, `r` and `q` are scratch.
+    /// exactly); `r` comes as `J a − b` and leaves as `J a(t*) − b`; `q` comes
+    /// as `J c − b` and is scratch. Returns t* and whether a unit marked
+    /// `dropped` stopped at t = 0. `breaks` is scratch.
     #[allow(clippy::too_many_arguments)]
-    fn path_search(&self, w: f64, b: &[f64], fixed: &[bool], dropped: &[bool], a: &[f64], dir: &mut [f64], breaks: &mut Vec<(f64, usize)>, r: &mut [f64], q: &mut [f64]) -> (f64, bool) {
+    fn path_search(&self, w: f64, fixed: &[bool], dropped: &[bool], a: &[f64], dir: &mut [f64], breaks: &mut Vec<(f64, usize)>, r: &mut [f64], q: &mut [f64]) -> (f64, bool) {
         breaks.clear();
-        q.iter_mut().for_each(|x| *x = 0.0);
+        // The path's initial direction in torque space, q = J (c − a) (held units do not move).
+        q.iter_mut().zip(r.iter()).for_each(|(q, r)| *q -= r);
         // Over the moving units: Σ a_m(t) d_m and Σ d_m², with d = c − a.
         let (mut ad, mut dd) = (0.0, 0.0);
         for mi in 0..a.len() {
@@ -469,13 +550,8 @@ impl Problem<'_> {
             }
             ad += a[mi] * d;
             dd += d * d;
-            let (v, p) = self.column(mi);
-            for (v, &p) in v.iter().zip(p) {
-                q[p] += v * d;
-            }
         }
         breaks.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
-        self.residual(a, b, r);
         let dot = |x: &[f64], y: &[f64]| x.iter().zip(y).map(|(x, y)| x * y).sum::<f64>();
         let (mut t, mut passed, mut blocked) = (0.0, 0, false);
         let t_star = loop {
@@ -509,6 +585,7 @@ impl Problem<'_> {
                 passed += 1;
             }
         };
+        r.iter_mut().zip(q.iter()).for_each(|(r, q)| *r += (t_star - t) * q);
         for mi in 0..a.len() {
             dir[mi] = if fixed[mi] { a[mi] } else { (a[mi] + t_star * dir[mi]).clamp(0.0, 1.0) };
         }
@@ -531,19 +608,21 @@ impl Problem<'_> {
         }
     }
 
-    /// `r = J a − b`, the gradient `g = Jᵀ r + w a` and the scaled KKT
-    /// residual `max |a − clip(a − g/h)| / (1 + ‖J_m‖ ‖r‖ / h_m)`.
-    /// `scaled` receives `g_m / h_m / (1 + ‖J_m‖ ‖r‖ / h_m)`.
-    #[allow(clippy::too_many_arguments)]
-    fn kkt(&self, a: &[f64], b: &[f64], w: f64, units: &UnitScales, r: &mut [f64], g: &mut [f64], scaled: &mut [f64]) -> f64 {
-        self.residual(a, b, r);
+    /// With `r = J a − b`, over the units m with `include(m)`: the gradient
+    /// `g_m = J_mᵀ r + w a_m` and the scaled KKT residual
+    /// `max |a_m − clip(a_m − g_m/h_m)| / (1 + ‖J_m‖ ‖r‖ / h_m)`.
+    /// `scaled[m]` receives `g_m / h_m / (1 + ‖J_m‖ ‖r‖ / h_m)`.
+    fn kkt(&self, a: &[f64], w: f64, units: &UnitScales, r: &[f64], scaled: &mut [f64], include: impl Fn(usize) -> bool) -> f64 {
         let r_norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
         let mut kkt = 0.0f64;
-        for (mi, (gm, &am)) in g.iter_mut().zip(a).enumerate() {
-            *gm = self.col_dot(mi, r) + w * am;
+        for (mi, &am) in a.iter().enumerate() {
+            if !include(mi) {
+                continue;
+            }
+            let gm = self.col_dot(mi, r) + w * am;
             let inv_h = units.inv_h[mi];
             let inv_scale = 1.0 / (1.0 + units.col_norm[mi] * r_norm * inv_h);
-            let step = *gm * inv_h;
+            let step = gm * inv_h;
             scaled[mi] = step * inv_scale;
             kkt = kkt.max((am - (am - step).clamp(0.0, 1.0)).abs() * inv_scale);
         }
@@ -552,10 +631,11 @@ impl Problem<'_> {
 
     /// The minimiser over the free units with the fixed ones at their values in
     /// `a` (`fixed[m]`): `a_F = J_Fᵀ y`, `(w I + J_F J_Fᵀ) y = b − J_B a_B`,
-    /// written into the free entries of `a`. `y` is scratch (n); `face` holds
-    /// the factor of the matrix, brought to this face.
+    /// written into the free entries of `a`, and `J a − b` at the result into
+    /// `r`. `y` is scratch (n); `face` holds the factor of the matrix, brought
+    /// to this face.
     #[allow(clippy::too_many_arguments)]
-    fn face_newton(&self, pattern: &CholeskyPattern, w: f64, b: &[f64], fixed: &[bool], a: &mut [f64], y: &mut [f64], face: &mut FaceFactor) -> Result<(), usize> {
+    fn face_newton(&self, pattern: &CholeskyPattern, w: f64, b: &[f64], fixed: &[bool], a: &mut [f64], y: &mut [f64], r: &mut [f64], face: &mut FaceFactor) -> Result<(), usize> {
         face.prepare(self, pattern, w, fixed)?;
         y.copy_from_slice(b);
         for (mi, &fx) in fixed.iter().enumerate() {
@@ -567,10 +647,16 @@ impl Problem<'_> {
                 }
             }
         }
+        r.iter_mut().zip(y.iter()).for_each(|(r, y)| *r = -y);
         pattern.solve(&face.l, y);
         for (mi, (am, &fx)) in a.iter_mut().zip(fixed).enumerate() {
             if !fx {
-                *am = self.col_dot(mi, y);
+                let c = self.col_dot(mi, y);
+                let (v, p) = self.column(mi);
+                for (v, &p) in v.iter().zip(p) {
+                    r[p] += v * c;
+                }
+                *am = c;
             }
         }
         Ok(())

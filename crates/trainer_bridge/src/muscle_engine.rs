@@ -102,7 +102,7 @@ pub fn solver_options(regularization: f64, tolerance: f64, max_iterations: usize
     if max_iterations == 0 {
         return Err(ArgError::new("max_iterations", "must be >= 1, got 0"));
     }
-    Ok(SolverOptions { regularization, tolerance, max_iterations, warm_start })
+    Ok(SolverOptions { regularization, tolerance, max_iterations, warm_start, ..Default::default() })
 }
 
 /// Splits a condition error into the argument it concerns.

@@ -271,7 +271,8 @@ impl PyMuscles {
     /// true and there is one (call ``reset_warm_start`` to forget it).
     ///
     /// Returns ``(a, report)``: ``a`` (M,) and a dict with ``iterations``
-    /// (factorisations), ``kkt_residual`` (scaled KKT residual, activation
+    /// (face solves), ``pivoting_iterations`` (those of the block-pivoting
+    /// phase), ``kkt_residual`` (scaled KKT residual, activation
     /// units), ``residual_torque`` (``||tau_des - (Jc a + Fp)||`` over the
     /// actuated DoFs, N·m), ``w_reg`` (the weight w used), ``converged``,
     /// ``warm_started``, ``at_lower`` and ``at_upper`` (units at 0 and at 1).
@@ -294,6 +295,7 @@ impl PyMuscles {
         let (a, r) = py.detach(|| engine.solve(&q, &v, &tau, &opts))?;
         let d = dict(py);
         d.set_item("iterations", r.iterations)?;
+        d.set_item("pivoting_iterations", r.pivoting_iterations)?;
         d.set_item("kkt_residual", r.kkt_residual)?;
         d.set_item("residual_torque", r.residual_torque)?;
         d.set_item("w_reg", r.regularization)?;

@@ -95,6 +95,8 @@ fn instances(skel: &Model, muscles: &MuscleModel, md: &mut MuscleData, rng: &mut
 fn check_model(skel: &Model, muscles: &MuscleModel, seed: u64, with_reference: bool) {
     let mut rng = SplitMix64::new(seed);
     let mut md = MuscleData::new(muscles);
+    // Solves that ended in the block-pivoting phase, and those that went on to the primal method.
+    let mut phases = [0, 0];
     for _ in 0..3 {
         for (tau, feasible) in instances(skel, muscles, &mut md, &mut rng) {
             md.reset_warm_start();
@@ -108,6 +110,15 @@ fn check_model(skel: &Model, muscles: &MuscleModel, seed: u64, with_reference: b
             let m = a.len();
             let res = (0..n).map(|k| ((0..m).map(|i| j[k * m + i] * a[i]).sum::<f64>() - b[k]).powi(2)).sum::<f64>().sqrt();
             assert!((res - r.residual_torque).abs() <= 1e-9 * res.max(1.0), "{res} vs {}", r.residual_torque);
+            // The primal method alone reaches the same minimiser.
+            let solution = md.coordination_solution().to_vec();
+            md.reset_warm_start();
+            let primal = run(muscles, &mut md, &tau, &SolverOptions { block_pivoting: false, ..opts });
+            assert_eq!(primal.pivoting_iterations, 0);
+            for (x, y) in solution.iter().zip(md.coordination_solution()) {
+                assert!((x - y).abs() < 1e-8, "with and without block pivoting: {x} vs {y}");
+            }
+            phases[usize::from(r.iterations > r.pivoting_iterations)] += 1;
             let bnorm = b.iter().map(|x| x * x).sum::<f64>().sqrt();
             if feasible {
                 eprintln!("feasible instance: residual {:.3e} of ‖b‖ = {bnorm:.1} N·m, {} iterations", r.residual_torque / bnorm, r.iterations);
@@ -128,6 +139,8 @@ fn check_model(skel: &Model, muscles: &MuscleModel, seed: u64, with_reference: b
             }
         }
     }
+    // Both paths of the solver were taken.
+    assert!(phases[0] > 0 && phases[1] > 0, "solves ending in block pivoting / going on to the primal method: {phases:?}");
 }
 
 #[test]
