@@ -169,11 +169,13 @@ impl CholeskyPattern {
                 return Err(k);
             }
             let r = r2.sqrt();
-            let (c, s) = (r / lkk, xk / lkk);
+            let inv_lkk = 1.0 / lkk;
+            let (c, s) = (r * inv_lkk, xk * inv_lkk);
+            let (inv_c, signed_s) = (lkk / r, sign * s);
             l[k * n + k] = r;
             x[k] = 0.0;
             for &i in &self.col_rows[self.col_start[k]..self.col_start[k + 1]] {
-                let lik = (l[i * n + k] + sign * s * x[i]) / c;
+                let lik = (l[i * n + k] + signed_s * x[i]) * inv_c;
                 l[i * n + k] = lik;
                 x[i] = c * x[i] - s * lik;
             }

@@ -11,7 +11,7 @@
 //! free units, factorised by the `cholesky` module, which skips the structural
 //! zeros of the limb/trunk coupling (one such face solve is one *iteration*).
 //! Within a solve the factor follows the working set by rank-one updates and
-//! downdates of the changed units' columns (at most 8 per iteration, 64 in a
+//! downdates of the changed units' columns (at most 16 per iteration, 64 in a
 //! row, else it is refactorised; a face whose free units are left with a
 //! gradient above the tolerance after modifications is solved again with a
 //! fresh factor, so rounding drift never changes the answer).
@@ -194,7 +194,7 @@ struct FaceFactor {
 }
 
 /// Most units changed by modifications instead of a factorisation.
-const MODIFY_AT_MOST: usize = 8;
+const MODIFY_AT_MOST: usize = 16;
 /// Modifications after which the factor is computed afresh (bounds rounding drift).
 const REFACTOR_AFTER: usize = 64;
 
@@ -408,12 +408,17 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         if alpha < 1.0 {
             // The first minimiser of f along the projected path from a towards
             // the face minimiser: it holds every unit whose bound it passes.
-            let (t_star, blocked_dropped) = p.path_search(w, &ws.fixed, &ws.dropped, &ws.a, &mut ws.dir, &mut ws.breaks, &mut ws.r, &mut ws.r_face);
-            for ((a, fixed), &t) in ws.a.iter_mut().zip(ws.fixed.iter_mut()).zip(&ws.dir) {
+            let (t_star, passed, blocked_dropped) = p.path_search(w, &ws.fixed, &ws.dropped, &ws.a, &mut ws.dir, &mut ws.breaks, &mut ws.r, &mut ws.r_face);
+            for ((a, fixed), &d) in ws.a.iter_mut().zip(ws.fixed.iter_mut()).zip(&ws.dir) {
                 if !*fixed {
-                    *a = t;
-                    *fixed = t == 0.0 || t == 1.0;
+                    *a = (*a + t_star * d).clamp(0.0, 1.0);
+                    *fixed = *a == 0.0 || *a == 1.0;
                 }
+            }
+            // The units passed stop at their bound exactly.
+            for &(_, mi) in &ws.breaks[..passed] {
+                ws.a[mi] = ws.a[mi].round();
+                ws.fixed[mi] = true;
             }
             ws.dropped.iter_mut().for_each(|d| *d = false);
             // A unit freed at this point blocked at once and nothing moved: free fewer at a time.
@@ -524,12 +529,13 @@ impl Problem<'_> {
     /// reach a bound, and its slope and curvature follow by sparse column
     /// updates as units stop (the generalised Cauchy point of Conn, Gould &
     /// Toint 1988, Math. Comp. 50:399; Moré & Toraldo 1991, SIAM J. Optim. 1:93).
-    /// `c` comes in `dir`, which receives a(t*) (units passed at their bound
-    /// exactly); `r` comes as `J a − b` and leaves as `J a(t*) − b`; `q` comes
-    /// as `J c − b` and is scratch. Returns t* and whether a unit marked
-    /// `dropped` stopped at t = 0. `breaks` is scratch.
+    /// `c` comes in `dir`, which receives the direction `c − a` of the free
+    /// units; `r` comes as `J a − b` and leaves as `J a(t*) − b`; `q` comes
+    /// as `J c − b` and is scratch. Returns t*, the number of units that
+    /// reach their bound by t* (the first entries of `breaks`, as (t, unit))
+    /// and whether one marked `dropped` stopped at t = 0.
     #[allow(clippy::too_many_arguments)]
-    fn path_search(&self, w: f64, fixed: &[bool], dropped: &[bool], a: &[f64], dir: &mut [f64], breaks: &mut Vec<(f64, usize)>, r: &mut [f64], q: &mut [f64]) -> (f64, bool) {
+    fn path_search(&self, w: f64, fixed: &[bool], dropped: &[bool], a: &[f64], dir: &mut [f64], breaks: &mut Vec<(f64, usize)>, r: &mut [f64], q: &mut [f64]) -> (f64, usize, bool) {
         breaks.clear();
         // The path's initial direction in torque space, q = J (c − a) (held units do not move).
         q.iter_mut().zip(r.iter()).for_each(|(q, r)| *q -= r);
@@ -586,13 +592,7 @@ impl Problem<'_> {
             }
         };
         r.iter_mut().zip(q.iter()).for_each(|(r, q)| *r += (t_star - t) * q);
-        for mi in 0..a.len() {
-            dir[mi] = if fixed[mi] { a[mi] } else { (a[mi] + t_star * dir[mi]).clamp(0.0, 1.0) };
-        }
-        for &(_, mi) in &breaks[..passed] {
-            dir[mi] = dir[mi].round();
-        }
-        (t_star, blocked)
+        (t_star, passed, blocked)
     }
 
     /// `r = J a − b`.
