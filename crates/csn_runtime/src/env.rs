@@ -110,6 +110,10 @@ pub struct Env {
     q: Vec<f64>,
     v: Vec<f64>,
     activations: Vec<f64>,
+    /// The muscle state (geometry, forces, coordination data) is that of the
+    /// current (q, v) and activations: set by `refresh_muscles`, cleared by a
+    /// simulation step, so the first step of a control step does not repeat it.
+    muscles_current: bool,
     clock: PhaseClock,
     time: f64,
     running: bool,
@@ -126,6 +130,20 @@ pub struct Env {
     retargeter: Option<anatomy::Retargeter>,
     coordination_log: Option<CoordinationLog>,
     muscle_networks: Option<MuscleNetworks>,
+}
+
+/// Brings the muscle state to the skeleton state `sk` (kinematics current)
+/// with `activations`, unless it is `current` already.
+fn update_muscles(m: &MuscleModel, md: &mut MuscleData, sk: &Data, activations: &[f64], current: bool) -> Result<(), String> {
+    if !current {
+        muscle_sim::update_from_kinematics(m, md, sk, activations).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// The coordination data of the muscle state, computed unless `current` already.
+fn coordination<'a>(m: &'a MuscleModel, md: &'a mut MuscleData, current: bool) -> Result<muscle_sim::Coordination<'a>, String> {
+    if current { muscle_sim::Coordination::of(m, md) } else { muscle_sim::coordination_data(m, md) }.map_err(|e| e.to_string())
 }
 
 impl Env {
@@ -166,6 +184,7 @@ impl Env {
             base_reference: None,
             clock: PhaseClock::new(0.0),
             time: 0.0,
+            muscles_current: false,
             running: false,
             head,
             feet,
@@ -434,6 +453,7 @@ impl Env {
         if let (Some(m), Some(md)) = (&self.muscles, &mut self.muscle_data) {
             muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| EnvError::Input(e.to_string()))?;
             muscle_sim::coordination_data(m, md).map_err(|e| EnvError::Input(e.to_string()))?;
+            self.muscles_current = true;
         }
         Ok(())
     }
@@ -495,13 +515,14 @@ impl Env {
     fn simulation_step(&mut self, target: &[f64], s: usize) -> Result<(), String> {
         let (model, cfg) = (&self.model, &self.step_config);
         skeleton::prepare_step(model, &mut self.data, &self.q, &self.v, None, cfg).map_err(|e| e.to_string())?;
+        let current = std::mem::take(&mut self.muscles_current);
         let tau = match (self.config.actuation, &self.muscles, &mut self.muscle_data) {
             (Actuation::Muscles, Some(m), Some(md)) => {
-                muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| e.to_string())?;
+                update_muscles(m, md, &self.data, &self.activations, current)?;
                 if s.is_multiple_of(self.config.coordination_every) {
                     let tau_des = skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h);
                     let root = model.bodies[0].joint.nv();
-                    let c = muscle_sim::coordination_data(m, md).map_err(|e| e.to_string())?;
+                    let c = coordination(m, md, current)?;
                     match (self.config.coordinator, &mut self.muscle_networks) {
                         (Coordinator::Network, Some(nets)) => nets.evaluate(c, &tau_des, root, &mut self.activations)?,
                         _ => {
@@ -524,8 +545,8 @@ impl Env {
             (_, Some(m), Some(md)) => {
                 // Torque mode with muscles: stable PD clipped to what the muscles could produce.
                 let mut tau = skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h);
-                muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| e.to_string())?;
-                let c = muscle_sim::coordination_data(m, md).map_err(|e| e.to_string())?;
+                update_muscles(m, md, &self.data, &self.activations, current)?;
+                let c = coordination(m, md, current)?;
                 let root = model.bodies[0].joint.nv();
                 for (t, [lo, hi, p]) in tau[root..].iter_mut().zip(c.s_joint()) {
                     *t = t.clamp(lo + p, hi + p);
