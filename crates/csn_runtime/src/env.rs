@@ -132,13 +132,16 @@ pub struct Env {
     muscle_networks: Option<MuscleNetworks>,
 }
 
-/// Brings the muscle state to the skeleton state `sk` (kinematics current)
-/// with `activations`, unless it is `current` already.
-fn update_muscles(m: &MuscleModel, md: &mut MuscleData, sk: &Data, activations: &[f64], current: bool) -> Result<(), String> {
-    if !current {
-        muscle_sim::update_from_kinematics(m, md, sk, activations).map_err(|e| e.to_string())?;
+/// Brings the muscle state to the skeleton state `sk` (kinematics current),
+/// unless it is `current` already: with the forces of `activations`, or
+/// without forces (geometry only) when the activations are solved next.
+fn update_muscles(m: &MuscleModel, md: &mut MuscleData, sk: &Data, activations: Option<&[f64]>, current: bool) -> Result<(), String> {
+    match (current, activations) {
+        (true, _) => Ok(()),
+        (false, Some(a)) => muscle_sim::update_from_kinematics(m, md, sk, a).map(|_| ()),
+        (false, None) => muscle_sim::update_geometry(m, md, sk),
     }
-    Ok(())
+    .map_err(|e| e.to_string())
 }
 
 /// The coordination data of the muscle state, computed unless `current` already.
@@ -518,8 +521,9 @@ impl Env {
         let current = std::mem::take(&mut self.muscles_current);
         let tau = match (self.config.actuation, &self.muscles, &mut self.muscle_data) {
             (Actuation::Muscles, Some(m), Some(md)) => {
-                update_muscles(m, md, &self.data, &self.activations, current)?;
-                if s.is_multiple_of(self.config.coordination_every) {
+                let coordinate = s.is_multiple_of(self.config.coordination_every);
+                update_muscles(m, md, &self.data, (!coordinate).then_some(&self.activations[..]), current)?;
+                if coordinate {
                     let tau_des = skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h);
                     let root = model.bodies[0].joint.nv();
                     let c = coordination(m, md, current)?;
@@ -533,7 +537,7 @@ impl Env {
                             self.activations.copy_from_slice(md.coordination_solution());
                         }
                     }
-                    // The new activations act at this state: no second path update.
+                    // The forces of the new activations, at the geometry of this state.
                     muscle_sim::set_activations(m, md, &self.activations).map_err(|e| e.to_string())?;
                 }
                 let fm = md.fext();
@@ -545,7 +549,7 @@ impl Env {
             (_, Some(m), Some(md)) => {
                 // Torque mode with muscles: stable PD clipped to what the muscles could produce.
                 let mut tau = skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h);
-                update_muscles(m, md, &self.data, &self.activations, current)?;
+                update_muscles(m, md, &self.data, Some(&self.activations), current)?;
                 let c = coordination(m, md, current)?;
                 let root = model.bodies[0].joint.nv();
                 for (t, [lo, hi, p]) in tau[root..].iter_mut().zip(c.s_joint()) {

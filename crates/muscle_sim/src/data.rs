@@ -12,7 +12,8 @@ use skeleton::{Force, Motion, Transform};
 pub(crate) enum Stage {
     /// Nothing computed yet for the current state.
     Empty,
-    /// Geometry, forces and fext are current ([`crate::update()`]).
+    /// Geometry and fibre states are current ([`crate::update()`],
+    /// [`crate::update_geometry`]); the forces when `forces_current`.
     Updated,
     /// J^c, F^p and s_joint are current as well ([`crate::coordination_data`]).
     Coordinated,
@@ -51,6 +52,9 @@ pub struct MuscleData {
     /// (F^c_min, F^c_max, F^p) per actuated DoF.
     pub(crate) s_joint: Vec<[f64; 3]>,
     pub(crate) stage: Stage,
+    /// Forces, activations and fext belong to the current geometry (false
+    /// after [`crate::update_geometry`] until [`crate::set_activations`]).
+    pub(crate) forces_current: bool,
     pub(crate) solver: SolverWorkspace,
 }
 
@@ -80,6 +84,7 @@ impl MuscleData {
             passive: vec![0.0; model.skeleton.nv],
             s_joint: vec![[0.0; 3]; model.n_actuated()],
             stage: Stage::Empty,
+            forces_current: false,
             solver: SolverWorkspace::new(model),
         }
     }
@@ -115,7 +120,9 @@ impl MuscleData {
     }
 
     /// The muscle forces on each body at the last update, in its link frame
-    /// about the link origin: the `fext` argument of `skeleton::aba`/`step`.
+    /// about the link origin: the `fext` argument of `skeleton::aba`/`step`
+    /// (after [`crate::update_geometry`], those of the following
+    /// [`crate::set_activations`]).
     pub fn fext(&self) -> &[Force] {
         &self.fext
     }

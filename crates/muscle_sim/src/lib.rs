@@ -25,12 +25,15 @@
 //! let fext = muscle_sim::update(muscles, &mut md, &mut sd, q, v, a)?.to_vec();
 //! let zero = vec![0.0; skel.nv];
 //! skeleton::step(skel, &mut sd, q, v, &zero, Some(&fext), &skeleton::StepConfig::default())?;
-//! // Coordination at a state: J^c, F^p, s_joint, then the QP.
-//! muscle_sim::update(muscles, &mut md, &mut sd, q, v, a)?;
+//! // Coordination at a state: the geometry (the forces wait for the
+//! // activations), J^c, F^p, s_joint, the QP, then the forces.
+//! skeleton::forward_kinematics(skel, &mut sd, q, v);
+//! muscle_sim::update_geometry(muscles, &mut md, &sd)?;
 //! let c = muscle_sim::coordination_data(muscles, &mut md)?;
 //! let _s_joint = c.s_joint();
 //! let report = muscle_sim::solve(muscles, &mut md, tau_des, &muscle_sim::SolverOptions::default())?;
-//! let _activations = md.coordination_solution();
+//! let activations = md.coordination_solution().to_vec();
+//! let _fext = muscle_sim::set_activations(muscles, &mut md, &activations)?;
 //! # let _ = report; Ok(()) }
 //! ```
 //!
@@ -68,7 +71,7 @@
 //!   sparse per unit over its related DoFs, computed by walking only the
 //!   spanned joints; F^p; s_joint = (row sums of the negative entries, of the
 //!   positive entries, F^p) per actuated DoF.
-//! - **QP** ([`solver`]): a primal active-set method whose face solves
+//! - **QP** ([`solver`]): block pivoting, then a primal active-set method, whose face solves
 //!   use the n × n system `w I + J_F J_Fᵀ` (n = actuated DoFs) instead of the
 //!   M × M normal equations; w = 1e-4 · ‖J‖_F²/M, KKT tolerance 1e-9 in
 //!   activation units, warm started from the previous solution.
@@ -99,4 +102,4 @@ pub use law::{FiberState, ForceLaw, MtuParams, PhysiologicalLaw};
 pub use mass_xml::{load_mass_muscles, parse_mass_muscles};
 pub use model::{Condition, MuscleModel, MuscleOptions, MuscleSpec, MuscleUnit, ViaPointForces, WaypointSpec};
 pub use solver::{SolveReport, SolverOptions, solve};
-pub use update::{set_activations, update, update_from_kinematics};
+pub use update::{set_activations, update, update_from_kinematics, update_geometry};

@@ -31,16 +31,22 @@ fn wrench(p: DVec3, d: DVec3) -> Force {
 /// `skeleton::aba` or `skeleton::step`. Allocation-free. A non-finite tendon
 /// force (an overflowing passive curve) is an error naming the unit's index.
 pub fn update_from_kinematics<'a>(model: &MuscleModel, data: &'a mut MuscleData, sk: &skeleton::Data, activations: &[f64]) -> Result<&'a [Force], MuscleError> {
-    let m = model.units.len();
-    if activations.len() != m {
-        return Err(MuscleError::Shape { what: "activations", got: activations.len(), expected: m });
-    }
+    update_geometry(model, data, sk)?;
+    set_activations(model, data, activations)
+}
+
+/// The part of [`update_from_kinematics`] that does not depend on the
+/// activations: paths, lengths, lengthening velocities, fibre states and the
+/// per-unit-tension wrenches, enough for [`crate::coordination_data`]. The
+/// forces follow with [`set_activations`] (for a coordination step, whose
+/// activations are solved at this state). Allocation-free.
+pub fn update_geometry(model: &MuscleModel, data: &mut MuscleData, sk: &skeleton::Data) -> Result<(), MuscleError> {
     let nb = model.skeleton.nbodies();
     if sk.pose.len() != nb || sk.vel.len() != nb {
         return Err(MuscleError::Shape { what: "skeleton data bodies", got: sk.pose.len(), expected: nb });
     }
-    check_unit_interval("activations", activations)?;
     data.stage = Stage::Empty;
+    data.forces_current = false;
     for b in 0..nb {
         data.pose[b] = sk.pose[b];
         data.twist[b] = sk.pose[b].motion_to_parent(&sk.vel[b]);
@@ -110,15 +116,15 @@ pub fn update_from_kinematics<'a>(model: &MuscleModel, data: &'a mut MuscleData,
         data.velocity[mi] = velocity;
         data.fiber[mi] = law.evaluate(&unit.params, length, velocity);
     }
-    apply_activations(model, data, activations)?;
     data.stage = Stage::Updated;
-    Ok(&data.fext)
+    Ok(())
 }
 
-/// Replaces the activations of the last [`update_from_kinematics`] at the same
-/// state: tendon forces and body forces from the stored geometry and fibre
-/// states, without recomputing paths (for a coordination step, whose new
-/// activations act at the state just updated). Coordination data stay valid.
+/// Sets the activations at the state of the last [`update_from_kinematics`]
+/// or [`update_geometry`]: tendon forces and body forces from the stored
+/// geometry and fibre states, without recomputing paths (for a coordination
+/// step, whose new activations act at the state just updated). Returns the
+/// per-body external forces. Coordination data stay valid.
 pub fn set_activations<'a>(model: &MuscleModel, data: &'a mut MuscleData, activations: &[f64]) -> Result<&'a [Force], MuscleError> {
     let m = model.units.len();
     if activations.len() != m {
@@ -132,6 +138,7 @@ pub fn set_activations<'a>(model: &MuscleModel, data: &'a mut MuscleData, activa
         data.stage = Stage::Empty;
         return Err(e);
     }
+    data.forces_current = true;
     Ok(&data.fext)
 }
 

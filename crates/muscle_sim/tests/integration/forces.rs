@@ -245,3 +245,32 @@ fn set_activations_equals_a_full_update() {
         assert!(Coordination::of(&muscles, &md1).is_ok(), "coordination data stay valid");
     }
 }
+
+/// The geometry alone, then the activations, gives exactly what a full update
+/// gives; until the activations are set, the energy rates are refused.
+#[test]
+fn geometry_then_activations_equals_a_full_update() {
+    let (skel, muscles) = humanoid(MuscleOptions::default());
+    let mut rng = SplitMix64::new(37);
+    let (mut md1, mut md2) = (MuscleData::new(&muscles), MuscleData::new(&muscles));
+    let mut sd = skeleton::Data::new(&skel);
+    let energy = muscle_sim::Bhargava2004::default();
+    let mut rates = vec![Default::default(); muscles.len()];
+    for _ in 0..5 {
+        let q = skeleton::random_configuration(&skel, &mut rng, 0.6);
+        let v = skeleton::random_vector(&mut rng, skel.nv, 1.0);
+        let a = activations(&mut rng, muscles.len(), 0.0, 1.0);
+        skeleton::forward_kinematics(&skel, &mut sd, &q, &v);
+        muscle_sim::update_geometry(&muscles, &mut md1, &sd).unwrap();
+        let jc1 = muscle_sim::coordination_data(&muscles, &mut md1).unwrap().packed().to_vec();
+        assert!(energy.rates(&muscles, &md1, None, &mut rates).is_err(), "no forces before set_activations");
+        let f1 = muscle_sim::set_activations(&muscles, &mut md1, &a).unwrap().to_vec();
+        let f2 = muscle_sim::update(&muscles, &mut md2, &mut sd, &q, &v, &a).unwrap().to_vec();
+        let jc2 = muscle_sim::coordination_data(&muscles, &mut md2).unwrap().packed().to_vec();
+        assert_eq!(f1, f2);
+        assert_eq!(md1.forces(), md2.forces());
+        assert_eq!(jc1, jc2);
+        let e1 = energy.rates(&muscles, &md1, None, &mut rates).unwrap();
+        assert_eq!(e1, energy.rates(&muscles, &md2, None, &mut rates).unwrap());
+    }
+}
