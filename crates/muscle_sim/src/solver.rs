@@ -185,6 +185,8 @@ struct FaceFactor {
     l: Vec<f64>,
     /// The free set L belongs to (M).
     free: Vec<bool>,
+    /// Its units, ascending.
+    free_units: Vec<usize>,
     /// False until the first factorisation of a solve.
     valid: bool,
     /// Rank-one modifications since the last factorisation.
@@ -200,7 +202,7 @@ const REFACTOR_AFTER: usize = 64;
 
 impl FaceFactor {
     fn new(n: usize, m: usize) -> FaceFactor {
-        FaceFactor { l: vec![0.0; n * n], free: vec![false; m], valid: false, modifications: 0, x: vec![0.0; n] }
+        FaceFactor { l: vec![0.0; n * n], free: vec![false; m], free_units: Vec::with_capacity(m), valid: false, modifications: 0, x: vec![0.0; n] }
     }
 
     /// True when L was factorised afresh since its last modification.
@@ -208,10 +210,24 @@ impl FaceFactor {
         self.valid && self.modifications == 0
     }
 
+    /// Brings L to the free set `!fixed` and lists its units.
+    fn prepare(&mut self, p: &Problem, pattern: &CholeskyPattern, w: f64, fixed: &[bool]) -> Result<(), usize> {
+        self.bring_to(p, pattern, w, fixed)?;
+        // The free units listed without a branch per unit (free and held alternate unpredictably).
+        self.free_units.resize(fixed.len(), 0);
+        let mut k = 0;
+        for (mi, &f) in self.free.iter().enumerate() {
+            self.free_units[k] = mi;
+            k += usize::from(f);
+        }
+        self.free_units.truncate(k);
+        Ok(())
+    }
+
     /// Brings L to the free set `!fixed`: by rank-one modifications when at
     /// most [`MODIFY_AT_MOST`] units change, else (or when a downdate fails) by
     /// assembling and factorising the matrix.
-    fn prepare(&mut self, p: &Problem, pattern: &CholeskyPattern, w: f64, fixed: &[bool]) -> Result<(), usize> {
+    fn bring_to(&mut self, p: &Problem, pattern: &CholeskyPattern, w: f64, fixed: &[bool]) -> Result<(), usize> {
         if self.valid {
             let changes = fixed.iter().zip(&self.free).filter(|(f, fr)| **f == **fr).count();
             if changes <= MODIFY_AT_MOST && self.modifications + changes <= REFACTOR_AFTER && self.modify(p, pattern, fixed).is_ok() {
@@ -394,10 +410,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         ws.dir.copy_from_slice(&ws.a);
         p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.r_face, &mut ws.face).map_err(pivot_error)?;
         let mut alpha = 1.0f64;
-        for mi in 0..m {
-            if ws.fixed[mi] {
-                continue;
-            }
+        for &mi in &ws.face.free_units {
             let (a, c) = (ws.a[mi], ws.dir[mi]);
             if c < 0.0 {
                 alpha = alpha.min(a / (a - c));
@@ -408,12 +421,11 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         if alpha < 1.0 {
             // The first minimiser of f along the projected path from a towards
             // the face minimiser: it holds every unit whose bound it passes.
-            let (t_star, passed, blocked_dropped) = p.path_search(w, &ws.fixed, &ws.dropped, &ws.a, &mut ws.dir, &mut ws.breaks, &mut ws.r, &mut ws.r_face);
-            for ((a, fixed), &d) in ws.a.iter_mut().zip(ws.fixed.iter_mut()).zip(&ws.dir) {
-                if !*fixed {
-                    *a = (*a + t_star * d).clamp(0.0, 1.0);
-                    *fixed = *a == 0.0 || *a == 1.0;
-                }
+            let (t_star, passed, blocked_dropped) = p.path_search(w, &ws.face.free_units, &ws.dropped, &ws.a, &mut ws.dir, &mut ws.breaks, &mut ws.r, &mut ws.r_face);
+            for &mi in &ws.face.free_units {
+                let a = (ws.a[mi] + t_star * ws.dir[mi]).clamp(0.0, 1.0);
+                ws.a[mi] = a;
+                ws.fixed[mi] = a == 0.0 || a == 1.0;
             }
             // The units passed stop at their bound exactly.
             for &(_, mi) in &ws.breaks[..passed] {
@@ -433,10 +445,8 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
             }
             continue;
         }
-        for mi in 0..m {
-            if !ws.fixed[mi] {
-                ws.a[mi] = ws.dir[mi];
-            }
+        for &mi in &ws.face.free_units {
+            ws.a[mi] = ws.dir[mi];
         }
         std::mem::swap(&mut ws.r, &mut ws.r_face);
         ws.dropped.iter_mut().for_each(|d| *d = false);
@@ -524,7 +534,7 @@ impl Problem<'_> {
     }
 
     /// The first local minimiser of f along the projected path
-    /// `a(t) = clip(a + t (c − a))`, t ∈ [0, 1], of the free units (held units
+    /// `a(t) = clip(a + t (c − a))`, t ∈ [0, 1], of the `free` units (held units
     /// stay), found exactly: f is quadratic between the breakpoints where units
     /// reach a bound, and its slope and curvature follow by sparse column
     /// updates as units stop (the generalised Cauchy point of Conn, Gould &
@@ -535,16 +545,13 @@ impl Problem<'_> {
     /// reach their bound by t* (the first entries of `breaks`, as (t, unit))
     /// and whether one marked `dropped` stopped at t = 0.
     #[allow(clippy::too_many_arguments)]
-    fn path_search(&self, w: f64, fixed: &[bool], dropped: &[bool], a: &[f64], dir: &mut [f64], breaks: &mut Vec<(f64, usize)>, r: &mut [f64], q: &mut [f64]) -> (f64, usize, bool) {
+    fn path_search(&self, w: f64, free: &[usize], dropped: &[bool], a: &[f64], dir: &mut [f64], breaks: &mut Vec<(f64, usize)>, r: &mut [f64], q: &mut [f64]) -> (f64, usize, bool) {
         breaks.clear();
         // The path's initial direction in torque space, q = J (c − a) (held units do not move).
         q.iter_mut().zip(r.iter()).for_each(|(q, r)| *q -= r);
         // Over the moving units: Σ a_m(t) d_m and Σ d_m², with d = c − a.
         let (mut ad, mut dd) = (0.0, 0.0);
-        for mi in 0..a.len() {
-            if fixed[mi] {
-                continue;
-            }
+        for &mi in free {
             let d = dir[mi] - a[mi];
             dir[mi] = d;
             if d == 0.0 {
@@ -638,26 +645,24 @@ impl Problem<'_> {
     fn face_newton(&self, pattern: &CholeskyPattern, w: f64, b: &[f64], fixed: &[bool], a: &mut [f64], y: &mut [f64], r: &mut [f64], face: &mut FaceFactor) -> Result<(), usize> {
         face.prepare(self, pattern, w, fixed)?;
         y.copy_from_slice(b);
+        // Held units are at 0 or 1: those at 1 contribute (tested first, as they are few).
         for (mi, &fx) in fixed.iter().enumerate() {
-            let am = a[mi];
-            if fx && am != 0.0 {
+            if a[mi] == 1.0 && fx {
                 let (v, p) = self.column(mi);
                 for (v, &p) in v.iter().zip(p) {
-                    y[p] -= v * am;
+                    y[p] -= v;
                 }
             }
         }
         r.iter_mut().zip(y.iter()).for_each(|(r, y)| *r = -y);
         pattern.solve(&face.l, y);
-        for (mi, (am, &fx)) in a.iter_mut().zip(fixed).enumerate() {
-            if !fx {
-                let c = self.col_dot(mi, y);
-                let (v, p) = self.column(mi);
-                for (v, &p) in v.iter().zip(p) {
-                    r[p] += v * c;
-                }
-                *am = c;
+        for &mi in &face.free_units {
+            let c = self.col_dot(mi, y);
+            let (v, p) = self.column(mi);
+            for (v, &p) in v.iter().zip(p) {
+                r[p] += v * c;
             }
+            a[mi] = c;
         }
         Ok(())
     }
