@@ -339,6 +339,7 @@ def check_qp_against_scipy(model, mus, n_states, label):
                 assert rep["converged"] and rep["kkt_residual"] <= 1e-9, rep
                 assert rep["warm_started"] == (start == "warm" and not (s == 0 and scale == 1.0))
                 assert np.all((a >= 0.0) & (a <= 1.0))
+                assert 1 <= rep["pivoting_iterations"] <= rep["iterations"], rep
                 assert rep["residual_torque"] == pytest.approx(np.linalg.norm(b - J @ a), rel=1e-9, abs=1e-12)
                 max_iters[start] = max(max_iters[start], rep["iterations"])
                 results[start] = (a, rep["w_reg"])
