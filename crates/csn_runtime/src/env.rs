@@ -8,7 +8,11 @@
 //! gives τ_des and the coordinator the activations (muscle mode: the exact
 //! QP, or the muscle networks of [`crate::muscle_net`]); the muscles'
 //! forces (or, in torque mode, the stable-PD torques) drive the skeleton
-//! (`skeleton::finish_step`). The reward and the next state follow.
+//! (`skeleton::finish_step`). The reward and the next state follow. The
+//! muscle state computed for the state vector (s_joint) is the one the first
+//! simulation step of the next control step starts from; a coordination step
+//! updates the muscle geometry first and the forces once its activations are
+//! solved.
 
 use crate::conditions::{ConditionError, Conditions, Domain};
 use crate::config::{Actuation, Coordinator, EnvConfig};
