@@ -6,48 +6,52 @@ use crate::data::Data;
 use crate::kinematics::{joint_force, motion_subspace};
 use crate::model::{JointKind, Model};
 use crate::spatial::{Force, Motion, OriginInertia, Transform, skew};
-use glam::DVec3;
+use glam::{DMat3, DVec3};
+
+/// Writes a 3-column block of M (row-major, nv × nv): its rows into rows
+/// `r0..r0 + 3` at columns `c0..c0 + 3` and, when `mirror`, its columns into
+/// the symmetric positions.
+fn put_block(m: &mut [f64], nv: usize, r0: usize, c0: usize, block: &DMat3, mirror: bool) {
+    for k in 0..3 {
+        m[(r0 + k) * nv + c0..][..3].copy_from_slice(&block.row(k).to_array());
+        if mirror {
+            m[(c0 + k) * nv + r0..][..3].copy_from_slice(&block.col(k).to_array());
+        }
+    }
+}
 
 /// The three columns of a ball joint's DoFs, propagated to the root as one
 /// 6×3 block `(n, f)` of force columns: cheaper than three single columns.
 fn ball_columns(model: &Model, x_parent: &[Transform], m: &mut [f64], i: usize, ic: &OriginInertia) {
     let nv = model.nv;
-    let b = &model.bodies[i];
     // Ic S for S = [I; 0]: moments I_o, forces −[h]×.
     let mut fn_ = ic.i_o;
     let mut ff = -skew(ic.h);
-    let c0 = b.idx_v;
-    let put = |m: &mut [f64], row: usize, k: usize, val: f64, sym: bool| {
-        m[row * nv + c0 + k] = val;
-        if sym {
-            m[(c0 + k) * nv + row] = val;
-        }
-    };
-    for k in 0..3 {
-        let col = fn_.col(k);
-        for k2 in 0..3 {
-            put(m, c0 + k2, k, col[k2], false);
-        }
-    }
+    let c0 = model.bodies[i].idx_v;
+    put_block(m, nv, c0, c0, &fn_, false);
     let mut j = i;
     while let Some(p) = model.bodies[j].parent {
         let x = &x_parent[j];
         j = p;
         ff = x.rot * ff;
-        fn_ = x.rot * fn_ + skew(x.pos) * ff;
+        let p = x.pos;
+        fn_ = x.rot * fn_ + DMat3::from_cols(p.cross(ff.x_axis), p.cross(ff.y_axis), p.cross(ff.z_axis));
         let bj = &model.bodies[j];
         let r0 = bj.idx_v;
-        for k in 0..3 {
-            let (n, f) = (fn_.col(k), ff.col(k));
-            match bj.joint {
-                JointKind::Ball => (0..3).for_each(|k2| put(m, r0 + k2, k, n[k2], true)),
-                JointKind::Revolute { axis } => put(m, r0, k, axis.dot(n), true),
-                JointKind::Free => {
-                    (0..3).for_each(|k2| put(m, r0 + k2, k, f[k2], true));
-                    (0..3).for_each(|k2| put(m, r0 + 3 + k2, k, n[k2], true));
+        match bj.joint {
+            JointKind::Ball => put_block(m, nv, r0, c0, &fn_, true),
+            JointKind::Revolute { axis } => {
+                let row = fn_.transpose() * axis;
+                m[r0 * nv + c0..][..3].copy_from_slice(&row.to_array());
+                for k in 0..3 {
+                    m[(c0 + k) * nv + r0] = row[k];
                 }
-                JointKind::Fixed => {}
             }
+            JointKind::Free => {
+                put_block(m, nv, r0, c0, &ff, true);
+                put_block(m, nv, r0 + 3, c0, &fn_, true);
+            }
+            JointKind::Fixed => {}
         }
     }
 }
