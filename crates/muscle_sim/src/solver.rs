@@ -338,10 +338,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.a, &mut ws.rhs, &mut ws.r_face, &mut ws.face).map_err(pivot_error)?;
         ws.a.iter_mut().for_each(|a| *a = a.clamp(0.0, 1.0));
     }
-    // The working set: units held at a bound.
-    for mi in 0..m {
-        ws.fixed[mi] = ws.a[mi] == 0.0 || ws.a[mi] == 1.0;
-    }
+    hold_units_at_bounds(&ws.a, &mut ws.fixed);
     let mut iterations = 0;
     let mut kkt = f64::INFINITY;
     // Phase 1, block pivoting: every unit whose status is wrong at the face
@@ -359,8 +356,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         for mi in 0..m {
             if ws.fixed[mi] {
                 // Freed when its gradient points into the box (on the KKT residual's scale).
-                let g = ws.scaled[mi];
-                if (if ws.a[mi] == 0.0 { -g } else { g }) > opts.tolerance {
+                if into_box(ws.a[mi], ws.scaled[mi]) > opts.tolerance {
                     ws.fixed[mi] = false;
                     changes += 1;
                 }
@@ -390,9 +386,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
     let pivoting_iterations = iterations;
     if !solved {
         // Phase 2 starts at the feasible point clip(c) with the units at a bound held.
-        for mi in 0..m {
-            ws.fixed[mi] = ws.a[mi] == 0.0 || ws.a[mi] == 1.0;
-        }
+        hold_units_at_bounds(&ws.a, &mut ws.fixed);
         p.residual(&ws.a, &ws.b, &mut ws.r);
         if iterations >= opts.max_iterations {
             kkt = p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |_| true);
@@ -462,10 +456,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
             ws.face.invalidate();
             continue;
         }
-        let wrong = |mi: usize| -> f64 {
-            let g = scaled_grad(mi);
-            if ws.a[mi] == 0.0 { -g } else { g }
-        };
+        let wrong = |mi: usize| into_box(ws.a[mi], scaled_grad(mi));
         if !blocked_since_drop && doublings < MAX_DOUBLINGS && drop_limit < m {
             drop_limit = (2 * drop_limit).min(m);
             doublings += 1;
@@ -501,6 +492,18 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         converged: kkt <= opts.tolerance,
         warm_started,
     })
+}
+
+/// The working set of activations `a`: the units at a bound (0 or 1) are held.
+fn hold_units_at_bounds(a: &[f64], fixed: &mut [bool]) {
+    for (f, &a) in fixed.iter_mut().zip(a) {
+        *f = a == 0.0 || a == 1.0;
+    }
+}
+
+/// How far the scaled gradient `g` of a unit held at `a` (0 or 1) points into the box.
+fn into_box(a: f64, g: f64) -> f64 {
+    if a == 0.0 { -g } else { g }
 }
 
 /// Per-unit scales of the KKT residual: `1 / h_m` with `h_m = ‖J_m‖² + w`, and `‖J_m‖`.
