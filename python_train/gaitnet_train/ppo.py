@@ -1,7 +1,11 @@
 """Proximal policy optimisation (Schulman et al. 2017) with generalised
-advantage estimation (Schulman et al. 2016), clipping and an optional
-adaptive KL penalty. Defaults follow the paper's Table 1 (lr 1e-4,
-gamma 0.99, lambda 0.99, clip 0.2, KL target 0.01, minibatch 1024, 4 epochs)."""
+advantage estimation (Schulman et al. 2016), clipping, an optional
+adaptive KL penalty and an optional KL-adaptive learning rate (the step
+size divided by 1.5 after an update whose approximate KL exceeded twice the
+target, multiplied by 1.5 after one below half of it, within
+``[lr_min, lr_max]``). The policy's and the value's gradients are clipped
+separately. Defaults follow the paper's Table 1 (lr 1e-4, gamma 0.99,
+lambda 0.99, clip 0.2, KL target 0.01, minibatch 1024, 4 epochs)."""
 from dataclasses import dataclass, asdict
 
 import numpy as np
@@ -21,6 +25,9 @@ class PPOConfig:
     max_grad_norm: float = 0.5
     adaptive_kl: bool = False
     kl_target: float = 0.01
+    adaptive_lr: bool = False
+    lr_min: float = 1e-6
+    lr_max: float = 1e-3
 
     @staticmethod
     def from_dict(d):
@@ -91,7 +98,8 @@ class PPO:
                 loss, s = self.losses(t["obs"][idx], t["actions"][idx], t["logp"][idx], adv[idx], t["returns"][idx])
                 self.optimizer.zero_grad()
                 loss.backward()
-                torch.nn.utils.clip_grad_norm_(list(self.policy.parameters()) + list(self.value.parameters()), self.cfg.max_grad_norm)
+                torch.nn.utils.clip_grad_norm_(self.policy.parameters(), self.cfg.max_grad_norm)
+                torch.nn.utils.clip_grad_norm_(self.value.parameters(), self.cfg.max_grad_norm)
                 self.optimizer.step()
                 stats.append(s)
         out = {k: float(np.mean([s[k] for s in stats])) for k in stats[0]}
@@ -103,7 +111,16 @@ class PPO:
                 self.kl_coef *= 2.0
             elif out["approx_kl"] < self.cfg.kl_target / 1.5:
                 self.kl_coef /= 2.0
+        if self.cfg.adaptive_lr:
+            lr = self.optimizer.param_groups[0]["lr"]
+            if out["approx_kl"] > 2.0 * self.cfg.kl_target:
+                lr = max(self.cfg.lr_min, lr / 1.5)
+            elif out["approx_kl"] < 0.5 * self.cfg.kl_target:
+                lr = min(self.cfg.lr_max, lr * 1.5)
+            for g in self.optimizer.param_groups:
+                g["lr"] = lr
         out["kl_coef"] = self.kl_coef
+        out["lr"] = self.optimizer.param_groups[0]["lr"]
         out["loss_before"], out["loss_after"] = before.item(), after.item()
         return out
 

@@ -1,5 +1,6 @@
 """Int8 weights for exported networks: ONNX Runtime's dynamic quantisation
-(``onnxruntime.quantization.quantize_dynamic``: weights int8, activations
+(``onnxruntime.quantization.quantize_dynamic``: weights int8 in the 7-bit
+range -64..63 so that CPUs without VNNI compute them exactly, activations
 quantised to uint8 per call from their own range, results back in float32).
 
 ONNX Runtime's dynamic quantisation covers MatMul, not Gemm, so every Gemm
@@ -73,9 +74,12 @@ def quantize(path, scheme):
     model = onnx.load(str(path))
     before = _signature(model)
     gemm_to_matmul(model, path)
-    # Per-tensor weight scales: on the 3 x 512 policies per-channel scales measured no
-    # more accurate and slower (README, Benchmark).
-    quantize_dynamic(model, str(path), per_channel=False, reduce_range=False, weight_type=QuantType.QInt8)
+    # 7-bit weights (reduce_range): x86-64 CPUs without VNNI add u8 x s8 products in
+    # saturating int16 pairs, exact only for |w| <= 64 (crates/csn_runtime/src/int8_weights.rs).
+    # Per-tensor weight scales. Measured on a 3 x 512 policy on an AVX2 machine without VNNI
+    # (largest / RMS action error, % of range): full-range int8 20 / 3.8, 7-bit 2.1 / 0.51,
+    # 7-bit per-channel 2.3 / 0.51, uint8 weights 1.5 / 0.33 but about 1.4x slower.
+    quantize_dynamic(model, str(path), per_channel=False, reduce_range=True, weight_type=QuantType.QInt8)
     after = onnx.load(str(path))
     if _signature(after) != before:
         raise ValueError(f"{path}: quantisation changed the graph's inputs or outputs")

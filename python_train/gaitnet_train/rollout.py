@@ -2,13 +2,17 @@
 rollout workers that are Ray actors (``--ray-address``), each holding its own
 ``VecEnv``.
 
-Every iteration starts from a seeded reset of every environment (seed from
-the run seed, the iteration and the worker), and the action noise comes from a
-torch generator seeded the same way: a rollout depends only on the weights
-and the iteration, which makes runs resumable bit for bit. Episodes still
-running at the end of a rollout are bootstrapped with the value of the last
-state; episodes cut by the horizon with the value of their final state
-(time-limit bootstrapping)."""
+Episodes continue across iterations: a *segment* of ``segment_iterations``
+iterations starts from a seeded reset of every environment (seed from the run
+seed, the segment and the worker) and later iterations of the segment go on
+from where the last one stopped, so episodes reach the horizon. The action
+noise comes from a torch generator seeded by (run seed, iteration, worker):
+a segment depends only on the weights and its iterations, and a run stopped
+at a segment boundary resumes bit for bit. Values are evaluated once per
+rollout, batched, after the environment steps. Episodes still running at the
+end of a rollout are bootstrapped with the value of the last state; episodes
+cut by the horizon with the value of their final state (time-limit
+bootstrapping)."""
 import os
 import time
 from pathlib import Path
@@ -28,23 +32,27 @@ def iteration_seed(seed, iteration, worker):
 
 
 @torch.no_grad()
-def collect(env, policy, value, steps, gamma, seed):
-    """``steps`` control steps of every environment of ``env``. Returns flat
-    float32 arrays ``obs``, ``actions``, ``logp``, ``adv``-ready ``rewards``,
-    ``values``, ``dones`` (T, n), ``last_value`` (n,), plus statistics:
-    finished episodes' returns and lengths, the mean of each reward term,
-    termination counts, and the muscle network's coordination samples."""
+def collect(env, policy, value, steps, gamma, seed, obs=None):
+    """``steps`` control steps of every environment of ``env``, continuing
+    from ``obs`` (the last observations of the previous rollout) or, when
+    ``obs`` is ``None``, from ``env.reset(seed)``. Returns flat float32 arrays
+    ``obs``, ``actions``, ``logp``, ``adv``-ready ``rewards``, ``values``,
+    ``dones`` (T, n), ``last_value`` (n,), ``next_obs`` (where the next
+    rollout continues), plus statistics: finished episodes' returns and
+    lengths, the mean of each reward term, termination counts, the
+    simulated time, and the muscle network's coordination samples."""
     n, d, a = env.num_envs, env.obs_dim, env.action_dim
     gen = torch.Generator().manual_seed(seed)
     obs_buf = np.zeros((steps, n, d), np.float32)
     act_buf = np.zeros((steps, n, a), np.float32)
     logp_buf = np.zeros((steps, n), np.float32)
     rew_buf = np.zeros((steps, n), np.float32)
-    val_buf = np.zeros((steps, n), np.float32)
     done_buf = np.zeros((steps, n), np.float32)
     terms = {k: 0.0 for k in REWARD_TERMS}
     returns, lengths, reasons, alphas = [], [], {}, []
-    obs, _ = env.reset(seed)
+    truncations = []  # (t, env indices, final observations) for the time-limit bootstrap
+    if obs is None:
+        obs, _ = env.reset(seed)
     obs = torch.from_numpy(obs.copy())
     t0 = time.perf_counter()
     for t in range(steps):
@@ -53,12 +61,9 @@ def collect(env, policy, value, steps, gamma, seed):
         obs_buf[t] = obs.numpy()
         act_buf[t] = action.numpy()
         logp_buf[t] = dist.log_prob(action).sum(-1).numpy()
-        val_buf[t] = value(policy.normalizer(obs)).numpy()
         next_obs, reward, terminated, truncated, info = env.step(action.numpy())
-        reward = reward.astype(np.float32)
         if truncated.any():
-            final = torch.from_numpy(info["final_obs"][truncated])
-            reward[truncated] += gamma * value(policy.normalizer(final)).numpy()
+            truncations.append((t, np.flatnonzero(truncated), info["final_obs"][truncated].copy()))
         rew_buf[t] = reward
         done_buf[t] = terminated | truncated
         for k in REWARD_TERMS:
@@ -75,11 +80,15 @@ def collect(env, policy, value, steps, gamma, seed):
             alphas.append(float(info["alpha"].mean()))
         obs = torch.from_numpy(next_obs.copy())
     wall = time.perf_counter() - t0
+    # Values of the whole rollout in one batch (the normaliser is the one the actions were sampled with).
+    val_buf = value(policy.normalizer(torch.from_numpy(obs_buf.reshape(-1, d)))).numpy().reshape(steps, n)
+    for t, idx, final in truncations:
+        rew_buf[t, idx] += gamma * value(policy.normalizer(torch.from_numpy(final))).numpy()
     last_value = value(policy.normalizer(obs)).numpy()
     samples = env.coordination_samples()
     return {
         "obs": obs_buf, "actions": act_buf, "logp": logp_buf, "rewards": rew_buf, "values": val_buf, "dones": done_buf,
-        "last_value": last_value,
+        "last_value": last_value, "next_obs": obs.numpy(),
         "episode_returns": returns, "episode_lengths": lengths,
         "terms": {k: v / (steps * n) for k, v in terms.items()},
         "terminations": reasons, "alpha": float(np.mean(alphas)) if alphas else None,
@@ -88,17 +97,29 @@ def collect(env, policy, value, steps, gamma, seed):
     }
 
 
+def rollout_seeds(seed, iteration, segment_iterations, worker):
+    """(reset seed or ``None`` to continue, noise seed) of ``iteration``."""
+    reset = iteration % segment_iterations == 0
+    return (iteration_seed(seed, iteration // segment_iterations, worker) if reset else None), iteration_seed(seed, iteration, worker)
+
+
 class LocalSampler:
     """One ``VecEnv`` in this process."""
 
     def __init__(self, num_envs, env_config):
         self.env = gaitnet.VecEnv(num_envs, env_config)
+        self.obs = None
 
     def spaces(self):
         return self.env.obs_dim, self.env.action_dim
 
-    def sample(self, policy, value, steps, gamma, seed, iteration):
-        return [collect(self.env, policy, value, steps, gamma, iteration_seed(seed, iteration, 0))]
+    def sample(self, policy, value, steps, gamma, seed, iteration, segment_iterations):
+        reset_seed, noise_seed = rollout_seeds(seed, iteration, segment_iterations, 0)
+        if reset_seed is not None:
+            self.obs, _ = self.env.reset(reset_seed)
+        r = collect(self.env, policy, value, steps, gamma, noise_seed, self.obs)
+        self.obs = r["next_obs"]
+        return [r]
 
 
 class RaySampler:
@@ -127,14 +148,19 @@ class RaySampler:
                 torch.set_num_threads(1)
                 self.env = gaitnet.VecEnv(num_envs, cfg)
                 self.policy, self.value = Policy(*policy_args), Value(*value_args)
+                self.obs = None
 
             def spaces(self):
                 return self.env.obs_dim, self.env.action_dim
 
-            def sample(self, policy_state, value_state, steps, gamma, seed):
+            def sample(self, policy_state, value_state, steps, gamma, reset_seed, noise_seed):
                 self.policy.load_state_dict(policy_state)
                 self.value.load_state_dict(value_state)
-                return collect(self.env, self.policy, self.value, steps, gamma, seed)
+                if reset_seed is not None:
+                    self.obs, _ = self.env.reset(reset_seed)
+                r = collect(self.env, self.policy, self.value, steps, gamma, noise_seed, self.obs)
+                self.obs = r["next_obs"]
+                return r
 
         probe = gaitnet.VecEnv(1, dict(cfg, threads=1))
         self.obs_dim, self.action_dim = probe.obs_dim, probe.action_dim
@@ -147,8 +173,8 @@ class RaySampler:
     def start(self, policy_args, value_args):
         self.actors = [self.actor_class.remote(policy_args, value_args) for _ in range(self.workers)]
 
-    def sample(self, policy, value, steps, gamma, seed, iteration):
+    def sample(self, policy, value, steps, gamma, seed, iteration, segment_iterations):
         ps = {k: v.clone() for k, v in policy.state_dict().items()}
         vs = {k: v.clone() for k, v in value.state_dict().items()}
-        futures = [w.sample.remote(ps, vs, steps, gamma, iteration_seed(seed, iteration, i)) for i, w in enumerate(self.actors)]
+        futures = [w.sample.remote(ps, vs, steps, gamma, *rollout_seeds(seed, iteration, segment_iterations, i)) for i, w in enumerate(self.actors)]
         return self.ray.get(futures)

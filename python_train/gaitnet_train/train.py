@@ -5,14 +5,19 @@ resumable after a kill, logged to CSV and TensorBoard, exported to ONNX.
         [--ray-address auto --ray-workers 4] [--minutes 20] [--export-only] [--quantize int8]
 
 Run folder: ``config.json`` (the config used), ``progress.csv``,
-``tensorboard/``, ``checkpoint.pt`` (the last finished iteration, written
-atomically), ``best.pt`` (highest mean episode length, then return), and on
+``tensorboard/``, ``checkpoint.pt`` (the last finished rollout segment,
+written atomically; ``--resume`` continues from it bit for bit), ``best.pt``
+(the longest mean simulated time between failures, then the highest mean
+return), and on
 export ``onnx/<name>.onnx`` with ``onnx/csn.json``, the manifest that
 ``gaitnet simulate --policy`` plays (frozen networks of a cascade included);
 ``--quantize int8`` writes the policy with int8 weights (``quantize``).
 
 Experiment config (JSON): ``seed``, ``num_envs``, ``steps_per_env`` (control
-steps per environment and iteration), ``iterations``, ``env`` (the
+steps per environment and iteration), ``segment_iterations`` (iterations
+per rollout segment: environments are reset at a segment's start and
+episodes continue across its iterations; checkpoints at segment ends),
+``iterations``, ``env`` (the
 ``VecEnv`` config), ``ppo`` (``ppo.PPOConfig`` fields), ``policy``
 (``widths``, ``log_std``), ``torch_threads``, ``muscle_net`` (``null`` or
 ``every_qp``, ``epochs``, ``lr``, ``capacity``), ``network`` (``name``,
@@ -27,6 +32,7 @@ import argparse
 import copy
 import json
 import math
+import resource
 import shutil
 import sys
 import time
@@ -50,6 +56,7 @@ DEFAULTS = {
     "seed": 0,
     "num_envs": 16,
     "steps_per_env": 128,
+    "segment_iterations": 1,
     "iterations": 100,
     "env": {},
     "ppo": {},
@@ -60,7 +67,8 @@ DEFAULTS = {
 }
 
 COLUMNS = ["iteration", "samples", "wall_s", "samples_per_s", "env_steps_per_s", "episodes", "episode_return_mean", "episode_length_mean",
-           "reward_mean", *[f"{k}_mean" for k in REWARD_TERMS], "terminations_fall", "terminations_instability", "terminations_horizon",
+           "reward_mean", *[f"{k}_mean" for k in REWARD_TERMS], "terminations_fall", "terminations_tilt", "terminations_instability",
+           "terminations_horizon", "sim_seconds_per_failure", "core_hours", "lr",
            "alpha_mean", "policy_loss", "value_loss", "entropy", "approx_kl", "kl_coef", "loss_before", "loss_after", "action_std",
            "muscle_loss", "muscle_activation_error_mean", "muscle_activation_error_max", "muscle_torque_residual_rms_net", "muscle_torque_residual_rms_qp"]
 
@@ -107,19 +115,20 @@ class Trainer:
             probe = self.sampler.env if isinstance(self.sampler, LocalSampler) else gaitnet.VecEnv(1, dict(env_cfg, threads=1))
             m = config["muscle_net"]
             self.muscle = MuscleTrainer(probe.coordination_pattern, probe.n_actuated, len(probe.muscle_names), lr=m.get("lr", 1e-4), capacity=m.get("capacity", 20000))
-        self.iteration, self.samples, self.wall = 0, 0, 0.0
+        self.iteration, self.samples, self.wall, self.core_seconds = 0, 0, 0.0, 0.0
         self.best = (-math.inf, -math.inf)
 
     # --- checkpoints -------------------------------------------------------
     def state(self):
         return {
-            "config": self.cfg, "iteration": self.iteration, "samples": self.samples, "wall": self.wall, "best": self.best,
+            "config": self.cfg, "iteration": self.iteration, "samples": self.samples, "wall": self.wall, "core_seconds": self.core_seconds, "best": self.best,
             "policy": self.policy.state_dict(), "value": self.value.state_dict(), "ppo": self.ppo.state_dict(),
             "muscle": self.muscle.state_dict() if self.muscle is not None else None,
         }
 
     def load_state(self, s):
         self.iteration, self.samples, self.wall, self.best = s["iteration"], s["samples"], s["wall"], tuple(s["best"])
+        self.core_seconds = s.get("core_seconds", 0.0)
         self.policy.load_state_dict(s["policy"])
         self.value.load_state_dict(s["value"])
         self.ppo.load_state_dict(s["ppo"])
@@ -135,7 +144,8 @@ class Trainer:
         network; returns the iteration's log row."""
         cfg, ppo_cfg = self.cfg, self.ppo.cfg
         t0 = time.perf_counter()
-        rollouts = self.sampler.sample(self.policy, self.value, cfg["steps_per_env"], ppo_cfg.gamma, cfg["seed"], self.iteration)
+        cpu0 = process_cpu_seconds()
+        rollouts = self.sampler.sample(self.policy, self.value, cfg["steps_per_env"], ppo_cfg.gamma, cfg["seed"], self.iteration, cfg["segment_iterations"])
         t_env = max(r["env_seconds"] for r in rollouts)
         batch = {k: [] for k in ("obs", "actions", "logp", "adv", "returns")}
         for r in rollouts:
@@ -157,8 +167,11 @@ class Trainer:
         row["reward_mean"] = float(batch_reward_mean(rollouts))
         for k in REWARD_TERMS:
             row[f"{k}_mean"] = float(np.mean([r["terms"][k] for r in rollouts]))
-        for why in ("fall", "instability", "horizon"):
+        for why in ("fall", "tilt", "instability", "horizon"):
             row[f"terminations_{why}"] = sum(r["terminations"].get(why, 0) for r in rollouts)
+        failures = row["terminations_fall"] + row["terminations_tilt"] + row["terminations_instability"]
+        # Mean simulated time between failures (at least the rollout's time when none failed).
+        row["sim_seconds_per_failure"] = n / cfg["env"].get("control_hz", 30.0) / max(failures, 1)
         alphas = [r["alpha"] for r in rollouts if r["alpha"] is not None]
         row["alpha_mean"] = float(np.mean(alphas)) if alphas else ""
         if self.muscle is not None:
@@ -174,8 +187,9 @@ class Trainer:
         self.samples += n
         dt = time.perf_counter() - t0
         self.wall += dt
-        row.update(samples=self.samples, wall_s=round(self.wall, 2), samples_per_s=n / dt, env_steps_per_s=n / t_env)
-        score = (row["episode_length_mean"], row["episode_return_mean"] if returns else -math.inf)
+        self.core_seconds += process_cpu_seconds() - cpu0
+        row.update(samples=self.samples, wall_s=round(self.wall, 2), samples_per_s=n / dt, env_steps_per_s=n / t_env, core_hours=self.core_seconds / 3600)
+        score = (row["sim_seconds_per_failure"], row["episode_return_mean"] if returns else -math.inf)
         if score > self.best:
             self.best = score
             checkpoint.save_atomic(self.state(), self.out / "best.pt")
@@ -217,6 +231,12 @@ class Trainer:
         return onnx_dir / "csn.json"
 
 
+def process_cpu_seconds():
+    """CPU time of this process and its threads (the environments' Rust workers included), s."""
+    u = resource.getrusage(resource.RUSAGE_SELF)
+    return u.ru_utime + u.ru_stime
+
+
 def batch_reward_mean(rollouts):
     return np.mean([r["rewards"].mean() for r in rollouts])
 
@@ -234,10 +254,15 @@ def run(config, out, resume=False, minutes=None, ray_address=None, ray_workers=1
     log = RunLog(out, COLUMNS, resume_iteration)
     deadline = time.monotonic() + 60 * minutes if minutes else math.inf
     bar = tqdm(total=config["iterations"], initial=trainer.iteration, disable=not progress, unit="it", dynamic_ncols=True)
-    while trainer.iteration < config["iterations"] and time.monotonic() < deadline:
+    segment = config["segment_iterations"]
+    if trainer.iteration % segment:
+        raise ValueError(f"{out / 'checkpoint.pt'}: iteration {trainer.iteration} is not at a segment boundary (segment_iterations = {segment})")
+    # The deadline is checked at segment boundaries only: a stop loses no finished iteration.
+    while trainer.iteration < config["iterations"] and (trainer.iteration % segment or time.monotonic() < deadline):
         row = trainer.step()
         log.write(row)
-        trainer.save()
+        if trainer.iteration % segment == 0:
+            trainer.save()
         bar.update(1)
         bar.set_postfix(len=f"{row['episode_length_mean']:.1f}", ret=f"{row['episode_return_mean']:.2f}", sps=f"{row['samples_per_s']:.0f}")
     bar.close()

@@ -10,6 +10,7 @@ import onnx
 import onnxruntime
 import pytest
 from onnx import TensorProto, helper, numpy_helper
+from onnxruntime.quantization import QuantType, quantize_dynamic
 
 import gaitnet
 
@@ -17,11 +18,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python_train"))
 from gaitnet_train import export, quantize  # noqa: E402
 
 TORQUE = {"actuation": "torques", "horizon": 0.5, "pose_optimization": False, "threads": 2}
-# Measured on this policy (3 x 512, 517 -> 51, 300 states, per-tensor int8 weights): the
-# largest error 1.5 % and the RMS error 0.34 % of each action dimension's range over the
-# states (on the timing networks of make_test_networks.py: 2.1 % and 0.43 %); the bounds
-# leave 2-3x margin. An int8 step of the weights alone is
-# max|W| / 127 ~ 0.8 % of max|W|, and the activations add a uint8 step per layer.
+# Measured on a 3 x 512 policy (517 -> 51, 300 states, per-tensor 7-bit weights) on an AMD
+# EPYC with AVX2 and no VNNI: the largest error 2.1 % and the RMS error 0.51 % of each action
+# dimension's range over the states; the bounds leave 2x margin. A weight step alone is
+# max|W| / 64 ~ 1.6 % of max|W|, and the activations add a uint8 step per layer. (Full-range
+# int8 weights measured 20 % / 3.8 % on that CPU: its int16 pair sums saturate.)
 MAX_ERROR_OF_RANGE = 0.05
 RMS_ERROR_OF_RANGE = 0.01
 
@@ -83,6 +84,27 @@ def test_rust_runtime_runs_the_int8_file_as_onnxruntime(exported):
     # The same contract checks as for float32 files.
     with pytest.raises(ValueError, match="base.onnx.*output `action` dims"):
         gaitnet.OnnxPolicy(str(int8), env.obs_dim, env.action_dim + 1)
+
+
+def test_int8_weights_stay_in_the_range_every_x86_cpu_computes_exactly(exported):
+    _, _, _, int8 = exported
+    weights = [numpy_helper.to_array(i) for i in onnx.load(str(int8)).graph.initializer if i.data_type == TensorProto.INT8 and i.dims]
+    assert len(weights) == 4 and all(np.abs(w).max() == 64 for w in weights), [np.abs(w).max() for w in weights]
+
+
+def test_full_range_int8_is_refused_where_kernels_saturate(exported, tmp_path):
+    env, states, f32, _ = exported
+    model = onnx.load(str(f32))
+    quantize.gemm_to_matmul(model, f32)
+    full = tmp_path / "full_range.onnx"
+    quantize_dynamic(model, str(full), per_channel=False, reduce_range=False, weight_type=QuantType.QInt8)
+    if gaitnet.INT8_KERNELS == "saturating_pairs":
+        with pytest.raises(ValueError, match=r"full_range.onnx: int8 weight `.*` spans \[-127, 127\], beyond the 7-bit range"):
+            gaitnet.OnnxPolicy(str(full), env.obs_dim, env.action_dim)
+    else:
+        assert gaitnet.INT8_KERNELS in ("vnni", "other"), gaitnet.INT8_KERNELS
+        rust = gaitnet.OnnxPolicy(str(full), env.obs_dim, env.action_dim).forward(states[:20].astype(np.float64))
+        assert np.abs(rust - batch_one(full, states[:20])).max() <= 1e-5
 
 
 def test_unsupported_gemm_is_refused(tmp_path):

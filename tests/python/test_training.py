@@ -3,6 +3,7 @@ ONNX export equals torch through the Rust runtime, a cascade child runs on a
 frozen parent, checkpoints resume to the same next update, and the Ray path
 with two local workers."""
 import copy
+import csv
 import json
 import sys
 from pathlib import Path
@@ -174,3 +175,35 @@ def test_muscle_mode_run_trains_the_muscle_network(tmp_path):
     assert rust.shape == (24, n_units) and np.abs(rust - ours).max() <= 1e-5
     with pytest.raises(ValueError, match="base.muscle.onnx.*input `coordination` dims"):
         gaitnet.OnnxMuscleNetwork(str(manifest.parent / "base.muscle.onnx"), n_packed + 1, n_act, n_units)
+
+
+def test_episodes_continue_across_a_segment_and_resume_at_its_boundary(tmp_path):
+    # 0.3 s episodes (9 control steps) over iterations of 6 steps: only continued episodes reach the horizon.
+    cfg = tiny_config(iterations=4, segment_iterations=2, steps_per_env=6, env=dict(TORQUE, horizon=0.3))
+    straight = train.run(cfg, tmp_path / "a", progress=False)
+    with open(tmp_path / "a" / "progress.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert [int(r["terminations_horizon"]) for r in rows[::2]] == [0, 0], rows
+    assert sum(int(r["terminations_horizon"]) for r in rows[1::2]) > 0, rows
+    assert all(float(r["core_hours"]) > 0 and float(r["sim_seconds_per_failure"]) > 0 for r in rows)
+    train.run(dict(cfg, iterations=2), tmp_path / "b", progress=False)
+    assert checkpoint.load(tmp_path / "b" / "checkpoint.pt")["iteration"] == 2
+    resumed = train.run(cfg, tmp_path / "b", resume=True, progress=False)
+    for (k, x), y in zip(straight.policy.state_dict().items(), resumed.policy.state_dict().values()):
+        assert torch.equal(x, y), k
+
+
+def test_kl_adaptive_learning_rate_moves_toward_the_target():
+    torch.manual_seed(0)
+    env = gaitnet.VecEnv(4, TORQUE)
+    policy, value = Policy(env.obs_dim, env.action_dim, (64, 64)), Value(env.obs_dim, (64, 64))
+    r = collect(env, policy, value, steps=16, gamma=0.99, seed=1)
+    adv, ret = gae(r["rewards"], r["values"], r["dones"], r["last_value"], 0.99, 0.95)
+    batch = {"obs": r["obs"].reshape(64, -1), "actions": r["actions"].reshape(64, -1), "logp": r["logp"].reshape(-1), "adv": adv.reshape(-1), "returns": ret.reshape(-1)}
+    # A huge step overshoots the KL target: the rate falls; a tiny one undershoots: it rises.
+    big = PPO(copy.deepcopy(policy), copy.deepcopy(value), PPOConfig(lr=5e-3, minibatch=16, epochs=4, adaptive_lr=True, kl_target=1e-4))
+    stats = big.update(batch, np.random.default_rng(0))
+    assert stats["approx_kl"] > 2e-4 and stats["lr"] == pytest.approx(5e-3 / 1.5), stats
+    small = PPO(copy.deepcopy(policy), copy.deepcopy(value), PPOConfig(lr=1e-7, minibatch=16, epochs=1, adaptive_lr=True, kl_target=0.01))
+    stats = small.update(batch, np.random.default_rng(0))
+    assert stats["approx_kl"] < 5e-3 and stats["lr"] == pytest.approx(1.5e-7), stats

@@ -57,6 +57,7 @@ pub fn convert_mass(skeleton_xml: &Path, muscle_xml: &Path) -> Result<ModelFile,
         description: format!("converted from MASS XML: skeleton {}, muscles {}", skeleton_xml.display(), muscle_xml.display()),
         gravity: skel.gravity.to_array(),
         via_point_blend_radius: DEFAULT_BLEND_RADIUS,
+        force_length_curves: None,
         bodies: skel.to_specs(),
         muscles,
     })

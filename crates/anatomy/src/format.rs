@@ -4,10 +4,12 @@
 //! ```json
 //! { "format": "gaitnet-musculoskeletal-model", "version": 1,
 //!   "description": "...", "gravity": [0, -9.81, 0], "via_point_blend_radius": 0.0,
+//!   "force_length_curves": { "active_width": 0.45, "passive_shape": 4.0,
+//!                            "passive_strain_at_f_max": 0.6, "passive_cap_beyond": 1.5 },
 //!   "bodies": [ { "name": "Pelvis", "parent": null, "joint": { ... }, ... } ],
 //!   "muscles": [ { "name": "R_soleus_1", "side": "right", "muscle": "soleus",
-//!                  "f_max_n": 946.3, "optimal_fibre_length_m": 0.041,
-//!                  "tendon_slack_length_m": 0.27, "pennation_rad": 0.436,
+//!                  "f_max_n": 1183.0, "optimal_fibre_length_m": 0.0469,
+//!                  "tendon_slack_length_m": 0.3116, "pennation_rad": 0.436,
 //!                  "type1_fraction": 0.8, "source": "...",
 //!                  "functions": ["ankle: plantarflexion"],
 //!                  "waypoints": [ { "body": "TibiaR", "point": [0.01, -0.1, -0.02] }, ... ] } ] }
@@ -24,6 +26,9 @@
 //! - `pennation_rad` is the pennation angle at optimal fibre length;
 //!   `type1_fraction` the slow-twitch fibre fraction (metabolic model).
 //! - `functions`: annotations `"joint: action"` (vocabulary in [`crate::functions`]).
+//! - `force_length_curves` (optional): the constants of the GaitNet-compatible
+//!   force law's curves for this file's units ([`CurvesEntry`]); absent, the
+//!   Generative GaitNet constants (so converted MASS models behave as in GaitNet).
 //! - `via_point_blend_radius` (m) is passed to the muscle engine: via points
 //!   closer than this to a joint origin are blended between the two bodies
 //!   (the MASS rule); 0 keeps every via point rigid on its body, as the
@@ -102,6 +107,23 @@ pub struct MuscleEntry {
     pub waypoints: Vec<WaypointEntry>,
 }
 
+/// The constants of the GaitNet-compatible law's force–length curves
+/// (`muscle_sim::GaitNetCurves`): active `exp(−(l̃ − 1)² / γ)`, passive
+/// `(exp(k (l̃ − 1) / e) − 1) / (exp(k) − 1)` above `l̃ = 1`, constant beyond
+/// `passive_cap_beyond`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CurvesEntry {
+    /// Width γ of the active Gaussian.
+    pub active_width: f64,
+    /// Passive shape factor k.
+    pub passive_shape: f64,
+    /// Fibre strain e at which the passive force equals f_max.
+    pub passive_strain_at_f_max: f64,
+    /// Normalised fibre length beyond which the passive force stays constant.
+    pub passive_cap_beyond: f64,
+}
+
 /// The top-level object of a model file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -116,6 +138,9 @@ pub struct ModelFile {
     pub gravity: [f64; 3],
     /// Via-point blend radius for the muscle engine, m (0: rigid via points).
     pub via_point_blend_radius: f64,
+    /// The force–length curves of the units (absent: the GaitNet constants).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force_length_curves: Option<CurvesEntry>,
     /// Bodies, parents first.
     pub bodies: Vec<BodySpec>,
     /// Musculotendon units.

@@ -11,6 +11,9 @@
 //! - [`functions`]: the vocabulary of function annotations and their signs.
 //! - [`meshes`]: procedural bone meshes for display, per body in its link frame.
 //! - [`glb`]: the glTF binary writer of the meshes (`assets/bones.glb`).
+//! - [`gait_cycle`]: the normative gait cycle (`assets/gait_norms.json`) as skeleton poses.
+//! - [`physiology`]: the fitness-to-walk figures of a model (peak torques against
+//!   Anderson et al. 2007, fibre lengths over the gait cycle, passive torques).
 //! - [`analysis`]: moment arms, maximal isometric and passive joint torques,
 //!   segment masses: what the validation tests and `gaitnet model` report.
 //! - [`scaling`]: body parameters C_body and the scaling of a model by them.
@@ -28,10 +31,12 @@ pub mod error;
 pub mod footwear;
 pub mod format;
 pub mod functions;
+pub mod gait_cycle;
 pub mod generator;
 pub mod glb;
 pub mod meshes;
 pub mod model;
+pub mod physiology;
 pub mod retarget;
 pub mod scaling;
 

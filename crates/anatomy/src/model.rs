@@ -5,7 +5,7 @@ use crate::error::AnatomyError;
 use crate::format::{FORMAT, ModelFile, MuscleEntry, Side, VERSION};
 use crate::functions::Function;
 use glam::DVec3;
-use muscle_sim::{MuscleModel, MuscleOptions, MuscleSpec, WaypointSpec};
+use muscle_sim::{ForceLaw, GaitNetCurves, MuscleModel, MuscleOptions, MuscleSpec, WaypointSpec};
 use skeleton::{Data, Model, model::Solid};
 use std::path::{Path, PathBuf};
 
@@ -73,6 +73,16 @@ impl Anatomy {
         }
         if !(mf.via_point_blend_radius.is_finite() && mf.via_point_blend_radius >= 0.0) {
             return Err(bad("model", "via_point_blend_radius", format!("must be finite and ≥ 0 m, got {}", mf.via_point_blend_radius)));
+        }
+        if let Some(c) = &mf.force_length_curves {
+            for (field, v) in [("active_width", c.active_width), ("passive_shape", c.passive_shape), ("passive_strain_at_f_max", c.passive_strain_at_f_max)] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(bad("model", &format!("force_length_curves.{field}"), format!("must be positive and finite, got {v}")));
+                }
+            }
+            if c.passive_cap_beyond.is_nan() || c.passive_cap_beyond <= 1.0 {
+                return Err(bad("model", "force_length_curves.passive_cap_beyond", format!("must exceed 1 (a normalised fibre length), got {}", c.passive_cap_beyond)));
+            }
         }
         if !DVec3::from_array(mf.gravity).is_finite() {
             return Err(bad("model", "gravity", format!("non-finite gravity {:?}", mf.gravity)));
@@ -160,9 +170,16 @@ pub fn body_extent(skeleton: &Model) -> f64 {
     hi - lo
 }
 
-/// The muscle engine's options for a file: the GaitNet force law and the file's blend radius.
+/// The muscle engine's options for a file: the GaitNet-compatible force law
+/// with the file's curves (GaitNet's when it names none) and its blend radius.
 pub(crate) fn muscle_options(mf: &ModelFile) -> MuscleOptions {
-    MuscleOptions { blend_radius: mf.via_point_blend_radius, ..MuscleOptions::default() }
+    let curves = mf.force_length_curves.as_ref().map_or_else(GaitNetCurves::default, |c| GaitNetCurves {
+        gamma: c.active_width,
+        k_pe: c.passive_shape,
+        e_mo: c.passive_strain_at_f_max,
+        passive_cap_beyond: c.passive_cap_beyond,
+    });
+    MuscleOptions { law: ForceLaw::GaitNet(curves), blend_radius: mf.via_point_blend_radius, ..MuscleOptions::default() }
 }
 
 fn check_entry(m: &MuscleEntry, entry: &str, skeleton: &Model, data: &Data, file: &str) -> Result<(MuscleSpec, UnitInfo), AnatomyError> {

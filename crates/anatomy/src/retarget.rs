@@ -22,8 +22,9 @@
 //!
 //! Measured on the shipped model (tests/scaling.rs), every parameter alone at
 //! each bound and all at once at each bound: the normalised fibre length at
-//! the reference poses changes by at most 0.034 (3.4 % of l_opt), at most
-//! 6.1 % relative where l̃ ≥ 0.5; about 72 of 316 units use the fallback slope.
+//! the reference poses changes by at most 0.033 (3.3 % of l_opt), at most
+//! 3.9 % relative where l̃ ≥ 0.5; over the normative gait cycle every leg
+//! unit stays in the fitness band of `crate::physiology`.
 //!
 //! **Force**: f_max ∝ PCSA = muscle volume / l_opt (Lieber & Fridén 2000,
 //! Muscle Nerve 23:1647). Under the geometric similarity of the scaling the

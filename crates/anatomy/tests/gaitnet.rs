@@ -67,3 +67,22 @@ fn comparison_against_gaitnet() {
         assert!(a.peak_nm > 0.0 && b.peak_nm > 0.0, "{action}");
     }
 }
+
+/// The fitness figures of `anatomy::physiology` on the converted GaitNet
+/// model (printed as a yardstick; its units have other names, so no moment
+/// arms): the check runs on a foreign model and finds its leg units.
+#[test]
+fn fitness_figures_of_the_gaitnet_model() {
+    let Some((s, m)) = gaitnet_files() else { return };
+    let converted = Anatomy::from_file(convert_mass(&s, &m).unwrap(), "converted.json").unwrap();
+    let r = anatomy::physiology::check(&converted).unwrap();
+    for t in &r.torques {
+        eprintln!("GaitNet {:24} {:6.1} N·m at {:6.1}°", t.band.action, t.peak_nm, t.at_deg);
+    }
+    let (lo, hi) = r.fibres.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), f| (lo.min(f.min), hi.max(f.max)));
+    eprintln!("GaitNet leg fibres {lo:.2}–{hi:.2} l_opt; {} figures outside their bands", r.failures().len());
+    assert_eq!(r.torques.len(), 6);
+    assert!(r.moment_arms.iter().all(|a| a.mm.is_none()));
+    assert_eq!(r.fibres.len(), converted.leg_units().len());
+    assert!(r.fibres.len() > 100);
+}

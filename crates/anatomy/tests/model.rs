@@ -8,7 +8,7 @@ use std::time::Instant;
 #[test]
 fn shipped_file_is_what_the_generator_writes() {
     let shipped = std::fs::read_to_string(shipped_model_path()).expect("assets/model.json is present");
-    let generated = generator::generate().to_json();
+    let generated = generator::generate().expect("the generator tables are valid").to_json();
     assert!(shipped == generated, "assets/model.json is stale: run `cargo run -p anatomy --example write_model`");
 }
 
@@ -136,4 +136,9 @@ fn errors_name_file_entry_and_field() {
     assert!(e.contains("field `version`") && e.contains("unsupported version 7"), "{e}");
     let e = Anatomy::load(std::path::Path::new("/nonexistent/model.json")).unwrap_err().to_string();
     assert!(e.contains("/nonexistent/model.json") && e.contains("cannot read"), "{e}");
+    // Bad force-length curves.
+    let e = error_of(&text.replacen("\"passive_cap_beyond\": 1.5", "\"passive_cap_beyond\": 0.9", 1));
+    assert!(e.contains("bad.json") && e.contains("force_length_curves.passive_cap_beyond") && e.contains("0.9"), "{e}");
+    let e = error_of(&text.replacen("\"passive_shape\": 4.0", "\"passive_shape\": -4.0", 1));
+    assert!(e.contains("force_length_curves.passive_shape") && e.contains("-4"), "{e}");
 }

@@ -197,7 +197,8 @@ fn identity_parameters_reproduce_the_unscaled_model() {
             (a.optimal_fibre_length_m, b.optimal_fibre_length_m, "l_opt"),
             (a.tendon_slack_length_m, b.tendon_slack_length_m, "l_s"),
         ] {
-            assert!((x - y).abs() <= 1e-12 * y, "{}: {what} {x} vs {y}", a.name);
+            // Relative, with an absolute floor for a zero tendon slack length.
+            assert!((x - y).abs() <= 1e-12 * y.abs().max(1e-3), "{}: {what} {x} vs {y}", a.name);
         }
     }
 }
@@ -279,4 +280,46 @@ fn an_insole_lifts_its_foot_and_compensates_a_shorter_leg() {
     assert!((left - right).abs() < 1e-9, "compensated soles at {left} and {right} m");
     let e = r.scale(&short, &Footwear { insole: [0.0, 0.2] }).unwrap_err();
     assert_eq!(e, AnatomyError::Parameter { name: "footwear.insole_r".into(), value: 0.2, lo: 0.0, hi: 0.1 });
+}
+
+/// The retargeted musculature keeps the model fit to walk: with each body
+/// parameter alone at each bound, and all at once at each bound, every leg
+/// unit's fibre length over the normative gait cycle stays in 0.5–1.3 l_opt
+/// (0.5 while active) and the passive torque at 90 % of the ROM ends below
+/// 200 N·m (`anatomy::physiology`). Moment arms and the cycle's passive
+/// torque are printed, not held to the average adult's bands: they grow with
+/// the segment (moment arms ∝ s, passive torques ∝ s³ with the retargeting's
+/// f_max ∝ s²), so a 10 % longer thigh leaves some moment-arm bands by a few
+/// millimetres and brings the swing-phase passive knee torque to 23–23.5 N·m.
+#[test]
+fn retargeted_models_keep_the_fitness_figures() {
+    use anatomy::physiology::{self, Check};
+    let r = retargeter();
+    let mut cases: Vec<(String, BodyParameters)> = Vec::new();
+    for (i, p) in BODY_PARAMETERS.iter().enumerate() {
+        for v in [p.range.lo, p.range.hi] {
+            let mut b = BodyParameters::default();
+            b.values[i] = v;
+            cases.push((format!("{} = {v}", p.name), b));
+        }
+    }
+    for bound in [0, 1] {
+        let values = std::array::from_fn(|i| if bound == 0 { BODY_PARAMETERS[i].range.lo } else { BODY_PARAMETERS[i].range.hi });
+        cases.push((format!("all at their {} bounds", ["lower", "upper"][bound]), BodyParameters { values }));
+    }
+    let mut failures = Vec::new();
+    for (label, params) in &cases {
+        let scaled = r.scale(params, &Footwear::default()).unwrap();
+        let report = physiology::check(&scaled).unwrap();
+        let (lo, hi) = report.fibres.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), f| (lo.min(f.min_active), hi.max(f.max)));
+        eprintln!("{label:34} fibres {lo:.3}–{hi:.3} l_opt (active minimum–maximum), cycle passive {:.1} N·m", report.cycle_passive.0);
+        for f in report.failures() {
+            match f.check {
+                Check::FibreLengths | Check::PassiveRomEnds => failures.push(format!("{label}: {}", f.text)),
+                Check::MomentArms | Check::PassiveGaitCycle => eprintln!("  (printed) {}", f.text),
+                Check::Strength => {}
+            }
+        }
+    }
+    assert!(failures.is_empty(), "{failures:#?}");
 }

@@ -1,8 +1,10 @@
-//! `gaitnet model`: describe a musculoskeletal model, or compare two.
+//! `gaitnet model`: describe a musculoskeletal model, check whether it is fit
+//! to walk, or compare two.
 
 use crate::models::load_anatomy;
 use anatomy::analysis::{CAPACITY_ACTIONS, capacity, segment_masses};
 use anatomy::format::Side;
+use anatomy::physiology;
 use clap::{Args, Subcommand};
 
 #[derive(Args)]
@@ -21,6 +23,18 @@ enum ModelCommand {
         #[arg(long)]
         json: bool,
     },
+    /// Is the model fit to walk? Peak isometric torques against Anderson et al.
+    /// 2007, moment arms, every leg unit's fibre length over the normative
+    /// gait cycle, passive torques near the ROM ends and over the cycle
+    /// (`anatomy::physiology`), each against its published band.
+    Check {
+        /// Model file, or `gaitnet` for the GaitNet files of the shared folder (default: the shipped model).
+        path: Option<String>,
+        /// Print one JSON object (keys ok, failures, peak_isometric_torques, moment_arms,
+        /// fibre_lengths, passive_rom_ends, passive_gait_cycle, ...).
+        #[arg(long)]
+        json: bool,
+    },
     /// Compare two models: segment masses and peak joint torque capacity.
     Compare {
         /// First model file (or `gaitnet`).
@@ -33,6 +47,7 @@ enum ModelCommand {
 pub fn run(args: &ModelArgs) -> Result<(), String> {
     match &args.command {
         ModelCommand::Info { path, json } => info(path.as_deref(), *json),
+        ModelCommand::Check { path, json } => check(path.as_deref(), *json),
         ModelCommand::Compare { a, b } => compare(a, b),
     }
 }
@@ -54,6 +69,64 @@ fn info(path: Option<&str>, json: bool) -> Result<(), String> {
         println!("mass      {mass:.2} kg");
         println!("height    {height:.3} m");
         println!("{}", a.file.description);
+    }
+    Ok(())
+}
+
+fn check(path: Option<&str>, json: bool) -> Result<(), String> {
+    let (a, label) = load_anatomy(path)?;
+    let r = physiology::check(&a).map_err(|e| format!("{label}: {e}"))?;
+    if json {
+        println!("{}", r.to_json());
+        return Ok(());
+    }
+    let mark = |ok: bool| if ok { "  " } else { "!!" };
+    println!("model {label}");
+    println!("peak maximal isometric torque, right side, all agonists at a = 1 (Anderson et al. 2007, mean ± 2 SD)");
+    for t in &r.torques {
+        let ok = (t.band.band_nm.0..=t.band.band_nm.1).contains(&t.peak_nm) && (t.band.peak_at_deg.0..=t.band.peak_at_deg.1).contains(&t.at_deg);
+        println!(
+            "{} {:24} {:7.1} N·m at {:6.1}°   band {:.0}–{:.0} N·m, peak at {:.0}…{:.0}°",
+            mark(ok),
+            t.band.action,
+            t.peak_nm,
+            t.at_deg,
+            t.band.band_nm.0,
+            t.band.band_nm.1,
+            t.band.peak_at_deg.0,
+            t.band.peak_at_deg.1
+        );
+    }
+    println!("moment arms, right side, mm");
+    for m in &r.moment_arms {
+        let (text, ok) = match m.mm {
+            Some(x) => (format!("{x:6.1}"), (m.band.band_mm.0..=m.band.band_mm.1).contains(&x)),
+            None => ("     —".to_string(), true),
+        };
+        println!("{} {:24} {:18} at {:5.1}°: {text}   band {:.0}–{:.0}", mark(ok), m.band.unit, m.band.action, m.band.angle_deg, m.band.band_mm.0, m.band.band_mm.1);
+    }
+    let (lo, hi) = anatomy::generator::FIBRE_BAND;
+    println!("normalised fibre length over standing and the normative gait cycle (band {lo}–{hi}; the lower bound while active)");
+    for f in &r.fibres {
+        let ok = f.max <= hi + physiology::FIBRE_TOLERANCE && f.min_active >= lo - physiology::FIBRE_TOLERANCE;
+        println!("{} {:34} {:5.2}–{:5.2}, {:5.2} while active", mark(ok), f.unit, f.min, f.max, f.min_active);
+    }
+    println!("passive joint torque at 90 % of the ROM ends, resisting (bound {:.0} N·m)", physiology::ROM_END_PASSIVE_BOUND_NM);
+    for p in &r.rom_ends {
+        println!("{} {:12} at {:7.1}°: {:8.1} N·m", mark(p.resisting_nm.abs() < physiology::ROM_END_PASSIVE_BOUND_NM), p.dof, p.at_deg, p.resisting_nm);
+    }
+    let (t, dof, phase) = &r.cycle_passive;
+    println!(
+        "{} largest passive joint torque over the gait cycle: {t:.1} N·m on {dof} at {:.0} % (bound {:.1} N·m)",
+        mark(*t < r.cycle_passive_bound_nm),
+        phase * 100.0,
+        r.cycle_passive_bound_nm
+    );
+    let failures = r.failures();
+    if failures.is_empty() {
+        println!("fit to walk: every figure is inside its band");
+    } else {
+        println!("fit to walk: no, {} figures outside their bands (marked !!)", failures.len());
     }
     Ok(())
 }

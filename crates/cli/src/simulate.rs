@@ -47,9 +47,13 @@ pub struct SimulateArgs {
     /// Pathology preset (paper §6.1).
     #[arg(long, conflicts_with = "conditions", value_parser = clap::builder::PossibleValuesParser::new(csn_runtime::presets::PRESETS))]
     preset: Option<String>,
-    /// CSN manifest of the controller; without it the controller tracks the reference (zero action).
+    /// CSN manifest of the controller. Default: with --torque on the shipped
+    /// model, the shipped torque-mode policy; otherwise zero action (the reference tracked by stable PD).
     #[arg(long)]
     policy: Option<PathBuf>,
+    /// Zero action even where a shipped policy exists.
+    #[arg(long, conflicts_with = "policy")]
+    no_policy: bool,
     /// Muscle coordinator: `qp` (exact QP) or `network` (the manifest's muscle networks; needs --policy).
     #[arg(long, value_enum, default_value_t = CoordinatorArg::Qp, conflicts_with = "torque")]
     coordinator: CoordinatorArg,
@@ -65,6 +69,10 @@ pub struct SimulateArgs {
     /// Start phase in [0, 1).
     #[arg(long, default_value_t = 0.1)]
     phase: f64,
+    /// Start from the optimised initial pose (paper Eq. 11) instead of the
+    /// reference pose and velocity at the start phase, which is where training starts.
+    #[arg(long)]
+    optimize_start: bool,
     /// Output folder (created).
     #[arg(long)]
     out: PathBuf,
@@ -96,16 +104,22 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         CoordinatorArg::Qp => Coordinator::ExactQp,
         CoordinatorArg::Network => Coordinator::Network,
     };
-    let cfg = EnvConfig { actuation, coordinator, horizon: args.seconds, ..Default::default() };
+    let pose_optimization = args.optimize_start.then(Default::default);
+    let cfg = EnvConfig { actuation, coordinator, horizon: args.seconds, pose_optimization, ..Default::default() };
     if args.playback {
         return play(args, &model, &conditions, &cfg);
     }
     let control_hz = cfg.control_hz;
-    let mut cascade = match &args.policy {
+    let policy = controller_policy(args);
+    match &policy {
+        Some(p) => println!("controller: CSN policy {}{}", p.display(), if args.policy.is_none() { " (the shipped torque-mode policy; --no-policy for zero action)" } else { "" }),
+        None => println!("controller: zero action (the reference tracked by stable PD)"),
+    }
+    let mut cascade = match &policy {
         Some(p) => Some(csn_runtime::manifest::load_csn(p, &model, &unit_names, args.onnx_threads)?),
         None => None,
     };
-    let muscle_networks = match (coordinator, &args.policy) {
+    let muscle_networks = match (coordinator, &policy) {
         (Coordinator::ExactQp, _) => None,
         (Coordinator::Network, None) => return Err("--coordinator network needs --policy MANIFEST whose networks list muscle networks (field `muscle`)".into()),
         (Coordinator::Network, Some(p)) => Some(csn_runtime::manifest::load_muscle_networks(p, &anatomy.muscles, args.onnx_threads)?),
@@ -169,14 +183,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let write = |name: &str, text: &str| std::fs::write(args.out.join(name), text).map_err(|e| format!("{}: {e}", args.out.join(name).display()));
     traj.write(env.model(), &args.out).map_err(|e| e.to_string())?;
     write("rewards.csv", &rewards)?;
-    let termination = match &ended {
-        None => "horizon".to_string(),
-        Some(Termination::Fall { com_height }) => format!("fall (COM at {com_height:.3} m)"),
-        Some(Termination::Instability(m)) => format!("instability: {m}"),
-    };
+    let termination = ended.as_ref().map_or_else(|| "horizon".to_string(), Termination::to_string);
     let summary = serde_json::json!({
         "model": model.source,
-        "policy": args.policy.as_ref().map(|p| p.display().to_string()),
+        "policy": policy.as_ref().map(|p| p.display().to_string()),
         "actuation": if actuation == Actuation::Muscles { "muscles" } else { "torques" },
         "coordinator": if coordinator == Coordinator::Network { "network" } else { "qp" },
         "muscles": unit_names.len(),
@@ -190,6 +200,18 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     write("summary.json", &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?)?;
     println!("simulated {:.2} s in {wall:.2} s ({:.1}x real time), ended by {termination}; wrote {}", env.time(), env.time() / wall, args.out.display());
     finish(args)
+}
+
+/// The manifest that drives the run: `--policy`, else in torque mode on the
+/// shipped model the shipped torque-mode policy where it exists, else none.
+fn controller_policy(args: &SimulateArgs) -> Option<PathBuf> {
+    if args.no_policy {
+        return None;
+    }
+    args.policy.clone().or_else(|| {
+        let shipped = csn_runtime::manifest::shipped_torque_policy();
+        (args.torque && args.model.is_none() && shipped.exists()).then(|| shipped.canonicalize().unwrap_or(shipped))
+    })
 }
 
 /// `--report`: the gait report of the run just written.

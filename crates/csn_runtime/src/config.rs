@@ -5,6 +5,7 @@
 use crate::initial_pose::PoseOptimization;
 use crate::reward::RewardConfig;
 use skeleton::StepConfig;
+use skeleton::reference_gait::Balance;
 
 /// How the joints are actuated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -28,6 +29,32 @@ pub enum Coordinator {
     Network,
 }
 
+/// When torque mode takes the muscles' joint capacity that clips its torques.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum TorqueCapacity {
+    /// Once per control step, at its start state (the capacity the state
+    /// vector reports): one muscle update per control step instead of 16.
+    /// Over a control step (1/30 s) the capacity moves by a few per cent of
+    /// its range (crates/csn_runtime/tests/env.rs measures it).
+    #[default]
+    EveryControlStep,
+    /// At every simulation step (exact, 16× the muscle work).
+    EverySimulationStep,
+}
+
+/// The velocity stable PD damps toward (the paper leaves it open). The
+/// default is the reference's: with zero action in torque mode the shipped
+/// model then stays up 1.01 s on average over ten start phases instead of
+/// 0.84 s (`cargo run --release -p csn_runtime --example zero_action_falls`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PdTargetVelocity {
+    /// Zero, as the original implementation does.
+    Zero,
+    /// The reference motion's velocity at the current phase
+    /// (`ReferenceCycle::velocity_at`), so a joint that follows the reference is not braked.
+    Reference,
+}
+
 /// Settings of [`crate::Env`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct EnvConfig {
@@ -43,16 +70,30 @@ pub struct EnvConfig {
     pub coordinator: Coordinator,
     /// Joint displacement per unit of action, rad.
     pub action_scale: f64,
-    /// Phase increment per unit of action, cycles per control step.
+    /// Phase increment per unit of action, cycles per control step. The
+    /// original: 0.001 s of phase time per unit, ≈ 0.0009 cycles at 110
+    /// steps/min; 0.01 (11× that) made the phase action dominate exploration.
     pub phase_scale: f64,
     /// Reference cadence at ratio 1, steps/min.
     pub reference_cadence: f64,
     /// Reference stride at ratio 1, m per cycle.
     pub reference_stride: f64,
+    /// How the reference cycle's root path is made
+    /// (`skeleton::reference_gait::GaitParams::balance`): `Some`, the balanced
+    /// cycle (default); `None`, the planted-root construction.
+    pub reference_balance: Option<Balance>,
+    /// The target velocity of the stable-PD controller.
+    pub pd_target_velocity: PdTargetVelocity,
     /// Episode horizon, s (reaching it is a truncation, not a termination).
     pub horizon: f64,
-    /// The episode terminates when the centre of mass falls below this height, m (original: 0.6 m).
-    pub fall_height: f64,
+    /// The episode terminates when the centre of mass falls below this
+    /// fraction of its height at the episode's start (the original: below
+    /// 0.6 m absolute, which ends a crouch gait before it starts).
+    pub fall_height_ratio: f64,
+    /// The episode terminates when the trunk (root-to-head line) tilts more than this from vertical, rad.
+    pub max_trunk_tilt: f64,
+    /// When torque mode takes the joint capacity that clips its torques.
+    pub torque_capacity: TorqueCapacity,
     /// Initial-pose optimisation at reset (paper Eq. 11); `None` starts from the reference pose.
     pub pose_optimization: Option<PoseOptimization>,
     /// Phase-based mirroring: the policy sees only φ ∈ [0, 0.5) (see [`crate::mirroring`]).
@@ -72,11 +113,15 @@ impl Default for EnvConfig {
             actuation: Actuation::Muscles,
             coordinator: Coordinator::ExactQp,
             action_scale: 0.04,
-            phase_scale: 0.01,
+            phase_scale: 0.001,
             reference_cadence: 110.0,
             reference_stride: 1.35,
+            reference_balance: Some(Balance::default()),
+            pd_target_velocity: PdTargetVelocity::Reference,
             horizon: 10.0,
-            fall_height: 0.6,
+            fall_height_ratio: 0.8,
+            max_trunk_tilt: 1.0,
+            torque_capacity: TorqueCapacity::EveryControlStep,
             mirror: true,
             pose_optimization: Some(PoseOptimization::default()),
             reward: RewardConfig::default(),

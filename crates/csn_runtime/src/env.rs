@@ -15,7 +15,7 @@
 //! solved.
 
 use crate::conditions::{ConditionError, Conditions, Domain};
-use crate::config::{Actuation, Coordinator, EnvConfig};
+use crate::config::{Actuation, Coordinator, EnvConfig, PdTargetVelocity, TorqueCapacity};
 use crate::coordination_log::{CoordinationLog, CoordinationSample};
 use crate::initial_pose::PoseProblem;
 use crate::mirroring::Mirror;
@@ -34,13 +34,31 @@ use thiserror::Error;
 /// Why an episode ended early.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Termination {
-    /// The centre of mass fell below the configured height.
+    /// The centre of mass fell below [`EnvConfig::fall_height_ratio`] × its height at the episode's start.
     Fall {
         /// COM height, m.
         com_height: f64,
+        /// The threshold it fell below, m.
+        threshold: f64,
+    },
+    /// The trunk (the line from the root body's COM to the head's) tilted
+    /// more than [`EnvConfig::max_trunk_tilt`] from vertical.
+    Tilt {
+        /// Tilt from vertical, rad.
+        angle: f64,
     },
     /// The simulation became unstable (the message names body and DoF).
     Instability(String),
+}
+
+impl std::fmt::Display for Termination {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Termination::Fall { com_height, threshold } => write!(f, "fall (COM at {com_height:.3} m, below {threshold:.3} m)"),
+            Termination::Tilt { angle } => write!(f, "tilt (trunk {:.0}° from vertical)", angle.to_degrees()),
+            Termination::Instability(m) => write!(f, "instability: {m}"),
+        }
+    }
 }
 
 /// Errors of the environment's API (bad input or set-up).
@@ -125,6 +143,10 @@ pub struct Env {
     feet: [usize; 2],
     head_velocity: DVec3,
     com_history: VecDeque<DVec3>,
+    /// COM height at the episode's start, m (the fall threshold's reference).
+    start_com_height: f64,
+    /// Joint capacity s_joint of the control step's start state (torque mode: the clip of every sub-step).
+    torque_capacity: Vec<[f64; 3]>,
     foothold_target: DVec3,
     next_foothold: DVec3,
     stance_left: bool,
@@ -197,6 +219,8 @@ impl Env {
             feet,
             head_velocity: DVec3::ZERO,
             com_history: VecDeque::new(),
+            start_com_height: 0.0,
+            torque_capacity: Vec::new(),
             foothold_target: DVec3::ZERO,
             next_foothold: DVec3::ZERO,
             stance_left: true,
@@ -339,7 +363,9 @@ impl Env {
         forward_kinematics(&self.model, &mut self.data, &self.q, &self.v);
         self.head_velocity = self.body_com_velocity(self.head);
         self.com_history.clear();
-        self.com_history.push_back(center_of_mass(&self.model, &self.data));
+        let com = center_of_mass(&self.model, &self.data);
+        self.start_com_height = com.y;
+        self.com_history.push_back(com);
         self.stance_left = phase < 0.5;
         let stance = self.foot_position(self.stance_left);
         self.foothold_target = DVec3::new(stance.x, 0.0, stance.z);
@@ -358,7 +384,12 @@ impl Env {
         let mut reference = match &self.base_reference {
             Some((k, cycle)) if *k == key => cycle.clone(),
             _ => {
-                let params = GaitParams { cadence: self.cadence(), stride_length: self.config.reference_stride * self.conditions.stride, ..Default::default() };
+                let params = GaitParams {
+                    cadence: self.cadence(),
+                    stride_length: self.config.reference_stride * self.conditions.stride,
+                    balance: self.config.reference_balance,
+                    ..Default::default()
+                };
                 let base = self.retargeter.as_ref().map_or(&self.model, |r| &r.base().skeleton);
                 let cycle = reference_cycle(base, &params).map_err(|e| EnvError::Reference(e.to_string()))?;
                 self.base_reference = Some((key, cycle.clone()));
@@ -441,10 +472,14 @@ impl Env {
         x.rot * (vel.v + vel.w.cross(c))
     }
 
+    /// World COM of body `b`, m.
+    fn body_com(&self, b: usize) -> DVec3 {
+        self.data.pose[b].point_to_parent(self.model.bodies[b].inertia.com)
+    }
+
     /// World COM of foot `left` (talus), m.
     fn foot_position(&self, left: bool) -> DVec3 {
-        let b = self.feet[if left { 0 } else { 1 }];
-        self.data.pose[b].point_to_parent(self.model.bodies[b].inertia.com)
+        self.body_com(self.feet[if left { 0 } else { 1 }])
     }
 
     /// The desired foothold of foot `left` after the other foot landed at `from`:
@@ -492,11 +527,12 @@ impl Env {
             delta = m.actuated(&delta);
         }
         displace(&self.model, &mut target, &delta, 1.0);
+        let target_velocity = (self.config.pd_target_velocity == PdTargetVelocity::Reference).then(|| reference.velocity_at(&self.model, self.clock.reference_phase()));
         // 2. The simulation steps.
         let mut activation_sq = 0.0;
         let mut failure = None;
         for s in 0..self.substeps {
-            if let Err(e) = self.simulation_step(&target, s) {
+            if let Err(e) = self.simulation_step(&target, target_velocity.as_deref(), s) {
                 failure = Some(Termination::Instability(e));
                 break;
             }
@@ -507,8 +543,7 @@ impl Env {
         // 3. Reward and termination.
         forward_kinematics(&self.model, &mut self.data, &self.q, &self.v);
         let reward = self.reward(dt, activation_sq / self.substeps as f64);
-        let com = center_of_mass(&self.model, &self.data);
-        let terminated = failure.or_else(|| (com.y < self.config.fall_height).then_some(Termination::Fall { com_height: com.y }));
+        let terminated = failure.or_else(|| self.failure());
         let truncated = terminated.is_none() && self.time >= self.config.horizon - 1e-9;
         self.running = terminated.is_none() && !truncated;
         if terminated.is_none() {
@@ -518,8 +553,8 @@ impl Env {
         Ok(StepOutcome { state, reward, terminated, truncated })
     }
 
-    /// One 480 Hz step toward the PD target; `s` counts the control step's sub-steps.
-    fn simulation_step(&mut self, target: &[f64], s: usize) -> Result<(), String> {
+    /// One 480 Hz step toward the PD target (and target velocity, `None`: zero); `s` counts the control step's sub-steps.
+    fn simulation_step(&mut self, target: &[f64], target_velocity: Option<&[f64]>, s: usize) -> Result<(), String> {
         let (model, cfg) = (&self.model, &self.step_config);
         skeleton::prepare_step(model, &mut self.data, &self.q, &self.v, None, cfg).map_err(|e| e.to_string())?;
         let current = std::mem::take(&mut self.muscles_current);
@@ -528,7 +563,7 @@ impl Env {
                 let coordinate = s.is_multiple_of(self.config.coordination_every);
                 update_muscles(m, md, &self.data, (!coordinate).then_some(&self.activations[..]), current)?;
                 if coordinate {
-                    let tau_des = skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h);
+                    let tau_des = skeleton::stable_pd_prepared_tracking(model, &mut self.data, &self.q, &self.v, target, target_velocity, cfg.h);
                     let root = model.bodies[0].joint.nv();
                     let c = coordination(m, md, current)?;
                     match (self.config.coordinator, &mut self.muscle_networks) {
@@ -551,19 +586,35 @@ impl Env {
                 vec![0.0; model.nv]
             }
             (_, Some(m), Some(md)) => {
-                // Torque mode with muscles: stable PD clipped to what the muscles could produce.
-                let mut tau = skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h);
-                update_muscles(m, md, &self.data, Some(&self.activations), current)?;
-                let c = coordination(m, md, current)?;
+                // Torque mode with muscles: stable PD clipped to what the muscles could produce,
+                // their capacity taken at the control step's start (or at every sub-step).
+                let mut tau = skeleton::stable_pd_prepared_tracking(model, &mut self.data, &self.q, &self.v, target, target_velocity, cfg.h);
+                if s == 0 || self.config.torque_capacity == TorqueCapacity::EverySimulationStep {
+                    update_muscles(m, md, &self.data, Some(&self.activations), current)?;
+                    self.torque_capacity.clear();
+                    self.torque_capacity.extend_from_slice(coordination(m, md, current)?.s_joint());
+                }
                 let root = model.bodies[0].joint.nv();
-                for (t, [lo, hi, p]) in tau[root..].iter_mut().zip(c.s_joint()) {
+                for (t, [lo, hi, p]) in tau[root..].iter_mut().zip(&self.torque_capacity) {
                     *t = t.clamp(lo + p, hi + p);
                 }
                 tau
             }
-            _ => skeleton::stable_pd_prepared(model, &mut self.data, &self.q, &self.v, target, cfg.h),
+            _ => skeleton::stable_pd_prepared_tracking(model, &mut self.data, &self.q, &self.v, target, target_velocity, cfg.h),
         };
         skeleton::finish_step(model, &mut self.data, &mut self.q, &mut self.v, &tau, cfg).map_err(|e| e.to_string())
+    }
+
+    /// A fall or a tilt of the current state (kinematics current), if any.
+    fn failure(&self) -> Option<Termination> {
+        let com = center_of_mass(&self.model, &self.data);
+        let threshold = self.config.fall_height_ratio * self.start_com_height;
+        if com.y < threshold {
+            return Some(Termination::Fall { com_height: com.y, threshold });
+        }
+        let trunk = self.body_com(self.head) - self.body_com(0);
+        let angle = trunk.angle_between(DVec3::Y);
+        (angle > self.config.max_trunk_tilt).then_some(Termination::Tilt { angle })
     }
 
     /// Reward terms at the end of a control step (needs kinematics of the new state).

@@ -45,6 +45,7 @@ pub mod config;
 pub mod coordination_log;
 pub mod env;
 pub mod initial_pose;
+pub mod int8_weights;
 pub mod manifest;
 pub mod mirroring;
 pub mod muscle_net;
@@ -57,7 +58,7 @@ pub mod target;
 
 pub use conditions::{Conditions, Domain, Range, Sampling};
 pub use csn::{Csn, Decision, Network, Node};
-pub use config::{Actuation, Coordinator, EnvConfig};
+pub use config::{Actuation, Coordinator, EnvConfig, PdTargetVelocity, TorqueCapacity};
 pub use coordination_log::CoordinationSample;
 pub use env::{Env, EnvError, StepOutcome, Termination};
 pub use muscle_net::MuscleNetworks;

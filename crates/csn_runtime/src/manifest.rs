@@ -22,7 +22,13 @@ use crate::csn::{Confidence, Csn, Node};
 use crate::muscle_net::MuscleNetworks;
 use crate::onnx::OnnxNetwork;
 use crate::state::StateLayout;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// The shipped torque-mode base policy (`assets/policies/torque/csn.json`,
+/// trained by `python_train/configs/torque_walk.json` on the shipped model).
+pub fn shipped_torque_policy() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/policies/torque/csn.json")
+}
 
 /// A cascade loaded from a manifest, with each network's domain.
 pub struct LoadedCsn {

@@ -11,7 +11,9 @@
 //! **Int8 networks** (`python_train/gaitnet_train/quantize.py`, export with
 //! `--quantize int8`: ONNX Runtime's dynamic quantisation, int8 weights,
 //! float32 normalisation, input and output) follow the same contract and load
-//! unchanged; the session's default graph optimisation (ONNX Runtime's "all";
+//! unchanged, except that a file whose int8 weights leave the 7-bit range is
+//! refused on x86-64 CPUs without VNNI, whose kernels would saturate
+//! ([`crate::int8_weights`]); the session's default graph optimisation (ONNX Runtime's "all";
 //! "extended" or above is needed) fuses each quantised layer into one
 //! `DynamicQuantizeMatMul` kernel. Activations are quantised per call from
 //! the call's own range, so a row's output depends on its batch; this runtime
@@ -27,6 +29,7 @@
 //! name): taken from `ORT_DYLIB_PATH`, else searched in the project's `.venv`.
 
 use crate::csn::Network;
+use crate::int8_weights::{self, Int8Kernels};
 use ort::session::Session;
 use ort::value::{TensorRef, ValueType};
 use std::path::{Path, PathBuf};
@@ -146,9 +149,8 @@ impl OnnxNetwork {
         let file = path.display().to_string();
         let env = environment()?;
         let ferr = |e: ort::Error| OnnxError::File { file: file.clone(), message: e.to_string() };
-        if !path.exists() {
-            return Err(OnnxError::File { file, message: "no such file".into() });
-        }
+        let bytes = std::fs::read(path).map_err(|e| OnnxError::File { file: file.clone(), message: e.to_string() })?;
+        int8_weights::check(&bytes, Int8Kernels::detect()).map_err(|message| OnnxError::File { file: file.clone(), message })?;
         let session = Session::builder(env).map_err(ferr)?.with_intra_threads(threads.max(1)).map_err(|e| ferr(e.into()))?.commit_from_file(path).map_err(ferr)?;
         let contract = |what: &str, expected: String, actual: String| OnnxError::Contract { file: file.clone(), what: what.into(), expected, actual };
         let names = |outlets: &[ort::value::Outlet]| outlets.iter().map(|o| o.name().to_string()).collect::<Vec<_>>().join(", ");

@@ -300,3 +300,69 @@ fn conditions_change_in_place() {
     c.stride = 2.0;
     assert!(env.set_conditions(c).unwrap_err().to_string().contains("gait.stride"));
 }
+
+/// A state knocked over or dropped ends the episode by the configured rules,
+/// the fall threshold relative to the episode's own start.
+#[test]
+fn tilt_and_relative_fall_terminate() {
+    let mut env = torque_env(10.0);
+    let zero = vec![0.0; env.action_dim()];
+    env.reset(Conditions::healthy(0), 0.1).unwrap();
+    let (q0, v0) = (env.state_qv().0.to_vec(), env.state_qv().1.to_vec());
+    let clock = env.clock();
+    let start_com = skeleton::center_of_mass(env.model(), &{
+        let mut d = skeleton::Data::new(env.model());
+        skeleton::forward_kinematics(env.model(), &mut d, &q0, &v0);
+        d
+    });
+    // Tilted 70° forward about the x axis (the root's quaternion is q[3..7], x y z w).
+    let mut q = q0;
+    let tilt = glam::DQuat::from_rotation_x(70f64.to_radians());
+    q[3..7].copy_from_slice(&tilt.to_array());
+    env.set_state(&q, &v0, clock).unwrap();
+    let out = env.step(&zero).unwrap();
+    assert!(matches!(out.terminated, Some(Termination::Tilt { angle }) if angle > 1.0), "{:?}", out.terminated);
+    // A threshold of 99.9 % of the start height: the first dip of the COM is a fall, named with that threshold.
+    let cfg = EnvConfig { actuation: Actuation::Torques, fall_height_ratio: 0.999, ..Default::default() };
+    let mut strict = Env::new(skeleton::builtin::humanoid(), None, cfg, Domain::gait_only()).unwrap();
+    strict.reset(Conditions::healthy(0), 0.1).unwrap();
+    let fall = (0..30).find_map(|_| strict.step(&zero).unwrap().terminated).expect("the COM dips within a second");
+    match fall {
+        Termination::Fall { com_height, threshold } => {
+            assert!((threshold - 0.999 * start_com.y).abs() < 1e-9 && com_height < threshold, "{com_height} {threshold}");
+            let text = fall.to_string();
+            assert!(text.starts_with("fall (COM at ") && text.contains("below"), "{text}");
+        }
+        other => panic!("expected a fall, got {other:?}"),
+    }
+    // The unchanged start state does not end.
+    env.reset(Conditions::healthy(0), 0.1).unwrap();
+    assert!(env.step(&zero).unwrap().terminated.is_none());
+}
+
+/// Torque mode's capacity clip taken once per control step against the clip
+/// of every simulation step, on the shipped model from the reference state:
+/// the joint coordinates (angles; ball-joint quaternion entries) stay within
+/// 0.02 of each other over 0.2 s.
+#[test]
+fn torque_capacity_per_control_step_tracks_the_per_step_clip() {
+    let a = anatomy::Anatomy::shipped().unwrap();
+    let run = |capacity: TorqueCapacity| {
+        let cfg = EnvConfig { actuation: Actuation::Torques, pose_optimization: None, torque_capacity: capacity, ..Default::default() };
+        let mut env = Env::with_anatomy(a.clone(), cfg, Domain::gait_only()).unwrap();
+        let zero = vec![0.0; env.action_dim()];
+        env.reset(Conditions::healthy(a.muscles.len()), 0.1).unwrap();
+        let mut qs = vec![];
+        for _ in 0..6 {
+            let out = env.step(&zero).unwrap();
+            assert!(out.terminated.is_none(), "{:?}", out.terminated);
+            qs.push(env.state_qv().0.to_vec());
+        }
+        qs
+    };
+    let (once, every) = (run(TorqueCapacity::EveryControlStep), run(TorqueCapacity::EverySimulationStep));
+    let worst = once.iter().zip(&every).flat_map(|(x, y)| x[7..].iter().zip(&y[7..]).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
+    println!("largest configuration difference over 0.2 s: {worst:.2e}");
+    assert!(worst < 0.02, "{worst}");
+    assert!(once != every, "the two clips are different computations");
+}

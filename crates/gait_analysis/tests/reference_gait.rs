@@ -59,7 +59,13 @@ fn the_reference_gait_is_recovered_within_two_percent() {
     assert!(a.cycles.iter().filter(|c| c.side == Side::Left).count() >= 4);
     // Symmetric by construction.
     assert!(a.spatiotemporal.get("step_length").unwrap().symmetry_index.unwrap().abs() < 2.0);
-    println!("stride {:.4} m, cadence {:.2} /min, stance {:.2} % (frames: {stance:.2} %), GPS {:.2} deg", mean("stride_length"), mean("cadence"), mean("stance"), a.gps.overall);
+    println!(
+        "stride {:.4} m, cadence {:.2} /min, stance {:.2} % (frames: {stance:.2} %), GPS {:.2} deg",
+        mean("stride_length"),
+        mean("cadence"),
+        mean("stance"),
+        a.gps.overall
+    );
 }
 
 #[test]
@@ -76,7 +82,22 @@ fn a_run_folder_round_trips_and_the_report_and_exports_are_written() {
     let a = analyse(&model_back, &back, &norms, "run").unwrap();
     let out = dir.join("report");
     write_report(&a, &model_back, &back, &norms, &out).unwrap();
-    for f in ["report.json", "spatiotemporal.csv", "kinematics.csv", "kinetics.csv", "events.csv", "index.html", "kinematics.png", "kinetics.png", "gps.png", "motion.bvh", "motion.glb", "kinematics.mot", "grf.sto", "angles.csv"] {
+    for f in [
+        "report.json",
+        "spatiotemporal.csv",
+        "kinematics.csv",
+        "kinetics.csv",
+        "events.csv",
+        "index.html",
+        "kinematics.png",
+        "kinetics.png",
+        "gps.png",
+        "motion.bvh",
+        "motion.glb",
+        "kinematics.mot",
+        "grf.sto",
+        "angles.csv",
+    ] {
         assert!(out.join(f).exists(), "{f} missing");
     }
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
@@ -101,4 +122,100 @@ fn a_run_folder_round_trips_and_the_report_and_exports_are_written() {
     assert_eq!(grf.rows.len(), t.len());
     assert!(grf.columns.contains(&"l_ground_force_vy".to_string()));
     let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The playback-report figures of the shipped cycle's implied ground force
+/// and joint curves (left and right side averaged where a figure is per side).
+struct Figures {
+    /// Largest vertical GRF in the first / second half of stance, % BW.
+    peaks: [f64; 2],
+    /// Smallest vertical GRF between the two peaks, % BW.
+    valley: f64,
+    /// Most negative (braking) and most positive (propulsion) fore-aft GRF, % BW.
+    fore_aft: [f64; 2],
+    /// Largest |medio-lateral GRF|, % BW, and its mean over single support (medial +).
+    lateral: f64,
+    lateral_mean: f64,
+    /// Toe-off, % of the cycle.
+    toe_off: f64,
+    /// Root residual force, % BW RMS.
+    residual: f64,
+    /// Per normed kinematic variable (and side), the fraction of the cycle inside the normative mean ± 1 SD.
+    inside_band: Vec<(String, f64)>,
+}
+
+fn figures(model: &Model, cycle: &skeleton::reference_gait::ReferenceCycle) -> Figures {
+    let norms = Norms::shipped().unwrap();
+    let t = playback(model, cycle, 10.0, PlaybackOptions::default()).unwrap();
+    let a = analyse(model, &t, &norms, "reference gait").unwrap();
+    let curve = |name: &str, side: Side| a.kinetics.iter().find(|c| c.name == name && c.side == side).unwrap().mean.clone();
+    let toe_off = a.toe_off_percent.values().sum::<f64>() / a.toe_off_percent.len() as f64;
+    let (mut peaks, mut valley, mut fore_aft, mut lateral, mut lateral_mean) = ([0.0; 2], 0.0, [0.0; 2], 0.0f64, 0.0);
+    for s in Side::BOTH {
+        let to = a.toe_off_percent[s.name()].round() as usize;
+        let vertical = curve("grf_vertical", s);
+        let argmax = |r: std::ops::Range<usize>| r.max_by(|&i, &j| vertical[i].total_cmp(&vertical[j])).unwrap();
+        let (p1, p2) = (argmax(0..to / 2), argmax(to / 2..to));
+        peaks[0] += 0.5 * vertical[p1];
+        peaks[1] += 0.5 * vertical[p2];
+        valley += 0.5 * vertical[p1..=p2].iter().copied().fold(f64::INFINITY, f64::min);
+        let anterior = curve("grf_anterior", s);
+        fore_aft[0] += 0.5 * anterior.iter().copied().fold(f64::INFINITY, f64::min);
+        fore_aft[1] += 0.5 * anterior.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let medial = curve("grf_medial", s);
+        lateral = lateral.max(medial.iter().fold(0.0f64, |m, x| m.max(x.abs())));
+        // Single support: from the opposite toe-off (≈ 10 %) to the opposite initial contact (≈ 50 %).
+        lateral_mean += 0.5 * medial[15..45].iter().sum::<f64>() / 30.0;
+    }
+    let mut inside_band = Vec::new();
+    for c in &a.kinematics {
+        let Some(band) = gait_analysis::angles::Variable::from_name(&c.name).and_then(|v| norms.band(v, c.mean.len())) else {
+            continue;
+        };
+        let inside = c.mean.iter().zip(band.mean.iter().zip(&band.sd)).filter(|(x, (m, sd))| (*x - *m).abs() <= **sd).count();
+        inside_band.push((format!("{} {}", c.side.name(), c.name), inside as f64 / c.mean.len() as f64));
+    }
+    Figures { peaks, valley, fore_aft, lateral, lateral_mean, toe_off, residual: a.residual_force_rms, inside_band }
+}
+
+/// The ground force the shipped (balanced) cycle's centre-of-mass motion
+/// implies has the shape of healthy walking (the planted-root construction's
+/// figures are printed beside it; the share of the cycle each joint curve
+/// spends inside the normative ±1 SD band is printed, not checked).
+/// Bands: vertical peaks ≈ 1.1–1.2 BW and mid-stance trough ≈ 0.7–0.8 BW,
+/// fore-aft ≈ ±0.2 BW, medio-lateral ≈ 0.05–0.1 BW (Winter 2009, Perry &
+/// Burnfield 2010), toe-off ≈ 60–62 % (Perry & Burnfield 2010), each widened
+/// by the spread between subjects and speeds (peaks 100–135, trough 60–92,
+/// fore-aft within ±30, medio-lateral within 12 % BW, toe-off 57–64 %).
+#[test]
+fn the_implied_ground_force_has_the_human_shape() {
+    let (model, balanced, _) = setup();
+    let planted = reference_cycle(&model, &GaitParams { balance: None, ..Default::default() }).unwrap();
+    for (name, cycle) in [("planted-root", &planted), ("balanced", &balanced)] {
+        let f = figures(&model, cycle);
+        let band_mean = f.inside_band.iter().map(|b| b.1).sum::<f64>() / f.inside_band.len() as f64;
+        println!(
+            "{name} reference gait playback: vertical GRF peaks {:.1} / {:.1} % BW, valley {:.1}, fore-aft {:.1} … {:+.1}, medio-lateral |max| {:.1} (single-support mean {:+.1}, medial +), toe-off {:.1} %, root residual {:.1} % BW RMS, joint curves inside ±1 SD: {:.1} % of the cycle on average",
+            f.peaks[0],
+            f.peaks[1],
+            f.valley,
+            f.fore_aft[0],
+            f.fore_aft[1],
+            f.lateral,
+            f.lateral_mean,
+            f.toe_off,
+            f.residual,
+            100.0 * band_mean
+        );
+        for (name, inside) in &f.inside_band {
+            println!("  {name}: {:.0} % inside ±1 SD", 100.0 * inside);
+        }
+    }
+    let f = figures(&model, &balanced);
+    assert!(f.peaks.iter().all(|p| (100.0..=135.0).contains(p)), "vertical peaks {:?}", f.peaks);
+    assert!((60.0..=92.0).contains(&f.valley), "valley {}", f.valley);
+    assert!(f.fore_aft[0] < -5.0 && f.fore_aft[1] > 5.0 && f.fore_aft.iter().all(|x| x.abs() <= 30.0), "fore-aft {:?}", f.fore_aft);
+    assert!(f.lateral <= 12.0 && f.lateral_mean > 0.0, "medio-lateral {} (mean {})", f.lateral, f.lateral_mean);
+    assert!((57.0..=64.0).contains(&f.toe_off), "toe-off {}", f.toe_off);
+    assert!(f.residual < 20.0, "root residual {}", f.residual);
 }

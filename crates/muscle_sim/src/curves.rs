@@ -21,7 +21,10 @@
 ///
 /// - active: `f_L(x) = exp(−(x − 1)² / γ)`;
 /// - passive: `f_P(x) = (exp(k_pe (x − 1) / e_mo) − 1) / (exp(k_pe) − 1)` for
-///   `x ≥ 1`, else 0, so `f_P(1 + e_mo) = 1`.
+///   `x ≥ 1`, else 0, so `f_P(1 + e_mo) = 1`; beyond `x_cap =
+///   passive_cap_beyond` it stays at `f_P(x_cap)`, which bounds the force a
+///   stretched fibre produces at extreme poses. GaitNet has no cap
+///   (`passive_cap_beyond = ∞`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GaitNetCurves {
     /// Width γ of the active Gaussian (0.45 in GaitNet, 0.5 in MASS).
@@ -30,12 +33,14 @@ pub struct GaitNetCurves {
     pub k_pe: f64,
     /// Passive strain e_mo at which the passive force equals f_max (0.3 in GaitNet, 0.6 in MASS).
     pub e_mo: f64,
+    /// Normalised fibre length beyond which the passive force stays constant (∞ in GaitNet and MASS).
+    pub passive_cap_beyond: f64,
 }
 
 impl Default for GaitNetCurves {
-    /// The Generative GaitNet constants: γ = 0.45, k_pe = 5.5, e_mo = 0.3.
+    /// The Generative GaitNet constants: γ = 0.45, k_pe = 5.5, e_mo = 0.3, no cap.
     fn default() -> Self {
-        GaitNetCurves { gamma: 0.45, k_pe: 5.5, e_mo: 0.3 }
+        GaitNetCurves { gamma: 0.45, k_pe: 5.5, e_mo: 0.3, passive_cap_beyond: f64::INFINITY }
     }
 }
 
@@ -50,17 +55,45 @@ impl GaitNetCurves {
     /// Passive force multiplier at normalised fibre length `x` (0 below 1).
     #[inline]
     pub fn passive_force_length(&self, x: f64) -> f64 {
-        if x < 1.0 { 0.0 } else { ((self.k_pe * (x - 1.0) / self.e_mo).exp() - 1.0) / (self.k_pe.exp() - 1.0) }
+        PassiveCurve::new(self.k_pe, self.e_mo, self.passive_cap_beyond).eval(x)
     }
 
-    /// Checks that the constants are positive and finite.
+    /// Checks that the constants are positive and finite and the cap starts beyond 1.
     pub(crate) fn validate(&self) -> Result<(), String> {
         for (name, v) in [("gamma", self.gamma), ("k_pe", self.k_pe), ("e_mo", self.e_mo)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("GaitNet curve constant {name} must be positive and finite, got {v}"));
             }
         }
+        if self.passive_cap_beyond.is_nan() || self.passive_cap_beyond <= 1.0 {
+            return Err(format!("GaitNet curve constant passive_cap_beyond must exceed 1 (or be ∞), got {}", self.passive_cap_beyond));
+        }
         Ok(())
+    }
+}
+
+/// The exponential passive curve `(exp(k (x − 1) / e) − 1) / (exp(k) − 1)`
+/// (0 below 1), constant beyond `cap_beyond`, with its constant factors precomputed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct PassiveCurve {
+    /// k / e: the exponential rate.
+    rate: f64,
+    /// 1 / (exp(k) − 1).
+    scale: f64,
+    /// Start of the constant part (∞: none).
+    cap_beyond: f64,
+}
+
+impl PassiveCurve {
+    /// The curve of shape factor `k` and strain `e` at f_max, constant beyond `cap_beyond`.
+    pub(crate) fn new(k: f64, e: f64, cap_beyond: f64) -> PassiveCurve {
+        PassiveCurve { rate: k / e, scale: 1.0 / (k.exp() - 1.0), cap_beyond }
+    }
+
+    /// The multiplier at normalised fibre length `x`.
+    #[inline]
+    pub(crate) fn eval(&self, x: f64) -> f64 {
+        if x < 1.0 { 0.0 } else { ((self.rate * (x.min(self.cap_beyond) - 1.0)).exp() - 1.0) * self.scale }
     }
 }
 
@@ -126,7 +159,7 @@ impl DeGrooteCurves {
     /// Passive force multiplier at normalised fibre length `l̃` (0 below 1).
     #[inline]
     pub fn passive_force_length(&self, l: f64) -> f64 {
-        if l < 1.0 { 0.0 } else { ((self.k_pe * (l - 1.0) / self.e0).exp() - 1.0) / (self.k_pe.exp() - 1.0) }
+        PassiveCurve::new(self.k_pe, self.e0, f64::INFINITY).eval(l)
     }
 
     /// Force–velocity multiplier at normalised fibre velocity `ṽ` (lengthening positive).
@@ -163,8 +196,16 @@ mod tests {
         assert_eq!(c.passive_force_length(1.0), 0.0);
         assert!((c.passive_force_length(1.3) - 1.0).abs() < 1e-14);
         // MASS constants reach f_max at 1.6.
-        let m = GaitNetCurves { gamma: 0.5, k_pe: 4.0, e_mo: 0.6 };
+        let m = GaitNetCurves { gamma: 0.5, k_pe: 4.0, e_mo: 0.6, ..GaitNetCurves::default() };
         assert!((m.passive_force_length(1.6) - 1.0).abs() < 1e-14);
+        // Capped beyond 1.5: continuous, constant after.
+        let capped = GaitNetCurves { passive_cap_beyond: 1.5, ..m };
+        let at = m.passive_force_length(1.5);
+        assert!((at - 0.5043).abs() < 1e-3, "{at}");
+        assert_eq!(capped.passive_force_length(1.5), at);
+        assert_eq!(capped.passive_force_length(2.5), at);
+        assert_eq!(capped.passive_force_length(1.2), m.passive_force_length(1.2));
+        assert!(GaitNetCurves { passive_cap_beyond: 1.0, ..m }.validate().is_err());
     }
 
     #[test]

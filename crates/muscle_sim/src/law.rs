@@ -18,7 +18,7 @@
 //!   Beyond the maximal shortening speed (`ṽ < −1`) the force–velocity
 //!   multiplier is 0 rather than negative (a fibre cannot push).
 
-use crate::curves::{DeGrooteCurves, GaitNetCurves};
+use crate::curves::{DeGrooteCurves, GaitNetCurves, PassiveCurve};
 
 /// The physiological force law (De Groote et al. 2016 curves, pennation, force–velocity).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -107,20 +107,18 @@ pub struct FiberState {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct PreparedLaw {
     law: ForceLaw,
-    /// k_pe / e: the passive curve's exponential rate.
-    passive_rate: f64,
-    /// 1 / (exp(k_pe) − 1).
-    passive_scale: f64,
+    /// The passive curve.
+    passive: PassiveCurve,
 }
 
 impl ForceLaw {
     /// Precomputes the law's constant factors.
     pub(crate) fn prepare(&self) -> PreparedLaw {
-        let (k, e) = match self {
-            ForceLaw::GaitNet(c) => (c.k_pe, c.e_mo),
-            ForceLaw::Physiological(p) => (p.curves.k_pe, p.curves.e0),
+        let passive = match self {
+            ForceLaw::GaitNet(c) => PassiveCurve::new(c.k_pe, c.e_mo, c.passive_cap_beyond),
+            ForceLaw::Physiological(p) => PassiveCurve::new(p.curves.k_pe, p.curves.e0, f64::INFINITY),
         };
-        PreparedLaw { law: *self, passive_rate: k / e, passive_scale: 1.0 / (k.exp() - 1.0) }
+        PreparedLaw { law: *self, passive }
     }
 
     /// Evaluates the law for a unit with parameters `p` at path length
@@ -134,7 +132,7 @@ impl PreparedLaw {
     /// The passive multiplier (the same curve as the laws' `passive_force_length`).
     #[inline]
     fn passive(&self, l: f64) -> f64 {
-        if l < 1.0 { 0.0 } else { ((self.passive_rate * (l - 1.0)).exp() - 1.0) * self.passive_scale }
+        self.passive.eval(l)
     }
 
     /// See [`ForceLaw::evaluate`].

@@ -9,8 +9,9 @@
 //! ```
 //!
 //! with `⊖` the manifold difference (rotation vectors for ball joints), a zero
-//! target velocity (as the paper and the original use it) and the root's six
-//! entries set to zero (it is unactuated). `A` and `f_ext` are what the step
+//! target velocity (as the paper and the original use it; with a target
+//! velocity `v̂`, [`stable_pd_prepared_tracking`], the damping acts on
+//! `q̇ − v̂` instead) and the root's six entries set to zero (it is unactuated). `A` and `f_ext` are what the step
 //! itself will use: the implicit armature of damping and limits, and the
 //! contact forces with their implicit stiffness ([`stable_pd_prepared`]), so
 //! the prediction `q̈` matches the step. `(M + h Kd + A)⁻¹` is applied exactly
@@ -40,26 +41,34 @@ pub fn stable_pd(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target:
         Some(f) => data.fext.copy_from_slice(f),
         None => data.fext.iter_mut().for_each(|f| *f = Force::ZERO),
     }
-    spd_torques(model, data, q, v, q_target, h, false)
+    spd_torques(model, data, q, v, q_target, None, h, false)
 }
 
 /// Stable-PD torques for the step that [`crate::prepare_step`] has just set up
 /// in `data` (kinematics, external and contact forces, passive forces and
 /// their implicit armature), toward `q_target`.
 pub fn stable_pd_prepared(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], h: f64) -> Vec<f64> {
-    spd_torques(model, data, q, v, q_target, h, true)
+    spd_torques(model, data, q, v, q_target, None, h, true)
+}
+
+/// [`stable_pd_prepared`] with the damping toward the target velocity
+/// `v_target` (layout of `v`; `None`: zero) instead of toward rest.
+pub fn stable_pd_prepared_tracking(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], v_target: Option<&[f64]>, h: f64) -> Vec<f64> {
+    spd_torques(model, data, q, v, q_target, v_target, h, true)
 }
 
 /// Needs `data.x_parent`, `data.vel`, `data.fext`, `data.tau_passive` and
 /// `data.armature` set for the step.
-fn spd_torques(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], h: f64, with_contact: bool) -> Vec<f64> {
+#[allow(clippy::too_many_arguments)]
+fn spd_torques(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], v_target: Option<&[f64]>, h: f64, with_contact: bool) -> Vec<f64> {
     let nv = model.nv;
     let mut q_pred = vec![0.0; model.nq];
     integrate(model, q, v, h, &mut q_pred);
     let mut err = vec![0.0; nv];
     difference(model, q_target, &q_pred, &mut err);
     let (kp, kv) = (&model.dofs.kp, &model.dofs.kv);
-    let mut tau: Vec<f64> = (0..nv).map(|k| -kp[k] * err[k] - kv[k] * v[k]).collect();
+    let target_v = |k: usize| v_target.map_or(0.0, |t| t[k]);
+    let mut tau: Vec<f64> = (0..nv).map(|k| -kp[k] * err[k] - kv[k] * (v[k] - target_v(k))).collect();
     let mut arm = vec![0.0; nv];
     let mut rhs = vec![0.0; nv];
     for k in 0..nv {

@@ -19,7 +19,69 @@
 //!    forefoot and toes) keeps its ground position. The stance foot is the
 //!    one whose corners are lower; within [`BLEND_HEIGHT`] of each other
 //!    (double support) the two feet's pivots are blended smoothly. The
-//!    lateral sway is centred so that the cycle is symmetric.
+//!    lateral sway is centred so that the cycle is symmetric. This
+//!    *planted-root* path ([`GaitParams::balance`] `None`) is no path a body
+//!    could produce: the ground force its centre-of-mass motion implies
+//!    peaks at ≈ 145 % body weight at contact, has ≈ 35 % BW lateral spikes
+//!    and leaves a root residual of ≈ 100 % BW RMS in inverse dynamics.
+//! 4. **Balanced cycle** (the default, [`Balance`]). The whole body's centre
+//!    of mass follows a smooth path ([`ComMotion`]) and the stance legs are
+//!    solved to keep the feet rolling on the ground:
+//!    - *Vertical*: about the planted-root kinematics' mean centre-of-mass
+//!      height, ±1.5 % of the stride (±2 cm at 1.35 m) at the step
+//!      frequency, lowest in mid double support,
+//!      which at 110 steps/min implies a force of 0.27 BW amplitude: per foot, the
+//!      double hump of healthy walking (peaks ≈ 1.1–1.2 BW, mid-stance trough
+//!      ≈ 0.7–0.8 BW; Winter 2009, Perry & Burnfield 2010). The pelvis then
+//!      rises and falls ≈ 4 cm peak to peak (Saunders, Inman & Eberhart
+//!      1953, J. Bone Joint Surg. 35-A:543: ≈ 5 cm; Orendurff et al. 2004,
+//!      J. Rehabil. Res. Dev. 41:829: ≈ 3–5 cm for the centre of mass from
+//!      slow to fast walking).
+//!    - *Fore-aft*: a force of 0.17 BW amplitude at the step frequency,
+//!      braking after each contact and propelling before the next (Winter
+//!      2009: ≈ ±0.2 BW), the centre of mass fastest in mid double support
+//!      ([`ComMotion::lowest_phase`], 5 % after contact).
+//!    - *Lateral*: ±2 cm toward the stance foot at the stride frequency
+//!      (≈ 4 cm mediolateral excursion of the centre of mass; Orendurff et
+//!      al. 2004 report ≈ 4–7 cm from fast to slow walking), which implies a medial force of ≈ 0.07 BW (Winter 2009:
+//!      0.05–0.1 BW).
+//!    - *Feet*: each foot is planned rolling on the ground from its initial
+//!      contact for [`Balance::planted`] (0.54) of the cycle: orientation and
+//!      toes from the curves, position by the pivot rule of step 3 applied
+//!      to that foot alone (heel, then flat foot, then forefoot and toes),
+//!      placed where the curve pose, with the root under the centre-of-mass
+//!      path, puts it on average over the stance.
+//!    - *Solve*: per frame, the root (its orientation from the curves) is
+//!      moved so that the centre of mass is on the path, and each planned
+//!      foot's leg (hip and ankle rotation vectors, knee) is changed by a
+//!      Gauss–Newton step of a weighted least-squares problem (the foot's
+//!      pose as a stiff penalty, the angle changes from the curves as the
+//!      cost, sagittal changes cheaper, a smooth barrier against a knee
+//!      straighter than 0°, where the foot stops short of the ground),
+//!      the two iterated to a fixed point. For three frames after the
+//!      planted phase the toe that left the ground last rises straight up,
+//!      and for three frames before the next contact the heel comes straight
+//!      down, 3 mm per frame, solved the same way (no slide at take-off and
+//!      landing). In between, each angle change fades out from its value
+//!      at take-off by mid-swing and in to its value at landing after it
+//!      (smoothsteps), so the leg swings through on its curves; four passes over the cycle
+//!      settle the coupling. The second half of the cycle is the mirror
+//!      image of the first.
+//!
+//!    The toes stay within the playback's 1 cm contact band for ≈ 4 frames
+//!    after the planted phase, so the playback report's toe-off falls near
+//!    60 %. Measured on the shipped model (`gaitnet simulate --playback
+//!    --report`): vertical peaks 125 / 112 % BW, valley 73, fore-aft −17 …
+//!    +17, medio-lateral ≤ 7 % BW, toe-off 60.3 %, root residual 0.5 % BW
+//!    RMS; the joint curves spend 84 % of the cycle inside the normative
+//!    ±1 SD band on average (the knee 55 %: the stance-leg changes flex it
+//!    ≈ 5–10° more than the norm in loading response and terminal stance).
+//!    On the built-in humanoid the stance feet slide ≤ 2 mm at strides of
+//!    1.2–1.45 m (≤ 4 mm over the corners of the environment's stride and
+//!    cadence range) and stop up to 7 mm short of the ground at mid-stance
+//!    where the knee barrier holds. The joint velocities have kinks where
+//!    the solve switches (contact, foot flat, take-off, landing), visible
+//!    in the inverse-dynamics moments.
 //!
 //! ## Angle conventions
 //! Clinical angles (Kadaba et al. 1990; joint coordinate systems after Grood
@@ -31,7 +93,8 @@
 //! · Ry(pelvis rotation)` (− on the left), the long-axis rotation undoing the
 //! pelvis rotation so that the stance foot does not twist on the ground; knee
 //! flexion about +x; ankle dorsiflexion, toe extension, shoulder flexion and
-//! elbow flexion about −x. Spine and Torso each undo half of the pelvis
+//! elbow flexion about −x; the toe-out ([`GaitCurves::toe_out`]) about +y at
+//! the ankle (outward on each side). Spine and Torso each undo half of the pelvis
 //! rotation, so the thorax stays level and faces forward; neck, head,
 //! shoulder girdles and hands stay at zero.
 //!
@@ -62,20 +125,45 @@ pub struct GaitParams {
     /// Steps per minute (two steps per cycle). Perry & Burnfield (2010): ≈ 113 in healthy adults.
     pub cadence: f64,
     /// Forward root displacement per cycle (two steps), m. Perry & Burnfield (2010): ≈ 1.41 m.
-    /// With the default curves the built-in humanoid's feet stay planted
-    /// (slide < 1 cm) for strides of about 1.15 to 1.7 m; shorter strides
-    /// shrink the hip excursion so much that the trailing toe slides in double support.
+    /// With the default curves the built-in humanoid's stance feet roll with
+    /// at most 5 mm of slide at strides of 1.01 to 1.69 m and 82 to 138
+    /// steps/min (tested).
     pub stride_length: f64,
     /// Nominal frame rate, Hz; the frame time is adjusted so that an even
     /// number of frames spans the cycle exactly.
     pub frame_rate: f64,
     /// Joint-angle curves (default: healthy adult walking).
     pub curves: GaitCurves,
+    /// `Some` (default): the balanced cycle (module docs, step 4): the centre
+    /// of mass follows a smooth path and the stance legs are solved to keep
+    /// the feet rolling on the ground. `None`: the root follows the
+    /// planted-foot kinematics of the curves (step 3).
+    pub balance: Option<Balance>,
+}
+
+/// The balanced cycle's centre-of-mass motion and planted phase (module docs, step 4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Balance {
+    /// Centre-of-mass motion.
+    pub com: ComMotion,
+    /// Fraction of the cycle, from the ipsilateral initial contact, over
+    /// which the stance foot is held rolling on the ground; the toe then
+    /// rises and the leg blends back to its swing curves. With 0.54 the
+    /// playback report's toe-off (the toes leaving the 1 cm contact band,
+    /// [`BLEND_HEIGHT`], after a heel contact detected a little before
+    /// frame 0) falls at 60 %, the normative value (Perry & Burnfield 2010).
+    pub planted: f64,
+}
+
+impl Default for Balance {
+    fn default() -> Self {
+        Balance { com: ComMotion::default(), planted: 0.54 }
+    }
 }
 
 impl Default for GaitParams {
     fn default() -> Self {
-        GaitParams { cadence: 110.0, stride_length: 1.35, frame_rate: 120.0, curves: GaitCurves::default() }
+        GaitParams { cadence: 110.0, stride_length: 1.35, frame_rate: 120.0, curves: GaitCurves::default(), balance: Some(Balance::default()) }
     }
 }
 
@@ -156,7 +244,9 @@ impl PeriodicSpline {
         let x: Vec<f64> = knots.iter().map(|k| k.0 / 100.0).collect();
         let y: Vec<f64> = knots.iter().map(|k| k.1).collect();
         let n = x.len();
-        let h = |i: usize| if i + 1 < n { x[i + 1] - x[i] } else { x[0] + 1.0 - x[n - 1] };
+        let h = |i: usize| {
+            if i + 1 < n { x[i + 1] - x[i] } else { x[0] + 1.0 - x[n - 1] }
+        };
         let slope = |i: usize| (y[(i + 1) % n] - y[i]) / h(i);
         // Cyclic tridiagonal system h₋ M₋ + 2(h₋ + h) M + h M₊ = 6 (slope − slope₋),
         // strictly diagonally dominant, solved by Gaussian elimination without pivoting.
@@ -229,6 +319,10 @@ pub struct GaitCurves {
     pub shoulder_flexion: Vec<(f64, f64)>,
     /// Elbow flexion (+).
     pub elbow_flexion: Vec<(f64, f64)>,
+    /// Foot angle (toe-out, +), degrees, constant over the cycle, taken at
+    /// the ankle about the vertical (the model has no tibial torsion).
+    /// Murray, Drought & Kory (1964, J. Bone Joint Surg. 46-A:335): ≈ 7° in men.
+    pub toe_out: f64,
 }
 
 impl Default for GaitCurves {
@@ -256,13 +350,26 @@ impl Default for GaitCurves {
             hip_flexion: vec![(0.0, 27.5), (10.0, 24.0), (20.0, 18.0), (30.0, 8.0), (40.0, 0.0), (52.0, -7.5), (62.0, -2.5), (75.0, 24.5), (88.0, 36.0)],
             hip_adduction: vec![(0.0, 1.5), (18.0, 8.0), (30.0, 7.5), (40.0, 4.0), (50.0, 1.5), (58.0, -2.5), (68.0, -6.0), (88.0, 0.0)],
             knee_flexion: vec![(0.0, 4.0), (14.0, 20.0), (40.0, 9.5), (50.0, 19.5), (60.0, 41.0), (72.0, 62.0), (80.0, 53.0), (88.0, 29.0), (96.0, 2.5)],
-            ankle_dorsiflexion: vec![(0.0, -1.5), (6.0, -4.5), (20.0, 2.5), (30.0, 7.5), (42.0, 4.5), (52.0, 4.5), (57.0, -4.0), (62.0, -17.5), (72.0, -5.0), (80.0, 5.5), (90.0, 2.5)],
+            ankle_dorsiflexion: vec![
+                (0.0, -1.5),
+                (6.0, -4.5),
+                (20.0, 2.5),
+                (30.0, 7.5),
+                (42.0, 4.5),
+                (52.0, 4.5),
+                (57.0, -4.0),
+                (62.0, -17.5),
+                (72.0, -5.0),
+                (80.0, 5.5),
+                (90.0, 2.5),
+            ],
             toe_extension: vec![(0.0, 0.0), (30.0, 1.0), (45.0, 13.0), (57.0, 29.5), (65.0, 20.0), (80.0, 5.0), (92.0, 0.5)],
             pelvic_obliquity: vec![(0.0, 0.0), (17.0, 4.5), (35.0, 1.5)],
             pelvis_rotation: vec![(0.0, 4.5), (25.0, 0.0)],
             pelvic_tilt: vec![(0.0, 8.0), (20.0, 7.0), (35.0, 11.0), (45.0, 10.0)],
             shoulder_flexion: vec![(0.0, -18.0), (25.0, -6.0), (50.0, 6.0), (75.0, -6.0)],
             elbow_flexion: vec![(0.0, 12.0), (25.0, 20.0), (50.0, 28.0), (75.0, 20.0)],
+            toe_out: 7.0,
         }
     }
 }
@@ -312,6 +419,8 @@ struct Curves {
     elbow_flexion: PeriodicSpline,
     /// Mean hip flexion over the cycle, degrees (the centre of the excursion scaling).
     hip_mean: f64,
+    /// Toe-out, degrees.
+    toe_out: f64,
 }
 
 impl Curves {
@@ -332,6 +441,11 @@ impl Curves {
             shoulder_flexion: spline("curves.shoulder_flexion", &c.shoulder_flexion, Span::Full)?,
             elbow_flexion: spline("curves.elbow_flexion", &c.elbow_flexion, Span::Full)?,
             hip_mean,
+            toe_out: if c.toe_out.is_finite() && c.toe_out.abs() <= 30.0 {
+                c.toe_out
+            } else {
+                return Err(GaitError::Parameter { field: "curves.toe_out", message: format!("must be within ±30°, got {}", c.toe_out) });
+            },
         })
     }
 }
@@ -426,9 +540,7 @@ fn rx(deg: f64) -> DQuat {
 fn joint_configuration(model: &Model, rig: &Rig, curves: &Curves, phase: f64, hip_scale: f64) -> Vec<f64> {
     let mut q = model.neutral();
     let rotation = curves.pelvis_rotation.eval(phase).to_radians();
-    let pelvis = DQuat::from_rotation_y(-rotation)
-        * DQuat::from_rotation_z(curves.pelvic_obliquity.eval(phase).to_radians())
-        * rx(curves.pelvic_tilt.eval(phase));
+    let pelvis = DQuat::from_rotation_y(-rotation) * DQuat::from_rotation_z(curves.pelvic_obliquity.eval(phase).to_radians()) * rx(curves.pelvic_tilt.eval(phase));
     q[..3].fill(0.0);
     set_quat(&mut q[3..], pelvis);
     let half_undo = quat_exp(quat_log(pelvis) * -0.5);
@@ -442,7 +554,8 @@ fn joint_configuration(model: &Model, rig: &Rig, curves: &Curves, phase: f64, hi
         // the stance foot does not twist on the ground.
         let hip = rx(-flexion) * DQuat::from_rotation_z(-limb.lateral * adduction.to_radians()) * DQuat::from_rotation_y(rotation);
         set_quat(&mut q[model.bodies[limb.femur].idx_q..], hip);
-        set_quat(&mut q[model.bodies[limb.talus].idx_q..], rx(-curves.ankle_dorsiflexion.eval(p)));
+        let toe_out = DQuat::from_rotation_y(limb.lateral * curves.toe_out.to_radians());
+        set_quat(&mut q[model.bodies[limb.talus].idx_q..], rx(-curves.ankle_dorsiflexion.eval(p)) * toe_out);
         set_quat(&mut q[model.bodies[limb.arm].idx_q..], rx(-curves.shoulder_flexion.eval(p)));
         set_revolute(model, &mut q, limb.tibia, curves.knee_flexion.eval(p));
         set_revolute(model, &mut q, limb.forearm, -curves.elbow_flexion.eval(p));
@@ -481,12 +594,12 @@ fn left_stance_weight(feet: &[Vec<DVec3>; 2]) -> f64 {
 
 /// Displacement, from one frame to the next, of a foot's pivot: the
 /// soft-minimum-by-height average of its corners.
-fn pivot_displacement(before: &[DVec3], after: &[DVec3]) -> DVec3 {
+fn pivot_displacement(before: &[DVec3], after: &[DVec3], softness: f64) -> DVec3 {
     let mid: Vec<f64> = before.iter().zip(after).map(|(a, b)| 0.5 * (a.y + b.y)).collect();
     let floor = mid.iter().copied().fold(f64::INFINITY, f64::min);
     let (mut sum, mut weight) = (DVec3::ZERO, 0.0);
     for ((a, b), y) in before.iter().zip(after).zip(&mid) {
-        let w = (-(y - floor) / PIVOT_SOFTNESS).exp();
+        let w = (-(y - floor) / softness).exp();
         sum += (*b - *a) * w;
         weight += w;
     }
@@ -503,7 +616,7 @@ fn root_track(model: &Model, rig: &Rig, poses: &[Vec<f64>]) -> Vec<DVec3> {
     let mut track = vec![DVec3::new(0.0, height(&feet[0]), 0.0)];
     for k in 0..poses.len() - 1 {
         let w = 0.5 * (left_stance_weight(&feet[k]) + left_stance_weight(&feet[k + 1]));
-        let d = pivot_displacement(&feet[k][0], &feet[k + 1][0]) * w + pivot_displacement(&feet[k][1], &feet[k + 1][1]) * (1.0 - w);
+        let d = pivot_displacement(&feet[k][0], &feet[k + 1][0], PIVOT_SOFTNESS) * w + pivot_displacement(&feet[k][1], &feet[k + 1][1], PIVOT_SOFTNESS) * (1.0 - w);
         let prev = track[k];
         track.push(DVec3::new(prev.x - d.x, height(&feet[k + 1]), prev.z - d.z));
     }
@@ -536,6 +649,12 @@ pub fn reference_cycle(model: &Model, params: &GaitParams) -> Result<ReferenceCy
     positive("cadence", params.cadence)?;
     positive("stride_length", params.stride_length)?;
     positive("frame_rate", params.frame_rate)?;
+    if let Some(b) = &params.balance {
+        b.com.check()?;
+        if !(0.4..=0.75).contains(&b.planted) {
+            return Err(GaitError::Parameter { field: "balance.planted", message: format!("must be within [0.4, 0.75] of the cycle, got {}", b.planted) });
+        }
+    }
     let period = 120.0 / params.cadence;
     let half = (period * params.frame_rate / 2.0).round();
     if !(8.0..=50_000.0).contains(&half) {
@@ -570,17 +689,348 @@ pub fn reference_cycle(model: &Model, params: &GaitParams) -> Result<ReferenceCy
     if f1.abs() > 1e-6 * target {
         return Err(GaitError::Stride { requested: target, message: format!("the search stopped {f1:.2e} m short at hip excursion scale {s1}") });
     }
-    let mut frames = poses(s1);
-    let track = root_track(model, &rig, &frames);
-    // Centre the lateral sway so that frame k + N/2 is the mirror of frame k.
-    let centre = -0.5 * (track[n / 2].x - track[0].x);
-    frames.truncate(n);
-    for (k, (q, p)) in frames.iter_mut().zip(&track).enumerate() {
-        q[..3].copy_from_slice(&[p.x + centre, p.y, p.z]);
+    let Some(balance) = params.balance else {
+        let mut frames = poses(s1);
+        let track = root_track(model, &rig, &frames);
+        // Centre the lateral sway so that frame k + N/2 is the mirror of frame k.
+        let centre = -0.5 * (track[n / 2].x - track[0].x);
+        frames.truncate(n);
+        for (k, (q, p)) in frames.iter_mut().zip(&track).enumerate() {
+            q[..3].copy_from_slice(&[p.x + centre, p.y, p.z]);
+            check_limits(model, q, k)?;
+        }
+        return Ok(ReferenceCycle { frames, frame_time: period / n as f64, stride: track[n].z - track[0].z, hip_excursion_scale: s1 });
+    };
+    let mut curve_poses = poses(s1);
+    let track = root_track(model, &rig, &curve_poses);
+    curve_poses.truncate(n);
+    let height = mean_height(model, &curve_poses, &track);
+    let gravity = model.gravity.length();
+    let mut frames = plant_and_balance(model, &rig, &curve_poses, &CyclePlan { height, period, stride: target, planted: balance.planted, com: balance.com, gravity })?;
+    // Frame k + N/2 is the mirror image of frame k, half a stride further on.
+    for k in 0..n / 2 {
+        let mut m = model.mirror(&frames[k], crate::mirror::JointVector::Configuration).map_err(|message| GaitError::Model { model: model.source.clone(), message })?;
+        m[2] += 0.5 * target;
+        frames[k + n / 2] = m;
+    }
+    for (k, q) in frames.iter().enumerate() {
         check_limits(model, q, k)?;
     }
-    Ok(ReferenceCycle { frames, frame_time: period / n as f64, stride: track[n].z - track[0].z, hip_excursion_scale: s1 })
+    Ok(ReferenceCycle { frames, frame_time: period / n as f64, stride: target, hip_excursion_scale: s1 })
 }
+
+/// Centre-of-mass motion of the balanced cycle (module docs, step 4), given
+/// by the ground force it implies, `F = M (c̈ − g)` summed over both feet,
+/// about the mean height of the planted-root kinematics.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ComMotion {
+    /// Vertical excursion of the centre of mass at the step frequency (twice
+    /// the stride frequency), half its peak to peak, per metre of stride
+    /// (shorter steps lift it less); the implied force amplitude,
+    /// `vertical_sway · stride · ω² / g` of body weight, grows with the cadence.
+    pub vertical_sway: f64,
+    /// Amplitude of the total fore-aft force's oscillation at the step frequency, fraction of body weight.
+    pub fore_aft_force: f64,
+    /// Lateral sway of the centre of mass toward the stance foot, m (half the peak-to-peak excursion).
+    pub lateral_sway: f64,
+    /// Phase after each initial contact, cycles, at which the centre of mass
+    /// is lowest and fastest (the middle of double support); the sway is
+    /// largest a quarter cycle later.
+    pub lowest_phase: f64,
+}
+
+impl Default for ComMotion {
+    /// Healthy adult walking (sources in the module docs).
+    fn default() -> Self {
+        ComMotion { vertical_sway: 0.015, fore_aft_force: 0.17, lateral_sway: 0.02, lowest_phase: 0.05 }
+    }
+}
+
+impl ComMotion {
+    fn check(&self) -> Result<(), GaitError> {
+        let bad = |field: &'static str, v: f64, range: std::ops::RangeInclusive<f64>| {
+            if range.contains(&v) { Ok(()) } else { Err(GaitError::Parameter { field, message: format!("must be within [{}, {}], got {v}", range.start(), range.end()) }) }
+        };
+        bad("com.vertical_sway", self.vertical_sway, 0.0..=0.05)?;
+        bad("com.fore_aft_force", self.fore_aft_force, 0.0..=0.6)?;
+        bad("com.lateral_sway", self.lateral_sway, 0.0..=0.1)?;
+        bad("com.lowest_phase", self.lowest_phase, 0.0..=0.25)
+    }
+
+    /// Oscillation of the centre of mass about its mean place (x lateral, y
+    /// up, z forward), m, at `phase` (cycles from the left initial contact)
+    /// of a cycle of `period` s and `stride` m.
+    pub fn oscillation(&self, phase: f64, period: f64, stride: f64, gravity: f64) -> DVec3 {
+        use std::f64::consts::TAU;
+        // Step (twice the stride) frequency, rad/s; F/W − 1 = c̈ / g.
+        let omega = 2.0 * TAU / period;
+        let step = 2.0 * TAU * (phase - self.lowest_phase);
+        let reach = gravity / (omega * omega);
+        DVec3::new(self.lateral_sway * (TAU * (phase - self.lowest_phase)).sin(), -self.vertical_sway * stride * step.cos(), self.fore_aft_force * reach * step.sin())
+    }
+}
+
+/// Mean centre-of-mass height, m, of the root-relative poses `curves` over
+/// the root heights `track` (the planted-root kinematics).
+fn mean_height(model: &Model, curves: &[Vec<f64>], track: &[DVec3]) -> f64 {
+    let mut data = Data::new(model);
+    curves
+        .iter()
+        .zip(track)
+        .map(|(q, p)| {
+            forward_kinematics_positions(model, &mut data, q);
+            crate::kinematics::center_of_mass(model, &data).y + p.y
+        })
+        .sum::<f64>()
+        / curves.len() as f64
+}
+
+/// What [`plant_and_balance`] builds the cycle to.
+struct CyclePlan {
+    /// Mean centre-of-mass height, m (that of the planted-root kinematics).
+    height: f64,
+    period: f64,
+    stride: f64,
+    planted: f64,
+    com: ComMotion,
+    gravity: f64,
+}
+
+/// Weight (1/rad) of the hip, knee and ankle angle changes in the leg solve:
+/// sagittal rotations (about the joint's x) are cheaper than the others.
+const LEG_WEIGHTS: [f64; 7] = [1.0, 3.0, 3.0, 1.0, 1.0, 3.0, 3.0];
+
+/// Weight (1/m) of the stance foot's pose error in the leg solve; the
+/// orientation error counts as its angle times [`ROTATION_LENGTH`].
+const FOOT_WEIGHT: f64 = 1e4;
+
+/// Length, m, that turns the foot's orientation error into a distance.
+const ROTATION_LENGTH: f64 = 0.1;
+
+/// Solves the 7 × 7 system `a[..][..7] x = a[..][7]` (symmetric positive
+/// definite) by Gaussian elimination without pivoting.
+fn solve7(mut a: [[f64; 8]; 7]) -> [f64; 7] {
+    for c in 0..7 {
+        let (done, rest) = a.split_at_mut(c + 1);
+        let pivot = &done[c];
+        for row in rest {
+            let f = row[c] / pivot[c];
+            row[c..].iter_mut().zip(&pivot[c..]).for_each(|(x, p)| *x -= f * p);
+        }
+    }
+    let mut x = [0.0; 7];
+    for r in (0..7).rev() {
+        let s: f64 = (r + 1..7).map(|k| a[r][k] * x[k]).sum();
+        x[r] = (a[r][7] - s) / a[r][r];
+    }
+    x
+}
+
+/// Knee flexion, rad, below which the leg solve's barrier grows (full extension).
+const KNEE_MIN_FLEXION: f64 = 0.0;
+
+/// Width, rad, of the knee barrier's smooth onset.
+const KNEE_BARRIER_WIDTH: f64 = 0.02;
+
+/// Weight (1/rad) of the knee barrier: as stiff as the foot's pose error per metre.
+const KNEE_BARRIER_WEIGHT: f64 = 1e4;
+
+/// Largest angle change, rad, of one step of the leg solve.
+const MAX_LEG_STEP: f64 = 0.05;
+
+/// A leg's angle changes from its curves: hip rotation vector (in the femur
+/// frame), knee angle, ankle rotation vector (in the talus frame), rad.
+type LegChange = [f64; 7];
+
+/// `q` with `change` applied to `limb` on top of its curve angles.
+fn apply_leg(model: &Model, limb: &Limb, q: &mut [f64], change: &LegChange) {
+    let ball = |q: &mut [f64], b: usize, d: &[f64]| {
+        let i = model.bodies[b].idx_q;
+        let r = DQuat::from_slice(&q[i..i + 4]) * quat_exp(DVec3::from_slice(d));
+        set_quat(&mut q[i..], r.normalize());
+    };
+    ball(q, limb.femur, &change[0..3]);
+    q[model.bodies[limb.tibia].idx_q] += change[3];
+    ball(q, limb.talus, &change[4..7]);
+}
+
+/// One Gauss–Newton step of the leg solve: the change that brings the talus
+/// (pose in `data`, after forward kinematics of the changed configuration)
+/// to `target` (world pose relative to the root origin) with the smallest weighted angle change.
+fn leg_step(model: &Model, limb: &Limb, data: &Data, q: &[f64], change: &LegChange, target: &(DMat3, DVec3)) -> LegChange {
+    let talus = &data.pose[limb.talus];
+    let (rot, pos) = target;
+    let mut residual = [0.0; 6];
+    residual[..3].copy_from_slice(&(talus.pos - *pos).to_array());
+    let rot_error = quat_log(DQuat::from_mat3(&(talus.rot * rot.transpose())));
+    residual[3..].copy_from_slice(&(rot_error * ROTATION_LENGTH).to_array());
+    // Jacobian columns: world axis a about origin o moves the talus by a × (p − o) and turns it by a.
+    let mut jac = [[0.0; 6]; 7];
+    let mut column = |c: usize, body: usize, axis: DVec3| {
+        let a = data.pose[body].rot * axis;
+        let lin = a.cross(talus.pos - data.pose[body].pos);
+        jac[c][..3].copy_from_slice(&lin.to_array());
+        jac[c][3..].copy_from_slice(&(a * ROTATION_LENGTH).to_array());
+    };
+    for (i, axis) in [DVec3::X, DVec3::Y, DVec3::Z].into_iter().enumerate() {
+        column(i, limb.femur, axis);
+        column(4 + i, limb.talus, axis);
+    }
+    if let JointKind::Revolute { axis } = model.bodies[limb.tibia].joint {
+        column(3, limb.tibia, axis);
+    }
+    // (λ² JᵀJ + W²) Δ = −(λ² Jᵀ r + W² δ)
+    let l2 = FOOT_WEIGHT * FOOT_WEIGHT;
+    let mut a = [[0.0; 8]; 7];
+    for i in 0..7 {
+        for j in 0..7 {
+            a[i][j] = l2 * (0..6).map(|r| jac[i][r] * jac[j][r]).sum::<f64>();
+        }
+        a[i][i] += LEG_WEIGHTS[i] * LEG_WEIGHTS[i];
+        a[i][7] = -(l2 * (0..6).map(|r| jac[i][r] * residual[r]).sum::<f64>() + LEG_WEIGHTS[i] * LEG_WEIGHTS[i] * change[i]);
+    }
+    // A knee straighter than KNEE_MIN_FLEXION costs a smooth barrier
+    // (softplus), so the foot stops short of its target instead.
+    if let JointKind::Revolute { axis } = model.bodies[limb.tibia].joint {
+        let sign = axis.x.signum();
+        let below = (KNEE_MIN_FLEXION - q[model.bodies[limb.tibia].idx_q] * sign) / KNEE_BARRIER_WIDTH;
+        let r = KNEE_BARRIER_WEIGHT * KNEE_BARRIER_WIDTH * below.exp().ln_1p();
+        let dr = -KNEE_BARRIER_WEIGHT * sign / (1.0 + (-below).exp());
+        a[3][3] += dr * dr;
+        a[3][7] -= dr * r;
+    }
+    let mut step = solve7(a);
+    // Far from the solution (a target out of reach) the linearisation is poor: at most MAX_LEG_STEP rad per step.
+    let size = step.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    if size > MAX_LEG_STEP {
+        step.iter_mut().for_each(|x| *x *= MAX_LEG_STEP / size);
+    }
+    std::array::from_fn(|i| change[i] + step[i])
+}
+
+/// The cycle's frames from the curve poses `curves` (root at the origin,
+/// frames k / N): the root moved so that the centre of mass follows
+/// `plan.com`, the stance legs changed so that each stance foot rolls on the
+/// ground from its initial contact to toe-off, the swing legs' changes
+/// blended between (see the module docs).
+fn plant_and_balance(model: &Model, rig: &Rig, curves: &[Vec<f64>], plan: &CyclePlan) -> Result<Vec<Vec<f64>>, GaitError> {
+    let n = curves.len();
+    let mut data = Data::new(model);
+    let com_path = |k: usize| plan.com.oscillation(k as f64 / n as f64, plan.period, plan.stride, plan.gravity) + DVec3::new(0.0, plan.height, plan.stride * k as f64 / n as f64);
+    // Curve poses: foot corners, talus poses and the centre of mass, all relative to the root origin.
+    let mut feet = Vec::with_capacity(n);
+    let mut talus = Vec::with_capacity(n);
+    let mut com = Vec::with_capacity(n);
+    for q in curves {
+        feet.push(foot_corners(model, rig, &mut data, q));
+        talus.push(rig.limbs.each_ref().map(|l| (data.pose[l.talus].rot, data.pose[l.talus].pos)));
+        com.push(crate::kinematics::center_of_mass(model, &data));
+    }
+    // Stance frames of each foot, unrolled from its initial contact: the left
+    // foot's contact is frame 0, the right foot's frame N/2.
+    let stance_frames = (plan.planted * n as f64).round() as usize;
+    let unrolled = |side: usize| (0..=stance_frames).map(move |j| j + side * n / 2);
+    // The rolling foot: each stance frame's root-relative foot moved so that its pivot stays put and its lowest corner is on the ground.
+    let mut targets: [Vec<Option<(DMat3, DVec3)>>; 2] = [vec![None; n], vec![None; n]];
+    for side in 0..2 {
+        let mut offset = vec![DVec3::ZERO; stance_frames + 1];
+        for (i, j) in unrolled(side).enumerate() {
+            let k = j % n;
+            offset[i].y = -lowest(&feet[k][side]);
+            if i > 0 {
+                let d = pivot_displacement(&feet[(j - 1) % n][side], &feet[k][side], PIVOT_SOFTNESS);
+                offset[i].x = offset[i - 1].x - d.x;
+                offset[i].z = offset[i - 1].z - d.z;
+            }
+        }
+        // Placed where, on average over the stance, the curve pose with the root under the centre-of-mass path puts it.
+        let root = |j: usize| com_path(j % n) + DVec3::new(0.0, 0.0, plan.stride * (j / n) as f64) - com[j % n];
+        let mismatch = unrolled(side).zip(&offset).fold(DVec3::ZERO, |s, (j, o)| s + (*o - root(j))) / (stance_frames + 1) as f64;
+        for (j, o) in unrolled(side).zip(&offset) {
+            let k = j % n;
+            let shift = DVec3::new(mismatch.x, 0.0, mismatch.z) + DVec3::new(0.0, 0.0, plan.stride * (j / n) as f64);
+            targets[side][k] = Some((talus[k][side].0, talus[k][side].1 + *o - shift));
+        }
+        // Take-off and landing: over the first and last LANDING_FRAMES of the
+        // swing, the corner that leaves the ground last (toe) or touches it
+        // first (heel) moves straight up or down, LANDING_DROP per frame.
+        let first = side * n / 2;
+        for (anchor, frames) in [(first + stance_frames, (1..=LANDING_FRAMES).map(|l| (l, first + stance_frames + l)).collect::<Vec<_>>()), (first + n, (1..=LANDING_FRAMES).map(|l| (l, first + n - l)).collect())] {
+            let a = anchor % n;
+            let Some((_, talus_at)) = targets[side][a] else { continue };
+            let corner = (0..feet[a][side].len()).min_by(|&i, &j| feet[a][side][i].y.total_cmp(&feet[a][side][j].y)).unwrap_or(0);
+            // The corner's place, in the coordinates of the unrolled motion.
+            let place = talus_at - talus[a][side].1 + feet[a][side][corner] + DVec3::new(0.0, 0.0, plan.stride * (anchor / n) as f64);
+            for (l, j) in frames {
+                let k = j % n;
+                let lifted = place + DVec3::new(0.0, LANDING_DROP * l as f64, -plan.stride * (j / n) as f64);
+                targets[side][k] = Some((talus[k][side].0, talus[k][side].1 + lifted - feet[k][side][corner]));
+            }
+        }
+    }
+    let mut changes: Vec<[LegChange; 2]> = vec![[[0.0; 7]; 2]; n];
+    let mut roots = vec![DVec3::ZERO; n];
+    let mut frames = vec![Vec::new(); n];
+    for _ in 0..SWEEPS {
+        for k in 0..n {
+            let mut c = changes[k];
+            let mut root = roots[k];
+            let mut q = curves[k].clone();
+            for _ in 0..100 {
+                q.copy_from_slice(&curves[k]);
+                for (limb, change) in rig.limbs.iter().zip(&c) {
+                    apply_leg(model, limb, &mut q, change);
+                }
+                forward_kinematics_positions(model, &mut data, &q);
+                let new_root = com_path(k) - crate::kinematics::center_of_mass(model, &data);
+                let mut moved = (new_root - root).abs().max_element();
+                root = new_root;
+                for side in 0..2 {
+                    if let Some((rot, pos)) = &targets[side][k] {
+                        let next = leg_step(model, &rig.limbs[side], &data, &q, &c[side], &(*rot, *pos - root));
+                        moved = moved.max(next.iter().zip(&c[side]).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())));
+                        c[side] = next;
+                    }
+                }
+                if moved < 1e-12 {
+                    break;
+                }
+            }
+            changes[k] = c;
+            roots[k] = root;
+            q[..3].copy_from_slice(&root.to_array());
+            frames[k] = q;
+        }
+        // Swing: per angle, the change at take-off fades out by mid-swing and
+        // the change at landing fades in after it (smoothsteps).
+        for (side, first) in [0, n / 2].into_iter().enumerate() {
+            let last = first + stance_frames + LANDING_FRAMES;
+            let landing = first + n - LANDING_FRAMES;
+            let (d0, d1) = (changes[last % n][side], changes[landing % n][side]);
+            let span = (landing - last) as f64;
+            for j in last + 1..landing {
+                // Fading out over the first half and in over the second: the
+                // leg swings through mid-swing on its curves (the toe clearance they give).
+                let t = (j - last) as f64 / span;
+                let smooth = |x: f64| x * x * (3.0 - 2.0 * x);
+                let (out, into) = (1.0 - smooth((2.0 * t).min(1.0)), smooth((2.0 * t - 1.0).max(0.0)));
+                changes[j % n][side] = std::array::from_fn(|i| out * d0[i] + into * d1[i]);
+            }
+        }
+    }
+    Ok(frames)
+}
+
+/// Frames after toe-off and before each initial contact in which the foot is
+/// solved to leave or reach the ground vertically (no slide of the toe or heel).
+const LANDING_FRAMES: usize = 3;
+
+/// Height, m, the foot rises (take-off) or drops (landing) per frame there.
+const LANDING_DROP: f64 = 0.003;
+
+/// Passes over the cycle of the root and leg solve; the swing legs' changes
+/// are blended from the stance legs' after each.
+const SWEEPS: usize = 4;
 
 /// Interpolates configurations on the manifold: positions and revolute
 /// angles linearly, quaternions by slerp; `t` ∈ [0, 1].

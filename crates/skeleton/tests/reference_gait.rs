@@ -68,8 +68,10 @@ fn contact_kinematics(model: &Model, cycle: &ReferenceCycle) -> (f64, usize, f64
     (slide, runs, penetration, ground_gap)
 }
 
-/// Touching corners slide at most 2 cm per stance, nothing sinks more than
-/// 1 cm into the ground, and some corner is on the ground in every frame.
+/// Touching corners slide at most 5 mm per stance, nothing sinks more than
+/// 2 mm into the ground, and in every frame some corner is within the
+/// contact band (`BLEND_HEIGHT`, 1 cm) of the ground: the stance foot stops
+/// a few mm short where the knee would hyperextend.
 #[test]
 fn stance_feet_stay_planted() {
     let model = builtin::humanoid();
@@ -83,9 +85,9 @@ fn stance_feet_stay_planted() {
             slide * 1e3
         );
         assert!(runs >= 8, "{runs}");
-        assert!(slide <= 0.02, "stance slide {slide} m");
-        assert!(penetration <= 0.01, "penetration {penetration} m");
-        assert!(ground_gap < 1e-9, "{ground_gap}");
+        assert!(slide <= 0.005, "stance slide {slide} m");
+        assert!(penetration <= 0.002, "penetration {penetration} m");
+        assert!(ground_gap < skeleton::reference_gait::BLEND_HEIGHT, "{ground_gap}");
     }
 }
 
@@ -135,27 +137,39 @@ fn speed_matches_stride_and_cadence() {
     }
 }
 
-/// The pelvis moves like a walker's: forward speed within ±20 % of the mean,
-/// highest at mid-stance (≈ 2 cm vertical excursion), swaying 1–4 cm toward the stance foot.
+/// The centre of mass moves like a walker's: forward speed within ±20 % of
+/// the mean (the fore-aft force of ±0.2 BW in Winter 2009 implies ≈ ±12 % at
+/// this cadence); the pelvis 2–5 cm peak to peak vertically, highest in
+/// mid-stance, and swaying 1–4 cm toward the stance foot.
 #[test]
 fn pelvis_motion_is_plausible() {
-    let (_, cycle) = default_cycle();
+    let (model, cycle) = default_cycle();
     let n = cycle.frames.len() as i64;
-    let speed: Vec<f64> = (0..n).map(|k| (cycle.frame(k + 1)[2] - cycle.frame(k - 1)[2]) / (2.0 * cycle.frame_time)).collect();
+    let mut data = Data::new(&model);
+    let com: Vec<DVec3> = (-1..=n)
+        .map(|k| {
+            forward_kinematics_positions(&model, &mut data, &cycle.frame(k));
+            center_of_mass(&model, &data)
+        })
+        .collect();
+    let speed: Vec<f64> = (1..=n as usize).map(|k| (com[k + 1].z - com[k - 1].z) / (2.0 * cycle.frame_time)).collect();
     let worst = speed.iter().map(|v| (v / cycle.speed() - 1.0).abs()).fold(0.0f64, f64::max);
+    let pelvis_speed: Vec<f64> = (0..n).map(|k| (cycle.frame(k + 1)[2] - cycle.frame(k - 1)[2]) / (2.0 * cycle.frame_time)).collect();
+    let pelvis_worst = pelvis_speed.iter().map(|v| (v / cycle.speed() - 1.0).abs()).fold(0.0f64, f64::max);
     let height: Vec<f64> = cycle.frames.iter().map(|q| q[1]).collect();
     let (lo, hi) = height.iter().fold((f64::MAX, f64::MIN), |(a, b), &y| (a.min(y), b.max(y)));
     let at = |percent: i64| (n * percent / 100) as usize;
     let sway = |percent: i64| cycle.frames[at(percent)][0];
     eprintln!(
-        "reference gait pelvis: forward speed within ±{:.1} % of {:.3} m/s, height {lo:.3}…{hi:.3} m, lateral position at left mid-stance {:+.1} cm, at right mid-stance {:+.1} cm",
+        "reference gait: centre-of-mass forward speed within ±{:.1} % of {:.3} m/s (pelvis ±{:.1} %), pelvis height {lo:.3}…{hi:.3} m, lateral position at left mid-stance {:+.1} cm, at right mid-stance {:+.1} cm",
         worst * 100.0,
         cycle.speed(),
+        pelvis_worst * 100.0,
         sway(30) * 100.0,
         sway(80) * 100.0
     );
     assert!(worst < 0.2, "{worst}");
-    assert!((0.01..0.05).contains(&(hi - lo)), "{lo} {hi}");
+    assert!((0.02..0.05).contains(&(hi - lo)), "{lo} {hi}");
     assert!(height[at(25)] > height[at(0)] + 0.01 && height[at(75)] > height[at(50)] + 0.01);
     assert!((0.01..0.04).contains(&sway(30)) && (-0.04..-0.01).contains(&sway(80)), "{} {}", sway(30), sway(80));
 }
@@ -262,8 +276,11 @@ fn pose_and_velocity_lookup() {
     }
     let v = cycle.velocity_at(&model, 0.3);
     eprintln!("reference gait: velocity-integration error over 0.2 frame {worst:.2e}; root forward velocity at 30 % {:.3} m/s", v[2]);
-    assert!(worst < 2e-3, "{worst}");
-    assert!((v[2] - cycle.speed()).abs() < 0.25, "{}", v[2]);
+    // The stance-leg solve leaves the joint velocities a few kinks (contact,
+    // foot flat, take-off and landing), where the central difference is less exact.
+    assert!(worst < 1e-2, "{worst}");
+    // The pelvis is slowest in mid-stance, while the swing leg passes it (the centre of mass is checked above).
+    assert!((v[2] / cycle.speed() - 1.0).abs() < 0.3, "{}", v[2]);
 }
 
 #[test]
@@ -312,4 +329,54 @@ fn shipped_asset_matches_the_generator() {
     let frames = bvh_to_configurations(&model, &shipped, &BvhMapping::same_names(&model, CENTIMETRE)).unwrap();
     let gap = frames.iter().zip(&cycle.frames).map(|(a, b)| manifold_gap(&model, a, b)).fold(0.0f64, f64::max);
     assert!(gap < 1e-6, "{gap}");
+}
+
+/// The balanced construction (centre of mass on a prescribed path, stance
+/// legs solved): the speed is stride × cadence / 120 exactly, frame k + N/2
+/// is the mirror of frame k, and no corner sinks more than 2 mm into the ground.
+#[test]
+fn balanced_cycle_keeps_speed_symmetry_and_the_ground() {
+    let model = builtin::humanoid();
+    let params = GaitParams { balance: Some(skeleton::reference_gait::Balance::default()), ..Default::default() };
+    let cycle = reference_cycle(&model, &params).unwrap();
+    let n = cycle.frames.len();
+    let expected = params.stride_length * params.cadence / 120.0;
+    let travel = cycle.frame(n as i64)[2] - cycle.frames[0][2];
+    assert!((travel / cycle.period() - expected).abs() < 1e-12 * expected, "{travel}");
+    let mut worst = 0.0f64;
+    for k in 0..n {
+        let mut mirrored = model.mirror(&cycle.frames[k], JointVector::Configuration).unwrap();
+        mirrored[2] += 0.5 * cycle.stride;
+        worst = worst.max(manifold_gap(&model, &cycle.frame((k + n / 2) as i64), &mirrored));
+    }
+    let (slide, runs, penetration, ground_gap) = contact_kinematics(&model, &cycle);
+    let height: Vec<f64> = cycle.frames.iter().map(|q| q[1]).collect();
+    let (lo, hi) = height.iter().fold((f64::MAX, f64::MIN), |(a, b), &y| (a.min(y), b.max(y)));
+    let sway = cycle.frames.iter().map(|q| q[0]).fold(f64::MIN, f64::max);
+    eprintln!(
+        "balanced reference gait: symmetry error {worst:.1e}, max stance slide {:.2} mm over {runs} touching runs, max penetration {:.2} mm, max |lowest corner height| {:.2} mm, pelvis height {lo:.3}…{hi:.3} m ({:.1} cm), pelvis sway ±{:.1} cm",
+        slide * 1e3,
+        penetration * 1e3,
+        ground_gap * 1e3,
+        (hi - lo) * 100.0,
+        sway * 100.0
+    );
+    assert!(worst < 1e-9, "{worst}");
+    assert!(penetration <= 0.002, "penetration {penetration} m");
+}
+
+/// Over the corners of the environment's gait conditions (stride and
+/// cadence at 0.75 and 1.25 of 1.35 m and 110 steps/min, paper §6) the
+/// balanced cycle is generated, keeps its speed and does not sink into the ground.
+#[test]
+fn balanced_cycle_covers_the_condition_range() {
+    let model = builtin::humanoid();
+    for (stride, cadence) in [(0.75, 0.75), (0.75, 1.25), (1.25, 0.75), (1.25, 1.25)] {
+        let params = GaitParams { cadence: 110.0 * cadence, stride_length: 1.35 * stride, ..Default::default() };
+        let cycle = reference_cycle(&model, &params).unwrap_or_else(|e| panic!("stride ×{stride}, cadence ×{cadence}: {e}"));
+        let (slide, _, penetration, ground_gap) = contact_kinematics(&model, &cycle);
+        eprintln!("balanced reference gait at stride ×{stride}, cadence ×{cadence}: slide {:.2} mm, penetration {:.2} mm, lowest corner up to {:.2} mm", slide * 1e3, penetration * 1e3, ground_gap * 1e3);
+        assert!((cycle.speed() - params.stride_length * params.cadence / 120.0).abs() < 1e-9);
+        assert!(penetration <= 0.002 && ground_gap < skeleton::reference_gait::BLEND_HEIGHT, "{penetration} {ground_gap}");
+    }
 }

@@ -93,3 +93,34 @@ fn wrong_lengths_are_errors() {
     let e = step(&model, &mut data, &mut q, &mut v, &[0.0; 3], None, &StepConfig::default()).unwrap_err();
     assert_eq!(e, SimError::Shape { what: "tau", got: 3, expected: model.nv });
 }
+
+/// Stable PD toward a target velocity: a zero target is the plain
+/// controller, bit for bit; the change from it is linear in the target
+/// velocity and pushes the joints toward it.
+#[test]
+fn a_target_velocity_shifts_the_damping_toward_it() {
+    let model = builtin::humanoid();
+    let mut data = Data::new(&model);
+    let mut rng = SplitMix64::new(5);
+    let mut q = model.neutral();
+    q[1] += 0.05;
+    let v = random_vector(&mut rng, model.nv, 0.5);
+    let mut v_target = random_vector(&mut rng, model.nv, 0.5);
+    v_target[..6].fill(0.0);
+    let target = model.neutral();
+    let cfg = StepConfig::default();
+    prepare_step(&model, &mut data, &q, &v, None, &cfg).unwrap();
+    let plain = stable_pd_prepared(&model, &mut data, &q, &v, &target, cfg.h);
+    let zero = stable_pd_prepared_tracking(&model, &mut data, &q, &v, &target, Some(&vec![0.0; model.nv]), cfg.h);
+    assert!(plain.iter().zip(&zero).all(|(a, b)| a.to_bits() == b.to_bits()));
+    let once = stable_pd_prepared_tracking(&model, &mut data, &q, &v, &target, Some(&v_target), cfg.h);
+    let doubled: Vec<f64> = v_target.iter().map(|x| 2.0 * x).collect();
+    let twice = stable_pd_prepared_tracking(&model, &mut data, &q, &v, &target, Some(&doubled), cfg.h);
+    let shift: Vec<f64> = once.iter().zip(&plain).map(|(a, b)| a - b).collect();
+    let scale = shift.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    for ((t, p), s) in twice.iter().zip(&plain).zip(&shift) {
+        assert!((t - p - 2.0 * s).abs() <= 1e-9 * scale, "{t} {p} {s}");
+    }
+    let power: f64 = shift.iter().zip(&v_target).map(|(s, w)| s * w).sum();
+    assert!(scale > 0.0 && power > 0.0, "{scale} {power}");
+}

@@ -7,6 +7,9 @@
 //!   "horizon": 10.0,                   // episode length, s (a truncation)
 //!   "sim_hz": 480, "control_hz": 30, "coordination_every": 2,
 //!   "mirror": true, "pose_optimization": true,
+//!   "action_scale": 0.04, "phase_scale": 0.001,     // rad and cycles per action unit
+//!   "fall_height_ratio": 0.8, "max_trunk_tilt": 1.0, // termination: COM height / start, rad
+//!   "torque_capacity": "control_step",               // or "simulation_step"
 //!   "domain": { "body": false, "stride": [0.75, 1.25], "cadence": [0.75, 1.25],
 //!               "muscles": ["L_Soleus", "R_Soleus"], "weakness": [0.2, 1.0], "contracture": [0.7, 1.0] },
 //!   "sampling": "uniform",             // or {"corners_plus_noise": 0.025} or {"fixed": <conditions JSON>}
@@ -22,7 +25,7 @@
 //! manifest), its action composed with theirs by Eq. 13 with its own β.
 //! Errors name the field and the value.
 
-use csn_runtime::{Actuation, Conditions, Domain, EnvConfig, Range, Sampling};
+use csn_runtime::{Actuation, Conditions, Domain, EnvConfig, Range, Sampling, TorqueCapacity};
 use serde_json::{Map, Value};
 use std::path::PathBuf;
 
@@ -186,9 +189,10 @@ impl BatchConfig {
             record_coordination: 0,
         };
         let known = [
-            "actuation", "model", "horizon", "sim_hz", "control_hz", "coordination_every", "mirror", "pose_optimization", "domain", "sampling", "cascade", "threads",
-            "record_coordination",
+            "actuation", "model", "horizon", "sim_hz", "control_hz", "coordination_every", "mirror", "pose_optimization", "action_scale", "phase_scale",
+            "fall_height_ratio", "max_trunk_tilt", "torque_capacity", "domain", "sampling", "cascade", "threads", "record_coordination",
         ];
+        let positive = |value: &Value, field: &str| number(value, field).and_then(|x| if x > 0.0 { Ok(x) } else { Err(err(field, format!("must be > 0, got {x}"))) });
         fields(obj, "", &known, |key, value, field| {
             match key {
                 "actuation" => {
@@ -199,7 +203,20 @@ impl BatchConfig {
                     }
                 }
                 "model" => c.model = if value.is_null() { None } else { Some(PathBuf::from(string(value, field)?)) },
-                "horizon" => c.env.horizon = number(value, field).and_then(|h| if h > 0.0 { Ok(h) } else { Err(err(field, format!("must be > 0, got {h}"))) })?,
+                "horizon" => c.env.horizon = positive(value, field)?,
+                "action_scale" => c.env.action_scale = positive(value, field)?,
+                "phase_scale" => c.env.phase_scale = positive(value, field)?,
+                "fall_height_ratio" => {
+                    c.env.fall_height_ratio = number(value, field).and_then(|r| if (0.0..1.0).contains(&r) { Ok(r) } else { Err(err(field, format!("must be in [0, 1), got {r}"))) })?
+                }
+                "max_trunk_tilt" => c.env.max_trunk_tilt = positive(value, field)?,
+                "torque_capacity" => {
+                    c.env.torque_capacity = match value.as_str() {
+                        Some("control_step") => TorqueCapacity::EveryControlStep,
+                        Some("simulation_step") => TorqueCapacity::EverySimulationStep,
+                        _ => return Err(err(field, format!("expected \"control_step\" or \"simulation_step\", got {value}"))),
+                    }
+                }
                 "sim_hz" => c.env.sim_hz = number(value, field)?,
                 "control_hz" => c.env.control_hz = number(value, field)?,
                 "coordination_every" => c.env.coordination_every = count(value, field)?,
@@ -239,6 +256,13 @@ mod tests {
         assert!(e.contains("`actuaton`") && e.contains("unknown key"), "{e}");
         let e = BatchConfig::from_json(r#"{"domain": {"stride": [0.5, 1.0]}}"#).unwrap_err();
         assert!(e.contains("`domain.stride`") && e.contains("[0.5, 1]"), "{e}");
+        let c = BatchConfig::from_json(r#"{"phase_scale": 0.002, "fall_height_ratio": 0.7, "max_trunk_tilt": 0.9, "torque_capacity": "simulation_step"}"#).unwrap();
+        assert_eq!((c.env.phase_scale, c.env.fall_height_ratio, c.env.max_trunk_tilt), (0.002, 0.7, 0.9));
+        assert_eq!(c.env.torque_capacity, TorqueCapacity::EverySimulationStep);
+        let e = BatchConfig::from_json(r#"{"fall_height_ratio": 1.2}"#).unwrap_err();
+        assert!(e.contains("`fall_height_ratio`") && e.contains("1.2"), "{e}");
+        let e = BatchConfig::from_json(r#"{"torque_capacity": "sometimes"}"#).unwrap_err();
+        assert!(e.contains("`torque_capacity`") && e.contains("sometimes"), "{e}");
         let e = BatchConfig::from_json(r#"{"horizon": -1}"#).unwrap_err();
         assert!(e.contains("`horizon`") && e.contains("-1"), "{e}");
         let e = BatchConfig::from_json(r#"{"control_hz": 7}"#).unwrap_err();

@@ -104,11 +104,7 @@ fn config_text(py: Python<'_>, config: Option<&Bound<'_, PyAny>>) -> PyResult<St
 }
 
 fn termination_name(t: &Option<Termination>) -> String {
-    match t {
-        None => String::new(),
-        Some(Termination::Fall { com_height }) => format!("fall (COM at {com_height:.3} m)"),
-        Some(Termination::Instability(m)) => format!("instability: {m}"),
-    }
+    t.as_ref().map_or_else(String::new, Termination::to_string)
 }
 
 #[pymethods]

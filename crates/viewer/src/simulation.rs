@@ -95,9 +95,10 @@ pub struct Simulation {
 pub const MAX_FRAMES: usize = 18_000;
 
 /// The environment settings of the viewer: the library defaults in the given
-/// actuation mode, without a horizon (the run goes on until the user resets).
+/// actuation mode, without a horizon (the run goes on until the user resets),
+/// starting from the reference pose and velocity as training does.
 pub fn env_config(actuation: Actuation) -> EnvConfig {
-    EnvConfig { actuation, horizon: f64::INFINITY, ..EnvConfig::default() }
+    EnvConfig { actuation, horizon: f64::INFINITY, pose_optimization: None, ..EnvConfig::default() }
 }
 
 impl Simulation {
@@ -225,10 +226,20 @@ impl Simulation {
 
     /// Rebuilds the environment in another actuation mode (muscles with the
     /// exact coordination QP, or capacity-clipped joint torques) and restarts.
+    /// Torque mode without a loaded policy takes the shipped torque-mode
+    /// policy where it exists (unload it for the zero-action controller);
+    /// leaving torque mode drops it again.
     pub fn set_actuation(&mut self, actuation: Actuation) -> Result<(), String> {
         if actuation != self.actuation {
             self.env = Env::with_anatomy(self.anatomy.clone(), env_config(actuation), Domain::body_and_gait()).map_err(|e| e.to_string())?;
             self.actuation = actuation;
+            let shipped = csn_runtime::manifest::shipped_torque_policy();
+            let shipped_loaded = self.policy.as_ref().is_some_and(|(p, _)| Path::new(p) == shipped);
+            match actuation {
+                Actuation::Torques if self.policy.is_none() && shipped.exists() => return self.load_policy(&shipped),
+                Actuation::Muscles if shipped_loaded => self.policy = None,
+                _ => {}
+            }
             self.restart()?;
             self.recording = self.new_recording();
         }
@@ -257,6 +268,7 @@ impl Simulation {
         match (self.drive, &self.policy) {
             (Drive::Playback, None) => "no policy loaded: kinematic playback of the reference gait (no physics, zero activations; \"simulate\" runs the zero-action controller)".to_string(),
             (Drive::Playback, Some(_)) => "kinematic playback of the reference gait (no physics)".to_string(),
+            (Drive::Simulate, Some((path, _))) if Path::new(path) == csn_runtime::manifest::shipped_torque_policy() => format!("the shipped torque-mode CSN policy ({path})"),
             (Drive::Simulate, Some((path, _))) => format!("CSN policy {path}"),
             (Drive::Simulate, None) => "no policy loaded: zero-action controller (reference tracked by stable PD; falls within about a second, then restarts)".to_string(),
         }
@@ -284,7 +296,7 @@ impl Simulation {
                 self.last_rewards = Rewards { head: r.head, stride: r.stride, velocity: r.velocity, energy: r.energy, total: r.total };
                 if let Some(t) = outcome.terminated {
                     self.falls += 1;
-                    self.message = format!("t = {:.2} s: episode ended ({t:?}); restarted (ended {} times)", self.time, self.falls);
+                    self.message = format!("t = {:.2} s: episode ended ({t}); restarted (ended {} times)", self.time, self.falls);
                     self.restart()?;
                 }
                 Ok(())

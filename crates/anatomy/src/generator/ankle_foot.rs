@@ -8,63 +8,68 @@
 //! −0.0489, 0.1198), lesser toes (FootPinky) at (0.0169, −0.0489, 0.1198);
 //! toe points are in the toe segments' frames (origin at the joint).
 //!
-//! Wrapping: the Achilles tendon and the triceps surae run over a via point
+//! Wrapping: the gastrocnemii run over a femur via point behind the
+//! posterior condyle (lat ±0.025–0.035, up −0.405, fwd −0.033), which keeps
+//! their knee moment arm at the published 2–3.5 cm over 0–60° flexion
+//! (Spoor et al. 1990; Buford et al. 1997; without it 4.7 cm at 60°); a
+//! fixed via point cannot wrap in deep flexion, so they are knee flexors to
+//! 90° (the annotation's range). The Achilles tendon and the triceps surae run over a via point
 //! on the distal posterior tibia (0, −0.30, −0.04…−0.045); the deep flexors
 //! (tibialis posterior, FDL, FHL) pass behind the medial malleolus and under
 //! the sustentaculum tali; the peronei behind the lateral malleolus (lat 0.028) and (longus)
 //! under the cuboid; the dorsiflexors under the extensor retinaculum
 //! (distal anterior tibia), the toe flexors under the metatarsal heads.
 //!
-//! Parameters: Delp et al. 1990 (gait2392 set); gastrocnemii split in two and
+//! Parameters: OpenSim's gait2392 model as distributed ([`GAIT2392`]); gastrocnemii split in two and
 //! soleus in three, tibialis anterior, EDL and FDL in two (force divided);
 //! plantaris and the intrinsic foot muscles from Horsman et al. 2007. Type I
 //! fractions: Johnson et al. 1973 (soleus 0.8, gastrocnemius medial 0.51 and
 //! lateral 0.47, tibialis anterior 0.73, peroneus longus 0.63, EDB 0.45).
 
-use super::{DELP1990, HORSMAN2007, P, Row, row};
+use super::{GAIT2392, HORSMAN2007, P, Row, row};
 
 const ACHILLES: P = P("Talus", 0.0, -0.025, -0.05);
 
 pub(super) const ROWS: &[Row] = &[
-    row("gastrocnemius_medial_1", "gastrocnemius medial head", DELP1990, 556.5, 0.045, 17.0, 0.51, &["knee: flexion", "ankle: plantarflexion"],
-        &[P("Femur", -0.025, -0.37, -0.02), P("Tibia", -0.01, -0.30, -0.045), ACHILLES]),
-    row("gastrocnemius_medial_2", "gastrocnemius medial head", DELP1990, 556.5, 0.045, 17.0, 0.51, &["knee: flexion", "ankle: plantarflexion"],
-        &[P("Femur", -0.035, -0.375, -0.015), P("Tibia", -0.015, -0.30, -0.045), P("Talus", -0.005, -0.025, -0.05)]),
-    row("gastrocnemius_lateral_1", "gastrocnemius lateral head", DELP1990, 244.0, 0.064, 8.0, 0.47, &["knee: flexion", "ankle: plantarflexion"],
-        &[P("Femur", 0.025, -0.37, -0.02), P("Tibia", 0.01, -0.30, -0.045), ACHILLES]),
-    row("gastrocnemius_lateral_2", "gastrocnemius lateral head", DELP1990, 244.0, 0.064, 8.0, 0.47, &["knee: flexion", "ankle: plantarflexion"],
-        &[P("Femur", 0.035, -0.375, -0.015), P("Tibia", 0.015, -0.30, -0.045), P("Talus", 0.005, -0.025, -0.05)]),
-    row("soleus_1", "soleus", DELP1990, 946.3, 0.030, 25.0, 0.8, &["ankle: plantarflexion"],
+    row("gastrocnemius_medial_1", "gastrocnemius medial head", GAIT2392, 779.0, 0.060, 17.0, 0.51, &["knee: flexion [0, 90]", "ankle: plantarflexion"],
+        &[P("Femur", -0.025, -0.37, -0.02), P("Femur", -0.025, -0.405, -0.033), P("Tibia", -0.01, -0.30, -0.045), ACHILLES]),
+    row("gastrocnemius_medial_2", "gastrocnemius medial head", GAIT2392, 779.0, 0.060, 17.0, 0.51, &["knee: flexion [0, 90]", "ankle: plantarflexion"],
+        &[P("Femur", -0.035, -0.375, -0.015), P("Femur", -0.035, -0.405, -0.033), P("Tibia", -0.015, -0.30, -0.045), P("Talus", -0.005, -0.025, -0.05)]),
+    row("gastrocnemius_lateral_1", "gastrocnemius lateral head", GAIT2392, 341.5, 0.064, 8.0, 0.47, &["knee: flexion [0, 90]", "ankle: plantarflexion"],
+        &[P("Femur", 0.025, -0.37, -0.02), P("Femur", 0.025, -0.405, -0.033), P("Tibia", 0.01, -0.30, -0.045), ACHILLES]),
+    row("gastrocnemius_lateral_2", "gastrocnemius lateral head", GAIT2392, 341.5, 0.064, 8.0, 0.47, &["knee: flexion [0, 90]", "ankle: plantarflexion"],
+        &[P("Femur", 0.035, -0.375, -0.015), P("Femur", 0.035, -0.405, -0.033), P("Tibia", 0.015, -0.30, -0.045), P("Talus", 0.005, -0.025, -0.05)]),
+    row("soleus_1", "soleus", GAIT2392, 1183.0, 0.050, 25.0, 0.8, &["ankle: plantarflexion"],
         &[P("Tibia", 0.04, -0.09, -0.02), P("Tibia", 0.005, -0.30, -0.04), ACHILLES]),
-    row("soleus_2", "soleus", DELP1990, 946.3, 0.030, 25.0, 0.8, &["ankle: plantarflexion"],
+    row("soleus_2", "soleus", GAIT2392, 1183.0, 0.050, 25.0, 0.8, &["ankle: plantarflexion"],
         &[P("Tibia", 0.0, -0.15, -0.025), P("Tibia", 0.0, -0.30, -0.04), ACHILLES]),
-    row("soleus_3", "soleus", DELP1990, 946.3, 0.030, 25.0, 0.8, &["ankle: plantarflexion"],
+    row("soleus_3", "soleus", GAIT2392, 1183.0, 0.050, 25.0, 0.8, &["ankle: plantarflexion"],
         &[P("Tibia", -0.02, -0.20, -0.02), P("Tibia", -0.005, -0.30, -0.04), ACHILLES]),
     row("plantaris", "plantaris", HORSMAN2007, 60.0, 0.05, 4.0, 0.5, &["knee: flexion", "ankle: plantarflexion"],
         &[P("Femur", 0.03, -0.365, -0.022), P("Tibia", 0.0, -0.30, -0.045), P("Talus", -0.005, -0.025, -0.052)]),
-    row("tibialis_anterior_1", "tibialis anterior", DELP1990, 301.5, 0.098, 5.0, 0.73, &["ankle: dorsiflexion", "ankle: inversion"],
+    row("tibialis_anterior_1", "tibialis anterior", GAIT2392, 452.5, 0.098, 5.0, 0.73, &["ankle: dorsiflexion", "ankle: inversion"],
         &[P("Tibia", 0.025, -0.10, 0.02), P("Tibia", 0.0, -0.385, 0.03), P("Talus", -0.025, -0.045, 0.07)]),
-    row("tibialis_anterior_2", "tibialis anterior", DELP1990, 301.5, 0.098, 5.0, 0.73, &["ankle: dorsiflexion", "ankle: inversion"],
+    row("tibialis_anterior_2", "tibialis anterior", GAIT2392, 452.5, 0.098, 5.0, 0.73, &["ankle: dorsiflexion", "ankle: inversion"],
         &[P("Tibia", 0.02, -0.20, 0.025), P("Tibia", -0.002, -0.385, 0.03), P("Talus", -0.025, -0.048, 0.065)]),
-    row("tibialis_posterior", "tibialis posterior", DELP1990, 1270.0, 0.031, 12.0, 0.5, &["ankle: plantarflexion", "ankle: inversion"],
+    row("tibialis_posterior", "tibialis posterior", GAIT2392, 1588.0, 0.031, 12.0, 0.5, &["ankle: plantarflexion", "ankle: inversion"],
         &[P("Tibia", 0.01, -0.12, -0.02), P("Tibia", -0.025, -0.39, -0.025), P("Talus", -0.025, -0.035, -0.015), P("Talus", -0.03, -0.04, 0.045)]),
-    row("peroneus_longus", "peroneus longus", DELP1990, 754.0, 0.049, 10.0, 0.63, &["ankle: plantarflexion", "ankle: eversion"],
+    row("peroneus_longus", "peroneus longus", GAIT2392, 943.0, 0.049, 10.0, 0.63, &["ankle: plantarflexion", "ankle: eversion"],
         &[P("Tibia", 0.045, -0.07, -0.01), P("Tibia", 0.028, -0.40, -0.025), P("Talus", 0.025, -0.045, -0.012), P("Talus", 0.025, -0.06, 0.04), P("Talus", -0.02, -0.06, 0.065)]),
-    row("peroneus_brevis", "peroneus brevis", DELP1990, 348.0, 0.050, 5.0, 0.5, &["ankle: plantarflexion", "ankle: eversion"],
+    row("peroneus_brevis", "peroneus brevis", GAIT2392, 435.0, 0.050, 5.0, 0.5, &["ankle: plantarflexion", "ankle: eversion"],
         &[P("Tibia", 0.04, -0.25, -0.01), P("Tibia", 0.028, -0.395, -0.022), P("Talus", 0.025, -0.04, -0.008), P("Talus", 0.035, -0.05, 0.06)]),
-    row("peroneus_tertius", "peroneus tertius", DELP1990, 90.0, 0.079, 13.0, 0.5, &["ankle: dorsiflexion", "ankle: eversion"],
+    row("peroneus_tertius", "peroneus tertius", GAIT2392, 180.0, 0.079, 13.0, 0.5, &["ankle: dorsiflexion", "ankle: eversion"],
         &[P("Tibia", 0.035, -0.28, 0.02), P("Tibia", 0.03, -0.385, 0.03), P("Talus", 0.04, -0.04, 0.08)]),
-    row("extensor_digitorum_longus_1", "extensor digitorum longus", DELP1990, 170.5, 0.102, 8.0, 0.5, &["ankle: dorsiflexion", "lateral toes: extension"],
+    row("extensor_digitorum_longus_1", "extensor digitorum longus", GAIT2392, 256.0, 0.102, 8.0, 0.5, &["ankle: dorsiflexion", "lateral toes: extension"],
         &[P("Tibia", 0.03, -0.10, 0.01), P("Tibia", 0.015, -0.385, 0.03), P("Talus", 0.017, -0.03, 0.10), P("FootPinky", 0.0, 0.006, 0.035)]),
-    row("extensor_digitorum_longus_2", "extensor digitorum longus", DELP1990, 170.5, 0.102, 8.0, 0.5, &["ankle: dorsiflexion", "medial toes: extension"],
+    row("extensor_digitorum_longus_2", "extensor digitorum longus", GAIT2392, 256.0, 0.102, 8.0, 0.5, &["ankle: dorsiflexion", "medial toes: extension"],
         &[P("Tibia", 0.03, -0.16, 0.012), P("Tibia", 0.012, -0.385, 0.03), P("Talus", -0.012, -0.03, 0.10), P("FootThumb", 0.01, 0.006, 0.035)]),
-    row("extensor_hallucis_longus", "extensor hallucis longus", DELP1990, 108.0, 0.111, 6.0, 0.5, &["ankle: dorsiflexion", "medial toes: extension"],
+    row("extensor_hallucis_longus", "extensor hallucis longus", GAIT2392, 162.0, 0.111, 6.0, 0.5, &["ankle: dorsiflexion", "medial toes: extension"],
         &[P("Tibia", 0.025, -0.20, 0.015), P("Tibia", 0.005, -0.385, 0.032), P("Talus", -0.02, -0.03, 0.10), P("FootThumb", 0.0, 0.006, 0.04)]),
-    row("flexor_digitorum_longus_1", "flexor digitorum longus", DELP1990, 155.0, 0.034, 7.0, 0.5, &["ankle: plantarflexion", "lateral toes: flexion"],
+    row("flexor_digitorum_longus_1", "flexor digitorum longus", GAIT2392, 155.0, 0.034, 7.0, 0.5, &["ankle: plantarflexion", "lateral toes: flexion"],
         &[P("Tibia", -0.01, -0.15, -0.02), P("Tibia", -0.02, -0.39, -0.02), P("Talus", -0.02, -0.035, -0.02), P("Talus", 0.017, -0.062, 0.10), P("FootPinky", 0.0, -0.012, 0.035)]),
-    row("flexor_digitorum_longus_2", "flexor digitorum longus", DELP1990, 155.0, 0.034, 7.0, 0.5, &["ankle: plantarflexion", "medial toes: flexion"],
+    row("flexor_digitorum_longus_2", "flexor digitorum longus", GAIT2392, 155.0, 0.034, 7.0, 0.5, &["ankle: plantarflexion", "medial toes: flexion"],
         &[P("Tibia", -0.012, -0.20, -0.02), P("Tibia", -0.022, -0.39, -0.02), P("Talus", -0.022, -0.035, -0.02), P("Talus", -0.012, -0.062, 0.10), P("FootThumb", 0.01, -0.012, 0.035)]),
-    row("flexor_hallucis_longus", "flexor hallucis longus", DELP1990, 322.0, 0.043, 10.0, 0.5, &["ankle: plantarflexion", "medial toes: flexion"],
+    row("flexor_hallucis_longus", "flexor hallucis longus", GAIT2392, 322.0, 0.043, 10.0, 0.5, &["ankle: plantarflexion", "medial toes: flexion"],
         &[P("Tibia", 0.03, -0.22, -0.025), P("Tibia", -0.015, -0.395, -0.025), P("Talus", -0.018, -0.038, -0.022), P("Talus", -0.02, -0.062, 0.10), P("FootThumb", 0.0, -0.012, 0.04)]),
     row("extensor_digitorum_brevis", "extensor digitorum brevis", HORSMAN2007, 120.0, 0.05, 10.0, 0.45, &["lateral toes: extension"],
         &[P("Talus", 0.03, -0.045, 0.01), P("Talus", 0.017, -0.033, 0.105), P("FootPinky", 0.0, 0.006, 0.03)]),

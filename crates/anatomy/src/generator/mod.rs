@@ -18,20 +18,36 @@
 //! (`skeleton::builtin`) from anatomical landmarks (descriptions in each table).
 //!
 //! **Lengths.** The source's optimal fibre length is scaled by the ratio of
-//! statures (168.7 cm / the source subject's). Rigid-tendon models are very
-//! sensitive to the tendon slack length, and a source's slack length belongs
-//! to its own path geometry, so ours is fitted to our paths (the same rule for
-//! every unit): over the normative gait ranges of the joints the unit crosses
-//! ([`functional_range`], each DoF moved alone from the neutral pose), let
-//! `ΔL` be the sum over DoFs of the largest lengthening from the neutral
-//! path length `L0`. The normalised fibre length at the neutral pose is
-//! `l̃₀ = min(1, 1.1 − ΔL / l_opt)`, floored at 0.5, so that the fibre is at
-//! most 1.1 optimal lengths over the gait ranges (passive force ≤ 2 % of
-//! f_max under the GaitNet curve) and never stretched at standing, as most
-//! lower-limb fibres operate on the ascending limb and plateau in walking
-//! (Arnold & Delp 2011, Phil Trans R Soc B 366:1530–1539). Then
-//! `l_s = L0 − l̃₀ · l_opt · cos α`; where that would leave less than 5 % of L0
-//! for the tendon, `l_s = 0.05 L0` and `l_opt = 0.95 L0 / (l̃₀ cos α)`.
+//! statures (168.7 cm / the source subject's); f_max is the source's. A
+//! rigid-tendon model is very sensitive to the tendon slack length, and a
+//! source's slack length belongs to its own path geometry, so ours is fitted
+//! to our paths.
+//!
+//! *Leg units* (a path point on a femur, tibia, foot or toe) by
+//! [`fit_tendon_slack_length`]: the path-length range covers standing and the
+//! normative gait cycle ([`crate::gait_cycle`], 100 samples), plus, for each
+//! DoF the cycle does not move (toes, ankle inversion/eversion), its
+//! [`functional_range`] moved alone from the neutral pose (excursions
+//! added). The slack length puts the normalised fibre length
+//! `l̃ = (L − l_s) / l_opt` (the file's GaitNet-compatible law: fibre along
+//! the line of action) inside [`FIBRE_BAND`], less [`FIT_MARGIN`] at either
+//! end: at most its top everywhere
+//! (passive force), at least its bottom wherever the unit is active (the
+//! file's EMG windows; everywhere for a unit without one). Within that the
+//! range is centred on [`PREFERRED_CENTRE`] when the excursion allows, with
+//! its top at most [`PREFERRED_MAX`] while the bottom stays in the band,
+//! most lower-limb fibres working on the ascending limb and plateau in
+//! walking (Arnold & Delp 2011, Phil Trans R Soc B 366:1530–1539); where the
+//! path is too short for that, the tendon slack length is 0. A unit that
+//! cannot be placed so is an error naming it: nothing is floored or rescaled.
+//!
+//! *Trunk, neck and arm units* keep the neutral-pose rule: over the
+//! functional ranges of the joints they cross (each DoF moved alone, the
+//! largest lengthenings `ΔL` added) the fibre is at most [`MAX_FIBRE_LENGTH`]
+//! optimal lengths, `l̃₀ = min(1, 1.1 − ΔL / l_opt)` at standing, floored at
+//! [`MIN_NEUTRAL_FIBRE_LENGTH`]; `l_s = L0 − l̃₀ l_opt cos α`, and where that
+//! would leave less than [`MIN_TENDON_FRACTION`] of `L0` for the tendon,
+//! `l_s = 0.05 L0` and `l_opt = 0.95 L0 / (l̃₀ cos α)`.
 //!
 //! Parameter values were transcribed from the cited tables and rounded; a
 //! muscle the sources split differently was re-split with its force divided
@@ -45,7 +61,8 @@ mod neck;
 mod shoulder;
 mod trunk;
 
-use crate::format::{FORMAT, ModelFile, MuscleEntry, Side, VERSION, WaypointEntry};
+use crate::format::{CurvesEntry, FORMAT, ModelFile, MuscleEntry, Side, VERSION, WaypointEntry};
+use crate::gait_cycle::GaitCycle;
 use glam::DVec3;
 use muscle_sim::{MuscleData, MuscleModel, MuscleOptions, MuscleSpec, WaypointSpec};
 use crate::analysis::single_dof_pose;
@@ -60,9 +77,14 @@ pub struct Source {
     pub stature: f64,
 }
 
-/// Delp et al. 1990 lower limb (the parameter set distributed with OpenSim's gait2392 model).
-pub const DELP1990: Source = Source {
-    citation: "Delp et al. 1990, IEEE Trans Biomed Eng 37(8):757-767 (gait2392 parameter set)",
+/// OpenSim's gait2392 lower limb as distributed (the parameter set every
+/// hip, knee and shank row takes its f_max, l_opt and pennation from, one
+/// model throughout). gait2392 derives from Delp et al. 1990 but revised the
+/// shank muscles and rectus femoris (e.g. soleus 3549 N / 5.0 cm against the
+/// 1990 tables' 2839 N / 3.0 cm): the values here are the distributed
+/// file's, not the 1990 tables'. Its subject: 1.80 m, 75.2 kg.
+pub const GAIT2392: Source = Source {
+    citation: "OpenSim gait2392 as distributed (opensim-models, Models/Gait2392_Simbody/gait2392_simbody.osim: max_isometric_force, optimal_fiber_length, pennation_angle; after Delp et al. 1990, IEEE Trans Biomed Eng 37:757-767)",
     stature: 1.80,
 };
 /// Arnold et al. 2010 lower limb.
@@ -129,12 +151,90 @@ pub fn rows() -> Vec<Row> {
     [hip::ROWS, knee::ROWS, ankle_foot::ROWS, trunk::ROWS, neck::ROWS, shoulder::ROWS, arm::ROWS].concat()
 }
 
-/// Largest normalised fibre length over the gait ranges.
+/// The band of normalised fibre lengths a unit must stay in over standing
+/// and the normative gait cycle (about 0.5–1.3 optimal lengths: the range
+/// over which fibres of walking humans operate; Arnold & Delp 2011).
+pub const FIBRE_BAND: (f64, f64) = (0.5, 1.3);
+/// Margin the fit keeps inside [`FIBRE_BAND`], optimal fibre lengths: the
+/// musculature retargeting of a scaled body (`crate::retarget`, a line fit
+/// over the reference gait) moves the extremes of a unit's range by up to
+/// 0.007 l_opt at the bounds of the body parameters (tests/scaling.rs).
+pub const FIT_MARGIN: f64 = 0.02;
+/// Preferred centre of a unit's fibre-length range.
+pub const PREFERRED_CENTRE: f64 = 0.95;
+/// Preferred top of a unit's fibre-length range (passive force ≈ 2 % of f_max there).
+pub const PREFERRED_MAX: f64 = 1.1;
+
+/// Trunk, neck and arm units: largest normalised fibre length over the functional ranges.
 pub const MAX_FIBRE_LENGTH: f64 = 1.1;
-/// Smallest normalised fibre length at the neutral pose.
+/// Trunk, neck and arm units: smallest normalised fibre length at the neutral pose.
 pub const MIN_NEUTRAL_FIBRE_LENGTH: f64 = 0.5;
-/// Smallest tendon slack length as a fraction of the neutral path length.
+/// Trunk, neck and arm units: smallest tendon slack length as a fraction of the neutral path length.
 pub const MIN_TENDON_FRACTION: f64 = 0.05;
+
+/// The curves of the shipped model's GaitNet-compatible law: the GaitNet
+/// active Gaussian (γ = 0.45); the passive curve of Thelen 2003 (J Biomech
+/// Eng 125:70-77, young adults: k = 4, strain 0.6 at f_max, the same as De
+/// Groote et al. 2016 and MASS) instead of GaitNet's k = 5.5 / 0.3, which is
+/// f_max at 1.3 l_opt; capped beyond 1.5 l_opt, the end of the fibres'
+/// working range, at 0.5 f_max, so that extreme poses give bounded forces
+/// (the skeleton's joint-limit springs resist beyond the range of motion).
+pub fn shipped_curves() -> CurvesEntry {
+    CurvesEntry { active_width: 0.45, passive_shape: 4.0, passive_strain_at_f_max: 0.6, passive_cap_beyond: 1.5 }
+}
+
+/// The tendon slack length (m) of a leg unit with optimal fibre length
+/// `l_opt` (m) whose path is at most `l_hi` long (m) anywhere and at least
+/// `l_lo_active` while it is active, by the rule of the module docs, with the
+/// normalised fibre lengths it gives at those two lengths; an error when no
+/// slack length keeps them in [`FIBRE_BAND`].
+pub fn fit_tendon_slack_length(l_lo_active: f64, l_hi: f64, l_opt: f64) -> Result<(f64, (f64, f64)), String> {
+    let e = (l_hi - l_lo_active) / l_opt;
+    let (lo, hi) = (FIBRE_BAND.0 + FIT_MARGIN, FIBRE_BAND.1 - FIT_MARGIN);
+    let mut top = if e <= 2.0 * (PREFERRED_MAX - PREFERRED_CENTRE) {
+        PREFERRED_CENTRE + 0.5 * e
+    } else if e <= PREFERRED_MAX - lo {
+        PREFERRED_MAX
+    } else {
+        lo + e
+    };
+    const EPS: f64 = 1e-9;
+    if top > hi + EPS {
+        return Err(format!(
+            "path excursion {:.1} mm is {e:.2} optimal fibre lengths ({:.1} mm), more than the band {lo}–{hi} allows",
+            (l_hi - l_lo_active) * 1e3,
+            l_opt * 1e3
+        ));
+    }
+    // A path too short for that range: no tendon.
+    top = top.min(l_hi / l_opt);
+    if top - e < lo - EPS {
+        return Err(format!(
+            "the path ({:.1} mm at the longest) is too short: without a tendon the fibre is {:.2} l_opt at the longest, {:.2} at the shortest while active",
+            l_hi * 1e3,
+            top,
+            top - e
+        ));
+    }
+    Ok((l_hi - top * l_opt, (top - e, top)))
+}
+
+/// The neutral-pose rule of trunk, neck and arm units (module docs): `(l_opt, l_s)`, m.
+fn neutral_rule(l0: f64, stretch: f64, l_opt: f64, pennation: f64) -> (f64, f64) {
+    let neutral = (MAX_FIBRE_LENGTH - stretch / l_opt).clamp(MIN_NEUTRAL_FIBRE_LENGTH, 1.0);
+    let l_slack = l0 - neutral * l_opt * pennation.cos();
+    if l_slack < MIN_TENDON_FRACTION * l0 {
+        let l_slack = MIN_TENDON_FRACTION * l0;
+        ((l0 - l_slack) / (neutral * pennation.cos()), l_slack)
+    } else {
+        (l_opt, l_slack)
+    }
+}
+
+/// Whether a table row is a leg unit (a path point on a femur, tibia, foot or toe).
+fn is_leg_row(r: &Row) -> bool {
+    r.path.iter().any(|p| matches!(p.0, "Femur" | "Tibia" | "Talus" | "FootThumb" | "FootPinky"))
+}
 
 /// Normative gait range of DoF `dof` of the joint of body `base` (no side
 /// suffix), for the right side, rad: (lower, upper). Hip 35° flexion to 15°
@@ -192,8 +292,14 @@ fn dof_owner(skel: &Model) -> Vec<(usize, usize)> {
     out
 }
 
-/// Generates the shipped model.
-pub fn generate() -> ModelFile {
+/// Whether DoF `dof` of body `base` (no side suffix) is moved by the gait cycle.
+fn moved_by_gait_cycle(base: &str, dof: usize) -> bool {
+    matches!((base, dof), ("Femur", _) | ("Tibia", _) | ("Talus", 0))
+}
+
+/// Generates the shipped model; an error lists every unit whose fibre
+/// lengths cannot be placed in [`FIBRE_BAND`].
+pub fn generate() -> Result<ModelFile, String> {
     let bodies = builtin::humanoid_specs();
     let skel = builtin::humanoid();
     let rows = rows();
@@ -226,34 +332,62 @@ pub fn generate() -> ModelFile {
         let mut sd = Data::new(&skel);
         let zero_v = vec![0.0; skel.nv];
         let a = vec![0.0; mm.len()];
-        muscle_sim::update(&mm, &mut md, &mut sd, q, &zero_v, &a).expect("neutral-range poses are finite");
+        muscle_sim::update(&mm, &mut md, &mut sd, q, &zero_v, &a).expect("gait-cycle and functional-range poses are finite");
         md.lengths().to_vec()
     };
     let l0 = lengths_at(&skel.neutral());
-    let owner = dof_owner(&skel);
+    // Leg units: longest path anywhere, shortest while active, over standing and the gait cycle.
+    let cycle = GaitCycle::normative();
+    let (mut l_lo, mut l_hi) = (l0.clone(), l0.clone());
+    for (i, q) in cycle.poses(&skel)?.iter().enumerate() {
+        let phase = i as f64 / crate::gait_cycle::SAMPLES as f64;
+        for (m, l) in lengths_at(q).into_iter().enumerate() {
+            l_hi[m] = l_hi[m].max(l);
+            if cycle.active(rows[m].name, phase).unwrap_or(true) {
+                l_lo[m] = l_lo[m].min(l);
+            }
+        }
+    }
+    // DoFs the cycle does not move: their functional ranges, excursions added;
+    // for the neutral rule, the lengthening over every DoF.
     let mut stretch = vec![0.0; rows.len()];
+    let owner = dof_owner(&skel);
     let root_nv = skel.bodies[0].joint.nv();
     for (v, &(b, k)) in owner.iter().enumerate().skip(root_nv) {
-        let (lo, hi) = functional_range(base_name(&skel.bodies[b].name), k);
-        let (l_lo, l_hi) = (lengths_at(&single_dof_pose(&skel, b, k, lo)), lengths_at(&single_dof_pose(&skel, b, k, hi)));
+        let base = base_name(&skel.bodies[b].name);
+        let (lo, hi) = functional_range(base, k);
+        let (at_lo, at_hi) = (lengths_at(&single_dof_pose(&skel, b, k, lo)), lengths_at(&single_dof_pose(&skel, b, k, hi)));
         for m in 0..rows.len() {
             if mm.related_dofs(m).contains(&v) {
-                stretch[m] += (l_lo[m] - l0[m]).max(l_hi[m] - l0[m]).max(0.0);
+                let longer = (at_lo[m] - l0[m]).max(at_hi[m] - l0[m]).max(0.0);
+                stretch[m] += longer;
+                if !moved_by_gait_cycle(base, k) {
+                    l_hi[m] += longer;
+                    l_lo[m] -= (l0[m] - at_lo[m]).max(l0[m] - at_hi[m]).max(0.0);
+                }
             }
         }
     }
     let mut muscles = Vec::with_capacity(2 * rows.len());
+    let mut errors = Vec::new();
     for (m, r) in rows.iter().enumerate() {
         let pennation = round(r.pennation_deg.to_radians(), 1e-4);
-        let mut l_opt = r.l_opt * builtin::HEIGHT / r.source.stature;
-        let neutral = (MAX_FIBRE_LENGTH - stretch[m] / l_opt).clamp(MIN_NEUTRAL_FIBRE_LENGTH, 1.0);
-        let mut l_slack = l0[m] - neutral * l_opt * pennation.cos();
-        if l_slack < MIN_TENDON_FRACTION * l0[m] {
-            l_slack = MIN_TENDON_FRACTION * l0[m];
-            l_opt = (l0[m] - l_slack) / (neutral * pennation.cos());
-        }
+        let scaled_l_opt = r.l_opt * builtin::HEIGHT / r.source.stature;
+        let (l_opt, l_slack, rule) = if is_leg_row(r) {
+            let l_opt = round(scaled_l_opt, 1e-5);
+            match fit_tendon_slack_length(l_lo[m], l_hi[m], l_opt) {
+                Ok((l_slack, _)) => (l_opt, l_slack, "fitted over standing and the normative gait cycle"),
+                Err(e) => {
+                    errors.push(format!("{}: {e}", r.name));
+                    continue;
+                }
+            }
+        } else {
+            let (l_opt, l_slack) = neutral_rule(l0[m], stretch[m], scaled_l_opt, pennation);
+            (round(l_opt, 1e-5), l_slack, "fitted to this path at the neutral pose")
+        };
         let source = format!(
-            "{}: f_max, l_opt (x stature ratio {:.3}), pennation; tendon slack length fitted to this path (anatomy::generator)",
+            "{}: f_max, l_opt (x stature ratio {:.3}), pennation; tendon slack length {rule} (anatomy::generator)",
             r.source.citation,
             builtin::HEIGHT / r.source.stature
         );
@@ -264,7 +398,7 @@ pub fn generate() -> ModelFile {
                 side,
                 muscle: r.muscle.to_string(),
                 f_max_n: round(r.f_max, 0.1),
-                optimal_fibre_length_m: round(l_opt, 1e-5),
+                optimal_fibre_length_m: l_opt,
                 tendon_slack_length_m: round(l_slack, 1e-5),
                 pennation_rad: pennation,
                 type1_fraction: r.type1,
@@ -274,17 +408,47 @@ pub fn generate() -> ModelFile {
             });
         }
     }
-    ModelFile {
+    if !errors.is_empty() {
+        return Err(format!("{} table rows cannot keep their fibres in the band {:?}:\n  {}", errors.len(), FIBRE_BAND, errors.join("\n  ")));
+    }
+    Ok(ModelFile {
         format: FORMAT.to_string(),
         version: VERSION,
         description: format!(
-            "The project's full-body musculoskeletal model for a {:.1} cm, {:.1} kg adult male. Skeleton: skeleton::builtin (de Leva 1996 mass fractions, Winter 2009 joint heights). Muscles: generated by anatomy::generator from the landmark tables in crates/anatomy/src/generator/ (sources per unit). Regenerate with `cargo run -p anatomy --example write_model`.",
+            "The project's full-body musculoskeletal model for a {:.1} cm, {:.1} kg adult male. Skeleton: skeleton::builtin (de Leva 1996 mass fractions, Winter 2009 joint heights). Muscles: generated by anatomy::generator from the landmark tables in crates/anatomy/src/generator/ (sources per unit; tendon slack lengths fitted over the normative gait cycle). Regenerate with `cargo run -p anatomy --example write_model`.",
             builtin::HEIGHT * 100.0,
             builtin::MASS
         ),
         gravity: skel.gravity.to_array(),
         via_point_blend_radius: 0.0,
+        force_length_curves: Some(shipped_curves()),
         bodies,
         muscles,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_fit_places_the_range_or_fails_loudly() {
+        // Small excursion (0.2 l_opt): centred on 0.95.
+        let (l_s, (lo, hi)) = fit_tendon_slack_length(0.30, 0.32, 0.1).unwrap();
+        assert!((lo - 0.85).abs() < 1e-9 && (hi - 1.05).abs() < 1e-9 && (l_s - (0.32 - 0.105)).abs() < 1e-12);
+        // 0.5 l_opt: top at 1.1.
+        let (_, (lo, hi)) = fit_tendon_slack_length(0.30, 0.35, 0.1).unwrap();
+        assert!((hi - 1.1).abs() < 1e-9 && (lo - 0.6).abs() < 1e-9);
+        // 0.7 l_opt: bottom at the band's bottom plus the margin.
+        let (_, (lo, hi)) = fit_tendon_slack_length(0.30, 0.37, 0.1).unwrap();
+        assert!((lo - 0.52).abs() < 1e-9 && (hi - 1.22).abs() < 1e-9);
+        // More than the band allows, and a path too short for the fibre: errors naming the figures.
+        let e = fit_tendon_slack_length(0.30, 0.38, 0.1).unwrap_err();
+        assert!(e.contains("0.80 optimal fibre lengths"), "{e}");
+        let e = fit_tendon_slack_length(0.050, 0.060, 0.1).unwrap_err();
+        assert!(e.contains("too short"), "{e}");
+        // A short path that fits without a tendon.
+        let (l_s, (_, hi)) = fit_tendon_slack_length(0.085, 0.1, 0.1).unwrap();
+        assert!(l_s.abs() < 1e-12 && (hi - 1.0).abs() < 1e-9);
     }
 }

@@ -102,3 +102,41 @@ fn broken_files_give_named_errors() {
     std::fs::write(&path, "<Skeleton/>").unwrap();
     assert!(matches!(muscle_sim::load_mass_muscles(&path, &skel, MuscleOptions::default()), Err(MuscleError::Invalid { line: Some(1), .. })));
 }
+
+/// The GaitNet-compatible law on the GaitNet files behaves as the original
+/// code (`core/Muscle.cpp`): at random poses, including ones that stretch
+/// fibres far past 1.5 optimal lengths, every unit's force is
+/// `f0 (a fA(x) + fP(x))` with `x = (L/L0 − lt)/lm`, the Gaussian of width
+/// 0.45 and the uncapped exponential with k_pe = 5.5, e_mo = 0.3, evaluated
+/// here from the path lengths alone, independently of the force law.
+#[test]
+fn gaitnet_law_reproduces_the_original_forces() {
+    let Some((skel, muscles)) = gaitnet(MuscleOptions::default()) else { return };
+    let mut rng = skeleton::SplitMix64::new(16);
+    let original = |x: f64, a: f64, f0: f64| {
+        let fa = (-(x - 1.0) * (x - 1.0) / 0.45).exp();
+        let fp = if x < 1.0 { 0.0 } else { ((5.5 * (x - 1.0) / 0.3).exp() - 1.0) / (5.5f64.exp() - 1.0) };
+        f0 * (a * fa + fp)
+    };
+    let (mut far, mut checked) = (0, 0);
+    for _ in 0..20 {
+        let q = skeleton::random_configuration(&skel, &mut rng, 1.2);
+        let a = activations(&mut rng, muscles.len(), 0.0, 1.0);
+        let mut md = muscle_sim::MuscleData::new(&muscles);
+        let mut sd = skeleton::Data::new(&skel);
+        muscle_sim::update(&muscles, &mut md, &mut sd, &q, &vec![0.0; skel.nv], &a).unwrap();
+        let lengths = lengths_at(&skel, &muscles, &q);
+        for (m, u) in muscles.units().iter().enumerate() {
+            let (lm, lt) = (u.l_opt / u.rest_length, u.l_slack / u.rest_length);
+            let x = (lengths[m] / u.rest_length - lt) / lm;
+            let expected = original(x, a[m], u.f_max);
+            let f = &md.fiber_states()[m];
+            let got = a[m] * f.active_force + f.passive_force;
+            assert!((got - expected).abs() <= 1e-9 * expected.abs().max(1.0), "{} at x = {x}: {got} vs {expected}", u.name);
+            far += usize::from(x > 1.5);
+            checked += 1;
+        }
+    }
+    eprintln!("{checked} unit forces checked, {far} with x > 1.5");
+    assert!(far > 20, "the poses must reach the region a passive cap would change ({far} units beyond 1.5)");
+}

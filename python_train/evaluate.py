@@ -1,0 +1,86 @@
+"""Judges a policy as users see it: ``gaitnet simulate`` from ten start
+phases (0.0, 0.1, ..., 0.9) with the gait report, then one table: how each
+run ended, how long it stayed up, and the report's speed, cadence and
+left/right step-length symmetry against the reference's speed and cadence.
+
+    python evaluate.py --policy runs/torque_walk/onnx/csn.json [--torque] [--seconds 10]
+        [--out /tmp/eval] [--json summary.json] [--stride 1.0 --cadence 1.0]
+
+Needs the release build of the ``gaitnet`` command (``cargo build --release -p gaitnet-cli``).
+"""
+import argparse
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+GAITNET = ROOT / "target" / "release" / "gaitnet"
+# The reference gait at ratio 1 (csn_runtime::EnvConfig defaults): 1.35 m stride, 110 steps/min.
+REFERENCE_STRIDE, REFERENCE_CADENCE = 1.35, 110.0
+
+
+def row(report, name):
+    rows = {r["name"]: r for r in report["spatiotemporal"]["rows"]}
+    return rows.get(name)
+
+
+def run_phase(args, phase, out):
+    cmd = [str(GAITNET), "simulate", "--seconds", str(args.seconds), "--phase", f"{phase:.1f}", "--out", str(out), "--report"]
+    cmd += ["--policy", str(args.policy)] if args.policy else ["--no-policy"]
+    if args.torque:
+        cmd.append("--torque")
+    if args.conditions:
+        cmd += ["--conditions", str(args.conditions)]
+    done = subprocess.run(cmd, capture_output=True, text=True)
+    summary = json.loads((out / "summary.json").read_text()) if (out / "summary.json").exists() else None
+    result = {"phase": phase, "exit_code": done.returncode}
+    if summary is None:
+        result["error"] = done.stderr.strip()[-400:]
+        return result
+    result.update(ended_by=summary["ended_by"], simulated_s=summary["simulated_s"])
+    report_file = out / "report" / "report.json"
+    if report_file.exists():
+        report = json.loads(report_file.read_text())
+        for key, name in (("speed", "speed"), ("cadence", "cadence")):
+            r = row(report, name)
+            result[key] = r["both"]["mean"] if r and r.get("both") else None
+        step = row(report, "step_length")
+        result["step_symmetry_index"] = step.get("symmetry_index") if step else None
+    else:
+        result["report_error"] = done.stderr.strip()[-400:]
+    return result
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--policy", help="CSN manifest (default: zero action)")
+    ap.add_argument("--torque", action="store_true", help="torque mode")
+    ap.add_argument("--seconds", type=float, default=10.0)
+    ap.add_argument("--conditions", help="conditions file for gaitnet simulate")
+    ap.add_argument("--stride", type=float, default=1.0, help="stride ratio of the conditions (for the reference speed)")
+    ap.add_argument("--cadence", type=float, default=1.0, help="cadence ratio of the conditions")
+    ap.add_argument("--out", default="/tmp/gaitnet_eval")
+    ap.add_argument("--json", help="write the table as JSON here")
+    a = ap.parse_args()
+    if not GAITNET.exists():
+        sys.exit(f"{GAITNET} not found: cargo build --release -p gaitnet-cli")
+    ref_cadence = REFERENCE_CADENCE * a.cadence
+    ref_speed = REFERENCE_STRIDE * a.stride * ref_cadence / 120.0
+    results = [run_phase(a, p / 10, Path(a.out) / f"phase_{p}") for p in range(10)]
+    print(f"reference: speed {ref_speed:.3f} m/s, cadence {ref_cadence:.1f} steps/min")
+    print("phase  stayed up  ended by                          speed (of ref)   cadence (of ref)  step SI %")
+    fmt = lambda v, ref: f"{v:.3f} ({v / ref:5.1%})" if v is not None else "   -          "
+    for r in results:
+        if "error" in r:
+            print(f"{r['phase']:.1f}    error: {r['error']}")
+            continue
+        si = r.get("step_symmetry_index")
+        print(f"{r['phase']:.1f}    {r['simulated_s']:6.2f} s  {r['ended_by'][:32]:32s}  {fmt(r.get('speed'), ref_speed):15s}  {fmt(r.get('cadence'), ref_cadence):16s}  "
+              f"{'-' if si is None else f'{si:.1f}'}")
+    if a.json:
+        Path(a.json).write_text(json.dumps({"reference_speed": ref_speed, "reference_cadence": ref_cadence, "runs": results}, indent=2) + "\n")
+
+
+if __name__ == "__main__":
+    main()
