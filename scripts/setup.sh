@@ -19,7 +19,14 @@ if [ ${#need_apt[@]} -gt 0 ]; then
     $SUDO apt-get update -q
     $SUDO apt-get install -y -q "${need_apt[@]}"
 fi
-command -v cargo >/dev/null || { echo "setup: cargo not found; install Rust (https://rustup.rs) first" >&2; exit 1; }
+command -v cargo >/dev/null || { echo "setup: cargo not found; install Rust >= the workspace's rust-version (https://rustup.rs) first" >&2; exit 1; }
+# The workspace's minimum Rust (Cargo.toml's rust-version) against the installed rustc.
+need_rust=$(sed -n 's/^rust-version *= *"\([0-9.]*\)".*/\1/p' Cargo.toml)
+have_rust=$(rustc --version | awk '{print $2}')
+if [ "$(printf '%s\n%s\n' "$need_rust" "$have_rust" | sort -V | head -n1)" != "$need_rust" ]; then
+    echo "setup: rustc $have_rust is older than the $need_rust this workspace needs (Cargo.toml rust-version); update it with 'rustup update' or install from https://rustup.rs" >&2
+    exit 1
+fi
 
 if [ ! -x .venv/bin/python ]; then
     python3 -m venv .venv
