@@ -42,7 +42,13 @@ def torque(jc, passive, activations, units, dofs):
 
 
 class MuscleTrainer:
-    """Fits a ``MuscleNet`` to a bounded buffer of recorded QP solutions."""
+    """Fits a ``MuscleNet`` to a bounded buffer of recorded QP solutions.
+
+    The buffer is not part of ``state_dict`` (one iteration's problems are
+    tens of MB): with ``capacity`` at most the problems one iteration
+    records, every fit sees only that iteration's problems (the original's
+    fresh-data scheme) and a resumed run is bit-exact; a larger capacity
+    replays older problems, which a resumed run has lost."""
 
     def __init__(self, pattern, n_dofs, n_units, lr=1e-4, capacity=20000, torque_weight=1.0, torque_scale=10.0, minibatch=128):
         self.units, self.dofs = (torch.as_tensor(p, dtype=torch.long) for p in pattern)
@@ -50,6 +56,7 @@ class MuscleTrainer:
         self.optimizer = torch.optim.Adam(self.net.parameters(), lr=lr)
         self.capacity, self.torque_weight, self.torque_scale, self.minibatch = capacity, torque_weight, torque_scale, minibatch
         self.buffer = {k: np.zeros((0, 0), np.float32) for k in FIELDS}
+        self.fits = 0
 
     def add(self, samples):
         """Appends recorded samples (dict of arrays, ``FIELDS``), dropping the oldest beyond capacity."""
@@ -81,6 +88,7 @@ class MuscleTrainer:
                 loss.backward()
                 self.optimizer.step()
                 last.append(loss.item())
+        self.fits += 1
         return float(np.mean(last)) if last else float("nan")
 
     @torch.no_grad()
@@ -99,9 +107,9 @@ class MuscleTrainer:
         }
 
     def state_dict(self):
-        return {"net": self.net.state_dict(), "optimizer": self.optimizer.state_dict(), "buffer": self.buffer}
+        return {"net": self.net.state_dict(), "optimizer": self.optimizer.state_dict(), "fits": self.fits}
 
     def load_state_dict(self, d):
         self.net.load_state_dict(d["net"])
         self.optimizer.load_state_dict(d["optimizer"])
-        self.buffer = d["buffer"]
+        self.fits = d["fits"]

@@ -66,8 +66,9 @@ class PPO:
         self.optimizer = torch.optim.Adam(list(policy.parameters()) + list(value.parameters()), lr=config.lr)
         self.kl_coef = 0.0 if not config.adaptive_kl else 0.2
 
-    def losses(self, obs, actions, old_logp, adv, returns):
-        """Clipped surrogate, value and entropy terms and the approximate KL."""
+    def losses(self, obs, actions, old_logp, adv, returns, value_only=False):
+        """Clipped surrogate, value and entropy terms and the approximate KL
+        (with ``value_only`` the loss is the value term alone)."""
         dist = self.policy.distribution(obs)
         logp = dist.log_prob(actions).sum(-1)
         ratio = (logp - old_logp).exp()
@@ -76,12 +77,17 @@ class PPO:
         value_loss = (value - returns).square().mean()
         entropy = dist.entropy().sum(-1).mean()
         approx_kl = ((ratio - 1) - (logp - old_logp)).mean()
-        loss = -surrogate.mean() + self.cfg.value_coef * value_loss - self.cfg.entropy_coef * entropy + self.kl_coef * approx_kl
+        if value_only:
+            loss = self.cfg.value_coef * value_loss
+        else:
+            loss = -surrogate.mean() + self.cfg.value_coef * value_loss - self.cfg.entropy_coef * entropy + self.kl_coef * approx_kl
         return loss, {"policy_loss": -surrogate.mean().item(), "value_loss": value_loss.item(), "entropy": entropy.item(), "approx_kl": approx_kl.item()}
 
-    def update(self, batch, rng):
+    def update(self, batch, rng, value_only=False):
         """Epochs of minibatch steps over ``batch`` (flat float32 arrays:
-        obs, actions, logp, adv, returns); ``rng`` (numpy) shuffles. Returns
+        obs, actions, logp, adv, returns); ``rng`` (numpy) shuffles. With
+        ``value_only`` only the value network learns (the policy, the KL
+        penalty and the learning rate stay as they are). Returns
         the mean of each loss term over the last epoch and the loss of the
         whole batch before the first and after the last step (``loss_before``,
         ``loss_after``; the KL penalty at the coefficient in use)."""
@@ -89,13 +95,13 @@ class PPO:
         adv = (t["adv"] - t["adv"].mean()) / (t["adv"].std() + 1e-8)
         n = adv.shape[0]
         with torch.no_grad():
-            before, _ = self.losses(t["obs"], t["actions"], t["logp"], adv, t["returns"])
+            before, _ = self.losses(t["obs"], t["actions"], t["logp"], adv, t["returns"], value_only)
         for _ in range(self.cfg.epochs):
             order = rng.permutation(n)
             stats = []
             for start in range(0, n, self.cfg.minibatch):
                 idx = torch.as_tensor(order[start:start + self.cfg.minibatch])
-                loss, s = self.losses(t["obs"][idx], t["actions"][idx], t["logp"][idx], adv[idx], t["returns"][idx])
+                loss, s = self.losses(t["obs"][idx], t["actions"][idx], t["logp"][idx], adv[idx], t["returns"][idx], value_only)
                 self.optimizer.zero_grad()
                 loss.backward()
                 torch.nn.utils.clip_grad_norm_(self.policy.parameters(), self.cfg.max_grad_norm)
@@ -104,14 +110,14 @@ class PPO:
                 stats.append(s)
         out = {k: float(np.mean([s[k] for s in stats])) for k in stats[0]}
         with torch.no_grad():
-            after, _ = self.losses(t["obs"], t["actions"], t["logp"], adv, t["returns"])
-        if self.cfg.adaptive_kl:
+            after, _ = self.losses(t["obs"], t["actions"], t["logp"], adv, t["returns"], value_only)
+        if self.cfg.adaptive_kl and not value_only:
             # Penalty coefficient adapted toward the KL target (Schulman et al. 2017, §4).
             if out["approx_kl"] > 1.5 * self.cfg.kl_target:
                 self.kl_coef *= 2.0
             elif out["approx_kl"] < self.cfg.kl_target / 1.5:
                 self.kl_coef /= 2.0
-        if self.cfg.adaptive_lr:
+        if self.cfg.adaptive_lr and not value_only:
             lr = self.optimizer.param_groups[0]["lr"]
             if out["approx_kl"] > 2.0 * self.cfg.kl_target:
                 lr = max(self.cfg.lr_min, lr / 1.5)

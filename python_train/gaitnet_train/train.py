@@ -21,7 +21,14 @@ episodes continue across its iterations; checkpoints at segment ends),
 ``VecEnv`` config), ``ppo`` (``ppo.PPOConfig`` fields), ``policy``
 (``widths``, ``log_std``), ``torch_threads``, ``muscle_net`` (``null`` or
 ``every_qp``, ``epochs``, ``lr``, ``capacity``), ``network`` (``name``,
-``children`` and ``muscles`` for the manifest).
+``children`` and ``muscles`` for the manifest), ``init_from`` (``null`` or
+the path of another run's checkpoint, relative to the working directory: a
+fresh run starts from its policy, observation statistics and value network,
+e.g. a muscle-mode run from the torque-mode policy; the optimiser starts
+anew; ignored on ``--resume``), ``value_warmup_iterations`` (the first
+iterations of the run update only the value network, e.g. after
+``init_from`` where the reward scale changes: muscle mode adds the energy
+term).
 
 With ``muscle_net`` the export also writes ``onnx/<name>.muscle.onnx``, the
 muscle regression network, listed as the network's ``muscle`` in the
@@ -64,6 +71,8 @@ DEFAULTS = {
     "torch_threads": 1,
     "muscle_net": None,
     "network": {"name": "base", "children": [], "muscles": []},
+    "init_from": None,
+    "value_warmup_iterations": 0,
 }
 
 COLUMNS = ["iteration", "samples", "wall_s", "samples_per_s", "env_steps_per_s", "episodes", "episode_return_mean", "episode_length_mean",
@@ -135,6 +144,16 @@ class Trainer:
         if self.muscle is not None and s["muscle"]:
             self.muscle.load_state_dict(s["muscle"])
 
+    def init_from(self, path):
+        """The policy (with its observation statistics and log std) and the
+        value network of the checkpoint at ``path``; shapes must match."""
+        s = checkpoint.load(path)
+        for name, net in (("policy", self.policy), ("value", self.value)):
+            try:
+                net.load_state_dict(s[name])
+            except RuntimeError as e:
+                raise ValueError(f"init_from {path}: its {name} does not fit this run's ({e})") from None
+
     def save(self):
         checkpoint.save_atomic(self.state(), self.out / "checkpoint.pt")
 
@@ -154,7 +173,7 @@ class Trainer:
                 batch[k].append(v.reshape(-1, *v.shape[2:]))
         batch = {k: np.concatenate(v).astype(np.float32) for k, v in batch.items()}
         rng = np.random.default_rng([cfg["seed"], self.iteration, 1])
-        stats = self.ppo.update(batch, rng)
+        stats = self.ppo.update(batch, rng, value_only=self.iteration < cfg["value_warmup_iterations"])
         # Statistics change only after the update: the rollout's log-probabilities stay valid for it.
         self.policy.normalizer.update(batch["obs"])
         n = batch["obs"].shape[0]
@@ -179,7 +198,7 @@ class Trainer:
             if samples:
                 merged = {k: np.concatenate([s[k] for s in samples]) for k in samples[0]}
                 # Held out before training on them: accuracy on problems the network has not seen.
-                if len(self.muscle):
+                if self.muscle.fits:
                     row.update({f"muscle_{k}": v for k, v in self.muscle.accuracy(merged).items()})
                 self.muscle.add(merged)
                 row["muscle_loss"] = self.muscle.fit(cfg["muscle_net"].get("epochs", 2), rng)
@@ -250,6 +269,8 @@ def run(config, out, resume=False, minutes=None, ray_address=None, ray_workers=1
     if resume and (out / "checkpoint.pt").exists():
         trainer.load_state(checkpoint.load(out / "checkpoint.pt"))
         resume_iteration = trainer.iteration
+    elif config["init_from"]:
+        trainer.init_from(config["init_from"])
     (out / "config.json").write_text(json.dumps(config, indent=2) + "\n")
     log = RunLog(out, COLUMNS, resume_iteration)
     deadline = time.monotonic() + 60 * minutes if minutes else math.inf

@@ -207,3 +207,23 @@ def test_kl_adaptive_learning_rate_moves_toward_the_target():
     small = PPO(copy.deepcopy(policy), copy.deepcopy(value), PPOConfig(lr=1e-7, minibatch=16, epochs=1, adaptive_lr=True, kl_target=0.01))
     stats = small.update(batch, np.random.default_rng(0))
     assert stats["approx_kl"] < 5e-3 and stats["lr"] == pytest.approx(1.5e-7), stats
+
+
+def test_init_from_starts_a_muscle_mode_run_from_a_torque_mode_checkpoint(tmp_path):
+    torque = train.run(tiny_config(iterations=1), tmp_path / "torque", progress=False)
+    muscle_env = {"actuation": "muscles", "horizon": 0.5, "pose_optimization": False, "threads": 2}
+    cfg = tiny_config(env=muscle_env, steps_per_env=2, iterations=0, init_from=str(tmp_path / "torque" / "checkpoint.pt"))
+    fine = train.run(cfg, tmp_path / "muscle", progress=False)
+    for (k, x), y in zip(torque.policy.state_dict().items(), fine.policy.state_dict().values()):
+        assert torch.equal(x, y), k
+    for (k, x), y in zip(torque.value.state_dict().items(), fine.value.state_dict().values()):
+        assert torch.equal(x, y), k
+    assert fine.iteration == 0 and json.loads((tmp_path / "muscle" / "config.json").read_text())["init_from"].endswith("checkpoint.pt")
+    # A value warm-up iteration: the policy's weights stay, the value network learns.
+    warm = train.run(dict(cfg, iterations=1, value_warmup_iterations=1), tmp_path / "warm", progress=False)
+    for (k, x), y in zip(torque.policy.named_parameters(), warm.policy.parameters()):
+        assert torch.equal(x, y), k
+    assert any(not torch.equal(x, y) for x, y in zip(torque.value.parameters(), warm.value.parameters()))
+    wider = tiny_config(policy={"widths": [16, 16], "log_std": -0.5}, iterations=0, init_from=str(tmp_path / "torque" / "checkpoint.pt"))
+    with pytest.raises(ValueError, match="init_from .*checkpoint.pt: its policy does not fit"):
+        train.run(wider, tmp_path / "wider", progress=False)

@@ -133,7 +133,10 @@ def test_step_and_simulator_agree(builtin_model):
     tau = np.zeros(m.nv)
     q1, v1 = m.step(q0, v0, tau)
     assert q1.shape == (m.nq,) and v1.shape == (m.nv,)
-    assert v1[1] < 0.0 or np.linalg.norm(v1[:3]) > 0  # falling
+    # Free fall (semi-implicit Euler): the centre of mass drops by g h² in the first step.
+    h = 1.0 / 480.0
+    drop = m.center_of_mass(q1)[1] - m.center_of_mass(q0)[1]
+    assert drop == pytest.approx(-9.81 * h * h, rel=1e-3)
     sim = gaitnet.Simulator(m, q=q0)
     sim.step(tau)
     assert np.array_equal(sim.q, q1) and np.array_equal(sim.v, v1)

@@ -99,18 +99,20 @@ def test_gil_is_released_during_step():
 
     t = threading.Thread(target=spin)
     t.start()
-    progress, wall = 0, 0.0
+    progress, wall, steps = 0, 0.0, 0
     try:
-        for _ in range(4):
+        # Steps until 0.1 s were spent inside them (however fast the machine), at most 400.
+        while wall < 0.1 and steps < 400:
             before, t0 = count[0], time.perf_counter()
             env.step(zero)
             wall += time.perf_counter() - t0
             progress += count[0] - before
+            steps += 1
     finally:
         stop.set()
         t.join()
-    # Holding the GIL for the whole step, the other thread could not count at all.
-    assert wall > 0.005 and progress > 1000, (progress, wall)
+    # Holding the GIL for the whole step, the other thread could hardly count during it.
+    assert progress > 1000, (progress, wall, steps)
 
 
 def test_gymnasium_wrapper():

@@ -1,6 +1,7 @@
 //! Conversion of the MASS-XML GaitNet model and the comparison of the
 //! shipped model against it. The GaitNet files (in `../shared`) are only a
-//! yardstick: these tests skip, saying so, when they are absent.
+//! yardstick: these tests are `#[ignore]`d (a clone without them lists them as
+//! ignored), and `scripts/test.sh` runs them when the folder is present.
 
 use anatomy::analysis::{CAPACITY_ACTIONS, capacity, segment_masses};
 use anatomy::convert::convert_mass;
@@ -8,22 +9,20 @@ use anatomy::format::Side;
 use anatomy::Anatomy;
 use std::path::PathBuf;
 
-fn gaitnet_files() -> Option<(PathBuf, PathBuf)> {
+/// The GaitNet skeleton and muscle files (panics naming the folder when absent).
+fn gaitnet_files() -> (PathBuf, PathBuf) {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/anchors/gaitnet");
     let (s, m) = (dir.join("skeleton_v11.xml"), dir.join("muscle_v6.xml"));
-    if s.exists() && m.exists() {
-        Some((s, m))
-    } else {
-        eprintln!("skipped: the GaitNet files are not in {}", dir.display());
-        None
-    }
+    assert!(s.exists() && m.exists(), "the GaitNet files are not in {}: this test needs the shared reference folder", dir.display());
+    (s, m)
 }
 
 /// The converted file reloads to the same skeleton and the same muscle
 /// paths and parameters (rest lengths, l_opt, l_s in metres) as the MASS files.
 #[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
 fn conversion_round_trips() {
-    let Some((s, m)) = gaitnet_files() else { return };
+    let (s, m) = gaitnet_files();
     let file = convert_mass(&s, &m).unwrap();
     let text = file.to_json();
     let converted = Anatomy::parse(&text, "converted.json").unwrap();
@@ -48,8 +47,9 @@ fn conversion_round_trips() {
 /// Prints the comparison report (masses, torque capacity) of the shipped model
 /// against the GaitNet model, and checks the totals agree where they must.
 #[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
 fn comparison_against_gaitnet() {
-    let Some((s, m)) = gaitnet_files() else { return };
+    let (s, m) = gaitnet_files();
     let ours = Anatomy::shipped().unwrap();
     let theirs = Anatomy::from_file(convert_mass(&s, &m).unwrap(), "GaitNet").unwrap();
     assert!((ours.skeleton.total_mass() - theirs.skeleton.total_mass()).abs() < 0.01, "both are the 72.9 kg subject");
@@ -72,8 +72,9 @@ fn comparison_against_gaitnet() {
 /// model (printed as a yardstick; its units have other names, so no moment
 /// arms): the check runs on a foreign model and finds its leg units.
 #[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
 fn fitness_figures_of_the_gaitnet_model() {
-    let Some((s, m)) = gaitnet_files() else { return };
+    let (s, m) = gaitnet_files();
     let converted = Anatomy::from_file(convert_mass(&s, &m).unwrap(), "converted.json").unwrap();
     let r = anatomy::physiology::check(&converted).unwrap();
     for t in &r.torques {

@@ -3,7 +3,6 @@
 
 use anatomy::format::Side;
 use anatomy::{Anatomy, generator, shipped_model_path};
-use std::time::Instant;
 
 #[test]
 fn shipped_file_is_what_the_generator_writes() {
@@ -56,21 +55,6 @@ fn counts_mass_height_and_structure() {
         let k = a.units.iter().filter(|u| u.muscle == r && u.side == Side::Right).count();
         assert_eq!(k, lines, "{r}");
     }
-}
-
-#[test]
-fn loads_well_under_100_ms() {
-    let path = shipped_model_path();
-    Anatomy::load(&path).unwrap();
-    let mut best = f64::INFINITY;
-    for _ in 0..5 {
-        let t = Instant::now();
-        let a = Anatomy::load(&path).unwrap();
-        best = best.min(t.elapsed().as_secs_f64());
-        assert!(!a.muscles.is_empty());
-    }
-    eprintln!("load time {:.1} ms", best * 1e3);
-    assert!(best < 0.05, "load took {best} s");
 }
 
 /// Every paired quantity mirrors exactly: parameters, and the waypoints under x → −x.

@@ -3,7 +3,6 @@
 use anatomy::analysis::Evaluator;
 use anatomy::{Anatomy, AnatomyError, BODY_PARAMETERS, BodyParameters, Footwear, Retargeter, anatomy_conditions, gait_conditions};
 use std::sync::OnceLock;
-use std::time::Instant;
 
 fn retargeter() -> &'static Retargeter {
     static R: OnceLock<Retargeter> = OnceLock::new();
@@ -71,18 +70,6 @@ fn retargeting_at_every_bound_keeps_normalised_fibre_lengths_within_5_percent() 
     );
     assert!(worst.0 <= 0.05, "worst change {:.4} l_opt: {}", worst.0, worst.1);
     assert!(worst_relative <= 0.07, "worst relative change {:.2} %", worst_relative * 100.0);
-}
-
-#[test]
-fn retargeting_time() {
-    let r = retargeter();
-    let params = with(&[("body.thigh_l", 1.08), ("body.shank_r", 0.93), ("body.torso", 1.1)]);
-    let n = 10;
-    let t = Instant::now();
-    for _ in 0..n {
-        r.scale(&params, &Footwear::default()).unwrap();
-    }
-    eprintln!("scaling + retargeting the shipped model: {:.2} ms per call (target ≤ 20 ms)", t.elapsed().as_secs_f64() * 1e3 / n as f64);
 }
 
 #[test]

@@ -47,6 +47,11 @@ pub struct SimulateArgs {
     /// Pathology preset (paper §6.1).
     #[arg(long, conflicts_with = "conditions", value_parser = clap::builder::PossibleValuesParser::new(csn_runtime::presets::PRESETS))]
     preset: Option<String>,
+    /// Conditions drawn, with this seed, from the base network's training
+    /// domain (body proportions and gait goals, uniform over their ranges),
+    /// as training draws them; summary.json lists them.
+    #[arg(long, conflicts_with_all = ["conditions", "preset"])]
+    domain_sample: Option<u64>,
     /// CSN manifest of the controller. Default: with --torque on the shipped
     /// model, the shipped torque-mode policy; otherwise zero action (the reference tracked by stable PD).
     #[arg(long)]
@@ -92,13 +97,14 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let model = anatomy.skeleton.clone();
     let actuation = if args.torque { Actuation::Torques } else { Actuation::Muscles };
     let unit_names: Vec<String> = anatomy.muscles.units().iter().map(|u| u.name.clone()).collect();
-    let conditions = match (&args.conditions, &args.preset) {
-        (_, Some(name)) => csn_runtime::presets::preset(name, &anatomy)?,
-        (Some(p), None) => {
+    let conditions = match (&args.conditions, &args.preset, args.domain_sample) {
+        (_, Some(name), _) => csn_runtime::presets::preset(name, &anatomy)?,
+        (Some(p), None, _) => {
             let text = std::fs::read_to_string(p).map_err(|e| format!("{}: cannot read: {e}", p.display()))?;
             Conditions::from_json(&text, &p.display().to_string(), &unit_names).map_err(|e| e.to_string())?
         }
-        (None, None) => Conditions::healthy(unit_names.len()),
+        (None, None, Some(seed)) => Domain::body_and_gait().sample(unit_names.len(), &mut skeleton::SplitMix64::new(seed), &csn_runtime::Sampling::Uniform),
+        (None, None, None) => Conditions::healthy(unit_names.len()),
     };
     let coordinator = match args.coordinator {
         CoordinatorArg::Qp => Coordinator::ExactQp,
@@ -141,7 +147,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let bar = ProgressBar::new(steps);
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} control steps {elapsed}").map_err(|e| e.to_string())?);
     let zero = vec![0.0; env.action_dim()];
-    let (mut ended, mut reward_sum, mut n) = (None, 0.0, 0u64);
+    let (mut ended, mut reward_sum, mut n, mut unconverged) = (None, 0.0, 0u64, 0usize);
     let t0 = Instant::now();
     for _ in 0..steps {
         let out = match &mut cascade {
@@ -165,6 +171,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
             let power = energy.rates(m, md, None, &mut rates).map_err(|e| e.to_string())?;
             traj.metabolic_power.get_or_insert_with(Vec::new).push(power);
         }
+        unconverged += out.unconverged_solves;
         let r = out.reward;
         let _ = writeln!(rewards, "{t},{},{},{},{},{}", r.head, r.stride, r.velocity, r.energy, r.total);
         reward_sum += r.total;
@@ -190,15 +197,19 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         "actuation": if actuation == Actuation::Muscles { "muscles" } else { "torques" },
         "coordinator": if coordinator == Coordinator::Network { "network" } else { "qp" },
         "muscles": unit_names.len(),
-        "conditions": { "stride": conditions.stride, "cadence": conditions.cadence },
+        "conditions": conditions.to_json(&unit_names),
         "simulated_s": env.time(),
         "control_steps": n,
         "ended_by": termination,
+        "unconverged_qp_solves": unconverged,
         "mean_reward": if n > 0 { reward_sum / n as f64 } else { 0.0 },
         "real_time_factor": env.time() / wall,
     });
     write("summary.json", &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?)?;
     println!("simulated {:.2} s in {wall:.2} s ({:.1}x real time), ended by {termination}; wrote {}", env.time(), env.time() / wall, args.out.display());
+    if unconverged > 0 {
+        println!("warning: {unconverged} coordination QP solves stopped at their iteration limit before the KKT tolerance (summary.json: unconverged_qp_solves)");
+    }
     finish(args)
 }
 

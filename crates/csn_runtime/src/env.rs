@@ -79,6 +79,44 @@ pub enum EnvError {
     /// `step` after the episode ended, or before `reset`.
     #[error("the episode has ended (or was never started): call reset")]
     NotRunning,
+    /// The policy (a network of the cascade) failed or gave a non-finite
+    /// action; no step was taken (the state is as it was).
+    #[error("policy: {0}")]
+    Policy(#[from] crate::CsnError),
+    /// A simulation step failed for a reason other than the dynamics blowing
+    /// up (which ends the episode with [`Termination::Instability`]): the
+    /// coordination solve, a muscle network, the muscle model. The episode
+    /// has ended.
+    #[error("simulation step at t = {time:.4} s: {message}")]
+    Simulation {
+        /// Simulated time of the failed step, s.
+        time: f64,
+        /// What failed.
+        message: String,
+    },
+}
+
+/// Why a simulation step could not be completed.
+enum StepFailure {
+    /// The state became non-finite or exploded: a termination, not an error.
+    Unstable(String),
+    /// Anything else: an error ([`EnvError::Simulation`]).
+    Error(String),
+}
+
+impl From<skeleton::SimError> for StepFailure {
+    fn from(e: skeleton::SimError) -> Self {
+        match e {
+            skeleton::SimError::NonFinite { .. } | skeleton::SimError::Exploded { .. } => StepFailure::Unstable(e.to_string()),
+            other => StepFailure::Error(other.to_string()),
+        }
+    }
+}
+
+impl From<String> for StepFailure {
+    fn from(message: String) -> Self {
+        StepFailure::Error(message)
+    }
 }
 
 /// The non-kinematic parts of a state, possibly mirrored.
@@ -112,6 +150,9 @@ pub struct StepOutcome {
     pub terminated: Option<Termination>,
     /// True when the horizon was reached (not a failure: bootstrap the value).
     pub truncated: bool,
+    /// Exact-QP coordination solves of this control step that stopped at their
+    /// iteration limit before reaching the KKT tolerance (their activations were used).
+    pub unconverged_solves: usize,
 }
 
 /// The environment. Owns the model, the muscles and all simulation state.
@@ -531,10 +572,18 @@ impl Env {
         // 2. The simulation steps.
         let mut activation_sq = 0.0;
         let mut failure = None;
+        let mut unconverged_solves = 0;
         for s in 0..self.substeps {
-            if let Err(e) = self.simulation_step(&target, target_velocity.as_deref(), s) {
-                failure = Some(Termination::Instability(e));
-                break;
+            match self.simulation_step(&target, target_velocity.as_deref(), s) {
+                Ok(converged) => unconverged_solves += usize::from(!converged),
+                Err(StepFailure::Unstable(e)) => {
+                    failure = Some(Termination::Instability(e));
+                    break;
+                }
+                Err(StepFailure::Error(message)) => {
+                    self.running = false;
+                    return Err(EnvError::Simulation { time: self.time + s as f64 / self.config.sim_hz, message });
+                }
             }
             let m = self.activations.len().max(1) as f64;
             activation_sq += self.activations.iter().map(|a| a * a).sum::<f64>() / m;
@@ -550,13 +599,16 @@ impl Env {
             self.refresh_muscles()?;
         }
         let state = self.observe();
-        Ok(StepOutcome { state, reward, terminated, truncated })
+        Ok(StepOutcome { state, reward, terminated, truncated, unconverged_solves })
     }
 
-    /// One 480 Hz step toward the PD target (and target velocity, `None`: zero); `s` counts the control step's sub-steps.
-    fn simulation_step(&mut self, target: &[f64], target_velocity: Option<&[f64]>, s: usize) -> Result<(), String> {
+    /// One 480 Hz step toward the PD target (and target velocity, `None`:
+    /// zero); `s` counts the control step's sub-steps. Returns false when an
+    /// exact-QP solve of the step did not converge.
+    fn simulation_step(&mut self, target: &[f64], target_velocity: Option<&[f64]>, s: usize) -> Result<bool, StepFailure> {
         let (model, cfg) = (&self.model, &self.step_config);
-        skeleton::prepare_step(model, &mut self.data, &self.q, &self.v, None, cfg).map_err(|e| e.to_string())?;
+        let mut converged = true;
+        skeleton::prepare_step(model, &mut self.data, &self.q, &self.v, None, cfg)?;
         let current = std::mem::take(&mut self.muscles_current);
         let tau = match (self.config.actuation, &self.muscles, &mut self.muscle_data) {
             (Actuation::Muscles, Some(m), Some(md)) => {
@@ -569,7 +621,7 @@ impl Env {
                     match (self.config.coordinator, &mut self.muscle_networks) {
                         (Coordinator::Network, Some(nets)) => nets.evaluate(c, &tau_des, root, &mut self.activations)?,
                         _ => {
-                            muscle_sim::solve(m, md, &tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?;
+                            converged = muscle_sim::solve(m, md, &tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?.converged;
                             if let Some(log) = &mut self.coordination_log {
                                 log.offer(muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?, &tau_des, md.coordination_solution(), root);
                             }
@@ -602,7 +654,8 @@ impl Env {
             }
             _ => skeleton::stable_pd_prepared_tracking(model, &mut self.data, &self.q, &self.v, target, target_velocity, cfg.h),
         };
-        skeleton::finish_step(model, &mut self.data, &mut self.q, &mut self.v, &tau, cfg).map_err(|e| e.to_string())
+        skeleton::finish_step(model, &mut self.data, &mut self.q, &mut self.v, &tau, cfg)?;
+        Ok(converged)
     }
 
     /// A fall or a tilt of the current state (kinematics current), if any.
@@ -802,7 +855,7 @@ impl Env {
                     0.0
                 }
             })
-            .map_err(|e| EnvError::Input(e.to_string()))?
+?
         };
         if let Some(e) = failure {
             return Err(e);

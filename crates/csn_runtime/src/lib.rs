@@ -57,7 +57,7 @@ pub mod state;
 pub mod target;
 
 pub use conditions::{Conditions, Domain, Range, Sampling};
-pub use csn::{Csn, Decision, Network, Node};
+pub use csn::{Csn, CsnError, Decision, Network, Node};
 pub use config::{Actuation, Coordinator, EnvConfig, PdTargetVelocity, TorqueCapacity};
 pub use coordination_log::CoordinationSample;
 pub use env::{Env, EnvError, StepOutcome, Termination};

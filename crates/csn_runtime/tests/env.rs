@@ -224,6 +224,51 @@ fn one_network_cascade_equals_its_base_policy() {
     }
 }
 
+/// A network that gives NaN from its `fail_at`-th call on (a broken policy file).
+struct FailsMidRun {
+    inner: Linear,
+    calls: usize,
+    fail_at: usize,
+}
+
+impl Network for FailsMidRun {
+    fn input_dim(&self) -> usize {
+        self.inner.input
+    }
+    fn output_dim(&self) -> usize {
+        self.inner.output
+    }
+    fn forward(&mut self, s: &[f64]) -> Result<Vec<f64>, String> {
+        self.calls += 1;
+        let mut out = self.inner.forward(s)?;
+        if self.calls >= self.fail_at {
+            out[3] = f64::NAN;
+        }
+        Ok(out)
+    }
+}
+
+/// A policy that fails mid-run is an error of the step naming the network,
+/// not a fall or an instability; no step was taken, so the episode can go on.
+#[test]
+fn a_policy_failing_mid_run_is_an_error_not_a_termination() {
+    let mut env = torque_env(10.0);
+    let dim = env.layout().dim();
+    let n_act = env.model().n_actuated();
+    let policy = FailsMidRun { inner: linear(dim, n_act + 1, 9), calls: 0, fail_at: 4 };
+    let mut csn = Csn::new(vec![Node { name: "base".into(), children: vec![], policy: Box::new(policy) }], n_act, Default::default()).unwrap();
+    env.reset(Conditions::healthy(0), 0.1).unwrap();
+    for _ in 0..3 {
+        let (out, _) = env.step_csn(&mut csn, &[Domain::gait_only()]).unwrap();
+        assert!(out.terminated.is_none());
+    }
+    let err = env.step_csn(&mut csn, &[Domain::gait_only()]).err().expect("the fourth decision fails");
+    assert!(matches!(err, EnvError::Policy(_)), "{err:?}");
+    assert!(err.to_string().contains("CSN node 'base'") && err.to_string().contains("non-finite"), "{err}");
+    let before = env.time();
+    assert!(env.step(&vec![0.0; env.action_dim()]).is_ok() && env.time() > before);
+}
+
 /// Body-proportion conditions rescale and retarget the model at reset.
 #[test]
 fn body_conditions_rescale_the_model() {
@@ -365,4 +410,44 @@ fn torque_capacity_per_control_step_tracks_the_per_step_clip() {
     println!("largest configuration difference over 0.2 s: {worst:.2e}");
     assert!(worst < 0.02, "{worst}");
     assert!(once != every, "the two clips are different computations");
+}
+
+/// The built-in humanoid with both knee axes tilted 8° out of ±x about the
+/// vertical, mirror images of each other (as another lab's knee axes may be).
+fn humanoid_with_oblique_knees() -> skeleton::Model {
+    let tilt = 8f64.to_radians();
+    let mut specs = skeleton::builtin::humanoid_specs();
+    for s in &mut specs {
+        match s.name.as_str() {
+            "TibiaL" => s.joint.axis = Some([tilt.cos(), 0.0, tilt.sin()]),
+            "TibiaR" => s.joint.axis = Some([tilt.cos(), 0.0, -tilt.sin()]),
+            _ => {}
+        }
+    }
+    skeleton::Model::from_specs(&specs, glam::DVec3::new(0.0, -9.81, 0.0), "oblique knees").unwrap()
+}
+
+/// Revolute knees about axes other than x: the reference cycle drives them
+/// as sagittal hinges (flexion about +x on its curve), mirroring holds, and
+/// the environment simulates from either half of the cycle.
+#[test]
+fn revolute_axes_off_x_simulate() {
+    let model = humanoid_with_oblique_knees();
+    model.mirror_available().expect("the tilted axes are mirror images");
+    let cycle = skeleton::reference_gait::reference_cycle(&model, &Default::default()).unwrap();
+    let knee = &model.bodies[model.body_index("TibiaL").unwrap()];
+    let skeleton::JointKind::Revolute { axis } = knee.joint else { panic!("TibiaL is revolute") };
+    assert!((axis.x - 8f64.to_radians().cos()).abs() < 1e-12);
+    let peak = cycle.frames.iter().map(|q| (q[knee.idx_q] * axis.x).to_degrees()).fold(f64::MIN, f64::max);
+    assert!((55.0..70.0).contains(&peak), "knee flexion about +x peaks at {peak}°");
+    let cfg = EnvConfig { actuation: Actuation::Torques, ..Default::default() };
+    let mut env = Env::new(model, None, cfg, Domain::gait_only()).unwrap();
+    for phase in [0.1, 0.6] {
+        env.reset(Conditions::healthy(0), phase).unwrap();
+        for _ in 0..10 {
+            let out = env.step(&vec![0.0; env.action_dim()]).unwrap();
+            assert!(out.state.iter().all(|x| x.is_finite()));
+            assert!(out.terminated.is_none(), "phase {phase}: {:?}", out.terminated);
+        }
+    }
 }

@@ -1,33 +1,29 @@
 //! ONNX policies: outputs against numpy, contract violations named.
 //! The networks are written by `python_train/make_test_networks.py` with the
-//! project's virtual environment; the test says why it skips when that or the
-//! ONNX Runtime library is missing (`scripts/setup.sh` installs both).
+//! project's virtual environment; the tests fail, saying what is missing, without
+//! it or the ONNX Runtime library (`scripts/setup.sh` installs both).
 
 use csn_runtime::Network;
 use csn_runtime::onnx::{OnnxError, OnnxNetwork, runtime_available};
 use std::path::PathBuf;
 use std::process::Command;
 
-fn networks(extra: &[String]) -> Option<PathBuf> {
+fn networks(extra: &[String]) -> PathBuf {
     let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
     let python = root.join(".venv/bin/python");
-    if !python.exists() {
-        eprintln!("skipping: {} is absent (run scripts/setup.sh)", python.display());
-        return None;
-    }
+    assert!(python.exists(), "{} is absent: run scripts/setup.sh first", python.display());
     if let Err(e) = runtime_available() {
-        eprintln!("skipping: {e}");
-        return None;
+        panic!("the ONNX Runtime library is not usable (scripts/setup.sh installs it): {e}");
     }
     let dir = std::env::temp_dir().join(format!("gaitnet-onnx-test-{}-{}", std::process::id(), extra.len()));
     let status = Command::new(&python).arg(root.join("python_train/make_test_networks.py")).arg(&dir).args(extra).status().expect("python runs");
     assert!(status.success(), "make_test_networks.py failed");
-    Some(dir)
+    dir
 }
 
 #[test]
 fn onnx_policy_matches_numpy_and_checks_its_contract() {
-    let Some(dir) = networks(&[]) else { return };
+    let dir = networks(&[]);
     let mut net = OnnxNetwork::load(&dir.join("mlp.onnx"), 7, 4, 1).unwrap();
     let expected: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("mlp.expected.json")).unwrap()).unwrap();
     let mut worst = 0.0f64;
@@ -65,7 +61,7 @@ fn manifest_cascade_drives_the_environment() {
     use csn_runtime::*;
     let model = skeleton::builtin::humanoid();
     let n_state = StateLayout::new(model.nbodies(), model.n_actuated(), 0).dim();
-    let Some(dir) = networks(&["--csn".into(), n_state.to_string(), model.n_actuated().to_string()]) else { return };
+    let dir = networks(&["--csn".into(), n_state.to_string(), model.n_actuated().to_string()]);
     let mut loaded = csn_runtime::manifest::load_csn(&dir.join("csn.json"), &model, &[], 1).unwrap();
     assert_eq!(loaded.csn.len(), 2);
     let cfg = EnvConfig { actuation: Actuation::Torques, ..Default::default() };
@@ -99,7 +95,7 @@ fn muscle_networks_drive_the_environment() {
     let (n_state, n_act) = (StateLayout::new(model.nbodies(), model.n_actuated(), 0).dim(), model.n_actuated());
     let n_in = muscle_net::input_dim(&muscles);
     let args = ["--muscle".to_string(), n_state.to_string(), n_act.to_string(), n_in.to_string(), muscles.len().to_string()];
-    let Some(dir) = networks(&args) else { return };
+    let dir = networks(&args);
     let expected: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("muscle.expected.json")).unwrap()).unwrap();
     let pre = |k: &str| expected[k].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect::<Vec<f64>>();
     let (base, child) = (pre("base"), pre("child"));

@@ -457,7 +457,7 @@ struct Limb {
     talus: usize,
     arm: usize,
     forearm: usize,
-    /// The toe segments (revolute about ±x at the metatarsophalangeal joint).
+    /// The toe segments (revolute about a sagittal hinge at the metatarsophalangeal joint).
     toes: [usize; 2],
     /// +1 on the left (x > 0), −1 on the right.
     lateral: f64,
@@ -484,9 +484,12 @@ impl Rig {
                 return Err(fail(format!("body '{name}' has a {} joint, the reference gait needs {kind}", b.joint.name())));
             }
             if let JointKind::Revolute { axis } = b.joint
-                && (axis.x.abs() - 1.0).abs() > 1e-9
+                && axis.x.abs() < SAGITTAL_HINGE_MIN_COS
             {
-                return Err(fail(format!("body '{name}': revolute axis {axis} is not along ±x")));
+                return Err(fail(format!(
+                    "body '{name}': revolute axis {axis} is more than {:.0}° from ±x (the reference gait drives it as a sagittal hinge)",
+                    SAGITTAL_HINGE_MIN_COS.acos().to_degrees()
+                )));
             }
             Ok(i)
         };
@@ -566,10 +569,12 @@ fn joint_configuration(model: &Model, rig: &Rig, curves: &Curves, phase: f64, hi
     q
 }
 
-/// Sets revolute body `b` to the rotation of `deg` degrees about world +x (its axis is ±x).
+/// Sets revolute body `b` (a sagittal hinge, axis within 30° of ±x) to the
+/// rotation whose component about world +x is `deg` degrees: the angle about
+/// its own axis is `deg / axis.x` (exactly `±deg` for an axis along ±x).
 fn set_revolute(model: &Model, q: &mut [f64], b: usize, deg: f64) {
     if let JointKind::Revolute { axis } = model.bodies[b].joint {
-        q[model.bodies[b].idx_q] = deg.to_radians() * axis.x.signum();
+        q[model.bodies[b].idx_q] = deg.to_radians() / axis.x;
     }
 }
 
@@ -826,6 +831,11 @@ fn solve7(mut a: [[f64; 8]; 7]) -> [f64; 7] {
     x
 }
 
+/// The knees, elbows and toes are driven as sagittal hinges: their revolute
+/// axes must be within 30° of ±x (cos 30°); other models' oblique knee axes
+/// (e.g. a few degrees off x) are accepted.
+const SAGITTAL_HINGE_MIN_COS: f64 = 0.866_025_403_784_438_6;
+
 /// Knee flexion, rad, below which the leg solve's barrier grows (full extension).
 const KNEE_MIN_FLEXION: f64 = 0.0;
 
@@ -892,10 +902,10 @@ fn leg_step(model: &Model, limb: &Limb, data: &Data, q: &[f64], change: &LegChan
     // A knee straighter than KNEE_MIN_FLEXION costs a smooth barrier
     // (softplus), so the foot stops short of its target instead.
     if let JointKind::Revolute { axis } = model.bodies[limb.tibia].joint {
-        let sign = axis.x.signum();
-        let below = (KNEE_MIN_FLEXION - q[model.bodies[limb.tibia].idx_q] * sign) / KNEE_BARRIER_WIDTH;
+        // Flexion about world +x is the angle times the axis' x component (see `set_revolute`).
+        let below = (KNEE_MIN_FLEXION - q[model.bodies[limb.tibia].idx_q] * axis.x) / KNEE_BARRIER_WIDTH;
         let r = KNEE_BARRIER_WEIGHT * KNEE_BARRIER_WIDTH * below.exp().ln_1p();
-        let dr = -KNEE_BARRIER_WEIGHT * sign / (1.0 + (-below).exp());
+        let dr = -KNEE_BARRIER_WEIGHT * axis.x / (1.0 + (-below).exp());
         a[3][3] += dr * dr;
         a[3][7] -= dr * r;
     }

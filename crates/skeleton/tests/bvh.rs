@@ -5,14 +5,11 @@ use skeleton::bvh::{Bvh, BvhError, BvhMapping, CENTIMETRE, Channel, bvh_to_confi
 use skeleton::*;
 use std::path::PathBuf;
 
-/// GaitNet's walk clip in the shared reference folder, if present.
-fn walk_bvh() -> Option<Bvh> {
+/// GaitNet's walk clip in the shared reference folder (panics naming the path when absent).
+fn walk_bvh() -> Bvh {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/anchors/gaitnet/walk.bvh");
-    if !p.exists() {
-        eprintln!("skipping the walk.bvh part: {} is absent (only the shared reference folder has it)", p.display());
-        return None;
-    }
-    Some(Bvh::load(&p).expect("walk.bvh parses"))
+    assert!(p.exists(), "{} is absent: this test needs the shared reference folder", p.display());
+    Bvh::load(&p).expect("walk.bvh parses")
 }
 
 /// A small clip with unusual channel orders, an End Site and two frames.
@@ -91,13 +88,17 @@ fn writer_round_trips() {
     let small = Bvh::parse(SMALL, "small.bvh").unwrap();
     let again = Bvh::parse(&small.to_text(15), "again.bvh").unwrap();
     assert_same_clip(&small, &again, 1e-12);
-    if let Some(walk) = walk_bvh() {
-        let text = walk.to_text(12);
-        let again = Bvh::parse(&text, "walk-again.bvh").unwrap();
-        assert_same_clip(&walk, &again, 1e-9);
-        // Writing the re-read clip reproduces the text exactly.
-        assert_eq!(again.to_text(12), text);
-    }
+}
+
+#[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
+fn writer_round_trips_the_walk_clip() {
+    let walk = walk_bvh();
+    let text = walk.to_text(12);
+    let again = Bvh::parse(&text, "walk-again.bvh").unwrap();
+    assert_same_clip(&walk, &again, 1e-9);
+    // Writing the re-read clip reproduces the text exactly.
+    assert_eq!(again.to_text(12), text);
 }
 
 /// Each broken file fails with the file name, the line and what is wrong.
@@ -199,8 +200,9 @@ fn mapping_errors_name_body_and_joint() {
 /// +z per cycle; mapped onto the built-in humanoid it gives finite
 /// configurations with unit quaternions.
 #[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
 fn walk_clip_maps_onto_the_humanoid() {
-    let Some(walk) = walk_bvh() else { return };
+    let walk = walk_bvh();
     assert_eq!(walk.frames().len(), 132);
     assert_eq!(walk.channel_count(), 114);
     assert!((1.0 / walk.frame_time() - 120.0).abs() < 1e-6, "{}", walk.frame_time());

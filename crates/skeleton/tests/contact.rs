@@ -77,27 +77,32 @@ fn stand(model: &Model, seconds: f64, gain_scale: f64) -> StandResult {
 /// must stay within 0.05 rad and 5 cm of where it settled (a slow ankle sway remains).
 #[test]
 fn character_stands_on_both_feet() {
-    let mut models = vec![("built-in humanoid", builtin::humanoid())];
-    if let Some(m) = gaitnet_model() {
-        assert!((m.total_mass() - 72.9).abs() < 1e-9);
-        models.push(("GaitNet skeleton", m));
-    }
-    for (name, model) in models {
-        let r = stand(&model, 5.0, 4.0);
-        eprintln!(
-            "{name}: penetration ≤ {:.2} mm, foot drift {:.4} mm, sag ≤ {:.4} rad, pose change after settling ≤ {:.2e}, support {:.4} body weights",
-            r.max_penetration * 1e3,
-            r.foot_drift * 1e3,
-            r.max_joint_error,
-            r.max_pose_change,
-            r.support
-        );
-        assert!(r.max_penetration <= 5e-3, "{name}: penetration {}", r.max_penetration);
-        assert!(r.foot_drift <= 1e-3, "{name}: foot drift {}", r.foot_drift);
-        assert!(r.max_joint_error < 0.1, "{name}: PD sag {} rad", r.max_joint_error);
-        assert!(r.max_pose_change < 0.05, "{name}: pose not held ({})", r.max_pose_change);
-        assert!((r.support - 1.0).abs() < 0.02, "{name}: ground carries {} body weights", r.support);
-    }
+    check_standing("built-in humanoid", &builtin::humanoid());
+}
+
+#[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
+fn gaitnet_skeleton_stands_on_both_feet() {
+    let model = gaitnet_model();
+    assert!((model.total_mass() - 72.9).abs() < 1e-9);
+    check_standing("GaitNet skeleton", &model);
+}
+
+fn check_standing(name: &str, model: &Model) {
+    let r = stand(model, 5.0, 4.0);
+    eprintln!(
+        "{name}: penetration ≤ {:.2} mm, foot drift {:.4} mm, sag ≤ {:.4} rad, pose change after settling ≤ {:.2e}, support {:.4} body weights",
+        r.max_penetration * 1e3,
+        r.foot_drift * 1e3,
+        r.max_joint_error,
+        r.max_pose_change,
+        r.support
+    );
+    assert!(r.max_penetration <= 5e-3, "{name}: penetration {}", r.max_penetration);
+    assert!(r.foot_drift <= 1e-3, "{name}: foot drift {}", r.foot_drift);
+    assert!(r.max_joint_error < 0.1, "{name}: PD sag {} rad", r.max_joint_error);
+    assert!(r.max_pose_change < 0.05, "{name}: pose not held ({})", r.max_pose_change);
+    assert!((r.support - 1.0).abs() < 0.02, "{name}: ground carries {} body weights", r.support);
 }
 
 fn box_model() -> Model {

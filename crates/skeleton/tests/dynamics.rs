@@ -5,11 +5,9 @@ use common::*;
 use glam::DVec3;
 use skeleton::*;
 
+/// The built-in humanoid and random trees (the GaitNet skeleton has its own test below).
 fn models() -> Vec<(String, Model)> {
     let mut out = vec![("built-in humanoid".to_string(), builtin::humanoid())];
-    if let Some(m) = gaitnet_model() {
-        out.push(("GaitNet skeleton".into(), m));
-    }
     let mut rng = SplitMix64::new(7);
     for k in 0..5 {
         let n = 3 + (rng.next_u64() % 28) as usize;
@@ -29,7 +27,11 @@ fn random_fext(rng: &mut SplitMix64, nb: usize) -> Vec<Force> {
 
 #[test]
 fn aba_equals_mass_matrix_solve_and_inverts_rnea() {
-    for (name, model) in models() {
+    check_aba_against_crba_and_rnea(models());
+}
+
+fn check_aba_against_crba_and_rnea(models: Vec<(String, Model)>) {
+    for (name, model) in models {
         let mut data = Data::new(&model);
         let mut rng = SplitMix64::new(42);
         let nv = model.nv;
@@ -80,7 +82,11 @@ fn crba_is_symmetric_and_matches_rnea_columns() {
 
 #[test]
 fn free_fall_com_accelerates_with_gravity() {
-    for (name, model) in models() {
+    check_free_fall(models());
+}
+
+fn check_free_fall(models: Vec<(String, Model)>) {
+    for (name, model) in models {
         let mut data = Data::new(&model);
         let mut rng = SplitMix64::new(11);
         for _ in 0..20 {
@@ -102,8 +108,12 @@ fn free_fall_com_accelerates_with_gravity() {
 /// spatial momentum, from ABA's accelerations, is zero to round-off.
 #[test]
 fn momentum_rate_is_zero_without_external_forces() {
+    check_momentum_rate(models());
+}
+
+fn check_momentum_rate(models: Vec<(String, Model)>) {
     let mut rng = SplitMix64::new(5);
-    for (name, mut model) in models() {
+    for (name, mut model) in models {
         model.gravity = DVec3::ZERO;
         let mut data = Data::new(&model);
         let q = random_configuration(&model, &mut rng, 1.5);
@@ -158,7 +168,11 @@ fn drift_without_gravity(model: &Model, h: f64, steps: usize) -> (f64, f64, f64)
 /// force or integration term would leave an O(1) error that does not shrink.
 #[test]
 fn momentum_and_energy_drift_is_first_order() {
-    for (name, model) in models().into_iter().take(3) {
+    check_drift_order(models().into_iter().take(2).collect());
+}
+
+fn check_drift_order(models: Vec<(String, Model)>) {
+    for (name, model) in models {
         let a = drift_without_gravity(&model, 1.0 / 480.0, 480);
         let b = drift_without_gravity(&model, 1.0 / 960.0, 960);
         eprintln!("{name}: drift over 1 s at 480 Hz: linear {:.2e}, angular {:.2e}, energy {:.2e}; at 960 Hz: {:.2e}, {:.2e}, {:.2e}", a.0, a.1, a.2, b.0, b.1, b.2);
@@ -237,4 +251,15 @@ fn energy_error_bounded_under_gravity() {
     eprintln!("double pendulum: max |ΔE| over 10 s: {e480:.3e} J at 480 Hz, {e960:.3e} J at 960 Hz; max kinetic energy {kmax:.3e} J, energy scale {scale:.2} J");
     assert!(e480 / scale < 5e-2, "energy error {e480} J vs scale {scale} J");
     assert!(e960 < 0.6 * e480, "energy error does not shrink with h");
+}
+
+/// The same invariants on the original's GaitNet skeleton (23 bodies, 56 DoF).
+#[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
+fn gaitnet_skeleton_dynamics_invariants() {
+    let gaitnet = || vec![("GaitNet skeleton".to_string(), gaitnet_model())];
+    check_aba_against_crba_and_rnea(gaitnet());
+    check_free_fall(gaitnet());
+    check_momentum_rate(gaitnet());
+    check_drift_order(gaitnet());
 }

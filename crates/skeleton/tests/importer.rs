@@ -6,8 +6,9 @@ use skeleton::mass_xml::parse_mass_skeleton;
 use skeleton::*;
 
 #[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
 fn gaitnet_skeleton_loads() {
-    let Some(model) = gaitnet_model() else { return };
+    let model = gaitnet_model();
     assert_eq!(model.nbodies(), 23);
     assert_eq!(model.nq, 71);
     assert_eq!(model.nv, 56);

@@ -50,8 +50,9 @@ fn mirror_reflects_body_positions() {
 /// The GaitNet skeleton's file is exactly left/right symmetric, so its
 /// mirrored dynamics agree to round-off too.
 #[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
 fn gaitnet_skeleton_is_symmetric() {
-    let Some(model) = gaitnet_model() else { return };
+    let model = gaitnet_model();
     model.mirror_available().expect("GaitNet joint structure is symmetric");
     let mut data = Data::new(&model);
     let mut rng = SplitMix64::new(4);

@@ -69,6 +69,32 @@ pub struct StepInfo {
     pub episode: Option<(f64, u64)>,
     /// Confidence α of the trained node (cascade only).
     pub alpha: Option<f64>,
+    /// Exact-QP solves of the step that did not reach their tolerance.
+    pub unconverged_solves: usize,
+}
+
+/// Why a batch step failed.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BatchStepError {
+    /// Malformed actions or output rows, or an environment refused its input.
+    Input(String),
+    /// An environment's policy or simulation step failed
+    /// ([`EnvError::Policy`], [`EnvError::Simulation`]); the message names the environment.
+    Simulation(String),
+}
+
+impl From<String> for BatchStepError {
+    fn from(message: String) -> Self {
+        BatchStepError::Input(message)
+    }
+}
+
+impl std::fmt::Display for BatchStepError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            BatchStepError::Input(m) | BatchStepError::Simulation(m) => f.write_str(m),
+        }
+    }
 }
 
 /// The rows one environment writes.
@@ -246,17 +272,17 @@ impl EnvBatch {
     /// Steps every environment with its row of `actions` (n × action_dim)
     /// in parallel, writing `rows` (one per environment) and auto-resetting
     /// ended episodes.
-    pub fn step(&mut self, actions: &[f32], rows: Vec<Row<'_>>) -> Result<Vec<StepInfo>, String> {
+    pub fn step(&mut self, actions: &[f32], rows: Vec<Row<'_>>) -> Result<Vec<StepInfo>, BatchStepError> {
         if !self.started {
-            return Err("VecEnv.step before reset: call reset(seed) first".into());
+            return Err("VecEnv.step before reset: call reset(seed) first".to_string().into());
         }
         let (n, a) = (self.slots.len(), self.action_dim);
         self.check_len("actions", actions.len(), n * a)?;
         if rows.len() != n {
-            return Err(format!("{} output rows for {n} environments", rows.len()));
+            return Err(format!("{} output rows for {n} environments", rows.len()).into());
         }
         if let Some(k) = actions.iter().position(|x| !x.is_finite()) {
-            return Err(format!("actions[{}, {}] is {} (actions must be finite)", k / a, k % a, actions[k]));
+            return Err(format!("actions[{}, {}] is {} (actions must be finite)", k / a, k % a, actions[k]).into());
         }
         let (domain, sampling) = (&self.domain, &self.sampling);
         self.pool.install(|| {
@@ -265,7 +291,12 @@ impl EnvBatch {
                 .zip(rows)
                 .zip(actions.par_chunks(a))
                 .enumerate()
-                .map(|(i, ((s, row), act))| s.step(act, row, domain, sampling).map_err(|e| env_err(i, e)))
+                .map(|(i, ((s, row), act))| {
+                    s.step(act, row, domain, sampling).map_err(|e| match e {
+                        EnvError::Policy(_) | EnvError::Simulation { .. } => BatchStepError::Simulation(env_err(i, e)),
+                        other => BatchStepError::Input(env_err(i, other)),
+                    })
+                })
                 .collect()
         })
     }
@@ -310,6 +341,6 @@ impl Slot {
         } else {
             write_row(row.obs, &out.state);
         }
-        Ok(StepInfo { reward: out.reward, termination: out.terminated, truncated: out.truncated, episode, alpha })
+        Ok(StepInfo { reward: out.reward, termination: out.terminated, truncated: out.truncated, episode, alpha, unconverged_solves: out.unconverged_solves })
     }
 }

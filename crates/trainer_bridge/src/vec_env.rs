@@ -3,7 +3,8 @@
 //! reading actions from and writing observations into numpy arrays without
 //! copies.
 
-use crate::batch::{EnvBatch, Row, StepInfo};
+use crate::batch::{BatchStepError, EnvBatch, Row, StepInfo};
+use crate::errors::SimulationError;
 use crate::batch_config::BatchConfig;
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike2, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
@@ -202,7 +203,10 @@ impl PyVecEnv {
     /// ``reward_energy`` (the terms of Eq. 6–9), ``termination`` (a list of
     /// reasons, ``""`` where none), ``final_obs`` and its mask ``_final_obs``,
     /// ``episode_return`` and ``episode_length`` (NaN and 0 where no episode
-    /// ended) and, in a cascade, ``alpha`` (the trained node's confidence).
+    /// ended), ``unconverged_solves`` (exact-QP solves that stopped before
+    /// their tolerance) and, in a cascade, ``alpha`` (the trained node's
+    /// confidence). A policy or simulation step that fails for a reason other
+    /// than instability (which is a termination) raises ``SimulationError``.
     fn step<'py>(&mut self, py: Python<'py>, actions: PyArrayLike2<'py, f32, AllowTypeChange>) -> PyResult<Bound<'py, PyAny>> {
         let (n, a) = (self.meta.num_envs, self.meta.action_dim);
         let shape = actions.as_array().shape().to_vec();
@@ -233,7 +237,10 @@ impl PyVecEnv {
                 .map(|((((obs, final_obs), reward), terminated), truncated)| Row { obs, final_obs, reward, terminated, truncated })
                 .collect();
             let batch = self.batch_mut();
-            py.detach(|| batch.step(actions, rows)).map_err(value_error)?
+            py.detach(|| batch.step(actions, rows)).map_err(|e| match e {
+                BatchStepError::Input(m) => value_error(m),
+                BatchStepError::Simulation(m) => SimulationError::new_err(m),
+            })?
         };
         let info = PyDict::new(py);
         let terms: [(&str, Term); 4] =
@@ -241,6 +248,7 @@ impl PyVecEnv {
         for (name, f) in terms {
             info.set_item(name, PyArray1::from_iter(py, infos.iter().map(f)))?;
         }
+        info.set_item("unconverged_solves", PyArray1::from_iter(py, infos.iter().map(|i| i.unconverged_solves as i64)))?;
         info.set_item("termination", PyList::new(py, infos.iter().map(|i| termination_name(&i.termination)))?)?;
         info.set_item("final_obs", &final_obs)?;
         info.set_item("_final_obs", PyArray1::from_iter(py, infos.iter().map(|i| i.episode.is_some())))?;

@@ -20,13 +20,8 @@ fn is_sky(p: &image::Rgba<u8>) -> bool {
 fn the_view_shows_the_body_and_muscle_colour_follows_activation() {
     let a = anatomy::Anatomy::shipped().unwrap();
     let bones = shipped_bone_meshes(&a).unwrap();
-    let mut renderer = match Offscreen::new(&bones, false) {
-        Ok(r) => r,
-        Err(e) => {
-            println!("skipped: {e}");
-            return;
-        }
-    };
+    // scripts/setup.sh installs the software Vulkan driver (lavapipe) this needs on a machine without a GPU.
+    let mut renderer = Offscreen::new(&bones, false).unwrap_or_else(|e| panic!("no offscreen renderer (run scripts/setup.sh): {e}"));
     let mut sim = Simulation::new(a.clone(), csn_runtime::Conditions::healthy(a.units.len()), csn_runtime::Actuation::Muscles).unwrap();
     let snapshot = viewer::headless::simulate(&mut sim, 0.0).unwrap();
     let options = ViewOptions { contacts: false, markers: false, ..ViewOptions::default() };

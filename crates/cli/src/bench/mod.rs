@@ -6,6 +6,7 @@
 //! µs per call; the report gives the median and the minimum over rounds.
 //! Single-threaded, release build.
 
+mod anatomy_kernels;
 mod env_kernels;
 mod muscle_kernels;
 mod skeleton_kernels;
@@ -118,6 +119,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     // skeleton is not accepted).
     let shipped = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
     kernels.extend(env_kernels::kernels(&shipped.skeleton, Some(&shipped.muscles))?);
+    kernels.extend(anatomy_kernels::kernels()?);
     let env_model = &shipped.skeleton;
     if let Some(path) = &args.csn {
         kernels.push(env_kernels::csn_kernel(path, env_model, args.onnx_threads, args.csn_threads)?);

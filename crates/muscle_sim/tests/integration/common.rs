@@ -6,8 +6,11 @@ use muscle_sim::{MuscleData, MuscleModel, MuscleOptions, MuscleSpec, WaypointSpe
 use skeleton::Model;
 use std::path::PathBuf;
 
-/// Directory of the GaitNet reference files (not part of the repository).
-pub const GAITNET_DIR: &str = "/work/shared/anchors/gaitnet";
+/// Directory of the GaitNet reference files: the shared reference folder
+/// beside the checkout (not part of the repository).
+pub fn gaitnet_dir() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/anchors/gaitnet")
+}
 
 struct TestUnit {
     name: &'static str,
@@ -127,18 +130,15 @@ pub fn humanoid(options: MuscleOptions) -> (Model, MuscleModel) {
     (skel, muscles)
 }
 
-/// The GaitNet skeleton and muscles, or `None` (with the reason printed) when
-/// the reference data is absent.
-pub fn gaitnet(options: MuscleOptions) -> Option<(Model, MuscleModel)> {
-    let dir = PathBuf::from(GAITNET_DIR);
+/// The GaitNet skeleton and muscles (panics naming the folder when the
+/// reference data is absent; the tests that call this are ignored by default).
+pub fn gaitnet(options: MuscleOptions) -> (Model, MuscleModel) {
+    let dir = gaitnet_dir();
     let (sk, mu) = (dir.join("skeleton_v11.xml"), dir.join("muscle_v6.xml"));
-    if !sk.exists() || !mu.exists() {
-        eprintln!("skipping GaitNet part: {} not found", dir.display());
-        return None;
-    }
+    assert!(sk.exists() && mu.exists(), "{} is absent: this test needs the shared reference folder", dir.display());
     let skel = skeleton::mass_xml::load_mass_skeleton(&sk, &Default::default()).expect("GaitNet skeleton loads");
     let muscles = muscle_sim::load_mass_muscles(&mu, &skel, options).expect("GaitNet muscles load");
-    Some((skel, muscles))
+    (skel, muscles)
 }
 
 /// Path lengths of all units at configuration q, computed independently of

@@ -52,9 +52,13 @@ fn check_weakness(muscles: &mut MuscleModel, expect: &[&str]) {
 fn weakness_lowers_the_plantarflexion_capacity() {
     let (_, mut muscles) = humanoid(MuscleOptions::default());
     check_weakness(&mut muscles, &["R_Soleus", "R_Gastrocnemius"]);
-    if let Some((_, mut muscles)) = gaitnet(MuscleOptions::default()) {
-        check_weakness(&mut muscles, &["R_Soleus", "R_Gastrocnemius"]);
-    }
+}
+
+#[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
+fn weakness_lowers_the_plantarflexion_capacity_on_gaitnet() {
+    let (_, mut muscles) = gaitnet(MuscleOptions::default());
+    check_weakness(&mut muscles, &["R_Soleus", "R_Gastrocnemius"]);
 }
 
 fn check_contracture(muscles: &mut MuscleModel) {
@@ -97,9 +101,15 @@ fn contracture_raises_the_passive_torque() {
     for law in [ForceLaw::default(), ForceLaw::Physiological(Default::default())] {
         let (_, mut muscles) = humanoid(MuscleOptions { law, ..Default::default() });
         check_contracture(&mut muscles);
-        if let Some((_, mut muscles)) = gaitnet(MuscleOptions { law, ..Default::default() }) {
-            check_contracture(&mut muscles);
-        }
+    }
+}
+
+#[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
+fn contracture_raises_the_passive_torque_on_gaitnet() {
+    for law in [ForceLaw::default(), ForceLaw::Physiological(Default::default())] {
+        let (_, mut muscles) = gaitnet(MuscleOptions { law, ..Default::default() });
+        check_contracture(&mut muscles);
     }
 }
 

@@ -52,9 +52,15 @@ fn forces_are_internal_and_match_coordination_data() {
     for mode in [ViaPointForces::PrimaryBody, ViaPointForces::Blended] {
         let (skel, muscles) = humanoid(MuscleOptions { via_point_forces: mode, ..Default::default() });
         check_internal_and_consistent(&skel, &muscles, 3);
-        if let Some((skel, muscles)) = gaitnet(MuscleOptions { via_point_forces: mode, ..Default::default() }) {
-            check_internal_and_consistent(&skel, &muscles, 4);
-        }
+    }
+}
+
+#[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
+fn forces_are_internal_and_match_coordination_data_on_gaitnet() {
+    for mode in [ViaPointForces::PrimaryBody, ViaPointForces::Blended] {
+        let (skel, muscles) = gaitnet(MuscleOptions { via_point_forces: mode, ..Default::default() });
+        check_internal_and_consistent(&skel, &muscles, 4);
     }
 }
 

@@ -150,9 +150,10 @@ fn jc_matches_length_gradient_on_test_muscles() {
 }
 
 #[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
 fn jc_matches_length_gradient_on_gaitnet() {
     for mode in [ViaPointForces::Blended, ViaPointForces::PrimaryBody] {
-        let Some((skel, muscles)) = gaitnet(MuscleOptions { via_point_forces: mode, ..Default::default() }) else { return };
+        let (skel, muscles) = gaitnet(MuscleOptions { via_point_forces: mode, ..Default::default() });
         let (n_fd, n_ref) = check_model(&skel, &muscles, 2, 5);
         eprintln!("GaitNet {mode:?}: {n_fd} unit checks against finite differences, {n_ref} against the dense reference");
         assert!(n_fd > 0);

@@ -5,8 +5,9 @@ use muscle_sim::{MuscleError, MuscleOptions};
 use std::path::PathBuf;
 
 #[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
 fn gaitnet_muscles_load() {
-    let Some((skel, muscles)) = gaitnet(MuscleOptions::default()) else { return };
+    let (skel, muscles) = gaitnet(MuscleOptions::default());
     assert_eq!(muscles.len(), 304);
     let lengths = lengths_at(&skel, &muscles, &skel.neutral());
     for (u, l) in muscles.units().iter().zip(&lengths) {
@@ -110,8 +111,9 @@ fn broken_files_give_named_errors() {
 /// 0.45 and the uncapped exponential with k_pe = 5.5, e_mo = 0.3, evaluated
 /// here from the path lengths alone, independently of the force law.
 #[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
 fn gaitnet_law_reproduces_the_original_forces() {
-    let Some((skel, muscles)) = gaitnet(MuscleOptions::default()) else { return };
+    let (skel, muscles) = gaitnet(MuscleOptions::default());
     let mut rng = skeleton::SplitMix64::new(16);
     let original = |x: f64, a: f64, f0: f64| {
         let fa = (-(x - 1.0) * (x - 1.0) / 0.45).exp();

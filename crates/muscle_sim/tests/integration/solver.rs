@@ -147,9 +147,13 @@ fn check_model(skel: &Model, muscles: &MuscleModel, seed: u64, with_reference: b
 fn kkt_conditions_hold_on_feasible_and_infeasible_instances() {
     let (skel, muscles) = humanoid(MuscleOptions::default());
     check_model(&skel, &muscles, 17, true);
-    if let Some((skel, muscles)) = gaitnet(MuscleOptions::default()) {
-        check_model(&skel, &muscles, 18, false);
-    }
+}
+
+#[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
+fn kkt_conditions_hold_on_gaitnet_instances() {
+    let (skel, muscles) = gaitnet(MuscleOptions::default());
+    check_model(&skel, &muscles, 18, false);
 }
 
 /// Solves a sequence of nearby instances (a trajectory sampled at 480 Hz with a
@@ -195,11 +199,15 @@ fn warm_start_converges_in_fewer_iterations() {
     let (w, c) = warm_vs_cold(&skel, &muscles, 31);
     eprintln!("test muscles: warm {w} vs cold {c} iterations over 10 solves");
     assert!(w < c);
-    if let Some((skel, muscles)) = gaitnet(MuscleOptions::default()) {
-        let (w, c) = warm_vs_cold(&skel, &muscles, 32);
-        eprintln!("GaitNet: warm {w} vs cold {c} iterations over 10 solves");
-        assert!(w < c);
-    }
+}
+
+#[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
+fn warm_start_converges_in_fewer_iterations_on_gaitnet() {
+    let (skel, muscles) = gaitnet(MuscleOptions::default());
+    let (w, c) = warm_vs_cold(&skel, &muscles, 32);
+    eprintln!("GaitNet: warm {w} vs cold {c} iterations over 10 solves");
+    assert!(w < c);
 }
 
 #[test]

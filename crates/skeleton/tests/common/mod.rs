@@ -7,19 +7,20 @@ use skeleton::spatial::exp_so3;
 use skeleton::{BodySpec, Model, SplitMix64};
 use std::path::PathBuf;
 
-/// The GaitNet skeleton in the shared reference folder, if present.
-pub fn gaitnet_skeleton_path() -> Option<PathBuf> {
+/// Reason of every test that needs the original's model files, which only the
+/// shared reference folder beside the checkout has; `scripts/test.sh` runs
+/// these ignored tests when the folder is present.
+pub const NEEDS_SHARED: &str = "needs ../shared/anchors/gaitnet";
+
+/// The GaitNet skeleton in the shared reference folder (panics naming the path when absent).
+pub fn gaitnet_skeleton_path() -> PathBuf {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/anchors/gaitnet/skeleton_v11.xml");
-    if p.exists() {
-        Some(p)
-    } else {
-        eprintln!("skipping the GaitNet-skeleton part: {} is absent (only the shared reference folder has it)", p.display());
-        None
-    }
+    assert!(p.exists(), "{} is absent: this test {NEEDS_SHARED}", p.display());
+    p
 }
 
-pub fn gaitnet_model() -> Option<Model> {
-    gaitnet_skeleton_path().map(|p| skeleton::mass_xml::load_mass_skeleton(&p, &Default::default()).expect("GaitNet skeleton loads"))
+pub fn gaitnet_model() -> Model {
+    skeleton::mass_xml::load_mass_skeleton(&gaitnet_skeleton_path(), &Default::default()).expect("GaitNet skeleton loads")
 }
 
 fn pose(rot: DMat3, pos: DVec3) -> PoseSpec {

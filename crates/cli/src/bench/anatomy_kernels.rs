@@ -1,0 +1,58 @@
+//! Kernels of the model: reading and building the shipped musculoskeletal
+//! model from its JSON file, and scaling it to other body proportions
+//! (skeleton, muscle paths and parameters retargeted), as a slider change does.
+
+use super::Kernel;
+use anatomy::{Anatomy, BodyParameters, Footwear, Retargeter};
+use std::hint::black_box;
+
+struct LoadModel {
+    text: String,
+}
+
+impl Kernel for LoadModel {
+    fn key(&self) -> &'static str {
+        "model_load"
+    }
+    fn name(&self) -> &'static str {
+        "shipped model: parse + build"
+    }
+    fn calls_divisor(&self) -> usize {
+        200
+    }
+    fn run(&mut self, _i: usize) {
+        black_box(Anatomy::parse(&self.text, "model.json").expect("the shipped model parses"));
+    }
+}
+
+struct Retarget {
+    retargeter: Retargeter,
+    params: BodyParameters,
+}
+
+impl Kernel for Retarget {
+    fn key(&self) -> &'static str {
+        "retarget"
+    }
+    fn name(&self) -> &'static str {
+        "body proportions: scale + retarget"
+    }
+    fn calls_divisor(&self) -> usize {
+        200
+    }
+    fn run(&mut self, _i: usize) {
+        black_box(self.retargeter.scale(&self.params, &Footwear::default()).expect("the bench proportions are in range"));
+    }
+}
+
+/// Model load and retargeting on the shipped model (three body parameters off 1).
+pub fn kernels() -> Result<Vec<Box<dyn Kernel>>, String> {
+    let path = anatomy::shipped_model_path();
+    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let retargeter = Retargeter::new(Anatomy::parse(&text, "model.json").map_err(|e| e.to_string())?).map_err(|e| e.to_string())?;
+    let mut params = BodyParameters::default();
+    for (name, v) in [("body.thigh_l", 1.08), ("body.shank_r", 0.93), ("body.torso", 1.1)] {
+        params.set(name, v).map_err(|e| e.to_string())?;
+    }
+    Ok(vec![Box::new(LoadModel { text }), Box::new(Retarget { retargeter, params })])
+}
