@@ -8,9 +8,9 @@
 //! units whose moment arm has that sign of `r · f_max · f_L(l̃)` (the row
 //! sums `F^c_max`, `F^c_min` of J^c, Park et al. 2022 §4.2); passive torque is F^p.
 
+use crate::format::Side;
 use crate::functions::Function;
 use crate::model::Anatomy;
-use crate::format::Side;
 use glam::DVec3;
 use muscle_sim::{Coordination, MuscleData, MuscleError};
 use skeleton::{Data, JointKind, Model, model::quat_exp};
@@ -156,4 +156,3 @@ pub fn capacity(anatomy: &Anatomy, action: &str, side: Side, range_deg: Option<(
 pub fn segment_masses(skel: &Model) -> Vec<(String, f64)> {
     skel.bodies.iter().map(|b| (b.name.clone(), b.inertia.mass)).collect()
 }
-

@@ -29,9 +29,9 @@ pub fn convert_mass(skeleton_xml: &Path, muscle_xml: &Path) -> Result<ModelFile,
         let element = format!("Unit '{}'", s.name);
         let mut waypoints = Vec::with_capacity(s.waypoints.len());
         for (k, w) in s.waypoints.iter().enumerate() {
-            let b = skel.body_index(&w.body).ok_or_else(|| {
-                AnatomyError::invalid(&file, format!("{element} / Waypoint #{}", k + 1), "body", format!("unknown body '{}'", w.body))
-            })?;
+            let b = skel
+                .body_index(&w.body)
+                .ok_or_else(|| AnatomyError::invalid(&file, format!("{element} / Waypoint #{}", k + 1), "body", format!("unknown body '{}'", w.body)))?;
             waypoints.push(WaypointEntry { body: w.body.clone(), point: data.pose[b].point_to_child(w.position).to_array() });
         }
         let rest_length: f64 = s.waypoints.windows(2).map(|p| (p[1].position - p[0].position).length()).sum();

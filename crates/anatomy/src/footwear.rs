@@ -65,7 +65,12 @@ pub(crate) fn add_insoles(bodies: &mut [BodySpec], footwear: &Footwear, gravity:
             for (k, bx) in bodies[b].contact_boxes.iter_mut().enumerate() {
                 let box_rot = DMat3::from_cols_array_2d(&bx.pose.rotation).transpose();
                 let (axis, up) = vertical_axis(neutral[b].rot * box_rot).ok_or_else(|| {
-                    AnatomyError::invalid(source, &model.bodies[b].name, format!("contact_boxes[{k}].pose"), "an insole needs a box with one axis vertical at the neutral pose")
+                    AnatomyError::invalid(
+                        source,
+                        &model.bodies[b].name,
+                        format!("contact_boxes[{k}].pose"),
+                        "an insole needs a box with one axis vertical at the neutral pose",
+                    )
                 })?;
                 bx.size[axis] += t;
                 let shift = box_rot.col(axis) * (-up * 0.5 * t);

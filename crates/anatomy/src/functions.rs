@@ -66,13 +66,8 @@ const LIMB_BALL: &[(&str, usize, f64)] = &[
     ("abduction", 2, -1.0),
 ];
 const HINGE: &[(&str, usize, f64)] = &[("flexion", 0, 1.0), ("extension", 0, -1.0)];
-const AXIAL: &[(&str, usize, f64)] = &[
-    ("flexion", 0, 1.0),
-    ("extension", 0, -1.0),
-    ("contralateral rotation", 1, 1.0),
-    ("ipsilateral rotation", 1, -1.0),
-    ("lateral bending", 2, 1.0),
-];
+const AXIAL: &[(&str, usize, f64)] =
+    &[("flexion", 0, 1.0), ("extension", 0, -1.0), ("contralateral rotation", 1, 1.0), ("ipsilateral rotation", 1, -1.0), ("lateral bending", 2, 1.0)];
 
 /// Every joint of the vocabulary.
 pub const JOINTS: &[Joint] = &[
@@ -147,12 +142,15 @@ impl Function {
             }
             a = a[..open].trim();
         }
-        let joint = JOINTS.iter().find(|x| x.name == j).ok_or_else(|| {
-            format!("unknown joint '{j}' (known: {})", JOINTS.iter().map(|x| x.name).collect::<Vec<_>>().join(", "))
-        })?;
-        let &(action, dof, sign_right) = joint.actions.iter().find(|x| x.0 == a).ok_or_else(|| {
-            format!("unknown action '{a}' of the {j} (known: {})", joint.actions.iter().map(|x| x.0).collect::<Vec<_>>().join(", "))
-        })?;
+        let joint = JOINTS
+            .iter()
+            .find(|x| x.name == j)
+            .ok_or_else(|| format!("unknown joint '{j}' (known: {})", JOINTS.iter().map(|x| x.name).collect::<Vec<_>>().join(", ")))?;
+        let &(action, dof, sign_right) = joint
+            .actions
+            .iter()
+            .find(|x| x.0 == a)
+            .ok_or_else(|| format!("unknown action '{a}' of the {j} (known: {})", joint.actions.iter().map(|x| x.0).collect::<Vec<_>>().join(", ")))?;
         Ok(Function { joint, action, dof, sign_right, range_deg })
     }
 

@@ -34,12 +34,8 @@ const CURVES: [&str; 5] = ["hip_flexion", "hip_adduction", "hip_rotation", "knee
 /// deep plantarflexors (tibialis posterior, flexor digitorum longus, flexor
 /// hallucis longus) with soleus, in mid and terminal stance (Perry &
 /// Burnfield 2010, Gait Analysis, 2nd ed., ch. 5, the ankle in stance).
-pub const SYNERGISTS: &[(&str, &str)] = &[
-    ("plantaris", "gastrocnemius_medial"),
-    ("tibialis_posterior", "soleus"),
-    ("flexor_digitorum_longus", "soleus"),
-    ("flexor_hallucis_longus", "soleus"),
-];
+pub const SYNERGISTS: &[(&str, &str)] =
+    &[("plantaris", "gastrocnemius_medial"), ("tibialis_posterior", "soleus"), ("flexor_digitorum_longus", "soleus"), ("flexor_hallucis_longus", "soleus")];
 
 /// Samples per cycle of [`GaitCycle::poses`].
 pub const SAMPLES: usize = 100;

@@ -61,10 +61,8 @@ pub fn to_glb_animated(meshes: &[BoneMesh], motion: &NodeAnimation) -> Result<Ve
 }
 
 fn build(meshes: &[BoneMesh], motion: Option<&NodeAnimation>) -> Result<Vec<u8>, AnatomyError> {
-    let mut root = Root {
-        asset: gltf_json::Asset { generator: Some("anatomy::glb (procedural bone meshes)".to_string()), ..Default::default() },
-        ..Default::default()
-    };
+    let mut root =
+        Root { asset: gltf_json::Asset { generator: Some("anatomy::glb (procedural bone meshes)".to_string()), ..Default::default() }, ..Default::default() };
     let buffer = root.push(Buffer { byte_length: USize64(0), name: None, uri: None, extensions: None, extras: Default::default() });
     let mut bin: Vec<u8> = Vec::new();
     let mut nodes = Vec::with_capacity(meshes.len());
@@ -72,7 +70,8 @@ fn build(meshes: &[BoneMesh], motion: Option<&NodeAnimation>) -> Result<Vec<u8>,
         let vec3 = |v: &[[f32; 3]]| v.iter().flatten().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
         let (lo, hi) = bounds(&m.positions);
         let positions = push_view(&mut root, &mut bin, buffer, &vec3(&m.positions), Some(buffer::Target::ArrayBuffer));
-        let positions = push_accessor(&mut root, positions, m.positions.len(), accessor::ComponentType::F32, accessor::Type::Vec3, Some((lo.to_vec(), hi.to_vec())));
+        let positions =
+            push_accessor(&mut root, positions, m.positions.len(), accessor::ComponentType::F32, accessor::Type::Vec3, Some((lo.to_vec(), hi.to_vec())));
         let normals = push_view(&mut root, &mut bin, buffer, &vec3(&m.normals), Some(buffer::Target::ArrayBuffer));
         let normals = push_accessor(&mut root, normals, m.normals.len(), accessor::ComponentType::F32, accessor::Type::Vec3, None);
         let index_bytes: Vec<u8> = m.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
@@ -146,7 +145,13 @@ fn push_animation(root: &mut Root, bin: &mut Vec<u8>, buffer: Index<Buffer>, nod
         {
             let view = push_view(root, bin, buffer, &bytes, None);
             let output = push_accessor(root, view, times.len(), accessor::ComponentType::F32, type_, None);
-            samplers.push(animation::Sampler { extensions: None, extras: Default::default(), input, interpolation: Valid(animation::Interpolation::Linear), output });
+            samplers.push(animation::Sampler {
+                extensions: None,
+                extras: Default::default(),
+                input,
+                interpolation: Valid(animation::Interpolation::Linear),
+                output,
+            });
             channels.push(animation::Channel {
                 sampler: Index::new(samplers.len() as u32 - 1),
                 target: animation::Target { extensions: None, extras: Default::default(), node, path: Valid(path) },
@@ -160,9 +165,9 @@ fn push_animation(root: &mut Root, bin: &mut Vec<u8>, buffer: Index<Buffer>, nod
 
 /// Per-component minimum and maximum of `points`.
 fn bounds(points: &[[f32; 3]]) -> ([f32; 3], [f32; 3]) {
-    points.iter().fold(([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]), |(lo, hi), p| {
-        (std::array::from_fn(|k| lo[k].min(p[k])), std::array::from_fn(|k| hi[k].max(p[k])))
-    })
+    points
+        .iter()
+        .fold(([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]), |(lo, hi), p| (std::array::from_fn(|k| lo[k].min(p[k])), std::array::from_fn(|k| hi[k].max(p[k]))))
 }
 
 /// Appends `bytes` to the BIN chunk (4-byte aligned) and adds a view of them.

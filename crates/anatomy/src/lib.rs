@@ -40,11 +40,11 @@ pub mod physiology;
 pub mod retarget;
 pub mod scaling;
 
+pub use conditions::{ConditionEntry, Range, anatomy_conditions, gait_conditions};
 pub use error::AnatomyError;
 pub use footwear::Footwear;
 pub use format::{ModelFile, MuscleEntry, Side};
 pub use functions::Function;
-pub use conditions::{ConditionEntry, Range, anatomy_conditions, gait_conditions};
 pub use glb::{shipped_meshes_path, to_glb, write_glb};
 pub use meshes::{BoneMesh, bone_meshes};
 pub use model::{Anatomy, UnitInfo, shipped_model_path};

@@ -87,9 +87,8 @@ pub fn bone_meshes(model: &Model, file: &str) -> Result<Vec<BoneMesh>, AnatomyEr
         .enumerate()
         .map(|(b, body)| {
             let kids: Vec<usize> = children(b).collect();
-            let extent = extent_box(model, b).ok_or_else(|| {
-                AnatomyError::invalid(file, format!("body '{}'", body.name), "solid", "no solid or contact box to size its display mesh by")
-            })?;
+            let extent = extent_box(model, b)
+                .ok_or_else(|| AnatomyError::invalid(file, format!("body '{}'", body.name), "solid", "no solid or contact box to size its display mesh by"))?;
             let foot = !body.contact_boxes.is_empty() && kids.iter().any(|&c| !model.bodies[c].contact_boxes.is_empty());
             let surface = if foot {
                 foot_loft(&body.contact_boxes[0])
@@ -207,11 +206,7 @@ fn spow(w: f64, e: f64) -> f64 {
 fn superellipsoid(shape: &BoxShape, e: f64) -> Rings {
     let h = shape.size * 0.5;
     let at = |lat: f64, lon: f64| {
-        let local = DVec3::new(
-            h.x * spow(lat.cos(), e) * spow(lon.cos(), e),
-            h.y * spow(lat.sin(), e),
-            h.z * spow(lat.cos(), e) * spow(lon.sin(), e),
-        );
+        let local = DVec3::new(h.x * spow(lat.cos(), e) * spow(lon.cos(), e), h.y * spow(lat.sin(), e), h.z * spow(lat.cos(), e) * spow(lon.sin(), e));
         shape.pose.point_to_parent(local)
     };
     let rings = (1..RINGS)

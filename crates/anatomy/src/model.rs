@@ -57,8 +57,7 @@ impl Anatomy {
 
     /// Parses file text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Anatomy, AnatomyError> {
-        let mf: ModelFile =
-            serde_json::from_str(text).map_err(|e| AnatomyError::file(file, format!("invalid model file: {e}")))?;
+        let mf: ModelFile = serde_json::from_str(text).map_err(|e| AnatomyError::file(file, format!("invalid model file: {e}")))?;
         Anatomy::from_file(mf, file)
     }
 
@@ -81,7 +80,11 @@ impl Anatomy {
                 }
             }
             if c.passive_cap_beyond.is_nan() || c.passive_cap_beyond <= 1.0 {
-                return Err(bad("model", "force_length_curves.passive_cap_beyond", format!("must exceed 1 (a normalised fibre length), got {}", c.passive_cap_beyond)));
+                return Err(bad(
+                    "model",
+                    "force_length_curves.passive_cap_beyond",
+                    format!("must exceed 1 (a normalised fibre length), got {}", c.passive_cap_beyond),
+                ));
             }
         }
         if !DVec3::from_array(mf.gravity).is_finite() {
@@ -106,10 +109,18 @@ impl Anatomy {
             let related = muscles.related_dofs(m);
             for (k, f) in info.functions.iter().enumerate() {
                 let body = skeleton.body_index(&f.body(info.side)).ok_or_else(|| {
-                    bad(&format!("muscle '{}'", specs[m].name), &format!("functions[{k}]"), format!("the skeleton has no body '{}' for \"{}\"", f.body(info.side), f.text()))
+                    bad(
+                        &format!("muscle '{}'", specs[m].name),
+                        &format!("functions[{k}]"),
+                        format!("the skeleton has no body '{}' for \"{}\"", f.body(info.side), f.text()),
+                    )
                 })?;
                 if !related.contains(&(skeleton.bodies[body].idx_v + f.dof)) {
-                    return Err(bad(&format!("muscle '{}'", specs[m].name), &format!("functions[{k}]"), format!("the unit does not cross the joint of \"{}\"", f.text())));
+                    return Err(bad(
+                        &format!("muscle '{}'", specs[m].name),
+                        &format!("functions[{k}]"),
+                        format!("the unit does not cross the joint of \"{}\"", f.text()),
+                    ));
                 }
             }
         }
@@ -203,12 +214,8 @@ fn check_entry(m: &MuscleEntry, entry: &str, skeleton: &Model, data: &Data, file
     if !(0.0..=1.0).contains(&m.type1_fraction) {
         return Err(bad("type1_fraction", format!("must be in [0, 1], got {}", m.type1_fraction)));
     }
-    let functions = m
-        .functions
-        .iter()
-        .enumerate()
-        .map(|(k, f)| Function::parse(f).map_err(|e| bad(&format!("functions[{k}]"), e)))
-        .collect::<Result<Vec<_>, _>>()?;
+    let functions =
+        m.functions.iter().enumerate().map(|(k, f)| Function::parse(f).map_err(|e| bad(&format!("functions[{k}]"), e))).collect::<Result<Vec<_>, _>>()?;
     if m.waypoints.len() < 2 {
         return Err(bad("waypoints", format!("a unit needs at least 2 waypoints, got {}", m.waypoints.len())));
     }

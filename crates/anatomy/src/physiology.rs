@@ -82,35 +82,161 @@ pub struct MomentArmBand {
 /// trend with angle leaves them.
 pub const MOMENT_ARMS: &[MomentArmBand] = &[
     // Knee extensors: the patellar-tendon moment arm rises from ≈ 4 cm at full extension to a 4.5–5 cm peak at 30–60°.
-    MomentArmBand { unit: "vastus_lateralis_2", action: "knee: extension", angle_deg: 0.0, band_mm: (25.0, 55.0), source: "Buford et al. 1997 IEEE TRE 5:367; Herzog & Read 1993 J Anat 182:213" },
-    MomentArmBand { unit: "vastus_lateralis_2", action: "knee: extension", angle_deg: 30.0, band_mm: (30.0, 60.0), source: "Buford et al. 1997; Herzog & Read 1993" },
-    MomentArmBand { unit: "vastus_lateralis_2", action: "knee: extension", angle_deg: 60.0, band_mm: (30.0, 60.0), source: "Buford et al. 1997; Herzog & Read 1993" },
-    MomentArmBand { unit: "rectus_femoris_1", action: "knee: extension", angle_deg: 30.0, band_mm: (30.0, 60.0), source: "Buford et al. 1997; Herzog & Read 1993" },
+    MomentArmBand {
+        unit: "vastus_lateralis_2",
+        action: "knee: extension",
+        angle_deg: 0.0,
+        band_mm: (25.0, 55.0),
+        source: "Buford et al. 1997 IEEE TRE 5:367; Herzog & Read 1993 J Anat 182:213",
+    },
+    MomentArmBand {
+        unit: "vastus_lateralis_2",
+        action: "knee: extension",
+        angle_deg: 30.0,
+        band_mm: (30.0, 60.0),
+        source: "Buford et al. 1997; Herzog & Read 1993",
+    },
+    MomentArmBand {
+        unit: "vastus_lateralis_2",
+        action: "knee: extension",
+        angle_deg: 60.0,
+        band_mm: (30.0, 60.0),
+        source: "Buford et al. 1997; Herzog & Read 1993",
+    },
+    MomentArmBand {
+        unit: "rectus_femoris_1",
+        action: "knee: extension",
+        angle_deg: 30.0,
+        band_mm: (30.0, 60.0),
+        source: "Buford et al. 1997; Herzog & Read 1993",
+    },
     // Knee flexors: hamstrings 1.5–3 cm near extension, rising to 3–6 cm at 60°.
-    MomentArmBand { unit: "semitendinosus", action: "knee: flexion", angle_deg: 0.0, band_mm: (15.0, 45.0), source: "Herzog & Read 1993; Buford et al. 1997; Spoor & van Leeuwen 1992 J Biomech 25:201" },
+    MomentArmBand {
+        unit: "semitendinosus",
+        action: "knee: flexion",
+        angle_deg: 0.0,
+        band_mm: (15.0, 45.0),
+        source: "Herzog & Read 1993; Buford et al. 1997; Spoor & van Leeuwen 1992 J Biomech 25:201",
+    },
     MomentArmBand { unit: "semitendinosus", action: "knee: flexion", angle_deg: 30.0, band_mm: (20.0, 60.0), source: "Herzog & Read 1993; Buford et al. 1997" },
     MomentArmBand { unit: "semitendinosus", action: "knee: flexion", angle_deg: 60.0, band_mm: (25.0, 70.0), source: "Herzog & Read 1993; Buford et al. 1997" },
-    MomentArmBand { unit: "biceps_femoris_long", action: "knee: flexion", angle_deg: 0.0, band_mm: (10.0, 40.0), source: "Herzog & Read 1993; Buford et al. 1997" },
-    MomentArmBand { unit: "biceps_femoris_long", action: "knee: flexion", angle_deg: 30.0, band_mm: (15.0, 50.0), source: "Herzog & Read 1993; Buford et al. 1997" },
-    MomentArmBand { unit: "biceps_femoris_long", action: "knee: flexion", angle_deg: 60.0, band_mm: (15.0, 55.0), source: "Herzog & Read 1993; Buford et al. 1997" },
+    MomentArmBand {
+        unit: "biceps_femoris_long",
+        action: "knee: flexion",
+        angle_deg: 0.0,
+        band_mm: (10.0, 40.0),
+        source: "Herzog & Read 1993; Buford et al. 1997",
+    },
+    MomentArmBand {
+        unit: "biceps_femoris_long",
+        action: "knee: flexion",
+        angle_deg: 30.0,
+        band_mm: (15.0, 50.0),
+        source: "Herzog & Read 1993; Buford et al. 1997",
+    },
+    MomentArmBand {
+        unit: "biceps_femoris_long",
+        action: "knee: flexion",
+        angle_deg: 60.0,
+        band_mm: (15.0, 55.0),
+        source: "Herzog & Read 1993; Buford et al. 1997",
+    },
     // Gastrocnemius at the knee: 1–3.5 cm over 0–60°.
-    MomentArmBand { unit: "gastrocnemius_medial_1", action: "knee: flexion", angle_deg: 0.0, band_mm: (10.0, 35.0), source: "Spoor et al. 1990 J Biomech 23:1247; Buford et al. 1997" },
-    MomentArmBand { unit: "gastrocnemius_medial_1", action: "knee: flexion", angle_deg: 30.0, band_mm: (10.0, 40.0), source: "Spoor et al. 1990; Buford et al. 1997" },
-    MomentArmBand { unit: "gastrocnemius_medial_1", action: "knee: flexion", angle_deg: 60.0, band_mm: (10.0, 40.0), source: "Spoor et al. 1990; Buford et al. 1997" },
+    MomentArmBand {
+        unit: "gastrocnemius_medial_1",
+        action: "knee: flexion",
+        angle_deg: 0.0,
+        band_mm: (10.0, 35.0),
+        source: "Spoor et al. 1990 J Biomech 23:1247; Buford et al. 1997",
+    },
+    MomentArmBand {
+        unit: "gastrocnemius_medial_1",
+        action: "knee: flexion",
+        angle_deg: 30.0,
+        band_mm: (10.0, 40.0),
+        source: "Spoor et al. 1990; Buford et al. 1997",
+    },
+    MomentArmBand {
+        unit: "gastrocnemius_medial_1",
+        action: "knee: flexion",
+        angle_deg: 60.0,
+        band_mm: (10.0, 40.0),
+        source: "Spoor et al. 1990; Buford et al. 1997",
+    },
     // Hip extensors: hamstrings 5–7 cm near neutral, gluteus maximus 5–8 cm, falling with flexion.
-    MomentArmBand { unit: "biceps_femoris_long", action: "hip: extension", angle_deg: 10.0, band_mm: (35.0, 80.0), source: "Németh & Ohlsén 1985 J Biomech 18:129; Arnold et al. 2000 J Biomech 33:1229" },
-    MomentArmBand { unit: "biceps_femoris_long", action: "hip: extension", angle_deg: -30.0, band_mm: (40.0, 85.0), source: "Németh & Ohlsén 1985; Arnold et al. 2000" },
-    MomentArmBand { unit: "biceps_femoris_long", action: "hip: extension", angle_deg: -60.0, band_mm: (30.0, 85.0), source: "Németh & Ohlsén 1985; Arnold et al. 2000" },
-    MomentArmBand { unit: "gluteus_maximus_3", action: "hip: extension", angle_deg: 10.0, band_mm: (40.0, 95.0), source: "Németh & Ohlsén 1985; Dostal et al. 1986 Phys Ther 66:351" },
-    MomentArmBand { unit: "gluteus_maximus_3", action: "hip: extension", angle_deg: -30.0, band_mm: (30.0, 90.0), source: "Németh & Ohlsén 1985; Dostal et al. 1986" },
-    MomentArmBand { unit: "gluteus_maximus_3", action: "hip: extension", angle_deg: -60.0, band_mm: (15.0, 80.0), source: "Németh & Ohlsén 1985; Dostal et al. 1986" },
+    MomentArmBand {
+        unit: "biceps_femoris_long",
+        action: "hip: extension",
+        angle_deg: 10.0,
+        band_mm: (35.0, 80.0),
+        source: "Németh & Ohlsén 1985 J Biomech 18:129; Arnold et al. 2000 J Biomech 33:1229",
+    },
+    MomentArmBand {
+        unit: "biceps_femoris_long",
+        action: "hip: extension",
+        angle_deg: -30.0,
+        band_mm: (40.0, 85.0),
+        source: "Németh & Ohlsén 1985; Arnold et al. 2000",
+    },
+    MomentArmBand {
+        unit: "biceps_femoris_long",
+        action: "hip: extension",
+        angle_deg: -60.0,
+        band_mm: (30.0, 85.0),
+        source: "Németh & Ohlsén 1985; Arnold et al. 2000",
+    },
+    MomentArmBand {
+        unit: "gluteus_maximus_3",
+        action: "hip: extension",
+        angle_deg: 10.0,
+        band_mm: (40.0, 95.0),
+        source: "Németh & Ohlsén 1985; Dostal et al. 1986 Phys Ther 66:351",
+    },
+    MomentArmBand {
+        unit: "gluteus_maximus_3",
+        action: "hip: extension",
+        angle_deg: -30.0,
+        band_mm: (30.0, 90.0),
+        source: "Németh & Ohlsén 1985; Dostal et al. 1986",
+    },
+    MomentArmBand {
+        unit: "gluteus_maximus_3",
+        action: "hip: extension",
+        angle_deg: -60.0,
+        band_mm: (15.0, 80.0),
+        source: "Németh & Ohlsén 1985; Dostal et al. 1986",
+    },
     // Hip flexors: iliopsoas 1.5–5 cm, rectus femoris 3–5 cm.
-    MomentArmBand { unit: "psoas_1", action: "hip: flexion", angle_deg: 10.0, band_mm: (10.0, 50.0), source: "Dostal et al. 1986; Arnold et al. 2000 (psoas 1.5–4 cm)" },
+    MomentArmBand {
+        unit: "psoas_1",
+        action: "hip: flexion",
+        angle_deg: 10.0,
+        band_mm: (10.0, 50.0),
+        source: "Dostal et al. 1986; Arnold et al. 2000 (psoas 1.5–4 cm)",
+    },
     MomentArmBand { unit: "psoas_1", action: "hip: flexion", angle_deg: -30.0, band_mm: (15.0, 60.0), source: "Dostal et al. 1986; Arnold et al. 2000" },
     MomentArmBand { unit: "psoas_1", action: "hip: flexion", angle_deg: -60.0, band_mm: (15.0, 65.0), source: "Dostal et al. 1986; Arnold et al. 2000" },
-    MomentArmBand { unit: "rectus_femoris_1", action: "hip: flexion", angle_deg: 10.0, band_mm: (25.0, 60.0), source: "Németh & Ohlsén 1985 (3.5–5 cm at 0°); Arnold et al. 2000" },
-    MomentArmBand { unit: "rectus_femoris_1", action: "hip: flexion", angle_deg: -30.0, band_mm: (25.0, 65.0), source: "Németh & Ohlsén 1985; Arnold et al. 2000" },
-    MomentArmBand { unit: "rectus_femoris_1", action: "hip: flexion", angle_deg: -60.0, band_mm: (20.0, 65.0), source: "Németh & Ohlsén 1985; Arnold et al. 2000" },
+    MomentArmBand {
+        unit: "rectus_femoris_1",
+        action: "hip: flexion",
+        angle_deg: 10.0,
+        band_mm: (25.0, 60.0),
+        source: "Németh & Ohlsén 1985 (3.5–5 cm at 0°); Arnold et al. 2000",
+    },
+    MomentArmBand {
+        unit: "rectus_femoris_1",
+        action: "hip: flexion",
+        angle_deg: -30.0,
+        band_mm: (25.0, 65.0),
+        source: "Németh & Ohlsén 1985; Arnold et al. 2000",
+    },
+    MomentArmBand {
+        unit: "rectus_femoris_1",
+        action: "hip: flexion",
+        angle_deg: -60.0,
+        band_mm: (20.0, 65.0),
+        source: "Németh & Ohlsén 1985; Arnold et al. 2000",
+    },
 ];
 
 /// Tolerance of the fibre-length band, optimal fibre lengths.
@@ -233,9 +359,10 @@ impl Report {
         }
         for a in &self.moment_arms {
             match a.mm {
-                Some(r) if !within(r, a.band.band_mm) => {
-                    push(Check::MomentArms, format!("{} {} at {}°: {r:.1} mm outside {:?} ({})", a.band.unit, a.band.action, a.band.angle_deg, a.band.band_mm, a.band.source))
-                }
+                Some(r) if !within(r, a.band.band_mm) => push(
+                    Check::MomentArms,
+                    format!("{} {} at {}°: {r:.1} mm outside {:?} ({})", a.band.unit, a.band.action, a.band.angle_deg, a.band.band_mm, a.band.source),
+                ),
                 _ => {}
             }
         }
@@ -248,17 +375,23 @@ impl Report {
         }
         for p in &self.rom_ends {
             if p.resisting_nm.abs() >= ROM_END_PASSIVE_BOUND_NM {
-                push(Check::PassiveRomEnds, format!("{} at {:.1}°: passive torque {:.1} N·m, not below {ROM_END_PASSIVE_BOUND_NM}", p.dof, p.at_deg, p.resisting_nm));
+                push(
+                    Check::PassiveRomEnds,
+                    format!("{} at {:.1}°: passive torque {:.1} N·m, not below {ROM_END_PASSIVE_BOUND_NM}", p.dof, p.at_deg, p.resisting_nm),
+                );
             }
         }
         if self.cycle_passive.0 >= self.cycle_passive_bound_nm {
-            push(Check::PassiveGaitCycle, format!(
-                "passive torque {:.1} N·m on {} at {:.0} % of the gait cycle, not below {:.1}",
-                self.cycle_passive.0,
-                self.cycle_passive.1,
-                self.cycle_passive.2 * 100.0,
-                self.cycle_passive_bound_nm
-            ));
+            push(
+                Check::PassiveGaitCycle,
+                format!(
+                    "passive torque {:.1} N·m on {} at {:.0} % of the gait cycle, not below {:.1}",
+                    self.cycle_passive.0,
+                    self.cycle_passive.1,
+                    self.cycle_passive.2 * 100.0,
+                    self.cycle_passive_bound_nm
+                ),
+            );
         }
         out
     }

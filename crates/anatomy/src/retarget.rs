@@ -61,8 +61,7 @@ impl Retargeter {
     /// Prepares retargeting from `base` (the unscaled model).
     pub fn new(base: Anatomy) -> Result<Retargeter, AnatomyError> {
         let cycle = reference_cycle(&base.skeleton, &GaitParams::default())?;
-        let mut poses: Vec<Vec<f64>> =
-            (0..REFERENCE_PHASES).map(|k| cycle.pose_at(&base.skeleton, k as f64 / REFERENCE_PHASES as f64)).collect();
+        let mut poses: Vec<Vec<f64>> = (0..REFERENCE_PHASES).map(|k| cycle.pose_at(&base.skeleton, k as f64 / REFERENCE_PHASES as f64)).collect();
         poses.push(base.skeleton.neutral());
         let targets = normalised_fibre_lengths(&base, &poses)?;
         Ok(Retargeter { base, poses, targets })

@@ -3,10 +3,10 @@
 //! yardstick: these tests are `#[ignore]`d (a clone without them lists them as
 //! ignored), and `scripts/test.sh` runs them when the folder is present.
 
+use anatomy::Anatomy;
 use anatomy::analysis::{CAPACITY_ACTIONS, capacity, segment_masses};
 use anatomy::convert::convert_mass;
 use anatomy::format::Side;
-use anatomy::Anatomy;
 use std::path::PathBuf;
 
 /// The GaitNet skeleton and muscle files (panics naming the folder when absent).

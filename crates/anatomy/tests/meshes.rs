@@ -104,7 +104,14 @@ fn shipped_meshes_are_plausible() {
         // The triangles wind outwards (positive enclosed volume) and the
         // vertex normals agree with the faces around them.
         let tri = |t: &[u32]| t.iter().map(|&i| node.positions[i as usize]).collect::<Vec<Vec3>>();
-        let volume: f32 = node.indices.chunks(3).map(|t| { let v = tri(t); v[0].dot(v[1].cross(v[2])) / 6.0 }).sum();
+        let volume: f32 = node
+            .indices
+            .chunks(3)
+            .map(|t| {
+                let v = tri(t);
+                v[0].dot(v[1].cross(v[2])) / 6.0
+            })
+            .sum();
         assert!(volume > 0.0, "{}: enclosed volume {volume} m³", node.name);
         for t in node.indices.chunks(3) {
             let v = tri(t);
@@ -113,7 +120,8 @@ fn shipped_meshes_are_plausible() {
         }
         // Every vertex lies within the segment's reach from its joint: the
         // farthest child joint or corner of the body's solid or contact boxes.
-        let mut reach: f64 = (0..skel.nbodies()).filter(|&c| skel.bodies[c].parent == Some(b)).map(|c| skel.bodies[c].placement.pos.length()).fold(0.0, f64::max);
+        let mut reach: f64 =
+            (0..skel.nbodies()).filter(|&c| skel.bodies[c].parent == Some(b)).map(|c| skel.bodies[c].placement.pos.length()).fold(0.0, f64::max);
         if let Some((Solid::Box { size }, pose)) = body.solid {
             reach = reach.max(pose.pos.length() + 0.5 * glam::DVec3::from_array(size).length());
         }

@@ -34,16 +34,61 @@ fn counts_mass_height_and_structure() {
     }
     // Every muscle the issue lists is present on both sides.
     let required = [
-        "gluteus maximus", "gluteus medius", "gluteus minimus", "iliacus", "psoas major", "tensor fasciae latae", "sartorius",
-        "adductor longus", "adductor brevis", "adductor magnus", "gracilis", "pectineus", "piriformis", "gemellus superior",
-        "gemellus inferior", "obturator internus", "obturator externus", "quadratus femoris", "rectus femoris", "vastus lateralis",
-        "vastus medialis", "vastus intermedius", "semimembranosus", "semitendinosus", "biceps femoris long head",
-        "biceps femoris short head", "popliteus", "gastrocnemius medial head", "gastrocnemius lateral head", "soleus",
-        "tibialis anterior", "tibialis posterior", "peroneus longus", "peroneus brevis", "peroneus tertius",
-        "extensor digitorum longus", "extensor hallucis longus", "flexor digitorum longus", "flexor hallucis longus",
-        "rectus abdominis", "external oblique", "internal oblique", "iliocostalis lumborum", "longissimus thoracis", "multifidus",
-        "quadratus lumborum", "sternocleidomastoid", "splenius capitis", "trapezius", "serratus anterior", "deltoid middle",
-        "supraspinatus", "biceps brachii", "triceps brachii", "brachialis",
+        "gluteus maximus",
+        "gluteus medius",
+        "gluteus minimus",
+        "iliacus",
+        "psoas major",
+        "tensor fasciae latae",
+        "sartorius",
+        "adductor longus",
+        "adductor brevis",
+        "adductor magnus",
+        "gracilis",
+        "pectineus",
+        "piriformis",
+        "gemellus superior",
+        "gemellus inferior",
+        "obturator internus",
+        "obturator externus",
+        "quadratus femoris",
+        "rectus femoris",
+        "vastus lateralis",
+        "vastus medialis",
+        "vastus intermedius",
+        "semimembranosus",
+        "semitendinosus",
+        "biceps femoris long head",
+        "biceps femoris short head",
+        "popliteus",
+        "gastrocnemius medial head",
+        "gastrocnemius lateral head",
+        "soleus",
+        "tibialis anterior",
+        "tibialis posterior",
+        "peroneus longus",
+        "peroneus brevis",
+        "peroneus tertius",
+        "extensor digitorum longus",
+        "extensor hallucis longus",
+        "flexor digitorum longus",
+        "flexor hallucis longus",
+        "rectus abdominis",
+        "external oblique",
+        "internal oblique",
+        "iliocostalis lumborum",
+        "longissimus thoracis",
+        "multifidus",
+        "quadratus lumborum",
+        "sternocleidomastoid",
+        "splenius capitis",
+        "trapezius",
+        "serratus anterior",
+        "deltoid middle",
+        "supraspinatus",
+        "biceps brachii",
+        "triceps brachii",
+        "brachialis",
     ];
     for r in required {
         for side in [Side::Left, Side::Right] {
@@ -70,7 +115,11 @@ fn left_right_symmetry() {
         let (wa, wb) = (&a.specs[m].waypoints, &a.specs[u.twin.unwrap()].waypoints);
         assert_eq!(wa.len(), wb.len());
         for (p, q) in wa.iter().zip(wb) {
-            assert!((p.position.x + q.position.x).abs() < 1e-12 && (p.position.y - q.position.y).abs() < 1e-12 && (p.position.z - q.position.z).abs() < 1e-12, "{}", u.name);
+            assert!(
+                (p.position.x + q.position.x).abs() < 1e-12 && (p.position.y - q.position.y).abs() < 1e-12 && (p.position.z - q.position.z).abs() < 1e-12,
+                "{}",
+                u.name
+            );
             assert_eq!(skeleton::mirror::twin_name(&p.body).unwrap_or_else(|| p.body.clone()), q.body);
         }
     }

@@ -42,11 +42,8 @@ fn retargeting_at_every_bound_keeps_normalised_fibre_lengths_within_5_percent() 
     // printed and bounded at 7 % (measured: 6.1 %, rectus femoris with a 0.9 shank).
     let mut worst = (0.0f64, String::new());
     let mut worst_relative = 0.0f64;
-    let mut slowest = 0.0f64;
     for params in &cases {
-        let t = Instant::now();
         let scaled = r.scale(params, &Footwear::default()).unwrap();
-        slowest = slowest.max(t.elapsed().as_secs_f64());
         let now = fibre_lengths(&scaled, r.poses());
         for (k, (a, b)) in base.iter().zip(&now).enumerate() {
             for (m, (x0, x1)) in a.iter().zip(b).enumerate() {
@@ -61,8 +58,7 @@ fn retargeting_at_every_bound_keeps_normalised_fibre_lengths_within_5_percent() 
         }
     }
     eprintln!(
-        "slowest retargeting {:.2} ms over {} cases; worst normalised fibre-length change {:.4} l_opt ({}), worst relative change where l̃ ≥ 0.5: {:.2} %",
-        slowest * 1e3,
+        "{} cases; worst normalised fibre-length change {:.4} l_opt ({}), worst relative change where l̃ ≥ 0.5: {:.2} %",
         cases.len(),
         worst.0,
         worst.1,
@@ -199,7 +195,18 @@ fn condition_vector_names_ranges_and_defaults() {
     let names: Vec<&str> = c[..10].iter().map(|e| e.name.as_str()).collect();
     assert_eq!(
         names,
-        ["body.head", "body.torso", "body.upper_arm_l", "body.upper_arm_r", "body.forearm_l", "body.forearm_r", "body.thigh_l", "body.thigh_r", "body.shank_l", "body.shank_r"]
+        [
+            "body.head",
+            "body.torso",
+            "body.upper_arm_l",
+            "body.upper_arm_r",
+            "body.forearm_l",
+            "body.forearm_r",
+            "body.thigh_l",
+            "body.thigh_r",
+            "body.shank_l",
+            "body.shank_r"
+        ]
     );
     assert_eq!((c[0].range.lo, c[0].range.hi, c[1].range.lo, c[1].range.hi), (0.85, 1.15, 0.85, 1.15));
     assert!(c[2..10].iter().all(|e| (e.range.lo, e.range.hi) == (0.9, 1.1)));
@@ -225,7 +232,10 @@ fn sole_heights(a: &Anatomy) -> [f64; 2] {
     skeleton::forward_kinematics_positions(s, &mut data, &s.neutral());
     ["L", "R"].map(|side| {
         let feet = ["Talus", "FootThumb", "FootPinky"].map(|b| s.body_index(&format!("{b}{side}")).unwrap());
-        feet.iter().flat_map(|&b| s.bodies[b].contact_boxes.iter().flat_map(move |bx| bx.corners()).map(move |c| (b, c))).map(|(b, c)| data.pose[b].point_to_parent(c).y).fold(f64::INFINITY, f64::min)
+        feet.iter()
+            .flat_map(|&b| s.bodies[b].contact_boxes.iter().flat_map(move |bx| bx.corners()).map(move |c| (b, c)))
+            .map(|(b, c)| data.pose[b].point_to_parent(c).y)
+            .fold(f64::INFINITY, f64::min)
     })
 }
 
@@ -254,7 +264,9 @@ fn an_insole_lifts_its_foot_and_compensates_a_shorter_leg() {
     for (a, b) in shod.file.muscles.iter().zip(&base.file.muscles) {
         assert_eq!(a.waypoints, b.waypoints);
         let relative = |x: f64, y: f64| (x - y).abs() / y.abs().max(1e-3);
-        let change = relative(a.f_max_n, b.f_max_n).max(relative(a.optimal_fibre_length_m, b.optimal_fibre_length_m)).max(relative(a.tendon_slack_length_m, b.tendon_slack_length_m));
+        let change = relative(a.f_max_n, b.f_max_n)
+            .max(relative(a.optimal_fibre_length_m, b.optimal_fibre_length_m))
+            .max(relative(a.tendon_slack_length_m, b.tendon_slack_length_m));
         assert!(change < 1e-12, "{}: an insole changed the muscle by {change:e}", a.name);
     }
     // Left thigh and shank at 0.9 (8.28 cm shorter) with an insole of that thickness: both feet stand on the ground again.

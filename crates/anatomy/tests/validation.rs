@@ -188,7 +188,14 @@ fn print_report(r: &physiology::Report) {
         eprintln!("{:24} {:6.1} N·m at {:6.1}° (Anderson 2007 {:?}, peak in {:?})", t.band.action, t.peak_nm, t.at_deg, t.band.band_nm, t.band.peak_at_deg);
     }
     for m in &r.moment_arms {
-        eprintln!("{:24} {:18} at {:5.1}°: {:?} mm (band {:?})", m.band.unit, m.band.action, m.band.angle_deg, m.mm.map(|x| (x * 10.0).round() / 10.0), m.band.band_mm);
+        eprintln!(
+            "{:24} {:18} at {:5.1}°: {:?} mm (band {:?})",
+            m.band.unit,
+            m.band.action,
+            m.band.angle_deg,
+            m.mm.map(|x| (x * 10.0).round() / 10.0),
+            m.band.band_mm
+        );
     }
     for f in &r.fibres {
         if f.unit.starts_with("R_") {
@@ -198,7 +205,13 @@ fn print_report(r: &physiology::Report) {
     for p in &r.rom_ends {
         eprintln!("{:12} at {:7.1}°: passive {:8.1} N·m resisting", p.dof, p.at_deg, p.resisting_nm);
     }
-    eprintln!("largest passive torque over the gait cycle: {:.2} N·m on {} at {:.0} % (bound {:.1})", r.cycle_passive.0, r.cycle_passive.1, r.cycle_passive.2 * 100.0, r.cycle_passive_bound_nm);
+    eprintln!(
+        "largest passive torque over the gait cycle: {:.2} N·m on {} at {:.0} % (bound {:.1})",
+        r.cycle_passive.0,
+        r.cycle_passive.1,
+        r.cycle_passive.2 * 100.0,
+        r.cycle_passive_bound_nm
+    );
 }
 
 fn failures_of(r: &physiology::Report, checks: &[Check]) -> Vec<String> {

@@ -103,7 +103,15 @@ fn check(path: Option<&str>, json: bool) -> Result<(), String> {
             Some(x) => (format!("{x:6.1}"), (m.band.band_mm.0..=m.band.band_mm.1).contains(&x)),
             None => ("     —".to_string(), true),
         };
-        println!("{} {:24} {:18} at {:5.1}°: {text}   band {:.0}–{:.0}", mark(ok), m.band.unit, m.band.action, m.band.angle_deg, m.band.band_mm.0, m.band.band_mm.1);
+        println!(
+            "{} {:24} {:18} at {:5.1}°: {text}   band {:.0}–{:.0}",
+            mark(ok),
+            m.band.unit,
+            m.band.action,
+            m.band.angle_deg,
+            m.band.band_mm.0,
+            m.band.band_mm.1
+        );
     }
     let (lo, hi) = anatomy::generator::FIBRE_BAND;
     println!("normalised fibre length over standing and the normative gait cycle (band {lo}–{hi}; the lower bound while active)");
@@ -137,7 +145,12 @@ fn compare(a: &str, b: &str) -> Result<(), String> {
     println!("{:28} {:>14} {:>14}", "", la, lb);
     println!("{:28} {:>14.2} {:>14.2}", "total mass, kg", ma.skeleton.total_mass(), mb.skeleton.total_mass());
     println!("{:28} {:>14.3} {:>14.3}", "height, m", ma.height(), mb.height());
-    println!("{:28} {:>14} {:>14}", "MTUs (legs)", format!("{} ({})", ma.muscles.len(), ma.leg_units().len()), format!("{} ({})", mb.muscles.len(), mb.leg_units().len()));
+    println!(
+        "{:28} {:>14} {:>14}",
+        "MTUs (legs)",
+        format!("{} ({})", ma.muscles.len(), ma.leg_units().len()),
+        format!("{} ({})", mb.muscles.len(), mb.leg_units().len())
+    );
     println!("segment masses, kg");
     let mbm = segment_masses(&mb.skeleton);
     for (name, mass) in segment_masses(&ma.skeleton) {

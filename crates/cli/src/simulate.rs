@@ -17,9 +17,9 @@
 
 use clap::{Args, ValueEnum};
 use csn_runtime::{Actuation, Conditions, Coordinator, Domain, Env, EnvConfig, Termination};
-use indicatif::{ProgressBar, ProgressStyle};
 use gait_analysis::Trajectory;
 use gait_analysis::playback::{PlaybackOptions, playback};
+use indicatif::{ProgressBar, ProgressStyle};
 use muscle_sim::{Bhargava2004, EnergyRate};
 use skeleton::reference_gait::{GaitParams, reference_cycle};
 use std::fmt::Write as _;
@@ -118,7 +118,11 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let control_hz = cfg.control_hz;
     let policy = controller_policy(args);
     match &policy {
-        Some(p) => println!("controller: CSN policy {}{}", p.display(), if args.policy.is_none() { " (the shipped torque-mode policy; --no-policy for zero action)" } else { "" }),
+        Some(p) => println!(
+            "controller: CSN policy {}{}",
+            p.display(),
+            if args.policy.is_none() { " (the shipped torque-mode policy; --no-policy for zero action)" } else { "" }
+        ),
         None => println!("controller: zero action (the reference tracked by stable PD)"),
     }
     let mut cascade = match &policy {
@@ -208,7 +212,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     write("summary.json", &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?)?;
     println!("simulated {:.2} s in {wall:.2} s ({:.1}x real time), ended by {termination}; wrote {}", env.time(), env.time() / wall, args.out.display());
     if unconverged > 0 {
-        println!("warning: {unconverged} coordination QP solves stopped at their iteration limit before the KKT tolerance (summary.json: unconverged_qp_solves)");
+        println!(
+            "warning: {unconverged} coordination QP solves stopped at their iteration limit before the KKT tolerance (summary.json: unconverged_qp_solves)"
+        );
     }
     finish(args)
 }
@@ -235,7 +241,8 @@ fn play(args: &SimulateArgs, model: &skeleton::Model, conditions: &Conditions, c
     if conditions.body != anatomy::BodyParameters::default() || !conditions.footwear.is_barefoot() {
         return Err("--playback plays the reference body: body-proportion and footwear conditions need the simulation".into());
     }
-    let params = GaitParams { cadence: cfg.reference_cadence * conditions.cadence, stride_length: cfg.reference_stride * conditions.stride, ..Default::default() };
+    let params =
+        GaitParams { cadence: cfg.reference_cadence * conditions.cadence, stride_length: cfg.reference_stride * conditions.stride, ..Default::default() };
     let cycle = reference_cycle(model, &params).map_err(|e| e.to_string())?;
     let traj = playback(model, &cycle, args.seconds, PlaybackOptions::default()).map_err(|e| e.to_string())?;
     traj.write(model, &args.out).map_err(|e| e.to_string())?;

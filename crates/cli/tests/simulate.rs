@@ -66,7 +66,8 @@ fn playback_with_report_writes_the_report_folder() {
 fn torque_mode_walks_with_the_shipped_policy() {
     for phase in ["0.1", "0.6"] {
         let out = std::env::temp_dir().join(format!("gaitnet-shipped-{phase}-{}", std::process::id()));
-        let o = Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--torque", "--seconds", "4", "--phase", phase, "--out"]).arg(&out).output().unwrap();
+        let o =
+            Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--torque", "--seconds", "4", "--phase", phase, "--out"]).arg(&out).output().unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         assert!(String::from_utf8_lossy(&o.stdout).contains("the shipped torque-mode policy"));
         let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();

@@ -17,7 +17,10 @@ fn main() -> Result<(), String> {
     let anatomy = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
     let healthy = Conditions::healthy(anatomy.muscles.len());
     let nets = manifest::load_muscle_networks(std::path::Path::new(path), &anatomy.muscles, 1)?;
-    let make = |coordinator| Env::with_anatomy(anatomy.clone(), EnvConfig { coordinator, pose_optimization: None, ..Default::default() }, Domain::gait_only()).map_err(|e| e.to_string());
+    let make = |coordinator| {
+        Env::with_anatomy(anatomy.clone(), EnvConfig { coordinator, pose_optimization: None, ..Default::default() }, Domain::gait_only())
+            .map_err(|e| e.to_string())
+    };
     let mut envs = [make(Coordinator::ExactQp)?, make(Coordinator::Network)?];
     envs[1].set_muscle_networks(nets).map_err(|e| e.to_string())?;
     let zero = vec![0.0; envs[0].action_dim()];

@@ -19,7 +19,8 @@ fn main() -> Result<(), String> {
     println!("cycle, PD target velocity: time up, s, from start phases 0.0 … 0.9 | mean");
     for (cycle, balance) in [("planted-root", None), ("balanced", Some(Balance::default()))] {
         for target in [PdTargetVelocity::Zero, PdTargetVelocity::Reference] {
-            let config = EnvConfig { actuation: Actuation::Torques, horizon: seconds, reference_balance: balance, pd_target_velocity: target, ..Default::default() };
+            let config =
+                EnvConfig { actuation: Actuation::Torques, horizon: seconds, reference_balance: balance, pd_target_velocity: target, ..Default::default() };
             let mut env = Env::with_anatomy(anatomy.clone(), config, Domain::gait_only()).map_err(|e| e.to_string())?;
             let zero = vec![0.0; env.action_dim()];
             let mut times = Vec::new();

@@ -23,8 +23,8 @@ pub struct ConditionError {
     pub message: String,
 }
 
-pub use anatomy::conditions::{CADENCE_RANGE, CONTRACTURE_RANGE, Range, STRIDE_RANGE, WEAKNESS_RANGE};
 use anatomy::Footwear;
+pub use anatomy::conditions::{CADENCE_RANGE, CONTRACTURE_RANGE, Range, STRIDE_RANGE, WEAKNESS_RANGE};
 use anatomy::footwear::{INSOLE_NAMES, INSOLE_RANGE};
 use anatomy::scaling::{BODY_PARAMETERS, BodyParameters};
 
@@ -56,7 +56,14 @@ pub struct Conditions {
 impl Conditions {
     /// Healthy conditions at the reference gait for `n_units` muscles.
     pub fn healthy(n_units: usize) -> Conditions {
-        Conditions { body: BodyParameters::default(), stride: 1.0, cadence: 1.0, weakness: vec![1.0; n_units], contracture: vec![1.0; n_units], footwear: Footwear::default() }
+        Conditions {
+            body: BodyParameters::default(),
+            stride: 1.0,
+            cadence: 1.0,
+            weakness: vec![1.0; n_units],
+            contracture: vec![1.0; n_units],
+            footwear: Footwear::default(),
+        }
     }
 
     /// Checks every value against its range; `unit_names` names the muscles.
@@ -119,7 +126,10 @@ impl Conditions {
                     }
                     "footwear" => {
                         let full = format!("footwear.{name}");
-                        let side = INSOLE_NAMES.iter().position(|n| *n == full).ok_or_else(|| err(&full, "unknown footwear entry (expected insole_l or insole_r)".into()))?;
+                        let side = INSOLE_NAMES
+                            .iter()
+                            .position(|n| *n == full)
+                            .ok_or_else(|| err(&full, "unknown footwear entry (expected insole_l or insole_r)".into()))?;
                         c.footwear.insole[side] = x;
                     }
                     "weakness" | "contracture" => {
@@ -138,7 +148,9 @@ impl Conditions {
     /// naming only what differs from healthy.
     pub fn to_json(&self, unit_names: &[String]) -> serde_json::Value {
         use serde_json::{Map, Value, json};
-        let differs = |pairs: Vec<(String, f64)>, default: f64| -> Map<String, Value> { pairs.into_iter().filter(|(_, v)| *v != default).map(|(n, v)| (n, json!(v))).collect() };
+        let differs = |pairs: Vec<(String, f64)>, default: f64| -> Map<String, Value> {
+            pairs.into_iter().filter(|(_, v)| *v != default).map(|(n, v)| (n, json!(v))).collect()
+        };
         let short = |name: &str| name.split_once('.').map_or(name, |(_, n)| n).to_string();
         let units = |values: &[f64]| differs(unit_names.iter().cloned().zip(values.iter().copied()).collect(), 1.0);
         let sections = [

@@ -137,7 +137,11 @@ impl Csn {
             }
             let expected = n_joint + 1 + usize::from(i > 0);
             if n.policy.output_dim() != expected {
-                return Err(err(format!("policy outputs {} values, expected {expected} (ΔM {n_joint}, Δφ 1{})", n.policy.output_dim(), if i > 0 { ", β 1" } else { "" })));
+                return Err(err(format!(
+                    "policy outputs {} values, expected {expected} (ΔM {n_joint}, Δφ 1{})",
+                    n.policy.output_dim(),
+                    if i > 0 { ", β 1" } else { "" }
+                )));
             }
             if nodes[..i].iter().any(|m| m.name == n.name) {
                 return Err(err("duplicate node name".into()));
@@ -189,7 +193,10 @@ impl Csn {
         let c = self.confidence;
         for (node, state) in self.nodes.iter().zip(states) {
             if node.policy.input_dim() != state.len() {
-                return Err(CsnError::Structure { node: node.name.clone(), message: format!("state has {} entries, the policy takes {}", state.len(), node.policy.input_dim()) });
+                return Err(CsnError::Structure {
+                    node: node.name.clone(),
+                    message: format!("state has {} entries, the policy takes {}", state.len(), node.policy.input_dim()),
+                });
             }
         }
         // The networks are independent: evaluate them on up to `threads` threads.
@@ -308,7 +315,8 @@ mod tests {
 
     #[test]
     fn confidence_uses_the_nearest_child() {
-        let nodes = vec![node("base", vec![], vec![0.0; 3]), node("a", vec![0], vec![0.0; 4]), node("b", vec![0], vec![0.0; 4]), node("top", vec![1, 2], vec![0.0; 4])];
+        let nodes =
+            vec![node("base", vec![], vec![0.0; 3]), node("a", vec![0], vec![0.0; 4]), node("b", vec![0], vec![0.0; 4]), node("top", vec![1, 2], vec![0.0; 4])];
         let mut csn = Csn::new(nodes, 2, Confidence::default()).unwrap();
         let d = csn.decide(&states(4), |i, c| if i == 3 { if c == 1 { 0.25 } else { 2.0 } } else { 1.0 }).unwrap();
         assert!((d.alpha[3] - 0.5).abs() < 1e-12, "α = sigmoid(k (min d − β)) = sigmoid(0)");
@@ -327,7 +335,8 @@ mod tests {
 
     #[test]
     fn threaded_evaluation_gives_the_same_decision() {
-        let mk = || vec![node("base", vec![], vec![0.1, 0.2, 0.3]), node("a", vec![0], vec![1.0, 0.0, 0.5, 0.0]), node("b", vec![0], vec![0.0, 2.0, -0.5, 1.0])];
+        let mk =
+            || vec![node("base", vec![], vec![0.1, 0.2, 0.3]), node("a", vec![0], vec![1.0, 0.0, 0.5, 0.0]), node("b", vec![0], vec![0.0, 2.0, -0.5, 1.0])];
         let mut one = Csn::new(mk(), 2, Confidence::default()).unwrap();
         let mut two = Csn::new(mk(), 2, Confidence::default()).unwrap();
         two.set_threads(2).unwrap();

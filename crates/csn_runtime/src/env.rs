@@ -234,7 +234,8 @@ impl Env {
         let layout = StateLayout::new(model.nbodies(), model.n_actuated(), domain.muscles.len());
         let step_config = StepConfig { h: 1.0 / config.sim_hz, ..config.step };
         let unit_names: Vec<String> = muscles.as_ref().map_or(vec![], |m| m.units().iter().map(|u| u.name.clone()).collect());
-        let mirror = if config.mirror { Some(Mirror::new(&model, &unit_names).map_err(|e| EnvError::Config(format!("phase-based mirroring: {e}")))?) } else { None };
+        let mirror =
+            if config.mirror { Some(Mirror::new(&model, &unit_names).map_err(|e| EnvError::Config(format!("phase-based mirroring: {e}")))?) } else { None };
         let mirror_data = Data::new(&model);
         Ok(Env {
             data: Data::new(&model),
@@ -568,7 +569,8 @@ impl Env {
             delta = m.actuated(&delta);
         }
         displace(&self.model, &mut target, &delta, 1.0);
-        let target_velocity = (self.config.pd_target_velocity == PdTargetVelocity::Reference).then(|| reference.velocity_at(&self.model, self.clock.reference_phase()));
+        let target_velocity =
+            (self.config.pd_target_velocity == PdTargetVelocity::Reference).then(|| reference.velocity_at(&self.model, self.clock.reference_phase()));
         // 2. The simulation steps.
         let mut activation_sq = 0.0;
         let mut failure = None;
@@ -729,7 +731,9 @@ impl Env {
     fn observe_with(&mut self, domain: &Domain, layout: &StateLayout) -> Vec<f64> {
         self.mirrored_view = self.mirror.is_some() && self.clock.phi >= 0.5;
         let capacity: Vec<[f64; 3]> = match (&self.muscles, &self.muscle_data) {
-            (Some(m), Some(md)) => muscle_sim::Coordination::of(m, md).map(|c| c.s_joint().to_vec()).unwrap_or_else(|_| vec![[0.0; 3]; self.model.n_actuated()]),
+            (Some(m), Some(md)) => {
+                muscle_sim::Coordination::of(m, md).map(|c| c.s_joint().to_vec()).unwrap_or_else(|_| vec![[0.0; 3]; self.model.n_actuated()])
+            }
             _ => vec![[0.0; 3]; self.model.n_actuated()],
         };
         let c = &self.conditions;
@@ -854,8 +858,7 @@ impl Env {
                     failure = Some(e);
                     0.0
                 }
-            })
-?
+            })?
         };
         if let Some(e) = failure {
             return Err(e);
@@ -876,7 +879,11 @@ impl Env {
         let Some(m) = &self.muscles else { return Err(EnvError::Config("muscle networks need a muscle model".into())) };
         let (n_in, n_out) = (crate::muscle_net::input_dim(m), m.len());
         if (networks.input_dim(), networks.output_dim()) != (n_in, n_out) {
-            return Err(EnvError::Config(format!("muscle networks take {} inputs and give {} activations, the model needs {n_in} and {n_out}", networks.input_dim(), networks.output_dim())));
+            return Err(EnvError::Config(format!(
+                "muscle networks take {} inputs and give {} activations, the model needs {n_in} and {n_out}",
+                networks.input_dim(),
+                networks.output_dim()
+            )));
         }
         self.muscle_networks = Some(networks);
         Ok(())

@@ -13,10 +13,10 @@
 //! projected into the joint limits (ball joints: per rotation-vector
 //! component, as the limits are defined), so the result never leaves the ROM.
 
+use glam::{DQuat, DVec3};
 use muscle_sim::{MuscleData, MuscleModel};
 use skeleton::model::{quat_exp, quat_log};
 use skeleton::{Data, JointKind, Model, center_of_mass, forward_kinematics_positions, integrate};
-use glam::{DQuat, DVec3};
 
 /// Settings of the optimisation.
 #[derive(Clone, Copy, Debug, PartialEq)]

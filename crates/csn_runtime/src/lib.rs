@@ -40,9 +40,9 @@
 //!   lowered onto the ground.
 
 pub mod conditions;
-pub mod csn;
 pub mod config;
 pub mod coordination_log;
+pub mod csn;
 pub mod env;
 pub mod initial_pose;
 pub mod int8_weights;
@@ -57,9 +57,9 @@ pub mod state;
 pub mod target;
 
 pub use conditions::{Conditions, Domain, Range, Sampling};
-pub use csn::{Csn, CsnError, Decision, Network, Node};
 pub use config::{Actuation, Coordinator, EnvConfig, PdTargetVelocity, TorqueCapacity};
 pub use coordination_log::CoordinationSample;
+pub use csn::{Csn, CsnError, Decision, Network, Node};
 pub use env::{Env, EnvError, StepOutcome, Termination};
 pub use muscle_net::MuscleNetworks;
 pub use phase::PhaseClock;

@@ -109,8 +109,10 @@ pub fn load_csn(path: &Path, model: &skeleton::Model, unit_names: &[String], thr
     let n_act = model.n_actuated();
     let (mut nodes, mut domains, mut names): (Vec<Node>, Vec<Domain>, Vec<String>) = (vec![], vec![], vec![]);
     for Entry { entry, name, policy, children, muscles, .. } in entries {
-        let children = indices(children.as_ref(), &names, |c| format!("{file}: {entry}: child '{c}' is not listed before it")).map_err(|e| e.unwrap_or_else(|| format!("{file}: {entry}: `children` must be a list of names")))?;
-        let muscles = indices(muscles.as_ref(), unit_names, |m| format!("{file}: {entry}: unknown muscle unit '{m}'")).map_err(|e| e.unwrap_or_else(|| format!("{file}: {entry}: `muscles` must be a list of unit names")))?;
+        let children = indices(children.as_ref(), &names, |c| format!("{file}: {entry}: child '{c}' is not listed before it"))
+            .map_err(|e| e.unwrap_or_else(|| format!("{file}: {entry}: `children` must be a list of names")))?;
+        let muscles = indices(muscles.as_ref(), unit_names, |m| format!("{file}: {entry}: unknown muscle unit '{m}'"))
+            .map_err(|e| e.unwrap_or_else(|| format!("{file}: {entry}: `muscles` must be a list of unit names")))?;
         let n_in = StateLayout::new(model.nbodies(), n_act, muscles.len()).dim();
         let n_out = n_act + 1 + usize::from(!children.is_empty());
         let net = OnnxNetwork::load(&dir.join(&policy), n_in, n_out, threads).map_err(|e| format!("{file}: {entry}: {e}"))?;

@@ -83,7 +83,11 @@ fn find_library() -> Result<PathBuf, OnnxError> {
         for py in pythons.flatten() {
             let capi = py.path().join("site-packages/onnxruntime/capi");
             let Ok(files) = std::fs::read_dir(&capi) else { continue };
-            let mut found: Vec<PathBuf> = files.flatten().map(|f| f.path()).filter(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("libonnxruntime.so."))).collect();
+            let mut found: Vec<PathBuf> = files
+                .flatten()
+                .map(|f| f.path())
+                .filter(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("libonnxruntime.so.")))
+                .collect();
             found.sort();
             if let Some(p) = found.pop() {
                 return Ok(p);
@@ -128,7 +132,12 @@ fn tensor_dims(file: &str, what: &str, t: &ValueType) -> Result<Vec<i64>, OnnxEr
     match t {
         ValueType::Tensor { ty, shape, .. } => {
             if *ty != ort::value::TensorElementType::Float32 {
-                return Err(OnnxError::Contract { file: file.into(), what: format!("{what} element type"), expected: "float32".into(), actual: format!("{ty:?}") });
+                return Err(OnnxError::Contract {
+                    file: file.into(),
+                    what: format!("{what} element type"),
+                    expected: "float32".into(),
+                    actual: format!("{ty:?}"),
+                });
             }
             Ok(shape.to_vec())
         }
@@ -151,7 +160,8 @@ impl OnnxNetwork {
         let ferr = |e: ort::Error| OnnxError::File { file: file.clone(), message: e.to_string() };
         let bytes = std::fs::read(path).map_err(|e| OnnxError::File { file: file.clone(), message: e.to_string() })?;
         int8_weights::check(&bytes, Int8Kernels::detect()).map_err(|message| OnnxError::File { file: file.clone(), message })?;
-        let session = Session::builder(env).map_err(ferr)?.with_intra_threads(threads.max(1)).map_err(|e| ferr(e.into()))?.commit_from_file(path).map_err(ferr)?;
+        let session =
+            Session::builder(env).map_err(ferr)?.with_intra_threads(threads.max(1)).map_err(|e| ferr(e.into()))?.commit_from_file(path).map_err(ferr)?;
         let contract = |what: &str, expected: String, actual: String| OnnxError::Contract { file: file.clone(), what: what.into(), expected, actual };
         let names = |outlets: &[ort::value::Outlet]| outlets.iter().map(|o| o.name().to_string()).collect::<Vec<_>>().join(", ");
         if session.inputs().len() != 1 || session.inputs()[0].name() != input {
@@ -160,7 +170,9 @@ impl OnnxNetwork {
         if session.outputs().len() != 1 || session.outputs()[0].name() != output {
             return Err(contract("outputs", format!("one output named `{output}`"), names(session.outputs())));
         }
-        for (what, outlet, n) in [(format!("input `{input}` dims"), &session.inputs()[0], n_in), (format!("output `{output}` dims"), &session.outputs()[0], n_out)] {
+        for (what, outlet, n) in
+            [(format!("input `{input}` dims"), &session.inputs()[0], n_in), (format!("output `{output}` dims"), &session.outputs()[0], n_out)]
+        {
             let dims = tensor_dims(&file, &what, outlet.dtype())?;
             let ok = dims.len() == 2 && (dims[0] == -1 || dims[0] == 1) && dims[1] == n as i64;
             if !ok {

@@ -29,9 +29,19 @@ const HAMSTRINGS: &[&str] = &["semimembranosus", "semitendinosus", "biceps femor
 const HIP_ABDUCTORS: &[&str] = &["gluteus medius", "gluteus minimus"];
 
 /// Names of the presets.
-pub const PRESETS: [&str; 11] =
-    ["healthy", "foot_drop", "equinus", "lumbar_hyperlordosis", "stiff_knee", "crouch", "trendelenburg", "waddling", "leg_length_4cm", "leg_length_8cm", "leg_length_8cm_insole"];
-
+pub const PRESETS: [&str; 11] = [
+    "healthy",
+    "foot_drop",
+    "equinus",
+    "lumbar_hyperlordosis",
+    "stiff_knee",
+    "crouch",
+    "trendelenburg",
+    "waddling",
+    "leg_length_4cm",
+    "leg_length_8cm",
+    "leg_length_8cm_insole",
+];
 
 /// The conditions of preset `name` for `anatomy` (gait at the reference).
 pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {

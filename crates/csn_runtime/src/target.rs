@@ -7,9 +7,9 @@
 //! the reference's value. Displacements are given over the actuated DoFs
 //! (velocity layout without the root's entries).
 
+use glam::{DQuat, DVec3};
 use skeleton::model::quat_exp;
 use skeleton::{JointKind, Model};
-use glam::{DQuat, DVec3};
 
 /// Applies `alpha · delta` (length `nv − root DoFs`) to the configuration `q` in place.
 pub fn displace(model: &Model, q: &mut [f64], delta: &[f64], alpha: f64) {

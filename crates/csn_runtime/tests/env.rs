@@ -208,7 +208,8 @@ fn one_network_cascade_equals_its_base_policy() {
     let dim = a.layout().dim();
     let n_act = a.model().n_actuated();
     let mut policy = linear(dim, n_act + 1, 9);
-    let mut csn = Csn::new(vec![Node { name: "base".into(), children: vec![], policy: Box::new(linear(dim, n_act + 1, 9)) }], n_act, Default::default()).unwrap();
+    let mut csn =
+        Csn::new(vec![Node { name: "base".into(), children: vec![], policy: Box::new(linear(dim, n_act + 1, 9)) }], n_act, Default::default()).unwrap();
     let mut sa = a.reset(Conditions::healthy(0), 0.1).unwrap();
     b.reset(Conditions::healthy(0), 0.1).unwrap();
     for _ in 0..8 {
@@ -262,7 +263,7 @@ fn a_policy_failing_mid_run_is_an_error_not_a_termination() {
         let (out, _) = env.step_csn(&mut csn, &[Domain::gait_only()]).unwrap();
         assert!(out.terminated.is_none());
     }
-    let err = env.step_csn(&mut csn, &[Domain::gait_only()]).err().expect("the fourth decision fails");
+    let Err(err) = env.step_csn(&mut csn, &[Domain::gait_only()]) else { panic!("the fourth decision fails") };
     assert!(matches!(err, EnvError::Policy(_)), "{err:?}");
     assert!(err.to_string().contains("CSN node 'base'") && err.to_string().contains("non-finite"), "{err}");
     let before = env.time();

@@ -125,7 +125,13 @@ fn muscle_networks_drive_the_environment() {
 
     // Contract errors name the file, the expected and the actual dims.
     let e = muscle_net::load(&dir.join("muscle_wrong_dim.onnx"), &muscles, 1).err().unwrap().to_string();
-    assert!(e.contains("muscle_wrong_dim.onnx") && e.contains("input `coordination` dims") && e.contains(&format!("[batch, {n_in}]")) && e.contains(&(n_in + 1).to_string()), "{e}");
+    assert!(
+        e.contains("muscle_wrong_dim.onnx")
+            && e.contains("input `coordination` dims")
+            && e.contains(&format!("[batch, {n_in}]"))
+            && e.contains(&(n_in + 1).to_string()),
+        "{e}"
+    );
     let e = muscle_net::load(&dir.join("policy_base.onnx"), &muscles, 1).err().unwrap().to_string();
     assert!(e.contains("policy_base.onnx") && e.contains("one input named `coordination`") && e.contains("obs"), "{e}");
     let edit = |f: &dyn Fn(&mut serde_json::Value)| {
@@ -136,7 +142,10 @@ fn muscle_networks_drive_the_environment() {
     };
     let wrong = edit(&|v| v["networks"][1]["muscle"] = "muscle_wrong_dim.onnx".into());
     let e = manifest::load_muscle_networks(&wrong, &muscles, 1).err().unwrap();
-    assert!(e.contains("edited.json") && e.contains("network 'child'") && e.contains("muscle_wrong_dim.onnx") && e.contains(&format!("[batch, {n_in}]")), "{e}");
+    assert!(
+        e.contains("edited.json") && e.contains("network 'child'") && e.contains("muscle_wrong_dim.onnx") && e.contains(&format!("[batch, {n_in}]")),
+        "{e}"
+    );
     let v1 = edit(&|v| v["contract_version"] = 1.into());
     let e = manifest::load_csn(&v1, &model, &names, 1).err().unwrap();
     assert!(e.contains("network 'base'") && e.contains("`muscle` needs contract_version 2"), "{e}");

@@ -198,7 +198,8 @@ impl ClinicalRig {
     /// Finds `Pelvis`, `Torso`, `Femur{L,R}`, `Tibia{L,R}`, `Talus{L,R}` in `model`.
     pub fn new(model: &Model) -> Result<ClinicalRig, AnalysisError> {
         let body = |n: &str| model.body_index(n).ok_or_else(|| AnalysisError::Input(format!("{}: the clinical angles need a body '{n}'", model.source)));
-        let leg = |s: &str| -> Result<[usize; 3], AnalysisError> { Ok([body(&format!("Femur{s}"))?, body(&format!("Tibia{s}"))?, body(&format!("Talus{s}"))?]) };
+        let leg =
+            |s: &str| -> Result<[usize; 3], AnalysisError> { Ok([body(&format!("Femur{s}"))?, body(&format!("Tibia{s}"))?, body(&format!("Talus{s}"))?]) };
         let mut data = Data::new(model);
         forward_kinematics_positions(model, &mut data, &model.neutral());
         Ok(ClinicalRig { pelvis: body("Pelvis")?, torso: body("Torso")?, legs: [leg("L")?, leg("R")?], neutral: data.pose.iter().map(|x| x.rot).collect() })

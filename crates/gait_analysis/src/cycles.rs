@@ -53,7 +53,14 @@ pub fn segment_cycles(events: &[GaitEvent]) -> Vec<Cycle> {
             let inner = &events[w[0] + 1..w[1]];
             let kinds: Vec<(bool, EventKind)> = inner.iter().map(|e| (e.side == side, e.kind)).collect();
             if kinds == [(false, EventKind::ToeOff), (false, EventKind::InitialContact), (true, EventKind::ToeOff)] {
-                out.push(Cycle { side, start: events[w[0]].time, opposite_toe_off: inner[0].time, opposite_contact: inner[1].time, toe_off: inner[2].time, end: events[w[1]].time });
+                out.push(Cycle {
+                    side,
+                    start: events[w[0]].time,
+                    opposite_toe_off: inner[0].time,
+                    opposite_contact: inner[1].time,
+                    toe_off: inner[2].time,
+                    end: events[w[1]].time,
+                });
             }
         }
     }
@@ -67,7 +74,11 @@ pub fn normalise(time: &[f64], values: &[f64], start: f64, end: f64, n: usize) -
         return Err(AnalysisError::Input(format!("normalise: {} times and {} values (need equal lengths, at least 2)", time.len(), values.len())));
     }
     if end.is_nan() || end <= start || n < 2 || start < time[0] || end > time[time.len() - 1] {
-        return Err(AnalysisError::Input(format!("normalise: interval [{start}, {end}] s is not inside the samples [{}, {}] s", time[0], time[time.len() - 1])));
+        return Err(AnalysisError::Input(format!(
+            "normalise: interval [{start}, {end}] s is not inside the samples [{}, {}] s",
+            time[0],
+            time[time.len() - 1]
+        )));
     }
     let mut k = 0;
     Ok((0..n)
@@ -110,13 +121,14 @@ impl CycleTracker {
     /// Adds `event` (in time order); returns the cycle it completes, if any.
     pub fn push(&mut self, event: GaitEvent) -> Option<Cycle> {
         self.events.push(event);
-        let done = if event.kind == EventKind::InitialContact { segment_cycles(&self.events).into_iter().find(|c| c.side == event.side && c.end == event.time) } else { None };
+        let done = if event.kind == EventKind::InitialContact {
+            segment_cycles(&self.events).into_iter().find(|c| c.side == event.side && c.end == event.time)
+        } else {
+            None
+        };
         // Keep only what an open cycle may still need: from the latest initial contact of each side on.
-        let keep_from = Side::BOTH
-            .iter()
-            .map(|&s| self.events.iter().rposition(|e| e.side == s && e.kind == EventKind::InitialContact).unwrap_or(0))
-            .min()
-            .unwrap_or(0);
+        let keep_from =
+            Side::BOTH.iter().map(|&s| self.events.iter().rposition(|e| e.side == s && e.kind == EventKind::InitialContact).unwrap_or(0)).min().unwrap_or(0);
         self.events.drain(..keep_from);
         done
     }

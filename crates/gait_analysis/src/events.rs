@@ -194,7 +194,11 @@ mod tests {
         let events = detect_events(&t, &[f, vec![0.0; 100]], EventOptions::default());
         assert_eq!(events.len(), 1, "{events:?}");
         assert_eq!(events[0].kind, EventKind::InitialContact);
-        let strict = detect_events(&t, &[t.iter().map(|&t| if (0.3..1.0).contains(&t) && !(0.5..0.52).contains(&t) { 500.0 } else { 0.0 }).collect(), vec![0.0; 100]], EventOptions { min_duration: 0.0, ..Default::default() });
+        let strict = detect_events(
+            &t,
+            &[t.iter().map(|&t| if (0.3..1.0).contains(&t) && !(0.5..0.52).contains(&t) { 500.0 } else { 0.0 }).collect(), vec![0.0; 100]],
+            EventOptions { min_duration: 0.0, ..Default::default() },
+        );
         assert_eq!(strict.len(), 3, "{strict:?}");
     }
 }

@@ -56,8 +56,11 @@ pub fn profile(cycles: &[Vec<[Vec<f64>; 9]>; 2], norms: &Norms) -> Result<Profil
         if let Some(bad) = cs.iter().flatten().find(|c| c.len() != INDEX_POINTS) {
             return Err(AnalysisError::Input(format!("GPS curves need {INDEX_POINTS} points, got {}", bad.len())));
         }
-        let gvs: Vec<(Variable, f64)> =
-            Variable::GPS.iter().enumerate().map(|(i, &v)| (v, cs.iter().map(|c| gait_variable_score(&c[i], &bands[i])).sum::<f64>() / cs.len() as f64)).collect();
+        let gvs: Vec<(Variable, f64)> = Variable::GPS
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| (v, cs.iter().map(|c| gait_variable_score(&c[i], &bands[i])).sum::<f64>() / cs.len() as f64))
+            .collect();
         let gps = (gvs.iter().map(|g| g.1 * g.1).sum::<f64>() / gvs.len() as f64).sqrt();
         sides.push(SideScores { side, cycles: cs.len(), gvs, gps });
     }

@@ -77,7 +77,11 @@ pub fn frame_step(time: &[f64]) -> Result<f64, AnalysisError> {
     }
     let h = (time[time.len() - 1] - time[0]) / (time.len() - 1) as f64;
     if let Some(k) = time.windows(2).position(|w| ((w[1] - w[0]) - h).abs() > 1e-6 * h) {
-        return Err(AnalysisError::Input(format!("frames are not evenly spaced: frame {} is {} s after frame {k}, the mean step is {h} s", k + 1, time[k + 1] - time[k])));
+        return Err(AnalysisError::Input(format!(
+            "frames are not evenly spaced: frame {} is {} s after frame {k}, the mean step is {h} s",
+            k + 1,
+            time[k + 1] - time[k]
+        )));
     }
     Ok(h)
 }

@@ -115,7 +115,8 @@ mod tests {
 
     #[test]
     fn units_group_by_side_and_muscle() {
-        let names: Vec<String> = ["L_soleus_1", "L_soleus_2", "R_soleus_1", "L_gracilis", "L_biceps_femoris_short_2", "spine"].iter().map(|s| s.to_string()).collect();
+        let names: Vec<String> =
+            ["L_soleus_1", "L_soleus_2", "R_soleus_1", "L_gracilis", "L_biceps_femoris_short_2", "spine"].iter().map(|s| s.to_string()).collect();
         let g = group_units(&names);
         let find = |s: Side, m: &str| g.iter().find(|x| x.side == s && x.muscle == m).map(|x| x.units.clone());
         assert_eq!(find(Side::Left, "soleus"), Some(vec![0, 1]));

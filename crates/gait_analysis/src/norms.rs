@@ -149,7 +149,10 @@ impl Norms {
         }
         for (name, s) in &f.spatiotemporal {
             if !crate::spatiotemporal::PARAMETERS.iter().any(|p| p.0 == name) || !s.mean.is_finite() || !s.sd.is_finite() || s.sd <= 0.0 {
-                return Err(AnalysisError::file(file, format!("spatiotemporal.{name}: unknown parameter, or mean {} / sd {} not finite and positive", s.mean, s.sd)));
+                return Err(AnalysisError::file(
+                    file,
+                    format!("spatiotemporal.{name}: unknown parameter, or mean {} / sd {} not finite and positive", s.mean, s.sd),
+                ));
             }
         }
         for (i, e) in f.emg.iter().enumerate() {

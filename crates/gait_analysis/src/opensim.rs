@@ -35,7 +35,8 @@ pub struct Storage {
 }
 
 fn write_storage(name: &str, in_degrees: bool, columns: &[String], rows: &[Vec<f64>]) -> String {
-    let mut s = format!("{name}\nversion=1\nnRows={}\nnColumns={}\ninDegrees={}\nendheader\n", rows.len(), columns.len(), if in_degrees { "yes" } else { "no" });
+    let mut s =
+        format!("{name}\nversion=1\nnRows={}\nnColumns={}\ninDegrees={}\nendheader\n", rows.len(), columns.len(), if in_degrees { "yes" } else { "no" });
     s.push_str(&columns.join("\t"));
     s.push('\n');
     for r in rows {
@@ -66,17 +67,22 @@ pub fn read_storage(text: &str, file: &str) -> Result<Storage, AnalysisError> {
             }
         }
     }
-    let columns: Vec<String> = lines.next().ok_or_else(|| AnalysisError::file(file, "no column labels after endheader"))?.split('\t').map(|s| s.trim().to_string()).collect();
+    let columns: Vec<String> =
+        lines.next().ok_or_else(|| AnalysisError::file(file, "no column labels after endheader"))?.split('\t').map(|s| s.trim().to_string()).collect();
     let mut rows = Vec::new();
     for (i, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-        let r: Vec<f64> = line.split('\t').map(|c| c.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|e| AnalysisError::file(file, format!("data row {i}: {e}")))?;
+        let r: Vec<f64> =
+            line.split('\t').map(|c| c.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|e| AnalysisError::file(file, format!("data row {i}: {e}")))?;
         if r.len() != columns.len() {
             return Err(AnalysisError::file(file, format!("data row {i}: {} values for {} columns", r.len(), columns.len())));
         }
         rows.push(r);
     }
     if rows_n != Some(rows.len()) || cols_n != Some(columns.len()) {
-        return Err(AnalysisError::file(file, format!("header nRows={rows_n:?} nColumns={cols_n:?}, the data have {} rows of {} columns", rows.len(), columns.len())));
+        return Err(AnalysisError::file(
+            file,
+            format!("header nRows={rows_n:?} nColumns={cols_n:?}, the data have {} rows of {} columns", rows.len(), columns.len()),
+        ));
     }
     Ok(Storage { name, in_degrees, columns, rows })
 }
@@ -149,7 +155,17 @@ pub fn grf_sto(time: &[f64], feet: &[FootContact; 2]) -> String {
     let mut columns = vec!["time".to_string()];
     for s in Side::BOTH {
         let p = &s.name()[..1];
-        for q in ["ground_force_vx", "ground_force_vy", "ground_force_vz", "ground_force_px", "ground_force_py", "ground_force_pz", "ground_torque_x", "ground_torque_y", "ground_torque_z"] {
+        for q in [
+            "ground_force_vx",
+            "ground_force_vy",
+            "ground_force_vz",
+            "ground_force_px",
+            "ground_force_py",
+            "ground_force_pz",
+            "ground_torque_x",
+            "ground_torque_y",
+            "ground_torque_z",
+        ] {
             let mut c = String::new();
             let _ = write!(c, "{p}_{q}");
             columns.push(c);

@@ -37,7 +37,8 @@ fn font() -> Result<(), AnalysisError> {
     static FONT: OnceLock<Result<(), String>> = OnceLock::new();
     FONT.get_or_init(|| {
         let path = std::env::var_os("GAITNET_FONT").map_or_else(|| PathBuf::from(DEFAULT_FONT), PathBuf::from);
-        let bytes = std::fs::read(&path).map_err(|e| format!("{}: cannot read the figure font ({e}); install fonts-dejavu-core or set GAITNET_FONT to a .ttf file", path.display()))?;
+        let bytes = std::fs::read(&path)
+            .map_err(|e| format!("{}: cannot read the figure font ({e}); install fonts-dejavu-core or set GAITNET_FONT to a .ttf file", path.display()))?;
         let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
         plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).map_err(|_| format!("{}: not a TrueType/OpenType font", path.display()))
     })
@@ -185,8 +186,10 @@ pub fn write_figures(a: &Analysis, norms: &Norms, dir: &Path) -> Result<Vec<Stri
             let agreement = comps.iter().map(|c| format!("{} {:.0}%", &c.side.name()[..1].to_uppercase(), c.agreement)).collect::<Vec<_>>().join(", ");
             panels.push((format!("{} activation (EMG match {agreement})", e.muscle), sides, e.on.clone()));
         }
-        let owned: Vec<Option<Panel>> =
-            panels.iter().map(|(t, cs, on)| Some(Panel { title: t.clone(), curves: cs.iter().collect(), band: None, toe_off: toe_offs(a), emg: on.clone() })).collect();
+        let owned: Vec<Option<Panel>> = panels
+            .iter()
+            .map(|(t, cs, on)| Some(Panel { title: t.clone(), curves: cs.iter().collect(), band: None, toe_off: toe_offs(a), emg: on.clone() }))
+            .collect();
         names.push("muscles.png".into());
         grid_figure(&dir.join(names.last().unwrap_or(&String::new())), owned.len().div_ceil(2), 2, &owned)?;
     }

@@ -229,14 +229,21 @@ pub fn analyse(model: &Model, trajectory: &Trajectory, norms: &Norms, source: &s
         for e in &norms.file.emg {
             for s in Side::BOTH {
                 let cs = side_cycles(s);
-                let units: Vec<usize> = groups.iter().filter(|g| g.side == s && e.model_muscles.contains(&g.muscle)).flat_map(|g| g.units.iter().copied()).collect();
+                let units: Vec<usize> =
+                    groups.iter().filter(|g| g.side == s && e.model_muscles.contains(&g.muscle)).flat_map(|g| g.units.iter().copied()).collect();
                 if cs.is_empty() || units.is_empty() {
                     continue;
                 }
                 let (mean, _) = cycle_curve(time, &group_mean(&m.activation, &units), &cs, PLOT_POINTS)?;
                 let sim = on_flags(&mean);
                 let reference = flags_of_windows(&e.on, PLOT_POINTS);
-                emg.push(EmgComparison { muscle: e.muscle.clone(), side: s, simulated_on: windows(&sim), emg_on: e.on.clone(), agreement: agreement(&sim, &reference) });
+                emg.push(EmgComparison {
+                    muscle: e.muscle.clone(),
+                    side: s,
+                    simulated_on: windows(&sim),
+                    emg_on: e.on.clone(),
+                    agreement: agreement(&sim, &reference),
+                });
             }
         }
     }
@@ -332,7 +339,8 @@ pub fn write_report(analysis: &Analysis, model: &Model, trajectory: &Trajectory,
     }
     let mut events = String::from("time,side,event\n");
     for e in &analysis.events {
-        let _ = writeln!(events, "{},{},{}", e.time, e.side.name(), if e.kind == crate::events::EventKind::InitialContact { "initial_contact" } else { "toe_off" });
+        let _ =
+            writeln!(events, "{},{},{}", e.time, e.side.name(), if e.kind == crate::events::EventKind::InitialContact { "initial_contact" } else { "toe_off" });
     }
     write("events.csv", events.as_bytes())?;
     let figures = crate::plots::write_figures(analysis, norms, dir)?;
@@ -341,8 +349,18 @@ pub fn write_report(analysis: &Analysis, model: &Model, trajectory: &Trajectory,
 }
 
 fn index_html(a: &Analysis, figures: &[String], exports: &[String]) -> String {
-    let mut h = String::from("<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Gait report</title>\n<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}th{background:#eee}img{max-width:100%}</style></head><body>\n");
-    let _ = writeln!(h, "<h1>Gait report</h1>\n<p>{} — {} frames, {:.2} s, body mass {:.1} kg, {} cycles. Left red, right green; grey: normative mean ± 1 SD.</p>", html(&a.source), a.frames, a.duration, a.body_mass, a.cycles.len());
+    let mut h = String::from(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>Gait report</title>\n<style>body{font-family:sans-serif;margin:2em}table{border-collapse:collapse}td,th{border:1px solid #bbb;padding:2px 8px;text-align:right}th{background:#eee}img{max-width:100%}</style></head><body>\n",
+    );
+    let _ = writeln!(
+        h,
+        "<h1>Gait report</h1>\n<p>{} — {} frames, {:.2} s, body mass {:.1} kg, {} cycles. Left red, right green; grey: normative mean ± 1 SD.</p>",
+        html(&a.source),
+        a.frames,
+        a.duration,
+        a.body_mass,
+        a.cycles.len()
+    );
     let _ = writeln!(h, "<h2>Gait Profile Score</h2><p>overall {:.2}°", a.gps.overall);
     for s in &a.gps.sides {
         let _ = write!(h, "; {} {:.2}°", s.side.name(), s.gps);
@@ -353,7 +371,14 @@ fn index_html(a: &Analysis, figures: &[String], exports: &[String]) -> String {
         let both = r.both.map_or("–".to_string(), |s| format!("{:.3} ± {:.3}", s.mean, s.sd));
         let norm = a.spatiotemporal_norms.get(&r.name).map_or("–".to_string(), |n| format!("{} ± {}", n.mean, n.sd));
         let si = r.symmetry_index.map_or("–".to_string(), |x| format!("{x:.1}"));
-        let _ = writeln!(h, "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{both}</td><td>{si}</td><td>{norm}</td></tr>", r.name, html(&r.unit), f(r.left), f(r.right));
+        let _ = writeln!(
+            h,
+            "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{both}</td><td>{si}</td><td>{norm}</td></tr>",
+            r.name,
+            html(&r.unit),
+            f(r.left),
+            f(r.right)
+        );
     }
     h.push_str("</table>\n");
     if let Some(c) = a.cost_of_transport {

@@ -190,7 +190,10 @@ impl Trajectory {
         }
         contacts.push('\n');
         for k in 0..n {
-            row(&mut contacts, std::iter::once(self.time[k]).chain(self.contacts.iter().flat_map(|c| [c.force[k].x, c.force[k].y, c.force[k].z, c.cop[k].x, c.cop[k].z])));
+            row(
+                &mut contacts,
+                std::iter::once(self.time[k]).chain(self.contacts.iter().flat_map(|c| [c.force[k].x, c.force[k].y, c.force[k].z, c.cop[k].x, c.cop[k].z])),
+            );
         }
         write("contacts.csv", contacts)?;
         if let Some(m) = &self.muscles {
@@ -241,7 +244,9 @@ impl Trajectory {
         let contacts = Table::read(&dir.join("contacts.csv"))?;
         contacts.check_time(&t.time)?;
         for (i, chunk) in contacts.header[1..].chunks(5).enumerate() {
-            let body = chunk[0].strip_suffix(".fx").ok_or_else(|| AnalysisError::file(&contacts.file, format!("column {} is '{}', expected B.fx", 1 + 5 * i, chunk[0])))?;
+            let body = chunk[0]
+                .strip_suffix(".fx")
+                .ok_or_else(|| AnalysisError::file(&contacts.file, format!("column {} is '{}', expected B.fx", 1 + 5 * i, chunk[0])))?;
             let want = ["fx", "fy", "fz", "cop_x", "cop_z"].map(|s| format!("{body}.{s}"));
             if chunk != want {
                 return Err(AnalysisError::file(&contacts.file, format!("columns {:?} should be {:?}", chunk, want)));
@@ -314,7 +319,8 @@ impl Table {
     /// Parses CSV text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Table, AnalysisError> {
         let mut lines = text.lines();
-        let header: Vec<String> = lines.next().ok_or_else(|| AnalysisError::file(file, "empty file (no header)"))?.split(',').map(|s| s.trim().to_string()).collect();
+        let header: Vec<String> =
+            lines.next().ok_or_else(|| AnalysisError::file(file, "empty file (no header)"))?.split(',').map(|s| s.trim().to_string()).collect();
         let mut rows = Vec::new();
         for (i, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
             let cells: Vec<&str> = line.split(',').collect();

@@ -106,7 +106,9 @@ impl Bhargava2004 {
     pub fn rates(&self, model: &MuscleModel, data: &MuscleData, excitation: Option<&[f64]>, out: &mut [EnergyRate]) -> Result<f64, MuscleError> {
         let m = model.units.len();
         if data.stage == Stage::Empty || !data.forces_current {
-            return Err(MuscleError::Usage("energy rates need the muscle state and forces: call update (or set_activations after update_geometry) first".into()));
+            return Err(MuscleError::Usage(
+                "energy rates need the muscle state and forces: call update (or set_activations after update_geometry) first".into(),
+            ));
         }
         if out.len() != m {
             return Err(MuscleError::Shape { what: "energy output", got: out.len(), expected: m });

@@ -415,7 +415,8 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         if alpha < 1.0 {
             // The first minimiser of f along the projected path from a towards
             // the face minimiser: it holds every unit whose bound it passes.
-            let (t_star, passed, blocked_dropped) = p.path_search(w, &ws.face.free_units, &ws.dropped, &ws.a, &mut ws.dir, &mut ws.breaks, &mut ws.r, &mut ws.r_face);
+            let (t_star, passed, blocked_dropped) =
+                p.path_search(w, &ws.face.free_units, &ws.dropped, &ws.a, &mut ws.dir, &mut ws.breaks, &mut ws.r, &mut ws.r_face);
             for &mi in &ws.face.free_units {
                 let a = (ws.a[mi] + t_star * ws.dir[mi]).clamp(0.0, 1.0);
                 ws.a[mi] = a;
@@ -548,7 +549,17 @@ impl Problem<'_> {
     /// reach their bound by t* (the first entries of `breaks`, as (t, unit))
     /// and whether one marked `dropped` stopped at t = 0.
     #[allow(clippy::too_many_arguments)]
-    fn path_search(&self, w: f64, free: &[usize], dropped: &[bool], a: &[f64], dir: &mut [f64], breaks: &mut Vec<(f64, usize)>, r: &mut [f64], q: &mut [f64]) -> (f64, usize, bool) {
+    fn path_search(
+        &self,
+        w: f64,
+        free: &[usize],
+        dropped: &[bool],
+        a: &[f64],
+        dir: &mut [f64],
+        breaks: &mut Vec<(f64, usize)>,
+        r: &mut [f64],
+        q: &mut [f64],
+    ) -> (f64, usize, bool) {
         breaks.clear();
         // The path's initial direction in torque space, q = J (c − a) (held units do not move).
         q.iter_mut().zip(r.iter()).for_each(|(q, r)| *q -= r);
@@ -645,7 +656,17 @@ impl Problem<'_> {
     /// `r`. `y` is scratch (n); `face` holds the factor of the matrix, brought
     /// to this face.
     #[allow(clippy::too_many_arguments)]
-    fn face_newton(&self, pattern: &CholeskyPattern, w: f64, b: &[f64], fixed: &[bool], a: &mut [f64], y: &mut [f64], r: &mut [f64], face: &mut FaceFactor) -> Result<(), usize> {
+    fn face_newton(
+        &self,
+        pattern: &CholeskyPattern,
+        w: f64,
+        b: &[f64],
+        fixed: &[bool],
+        a: &mut [f64],
+        y: &mut [f64],
+        r: &mut [f64],
+        face: &mut FaceFactor,
+    ) -> Result<(), usize> {
         face.prepare(self, pattern, w, fixed)?;
         y.copy_from_slice(b);
         // Held units are at 0 or 1: those at 1 contribute (tested first, as they are few).

@@ -15,6 +15,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let model = humanoid();
     let cycle = reference_cycle(&model, &GaitParams::default())?;
     cycle.to_bvh(&model)?.save(&out, DECIMALS)?;
-    println!("wrote {} ({} frames of {:.6} s, stride {:.3} m, speed {:.3} m/s)", out.display(), cycle.frames.len(), cycle.frame_time, cycle.stride, cycle.speed());
+    println!(
+        "wrote {} ({} frames of {:.6} s, stride {:.3} m, speed {:.3} m/s)",
+        out.display(),
+        cycle.frames.len(),
+        cycle.frame_time,
+        cycle.stride,
+        cycle.speed()
+    );
     Ok(())
 }

@@ -20,15 +20,7 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], v: &[f64], tau: &[f
 /// `aba` with a joint-space diagonal `armature` (length nv) added to the mass
 /// matrix: solves `(M + diag(armature)) q̈ = τ − C(q, v) + Jᵀ f_ext`. Used for
 /// stable PD and implicit damping.
-pub fn aba_with_armature<'a>(
-    model: &Model,
-    data: &'a mut Data,
-    q: &[f64],
-    v: &[f64],
-    tau: &[f64],
-    fext: Option<&[Force]>,
-    armature: &[f64],
-) -> &'a [f64] {
+pub fn aba_with_armature<'a>(model: &Model, data: &'a mut Data, q: &[f64], v: &[f64], tau: &[f64], fext: Option<&[Force]>, armature: &[f64]) -> &'a [f64] {
     link_velocities(model, data, q, v);
     aba_from_kinematics(model, data, v, tau, fext, Some(armature), None);
     &data.ddq
@@ -98,11 +90,7 @@ pub(crate) fn aba_from_kinematics(
                 if b.parent.is_none() {
                     continue;
                 }
-                let ia_a = SpatialMatrix {
-                    a: ia.a - outer(u.n, u.n) * dinv,
-                    b: ia.b - outer(u.n, u.f) * dinv,
-                    c: ia.c - outer(u.f, u.f) * dinv,
-                };
+                let ia_a = SpatialMatrix { a: ia.a - outer(u.n, u.n) * dinv, b: ia.b - outer(u.n, u.f) * dinv, c: ia.c - outer(u.f, u.f) * dinv };
                 let pa_a = pa + ia_a.mul_motion(&data.c[i]) + u * (uu * dinv);
                 (ia_a, pa_a)
             }
@@ -162,9 +150,8 @@ pub(crate) fn aba_from_kinematics(
             }
             JointKind::Free => {
                 let ia = &data.ia[i];
-                let rhs = Force::new(DVec3::new(tau[k + 3], tau[k + 4], tau[k + 5]), DVec3::new(tau[k], tau[k + 1], tau[k + 2]))
-                    - data.pa[i]
-                    - ia.mul_motion(&a);
+                let rhs =
+                    Force::new(DVec3::new(tau[k + 3], tau[k + 4], tau[k + 5]), DVec3::new(tau[k], tau[k + 1], tau[k + 2])) - data.pa[i] - ia.mul_motion(&a);
                 let arm6 = [arm(k), arm(k + 1), arm(k + 2), arm(k + 3), arm(k + 4), arm(k + 5)];
                 let qdd = solve_free_joint(ia, arm6, rhs);
                 data.ddq[k..k + 6].copy_from_slice(&qdd);
@@ -199,17 +186,10 @@ fn solve_free_joint(ia: &SpatialMatrix, arm: [f64; 6], rhs: Force) -> [f64; 6] {
 /// In-place Cholesky factorisation and solve of a symmetric positive definite 6×6 system.
 fn cholesky_solve6(m: &mut [[f64; 6]; 6], x: &mut [f64; 6]) {
     for j in 0..6 {
-        let mut d = m[j][j];
-        for k in 0..j {
-            d -= m[j][k] * m[j][k];
-        }
-        let d = d.sqrt();
+        let d = m[j][..j].iter().fold(m[j][j], |d, x| d - x * x).sqrt();
         m[j][j] = d;
         for i in j + 1..6 {
-            let mut s = m[i][j];
-            for k in 0..j {
-                s -= m[i][k] * m[j][k];
-            }
+            let s = m[i][..j].iter().zip(&m[j][..j]).fold(m[i][j], |s, (a, b)| s - a * b);
             m[i][j] = s / d;
         }
     }

@@ -88,8 +88,7 @@ pub enum Channel {
 }
 
 impl Channel {
-    const ALL: [Channel; 6] =
-        [Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Xrotation, Channel::Yrotation, Channel::Zrotation];
+    const ALL: [Channel; 6] = [Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Xrotation, Channel::Yrotation, Channel::Zrotation];
 
     /// The channel's name in BVH files, e.g. `Zrotation`.
     pub fn name(self) -> &'static str {
@@ -373,8 +372,7 @@ struct Parser<'a> {
 
 impl<'a> Parser<'a> {
     fn new(text: &'a str, source: &'a str) -> Self {
-        let tokens: Vec<Token> =
-            text.lines().enumerate().flat_map(|(i, l)| l.split_whitespace().map(move |t| Token { line: i + 1, text: t })).collect();
+        let tokens: Vec<Token> = text.lines().enumerate().flat_map(|(i, l)| l.split_whitespace().map(move |t| Token { line: i + 1, text: t })).collect();
         let last_line = text.lines().count().max(1);
         Parser { tokens, pos: 0, source, last_line }
     }
@@ -448,14 +446,15 @@ impl<'a> Parser<'a> {
                         return Err(self.error(line, format!("joint '{name}' has a second CHANNELS line")));
                     }
                     let (nline, ntext) = self.next("the channel count")?;
-                    let count = ntext.parse::<usize>().ok().filter(|&c| c <= 6).ok_or_else(|| {
-                        self.error(nline, format!("joint '{name}': channel count '{ntext}' is not an integer from 0 to 6"))
-                    })?;
+                    let count = ntext
+                        .parse::<usize>()
+                        .ok()
+                        .filter(|&c| c <= 6)
+                        .ok_or_else(|| self.error(nline, format!("joint '{name}': channel count '{ntext}' is not an integer from 0 to 6")))?;
                     for _ in 0..count {
                         let (cline, ctext) = self.next("a channel name")?;
-                        let ch = Channel::from_name(ctext).ok_or_else(|| {
-                            self.error(cline, format!("joint '{name}': unknown channel '{ctext}' (expected X/Y/Z + position/rotation)"))
-                        })?;
+                        let ch = Channel::from_name(ctext)
+                            .ok_or_else(|| self.error(cline, format!("joint '{name}': unknown channel '{ctext}' (expected X/Y/Z + position/rotation)")))?;
                         if joints[top].channels.contains(&ch) {
                             return Err(self.error(cline, format!("joint '{name}': channel {ctext} repeated")));
                         }

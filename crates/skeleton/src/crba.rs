@@ -100,12 +100,12 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a [f64] {
             j = p;
             let bj = &model.bodies[j];
             let nj = bj.joint.nv();
-            for k in 0..n {
-                col_forces[k] = x.force_to_parent(&col_forces[k]);
+            for (k, force) in col_forces.iter_mut().enumerate().take(n) {
+                *force = x.force_to_parent(force);
                 if nj == 0 {
                     continue;
                 }
-                joint_force(&bj.joint, &col_forces[k], &mut rows);
+                joint_force(&bj.joint, force, &mut rows);
                 let col = b.idx_v + k;
                 for (k2, r) in rows.iter().enumerate().take(nj) {
                     let row = bj.idx_v + k2;

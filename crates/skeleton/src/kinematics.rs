@@ -148,12 +148,7 @@ pub fn kinetic_energy(model: &Model, data: &Data) -> f64 {
 
 /// Gravitational potential energy relative to the world origin, J (needs poses).
 pub fn potential_energy(model: &Model, data: &Data) -> f64 {
-    model
-        .bodies
-        .iter()
-        .zip(&data.pose)
-        .map(|(b, x)| -b.inertia.mass * model.gravity.dot(x.point_to_parent(b.inertia.com)))
-        .sum()
+    model.bodies.iter().zip(&data.pose).map(|(b, x)| -b.inertia.mass * model.gravity.dot(x.point_to_parent(b.inertia.com))).sum()
 }
 
 /// Spatial motion of DoF `k`'s unit velocity in world coordinates (about the world origin).

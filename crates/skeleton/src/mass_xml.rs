@@ -163,11 +163,7 @@ pub fn parse_mass_skeleton(text: &str, file: &str, opts: &MassXmlOptions) -> Res
                 None => Ok(vec![]),
                 Some(t) => {
                     let v = cx.floats(joint, &jw, attr, t, None)?;
-                    if v.len() == 1 || v.len() == nv {
-                        Ok(v)
-                    } else {
-                        Err(cx.err(joint, &jw, attr, format!("expected 1 or {nv} numbers, got {}", v.len())))
-                    }
+                    if v.len() == 1 || v.len() == nv { Ok(v) } else { Err(cx.err(joint, &jw, attr, format!("expected 1 or {nv} numbers, got {}", v.len()))) }
                 }
             }
         };

@@ -80,11 +80,7 @@ impl BoxShape {
         let h = self.size * 0.5;
         let mut out = [DVec3::ZERO; 8];
         for (i, c) in out.iter_mut().enumerate() {
-            let s = DVec3::new(
-                if i & 1 == 0 { -h.x } else { h.x },
-                if i & 2 == 0 { -h.y } else { h.y },
-                if i & 4 == 0 { -h.z } else { h.z },
-            );
+            let s = DVec3::new(if i & 1 == 0 { -h.x } else { h.x }, if i & 2 == 0 { -h.y } else { h.y }, if i & 4 == 0 { -h.z } else { h.z });
             *c = self.pose.point_to_parent(s);
         }
         out
@@ -118,9 +114,7 @@ impl Solid {
     /// Principal moments of inertia (kg·m²) about the solid's centre for the given mass.
     pub fn principal_inertia(&self, mass: f64) -> DVec3 {
         match *self {
-            Solid::Box { size: [x, y, z] } => {
-                DVec3::new(y * y + z * z, x * x + z * z, x * x + y * y) * (mass / 12.0)
-            }
+            Solid::Box { size: [x, y, z] } => DVec3::new(y * y + z * z, x * x + z * z, x * x + y * y) * (mass / 12.0),
             Solid::Sphere { radius } => DVec3::splat(0.4 * mass * radius * radius),
             Solid::Capsule { radius: r, height: h } => {
                 // Split the mass by volume between the cylinder and the two hemispheres.
@@ -129,8 +123,7 @@ impl Solid {
                 let mc = mass * vc / (vc + vs);
                 let ms = mass - mc;
                 let axial = mc * r * r / 2.0 + ms * 0.4 * r * r;
-                let trans = mc * (3.0 * r * r + h * h) / 12.0
-                    + ms * (0.4 * r * r + h * h / 4.0 + 3.0 * h * r / 8.0);
+                let trans = mc * (3.0 * r * r + h * h) / 12.0 + ms * (0.4 * r * r + h * h / 4.0 + 3.0 * h * r / 8.0);
                 DVec3::new(trans, axial, trans)
             }
         }
@@ -207,12 +200,7 @@ pub enum ModelError {
 
 impl ModelError {
     pub(crate) fn invalid(file: &str, entry: &str, field: &str, message: impl Into<String>) -> Self {
-        ModelError::Invalid {
-            file: file.to_string(),
-            entry: entry.to_string(),
-            field: field.to_string(),
-            message: message.into(),
-        }
+        ModelError::Invalid { file: file.to_string(), entry: entry.to_string(), field: field.to_string(), message: message.into() }
     }
 }
 
@@ -358,12 +346,7 @@ impl PoseSpec {
         let rot = DMat3::from_cols_array_2d(&self.rotation).transpose();
         let err = (rot * rot.transpose() - DMat3::IDENTITY).to_cols_array().iter().fold(0.0f64, |m, v| m.max(v.abs()));
         if err > 1e-6 || rot.determinant() < 0.0 {
-            return Err(ModelError::invalid(
-                file,
-                entry,
-                field,
-                format!("rotation is not a proper orthonormal matrix (orthogonality error {err:.3e})"),
-            ));
+            return Err(ModelError::invalid(file, entry, field, format!("rotation is not a proper orthonormal matrix (orthogonality error {err:.3e})")));
         }
         Ok(Transform::new(orthonormalize(rot), DVec3::from_array(self.translation)))
     }
@@ -443,7 +426,12 @@ impl Model {
                     JointKind::Revolute { axis: a.normalize() }
                 }
                 other => {
-                    return Err(ModelError::invalid(source, &entry, "joint.type", format!("unknown joint type '{other}' (expected free, ball, revolute or fixed)")));
+                    return Err(ModelError::invalid(
+                        source,
+                        &entry,
+                        "joint.type",
+                        format!("unknown joint type '{other}' (expected free, ball, revolute or fixed)"),
+                    ));
                 }
             };
             if kind == JointKind::Free && parent.is_some() {

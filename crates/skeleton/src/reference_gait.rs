@@ -543,7 +543,8 @@ fn rx(deg: f64) -> DQuat {
 fn joint_configuration(model: &Model, rig: &Rig, curves: &Curves, phase: f64, hip_scale: f64) -> Vec<f64> {
     let mut q = model.neutral();
     let rotation = curves.pelvis_rotation.eval(phase).to_radians();
-    let pelvis = DQuat::from_rotation_y(-rotation) * DQuat::from_rotation_z(curves.pelvic_obliquity.eval(phase).to_radians()) * rx(curves.pelvic_tilt.eval(phase));
+    let pelvis =
+        DQuat::from_rotation_y(-rotation) * DQuat::from_rotation_z(curves.pelvic_obliquity.eval(phase).to_radians()) * rx(curves.pelvic_tilt.eval(phase));
     q[..3].fill(0.0);
     set_quat(&mut q[3..], pelvis);
     let half_undo = quat_exp(quat_log(pelvis) * -0.5);
@@ -621,7 +622,8 @@ fn root_track(model: &Model, rig: &Rig, poses: &[Vec<f64>]) -> Vec<DVec3> {
     let mut track = vec![DVec3::new(0.0, height(&feet[0]), 0.0)];
     for k in 0..poses.len() - 1 {
         let w = 0.5 * (left_stance_weight(&feet[k]) + left_stance_weight(&feet[k + 1]));
-        let d = pivot_displacement(&feet[k][0], &feet[k + 1][0], PIVOT_SOFTNESS) * w + pivot_displacement(&feet[k][1], &feet[k + 1][1], PIVOT_SOFTNESS) * (1.0 - w);
+        let d =
+            pivot_displacement(&feet[k][0], &feet[k + 1][0], PIVOT_SOFTNESS) * w + pivot_displacement(&feet[k][1], &feet[k + 1][1], PIVOT_SOFTNESS) * (1.0 - w);
         let prev = track[k];
         track.push(DVec3::new(prev.x - d.x, height(&feet[k + 1]), prev.z - d.z));
     }
@@ -711,10 +713,12 @@ pub fn reference_cycle(model: &Model, params: &GaitParams) -> Result<ReferenceCy
     curve_poses.truncate(n);
     let height = mean_height(model, &curve_poses, &track);
     let gravity = model.gravity.length();
-    let mut frames = plant_and_balance(model, &rig, &curve_poses, &CyclePlan { height, period, stride: target, planted: balance.planted, com: balance.com, gravity })?;
+    let mut frames =
+        plant_and_balance(model, &rig, &curve_poses, &CyclePlan { height, period, stride: target, planted: balance.planted, com: balance.com, gravity })?;
     // Frame k + N/2 is the mirror image of frame k, half a stride further on.
     for k in 0..n / 2 {
-        let mut m = model.mirror(&frames[k], crate::mirror::JointVector::Configuration).map_err(|message| GaitError::Model { model: model.source.clone(), message })?;
+        let mut m =
+            model.mirror(&frames[k], crate::mirror::JointVector::Configuration).map_err(|message| GaitError::Model { model: model.source.clone(), message })?;
         m[2] += 0.5 * target;
         frames[k + n / 2] = m;
     }
@@ -754,7 +758,11 @@ impl Default for ComMotion {
 impl ComMotion {
     fn check(&self) -> Result<(), GaitError> {
         let bad = |field: &'static str, v: f64, range: std::ops::RangeInclusive<f64>| {
-            if range.contains(&v) { Ok(()) } else { Err(GaitError::Parameter { field, message: format!("must be within [{}, {}], got {v}", range.start(), range.end()) }) }
+            if range.contains(&v) {
+                Ok(())
+            } else {
+                Err(GaitError::Parameter { field, message: format!("must be within [{}, {}], got {v}", range.start(), range.end()) })
+            }
         };
         bad("com.vertical_sway", self.vertical_sway, 0.0..=0.05)?;
         bad("com.fore_aft_force", self.fore_aft_force, 0.0..=0.6)?;
@@ -771,7 +779,11 @@ impl ComMotion {
         let omega = 2.0 * TAU / period;
         let step = 2.0 * TAU * (phase - self.lowest_phase);
         let reach = gravity / (omega * omega);
-        DVec3::new(self.lateral_sway * (TAU * (phase - self.lowest_phase)).sin(), -self.vertical_sway * stride * step.cos(), self.fore_aft_force * reach * step.sin())
+        DVec3::new(
+            self.lateral_sway * (TAU * (phase - self.lowest_phase)).sin(),
+            -self.vertical_sway * stride * step.cos(),
+            self.fore_aft_force * reach * step.sin(),
+        )
     }
 }
 
@@ -926,7 +938,9 @@ fn leg_step(model: &Model, limb: &Limb, data: &Data, q: &[f64], change: &LegChan
 fn plant_and_balance(model: &Model, rig: &Rig, curves: &[Vec<f64>], plan: &CyclePlan) -> Result<Vec<Vec<f64>>, GaitError> {
     let n = curves.len();
     let mut data = Data::new(model);
-    let com_path = |k: usize| plan.com.oscillation(k as f64 / n as f64, plan.period, plan.stride, plan.gravity) + DVec3::new(0.0, plan.height, plan.stride * k as f64 / n as f64);
+    let com_path = |k: usize| {
+        plan.com.oscillation(k as f64 / n as f64, plan.period, plan.stride, plan.gravity) + DVec3::new(0.0, plan.height, plan.stride * k as f64 / n as f64)
+    };
     // Curve poses: foot corners, talus poses and the centre of mass, all relative to the root origin.
     let mut feet = Vec::with_capacity(n);
     let mut talus = Vec::with_capacity(n);
@@ -965,7 +979,10 @@ fn plant_and_balance(model: &Model, rig: &Rig, curves: &[Vec<f64>], plan: &Cycle
         // swing, the corner that leaves the ground last (toe) or touches it
         // first (heel) moves straight up or down, LANDING_DROP per frame.
         let first = side * n / 2;
-        for (anchor, frames) in [(first + stance_frames, (1..=LANDING_FRAMES).map(|l| (l, first + stance_frames + l)).collect::<Vec<_>>()), (first + n, (1..=LANDING_FRAMES).map(|l| (l, first + n - l)).collect())] {
+        for (anchor, frames) in [
+            (first + stance_frames, (1..=LANDING_FRAMES).map(|l| (l, first + stance_frames + l)).collect::<Vec<_>>()),
+            (first + n, (1..=LANDING_FRAMES).map(|l| (l, first + n - l)).collect()),
+        ] {
             let a = anchor % n;
             let Some((_, talus_at)) = targets[side][a] else { continue };
             let corner = (0..feet[a][side].len()).min_by(|&i, &j| feet[a][side][i].y.total_cmp(&feet[a][side][j].y)).unwrap_or(0);

@@ -12,11 +12,7 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 /// Skew-symmetric matrix `[v]×` with `[v]× w = v × w`.
 #[inline]
 pub fn skew(v: DVec3) -> DMat3 {
-    DMat3::from_cols(
-        DVec3::new(0.0, v.z, -v.y),
-        DVec3::new(-v.z, 0.0, v.x),
-        DVec3::new(v.y, -v.x, 0.0),
-    )
+    DMat3::from_cols(DVec3::new(0.0, v.z, -v.y), DVec3::new(-v.z, 0.0, v.x), DVec3::new(v.y, -v.x, 0.0))
 }
 
 /// Outer product `a bᵀ`.
@@ -253,11 +249,7 @@ impl RigidInertia {
     /// The same inertia as a general symmetric 6×6 block matrix.
     pub fn to_matrix(&self) -> SpatialMatrix {
         let cx = skew(self.com);
-        SpatialMatrix {
-            a: self.inertia_com - cx * cx * self.mass,
-            b: cx * self.mass,
-            c: DMat3::from_diagonal(DVec3::splat(self.mass)),
-        }
+        SpatialMatrix { a: self.inertia_com - cx * cx * self.mass, b: cx * self.mass, c: DMat3::from_diagonal(DVec3::splat(self.mass)) }
     }
 
     /// Kinetic energy `½ mᵀ I m`, J.
@@ -340,10 +332,7 @@ impl SpatialMatrix {
     /// Matrix–motion product.
     #[inline]
     pub fn mul_motion(&self, m: &Motion) -> Force {
-        Force {
-            n: self.a * m.w + self.b * m.v,
-            f: self.b.transpose() * m.w + self.c * m.v,
-        }
+        Force { n: self.a * m.w + self.b * m.v, f: self.b.transpose() * m.w + self.c * m.v }
     }
 
     /// Re-expresses a child-frame inertia in the parent frame, `Xᵀ I X`,
@@ -358,11 +347,7 @@ impl SpatialMatrix {
         let px = skew(x.pos);
         let pxc = px * c;
         let bpx = b * px;
-        SpatialMatrix {
-            a: a - bpx - bpx.transpose() - pxc * px,
-            b: b + pxc,
-            c,
-        }
+        SpatialMatrix { a: a - bpx - bpx.transpose() - pxc * px, b: b + pxc, c }
     }
 }
 
@@ -423,11 +408,7 @@ mod tests {
     #[test]
     fn inertia_to_parent_matches_transforms() {
         let x = Transform::new(exp_so3(DVec3::new(-0.7, 0.2, 0.4)), DVec3::new(0.3, -0.1, 0.25));
-        let body = RigidInertia {
-            mass: 2.5,
-            com: DVec3::new(0.05, -0.2, 0.01),
-            inertia_com: DMat3::from_diagonal(DVec3::new(0.03, 0.01, 0.02)),
-        };
+        let body = RigidInertia { mass: 2.5, com: DVec3::new(0.05, -0.2, 0.01), inertia_com: DMat3::from_diagonal(DVec3::new(0.03, 0.01, 0.02)) };
         let ip = body.to_matrix().to_parent(&x);
         let m = Motion::new(DVec3::new(0.2, -1.0, 0.5), DVec3::new(1.0, 0.3, -0.4));
         // Xᵀ I X m computed two ways.

@@ -35,7 +35,13 @@ pub struct StepConfig {
 
 impl Default for StepConfig {
     fn default() -> Self {
-        StepConfig { h: 1.0 / 480.0, ground: Some(Ground::default()), contact: ContactParams::default(), limits: Some(LimitParams::default()), max_speed: 500.0 }
+        StepConfig {
+            h: 1.0 / 480.0,
+            ground: Some(Ground::default()),
+            contact: ContactParams::default(),
+            limits: Some(LimitParams::default()),
+            max_speed: 500.0,
+        }
     }
 }
 
@@ -102,7 +108,13 @@ pub fn check_state(model: &Model, q: &[f64], v: &[f64], max_speed: f64) -> Resul
             return Err(non_finite(model, "velocity", k, x));
         }
         if x.abs() > max_speed {
-            return Err(SimError::Exploded { body: model.bodies[model.dof_body[k]].name.clone(), dof: k, dof_name: model.dof_name(k), value: x, limit: max_speed });
+            return Err(SimError::Exploded {
+                body: model.bodies[model.dof_body[k]].name.clone(),
+                dof: k,
+                dof_name: model.dof_name(k),
+                value: x,
+                limit: max_speed,
+            });
         }
     }
     Ok(())

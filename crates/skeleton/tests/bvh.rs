@@ -71,7 +71,8 @@ fn reads_any_channel_order() {
     assert_eq!(clip.joints()[0].channels[1], Channel::Yposition);
     // Position channels replace the offset; rotations multiply in file order.
     assert_eq!(clip.local_translation(0, 1), DVec3::new(2.5, 92.0, -3.0));
-    let expected = DQuat::from_rotation_z((-10f64).to_radians()) * DQuat::from_rotation_x((-20f64).to_radians()) * DQuat::from_rotation_y((-30f64).to_radians());
+    let expected =
+        DQuat::from_rotation_z((-10f64).to_radians()) * DQuat::from_rotation_x((-20f64).to_radians()) * DQuat::from_rotation_y((-30f64).to_radians());
     assert!(same_rotation(clip.local_rotation(0, 1), expected));
     let leg = DQuat::from_rotation_y((-5f64).to_radians()) * DQuat::from_rotation_x((-15f64).to_radians()) * DQuat::from_rotation_z((-25f64).to_radians());
     assert!(same_rotation(clip.local_rotation(1, 1), leg));
@@ -119,7 +120,11 @@ fn malformed_files_are_reported() {
         (SMALL.replace("Frames: 2", "Frames: 1"), 25, "more frame rows than the 1 declared"),
         (SMALL.replace("5 15 25 -7\n", "5 15 25\n"), 24, "frame 0 has 9 values, the hierarchy declares 10 channels"),
         (SMALL.replace("-25 7.25", "-25 nan"), 25, "value #10 'nan' is not a finite number"),
-        (SMALL[..SMALL.find("  }\n}\nMOTION").unwrap()].to_string(), 18, "unexpected end of file, expected the closing '}' of joint 'Chest' (opened on line 15)"),
+        (
+            SMALL[..SMALL.find("  }\n}\nMOTION").unwrap()].to_string(),
+            18,
+            "unexpected end of file, expected the closing '}' of joint 'Chest' (opened on line 15)",
+        ),
         (SMALL.replace("JOINT Chest", "BONE Chest"), 15, "unexpected 'BONE'"),
         (SMALL.replace("MOTION", "ROOT Other"), 21, "a second ROOT"),
     ];

@@ -175,7 +175,10 @@ fn check_drift_order(models: Vec<(String, Model)>) {
     for (name, model) in models {
         let a = drift_without_gravity(&model, 1.0 / 480.0, 480);
         let b = drift_without_gravity(&model, 1.0 / 960.0, 960);
-        eprintln!("{name}: drift over 1 s at 480 Hz: linear {:.2e}, angular {:.2e}, energy {:.2e}; at 960 Hz: {:.2e}, {:.2e}, {:.2e}", a.0, a.1, a.2, b.0, b.1, b.2);
+        eprintln!(
+            "{name}: drift over 1 s at 480 Hz: linear {:.2e}, angular {:.2e}, energy {:.2e}; at 960 Hz: {:.2e}, {:.2e}, {:.2e}",
+            a.0, a.1, a.2, b.0, b.1, b.2
+        );
         for (x, y) in [(a.0, b.0), (a.1, b.1), (a.2, b.2)] {
             assert!(x < 1e-2, "{name}: drift {x}");
             assert!((x / y - 2.0).abs() < 0.2, "{name}: drift ratio {} is not first order", x / y);
@@ -248,7 +251,9 @@ fn energy_error_bounded_under_gravity() {
     let (e480, kmax) = max_energy_error(&model, 1.0 / 480.0, 10.0);
     let (e960, _) = max_energy_error(&model, 1.0 / 960.0, 10.0);
     let scale = 2.0 * 9.81 * 0.6;
-    eprintln!("double pendulum: max |ΔE| over 10 s: {e480:.3e} J at 480 Hz, {e960:.3e} J at 960 Hz; max kinetic energy {kmax:.3e} J, energy scale {scale:.2} J");
+    eprintln!(
+        "double pendulum: max |ΔE| over 10 s: {e480:.3e} J at 480 Hz, {e960:.3e} J at 960 Hz; max kinetic energy {kmax:.3e} J, energy scale {scale:.2} J"
+    );
     assert!(e480 / scale < 5e-2, "energy error {e480} J vs scale {scale} J");
     assert!(e960 < 0.6 * e480, "energy error does not shrink with h");
 }

@@ -87,7 +87,10 @@ fn broken_files_give_named_errors() {
         (GOOD.replace("type=\"Revolute\"", "type=\"Planar\""), &["Node 'Leg' / Joint", "type", "Planar"]),
         (GOOD.replace("axis=\"1 0 0\" ", ""), &["Node 'Leg' / Joint", "axis", "missing"]),
         (GOOD.replace("translation=\"0 0.7 0\"", "translation=\"0 0.7\""), &["Transformation", "translation", "expected 3"]),
-        (GOOD.replace("linear=\"1 0 0 0 1 0 0 0 1\" translation=\"0 0.9 0\"", "linear=\"1 0 0 0 0 0 0 0 1\" translation=\"0 0.9 0\""), &["Transformation", "linear", "singular"]),
+        (
+            GOOD.replace("linear=\"1 0 0 0 1 0 0 0 1\" translation=\"0 0.9 0\"", "linear=\"1 0 0 0 0 0 0 0 1\" translation=\"0 0.9 0\""),
+            &["Transformation", "linear", "singular"],
+        ),
         (GOOD.replace("kp=\"100\"", "kp=\"100 3\""), &["Joint", "kp", "expected 1 or 1"]),
         (GOOD.replace("lower=\"-1\"", "lower=\"2\""), &["Leg", "lower", "lower 2 > upper 1"]),
         (GOOD.replace("</Skeleton>", ""), &["broken.xml", "XML error"]),

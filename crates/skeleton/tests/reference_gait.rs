@@ -375,7 +375,12 @@ fn balanced_cycle_covers_the_condition_range() {
         let params = GaitParams { cadence: 110.0 * cadence, stride_length: 1.35 * stride, ..Default::default() };
         let cycle = reference_cycle(&model, &params).unwrap_or_else(|e| panic!("stride ×{stride}, cadence ×{cadence}: {e}"));
         let (slide, _, penetration, ground_gap) = contact_kinematics(&model, &cycle);
-        eprintln!("balanced reference gait at stride ×{stride}, cadence ×{cadence}: slide {:.2} mm, penetration {:.2} mm, lowest corner up to {:.2} mm", slide * 1e3, penetration * 1e3, ground_gap * 1e3);
+        eprintln!(
+            "balanced reference gait at stride ×{stride}, cadence ×{cadence}: slide {:.2} mm, penetration {:.2} mm, lowest corner up to {:.2} mm",
+            slide * 1e3,
+            penetration * 1e3,
+            ground_gap * 1e3
+        );
         assert!((cycle.speed() - params.stride_length * params.cadence / 120.0).abs() < 1e-9);
         assert!(penetration <= 0.002 && ground_gap < skeleton::reference_gait::BLEND_HEIGHT, "{penetration} {ground_gap}");
     }

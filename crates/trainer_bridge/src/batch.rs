@@ -150,7 +150,12 @@ impl EnvBatch {
         domain.muscles = config
             .domain_muscles
             .iter()
-            .map(|m| unit_names.iter().position(|u| u == m).ok_or_else(|| format!("VecEnv config: field `domain.muscles`: {}: no muscle unit named '{m}'", path.display())))
+            .map(|m| {
+                unit_names
+                    .iter()
+                    .position(|u| u == m)
+                    .ok_or_else(|| format!("VecEnv config: field `domain.muscles`: {}: no muscle unit named '{m}'", path.display()))
+            })
             .collect::<Result<_, _>>()?;
         let sampling = config.sampling.resolve(&unit_names)?;
         let muscles = &anatomy.muscles;
@@ -188,7 +193,11 @@ impl EnvBatch {
         let children = c
             .children
             .iter()
-            .map(|name| frozen.iter().position(|f| f == name).ok_or_else(|| format!("VecEnv config: field `cascade.children`: '{name}' is not a network of {} (it has {})", c.manifest.display(), frozen.join(", "))))
+            .map(|name| {
+                frozen.iter().position(|f| f == name).ok_or_else(|| {
+                    format!("VecEnv config: field `cascade.children`: '{name}' is not a network of {} (it has {})", c.manifest.display(), frozen.join(", "))
+                })
+            })
             .collect::<Result<Vec<_>, _>>()?;
         let n_act = env.model().n_actuated();
         let supplied = Arc::new(Mutex::new(vec![0.0; n_act + 2]));

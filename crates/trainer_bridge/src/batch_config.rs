@@ -73,7 +73,9 @@ impl SamplingConfig {
     pub fn resolve(&self, unit_names: &[String]) -> Result<Sampling, String> {
         match self {
             SamplingConfig::Ready(s) => Ok(s.clone()),
-            SamplingConfig::Fixed(text) => Conditions::from_json(text, "VecEnv config field `sampling.fixed`", unit_names).map(Sampling::Fixed).map_err(|e| e.to_string()),
+            SamplingConfig::Fixed(text) => {
+                Conditions::from_json(text, "VecEnv config field `sampling.fixed`", unit_names).map(Sampling::Fixed).map_err(|e| e.to_string())
+            }
         }
     }
 }
@@ -189,10 +191,27 @@ impl BatchConfig {
             record_coordination: 0,
         };
         let known = [
-            "actuation", "model", "horizon", "sim_hz", "control_hz", "coordination_every", "mirror", "pose_optimization", "action_scale", "phase_scale",
-            "fall_height_ratio", "max_trunk_tilt", "torque_capacity", "domain", "sampling", "cascade", "threads", "record_coordination",
+            "actuation",
+            "model",
+            "horizon",
+            "sim_hz",
+            "control_hz",
+            "coordination_every",
+            "mirror",
+            "pose_optimization",
+            "action_scale",
+            "phase_scale",
+            "fall_height_ratio",
+            "max_trunk_tilt",
+            "torque_capacity",
+            "domain",
+            "sampling",
+            "cascade",
+            "threads",
+            "record_coordination",
         ];
-        let positive = |value: &Value, field: &str| number(value, field).and_then(|x| if x > 0.0 { Ok(x) } else { Err(err(field, format!("must be > 0, got {x}"))) });
+        let positive =
+            |value: &Value, field: &str| number(value, field).and_then(|x| if x > 0.0 { Ok(x) } else { Err(err(field, format!("must be > 0, got {x}"))) });
         fields(obj, "", &known, |key, value, field| {
             match key {
                 "actuation" => {
@@ -207,7 +226,8 @@ impl BatchConfig {
                 "action_scale" => c.env.action_scale = positive(value, field)?,
                 "phase_scale" => c.env.phase_scale = positive(value, field)?,
                 "fall_height_ratio" => {
-                    c.env.fall_height_ratio = number(value, field).and_then(|r| if (0.0..1.0).contains(&r) { Ok(r) } else { Err(err(field, format!("must be in [0, 1), got {r}"))) })?
+                    c.env.fall_height_ratio = number(value, field)
+                        .and_then(|r| if (0.0..1.0).contains(&r) { Ok(r) } else { Err(err(field, format!("must be in [0, 1), got {r}"))) })?
                 }
                 "max_trunk_tilt" => c.env.max_trunk_tilt = positive(value, field)?,
                 "torque_capacity" => {
@@ -243,7 +263,10 @@ mod tests {
     fn defaults_and_fields() {
         let c = BatchConfig::from_json("{}").unwrap();
         assert_eq!((c.env.clone(), c.domain.clone(), c.threads), (EnvConfig::default(), Domain::gait_only(), 0));
-        let c = BatchConfig::from_json(r#"{"actuation": "torques", "horizon": 4, "domain": {"stride": [0.9, 1.1], "muscles": ["L_Soleus"]}, "sampling": {"corners_plus_noise": 0.02}}"#).unwrap();
+        let c = BatchConfig::from_json(
+            r#"{"actuation": "torques", "horizon": 4, "domain": {"stride": [0.9, 1.1], "muscles": ["L_Soleus"]}, "sampling": {"corners_plus_noise": 0.02}}"#,
+        )
+        .unwrap();
         assert_eq!(c.env.actuation, Actuation::Torques);
         assert_eq!((c.env.horizon, c.domain.stride.lo, c.domain.stride.hi), (4.0, 0.9, 1.1));
         assert_eq!(c.domain_muscles, vec!["L_Soleus".to_string()]);
@@ -256,7 +279,8 @@ mod tests {
         assert!(e.contains("`actuaton`") && e.contains("unknown key"), "{e}");
         let e = BatchConfig::from_json(r#"{"domain": {"stride": [0.5, 1.0]}}"#).unwrap_err();
         assert!(e.contains("`domain.stride`") && e.contains("[0.5, 1]"), "{e}");
-        let c = BatchConfig::from_json(r#"{"phase_scale": 0.002, "fall_height_ratio": 0.7, "max_trunk_tilt": 0.9, "torque_capacity": "simulation_step"}"#).unwrap();
+        let c =
+            BatchConfig::from_json(r#"{"phase_scale": 0.002, "fall_height_ratio": 0.7, "max_trunk_tilt": 0.9, "torque_capacity": "simulation_step"}"#).unwrap();
         assert_eq!((c.env.phase_scale, c.env.fall_height_ratio, c.env.max_trunk_tilt), (0.002, 0.7, 0.9));
         assert_eq!(c.env.torque_capacity, TorqueCapacity::EverySimulationStep);
         let e = BatchConfig::from_json(r#"{"fall_height_ratio": 1.2}"#).unwrap_err();

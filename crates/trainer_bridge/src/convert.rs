@@ -13,9 +13,8 @@ use pyo3::prelude::*;
 
 /// Reads argument `name` as a float64 array.
 pub fn arg(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Arg> {
-    let arr: PyArrayLike<'_, f64, IxDyn, AllowTypeChange> = obj
-        .extract()
-        .map_err(|e: PyErr| PyValueError::new_err(format!("argument '{name}': cannot be read as a float64 array: {e}")))?;
+    let arr: PyArrayLike<'_, f64, IxDyn, AllowTypeChange> =
+        obj.extract().map_err(|e: PyErr| PyValueError::new_err(format!("argument '{name}': cannot be read as a float64 array: {e}")))?;
     let view = arr.as_array();
     Ok(Arg { name, shape: view.shape().to_vec(), data: view.iter().copied().collect() })
 }

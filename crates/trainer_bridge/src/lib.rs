@@ -40,9 +40,9 @@ pub mod errors;
 pub mod model;
 pub mod muscle_engine;
 pub mod muscles;
+pub mod musculoskeletal;
 pub mod onnx_muscle;
 pub mod onnx_policy;
-pub mod musculoskeletal;
 pub mod simulator;
 pub mod vec_env;
 

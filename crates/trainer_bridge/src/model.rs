@@ -196,7 +196,14 @@ impl PyModel {
     /// (nbodies, 6): per body a spatial force ``[moment (N·m) about the link
     /// origin; force (N)]`` in its link frame.
     #[pyo3(signature = (q, v, tau, fext = None))]
-    fn aba<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>, tau: &Bound<'py, PyAny>, fext: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn aba<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        tau: &Bound<'py, PyAny>,
+        fext: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, v, tau, fext) = (arg(q, "q")?, arg(v, "v")?, arg(tau, "tau")?, opt_arg(fext, "fext")?);
         Ok(array1(py, py.detach(|| self.engine.aba(&q, &v, &tau, fext.as_ref()))?))
     }
@@ -207,7 +214,14 @@ impl PyModel {
     /// ``[moment; force]`` in link frames). ``rnea(q, v, 0)`` is the bias
     /// vector (Coriolis, centrifugal and gravity forces).
     #[pyo3(signature = (q, v, a, fext = None))]
-    fn rnea<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>, a: &Bound<'py, PyAny>, fext: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn rnea<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+        fext: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, v, a, fext) = (arg(q, "q")?, arg(v, "v")?, arg(a, "a")?, opt_arg(fext, "fext")?);
         Ok(array1(py, py.detach(|| self.engine.rnea(&q, &v, &a, fext.as_ref()))?))
     }

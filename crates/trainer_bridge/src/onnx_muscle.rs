@@ -26,7 +26,8 @@ pub struct PyOnnxMuscleNetwork {
 impl PyOnnxMuscleNetwork {
     #[new]
     fn new(path: PathBuf, n_packed: usize, n_actuated: usize, n_units: usize) -> PyResult<PyOnnxMuscleNetwork> {
-        let net = OnnxNetwork::load_named(&path, muscle_net::INPUT_NAME, muscle_net::OUTPUT_NAME, n_packed + 2 * n_actuated, n_units, 1).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let net = OnnxNetwork::load_named(&path, muscle_net::INPUT_NAME, muscle_net::OUTPUT_NAME, n_packed + 2 * n_actuated, n_units, 1)
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let nets = MuscleNetworks::new(vec![Box::new(net)]).map_err(PyValueError::new_err)?;
         Ok(PyOnnxMuscleNetwork { nets: Mutex::new(nets), dims: [n_packed, n_actuated, n_units] })
     }

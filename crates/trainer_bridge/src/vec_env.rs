@@ -4,13 +4,13 @@
 //! copies.
 
 use crate::batch::{BatchStepError, EnvBatch, Row, StepInfo};
-use crate::errors::SimulationError;
 use crate::batch_config::BatchConfig;
+use crate::errors::SimulationError;
+use csn_runtime::Termination;
 use numpy::{AllowTypeChange, PyArray1, PyArray2, PyArrayLike2, PyArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyString};
-use csn_runtime::Termination;
 use std::sync::Mutex;
 
 /// ``n`` GaitNet environments (paper §4: 480 Hz simulation, 30 Hz control)
@@ -211,7 +211,10 @@ impl PyVecEnv {
         let (n, a) = (self.meta.num_envs, self.meta.action_dim);
         let shape = actions.as_array().shape().to_vec();
         if shape != [n, a] {
-            return Err(value_error(format!("argument 'actions': has shape ({}), expected ({n}, {a}) (num_envs, action_dim)", shape.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", "))));
+            return Err(value_error(format!(
+                "argument 'actions': has shape ({}), expected ({n}, {a}) (num_envs, action_dim)",
+                shape.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ")
+            )));
         }
         let owned;
         let actions: &[f32] = match actions.as_slice() {
@@ -221,9 +224,16 @@ impl PyVecEnv {
                 &owned
             }
         };
-        let (obs, final_obs, reward, terminated, truncated) = (self.obs.bind(py).clone(), self.final_obs.bind(py).clone(), self.reward.bind(py).clone(), self.terminated.bind(py).clone(), self.truncated.bind(py).clone());
+        let (obs, final_obs, reward, terminated, truncated) = (
+            self.obs.bind(py).clone(),
+            self.final_obs.bind(py).clone(),
+            self.reward.bind(py).clone(),
+            self.terminated.bind(py).clone(),
+            self.truncated.bind(py).clone(),
+        );
         let infos: Vec<StepInfo> = {
-            let (mut o, mut f, mut r, mut te, mut tr) = (obs.readwrite(), final_obs.readwrite(), reward.readwrite(), terminated.readwrite(), truncated.readwrite());
+            let (mut o, mut f, mut r, mut te, mut tr) =
+                (obs.readwrite(), final_obs.readwrite(), reward.readwrite(), terminated.readwrite(), truncated.readwrite());
             let contiguous = |e: numpy::AsSliceError| value_error(e.to_string());
             let d = self.meta.obs_dim;
             let rows: Vec<Row<'_>> = o
@@ -243,8 +253,12 @@ impl PyVecEnv {
             })?
         };
         let info = PyDict::new(py);
-        let terms: [(&str, Term); 4] =
-            [("reward_head", |i| i.reward.head), ("reward_stride", |i| i.reward.stride), ("reward_velocity", |i| i.reward.velocity), ("reward_energy", |i| i.reward.energy)];
+        let terms: [(&str, Term); 4] = [
+            ("reward_head", |i| i.reward.head),
+            ("reward_stride", |i| i.reward.stride),
+            ("reward_velocity", |i| i.reward.velocity),
+            ("reward_energy", |i| i.reward.energy),
+        ];
         for (name, f) in terms {
             info.set_item(name, PyArray1::from_iter(py, infos.iter().map(f)))?;
         }

@@ -19,8 +19,8 @@ use crate::viewport::ViewportCallback;
 use anatomy::{Anatomy, Side};
 use csn_runtime::presets::{PRESETS, preset};
 use csn_runtime::{Actuation, Conditions};
-use gait_analysis::norms::Norms;
 use eframe::egui;
+use gait_analysis::norms::Norms;
 use std::collections::VecDeque;
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -253,7 +253,10 @@ impl ViewerApp {
             }
         });
         if let Some(s) = &self.latest {
-            ui.colored_label(if s.controller.starts_with("no policy") { egui::Color32::from_rgb(200, 120, 0) } else { ui.visuals().text_color() }, &s.controller);
+            ui.colored_label(
+                if s.controller.starts_with("no policy") { egui::Color32::from_rgb(200, 120, 0) } else { ui.visuals().text_color() },
+                &s.controller,
+            );
             ui.label(format!(
                 "t = {:.2} s   phase {:.2}   real-time factor {:.2} (compute capacity {:.1}× real time)",
                 s.time, s.phase, s.real_time_factor, s.compute_factor
@@ -331,7 +334,10 @@ impl ViewerApp {
                 export::save_conditions(&self.editor.conditions, self.editor.unit_names(), &dir.join("conditions.json"))
             });
             match result {
-                Ok(()) => self.notice = format!("exporting the run to {} (index.html, report.json, motion.bvh, motion.glb, conditions.json; errors show here)", dir.display()),
+                Ok(()) => {
+                    self.notice =
+                        format!("exporting the run to {} (index.html, report.json, motion.bvh, motion.glb, conditions.json; errors show here)", dir.display())
+                }
                 Err(e) => self.error = e,
             }
         }
@@ -386,13 +392,20 @@ impl ViewerApp {
             }
         }
         let Some(s) = &self.latest else {
-            ui.painter().text(rect.center(), egui::Align2::CENTER_CENTER, "starting the simulation…", egui::FontId::proportional(18.0), ui.visuals().text_color());
+            ui.painter().text(
+                rect.center(),
+                egui::Align2::CENTER_CENTER,
+                "starting the simulation…",
+                egui::FontId::proportional(18.0),
+                ui.visuals().text_color(),
+            );
             return;
         };
         let scene = Scene::build(s, &self.options, self.camera.target);
         match &mut self.backend {
             ViewBackend::Wgpu => {
-                ui.painter().add(eframe::egui_wgpu::Callback::new_paint_callback(rect, ViewportCallback { scene: Arc::new(scene), camera: self.camera, size: px }));
+                ui.painter()
+                    .add(eframe::egui_wgpu::Callback::new_paint_callback(rect, ViewportCallback { scene: Arc::new(scene), camera: self.camera, size: px }));
             }
             ViewBackend::Offscreen { renderer, texture } => match renderer.render(&scene, &self.camera, px[0], px[1]) {
                 Ok(img) => {
@@ -409,7 +422,13 @@ impl ViewerApp {
                 Err(e) => self.error = e,
             },
             ViewBackend::Unavailable(why) => {
-                ui.painter().text(rect.center(), egui::Align2::CENTER_CENTER, format!("3D view unavailable: {why}"), egui::FontId::proportional(16.0), ui.visuals().text_color());
+                ui.painter().text(
+                    rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    format!("3D view unavailable: {why}"),
+                    egui::FontId::proportional(16.0),
+                    ui.visuals().text_color(),
+                );
             }
         }
     }
@@ -457,12 +476,13 @@ impl ViewerApp {
 pub fn request_screenshot(ctx: &egui::Context, path: PathBuf, done: Option<Sender<ScreenshotResult>>) {
     ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(egui::ScreenshotCallback::new(move |img| {
         let rgba: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
-        let result = image::RgbaImage::from_raw(img.size[0] as u32, img.size[1] as u32, rgba).ok_or_else(|| "screenshot has the wrong size".to_string()).and_then(|i| {
-            if let Some(dir) = path.parent() {
-                std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
-            }
-            export::save_png(&i, &path)
-        });
+        let result =
+            image::RgbaImage::from_raw(img.size[0] as u32, img.size[1] as u32, rgba).ok_or_else(|| "screenshot has the wrong size".to_string()).and_then(|i| {
+                if let Some(dir) = path.parent() {
+                    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+                }
+                export::save_png(&i, &path)
+            });
         if let Some(d) = done {
             let _ = d.send(result);
         }

@@ -48,7 +48,8 @@ impl ConditionsEditor {
             let region = u.functions.first().map_or("other", |f| f.joint.name).to_string();
             regions.entry(region).or_default().entry(u.muscle.clone()).or_default().push(i);
         }
-        let mut regions: BTreeMap<String, Vec<MuscleGroup>> = regions.into_iter().map(|(r, ms)| (r, ms.into_iter().map(|(muscle, units)| MuscleGroup { muscle, units }).collect())).collect();
+        let mut regions: BTreeMap<String, Vec<MuscleGroup>> =
+            regions.into_iter().map(|(r, ms)| (r, ms.into_iter().map(|(muscle, units)| MuscleGroup { muscle, units }).collect())).collect();
         // Left units before right ones.
         for g in regions.values_mut().flatten() {
             g.units.sort_by_key(|&u| (anatomy.units[u].side != Side::Left, u));
@@ -123,14 +124,21 @@ impl ConditionsEditor {
         let mut edits: Vec<(usize, bool, f64)> = vec![];
         for (region, groups) in &self.regions {
             let matches = |g: &MuscleGroup| {
-                needle.is_empty() || region.contains(&needle) || g.muscle.to_lowercase().contains(&needle) || g.units.iter().any(|&u| self.unit_names[u].to_lowercase().contains(&needle))
+                needle.is_empty()
+                    || region.contains(&needle)
+                    || g.muscle.to_lowercase().contains(&needle)
+                    || g.units.iter().any(|&u| self.unit_names[u].to_lowercase().contains(&needle))
             };
             let shown: Vec<&MuscleGroup> = groups.iter().filter(|g| matches(g)).collect();
             if shown.is_empty() {
                 continue;
             }
             let altered = shown.iter().flat_map(|g| &g.units).filter(|&&u| self.conditions.weakness[u] != 1.0 || self.conditions.contracture[u] != 1.0).count();
-            let title = if altered > 0 { format!("{region} ({} muscles, {altered} units changed)", shown.len()) } else { format!("{region} ({} muscles)", shown.len()) };
+            let title = if altered > 0 {
+                format!("{region} ({} muscles, {altered} units changed)", shown.len())
+            } else {
+                format!("{region} ({} muscles)", shown.len())
+            };
             egui::CollapsingHeader::new(title).id_salt(region).default_open(!needle.is_empty()).show(ui, |ui| {
                 for g in shown {
                     egui::CollapsingHeader::new(&g.muscle).id_salt((region, &g.muscle)).default_open(!needle.is_empty()).show(ui, |ui| {

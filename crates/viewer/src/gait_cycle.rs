@@ -60,7 +60,8 @@ impl GaitCycles {
             }
             if let Some(cycle) = self.tracker.push(event) {
                 let side = cycle.side.index();
-                let curves: Result<Vec<Vec<f64>>, _> = self.values[side].iter().map(|v| normalise(&self.times, v, cycle.start, cycle.end, PLOT_POINTS)).collect();
+                let curves: Result<Vec<Vec<f64>>, _> =
+                    self.values[side].iter().map(|v| normalise(&self.times, v, cycle.start, cycle.end, PLOT_POINTS)).collect();
                 // A stride that started before the kept history (after trimming) cannot be resampled and is skipped.
                 if let Ok(c) = curves
                     && let Ok(c) = <[Vec<f64>; 4]>::try_from(c)

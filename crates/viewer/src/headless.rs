@@ -30,4 +30,3 @@ pub fn render(renderer: &mut Offscreen, snapshot: &Snapshot, options: &ViewOptio
     let scene = Scene::build(snapshot, options, camera.target);
     renderer.render(&scene, &camera, width, height)
 }
-

@@ -9,8 +9,8 @@
 
 use clap::{Parser, ValueEnum};
 use csn_runtime::Actuation;
-use std::path::PathBuf;
 use csn_runtime::presets::PRESETS;
+use std::path::PathBuf;
 use viewer::app::{ViewBackend, ViewerApp, shipped_bone_meshes};
 use viewer::offscreen::Offscreen;
 use viewer::scene::ViewOptions;
@@ -114,7 +114,12 @@ fn run(args: Args) -> Result<(), String> {
         ..Default::default()
     };
     let renderer_kind = args.renderer;
-    let script = args.seconds.map(|seconds| Script { seconds, screenshot: args.screenshot.clone(), change_body: args.measure, renderer: format!("{renderer_kind:?}").to_lowercase() });
+    let script = args.seconds.map(|seconds| Script {
+        seconds,
+        screenshot: args.screenshot.clone(),
+        change_body: args.measure,
+        renderer: format!("{renderer_kind:?}").to_lowercase(),
+    });
     eframe::run_native(
         "GaitNet-rs viewer",
         options,

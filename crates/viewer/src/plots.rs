@@ -5,8 +5,8 @@
 use crate::gait_cycle::{GaitCycles, VARIABLES, percent};
 use crate::snapshot::Snapshot;
 use eframe::egui::{self, Color32};
-use gait_analysis::Side;
 use egui_plot::{Bar, BarChart, FilledArea, Legend, Line, Plot, PlotPoints};
+use gait_analysis::Side;
 
 const LEFT: Color32 = Color32::from_rgb(220, 60, 50);
 const RIGHT: Color32 = Color32::from_rgb(40, 110, 220);
@@ -59,7 +59,8 @@ pub fn main_activations(s: &Snapshot, muscle_of_unit: &[(String, bool)]) -> Vec<
         .iter()
         .map(|&m| {
             let mean = |left: bool| {
-                let a: Vec<f64> = muscle_of_unit.iter().zip(&s.muscles).filter(|((name, l), _)| name == m && *l == left).map(|(_, u)| f64::from(u.activation)).collect();
+                let a: Vec<f64> =
+                    muscle_of_unit.iter().zip(&s.muscles).filter(|((name, l), _)| name == m && *l == left).map(|(_, u)| f64::from(u.activation)).collect();
                 if a.is_empty() { 0.0 } else { a.iter().sum::<f64>() / a.len() as f64 }
             };
             (m, mean(true), mean(false))
@@ -72,7 +73,10 @@ pub fn main_activations(s: &Snapshot, muscle_of_unit: &[(String, bool)]) -> Vec<
 pub fn activation_bars(ui: &mut egui::Ui, s: &Snapshot, muscle_of_unit: &[(String, bool)]) {
     let rows = main_activations(s, muscle_of_unit);
     let bars = |left: bool| -> Vec<Bar> {
-        rows.iter().enumerate().map(|(i, (m, l, r))| Bar::new(i as f64 + if left { -0.2 } else { 0.2 }, if left { *l } else { *r }).width(0.38).name(*m)).collect()
+        rows.iter()
+            .enumerate()
+            .map(|(i, (m, l, r))| Bar::new(i as f64 + if left { -0.2 } else { 0.2 }, if left { *l } else { *r }).width(0.38).name(*m))
+            .collect()
     };
     ui.label("activation of the main leg muscles (0–1; bars left to right: ".to_string() + &MAIN_MUSCLES.join(", ") + ")");
     Plot::new("activations").height(150.0).legend(Legend::default()).include_y(0.0).include_y(1.0).allow_scroll(false).show(ui, |p| {
@@ -87,7 +91,8 @@ pub fn torque_plot(ui: &mut egui::Ui, s: &Snapshot) {
     let names: Vec<&str> = s.torques.iter().map(|t| t.name).collect();
     ui.label(names.join(" · "));
     Plot::new("torques").height(150.0).legend(Legend::default()).allow_scroll(false).show(ui, |p| {
-        let capacity: Vec<Bar> = s.torques.iter().enumerate().map(|(i, t)| Bar::new(i as f64, t.max - t.min).base_offset(t.min).width(0.5).name(t.name)).collect();
+        let capacity: Vec<Bar> =
+            s.torques.iter().enumerate().map(|(i, t)| Bar::new(i as f64, t.max - t.min).base_offset(t.min).width(0.5).name(t.name)).collect();
         p.bar_chart(BarChart::new("capacity", capacity).color(Color32::from_rgb(150, 150, 150)));
         let actual: Vec<[f64; 2]> = s.torques.iter().enumerate().map(|(i, t)| [i as f64, t.actual]).collect();
         p.add(egui_plot::Points::new("muscle torque", PlotPoints::from(actual)).radius(4.0).color(LEFT));

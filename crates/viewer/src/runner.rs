@@ -96,7 +96,8 @@ impl SimThread {
     pub fn spawn(sim: Simulation) -> SimThread {
         let (commands, command_rx) = channel();
         let (event_tx, events) = channel();
-        let handle = std::thread::Builder::new().name("simulation".into()).spawn(move || run(sim, command_rx, event_tx)).expect("spawning the simulation thread");
+        let handle =
+            std::thread::Builder::new().name("simulation".into()).spawn(move || run(sim, command_rx, event_tx)).expect("spawning the simulation thread");
         SimThread { commands, events, handle: Some(handle) }
     }
 
@@ -231,7 +232,7 @@ fn thread_cpu_time() -> Option<f64> {
     let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
     // SAFETY: `t` is a valid, writable timespec; the call only writes it.
     let ok = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0;
-    ok.then(|| t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
+    ok.then_some(t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)
 }
 
 /// CPU time consumed by the calling thread (no thread clock on this platform).

@@ -127,11 +127,18 @@ impl Scene {
     pub fn build(s: &Snapshot, options: &ViewOptions, focus: Vec3) -> Scene {
         let mut scene = Scene::default();
         let centre = (focus / GRID_STEP).round() * GRID_STEP;
-        scene.push(Shape::Quad, Mat4::from_scale_rotation_translation(Vec3::splat(GRID_STEP * GRID_LINES as f32), Quat::IDENTITY, Vec3::new(centre.x, -0.002, centre.z)), GROUND);
+        scene.push(
+            Shape::Quad,
+            Mat4::from_scale_rotation_translation(Vec3::splat(GRID_STEP * GRID_LINES as f32), Quat::IDENTITY, Vec3::new(centre.x, -0.002, centre.z)),
+            GROUND,
+        );
         let half = GRID_STEP * GRID_LINES as f32;
         for k in -GRID_LINES..=GRID_LINES {
             let o = k as f32 * GRID_STEP;
-            for (a, b) in [(Vec3::new(centre.x + o, 0.0, centre.z - half), Vec3::new(centre.x + o, 0.0, centre.z + half)), (Vec3::new(centre.x - half, 0.0, centre.z + o), Vec3::new(centre.x + half, 0.0, centre.z + o))] {
+            for (a, b) in [
+                (Vec3::new(centre.x + o, 0.0, centre.z - half), Vec3::new(centre.x + o, 0.0, centre.z + half)),
+                (Vec3::new(centre.x - half, 0.0, centre.z + o), Vec3::new(centre.x + half, 0.0, centre.z + o)),
+            ] {
                 scene.lines.push((a.to_array(), GRID));
                 scene.lines.push((b.to_array(), GRID));
             }
@@ -142,7 +149,12 @@ impl Scene {
             }
         }
         for sole in &s.soles {
-            scene.push(Shape::Cube, Mat4::from_cols(sole.rot.x_axis.extend(0.0), sole.rot.y_axis.extend(0.0), sole.rot.z_axis.extend(0.0), sole.centre.extend(1.0)) * Mat4::from_scale(sole.size), SOLE);
+            scene.push(
+                Shape::Cube,
+                Mat4::from_cols(sole.rot.x_axis.extend(0.0), sole.rot.y_axis.extend(0.0), sole.rot.z_axis.extend(0.0), sole.centre.extend(1.0))
+                    * Mat4::from_scale(sole.size),
+                SOLE,
+            );
         }
         if options.ghost {
             for (b, p) in s.ghost.iter().enumerate() {

@@ -10,11 +10,11 @@ use crate::snapshot::{BodyPose, ContactForce, JointTorque, MusclePath, Rewards, 
 use anatomy::{Anatomy, BODY_PARAMETERS};
 use csn_runtime::manifest::{LoadedCsn, load_csn};
 use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig, PhaseClock, StepOutcome};
+use gait_analysis::angles::ClinicalRig;
 use gait_analysis::norms::Norms;
+use gait_analysis::playback::{PlaybackOptions, foot_points, low_corners};
 use gait_analysis::report::{analyse, write_report};
 use gait_analysis::{Side, Trajectory};
-use gait_analysis::angles::ClinicalRig;
-use gait_analysis::playback::{PlaybackOptions, foot_points, low_corners};
 use glam::{DVec3, Vec3};
 use skeleton::{Data, Model};
 use std::path::Path;
@@ -266,11 +266,18 @@ impl Simulation {
     /// What drives the body, in words.
     pub fn controller(&self) -> String {
         match (self.drive, &self.policy) {
-            (Drive::Playback, None) => "no policy loaded: kinematic playback of the reference gait (no physics, zero activations; \"simulate\" runs the zero-action controller)".to_string(),
+            (Drive::Playback, None) => {
+                "no policy loaded: kinematic playback of the reference gait (no physics, zero activations; \"simulate\" runs the zero-action controller)"
+                    .to_string()
+            }
             (Drive::Playback, Some(_)) => "kinematic playback of the reference gait (no physics)".to_string(),
-            (Drive::Simulate, Some((path, _))) if Path::new(path) == csn_runtime::manifest::shipped_torque_policy() => format!("the shipped torque-mode CSN policy ({path})"),
+            (Drive::Simulate, Some((path, _))) if Path::new(path) == csn_runtime::manifest::shipped_torque_policy() => {
+                format!("the shipped torque-mode CSN policy ({path})")
+            }
             (Drive::Simulate, Some((path, _))) => format!("CSN policy {path}"),
-            (Drive::Simulate, None) => "no policy loaded: zero-action controller (reference tracked by stable PD; falls within about a second, then restarts)".to_string(),
+            (Drive::Simulate, None) => {
+                "no policy loaded: zero-action controller (reference tracked by stable PD; falls within about a second, then restarts)".to_string()
+            }
         }
     }
 
@@ -397,7 +404,8 @@ impl Simulation {
         if lowest.is_finite() {
             q[1] -= lowest;
         }
-        let clock = PhaseClock { cycle: self.playback_phase.floor() as i64, t_hat: self.playback_phase.rem_euclid(1.0), phi: self.playback_phase.rem_euclid(1.0) };
+        let clock =
+            PhaseClock { cycle: self.playback_phase.floor() as i64, t_hat: self.playback_phase.rem_euclid(1.0), phi: self.playback_phase.rem_euclid(1.0) };
         self.env.set_state(&q, &v, clock).map_err(|e| e.to_string())?;
         self.last_rewards = Rewards::default();
         Ok(())

@@ -24,20 +24,36 @@ impl WgpuViewport {
     /// Creates the resources on eframe's device and stores them where the callbacks find them.
     pub fn install(state: &egui_wgpu::RenderState, bones: &[MeshData]) {
         let device = &state.device;
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor { label: Some("viewer blit"), source: wgpu::ShaderSource::Wgsl(include_str!("blit.wgsl").into()) });
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("viewer blit"),
+            source: wgpu::ShaderSource::Wgsl(include_str!("blit.wgsl").into()),
+        });
         let layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("viewer blit"),
             entries: &[
                 wgpu::BindGroupLayoutEntry {
                     binding: 0,
                     visibility: wgpu::ShaderStages::FRAGMENT,
-                    ty: wgpu::BindingType::Texture { multisampled: false, sample_type: wgpu::TextureSampleType::Float { filterable: true }, view_dimension: wgpu::TextureViewDimension::D2 },
+                    ty: wgpu::BindingType::Texture {
+                        multisampled: false,
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                    },
                     count: None,
                 },
-                wgpu::BindGroupLayoutEntry { binding: 1, visibility: wgpu::ShaderStages::FRAGMENT, ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering), count: None },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
             ],
         });
-        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor { label: Some("viewer blit"), bind_group_layouts: &[Some(&layout)], immediate_size: 0 });
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("viewer blit"),
+            bind_group_layouts: &[Some(&layout)],
+            immediate_size: 0,
+        });
         let blit = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("viewer blit"),
             layout: Some(&pipeline_layout),
@@ -55,7 +71,8 @@ impl WgpuViewport {
             cache: None,
         });
         let sampler = device.create_sampler(&wgpu::SamplerDescriptor { label: Some("viewer blit"), ..Default::default() });
-        let resources = WgpuViewport { renderer: Renderer::new(device, bones, crate::render::samples_for(&state.adapter.get_info())), blit, layout, sampler, group: None };
+        let resources =
+            WgpuViewport { renderer: Renderer::new(device, bones, crate::render::samples_for(&state.adapter.get_info())), blit, layout, sampler, group: None };
         state.renderer.write().callback_resources.insert(resources);
     }
 }
@@ -71,7 +88,14 @@ pub struct ViewportCallback {
 }
 
 impl CallbackTrait for ViewportCallback {
-    fn prepare(&self, device: &wgpu::Device, queue: &wgpu::Queue, _screen: &ScreenDescriptor, encoder: &mut wgpu::CommandEncoder, resources: &mut CallbackResources) -> Vec<wgpu::CommandBuffer> {
+    fn prepare(
+        &self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        _screen: &ScreenDescriptor,
+        encoder: &mut wgpu::CommandEncoder,
+        resources: &mut CallbackResources,
+    ) -> Vec<wgpu::CommandBuffer> {
         let Some(v) = resources.get_mut::<WgpuViewport>() else { return vec![] };
         v.renderer.prepare(device, queue, &self.scene, &self.camera, self.size);
         v.renderer.encode(encoder);
@@ -81,7 +105,10 @@ impl CallbackTrait for ViewportCallback {
             let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("viewer blit"),
                 layout: &v.layout,
-                entries: &[wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(view) }, wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&v.sampler) }],
+                entries: &[
+                    wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(view) },
+                    wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&v.sampler) },
+                ],
             });
             v.group = Some((generation, group));
         }

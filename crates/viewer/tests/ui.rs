@@ -2,8 +2,8 @@
 //! changes the running simulation's model (rescaled, heavier).
 
 use eframe::egui;
-use egui_kittest::Harness;
 use egui::accesskit::Role;
+use egui_kittest::Harness;
 use egui_kittest::kittest::Queryable;
 use std::time::{Duration, Instant};
 use viewer::app::{ViewBackend, ViewerApp};

@@ -61,11 +61,11 @@ mod neck;
 mod shoulder;
 mod trunk;
 
+use crate::analysis::single_dof_pose;
 use crate::format::{CurvesEntry, FORMAT, ModelFile, MuscleEntry, Side, VERSION, WaypointEntry};
 use crate::gait_cycle::GaitCycle;
 use glam::DVec3;
 use muscle_sim::{MuscleData, MuscleModel, MuscleOptions, MuscleSpec, WaypointSpec};
-use crate::analysis::single_dof_pose;
 use skeleton::{Data, Model, builtin};
 
 /// A literature source of muscle parameters.
@@ -92,8 +92,7 @@ pub const ARNOLD2010: Source = Source { citation: "Arnold et al. 2010, Ann Biome
 /// Horsman et al. 2007 (Twente Lower Extremity Model), for the small hip rotators absent from Delp 1990.
 pub const HORSMAN2007: Source = Source { citation: "Horsman et al. 2007, Clin Biomech 22(2):239-247 (TLEM, PCSA x 61 N/cm2)", stature: 1.74 };
 /// Christophy et al. 2012 lumbar spine.
-pub const CHRISTOPHY2012: Source =
-    Source { citation: "Christophy et al. 2012, Biomech Model Mechanobiol 11:19-34 (fascicles lumped)", stature: 1.75 };
+pub const CHRISTOPHY2012: Source = Source { citation: "Christophy et al. 2012, Biomech Model Mechanobiol 11:19-34 (fascicles lumped)", stature: 1.75 };
 /// Anderson & Pandy 1999 lumped back and abdominal muscles (gait2392 torso).
 pub const ANDERSON1999: Source = Source { citation: "Anderson & Pandy 1999, Comput Methods Biomech Biomed Eng 2:201-231 (gait2392 torso)", stature: 1.80 };
 /// Vasavada, Li & Delp 1998 neck.

@@ -148,7 +148,9 @@ impl Kernel for MuscleStep<'_> {
 
 pub fn kernels<'a>(model: &'a Model, muscles: &'a MuscleModel, seed: u64) -> Result<Vec<Box<dyn Kernel + 'a>>, String> {
     let traj = Rc::new(Trajectory::new(model, muscles, seed)?);
-    let stage = |stage| -> Box<dyn Kernel + 'a> { Box::new(MuscleStage { stage, model, muscles, md: MuscleData::new(muscles), sd: Data::new(model), traj: traj.clone() }) };
+    let stage = |stage| -> Box<dyn Kernel + 'a> {
+        Box::new(MuscleStage { stage, model, muscles, md: MuscleData::new(muscles), sd: Data::new(model), traj: traj.clone() })
+    };
     let mut out = vec![stage(Stage::Update), stage(Stage::Jacobian), stage(Stage::SolveWarm), stage(Stage::SolveCold)];
     let cfg = StepConfig::default();
     let mut standing = Standing::settle(model, &cfg)?;

@@ -105,19 +105,54 @@ pub fn kernels(model: &Model, seed: u64) -> Result<Vec<Box<dyn Kernel + '_>>, St
     let h = cfg.h;
     let data = || Data::new(model);
     let mut out: Vec<Box<dyn Kernel>> = vec![
-        Box::new(Dyn { key: "fk", name: "forward kinematics (poses + velocities)", model, data: data(), states: states.clone(), f: |m, d, s, i| forward_kinematics(m, d, &s.q[i], &s.v[i]) }),
-        Box::new(Dyn { key: "aba", name: "aba (forward dynamics)", model, data: data(), states: states.clone(), f: |m, d, s, i| {
-            black_box(aba(m, d, &s.q[i], &s.v[i], &s.tau[i], None));
-        } }),
-        Box::new(Dyn { key: "rnea", name: "rnea (inverse dynamics)", model, data: data(), states: states.clone(), f: |m, d, s, i| {
-            black_box(rnea(m, d, &s.q[i], &s.v[i], &s.tau[i], None));
-        } }),
-        Box::new(Dyn { key: "crba", name: "crba (mass matrix)", model, data: data(), states: states.clone(), f: |m, d, s, i| {
-            black_box(crba(m, d, &s.q[i]));
-        } }),
-        Box::new(Dyn { key: "spd", name: "stable PD (incl. its (M + h Kd) solve)", model, data: data(), states: states.clone(), f: move |m, d, s, i| {
-            black_box(stable_pd(m, d, &s.q[i], &s.v[i], &q_target, h, &[], None));
-        } }),
+        Box::new(Dyn {
+            key: "fk",
+            name: "forward kinematics (poses + velocities)",
+            model,
+            data: data(),
+            states: states.clone(),
+            f: |m, d, s, i| forward_kinematics(m, d, &s.q[i], &s.v[i]),
+        }),
+        Box::new(Dyn {
+            key: "aba",
+            name: "aba (forward dynamics)",
+            model,
+            data: data(),
+            states: states.clone(),
+            f: |m, d, s, i| {
+                black_box(aba(m, d, &s.q[i], &s.v[i], &s.tau[i], None));
+            },
+        }),
+        Box::new(Dyn {
+            key: "rnea",
+            name: "rnea (inverse dynamics)",
+            model,
+            data: data(),
+            states: states.clone(),
+            f: |m, d, s, i| {
+                black_box(rnea(m, d, &s.q[i], &s.v[i], &s.tau[i], None));
+            },
+        }),
+        Box::new(Dyn {
+            key: "crba",
+            name: "crba (mass matrix)",
+            model,
+            data: data(),
+            states: states.clone(),
+            f: |m, d, s, i| {
+                black_box(crba(m, d, &s.q[i]));
+            },
+        }),
+        Box::new(Dyn {
+            key: "spd",
+            name: "stable PD (incl. its (M + h Kd) solve)",
+            model,
+            data: data(),
+            states: states.clone(),
+            f: move |m, d, s, i| {
+                black_box(stable_pd(m, d, &s.q[i], &s.v[i], &q_target, h, &[], None));
+            },
+        }),
     ];
     let (q, v) = (standing.q.clone(), standing.v.clone());
     out.push(Box::new(StandingStep { model, data: data(), standing, q, v, cfg }));
