@@ -1,9 +1,20 @@
 #!/usr/bin/env bash
 # Installs what the build and the tests need, idempotently: Debian packages
 # (only when missing), a Python virtual environment in .venv with the pinned
-# requirements. Safe to run again.
+# requirements of the profile. Safe to run again.
+#
+#   scripts/setup.sh run    the build and the command line: the ONNX Runtime
+#                           library the `gaitnet` command loads (requirements-run.txt)
+#   scripts/setup.sh [test] also the Python tests and training: PyTorch, Pinocchio,
+#                           SciPy, Ray, ... (requirements-test.txt, which includes the run set)
 set -euo pipefail
 cd "$(dirname "$0")/.."
+profile=${1:-test}
+case "$profile" in
+    run) requirements=requirements-run.txt ;;
+    test) requirements=requirements-test.txt ;;
+    *) echo "usage: scripts/setup.sh [run|test] (got '$profile')" >&2; exit 2 ;;
+esac
 
 need_apt=()
 command -v cc >/dev/null || need_apt+=(build-essential)
@@ -31,9 +42,14 @@ fi
 if [ ! -x .venv/bin/python ]; then
     python3 -m venv .venv
 fi
-stamp=.venv/.requirements-installed
-if [ ! -f "$stamp" ] || ! cmp -s requirements-test.txt "$stamp"; then
+# One stamp per profile, holding the requirement files it was installed from.
+stamp=.venv/.requirements-$profile
+if [ ! -f "$stamp" ] || ! cat requirements-run.txt "$requirements" | cmp -s - "$stamp"; then
     .venv/bin/pip install -q --upgrade pip
-    .venv/bin/pip install -q -r requirements-test.txt
-    cp requirements-test.txt "$stamp"
+    .venv/bin/pip install -q -r "$requirements"
+    if [ "$profile" = test ]; then
+        # The trainer package (python_train/pyproject.toml), editable; its dependencies came with the requirements.
+        .venv/bin/pip install -q --no-deps --no-build-isolation -e ./python_train
+    fi
+    cat requirements-run.txt "$requirements" > "$stamp"
 fi

@@ -13,7 +13,6 @@ pytest with ``-s`` to see them) and, when the environment variable
 
 import json
 import os
-import sys
 from pathlib import Path
 
 import pytest
@@ -54,7 +53,6 @@ def policy_on_env_states():
     import numpy as np
     import torch
 
-    sys.path.insert(0, str(REPO_ROOT / "python_train"))
     from gaitnet_train.networks import Policy
 
     def make(env, torch_seed, reset_seed, steps):

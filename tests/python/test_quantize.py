@@ -2,8 +2,6 @@
 network's action against the float32 one on random normalised states, the
 Rust runtime's output on the int8 file against onnxruntime's, the contract
 kept, and unsupported graphs refused."""
-import sys
-from pathlib import Path
 
 import numpy as np
 import onnx
@@ -14,8 +12,7 @@ from onnxruntime.quantization import QuantType, quantize_dynamic
 
 import gaitnet
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python_train"))
-from gaitnet_train import export, quantize  # noqa: E402
+from gaitnet_train import export, quantize
 
 TORQUE = {"actuation": "torques", "horizon": 0.5, "pose_optimization": False, "threads": 2}
 # Measured on a 3 x 512 policy (517 -> 51, 300 states, per-tensor 7-bit weights) on an AMD

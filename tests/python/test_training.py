@@ -5,8 +5,6 @@ with two local workers."""
 import copy
 import csv
 import json
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,12 +12,11 @@ import torch
 
 import gaitnet
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python_train"))
-from gaitnet_train import checkpoint, export, train  # noqa: E402
-from gaitnet_train.muscle_net import MuscleTrainer  # noqa: E402
-from gaitnet_train.networks import Policy, Value  # noqa: E402
-from gaitnet_train.ppo import PPO, PPOConfig, gae  # noqa: E402
-from gaitnet_train.rollout import collect  # noqa: E402
+from gaitnet_train import checkpoint, export, train
+from gaitnet_train.muscle_net import MuscleTrainer
+from gaitnet_train.networks import Policy, Value
+from gaitnet_train.ppo import PPO, PPOConfig, gae
+from gaitnet_train.rollout import collect
 
 TORQUE = {"actuation": "torques", "horizon": 0.5, "pose_optimization": False, "threads": 2}
 

@@ -1,17 +1,14 @@
 """gaitnet.VecEnv: API and shapes, auto-reset, errors, determinism per seed,
 the GIL released while stepping, and the Gymnasium wrapper."""
-import sys
 import threading
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import gaitnet
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "python_train"))
-from gaitnet_train.gym_env import GaitNetVectorEnv  # noqa: E402
+from gaitnet_train.gym_env import GaitNetVectorEnv
 
 # Six control steps per episode at 30 Hz; no pose optimisation: fast resets.
 TORQUE = {"actuation": "torques", "horizon": 0.2, "pose_optimization": False, "threads": 2}
