@@ -1,8 +1,9 @@
 //! `gaitnet simulate`: a headless run of the environment, written to a folder.
 //!
-//! The controller is a cascade of ONNX policies (`--policy MANIFEST`);
-//! without one it tracks the reference gait (zero action), so a fresh clone
-//! can simulate. `--coordinator network` replaces the exact coordination QP
+//! The controller is a cascade of ONNX policies (`--policy MANIFEST`; on the
+//! shipped model the shipped policy of the actuation mode by default,
+//! `csn_runtime::manifest::shipped_policy`); `--no-policy` (or a model
+//! without a shipped policy) tracks the reference gait with zero action. `--coordinator network` replaces the exact coordination QP
 //! by the manifest's muscle regression networks (its `muscle` entries,
 //! `csn_runtime::muscle_net`). The run folder is `gait_analysis::trajectory`'s (one row per
 //! 30 Hz control step): `trajectory.csv` (time, phase, cycle, q by DoF
@@ -52,14 +53,15 @@ pub struct SimulateArgs {
     /// as training draws them; summary.json lists them.
     #[arg(long, conflicts_with_all = ["conditions", "preset"])]
     domain_sample: Option<u64>,
-    /// CSN manifest of the controller. Default: with --torque on the shipped
-    /// model, the shipped torque-mode policy; otherwise zero action (the reference tracked by stable PD).
+    /// CSN manifest of the controller. Default on the shipped model: the
+    /// shipped policy of the mode (muscles: assets/policies/gaitnet, --torque:
+    /// assets/policies/torque); on another model, zero action (the reference tracked by stable PD).
     #[arg(long)]
     policy: Option<PathBuf>,
     /// Zero action even where a shipped policy exists.
     #[arg(long, conflicts_with = "policy")]
     no_policy: bool,
-    /// Muscle coordinator: `qp` (exact QP) or `network` (the manifest's muscle networks; needs --policy).
+    /// Muscle coordinator: `qp` (exact QP) or `network` (the muscle networks of the policy's manifest).
     #[arg(long, value_enum, default_value_t = CoordinatorArg::Qp, conflicts_with = "torque")]
     coordinator: CoordinatorArg,
     /// ONNX Runtime intra-op threads per network.
@@ -121,7 +123,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         Some(p) => println!(
             "controller: CSN policy {}{}",
             p.display(),
-            if args.policy.is_none() { " (the shipped torque-mode policy; --no-policy for zero action)" } else { "" }
+            if args.policy.is_none() { " (the shipped policy of this mode; --no-policy for zero action)" } else { "" }
         ),
         None => println!("controller: zero action (the reference tracked by stable PD)"),
     }
@@ -131,7 +133,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     };
     let muscle_networks = match (coordinator, &policy) {
         (Coordinator::ExactQp, _) => None,
-        (Coordinator::Network, None) => return Err("--coordinator network needs --policy MANIFEST whose networks list muscle networks (field `muscle`)".into()),
+        (Coordinator::Network, None) => return Err("--coordinator network needs a policy manifest whose networks list muscle networks (field `muscle`)".into()),
         (Coordinator::Network, Some(p)) => Some(csn_runtime::manifest::load_muscle_networks(p, &anatomy.muscles, args.onnx_threads)?),
     };
     let mut env = Env::with_anatomy(anatomy, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
@@ -226,8 +228,9 @@ fn controller_policy(args: &SimulateArgs) -> Option<PathBuf> {
         return None;
     }
     args.policy.clone().or_else(|| {
-        let shipped = csn_runtime::manifest::shipped_torque_policy();
-        (args.torque && args.model.is_none() && shipped.exists()).then(|| shipped.canonicalize().unwrap_or(shipped))
+        let actuation = if args.torque { Actuation::Torques } else { Actuation::Muscles };
+        let shipped = csn_runtime::manifest::shipped_policy(actuation);
+        (args.model.is_none() && shipped.exists()).then(|| shipped.canonicalize().unwrap_or(shipped))
     })
 }
 

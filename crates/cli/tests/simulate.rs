@@ -34,9 +34,9 @@ fn bad_arguments_are_reported() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(!out.status.success() && err.contains("gait.stride") && err.contains('3'), "{err}");
     let _ = std::fs::remove_file(&cond);
-    let out = Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--coordinator", "network", "--out", "/tmp/x"]).output().unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--no-policy", "--coordinator", "network", "--out", "/tmp/x"]).output().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(!out.status.success() && err.contains("--coordinator network needs --policy"), "{err}");
+    assert!(!out.status.success() && err.contains("--coordinator network needs a policy manifest"), "{err}");
 }
 
 #[test]
@@ -69,7 +69,7 @@ fn torque_mode_walks_with_the_shipped_policy() {
         let o =
             Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--torque", "--seconds", "4", "--phase", phase, "--out"]).arg(&out).output().unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-        assert!(String::from_utf8_lossy(&o.stdout).contains("the shipped torque-mode policy"));
+        assert!(String::from_utf8_lossy(&o.stdout).contains("the shipped policy of this mode"));
         let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
         assert_eq!(summary["ended_by"], "horizon", "phase {phase}: {summary}");
         assert!(summary["policy"].as_str().unwrap().ends_with("assets/policies/torque/csn.json"));

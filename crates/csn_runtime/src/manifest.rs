@@ -18,16 +18,29 @@
 //! domain in and `actuated DoFs + 1` (+ 1 for β when it has children) out.
 
 use crate::conditions::Domain;
+use crate::config::Actuation;
 use crate::csn::{Confidence, Csn, Node};
 use crate::muscle_net::MuscleNetworks;
 use crate::onnx::OnnxNetwork;
 use crate::state::StateLayout;
 use std::path::{Path, PathBuf};
 
-/// The shipped torque-mode base policy (`assets/policies/torque/csn.json`,
-/// trained by `python_train/configs/torque_walk.json` on the shipped model).
-pub fn shipped_torque_policy() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/policies/torque/csn.json")
+/// The shipped policy of an actuation mode on the shipped model: muscle mode
+/// `assets/policies/gaitnet/csn.json` (the GaitNet base network π⁰ with its
+/// muscle regression network), torque mode `assets/policies/torque/csn.json`
+/// (`python_train/runs/README.md` tells how each was trained).
+pub fn shipped_policy(actuation: Actuation) -> PathBuf {
+    let folder = match actuation {
+        Actuation::Muscles => "gaitnet",
+        Actuation::Torques => "torque",
+    };
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/policies").join(folder).join("csn.json")
+}
+
+/// Whether every network of the manifest `path` lists a muscle regression
+/// network (what the network coordinator needs); false for an unreadable manifest.
+pub fn has_muscle_networks(path: &Path) -> bool {
+    read_entries(path).is_ok_and(|(_, entries)| !entries.is_empty() && entries.iter().all(|e| e.muscle.is_some()))
 }
 
 /// A cascade loaded from a manifest, with each network's domain.

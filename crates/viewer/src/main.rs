@@ -35,7 +35,8 @@ struct Args {
     /// Start with conditions from a file (the format of `gaitnet simulate --conditions`).
     #[arg(long)]
     conditions: Option<PathBuf>,
-    /// A CSN manifest of ONNX policies; without one the zero-action controller runs.
+    /// A CSN manifest of ONNX policies; default: the shipped muscle-mode GaitNet policy
+    /// (assets/policies/gaitnet) where it exists, else the zero-action controller.
     #[arg(long)]
     policy: Option<PathBuf>,
     /// Window renderer.
@@ -82,8 +83,12 @@ fn run(args: Args) -> Result<(), String> {
         }
     };
     let mut sim = Simulation::new(anatomy.clone(), conditions.clone(), Actuation::Muscles)?;
-    if let Some(p) = &args.policy {
-        sim.load_policy(p)?;
+    match &args.policy {
+        Some(p) => sim.load_policy(p)?,
+        // The shipped muscle-mode GaitNet policy, where it exists.
+        None => {
+            sim.load_shipped_policy()?;
+        }
     }
     let bones = shipped_bone_meshes(&anatomy)?;
     if args.headless {
