@@ -2,7 +2,7 @@
 resumable after a kill, logged to CSV and TensorBoard, exported to ONNX.
 
     python -m gaitnet_train.train --config configs/torque_pi0.json --out runs/torque_pi0 [--resume]
-        [--ray-address auto --ray-workers 4] [--minutes 20] [--export-only] [--quantize int8]
+        [--ray-address auto --ray-workers 4] [--minutes 20] [--export-only [--checkpoint checkpoint.pt]] [--quantize int8]
 
 Run folder: ``config.json`` (the config used), ``progress.csv``,
 ``tensorboard/``, ``checkpoint.pt`` (the last finished rollout segment,
@@ -300,14 +300,15 @@ def main(argv=None):
     ap.add_argument("--ray-address", help="Ray cluster address (auto, host:port) or 'local'; rollouts run in Ray actors")
     ap.add_argument("--ray-workers", type=int, default=1, help="rollout workers (Ray actors), each with a VecEnv of num_envs")
     ap.add_argument("--ray-num-cpus", type=int, help="CPUs of a 'local' Ray instance")
-    ap.add_argument("--export-only", action="store_true", help="export best.pt of an existing run and stop")
+    ap.add_argument("--export-only", action="store_true", help="export a checkpoint of an existing run (--checkpoint) and stop")
+    ap.add_argument("--checkpoint", default="best.pt", help="with --export-only: which checkpoint of the run folder (best.pt, checkpoint.pt)")
     ap.add_argument("--no-export", action="store_true", help="do not export at the end")
     ap.add_argument("--quantize", choices=quantization.SCHEMES, help="export the policy with weights in this format (dynamic quantisation; the muscle network stays float32)")
     a = ap.parse_args(argv)
     config = load_config(a.config)
     if a.export_only:
         trainer = Trainer(config, a.out)
-        print(f"wrote {trainer.export(quantize=a.quantize)}")
+        print(f"wrote {trainer.export(a.checkpoint, quantize=a.quantize)}")
         return 0
     trainer = run(config, a.out, a.resume, a.minutes, a.ray_address, a.ray_workers, a.ray_num_cpus)
     if not a.no_export and (Path(a.out) / "best.pt").exists():

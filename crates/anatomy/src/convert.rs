@@ -36,7 +36,7 @@ pub fn convert_mass(skeleton_xml: &Path, muscle_xml: &Path) -> Result<ModelFile,
         }
         let rest_length: f64 = s.waypoints.windows(2).map(|p| (p[1].position - p[0].position).length()).sum();
         let side = Side::of_name(&s.name);
-        let muscle = s.name.strip_prefix("L_").or_else(|| s.name.strip_prefix("R_")).unwrap_or(&s.name).replace('_', " ");
+        let muscle = skeleton::mirror::split_side_prefix(&s.name).map_or(s.name.as_str(), |(_, rest)| rest).replace('_', " ");
         muscles.push(MuscleEntry {
             name: s.name.clone(),
             side,

@@ -59,12 +59,12 @@ pub enum Side {
 impl Side {
     /// The side a unit name implies: `L_`/`R_` prefix, else a final `L`/`R`.
     pub fn of_name(name: &str) -> Side {
-        if name.starts_with("L_") || (!name.starts_with("R_") && name.ends_with('L')) {
-            Side::Left
-        } else if name.starts_with("R_") || name.ends_with('R') {
-            Side::Right
-        } else {
-            Side::Midline
+        match skeleton::mirror::split_side_prefix(name) {
+            Some((skeleton::mirror::Lateral::Left, _)) => Side::Left,
+            Some((skeleton::mirror::Lateral::Right, _)) => Side::Right,
+            None if name.ends_with('L') => Side::Left,
+            None if name.ends_with('R') => Side::Right,
+            None => Side::Midline,
         }
     }
 }

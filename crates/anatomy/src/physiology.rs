@@ -425,7 +425,7 @@ impl Report {
 
 /// Unit name without its `L_`/`R_` prefix.
 fn base_unit(name: &str) -> &str {
-    name.strip_prefix("R_").or_else(|| name.strip_prefix("L_")).unwrap_or(name)
+    skeleton::mirror::split_side_prefix(name).map_or(name, |(_, rest)| rest)
 }
 
 /// Computes every figure of `anatomy` (right-side torques and moment arms;

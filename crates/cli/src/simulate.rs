@@ -163,17 +163,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         let t = env.time();
         let clock = env.clock();
         let (q, _) = env.state_qv();
-        traj.time.push(t);
-        traj.phase.push(clock.phi);
-        traj.cycle.push(clock.cycle);
-        traj.q.push(q.to_vec());
-        for (track, c) in traj.contacts.iter_mut().zip(env.contacts()) {
-            track.force.push(c.force);
-            track.cop.push(c.cop);
-        }
-        if let (Some(m), Some(md), Some(tracks)) = (env.muscles(), env.muscle_data(), traj.muscles.as_mut()) {
-            tracks.activation.push(env.activations().to_vec());
-            tracks.force.get_or_insert_with(Vec::new).push(md.forces().to_vec());
+        traj.push_frame(t, clock.phi, clock.cycle, q);
+        traj.push_contacts(env.contacts().iter().map(|c| (c.force, c.cop)));
+        if let (Some(m), Some(md)) = (env.muscles(), env.muscle_data()) {
+            traj.push_muscles(env.activations(), md.forces());
             let power = energy.rates(m, md, None, &mut rates).map_err(|e| e.to_string())?;
             traj.metabolic_power.get_or_insert_with(Vec::new).push(power);
         }

@@ -59,27 +59,46 @@ fn playback_with_report_writes_the_report_folder() {
     let _ = std::fs::remove_dir_all(&out);
 }
 
-/// The shipped torque-mode policy drives `--torque` by default: 4 s from two
-/// start phases stay up and walk forward at more than half the reference
-/// speed (1.35 m × 110 / 120 = 1.24 m/s); `--no-policy` is the zero-action controller.
-#[test]
-fn torque_mode_walks_with_the_shipped_policy() {
+/// Runs `gaitnet simulate` with `flags` for 4 s from start phases 0.1 and 0.6
+/// on the shipped model's default policy of the mode: each run names the
+/// shipped manifest `manifest_dir`, reaches the horizon and walks forward at
+/// more than half the reference speed (1.35 m × 110 / 120 = 1.24 m/s).
+fn shipped_policy_walks(flags: &[&str], manifest_dir: &str) {
     for phase in ["0.1", "0.6"] {
-        let out = std::env::temp_dir().join(format!("gaitnet-shipped-{phase}-{}", std::process::id()));
-        let o =
-            Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--torque", "--seconds", "4", "--phase", phase, "--out"]).arg(&out).output().unwrap();
+        let out = std::env::temp_dir().join(format!("gaitnet-shipped-{}-{phase}-{}", flags.join(""), std::process::id()));
+        let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
+            .arg("simulate")
+            .args(flags)
+            .args(["--seconds", "4", "--phase", phase, "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         assert!(String::from_utf8_lossy(&o.stdout).contains("the shipped policy of this mode"));
         let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-        assert_eq!(summary["ended_by"], "horizon", "phase {phase}: {summary}");
-        assert!(summary["policy"].as_str().unwrap().ends_with("assets/policies/torque/csn.json"));
+        assert_eq!(summary["ended_by"], "horizon", "{flags:?} phase {phase}: {summary}");
+        assert!(summary["policy"].as_str().unwrap().ends_with(&format!("assets/policies/{manifest_dir}/csn.json")), "{summary}");
         let traj = std::fs::read_to_string(out.join("trajectory.csv")).unwrap();
         let z = |line: &str| line.split(',').nth(5).unwrap().parse::<f64>().unwrap();
         let rows: Vec<&str> = traj.lines().skip(1).collect();
         let advance = z(rows[rows.len() - 1]) - z(rows[0]);
-        assert!(advance > 0.5 * 1.2375 * 4.0 * (rows.len() - 1) as f64 / rows.len() as f64, "phase {phase}: the pelvis advanced {advance} m");
+        assert!(advance > 0.5 * 1.2375 * 4.0 * (rows.len() - 1) as f64 / rows.len() as f64, "{flags:?} phase {phase}: the pelvis advanced {advance} m");
         let _ = std::fs::remove_dir_all(&out);
     }
+}
+
+/// The shipped muscle-mode GaitNet policy drives `simulate` by default, with
+/// the exact QP and with its muscle regression networks as coordinator.
+#[test]
+fn muscle_mode_walks_with_the_shipped_gaitnet_policy() {
+    shipped_policy_walks(&[], "gaitnet");
+    shipped_policy_walks(&["--coordinator", "network"], "gaitnet");
+}
+
+/// The shipped torque-mode policy drives `--torque` by default; `--no-policy` is the zero-action controller.
+#[test]
+fn torque_mode_walks_with_the_shipped_policy() {
+    shipped_policy_walks(&["--torque"], "torque");
     let out = std::env::temp_dir().join(format!("gaitnet-no-policy-{}", std::process::id()));
     let o = Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--torque", "--no-policy", "--seconds", "0.2", "--out"]).arg(&out).output().unwrap();
     assert!(o.status.success() && String::from_utf8_lossy(&o.stdout).contains("controller: zero action"));

@@ -86,16 +86,6 @@ impl Conditions {
         }
         Ok(())
     }
-
-    /// Stable names of all conditions in vector order: `gait.stride`,
-    /// `gait.cadence`, the ten `body.*`, then `weakness.<unit>` and `contracture.<unit>`.
-    pub fn names(unit_names: &[String]) -> Vec<String> {
-        let mut out = vec!["gait.stride".to_string(), "gait.cadence".to_string()];
-        out.extend(BODY_PARAMETERS.iter().map(|p| p.name.to_string()));
-        out.extend(unit_names.iter().map(|n| format!("weakness.{n}")));
-        out.extend(unit_names.iter().map(|n| format!("contracture.{n}")));
-        out
-    }
 }
 
 impl Conditions {

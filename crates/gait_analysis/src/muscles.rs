@@ -33,10 +33,10 @@ pub struct MuscleGroup {
 pub fn group_units(names: &[String]) -> Vec<MuscleGroup> {
     let mut groups: Vec<MuscleGroup> = Vec::new();
     for (i, n) in names.iter().enumerate() {
-        let (side, rest) = match (n.strip_prefix("L_"), n.strip_prefix("R_")) {
-            (Some(r), _) => (Side::Left, r),
-            (_, Some(r)) => (Side::Right, r),
-            _ => continue,
+        let (side, rest) = match skeleton::mirror::split_side_prefix(n) {
+            Some((skeleton::mirror::Lateral::Left, r)) => (Side::Left, r),
+            Some((skeleton::mirror::Lateral::Right, r)) => (Side::Right, r),
+            None => continue,
         };
         let base = match rest.rsplit_once('_') {
             Some((b, k)) if !k.is_empty() && k.chars().all(|c| c.is_ascii_digit()) => b,

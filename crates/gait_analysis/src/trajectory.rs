@@ -77,6 +77,33 @@ pub fn q_names(model: &Model) -> Vec<String> {
 }
 
 impl Trajectory {
+    /// Appends one frame: time, s, the phase clock's φ and completed cycles, and the configuration.
+    pub fn push_frame(&mut self, time: f64, phase: f64, cycle: i64, q: &[f64]) {
+        self.time.push(time);
+        self.phase.push(phase);
+        self.cycle.push(cycle);
+        self.q.push(q.to_vec());
+    }
+
+    /// Appends each contact track's (force, centre of pressure) of the frame, tracks in order.
+    pub fn push_contacts(&mut self, contacts: impl IntoIterator<Item = (DVec3, DVec3)>) {
+        for (track, (force, cop)) in self.contacts.iter_mut().zip(contacts) {
+            track.force.push(force);
+            track.cop.push(cop);
+        }
+    }
+
+    /// Appends the frame's activations and musculotendon forces, N (the
+    /// forces where the trajectory records them); nothing without muscle tracks.
+    pub fn push_muscles(&mut self, activations: &[f64], forces: &[f64]) {
+        if let Some(m) = &mut self.muscles {
+            m.activation.push(activations.to_vec());
+            if let Some(f) = &mut m.force {
+                f.push(forces.to_vec());
+            }
+        }
+    }
+
     /// An empty trajectory with one (empty) contact track per named body.
     pub fn new(contact_bodies: &[String], muscle_names: Option<Vec<String>>, with_forces: bool, with_metabolic: bool) -> Trajectory {
         Trajectory {

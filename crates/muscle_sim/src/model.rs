@@ -198,6 +198,8 @@ pub struct MuscleModel {
     /// Number of DoFs of the root joint (not actuated).
     pub(crate) root_nv: usize,
     pub(crate) pattern: CholeskyPattern,
+    /// Position in the pattern's permuted order of each related-DoF slot's actuated DoF.
+    pub(crate) slot_pos: Vec<usize>,
     pub(crate) source: String,
 }
 
@@ -241,6 +243,7 @@ impl MuscleModel {
             law: options.law.prepare(),
             root_nv,
             pattern: CholeskyPattern::new(0, std::iter::empty()),
+            slot_pos: Vec::new(),
             source: source.to_string(),
         };
         for (ui, s) in specs.iter().enumerate() {
@@ -317,6 +320,7 @@ impl MuscleModel {
         let n_act = skeleton.nv - root_nv;
         let cliques: Vec<Vec<usize>> = model.units.iter().map(|u| model.slot_dofs[u.slots.clone()].iter().map(|d| d - root_nv).collect()).collect();
         model.pattern = CholeskyPattern::new(n_act, cliques.iter().map(|c| c.as_slice()));
+        model.slot_pos = model.slot_dofs.iter().map(|&d| model.pattern.position(d - root_nv)).collect();
         Ok(model)
     }
 

@@ -146,8 +146,6 @@ pub(crate) struct SolverWorkspace {
     /// Breakpoints of the projected path: (t, unit) (capacity M).
     breaks: Vec<(f64, usize)>,
     face: FaceFactor,
-    /// Permuted position of each related-DoF slot's actuated DoF.
-    slot_pos: Vec<usize>,
     warm: bool,
 }
 
@@ -155,7 +153,6 @@ impl SolverWorkspace {
     pub(crate) fn new(model: &MuscleModel) -> SolverWorkspace {
         let n = model.pattern.n();
         let m = model.units.len();
-        let root = model.root_nv;
         SolverWorkspace {
             b: vec![0.0; n],
             r: vec![0.0; n],
@@ -170,7 +167,6 @@ impl SolverWorkspace {
             order: Vec::with_capacity(m),
             breaks: Vec::with_capacity(m),
             face: FaceFactor::new(n, m),
-            slot_pos: model.slot_dofs.iter().map(|&d| model.pattern.position(d - root)).collect(),
             warm: false,
         }
     }
@@ -313,7 +309,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
     let m = model.units.len();
     let root = model.root_nv;
     let ws = &mut data.solver;
-    let p = Problem { units: &model.units, jc: &data.jc, pos: &ws.slot_pos, n };
+    let p = Problem { units: &model.units, jc: &data.jc, pos: &model.slot_pos, n };
     for k in 0..n {
         ws.b[pattern.position(k)] = tau_des[root + k] - data.passive[root + k];
     }
@@ -339,17 +335,46 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         ws.a.iter_mut().for_each(|a| *a = a.clamp(0.0, 1.0));
     }
     hold_units_at_bounds(&ws.a, &mut ws.fixed);
-    let mut iterations = 0;
-    let mut kkt = f64::INFINITY;
-    // Phase 1, block pivoting: every unit whose status is wrong at the face
-    // minimiser c changes at once, while the number of changes falls (so at
-    // most M + 1 times).
-    let mut solved = false;
+    let mut run = Run { iterations: 0, kkt: f64::INFINITY };
+    let solved = opts.block_pivoting && block_pivoting(&p, pattern, w, ws, opts, &mut run).map_err(pivot_error)?;
+    let pivoting_iterations = run.iterations;
+    if !solved {
+        // Phase 2 starts at the feasible point clip(c) with the units at a bound held.
+        hold_units_at_bounds(&ws.a, &mut ws.fixed);
+        p.residual(&ws.a, &ws.b, &mut ws.r);
+        if run.iterations >= opts.max_iterations {
+            run.kkt = p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |_| true);
+        }
+        primal_active_set(&p, pattern, w, ws, opts, &mut run).map_err(pivot_error)?;
+    }
+    ws.warm = true;
+    let residual_torque = ws.r.iter().map(|x| x * x).sum::<f64>().sqrt();
+    Ok(SolveReport {
+        iterations: run.iterations,
+        pivoting_iterations,
+        kkt_residual: run.kkt,
+        residual_torque,
+        regularization: w,
+        at_lower: ws.a.iter().filter(|&&a| a == 0.0).count(),
+        at_upper: ws.a.iter().filter(|&&a| a == 1.0).count(),
+        converged: run.kkt <= opts.tolerance,
+        warm_started,
+    })
+}
+
+/// Phase 1, block pivoting, from the feasible point `ws.a` with the units at
+/// a bound held: every unit whose status is wrong at the face minimiser c
+/// changes at once, while the number of changes falls (so at most M + 1
+/// times). Returns whether it reached the KKT point (`run.kkt` then holds its
+/// residual); otherwise `ws.a` is the feasible point clip(c) to go on from.
+/// The error is a non-positive pivot's (permuted) DoF.
+fn block_pivoting(p: &Problem, pattern: &CholeskyPattern, w: f64, ws: &mut SolverWorkspace, opts: &SolverOptions, run: &mut Run) -> Result<bool, usize> {
+    let m = p.units.len();
     let mut last_changes = usize::MAX;
-    while opts.block_pivoting && iterations < opts.max_iterations {
-        iterations += 1;
+    while run.iterations < opts.max_iterations {
+        run.iterations += 1;
         ws.dir.copy_from_slice(&ws.a);
-        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.r_face, &mut ws.face).map_err(pivot_error)?;
+        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.r_face, &mut ws.face)?;
         // The held units' gradients first: the free ones matter only once nothing changes.
         let kkt_held = p.kkt(&ws.dir, w, &ws.units, &ws.r_face, &mut ws.scaled, |mi| ws.fixed[mi]);
         let mut changes = 0;
@@ -374,35 +399,38 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
             // c is in the box and no held unit wants to leave: the KKT point
             // unless the factor drifted (then phase 2 solves the face again).
             std::mem::swap(&mut ws.r, &mut ws.r_face);
-            kkt = kkt_held.max(p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |mi| !ws.fixed[mi]));
-            solved = kkt <= opts.tolerance;
-            break;
+            run.kkt = kkt_held.max(p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |mi| !ws.fixed[mi]));
+            return Ok(run.kkt <= opts.tolerance);
         }
         if changes >= last_changes {
-            break;
+            return Ok(false);
         }
         last_changes = changes;
     }
-    let pivoting_iterations = iterations;
-    if !solved {
-        // Phase 2 starts at the feasible point clip(c) with the units at a bound held.
-        hold_units_at_bounds(&ws.a, &mut ws.fixed);
-        p.residual(&ws.a, &ws.b, &mut ws.r);
-        if iterations >= opts.max_iterations {
-            kkt = p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |_| true);
-        }
-    }
-    // Phase 2, the primal active-set method; from here on `r` follows a:
-    // recomputed at face minimisers, carried along the path steps.
+    Ok(false)
+}
+
+/// Face solves so far and the last KKT residual of one solve.
+struct Run {
+    iterations: usize,
+    kkt: f64,
+}
+
+/// Phase 2, the primal active-set method, from the feasible point `ws.a`
+/// with the units at a bound held and `ws.r` its residual; from here on `r`
+/// follows a: recomputed at face minimisers, carried along the path steps.
+/// Counts its face solves into `run`; the error is a non-positive pivot's (permuted) DoF.
+fn primal_active_set(p: &Problem, pattern: &CholeskyPattern, w: f64, ws: &mut SolverWorkspace, opts: &SolverOptions, run: &mut Run) -> Result<(), usize> {
+    let m = p.units.len();
     let mut drop_limit = m;
     let mut last_dropped = m;
     let mut doublings = 0;
     let mut blocked_since_drop = false;
-    while !solved && iterations < opts.max_iterations {
+    while run.iterations < opts.max_iterations {
         // Minimiser on the current face, then the ratio test towards it.
-        iterations += 1;
+        run.iterations += 1;
         ws.dir.copy_from_slice(&ws.a);
-        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.r_face, &mut ws.face).map_err(pivot_error)?;
+        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.r_face, &mut ws.face)?;
         let mut alpha = 1.0f64;
         for &mi in &ws.face.free_units {
             let (a, c) = (ws.a[mi], ws.dir[mi]);
@@ -433,9 +461,9 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
                 drop_limit = (last_dropped.min(drop_limit) / 2).max(1);
             }
             blocked_since_drop = true;
-            if iterations >= opts.max_iterations {
+            if run.iterations >= opts.max_iterations {
                 p.residual(&ws.a, &ws.b, &mut ws.r);
-                kkt = p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |_| true);
+                run.kkt = p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |_| true);
                 break;
             }
             continue;
@@ -446,8 +474,8 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         std::mem::swap(&mut ws.r, &mut ws.r_face);
         ws.dropped.iter_mut().for_each(|d| *d = false);
         // At the face minimiser: optimal when no held unit wants to leave its bound.
-        kkt = p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |_| true);
-        if kkt <= opts.tolerance || iterations >= opts.max_iterations {
+        run.kkt = p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |_| true);
+        if run.kkt <= opts.tolerance || run.iterations >= opts.max_iterations {
             break;
         }
         // How far a held unit's gradient points into the box, on the KKT residual's scale.
@@ -480,19 +508,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
             break;
         }
     }
-    ws.warm = true;
-    let residual_torque = ws.r.iter().map(|x| x * x).sum::<f64>().sqrt();
-    Ok(SolveReport {
-        iterations,
-        pivoting_iterations,
-        kkt_residual: kkt,
-        residual_torque,
-        regularization: w,
-        at_lower: ws.a.iter().filter(|&&a| a == 0.0).count(),
-        at_upper: ws.a.iter().filter(|&&a| a == 1.0).count(),
-        converged: kkt <= opts.tolerance,
-        warm_started,
-    })
+    Ok(())
 }
 
 /// The working set of activations `a`: the units at a bound (0 or 1) are held.

@@ -14,11 +14,27 @@ use glam::{DMat3, DVec3};
 
 const M: DMat3 = DMat3::from_cols(DVec3::new(-1.0, 0.0, 0.0), DVec3::Y, DVec3::Z);
 
-/// The name of the mirror twin of `name`, if it follows a left/right convention.
+/// The side of a name with the unit convention's prefix (`L_…` left, `R_…`
+/// right) and the rest of the name; `None` without such a prefix.
+pub fn split_side_prefix(name: &str) -> Option<(Lateral, &str)> {
+    name.strip_prefix("L_").map(|rest| (Lateral::Left, rest)).or_else(|| name.strip_prefix("R_").map(|rest| (Lateral::Right, rest)))
+}
+
+/// A side named by a left/right naming convention.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Lateral {
+    /// The subject's left (+x).
+    Left,
+    /// The subject's right (−x).
+    Right,
+}
+
+/// The name of the mirror twin of `name`, if it follows a left/right
+/// convention: the `L_`/`R_` prefix of units, else a final `L`/`R` (bodies).
 pub fn twin_name(name: &str) -> Option<String> {
     let swap = |c: char| if c == 'L' { 'R' } else { 'L' };
-    if let Some(rest) = name.strip_prefix("L_").or_else(|| name.strip_prefix("R_")) {
-        return Some(format!("{}_{rest}", swap(name.chars().next()?)));
+    if let Some((side, rest)) = split_side_prefix(name) {
+        return Some(format!("{}_{rest}", if side == Lateral::Left { 'R' } else { 'L' }));
     }
     let last = name.chars().last()?;
     if name.len() > 1 && (last == 'L' || last == 'R') {

@@ -376,34 +376,24 @@ impl Simulation {
         }
         let clock = self.env.clock();
         let (q, _) = self.env.state_qv();
-        r.time.push(self.time);
-        r.phase.push(clock.phi);
-        r.cycle.push(clock.cycle);
-        r.q.push(q.to_vec());
+        r.push_frame(self.time, clock.phi, clock.cycle, q);
         match self.drive {
-            Drive::Simulate => {
-                for (track, c) in r.contacts.iter_mut().zip(self.env.contacts()) {
-                    track.force.push(c.force);
-                    track.cop.push(c.cop);
-                }
-            }
+            Drive::Simulate => r.push_contacts(self.env.contacts().iter().map(|c| (c.force, c.cop))),
             Drive::Playback => {
                 let model = self.env.model();
                 skeleton::forward_kinematics_positions(model, &mut self.data, q);
                 let force = self.playback_contact_force();
                 let height = PlaybackOptions::default().contact_height;
-                for (side, track) in Side::BOTH.into_iter().zip(&mut self.recording.contacts) {
+                let contacts = Side::BOTH.map(|side| {
                     let low = low_corners(&self.data, &self.rig.foot_points[side.index()], height);
                     let cop = if low.is_empty() { DVec3::ZERO } else { low.iter().sum::<DVec3>() / low.len() as f64 };
-                    track.force.push(DVec3::new(0.0, force[side.index()], 0.0));
-                    track.cop.push(DVec3::new(cop.x, 0.0, cop.z));
-                }
+                    (DVec3::new(0.0, force[side.index()], 0.0), DVec3::new(cop.x, 0.0, cop.z))
+                });
+                self.recording.push_contacts(contacts);
             }
         }
-        let r = &mut self.recording;
-        if let (Some(md), Some(m)) = (self.env.muscle_data(), &mut r.muscles) {
-            m.activation.push(self.env.activations().to_vec());
-            m.force.get_or_insert_with(Vec::new).push(md.forces().to_vec());
+        if let Some(md) = self.env.muscle_data() {
+            self.recording.push_muscles(self.env.activations(), md.forces());
         }
     }
 
