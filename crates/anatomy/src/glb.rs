@@ -25,10 +25,14 @@ use skeleton::Transform;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
-/// Path of the shipped bone meshes, `assets/bones.glb` in the source checkout.
+/// Path of the shipped bone meshes, `assets/bones.glb` in the source checkout
+/// (where `write_meshes` regenerates them).
 pub fn shipped_meshes_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/bones.glb")
 }
+
+/// The shipped bone meshes' `.glb` bytes, built into the binaries from `assets/bones.glb`.
+pub const SHIPPED_MESHES_GLB: &[u8] = include_bytes!("../../../assets/bones.glb");
 
 /// World poses of the mesh nodes over time.
 #[derive(Clone, Debug, PartialEq)]

@@ -37,10 +37,15 @@ pub struct Anatomy {
     pub units: Vec<UnitInfo>,
 }
 
-/// Path of the shipped model, `assets/model.json` in the source checkout.
+/// Path of the shipped model, `assets/model.json` in the source checkout
+/// (where `write_model` regenerates it; [`Anatomy::shipped`] needs no file).
 pub fn shipped_model_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/model.json")
 }
+
+/// The shipped model file's text, built into the binaries from
+/// `assets/model.json`, so that an installed binary or wheel runs anywhere.
+pub const SHIPPED_MODEL_JSON: &str = include_str!("../../../assets/model.json");
 
 impl Anatomy {
     /// Loads a model file.
@@ -50,9 +55,10 @@ impl Anatomy {
         Anatomy::parse(&text, &file)
     }
 
-    /// Loads the shipped model.
+    /// The shipped model ([`SHIPPED_MODEL_JSON`], built in; errors and
+    /// reports name it by its checkout path).
     pub fn shipped() -> Result<Anatomy, AnatomyError> {
-        Anatomy::load(&shipped_model_path())
+        Anatomy::parse(SHIPPED_MODEL_JSON, &shipped_model_path().display().to_string())
     }
 
     /// Parses file text; `file` names it in errors.

@@ -40,10 +40,7 @@ pub fn load_or_default(path: Option<&Path>) -> Result<(Model, String), String> {
 /// Returns the model and a label for reports.
 pub fn load_anatomy(arg: Option<&str>) -> Result<(Anatomy, String), String> {
     match arg {
-        None => {
-            let path = anatomy::shipped_model_path();
-            Ok((Anatomy::load(&path).map_err(|e| e.to_string())?, "shipped model".to_string()))
-        }
+        None => Ok((Anatomy::shipped().map_err(|e| e.to_string())?, "shipped model".to_string())),
         Some("gaitnet") => {
             let (Some(s), Some(m)) = (shared_gaitnet_skeleton(), shared_gaitnet_muscles()) else {
                 return Err("the GaitNet files (shared/anchors/gaitnet) are not present".into());

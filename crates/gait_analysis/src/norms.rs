@@ -27,6 +27,9 @@ pub fn shipped_norms_path() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/gait_norms.json")
 }
 
+/// The shipped norms' text, built into the binaries from `assets/gait_norms.json`.
+pub const SHIPPED_NORMS_JSON: &str = include_str!("../../../assets/gait_norms.json");
+
 /// One normative curve in the file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -105,9 +108,9 @@ pub struct Norms {
 }
 
 impl Norms {
-    /// The shipped reference.
+    /// The shipped reference ([`SHIPPED_NORMS_JSON`], built in).
     pub fn shipped() -> Result<Norms, AnalysisError> {
-        Norms::load(&shipped_norms_path())
+        Norms::parse(SHIPPED_NORMS_JSON, &shipped_norms_path().display().to_string())
     }
 
     /// Loads a norms file.

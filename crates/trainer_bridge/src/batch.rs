@@ -144,7 +144,11 @@ impl EnvBatch {
             return Err("VecEnv: the number of environments must be at least 1".into());
         }
         let path = config.model.clone().unwrap_or_else(anatomy::shipped_model_path);
-        let anatomy = anatomy::Anatomy::load(&path).map_err(|e| e.to_string())?;
+        let anatomy = match &config.model {
+            Some(path) => anatomy::Anatomy::load(path),
+            None => anatomy::Anatomy::shipped(),
+        }
+        .map_err(|e| e.to_string())?;
         let unit_names: Vec<String> = anatomy.muscles.units().iter().map(|u| u.name.clone()).collect();
         let mut domain = config.domain.clone();
         domain.muscles = config

@@ -19,11 +19,12 @@ use std::sync::Arc;
 #[pyfunction]
 #[pyo3(signature = (path = None))]
 pub fn load_musculoskeletal(py: Python<'_>, path: Option<PathBuf>) -> PyResult<(PyModel, PyMuscles)> {
-    let path = path.unwrap_or_else(anatomy::shipped_model_path);
-    if !path.exists() {
-        return Err(PyFileNotFoundError::new_err(format!("model file not found: {}", path.display())));
+    let anatomy = match path {
+        Some(path) if !path.exists() => return Err(PyFileNotFoundError::new_err(format!("model file not found: {}", path.display()))),
+        Some(path) => py.detach(|| anatomy::Anatomy::load(&path)),
+        None => py.detach(anatomy::Anatomy::shipped),
     }
-    let anatomy = py.detach(|| anatomy::Anatomy::load(&path)).map_err(|e| PyValueError::new_err(e.to_string()))?;
+    .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let skeleton = Arc::new(Engine::new(anatomy.skeleton));
     let muscles = MuscleEngine::new(anatomy.muscles, skeleton.clone());
     Ok((PyModel { engine: skeleton }, PyMuscles::from_engine(muscles)))

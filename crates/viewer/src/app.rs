@@ -498,5 +498,5 @@ impl eframe::App for ViewerApp {
 /// Loads the bone meshes of the shipped model (`assets/bones.glb`).
 pub fn shipped_bone_meshes(anatomy: &Anatomy) -> Result<Vec<MeshData>, String> {
     let names: Vec<String> = anatomy.skeleton.bodies.iter().map(|b| b.name.clone()).collect();
-    crate::meshes::load_bone_meshes(&anatomy::shipped_meshes_path(), &names)
+    crate::meshes::parse_bone_meshes(anatomy::SHIPPED_MESHES_GLB, &anatomy::shipped_meshes_path().display().to_string(), &names)
 }

@@ -22,7 +22,12 @@ pub struct MeshData {
 pub fn load_bone_meshes(path: &Path, body_names: &[String]) -> Result<Vec<MeshData>, String> {
     let file = path.display().to_string();
     let bytes = std::fs::read(path).map_err(|e| format!("{file}: cannot read: {e}"))?;
-    let gltf = gltf::Gltf::from_slice(&bytes).map_err(|e| format!("{file}: not a glTF binary: {e}"))?;
+    parse_bone_meshes(&bytes, &file, body_names)
+}
+
+/// The meshes of the named bodies from `.glb` bytes; `file` names them in errors.
+pub fn parse_bone_meshes(bytes: &[u8], file: &str, body_names: &[String]) -> Result<Vec<MeshData>, String> {
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| format!("{file}: not a glTF binary: {e}"))?;
     let blob = gltf.blob.as_deref().ok_or_else(|| format!("{file}: no binary chunk"))?;
     body_names
         .iter()

@@ -47,8 +47,7 @@ impl Kernel for Retarget {
 
 /// Model load and retargeting on the shipped model (three body parameters off 1).
 pub fn kernels() -> Result<Vec<Box<dyn Kernel>>, String> {
-    let path = anatomy::shipped_model_path();
-    let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = anatomy::SHIPPED_MODEL_JSON.to_string();
     let retargeter = Retargeter::new(Anatomy::parse(&text, "model.json").map_err(|e| e.to_string())?).map_err(|e| e.to_string())?;
     let mut params = BodyParameters::default();
     for (name, v) in [("body.thigh_l", 1.08), ("body.shank_r", 0.93), ("body.torso", 1.1)] {
