@@ -30,7 +30,7 @@ pub enum AnatomyError {
     UnknownParameter(String),
     /// The reference gait cycle (the retargeting poses) could not be generated.
     #[error(transparent)]
-    Gait(#[from] skeleton::reference_gait::GaitError),
+    Gait(#[from] motion::reference_gait::GaitError),
 }
 
 impl AnatomyError {

@@ -6,7 +6,7 @@
 //! ball joints, `TibiaR`/`L` knee hinges). The left leg runs half a cycle
 //! behind the right; everything else stays at the neutral pose.
 //!
-//! Angle mapping (the clinical convention of `skeleton::reference_gait`, in
+//! Angle mapping (the clinical convention of `motion::reference_gait`, in
 //! the world-aligned joint frames, y up, +z forward, x to the left): hip
 //! `Rx(−flexion) · Rz(±adduction) · Ry(±internal rotation)` (+ on the right,
 //! − on the left), knee flexion as the hinge angle, ankle `Rx(−dorsiflexion)`.
@@ -19,7 +19,7 @@
 //! windows where the timing is the same ([`SYNERGISTS`]); others have none.
 
 use glam::DQuat;
-use skeleton::reference_gait::PeriodicSpline;
+use motion::reference_gait::PeriodicSpline;
 use skeleton::{JointKind, Model};
 
 /// The normative reference, embedded so that every build checks against the same curves.

@@ -5,7 +5,7 @@
 //!
 //! **Reference poses**: [`REFERENCE_PHASES`] evenly spaced phases of the
 //! reference gait cycle of the unscaled model
-//! (`skeleton::reference_gait::reference_cycle`, default parameters), plus
+//! (`motion::reference_gait::reference_cycle`, default parameters), plus
 //! the neutral pose. The same joint angles are applied to the scaled model.
 //!
 //! **Lengths**: with `x_k = (L_k − l_s)/l_opt` the unscaled unit's normalised
@@ -36,8 +36,8 @@ use crate::error::AnatomyError;
 use crate::footwear::Footwear;
 use crate::model::{Anatomy, muscle_options};
 use crate::scaling::{BodyParameters, scale_file};
+use motion::reference_gait::{GaitParams, reference_cycle};
 use muscle_sim::MuscleModel;
-use skeleton::reference_gait::{GaitParams, reference_cycle};
 
 /// Number of gait-cycle phases among the reference poses (the neutral pose is added).
 pub const REFERENCE_PHASES: usize = 12;

@@ -21,8 +21,8 @@ use csn_runtime::{Actuation, Conditions, Coordinator, Domain, Env, EnvConfig, Te
 use gait_analysis::Trajectory;
 use gait_analysis::playback::{PlaybackOptions, playback};
 use indicatif::{ProgressBar, ProgressStyle};
+use motion::reference_gait::{GaitParams, reference_cycle};
 use muscle_sim::{Bhargava2004, EnergyRate};
-use skeleton::reference_gait::{GaitParams, reference_cycle};
 use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;

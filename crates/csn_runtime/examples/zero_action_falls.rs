@@ -10,7 +10,7 @@
 //! (fall or instability) or `SECONDS` (default 5) passed, per start phase, and the mean.
 
 use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig, PdTargetVelocity};
-use skeleton::reference_gait::Balance;
+use motion::reference_gait::Balance;
 
 fn main() -> Result<(), String> {
     let seconds: f64 = std::env::args().nth(1).map_or(Ok(5.0), |s| s.parse().map_err(|e| format!("SECONDS '{s}': {e}")))?;

@@ -4,8 +4,8 @@
 
 use crate::initial_pose::PoseOptimization;
 use crate::reward::RewardConfig;
+use motion::reference_gait::Balance;
 use skeleton::StepConfig;
-use skeleton::reference_gait::Balance;
 
 /// How the joints are actuated.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -79,7 +79,7 @@ pub struct EnvConfig {
     /// Reference stride at ratio 1, m per cycle.
     pub reference_stride: f64,
     /// How the reference cycle's root path is made
-    /// (`skeleton::reference_gait::GaitParams::balance`): `Some`, the balanced
+    /// (`motion::reference_gait::GaitParams::balance`): `Some`, the balanced
     /// cycle (default); `None`, the planted-root construction.
     pub reference_balance: Option<Balance>,
     /// The target velocity of the stable-PD controller.

@@ -162,7 +162,7 @@ fn mirrored_pose_half_a_cycle_later_gives_the_same_state() {
 fn pose_optimisation_lowers_the_objective_within_the_rom() {
     use csn_runtime::initial_pose::{PoseOptimization, PoseProblem};
     let model = skeleton::builtin::humanoid();
-    let reference = skeleton::reference_gait::reference_cycle(&model, &Default::default()).unwrap();
+    let reference = motion::reference_gait::reference_cycle(&model, &Default::default()).unwrap();
     let foot = model.body_index("TalusL").unwrap();
     for phase in [0.1, 0.3, 0.6] {
         let q0 = reference.pose_at(&model, phase);
@@ -435,7 +435,7 @@ fn humanoid_with_oblique_knees() -> skeleton::Model {
 fn revolute_axes_off_x_simulate() {
     let model = humanoid_with_oblique_knees();
     model.mirror_available().expect("the tilted axes are mirror images");
-    let cycle = skeleton::reference_gait::reference_cycle(&model, &Default::default()).unwrap();
+    let cycle = motion::reference_gait::reference_cycle(&model, &Default::default()).unwrap();
     let knee = &model.bodies[model.body_index("TibiaL").unwrap()];
     let skeleton::JointKind::Revolute { axis } = knee.joint else { panic!("TibiaL is revolute") };
     assert!((axis.x - 8f64.to_radians().cos()).abs() < 1e-12);

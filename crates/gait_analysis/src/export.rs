@@ -1,5 +1,5 @@
 //! Motion exports of a trajectory into a report folder: BVH
-//! (`motion.bvh`, via `skeleton::bvh`, centimetres), glTF binary with one
+//! (`motion.bvh`, via `motion::bvh`, centimetres), glTF binary with one
 //! animated node per body and its bone mesh (`motion.glb`, via
 //! `anatomy::glb`), OpenSim `kinematics.mot`, `grf.sto` and
 //! `activations.sto` ([`crate::opensim`]), and the per-frame clinical angles
@@ -12,7 +12,7 @@ use crate::feet::foot_contacts;
 use crate::opensim::{activations_sto, grf_sto, kinematics_mot};
 use crate::trajectory::Trajectory;
 use anatomy::glb::NodeAnimation;
-use skeleton::bvh::{CENTIMETRE, configurations_to_bvh};
+use motion::bvh::{CENTIMETRE, configurations_to_bvh};
 use skeleton::{Data, Model, forward_kinematics_positions};
 use std::fmt::Write as _;
 use std::path::Path;

@@ -14,8 +14,8 @@
 
 use crate::angles::Variable;
 use crate::error::AnalysisError;
+use motion::reference_gait::PeriodicSpline;
 use serde::{Deserialize, Serialize};
-use skeleton::reference_gait::PeriodicSpline;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 

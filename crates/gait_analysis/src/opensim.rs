@@ -192,7 +192,7 @@ mod tests {
     #[test]
     fn kinematics_round_trip_through_a_mot_file() {
         let model = anatomy::Anatomy::shipped().unwrap().skeleton;
-        let cycle = skeleton::reference_gait::reference_cycle(&model, &Default::default()).unwrap();
+        let cycle = motion::reference_gait::reference_cycle(&model, &Default::default()).unwrap();
         let time: Vec<f64> = (0..cycle.frames.len()).map(|k| k as f64 * cycle.frame_time).collect();
         let text = kinematics_mot(&model, &time, &cycle.frames);
         let s = read_storage(&text, "k.mot").unwrap();

@@ -5,7 +5,7 @@
 //! - **Contact** from foot height: a foot is in contact while its lowest
 //!   contact-box corner is within [`PlaybackOptions::contact_height`] of the
 //!   ground (default: the generator's own double-support band,
-//!   `skeleton::reference_gait::BLEND_HEIGHT`, 1 cm).
+//!   `motion::reference_gait::BLEND_HEIGHT`, 1 cm).
 //! - **Ground force**: the whole body's external force from Newton's law,
 //!   `F = M (a_com − g)`. The centre-of-mass acceleration is that of the
 //!   cycle's COM path (forward progression removed, so it is periodic)
@@ -25,7 +25,7 @@ use crate::angles::ClinicalRig;
 use crate::error::AnalysisError;
 use crate::trajectory::{ContactTrack, Trajectory};
 use glam::DVec3;
-use skeleton::reference_gait::ReferenceCycle;
+use motion::reference_gait::ReferenceCycle;
 use skeleton::{Data, Model, center_of_mass, forward_kinematics_positions};
 
 /// Options of the playback.
@@ -39,7 +39,7 @@ pub struct PlaybackOptions {
 
 impl Default for PlaybackOptions {
     fn default() -> Self {
-        PlaybackOptions { contact_height: skeleton::reference_gait::BLEND_HEIGHT, cutoff: 6.0 }
+        PlaybackOptions { contact_height: motion::reference_gait::BLEND_HEIGHT, cutoff: 6.0 }
     }
 }
 

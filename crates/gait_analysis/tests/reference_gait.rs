@@ -6,10 +6,10 @@ use gait_analysis::norms::Norms;
 use gait_analysis::playback::{PlaybackOptions, playback};
 use gait_analysis::report::{analyse, write_report};
 use gait_analysis::{Side, Trajectory};
-use skeleton::reference_gait::{GaitParams, reference_cycle};
+use motion::reference_gait::{GaitParams, reference_cycle};
 use skeleton::{Data, Model, forward_kinematics_positions};
 
-fn setup() -> (Model, skeleton::reference_gait::ReferenceCycle, GaitParams) {
+fn setup() -> (Model, motion::reference_gait::ReferenceCycle, GaitParams) {
     let model = anatomy::Anatomy::shipped().unwrap().skeleton;
     let params = GaitParams::default();
     let cycle = reference_cycle(&model, &params).unwrap();
@@ -17,7 +17,7 @@ fn setup() -> (Model, skeleton::reference_gait::ReferenceCycle, GaitParams) {
 }
 
 /// Stance fraction of the left foot straight from the cycle's frames: frames whose lowest foot corner is within the contact height.
-fn stance_from_frames(model: &Model, cycle: &skeleton::reference_gait::ReferenceCycle, height: f64) -> f64 {
+fn stance_from_frames(model: &Model, cycle: &motion::reference_gait::ReferenceCycle, height: f64) -> f64 {
     let rig = ClinicalRig::new(model).unwrap();
     let mut data = Data::new(model);
     let foot = rig.foot(Side::Left);
@@ -103,9 +103,9 @@ fn a_run_folder_round_trips_and_the_report_and_exports_are_written() {
     let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert!(json["gps"]["overall"].as_f64().unwrap() > 0.0);
     // BVH re-imported: same frame count, the poses back.
-    let bvh = skeleton::bvh::Bvh::load(&out.join("motion.bvh")).unwrap();
+    let bvh = motion::bvh::Bvh::load(&out.join("motion.bvh")).unwrap();
     assert_eq!(bvh.frames().len(), t.len());
-    let qs = skeleton::bvh::bvh_to_configurations(&model, &bvh, &skeleton::bvh::BvhMapping::same_names(&model, skeleton::bvh::CENTIMETRE)).unwrap();
+    let qs = motion::bvh::bvh_to_configurations(&model, &bvh, &motion::bvh::BvhMapping::same_names(&model, motion::bvh::CENTIMETRE)).unwrap();
     let mut d = vec![0.0; model.nv];
     skeleton::difference(&model, &qs[7], &t.q[7], &mut d);
     assert!(d.iter().all(|x| x.abs() < 1e-4), "{d:?}");
@@ -144,7 +144,7 @@ struct Figures {
     inside_band: Vec<(String, f64)>,
 }
 
-fn figures(model: &Model, cycle: &skeleton::reference_gait::ReferenceCycle) -> Figures {
+fn figures(model: &Model, cycle: &motion::reference_gait::ReferenceCycle) -> Figures {
     let norms = Norms::shipped().unwrap();
     let t = playback(model, cycle, 10.0, PlaybackOptions::default()).unwrap();
     let a = analyse(model, &t, &norms, "reference gait").unwrap();

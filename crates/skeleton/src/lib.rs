@@ -30,7 +30,6 @@
 
 pub mod aba;
 pub mod builtin;
-pub mod bvh;
 pub mod configuration;
 pub mod contact;
 pub mod crba;
@@ -42,7 +41,6 @@ pub mod model;
 pub mod model_file;
 pub mod passive;
 pub mod pd;
-pub mod reference_gait;
 pub mod rnea;
 pub mod spatial;
 pub mod step;

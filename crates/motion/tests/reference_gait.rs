@@ -2,8 +2,8 @@
 //! validity, periodicity, interpolation, and the shipped BVH asset.
 
 use glam::DVec3;
-use skeleton::bvh::{Bvh, BvhMapping, CENTIMETRE, bvh_to_configurations};
-use skeleton::reference_gait::{GaitCurves, GaitError, GaitParams, ReferenceCycle, reference_cycle};
+use motion::bvh::{Bvh, BvhMapping, CENTIMETRE, bvh_to_configurations};
+use motion::reference_gait::{GaitCurves, GaitError, GaitParams, ReferenceCycle, reference_cycle};
 use skeleton::*;
 use std::path::PathBuf;
 
@@ -87,7 +87,7 @@ fn stance_feet_stay_planted() {
         assert!(runs >= 8, "{runs}");
         assert!(slide <= 0.005, "stance slide {slide} m");
         assert!(penetration <= 0.002, "penetration {penetration} m");
-        assert!(ground_gap < skeleton::reference_gait::BLEND_HEIGHT, "{ground_gap}");
+        assert!(ground_gap < motion::reference_gait::BLEND_HEIGHT, "{ground_gap}");
     }
 }
 
@@ -312,10 +312,10 @@ fn bad_parameters_and_models_are_reported() {
 #[test]
 fn shipped_asset_matches_the_generator() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/reference_gait.bvh");
-    let shipped = Bvh::load(&path).unwrap_or_else(|e| panic!("{e}; regenerate with `cargo run -p skeleton --release --example write_reference_gait`"));
+    let shipped = Bvh::load(&path).unwrap_or_else(|e| panic!("{e}; regenerate with `cargo run -p motion --release --example write_reference_gait`"));
     let (model, cycle) = default_cycle();
     let fresh = cycle.to_bvh(&model).unwrap();
-    let stale = "assets/reference_gait.bvh is stale; regenerate with `cargo run -p skeleton --release --example write_reference_gait`";
+    let stale = "assets/reference_gait.bvh is stale; regenerate with `cargo run -p motion --release --example write_reference_gait`";
     assert_eq!(shipped.joints().len(), fresh.joints().len(), "{stale}");
     for (a, b) in shipped.joints().iter().zip(fresh.joints()) {
         assert_eq!((&a.name, a.parent, &a.channels), (&b.name, b.parent, &b.channels), "{stale}");
@@ -337,7 +337,7 @@ fn shipped_asset_matches_the_generator() {
 #[test]
 fn balanced_cycle_keeps_speed_symmetry_and_the_ground() {
     let model = builtin::humanoid();
-    let params = GaitParams { balance: Some(skeleton::reference_gait::Balance::default()), ..Default::default() };
+    let params = GaitParams { balance: Some(motion::reference_gait::Balance::default()), ..Default::default() };
     let cycle = reference_cycle(&model, &params).unwrap();
     let n = cycle.frames.len();
     let expected = params.stride_length * params.cadence / 120.0;
@@ -382,6 +382,6 @@ fn balanced_cycle_covers_the_condition_range() {
             ground_gap * 1e3
         );
         assert!((cycle.speed() - params.stride_length * params.cadence / 120.0).abs() < 1e-9);
-        assert!(penetration <= 0.002 && ground_gap < skeleton::reference_gait::BLEND_HEIGHT, "{penetration} {ground_gap}");
+        assert!(penetration <= 0.002 && ground_gap < motion::reference_gait::BLEND_HEIGHT, "{penetration} {ground_gap}");
     }
 }

@@ -1,7 +1,7 @@
 //! BVH reader, writer and model mapping.
 
 use glam::{DQuat, DVec3};
-use skeleton::bvh::{Bvh, BvhError, BvhMapping, CENTIMETRE, Channel, bvh_to_configurations, configurations_to_bvh};
+use motion::bvh::{Bvh, BvhError, BvhMapping, CENTIMETRE, Channel, bvh_to_configurations, configurations_to_bvh};
 use skeleton::*;
 use std::path::PathBuf;
 

@@ -1,10 +1,10 @@
 //! Writes `assets/reference_gait.bvh`: the reference gait cycle of the
 //! built-in humanoid with default parameters, lengths in cm, angles in degrees.
 //!
-//! `cargo run -p skeleton --release --example write_reference_gait [-- OUTPUT.bvh]`
+//! `cargo run -p motion --release --example write_reference_gait [-- OUTPUT.bvh]`
 
+use motion::reference_gait::{GaitParams, reference_cycle};
 use skeleton::builtin::humanoid;
-use skeleton::reference_gait::{GaitParams, reference_cycle};
 use std::path::PathBuf;
 
 /// Decimals of the written numbers (1e-6 cm and 1e-6°).

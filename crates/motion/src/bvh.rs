@@ -30,9 +30,9 @@
 //! the inverse: it writes one BVH joint per body, named after the body, whose
 //! offsets and rotations reproduce the model's forward kinematics exactly.
 
-use crate::model::{JointKind, Model, quat_log};
-use crate::spatial::Transform;
 use glam::{DMat3, DQuat, DVec3, EulerRot};
+use skeleton::model::{JointKind, Model, quat_log};
+use skeleton::spatial::Transform;
 use std::path::Path;
 use thiserror::Error;
 

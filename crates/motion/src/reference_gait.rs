@@ -1,5 +1,5 @@
 //! A procedural reference gait: one left/right-symmetric walking cycle for a
-//! model with the humanoid joint structure of [`crate::builtin`].
+//! model with the humanoid joint structure of [`skeleton::builtin`].
 //!
 //! ## Construction
 //! 1. **Joint angles** follow normative curves of healthy adult walking
@@ -101,15 +101,15 @@
 //! ## Shipped asset
 //! `assets/reference_gait.bvh` (built-in humanoid, default parameters, cm and
 //! degrees, our body names) is written by
-//! `cargo run -p skeleton --release --example write_reference_gait`;
+//! `cargo run -p motion --release --example write_reference_gait`;
 //! a test checks that it matches what this module produces.
 
 use crate::bvh::{Bvh, BvhError, CENTIMETRE, configurations_to_bvh};
-use crate::configuration::{ball_rotation_vector, difference};
-use crate::data::Data;
-use crate::kinematics::forward_kinematics_positions;
-use crate::model::{JointKind, Model, quat_exp, quat_log};
 use glam::{DMat3, DQuat, DVec3};
+use skeleton::configuration::{ball_rotation_vector, difference};
+use skeleton::data::Data;
+use skeleton::kinematics::forward_kinematics_positions;
+use skeleton::model::{JointKind, Model, quat_exp, quat_log};
 use thiserror::Error;
 
 /// Height difference (m) between the two feet's lowest corners over which the
@@ -717,8 +717,9 @@ pub fn reference_cycle(model: &Model, params: &GaitParams) -> Result<ReferenceCy
         plant_and_balance(model, &rig, &curve_poses, &CyclePlan { height, period, stride: target, planted: balance.planted, com: balance.com, gravity })?;
     // Frame k + N/2 is the mirror image of frame k, half a stride further on.
     for k in 0..n / 2 {
-        let mut m =
-            model.mirror(&frames[k], crate::mirror::JointVector::Configuration).map_err(|message| GaitError::Model { model: model.source.clone(), message })?;
+        let mut m = model
+            .mirror(&frames[k], skeleton::mirror::JointVector::Configuration)
+            .map_err(|message| GaitError::Model { model: model.source.clone(), message })?;
         m[2] += 0.5 * target;
         frames[k + n / 2] = m;
     }
@@ -796,7 +797,7 @@ fn mean_height(model: &Model, curves: &[Vec<f64>], track: &[DVec3]) -> f64 {
         .zip(track)
         .map(|(q, p)| {
             forward_kinematics_positions(model, &mut data, q);
-            crate::kinematics::center_of_mass(model, &data).y + p.y
+            skeleton::kinematics::center_of_mass(model, &data).y + p.y
         })
         .sum::<f64>()
         / curves.len() as f64
@@ -948,7 +949,7 @@ fn plant_and_balance(model: &Model, rig: &Rig, curves: &[Vec<f64>], plan: &Cycle
     for q in curves {
         feet.push(foot_corners(model, rig, &mut data, q));
         talus.push(rig.limbs.each_ref().map(|l| (data.pose[l.talus].rot, data.pose[l.talus].pos)));
-        com.push(crate::kinematics::center_of_mass(model, &data));
+        com.push(skeleton::kinematics::center_of_mass(model, &data));
     }
     // Stance frames of each foot, unrolled from its initial contact: the left
     // foot's contact is frame 0, the right foot's frame N/2.
@@ -1009,7 +1010,7 @@ fn plant_and_balance(model: &Model, rig: &Rig, curves: &[Vec<f64>], plan: &Cycle
                     apply_leg(model, limb, &mut q, change);
                 }
                 forward_kinematics_positions(model, &mut data, &q);
-                let new_root = com_path(k) - crate::kinematics::center_of_mass(model, &data);
+                let new_root = com_path(k) - skeleton::kinematics::center_of_mass(model, &data);
                 let mut moved = (new_root - root).abs().max_element();
                 root = new_root;
                 for side in 0..2 {

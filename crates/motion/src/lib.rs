@@ -1,0 +1,15 @@
+//! Motion, not dynamics: the reference gait cycles a policy acts around
+//! (paper Eq. 5) and motion files.
+//!
+//! - [`reference_gait`]: the procedural, left/right-symmetric walking cycle
+//!   of the shipped humanoid, built so that its implied ground force has the
+//!   human shape, scaled by the stride and cadence conditions.
+//! - [`bvh`]: BVH (Biovision Hierarchy) clips: reader, writer, and the
+//!   mapping between a clip and a sequence of `skeleton` configurations.
+//!
+//! Frames and units are `skeleton`'s (SI, right-handed, y up, walking along
+//! +z; see its crate docs); BVH files are read and written in their own
+//! units (centimetres, degrees) with the conversion stated by the mapping.
+
+pub mod bvh;
+pub mod reference_gait;
