@@ -1,9 +1,10 @@
 """Judges a policy as users see it: ``gaitnet simulate`` from ten start
 phases (0.0, 0.1, ..., 0.9) with the gait report, then one table: how each
 run ended, how long it stayed up, and the report's speed, cadence and
-left/right step-length symmetry against the reference's speed and cadence.
+left/right step-length symmetry index and Gait Profile Score, the speed and
+cadence against the reference's.
 
-    python evaluate.py --policy runs/torque_walk/onnx/csn.json [--torque] [--seconds 10]
+    python evaluate.py --policy runs/torque_walk/onnx/csn.json [--torque | --coordinator network] [--seconds 10]
         [--out /tmp/eval] [--json summary.json] [--stride 1.0 --cadence 1.0]
 
 Needs the release build of the ``gaitnet`` command (``cargo build --release -p gaitnet-cli``).
@@ -30,6 +31,8 @@ def run_phase(args, phase, out):
     cmd += ["--policy", str(args.policy)] if args.policy else ["--no-policy"]
     if args.torque:
         cmd.append("--torque")
+    if args.coordinator:
+        cmd += ["--coordinator", args.coordinator]
     if args.conditions:
         cmd += ["--conditions", str(args.conditions)]
     done = subprocess.run(cmd, capture_output=True, text=True)
@@ -47,6 +50,7 @@ def run_phase(args, phase, out):
             result[key] = r["both"]["mean"] if r and r.get("both") else None
         step = row(report, "step_length")
         result["step_symmetry_index"] = step.get("symmetry_index") if step else None
+        result["gait_profile_score"] = report["gps"]["overall"] if report.get("gps") else None
     else:
         result["report_error"] = done.stderr.strip()[-400:]
     return result
@@ -54,8 +58,9 @@ def run_phase(args, phase, out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--policy", help="CSN manifest (default: zero action)")
+    ap.add_argument("--policy", help="CSN manifest (default: zero action; give the shipped one explicitly)")
     ap.add_argument("--torque", action="store_true", help="torque mode")
+    ap.add_argument("--coordinator", choices=["qp", "network"], help="muscle coordinator (default: the exact QP)")
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--conditions", help="conditions file for gaitnet simulate")
     ap.add_argument("--stride", type=float, default=1.0, help="stride ratio of the conditions (for the reference speed)")
@@ -69,15 +74,15 @@ def main():
     ref_speed = REFERENCE_STRIDE * a.stride * ref_cadence / 120.0
     results = [run_phase(a, p / 10, Path(a.out) / f"phase_{p}") for p in range(10)]
     print(f"reference: speed {ref_speed:.3f} m/s, cadence {ref_cadence:.1f} steps/min")
-    print("phase  stayed up  ended by                          speed (of ref)   cadence (of ref)  step SI %")
+    print("phase  stayed up  ended by                          speed (of ref)   cadence (of ref)  step SI %  GPS °")
     fmt = lambda v, ref: f"{v:.3f} ({v / ref:5.1%})" if v is not None else "   -          "
     for r in results:
         if "error" in r:
             print(f"{r['phase']:.1f}    error: {r['error']}")
             continue
-        si = r.get("step_symmetry_index")
+        si, gps = r.get("step_symmetry_index"), r.get("gait_profile_score")
         print(f"{r['phase']:.1f}    {r['simulated_s']:6.2f} s  {r['ended_by'][:32]:32s}  {fmt(r.get('speed'), ref_speed):15s}  {fmt(r.get('cadence'), ref_cadence):16s}  "
-              f"{'-' if si is None else f'{si:.1f}'}")
+              f"{'-' if si is None else f'{si:5.1f}':9s}  {'-' if gps is None else f'{gps:.2f}'}")
     if a.json:
         Path(a.json).write_text(json.dumps({"reference_speed": ref_speed, "reference_cadence": ref_cadence, "runs": results}, indent=2) + "\n")
 
