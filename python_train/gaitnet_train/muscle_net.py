@@ -46,9 +46,10 @@ class MuscleTrainer:
 
     The buffer is not part of ``state_dict`` (one iteration's problems are
     tens of MB): with ``capacity`` at most the problems one iteration
-    records, every fit sees only that iteration's problems (the original's
-    fresh-data scheme) and a resumed run is bit-exact; a larger capacity
-    replays older problems, which a resumed run has lost."""
+    records, every fit sees mostly that iteration's problems (the original's
+    fresh-data scheme); a larger capacity replays older problems, which a
+    resumed run has lost. A resumed muscle network therefore differs from an
+    uninterrupted one (the policy, trained on the exact QP, does not)."""
 
     def __init__(self, pattern, n_dofs, n_units, lr=1e-4, capacity=20000, torque_weight=1.0, torque_scale=10.0, minibatch=128):
         self.units, self.dofs = (torch.as_tensor(p, dtype=torch.long) for p in pattern)

@@ -87,12 +87,10 @@ fn shipped_policy_walks(flags: &[&str], manifest_dir: &str) {
     }
 }
 
-/// The shipped muscle-mode GaitNet policy drives `simulate` by default, with
-/// the exact QP and with its muscle regression networks as coordinator.
+/// The shipped muscle-mode GaitNet policy drives `simulate` by default (exact coordination QP).
 #[test]
 fn muscle_mode_walks_with_the_shipped_gaitnet_policy() {
     shipped_policy_walks(&[], "gaitnet");
-    shipped_policy_walks(&["--coordinator", "network"], "gaitnet");
 }
 
 /// The shipped torque-mode policy drives `--torque` by default; `--no-policy` is the zero-action controller.

@@ -37,12 +37,6 @@ pub fn shipped_policy(actuation: Actuation) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/policies").join(folder).join("csn.json")
 }
 
-/// Whether every network of the manifest `path` lists a muscle regression
-/// network (what the network coordinator needs); false for an unreadable manifest.
-pub fn has_muscle_networks(path: &Path) -> bool {
-    read_entries(path).is_ok_and(|(_, entries)| !entries.is_empty() && entries.iter().all(|e| e.muscle.is_some()))
-}
-
 /// A cascade loaded from a manifest, with each network's domain.
 pub struct LoadedCsn {
     /// The cascade.

@@ -8,8 +8,8 @@
 
 use crate::snapshot::{BodyPose, ContactForce, JointTorque, MusclePath, Rewards, Snapshot, Sole};
 use anatomy::{Anatomy, BODY_PARAMETERS};
-use csn_runtime::manifest::{LoadedCsn, has_muscle_networks, load_csn, load_muscle_networks, shipped_policy};
-use csn_runtime::{Actuation, Conditions, Coordinator, Domain, Env, EnvConfig, PhaseClock, StepOutcome};
+use csn_runtime::manifest::{LoadedCsn, load_csn, shipped_policy};
+use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig, PhaseClock, StepOutcome};
 use gait_analysis::angles::ClinicalRig;
 use gait_analysis::norms::Norms;
 use gait_analysis::playback::{PlaybackOptions, foot_points, low_corners};
@@ -101,20 +101,12 @@ pub fn env_config(actuation: Actuation) -> EnvConfig {
     EnvConfig { actuation, horizon: f64::INFINITY, pose_optimization: None, ..EnvConfig::default() }
 }
 
-/// The environment of `anatomy` in `actuation` mode; in muscle mode with the
-/// muscle networks of the manifest `policy` as coordinator when it lists
-/// them (the real-time path), else with the exact coordination QP.
-fn build_env(anatomy: &Anatomy, actuation: Actuation, policy: Option<&Path>) -> Result<Env, String> {
-    let networks = match policy {
-        Some(p) if actuation == Actuation::Muscles && has_muscle_networks(p) => Some(load_muscle_networks(p, &anatomy.muscles, 1)?),
-        _ => None,
-    };
-    let coordinator = if networks.is_some() { Coordinator::Network } else { Coordinator::ExactQp };
-    let mut env = Env::with_anatomy(anatomy.clone(), EnvConfig { coordinator, ..env_config(actuation) }, Domain::body_and_gait()).map_err(|e| e.to_string())?;
-    if let Some(nets) = networks {
-        env.set_muscle_networks(nets).map_err(|e| e.to_string())?;
-    }
-    Ok(env)
+/// The environment of `anatomy` in `actuation` mode (muscle mode with the
+/// exact coordination QP, which runs many times faster than real time here;
+/// the shipped muscle regression network does not walk the body yet, see
+/// `python_train/runs/README.md`).
+fn build_env(anatomy: &Anatomy, actuation: Actuation) -> Result<Env, String> {
+    Env::with_anatomy(anatomy.clone(), env_config(actuation), Domain::body_and_gait()).map_err(|e| e.to_string())
 }
 
 impl Simulation {
@@ -122,7 +114,7 @@ impl Simulation {
     /// kinematic playback (no policy is loaded yet; [`Simulation::load_policy`]
     /// switches to physics).
     pub fn new(anatomy: Anatomy, conditions: Conditions, actuation: Actuation) -> Result<Simulation, String> {
-        let env = build_env(&anatomy, actuation, None)?;
+        let env = build_env(&anatomy, actuation)?;
         let rig = Rig::new(&anatomy.skeleton)?;
         let data = Data::new(&anatomy.skeleton);
         let ghost_data = Data::new(&anatomy.skeleton);
@@ -255,8 +247,7 @@ impl Simulation {
             if !users_policy {
                 self.policy = None;
             }
-            let policy = self.policy.as_ref().map(|(p, _)| std::path::PathBuf::from(p));
-            self.env = build_env(&self.anatomy, actuation, policy.as_deref())?;
+            self.env = build_env(&self.anatomy, actuation)?;
             self.restart()?;
             self.recording = self.new_recording();
         }
@@ -273,12 +264,11 @@ impl Simulation {
         Ok(true)
     }
 
-    /// Loads a CSN manifest (ONNX policies) and restarts with it; in muscle
-    /// mode its muscle networks, where it lists them, replace the exact QP.
+    /// Loads a CSN manifest (ONNX policies) and restarts with it.
     pub fn load_policy(&mut self, path: &Path) -> Result<(), String> {
         let names = self.env.muscle_names();
         let loaded = load_csn(path, &self.anatomy.skeleton, &names, 1)?;
-        self.env = build_env(&self.anatomy, self.actuation, Some(path))?;
+        self.env = build_env(&self.anatomy, self.actuation)?;
         self.policy = Some((path.display().to_string(), loaded));
         self.drive = Drive::Simulate;
         self.restart()?;
@@ -289,7 +279,7 @@ impl Simulation {
     /// Drops the policy: the zero-action controller (exact QP in muscle mode) drives the body.
     pub fn unload_policy(&mut self) -> Result<(), String> {
         self.policy = None;
-        self.env = build_env(&self.anatomy, self.actuation, None)?;
+        self.env = build_env(&self.anatomy, self.actuation)?;
         self.restart()
     }
 
@@ -302,22 +292,13 @@ impl Simulation {
             }
             (Drive::Playback, Some(_)) => "kinematic playback of the reference gait (no physics)".to_string(),
             (Drive::Simulate, Some((path, _))) if Path::new(path) == shipped_policy(self.actuation) => match self.actuation {
-                Actuation::Muscles => format!("the shipped GaitNet policy{} ({path})", self.coordinator_words()),
+                Actuation::Muscles => format!("the shipped GaitNet policy, exact coordination QP ({path})"),
                 Actuation::Torques => format!("the shipped torque-mode CSN policy ({path})"),
             },
-            (Drive::Simulate, Some((path, _))) => format!("CSN policy {path}{}", self.coordinator_words()),
+            (Drive::Simulate, Some((path, _))) => format!("CSN policy {path}"),
             (Drive::Simulate, None) => {
                 "no policy loaded: zero-action controller (reference tracked by stable PD; falls within about a second, then restarts)".to_string()
             }
-        }
-    }
-
-    /// How the muscle activations are set, in words (empty in torque mode).
-    fn coordinator_words(&self) -> &'static str {
-        match (self.actuation, self.env.config().coordinator) {
-            (Actuation::Torques, _) => "",
-            (Actuation::Muscles, Coordinator::Network) => ", muscle networks coordinating",
-            (Actuation::Muscles, Coordinator::ExactQp) => ", exact coordination QP",
         }
     }
 

@@ -1,6 +1,5 @@
 //! The viewer takes the shipped policy of each actuation mode, which walks:
-//! the muscle-mode GaitNet policy with its muscle networks coordinating, and
-//! the torque-mode policy.
+//! the muscle-mode GaitNet policy (exact coordination QP) and the torque-mode policy.
 
 use csn_runtime::{Actuation, Conditions};
 use viewer::simulation::Simulation;
@@ -22,7 +21,7 @@ fn each_mode_takes_its_shipped_policy_and_walks() {
     let mut sim = Simulation::new(a.clone(), Conditions::healthy(a.units.len()), Actuation::Muscles).unwrap();
     assert!(sim.controller().starts_with("no policy loaded"), "{}", sim.controller());
     assert!(sim.load_shipped_policy().unwrap());
-    assert!(sim.controller().starts_with("the shipped GaitNet policy, muscle networks coordinating"), "{}", sim.controller());
+    assert!(sim.controller().starts_with("the shipped GaitNet policy, exact coordination QP"), "{}", sim.controller());
     walks_three_seconds(&mut sim);
     sim.set_actuation(Actuation::Torques).unwrap();
     assert!(sim.controller().starts_with("the shipped torque-mode CSN policy"), "{}", sim.controller());
