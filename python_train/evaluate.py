@@ -26,13 +26,26 @@ def row(report, name):
     return rows.get(name)
 
 
+def add_controller_arguments(ap):
+    """The options that choose the controller: ``--policy``, ``--torque``, ``--coordinator``."""
+    ap.add_argument("--policy", help="CSN manifest (default: zero action; give the shipped one explicitly)")
+    ap.add_argument("--torque", action="store_true", help="torque mode")
+    ap.add_argument("--coordinator", choices=["qp", "network"], help="muscle coordinator (default: the exact QP)")
+
+
+def controller_flags(args):
+    """The ``gaitnet simulate`` flags of those options."""
+    flags = ["--policy", str(args.policy)] if args.policy else ["--no-policy"]
+    if args.torque:
+        flags.append("--torque")
+    if args.coordinator:
+        flags += ["--coordinator", args.coordinator]
+    return flags
+
+
 def run_phase(args, phase, out):
     cmd = [str(GAITNET), "simulate", "--seconds", str(args.seconds), "--phase", f"{phase:.1f}", "--out", str(out), "--report"]
-    cmd += ["--policy", str(args.policy)] if args.policy else ["--no-policy"]
-    if args.torque:
-        cmd.append("--torque")
-    if args.coordinator:
-        cmd += ["--coordinator", args.coordinator]
+    cmd += controller_flags(args)
     if args.conditions:
         cmd += ["--conditions", str(args.conditions)]
     done = subprocess.run(cmd, capture_output=True, text=True)
@@ -58,9 +71,7 @@ def run_phase(args, phase, out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--policy", help="CSN manifest (default: zero action; give the shipped one explicitly)")
-    ap.add_argument("--torque", action="store_true", help="torque mode")
-    ap.add_argument("--coordinator", choices=["qp", "network"], help="muscle coordinator (default: the exact QP)")
+    add_controller_arguments(ap)
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--conditions", help="conditions file for gaitnet simulate")
     ap.add_argument("--stride", type=float, default=1.0, help="stride ratio of the conditions (for the reference speed)")

@@ -15,16 +15,12 @@ import subprocess
 import sys
 from pathlib import Path
 
-from evaluate import GAITNET, REFERENCE_CADENCE, REFERENCE_STRIDE, row
+from evaluate import GAITNET, REFERENCE_CADENCE, REFERENCE_STRIDE, add_controller_arguments, controller_flags, row
 
 
 def run_sample(args, seed, out):
     cmd = [str(GAITNET), "simulate", "--seconds", str(args.seconds), "--phase", str(args.phase), "--domain-sample", str(seed), "--out", str(out), "--report"]
-    cmd += ["--policy", str(args.policy)] if args.policy else ["--no-policy"]
-    if args.torque:
-        cmd.append("--torque")
-    if args.coordinator:
-        cmd += ["--coordinator", args.coordinator]
+    cmd += controller_flags(args)
     done = subprocess.run(cmd, capture_output=True, text=True)
     summary_file = out / "summary.json"
     if not summary_file.exists():
@@ -44,9 +40,7 @@ def run_sample(args, seed, out):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--policy", help="CSN manifest (default: zero action)")
-    ap.add_argument("--torque", action="store_true", help="torque mode")
-    ap.add_argument("--coordinator", choices=["qp", "network"], help="muscle coordinator (default: the exact QP)")
+    add_controller_arguments(ap)
     ap.add_argument("--samples", type=int, default=20)
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--phase", type=float, default=0.1)
