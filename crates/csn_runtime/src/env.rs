@@ -315,11 +315,6 @@ impl Env {
         &self.model
     }
 
-    /// The settings the environment was made with.
-    pub fn config(&self) -> &EnvConfig {
-        &self.config
-    }
-
     /// Current configuration and velocity.
     pub fn state_qv(&self) -> (&[f64], &[f64]) {
         (&self.q, &self.v)

@@ -33,8 +33,8 @@ pub enum Lateral {
 /// convention: the `L_`/`R_` prefix of units, else a final `L`/`R` (bodies).
 pub fn twin_name(name: &str) -> Option<String> {
     let swap = |c: char| if c == 'L' { 'R' } else { 'L' };
-    if let Some((side, rest)) = split_side_prefix(name) {
-        return Some(format!("{}_{rest}", if side == Lateral::Left { 'R' } else { 'L' }));
+    if let Some((_, rest)) = split_side_prefix(name) {
+        return Some(format!("{}_{rest}", swap(name.chars().next()?)));
     }
     let last = name.chars().last()?;
     if name.len() > 1 && (last == 'L' || last == 'R') {

@@ -143,7 +143,6 @@ impl EnvBatch {
         if n == 0 {
             return Err("VecEnv: the number of environments must be at least 1".into());
         }
-        let path = config.model.clone().unwrap_or_else(anatomy::shipped_model_path);
         let anatomy = match &config.model {
             Some(path) => anatomy::Anatomy::load(path),
             None => anatomy::Anatomy::shipped(),
@@ -158,7 +157,7 @@ impl EnvBatch {
                 unit_names
                     .iter()
                     .position(|u| u == m)
-                    .ok_or_else(|| format!("VecEnv config: field `domain.muscles`: {}: no muscle unit named '{m}'", path.display()))
+                    .ok_or_else(|| format!("VecEnv config: field `domain.muscles`: {}: no muscle unit named '{m}'", anatomy.skeleton.source))
             })
             .collect::<Result<_, _>>()?;
         let sampling = config.sampling.resolve(&unit_names)?;
