@@ -65,6 +65,10 @@ class MuscleTrainer:
             new = np.asarray(samples[k], np.float32)
             old = self.buffer[k] if self.buffer[k].size else np.zeros((0, new.shape[1]), np.float32)
             self.buffer[k] = np.concatenate([old, new])[-self.capacity:]
+        self.update_normalizer(samples)
+
+    def update_normalizer(self, samples):
+        """The input statistics updated with ``samples``."""
         self.net.normalizer.update(MuscleNet.features(*(torch.from_numpy(np.asarray(samples[k], np.float32)) for k in FIELDS[:3])))
 
     def __len__(self):
@@ -76,21 +80,31 @@ class MuscleTrainer:
         tq = ((torque(jc, passive, a, self.units, self.dofs) - tau_des) / self.torque_scale).square().mean()
         return act + self.torque_weight * tq
 
+    def _adam_step(self, t, i):
+        loss = self.loss(t["jc_packed"][i], t["passive"][i], t["tau_des"][i], t["activations"][i])
+        self.optimizer.zero_grad()
+        loss.backward()
+        self.optimizer.step()
+        return loss.item()
+
     def fit(self, epochs, rng):
         """``epochs`` passes of minibatch Adam over the buffer; the mean loss of the last pass."""
         t = {k: torch.from_numpy(v) for k, v in self.buffer.items()}
         n, last = len(self), []
         for _ in range(epochs):
-            order, last = rng.permutation(n), []
-            for s in range(0, n, self.minibatch):
-                i = torch.as_tensor(order[s:s + self.minibatch])
-                loss = self.loss(t["jc_packed"][i], t["passive"][i], t["tau_des"][i], t["activations"][i])
-                self.optimizer.zero_grad()
-                loss.backward()
-                self.optimizer.step()
-                last.append(loss.item())
+            order = rng.permutation(n)
+            last = [self._adam_step(t, torch.as_tensor(order[s:s + self.minibatch])) for s in range(0, n, self.minibatch)]
         self.fits += 1
         return float(np.mean(last)) if last else float("nan")
+
+    def fit_steps(self, data, steps, rng):
+        """``steps`` minibatch Adam steps on ``data`` (dict of arrays,
+        ``FIELDS``), each minibatch drawn uniformly with replacement; the mean loss."""
+        t = {k: torch.from_numpy(v) for k, v in data.items()}
+        n = t["activations"].shape[0]
+        losses = [self._adam_step(t, torch.as_tensor(rng.integers(0, n, self.minibatch))) for _ in range(steps)]
+        self.fits += 1
+        return float(np.mean(losses))
 
     @torch.no_grad()
     def accuracy(self, samples):

@@ -1,6 +1,11 @@
 //! Recording of the coordination problems met in muscle mode: the training
 //! tuples of the muscle regression network (paper §4.3), which learns the
 //! exact QP's activations from `(vec(J^c), F^p, τ_des)`.
+//!
+//! Under the exact QP the recorded states are the QP's own; under the network
+//! coordinator the environment solves the exact QP only for the problems the
+//! log keeps, as labels, while the network's activations drive the body: the
+//! states a network leads to, labelled by the QP (DAgger, Ross et al. 2011).
 
 use muscle_sim::Coordination;
 
@@ -32,13 +37,16 @@ impl CoordinationLog {
         CoordinationLog { every: every.max(1), seen: 0, samples: vec![] }
     }
 
-    /// Offers the problem `c` (coordination data at the solved state), its
-    /// desired torque (length nv) and solution; `root` is the number of root DoFs.
-    pub fn offer(&mut self, c: Coordination<'_>, tau_des: &[f64], activations: &[f64], root: usize) {
+    /// Counts one coordination problem; true when it is one to keep (then
+    /// [`CoordinationLog::push`] it with its exact solution).
+    pub fn keeps_next(&mut self) -> bool {
         self.seen += 1;
-        if !(self.seen - 1).is_multiple_of(self.every) {
-            return;
-        }
+        (self.seen - 1).is_multiple_of(self.every)
+    }
+
+    /// Keeps the problem `c` (coordination data at the solved state), its
+    /// desired torque (length nv) and exact solution; `root` is the number of root DoFs.
+    pub fn push(&mut self, c: Coordination<'_>, tau_des: &[f64], activations: &[f64], root: usize) {
         self.samples.push(CoordinationSample {
             jc_packed: c.packed().to_vec(),
             passive: c.passive()[root..].to_vec(),

@@ -620,13 +620,22 @@ impl Env {
                     let tau_des = skeleton::stable_pd_prepared_tracking(model, &mut self.data, &self.q, &self.v, target, target_velocity, cfg.h);
                     let root = model.bodies[0].joint.nv();
                     let c = coordination(m, md, current)?;
-                    match (self.config.coordinator, &mut self.muscle_networks) {
-                        (Coordinator::Network, Some(nets)) => nets.evaluate(c, &tau_des, root, &mut self.activations)?,
-                        _ => {
-                            converged = muscle_sim::solve(m, md, &tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?.converged;
-                            if let Some(log) = &mut self.coordination_log {
-                                log.offer(muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?, &tau_des, md.coordination_solution(), root);
-                            }
+                    let keep = self.coordination_log.as_mut().is_some_and(CoordinationLog::keeps_next);
+                    let network = match (self.config.coordinator, &mut self.muscle_networks) {
+                        (Coordinator::Network, Some(nets)) => {
+                            nets.evaluate(c, &tau_des, root, &mut self.activations)?;
+                            true
+                        }
+                        _ => false,
+                    };
+                    // The exact QP: the coordinator, or the label of a kept problem under the network.
+                    if !network || keep {
+                        let solved = muscle_sim::solve(m, md, &tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?.converged;
+                        if let (true, Some(log)) = (keep, &mut self.coordination_log) {
+                            log.push(muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?, &tau_des, md.coordination_solution(), root);
+                        }
+                        if !network {
+                            converged = solved;
                             self.activations.copy_from_slice(md.coordination_solution());
                         }
                     }
@@ -892,7 +901,8 @@ impl Env {
     /// Records every `every`-th coordination problem of the muscle-mode steps
     /// (`None` stops recording and drops what was kept): the muscle regression
     /// network's training tuples, collected with [`Env::take_coordination_samples`].
-    /// Only the exact QP's problems are recorded (none under the network coordinator).
+    /// Under the network coordinator each kept problem is also solved by the
+    /// exact QP, its label; the network's activations still drive the body.
     pub fn record_coordination(&mut self, every: Option<usize>) {
         self.coordination_log = every.map(CoordinationLog::new);
     }

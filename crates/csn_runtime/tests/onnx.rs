@@ -122,6 +122,16 @@ fn muscle_networks_drive_the_environment() {
     assert!(env.state_qv().0.iter().zip(&q0).any(|(a, b)| (a - b).abs() > 1e-4));
     let sig = |z: f64| 1.0 / (1.0 + (-z).exp());
     assert!(env.activations().iter().zip(&base).all(|(a, z)| (a - sig(*z)).abs() < 1e-3));
+    // DAgger labels: every kept problem is solved by the exact QP as well, while the network drives.
+    env.record_coordination(Some(1));
+    let (_, decision) = env.step_csn(&mut loaded.csn, &loaded.domains).unwrap();
+    let samples = env.take_coordination_samples();
+    assert_eq!(samples.len(), 8, "16 simulation steps, a coordination every 2");
+    let want = csn::compose_activations(&[base.clone(), child.clone()], &decision.alpha);
+    assert!(env.activations().iter().zip(&want).all(|(a, b)| (a - b).abs() < 1e-6), "the network's activations drive");
+    let label = &samples[7].activations;
+    assert!(label.iter().all(|a| (0.0..=1.0).contains(a)));
+    assert!(label.iter().zip(env.activations()).any(|(a, b)| (a - b).abs() > 1e-3), "the label is the QP's, not the network's");
 
     // Contract errors name the file, the expected and the actual dims.
     let e = muscle_net::load(&dir.join("muscle_wrong_dim.onnx"), &muscles, 1).err().unwrap().to_string();

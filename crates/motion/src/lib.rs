@@ -6,10 +6,14 @@
 //!   human shape, scaled by the stride and cadence conditions.
 //! - [`bvh`]: BVH (Biovision Hierarchy) clips: reader, writer, and the
 //!   mapping between a clip and a sequence of `skeleton` configurations.
+//! - [`capture`]: a motion-capture walk (BVH) as a reference cycle: joint
+//!   mapping by name, scale by leg length, one cycle cut between two left
+//!   strikes, made periodic (and symmetric on request) and checked.
 //!
 //! Frames and units are `skeleton`'s (SI, right-handed, y up, walking along
 //! +z; see its crate docs); BVH files are read and written in their own
 //! units (centimetres, degrees) with the conversion stated by the mapping.
 
 pub mod bvh;
+pub mod capture;
 pub mod reference_gait;

@@ -15,7 +15,7 @@
 
 use crate::batch_config::BatchConfig;
 use csn_runtime::csn::{Confidence, Network, Node};
-use csn_runtime::{Csn, Domain, Env, EnvError, RewardTerms, Sampling, Termination};
+use csn_runtime::{Csn, Domain, Env, EnvError, MuscleNetworks, RewardTerms, Sampling, Termination};
 use rayon::prelude::*;
 use skeleton::SplitMix64;
 use std::sync::{Arc, Mutex};
@@ -171,7 +171,12 @@ impl EnvBatch {
             (0..n)
                 .into_par_iter()
                 .map(|i| {
-                    let env = Env::with_anatomy(anatomy.clone(), config.env.clone(), domain.clone()).map_err(|e| env_err(i, e))?;
+                    let mut env = Env::with_anatomy(anatomy.clone(), config.env.clone(), domain.clone()).map_err(|e| env_err(i, e))?;
+                    if let Some(path) = &config.muscle_network {
+                        let net =
+                            csn_runtime::muscle_net::load(path, &anatomy.muscles, 1).map_err(|e| format!("VecEnv config: field `muscle_network`: {e}"))?;
+                        env.set_muscle_networks(MuscleNetworks::new(vec![Box::new(net)])?).map_err(|e| env_err(i, e))?;
+                    }
                     let cascade = match &config.cascade {
                         None => None,
                         Some(c) => Some(Self::cascade(&env, c, &domain, &unit_names).map_err(|e| env_err(i, e))?),

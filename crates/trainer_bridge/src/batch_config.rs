@@ -15,7 +15,8 @@
 //!   "sampling": "uniform",             // or {"corners_plus_noise": 0.025} or {"fixed": <conditions JSON>}
 //!   "cascade": { "manifest": "runs/pi0/csn.json", "children": ["base"] },
 //!   "threads": 0,                      // worker threads; 0: one per core
-//!   "record_coordination": 0 }         // keep every k-th coordination problem (muscle mode); 0: off
+//!   "record_coordination": 0,          // keep every k-th coordination problem (muscle mode); 0: off
+//!   "muscle_network": null }           // an ONNX muscle network: the network coordinator drives the muscles
 //! ```
 //!
 //! Every key is optional; omitted ones take the environment's defaults
@@ -23,9 +24,12 @@
 //! sampling). `cascade` freezes the networks of a CSN manifest: the trained
 //! network joins them as a new node subsuming `children` (names in the
 //! manifest), its action composed with theirs by Eq. 13 with its own β.
+//! `muscle_network` (muscle mode) coordinates with that network instead of
+//! the exact QP; with `record_coordination` the kept problems are then
+//! labelled by the exact QP at the states the network leads to (DAgger).
 //! Errors name the field and the value.
 
-use csn_runtime::{Actuation, Conditions, Domain, EnvConfig, Range, Sampling, TorqueCapacity};
+use csn_runtime::{Actuation, Conditions, Coordinator, Domain, EnvConfig, Range, Sampling, TorqueCapacity};
 use serde_json::{Map, Value};
 use std::path::PathBuf;
 
@@ -57,6 +61,8 @@ pub struct BatchConfig {
     pub threads: usize,
     /// Keep every k-th coordination problem (0: off).
     pub record_coordination: usize,
+    /// The muscle network (ONNX) of the network coordinator; `None`: the exact QP.
+    pub muscle_network: Option<PathBuf>,
 }
 
 /// The sampling scheme as configured.
@@ -189,6 +195,7 @@ impl BatchConfig {
             cascade: None,
             threads: 0,
             record_coordination: 0,
+            muscle_network: None,
         };
         let known = [
             "actuation",
@@ -209,6 +216,7 @@ impl BatchConfig {
             "cascade",
             "threads",
             "record_coordination",
+            "muscle_network",
         ];
         let positive =
             |value: &Value, field: &str| number(value, field).and_then(|x| if x > 0.0 { Ok(x) } else { Err(err(field, format!("must be > 0, got {x}"))) });
@@ -246,6 +254,10 @@ impl BatchConfig {
                 "sampling" => c.sampling = sampling(value)?,
                 "cascade" => c.cascade = if value.is_null() { None } else { Some(cascade(value)?) },
                 "threads" => c.threads = count(value, field)?,
+                "muscle_network" => {
+                    c.muscle_network = if value.is_null() { None } else { Some(PathBuf::from(string(value, field)?)) };
+                    c.env.coordinator = if c.muscle_network.is_some() { Coordinator::Network } else { Coordinator::ExactQp };
+                }
                 _ => c.record_coordination = count(value, field)?,
             }
             Ok(())
