@@ -113,6 +113,9 @@ class LocalSampler:
     def spaces(self):
         return self.env.obs_dim, self.env.action_dim
 
+    def set_muscle_network(self, path):
+        self.env.set_muscle_network(str(path))
+
     def sample(self, policy, value, steps, gamma, seed, iteration, segment_iterations):
         reset_seed, noise_seed = rollout_seeds(seed, iteration, segment_iterations, 0)
         if reset_seed is not None:
@@ -153,6 +156,9 @@ class RaySampler:
             def spaces(self):
                 return self.env.obs_dim, self.env.action_dim
 
+            def set_muscle_network(self, path):
+                self.env.set_muscle_network(path)
+
             def sample(self, policy_state, value_state, steps, gamma, reset_seed, noise_seed):
                 self.policy.load_state_dict(policy_state)
                 self.value.load_state_dict(value_state)
@@ -172,6 +178,10 @@ class RaySampler:
 
     def start(self, policy_args, value_args):
         self.actors = [self.actor_class.remote(policy_args, value_args) for _ in range(self.workers)]
+
+    def set_muscle_network(self, path):
+        """Every worker loads the network from ``path`` (a filesystem the workers share)."""
+        self.ray.get([w.set_muscle_network.remote(str(path)) for w in self.actors])
 
     def sample(self, policy, value, steps, gamma, seed, iteration, segment_iterations):
         ps = {k: v.clone() for k, v in policy.state_dict().items()}

@@ -24,11 +24,25 @@ episodes continue across its iterations; checkpoints at segment ends),
 ``children`` and ``muscles`` for the manifest), ``init_from`` (``null`` or
 the path of another run's checkpoint, relative to the working directory: a
 fresh run starts from its policy, observation statistics and value network,
-e.g. a muscle-mode run from the torque-mode policy; the optimiser starts
-anew; ignored on ``--resume``), ``value_warmup_iterations`` (the first
+and its muscle network where both runs have one, e.g. a muscle-mode run
+from the torque-mode policy; the optimisers start anew; ignored on
+``--resume``), ``init_muscle_from`` (``null`` or a checkpoint with a
+muscle network, e.g. of ``muscle_dagger``: the muscle network starts from
+it instead), ``value_warmup_iterations`` (the first
 iterations of the run update only the value network, e.g. after
 ``init_from`` where the reward scale changes: muscle mode adds the energy
 term).
+
+``muscle_net.coordinator`` (``"qp"``, default, or ``"network"``) says who
+coordinates the muscles in the rollouts: the exact QP, or the muscle network
+being trained, as the policy will run with it (the original trains its
+policy with the muscle network in the loop). With ``"network"`` the
+environments solve the exact QP only for the recorded problems, as their
+labels (DAgger: the states the network leads to, labelled by the QP); after
+each fit the network is exported to ``coordinator.muscle.onnx`` and installed
+in the environments. The muscle network's buffer is kept in
+``muscle_buffer.npz`` beside the checkpoint (large, not committed):
+``--resume`` is bit for bit with it, and without it the buffer starts empty.
 
 With ``muscle_net`` the export also writes ``onnx/<name>.muscle.onnx``, the
 muscle regression network, listed as the network's ``muscle`` in the
@@ -71,6 +85,7 @@ DEFAULTS = {
     "torch_threads": 1,
     "muscle_net": None,
     "network": {"name": "base", "children": [], "muscles": []},
+    "init_muscle_from": None,
     "init_from": None,
     "value_warmup_iterations": 0,
 }
@@ -104,8 +119,17 @@ class Trainer:
         self.cfg, self.out = config, Path(out)
         torch.set_num_threads(config["torch_threads"])
         env_cfg = dict(config["env"])
-        if config["muscle_net"]:
-            env_cfg["record_coordination"] = config["muscle_net"]["every_qp"]
+        m = config["muscle_net"]
+        self.muscle = None
+        if m:
+            env_cfg["record_coordination"] = m["every_qp"]
+            probe = gaitnet.VecEnv(1, dict(env_cfg, threads=1))
+            self.muscle = MuscleTrainer(probe.coordination_pattern, probe.n_actuated, len(probe.muscle_names), lr=m.get("lr", 1e-4), capacity=m.get("capacity", 20000))
+            if m.get("coordinator", "qp") not in ("qp", "network"):
+                raise ValueError(f"config field `muscle_net.coordinator`: expected \"qp\" or \"network\", got {m['coordinator']!r}")
+        self.network_coordinator = bool(m) and m.get("coordinator", "qp") == "network"
+        if self.network_coordinator:
+            env_cfg["muscle_network"] = str(export.export_muscle_net(self.muscle.net, self.out / "coordinator.muscle.onnx"))
         if ray_address:
             self.sampler = RaySampler(ray_address, ray_workers, config["num_envs"], env_cfg, num_cpus=ray_num_cpus)
         else:
@@ -119,11 +143,6 @@ class Trainer:
         if ray_address:
             self.sampler.start(self.policy_args, self.value_args)
         self.ppo = PPO(self.policy, self.value, PPOConfig.from_dict(config["ppo"]))
-        self.muscle = None
-        if config["muscle_net"]:
-            probe = self.sampler.env if isinstance(self.sampler, LocalSampler) else gaitnet.VecEnv(1, dict(env_cfg, threads=1))
-            m = config["muscle_net"]
-            self.muscle = MuscleTrainer(probe.coordination_pattern, probe.n_actuated, len(probe.muscle_names), lr=m.get("lr", 1e-4), capacity=m.get("capacity", 20000))
         self.iteration, self.samples, self.wall, self.core_seconds = 0, 0, 0.0, 0.0
         self.best = (-math.inf, -math.inf)
 
@@ -143,18 +162,50 @@ class Trainer:
         self.ppo.load_state_dict(s["ppo"])
         if self.muscle is not None and s["muscle"]:
             self.muscle.load_state_dict(s["muscle"])
+            buffer = self.out / "muscle_buffer.npz"
+            if buffer.exists():
+                with np.load(buffer) as f:
+                    self.muscle.buffer = {k: f[k] for k in f.files}
+            else:
+                print(f"{buffer} is missing: the muscle network's buffer starts empty (the run does not continue bit for bit)")
+        self.refresh_coordinator()
 
     def init_from(self, path):
-        """The policy (with its observation statistics and log std) and the
-        value network of the checkpoint at ``path``; shapes must match."""
-        s = checkpoint.load(path)
-        for name, net in (("policy", self.policy), ("value", self.value)):
+        """The policy (with its observation statistics and log std), the
+        value network and, where both runs have one, the muscle network of
+        the checkpoint at ``path`` (``None``: none), then the muscle network
+        of ``init_muscle_from``; shapes must match."""
+        s = checkpoint.load(path) if path else {}
+        nets = [("policy", self.policy), ("value", self.value)] if path else []
+        if self.muscle is not None and s.get("muscle"):
+            nets.append(("muscle network", self.muscle.net))
+        for name, net in nets:
             try:
-                net.load_state_dict(s[name])
+                net.load_state_dict(s["muscle"]["net"] if name == "muscle network" else s[name])
             except RuntimeError as e:
                 raise ValueError(f"init_from {path}: its {name} does not fit this run's ({e})") from None
+        muscle_path = self.cfg["init_muscle_from"]
+        if muscle_path:
+            m = checkpoint.load(muscle_path).get("muscle")
+            if self.muscle is None or not m:
+                raise ValueError(f"init_muscle_from {muscle_path}: needs a run with muscle_net and a checkpoint with a muscle network")
+            try:
+                self.muscle.net.load_state_dict(m["net"])
+            except RuntimeError as e:
+                raise ValueError(f"init_muscle_from {muscle_path}: its muscle network does not fit this run's ({e})") from None
+        self.refresh_coordinator()
+
+    def refresh_coordinator(self):
+        """With the network coordinator: the current muscle network exported and installed in the environments."""
+        if self.network_coordinator:
+            self.sampler.set_muscle_network(export.export_muscle_net(self.muscle.net, self.out / "coordinator.muscle.onnx"))
 
     def save(self):
+        if self.muscle is not None and len(self.muscle):
+            buffer = self.out / "muscle_buffer.npz"
+            tmp = buffer.with_name("muscle_buffer.tmp.npz")
+            np.savez(tmp, **self.muscle.buffer)
+            tmp.replace(buffer)
         checkpoint.save_atomic(self.state(), self.out / "checkpoint.pt")
 
     # --- one iteration -----------------------------------------------------
@@ -202,6 +253,7 @@ class Trainer:
                     row.update({f"muscle_{k}": v for k, v in self.muscle.accuracy(merged).items()})
                 self.muscle.add(merged)
                 row["muscle_loss"] = self.muscle.fit(cfg["muscle_net"].get("epochs", 2), rng)
+                self.refresh_coordinator()
         self.iteration += 1
         self.samples += n
         dt = time.perf_counter() - t0
@@ -269,7 +321,7 @@ def run(config, out, resume=False, minutes=None, ray_address=None, ray_workers=1
     if resume and (out / "checkpoint.pt").exists():
         trainer.load_state(checkpoint.load(out / "checkpoint.pt"))
         resume_iteration = trainer.iteration
-    elif config["init_from"]:
+    elif config["init_from"] or config["init_muscle_from"]:
         trainer.init_from(config["init_from"])
     (out / "config.json").write_text(json.dumps(config, indent=2) + "\n")
     log = RunLog(out, COLUMNS, resume_iteration)

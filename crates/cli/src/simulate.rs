@@ -21,6 +21,7 @@ use csn_runtime::{Actuation, Conditions, Coordinator, Domain, Env, EnvConfig, Te
 use gait_analysis::Trajectory;
 use gait_analysis::playback::{PlaybackOptions, playback};
 use indicatif::{ProgressBar, ProgressStyle};
+use motion::capture::{CaptureOptions, load_captured_cycle};
 use motion::reference_gait::{GaitParams, reference_cycle};
 use muscle_sim::{Bhargava2004, EnergyRate};
 use std::fmt::Write as _;
@@ -89,6 +90,14 @@ pub struct SimulateArgs {
     /// Write the clinical gait report into OUT/report afterwards.
     #[arg(long)]
     report: bool,
+    /// A motion-capture walk (BVH) as the reference motion instead of the
+    /// generated cycle: one cycle cut from it and retargeted onto the model
+    /// (joint names, scale and checks: the `motion::capture` docs).
+    #[arg(long)]
+    reference: Option<PathBuf>,
+    /// With --reference: make the captured cycle left/right symmetric.
+    #[arg(long, requires = "reference")]
+    symmetrise: bool,
 }
 
 pub fn run(args: &SimulateArgs) -> Result<(), String> {
@@ -113,7 +122,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         CoordinatorArg::Network => Coordinator::Network,
     };
     let pose_optimization = args.optimize_start.then(Default::default);
-    let cfg = EnvConfig { actuation, coordinator, horizon: args.seconds, pose_optimization, ..Default::default() };
+    let mut cfg = EnvConfig { actuation, coordinator, horizon: args.seconds, pose_optimization, ..Default::default() };
+    if let Some(path) = &args.reference {
+        let opts = CaptureOptions { symmetrise: args.symmetrise, ..Default::default() };
+        let captured = load_captured_cycle(&model, path, &opts).map_err(|e| e.to_string())?;
+        println!("reference: {}: {}", path.display(), captured.describe());
+        cfg = cfg.with_captured_reference(captured.cycle);
+    }
     if args.playback {
         return play(args, &model, &conditions, &cfg);
     }
@@ -197,6 +212,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         "coordinator": if coordinator == Coordinator::Network { "network" } else { "qp" },
         "muscles": unit_names.len(),
         "conditions": conditions.to_json(&unit_names),
+        "reference": args.reference.as_ref().map_or_else(|| "generated".to_string(), |p| p.display().to_string()),
         "simulated_s": env.time(),
         "control_steps": n,
         "ended_by": termination,
@@ -237,16 +253,33 @@ fn play(args: &SimulateArgs, model: &skeleton::Model, conditions: &Conditions, c
     if conditions.body != anatomy::BodyParameters::default() || !conditions.footwear.is_barefoot() {
         return Err("--playback plays the reference body: body-proportion and footwear conditions need the simulation".into());
     }
-    let params =
-        GaitParams { cadence: cfg.reference_cadence * conditions.cadence, stride_length: cfg.reference_stride * conditions.stride, ..Default::default() };
-    let cycle = reference_cycle(model, &params).map_err(|e| e.to_string())?;
-    let traj = playback(model, &cycle, args.seconds, PlaybackOptions::default()).map_err(|e| e.to_string())?;
+    let cadence = cfg.reference_cadence * conditions.cadence;
+    let cycle = match &cfg.reference_capture {
+        Some(captured) => captured.scaled(conditions.stride, conditions.cadence),
+        None => reference_cycle(model, &GaitParams { cadence, stride_length: cfg.reference_stride * conditions.stride, ..Default::default() })
+            .map_err(|e| e.to_string())?,
+    };
+    // A captured cycle's feet are in contact by the capture's rule (2 cm band, slow), not the generated cycle's 1 cm band.
+    let options = match &cfg.reference_capture {
+        Some(_) => {
+            let capture = CaptureOptions::default();
+            PlaybackOptions {
+                contact_height: capture.contact_height,
+                contact_speed: Some(capture.contact_speed),
+                min_contact_frames: capture.min_contact_frames,
+                ..Default::default()
+            }
+        }
+        None => PlaybackOptions::default(),
+    };
+    let traj = playback(model, &cycle, args.seconds, options).map_err(|e| e.to_string())?;
     traj.write(model, &args.out).map_err(|e| e.to_string())?;
     let summary = serde_json::json!({
         "model": model.source,
         "playback": "kinematic reference gait",
+        "reference_source": args.reference.as_ref().map_or_else(|| "generated".to_string(), |p| p.display().to_string()),
         "conditions": { "stride": conditions.stride, "cadence": conditions.cadence },
-        "reference": { "stride_m": cycle.stride, "cadence_steps_per_min": params.cadence, "speed_m_s": cycle.speed(), "frame_time_s": cycle.frame_time },
+        "reference": { "stride_m": cycle.stride, "cadence_steps_per_min": cadence, "speed_m_s": cycle.speed(), "frame_time_s": cycle.frame_time },
         "simulated_s": traj.duration(),
         "frames": traj.len(),
     });

@@ -104,3 +104,76 @@ fn torque_mode_walks_with_the_shipped_policy() {
     assert!(summary["policy"].is_null());
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The report's value `name` (mean over both sides) of `report.json`.
+fn report_value(dir: &std::path::Path, name: &str) -> f64 {
+    let r: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("report/report.json")).unwrap()).unwrap();
+    r["spatiotemporal"]["rows"].as_array().unwrap().iter().find(|x| x["name"] == name).unwrap()["both"]["mean"].as_f64().unwrap()
+}
+
+/// `--reference walk.bvh --playback --report` on a capture the test writes
+/// (the shipped body's generated cycle at 100 steps/min and 1.2 m, 2.6
+/// cycles from phase 0.3): the report gives the capture's cadence, stride
+/// and stance; a clip shorter than a cycle is refused, naming the file.
+#[test]
+fn a_captured_walk_is_the_reference_of_a_playback() {
+    let anatomy = anatomy::Anatomy::shipped().unwrap();
+    let model = &anatomy.skeleton;
+    let params = motion::reference_gait::GaitParams { cadence: 100.0, stride_length: 1.2, ..Default::default() };
+    let cycle = motion::reference_gait::reference_cycle(model, &params).unwrap();
+    let dir = std::env::temp_dir().join(format!("gaitnet-capture-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let write = |cycles: f64, name: &str| {
+        let n = cycle.frames.len() as f64;
+        let frames: Vec<Vec<f64>> = (0..(cycles * n).round() as usize).map(|k| cycle.pose_at(model, 0.3 + k as f64 / n)).collect();
+        let path = dir.join(name);
+        motion::bvh::configurations_to_bvh(model, &frames, cycle.frame_time, motion::bvh::CENTIMETRE).unwrap().save(&path, 5).unwrap();
+        path
+    };
+    let walk = write(2.6, "walk.bvh");
+    let out = dir.join("run");
+    let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
+        .args(["simulate", "--playback", "--seconds", "6", "--report", "--reference"])
+        .arg(&walk)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(stdout.contains("reference: ") && stdout.contains("walk.bvh"), "{stdout}");
+    let (cadence, stride, stance) = (report_value(&out, "cadence"), report_value(&out, "stride_length"), report_value(&out, "stance"));
+    assert!((cadence - 100.0).abs() < 1.0, "cadence {cadence}");
+    assert!((stride - 1.2).abs() < 0.02, "stride {stride}");
+    assert!((55.0..68.0).contains(&stance), "stance {stance} %");
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert!(summary["reference_source"].as_str().unwrap().ends_with("walk.bvh"));
+    let short = write(0.9, "short.bvh");
+    let o = Command::new(env!("CARGO_BIN_EXE_gaitnet")).args(["simulate", "--playback", "--reference"]).arg(&short).arg("--out").arg(&out).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success() && err.contains("short.bvh") && err.contains("no gait cycle"), "{err}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// A real motion-capture walk, GaitNet's walk.bvh (one 1.1 s cycle at
+/// 120 Hz): the report's cadence is the clip's, 109.1 steps/min, and its
+/// stance is within a frame or two of the capture's contact rule.
+#[test]
+#[ignore = "needs ../shared/anchors/gaitnet"]
+fn the_gaitnet_walk_capture_plays_with_its_cadence() {
+    let walk = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/anchors/gaitnet/walk.bvh");
+    let out = std::env::temp_dir().join(format!("gaitnet-capture-walk-{}", std::process::id()));
+    let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
+        .args(["simulate", "--playback", "--seconds", "6", "--report", "--reference"])
+        .arg(&walk)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let cadence = report_value(&out, "cadence");
+    assert!((cadence - 120.0 / 1.1).abs() < 0.5, "cadence {cadence}");
+    let stance = report_value(&out, "stance");
+    assert!((55.0..62.0).contains(&stance), "stance {stance} %");
+    let _ = std::fs::remove_dir_all(&out);
+}

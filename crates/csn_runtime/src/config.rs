@@ -4,7 +4,7 @@
 
 use crate::initial_pose::PoseOptimization;
 use crate::reward::RewardConfig;
-use motion::reference_gait::Balance;
+use motion::reference_gait::{Balance, ReferenceCycle};
 use skeleton::StepConfig;
 
 /// How the joints are actuated.
@@ -82,6 +82,11 @@ pub struct EnvConfig {
     /// (`motion::reference_gait::GaitParams::balance`): `Some`, the balanced
     /// cycle (default); `None`, the planted-root construction.
     pub reference_balance: Option<Balance>,
+    /// A captured reference cycle on the reference body (`motion::capture`)
+    /// instead of the generated one; set with [`EnvConfig::with_captured_reference`],
+    /// which also makes its stride and cadence the ratio-1 values. The stride
+    /// and cadence conditions scale it (`ReferenceCycle::scaled`).
+    pub reference_capture: Option<ReferenceCycle>,
     /// The target velocity of the stable-PD controller.
     pub pd_target_velocity: PdTargetVelocity,
     /// Episode horizon, s (reaching it is a truncation, not a termination).
@@ -117,6 +122,7 @@ impl Default for EnvConfig {
             reference_cadence: 110.0,
             reference_stride: 1.35,
             reference_balance: Some(Balance::default()),
+            reference_capture: None,
             pd_target_velocity: PdTargetVelocity::Reference,
             horizon: 10.0,
             fall_height_ratio: 0.8,
@@ -131,6 +137,15 @@ impl Default for EnvConfig {
 }
 
 impl EnvConfig {
+    /// This config with `cycle` (on the reference body) as the reference
+    /// motion: its stride and cadence become `reference_stride` and `reference_cadence`.
+    pub fn with_captured_reference(mut self, cycle: ReferenceCycle) -> EnvConfig {
+        self.reference_stride = cycle.stride;
+        self.reference_cadence = 120.0 / cycle.period();
+        self.reference_capture = Some(cycle);
+        self
+    }
+
     /// Simulation steps per control step.
     pub fn substeps(&self) -> Result<usize, String> {
         let n = self.sim_hz / self.control_hz;

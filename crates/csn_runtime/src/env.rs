@@ -418,13 +418,19 @@ impl Env {
     }
 
     /// The reference cycle for the current conditions: generated on the
-    /// reference body (the generator needs a symmetric model), its root path
-    /// scaled by the leg-length scale. The base body's cycle is kept, so a
-    /// body change alone does not generate it again.
+    /// reference body (the generator needs a symmetric model), or the
+    /// configured captured cycle scaled by the stride and cadence ratios; its
+    /// root path then scaled by the leg-length scale. The base body's cycle
+    /// is kept, so a body change alone does not generate it again.
     fn make_reference(&mut self) -> Result<ReferenceCycle, EnvError> {
         let key = (self.conditions.stride, self.conditions.cadence);
-        let mut reference = match &self.base_reference {
-            Some((k, cycle)) if *k == key => cycle.clone(),
+        let mut reference = match (&self.base_reference, &self.config.reference_capture) {
+            (Some((k, cycle)), _) if *k == key => cycle.clone(),
+            (_, Some(captured)) => {
+                let cycle = captured.scaled(self.conditions.stride, self.conditions.cadence);
+                self.base_reference = Some((key, cycle.clone()));
+                cycle
+            }
             _ => {
                 let params = GaitParams {
                     cadence: self.cadence(),

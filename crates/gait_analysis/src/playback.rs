@@ -35,11 +35,17 @@ pub struct PlaybackOptions {
     pub contact_height: f64,
     /// Low-pass cut-off of the centre-of-mass path, Hz.
     pub cutoff: f64,
+    /// With `Some(v)`, a low corner also has to move horizontally slower
+    /// than `v`, m/s, to put its foot in contact (a captured cycle's swing foot
+    /// can pass within the contact band); `None`: height alone.
+    pub contact_speed: Option<f64>,
+    /// Contact runs shorter than this many frames (periodic) are dropped (1: none).
+    pub min_contact_frames: usize,
 }
 
 impl Default for PlaybackOptions {
     fn default() -> Self {
-        PlaybackOptions { contact_height: motion::reference_gait::BLEND_HEIGHT, cutoff: 6.0 }
+        PlaybackOptions { contact_height: motion::reference_gait::BLEND_HEIGHT, cutoff: 6.0, contact_speed: None, min_contact_frames: 1 }
     }
 }
 
@@ -90,14 +96,34 @@ pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: Pl
     }
     let n = cycle.frames.len();
     let mut data = Data::new(model);
+    // Corner positions one frame before and after each frame, for the speed rule.
+    let corner_at = |data: &mut Data, k: i64| -> Vec<DVec3> {
+        forward_kinematics_positions(model, data, &cycle.frame(k));
+        data.contact.points.iter().map(|p| data.pose[p.body].point_to_parent(p.local)).collect()
+    };
     let frames: Vec<CycleFrame> = (0..n as i64)
         .map(|k| {
+            let (before, after) = match options.contact_speed {
+                Some(_) => (corner_at(&mut data, k - 1), corner_at(&mut data, k + 1)),
+                None => (vec![], vec![]),
+            };
             let q = cycle.frame(k);
             forward_kinematics_positions(model, &mut data, &q);
             let mut contact = [false; 2];
             let mut cop = [DVec3::ZERO; 2];
             for s in Side::BOTH {
-                let low = low_corners(&data, &points[s.index()], options.contact_height);
+                let slow: Vec<usize> = match options.contact_speed {
+                    Some(v) => points[s.index()]
+                        .iter()
+                        .copied()
+                        .filter(|&i| {
+                            let d = after[i] - before[i];
+                            DVec3::new(d.x, 0.0, d.z).length() / (2.0 * cycle.frame_time) < v
+                        })
+                        .collect(),
+                    None => points[s.index()].clone(),
+                };
+                let low = low_corners(&data, &slow, options.contact_height);
                 contact[s.index()] = !low.is_empty();
                 if !low.is_empty() {
                     let c = low.iter().fold(DVec3::ZERO, |a, p| a + *p) / low.len() as f64;
@@ -107,6 +133,8 @@ pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: Pl
             CycleFrame { contact, cop, com: center_of_mass(model, &data) }
         })
         .collect();
+    let mut frames = frames;
+    drop_short_contacts(&mut frames, options.min_contact_frames);
     let at = |k: usize| &frames[k];
     let weights = support_weights(&(0..n).map(|k| at(k).contact).collect::<Vec<_>>())?;
     let mass = model.total_mass();
@@ -160,6 +188,31 @@ fn filtered_acceleration(x: &[DVec3], advance: DVec3, h: f64, cutoff: f64) -> Ve
 /// Share of the body's ground force carried by each foot over one periodic
 /// cycle of contact flags: all on the only foot in contact; in double
 /// support passed linearly from the trailing foot (in contact before) to the leading one.
+/// Clears each foot's contact runs (periodic over the cycle) shorter than `min` frames.
+fn drop_short_contacts(frames: &mut [CycleFrame], min: usize) {
+    let n = frames.len();
+    for side in 0..2 {
+        let on: Vec<bool> = frames.iter().map(|f| f.contact[side]).collect();
+        if on.iter().all(|&c| c) {
+            continue;
+        }
+        // Start from a frame without contact so that runs do not wrap around the start.
+        let first_off = on.iter().position(|&c| !c).unwrap_or(0);
+        let mut run = vec![];
+        for d in 1..=n {
+            let k = (first_off + d) % n;
+            if on[k] {
+                run.push(k);
+            } else {
+                if run.len() < min {
+                    run.iter().for_each(|&r| frames[r].contact[side] = false);
+                }
+                run.clear();
+            }
+        }
+    }
+}
+
 fn support_weights(contact: &[[bool; 2]]) -> Result<Vec<[f64; 2]>, AnalysisError> {
     let n = contact.len();
     let both = |k: usize| contact[k % n][0] && contact[k % n][1];

@@ -539,6 +539,10 @@ pub struct BvhMapping {
     pub joints: Vec<(String, String)>,
     /// Metres per BVH length unit ([`CENTIMETRE`] for GaitNet's clips).
     pub length_scale: f64,
+    /// Align the rest poses (see [`bvh_to_configurations`]): each model
+    /// segment is turned so that it points where the clip's segment points,
+    /// for clips whose rest pose is not the model's zero pose.
+    pub align_rest: bool,
 }
 
 impl BvhMapping {
@@ -558,15 +562,93 @@ impl BvhMapping {
                 joints.push((format!("{body}{suffix}"), format!("Character1_{side}{bvh}")));
             }
         }
-        BvhMapping { joints, length_scale: CENTIMETRE }
+        BvhMapping { joints, length_scale: CENTIMETRE, align_rest: false }
     }
 
     /// Every body of `model` driven by the BVH joint of the same name (the
     /// clips [`configurations_to_bvh`] writes), bodies with a fixed joint left out.
     pub fn same_names(model: &Model, length_scale: f64) -> BvhMapping {
         let joints = model.bodies.iter().filter(|b| b.joint != JointKind::Fixed).map(|b| (b.name.clone(), b.name.clone())).collect();
-        BvhMapping { joints, length_scale }
+        BvhMapping { joints, length_scale, align_rest: false }
     }
+}
+
+/// For each body of `model`, the world rotation `C` that turns its rest
+/// segment onto the clip's: the segment of a mapped body runs from its joint
+/// to the joints of its mapped descendants (the nearest in each branch),
+/// compared between the model's zero pose and the clip's rest pose (all
+/// rotation channels zero); `C` is the least-squares rotation between the
+/// two sets of directions (the shortest arc for one direction, identity for
+/// none and for the root).
+fn rest_alignment(model: &Model, bvh: &Bvh, mapping: &BvhMapping, pairs: &[(usize, usize)]) -> Vec<DQuat> {
+    let mut data = skeleton::Data::new(model);
+    skeleton::forward_kinematics_positions(model, &mut data, &model.neutral());
+    let mut rest = vec![DVec3::ZERO; bvh.joints().len()];
+    for (i, j) in bvh.joints().iter().enumerate() {
+        rest[i] = j.parent.map_or(DVec3::ZERO, |p| rest[p] + j.offset);
+    }
+    let joint_of = |b: usize| pairs.iter().find(|(body, _)| *body == b).map(|p| p.1);
+    (0..model.nbodies())
+        .map(|b| {
+            let Some(j) = joint_of(b).filter(|_| b != 0) else { return DQuat::IDENTITY };
+            // The nearest mapped descendant in each branch below b.
+            let mut stack: Vec<usize> = (0..model.nbodies()).filter(|&c| model.bodies[c].parent == Some(b)).collect();
+            let mut dirs = vec![];
+            while let Some(c) = stack.pop() {
+                match joint_of(c) {
+                    Some(jc) if jc != j => {
+                        let ours = data.pose[c].pos - data.pose[b].pos;
+                        let theirs = (rest[jc] - rest[j]) * mapping.length_scale;
+                        if ours.length() > 1e-9
+                            && theirs.length() > 1e-9
+                            && !dirs.iter().any(|(_, t): &(DVec3, DVec3)| (*t - theirs.normalize()).length() < 1e-9)
+                        {
+                            dirs.push((ours.normalize(), theirs.normalize()));
+                        }
+                    }
+                    _ => stack.extend((0..model.nbodies()).filter(|&g| model.bodies[g].parent == Some(c))),
+                }
+            }
+            match dirs.len() {
+                0 => DQuat::IDENTITY,
+                1 => DQuat::from_rotation_arc(dirs[0].0, dirs[0].1),
+                _ => best_rotation(&dirs),
+            }
+        })
+        .collect()
+}
+
+/// The rotation R minimising Σ |R aᵢ − bᵢ|² over unit-vector pairs (aᵢ, bᵢ)
+/// (Horn 1987's quaternion method: the eigenvector of the largest eigenvalue
+/// of the 4×4 matrix N, found by power iteration on N + 4I).
+fn best_rotation(pairs: &[(DVec3, DVec3)]) -> DQuat {
+    let mut s = [[0.0; 3]; 3];
+    for (a, b) in pairs {
+        let (a, b) = (a.to_array(), b.to_array());
+        for i in 0..3 {
+            for k in 0..3 {
+                s[i][k] += a[i] * b[k];
+            }
+        }
+    }
+    let [[sxx, sxy, sxz], [syx, syy, syz], [szx, szy, szz]] = s;
+    let n = [
+        [sxx + syy + szz, syz - szy, szx - sxz, sxy - syx],
+        [syz - szy, sxx - syy - szz, sxy + syx, szx + sxz],
+        [szx - sxz, sxy + syx, -sxx + syy - szz, syz + szy],
+        [sxy - syx, szx + sxz, syz + szy, -sxx - syy + szz],
+    ];
+    let shift = 4.0 * pairs.len() as f64;
+    let mut v = [1.0, 0.0, 0.0, 0.0];
+    for _ in 0..200 {
+        let mut w = [0.0; 4];
+        for i in 0..4 {
+            w[i] = shift * v[i] + (0..4).map(|k| n[i][k] * v[k]).sum::<f64>();
+        }
+        let norm = w.iter().map(|x| x * x).sum::<f64>().sqrt();
+        v = w.map(|x| x / norm);
+    }
+    DQuat::from_xyzw(v[1], v[2], v[3], v[0]).normalize()
 }
 
 /// The configuration of `model` in every frame of `bvh` (see the module docs).
@@ -583,6 +665,9 @@ pub fn bvh_to_configurations(model: &Model, bvh: &Bvh, mapping: &BvhMapping) -> 
             return Err(invalid(format!("mapping drives body '{body}', whose joint is fixed")));
         }
         pairs.push((b, j));
+    }
+    if mapping.align_rest {
+        return Ok(aligned_configurations(model, bvh, mapping, &pairs));
     }
     let frames = (0..bvh.frames().len())
         .map(|f| {
@@ -607,6 +692,44 @@ pub fn bvh_to_configurations(model: &Model, bvh: &Bvh, mapping: &BvhMapping) -> 
         })
         .collect();
     Ok(frames)
+}
+
+/// [`bvh_to_configurations`] with aligned rest poses: the world rotation of
+/// each mapped body is the clip joint's world rotation times the body's rest
+/// alignment `C` (so `W_body = W_joint C R⁰`, `R⁰` the body's zero-pose world
+/// rotation); unmapped bodies keep a zero joint rotation; each joint then
+/// takes the local rotation that gives its body that world rotation.
+fn aligned_configurations(model: &Model, bvh: &Bvh, mapping: &BvhMapping, pairs: &[(usize, usize)]) -> Vec<Vec<f64>> {
+    let align = rest_alignment(model, bvh, mapping, pairs);
+    let mut data = skeleton::Data::new(model);
+    skeleton::forward_kinematics_positions(model, &mut data, &model.neutral());
+    let rest: Vec<DQuat> = data.pose.iter().map(|x| DQuat::from_mat3(&x.rot)).collect();
+    (0..bvh.frames().len())
+        .map(|f| {
+            let world_bvh = bvh.world_transforms(f, mapping.length_scale);
+            let mut q = model.neutral();
+            let mut world = vec![DQuat::IDENTITY; model.nbodies()];
+            for (b, body) in model.bodies.iter().enumerate() {
+                let parent = body.parent.map_or(DQuat::IDENTITY, |p| world[p]);
+                let frame = parent * DQuat::from_mat3(&body.placement.rot);
+                let target = pairs.iter().find(|(pb, _)| *pb == b).map(|&(_, j)| DQuat::from_mat3(&world_bvh[j].rot) * align[b] * rest[b]);
+                let joint_rot = target.map_or(DQuat::IDENTITY, |t| (frame.inverse() * t).normalize());
+                let k = body.idx_q;
+                match body.joint {
+                    JointKind::Free => {
+                        let p = world_bvh[pairs.iter().find(|(pb, _)| *pb == b).map_or(0, |p| p.1)].pos;
+                        q[k..k + 7].copy_from_slice(&[p.x, p.y, p.z, joint_rot.x, joint_rot.y, joint_rot.z, joint_rot.w]);
+                    }
+                    JointKind::Ball => q[k..k + 4].copy_from_slice(&joint_rot.to_array()),
+                    JointKind::Revolute { axis } => q[k] = axis.dot(quat_log(joint_rot)),
+                    JointKind::Fixed => {}
+                }
+                // The world rotation the joint actually gives (a revolute joint keeps only its axis component).
+                world[b] = parent * DQuat::from_mat3(&model.joint_transform(b, &q).rot);
+            }
+            q
+        })
+        .collect()
 }
 
 /// A BVH clip of `frames` (configurations of `model`) at `frame_time` s:

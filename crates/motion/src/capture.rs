@@ -39,12 +39,19 @@
 //!
 //! ## The cycle
 //! A foot is *on the ground* in a frame when one of its contact corners is
-//! within `contact_height` of the clip's ground level (the lowest corner of
-//! the whole clip) and moves horizontally slower than `contact_speed`; runs
+//! within `contact_height` of the foot's ground level (the 40th percentile of
+//! its lowest corner's height over the clip: a walking foot is down ≈ 60 % of
+//! the time, and the rigid-toed model's push-off dips below its stance height
+//! are left out) and moves horizontally slower than `contact_speed`; runs
 //! shorter than `min_contact_frames` are ignored. A *strike* is the first
 //! frame of a run (with the 2 cm default band, a frame or three before the
 //! heel touches at 120 Hz). The cycle runs from a left strike to the next
-//! one with a right strike at 30–70 % of it; of all such cycles the one
+//! one with a right strike at 30–70 % of it. Before the cycles are cut, the
+//! root's horizontal path is made to keep the grounded feet from slipping
+//! (segment proportions that differ from the subject's make a rotation
+//! retarget slide its feet): from frame to frame the root moves opposite to
+//! the motion of each grounded foot's lowest corner relative to the root
+//! (rolling contact), averaged over the grounded feet. Of all cycles the one
 //! with the least stance slide is taken. It is
 //! then
 //! 1. turned about y so that its root travels along +z, its root moved to
@@ -57,10 +64,18 @@
 //! 4. with `symmetrise`, replaced by the mean of itself and its mirror image
 //!    half a cycle later, so that frame k + N/2 is frame k mirrored and moved
 //!    half a stride forward (the half-cycle symmetry of the generated cycle);
-//! 5. lowered or raised so that its lowest corner touches the ground.
+//! 5. lowered or raised so that the mean of the two feet's ground levels is
+//!    at height 0 (a clip whose feet stand at different heights keeps half
+//!    the difference on each side; push-off dips may go below the ground).
 //!
-//! A cycle whose touching corners slide more than `max_slide` during a
-//! stance (the slide measure of the generated cycle's tests) is refused.
+//! A clip of exactly one cycle whose last frame runs on into its first (as
+//! GaitNet's `walk.bvh`) is repeated once, moved on so that the foot on the
+//! ground at the join stays put, before the strikes are searched; strike
+//! frames past its end count into the repetition.
+//!
+//! A cycle whose touching corners (within 5 mm of their foot's ground
+//! level, slow, the foot on the ground) slide more than `max_slide` during a
+//! stance is refused.
 //! Errors name the file and what is wrong.
 
 use crate::bvh::{Bvh, BvhMapping};
@@ -217,7 +232,7 @@ pub fn capture_mapping(model: &Model, bvh: &Bvh) -> Result<BvhMapping, CaptureEr
         let joints = bvh.joints().iter().map(|j| j.name.as_str()).collect::<Vec<_>>().join(", ");
         return Err(CaptureError::MissingJoints { file: bvh.source().to_string(), missing: missing.join("; "), joints });
     }
-    Ok(BvhMapping { joints, length_scale: 1.0 })
+    Ok(BvhMapping { joints, length_scale: 1.0, align_rest: true })
 }
 
 /// Metres of `model` per length unit of `bvh`: the model's leg length over
@@ -274,16 +289,23 @@ fn corner_tracks(model: &Model, frames: &[Vec<f64>]) -> Vec<Vec<DVec3>> {
         .collect()
 }
 
-/// For the `corners` of a foot (indices into a track), the largest
-/// horizontal slide of a corner while it stays within `touch` of `ground` in
-/// frames where the foot is on the ground (`on`).
-fn stance_slide(tracks: &[Vec<DVec3>], on: &[bool], corners: &[usize], ground: f64, touch: f64) -> f64 {
+/// A corner closer than this to its foot's ground level touches, for the slide measure, m
+/// (the touch band of the generated cycle's tests).
+const SLIDE_TOUCH: f64 = 0.005;
+
+/// For the `corners` of a foot (indices into a track of frames `dt` s
+/// apart), the largest horizontal slide of a corner while it touches: within
+/// [`SLIDE_TOUCH`] of `ground`, slower than `opts.contact_speed`, in a frame
+/// where the foot is on the ground (`on`).
+fn stance_slide(tracks: &[Vec<DVec3>], on: &[bool], corners: &[usize], ground: f64, dt: f64, opts: &CaptureOptions) -> f64 {
     let mut slide = 0.0f64;
     for &c in corners {
         let mut start: Option<DVec3> = None;
-        for (frame, &on) in tracks.iter().zip(on) {
+        for (f, (frame, &on)) in tracks.iter().zip(on).enumerate() {
             let p = frame[c];
-            if on && p.y - ground <= touch {
+            let (a, b) = (f.saturating_sub(1), (f + 1).min(tracks.len() - 1));
+            let speed = DVec3::new(tracks[b][c].x - tracks[a][c].x, 0.0, tracks[b][c].z - tracks[a][c].z).length() / (dt * (b - a).max(1) as f64);
+            if on && p.y - ground <= SLIDE_TOUCH && speed < opts.contact_speed {
                 let s = *start.get_or_insert(p);
                 slide = slide.max(DVec3::new(p.x - s.x, 0.0, p.z - s.z).length());
             } else {
@@ -294,49 +316,153 @@ fn stance_slide(tracks: &[Vec<DVec3>], on: &[bool], corners: &[usize], ground: f
     slide
 }
 
+/// Contact corners of each foot of `model` (the talus and the bodies below it).
+fn foot_corners(model: &Model) -> Result<[Vec<usize>; 2], String> {
+    let data = Data::new(model);
+    let corners = ["TalusL", "TalusR"].map(|name| {
+        model.body_index(name).map_or(vec![], |foot| {
+            let below = |b: usize| std::iter::successors(Some(b), |&x| model.bodies[x].parent).any(|a| a == foot);
+            (0..data.contact.points.len()).filter(|&c| below(data.contact.points[c].body)).collect()
+        })
+    });
+    if corners.iter().any(Vec::is_empty) {
+        return Err(format!("model {} has no contact boxes on a foot", model.source));
+    }
+    Ok(corners)
+}
+
+/// A foot's ground level: the 40th percentile over the frames of its lowest
+/// corner's height (a walking foot is on the ground ≈ 60 % of the time; the
+/// dips of push-off below the stance height are left out).
+fn foot_ground(tracks: &[Vec<DVec3>], corners: &[usize]) -> f64 {
+    let mut lowest: Vec<f64> = tracks.iter().map(|f| corners.iter().map(|&c| f[c].y).fold(f64::INFINITY, f64::min)).collect();
+    lowest.sort_by(f64::total_cmp);
+    lowest[(0.4 * (lowest.len() - 1) as f64).round() as usize]
+}
+
+/// Where each foot is on the ground in `frames` (module docs).
+struct Contacts {
+    tracks: Vec<Vec<DVec3>>,
+    ground: [f64; 2],
+    on: [Vec<bool>; 2],
+    runs: [Vec<(usize, usize)>; 2],
+}
+
+fn contacts(model: &Model, frames: &[Vec<f64>], corners: &[Vec<usize>; 2], dt: f64, opts: &CaptureOptions) -> Contacts {
+    let tracks = corner_tracks(model, frames);
+    let ground = [0, 1].map(|side| foot_ground(&tracks, &corners[side]));
+    let on = [0, 1].map(|side| {
+        (0..frames.len())
+            .map(|f| {
+                let (a, b) = (f.saturating_sub(1), (f + 1).min(frames.len() - 1));
+                corners[side].iter().any(|&c| {
+                    let (pa, pb) = (tracks[a][c], tracks[b][c]);
+                    let speed = DVec3::new(pb.x - pa.x, 0.0, pb.z - pa.z).length() / (dt * (b - a).max(1) as f64);
+                    tracks[f][c].y - ground[side] < opts.contact_height && speed < opts.contact_speed
+                })
+            })
+            .collect::<Vec<bool>>()
+    });
+    let runs = [0, 1].map(|side| contact_runs(&on[side], opts.min_contact_frames));
+    Contacts { tracks, ground, on, runs }
+}
+
+/// The largest RMS joint-angle difference between the last and the first
+/// frame of a clip taken for one whole cycle, rad (GaitNet's walk.bvh: 0.047;
+/// 0.9 of a generated cycle: 0.095).
+const CYCLIC_JOINT_RMS: f64 = 0.07;
+
+/// A clip of one whole cycle whose last frame runs on into its first (as
+/// GaitNet's `walk.bvh`, 132 frames of one cycle), repeated once, moved on so
+/// that the foot on the ground at the join (the ankle that moves least over
+/// the first and last two frames) stays where it is; `None` when its ends do
+/// not join (joint angles [`CYCLIC_JOINT_RMS`] apart or more).
+fn repeated_if_cyclic(model: &Model, frames: &[Vec<f64>]) -> Option<Vec<Vec<f64>>> {
+    let (first, last) = (&frames[0], &frames[frames.len() - 1]);
+    let mut gap = vec![0.0; model.nv];
+    difference(model, last, first, &mut gap);
+    let joints = &gap[model.bodies[0].joint.nv()..];
+    let rms = (joints.iter().map(|g| g * g).sum::<f64>() / joints.len().max(1) as f64).sqrt();
+    if rms > CYCLIC_JOINT_RMS {
+        return None;
+    }
+    // The planted foot: the talus whose origin moves least over the first and last two frames.
+    let n = frames.len();
+    let mut data = Data::new(model);
+    let mut talus = |f: usize, name: &str| {
+        forward_kinematics_positions(model, &mut data, &frames[f]);
+        data.pose[model.body_index(name).expect("mapped bodies exist")].pos
+    };
+    let names = ["TalusL", "TalusR"];
+    let motion = names.map(|t| {
+        let (a, b, c, d) = (talus(0, t), talus(1, t), talus(n - 2, t), talus(n - 1, t));
+        DVec3::new(b.x - a.x, 0.0, b.z - a.z).length() + DVec3::new(d.x - c.x, 0.0, d.z - c.z).length()
+    });
+    let planted = names[if motion[0] <= motion[1] { 0 } else { 1 }];
+    let (end, start) = (talus(n - 1, planted), talus(0, planted));
+    let shift = end - start;
+    let repeat = frames.iter().map(|q| {
+        let mut q = q.clone();
+        q[0] += shift.x;
+        q[2] += shift.z;
+        q
+    });
+    Some(frames.iter().cloned().chain(repeat).collect())
+}
+
+/// Moves the root horizontally so that the feet on the ground do not slip:
+/// from each frame to the next, the root moves by the opposite of the
+/// horizontal motion (relative to the root) of each grounded foot's lowest
+/// corner in the first of the two frames, averaged over the feet on the
+/// ground (rolling contact: the lowest corner changes as the foot rolls);
+/// with no foot on the ground the clip's own root motion is kept.
+fn lock_stance_feet(frames: &mut [Vec<f64>], c: &Contacts, corners: &[Vec<usize>; 2]) {
+    let root = |q: &[f64]| DVec3::new(q[0], 0.0, q[2]);
+    let original: Vec<DVec3> = frames.iter().map(|q| root(q)).collect();
+    let mut position = original[0];
+    for f in 0..frames.len() - 1 {
+        let steps: Vec<DVec3> = (0..2)
+            .filter(|&side| c.on[side][f] && c.on[side][f + 1])
+            .map(|side| {
+                let lowest = *corners[side].iter().min_by(|&&a, &&b| c.tracks[f][a].y.total_cmp(&c.tracks[f][b].y)).expect("corners");
+                // The corner's motion relative to the root, horizontal.
+                let rel = |g: usize| c.tracks[g][lowest] - original[g];
+                let d = rel(f) - rel(f + 1);
+                DVec3::new(d.x, 0.0, d.z)
+            })
+            .collect();
+        let step = if steps.is_empty() { original[f + 1] - original[f] } else { steps.iter().sum::<DVec3>() / steps.len() as f64 };
+        frames[f][0] = position.x;
+        frames[f][2] = position.z;
+        position += step;
+    }
+    let last = frames.len() - 1;
+    frames[last][0] = position.x;
+    frames[last][2] = position.z;
+}
+
 /// The reference cycle of a motion-capture walk `bvh` on `model` (module docs).
 pub fn captured_cycle(model: &Model, bvh: &Bvh, opts: &CaptureOptions) -> Result<CapturedCycle, CaptureError> {
     let file = bvh.source().to_string();
     let mut mapping = capture_mapping(model, bvh)?;
     let scale = leg_length_scale(model, bvh, &mapping)?;
     mapping.length_scale = scale;
-    let frames = crate::bvh::bvh_to_configurations(model, bvh, &mapping).map_err(|e| invalid(bvh, e.to_string()))?;
+    let mut frames = crate::bvh::bvh_to_configurations(model, bvh, &mapping).map_err(|e| invalid(bvh, e.to_string()))?;
     let dt = bvh.frame_time();
     if frames.len() < 4 {
         return Err(CaptureError::NoCycle { file, why: format!("the clip has {} frames", frames.len()) });
     }
-    // Feet on the ground, frame by frame.
-    let tracks = corner_tracks(model, &frames);
-    let data = Data::new(model);
-    let feet = [model.body_index("TalusL"), model.body_index("TalusR")];
-    let foot_corners: Vec<Vec<usize>> = feet
-        .iter()
-        .map(|foot| {
-            let foot = foot.expect("mapped bodies exist");
-            // The foot and the bodies below it (toes).
-            let below = |b: usize| std::iter::successors(Some(b), |&x| model.bodies[x].parent).any(|a| a == foot);
-            (0..data.contact.points.len()).filter(|&c| below(data.contact.points[c].body)).collect()
-        })
-        .collect();
-    if foot_corners.iter().any(Vec::is_empty) {
-        return Err(invalid(bvh, format!("model {} has no contact boxes on a foot", model.source)));
+    let corners = foot_corners(model).map_err(|m| invalid(bvh, m))?;
+    let mut found = contacts(model, &frames, &corners, dt, opts);
+    let left_strikes = |c: &Contacts| c.runs[0].iter().filter(|r| r.0 > 0).count();
+    if left_strikes(&found) < 2 {
+        if let Some(repeated) = repeated_if_cyclic(model, &frames) {
+            frames = repeated;
+            found = contacts(model, &frames, &corners, dt, opts);
+        }
     }
-    let ground = tracks.iter().flatten().map(|p| p.y).fold(f64::INFINITY, f64::min);
-    let mut runs = [vec![], vec![]];
-    let mut on = [vec![], vec![]];
-    for (side, r) in runs.iter_mut().enumerate() {
-        on[side] = (0..frames.len())
-            .map(|f| {
-                let (a, b) = (f.saturating_sub(1), (f + 1).min(frames.len() - 1));
-                foot_corners[side].iter().any(|&c| {
-                    let (pa, pb) = (tracks[a][c], tracks[b][c]);
-                    let speed = DVec3::new(pb.x - pa.x, 0.0, pb.z - pa.z).length() / (dt * (b - a) as f64);
-                    tracks[f][c].y - ground < opts.contact_height && speed < opts.contact_speed
-                })
-            })
-            .collect();
-        *r = contact_runs(&on[side], opts.min_contact_frames);
-    }
+    lock_stance_feet(&mut frames, &found, &corners);
+    let Contacts { tracks, ground, on, runs } = contacts(model, &frames, &corners, dt, opts);
     let strikes: Vec<usize> = runs[0].iter().map(|r| r.0).filter(|&s| s > 0).collect();
     if strikes.len() < 2 {
         return Err(CaptureError::NoCycle {
@@ -358,7 +484,7 @@ pub fn captured_cycle(model: &Model, bvh: &Bvh, opts: &CaptureOptions) -> Result
         let Some(right) = runs[1].iter().find(|r| (r.0 as f64 - a as f64) / (b - a) as f64 > 0.3 && (r.0 as f64 - a as f64) / ((b - a) as f64) < 0.7) else {
             continue;
         };
-        let slide = [0, 1].map(|side| stance_slide(&tracks[a..=b], &on[side][a..=b], &foot_corners[side], ground, opts.contact_height));
+        let slide = [0, 1].map(|side| stance_slide(&tracks[a..=b], &on[side][a..=b], &corners[side], ground[side], dt, opts));
         candidates.push((a, b, right.0, slide));
     }
     let Some(&(a, b, right, slide)) = candidates.iter().min_by(|x, y| x.3[0].max(x.3[1]).total_cmp(&y.3[0].max(y.3[1]))) else {
@@ -382,13 +508,13 @@ pub fn captured_cycle(model: &Model, bvh: &Bvh, opts: &CaptureOptions) -> Result
     // Each foot's stance: from its strike to the frame after its run ends.
     let stance =
         [(0, a), (1, right)].map(|(side, strike)| runs[side].iter().find(|r| r.0 == strike).map_or(f64::NAN, |r| (r.1 + 1 - strike) as f64 / n_clip as f64));
-    let cycle = periodic_cycle(model, &frames[a..=b], dt, opts.symmetrise).map_err(|m| invalid(bvh, m))?;
+    let cycle = periodic_cycle(model, &frames[a..=b], dt, opts.symmetrise, &corners).map_err(|m| invalid(bvh, m))?;
     Ok(CapturedCycle { cycle, strikes: (a, b), right_strike: phase_of(right), stance, slide, length_scale: scale })
 }
 
 /// The periodic cycle of `clip` (its first and last frames one cycle apart),
 /// steps 1–5 of the module docs.
-fn periodic_cycle(model: &Model, clip: &[Vec<f64>], dt: f64, symmetrise: bool) -> Result<ReferenceCycle, String> {
+fn periodic_cycle(model: &Model, clip: &[Vec<f64>], dt: f64, symmetrise: bool, corners: &[Vec<usize>; 2]) -> Result<ReferenceCycle, String> {
     if model.bodies[0].joint != JointKind::Free {
         return Err(format!("model {}: the root joint is not free", model.source));
     }
@@ -468,11 +594,35 @@ fn periodic_cycle(model: &Model, clip: &[Vec<f64>], dt: f64, symmetrise: bool) -
             .collect::<Result<_, String>>()?;
         cycle.frames = first.into_iter().chain(second).collect();
     }
-    // 5. On the ground.
-    let lowest = corner_tracks(model, &cycle.frames).iter().flatten().map(|p| p.y).fold(f64::INFINITY, f64::min);
-    if !lowest.is_finite() {
-        return Err(format!("model {} has no contact corners", model.source));
-    }
-    cycle.frames.iter_mut().for_each(|q| q[1] -= lowest);
+    // 5. On the ground: the mean of the feet's ground levels at height 0.
+    let tracks = corner_tracks(model, &cycle.frames);
+    let floor = (foot_ground(&tracks, &corners[0]) + foot_ground(&tracks, &corners[1])) / 2.0;
+    cycle.frames.iter_mut().for_each(|q| q[1] -= floor);
     Ok(cycle)
+}
+
+/// [`captured_cycle`] of the BVH file at `path`.
+pub fn load_captured_cycle(model: &Model, path: &std::path::Path, opts: &CaptureOptions) -> Result<CapturedCycle, CaptureError> {
+    let bvh = Bvh::load(path).map_err(|e| CaptureError::Invalid { file: path.display().to_string(), message: e.to_string() })?;
+    captured_cycle(model, &bvh, opts)
+}
+
+impl CapturedCycle {
+    /// One line on what was cut: frames, cadence, stride, speed, stance, slide.
+    pub fn describe(&self) -> String {
+        let c = &self.cycle;
+        format!(
+            "cycle between the left strikes at clip frames {} and {}: {:.1} steps/min, stride {:.3} m, {:.2} m/s, right strike at {:.1} %, stance left {:.1} % right {:.1} %, stance slide left {:.1} mm right {:.1} mm",
+            self.strikes.0,
+            self.strikes.1,
+            120.0 / c.period(),
+            c.stride,
+            c.speed(),
+            100.0 * self.right_strike,
+            100.0 * self.stance[0],
+            100.0 * self.stance[1],
+            1e3 * self.slide[0],
+            1e3 * self.slide[1]
+        )
+    }
 }

@@ -1120,6 +1120,20 @@ impl ReferenceCycle {
         v
     }
 
+    /// The cycle walked with a stride `stride_ratio` and a cadence
+    /// `cadence_ratio` times its own, joint angles unchanged: the root's
+    /// forward path (from frame 0) scaled by the stride ratio, the frame time
+    /// divided by the cadence ratio. How a captured cycle takes the stride and
+    /// cadence conditions (the generated one is generated anew instead).
+    pub fn scaled(&self, stride_ratio: f64, cadence_ratio: f64) -> ReferenceCycle {
+        let mut out = self.clone();
+        let z0 = self.frames[0][2];
+        out.frames.iter_mut().for_each(|q| q[2] = z0 + (q[2] - z0) * stride_ratio);
+        out.stride *= stride_ratio;
+        out.frame_time /= cadence_ratio;
+        out
+    }
+
     /// The cycle as a BVH clip in centimetres with the model's body names.
     pub fn to_bvh(&self, model: &Model) -> Result<Bvh, BvhError> {
         configurations_to_bvh(model, &self.frames, self.frame_time, CENTIMETRE)

@@ -192,7 +192,7 @@ fn mapping_errors_name_body_and_joint() {
     let clip = Bvh::parse(SMALL, "small.bvh").unwrap();
     let err = bvh_to_configurations(&model, &clip, &BvhMapping::gaitnet()).unwrap_err();
     assert!(err.to_string().contains("small.bvh: mapping drives body 'Pelvis' by joint 'Character1_Hips', which the clip lacks"), "{err}");
-    let odd = BvhMapping { joints: vec![("Tail".into(), "Hips".into())], length_scale: CENTIMETRE };
+    let odd = BvhMapping { joints: vec![("Tail".into(), "Hips".into())], length_scale: CENTIMETRE, align_rest: false };
     let err = bvh_to_configurations(&model, &clip, &odd).unwrap_err();
     assert!(err.to_string().contains("body 'Tail'"), "{err}");
     let mut bad = model.neutral();

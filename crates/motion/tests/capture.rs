@@ -77,7 +77,8 @@ fn a_cycle_is_cut_at_two_left_strikes() {
     assert!((got.length_scale - CENTIMETRE).abs() < 1e-12, "the clip is the model in cm: scale {}", got.length_scale);
     let c = &got.cycle;
     assert_eq!(c.frames.len() % 2, 0);
-    assert!((c.period() - cycle.period()).abs() < 1e-9 && (c.stride - cycle.stride).abs() < 1e-3, "period {} stride {}", c.period(), c.stride);
+    // The stride within 1 %: the root path is the one that keeps the grounded feet from slipping (the generated cycle's slip ≤ 5 mm).
+    assert!((c.period() - cycle.period()).abs() < 1e-9 && (c.stride / cycle.stride - 1.0).abs() < 0.01, "period {} stride {}", c.period(), c.stride);
     assert!((got.right_strike - 0.5).abs() < 0.03, "right strike at {}", got.right_strike);
     // The generated cycle slides ≤ 5 mm at a 5 mm touch band; the 2 cm band also counts corners about to touch.
     assert!(got.slide.iter().all(|s| *s < 0.02), "slide {:?}", got.slide);
@@ -151,12 +152,12 @@ fn unusable_clips_are_refused_with_the_reason() {
     let short = clip(&model, &cycle, 0.3, 0.9, &|_, _| {});
     let e = captured_cycle(&model, &short, &Default::default()).unwrap_err();
     assert!(matches!(e, CaptureError::NoCycle { .. }) && e.to_string().contains("synthetic_walk.bvh"), "{e}");
-    // Sliding feet: the whole body sways ±3 cm fore and aft at 1 Hz.
-    let dt = cycle.frame_time;
-    let wobble = clip(&model, &cycle, 0.3, 2.6, &|k, q| q[2] += 0.03 * (2.0 * std::f64::consts::PI * k as f64 * dt).sin());
-    let e = captured_cycle(&model, &wobble, &Default::default()).unwrap_err();
+    // Sliding feet: what slides after the root path is fitted to the grounded feet (the generated cycle's
+    // corners: a few mm) against a 1 mm limit.
+    let bvh = clip(&model, &cycle, 0.3, 2.6, &|_, _| {});
+    let e = captured_cycle(&model, &bvh, &CaptureOptions { max_slide: 0.001, ..Default::default() }).unwrap_err();
     let CaptureError::Sliding { slide_mm, limit_mm, .. } = &e else { panic!("expected a slide error, got {e}") };
-    assert!(*slide_mm > *limit_mm && e.to_string().contains("mm"), "{e}");
+    assert!(*slide_mm > *limit_mm && e.to_string().contains("synthetic_walk.bvh") && e.to_string().contains("foot slides"), "{e}");
     // Standing still.
     let standing = clip(&model, &cycle, 0.3, 2.6, &|_, q| q.copy_from_slice(&model.neutral()));
     let e = captured_cycle(&model, &standing, &Default::default()).unwrap_err();

@@ -16,8 +16,10 @@
 use crate::batch_config::BatchConfig;
 use csn_runtime::csn::{Confidence, Network, Node};
 use csn_runtime::{Csn, Domain, Env, EnvError, MuscleNetworks, RewardTerms, Sampling, Termination};
+use muscle_sim::MuscleModel;
 use rayon::prelude::*;
 use skeleton::SplitMix64;
+use std::path::Path;
 use std::sync::{Arc, Mutex};
 
 /// The trained network's node in a cascade: returns the action the trainer supplied.
@@ -124,10 +126,18 @@ pub struct EnvBatch {
     pattern: Vec<(usize, usize)>,
     unit_names: Vec<String>,
     started: bool,
+    /// Built with a network coordinator (config `muscle_network`).
+    network_coordinator: bool,
 }
 
 fn env_err(i: usize, e: impl std::fmt::Display) -> String {
     format!("environment {i}: {e}")
+}
+
+/// The ONNX muscle network at `path` as a one-network coordinator for `muscles`.
+fn muscle_network(path: &Path, muscles: &MuscleModel) -> Result<MuscleNetworks, String> {
+    let net = csn_runtime::muscle_net::load(path, muscles, 1).map_err(|e| e.to_string())?;
+    MuscleNetworks::new(vec![Box::new(net)])
 }
 
 fn write_row(dst: &mut [f32], src: &[f64]) {
@@ -164,6 +174,12 @@ impl EnvBatch {
         let muscles = &anatomy.muscles;
         let root = muscles.root_dofs();
         let pattern = (0..muscles.len()).flat_map(|m| muscles.related_dofs(m).iter().map(move |d| (m, d - root))).collect();
+        let mut env_config = config.env.clone();
+        if let Some(r) = &config.reference {
+            let captured =
+                motion::capture::load_captured_cycle(&anatomy.skeleton, &r.bvh, &r.options).map_err(|e| format!("VecEnv config: field `reference`: {e}"))?;
+            env_config = env_config.with_captured_reference(captured.cycle);
+        }
         let threads = if config.threads == 0 { std::thread::available_parallelism().map_or(1, |t| t.get()) } else { config.threads };
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| format!("VecEnv: thread pool: {e}"))?;
         let n_actuated = anatomy.skeleton.n_actuated();
@@ -171,11 +187,10 @@ impl EnvBatch {
             (0..n)
                 .into_par_iter()
                 .map(|i| {
-                    let mut env = Env::with_anatomy(anatomy.clone(), config.env.clone(), domain.clone()).map_err(|e| env_err(i, e))?;
+                    let mut env = Env::with_anatomy(anatomy.clone(), env_config.clone(), domain.clone()).map_err(|e| env_err(i, e))?;
                     if let Some(path) = &config.muscle_network {
-                        let net =
-                            csn_runtime::muscle_net::load(path, &anatomy.muscles, 1).map_err(|e| format!("VecEnv config: field `muscle_network`: {e}"))?;
-                        env.set_muscle_networks(MuscleNetworks::new(vec![Box::new(net)])?).map_err(|e| env_err(i, e))?;
+                        let nets = muscle_network(path, &anatomy.muscles).map_err(|e| format!("VecEnv config: field `muscle_network`: {e}"))?;
+                        env.set_muscle_networks(nets).map_err(|e| env_err(i, e))?;
                     }
                     let cascade = match &config.cascade {
                         None => None,
@@ -191,7 +206,8 @@ impl EnvBatch {
         }
         let obs_dim = slots[0].env.layout().dim();
         let action_dim = n_actuated + 1 + usize::from(config.cascade.is_some());
-        Ok(EnvBatch { slots, pool, domain, sampling, obs_dim, action_dim, n_actuated, pattern, unit_names, started: false })
+        let network_coordinator = config.muscle_network.is_some();
+        Ok(EnvBatch { slots, pool, domain, sampling, obs_dim, action_dim, n_actuated, pattern, unit_names, started: false, network_coordinator })
     }
 
     /// The frozen networks of the manifest plus the trained node subsuming `children`.
@@ -316,6 +332,22 @@ impl EnvBatch {
                 })
                 .collect()
         })
+    }
+
+    /// Installs the ONNX muscle network at `path` as every environment's
+    /// network coordinator, episodes going on (a muscle network trained
+    /// alongside the policy); the batch must have been built with one
+    /// (config `muscle_network`).
+    pub fn set_muscle_network(&mut self, path: &Path) -> Result<(), String> {
+        if !self.network_coordinator {
+            return Err(format!("{}: this batch coordinates with the exact QP; build it with config `muscle_network` to use a network", path.display()));
+        }
+        for (i, slot) in self.slots.iter_mut().enumerate() {
+            let muscles = slot.env.muscles().ok_or_else(|| env_err(i, "a muscle network needs a muscle model"))?;
+            let nets = muscle_network(path, muscles)?;
+            slot.env.set_muscle_networks(nets).map_err(|e| env_err(i, e))?;
+        }
+        Ok(())
     }
 
     /// The coordination problems recorded since the last call, environment by environment.

@@ -16,7 +16,9 @@
 //!   "cascade": { "manifest": "runs/pi0/csn.json", "children": ["base"] },
 //!   "threads": 0,                      // worker threads; 0: one per core
 //!   "record_coordination": 0,          // keep every k-th coordination problem (muscle mode); 0: off
-//!   "muscle_network": null }           // an ONNX muscle network: the network coordinator drives the muscles
+//!   "muscle_network": null,            // an ONNX muscle network: the network coordinator drives the muscles
+//!   "reference": null }                // or {"bvh": "walk.bvh", "symmetrise": false, "max_slide": 0.03}:
+//!                                      // a motion-capture walk as the reference (motion::capture)
 //! ```
 //!
 //! Every key is optional; omitted ones take the environment's defaults
@@ -30,6 +32,7 @@
 //! Errors name the field and the value.
 
 use csn_runtime::{Actuation, Conditions, Coordinator, Domain, EnvConfig, Range, Sampling, TorqueCapacity};
+use motion::capture::CaptureOptions;
 use serde_json::{Map, Value};
 use std::path::PathBuf;
 
@@ -40,6 +43,15 @@ pub struct CascadeConfig {
     pub manifest: PathBuf,
     /// Names (in the manifest) of the networks the trained one subsumes.
     pub children: Vec<String>,
+}
+
+/// A motion-capture walk as the reference motion.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ReferenceConfig {
+    /// The BVH file.
+    pub bvh: PathBuf,
+    /// Symmetrising and checks.
+    pub options: CaptureOptions,
 }
 
 /// Everything a batch needs besides its size.
@@ -63,6 +75,8 @@ pub struct BatchConfig {
     pub record_coordination: usize,
     /// The muscle network (ONNX) of the network coordinator; `None`: the exact QP.
     pub muscle_network: Option<PathBuf>,
+    /// A captured reference (resolved against the model at construction); `None`: the generated cycle.
+    pub reference: Option<ReferenceConfig>,
 }
 
 /// The sampling scheme as configured.
@@ -181,6 +195,21 @@ fn cascade(v: &Value) -> Result<CascadeConfig, String> {
     Ok(CascadeConfig { manifest, children })
 }
 
+fn reference(v: &Value) -> Result<ReferenceConfig, String> {
+    let obj = v.as_object().ok_or_else(|| err("reference", format!("expected an object, got {v}")))?;
+    let (mut bvh, mut options) = (None, CaptureOptions::default());
+    fields(obj, "reference", &["bvh", "symmetrise", "max_slide"], |key, value, field| {
+        match key {
+            "bvh" => bvh = Some(PathBuf::from(string(value, field)?)),
+            "symmetrise" => options.symmetrise = boolean(value, field)?,
+            _ => options.max_slide = number(value, field).and_then(|x| if x > 0.0 { Ok(x) } else { Err(err(field, format!("must be > 0 m, got {x}"))) })?,
+        }
+        Ok(())
+    })?;
+    let bvh = bvh.ok_or_else(|| err("reference.bvh", "missing (the motion-capture walk, BVH)"))?;
+    Ok(ReferenceConfig { bvh, options })
+}
+
 impl BatchConfig {
     /// Parses the JSON text of a configuration.
     pub fn from_json(text: &str) -> Result<BatchConfig, String> {
@@ -196,6 +225,7 @@ impl BatchConfig {
             threads: 0,
             record_coordination: 0,
             muscle_network: None,
+            reference: None,
         };
         let known = [
             "actuation",
@@ -217,6 +247,7 @@ impl BatchConfig {
             "threads",
             "record_coordination",
             "muscle_network",
+            "reference",
         ];
         let positive =
             |value: &Value, field: &str| number(value, field).and_then(|x| if x > 0.0 { Ok(x) } else { Err(err(field, format!("must be > 0, got {x}"))) });
@@ -254,6 +285,7 @@ impl BatchConfig {
                 "sampling" => c.sampling = sampling(value)?,
                 "cascade" => c.cascade = if value.is_null() { None } else { Some(cascade(value)?) },
                 "threads" => c.threads = count(value, field)?,
+                "reference" => c.reference = if value.is_null() { None } else { Some(reference(value)?) },
                 "muscle_network" => {
                     c.muscle_network = if value.is_null() { None } else { Some(PathBuf::from(string(value, field)?)) };
                     c.env.coordinator = if c.muscle_network.is_some() { Coordinator::Network } else { Coordinator::ExactQp };
@@ -299,6 +331,14 @@ mod tests {
         assert!(e.contains("`fall_height_ratio`") && e.contains("1.2"), "{e}");
         let e = BatchConfig::from_json(r#"{"torque_capacity": "sometimes"}"#).unwrap_err();
         assert!(e.contains("`torque_capacity`") && e.contains("sometimes"), "{e}");
+        let c = BatchConfig::from_json(r#"{"reference": {"bvh": "walk.bvh", "symmetrise": true}, "muscle_network": "m.onnx"}"#).unwrap();
+        let r = c.reference.unwrap();
+        assert_eq!((r.bvh, r.options.symmetrise), (PathBuf::from("walk.bvh"), true));
+        assert_eq!((c.muscle_network, c.env.coordinator), (Some(PathBuf::from("m.onnx")), Coordinator::Network));
+        let e = BatchConfig::from_json(r#"{"reference": {"symmetrise": true}}"#).unwrap_err();
+        assert!(e.contains("`reference.bvh`") && e.contains("missing"), "{e}");
+        let e = BatchConfig::from_json(r#"{"reference": {"bvh": "w.bvh", "max_slide": 0}}"#).unwrap_err();
+        assert!(e.contains("`reference.max_slide`"), "{e}");
         let e = BatchConfig::from_json(r#"{"horizon": -1}"#).unwrap_err();
         assert!(e.contains("`horizon`") && e.contains("-1"), "{e}");
         let e = BatchConfig::from_json(r#"{"control_hz": 7}"#).unwrap_err();

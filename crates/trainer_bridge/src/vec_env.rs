@@ -274,6 +274,13 @@ impl PyVecEnv {
         Ok((obs, reward, terminated, truncated, info).into_pyobject(py)?.into_any())
     }
 
+    /// Installs the ONNX muscle network at ``path`` as every environment's
+    /// network coordinator; episodes go on. The VecEnv must have been made
+    /// with one (config ``muscle_network``).
+    fn set_muscle_network(&mut self, path: std::path::PathBuf) -> PyResult<()> {
+        self.batch_mut().set_muscle_network(&path).map_err(value_error)
+    }
+
     /// The coordination problems recorded since the last call (config
     /// ``record_coordination`` = k keeps every k-th QP of muscle mode), as a
     /// dict of float64 arrays: ``jc_packed`` (N, P) (N·m per unit activation,

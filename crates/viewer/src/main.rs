@@ -5,6 +5,7 @@
 //! viewer --preset crouch --renderer glow   # OpenGL window, 3D view rendered offscreen
 //! viewer --headless --preset crouch --seconds 3 --screenshot out.png
 //! viewer --seconds 20 --measure            # scripted run: prints FPS, real-time factor, latencies
+//! viewer --reference walk.bvh --symmetrise # a motion-capture walk as the reference
 //! ```
 
 use clap::{Parser, ValueEnum};
@@ -60,6 +61,12 @@ struct Args {
     /// Image or window height, pixels.
     #[arg(long, default_value_t = 720)]
     height: u32,
+    /// A motion-capture walk (BVH) as the reference motion (see `gaitnet simulate --reference`).
+    #[arg(long)]
+    reference: Option<PathBuf>,
+    /// With --reference: make the captured cycle left/right symmetric.
+    #[arg(long, requires = "reference")]
+    symmetrise: bool,
 }
 
 fn main() {
@@ -83,6 +90,12 @@ fn run(args: Args) -> Result<(), String> {
         }
     };
     let mut sim = Simulation::new(anatomy.clone(), conditions.clone(), Actuation::Muscles)?;
+    if let Some(path) = &args.reference {
+        let opts = motion::capture::CaptureOptions { symmetrise: args.symmetrise, ..Default::default() };
+        let captured = motion::capture::load_captured_cycle(&anatomy.skeleton, path, &opts).map_err(|e| e.to_string())?;
+        eprintln!("viewer: reference {}: {}", path.display(), captured.describe());
+        sim.set_reference(Some(captured.cycle))?;
+    }
     match &args.policy {
         Some(p) => sim.load_policy(p)?,
         // The shipped muscle-mode GaitNet policy, where it exists.

@@ -16,6 +16,7 @@ use gait_analysis::playback::{PlaybackOptions, foot_points, low_corners};
 use gait_analysis::report::{analyse, write_report};
 use gait_analysis::{Side, Trajectory};
 use glam::{DVec3, Vec3};
+use motion::reference_gait::ReferenceCycle;
 use skeleton::{Data, Model};
 use std::path::Path;
 
@@ -89,6 +90,8 @@ pub struct Simulation {
     falls: usize,
     /// The run so far (the latest [`MAX_FRAMES`] control steps) in `gait_analysis`'s form.
     recording: Trajectory,
+    /// A captured reference cycle in place of the generated one.
+    reference: Option<ReferenceCycle>,
 }
 
 /// Most control steps kept in the recording (the latest ones): 10 minutes at 30 Hz.
@@ -96,17 +99,22 @@ pub const MAX_FRAMES: usize = 18_000;
 
 /// The environment settings of the viewer: the library defaults in the given
 /// actuation mode, without a horizon (the run goes on until the user resets),
-/// starting from the reference pose and velocity as training does.
-pub fn env_config(actuation: Actuation) -> EnvConfig {
-    EnvConfig { actuation, horizon: f64::INFINITY, pose_optimization: None, ..EnvConfig::default() }
+/// starting from the reference pose and velocity as training does; with a
+/// captured `reference` cycle (`motion::capture`) instead of the generated one.
+pub fn env_config(actuation: Actuation, reference: Option<&ReferenceCycle>) -> EnvConfig {
+    let cfg = EnvConfig { actuation, horizon: f64::INFINITY, pose_optimization: None, ..EnvConfig::default() };
+    match reference {
+        Some(cycle) => cfg.with_captured_reference(cycle.clone()),
+        None => cfg,
+    }
 }
 
 /// The environment of `anatomy` in `actuation` mode (muscle mode with the
 /// exact coordination QP, which runs many times faster than real time here;
 /// the shipped muscle regression network does not walk the body yet, see
 /// `python_train/runs/README.md`).
-fn build_env(anatomy: &Anatomy, actuation: Actuation) -> Result<Env, String> {
-    Env::with_anatomy(anatomy.clone(), env_config(actuation), Domain::body_and_gait()).map_err(|e| e.to_string())
+fn build_env(anatomy: &Anatomy, actuation: Actuation, reference: Option<&ReferenceCycle>) -> Result<Env, String> {
+    Env::with_anatomy(anatomy.clone(), env_config(actuation, reference), Domain::body_and_gait()).map_err(|e| e.to_string())
 }
 
 impl Simulation {
@@ -114,7 +122,7 @@ impl Simulation {
     /// kinematic playback (no policy is loaded yet; [`Simulation::load_policy`]
     /// switches to physics).
     pub fn new(anatomy: Anatomy, conditions: Conditions, actuation: Actuation) -> Result<Simulation, String> {
-        let env = build_env(&anatomy, actuation)?;
+        let env = build_env(&anatomy, actuation, None)?;
         let rig = Rig::new(&anatomy.skeleton)?;
         let data = Data::new(&anatomy.skeleton);
         let ghost_data = Data::new(&anatomy.skeleton);
@@ -139,6 +147,7 @@ impl Simulation {
             message: String::new(),
             falls: 0,
             recording: Trajectory::default(),
+            reference: None,
         };
         sim.restart()?;
         sim.recording = sim.new_recording();
@@ -247,10 +256,20 @@ impl Simulation {
             if !users_policy {
                 self.policy = None;
             }
-            self.env = build_env(&self.anatomy, actuation)?;
+            self.env = build_env(&self.anatomy, actuation, self.reference.as_ref())?;
             self.restart()?;
             self.recording = self.new_recording();
         }
+        Ok(())
+    }
+
+    /// Uses the captured `cycle` (on the reference body, `motion::capture`) as
+    /// the reference motion, or the generated cycle again with `None`; restarts.
+    pub fn set_reference(&mut self, cycle: Option<ReferenceCycle>) -> Result<(), String> {
+        self.reference = cycle;
+        self.env = build_env(&self.anatomy, self.actuation, self.reference.as_ref())?;
+        self.restart()?;
+        self.recording = self.new_recording();
         Ok(())
     }
 
@@ -268,7 +287,7 @@ impl Simulation {
     pub fn load_policy(&mut self, path: &Path) -> Result<(), String> {
         let names = self.env.muscle_names();
         let loaded = load_csn(path, &self.anatomy.skeleton, &names, 1)?;
-        self.env = build_env(&self.anatomy, self.actuation)?;
+        self.env = build_env(&self.anatomy, self.actuation, self.reference.as_ref())?;
         self.policy = Some((path.display().to_string(), loaded));
         self.drive = Drive::Simulate;
         self.restart()?;
@@ -279,7 +298,7 @@ impl Simulation {
     /// Drops the policy: the zero-action controller (exact QP in muscle mode) drives the body.
     pub fn unload_policy(&mut self) -> Result<(), String> {
         self.policy = None;
-        self.env = build_env(&self.anatomy, self.actuation)?;
+        self.env = build_env(&self.anatomy, self.actuation, self.reference.as_ref())?;
         self.restart()
     }
 
@@ -304,7 +323,7 @@ impl Simulation {
 
     /// Control-step duration, s.
     pub fn dt(&self) -> f64 {
-        1.0 / env_config(self.actuation).control_hz
+        1.0 / env_config(self.actuation, None).control_hz
     }
 
     /// Advances one control step. A fall or instability restarts the episode
