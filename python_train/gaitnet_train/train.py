@@ -359,6 +359,9 @@ def main(argv=None):
     a = ap.parse_args(argv)
     config = load_config(a.config)
     if a.export_only:
+        # Exporting needs no rollouts: leave a live run's coordinator file alone.
+        if config["muscle_net"]:
+            config["muscle_net"] = dict(config["muscle_net"], coordinator="qp")
         trainer = Trainer(config, a.out)
         print(f"wrote {trainer.export(a.checkpoint, quantize=a.quantize)}")
         return 0

@@ -93,6 +93,12 @@ fn muscle_mode_walks_with_the_shipped_gaitnet_policy() {
     shipped_policy_walks(&[], "gaitnet");
 }
 
+/// The shipped GaitNet policy walks with its own muscle regression network (`--coordinator network`).
+#[test]
+fn muscle_mode_walks_with_the_shipped_muscle_network() {
+    shipped_policy_walks(&["--coordinator", "network"], "gaitnet");
+}
+
 /// The shipped torque-mode policy drives `--torque` by default; `--no-policy` is the zero-action controller.
 #[test]
 fn torque_mode_walks_with_the_shipped_policy() {

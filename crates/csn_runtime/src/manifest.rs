@@ -131,6 +131,12 @@ pub fn load_csn(path: &Path, model: &skeleton::Model, unit_names: &[String], thr
     Ok(LoadedCsn { csn, domains })
 }
 
+/// True when every network of the manifest `path` lists a muscle network
+/// (what [`load_muscle_networks`] needs).
+pub fn lists_muscle_networks(path: &Path) -> Result<bool, String> {
+    Ok(read_entries(path)?.1.iter().all(|e| e.muscle.is_some()))
+}
+
 /// The muscle networks of the manifest `path` in node order, checked against
 /// `muscles` (packed input and unit count, [`crate::muscle_net`]); an error
 /// when the manifest lists none.

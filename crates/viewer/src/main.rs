@@ -27,6 +27,14 @@ enum RendererKind {
     Glow,
 }
 
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+enum CoordinatorKind {
+    /// The policy's muscle regression networks where its manifest lists them.
+    Network,
+    /// The exact coordination QP.
+    Qp,
+}
+
 #[derive(Parser, Debug)]
 #[command(name = "viewer", about = "Real-time musculoskeletal gait viewer (GaitNet-rs)")]
 struct Args {
@@ -61,6 +69,10 @@ struct Args {
     /// Image or window height, pixels.
     #[arg(long, default_value_t = 720)]
     height: u32,
+    /// Muscle coordinator: `network` (the policy's muscle regression
+    /// networks, where its manifest lists them; else the QP) or `qp` (the exact coordination QP).
+    #[arg(long, value_enum, default_value = "network")]
+    coordinator: CoordinatorKind,
     /// A motion-capture walk (BVH) as the reference motion (see `gaitnet simulate --reference`).
     #[arg(long)]
     reference: Option<PathBuf>,
@@ -90,6 +102,9 @@ fn run(args: Args) -> Result<(), String> {
         }
     };
     let mut sim = Simulation::new(anatomy.clone(), conditions.clone(), Actuation::Muscles)?;
+    if args.coordinator == CoordinatorKind::Qp {
+        sim.set_network_coordinator(false)?;
+    }
     if let Some(path) = &args.reference {
         let opts = motion::capture::CaptureOptions { symmetrise: args.symmetrise, ..Default::default() };
         let captured = motion::capture::load_captured_cycle(&anatomy.skeleton, path, &opts).map_err(|e| e.to_string())?;

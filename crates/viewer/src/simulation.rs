@@ -8,8 +8,8 @@
 
 use crate::snapshot::{BodyPose, ContactForce, JointTorque, MusclePath, Rewards, Snapshot, Sole};
 use anatomy::{Anatomy, BODY_PARAMETERS};
-use csn_runtime::manifest::{LoadedCsn, load_csn, shipped_policy};
-use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig, PhaseClock, StepOutcome};
+use csn_runtime::manifest::{LoadedCsn, lists_muscle_networks, load_csn, load_muscle_networks, shipped_policy};
+use csn_runtime::{Actuation, Conditions, Coordinator, Domain, Env, EnvConfig, MuscleNetworks, PhaseClock, StepOutcome};
 use gait_analysis::angles::ClinicalRig;
 use gait_analysis::norms::Norms;
 use gait_analysis::playback::{PlaybackOptions, foot_points, low_corners};
@@ -92,6 +92,10 @@ pub struct Simulation {
     recording: Trajectory,
     /// A captured reference cycle in place of the generated one.
     reference: Option<ReferenceCycle>,
+    /// Coordinate with the policy's muscle networks where its manifest lists them (else the exact QP).
+    prefer_network: bool,
+    /// The running environment coordinates with muscle networks.
+    network_coordinator: bool,
 }
 
 /// Most control steps kept in the recording (the latest ones): 10 minutes at 30 Hz.
@@ -109,12 +113,18 @@ pub fn env_config(actuation: Actuation, reference: Option<&ReferenceCycle>) -> E
     }
 }
 
-/// The environment of `anatomy` in `actuation` mode (muscle mode with the
-/// exact coordination QP, which runs many times faster than real time here;
-/// the shipped muscle regression network does not walk the body yet, see
-/// `python_train/runs/README.md`).
-fn build_env(anatomy: &Anatomy, actuation: Actuation, reference: Option<&ReferenceCycle>) -> Result<Env, String> {
-    Env::with_anatomy(anatomy.clone(), env_config(actuation, reference), Domain::body_and_gait()).map_err(|e| e.to_string())
+/// The environment of `anatomy` in `actuation` mode, coordinated in muscle
+/// mode by `muscle_networks` where given (the network coordinator), else by the exact QP.
+fn build_env(anatomy: &Anatomy, actuation: Actuation, reference: Option<&ReferenceCycle>, muscle_networks: Option<MuscleNetworks>) -> Result<Env, String> {
+    let mut cfg = env_config(actuation, reference);
+    if muscle_networks.is_some() {
+        cfg.coordinator = Coordinator::Network;
+    }
+    let mut env = Env::with_anatomy(anatomy.clone(), cfg, Domain::body_and_gait()).map_err(|e| e.to_string())?;
+    if let Some(nets) = muscle_networks {
+        env.set_muscle_networks(nets).map_err(|e| e.to_string())?;
+    }
+    Ok(env)
 }
 
 impl Simulation {
@@ -122,7 +132,7 @@ impl Simulation {
     /// kinematic playback (no policy is loaded yet; [`Simulation::load_policy`]
     /// switches to physics).
     pub fn new(anatomy: Anatomy, conditions: Conditions, actuation: Actuation) -> Result<Simulation, String> {
-        let env = build_env(&anatomy, actuation, None)?;
+        let env = build_env(&anatomy, actuation, None, None)?;
         let rig = Rig::new(&anatomy.skeleton)?;
         let data = Data::new(&anatomy.skeleton);
         let ghost_data = Data::new(&anatomy.skeleton);
@@ -148,6 +158,8 @@ impl Simulation {
             falls: 0,
             recording: Trajectory::default(),
             reference: None,
+            prefer_network: true,
+            network_coordinator: false,
         };
         sim.restart()?;
         sim.recording = sim.new_recording();
@@ -256,7 +268,7 @@ impl Simulation {
             if !users_policy {
                 self.policy = None;
             }
-            self.env = build_env(&self.anatomy, actuation, self.reference.as_ref())?;
+            self.rebuild_env()?;
             self.restart()?;
             self.recording = self.new_recording();
         }
@@ -267,7 +279,7 @@ impl Simulation {
     /// the reference motion, or the generated cycle again with `None`; restarts.
     pub fn set_reference(&mut self, cycle: Option<ReferenceCycle>) -> Result<(), String> {
         self.reference = cycle;
-        self.env = build_env(&self.anatomy, self.actuation, self.reference.as_ref())?;
+        self.rebuild_env()?;
         self.restart()?;
         self.recording = self.new_recording();
         Ok(())
@@ -287,8 +299,8 @@ impl Simulation {
     pub fn load_policy(&mut self, path: &Path) -> Result<(), String> {
         let names = self.env.muscle_names();
         let loaded = load_csn(path, &self.anatomy.skeleton, &names, 1)?;
-        self.env = build_env(&self.anatomy, self.actuation, self.reference.as_ref())?;
         self.policy = Some((path.display().to_string(), loaded));
+        self.rebuild_env()?;
         self.drive = Drive::Simulate;
         self.restart()?;
         self.recording = self.new_recording();
@@ -298,8 +310,34 @@ impl Simulation {
     /// Drops the policy: the zero-action controller (exact QP in muscle mode) drives the body.
     pub fn unload_policy(&mut self) -> Result<(), String> {
         self.policy = None;
-        self.env = build_env(&self.anatomy, self.actuation, self.reference.as_ref())?;
+        self.rebuild_env()?;
         self.restart()
+    }
+
+    /// Chooses the muscle coordinator: the policy's muscle networks where its
+    /// manifest lists them (`true`, the default) or the exact QP; restarts.
+    pub fn set_network_coordinator(&mut self, prefer: bool) -> Result<(), String> {
+        self.prefer_network = prefer;
+        self.rebuild_env()?;
+        self.restart()
+    }
+
+    /// True when the muscles are coordinated by the policy's muscle networks (else the exact QP).
+    pub fn network_coordinator(&self) -> bool {
+        self.network_coordinator
+    }
+
+    /// The environment for the current mode, reference and coordinator.
+    fn rebuild_env(&mut self) -> Result<(), String> {
+        let nets = match (&self.policy, self.actuation, self.prefer_network) {
+            (Some((path, _)), Actuation::Muscles, true) if lists_muscle_networks(Path::new(path))? => {
+                Some(load_muscle_networks(Path::new(path), &self.anatomy.muscles, 1)?)
+            }
+            _ => None,
+        };
+        self.network_coordinator = nets.is_some();
+        self.env = build_env(&self.anatomy, self.actuation, self.reference.as_ref(), nets)?;
+        Ok(())
     }
 
     /// What drives the body, in words.
@@ -311,9 +349,11 @@ impl Simulation {
             }
             (Drive::Playback, Some(_)) => "kinematic playback of the reference gait (no physics)".to_string(),
             (Drive::Simulate, Some((path, _))) if Path::new(path) == shipped_policy(self.actuation) => match self.actuation {
+                Actuation::Muscles if self.network_coordinator => format!("the shipped GaitNet policy, muscle regression network ({path})"),
                 Actuation::Muscles => format!("the shipped GaitNet policy, exact coordination QP ({path})"),
                 Actuation::Torques => format!("the shipped torque-mode CSN policy ({path})"),
             },
+            (Drive::Simulate, Some((path, _))) if self.network_coordinator => format!("CSN policy {path}, its muscle regression networks"),
             (Drive::Simulate, Some((path, _))) => format!("CSN policy {path}"),
             (Drive::Simulate, None) => {
                 "no policy loaded: zero-action controller (reference tracked by stable PD; falls within about a second, then restarts)".to_string()

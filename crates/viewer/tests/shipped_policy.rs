@@ -1,5 +1,6 @@
 //! The viewer takes the shipped policy of each actuation mode, which walks:
-//! the muscle-mode GaitNet policy (exact coordination QP) and the torque-mode policy.
+//! the muscle-mode GaitNet policy (its muscle regression network by default,
+//! the exact coordination QP on request) and the torque-mode policy.
 
 use csn_runtime::{Actuation, Conditions};
 use viewer::simulation::Simulation;
@@ -21,6 +22,10 @@ fn each_mode_takes_its_shipped_policy_and_walks() {
     let mut sim = Simulation::new(a.clone(), Conditions::healthy(a.units.len()), Actuation::Muscles).unwrap();
     assert!(sim.controller().starts_with("no policy loaded"), "{}", sim.controller());
     assert!(sim.load_shipped_policy().unwrap());
+    assert!(sim.controller().starts_with("the shipped GaitNet policy, muscle regression network"), "{}", sim.controller());
+    assert!(sim.network_coordinator());
+    walks_three_seconds(&mut sim);
+    sim.set_network_coordinator(false).unwrap();
     assert!(sim.controller().starts_with("the shipped GaitNet policy, exact coordination QP"), "{}", sim.controller());
     walks_three_seconds(&mut sim);
     sim.set_actuation(Actuation::Torques).unwrap();

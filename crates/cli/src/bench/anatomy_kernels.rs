@@ -20,8 +20,9 @@ impl Kernel for LoadModel {
     fn calls_divisor(&self) -> usize {
         200
     }
-    fn run(&mut self, _i: usize) {
-        black_box(Anatomy::parse(&self.text, "model.json").expect("the shipped model parses"));
+    fn run(&mut self, _i: usize) -> Result<(), String> {
+        black_box(Anatomy::parse(&self.text, "model.json").map_err(|e| format!("the shipped model parses: {e}"))?);
+        Ok(())
     }
 }
 
@@ -40,8 +41,9 @@ impl Kernel for Retarget {
     fn calls_divisor(&self) -> usize {
         200
     }
-    fn run(&mut self, _i: usize) {
-        black_box(self.retargeter.scale(&self.params, &Footwear::default()).expect("the bench proportions are in range"));
+    fn run(&mut self, _i: usize) -> Result<(), String> {
+        black_box(self.retargeter.scale(&self.params, &Footwear::default()).map_err(|e| format!("the bench proportions are in range: {e}"))?);
+        Ok(())
     }
 }
 

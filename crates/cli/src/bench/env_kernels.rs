@@ -30,19 +30,21 @@ impl Kernel for ControlStep {
     fn calls_divisor(&self) -> usize {
         20
     }
-    fn prepare(&mut self, _i: usize) {
+    fn prepare(&mut self, _i: usize) -> Result<(), String> {
         if self.ended || self.steps_since_reset >= 8 {
-            self.env.reset(self.conditions.clone(), 0.1).expect("reset");
+            self.env.reset(self.conditions.clone(), 0.1).map_err(|e| format!("reset: {e}"))?;
             // The first step after a reset solves the QP cold: keep it untimed.
-            self.env.step(&self.action).expect("control step");
+            self.env.step(&self.action).map_err(|e| format!("control step: {e}"))?;
             self.steps_since_reset = 1;
             self.ended = false;
         }
+        Ok(())
     }
-    fn run(&mut self, _i: usize) {
-        let out = black_box(self.env.step(&self.action).expect("control step"));
+    fn run(&mut self, _i: usize) -> Result<(), String> {
+        let out = black_box(self.env.step(&self.action).map_err(|e| format!("control step: {e}"))?);
         self.steps_since_reset += 1;
         self.ended = out.terminated.is_some() || out.truncated;
+        Ok(())
     }
 }
 
@@ -82,8 +84,9 @@ impl Kernel for CsnDecision {
     fn calls_divisor(&self) -> usize {
         20
     }
-    fn run(&mut self, _i: usize) {
-        black_box(self.csn.decide(&self.states, |_, _| 0.0).expect("CSN decision"));
+    fn run(&mut self, _i: usize) -> Result<(), String> {
+        black_box(self.csn.decide(&self.states, |_, _| 0.0).map_err(|e| format!("CSN decision: {e}"))?);
+        Ok(())
     }
 }
 

@@ -63,7 +63,9 @@ pub trait Kernel {
     /// Human-readable name.
     fn name(&self) -> &'static str;
     /// Untimed set-up before call `i`; kernels that override it return true from `has_prepare`.
-    fn prepare(&mut self, _i: usize) {}
+    fn prepare(&mut self, _i: usize) -> Result<(), String> {
+        Ok(())
+    }
     /// Whether `prepare` does anything (then calls are timed one by one).
     fn has_prepare(&self) -> bool {
         false
@@ -72,27 +74,29 @@ pub trait Kernel {
     fn calls_divisor(&self) -> usize {
         1
     }
-    /// The timed call on input `i`.
-    fn run(&mut self, i: usize);
+    /// The timed call on input `i`; an error (a model that fails, e.g. blows
+    /// up) ends the benchmark with it.
+    fn run(&mut self, i: usize) -> Result<(), String>;
 }
 
-fn time_round(k: &mut dyn Kernel, calls: usize) -> f64 {
+fn time_round(k: &mut dyn Kernel, calls: usize) -> Result<f64, String> {
     let calls = (calls / k.calls_divisor()).max(1);
+    let failed = |k: &dyn Kernel, c: usize, e: String| format!("bench kernel '{}' ({}), call {c}: {e}", k.key(), k.name());
     if k.has_prepare() {
         let mut total = 0.0;
         for c in 0..calls {
-            k.prepare(c % INPUTS);
+            k.prepare(c % INPUTS).map_err(|e| failed(k, c, e))?;
             let t = Instant::now();
-            k.run(c % INPUTS);
+            k.run(c % INPUTS).map_err(|e| failed(k, c, e))?;
             total += t.elapsed().as_secs_f64();
         }
-        total * 1e6 / calls as f64
+        Ok(total * 1e6 / calls as f64)
     } else {
         let t = Instant::now();
         for c in 0..calls {
-            k.run(c % INPUTS);
+            k.run(c % INPUTS).map_err(|e| failed(k, c, e))?;
         }
-        t.elapsed().as_secs_f64() * 1e6 / calls as f64
+        Ok(t.elapsed().as_secs_f64() * 1e6 / calls as f64)
     }
 }
 
@@ -135,7 +139,7 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     // One warm-up round, then the timed ones.
     for round in 0..=args.rounds {
         for (k, kernel) in kernels.iter_mut().enumerate() {
-            let us = time_round(kernel.as_mut(), args.calls);
+            let us = time_round(kernel.as_mut(), args.calls)?;
             if round > 0 {
                 samples[k].push(us);
             }

@@ -83,32 +83,36 @@ impl Kernel for MuscleStage<'_> {
     fn calls_divisor(&self) -> usize {
         if self.stage == Stage::SolveCold { 50 } else { 1 }
     }
-    fn prepare(&mut self, i: usize) {
+    fn prepare(&mut self, i: usize) -> Result<(), String> {
         let t = &self.traj;
         forward_kinematics(self.model, &mut self.sd, &t.q[i], &t.v);
         if self.stage != Stage::Update {
-            muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a).expect("muscle update");
+            muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a).map_err(|e| format!("muscle update: {e}"))?;
         }
         if matches!(self.stage, Stage::SolveWarm | Stage::SolveCold) {
-            muscle_sim::coordination_data(self.muscles, &mut self.md).expect("coordination data");
+            muscle_sim::coordination_data(self.muscles, &mut self.md).map_err(|e| format!("coordination data: {e}"))?;
         }
         if self.stage == Stage::SolveCold {
             self.md.reset_warm_start();
         }
+        Ok(())
     }
-    fn run(&mut self, i: usize) {
+    fn run(&mut self, i: usize) -> Result<(), String> {
         let t = &self.traj;
         match self.stage {
             Stage::Update => {
-                black_box(muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a).expect("muscle update"));
+                black_box(muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a).map_err(|e| format!("muscle update: {e}"))?);
             }
             Stage::Jacobian => {
-                black_box(muscle_sim::coordination_data(self.muscles, &mut self.md).expect("coordination data"));
+                black_box(muscle_sim::coordination_data(self.muscles, &mut self.md).map_err(|e| format!("coordination data: {e}"))?);
             }
             Stage::SolveWarm | Stage::SolveCold => {
-                black_box(muscle_sim::solve(self.muscles, &mut self.md, &t.tau_des[i], &SolverOptions::default()).expect("coordination solve"));
+                black_box(
+                    muscle_sim::solve(self.muscles, &mut self.md, &t.tau_des[i], &SolverOptions::default()).map_err(|e| format!("coordination solve: {e}"))?,
+                );
             }
         }
+        Ok(())
     }
 }
 
@@ -133,16 +137,17 @@ impl Kernel for MuscleStep<'_> {
     fn name(&self) -> &'static str {
         "480 Hz step standing with all muscles (+ contact)"
     }
-    fn run(&mut self, _i: usize) {
+    fn run(&mut self, _i: usize) -> Result<(), String> {
         self.q.copy_from_slice(&self.standing.q);
         self.v.copy_from_slice(&self.standing.v);
         let zero = &self.standing.tau;
-        prepare_step(self.model, &mut self.sd, &self.q, &self.v, None, &self.cfg).expect("prepare");
-        let fm = muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &self.a).expect("muscle update");
+        prepare_step(self.model, &mut self.sd, &self.q, &self.v, None, &self.cfg).map_err(|e| format!("prepare: {e}"))?;
+        let fm = muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &self.a).map_err(|e| format!("muscle update: {e}"))?;
         for (f, m) in self.sd.fext.iter_mut().zip(fm) {
             *f += *m;
         }
-        finish_step(self.model, &mut self.sd, &mut self.q, &mut self.v, zero, &self.cfg).expect("muscle step");
+        finish_step(self.model, &mut self.sd, &mut self.q, &mut self.v, zero, &self.cfg).map_err(|e| format!("muscle step: {e}"))?;
+        Ok(())
     }
 }
 

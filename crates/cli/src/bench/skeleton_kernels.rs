@@ -68,8 +68,9 @@ impl<F: FnMut(&Model, &mut Data, &States, usize)> Kernel for Dyn<'_, F> {
     fn name(&self) -> &'static str {
         self.name
     }
-    fn run(&mut self, i: usize) {
+    fn run(&mut self, i: usize) -> Result<(), String> {
         (self.f)(self.model, &mut self.data, &self.states, i);
+        Ok(())
     }
 }
 
@@ -90,10 +91,11 @@ impl Kernel for StandingStep<'_> {
     fn name(&self) -> &'static str {
         "480 Hz step standing (contact + ABA + integration)"
     }
-    fn run(&mut self, _i: usize) {
+    fn run(&mut self, _i: usize) -> Result<(), String> {
         self.q.copy_from_slice(&self.standing.q);
         self.v.copy_from_slice(&self.standing.v);
-        step(self.model, &mut self.data, &mut self.q, &mut self.v, &self.standing.tau, None, &self.cfg).expect("standing step");
+        step(self.model, &mut self.data, &mut self.q, &mut self.v, &self.standing.tau, None, &self.cfg).map_err(|e| format!("standing step: {e}"))?;
+        Ok(())
     }
 }
 
