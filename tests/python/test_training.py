@@ -224,3 +224,36 @@ def test_init_from_starts_a_muscle_mode_run_from_a_torque_mode_checkpoint(tmp_pa
     wider = tiny_config(policy={"widths": [16, 16], "log_std": -0.5}, iterations=0, init_from=str(tmp_path / "torque" / "checkpoint.pt"))
     with pytest.raises(ValueError, match="init_from .*checkpoint.pt: its policy does not fit"):
         train.run(wider, tmp_path / "wider", progress=False)
+
+
+def test_network_coordinated_run_labels_its_own_states_and_resumes(tmp_path):
+    """muscle_net.coordinator = "network": the muscle network being trained
+    coordinates the rollouts, the recorded problems carry the exact QP's
+    labels (not the network's activations), the environments take the new
+    network after each fit, and a resume from the checkpoint and the buffer
+    file gives the same next iteration."""
+    env = {"actuation": "muscles", "horizon": 0.5, "pose_optimization": False, "threads": 2}
+    cfg = tiny_config(env=env, steps_per_env=3, segment_iterations=1,
+                      muscle_net={"every_qp": 4, "epochs": 1, "capacity": 100, "coordinator": "network"})
+    trainer = train.Trainer(cfg, tmp_path / "a")
+    assert (tmp_path / "a" / "coordinator.muscle.onnx").exists()
+    trainer.step()
+    trainer.save()
+    assert (tmp_path / "a" / "muscle_buffer.npz").exists()
+    buf = trainer.muscle.buffer
+    with torch.no_grad():
+        net = trainer.muscle.net(*(torch.from_numpy(buf[k]) for k in ("jc_packed", "passive", "tau_des"))).numpy()
+    labels = buf["activations"]
+    assert labels.shape[0] == 12 and labels.min() >= 0 and labels.max() <= 1
+    assert np.abs(labels - net).max() > 1e-3, "the labels are the QP's"
+    after = trainer.step()
+    resumed = train.Trainer(cfg, tmp_path / "b")
+    resumed.out = tmp_path / "a"
+    resumed.load_state(checkpoint.load(tmp_path / "a" / "checkpoint.pt"))
+    again = resumed.step()
+    for k in ("policy_loss", "value_loss", "muscle_loss", "reward_mean"):
+        assert after[k] == again[k], k
+    # A batch built for the exact QP refuses a network.
+    qp = gaitnet.VecEnv(1, env)
+    with pytest.raises(ValueError, match="exact QP"):
+        qp.set_muscle_network(str(tmp_path / "a" / "coordinator.muscle.onnx"))
