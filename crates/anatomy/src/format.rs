@@ -60,8 +60,8 @@ impl Side {
     /// The side a unit name implies: `L_`/`R_` prefix, else a final `L`/`R`.
     pub fn of_name(name: &str) -> Side {
         match skeleton::mirror::split_side_prefix(name) {
-            Some((skeleton::mirror::Lateral::Left, _)) => Side::Left,
-            Some((skeleton::mirror::Lateral::Right, _)) => Side::Right,
+            Some((skeleton::Side::Left, _)) => Side::Left,
+            Some((skeleton::Side::Right, _)) => Side::Right,
             None if name.ends_with('L') => Side::Left,
             None if name.ends_with('R') => Side::Right,
             None => Side::Midline,

@@ -78,50 +78,6 @@ pub mod spatiotemporal;
 pub mod trajectory;
 
 pub use error::AnalysisError;
+/// A side of the body (skeleton's).
+pub use skeleton::Side;
 pub use trajectory::Trajectory;
-
-use serde::Serialize;
-
-/// A side of the body.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Side {
-    /// The subject's left (+x).
-    Left,
-    /// The subject's right (−x).
-    Right,
-}
-
-impl Side {
-    /// Left, then right.
-    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
-
-    /// 0 for left, 1 for right.
-    pub fn index(self) -> usize {
-        self as usize
-    }
-
-    /// +1 on the left (x > 0), −1 on the right.
-    pub fn lateral(self) -> f64 {
-        match self {
-            Side::Left => 1.0,
-            Side::Right => -1.0,
-        }
-    }
-
-    /// The other side.
-    pub fn opposite(self) -> Side {
-        match self {
-            Side::Left => Side::Right,
-            Side::Right => Side::Left,
-        }
-    }
-
-    /// `left` or `right`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Side::Left => "left",
-            Side::Right => "right",
-        }
-    }
-}

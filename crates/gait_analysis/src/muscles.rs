@@ -33,11 +33,7 @@ pub struct MuscleGroup {
 pub fn group_units(names: &[String]) -> Vec<MuscleGroup> {
     let mut groups: Vec<MuscleGroup> = Vec::new();
     for (i, n) in names.iter().enumerate() {
-        let (side, rest) = match skeleton::mirror::split_side_prefix(n) {
-            Some((skeleton::mirror::Lateral::Left, r)) => (Side::Left, r),
-            Some((skeleton::mirror::Lateral::Right, r)) => (Side::Right, r),
-            None => continue,
-        };
+        let Some((side, rest)) = skeleton::mirror::split_side_prefix(n) else { continue };
         let base = match rest.rsplit_once('_') {
             Some((b, k)) if !k.is_empty() && k.chars().all(|c| c.is_ascii_digit()) => b,
             _ => rest,

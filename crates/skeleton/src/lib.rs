@@ -54,7 +54,7 @@ pub use kinematics::{
     angular_momentum_about_com, body_jacobian, center_of_mass, center_of_mass_acceleration, center_of_mass_velocity, forward_kinematics,
     forward_kinematics_acceleration, forward_kinematics_positions, kinetic_energy, momentum, point_jacobian, potential_energy,
 };
-pub use mirror::JointVector;
+pub use mirror::{JointVector, Side};
 pub use model::{Body, BodySpec, JointKind, Model, ModelError};
 pub use model_file::{ModelFile, load_model};
 pub use passive::LimitParams;

@@ -16,17 +16,52 @@ const M: DMat3 = DMat3::from_cols(DVec3::new(-1.0, 0.0, 0.0), DVec3::Y, DVec3::Z
 
 /// The side of a name with the unit convention's prefix (`L_…` left, `R_…`
 /// right) and the rest of the name; `None` without such a prefix.
-pub fn split_side_prefix(name: &str) -> Option<(Lateral, &str)> {
-    name.strip_prefix("L_").map(|rest| (Lateral::Left, rest)).or_else(|| name.strip_prefix("R_").map(|rest| (Lateral::Right, rest)))
+pub fn split_side_prefix(name: &str) -> Option<(Side, &str)> {
+    name.strip_prefix("L_").map(|rest| (Side::Left, rest)).or_else(|| name.strip_prefix("R_").map(|rest| (Side::Right, rest)))
 }
 
-/// A side named by a left/right naming convention.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Lateral {
+/// A side of the body (the subject's left is +x; crate docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Side {
     /// The subject's left (+x).
     Left,
     /// The subject's right (−x).
     Right,
+}
+
+impl Side {
+    /// Left, then right.
+    pub const BOTH: [Side; 2] = [Side::Left, Side::Right];
+
+    /// 0 for left, 1 for right.
+    pub fn index(self) -> usize {
+        self as usize
+    }
+
+    /// +1 on the left (x > 0), −1 on the right.
+    pub fn lateral(self) -> f64 {
+        match self {
+            Side::Left => 1.0,
+            Side::Right => -1.0,
+        }
+    }
+
+    /// The other side.
+    pub fn opposite(self) -> Side {
+        match self {
+            Side::Left => Side::Right,
+            Side::Right => Side::Left,
+        }
+    }
+
+    /// `left` or `right`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Side::Left => "left",
+            Side::Right => "right",
+        }
+    }
 }
 
 /// The name of the mirror twin of `name`, if it follows a left/right
