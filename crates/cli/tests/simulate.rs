@@ -117,6 +117,19 @@ fn report_value(dir: &std::path::Path, name: &str) -> f64 {
     r["spatiotemporal"]["rows"].as_array().unwrap().iter().find(|x| x["name"] == name).unwrap()["both"]["mean"].as_f64().unwrap()
 }
 
+/// `gaitnet simulate --playback --seconds 6 --report --reference walk --out out`, which must succeed.
+fn play_capture(walk: &std::path::Path, out: &std::path::Path) -> std::process::Output {
+    let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
+        .args(["simulate", "--playback", "--seconds", "6", "--report", "--reference"])
+        .arg(walk)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    o
+}
+
 /// `--reference walk.bvh --playback --report` on a capture the test writes
 /// (the shipped body's generated cycle at 100 steps/min and 1.2 m, 2.6
 /// cycles from phase 0.3): the report gives the capture's cadence, stride
@@ -138,14 +151,7 @@ fn a_captured_walk_is_the_reference_of_a_playback() {
     };
     let walk = write(2.6, "walk.bvh");
     let out = dir.join("run");
-    let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
-        .args(["simulate", "--playback", "--seconds", "6", "--report", "--reference"])
-        .arg(&walk)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let o = play_capture(&walk, &out);
     let stdout = String::from_utf8_lossy(&o.stdout);
     assert!(stdout.contains("reference: ") && stdout.contains("walk.bvh"), "{stdout}");
     let (cadence, stride, stance) = (report_value(&out, "cadence"), report_value(&out, "stride_length"), report_value(&out, "stance"));
@@ -169,14 +175,7 @@ fn a_captured_walk_is_the_reference_of_a_playback() {
 fn the_gaitnet_walk_capture_plays_with_its_cadence() {
     let walk = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/anchors/gaitnet/walk.bvh");
     let out = std::env::temp_dir().join(format!("gaitnet-capture-walk-{}", std::process::id()));
-    let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
-        .args(["simulate", "--playback", "--seconds", "6", "--report", "--reference"])
-        .arg(&walk)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    play_capture(&walk, &out);
     let cadence = report_value(&out, "cadence");
     assert!((cadence - 120.0 / 1.1).abs() < 0.5, "cadence {cadence}");
     let stance = report_value(&out, "stance");

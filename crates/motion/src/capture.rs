@@ -455,11 +455,11 @@ pub fn captured_cycle(model: &Model, bvh: &Bvh, opts: &CaptureOptions) -> Result
     let corners = foot_corners(model).map_err(|m| invalid(bvh, m))?;
     let mut found = contacts(model, &frames, &corners, dt, opts);
     let left_strikes = |c: &Contacts| c.runs[0].iter().filter(|r| r.0 > 0).count();
-    if left_strikes(&found) < 2 {
-        if let Some(repeated) = repeated_if_cyclic(model, &frames) {
-            frames = repeated;
-            found = contacts(model, &frames, &corners, dt, opts);
-        }
+    if left_strikes(&found) < 2
+        && let Some(repeated) = repeated_if_cyclic(model, &frames)
+    {
+        frames = repeated;
+        found = contacts(model, &frames, &corners, dt, opts);
     }
     lock_stance_feet(&mut frames, &found, &corners);
     let Contacts { tracks, ground, on, runs } = contacts(model, &frames, &corners, dt, opts);
