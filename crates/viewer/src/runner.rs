@@ -163,8 +163,11 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
                 Err(RecvTimeoutError::Disconnected) => return,
             }
         }
-        let mut changed = false;
+        let (mut changed, mut rebase) = (false, false);
         for c in pending {
+            // Conditions change in place, the run's clock going on: the pacing keeps its
+            // origin and catches up the few ms the change took. Every other command restarts the pacing.
+            rebase |= !matches!(c, Command::SetConditions(..));
             let result = match c {
                 Command::SetConditions(conditions, version) => {
                     let (t, cpu) = (Instant::now(), thread_cpu_time());
@@ -196,8 +199,10 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
             if let Err(e) = result {
                 let _ = events.send(Event::Error(e));
             }
-            origin = (Instant::now(), sim.time());
             changed = true;
+        }
+        if rebase {
+            origin = (Instant::now(), sim.time());
         }
         if changed && !publish(&mut sim, factors) {
             return;
