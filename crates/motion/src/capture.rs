@@ -289,6 +289,14 @@ fn corner_tracks(model: &Model, frames: &[Vec<f64>]) -> Vec<Vec<DVec3>> {
         .collect()
 }
 
+/// Horizontal speed of corner `c` in frame `f` of `tracks` (frames `dt` s
+/// apart), m/s: the central difference, one-sided at the ends.
+fn horizontal_speed(tracks: &[Vec<DVec3>], f: usize, c: usize, dt: f64) -> f64 {
+    let (a, b) = (f.saturating_sub(1), (f + 1).min(tracks.len() - 1));
+    let d = tracks[b][c] - tracks[a][c];
+    DVec3::new(d.x, 0.0, d.z).length() / (dt * (b - a).max(1) as f64)
+}
+
 /// A corner closer than this to its foot's ground level touches, for the slide measure, m
 /// (the touch band of the generated cycle's tests).
 const SLIDE_TOUCH: f64 = 0.005;
@@ -303,9 +311,7 @@ fn stance_slide(tracks: &[Vec<DVec3>], on: &[bool], corners: &[usize], ground: f
         let mut start: Option<DVec3> = None;
         for (f, (frame, &on)) in tracks.iter().zip(on).enumerate() {
             let p = frame[c];
-            let (a, b) = (f.saturating_sub(1), (f + 1).min(tracks.len() - 1));
-            let speed = DVec3::new(tracks[b][c].x - tracks[a][c].x, 0.0, tracks[b][c].z - tracks[a][c].z).length() / (dt * (b - a).max(1) as f64);
-            if on && p.y - ground <= SLIDE_TOUCH && speed < opts.contact_speed {
+            if on && p.y - ground <= SLIDE_TOUCH && horizontal_speed(tracks, f, c, dt) < opts.contact_speed {
                 let s = *start.get_or_insert(p);
                 slide = slide.max(DVec3::new(p.x - s.x, 0.0, p.z - s.z).length());
             } else {
@@ -354,12 +360,7 @@ fn contacts(model: &Model, frames: &[Vec<f64>], corners: &[Vec<usize>; 2], dt: f
     let on = [0, 1].map(|side| {
         (0..frames.len())
             .map(|f| {
-                let (a, b) = (f.saturating_sub(1), (f + 1).min(frames.len() - 1));
-                corners[side].iter().any(|&c| {
-                    let (pa, pb) = (tracks[a][c], tracks[b][c]);
-                    let speed = DVec3::new(pb.x - pa.x, 0.0, pb.z - pa.z).length() / (dt * (b - a).max(1) as f64);
-                    tracks[f][c].y - ground[side] < opts.contact_height && speed < opts.contact_speed
-                })
+                corners[side].iter().any(|&c| tracks[f][c].y - ground[side] < opts.contact_height && horizontal_speed(&tracks, f, c, dt) < opts.contact_speed)
             })
             .collect::<Vec<bool>>()
     });
