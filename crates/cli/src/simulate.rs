@@ -238,8 +238,8 @@ fn controller_policy(args: &SimulateArgs) -> Option<PathBuf> {
     }
     args.policy.clone().or_else(|| {
         let actuation = if args.torque { Actuation::Torques } else { Actuation::Muscles };
-        let shipped = csn_runtime::manifest::shipped_policy(actuation);
-        (args.model.is_none() && shipped.exists()).then(|| shipped.canonicalize().unwrap_or(shipped))
+        let shipped = csn_runtime::manifest::shipped_policy(actuation).filter(|_| args.model.is_none())?;
+        Some(shipped.canonicalize().unwrap_or(shipped))
     })
 }
 

@@ -182,3 +182,37 @@ fn the_gaitnet_walk_capture_plays_with_its_cadence() {
     assert!((55.0..62.0).contains(&stance), "stance {stance} %");
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// The shipped policies are found at run time in the data directory
+/// (`csn_runtime::data`): `$GAITNET_DATA` holding a copy of the torque
+/// policy drives a run started in another directory; an empty one leaves the
+/// zero-action controller (an explicit data directory is never replaced).
+#[test]
+fn shipped_policies_come_from_the_data_directory() {
+    let root = std::env::temp_dir().join(format!("gaitnet-data-dir-{}", std::process::id()));
+    let data = root.join("data");
+    let policy = data.join("policies/torque");
+    std::fs::create_dir_all(&policy).unwrap();
+    let shipped = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/policies/torque");
+    for f in ["csn.json", "base.onnx"] {
+        std::fs::copy(shipped.join(f), policy.join(f)).unwrap();
+    }
+    let run = |data_dir: &std::path::Path| {
+        let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
+            .current_dir(&root)
+            .env("GAITNET_DATA", data_dir)
+            .args(["simulate", "--torque", "--seconds", "0.2", "--out", "run"])
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stdout).into_owned()
+    };
+    let stdout = run(&data);
+    let expected = policy.join("csn.json").canonicalize().unwrap();
+    assert!(stdout.contains(&format!("controller: CSN policy {}", expected.display())), "{stdout}");
+    let empty = root.join("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let stdout = run(&empty);
+    assert!(stdout.contains("controller: zero action"), "{stdout}");
+    let _ = std::fs::remove_dir_all(&root);
+}

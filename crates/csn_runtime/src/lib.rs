@@ -43,6 +43,7 @@ pub mod conditions;
 pub mod config;
 pub mod coordination_log;
 pub mod csn;
+pub mod data;
 pub mod env;
 pub mod initial_pose;
 pub mod int8_weights;

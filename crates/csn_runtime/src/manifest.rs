@@ -25,16 +25,17 @@ use crate::onnx::OnnxNetwork;
 use crate::state::StateLayout;
 use std::path::{Path, PathBuf};
 
-/// The shipped policy of an actuation mode on the shipped model: muscle mode
-/// `assets/policies/gaitnet/csn.json` (the GaitNet base network π⁰ with its
-/// muscle regression network), torque mode `assets/policies/torque/csn.json`
+/// The shipped policy of an actuation mode on the shipped model, if the
+/// data directory ([`crate::data`]) has it: muscle mode
+/// `policies/gaitnet/csn.json` (the GaitNet base network π⁰ with its
+/// muscle regression network), torque mode `policies/torque/csn.json`
 /// (`python_train/runs/README.md` tells how each was trained).
-pub fn shipped_policy(actuation: Actuation) -> PathBuf {
+pub fn shipped_policy(actuation: Actuation) -> Option<PathBuf> {
     let folder = match actuation {
         Actuation::Muscles => "gaitnet",
         Actuation::Torques => "torque",
     };
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/policies").join(folder).join("csn.json")
+    crate::data::find(&format!("policies/{folder}/csn.json"))
 }
 
 /// A cascade loaded from a manifest, with each network's domain.

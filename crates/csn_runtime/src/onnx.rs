@@ -32,7 +32,7 @@ use crate::csn::Network;
 use crate::int8_weights::{self, Int8Kernels};
 use ort::session::Session;
 use ort::value::{TensorRef, ValueType};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::{Mutex, OnceLock};
 use thiserror::Error;
 
@@ -71,38 +71,10 @@ pub enum OnnxError {
     },
 }
 
-fn find_library() -> Result<PathBuf, OnnxError> {
-    if let Ok(p) = std::env::var("ORT_DYLIB_PATH") {
-        let p = PathBuf::from(p);
-        return if p.exists() { Ok(p) } else { Err(OnnxError::Runtime(format!("ORT_DYLIB_PATH={} does not exist", p.display()))) };
-    }
-    let roots = [PathBuf::from("."), PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")];
-    for root in roots {
-        let lib = root.join(".venv/lib");
-        let Ok(pythons) = std::fs::read_dir(&lib) else { continue };
-        for py in pythons.flatten() {
-            let capi = py.path().join("site-packages/onnxruntime/capi");
-            let Ok(files) = std::fs::read_dir(&capi) else { continue };
-            let mut found: Vec<PathBuf> = files
-                .flatten()
-                .map(|f| f.path())
-                .filter(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("libonnxruntime.so.")))
-                .collect();
-            found.sort();
-            if let Some(p) = found.pop() {
-                return Ok(p);
-            }
-        }
-    }
-    Err(OnnxError::Runtime(
-        "libonnxruntime.so.* not found: install the onnxruntime wheel (scripts/setup.sh does, into .venv) or set ORT_DYLIB_PATH to site-packages/onnxruntime/capi/libonnxruntime.so.<version>".into(),
-    ))
-}
-
 fn environment() -> Result<&'static ort::environment::Environment, OnnxError> {
     static ENV: OnceLock<Result<ort::environment::Environment, OnnxError>> = OnceLock::new();
     ENV.get_or_init(|| {
-        let lib = find_library()?;
+        let lib = crate::data::onnx_runtime_library().map_err(OnnxError::Runtime)?;
         ort::init_from(&lib)
             .map_err(|e| OnnxError::Runtime(format!("{}: {e}", lib.display())))?
             .with_name("gaitnet")

@@ -260,10 +260,10 @@ impl Simulation {
     pub fn set_actuation(&mut self, actuation: Actuation) -> Result<(), String> {
         if actuation != self.actuation {
             let shipped = shipped_policy(actuation);
-            let users_policy = self.policy.as_ref().is_some_and(|(p, _)| Path::new(p) != shipped_policy(self.actuation));
+            let users_policy = self.policy.as_ref().is_some_and(|(p, _)| shipped_policy(self.actuation).is_none_or(|s| Path::new(p) != s));
             self.actuation = actuation;
-            if !users_policy && shipped.exists() {
-                return self.load_policy(&shipped);
+            if let (false, Some(shipped)) = (users_policy, &shipped) {
+                return self.load_policy(shipped);
             }
             if !users_policy {
                 self.policy = None;
@@ -287,10 +287,7 @@ impl Simulation {
 
     /// Loads the shipped policy of the current actuation mode, if there is one (returns whether it did).
     pub fn load_shipped_policy(&mut self) -> Result<bool, String> {
-        let shipped = shipped_policy(self.actuation);
-        if !shipped.exists() {
-            return Ok(false);
-        }
+        let Some(shipped) = shipped_policy(self.actuation) else { return Ok(false) };
         self.load_policy(&shipped)?;
         Ok(true)
     }
@@ -348,7 +345,7 @@ impl Simulation {
                     .to_string()
             }
             (Drive::Playback, Some(_)) => "kinematic playback of the reference gait (no physics)".to_string(),
-            (Drive::Simulate, Some((path, _))) if Path::new(path) == shipped_policy(self.actuation) => match self.actuation {
+            (Drive::Simulate, Some((path, _))) if shipped_policy(self.actuation).is_some_and(|s| Path::new(path) == s) => match self.actuation {
                 Actuation::Muscles if self.network_coordinator => format!("the shipped GaitNet policy, muscle regression network ({path})"),
                 Actuation::Muscles => format!("the shipped GaitNet policy, exact coordination QP ({path})"),
                 Actuation::Torques => format!("the shipped torque-mode CSN policy ({path})"),
