@@ -13,23 +13,35 @@
 //! simulation step of the next control step starts from; a coordination step
 //! updates the muscle geometry first and the forces once its activations are
 //! solved.
+//!
+//! The stages, one file each: `env/actuation.rs` (what drives the skeleton
+//! in a 480 Hz step: coordinator and muscle forces, or clipped stable-PD
+//! torques), `env/tracking.rs` (head, footholds, COM speed, falls: the
+//! reward's inputs and the termination) and `env/observation.rs` (the state,
+//! mirrored for φ ≥ 0.5). The reward's formula is [`crate::reward`].
+
+mod actuation;
+mod observation;
+mod tracking;
 
 use crate::conditions::{ConditionError, Conditions, Domain};
-use crate::config::{Actuation, Coordinator, EnvConfig, PdTargetVelocity, TorqueCapacity};
+use crate::config::{Actuation, Coordinator, EnvConfig, PdTargetVelocity};
 use crate::coordination_log::{CoordinationLog, CoordinationSample};
 use crate::initial_pose::PoseProblem;
 use crate::mirroring::Mirror;
 use crate::muscle_net::MuscleNetworks;
 use crate::phase::PhaseClock;
-use crate::reward::{RewardInputs, RewardTerms};
-use crate::state::{StateLayout, StateWriter};
+use crate::reward::RewardTerms;
+use crate::state::StateLayout;
 use crate::target::displace;
+use actuation::Actuator;
 use glam::DVec3;
 use motion::reference_gait::{GaitParams, ReferenceCycle, reference_cycle};
-use muscle_sim::{MuscleData, MuscleModel, SolverOptions};
-use skeleton::{Data, Model, StepConfig, center_of_mass, center_of_mass_velocity, forward_kinematics};
-use std::collections::VecDeque;
+use muscle_sim::{MuscleData, MuscleModel};
+use observation::{Observer, Scene};
+use skeleton::{Data, Model, StepConfig, forward_kinematics};
 use thiserror::Error;
+use tracking::GaitTracker;
 
 /// Why an episode ended early.
 #[derive(Clone, Debug, PartialEq)]
@@ -119,26 +131,6 @@ impl From<String> for StepFailure {
     }
 }
 
-/// The non-kinematic parts of a state, possibly mirrored.
-struct View<'a> {
-    capacity: &'a [[f64; 3]],
-    phi: f64,
-    t_hat: f64,
-    foothold: DVec3,
-    weakness: &'a [f64],
-    contracture: &'a [f64],
-    body: [f64; 10],
-}
-
-/// Body ratios of the mirrored body: left and right parameters swapped.
-fn mirrored_body(b: &anatomy::BodyParameters) -> [f64; 10] {
-    let names = anatomy::scaling::BODY_PARAMETERS.map(|p| p.name);
-    names.map(|n| {
-        let twin = n.strip_suffix("_l").map(|s| format!("{s}_r")).or_else(|| n.strip_suffix("_r").map(|s| format!("{s}_l"))).unwrap_or_else(|| n.to_string());
-        b.values[names.iter().position(|x| *x == twin).unwrap_or(0)]
-    })
-}
-
 /// The result of one control step.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StepOutcome {
@@ -155,65 +147,30 @@ pub struct StepOutcome {
     pub unconverged_solves: usize,
 }
 
-/// The environment. Owns the model, the muscles and all simulation state.
+/// The environment. Owns the model, the muscles and all simulation state;
+/// its stages are [`Actuator`] (the 480 Hz actuation), [`GaitTracker`]
+/// (reward and termination measures) and [`Observer`] (the state).
 pub struct Env {
     model: Model,
-    muscles: Option<MuscleModel>,
     config: EnvConfig,
     step_config: StepConfig,
     substeps: usize,
     domain: Domain,
     layout: StateLayout,
     data: Data,
-    muscle_data: Option<MuscleData>,
+    actuator: Actuator,
     reference: Option<ReferenceCycle>,
     /// The last generated cycle on the base body, before the leg scale, and its (stride, cadence) ratios.
     base_reference: Option<((f64, f64), ReferenceCycle)>,
     conditions: Conditions,
     q: Vec<f64>,
     v: Vec<f64>,
-    activations: Vec<f64>,
-    /// The muscle state (geometry, forces, coordination data) is that of the
-    /// current (q, v) and activations: set by `refresh_muscles`, cleared by a
-    /// simulation step, so the first step of a control step does not repeat it.
-    muscles_current: bool,
     clock: PhaseClock,
     time: f64,
     running: bool,
-    head: usize,
-    feet: [usize; 2],
-    head_velocity: DVec3,
-    com_history: VecDeque<DVec3>,
-    /// COM height at the episode's start, m (the fall threshold's reference).
-    start_com_height: f64,
-    /// Joint capacity s_joint of the control step's start state (torque mode: the clip of every sub-step).
-    torque_capacity: Vec<[f64; 3]>,
-    foothold_target: DVec3,
-    next_foothold: DVec3,
-    stance_left: bool,
-    mirror: Option<Mirror>,
-    mirrored_view: bool,
-    mirror_data: Data,
+    tracker: GaitTracker,
+    observer: Observer,
     retargeter: Option<anatomy::Retargeter>,
-    coordination_log: Option<CoordinationLog>,
-    muscle_networks: Option<MuscleNetworks>,
-}
-
-/// Brings the muscle state to the skeleton state `sk` (kinematics current),
-/// unless it is `current` already: with the forces of `activations`, or
-/// without forces (geometry only) when the activations are solved next.
-fn update_muscles(m: &MuscleModel, md: &mut MuscleData, sk: &Data, activations: Option<&[f64]>, current: bool) -> Result<(), String> {
-    match (current, activations) {
-        (true, _) => Ok(()),
-        (false, Some(a)) => muscle_sim::update_from_kinematics(m, md, sk, a).map(|_| ()),
-        (false, None) => muscle_sim::update_geometry(m, md, sk),
-    }
-    .map_err(|e| e.to_string())
-}
-
-/// The coordination data of the muscle state, computed unless `current` already.
-fn coordination<'a>(m: &'a MuscleModel, md: &'a mut MuscleData, current: bool) -> Result<muscle_sim::Coordination<'a>, String> {
-    if current { muscle_sim::Coordination::of(m, md) } else { muscle_sim::coordination_data(m, md) }.map_err(|e| e.to_string())
 }
 
 impl Env {
@@ -236,16 +193,14 @@ impl Env {
         let unit_names: Vec<String> = muscles.as_ref().map_or(vec![], |m| m.units().iter().map(|u| u.name.clone()).collect());
         let mirror =
             if config.mirror { Some(Mirror::new(&model, &unit_names).map_err(|e| EnvError::Config(format!("phase-based mirroring: {e}")))?) } else { None };
-        let mirror_data = Data::new(&model);
         Ok(Env {
             data: Data::new(&model),
-            muscle_data: muscles.as_ref().map(MuscleData::new),
-            activations: vec![0.0; n_units],
+            actuator: Actuator::new(muscles),
             conditions: Conditions::healthy(n_units),
             q: model.neutral(),
             v: vec![0.0; model.nv],
+            observer: Observer::new(&model, mirror),
             model,
-            muscles,
             config,
             step_config,
             substeps,
@@ -255,23 +210,9 @@ impl Env {
             base_reference: None,
             clock: PhaseClock::new(0.0),
             time: 0.0,
-            muscles_current: false,
             running: false,
-            head,
-            feet,
-            head_velocity: DVec3::ZERO,
-            com_history: VecDeque::new(),
-            start_com_height: 0.0,
-            torque_capacity: Vec::new(),
-            foothold_target: DVec3::ZERO,
-            next_foothold: DVec3::ZERO,
-            stance_left: true,
-            mirror,
-            mirrored_view: false,
-            mirror_data,
+            tracker: GaitTracker::new(head, feet),
             retargeter: None,
-            coordination_log: None,
-            muscle_networks: None,
         })
     }
 
@@ -294,9 +235,9 @@ impl Env {
         };
         let scaled = r.scale(&c.body, &c.footwear).map_err(|e| EnvError::Input(e.to_string()))?;
         self.model = scaled.skeleton;
-        self.muscles = Some(scaled.muscles);
+        self.actuator.muscles = Some(scaled.muscles);
         self.data = Data::new(&self.model);
-        self.mirror_data = Data::new(&self.model);
+        self.observer.set_model(&self.model);
         Ok(())
     }
 
@@ -322,7 +263,7 @@ impl Env {
 
     /// The current activations (muscle mode).
     pub fn activations(&self) -> &[f64] {
-        &self.activations
+        &self.actuator.activations
     }
 
     /// Ground contact of the last simulation step, per contact body.
@@ -351,7 +292,7 @@ impl Env {
     }
 
     fn unit_names(&self) -> Vec<String> {
-        self.muscles.as_ref().map_or(vec![], |m| m.units().iter().map(|u| u.name.clone()).collect())
+        self.actuator.muscles.as_ref().map_or(vec![], |m| m.units().iter().map(|u| u.name.clone()).collect())
     }
 
     /// Target walking speed, m/s.
@@ -382,9 +323,9 @@ impl Env {
             return Err(EnvError::Input(format!("start phase {phase} is outside [0, 1)")));
         }
         self.apply_body(&conditions)?;
-        if let Some(m) = &mut self.muscles {
+        if let Some(m) = &mut self.actuator.muscles {
             m.set_conditions(&conditions.weakness, &conditions.contracture).map_err(|e| EnvError::Input(e.to_string()))?;
-            self.muscle_data = Some(MuscleData::new(m));
+            self.actuator.muscle_data = Some(MuscleData::new(m));
         }
         self.conditions = conditions;
         let reference = self.make_reference()?;
@@ -392,8 +333,8 @@ impl Env {
         self.v = reference.velocity_at(&self.model, phase);
         self.reference = Some(reference);
         if let Some(opts) = self.config.pose_optimization {
-            let stance = self.feet[if phase < 0.5 { 0 } else { 1 }];
-            let muscles = self.muscles.as_ref().zip(self.muscle_data.as_mut());
+            let stance = self.tracker.foot(phase < 0.5);
+            let muscles = self.actuator.muscles.as_ref().zip(self.actuator.muscle_data.as_mut());
             let (q, _, _) = PoseProblem::new(&self.model, muscles, stance, opts).solve(&self.q);
             self.q = q;
         }
@@ -401,17 +342,10 @@ impl Env {
         self.data.contact.reset();
         self.clock = PhaseClock::new(phase);
         self.time = 0.0;
-        self.activations.iter_mut().for_each(|a| *a = 0.0);
+        self.actuator.activations.iter_mut().for_each(|a| *a = 0.0);
         forward_kinematics(&self.model, &mut self.data, &self.q, &self.v);
-        self.head_velocity = self.body_com_velocity(self.head);
-        self.com_history.clear();
-        let com = center_of_mass(&self.model, &self.data);
-        self.start_com_height = com.y;
-        self.com_history.push_back(com);
-        self.stance_left = phase < 0.5;
-        let stance = self.foot_position(self.stance_left);
-        self.foothold_target = DVec3::new(stance.x, 0.0, stance.z);
-        self.next_foothold = self.foothold_after(stance, !self.stance_left);
+        let stride = self.stride();
+        self.tracker.start(&self.model, &self.data, phase, stride);
         self.running = true;
         self.refresh_muscles()?;
         Ok(self.observe())
@@ -485,10 +419,10 @@ impl Env {
             self.apply_body(&conditions)?;
             self.q[1] += before - self.lowest_contact_point();
         }
-        if let Some(m) = &mut self.muscles {
+        if let Some(m) = &mut self.actuator.muscles {
             m.set_conditions(&conditions.weakness, &conditions.contracture).map_err(|e| EnvError::Input(e.to_string()))?;
             if shape_changed {
-                self.muscle_data = Some(MuscleData::new(m));
+                self.actuator.muscle_data = Some(MuscleData::new(m));
             }
         }
         self.conditions = conditions;
@@ -506,46 +440,19 @@ impl Env {
 
     /// The muscle model in effect (scaled, with the current conditions); `None` without muscles.
     pub fn muscles(&self) -> Option<&MuscleModel> {
-        self.muscles.as_ref()
+        self.actuator.muscles.as_ref()
     }
 
     /// The muscle state of the last update (lengths, forces, fibre states,
     /// world anchor points); `None` without muscles.
     pub fn muscle_data(&self) -> Option<&MuscleData> {
-        self.muscle_data.as_ref()
-    }
-
-    fn body_com_velocity(&self, b: usize) -> DVec3 {
-        let (x, vel, c) = (&self.data.pose[b], &self.data.vel[b], self.model.bodies[b].inertia.com);
-        x.rot * (vel.v + vel.w.cross(c))
-    }
-
-    /// World COM of body `b`, m.
-    fn body_com(&self, b: usize) -> DVec3 {
-        self.data.pose[b].point_to_parent(self.model.bodies[b].inertia.com)
-    }
-
-    /// World COM of foot `left` (talus), m.
-    fn foot_position(&self, left: bool) -> DVec3 {
-        self.body_com(self.feet[if left { 0 } else { 1 }])
-    }
-
-    /// The desired foothold of foot `left` after the other foot landed at `from`:
-    /// one step (half a stride) ahead, at the foot's own lateral position in the reference.
-    fn foothold_after(&self, from: DVec3, left: bool) -> DVec3 {
-        let lateral = self.foot_position(left).x;
-        DVec3::new(lateral, 0.0, from.z + 0.5 * self.stride())
+        self.actuator.muscle_data.as_ref()
     }
 
     /// Updates the muscle state (forces for the current activations,
     /// coordination data for s_joint) at the current kinematics.
     fn refresh_muscles(&mut self) -> Result<(), EnvError> {
-        if let (Some(m), Some(md)) = (&self.muscles, &mut self.muscle_data) {
-            muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(|e| EnvError::Input(e.to_string()))?;
-            muscle_sim::coordination_data(m, md).map_err(|e| EnvError::Input(e.to_string()))?;
-            self.muscles_current = true;
-        }
-        Ok(())
+        self.actuator.refresh(&self.data).map_err(EnvError::Input)
     }
 
     /// One control step with `action` (length [`Env::action_dim`]).
@@ -560,7 +467,7 @@ impl Env {
         if let Some(k) = action.iter().position(|a| !a.is_finite()) {
             return Err(EnvError::Input(format!("action[{k}] is {}", action[k])));
         }
-        if self.config.actuation == Actuation::Muscles && self.config.coordinator == Coordinator::Network && self.muscle_networks.is_none() {
+        if self.config.actuation == Actuation::Muscles && self.config.coordinator == Coordinator::Network && self.actuator.networks.is_none() {
             return Err(EnvError::Config("the network coordinator needs muscle networks: Env::set_muscle_networks".into()));
         }
         let dt = 1.0 / self.config.control_hz;
@@ -570,7 +477,7 @@ impl Env {
         let reference = self.reference.as_ref().ok_or(EnvError::NotRunning)?;
         let mut target = reference.pose_at(&self.model, self.clock.reference_phase());
         let mut delta: Vec<f64> = action[..n_act].iter().map(|a| a * self.config.action_scale).collect();
-        if let (true, Some(m)) = (self.mirrored_view, &self.mirror) {
+        if let Some(m) = self.observer.acting_mirror() {
             // The policy acted on the mirrored state: reflect its displacement back.
             delta = m.actuated(&delta);
         }
@@ -593,14 +500,14 @@ impl Env {
                     return Err(EnvError::Simulation { time: self.time + s as f64 / self.config.sim_hz, message });
                 }
             }
-            let m = self.activations.len().max(1) as f64;
-            activation_sq += self.activations.iter().map(|a| a * a).sum::<f64>() / m;
+            let a = &self.actuator.activations;
+            activation_sq += a.iter().map(|a| a * a).sum::<f64>() / a.len().max(1) as f64;
         }
         self.time += dt;
         // 3. Reward and termination.
         forward_kinematics(&self.model, &mut self.data, &self.q, &self.v);
         let reward = self.reward(dt, activation_sq / self.substeps as f64);
-        let terminated = failure.or_else(|| self.failure());
+        let terminated = failure.or_else(|| self.tracker.failure(&self.model, &self.data, &self.config));
         let truncated = terminated.is_none() && self.time >= self.config.horizon - 1e-9;
         self.running = terminated.is_none() && !truncated;
         if terminated.is_none() {
@@ -615,198 +522,52 @@ impl Env {
     /// exact-QP solve of the step did not converge.
     fn simulation_step(&mut self, target: &[f64], target_velocity: Option<&[f64]>, s: usize) -> Result<bool, StepFailure> {
         let (model, cfg) = (&self.model, &self.step_config);
-        let mut converged = true;
         skeleton::prepare_step(model, &mut self.data, &self.q, &self.v, None, cfg)?;
-        let current = std::mem::take(&mut self.muscles_current);
-        let tau = match (self.config.actuation, &self.muscles, &mut self.muscle_data) {
-            (Actuation::Muscles, Some(m), Some(md)) => {
-                let coordinate = s.is_multiple_of(self.config.coordination_every);
-                update_muscles(m, md, &self.data, (!coordinate).then_some(&self.activations[..]), current)?;
-                if coordinate {
-                    let tau_des = skeleton::stable_pd_prepared_tracking(model, &mut self.data, &self.q, &self.v, target, target_velocity, cfg.h);
-                    let root = model.bodies[0].joint.nv();
-                    let c = coordination(m, md, current)?;
-                    let keep = self.coordination_log.as_mut().is_some_and(CoordinationLog::keeps_next);
-                    let network = match (self.config.coordinator, &mut self.muscle_networks) {
-                        (Coordinator::Network, Some(nets)) => {
-                            nets.evaluate(c, &tau_des, root, &mut self.activations)?;
-                            true
-                        }
-                        _ => false,
-                    };
-                    // The exact QP: the coordinator, or the label of a kept problem under the network.
-                    if !network || keep {
-                        let solved = muscle_sim::solve(m, md, &tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?.converged;
-                        if let (true, Some(log)) = (keep, &mut self.coordination_log) {
-                            log.push(muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?, &tau_des, md.coordination_solution(), root);
-                        }
-                        if !network {
-                            converged = solved;
-                            self.activations.copy_from_slice(md.coordination_solution());
-                        }
-                    }
-                    // The forces of the new activations, at the geometry of this state.
-                    muscle_sim::set_activations(m, md, &self.activations).map_err(|e| e.to_string())?;
-                }
-                let fm = md.fext();
-                for (f, g) in self.data.fext.iter_mut().zip(fm) {
-                    *f += *g;
-                }
-                vec![0.0; model.nv]
-            }
-            (_, Some(m), Some(md)) => {
-                // Torque mode with muscles: stable PD clipped to what the muscles could produce,
-                // their capacity taken at the control step's start (or at every sub-step).
-                let mut tau = skeleton::stable_pd_prepared_tracking(model, &mut self.data, &self.q, &self.v, target, target_velocity, cfg.h);
-                if s == 0 || self.config.torque_capacity == TorqueCapacity::EverySimulationStep {
-                    update_muscles(m, md, &self.data, Some(&self.activations), current)?;
-                    self.torque_capacity.clear();
-                    self.torque_capacity.extend_from_slice(coordination(m, md, current)?.s_joint());
-                }
-                let root = model.bodies[0].joint.nv();
-                for (t, [lo, hi, p]) in tau[root..].iter_mut().zip(&self.torque_capacity) {
-                    *t = t.clamp(lo + p, hi + p);
-                }
-                tau
-            }
-            _ => skeleton::stable_pd_prepared_tracking(model, &mut self.data, &self.q, &self.v, target, target_velocity, cfg.h),
-        };
+        let (tau, converged) = self.actuator.drive(&self.config, model, &mut self.data, (&self.q, &self.v), target, target_velocity, cfg.h, s)?;
         skeleton::finish_step(model, &mut self.data, &mut self.q, &mut self.v, &tau, cfg)?;
         Ok(converged)
     }
 
-    /// A fall or a tilt of the current state (kinematics current), if any.
-    fn failure(&self) -> Option<Termination> {
-        let com = center_of_mass(&self.model, &self.data);
-        let threshold = self.config.fall_height_ratio * self.start_com_height;
-        if com.y < threshold {
-            return Some(Termination::Fall { com_height: com.y, threshold });
-        }
-        let trunk = self.body_com(self.head) - self.body_com(0);
-        let angle = trunk.angle_between(DVec3::Y);
-        (angle > self.config.max_trunk_tilt).then_some(Termination::Tilt { angle })
-    }
-
     /// Reward terms at the end of a control step (needs kinematics of the new state).
     fn reward(&mut self, dt: f64, activation_sq: f64) -> RewardTerms {
-        let head_velocity = self.body_com_velocity(self.head);
-        let head_acceleration = (head_velocity - self.head_velocity) / dt;
-        self.head_velocity = head_velocity;
-        let head_angle = skeleton::model::rotation_log(self.data.pose[self.head].rot).length();
-        // Foot placement: the stance foot of the current half cycle against its target.
-        let left = self.clock.phi < 0.5;
-        if left != self.stance_left {
-            self.stance_left = left;
-            self.foothold_target = self.next_foothold;
-            let landed = self.foot_position(left);
-            self.next_foothold = self.foothold_after(landed, !left);
-        }
-        let foot = self.foot_position(left);
-        let in_contact = self.data.contact.bodies.iter().any(|b| b.body == self.feet[if left { 0 } else { 1 }] && b.points > 0);
-        let mut foothold_error = foot - self.foothold_target;
-        foothold_error.x = 0.0;
-        if in_contact {
-            foothold_error.y = 0.0;
-        }
-        // Speed: COM displacement over the last gait cycle (or since the start, once a quarter cycle has passed).
-        let com = center_of_mass(&self.model, &self.data);
-        self.com_history.push_back(com);
-        let window = (120.0 / self.cadence() / dt).round() as usize;
-        while self.com_history.len() > window + 1 {
-            self.com_history.pop_front();
-        }
-        let samples = self.com_history.len() - 1;
-        let velocity_error = if samples as f64 >= 0.25 * window as f64 {
-            let v_avg = (com - self.com_history[0]) / (samples as f64 * dt);
-            v_avg - DVec3::new(0.0, 0.0, self.target_speed())
-        } else {
-            DVec3::ZERO
-        };
+        let gait = (self.cadence(), self.stride(), self.target_speed());
         let activation_sq = (self.config.actuation == Actuation::Muscles).then_some(activation_sq);
-        self.config.reward.evaluate(&RewardInputs { head_acceleration, head_angle, foothold_error, velocity_error, activation_sq })
+        let inputs = self.tracker.reward_inputs(&self.model, &self.data, self.clock.phi, dt, gait, activation_sq);
+        self.config.reward.evaluate(&inputs)
     }
 
-    /// The state vector the policy sees: the body's own for φ < 0.5, its
-    /// mirror image half a cycle earlier otherwise (with mirroring on).
+    /// The state vector the policy sees (with mirroring on: its mirror
+    /// image half a cycle earlier for φ ≥ 0.5; [`observation`]).
     fn observe(&mut self) -> Vec<f64> {
-        let domain = std::mem::replace(&mut self.domain, Domain::gait_only());
-        let layout = std::mem::replace(&mut self.layout, StateLayout { blocks: vec![] });
-        let out = self.observe_with(&domain, &layout);
-        self.domain = domain;
-        self.layout = layout;
-        out
+        self.observe_as(None)
     }
 
     /// The state a network with `domain` sees now (its conditions block holds that domain's units).
     pub fn state_for(&mut self, domain: &Domain) -> Vec<f64> {
-        let layout = StateLayout::new(self.model.nbodies(), self.model.n_actuated(), domain.muscles.len());
-        self.observe_with(domain, &layout)
+        self.observe_as(Some(domain))
     }
 
-    fn observe_with(&mut self, domain: &Domain, layout: &StateLayout) -> Vec<f64> {
-        self.mirrored_view = self.mirror.is_some() && self.clock.phi >= 0.5;
-        let capacity: Vec<[f64; 3]> = match (&self.muscles, &self.muscle_data) {
-            (Some(m), Some(md)) => {
-                muscle_sim::Coordination::of(m, md).map(|c| c.s_joint().to_vec()).unwrap_or_else(|_| vec![[0.0; 3]; self.model.n_actuated()])
-            }
-            _ => vec![[0.0; 3]; self.model.n_actuated()],
+    /// The state of the environment's own network (`None`) or of one with `domain`.
+    fn observe_as(&mut self, domain: Option<&Domain>) -> Vec<f64> {
+        let capacity = self.actuator.joint_capacity(self.model.n_actuated());
+        let gait = [self.stride(), self.cadence() / 60.0, self.target_speed()];
+        let scene = Scene {
+            model: &self.model,
+            data: &self.data,
+            qv: (&self.q, &self.v),
+            capacity: &capacity,
+            conditions: &self.conditions,
+            phase: (self.clock.phi, self.clock.t_hat),
+            foothold: self.tracker.next_foothold,
+            gait,
         };
-        let c = &self.conditions;
-        let weakness: Vec<f64> = domain.muscles.iter().map(|&m| c.weakness[m]).collect();
-        let contracture: Vec<f64> = domain.muscles.iter().map(|&m| c.contracture[m]).collect();
-        let foothold = self.next_foothold;
-        let (phi, t_hat) = (self.clock.phi, self.clock.t_hat);
-        match (&self.mirror, self.mirrored_view) {
-            (Some(m), true) => {
-                let q = self.model.mirror(&self.q, skeleton::JointVector::Configuration).expect("mirror checked at construction");
-                let v = self.model.mirror(&self.v, skeleton::JointVector::Tangent).expect("mirror checked at construction");
-                forward_kinematics(&self.model, &mut self.mirror_data, &q, &v);
-                let w_all = m.units(&c.weakness);
-                let c_all = m.units(&c.contracture);
-                let weakness: Vec<f64> = domain.muscles.iter().map(|&u| w_all[u]).collect();
-                let contracture: Vec<f64> = domain.muscles.iter().map(|&u| c_all[u]).collect();
-                let f = glam::DVec3::new(-foothold.x, foothold.y, foothold.z);
-                let view = View {
-                    capacity: &m.capacity(&capacity),
-                    phi: phi - 0.5,
-                    t_hat: (t_hat + 0.5).rem_euclid(1.0),
-                    foothold: f,
-                    weakness: &weakness,
-                    contracture: &contracture,
-                    body: mirrored_body(&c.body),
-                };
-                self.state_vector(&self.mirror_data, &view, layout)
-            }
-            _ => {
-                let view = View { capacity: &capacity, phi, t_hat, foothold, weakness: &weakness, contracture: &contracture, body: c.body.values };
-                self.state_vector(&self.data, &view, layout)
+        match domain {
+            None => self.observer.observe(&scene, &self.domain, &self.layout),
+            Some(d) => {
+                let layout = StateLayout::new(self.model.nbodies(), self.model.n_actuated(), d.muscles.len());
+                self.observer.observe(&scene, d, &layout)
             }
         }
-    }
-
-    /// Assembles the state from kinematics in `data` and the non-kinematic parts in `view`.
-    fn state_vector(&self, data: &Data, view: &View, layout: &StateLayout) -> Vec<f64> {
-        let model = &self.model;
-        let com = center_of_mass(model, data);
-        let com_vel = center_of_mass_velocity(model, data);
-        let body_vel = |b: usize| {
-            let (x, vel, c) = (&data.pose[b], &data.vel[b], model.bodies[b].inertia.com);
-            x.rot * (vel.v + vel.w.cross(c))
-        };
-        let mut w = StateWriter::new(layout);
-        w.block("com_velocity", com_vel.to_array());
-        w.block("com_height", [com.y]);
-        let coms: Vec<DVec3> = (0..model.nbodies()).map(|b| data.pose[b].point_to_parent(model.bodies[b].inertia.com)).collect();
-        w.block("body_positions", coms.iter().flat_map(|c| (*c - com).to_array()));
-        w.block("body_orientations", data.pose.iter().flat_map(|x| x.rot.x_axis.to_array().into_iter().chain(x.rot.y_axis.to_array())));
-        w.block("body_velocities", (0..model.nbodies()).flat_map(|b| (body_vel(b) - com_vel).to_array()));
-        w.block("body_angular_velocities", data.pose.iter().zip(&data.vel).flat_map(|(x, v)| (x.rot * v.w).to_array()));
-        w.block("joint_capacity", view.capacity.iter().flat_map(|s| *s));
-        let h = view.foothold - com;
-        w.block("gait", [view.phi, view.t_hat, self.stride(), self.cadence() / 60.0, self.target_speed(), h.x, h.y, h.z]);
-        w.block("body", view.body.iter().copied());
-        w.block("conditions", view.weakness.iter().chain(view.contracture).copied());
-        w.finish()
     }
 
     /// Sets the simulation state directly (configuration, velocity, phase
@@ -833,7 +594,7 @@ impl Env {
     /// joint capacity at the current state and the capacity with the parent's
     /// extra muscles (`parent \ child`) reset to healthy. Zero without muscles.
     pub fn capacity_distance(&mut self, parent: &Domain, child: &Domain) -> Result<f64, EnvError> {
-        let (Some(m), Some(md)) = (&mut self.muscles, &mut self.muscle_data) else { return Ok(0.0) };
+        let (Some(m), Some(md)) = (&mut self.actuator.muscles, &mut self.actuator.muscle_data) else { return Ok(0.0) };
         let err = |e: muscle_sim::MuscleError| EnvError::Input(e.to_string());
         let extra: Vec<usize> = parent.muscles.iter().copied().filter(|u| !child.muscles.contains(u)).collect();
         if extra.is_empty() {
@@ -852,7 +613,7 @@ impl Env {
             m.set_condition(u, c).map_err(err)?;
         }
         // Leave the muscle state as the simulation expects it.
-        muscle_sim::update_from_kinematics(m, md, &self.data, &self.activations).map_err(err)?;
+        muscle_sim::update_from_kinematics(m, md, &self.data, &self.actuator.activations).map_err(err)?;
         muscle_sim::coordination_data(m, md).map_err(err)?;
         Ok(crate::csn::capacity_distance(&full, &without, &vec![1.0; full.len()], crate::state::CAPACITY_SCALE))
     }
@@ -878,7 +639,7 @@ impl Env {
         if let Some(e) = failure {
             return Err(e);
         }
-        if let Some(nets) = &mut self.muscle_networks {
+        if let Some(nets) = &mut self.actuator.networks {
             nets.set_alpha(&decision.alpha).map_err(EnvError::Config)?;
         }
         let mut action = decision.joint.clone();
@@ -891,7 +652,7 @@ impl Env {
     /// muscle model ([`crate::muscle_net::input_dim`], one output per unit).
     /// [`Env::step_csn`] composes them with its decision's confidences.
     pub fn set_muscle_networks(&mut self, networks: MuscleNetworks) -> Result<(), EnvError> {
-        let Some(m) = &self.muscles else { return Err(EnvError::Config("muscle networks need a muscle model".into())) };
+        let Some(m) = &self.actuator.muscles else { return Err(EnvError::Config("muscle networks need a muscle model".into())) };
         let (n_in, n_out) = (crate::muscle_net::input_dim(m), m.len());
         if (networks.input_dim(), networks.output_dim()) != (n_in, n_out) {
             return Err(EnvError::Config(format!(
@@ -900,7 +661,7 @@ impl Env {
                 networks.output_dim()
             )));
         }
-        self.muscle_networks = Some(networks);
+        self.actuator.networks = Some(networks);
         Ok(())
     }
 
@@ -910,16 +671,16 @@ impl Env {
     /// Under the network coordinator each kept problem is also solved by the
     /// exact QP, its label; the network's activations still drive the body.
     pub fn record_coordination(&mut self, every: Option<usize>) {
-        self.coordination_log = every.map(CoordinationLog::new);
+        self.actuator.coordination_log = every.map(CoordinationLog::new);
     }
 
     /// The coordination problems recorded since the last call (empty when not recording).
     pub fn take_coordination_samples(&mut self) -> Vec<CoordinationSample> {
-        self.coordination_log.as_mut().map_or(vec![], CoordinationLog::take)
+        self.actuator.coordination_log.as_mut().map_or(vec![], CoordinationLog::take)
     }
 
     /// The desired foothold of the next step (world), m.
     pub fn next_foothold(&self) -> DVec3 {
-        self.next_foothold
+        self.tracker.next_foothold
     }
 }

@@ -1,0 +1,144 @@
+//! What the reward and the termination measure of the gait, control step by
+//! control step: the head's motion, the stance foot against its desired
+//! foothold, the COM's speed over the last gait cycle, falls and tilts.
+
+use super::Termination;
+use crate::config::EnvConfig;
+use crate::reward::RewardInputs;
+use glam::DVec3;
+use skeleton::{Data, Model, center_of_mass};
+use std::collections::VecDeque;
+
+/// World COM velocity of body `b`, m/s.
+fn body_com_velocity(model: &Model, data: &Data, b: usize) -> DVec3 {
+    let (x, vel, c) = (&data.pose[b], &data.vel[b], model.bodies[b].inertia.com);
+    x.rot * (vel.v + vel.w.cross(c))
+}
+
+/// World COM of body `b`, m.
+fn body_com(model: &Model, data: &Data, b: usize) -> DVec3 {
+    data.pose[b].point_to_parent(model.bodies[b].inertia.com)
+}
+
+/// The gait measured over an episode.
+pub(super) struct GaitTracker {
+    head: usize,
+    /// Left and right foot (talus) bodies.
+    feet: [usize; 2],
+    head_velocity: DVec3,
+    com_history: VecDeque<DVec3>,
+    /// COM height at the episode's start, m (the fall threshold's reference).
+    start_com_height: f64,
+    foothold_target: DVec3,
+    /// The desired foothold of the next step (world), m.
+    pub next_foothold: DVec3,
+    stance_left: bool,
+}
+
+impl GaitTracker {
+    /// A tracker of the bodies `head` and `feet` (left, right).
+    pub fn new(head: usize, feet: [usize; 2]) -> GaitTracker {
+        GaitTracker {
+            head,
+            feet,
+            head_velocity: DVec3::ZERO,
+            com_history: VecDeque::new(),
+            start_com_height: 0.0,
+            foothold_target: DVec3::ZERO,
+            next_foothold: DVec3::ZERO,
+            stance_left: true,
+        }
+    }
+
+    /// The foot body on the left or right.
+    pub fn foot(&self, left: bool) -> usize {
+        self.feet[if left { 0 } else { 1 }]
+    }
+
+    /// World COM of foot `left` (talus), m.
+    fn foot_position(&self, model: &Model, data: &Data, left: bool) -> DVec3 {
+        body_com(model, data, self.foot(left))
+    }
+
+    /// The desired foothold of foot `left` after the other foot landed at `from`:
+    /// one step (half a stride, `stride` in m) ahead, at the foot's own lateral position.
+    fn foothold_after(&self, model: &Model, data: &Data, from: DVec3, left: bool, stride: f64) -> DVec3 {
+        let lateral = self.foot_position(model, data, left).x;
+        DVec3::new(lateral, 0.0, from.z + 0.5 * stride)
+    }
+
+    /// Starts an episode at phase `phase` (kinematics of `data` current): the
+    /// stance foot of that half cycle is where it stands, the next foothold one step ahead.
+    pub fn start(&mut self, model: &Model, data: &Data, phase: f64, stride: f64) {
+        self.head_velocity = body_com_velocity(model, data, self.head);
+        self.com_history.clear();
+        let com = center_of_mass(model, data);
+        self.start_com_height = com.y;
+        self.com_history.push_back(com);
+        self.stance_left = phase < 0.5;
+        let stance = self.foot_position(model, data, self.stance_left);
+        self.foothold_target = DVec3::new(stance.x, 0.0, stance.z);
+        self.next_foothold = self.foothold_after(model, data, stance, !self.stance_left, stride);
+    }
+
+    /// The reward inputs at the end of a control step of `dt` s (kinematics
+    /// of the new state current) at phase `phi`, for the gait of `cadence`
+    /// (steps/min), `stride` (m) and `target_speed` (m/s).
+    #[allow(clippy::too_many_arguments)]
+    pub fn reward_inputs(
+        &mut self,
+        model: &Model,
+        data: &Data,
+        phi: f64,
+        dt: f64,
+        (cadence, stride, target_speed): (f64, f64, f64),
+        activation_sq: Option<f64>,
+    ) -> RewardInputs {
+        let head_velocity = body_com_velocity(model, data, self.head);
+        let head_acceleration = (head_velocity - self.head_velocity) / dt;
+        self.head_velocity = head_velocity;
+        let head_angle = skeleton::model::rotation_log(data.pose[self.head].rot).length();
+        // Foot placement: the stance foot of the current half cycle against its target.
+        let left = phi < 0.5;
+        if left != self.stance_left {
+            self.stance_left = left;
+            self.foothold_target = self.next_foothold;
+            let landed = self.foot_position(model, data, left);
+            self.next_foothold = self.foothold_after(model, data, landed, !left, stride);
+        }
+        let foot = self.foot_position(model, data, left);
+        let in_contact = data.contact.bodies.iter().any(|b| b.body == self.foot(left) && b.points > 0);
+        let mut foothold_error = foot - self.foothold_target;
+        foothold_error.x = 0.0;
+        if in_contact {
+            foothold_error.y = 0.0;
+        }
+        // Speed: COM displacement over the last gait cycle (or since the start, once a quarter cycle has passed).
+        let com = center_of_mass(model, data);
+        self.com_history.push_back(com);
+        let window = (120.0 / cadence / dt).round() as usize;
+        while self.com_history.len() > window + 1 {
+            self.com_history.pop_front();
+        }
+        let samples = self.com_history.len() - 1;
+        let velocity_error = if samples as f64 >= 0.25 * window as f64 {
+            let v_avg = (com - self.com_history[0]) / (samples as f64 * dt);
+            v_avg - DVec3::new(0.0, 0.0, target_speed)
+        } else {
+            DVec3::ZERO
+        };
+        RewardInputs { head_acceleration, head_angle, foothold_error, velocity_error, activation_sq }
+    }
+
+    /// A fall or a tilt of the state of `data` (kinematics current), if any.
+    pub fn failure(&self, model: &Model, data: &Data, config: &EnvConfig) -> Option<Termination> {
+        let com = center_of_mass(model, data);
+        let threshold = config.fall_height_ratio * self.start_com_height;
+        if com.y < threshold {
+            return Some(Termination::Fall { com_height: com.y, threshold });
+        }
+        let trunk = body_com(model, data, self.head) - body_com(model, data, 0);
+        let angle = trunk.angle_between(DVec3::Y);
+        (angle > config.max_trunk_tilt).then_some(Termination::Tilt { angle })
+    }
+}
