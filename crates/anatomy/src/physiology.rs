@@ -27,7 +27,7 @@ use crate::format::Side;
 use crate::functions::Function;
 use crate::gait_cycle::{GaitCycle, SAMPLES};
 use crate::generator::FIBRE_BAND;
-use crate::model::Anatomy;
+use crate::model::{Anatomy, body_extent};
 use serde_json::{Value, json};
 
 /// A published band of a peak maximal isometric joint torque.
@@ -41,6 +41,13 @@ pub struct TorqueBand {
     pub band_nm: (f64, f64),
     /// Where the published torque–angle curve peaks, deg.
     pub peak_at_deg: (f64, f64),
+}
+
+impl TorqueBand {
+    /// The published mean, N·m (the middle of the ± 2 SD band).
+    pub fn mean_nm(&self) -> f64 {
+        0.5 * (self.band_nm.0 + self.band_nm.1)
+    }
 }
 
 /// Anderson et al. 2007 (J Biomech 40:3105–3113), isometric maxima of young
@@ -260,6 +267,8 @@ const PASSIVE_DOFS: [(&str, usize); 4] = [("FemurR", 0), ("FemurR", 2), ("TibiaR
 pub struct TorqueFigure {
     /// The published band.
     pub band: TorqueBand,
+    /// The published band scaled to the model's body ([`Report::strength_scale`]), N·m.
+    pub band_nm: (f64, f64),
     /// Peak torque, N·m.
     pub peak_nm: f64,
     /// Its angle, deg.
@@ -304,6 +313,11 @@ pub struct PassiveFigure {
 pub struct Report {
     /// Peak isometric torques.
     pub torques: Vec<TorqueFigure>,
+    /// Body mass × standing height of the model over those of the built-in
+    /// humanoid (168.7 cm, 72.9 kg, the subject the published torque bands
+    /// are taken for): joint torques of bodies of one build scale with mass ×
+    /// length (Hof 1996, Gait Posture 4:222–223), and so do the bands.
+    pub strength_scale: f64,
     /// Moment arms.
     pub moment_arms: Vec<MomentArmFigure>,
     /// Fibre lengths of the leg units.
@@ -319,8 +333,10 @@ pub struct Report {
 /// Which check a failure belongs to.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Check {
-    /// Peak isometric torques and their angles.
+    /// Peak isometric torques.
     Strength,
+    /// The joint angles of the peaks.
+    PeakAngles,
     /// Moment arms.
     MomentArms,
     /// Fibre lengths over the gait cycle.
@@ -350,11 +366,17 @@ impl Report {
         let mut out = Vec::new();
         let mut push = |check: Check, text: String| out.push(Failure { check, text });
         for t in &self.torques {
-            if !within(t.peak_nm, t.band.band_nm) {
-                push(Check::Strength, format!("{}: peak {:.1} N·m outside Anderson 2007's {:?}", t.band.action, t.peak_nm, t.band.band_nm));
+            if !within(t.peak_nm, t.band_nm) {
+                push(
+                    Check::Strength,
+                    format!(
+                        "{}: peak {:.1} N·m outside Anderson 2007's ({:.1}, {:.1}) (x {:.3} for this body)",
+                        t.band.action, t.peak_nm, t.band_nm.0, t.band_nm.1, self.strength_scale
+                    ),
+                );
             }
             if !within(t.at_deg, t.band.peak_at_deg) {
-                push(Check::Strength, format!("{}: peak at {:.1}° outside {:?}", t.band.action, t.at_deg, t.band.peak_at_deg));
+                push(Check::PeakAngles, format!("{}: peak at {:.1}° outside {:?}", t.band.action, t.at_deg, t.band.peak_at_deg));
             }
         }
         for a in &self.moment_arms {
@@ -402,9 +424,10 @@ impl Report {
         json!({
             "ok": failures.is_empty(),
             "failures": failures,
+            "strength_scale": self.strength_scale,
             "peak_isometric_torques": self.torques.iter().map(|t| json!({
                 "action": t.band.action, "peak_nm": t.peak_nm, "at_deg": t.at_deg,
-                "anderson2007_band_nm": [t.band.band_nm.0, t.band.band_nm.1], "peak_at_band_deg": [t.band.peak_at_deg.0, t.band.peak_at_deg.1],
+                "band_nm": [t.band_nm.0, t.band_nm.1], "anderson2007_band_nm": [t.band.band_nm.0, t.band.band_nm.1], "peak_at_band_deg": [t.band.peak_at_deg.0, t.band.peak_at_deg.1],
             })).collect::<Vec<_>>(),
             "moment_arms": self.moment_arms.iter().map(|a| json!({
                 "unit": a.band.unit, "action": a.band.action, "angle_deg": a.band.angle_deg, "mm": a.mm,
@@ -424,7 +447,7 @@ impl Report {
 }
 
 /// Unit name without its `L_`/`R_` prefix.
-fn base_unit(name: &str) -> &str {
+pub(crate) fn base_unit(name: &str) -> &str {
     skeleton::mirror::split_side_prefix(name).map_or(name, |(_, rest)| rest)
 }
 
@@ -432,11 +455,14 @@ fn base_unit(name: &str) -> &str {
 /// fibre lengths of both legs' units).
 pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
     let skel = &anatomy.skeleton;
+    let reference = skeleton::builtin::humanoid();
+    let strength_scale = skel.total_mass() * anatomy.height() / (reference.total_mass() * body_extent(&reference));
     let torques = ANDERSON2007
         .iter()
         .map(|band| {
             let c = capacity(anatomy, band.action, Side::Right, Some(band.sweep_deg), 90)?;
-            Ok(TorqueFigure { band: *band, peak_nm: c.peak_nm, at_deg: c.at_deg })
+            let band_nm = (band.band_nm.0 * strength_scale, band.band_nm.1 * strength_scale);
+            Ok(TorqueFigure { band: *band, band_nm, peak_nm: c.peak_nm, at_deg: c.at_deg })
         })
         .collect::<Result<Vec<_>, String>>()?;
     let mut ev = Evaluator::new(anatomy);
@@ -501,5 +527,13 @@ pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
             rom_ends.push(PassiveFigure { dof: skel.dof_name(v), at_deg: angle.to_degrees(), resisting_nm: -c.passive()[v] * end.signum() });
         }
     }
-    Ok(Report { torques, moment_arms, fibres, rom_ends, cycle_passive, cycle_passive_bound_nm: CYCLE_PASSIVE_BOUND_NM_PER_KG * skel.total_mass() })
+    Ok(Report {
+        torques,
+        strength_scale,
+        moment_arms,
+        fibres,
+        rom_ends,
+        cycle_passive,
+        cycle_passive_bound_nm: CYCLE_PASSIVE_BOUND_NM_PER_KG * skel.total_mass(),
+    })
 }

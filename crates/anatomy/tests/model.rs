@@ -139,7 +139,7 @@ fn errors_name_file_entry_and_field() {
     let first = "\"name\": \"R_gluteus_maximus_1\"";
     assert!(text.contains(first));
     // A bad force.
-    let bad = text.replacen("\"f_max_n\": 286.5", "\"f_max_n\": -1.0", 1);
+    let bad = text.replacen("\"f_max_n\": ", "\"f_max_n\": -", 1);
     let e = error_of(&bad);
     assert!(e.contains("bad.json") && e.contains("muscle 'R_gluteus_maximus_1'") && e.contains("f_max_n"), "{e}");
     // An unknown body in a waypoint.

@@ -284,8 +284,10 @@ fn an_insole_lifts_its_foot_and_compensates_a_shorter_leg() {
 /// The retargeted musculature keeps the model fit to walk: with each body
 /// parameter alone at each bound, and all at once at each bound, every leg
 /// unit's fibre length over the normative gait cycle stays in 0.5–1.3 l_opt
-/// (0.5 while active) and the passive torque at 90 % of the ROM ends below
-/// 200 N·m (`anatomy::physiology`). Moment arms and the cycle's passive
+/// (0.5 while active), the passive torque at 90 % of the ROM ends below
+/// 200 N·m and the six peak isometric torques inside Anderson 2007's bands
+/// scaled to the body's mass × height (`anatomy::physiology`). Moment arms,
+/// the angles of the peaks (see `validation.rs`) and the cycle's passive
 /// torque are printed, not held to the average adult's bands: they grow with
 /// the segment (moment arms ∝ s, passive torques ∝ s³ with the retargeting's
 /// f_max ∝ s²), so a 10 % longer thigh leaves some moment-arm bands by a few
@@ -314,9 +316,8 @@ fn retargeted_models_keep_the_fitness_figures() {
         eprintln!("{label:34} fibres {lo:.3}–{hi:.3} l_opt (active minimum–maximum), cycle passive {:.1} N·m", report.cycle_passive.0);
         for f in report.failures() {
             match f.check {
-                Check::FibreLengths | Check::PassiveRomEnds => failures.push(format!("{label}: {}", f.text)),
-                Check::MomentArms | Check::PassiveGaitCycle => eprintln!("  (printed) {}", f.text),
-                Check::Strength => {}
+                Check::FibreLengths | Check::PassiveRomEnds | Check::Strength => failures.push(format!("{label}: {}", f.text)),
+                Check::MomentArms | Check::PassiveGaitCycle | Check::PeakAngles => eprintln!("  (printed) {}", f.text),
             }
         }
     }

@@ -237,28 +237,22 @@ fn the_shipped_model_walks_with_physiological_fibres_and_passive_torques() {
 }
 
 /// Peak maximal isometric leg torques against dynamometry: the six sagittal
-/// actions and the angles of their peaks within Anderson et al. 2007's mean
-/// ± 2 SD (`anatomy::physiology`), the frontal-plane actions in published
-/// ranges. Ignored: with every agonist at a = 1 the gait2392 forces give
-/// 1.1–2.1 times the upper Anderson bands (plantarflexion most: 352 against
-/// 168 N·m), and hip adduction, ankle inversion and eversion exceed theirs
-/// by 2–15 %; run with `--ignored` to see the figures.
+/// actions within Anderson et al. 2007's mean ± 2 SD (`anatomy::physiology`;
+/// the generator calibrates the leg units' f_max to the means,
+/// `anatomy::generator::strength`, so this holds the shipped file to that
+/// calibration), and the frontal-plane actions, which are not calibrated, in
+/// published ranges.
 #[test]
-#[ignore = "the gait2392 muscle forces exceed Anderson 2007's dynamometry bands (open: strength scaling)"]
 fn peak_isometric_leg_torques_match_dynamometry() {
     let a = shipped();
     let r = physiology::check(&a).unwrap();
     print_report(&r);
     assert_eq!(r.torques.len(), 6);
+    assert!((r.strength_scale - 1.0).abs() < 1e-9, "the shipped body is the bands' subject: scale {}", r.strength_scale);
     let mut failures = failures_of(&r, &[Check::Strength]);
     // The frontal-plane actions: Cahalan et al. 1989 Clin Orthop 246:136
     // (hip); Hintermann et al. 1994 Foot Ankle 15:386 and Lin et al. 2009
-    // (ankle inversion/eversion); the hip adduction/abduction ratio of
-    // healthy adults is 1.0–1.5 (Thorborg et al. 2010 Scand J Med Sci Sports 20:493).
-    let ratio = capacity(&a, "hip: adduction", Side::Right, Some((-10.0, 10.0)), 40).unwrap().peak_nm
-        / capacity(&a, "hip: abduction", Side::Right, Some((-10.0, 10.0)), 40).unwrap().peak_nm;
-    eprintln!("hip adduction/abduction ratio {ratio:.2}");
-    assert!((1.0..=1.5).contains(&ratio), "hip adduction/abduction ratio {ratio}");
+    // (ankle inversion/eversion).
     failures.extend(torque_failures(
         &a,
         &[
@@ -268,5 +262,28 @@ fn peak_isometric_leg_torques_match_dynamometry() {
             ("ankle: eversion", (-10.0, 10.0), 15.0, 60.0),
         ],
     ));
+    assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The shape of strength: the joint angle of each sagittal peak in
+/// Anderson et al. 2007's region, and the hip adduction/abduction ratio of
+/// healthy adults, 1.0–1.5 (Thorborg et al. 2010 Scand J Med Sci Sports
+/// 20:493). Ignored: the knee extensors peak at 35° against 40–90°
+/// (rigid tendons: the vasti's path excursion over the gait cycle, 0.73
+/// l_opt, fills the fibre band, so their optimum cannot move to deeper
+/// flexion), and the ratio is 1.53; run with `--ignored` to see the figures.
+#[test]
+#[ignore = "knee extension peaks at 35° (band 40–90°) and hip adduction/abduction is 1.53 (band 1.0–1.5): open, rigid-tendon limit"]
+fn peak_torque_angles_and_hip_balance_match_dynamometry() {
+    let a = shipped();
+    let r = physiology::check(&a).unwrap();
+    print_report(&r);
+    let mut failures = failures_of(&r, &[Check::PeakAngles]);
+    let ratio = capacity(&a, "hip: adduction", Side::Right, Some((-10.0, 10.0)), 40).unwrap().peak_nm
+        / capacity(&a, "hip: abduction", Side::Right, Some((-10.0, 10.0)), 40).unwrap().peak_nm;
+    eprintln!("hip adduction/abduction ratio {ratio:.2}");
+    if !(1.0..=1.5).contains(&ratio) {
+        failures.push(format!("hip adduction/abduction ratio {ratio:.2} outside 1.0–1.5"));
+    }
     assert!(failures.is_empty(), "{failures:#?}");
 }

@@ -82,17 +82,20 @@ fn check(path: Option<&str>, json: bool) -> Result<(), String> {
     }
     let mark = |ok: bool| if ok { "  " } else { "!!" };
     println!("model {label}");
-    println!("peak maximal isometric torque, right side, all agonists at a = 1 (Anderson et al. 2007, mean ± 2 SD)");
+    println!(
+        "peak maximal isometric torque, right side, all agonists at a = 1 (Anderson et al. 2007, mean ± 2 SD, x {:.3} for this body's mass x height)",
+        r.strength_scale
+    );
     for t in &r.torques {
-        let ok = (t.band.band_nm.0..=t.band.band_nm.1).contains(&t.peak_nm) && (t.band.peak_at_deg.0..=t.band.peak_at_deg.1).contains(&t.at_deg);
+        let ok = (t.band_nm.0..=t.band_nm.1).contains(&t.peak_nm) && (t.band.peak_at_deg.0..=t.band.peak_at_deg.1).contains(&t.at_deg);
         println!(
             "{} {:24} {:7.1} N·m at {:6.1}°   band {:.0}–{:.0} N·m, peak at {:.0}…{:.0}°",
             mark(ok),
             t.band.action,
             t.peak_nm,
             t.at_deg,
-            t.band.band_nm.0,
-            t.band.band_nm.1,
+            t.band_nm.0,
+            t.band_nm.1,
             t.band.peak_at_deg.0,
             t.band.peak_at_deg.1
         );

@@ -185,34 +185,41 @@ fn the_gaitnet_walk_capture_plays_with_its_cadence() {
 
 /// The shipped policies are found at run time in the data directory
 /// (`csn_runtime::data`): `$GAITNET_DATA` holding a copy of the torque
-/// policy drives a run started in another directory; an empty one leaves the
-/// zero-action controller (an explicit data directory is never replaced).
+/// policy drives a run started in another directory, an empty one leaves the
+/// zero-action controller (an explicit data directory is never replaced),
+/// and an installed layout (`PREFIX/bin/gaitnet`, `PREFIX/share/gaitnet`)
+/// finds its own without the variable.
 #[test]
 fn shipped_policies_come_from_the_data_directory() {
     let root = std::env::temp_dir().join(format!("gaitnet-data-dir-{}", std::process::id()));
-    let data = root.join("data");
+    let data = root.join("share/gaitnet");
     let policy = data.join("policies/torque");
     std::fs::create_dir_all(&policy).unwrap();
+    std::fs::create_dir_all(root.join("bin")).unwrap();
+    let installed = root.join("bin/gaitnet");
+    std::fs::copy(env!("CARGO_BIN_EXE_gaitnet"), &installed).unwrap();
     let shipped = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/policies/torque");
     for f in ["csn.json", "base.onnx"] {
         std::fs::copy(shipped.join(f), policy.join(f)).unwrap();
     }
-    let run = |data_dir: &std::path::Path| {
-        let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
-            .current_dir(&root)
-            .env("GAITNET_DATA", data_dir)
-            .args(["simulate", "--torque", "--seconds", "0.2", "--out", "run"])
-            .output()
-            .unwrap();
+    let run = |exe: &std::path::Path, data_dir: Option<&std::path::Path>| {
+        let mut cmd = Command::new(exe);
+        cmd.current_dir(&root).env_remove("GAITNET_DATA").args(["simulate", "--torque", "--seconds", "0.2", "--out", "run"]);
+        if let Some(d) = data_dir {
+            cmd.env("GAITNET_DATA", d);
+        }
+        let o = cmd.output().unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         String::from_utf8_lossy(&o.stdout).into_owned()
     };
-    let stdout = run(&data);
-    let expected = policy.join("csn.json").canonicalize().unwrap();
-    assert!(stdout.contains(&format!("controller: CSN policy {}", expected.display())), "{stdout}");
+    let expected = format!("controller: CSN policy {}", policy.join("csn.json").canonicalize().unwrap().display());
+    let stdout = run(std::path::Path::new(env!("CARGO_BIN_EXE_gaitnet")), Some(&data));
+    assert!(stdout.contains(&expected), "{stdout}");
     let empty = root.join("empty");
     std::fs::create_dir_all(&empty).unwrap();
-    let stdout = run(&empty);
+    let stdout = run(std::path::Path::new(env!("CARGO_BIN_EXE_gaitnet")), Some(&empty));
     assert!(stdout.contains("controller: zero action"), "{stdout}");
+    let stdout = run(&installed, None);
+    assert!(stdout.contains(&expected), "{stdout}");
     let _ = std::fs::remove_dir_all(&root);
 }
