@@ -67,6 +67,18 @@ pub const ANDERSON2007: [TorqueBand; 6] = [
     TorqueBand { action: "ankle: dorsiflexion", sweep_deg: (-20.0, 30.0), band_nm: (28.0, 52.0), peak_at_deg: (-10.0, 30.0) },
 ];
 
+impl TorqueFigure {
+    /// Whether the peak is inside its body-scaled band.
+    pub fn magnitude_ok(&self) -> bool {
+        within(self.peak_nm, self.band_nm)
+    }
+
+    /// Whether the peak's angle is inside the published region.
+    pub fn angle_ok(&self) -> bool {
+        within(self.at_deg, self.band.peak_at_deg)
+    }
+}
+
 /// A published band of a moment arm.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MomentArmBand {
@@ -366,7 +378,7 @@ impl Report {
         let mut out = Vec::new();
         let mut push = |check: Check, text: String| out.push(Failure { check, text });
         for t in &self.torques {
-            if !within(t.peak_nm, t.band_nm) {
+            if !t.magnitude_ok() {
                 push(
                     Check::Strength,
                     format!(
@@ -375,7 +387,7 @@ impl Report {
                     ),
                 );
             }
-            if !within(t.at_deg, t.band.peak_at_deg) {
+            if !t.angle_ok() {
                 push(Check::PeakAngles, format!("{}: peak at {:.1}° outside {:?}", t.band.action, t.at_deg, t.band.peak_at_deg));
             }
         }

@@ -87,7 +87,7 @@ fn check(path: Option<&str>, json: bool) -> Result<(), String> {
         r.strength_scale
     );
     for t in &r.torques {
-        let ok = (t.band_nm.0..=t.band_nm.1).contains(&t.peak_nm) && (t.band.peak_at_deg.0..=t.band.peak_at_deg.1).contains(&t.at_deg);
+        let ok = t.magnitude_ok() && t.angle_ok();
         println!(
             "{} {:24} {:7.1} N·m at {:6.1}°   band {:.0}–{:.0} N·m, peak at {:.0}…{:.0}°",
             mark(ok),

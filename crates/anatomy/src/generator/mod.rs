@@ -430,14 +430,7 @@ pub fn generate() -> Result<ModelFile, String> {
         bodies,
         muscles,
     };
-    let calibration = strength::calibrate(&mut model, &rows, is_leg_row)?;
-    for (r, factor) in rows.iter().zip(&calibration.factors) {
-        if is_leg_row(r) {
-            for m in model.muscles.iter_mut().filter(|m| crate::physiology::base_unit(&m.name) == r.name) {
-                m.source.push_str(&format!("; f_max x {factor:.3}, strength calibrated to Anderson et al. 2007 (anatomy::generator::strength)"));
-            }
-        }
-    }
+    strength::calibrate(&mut model, &rows, is_leg_row)?;
     Ok(model)
 }
 

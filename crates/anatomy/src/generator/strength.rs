@@ -34,7 +34,7 @@
 
 use super::Row;
 use crate::analysis::capacity;
-use crate::format::{ModelFile, Side};
+use crate::format::{ModelFile, MuscleEntry, Side};
 use crate::functions::Function;
 use crate::model::Anatomy;
 use crate::physiology::ANDERSON2007;
@@ -75,9 +75,10 @@ fn groups_of(row: &Row) -> Result<Vec<usize>, String> {
     Ok(out)
 }
 
-/// Scales the f_max of `model`'s leg units by the module's rule: the units
-/// of table row `r` are `R_`/`L_` and its name, `is_leg` says which rows are
-/// leg rows. An error when the iteration does not reach [`TOLERANCE`].
+/// Scales the f_max of `model`'s leg units by the module's rule and notes
+/// each leg unit's factor in its `source`: the units of table row `r` are
+/// `R_`/`L_` and its name, `is_leg` says which rows are leg rows. An error
+/// when the iteration does not reach [`TOLERANCE`].
 pub fn calibrate(model: &mut ModelFile, rows: &[Row], is_leg: impl Fn(&Row) -> bool) -> Result<Calibration, String> {
     let groups: Vec<Vec<usize>> = rows.iter().map(groups_of).collect::<Result<_, _>>()?;
     let base_f_max: Vec<f64> = rows.iter().map(|r| r.f_max).collect();
@@ -94,6 +95,7 @@ pub fn calibrate(model: &mut ModelFile, rows: &[Row], is_leg: impl Fn(&Row) -> b
         apply(model, rows, &base_f_max, &factors);
         now = peaks(model)?;
         if now.iter().zip(&target).all(|(p, t)| (p / t - 1.0).abs() <= TOLERANCE) {
+            annotate(model, rows, &factors, &is_leg);
             return Ok(Calibration { factors, peaks_nm: before.into_iter().zip(now).collect(), iterations: iteration });
         }
     }
@@ -115,11 +117,25 @@ fn unit_factors(rows: &[Row], groups: &[Vec<usize>], log_group: &[f64], is_leg: 
     rows.iter().zip(&own).map(|(r, l)| if is_leg(r) { l.unwrap_or(shared).exp() } else { 1.0 }).collect()
 }
 
+/// The units (both sides) of table row `r`.
+fn units_of<'a>(model: &'a mut ModelFile, r: &'a Row) -> impl Iterator<Item = &'a mut MuscleEntry> {
+    model.muscles.iter_mut().filter(move |m| crate::physiology::base_unit(&m.name) == r.name)
+}
+
 /// Writes `base_f_max[i] · factors[i]` into both sides' units of row `i`.
 fn apply(model: &mut ModelFile, rows: &[Row], base_f_max: &[f64], factors: &[f64]) {
     for (i, r) in rows.iter().enumerate() {
-        for m in model.muscles.iter_mut().filter(|m| crate::physiology::base_unit(&m.name) == r.name) {
+        for m in units_of(model, r) {
             m.f_max_n = super::round(base_f_max[i] * factors[i], 0.1);
+        }
+    }
+}
+
+/// Notes each leg unit's factor in its `source`.
+fn annotate(model: &mut ModelFile, rows: &[Row], factors: &[f64], is_leg: &impl Fn(&Row) -> bool) {
+    for (r, factor) in rows.iter().zip(factors).filter(|(r, _)| is_leg(r)) {
+        for m in units_of(model, r) {
+            m.source.push_str(&format!("; f_max x {factor:.3}, strength calibrated to Anderson et al. 2007 (anatomy::generator::strength)"));
         }
     }
 }
