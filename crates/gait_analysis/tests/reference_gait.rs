@@ -144,6 +144,13 @@ struct Figures {
     inside_band: Vec<(String, f64)>,
 }
 
+impl Figures {
+    /// The share of the cycle inside ±1 SD, averaged over the variables and sides.
+    fn inside_mean(&self) -> f64 {
+        self.inside_band.iter().map(|b| b.1).sum::<f64>() / self.inside_band.len() as f64
+    }
+}
+
 fn figures(model: &Model, cycle: &motion::reference_gait::ReferenceCycle) -> Figures {
     let norms = Norms::shipped().unwrap();
     let t = playback(model, cycle, 10.0, PlaybackOptions::default()).unwrap();
@@ -179,9 +186,10 @@ fn figures(model: &Model, cycle: &motion::reference_gait::ReferenceCycle) -> Fig
 }
 
 /// The ground force the shipped (balanced) cycle's centre-of-mass motion
-/// implies has the shape of healthy walking (the planted-root construction's
-/// figures are printed beside it; the share of the cycle each joint curve
-/// spends inside the normative ±1 SD band is printed, not checked).
+/// implies has the shape of healthy walking, and its joint curves spend at
+/// least 90 % of the cycle inside the normative mean ± 1 SD band on average
+/// over the normed variables and sides (the planted-root construction's
+/// figures are printed beside it).
 /// Bands: vertical peaks ≈ 1.1–1.2 BW and mid-stance trough ≈ 0.7–0.8 BW,
 /// fore-aft ≈ ±0.2 BW, medio-lateral ≈ 0.05–0.1 BW (Winter 2009, Perry &
 /// Burnfield 2010), toe-off ≈ 60–62 % (Perry & Burnfield 2010), each widened
@@ -193,7 +201,6 @@ fn the_implied_ground_force_has_the_human_shape() {
     let planted = reference_cycle(&model, &GaitParams { balance: None, ..Default::default() }).unwrap();
     for (name, cycle) in [("planted-root", &planted), ("balanced", &balanced)] {
         let f = figures(&model, cycle);
-        let band_mean = f.inside_band.iter().map(|b| b.1).sum::<f64>() / f.inside_band.len() as f64;
         println!(
             "{name} reference gait playback: vertical GRF peaks {:.1} / {:.1} % BW, valley {:.1}, fore-aft {:.1} … {:+.1}, medio-lateral |max| {:.1} (single-support mean {:+.1}, medial +), toe-off {:.1} %, root residual {:.1} % BW RMS, joint curves inside ±1 SD: {:.1} % of the cycle on average",
             f.peaks[0],
@@ -205,7 +212,7 @@ fn the_implied_ground_force_has_the_human_shape() {
             f.lateral_mean,
             f.toe_off,
             f.residual,
-            100.0 * band_mean
+            100.0 * f.inside_mean()
         );
         for (name, inside) in &f.inside_band {
             println!("  {name}: {:.0} % inside ±1 SD", 100.0 * inside);
@@ -218,4 +225,6 @@ fn the_implied_ground_force_has_the_human_shape() {
     assert!(f.lateral <= 12.0 && f.lateral_mean > 0.0, "medio-lateral {} (mean {})", f.lateral, f.lateral_mean);
     assert!((57.0..=64.0).contains(&f.toe_off), "toe-off {}", f.toe_off);
     assert!(f.residual < 20.0, "root residual {}", f.residual);
+    let inside = f.inside_mean();
+    assert!(inside >= 0.9, "joint curves inside ±1 SD over {:.1} % of the cycle: {:?}", 100.0 * inside, f.inside_band);
 }

@@ -22,8 +22,9 @@
 //!    lateral sway is centred so that the cycle is symmetric. This
 //!    *planted-root* path ([`GaitParams::balance`] `None`) is no path a body
 //!    could produce: the ground force its centre-of-mass motion implies
-//!    peaks at ≈ 145 % body weight at contact, has ≈ 35 % BW lateral spikes
-//!    and leaves a root residual of ≈ 100 % BW RMS in inverse dynamics.
+//!    has fore-aft and lateral spikes of 0.6–1.8 body weights (with the
+//!    default curves) and leaves a root residual of ≈ 75 % BW RMS in
+//!    inverse dynamics.
 //! 4. **Balanced cycle** (the default, [`Balance`]). The whole body's centre
 //!    of mass follows a smooth path ([`ComMotion`]) and the stance legs are
 //!    solved to keep the feet rolling on the ground:
@@ -70,18 +71,30 @@
 //!
 //!    The toes stay within the playback's 1 cm contact band for ≈ 4 frames
 //!    after the planted phase, so the playback report's toe-off falls near
-//!    60 %. Measured on the shipped model (`gaitnet simulate --playback
-//!    --report`): vertical peaks 125 / 112 % BW, valley 73, fore-aft −17 …
-//!    +17, medio-lateral ≤ 7 % BW, toe-off 60.3 %, root residual 0.5 % BW
-//!    RMS; the joint curves spend 84 % of the cycle inside the normative
-//!    ±1 SD band on average (the knee 55 %: the stance-leg changes flex it
-//!    ≈ 5–10° more than the norm in loading response and terminal stance).
-//!    On the built-in humanoid the stance feet slide ≤ 2 mm at strides of
+//!    60 %.
+//! 5. **Refined knots** ([`GaitCurves::default`]). The knot values of the
+//!    hip, knee, ankle and pelvic tilt and obliquity curves were refined by a
+//!    coordinate search (`cargo run --release -p gait_analysis --example
+//!    refine_reference_curves`, which documents its cost) so that the
+//!    balanced cycle's playback stays inside the normative mean ± 1 SD band
+//!    of `assets/gait_norms.json` while the implied ground force keeps the
+//!    shape above and the feet stay planted at every stride and cadence of
+//!    the environment's range: the stance-leg solve flexes the knee, and
+//!    the curves' own values anticipate it.
+//!
+//!    Measured on the shipped model (`gaitnet simulate --playback
+//!    --report`): vertical peaks 126 / 117 % BW, valley 73, fore-aft −17 …
+//!    +17, medio-lateral ≤ 7 % BW, toe-off 58.1 %, root residual 0.7 % BW
+//!    RMS; the joint curves spend 95 % of the cycle inside the normative
+//!    ±1 SD band on average over the nine normed variables (pelvic tilt 80 %,
+//!    pelvic obliquity 96 %, hip rotation and ankle 92 %, knee 98 %, the
+//!    others 100 %; the unrefined curves: 84 %, the knee 55 %). On the
+//!    built-in humanoid the stance feet slide ≤ 3 mm at strides of
 //!    1.2–1.45 m (≤ 4 mm over the corners of the environment's stride and
-//!    cadence range) and stop up to 7 mm short of the ground at mid-stance
-//!    where the knee barrier holds. The joint velocities have kinks where
-//!    the solve switches (contact, foot flat, take-off, landing), visible
-//!    in the inverse-dynamics moments.
+//!    cadence range) and stay within 6 mm of the ground where the knee
+//!    barrier holds. The joint velocities have kinks where the solve
+//!    switches (contact, foot flat, take-off, landing), visible in the
+//!    inverse-dynamics moments.
 //!
 //! ## Angle conventions
 //! Clinical angles (Kadaba et al. 1990; joint coordinate systems after Grood
@@ -226,6 +239,23 @@ pub struct ReferenceCycle {
     pub hip_excursion_scale: f64,
 }
 
+/// Height, m, below which a contact corner counts as touching the ground in [`FootContact`].
+pub const TOUCH_HEIGHT: f64 = 0.005;
+
+/// How a cycle's feet meet the ground ([`ReferenceCycle::foot_contact`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FootContact {
+    /// Largest horizontal distance, m, a contact corner moves while it
+    /// touches the ground (within [`TOUCH_HEIGHT`]), from where it touched down.
+    pub slide: f64,
+    /// Number of runs of frames in which a corner touches the ground.
+    pub runs: usize,
+    /// Deepest penetration of a corner into the ground, m.
+    pub penetration: f64,
+    /// Largest height, m, of the lowest corner above or below the ground in any frame.
+    pub ground_gap: f64,
+}
+
 /// A periodic C² cubic spline through knots `(phase in cycles, value)`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PeriodicSpline {
@@ -344,29 +374,31 @@ impl Default for GaitCurves {
     /// were then adjusted, by at most 6°, so that the built-in humanoid's
     /// stance foot rolls without sliding, its pelvis speed stays within ±15 %
     /// of the mean and sways ≈ ±3 cm toward the stance foot, and its swing
-    /// foot clears the ground by more than 1 cm.
+    /// foot clears the ground by more than 1 cm; then refined for the
+    /// balanced cycle, by at most 5° more, toward the normative band (module
+    /// docs, step 5).
     fn default() -> Self {
         GaitCurves {
-            hip_flexion: vec![(0.0, 27.5), (10.0, 24.0), (20.0, 18.0), (30.0, 8.0), (40.0, 0.0), (52.0, -7.5), (62.0, -2.5), (75.0, 24.5), (88.0, 36.0)],
-            hip_adduction: vec![(0.0, 1.5), (18.0, 8.0), (30.0, 7.5), (40.0, 4.0), (50.0, 1.5), (58.0, -2.5), (68.0, -6.0), (88.0, 0.0)],
-            knee_flexion: vec![(0.0, 4.0), (14.0, 20.0), (40.0, 9.5), (50.0, 19.5), (60.0, 41.0), (72.0, 62.0), (80.0, 53.0), (88.0, 29.0), (96.0, 2.5)],
+            hip_flexion: vec![(0.0, 32.5), (10.0, 26.0), (20.0, 16.0), (30.0, 8.0), (40.0, 2.0), (52.0, -4.5), (62.0, -1.5), (75.0, 21.0), (88.0, 35.0)],
+            hip_adduction: vec![(0.0, 0.0), (18.0, 9.0), (30.0, 10.5), (40.0, 3.0), (50.0, -2.5), (58.0, -4.0), (68.0, -6.0), (88.0, -4.0)],
+            knee_flexion: vec![(0.0, 6.0), (14.0, 20.0), (40.0, 9.5), (50.0, 19.5), (60.0, 40.0), (72.0, 58.0), (80.0, 53.0), (88.0, 24.5), (96.0, 4.5)],
             ankle_dorsiflexion: vec![
-                (0.0, -1.5),
-                (6.0, -4.5),
+                (0.0, -3.5),
+                (6.0, -3.5),
                 (20.0, 2.5),
-                (30.0, 7.5),
+                (30.0, 5.5),
                 (42.0, 4.5),
-                (52.0, 4.5),
-                (57.0, -4.0),
-                (62.0, -17.5),
-                (72.0, -5.0),
-                (80.0, 5.5),
-                (90.0, 2.5),
+                (52.0, 2.5),
+                (57.0, -6.0),
+                (62.0, -14.5),
+                (72.0, -2.0),
+                (80.0, 1.0),
+                (90.0, 5.5),
             ],
             toe_extension: vec![(0.0, 0.0), (30.0, 1.0), (45.0, 13.0), (57.0, 29.5), (65.0, 20.0), (80.0, 5.0), (92.0, 0.5)],
-            pelvic_obliquity: vec![(0.0, 0.0), (17.0, 4.5), (35.0, 1.5)],
+            pelvic_obliquity: vec![(0.0, 0.0), (17.0, 6.5), (35.0, -0.5)],
             pelvis_rotation: vec![(0.0, 4.5), (25.0, 0.0)],
-            pelvic_tilt: vec![(0.0, 8.0), (20.0, 7.0), (35.0, 11.0), (45.0, 10.0)],
+            pelvic_tilt: vec![(0.0, 10.0), (20.0, 7.0), (35.0, 11.0), (45.0, 10.0)],
             shoulder_flexion: vec![(0.0, -18.0), (25.0, -6.0), (50.0, 6.0), (75.0, -6.0)],
             elbow_flexion: vec![(0.0, 12.0), (25.0, 20.0), (50.0, 28.0), (75.0, 20.0)],
             toe_out: 7.0,
@@ -1132,6 +1164,38 @@ impl ReferenceCycle {
         out.stride *= stride_ratio;
         out.frame_time /= cadence_ratio;
         out
+    }
+
+    /// How the feet meet the ground over two unrolled cycles (so that every
+    /// stance is seen whole); `model` is the one the cycle was made for.
+    pub fn foot_contact(&self, model: &Model) -> FootContact {
+        let mut data = Data::new(model);
+        let n = self.frames.len() as i64;
+        let track: Vec<Vec<DVec3>> = (0..2 * n)
+            .map(|k| {
+                forward_kinematics_positions(model, &mut data, &self.frame(k));
+                data.contact.points.iter().map(|p| data.pose[p.body].point_to_parent(p.local)).collect()
+            })
+            .collect();
+        let mut contact = FootContact { slide: 0.0, runs: 0, penetration: 0.0, ground_gap: 0.0 };
+        for c in 0..track[0].len() {
+            let mut start: Option<DVec3> = None;
+            for frame in &track {
+                let p = frame[c];
+                contact.penetration = contact.penetration.max(-p.y);
+                if p.y <= TOUCH_HEIGHT {
+                    let s = *start.get_or_insert_with(|| {
+                        contact.runs += 1;
+                        p
+                    });
+                    contact.slide = contact.slide.max(DVec3::new(p.x - s.x, 0.0, p.z - s.z).length());
+                } else {
+                    start = None;
+                }
+            }
+        }
+        contact.ground_gap = track.iter().map(|f| f.iter().map(|p| p.y).fold(f64::INFINITY, f64::min)).fold(0.0f64, |m, y| m.max(y.abs()));
+        contact
     }
 
     /// The cycle as a BVH clip in centimetres with the model's body names.

@@ -3,12 +3,9 @@
 
 use glam::DVec3;
 use motion::bvh::{Bvh, BvhMapping, CENTIMETRE, bvh_to_configurations};
-use motion::reference_gait::{GaitCurves, GaitError, GaitParams, ReferenceCycle, reference_cycle};
+use motion::reference_gait::{FootContact, GaitCurves, GaitError, GaitParams, ReferenceCycle, reference_cycle};
 use skeleton::*;
 use std::path::PathBuf;
-
-/// A contact corner closer than this to the ground (m) counts as touching.
-const TOUCH: f64 = 0.005;
 
 fn default_cycle() -> (Model, ReferenceCycle) {
     let model = builtin::humanoid();
@@ -38,36 +35,6 @@ fn speeds() -> [GaitParams; 3] {
     ]
 }
 
-/// Over two unrolled cycles, so that every stance is seen whole: for each
-/// contact corner and each run of frames in which it touches the ground, the
-/// largest horizontal distance from where the run began (slide, m); the
-/// number of runs; the deepest penetration (m); the largest height of the
-/// lowest corner (m).
-fn contact_kinematics(model: &Model, cycle: &ReferenceCycle) -> (f64, usize, f64, f64) {
-    let mut data = Data::new(model);
-    let n = cycle.frames.len() as i64;
-    let track: Vec<Vec<DVec3>> = (0..2 * n).map(|k| corners(model, &mut data, cycle, k)).collect();
-    let (mut slide, mut penetration, mut runs) = (0.0f64, 0.0f64, 0);
-    for c in 0..track[0].len() {
-        let mut start: Option<DVec3> = None;
-        for frame in &track {
-            let p = frame[c];
-            penetration = penetration.max(-p.y);
-            if p.y <= TOUCH {
-                let s = *start.get_or_insert_with(|| {
-                    runs += 1;
-                    p
-                });
-                slide = slide.max(DVec3::new(p.x - s.x, 0.0, p.z - s.z).length());
-            } else {
-                start = None;
-            }
-        }
-    }
-    let ground_gap = track.iter().map(|f| f.iter().map(|p| p.y).fold(f64::INFINITY, f64::min)).fold(0.0f64, |m, y| m.max(y.abs()));
-    (slide, runs, penetration, ground_gap)
-}
-
 /// Touching corners slide at most 5 mm per stance, nothing sinks more than
 /// 2 mm into the ground, and in every frame some corner is within the
 /// contact band (`BLEND_HEIGHT`, 1 cm) of the ground: the stance foot stops
@@ -77,7 +44,7 @@ fn stance_feet_stay_planted() {
     let model = builtin::humanoid();
     for params in speeds() {
         let cycle = reference_cycle(&model, &params).unwrap();
-        let (slide, runs, penetration, ground_gap) = contact_kinematics(&model, &cycle);
+        let FootContact { slide, runs, penetration, ground_gap } = cycle.foot_contact(&model);
         eprintln!(
             "reference gait at {} steps/min, {} m: max stance slide {:.2} mm over {runs} touching runs, max penetration {penetration:.1e} m, max |lowest corner height| {ground_gap:.1e} m",
             params.cadence,
@@ -349,7 +316,7 @@ fn balanced_cycle_keeps_speed_symmetry_and_the_ground() {
         mirrored[2] += 0.5 * cycle.stride;
         worst = worst.max(manifold_gap(&model, &cycle.frame((k + n / 2) as i64), &mirrored));
     }
-    let (slide, runs, penetration, ground_gap) = contact_kinematics(&model, &cycle);
+    let FootContact { slide, runs, penetration, ground_gap } = cycle.foot_contact(&model);
     let height: Vec<f64> = cycle.frames.iter().map(|q| q[1]).collect();
     let (lo, hi) = height.iter().fold((f64::MAX, f64::MIN), |(a, b), &y| (a.min(y), b.max(y)));
     let sway = cycle.frames.iter().map(|q| q[0]).fold(f64::MIN, f64::max);
@@ -374,7 +341,7 @@ fn balanced_cycle_covers_the_condition_range() {
     for (stride, cadence) in [(0.75, 0.75), (0.75, 1.25), (1.25, 0.75), (1.25, 1.25)] {
         let params = GaitParams { cadence: 110.0 * cadence, stride_length: 1.35 * stride, ..Default::default() };
         let cycle = reference_cycle(&model, &params).unwrap_or_else(|e| panic!("stride ×{stride}, cadence ×{cadence}: {e}"));
-        let (slide, _, penetration, ground_gap) = contact_kinematics(&model, &cycle);
+        let FootContact { slide, penetration, ground_gap, .. } = cycle.foot_contact(&model);
         eprintln!(
             "balanced reference gait at stride ×{stride}, cadence ×{cadence}: slide {:.2} mm, penetration {:.2} mm, lowest corner up to {:.2} mm",
             slide * 1e3,
