@@ -45,7 +45,9 @@
 //! are left out) and moves horizontally slower than `contact_speed`; runs
 //! shorter than `min_contact_frames` are ignored. A *strike* is the first
 //! frame of a run (with the 2 cm default band, a frame or three before the
-//! heel touches at 120 Hz). The cycle runs from a left strike to the next
+//! heel touches at 120 Hz) that follows at least `min_contact_frames` frames
+//! off the ground (a shorter gap, as a toe rising slowly after a frame above
+//! the speed limit, is not a swing). The cycle runs from a left strike to the next
 //! one with a right strike at 30–70 % of it. Before the cycles are cut, the
 //! root's horizontal path is made to keep the grounded feet from slipping
 //! (segment proportions that differ from the subject's make a rotation
@@ -259,6 +261,21 @@ fn invalid(bvh: &Bvh, message: String) -> CaptureError {
 
 /// Runs of frames in which a foot is on the ground (`on`), `(first, last)`
 /// inclusive, those shorter than `min_frames` left out.
+/// The strikes among a foot's contact `runs`: the first frame of each run
+/// that begins at least `min_gap` frames after the previous one ended (a
+/// shorter gap is a flicker at take-off, not a swing) and after frame 0.
+fn strikes_of(runs: &[(usize, usize)], min_gap: usize) -> Vec<usize> {
+    let mut previous_end: Option<usize> = None;
+    let mut strikes = vec![];
+    for &(start, end) in runs {
+        if start > 0 && previous_end.is_none_or(|e| start - e > min_gap) {
+            strikes.push(start);
+        }
+        previous_end = Some(end);
+    }
+    strikes
+}
+
 fn contact_runs(on: &[bool], min_frames: usize) -> Vec<(usize, usize)> {
     let mut runs = vec![];
     let mut start = None;
@@ -455,7 +472,7 @@ pub fn captured_cycle(model: &Model, bvh: &Bvh, opts: &CaptureOptions) -> Result
     }
     let corners = foot_corners(model).map_err(|m| invalid(bvh, m))?;
     let mut found = contacts(model, &frames, &corners, dt, opts);
-    let left_strikes = |c: &Contacts| c.runs[0].iter().filter(|r| r.0 > 0).count();
+    let left_strikes = |c: &Contacts| strikes_of(&c.runs[0], opts.min_contact_frames).len();
     if left_strikes(&found) < 2
         && let Some(repeated) = repeated_if_cyclic(model, &frames)
     {
@@ -464,14 +481,15 @@ pub fn captured_cycle(model: &Model, bvh: &Bvh, opts: &CaptureOptions) -> Result
     }
     lock_stance_feet(&mut frames, &found, &corners);
     let Contacts { tracks, ground, on, runs } = contacts(model, &frames, &corners, dt, opts);
-    let strikes: Vec<usize> = runs[0].iter().map(|r| r.0).filter(|&s| s > 0).collect();
+    let strikes = strikes_of(&runs[0], opts.min_contact_frames);
+    let right_strikes = strikes_of(&runs[1], opts.min_contact_frames);
     if strikes.len() < 2 {
         return Err(CaptureError::NoCycle {
             file,
             why: format!(
                 "{} left-foot strike(s) and {} right over {} frames ({:.2} s); a cycle needs two left strikes",
                 strikes.len(),
-                runs[1].iter().filter(|r| r.0 > 0).count(),
+                right_strikes.len(),
                 frames.len(),
                 frames.len() as f64 * dt
             ),
@@ -482,11 +500,12 @@ pub fn captured_cycle(model: &Model, bvh: &Bvh, opts: &CaptureOptions) -> Result
     for w in strikes.windows(2) {
         let (a, b) = (w[0], w[1]);
         // A walking cycle: the right strike between 30 and 70 % of it.
-        let Some(right) = runs[1].iter().find(|r| (r.0 as f64 - a as f64) / (b - a) as f64 > 0.3 && (r.0 as f64 - a as f64) / ((b - a) as f64) < 0.7) else {
+        let Some(&right) = right_strikes.iter().find(|&&r| (r as f64 - a as f64) / (b - a) as f64 > 0.3 && (r as f64 - a as f64) / ((b - a) as f64) < 0.7)
+        else {
             continue;
         };
         let slide = [0, 1].map(|side| stance_slide(&tracks[a..=b], &on[side][a..=b], &corners[side], ground[side], dt, opts));
-        candidates.push((a, b, right.0, slide));
+        candidates.push((a, b, right, slide));
     }
     let Some(&(a, b, right, slide)) = candidates.iter().min_by(|x, y| x.3[0].max(x.3[1]).total_cmp(&y.3[0].max(y.3[1]))) else {
         return Err(CaptureError::NoCycle {
