@@ -259,8 +259,6 @@ fn invalid(bvh: &Bvh, message: String) -> CaptureError {
     CaptureError::Invalid { file: bvh.source().to_string(), message }
 }
 
-/// Runs of frames in which a foot is on the ground (`on`), `(first, last)`
-/// inclusive, those shorter than `min_frames` left out.
 /// The strikes among a foot's contact `runs`: the first frame of each run
 /// that begins at least `min_gap` frames after the previous one ended (a
 /// shorter gap is a flicker at take-off, not a swing) and after frame 0.
@@ -276,6 +274,8 @@ fn strikes_of(runs: &[(usize, usize)], min_gap: usize) -> Vec<usize> {
     strikes
 }
 
+/// Runs of frames in which a foot is on the ground (`on`), `(first, last)`
+/// inclusive, those shorter than `min_frames` left out.
 fn contact_runs(on: &[bool], min_frames: usize) -> Vec<(usize, usize)> {
     let mut runs = vec![];
     let mut start = None;
