@@ -95,6 +95,17 @@ impl PassiveCurve {
     pub(crate) fn eval(&self, x: f64) -> f64 {
         if x < 1.0 { 0.0 } else { ((self.rate * (x.min(self.cap_beyond) - 1.0)).exp() - 1.0) * self.scale }
     }
+
+    /// The multiplier and its derivative with respect to `x` (0 below 1 and beyond the cap).
+    #[inline]
+    pub(crate) fn eval_with_slope(&self, x: f64) -> (f64, f64) {
+        if x < 1.0 {
+            return (0.0, 0.0);
+        }
+        let e = (self.rate * (x.min(self.cap_beyond) - 1.0)).exp();
+        let slope = if x < self.cap_beyond { self.rate * e * self.scale } else { 0.0 };
+        ((e - 1.0) * self.scale, slope)
+    }
 }
 
 /// Parameters of one Gaussian-like term `b1 exp(−½ (x − b2)² / (b3 + b4 x)²)`.
@@ -111,6 +122,17 @@ impl Gauss {
         let num = x - self.b2;
         let den = self.b3 + self.b4 * x;
         self.b1 * (-0.5 * num * num / (den * den)).exp()
+    }
+
+    /// The term and its derivative with respect to `x`.
+    #[inline]
+    fn eval_with_slope(&self, x: f64) -> (f64, f64) {
+        let num = x - self.b2;
+        let den = self.b3 + self.b4 * x;
+        let r = num / den;
+        let value = self.b1 * (-0.5 * r * r).exp();
+        // d/dx (−½ r²) = −r (den − num b4) / den².
+        (value, -value * r * (den - num * self.b4) / (den * den))
     }
 }
 
@@ -131,7 +153,8 @@ const DE_GROOTE_FV: [f64; 4] = [-0.321_134_612_798_980_8, -8.149, -0.374, 0.882_
 /// - active force–length: a sum of three Gaussian-like terms, `f_L(1) = 1`;
 /// - passive: `f_P(l̃) = (exp(k_pe (l̃ − 1) / e0) − 1) / (exp(k_pe) − 1)` for
 ///   `l̃ ≥ 1`, so `f_P(1 + e0) = 1`. The published expression is negative below
-///   `l̃ = 1` (a pushing fibre); here it is 0 there;
+///   `l̃ = 1` (a pushing fibre); here it is 0 there; beyond
+///   `passive_cap_beyond` it stays at its value there (∞ in De Groote et al.: no cap);
 /// - force–velocity: `f_V(ṽ) = d1 ln(d2 ṽ + d3 + √((d2 ṽ + d3)² + 1)) + d4`,
 ///   0 at `ṽ = −1` (maximal shortening speed), 1 at `ṽ = 0`, about 1.79 at `ṽ = 1`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -140,12 +163,14 @@ pub struct DeGrooteCurves {
     pub k_pe: f64,
     /// Passive fibre strain e0 at which the passive force equals f_max (0.6).
     pub e0: f64,
+    /// Normalised fibre length beyond which the passive force stays constant (∞: no cap).
+    pub passive_cap_beyond: f64,
 }
 
 impl Default for DeGrooteCurves {
-    /// k_pe = 4, e0 = 0.6 (De Groote et al. 2016, Eq. S3).
+    /// k_pe = 4, e0 = 0.6 (De Groote et al. 2016, Eq. S3), no cap.
     fn default() -> Self {
-        DeGrooteCurves { k_pe: 4.0, e0: 0.6 }
+        DeGrooteCurves { k_pe: 4.0, e0: 0.6, passive_cap_beyond: f64::INFINITY }
     }
 }
 
@@ -156,10 +181,19 @@ impl DeGrooteCurves {
         DE_GROOTE_FL[0].eval(l) + DE_GROOTE_FL[1].eval(l) + DE_GROOTE_FL[2].eval(l)
     }
 
+    /// The active force–length multiplier and its derivative with respect to `l̃`.
+    #[inline]
+    pub fn active_force_length_with_slope(&self, l: f64) -> (f64, f64) {
+        DE_GROOTE_FL.iter().fold((0.0, 0.0), |(f, df), g| {
+            let (v, dv) = g.eval_with_slope(l);
+            (f + v, df + dv)
+        })
+    }
+
     /// Passive force multiplier at normalised fibre length `l̃` (0 below 1).
     #[inline]
     pub fn passive_force_length(&self, l: f64) -> f64 {
-        PassiveCurve::new(self.k_pe, self.e0, f64::INFINITY).eval(l)
+        PassiveCurve::new(self.k_pe, self.e0, self.passive_cap_beyond).eval(l)
     }
 
     /// Force–velocity multiplier at normalised fibre velocity `ṽ` (lengthening positive).
@@ -169,12 +203,15 @@ impl DeGrooteCurves {
         d1 * (d2 * v + d3).asinh() + d4
     }
 
-    /// Checks that the constants are positive and finite.
+    /// Checks that the constants are positive and finite and the cap starts beyond 1.
     pub(crate) fn validate(&self) -> Result<(), String> {
         for (name, v) in [("k_pe", self.k_pe), ("e0", self.e0)] {
             if !(v.is_finite() && v > 0.0) {
                 return Err(format!("De Groote curve constant {name} must be positive and finite, got {v}"));
             }
+        }
+        if self.passive_cap_beyond.is_nan() || self.passive_cap_beyond <= 1.0 {
+            return Err(format!("De Groote curve constant passive_cap_beyond must exceed 1 (or be ∞), got {}", self.passive_cap_beyond));
         }
         Ok(())
     }
@@ -226,6 +263,26 @@ mod tests {
             let f = c.force_velocity(-1.0 + i as f64 * 0.05);
             assert!(f > prev);
             prev = f;
+        }
+    }
+
+    #[test]
+    fn slopes_match_finite_differences() {
+        let c = DeGrooteCurves { passive_cap_beyond: 1.5, ..DeGrooteCurves::default() };
+        let passive = PassiveCurve::new(c.k_pe, c.e0, c.passive_cap_beyond);
+        let h = 1e-6;
+        for i in 0..=60 {
+            let l = 0.4 + i as f64 * 0.0201;
+            let (f, df) = c.active_force_length_with_slope(l);
+            assert!((f - c.active_force_length(l)).abs() < 1e-15);
+            let fd = (c.active_force_length(l + h) - c.active_force_length(l - h)) / (2.0 * h);
+            assert!((df - fd).abs() < 1e-6, "f_L'({l}) = {df}, finite difference {fd}");
+            let (p, dp) = passive.eval_with_slope(l);
+            assert_eq!(p, passive.eval(l));
+            if (l - 1.0).abs() > 2.0 * h && (l - 1.5).abs() > 2.0 * h {
+                let fd = (passive.eval(l + h) - passive.eval(l - h)) / (2.0 * h);
+                assert!((dp - fd).abs() < 1e-5 * (1.0 + fd.abs()), "f_P'({l}) = {dp}, finite difference {fd}");
+            }
         }
     }
 }

@@ -1,7 +1,9 @@
 //! The musculotendon force law: from the path length `L` (m) and lengthening
 //! velocity `L̇` (m/s) of a unit to its tendon force
 //! `F = f_max (a · f_L(l̃) · f_V(ṽ) + f_P(l̃)) · cos α` (N), Eq. 1 of the paper
-//! with the pennation projection. The tendon is rigid in both laws.
+//! with the pennation projection. The tendon is rigid in the GaitNet law; the
+//! physiological law may give long tendons elasticity ([`crate::tendon`]),
+//! with the force still affine in the activation.
 //!
 //! Normalisation (both laws): with optimal fibre length `l_opt` and tendon
 //! slack length `l_s` in metres, the fibre's projection on the line of action
@@ -16,9 +18,14 @@
 //!   `v_M = L̇ cos α`; `ṽ = v_M / (v_max l_opt)` with `v_max` in optimal
 //!   lengths per second. When `x ≤ 0` the tendon is slack and the force is 0.
 //!   Beyond the maximal shortening speed (`ṽ < −1`) the force–velocity
-//!   multiplier is 0 rather than negative (a fibre cannot push).
+//!   multiplier is 0 rather than negative (a fibre cannot push). With an
+//!   [`ElasticTendon`], units whose tendon is long enough instead take the
+//!   balance of fibre and tendon of [`crate::tendon`]: then `l̃`, `f_L`, `f_P`
+//!   and `cos α` are those of full activation, `f_V` is taken at the fibre's
+//!   share of the path velocity, and `F(a) = F(0) + a (F(1) − F(0))`.
 
 use crate::curves::{DeGrooteCurves, GaitNetCurves, PassiveCurve};
+use crate::tendon::{ElasticTendon, FibreCurves, balance};
 
 /// The physiological force law (De Groote et al. 2016 curves, pennation, force–velocity).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -28,11 +35,14 @@ pub struct PhysiologicalLaw {
     /// Maximal contraction velocity, optimal fibre lengths per second
     /// (10 in De Groote et al. 2016).
     pub max_contraction_velocity: f64,
+    /// Elastic tendons (`None`: every tendon rigid).
+    pub tendon: Option<ElasticTendon>,
 }
 
 impl Default for PhysiologicalLaw {
+    /// De Groote et al. 2016's curves, v_max = 10 l_opt/s, rigid tendons.
     fn default() -> Self {
-        PhysiologicalLaw { curves: DeGrooteCurves::default(), max_contraction_velocity: 10.0 }
+        PhysiologicalLaw { curves: DeGrooteCurves::default(), max_contraction_velocity: 10.0, tendon: None }
     }
 }
 
@@ -63,7 +73,7 @@ impl ForceLaw {
                 if !(p.max_contraction_velocity.is_finite() && p.max_contraction_velocity > 0.0) {
                     return Err(format!("max_contraction_velocity must be positive, got {}", p.max_contraction_velocity));
                 }
-                Ok(())
+                p.tendon.as_ref().map_or(Ok(()), ElasticTendon::validate)
             }
         }
     }
@@ -97,9 +107,10 @@ pub struct FiberState {
     pub f_v: f64,
     /// Passive multiplier `f_P(l̃)`.
     pub f_p: f64,
-    /// Tendon force per unit activation, `f_max f_L f_V cos α`, N.
+    /// Tendon force per unit activation, `f_max f_L f_V cos α`, N (elastic
+    /// tendon: `F(1) − F(0)`).
     pub active_force: f64,
-    /// Passive tendon force `f_max f_P cos α`, N.
+    /// Passive tendon force `f_max f_P cos α`, N (elastic tendon: `F(0)`).
     pub passive_force: f64,
 }
 
@@ -116,7 +127,7 @@ impl ForceLaw {
     pub(crate) fn prepare(&self) -> PreparedLaw {
         let passive = match self {
             ForceLaw::GaitNet(c) => PassiveCurve::new(c.k_pe, c.e_mo, c.passive_cap_beyond),
-            ForceLaw::Physiological(p) => PassiveCurve::new(p.curves.k_pe, p.curves.e0, f64::INFINITY),
+            ForceLaw::Physiological(p) => PassiveCurve::new(p.curves.k_pe, p.curves.e0, p.curves.passive_cap_beyond),
         };
         PreparedLaw { law: *self, passive }
     }
@@ -155,6 +166,7 @@ impl PreparedLaw {
                     passive_force: p.f_max * f_p,
                 }
             }
+            ForceLaw::Physiological(PhysiologicalLaw { tendon: Some(tendon), .. }) if !tendon.is_rigid_for(p) => self.elastic(tendon, p, length, velocity),
             ForceLaw::Physiological(law) => {
                 let h = p.pennation_height;
                 if x <= 0.0 {
@@ -180,6 +192,33 @@ impl PreparedLaw {
                     passive_force: p.f_max * f_p * cos_a,
                 }
             }
+        }
+    }
+}
+
+impl PreparedLaw {
+    /// The physiological law with an elastic tendon ([`crate::tendon`]).
+    fn elastic(&self, tendon: &ElasticTendon, p: &MtuParams, length: f64, velocity: f64) -> FiberState {
+        let ForceLaw::Physiological(law) = &self.law else { unreachable!("elastic tendons belong to the physiological law") };
+        if length <= p.l_slack * tendon.slack_end() {
+            // Slack tendon: the fibre cannot transmit force.
+            return FiberState { norm_length: p.pennation_height / p.l_opt, f_v: 1.0, ..FiberState::default() };
+        }
+        let curves = FibreCurves { active: &law.curves, passive: &self.passive, tendon };
+        let rest = balance(&curves, p, length, 0.0);
+        let isometric = balance(&curves, p, length, 1.0);
+        let v_m = isometric.cos_pennation * isometric.fibre_share * velocity;
+        let f_v = law.curves.force_velocity(v_m / (law.max_contraction_velocity * p.l_opt)).max(0.0);
+        let full = if v_m == 0.0 { isometric } else { balance(&curves, p, length, f_v) };
+        FiberState {
+            norm_length: full.norm_length,
+            fiber_velocity: v_m,
+            cos_pennation: full.cos_pennation,
+            f_l: full.f_l,
+            f_v,
+            f_p: full.f_p,
+            active_force: p.f_max * (full.force - rest.force),
+            passive_force: p.f_max * rest.force,
         }
     }
 }
@@ -223,5 +262,58 @@ mod tests {
         // Slack tendon.
         let s = law.evaluate(&p, 0.19, 0.0);
         assert_eq!((s.active_force, s.passive_force), (0.0, 0.0));
+    }
+
+    #[test]
+    fn a_stiff_elastic_tendon_is_the_rigid_tendon() {
+        let rigid = PhysiologicalLaw::default();
+        let tendon = ElasticTendon { stiffness: 1e6, ..ElasticTendon::default() };
+        let stiff = ForceLaw::Physiological(PhysiologicalLaw { tendon: Some(tendon), ..rigid });
+        let alpha: f64 = 0.2;
+        let p = MtuParams { f_max: 1000.0, l_opt: 0.05, l_slack: 0.25, pennation_height: 0.05 * alpha.sin() };
+        // The stiff tendon carries force from l_s · slack_end on: the rigid tendon of that length.
+        let p_rigid = MtuParams { l_slack: 0.25 * tendon.slack_end(), ..p };
+        for length in [0.27, 0.29, 0.30, 0.31] {
+            for velocity in [-0.2, 0.0, 0.1] {
+                let (e, r) = (stiff.evaluate(&p, length, velocity), ForceLaw::Physiological(rigid).evaluate(&p_rigid, length, velocity));
+                assert!((e.norm_length - r.norm_length).abs() < 1e-4, "L {length}: {e:?} {r:?}");
+                assert!(
+                    (e.active_force - r.active_force).abs() < 0.5 && (e.passive_force - r.passive_force).abs() < 0.5,
+                    "L {length}, v {velocity}: {e:?} {r:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn an_elastic_tendon_is_affine_in_activation_between_its_balances() {
+        use crate::tendon::{FibreCurves, balance};
+        let law = PhysiologicalLaw {
+            tendon: Some(ElasticTendon::default()),
+            curves: DeGrooteCurves { passive_cap_beyond: 1.5, ..DeGrooteCurves::default() },
+            ..PhysiologicalLaw::default()
+        };
+        let prepared = ForceLaw::Physiological(law).prepare();
+        let curves = FibreCurves { active: &law.curves, passive: &prepared.passive, tendon: law.tendon.as_ref().unwrap() };
+        // A soleus-like unit over its working range: 5 cm fibres on a 25 cm tendon.
+        let p = MtuParams { f_max: 1000.0, l_opt: 0.05, l_slack: 0.25, pennation_height: 0.05 * 0.4f64.sin() };
+        let mut worst: f64 = 0.0;
+        for i in 0..=40 {
+            let length = 0.27 + i as f64 * 0.001;
+            let s = prepared.evaluate(&p, length, 0.0);
+            let full = balance(&curves, &p, length, 1.0);
+            let rest = balance(&curves, &p, length, 0.0);
+            assert!(s.active_force >= 0.0 && s.passive_force >= 0.0, "{s:?}");
+            assert!(
+                (s.active_force + s.passive_force - p.f_max * full.force).abs() < 1e-9 && (s.passive_force - p.f_max * rest.force).abs() < 1e-9,
+                "L {length}: {s:?} {full:?} {rest:?}"
+            );
+            // The exact balance at half activation against the linear force.
+            let half = balance(&curves, &p, length, 0.5);
+            worst = worst.max((p.f_max * half.force - (0.5 * s.active_force + s.passive_force)).abs() / p.f_max);
+        }
+        eprintln!("largest departure of the linear force from the balance at a = 0.5: {worst:.4} f_max");
+        // Measured: 0.051 f_max (the module docs quote it).
+        assert!(worst < 0.06, "{worst}");
     }
 }

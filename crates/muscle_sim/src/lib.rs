@@ -57,9 +57,13 @@
 //! - **Force laws** ([`law`], [`curves`]): the GaitNet-compatible law
 //!   (default; γ 0.45, k_pe 5.5, e_mo 0.3, no force–velocity, no pennation) or
 //!   a physiological law (De Groote et al. 2016 curves, force–velocity with
-//!   v_max = 10 l_opt/s, constant-thickness pennation). Both use a rigid
-//!   tendon, `l̃ = (L − l_s)/l_opt` (with pennation for the physiological law),
-//!   and parameters from `lm`, `lt` given as fractions of the zero-pose path
+//!   v_max = 10 l_opt/s, constant-thickness pennation). The GaitNet law has a
+//!   rigid tendon, `l̃ = (L − l_s)/l_opt`; the physiological law a rigid one
+//!   (with pennation) or, for units whose tendon is longer than the fibre, an
+//!   elastic one ([`tendon`]: De Groote 2016's tendon curve, the fibre at its
+//!   quasi-static balance with the tendon at rest and at full activation, the
+//!   force linear in the activation between them, so the QP stays a QP).
+//!   Parameters come from `lm`, `lt` given as fractions of the zero-pose path
 //!   length L0. Activation dynamics are optional ([`activation`]).
 //! - **Conditions** ([`Condition`]): weakness c_w ∈ (0, 1] scales f_max;
 //!   contracture c_c ∈ [0.5, 1] scales both l_opt and the tendon slack length
@@ -89,6 +93,7 @@ pub mod law;
 pub mod mass_xml;
 pub mod model;
 pub mod solver;
+pub mod tendon;
 pub mod update;
 
 pub use activation::ActivationDynamics;
@@ -102,4 +107,5 @@ pub use law::{FiberState, ForceLaw, MtuParams, PhysiologicalLaw};
 pub use mass_xml::{load_mass_muscles, parse_mass_muscles};
 pub use model::{Condition, MuscleModel, MuscleOptions, MuscleSpec, MuscleUnit, ViaPointForces, WaypointSpec};
 pub use solver::{SolveReport, SolverOptions, solve};
+pub use tendon::ElasticTendon;
 pub use update::{set_activations, update, update_from_kinematics, update_geometry};
