@@ -1,7 +1,17 @@
 //! Regenerates the shipped model: `cargo run -p anatomy --example write_model`.
+//! With `-- --physiological PATH` it writes the model with the physiological
+//! law and elastic tendons (`anatomy::generator::physiological_law`) to PATH instead.
 fn main() {
-    let path = anatomy::shipped_model_path();
-    let model = match anatomy::generator::generate() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (law, path) = match args.as_slice() {
+        [] => (anatomy::generator::shipped_law(), anatomy::shipped_model_path()),
+        [flag, path] if flag == "--physiological" => (anatomy::generator::physiological_law(), path.into()),
+        _ => {
+            eprintln!("usage: write_model [--physiological PATH]");
+            std::process::exit(2);
+        }
+    };
+    let model = match anatomy::generator::generate_with(&law) {
         Ok(m) => m,
         Err(e) => {
             eprintln!("cannot generate the model: {e}");

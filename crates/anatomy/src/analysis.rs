@@ -67,10 +67,16 @@ impl<'a> Evaluator<'a> {
         Ok(self.md.lengths().to_vec())
     }
 
-    /// Normalised fibre lengths of all units at `q`.
+    /// Normalised fibre lengths of all units at `q` (elastic tendons: at full activation).
     pub fn fibre_lengths(&mut self, q: &[f64]) -> Result<Vec<f64>, MuscleError> {
+        Ok(self.fibre_length_pairs(q)?.into_iter().map(|(_, full)| full).collect())
+    }
+
+    /// Normalised fibre lengths of all units at `q`, at rest and at full
+    /// activation (equal with rigid tendons; elastic ones stretch under load).
+    pub fn fibre_length_pairs(&mut self, q: &[f64]) -> Result<Vec<(f64, f64)>, MuscleError> {
         muscle_sim::update(&self.anatomy.muscles, &mut self.md, &mut self.sd, q, &self.zero_v, &self.zero_a)?;
-        Ok(self.md.fiber_states().iter().map(|f| f.norm_length).collect())
+        Ok(self.md.fiber_states().iter().map(|f| (f.rest_norm_length, f.norm_length)).collect())
     }
 }
 

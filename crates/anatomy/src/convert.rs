@@ -58,6 +58,7 @@ pub fn convert_mass(skeleton_xml: &Path, muscle_xml: &Path) -> Result<ModelFile,
         gravity: skel.gravity.to_array(),
         via_point_blend_radius: DEFAULT_BLEND_RADIUS,
         force_length_curves: None,
+        physiological_law: None,
         bodies: skel.to_specs(),
         muscles,
     })

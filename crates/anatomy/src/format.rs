@@ -29,6 +29,13 @@
 //! - `force_length_curves` (optional): the constants of the GaitNet-compatible
 //!   force law's curves for this file's units ([`CurvesEntry`]); absent, the
 //!   Generative GaitNet constants (so converted MASS models behave as in GaitNet).
+//! - `physiological_law` (optional, exclusive with `force_length_curves`):
+//!   the units take the physiological law instead ([`PhysiologicalLawEntry`]:
+//!   De Groote et al. 2016's curves, pennation, force–velocity and, with
+//!   `elastic_tendon`, elastic tendons), e.g.
+//!   `{ "passive_shape": 4.0, "passive_strain_at_f_max": 0.6, "passive_cap_beyond": 1.5,
+//!      "max_contraction_velocity": 10.0,
+//!      "elastic_tendon": { "stiffness": 35.0, "rigid_below_fibre_lengths": 1.0 } }`.
 //! - `via_point_blend_radius` (m) is passed to the muscle engine: via points
 //!   closer than this to a joint origin are blended between the two bodies
 //!   (the MASS rule); 0 keeps every via point rigid on its body, as the
@@ -124,6 +131,39 @@ pub struct CurvesEntry {
     pub passive_cap_beyond: f64,
 }
 
+/// The constants of the physiological force law (`muscle_sim::PhysiologicalLaw`):
+/// De Groote et al. (2016)'s active force–length and force–velocity curves
+/// with pennation, their passive curve `(exp(k (l̃ − 1) / e) − 1) / (exp(k) − 1)`
+/// above `l̃ = 1`, constant beyond `passive_cap_beyond`, and optionally
+/// elastic tendons.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PhysiologicalLawEntry {
+    /// Passive shape factor k.
+    pub passive_shape: f64,
+    /// Fibre strain e at which the passive force equals f_max.
+    pub passive_strain_at_f_max: f64,
+    /// Normalised fibre length beyond which the passive force stays constant.
+    pub passive_cap_beyond: f64,
+    /// Maximal contraction velocity, optimal fibre lengths per second.
+    pub max_contraction_velocity: f64,
+    /// Elastic tendons (absent: every tendon rigid).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub elastic_tendon: Option<ElasticTendonEntry>,
+}
+
+/// Elastic tendons (`muscle_sim::ElasticTendon`): De Groote et al. (2016)'s
+/// tendon curve of stiffness factor `stiffness`, for the units whose tendon
+/// slack length is at least `rigid_below_fibre_lengths` optimal fibre lengths.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ElasticTendonEntry {
+    /// Stiffness factor k_T (35 in De Groote et al. 2016).
+    pub stiffness: f64,
+    /// Tendons shorter than this many optimal fibre lengths stay rigid.
+    pub rigid_below_fibre_lengths: f64,
+}
+
 /// The top-level object of a model file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -138,9 +178,12 @@ pub struct ModelFile {
     pub gravity: [f64; 3],
     /// Via-point blend radius for the muscle engine, m (0: rigid via points).
     pub via_point_blend_radius: f64,
-    /// The force–length curves of the units (absent: the GaitNet constants).
+    /// The force–length curves of the GaitNet-compatible law (absent: the GaitNet constants).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub force_length_curves: Option<CurvesEntry>,
+    /// The physiological law instead (exclusive with `force_length_curves`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub physiological_law: Option<PhysiologicalLawEntry>,
     /// Bodies, parents first.
     pub bodies: Vec<BodySpec>,
     /// Musculotendon units.

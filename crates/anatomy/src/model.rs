@@ -2,10 +2,10 @@
 //! and each unit's side, anatomical muscle, functions and source.
 
 use crate::error::AnatomyError;
-use crate::format::{FORMAT, ModelFile, MuscleEntry, Side, VERSION};
+use crate::format::{FORMAT, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side, VERSION};
 use crate::functions::Function;
 use glam::DVec3;
-use muscle_sim::{ForceLaw, GaitNetCurves, MuscleModel, MuscleOptions, MuscleSpec, WaypointSpec};
+use muscle_sim::{DeGrooteCurves, ElasticTendon, ForceLaw, GaitNetCurves, MuscleModel, MuscleOptions, MuscleSpec, PhysiologicalLaw, WaypointSpec};
 use skeleton::{Data, Model, model::Solid};
 use std::path::{Path, PathBuf};
 
@@ -79,20 +79,7 @@ impl Anatomy {
         if !(mf.via_point_blend_radius.is_finite() && mf.via_point_blend_radius >= 0.0) {
             return Err(bad("model", "via_point_blend_radius", format!("must be finite and ≥ 0 m, got {}", mf.via_point_blend_radius)));
         }
-        if let Some(c) = &mf.force_length_curves {
-            for (field, v) in [("active_width", c.active_width), ("passive_shape", c.passive_shape), ("passive_strain_at_f_max", c.passive_strain_at_f_max)] {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(bad("model", &format!("force_length_curves.{field}"), format!("must be positive and finite, got {v}")));
-                }
-            }
-            if c.passive_cap_beyond.is_nan() || c.passive_cap_beyond <= 1.0 {
-                return Err(bad(
-                    "model",
-                    "force_length_curves.passive_cap_beyond",
-                    format!("must exceed 1 (a normalised fibre length), got {}", c.passive_cap_beyond),
-                ));
-            }
-        }
+        let law = force_law(&mf).map_err(|(field, msg)| bad("model", &field, msg))?;
         if !DVec3::from_array(mf.gravity).is_finite() {
             return Err(bad("model", "gravity", format!("non-finite gravity {:?}", mf.gravity)));
         }
@@ -110,7 +97,7 @@ impl Anatomy {
             specs.push(spec);
             units.push(info);
         }
-        let muscles = MuscleModel::new(&skeleton, &specs, muscle_options(&mf), file)?;
+        let muscles = MuscleModel::new(&skeleton, &specs, MuscleOptions { law, ..muscle_options(&mf) }, file)?;
         for (m, info) in units.iter().enumerate() {
             let related = muscles.related_dofs(m);
             for (k, f) in info.functions.iter().enumerate() {
@@ -187,16 +174,66 @@ pub fn body_extent(skeleton: &Model) -> f64 {
     hi - lo
 }
 
-/// The muscle engine's options for a file: the GaitNet-compatible force law
-/// with the file's curves (GaitNet's when it names none) and its blend radius.
+/// The muscle engine's options for a checked file ([`force_law`]): its law and its blend radius.
 pub(crate) fn muscle_options(mf: &ModelFile) -> MuscleOptions {
-    let curves = mf.force_length_curves.as_ref().map_or_else(GaitNetCurves::default, |c| GaitNetCurves {
-        gamma: c.active_width,
-        k_pe: c.passive_shape,
-        e_mo: c.passive_strain_at_f_max,
-        passive_cap_beyond: c.passive_cap_beyond,
-    });
-    MuscleOptions { law: ForceLaw::GaitNet(curves), blend_radius: mf.via_point_blend_radius, ..MuscleOptions::default() }
+    let law = force_law(mf).expect("the file was checked at load");
+    MuscleOptions { law, blend_radius: mf.via_point_blend_radius, ..MuscleOptions::default() }
+}
+
+/// The force law a file names: the physiological law with its constants
+/// (`physiological_law`), else the GaitNet-compatible law with the file's
+/// curves (GaitNet's when it names none). An error names the field and the value.
+pub fn force_law(mf: &ModelFile) -> Result<ForceLaw, (String, String)> {
+    match (&mf.force_length_curves, &mf.physiological_law) {
+        (Some(_), Some(_)) => Err(("physiological_law".into(), "a file names one force law: it has both force_length_curves and physiological_law".into())),
+        (_, Some(p)) => physiological_law(p),
+        (Some(c), None) => {
+            let f = |name: &str| format!("force_length_curves.{name}");
+            positive(f("active_width"), c.active_width)?;
+            positive(f("passive_shape"), c.passive_shape)?;
+            positive(f("passive_strain_at_f_max"), c.passive_strain_at_f_max)?;
+            beyond_one(f("passive_cap_beyond"), c.passive_cap_beyond)?;
+            Ok(ForceLaw::GaitNet(GaitNetCurves {
+                gamma: c.active_width,
+                k_pe: c.passive_shape,
+                e_mo: c.passive_strain_at_f_max,
+                passive_cap_beyond: c.passive_cap_beyond,
+            }))
+        }
+        (None, None) => Ok(ForceLaw::GaitNet(GaitNetCurves::default())),
+    }
+}
+
+/// The physiological law of a file's `physiological_law` entry; an error names the field and the value.
+pub fn physiological_law(p: &PhysiologicalLawEntry) -> Result<ForceLaw, (String, String)> {
+    let f = |name: &str| format!("physiological_law.{name}");
+    positive(f("passive_shape"), p.passive_shape)?;
+    positive(f("passive_strain_at_f_max"), p.passive_strain_at_f_max)?;
+    beyond_one(f("passive_cap_beyond"), p.passive_cap_beyond)?;
+    positive(f("max_contraction_velocity"), p.max_contraction_velocity)?;
+    let tendon = match &p.elastic_tendon {
+        None => None,
+        Some(t) => {
+            positive(f("elastic_tendon.stiffness"), t.stiffness)?;
+            if !(t.rigid_below_fibre_lengths.is_finite() && t.rigid_below_fibre_lengths >= 0.0) {
+                return Err((f("elastic_tendon.rigid_below_fibre_lengths"), format!("must be finite and ≥ 0, got {}", t.rigid_below_fibre_lengths)));
+            }
+            Some(ElasticTendon { stiffness: t.stiffness, rigid_below: t.rigid_below_fibre_lengths })
+        }
+    };
+    Ok(ForceLaw::Physiological(PhysiologicalLaw {
+        curves: DeGrooteCurves { k_pe: p.passive_shape, e0: p.passive_strain_at_f_max, passive_cap_beyond: p.passive_cap_beyond },
+        max_contraction_velocity: p.max_contraction_velocity,
+        tendon,
+    }))
+}
+
+fn positive(field: String, v: f64) -> Result<(), (String, String)> {
+    if v.is_finite() && v > 0.0 { Ok(()) } else { Err((field, format!("must be positive and finite, got {v}"))) }
+}
+
+fn beyond_one(field: String, v: f64) -> Result<(), (String, String)> {
+    if v.is_nan() || v <= 1.0 { Err((field, format!("must exceed 1 (a normalised fibre length), got {v}"))) } else { Ok(()) }
 }
 
 fn check_entry(m: &MuscleEntry, entry: &str, skeleton: &Model, data: &Data, file: &str) -> Result<(MuscleSpec, UnitInfo), AnatomyError> {

@@ -9,7 +9,9 @@
 //! 3. the normalised fibre length of every leg unit over standing and the
 //!    normative gait cycle ([`crate::gait_cycle`]): at most 1.3 anywhere, at
 //!    least 0.5 wherever the unit is active (the band of
-//!    [`crate::generator::FIBRE_BAND`]);
+//!    [`crate::generator::FIBRE_BAND`]); with elastic tendons the longest
+//!    is taken at rest and the shortest at full activation, the two ends of
+//!    what the tendon's stretch allows;
 //! 4. passive joint torque (F^p) at 90 % of each end of the leg's range of
 //!    motion (< 200 N·m) and over the normative gait cycle
 //!    ([`CYCLE_PASSIVE_BOUND_NM_PER_KG`]).
@@ -306,11 +308,11 @@ pub struct MomentArmFigure {
 pub struct FibreFigure {
     /// Unit name.
     pub unit: String,
-    /// Shortest anywhere, in optimal fibre lengths.
+    /// Shortest anywhere, in optimal fibre lengths (at full activation).
     pub min: f64,
-    /// Longest anywhere.
+    /// Longest anywhere (at rest).
     pub max: f64,
-    /// Shortest while active.
+    /// Shortest while active (at full activation).
     pub min_active: f64,
 }
 
@@ -512,13 +514,14 @@ pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
     let standing = skel.neutral();
     let poses = std::iter::once((None, standing)).chain(cycle.poses(skel)?.into_iter().enumerate().map(|(i, q)| (Some(i as f64 / SAMPLES as f64), q)));
     for (phase, q) in poses {
-        let l = ev.fibre_lengths(&q).map_err(|e| e.to_string())?;
+        let l = ev.fibre_length_pairs(&q).map_err(|e| e.to_string())?;
         for (f, &m) in fibres.iter_mut().zip(&legs) {
-            f.min = f.min.min(l[m]);
-            f.max = f.max.max(l[m]);
+            let (rest, full) = l[m];
+            f.min = f.min.min(full);
+            f.max = f.max.max(rest);
             let own_phase = phase.map(|p| if anatomy.units[m].side == Side::Left { p + 0.5 } else { p });
             if own_phase.is_none_or(|p| cycle.active(base_unit(&f.unit), p).unwrap_or(true)) {
-                f.min_active = f.min_active.min(l[m]);
+                f.min_active = f.min_active.min(full);
             }
         }
         if let Some(p) = phase {

@@ -174,4 +174,16 @@ fn errors_name_file_entry_and_field() {
     assert!(e.contains("bad.json") && e.contains("force_length_curves.passive_cap_beyond") && e.contains("0.9"), "{e}");
     let e = error_of(&text.replacen("\"passive_shape\": 4.0", "\"passive_shape\": -4.0", 1));
     assert!(e.contains("force_length_curves.passive_shape") && e.contains("-4"), "{e}");
+    // The physiological law: exclusive with the curves, its constants checked by name.
+    let physiological = "\"physiological_law\": { \"passive_shape\": 4.0, \"passive_strain_at_f_max\": 0.6, \"passive_cap_beyond\": 1.5, \"max_contraction_velocity\": 10.0, \"elastic_tendon\": { \"stiffness\": STIFFNESS, \"rigid_below_fibre_lengths\": 1.0 } },";
+    let both = text.replacen("\"bodies\": ", &format!("{}\n  \"bodies\": ", physiological.replace("STIFFNESS", "35.0")), 1);
+    let e = error_of(&both);
+    assert!(e.contains("bad.json") && e.contains("physiological_law") && e.contains("both"), "{e}");
+    let start = text.find("\"force_length_curves\"").unwrap();
+    let end = start + text[start..].find('}').unwrap() + 2;
+    let only = format!("{}{}{}", &text[..start], physiological.replace("STIFFNESS", "35.0"), &text[end..]);
+    let a = Anatomy::parse(&only, "phys.json").unwrap();
+    assert!(matches!(a.muscles.options().law, muscle_sim::ForceLaw::Physiological(p) if p.tendon.is_some()));
+    let e = error_of(&only.replacen("\"stiffness\": 35.0", "\"stiffness\": 0.0", 1));
+    assert!(e.contains("bad.json") && e.contains("physiological_law.elastic_tendon.stiffness") && e.contains("got 0"), "{e}");
 }

@@ -3,7 +3,7 @@
 
 use anatomy::analysis::{Evaluator, capacity, function_dof, max_active_torque, moment_arm, single_dof_pose};
 use anatomy::format::Side;
-use anatomy::generator::functional_range;
+use anatomy::generator::{self, functional_range};
 use anatomy::physiology::{self, Check};
 use anatomy::{Anatomy, Function};
 
@@ -292,4 +292,26 @@ fn peak_torque_angles_and_hip_balance_match_dynamometry() {
         failures.push(format!("hip adduction/abduction ratio {ratio:.2} outside 1.0–1.5"));
     }
     assert!(failures.is_empty(), "{failures:#?}");
+}
+
+/// The model the generator makes with the physiological law and elastic
+/// tendons (`anatomy::generator::physiological_law`, not shipped yet):
+/// its tendon slack lengths are fitted with the balance of fibre and tendon,
+/// so every leg unit's fibre stays in the band (at rest at the longest, at
+/// full activation at the shortest while active), its strength is
+/// calibrated, and its moment arms and passive torques pass as the shipped
+/// model's do. Its peak angles are printed (they are the open part of the
+/// physiology issue: knee extension 47°, plantarflexion 3.3° of
+/// dorsiflexion when measured).
+#[test]
+fn the_physiological_candidate_keeps_fibres_strength_and_passive_torques_in_band() {
+    let file = generator::generate_with(&generator::physiological_law()).expect("the physiological candidate generates");
+    assert!(file.physiological_law.as_ref().is_some_and(|p| p.elastic_tendon.is_some()) && file.force_length_curves.is_none());
+    let a = Anatomy::from_file(file, "<physiological candidate>").unwrap();
+    let r = physiology::check(&a).unwrap();
+    print_report(&r);
+    let failures = failures_of(&r, &[Check::Strength, Check::MomentArms, Check::FibreLengths, Check::PassiveRomEnds, Check::PassiveGaitCycle]);
+    assert!(failures.is_empty(), "{failures:#?}");
+    // The elastic tendons stretch under load: some leg fibres are shorter at full activation than at rest.
+    assert!(r.fibres.iter().any(|f| f.max - f.min > 0.3), "no leg unit's tendon stretches noticeably");
 }

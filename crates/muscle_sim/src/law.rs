@@ -95,8 +95,11 @@ pub struct MtuParams {
 /// The state of a unit's fibre and its tendon-force coefficients.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FiberState {
-    /// Normalised fibre length `l̃ = l_M / l_opt`.
+    /// Normalised fibre length `l̃ = l_M / l_opt` (elastic tendon: at full activation).
     pub norm_length: f64,
+    /// Normalised fibre length at rest (a = 0): with an elastic tendon the
+    /// fibre is longer at rest than at full activation; otherwise `norm_length`.
+    pub rest_norm_length: f64,
     /// Fibre lengthening velocity `v_M`, m/s (negative when shortening).
     pub fiber_velocity: f64,
     /// Cosine of the pennation angle (1 for the GaitNet law).
@@ -157,6 +160,7 @@ impl PreparedLaw {
                 let f_p = self.passive(l);
                 FiberState {
                     norm_length: l,
+                    rest_norm_length: l,
                     fiber_velocity: velocity,
                     cos_pennation: 1.0,
                     f_l,
@@ -171,7 +175,7 @@ impl PreparedLaw {
                 let h = p.pennation_height;
                 if x <= 0.0 {
                     // Slack tendon: the fibre cannot transmit force.
-                    return FiberState { norm_length: h / p.l_opt, f_v: 1.0, ..FiberState::default() };
+                    return FiberState { norm_length: h / p.l_opt, rest_norm_length: h / p.l_opt, f_v: 1.0, ..FiberState::default() };
                 }
                 let l_m = (x * x + h * h).sqrt();
                 let cos_a = x / l_m;
@@ -183,6 +187,7 @@ impl PreparedLaw {
                 let f_p = self.passive(l);
                 FiberState {
                     norm_length: l,
+                    rest_norm_length: l,
                     fiber_velocity: v_m,
                     cos_pennation: cos_a,
                     f_l,
@@ -202,16 +207,23 @@ impl PreparedLaw {
         let ForceLaw::Physiological(law) = &self.law else { unreachable!("elastic tendons belong to the physiological law") };
         if length <= p.l_slack * tendon.slack_end() {
             // Slack tendon: the fibre cannot transmit force.
-            return FiberState { norm_length: p.pennation_height / p.l_opt, f_v: 1.0, ..FiberState::default() };
+            let slack = p.pennation_height / p.l_opt;
+            return FiberState { norm_length: slack, rest_norm_length: slack, f_v: 1.0, ..FiberState::default() };
         }
         let curves = FibreCurves { active: &law.curves, passive: &self.passive, tendon };
-        let rest = balance(&curves, p, length, 0.0);
-        let isometric = balance(&curves, p, length, 1.0);
+        let rest = balance(&curves, p, length, 0.0, None);
+        let isometric = balance(&curves, p, length, 1.0, None);
         let v_m = isometric.cos_pennation * isometric.fibre_share * velocity;
         let f_v = law.curves.force_velocity(v_m / (law.max_contraction_velocity * p.l_opt)).max(0.0);
-        let full = if v_m == 0.0 { isometric } else { balance(&curves, p, length, f_v) };
+        let full = if v_m == 0.0 {
+            isometric
+        } else {
+            let x = isometric.norm_length * p.l_opt * isometric.cos_pennation;
+            balance(&curves, p, length, f_v, Some(x))
+        };
         FiberState {
             norm_length: full.norm_length,
+            rest_norm_length: rest.norm_length,
             fiber_velocity: v_m,
             cos_pennation: full.cos_pennation,
             f_l: full.f_l,
@@ -301,15 +313,15 @@ mod tests {
         for i in 0..=40 {
             let length = 0.27 + i as f64 * 0.001;
             let s = prepared.evaluate(&p, length, 0.0);
-            let full = balance(&curves, &p, length, 1.0);
-            let rest = balance(&curves, &p, length, 0.0);
+            let full = balance(&curves, &p, length, 1.0, None);
+            let rest = balance(&curves, &p, length, 0.0, None);
             assert!(s.active_force >= 0.0 && s.passive_force >= 0.0, "{s:?}");
             assert!(
                 (s.active_force + s.passive_force - p.f_max * full.force).abs() < 1e-9 && (s.passive_force - p.f_max * rest.force).abs() < 1e-9,
                 "L {length}: {s:?} {full:?} {rest:?}"
             );
             // The exact balance at half activation against the linear force.
-            let half = balance(&curves, &p, length, 0.5);
+            let half = balance(&curves, &p, length, 0.5, None);
             worst = worst.max((p.f_max * half.force - (0.5 * s.active_force + s.passive_force)).abs() / p.f_max);
         }
         eprintln!("largest departure of the linear force from the balance at a = 0.5: {worst:.4} f_max");

@@ -76,6 +76,12 @@ impl ElasticTendon {
         if e <= C3 { (0.0, 0.0) } else { (e - C3, self.stiffness * e) }
     }
 
+    /// The normalised tendon length at which it carries `force` (over f_max, > 0).
+    #[inline]
+    pub fn length_at(&self, force: f64) -> f64 {
+        C2 + ((force + C3) / C1).ln() / self.stiffness
+    }
+
     /// The normalised tendon length below which the tendon carries no force.
     pub fn slack_end(&self) -> f64 {
         C2 + (C3 / C1).ln() / self.stiffness
@@ -141,8 +147,9 @@ fn fibre(c: &FibreCurves, p: &MtuParams, x: f64, drive: f64) -> (f64, f64, Balan
 /// The balance of a unit of parameters `p` at path length `length` (m)
 /// with the active fibre force scaled by `drive = a f_V` (module docs):
 /// Newton's method on the projection x, kept inside a bracket (bisection
-/// where a step leaves it). Needs `length > l_s · slack_end`.
-pub(crate) fn balance(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64) -> Balance {
+/// where a step leaves it), from `start` (m) when given. Needs
+/// `length > l_s · slack_end`.
+pub(crate) fn balance(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64, start: Option<f64>) -> Balance {
     let x_max = length - p.l_slack * c.tendon.slack_end();
     debug_assert!(x_max > 0.0);
     // At x_max the tendon is slack: if the fibre is slack there too, nothing pulls.
@@ -151,7 +158,12 @@ pub(crate) fn balance(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64) -
         return Balance { fibre_share: 1.0, ..at_hi };
     }
     let (mut lo, mut hi) = (0.0, x_max);
-    let mut x = x_max;
+    // First guess: the tendon stretched by the fibre's force at x_max
+    // (`start`, when given, is a better one, e.g. a nearby balance's).
+    let mut x = start.unwrap_or_else(|| x_max - p.l_slack * (c.tendon.length_at(fib_hi) - c.tendon.slack_end()));
+    if !(x > 0.0 && x < x_max) {
+        x = 0.5 * x_max;
+    }
     let mut result = at_hi;
     let mut slopes = (0.0, 0.0);
     // The last two step lengths: a Newton step that does not at least halve
@@ -204,7 +216,7 @@ mod tests {
         // Slack below 0.14 % strain, f_max at 4.7 % (De Groote et al. 2016: k_T = 35).
         assert!((t.slack_end() - 1.001_376).abs() < 1e-5, "{}", t.slack_end());
         assert_eq!(t.force(1.0), 0.0);
-        let at_f_max = C2 + ((1.0 + C3) / C1).ln() / t.stiffness;
+        let at_f_max = t.length_at(1.0);
         assert!((t.force(at_f_max) - 1.0).abs() < 1e-12);
         assert!((at_f_max - 1.0474).abs() < 1e-3, "{at_f_max}");
         let h = 1e-7;
@@ -223,7 +235,7 @@ mod tests {
         let p = MtuParams { f_max: 1000.0, l_opt: 0.05, l_slack: 0.25, pennation_height: 0.05 * alpha.sin() };
         for length in [0.28, 0.29, 0.30, 0.31, 0.32] {
             for drive in [0.0, 0.4, 1.0] {
-                let b = balance(&c, &p, length, drive);
+                let b = balance(&c, &p, length, drive, None);
                 let x = b.norm_length * p.l_opt * b.cos_pennation;
                 let tendon_force = tendon.force((length - x) / p.l_slack);
                 let fibre_force = (drive * active.active_force_length(b.norm_length) + passive.eval(b.norm_length)) * b.cos_pennation;
@@ -232,8 +244,11 @@ mod tests {
             }
         }
         // Full activation stretches the tendon: the fibre is shorter than at rest.
-        let rest = balance(&c, &p, 0.30, 0.0);
-        let full = balance(&c, &p, 0.30, 1.0);
+        let rest = balance(&c, &p, 0.30, 0.0, None);
+        let full = balance(&c, &p, 0.30, 1.0, None);
+        // A start near the root finds the same balance.
+        let again = balance(&c, &p, 0.30, 1.0, Some(full.norm_length * p.l_opt * full.cos_pennation * 0.99));
+        assert!((again.force - full.force).abs() < 1e-9);
         assert!(full.force > rest.force && full.norm_length < rest.norm_length, "{rest:?} {full:?}");
     }
 }

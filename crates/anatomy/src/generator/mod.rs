@@ -64,10 +64,10 @@ pub mod strength;
 mod trunk;
 
 use crate::analysis::single_dof_pose;
-use crate::format::{CurvesEntry, FORMAT, ModelFile, MuscleEntry, Side, VERSION, WaypointEntry};
+use crate::format::{CurvesEntry, ElasticTendonEntry, FORMAT, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side, VERSION, WaypointEntry};
 use crate::gait_cycle::GaitCycle;
 use glam::DVec3;
-use muscle_sim::{MuscleData, MuscleModel, MuscleOptions, MuscleSpec, WaypointSpec};
+use muscle_sim::{MtuParams, MuscleData, MuscleModel, MuscleOptions, MuscleSpec, WaypointSpec};
 use skeleton::{Data, Model, builtin};
 
 /// A literature source of muscle parameters.
@@ -177,6 +177,36 @@ pub const MIN_NEUTRAL_FIBRE_LENGTH: f64 = 0.5;
 /// Trunk, neck and arm units: smallest tendon slack length as a fraction of the neutral path length.
 pub const MIN_TENDON_FRACTION: f64 = 0.05;
 
+/// The force law a generated model file names.
+#[derive(Clone, Debug, PartialEq)]
+pub enum GeneratedLaw {
+    /// The GaitNet-compatible law with these curves (rigid tendons).
+    GaitNet(CurvesEntry),
+    /// The physiological law with these constants.
+    Physiological(PhysiologicalLawEntry),
+}
+
+/// The shipped model's law: the GaitNet-compatible law with [`shipped_curves`].
+pub fn shipped_law() -> GeneratedLaw {
+    GeneratedLaw::GaitNet(shipped_curves())
+}
+
+/// The physiological candidate: De Groote et al. 2016's curves (active
+/// force–length, force–velocity with v_max = 10 l_opt/s, passive k = 4,
+/// strain 0.6 at f_max), capped beyond 1.5 l_opt like [`shipped_curves`],
+/// with their elastic tendon (k_T = 35) wherever the tendon is at least as
+/// long as the fibre ([`muscle_sim::tendon`]). Not shipped yet: the shipped
+/// policy was trained on the GaitNet-compatible law.
+pub fn physiological_law() -> GeneratedLaw {
+    GeneratedLaw::Physiological(PhysiologicalLawEntry {
+        passive_shape: 4.0,
+        passive_strain_at_f_max: 0.6,
+        passive_cap_beyond: 1.5,
+        max_contraction_velocity: 10.0,
+        elastic_tendon: Some(ElasticTendonEntry { stiffness: 35.0, rigid_below_fibre_lengths: 1.0 }),
+    })
+}
+
 /// The curves of the shipped model's GaitNet-compatible law: the GaitNet
 /// active Gaussian (γ = 0.45); the passive curve of Thelen 2003 (J Biomech
 /// Eng 125:70-77, young adults: k = 4, strain 0.6 at f_max, the same as De
@@ -191,37 +221,69 @@ pub fn shipped_curves() -> CurvesEntry {
 /// The tendon slack length (m) of a leg unit with optimal fibre length
 /// `l_opt` (m) whose path is at most `l_hi` long (m) anywhere and at least
 /// `l_lo_active` while it is active, by the rule of the module docs, with the
-/// normalised fibre lengths it gives at those two lengths; an error when no
-/// slack length keeps them in [`FIBRE_BAND`].
-pub fn fit_tendon_slack_length(l_lo_active: f64, l_hi: f64, l_opt: f64) -> Result<(f64, (f64, f64)), String> {
-    let e = (l_hi - l_lo_active) / l_opt;
+/// normalised fibre lengths it gives there (the shortest while active at full
+/// activation, the longest at rest); an error when no slack length keeps them
+/// in [`FIBRE_BAND`]. `fibre(l_s, L)` is the law's normalised fibre length
+/// at path length `L` with slack length `l_s`, at rest and at full activation
+/// (the same with a rigid tendon), longer for a longer path and a shorter tendon.
+pub fn fit_tendon_slack_length(l_lo_active: f64, l_hi: f64, l_opt: f64, fibre: impl Fn(f64, f64) -> (f64, f64)) -> Result<(f64, (f64, f64)), String> {
     let (lo, hi) = (FIBRE_BAND.0 + FIT_MARGIN, FIBRE_BAND.1 - FIT_MARGIN);
-    let mut top = if e <= 2.0 * (PREFERRED_MAX - PREFERRED_CENTRE) {
-        PREFERRED_CENTRE + 0.5 * e
-    } else if e <= PREFERRED_MAX - lo {
-        PREFERRED_MAX
-    } else {
-        lo + e
+    // The preferred top of the range at full activation for an excursion `e` (optimal lengths).
+    let preferred_top = |e: f64| {
+        if e <= 2.0 * (PREFERRED_MAX - PREFERRED_CENTRE) {
+            PREFERRED_CENTRE + 0.5 * e
+        } else if e <= PREFERRED_MAX - lo {
+            PREFERRED_MAX
+        } else {
+            lo + e
+        }
     };
+    let full = |l_s: f64, l: f64| fibre(l_s, l).1;
+    let excess = |l_s: f64| {
+        let top = full(l_s, l_hi);
+        top - preferred_top(top - full(l_s, l_lo_active))
+    };
+    // The slack length where `f(l_s)` changes sign, f falling as the tendon lengthens.
+    let root = |f: &dyn Fn(f64) -> f64, mut a: f64| {
+        let mut b = l_hi;
+        for _ in 0..200 {
+            let mid = 0.5 * (a + b);
+            if f(mid) > 0.0 {
+                a = mid
+            } else {
+                b = mid
+            }
+            if b - a < 1e-15 {
+                break;
+            }
+        }
+        0.5 * (a + b)
+    };
+    // The top where the rule prefers it; 0 when the path is too short for that.
+    let mut l_s = if excess(0.0) > 0.0 { root(&excess, 0.0) } else { 0.0 };
+    // An elastic tendon lets the fibre lengthen at rest: at most the band's top there.
+    let rest_excess = |l_s: f64| fibre(l_s, l_hi).0 - hi;
+    if rest_excess(l_s) > 0.0 {
+        l_s = root(&rest_excess, l_s);
+    }
+    let (top, bottom) = (full(l_s, l_hi), full(l_s, l_lo_active));
+    let e = top - bottom;
     const EPS: f64 = 1e-9;
-    if top > hi + EPS {
+    if preferred_top(e) > hi + EPS {
         return Err(format!(
             "path excursion {:.1} mm is {e:.2} optimal fibre lengths ({:.1} mm), more than the band {lo}–{hi} allows",
             (l_hi - l_lo_active) * 1e3,
             l_opt * 1e3
         ));
     }
-    // A path too short for that range: no tendon.
-    top = top.min(l_hi / l_opt);
-    if top - e < lo - EPS {
+    if bottom < lo - EPS {
         return Err(format!(
-            "the path ({:.1} mm at the longest) is too short: without a tendon the fibre is {:.2} l_opt at the longest, {:.2} at the shortest while active",
+            "the path ({:.1} mm at the longest) is too short or the tendon too elastic: the fibre is {top:.2} l_opt at the longest, {bottom:.2} at the shortest while active (both at full activation)",
             l_hi * 1e3,
-            top,
-            top - e
         ));
     }
-    Ok((l_hi - top * l_opt, (top - e, top)))
+    let rest_top = fibre(l_s, l_hi).0;
+    Ok((l_s, (bottom, rest_top)))
 }
 
 /// The neutral-pose rule of trunk, neck and arm units (module docs): `(l_opt, l_s)`, m.
@@ -302,9 +364,19 @@ fn moved_by_gait_cycle(base: &str, dof: usize) -> bool {
     matches!((base, dof), ("Femur", _) | ("Tibia", _) | ("Talus", 0))
 }
 
-/// Generates the shipped model; an error lists every unit whose fibre
-/// lengths cannot be placed in [`FIBRE_BAND`].
+/// Generates the shipped model ([`shipped_law`]); an error lists every unit
+/// whose fibre lengths cannot be placed in [`FIBRE_BAND`].
 pub fn generate() -> Result<ModelFile, String> {
+    generate_with(&shipped_law())
+}
+
+/// Generates the model with the force law `law` (tendon slack lengths fitted
+/// with that law's fibre lengths, strength calibrated with its torques).
+pub fn generate_with(law: &GeneratedLaw) -> Result<ModelFile, String> {
+    let (force_length_curves, physiological_law) = match law {
+        GeneratedLaw::GaitNet(c) => (Some(c.clone()), None),
+        GeneratedLaw::Physiological(p) => (None, Some(p.clone())),
+    };
     let bodies = builtin::humanoid_specs();
     let skel = builtin::humanoid();
     let rows = rows();
@@ -373,6 +445,18 @@ pub fn generate() -> Result<ModelFile, String> {
             }
         }
     }
+    let probe = ModelFile {
+        format: FORMAT.to_string(),
+        version: VERSION,
+        description: String::new(),
+        gravity: skel.gravity.to_array(),
+        via_point_blend_radius: 0.0,
+        force_length_curves: force_length_curves.clone(),
+        physiological_law: physiological_law.clone(),
+        bodies: Vec::new(),
+        muscles: Vec::new(),
+    };
+    let law = crate::model::force_law(&probe).map_err(|(field, e)| format!("the generator's law, {field}: {e}"))?;
     let mut muscles = Vec::with_capacity(2 * rows.len());
     let mut errors = Vec::new();
     for (m, r) in rows.iter().enumerate() {
@@ -380,7 +464,11 @@ pub fn generate() -> Result<ModelFile, String> {
         let scaled_l_opt = r.l_opt * builtin::HEIGHT / r.source.stature;
         let (l_opt, l_slack, rule) = if is_leg_row(r) {
             let l_opt = round(scaled_l_opt, 1e-5);
-            match fit_tendon_slack_length(l_lo[m], l_hi[m], l_opt) {
+            let fibre = |l_slack: f64, l: f64| {
+                let s = law.evaluate(&MtuParams { f_max: 1.0, l_opt, l_slack, pennation_height: l_opt * pennation.sin() }, l, 0.0);
+                (s.rest_norm_length, s.norm_length)
+            };
+            match fit_tendon_slack_length(l_lo[m], l_hi[m], l_opt, fibre) {
                 Ok((l_slack, _)) => (l_opt, l_slack, "fitted over standing and the normative gait cycle"),
                 Err(e) => {
                     errors.push(format!("{}: {e}", r.name));
@@ -426,7 +514,8 @@ pub fn generate() -> Result<ModelFile, String> {
         ),
         gravity: skel.gravity.to_array(),
         via_point_blend_radius: 0.0,
-        force_length_curves: Some(shipped_curves()),
+        force_length_curves,
+        physiological_law,
         bodies,
         muscles,
     };
@@ -441,21 +530,23 @@ mod tests {
     #[test]
     fn the_fit_places_the_range_or_fails_loudly() {
         // Small excursion (0.05 l_opt): centred on 0.95.
-        let (l_s, (lo, hi)) = fit_tendon_slack_length(0.30, 0.305, 0.1).unwrap();
+        let rigid = |l_s: f64, l: f64| ((l - l_s) / 0.1, (l - l_s) / 0.1);
+        let fit = |lo: f64, hi: f64, l_opt: f64| fit_tendon_slack_length(lo, hi, l_opt, |l_s, l| ((l - l_s) / l_opt, (l - l_s) / l_opt));
+        let (l_s, (lo, hi)) = fit_tendon_slack_length(0.30, 0.305, 0.1, rigid).unwrap();
         assert!((lo - 0.925).abs() < 1e-9 && (hi - 0.975).abs() < 1e-9 && (l_s - (0.305 - 0.0975)).abs() < 1e-12);
         // 0.2 l_opt: top at 1.0.
-        let (_, (lo, hi)) = fit_tendon_slack_length(0.30, 0.32, 0.1).unwrap();
+        let (_, (lo, hi)) = fit(0.30, 0.32, 0.1).unwrap();
         assert!((hi - 1.0).abs() < 1e-9 && (lo - 0.8).abs() < 1e-9);
         // 0.7 l_opt: bottom at the band's bottom plus the margin.
-        let (_, (lo, hi)) = fit_tendon_slack_length(0.30, 0.37, 0.1).unwrap();
+        let (_, (lo, hi)) = fit(0.30, 0.37, 0.1).unwrap();
         assert!((lo - 0.53).abs() < 1e-9 && (hi - 1.23).abs() < 1e-9);
         // More than the band allows, and a path too short for the fibre: errors naming the figures.
-        let e = fit_tendon_slack_length(0.30, 0.38, 0.1).unwrap_err();
+        let e = fit(0.30, 0.38, 0.1).unwrap_err();
         assert!(e.contains("0.80 optimal fibre lengths"), "{e}");
-        let e = fit_tendon_slack_length(0.050, 0.060, 0.1).unwrap_err();
+        let e = fit(0.050, 0.060, 0.1).unwrap_err();
         assert!(e.contains("too short"), "{e}");
         // A short path that fits without a tendon.
-        let (l_s, (_, hi)) = fit_tendon_slack_length(0.085, 0.1, 0.1).unwrap();
+        let (l_s, (_, hi)) = fit(0.085, 0.1, 0.1).unwrap();
         assert!(l_s.abs() < 1e-12 && (hi - 1.0).abs() < 1e-9);
     }
 }
