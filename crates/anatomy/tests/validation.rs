@@ -300,9 +300,9 @@ fn peak_torque_angles_and_hip_balance_match_dynamometry() {
 /// so every leg unit's fibre stays in the band (at rest at the longest, at
 /// full activation at the shortest while active), its strength is
 /// calibrated, and its moment arms and passive torques pass as the shipped
-/// model's do. Its peak angles are printed (they are the open part of the
-/// physiology issue: knee extension 47°, plantarflexion 3.3° of
-/// dorsiflexion when measured).
+/// model's do; with the operating ranges calibrated to the angles of peak
+/// torque (`anatomy::generator::angles`) the ankle's peaks fall inside
+/// Anderson et al. 2007's mean ± 2 SD, which rigid tendons cannot reach.
 #[test]
 fn the_physiological_candidate_keeps_fibres_strength_and_passive_torques_in_band() {
     let file = generator::generate_with(&generator::physiological_law()).expect("the physiological candidate generates");
@@ -310,7 +310,8 @@ fn the_physiological_candidate_keeps_fibres_strength_and_passive_torques_in_band
     let a = Anatomy::from_file(file, "<physiological candidate>").unwrap();
     let r = physiology::check(&a).unwrap();
     print_report(&r);
-    let failures = failures_of(&r, &[Check::Strength, Check::MomentArms, Check::FibreLengths, Check::PassiveRomEnds, Check::PassiveGaitCycle]);
+    let mut failures = failures_of(&r, &[Check::Strength, Check::MomentArms, Check::FibreLengths, Check::PassiveRomEnds, Check::PassiveGaitCycle]);
+    failures.extend(failures_of(&r, &[Check::PeakAngles]).into_iter().filter(|f| f.starts_with("ankle")));
     assert!(failures.is_empty(), "{failures:#?}");
     // The elastic tendons stretch under load: some leg fibres are shorter at full activation than at rest.
     assert!(r.fibres.iter().any(|f| f.max - f.min > 0.3), "no leg unit's tendon stretches noticeably");

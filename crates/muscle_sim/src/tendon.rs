@@ -36,8 +36,11 @@ use crate::law::MtuParams;
 const C1: f64 = 0.2;
 const C2: f64 = 0.995;
 const C3: f64 = 0.25;
-/// Convergence of the balance, m of fibre projection.
+/// Convergence of the balance: a step below this, m of fibre projection, or
+/// a force imbalance below [`FORCE_TOLERANCE`].
 const TOLERANCE_M: f64 = 1e-12;
+/// Force imbalance of a converged balance, over f_max.
+const FORCE_TOLERANCE: f64 = 1e-12;
 /// Most iterations of the balance (bisection steps included).
 const MAX_ITERATIONS: usize = 100;
 
@@ -180,6 +183,9 @@ pub(crate) fn balance(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64, s
         let g = t - fib;
         let k_t = dt / p.l_slack;
         slopes = (k_t, dfib);
+        if g.abs() < FORCE_TOLERANCE {
+            break;
+        }
         if g > 0.0 {
             lo = x;
         } else {

@@ -54,6 +54,7 @@
 //! muscle the sources split differently was re-split with its force divided
 //! evenly (noted per table).
 
+pub mod angles;
 mod ankle_foot;
 mod arm;
 mod hip;
@@ -67,7 +68,7 @@ use crate::analysis::single_dof_pose;
 use crate::format::{CurvesEntry, ElasticTendonEntry, FORMAT, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side, VERSION, WaypointEntry};
 use crate::gait_cycle::GaitCycle;
 use glam::DVec3;
-use muscle_sim::{MtuParams, MuscleData, MuscleModel, MuscleOptions, MuscleSpec, WaypointSpec};
+use muscle_sim::{ForceLaw, MtuParams, MuscleData, MuscleModel, MuscleOptions, MuscleSpec, PhysiologicalLaw, WaypointSpec};
 use skeleton::{Data, Model, builtin};
 
 /// A literature source of muscle parameters.
@@ -225,8 +226,17 @@ pub fn shipped_curves() -> CurvesEntry {
 /// activation, the longest at rest); an error when no slack length keeps them
 /// in [`FIBRE_BAND`]. `fibre(l_s, L)` is the law's normalised fibre length
 /// at path length `L` with slack length `l_s`, at rest and at full activation
-/// (the same with a rigid tendon), longer for a longer path and a shorter tendon.
-pub fn fit_tendon_slack_length(l_lo_active: f64, l_hi: f64, l_opt: f64, fibre: impl Fn(f64, f64) -> (f64, f64)) -> Result<(f64, (f64, f64)), String> {
+/// (the same with a rigid tendon), longer for a longer path and a shorter
+/// tendon. The preferred range is placed on the fibre length at activation
+/// `fit_activation` ∈ [0, 1], `rest + a (full − rest)` (the law's
+/// interpolation; [`angles`] chooses it).
+pub fn fit_tendon_slack_length(
+    l_lo_active: f64,
+    l_hi: f64,
+    l_opt: f64,
+    fit_activation: f64,
+    fibre: impl Fn(f64, f64) -> (f64, f64),
+) -> Result<(f64, (f64, f64)), String> {
     let (lo, hi) = (FIBRE_BAND.0 + FIT_MARGIN, FIBRE_BAND.1 - FIT_MARGIN);
     // The preferred top of the range at full activation for an excursion `e` (optimal lengths).
     let preferred_top = |e: f64| {
@@ -239,9 +249,13 @@ pub fn fit_tendon_slack_length(l_lo_active: f64, l_hi: f64, l_opt: f64, fibre: i
         }
     };
     let full = |l_s: f64, l: f64| fibre(l_s, l).1;
+    let placed = |l_s: f64, l: f64| {
+        let (rest, full) = fibre(l_s, l);
+        rest + fit_activation * (full - rest)
+    };
     let excess = |l_s: f64| {
-        let top = full(l_s, l_hi);
-        top - preferred_top(top - full(l_s, l_lo_active))
+        let top = placed(l_s, l_hi);
+        top - preferred_top(top - placed(l_s, l_lo_active))
     };
     // The slack length where `f(l_s)` changes sign, f falling as the tendon lengthens.
     let root = |f: &dyn Fn(f64) -> f64, mut a: f64| {
@@ -261,13 +275,20 @@ pub fn fit_tendon_slack_length(l_lo_active: f64, l_hi: f64, l_opt: f64, fibre: i
     };
     // The top where the rule prefers it; 0 when the path is too short for that.
     let mut l_s = if excess(0.0) > 0.0 { root(&excess, 0.0) } else { 0.0 };
-    // An elastic tendon lets the fibre lengthen at rest: at most the band's top there.
+    // Within the band wherever that placement leaves it: at full activation
+    // at least its bottom while active (a shorter tendon where not), at rest
+    // at most its top (a longer tendon where not; an elastic tendon lets the
+    // fibre lengthen at rest).
+    let active_shortfall = |l_s: f64| full(l_s, l_lo_active) - lo;
+    if active_shortfall(l_s) < 0.0 && active_shortfall(0.0) > 0.0 {
+        l_s = root(&active_shortfall, 0.0);
+    }
     let rest_excess = |l_s: f64| fibre(l_s, l_hi).0 - hi;
     if rest_excess(l_s) > 0.0 {
         l_s = root(&rest_excess, l_s);
     }
     let (top, bottom) = (full(l_s, l_hi), full(l_s, l_lo_active));
-    let e = top - bottom;
+    let e = placed(l_s, l_hi) - placed(l_s, l_lo_active);
     const EPS: f64 = 1e-9;
     if preferred_top(e) > hi + EPS {
         return Err(format!(
@@ -457,70 +478,99 @@ pub fn generate_with(law: &GeneratedLaw) -> Result<ModelFile, String> {
         muscles: Vec::new(),
     };
     let law = crate::model::force_law(&probe).map_err(|(field, e)| format!("the generator's law, {field}: {e}"))?;
-    let mut muscles = Vec::with_capacity(2 * rows.len());
-    let mut errors = Vec::new();
-    for (m, r) in rows.iter().enumerate() {
-        let pennation = round(r.pennation_deg.to_radians(), 1e-4);
-        let scaled_l_opt = r.l_opt * builtin::HEIGHT / r.source.stature;
-        let (l_opt, l_slack, rule) = if is_leg_row(r) {
-            let l_opt = round(scaled_l_opt, 1e-5);
-            let fibre = |l_slack: f64, l: f64| {
-                let s = law.evaluate(&MtuParams { f_max: 1.0, l_opt, l_slack, pennation_height: l_opt * pennation.sin() }, l, 0.0);
-                (s.rest_norm_length, s.norm_length)
-            };
-            match fit_tendon_slack_length(l_lo[m], l_hi[m], l_opt, fibre) {
-                Ok((l_slack, _)) => (l_opt, l_slack, "fitted over standing and the normative gait cycle"),
-                Err(e) => {
-                    errors.push(format!("{}: {e}", r.name));
-                    continue;
+    let layout = Layout { rows, skel, bodies, l0, l_lo, l_hi, stretch, law, force_length_curves, physiological_law };
+    match &layout.law {
+        ForceLaw::Physiological(PhysiologicalLaw { tendon: Some(_), .. }) => angles::calibrate(&layout),
+        _ => layout.build(&vec![0.0; layout.rows.len()]),
+    }
+}
+
+/// What the generator measured of the paths, with the law: enough to build
+/// the file for any choice of fit activations.
+struct Layout {
+    rows: Vec<Row>,
+    skel: Model,
+    bodies: Vec<skeleton::BodySpec>,
+    /// Per row: the neutral path length, the shortest while active, the longest, and the neutral rule's lengthening, m.
+    l0: Vec<f64>,
+    l_lo: Vec<f64>,
+    l_hi: Vec<f64>,
+    stretch: Vec<f64>,
+    law: ForceLaw,
+    force_length_curves: Option<CurvesEntry>,
+    physiological_law: Option<PhysiologicalLawEntry>,
+}
+
+impl Layout {
+    /// The model file with the leg rows' ranges placed at `fit_activation`
+    /// (per row), strength calibrated.
+    fn build(&self, fit_activation: &[f64]) -> Result<ModelFile, String> {
+        let Layout { rows, skel, bodies, l0, l_lo, l_hi, stretch, law, force_length_curves, physiological_law } = self;
+        let mut muscles = Vec::with_capacity(2 * rows.len());
+        let mut errors = Vec::new();
+        for (m, r) in rows.iter().enumerate() {
+            let pennation = round(r.pennation_deg.to_radians(), 1e-4);
+            let scaled_l_opt = r.l_opt * builtin::HEIGHT / r.source.stature;
+            let (l_opt, l_slack, rule) = if is_leg_row(r) {
+                let l_opt = round(scaled_l_opt, 1e-5);
+                let fibre = |l_slack: f64, l: f64| {
+                    let s = law.evaluate(&MtuParams { f_max: 1.0, l_opt, l_slack, pennation_height: l_opt * pennation.sin() }, l, 0.0);
+                    (s.rest_norm_length, s.norm_length)
+                };
+                match fit_tendon_slack_length(l_lo[m], l_hi[m], l_opt, fit_activation[m], fibre) {
+                    Ok((l_slack, _)) => (l_opt, l_slack, "fitted over standing and the normative gait cycle"),
+                    Err(e) => {
+                        errors.push(format!("{}: {e}", r.name));
+                        continue;
+                    }
                 }
+            } else {
+                let (l_opt, l_slack) = neutral_rule(l0[m], stretch[m], scaled_l_opt, pennation);
+                (round(l_opt, 1e-5), l_slack, "fitted to this path at the neutral pose")
+            };
+            let source = format!(
+                "{}: f_max, l_opt (x stature ratio {:.3}), pennation; tendon slack length {rule} (anatomy::generator)",
+                r.source.citation,
+                builtin::HEIGHT / r.source.stature
+            );
+            for side in [Side::Right, Side::Left] {
+                let prefix = if side == Side::Left { "L_" } else { "R_" };
+                muscles.push(MuscleEntry {
+                    name: format!("{prefix}{}", r.name),
+                    side,
+                    muscle: r.muscle.to_string(),
+                    f_max_n: round(r.f_max, 0.1),
+                    optimal_fibre_length_m: l_opt,
+                    tendon_slack_length_m: round(l_slack, 1e-5),
+                    pennation_rad: pennation,
+                    type1_fraction: r.type1,
+                    source: source.clone(),
+                    functions: r.functions.iter().map(|f| f.to_string()).collect(),
+                    waypoints: waypoints(skel, r, side),
+                });
             }
-        } else {
-            let (l_opt, l_slack) = neutral_rule(l0[m], stretch[m], scaled_l_opt, pennation);
-            (round(l_opt, 1e-5), l_slack, "fitted to this path at the neutral pose")
-        };
-        let source = format!(
-            "{}: f_max, l_opt (x stature ratio {:.3}), pennation; tendon slack length {rule} (anatomy::generator)",
-            r.source.citation,
-            builtin::HEIGHT / r.source.stature
-        );
-        for side in [Side::Right, Side::Left] {
-            let prefix = if side == Side::Left { "L_" } else { "R_" };
-            muscles.push(MuscleEntry {
-                name: format!("{prefix}{}", r.name),
-                side,
-                muscle: r.muscle.to_string(),
-                f_max_n: round(r.f_max, 0.1),
-                optimal_fibre_length_m: l_opt,
-                tendon_slack_length_m: round(l_slack, 1e-5),
-                pennation_rad: pennation,
-                type1_fraction: r.type1,
-                source: source.clone(),
-                functions: r.functions.iter().map(|f| f.to_string()).collect(),
-                waypoints: waypoints(&skel, r, side),
-            });
         }
+        if !errors.is_empty() {
+            return Err(format!("{} table rows cannot keep their fibres in the band {:?}:\n  {}", errors.len(), FIBRE_BAND, errors.join("\n  ")));
+        }
+        let mut model = ModelFile {
+            format: FORMAT.to_string(),
+            version: VERSION,
+            description: format!(
+                "The project's full-body musculoskeletal model for a {:.1} cm, {:.1} kg adult male. Skeleton: skeleton::builtin (de Leva 1996 mass fractions, Winter 2009 joint heights). Muscles: generated by anatomy::generator from the landmark tables in crates/anatomy/src/generator/ (sources per unit; tendon slack lengths fitted over the normative gait cycle; leg strength calibrated to Anderson et al. 2007). Regenerate with `cargo run -p anatomy --example write_model`.",
+                builtin::HEIGHT * 100.0,
+                builtin::MASS
+            ),
+            gravity: skel.gravity.to_array(),
+            via_point_blend_radius: 0.0,
+            force_length_curves: force_length_curves.clone(),
+            physiological_law: physiological_law.clone(),
+            bodies: bodies.clone(),
+            muscles,
+        };
+        strength::calibrate(&mut model, rows, is_leg_row)?;
+        Ok(model)
     }
-    if !errors.is_empty() {
-        return Err(format!("{} table rows cannot keep their fibres in the band {:?}:\n  {}", errors.len(), FIBRE_BAND, errors.join("\n  ")));
-    }
-    let mut model = ModelFile {
-        format: FORMAT.to_string(),
-        version: VERSION,
-        description: format!(
-            "The project's full-body musculoskeletal model for a {:.1} cm, {:.1} kg adult male. Skeleton: skeleton::builtin (de Leva 1996 mass fractions, Winter 2009 joint heights). Muscles: generated by anatomy::generator from the landmark tables in crates/anatomy/src/generator/ (sources per unit; tendon slack lengths fitted over the normative gait cycle; leg strength calibrated to Anderson et al. 2007). Regenerate with `cargo run -p anatomy --example write_model`.",
-            builtin::HEIGHT * 100.0,
-            builtin::MASS
-        ),
-        gravity: skel.gravity.to_array(),
-        via_point_blend_radius: 0.0,
-        force_length_curves,
-        physiological_law,
-        bodies,
-        muscles,
-    };
-    strength::calibrate(&mut model, &rows, is_leg_row)?;
-    Ok(model)
 }
 
 #[cfg(test)]
@@ -531,8 +581,8 @@ mod tests {
     fn the_fit_places_the_range_or_fails_loudly() {
         // Small excursion (0.05 l_opt): centred on 0.95.
         let rigid = |l_s: f64, l: f64| ((l - l_s) / 0.1, (l - l_s) / 0.1);
-        let fit = |lo: f64, hi: f64, l_opt: f64| fit_tendon_slack_length(lo, hi, l_opt, |l_s, l| ((l - l_s) / l_opt, (l - l_s) / l_opt));
-        let (l_s, (lo, hi)) = fit_tendon_slack_length(0.30, 0.305, 0.1, rigid).unwrap();
+        let fit = |lo: f64, hi: f64, l_opt: f64| fit_tendon_slack_length(lo, hi, l_opt, 0.0, |l_s, l| ((l - l_s) / l_opt, (l - l_s) / l_opt));
+        let (l_s, (lo, hi)) = fit_tendon_slack_length(0.30, 0.305, 0.1, 1.0, rigid).unwrap();
         assert!((lo - 0.925).abs() < 1e-9 && (hi - 0.975).abs() < 1e-9 && (l_s - (0.305 - 0.0975)).abs() < 1e-12);
         // 0.2 l_opt: top at 1.0.
         let (_, (lo, hi)) = fit(0.30, 0.32, 0.1).unwrap();

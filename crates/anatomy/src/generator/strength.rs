@@ -64,7 +64,7 @@ fn peaks(model: &ModelFile) -> Result<Vec<f64>, String> {
 }
 
 /// Which actions of [`ANDERSON2007`] a row's annotations name.
-fn groups_of(row: &Row) -> Result<Vec<usize>, String> {
+pub(super) fn groups_of(row: &Row) -> Result<Vec<usize>, String> {
     let mut out = Vec::new();
     for text in row.functions {
         let f = Function::parse(text)?;
@@ -118,7 +118,7 @@ fn unit_factors(rows: &[Row], groups: &[Vec<usize>], log_group: &[f64], is_leg: 
 }
 
 /// The units (both sides) of table row `r`.
-fn units_of<'a>(model: &'a mut ModelFile, r: &'a Row) -> impl Iterator<Item = &'a mut MuscleEntry> {
+pub(super) fn units_of<'a>(model: &'a mut ModelFile, r: &'a Row) -> impl Iterator<Item = &'a mut MuscleEntry> {
     model.muscles.iter_mut().filter(move |m| crate::physiology::base_unit(&m.name) == r.name)
 }
 
