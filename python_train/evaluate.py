@@ -24,7 +24,8 @@ def row(report, name):
 
 
 def add_controller_arguments(ap):
-    """The options that choose the controller: ``--policy``, ``--torque``, ``--coordinator``."""
+    """The options that choose the model and the controller: ``--model``, ``--policy``, ``--torque``, ``--coordinator``."""
+    ap.add_argument("--model", help="musculoskeletal model file (default: the shipped model)")
     ap.add_argument("--policy", help="CSN manifest (default: zero action; give the shipped one explicitly)")
     ap.add_argument("--torque", action="store_true", help="torque mode")
     ap.add_argument("--coordinator", choices=["qp", "network"], help="muscle coordinator (default: the exact QP)")
@@ -32,7 +33,8 @@ def add_controller_arguments(ap):
 
 def controller_flags(args):
     """The ``gaitnet simulate`` flags of those options."""
-    flags = ["--policy", str(args.policy)] if args.policy else ["--no-policy"]
+    flags = ["--model", str(args.model)] if args.model else []
+    flags += ["--policy", str(args.policy)] if args.policy else ["--no-policy"]
     if args.torque:
         flags.append("--torque")
     if args.coordinator:

@@ -14,8 +14,10 @@ falls within a second or two. Each *round*:
    problems (the oldest dropped) and takes ``fit.steps`` minibatch Adam
    steps on it (loss of ``muscle_net.MuscleTrainer``).
 
-The network starts from the policy checkpoint's muscle network. Config
-(JSON; every key required but ``fit`` entries):
+The network starts from the policy checkpoint's muscle network, or from
+that of ``init_muscle_from`` (optional: another run's checkpoint, e.g. a
+DAgger run's, which holds no policy). Config (JSON; every key required but
+``fit`` entries and ``init_muscle_from``):
 ``seed``, ``policy_checkpoint``, ``num_envs``, ``steps_per_env`` (control
 steps per round), ``every_qp``, ``action_noise`` (the policy's action noise
 as a fraction of its std; 0: the mean action, as ``gaitnet simulate``),
@@ -117,7 +119,9 @@ class DaggerRun:
         self.muscle = MuscleTrainer(probe.coordination_pattern, probe.n_actuated, len(probe.muscle_names), lr=fit.get("lr", 1e-4),
                                     capacity=0, minibatch=fit.get("minibatch", 512),
                                     mirror=CoordinationMirror.of(probe) if fit.get("mirror", False) else None)
-        self.muscle.load_state_dict(source["muscle"])
+        # The network to start from: the policy checkpoint's, or `init_muscle_from`'s (a DAgger run's).
+        init = checkpoint.load(config["init_muscle_from"]) if config.get("init_muscle_from") else source
+        self.muscle.load_state_dict(init["muscle"])
         for group in self.muscle.optimizer.param_groups:
             group["lr"] = fit.get("lr", 1e-4)
         self.dataset = Dataset(config["dataset"])

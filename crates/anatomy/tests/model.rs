@@ -11,6 +11,20 @@ fn shipped_file_is_what_the_generator_writes() {
     assert!(shipped == generated, "assets/model.json is stale: run `cargo run -p anatomy --example write_model`");
 }
 
+/// The physiological candidate the training campaign runs on
+/// (`python_train/runs/physiological_model.json`) is what the generator writes.
+#[test]
+fn the_campaigns_physiological_model_is_what_the_generator_writes() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../python_train/runs/physiological_model.json");
+    let file = std::fs::read_to_string(&path).expect("python_train/runs/physiological_model.json is present");
+    let generated = generator::generate_with(&generator::physiological_law()).expect("the physiological candidate generates").to_json();
+    assert!(
+        file == generated,
+        "{} is stale: run `cargo run -p anatomy --example write_model -- --physiological python_train/runs/physiological_model.json`",
+        path.display()
+    );
+}
+
 #[test]
 fn counts_mass_height_and_structure() {
     let a = Anatomy::shipped().unwrap();

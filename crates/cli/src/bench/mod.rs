@@ -26,6 +26,9 @@ pub struct BenchArgs {
     /// the default GaitNet skeleton is used. Without muscles the muscle kernels are skipped.
     #[arg(long)]
     muscles: Option<PathBuf>,
+    /// Musculoskeletal model (the project's JSON) of the environment kernels; default: the shipped model.
+    #[arg(long)]
+    env_model: Option<PathBuf>,
     /// Number of interleaved rounds.
     #[arg(long, default_value_t = 31)]
     rounds: usize,
@@ -118,13 +121,17 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     if let Some(m) = &muscles {
         kernels.extend(muscle_kernels::kernels(&model, m, args.seed)?);
     }
-    // The environment runs on the shipped musculoskeletal model (the
-    // reference-gait generator needs its joint layout; the GaitNet T-pose
-    // skeleton is not accepted).
-    let shipped = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
-    kernels.extend(env_kernels::kernels(&shipped.skeleton, Some(&shipped.muscles))?);
+    // The environment runs on a musculoskeletal model of the project's format
+    // (the reference-gait generator needs its joint layout; the GaitNet
+    // T-pose skeleton is not accepted): the shipped one or `--env-model`.
+    let env_anatomy = match &args.env_model {
+        Some(path) => anatomy::Anatomy::load(path),
+        None => anatomy::Anatomy::shipped(),
+    }
+    .map_err(|e| e.to_string())?;
+    kernels.extend(env_kernels::kernels(&env_anatomy.skeleton, Some(&env_anatomy.muscles))?);
     kernels.extend(anatomy_kernels::kernels()?);
-    let env_model = &shipped.skeleton;
+    let env_model = &env_anatomy.skeleton;
     if let Some(path) = &args.csn {
         kernels.push(env_kernels::csn_kernel(path, env_model, args.onnx_threads, args.csn_threads)?);
     }
@@ -152,7 +159,10 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             (s[s.len() / 2], s[0])
         })
         .collect();
-    let env_label = format!("shipped model ({} units)", shipped.muscles.len());
+    let env_label = match &args.env_model {
+        Some(path) => format!("{} ({} units)", path.display(), env_anatomy.muscles.len()),
+        None => format!("shipped model ({} units)", env_anatomy.muscles.len()),
+    };
     let muscle_label = match (&muscle_path, &muscles) {
         (Some(p), Some(m)) => format!("{} ({} units)", p.display(), m.len()),
         _ => "none".to_string(),
