@@ -218,8 +218,8 @@ impl PreparedLaw {
         let full = if v_m == 0.0 {
             isometric
         } else {
-            let x = isometric.norm_length * p.l_opt * isometric.cos_pennation;
-            balance(&curves, p, length, f_v, Some(x))
+            // Started from the isometric balance moved to first order in the drive.
+            balance(&curves, p, length, f_v, Some(isometric.projection + (f_v - 1.0) * isometric.drive_slope))
         };
         FiberState {
             norm_length: full.norm_length,

@@ -122,6 +122,10 @@ pub(crate) struct Balance {
     pub f_p: f64,
     /// Share of a path-length change the fibre takes, in [0, 1].
     pub fibre_share: f64,
+    /// The fibre's projection on the line of action x, m.
+    pub projection: f64,
+    /// How the balance's x moves with the drive `a f_V`, m per unit (0 where the pair is not stable).
+    pub drive_slope: f64,
 }
 
 /// The curves a balance needs.
@@ -144,7 +148,8 @@ fn fibre(c: &FibreCurves, p: &MtuParams, x: f64, drive: f64) -> (f64, f64, Balan
     let along = drive * f_l + f_p;
     // dl̃/dx = cos α / l_opt, d cos α / dx = h² / l_M³.
     let slope = (drive * df_l + df_p) * cos_a * cos_a / p.l_opt + along * h * h / (l_m * l_m * l_m);
-    (along * cos_a, slope, Balance { force: along * cos_a, norm_length: l, cos_pennation: cos_a, f_l, f_p, fibre_share: 1.0 })
+    let b = Balance { force: along * cos_a, norm_length: l, cos_pennation: cos_a, f_l, f_p, fibre_share: 1.0, projection: x, drive_slope: 0.0 };
+    (along * cos_a, slope, b)
 }
 
 /// The balance of a unit of parameters `p` at path length `length` (m)
@@ -163,8 +168,9 @@ pub(crate) fn balance(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64, s
     let (mut lo, mut hi) = (0.0, x_max);
     // First guess: the tendon stretched by the fibre's force at x_max
     // (`start`, when given, is a better one, e.g. a nearby balance's).
-    let mut x = start.unwrap_or_else(|| x_max - p.l_slack * (c.tendon.length_at(fib_hi) - c.tendon.slack_end()));
-    if !(x > 0.0 && x < x_max) {
+    let inside = |x: &f64| *x > 0.0 && *x < x_max;
+    let mut x = start.filter(inside).unwrap_or_else(|| x_max - p.l_slack * (c.tendon.length_at(fib_hi) - c.tendon.slack_end()));
+    if !inside(&x) {
         x = 0.5 * x_max;
     }
     let mut result = at_hi;
@@ -209,6 +215,8 @@ pub(crate) fn balance(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64, s
     let (k_t, k_f) = slopes;
     let share = k_t / (k_t + k_f);
     result.fibre_share = if k_t + k_f > 0.0 && (0.0..=1.0).contains(&share) { share } else { 1.0 };
+    // Implicit differentiation of g(x, drive) = 0: ∂x/∂drive = −f_L cos α / (k_T + k_F).
+    result.drive_slope = if k_t + k_f > 0.0 { -result.f_l * result.cos_pennation / (k_t + k_f) } else { 0.0 };
     result
 }
 
@@ -253,8 +261,12 @@ mod tests {
         let rest = balance(&c, &p, 0.30, 0.0, None);
         let full = balance(&c, &p, 0.30, 1.0, None);
         // A start near the root finds the same balance.
-        let again = balance(&c, &p, 0.30, 1.0, Some(full.norm_length * p.l_opt * full.cos_pennation * 0.99));
+        let again = balance(&c, &p, 0.30, 1.0, Some(full.projection * 0.99));
         assert!((again.force - full.force).abs() < 1e-9);
+        // The drive slope predicts the balance at another drive to first order.
+        let (drive, exact) = (0.9, balance(&c, &p, 0.30, 0.9, None));
+        let predicted = full.projection + (drive - 1.0) * full.drive_slope;
+        assert!(full.drive_slope < 0.0 && (predicted - exact.projection).abs() < 0.1 * (full.projection - exact.projection).abs(), "{predicted} {exact:?}");
         assert!(full.force > rest.force && full.norm_length < rest.norm_length, "{rest:?} {full:?}");
     }
 }
