@@ -313,6 +313,9 @@ fn the_physiological_candidate_keeps_fibres_strength_and_passive_torques_in_band
     let mut failures = failures_of(&r, &[Check::Strength, Check::MomentArms, Check::FibreLengths, Check::PassiveRomEnds, Check::PassiveGaitCycle]);
     failures.extend(failures_of(&r, &[Check::PeakAngles]).into_iter().filter(|f| f.starts_with("ankle")));
     assert!(failures.is_empty(), "{failures:#?}");
+    let ratio = capacity(&a, "hip: adduction", Side::Right, Some((-10.0, 10.0)), 40).unwrap().peak_nm
+        / capacity(&a, "hip: abduction", Side::Right, Some((-10.0, 10.0)), 40).unwrap().peak_nm;
+    eprintln!("hip adduction/abduction ratio {ratio:.2}");
     // The elastic tendons stretch under load: some leg fibres are shorter at full activation than at rest.
     assert!(r.fibres.iter().any(|f| f.max - f.min > 0.3), "no leg unit's tendon stretches noticeably");
 }

@@ -117,6 +117,15 @@ pub struct FiberState {
     pub passive_force: f64,
 }
 
+impl FiberState {
+    /// Normalised fibre length at activation `a`: `rest + a (full − rest)`,
+    /// the interpolation of the elastic tendon's force (exact for rigid tendons).
+    #[inline]
+    pub fn norm_length_at(&self, a: f64) -> f64 {
+        self.rest_norm_length + a * (self.norm_length - self.rest_norm_length)
+    }
+}
+
 /// A force law with its constant factors precomputed (the form used in the hot path).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct PreparedLaw {

@@ -177,7 +177,7 @@ impl MuscleEngine {
             velocities: d.velocities().to_vec(),
             forces: d.forces().to_vec(),
             fext: d.fext().iter().flat_map(|f| f.n.to_array().into_iter().chain(f.f.to_array())).collect(),
-            norm_fiber_lengths: d.fiber_states().iter().map(|s| s.norm_length).collect(),
+            norm_fiber_lengths: d.fiber_states().iter().zip(d.activations()).map(|(s, &a)| s.norm_length_at(a)).collect(),
         })
     }
 

@@ -199,7 +199,7 @@ impl PyMuscles {
     /// - ``lengths`` (M,): path lengths L, m;
     /// - ``velocities`` (M,): lengthening velocities dL/dt, m/s;
     /// - ``forces`` (M,): tendon forces ``a * f_active + f_passive``, N (tension > 0);
-    /// - ``norm_fiber_lengths`` (M,): normalised fibre lengths l_M / l_opt;
+    /// - ``norm_fiber_lengths`` (M,): normalised fibre lengths l_M / l_opt at the activations (elastic tendons: `muscle_sim::FiberState::norm_length_at`);
     /// - ``fext`` (nbodies, 6): the muscle forces on each body as a spatial
     ///   force ``[moment (N·m) about the link origin; force (N)]`` in its link
     ///   frame, the ``fext`` argument of ``Model.aba``/``step``/``rnea``. Its
