@@ -38,6 +38,9 @@ enum CoordinatorKind {
 #[derive(Parser, Debug)]
 #[command(name = "viewer", about = "Real-time musculoskeletal gait viewer (GaitNet-rs)")]
 struct Args {
+    /// Musculoskeletal model file (the project's JSON, e.g. from `gaitnet convert`); default: the shipped model.
+    #[arg(long)]
+    model: Option<PathBuf>,
     /// Start with a pathology preset (paper §6.1).
     #[arg(long, conflicts_with = "conditions")]
     preset: Option<String>,
@@ -45,7 +48,8 @@ struct Args {
     #[arg(long)]
     conditions: Option<PathBuf>,
     /// A CSN manifest of ONNX policies; default: the shipped muscle-mode GaitNet policy
-    /// (assets/policies/gaitnet) where it exists, else the zero-action controller.
+    /// (assets/policies/gaitnet) where it exists and the model is the shipped one, else the
+    /// zero-action controller.
     #[arg(long)]
     policy: Option<PathBuf>,
     /// Window renderer.
@@ -89,7 +93,11 @@ fn main() {
 }
 
 fn run(args: Args) -> Result<(), String> {
-    let anatomy = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
+    let anatomy = match &args.model {
+        Some(path) => anatomy::Anatomy::load(path),
+        None => anatomy::Anatomy::shipped(),
+    }
+    .map_err(|e| e.to_string())?;
     let names: Vec<String> = anatomy.muscles.units().iter().map(|u| u.name.clone()).collect();
     let preset_name = args.preset.clone().unwrap_or_else(|| "healthy".into());
     let conditions = match &args.conditions {
@@ -111,12 +119,14 @@ fn run(args: Args) -> Result<(), String> {
         eprintln!("viewer: reference {}: {}", path.display(), captured.describe());
         sim.set_reference(Some(captured.cycle))?;
     }
-    match &args.policy {
-        Some(p) => sim.load_policy(p)?,
-        // The shipped muscle-mode GaitNet policy, where it exists.
-        None => {
+    match (&args.policy, &args.model) {
+        (Some(p), _) => sim.load_policy(p)?,
+        // The shipped muscle-mode GaitNet policy, where it exists, on the shipped model.
+        (None, None) => {
             sim.load_shipped_policy()?;
         }
+        // Another model: no policy unless one is given (as `gaitnet simulate`).
+        (None, Some(_)) => {}
     }
     let bones = shipped_bone_meshes(&anatomy)?;
     if args.headless {
