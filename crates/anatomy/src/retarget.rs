@@ -26,6 +26,14 @@
 //! 3.9 % relative where l̃ ≥ 0.5; over the normative gait cycle every leg
 //! unit stays in the fitness band of `crate::physiology`.
 //!
+//! With the physiological law (pennation, and elastic tendons whose
+//! stretch under load shortens the fibre) the fibre length is not the
+//! line `(L − l_s)/l_opt`: there the line fit is the start of at most
+//! [`REFINEMENT_STEPS`] Gauss–Newton steps on the law's own fibre length at
+//! full activation against the unscaled model's, `Σ_k (l̃'(L'_k) − l̃_k)²`,
+//! with a weak pull toward the line fit where the data leave l_opt and l_s
+//! undetermined (`refine`).
+//!
 //! **Force**: f_max ∝ PCSA = muscle volume / l_opt (Lieber & Fridén 2000,
 //! Muscle Nerve 23:1647). Under the geometric similarity of the scaling the
 //! muscle's volume scales with the cube of its path, `s³`, so
@@ -37,7 +45,10 @@ use crate::footwear::Footwear;
 use crate::model::{Anatomy, muscle_options};
 use crate::scaling::{BodyParameters, scale_file};
 use motion::reference_gait::{GaitParams, reference_cycle};
-use muscle_sim::MuscleModel;
+use muscle_sim::{ForceLaw, MtuParams, MuscleModel};
+
+/// Gauss–Newton steps of the physiological law's refinement (module docs).
+pub const REFINEMENT_STEPS: usize = 8;
 
 /// Number of gait-cycle phases among the reference poses (the neutral pose is added).
 pub const REFERENCE_PHASES: usize = 12;
@@ -55,6 +66,9 @@ pub struct Retargeter {
     poses: Vec<Vec<f64>>,
     /// Per unit, the base's normalised fibre length at each pose.
     targets: Vec<Vec<f64>>,
+    /// Per unit, the base engine's normalised fibre length at full activation at each pose
+    /// (the physiological law's refinement; empty for the GaitNet law).
+    engine_targets: Vec<Vec<f64>>,
 }
 
 impl Retargeter {
@@ -64,7 +78,19 @@ impl Retargeter {
         let mut poses: Vec<Vec<f64>> = (0..REFERENCE_PHASES).map(|k| cycle.pose_at(&base.skeleton, k as f64 / REFERENCE_PHASES as f64)).collect();
         poses.push(base.skeleton.neutral());
         let targets = normalised_fibre_lengths(&base, &poses)?;
-        Ok(Retargeter { base, poses, targets })
+        let engine_targets = if matches!(base.muscles.options().law, ForceLaw::Physiological(_)) {
+            let mut eval = Evaluator::new(&base);
+            let mut out = vec![Vec::with_capacity(poses.len()); base.muscles.len()];
+            for q in &poses {
+                for (m, l) in eval.fibre_lengths(q)?.into_iter().enumerate() {
+                    out[m].push(l);
+                }
+            }
+            out
+        } else {
+            Vec::new()
+        };
+        Ok(Retargeter { base, poses, targets, engine_targets })
     }
 
     /// The unscaled model.
@@ -86,7 +112,11 @@ impl Retargeter {
         for (m, unit) in self.base.muscles.units().iter().enumerate() {
             let rest = scaled.muscles.units()[m].rest_length;
             let s = rest / unit.rest_length;
-            let (l_opt, l_slack) = fit(&self.targets[m], &lengths[m], s * unit.l_opt);
+            let mut fitted = fit(&self.targets[m], &lengths[m], s * unit.l_opt);
+            if let Some(targets) = self.engine_targets.get(m) {
+                fitted = refine(&self.base.muscles.options().law, unit.pennation, targets, &lengths[m], fitted);
+            }
+            let (l_opt, l_slack) = fitted;
             if !(l_opt > 0.0 && l_slack >= 0.0) {
                 return Err(AnatomyError::invalid(
                     source,
@@ -123,6 +153,49 @@ fn fit(x: &[f64], lengths: &[f64], fallback_l_opt: f64) -> (f64, f64) {
         let sxx0: f64 = x.iter().map(|v| v * v).sum();
         (x.iter().zip(lengths).map(|(v, l)| v * l).sum::<f64>() / sxx0, 0.0)
     }
+}
+
+/// Gauss–Newton refinement of `(l_opt, l_s)` on `law`'s fibre length at full
+/// activation against `targets` at path lengths `lengths` (module docs): at
+/// most [`REFINEMENT_STEPS`] steps, none where the start already matches to
+/// 1e-12 l_opt (the unscaled body, an insole). The data can leave a valley
+/// in which l_opt and l_s trade off with no change of the fit (a unit of
+/// small excursion), so a weak pull toward the start,
+/// `1e-8 · n · |Δp|² / l_opt²` (n poses; 1e-14 of the error for a change of
+/// 0.1 % of l_opt), picks one point of it; a step is kept where it lowers
+/// the sum by more than 1e-9 of it.
+fn refine(law: &ForceLaw, pennation: f64, targets: &[f64], lengths: &[f64], start: (f64, f64)) -> (f64, f64) {
+    let fibre = |(l_opt, l_slack): (f64, f64), l: f64| {
+        law.evaluate(&MtuParams { f_max: 1.0, l_opt, l_slack, pennation_height: l_opt * pennation.sin() }, l, 0.0).norm_length
+    };
+    let mu = 1e-8 * lengths.len() as f64 / (start.0 * start.0);
+    let pull = |p: (f64, f64)| mu * ((p.0 - start.0).powi(2) + (p.1 - start.1).powi(2));
+    let cost = |p: (f64, f64)| lengths.iter().zip(targets).map(|(&l, t)| (fibre(p, l) - t).powi(2)).sum::<f64>() + pull(p);
+    let (mut p, mut best) = (start, cost(start));
+    if best <= 1e-24 * lengths.len() as f64 {
+        return start;
+    }
+    for _ in 0..REFINEMENT_STEPS {
+        let h = 1e-6 * p.0;
+        // Normal equations of the linearised residuals (central differences) and the pull.
+        let (mut a, mut b, mut c, mut g0, mut g1) = (mu, 0.0, mu, mu * (p.0 - start.0), mu * (p.1 - start.1));
+        for (&l, t) in lengths.iter().zip(targets) {
+            let r = fibre(p, l) - t;
+            let j0 = (fibre((p.0 + h, p.1), l) - fibre((p.0 - h, p.1), l)) / (2.0 * h);
+            let j1 = (fibre((p.0, p.1 + h), l) - fibre((p.0, p.1 - h), l)) / (2.0 * h);
+            (a, b, c, g0, g1) = (a + j0 * j0, b + j0 * j1, c + j1 * j1, g0 + j0 * r, g1 + j1 * r);
+        }
+        let det = a * c - b * b;
+        let step = (-(c * g0 - b * g1) / det, -(a * g1 - b * g0) / det);
+        let next = (p.0 + step.0, (p.1 + step.1).max(0.0));
+        let next_cost = cost(next);
+        // A gain below 1e-9 of the sum is rounding: stop there.
+        if !(next.0 > 0.0 && next_cost < best * (1.0 - 1e-9)) {
+            break;
+        }
+        (p, best) = (next, next_cost);
+    }
+    p
 }
 
 /// Path lengths per unit (outer) and pose (inner), m.

@@ -189,7 +189,10 @@ pub(crate) fn balance(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64, s
         let g = t - fib;
         let k_t = dt / p.l_slack;
         slopes = (k_t, dfib);
-        if g.abs() < FORCE_TOLERANCE {
+        // Converged: the imbalance is negligible, or the last step was (this
+        // evaluation is then past it, so the result is a smooth function of
+        // the length to rounding, not of where the iteration stopped).
+        if g.abs() < FORCE_TOLERANCE || step.abs() < TOLERANCE_M {
             break;
         }
         if g > 0.0 {
@@ -207,9 +210,6 @@ pub(crate) fn balance(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64, s
         } else {
             step = 0.5 * (hi - lo);
             x = lo + step;
-        }
-        if step.abs() < TOLERANCE_M {
-            break;
         }
     }
     let (k_t, k_f) = slopes;
