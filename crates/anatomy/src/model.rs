@@ -2,7 +2,7 @@
 //! and each unit's side, anatomical muscle, functions and source.
 
 use crate::error::AnatomyError;
-use crate::format::{FORMAT, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side, VERSION};
+use crate::format::{CurvesEntry, FORMAT, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side, VERSION};
 use crate::functions::Function;
 use glam::DVec3;
 use muscle_sim::{DeGrooteCurves, ElasticTendon, ForceLaw, GaitNetCurves, MuscleModel, MuscleOptions, MuscleSpec, PhysiologicalLaw, WaypointSpec};
@@ -187,21 +187,24 @@ pub fn force_law(mf: &ModelFile) -> Result<ForceLaw, (String, String)> {
     match (&mf.force_length_curves, &mf.physiological_law) {
         (Some(_), Some(_)) => Err(("physiological_law".into(), "a file names one force law: it has both force_length_curves and physiological_law".into())),
         (_, Some(p)) => physiological_law(p),
-        (Some(c), None) => {
-            let f = |name: &str| format!("force_length_curves.{name}");
-            positive(f("active_width"), c.active_width)?;
-            positive(f("passive_shape"), c.passive_shape)?;
-            positive(f("passive_strain_at_f_max"), c.passive_strain_at_f_max)?;
-            beyond_one(f("passive_cap_beyond"), c.passive_cap_beyond)?;
-            Ok(ForceLaw::GaitNet(GaitNetCurves {
-                gamma: c.active_width,
-                k_pe: c.passive_shape,
-                e_mo: c.passive_strain_at_f_max,
-                passive_cap_beyond: c.passive_cap_beyond,
-            }))
-        }
+        (Some(c), None) => gaitnet_law(c),
         (None, None) => Ok(ForceLaw::GaitNet(GaitNetCurves::default())),
     }
+}
+
+/// The GaitNet-compatible law of a file's `force_length_curves` entry; an error names the field and the value.
+pub fn gaitnet_law(c: &CurvesEntry) -> Result<ForceLaw, (String, String)> {
+    let f = |name: &str| format!("force_length_curves.{name}");
+    positive(f("active_width"), c.active_width)?;
+    positive(f("passive_shape"), c.passive_shape)?;
+    positive(f("passive_strain_at_f_max"), c.passive_strain_at_f_max)?;
+    beyond_one(f("passive_cap_beyond"), c.passive_cap_beyond)?;
+    Ok(ForceLaw::GaitNet(GaitNetCurves {
+        gamma: c.active_width,
+        k_pe: c.passive_shape,
+        e_mo: c.passive_strain_at_f_max,
+        passive_cap_beyond: c.passive_cap_beyond,
+    }))
 }
 
 /// The physiological law of a file's `physiological_law` entry; an error names the field and the value.

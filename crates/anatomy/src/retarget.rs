@@ -78,18 +78,8 @@ impl Retargeter {
         let mut poses: Vec<Vec<f64>> = (0..REFERENCE_PHASES).map(|k| cycle.pose_at(&base.skeleton, k as f64 / REFERENCE_PHASES as f64)).collect();
         poses.push(base.skeleton.neutral());
         let targets = normalised_fibre_lengths(&base, &poses)?;
-        let engine_targets = if matches!(base.muscles.options().law, ForceLaw::Physiological(_)) {
-            let mut eval = Evaluator::new(&base);
-            let mut out = vec![Vec::with_capacity(poses.len()); base.muscles.len()];
-            for q in &poses {
-                for (m, l) in eval.fibre_lengths(q)?.into_iter().enumerate() {
-                    out[m].push(l);
-                }
-            }
-            out
-        } else {
-            Vec::new()
-        };
+        let engine_targets =
+            if matches!(base.muscles.options().law, ForceLaw::Physiological(_)) { per_unit(&base, &poses, |e, q| e.fibre_lengths(q))? } else { Vec::new() };
         Ok(Retargeter { base, poses, targets, engine_targets })
     }
 
@@ -200,11 +190,20 @@ fn refine(law: &ForceLaw, pennation: f64, targets: &[f64], lengths: &[f64], star
 
 /// Path lengths per unit (outer) and pose (inner), m.
 fn path_lengths(anatomy: &Anatomy, poses: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, AnatomyError> {
+    per_unit(anatomy, poses, |e, q| e.lengths(q))
+}
+
+/// A per-unit figure of the evaluator at every pose, per unit (outer) and pose (inner).
+fn per_unit<'a>(
+    anatomy: &'a Anatomy,
+    poses: &[Vec<f64>],
+    figure: impl Fn(&mut Evaluator<'a>, &[f64]) -> Result<Vec<f64>, muscle_sim::MuscleError>,
+) -> Result<Vec<Vec<f64>>, AnatomyError> {
     let mut eval = Evaluator::new(anatomy);
     let mut out = vec![Vec::with_capacity(poses.len()); anatomy.muscles.len()];
     for q in poses {
-        for (m, l) in eval.lengths(q)?.into_iter().enumerate() {
-            out[m].push(l);
+        for (m, x) in figure(&mut eval, q)?.into_iter().enumerate() {
+            out[m].push(x);
         }
     }
     Ok(out)

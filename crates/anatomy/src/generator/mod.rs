@@ -466,18 +466,11 @@ pub fn generate_with(law: &GeneratedLaw) -> Result<ModelFile, String> {
             }
         }
     }
-    let probe = ModelFile {
-        format: FORMAT.to_string(),
-        version: VERSION,
-        description: String::new(),
-        gravity: skel.gravity.to_array(),
-        via_point_blend_radius: 0.0,
-        force_length_curves: force_length_curves.clone(),
-        physiological_law: physiological_law.clone(),
-        bodies: Vec::new(),
-        muscles: Vec::new(),
-    };
-    let law = crate::model::force_law(&probe).map_err(|(field, e)| format!("the generator's law, {field}: {e}"))?;
+    let law = match law {
+        GeneratedLaw::GaitNet(c) => crate::model::gaitnet_law(c),
+        GeneratedLaw::Physiological(p) => crate::model::physiological_law(p),
+    }
+    .map_err(|(field, e)| format!("the generator's law, {field}: {e}"))?;
     let layout = Layout { rows, skel, bodies, l0, l_lo, l_hi, stretch, law, force_length_curves, physiological_law };
     match &layout.law {
         ForceLaw::Physiological(PhysiologicalLaw { tendon: Some(_), .. }) => angles::calibrate(&layout),
