@@ -1,13 +1,13 @@
 //! Regenerates the shipped model: `cargo run -p anatomy --example write_model`.
-//! With `-- --physiological PATH` it writes the model with the physiological
-//! law and elastic tendons (`anatomy::generator::physiological_law`) to PATH instead.
+//! With `-- --rigid-tendons PATH` it writes the rigid-tendon variant
+//! (`anatomy::generator::rigid_tendon_law`) to PATH instead.
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let (law, path) = match args.as_slice() {
         [] => (anatomy::generator::shipped_law(), anatomy::shipped_model_path()),
-        [flag, path] if flag == "--physiological" => (anatomy::generator::physiological_law(), path.into()),
+        [flag, path] if flag == "--rigid-tendons" => (anatomy::generator::rigid_tendon_law(), path.into()),
         _ => {
-            eprintln!("usage: write_model [--physiological PATH]");
+            eprintln!("usage: write_model [--rigid-tendons PATH]");
             std::process::exit(2);
         }
     };

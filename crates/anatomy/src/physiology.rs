@@ -18,7 +18,7 @@
 //!
 //! Beyond the range of motion the skeleton's joint-limit springs resist
 //! (one-sided, 1000 N·m/rad; README, "Joint limits"); the muscles' passive
-//! force is capped at 1.5 l_opt ([`crate::generator::shipped_curves`]).
+//! force is capped at 1.5 l_opt ([`crate::generator::physiological_law`]).
 //! Anderson et al. 2007's passive joint-torque terms are not modelled.
 //!
 //! Angles are the DoF coordinates of the right side (hip flexion negative,

@@ -11,20 +11,6 @@ fn shipped_file_is_what_the_generator_writes() {
     assert!(shipped == generated, "assets/model.json is stale: run `cargo run -p anatomy --example write_model`");
 }
 
-/// The physiological candidate the training campaign runs on
-/// (`python_train/runs/physiological_model.json`) is what the generator writes.
-#[test]
-fn the_campaigns_physiological_model_is_what_the_generator_writes() {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../python_train/runs/physiological_model.json");
-    let file = std::fs::read_to_string(&path).expect("python_train/runs/physiological_model.json is present");
-    let generated = generator::generate_with(&generator::physiological_law()).expect("the physiological candidate generates").to_json();
-    assert!(
-        file == generated,
-        "{} is stale: run `cargo run -p anatomy --example write_model -- --physiological python_train/runs/physiological_model.json`",
-        path.display()
-    );
-}
-
 #[test]
 fn counts_mass_height_and_structure() {
     let a = Anatomy::shipped().unwrap();
@@ -183,21 +169,22 @@ fn errors_name_file_entry_and_field() {
     assert!(e.contains("field `version`") && e.contains("unsupported version 7"), "{e}");
     let e = Anatomy::load(std::path::Path::new("/nonexistent/model.json")).unwrap_err().to_string();
     assert!(e.contains("/nonexistent/model.json") && e.contains("cannot read"), "{e}");
-    // Bad force-length curves.
+    // The shipped file's physiological law: its constants checked by name.
     let e = error_of(&text.replacen("\"passive_cap_beyond\": 1.5", "\"passive_cap_beyond\": 0.9", 1));
-    assert!(e.contains("bad.json") && e.contains("force_length_curves.passive_cap_beyond") && e.contains("0.9"), "{e}");
-    let e = error_of(&text.replacen("\"passive_shape\": 4.0", "\"passive_shape\": -4.0", 1));
-    assert!(e.contains("force_length_curves.passive_shape") && e.contains("-4"), "{e}");
-    // The physiological law: exclusive with the curves, its constants checked by name.
-    let physiological = "\"physiological_law\": { \"passive_shape\": 4.0, \"passive_strain_at_f_max\": 0.6, \"passive_cap_beyond\": 1.5, \"max_contraction_velocity\": 10.0, \"elastic_tendon\": { \"stiffness\": STIFFNESS, \"rigid_below_fibre_lengths\": 1.0 } },";
-    let both = text.replacen("\"bodies\": ", &format!("{}\n  \"bodies\": ", physiological.replace("STIFFNESS", "35.0")), 1);
+    assert!(e.contains("bad.json") && e.contains("physiological_law.passive_cap_beyond") && e.contains("0.9"), "{e}");
+    let e = error_of(&text.replacen("\"stiffness\": 35.0", "\"stiffness\": 0.0", 1));
+    assert!(e.contains("bad.json") && e.contains("physiological_law.elastic_tendon.stiffness") && e.contains("got 0"), "{e}");
+    // The GaitNet-compatible law's curves instead: exclusive with the physiological law, checked by name.
+    let curves =
+        "\"force_length_curves\": { \"active_width\": 0.45, \"passive_shape\": SHAPE, \"passive_strain_at_f_max\": 0.6, \"passive_cap_beyond\": 1.5 },";
+    let both = text.replacen("\"bodies\": ", &format!("{}\n  \"bodies\": ", curves.replace("SHAPE", "4.0")), 1);
     let e = error_of(&both);
     assert!(e.contains("bad.json") && e.contains("physiological_law") && e.contains("both"), "{e}");
-    let start = text.find("\"force_length_curves\"").unwrap();
-    let end = start + text[start..].find('}').unwrap() + 2;
-    let only = format!("{}{}{}", &text[..start], physiological.replace("STIFFNESS", "35.0"), &text[end..]);
-    let a = Anatomy::parse(&only, "phys.json").unwrap();
-    assert!(matches!(a.muscles.options().law, muscle_sim::ForceLaw::Physiological(p) if p.tendon.is_some()));
-    let e = error_of(&only.replacen("\"stiffness\": 35.0", "\"stiffness\": 0.0", 1));
-    assert!(e.contains("bad.json") && e.contains("physiological_law.elastic_tendon.stiffness") && e.contains("got 0"), "{e}");
+    let start = text.find("\"physiological_law\"").unwrap();
+    let end = start + text[start..].find("\n  },").unwrap() + 5;
+    let only = format!("{}{}{}", &text[..start], curves.replace("SHAPE", "4.0"), &text[end..]);
+    let a = Anatomy::parse(&only, "curves.json").unwrap();
+    assert!(matches!(a.muscles.options().law, muscle_sim::ForceLaw::GaitNet(_)));
+    let e = error_of(&only.replacen("\"passive_shape\": 4.0", "\"passive_shape\": -4.0", 1));
+    assert!(e.contains("bad.json") && e.contains("force_length_curves.passive_shape") && e.contains("-4"), "{e}");
 }

@@ -29,12 +29,13 @@
 //! normative gait cycle ([`crate::gait_cycle`], 100 samples), plus, for each
 //! DoF the cycle does not move (toes, ankle inversion/eversion), its
 //! [`functional_range`] moved alone from the neutral pose (excursions
-//! added). The slack length puts the normalised fibre length
-//! `l̃ = (L − l_s) / l_opt` (the file's GaitNet-compatible law: fibre along
-//! the line of action) inside [`FIBRE_BAND`], less [`FIT_MARGIN`] at either
-//! end: at most its top everywhere
-//! (passive force), at least its bottom wherever the unit is active (the
-//! file's EMG windows; everywhere for a unit without one). Within that the
+//! added). The slack length puts the law's normalised fibre length (for
+//! the shipped [`physiological_law`] the fibre's balance with its elastic
+//! tendon, with pennation; for [`rigid_tendon_law`] `l̃ = (L − l_s) / l_opt`)
+//! inside [`FIBRE_BAND`], less [`FIT_MARGIN`] at either end: at most its top
+//! everywhere at rest (passive force), at least its bottom at full
+//! activation wherever the unit is active (the file's EMG windows;
+//! everywhere for a unit without one). Within that the
 //! range is centred on [`PREFERRED_CENTRE`] when the excursion allows, with
 //! its top at most [`PREFERRED_MAX`] while the bottom stays in the band,
 //! most lower-limb fibres working on the ascending limb and plateau in
@@ -187,17 +188,16 @@ pub enum GeneratedLaw {
     Physiological(PhysiologicalLawEntry),
 }
 
-/// The shipped model's law: the GaitNet-compatible law with [`shipped_curves`].
+/// The shipped model's law: [`physiological_law`].
 pub fn shipped_law() -> GeneratedLaw {
-    GeneratedLaw::GaitNet(shipped_curves())
+    physiological_law()
 }
 
-/// The physiological candidate: De Groote et al. 2016's curves (active
+/// The physiological law: De Groote et al. 2016's curves (active
 /// force–length, force–velocity with v_max = 10 l_opt/s, passive k = 4,
-/// strain 0.6 at f_max), capped beyond 1.5 l_opt like [`shipped_curves`],
+/// strain 0.6 at f_max), capped beyond 1.5 l_opt like [`gaitnet_curves`],
 /// with their elastic tendon (k_T = 35) wherever the tendon is at least as
-/// long as the fibre ([`muscle_sim::tendon`]). Not shipped yet: the shipped
-/// policy was trained on the GaitNet-compatible law.
+/// long as the fibre ([`muscle_sim::tendon`]).
 pub fn physiological_law() -> GeneratedLaw {
     GeneratedLaw::Physiological(PhysiologicalLawEntry {
         passive_shape: 4.0,
@@ -208,14 +208,21 @@ pub fn physiological_law() -> GeneratedLaw {
     })
 }
 
-/// The curves of the shipped model's GaitNet-compatible law: the GaitNet
+/// The rigid-tendon variant: the GaitNet-compatible law with
+/// [`gaitnet_curves`] (the model the policies before the physiological law
+/// were trained on; `write_model -- --rigid-tendons PATH`).
+pub fn rigid_tendon_law() -> GeneratedLaw {
+    GeneratedLaw::GaitNet(gaitnet_curves())
+}
+
+/// The curves of the rigid-tendon variant's GaitNet-compatible law: the GaitNet
 /// active Gaussian (γ = 0.45); the passive curve of Thelen 2003 (J Biomech
 /// Eng 125:70-77, young adults: k = 4, strain 0.6 at f_max, the same as De
 /// Groote et al. 2016 and MASS) instead of GaitNet's k = 5.5 / 0.3, which is
 /// f_max at 1.3 l_opt; capped beyond 1.5 l_opt, the end of the fibres'
 /// working range, at 0.5 f_max, so that extreme poses give bounded forces
 /// (the skeleton's joint-limit springs resist beyond the range of motion).
-pub fn shipped_curves() -> CurvesEntry {
+pub fn gaitnet_curves() -> CurvesEntry {
     CurvesEntry { active_width: 0.45, passive_shape: 4.0, passive_strain_at_f_max: 0.6, passive_cap_beyond: 1.5 }
 }
 
