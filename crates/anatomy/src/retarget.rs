@@ -20,11 +20,13 @@
 //! excursion) is replaced by the constrained optimum on `l_s' = 0`,
 //! `l_opt' = Σ x L' / Σ x²`.
 //!
-//! Measured on the shipped model (tests/scaling.rs), every parameter alone at
-//! each bound and all at once at each bound: the normalised fibre length at
-//! the reference poses changes by at most 0.033 (3.3 % of l_opt), at most
-//! 3.9 % relative where l̃ ≥ 0.5; over the normative gait cycle every leg
-//! unit stays in the fitness band of `crate::physiology`.
+//! Measured on the rigid-tendon variant (`crate::generator::rigid_tendon_law`;
+//! tests/scaling.rs), every parameter alone at each bound and all at once at
+//! each bound: the normalised fibre length at the reference poses changes by
+//! at most 0.033 (3.3 % of l_opt), at most 3.9 % relative where l̃ ≥ 0.5;
+//! with the refinement below, on the shipped model, by at most 0.022; over
+//! the normative gait cycle every leg unit stays in the fitness band of
+//! `crate::physiology`.
 //!
 //! With the physiological law (pennation, and elastic tendons whose
 //! stretch under load shortens the fibre) the fibre length is not the

@@ -47,7 +47,7 @@
 //! `J a − b` is carried through the iterations: each face solve yields it at
 //! its minimiser, and the path search updates it as it goes, so no iteration
 //! makes a separate pass over J for it. In the environment's muscle mode (a
-//! solve every two 480 Hz steps, shipped model, the benchmark's run of 368
+//! solve every two 480 Hz steps, the rigid-tendon model, the benchmark's run of 368
 //! solves) a solve took a mean of 7.1 iterations (median 5, at most 24), and
 //! 56 % ended in phase 1; the first solve of a control step, when the PD
 //! target moves, a mean of 8.5 (at most 14). The primal method alone took a
