@@ -92,6 +92,14 @@ pub struct MtuParams {
     pub pennation_height: f64,
 }
 
+impl MtuParams {
+    /// The parameters of a unit with pennation angle `pennation` (rad) at the
+    /// optimal fibre length; forces in N, lengths in m.
+    pub fn new(f_max: f64, l_opt: f64, l_slack: f64, pennation: f64) -> MtuParams {
+        MtuParams { f_max, l_opt, l_slack, pennation_height: l_opt * pennation.sin() }
+    }
+}
+
 /// The state of a unit's fibre and its tendon-force coefficients.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct FiberState {

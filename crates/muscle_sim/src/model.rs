@@ -175,8 +175,7 @@ impl MuscleUnit {
     fn apply_condition(&mut self) {
         let c = self.condition;
         let l_opt = self.l_opt * c.contracture;
-        self.params =
-            MtuParams { f_max: self.f_max * c.weakness, l_opt, l_slack: self.l_slack * c.contracture, pennation_height: l_opt * self.pennation.sin() };
+        self.params = MtuParams::new(self.f_max * c.weakness, l_opt, self.l_slack * c.contracture, self.pennation);
     }
 }
 

@@ -514,7 +514,7 @@ impl Layout {
             let (l_opt, l_slack, rule) = if is_leg_row(r) {
                 let l_opt = round(scaled_l_opt, 1e-5);
                 let fibre = |l_slack: f64, l: f64| {
-                    let s = law.evaluate(&MtuParams { f_max: 1.0, l_opt, l_slack, pennation_height: l_opt * pennation.sin() }, l, 0.0);
+                    let s = law.evaluate(&MtuParams::new(1.0, l_opt, l_slack, pennation), l, 0.0);
                     (s.rest_norm_length, s.norm_length)
                 };
                 match fit_tendon_slack_length(l_lo[m], l_hi[m], l_opt, fit_activation[m], fibre) {
