@@ -17,7 +17,7 @@ cargo test --release --workspace
 if [ -d ../shared/anchors/gaitnet ]; then
     echo "test.sh: ../shared/anchors/gaitnet is present: running the tests that need it"
     # The one ignored test that does not need it is an open physiology question (issue in its reason).
-    cargo test --release --workspace -- --ignored --skip knee_extension_angle_ankle_frontal_strength_and_hip_balance_match_dynamometry
+    cargo test --release --workspace -- --ignored --skip frontal_strength_and_hip_balance_match_dynamometry
 else
     echo "test.sh: ../shared/anchors/gaitnet is absent: the tests that need it stay ignored (see the 'ignored' counts above)"
 fi

@@ -105,10 +105,13 @@ fn equal_left_and_right_ratios_keep_the_model_symmetric() {
     let scaled = r.scale(&p, &Footwear::default()).unwrap();
     scaled.skeleton.mirror_available().unwrap();
     let units = scaled.muscles.units();
+    // Twins' path lengths differ by rounding, and the elastic-tendon units'
+    // Gauss–Newton refinement stops where a step gains less than 1e-9 of the
+    // sum, so twins may differ by one last step: at most 1e-8 relative.
     for u in units {
         let t = &units[u.twin.unwrap()];
         for (a, b, what) in [(u.f_max, t.f_max, "f_max"), (u.l_opt, t.l_opt, "l_opt"), (u.l_slack, t.l_slack, "l_s")] {
-            assert!((a - b).abs() <= 1e-9 * a.abs().max(1e-3), "{} vs {}: {what} {a} vs {b}", u.name, t.name);
+            assert!((a - b).abs() <= 1e-8 * a.abs().max(1e-3), "{} vs {}: {what} {a} vs {b}", u.name, t.name);
         }
     }
     // Twin bodies sit at mirrored places (x negated) with equal masses.

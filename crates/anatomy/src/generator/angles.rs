@@ -12,8 +12,12 @@
 //! sagittal action of [`ANDERSON2007`] so that the angle of its peak comes as
 //! close as [0, 1] allows to Anderson et al. 2007's mean (bisection; the
 //! angle moves monotonically with `a`): a unit takes the mean of the fit
-//! activations of the actions its annotations name, a leg unit naming none
-//! the mean of all six. The fibre-band constraints of the fit hold whatever
+//! activations of the actions its annotations name weighted by the inverse
+//! variance of each action's published peak angle (SD a quarter of the
+//! mean ± 2 SD band), so that a two-joint unit is placed for the action
+//! whose angle is known more precisely (gastrocnemius: plantarflexion, SD
+//! 4.8°, rather than knee flexion, SD 18.2°); a leg unit naming none takes
+//! the weighted mean of all six. The fibre-band constraints of the fit hold whatever
 //! `a` is; the validation bands stay mean ± 2 SD. Where [0, 1] cannot reach
 //! the mean, the check says how far the angle stays from it. Rigid-tendon
 //! laws skip this (`a` changes nothing there).
@@ -34,13 +38,16 @@ pub(super) fn calibrate(layout: &Layout) -> Result<ModelFile, String> {
     let rows = &layout.rows;
     let groups: Vec<Vec<usize>> = rows.iter().map(strength::groups_of).collect::<Result<_, _>>()?;
     let n = ANDERSON2007.len();
+    // Inverse-variance weights of the actions (SD = a quarter of the mean ± 2 SD band, deg⁻²).
+    let weight: Vec<f64> = ANDERSON2007.iter().map(|b| (4.0 / (b.peak_at_deg.1 - b.peak_at_deg.0)).powi(2)).collect();
+    let all: Vec<usize> = (0..n).collect();
     let per_row = |a: &[f64]| -> Vec<f64> {
-        let mean = |g: &[usize]| g.iter().map(|&k| a[k]).sum::<f64>() / g.len() as f64;
+        let mean = |g: &[usize]| g.iter().map(|&k| weight[k] * a[k]).sum::<f64>() / g.iter().map(|&k| weight[k]).sum::<f64>();
         rows.iter()
             .zip(&groups)
             .map(|(r, g)| match (is_leg_row(r), g.is_empty()) {
                 (false, _) => 0.0,
-                (true, true) => a.iter().sum::<f64>() / n as f64,
+                (true, true) => mean(&all),
                 (true, false) => mean(g),
             })
             .collect()

@@ -20,13 +20,15 @@
 //! under the cuboid; the dorsiflexors under the extensor retinaculum
 //! (distal anterior tibia), the toe flexors under the metatarsal heads.
 //!
-//! Parameters: OpenSim's gait2392 model as distributed ([`GAIT2392`]); gastrocnemii split in two and
-//! soleus in three, tibialis anterior, EDL and FDL in two (force divided);
+//! Parameters: Rajagopal et al. 2016 with Lai et al. 2017's fibre lengths
+//! ([`RAJAGOPAL_LAI`]), peroneus tertius, which it lacks, from gait2392
+//! ([`GAIT2392`]); gastrocnemii split in two and soleus in three, tibialis
+//! anterior, EDL and FDL in two (force divided);
 //! plantaris and the intrinsic foot muscles from Horsman et al. 2007. Type I
 //! fractions: Johnson et al. 1973 (soleus 0.8, gastrocnemius medial 0.51 and
 //! lateral 0.47, tibialis anterior 0.73, peroneus longus 0.63, EDB 0.45).
 
-use super::{GAIT2392, HORSMAN2007, P, Row, row};
+use super::{GAIT2392, HORSMAN2007, P, RAJAGOPAL_LAI, Row, row};
 
 const ACHILLES: P = P("Talus", 0.0, -0.025, -0.05);
 
@@ -34,10 +36,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "gastrocnemius_medial_1",
         "gastrocnemius medial head",
-        GAIT2392,
-        779.0,
-        0.060,
-        17.0,
+        RAJAGOPAL_LAI,
+        1557.8,
+        0.0590,
+        9.5,
         0.51,
         &["knee: flexion [0, 90]", "ankle: plantarflexion"],
         &[P("Femur", -0.025, -0.37, -0.02), P("Femur", -0.025, -0.405, -0.033), P("Tibia", -0.01, -0.30, -0.045), ACHILLES],
@@ -45,10 +47,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "gastrocnemius_medial_2",
         "gastrocnemius medial head",
-        GAIT2392,
-        779.0,
-        0.060,
-        17.0,
+        RAJAGOPAL_LAI,
+        1557.8,
+        0.0590,
+        9.5,
         0.51,
         &["knee: flexion [0, 90]", "ankle: plantarflexion"],
         &[P("Femur", -0.035, -0.375, -0.015), P("Femur", -0.035, -0.405, -0.033), P("Tibia", -0.015, -0.30, -0.045), P("Talus", -0.005, -0.025, -0.05)],
@@ -56,10 +58,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "gastrocnemius_lateral_1",
         "gastrocnemius lateral head",
-        GAIT2392,
-        341.5,
-        0.064,
-        8.0,
+        RAJAGOPAL_LAI,
+        787.5,
+        0.0690,
+        12.0,
         0.47,
         &["knee: flexion [0, 90]", "ankle: plantarflexion"],
         &[P("Femur", 0.025, -0.37, -0.02), P("Femur", 0.025, -0.405, -0.033), P("Tibia", 0.01, -0.30, -0.045), ACHILLES],
@@ -67,10 +69,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "gastrocnemius_lateral_2",
         "gastrocnemius lateral head",
-        GAIT2392,
-        341.5,
-        0.064,
-        8.0,
+        RAJAGOPAL_LAI,
+        787.5,
+        0.0690,
+        12.0,
         0.47,
         &["knee: flexion [0, 90]", "ankle: plantarflexion"],
         &[P("Femur", 0.035, -0.375, -0.015), P("Femur", 0.035, -0.405, -0.033), P("Tibia", 0.015, -0.30, -0.045), P("Talus", 0.005, -0.025, -0.05)],
@@ -78,10 +80,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "soleus_1",
         "soleus",
-        GAIT2392,
-        1183.0,
-        0.050,
-        25.0,
+        RAJAGOPAL_LAI,
+        2064.9,
+        0.0440,
+        21.9,
         0.8,
         &["ankle: plantarflexion"],
         &[P("Tibia", 0.04, -0.09, -0.02), P("Tibia", 0.005, -0.30, -0.04), ACHILLES],
@@ -89,10 +91,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "soleus_2",
         "soleus",
-        GAIT2392,
-        1183.0,
-        0.050,
-        25.0,
+        RAJAGOPAL_LAI,
+        2064.9,
+        0.0440,
+        21.9,
         0.8,
         &["ankle: plantarflexion"],
         &[P("Tibia", 0.0, -0.15, -0.025), P("Tibia", 0.0, -0.30, -0.04), ACHILLES],
@@ -100,10 +102,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "soleus_3",
         "soleus",
-        GAIT2392,
-        1183.0,
-        0.050,
-        25.0,
+        RAJAGOPAL_LAI,
+        2064.9,
+        0.0440,
+        21.9,
         0.8,
         &["ankle: plantarflexion"],
         &[P("Tibia", -0.02, -0.20, -0.02), P("Tibia", -0.005, -0.30, -0.04), ACHILLES],
@@ -122,10 +124,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "tibialis_anterior_1",
         "tibialis anterior",
-        GAIT2392,
-        452.5,
-        0.098,
-        5.0,
+        RAJAGOPAL_LAI,
+        613.7,
+        0.0683,
+        11.2,
         0.73,
         &["ankle: dorsiflexion", "ankle: inversion"],
         &[P("Tibia", 0.025, -0.10, 0.02), P("Tibia", 0.0, -0.385, 0.03), P("Talus", -0.025, -0.045, 0.07)],
@@ -133,10 +135,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "tibialis_anterior_2",
         "tibialis anterior",
-        GAIT2392,
-        452.5,
-        0.098,
-        5.0,
+        RAJAGOPAL_LAI,
+        613.7,
+        0.0683,
+        11.2,
         0.73,
         &["ankle: dorsiflexion", "ankle: inversion"],
         &[P("Tibia", 0.02, -0.20, 0.025), P("Tibia", -0.002, -0.385, 0.03), P("Talus", -0.025, -0.048, 0.065)],
@@ -144,10 +146,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "tibialis_posterior",
         "tibialis posterior",
-        GAIT2392,
-        1588.0,
-        0.031,
-        12.0,
+        RAJAGOPAL_LAI,
+        1730.2,
+        0.0378,
+        13.0,
         0.5,
         &["ankle: plantarflexion", "ankle: inversion"],
         &[P("Tibia", 0.01, -0.12, -0.02), P("Tibia", -0.025, -0.39, -0.025), P("Talus", -0.025, -0.035, -0.015), P("Talus", -0.03, -0.04, 0.045)],
@@ -155,10 +157,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "peroneus_longus",
         "peroneus longus",
-        GAIT2392,
-        943.0,
-        0.049,
-        10.0,
+        RAJAGOPAL_LAI,
+        1115.4,
+        0.0508,
+        14.2,
         0.63,
         &["ankle: plantarflexion", "ankle: eversion"],
         &[
@@ -172,10 +174,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "peroneus_brevis",
         "peroneus brevis",
-        GAIT2392,
-        435.0,
-        0.050,
-        5.0,
+        RAJAGOPAL_LAI,
+        521.2,
+        0.0454,
+        11.8,
         0.5,
         &["ankle: plantarflexion", "ankle: eversion"],
         &[P("Tibia", 0.04, -0.25, -0.01), P("Tibia", 0.028, -0.395, -0.022), P("Talus", 0.025, -0.04, -0.008), P("Talus", 0.035, -0.05, 0.06)],
@@ -194,10 +196,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "extensor_digitorum_longus_1",
         "extensor digitorum longus",
-        GAIT2392,
-        256.0,
-        0.102,
-        8.0,
+        RAJAGOPAL_LAI,
+        301.7,
+        0.0693,
+        12.5,
         0.5,
         &["ankle: dorsiflexion", "lateral toes: extension"],
         &[P("Tibia", 0.03, -0.10, 0.01), P("Tibia", 0.015, -0.385, 0.03), P("Talus", 0.017, -0.03, 0.10), P("FootPinky", 0.0, 0.006, 0.035)],
@@ -205,10 +207,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "extensor_digitorum_longus_2",
         "extensor digitorum longus",
-        GAIT2392,
-        256.0,
-        0.102,
-        8.0,
+        RAJAGOPAL_LAI,
+        301.7,
+        0.0693,
+        12.5,
         0.5,
         &["ankle: dorsiflexion", "medial toes: extension"],
         &[P("Tibia", 0.03, -0.16, 0.012), P("Tibia", 0.012, -0.385, 0.03), P("Talus", -0.012, -0.03, 0.10), P("FootThumb", 0.01, 0.006, 0.035)],
@@ -216,10 +218,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "extensor_hallucis_longus",
         "extensor hallucis longus",
-        GAIT2392,
-        162.0,
-        0.111,
-        6.0,
+        RAJAGOPAL_LAI,
+        285.9,
+        0.0748,
+        11.3,
         0.5,
         &["ankle: dorsiflexion", "medial toes: extension"],
         &[P("Tibia", 0.025, -0.20, 0.015), P("Tibia", 0.005, -0.385, 0.032), P("Talus", -0.02, -0.03, 0.10), P("FootThumb", 0.0, 0.006, 0.04)],
@@ -227,10 +229,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "flexor_digitorum_longus_1",
         "flexor digitorum longus",
-        GAIT2392,
-        155.0,
-        0.034,
-        7.0,
+        RAJAGOPAL_LAI,
+        211.6,
+        0.0446,
+        12.9,
         0.5,
         &["ankle: plantarflexion", "lateral toes: flexion"],
         &[
@@ -244,10 +246,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "flexor_digitorum_longus_2",
         "flexor digitorum longus",
-        GAIT2392,
-        155.0,
-        0.034,
-        7.0,
+        RAJAGOPAL_LAI,
+        211.6,
+        0.0446,
+        12.9,
         0.5,
         &["ankle: plantarflexion", "medial toes: flexion"],
         &[
@@ -261,10 +263,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "flexor_hallucis_longus",
         "flexor hallucis longus",
-        GAIT2392,
-        322.0,
-        0.043,
-        10.0,
+        RAJAGOPAL_LAI,
+        907.8,
+        0.0527,
+        14.8,
         0.5,
         &["ankle: plantarflexion", "medial toes: flexion"],
         &[

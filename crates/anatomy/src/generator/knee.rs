@@ -10,23 +10,31 @@
 //! landmark (hip-flexion moment arm 3.5–5 cm; Németh & Ohlsén 1985).
 //!
 //! Wrapping: the quadriceps run over a suprapatellar femur via point
-//! (0, −0.333, 0.045) and a tibia-fixed patella point (0, 0.035, 0.045), then
-//! along the patellar tendon to the tuberosity, which keeps the extension
-//! moment arm positive over the whole 0–137° flexion range (the patella point
-//! stays between the femoral via point's direction and its opposite). The
-//! hamstrings end on tibia points behind and below the knee centre, placed at
-//! ≤ 206° from the long axis so that they remain flexors to full flexion.
+//! (0, −0.333, 0.045) and a tibia-fixed patella point (0, 0.0275, 0.041),
+//! then along the patellar tendon to the tuberosity, which keeps the
+//! extension moment arm positive over the whole 0–137° flexion range (the
+//! patella point stays between the femoral via point's direction and its
+//! opposite). The patella point is placed so that the vasti's moment arm
+//! follows the published patellar-tendon curve: about 4 cm at full
+//! extension rising to a 4.5–5 cm peak at 30–60° (Buford et al. 1997,
+//! IEEE Trans Rehabil Eng 5:367; Herzog & Read 1993, J Anat 182:213); here
+//! 38 / 49 / 44 mm at 0 / 30 / 60° for vastus lateralis. The hamstrings
+//! end on tibia points behind and below the knee centre, placed at ≤ 206°
+//! from the long axis so that they remain flexors to full flexion.
 //!
-//! Parameters: OpenSim's gait2392 model as distributed ([`GAIT2392`]); rectus femoris, vastus
-//! intermedius, vastus medialis and semimembranosus split in two and vastus
-//! lateralis in three (force divided evenly); popliteus from Horsman et al.
-//! 2007. Type I fractions: Johnson et al. 1973 (rectus femoris 0.38, vastus
-//! lateralis 0.42, vastus medialis 0.52, biceps femoris 0.6, semitendinosus 0.5).
+//! Parameters: Rajagopal et al. 2016 with Lai et al. 2017's fibre lengths
+//! ([`RAJAGOPAL_LAI`]), rectus femoris from gait2392 ([`GAIT2392`], why
+//! there); rectus femoris, vastus intermedius, vastus medialis,
+//! semimembranosus and biceps femoris short head split in two and vastus
+//! lateralis in three (force divided evenly); popliteus from Horsman et
+//! al. 2007. Type I fractions: Johnson et al. 1973 (rectus femoris 0.38,
+//! vastus lateralis 0.42, vastus medialis 0.52, biceps femoris 0.6,
+//! semitendinosus 0.5).
 
-use super::{GAIT2392, HORSMAN2007, P, Row, row};
+use super::{GAIT2392, HORSMAN2007, P, RAJAGOPAL_LAI, Row, row};
 
 const SUPRA: P = P("Femur", 0.0, -0.333, 0.045);
-const PATELLA: P = P("Tibia", 0.0, 0.035, 0.045);
+const PATELLA: P = P("Tibia", 0.0, 0.0275, 0.041);
 const TUBEROSITY: P = P("Tibia", 0.0, -0.065, 0.035);
 
 pub(super) const ROWS: &[Row] = &[
@@ -55,10 +63,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "vastus_lateralis_1",
         "vastus lateralis",
-        GAIT2392,
-        623.7,
-        0.084,
-        5.0,
+        RAJAGOPAL_LAI,
+        1716.3,
+        0.1170,
+        14.5,
         0.42,
         &["knee: extension"],
         &[P("Femur", 0.055, -0.06, 0.01), P("Femur", 0.015, -0.333, 0.043), PATELLA, TUBEROSITY],
@@ -66,10 +74,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "vastus_lateralis_2",
         "vastus lateralis",
-        GAIT2392,
-        623.7,
-        0.084,
-        5.0,
+        RAJAGOPAL_LAI,
+        1716.3,
+        0.1170,
+        14.5,
         0.42,
         &["knee: extension"],
         &[P("Femur", 0.05, -0.15, 0.0), P("Femur", 0.015, -0.333, 0.043), PATELLA, TUBEROSITY],
@@ -77,10 +85,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "vastus_lateralis_3",
         "vastus lateralis",
-        GAIT2392,
-        623.7,
-        0.084,
-        5.0,
+        RAJAGOPAL_LAI,
+        1716.3,
+        0.1170,
+        14.5,
         0.42,
         &["knee: extension"],
         &[P("Femur", 0.045, -0.24, 0.0), P("Femur", 0.015, -0.333, 0.043), PATELLA, TUBEROSITY],
@@ -88,10 +96,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "vastus_medialis_1",
         "vastus medialis",
-        GAIT2392,
-        647.0,
-        0.089,
-        5.0,
+        RAJAGOPAL_LAI,
+        1373.9,
+        0.1100,
+        24.2,
         0.52,
         &["knee: extension"],
         &[P("Femur", 0.01, -0.17, -0.015), P("Femur", -0.015, -0.333, 0.043), PATELLA, TUBEROSITY],
@@ -99,10 +107,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "vastus_medialis_2",
         "vastus medialis",
-        GAIT2392,
-        647.0,
-        0.089,
-        5.0,
+        RAJAGOPAL_LAI,
+        1373.9,
+        0.1100,
+        24.2,
         0.52,
         &["knee: extension"],
         &[P("Femur", -0.005, -0.26, -0.01), P("Femur", -0.02, -0.333, 0.04), PATELLA, TUBEROSITY],
@@ -110,10 +118,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "vastus_intermedius_1",
         "vastus intermedius",
-        GAIT2392,
-        682.5,
-        0.087,
-        3.0,
+        RAJAGOPAL_LAI,
+        848.7,
+        0.1170,
+        3.6,
         0.5,
         &["knee: extension"],
         &[P("Femur", 0.035, -0.12, 0.025), SUPRA, PATELLA, TUBEROSITY],
@@ -121,10 +129,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "vastus_intermedius_2",
         "vastus intermedius",
-        GAIT2392,
-        682.5,
-        0.087,
-        3.0,
+        RAJAGOPAL_LAI,
+        848.7,
+        0.1170,
+        3.6,
         0.5,
         &["knee: extension"],
         &[P("Femur", 0.03, -0.22, 0.03), SUPRA, PATELLA, TUBEROSITY],
@@ -132,10 +140,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "semimembranosus_1",
         "semimembranosus",
-        GAIT2392,
-        644.0,
-        0.080,
-        15.0,
+        RAJAGOPAL_LAI,
+        1100.5,
+        0.0860,
+        14.6,
         0.5,
         &["hip: extension", "knee: flexion"],
         &[P("Pelvis", 0.07, -0.11, -0.05), P("Tibia", -0.03, -0.045, -0.022)],
@@ -143,10 +151,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "semimembranosus_2",
         "semimembranosus",
-        GAIT2392,
-        644.0,
-        0.080,
-        15.0,
+        RAJAGOPAL_LAI,
+        1100.5,
+        0.0860,
+        14.6,
         0.5,
         &["hip: extension", "knee: flexion"],
         &[P("Pelvis", 0.075, -0.105, -0.045), P("Tibia", -0.035, -0.045, -0.02)],
@@ -154,10 +162,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "semitendinosus",
         "semitendinosus",
-        GAIT2392,
-        410.0,
-        0.201,
-        5.0,
+        RAJAGOPAL_LAI,
+        591.3,
+        0.1930,
+        13.8,
         0.5,
         &["hip: extension [-115, 33]", "knee: flexion"],
         &[P("Pelvis", 0.06, -0.12, -0.05), P("Tibia", -0.035, -0.05, -0.022), P("Tibia", -0.025, -0.075, 0.02)],
@@ -165,10 +173,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "biceps_femoris_long",
         "biceps femoris long head",
-        GAIT2392,
-        896.0,
-        0.109,
-        0.0,
+        RAJAGOPAL_LAI,
+        1313.2,
+        0.0976,
+        10.1,
         0.6,
         &["hip: extension", "knee: flexion"],
         &[P("Pelvis", 0.062, -0.118, -0.05), P("Tibia", 0.045, -0.055, -0.015)],
@@ -176,10 +184,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "biceps_femoris_short_1",
         "biceps femoris short head",
-        GAIT2392,
-        402.0,
-        0.173,
-        23.0,
+        RAJAGOPAL_LAI,
+        278.6,
+        0.1103,
+        15.1,
         0.6,
         &["knee: flexion"],
         &[P("Femur", 0.035, -0.20, -0.025), P("Tibia", 0.045, -0.055, -0.015)],
@@ -187,10 +195,10 @@ pub(super) const ROWS: &[Row] = &[
     row(
         "biceps_femoris_short_2",
         "biceps femoris short head",
-        GAIT2392,
-        402.0,
-        0.173,
-        23.0,
+        RAJAGOPAL_LAI,
+        278.6,
+        0.1103,
+        15.1,
         0.6,
         &["knee: flexion"],
         &[P("Femur", 0.03, -0.27, -0.025), P("Tibia", 0.045, -0.06, -0.015)],

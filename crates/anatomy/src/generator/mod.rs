@@ -81,15 +81,38 @@ pub struct Source {
     pub stature: f64,
 }
 
-/// OpenSim's gait2392 lower limb as distributed (the parameter set every
-/// hip, knee and shank row takes its f_max, l_opt and pennation from, one
-/// model throughout). gait2392 derives from Delp et al. 1990 but revised the
-/// shank muscles and rectus femoris (e.g. soleus 3549 N / 5.0 cm against the
-/// 1990 tables' 2839 N / 3.0 cm): the values here are the distributed
-/// file's, not the 1990 tables'. Its subject: 1.80 m, 75.2 kg.
+/// OpenSim's gait2392 lower limb as distributed, for the leg muscles
+/// [`RAJAGOPAL_LAI`] lacks (pectineus, the gemelli, quadratus femoris,
+/// peroneus tertius) and for rectus femoris, whose 7.6 cm fibres there
+/// (Ward et al. 2009) cannot be placed in the fibre band over the gait
+/// cycle: with the tendon that keeps them at most 1.27 l_opt at rest they
+/// reach 0.51 l_opt at full activation while active, below the fit's
+/// 0.53 ([`fit_tendon_slack_length`] rejects them); gait2392's 11.4 cm
+/// can be placed. gait2392
+/// derives from Delp et al. 1990 but revised the shank muscles and rectus
+/// femoris: the values here are the distributed file's, not the 1990
+/// tables'. Its subject: 1.80 m, 75.2 kg.
 pub const GAIT2392: Source = Source {
     citation: "OpenSim gait2392 as distributed (opensim-models, Models/Gait2392_Simbody/gait2392_simbody.osim: max_isometric_force, optimal_fiber_length, pennation_angle; after Delp et al. 1990, IEEE Trans Biomed Eng 37:757-767)",
     stature: 1.80,
+};
+/// Rajagopal et al. 2016's full-body model as revised by Lai et al. 2017,
+/// as distributed: the parameter set every hip, knee and shank row it has
+/// takes its f_max, l_opt and pennation from, one model throughout.
+/// Rajagopal's optimal fibre lengths and pennation come from Ward et al.
+/// 2009's 21 cadavers and its forces from Handsfield et al. 2014's MRI
+/// muscle volumes. Lai et al. changed the optimal fibre lengths of the
+/// vasti (9.7–9.9 → 11.0–11.7 cm), gastrocnemii, semimembranosus, gluteus
+/// medius and minimus and tensor fasciae latae, with other tendon slack
+/// lengths, so that the model reaches the deep hip and knee flexion of
+/// running and pedalling without the excessive passive forces that made
+/// the original co-activate antagonists. The file's later changes (Uhlrich
+/// et al. 2022: passive curves, abductor paths) concern nothing taken here
+/// (paths and curves are this project's own). Its
+/// subject: 1.70 m, 75.3 kg.
+pub const RAJAGOPAL_LAI: Source = Source {
+    citation: "Rajagopal et al. 2016, IEEE Trans Biomed Eng 63:2068-2079, with Lai et al. 2017, Ann Biomed Eng 45:2762-2774 (opensim-models, Models/Rajagopal/RajagopalLaiUhlrich2023.osim: max_isometric_force, optimal_fiber_length, pennation_angle_at_optimal)",
+    stature: 1.70,
 };
 /// Arnold et al. 2010 lower limb.
 pub const ARNOLD2010: Source = Source { citation: "Arnold et al. 2010, Ann Biomed Eng 38(2):269-279", stature: 1.70 };
@@ -376,6 +399,20 @@ fn round(x: f64, unit: f64) -> f64 {
     (x / unit).round() * unit
 }
 
+/// A fitted tendon slack length rounded to 0.01 mm. Where `law` makes long
+/// tendons elastic ([`muscle_sim::tendon::ElasticTendon::is_rigid_for`]) the
+/// fibre length jumps at the class boundary, and a fit can end on it; such a
+/// unit takes the rigid side, at least 0.01 mm from the boundary, so that
+/// neither the rounding nor a retargeting's rounding errors change its class.
+fn round_slack_length(law: &ForceLaw, l_opt: f64, l_slack: f64, pennation: f64) -> f64 {
+    let rigid = |l_s: f64| match law {
+        ForceLaw::Physiological(PhysiologicalLaw { tendon: Some(t), .. }) => t.is_rigid_for(&MtuParams::new(1.0, l_opt, l_s, pennation)),
+        _ => true,
+    };
+    let nearest = round(l_slack, 1e-5);
+    if rigid(nearest - 1e-5) && !rigid(nearest) { nearest - 1e-5 } else { nearest }
+}
+
 /// The (body, DoF within its joint) of every velocity index.
 fn dof_owner(skel: &Model) -> Vec<(usize, usize)> {
     let mut out = vec![(0, 0); skel.nv];
@@ -541,7 +578,7 @@ impl Layout {
                     muscle: r.muscle.to_string(),
                     f_max_n: round(r.f_max, 0.1),
                     optimal_fibre_length_m: l_opt,
-                    tendon_slack_length_m: round(l_slack, 1e-5),
+                    tendon_slack_length_m: round_slack_length(law, l_opt, l_slack, pennation),
                     pennation_rad: pennation,
                     type1_fraction: r.type1,
                     source: source.clone(),

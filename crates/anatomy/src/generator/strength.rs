@@ -1,13 +1,15 @@
-//! Strength: the gait2392 forces scaled to the dynamometry of young men.
+//! Strength: the sources' forces scaled to the dynamometry of young men.
 //!
-//! gait2392's maximal isometric forces (Delp et al. 1990's PCSA-based set,
-//! revised) give our 72.9 kg body peak isometric leg torques of 1.6–3.1
-//! times the means of Anderson et al. 2007 (J Biomech 40:3105–3113; the six
-//! sagittal actions of [`ANDERSON2007`]): plantarflexion 352 N·m against
-//! 115 ± 27. A model that strong cannot be weakened into a patient's
-//! dynamometry with the condition sliders, and it walks with activations far
-//! below the EMG of people. So the generator keeps gait2392's distribution
-//! of force over the units and calibrates its magnitude, the way subject-
+//! The leg rows' maximal isometric forces (Rajagopal et al. 2016's, from
+//! Handsfield et al. 2014's muscle volumes, [`super::RAJAGOPAL_LAI`];
+//! gait2392's for its exceptions) give our 72.9 kg body peak isometric leg
+//! torques far above the means of Anderson et al. 2007 (J Biomech
+//! 40:3105–3113; the six sagittal actions of [`ANDERSON2007`]; gait2392's
+//! alone gave 1.6–3.1 times, plantarflexion 352 N·m against 115 ± 27). A
+//! model that strong cannot be weakened into a patient's dynamometry with
+//! the condition sliders, and it walks with activations far below the EMG
+//! of people. So the generator keeps the sources' distribution of force
+//! over the units and calibrates its magnitude, the way subject-
 //! specific models are calibrated to a subject's dynamometry: each leg unit's
 //! f_max is multiplied by a factor chosen so that the peak maximal isometric
 //! torque of each of the six actions (all agonists at a = 1, other joints
@@ -28,9 +30,9 @@
 //! The model's figures pose every other joint neutral (the knee straight
 //! for the ankle's actions, so the gastrocnemii contribute fully); where the
 //! dynamometer posture differed, the calibration inherits the difference.
-//! The resulting factors (soleus 0.26, gluteus maximus 0.34, vasti 0.61,
-//! iliopsoas 0.69, tibialis anterior 0.60 of gait2392's f_max) are each
-//! unit's `source` in the model file.
+//! The resulting factors (soleus 0.13, gluteus maximus 0.10, vastus
+//! lateralis 0.46, iliacus 0.58, tibialis anterior 0.50 of the source's
+//! f_max) are in each unit's `source` in the model file.
 
 use super::Row;
 use crate::analysis::capacity;
