@@ -20,12 +20,12 @@
 //! excursion) is replaced by the constrained optimum on `l_s' = 0`,
 //! `l_opt' = Σ x L' / Σ x²`.
 //!
-//! Measured on the rigid-tendon variant (`crate::generator::rigid_tendon_law`;
-//! tests/scaling.rs), every parameter alone at each bound and all at once at
-//! each bound: the normalised fibre length at the reference poses changes by
-//! at most 0.033 (3.3 % of l_opt), at most 3.9 % relative where l̃ ≥ 0.5;
-//! with the refinement below, on the shipped model, by at most 0.022; over
-//! the normative gait cycle every leg unit stays in the fitness band of
+//! Measured on the shipped model (tests/scaling.rs), every parameter alone
+//! at each bound and all at once at each bound: the normalised fibre length
+//! at the reference poses changes by at most 0.016 (semimembranosus), at
+//! most 3.0 % relative where l̃ ≥ 0.5 (the line fit alone, on the
+//! rigid-tendon model shipped earlier: 0.033 and 3.9 %); over the normative
+//! gait cycle every leg unit stays in the fitness band of
 //! `crate::physiology`.
 //!
 //! With the physiological law (pennation, and elastic tendons whose

@@ -183,9 +183,10 @@ pub fn rows() -> Vec<Row> {
 pub const FIBRE_BAND: (f64, f64) = (0.5, 1.3);
 /// Margin the fit keeps inside [`FIBRE_BAND`], optimal fibre lengths: the
 /// musculature retargeting of a scaled body (`crate::retarget`, a line fit
-/// over the reference gait) moves the extremes of a unit's range by up to
-/// 0.026 l_opt at the bounds of the body parameters (semimembranosus with a
-/// 10 % longer shank; tests/scaling.rs).
+/// over the reference gait) moves the extremes of the leg units' ranges by
+/// up to 0.01 l_opt at the bounds of the body parameters (0.526–1.194
+/// against 0.530–1.185 unscaled; tests/scaling.rs; 0.026 on the rigid-tendon
+/// model shipped earlier).
 pub const FIT_MARGIN: f64 = 0.03;
 /// Preferred centre of a unit's fibre-length range.
 pub const PREFERRED_CENTRE: f64 = 0.95;
