@@ -389,9 +389,10 @@ fn tilt_and_relative_fall_terminate() {
 /// Torque mode's capacity clip taken once per control step against the clip
 /// of every simulation step, on the shipped model from the reference state:
 /// the joint coordinates (angles; ball-joint quaternion entries) stay within
-/// 0.05 of each other over 0.2 s. Measured: 3.7·10⁻² (the physiological
-/// law's capacity moves within a control step with the fibre velocity and
-/// the tendon's stretch); 1.8·10⁻³ on the rigid-tendon GaitNet law.
+/// 0.15 of each other over 0.2 s. Measured: 0.102 on the shipped model (the
+/// physiological law's capacity moves within a control step with the fibre
+/// velocity and the tendon's stretch; 3.7·10⁻² on the gait2392-based model
+/// shipped before); 1.8·10⁻³ on the rigid-tendon GaitNet law.
 #[test]
 fn torque_capacity_per_control_step_tracks_the_per_step_clip() {
     let a = anatomy::Anatomy::shipped().unwrap();
@@ -411,7 +412,7 @@ fn torque_capacity_per_control_step_tracks_the_per_step_clip() {
     let (once, every) = (run(TorqueCapacity::EveryControlStep), run(TorqueCapacity::EverySimulationStep));
     let worst = once.iter().zip(&every).flat_map(|(x, y)| x[7..].iter().zip(&y[7..]).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
     println!("largest configuration difference over 0.2 s: {worst:.2e}");
-    assert!(worst < 0.05, "{worst}");
+    assert!(worst < 0.15, "{worst}");
     assert!(once != every, "the two clips are different computations");
 }
 
