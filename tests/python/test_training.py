@@ -122,8 +122,9 @@ def test_cascade_child_trains_over_a_frozen_parent(tmp_path):
     base = Policy(base_env.obs_dim, base_env.action_dim, (32,))
     export.export_policy(base, tmp_path / "base.onnx")
     export.write_manifest(tmp_path / "csn.json", [{"name": "base", "policy": "base.onnx", "children": [], "muscles": []}])
-    # The ankle plantarflexors: weakening them all changes the ankle capacity far beyond β.
-    muscles = [f"{s}_{m}" for s in "LR" for m in ("soleus_1", "soleus_2", "soleus_3", "gastrocnemius_medial_1", "gastrocnemius_lateral_1")]
+    # The ankle plantarflexors, every line of them: weakening them all changes the ankle capacity far beyond β.
+    heads = ("soleus_1", "soleus_2", "soleus_3", "gastrocnemius_medial_1", "gastrocnemius_medial_2", "gastrocnemius_lateral_1", "gastrocnemius_lateral_2")
+    muscles = [f"{s}_{m}" for s in "LR" for m in heads]
     cascade = {"manifest": str(tmp_path / "csn.json"), "children": ["base"]}
     cfg = dict(TORQUE, domain={"muscles": muscles}, cascade=cascade)
     env = gaitnet.VecEnv(2, cfg)
