@@ -258,9 +258,10 @@ fn peak_isometric_leg_torques_match_dynamometry() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// Peak isometric torques of the hip's frontal-plane actions, N·m, over
-/// ±10° of the DoF: Cahalan et al. 1989 Clin Orthop 246:136.
+/// Peak isometric hip abduction torque, N·m, over ±10° of the DoF: Cahalan
+/// et al. 1989 Clin Orthop 246:136.
 const HIP_ABDUCTION_BAND: (&str, (f64, f64), f64, f64) = ("hip: abduction", (-10.0, 10.0), 80.0, 220.0);
+/// The same for hip adduction (Cahalan et al. 1989).
 const HIP_ADDUCTION_BAND: (&str, (f64, f64), f64, f64) = ("hip: adduction", (-10.0, 10.0), 80.0, 300.0);
 /// The same for the ankle (subtalar) actions: Hintermann et al. 1994 Foot
 /// Ankle 15:386 and Lin et al. 2009.
