@@ -157,7 +157,7 @@ fn fit(x: &[f64], lengths: &[f64], fallback_l_opt: f64) -> (f64, f64) {
 /// 0.1 % of l_opt), picks one point of it; a step is kept where it lowers
 /// the sum by more than 1e-9 of it.
 fn refine(law: &ForceLaw, pennation: f64, targets: &[f64], lengths: &[f64], start: (f64, f64)) -> (f64, f64) {
-    let fibre = |(l_opt, l_slack): (f64, f64), l: f64| law.evaluate(&MtuParams::new(1.0, l_opt, l_slack, pennation), l, 0.0).norm_length;
+    let fibre = |(l_opt, l_slack): (f64, f64), l: f64| law.isometric_norm_length(&MtuParams::new(1.0, l_opt, l_slack, pennation), l);
     let mu = 1e-8 * lengths.len() as f64 / (start.0 * start.0);
     let pull = |p: (f64, f64)| mu * ((p.0 - start.0).powi(2) + (p.1 - start.1).powi(2));
     let cost = |p: (f64, f64)| lengths.iter().zip(targets).map(|(&l, t)| (fibre(p, l) - t).powi(2)).sum::<f64>() + pull(p);

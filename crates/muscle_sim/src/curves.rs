@@ -17,6 +17,8 @@
 //!   (b11 chosen so that `f_L(1) = 1`; d1 and d4 re-solved so that the
 //!   force–velocity curve passes exactly through (−1, 0) and (0, 1)).
 
+use crate::lanes;
+
 /// The GaitNet force–length curves (no force–velocity relation).
 ///
 /// - active: `f_L(x) = exp(−(x − 1)² / γ)`;
@@ -93,18 +95,28 @@ impl PassiveCurve {
     /// The multiplier at normalised fibre length `x`.
     #[inline]
     pub(crate) fn eval(&self, x: f64) -> f64 {
-        if x < 1.0 { 0.0 } else { ((self.rate * (x.min(self.cap_beyond) - 1.0)).exp() - 1.0) * self.scale }
+        self.eval_with_slope(x).0
     }
 
     /// The multiplier and its derivative with respect to `x` (0 below 1 and beyond the cap).
     #[inline]
     pub(crate) fn eval_with_slope(&self, x: f64) -> (f64, f64) {
-        if x < 1.0 {
-            return (0.0, 0.0);
+        let (f, df) = self.eval_with_slope_lanes([x]);
+        (f[0], df[0])
+    }
+
+    /// [`PassiveCurve::eval_with_slope`] in every lane.
+    #[inline(always)]
+    pub(crate) fn eval_with_slope_lanes<const N: usize>(&self, x: [f64; N]) -> ([f64; N], [f64; N]) {
+        let e = lanes::exp(x.map(|x| self.rate * (x.min(self.cap_beyond) - 1.0)));
+        let mut value = [0.0; N];
+        let mut slope = [0.0; N];
+        for i in 0..N {
+            let below = x[i] < 1.0;
+            value[i] = if below { 0.0 } else { (e[i] - 1.0) * self.scale };
+            slope[i] = if below || x[i] >= self.cap_beyond { 0.0 } else { self.rate * e[i] * self.scale };
         }
-        let e = (self.rate * (x.min(self.cap_beyond) - 1.0)).exp();
-        let slope = if x < self.cap_beyond { self.rate * e * self.scale } else { 0.0 };
-        ((e - 1.0) * self.scale, slope)
+        (value, slope)
     }
 }
 
@@ -117,22 +129,15 @@ struct Gauss {
 }
 
 impl Gauss {
-    #[inline]
-    fn eval(&self, x: f64) -> f64 {
+    /// The exponent `−½ r²`, `r = (x − b2) / (b3 + b4 x)`, with the factor
+    /// of the derivative, `d/dx (−½ r²) = −r (den − num b4) / den²`.
+    #[inline(always)]
+    fn exponent_and_factor(&self, x: f64) -> (f64, f64) {
         let num = x - self.b2;
         let den = self.b3 + self.b4 * x;
-        self.b1 * (-0.5 * num * num / (den * den)).exp()
-    }
-
-    /// The term and its derivative with respect to `x`.
-    #[inline]
-    fn eval_with_slope(&self, x: f64) -> (f64, f64) {
-        let num = x - self.b2;
-        let den = self.b3 + self.b4 * x;
-        let r = num / den;
-        let value = self.b1 * (-0.5 * r * r).exp();
-        // d/dx (−½ r²) = −r (den − num b4) / den².
-        (value, -value * r * (den - num * self.b4) / (den * den))
+        let inv_den = 1.0 / den;
+        let r = num * inv_den;
+        (-0.5 * r * r, -r * (den - num * self.b4) * inv_den * inv_den)
     }
 }
 
@@ -178,16 +183,31 @@ impl DeGrooteCurves {
     /// Active force–length multiplier at normalised fibre length `l̃`.
     #[inline]
     pub fn active_force_length(&self, l: f64) -> f64 {
-        DE_GROOTE_FL[0].eval(l) + DE_GROOTE_FL[1].eval(l) + DE_GROOTE_FL[2].eval(l)
+        self.active_force_length_with_slope(l).0
     }
 
     /// The active force–length multiplier and its derivative with respect to `l̃`.
     #[inline]
     pub fn active_force_length_with_slope(&self, l: f64) -> (f64, f64) {
-        DE_GROOTE_FL.iter().fold((0.0, 0.0), |(f, df), g| {
-            let (v, dv) = g.eval_with_slope(l);
-            (f + v, df + dv)
-        })
+        let (f, df) = self.active_force_length_with_slope_lanes([l]);
+        (f[0], df[0])
+    }
+
+    /// [`DeGrooteCurves::active_force_length_with_slope`] in every lane.
+    #[inline(always)]
+    pub(crate) fn active_force_length_with_slope_lanes<const N: usize>(&self, l: [f64; N]) -> ([f64; N], [f64; N]) {
+        let mut value = [0.0; N];
+        let mut slope = [0.0; N];
+        for g in &DE_GROOTE_FL {
+            let terms = l.map(|l| g.exponent_and_factor(l));
+            let e = lanes::exp(terms.map(|(exponent, _)| exponent));
+            for i in 0..N {
+                let v = g.b1 * e[i];
+                value[i] += v;
+                slope[i] += v * terms[i].1;
+            }
+        }
+        (value, slope)
     }
 
     /// Passive force multiplier at normalised fibre length `l̃` (0 below 1).
@@ -200,7 +220,10 @@ impl DeGrooteCurves {
     #[inline]
     pub fn force_velocity(&self, v: f64) -> f64 {
         let [d1, d2, d3, d4] = DE_GROOTE_FV;
-        d1 * (d2 * v + d3).asinh() + d4
+        // asinh(s) = sign(s) ln(|s| + √(s² + 1)), without cancellation.
+        let s = d2 * v + d3;
+        let asinh = (s.abs() + (s * s + 1.0).sqrt()).ln().copysign(s);
+        d1 * asinh + d4
     }
 
     /// Checks that the constants are positive and finite and the cap starts beyond 1.

@@ -1,7 +1,7 @@
 //! The mutable workspace of the muscle computations, sized once for one
 //! [`MuscleModel`] so that the per-step calls never allocate.
 
-use crate::law::FiberState;
+use crate::law::{FiberState, LawWorkspace};
 use crate::model::MuscleModel;
 use crate::solver::SolverWorkspace;
 use glam::DVec3;
@@ -56,6 +56,8 @@ pub struct MuscleData {
     /// after [`crate::update_geometry`] until [`crate::set_activations`]).
     pub(crate) forces_current: bool,
     pub(crate) solver: SolverWorkspace,
+    /// The force law's warm starts and batch buffers.
+    pub(crate) law: LawWorkspace,
 }
 
 impl MuscleData {
@@ -86,6 +88,7 @@ impl MuscleData {
             stage: Stage::Empty,
             forces_current: false,
             solver: SolverWorkspace::new(model),
+            law: LawWorkspace::new(m),
         }
     }
 

@@ -25,7 +25,9 @@
 //!   share of the path velocity, and `F(a) = F(0) + a (F(1) − F(0))`.
 
 use crate::curves::{DeGrooteCurves, GaitNetCurves, PassiveCurve};
-use crate::tendon::{ElasticTendon, FibreCurves, balance};
+use crate::tendon::{
+    Balance, BalanceTask, ElasticTendon, FibreCurves, Solved, balance, cold_start, is_slack_at_rest, max_projection, slack_balance, solve_batch, solve_one,
+};
 
 /// The physiological force law (De Groote et al. 2016 curves, pennation, force–velocity).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -157,6 +159,21 @@ impl ForceLaw {
     pub fn evaluate(&self, p: &MtuParams, length: f64, velocity: f64) -> FiberState {
         self.prepare().evaluate(p, length, velocity)
     }
+
+    /// The normalised fibre length at full activation of an isometric unit
+    /// with parameters `p` at path length `length` (m): `evaluate(p, length,
+    /// 0).norm_length`, without the balance at rest an elastic tendon's
+    /// state also needs.
+    pub fn isometric_norm_length(&self, p: &MtuParams, length: f64) -> f64 {
+        let prepared = self.prepare();
+        match prepared.elastic_tendon() {
+            Some((law, tendon)) if !tendon.is_rigid_for(p) && length > p.l_slack * tendon.slack_end() => {
+                let curves = FibreCurves { active: &law.curves, passive: &prepared.passive, tendon };
+                balance(&curves, p, length, 1.0, None).norm_length
+            }
+            _ => prepared.evaluate(p, length, 0.0).norm_length,
+        }
+    }
 }
 
 impl PreparedLaw {
@@ -219,36 +236,279 @@ impl PreparedLaw {
 }
 
 impl PreparedLaw {
+    /// The elastic tendon of a physiological law that has one.
+    fn elastic_tendon(&self) -> Option<(&PhysiologicalLaw, &ElasticTendon)> {
+        match &self.law {
+            ForceLaw::Physiological(law @ PhysiologicalLaw { tendon: Some(tendon), .. }) => Some((law, tendon)),
+            _ => None,
+        }
+    }
+
     /// The physiological law with an elastic tendon ([`crate::tendon`]).
     fn elastic(&self, tendon: &ElasticTendon, p: &MtuParams, length: f64, velocity: f64) -> FiberState {
         let ForceLaw::Physiological(law) = &self.law else { unreachable!("elastic tendons belong to the physiological law") };
         if length <= p.l_slack * tendon.slack_end() {
-            // Slack tendon: the fibre cannot transmit force.
-            let slack = p.pennation_height / p.l_opt;
-            return FiberState { norm_length: slack, rest_norm_length: slack, f_v: 1.0, ..FiberState::default() };
+            return slack_tendon_state(p);
         }
         let curves = FibreCurves { active: &law.curves, passive: &self.passive, tendon };
         let rest = balance(&curves, p, length, 0.0, None);
         let isometric = balance(&curves, p, length, 1.0, None);
-        let v_m = isometric.cos_pennation * isometric.fibre_share * velocity;
-        let f_v = law.curves.force_velocity(v_m / (law.max_contraction_velocity * p.l_opt)).max(0.0);
-        let full = if v_m == 0.0 {
-            isometric
-        } else {
-            // Started from the isometric balance moved to first order in the drive.
-            balance(&curves, p, length, f_v, Some(isometric.projection + (f_v - 1.0) * isometric.drive_slope))
+        let (v_m, f_v) = fibre_velocity(law, p, &isometric, velocity);
+        let full = match full_balance_start(&isometric, v_m, f_v) {
+            FullBalance::Isometric => isometric,
+            FullBalance::Rest => rest_as_full(law, &rest),
+            FullBalance::From(start) => balance(&curves, p, length, f_v, Some(start)),
         };
-        FiberState {
-            norm_length: full.norm_length,
-            rest_norm_length: rest.norm_length,
-            fiber_velocity: v_m,
-            cos_pennation: full.cos_pennation,
-            f_l: full.f_l,
-            f_v,
-            f_p: full.f_p,
-            active_force: p.f_max * (full.force - rest.force),
-            passive_force: p.f_max * rest.force,
+        elastic_state(p, &rest, &full, v_m, f_v)
+    }
+
+    /// [`ForceLaw::evaluate`] for every unit, of parameters `params(m)`, at
+    /// path lengths `length` and lengthening velocities `velocity` into
+    /// `fiber` (all of the units' length), the elastic tendons' balances batched in lanes
+    /// and started from the unit's balances of the last call, moved to first
+    /// order in the length change, where `ws` has them. A warm-started balance
+    /// that needs bisection or ends on an unstable branch (where a path may
+    /// have several roots) is solved again from the cold start, so both give
+    /// the cold solve's root to within the balance's tolerance.
+    /// Allocation-free once `ws` has the model's size.
+    pub(crate) fn evaluate_units(
+        &self,
+        params: impl Fn(usize) -> MtuParams,
+        length: &[f64],
+        velocity: &[f64],
+        fiber: &mut [FiberState],
+        ws: &mut LawWorkspace,
+    ) {
+        let Some((law, tendon)) = self.elastic_tendon() else {
+            for mi in 0..length.len() {
+                fiber[mi] = self.evaluate(&params(mi), length[mi], velocity[mi]);
+            }
+            return;
+        };
+        let curves = FibreCurves { active: &law.curves, passive: &self.passive, tendon };
+        ws.clear();
+        // 1. Rigid and slack units at once; the elastic ones' balances at rest and at full activation as tasks.
+        for mi in 0..length.len() {
+            let (p, l) = (&params(mi), length[mi]);
+            if tendon.is_rigid_for(p) {
+                fiber[mi] = self.evaluate(p, l, velocity[mi]);
+                continue;
+            }
+            if l <= p.l_slack * tendon.slack_end() {
+                fiber[mi] = slack_tendon_state(p);
+                ws.warm[mi] = None;
+                continue;
+            }
+            let x_max = max_projection(tendon, p, l);
+            let warm = ws.warm[mi];
+            let predicted = |(x, share): (f64, f64), from: f64| Some(x + share * (l - from)).filter(|x| *x > 0.0 && *x < x_max);
+            let rest = (!is_slack_at_rest(p, x_max)).then(|| {
+                let warm_start = warm.and_then(|w| w.rest.and_then(|r| predicted(r, w.length)));
+                let start = warm_start.unwrap_or_else(|| cold_start(&curves, p, l, 0.0));
+                ws.rest.push(BalanceTask { params: *p, length: l, drive: 0.0, start }, warm_start.is_some())
+            });
+            let warm_start = warm.and_then(|w| predicted(w.isometric, w.length));
+            let start = warm_start.unwrap_or_else(|| cold_start(&curves, p, l, 1.0));
+            let isometric = ws.isometric.push(BalanceTask { params: *p, length: l, drive: 1.0, start }, warm_start.is_some());
+            ws.elastic.push(ElasticUnit { unit: mi, rest, isometric, full: FullSource::Isometric, v_m: 0.0, f_v: 1.0 });
         }
+        ws.rest.solve::<false>(&curves);
+        ws.isometric.solve::<true>(&curves);
+        // 2. The fibre velocity from the isometric balance, then the balances at the drive f_V.
+        for e in &mut ws.elastic {
+            let iso = &ws.isometric.solved[e.isometric].balance;
+            (e.v_m, e.f_v) = fibre_velocity(law, &params(e.unit), iso, velocity[e.unit]);
+            e.full = match full_balance_start(iso, e.v_m, e.f_v) {
+                FullBalance::From(start) => {
+                    let (p, l) = (params(e.unit), length[e.unit]);
+                    let x_max = max_projection(tendon, &p, l);
+                    let start = if start > 0.0 && start < x_max { start } else { cold_start(&curves, &p, l, e.f_v) };
+                    // Started as the scalar path starts it, from the isometric balance: not a warm start.
+                    FullSource::Task(ws.full.push(BalanceTask { params: p, length: l, drive: e.f_v, start }, false))
+                }
+                FullBalance::Isometric => FullSource::Isometric,
+                FullBalance::Rest => FullSource::Rest,
+            };
+        }
+        ws.full.solve::<true>(&curves);
+        // 3. The fibre states, and the warm starts of the next call.
+        for e in &ws.elastic {
+            let p = &params(e.unit);
+            let iso = ws.isometric.solved[e.isometric].balance;
+            let rest = e.rest.map_or_else(|| slack_balance(p, max_projection(tendon, p, length[e.unit])), |k| ws.rest.solved[k].balance);
+            let full = match e.full {
+                FullSource::Task(k) => ws.full.solved[k].balance,
+                FullSource::Rest => rest_as_full(law, &rest),
+                FullSource::Isometric => iso,
+            };
+            fiber[e.unit] = elastic_state(p, &rest, &full, e.v_m, e.f_v);
+            ws.warm[e.unit] = Some(WarmBalance {
+                length: length[e.unit],
+                rest: e.rest.map(|_| (rest.projection, rest.fibre_share)),
+                isometric: (iso.projection, iso.fibre_share),
+            });
+        }
+    }
+}
+
+/// The fibre state of a unit whose tendon is slack: the fibre cannot transmit force.
+fn slack_tendon_state(p: &MtuParams) -> FiberState {
+    let slack = p.pennation_height / p.l_opt;
+    FiberState { norm_length: slack, rest_norm_length: slack, f_v: 1.0, ..FiberState::default() }
+}
+
+/// The fibre velocity `v_M` (m/s) of an elastic unit lengthening at
+/// `velocity` (its share of the path's at the isometric balance) and the
+/// force–velocity multiplier there (0 beyond the maximal shortening speed).
+fn fibre_velocity(law: &PhysiologicalLaw, p: &MtuParams, isometric: &Balance, velocity: f64) -> (f64, f64) {
+    let v_m = isometric.cos_pennation * isometric.fibre_share * velocity;
+    (v_m, law.curves.force_velocity(v_m / (law.max_contraction_velocity * p.l_opt)).max(0.0))
+}
+
+/// How the balance at the drive f_V is had.
+enum FullBalance {
+    /// An isometric fibre: the balance at full activation.
+    Isometric,
+    /// No drive (shortening at or beyond v_max): the balance at rest.
+    Rest,
+    /// Newton's method from this projection: the isometric balance moved to first order in the drive.
+    From(f64),
+}
+
+fn full_balance_start(isometric: &Balance, v_m: f64, f_v: f64) -> FullBalance {
+    if v_m == 0.0 {
+        FullBalance::Isometric
+    } else if f_v == 0.0 {
+        FullBalance::Rest
+    } else {
+        FullBalance::From(isometric.projection + (f_v - 1.0) * isometric.drive_slope)
+    }
+}
+
+/// The rest balance as the balance at drive 0, with the active multiplier at its fibre length.
+fn rest_as_full(law: &PhysiologicalLaw, rest: &Balance) -> Balance {
+    Balance { f_l: law.curves.active_force_length(rest.norm_length), ..*rest }
+}
+
+/// The fibre state of an elastic unit from its balances at rest and at the drive f_V.
+fn elastic_state(p: &MtuParams, rest: &Balance, full: &Balance, v_m: f64, f_v: f64) -> FiberState {
+    FiberState {
+        norm_length: full.norm_length,
+        rest_norm_length: rest.norm_length,
+        fiber_velocity: v_m,
+        cos_pennation: full.cos_pennation,
+        f_l: full.f_l,
+        f_v,
+        f_p: full.f_p,
+        active_force: p.f_max * (full.force - rest.force),
+        passive_force: p.f_max * rest.force,
+    }
+}
+
+/// Where the last balances of an elastic unit ended: its path length, m,
+/// and the (projection x, m; fibre share) at rest (`None`: slack) and at full activation.
+#[derive(Clone, Copy, Debug)]
+struct WarmBalance {
+    length: f64,
+    rest: Option<(f64, f64)>,
+    isometric: (f64, f64),
+}
+
+/// An elastic unit of one [`PreparedLaw::evaluate_units`] call and its tasks' indices.
+#[derive(Clone, Copy, Debug)]
+struct ElasticUnit {
+    unit: usize,
+    /// Its rest balance's task (`None`: slack at rest).
+    rest: Option<usize>,
+    isometric: usize,
+    /// Where its balance at the drive f_V comes from.
+    full: FullSource,
+    v_m: f64,
+    f_v: f64,
+}
+
+/// Where an elastic unit's balance at the drive f_V comes from ([`FullBalance`], solved).
+#[derive(Clone, Copy, Debug)]
+enum FullSource {
+    Isometric,
+    Rest,
+    /// Its own task in the call's list.
+    Task(usize),
+}
+
+/// Balance tasks of one kind, whether each was warm-started, and their solutions.
+#[derive(Clone, Debug, Default)]
+struct TaskList {
+    tasks: Vec<BalanceTask>,
+    warm: Vec<bool>,
+    solved: Vec<Solved>,
+}
+
+impl TaskList {
+    fn with_capacity(m: usize) -> TaskList {
+        TaskList { tasks: Vec::with_capacity(m), warm: Vec::with_capacity(m), solved: Vec::with_capacity(m) }
+    }
+
+    fn clear(&mut self) {
+        self.tasks.clear();
+        self.warm.clear();
+        self.solved.clear();
+    }
+
+    /// Adds a task; returns its index.
+    fn push(&mut self, task: BalanceTask, warm: bool) -> usize {
+        self.tasks.push(task);
+        self.warm.push(warm);
+        self.tasks.len() - 1
+    }
+
+    /// Solves every task; a warm-started one that bisected or ended unstable again from the cold start.
+    fn solve<const ACTIVE: bool>(&mut self, curves: &FibreCurves) {
+        self.solved.resize(self.tasks.len(), Solved::default());
+        solve_batch::<ACTIVE>(curves, &self.tasks, &mut self.solved);
+        for ((task, solved), &warm) in self.tasks.iter().zip(&mut self.solved).zip(&self.warm) {
+            if warm && (solved.bisected || !solved.stable) {
+                let start = cold_start(curves, &task.params, task.length, task.drive);
+                *solved = solve_one(curves, &BalanceTask { start, ..*task });
+            }
+        }
+    }
+}
+
+/// Buffers of [`PreparedLaw::evaluate_units`]: the elastic units' warm
+/// starts and the call's balance tasks, sized once for a model.
+#[derive(Clone, Debug)]
+pub(crate) struct LawWorkspace {
+    /// Per unit: where its last balances ended (`None`: none to start from).
+    warm: Vec<Option<WarmBalance>>,
+    elastic: Vec<ElasticUnit>,
+    rest: TaskList,
+    isometric: TaskList,
+    full: TaskList,
+}
+
+impl LawWorkspace {
+    /// The buffers for `m` units.
+    pub(crate) fn new(m: usize) -> LawWorkspace {
+        LawWorkspace {
+            warm: vec![None; m],
+            elastic: Vec::with_capacity(m),
+            rest: TaskList::with_capacity(m),
+            isometric: TaskList::with_capacity(m),
+            full: TaskList::with_capacity(m),
+        }
+    }
+
+    fn clear(&mut self) {
+        self.elastic.clear();
+        self.rest.clear();
+        self.isometric.clear();
+        self.full.clear();
+    }
+
+    /// Forgets the warm starts: the next call solves every balance from its cold start.
+    pub(crate) fn forget(&mut self) {
+        self.warm.iter_mut().for_each(|w| *w = None);
     }
 }
 
@@ -344,5 +604,59 @@ mod tests {
         eprintln!("largest departure of the linear force from the balance at a = 0.5: {worst:.4} f_max");
         // Measured: 0.051 f_max (the module docs quote it).
         assert!(worst < 0.06, "{worst}");
+    }
+
+    /// How far a warm-started balance may land from the cold solve's root,
+    /// over f_max: both stop within the balance's 1e-12 tolerances; the force
+    /// is the fibre's at the root, so its slope (≲ 10³ f_max/m) times twice
+    /// the step tolerance, with room for rounding.
+    const WARM_FORCE_TOLERANCE: f64 = 1e-8;
+
+    #[test]
+    fn batched_units_are_the_scalar_law_cold_and_its_root_warm() {
+        let law = PhysiologicalLaw {
+            tendon: Some(ElasticTendon::default()),
+            curves: DeGrooteCurves { passive_cap_beyond: 1.5, ..DeGrooteCurves::default() },
+            ..PhysiologicalLaw::default()
+        };
+        let prepared = ForceLaw::Physiological(law).prepare();
+        // Elastic units of several proportions, one rigid (l_s < l_opt), one whose tendon goes slack.
+        let units: Vec<MtuParams> = (0..9)
+            .map(|i| {
+                let l_slack = if i == 7 { 0.03 } else { 0.2 + 0.02 * i as f64 };
+                MtuParams::new(800.0, 0.05 + 0.003 * i as f64, l_slack, 0.3)
+            })
+            .collect();
+        let velocity: Vec<f64> = (0..9).map(|i| 0.05 * (i as f64 - 4.0)).collect();
+        let lengths = |t: f64| -> Vec<f64> { (0..9).map(|i| if i == 8 { 0.1 } else { units[i].l_slack + 0.06 + 0.01 * t }).collect() };
+        let mut ws = LawWorkspace::new(units.len());
+        let mut fiber = vec![FiberState::default(); units.len()];
+        for t in 0..5 {
+            let length = lengths(t as f64);
+            prepared.evaluate_units(|mi| units[mi], &length, &velocity, &mut fiber, &mut ws);
+            for (mi, p) in units.iter().enumerate() {
+                let scalar = prepared.evaluate(p, length[mi], velocity[mi]);
+                if t == 0 {
+                    // No warm start yet: the same arithmetic as the scalar law.
+                    assert_eq!(fiber[mi], scalar, "unit {mi}");
+                } else {
+                    let tol = WARM_FORCE_TOLERANCE * p.f_max;
+                    let (f, s) = (&fiber[mi], &scalar);
+                    assert!(
+                        (f.active_force - s.active_force).abs() < tol && (f.passive_force - s.passive_force).abs() < tol,
+                        "unit {mi}, step {t}: {f:?} {s:?}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn the_isometric_fibre_length_is_the_evaluated_one() {
+        let law = ForceLaw::Physiological(PhysiologicalLaw { tendon: Some(ElasticTendon::default()), ..PhysiologicalLaw::default() });
+        for (l_slack, length) in [(0.25, 0.31), (0.25, 0.2), (0.03, 0.1)] {
+            let p = MtuParams::new(900.0, 0.06, l_slack, 0.2);
+            assert_eq!(law.isometric_norm_length(&p, length), law.evaluate(&p, length, 0.0).norm_length);
+        }
     }
 }

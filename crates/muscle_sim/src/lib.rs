@@ -89,6 +89,7 @@ pub mod curves;
 pub mod data;
 pub mod energy;
 pub mod error;
+mod lanes;
 pub mod law;
 pub mod mass_xml;
 pub mod model;

@@ -714,8 +714,10 @@ impl MuscleData {
         &self.solver.a
     }
 
-    /// Forgets the warm start, so the next [`solve`] starts cold.
+    /// Forgets the warm starts, so the next [`solve`] starts cold and the
+    /// next update solves every elastic tendon's balance from its cold start.
     pub fn reset_warm_start(&mut self) {
         self.solver.warm = false;
+        self.law.forget();
     }
 }

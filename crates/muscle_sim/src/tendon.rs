@@ -30,6 +30,7 @@
 //! `l̃_T = (L − x) / l_s`.
 
 use crate::curves::{DeGrooteCurves, PassiveCurve};
+use crate::lanes;
 use crate::law::MtuParams;
 
 /// De Groote et al. (2016) tendon curve constants c1, c2, c3 (Eq. S1).
@@ -75,8 +76,17 @@ impl ElasticTendon {
     /// The force over f_max and its derivative with respect to `l̃_T`.
     #[inline]
     pub fn force_with_slope(&self, l: f64) -> (f64, f64) {
-        let e = C1 * (self.stiffness * (l - C2)).exp();
-        if e <= C3 { (0.0, 0.0) } else { (e - C3, self.stiffness * e) }
+        let (f, df) = self.force_with_slope_lanes([l]);
+        (f[0], df[0])
+    }
+
+    /// [`ElasticTendon::force_with_slope`] in every lane.
+    #[inline(always)]
+    fn force_with_slope_lanes<const N: usize>(&self, l: [f64; N]) -> ([f64; N], [f64; N]) {
+        let e = lanes::exp(l.map(|l| self.stiffness * (l - C2))).map(|e| C1 * e);
+        let force = e.map(|e| if e <= C3 { 0.0 } else { e - C3 });
+        let slope = e.map(|e| if e <= C3 { 0.0 } else { self.stiffness * e });
+        (force, slope)
     }
 
     /// The normalised tendon length at which it carries `force` (over f_max, > 0).
@@ -116,7 +126,7 @@ pub(crate) struct Balance {
     pub norm_length: f64,
     /// Cosine of the pennation angle.
     pub cos_pennation: f64,
-    /// Active force–length multiplier.
+    /// Active force–length multiplier (0 for a balance without drive, where it is not needed).
     pub f_l: f64,
     /// Passive multiplier.
     pub f_p: f64,
@@ -135,89 +145,267 @@ pub(crate) struct FibreCurves<'a> {
     pub tendon: &'a ElasticTendon,
 }
 
-/// The fibre force along the line of action over f_max at projection `x`
-/// with `drive = a f_V`, its slope in x, and the fibre figures.
-#[inline]
-fn fibre(c: &FibreCurves, p: &MtuParams, x: f64, drive: f64) -> (f64, f64, Balance) {
-    let h = p.pennation_height;
-    let l_m = (x * x + h * h).sqrt();
-    let cos_a = x / l_m;
-    let l = l_m / p.l_opt;
-    let (f_l, df_l) = c.active.active_force_length_with_slope(l);
-    let (f_p, df_p) = c.passive.eval_with_slope(l);
-    let along = drive * f_l + f_p;
-    // dl̃/dx = cos α / l_opt, d cos α / dx = h² / l_M³.
-    let slope = (drive * df_l + df_p) * cos_a * cos_a / p.l_opt + along * h * h / (l_m * l_m * l_m);
-    let b = Balance { force: along * cos_a, norm_length: l, cos_pennation: cos_a, f_l, f_p, fibre_share: 1.0, projection: x, drive_slope: 0.0 };
-    (along * cos_a, slope, b)
+/// One balance to solve: the unit, its path length (m, beyond the tendon's
+/// slack end), the drive `a f_V` and the projection x (m) Newton's method
+/// starts from, inside (0, x_max).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BalanceTask {
+    pub params: MtuParams,
+    pub length: f64,
+    pub drive: f64,
+    pub start: f64,
 }
 
-/// The balance of a unit of parameters `p` at path length `length` (m)
-/// with the active fibre force scaled by `drive = a f_V` (module docs):
-/// Newton's method on the projection x, kept inside a bracket (bisection
-/// where a step leaves it), from `start` (m) when given. Needs
-/// `length > l_s · slack_end`.
-pub(crate) fn balance(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64, start: Option<f64>) -> Balance {
-    let x_max = length - p.l_slack * c.tendon.slack_end();
-    debug_assert!(x_max > 0.0);
-    // At x_max the tendon is slack: if the fibre is slack there too, nothing pulls.
-    let (fib_hi, _, at_hi) = fibre(c, p, x_max, drive);
-    if fib_hi <= 0.0 {
-        return Balance { fibre_share: 1.0, ..at_hi };
+/// A solved balance: whether the iteration fell back to bisection, and
+/// whether fibre and tendon form a stable pair there (`k_T + k_F > 0`; not
+/// on a branch of the descending limb, where a path may have several roots).
+#[derive(Clone, Copy, Debug, Default)]
+pub(crate) struct Solved {
+    pub balance: Balance,
+    pub bisected: bool,
+    pub stable: bool,
+}
+
+/// The largest projection x of a unit at path length `length`: the tendon at its slack end.
+#[inline]
+pub(crate) fn max_projection(tendon: &ElasticTendon, p: &MtuParams, length: f64) -> f64 {
+    length - p.l_slack * tendon.slack_end()
+}
+
+/// The per-lane constants of `N` balance tasks, structure of arrays.
+struct TaskLanes<const N: usize> {
+    length: [f64; N],
+    drive: [f64; N],
+    inv_l_opt: [f64; N],
+    inv_l_slack: [f64; N],
+    /// Pennation height squared, m².
+    h2: [f64; N],
+    x_max: [f64; N],
+}
+
+impl<const N: usize> TaskLanes<N> {
+    #[inline(always)]
+    fn new(tendon: &ElasticTendon, t: &[BalanceTask; N]) -> TaskLanes<N> {
+        TaskLanes {
+            length: t.map(|t| t.length),
+            drive: t.map(|t| t.drive),
+            inv_l_opt: t.map(|t| 1.0 / t.params.l_opt),
+            inv_l_slack: t.map(|t| 1.0 / t.params.l_slack),
+            h2: t.map(|t| t.params.pennation_height * t.params.pennation_height),
+            x_max: t.map(|t| max_projection(tendon, &t.params, t.length)),
+        }
     }
-    let (mut lo, mut hi) = (0.0, x_max);
-    // First guess: the tendon stretched by the fibre's force at x_max
-    // (`start`, when given, is a better one, e.g. a nearby balance's).
-    let inside = |x: &f64| *x > 0.0 && *x < x_max;
-    let mut x = start.filter(inside).unwrap_or_else(|| x_max - p.l_slack * (c.tendon.length_at(fib_hi) - c.tendon.slack_end()));
-    if !inside(&x) {
-        x = 0.5 * x_max;
+}
+
+/// The fibre figures at projections `x`, per lane.
+struct FibreLanes<const N: usize> {
+    /// Fibre force along the line of action over f_max.
+    force: [f64; N],
+    /// Its slope in x, f_max per m.
+    slope: [f64; N],
+    norm_length: [f64; N],
+    cos_pennation: [f64; N],
+    f_l: [f64; N],
+    f_p: [f64; N],
+}
+
+/// The fibre force along the line of action over f_max at projection `x`
+/// with `drive = a f_V` (`ACTIVE` false: no drive, the active curve is not
+/// evaluated), its slope in x, and the fibre figures, per lane.
+#[inline(always)]
+fn fibre<const N: usize, const ACTIVE: bool>(c: &FibreCurves, t: &TaskLanes<N>, x: &[f64; N]) -> FibreLanes<N> {
+    let mut inv_l_m = [0.0; N];
+    let mut l = [0.0; N];
+    let mut cos_a = [0.0; N];
+    for i in 0..N {
+        let l_m = (x[i] * x[i] + t.h2[i]).sqrt();
+        inv_l_m[i] = 1.0 / l_m;
+        cos_a[i] = x[i] * inv_l_m[i];
+        l[i] = l_m * t.inv_l_opt[i];
     }
-    let mut result = at_hi;
-    let mut slopes = (0.0, 0.0);
+    let (f_l, df_l) = if ACTIVE { c.active.active_force_length_with_slope_lanes(l) } else { ([0.0; N], [0.0; N]) };
+    let (f_p, df_p) = c.passive.eval_with_slope_lanes(l);
+    let mut force = [0.0; N];
+    let mut slope = [0.0; N];
+    for i in 0..N {
+        let along = t.drive[i] * f_l[i] + f_p[i];
+        // dl̃/dx = cos α / l_opt, d cos α / dx = h² / l_M³.
+        let inv_l_m3 = inv_l_m[i] * inv_l_m[i] * inv_l_m[i];
+        slope[i] = (t.drive[i] * df_l[i] + df_p[i]) * cos_a[i] * cos_a[i] * t.inv_l_opt[i] + along * t.h2[i] * inv_l_m3;
+        force[i] = along * cos_a[i];
+    }
+    FibreLanes { force, slope, norm_length: l, cos_pennation: cos_a, f_l, f_p }
+}
+
+/// Where the balance of a unit of parameters `p` at path length `length`
+/// (beyond the tendon's slack end) with `drive` starts without a nearby
+/// solution: the tendon stretched by the fibre's force at x_max. Needs a
+/// fibre that pulls there: with a drive it always does (the active curve, a
+/// sum of Gaussians, is positive); without one, where it is not
+/// [`is_slack_at_rest`].
+pub(crate) fn cold_start(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64) -> f64 {
+    let x_max = max_projection(c.tendon, p, length);
+    let task = TaskLanes::new(c.tendon, &[BalanceTask { params: *p, length, drive, start: x_max }]);
+    let fib_hi = if drive == 0.0 { fibre::<1, false>(c, &task, &[x_max]).force[0] } else { fibre::<1, true>(c, &task, &[x_max]).force[0] };
+    let x = x_max - p.l_slack * (c.tendon.length_at(fib_hi) - c.tendon.slack_end());
+    if x > 0.0 && x < x_max { x } else { 0.5 * x_max }
+}
+
+/// Whether the fibre without drive is slack with the tendon at its slack
+/// end (`x_max`): no longer than l_opt, where the passive curve is 0.
+#[inline]
+pub(crate) fn is_slack_at_rest(p: &MtuParams, x_max: f64) -> bool {
+    let h = p.pennation_height;
+    x_max * x_max + h * h <= p.l_opt * p.l_opt
+}
+
+/// The balance of a slack fibre without drive: the tendon at its slack end, no force.
+pub(crate) fn slack_balance(p: &MtuParams, x_max: f64) -> Balance {
+    let l_m = (x_max * x_max + p.pennation_height * p.pennation_height).sqrt();
+    Balance { norm_length: l_m / p.l_opt, cos_pennation: x_max / l_m, fibre_share: 1.0, projection: x_max, ..Balance::default() }
+}
+
+/// The balances of `N` tasks at once (module docs): Newton's method on the
+/// projection x, kept inside the bracket (0, x_max) (bisection where a step
+/// leaves it or does not at least halve the one before), each lane stopping
+/// on its own test; lanes that stopped are carried along unchanged.
+/// `ACTIVE` false: every task has drive 0.
+#[inline(always)]
+fn solve_lanes<const N: usize, const ACTIVE: bool>(c: &FibreCurves, t: &[BalanceTask; N]) -> [Solved; N] {
+    // Whole-lane steps without branches (selects), so that the compiler vectorises them.
+    let k = TaskLanes::new(c.tendon, t);
+    let mut x = t.map(|t| t.start);
+    let mut lo = [0.0; N];
+    let mut hi = k.x_max;
     // The last two step lengths: a Newton step that does not at least halve
     // the one before is replaced by bisection (slow progress on the
     // tendon's exponential, or an unstable fibre).
-    let (mut step, mut step_before) = (x_max, x_max);
+    let mut step = k.x_max;
+    let mut step_before = k.x_max;
+    let mut live = [true; N];
+    let mut bisected = [false; N];
+    // The figures of each lane's last evaluation while it was live.
+    let mut out = FibreLanes { force: [0.0; N], slope: [0.0; N], norm_length: [0.0; N], cos_pennation: [0.0; N], f_l: [0.0; N], f_p: [0.0; N] };
+    let mut at = [0.0; N];
+    let mut k_t = [0.0; N];
     for _ in 0..MAX_ITERATIONS {
-        let (t, dt) = c.tendon.force_with_slope((length - x) / p.l_slack);
-        let (fib, dfib, b) = fibre(c, p, x, drive);
-        // The fibre's force: at the balance the tendon's, and far better
-        // conditioned than a stiff tendon's near it.
-        result = b;
-        // g(x) = tendon − fibre, decreasing where the pair is stable.
-        let g = t - fib;
-        let k_t = dt / p.l_slack;
-        slopes = (k_t, dfib);
-        // Converged: the imbalance is negligible, or the last step was (this
-        // evaluation is then past it, so the result is a smooth function of
-        // the length to rounding, not of where the iteration stopped).
-        if g.abs() < FORCE_TOLERANCE || step.abs() < TOLERANCE_M {
+        let fib = fibre::<N, ACTIVE>(c, &k, &x);
+        let mut stretch = [0.0; N];
+        for i in 0..N {
+            stretch[i] = (k.length[i] - x[i]) * k.inv_l_slack[i];
+        }
+        let (tendon, d_tendon) = c.tendon.force_with_slope_lanes(stretch);
+        for i in 0..N {
+            let live_i = live[i];
+            // The fibre's force: at the balance the tendon's, and far better
+            // conditioned than a stiff tendon's near it.
+            out.force[i] = if live_i { fib.force[i] } else { out.force[i] };
+            out.slope[i] = if live_i { fib.slope[i] } else { out.slope[i] };
+            out.norm_length[i] = if live_i { fib.norm_length[i] } else { out.norm_length[i] };
+            out.cos_pennation[i] = if live_i { fib.cos_pennation[i] } else { out.cos_pennation[i] };
+            out.f_l[i] = if live_i { fib.f_l[i] } else { out.f_l[i] };
+            out.f_p[i] = if live_i { fib.f_p[i] } else { out.f_p[i] };
+            at[i] = if live_i { x[i] } else { at[i] };
+            // g(x) = tendon − fibre, decreasing where the pair is stable.
+            let g = tendon[i] - fib.force[i];
+            let kt = d_tendon[i] * k.inv_l_slack[i];
+            k_t[i] = if live_i { kt } else { k_t[i] };
+            // Converged: the imbalance is negligible, or the last step was (this
+            // evaluation is then past it, so the result is a smooth function of
+            // the length to rounding, not of where the iteration stopped).
+            let going = live_i && !(g.abs() < FORCE_TOLERANCE || step[i].abs() < TOLERANCE_M);
+            let (lo_i, hi_i) = if g > 0.0 { (x[i], hi[i]) } else { (lo[i], x[i]) };
+            let dg = -kt - fib.slope[i];
+            let newton = x[i] - g / dg;
+            let take_newton = dg < 0.0 && newton > lo_i && newton < hi_i && (2.0 * g).abs() <= (step_before[i] * dg).abs();
+            let half = 0.5 * (hi_i - lo_i);
+            let (next_step, next_x) = if take_newton { (newton - x[i], newton) } else { (half, lo_i + half) };
+            lo[i] = if going { lo_i } else { lo[i] };
+            hi[i] = if going { hi_i } else { hi[i] };
+            step_before[i] = if going { step[i] } else { step_before[i] };
+            step[i] = if going { next_step } else { step[i] };
+            x[i] = if going { next_x } else { x[i] };
+            bisected[i] |= going && !take_newton;
+            live[i] = going;
+        }
+        if !live.iter().any(|&l| l) {
             break;
         }
-        if g > 0.0 {
-            lo = x;
-        } else {
-            hi = x;
-        }
-        let dg = -k_t - dfib;
-        let newton = x - g / dg;
-        let take_newton = dg < 0.0 && newton > lo && newton < hi && (2.0 * g).abs() <= (step_before * dg).abs();
-        step_before = step;
-        if take_newton {
-            step = newton - x;
-            x = newton;
-        } else {
-            step = 0.5 * (hi - lo);
-            x = lo + step;
-        }
     }
-    let (k_t, k_f) = slopes;
-    let share = k_t / (k_t + k_f);
-    result.fibre_share = if k_t + k_f > 0.0 && (0.0..=1.0).contains(&share) { share } else { 1.0 };
-    // Implicit differentiation of g(x, drive) = 0: ∂x/∂drive = −f_L cos α / (k_T + k_F).
-    result.drive_slope = if k_t + k_f > 0.0 { -result.f_l * result.cos_pennation / (k_t + k_f) } else { 0.0 };
-    result
+    std::array::from_fn(|i| {
+        let (k_t, k_f) = (k_t[i], out.slope[i]);
+        let stable = k_t + k_f > 0.0;
+        let share = k_t / (k_t + k_f);
+        let cos_pennation = out.cos_pennation[i];
+        let balance = Balance {
+            force: out.force[i],
+            norm_length: out.norm_length[i],
+            cos_pennation,
+            f_l: out.f_l[i],
+            f_p: out.f_p[i],
+            fibre_share: if stable && (0.0..=1.0).contains(&share) { share } else { 1.0 },
+            projection: at[i],
+            // Implicit differentiation of g(x, drive) = 0: ∂x/∂drive = −f_L cos α / (k_T + k_F).
+            drive_slope: if stable { -out.f_l[i] * cos_pennation / (k_t + k_f) } else { 0.0 },
+        };
+        Solved { balance, bisected: bisected[i], stable }
+    })
+}
+
+/// The balance of a unit of parameters `p` at path length `length` (m,
+/// beyond the tendon's slack end) with the active fibre force scaled by
+/// `drive = a f_V` (module docs), from `start` (m) when it is inside the
+/// bracket, else from [`cold_start`].
+pub(crate) fn balance(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64, start: Option<f64>) -> Balance {
+    let x_max = max_projection(c.tendon, p, length);
+    debug_assert!(x_max > 0.0);
+    if drive == 0.0 && is_slack_at_rest(p, x_max) {
+        return slack_balance(p, x_max);
+    }
+    let start = start.filter(|x| *x > 0.0 && *x < x_max).unwrap_or_else(|| cold_start(c, p, length, drive));
+    solve_one(c, &BalanceTask { params: *p, length, drive, start }).balance
+}
+
+/// The balance of one task (the batch kernel's single lane).
+pub(crate) fn solve_one(c: &FibreCurves, task: &BalanceTask) -> Solved {
+    if task.drive == 0.0 { solve_lanes::<1, false>(c, &[*task])[0] } else { solve_lanes::<1, true>(c, &[*task])[0] }
+}
+
+/// The balances of `tasks` into `out` (same length), [`lanes::WIDTH`] at a
+/// time, on the AVX2 build of the kernel where the CPU has it (the same
+/// bits: see [`crate::lanes`]). `ACTIVE` false: every task has drive 0.
+pub(crate) fn solve_batch<const ACTIVE: bool>(c: &FibreCurves, tasks: &[BalanceTask], out: &mut [Solved]) {
+    debug_assert_eq!(tasks.len(), out.len());
+    #[cfg(target_arch = "x86_64")]
+    if lanes::avx2_available() {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        unsafe { solve_batch_avx2::<ACTIVE>(c, tasks, out) };
+        return;
+    }
+    solve_batch_lanes::<ACTIVE>(c, tasks, out);
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn solve_batch_avx2<const ACTIVE: bool>(c: &FibreCurves, tasks: &[BalanceTask], out: &mut [Solved]) {
+    solve_batch_lanes::<ACTIVE>(c, tasks, out);
+}
+
+#[inline(always)]
+fn solve_batch_lanes<const ACTIVE: bool>(c: &FibreCurves, tasks: &[BalanceTask], out: &mut [Solved]) {
+    const W: usize = lanes::WIDTH;
+    let full = tasks.len() / W * W;
+    for (chunk, solved) in tasks[..full].chunks_exact(W).zip(out[..full].chunks_exact_mut(W)) {
+        let group: [BalanceTask; W] = chunk.try_into().expect("chunks of the lane width");
+        solved.copy_from_slice(&solve_lanes::<W, ACTIVE>(c, &group));
+    }
+    if full < tasks.len() {
+        // The last, partial group: its free lanes repeat its last task.
+        let rest = &tasks[full..];
+        let group: [BalanceTask; W] = std::array::from_fn(|i| rest[i.min(rest.len() - 1)]);
+        let solved = solve_lanes::<W, ACTIVE>(c, &group);
+        out[full..].copy_from_slice(&solved[..rest.len()]);
+    }
 }
 
 #[cfg(test)]
@@ -268,5 +456,30 @@ mod tests {
         let predicted = full.projection + (drive - 1.0) * full.drive_slope;
         assert!(full.drive_slope < 0.0 && (predicted - exact.projection).abs() < 0.1 * (full.projection - exact.projection).abs(), "{predicted} {exact:?}");
         assert!(full.force > rest.force && full.norm_length < rest.norm_length, "{rest:?} {full:?}");
+    }
+
+    #[test]
+    fn every_build_and_width_of_the_kernel_gives_the_same_bits() {
+        let active = DeGrooteCurves::default();
+        let passive = PassiveCurve::new(active.k_pe, active.e0, 1.5);
+        let tendon = ElasticTendon::default();
+        let c = FibreCurves { active: &active, passive: &passive, tendon: &tendon };
+        let tasks: Vec<BalanceTask> = (0..11)
+            .map(|i| {
+                let p = MtuParams { f_max: 1000.0, l_opt: 0.04 + 0.004 * i as f64, l_slack: 0.25, pennation_height: 0.01 };
+                let length = 0.27 + 0.005 * i as f64;
+                let drive = [0.3, 1.0, 0.7][i % 3];
+                BalanceTask { params: p, length, drive, start: cold_start(&c, &p, length, drive) }
+            })
+            .collect();
+        let mut batched = vec![Solved::default(); tasks.len()];
+        solve_batch_lanes::<true>(&c, &tasks, &mut batched);
+        let mut dispatched = vec![Solved::default(); tasks.len()];
+        solve_batch::<true>(&c, &tasks, &mut dispatched);
+        for ((task, b), d) in tasks.iter().zip(&batched).zip(&dispatched) {
+            let one = solve_one(&c, task);
+            assert_eq!(b.balance, one.balance, "{task:?}");
+            assert_eq!(d.balance, one.balance, "{task:?}");
+        }
     }
 }

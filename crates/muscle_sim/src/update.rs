@@ -52,7 +52,6 @@ pub fn update_geometry(model: &MuscleModel, data: &mut MuscleData, sk: &skeleton
         data.twist[b] = sk.pose[b].motion_to_parent(&sk.vel[b]);
     }
     let blended_forces = model.options.via_point_forces == ViaPointForces::Blended;
-    let law = &model.law;
     // Anchor points (and the blended anchors' two images): independent of each other.
     for (ai, a) in model.anchors.iter().enumerate() {
         let p0 = data.pose[a.body].point_to_parent(a.local);
@@ -80,7 +79,6 @@ pub fn update_geometry(model: &MuscleModel, data: &mut MuscleData, sk: &skeleton
     }
     for (mi, unit) in model.units.iter().enumerate() {
         let ar = unit.anchors.clone();
-        let length = data.length[mi];
         // Per-unit-tension wrenches and the lengthening velocity.
         let slots = &mut data.unit_wrench[unit.touched.clone()];
         slots.iter_mut().for_each(|w| *w = Force::ZERO);
@@ -112,10 +110,9 @@ pub fn update_geometry(model: &MuscleModel, data: &mut MuscleData, sk: &skeleton
                 }
             }
         }
-        let velocity = -power;
-        data.velocity[mi] = velocity;
-        data.fiber[mi] = law.evaluate(&unit.params, length, velocity);
+        data.velocity[mi] = -power;
     }
+    model.law.evaluate_units(|mi| model.units[mi].params, &data.length, &data.velocity, &mut data.fiber, &mut data.law);
     data.stage = Stage::Updated;
     Ok(())
 }
