@@ -13,7 +13,8 @@
 //! ## Layout
 //! An immutable [`MuscleModel`] (units, parameters, conditions, anchors,
 //! related DoFs, solver pattern) and a mutable [`MuscleData`] (lengths,
-//! velocities, forces, activations, J^c, F^p, solver warm start), as the
+//! velocities, forces, activations, J^c, F^p, the solver's and the elastic
+//! tendons' warm starts), as the
 //! skeleton crate splits `Model` and `Data`. The per-step calls
 //! ([`update()`], [`coordination_data`], [`solve`]) do not allocate.
 //!
