@@ -523,8 +523,8 @@ impl Env {
     fn simulation_step(&mut self, target: &[f64], target_velocity: Option<&[f64]>, s: usize) -> Result<bool, StepFailure> {
         let (model, cfg) = (&self.model, &self.step_config);
         skeleton::prepare_step(model, &mut self.data, &self.q, &self.v, None, cfg)?;
-        let (tau, converged) = self.actuator.drive(&self.config, model, &mut self.data, (&self.q, &self.v), target, target_velocity, cfg.h, s)?;
-        skeleton::finish_step(model, &mut self.data, &mut self.q, &mut self.v, &tau, cfg)?;
+        let converged = self.actuator.drive(&self.config, model, &mut self.data, (&self.q, &self.v), target, target_velocity, cfg.h, s)?;
+        skeleton::finish_step(model, &mut self.data, &mut self.q, &mut self.v, &self.actuator.tau, cfg)?;
         Ok(converged)
     }
 

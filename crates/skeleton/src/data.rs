@@ -57,6 +57,21 @@ pub struct Data {
     pub(crate) forces: Vec<Force>,
     pub(crate) scratch_nv: Vec<f64>,
     pub(crate) armature: Vec<f64>,
+    /// Stable PD's buffers ([`crate::pd`]).
+    pub(crate) pd: PdScratch,
+    /// The next configuration (nq) and velocity (nv) of a step before its check.
+    pub(crate) next_q: Vec<f64>,
+    pub(crate) next_v: Vec<f64>,
+}
+
+/// Stable PD's buffers: the predicted configuration (nq), the position
+/// error, the armature and the right-hand side of its ABA (nv each).
+#[derive(Clone, Debug, Default)]
+pub(crate) struct PdScratch {
+    pub q_pred: Vec<f64>,
+    pub err: Vec<f64>,
+    pub arm: Vec<f64>,
+    pub rhs: Vec<f64>,
 }
 
 impl Data {
@@ -86,6 +101,9 @@ impl Data {
             forces: vec![Force::ZERO; nb],
             scratch_nv: vec![0.0; nv],
             armature: vec![0.0; nv],
+            pd: PdScratch { q_pred: vec![0.0; model.nq], err: vec![0.0; nv], arm: vec![0.0; nv], rhs: vec![0.0; nv] },
+            next_q: vec![0.0; model.nq],
+            next_v: vec![0.0; nv],
         }
     }
 }

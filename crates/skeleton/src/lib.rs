@@ -58,7 +58,7 @@ pub use mirror::{JointVector, Side};
 pub use model::{Body, BodySpec, JointKind, Model, ModelError};
 pub use model_file::{ModelFile, load_model};
 pub use passive::LimitParams;
-pub use pd::{stable_pd, stable_pd_prepared, stable_pd_prepared_tracking};
+pub use pd::{stable_pd, stable_pd_prepared, stable_pd_prepared_tracking, stable_pd_prepared_tracking_into};
 pub use rnea::rnea;
 pub use spatial::{Force, Motion, RigidInertia, SpatialMatrix, Transform};
 pub use step::{SimError, StepConfig, check_state, finish_step, prepare_step, step};

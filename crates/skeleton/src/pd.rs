@@ -41,52 +41,68 @@ pub fn stable_pd(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target:
         Some(f) => data.fext.copy_from_slice(f),
         None => data.fext.iter_mut().for_each(|f| *f = Force::ZERO),
     }
-    spd_torques(model, data, q, v, q_target, None, h, false)
+    let mut tau = vec![0.0; model.nv];
+    spd_torques(model, data, q, v, q_target, None, h, false, &mut tau);
+    tau
 }
 
 /// Stable-PD torques for the step that [`crate::prepare_step`] has just set up
 /// in `data` (kinematics, external and contact forces, passive forces and
 /// their implicit armature), toward `q_target`.
 pub fn stable_pd_prepared(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], h: f64) -> Vec<f64> {
-    spd_torques(model, data, q, v, q_target, None, h, true)
+    stable_pd_prepared_tracking(model, data, q, v, q_target, None, h)
 }
 
 /// [`stable_pd_prepared`] with the damping toward the target velocity
 /// `v_target` (layout of `v`; `None`: zero) instead of toward rest.
 pub fn stable_pd_prepared_tracking(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], v_target: Option<&[f64]>, h: f64) -> Vec<f64> {
-    spd_torques(model, data, q, v, q_target, v_target, h, true)
+    let mut tau = vec![0.0; model.nv];
+    stable_pd_prepared_tracking_into(model, data, q, v, q_target, v_target, h, &mut tau);
+    tau
+}
+
+/// [`stable_pd_prepared_tracking`] into `tau` (length nv), without allocating.
+#[allow(clippy::too_many_arguments)]
+pub fn stable_pd_prepared_tracking_into(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    q_target: &[f64],
+    v_target: Option<&[f64]>,
+    h: f64,
+    tau: &mut [f64],
+) {
+    spd_torques(model, data, q, v, q_target, v_target, h, true, tau);
 }
 
 /// Needs `data.x_parent`, `data.vel`, `data.fext`, `data.tau_passive` and
-/// `data.armature` set for the step.
+/// `data.armature` set for the step. Writes the torques into `tau` (length nv).
 #[allow(clippy::too_many_arguments)]
-fn spd_torques(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], v_target: Option<&[f64]>, h: f64, with_contact: bool) -> Vec<f64> {
-    let nv = model.nv;
-    let mut q_pred = vec![0.0; model.nq];
-    integrate(model, q, v, h, &mut q_pred);
-    let mut err = vec![0.0; nv];
-    difference(model, q_target, &q_pred, &mut err);
+fn spd_torques(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], v_target: Option<&[f64]>, h: f64, with_contact: bool, tau: &mut [f64]) {
+    assert_eq!(tau.len(), model.nv, "stable PD: tau has length {}, the model nv {}", tau.len(), model.nv);
+    let mut s = std::mem::take(&mut data.pd);
+    integrate(model, q, v, h, &mut s.q_pred);
+    difference(model, q_target, &s.q_pred, &mut s.err);
     let (kp, kv) = (&model.dofs.kp, &model.dofs.kv);
     let target_v = |k: usize| v_target.map_or(0.0, |t| t[k]);
-    let mut tau: Vec<f64> = (0..nv).map(|k| -kp[k] * err[k] - kv[k] * (v[k] - target_v(k))).collect();
-    let mut arm = vec![0.0; nv];
-    let mut rhs = vec![0.0; nv];
-    for k in 0..nv {
-        arm[k] = data.armature[k] + h * kv[k];
-        rhs[k] = tau[k] + data.tau_passive[k];
+    for k in 0..model.nv {
+        tau[k] = -kp[k] * s.err[k] - kv[k] * (v[k] - target_v(k));
+        s.arm[k] = data.armature[k] + h * kv[k];
+        s.rhs[k] = tau[k] + data.tau_passive[k];
     }
     let fext = std::mem::take(&mut data.fext);
     let added = with_contact.then(|| std::mem::take(&mut data.contact.added_inertia));
-    aba_from_kinematics(model, data, v, &rhs, Some(&fext), Some(&arm), added.as_deref());
+    aba_from_kinematics(model, data, v, &s.rhs, Some(&fext), Some(&s.arm), added.as_deref());
     data.fext = fext;
     if let Some(a) = added {
         data.contact.added_inertia = a;
     }
-    for k in 0..nv {
+    data.pd = s;
+    for k in 0..model.nv {
         tau[k] -= h * kv[k] * data.ddq[k];
     }
     for t in tau.iter_mut().take(model.bodies[0].joint.nv()) {
         *t = 0.0;
     }
-    tau
 }

@@ -191,15 +191,19 @@ pub fn finish_step(model: &Model, data: &mut Data, q: &mut [f64], v: &mut [f64],
         data.c = acc;
     }
     // 5. Semi-implicit Euler on the manifold.
-    let mut v_new = v.to_vec();
+    let (mut q_new, mut v_new) = (std::mem::take(&mut data.next_q), std::mem::take(&mut data.next_v));
+    v_new.copy_from_slice(v);
     for (x, a) in v_new.iter_mut().zip(&data.ddq) {
         *x += cfg.h * a;
     }
-    let mut q_new = q.to_vec();
+    q_new.copy_from_slice(q);
     integrate_in_place(model, &mut q_new, &v_new, cfg.h);
     // 6. Check.
-    check_state(model, &q_new, &v_new, cfg.max_speed)?;
-    q.copy_from_slice(&q_new);
-    v.copy_from_slice(&v_new);
-    Ok(())
+    let checked = check_state(model, &q_new, &v_new, cfg.max_speed);
+    if checked.is_ok() {
+        q.copy_from_slice(&q_new);
+        v.copy_from_slice(&v_new);
+    }
+    (data.next_q, data.next_v) = (q_new, v_new);
+    checked
 }

@@ -34,6 +34,8 @@ pub(super) struct Actuator {
     pub coordination_log: Option<CoordinationLog>,
     /// The network coordinator's muscle networks.
     pub networks: Option<MuscleNetworks>,
+    /// The joint torques of the last [`Actuator::drive`] (nv; muscle mode: zero).
+    pub tau: Vec<f64>,
 }
 
 /// Brings the muscle state to the skeleton state `sk` (kinematics current),
@@ -64,6 +66,7 @@ impl Actuator {
             torque_capacity: Vec::new(),
             coordination_log: None,
             networks: None,
+            tau: Vec::new(),
         }
     }
 
@@ -88,9 +91,11 @@ impl Actuator {
 
     /// Sub-step `s` of a control step, between `skeleton::prepare_step` and
     /// `skeleton::finish_step` (kinematics and contact of `data` current):
-    /// the joint torques for `finish_step` (muscle mode: zero, the muscle
-    /// forces added to `data.fext`), and false when an exact-QP solve did not
-    /// converge. `target` / `target_velocity` (`None`: zero) are the PD target, `h` the time step, s.
+    /// sets [`Actuator::tau`], the joint torques for `finish_step` (muscle
+    /// mode: zero, the muscle forces added to `data.fext`), and returns false
+    /// when an exact-QP solve did not converge. `target` / `target_velocity`
+    /// (`None`: zero) are the PD target, `h` the time step, s. Allocation-free
+    /// once `tau` has the model's size (the network coordinator's inference aside).
     #[allow(clippy::too_many_arguments)]
     pub fn drive(
         &mut self,
@@ -102,30 +107,34 @@ impl Actuator {
         target_velocity: Option<&[f64]>,
         h: f64,
         s: usize,
-    ) -> Result<(Vec<f64>, bool), StepFailure> {
+    ) -> Result<bool, StepFailure> {
         let mut converged = true;
         let current = std::mem::take(&mut self.current);
-        let tau = match (config.actuation, &self.muscles, &mut self.muscle_data) {
+        self.tau.resize(model.nv, 0.0);
+        let tau = &mut self.tau;
+        match (config.actuation, &self.muscles, &mut self.muscle_data) {
             (Actuation::Muscles, Some(m), Some(md)) => {
                 let coordinate = s.is_multiple_of(config.coordination_every);
                 update_muscles(m, md, data, (!coordinate).then_some(&self.activations[..]), current)?;
                 if coordinate {
-                    let tau_des = skeleton::stable_pd_prepared_tracking(model, data, q, v, target, target_velocity, h);
+                    // τ_des, in the torque buffer until the forces replace it.
+                    skeleton::stable_pd_prepared_tracking_into(model, data, q, v, target, target_velocity, h, tau);
+                    let tau_des = &tau[..];
                     let root = model.bodies[0].joint.nv();
                     let c = coordination(m, md, current)?;
                     let keep = self.coordination_log.as_mut().is_some_and(CoordinationLog::keeps_next);
                     let network = match (config.coordinator, &mut self.networks) {
                         (Coordinator::Network, Some(nets)) => {
-                            nets.evaluate(c, &tau_des, root, &mut self.activations)?;
+                            nets.evaluate(c, tau_des, root, &mut self.activations)?;
                             true
                         }
                         _ => false,
                     };
                     // The exact QP: the coordinator, or the label of a kept problem under the network.
                     if !network || keep {
-                        let solved = muscle_sim::solve(m, md, &tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?.converged;
+                        let solved = muscle_sim::solve(m, md, tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?.converged;
                         if let (true, Some(log)) = (keep, &mut self.coordination_log) {
-                            log.push(muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?, &tau_des, md.coordination_solution(), root);
+                            log.push(muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?, tau_des, md.coordination_solution(), root);
                         }
                         if !network {
                             converged = solved;
@@ -139,12 +148,12 @@ impl Actuator {
                 for (f, g) in data.fext.iter_mut().zip(fm) {
                     *f += *g;
                 }
-                vec![0.0; model.nv]
+                tau.iter_mut().for_each(|t| *t = 0.0);
             }
             (_, Some(m), Some(md)) => {
                 // Torque mode with muscles: stable PD clipped to what the muscles could produce,
                 // their capacity taken at the control step's start (or at every sub-step).
-                let mut tau = skeleton::stable_pd_prepared_tracking(model, data, q, v, target, target_velocity, h);
+                skeleton::stable_pd_prepared_tracking_into(model, data, q, v, target, target_velocity, h, tau);
                 if s == 0 || config.torque_capacity == TorqueCapacity::EverySimulationStep {
                     update_muscles(m, md, data, Some(&self.activations), current)?;
                     self.torque_capacity.clear();
@@ -154,10 +163,9 @@ impl Actuator {
                 for (t, [lo, hi, p]) in tau[root..].iter_mut().zip(&self.torque_capacity) {
                     *t = t.clamp(lo + p, hi + p);
                 }
-                tau
             }
-            _ => skeleton::stable_pd_prepared_tracking(model, data, q, v, target, target_velocity, h),
-        };
-        Ok((tau, converged))
+            _ => skeleton::stable_pd_prepared_tracking_into(model, data, q, v, target, target_velocity, h, tau),
+        }
+        Ok(converged)
     }
 }
