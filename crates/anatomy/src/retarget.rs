@@ -157,10 +157,13 @@ fn fit(x: &[f64], lengths: &[f64], fallback_l_opt: f64) -> (f64, f64) {
 /// 0.1 % of l_opt), picks one point of it; a step is kept where it lowers
 /// the sum by more than 1e-9 of it.
 fn refine(law: &ForceLaw, pennation: f64, targets: &[f64], lengths: &[f64], start: (f64, f64)) -> (f64, f64) {
-    let fibre = |(l_opt, l_slack): (f64, f64), l: f64| law.isometric_norm_length(&MtuParams::new(1.0, l_opt, l_slack, pennation), l);
+    // Every evaluation is at nearby parameters: each starts its balances where the last ended.
+    let projections = std::cell::RefCell::new(vec![f64::NAN; lengths.len()]);
+    let fibres =
+        |(l_opt, l_slack): (f64, f64)| law.isometric_norm_lengths(&MtuParams::new(1.0, l_opt, l_slack, pennation), lengths, &mut projections.borrow_mut());
     let mu = 1e-8 * lengths.len() as f64 / (start.0 * start.0);
     let pull = |p: (f64, f64)| mu * ((p.0 - start.0).powi(2) + (p.1 - start.1).powi(2));
-    let cost = |p: (f64, f64)| lengths.iter().zip(targets).map(|(&l, t)| (fibre(p, l) - t).powi(2)).sum::<f64>() + pull(p);
+    let cost = |p: (f64, f64)| fibres(p).iter().zip(targets).map(|(f, t)| (f - t).powi(2)).sum::<f64>() + pull(p);
     let (mut p, mut best) = (start, cost(start));
     if best <= 1e-24 * lengths.len() as f64 {
         return start;
@@ -169,10 +172,13 @@ fn refine(law: &ForceLaw, pennation: f64, targets: &[f64], lengths: &[f64], star
         let h = 1e-6 * p.0;
         // Normal equations of the linearised residuals (central differences) and the pull.
         let (mut a, mut b, mut c, mut g0, mut g1) = (mu, 0.0, mu, mu * (p.0 - start.0), mu * (p.1 - start.1));
-        for (&l, t) in lengths.iter().zip(targets) {
-            let r = fibre(p, l) - t;
-            let j0 = (fibre((p.0 + h, p.1), l) - fibre((p.0 - h, p.1), l)) / (2.0 * h);
-            let j1 = (fibre((p.0, p.1 + h), l) - fibre((p.0, p.1 - h), l)) / (2.0 * h);
+        let at = fibres(p);
+        let (up0, down0) = (fibres((p.0 + h, p.1)), fibres((p.0 - h, p.1)));
+        let (up1, down1) = (fibres((p.0, p.1 + h)), fibres((p.0, p.1 - h)));
+        for (k, t) in targets.iter().enumerate() {
+            let r = at[k] - t;
+            let j0 = (up0[k] - down0[k]) / (2.0 * h);
+            let j1 = (up1[k] - down1[k]) / (2.0 * h);
             (a, b, c, g0, g1) = (a + j0 * j0, b + j0 * j1, c + j1 * j1, g0 + j0 * r, g1 + j1 * r);
         }
         let det = a * c - b * b;

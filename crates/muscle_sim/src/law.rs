@@ -165,14 +165,44 @@ impl ForceLaw {
     /// 0).norm_length`, without the balance at rest an elastic tendon's
     /// state also needs.
     pub fn isometric_norm_length(&self, p: &MtuParams, length: f64) -> f64 {
+        self.isometric_norm_lengths(p, &[length], &mut [f64::NAN])[0]
+    }
+
+    /// [`ForceLaw::isometric_norm_length`] at each of `lengths` (m), an
+    /// elastic tendon's balances solved together in lanes. `projections`
+    /// (one per length) holds where each balance starts, the fibre's
+    /// projection x in m (a value outside the balance's bracket, e.g. NaN:
+    /// the cold start), and receives where it ended, to start a call at
+    /// nearby parameters from: the roots are the cold solve's to within the
+    /// balance's tolerance.
+    pub fn isometric_norm_lengths(&self, p: &MtuParams, lengths: &[f64], projections: &mut [f64]) -> Vec<f64> {
+        assert_eq!(lengths.len(), projections.len(), "one start projection per path length");
         let prepared = self.prepare();
-        match prepared.elastic_tendon() {
-            Some((law, tendon)) if !tendon.is_rigid_for(p) && length > p.l_slack * tendon.slack_end() => {
-                let curves = FibreCurves { active: &law.curves, passive: &prepared.passive, tendon };
-                balance(&curves, p, length, 1.0, None).norm_length
+        let Some((law, tendon)) = prepared.elastic_tendon().filter(|(_, t)| !t.is_rigid_for(p)) else {
+            return lengths.iter().map(|&l| prepared.evaluate(p, l, 0.0).norm_length).collect();
+        };
+        let curves = FibreCurves { active: &law.curves, passive: &prepared.passive, tendon };
+        let pulling: Vec<usize> = (0..lengths.len()).filter(|&k| lengths[k] > p.l_slack * tendon.slack_end()).collect();
+        let tasks: Vec<BalanceTask> = pulling
+            .iter()
+            .map(|&k| {
+                let (length, start) = (lengths[k], projections[k]);
+                let inside = start > 0.0 && start < max_projection(tendon, p, length);
+                BalanceTask { params: *p, length, drive: 1.0, start: if inside { start } else { cold_start(&curves, p, length, 1.0) } }
+            })
+            .collect();
+        let mut solved = vec![Solved::default(); tasks.len()];
+        solve_batch::<true>(&curves, &tasks, &mut solved);
+        let mut out: Vec<f64> = lengths.iter().map(|_| slack_tendon_state(p).norm_length).collect();
+        for ((&k, task), solved) in pulling.iter().zip(&tasks).zip(&mut solved) {
+            if solved.bisected || !solved.stable {
+                // As a warm start elsewhere: the cold start's root.
+                *solved = solve_one(&curves, &BalanceTask { start: cold_start(&curves, p, task.length, 1.0), ..*task });
             }
-            _ => prepared.evaluate(p, length, 0.0).norm_length,
+            out[k] = solved.balance.norm_length;
+            projections[k] = solved.balance.projection;
         }
+        out
     }
 }
 
