@@ -145,6 +145,19 @@ pub struct StepOutcome {
     /// Exact-QP coordination solves of this control step that stopped at their
     /// iteration limit before reaching the KKT tolerance (their activations were used).
     pub unconverged_solves: usize,
+    /// The work of this control step's exact-QP solves.
+    pub qp: QpEffort,
+}
+
+/// The work of exact-QP coordination solves, summed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct QpEffort {
+    /// Solves.
+    pub solves: usize,
+    /// Face solves ([`muscle_sim::SolveReport::iterations`]).
+    pub face_solves: usize,
+    /// Face factors computed afresh ([`muscle_sim::SolveReport::factorizations`]).
+    pub factorizations: usize,
 }
 
 /// The environment. Owns the model, the muscles and all simulation state;
@@ -488,6 +501,7 @@ impl Env {
         let mut activation_sq = 0.0;
         let mut failure = None;
         let mut unconverged_solves = 0;
+        self.actuator.qp = QpEffort::default();
         for s in 0..self.substeps {
             match self.simulation_step(&target, target_velocity.as_deref(), s) {
                 Ok(converged) => unconverged_solves += usize::from(!converged),
@@ -514,7 +528,7 @@ impl Env {
             self.refresh_muscles()?;
         }
         let state = self.observe();
-        Ok(StepOutcome { state, reward, terminated, truncated, unconverged_solves })
+        Ok(StepOutcome { state, reward, terminated, truncated, unconverged_solves, qp: self.actuator.qp })
     }
 
     /// One 480 Hz step toward the PD target (and target velocity, `None`:

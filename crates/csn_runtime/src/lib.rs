@@ -61,7 +61,7 @@ pub use conditions::{Conditions, Domain, Range, Sampling};
 pub use config::{Actuation, Coordinator, EnvConfig, PdTargetVelocity, TorqueCapacity};
 pub use coordination_log::CoordinationSample;
 pub use csn::{Csn, CsnError, Decision, Network, Node};
-pub use env::{Env, EnvError, StepOutcome, Termination};
+pub use env::{Env, EnvError, QpEffort, StepOutcome, Termination};
 pub use muscle_net::MuscleNetworks;
 pub use phase::PhaseClock;
 pub use reward::{RewardConfig, RewardTerms};

@@ -27,7 +27,7 @@ use skeleton::{Force, JointKind};
 /// Computes J^c, F^p and s_joint from the geometry and forces of the last
 /// [`crate::update()`]. Allocation-free.
 pub fn coordination_data<'a>(model: &'a MuscleModel, data: &'a mut MuscleData) -> Result<Coordination<'a>, MuscleError> {
-    if data.stage == Stage::Empty {
+    if !data.stage.has_fibres() {
         return Err(MuscleError::Usage("coordination_data needs the muscle state: call update first".into()));
     }
     let bodies = &model.skeleton.bodies;

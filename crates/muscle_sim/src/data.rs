@@ -12,11 +12,20 @@ use skeleton::{Force, Motion, Transform};
 pub(crate) enum Stage {
     /// Nothing computed yet for the current state.
     Empty,
+    /// Paths, lengths, velocities and wrenches are current, not the fibre states ([`crate::update_paths`]).
+    Paths,
     /// Geometry and fibre states are current ([`crate::update()`],
     /// [`crate::update_geometry`]); the forces when `forces_current`.
     Updated,
     /// J^c, F^p and s_joint are current as well ([`crate::coordination_data`]).
     Coordinated,
+}
+
+impl Stage {
+    /// Whether the fibre states of the current state are computed.
+    pub(crate) fn has_fibres(self) -> bool {
+        matches!(self, Stage::Updated | Stage::Coordinated)
+    }
 }
 
 /// Mutable buffers for one [`MuscleModel`]; create one per thread with [`MuscleData::new`].

@@ -110,4 +110,4 @@ pub use mass_xml::{load_mass_muscles, parse_mass_muscles};
 pub use model::{Condition, MuscleModel, MuscleOptions, MuscleSpec, MuscleUnit, ViaPointForces, WaypointSpec};
 pub use solver::{SolveReport, SolverOptions, solve};
 pub use tendon::ElasticTendon;
-pub use update::{set_activations, update, update_from_kinematics, update_geometry};
+pub use update::{set_activations, update, update_fibres, update_from_kinematics, update_geometry, update_paths};

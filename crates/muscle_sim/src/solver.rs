@@ -108,6 +108,8 @@ pub struct SolveReport {
     pub iterations: usize,
     /// Face solves of the block-pivoting phase (the rest are the primal method's).
     pub pivoting_iterations: usize,
+    /// Face factors computed afresh (the others were brought to their face by rank-one modifications).
+    pub factorizations: usize,
     /// Final scaled KKT residual (see the module docs), activation units.
     pub kkt_residual: f64,
     /// `‖τ_des − (J^c a + F^p)‖₂` over the actuated DoFs, N·m.
@@ -187,6 +189,8 @@ struct FaceFactor {
     valid: bool,
     /// Rank-one modifications since the last factorisation.
     modifications: usize,
+    /// Factorisations in the current solve.
+    factorizations: usize,
     /// Scratch column (n).
     x: Vec<f64>,
 }
@@ -198,7 +202,15 @@ const REFACTOR_AFTER: usize = 64;
 
 impl FaceFactor {
     fn new(n: usize, m: usize) -> FaceFactor {
-        FaceFactor { l: vec![0.0; n * n], free: vec![false; m], free_units: Vec::with_capacity(m), valid: false, modifications: 0, x: vec![0.0; n] }
+        FaceFactor {
+            l: vec![0.0; n * n],
+            free: vec![false; m],
+            free_units: Vec::with_capacity(m),
+            valid: false,
+            modifications: 0,
+            factorizations: 0,
+            x: vec![0.0; n],
+        }
     }
 
     /// True when L was factorised afresh since its last modification.
@@ -250,6 +262,7 @@ impl FaceFactor {
             }
         }
         self.valid = false;
+        self.factorizations += 1;
         pattern.factor(g)?;
         self.valid = true;
         self.modifications = 0;
@@ -327,6 +340,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
     let warm_started = opts.warm_start && ws.warm;
     // J and w change between solves: the first face of this one is factorised afresh.
     ws.face.invalidate();
+    ws.face.factorizations = 0;
     let pivot_error = |k: usize| MuscleError::Usage(format!("coordination solve: non-positive pivot at DoF {}", root + pattern.original(k)));
     if !warm_started {
         // Cold start: the unconstrained minimiser clipped to the box.
@@ -352,6 +366,7 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
     Ok(SolveReport {
         iterations: run.iterations,
         pivoting_iterations,
+        factorizations: ws.face.factorizations,
         kkt_residual: run.kkt,
         residual_torque,
         regularization: w,

@@ -41,6 +41,28 @@ pub fn update_from_kinematics<'a>(model: &MuscleModel, data: &'a mut MuscleData,
 /// forces follow with [`set_activations`] (for a coordination step, whose
 /// activations are solved at this state). Allocation-free.
 pub fn update_geometry(model: &MuscleModel, data: &mut MuscleData, sk: &skeleton::Data) -> Result<(), MuscleError> {
+    update_paths(model, data, sk)?;
+    update_fibres(model, data)
+}
+
+/// The force law's half of [`update_geometry`]: the fibre states at the path
+/// lengths and velocities of the last [`update_paths`] (or update), e.g.
+/// again after [`MuscleModel::set_conditions`]. Allocation-free.
+pub fn update_fibres(model: &MuscleModel, data: &mut MuscleData) -> Result<(), MuscleError> {
+    if data.stage == Stage::Empty {
+        return Err(MuscleError::Usage("update_fibres needs the paths of the current state: call update_paths or update first".into()));
+    }
+    model.law.evaluate_units(|mi| model.units[mi].params, &data.length, &data.velocity, &mut data.fiber, &mut data.law);
+    data.stage = Stage::Updated;
+    data.forces_current = false;
+    Ok(())
+}
+
+/// The geometric half of [`update_geometry`]: anchor points, paths, lengths,
+/// lengthening velocities and per-unit-tension wrenches from a skeleton
+/// workspace whose poses and velocities are current; the fibre states follow
+/// with [`update_fibres`]. Allocation-free.
+pub fn update_paths(model: &MuscleModel, data: &mut MuscleData, sk: &skeleton::Data) -> Result<(), MuscleError> {
     let nb = model.skeleton.nbodies();
     if sk.pose.len() != nb || sk.vel.len() != nb {
         return Err(MuscleError::Shape { what: "skeleton data bodies", got: sk.pose.len(), expected: nb });
@@ -112,8 +134,7 @@ pub fn update_geometry(model: &MuscleModel, data: &mut MuscleData, sk: &skeleton
         }
         data.velocity[mi] = -power;
     }
-    model.law.evaluate_units(|mi| model.units[mi].params, &data.length, &data.velocity, &mut data.fiber, &mut data.law);
-    data.stage = Stage::Updated;
+    data.stage = Stage::Paths;
     Ok(())
 }
 
@@ -128,7 +149,7 @@ pub fn set_activations<'a>(model: &MuscleModel, data: &'a mut MuscleData, activa
         return Err(MuscleError::Shape { what: "activations", got: activations.len(), expected: m });
     }
     check_unit_interval("activations", activations)?;
-    if data.stage == Stage::Empty {
+    if !data.stage.has_fibres() {
         return Err(MuscleError::Usage("set_activations needs the geometry of the current state: call update first".into()));
     }
     if let Err(e) = apply_activations(model, data, activations) {

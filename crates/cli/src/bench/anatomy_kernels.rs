@@ -11,10 +11,10 @@ struct LoadModel {
 }
 
 impl Kernel for LoadModel {
-    fn key(&self) -> &'static str {
+    fn key(&self) -> &str {
         "model_load"
     }
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         "shipped model: parse + build"
     }
     fn calls_divisor(&self) -> usize {
@@ -32,10 +32,10 @@ struct Retarget {
 }
 
 impl Kernel for Retarget {
-    fn key(&self) -> &'static str {
+    fn key(&self) -> &str {
         "retarget"
     }
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         "body proportions: scale + retarget"
     }
     fn calls_divisor(&self) -> usize {

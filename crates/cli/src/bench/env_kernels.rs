@@ -4,7 +4,7 @@
 //! controller falls, the episode is reset outside the timed region.
 
 use super::Kernel;
-use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig};
+use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig, QpEffort};
 use std::hint::black_box;
 
 struct ControlStep {
@@ -15,13 +15,15 @@ struct ControlStep {
     action: Vec<f64>,
     steps_since_reset: usize,
     ended: bool,
+    /// The exact-QP work of the timed steps.
+    qp: QpEffort,
 }
 
 impl Kernel for ControlStep {
-    fn key(&self) -> &'static str {
+    fn key(&self) -> &str {
         self.key
     }
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         self.name
     }
     fn has_prepare(&self) -> bool {
@@ -42,27 +44,51 @@ impl Kernel for ControlStep {
     }
     fn run(&mut self, _i: usize) -> Result<(), String> {
         let out = black_box(self.env.step(&self.action).map_err(|e| format!("control step: {e}"))?);
+        self.qp.solves += out.qp.solves;
+        self.qp.face_solves += out.qp.face_solves;
+        self.qp.factorizations += out.qp.factorizations;
         self.steps_since_reset += 1;
         self.ended = out.terminated.is_some() || out.truncated;
         Ok(())
     }
+    fn notes(&self) -> Vec<(String, f64)> {
+        let q = &self.qp;
+        if q.solves == 0 {
+            return Vec::new();
+        }
+        vec![
+            (format!("{}_face_solves_per_qp", self.key), q.face_solves as f64 / q.solves as f64),
+            (format!("{}_factorizations_per_qp", self.key), q.factorizations as f64 / q.solves as f64),
+        ]
+    }
 }
 
-/// The torque-mode control step on `model`, and the muscle-mode one when `muscles` are given.
-pub fn kernels(model: &skeleton::Model, muscles: Option<&muscle_sim::MuscleModel>) -> Result<Vec<Box<dyn Kernel>>, String> {
-    let mut out: Vec<Box<dyn Kernel>> = Vec::new();
-    let mut add = |key, name, actuation, muscles: Option<muscle_sim::MuscleModel>| -> Result<(), String> {
+/// The torque-mode and muscle-mode control steps on `anatomy`, and the
+/// muscle-mode one on `rigid` (a rigid-tendon variant) when given.
+pub fn kernels(anatomy: &anatomy::Anatomy, rigid: Option<&anatomy::Anatomy>) -> Result<Vec<Box<dyn Kernel>>, String> {
+    let add = |key, name, actuation, a: &anatomy::Anatomy, muscles: Option<muscle_sim::MuscleModel>| -> Result<Box<dyn Kernel>, String> {
         let n = muscles.as_ref().map_or(0, |m| m.len());
         let cfg = EnvConfig { actuation, pose_optimization: None, ..Default::default() };
-        let mut env = Env::new(model.clone(), muscles, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
+        let mut env = Env::new(a.skeleton.clone(), muscles, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
         env.reset(Conditions::healthy(n), 0.1).map_err(|e| e.to_string())?;
         let action = vec![0.0; env.action_dim()];
-        out.push(Box::new(ControlStep { key, name, env, conditions: Conditions::healthy(n), action, steps_since_reset: usize::MAX, ended: true }));
-        Ok(())
+        Ok(Box::new(ControlStep {
+            key,
+            name,
+            env,
+            conditions: Conditions::healthy(n),
+            action,
+            steps_since_reset: usize::MAX,
+            ended: true,
+            qp: QpEffort::default(),
+        }))
     };
-    add("env_step_torque", "env control step, torque mode (16 × stable PD + step)", Actuation::Torques, None)?;
-    if let Some(m) = muscles {
-        add("env_step_muscle", "env control step, muscle mode (16 steps, 8 QPs)", Actuation::Muscles, Some(m.clone()))?;
+    let mut out = vec![
+        add("env_step_torque", "env control step, torque mode (16 × stable PD + step)", Actuation::Torques, anatomy, None)?,
+        add("env_step_muscle", "env control step, muscle mode (16 steps, 8 QPs)", Actuation::Muscles, anatomy, Some(anatomy.muscles.clone()))?,
+    ];
+    if let Some(r) = rigid {
+        out.push(add("env_step_muscle_rigid", "the same, rigid-tendon variant", Actuation::Muscles, r, Some(r.muscles.clone()))?);
     }
     Ok(out)
 }
@@ -75,10 +101,10 @@ struct CsnDecision {
 }
 
 impl Kernel for CsnDecision {
-    fn key(&self) -> &'static str {
+    fn key(&self) -> &str {
         "csn_decision"
     }
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         "CSN decision (all networks, batch 1, ONNX Runtime)"
     }
     fn calls_divisor(&self) -> usize {

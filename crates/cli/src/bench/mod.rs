@@ -10,6 +10,7 @@ mod anatomy_kernels;
 mod env_kernels;
 mod muscle_kernels;
 mod skeleton_kernels;
+mod stage_kernels;
 
 use crate::models::{load_or_default, shared_gaitnet_muscles};
 use clap::Args;
@@ -29,6 +30,11 @@ pub struct BenchArgs {
     /// Musculoskeletal model (the project's JSON) of the environment kernels; default: the shipped model.
     #[arg(long)]
     env_model: Option<PathBuf>,
+    /// The rigid-tendon variant timed beside the environment model in the
+    /// muscle-step stage kernels (`*_rigid`); default: generated from the
+    /// shipped model's generator with rigid tendons (about 3 s).
+    #[arg(long)]
+    rigid_model: Option<PathBuf>,
     /// Number of interleaved rounds.
     #[arg(long, default_value_t = 31)]
     rounds: usize,
@@ -62,9 +68,13 @@ pub const INPUTS: usize = 64;
 /// One timed operation.
 pub trait Kernel {
     /// JSON key stem (`KEY_us`, `KEY_min_us`).
-    fn key(&self) -> &'static str;
+    fn key(&self) -> &str;
     /// Human-readable name.
-    fn name(&self) -> &'static str;
+    fn name(&self) -> &str;
+    /// Figures the kernel counted over its calls (key, value), printed below the table.
+    fn notes(&self) -> Vec<(String, f64)> {
+        Vec::new()
+    }
     /// Untimed set-up before call `i`; kernels that override it return true from `has_prepare`.
     fn prepare(&mut self, _i: usize) -> Result<(), String> {
         Ok(())
@@ -117,10 +127,6 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         Some(p) => Some(muscle_sim::load_mass_muscles(p, &model, Default::default()).map_err(|e| e.to_string())?),
         None => None,
     };
-    let mut kernels: Vec<Box<dyn Kernel + '_>> = skeleton_kernels::kernels(&model, args.seed)?;
-    if let Some(m) = &muscles {
-        kernels.extend(muscle_kernels::kernels(&model, m, args.seed)?);
-    }
     // The environment runs on a musculoskeletal model of the project's format
     // (the reference-gait generator needs its joint layout; the GaitNet
     // T-pose skeleton is not accepted): the shipped one or `--env-model`.
@@ -129,7 +135,26 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         None => anatomy::Anatomy::shipped(),
     }
     .map_err(|e| e.to_string())?;
-    kernels.extend(env_kernels::kernels(&env_anatomy.skeleton, Some(&env_anatomy.muscles))?);
+    // The muscle step's stages, on the environment model and its rigid-tendon variant.
+    let wants_rigid = args.only.is_empty() || args.only.iter().any(|k| k.ends_with("_rigid"));
+    let mut variants = vec![("env", env_anatomy.clone())];
+    if wants_rigid {
+        let rigid = match &args.rigid_model {
+            Some(path) => anatomy::Anatomy::load(path).map_err(|e| e.to_string())?,
+            None => {
+                let file = anatomy::generator::generate_with(&anatomy::generator::rigid_tendon_law()).map_err(|e| format!("the rigid-tendon variant: {e}"))?;
+                anatomy::Anatomy::from_file(file, "rigid-tendon variant of the shipped model").map_err(|e| e.to_string())?
+            }
+        };
+        variants.push(("rigid", rigid));
+    }
+    let mut kernels: Vec<Box<dyn Kernel + '_>> = skeleton_kernels::kernels(&model, args.seed)?;
+    if let Some(m) = &muscles {
+        kernels.extend(muscle_kernels::kernels(&model, m, args.seed)?);
+    }
+    let rigid = variants.iter().find(|(label, _)| *label == "rigid").map(|(_, a)| a);
+    kernels.extend(env_kernels::kernels(&env_anatomy, rigid)?);
+    kernels.extend(stage_kernels::kernels(&variants, args.seed)?);
     kernels.extend(anatomy_kernels::kernels()?);
     let env_model = &env_anatomy.skeleton;
     if let Some(path) = &args.csn {
@@ -179,6 +204,9 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         for (kernel, (median, min)) in kernels.iter().zip(&stats) {
             obj.insert(format!("{}_us", kernel.key()), (*median).into());
             obj.insert(format!("{}_min_us", kernel.key()), (*min).into());
+            for (key, value) in kernel.notes() {
+                obj.insert(key, value.into());
+            }
         }
         println!("{}", serde_json::Value::Object(obj));
     } else {
@@ -189,6 +217,13 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         println!("{:<58} {:>20} {:>11} {:>11}", "kernel", "key", "median µs", "min µs");
         for (kernel, (median, min)) in kernels.iter().zip(&stats) {
             println!("{:<58} {:>20} {:>11.3} {:>11.3}", kernel.name(), kernel.key(), median, min);
+        }
+        let notes: Vec<(String, f64)> = kernels.iter().flat_map(|k| k.notes()).collect();
+        if !notes.is_empty() {
+            println!();
+            for (key, value) in notes {
+                println!("{key}: {value:.2}");
+            }
         }
     }
     Ok(())

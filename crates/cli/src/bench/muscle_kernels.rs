@@ -10,15 +10,15 @@ use std::rc::Rc;
 
 /// A 480 Hz trajectory of `INPUTS` states with activations and desired torques
 /// (30 % beyond what a random activation pattern produces, so some bounds bind).
-struct Trajectory {
-    q: Vec<Vec<f64>>,
-    v: Vec<f64>,
-    a: Vec<f64>,
-    tau_des: Vec<Vec<f64>>,
+pub(super) struct Trajectory {
+    pub q: Vec<Vec<f64>>,
+    pub v: Vec<f64>,
+    pub a: Vec<f64>,
+    pub tau_des: Vec<Vec<f64>>,
 }
 
 impl Trajectory {
-    fn new(model: &Model, muscles: &MuscleModel, seed: u64) -> Result<Trajectory, String> {
+    pub(super) fn new(model: &Model, muscles: &MuscleModel, seed: u64) -> Result<Trajectory, String> {
         let mut rng = SplitMix64::new(seed);
         let v = random_vector(&mut rng, model.nv, 0.5);
         let a: Vec<f64> = (0..muscles.len()).map(|_| rng.uniform(0.0, 0.3)).collect();
@@ -61,7 +61,7 @@ struct MuscleStage<'a> {
 }
 
 impl Kernel for MuscleStage<'_> {
-    fn key(&self) -> &'static str {
+    fn key(&self) -> &str {
         match self.stage {
             Stage::Update => "muscle_update",
             Stage::Jacobian => "muscle_jacobian",
@@ -69,7 +69,7 @@ impl Kernel for MuscleStage<'_> {
             Stage::SolveCold => "coordination_cold",
         }
     }
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         match self.stage {
             Stage::Update => "muscle update (lengths, velocities, forces, wrenches)",
             Stage::Jacobian => "J^c + F^p + s_joint",
@@ -131,10 +131,10 @@ struct MuscleStep<'a> {
 }
 
 impl Kernel for MuscleStep<'_> {
-    fn key(&self) -> &'static str {
+    fn key(&self) -> &str {
         "step_muscles"
     }
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         "480 Hz step standing with all muscles (+ contact)"
     }
     fn run(&mut self, _i: usize) -> Result<(), String> {

@@ -62,10 +62,10 @@ struct Dyn<'a, F: FnMut(&Model, &mut Data, &States, usize)> {
 }
 
 impl<F: FnMut(&Model, &mut Data, &States, usize)> Kernel for Dyn<'_, F> {
-    fn key(&self) -> &'static str {
+    fn key(&self) -> &str {
         self.key
     }
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         self.name
     }
     fn run(&mut self, i: usize) -> Result<(), String> {
@@ -85,10 +85,10 @@ struct StandingStep<'a> {
 }
 
 impl Kernel for StandingStep<'_> {
-    fn key(&self) -> &'static str {
+    fn key(&self) -> &str {
         "step"
     }
-    fn name(&self) -> &'static str {
+    fn name(&self) -> &str {
         "480 Hz step standing (contact + ABA + integration)"
     }
     fn run(&mut self, _i: usize) -> Result<(), String> {

@@ -9,7 +9,7 @@
 //! the stable-PD torques, clipped to what the muscles could produce when the
 //! model has muscles.
 
-use super::StepFailure;
+use super::{QpEffort, StepFailure};
 use crate::config::{Actuation, Coordinator, EnvConfig, TorqueCapacity};
 use crate::coordination_log::CoordinationLog;
 use crate::muscle_net::MuscleNetworks;
@@ -36,6 +36,8 @@ pub(super) struct Actuator {
     pub networks: Option<MuscleNetworks>,
     /// The joint torques of the last [`Actuator::drive`] (nv; muscle mode: zero).
     pub tau: Vec<f64>,
+    /// The exact-QP solves' work since the environment last cleared it.
+    pub qp: QpEffort,
 }
 
 /// Brings the muscle state to the skeleton state `sk` (kinematics current),
@@ -67,6 +69,7 @@ impl Actuator {
             coordination_log: None,
             networks: None,
             tau: Vec::new(),
+            qp: QpEffort::default(),
         }
     }
 
@@ -132,7 +135,11 @@ impl Actuator {
                     };
                     // The exact QP: the coordinator, or the label of a kept problem under the network.
                     if !network || keep {
-                        let solved = muscle_sim::solve(m, md, tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?.converged;
+                        let report = muscle_sim::solve(m, md, tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?;
+                        self.qp.solves += 1;
+                        self.qp.face_solves += report.iterations;
+                        self.qp.factorizations += report.factorizations;
+                        let solved = report.converged;
                         if let (true, Some(log)) = (keep, &mut self.coordination_log) {
                             log.push(muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?, tau_des, md.coordination_solution(), root);
                         }
