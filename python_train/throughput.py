@@ -1,7 +1,9 @@
 """Measures VecEnv throughput (control steps per second, all environments
-together) in torque and muscle mode: the environment alone (zero actions,
-falls and auto-resets included) and with a 3 x 512 policy sampled in the
-loop, as in training. Release build of the extension required.
+together) in torque mode and in muscle mode (with the exact QP, and with the
+network coordinator running the shipped muscle network): the environment
+alone (zero actions, falls and auto-resets included) and with a 3 x 512
+policy sampled in the loop, as in training. Release build of the extension
+required.
 
     python throughput.py [--envs 16] [--seconds 20] [--threads 2] [--json out.json]
 """
@@ -20,8 +22,14 @@ import gaitnet  # noqa: E402
 from gaitnet_train.networks import Policy  # noqa: E402
 
 
-def measure(actuation, envs, seconds, threads, with_policy):
-    env = gaitnet.VecEnv(envs, {"actuation": actuation, "pose_optimization": False, "threads": threads})
+SHIPPED_MUSCLE_NETWORK = Path(__file__).resolve().parent.parent / "assets" / "policies" / "gaitnet" / "base.muscle.onnx"
+
+
+def measure(actuation, envs, seconds, threads, with_policy, muscle_network=None):
+    config = {"actuation": actuation, "pose_optimization": False, "threads": threads}
+    if muscle_network is not None:
+        config["muscle_network"] = str(muscle_network)
+    env = gaitnet.VecEnv(envs, config)
     obs, _ = env.reset(0)
     policy = Policy(env.obs_dim, env.action_dim) if with_policy else None
     zero = np.zeros((envs, env.action_dim), np.float32)
@@ -46,11 +54,11 @@ def main():
     a = ap.parse_args()
     torch.set_num_threads(1)
     out = {"envs": a.envs, "threads": a.threads, "load_average_before": os.getloadavg()[0]}
-    for actuation in ("torques", "muscles"):
+    for actuation, network in (("torques", None), ("muscles", None), ("muscles", SHIPPED_MUSCLE_NETWORK)):
         for with_policy in (False, True):
-            key = f"{actuation}{'_with_policy' if with_policy else ''}"
-            out[key] = measure(actuation, a.envs, a.seconds, a.threads, with_policy)
-            print(f"{key:24s} {out[key]:9.0f} control steps/s")
+            key = f"{actuation}{'_network' if network else ''}{'_with_policy' if with_policy else ''}"
+            out[key] = measure(actuation, a.envs, a.seconds, a.threads, with_policy, network)
+            print(f"{key:32s} {out[key]:9.0f} control steps/s")
     out["load_average_after"] = os.getloadavg()[0]
     print(f"1-min load average: {out['load_average_before']:.2f} before, {out['load_average_after']:.2f} after")
     if a.json:
