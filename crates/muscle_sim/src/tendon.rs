@@ -25,6 +25,17 @@
 //! activation is then the balance with the active fibre force scaled by
 //! `f_V(v_M)`.
 //!
+//! **Solving.** Newton's method on the projection x inside the bracket
+//! (0, x_max) (bisection where a step leaves it or stalls), one branch-free
+//! kernel over lanes of units (module `lanes`): the balances of a whole
+//! model are solved four at a time, and a single balance is the kernel's one
+//! lane, with the same bits. Without a drive the fibre is slack, and the
+//! balance trivial, exactly when it is no longer than l_opt with the tendon
+//! at its slack end; with one the Gaussian active
+//! curve always pulls. A balance starts from the tendon stretched by the
+//! fibre's force at x_max (the cold start) or from a nearby solution (the
+//! law's warm starts, [`crate::law`]).
+//!
 //! Lengths: `x` is the fibre's projection on the line of action
 //! (`l_M cos α`), the tendon length `L − x`, its normalised length
 //! `l̃_T = (L − x) / l_s`.
