@@ -25,6 +25,7 @@
 //!   share of the path velocity, and `F(a) = F(0) + a (F(1) − F(0))`.
 
 use crate::curves::{DeGrooteCurves, GaitNetCurves, PassiveCurve};
+use crate::lanes;
 use crate::tendon::{
     Balance, BalanceTask, ElasticTendon, FibreCurves, Solved, balance, cold_start, is_slack_at_rest, max_projection, slack_balance, solve_batch, solve_one,
 };
@@ -235,33 +236,46 @@ impl PreparedLaw {
                 }
             }
             ForceLaw::Physiological(PhysiologicalLaw { tendon: Some(tendon), .. }) if !tendon.is_rigid_for(p) => self.elastic(tendon, p, length, velocity),
-            ForceLaw::Physiological(law) => {
-                let h = p.pennation_height;
-                if x <= 0.0 {
-                    // Slack tendon: the fibre cannot transmit force.
-                    return FiberState { norm_length: h / p.l_opt, rest_norm_length: h / p.l_opt, f_v: 1.0, ..FiberState::default() };
-                }
-                let l_m = (x * x + h * h).sqrt();
-                let cos_a = x / l_m;
-                let l = l_m / p.l_opt;
-                let v_m = velocity * cos_a;
-                let v_norm = v_m / (law.max_contraction_velocity * p.l_opt);
-                let f_l = law.curves.active_force_length(l);
-                let f_v = law.curves.force_velocity(v_norm).max(0.0);
-                let f_p = self.passive(l);
-                FiberState {
-                    norm_length: l,
-                    rest_norm_length: l,
-                    fiber_velocity: v_m,
-                    cos_pennation: cos_a,
-                    f_l,
-                    f_v,
-                    f_p,
-                    active_force: p.f_max * f_l * f_v * cos_a,
-                    passive_force: p.f_max * f_p * cos_a,
-                }
-            }
+            ForceLaw::Physiological(law) => self.rigid_physiological(law, &[*p], &[length], &[velocity])[0],
         }
+    }
+
+    /// The physiological law with a rigid tendon for `N` units at once (one
+    /// unit is the single lane: the same bits).
+    #[inline(always)]
+    fn rigid_physiological<const N: usize>(&self, law: &PhysiologicalLaw, p: &[MtuParams; N], length: &[f64; N], velocity: &[f64; N]) -> [FiberState; N] {
+        let mut x = [0.0; N];
+        let mut l_m = [0.0; N];
+        let mut l = [0.0; N];
+        for i in 0..N {
+            x[i] = length[i] - p[i].l_slack;
+            let h = p[i].pennation_height;
+            l_m[i] = (x[i] * x[i] + h * h).sqrt();
+            l[i] = l_m[i] / p[i].l_opt;
+        }
+        let (f_l, _) = law.curves.active_force_length_with_slope_lanes(l);
+        let (f_p, _) = self.passive.eval_with_slope_lanes(l);
+        std::array::from_fn(|i| {
+            let (p, h) = (&p[i], p[i].pennation_height);
+            if x[i] <= 0.0 {
+                // Slack tendon: the fibre cannot transmit force.
+                return FiberState { norm_length: h / p.l_opt, rest_norm_length: h / p.l_opt, f_v: 1.0, ..FiberState::default() };
+            }
+            let cos_a = x[i] / l_m[i];
+            let v_m = velocity[i] * cos_a;
+            let f_v = law.curves.force_velocity(v_m / (law.max_contraction_velocity * p.l_opt)).max(0.0);
+            FiberState {
+                norm_length: l[i],
+                rest_norm_length: l[i],
+                fiber_velocity: v_m,
+                cos_pennation: cos_a,
+                f_l: f_l[i],
+                f_v,
+                f_p: f_p[i],
+                active_force: p.f_max * f_l[i] * f_v * cos_a,
+                passive_force: p.f_max * f_p[i] * cos_a,
+            }
+        })
     }
 }
 
@@ -321,7 +335,7 @@ impl PreparedLaw {
         for mi in 0..length.len() {
             let (p, l) = (&params(mi), length[mi]);
             if tendon.is_rigid_for(p) {
-                fiber[mi] = self.evaluate(p, l, velocity[mi]);
+                ws.rigid.push(mi);
                 continue;
             }
             if l <= p.l_slack * tendon.slack_end() {
@@ -341,6 +355,14 @@ impl PreparedLaw {
             let start = warm_start.unwrap_or_else(|| cold_start(&curves, p, l, 1.0));
             let isometric = ws.isometric.push(BalanceTask { params: *p, length: l, drive: 1.0, start }, warm_start.is_some());
             ws.elastic.push(ElasticUnit { unit: mi, rest, isometric, full: FullSource::Isometric, v_m: 0.0, f_v: 1.0 });
+        }
+        for group in ws.rigid.chunks(lanes::WIDTH) {
+            // A partial group's free lanes repeat its last unit.
+            let unit: [usize; lanes::WIDTH] = std::array::from_fn(|i| group[i.min(group.len() - 1)]);
+            let states = self.rigid_physiological(law, &unit.map(&params), &unit.map(|mi| length[mi]), &unit.map(|mi| velocity[mi]));
+            for (&mi, state) in group.iter().zip(states) {
+                fiber[mi] = state;
+            }
         }
         ws.rest.solve::<false>(&curves);
         ws.isometric.solve::<true>(&curves);
@@ -511,6 +533,8 @@ impl TaskList {
 pub(crate) struct LawWorkspace {
     /// Per unit: where its last balances ended (`None`: none to start from).
     warm: Vec<Option<WarmBalance>>,
+    /// The call's units with rigid tendons.
+    rigid: Vec<usize>,
     elastic: Vec<ElasticUnit>,
     rest: TaskList,
     isometric: TaskList,
@@ -522,6 +546,7 @@ impl LawWorkspace {
     pub(crate) fn new(m: usize) -> LawWorkspace {
         LawWorkspace {
             warm: vec![None; m],
+            rigid: Vec::with_capacity(m),
             elastic: Vec::with_capacity(m),
             rest: TaskList::with_capacity(m),
             isometric: TaskList::with_capacity(m),
@@ -530,6 +555,7 @@ impl LawWorkspace {
     }
 
     fn clear(&mut self) {
+        self.rigid.clear();
         self.elastic.clear();
         self.rest.clear();
         self.isometric.clear();
