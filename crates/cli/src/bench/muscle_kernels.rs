@@ -42,40 +42,47 @@ impl Trajectory {
     }
 }
 
+/// A stage of the muscle pipeline.
 #[derive(Clone, Copy, PartialEq)]
-enum Stage {
+pub(super) enum Stage {
+    /// Paths and fibre states with the forces of fixed activations (`update_from_kinematics`).
     Update,
+    /// Path geometry alone (`update_paths`).
+    Paths,
+    /// The force law alone (`update_fibres`).
+    Fibres,
     Jacobian,
     SolveWarm,
     SolveCold,
 }
 
 /// One stage of the muscle pipeline on trajectory state `i`; the earlier stages run untimed in `prepare`.
-struct MuscleStage<'a> {
+pub(super) struct MuscleStage<'a> {
     stage: Stage,
+    key: String,
+    name: String,
     model: &'a Model,
     muscles: &'a MuscleModel,
     md: MuscleData,
     sd: Data,
     traj: Rc<Trajectory>,
+    /// Timed solves, their face solves and their factorisations.
+    solves: (usize, usize, usize),
+}
+
+impl<'a> MuscleStage<'a> {
+    /// The `stage` kernel of `muscles` on `model` along `traj`, reported as `key` and `name`.
+    pub(super) fn new(stage: Stage, key: String, name: String, model: &'a Model, muscles: &'a MuscleModel, traj: Rc<Trajectory>) -> MuscleStage<'a> {
+        MuscleStage { stage, key, name, model, muscles, md: MuscleData::new(muscles), sd: Data::new(model), traj, solves: (0, 0, 0) }
+    }
 }
 
 impl Kernel for MuscleStage<'_> {
     fn key(&self) -> &str {
-        match self.stage {
-            Stage::Update => "muscle_update",
-            Stage::Jacobian => "muscle_jacobian",
-            Stage::SolveWarm => "coordination",
-            Stage::SolveCold => "coordination_cold",
-        }
+        &self.key
     }
     fn name(&self) -> &str {
-        match self.stage {
-            Stage::Update => "muscle update (lengths, velocities, forces, wrenches)",
-            Stage::Jacobian => "J^c + F^p + s_joint",
-            Stage::SolveWarm => "coordination QP, warm-started along a trajectory",
-            Stage::SolveCold => "coordination QP, cold start",
-        }
+        &self.name
     }
     fn has_prepare(&self) -> bool {
         true
@@ -86,8 +93,12 @@ impl Kernel for MuscleStage<'_> {
     fn prepare(&mut self, i: usize) -> Result<(), String> {
         let t = &self.traj;
         forward_kinematics(self.model, &mut self.sd, &t.q[i], &t.v);
-        if self.stage != Stage::Update {
-            muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a).map_err(|e| format!("muscle update: {e}"))?;
+        match self.stage {
+            Stage::Update | Stage::Paths => {}
+            Stage::Fibres => muscle_sim::update_paths(self.muscles, &mut self.md, &self.sd).map_err(|e| format!("muscle paths: {e}"))?,
+            Stage::Jacobian | Stage::SolveWarm | Stage::SolveCold => {
+                muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a).map_err(|e| format!("muscle update: {e}"))?;
+            }
         }
         if matches!(self.stage, Stage::SolveWarm | Stage::SolveCold) {
             muscle_sim::coordination_data(self.muscles, &mut self.md).map_err(|e| format!("coordination data: {e}"))?;
@@ -103,16 +114,28 @@ impl Kernel for MuscleStage<'_> {
             Stage::Update => {
                 black_box(muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a).map_err(|e| format!("muscle update: {e}"))?);
             }
+            Stage::Paths => muscle_sim::update_paths(self.muscles, &mut self.md, &self.sd).map_err(|e| format!("muscle paths: {e}"))?,
+            Stage::Fibres => muscle_sim::update_fibres(self.muscles, &mut self.md).map_err(|e| format!("fibre states: {e}"))?,
             Stage::Jacobian => {
                 black_box(muscle_sim::coordination_data(self.muscles, &mut self.md).map_err(|e| format!("coordination data: {e}"))?);
             }
             Stage::SolveWarm | Stage::SolveCold => {
-                black_box(
-                    muscle_sim::solve(self.muscles, &mut self.md, &t.tau_des[i], &SolverOptions::default()).map_err(|e| format!("coordination solve: {e}"))?,
-                );
+                let report =
+                    muscle_sim::solve(self.muscles, &mut self.md, &t.tau_des[i], &SolverOptions::default()).map_err(|e| format!("coordination solve: {e}"))?;
+                self.solves = (self.solves.0 + 1, self.solves.1 + report.iterations, self.solves.2 + report.factorizations);
             }
         }
         Ok(())
+    }
+    fn notes(&self) -> Vec<(String, f64)> {
+        let (n, iterations, factorizations) = self.solves;
+        if n == 0 {
+            return Vec::new();
+        }
+        vec![
+            (format!("{}_face_solves_per_solve", self.key), iterations as f64 / n as f64),
+            (format!("{}_factorizations_per_solve", self.key), factorizations as f64 / n as f64),
+        ]
     }
 }
 
@@ -153,10 +176,14 @@ impl Kernel for MuscleStep<'_> {
 
 pub fn kernels<'a>(model: &'a Model, muscles: &'a MuscleModel, seed: u64) -> Result<Vec<Box<dyn Kernel + 'a>>, String> {
     let traj = Rc::new(Trajectory::new(model, muscles, seed)?);
-    let stage = |stage| -> Box<dyn Kernel + 'a> {
-        Box::new(MuscleStage { stage, model, muscles, md: MuscleData::new(muscles), sd: Data::new(model), traj: traj.clone() })
-    };
-    let mut out = vec![stage(Stage::Update), stage(Stage::Jacobian), stage(Stage::SolveWarm), stage(Stage::SolveCold)];
+    let stage =
+        |stage, key: &str, name: &str| -> Box<dyn Kernel + 'a> { Box::new(MuscleStage::new(stage, key.into(), name.into(), model, muscles, traj.clone())) };
+    let mut out = vec![
+        stage(Stage::Update, "muscle_update", "muscle update (lengths, velocities, forces, wrenches)"),
+        stage(Stage::Jacobian, "muscle_jacobian", "J^c + F^p + s_joint"),
+        stage(Stage::SolveWarm, "coordination", "coordination QP, warm-started along a trajectory"),
+        stage(Stage::SolveCold, "coordination_cold", "coordination QP, cold start"),
+    ];
     let cfg = StepConfig::default();
     let mut standing = Standing::settle(model, &cfg)?;
     // Joint torques are zero in muscle mode: the muscles are the only actuators.
