@@ -2,10 +2,12 @@
 
 mod bench;
 mod convert;
+mod interrupt;
 mod model_cmd;
 mod models;
 mod report;
 mod simulate;
+mod soak;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -27,6 +29,8 @@ enum Command {
     Model(model_cmd::ModelArgs),
     /// Convert a MASS-XML model (skeleton + muscles) to the project's model file.
     Convert(convert::ConvertArgs),
+    /// Episodes back to back over the shipped policy's domain and the presets, both coordinators: a summary of how each ended and of memory over time.
+    Soak(soak::SoakArgs),
     /// Clinical gait report of a run folder: events, spatiotemporal table, kinematics against norms, kinetics, muscles, GPS, exports.
     Report(report::ReportArgs),
 }
@@ -39,6 +43,7 @@ fn main() -> ExitCode {
         Command::Convert(args) => convert::run(&args),
         Command::Simulate(args) => simulate::run(&args),
         Command::Report(args) => report::run(&args),
+        Command::Soak(args) => soak::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

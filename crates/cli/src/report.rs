@@ -29,7 +29,19 @@ pub fn report(run_dir: &Path, out: &Path, norms: Option<&Path>) -> Result<(), St
         None => Norms::shipped(),
     }
     .map_err(|e| e.to_string())?;
-    let analysis = analyse(&model, &trajectory, &norms, &run_dir.display().to_string()).map_err(|e| e.to_string())?;
+    let cut_short = cut_short(run_dir)?;
+    let analysis = match analyse(&model, &trajectory, &norms, &run_dir.display().to_string()) {
+        Ok(analysis) => analysis,
+        Err(e) => {
+            return Err(match &cut_short {
+                Some(how) => format!("{}: the run was {how}, before a full gait cycle could be analysed ({e})", run_dir.display()),
+                None => e.to_string(),
+            });
+        }
+    };
+    if let Some(how) = &cut_short {
+        println!("note: the run was {how}; the report covers the cycles simulated before it");
+    }
     write_report(&analysis, &model, &trajectory, &norms, out).map_err(|e| e.to_string())?;
     let st = |n: &str| analysis.spatiotemporal.get(n).and_then(|r| r.both).map_or(f64::NAN, |s| s.mean);
     println!(
@@ -43,6 +55,21 @@ pub fn report(run_dir: &Path, out: &Path, norms: Option<&Path>) -> Result<(), St
         out.join("index.html").display()
     );
     Ok(())
+}
+
+/// How the run in `run_dir` was cut short ("interrupted at t = 1.03 s",
+/// "stopped by an error at …"), from its `summary.json`; `None` when it ran
+/// to its horizon or termination, or has no summary (a folder written by another tool).
+fn cut_short(run_dir: &Path) -> Result<Option<String>, String> {
+    let path = run_dir.join("summary.json");
+    let Ok(text) = std::fs::read_to_string(&path) else { return Ok(None) };
+    let summary: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{}: invalid JSON: {e}", path.display()))?;
+    let at = summary["simulated_s"].as_f64().unwrap_or(0.0);
+    Ok(match summary["ended_by"].as_str() {
+        Some("interrupted") => Some(format!("interrupted at t = {at:.2} s")),
+        Some("error") => Some(format!("stopped by an error at t = {at:.2} s ({})", summary["error"].as_str().unwrap_or("no message"))),
+        _ => None,
+    })
 }
 
 pub fn run(args: &ReportArgs) -> Result<(), String> {

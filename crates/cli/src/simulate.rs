@@ -28,6 +28,8 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
+use crate::interrupt::StopFlag;
+
 /// `--coordinator`: who sets the activations in muscle mode.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum CoordinatorArg {
@@ -156,7 +158,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         env.set_muscle_networks(nets).map_err(|e| e.to_string())?;
     }
     env.reset(conditions.clone(), args.phase).map_err(|e| e.to_string())?;
-    std::fs::create_dir_all(&args.out).map_err(|e| format!("{}: cannot create: {e}", args.out.display()))?;
+    gait_analysis::output::check_writable(&args.out).map_err(|e| e.to_string())?;
+    let stop = StopFlag::install()?;
 
     let contact_names: Vec<String> = env.contacts().iter().map(|c| model.bodies[c.body].name.clone()).collect();
     let muscles = !unit_names.is_empty();
@@ -168,21 +171,41 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let bar = ProgressBar::new(steps);
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} control steps {elapsed}").map_err(|e| e.to_string())?);
     let zero = vec![0.0; env.action_dim()];
-    let (mut ended, mut reward_sum, mut n, mut unconverged) = (None, 0.0, 0u64, 0usize);
+    let (mut end, mut reward_sum, mut n, mut unconverged) = (RunEnd::Horizon, 0.0, 0u64, 0usize);
     let t0 = Instant::now();
     for _ in 0..steps {
-        let out = match &mut cascade {
-            Some(c) => env.step_csn(&mut c.csn, &c.domains).map_err(|e| e.to_string())?.0,
-            None => env.step(&zero).map_err(|e| e.to_string())?,
+        if stop.raised() {
+            end = RunEnd::Interrupted;
+            break;
+        }
+        let step = match &mut cascade {
+            Some(c) => env.step_csn(&mut c.csn, &c.domains).map(|(out, _)| out),
+            None => env.step(&zero),
+        };
+        let out = match step {
+            Ok(out) => out,
+            Err(e) => {
+                end = RunEnd::Failed(e.to_string());
+                break;
+            }
+        };
+        let power = match (env.muscles(), env.muscle_data()) {
+            (Some(m), Some(md)) => match energy.rates(m, md, None, &mut rates) {
+                Ok(power) => Some(power),
+                Err(e) => {
+                    end = RunEnd::Failed(e.to_string());
+                    break;
+                }
+            },
+            _ => None,
         };
         let t = env.time();
         let clock = env.clock();
         let (q, _) = env.state_qv();
         traj.push_frame(t, clock.phi, clock.cycle, q);
         traj.push_contacts(env.contacts().iter().map(|c| (c.force, c.cop)));
-        if let (Some(m), Some(md)) = (env.muscles(), env.muscle_data()) {
+        if let (Some(md), Some(power)) = (env.muscle_data(), power) {
             traj.push_muscles(env.activations(), md.forces());
-            let power = energy.rates(m, md, None, &mut rates).map_err(|e| e.to_string())?;
             traj.metabolic_power.get_or_insert_with(Vec::new).push(power);
         }
         unconverged += out.unconverged_solves;
@@ -192,7 +215,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         n += 1;
         bar.inc(1);
         if let Some(term) = out.terminated {
-            ended = Some(term);
+            end = RunEnd::Terminated(term);
             break;
         }
         if out.truncated {
@@ -201,10 +224,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     }
     bar.finish_and_clear();
     let wall = t0.elapsed().as_secs_f64();
-    let write = |name: &str, text: &str| std::fs::write(args.out.join(name), text).map_err(|e| format!("{}: {e}", args.out.join(name).display()));
+    let simulated = traj.time.last().copied().unwrap_or(0.0);
+    let write = |name: &str, text: &str| gait_analysis::output::write_atomically(&args.out.join(name), text.as_bytes()).map_err(|e| e.to_string());
     traj.write(env.model(), &args.out).map_err(|e| e.to_string())?;
     write("rewards.csv", &rewards)?;
-    let termination = ended.as_ref().map_or_else(|| "horizon".to_string(), Termination::to_string);
     let summary = serde_json::json!({
         "model": model.source,
         "policy": policy.as_ref().map(|p| p.display().to_string()),
@@ -218,21 +241,53 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
             "cadence_steps_per_min": c.cadence(),
             "speed_m_s": c.speed(),
         })),
-        "simulated_s": env.time(),
+        "requested_s": args.seconds,
+        "simulated_s": simulated,
         "control_steps": n,
-        "ended_by": termination,
+        "ended_by": end.label(),
+        "error": match &end { RunEnd::Failed(m) => Some(m.as_str()), _ => None },
         "unconverged_qp_solves": unconverged,
         "mean_reward": if n > 0 { reward_sum / n as f64 } else { 0.0 },
-        "real_time_factor": env.time() / wall,
+        "real_time_factor": simulated / wall,
     });
+    // summary.json last: its presence marks a run folder whose other files are complete.
     write("summary.json", &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?)?;
-    println!("simulated {:.2} s in {wall:.2} s ({:.1}x real time), ended by {termination}; wrote {}", env.time(), env.time() / wall, args.out.display());
+    println!("simulated {simulated:.2} s in {wall:.2} s ({:.1}x real time), ended by {}; wrote {}", simulated / wall, end.label(), args.out.display());
     if unconverged > 0 {
         println!(
             "warning: {unconverged} coordination QP solves stopped at their iteration limit before the KKT tolerance (summary.json: unconverged_qp_solves)"
         );
     }
-    finish(args)
+    match end {
+        RunEnd::Failed(message) => {
+            Err(format!("the simulation failed at t = {simulated:.4} s: {message} (the {n} control steps before it are in {})", args.out.display()))
+        }
+        RunEnd::Interrupted => Err(format!("interrupted at t = {simulated:.4} s; the {n} control steps simulated are in {}", args.out.display())),
+        _ => finish(args),
+    }
+}
+
+/// How a simulated run ended (`summary.json`: `ended_by`).
+enum RunEnd {
+    /// The requested seconds were simulated.
+    Horizon,
+    /// The environment ended the episode (fall, tilt, instability).
+    Terminated(Termination),
+    /// SIGINT, SIGTERM or SIGHUP.
+    Interrupted,
+    /// A step failed (policy, coordination, muscle network): the message.
+    Failed(String),
+}
+
+impl RunEnd {
+    fn label(&self) -> String {
+        match self {
+            RunEnd::Horizon => "horizon".into(),
+            RunEnd::Terminated(t) => t.to_string(),
+            RunEnd::Interrupted => "interrupted".into(),
+            RunEnd::Failed(_) => "error".into(),
+        }
+    }
 }
 
 /// The manifest that drives the run: `--policy`, else in torque mode on the
@@ -288,8 +343,8 @@ fn play(args: &SimulateArgs, model: &skeleton::Model, conditions: &Conditions, c
         "simulated_s": traj.duration(),
         "frames": traj.len(),
     });
-    let path = args.out.join("summary.json");
-    std::fs::write(&path, serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?).map_err(|e| format!("{}: {e}", path.display()))?;
+    let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
+    gait_analysis::output::write_atomically(&args.out.join("summary.json"), text.as_bytes()).map_err(|e| e.to_string())?;
     println!("played {:.2} s of the reference gait ({} frames); wrote {}", traj.duration(), traj.len(), args.out.display());
     finish(args)
 }

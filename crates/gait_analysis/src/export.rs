@@ -56,10 +56,7 @@ pub fn angles_csv(model: &Model, trajectory: &Trajectory) -> Result<String, Anal
 
 /// Writes every export into `dir`; returns the file names.
 pub fn write_exports(model: &Model, trajectory: &Trajectory, dir: &Path) -> Result<Vec<String>, AnalysisError> {
-    let write = |name: &str, bytes: &[u8]| {
-        let p = dir.join(name);
-        std::fs::write(&p, bytes).map_err(|e| AnalysisError::file(p.display(), format!("cannot write: {e}")))
-    };
+    let write = |name: &str, bytes: &[u8]| crate::output::write_atomically(&dir.join(name), bytes);
     let h = crate::kinetics::frame_step(&trajectory.time)?;
     let bvh = configurations_to_bvh(model, &trajectory.q, h, CENTIMETRE).map_err(|e| AnalysisError::Input(e.to_string()))?;
     write("motion.bvh", bvh.to_text(5).as_bytes())?;

@@ -26,7 +26,9 @@
 //!    [`gps`]: GVS/GPS (Baker et al. 2009).
 //! 7. [`plots`]: PNG figures in the clinical layout; [`report`]: the report
 //!    folder (`report.json`, CSVs, PNGs, `index.html`).
-//! 8. Exports: [`export`] (BVH, CSV), [`opensim`] (`.mot`, `.sto`), glTF
+//! 8. Files are written atomically ([`output`]): a kill or a full disk
+//!    leaves the previous file or the new one, never a torn one.
+//! 9. Exports: [`export`] (BVH, CSV), [`opensim`] (`.mot`, `.sto`), glTF
 //!    binary with node animation (`anatomy::glb::to_glb_animated`, via [`export::write_glb`]).
 //!
 //! [`playback`] turns the kinematic reference gait into a trajectory (no
@@ -71,6 +73,7 @@ pub mod kinetics;
 pub mod muscles;
 pub mod norms;
 pub mod opensim;
+pub mod output;
 pub mod playback;
 pub mod plots;
 pub mod report;

@@ -325,10 +325,7 @@ fn spatiotemporal_csv(a: &Analysis) -> String {
 /// Writes the report folder `dir` (created) for `analysis` of `trajectory` on `model`.
 pub fn write_report(analysis: &Analysis, model: &Model, trajectory: &Trajectory, norms: &Norms, dir: &Path) -> Result<(), AnalysisError> {
     std::fs::create_dir_all(dir).map_err(|e| AnalysisError::file(dir.display(), format!("cannot create: {e}")))?;
-    let write = |name: &str, bytes: &[u8]| {
-        let p = dir.join(name);
-        std::fs::write(&p, bytes).map_err(|e| AnalysisError::file(p.display(), format!("cannot write: {e}")))
-    };
+    let write = |name: &str, bytes: &[u8]| crate::output::write_atomically(&dir.join(name), bytes);
     let json = serde_json::to_string_pretty(analysis).map_err(|e| AnalysisError::file(dir.join("report.json").display(), e.to_string()))?;
     write("report.json", json.as_bytes())?;
     write("spatiotemporal.csv", spatiotemporal_csv(analysis).as_bytes())?;

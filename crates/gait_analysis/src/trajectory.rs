@@ -200,10 +200,7 @@ impl Trajectory {
     pub fn write(&self, model: &Model, dir: &Path) -> Result<(), AnalysisError> {
         self.validate(model, &dir.display().to_string())?;
         std::fs::create_dir_all(dir).map_err(|e| AnalysisError::file(dir.display(), format!("cannot create: {e}")))?;
-        let write = |name: &str, text: String| {
-            let p = dir.join(name);
-            std::fs::write(&p, text).map_err(|e| AnalysisError::file(p.display(), format!("cannot write: {e}")))
-        };
+        let write = |name: &str, text: String| crate::output::write_atomically(&dir.join(name), text.as_bytes());
         let n = self.len();
         let mut traj = format!("time,phase,cycle,{}\n", q_names(model).join(","));
         for k in 0..n {

@@ -1,6 +1,6 @@
 //! Files the viewer writes: conditions in the command line's format
 //! (`csn_runtime::Conditions::from_json` reads them back), screenshots as
-//! PNG. The run itself is exported by `Simulation::export` through
+//! PNG, each written atomically (`gait_analysis::output`). The run itself is exported by `Simulation::export` through
 //! `gait_analysis` (BVH, animated glTF, report folder).
 
 use csn_runtime::Conditions;
@@ -9,7 +9,7 @@ use std::path::Path;
 /// Writes `c` to `path` in the command line's format.
 pub fn save_conditions(c: &Conditions, unit_names: &[String], path: &Path) -> Result<(), String> {
     let text = serde_json::to_string_pretty(&c.to_json(unit_names)).map_err(|e| e.to_string())?;
-    std::fs::write(path, text + "\n").map_err(|e| format!("{}: cannot write: {e}", path.display()))
+    gait_analysis::output::write_atomically(path, (text + "\n").as_bytes()).map_err(|e| e.to_string())
 }
 
 /// Reads conditions from `path` (errors name the file and entry).
@@ -21,7 +21,9 @@ pub fn load_conditions(path: &Path, unit_names: &[String]) -> Result<Conditions,
 
 /// Writes an RGBA image as PNG.
 pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<(), String> {
-    image.save_with_format(path, image::ImageFormat::Png).map_err(|e| format!("{}: cannot write PNG: {e}", path.display()))
+    let mut png = std::io::Cursor::new(Vec::new());
+    image.write_to(&mut png, image::ImageFormat::Png).map_err(|e| format!("{}: cannot encode PNG: {e}", path.display()))?;
+    gait_analysis::output::write_atomically(path, png.get_ref()).map_err(|e| e.to_string())
 }
 
 #[cfg(test)]
