@@ -3,6 +3,7 @@
 Usage: python make_test_networks.py OUT_DIR [--csn N_STATE N_ACTUATED]
        python make_test_networks.py OUT_DIR --paper-csn N_STATE N_ACTUATED [--quantize int8]
        python make_test_networks.py OUT_DIR --muscle N_STATE N_ACTUATED N_COORDINATION N_UNITS
+       python make_test_networks.py OUT_DIR --nan-policy N_STATE N_ACTUATED PHASE_INDEX
 
 Files written (seeded, deterministic):
 - mlp.onnx: obs [batch, 7] -> Gemm -> tanh -> Gemm -> action [batch, 4], and
@@ -21,10 +22,15 @@ Files written (seeded, deterministic):
   [batch, N_UNITS]): muscle_base.onnx and muscle_child.onnx, zero weights
   and seeded biases, so their pre-sigmoid outputs are known for any input
   (muscle.expected.json: `base`, `child`); muscle_wrong_dim.onnx (input
-  [batch, N_COORDINATION + 1]); muscle_csn.json, a two-network cascade
+  [batch, N_COORDINATION + 1]); muscle_wrong_width.onnx (output [batch, N_UNITS - 1]); muscle_csn.json, a two-network cascade
   manifest of contract version 2 with a `muscle` network per node; and
   muscle_timing.onnx with muscle_timing_csn.json, one base policy with a
-  3 x 256 muscle network of random weights (the trainer's shape), for timing.
+  3 x 256 muscle network of random weights (the trainer's shape), for timing;
+- with --nan-policy: nan_policy.onnx, zero actions while the phase the
+  policy sees (state entry PHASE_INDEX) is at least 0.2 and NaN below it (a
+  policy that fails mid-run: started at phase 0.3, it turns NaN when the
+  mirrored half of the cycle starts, its phase seen from 0), and
+  nan_csn.json, its one-network manifest.
 """
 import argparse
 import json
@@ -102,6 +108,7 @@ def muscle_networks(out, n_state, n_act, n_in, n_units):
     onnx.save(constant(n_in, base), out / "muscle_base.onnx")
     onnx.save(constant(n_in, child), out / "muscle_child.onnx")
     onnx.save(constant(n_in + 1, base), out / "muscle_wrong_dim.onnx")
+    onnx.save(constant(n_in, base[:-1]), out / "muscle_wrong_width.onnx")
     (out / "muscle.expected.json").write_text(json.dumps({"base": base.astype(float).tolist(), "child": child.astype(float).tolist()}))
     onnx.save(mlp(n_state, 32, n_act + 1, rng)[0], out / "policy_base.onnx")
     onnx.save(mlp(n_state, 32, n_act + 2, rng)[0], out / "policy_child.onnx")
@@ -119,6 +126,40 @@ def muscle_networks(out, n_state, n_act, n_in, n_units):
     onnx.save(timing, out / "muscle_timing.onnx")
     timing_nets = [{"name": "base", "policy": "policy_base.onnx", "children": [], "muscle": "muscle_timing.onnx"}]
     (out / "muscle_timing_csn.json").write_text(json.dumps({"format": "gaitnet-csn", "contract_version": 2, "networks": timing_nets}, indent=2))
+
+
+def nan_policy(out, n_state, n_act, phase_index):
+    """obs -> zeros + 0 * log(obs[:, phase_index] - 0.2): zeros for a phase of at least 0.2, NaN below."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    inits = [
+        numpy_helper.from_array(np.zeros((n_state, n_act + 1), np.float32), "w"),
+        numpy_helper.from_array(np.zeros(n_act + 1, np.float32), "b"),
+        numpy_helper.from_array(np.array([phase_index], np.int64), "phase_index"),
+        numpy_helper.from_array(np.array(0.2, np.float32), "threshold"),
+        numpy_helper.from_array(np.array(0.0, np.float32), "zero"),
+    ]
+    nodes = [
+        helper.make_node("Gemm", ["obs", "w", "b"], ["actions"]),
+        helper.make_node("Gather", ["obs", "phase_index"], ["phase"], axis=1),
+        helper.make_node("Sub", ["phase", "threshold"], ["margin"]),
+        helper.make_node("Log", ["margin"], ["log_margin"]),
+        helper.make_node("Mul", ["log_margin", "zero"], ["poison"]),
+        helper.make_node("Add", ["actions", "poison"], ["action"]),
+    ]
+    graph = helper.make_graph(
+        nodes,
+        "nan_policy",
+        [helper.make_tensor_value_info("obs", TensorProto.FLOAT, ["batch", n_state])],
+        [helper.make_tensor_value_info("action", TensorProto.FLOAT, ["batch", n_act + 1])],
+        inits,
+    )
+    model = helper.make_model(graph, opset_imports=[helper.make_opsetid("", 17)])
+    model.ir_version = 8
+    onnx.checker.check_model(model)
+    onnx.save(model, out / "nan_policy.onnx")
+    manifest = {"format": "gaitnet-csn", "contract_version": 1, "networks": [{"name": "base", "policy": "nan_policy.onnx", "children": []}]}
+    (out / "nan_csn.json").write_text(json.dumps(manifest, indent=2))
 
 
 def mlp(n_in, n_hidden, n_out, rng, input_name="obs", output_name="action"):
@@ -183,6 +224,7 @@ if __name__ == "__main__":
     shape.add_argument("--csn", nargs=2, type=int, metavar=("N_STATE", "N_ACTUATED"), help="also a two-network cascade")
     shape.add_argument("--paper-csn", nargs=2, type=int, metavar=("N_STATE", "N_ACTUATED"), help="only the paper's Figure 3 cascade (3 x 512 policies)")
     shape.add_argument("--muscle", nargs=4, type=int, metavar=("N_STATE", "N_ACTUATED", "N_COORDINATION", "N_UNITS"), help="only the muscle-network contract files")
+    shape.add_argument("--nan-policy", nargs=3, type=int, metavar=("N_STATE", "N_ACTUATED", "PHASE_INDEX"), help="only a policy that turns NaN below phase 0.2")
     ap.add_argument("--quantize", choices=quantization.SCHEMES, help="with --paper-csn: weights in this format (dynamic quantisation)")
     args = ap.parse_args()
     if args.quantize and not args.paper_csn:
@@ -191,6 +233,8 @@ if __name__ == "__main__":
         paper_cascade(args.out_dir, *args.paper_csn, args.quantize)
     elif args.muscle:
         muscle_networks(args.out_dir, *args.muscle)
+    elif args.nan_policy:
+        nan_policy(args.out_dir, *args.nan_policy)
     else:
         main(args.out_dir)
         if args.csn:

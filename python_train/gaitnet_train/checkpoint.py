@@ -31,6 +31,22 @@ def save_atomic(obj, path):
         raise
 
 
+class CheckpointError(RuntimeError):
+    """A checkpoint file that cannot be read back (truncated, corrupt, missing)."""
+
+
 def load(path):
-    """A checkpoint written by ``save_atomic``."""
-    return torch.load(path, map_location="cpu", weights_only=False)
+    """A checkpoint written by ``save_atomic``; a file that cannot be read
+    (truncated by a copy, damaged on disk) raises ``CheckpointError`` naming it."""
+    path = Path(path)
+    try:
+        return torch.load(path, map_location="cpu", weights_only=False)
+    except FileNotFoundError as e:
+        raise CheckpointError(f"{path}: no such checkpoint") from e
+    except Exception as e:  # torch raises RuntimeError, EOFError, UnpicklingError or zipfile errors by where the file breaks.
+        size = path.stat().st_size if path.exists() else 0
+        raise CheckpointError(
+            f"{path}: cannot read the checkpoint ({size} bytes: {type(e).__name__}: {e}); it is truncated or corrupt. "
+            "The trainer replaces checkpoints atomically, so a file damaged after writing is the likely cause: "
+            "restore it from a copy, or start the stage again without --resume"
+        ) from e

@@ -1,6 +1,7 @@
 """python_train: PPO reduces its loss, the muscle network fits QP targets,
 ONNX export equals torch through the Rust runtime, a cascade child runs on a
-frozen parent, checkpoints resume to the same next update, the Ray path
+frozen parent, checkpoints resume to the same next update (and a truncated
+one is a named error), the Ray path
 with two local workers, and the mirror of a coordination problem is the
 problem of the mirrored state."""
 import copy
@@ -163,6 +164,25 @@ def test_checkpoint_resume_gives_the_same_next_update(tmp_path):
     assert state["iteration"] == 2
     manifest = resumed.export("checkpoint.pt")
     assert json.loads(manifest.read_text())["networks"][0]["policy"] == "base.onnx"
+
+
+def test_a_truncated_checkpoint_at_resume_is_a_named_error_and_a_torn_log_row_is_dropped(tmp_path):
+    cfg = tiny_config()
+    train.run(dict(cfg, iterations=1), tmp_path / "a", progress=False)
+    path = tmp_path / "a" / "checkpoint.pt"
+    whole = path.read_bytes()
+    path.write_bytes(whole[: len(whole) // 2])
+    with pytest.raises(checkpoint.CheckpointError, match=r"checkpoint\.pt: cannot read the checkpoint .* truncated or corrupt"):
+        train.run(cfg, tmp_path / "a", resume=True, progress=False)
+    # The good checkpoint back, and a log row torn by a kill during its append: the resume drops the torn row.
+    path.write_bytes(whole)
+    log = tmp_path / "a" / "progress.csv"
+    log.write_text(log.read_text() + "1,0.5,")
+    resumed = train.run(cfg, tmp_path / "a", resume=True, progress=False)
+    rows = list(csv.DictReader(log.open()))
+    assert resumed.iteration == 2 and [r["iteration"] for r in rows] == ["1", "2"], rows
+    with pytest.raises(checkpoint.CheckpointError, match="no such checkpoint"):
+        checkpoint.load(tmp_path / "absent.pt")
 
 
 def test_ray_rollouts_with_two_local_workers(tmp_path):

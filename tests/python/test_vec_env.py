@@ -1,5 +1,7 @@
-"""gaitnet.VecEnv: API and shapes, auto-reset, errors, determinism per seed,
-the GIL released while stepping, and the Gymnasium wrapper."""
+"""gaitnet.VecEnv: API and shapes, auto-reset, errors, determinism per seed
+(and across thread counts under resets over random bodies in muscle mode),
+memory that settles under load, the GIL released while stepping, and the
+Gymnasium wrapper."""
 import threading
 import time
 
@@ -8,6 +10,7 @@ import pytest
 
 import gaitnet
 
+from gaitnet_train import vec_env_soak
 from gaitnet_train.gym_env import GaitNetVectorEnv
 
 # Six control steps per episode at 30 Hz; no pose optimisation: fast resets.
@@ -82,6 +85,30 @@ def test_same_seed_same_result_bit_for_bit_on_any_thread_count():
     a, b, c = rollout(5, threads=1), rollout(5, threads=2), rollout(6, threads=2)
     assert all(np.array_equal(x, y) for x, y in zip(a, b))
     assert not np.array_equal(a[0], c[0]), "another seed, other start phases"
+
+
+def test_muscle_mode_resets_over_random_bodies_are_bit_identical_on_1_and_2_threads():
+    def run(threads):
+        env = gaitnet.VecEnv(4, vec_env_soak.config("muscles", threads, horizon=0.4))
+        rng = np.random.default_rng(11)
+        out, ended = [env.reset(2)[0].copy()], 0
+        for _ in range(30):
+            obs, reward, term, trunc, _ = env.step(random_actions(env, rng))
+            out += [obs.copy(), reward.copy()]
+            ended += int(term.sum() + trunc.sum())
+        return out, ended
+
+    (a, ended), (b, _) = run(1), run(2)
+    assert ended >= 4, "every environment was reset at least once"
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+
+
+def test_memory_settles_under_load_with_resets():
+    # The full-length figures (10^6 torque-mode and 10^5 muscle-mode steps) come from `python -m gaitnet_train.vec_env_soak`.
+    for actuation, steps in (("torques", 40_000), ("muscles", 4_000)):
+        r = vec_env_soak.soak(actuation, steps, threads=2)
+        assert r["episodes_terminated"] + r["episodes_truncated"] > 100 and r["non_finite_steps"] == 0, r
+        assert r["growth_percent"] < 5.0, (actuation, r["memory_env_steps_mb"])
 
 
 def test_gil_is_released_during_step():

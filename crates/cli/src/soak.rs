@@ -203,7 +203,7 @@ fn resident_mb() -> Option<f64> {
 
 /// The `i`-th episode of a random soak.
 fn random_plan(i: usize, rng: &mut SplitMix64, anatomy: &anatomy::Anatomy) -> Result<Plan, String> {
-    let coordinator = if i % 2 == 0 { Coordinator::ExactQp } else { Coordinator::Network };
+    let coordinator = if i.is_multiple_of(2) { Coordinator::ExactQp } else { Coordinator::Network };
     let (label, conditions) = if i % PRESET_EVERY == PRESET_EVERY - 1 {
         let name = csn_runtime::presets::PRESETS[(i / PRESET_EVERY) % csn_runtime::presets::PRESETS.len()];
         (format!("preset {name}"), csn_runtime::presets::preset(name, anatomy)?)

@@ -156,6 +156,23 @@ fn muscle_networks_drive_the_environment() {
         e.contains("edited.json") && e.contains("network 'child'") && e.contains("muscle_wrong_dim.onnx") && e.contains(&format!("[batch, {n_in}]")),
         "{e}"
     );
+    let narrow = edit(&|v| v["networks"][0]["muscle"] = "muscle_wrong_width.onnx".into());
+    let e = manifest::load_muscle_networks(&narrow, &muscles, 1).err().unwrap();
+    let units = muscles.len();
+    assert!(
+        e.contains("network 'base'")
+            && e.contains("output `pre_activation` dims")
+            && e.contains(&format!("[batch, {units}]"))
+            && e.contains(&(units - 1).to_string()),
+        "{e}"
+    );
+    // A manifest naming a file that is not there: the error names the manifest, the network and the file.
+    let missing = edit(&|v| v["networks"][1]["muscle"] = "gone.onnx".into());
+    let e = manifest::load_muscle_networks(&missing, &muscles, 1).err().unwrap();
+    assert!(e.contains("edited.json") && e.contains("network 'child'") && e.contains("gone.onnx"), "{e}");
+    let missing = edit(&|v| v["networks"][0]["policy"] = "gone.onnx".into());
+    let e = manifest::load_csn(&missing, &model, &names, 1).err().unwrap();
+    assert!(e.contains("edited.json") && e.contains("network 'base'") && e.contains("gone.onnx"), "{e}");
     let v1 = edit(&|v| v["contract_version"] = 1.into());
     let e = manifest::load_csn(&v1, &model, &names, 1).err().unwrap();
     assert!(e.contains("network 'base'") && e.contains("`muscle` needs contract_version 2"), "{e}");

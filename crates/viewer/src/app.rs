@@ -16,13 +16,14 @@ use crate::scene::{Scene, ViewOptions};
 use crate::simulation::{Drive, Simulation};
 use crate::snapshot::Snapshot;
 use crate::viewport::ViewportCallback;
+use crate::watch::{ConditionsWatch, WATCH_INTERVAL_S};
 use anatomy::{Anatomy, Side};
 use csn_runtime::presets::{PRESETS, preset};
 use csn_runtime::{Actuation, Conditions};
 use eframe::egui;
 use gait_analysis::norms::Norms;
 use std::collections::VecDeque;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender};
 
@@ -109,6 +110,8 @@ pub struct ViewerApp {
     policy_path: String,
     policy_loaded: bool,
     conditions_path: String,
+    /// The conditions file followed for changes, and when it was last looked at.
+    watch: Option<(ConditionsWatch, Instant)>,
     export_dir: String,
     notice: String,
     error: String,
@@ -145,6 +148,7 @@ impl ViewerApp {
             policy_path: String::new(),
             policy_loaded: false,
             conditions_path: "conditions.json".into(),
+            watch: None,
             export_dir: "runs/viewer".into(),
             notice: String::new(),
             error: String::new(),
@@ -159,6 +163,31 @@ impl ViewerApp {
         self.version += 1;
         self.sent.push_back((self.version, Instant::now()));
         self.sim.send(Command::SetConditions(self.editor.conditions.clone(), self.version));
+    }
+
+    /// Follows `path`: each change that reads as valid conditions is applied;
+    /// one that does not is shown as an error and the conditions stay.
+    pub fn watch_conditions(&mut self, path: &Path) {
+        self.conditions_path = path.display().to_string();
+        self.watch = Some((ConditionsWatch::new(path), Instant::now()));
+    }
+
+    /// Looks at the watched conditions file, at most every [`WATCH_INTERVAL_S`].
+    fn poll_watch(&mut self) {
+        let Some((watch, last)) = &mut self.watch else { return };
+        if last.elapsed().as_secs_f64() < WATCH_INTERVAL_S {
+            return;
+        }
+        *last = Instant::now();
+        match watch.poll(self.editor.unit_names()) {
+            None => {}
+            Some(Ok(c)) => {
+                self.notice = format!("applied {}", watch.path().display());
+                self.editor.conditions = c;
+                self.send_conditions();
+            }
+            Some(Err(e)) => self.error = format!("{e} (the conditions in use are kept)"),
+        }
     }
 
     /// Size of the 3D view in the last frame, physical pixels.
@@ -200,6 +229,7 @@ impl ViewerApp {
                 Event::Error(e) => self.error = e,
             }
         }
+        self.poll_watch();
     }
 
     fn controls(&mut self, ui: &mut egui::Ui) {
@@ -311,6 +341,13 @@ impl ViewerApp {
                 match export::save_conditions(&self.editor.conditions, self.editor.unit_names(), &p) {
                     Ok(()) => self.notice = format!("wrote {}", p.display()),
                     Err(e) => self.error = e,
+                }
+            }
+            let mut watching = self.watch.is_some();
+            if ui.checkbox(&mut watching, "watch").on_hover_text("apply the file whenever it changes").changed() {
+                match watching {
+                    true => self.watch_conditions(&PathBuf::from(&self.conditions_path)),
+                    false => self.watch = None,
                 }
             }
             if ui.button("load").clicked() {

@@ -37,3 +37,4 @@ pub mod script;
 pub mod simulation;
 pub mod snapshot;
 pub mod viewport;
+pub mod watch;

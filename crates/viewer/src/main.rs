@@ -6,6 +6,7 @@
 //! viewer --headless --preset crouch --seconds 3 --screenshot out.png
 //! viewer --seconds 20 --measure            # scripted run: prints FPS, real-time factor, latencies
 //! viewer --reference walk.bvh --symmetrise # a motion-capture walk as the reference
+//! viewer --conditions c.json --watch       # apply c.json again whenever it changes
 //! ```
 
 use clap::{Parser, ValueEnum};
@@ -47,6 +48,9 @@ struct Args {
     /// Start with conditions from a file (the format of `gaitnet simulate --conditions`).
     #[arg(long)]
     conditions: Option<PathBuf>,
+    /// With --conditions: apply the file again whenever it changes (a bad change is shown and ignored).
+    #[arg(long, requires = "conditions")]
+    watch: bool,
     /// A CSN manifest of ONNX policies; default: the shipped muscle-mode GaitNet policy
     /// (assets/policies/gaitnet) where it exists and the model is the shipped one, else the
     /// zero-action controller.
@@ -180,7 +184,10 @@ fn run(args: Args) -> Result<(), String> {
                     Err(e) => ViewBackend::Unavailable(e),
                 },
             };
-            let app = ViewerApp::new(&anatomy, conditions, sim, backend, &preset_name)?;
+            let mut app = ViewerApp::new(&anatomy, conditions, sim, backend, &preset_name)?;
+            if let (true, Some(path)) = (args.watch, &args.conditions) {
+                app.watch_conditions(path);
+            }
             Ok(match script {
                 Some(s) => Box::new(ScriptedApp::new(app, s)) as Box<dyn eframe::App>,
                 None => Box::new(app),
