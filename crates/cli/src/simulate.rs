@@ -153,6 +153,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         (Coordinator::Network, None) => return Err("--coordinator network needs a policy manifest whose networks list muscle networks (field `muscle`)".into()),
         (Coordinator::Network, Some(p)) => Some(csn_runtime::manifest::load_muscle_networks(p, &anatomy.muscles, args.onnx_threads)?),
     };
+    let held = motion::reference_gait::hinges_held_at_neutral(&model).unwrap_or_default();
+    if !held.is_empty() {
+        println!("reference gait: hinges held at neutral by the PD controller (axes not sagittal): {}", held.join(", "));
+    }
     let mut env = Env::with_anatomy(anatomy, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
     if let Some(nets) = muscle_networks {
         env.set_muscle_networks(nets).map_err(|e| e.to_string())?;
@@ -241,6 +245,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
             "cadence_steps_per_min": c.cadence(),
             "speed_m_s": c.speed(),
         })),
+        "hinges_held_at_neutral": held,
         "requested_s": args.seconds,
         "simulated_s": simulated,
         "control_steps": n,

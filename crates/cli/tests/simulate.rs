@@ -1,5 +1,6 @@
 //! `gaitnet simulate` end to end on the shipped model.
 
+use std::path::PathBuf;
 use std::process::Command;
 
 #[test]
@@ -26,6 +27,34 @@ fn simulate_writes_its_files() {
     assert!((reference["speed_m_s"].as_f64().unwrap() - 1.35 * 110.0 / 120.0).abs() < 0.01, "{reference}");
     assert_eq!(summary["reference_source"], "generated");
     let _ = std::fs::remove_dir_all(&out);
+}
+
+/// A model whose elbow hinges turn about y (as the MASS human's do) is
+/// simulated, not refused: the reference gait holds that hinge at neutral and says so.
+#[test]
+fn a_model_with_a_non_sagittal_elbow_simulates() {
+    let dir = std::env::temp_dir().join(format!("gaitnet-elbow-y-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let shipped = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/model.json");
+    let mut model: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(shipped).unwrap()).unwrap();
+    for forearm in model["bodies"].as_array_mut().unwrap().iter_mut().filter(|b| b["name"].as_str().unwrap().starts_with("ForeArm")) {
+        forearm["joint"]["axis"] = serde_json::json!([0.0, 1.0, 0.0]);
+    }
+    std::fs::write(dir.join("model.json"), model.to_string()).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
+        .args(["simulate", "--torque", "--seconds", "10", "--model"])
+        .arg(dir.join("model.json"))
+        .arg("--out")
+        .arg(dir.join("run"))
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{stdout}{}", String::from_utf8_lossy(&o.stderr));
+    assert!(stdout.contains("hinges held at neutral") && stdout.contains("ForeArmL (axis [0, 1, 0]), ForeArmR (axis [0, 1, 0])"), "{stdout}");
+    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("run/summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["hinges_held_at_neutral"], serde_json::json!(["ForeArmL (axis [0, 1, 0])", "ForeArmR (axis [0, 1, 0])"]));
+    assert!(summary["simulated_s"].as_f64().unwrap() > 0.0);
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]

@@ -515,11 +515,14 @@ impl Rig {
             if b.joint.name() != kind {
                 return Err(fail(format!("body '{name}' has a {} joint, the reference gait needs {kind}", b.joint.name())));
             }
-            if let JointKind::Revolute { axis } = b.joint
-                && axis.x.abs() < SAGITTAL_HINGE_MIN_COS
-            {
+            Ok(i)
+        };
+        // The knee carries the leg: it must be a sagittal hinge. Elbows and toes that are not are held at neutral.
+        let knee = |name: &str| -> Result<usize, GaitError> {
+            let i = body(name, "revolute")?;
+            if !is_sagittal_hinge(model, i) {
                 return Err(fail(format!(
-                    "body '{name}': revolute axis {axis} is more than {:.0}° from ±x (the reference gait drives it as a sagittal hinge)",
+                    "body '{name}': revolute axis is more than {:.0}° from ±x (the reference gait drives the knee as a sagittal hinge)",
                     SAGITTAL_HINGE_MIN_COS.acos().to_degrees()
                 )));
             }
@@ -534,7 +537,7 @@ impl Rig {
         let limb = |s: &str, lateral: f64| -> Result<Limb, GaitError> {
             Ok(Limb {
                 femur: body(&format!("Femur{s}"), "ball")?,
-                tibia: body(&format!("Tibia{s}"), "revolute")?,
+                tibia: knee(&format!("Tibia{s}"))?,
                 talus: body(&format!("Talus{s}"), "ball")?,
                 arm: body(&format!("Arm{s}"), "ball")?,
                 forearm: body(&format!("ForeArm{s}"), "revolute")?,
@@ -602,13 +605,35 @@ fn joint_configuration(model: &Model, rig: &Rig, curves: &Curves, phase: f64, hi
     q
 }
 
-/// Sets revolute body `b` (a sagittal hinge, axis within 30° of ±x) to the
+/// Sets revolute body `b`, a sagittal hinge (axis within 30° of ±x), to the
 /// rotation whose component about world +x is `deg` degrees: the angle about
-/// its own axis is `deg / axis.x` (exactly `±deg` for an axis along ±x).
+/// its own axis is `deg / axis.x` (exactly `±deg` for an axis along ±x). A
+/// hinge about another axis stays at neutral ([`hinges_held_at_neutral`]).
 fn set_revolute(model: &Model, q: &mut [f64], b: usize, deg: f64) {
-    if let JointKind::Revolute { axis } = model.bodies[b].joint {
+    if let JointKind::Revolute { axis } = model.bodies[b].joint
+        && is_sagittal_hinge(model, b)
+    {
         q[model.bodies[b].idx_q] = deg.to_radians() / axis.x;
     }
+}
+
+fn is_sagittal_hinge(model: &Model, b: usize) -> bool {
+    matches!(model.bodies[b].joint, JointKind::Revolute { axis } if axis.x.abs() >= SAGITTAL_HINGE_MIN_COS)
+}
+
+/// The elbow and toe hinges of `model` that the reference gait would drive
+/// but holds at neutral, their axes not sagittal (more than 30° from ±x), as
+/// "BODY (axis [x, y, z])"; the PD controller then holds them there. An
+/// error when the model does not have the humanoid structure the reference gait needs.
+pub fn hinges_held_at_neutral(model: &Model) -> Result<Vec<String>, GaitError> {
+    let rig = Rig::new(model)?;
+    let hinges = rig.limbs.iter().flat_map(|l| [l.forearm, l.toes[0], l.toes[1]]);
+    Ok(hinges
+        .filter_map(|b| match model.bodies[b].joint {
+            JointKind::Revolute { axis } if !is_sagittal_hinge(model, b) => Some(format!("{} (axis {axis})", model.bodies[b].name)),
+            _ => None,
+        })
+        .collect())
 }
 
 /// World positions, relative to the root origin, of each foot's contact corners.
@@ -876,9 +901,10 @@ fn solve7(mut a: [[f64; 8]; 7]) -> [f64; 7] {
     x
 }
 
-/// The knees, elbows and toes are driven as sagittal hinges: their revolute
-/// axes must be within 30° of ±x (cos 30°); other models' oblique knee axes
-/// (e.g. a few degrees off x) are accepted.
+/// The knees, elbows and toes are driven as sagittal hinges where their
+/// revolute axes are within 30° of ±x (cos 30°): other models' oblique knee
+/// axes (e.g. a few degrees off x) are accepted; a knee further off is an
+/// error, an elbow or toe further off is held at neutral.
 const SAGITTAL_HINGE_MIN_COS: f64 = 0.866_025_403_784_438_6;
 
 /// Knee flexion, rad, below which the leg solve's barrier grows (full extension).
