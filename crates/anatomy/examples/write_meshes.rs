@@ -9,10 +9,17 @@ fn main() {
 
 fn run() -> Result<(), anatomy::AnatomyError> {
     let model = anatomy::Anatomy::shipped()?;
-    let meshes = anatomy::bone_meshes(&model.skeleton, &anatomy::shipped_model_path().display().to_string())?;
+    let meshes = anatomy::bone_meshes(
+        &model.skeleton,
+        &anatomy::shipped_model_path().display().to_string(),
+    )?;
     let path = anatomy::shipped_meshes_path();
     anatomy::write_glb(&meshes, &path)?;
     let triangles: usize = meshes.iter().map(anatomy::BoneMesh::triangles).sum();
-    println!("wrote {} ({} meshes, {triangles} triangles)", path.display(), meshes.len());
+    println!(
+        "wrote {} ({} meshes, {triangles} triangles)",
+        path.display(),
+        meshes.len()
+    );
     Ok(())
 }

@@ -4,8 +4,13 @@
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let (law, path) = match args.as_slice() {
-        [] => (anatomy::generator::shipped_law(), anatomy::shipped_model_path()),
-        [flag, path] if flag == "--rigid-tendons" => (anatomy::generator::rigid_tendon_law(), path.into()),
+        [] => (
+            anatomy::generator::shipped_law(),
+            anatomy::shipped_model_path(),
+        ),
+        [flag, path] if flag == "--rigid-tendons" => {
+            (anatomy::generator::rigid_tendon_law(), path.into())
+        }
         _ => {
             eprintln!("usage: write_model [--rigid-tendons PATH]");
             std::process::exit(2);

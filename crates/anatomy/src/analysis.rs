@@ -57,33 +57,66 @@ impl<'a> Evaluator<'a> {
     /// The coordination data (moment arms, J^c, F^p, s_joint) at configuration `q`.
     pub fn at(&mut self, q: &[f64]) -> Result<Coordination<'_>, MuscleError> {
         let mm = &self.anatomy.muscles;
-        muscle_sim::update(mm, &mut self.md, &mut self.sd, q, &self.zero_v, &self.zero_a)?;
+        muscle_sim::update(
+            mm,
+            &mut self.md,
+            &mut self.sd,
+            q,
+            &self.zero_v,
+            &self.zero_a,
+        )?;
         muscle_sim::coordination_data(mm, &mut self.md)
     }
 
     /// Path lengths of all units at `q`, m.
     pub fn lengths(&mut self, q: &[f64]) -> Result<Vec<f64>, MuscleError> {
-        muscle_sim::update(&self.anatomy.muscles, &mut self.md, &mut self.sd, q, &self.zero_v, &self.zero_a)?;
+        muscle_sim::update(
+            &self.anatomy.muscles,
+            &mut self.md,
+            &mut self.sd,
+            q,
+            &self.zero_v,
+            &self.zero_a,
+        )?;
         Ok(self.md.lengths().to_vec())
     }
 
     /// Normalised fibre lengths of all units at `q` (elastic tendons: at full activation).
     pub fn fibre_lengths(&mut self, q: &[f64]) -> Result<Vec<f64>, MuscleError> {
-        Ok(self.fibre_length_pairs(q)?.into_iter().map(|(_, full)| full).collect())
+        Ok(self
+            .fibre_length_pairs(q)?
+            .into_iter()
+            .map(|(_, full)| full)
+            .collect())
     }
 
     /// Normalised fibre lengths of all units at `q`, at rest and at full
     /// activation (equal with rigid tendons; elastic ones stretch under load).
     pub fn fibre_length_pairs(&mut self, q: &[f64]) -> Result<Vec<(f64, f64)>, MuscleError> {
-        muscle_sim::update(&self.anatomy.muscles, &mut self.md, &mut self.sd, q, &self.zero_v, &self.zero_a)?;
-        Ok(self.md.fiber_states().iter().map(|f| (f.rest_norm_length, f.norm_length)).collect())
+        muscle_sim::update(
+            &self.anatomy.muscles,
+            &mut self.md,
+            &mut self.sd,
+            q,
+            &self.zero_v,
+            &self.zero_a,
+        )?;
+        Ok(self
+            .md
+            .fiber_states()
+            .iter()
+            .map(|f| (f.rest_norm_length, f.norm_length))
+            .collect())
     }
 }
 
 /// Moment arm of unit `m` on velocity DoF `dof` from coordination data (0 when the unit does not span it), m.
 pub fn moment_arm(c: &Coordination, anatomy: &Anatomy, m: usize, dof: usize) -> f64 {
     let related = anatomy.muscles.related_dofs(m);
-    related.iter().position(|&d| d == dof).map_or(0.0, |i| c.moment_arms(m)[i])
+    related
+        .iter()
+        .position(|&d| d == dof)
+        .map_or(0.0, |i| c.moment_arms(m)[i])
 }
 
 /// Maximal active torque about velocity DoF `dof` in direction `sign` (±1),
@@ -95,7 +128,8 @@ pub fn max_active_torque(c: &Coordination, anatomy: &Anatomy, dof: usize, sign: 
 
 /// Velocity index of a function's DoF for a unit on `side`, if the skeleton has the body.
 pub fn function_dof(skel: &Model, f: &Function, side: Side) -> Option<usize> {
-    skel.body_index(&f.body(side)).map(|b| skel.bodies[b].idx_v + f.dof)
+    skel.body_index(&f.body(side))
+        .map(|b| skel.bodies[b].idx_v + f.dof)
 }
 
 /// The peak over the DoF's range of motion of the maximal active torque of one joint action.
@@ -136,15 +170,32 @@ pub const CAPACITY_ACTIONS: &[&str] = &[
 /// `steps` + 1 samples over `range_deg` (right-side DoF coordinate, deg;
 /// mirrored for the left side like annotation ranges) or, when `None`, over
 /// the skeleton's range of motion, other joints neutral.
-pub fn capacity(anatomy: &Anatomy, action: &str, side: Side, range_deg: Option<(f64, f64)>, steps: usize) -> Result<Capacity, String> {
+pub fn capacity(
+    anatomy: &Anatomy,
+    action: &str,
+    side: Side,
+    range_deg: Option<(f64, f64)>,
+    steps: usize,
+) -> Result<Capacity, String> {
     let mut f = Function::parse(action)?;
     f.range_deg = range_deg;
     let skel = &anatomy.skeleton;
-    let b = skel.body_index(&f.body(side)).ok_or_else(|| format!("the skeleton has no body '{}'", f.body(side)))?;
+    let b = skel
+        .body_index(&f.body(side))
+        .ok_or_else(|| format!("the skeleton has no body '{}'", f.body(side)))?;
     let dof = skel.bodies[b].idx_v + f.dof;
-    let (lo, hi) = f.range(side, skel.dofs.lower[dof].max(-std::f64::consts::PI), skel.dofs.upper[dof].min(std::f64::consts::PI));
+    let (lo, hi) = f.range(
+        side,
+        skel.dofs.lower[dof].max(-std::f64::consts::PI),
+        skel.dofs.upper[dof].min(std::f64::consts::PI),
+    );
     let mut ev = Evaluator::new(anatomy);
-    let mut best = Capacity { action: f.text(), side, peak_nm: 0.0, at_deg: 0.0 };
+    let mut best = Capacity {
+        action: f.text(),
+        side,
+        peak_nm: 0.0,
+        at_deg: 0.0,
+    };
     for i in 0..=steps {
         let angle = lo + (hi - lo) * i as f64 / steps as f64;
         let q = single_dof_pose(skel, b, f.dof, angle);
@@ -160,5 +211,8 @@ pub fn capacity(anatomy: &Anatomy, action: &str, side: Side, range_deg: Option<(
 
 /// Body masses by name, kg.
 pub fn segment_masses(skel: &Model) -> Vec<(String, f64)> {
-    skel.bodies.iter().map(|b| (b.name.clone(), b.inertia.mass)).collect()
+    skel.bodies
+        .iter()
+        .map(|b| (b.name.clone(), b.inertia.mass))
+        .collect()
 }

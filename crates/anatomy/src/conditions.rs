@@ -34,7 +34,12 @@ impl Range {
         if value.is_finite() && (self.lo..=self.hi).contains(&value) {
             Ok(())
         } else {
-            Err(AnatomyError::Parameter { name: name.to_string(), value, lo: self.lo, hi: self.hi })
+            Err(AnatomyError::Parameter {
+                name: name.to_string(),
+                value,
+                lo: self.lo,
+                hi: self.hi,
+            })
         }
     }
 }
@@ -63,7 +68,11 @@ pub struct ConditionEntry {
 
 impl ConditionEntry {
     fn new(name: String, range: Range) -> ConditionEntry {
-        ConditionEntry { name, range, default: 1.0 }
+        ConditionEntry {
+            name,
+            range,
+            default: 1.0,
+        }
     }
 }
 
@@ -71,13 +80,22 @@ impl ConditionEntry {
 /// contracture per unit in the model's unit order.
 pub fn anatomy_conditions(anatomy: &Anatomy) -> Vec<ConditionEntry> {
     let units = anatomy.muscles.units();
-    let body = BODY_PARAMETERS.iter().map(|p| ConditionEntry::new(p.name.to_string(), p.range));
-    let weakness = units.iter().map(|u| ConditionEntry::new(format!("weakness.{}", u.name), WEAKNESS_RANGE));
-    let contracture = units.iter().map(|u| ConditionEntry::new(format!("contracture.{}", u.name), CONTRACTURE_RANGE));
+    let body = BODY_PARAMETERS
+        .iter()
+        .map(|p| ConditionEntry::new(p.name.to_string(), p.range));
+    let weakness = units
+        .iter()
+        .map(|u| ConditionEntry::new(format!("weakness.{}", u.name), WEAKNESS_RANGE));
+    let contracture = units
+        .iter()
+        .map(|u| ConditionEntry::new(format!("contracture.{}", u.name), CONTRACTURE_RANGE));
     body.chain(weakness).chain(contracture).collect()
 }
 
 /// `C_gait`: stride and cadence ratios.
 pub fn gait_conditions() -> Vec<ConditionEntry> {
-    vec![ConditionEntry::new("gait.stride".into(), STRIDE_RANGE), ConditionEntry::new("gait.cadence".into(), CADENCE_RANGE)]
+    vec![
+        ConditionEntry::new("gait.stride".into(), STRIDE_RANGE),
+        ConditionEntry::new("gait.cadence".into(), CADENCE_RANGE),
+    ]
 }

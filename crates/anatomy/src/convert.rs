@@ -20,7 +20,8 @@ use std::path::Path;
 pub fn convert_mass(skeleton_xml: &Path, muscle_xml: &Path) -> Result<ModelFile, AnatomyError> {
     let skel = skeleton::mass_xml::load_mass_skeleton(skeleton_xml, &Default::default())?;
     let file = muscle_xml.display().to_string();
-    let text = std::fs::read_to_string(muscle_xml).map_err(|e| AnatomyError::file(&file, format!("cannot read: {e}")))?;
+    let text = std::fs::read_to_string(muscle_xml)
+        .map_err(|e| AnatomyError::file(&file, format!("cannot read: {e}")))?;
     let specs = muscle_sim::parse_mass_muscles(&text, &file)?;
     let mut data = Data::new(&skel);
     skeleton::forward_kinematics_positions(&skel, &mut data, &skel.neutral());
@@ -29,14 +30,28 @@ pub fn convert_mass(skeleton_xml: &Path, muscle_xml: &Path) -> Result<ModelFile,
         let element = format!("Unit '{}'", s.name);
         let mut waypoints = Vec::with_capacity(s.waypoints.len());
         for (k, w) in s.waypoints.iter().enumerate() {
-            let b = skel
-                .body_index(&w.body)
-                .ok_or_else(|| AnatomyError::invalid(&file, format!("{element} / Waypoint #{}", k + 1), "body", format!("unknown body '{}'", w.body)))?;
-            waypoints.push(WaypointEntry { body: w.body.clone(), point: data.pose[b].point_to_child(w.position).to_array() });
+            let b = skel.body_index(&w.body).ok_or_else(|| {
+                AnatomyError::invalid(
+                    &file,
+                    format!("{element} / Waypoint #{}", k + 1),
+                    "body",
+                    format!("unknown body '{}'", w.body),
+                )
+            })?;
+            waypoints.push(WaypointEntry {
+                body: w.body.clone(),
+                point: data.pose[b].point_to_child(w.position).to_array(),
+            });
         }
-        let rest_length: f64 = s.waypoints.windows(2).map(|p| (p[1].position - p[0].position).length()).sum();
+        let rest_length: f64 = s
+            .waypoints
+            .windows(2)
+            .map(|p| (p[1].position - p[0].position).length())
+            .sum();
         let side = Side::of_name(&s.name);
-        let muscle = skeleton::mirror::split_side_prefix(&s.name).map_or(s.name.as_str(), |(_, rest)| rest).replace('_', " ");
+        let muscle = skeleton::mirror::split_side_prefix(&s.name)
+            .map_or(s.name.as_str(), |(_, rest)| rest)
+            .replace('_', " ");
         muscles.push(MuscleEntry {
             name: s.name.clone(),
             side,
@@ -46,7 +61,13 @@ pub fn convert_mass(skeleton_xml: &Path, muscle_xml: &Path) -> Result<ModelFile,
             tendon_slack_length_m: s.lt * rest_length,
             pennation_rad: s.pennation,
             type1_fraction: s.type1_fraction,
-            source: format!("converted from {}", muscle_xml.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_else(|| file.clone())),
+            source: format!(
+                "converted from {}",
+                muscle_xml
+                    .file_name()
+                    .map(|n| n.to_string_lossy().into_owned())
+                    .unwrap_or_else(|| file.clone())
+            ),
             functions: vec![],
             waypoints,
         });
@@ -54,7 +75,11 @@ pub fn convert_mass(skeleton_xml: &Path, muscle_xml: &Path) -> Result<ModelFile,
     Ok(ModelFile {
         format: FORMAT.to_string(),
         version: VERSION,
-        description: format!("converted from MASS XML: skeleton {}, muscles {}", skeleton_xml.display(), muscle_xml.display()),
+        description: format!(
+            "converted from MASS XML: skeleton {}, muscles {}",
+            skeleton_xml.display(),
+            muscle_xml.display()
+        ),
         gravity: skel.gravity.to_array(),
         via_point_blend_radius: DEFAULT_BLEND_RADIUS,
         force_length_curves: None,

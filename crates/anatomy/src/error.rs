@@ -34,11 +34,24 @@ pub enum AnatomyError {
 }
 
 impl AnatomyError {
-    pub(crate) fn invalid(file: &str, entry: impl Into<String>, field: impl Into<String>, message: impl Into<String>) -> Self {
-        AnatomyError::Model(skeleton::ModelError::Invalid { file: file.to_string(), entry: entry.into(), field: field.into(), message: message.into() })
+    pub(crate) fn invalid(
+        file: &str,
+        entry: impl Into<String>,
+        field: impl Into<String>,
+        message: impl Into<String>,
+    ) -> Self {
+        AnatomyError::Model(skeleton::ModelError::Invalid {
+            file: file.to_string(),
+            entry: entry.into(),
+            field: field.into(),
+            message: message.into(),
+        })
     }
 
     pub(crate) fn file(file: &str, message: impl Into<String>) -> Self {
-        AnatomyError::Model(skeleton::ModelError::File { file: file.to_string(), message: message.into() })
+        AnatomyError::Model(skeleton::ModelError::File {
+            file: file.to_string(),
+            message: message.into(),
+        })
     }
 }

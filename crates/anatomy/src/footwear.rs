@@ -38,7 +38,10 @@ pub struct Footwear {
 impl Footwear {
     /// Checks both thicknesses against [`INSOLE_RANGE`]; the error names the entry.
     pub fn validate(&self) -> Result<(), AnatomyError> {
-        INSOLE_NAMES.iter().zip(self.insole).try_for_each(|(name, t)| INSOLE_RANGE.check(name, t))
+        INSOLE_NAMES
+            .iter()
+            .zip(self.insole)
+            .try_for_each(|(name, t)| INSOLE_RANGE.check(name, t))
     }
 
     /// Whether both feet are barefoot.
@@ -50,7 +53,12 @@ impl Footwear {
 /// Adds the insoles of `footwear` to the contact boxes of `bodies` (see the
 /// module doc); `source` names the file in errors. A foot box must have one
 /// axis vertical at the neutral pose.
-pub(crate) fn add_insoles(bodies: &mut [BodySpec], footwear: &Footwear, gravity: DVec3, source: &str) -> Result<(), AnatomyError> {
+pub(crate) fn add_insoles(
+    bodies: &mut [BodySpec],
+    footwear: &Footwear,
+    gravity: DVec3,
+    source: &str,
+) -> Result<(), AnatomyError> {
     footwear.validate()?;
     if footwear.is_barefoot() {
         return Ok(());
@@ -84,7 +92,10 @@ pub(crate) fn add_insoles(bodies: &mut [BodySpec], footwear: &Footwear, gravity:
 /// The insoles of a model shod with `footwear`, for display: per contact box
 /// of a shod foot, its body and the bottom slab of the box as thick as the
 /// insole, in the body's link frame. Boxes without a vertical axis are skipped.
-pub fn insole_slabs(model: &Model, footwear: &Footwear) -> Result<Vec<(usize, BoxShape)>, AnatomyError> {
+pub fn insole_slabs(
+    model: &Model,
+    footwear: &Footwear,
+) -> Result<Vec<(usize, BoxShape)>, AnatomyError> {
     let neutral = neutral_poses(model);
     let mut out = Vec::new();
     for (side, t) in footwear.insole.into_iter().enumerate() {
@@ -96,8 +107,18 @@ pub fn insole_slabs(model: &Model, footwear: &Footwear) -> Result<Vec<(usize, Bo
                 if let Some((axis, up)) = vertical_axis(neutral[b].rot * bx.pose.rot) {
                     let mut size = bx.size;
                     size[axis] = t;
-                    let pos = bx.pose.pos + bx.pose.rot.col(axis) * (-up * 0.5 * (bx.size[axis] - t));
-                    out.push((b, BoxShape { pose: Transform { rot: bx.pose.rot, pos }, size }));
+                    let pos =
+                        bx.pose.pos + bx.pose.rot.col(axis) * (-up * 0.5 * (bx.size[axis] - t));
+                    out.push((
+                        b,
+                        BoxShape {
+                            pose: Transform {
+                                rot: bx.pose.rot,
+                                pos,
+                            },
+                            size,
+                        },
+                    ));
                 }
             }
         }
@@ -114,18 +135,33 @@ fn neutral_poses(model: &Model) -> Vec<Transform> {
 
 /// The bodies with contact boxes at or below the shank of `side` (0 left, 1 right).
 fn foot_bodies(model: &Model, side: usize, source: &str) -> Result<Vec<usize>, AnatomyError> {
-    let shank = BODY_PARAMETERS.iter().find(|p| p.name == SHANKS[side]).map(|p| p.bodies[0]).expect("shank parameters are body parameters");
-    let root = model.body_index(shank).ok_or_else(|| AnatomyError::invalid(source, shank, "bodies", "an insole needs this shank body"))?;
-    let foot: Vec<usize> = (0..model.nbodies()).filter(|&b| is_below(model, b, root) && !model.bodies[b].contact_boxes.is_empty()).collect();
+    let shank = BODY_PARAMETERS
+        .iter()
+        .find(|p| p.name == SHANKS[side])
+        .map(|p| p.bodies[0])
+        .expect("shank parameters are body parameters");
+    let root = model.body_index(shank).ok_or_else(|| {
+        AnatomyError::invalid(source, shank, "bodies", "an insole needs this shank body")
+    })?;
+    let foot: Vec<usize> = (0..model.nbodies())
+        .filter(|&b| is_below(model, b, root) && !model.bodies[b].contact_boxes.is_empty())
+        .collect();
     if foot.is_empty() {
-        return Err(AnatomyError::invalid(source, shank, "contact_boxes", "an insole needs contact boxes below the shank"));
+        return Err(AnatomyError::invalid(
+            source,
+            shank,
+            "contact_boxes",
+            "an insole needs contact boxes below the shank",
+        ));
     }
     Ok(foot)
 }
 
 /// The box axis (index, and +1 if it points up, −1 if down) that is vertical for box-to-world rotation `world`.
 fn vertical_axis(world: DMat3) -> Option<(usize, f64)> {
-    (0..3).find(|&i| world.col(i).y.abs() > 1.0 - 1e-9).map(|i| (i, world.col(i).y.signum()))
+    (0..3)
+        .find(|&i| world.col(i).y.abs() > 1.0 - 1e-9)
+        .map(|i| (i, world.col(i).y.signum()))
 }
 
 /// Whether body `b` is `root` or one of its descendants.

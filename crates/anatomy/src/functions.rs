@@ -66,35 +66,110 @@ const LIMB_BALL: &[(&str, usize, f64)] = &[
     ("abduction", 2, -1.0),
 ];
 const HINGE: &[(&str, usize, f64)] = &[("flexion", 0, 1.0), ("extension", 0, -1.0)];
-const AXIAL: &[(&str, usize, f64)] =
-    &[("flexion", 0, 1.0), ("extension", 0, -1.0), ("contralateral rotation", 1, 1.0), ("ipsilateral rotation", 1, -1.0), ("lateral bending", 2, 1.0)];
+const AXIAL: &[(&str, usize, f64)] = &[
+    ("flexion", 0, 1.0),
+    ("extension", 0, -1.0),
+    ("contralateral rotation", 1, 1.0),
+    ("ipsilateral rotation", 1, -1.0),
+    ("lateral bending", 2, 1.0),
+];
 
 /// Every joint of the vocabulary.
 pub const JOINTS: &[Joint] = &[
-    Joint { name: "hip", body: "Femur", sided: true, ball: true, actions: LIMB_BALL },
-    Joint { name: "knee", body: "Tibia", sided: true, ball: false, actions: HINGE },
+    Joint {
+        name: "hip",
+        body: "Femur",
+        sided: true,
+        ball: true,
+        actions: LIMB_BALL,
+    },
+    Joint {
+        name: "knee",
+        body: "Tibia",
+        sided: true,
+        ball: false,
+        actions: HINGE,
+    },
     Joint {
         name: "ankle",
         body: "Talus",
         sided: true,
         ball: true,
-        actions: &[("plantarflexion", 0, 1.0), ("dorsiflexion", 0, -1.0), ("inversion", 2, 1.0), ("eversion", 2, -1.0)],
+        actions: &[
+            ("plantarflexion", 0, 1.0),
+            ("dorsiflexion", 0, -1.0),
+            ("inversion", 2, 1.0),
+            ("eversion", 2, -1.0),
+        ],
     },
-    Joint { name: "medial toes", body: "FootThumb", sided: true, ball: false, actions: HINGE },
-    Joint { name: "lateral toes", body: "FootPinky", sided: true, ball: false, actions: HINGE },
-    Joint { name: "lumbar", body: "Spine", sided: false, ball: true, actions: AXIAL },
-    Joint { name: "thoracic", body: "Torso", sided: false, ball: true, actions: AXIAL },
-    Joint { name: "neck", body: "Neck", sided: false, ball: true, actions: AXIAL },
-    Joint { name: "head", body: "Head", sided: false, ball: true, actions: AXIAL },
+    Joint {
+        name: "medial toes",
+        body: "FootThumb",
+        sided: true,
+        ball: false,
+        actions: HINGE,
+    },
+    Joint {
+        name: "lateral toes",
+        body: "FootPinky",
+        sided: true,
+        ball: false,
+        actions: HINGE,
+    },
+    Joint {
+        name: "lumbar",
+        body: "Spine",
+        sided: false,
+        ball: true,
+        actions: AXIAL,
+    },
+    Joint {
+        name: "thoracic",
+        body: "Torso",
+        sided: false,
+        ball: true,
+        actions: AXIAL,
+    },
+    Joint {
+        name: "neck",
+        body: "Neck",
+        sided: false,
+        ball: true,
+        actions: AXIAL,
+    },
+    Joint {
+        name: "head",
+        body: "Head",
+        sided: false,
+        ball: true,
+        actions: AXIAL,
+    },
     Joint {
         name: "shoulder girdle",
         body: "Shoulder",
         sided: true,
         ball: true,
-        actions: &[("protraction", 1, 1.0), ("retraction", 1, -1.0), ("depression", 2, 1.0), ("elevation", 2, -1.0)],
+        actions: &[
+            ("protraction", 1, 1.0),
+            ("retraction", 1, -1.0),
+            ("depression", 2, 1.0),
+            ("elevation", 2, -1.0),
+        ],
     },
-    Joint { name: "shoulder", body: "Arm", sided: true, ball: true, actions: LIMB_BALL },
-    Joint { name: "elbow", body: "ForeArm", sided: true, ball: false, actions: HINGE },
+    Joint {
+        name: "shoulder",
+        body: "Arm",
+        sided: true,
+        ball: true,
+        actions: LIMB_BALL,
+    },
+    Joint {
+        name: "elbow",
+        body: "ForeArm",
+        sided: true,
+        ball: false,
+        actions: HINGE,
+    },
     Joint {
         name: "wrist",
         body: "Hand",
@@ -129,29 +204,54 @@ pub struct Function {
 impl Function {
     /// Parses `"joint: action"` or `"joint: action [lo, hi]"`; the error lists what is accepted.
     pub fn parse(text: &str) -> Result<Function, String> {
-        let (j, a) = text.split_once(':').ok_or_else(|| format!("'{text}' is not of the form \"joint: action\""))?;
+        let (j, a) = text
+            .split_once(':')
+            .ok_or_else(|| format!("'{text}' is not of the form \"joint: action\""))?;
         let (j, mut a) = (j.trim(), a.trim());
         let mut range_deg = None;
         if let Some(open) = a.find('[') {
-            let inner = a[open + 1..].strip_suffix(']').ok_or_else(|| format!("'{text}': a range must end the annotation, as in [-60, 30]"))?;
+            let inner = a[open + 1..].strip_suffix(']').ok_or_else(|| {
+                format!("'{text}': a range must end the annotation, as in [-60, 30]")
+            })?;
             let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
             let nums: Result<Vec<f64>, _> = parts.iter().map(|p| p.parse::<f64>()).collect();
             match nums.as_deref() {
-                Ok([lo, hi]) if lo.is_finite() && hi.is_finite() && lo < hi => range_deg = Some((*lo, *hi)),
-                _ => return Err(format!("'{text}': the range must be two increasing numbers of degrees, as in [-60, 30]")),
+                Ok([lo, hi]) if lo.is_finite() && hi.is_finite() && lo < hi => {
+                    range_deg = Some((*lo, *hi))
+                }
+                _ => {
+                    return Err(format!(
+                        "'{text}': the range must be two increasing numbers of degrees, as in [-60, 30]"
+                    ));
+                }
             }
             a = a[..open].trim();
         }
-        let joint = JOINTS
-            .iter()
-            .find(|x| x.name == j)
-            .ok_or_else(|| format!("unknown joint '{j}' (known: {})", JOINTS.iter().map(|x| x.name).collect::<Vec<_>>().join(", ")))?;
-        let &(action, dof, sign_right) = joint
-            .actions
-            .iter()
-            .find(|x| x.0 == a)
-            .ok_or_else(|| format!("unknown action '{a}' of the {j} (known: {})", joint.actions.iter().map(|x| x.0).collect::<Vec<_>>().join(", ")))?;
-        Ok(Function { joint, action, dof, sign_right, range_deg })
+        let joint = JOINTS.iter().find(|x| x.name == j).ok_or_else(|| {
+            format!(
+                "unknown joint '{j}' (known: {})",
+                JOINTS.iter().map(|x| x.name).collect::<Vec<_>>().join(", ")
+            )
+        })?;
+        let &(action, dof, sign_right) =
+            joint.actions.iter().find(|x| x.0 == a).ok_or_else(|| {
+                format!(
+                    "unknown action '{a}' of the {j} (known: {})",
+                    joint
+                        .actions
+                        .iter()
+                        .map(|x| x.0)
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            })?;
+        Ok(Function {
+            joint,
+            action,
+            dof,
+            sign_right,
+            range_deg,
+        })
     }
 
     /// Name of the body whose joint the function concerns, for a unit on `side`.
@@ -165,7 +265,11 @@ impl Function {
 
     /// Required sign of the moment arm for a unit on `side` (midline units use the right-side sign).
     pub fn sign(&self, side: Side) -> f64 {
-        if side == Side::Left && self.joint.ball && self.dof > 0 { -self.sign_right } else { self.sign_right }
+        if side == Side::Left && self.joint.ball && self.dof > 0 {
+            -self.sign_right
+        } else {
+            self.sign_right
+        }
     }
 
     /// The stated validity range for a unit on `side`, rad, clipped to `[lower, upper]` (the DoF's range of motion).
@@ -173,7 +277,11 @@ impl Function {
         match self.range_deg {
             None => (lower, upper),
             Some((lo, hi)) => {
-                let (lo, hi) = if side == Side::Left && self.joint.ball && self.dof > 0 { (-hi, -lo) } else { (lo, hi) };
+                let (lo, hi) = if side == Side::Left && self.joint.ball && self.dof > 0 {
+                    (-hi, -lo)
+                } else {
+                    (lo, hi)
+                };
                 (lo.to_radians().max(lower), hi.to_radians().min(upper))
             }
         }
@@ -192,19 +300,50 @@ mod tests {
     #[test]
     fn parses_and_mirrors() {
         let f = Function::parse("hip: abduction").unwrap();
-        assert_eq!((f.dof, f.sign(Side::Right), f.sign(Side::Left)), (2, -1.0, 1.0));
+        assert_eq!(
+            (f.dof, f.sign(Side::Right), f.sign(Side::Left)),
+            (2, -1.0, 1.0)
+        );
         assert_eq!(f.body(Side::Left), "FemurL");
         let k = Function::parse(" knee :flexion").unwrap();
         assert_eq!((k.dof, k.sign(Side::Left)), (0, 1.0));
-        assert_eq!(Function::parse("lumbar: flexion").unwrap().body(Side::Right), "Spine");
-        assert!(Function::parse("hip flexion").unwrap_err().contains("joint: action"));
-        assert!(Function::parse("hip: plantarflexion").unwrap_err().contains("known: flexion"));
-        assert!(Function::parse("hop: flexion").unwrap_err().contains("unknown joint 'hop'"));
+        assert_eq!(
+            Function::parse("lumbar: flexion")
+                .unwrap()
+                .body(Side::Right),
+            "Spine"
+        );
+        assert!(
+            Function::parse("hip flexion")
+                .unwrap_err()
+                .contains("joint: action")
+        );
+        assert!(
+            Function::parse("hip: plantarflexion")
+                .unwrap_err()
+                .contains("known: flexion")
+        );
+        assert!(
+            Function::parse("hop: flexion")
+                .unwrap_err()
+                .contains("unknown joint 'hop'")
+        );
         let r = Function::parse("shoulder: internal rotation [-40, 86]").unwrap();
-        assert_eq!((r.action, r.range_deg), ("internal rotation", Some((-40.0, 86.0))));
+        assert_eq!(
+            (r.action, r.range_deg),
+            ("internal rotation", Some((-40.0, 86.0)))
+        );
         let (lo, hi) = r.range(Side::Left, -1.0, 1.0);
         assert!((lo + 1.0).abs() < 1e-12 && (hi - 40f64.to_radians()).abs() < 1e-12);
-        assert!(Function::parse("hip: flexion [30, -10]").unwrap_err().contains("increasing"));
-        assert!(Function::parse("hip: flexion [30").unwrap_err().contains("must end"));
+        assert!(
+            Function::parse("hip: flexion [30, -10]")
+                .unwrap_err()
+                .contains("increasing")
+        );
+        assert!(
+            Function::parse("hip: flexion [30")
+                .unwrap_err()
+                .contains("must end")
+        );
     }
 }

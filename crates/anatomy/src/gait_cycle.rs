@@ -26,7 +26,13 @@ use skeleton::{JointKind, Model};
 const NORMS: &str = include_str!("../../../assets/gait_norms.json");
 
 /// The curves used, in the order of [`LegAngles`].
-const CURVES: [&str; 5] = ["hip_flexion", "hip_adduction", "hip_rotation", "knee_flexion", "ankle_dorsiflexion"];
+const CURVES: [&str; 5] = [
+    "hip_flexion",
+    "hip_adduction",
+    "hip_rotation",
+    "knee_flexion",
+    "ankle_dorsiflexion",
+];
 
 /// Units without an EMG entry of their own that are active with a named
 /// one, (unit-name prefix, prefix of the synergist): plantaris with the
@@ -34,8 +40,12 @@ const CURVES: [&str; 5] = ["hip_flexion", "hip_adduction", "hip_rotation", "knee
 /// deep plantarflexors (tibialis posterior, flexor digitorum longus, flexor
 /// hallucis longus) with soleus, in mid and terminal stance (Perry &
 /// Burnfield 2010, Gait Analysis, 2nd ed., ch. 5, the ankle in stance).
-pub const SYNERGISTS: &[(&str, &str)] =
-    &[("plantaris", "gastrocnemius_medial"), ("tibialis_posterior", "soleus"), ("flexor_digitorum_longus", "soleus"), ("flexor_hallucis_longus", "soleus")];
+pub const SYNERGISTS: &[(&str, &str)] = &[
+    ("plantaris", "gastrocnemius_medial"),
+    ("tibialis_posterior", "soleus"),
+    ("flexor_digitorum_longus", "soleus"),
+    ("flexor_hallucis_longus", "soleus"),
+];
 
 /// Samples per cycle of [`GaitCycle::poses`].
 pub const SAMPLES: usize = 100;
@@ -71,7 +81,8 @@ impl GaitCycle {
 
     /// Reads the mean curves from gait-norms JSON text (the format of `gait_analysis::norms`).
     pub fn parse(text: &str) -> Result<GaitCycle, String> {
-        let v: serde_json::Value = serde_json::from_str(text).map_err(|e| format!("gait norms: invalid JSON: {e}"))?;
+        let v: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| format!("gait norms: invalid JSON: {e}"))?;
         let curves = CURVES
             .iter()
             .map(|name| {
@@ -90,14 +101,25 @@ impl GaitCycle {
             })
             .collect::<Result<Vec<_>, String>>()?;
         let mut emg = Vec::new();
-        for (i, e) in v["emg"].as_array().map_or(&[][..], |a| a.as_slice()).iter().enumerate() {
-            let bad = || format!("gait norms: emg[{i}] needs model_muscles (strings) and on ([from, to] percents)");
+        for (i, e) in v["emg"]
+            .as_array()
+            .map_or(&[][..], |a| a.as_slice())
+            .iter()
+            .enumerate()
+        {
+            let bad = || {
+                format!(
+                    "gait norms: emg[{i}] needs model_muscles (strings) and on ([from, to] percents)"
+                )
+            };
             let windows = e["on"]
                 .as_array()
                 .ok_or_else(bad)?
                 .iter()
                 .map(|w| match (w[0].as_f64(), w[1].as_f64()) {
-                    (Some(a), Some(b)) if 0.0 <= a && a < b && b <= 100.0 => Ok((a / 100.0, b / 100.0)),
+                    (Some(a), Some(b)) if 0.0 <= a && a < b && b <= 100.0 => {
+                        Ok((a / 100.0, b / 100.0))
+                    }
                     _ => Err(bad()),
                 })
                 .collect::<Result<Vec<_>, _>>()?;
@@ -113,15 +135,27 @@ impl GaitCycle {
     /// when the file has no EMG entry for it.
     pub fn active(&self, unit: &str, phase: f64) -> Option<bool> {
         let t = phase.rem_euclid(1.0);
-        let unit = SYNERGISTS.iter().find(|(prefix, _)| unit.starts_with(prefix)).map_or(unit, |s| s.1);
-        let windows = self.emg.iter().find(|(prefix, _)| unit.starts_with(prefix.as_str()))?;
+        let unit = SYNERGISTS
+            .iter()
+            .find(|(prefix, _)| unit.starts_with(prefix))
+            .map_or(unit, |s| s.1);
+        let windows = self
+            .emg
+            .iter()
+            .find(|(prefix, _)| unit.starts_with(prefix.as_str()))?;
         Some(windows.1.iter().any(|&(a, b)| a <= t && t <= b))
     }
 
     /// The angles at `phase` (cycles from initial contact).
     pub fn angles(&self, phase: f64) -> LegAngles {
         let c = |i: usize| self.curves[i].eval(phase);
-        LegAngles { hip_flexion: c(0), hip_adduction: c(1), hip_rotation: c(2), knee_flexion: c(3), ankle_dorsiflexion: c(4) }
+        LegAngles {
+            hip_flexion: c(0),
+            hip_adduction: c(1),
+            hip_rotation: c(2),
+            knee_flexion: c(3),
+            ankle_dorsiflexion: c(4),
+        }
     }
 
     /// The configuration at `phase` of the right leg's cycle (the left leg at
@@ -130,29 +164,42 @@ impl GaitCycle {
         let mut q = model.neutral();
         for (suffix, s, offset) in [('R', 1.0, 0.0), ('L', -1.0, 0.5)] {
             let a = self.angles(phase + offset);
-            let hip = DQuat::from_rotation_x(-a.hip_flexion) * DQuat::from_rotation_z(s * a.hip_adduction) * DQuat::from_rotation_y(s * a.hip_rotation);
+            let hip = DQuat::from_rotation_x(-a.hip_flexion)
+                * DQuat::from_rotation_z(s * a.hip_adduction)
+                * DQuat::from_rotation_y(s * a.hip_rotation);
             set_ball(model, &mut q, &format!("Femur{suffix}"), hip)?;
             set_hinge(model, &mut q, &format!("Tibia{suffix}"), a.knee_flexion)?;
-            set_ball(model, &mut q, &format!("Talus{suffix}"), DQuat::from_rotation_x(-a.ankle_dorsiflexion))?;
+            set_ball(
+                model,
+                &mut q,
+                &format!("Talus{suffix}"),
+                DQuat::from_rotation_x(-a.ankle_dorsiflexion),
+            )?;
         }
         Ok(q)
     }
 
     /// [`SAMPLES`] poses evenly spaced over the cycle.
     pub fn poses(&self, model: &Model) -> Result<Vec<Vec<f64>>, String> {
-        (0..SAMPLES).map(|i| self.pose(model, i as f64 / SAMPLES as f64)).collect()
+        (0..SAMPLES)
+            .map(|i| self.pose(model, i as f64 / SAMPLES as f64))
+            .collect()
     }
 }
 
 fn joint_of<'m>(model: &'m Model, body: &str) -> Result<&'m skeleton::model::Body, String> {
-    let b = model.body_index(body).ok_or_else(|| format!("the skeleton has no body '{body}' for the gait cycle"))?;
+    let b = model
+        .body_index(body)
+        .ok_or_else(|| format!("the skeleton has no body '{body}' for the gait cycle"))?;
     Ok(&model.bodies[b])
 }
 
 fn set_ball(model: &Model, q: &mut [f64], body: &str, r: DQuat) -> Result<(), String> {
     let b = joint_of(model, body)?;
     if !matches!(b.joint, JointKind::Ball) {
-        return Err(format!("body '{body}' has no ball joint for the gait cycle"));
+        return Err(format!(
+            "body '{body}' has no ball joint for the gait cycle"
+        ));
     }
     q[b.idx_q..b.idx_q + 4].copy_from_slice(&[r.x, r.y, r.z, r.w]);
     Ok(())
@@ -161,7 +208,9 @@ fn set_ball(model: &Model, q: &mut [f64], body: &str, r: DQuat) -> Result<(), St
 fn set_hinge(model: &Model, q: &mut [f64], body: &str, angle: f64) -> Result<(), String> {
     let b = joint_of(model, body)?;
     if !matches!(b.joint, JointKind::Revolute { .. }) {
-        return Err(format!("body '{body}' has no hinge joint for the gait cycle"));
+        return Err(format!(
+            "body '{body}' has no hinge joint for the gait cycle"
+        ));
     }
     q[b.idx_q] = angle;
     Ok(())

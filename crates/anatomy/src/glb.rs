@@ -20,7 +20,9 @@ use crate::error::AnatomyError;
 use crate::meshes::BoneMesh;
 use glam::DQuat;
 use gltf_json::validation::{Checked::Valid, USize64};
-use gltf_json::{Accessor, Animation, Buffer, Index, Mesh, Node, Root, Scene, accessor, animation, buffer, mesh};
+use gltf_json::{
+    Accessor, Animation, Buffer, Index, Mesh, Node, Root, Scene, accessor, animation, buffer, mesh,
+};
 use skeleton::Transform;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -50,39 +52,115 @@ pub fn to_glb(meshes: &[BoneMesh]) -> Result<Vec<u8>, AnatomyError> {
 
 /// The `.glb` bytes of `meshes` with their nodes animated by `motion`
 /// (nodes start at the first key's poses).
-pub fn to_glb_animated(meshes: &[BoneMesh], motion: &NodeAnimation) -> Result<Vec<u8>, AnatomyError> {
+pub fn to_glb_animated(
+    meshes: &[BoneMesh],
+    motion: &NodeAnimation,
+) -> Result<Vec<u8>, AnatomyError> {
     let bad = |m: String| AnatomyError::file("<node animation>", m);
     if motion.times.is_empty() || motion.times.len() != motion.poses.len() {
-        return Err(bad(format!("{} key times and {} pose sets (need equal, at least one)", motion.times.len(), motion.poses.len())));
+        return Err(bad(format!(
+            "{} key times and {} pose sets (need equal, at least one)",
+            motion.times.len(),
+            motion.poses.len()
+        )));
     }
-    if let Some(k) = motion.times.windows(2).position(|w| w[1].is_nan() || w[1] <= w[0]) {
-        return Err(bad(format!("key time {} ({}) does not increase", k + 1, motion.times[k + 1])));
+    if let Some(k) = motion
+        .times
+        .windows(2)
+        .position(|w| w[1].is_nan() || w[1] <= w[0])
+    {
+        return Err(bad(format!(
+            "key time {} ({}) does not increase",
+            k + 1,
+            motion.times[k + 1]
+        )));
     }
     if let Some(k) = motion.poses.iter().position(|p| p.len() != meshes.len()) {
-        return Err(bad(format!("key {k} has {} poses for {} meshes", motion.poses[k].len(), meshes.len())));
+        return Err(bad(format!(
+            "key {k} has {} poses for {} meshes",
+            motion.poses[k].len(),
+            meshes.len()
+        )));
     }
     build(meshes, Some(motion))
 }
 
 fn build(meshes: &[BoneMesh], motion: Option<&NodeAnimation>) -> Result<Vec<u8>, AnatomyError> {
-    let mut root =
-        Root { asset: gltf_json::Asset { generator: Some("anatomy::glb (procedural bone meshes)".to_string()), ..Default::default() }, ..Default::default() };
-    let buffer = root.push(Buffer { byte_length: USize64(0), name: None, uri: None, extensions: None, extras: Default::default() });
+    let mut root = Root {
+        asset: gltf_json::Asset {
+            generator: Some("anatomy::glb (procedural bone meshes)".to_string()),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let buffer = root.push(Buffer {
+        byte_length: USize64(0),
+        name: None,
+        uri: None,
+        extensions: None,
+        extras: Default::default(),
+    });
     let mut bin: Vec<u8> = Vec::new();
     let mut nodes = Vec::with_capacity(meshes.len());
     for m in meshes {
-        let vec3 = |v: &[[f32; 3]]| v.iter().flatten().flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
+        let vec3 = |v: &[[f32; 3]]| {
+            v.iter()
+                .flatten()
+                .flat_map(|x| x.to_le_bytes())
+                .collect::<Vec<u8>>()
+        };
         let (lo, hi) = bounds(&m.positions);
-        let positions = push_view(&mut root, &mut bin, buffer, &vec3(&m.positions), Some(buffer::Target::ArrayBuffer));
-        let positions =
-            push_accessor(&mut root, positions, m.positions.len(), accessor::ComponentType::F32, accessor::Type::Vec3, Some((lo.to_vec(), hi.to_vec())));
-        let normals = push_view(&mut root, &mut bin, buffer, &vec3(&m.normals), Some(buffer::Target::ArrayBuffer));
-        let normals = push_accessor(&mut root, normals, m.normals.len(), accessor::ComponentType::F32, accessor::Type::Vec3, None);
+        let positions = push_view(
+            &mut root,
+            &mut bin,
+            buffer,
+            &vec3(&m.positions),
+            Some(buffer::Target::ArrayBuffer),
+        );
+        let positions = push_accessor(
+            &mut root,
+            positions,
+            m.positions.len(),
+            accessor::ComponentType::F32,
+            accessor::Type::Vec3,
+            Some((lo.to_vec(), hi.to_vec())),
+        );
+        let normals = push_view(
+            &mut root,
+            &mut bin,
+            buffer,
+            &vec3(&m.normals),
+            Some(buffer::Target::ArrayBuffer),
+        );
+        let normals = push_accessor(
+            &mut root,
+            normals,
+            m.normals.len(),
+            accessor::ComponentType::F32,
+            accessor::Type::Vec3,
+            None,
+        );
         let index_bytes: Vec<u8> = m.indices.iter().flat_map(|i| i.to_le_bytes()).collect();
-        let indices = push_view(&mut root, &mut bin, buffer, &index_bytes, Some(buffer::Target::ElementArrayBuffer));
-        let indices = push_accessor(&mut root, indices, m.indices.len(), accessor::ComponentType::U16, accessor::Type::Scalar, None);
+        let indices = push_view(
+            &mut root,
+            &mut bin,
+            buffer,
+            &index_bytes,
+            Some(buffer::Target::ElementArrayBuffer),
+        );
+        let indices = push_accessor(
+            &mut root,
+            indices,
+            m.indices.len(),
+            accessor::ComponentType::U16,
+            accessor::Type::Scalar,
+            None,
+        );
         let primitive = mesh::Primitive {
-            attributes: BTreeMap::from([(Valid(mesh::Semantic::Positions), positions), (Valid(mesh::Semantic::Normals), normals)]),
+            attributes: BTreeMap::from([
+                (Valid(mesh::Semantic::Positions), positions),
+                (Valid(mesh::Semantic::Normals), normals),
+            ]),
             extensions: None,
             extras: Default::default(),
             indices: Some(indices),
@@ -90,47 +168,81 @@ fn build(meshes: &[BoneMesh], motion: Option<&NodeAnimation>) -> Result<Vec<u8>,
             mode: Valid(mesh::Mode::Triangles),
             targets: None,
         };
-        let mesh = root.push(Mesh { extensions: None, extras: Default::default(), name: Some(m.body.clone()), primitives: vec![primitive], weights: None });
-        let start = motion.map_or(&m.neutral, |a| &a.poses[0][nodes.len()]);
-        let rotation = DQuat::from_mat3(&start.rot).normalize().as_quat();
-        nodes.push(root.push(Node {
-            camera: None,
-            children: None,
+        let mesh = root.push(Mesh {
             extensions: None,
             extras: Default::default(),
-            matrix: None,
-            mesh: Some(mesh),
             name: Some(m.body.clone()),
-            rotation: (rotation != glam::Quat::IDENTITY).then(|| gltf_json::scene::UnitQuaternion(rotation.to_array())),
-            scale: None,
-            translation: Some(start.pos.as_vec3().to_array()),
-            skin: None,
+            primitives: vec![primitive],
             weights: None,
-        }));
+        });
+        let start = motion.map_or(&m.neutral, |a| &a.poses[0][nodes.len()]);
+        let rotation = DQuat::from_mat3(&start.rot).normalize().as_quat();
+        nodes.push(
+            root.push(Node {
+                camera: None,
+                children: None,
+                extensions: None,
+                extras: Default::default(),
+                matrix: None,
+                mesh: Some(mesh),
+                name: Some(m.body.clone()),
+                rotation: (rotation != glam::Quat::IDENTITY)
+                    .then(|| gltf_json::scene::UnitQuaternion(rotation.to_array())),
+                scale: None,
+                translation: Some(start.pos.as_vec3().to_array()),
+                skin: None,
+                weights: None,
+            }),
+        );
     }
     if let Some(a) = motion {
         push_animation(&mut root, &mut bin, buffer, &nodes, a);
     }
     root.buffers[0].byte_length = USize64::from(bin.len());
-    let scene = root.push(Scene { extensions: None, extras: Default::default(), name: Some("skeleton at the neutral pose".to_string()), nodes });
+    let scene = root.push(Scene {
+        extensions: None,
+        extras: Default::default(),
+        name: Some("skeleton at the neutral pose".to_string()),
+        nodes,
+    });
     root.scene = Some(scene);
-    let json = root.to_vec().map_err(|e| AnatomyError::file("<bone meshes>", format!("cannot serialise the glTF JSON: {e}")))?;
+    let json = root.to_vec().map_err(|e| {
+        AnatomyError::file(
+            "<bone meshes>",
+            format!("cannot serialise the glTF JSON: {e}"),
+        )
+    })?;
     Ok(container(json, bin))
 }
 
 /// Writes `meshes` as a `.glb` file.
 pub fn write_glb(meshes: &[BoneMesh], path: &Path) -> Result<(), AnatomyError> {
     let bytes = to_glb(meshes)?;
-    std::fs::write(path, bytes).map_err(|e| AnatomyError::file(&path.display().to_string(), format!("cannot write: {e}")))
+    std::fs::write(path, bytes)
+        .map_err(|e| AnatomyError::file(&path.display().to_string(), format!("cannot write: {e}")))
 }
 
 /// One animation with a translation and a rotation channel per node.
-fn push_animation(root: &mut Root, bin: &mut Vec<u8>, buffer: Index<Buffer>, nodes: &[Index<Node>], a: &NodeAnimation) {
-    let f32s = |v: &mut dyn Iterator<Item = f32>| v.flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
+fn push_animation(
+    root: &mut Root,
+    bin: &mut Vec<u8>,
+    buffer: Index<Buffer>,
+    nodes: &[Index<Node>],
+    a: &NodeAnimation,
+) {
+    let f32s =
+        |v: &mut dyn Iterator<Item = f32>| v.flat_map(|x| x.to_le_bytes()).collect::<Vec<u8>>();
     let times: Vec<f32> = a.times.iter().map(|&t| t as f32).collect();
     let (t0, t1) = (times[0], times[times.len() - 1]);
     let view = push_view(root, bin, buffer, &f32s(&mut times.iter().copied()), None);
-    let input = push_accessor(root, view, times.len(), accessor::ComponentType::F32, accessor::Type::Scalar, Some((vec![t0], vec![t1])));
+    let input = push_accessor(
+        root,
+        view,
+        times.len(),
+        accessor::ComponentType::F32,
+        accessor::Type::Scalar,
+        Some((vec![t0], vec![t1])),
+    );
     let (mut channels, mut samplers) = (Vec::new(), Vec::new());
     for (i, &node) in nodes.iter().enumerate() {
         let translations = f32s(&mut a.poses.iter().flat_map(|p| p[i].pos.as_vec3().to_array()));
@@ -144,11 +256,27 @@ fn push_animation(root: &mut Root, bin: &mut Vec<u8>, buffer: Index<Buffer>, nod
             prev = r;
             r.to_array()
         }));
-        for (bytes, type_, path) in
-            [(translations, accessor::Type::Vec3, animation::Property::Translation), (rotations, accessor::Type::Vec4, animation::Property::Rotation)]
-        {
+        for (bytes, type_, path) in [
+            (
+                translations,
+                accessor::Type::Vec3,
+                animation::Property::Translation,
+            ),
+            (
+                rotations,
+                accessor::Type::Vec4,
+                animation::Property::Rotation,
+            ),
+        ] {
             let view = push_view(root, bin, buffer, &bytes, None);
-            let output = push_accessor(root, view, times.len(), accessor::ComponentType::F32, type_, None);
+            let output = push_accessor(
+                root,
+                view,
+                times.len(),
+                accessor::ComponentType::F32,
+                type_,
+                None,
+            );
             samplers.push(animation::Sampler {
                 extensions: None,
                 extras: Default::default(),
@@ -158,24 +286,47 @@ fn push_animation(root: &mut Root, bin: &mut Vec<u8>, buffer: Index<Buffer>, nod
             });
             channels.push(animation::Channel {
                 sampler: Index::new(samplers.len() as u32 - 1),
-                target: animation::Target { extensions: None, extras: Default::default(), node, path: Valid(path) },
+                target: animation::Target {
+                    extensions: None,
+                    extras: Default::default(),
+                    node,
+                    path: Valid(path),
+                },
                 extensions: None,
                 extras: Default::default(),
             });
         }
     }
-    root.push(Animation { extensions: None, extras: Default::default(), channels, name: Some("motion".to_string()), samplers });
+    root.push(Animation {
+        extensions: None,
+        extras: Default::default(),
+        channels,
+        name: Some("motion".to_string()),
+        samplers,
+    });
 }
 
 /// Per-component minimum and maximum of `points`.
 fn bounds(points: &[[f32; 3]]) -> ([f32; 3], [f32; 3]) {
-    points
-        .iter()
-        .fold(([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]), |(lo, hi), p| (std::array::from_fn(|k| lo[k].min(p[k])), std::array::from_fn(|k| hi[k].max(p[k]))))
+    points.iter().fold(
+        ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]),
+        |(lo, hi), p| {
+            (
+                std::array::from_fn(|k| lo[k].min(p[k])),
+                std::array::from_fn(|k| hi[k].max(p[k])),
+            )
+        },
+    )
 }
 
 /// Appends `bytes` to the BIN chunk (4-byte aligned) and adds a view of them.
-fn push_view(root: &mut Root, bin: &mut Vec<u8>, buffer: Index<Buffer>, bytes: &[u8], target: Option<buffer::Target>) -> Index<buffer::View> {
+fn push_view(
+    root: &mut Root,
+    bin: &mut Vec<u8>,
+    buffer: Index<Buffer>,
+    bytes: &[u8],
+    target: Option<buffer::Target>,
+) -> Index<buffer::View> {
     bin.resize(bin.len().next_multiple_of(4), 0);
     let offset = bin.len();
     bin.extend_from_slice(bytes);
@@ -200,7 +351,12 @@ fn push_accessor(
     type_: accessor::Type,
     bounds: Option<(Vec<f32>, Vec<f32>)>,
 ) -> Index<Accessor> {
-    let (min, max) = bounds.map_or((None, None), |(lo, hi)| (Some(gltf_json::Value::from(lo)), Some(gltf_json::Value::from(hi))));
+    let (min, max) = bounds.map_or((None, None), |(lo, hi)| {
+        (
+            Some(gltf_json::Value::from(lo)),
+            Some(gltf_json::Value::from(hi)),
+        )
+    });
     root.push(Accessor {
         buffer_view: Some(view),
         byte_offset: None,

@@ -80,16 +80,26 @@ impl BoneMesh {
 pub fn bone_meshes(model: &Model, file: &str) -> Result<Vec<BoneMesh>, AnatomyError> {
     let mut data = Data::new(model);
     skeleton::forward_kinematics_positions(model, &mut data, &model.neutral());
-    let children = |b: usize| (0..model.nbodies()).filter(move |&c| model.bodies[c].parent == Some(b));
+    let children =
+        |b: usize| (0..model.nbodies()).filter(move |&c| model.bodies[c].parent == Some(b));
     model
         .bodies
         .iter()
         .enumerate()
         .map(|(b, body)| {
             let kids: Vec<usize> = children(b).collect();
-            let extent = extent_box(model, b)
-                .ok_or_else(|| AnatomyError::invalid(file, format!("body '{}'", body.name), "solid", "no solid or contact box to size its display mesh by"))?;
-            let foot = !body.contact_boxes.is_empty() && kids.iter().any(|&c| !model.bodies[c].contact_boxes.is_empty());
+            let extent = extent_box(model, b).ok_or_else(|| {
+                AnatomyError::invalid(
+                    file,
+                    format!("body '{}'", body.name),
+                    "solid",
+                    "no solid or contact box to size its display mesh by",
+                )
+            })?;
+            let foot = !body.contact_boxes.is_empty()
+                && kids
+                    .iter()
+                    .any(|&c| !model.bodies[c].contact_boxes.is_empty());
             let surface = if foot {
                 foot_loft(&body.contact_boxes[0])
             } else if !body.contact_boxes.is_empty() && kids.is_empty() {
@@ -115,7 +125,9 @@ fn extent_box(model: &Model, b: usize) -> Option<BoxShape> {
             let size = match solid {
                 Solid::Box { size } => DVec3::from_array(size),
                 Solid::Sphere { radius } => DVec3::splat(2.0 * radius),
-                Solid::Capsule { radius, height } => DVec3::new(2.0 * radius, height + 2.0 * radius, 2.0 * radius),
+                Solid::Capsule { radius, height } => {
+                    DVec3::new(2.0 * radius, height + 2.0 * radius, 2.0 * radius)
+                }
             };
             Some(BoxShape { pose, size })
         }
@@ -151,10 +163,20 @@ struct Rings {
 impl Rings {
     /// Triangulates (quads between rings, fans at the poles), orients the
     /// triangles outwards and computes the vertex normals.
-    fn into_mesh(self, body: &str, neutral: Transform, file: &str) -> Result<BoneMesh, AnatomyError> {
+    fn into_mesh(
+        self,
+        body: &str,
+        neutral: Transform,
+        file: &str,
+    ) -> Result<BoneMesh, AnatomyError> {
         let n = self.rings.len() * AROUND + 2;
         if n > usize::from(u16::MAX) {
-            return Err(AnatomyError::invalid(file, format!("body '{body}'"), "mesh", format!("{n} vertices exceed the u16 index range")));
+            return Err(AnatomyError::invalid(
+                file,
+                format!("body '{body}'"),
+                "mesh",
+                format!("{n} vertices exceed the u16 index range"),
+            ));
         }
         let mut points = vec![self.first_pole];
         points.extend(self.rings.iter().flatten());
@@ -176,7 +198,10 @@ impl Rings {
             (b - a).cross(c - a)
         };
         // Outward orientation: the signed volume of a closed surface is positive.
-        let volume: f64 = tris.iter().map(|t| points[usize::from(t[0])].dot(face(t))).sum();
+        let volume: f64 = tris
+            .iter()
+            .map(|t| points[usize::from(t[0])].dot(face(t)))
+            .sum();
         if volume < 0.0 {
             tris.iter_mut().for_each(|t| t.swap(1, 2));
         }
@@ -206,16 +231,26 @@ fn spow(w: f64, e: f64) -> f64 {
 fn superellipsoid(shape: &BoxShape, e: f64) -> Rings {
     let h = shape.size * 0.5;
     let at = |lat: f64, lon: f64| {
-        let local = DVec3::new(h.x * spow(lat.cos(), e) * spow(lon.cos(), e), h.y * spow(lat.sin(), e), h.z * spow(lat.cos(), e) * spow(lon.sin(), e));
+        let local = DVec3::new(
+            h.x * spow(lat.cos(), e) * spow(lon.cos(), e),
+            h.y * spow(lat.sin(), e),
+            h.z * spow(lat.cos(), e) * spow(lon.sin(), e),
+        );
         shape.pose.point_to_parent(local)
     };
     let rings = (1..RINGS)
         .map(|r| {
             let lat = -PI / 2.0 + PI * r as f64 / RINGS as f64;
-            (0..AROUND).map(|k| at(lat, 2.0 * PI * k as f64 / AROUND as f64)).collect()
+            (0..AROUND)
+                .map(|k| at(lat, 2.0 * PI * k as f64 / AROUND as f64))
+                .collect()
         })
         .collect();
-    Rings { first_pole: at(-PI / 2.0, 0.0), rings, last_pole: at(PI / 2.0, 0.0) }
+    Rings {
+        first_pole: at(-PI / 2.0, 0.0),
+        rings,
+        last_pole: at(PI / 2.0, 0.0),
+    }
 }
 
 /// A long bone from near the link origin to near `end` (the child joint, m):
@@ -239,7 +274,10 @@ fn long_bone(end: DVec3, radius: f64) -> Rings {
         let t = k as f64 / SHAFT_RINGS as f64;
         // Epiphyses flare over the outer fifth of the shaft at either end.
         let flare = (-(t / 0.12).powi(2)).exp() + (-((1.0 - t) / 0.12).powi(2)).exp();
-        profile.push((cap + t * (span - 2.0 * cap), radius * (0.45 + 0.55 * flare.min(1.0))));
+        profile.push((
+            cap + t * (span - 2.0 * cap),
+            radius * (0.45 + 0.55 * flare.min(1.0)),
+        ));
     }
     for k in (1..=CAP_RINGS).rev() {
         let a = PI / 2.0 * k as f64 / CAP_RINGS as f64;
@@ -256,7 +294,11 @@ fn long_bone(end: DVec3, radius: f64) -> Rings {
                 .collect()
         })
         .collect();
-    Rings { first_pole: start, rings, last_pole: start + axis * span }
+    Rings {
+        first_pole: start,
+        rings,
+        last_pole: start + axis * span,
+    }
 }
 
 /// A foot inside the contact box `shape` (its z axis heel to tip, y up): a
@@ -267,7 +309,11 @@ fn foot_loft(shape: &BoxShape) -> Rings {
     let h = shape.size * 0.5;
     // Half height of the section and its centre at t ∈ [0, 1] from heel to tip.
     let height = |t: f64| h.y * (1.0 - 0.55 * t);
-    let point = |t: f64, x: f64, y: f64| shape.pose.point_to_parent(DVec3::new(x, y - h.y + height(t), -h.z + 2.0 * h.z * t));
+    let point = |t: f64, x: f64, y: f64| {
+        shape
+            .pose
+            .point_to_parent(DVec3::new(x, y - h.y + height(t), -h.z + 2.0 * h.z * t))
+    };
     let rings = (1..=FOOT_RINGS)
         .map(|r| {
             let t = r as f64 / (FOOT_RINGS + 1) as f64;
@@ -276,10 +322,18 @@ fn foot_loft(shape: &BoxShape) -> Rings {
             (0..AROUND)
                 .map(|k| {
                     let a = 2.0 * PI * k as f64 / AROUND as f64;
-                    point(t, half_width * spow(a.cos(), 0.6), half_height * spow(a.sin(), 0.6))
+                    point(
+                        t,
+                        half_width * spow(a.cos(), 0.6),
+                        half_height * spow(a.sin(), 0.6),
+                    )
                 })
                 .collect()
         })
         .collect();
-    Rings { first_pole: point(0.0, 0.0, 0.0), rings, last_pole: point(1.0, 0.0, 0.0) }
+    Rings {
+        first_pole: point(0.0, 0.0, 0.0),
+        rings,
+        last_pole: point(1.0, 0.0, 0.0),
+    }
 }

@@ -2,10 +2,15 @@
 //! and each unit's side, anatomical muscle, functions and source.
 
 use crate::error::AnatomyError;
-use crate::format::{CurvesEntry, FORMAT, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side, VERSION};
+use crate::format::{
+    CurvesEntry, FORMAT, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side, VERSION,
+};
 use crate::functions::Function;
 use glam::DVec3;
-use muscle_sim::{DeGrooteCurves, ElasticTendon, ForceLaw, GaitNetCurves, MuscleModel, MuscleOptions, MuscleSpec, PhysiologicalLaw, WaypointSpec};
+use muscle_sim::{
+    DeGrooteCurves, ElasticTendon, ForceLaw, GaitNetCurves, MuscleModel, MuscleOptions, MuscleSpec,
+    PhysiologicalLaw, WaypointSpec,
+};
 use skeleton::{Data, Model, model::Solid};
 use std::path::{Path, PathBuf};
 
@@ -51,37 +56,65 @@ impl Anatomy {
     /// Loads a model file.
     pub fn load(path: &Path) -> Result<Anatomy, AnatomyError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| AnatomyError::file(&file, format!("cannot read: {e}")))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| AnatomyError::file(&file, format!("cannot read: {e}")))?;
         Anatomy::parse(&text, &file)
     }
 
     /// The shipped model ([`SHIPPED_MODEL_JSON`], built in; errors and
     /// reports name it by its checkout path).
     pub fn shipped() -> Result<Anatomy, AnatomyError> {
-        Anatomy::parse(SHIPPED_MODEL_JSON, &shipped_model_path().display().to_string())
+        Anatomy::parse(
+            SHIPPED_MODEL_JSON,
+            &shipped_model_path().display().to_string(),
+        )
     }
 
     /// Parses file text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Anatomy, AnatomyError> {
-        let mf: ModelFile = serde_json::from_str(text).map_err(|e| AnatomyError::file(file, format!("invalid model file: {e}")))?;
+        let mf: ModelFile = serde_json::from_str(text)
+            .map_err(|e| AnatomyError::file(file, format!("invalid model file: {e}")))?;
         Anatomy::from_file(mf, file)
     }
 
     /// Checks a parsed file and builds the skeleton and muscle models.
     pub fn from_file(mf: ModelFile, file: &str) -> Result<Anatomy, AnatomyError> {
-        let bad = |entry: &str, field: &str, msg: String| AnatomyError::invalid(file, entry, field, msg);
+        let bad =
+            |entry: &str, field: &str, msg: String| AnatomyError::invalid(file, entry, field, msg);
         if mf.format != FORMAT {
-            return Err(bad("model", "format", format!("expected \"{FORMAT}\", got \"{}\"", mf.format)));
+            return Err(bad(
+                "model",
+                "format",
+                format!("expected \"{FORMAT}\", got \"{}\"", mf.format),
+            ));
         }
         if mf.version != VERSION {
-            return Err(bad("model", "version", format!("unsupported version {} (this build reads {VERSION})", mf.version)));
+            return Err(bad(
+                "model",
+                "version",
+                format!(
+                    "unsupported version {} (this build reads {VERSION})",
+                    mf.version
+                ),
+            ));
         }
         if !(mf.via_point_blend_radius.is_finite() && mf.via_point_blend_radius >= 0.0) {
-            return Err(bad("model", "via_point_blend_radius", format!("must be finite and ≥ 0 m, got {}", mf.via_point_blend_radius)));
+            return Err(bad(
+                "model",
+                "via_point_blend_radius",
+                format!(
+                    "must be finite and ≥ 0 m, got {}",
+                    mf.via_point_blend_radius
+                ),
+            ));
         }
         let law = force_law(&mf).map_err(|(field, msg)| bad("model", &field, msg))?;
         if !DVec3::from_array(mf.gravity).is_finite() {
-            return Err(bad("model", "gravity", format!("non-finite gravity {:?}", mf.gravity)));
+            return Err(bad(
+                "model",
+                "gravity",
+                format!("non-finite gravity {:?}", mf.gravity),
+            ));
         }
         let skeleton = Model::from_specs(&mf.bodies, DVec3::from_array(mf.gravity), file)?;
         let mut data = Data::new(&skeleton);
@@ -89,15 +122,31 @@ impl Anatomy {
         let mut specs = Vec::with_capacity(mf.muscles.len());
         let mut units = Vec::with_capacity(mf.muscles.len());
         for (i, m) in mf.muscles.iter().enumerate() {
-            let entry = if m.name.is_empty() { format!("muscle #{}", i + 1) } else { format!("muscle '{}'", m.name) };
+            let entry = if m.name.is_empty() {
+                format!("muscle #{}", i + 1)
+            } else {
+                format!("muscle '{}'", m.name)
+            };
             if let Some(j) = mf.muscles[..i].iter().position(|o| o.name == m.name) {
-                return Err(bad(&entry, "name", format!("duplicate name (also muscle #{})", j + 1)));
+                return Err(bad(
+                    &entry,
+                    "name",
+                    format!("duplicate name (also muscle #{})", j + 1),
+                ));
             }
             let (spec, info) = check_entry(m, &entry, &skeleton, &data, file)?;
             specs.push(spec);
             units.push(info);
         }
-        let muscles = MuscleModel::new(&skeleton, &specs, MuscleOptions { law, ..muscle_options(&mf) }, file)?;
+        let muscles = MuscleModel::new(
+            &skeleton,
+            &specs,
+            MuscleOptions {
+                law,
+                ..muscle_options(&mf)
+            },
+            file,
+        )?;
         for (m, info) in units.iter().enumerate() {
             let related = muscles.related_dofs(m);
             for (k, f) in info.functions.iter().enumerate() {
@@ -105,7 +154,11 @@ impl Anatomy {
                     bad(
                         &format!("muscle '{}'", specs[m].name),
                         &format!("functions[{k}]"),
-                        format!("the skeleton has no body '{}' for \"{}\"", f.body(info.side), f.text()),
+                        format!(
+                            "the skeleton has no body '{}' for \"{}\"",
+                            f.body(info.side),
+                            f.text()
+                        ),
                     )
                 })?;
                 if !related.contains(&(skeleton.bodies[body].idx_v + f.dof)) {
@@ -117,14 +170,25 @@ impl Anatomy {
                 }
             }
         }
-        Ok(Anatomy { file: mf, skeleton, specs, muscles, units })
+        Ok(Anatomy {
+            file: mf,
+            skeleton,
+            specs,
+            muscles,
+            units,
+        })
     }
 
     /// Indices of the leg units: those with a waypoint on a body (not the
     /// root) whose subtree carries contact boxes, i.e. on a leg segment.
     pub fn leg_units(&self) -> Vec<usize> {
         let n = self.skeleton.nbodies();
-        let mut has_contact: Vec<bool> = self.skeleton.bodies.iter().map(|b| !b.contact_boxes.is_empty()).collect();
+        let mut has_contact: Vec<bool> = self
+            .skeleton
+            .bodies
+            .iter()
+            .map(|b| !b.contact_boxes.is_empty())
+            .collect();
         for b in (1..n).rev() {
             if let Some(p) = self.skeleton.bodies[b].parent
                 && has_contact[b]
@@ -133,8 +197,14 @@ impl Anatomy {
             }
         }
         has_contact[0] = false;
-        let leg = |name: &str| self.skeleton.body_index(name).is_some_and(|b| has_contact[b]);
-        (0..self.specs.len()).filter(|&m| self.specs[m].waypoints.iter().any(|w| leg(&w.body))).collect()
+        let leg = |name: &str| {
+            self.skeleton
+                .body_index(name)
+                .is_some_and(|b| has_contact[b])
+        };
+        (0..self.specs.len())
+            .filter(|&m| self.specs[m].waypoints.iter().any(|w| leg(&w.body)))
+            .collect()
     }
 
     /// Standing height at the neutral pose: the vertical extent of all solids and contact boxes, m.
@@ -162,10 +232,14 @@ pub fn body_extent(skeleton: &Model) -> f64 {
             let half = match *solid {
                 Solid::Box { size } => {
                     let axes = pose.rot * sp.rot;
-                    (0..3).map(|k| (axes.col(k) * size[k] * 0.5).y.abs()).sum::<f64>()
+                    (0..3)
+                        .map(|k| (axes.col(k) * size[k] * 0.5).y.abs())
+                        .sum::<f64>()
                 }
                 Solid::Sphere { radius } => radius,
-                Solid::Capsule { radius, height } => radius + 0.5 * height * (pose.rot * sp.rot).col(1).y.abs(),
+                Solid::Capsule { radius, height } => {
+                    radius + 0.5 * height * (pose.rot * sp.rot).col(1).y.abs()
+                }
             };
             add(centre.y - half);
             add(centre.y + half);
@@ -177,7 +251,11 @@ pub fn body_extent(skeleton: &Model) -> f64 {
 /// The muscle engine's options for a checked file ([`force_law`]): its law and its blend radius.
 pub(crate) fn muscle_options(mf: &ModelFile) -> MuscleOptions {
     let law = force_law(mf).expect("the file was checked at load");
-    MuscleOptions { law, blend_radius: mf.via_point_blend_radius, ..MuscleOptions::default() }
+    MuscleOptions {
+        law,
+        blend_radius: mf.via_point_blend_radius,
+        ..MuscleOptions::default()
+    }
 }
 
 /// The force law a file names: the physiological law with its constants
@@ -185,7 +263,11 @@ pub(crate) fn muscle_options(mf: &ModelFile) -> MuscleOptions {
 /// curves (GaitNet's when it names none). An error names the field and the value.
 pub fn force_law(mf: &ModelFile) -> Result<ForceLaw, (String, String)> {
     match (&mf.force_length_curves, &mf.physiological_law) {
-        (Some(_), Some(_)) => Err(("physiological_law".into(), "a file names one force law: it has both force_length_curves and physiological_law".into())),
+        (Some(_), Some(_)) => Err((
+            "physiological_law".into(),
+            "a file names one force law: it has both force_length_curves and physiological_law"
+                .into(),
+        )),
         (_, Some(p)) => physiological_law(p),
         (Some(c), None) => gaitnet_law(c),
         (None, None) => Ok(ForceLaw::GaitNet(GaitNetCurves::default())),
@@ -219,69 +301,148 @@ pub fn physiological_law(p: &PhysiologicalLawEntry) -> Result<ForceLaw, (String,
         Some(t) => {
             positive(f("elastic_tendon.stiffness"), t.stiffness)?;
             if !(t.rigid_below_fibre_lengths.is_finite() && t.rigid_below_fibre_lengths >= 0.0) {
-                return Err((f("elastic_tendon.rigid_below_fibre_lengths"), format!("must be finite and ≥ 0, got {}", t.rigid_below_fibre_lengths)));
+                return Err((
+                    f("elastic_tendon.rigid_below_fibre_lengths"),
+                    format!(
+                        "must be finite and ≥ 0, got {}",
+                        t.rigid_below_fibre_lengths
+                    ),
+                ));
             }
-            Some(ElasticTendon { stiffness: t.stiffness, rigid_below: t.rigid_below_fibre_lengths })
+            Some(ElasticTendon {
+                stiffness: t.stiffness,
+                rigid_below: t.rigid_below_fibre_lengths,
+            })
         }
     };
     Ok(ForceLaw::Physiological(PhysiologicalLaw {
-        curves: DeGrooteCurves { k_pe: p.passive_shape, e0: p.passive_strain_at_f_max, passive_cap_beyond: p.passive_cap_beyond },
+        curves: DeGrooteCurves {
+            k_pe: p.passive_shape,
+            e0: p.passive_strain_at_f_max,
+            passive_cap_beyond: p.passive_cap_beyond,
+        },
         max_contraction_velocity: p.max_contraction_velocity,
         tendon,
     }))
 }
 
 fn positive(field: String, v: f64) -> Result<(), (String, String)> {
-    if v.is_finite() && v > 0.0 { Ok(()) } else { Err((field, format!("must be positive and finite, got {v}"))) }
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err((field, format!("must be positive and finite, got {v}")))
+    }
 }
 
 fn beyond_one(field: String, v: f64) -> Result<(), (String, String)> {
-    if v.is_nan() || v <= 1.0 { Err((field, format!("must exceed 1 (a normalised fibre length), got {v}"))) } else { Ok(()) }
+    if v.is_nan() || v <= 1.0 {
+        Err((
+            field,
+            format!("must exceed 1 (a normalised fibre length), got {v}"),
+        ))
+    } else {
+        Ok(())
+    }
 }
 
-fn check_entry(m: &MuscleEntry, entry: &str, skeleton: &Model, data: &Data, file: &str) -> Result<(MuscleSpec, UnitInfo), AnatomyError> {
+fn check_entry(
+    m: &MuscleEntry,
+    entry: &str,
+    skeleton: &Model,
+    data: &Data,
+    file: &str,
+) -> Result<(MuscleSpec, UnitInfo), AnatomyError> {
     let bad = |field: &str, msg: String| AnatomyError::invalid(file, entry, field, msg);
     if m.name.is_empty() {
         return Err(bad("name", "empty name".into()));
     }
     let implied = Side::of_name(&m.name);
     if implied != m.side {
-        return Err(bad("side", format!("{:?} disagrees with the name, which implies {:?}", m.side, implied)));
+        return Err(bad(
+            "side",
+            format!(
+                "{:?} disagrees with the name, which implies {:?}",
+                m.side, implied
+            ),
+        ));
     }
-    let positive = |v: f64, field: &str| if v.is_finite() && v > 0.0 { Ok(()) } else { Err(bad(field, format!("must be positive and finite, got {v}"))) };
+    let positive = |v: f64, field: &str| {
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(bad(field, format!("must be positive and finite, got {v}")))
+        }
+    };
     positive(m.f_max_n, "f_max_n")?;
     positive(m.optimal_fibre_length_m, "optimal_fibre_length_m")?;
     if !(m.tendon_slack_length_m.is_finite() && m.tendon_slack_length_m >= 0.0) {
-        return Err(bad("tendon_slack_length_m", format!("must be finite and ≥ 0, got {}", m.tendon_slack_length_m)));
+        return Err(bad(
+            "tendon_slack_length_m",
+            format!("must be finite and ≥ 0, got {}", m.tendon_slack_length_m),
+        ));
     }
     if !(m.pennation_rad >= 0.0 && m.pennation_rad < std::f64::consts::FRAC_PI_2) {
-        return Err(bad("pennation_rad", format!("must be in [0, π/2), got {}", m.pennation_rad)));
+        return Err(bad(
+            "pennation_rad",
+            format!("must be in [0, π/2), got {}", m.pennation_rad),
+        ));
     }
     if !(0.0..=1.0).contains(&m.type1_fraction) {
-        return Err(bad("type1_fraction", format!("must be in [0, 1], got {}", m.type1_fraction)));
+        return Err(bad(
+            "type1_fraction",
+            format!("must be in [0, 1], got {}", m.type1_fraction),
+        ));
     }
-    let functions =
-        m.functions.iter().enumerate().map(|(k, f)| Function::parse(f).map_err(|e| bad(&format!("functions[{k}]"), e))).collect::<Result<Vec<_>, _>>()?;
+    let functions = m
+        .functions
+        .iter()
+        .enumerate()
+        .map(|(k, f)| Function::parse(f).map_err(|e| bad(&format!("functions[{k}]"), e)))
+        .collect::<Result<Vec<_>, _>>()?;
     if m.waypoints.len() < 2 {
-        return Err(bad("waypoints", format!("a unit needs at least 2 waypoints, got {}", m.waypoints.len())));
+        return Err(bad(
+            "waypoints",
+            format!(
+                "a unit needs at least 2 waypoints, got {}",
+                m.waypoints.len()
+            ),
+        ));
     }
     let mut waypoints: Vec<WaypointSpec> = Vec::with_capacity(m.waypoints.len());
     let mut rest_length = 0.0;
     for (k, w) in m.waypoints.iter().enumerate() {
-        let b = skeleton.body_index(&w.body).ok_or_else(|| bad(&format!("waypoints[{k}].body"), format!("unknown body '{}'", w.body)))?;
+        let b = skeleton.body_index(&w.body).ok_or_else(|| {
+            bad(
+                &format!("waypoints[{k}].body"),
+                format!("unknown body '{}'", w.body),
+            )
+        })?;
         let local = DVec3::from_array(w.point);
         if !local.is_finite() {
-            return Err(bad(&format!("waypoints[{k}].point"), format!("non-finite point {:?}", w.point)));
+            return Err(bad(
+                &format!("waypoints[{k}].point"),
+                format!("non-finite point {:?}", w.point),
+            ));
         }
         let world = data.pose[b].point_to_parent(local);
         if let Some(prev) = waypoints.last() {
             let d = (world - prev.position).length();
             if d < 1e-6 {
-                return Err(bad(&format!("waypoints[{k}].point"), format!("coincides with waypoint {} at the neutral pose ({d:.2e} m apart)", k - 1)));
+                return Err(bad(
+                    &format!("waypoints[{k}].point"),
+                    format!(
+                        "coincides with waypoint {} at the neutral pose ({d:.2e} m apart)",
+                        k - 1
+                    ),
+                ));
             }
             rest_length += d;
         }
-        waypoints.push(WaypointSpec { body: w.body.clone(), position: world, line: None });
+        waypoints.push(WaypointSpec {
+            body: w.body.clone(),
+            position: world,
+            line: None,
+        });
     }
     let spec = MuscleSpec {
         name: m.name.clone(),
@@ -293,5 +454,13 @@ fn check_entry(m: &MuscleEntry, entry: &str, skeleton: &Model, data: &Data, file
         waypoints,
         line: None,
     };
-    Ok((spec, UnitInfo { side: m.side, muscle: m.muscle.clone(), functions, source: m.source.clone() }))
+    Ok((
+        spec,
+        UnitInfo {
+            side: m.side,
+            muscle: m.muscle.clone(),
+            functions,
+            source: m.source.clone(),
+        },
+    ))
 }

@@ -66,12 +66,48 @@ impl TorqueBand {
 /// ± 0.067; here in degrees and in the DoF coordinate of the module docs
 /// (signs flipped for the hip and the ankle).
 pub const ANDERSON2007: [TorqueBand; 6] = [
-    TorqueBand { action: "hip: extension", sweep_deg: (-90.0, 15.0), band_nm: (76.0, 312.0), peak_mean_deg: -53.4, peak_at_deg: (-94.4, -12.4) },
-    TorqueBand { action: "hip: flexion", sweep_deg: (-90.0, 15.0), band_nm: (76.0, 197.0), peak_mean_deg: 12.3, peak_at_deg: (-15.8, 40.3) },
-    TorqueBand { action: "knee: extension", sweep_deg: (0.0, 90.0), band_nm: (100.0, 293.0), peak_mean_deg: 64.9, peak_at_deg: (56.5, 73.3) },
-    TorqueBand { action: "knee: flexion", sweep_deg: (0.0, 90.0), band_nm: (69.0, 141.0), peak_mean_deg: 29.9, peak_at_deg: (-6.4, 66.2) },
-    TorqueBand { action: "ankle: plantarflexion", sweep_deg: (-20.0, 30.0), band_nm: (62.0, 168.0), peak_mean_deg: -23.4, peak_at_deg: (-32.9, -13.9) },
-    TorqueBand { action: "ankle: dorsiflexion", sweep_deg: (-20.0, 30.0), band_nm: (28.0, 52.0), peak_mean_deg: 10.7, peak_at_deg: (3.0, 18.4) },
+    TorqueBand {
+        action: "hip: extension",
+        sweep_deg: (-90.0, 15.0),
+        band_nm: (76.0, 312.0),
+        peak_mean_deg: -53.4,
+        peak_at_deg: (-94.4, -12.4),
+    },
+    TorqueBand {
+        action: "hip: flexion",
+        sweep_deg: (-90.0, 15.0),
+        band_nm: (76.0, 197.0),
+        peak_mean_deg: 12.3,
+        peak_at_deg: (-15.8, 40.3),
+    },
+    TorqueBand {
+        action: "knee: extension",
+        sweep_deg: (0.0, 90.0),
+        band_nm: (100.0, 293.0),
+        peak_mean_deg: 64.9,
+        peak_at_deg: (56.5, 73.3),
+    },
+    TorqueBand {
+        action: "knee: flexion",
+        sweep_deg: (0.0, 90.0),
+        band_nm: (69.0, 141.0),
+        peak_mean_deg: 29.9,
+        peak_at_deg: (-6.4, 66.2),
+    },
+    TorqueBand {
+        action: "ankle: plantarflexion",
+        sweep_deg: (-20.0, 30.0),
+        band_nm: (62.0, 168.0),
+        peak_mean_deg: -23.4,
+        peak_at_deg: (-32.9, -13.9),
+    },
+    TorqueBand {
+        action: "ankle: dorsiflexion",
+        sweep_deg: (-20.0, 30.0),
+        band_nm: (28.0, 52.0),
+        peak_mean_deg: 10.7,
+        peak_at_deg: (3.0, 18.4),
+    },
 ];
 
 impl TorqueFigure {
@@ -144,8 +180,20 @@ pub const MOMENT_ARMS: &[MomentArmBand] = &[
         band_mm: (15.0, 45.0),
         source: "Herzog & Read 1993; Buford et al. 1997; Spoor & van Leeuwen 1992 J Biomech 25:201",
     },
-    MomentArmBand { unit: "semitendinosus", action: "knee: flexion", angle_deg: 30.0, band_mm: (20.0, 60.0), source: "Herzog & Read 1993; Buford et al. 1997" },
-    MomentArmBand { unit: "semitendinosus", action: "knee: flexion", angle_deg: 60.0, band_mm: (25.0, 70.0), source: "Herzog & Read 1993; Buford et al. 1997" },
+    MomentArmBand {
+        unit: "semitendinosus",
+        action: "knee: flexion",
+        angle_deg: 30.0,
+        band_mm: (20.0, 60.0),
+        source: "Herzog & Read 1993; Buford et al. 1997",
+    },
+    MomentArmBand {
+        unit: "semitendinosus",
+        action: "knee: flexion",
+        angle_deg: 60.0,
+        band_mm: (25.0, 70.0),
+        source: "Herzog & Read 1993; Buford et al. 1997",
+    },
     MomentArmBand {
         unit: "biceps_femoris_long",
         action: "knee: flexion",
@@ -240,8 +288,20 @@ pub const MOMENT_ARMS: &[MomentArmBand] = &[
         band_mm: (10.0, 50.0),
         source: "Dostal et al. 1986; Arnold et al. 2000 (psoas 1.5–4 cm)",
     },
-    MomentArmBand { unit: "psoas_1", action: "hip: flexion", angle_deg: -30.0, band_mm: (15.0, 60.0), source: "Dostal et al. 1986; Arnold et al. 2000" },
-    MomentArmBand { unit: "psoas_1", action: "hip: flexion", angle_deg: -60.0, band_mm: (15.0, 65.0), source: "Dostal et al. 1986; Arnold et al. 2000" },
+    MomentArmBand {
+        unit: "psoas_1",
+        action: "hip: flexion",
+        angle_deg: -30.0,
+        band_mm: (15.0, 60.0),
+        source: "Dostal et al. 1986; Arnold et al. 2000",
+    },
+    MomentArmBand {
+        unit: "psoas_1",
+        action: "hip: flexion",
+        angle_deg: -60.0,
+        band_mm: (15.0, 65.0),
+        source: "Dostal et al. 1986; Arnold et al. 2000",
+    },
     MomentArmBand {
         unit: "rectus_femoris_1",
         action: "hip: flexion",
@@ -279,7 +339,8 @@ pub const ROM_END_PASSIVE_BOUND_NM: f64 = 200.0;
 pub const CYCLE_PASSIVE_BOUND_NM_PER_KG: f64 = 0.3;
 
 /// The leg DoFs of the passive range-of-motion check: (body, DoF within the joint).
-const PASSIVE_DOFS: [(&str, usize); 4] = [("FemurR", 0), ("FemurR", 2), ("TibiaR", 0), ("TalusR", 0)];
+const PASSIVE_DOFS: [(&str, usize); 4] =
+    [("FemurR", 0), ("FemurR", 2), ("TibiaR", 0), ("TalusR", 0)];
 
 /// One peak-torque figure.
 #[derive(Clone, Debug, PartialEq)]
@@ -395,14 +456,23 @@ impl Report {
                 );
             }
             if !t.angle_ok() {
-                push(Check::PeakAngles, format!("{}: peak at {:.1}° outside {:?}", t.band.action, t.at_deg, t.band.peak_at_deg));
+                push(
+                    Check::PeakAngles,
+                    format!(
+                        "{}: peak at {:.1}° outside {:?}",
+                        t.band.action, t.at_deg, t.band.peak_at_deg
+                    ),
+                );
             }
         }
         for a in &self.moment_arms {
             match a.mm {
                 Some(r) if !within(r, a.band.band_mm) => push(
                     Check::MomentArms,
-                    format!("{} {} at {}°: {r:.1} mm outside {:?} ({})", a.band.unit, a.band.action, a.band.angle_deg, a.band.band_mm, a.band.source),
+                    format!(
+                        "{} {} at {}°: {r:.1} mm outside {:?} ({})",
+                        a.band.unit, a.band.action, a.band.angle_deg, a.band.band_mm, a.band.source
+                    ),
                 ),
                 _ => {}
             }
@@ -411,14 +481,23 @@ impl Report {
         for f in &self.fibres {
             // Tolerance: model files round lengths to 10 µm (≤ 5·10⁻⁴ l_opt for fibres ≥ 2 cm).
             if f.max > hi + FIBRE_TOLERANCE || f.min_active < lo - FIBRE_TOLERANCE {
-                push(Check::FibreLengths, format!("{}: fibre {:.2}–{:.2} l_opt ({:.2} while active) outside {lo}–{hi}", f.unit, f.min, f.max, f.min_active));
+                push(
+                    Check::FibreLengths,
+                    format!(
+                        "{}: fibre {:.2}–{:.2} l_opt ({:.2} while active) outside {lo}–{hi}",
+                        f.unit, f.min, f.max, f.min_active
+                    ),
+                );
             }
         }
         for p in &self.rom_ends {
             if p.resisting_nm.abs() >= ROM_END_PASSIVE_BOUND_NM {
                 push(
                     Check::PassiveRomEnds,
-                    format!("{} at {:.1}°: passive torque {:.1} N·m, not below {ROM_END_PASSIVE_BOUND_NM}", p.dof, p.at_deg, p.resisting_nm),
+                    format!(
+                        "{} at {:.1}°: passive torque {:.1} N·m, not below {ROM_END_PASSIVE_BOUND_NM}",
+                        p.dof, p.at_deg, p.resisting_nm
+                    ),
                 );
             }
         }
@@ -475,13 +554,22 @@ pub(crate) fn base_unit(name: &str) -> &str {
 pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
     let skel = &anatomy.skeleton;
     let reference = skeleton::builtin::humanoid();
-    let strength_scale = skel.total_mass() * anatomy.height() / (reference.total_mass() * body_extent(&reference));
+    let strength_scale =
+        skel.total_mass() * anatomy.height() / (reference.total_mass() * body_extent(&reference));
     let torques = ANDERSON2007
         .iter()
         .map(|band| {
             let c = capacity(anatomy, band.action, Side::Right, Some(band.sweep_deg), 90)?;
-            let band_nm = (band.band_nm.0 * strength_scale, band.band_nm.1 * strength_scale);
-            Ok(TorqueFigure { band: *band, band_nm, peak_nm: c.peak_nm, at_deg: c.at_deg })
+            let band_nm = (
+                band.band_nm.0 * strength_scale,
+                band.band_nm.1 * strength_scale,
+            );
+            Ok(TorqueFigure {
+                band: *band,
+                band_nm,
+                peak_nm: c.peak_nm,
+                at_deg: c.at_deg,
+            })
         })
         .collect::<Result<Vec<_>, String>>()?;
     let mut ev = Evaluator::new(anatomy);
@@ -490,9 +578,22 @@ pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
         let f = Function::parse(band.action)?;
         let mm = match anatomy.muscles.unit_index(&format!("R_{}", band.unit)) {
             Some(m) => {
-                let b = skel.body_index(&f.body(Side::Right)).ok_or_else(|| format!("the skeleton has no body '{}'", f.body(Side::Right)))?;
-                let c = ev.at(&single_dof_pose(skel, b, f.dof, band.angle_deg.to_radians())).map_err(|e| e.to_string())?;
-                Some(moment_arm(&c, anatomy, m, skel.bodies[b].idx_v + f.dof) * f.sign(Side::Right) * 1e3)
+                let b = skel
+                    .body_index(&f.body(Side::Right))
+                    .ok_or_else(|| format!("the skeleton has no body '{}'", f.body(Side::Right)))?;
+                let c = ev
+                    .at(&single_dof_pose(
+                        skel,
+                        b,
+                        f.dof,
+                        band.angle_deg.to_radians(),
+                    ))
+                    .map_err(|e| e.to_string())?;
+                Some(
+                    moment_arm(&c, anatomy, m, skel.bodies[b].idx_v + f.dof)
+                        * f.sign(Side::Right)
+                        * 1e3,
+                )
             }
             None => None,
         };
@@ -503,7 +604,12 @@ pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
     let legs = anatomy.leg_units();
     let mut fibres: Vec<FibreFigure> = legs
         .iter()
-        .map(|&m| FibreFigure { unit: anatomy.specs[m].name.clone(), min: f64::INFINITY, max: f64::NEG_INFINITY, min_active: f64::INFINITY })
+        .map(|&m| FibreFigure {
+            unit: anatomy.specs[m].name.clone(),
+            min: f64::INFINITY,
+            max: f64::NEG_INFINITY,
+            min_active: f64::INFINITY,
+        })
         .collect();
     let mut cycle_passive = (0.0, String::new(), 0.0);
     let leg_dofs: Vec<usize> = ["FemurR", "TibiaR", "TalusR", "FemurL", "TibiaL", "TalusL"]
@@ -512,14 +618,26 @@ pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
         .flat_map(|b| skel.bodies[b].idx_v..skel.bodies[b].idx_v + skel.bodies[b].joint.nv())
         .collect();
     let standing = skel.neutral();
-    let poses = std::iter::once((None, standing)).chain(cycle.poses(skel)?.into_iter().enumerate().map(|(i, q)| (Some(i as f64 / SAMPLES as f64), q)));
+    let poses = std::iter::once((None, standing)).chain(
+        cycle
+            .poses(skel)?
+            .into_iter()
+            .enumerate()
+            .map(|(i, q)| (Some(i as f64 / SAMPLES as f64), q)),
+    );
     for (phase, q) in poses {
         let l = ev.fibre_length_pairs(&q).map_err(|e| e.to_string())?;
         for (f, &m) in fibres.iter_mut().zip(&legs) {
             let (rest, full) = l[m];
             f.min = f.min.min(full);
             f.max = f.max.max(rest);
-            let own_phase = phase.map(|p| if anatomy.units[m].side == Side::Left { p + 0.5 } else { p });
+            let own_phase = phase.map(|p| {
+                if anatomy.units[m].side == Side::Left {
+                    p + 0.5
+                } else {
+                    p
+                }
+            });
             if own_phase.is_none_or(|p| cycle.active(base_unit(&f.unit), p).unwrap_or(true)) {
                 f.min_active = f.min_active.min(full);
             }
@@ -536,15 +654,23 @@ pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
     }
     let mut rom_ends = Vec::new();
     for (body, dof) in PASSIVE_DOFS {
-        let Some(b) = skel.body_index(body) else { continue };
+        let Some(b) = skel.body_index(body) else {
+            continue;
+        };
         let v = skel.bodies[b].idx_v + dof;
         for end in [skel.dofs.lower[v], skel.dofs.upper[v]] {
             if end.abs() < 10f64.to_radians() {
                 continue;
             }
             let angle = 0.9 * end.clamp(-std::f64::consts::PI, std::f64::consts::PI);
-            let c = ev.at(&single_dof_pose(skel, b, dof, angle)).map_err(|e| e.to_string())?;
-            rom_ends.push(PassiveFigure { dof: skel.dof_name(v), at_deg: angle.to_degrees(), resisting_nm: -c.passive()[v] * end.signum() });
+            let c = ev
+                .at(&single_dof_pose(skel, b, dof, angle))
+                .map_err(|e| e.to_string())?;
+            rom_ends.push(PassiveFigure {
+                dof: skel.dof_name(v),
+                at_deg: angle.to_degrees(),
+                resisting_nm: -c.passive()[v] * end.signum(),
+            });
         }
     }
     Ok(Report {

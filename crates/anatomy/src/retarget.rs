@@ -77,12 +77,22 @@ impl Retargeter {
     /// Prepares retargeting from `base` (the unscaled model).
     pub fn new(base: Anatomy) -> Result<Retargeter, AnatomyError> {
         let cycle = reference_cycle(&base.skeleton, &GaitParams::default())?;
-        let mut poses: Vec<Vec<f64>> = (0..REFERENCE_PHASES).map(|k| cycle.pose_at(&base.skeleton, k as f64 / REFERENCE_PHASES as f64)).collect();
+        let mut poses: Vec<Vec<f64>> = (0..REFERENCE_PHASES)
+            .map(|k| cycle.pose_at(&base.skeleton, k as f64 / REFERENCE_PHASES as f64))
+            .collect();
         poses.push(base.skeleton.neutral());
         let targets = normalised_fibre_lengths(&base, &poses)?;
-        let engine_targets =
-            if matches!(base.muscles.options().law, ForceLaw::Physiological(_)) { per_unit(&base, &poses, |e, q| e.fibre_lengths(q))? } else { Vec::new() };
-        Ok(Retargeter { base, poses, targets, engine_targets })
+        let engine_targets = if matches!(base.muscles.options().law, ForceLaw::Physiological(_)) {
+            per_unit(&base, &poses, |e, q| e.fibre_lengths(q))?
+        } else {
+            Vec::new()
+        };
+        Ok(Retargeter {
+            base,
+            poses,
+            targets,
+            engine_targets,
+        })
     }
 
     /// The unscaled model.
@@ -97,16 +107,29 @@ impl Retargeter {
 
     /// The base model scaled to `params` and shod with `footwear`, with
     /// retargeted muscles (the insoles change no muscle path).
-    pub fn scale(&self, params: &BodyParameters, footwear: &Footwear) -> Result<Anatomy, AnatomyError> {
+    pub fn scale(
+        &self,
+        params: &BodyParameters,
+        footwear: &Footwear,
+    ) -> Result<Anatomy, AnatomyError> {
         let source = self.base.skeleton.source.as_str();
-        let mut scaled = Anatomy::from_file(scale_file(&self.base.file, params, footwear, source)?, source)?;
+        let mut scaled = Anatomy::from_file(
+            scale_file(&self.base.file, params, footwear, source)?,
+            source,
+        )?;
         let lengths = path_lengths(&scaled, &self.poses)?;
         for (m, unit) in self.base.muscles.units().iter().enumerate() {
             let rest = scaled.muscles.units()[m].rest_length;
             let s = rest / unit.rest_length;
             let mut fitted = fit(&self.targets[m], &lengths[m], s * unit.l_opt);
             if let Some(targets) = self.engine_targets.get(m) {
-                fitted = refine(&self.base.muscles.options().law, unit.pennation, targets, &lengths[m], fitted);
+                fitted = refine(
+                    &self.base.muscles.options().law,
+                    unit.pennation,
+                    targets,
+                    &lengths[m],
+                    fitted,
+                );
             }
             let (l_opt, l_slack) = fitted;
             if !(l_opt > 0.0 && l_slack >= 0.0) {
@@ -114,16 +137,27 @@ impl Retargeter {
                     source,
                     format!("muscle '{}'", unit.name),
                     "optimal_fibre_length_m",
-                    format!("retargeting gives l_opt = {l_opt:.4} m, l_s = {l_slack:.4} m for {params:?}"),
+                    format!(
+                        "retargeting gives l_opt = {l_opt:.4} m, l_s = {l_slack:.4} m for {params:?}"
+                    ),
                 ));
             }
             let f_max = unit.f_max * s.powi(3) * unit.l_opt / l_opt;
             let entry = &mut scaled.file.muscles[m];
-            (entry.f_max_n, entry.optimal_fibre_length_m, entry.tendon_slack_length_m) = (f_max, l_opt, l_slack);
+            (
+                entry.f_max_n,
+                entry.optimal_fibre_length_m,
+                entry.tendon_slack_length_m,
+            ) = (f_max, l_opt, l_slack);
             let spec = &mut scaled.specs[m];
             (spec.f_max, spec.lm, spec.lt) = (f_max, l_opt / rest, l_slack / rest);
         }
-        scaled.muscles = MuscleModel::new(&scaled.skeleton, &scaled.specs, muscle_options(&scaled.file), source)?;
+        scaled.muscles = MuscleModel::new(
+            &scaled.skeleton,
+            &scaled.specs,
+            muscle_options(&scaled.file),
+            source,
+        )?;
         Ok(scaled)
     }
 }
@@ -135,15 +169,26 @@ fn fit(x: &[f64], lengths: &[f64], fallback_l_opt: f64) -> (f64, f64) {
     let x_mean = x.iter().sum::<f64>() / n;
     let l_mean = lengths.iter().sum::<f64>() / n;
     let sxx: f64 = x.iter().map(|v| (v - x_mean).powi(2)).sum();
-    let sxl: f64 = x.iter().zip(lengths).map(|(v, l)| (v - x_mean) * (l - l_mean)).sum();
-    let l_opt = if sxx / n >= MIN_EXCURSION * MIN_EXCURSION { sxl / sxx } else { fallback_l_opt };
+    let sxl: f64 = x
+        .iter()
+        .zip(lengths)
+        .map(|(v, l)| (v - x_mean) * (l - l_mean))
+        .sum();
+    let l_opt = if sxx / n >= MIN_EXCURSION * MIN_EXCURSION {
+        sxl / sxx
+    } else {
+        fallback_l_opt
+    };
     let l_slack = l_mean - l_opt * x_mean;
     if l_slack >= 0.0 {
         (l_opt, l_slack)
     } else {
         // The convex problem's constrained optimum lies on l_s = 0: L_k ≈ l_opt x_k.
         let sxx0: f64 = x.iter().map(|v| v * v).sum();
-        (x.iter().zip(lengths).map(|(v, l)| v * l).sum::<f64>() / sxx0, 0.0)
+        (
+            x.iter().zip(lengths).map(|(v, l)| v * l).sum::<f64>() / sxx0,
+            0.0,
+        )
     }
 }
 
@@ -156,14 +201,32 @@ fn fit(x: &[f64], lengths: &[f64], fallback_l_opt: f64) -> (f64, f64) {
 /// `1e-8 · n · |Δp|² / l_opt²` (n poses; 1e-14 of the error for a change of
 /// 0.1 % of l_opt), picks one point of it; a step is kept where it lowers
 /// the sum by more than 1e-9 of it.
-fn refine(law: &ForceLaw, pennation: f64, targets: &[f64], lengths: &[f64], start: (f64, f64)) -> (f64, f64) {
+fn refine(
+    law: &ForceLaw,
+    pennation: f64,
+    targets: &[f64],
+    lengths: &[f64],
+    start: (f64, f64),
+) -> (f64, f64) {
     // Every evaluation is at nearby parameters: each starts its balances where the last ended.
     let projections = std::cell::RefCell::new(vec![f64::NAN; lengths.len()]);
-    let fibres =
-        |(l_opt, l_slack): (f64, f64)| law.isometric_norm_lengths(&MtuParams::new(1.0, l_opt, l_slack, pennation), lengths, &mut projections.borrow_mut());
+    let fibres = |(l_opt, l_slack): (f64, f64)| {
+        law.isometric_norm_lengths(
+            &MtuParams::new(1.0, l_opt, l_slack, pennation),
+            lengths,
+            &mut projections.borrow_mut(),
+        )
+    };
     let mu = 1e-8 * lengths.len() as f64 / (start.0 * start.0);
     let pull = |p: (f64, f64)| mu * ((p.0 - start.0).powi(2) + (p.1 - start.1).powi(2));
-    let cost = |p: (f64, f64)| fibres(p).iter().zip(targets).map(|(f, t)| (f - t).powi(2)).sum::<f64>() + pull(p);
+    let cost = |p: (f64, f64)| {
+        fibres(p)
+            .iter()
+            .zip(targets)
+            .map(|(f, t)| (f - t).powi(2))
+            .sum::<f64>()
+            + pull(p)
+    };
     let (mut p, mut best) = (start, cost(start));
     if best <= 1e-24 * lengths.len() as f64 {
         return start;
@@ -171,7 +234,8 @@ fn refine(law: &ForceLaw, pennation: f64, targets: &[f64], lengths: &[f64], star
     for _ in 0..REFINEMENT_STEPS {
         let h = 1e-6 * p.0;
         // Normal equations of the linearised residuals (central differences) and the pull.
-        let (mut a, mut b, mut c, mut g0, mut g1) = (mu, 0.0, mu, mu * (p.0 - start.0), mu * (p.1 - start.1));
+        let (mut a, mut b, mut c, mut g0, mut g1) =
+            (mu, 0.0, mu, mu * (p.0 - start.0), mu * (p.1 - start.1));
         let at = fibres(p);
         let (up0, down0) = (fibres((p.0 + h, p.1)), fibres((p.0 - h, p.1)));
         let (up1, down1) = (fibres((p.0, p.1 + h)), fibres((p.0, p.1 - h)));
@@ -179,7 +243,13 @@ fn refine(law: &ForceLaw, pennation: f64, targets: &[f64], lengths: &[f64], star
             let r = at[k] - t;
             let j0 = (up0[k] - down0[k]) / (2.0 * h);
             let j1 = (up1[k] - down1[k]) / (2.0 * h);
-            (a, b, c, g0, g1) = (a + j0 * j0, b + j0 * j1, c + j1 * j1, g0 + j0 * r, g1 + j1 * r);
+            (a, b, c, g0, g1) = (
+                a + j0 * j0,
+                b + j0 * j1,
+                c + j1 * j1,
+                g0 + j0 * r,
+                g1 + j1 * r,
+            );
         }
         let det = a * c - b * b;
         let step = (-(c * g0 - b * g1) / det, -(a * g1 - b * g0) / det);
@@ -217,7 +287,10 @@ fn per_unit<'a>(
 
 /// Normalised fibre lengths `(L − l_s)/l_opt` per unit (outer) and pose
 /// (inner), from the units' `l_opt` and `l_s` (before contracture).
-pub fn normalised_fibre_lengths(anatomy: &Anatomy, poses: &[Vec<f64>]) -> Result<Vec<Vec<f64>>, AnatomyError> {
+pub fn normalised_fibre_lengths(
+    anatomy: &Anatomy,
+    poses: &[Vec<f64>],
+) -> Result<Vec<Vec<f64>>, AnatomyError> {
     let mut lengths = path_lengths(anatomy, poses)?;
     for (ls, u) in lengths.iter_mut().zip(anatomy.muscles.units()) {
         ls.iter_mut().for_each(|l| *l = (*l - u.l_slack) / u.l_opt);

@@ -51,16 +51,56 @@ const LIMB: Range = Range::new(0.9, 1.1);
 
 /// The ten body parameters in C_body order.
 pub const BODY_PARAMETERS: [BodyParameter; 10] = [
-    BodyParameter { name: "body.head", bodies: &["Head"], range: TRUNK },
-    BodyParameter { name: "body.torso", bodies: &["Spine", "Torso"], range: TRUNK },
-    BodyParameter { name: "body.upper_arm_l", bodies: &["ArmL"], range: LIMB },
-    BodyParameter { name: "body.upper_arm_r", bodies: &["ArmR"], range: LIMB },
-    BodyParameter { name: "body.forearm_l", bodies: &["ForeArmL"], range: LIMB },
-    BodyParameter { name: "body.forearm_r", bodies: &["ForeArmR"], range: LIMB },
-    BodyParameter { name: "body.thigh_l", bodies: &["FemurL"], range: LIMB },
-    BodyParameter { name: "body.thigh_r", bodies: &["FemurR"], range: LIMB },
-    BodyParameter { name: "body.shank_l", bodies: &["TibiaL"], range: LIMB },
-    BodyParameter { name: "body.shank_r", bodies: &["TibiaR"], range: LIMB },
+    BodyParameter {
+        name: "body.head",
+        bodies: &["Head"],
+        range: TRUNK,
+    },
+    BodyParameter {
+        name: "body.torso",
+        bodies: &["Spine", "Torso"],
+        range: TRUNK,
+    },
+    BodyParameter {
+        name: "body.upper_arm_l",
+        bodies: &["ArmL"],
+        range: LIMB,
+    },
+    BodyParameter {
+        name: "body.upper_arm_r",
+        bodies: &["ArmR"],
+        range: LIMB,
+    },
+    BodyParameter {
+        name: "body.forearm_l",
+        bodies: &["ForeArmL"],
+        range: LIMB,
+    },
+    BodyParameter {
+        name: "body.forearm_r",
+        bodies: &["ForeArmR"],
+        range: LIMB,
+    },
+    BodyParameter {
+        name: "body.thigh_l",
+        bodies: &["FemurL"],
+        range: LIMB,
+    },
+    BodyParameter {
+        name: "body.thigh_r",
+        bodies: &["FemurR"],
+        range: LIMB,
+    },
+    BodyParameter {
+        name: "body.shank_l",
+        bodies: &["TibiaL"],
+        range: LIMB,
+    },
+    BodyParameter {
+        name: "body.shank_r",
+        bodies: &["TibiaR"],
+        range: LIMB,
+    },
 ];
 
 /// Values of C_body: one ratio per [`BODY_PARAMETERS`] entry, in its order.
@@ -80,7 +120,10 @@ impl Default for BodyParameters {
 impl BodyParameters {
     /// Index of the parameter called `name` (e.g. `body.thigh_l`).
     pub fn index(name: &str) -> Result<usize, AnatomyError> {
-        BODY_PARAMETERS.iter().position(|p| p.name == name).ok_or_else(|| AnatomyError::UnknownParameter(name.to_string()))
+        BODY_PARAMETERS
+            .iter()
+            .position(|p| p.name == name)
+            .ok_or_else(|| AnatomyError::UnknownParameter(name.to_string()))
     }
 
     /// The ratio called `name`.
@@ -98,20 +141,35 @@ impl BodyParameters {
 
     /// Checks every ratio against its range; the error names the first bad one.
     pub fn validate(&self) -> Result<(), AnatomyError> {
-        BODY_PARAMETERS.iter().zip(&self.values).try_for_each(|(p, &v)| p.range.check(p.name, v))
+        BODY_PARAMETERS
+            .iter()
+            .zip(&self.values)
+            .try_for_each(|(p, &v)| p.range.check(p.name, v))
     }
 }
 
 /// The file with its skeleton and muscle waypoints scaled by `params` (see
 /// the module doc) and its feet shod with `footwear` ([`crate::footwear`]);
 /// `source` names the file in errors. Muscle parameters are copied unchanged.
-pub fn scale_file(mf: &ModelFile, params: &BodyParameters, footwear: &Footwear, source: &str) -> Result<ModelFile, AnatomyError> {
+pub fn scale_file(
+    mf: &ModelFile,
+    params: &BodyParameters,
+    footwear: &Footwear,
+    source: &str,
+) -> Result<ModelFile, AnatomyError> {
     params.validate()?;
     let index = |name: &str| mf.bodies.iter().position(|b| b.name == name);
     let mut ratio = vec![1.0; mf.bodies.len()];
     for (p, &r) in BODY_PARAMETERS.iter().zip(&params.values) {
         for &body in p.bodies {
-            let b = index(body).ok_or_else(|| AnatomyError::invalid(source, p.name, "bodies", format!("the model has no body '{body}' to scale")))?;
+            let b = index(body).ok_or_else(|| {
+                AnatomyError::invalid(
+                    source,
+                    p.name,
+                    "bodies",
+                    format!("the model has no body '{body}' to scale"),
+                )
+            })?;
             ratio[b] = r;
         }
     }
@@ -150,9 +208,14 @@ fn scale_body(spec: &mut BodySpec, r: f64) {
     }
     if let Some(solid) = spec.solid.as_mut() {
         solid.shape = match solid.shape {
-            Solid::Box { size } => Solid::Box { size: size.map(|x| x * r) },
+            Solid::Box { size } => Solid::Box {
+                size: size.map(|x| x * r),
+            },
             Solid::Sphere { radius } => Solid::Sphere { radius: radius * r },
-            Solid::Capsule { radius, height } => Solid::Capsule { radius: radius * r, height: height * r },
+            Solid::Capsule { radius, height } => Solid::Capsule {
+                radius: radius * r,
+                height: height * r,
+            },
         };
         scale_array(&mut solid.pose.translation, r);
     }
@@ -170,6 +233,11 @@ fn lowest_contact_point(model: &Model) -> Option<f64> {
         .bodies
         .iter()
         .zip(&data.pose)
-        .flat_map(|(body, pose)| body.contact_boxes.iter().flat_map(|bx| bx.corners()).map(|c| pose.point_to_parent(c).y))
+        .flat_map(|(body, pose)| {
+            body.contact_boxes
+                .iter()
+                .flat_map(|bx| bx.corners())
+                .map(|c| pose.point_to_parent(c).y)
+        })
         .reduce(f64::min)
 }

@@ -32,8 +32,16 @@ fn read(bytes: &[u8]) -> Vec<ReadNode> {
                 name: node.name().expect("named node").to_string(),
                 translation: Vec3::from_array(t),
                 rotation: Quat::from_array(r),
-                positions: reader.read_positions().expect("POSITION").map(Vec3::from_array).collect(),
-                normals: reader.read_normals().expect("NORMAL").map(Vec3::from_array).collect(),
+                positions: reader
+                    .read_positions()
+                    .expect("POSITION")
+                    .map(Vec3::from_array)
+                    .collect(),
+                normals: reader
+                    .read_normals()
+                    .expect("NORMAL")
+                    .map(Vec3::from_array)
+                    .collect(),
                 indices: reader.read_indices().expect("indices").into_u32().collect(),
             }
         })
@@ -58,13 +66,30 @@ fn shipped_file_is_current() {
     assert_eq!(shipped.len(), fresh.len());
     for (a, b) in shipped.iter().zip(&fresh) {
         assert_eq!(a.name, b.name);
-        assert!(a.translation.abs_diff_eq(b.translation, 1e-6), "{}: node moved", a.name);
-        assert!(a.rotation.abs_diff_eq(b.rotation, 1e-6), "{}: node turned", a.name);
+        assert!(
+            a.translation.abs_diff_eq(b.translation, 1e-6),
+            "{}: node moved",
+            a.name
+        );
+        assert!(
+            a.rotation.abs_diff_eq(b.rotation, 1e-6),
+            "{}: node turned",
+            a.name
+        );
         assert_eq!(a.indices, b.indices, "{}: topology changed", a.name);
         assert_eq!(a.positions.len(), b.positions.len(), "{}", a.name);
-        let same = |x: &[Vec3], y: &[Vec3], eps| x.iter().zip(y).all(|(p, q)| p.abs_diff_eq(*q, eps));
-        assert!(same(&a.positions, &b.positions, 1e-6), "{}: positions changed; rerun the write_meshes example", a.name);
-        assert!(same(&a.normals, &b.normals, 1e-5), "{}: normals changed; rerun the write_meshes example", a.name);
+        let same =
+            |x: &[Vec3], y: &[Vec3], eps| x.iter().zip(y).all(|(p, q)| p.abs_diff_eq(*q, eps));
+        assert!(
+            same(&a.positions, &b.positions, 1e-6),
+            "{}: positions changed; rerun the write_meshes example",
+            a.name
+        );
+        assert!(
+            same(&a.normals, &b.normals, 1e-5),
+            "{}: normals changed; rerun the write_meshes example",
+            a.name
+        );
     }
 }
 
@@ -97,13 +122,32 @@ fn shipped_meshes_are_plausible() {
     for (b, node) in nodes.iter().enumerate() {
         let body = &skel.bodies[b];
         triangles += node.indices.len() / 3;
-        assert!(node.indices.len() % 3 == 0 && node.indices.len() >= 300, "{}: {} indices", node.name, node.indices.len());
-        assert!(node.indices.iter().all(|&i| (i as usize) < node.positions.len()), "{}: index out of range", node.name);
+        assert!(
+            node.indices.len() % 3 == 0 && node.indices.len() >= 300,
+            "{}: {} indices",
+            node.name,
+            node.indices.len()
+        );
+        assert!(
+            node.indices
+                .iter()
+                .all(|&i| (i as usize) < node.positions.len()),
+            "{}: index out of range",
+            node.name
+        );
         assert_eq!(node.normals.len(), node.positions.len());
-        assert!(node.normals.iter().all(|n| (n.length() - 1.0).abs() < 1e-4), "{}: normals not unit", node.name);
+        assert!(
+            node.normals.iter().all(|n| (n.length() - 1.0).abs() < 1e-4),
+            "{}: normals not unit",
+            node.name
+        );
         // The triangles wind outwards (positive enclosed volume) and the
         // vertex normals agree with the faces around them.
-        let tri = |t: &[u32]| t.iter().map(|&i| node.positions[i as usize]).collect::<Vec<Vec3>>();
+        let tri = |t: &[u32]| {
+            t.iter()
+                .map(|&i| node.positions[i as usize])
+                .collect::<Vec<Vec3>>()
+        };
         let volume: f32 = node
             .indices
             .chunks(3)
@@ -116,30 +160,61 @@ fn shipped_meshes_are_plausible() {
         for t in node.indices.chunks(3) {
             let v = tri(t);
             let face = (v[1] - v[0]).cross(v[2] - v[0]);
-            assert!(t.iter().all(|&i| node.normals[i as usize].dot(face) >= 0.0), "{}: normal against its face", node.name);
+            assert!(
+                t.iter().all(|&i| node.normals[i as usize].dot(face) >= 0.0),
+                "{}: normal against its face",
+                node.name
+            );
         }
         // Every vertex lies within the segment's reach from its joint: the
         // farthest child joint or corner of the body's solid or contact boxes.
-        let mut reach: f64 =
-            (0..skel.nbodies()).filter(|&c| skel.bodies[c].parent == Some(b)).map(|c| skel.bodies[c].placement.pos.length()).fold(0.0, f64::max);
+        let mut reach: f64 = (0..skel.nbodies())
+            .filter(|&c| skel.bodies[c].parent == Some(b))
+            .map(|c| skel.bodies[c].placement.pos.length())
+            .fold(0.0, f64::max);
         if let Some((Solid::Box { size }, pose)) = body.solid {
             reach = reach.max(pose.pos.length() + 0.5 * glam::DVec3::from_array(size).length());
         }
         for c in &body.contact_boxes {
             reach = reach.max(c.corners().iter().map(|p| p.length()).fold(0.0, f64::max));
         }
-        let farthest = node.positions.iter().map(|p| p.length()).fold(0.0, f32::max);
-        assert!(farthest <= reach as f32 + 0.01, "{}: vertex {farthest} m from the joint, segment reach {reach} m", node.name);
+        let farthest = node
+            .positions
+            .iter()
+            .map(|p| p.length())
+            .fold(0.0, f32::max);
+        assert!(
+            farthest <= reach as f32 + 0.01,
+            "{}: vertex {farthest} m from the joint, segment reach {reach} m",
+            node.name
+        );
         // The mesh is not a speck: its extent is at least a third of the reach.
-        let (lo, hi) = node.positions.iter().fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| (lo.min(*p), hi.max(*p)));
-        assert!((hi - lo).max_element() >= reach as f32 / 3.0, "{}: extent {:?} for reach {reach}", node.name, hi - lo);
+        let (lo, hi) = node
+            .positions
+            .iter()
+            .fold((Vec3::INFINITY, Vec3::NEG_INFINITY), |(lo, hi), p| {
+                (lo.min(*p), hi.max(*p))
+            });
+        assert!(
+            (hi - lo).max_element() >= reach as f32 / 3.0,
+            "{}: extent {:?} for reach {reach}",
+            node.name,
+            hi - lo
+        );
         for p in &node.positions {
             let y = (node.rotation * *p + node.translation).y;
             low = low.min(y);
             high = high.max(y);
         }
     }
-    assert!((high - low - 1.687).abs() < 0.05, "skeleton height {} m", high - low);
+    assert!(
+        (high - low - 1.687).abs() < 0.05,
+        "skeleton height {} m",
+        high - low
+    );
     assert!(low.abs() < 0.01, "soles at {low} m");
-    assert!((2_000..60_000).contains(&triangles), "{triangles} triangles");
+    assert!(
+        (2_000..60_000).contains(&triangles),
+        "{triangles} triangles"
+    );
 }

@@ -6,9 +6,15 @@ use anatomy::{Anatomy, generator, shipped_model_path};
 
 #[test]
 fn shipped_file_is_what_the_generator_writes() {
-    let shipped = std::fs::read_to_string(shipped_model_path()).expect("assets/model.json is present");
-    let generated = generator::generate().expect("the generator tables are valid").to_json();
-    assert!(shipped == generated, "assets/model.json is stale: run `cargo run -p anatomy --example write_model`");
+    let shipped =
+        std::fs::read_to_string(shipped_model_path()).expect("assets/model.json is present");
+    let generated = generator::generate()
+        .expect("the generator tables are valid")
+        .to_json();
+    assert!(
+        shipped == generated,
+        "assets/model.json is stale: run `cargo run -p anatomy --example write_model`"
+    );
 }
 
 #[test]
@@ -16,7 +22,11 @@ fn counts_mass_height_and_structure() {
     let a = Anatomy::shipped().unwrap();
     let s = &a.skeleton;
     assert_eq!((s.nbodies(), s.nq, s.nv), (23, 71, 56));
-    assert!((s.total_mass() - 72.9).abs() < 1e-9, "mass {}", s.total_mass());
+    assert!(
+        (s.total_mass() - 72.9).abs() < 1e-9,
+        "mass {}",
+        s.total_mass()
+    );
     assert!((a.height() - 1.687).abs() < 1e-6, "height {}", a.height());
     let n = a.muscles.len();
     let legs = a.leg_units().len();
@@ -29,7 +39,11 @@ fn counts_mass_height_and_structure() {
         assert_eq!(a.muscles.units()[t].twin, Some(m));
         assert_ne!(a.units[m].side, Side::Midline);
         assert_ne!(a.units[m].side, a.units[t].side);
-        assert!(!a.units[m].functions.is_empty(), "{} has no function annotation", u.name);
+        assert!(
+            !a.units[m].functions.is_empty(),
+            "{} has no function annotation",
+            u.name
+        );
         assert!(!a.units[m].source.is_empty());
     }
     // Every muscle the issue lists is present on both sides.
@@ -92,12 +106,25 @@ fn counts_mass_height_and_structure() {
     ];
     for r in required {
         for side in [Side::Left, Side::Right] {
-            assert!(a.units.iter().any(|u| u.muscle == r && u.side == side), "missing {r} ({side:?})");
+            assert!(
+                a.units.iter().any(|u| u.muscle == r && u.side == side),
+                "missing {r} ({side:?})"
+            );
         }
     }
     // Several lines each for the multi-line muscles.
-    for (r, lines) in [("gluteus maximus", 6), ("gluteus medius", 3), ("gluteus minimus", 3), ("adductor magnus", 4), ("soleus", 3)] {
-        let k = a.units.iter().filter(|u| u.muscle == r && u.side == Side::Right).count();
+    for (r, lines) in [
+        ("gluteus maximus", 6),
+        ("gluteus medius", 3),
+        ("gluteus minimus", 3),
+        ("adductor magnus", 4),
+        ("soleus", 3),
+    ] {
+        let k = a
+            .units
+            .iter()
+            .filter(|u| u.muscle == r && u.side == Side::Right)
+            .count();
         assert_eq!(k, lines, "{r}");
     }
 }
@@ -110,17 +137,29 @@ fn left_right_symmetry() {
     for (m, u) in units.iter().enumerate() {
         let t = &units[u.twin.unwrap()];
         let rel = |x: f64, y: f64| (x - y).abs() <= 1e-12 * x.abs().max(1.0);
-        assert!(rel(u.f_max, t.f_max) && rel(u.l_opt, t.l_opt) && rel(u.l_slack, t.l_slack) && rel(u.rest_length, t.rest_length), "{}", u.name);
+        assert!(
+            rel(u.f_max, t.f_max)
+                && rel(u.l_opt, t.l_opt)
+                && rel(u.l_slack, t.l_slack)
+                && rel(u.rest_length, t.rest_length),
+            "{}",
+            u.name
+        );
         assert_eq!(u.pennation, t.pennation);
         let (wa, wb) = (&a.specs[m].waypoints, &a.specs[u.twin.unwrap()].waypoints);
         assert_eq!(wa.len(), wb.len());
         for (p, q) in wa.iter().zip(wb) {
             assert!(
-                (p.position.x + q.position.x).abs() < 1e-12 && (p.position.y - q.position.y).abs() < 1e-12 && (p.position.z - q.position.z).abs() < 1e-12,
+                (p.position.x + q.position.x).abs() < 1e-12
+                    && (p.position.y - q.position.y).abs() < 1e-12
+                    && (p.position.z - q.position.z).abs() < 1e-12,
                 "{}",
                 u.name
             );
-            assert_eq!(skeleton::mirror::twin_name(&p.body).unwrap_or_else(|| p.body.clone()), q.body);
+            assert_eq!(
+                skeleton::mirror::twin_name(&p.body).unwrap_or_else(|| p.body.clone()),
+                q.body
+            );
         }
     }
 }
@@ -130,7 +169,9 @@ fn shipped_text() -> String {
 }
 
 fn error_of(text: &str) -> String {
-    Anatomy::parse(text, "bad.json").expect_err("the file must be rejected").to_string()
+    Anatomy::parse(text, "bad.json")
+        .expect_err("the file must be rejected")
+        .to_string()
 }
 
 #[test]
@@ -141,15 +182,29 @@ fn errors_name_file_entry_and_field() {
     // A bad force.
     let bad = text.replacen("\"f_max_n\": ", "\"f_max_n\": -", 1);
     let e = error_of(&bad);
-    assert!(e.contains("bad.json") && e.contains("muscle 'R_gluteus_maximus_1'") && e.contains("f_max_n"), "{e}");
+    assert!(
+        e.contains("bad.json")
+            && e.contains("muscle 'R_gluteus_maximus_1'")
+            && e.contains("f_max_n"),
+        "{e}"
+    );
     // An unknown body in a waypoint.
     let bad = text.replacen("\"body\": \"FemurR\"", "\"body\": \"Femur\"", 1);
     let e = error_of(&bad);
-    assert!(e.contains("bad.json") && e.contains("muscle 'R_gluteus_maximus_1'") && e.contains("waypoints[2].body") && e.contains("'Femur'"), "{e}");
+    assert!(
+        e.contains("bad.json")
+            && e.contains("muscle 'R_gluteus_maximus_1'")
+            && e.contains("waypoints[2].body")
+            && e.contains("'Femur'"),
+        "{e}"
+    );
     // A misspelt function.
     let bad = text.replacen("\"hip: extension [-103, 34]\"", "\"hip: extention\"", 1);
     let e = error_of(&bad);
-    assert!(e.contains("functions[0]") && e.contains("unknown action 'extention'"), "{e}");
+    assert!(
+        e.contains("functions[0]") && e.contains("unknown action 'extention'"),
+        "{e}"
+    );
     // A side that contradicts the name.
     let bad = text.replacen("\"side\": \"right\"", "\"side\": \"left\"", 1);
     let e = error_of(&bad);
@@ -157,34 +212,84 @@ fn errors_name_file_entry_and_field() {
     // A function of a joint the unit does not cross.
     let bad = text.replacen("\"hip: extension [-103, 34]\"", "\"knee: flexion\"", 1);
     let e = error_of(&bad);
-    assert!(e.contains("functions[0]") && e.contains("does not cross"), "{e}");
+    assert!(
+        e.contains("functions[0]") && e.contains("does not cross"),
+        "{e}"
+    );
     // A skeleton error names the body.
     let bad = text.replacen("\"mass\": ", "\"mass\": -", 1);
     let e = error_of(&bad);
-    assert!(e.contains("bad.json") && e.contains("body 'Pelvis'") && e.contains("mass"), "{e}");
+    assert!(
+        e.contains("bad.json") && e.contains("body 'Pelvis'") && e.contains("mass"),
+        "{e}"
+    );
     // Unknown fields and wrong versions.
     let e = error_of(&text.replacen("\"muscle\": ", "\"musle\": ", 1));
-    assert!(e.contains("bad.json") && e.contains("unknown field `musle`"), "{e}");
+    assert!(
+        e.contains("bad.json") && e.contains("unknown field `musle`"),
+        "{e}"
+    );
     let e = error_of(&text.replacen("\"version\": 1", "\"version\": 7", 1));
-    assert!(e.contains("field `version`") && e.contains("unsupported version 7"), "{e}");
-    let e = Anatomy::load(std::path::Path::new("/nonexistent/model.json")).unwrap_err().to_string();
-    assert!(e.contains("/nonexistent/model.json") && e.contains("cannot read"), "{e}");
+    assert!(
+        e.contains("field `version`") && e.contains("unsupported version 7"),
+        "{e}"
+    );
+    let e = Anatomy::load(std::path::Path::new("/nonexistent/model.json"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("/nonexistent/model.json") && e.contains("cannot read"),
+        "{e}"
+    );
     // The shipped file's physiological law: its constants checked by name.
-    let e = error_of(&text.replacen("\"passive_cap_beyond\": 1.5", "\"passive_cap_beyond\": 0.9", 1));
-    assert!(e.contains("bad.json") && e.contains("physiological_law.passive_cap_beyond") && e.contains("0.9"), "{e}");
+    let e = error_of(&text.replacen(
+        "\"passive_cap_beyond\": 1.5",
+        "\"passive_cap_beyond\": 0.9",
+        1,
+    ));
+    assert!(
+        e.contains("bad.json")
+            && e.contains("physiological_law.passive_cap_beyond")
+            && e.contains("0.9"),
+        "{e}"
+    );
     let e = error_of(&text.replacen("\"stiffness\": 35.0", "\"stiffness\": 0.0", 1));
-    assert!(e.contains("bad.json") && e.contains("physiological_law.elastic_tendon.stiffness") && e.contains("got 0"), "{e}");
+    assert!(
+        e.contains("bad.json")
+            && e.contains("physiological_law.elastic_tendon.stiffness")
+            && e.contains("got 0"),
+        "{e}"
+    );
     // The GaitNet-compatible law's curves instead: exclusive with the physiological law, checked by name.
-    let curves =
-        "\"force_length_curves\": { \"active_width\": 0.45, \"passive_shape\": SHAPE, \"passive_strain_at_f_max\": 0.6, \"passive_cap_beyond\": 1.5 },";
-    let both = text.replacen("\"bodies\": ", &format!("{}\n  \"bodies\": ", curves.replace("SHAPE", "4.0")), 1);
+    let curves = "\"force_length_curves\": { \"active_width\": 0.45, \"passive_shape\": SHAPE, \"passive_strain_at_f_max\": 0.6, \"passive_cap_beyond\": 1.5 },";
+    let both = text.replacen(
+        "\"bodies\": ",
+        &format!("{}\n  \"bodies\": ", curves.replace("SHAPE", "4.0")),
+        1,
+    );
     let e = error_of(&both);
-    assert!(e.contains("bad.json") && e.contains("physiological_law") && e.contains("both"), "{e}");
+    assert!(
+        e.contains("bad.json") && e.contains("physiological_law") && e.contains("both"),
+        "{e}"
+    );
     let start = text.find("\"physiological_law\"").unwrap();
     let end = start + text[start..].find("\n  },").unwrap() + 5;
-    let only = format!("{}{}{}", &text[..start], curves.replace("SHAPE", "4.0"), &text[end..]);
+    let only = format!(
+        "{}{}{}",
+        &text[..start],
+        curves.replace("SHAPE", "4.0"),
+        &text[end..]
+    );
     let a = Anatomy::parse(&only, "curves.json").unwrap();
-    assert!(matches!(a.muscles.options().law, muscle_sim::ForceLaw::GaitNet(_)));
+    assert!(matches!(
+        a.muscles.options().law,
+        muscle_sim::ForceLaw::GaitNet(_)
+    ));
     let e = error_of(&only.replacen("\"passive_shape\": 4.0", "\"passive_shape\": -4.0", 1));
-    assert!(e.contains("bad.json") && e.contains("force_length_curves.passive_shape") && e.contains("-4"), "{e}");
+    assert!(
+        e.contains("bad.json")
+            && e.contains("force_length_curves.passive_shape")
+            && e.contains("-4"),
+        "{e}"
+    );
 }

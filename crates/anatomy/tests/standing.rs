@@ -3,7 +3,10 @@
 
 use anatomy::Anatomy;
 use glam::DVec3;
-use skeleton::{Data, StepConfig, difference, finish_step, forward_kinematics_positions, prepare_step, stable_pd_prepared};
+use skeleton::{
+    Data, StepConfig, difference, finish_step, forward_kinematics_positions, prepare_step,
+    stable_pd_prepared,
+};
 
 #[test]
 fn stands_five_seconds_with_passive_muscles() {
@@ -16,7 +19,12 @@ fn stands_five_seconds_with_passive_muscles() {
     let mut data = Data::new(&model);
     let mut q = model.neutral();
     forward_kinematics_positions(&model, &mut data, &q);
-    let lowest = data.contact.points.iter().map(|p| data.pose[p.body].point_to_parent(p.local).y).fold(f64::INFINITY, f64::min);
+    let lowest = data
+        .contact
+        .points
+        .iter()
+        .map(|p| data.pose[p.body].point_to_parent(p.local).y)
+        .fold(f64::INFINITY, f64::min);
     q[1] -= lowest;
     let target = q.clone();
     let mut v = vec![0.0; model.nv];
@@ -32,7 +40,9 @@ fn stands_five_seconds_with_passive_muscles() {
         skeleton::center_of_mass(&model, &data)
     };
     for s in 0..steps {
-        let fext = muscle_sim::update(&a.muscles, &mut md, &mut msd, &q, &v, &zero).expect("muscle state finite").to_vec();
+        let fext = muscle_sim::update(&a.muscles, &mut md, &mut msd, &q, &v, &zero)
+            .expect("muscle state finite")
+            .to_vec();
         max_passive = max_passive.max(md.forces().iter().fold(0.0f64, |m, f| m.max(f.abs())));
         prepare_step(&model, &mut data, &q, &v, Some(&fext), &cfg).unwrap();
         let tau = stable_pd_prepared(&model, &mut data, &q, &v, &target, cfg.h);
@@ -40,7 +50,13 @@ fn stands_five_seconds_with_passive_muscles() {
         if s as f64 * cfg.h >= 0.5 {
             difference(&model, &target, &q, &mut e);
             max_err = max_err.max(e[6..].iter().fold(0.0f64, |m, x| m.max(x.abs())));
-            max_pen = max_pen.max(data.contact.bodies.iter().map(|b| b.max_penetration).fold(0.0, f64::max));
+            max_pen = max_pen.max(
+                data.contact
+                    .bodies
+                    .iter()
+                    .map(|b| b.max_penetration)
+                    .fold(0.0, f64::max),
+            );
         }
     }
     forward_kinematics_positions(&model, &mut data, &q);
@@ -55,6 +71,9 @@ fn stands_five_seconds_with_passive_muscles() {
     assert!(max_pen < 5e-3, "penetration {max_pen} m");
     // The PD servo sags by load/kp (a slow ankle sway); the centre of mass must stay well inside the 20 cm long feet.
     assert!(drift < 0.05, "centre of mass drifted {drift} m");
-    assert!(max_passive < 200.0, "passive muscle force {max_passive} N while standing");
+    assert!(
+        max_passive < 200.0,
+        "passive muscle force {max_passive} N while standing"
+    );
     assert!(v.iter().all(|x| x.abs() < 0.5), "still moving: {v:?}");
 }

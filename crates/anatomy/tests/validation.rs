@@ -1,7 +1,9 @@
 //! Validation of the shipped model's muscle mechanics against its own
 //! annotations and against published human data.
 
-use anatomy::analysis::{Evaluator, capacity, function_dof, max_active_torque, moment_arm, single_dof_pose};
+use anatomy::analysis::{
+    Evaluator, capacity, function_dof, max_active_torque, moment_arm, single_dof_pose,
+};
 use anatomy::format::Side;
 use anatomy::generator::{self, functional_range};
 use anatomy::physiology::{self, Check};
@@ -31,35 +33,56 @@ fn every_function_has_the_right_sign_across_its_range() {
             let name = &a.specs[m].name;
             let c = ev.at(&skel.neutral()).unwrap();
             let r0 = moment_arm(&c, &a, m, dof) * s;
-            assert!(r0 > 1e-3, "{name}: {} has moment arm {r0:.4} m at the neutral pose", f.text());
+            assert!(
+                r0 > 1e-3,
+                "{name}: {} has moment arm {r0:.4} m at the neutral pose",
+                f.text()
+            );
             if let Some((lo, hi)) = f.range_deg {
                 qualified += 1;
                 let (glo, ghi) = functional_range(f.joint.body, f.dof);
-                assert!(lo <= glo.to_degrees() + 1e-9 && hi >= ghi.to_degrees() - 1e-9, "{name}: range of {} does not cover the gait range", f.text());
+                assert!(
+                    lo <= glo.to_degrees() + 1e-9 && hi >= ghi.to_degrees() - 1e-9,
+                    "{name}: range of {} does not cover the gait range",
+                    f.text()
+                );
             }
             let (lo, hi) = f.range(info.side, skel.dofs.lower[dof], skel.dofs.upper[dof]);
             for i in 0..=40 {
                 let angle = lo + (hi - lo) * i as f64 / 40.0;
                 let c = ev.at(&single_dof_pose(skel, b, f.dof, angle)).unwrap();
                 let r = moment_arm(&c, &a, m, dof) * s;
-                assert!(r > 0.0, "{name}: {} has moment arm {r:.4} m at {:.1}°", f.text(), angle.to_degrees());
+                assert!(
+                    r > 0.0,
+                    "{name}: {} has moment arm {r:.4} m at {:.1}°",
+                    f.text(),
+                    angle.to_degrees()
+                );
                 weakest = weakest.min(r);
             }
             checks += 1;
         }
     }
-    eprintln!("{checks} function annotations checked ({qualified} with a stated range); smallest signed moment arm {:.2} mm", weakest * 1e3);
+    eprintln!(
+        "{checks} function annotations checked ({qualified} with a stated range); smallest signed moment arm {:.2} mm",
+        weakest * 1e3
+    );
     assert!(checks >= 500, "{checks} checks");
 }
 
 /// Moment arm of the right unit `unit` for `action` with its DoF at `angle_deg`, m (signed by the action).
 fn arm(a: &Anatomy, ev: &mut Evaluator, unit: &str, action: &str, angle_deg: f64) -> f64 {
     let f = Function::parse(action).unwrap();
-    let m = a.muscles.unit_index(&format!("R_{unit}")).unwrap_or_else(|| panic!("no unit R_{unit}"));
+    let m = a
+        .muscles
+        .unit_index(&format!("R_{unit}"))
+        .unwrap_or_else(|| panic!("no unit R_{unit}"));
     let skel = &a.skeleton;
     let b = skel.body_index(&f.body(Side::Right)).unwrap();
     let dof = skel.bodies[b].idx_v + f.dof;
-    let c = ev.at(&single_dof_pose(skel, b, f.dof, angle_deg.to_radians())).unwrap();
+    let c = ev
+        .at(&single_dof_pose(skel, b, f.dof, angle_deg.to_radians()))
+        .unwrap();
     moment_arm(&c, a, m, dof) * f.sign(Side::Right)
 }
 
@@ -105,9 +128,16 @@ fn key_moment_arms_are_in_published_ranges() {
     let mut failures = Vec::new();
     for &(unit, action, angle, lo, hi, source) in table {
         let r = arm(&a, &mut ev, unit, action, angle);
-        eprintln!("{unit:30} {action:24} at {angle:5.1}°: {:5.1} mm (published {:.0}–{:.0} mm; {source})", r * 1e3, lo * 1e3, hi * 1e3);
+        eprintln!(
+            "{unit:30} {action:24} at {angle:5.1}°: {:5.1} mm (published {:.0}–{:.0} mm; {source})",
+            r * 1e3,
+            lo * 1e3,
+            hi * 1e3
+        );
         if !(lo..=hi).contains(&r) {
-            failures.push(format!("{unit} {action} at {angle}°: {r:.4} m outside [{lo}, {hi}] ({source})"));
+            failures.push(format!(
+                "{unit} {action} at {angle}°: {r:.4} m outside [{lo}, {hi}] ({source})"
+            ));
         }
     }
     assert!(table.len() >= 20);
@@ -120,7 +150,13 @@ fn key_moment_arms_are_in_published_ranges() {
 #[test]
 fn maximal_isometric_arm_torques_are_in_published_ranges() {
     let a = shipped();
-    let failures = torque_failures(&a, &[("elbow: flexion", (0.0, 120.0), 50.0, 110.0), ("elbow: extension", (0.0, 120.0), 35.0, 85.0)]);
+    let failures = torque_failures(
+        &a,
+        &[
+            ("elbow: flexion", (0.0, 120.0), 50.0, 110.0),
+            ("elbow: extension", (0.0, 120.0), 35.0, 85.0),
+        ],
+    );
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
@@ -131,10 +167,21 @@ fn torque_failures(a: &Anatomy, table: &[(&str, (f64, f64), f64, f64)]) -> Vec<S
     for &(action, range, lo, hi) in table {
         let c = capacity(a, action, Side::Right, Some(range), 40).unwrap();
         let l = capacity(a, action, Side::Left, Some(range), 40).unwrap();
-        assert!((c.peak_nm - l.peak_nm).abs() < 1e-6 * c.peak_nm, "{action}: left {} vs right {}", l.peak_nm, c.peak_nm);
-        eprintln!("{action:24} {:6.1} N·m at {:6.1}° (published {lo:.0}–{hi:.0})", c.peak_nm, c.at_deg);
+        assert!(
+            (c.peak_nm - l.peak_nm).abs() < 1e-6 * c.peak_nm,
+            "{action}: left {} vs right {}",
+            l.peak_nm,
+            c.peak_nm
+        );
+        eprintln!(
+            "{action:24} {:6.1} N·m at {:6.1}° (published {lo:.0}–{hi:.0})",
+            c.peak_nm, c.at_deg
+        );
         if !(lo..=hi).contains(&c.peak_nm) {
-            failures.push(format!("{action}: {:.1} N·m outside [{lo}, {hi}]", c.peak_nm));
+            failures.push(format!(
+                "{action}: {:.1} N·m outside [{lo}, {hi}]",
+                c.peak_nm
+            ));
         }
     }
     failures
@@ -155,18 +202,37 @@ fn passive_torques_small_standing_rising_to_rom_ends() {
     // elbow, and hip ab/adduction: the passive torque at 90 % of each range
     // end (ends beyond 10°; hyperextension is left to the joint limits)
     // opposes the motion by more than 0.1 N·m and exceeds the torque at 45 %.
-    for (body, dof) in [("FemurR", 0), ("TibiaR", 0), ("TalusR", 0), ("Spine", 0), ("FemurR", 2), ("ArmR", 0), ("ForeArmR", 0)] {
+    for (body, dof) in [
+        ("FemurR", 0),
+        ("TibiaR", 0),
+        ("TalusR", 0),
+        ("Spine", 0),
+        ("FemurR", 2),
+        ("ArmR", 0),
+        ("ForeArmR", 0),
+    ] {
         let b = skel.body_index(body).unwrap();
         let v = skel.bodies[b].idx_v + dof;
         for end in [skel.dofs.lower[v], skel.dofs.upper[v]] {
             if end.abs() < 10f64.to_radians() {
                 continue;
             }
-            let at = |x: f64, ev: &mut Evaluator| ev.at(&single_dof_pose(skel, b, dof, x)).unwrap().passive()[v];
+            let at = |x: f64, ev: &mut Evaluator| {
+                ev.at(&single_dof_pose(skel, b, dof, x)).unwrap().passive()[v]
+            };
             let (mid, far) = (at(0.45 * end, &mut ev), at(0.9 * end, &mut ev));
-            eprintln!("{body} DoF {dof} towards {:6.1}°: passive {mid:9.2} N·m at 45 %, {far:9.2} N·m at 90 %", end.to_degrees());
-            assert!(-far * end.signum() > 0.1, "{body} DoF {dof}: passive torque {far} at 90 % of {end} does not resist");
-            assert!(-far * end.signum() > -mid * end.signum(), "{body} DoF {dof}: passive torque does not rise towards {end}");
+            eprintln!(
+                "{body} DoF {dof} towards {:6.1}°: passive {mid:9.2} N·m at 45 %, {far:9.2} N·m at 90 %",
+                end.to_degrees()
+            );
+            assert!(
+                -far * end.signum() > 0.1,
+                "{body} DoF {dof}: passive torque {far} at 90 % of {end} does not resist"
+            );
+            assert!(
+                -far * end.signum() > -mid * end.signum(),
+                "{body} DoF {dof}: passive torque does not rise towards {end}"
+            );
         }
     }
 }
@@ -178,14 +244,23 @@ fn function_dofs_resolve_on_both_sides() {
     let f = Function::parse("ankle: inversion").unwrap();
     let r = function_dof(&a.skeleton, &f, Side::Right).unwrap();
     let l = function_dof(&a.skeleton, &f, Side::Left).unwrap();
-    assert_eq!(a.skeleton.dof_name(r).replace('R', "L"), a.skeleton.dof_name(l));
-    let c = Evaluator::new(&a).at(&a.skeleton.neutral()).map(|c| max_active_torque(&c, &a, r, 1.0)).unwrap();
+    assert_eq!(
+        a.skeleton.dof_name(r).replace('R', "L"),
+        a.skeleton.dof_name(l)
+    );
+    let c = Evaluator::new(&a)
+        .at(&a.skeleton.neutral())
+        .map(|c| max_active_torque(&c, &a, r, 1.0))
+        .unwrap();
     assert!(c > 10.0, "inversion capacity at neutral {c}");
 }
 
 fn print_report(r: &physiology::Report) {
     for t in &r.torques {
-        eprintln!("{:24} {:6.1} N·m at {:6.1}° (Anderson 2007 {:?}, peak in {:?})", t.band.action, t.peak_nm, t.at_deg, t.band.band_nm, t.band.peak_at_deg);
+        eprintln!(
+            "{:24} {:6.1} N·m at {:6.1}° (Anderson 2007 {:?}, peak in {:?})",
+            t.band.action, t.peak_nm, t.at_deg, t.band.band_nm, t.band.peak_at_deg
+        );
     }
     for m in &r.moment_arms {
         eprintln!(
@@ -199,11 +274,17 @@ fn print_report(r: &physiology::Report) {
     }
     for f in &r.fibres {
         if f.unit.starts_with("R_") {
-            eprintln!("{:32} fibre {:.2}–{:.2} l_opt, {:.2} at the shortest while active", f.unit, f.min, f.max, f.min_active);
+            eprintln!(
+                "{:32} fibre {:.2}–{:.2} l_opt, {:.2} at the shortest while active",
+                f.unit, f.min, f.max, f.min_active
+            );
         }
     }
     for p in &r.rom_ends {
-        eprintln!("{:12} at {:7.1}°: passive {:8.1} N·m resisting", p.dof, p.at_deg, p.resisting_nm);
+        eprintln!(
+            "{:12} at {:7.1}°: passive {:8.1} N·m resisting",
+            p.dof, p.at_deg, p.resisting_nm
+        );
     }
     eprintln!(
         "largest passive torque over the gait cycle: {:.2} N·m on {} at {:.0} % (bound {:.1})",
@@ -215,7 +296,11 @@ fn print_report(r: &physiology::Report) {
 }
 
 fn failures_of(r: &physiology::Report, checks: &[Check]) -> Vec<String> {
-    r.failures().into_iter().filter(|f| checks.contains(&f.check)).map(|f| f.text).collect()
+    r.failures()
+        .into_iter()
+        .filter(|f| checks.contains(&f.check))
+        .map(|f| f.text)
+        .collect()
 }
 
 /// The geometry figures of `gaitnet model check` on the shipped model, each
@@ -230,13 +315,27 @@ fn the_shipped_model_walks_with_physiological_fibres_and_passive_torques() {
     let a = shipped();
     let r = physiology::check(&a).unwrap();
     print_report(&r);
-    assert!(r.moment_arms.iter().all(|m| m.mm.is_some()), "every moment-arm unit exists in the shipped model");
+    assert!(
+        r.moment_arms.iter().all(|m| m.mm.is_some()),
+        "every moment-arm unit exists in the shipped model"
+    );
     assert!(r.fibres.len() >= 140, "{} leg units", r.fibres.len());
     assert!(r.rom_ends.len() >= 6);
-    let failures = failures_of(&r, &[Check::MomentArms, Check::FibreLengths, Check::PassiveRomEnds, Check::PassiveGaitCycle]);
+    let failures = failures_of(
+        &r,
+        &[
+            Check::MomentArms,
+            Check::FibreLengths,
+            Check::PassiveRomEnds,
+            Check::PassiveGaitCycle,
+        ],
+    );
     assert!(failures.is_empty(), "{failures:#?}");
     // The elastic tendons stretch under load: some leg fibres are much shorter at full activation than at rest.
-    assert!(r.fibres.iter().any(|f| f.max - f.min > 0.3), "no leg unit's tendon stretches noticeably");
+    assert!(
+        r.fibres.iter().any(|f| f.max - f.min > 0.3),
+        "no leg unit's tendon stretches noticeably"
+    );
 }
 
 /// Peak maximal isometric leg torques against dynamometry: the six sagittal
@@ -252,7 +351,11 @@ fn peak_isometric_leg_torques_match_dynamometry() {
     let r = physiology::check(&a).unwrap();
     print_report(&r);
     assert_eq!(r.torques.len(), 6);
-    assert!((r.strength_scale - 1.0).abs() < 1e-9, "the shipped body is the bands' subject: scale {}", r.strength_scale);
+    assert!(
+        (r.strength_scale - 1.0).abs() < 1e-9,
+        "the shipped body is the bands' subject: scale {}",
+        r.strength_scale
+    );
     let mut failures = failures_of(&r, &[Check::Strength]);
     failures.extend(torque_failures(&a, &[HIP_ADDUCTION_BAND]));
     assert!(failures.is_empty(), "{failures:#?}");
@@ -260,12 +363,17 @@ fn peak_isometric_leg_torques_match_dynamometry() {
 
 /// Peak isometric hip abduction torque, N·m, over ±10° of the DoF: Cahalan
 /// et al. 1989 Clin Orthop 246:136.
-const HIP_ABDUCTION_BAND: (&str, (f64, f64), f64, f64) = ("hip: abduction", (-10.0, 10.0), 80.0, 220.0);
+const HIP_ABDUCTION_BAND: (&str, (f64, f64), f64, f64) =
+    ("hip: abduction", (-10.0, 10.0), 80.0, 220.0);
 /// The same for hip adduction (Cahalan et al. 1989).
-const HIP_ADDUCTION_BAND: (&str, (f64, f64), f64, f64) = ("hip: adduction", (-10.0, 10.0), 80.0, 300.0);
+const HIP_ADDUCTION_BAND: (&str, (f64, f64), f64, f64) =
+    ("hip: adduction", (-10.0, 10.0), 80.0, 300.0);
 /// The same for the ankle (subtalar) actions: Hintermann et al. 1994 Foot
 /// Ankle 15:386 and Lin et al. 2009.
-const ANKLE_FRONTAL_BANDS: &[(&str, (f64, f64), f64, f64)] = &[("ankle: inversion", (-10.0, 10.0), 20.0, 70.0), ("ankle: eversion", (-10.0, 10.0), 15.0, 60.0)];
+const ANKLE_FRONTAL_BANDS: &[(&str, (f64, f64), f64, f64)] = &[
+    ("ankle: inversion", (-10.0, 10.0), 20.0, 70.0),
+    ("ankle: eversion", (-10.0, 10.0), 15.0, 60.0),
+];
 
 /// The angles of the six sagittal peaks inside Anderson et al. 2007's
 /// mean ± 2 SD (their Table 3, young men;
@@ -302,11 +410,17 @@ fn frontal_strength_and_hip_balance_match_dynamometry() {
     let a = shipped();
     let mut failures = torque_failures(&a, &[HIP_ABDUCTION_BAND]);
     failures.extend(torque_failures(&a, ANKLE_FRONTAL_BANDS));
-    let ratio = capacity(&a, "hip: adduction", Side::Right, Some((-10.0, 10.0)), 40).unwrap().peak_nm
-        / capacity(&a, "hip: abduction", Side::Right, Some((-10.0, 10.0)), 40).unwrap().peak_nm;
+    let ratio = capacity(&a, "hip: adduction", Side::Right, Some((-10.0, 10.0)), 40)
+        .unwrap()
+        .peak_nm
+        / capacity(&a, "hip: abduction", Side::Right, Some((-10.0, 10.0)), 40)
+            .unwrap()
+            .peak_nm;
     eprintln!("hip adduction/abduction ratio {ratio:.2}");
     if !(1.0..=1.5).contains(&ratio) {
-        failures.push(format!("hip adduction/abduction ratio {ratio:.2} outside 1.0–1.5"));
+        failures.push(format!(
+            "hip adduction/abduction ratio {ratio:.2} outside 1.0–1.5"
+        ));
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
@@ -319,14 +433,27 @@ fn frontal_strength_and_hip_balance_match_dynamometry() {
 /// frontal-plane torques are in their published ranges.
 #[test]
 fn the_rigid_tendon_variant_keeps_fibres_strength_and_passive_torques_in_band() {
-    let file = generator::generate_with(&generator::rigid_tendon_law()).expect("the rigid-tendon variant generates");
+    let file = generator::generate_with(&generator::rigid_tendon_law())
+        .expect("the rigid-tendon variant generates");
     assert!(file.force_length_curves.is_some() && file.physiological_law.is_none());
     let a = Anatomy::from_file(file, "<rigid-tendon variant>").unwrap();
     let r = physiology::check(&a).unwrap();
     print_report(&r);
-    let mut failures = failures_of(&r, &[Check::Strength, Check::MomentArms, Check::FibreLengths, Check::PassiveRomEnds, Check::PassiveGaitCycle]);
+    let mut failures = failures_of(
+        &r,
+        &[
+            Check::Strength,
+            Check::MomentArms,
+            Check::FibreLengths,
+            Check::PassiveRomEnds,
+            Check::PassiveGaitCycle,
+        ],
+    );
     // With rigid tendons the invertors and evertors are strong enough.
-    failures.extend(torque_failures(&a, &[HIP_ABDUCTION_BAND, HIP_ADDUCTION_BAND]));
+    failures.extend(torque_failures(
+        &a,
+        &[HIP_ABDUCTION_BAND, HIP_ADDUCTION_BAND],
+    ));
     failures.extend(torque_failures(&a, ANKLE_FRONTAL_BANDS));
     assert!(failures.is_empty(), "{failures:#?}");
 }

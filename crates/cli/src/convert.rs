@@ -14,10 +14,18 @@ pub struct ConvertArgs {
 }
 
 pub fn run(args: &ConvertArgs) -> Result<(), String> {
-    let file = anatomy::convert::convert_mass(&args.skeleton, &args.muscles).map_err(|e| e.to_string())?;
+    let file =
+        anatomy::convert::convert_mass(&args.skeleton, &args.muscles).map_err(|e| e.to_string())?;
     // Check that the result loads before writing it.
-    let model = anatomy::Anatomy::from_file(file.clone(), &args.out.display().to_string()).map_err(|e| e.to_string())?;
-    std::fs::write(&args.out, file.to_json()).map_err(|e| format!("{}: cannot write: {e}", args.out.display()))?;
-    println!("wrote {} ({} bodies, {} MTUs)", args.out.display(), model.skeleton.nbodies(), model.muscles.len());
+    let model = anatomy::Anatomy::from_file(file.clone(), &args.out.display().to_string())
+        .map_err(|e| e.to_string())?;
+    std::fs::write(&args.out, file.to_json())
+        .map_err(|e| format!("{}: cannot write: {e}", args.out.display()))?;
+    println!(
+        "wrote {} ({} bodies, {} MTUs)",
+        args.out.display(),
+        model.skeleton.nbodies(),
+        model.muscles.len()
+    );
     Ok(())
 }

@@ -13,7 +13,8 @@ impl StopFlag {
     pub fn install() -> Result<StopFlag, String> {
         let flag = Arc::new(AtomicBool::new(false));
         let raised = Arc::clone(&flag);
-        ctrlc::set_handler(move || raised.store(true, Ordering::SeqCst)).map_err(|e| format!("cannot install the interrupt handler: {e}"))?;
+        ctrlc::set_handler(move || raised.store(true, Ordering::SeqCst))
+            .map_err(|e| format!("cannot install the interrupt handler: {e}"))?;
         Ok(StopFlag(flag))
     }
 

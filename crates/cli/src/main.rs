@@ -13,7 +13,11 @@ use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "gaitnet", version, about = "Predictive gait simulator: benchmarks and tools")]
+#[command(
+    name = "gaitnet",
+    version,
+    about = "Predictive gait simulator: benchmarks and tools"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

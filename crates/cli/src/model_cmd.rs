@@ -55,7 +55,12 @@ pub fn run(args: &ModelArgs) -> Result<(), String> {
 fn info(path: Option<&str>, json: bool) -> Result<(), String> {
     let (a, label) = load_anatomy(path)?;
     let s = &a.skeleton;
-    let (mtus, legs, mass, height) = (a.muscles.len(), a.leg_units().len(), s.total_mass(), a.height());
+    let (mtus, legs, mass, height) = (
+        a.muscles.len(),
+        a.leg_units().len(),
+        s.total_mass(),
+        a.height(),
+    );
     if json {
         let v = serde_json::json!({
             "bodies": s.nbodies(), "nq": s.nq, "nv": s.nv, "mtus": mtus, "leg_mtus": legs, "mass_kg": mass, "height_m": (height * 1e4).round() / 1e4,
@@ -104,7 +109,10 @@ fn check(path: Option<&str>, json: bool) -> Result<(), String> {
     println!("moment arms, right side, mm");
     for m in &r.moment_arms {
         let (text, ok) = match m.mm {
-            Some(x) => (format!("{x:6.1}"), (m.band.band_mm.0..=m.band.band_mm.1).contains(&x)),
+            Some(x) => (
+                format!("{x:6.1}"),
+                (m.band.band_mm.0..=m.band.band_mm.1).contains(&x),
+            ),
             None => ("     —".to_string(), true),
         };
         println!(
@@ -118,14 +126,33 @@ fn check(path: Option<&str>, json: bool) -> Result<(), String> {
         );
     }
     let (lo, hi) = anatomy::generator::FIBRE_BAND;
-    println!("normalised fibre length over standing and the normative gait cycle (band {lo}–{hi}; the lower bound while active)");
+    println!(
+        "normalised fibre length over standing and the normative gait cycle (band {lo}–{hi}; the lower bound while active)"
+    );
     for f in &r.fibres {
-        let ok = f.max <= hi + physiology::FIBRE_TOLERANCE && f.min_active >= lo - physiology::FIBRE_TOLERANCE;
-        println!("{} {:34} {:5.2}–{:5.2}, {:5.2} while active", mark(ok), f.unit, f.min, f.max, f.min_active);
+        let ok = f.max <= hi + physiology::FIBRE_TOLERANCE
+            && f.min_active >= lo - physiology::FIBRE_TOLERANCE;
+        println!(
+            "{} {:34} {:5.2}–{:5.2}, {:5.2} while active",
+            mark(ok),
+            f.unit,
+            f.min,
+            f.max,
+            f.min_active
+        );
     }
-    println!("passive joint torque at 90 % of the ROM ends, resisting (bound {:.0} N·m)", physiology::ROM_END_PASSIVE_BOUND_NM);
+    println!(
+        "passive joint torque at 90 % of the ROM ends, resisting (bound {:.0} N·m)",
+        physiology::ROM_END_PASSIVE_BOUND_NM
+    );
     for p in &r.rom_ends {
-        println!("{} {:12} at {:7.1}°: {:8.1} N·m", mark(p.resisting_nm.abs() < physiology::ROM_END_PASSIVE_BOUND_NM), p.dof, p.at_deg, p.resisting_nm);
+        println!(
+            "{} {:12} at {:7.1}°: {:8.1} N·m",
+            mark(p.resisting_nm.abs() < physiology::ROM_END_PASSIVE_BOUND_NM),
+            p.dof,
+            p.at_deg,
+            p.resisting_nm
+        );
     }
     let (t, dof, phase) = &r.cycle_passive;
     println!(
@@ -138,7 +165,10 @@ fn check(path: Option<&str>, json: bool) -> Result<(), String> {
     if failures.is_empty() {
         println!("fit to walk: every figure is inside its band");
     } else {
-        println!("fit to walk: no, {} figures outside their bands (marked !!)", failures.len());
+        println!(
+            "fit to walk: no, {} figures outside their bands (marked !!)",
+            failures.len()
+        );
     }
     Ok(())
 }
@@ -147,8 +177,18 @@ fn compare(a: &str, b: &str) -> Result<(), String> {
     let (ma, la) = load_anatomy(Some(a))?;
     let (mb, lb) = load_anatomy(Some(b))?;
     println!("{:28} {:>14} {:>14}", "", la, lb);
-    println!("{:28} {:>14.2} {:>14.2}", "total mass, kg", ma.skeleton.total_mass(), mb.skeleton.total_mass());
-    println!("{:28} {:>14.3} {:>14.3}", "height, m", ma.height(), mb.height());
+    println!(
+        "{:28} {:>14.2} {:>14.2}",
+        "total mass, kg",
+        ma.skeleton.total_mass(),
+        mb.skeleton.total_mass()
+    );
+    println!(
+        "{:28} {:>14.3} {:>14.3}",
+        "height, m",
+        ma.height(),
+        mb.height()
+    );
     println!(
         "{:28} {:>14} {:>14}",
         "MTUs (legs)",
@@ -158,10 +198,15 @@ fn compare(a: &str, b: &str) -> Result<(), String> {
     println!("segment masses, kg");
     let mbm = segment_masses(&mb.skeleton);
     for (name, mass) in segment_masses(&ma.skeleton) {
-        let other = mbm.iter().find(|(n, _)| *n == name).map_or("—".to_string(), |x| format!("{:.2}", x.1));
+        let other = mbm
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or("—".to_string(), |x| format!("{:.2}", x.1));
         println!("  {name:26} {mass:>14.2} {other:>14}");
     }
-    println!("peak maximal isometric torque (right side, all agonists at a = 1, over the DoF's range of motion), N·m");
+    println!(
+        "peak maximal isometric torque (right side, all agonists at a = 1, over the DoF's range of motion), N·m"
+    );
     for action in CAPACITY_ACTIONS {
         let ca = capacity(&ma, action, Side::Right, None, 30)?;
         let cb = capacity(&mb, action, Side::Right, None, 30)?;

@@ -17,7 +17,12 @@ pub fn shared_gaitnet_muscles() -> Option<PathBuf> {
 
 fn shared_gaitnet_file(name: &str) -> Option<PathBuf> {
     let rel = Path::new("shared/anchors/gaitnet").join(name);
-    let candidates = [PathBuf::from("..").join(&rel), PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../..").join(&rel)];
+    let candidates = [
+        PathBuf::from("..").join(&rel),
+        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../..")
+            .join(&rel),
+    ];
     candidates.into_iter().find(|p| p.exists())
 }
 
@@ -26,9 +31,15 @@ fn shared_gaitnet_file(name: &str) -> Option<PathBuf> {
 /// Returns the model and a label for reports.
 pub fn load_or_default(path: Option<&Path>) -> Result<(Model, String), String> {
     match path {
-        Some(p) => Ok((load_model(p).map_err(|e| e.to_string())?, p.display().to_string())),
+        Some(p) => Ok((
+            load_model(p).map_err(|e| e.to_string())?,
+            p.display().to_string(),
+        )),
         None => match shared_gaitnet_skeleton() {
-            Some(p) => Ok((load_model(&p).map_err(|e| e.to_string())?, p.display().to_string())),
+            Some(p) => Ok((
+                load_model(&p).map_err(|e| e.to_string())?,
+                p.display().to_string(),
+            )),
             None => Ok((builtin::humanoid(), "built-in humanoid".to_string())),
         },
     }
@@ -40,14 +51,23 @@ pub fn load_or_default(path: Option<&Path>) -> Result<(Model, String), String> {
 /// Returns the model and a label for reports.
 pub fn load_anatomy(arg: Option<&str>) -> Result<(Anatomy, String), String> {
     match arg {
-        None => Ok((Anatomy::shipped().map_err(|e| e.to_string())?, "shipped model".to_string())),
+        None => Ok((
+            Anatomy::shipped().map_err(|e| e.to_string())?,
+            "shipped model".to_string(),
+        )),
         Some("gaitnet") => {
             let (Some(s), Some(m)) = (shared_gaitnet_skeleton(), shared_gaitnet_muscles()) else {
                 return Err("the GaitNet files (shared/anchors/gaitnet) are not present".into());
             };
             let file = anatomy::convert::convert_mass(&s, &m).map_err(|e| e.to_string())?;
-            Ok((Anatomy::from_file(file, &m.display().to_string()).map_err(|e| e.to_string())?, "GaitNet".to_string()))
+            Ok((
+                Anatomy::from_file(file, &m.display().to_string()).map_err(|e| e.to_string())?,
+                "GaitNet".to_string(),
+            ))
         }
-        Some(p) => Ok((Anatomy::load(Path::new(p)).map_err(|e| e.to_string())?, p.to_string())),
+        Some(p) => Ok((
+            Anatomy::load(Path::new(p)).map_err(|e| e.to_string())?,
+            p.to_string(),
+        )),
     }
 }

@@ -34,7 +34,10 @@ pub fn report(run_dir: &Path, out: &Path, norms: Option<&Path>) -> Result<(), St
         Ok(analysis) => analysis,
         Err(e) => {
             return Err(match &cut_short {
-                Some(how) => format!("{}: the run was {how}, before a full gait cycle could be analysed ({e})", run_dir.display()),
+                Some(how) => format!(
+                    "{}: the run was {how}, before a full gait cycle could be analysed ({e})",
+                    run_dir.display()
+                ),
                 None => e.to_string(),
             });
         }
@@ -43,7 +46,13 @@ pub fn report(run_dir: &Path, out: &Path, norms: Option<&Path>) -> Result<(), St
         println!("note: the run was {how}; the report covers the cycles simulated before it");
     }
     write_report(&analysis, &model, &trajectory, &norms, out).map_err(|e| e.to_string())?;
-    let st = |n: &str| analysis.spatiotemporal.get(n).and_then(|r| r.both).map_or(f64::NAN, |s| s.mean);
+    let st = |n: &str| {
+        analysis
+            .spatiotemporal
+            .get(n)
+            .and_then(|r| r.both)
+            .map_or(f64::NAN, |s| s.mean)
+    };
     println!(
         "{} cycles: speed {:.2} m/s, cadence {:.1} steps/min, stride {:.3} m, stance {:.1} %, GPS {:.2} deg; wrote {}",
         analysis.cycles.len(),
@@ -62,17 +71,26 @@ pub fn report(run_dir: &Path, out: &Path, norms: Option<&Path>) -> Result<(), St
 /// to its horizon or termination, or has no summary (a folder written by another tool).
 fn cut_short(run_dir: &Path) -> Result<Option<String>, String> {
     let path = run_dir.join("summary.json");
-    let Ok(text) = std::fs::read_to_string(&path) else { return Ok(None) };
-    let summary: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{}: invalid JSON: {e}", path.display()))?;
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return Ok(None);
+    };
+    let summary: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| format!("{}: invalid JSON: {e}", path.display()))?;
     let at = summary["simulated_s"].as_f64().unwrap_or(0.0);
     Ok(match summary["ended_by"].as_str() {
         Some("interrupted") => Some(format!("interrupted at t = {at:.2} s")),
-        Some("error") => Some(format!("stopped by an error at t = {at:.2} s ({})", summary["error"].as_str().unwrap_or("no message"))),
+        Some("error") => Some(format!(
+            "stopped by an error at t = {at:.2} s ({})",
+            summary["error"].as_str().unwrap_or("no message")
+        )),
         _ => None,
     })
 }
 
 pub fn run(args: &ReportArgs) -> Result<(), String> {
-    let out = args.out.clone().unwrap_or_else(|| args.run_dir.join("report"));
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| args.run_dir.join("report"));
     report(&args.run_dir, &out, args.norms.as_deref())
 }

@@ -108,15 +108,30 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     }
     let (anatomy, _) = crate::models::load_anatomy(args.model.as_deref())?;
     let model = anatomy.skeleton.clone();
-    let actuation = if args.torque { Actuation::Torques } else { Actuation::Muscles };
-    let unit_names: Vec<String> = anatomy.muscles.units().iter().map(|u| u.name.clone()).collect();
+    let actuation = if args.torque {
+        Actuation::Torques
+    } else {
+        Actuation::Muscles
+    };
+    let unit_names: Vec<String> = anatomy
+        .muscles
+        .units()
+        .iter()
+        .map(|u| u.name.clone())
+        .collect();
     let conditions = match (&args.conditions, &args.preset, args.domain_sample) {
         (_, Some(name), _) => csn_runtime::presets::preset(name, &anatomy)?,
         (Some(p), None, _) => {
-            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: cannot read: {e}", p.display()))?;
-            Conditions::from_json(&text, &p.display().to_string(), &unit_names).map_err(|e| e.to_string())?
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| format!("{}: cannot read: {e}", p.display()))?;
+            Conditions::from_json(&text, &p.display().to_string(), &unit_names)
+                .map_err(|e| e.to_string())?
         }
-        (None, None, Some(seed)) => Domain::body_and_gait().sample(unit_names.len(), &mut skeleton::SplitMix64::new(seed), &csn_runtime::Sampling::Uniform),
+        (None, None, Some(seed)) => Domain::body_and_gait().sample(
+            unit_names.len(),
+            &mut skeleton::SplitMix64::new(seed),
+            &csn_runtime::Sampling::Uniform,
+        ),
         (None, None, None) => Conditions::healthy(unit_names.len()),
     };
     let coordinator = match args.coordinator {
@@ -124,9 +139,18 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         CoordinatorArg::Network => Coordinator::Network,
     };
     let pose_optimization = args.optimize_start.then(Default::default);
-    let mut cfg = EnvConfig { actuation, coordinator, horizon: args.seconds, pose_optimization, ..Default::default() };
+    let mut cfg = EnvConfig {
+        actuation,
+        coordinator,
+        horizon: args.seconds,
+        pose_optimization,
+        ..Default::default()
+    };
     if let Some(path) = &args.reference {
-        let opts = CaptureOptions { symmetrise: args.symmetrise, ..Default::default() };
+        let opts = CaptureOptions {
+            symmetrise: args.symmetrise,
+            ..Default::default()
+        };
         let captured = load_captured_cycle(&model, path, &opts).map_err(|e| e.to_string())?;
         println!("reference: {}: {}", path.display(), captured.describe());
         cfg = cfg.with_captured_reference(captured.cycle);
@@ -140,12 +164,21 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         Some(p) => println!(
             "controller: CSN policy {}{}",
             p.display(),
-            if args.policy.is_none() { " (the shipped policy of this mode; --no-policy for zero action)" } else { "" }
+            if args.policy.is_none() {
+                " (the shipped policy of this mode; --no-policy for zero action)"
+            } else {
+                ""
+            }
         ),
         None => println!("controller: zero action (the reference tracked by stable PD)"),
     }
     let mut cascade = match &policy {
-        Some(p) => Some(csn_runtime::manifest::load_csn(p, &model, &unit_names, args.onnx_threads)?),
+        Some(p) => Some(csn_runtime::manifest::load_csn(
+            p,
+            &model,
+            &unit_names,
+            args.onnx_threads,
+        )?),
         None => None,
     };
     let muscle_networks = match (coordinator, &policy) {
@@ -155,25 +188,42 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     };
     let held = motion::reference_gait::hinges_held_at_neutral(&model).unwrap_or_default();
     if !held.is_empty() {
-        println!("reference gait: hinges held at neutral by the PD controller (axes not sagittal): {}", held.join(", "));
+        println!(
+            "reference gait: hinges held at neutral by the PD controller (axes not sagittal): {}",
+            held.join(", ")
+        );
     }
-    let mut env = Env::with_anatomy(anatomy, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
+    let mut env =
+        Env::with_anatomy(anatomy, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
     if let Some(nets) = muscle_networks {
         env.set_muscle_networks(nets).map_err(|e| e.to_string())?;
     }
-    env.reset(conditions.clone(), args.phase).map_err(|e| e.to_string())?;
+    env.reset(conditions.clone(), args.phase)
+        .map_err(|e| e.to_string())?;
     gait_analysis::output::check_writable(&args.out).map_err(|e| e.to_string())?;
     let stop = StopFlag::install()?;
 
-    let contact_names: Vec<String> = env.contacts().iter().map(|c| model.bodies[c.body].name.clone()).collect();
+    let contact_names: Vec<String> = env
+        .contacts()
+        .iter()
+        .map(|c| model.bodies[c.body].name.clone())
+        .collect();
     let muscles = !unit_names.is_empty();
-    let mut traj = Trajectory::new(&contact_names, muscles.then(|| unit_names.clone()), muscles, muscles);
+    let mut traj = Trajectory::new(
+        &contact_names,
+        muscles.then(|| unit_names.clone()),
+        muscles,
+        muscles,
+    );
     let energy = Bhargava2004::default();
     let mut rates = vec![EnergyRate::default(); unit_names.len()];
     let mut rewards = String::from("time,head,stride,velocity,energy,total\n");
     let steps = (args.seconds * control_hz).round() as u64;
     let bar = ProgressBar::new(steps);
-    bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} control steps {elapsed}").map_err(|e| e.to_string())?);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:40} {pos}/{len} control steps {elapsed}")
+            .map_err(|e| e.to_string())?,
+    );
     let zero = vec![0.0; env.action_dim()];
     let (mut end, mut reward_sum, mut n, mut unconverged) = (RunEnd::Horizon, 0.0, 0u64, 0usize);
     let t0 = Instant::now();
@@ -210,11 +260,17 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         traj.push_contacts(env.contacts().iter().map(|c| (c.force, c.cop)));
         if let (Some(md), Some(power)) = (env.muscle_data(), power) {
             traj.push_muscles(env.activations(), md.forces());
-            traj.metabolic_power.get_or_insert_with(Vec::new).push(power);
+            traj.metabolic_power
+                .get_or_insert_with(Vec::new)
+                .push(power);
         }
         unconverged += out.unconverged_solves;
         let r = out.reward;
-        let _ = writeln!(rewards, "{t},{},{},{},{},{}", r.head, r.stride, r.velocity, r.energy, r.total);
+        let _ = writeln!(
+            rewards,
+            "{t},{},{},{},{},{}",
+            r.head, r.stride, r.velocity, r.energy, r.total
+        );
         reward_sum += r.total;
         n += 1;
         bar.inc(1);
@@ -229,8 +285,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     bar.finish_and_clear();
     let wall = t0.elapsed().as_secs_f64();
     let simulated = traj.time.last().copied().unwrap_or(0.0);
-    let write = |name: &str, text: &str| gait_analysis::output::write_atomically(&args.out.join(name), text.as_bytes()).map_err(|e| e.to_string());
-    traj.write(env.model(), &args.out).map_err(|e| e.to_string())?;
+    let write = |name: &str, text: &str| {
+        gait_analysis::output::write_atomically(&args.out.join(name), text.as_bytes())
+            .map_err(|e| e.to_string())
+    };
+    traj.write(env.model(), &args.out)
+        .map_err(|e| e.to_string())?;
     write("rewards.csv", &rewards)?;
     let summary = serde_json::json!({
         "model": model.source,
@@ -256,18 +316,30 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         "real_time_factor": simulated / wall,
     });
     // summary.json last: its presence marks a run folder whose other files are complete.
-    write("summary.json", &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?)?;
-    println!("simulated {simulated:.2} s in {wall:.2} s ({:.1}x real time), ended by {}; wrote {}", simulated / wall, end.label(), args.out.display());
+    write(
+        "summary.json",
+        &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
+    )?;
+    println!(
+        "simulated {simulated:.2} s in {wall:.2} s ({:.1}x real time), ended by {}; wrote {}",
+        simulated / wall,
+        end.label(),
+        args.out.display()
+    );
     if unconverged > 0 {
         println!(
             "warning: {unconverged} coordination QP solves stopped at their iteration limit before the KKT tolerance (summary.json: unconverged_qp_solves)"
         );
     }
     match end {
-        RunEnd::Failed(message) => {
-            Err(format!("the simulation failed at t = {simulated:.4} s: {message} (the {n} control steps before it are in {})", args.out.display()))
-        }
-        RunEnd::Interrupted => Err(format!("interrupted at t = {simulated:.4} s; the {n} control steps simulated are in {}", args.out.display())),
+        RunEnd::Failed(message) => Err(format!(
+            "the simulation failed at t = {simulated:.4} s: {message} (the {n} control steps before it are in {})",
+            args.out.display()
+        )),
+        RunEnd::Interrupted => Err(format!(
+            "interrupted at t = {simulated:.4} s; the {n} control steps simulated are in {}",
+            args.out.display()
+        )),
         _ => finish(args),
     }
 }
@@ -302,27 +374,48 @@ fn controller_policy(args: &SimulateArgs) -> Option<PathBuf> {
         return None;
     }
     args.policy.clone().or_else(|| {
-        let actuation = if args.torque { Actuation::Torques } else { Actuation::Muscles };
-        let shipped = csn_runtime::manifest::shipped_policy(actuation).filter(|_| args.model.is_none())?;
+        let actuation = if args.torque {
+            Actuation::Torques
+        } else {
+            Actuation::Muscles
+        };
+        let shipped =
+            csn_runtime::manifest::shipped_policy(actuation).filter(|_| args.model.is_none())?;
         Some(shipped.canonicalize().unwrap_or(shipped))
     })
 }
 
 /// `--report`: the gait report of the run just written.
 fn finish(args: &SimulateArgs) -> Result<(), String> {
-    if args.report { crate::report::report(&args.out, &args.out.join("report"), None) } else { Ok(()) }
+    if args.report {
+        crate::report::report(&args.out, &args.out.join("report"), None)
+    } else {
+        Ok(())
+    }
 }
 
 /// `--playback`: the reference gait of the conditions' stride and cadence, played kinematically.
-fn play(args: &SimulateArgs, model: &skeleton::Model, conditions: &Conditions, cfg: &EnvConfig) -> Result<(), String> {
+fn play(
+    args: &SimulateArgs,
+    model: &skeleton::Model,
+    conditions: &Conditions,
+    cfg: &EnvConfig,
+) -> Result<(), String> {
     if conditions.body != anatomy::BodyParameters::default() || !conditions.footwear.is_barefoot() {
         return Err("--playback plays the reference body: body-proportion and footwear conditions need the simulation".into());
     }
     let cadence = cfg.reference_cadence * conditions.cadence;
     let cycle = match &cfg.reference_capture {
         Some(captured) => captured.scaled(conditions.stride, conditions.cadence),
-        None => reference_cycle(model, &GaitParams { cadence, stride_length: cfg.reference_stride * conditions.stride, ..Default::default() })
-            .map_err(|e| e.to_string())?,
+        None => reference_cycle(
+            model,
+            &GaitParams {
+                cadence,
+                stride_length: cfg.reference_stride * conditions.stride,
+                ..Default::default()
+            },
+        )
+        .map_err(|e| e.to_string())?,
     };
     // A captured cycle's feet are in contact by the capture's rule (2 cm band, slow), not the generated cycle's 1 cm band.
     let options = match &cfg.reference_capture {
@@ -349,7 +442,13 @@ fn play(args: &SimulateArgs, model: &skeleton::Model, conditions: &Conditions, c
         "frames": traj.len(),
     });
     let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
-    gait_analysis::output::write_atomically(&args.out.join("summary.json"), text.as_bytes()).map_err(|e| e.to_string())?;
-    println!("played {:.2} s of the reference gait ({} frames); wrote {}", traj.duration(), traj.len(), args.out.display());
+    gait_analysis::output::write_atomically(&args.out.join("summary.json"), text.as_bytes())
+        .map_err(|e| e.to_string())?;
+    println!(
+        "played {:.2} s of the reference gait ({} frames); wrote {}",
+        traj.duration(),
+        traj.len(),
+        args.out.display()
+    );
     finish(args)
 }

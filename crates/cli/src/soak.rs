@@ -76,7 +76,10 @@ struct Ending {
 
 impl Ending {
     fn new(kind: &'static str, detail: impl Into<String>) -> Ending {
-        Ending { kind, detail: detail.into() }
+        Ending {
+            kind,
+            detail: detail.into(),
+        }
     }
 
     fn from_termination(t: &Termination) -> Ending {
@@ -117,17 +120,37 @@ struct Rig {
 impl Rig {
     fn new(manifest: &Path, horizon: f64) -> Result<Rig, String> {
         let anatomy = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
-        let units: Vec<String> = anatomy.muscles.units().iter().map(|u| u.name.clone()).collect();
+        let units: Vec<String> = anatomy
+            .muscles
+            .units()
+            .iter()
+            .map(|u| u.name.clone())
+            .collect();
         let controller = csn_runtime::manifest::load_csn(manifest, &anatomy.skeleton, &units, 1)?;
         let networks = csn_runtime::manifest::load_muscle_networks(manifest, &anatomy.muscles, 1)?;
         let env = |anatomy, coordinator| {
-            let cfg = EnvConfig { actuation: Actuation::Muscles, coordinator, horizon, ..Default::default() };
+            let cfg = EnvConfig {
+                actuation: Actuation::Muscles,
+                coordinator,
+                horizon,
+                ..Default::default()
+            };
             Env::with_anatomy(anatomy, cfg, Domain::gait_only()).map_err(|e| e.to_string())
         };
         let qp = env(anatomy.clone(), Coordinator::ExactQp)?;
         let mut network = env(anatomy.clone(), Coordinator::Network)?;
-        network.set_muscle_networks(networks).map_err(|e| e.to_string())?;
-        Ok(Rig { manifest: manifest.to_path_buf(), horizon, units, anatomy, qp, network, controller })
+        network
+            .set_muscle_networks(networks)
+            .map_err(|e| e.to_string())?;
+        Ok(Rig {
+            manifest: manifest.to_path_buf(),
+            horizon,
+            units,
+            anatomy,
+            qp,
+            network,
+            controller,
+        })
     }
 
     /// Runs `plan` to its end; a panic is caught and the rig rebuilt.
@@ -136,10 +159,21 @@ impl Rig {
         match outcome {
             Ok(episode) => Ok(episode),
             Err(payload) => {
-                let message = payload.downcast_ref::<String>().cloned().or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()));
+                let message = payload
+                    .downcast_ref::<String>()
+                    .cloned()
+                    .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()));
                 *self = Rig::new(&self.manifest, self.horizon)?;
-                let ending = Ending::new("panic", message.unwrap_or_else(|| "a panic without a message".into()));
-                Ok(Episode { ending, simulated_s: 0.0, control_steps: 0, unconverged: 0 })
+                let ending = Ending::new(
+                    "panic",
+                    message.unwrap_or_else(|| "a panic without a message".into()),
+                );
+                Ok(Episode {
+                    ending,
+                    simulated_s: 0.0,
+                    control_steps: 0,
+                    unconverged: 0,
+                })
             }
         }
     }
@@ -149,7 +183,12 @@ impl Rig {
             Coordinator::ExactQp => &mut self.qp,
             Coordinator::Network => &mut self.network,
         };
-        let mut episode = Episode { ending: Ending::new("horizon", ""), simulated_s: 0.0, control_steps: 0, unconverged: 0 };
+        let mut episode = Episode {
+            ending: Ending::new("horizon", ""),
+            simulated_s: 0.0,
+            control_steps: 0,
+            unconverged: 0,
+        };
         if let Err(e) = env.reset(plan.conditions.clone(), plan.phase) {
             episode.ending = Ending::new("error", format!("reset: {e}"));
             return episode;
@@ -170,8 +209,14 @@ impl Rig {
             episode.simulated_s = env.time();
             episode.unconverged += out.unconverged_solves;
             let (q, v) = env.state_qv();
-            if ![&out.state[..], q, v, env.activations()].iter().all(|xs| xs.iter().all(|x| x.is_finite())) {
-                episode.ending = Ending::new("non-finite state propagated", format!("at t = {:.4} s", env.time()));
+            if ![&out.state[..], q, v, env.activations()]
+                .iter()
+                .all(|xs| xs.iter().all(|x| x.is_finite()))
+            {
+                episode.ending = Ending::new(
+                    "non-finite state propagated",
+                    format!("at t = {:.4} s", env.time()),
+                );
                 break;
             }
             if let Some(t) = &out.terminated {
@@ -203,14 +248,34 @@ fn resident_mb() -> Option<f64> {
 
 /// The `i`-th episode of a random soak.
 fn random_plan(i: usize, rng: &mut SplitMix64, anatomy: &anatomy::Anatomy) -> Result<Plan, String> {
-    let coordinator = if i.is_multiple_of(2) { Coordinator::ExactQp } else { Coordinator::Network };
-    let (label, conditions) = if i % PRESET_EVERY == PRESET_EVERY - 1 {
-        let name = csn_runtime::presets::PRESETS[(i / PRESET_EVERY) % csn_runtime::presets::PRESETS.len()];
-        (format!("preset {name}"), csn_runtime::presets::preset(name, anatomy)?)
+    let coordinator = if i.is_multiple_of(2) {
+        Coordinator::ExactQp
     } else {
-        ("domain draw".to_string(), Domain::body_and_gait().sample(anatomy.muscles.len(), rng, &csn_runtime::Sampling::Uniform))
+        Coordinator::Network
     };
-    Ok(Plan { label, conditions, coordinator, phase: rng.uniform(0.0, 1.0) })
+    let (label, conditions) = if i % PRESET_EVERY == PRESET_EVERY - 1 {
+        let name =
+            csn_runtime::presets::PRESETS[(i / PRESET_EVERY) % csn_runtime::presets::PRESETS.len()];
+        (
+            format!("preset {name}"),
+            csn_runtime::presets::preset(name, anatomy)?,
+        )
+    } else {
+        (
+            "domain draw".to_string(),
+            Domain::body_and_gait().sample(
+                anatomy.muscles.len(),
+                rng,
+                &csn_runtime::Sampling::Uniform,
+            ),
+        )
+    };
+    Ok(Plan {
+        label,
+        conditions,
+        coordinator,
+        phase: rng.uniform(0.0, 1.0),
+    })
 }
 
 /// The corners of the base network's domain, each with both coordinators.
@@ -267,9 +332,17 @@ impl Tally {
         self.control_steps += episode.control_steps;
         self.unconverged += episode.unconverged;
         *self.ended.entry(episode.ending.kind).or_default() += 1;
-        let c = self.by_coordinator.entry(coordinator_name(plan.coordinator)).or_default();
+        let c = self
+            .by_coordinator
+            .entry(coordinator_name(plan.coordinator))
+            .or_default();
         (c.0, c.1) = (c.0 + 1, c.1 + episode.simulated_s);
-        *self.by_condition.entry(plan.label.clone()).or_default().entry(episode.ending.kind).or_default() += 1;
+        *self
+            .by_condition
+            .entry(plan.label.clone())
+            .or_default()
+            .entry(episode.ending.kind)
+            .or_default() += 1;
         if episode.ending.is_problem() {
             self.problem_count += 1;
             if self.problems.len() < MAX_LISTED_PROBLEMS {
@@ -288,7 +361,12 @@ impl Tally {
 
     fn summary(&self, args: &SoakArgs, wall: f64, ended_by: &str) -> Value {
         let reference_s = MEMORY_REFERENCE_S.min(wall / 4.0);
-        let reference = self.memory.iter().find(|(t, _)| *t >= reference_s).or(self.memory.last()).map(|m| m.1);
+        let reference = self
+            .memory
+            .iter()
+            .find(|(t, _)| *t >= reference_s)
+            .or(self.memory.last())
+            .map(|m| m.1);
         let end = self.memory.last().map(|m| m.1);
         let growth = reference.zip(end).map(|(r, e)| 100.0 * (e - r) / r);
         json!({
@@ -335,7 +413,8 @@ pub fn run(args: &SoakArgs) -> Result<(), String> {
     }
     let manifest = match &args.policy {
         Some(p) => p.clone(),
-        None => csn_runtime::manifest::shipped_policy(Actuation::Muscles).ok_or("the shipped GaitNet policy is not in the data directory: pass --policy")?,
+        None => csn_runtime::manifest::shipped_policy(Actuation::Muscles)
+            .ok_or("the shipped GaitNet policy is not in the data directory: pass --policy")?,
     };
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         gait_analysis::output::check_writable(dir).map_err(|e| e.to_string())?;
@@ -384,9 +463,20 @@ pub fn run(args: &SoakArgs) -> Result<(), String> {
         args.out.display()
     );
     if tally.problem_count > 0 {
-        return Err(format!("{} episodes ended by an error, a panic or a non-finite state (listed in {})", tally.problem_count, args.out.display()));
+        return Err(format!(
+            "{} episodes ended by an error, a panic or a non-finite state (listed in {})",
+            tally.problem_count,
+            args.out.display()
+        ));
     }
-    if ended_by == "interrupted" { Err(format!("interrupted; the summary so far is in {}", args.out.display())) } else { Ok(()) }
+    if ended_by == "interrupted" {
+        Err(format!(
+            "interrupted; the summary so far is in {}",
+            args.out.display()
+        ))
+    } else {
+        Ok(())
+    }
 }
 
 /// `--corners`: one episode per corner and coordinator, a table printed and written.
@@ -402,8 +492,17 @@ fn corners(args: &SoakArgs, rig: &mut Rig, stop: &StopFlag) -> Result<(), String
             return Err("interrupted".into());
         }
         problems += usize::from(episode.ending.is_problem());
-        let ended = if episode.ending.detail.is_empty() { episode.ending.kind.to_string() } else { episode.ending.detail.clone() };
-        println!("| {} | {} | {ended} | {:.2} |", plan.label, coordinator_name(plan.coordinator), episode.simulated_s);
+        let ended = if episode.ending.detail.is_empty() {
+            episode.ending.kind.to_string()
+        } else {
+            episode.ending.detail.clone()
+        };
+        println!(
+            "| {} | {} | {ended} | {:.2} |",
+            plan.label,
+            coordinator_name(plan.coordinator),
+            episode.simulated_s
+        );
         rows.push(json!({
             "condition": plan.label,
             "coordinator": coordinator_name(plan.coordinator),
@@ -416,7 +515,10 @@ fn corners(args: &SoakArgs, rig: &mut Rig, stop: &StopFlag) -> Result<(), String
     let summary = json!({ "horizon_s": args.horizon, "phase": 0.1, "wall_s": t0.elapsed().as_secs_f64(), "corners": rows });
     write_summary(&args.out, &summary)?;
     if problems > 0 {
-        return Err(format!("{problems} corners ended by an error, a panic or a non-finite state ({})", args.out.display()));
+        return Err(format!(
+            "{problems} corners ended by an error, a panic or a non-finite state ({})",
+            args.out.display()
+        ));
     }
     Ok(())
 }

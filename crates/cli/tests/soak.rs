@@ -8,8 +8,19 @@ use std::process::Command;
 
 fn soak(args: &[&str], name: &str) -> serde_json::Value {
     let out = std::env::temp_dir().join(format!("gaitnet-soak-{name}-{}.json", std::process::id()));
-    let o = Command::new(env!("CARGO_BIN_EXE_gaitnet")).arg("soak").args(args).arg("--out").arg(&out).output().unwrap();
-    assert!(o.status.success(), "{}{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
+        .arg("soak")
+        .args(args)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        o.status.success(),
+        "{}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
     let summary = serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
     let _ = std::fs::remove_file(&out);
     summary
@@ -26,15 +37,37 @@ fn two_minutes_of_episodes_end_only_by_horizon_or_a_named_termination() {
         assert_eq!(s[key], 0, "{key}: {}", s["problems"]);
     }
     let ended = s["episodes_ended_by"].as_object().unwrap();
-    assert!(ended.keys().all(|k| NAMED_ENDINGS.contains(&k.as_str())), "{ended:?}");
-    assert_eq!(ended.values().map(|n| n.as_u64().unwrap()).sum::<u64>(), s["episodes"].as_u64().unwrap());
-    assert!(ended["horizon"].as_u64().unwrap() > 0, "some episodes walk to the horizon");
+    assert!(
+        ended.keys().all(|k| NAMED_ENDINGS.contains(&k.as_str())),
+        "{ended:?}"
+    );
+    assert_eq!(
+        ended.values().map(|n| n.as_u64().unwrap()).sum::<u64>(),
+        s["episodes"].as_u64().unwrap()
+    );
+    assert!(
+        ended["horizon"].as_u64().unwrap() > 0,
+        "some episodes walk to the horizon"
+    );
     for c in ["qp", "network"] {
-        assert!(s["by_coordinator"][c]["episodes"].as_u64().unwrap() > 0, "{c}");
+        assert!(
+            s["by_coordinator"][c]["episodes"].as_u64().unwrap() > 0,
+            "{c}"
+        );
     }
-    assert!(s["ended_by_condition"].as_object().unwrap().keys().any(|k| k.starts_with("preset ")));
+    assert!(
+        s["ended_by_condition"]
+            .as_object()
+            .unwrap()
+            .keys()
+            .any(|k| k.starts_with("preset "))
+    );
     let growth = s["memory"]["growth_percent"].as_f64().unwrap();
-    assert!(growth.abs() < 5.0, "resident memory grew {growth} %: {}", s["memory"]);
+    assert!(
+        growth.abs() < 5.0,
+        "resident memory grew {growth} %: {}",
+        s["memory"]
+    );
 }
 
 #[test]
@@ -44,6 +77,9 @@ fn every_corner_of_the_domain_ends_by_horizon_or_a_named_termination() {
     // Ten body proportions at both ends and four gait corners, each with both coordinators.
     assert_eq!(rows.len(), (2 * 10 + 4) * 2);
     for r in rows {
-        assert!(NAMED_ENDINGS.contains(&r["ended_by"].as_str().unwrap()), "{r}");
+        assert!(
+            NAMED_ENDINGS.contains(&r["ended_by"].as_str().unwrap()),
+            "{r}"
+        );
     }
 }

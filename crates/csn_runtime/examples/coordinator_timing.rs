@@ -12,17 +12,31 @@ use std::time::Instant;
 
 fn main() -> Result<(), String> {
     let args: Vec<String> = std::env::args().collect();
-    let path = args.get(1).ok_or("usage: coordinator_timing MANIFEST [ROUNDS]")?;
-    let rounds: usize = args.get(2).map_or(Ok(31), |r| r.parse().map_err(|e| format!("ROUNDS '{r}': {e}")))?;
+    let path = args
+        .get(1)
+        .ok_or("usage: coordinator_timing MANIFEST [ROUNDS]")?;
+    let rounds: usize = args.get(2).map_or(Ok(31), |r| {
+        r.parse().map_err(|e| format!("ROUNDS '{r}': {e}"))
+    })?;
     let anatomy = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
     let healthy = Conditions::healthy(anatomy.muscles.len());
     let nets = manifest::load_muscle_networks(std::path::Path::new(path), &anatomy.muscles, 1)?;
     let make = |coordinator| {
-        Env::with_anatomy(anatomy.clone(), EnvConfig { coordinator, pose_optimization: None, ..Default::default() }, Domain::gait_only())
-            .map_err(|e| e.to_string())
+        Env::with_anatomy(
+            anatomy.clone(),
+            EnvConfig {
+                coordinator,
+                pose_optimization: None,
+                ..Default::default()
+            },
+            Domain::gait_only(),
+        )
+        .map_err(|e| e.to_string())
     };
     let mut envs = [make(Coordinator::ExactQp)?, make(Coordinator::Network)?];
-    envs[1].set_muscle_networks(nets).map_err(|e| e.to_string())?;
+    envs[1]
+        .set_muscle_networks(nets)
+        .map_err(|e| e.to_string())?;
     let zero = vec![0.0; envs[0].action_dim()];
     let mut times: [Vec<f64>; 2] = [vec![], vec![]];
     for env in &mut envs {
@@ -44,7 +58,10 @@ fn main() -> Result<(), String> {
     }
     for (name, t) in ["exact QP", "network"].iter().zip(&mut times) {
         t.sort_by(f64::total_cmp);
-        println!("{name:>9}: median {:.0} µs per control step ({rounds} rounds of 10)", t[t.len() / 2]);
+        println!(
+            "{name:>9}: median {:.0} µs per control step ({rounds} rounds of 10)",
+            t[t.len() / 2]
+        );
     }
     Ok(())
 }

@@ -13,19 +13,31 @@ use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig, PdTargetVelocit
 use motion::reference_gait::Balance;
 
 fn main() -> Result<(), String> {
-    let seconds: f64 = std::env::args().nth(1).map_or(Ok(5.0), |s| s.parse().map_err(|e| format!("SECONDS '{s}': {e}")))?;
+    let seconds: f64 = std::env::args().nth(1).map_or(Ok(5.0), |s| {
+        s.parse().map_err(|e| format!("SECONDS '{s}': {e}"))
+    })?;
     let anatomy = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
     let healthy = Conditions::healthy(anatomy.muscles.len());
     println!("cycle, PD target velocity: time up, s, from start phases 0.0 … 0.9 | mean");
-    for (cycle, balance) in [("planted-root", None), ("balanced", Some(Balance::default()))] {
+    for (cycle, balance) in [
+        ("planted-root", None),
+        ("balanced", Some(Balance::default())),
+    ] {
         for target in [PdTargetVelocity::Zero, PdTargetVelocity::Reference] {
-            let config =
-                EnvConfig { actuation: Actuation::Torques, horizon: seconds, reference_balance: balance, pd_target_velocity: target, ..Default::default() };
-            let mut env = Env::with_anatomy(anatomy.clone(), config, Domain::gait_only()).map_err(|e| e.to_string())?;
+            let config = EnvConfig {
+                actuation: Actuation::Torques,
+                horizon: seconds,
+                reference_balance: balance,
+                pd_target_velocity: target,
+                ..Default::default()
+            };
+            let mut env = Env::with_anatomy(anatomy.clone(), config, Domain::gait_only())
+                .map_err(|e| e.to_string())?;
             let zero = vec![0.0; env.action_dim()];
             let mut times = Vec::new();
             for k in 0..10 {
-                env.reset(healthy.clone(), k as f64 / 10.0).map_err(|e| e.to_string())?;
+                env.reset(healthy.clone(), k as f64 / 10.0)
+                    .map_err(|e| e.to_string())?;
                 loop {
                     let out = env.step(&zero).map_err(|e| e.to_string())?;
                     if out.terminated.is_some() || out.truncated {
@@ -35,7 +47,11 @@ fn main() -> Result<(), String> {
                 times.push(env.time());
             }
             let row: Vec<String> = times.iter().map(|t| format!("{t:.2}")).collect();
-            println!("{cycle}, {target:?}: {} | {:.2}", row.join(" "), times.iter().sum::<f64>() / times.len() as f64);
+            println!(
+                "{cycle}, {target:?}: {} | {:.2}",
+                row.join(" "),
+                times.iter().sum::<f64>() / times.len() as f64
+            );
         }
     }
     Ok(())

@@ -24,7 +24,9 @@ pub struct ConditionError {
 }
 
 use anatomy::Footwear;
-pub use anatomy::conditions::{CADENCE_RANGE, CONTRACTURE_RANGE, Range, STRIDE_RANGE, WEAKNESS_RANGE};
+pub use anatomy::conditions::{
+    CADENCE_RANGE, CONTRACTURE_RANGE, Range, STRIDE_RANGE, WEAKNESS_RANGE,
+};
 use anatomy::footwear::{INSOLE_NAMES, INSOLE_RANGE};
 use anatomy::scaling::{BODY_PARAMETERS, BodyParameters};
 
@@ -32,7 +34,10 @@ fn check(range: &Range, name: &str, v: f64) -> Result<(), ConditionError> {
     if v.is_finite() && v >= range.lo && v <= range.hi {
         Ok(())
     } else {
-        Err(ConditionError { name: name.to_string(), message: format!("{v} is outside [{}, {}]", range.lo, range.hi) })
+        Err(ConditionError {
+            name: name.to_string(),
+            message: format!("{v} is outside [{}, {}]", range.lo, range.hi),
+        })
     }
 }
 
@@ -76,9 +81,19 @@ impl Conditions {
         }
         check(&STRIDE_RANGE, "gait.stride", self.stride)?;
         check(&CADENCE_RANGE, "gait.cadence", self.cadence)?;
-        for (what, values, range) in [("weakness", &self.weakness, WEAKNESS_RANGE), ("contracture", &self.contracture, CONTRACTURE_RANGE)] {
+        for (what, values, range) in [
+            ("weakness", &self.weakness, WEAKNESS_RANGE),
+            ("contracture", &self.contracture, CONTRACTURE_RANGE),
+        ] {
             if values.len() != unit_names.len() {
-                return Err(ConditionError { name: what.to_string(), message: format!("{} values for {} muscle units", values.len(), unit_names.len()) });
+                return Err(ConditionError {
+                    name: what.to_string(),
+                    message: format!(
+                        "{} values for {} muscle units",
+                        values.len(),
+                        unit_names.len()
+                    ),
+                });
             }
             for (v, n) in values.iter().zip(unit_names) {
                 check(&range, &format!("{what}.{n}"), *v)?;
@@ -94,43 +109,91 @@ impl Conditions {
     /// "weakness": {"L_Soleus": 0.5}, "contracture": {"R_Gastrocnemius_Medial": 0.8},
     /// "footwear": {"insole_l": 0.08}}` (insole thickness in m). Unknown keys or
     /// muscles and out-of-range values are errors naming the file and entry.
-    pub fn from_json(text: &str, file: &str, unit_names: &[String]) -> Result<Conditions, ConditionError> {
-        let err = |name: &str, message: String| ConditionError { name: format!("{file}: {name}"), message };
-        let v: serde_json::Value = serde_json::from_str(text).map_err(|e| err("(file)", format!("invalid JSON: {e}")))?;
-        let obj = v.as_object().ok_or_else(|| err("(file)", "expected a JSON object".into()))?;
+    pub fn from_json(
+        text: &str,
+        file: &str,
+        unit_names: &[String],
+    ) -> Result<Conditions, ConditionError> {
+        let err = |name: &str, message: String| ConditionError {
+            name: format!("{file}: {name}"),
+            message,
+        };
+        let v: serde_json::Value =
+            serde_json::from_str(text).map_err(|e| err("(file)", format!("invalid JSON: {e}")))?;
+        let obj = v
+            .as_object()
+            .ok_or_else(|| err("(file)", "expected a JSON object".into()))?;
         let mut c = Conditions::healthy(unit_names.len());
         for (key, val) in obj {
-            let entries = val.as_object().ok_or_else(|| err(key, "expected an object of name: value".into()))?;
+            let entries = val
+                .as_object()
+                .ok_or_else(|| err(key, "expected an object of name: value".into()))?;
             for (name, x) in entries {
-                let x = x.as_f64().ok_or_else(|| err(&format!("{key}.{name}"), format!("expected a number, got {x}")))?;
+                let x = x.as_f64().ok_or_else(|| {
+                    err(
+                        &format!("{key}.{name}"),
+                        format!("expected a number, got {x}"),
+                    )
+                })?;
                 match key.as_str() {
                     "gait" => match name.as_str() {
                         "stride" => c.stride = x,
                         "cadence" => c.cadence = x,
-                        _ => return Err(err(&format!("gait.{name}"), "unknown gait condition (expected stride or cadence)".into())),
+                        _ => {
+                            return Err(err(
+                                &format!("gait.{name}"),
+                                "unknown gait condition (expected stride or cadence)".into(),
+                            ));
+                        }
                     },
                     "body" => {
                         let full = format!("body.{name}");
-                        let k = BODY_PARAMETERS.iter().position(|p| p.name == full).ok_or_else(|| err(&full, "unknown body parameter".into()))?;
+                        let k = BODY_PARAMETERS
+                            .iter()
+                            .position(|p| p.name == full)
+                            .ok_or_else(|| err(&full, "unknown body parameter".into()))?;
                         c.body.values[k] = x;
                     }
                     "footwear" => {
                         let full = format!("footwear.{name}");
-                        let side = INSOLE_NAMES
-                            .iter()
-                            .position(|n| *n == full)
-                            .ok_or_else(|| err(&full, "unknown footwear entry (expected insole_l or insole_r)".into()))?;
+                        let side =
+                            INSOLE_NAMES
+                                .iter()
+                                .position(|n| *n == full)
+                                .ok_or_else(|| {
+                                    err(
+                                        &full,
+                                        "unknown footwear entry (expected insole_l or insole_r)"
+                                            .into(),
+                                    )
+                                })?;
                         c.footwear.insole[side] = x;
                     }
                     "weakness" | "contracture" => {
-                        let m = unit_names.iter().position(|n| n == name).ok_or_else(|| err(&format!("{key}.{name}"), "no muscle unit of that name".into()))?;
-                        if key == "weakness" { c.weakness[m] = x } else { c.contracture[m] = x }
+                        let m = unit_names.iter().position(|n| n == name).ok_or_else(|| {
+                            err(
+                                &format!("{key}.{name}"),
+                                "no muscle unit of that name".into(),
+                            )
+                        })?;
+                        if key == "weakness" {
+                            c.weakness[m] = x
+                        } else {
+                            c.contracture[m] = x
+                        }
                     }
-                    _ => return Err(err(key, "unknown section (expected gait, body, weakness, contracture or footwear)".into())),
+                    _ => return Err(err(
+                        key,
+                        "unknown section (expected gait, body, weakness, contracture or footwear)"
+                            .into(),
+                    )),
                 }
             }
         }
-        c.validate(unit_names).map_err(|e| ConditionError { name: format!("{file}: {}", e.name), message: e.message })?;
+        c.validate(unit_names).map_err(|e| ConditionError {
+            name: format!("{file}: {}", e.name),
+            message: e.message,
+        })?;
         Ok(c)
     }
 
@@ -139,18 +202,66 @@ impl Conditions {
     pub fn to_json(&self, unit_names: &[String]) -> serde_json::Value {
         use serde_json::{Map, Value, json};
         let differs = |pairs: Vec<(String, f64)>, default: f64| -> Map<String, Value> {
-            pairs.into_iter().filter(|(_, v)| *v != default).map(|(n, v)| (n, json!(v))).collect()
+            pairs
+                .into_iter()
+                .filter(|(_, v)| *v != default)
+                .map(|(n, v)| (n, json!(v)))
+                .collect()
         };
         let short = |name: &str| name.split_once('.').map_or(name, |(_, n)| n).to_string();
-        let units = |values: &[f64]| differs(unit_names.iter().cloned().zip(values.iter().copied()).collect(), 1.0);
+        let units = |values: &[f64]| {
+            differs(
+                unit_names
+                    .iter()
+                    .cloned()
+                    .zip(values.iter().copied())
+                    .collect(),
+                1.0,
+            )
+        };
         let sections = [
-            ("gait", differs(vec![("stride".into(), self.stride), ("cadence".into(), self.cadence)], 1.0)),
-            ("body", differs(BODY_PARAMETERS.iter().map(|p| short(p.name)).zip(self.body.values).collect(), 1.0)),
+            (
+                "gait",
+                differs(
+                    vec![
+                        ("stride".into(), self.stride),
+                        ("cadence".into(), self.cadence),
+                    ],
+                    1.0,
+                ),
+            ),
+            (
+                "body",
+                differs(
+                    BODY_PARAMETERS
+                        .iter()
+                        .map(|p| short(p.name))
+                        .zip(self.body.values)
+                        .collect(),
+                    1.0,
+                ),
+            ),
             ("weakness", units(&self.weakness)),
             ("contracture", units(&self.contracture)),
-            ("footwear", differs(INSOLE_NAMES.iter().map(|n| short(n)).zip(self.footwear.insole).collect(), 0.0)),
+            (
+                "footwear",
+                differs(
+                    INSOLE_NAMES
+                        .iter()
+                        .map(|n| short(n))
+                        .zip(self.footwear.insole)
+                        .collect(),
+                    0.0,
+                ),
+            ),
         ];
-        Value::Object(sections.into_iter().filter(|(_, m)| !m.is_empty()).map(|(k, m)| (k.to_string(), Value::Object(m))).collect())
+        Value::Object(
+            sections
+                .into_iter()
+                .filter(|(_, m)| !m.is_empty())
+                .map(|(k, m)| (k.to_string(), Value::Object(m)))
+                .collect(),
+        )
     }
 }
 
@@ -175,12 +286,22 @@ pub struct Domain {
 impl Domain {
     /// The base network's domain in the paper: body and gait, healthy muscles.
     pub fn body_and_gait() -> Domain {
-        Domain { body: true, ..Domain::gait_only() }
+        Domain {
+            body: true,
+            ..Domain::gait_only()
+        }
     }
 
     /// Gait goals only: reference body, healthy muscles.
     pub fn gait_only() -> Domain {
-        Domain { body: false, stride: STRIDE_RANGE, cadence: CADENCE_RANGE, muscles: vec![], weakness: WEAKNESS_RANGE, contracture: CONTRACTURE_RANGE }
+        Domain {
+            body: false,
+            stride: STRIDE_RANGE,
+            cadence: CADENCE_RANGE,
+            muscles: vec![],
+            weakness: WEAKNESS_RANGE,
+            contracture: CONTRACTURE_RANGE,
+        }
     }
 }
 
@@ -258,17 +379,34 @@ mod tests {
     fn json_conditions_name_their_errors() {
         let names = vec!["L_Soleus".to_string(), "R_Soleus".to_string()];
         let c = Conditions::from_json(r#"{"gait": {"stride": 1.1}, "body": {"thigh_l": 0.95}, "weakness": {"R_Soleus": 0.5}}"#, "c.json", &names).unwrap();
-        assert_eq!((c.stride, c.cadence, c.weakness[1], c.weakness[0]), (1.1, 1.0, 0.5, 1.0));
+        assert_eq!(
+            (c.stride, c.cadence, c.weakness[1], c.weakness[0]),
+            (1.1, 1.0, 0.5, 1.0)
+        );
         assert_eq!(c.body.get("body.thigh_l").unwrap(), 0.95);
-        let e = Conditions::from_json(r#"{"body": {"thigh_l": 1.3}}"#, "c.json", &names).unwrap_err();
-        assert!(e.name.ends_with("body.thigh_l") && e.message.contains("1.3"), "{e}");
-        let e = Conditions::from_json(r#"{"weakness": {"R_Solus": 0.5}}"#, "c.json", &names).unwrap_err();
+        let e =
+            Conditions::from_json(r#"{"body": {"thigh_l": 1.3}}"#, "c.json", &names).unwrap_err();
+        assert!(
+            e.name.ends_with("body.thigh_l") && e.message.contains("1.3"),
+            "{e}"
+        );
+        let e = Conditions::from_json(r#"{"weakness": {"R_Solus": 0.5}}"#, "c.json", &names)
+            .unwrap_err();
         assert_eq!(e.name, "c.json: weakness.R_Solus");
-        let e = Conditions::from_json(r#"{"contracture": {"L_Soleus": 0.2}}"#, "c.json", &names).unwrap_err();
-        assert!(e.name.ends_with("contracture.L_Soleus") && e.message.contains("0.2"), "{e}");
-        let e = Conditions::from_json(r#"{"footwear": {"insole_r": -0.01}}"#, "c.json", &names).unwrap_err();
-        assert!(e.name == "c.json: footwear.insole_r" && e.message.contains("-0.01"), "{e}");
-        let e = Conditions::from_json(r#"{"footwear": {"heel_l": 0.01}}"#, "c.json", &names).unwrap_err();
+        let e = Conditions::from_json(r#"{"contracture": {"L_Soleus": 0.2}}"#, "c.json", &names)
+            .unwrap_err();
+        assert!(
+            e.name.ends_with("contracture.L_Soleus") && e.message.contains("0.2"),
+            "{e}"
+        );
+        let e = Conditions::from_json(r#"{"footwear": {"insole_r": -0.01}}"#, "c.json", &names)
+            .unwrap_err();
+        assert!(
+            e.name == "c.json: footwear.insole_r" && e.message.contains("-0.01"),
+            "{e}"
+        );
+        let e = Conditions::from_json(r#"{"footwear": {"heel_l": 0.01}}"#, "c.json", &names)
+            .unwrap_err();
         assert_eq!(e.name, "c.json: footwear.heel_l");
     }
 
@@ -284,12 +422,19 @@ mod tests {
         c.footwear.insole[0] = 0.04;
         let text = c.to_json(&names).to_string();
         assert_eq!(Conditions::from_json(&text, "c.json", &names).unwrap(), c);
-        assert!(text.contains(r#""footwear":{"insole_l":0.04}"#) && text.contains(r#""body":{"shank_l":0.92}"#), "{text}");
+        assert!(
+            text.contains(r#""footwear":{"insole_l":0.04}"#)
+                && text.contains(r#""body":{"shank_l":0.92}"#),
+            "{text}"
+        );
     }
 
     #[test]
     fn sampling_is_seeded_and_in_range() {
-        let d = Domain { muscles: vec![0, 3], ..Domain::gait_only() };
+        let d = Domain {
+            muscles: vec![0, 3],
+            ..Domain::gait_only()
+        };
         for s in [Sampling::Uniform, Sampling::CornersPlusNoise { sd: 0.025 }] {
             let a = d.sample(5, &mut SplitMix64::new(4), &s);
             let b = d.sample(5, &mut SplitMix64::new(4), &s);

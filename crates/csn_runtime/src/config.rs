@@ -150,7 +150,9 @@ impl EnvConfig {
     pub fn substeps(&self) -> Result<usize, String> {
         let n = self.sim_hz / self.control_hz;
         if !(n.is_finite() && n >= 1.0 && (n - n.round()).abs() < 1e-9) {
-            return Err(format!("sim_hz / control_hz = {n} is not a whole number ≥ 1"));
+            return Err(format!(
+                "sim_hz / control_hz = {n} is not a whole number ≥ 1"
+            ));
         }
         if self.coordination_every == 0 {
             return Err("coordination_every must be ≥ 1".into());

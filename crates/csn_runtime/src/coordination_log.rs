@@ -34,7 +34,11 @@ pub(crate) struct CoordinationLog {
 impl CoordinationLog {
     /// A log keeping one problem in `every` (≥ 1).
     pub fn new(every: usize) -> CoordinationLog {
-        CoordinationLog { every: every.max(1), seen: 0, samples: vec![] }
+        CoordinationLog {
+            every: every.max(1),
+            seen: 0,
+            samples: vec![],
+        }
     }
 
     /// Counts one coordination problem; true when it is one to keep (then

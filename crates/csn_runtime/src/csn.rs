@@ -93,7 +93,13 @@ pub struct Confidence {
 
 impl Default for Confidence {
     fn default() -> Self {
-        Confidence { slope: 200.0, beta_offset: 0.25, beta_scale: 0.05, beta_min: 0.05, beta_max: 1.0 }
+        Confidence {
+            slope: 200.0,
+            beta_offset: 0.25,
+            beta_scale: 0.05,
+            beta_min: 0.05,
+            beta_max: 1.0,
+        }
     }
 }
 
@@ -125,15 +131,23 @@ impl Csn {
     /// Builds the cascade; `n_joint` is the number of actuated DoFs.
     pub fn new(nodes: Vec<Node>, n_joint: usize, confidence: Confidence) -> Result<Csn, CsnError> {
         if nodes.is_empty() {
-            return Err(CsnError::Structure { node: "(none)".into(), message: "a cascade needs at least a base network".into() });
+            return Err(CsnError::Structure {
+                node: "(none)".into(),
+                message: "a cascade needs at least a base network".into(),
+            });
         }
         for (i, n) in nodes.iter().enumerate() {
-            let err = |m: String| CsnError::Structure { node: n.name.clone(), message: m };
+            let err = |m: String| CsnError::Structure {
+                node: n.name.clone(),
+                message: m,
+            };
             if (i == 0) != n.children.is_empty() {
                 return Err(err("the first node must be the base (no children) and the only one without children".into()));
             }
             if let Some(c) = n.children.iter().find(|&&c| c >= i) {
-                return Err(err(format!("child index {c} does not come before the node (nodes must be in topological order)")));
+                return Err(err(format!(
+                    "child index {c} does not come before the node (nodes must be in topological order)"
+                )));
             }
             let expected = n_joint + 1 + usize::from(i > 0);
             if n.policy.output_dim() != expected {
@@ -147,7 +161,12 @@ impl Csn {
                 return Err(err("duplicate node name".into()));
             }
         }
-        Ok(Csn { nodes, n_joint, confidence, pool: None })
+        Ok(Csn {
+            nodes,
+            n_joint,
+            confidence,
+            pool: None,
+        })
     }
 
     /// Evaluates the networks of a decision on `threads` worker threads kept
@@ -155,7 +174,15 @@ impl Csn {
     pub fn set_threads(&mut self, threads: usize) -> Result<(), CsnError> {
         self.pool = match threads {
             0 | 1 => None,
-            n => Some(rayon::ThreadPoolBuilder::new().num_threads(n).build().map_err(|e| CsnError::Threads { threads: n, message: e.to_string() })?),
+            n => Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(n)
+                    .build()
+                    .map_err(|e| CsnError::Threads {
+                        threads: n,
+                        message: e.to_string(),
+                    })?,
+            ),
         };
         Ok(())
     }
@@ -183,9 +210,16 @@ impl Csn {
     /// Evaluates every node on its own state (`states[i]` for node `i`) and
     /// composes the action. `distance(i, child)` returns `d` of Algorithm 1
     /// for node `i` against its child `child`.
-    pub fn decide(&mut self, states: &[Vec<f64>], mut distance: impl FnMut(usize, usize) -> f64) -> Result<Decision, CsnError> {
+    pub fn decide(
+        &mut self,
+        states: &[Vec<f64>],
+        mut distance: impl FnMut(usize, usize) -> f64,
+    ) -> Result<Decision, CsnError> {
         if states.len() != self.nodes.len() {
-            return Err(CsnError::Structure { node: "(cascade)".into(), message: format!("{} states for {} nodes", states.len(), self.nodes.len()) });
+            return Err(CsnError::Structure {
+                node: "(cascade)".into(),
+                message: format!("{} states for {} nodes", states.len(), self.nodes.len()),
+            });
         }
         let mut joint = vec![0.0; self.n_joint];
         let mut phase = 0.0;
@@ -195,20 +229,35 @@ impl Csn {
             if node.policy.input_dim() != state.len() {
                 return Err(CsnError::Structure {
                     node: node.name.clone(),
-                    message: format!("state has {} entries, the policy takes {}", state.len(), node.policy.input_dim()),
+                    message: format!(
+                        "state has {} entries, the policy takes {}",
+                        state.len(),
+                        node.policy.input_dim()
+                    ),
                 });
             }
         }
         // The networks are independent: evaluate them on up to `threads` threads.
         let outputs = evaluate_all(&mut self.nodes, states, self.pool.as_ref());
         for (i, (node, out)) in self.nodes.iter().zip(outputs).enumerate() {
-            let out = out.map_err(|m| CsnError::Evaluation { node: node.name.clone(), message: m })?;
+            let out = out.map_err(|m| CsnError::Evaluation {
+                node: node.name.clone(),
+                message: m,
+            })?;
             if out.len() != node.policy.output_dim() || out.iter().any(|x| !x.is_finite()) {
-                return Err(CsnError::Evaluation { node: node.name.clone(), message: format!("returned {} values (non-finite or wrong count)", out.len()) });
+                return Err(CsnError::Evaluation {
+                    node: node.name.clone(),
+                    message: format!("returned {} values (non-finite or wrong count)", out.len()),
+                });
             }
             if i > 0 {
-                let beta = (c.beta_offset + c.beta_scale * out[self.n_joint + 1]).clamp(c.beta_min, c.beta_max);
-                let d = node.children.iter().map(|&ch| distance(i, ch)).fold(f64::INFINITY, f64::min);
+                let beta = (c.beta_offset + c.beta_scale * out[self.n_joint + 1])
+                    .clamp(c.beta_min, c.beta_max);
+                let d = node
+                    .children
+                    .iter()
+                    .map(|&ch| distance(i, ch))
+                    .fold(f64::INFINITY, f64::min);
                 alpha[i] = sigmoid(c.slope * (d - beta));
             }
             for (j, o) in joint.iter_mut().zip(&out[..self.n_joint]) {
@@ -216,29 +265,55 @@ impl Csn {
             }
             phase += alpha[i] * out[self.n_joint];
         }
-        Ok(Decision { joint, phase, alpha })
+        Ok(Decision {
+            joint,
+            phase,
+            alpha,
+        })
     }
 }
 
 /// Evaluates every node on its state, on the threads of `pool` when there is one.
-fn evaluate_all(nodes: &mut [Node], states: &[Vec<f64>], pool: Option<&rayon::ThreadPool>) -> Vec<Result<Vec<f64>, String>> {
+fn evaluate_all(
+    nodes: &mut [Node],
+    states: &[Vec<f64>],
+    pool: Option<&rayon::ThreadPool>,
+) -> Vec<Result<Vec<f64>, String>> {
     use rayon::prelude::*;
     match pool {
-        None => nodes.iter_mut().zip(states).map(|(n, s)| n.policy.forward(s)).collect(),
-        Some(pool) => pool.install(|| nodes.par_iter_mut().zip(states).with_max_len(1).map(|(n, s)| n.policy.forward(s)).collect()),
+        None => nodes
+            .iter_mut()
+            .zip(states)
+            .map(|(n, s)| n.policy.forward(s))
+            .collect(),
+        Some(pool) => pool.install(|| {
+            nodes
+                .par_iter_mut()
+                .zip(states)
+                .with_max_len(1)
+                .map(|(n, s)| n.policy.forward(s))
+                .collect()
+        }),
     }
 }
 
 /// Composes muscle-network outputs: `sigmoid(Σ α_n z_n)` of the pre-sigmoid outputs `z_n`.
 pub fn compose_activations(pre_sigmoid: &[Vec<f64>], alpha: &[f64]) -> Vec<f64> {
     let m = pre_sigmoid.first().map_or(0, Vec::len);
-    (0..m).map(|k| sigmoid(pre_sigmoid.iter().zip(alpha).map(|(z, a)| a * z[k]).sum())).collect()
+    (0..m)
+        .map(|k| sigmoid(pre_sigmoid.iter().zip(alpha).map(|(z, a)| a * z[k]).sum()))
+        .collect()
 }
 
 /// `‖W^{1/2} s (a − b)‖` for capacities `a` and `b` (per actuated DoF, N·m),
 /// DoF weights `w` and the state's capacity scale `s` (1/(N·m)).
 pub fn capacity_distance(a: &[[f64; 3]], b: &[[f64; 3]], w: &[f64], scale: f64) -> f64 {
-    a.iter().zip(b).zip(w).map(|((x, y), w)| w * (0..3).map(|k| (scale * (x[k] - y[k])).powi(2)).sum::<f64>()).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .zip(w)
+        .map(|((x, y), w)| w * (0..3).map(|k| (scale * (x[k] - y[k])).powi(2)).sum::<f64>())
+        .sum::<f64>()
+        .sqrt()
 }
 
 #[cfg(test)]
@@ -274,7 +349,11 @@ mod tests {
     }
 
     fn node(name: &str, children: Vec<usize>, out: Vec<f64>) -> Node {
-        Node { name: name.into(), children, policy: Box::new(Constant { input: 4, out }) }
+        Node {
+            name: name.into(),
+            children,
+            policy: Box::new(Constant { input: 4, out }),
+        }
     }
 
     fn states(n: usize) -> Vec<Vec<f64>> {
@@ -283,14 +362,25 @@ mod tests {
 
     #[test]
     fn base_alone_is_its_own_action() {
-        let mut csn = Csn::new(vec![node("base", vec![], vec![0.1, -0.2, 0.3])], 2, Confidence::default()).unwrap();
+        let mut csn = Csn::new(
+            vec![node("base", vec![], vec![0.1, -0.2, 0.3])],
+            2,
+            Confidence::default(),
+        )
+        .unwrap();
         let d = csn.decide(&states(1), |_, _| unreachable!()).unwrap();
-        assert_eq!((d.joint, d.phase, d.alpha), (vec![0.1, -0.2], 0.3, vec![1.0]));
+        assert_eq!(
+            (d.joint, d.phase, d.alpha),
+            (vec![0.1, -0.2], 0.3, vec![1.0])
+        );
     }
 
     #[test]
     fn children_with_zero_confidence_leave_the_base_action() {
-        let nodes = vec![node("base", vec![], vec![0.1, -0.2, 0.3]), node("hip", vec![0], vec![5.0, 5.0, 5.0, 0.0])];
+        let nodes = vec![
+            node("base", vec![], vec![0.1, -0.2, 0.3]),
+            node("hip", vec![0], vec![5.0, 5.0, 5.0, 0.0]),
+        ];
         let mut csn = Csn::new(nodes, 2, Confidence::default()).unwrap();
         // d = 0 below β = 0.25: α = sigmoid(−50) ≈ 2e-22.
         let d = csn.decide(&states(2), |_, _| 0.0).unwrap();
@@ -304,44 +394,116 @@ mod tests {
 
     #[test]
     fn sibling_order_does_not_matter() {
-        let mk = |a: Vec<f64>, b: Vec<f64>| vec![node("base", vec![], vec![0.1, 0.2, 0.0]), node("s1", vec![0], a), node("s2", vec![0], b)];
+        let mk = |a: Vec<f64>, b: Vec<f64>| {
+            vec![
+                node("base", vec![], vec![0.1, 0.2, 0.0]),
+                node("s1", vec![0], a),
+                node("s2", vec![0], b),
+            ]
+        };
         let dist = |i: usize, _| if i == 1 { 0.3 } else { 0.27 };
-        let mut x = Csn::new(mk(vec![1.0, 0.0, 0.5, 0.0], vec![0.0, 2.0, -0.5, 1.0]), 2, Confidence::default()).unwrap();
-        let mut y = Csn::new(mk(vec![0.0, 2.0, -0.5, 1.0], vec![1.0, 0.0, 0.5, 0.0]), 2, Confidence::default()).unwrap();
+        let mut x = Csn::new(
+            mk(vec![1.0, 0.0, 0.5, 0.0], vec![0.0, 2.0, -0.5, 1.0]),
+            2,
+            Confidence::default(),
+        )
+        .unwrap();
+        let mut y = Csn::new(
+            mk(vec![0.0, 2.0, -0.5, 1.0], vec![1.0, 0.0, 0.5, 0.0]),
+            2,
+            Confidence::default(),
+        )
+        .unwrap();
         let dx = x.decide(&states(3), dist).unwrap();
         let dy = y.decide(&states(3), |i, c| dist(3 - i, c)).unwrap();
-        assert!((dx.joint[0] - dy.joint[0]).abs() < 1e-15 && (dx.joint[1] - dy.joint[1]).abs() < 1e-15 && (dx.phase - dy.phase).abs() < 1e-15);
+        assert!(
+            (dx.joint[0] - dy.joint[0]).abs() < 1e-15
+                && (dx.joint[1] - dy.joint[1]).abs() < 1e-15
+                && (dx.phase - dy.phase).abs() < 1e-15
+        );
     }
 
     #[test]
     fn confidence_uses_the_nearest_child() {
-        let nodes =
-            vec![node("base", vec![], vec![0.0; 3]), node("a", vec![0], vec![0.0; 4]), node("b", vec![0], vec![0.0; 4]), node("top", vec![1, 2], vec![0.0; 4])];
+        let nodes = vec![
+            node("base", vec![], vec![0.0; 3]),
+            node("a", vec![0], vec![0.0; 4]),
+            node("b", vec![0], vec![0.0; 4]),
+            node("top", vec![1, 2], vec![0.0; 4]),
+        ];
         let mut csn = Csn::new(nodes, 2, Confidence::default()).unwrap();
-        let d = csn.decide(&states(4), |i, c| if i == 3 { if c == 1 { 0.25 } else { 2.0 } } else { 1.0 }).unwrap();
-        assert!((d.alpha[3] - 0.5).abs() < 1e-12, "α = sigmoid(k (min d − β)) = sigmoid(0)");
+        let d = csn
+            .decide(&states(4), |i, c| {
+                if i == 3 {
+                    if c == 1 { 0.25 } else { 2.0 }
+                } else {
+                    1.0
+                }
+            })
+            .unwrap();
+        assert!(
+            (d.alpha[3] - 0.5).abs() < 1e-12,
+            "α = sigmoid(k (min d − β)) = sigmoid(0)"
+        );
     }
 
     #[test]
     fn structure_errors_are_named() {
-        let e = Csn::new(vec![node("base", vec![], vec![0.0; 2])], 2, Confidence::default()).err().unwrap().to_string();
-        assert!(e.contains("'base'") && e.contains("outputs 2") && e.contains("expected 3"), "{e}");
-        let e = Csn::new(vec![node("base", vec![], vec![0.0; 3]), node("x", vec![1], vec![0.0; 4])], 2, Confidence::default()).err().unwrap().to_string();
+        let e = Csn::new(
+            vec![node("base", vec![], vec![0.0; 2])],
+            2,
+            Confidence::default(),
+        )
+        .err()
+        .unwrap()
+        .to_string();
+        assert!(
+            e.contains("'base'") && e.contains("outputs 2") && e.contains("expected 3"),
+            "{e}"
+        );
+        let e = Csn::new(
+            vec![
+                node("base", vec![], vec![0.0; 3]),
+                node("x", vec![1], vec![0.0; 4]),
+            ],
+            2,
+            Confidence::default(),
+        )
+        .err()
+        .unwrap()
+        .to_string();
         assert!(e.contains("'x'") && e.contains("topological"), "{e}");
-        let mut csn = Csn::new(vec![node("base", vec![], vec![0.0; 3])], 2, Confidence::default()).unwrap();
-        let e = csn.decide(&[vec![0.0; 3]], |_, _| 0.0).unwrap_err().to_string();
+        let mut csn = Csn::new(
+            vec![node("base", vec![], vec![0.0; 3])],
+            2,
+            Confidence::default(),
+        )
+        .unwrap();
+        let e = csn
+            .decide(&[vec![0.0; 3]], |_, _| 0.0)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("3 entries") && e.contains("takes 4"), "{e}");
     }
 
     #[test]
     fn threaded_evaluation_gives_the_same_decision() {
-        let mk =
-            || vec![node("base", vec![], vec![0.1, 0.2, 0.3]), node("a", vec![0], vec![1.0, 0.0, 0.5, 0.0]), node("b", vec![0], vec![0.0, 2.0, -0.5, 1.0])];
+        let mk = || {
+            vec![
+                node("base", vec![], vec![0.1, 0.2, 0.3]),
+                node("a", vec![0], vec![1.0, 0.0, 0.5, 0.0]),
+                node("b", vec![0], vec![0.0, 2.0, -0.5, 1.0]),
+            ]
+        };
         let mut one = Csn::new(mk(), 2, Confidence::default()).unwrap();
         let mut two = Csn::new(mk(), 2, Confidence::default()).unwrap();
         two.set_threads(2).unwrap();
-        let d1 = one.decide(&states(3), |i, _| 0.2 + 0.05 * i as f64).unwrap();
-        let d2 = two.decide(&states(3), |i, _| 0.2 + 0.05 * i as f64).unwrap();
+        let d1 = one
+            .decide(&states(3), |i, _| 0.2 + 0.05 * i as f64)
+            .unwrap();
+        let d2 = two
+            .decide(&states(3), |i, _| 0.2 + 0.05 * i as f64)
+            .unwrap();
         assert_eq!(d1, d2);
     }
 

@@ -23,7 +23,10 @@ use std::path::{Path, PathBuf};
 
 /// The folder of the running executable, if it can be found.
 fn exe_dir() -> Option<PathBuf> {
-    std::env::current_exe().ok()?.parent().map(Path::to_path_buf)
+    std::env::current_exe()
+        .ok()?
+        .parent()
+        .map(Path::to_path_buf)
 }
 
 /// The root of the source checkout the binary was built from.
@@ -37,12 +40,19 @@ pub fn data_dirs() -> Vec<PathBuf> {
         return vec![PathBuf::from(dir)];
     }
     let beside_exe = exe_dir().and_then(|d| d.parent().map(|p| p.join("share/gaitnet")));
-    beside_exe.into_iter().chain(std::iter::once(checkout().join("assets"))).filter(|d| d.is_dir()).collect()
+    beside_exe
+        .into_iter()
+        .chain(std::iter::once(checkout().join("assets")))
+        .filter(|d| d.is_dir())
+        .collect()
 }
 
 /// The first data directory holding `relative` (e.g. `policies/gaitnet/csn.json`), with that path appended.
 pub fn find(relative: &str) -> Option<PathBuf> {
-    data_dirs().into_iter().map(|d| d.join(relative)).find(|p| p.exists())
+    data_dirs()
+        .into_iter()
+        .map(|d| d.join(relative))
+        .find(|p| p.exists())
 }
 
 /// The newest `libonnxruntime.so.*` directly in `dir`.
@@ -51,7 +61,11 @@ fn library_in(dir: &Path) -> Option<PathBuf> {
         .ok()?
         .flatten()
         .map(|f| f.path())
-        .filter(|p| p.file_name().and_then(|n| n.to_str()).is_some_and(|n| n.starts_with("libonnxruntime.so.")))
+        .filter(|p| {
+            p.file_name()
+                .and_then(|n| n.to_str())
+                .is_some_and(|n| n.starts_with("libonnxruntime.so."))
+        })
         .collect();
     found.sort();
     found.pop()
@@ -60,21 +74,31 @@ fn library_in(dir: &Path) -> Option<PathBuf> {
 /// The `onnxruntime` wheel's library in the Python environment at `env`.
 fn library_in_python_env(env: &Path) -> Option<PathBuf> {
     let pythons = std::fs::read_dir(env.join("lib")).ok()?;
-    pythons.flatten().find_map(|py| library_in(&py.path().join("site-packages/onnxruntime/capi")))
+    pythons
+        .flatten()
+        .find_map(|py| library_in(&py.path().join("site-packages/onnxruntime/capi")))
 }
 
 /// The Python environments whose `onnxruntime` wheel may hold the library, in order (module docs).
 fn python_envs() -> Vec<PathBuf> {
     let active = std::env::var_os("VIRTUAL_ENV").map(PathBuf::from);
     let of_exe = exe_dir().and_then(|d| d.parent().map(Path::to_path_buf));
-    active.into_iter().chain(of_exe).chain([PathBuf::from(".venv"), checkout().join(".venv")]).collect()
+    active
+        .into_iter()
+        .chain(of_exe)
+        .chain([PathBuf::from(".venv"), checkout().join(".venv")])
+        .collect()
 }
 
 /// The ONNX Runtime library by the module's rule, or an error naming where it looked.
 pub fn onnx_runtime_library() -> Result<PathBuf, String> {
     if let Some(p) = std::env::var_os("ORT_DYLIB_PATH") {
         let p = PathBuf::from(p);
-        return if p.exists() { Ok(p) } else { Err(format!("ORT_DYLIB_PATH={} does not exist", p.display())) };
+        return if p.exists() {
+            Ok(p)
+        } else {
+            Err(format!("ORT_DYLIB_PATH={} does not exist", p.display()))
+        };
     }
     let lib_dirs: Vec<PathBuf> = data_dirs().into_iter().map(|d| d.join("lib")).collect();
     let envs = python_envs();

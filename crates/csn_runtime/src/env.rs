@@ -66,8 +66,13 @@ pub enum Termination {
 impl std::fmt::Display for Termination {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Termination::Fall { com_height, threshold } => write!(f, "fall (COM at {com_height:.3} m, below {threshold:.3} m)"),
-            Termination::Tilt { angle } => write!(f, "tilt (trunk {:.0}° from vertical)", angle.to_degrees()),
+            Termination::Fall {
+                com_height,
+                threshold,
+            } => write!(f, "fall (COM at {com_height:.3} m, below {threshold:.3} m)"),
+            Termination::Tilt { angle } => {
+                write!(f, "tilt (trunk {:.0}° from vertical)", angle.to_degrees())
+            }
             Termination::Instability(m) => write!(f, "instability: {m}"),
         }
     }
@@ -119,7 +124,9 @@ enum StepFailure {
 impl From<skeleton::SimError> for StepFailure {
     fn from(e: skeleton::SimError) -> Self {
         match e {
-            skeleton::SimError::NonFinite { .. } | skeleton::SimError::Exploded { .. } => StepFailure::Unstable(e.to_string()),
+            skeleton::SimError::NonFinite { .. } | skeleton::SimError::Exploded { .. } => {
+                StepFailure::Unstable(e.to_string())
+            }
             other => StepFailure::Error(other.to_string()),
         }
     }
@@ -189,23 +196,47 @@ pub struct Env {
 impl Env {
     /// Creates the environment for `model` with optional `muscles` (needed in
     /// muscle mode) and the network `domain` (whose varying muscles enter the state).
-    pub fn new(model: Model, muscles: Option<MuscleModel>, config: EnvConfig, domain: Domain) -> Result<Env, EnvError> {
+    pub fn new(
+        model: Model,
+        muscles: Option<MuscleModel>,
+        config: EnvConfig,
+        domain: Domain,
+    ) -> Result<Env, EnvError> {
         let substeps = config.substeps().map_err(EnvError::Config)?;
         if config.actuation == Actuation::Muscles && muscles.is_none() {
-            return Err(EnvError::Config("muscle actuation needs a muscle model".into()));
+            return Err(EnvError::Config(
+                "muscle actuation needs a muscle model".into(),
+            ));
         }
         let n_units = muscles.as_ref().map_or(0, |m| m.len());
         if let Some(&m) = domain.muscles.iter().find(|&&m| m >= n_units) {
-            return Err(EnvError::Config(format!("domain names muscle unit {m}, the model has {n_units}")));
+            return Err(EnvError::Config(format!(
+                "domain names muscle unit {m}, the model has {n_units}"
+            )));
         }
-        let body = |name: &str| model.body_index(name).ok_or_else(|| EnvError::Config(format!("{}: no body named '{name}'", model.source)));
+        let body = |name: &str| {
+            model.body_index(name).ok_or_else(|| {
+                EnvError::Config(format!("{}: no body named '{name}'", model.source))
+            })
+        };
         let head = body("Head")?;
         let feet = [body("TalusL")?, body("TalusR")?];
         let layout = StateLayout::new(model.nbodies(), model.n_actuated(), domain.muscles.len());
-        let step_config = StepConfig { h: 1.0 / config.sim_hz, ..config.step };
-        let unit_names: Vec<String> = muscles.as_ref().map_or(vec![], |m| m.units().iter().map(|u| u.name.clone()).collect());
-        let mirror =
-            if config.mirror { Some(Mirror::new(&model, &unit_names).map_err(|e| EnvError::Config(format!("phase-based mirroring: {e}")))?) } else { None };
+        let step_config = StepConfig {
+            h: 1.0 / config.sim_hz,
+            ..config.step
+        };
+        let unit_names: Vec<String> = muscles.as_ref().map_or(vec![], |m| {
+            m.units().iter().map(|u| u.name.clone()).collect()
+        });
+        let mirror = if config.mirror {
+            Some(
+                Mirror::new(&model, &unit_names)
+                    .map_err(|e| EnvError::Config(format!("phase-based mirroring: {e}")))?,
+            )
+        } else {
+            None
+        };
         Ok(Env {
             data: Data::new(&model),
             actuator: Actuator::new(muscles),
@@ -232,9 +263,19 @@ impl Env {
     /// Creates the environment for a musculoskeletal model whose body
     /// proportions the conditions may change: at reset the model is scaled
     /// and its muscles retargeted (`anatomy::Retargeter`, a few ms).
-    pub fn with_anatomy(anatomy: anatomy::Anatomy, config: EnvConfig, domain: Domain) -> Result<Env, EnvError> {
-        let mut env = Env::new(anatomy.skeleton.clone(), Some(anatomy.muscles.clone()), config, domain)?;
-        env.retargeter = Some(anatomy::Retargeter::new(anatomy).map_err(|e| EnvError::Config(e.to_string()))?);
+    pub fn with_anatomy(
+        anatomy: anatomy::Anatomy,
+        config: EnvConfig,
+        domain: Domain,
+    ) -> Result<Env, EnvError> {
+        let mut env = Env::new(
+            anatomy.skeleton.clone(),
+            Some(anatomy.muscles.clone()),
+            config,
+            domain,
+        )?;
+        env.retargeter =
+            Some(anatomy::Retargeter::new(anatomy).map_err(|e| EnvError::Config(e.to_string()))?);
         Ok(env)
     }
 
@@ -246,7 +287,9 @@ impl Env {
         let Some(r) = &self.retargeter else {
             return Err(EnvError::Input("body-proportion and footwear conditions need an environment made with Env::with_anatomy".into()));
         };
-        let scaled = r.scale(&c.body, &c.footwear).map_err(|e| EnvError::Input(e.to_string()))?;
+        let scaled = r
+            .scale(&c.body, &c.footwear)
+            .map_err(|e| EnvError::Input(e.to_string()))?;
         self.model = scaled.skeleton;
         self.actuator.muscles = Some(scaled.muscles);
         self.data = Data::new(&self.model);
@@ -305,7 +348,9 @@ impl Env {
     }
 
     fn unit_names(&self) -> Vec<String> {
-        self.actuator.muscles.as_ref().map_or(vec![], |m| m.units().iter().map(|u| u.name.clone()).collect())
+        self.actuator.muscles.as_ref().map_or(vec![], |m| {
+            m.units().iter().map(|u| u.name.clone()).collect()
+        })
     }
 
     /// Target walking speed, m/s.
@@ -321,7 +366,16 @@ impl Env {
     /// Mean of the four leg-segment ratios: longer legs take proportionally longer strides.
     fn leg_scale(&self) -> f64 {
         let b = &self.conditions.body;
-        ["body.thigh_l", "body.thigh_r", "body.shank_l", "body.shank_r"].iter().map(|n| b.get(n).unwrap_or(1.0)).sum::<f64>() / 4.0
+        [
+            "body.thigh_l",
+            "body.thigh_r",
+            "body.shank_l",
+            "body.shank_r",
+        ]
+        .iter()
+        .map(|n| b.get(n).unwrap_or(1.0))
+        .sum::<f64>()
+            / 4.0
     }
 
     fn cadence(&self) -> f64 {
@@ -333,11 +387,14 @@ impl Env {
     pub fn reset(&mut self, conditions: Conditions, phase: f64) -> Result<Vec<f64>, EnvError> {
         conditions.validate(&self.unit_names())?;
         if !(0.0..1.0).contains(&phase) {
-            return Err(EnvError::Input(format!("start phase {phase} is outside [0, 1)")));
+            return Err(EnvError::Input(format!(
+                "start phase {phase} is outside [0, 1)"
+            )));
         }
         self.apply_body(&conditions)?;
         if let Some(m) = &mut self.actuator.muscles {
-            m.set_conditions(&conditions.weakness, &conditions.contracture).map_err(|e| EnvError::Input(e.to_string()))?;
+            m.set_conditions(&conditions.weakness, &conditions.contracture)
+                .map_err(|e| EnvError::Input(e.to_string()))?;
             self.actuator.muscle_data = Some(MuscleData::new(m));
         }
         self.conditions = conditions;
@@ -347,7 +404,11 @@ impl Env {
         self.reference = Some(reference);
         if let Some(opts) = self.config.pose_optimization {
             let stance = self.tracker.foot(phase < 0.5);
-            let muscles = self.actuator.muscles.as_ref().zip(self.actuator.muscle_data.as_mut());
+            let muscles = self
+                .actuator
+                .muscles
+                .as_ref()
+                .zip(self.actuator.muscle_data.as_mut());
             let (q, _, _) = PoseProblem::new(&self.model, muscles, stance, opts).solve(&self.q);
             self.q = q;
         }
@@ -385,8 +446,12 @@ impl Env {
                     balance: self.config.reference_balance,
                     ..Default::default()
                 };
-                let base = self.retargeter.as_ref().map_or(&self.model, |r| &r.base().skeleton);
-                let cycle = reference_cycle(base, &params).map_err(|e| EnvError::Reference(e.to_string()))?;
+                let base = self
+                    .retargeter
+                    .as_ref()
+                    .map_or(&self.model, |r| &r.base().skeleton);
+                let cycle = reference_cycle(base, &params)
+                    .map_err(|e| EnvError::Reference(e.to_string()))?;
                 self.base_reference = Some((key, cycle.clone()));
                 cycle
             }
@@ -403,7 +468,12 @@ impl Env {
     /// Height of the lowest contact point at the current configuration, m.
     fn lowest_contact_point(&mut self) -> f64 {
         skeleton::forward_kinematics_positions(&self.model, &mut self.data, &self.q);
-        self.data.contact.points.iter().map(|p| self.data.pose[p.body].point_to_parent(p.local).y).fold(f64::INFINITY, f64::min)
+        self.data
+            .contact
+            .points
+            .iter()
+            .map(|p| self.data.pose[p.body].point_to_parent(p.local).y)
+            .fold(f64::INFINITY, f64::min)
     }
 
     /// Shifts the root vertically so the lowest contact point touches the ground.
@@ -426,14 +496,17 @@ impl Env {
         conditions.validate(&self.unit_names())?;
         let proportions_changed = conditions.body != self.conditions.body;
         let shape_changed = proportions_changed || conditions.footwear != self.conditions.footwear;
-        let gait_changed = proportions_changed || conditions.stride != self.conditions.stride || conditions.cadence != self.conditions.cadence;
+        let gait_changed = proportions_changed
+            || conditions.stride != self.conditions.stride
+            || conditions.cadence != self.conditions.cadence;
         if shape_changed {
             let before = self.lowest_contact_point();
             self.apply_body(&conditions)?;
             self.q[1] += before - self.lowest_contact_point();
         }
         if let Some(m) = &mut self.actuator.muscles {
-            m.set_conditions(&conditions.weakness, &conditions.contracture).map_err(|e| EnvError::Input(e.to_string()))?;
+            m.set_conditions(&conditions.weakness, &conditions.contracture)
+                .map_err(|e| EnvError::Input(e.to_string()))?;
             if shape_changed {
                 self.actuator.muscle_data = Some(MuscleData::new(m));
             }
@@ -475,28 +548,41 @@ impl Env {
         }
         let n_act = self.model.n_actuated();
         if action.len() != n_act + 1 {
-            return Err(EnvError::Input(format!("action has length {}, expected {}", action.len(), n_act + 1)));
+            return Err(EnvError::Input(format!(
+                "action has length {}, expected {}",
+                action.len(),
+                n_act + 1
+            )));
         }
         if let Some(k) = action.iter().position(|a| !a.is_finite()) {
             return Err(EnvError::Input(format!("action[{k}] is {}", action[k])));
         }
-        if self.config.actuation == Actuation::Muscles && self.config.coordinator == Coordinator::Network && self.actuator.networks.is_none() {
-            return Err(EnvError::Config("the network coordinator needs muscle networks: Env::set_muscle_networks".into()));
+        if self.config.actuation == Actuation::Muscles
+            && self.config.coordinator == Coordinator::Network
+            && self.actuator.networks.is_none()
+        {
+            return Err(EnvError::Config(
+                "the network coordinator needs muscle networks: Env::set_muscle_networks".into(),
+            ));
         }
         let dt = 1.0 / self.config.control_hz;
         let period = 120.0 / self.cadence();
         // 1. Phase and PD target.
-        self.clock.advance(dt / period, action[n_act] * self.config.phase_scale);
+        self.clock
+            .advance(dt / period, action[n_act] * self.config.phase_scale);
         let reference = self.reference.as_ref().ok_or(EnvError::NotRunning)?;
         let mut target = reference.pose_at(&self.model, self.clock.reference_phase());
-        let mut delta: Vec<f64> = action[..n_act].iter().map(|a| a * self.config.action_scale).collect();
+        let mut delta: Vec<f64> = action[..n_act]
+            .iter()
+            .map(|a| a * self.config.action_scale)
+            .collect();
         if let Some(m) = self.observer.acting_mirror() {
             // The policy acted on the mirrored state: reflect its displacement back.
             delta = m.actuated(&delta);
         }
         displace(&self.model, &mut target, &delta, 1.0);
-        let target_velocity =
-            (self.config.pd_target_velocity == PdTargetVelocity::Reference).then(|| reference.velocity_at(&self.model, self.clock.reference_phase()));
+        let target_velocity = (self.config.pd_target_velocity == PdTargetVelocity::Reference)
+            .then(|| reference.velocity_at(&self.model, self.clock.reference_phase()));
         // 2. The simulation steps.
         let mut activation_sq = 0.0;
         let mut failure = None;
@@ -511,7 +597,10 @@ impl Env {
                 }
                 Err(StepFailure::Error(message)) => {
                     self.running = false;
-                    return Err(EnvError::Simulation { time: self.time + s as f64 / self.config.sim_hz, message });
+                    return Err(EnvError::Simulation {
+                        time: self.time + s as f64 / self.config.sim_hz,
+                        message,
+                    });
                 }
             }
             let a = &self.actuator.activations;
@@ -521,24 +610,53 @@ impl Env {
         // 3. Reward and termination.
         forward_kinematics(&self.model, &mut self.data, &self.q, &self.v);
         let reward = self.reward(dt, activation_sq / self.substeps as f64);
-        let terminated = failure.or_else(|| self.tracker.failure(&self.model, &self.data, &self.config));
+        let terminated =
+            failure.or_else(|| self.tracker.failure(&self.model, &self.data, &self.config));
         let truncated = terminated.is_none() && self.time >= self.config.horizon - 1e-9;
         self.running = terminated.is_none() && !truncated;
         if terminated.is_none() {
             self.refresh_muscles()?;
         }
         let state = self.observe();
-        Ok(StepOutcome { state, reward, terminated, truncated, unconverged_solves, qp: self.actuator.qp })
+        Ok(StepOutcome {
+            state,
+            reward,
+            terminated,
+            truncated,
+            unconverged_solves,
+            qp: self.actuator.qp,
+        })
     }
 
     /// One 480 Hz step toward the PD target (and target velocity, `None`:
     /// zero); `s` counts the control step's sub-steps. Returns false when an
     /// exact-QP solve of the step did not converge.
-    fn simulation_step(&mut self, target: &[f64], target_velocity: Option<&[f64]>, s: usize) -> Result<bool, StepFailure> {
+    fn simulation_step(
+        &mut self,
+        target: &[f64],
+        target_velocity: Option<&[f64]>,
+        s: usize,
+    ) -> Result<bool, StepFailure> {
         let (model, cfg) = (&self.model, &self.step_config);
         skeleton::prepare_step(model, &mut self.data, &self.q, &self.v, None, cfg)?;
-        let converged = self.actuator.drive(&self.config, model, &mut self.data, (&self.q, &self.v), target, target_velocity, cfg.h, s)?;
-        skeleton::finish_step(model, &mut self.data, &mut self.q, &mut self.v, &self.actuator.tau, cfg)?;
+        let converged = self.actuator.drive(
+            &self.config,
+            model,
+            &mut self.data,
+            (&self.q, &self.v),
+            target,
+            target_velocity,
+            cfg.h,
+            s,
+        )?;
+        skeleton::finish_step(
+            model,
+            &mut self.data,
+            &mut self.q,
+            &mut self.v,
+            &self.actuator.tau,
+            cfg,
+        )?;
         Ok(converged)
     }
 
@@ -546,7 +664,14 @@ impl Env {
     fn reward(&mut self, dt: f64, activation_sq: f64) -> RewardTerms {
         let gait = (self.cadence(), self.stride(), self.target_speed());
         let activation_sq = (self.config.actuation == Actuation::Muscles).then_some(activation_sq);
-        let inputs = self.tracker.reward_inputs(&self.model, &self.data, self.clock.phi, dt, gait, activation_sq);
+        let inputs = self.tracker.reward_inputs(
+            &self.model,
+            &self.data,
+            self.clock.phi,
+            dt,
+            gait,
+            activation_sq,
+        );
         self.config.reward.evaluate(&inputs)
     }
 
@@ -578,7 +703,11 @@ impl Env {
         match domain {
             None => self.observer.observe(&scene, &self.domain, &self.layout),
             Some(d) => {
-                let layout = StateLayout::new(self.model.nbodies(), self.model.n_actuated(), d.muscles.len());
+                let layout = StateLayout::new(
+                    self.model.nbodies(),
+                    self.model.n_actuated(),
+                    d.muscles.len(),
+                );
                 self.observer.observe(&scene, d, &layout)
             }
         }
@@ -586,13 +715,21 @@ impl Env {
 
     /// Sets the simulation state directly (configuration, velocity, phase
     /// clock) and returns the state vector: for tests and interactive tools.
-    pub fn set_state(&mut self, q: &[f64], v: &[f64], clock: PhaseClock) -> Result<Vec<f64>, EnvError> {
+    pub fn set_state(
+        &mut self,
+        q: &[f64],
+        v: &[f64],
+        clock: PhaseClock,
+    ) -> Result<Vec<f64>, EnvError> {
         if !self.running {
             return Err(EnvError::NotRunning);
         }
         self.model.check_configuration(q).map_err(EnvError::Input)?;
         if v.len() != self.model.nv || v.iter().any(|x| !x.is_finite()) {
-            return Err(EnvError::Input(format!("velocity must have {} finite entries", self.model.nv)));
+            return Err(EnvError::Input(format!(
+                "velocity must have {} finite entries",
+                self.model.nv
+            )));
         }
         self.q.copy_from_slice(q);
         self.v.copy_from_slice(v);
@@ -608,45 +745,83 @@ impl Env {
     /// joint capacity at the current state and the capacity with the parent's
     /// extra muscles (`parent \ child`) reset to healthy. Zero without muscles.
     pub fn capacity_distance(&mut self, parent: &Domain, child: &Domain) -> Result<f64, EnvError> {
-        let (Some(m), Some(md)) = (&mut self.actuator.muscles, &mut self.actuator.muscle_data) else { return Ok(0.0) };
+        let (Some(m), Some(md)) = (&mut self.actuator.muscles, &mut self.actuator.muscle_data)
+        else {
+            return Ok(0.0);
+        };
         let err = |e: muscle_sim::MuscleError| EnvError::Input(e.to_string());
-        let extra: Vec<usize> = parent.muscles.iter().copied().filter(|u| !child.muscles.contains(u)).collect();
+        let extra: Vec<usize> = parent
+            .muscles
+            .iter()
+            .copied()
+            .filter(|u| !child.muscles.contains(u))
+            .collect();
         if extra.is_empty() {
             return Ok(0.0);
         }
         let zero = vec![0.0; m.len()];
         muscle_sim::update_from_kinematics(m, md, &self.data, &zero).map_err(err)?;
-        let full = muscle_sim::coordination_data(m, md).map_err(err)?.s_joint().to_vec();
-        let saved: Vec<muscle_sim::Condition> = extra.iter().map(|&u| m.units()[u].condition()).collect();
+        let full = muscle_sim::coordination_data(m, md)
+            .map_err(err)?
+            .s_joint()
+            .to_vec();
+        let saved: Vec<muscle_sim::Condition> =
+            extra.iter().map(|&u| m.units()[u].condition()).collect();
         for &u in &extra {
-            m.set_condition(u, muscle_sim::Condition { weakness: 1.0, contracture: 1.0 }).map_err(err)?;
+            m.set_condition(
+                u,
+                muscle_sim::Condition {
+                    weakness: 1.0,
+                    contracture: 1.0,
+                },
+            )
+            .map_err(err)?;
         }
         muscle_sim::update_from_kinematics(m, md, &self.data, &zero).map_err(err)?;
-        let without = muscle_sim::coordination_data(m, md).map_err(err)?.s_joint().to_vec();
+        let without = muscle_sim::coordination_data(m, md)
+            .map_err(err)?
+            .s_joint()
+            .to_vec();
         for (&u, c) in extra.iter().zip(saved) {
             m.set_condition(u, c).map_err(err)?;
         }
         // Leave the muscle state as the simulation expects it.
-        muscle_sim::update_from_kinematics(m, md, &self.data, &self.actuator.activations).map_err(err)?;
+        muscle_sim::update_from_kinematics(m, md, &self.data, &self.actuator.activations)
+            .map_err(err)?;
         muscle_sim::coordination_data(m, md).map_err(err)?;
-        Ok(crate::csn::capacity_distance(&full, &without, &vec![1.0; full.len()], crate::state::CAPACITY_SCALE))
+        Ok(crate::csn::capacity_distance(
+            &full,
+            &without,
+            &vec![1.0; full.len()],
+            crate::state::CAPACITY_SCALE,
+        ))
     }
 
     /// One control step driven by the cascade `csn`, whose node `i` has domain `domains[i]`:
     /// every node sees its own state, confidences by Algorithm 1, actions composed by Eq. 13.
-    pub fn step_csn(&mut self, csn: &mut crate::Csn, domains: &[Domain]) -> Result<(StepOutcome, crate::Decision), EnvError> {
+    pub fn step_csn(
+        &mut self,
+        csn: &mut crate::Csn,
+        domains: &[Domain],
+    ) -> Result<(StepOutcome, crate::Decision), EnvError> {
         if domains.len() != csn.len() {
-            return Err(EnvError::Input(format!("{} domains for {} networks", domains.len(), csn.len())));
+            return Err(EnvError::Input(format!(
+                "{} domains for {} networks",
+                domains.len(),
+                csn.len()
+            )));
         }
         let states: Vec<Vec<f64>> = domains.iter().map(|d| self.state_for(d)).collect();
         let mut failure = None;
         let decision = {
             let env = &mut *self;
-            csn.decide(&states, |i, c| match env.capacity_distance(&domains[i], &domains[c]) {
-                Ok(d) => d,
-                Err(e) => {
-                    failure = Some(e);
-                    0.0
+            csn.decide(&states, |i, c| {
+                match env.capacity_distance(&domains[i], &domains[c]) {
+                    Ok(d) => d,
+                    Err(e) => {
+                        failure = Some(e);
+                        0.0
+                    }
                 }
             })?
         };
@@ -666,7 +841,11 @@ impl Env {
     /// muscle model ([`crate::muscle_net::input_dim`], one output per unit).
     /// [`Env::step_csn`] composes them with its decision's confidences.
     pub fn set_muscle_networks(&mut self, networks: MuscleNetworks) -> Result<(), EnvError> {
-        let Some(m) = &self.actuator.muscles else { return Err(EnvError::Config("muscle networks need a muscle model".into())) };
+        let Some(m) = &self.actuator.muscles else {
+            return Err(EnvError::Config(
+                "muscle networks need a muscle model".into(),
+            ));
+        };
         let (n_in, n_out) = (crate::muscle_net::input_dim(m), m.len());
         if (networks.input_dim(), networks.output_dim()) != (n_in, n_out) {
             return Err(EnvError::Config(format!(
@@ -690,7 +869,10 @@ impl Env {
 
     /// The coordination problems recorded since the last call (empty when not recording).
     pub fn take_coordination_samples(&mut self) -> Vec<CoordinationSample> {
-        self.actuator.coordination_log.as_mut().map_or(vec![], CoordinationLog::take)
+        self.actuator
+            .coordination_log
+            .as_mut()
+            .map_or(vec![], CoordinationLog::take)
     }
 
     /// The desired foothold of the next step (world), m.

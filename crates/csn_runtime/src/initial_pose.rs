@@ -33,7 +33,12 @@ pub struct PoseOptimization {
 
 impl Default for PoseOptimization {
     fn default() -> Self {
-        PoseOptimization { iterations: 20, w_com: 1.0e4, upper_body_weight: 0.1, fd_step: 1e-5 }
+        PoseOptimization {
+            iterations: 20,
+            w_com: 1.0e4,
+            upper_body_weight: 0.1,
+            fd_step: 1e-5,
+        }
     }
 }
 
@@ -49,17 +54,41 @@ pub struct PoseProblem<'a> {
 
 impl<'a> PoseProblem<'a> {
     /// Sets up the problem; `stance_foot` is the body whose COM the whole-body COM should be above.
-    pub fn new(model: &'a Model, muscles: Option<(&'a MuscleModel, &'a mut MuscleData)>, stance_foot: usize, opts: PoseOptimization) -> Self {
+    pub fn new(
+        model: &'a Model,
+        muscles: Option<(&'a MuscleModel, &'a mut MuscleData)>,
+        stance_foot: usize,
+        opts: PoseOptimization,
+    ) -> Self {
         // Whether each body's subtree carries contact geometry (the legs).
-        let mut touches_ground: Vec<bool> = model.bodies.iter().map(|b| !b.contact_boxes.is_empty()).collect();
+        let mut touches_ground: Vec<bool> = model
+            .bodies
+            .iter()
+            .map(|b| !b.contact_boxes.is_empty())
+            .collect();
         for i in (1..model.nbodies()).rev() {
             if let Some(p) = model.bodies[i].parent {
                 touches_ground[p] |= touches_ground[i];
             }
         }
         let root = model.bodies[0].joint.nv();
-        let weights = (root..model.nv).map(|k| if touches_ground[model.dof_body[k]] { 1.0 } else { opts.upper_body_weight }).collect();
-        PoseProblem { model, muscles, data: Data::new(model), weights, stance_foot, opts }
+        let weights = (root..model.nv)
+            .map(|k| {
+                if touches_ground[model.dof_body[k]] {
+                    1.0
+                } else {
+                    opts.upper_body_weight
+                }
+            })
+            .collect();
+        PoseProblem {
+            model,
+            muscles,
+            data: Data::new(model),
+            weights,
+            stance_foot,
+            opts,
+        }
     }
 
     /// The Eq. 11 objective at `q`.
@@ -67,7 +96,8 @@ impl<'a> PoseProblem<'a> {
         let model = self.model;
         forward_kinematics_positions(model, &mut self.data, q);
         let com = center_of_mass(model, &self.data);
-        let foot = self.data.pose[self.stance_foot].point_to_parent(model.bodies[self.stance_foot].inertia.com);
+        let foot = self.data.pose[self.stance_foot]
+            .point_to_parent(model.bodies[self.stance_foot].inertia.com);
         let d = DVec3::new(com.x - foot.x, 0.0, com.z - foot.z);
         let mut f = self.opts.w_com * d.length_squared();
         if let Some((m, md)) = &mut self.muscles {
@@ -79,7 +109,11 @@ impl<'a> PoseProblem<'a> {
                 && let Ok(c) = muscle_sim::coordination_data(m, md)
             {
                 let root = model.bodies[0].joint.nv();
-                f += c.passive()[root..].iter().zip(&self.weights).map(|(p, w)| w * p * p).sum::<f64>();
+                f += c.passive()[root..]
+                    .iter()
+                    .zip(&self.weights)
+                    .map(|(p, w)| w * p * p)
+                    .sum::<f64>();
             }
         }
         f
@@ -94,7 +128,11 @@ impl<'a> PoseProblem<'a> {
                 JointKind::Revolute { .. } => q[iq] = q[iq].clamp(lo[iv], hi[iv]),
                 JointKind::Ball => {
                     let r = quat_log(DQuat::from_xyzw(q[iq], q[iq + 1], q[iq + 2], q[iq + 3]));
-                    let c = DVec3::new(r.x.clamp(lo[iv], hi[iv]), r.y.clamp(lo[iv + 1], hi[iv + 1]), r.z.clamp(lo[iv + 2], hi[iv + 2]));
+                    let c = DVec3::new(
+                        r.x.clamp(lo[iv], hi[iv]),
+                        r.y.clamp(lo[iv + 1], hi[iv + 1]),
+                        r.z.clamp(lo[iv + 2], hi[iv + 2]),
+                    );
                     if c != r {
                         let out = quat_exp(c);
                         q[iq..iq + 4].copy_from_slice(&[out.x, out.y, out.z, out.w]);

@@ -39,7 +39,9 @@ impl Int8Kernels {
     pub fn detect() -> Int8Kernels {
         #[cfg(target_arch = "x86_64")]
         {
-            if std::arch::is_x86_feature_detected!("avx512vnni") || std::arch::is_x86_feature_detected!("avxvnni") {
+            if std::arch::is_x86_feature_detected!("avx512vnni")
+                || std::arch::is_x86_feature_detected!("avxvnni")
+            {
                 Int8Kernels::Vnni
             } else {
                 Int8Kernels::SaturatingPairs
@@ -123,7 +125,11 @@ impl<'a> Reader<'a> {
     }
 
     fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
-        let end = self.pos.checked_add(n).filter(|&e| e <= self.bytes.len()).ok_or("field runs past the end of its message")?;
+        let end = self
+            .pos
+            .checked_add(n)
+            .filter(|&e| e <= self.bytes.len())
+            .ok_or("field runs past the end of its message")?;
         let slice = &self.bytes[self.pos..end];
         self.pos = end;
         Ok(slice)
@@ -142,7 +148,8 @@ impl<'a> Reader<'a> {
                 Field::Skipped
             }
             LENGTH_DELIMITED => {
-                let n = usize::try_from(self.varint()?).map_err(|_| "length does not fit in memory")?;
+                let n =
+                    usize::try_from(self.varint()?).map_err(|_| "length does not fit in memory")?;
                 Field::Bytes(self.take(n)?)
             }
             FIXED32 => {
@@ -177,7 +184,9 @@ fn int8_tensor(message: &[u8]) -> Result<Option<Int8Tensor>, String> {
         match (number, field) {
             (TENSOR_DATA_TYPE, Field::Varint(v)) => data_type = v,
             (TENSOR_NAME, Field::Bytes(b)) => name = String::from_utf8_lossy(b).into_owned(),
-            (TENSOR_RAW_DATA, Field::Bytes(b)) => values.extend(b.iter().map(|&v| i32::from(v as i8))),
+            (TENSOR_RAW_DATA, Field::Bytes(b)) => {
+                values.extend(b.iter().map(|&v| i32::from(v as i8)))
+            }
             // Packed int32_data: int8 values stored one per varint (sign-extended).
             (TENSOR_INT32_DATA, Field::Bytes(b)) => {
                 let mut packed = Reader::new(b);
@@ -192,7 +201,9 @@ fn int8_tensor(message: &[u8]) -> Result<Option<Int8Tensor>, String> {
     if data_type != ONNX_INT8 || values.is_empty() {
         return Ok(None);
     }
-    let (min, max) = values.iter().fold((i32::MAX, i32::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+    let (min, max) = values
+        .iter()
+        .fold((i32::MAX, i32::MIN), |(lo, hi), &v| (lo.min(v), hi.max(v)));
     Ok(Some(Int8Tensor { name, min, max }))
 }
 
@@ -201,7 +212,9 @@ pub fn int8_initializers(bytes: &[u8]) -> Result<Vec<Int8Tensor>, String> {
     let mut found = Vec::new();
     let mut model = Reader::new(bytes);
     while let Some((number, field)) = model.field()? {
-        let (MODEL_GRAPH, Field::Bytes(graph)) = (number, field) else { continue };
+        let (MODEL_GRAPH, Field::Bytes(graph)) = (number, field) else {
+            continue;
+        };
         let mut g = Reader::new(graph);
         while let Some((number, field)) = g.field()? {
             if let (GRAPH_INITIALIZER, Field::Bytes(tensor)) = (number, field) {
@@ -218,7 +231,8 @@ pub fn check(bytes: &[u8], kernels: Int8Kernels) -> Result<(), String> {
     if kernels != Int8Kernels::SaturatingPairs {
         return Ok(());
     }
-    let tensors = int8_initializers(bytes).map_err(|e| format!("not a readable ONNX model: {e}"))?;
+    let tensors =
+        int8_initializers(bytes).map_err(|e| format!("not a readable ONNX model: {e}"))?;
     match tensors.iter().find(|t| !t.in_exact_range()) {
         None => Ok(()),
         Some(t) => Err(format!(
@@ -259,7 +273,11 @@ mod tests {
         varint(TENSOR_DATA_TYPE << 3 | VARINT, &mut t);
         varint(data_type, &mut t);
         delimited(TENSOR_NAME, name.as_bytes(), &mut t);
-        delimited(TENSOR_RAW_DATA, &raw.iter().map(|&v| v as u8).collect::<Vec<_>>(), &mut t);
+        delimited(
+            TENSOR_RAW_DATA,
+            &raw.iter().map(|&v| v as u8).collect::<Vec<_>>(),
+            &mut t,
+        );
         t
     }
 
@@ -278,12 +296,44 @@ mod tests {
 
     #[test]
     fn reads_int8_ranges_and_skips_other_types() {
-        let bytes = model(&[tensor("w7", ONNX_INT8, &[-64, 3, 63]), tensor("u8", 2, &[-1, 5]), tensor("w8", ONNX_INT8, &[-128, 0, 90])]);
+        let bytes = model(&[
+            tensor("w7", ONNX_INT8, &[-64, 3, 63]),
+            tensor("u8", 2, &[-1, 5]),
+            tensor("w8", ONNX_INT8, &[-128, 0, 90]),
+        ]);
         let found = int8_initializers(&bytes).unwrap();
-        assert_eq!(found, vec![Int8Tensor { name: "w7".into(), min: -64, max: 63 }, Int8Tensor { name: "w8".into(), min: -128, max: 90 }]);
+        assert_eq!(
+            found,
+            vec![
+                Int8Tensor {
+                    name: "w7".into(),
+                    min: -64,
+                    max: 63
+                },
+                Int8Tensor {
+                    name: "w8".into(),
+                    min: -128,
+                    max: 90
+                }
+            ]
+        );
         assert!(found[0].in_exact_range() && !found[1].in_exact_range());
-        assert!(!Int8Tensor { name: "w".into(), min: -65, max: 0 }.in_exact_range());
-        assert!(Int8Tensor { name: "w".into(), min: -64, max: 64 }.in_exact_range());
+        assert!(
+            !Int8Tensor {
+                name: "w".into(),
+                min: -65,
+                max: 0
+            }
+            .in_exact_range()
+        );
+        assert!(
+            Int8Tensor {
+                name: "w".into(),
+                min: -64,
+                max: 64
+            }
+            .in_exact_range()
+        );
     }
 
     #[test]
@@ -291,15 +341,24 @@ mod tests {
         let full = model(&[tensor("layer.0.weight_quantized", ONNX_INT8, &[-128, 127])]);
         let reduced = model(&[tensor("layer.0.weight_quantized", ONNX_INT8, &[-64, 64])]);
         let e = check(&full, Int8Kernels::SaturatingPairs).unwrap_err();
-        assert!(e.contains("`layer.0.weight_quantized` spans [-128, 127]") && e.contains("without AVX512-VNNI"), "{e}");
+        assert!(
+            e.contains("`layer.0.weight_quantized` spans [-128, 127]")
+                && e.contains("without AVX512-VNNI"),
+            "{e}"
+        );
         assert!(check(&reduced, Int8Kernels::SaturatingPairs).is_ok());
-        assert!(check(&full, Int8Kernels::Vnni).is_ok() && check(&full, Int8Kernels::Other).is_ok());
+        assert!(
+            check(&full, Int8Kernels::Vnni).is_ok() && check(&full, Int8Kernels::Other).is_ok()
+        );
     }
 
     #[test]
     fn truncated_files_are_errors() {
         let bytes = model(&[tensor("w", ONNX_INT8, &[1, 2, 3])]);
         let e = check(&bytes[..bytes.len() - 2], Int8Kernels::SaturatingPairs).unwrap_err();
-        assert!(e.starts_with("not a readable ONNX model: field runs past the end"), "{e}");
+        assert!(
+            e.starts_with("not a readable ONNX model: field runs past the end"),
+            "{e}"
+        );
     }
 }

@@ -48,14 +48,21 @@ pub struct LoadedCsn {
 
 /// Resolves an optional JSON list of names against `known`; the error is
 /// `Some(message)` for an unknown name and `None` when the value is not a list of strings.
-fn indices(list: Option<&serde_json::Value>, known: &[String], unknown: impl Fn(&str) -> String) -> Result<Vec<usize>, Option<String>> {
+fn indices(
+    list: Option<&serde_json::Value>,
+    known: &[String],
+    unknown: impl Fn(&str) -> String,
+) -> Result<Vec<usize>, Option<String>> {
     let Some(list) = list else { return Ok(vec![]) };
     list.as_array()
         .ok_or(None)?
         .iter()
         .map(|v| {
             let name = v.as_str().ok_or(None)?;
-            known.iter().position(|n| n == name).ok_or_else(|| Some(unknown(name)))
+            known
+                .iter()
+                .position(|n| n == name)
+                .ok_or_else(|| Some(unknown(name)))
         })
         .collect()
 }
@@ -78,32 +85,74 @@ struct Entry {
 fn read_entries(path: &Path) -> Result<(String, Vec<Entry>), String> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: cannot read: {e}"))?;
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| format!("{file}: invalid JSON: {e}"))?;
-    let field = |obj: &serde_json::Value, key: &str, entry: &str| obj.get(key).cloned().ok_or_else(|| format!("{file}: {entry}: missing field `{key}`"));
+    let v: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| format!("{file}: invalid JSON: {e}"))?;
+    let field = |obj: &serde_json::Value, key: &str, entry: &str| {
+        obj.get(key)
+            .cloned()
+            .ok_or_else(|| format!("{file}: {entry}: missing field `{key}`"))
+    };
     if field(&v, "format", "manifest")? != "gaitnet-csn" {
-        return Err(format!("{file}: manifest: field `format` must be \"gaitnet-csn\""));
+        return Err(format!(
+            "{file}: manifest: field `format` must be \"gaitnet-csn\""
+        ));
     }
-    let version = field(&v, "contract_version", "manifest")?.as_u64().ok_or_else(|| format!("{file}: manifest: `contract_version` must be an integer"))?;
+    let version = field(&v, "contract_version", "manifest")?
+        .as_u64()
+        .ok_or_else(|| format!("{file}: manifest: `contract_version` must be an integer"))?;
     if !(1..=MANIFEST_VERSION).contains(&version) {
-        return Err(format!("{file}: manifest: contract_version {version} is not supported (this runtime reads versions 1 to {MANIFEST_VERSION})"));
+        return Err(format!(
+            "{file}: manifest: contract_version {version} is not supported (this runtime reads versions 1 to {MANIFEST_VERSION})"
+        ));
     }
     let networks = field(&v, "networks", "manifest")?;
-    let networks = networks.as_array().ok_or_else(|| format!("{file}: manifest: `networks` must be a list"))?;
+    let networks = networks
+        .as_array()
+        .ok_or_else(|| format!("{file}: manifest: `networks` must be a list"))?;
     let mut entries = vec![];
     for (i, net) in networks.iter().enumerate() {
         let entry = format!("networks[{i}]");
-        let name = field(net, "name", &entry)?.as_str().ok_or_else(|| format!("{file}: {entry}: `name` must be a string"))?.to_string();
+        let name = field(net, "name", &entry)?
+            .as_str()
+            .ok_or_else(|| format!("{file}: {entry}: `name` must be a string"))?
+            .to_string();
         let entry = format!("network '{name}'");
-        let policy = field(net, "policy", &entry)?.as_str().ok_or_else(|| format!("{file}: {entry}: `policy` must be a file name"))?.to_string();
+        let policy = field(net, "policy", &entry)?
+            .as_str()
+            .ok_or_else(|| format!("{file}: {entry}: `policy` must be a file name"))?
+            .to_string();
         let muscle = match net.get("muscle") {
             None => None,
-            Some(_) if version < 2 => return Err(format!("{file}: {entry}: field `muscle` needs contract_version 2, the manifest has {version}")),
-            Some(m) => Some(m.as_str().ok_or_else(|| format!("{file}: {entry}: `muscle` must be a file name, got {m}"))?.to_string()),
+            Some(_) if version < 2 => {
+                return Err(format!(
+                    "{file}: {entry}: field `muscle` needs contract_version 2, the manifest has {version}"
+                ));
+            }
+            Some(m) => Some(
+                m.as_str()
+                    .ok_or_else(|| {
+                        format!("{file}: {entry}: `muscle` must be a file name, got {m}")
+                    })?
+                    .to_string(),
+            ),
         };
-        entries.push(Entry { entry, name, policy, children: net.get("children").cloned(), muscles: net.get("muscles").cloned(), muscle });
+        entries.push(Entry {
+            entry,
+            name,
+            policy,
+            children: net.get("children").cloned(),
+            muscles: net.get("muscles").cloned(),
+            muscle,
+        });
     }
-    if let (Some(with), Some(without)) = (entries.iter().find(|e| e.muscle.is_some()), entries.iter().find(|e| e.muscle.is_none())) {
-        return Err(format!("{file}: {}: no field `muscle`, but {} has one (give every network a muscle network, or none)", without.entry, with.entry));
+    if let (Some(with), Some(without)) = (
+        entries.iter().find(|e| e.muscle.is_some()),
+        entries.iter().find(|e| e.muscle.is_none()),
+    ) {
+        return Err(format!(
+            "{file}: {}: no field `muscle`, but {} has one (give every network a muscle network, or none)",
+            without.entry, with.entry
+        ));
     }
     Ok((file, entries))
 }
@@ -111,21 +160,51 @@ fn read_entries(path: &Path) -> Result<(String, Vec<Entry>), String> {
 /// Loads `path`; `model` and `unit_names` give the state and action sizes and
 /// resolve muscle names; each network runs with `threads` intra-op threads.
 /// Muscle networks, if listed, are loaded by [`load_muscle_networks`].
-pub fn load_csn(path: &Path, model: &skeleton::Model, unit_names: &[String], threads: usize) -> Result<LoadedCsn, String> {
+pub fn load_csn(
+    path: &Path,
+    model: &skeleton::Model,
+    unit_names: &[String],
+    threads: usize,
+) -> Result<LoadedCsn, String> {
     let (file, entries) = read_entries(path)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let n_act = model.n_actuated();
-    let (mut nodes, mut domains, mut names): (Vec<Node>, Vec<Domain>, Vec<String>) = (vec![], vec![], vec![]);
-    for Entry { entry, name, policy, children, muscles, .. } in entries {
-        let children = indices(children.as_ref(), &names, |c| format!("{file}: {entry}: child '{c}' is not listed before it"))
-            .map_err(|e| e.unwrap_or_else(|| format!("{file}: {entry}: `children` must be a list of names")))?;
-        let muscles = indices(muscles.as_ref(), unit_names, |m| format!("{file}: {entry}: unknown muscle unit '{m}'"))
-            .map_err(|e| e.unwrap_or_else(|| format!("{file}: {entry}: `muscles` must be a list of unit names")))?;
+    let (mut nodes, mut domains, mut names): (Vec<Node>, Vec<Domain>, Vec<String>) =
+        (vec![], vec![], vec![]);
+    for Entry {
+        entry,
+        name,
+        policy,
+        children,
+        muscles,
+        ..
+    } in entries
+    {
+        let children = indices(children.as_ref(), &names, |c| {
+            format!("{file}: {entry}: child '{c}' is not listed before it")
+        })
+        .map_err(|e| {
+            e.unwrap_or_else(|| format!("{file}: {entry}: `children` must be a list of names"))
+        })?;
+        let muscles = indices(muscles.as_ref(), unit_names, |m| {
+            format!("{file}: {entry}: unknown muscle unit '{m}'")
+        })
+        .map_err(|e| {
+            e.unwrap_or_else(|| format!("{file}: {entry}: `muscles` must be a list of unit names"))
+        })?;
         let n_in = StateLayout::new(model.nbodies(), n_act, muscles.len()).dim();
         let n_out = n_act + 1 + usize::from(!children.is_empty());
-        let net = OnnxNetwork::load(&dir.join(&policy), n_in, n_out, threads).map_err(|e| format!("{file}: {entry}: {e}"))?;
-        nodes.push(Node { name: name.clone(), children, policy: Box::new(net) });
-        domains.push(Domain { muscles, ..Domain::gait_only() });
+        let net = OnnxNetwork::load(&dir.join(&policy), n_in, n_out, threads)
+            .map_err(|e| format!("{file}: {entry}: {e}"))?;
+        nodes.push(Node {
+            name: name.clone(),
+            children,
+            policy: Box::new(net),
+        });
+        domains.push(Domain {
+            muscles,
+            ..Domain::gait_only()
+        });
         names.push(name);
     }
     let csn = Csn::new(nodes, n_act, Confidence::default()).map_err(|e| format!("{file}: {e}"))?;
@@ -141,15 +220,22 @@ pub fn lists_muscle_networks(path: &Path) -> Result<bool, String> {
 /// The muscle networks of the manifest `path` in node order, checked against
 /// `muscles` (packed input and unit count, [`crate::muscle_net`]); an error
 /// when the manifest lists none.
-pub fn load_muscle_networks(path: &Path, muscles: &muscle_sim::MuscleModel, threads: usize) -> Result<MuscleNetworks, String> {
+pub fn load_muscle_networks(
+    path: &Path,
+    muscles: &muscle_sim::MuscleModel,
+    threads: usize,
+) -> Result<MuscleNetworks, String> {
     let (file, entries) = read_entries(path)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let mut networks: Vec<Box<dyn crate::csn::Network>> = vec![];
     for e in &entries {
         let Some(muscle) = &e.muscle else {
-            return Err(format!("{file}: lists no muscle networks (field `muscle` of each network, contract_version 2): the network coordinator needs them"));
+            return Err(format!(
+                "{file}: lists no muscle networks (field `muscle` of each network, contract_version 2): the network coordinator needs them"
+            ));
         };
-        let net = crate::muscle_net::load(&dir.join(muscle), muscles, threads).map_err(|err| format!("{file}: {}: muscle network: {err}", e.entry))?;
+        let net = crate::muscle_net::load(&dir.join(muscle), muscles, threads)
+            .map_err(|err| format!("{file}: {}: muscle network: {err}", e.entry))?;
         networks.push(Box::new(net));
     }
     MuscleNetworks::new(networks).map_err(|e| format!("{file}: {e}"))

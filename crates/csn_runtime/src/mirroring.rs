@@ -31,7 +31,13 @@ impl Mirror {
             let mut e = vec![0.0; model.nv];
             e[root + k] = 1.0;
             let m = model.mirror(&e, JointVector::Tangent)?;
-            let (j, s) = m.iter().enumerate().skip(root).find(|(_, x)| x.abs() > 0.5).map(|(j, x)| (j - root, x.signum())).ok_or("mirror lost a DoF")?;
+            let (j, s) = m
+                .iter()
+                .enumerate()
+                .skip(root)
+                .find(|(_, x)| x.abs() > 0.5)
+                .map(|(j, x)| (j - root, x.signum()))
+                .ok_or("mirror lost a DoF")?;
             dof_twin[j] = k;
             dof_sign[j] = s;
         }
@@ -39,11 +45,18 @@ impl Mirror {
             .iter()
             .enumerate()
             .map(|(i, n)| match skeleton::mirror::twin_name(n) {
-                Some(t) => unit_names.iter().position(|x| *x == t).ok_or_else(|| format!("muscle unit '{n}' has no twin '{t}'")),
+                Some(t) => unit_names
+                    .iter()
+                    .position(|x| *x == t)
+                    .ok_or_else(|| format!("muscle unit '{n}' has no twin '{t}'")),
                 None => Ok(i),
             })
             .collect::<Result<_, _>>()?;
-        Ok(Mirror { unit_twin, dof_sign, dof_twin })
+        Ok(Mirror {
+            unit_twin,
+            dof_sign,
+            dof_twin,
+        })
     }
 
     /// Twin of each actuated DoF: the reflection of `x` is `dof_sign[j] · x[dof_twin[j]]`.
@@ -58,7 +71,9 @@ impl Mirror {
 
     /// Reflects a vector over the actuated DoFs (displacements, torques).
     pub fn actuated(&self, x: &[f64]) -> Vec<f64> {
-        (0..x.len()).map(|j| self.dof_sign[j] * x[self.dof_twin[j]]).collect()
+        (0..x.len())
+            .map(|j| self.dof_sign[j] * x[self.dof_twin[j]])
+            .collect()
     }
 
     /// Reflects joint force capacities `(F_min, F_max, F_p)` per actuated DoF:
@@ -67,7 +82,11 @@ impl Mirror {
         (0..s.len())
             .map(|j| {
                 let [lo, hi, p] = s[self.dof_twin[j]];
-                if self.dof_sign[j] > 0.0 { [lo, hi, p] } else { [-hi, -lo, -p] }
+                if self.dof_sign[j] > 0.0 {
+                    [lo, hi, p]
+                } else {
+                    [-hi, -lo, -p]
+                }
             })
             .collect()
     }

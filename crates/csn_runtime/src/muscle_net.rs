@@ -47,7 +47,14 @@ pub fn pack_input(jc_packed: &[f64], passive: &[f64], tau_des: &[f64], out: &mut
 /// (input dims, output one entry per unit); errors name the file, the
 /// expected and the actual dims.
 pub fn load(path: &Path, muscles: &MuscleModel, threads: usize) -> Result<OnnxNetwork, OnnxError> {
-    OnnxNetwork::load_named(path, INPUT_NAME, OUTPUT_NAME, input_dim(muscles), muscles.len(), threads)
+    OnnxNetwork::load_named(
+        path,
+        INPUT_NAME,
+        OUTPUT_NAME,
+        input_dim(muscles),
+        muscles.len(),
+        threads,
+    )
 }
 
 /// The muscle networks of a cascade, one per node in node order, and the
@@ -63,15 +70,29 @@ impl MuscleNetworks {
     /// The networks of nodes `0..n` (node 0 the base); all must share input
     /// and output dims.
     pub fn new(networks: Vec<Box<dyn Network>>) -> Result<MuscleNetworks, String> {
-        let Some(first) = networks.first() else { return Err("muscle networks: none given".into()) };
+        let Some(first) = networks.first() else {
+            return Err("muscle networks: none given".into());
+        };
         let (n_in, n_out) = (first.input_dim(), first.output_dim());
-        if let Some(i) = networks.iter().position(|n| (n.input_dim(), n.output_dim()) != (n_in, n_out)) {
+        if let Some(i) = networks
+            .iter()
+            .position(|n| (n.input_dim(), n.output_dim()) != (n_in, n_out))
+        {
             let n = &networks[i];
-            return Err(format!("muscle network {i}: dims {} → {}, the base network's are {n_in} → {n_out}", n.input_dim(), n.output_dim()));
+            return Err(format!(
+                "muscle network {i}: dims {} → {}, the base network's are {n_in} → {n_out}",
+                n.input_dim(),
+                n.output_dim()
+            ));
         }
         let mut alpha = vec![0.0; networks.len()];
         alpha[0] = 1.0;
-        Ok(MuscleNetworks { pre: vec![vec![]; networks.len()], networks, alpha, input: Vec::with_capacity(n_in) })
+        Ok(MuscleNetworks {
+            pre: vec![vec![]; networks.len()],
+            networks,
+            alpha,
+            input: Vec::with_capacity(n_in),
+        })
     }
 
     /// Number of networks.
@@ -97,7 +118,11 @@ impl MuscleNetworks {
     /// Sets the confidences (one per network, the cascade's `Decision::alpha`).
     pub fn set_alpha(&mut self, alpha: &[f64]) -> Result<(), String> {
         if alpha.len() != self.networks.len() {
-            return Err(format!("muscle networks: {} confidences for {} networks", alpha.len(), self.networks.len()));
+            return Err(format!(
+                "muscle networks: {} confidences for {} networks",
+                alpha.len(),
+                self.networks.len()
+            ));
         }
         if let Some(k) = alpha.iter().position(|a| !a.is_finite()) {
             return Err(format!("muscle networks: confidence {k} is {}", alpha[k]));
@@ -114,11 +139,19 @@ impl MuscleNetworks {
     /// Activations in (0, 1) for the packed input `x` ([`pack_input`]) into `out` (one per unit).
     pub fn evaluate_packed(&mut self, x: &[f64], out: &mut [f64]) -> Result<(), String> {
         if out.len() != self.output_dim() {
-            return Err(format!("muscle networks: {} activations asked for, the networks give {}", out.len(), self.output_dim()));
+            return Err(format!(
+                "muscle networks: {} activations asked for, the networks give {}",
+                out.len(),
+                self.output_dim()
+            ));
         }
         for (i, (net, pre)) in self.networks.iter_mut().zip(&mut self.pre).enumerate() {
             // A network with no weight contributes nothing: skip its evaluation.
-            *pre = if self.alpha[i] == 0.0 { vec![0.0; out.len()] } else { net.forward(x)? };
+            *pre = if self.alpha[i] == 0.0 {
+                vec![0.0; out.len()]
+            } else {
+                net.forward(x)?
+            };
         }
         out.copy_from_slice(&compose_activations(&self.pre, &self.alpha));
         Ok(())
@@ -127,7 +160,13 @@ impl MuscleNetworks {
     /// Activations for the coordination problem `c` with desired torque
     /// `tau_des` (length nv; its first `root` entries, the root's, are not
     /// part of the input) into `out`.
-    pub fn evaluate(&mut self, c: Coordination<'_>, tau_des: &[f64], root: usize, out: &mut [f64]) -> Result<(), String> {
+    pub fn evaluate(
+        &mut self,
+        c: Coordination<'_>,
+        tau_des: &[f64],
+        root: usize,
+        out: &mut [f64],
+    ) -> Result<(), String> {
         let mut x = std::mem::take(&mut self.input);
         pack_input(c.packed(), &c.passive()[root..], &tau_des[root..], &mut x);
         let result = self.evaluate_packed(&x, out);
@@ -154,7 +193,12 @@ mod tests {
             self.b.len()
         }
         fn forward(&mut self, x: &[f64]) -> Result<Vec<f64>, String> {
-            Ok(self.w.iter().zip(&self.b).map(|(w, b)| b + w.iter().zip(x).map(|(w, x)| w * x).sum::<f64>()).collect())
+            Ok(self
+                .w
+                .iter()
+                .zip(&self.b)
+                .map(|(w, b)| b + w.iter().zip(x).map(|(w, x)| w * x).sum::<f64>())
+                .collect())
         }
     }
 
@@ -171,8 +215,14 @@ mod tests {
 
     #[test]
     fn networks_compose_with_the_confidences_before_one_sigmoid() {
-        let base = Linear { w: vec![vec![1.0, 0.0], vec![0.0, 1.0]], b: vec![0.0, -1.0] };
-        let child = Linear { w: vec![vec![0.0, 0.0], vec![0.0, 0.0]], b: vec![2.0, 4.0] };
+        let base = Linear {
+            w: vec![vec![1.0, 0.0], vec![0.0, 1.0]],
+            b: vec![0.0, -1.0],
+        };
+        let child = Linear {
+            w: vec![vec![0.0, 0.0], vec![0.0, 0.0]],
+            b: vec![2.0, 4.0],
+        };
         let mut nets = MuscleNetworks::new(vec![Box::new(base), Box::new(child)]).unwrap();
         let mut a = [0.0; 2];
         // Before a decision the base acts alone.
@@ -181,15 +231,34 @@ mod tests {
         nets.set_alpha(&[1.0, 0.25]).unwrap();
         nets.evaluate_packed(&[0.5, 3.0], &mut a).unwrap();
         assert!((a[0] - sigmoid(1.0)).abs() < 1e-15 && (a[1] - sigmoid(3.0)).abs() < 1e-15);
-        assert!(nets.set_alpha(&[1.0]).unwrap_err().contains("1 confidences for 2 networks"));
-        assert!(nets.evaluate_packed(&[0.5, 3.0], &mut [0.0; 3]).unwrap_err().contains("3 activations"));
+        assert!(
+            nets.set_alpha(&[1.0])
+                .unwrap_err()
+                .contains("1 confidences for 2 networks")
+        );
+        assert!(
+            nets.evaluate_packed(&[0.5, 3.0], &mut [0.0; 3])
+                .unwrap_err()
+                .contains("3 activations")
+        );
     }
 
     #[test]
     fn networks_of_different_dims_are_refused() {
-        let a = Linear { w: vec![vec![1.0, 0.0]], b: vec![0.0] };
-        let b = Linear { w: vec![vec![1.0, 0.0, 0.0]], b: vec![0.0] };
-        let e = MuscleNetworks::new(vec![Box::new(a), Box::new(b)]).err().unwrap();
-        assert!(e.contains("muscle network 1") && e.contains("3 → 1") && e.contains("2 → 1"), "{e}");
+        let a = Linear {
+            w: vec![vec![1.0, 0.0]],
+            b: vec![0.0],
+        };
+        let b = Linear {
+            w: vec![vec![1.0, 0.0, 0.0]],
+            b: vec![0.0],
+        };
+        let e = MuscleNetworks::new(vec![Box::new(a), Box::new(b)])
+            .err()
+            .unwrap();
+        assert!(
+            e.contains("muscle network 1") && e.contains("3 → 1") && e.contains("2 → 1"),
+            "{e}"
+        );
     }
 }

@@ -113,7 +113,12 @@ fn tensor_dims(file: &str, what: &str, t: &ValueType) -> Result<Vec<i64>, OnnxEr
             }
             Ok(shape.to_vec())
         }
-        other => Err(OnnxError::Contract { file: file.into(), what: what.into(), expected: "a tensor".into(), actual: format!("{other:?}") }),
+        other => Err(OnnxError::Contract {
+            file: file.into(),
+            what: what.into(),
+            expected: "a tensor".into(),
+            actual: format!("{other:?}"),
+        }),
     }
 }
 
@@ -121,37 +126,97 @@ impl OnnxNetwork {
     /// Loads `path` and checks it against the contract with `n_in` inputs and
     /// `n_out` outputs; `threads` intra-op threads (1 where many environments
     /// run in parallel, more for a single interactive simulation).
-    pub fn load(path: &Path, n_in: usize, n_out: usize, threads: usize) -> Result<OnnxNetwork, OnnxError> {
+    pub fn load(
+        path: &Path,
+        n_in: usize,
+        n_out: usize,
+        threads: usize,
+    ) -> Result<OnnxNetwork, OnnxError> {
         OnnxNetwork::load_named(path, INPUT_NAME, OUTPUT_NAME, n_in, n_out, threads)
     }
 
     /// As [`OnnxNetwork::load`], with the input tensor named `input` and the output `output`.
-    pub fn load_named(path: &Path, input: &'static str, output: &'static str, n_in: usize, n_out: usize, threads: usize) -> Result<OnnxNetwork, OnnxError> {
+    pub fn load_named(
+        path: &Path,
+        input: &'static str,
+        output: &'static str,
+        n_in: usize,
+        n_out: usize,
+        threads: usize,
+    ) -> Result<OnnxNetwork, OnnxError> {
         let file = path.display().to_string();
         let env = environment()?;
-        let ferr = |e: ort::Error| OnnxError::File { file: file.clone(), message: e.to_string() };
-        let bytes = std::fs::read(path).map_err(|e| OnnxError::File { file: file.clone(), message: e.to_string() })?;
-        int8_weights::check(&bytes, Int8Kernels::detect()).map_err(|message| OnnxError::File { file: file.clone(), message })?;
-        let session =
-            Session::builder(env).map_err(ferr)?.with_intra_threads(threads.max(1)).map_err(|e| ferr(e.into()))?.commit_from_file(path).map_err(ferr)?;
-        let contract = |what: &str, expected: String, actual: String| OnnxError::Contract { file: file.clone(), what: what.into(), expected, actual };
-        let names = |outlets: &[ort::value::Outlet]| outlets.iter().map(|o| o.name().to_string()).collect::<Vec<_>>().join(", ");
+        let ferr = |e: ort::Error| OnnxError::File {
+            file: file.clone(),
+            message: e.to_string(),
+        };
+        let bytes = std::fs::read(path).map_err(|e| OnnxError::File {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
+        int8_weights::check(&bytes, Int8Kernels::detect()).map_err(|message| OnnxError::File {
+            file: file.clone(),
+            message,
+        })?;
+        let session = Session::builder(env)
+            .map_err(ferr)?
+            .with_intra_threads(threads.max(1))
+            .map_err(|e| ferr(e.into()))?
+            .commit_from_file(path)
+            .map_err(ferr)?;
+        let contract = |what: &str, expected: String, actual: String| OnnxError::Contract {
+            file: file.clone(),
+            what: what.into(),
+            expected,
+            actual,
+        };
+        let names = |outlets: &[ort::value::Outlet]| {
+            outlets
+                .iter()
+                .map(|o| o.name().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
         if session.inputs().len() != 1 || session.inputs()[0].name() != input {
-            return Err(contract("inputs", format!("one input named `{input}`"), names(session.inputs())));
+            return Err(contract(
+                "inputs",
+                format!("one input named `{input}`"),
+                names(session.inputs()),
+            ));
         }
         if session.outputs().len() != 1 || session.outputs()[0].name() != output {
-            return Err(contract("outputs", format!("one output named `{output}`"), names(session.outputs())));
+            return Err(contract(
+                "outputs",
+                format!("one output named `{output}`"),
+                names(session.outputs()),
+            ));
         }
-        for (what, outlet, n) in
-            [(format!("input `{input}` dims"), &session.inputs()[0], n_in), (format!("output `{output}` dims"), &session.outputs()[0], n_out)]
-        {
+        for (what, outlet, n) in [
+            (format!("input `{input}` dims"), &session.inputs()[0], n_in),
+            (
+                format!("output `{output}` dims"),
+                &session.outputs()[0],
+                n_out,
+            ),
+        ] {
             let dims = tensor_dims(&file, &what, outlet.dtype())?;
             let ok = dims.len() == 2 && (dims[0] == -1 || dims[0] == 1) && dims[1] == n as i64;
             if !ok {
-                return Err(contract(&what, format!("[batch, {n}]"), format!("{dims:?}")));
+                return Err(contract(
+                    &what,
+                    format!("[batch, {n}]"),
+                    format!("{dims:?}"),
+                ));
             }
         }
-        Ok(OnnxNetwork { session: Mutex::new(session), file, input, output, n_in, n_out })
+        Ok(OnnxNetwork {
+            session: Mutex::new(session),
+            file,
+            input,
+            output,
+            n_in,
+            n_out,
+        })
     }
 
     /// The model file.
@@ -171,15 +236,33 @@ impl Network for OnnxNetwork {
 
     fn forward(&mut self, input: &[f64]) -> Result<Vec<f64>, String> {
         if input.len() != self.n_in {
-            return Err(format!("{}: input has {} entries, expected {}", self.file, input.len(), self.n_in));
+            return Err(format!(
+                "{}: input has {} entries, expected {}",
+                self.file,
+                input.len(),
+                self.n_in
+            ));
         }
         let x: Vec<f32> = input.iter().map(|v| *v as f32).collect();
-        let session = self.session.get_mut().map_err(|_| "session lock poisoned".to_string())?;
-        let tensor = TensorRef::from_array_view(([1usize, self.n_in], x.as_slice())).map_err(|e| e.to_string())?;
-        let outputs = session.run(ort::inputs![self.input => tensor]).map_err(|e| format!("{}: {e}", self.file))?;
-        let (_, y) = outputs[self.output].try_extract_tensor::<f32>().map_err(|e| e.to_string())?;
+        let session = self
+            .session
+            .get_mut()
+            .map_err(|_| "session lock poisoned".to_string())?;
+        let tensor = TensorRef::from_array_view(([1usize, self.n_in], x.as_slice()))
+            .map_err(|e| e.to_string())?;
+        let outputs = session
+            .run(ort::inputs![self.input => tensor])
+            .map_err(|e| format!("{}: {e}", self.file))?;
+        let (_, y) = outputs[self.output]
+            .try_extract_tensor::<f32>()
+            .map_err(|e| e.to_string())?;
         if y.len() != self.n_out {
-            return Err(format!("{}: output has {} entries, expected {}", self.file, y.len(), self.n_out));
+            return Err(format!(
+                "{}: output has {} entries, expected {}",
+                self.file,
+                y.len(),
+                self.n_out
+            ));
         }
         Ok(y.iter().map(|v| *v as f64).collect())
     }

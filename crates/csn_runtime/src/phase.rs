@@ -22,7 +22,11 @@ pub struct PhaseClock {
 impl PhaseClock {
     /// A clock at the start of cycle 0 with phase and normalised time `phase`.
     pub fn new(phase: f64) -> PhaseClock {
-        PhaseClock { cycle: 0, t_hat: phase, phi: phase }
+        PhaseClock {
+            cycle: 0,
+            t_hat: phase,
+            phi: phase,
+        }
     }
 
     /// Advances by `dt_over_period` (`dt / T`) with the policy's phase

@@ -23,9 +23,22 @@ struct Change {
     contracture: Option<f64>,
 }
 
-const DORSIFLEXORS: &[&str] = &["tibialis anterior", "extensor digitorum longus", "extensor hallucis longus", "peroneus tertius"];
-const TRICEPS_SURAE: &[&str] = &["gastrocnemius medial head", "gastrocnemius lateral head", "soleus"];
-const HAMSTRINGS: &[&str] = &["semimembranosus", "semitendinosus", "biceps femoris long head"];
+const DORSIFLEXORS: &[&str] = &[
+    "tibialis anterior",
+    "extensor digitorum longus",
+    "extensor hallucis longus",
+    "peroneus tertius",
+];
+const TRICEPS_SURAE: &[&str] = &[
+    "gastrocnemius medial head",
+    "gastrocnemius lateral head",
+    "soleus",
+];
+const HAMSTRINGS: &[&str] = &[
+    "semimembranosus",
+    "semitendinosus",
+    "biceps femoris long head",
+];
 const HIP_ABDUCTORS: &[&str] = &["gluteus medius", "gluteus minimus"];
 
 /// Names of the presets.
@@ -45,7 +58,14 @@ pub const PRESETS: [&str; 11] = [
 
 /// The conditions of preset `name` for `anatomy` (gait at the reference).
 pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
-    let change = |muscles, side, weakness, contracture| vec![Change { muscles, side, weakness, contracture }];
+    let change = |muscles, side, weakness, contracture| {
+        vec![Change {
+            muscles,
+            side,
+            weakness,
+            contracture,
+        }]
+    };
     let changes: Vec<Change> = match name {
         "healthy" => vec![],
         "foot_drop" => change(DORSIFLEXORS, None, Some(0.05), None),
@@ -56,13 +76,19 @@ pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
         "trendelenburg" => change(HIP_ABDUCTORS, Some(Side::Left), Some(0.1), None),
         "waddling" => change(HIP_ABDUCTORS, None, Some(0.1), None),
         "leg_length_4cm" | "leg_length_8cm" | "leg_length_8cm_insole" => vec![],
-        _ => return Err(format!("unknown preset '{name}' (known: {})", PRESETS.join(", "))),
+        _ => {
+            return Err(format!(
+                "unknown preset '{name}' (known: {})",
+                PRESETS.join(", ")
+            ));
+        }
     };
     let mut c = Conditions::healthy(anatomy.units.len());
     for ch in &changes {
         let mut matched = 0;
         for (m, unit) in anatomy.units.iter().enumerate() {
-            if ch.muscles.contains(&unit.muscle.as_str()) && ch.side.is_none_or(|s| s == unit.side) {
+            if ch.muscles.contains(&unit.muscle.as_str()) && ch.side.is_none_or(|s| s == unit.side)
+            {
                 if let Some(w) = ch.weakness {
                     c.weakness[m] = w;
                 }
@@ -73,19 +99,30 @@ pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
             }
         }
         if matched == 0 {
-            return Err(format!("preset '{name}': the model has none of the muscles {:?}", ch.muscles));
+            return Err(format!(
+                "preset '{name}': the model has none of the muscles {:?}",
+                ch.muscles
+            ));
         }
     }
     // The shortened segments (body parameter, and the body whose joint ends the segment) and by how much, m.
     let (segments, shortening): (&[(&str, &str)], f64) = match name {
         "leg_length_4cm" => (&[("body.shank_l", "TalusL")], 0.04),
-        "leg_length_8cm" | "leg_length_8cm_insole" => (&[("body.thigh_l", "TibiaL"), ("body.shank_l", "TalusL")], 0.08),
+        "leg_length_8cm" | "leg_length_8cm_insole" => (
+            &[("body.thigh_l", "TibiaL"), ("body.shank_l", "TalusL")],
+            0.08,
+        ),
         _ => (&[], 0.0),
     };
     if !segments.is_empty() {
-        let length = segments.iter().map(|(_, end)| joint_drop(anatomy, end)).sum::<Result<f64, String>>()?;
+        let length = segments
+            .iter()
+            .map(|(_, end)| joint_drop(anatomy, end))
+            .sum::<Result<f64, String>>()?;
         for (p, _) in segments {
-            c.body.set(p, 1.0 - shortening / length).map_err(|e| format!("preset '{name}': {e}"))?;
+            c.body
+                .set(p, 1.0 - shortening / length)
+                .map_err(|e| format!("preset '{name}': {e}"))?;
         }
     }
     if name == "leg_length_8cm_insole" {
@@ -98,7 +135,9 @@ pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
 /// (the vertical length of the segment it ends: the thigh for `TibiaL`).
 fn joint_drop(anatomy: &Anatomy, body: &str) -> Result<f64, String> {
     let model = &anatomy.skeleton;
-    let b = model.body_index(body).ok_or_else(|| format!("the leg-length presets need a body '{body}'"))?;
+    let b = model
+        .body_index(body)
+        .ok_or_else(|| format!("the leg-length presets need a body '{body}'"))?;
     Ok(-model.bodies[b].placement.pos.y)
 }
 
@@ -115,17 +154,30 @@ mod tests {
             c.validate(&names).unwrap();
         }
         let fd = preset("foot_drop", &a).unwrap();
-        let weak: Vec<&str> = a.units.iter().zip(&fd.weakness).filter(|(_, w)| **w == 0.05).map(|(u, _)| u.muscle.as_str()).collect();
+        let weak: Vec<&str> = a
+            .units
+            .iter()
+            .zip(&fd.weakness)
+            .filter(|(_, w)| **w == 0.05)
+            .map(|(u, _)| u.muscle.as_str())
+            .collect();
         assert!(!weak.is_empty() && weak.iter().all(|m| DORSIFLEXORS.contains(m)));
         let t = preset("trendelenburg", &a).unwrap();
-        assert!(a.units.iter().zip(&t.weakness).all(|(u, w)| (*w < 1.0) == (HIP_ABDUCTORS.contains(&u.muscle.as_str()) && u.side == Side::Left)));
+        assert!(a.units.iter().zip(&t.weakness).all(|(u, w)| (*w < 1.0)
+            == (HIP_ABDUCTORS.contains(&u.muscle.as_str()) && u.side == Side::Left)));
         // The shortening in metres: (1 − ratio) × the segments' vertical lengths.
-        let drop = |b: &str| -a.skeleton.bodies[a.skeleton.body_index(b).unwrap()].placement.pos.y;
+        let drop = |b: &str| {
+            -a.skeleton.bodies[a.skeleton.body_index(b).unwrap()]
+                .placement
+                .pos
+                .y
+        };
         let short = |c: &Conditions, p: &str| 1.0 - c.body.get(p).unwrap();
         let four = preset("leg_length_4cm", &a).unwrap();
         assert!((short(&four, "body.shank_l") * drop("TalusL") - 0.04).abs() < 1e-12);
         let eight = preset("leg_length_8cm", &a).unwrap();
-        let shortening = short(&eight, "body.thigh_l") * drop("TibiaL") + short(&eight, "body.shank_l") * drop("TalusL");
+        let shortening = short(&eight, "body.thigh_l") * drop("TibiaL")
+            + short(&eight, "body.shank_l") * drop("TalusL");
         assert!((shortening - 0.08).abs() < 1e-12, "{shortening}");
         let insole = preset("leg_length_8cm_insole", &a).unwrap();
         assert_eq!(insole.body, eight.body);

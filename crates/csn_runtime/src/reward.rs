@@ -89,14 +89,28 @@ impl RewardConfig {
     pub fn evaluate(&self, x: &RewardInputs) -> RewardTerms {
         let mut acc = x.head_acceleration;
         acc.y *= self.head_vertical_weight;
-        let head = (-acc.length_squared() / self.sigma_head_acc - x.head_angle * x.head_angle / self.sigma_head_rot).exp();
+        let head = (-acc.length_squared() / self.sigma_head_acc
+            - x.head_angle * x.head_angle / self.sigma_head_rot)
+            .exp();
         let dz = self.stride_dead_zone;
         let dead = |e: f64| e - e.clamp(-dz, dz);
-        let e = glam::DVec3::new(dead(x.foothold_error.x), dead(x.foothold_error.y), dead(x.foothold_error.z));
+        let e = glam::DVec3::new(
+            dead(x.foothold_error.x),
+            dead(x.foothold_error.y),
+            dead(x.foothold_error.z),
+        );
         let stride = (-e.length_squared() / self.sigma_stride).exp();
         let velocity = (-x.velocity_error.length_squared() / self.sigma_vel).exp();
-        let energy = x.activation_sq.map_or(1.0, |a2| (-a2 / self.sigma_energy).exp());
-        RewardTerms { head, stride, velocity, energy, total: head * stride * velocity + self.w_energy * energy }
+        let energy = x
+            .activation_sq
+            .map_or(1.0, |a2| (-a2 / self.sigma_energy).exp());
+        RewardTerms {
+            head,
+            stride,
+            velocity,
+            energy,
+            total: head * stride * velocity + self.w_energy * energy,
+        }
     }
 }
 
@@ -106,13 +120,22 @@ mod tests {
     use glam::DVec3;
 
     fn perfect() -> RewardInputs {
-        RewardInputs { head_acceleration: DVec3::ZERO, head_angle: 0.0, foothold_error: DVec3::ZERO, velocity_error: DVec3::ZERO, activation_sq: Some(0.0) }
+        RewardInputs {
+            head_acceleration: DVec3::ZERO,
+            head_angle: 0.0,
+            foothold_error: DVec3::ZERO,
+            velocity_error: DVec3::ZERO,
+            activation_sq: Some(0.0),
+        }
     }
 
     #[test]
     fn perfect_state_earns_the_maximum() {
         let r = RewardConfig::default().evaluate(&perfect());
-        assert_eq!((r.head, r.stride, r.velocity, r.energy, r.total), (1.0, 1.0, 1.0, 1.0, 2.0));
+        assert_eq!(
+            (r.head, r.stride, r.velocity, r.energy, r.total),
+            (1.0, 1.0, 1.0, 1.0, 2.0)
+        );
     }
 
     #[test]

@@ -50,7 +50,11 @@ impl StateLayout {
             ("body_positions", 3 * bodies, 1.0),
             ("body_orientations", 6 * bodies, 1.0),
             ("body_velocities", 3 * bodies, 1.0),
-            ("body_angular_velocities", 3 * bodies, ANGULAR_VELOCITY_SCALE),
+            (
+                "body_angular_velocities",
+                3 * bodies,
+                ANGULAR_VELOCITY_SCALE,
+            ),
             ("joint_capacity", 3 * actuated, CAPACITY_SCALE),
             ("gait", 8, 1.0),
             ("body", anatomy::scaling::BODY_PARAMETERS.len(), 1.0),
@@ -60,7 +64,12 @@ impl StateLayout {
         let blocks = spec
             .into_iter()
             .map(|(name, len, scale)| {
-                let b = Block { name, offset, len, scale };
+                let b = Block {
+                    name,
+                    offset,
+                    len,
+                    scale,
+                };
                 offset += len;
                 b
             })
@@ -88,7 +97,11 @@ pub(crate) struct StateWriter<'a> {
 
 impl<'a> StateWriter<'a> {
     pub fn new(layout: &'a StateLayout) -> Self {
-        StateWriter { layout, out: Vec::with_capacity(layout.dim()), next: 0 }
+        StateWriter {
+            layout,
+            out: Vec::with_capacity(layout.dim()),
+            next: 0,
+        }
     }
 
     /// Appends block `name` (which must be the next one) from physical values.
@@ -97,7 +110,11 @@ impl<'a> StateWriter<'a> {
         assert_eq!(b.name, name, "state blocks written out of order");
         let start = self.out.len();
         self.out.extend(values.into_iter().map(|v| v * b.scale));
-        assert_eq!(self.out.len() - start, b.len, "block `{name}` has the wrong length");
+        assert_eq!(
+            self.out.len() - start,
+            b.len,
+            "block `{name}` has the wrong length"
+        );
         self.next += 1;
     }
 

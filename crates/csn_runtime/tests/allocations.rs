@@ -42,7 +42,12 @@ fn allocations_during(f: impl FnOnce()) -> usize {
 /// Allocations of each of a few control steps in steady state (after warm-up steps).
 fn allocations_per_control_step(actuation: Actuation, sim_hz: f64) -> Vec<usize> {
     let anatomy = anatomy::Anatomy::shipped().unwrap();
-    let cfg = EnvConfig { actuation, sim_hz, pose_optimization: None, ..Default::default() };
+    let cfg = EnvConfig {
+        actuation,
+        sim_hz,
+        pose_optimization: None,
+        ..Default::default()
+    };
     let mut env = Env::with_anatomy(anatomy, cfg, Domain::gait_only()).unwrap();
     let n = env.muscles().map_or(0, |m| m.len());
     env.reset(Conditions::healthy(n), 0.1).unwrap();
@@ -54,7 +59,10 @@ fn allocations_per_control_step(actuation: Actuation, sim_hz: f64) -> Vec<usize>
         .map(|_| {
             allocations_during(|| {
                 let out = env.step(&action).unwrap();
-                assert!(out.terminated.is_none(), "the zero-action walk fell during the test");
+                assert!(
+                    out.terminated.is_none(),
+                    "the zero-action walk fell during the test"
+                );
             })
         })
         .collect()
@@ -65,6 +73,9 @@ fn the_simulation_steps_of_a_control_step_do_not_allocate() {
     for actuation in [Actuation::Torques, Actuation::Muscles] {
         let at_480 = allocations_per_control_step(actuation, 480.0);
         let at_960 = allocations_per_control_step(actuation, 960.0);
-        assert_eq!(at_480, at_960, "{actuation:?}: allocations per control step with 16 and with 32 simulation steps");
+        assert_eq!(
+            at_480, at_960,
+            "{actuation:?}: allocations per control step with 16 and with 32 simulation steps"
+        );
     }
 }

@@ -3,8 +3,18 @@
 use csn_runtime::*;
 
 fn torque_env(horizon: f64) -> Env {
-    let cfg = EnvConfig { actuation: Actuation::Torques, horizon, ..Default::default() };
-    Env::new(skeleton::builtin::humanoid(), None, cfg, Domain::gait_only()).unwrap()
+    let cfg = EnvConfig {
+        actuation: Actuation::Torques,
+        horizon,
+        ..Default::default()
+    };
+    Env::new(
+        skeleton::builtin::humanoid(),
+        None,
+        cfg,
+        Domain::gait_only(),
+    )
+    .unwrap()
 }
 
 fn rollout(env: &mut Env, steps: usize) -> (Vec<Vec<f64>>, Vec<RewardTerms>) {
@@ -38,7 +48,10 @@ fn state_matches_its_layout_and_rewards_are_bounded() {
         assert!(s.iter().all(|x| x.is_finite()));
     }
     let gait = layout.block("gait").unwrap().offset;
-    assert!((states[0][gait] - 0.1).abs() < 1e-12, "phase enters the state");
+    assert!(
+        (states[0][gait] - 0.1).abs() < 1e-12,
+        "phase enters the state"
+    );
     for r in &rewards {
         for t in [r.head, r.stride, r.velocity, r.energy] {
             assert!((0.0..=1.0).contains(&t));
@@ -51,7 +64,12 @@ fn state_matches_its_layout_and_rewards_are_bounded() {
 fn same_seed_same_trajectory() {
     let (a, _) = rollout(&mut torque_env(10.0), 10);
     let (b, _) = rollout(&mut torque_env(10.0), 10);
-    assert!(a.iter().flatten().zip(b.iter().flatten()).all(|(x, y)| x.to_bits() == y.to_bits()));
+    assert!(
+        a.iter()
+            .flatten()
+            .zip(b.iter().flatten())
+            .all(|(x, y)| x.to_bits() == y.to_bits())
+    );
 }
 
 #[test]
@@ -89,7 +107,13 @@ fn bad_inputs_are_errors() {
 fn muscle_mode_drives_the_skeleton_with_bounded_activations() {
     let a = anatomy::Anatomy::shipped().unwrap();
     let n = a.muscles.len();
-    let mut env = Env::new(a.skeleton.clone(), Some(a.muscles.clone()), EnvConfig::default(), Domain::gait_only()).unwrap();
+    let mut env = Env::new(
+        a.skeleton.clone(),
+        Some(a.muscles.clone()),
+        EnvConfig::default(),
+        Domain::gait_only(),
+    )
+    .unwrap();
     env.reset(Conditions::healthy(n), 0.1).unwrap();
     let zero = vec![0.0; env.action_dim()];
     let capacity = env.layout().block("joint_capacity").unwrap().clone();
@@ -97,10 +121,17 @@ fn muscle_mode_drives_the_skeleton_with_bounded_activations() {
         let out = env.step(&zero).unwrap();
         assert!(out.terminated.is_none(), "{:?}", out.terminated);
         assert!(env.activations().iter().all(|a| (0.0..=1.0).contains(a)));
-        assert!(env.activations().iter().any(|a| *a > 1e-2), "muscles are used");
+        assert!(
+            env.activations().iter().any(|a| *a > 1e-2),
+            "muscles are used"
+        );
         assert!(out.reward.energy < 1.0);
         // The joint capacity block is filled from the muscles.
-        assert!(out.state[capacity.offset..capacity.offset + capacity.len].iter().any(|x| x.abs() > 0.1));
+        assert!(
+            out.state[capacity.offset..capacity.offset + capacity.len]
+                .iter()
+                .any(|x| x.abs() > 0.1)
+        );
     }
 }
 
@@ -110,7 +141,13 @@ fn muscle_mode_drives_the_skeleton_with_bounded_activations() {
 fn coordination_problems_are_recorded() {
     let a = anatomy::Anatomy::shipped().unwrap();
     let (n, packed) = (a.muscles.len(), a.muscles.total_related_dofs());
-    let mut env = Env::new(a.skeleton.clone(), Some(a.muscles.clone()), EnvConfig::default(), Domain::gait_only()).unwrap();
+    let mut env = Env::new(
+        a.skeleton.clone(),
+        Some(a.muscles.clone()),
+        EnvConfig::default(),
+        Domain::gait_only(),
+    )
+    .unwrap();
     env.reset(Conditions::healthy(n), 0.1).unwrap();
     let zero = vec![0.0; env.action_dim()];
     env.record_coordination(Some(3));
@@ -121,7 +158,15 @@ fn coordination_problems_are_recorded() {
     assert_eq!(samples.len(), 6);
     let n_act = env.action_dim() - 1;
     for s in &samples {
-        assert_eq!((s.jc_packed.len(), s.passive.len(), s.tau_des.len(), s.activations.len()), (packed, n_act, n_act, n));
+        assert_eq!(
+            (
+                s.jc_packed.len(),
+                s.passive.len(),
+                s.tau_des.len(),
+                s.activations.len()
+            ),
+            (packed, n_act, n_act, n)
+        );
     }
     assert_eq!(samples[5].activations, env.activations());
     assert!(env.take_coordination_samples().is_empty());
@@ -141,10 +186,32 @@ fn mirrored_pose_half_a_cycle_later_gives_the_same_state() {
     let mut rng = skeleton::SplitMix64::new(5);
     let q = skeleton::random_configuration(&model, &mut rng, 0.4);
     let v = skeleton::random_vector(&mut rng, model.nv, 1.0);
-    let a = env.set_state(&q, &v, PhaseClock { cycle: 0, t_hat: 0.25, phi: 0.2 }).unwrap();
-    let qm = model.mirror(&q, skeleton::JointVector::Configuration).unwrap();
+    let a = env
+        .set_state(
+            &q,
+            &v,
+            PhaseClock {
+                cycle: 0,
+                t_hat: 0.25,
+                phi: 0.2,
+            },
+        )
+        .unwrap();
+    let qm = model
+        .mirror(&q, skeleton::JointVector::Configuration)
+        .unwrap();
     let vm = model.mirror(&v, skeleton::JointVector::Tangent).unwrap();
-    let b = env.set_state(&qm, &vm, PhaseClock { cycle: 0, t_hat: 0.75, phi: 0.7 }).unwrap();
+    let b = env
+        .set_state(
+            &qm,
+            &vm,
+            PhaseClock {
+                cycle: 0,
+                t_hat: 0.75,
+                phi: 0.7,
+            },
+        )
+        .unwrap();
     let foothold = env.layout().block("gait").unwrap().offset + 5;
     let mut worst = 0.0f64;
     for k in 0..a.len() {
@@ -155,7 +222,22 @@ fn mirrored_pose_half_a_cycle_later_gives_the_same_state() {
     }
     assert!(worst < 1e-12, "mirrored state differs by {worst}");
     // Without mirroring the two states differ.
-    assert!(a.iter().zip(&env.set_state(&qm, &vm, PhaseClock { cycle: 0, t_hat: 0.25, phi: 0.2 }).unwrap()).any(|(x, y)| (x - y).abs() > 1e-3));
+    assert!(
+        a.iter()
+            .zip(
+                &env.set_state(
+                    &qm,
+                    &vm,
+                    PhaseClock {
+                        cycle: 0,
+                        t_hat: 0.25,
+                        phi: 0.2
+                    }
+                )
+                .unwrap()
+            )
+            .any(|(x, y)| (x - y).abs() > 1e-3)
+    );
 }
 
 #[test]
@@ -191,13 +273,25 @@ impl Network for Linear {
         self.output
     }
     fn forward(&mut self, s: &[f64]) -> Result<Vec<f64>, String> {
-        Ok((0..self.output).map(|o| (0..self.input).map(|i| self.w[o * self.input + i] * s[i]).sum()).collect())
+        Ok((0..self.output)
+            .map(|o| {
+                (0..self.input)
+                    .map(|i| self.w[o * self.input + i] * s[i])
+                    .sum()
+            })
+            .collect())
     }
 }
 
 fn linear(input: usize, output: usize, seed: u64) -> Linear {
     let mut rng = skeleton::SplitMix64::new(seed);
-    Linear { input, output, w: (0..input * output).map(|_| rng.uniform(-0.01, 0.01)).collect() }
+    Linear {
+        input,
+        output,
+        w: (0..input * output)
+            .map(|_| rng.uniform(-0.01, 0.01))
+            .collect(),
+    }
 }
 
 /// A one-network cascade is exactly its base network driving the environment.
@@ -208,8 +302,16 @@ fn one_network_cascade_equals_its_base_policy() {
     let dim = a.layout().dim();
     let n_act = a.model().n_actuated();
     let mut policy = linear(dim, n_act + 1, 9);
-    let mut csn =
-        Csn::new(vec![Node { name: "base".into(), children: vec![], policy: Box::new(linear(dim, n_act + 1, 9)) }], n_act, Default::default()).unwrap();
+    let mut csn = Csn::new(
+        vec![Node {
+            name: "base".into(),
+            children: vec![],
+            policy: Box::new(linear(dim, n_act + 1, 9)),
+        }],
+        n_act,
+        Default::default(),
+    )
+    .unwrap();
     let mut sa = a.reset(Conditions::healthy(0), 0.1).unwrap();
     b.reset(Conditions::healthy(0), 0.1).unwrap();
     for _ in 0..8 {
@@ -217,7 +319,12 @@ fn one_network_cascade_equals_its_base_policy() {
         let oa = a.step(&act).unwrap();
         let (ob, decision) = b.step_csn(&mut csn, &[Domain::gait_only()]).unwrap();
         assert_eq!(decision.alpha, vec![1.0]);
-        assert!(oa.state.iter().zip(&ob.state).all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert!(
+            oa.state
+                .iter()
+                .zip(&ob.state)
+                .all(|(x, y)| x.to_bits() == y.to_bits())
+        );
         sa = oa.state;
         if oa.terminated.is_some() {
             break;
@@ -256,16 +363,34 @@ fn a_policy_failing_mid_run_is_an_error_not_a_termination() {
     let mut env = torque_env(10.0);
     let dim = env.layout().dim();
     let n_act = env.model().n_actuated();
-    let policy = FailsMidRun { inner: linear(dim, n_act + 1, 9), calls: 0, fail_at: 4 };
-    let mut csn = Csn::new(vec![Node { name: "base".into(), children: vec![], policy: Box::new(policy) }], n_act, Default::default()).unwrap();
+    let policy = FailsMidRun {
+        inner: linear(dim, n_act + 1, 9),
+        calls: 0,
+        fail_at: 4,
+    };
+    let mut csn = Csn::new(
+        vec![Node {
+            name: "base".into(),
+            children: vec![],
+            policy: Box::new(policy),
+        }],
+        n_act,
+        Default::default(),
+    )
+    .unwrap();
     env.reset(Conditions::healthy(0), 0.1).unwrap();
     for _ in 0..3 {
         let (out, _) = env.step_csn(&mut csn, &[Domain::gait_only()]).unwrap();
         assert!(out.terminated.is_none());
     }
-    let Err(err) = env.step_csn(&mut csn, &[Domain::gait_only()]) else { panic!("the fourth decision fails") };
+    let Err(err) = env.step_csn(&mut csn, &[Domain::gait_only()]) else {
+        panic!("the fourth decision fails")
+    };
     assert!(matches!(err, EnvError::Policy(_)), "{err:?}");
-    assert!(err.to_string().contains("CSN node 'base'") && err.to_string().contains("non-finite"), "{err}");
+    assert!(
+        err.to_string().contains("CSN node 'base'") && err.to_string().contains("non-finite"),
+        "{err}"
+    );
     let before = env.time();
     assert!(env.step(&vec![0.0; env.action_dim()]).is_ok() && env.time() > before);
 }
@@ -275,17 +400,29 @@ fn a_policy_failing_mid_run_is_an_error_not_a_termination() {
 fn body_conditions_rescale_the_model() {
     let a = anatomy::Anatomy::shipped().unwrap();
     let n = a.muscles.len();
-    let cfg = EnvConfig { actuation: Actuation::Torques, pose_optimization: None, ..Default::default() };
+    let cfg = EnvConfig {
+        actuation: Actuation::Torques,
+        pose_optimization: None,
+        ..Default::default()
+    };
     let mut env = Env::with_anatomy(a, cfg.clone(), Domain::body_and_gait()).unwrap();
     let com_height = |env: &mut Env, c: Conditions| {
         let s = env.reset(c, 0.1).unwrap();
         let body = env.layout().block("body").unwrap().clone();
-        (s[env.layout().block("com_height").unwrap().offset], s[body.offset..body.offset + body.len].to_vec())
+        (
+            s[env.layout().block("com_height").unwrap().offset],
+            s[body.offset..body.offset + body.len].to_vec(),
+        )
     };
     let (h0, b0) = com_height(&mut env, Conditions::healthy(n));
     assert!(b0.iter().all(|x| *x == 1.0));
     let mut tall = Conditions::healthy(n);
-    for p in ["body.thigh_l", "body.thigh_r", "body.shank_l", "body.shank_r"] {
+    for p in [
+        "body.thigh_l",
+        "body.thigh_r",
+        "body.shank_l",
+        "body.shank_r",
+    ] {
         tall.body.set(p, 1.1).unwrap();
     }
     let (h1, b1) = com_height(&mut env, tall);
@@ -300,7 +437,13 @@ fn body_conditions_rescale_the_model() {
     let mut plain = torque_env(10.0);
     let mut c = Conditions::healthy(0);
     c.body.set("body.head", 0.9).unwrap();
-    assert!(plain.reset(c, 0.1).unwrap_err().to_string().contains("with_anatomy"));
+    assert!(
+        plain
+            .reset(c, 0.1)
+            .unwrap_err()
+            .to_string()
+            .contains("with_anatomy")
+    );
 }
 
 /// Conditions changed during an episode take effect in place: the state is
@@ -310,9 +453,16 @@ fn conditions_change_in_place() {
     let a = anatomy::Anatomy::shipped().unwrap();
     let n = a.muscles.len();
     let soleus = a.muscles.unit_index("L_soleus_1").unwrap();
-    let cfg = EnvConfig { actuation: Actuation::Torques, pose_optimization: None, ..Default::default() };
+    let cfg = EnvConfig {
+        actuation: Actuation::Torques,
+        pose_optimization: None,
+        ..Default::default()
+    };
     let mut env = Env::with_anatomy(a, cfg, Domain::body_and_gait()).unwrap();
-    assert!(matches!(env.set_conditions(Conditions::healthy(n)), Err(EnvError::NotRunning)));
+    assert!(matches!(
+        env.set_conditions(Conditions::healthy(n)),
+        Err(EnvError::NotRunning)
+    ));
     env.reset(Conditions::healthy(n), 0.1).unwrap();
     let zero = vec![0.0; env.action_dim()];
     env.step(&zero).unwrap();
@@ -322,15 +472,24 @@ fn conditions_change_in_place() {
     let mut c = Conditions::healthy(n);
     c.weakness[soleus] = 0.5;
     env.set_conditions(c.clone()).unwrap();
-    assert_eq!(env.muscles().unwrap().units()[soleus].params().f_max, 0.5 * f_max0);
-    assert_eq!((env.state_qv().0, env.state_qv().1, env.time()), (&q0[..], &v0[..], t0));
+    assert_eq!(
+        env.muscles().unwrap().units()[soleus].params().f_max,
+        0.5 * f_max0
+    );
+    assert_eq!(
+        (env.state_qv().0, env.state_qv().1, env.time()),
+        (&q0[..], &v0[..], t0)
+    );
     let tibia = env.model().body_index("TibiaL").unwrap();
     let thigh0 = env.model().bodies[tibia].placement.pos.length();
     c.body.set("body.thigh_l", 0.9).unwrap();
     c.body.set("body.thigh_r", 0.9).unwrap();
     env.set_conditions(c.clone()).unwrap();
     assert!((env.model().bodies[tibia].placement.pos.length() - 0.9 * thigh0).abs() < 1e-12);
-    assert!(env.state_qv().0[1] < q0[1] - 0.02, "root lowered with the shorter thighs");
+    assert!(
+        env.state_qv().0[1] < q0[1] - 0.02,
+        "root lowered with the shorter thighs"
+    );
     assert!(env.reference().unwrap().stride < stride0);
     assert_eq!(env.conditions(), &c);
     assert!(env.step(&zero).unwrap().state.iter().all(|x| x.is_finite()));
@@ -344,7 +503,12 @@ fn conditions_change_in_place() {
     assert_eq!(env.reference().unwrap().stride, stride);
     assert!(env.step(&zero).unwrap().state.iter().all(|x| x.is_finite()));
     c.stride = 2.0;
-    assert!(env.set_conditions(c).unwrap_err().to_string().contains("gait.stride"));
+    assert!(
+        env.set_conditions(c)
+            .unwrap_err()
+            .to_string()
+            .contains("gait.stride")
+    );
 }
 
 /// A state knocked over or dropped ends the episode by the configured rules,
@@ -367,17 +531,42 @@ fn tilt_and_relative_fall_terminate() {
     q[3..7].copy_from_slice(&tilt.to_array());
     env.set_state(&q, &v0, clock).unwrap();
     let out = env.step(&zero).unwrap();
-    assert!(matches!(out.terminated, Some(Termination::Tilt { angle }) if angle > 1.0), "{:?}", out.terminated);
+    assert!(
+        matches!(out.terminated, Some(Termination::Tilt { angle }) if angle > 1.0),
+        "{:?}",
+        out.terminated
+    );
     // A threshold of 99.9 % of the start height: the first dip of the COM is a fall, named with that threshold.
-    let cfg = EnvConfig { actuation: Actuation::Torques, fall_height_ratio: 0.999, ..Default::default() };
-    let mut strict = Env::new(skeleton::builtin::humanoid(), None, cfg, Domain::gait_only()).unwrap();
+    let cfg = EnvConfig {
+        actuation: Actuation::Torques,
+        fall_height_ratio: 0.999,
+        ..Default::default()
+    };
+    let mut strict = Env::new(
+        skeleton::builtin::humanoid(),
+        None,
+        cfg,
+        Domain::gait_only(),
+    )
+    .unwrap();
     strict.reset(Conditions::healthy(0), 0.1).unwrap();
-    let fall = (0..30).find_map(|_| strict.step(&zero).unwrap().terminated).expect("the COM dips within a second");
+    let fall = (0..30)
+        .find_map(|_| strict.step(&zero).unwrap().terminated)
+        .expect("the COM dips within a second");
     match fall {
-        Termination::Fall { com_height, threshold } => {
-            assert!((threshold - 0.999 * start_com.y).abs() < 1e-9 && com_height < threshold, "{com_height} {threshold}");
+        Termination::Fall {
+            com_height,
+            threshold,
+        } => {
+            assert!(
+                (threshold - 0.999 * start_com.y).abs() < 1e-9 && com_height < threshold,
+                "{com_height} {threshold}"
+            );
             let text = fall.to_string();
-            assert!(text.starts_with("fall (COM at ") && text.contains("below"), "{text}");
+            assert!(
+                text.starts_with("fall (COM at ") && text.contains("below"),
+                "{text}"
+            );
         }
         other => panic!("expected a fall, got {other:?}"),
     }
@@ -397,10 +586,16 @@ fn tilt_and_relative_fall_terminate() {
 fn torque_capacity_per_control_step_tracks_the_per_step_clip() {
     let a = anatomy::Anatomy::shipped().unwrap();
     let run = |capacity: TorqueCapacity| {
-        let cfg = EnvConfig { actuation: Actuation::Torques, pose_optimization: None, torque_capacity: capacity, ..Default::default() };
+        let cfg = EnvConfig {
+            actuation: Actuation::Torques,
+            pose_optimization: None,
+            torque_capacity: capacity,
+            ..Default::default()
+        };
         let mut env = Env::with_anatomy(a.clone(), cfg, Domain::gait_only()).unwrap();
         let zero = vec![0.0; env.action_dim()];
-        env.reset(Conditions::healthy(a.muscles.len()), 0.1).unwrap();
+        env.reset(Conditions::healthy(a.muscles.len()), 0.1)
+            .unwrap();
         let mut qs = vec![];
         for _ in 0..6 {
             let out = env.step(&zero).unwrap();
@@ -409,8 +604,15 @@ fn torque_capacity_per_control_step_tracks_the_per_step_clip() {
         }
         qs
     };
-    let (once, every) = (run(TorqueCapacity::EveryControlStep), run(TorqueCapacity::EverySimulationStep));
-    let worst = once.iter().zip(&every).flat_map(|(x, y)| x[7..].iter().zip(&y[7..]).map(|(a, b)| (a - b).abs())).fold(0.0, f64::max);
+    let (once, every) = (
+        run(TorqueCapacity::EveryControlStep),
+        run(TorqueCapacity::EverySimulationStep),
+    );
+    let worst = once
+        .iter()
+        .zip(&every)
+        .flat_map(|(x, y)| x[7..].iter().zip(&y[7..]).map(|(a, b)| (a - b).abs()))
+        .fold(0.0, f64::max);
     println!("largest configuration difference over 0.2 s: {worst:.2e}");
     assert!(worst < 0.15, "{worst}");
     assert!(once != every, "the two clips are different computations");
@@ -437,21 +639,39 @@ fn humanoid_with_oblique_knees() -> skeleton::Model {
 #[test]
 fn revolute_axes_off_x_simulate() {
     let model = humanoid_with_oblique_knees();
-    model.mirror_available().expect("the tilted axes are mirror images");
+    model
+        .mirror_available()
+        .expect("the tilted axes are mirror images");
     let cycle = motion::reference_gait::reference_cycle(&model, &Default::default()).unwrap();
     let knee = &model.bodies[model.body_index("TibiaL").unwrap()];
-    let skeleton::JointKind::Revolute { axis } = knee.joint else { panic!("TibiaL is revolute") };
+    let skeleton::JointKind::Revolute { axis } = knee.joint else {
+        panic!("TibiaL is revolute")
+    };
     assert!((axis.x - 8f64.to_radians().cos()).abs() < 1e-12);
-    let peak = cycle.frames.iter().map(|q| (q[knee.idx_q] * axis.x).to_degrees()).fold(f64::MIN, f64::max);
-    assert!((55.0..70.0).contains(&peak), "knee flexion about +x peaks at {peak}°");
-    let cfg = EnvConfig { actuation: Actuation::Torques, ..Default::default() };
+    let peak = cycle
+        .frames
+        .iter()
+        .map(|q| (q[knee.idx_q] * axis.x).to_degrees())
+        .fold(f64::MIN, f64::max);
+    assert!(
+        (55.0..70.0).contains(&peak),
+        "knee flexion about +x peaks at {peak}°"
+    );
+    let cfg = EnvConfig {
+        actuation: Actuation::Torques,
+        ..Default::default()
+    };
     let mut env = Env::new(model, None, cfg, Domain::gait_only()).unwrap();
     for phase in [0.1, 0.6] {
         env.reset(Conditions::healthy(0), phase).unwrap();
         for _ in 0..10 {
             let out = env.step(&vec![0.0; env.action_dim()]).unwrap();
             assert!(out.state.iter().all(|x| x.is_finite()));
-            assert!(out.terminated.is_none(), "phase {phase}: {:?}", out.terminated);
+            assert!(
+                out.terminated.is_none(),
+                "phase {phase}: {:?}",
+                out.terminated
+            );
         }
     }
 }

@@ -173,9 +173,14 @@ impl Variable {
     pub fn plane(self) -> Plane {
         use Variable::*;
         match self {
-            PelvisTilt | HipFlexion | KneeFlexion | AnkleDorsiflexion | TrunkTilt => Plane::Sagittal,
-            PelvisObliquity | HipAdduction | KneeAdduction | AnkleInversion | TrunkObliquity => Plane::Frontal,
-            PelvisRotation | HipRotation | KneeRotation | AnkleRotation | FootProgression | TrunkRotation => Plane::Transverse,
+            PelvisTilt | HipFlexion | KneeFlexion | AnkleDorsiflexion | TrunkTilt => {
+                Plane::Sagittal
+            }
+            PelvisObliquity | HipAdduction | KneeAdduction | AnkleInversion | TrunkObliquity => {
+                Plane::Frontal
+            }
+            PelvisRotation | HipRotation | KneeRotation | AnkleRotation | FootProgression
+            | TrunkRotation => Plane::Transverse,
         }
     }
 }
@@ -197,12 +202,29 @@ pub struct ClinicalRig {
 impl ClinicalRig {
     /// Finds `Pelvis`, `Torso`, `Femur{L,R}`, `Tibia{L,R}`, `Talus{L,R}` in `model`.
     pub fn new(model: &Model) -> Result<ClinicalRig, AnalysisError> {
-        let body = |n: &str| model.body_index(n).ok_or_else(|| AnalysisError::Input(format!("{}: the clinical angles need a body '{n}'", model.source)));
-        let leg =
-            |s: &str| -> Result<[usize; 3], AnalysisError> { Ok([body(&format!("Femur{s}"))?, body(&format!("Tibia{s}"))?, body(&format!("Talus{s}"))?]) };
+        let body = |n: &str| {
+            model.body_index(n).ok_or_else(|| {
+                AnalysisError::Input(format!(
+                    "{}: the clinical angles need a body '{n}'",
+                    model.source
+                ))
+            })
+        };
+        let leg = |s: &str| -> Result<[usize; 3], AnalysisError> {
+            Ok([
+                body(&format!("Femur{s}"))?,
+                body(&format!("Tibia{s}"))?,
+                body(&format!("Talus{s}"))?,
+            ])
+        };
         let mut data = Data::new(model);
         forward_kinematics_positions(model, &mut data, &model.neutral());
-        Ok(ClinicalRig { pelvis: body("Pelvis")?, torso: body("Torso")?, legs: [leg("L")?, leg("R")?], neutral: data.pose.iter().map(|x| x.rot).collect() })
+        Ok(ClinicalRig {
+            pelvis: body("Pelvis")?,
+            torso: body("Torso")?,
+            legs: [leg("L")?, leg("R")?],
+            neutral: data.pose.iter().map(|x| x.rot).collect(),
+        })
     }
 
     /// Body index of the talus (foot) of `side`.
@@ -255,9 +277,36 @@ impl ClinicalRig {
             put(Variable::TrunkObliquity, s * tz);
             put(Variable::TrunkRotation, -s * ty);
             let joints = [
-                (pelvis, femur, -1.0, [Variable::HipFlexion, Variable::HipAdduction, Variable::HipRotation]),
-                (femur, tibia, 1.0, [Variable::KneeFlexion, Variable::KneeAdduction, Variable::KneeRotation]),
-                (tibia, talus, -1.0, [Variable::AnkleDorsiflexion, Variable::AnkleInversion, Variable::AnkleRotation]),
+                (
+                    pelvis,
+                    femur,
+                    -1.0,
+                    [
+                        Variable::HipFlexion,
+                        Variable::HipAdduction,
+                        Variable::HipRotation,
+                    ],
+                ),
+                (
+                    femur,
+                    tibia,
+                    1.0,
+                    [
+                        Variable::KneeFlexion,
+                        Variable::KneeAdduction,
+                        Variable::KneeRotation,
+                    ],
+                ),
+                (
+                    tibia,
+                    talus,
+                    -1.0,
+                    [
+                        Variable::AnkleDorsiflexion,
+                        Variable::AnkleInversion,
+                        Variable::AnkleRotation,
+                    ],
+                ),
             ];
             for (parent, child, sagittal, [v0, v1, v2]) in joints {
                 let (alpha, beta, gamma) = xzy(parent.transpose() * child);
@@ -296,9 +345,16 @@ mod tests {
     fn check(angles: &[Angles; 2], expect: &[(Variable, Side, f64)]) {
         for side in Side::BOTH {
             for v in Variable::ALL {
-                let want = expect.iter().find(|e| e.0 == v && e.1 == side).map_or(0.0, |e| e.2);
+                let want = expect
+                    .iter()
+                    .find(|e| e.0 == v && e.1 == side)
+                    .map_or(0.0, |e| e.2);
                 let got = angles[side.index()][v.index()];
-                assert!((got - want).abs() < 1e-9, "{side:?} {}: {got}, expected {want}", v.name());
+                assert!(
+                    (got - want).abs() < 1e-9,
+                    "{side:?} {}: {got}, expected {want}",
+                    v.name()
+                );
             }
         }
     }
@@ -311,10 +367,15 @@ mod tests {
         let mut q = model.neutral();
         check(&rig.angles_at(&model, &mut data, &q), &[]);
         let tibia = &model.bodies[model.body_index("TibiaL").unwrap()];
-        let JointKind::Revolute { axis } = tibia.joint else { panic!("TibiaL is not revolute") };
+        let JointKind::Revolute { axis } = tibia.joint else {
+            panic!("TibiaL is not revolute")
+        };
         // Knee flexion rotates the shank backward: about +x (the knee axis is ±x).
         q[tibia.idx_q] = 30f64.to_radians() * axis.x.signum();
-        check(&rig.angles_at(&model, &mut data, &q), &[(Variable::KneeFlexion, Side::Left, 30.0)]);
+        check(
+            &rig.angles_at(&model, &mut data, &q),
+            &[(Variable::KneeFlexion, Side::Left, 30.0)],
+        );
     }
 
     #[test]
@@ -326,23 +387,44 @@ mod tests {
         // Right hip: flexion moves the thigh forward (about −x), adduction moves it toward +x (medial on the right).
         let mut q = model.neutral();
         set_ball(&model, &mut q, "FemurR", DQuat::from_rotation_x(-deg(20.0)));
-        check(&rig.angles_at(&model, &mut data, &q), &[(Variable::HipFlexion, Side::Right, 20.0)]);
+        check(
+            &rig.angles_at(&model, &mut data, &q),
+            &[(Variable::HipFlexion, Side::Right, 20.0)],
+        );
         let mut q = model.neutral();
         set_ball(&model, &mut q, "FemurR", DQuat::from_rotation_z(deg(10.0)));
-        check(&rig.angles_at(&model, &mut data, &q), &[(Variable::HipAdduction, Side::Right, 10.0)]);
+        check(
+            &rig.angles_at(&model, &mut data, &q),
+            &[(Variable::HipAdduction, Side::Right, 10.0)],
+        );
         // Left hip internal rotation turns the front of the thigh toward −x (medial on the left): about −y.
         let mut q = model.neutral();
         set_ball(&model, &mut q, "FemurL", DQuat::from_rotation_y(-deg(15.0)));
         // The foot turns with the thigh: it toes in by as much.
-        check(&rig.angles_at(&model, &mut data, &q), &[(Variable::HipRotation, Side::Left, 15.0), (Variable::FootProgression, Side::Left, 15.0)]);
+        check(
+            &rig.angles_at(&model, &mut data, &q),
+            &[
+                (Variable::HipRotation, Side::Left, 15.0),
+                (Variable::FootProgression, Side::Left, 15.0),
+            ],
+        );
         // Left ankle dorsiflexion lifts the toes: about −x; the foot, still pointing forward, keeps 0° progression.
         let mut q = model.neutral();
         set_ball(&model, &mut q, "TalusL", DQuat::from_rotation_x(-deg(10.0)));
-        check(&rig.angles_at(&model, &mut data, &q), &[(Variable::AnkleDorsiflexion, Side::Left, 10.0)]);
+        check(
+            &rig.angles_at(&model, &mut data, &q),
+            &[(Variable::AnkleDorsiflexion, Side::Left, 10.0)],
+        );
         // Toeing out of the right foot by 8° about the vertical: external foot rotation and progression.
         let mut q = model.neutral();
         set_ball(&model, &mut q, "TalusR", DQuat::from_rotation_y(-deg(8.0)));
-        check(&rig.angles_at(&model, &mut data, &q), &[(Variable::AnkleRotation, Side::Right, -8.0), (Variable::FootProgression, Side::Right, -8.0)]);
+        check(
+            &rig.angles_at(&model, &mut data, &q),
+            &[
+                (Variable::AnkleRotation, Side::Right, -8.0),
+                (Variable::FootProgression, Side::Right, -8.0),
+            ],
+        );
         // Pelvis turned toward the right (about −y): left side forward; the legs follow the pelvis,
         // so both feet progress toward the right: the left internally, the right externally.
         let mut q = model.neutral();
@@ -359,11 +441,16 @@ mod tests {
         );
         // Left side of the pelvis up (about +z), then an anterior tilt (about +x).
         let mut q = model.neutral();
-        q[3..7].copy_from_slice(&(DQuat::from_rotation_z(deg(4.0)) * DQuat::from_rotation_x(deg(12.0))).to_array());
+        q[3..7].copy_from_slice(
+            &(DQuat::from_rotation_z(deg(4.0)) * DQuat::from_rotation_x(deg(12.0))).to_array(),
+        );
         let a = rig.angles_at(&model, &mut data, &q);
         for side in Side::BOTH {
             assert!((a[side.index()][Variable::PelvisTilt.index()] - 12.0).abs() < 1e-9);
-            assert!((a[side.index()][Variable::PelvisObliquity.index()] - 4.0 * side.lateral()).abs() < 1e-9);
+            assert!(
+                (a[side.index()][Variable::PelvisObliquity.index()] - 4.0 * side.lateral()).abs()
+                    < 1e-9
+            );
         }
     }
 }

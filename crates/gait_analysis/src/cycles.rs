@@ -48,11 +48,23 @@ impl Cycle {
 pub fn segment_cycles(events: &[GaitEvent]) -> Vec<Cycle> {
     let mut out = Vec::new();
     for side in Side::BOTH {
-        let ics: Vec<usize> = events.iter().enumerate().filter(|(_, e)| e.side == side && e.kind == EventKind::InitialContact).map(|(i, _)| i).collect();
+        let ics: Vec<usize> = events
+            .iter()
+            .enumerate()
+            .filter(|(_, e)| e.side == side && e.kind == EventKind::InitialContact)
+            .map(|(i, _)| i)
+            .collect();
         for w in ics.windows(2) {
             let inner = &events[w[0] + 1..w[1]];
-            let kinds: Vec<(bool, EventKind)> = inner.iter().map(|e| (e.side == side, e.kind)).collect();
-            if kinds == [(false, EventKind::ToeOff), (false, EventKind::InitialContact), (true, EventKind::ToeOff)] {
+            let kinds: Vec<(bool, EventKind)> =
+                inner.iter().map(|e| (e.side == side, e.kind)).collect();
+            if kinds
+                == [
+                    (false, EventKind::ToeOff),
+                    (false, EventKind::InitialContact),
+                    (true, EventKind::ToeOff),
+                ]
+            {
                 out.push(Cycle {
                     side,
                     start: events[w[0]].time,
@@ -69,9 +81,19 @@ pub fn segment_cycles(events: &[GaitEvent]) -> Vec<Cycle> {
 
 /// `values` sampled at increasing `time` (s), resampled by linear
 /// interpolation at `n` evenly spaced times from `start` to `end` inclusive.
-pub fn normalise(time: &[f64], values: &[f64], start: f64, end: f64, n: usize) -> Result<Vec<f64>, AnalysisError> {
+pub fn normalise(
+    time: &[f64],
+    values: &[f64],
+    start: f64,
+    end: f64,
+    n: usize,
+) -> Result<Vec<f64>, AnalysisError> {
     if time.len() != values.len() || time.len() < 2 {
-        return Err(AnalysisError::Input(format!("normalise: {} times and {} values (need equal lengths, at least 2)", time.len(), values.len())));
+        return Err(AnalysisError::Input(format!(
+            "normalise: {} times and {} values (need equal lengths, at least 2)",
+            time.len(),
+            values.len()
+        )));
     }
     if end.is_nan() || end <= start || n < 2 || start < time[0] || end > time[time.len() - 1] {
         return Err(AnalysisError::Input(format!(
@@ -95,11 +117,21 @@ pub fn normalise(time: &[f64], values: &[f64], start: f64, end: f64, n: usize) -
 
 /// Point-wise mean and sample standard deviation (0 for one curve) of equal-length `curves`.
 pub fn mean_sd(curves: &[Vec<f64>]) -> (Vec<f64>, Vec<f64>) {
-    let Some(first) = curves.first() else { return (vec![], vec![]) };
+    let Some(first) = curves.first() else {
+        return (vec![], vec![]);
+    };
     let n = curves.len() as f64;
-    let mean: Vec<f64> = (0..first.len()).map(|i| curves.iter().map(|c| c[i]).sum::<f64>() / n).collect();
+    let mean: Vec<f64> = (0..first.len())
+        .map(|i| curves.iter().map(|c| c[i]).sum::<f64>() / n)
+        .collect();
     let sd = (0..first.len())
-        .map(|i| if curves.len() < 2 { 0.0 } else { (curves.iter().map(|c| (c[i] - mean[i]).powi(2)).sum::<f64>() / (n - 1.0)).sqrt() })
+        .map(|i| {
+            if curves.len() < 2 {
+                0.0
+            } else {
+                (curves.iter().map(|c| (c[i] - mean[i]).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+            }
+        })
         .collect();
     (mean, sd)
 }
@@ -122,13 +154,23 @@ impl CycleTracker {
     pub fn push(&mut self, event: GaitEvent) -> Option<Cycle> {
         self.events.push(event);
         let done = if event.kind == EventKind::InitialContact {
-            segment_cycles(&self.events).into_iter().find(|c| c.side == event.side && c.end == event.time)
+            segment_cycles(&self.events)
+                .into_iter()
+                .find(|c| c.side == event.side && c.end == event.time)
         } else {
             None
         };
         // Keep only what an open cycle may still need: from the latest initial contact of each side on.
-        let keep_from =
-            Side::BOTH.iter().map(|&s| self.events.iter().rposition(|e| e.side == s && e.kind == EventKind::InitialContact).unwrap_or(0)).min().unwrap_or(0);
+        let keep_from = Side::BOTH
+            .iter()
+            .map(|&s| {
+                self.events
+                    .iter()
+                    .rposition(|e| e.side == s && e.kind == EventKind::InitialContact)
+                    .unwrap_or(0)
+            })
+            .min()
+            .unwrap_or(0);
         self.events.drain(..keep_from);
         done
     }
@@ -162,7 +204,17 @@ mod tests {
         let left: Vec<&Cycle> = cycles.iter().filter(|c| c.side == Side::Left).collect();
         let right: Vec<&Cycle> = cycles.iter().filter(|c| c.side == Side::Right).collect();
         assert_eq!((left.len(), right.len()), (3, 2));
-        assert_eq!(*left[1], Cycle { side: Side::Left, start: 1.0, opposite_toe_off: 1.1, opposite_contact: 1.5, toe_off: 1.6, end: 2.0 });
+        assert_eq!(
+            *left[1],
+            Cycle {
+                side: Side::Left,
+                start: 1.0,
+                opposite_toe_off: 1.1,
+                opposite_contact: 1.5,
+                toe_off: 1.6,
+                end: 2.0
+            }
+        );
         assert!((right[0].percent(right[0].toe_off) - 60.0).abs() < 1e-9);
     }
 

@@ -22,6 +22,9 @@ pub enum AnalysisError {
 impl AnalysisError {
     /// A [`AnalysisError::File`] for `file`.
     pub fn file(file: impl std::fmt::Display, message: impl Into<String>) -> AnalysisError {
-        AnalysisError::File { file: file.to_string(), message: message.into() }
+        AnalysisError::File {
+            file: file.to_string(),
+            message: message.into(),
+        }
     }
 }

@@ -28,7 +28,10 @@ pub struct EventOptions {
 
 impl Default for EventOptions {
     fn default() -> Self {
-        EventOptions { threshold: 20.0, min_duration: 0.05 }
+        EventOptions {
+            threshold: 20.0,
+            min_duration: 0.05,
+        }
     }
 }
 
@@ -103,8 +106,15 @@ pub struct EventDetector {
 impl EventDetector {
     /// A detector with `options`; the first sample sets the initial contact states (no event).
     pub fn new(options: EventOptions) -> EventDetector {
-        let foot = FootDetector { contact: None, pending: None, last: None };
-        EventDetector { options, feet: [foot.clone(), foot] }
+        let foot = FootDetector {
+            contact: None,
+            pending: None,
+            last: None,
+        };
+        EventDetector {
+            options,
+            feet: [foot.clone(), foot],
+        }
     }
 
     /// Feeds the vertical ground force of each foot (left, right; N) at time
@@ -115,7 +125,15 @@ impl EventDetector {
             .zip(&mut self.feet)
             .zip(vertical_force)
             .filter_map(|((&side, d), f)| {
-                d.push(t, f, &self.options).map(|(on, time)| GaitEvent { side, kind: if on { EventKind::InitialContact } else { EventKind::ToeOff }, time })
+                d.push(t, f, &self.options).map(|(on, time)| GaitEvent {
+                    side,
+                    kind: if on {
+                        EventKind::InitialContact
+                    } else {
+                        EventKind::ToeOff
+                    },
+                    time,
+                })
             })
             .collect();
         out.sort_by(|a, b| a.time.total_cmp(&b.time));
@@ -130,9 +148,15 @@ impl EventDetector {
 
 /// All events of recorded vertical forces `vertical_force[side][frame]` (N)
 /// at frame times `time` (s), in time order.
-pub fn detect_events(time: &[f64], vertical_force: &[Vec<f64>; 2], options: EventOptions) -> Vec<GaitEvent> {
+pub fn detect_events(
+    time: &[f64],
+    vertical_force: &[Vec<f64>; 2],
+    options: EventOptions,
+) -> Vec<GaitEvent> {
     let mut d = EventDetector::new(options);
-    let mut out: Vec<GaitEvent> = (0..time.len()).flat_map(|k| d.push(time[k], [vertical_force[0][k], vertical_force[1][k]])).collect();
+    let mut out: Vec<GaitEvent> = (0..time.len())
+        .flat_map(|k| d.push(time[k], [vertical_force[0][k], vertical_force[1][k]]))
+        .collect();
     out.sort_by(|a, b| a.time.total_cmp(&b.time));
     out
 }
@@ -143,14 +167,24 @@ mod tests {
 
     /// A synthetic walking force: contact on [ic, to) of each period, a
     /// half-sine of 700 N, sampled at `hz`.
-    fn synthetic(period: f64, stance: f64, offset: f64, hz: f64, seconds: f64) -> (Vec<f64>, Vec<f64>) {
+    fn synthetic(
+        period: f64,
+        stance: f64,
+        offset: f64,
+        hz: f64,
+        seconds: f64,
+    ) -> (Vec<f64>, Vec<f64>) {
         let n = (seconds * hz) as usize;
         let t: Vec<f64> = (0..n).map(|k| k as f64 / hz).collect();
         let f = t
             .iter()
             .map(|&t| {
                 let p = ((t - offset) / period).rem_euclid(1.0);
-                if p < stance { 700.0 * (std::f64::consts::PI * p / stance).sin() + 30.0 } else { 0.0 }
+                if p < stance {
+                    700.0 * (std::f64::consts::PI * p / stance).sin() + 30.0
+                } else {
+                    0.0
+                }
             })
             .collect();
         (t, f)
@@ -162,15 +196,29 @@ mod tests {
         let (t, left) = synthetic(period, stance, 0.2, 240.0, 5.0);
         let (_, right) = synthetic(period, stance, 0.2 + period / 2.0, 240.0, 5.0);
         let events = detect_events(&t, &[left, right], EventOptions::default());
-        let ics: Vec<f64> = events.iter().filter(|e| e.side == Side::Left && e.kind == EventKind::InitialContact).map(|e| e.time).collect();
-        let tos: Vec<f64> = events.iter().filter(|e| e.side == Side::Left && e.kind == EventKind::ToeOff).map(|e| e.time).collect();
+        let ics: Vec<f64> = events
+            .iter()
+            .filter(|e| e.side == Side::Left && e.kind == EventKind::InitialContact)
+            .map(|e| e.time)
+            .collect();
+        let tos: Vec<f64> = events
+            .iter()
+            .filter(|e| e.side == Side::Left && e.kind == EventKind::ToeOff)
+            .map(|e| e.time)
+            .collect();
         // ICs at 0.2 + k·1.1 (the force jumps from 0 to 30 N there); TOs at IC + 0.62·1.1.
         assert_eq!(ics.len(), 5, "{ics:?}");
         for (k, ic) in ics.iter().enumerate() {
-            assert!((ic - (0.2 + k as f64 * period)).abs() < 1.0 / 240.0, "IC {k} at {ic}");
+            assert!(
+                (ic - (0.2 + k as f64 * period)).abs() < 1.0 / 240.0,
+                "IC {k} at {ic}"
+            );
         }
         for (k, to) in tos.iter().enumerate() {
-            assert!((to - (0.2 + (k as f64 + stance) * period)).abs() < 1.0 / 240.0, "TO {k} at {to}");
+            assert!(
+                (to - (0.2 + (k as f64 + stance) * period)).abs() < 1.0 / 240.0,
+                "TO {k} at {to}"
+            );
         }
         assert!(events.windows(2).all(|w| w[0].time <= w[1].time));
         assert!(events.iter().any(|e| e.side == Side::Right));
@@ -180,7 +228,10 @@ mod tests {
     fn crossings_are_interpolated_between_samples() {
         // A ramp 0 → 100 N over one 0.1 s sample interval crosses 20 N at 0.02 s after it starts.
         let t: Vec<f64> = (0..20).map(|k| k as f64 * 0.1).collect();
-        let f: Vec<f64> = t.iter().map(|&t| if t < 0.95 { 0.0 } else { 100.0 }).collect();
+        let f: Vec<f64> = t
+            .iter()
+            .map(|&t| if t < 0.95 { 0.0 } else { 100.0 })
+            .collect();
         let events = detect_events(&t, &[f.clone(), vec![0.0; 20]], EventOptions::default());
         assert_eq!(events.len(), 1);
         assert!((events[0].time - 0.92).abs() < 1e-12, "{}", events[0].time);
@@ -190,14 +241,37 @@ mod tests {
     fn chatter_shorter_than_the_minimum_duration_is_ignored() {
         let t: Vec<f64> = (0..100).map(|k| k as f64 * 0.01).collect();
         // Contact from 0.3 s with a 20 ms lift-off at 0.5 s.
-        let f: Vec<f64> = t.iter().map(|&t| if (0.3..1.0).contains(&t) && !(0.5..0.52).contains(&t) { 500.0 } else { 0.0 }).collect();
+        let f: Vec<f64> = t
+            .iter()
+            .map(|&t| {
+                if (0.3..1.0).contains(&t) && !(0.5..0.52).contains(&t) {
+                    500.0
+                } else {
+                    0.0
+                }
+            })
+            .collect();
         let events = detect_events(&t, &[f, vec![0.0; 100]], EventOptions::default());
         assert_eq!(events.len(), 1, "{events:?}");
         assert_eq!(events[0].kind, EventKind::InitialContact);
         let strict = detect_events(
             &t,
-            &[t.iter().map(|&t| if (0.3..1.0).contains(&t) && !(0.5..0.52).contains(&t) { 500.0 } else { 0.0 }).collect(), vec![0.0; 100]],
-            EventOptions { min_duration: 0.0, ..Default::default() },
+            &[
+                t.iter()
+                    .map(|&t| {
+                        if (0.3..1.0).contains(&t) && !(0.5..0.52).contains(&t) {
+                            500.0
+                        } else {
+                            0.0
+                        }
+                    })
+                    .collect(),
+                vec![0.0; 100],
+            ],
+            EventOptions {
+                min_duration: 0.0,
+                ..Default::default()
+            },
         );
         assert_eq!(strict.len(), 3, "{strict:?}");
     }

@@ -19,7 +19,8 @@ use std::path::Path;
 
 /// The glTF binary of `trajectory`: bone meshes of `model` moved through its frames.
 pub fn glb_bytes(model: &Model, trajectory: &Trajectory) -> Result<Vec<u8>, AnalysisError> {
-    let meshes = anatomy::meshes::bone_meshes(model, &model.source).map_err(|e| AnalysisError::Input(e.to_string()))?;
+    let meshes = anatomy::meshes::bone_meshes(model, &model.source)
+        .map_err(|e| AnalysisError::Input(e.to_string()))?;
     let mut data = Data::new(model);
     let poses = trajectory
         .q
@@ -29,7 +30,14 @@ pub fn glb_bytes(model: &Model, trajectory: &Trajectory) -> Result<Vec<u8>, Anal
             data.pose.clone()
         })
         .collect();
-    anatomy::glb::to_glb_animated(&meshes, &NodeAnimation { times: trajectory.time.clone(), poses }).map_err(|e| AnalysisError::Input(e.to_string()))
+    anatomy::glb::to_glb_animated(
+        &meshes,
+        &NodeAnimation {
+            times: trajectory.time.clone(),
+            poses,
+        },
+    )
+    .map_err(|e| AnalysisError::Input(e.to_string()))
 }
 
 /// The per-frame clinical angles as CSV.
@@ -55,19 +63,41 @@ pub fn angles_csv(model: &Model, trajectory: &Trajectory) -> Result<String, Anal
 }
 
 /// Writes every export into `dir`; returns the file names.
-pub fn write_exports(model: &Model, trajectory: &Trajectory, dir: &Path) -> Result<Vec<String>, AnalysisError> {
+pub fn write_exports(
+    model: &Model,
+    trajectory: &Trajectory,
+    dir: &Path,
+) -> Result<Vec<String>, AnalysisError> {
     let write = |name: &str, bytes: &[u8]| crate::output::write_atomically(&dir.join(name), bytes);
     let h = crate::kinetics::frame_step(&trajectory.time)?;
-    let bvh = configurations_to_bvh(model, &trajectory.q, h, CENTIMETRE).map_err(|e| AnalysisError::Input(e.to_string()))?;
+    let bvh = configurations_to_bvh(model, &trajectory.q, h, CENTIMETRE)
+        .map_err(|e| AnalysisError::Input(e.to_string()))?;
     write("motion.bvh", bvh.to_text(5).as_bytes())?;
     write("motion.glb", &glb_bytes(model, trajectory)?)?;
-    write("kinematics.mot", kinematics_mot(model, &trajectory.time, &trajectory.q).as_bytes())?;
+    write(
+        "kinematics.mot",
+        kinematics_mot(model, &trajectory.time, &trajectory.q).as_bytes(),
+    )?;
     let rig = ClinicalRig::new(model)?;
-    write("grf.sto", grf_sto(&trajectory.time, &foot_contacts(model, &rig, trajectory)?).as_bytes())?;
+    write(
+        "grf.sto",
+        grf_sto(&trajectory.time, &foot_contacts(model, &rig, trajectory)?).as_bytes(),
+    )?;
     write("angles.csv", angles_csv(model, trajectory)?.as_bytes())?;
-    let mut names: Vec<String> = ["motion.bvh", "motion.glb", "kinematics.mot", "grf.sto", "angles.csv"].map(String::from).to_vec();
+    let mut names: Vec<String> = [
+        "motion.bvh",
+        "motion.glb",
+        "kinematics.mot",
+        "grf.sto",
+        "angles.csv",
+    ]
+    .map(String::from)
+    .to_vec();
     if let Some(m) = &trajectory.muscles {
-        write("activations.sto", activations_sto(&trajectory.time, m).as_bytes())?;
+        write(
+            "activations.sto",
+            activations_sto(&trajectory.time, m).as_bytes(),
+        )?;
         names.push("activations.sto".into());
     }
     Ok(names)

@@ -31,17 +31,36 @@ fn descends_from(model: &Model, mut b: usize, ancestor: usize) -> bool {
 }
 
 /// The foot contacts (left, right) of `trajectory` for `model`.
-pub fn foot_contacts(model: &Model, rig: &ClinicalRig, trajectory: &Trajectory) -> Result<[FootContact; 2], AnalysisError> {
+pub fn foot_contacts(
+    model: &Model,
+    rig: &ClinicalRig,
+    trajectory: &Trajectory,
+) -> Result<[FootContact; 2], AnalysisError> {
     let n = trajectory.len();
     let mut tracks = [vec![], vec![]];
     for c in &trajectory.contacts {
-        let b = model.body_index(&c.body).ok_or_else(|| AnalysisError::Input(format!("contact body '{}' is not in model {}", c.body, model.source)))?;
-        if let Some(side) = Side::BOTH.into_iter().find(|&s| descends_from(model, b, rig.foot(s))) {
+        let b = model.body_index(&c.body).ok_or_else(|| {
+            AnalysisError::Input(format!(
+                "contact body '{}' is not in model {}",
+                c.body, model.source
+            ))
+        })?;
+        if let Some(side) = Side::BOTH
+            .into_iter()
+            .find(|&s| descends_from(model, b, rig.foot(s)))
+        {
             tracks[side.index()].push(c);
         }
     }
-    if let Some(side) = Side::BOTH.into_iter().find(|s| tracks[s.index()].is_empty()) {
-        return Err(AnalysisError::Input(format!("the trajectory has no contact data for the {} foot ({})", side.name(), model.bodies[rig.foot(side)].name)));
+    if let Some(side) = Side::BOTH
+        .into_iter()
+        .find(|s| tracks[s.index()].is_empty())
+    {
+        return Err(AnalysisError::Input(format!(
+            "the trajectory has no contact data for the {} foot ({})",
+            side.name(),
+            model.bodies[rig.foot(side)].name
+        )));
     }
     Ok(tracks.map(|t| {
         let mut force = vec![DVec3::ZERO; n];

@@ -37,7 +37,13 @@ pub struct Profile {
 
 /// RMS difference of two equal-length curves.
 pub fn gait_variable_score(curve: &[f64], norm: &[f64]) -> f64 {
-    (curve.iter().zip(norm).map(|(a, b)| (a - b).powi(2)).sum::<f64>() / curve.len() as f64).sqrt()
+    (curve
+        .iter()
+        .zip(norm)
+        .map(|(a, b)| (a - b).powi(2))
+        .sum::<f64>()
+        / curve.len() as f64)
+        .sqrt()
 }
 
 /// The profile of `cycles[side]`: per cycle, the nine GPS variables'
@@ -45,7 +51,11 @@ pub fn gait_variable_score(curve: &[f64], norm: &[f64]) -> f64 {
 pub fn profile(cycles: &[Vec<[Vec<f64>; 9]>; 2], norms: &Norms) -> Result<Profile, AnalysisError> {
     let bands: Vec<Vec<f64>> = Variable::GPS
         .iter()
-        .map(|&v| norms.band(v, INDEX_POINTS).map(|b| b.mean).ok_or_else(|| AnalysisError::Input(format!("the norms have no curve for {}", v.name()))))
+        .map(|&v| {
+            norms.band(v, INDEX_POINTS).map(|b| b.mean).ok_or_else(|| {
+                AnalysisError::Input(format!("the norms have no curve for {}", v.name()))
+            })
+        })
         .collect::<Result<_, _>>()?;
     let mut sides = Vec::new();
     for side in Side::BOTH {
@@ -54,20 +64,41 @@ pub fn profile(cycles: &[Vec<[Vec<f64>; 9]>; 2], norms: &Norms) -> Result<Profil
             continue;
         }
         if let Some(bad) = cs.iter().flatten().find(|c| c.len() != INDEX_POINTS) {
-            return Err(AnalysisError::Input(format!("GPS curves need {INDEX_POINTS} points, got {}", bad.len())));
+            return Err(AnalysisError::Input(format!(
+                "GPS curves need {INDEX_POINTS} points, got {}",
+                bad.len()
+            )));
         }
         let gvs: Vec<(Variable, f64)> = Variable::GPS
             .iter()
             .enumerate()
-            .map(|(i, &v)| (v, cs.iter().map(|c| gait_variable_score(&c[i], &bands[i])).sum::<f64>() / cs.len() as f64))
+            .map(|(i, &v)| {
+                (
+                    v,
+                    cs.iter()
+                        .map(|c| gait_variable_score(&c[i], &bands[i]))
+                        .sum::<f64>()
+                        / cs.len() as f64,
+                )
+            })
             .collect();
         let gps = (gvs.iter().map(|g| g.1 * g.1).sum::<f64>() / gvs.len() as f64).sqrt();
-        sides.push(SideScores { side, cycles: cs.len(), gvs, gps });
+        sides.push(SideScores {
+            side,
+            cycles: cs.len(),
+            gvs,
+            gps,
+        });
     }
     if sides.is_empty() {
-        return Err(AnalysisError::Input("no complete gait cycle: cannot compute the GPS".into()));
+        return Err(AnalysisError::Input(
+            "no complete gait cycle: cannot compute the GPS".into(),
+        ));
     }
-    let all: Vec<f64> = sides.iter().flat_map(|s| s.gvs.iter().map(|g| g.1)).collect();
+    let all: Vec<f64> = sides
+        .iter()
+        .flat_map(|s| s.gvs.iter().map(|g| g.1))
+        .collect();
     let overall = (all.iter().map(|g| g * g).sum::<f64>() / all.len() as f64).sqrt();
     Ok(Profile { sides, overall })
 }

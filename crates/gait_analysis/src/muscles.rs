@@ -33,15 +33,24 @@ pub struct MuscleGroup {
 pub fn group_units(names: &[String]) -> Vec<MuscleGroup> {
     let mut groups: Vec<MuscleGroup> = Vec::new();
     for (i, n) in names.iter().enumerate() {
-        let Some((side, rest)) = skeleton::mirror::split_side_prefix(n) else { continue };
+        let Some((side, rest)) = skeleton::mirror::split_side_prefix(n) else {
+            continue;
+        };
         let base = match rest.rsplit_once('_') {
             Some((b, k)) if !k.is_empty() && k.chars().all(|c| c.is_ascii_digit()) => b,
             _ => rest,
         };
         let muscle = base.to_ascii_lowercase();
-        match groups.iter_mut().find(|g| g.side == side && g.muscle == muscle) {
+        match groups
+            .iter_mut()
+            .find(|g| g.side == side && g.muscle == muscle)
+        {
             Some(g) => g.units.push(i),
-            None => groups.push(MuscleGroup { side, muscle, units: vec![i] }),
+            None => groups.push(MuscleGroup {
+                side,
+                muscle,
+                units: vec![i],
+            }),
         }
     }
     groups.sort_by(|a, b| (a.side.index(), &a.muscle).cmp(&(b.side.index(), &b.muscle)));
@@ -50,18 +59,27 @@ pub fn group_units(names: &[String]) -> Vec<MuscleGroup> {
 
 /// Mean over `units` of each frame's values.
 pub fn group_mean(frames: &[Vec<f64>], units: &[usize]) -> Vec<f64> {
-    frames.iter().map(|f| units.iter().map(|&u| f[u]).sum::<f64>() / units.len() as f64).collect()
+    frames
+        .iter()
+        .map(|f| units.iter().map(|&u| f[u]).sum::<f64>() / units.len() as f64)
+        .collect()
 }
 
 /// Sum over `units` of each frame's values.
 pub fn group_sum(frames: &[Vec<f64>], units: &[usize]) -> Vec<f64> {
-    frames.iter().map(|f| units.iter().map(|&u| f[u]).sum::<f64>()).collect()
+    frames
+        .iter()
+        .map(|f| units.iter().map(|&u| f[u]).sum::<f64>())
+        .collect()
 }
 
 /// On flags of a cycle curve (see the module docs).
 pub fn on_flags(curve: &[f64]) -> Vec<bool> {
     let peak = curve.iter().copied().fold(0.0, f64::max);
-    curve.iter().map(|&a| peak > MIN_PEAK && a > ON_FRACTION * peak).collect()
+    curve
+        .iter()
+        .map(|&a| peak > MIN_PEAK && a > ON_FRACTION * peak)
+        .collect()
 }
 
 /// On windows `[from, to]` (percent) of flags on an evenly spaced 0–100 % grid.
@@ -87,7 +105,10 @@ pub fn windows(flags: &[bool]) -> Vec<[f64; 2]> {
 
 /// On flags on the same grid as `flags_len` points from windows `[from, to]` (percent).
 pub fn flags_of_windows(windows: &[[f64; 2]], points: usize) -> Vec<bool> {
-    (0..points).map(|k| 100.0 * k as f64 / (points - 1) as f64).map(|p| windows.iter().any(|w| w[0] <= p && p <= w[1])).collect()
+    (0..points)
+        .map(|k| 100.0 * k as f64 / (points - 1) as f64)
+        .map(|p| windows.iter().any(|w| w[0] <= p && p <= w[1]))
+        .collect()
 }
 
 /// Percent of grid points where two flag sequences agree.
@@ -101,7 +122,11 @@ pub fn cost_of_transport(time: &[f64], power: &[f64], mass: f64, distance: f64) 
     if time.len() < 2 || distance.is_nan() || distance <= 0.0 {
         return None;
     }
-    let energy: f64 = time.windows(2).zip(power.windows(2)).map(|(t, p)| 0.5 * (p[0] + p[1]) * (t[1] - t[0])).sum();
+    let energy: f64 = time
+        .windows(2)
+        .zip(power.windows(2))
+        .map(|(t, p)| 0.5 * (p[0] + p[1]) * (t[1] - t[0]))
+        .sum();
     Some(energy / (mass * distance))
 }
 
@@ -111,10 +136,23 @@ mod tests {
 
     #[test]
     fn units_group_by_side_and_muscle() {
-        let names: Vec<String> =
-            ["L_soleus_1", "L_soleus_2", "R_soleus_1", "L_gracilis", "L_biceps_femoris_short_2", "spine"].iter().map(|s| s.to_string()).collect();
+        let names: Vec<String> = [
+            "L_soleus_1",
+            "L_soleus_2",
+            "R_soleus_1",
+            "L_gracilis",
+            "L_biceps_femoris_short_2",
+            "spine",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
         let g = group_units(&names);
-        let find = |s: Side, m: &str| g.iter().find(|x| x.side == s && x.muscle == m).map(|x| x.units.clone());
+        let find = |s: Side, m: &str| {
+            g.iter()
+                .find(|x| x.side == s && x.muscle == m)
+                .map(|x| x.units.clone())
+        };
         assert_eq!(find(Side::Left, "soleus"), Some(vec![0, 1]));
         assert_eq!(find(Side::Right, "soleus"), Some(vec![2]));
         assert_eq!(find(Side::Left, "gracilis"), Some(vec![3]));
@@ -126,12 +164,17 @@ mod tests {
 
     #[test]
     fn timing_windows_and_agreement() {
-        let curve: Vec<f64> = (0..101).map(|k| if (10..=40).contains(&k) { 0.5 } else { 0.05 }).collect();
+        let curve: Vec<f64> = (0..101)
+            .map(|k| if (10..=40).contains(&k) { 0.5 } else { 0.05 })
+            .collect();
         let flags = on_flags(&curve);
         assert_eq!(windows(&flags), vec![[10.0, 40.0]]);
         let emg = flags_of_windows(&[[10.0, 50.0]], 101);
         assert!((agreement(&flags, &emg) - 100.0 * 91.0 / 101.0).abs() < 1e-9);
         assert!(on_flags(&[0.01; 11]).iter().all(|f| !f));
-        assert_eq!(cost_of_transport(&[0.0, 1.0, 2.0], &[300.0, 300.0, 300.0], 75.0, 2.8), Some(600.0 / (75.0 * 2.8)));
+        assert_eq!(
+            cost_of_transport(&[0.0, 1.0, 2.0], &[300.0, 300.0, 300.0], 75.0, 2.8),
+            Some(600.0 / (75.0 * 2.8))
+        );
     }
 }

@@ -110,36 +110,61 @@ pub struct Norms {
 impl Norms {
     /// The shipped reference ([`SHIPPED_NORMS_JSON`], built in).
     pub fn shipped() -> Result<Norms, AnalysisError> {
-        Norms::parse(SHIPPED_NORMS_JSON, &shipped_norms_path().display().to_string())
+        Norms::parse(
+            SHIPPED_NORMS_JSON,
+            &shipped_norms_path().display().to_string(),
+        )
     }
 
     /// Loads a norms file.
     pub fn load(path: &Path) -> Result<Norms, AnalysisError> {
-        let text = std::fs::read_to_string(path).map_err(|e| AnalysisError::file(path.display(), format!("cannot read: {e}")))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| AnalysisError::file(path.display(), format!("cannot read: {e}")))?;
         Norms::parse(&text, &path.display().to_string())
     }
 
     /// Parses and checks norms text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Norms, AnalysisError> {
-        let f: NormsFile = serde_json::from_str(text).map_err(|e| AnalysisError::file(file, format!("invalid norms file: {e}")))?;
+        let f: NormsFile = serde_json::from_str(text)
+            .map_err(|e| AnalysisError::file(file, format!("invalid norms file: {e}")))?;
         if f.format != FORMAT || f.version != 1 {
-            return Err(AnalysisError::file(file, format!("format/version: expected \"{FORMAT}\" 1, got \"{}\" {}", f.format, f.version)));
+            return Err(AnalysisError::file(
+                file,
+                format!(
+                    "format/version: expected \"{FORMAT}\" 1, got \"{}\" {}",
+                    f.format, f.version
+                ),
+            ));
         }
         let mut curves = BTreeMap::new();
         for (name, c) in &f.kinematics {
-            let v = Variable::from_name(name).ok_or_else(|| AnalysisError::file(file, format!("kinematics.{name}: unknown variable")))?;
+            let v = Variable::from_name(name).ok_or_else(|| {
+                AnalysisError::file(file, format!("kinematics.{name}: unknown variable"))
+            })?;
             if let Some(s) = c.sources.iter().find(|s| !f.sources.contains_key(*s)) {
-                return Err(AnalysisError::file(file, format!("kinematics.{name}.sources: '{s}' is not in sources")));
+                return Err(AnalysisError::file(
+                    file,
+                    format!("kinematics.{name}.sources: '{s}' is not in sources"),
+                ));
             }
             if c.knots.is_empty() {
-                return Err(AnalysisError::file(file, format!("kinematics.{name}.knots: empty")));
+                return Err(AnalysisError::file(
+                    file,
+                    format!("kinematics.{name}.knots: empty"),
+                ));
             }
             for (i, k) in c.knots.iter().enumerate() {
                 let ordered = i == 0 || k[0] > c.knots[i - 1][0];
-                if !(0.0..100.0).contains(&k[0]) || !ordered || !k.iter().all(|x| x.is_finite()) || k[2] <= 0.0 {
+                if !(0.0..100.0).contains(&k[0])
+                    || !ordered
+                    || !k.iter().all(|x| x.is_finite())
+                    || k[2] <= 0.0
+                {
                     return Err(AnalysisError::file(
                         file,
-                        format!("kinematics.{name}.knots[{i}] = {k:?}: percent must increase within [0, 100), values be finite, sd positive"),
+                        format!(
+                            "kinematics.{name}.knots[{i}] = {k:?}: percent must increase within [0, 100), values be finite, sd positive"
+                        ),
                     ));
                 }
             }
@@ -148,22 +173,46 @@ impl Norms {
             curves.insert(v, (PeriodicSpline::new(&mean), PeriodicSpline::new(&sd)));
         }
         if let Some(v) = Variable::GPS.iter().find(|v| !curves.contains_key(v)) {
-            return Err(AnalysisError::file(file, format!("kinematics: the GPS variable '{}' is missing", v.name())));
+            return Err(AnalysisError::file(
+                file,
+                format!("kinematics: the GPS variable '{}' is missing", v.name()),
+            ));
         }
         for (name, s) in &f.spatiotemporal {
-            if !crate::spatiotemporal::PARAMETERS.iter().any(|p| p.0 == name) || !s.mean.is_finite() || !s.sd.is_finite() || s.sd <= 0.0 {
+            if !crate::spatiotemporal::PARAMETERS
+                .iter()
+                .any(|p| p.0 == name)
+                || !s.mean.is_finite()
+                || !s.sd.is_finite()
+                || s.sd <= 0.0
+            {
                 return Err(AnalysisError::file(
                     file,
-                    format!("spatiotemporal.{name}: unknown parameter, or mean {} / sd {} not finite and positive", s.mean, s.sd),
+                    format!(
+                        "spatiotemporal.{name}: unknown parameter, or mean {} / sd {} not finite and positive",
+                        s.mean, s.sd
+                    ),
                 ));
             }
         }
         for (i, e) in f.emg.iter().enumerate() {
-            if let Some(w) = e.on.iter().find(|w| !(0.0 <= w[0] && w[0] < w[1] && w[1] <= 100.0)) {
-                return Err(AnalysisError::file(file, format!("emg[{i}] ({}): window {w:?} must satisfy 0 <= from < to <= 100", e.muscle)));
+            if let Some(w) =
+                e.on.iter()
+                    .find(|w| !(0.0 <= w[0] && w[0] < w[1] && w[1] <= 100.0))
+            {
+                return Err(AnalysisError::file(
+                    file,
+                    format!(
+                        "emg[{i}] ({}): window {w:?} must satisfy 0 <= from < to <= 100",
+                        e.muscle
+                    ),
+                ));
             }
             if e.model_muscles.is_empty() {
-                return Err(AnalysisError::file(file, format!("emg[{i}] ({}): model_muscles is empty", e.muscle)));
+                return Err(AnalysisError::file(
+                    file,
+                    format!("emg[{i}] ({}): model_muscles is empty", e.muscle),
+                ));
             }
         }
         Ok(Norms { file: f, curves })
@@ -179,7 +228,10 @@ impl Norms {
     pub fn band(&self, variable: Variable, points: usize) -> Option<Band> {
         let (m, s) = self.curves.get(&variable)?;
         let at = |k: usize| k as f64 / (points.max(2) - 1) as f64;
-        Some(Band { mean: (0..points).map(|k| m.eval(at(k))).collect(), sd: (0..points).map(|k| s.eval(at(k))).collect() })
+        Some(Band {
+            mean: (0..points).map(|k| m.eval(at(k))).collect(),
+            sd: (0..points).map(|k| s.eval(at(k))).collect(),
+        })
     }
 
     /// The spatiotemporal norm of parameter `name`.
@@ -208,8 +260,16 @@ mod tests {
         let text = std::fs::read_to_string(shipped_norms_path()).unwrap();
         let bad = text.replace("[72, 62.0, 5.5]", "[72, 62.0, -1]");
         let e = Norms::parse(&bad, "n.json").unwrap_err().to_string();
-        assert!(e.contains("n.json") && e.contains("kinematics.knee_flexion.knots[7]"), "{e}");
+        assert!(
+            e.contains("n.json") && e.contains("kinematics.knee_flexion.knots[7]"),
+            "{e}"
+        );
         let bad = text.replace("\"foot_progression\": {", "\"foot_progressio\": {");
-        assert!(Norms::parse(&bad, "n.json").unwrap_err().to_string().contains("foot_progressio"));
+        assert!(
+            Norms::parse(&bad, "n.json")
+                .unwrap_err()
+                .to_string()
+                .contains("foot_progressio")
+        );
     }
 }

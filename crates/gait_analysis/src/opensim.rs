@@ -35,8 +35,12 @@ pub struct Storage {
 }
 
 fn write_storage(name: &str, in_degrees: bool, columns: &[String], rows: &[Vec<f64>]) -> String {
-    let mut s =
-        format!("{name}\nversion=1\nnRows={}\nnColumns={}\ninDegrees={}\nendheader\n", rows.len(), columns.len(), if in_degrees { "yes" } else { "no" });
+    let mut s = format!(
+        "{name}\nversion=1\nnRows={}\nnColumns={}\ninDegrees={}\nendheader\n",
+        rows.len(),
+        columns.len(),
+        if in_degrees { "yes" } else { "no" }
+    );
     s.push_str(&columns.join("\t"));
     s.push('\n');
     for r in rows {
@@ -50,7 +54,11 @@ fn write_storage(name: &str, in_degrees: bool, columns: &[String], rows: &[Vec<f
 /// Parses `.mot`/`.sto` text; `file` names it in errors. Checks `nRows` and `nColumns`.
 pub fn read_storage(text: &str, file: &str) -> Result<Storage, AnalysisError> {
     let mut lines = text.lines();
-    let name = lines.next().ok_or_else(|| AnalysisError::file(file, "empty file"))?.trim().to_string();
+    let name = lines
+        .next()
+        .ok_or_else(|| AnalysisError::file(file, "empty file"))?
+        .trim()
+        .to_string();
     let (mut rows_n, mut cols_n, mut in_degrees) = (None, None, false);
     for line in lines.by_ref() {
         let line = line.trim();
@@ -58,7 +66,11 @@ pub fn read_storage(text: &str, file: &str) -> Result<Storage, AnalysisError> {
             break;
         }
         if let Some((k, v)) = line.split_once('=') {
-            let int = || v.trim().parse::<usize>().map_err(|_| AnalysisError::file(file, format!("header {k}: '{v}' is not a count")));
+            let int = || {
+                v.trim().parse::<usize>().map_err(|_| {
+                    AnalysisError::file(file, format!("header {k}: '{v}' is not a count"))
+                })
+            };
             match k.trim() {
                 "nRows" => rows_n = Some(int()?),
                 "nColumns" => cols_n = Some(int()?),
@@ -67,24 +79,47 @@ pub fn read_storage(text: &str, file: &str) -> Result<Storage, AnalysisError> {
             }
         }
     }
-    let columns: Vec<String> =
-        lines.next().ok_or_else(|| AnalysisError::file(file, "no column labels after endheader"))?.split('\t').map(|s| s.trim().to_string()).collect();
+    let columns: Vec<String> = lines
+        .next()
+        .ok_or_else(|| AnalysisError::file(file, "no column labels after endheader"))?
+        .split('\t')
+        .map(|s| s.trim().to_string())
+        .collect();
     let mut rows = Vec::new();
     for (i, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-        let r: Vec<f64> =
-            line.split('\t').map(|c| c.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|e| AnalysisError::file(file, format!("data row {i}: {e}")))?;
+        let r: Vec<f64> = line
+            .split('\t')
+            .map(|c| c.trim().parse::<f64>())
+            .collect::<Result<_, _>>()
+            .map_err(|e| AnalysisError::file(file, format!("data row {i}: {e}")))?;
         if r.len() != columns.len() {
-            return Err(AnalysisError::file(file, format!("data row {i}: {} values for {} columns", r.len(), columns.len())));
+            return Err(AnalysisError::file(
+                file,
+                format!(
+                    "data row {i}: {} values for {} columns",
+                    r.len(),
+                    columns.len()
+                ),
+            ));
         }
         rows.push(r);
     }
     if rows_n != Some(rows.len()) || cols_n != Some(columns.len()) {
         return Err(AnalysisError::file(
             file,
-            format!("header nRows={rows_n:?} nColumns={cols_n:?}, the data have {} rows of {} columns", rows.len(), columns.len()),
+            format!(
+                "header nRows={rows_n:?} nColumns={cols_n:?}, the data have {} rows of {} columns",
+                rows.len(),
+                columns.len()
+            ),
         ));
     }
-    Ok(Storage { name, in_degrees, columns, rows })
+    Ok(Storage {
+        name,
+        in_degrees,
+        columns,
+        rows,
+    })
 }
 
 /// The `.mot` text of configurations `q` at `time` (see the module docs).
@@ -98,7 +133,11 @@ pub fn kinematics_mot(model: &Model, time: &[f64], q: &[Vec<f64>]) -> String {
             let mut r = vec![*t];
             for b in &model.bodies {
                 let k = b.idx_q;
-                let rv = |s: &[f64]| skeleton::model::quat_log(DQuat::from_slice(s)).to_array().map(f64::to_degrees);
+                let rv = |s: &[f64]| {
+                    skeleton::model::quat_log(DQuat::from_slice(s))
+                        .to_array()
+                        .map(f64::to_degrees)
+                };
                 match b.joint {
                     JointKind::Free => {
                         r.extend_from_slice(&q[k..k + 3]);
@@ -116,10 +155,22 @@ pub fn kinematics_mot(model: &Model, time: &[f64], q: &[Vec<f64>]) -> String {
 }
 
 /// Configurations back from a [`kinematics_mot`] storage of `model`.
-pub fn configurations_from_mot(model: &Model, s: &Storage, file: &str) -> Result<Vec<Vec<f64>>, AnalysisError> {
-    let expected: Vec<String> = std::iter::once("time".to_string()).chain((0..model.nv).map(|i| model.dof_name(i))).collect();
+pub fn configurations_from_mot(
+    model: &Model,
+    s: &Storage,
+    file: &str,
+) -> Result<Vec<Vec<f64>>, AnalysisError> {
+    let expected: Vec<String> = std::iter::once("time".to_string())
+        .chain((0..model.nv).map(|i| model.dof_name(i)))
+        .collect();
     if s.columns != expected || !s.in_degrees {
-        return Err(AnalysisError::file(file, format!("columns (and inDegrees=yes) must be the model's DoFs: {}", expected.join(", "))));
+        return Err(AnalysisError::file(
+            file,
+            format!(
+                "columns (and inDegrees=yes) must be the model's DoFs: {}",
+                expected.join(", ")
+            ),
+        ));
     }
     Ok(s.rows
         .iter()
@@ -127,7 +178,12 @@ pub fn configurations_from_mot(model: &Model, s: &Storage, file: &str) -> Result
             let mut q = model.neutral();
             for b in &model.bodies {
                 let (k, v) = (b.idx_q, 1 + b.idx_v);
-                let quat = |c: &[f64]| skeleton::model::quat_exp(DVec3::new(c[0], c[1], c[2]) * std::f64::consts::PI / 180.0).to_array();
+                let quat = |c: &[f64]| {
+                    skeleton::model::quat_exp(
+                        DVec3::new(c[0], c[1], c[2]) * std::f64::consts::PI / 180.0,
+                    )
+                    .to_array()
+                };
                 match b.joint {
                     JointKind::Free => {
                         q[k..k + 3].copy_from_slice(&r[v..v + 3]);
@@ -145,8 +201,14 @@ pub fn configurations_from_mot(model: &Model, s: &Storage, file: &str) -> Result
 
 /// The `.sto` text of muscle activations.
 pub fn activations_sto(time: &[f64], m: &MuscleTracks) -> String {
-    let columns: Vec<String> = std::iter::once("time".to_string()).chain(m.names.iter().cloned()).collect();
-    let rows: Vec<Vec<f64>> = time.iter().zip(&m.activation).map(|(t, a)| std::iter::once(*t).chain(a.iter().copied()).collect()).collect();
+    let columns: Vec<String> = std::iter::once("time".to_string())
+        .chain(m.names.iter().cloned())
+        .collect();
+    let rows: Vec<Vec<f64>> = time
+        .iter()
+        .zip(&m.activation)
+        .map(|(t, a)| std::iter::once(*t).chain(a.iter().copied()).collect())
+        .collect();
     write_storage("activations", false, &columns, &rows)
 }
 
@@ -193,7 +255,9 @@ mod tests {
     fn kinematics_round_trip_through_a_mot_file() {
         let model = anatomy::Anatomy::shipped().unwrap().skeleton;
         let cycle = motion::reference_gait::reference_cycle(&model, &Default::default()).unwrap();
-        let time: Vec<f64> = (0..cycle.frames.len()).map(|k| k as f64 * cycle.frame_time).collect();
+        let time: Vec<f64> = (0..cycle.frames.len())
+            .map(|k| k as f64 * cycle.frame_time)
+            .collect();
         let text = kinematics_mot(&model, &time, &cycle.frames);
         let s = read_storage(&text, "k.mot").unwrap();
         assert_eq!(s.columns.len(), 1 + model.nv);
@@ -207,6 +271,11 @@ mod tests {
             assert!(d.iter().all(|x| x.abs() < 1e-9), "{d:?}");
         }
         let broken = text.replacen("nRows=", "nRows=1", 1);
-        assert!(read_storage(&broken, "k.mot").unwrap_err().to_string().contains("nRows"));
+        assert!(
+            read_storage(&broken, "k.mot")
+                .unwrap_err()
+                .to_string()
+                .contains("nRows")
+        );
     }
 }

@@ -17,7 +17,11 @@ pub fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), AnalysisError> 
 /// [`write_atomically`] with the temporary file wrapped by `wrap` before
 /// the bytes are written (tests wrap it in a writer that fails after N
 /// bytes, as a full disk does).
-pub fn write_atomically_through<W: Write>(path: &Path, bytes: &[u8], wrap: impl FnOnce(File) -> W) -> Result<(), AnalysisError> {
+pub fn write_atomically_through<W: Write>(
+    path: &Path,
+    bytes: &[u8],
+    wrap: impl FnOnce(File) -> W,
+) -> Result<(), AnalysisError> {
     let tmp = temporary_beside(path);
     let result = (|| {
         let mut writer = wrap(File::create(&tmp)?);
@@ -36,13 +40,18 @@ pub fn write_atomically_through<W: Write>(path: &Path, bytes: &[u8], wrap: impl 
 /// Checks that files can be created in `dir` (created if absent) before a
 /// long computation writes there; the error names the folder.
 pub fn check_writable(dir: &Path) -> Result<(), AnalysisError> {
-    std::fs::create_dir_all(dir).map_err(|e| AnalysisError::file(dir.display(), format!("cannot create: {e}")))?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| AnalysisError::file(dir.display(), format!("cannot create: {e}")))?;
     let probe = temporary_beside(&dir.join("write-probe"));
-    File::create(&probe).and_then(|_| std::fs::remove_file(&probe)).map_err(|e| AnalysisError::file(dir.display(), format!("cannot write in it: {e}")))
+    File::create(&probe)
+        .and_then(|_| std::fs::remove_file(&probe))
+        .map_err(|e| AnalysisError::file(dir.display(), format!("cannot write in it: {e}")))
 }
 
 fn temporary_beside(path: &Path) -> PathBuf {
-    let name = path.file_name().map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
+    let name = path
+        .file_name()
+        .map_or_else(|| "output".into(), |n| n.to_string_lossy().into_owned());
     path.with_file_name(format!(".{name}.{}.tmp", std::process::id()))
 }
 
@@ -59,7 +68,10 @@ mod tests {
     impl<W: Write> Write for FullAfter<W> {
         fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
             if self.budget == 0 {
-                return Err(std::io::Error::new(std::io::ErrorKind::StorageFull, "no space left on device"));
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::StorageFull,
+                    "no space left on device",
+                ));
             }
             let n = buf.len().min(self.budget);
             self.budget -= n;
@@ -82,13 +94,34 @@ mod tests {
         let dir = scratch("full");
         let path = dir.join("trajectory.csv");
         write_atomically(&path, b"old,complete\n").unwrap();
-        let e = write_atomically_through(&path, &[b'x'; 10_000], |f| FullAfter { inner: f, budget: 4096 }).unwrap_err().to_string();
-        assert!(e.contains("trajectory.csv") && e.contains("no space left"), "{e}");
+        let e = write_atomically_through(&path, &[b'x'; 10_000], |f| FullAfter {
+            inner: f,
+            budget: 4096,
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("trajectory.csv") && e.contains("no space left"),
+            "{e}"
+        );
         assert_eq!(std::fs::read(&path).unwrap(), b"old,complete\n");
-        let left: Vec<_> = std::fs::read_dir(&dir).unwrap().map(|e| e.unwrap().file_name()).collect();
-        assert_eq!(left, vec![std::ffi::OsString::from("trajectory.csv")], "the temporary must be removed");
+        let left: Vec<_> = std::fs::read_dir(&dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(
+            left,
+            vec![std::ffi::OsString::from("trajectory.csv")],
+            "the temporary must be removed"
+        );
         // A new file that fails is never created at all.
-        assert!(write_atomically_through(&dir.join("new.csv"), &[b'x'; 100], |f| FullAfter { inner: f, budget: 10 }).is_err());
+        assert!(
+            write_atomically_through(&dir.join("new.csv"), &[b'x'; 100], |f| FullAfter {
+                inner: f,
+                budget: 10
+            })
+            .is_err()
+        );
         assert!(!dir.join("new.csv").exists());
         std::fs::remove_dir_all(&dir).unwrap();
     }
@@ -98,10 +131,19 @@ mod tests {
         let dir = scratch("unwritable");
         let blocker = dir.join("a-file");
         std::fs::write(&blocker, "").unwrap();
-        let e = check_writable(&blocker.join("run")).unwrap_err().to_string();
-        assert!(e.contains("a-file/run") && e.contains("cannot create"), "{e}");
+        let e = check_writable(&blocker.join("run"))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("a-file/run") && e.contains("cannot create"),
+            "{e}"
+        );
         check_writable(&dir.join("run")).unwrap();
-        assert_eq!(std::fs::read_dir(dir.join("run")).unwrap().count(), 0, "the probe is removed");
+        assert_eq!(
+            std::fs::read_dir(dir.join("run")).unwrap().count(),
+            0,
+            "the probe is removed"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

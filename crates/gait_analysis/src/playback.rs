@@ -45,7 +45,12 @@ pub struct PlaybackOptions {
 
 impl Default for PlaybackOptions {
     fn default() -> Self {
-        PlaybackOptions { contact_height: motion::reference_gait::BLEND_HEIGHT, cutoff: 6.0, contact_speed: None, min_contact_frames: 1 }
+        PlaybackOptions {
+            contact_height: motion::reference_gait::BLEND_HEIGHT,
+            cutoff: 6.0,
+            contact_speed: None,
+            min_contact_frames: 1,
+        }
     }
 }
 
@@ -61,14 +66,28 @@ pub fn foot_points(model: &Model, rig: &ClinicalRig) -> [Vec<usize>; 2] {
             None => return false,
         }
     };
-    Side::BOTH.map(|s| data.contact.points.iter().enumerate().filter(|(_, p)| below(p.body, rig.foot(s))).map(|(i, _)| i).collect())
+    Side::BOTH.map(|s| {
+        data.contact
+            .points
+            .iter()
+            .enumerate()
+            .filter(|(_, p)| below(p.body, rig.foot(s)))
+            .map(|(i, _)| i)
+            .collect()
+    })
 }
 
 /// The world positions, m, of the contact corners `points` (from
 /// [`foot_points`]) within `contact_height` of the ground at the poses in
 /// `data` (after forward kinematics): the foot is in contact when there is any.
 pub fn low_corners(data: &Data, points: &[usize], contact_height: f64) -> Vec<DVec3> {
-    points.iter().map(|&i| data.pose[data.contact.points[i].body].point_to_parent(data.contact.points[i].local)).filter(|p| p.y <= contact_height).collect()
+    points
+        .iter()
+        .map(|&i| {
+            data.pose[data.contact.points[i].body].point_to_parent(data.contact.points[i].local)
+        })
+        .filter(|p| p.y <= contact_height)
+        .collect()
 }
 
 /// Per-frame foot state of one cycle: contact flag and COP per foot, and the COM.
@@ -79,27 +98,51 @@ struct CycleFrame {
 }
 
 /// Plays `cycle` (made for `model`) for `seconds` from its frame 0 (left initial contact).
-pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: PlaybackOptions) -> Result<Trajectory, AnalysisError> {
+pub fn playback(
+    model: &Model,
+    cycle: &ReferenceCycle,
+    seconds: f64,
+    options: PlaybackOptions,
+) -> Result<Trajectory, AnalysisError> {
     if !(seconds.is_finite() && seconds > 0.0) {
-        return Err(AnalysisError::Input(format!("playback: seconds must be positive, got {seconds}")));
+        return Err(AnalysisError::Input(format!(
+            "playback: seconds must be positive, got {seconds}"
+        )));
     }
     if !options.cutoff.is_finite() || options.cutoff <= 0.0 {
-        return Err(AnalysisError::Input(format!("playback: cutoff must be positive, got {} Hz", options.cutoff)));
+        return Err(AnalysisError::Input(format!(
+            "playback: cutoff must be positive, got {} Hz",
+            options.cutoff
+        )));
     }
     if !(options.contact_height.is_finite() && options.contact_height > 0.0) {
-        return Err(AnalysisError::Input(format!("playback: contact_height must be positive, got {} m", options.contact_height)));
+        return Err(AnalysisError::Input(format!(
+            "playback: contact_height must be positive, got {} m",
+            options.contact_height
+        )));
     }
     let rig = ClinicalRig::new(model)?;
     let points = foot_points(model, &rig);
-    if let Some(s) = Side::BOTH.into_iter().find(|s| points[s.index()].is_empty()) {
-        return Err(AnalysisError::Input(format!("{}: the {} foot has no contact boxes", model.source, s.name())));
+    if let Some(s) = Side::BOTH
+        .into_iter()
+        .find(|s| points[s.index()].is_empty())
+    {
+        return Err(AnalysisError::Input(format!(
+            "{}: the {} foot has no contact boxes",
+            model.source,
+            s.name()
+        )));
     }
     let n = cycle.frames.len();
     let mut data = Data::new(model);
     // Corner positions one frame before and after each frame, for the speed rule.
     let corner_at = |data: &mut Data, k: i64| -> Vec<DVec3> {
         forward_kinematics_positions(model, data, &cycle.frame(k));
-        data.contact.points.iter().map(|p| data.pose[p.body].point_to_parent(p.local)).collect()
+        data.contact
+            .points
+            .iter()
+            .map(|p| data.pose[p.body].point_to_parent(p.local))
+            .collect()
     };
     let frames: Vec<CycleFrame> = (0..n as i64)
         .map(|k| {
@@ -130,7 +173,11 @@ pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: Pl
                     cop[s.index()] = DVec3::new(c.x, 0.0, c.z);
                 }
             }
-            CycleFrame { contact, cop, com: center_of_mass(model, &data) }
+            CycleFrame {
+                contact,
+                cop,
+                com: center_of_mass(model, &data),
+            }
         })
         .collect();
     let mut frames = frames;
@@ -140,9 +187,18 @@ pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: Pl
     let mass = model.total_mass();
     let h = cycle.frame_time;
     let com: Vec<DVec3> = frames.iter().map(|f| f.com).collect();
-    let com_acc = filtered_acceleration(&com, DVec3::new(0.0, 0.0, cycle.stride), h, options.cutoff);
+    let com_acc =
+        filtered_acceleration(&com, DVec3::new(0.0, 0.0, cycle.stride), h, options.cutoff);
     let total = (seconds / h).round() as usize + 1;
-    let mut t = Trajectory::new(&[model.bodies[rig.foot(Side::Left)].name.clone(), model.bodies[rig.foot(Side::Right)].name.clone()], None, false, false);
+    let mut t = Trajectory::new(
+        &[
+            model.bodies[rig.foot(Side::Left)].name.clone(),
+            model.bodies[rig.foot(Side::Right)].name.clone(),
+        ],
+        None,
+        false,
+        false,
+    );
     for k in 0..total {
         let j = k % n;
         let force = (com_acc[j] - model.gravity) * mass;
@@ -155,7 +211,11 @@ pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: Pl
             let c: &mut ContactTrack = &mut t.contacts[s.index()];
             let w = weights[j][s.index()];
             c.force.push(force * w);
-            c.cop.push(if at(j).contact[s.index()] { at(j).cop[s.index()] + shift } else { DVec3::ZERO });
+            c.cop.push(if at(j).contact[s.index()] {
+                at(j).cop[s.index()] + shift
+            } else {
+                DVec3::ZERO
+            });
         }
     }
     Ok(t)
@@ -166,7 +226,11 @@ pub fn playback(model: &Model, cycle: &ReferenceCycle, seconds: f64, options: Pl
 fn filtered_acceleration(x: &[DVec3], advance: DVec3, h: f64, cutoff: f64) -> Vec<DVec3> {
     let n = x.len();
     let period = n as f64 * h;
-    let detrended: Vec<DVec3> = x.iter().enumerate().map(|(k, p)| *p - advance * (k as f64 / n as f64)).collect();
+    let detrended: Vec<DVec3> = x
+        .iter()
+        .enumerate()
+        .map(|(k, p)| *p - advance * (k as f64 / n as f64))
+        .collect();
     let harmonics = ((cutoff * period).floor() as usize).min((n - 1) / 2);
     let mut acc = vec![DVec3::ZERO; n];
     for m in 1..=harmonics {
@@ -217,7 +281,10 @@ fn support_weights(contact: &[[bool; 2]]) -> Result<Vec<[f64; 2]>, AnalysisError
     let n = contact.len();
     let both = |k: usize| contact[k % n][0] && contact[k % n][1];
     if (0..n).all(both) {
-        return Err(AnalysisError::Input("playback: both feet touch the ground over the whole cycle; lower the contact height".into()));
+        return Err(AnalysisError::Input(
+            "playback: both feet touch the ground over the whole cycle; lower the contact height"
+                .into(),
+        ));
     }
     let mut w = vec![[0.0; 2]; n];
     for k in 0..n {
@@ -227,8 +294,16 @@ fn support_weights(contact: &[[bool; 2]]) -> Result<Vec<[f64; 2]>, AnalysisError
             [false, false] => {}
             [true, true] => {
                 // The double-support run around k: frames s..=e (periodic).
-                let s = (0..n).map(|d| (k + n - d) % n).take_while(|&i| both(i)).last().unwrap_or(k);
-                let e = (0..n).map(|d| (k + d) % n).take_while(|&i| both(i)).last().unwrap_or(k);
+                let s = (0..n)
+                    .map(|d| (k + n - d) % n)
+                    .take_while(|&i| both(i))
+                    .last()
+                    .unwrap_or(k);
+                let e = (0..n)
+                    .map(|d| (k + d) % n)
+                    .take_while(|&i| both(i))
+                    .last()
+                    .unwrap_or(k);
                 let before = contact[(s + n - 1) % n];
                 let len = (e + n - s) % n + 2;
                 let pos = (k + n - s) % n + 1;
@@ -256,20 +331,36 @@ mod tests {
             .map(|k| {
                 let t = k as f64 * h;
                 let tau = 2.0 * std::f64::consts::PI;
-                DVec3::new(0.0, 0.02 * (tau * t).sin() + 0.001 * (20.0 * tau * t).sin(), 1.3 * t)
+                DVec3::new(
+                    0.0,
+                    0.02 * (tau * t).sin() + 0.001 * (20.0 * tau * t).sin(),
+                    1.3 * t,
+                )
             })
             .collect();
         let a = filtered_acceleration(&x, DVec3::new(0.0, 0.0, 1.3), h, 6.0);
         for (k, a) in a.iter().enumerate() {
-            let want = -0.02 * (2.0 * std::f64::consts::PI).powi(2) * (2.0 * std::f64::consts::PI * k as f64 * h).sin();
-            assert!((a.y - want).abs() < 1e-9 && a.z.abs() < 1e-9, "frame {k}: {a} vs {want}");
+            let want = -0.02
+                * (2.0 * std::f64::consts::PI).powi(2)
+                * (2.0 * std::f64::consts::PI * k as f64 * h).sin();
+            assert!(
+                (a.y - want).abs() < 1e-9 && a.z.abs() < 1e-9,
+                "frame {k}: {a} vs {want}"
+            );
         }
     }
 
     #[test]
     fn double_support_passes_the_load_linearly_to_the_leading_foot() {
         // L alone, then both for three frames, then R alone.
-        let c = [[true, false], [true, true], [true, true], [true, true], [false, true], [false, true]];
+        let c = [
+            [true, false],
+            [true, true],
+            [true, true],
+            [true, true],
+            [false, true],
+            [false, true],
+        ];
         let w = support_weights(&c).unwrap();
         assert_eq!(w[0], [1.0, 0.0]);
         assert_eq!(w[1], [0.75, 0.25]);

@@ -60,13 +60,26 @@ struct Panel<'a> {
     emg: Vec<[f64; 2]>,
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>, p: &Panel) -> Result<(), String> {
-    let grid: Vec<f64> = (0..PLOT_POINTS).map(|k| 100.0 * k as f64 / (PLOT_POINTS - 1) as f64).collect();
-    let mut values: Vec<f64> = p.curves.iter().flat_map(|c| c.mean.iter().copied()).collect();
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    p: &Panel,
+) -> Result<(), String> {
+    let grid: Vec<f64> = (0..PLOT_POINTS)
+        .map(|k| 100.0 * k as f64 / (PLOT_POINTS - 1) as f64)
+        .collect();
+    let mut values: Vec<f64> = p
+        .curves
+        .iter()
+        .flat_map(|c| c.mean.iter().copied())
+        .collect();
     if let Some((m, s)) = &p.band {
         values.extend(m.iter().zip(s).flat_map(|(m, s)| [m - s, m + s]));
     }
-    let (mut lo, mut hi) = values.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| (a.min(v), b.max(v)));
+    let (mut lo, mut hi) = values
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+            (a.min(v), b.max(v))
+        });
     if !lo.is_finite() {
         (lo, hi) = (-1.0, 1.0);
     }
@@ -80,27 +93,65 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, plotters::coord::Shift>
         .y_label_area_size(40)
         .build_cartesian_2d(0f64..100f64, lo..hi)
         .map_err(|x| e(&x))?;
-    chart.configure_mesh().x_labels(6).y_labels(5).label_style(("sans-serif", 11)).light_line_style(WHITE.mix(0.0)).draw().map_err(|x| e(&x))?;
+    chart
+        .configure_mesh()
+        .x_labels(6)
+        .y_labels(5)
+        .label_style(("sans-serif", 11))
+        .light_line_style(WHITE.mix(0.0))
+        .draw()
+        .map_err(|x| e(&x))?;
     if let Some((m, s)) = &p.band {
-        let mut pts: Vec<(f64, f64)> = grid.iter().zip(m.iter().zip(s)).map(|(x, (m, s))| (*x, m + s)).collect();
-        pts.extend(grid.iter().zip(m.iter().zip(s)).rev().map(|(x, (m, s))| (*x, m - s)));
-        chart.draw_series(std::iter::once(Polygon::new(pts, BAND.mix(0.6).filled()))).map_err(|x| e(&x))?;
+        let mut pts: Vec<(f64, f64)> = grid
+            .iter()
+            .zip(m.iter().zip(s))
+            .map(|(x, (m, s))| (*x, m + s))
+            .collect();
+        pts.extend(
+            grid.iter()
+                .zip(m.iter().zip(s))
+                .rev()
+                .map(|(x, (m, s))| (*x, m - s)),
+        );
+        chart
+            .draw_series(std::iter::once(Polygon::new(pts, BAND.mix(0.6).filled())))
+            .map_err(|x| e(&x))?;
     }
     let bar = (hi - lo) * 0.04;
     for w in &p.emg {
-        chart.draw_series(std::iter::once(Rectangle::new([(w[0], lo), (w[1], lo + bar)], BAND.filled()))).map_err(|x| e(&x))?;
+        chart
+            .draw_series(std::iter::once(Rectangle::new(
+                [(w[0], lo), (w[1], lo + bar)],
+                BAND.filled(),
+            )))
+            .map_err(|x| e(&x))?;
     }
     for (s, t) in &p.toe_off {
-        chart.draw_series(LineSeries::new([(*t, lo), (*t, hi)], side_color(*s).mix(0.7).stroke_width(1))).map_err(|x| e(&x))?;
+        chart
+            .draw_series(LineSeries::new(
+                [(*t, lo), (*t, hi)],
+                side_color(*s).mix(0.7).stroke_width(1),
+            ))
+            .map_err(|x| e(&x))?;
     }
     for c in &p.curves {
-        chart.draw_series(LineSeries::new(grid.iter().copied().zip(c.mean.iter().copied()), side_color(c.side).stroke_width(2))).map_err(|x| e(&x))?;
+        chart
+            .draw_series(LineSeries::new(
+                grid.iter().copied().zip(c.mean.iter().copied()),
+                side_color(c.side).stroke_width(2),
+            ))
+            .map_err(|x| e(&x))?;
     }
     Ok(())
 }
 
 /// Draws `panels` (rows × cols, `None` left blank) into `path`.
-fn grid_figure(path: &Path, rows: usize, cols: usize, panels: &[Option<Panel>]) -> Result<(), AnalysisError> {
+fn grid_figure(
+    path: &Path,
+    rows: usize,
+    cols: usize,
+    panels: &[Option<Panel>],
+) -> Result<(), AnalysisError> {
     let fail = |m: String| AnalysisError::file(path.display(), m);
     let root = BitMapBackend::new(path, (cols as u32 * 330, rows as u32 * 220)).into_drawing_area();
     root.fill(&WHITE).map_err(|x| fail(x.to_string()))?;
@@ -113,22 +164,40 @@ fn grid_figure(path: &Path, rows: usize, cols: usize, panels: &[Option<Panel>]) 
 }
 
 fn toe_offs(a: &Analysis) -> Vec<(Side, f64)> {
-    Side::BOTH.iter().filter_map(|&s| a.toe_off_percent.get(s.name()).map(|&t| (s, t))).collect()
+    Side::BOTH
+        .iter()
+        .filter_map(|&s| a.toe_off_percent.get(s.name()).map(|&t| (s, t)))
+        .collect()
 }
 
 fn curves<'a>(a: &'a Analysis, name: &str) -> Vec<&'a Curve> {
-    Side::BOTH.iter().filter_map(|&s| a.curve(name, s)).collect()
+    Side::BOTH
+        .iter()
+        .filter_map(|&s| a.curve(name, s))
+        .collect()
 }
 
 /// Writes the figures into `dir`; returns their file names.
-pub fn write_figures(a: &Analysis, norms: &Norms, dir: &Path) -> Result<Vec<String>, AnalysisError> {
+pub fn write_figures(
+    a: &Analysis,
+    norms: &Norms,
+    dir: &Path,
+) -> Result<Vec<String>, AnalysisError> {
     font()?;
     use Variable::*;
     let layout = [
-        [Some(PelvisTilt), Some(PelvisObliquity), Some(PelvisRotation)],
+        [
+            Some(PelvisTilt),
+            Some(PelvisObliquity),
+            Some(PelvisRotation),
+        ],
         [Some(HipFlexion), Some(HipAdduction), Some(HipRotation)],
         [Some(KneeFlexion), Some(KneeAdduction), Some(KneeRotation)],
-        [Some(AnkleDorsiflexion), Some(AnkleInversion), Some(AnkleRotation)],
+        [
+            Some(AnkleDorsiflexion),
+            Some(AnkleInversion),
+            Some(AnkleRotation),
+        ],
         [None, None, Some(FootProgression)],
         [Some(TrunkTilt), Some(TrunkObliquity), Some(TrunkRotation)],
     ];
@@ -138,7 +207,13 @@ pub fn write_figures(a: &Analysis, norms: &Norms, dir: &Path) -> Result<Vec<Stri
         .map(|v| {
             v.map(|v| {
                 let band = norms.band(v, PLOT_POINTS).map(|b| (b.mean, b.sd));
-                Panel { title: format!("{} [deg]", v.label()), curves: curves(a, v.name()), band, toe_off: toe_offs(a), emg: vec![] }
+                Panel {
+                    title: format!("{} [deg]", v.label()),
+                    curves: curves(a, v.name()),
+                    band,
+                    toe_off: toe_offs(a),
+                    emg: vec![],
+                }
             })
         })
         .collect();
@@ -156,8 +231,18 @@ pub fn write_figures(a: &Analysis, norms: &Norms, dir: &Path) -> Result<Vec<Stri
         ("knee_power", "Knee power [W/kg]"),
         ("ankle_power", "Ankle power [W/kg]"),
     ];
-    let panels: Vec<Option<Panel>> =
-        kinetic.iter().map(|(n, t)| Some(Panel { title: t.to_string(), curves: curves(a, n), band: None, toe_off: toe_offs(a), emg: vec![] })).collect();
+    let panels: Vec<Option<Panel>> = kinetic
+        .iter()
+        .map(|(n, t)| {
+            Some(Panel {
+                title: t.to_string(),
+                curves: curves(a, n),
+                band: None,
+                toe_off: toe_offs(a),
+                emg: vec![],
+            })
+        })
+        .collect();
     names.push("kinetics.png".into());
     grid_figure(&dir.join(&names[1]), 3, 3, &panels)?;
 
@@ -172,26 +257,55 @@ pub fn write_figures(a: &Analysis, norms: &Norms, dir: &Path) -> Result<Vec<Stri
             let sides: Vec<Curve> = Side::BOTH
                 .iter()
                 .filter_map(|&s| {
-                    let parts: Vec<&Curve> = a.muscles.iter().filter(|c| c.side == s && e.model_muscles.contains(&c.name)).collect();
+                    let parts: Vec<&Curve> = a
+                        .muscles
+                        .iter()
+                        .filter(|c| c.side == s && e.model_muscles.contains(&c.name))
+                        .collect();
                     (!parts.is_empty()).then(|| Curve {
                         name: e.muscle.clone(),
                         unit: "1".into(),
                         side: s,
-                        mean: (0..PLOT_POINTS).map(|k| parts.iter().map(|c| c.mean[k]).sum::<f64>() / parts.len() as f64).collect(),
+                        mean: (0..PLOT_POINTS)
+                            .map(|k| {
+                                parts.iter().map(|c| c.mean[k]).sum::<f64>() / parts.len() as f64
+                            })
+                            .collect(),
                         sd: vec![0.0; PLOT_POINTS],
                         cycles: parts[0].cycles,
                     })
                 })
                 .collect();
-            let agreement = comps.iter().map(|c| format!("{} {:.0}%", &c.side.name()[..1].to_uppercase(), c.agreement)).collect::<Vec<_>>().join(", ");
-            panels.push((format!("{} activation (EMG match {agreement})", e.muscle), sides, e.on.clone()));
+            let agreement = comps
+                .iter()
+                .map(|c| format!("{} {:.0}%", &c.side.name()[..1].to_uppercase(), c.agreement))
+                .collect::<Vec<_>>()
+                .join(", ");
+            panels.push((
+                format!("{} activation (EMG match {agreement})", e.muscle),
+                sides,
+                e.on.clone(),
+            ));
         }
         let owned: Vec<Option<Panel>> = panels
             .iter()
-            .map(|(t, cs, on)| Some(Panel { title: t.clone(), curves: cs.iter().collect(), band: None, toe_off: toe_offs(a), emg: on.clone() }))
+            .map(|(t, cs, on)| {
+                Some(Panel {
+                    title: t.clone(),
+                    curves: cs.iter().collect(),
+                    band: None,
+                    toe_off: toe_offs(a),
+                    emg: on.clone(),
+                })
+            })
             .collect();
         names.push("muscles.png".into());
-        grid_figure(&dir.join(names.last().unwrap_or(&String::new())), owned.len().div_ceil(2), 2, &owned)?;
+        grid_figure(
+            &dir.join(names.last().unwrap_or(&String::new())),
+            owned.len().div_ceil(2),
+            2,
+            &owned,
+        )?;
     }
 
     names.push("gps.png".into());
@@ -204,12 +318,27 @@ fn map_figure(a: &Analysis, path: &Path) -> Result<(), AnalysisError> {
     let fail = |m: String| AnalysisError::file(path.display(), m);
     let root = BitMapBackend::new(path, (900, 360)).into_drawing_area();
     root.fill(&WHITE).map_err(|x| fail(x.to_string()))?;
-    let mut labels: Vec<String> = Variable::GPS.iter().map(|v| v.name().replace('_', " ")).collect();
+    let mut labels: Vec<String> = Variable::GPS
+        .iter()
+        .map(|v| v.name().replace('_', " "))
+        .collect();
     labels.push("GPS".into());
-    let top = a.gps.sides.iter().flat_map(|s| s.gvs.iter().map(|g| g.1).chain([s.gps])).fold(1.6f64, f64::max) * 1.15;
+    let top = a
+        .gps
+        .sides
+        .iter()
+        .flat_map(|s| s.gvs.iter().map(|g| g.1).chain([s.gps]))
+        .fold(1.6f64, f64::max)
+        * 1.15;
     let n = labels.len();
     let mut chart = ChartBuilder::on(&root)
-        .caption(format!("Movement Analysis Profile — GPS {:.2}° overall", a.gps.overall), ("sans-serif", 17))
+        .caption(
+            format!(
+                "Movement Analysis Profile — GPS {:.2}° overall",
+                a.gps.overall
+            ),
+            ("sans-serif", 17),
+        )
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(45)
@@ -220,7 +349,11 @@ fn map_figure(a: &Analysis, path: &Path) -> Result<(), AnalysisError> {
         .x_labels(n * 2)
         .x_label_formatter(&|x| {
             let i = x.floor() as usize;
-            if (x - i as f64 - 0.5).abs() < 0.26 { labels.get(i).cloned().unwrap_or_default() } else { String::new() }
+            if (x - i as f64 - 0.5).abs() < 0.26 {
+                labels.get(i).cloned().unwrap_or_default()
+            } else {
+                String::new()
+            }
         })
         .y_desc("GVS [deg]")
         .label_style(("sans-serif", 10))
@@ -231,7 +364,12 @@ fn map_figure(a: &Analysis, path: &Path) -> Result<(), AnalysisError> {
         let off = if s.side == Side::Left { 0.1 } else { 0.5 };
         let values = s.gvs.iter().map(|g| g.1).chain([s.gps]);
         chart
-            .draw_series(values.enumerate().map(|(i, v)| Rectangle::new([(i as f64 + off, 0.0), (i as f64 + off + 0.4, v)], side_color(s.side).filled())))
+            .draw_series(values.enumerate().map(|(i, v)| {
+                Rectangle::new(
+                    [(i as f64 + off, 0.0), (i as f64 + off + 0.4, v)],
+                    side_color(s.side).filled(),
+                )
+            }))
             .map_err(|x| fail(x.to_string()))?;
     }
     root.present().map_err(|x| fail(x.to_string()))

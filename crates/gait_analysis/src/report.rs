@@ -11,7 +11,9 @@ use crate::events::{EventOptions, GaitEvent, detect_events};
 use crate::feet::foot_contacts;
 use crate::gps::{Profile, profile};
 use crate::kinetics::{SERIES, grf_percent_bw, inverse_dynamics};
-use crate::muscles::{agreement, cost_of_transport, flags_of_windows, group_mean, group_units, on_flags, windows};
+use crate::muscles::{
+    agreement, cost_of_transport, flags_of_windows, group_mean, group_units, on_flags, windows,
+};
 use crate::norms::{Norms, ScalarNorm};
 use crate::spatiotemporal::{FootKinematics, Spatiotemporal, spatiotemporal};
 use crate::trajectory::Trajectory;
@@ -99,8 +101,15 @@ struct Feet<'a> {
 
 impl Feet<'_> {
     fn interp(&self, t: f64) -> (usize, f64) {
-        let k = self.time.partition_point(|&x| x <= t).clamp(1, self.time.len() - 1) - 1;
-        (k, ((t - self.time[k]) / (self.time[k + 1] - self.time[k])).clamp(0.0, 1.0))
+        let k = self
+            .time
+            .partition_point(|&x| x <= t)
+            .clamp(1, self.time.len() - 1)
+            - 1;
+        (
+            k,
+            ((t - self.time[k]) / (self.time[k + 1] - self.time[k])).clamp(0.0, 1.0),
+        )
     }
 }
 
@@ -113,8 +122,18 @@ impl FootKinematics for Feet<'_> {
 
     fn mean_foot_progression(&self, side: Side, t0: f64, t1: f64) -> f64 {
         let p = &self.progression[side.index()];
-        let inside: Vec<f64> = self.time.iter().zip(p).filter(|(t, _)| (t0..=t1).contains(*t)).map(|(_, v)| *v).collect();
-        if inside.is_empty() { p[self.interp(t0).0] } else { inside.iter().sum::<f64>() / inside.len() as f64 }
+        let inside: Vec<f64> = self
+            .time
+            .iter()
+            .zip(p)
+            .filter(|(t, _)| (t0..=t1).contains(*t))
+            .map(|(_, v)| *v)
+            .collect();
+        if inside.is_empty() {
+            p[self.interp(t0).0]
+        } else {
+            inside.iter().sum::<f64>() / inside.len() as f64
+        }
     }
 }
 
@@ -123,40 +142,85 @@ impl FootKinematics for Feet<'_> {
 fn heel_point(model: &Model, talus: usize) -> glam::DVec3 {
     let mut data = Data::new(model);
     forward_kinematics_positions(model, &mut data, &model.neutral());
-    let corners: Vec<glam::DVec3> = data.contact.points.iter().filter(|p| p.body == talus).map(|p| p.local).collect();
+    let corners: Vec<glam::DVec3> = data
+        .contact
+        .points
+        .iter()
+        .filter(|p| p.body == talus)
+        .map(|p| p.local)
+        .collect();
     let rot = data.pose[talus].rot;
-    let back = corners.iter().map(|c| (rot * *c).z).fold(f64::INFINITY, f64::min);
-    let rear: Vec<&glam::DVec3> = corners.iter().filter(|c| (rot * **c).z <= back + 1e-6).collect();
-    if rear.is_empty() { glam::DVec3::ZERO } else { rear.iter().fold(glam::DVec3::ZERO, |a, c| a + **c) / rear.len() as f64 }
+    let back = corners
+        .iter()
+        .map(|c| (rot * *c).z)
+        .fold(f64::INFINITY, f64::min);
+    let rear: Vec<&glam::DVec3> = corners
+        .iter()
+        .filter(|c| (rot * **c).z <= back + 1e-6)
+        .collect();
+    if rear.is_empty() {
+        glam::DVec3::ZERO
+    } else {
+        rear.iter().fold(glam::DVec3::ZERO, |a, c| a + **c) / rear.len() as f64
+    }
 }
 
 /// Leg length, m: height of the hip joint centres above the lowest contact point at the neutral pose.
 fn leg_length(model: &Model, rig: &ClinicalRig) -> f64 {
     let mut data = Data::new(model);
     forward_kinematics_positions(model, &mut data, &model.neutral());
-    let sole = data.contact.points.iter().map(|p| data.pose[p.body].point_to_parent(p.local).y).fold(f64::INFINITY, f64::min);
-    let hip = Side::BOTH.iter().map(|&s| data.pose[rig.leg(s)[0]].pos.y).sum::<f64>() / 2.0;
+    let sole = data
+        .contact
+        .points
+        .iter()
+        .map(|p| data.pose[p.body].point_to_parent(p.local).y)
+        .fold(f64::INFINITY, f64::min);
+    let hip = Side::BOTH
+        .iter()
+        .map(|&s| data.pose[rig.leg(s)[0]].pos.y)
+        .sum::<f64>()
+        / 2.0;
     hip - sole
 }
 
 /// Mean and SD over the cycles of `side` of per-frame `series`, on `points` points.
-fn cycle_curve(time: &[f64], series: &[f64], cycles: &[&Cycle], points: usize) -> Result<(Vec<f64>, Vec<f64>), AnalysisError> {
-    let curves: Vec<Vec<f64>> = cycles.iter().map(|c| normalise(time, series, c.start, c.end, points)).collect::<Result<_, _>>()?;
+fn cycle_curve(
+    time: &[f64],
+    series: &[f64],
+    cycles: &[&Cycle],
+    points: usize,
+) -> Result<(Vec<f64>, Vec<f64>), AnalysisError> {
+    let curves: Vec<Vec<f64>> = cycles
+        .iter()
+        .map(|c| normalise(time, series, c.start, c.end, points))
+        .collect::<Result<_, _>>()?;
     Ok(mean_sd(&curves))
 }
 
 /// Analyses `trajectory` of `model` against `norms`; `source` labels it.
-pub fn analyse(model: &Model, trajectory: &Trajectory, norms: &Norms, source: &str) -> Result<Analysis, AnalysisError> {
+pub fn analyse(
+    model: &Model,
+    trajectory: &Trajectory,
+    norms: &Norms,
+    source: &str,
+) -> Result<Analysis, AnalysisError> {
     trajectory.validate(model, source)?;
     let rig = ClinicalRig::new(model)?;
     let time = &trajectory.time;
     let feet = foot_contacts(model, &rig, trajectory)?;
-    let vertical = [feet[0].force.iter().map(|f| f.y).collect(), feet[1].force.iter().map(|f| f.y).collect()];
+    let vertical = [
+        feet[0].force.iter().map(|f| f.y).collect(),
+        feet[1].force.iter().map(|f| f.y).collect(),
+    ];
     let events = detect_events(time, &vertical, EventOptions::default());
     let cycles = segment_cycles(&events);
     let side_cycles = |s: Side| -> Vec<&Cycle> { cycles.iter().filter(|c| c.side == s).collect() };
     if Side::BOTH.iter().all(|&s| side_cycles(s).is_empty()) {
-        return Err(AnalysisError::Input(format!("{source}: no complete gait cycle in {:.2} s ({} events)", trajectory.duration(), events.len())));
+        return Err(AnalysisError::Input(format!(
+            "{source}: no complete gait cycle in {:.2} s ({} events)",
+            trajectory.duration(),
+            events.len()
+        )));
     }
     // Per-frame kinematics.
     let mut data = Data::new(model);
@@ -166,13 +230,28 @@ pub fn analyse(model: &Model, trajectory: &Trajectory, norms: &Norms, source: &s
     for q in &trajectory.q {
         angles.push(rig.angles_at(model, &mut data, q));
         for s in Side::BOTH {
-            heel[s.index()].push(data.pose[rig.foot(s)].point_to_parent(heels[s.index()]).to_array());
+            heel[s.index()].push(
+                data.pose[rig.foot(s)]
+                    .point_to_parent(heels[s.index()])
+                    .to_array(),
+            );
         }
     }
-    let per_side = |v: Variable, s: Side| -> Vec<f64> { angles.iter().map(|a| a[s.index()][v.index()]).collect() };
+    let per_side = |v: Variable, s: Side| -> Vec<f64> {
+        angles.iter().map(|a| a[s.index()][v.index()]).collect()
+    };
     let progression = Side::BOTH.map(|s| per_side(Variable::FootProgression, s));
-    let foot_kin = Feet { time, heel, progression };
-    let table = spatiotemporal(&cycles, &foot_kin, model.gravity.length(), leg_length(model, &rig))?;
+    let foot_kin = Feet {
+        time,
+        heel,
+        progression,
+    };
+    let table = spatiotemporal(
+        &cycles,
+        &foot_kin,
+        model.gravity.length(),
+        leg_length(model, &rig),
+    )?;
 
     let mut kinematics = Vec::new();
     let mut gps_cycles: [Vec<[Vec<f64>; 9]>; 2] = [vec![], vec![]];
@@ -182,15 +261,32 @@ pub fn analyse(model: &Model, trajectory: &Trajectory, norms: &Norms, source: &s
         if cs.is_empty() {
             continue;
         }
-        toe_off_percent.insert(s.name().to_string(), cs.iter().map(|c| c.percent(c.toe_off)).sum::<f64>() / cs.len() as f64);
+        toe_off_percent.insert(
+            s.name().to_string(),
+            cs.iter().map(|c| c.percent(c.toe_off)).sum::<f64>() / cs.len() as f64,
+        );
         for v in Variable::ALL {
             let (mean, sd) = cycle_curve(time, &per_side(v, s), &cs, PLOT_POINTS)?;
-            kinematics.push(Curve { name: v.name().to_string(), unit: "deg".into(), side: s, mean, sd, cycles: cs.len() });
+            kinematics.push(Curve {
+                name: v.name().to_string(),
+                unit: "deg".into(),
+                side: s,
+                mean,
+                sd,
+                cycles: cs.len(),
+            });
         }
         let gps_series: Vec<Vec<f64>> = Variable::GPS.iter().map(|&v| per_side(v, s)).collect();
         for c in &cs {
-            let curves: Vec<Vec<f64>> = gps_series.iter().map(|x| normalise(time, x, c.start, c.end, INDEX_POINTS)).collect::<Result<_, _>>()?;
-            gps_cycles[s.index()].push(curves.try_into().map_err(|_| AnalysisError::Input("GPS curves".into()))?);
+            let curves: Vec<Vec<f64>> = gps_series
+                .iter()
+                .map(|x| normalise(time, x, c.start, c.end, INDEX_POINTS))
+                .collect::<Result<_, _>>()?;
+            gps_cycles[s.index()].push(
+                curves
+                    .try_into()
+                    .map_err(|_| AnalysisError::Input("GPS curves".into()))?,
+            );
         }
     }
     let gps = profile(&gps_cycles, norms)?;
@@ -203,15 +299,36 @@ pub fn analyse(model: &Model, trajectory: &Trajectory, norms: &Norms, source: &s
             continue;
         }
         let grf = grf_percent_bw(model, s, &feet[s.index()].force);
-        for (i, name) in ["grf_anterior", "grf_vertical", "grf_medial"].iter().enumerate() {
+        for (i, name) in ["grf_anterior", "grf_vertical", "grf_medial"]
+            .iter()
+            .enumerate()
+        {
             let series: Vec<f64> = grf.iter().map(|g| g[i]).collect();
             let (mean, sd) = cycle_curve(time, &series, &cs, PLOT_POINTS)?;
-            kinetics.push(Curve { name: name.to_string(), unit: "% BW".into(), side: s, mean, sd, cycles: cs.len() });
+            kinetics.push(Curve {
+                name: name.to_string(),
+                unit: "% BW".into(),
+                side: s,
+                mean,
+                sd,
+                cycles: cs.len(),
+            });
         }
         for (name, series) in SERIES.iter().zip(kin.sides[s.index()].series()) {
             let (mean, sd) = cycle_curve(time, series, &cs, PLOT_POINTS)?;
-            let unit = if name.ends_with("power") { "W/kg" } else { "N·m/kg" };
-            kinetics.push(Curve { name: name.to_string(), unit: unit.into(), side: s, mean, sd, cycles: cs.len() });
+            let unit = if name.ends_with("power") {
+                "W/kg"
+            } else {
+                "N·m/kg"
+            };
+            kinetics.push(Curve {
+                name: name.to_string(),
+                unit: unit.into(),
+                side: s,
+                mean,
+                sd,
+                cycles: cs.len(),
+            });
         }
     }
 
@@ -223,18 +340,30 @@ pub fn analyse(model: &Model, trajectory: &Trajectory, norms: &Norms, source: &s
             if cs.is_empty() {
                 continue;
             }
-            let (mean, sd) = cycle_curve(time, &group_mean(&m.activation, &g.units), &cs, PLOT_POINTS)?;
-            muscles.push(Curve { name: g.muscle.clone(), unit: "1".into(), side: g.side, mean, sd, cycles: cs.len() });
+            let (mean, sd) =
+                cycle_curve(time, &group_mean(&m.activation, &g.units), &cs, PLOT_POINTS)?;
+            muscles.push(Curve {
+                name: g.muscle.clone(),
+                unit: "1".into(),
+                side: g.side,
+                mean,
+                sd,
+                cycles: cs.len(),
+            });
         }
         for e in &norms.file.emg {
             for s in Side::BOTH {
                 let cs = side_cycles(s);
-                let units: Vec<usize> =
-                    groups.iter().filter(|g| g.side == s && e.model_muscles.contains(&g.muscle)).flat_map(|g| g.units.iter().copied()).collect();
+                let units: Vec<usize> = groups
+                    .iter()
+                    .filter(|g| g.side == s && e.model_muscles.contains(&g.muscle))
+                    .flat_map(|g| g.units.iter().copied())
+                    .collect();
                 if cs.is_empty() || units.is_empty() {
                     continue;
                 }
-                let (mean, _) = cycle_curve(time, &group_mean(&m.activation, &units), &cs, PLOT_POINTS)?;
+                let (mean, _) =
+                    cycle_curve(time, &group_mean(&m.activation, &units), &cs, PLOT_POINTS)?;
                 let sim = on_flags(&mean);
                 let reference = flags_of_windows(&e.on, PLOT_POINTS);
                 emg.push(EmgComparison {
@@ -248,12 +377,27 @@ pub fn analyse(model: &Model, trajectory: &Trajectory, norms: &Norms, source: &s
         }
     }
     let cost = trajectory.metabolic_power.as_ref().and_then(|p| {
-        let (first, last) = (cycles.iter().map(|c| c.start).fold(f64::INFINITY, f64::min), cycles.iter().map(|c| c.end).fold(f64::NEG_INFINITY, f64::max));
-        let idx: Vec<usize> = (0..time.len()).filter(|&k| (first..=last).contains(&time[k])).collect();
+        let (first, last) = (
+            cycles.iter().map(|c| c.start).fold(f64::INFINITY, f64::min),
+            cycles
+                .iter()
+                .map(|c| c.end)
+                .fold(f64::NEG_INFINITY, f64::max),
+        );
+        let idx: Vec<usize> = (0..time.len())
+            .filter(|&k| (first..=last).contains(&time[k]))
+            .collect();
         let (a, b) = (*idx.first()?, *idx.last()?);
-        cost_of_transport(&time[a..=b], &p[a..=b], model.total_mass(), trajectory.q[b][2] - trajectory.q[a][2])
+        cost_of_transport(
+            &time[a..=b],
+            &p[a..=b],
+            model.total_mass(),
+            trajectory.q[b][2] - trajectory.q[a][2],
+        )
     });
-    let residual_force_rms = (kin.residual_force.iter().map(|r| r * r).sum::<f64>() / kin.residual_force.len() as f64).sqrt();
+    let residual_force_rms = (kin.residual_force.iter().map(|r| r * r).sum::<f64>()
+        / kin.residual_force.len() as f64)
+        .sqrt();
     Ok(Analysis {
         source: source.to_string(),
         frames: trajectory.len(),
@@ -277,7 +421,11 @@ pub fn analyse(model: &Model, trajectory: &Trajectory, norms: &Norms, source: &s
 impl Analysis {
     /// The curve `name` of `side`, searched in kinematics, kinetics and muscles.
     pub fn curve(&self, name: &str, side: Side) -> Option<&Curve> {
-        self.kinematics.iter().chain(&self.kinetics).chain(&self.muscles).find(|c| c.name == name && c.side == side)
+        self.kinematics
+            .iter()
+            .chain(&self.kinetics)
+            .chain(&self.muscles)
+            .find(|c| c.name == name && c.side == side)
     }
 }
 
@@ -299,7 +447,9 @@ fn curves_csv(curves: &[Curve]) -> String {
 }
 
 fn spatiotemporal_csv(a: &Analysis) -> String {
-    let mut s = String::from("parameter,unit,left_mean,left_sd,right_mean,right_sd,mean,sd,symmetry_index_percent,norm_mean,norm_sd\n");
+    let mut s = String::from(
+        "parameter,unit,left_mean,left_sd,right_mean,right_sd,mean,sd,symmetry_index_percent,norm_mean,norm_sd\n",
+    );
     let cell = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v}"));
     for r in &a.spatiotemporal.rows {
         let n = a.spatiotemporal_norms.get(&r.name);
@@ -323,26 +473,52 @@ fn spatiotemporal_csv(a: &Analysis) -> String {
 }
 
 /// Writes the report folder `dir` (created) for `analysis` of `trajectory` on `model`.
-pub fn write_report(analysis: &Analysis, model: &Model, trajectory: &Trajectory, norms: &Norms, dir: &Path) -> Result<(), AnalysisError> {
-    std::fs::create_dir_all(dir).map_err(|e| AnalysisError::file(dir.display(), format!("cannot create: {e}")))?;
+pub fn write_report(
+    analysis: &Analysis,
+    model: &Model,
+    trajectory: &Trajectory,
+    norms: &Norms,
+    dir: &Path,
+) -> Result<(), AnalysisError> {
+    std::fs::create_dir_all(dir)
+        .map_err(|e| AnalysisError::file(dir.display(), format!("cannot create: {e}")))?;
     let write = |name: &str, bytes: &[u8]| crate::output::write_atomically(&dir.join(name), bytes);
-    let json = serde_json::to_string_pretty(analysis).map_err(|e| AnalysisError::file(dir.join("report.json").display(), e.to_string()))?;
+    let json = serde_json::to_string_pretty(analysis)
+        .map_err(|e| AnalysisError::file(dir.join("report.json").display(), e.to_string()))?;
     write("report.json", json.as_bytes())?;
-    write("spatiotemporal.csv", spatiotemporal_csv(analysis).as_bytes())?;
-    write("kinematics.csv", curves_csv(&analysis.kinematics).as_bytes())?;
+    write(
+        "spatiotemporal.csv",
+        spatiotemporal_csv(analysis).as_bytes(),
+    )?;
+    write(
+        "kinematics.csv",
+        curves_csv(&analysis.kinematics).as_bytes(),
+    )?;
     write("kinetics.csv", curves_csv(&analysis.kinetics).as_bytes())?;
     if !analysis.muscles.is_empty() {
         write("muscles.csv", curves_csv(&analysis.muscles).as_bytes())?;
     }
     let mut events = String::from("time,side,event\n");
     for e in &analysis.events {
-        let _ =
-            writeln!(events, "{},{},{}", e.time, e.side.name(), if e.kind == crate::events::EventKind::InitialContact { "initial_contact" } else { "toe_off" });
+        let _ = writeln!(
+            events,
+            "{},{},{}",
+            e.time,
+            e.side.name(),
+            if e.kind == crate::events::EventKind::InitialContact {
+                "initial_contact"
+            } else {
+                "toe_off"
+            }
+        );
     }
     write("events.csv", events.as_bytes())?;
     let figures = crate::plots::write_figures(analysis, norms, dir)?;
     let exports = crate::export::write_exports(model, trajectory, dir)?;
-    write("index.html", index_html(analysis, &figures, &exports).as_bytes())
+    write(
+        "index.html",
+        index_html(analysis, &figures, &exports).as_bytes(),
+    )
 }
 
 fn index_html(a: &Analysis, figures: &[String], exports: &[String]) -> String {
@@ -358,16 +534,29 @@ fn index_html(a: &Analysis, figures: &[String], exports: &[String]) -> String {
         a.body_mass,
         a.cycles.len()
     );
-    let _ = writeln!(h, "<h2>Gait Profile Score</h2><p>overall {:.2}°", a.gps.overall);
+    let _ = writeln!(
+        h,
+        "<h2>Gait Profile Score</h2><p>overall {:.2}°",
+        a.gps.overall
+    );
     for s in &a.gps.sides {
         let _ = write!(h, "; {} {:.2}°", s.side.name(), s.gps);
     }
     h.push_str("</p>\n<h2>Spatiotemporal parameters</h2>\n<table><tr><th>parameter</th><th>unit</th><th>left</th><th>right</th><th>mean ± SD</th><th>SI %</th><th>norm</th></tr>\n");
-    let f = |x: Option<crate::spatiotemporal::Stat>| x.map_or("–".to_string(), |s| format!("{:.3}", s.mean));
+    let f = |x: Option<crate::spatiotemporal::Stat>| {
+        x.map_or("–".to_string(), |s| format!("{:.3}", s.mean))
+    };
     for r in &a.spatiotemporal.rows {
-        let both = r.both.map_or("–".to_string(), |s| format!("{:.3} ± {:.3}", s.mean, s.sd));
-        let norm = a.spatiotemporal_norms.get(&r.name).map_or("–".to_string(), |n| format!("{} ± {}", n.mean, n.sd));
-        let si = r.symmetry_index.map_or("–".to_string(), |x| format!("{x:.1}"));
+        let both = r.both.map_or("–".to_string(), |s| {
+            format!("{:.3} ± {:.3}", s.mean, s.sd)
+        });
+        let norm = a
+            .spatiotemporal_norms
+            .get(&r.name)
+            .map_or("–".to_string(), |n| format!("{} ± {}", n.mean, n.sd));
+        let si = r
+            .symmetry_index
+            .map_or("–".to_string(), |x| format!("{x:.1}"));
         let _ = writeln!(
             h,
             "<tr><th>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{both}</td><td>{si}</td><td>{norm}</td></tr>",
@@ -381,13 +570,33 @@ fn index_html(a: &Analysis, figures: &[String], exports: &[String]) -> String {
     if let Some(c) = a.cost_of_transport {
         let _ = writeln!(h, "<p>Metabolic cost of transport: {c:.2} J/(kg·m).</p>");
     }
-    let _ = writeln!(h, "<p>Inverse-dynamics root residual force: {:.1} % BW RMS.</p>", a.residual_force_rms);
+    let _ = writeln!(
+        h,
+        "<p>Inverse-dynamics root residual force: {:.1} % BW RMS.</p>",
+        a.residual_force_rms
+    );
     for fig in figures {
-        let _ = writeln!(h, "<h2>{}</h2><img src=\"{fig}\" alt=\"{fig}\">", fig.trim_end_matches(".png").replace('_', " "));
+        let _ = writeln!(
+            h,
+            "<h2>{}</h2><img src=\"{fig}\" alt=\"{fig}\">",
+            fig.trim_end_matches(".png").replace('_', " ")
+        );
     }
     h.push_str("<h2>Files</h2><ul>");
-    let tables = ["report.json", "spatiotemporal.csv", "kinematics.csv", "kinetics.csv", "muscles.csv", "events.csv"];
-    for f in tables.iter().filter(|f| **f != "muscles.csv" || !a.muscles.is_empty()).map(|s| s.to_string()).chain(exports.iter().cloned()) {
+    let tables = [
+        "report.json",
+        "spatiotemporal.csv",
+        "kinematics.csv",
+        "kinetics.csv",
+        "muscles.csv",
+        "events.csv",
+    ];
+    for f in tables
+        .iter()
+        .filter(|f| **f != "muscles.csv" || !a.muscles.is_empty())
+        .map(|s| s.to_string())
+        .chain(exports.iter().cloned())
+    {
         let _ = write!(h, "<li><a href=\"{f}\">{f}</a></li>");
     }
     h.push_str("</ul></body></html>\n");
@@ -395,5 +604,7 @@ fn index_html(a: &Analysis, figures: &[String], exports: &[String]) -> String {
 }
 
 fn html(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }

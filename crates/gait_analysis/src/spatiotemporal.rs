@@ -62,7 +62,11 @@ impl Stat {
         }
         let n = values.len();
         let mean = values.iter().sum::<f64>() / n as f64;
-        let sd = if n < 2 { 0.0 } else { (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt() };
+        let sd = if n < 2 {
+            0.0
+        } else {
+            (values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
+        };
         Some(Stat { mean, sd, n })
     }
 }
@@ -110,14 +114,26 @@ pub trait FootKinematics {
 
 /// The previous initial contact of `side` before `t` among `cycles` (their starts and ends).
 fn previous_contact(cycles: &[Cycle], side: Side, t: f64) -> Option<f64> {
-    cycles.iter().filter(|c| c.side == side).flat_map(|c| [c.start, c.end]).filter(|&x| x < t).max_by(f64::total_cmp)
+    cycles
+        .iter()
+        .filter(|c| c.side == side)
+        .flat_map(|c| [c.start, c.end])
+        .filter(|&x| x < t)
+        .max_by(f64::total_cmp)
 }
 
 /// The table of `cycles` (from [`crate::cycles::segment_cycles`]) with foot
 /// kinematics `feet`, gravity `g` (m/s²) and leg length `leg_length` (m).
-pub fn spatiotemporal(cycles: &[Cycle], feet: &dyn FootKinematics, g: f64, leg_length: f64) -> Result<Spatiotemporal, AnalysisError> {
+pub fn spatiotemporal(
+    cycles: &[Cycle],
+    feet: &dyn FootKinematics,
+    g: f64,
+    leg_length: f64,
+) -> Result<Spatiotemporal, AnalysisError> {
     if cycles.is_empty() {
-        return Err(AnalysisError::Input("no complete gait cycle: cannot compute the spatiotemporal parameters".into()));
+        return Err(AnalysisError::Input(
+            "no complete gait cycle: cannot compute the spatiotemporal parameters".into(),
+        ));
     }
     let mut values: [BTreeMap<&str, Vec<f64>>; 2] = [BTreeMap::new(), BTreeMap::new()];
     for c in cycles {
@@ -135,16 +151,31 @@ pub fn spatiotemporal(cycles: &[Cycle], feet: &dyn FootKinematics, g: f64, leg_l
             let other = feet.heel(o, prev);
             put("step_time", c.start - prev);
             put("step_length", a0[2] - other[2]);
-            put("step_length_per_leg_length", (a0[2] - other[2]) / leg_length);
+            put(
+                "step_length_per_leg_length",
+                (a0[2] - other[2]) / leg_length,
+            );
             put("step_width", (a0[0] - other[0]).abs());
         }
         put("stance", pct(c.start, c.toe_off));
         put("swing", pct(c.toe_off, c.end));
         put("initial_double_support", pct(c.start, c.opposite_toe_off));
-        put("terminal_double_support", pct(c.opposite_contact, c.toe_off));
-        put("double_support", pct(c.start, c.opposite_toe_off) + pct(c.opposite_contact, c.toe_off));
-        put("single_support", pct(c.opposite_toe_off, c.opposite_contact));
-        put("foot_angle", feet.mean_foot_progression(s, c.start, c.toe_off));
+        put(
+            "terminal_double_support",
+            pct(c.opposite_contact, c.toe_off),
+        );
+        put(
+            "double_support",
+            pct(c.start, c.opposite_toe_off) + pct(c.opposite_contact, c.toe_off),
+        );
+        put(
+            "single_support",
+            pct(c.opposite_toe_off, c.opposite_contact),
+        );
+        put(
+            "foot_angle",
+            feet.mean_foot_progression(s, c.start, c.toe_off),
+        );
         put("stride_length_per_leg_length", stride / leg_length);
         put("nondimensional_speed", stride / t / (g * leg_length).sqrt());
     }
@@ -156,10 +187,19 @@ pub fn spatiotemporal(cycles: &[Cycle], feet: &dyn FootKinematics, g: f64, leg_l
             let (left, right) = (Stat::of(l), Stat::of(r));
             let all: Vec<f64> = l.iter().chain(r).copied().collect();
             let symmetry_index = match (left, right) {
-                (Some(a), Some(b)) if (a.mean + b.mean).abs() > 1e-12 => Some(100.0 * (a.mean - b.mean) / (0.5 * (a.mean + b.mean))),
+                (Some(a), Some(b)) if (a.mean + b.mean).abs() > 1e-12 => {
+                    Some(100.0 * (a.mean - b.mean) / (0.5 * (a.mean + b.mean)))
+                }
                 _ => None,
             };
-            Row { name: name.to_string(), unit: unit.to_string(), left, right, both: Stat::of(&all), symmetry_index }
+            Row {
+                name: name.to_string(),
+                unit: unit.to_string(),
+                left,
+                right,
+                both: Stat::of(&all),
+                symmetry_index,
+            }
         })
         .collect();
     Ok(Spatiotemporal { leg_length, rows })
@@ -176,7 +216,11 @@ mod tests {
             // Foot positions jump forward by a stride during swing; at its own IC (t = k, or k + 0.5 for right) a foot
             // lands at 1.2 (t); the other foot is half a stride behind.
             let phase = if side == Side::Left { t } else { t - 0.5 };
-            [0.04 * side.lateral(), 0.0, 1.2 * phase.floor() + if side == Side::Left { 0.0 } else { 0.6 }]
+            [
+                0.04 * side.lateral(),
+                0.0,
+                1.2 * phase.floor() + if side == Side::Left { 0.0 } else { 0.6 },
+            ]
         }
         fn mean_foot_progression(&self, _: Side, _: f64, _: f64) -> f64 {
             -7.0
@@ -188,22 +232,44 @@ mod tests {
         let mut cycles = Vec::new();
         for k in 0..3 {
             let t = k as f64;
-            cycles.push(Cycle { side: Side::Left, start: t, opposite_toe_off: t + 0.1, opposite_contact: t + 0.5, toe_off: t + 0.6, end: t + 1.0 });
-            cycles.push(Cycle { side: Side::Right, start: t + 0.5, opposite_toe_off: t + 0.6, opposite_contact: t + 1.0, toe_off: t + 1.1, end: t + 1.5 });
+            cycles.push(Cycle {
+                side: Side::Left,
+                start: t,
+                opposite_toe_off: t + 0.1,
+                opposite_contact: t + 0.5,
+                toe_off: t + 0.6,
+                end: t + 1.0,
+            });
+            cycles.push(Cycle {
+                side: Side::Right,
+                start: t + 0.5,
+                opposite_toe_off: t + 0.6,
+                opposite_contact: t + 1.0,
+                toe_off: t + 1.1,
+                end: t + 1.5,
+            });
         }
         let table = spatiotemporal(&cycles, &Walker, 9.81, 0.9).unwrap();
         let mean = |n: &str| table.get(n).unwrap().both.unwrap().mean;
         assert!((mean("speed") - 1.2).abs() < 1e-9);
         assert!((mean("cadence") - 120.0).abs() < 1e-9);
         assert!((mean("stride_length") - 1.2).abs() < 1e-9);
-        assert!((mean("step_length") - 0.6).abs() < 1e-9, "{}", mean("step_length"));
+        assert!(
+            (mean("step_length") - 0.6).abs() < 1e-9,
+            "{}",
+            mean("step_length")
+        );
         assert!((mean("stance") - 60.0).abs() < 1e-9);
         assert!((mean("double_support") - 20.0).abs() < 1e-9);
         assert!((mean("single_support") - 40.0).abs() < 1e-9);
         assert!((mean("step_width") - 0.08).abs() < 1e-9);
         assert!((mean("step_time") - 0.5).abs() < 1e-9);
         assert!(table.get("speed").unwrap().symmetry_index.unwrap().abs() < 1e-9);
-        assert_eq!(table.get("step_time").unwrap().left.unwrap().n, 2, "the first left IC has no right IC before it");
+        assert_eq!(
+            table.get("step_time").unwrap().left.unwrap().n,
+            2,
+            "the first left IC has no right IC before it"
+        );
         assert!(spatiotemporal(&[], &Walker, 9.81, 0.9).is_err());
     }
 }

@@ -105,10 +105,26 @@ impl Trajectory {
     }
 
     /// An empty trajectory with one (empty) contact track per named body.
-    pub fn new(contact_bodies: &[String], muscle_names: Option<Vec<String>>, with_forces: bool, with_metabolic: bool) -> Trajectory {
+    pub fn new(
+        contact_bodies: &[String],
+        muscle_names: Option<Vec<String>>,
+        with_forces: bool,
+        with_metabolic: bool,
+    ) -> Trajectory {
         Trajectory {
-            contacts: contact_bodies.iter().map(|b| ContactTrack { body: b.clone(), force: vec![], cop: vec![] }).collect(),
-            muscles: muscle_names.map(|names| MuscleTracks { names, activation: vec![], force: with_forces.then(Vec::new) }),
+            contacts: contact_bodies
+                .iter()
+                .map(|b| ContactTrack {
+                    body: b.clone(),
+                    force: vec![],
+                    cop: vec![],
+                })
+                .collect(),
+            muscles: muscle_names.map(|names| MuscleTracks {
+                names,
+                activation: vec![],
+                force: with_forces.then(Vec::new),
+            }),
             metabolic_power: with_metabolic.then(Vec::new),
             ..Default::default()
         }
@@ -158,24 +174,56 @@ impl Trajectory {
     /// configurations have the model's size; `source` names the data in errors.
     pub fn validate(&self, model: &Model, source: &str) -> Result<(), AnalysisError> {
         let n = self.time.len();
-        let bad = |what: &str, got: usize| AnalysisError::file(source, format!("{what} has {got} frames, time has {n}"));
-        for (what, got) in [("phase", self.phase.len()), ("cycle", self.cycle.len()), ("q", self.q.len())] {
+        let bad = |what: &str, got: usize| {
+            AnalysisError::file(source, format!("{what} has {got} frames, time has {n}"))
+        };
+        for (what, got) in [
+            ("phase", self.phase.len()),
+            ("cycle", self.cycle.len()),
+            ("q", self.q.len()),
+        ] {
             if got != n {
                 return Err(bad(what, got));
             }
         }
-        if let Some(k) = self.time.windows(2).position(|w| w[1].is_nan() || w[1] <= w[0]) {
-            return Err(AnalysisError::file(source, format!("time does not increase at frame {}: {} then {}", k + 1, self.time[k], self.time[k + 1])));
+        if let Some(k) = self
+            .time
+            .windows(2)
+            .position(|w| w[1].is_nan() || w[1] <= w[0])
+        {
+            return Err(AnalysisError::file(
+                source,
+                format!(
+                    "time does not increase at frame {}: {} then {}",
+                    k + 1,
+                    self.time[k],
+                    self.time[k + 1]
+                ),
+            ));
         }
         if let Some((k, q)) = self.q.iter().enumerate().find(|(_, q)| q.len() != model.nq) {
-            return Err(AnalysisError::file(source, format!("frame {k}: q has {} entries, model {} has nq = {}", q.len(), model.source, model.nq)));
+            return Err(AnalysisError::file(
+                source,
+                format!(
+                    "frame {k}: q has {} entries, model {} has nq = {}",
+                    q.len(),
+                    model.source,
+                    model.nq
+                ),
+            ));
         }
         for c in &self.contacts {
             if model.body_index(&c.body).is_none() {
-                return Err(AnalysisError::file(source, format!("contact body '{}' is not in model {}", c.body, model.source)));
+                return Err(AnalysisError::file(
+                    source,
+                    format!("contact body '{}' is not in model {}", c.body, model.source),
+                ));
             }
             if c.force.len() != n || c.cop.len() != n {
-                return Err(bad(&format!("contact {}", c.body), c.force.len().min(c.cop.len())));
+                return Err(bad(
+                    &format!("contact {}", c.body),
+                    c.force.len().min(c.cop.len()),
+                ));
             }
         }
         if let Some(m) = &self.muscles {
@@ -199,12 +247,20 @@ impl Trajectory {
     /// Writes the run-folder files (see the module docs) into `dir` (created), with `model` as `model.json`.
     pub fn write(&self, model: &Model, dir: &Path) -> Result<(), AnalysisError> {
         self.validate(model, &dir.display().to_string())?;
-        std::fs::create_dir_all(dir).map_err(|e| AnalysisError::file(dir.display(), format!("cannot create: {e}")))?;
-        let write = |name: &str, text: String| crate::output::write_atomically(&dir.join(name), text.as_bytes());
+        std::fs::create_dir_all(dir)
+            .map_err(|e| AnalysisError::file(dir.display(), format!("cannot create: {e}")))?;
+        let write = |name: &str, text: String| {
+            crate::output::write_atomically(&dir.join(name), text.as_bytes())
+        };
         let n = self.len();
         let mut traj = format!("time,phase,cycle,{}\n", q_names(model).join(","));
         for k in 0..n {
-            row(&mut traj, [self.time[k], self.phase[k], self.cycle[k] as f64].into_iter().chain(self.q[k].iter().copied()));
+            row(
+                &mut traj,
+                [self.time[k], self.phase[k], self.cycle[k] as f64]
+                    .into_iter()
+                    .chain(self.q[k].iter().copied()),
+            );
         }
         write("trajectory.csv", traj)?;
         let mut contacts = String::from("time");
@@ -216,7 +272,15 @@ impl Trajectory {
         for k in 0..n {
             row(
                 &mut contacts,
-                std::iter::once(self.time[k]).chain(self.contacts.iter().flat_map(|c| [c.force[k].x, c.force[k].y, c.force[k].z, c.cop[k].x, c.cop[k].z])),
+                std::iter::once(self.time[k]).chain(self.contacts.iter().flat_map(|c| {
+                    [
+                        c.force[k].x,
+                        c.force[k].y,
+                        c.force[k].z,
+                        c.cop[k].x,
+                        c.cop[k].z,
+                    ]
+                })),
             );
         }
         write("contacts.csv", contacts)?;
@@ -247,15 +311,28 @@ impl Trajectory {
     /// simulate`): the model from `model.json`, then the CSVs.
     pub fn read(dir: &Path) -> Result<(Trajectory, Model), AnalysisError> {
         let model_path = dir.join("model.json");
-        let model = skeleton::load_model(&model_path).map_err(|e| AnalysisError::file(model_path.display(), e.to_string()))?;
+        let model = skeleton::load_model(&model_path)
+            .map_err(|e| AnalysisError::file(model_path.display(), e.to_string()))?;
         let traj_table = Table::read(&dir.join("trajectory.csv"))?;
         let names = q_names(&model);
-        let expected: Vec<&str> = ["time", "phase", "cycle"].into_iter().chain(names.iter().map(String::as_str)).collect();
+        let expected: Vec<&str> = ["time", "phase", "cycle"]
+            .into_iter()
+            .chain(names.iter().map(String::as_str))
+            .collect();
         if traj_table.header != expected {
-            let k = traj_table.header.iter().zip(&expected).position(|(a, b)| a != b).unwrap_or(traj_table.header.len().min(expected.len()));
+            let k = traj_table
+                .header
+                .iter()
+                .zip(&expected)
+                .position(|(a, b)| a != b)
+                .unwrap_or(traj_table.header.len().min(expected.len()));
             return Err(AnalysisError::file(
                 &traj_table.file,
-                format!("column {k} is '{}', model.json expects '{}'", traj_table.header.get(k).map_or("<none>", |s| s), expected.get(k).unwrap_or(&"<none>")),
+                format!(
+                    "column {k} is '{}', model.json expects '{}'",
+                    traj_table.header.get(k).map_or("<none>", |s| s),
+                    expected.get(k).unwrap_or(&"<none>")
+                ),
             ));
         }
         let mut t = Trajectory {
@@ -268,18 +345,32 @@ impl Trajectory {
         let contacts = Table::read(&dir.join("contacts.csv"))?;
         contacts.check_time(&t.time)?;
         for (i, chunk) in contacts.header[1..].chunks(5).enumerate() {
-            let body = chunk[0]
-                .strip_suffix(".fx")
-                .ok_or_else(|| AnalysisError::file(&contacts.file, format!("column {} is '{}', expected B.fx", 1 + 5 * i, chunk[0])))?;
+            let body = chunk[0].strip_suffix(".fx").ok_or_else(|| {
+                AnalysisError::file(
+                    &contacts.file,
+                    format!("column {} is '{}', expected B.fx", 1 + 5 * i, chunk[0]),
+                )
+            })?;
             let want = ["fx", "fy", "fz", "cop_x", "cop_z"].map(|s| format!("{body}.{s}"));
             if chunk != want {
-                return Err(AnalysisError::file(&contacts.file, format!("columns {:?} should be {:?}", chunk, want)));
+                return Err(AnalysisError::file(
+                    &contacts.file,
+                    format!("columns {:?} should be {:?}", chunk, want),
+                ));
             }
             let c = 1 + 5 * i;
             t.contacts.push(ContactTrack {
                 body: body.to_string(),
-                force: contacts.rows.iter().map(|r| DVec3::new(r[c], r[c + 1], r[c + 2])).collect(),
-                cop: contacts.rows.iter().map(|r| DVec3::new(r[c + 3], 0.0, r[c + 4])).collect(),
+                force: contacts
+                    .rows
+                    .iter()
+                    .map(|r| DVec3::new(r[c], r[c + 1], r[c + 2]))
+                    .collect(),
+                cop: contacts
+                    .rows
+                    .iter()
+                    .map(|r| DVec3::new(r[c + 3], 0.0, r[c + 4]))
+                    .collect(),
             });
         }
         let acts = dir.join("activations.csv");
@@ -292,20 +383,30 @@ impl Trajectory {
                 let f = Table::read(&forces_path)?;
                 f.check_time(&t.time)?;
                 if f.header != a.header {
-                    return Err(AnalysisError::file(&f.file, "the muscle columns differ from activations.csv"));
+                    return Err(AnalysisError::file(
+                        &f.file,
+                        "the muscle columns differ from activations.csv",
+                    ));
                 }
                 Some(f.rows.iter().map(|r| r[1..].to_vec()).collect())
             } else {
                 None
             };
-            t.muscles = Some(MuscleTracks { names, activation: a.rows.iter().map(|r| r[1..].to_vec()).collect(), force });
+            t.muscles = Some(MuscleTracks {
+                names,
+                activation: a.rows.iter().map(|r| r[1..].to_vec()).collect(),
+                force,
+            });
         }
         let met = dir.join("metabolic.csv");
         if met.exists() {
             let m = Table::read(&met)?;
             m.check_time(&t.time)?;
             if m.header != ["time", "power"] {
-                return Err(AnalysisError::file(&m.file, format!("header {:?} should be [\"time\", \"power\"]", m.header)));
+                return Err(AnalysisError::file(
+                    &m.file,
+                    format!("header {:?} should be [\"time\", \"power\"]", m.header),
+                ));
             }
             t.metabolic_power = Some(m.column(1));
         }
@@ -336,31 +437,57 @@ impl Table {
     /// Reads `path`; every cell must be a finite number and every row as long as the header.
     pub fn read(path: &Path) -> Result<Table, AnalysisError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| AnalysisError::file(&file, format!("cannot read: {e}")))?;
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| AnalysisError::file(&file, format!("cannot read: {e}")))?;
         Table::parse(&text, &file)
     }
 
     /// Parses CSV text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<Table, AnalysisError> {
         let mut lines = text.lines();
-        let header: Vec<String> =
-            lines.next().ok_or_else(|| AnalysisError::file(file, "empty file (no header)"))?.split(',').map(|s| s.trim().to_string()).collect();
+        let header: Vec<String> = lines
+            .next()
+            .ok_or_else(|| AnalysisError::file(file, "empty file (no header)"))?
+            .split(',')
+            .map(|s| s.trim().to_string())
+            .collect();
         let mut rows = Vec::new();
         for (i, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
             let cells: Vec<&str> = line.split(',').collect();
             if cells.len() != header.len() {
-                return Err(AnalysisError::file(file, format!("line {}: {} cells, the header has {}", i + 2, cells.len(), header.len())));
+                return Err(AnalysisError::file(
+                    file,
+                    format!(
+                        "line {}: {} cells, the header has {}",
+                        i + 2,
+                        cells.len(),
+                        header.len()
+                    ),
+                ));
             }
             let mut r = Vec::with_capacity(cells.len());
             for (c, cell) in cells.iter().enumerate() {
                 match cell.trim().parse::<f64>() {
                     Ok(v) if v.is_finite() => r.push(v),
-                    _ => return Err(AnalysisError::file(file, format!("line {}, column '{}': '{cell}' is not a finite number", i + 2, header[c]))),
+                    _ => {
+                        return Err(AnalysisError::file(
+                            file,
+                            format!(
+                                "line {}, column '{}': '{cell}' is not a finite number",
+                                i + 2,
+                                header[c]
+                            ),
+                        ));
+                    }
                 }
             }
             rows.push(r);
         }
-        Ok(Table { file: file.to_string(), header, rows })
+        Ok(Table {
+            file: file.to_string(),
+            header,
+            rows,
+        })
     }
 
     /// Column `c` as a vector.
@@ -371,13 +498,29 @@ impl Table {
     /// Checks that the first column is `time` and equals `time`.
     fn check_time(&self, time: &[f64]) -> Result<(), AnalysisError> {
         if self.header.first().map(String::as_str) != Some("time") {
-            return Err(AnalysisError::file(&self.file, "the first column must be 'time'"));
+            return Err(AnalysisError::file(
+                &self.file,
+                "the first column must be 'time'",
+            ));
         }
         if self.rows.len() != time.len() {
-            return Err(AnalysisError::file(&self.file, format!("{} rows, trajectory.csv has {}", self.rows.len(), time.len())));
+            return Err(AnalysisError::file(
+                &self.file,
+                format!(
+                    "{} rows, trajectory.csv has {}",
+                    self.rows.len(),
+                    time.len()
+                ),
+            ));
         }
         if let Some(k) = self.rows.iter().zip(time).position(|(r, t)| r[0] != *t) {
-            return Err(AnalysisError::file(&self.file, format!("row {k}: time {} differs from trajectory.csv's {}", self.rows[k][0], time[k])));
+            return Err(AnalysisError::file(
+                &self.file,
+                format!(
+                    "row {k}: time {} differs from trajectory.csv's {}",
+                    self.rows[k][0], time[k]
+                ),
+            ));
         }
         Ok(())
     }

@@ -17,7 +17,11 @@ fn setup() -> (Model, motion::reference_gait::ReferenceCycle, GaitParams) {
 }
 
 /// Stance fraction of the left foot straight from the cycle's frames: frames whose lowest foot corner is within the contact height.
-fn stance_from_frames(model: &Model, cycle: &motion::reference_gait::ReferenceCycle, height: f64) -> f64 {
+fn stance_from_frames(
+    model: &Model,
+    cycle: &motion::reference_gait::ReferenceCycle,
+    height: f64,
+) -> f64 {
     let rig = ClinicalRig::new(model).unwrap();
     let mut data = Data::new(model);
     let foot = rig.foot(Side::Left);
@@ -35,7 +39,11 @@ fn stance_from_frames(model: &Model, cycle: &motion::reference_gait::ReferenceCy
         .iter()
         .filter(|q| {
             forward_kinematics_positions(model, &mut data, q);
-            data.contact.points.iter().filter(|p| below(p.body)).any(|p| data.pose[p.body].point_to_parent(p.local).y <= height)
+            data.contact
+                .points
+                .iter()
+                .filter(|p| below(p.body))
+                .any(|p| data.pose[p.body].point_to_parent(p.local).y <= height)
         })
         .count();
     100.0 * on as f64 / cycle.frames.len() as f64
@@ -48,17 +56,38 @@ fn the_reference_gait_is_recovered_within_two_percent() {
     let t = playback(&model, &cycle, 6.0, options).unwrap();
     let a = analyse(&model, &t, &Norms::shipped().unwrap(), "reference gait").unwrap();
     let mean = |n: &str| a.spatiotemporal.get(n).unwrap().both.unwrap().mean;
-    let within = |got: f64, want: f64, what: &str| assert!(((got - want) / want).abs() < 0.02, "{what}: {got} vs {want}");
+    let within = |got: f64, want: f64, what: &str| {
+        assert!(
+            ((got - want) / want).abs() < 0.02,
+            "{what}: {got} vs {want}"
+        )
+    };
     within(mean("stride_length"), params.stride_length, "stride");
     within(mean("cadence"), params.cadence, "cadence");
-    within(mean("speed"), params.stride_length * params.cadence / 120.0, "speed");
-    within(mean("step_length"), params.stride_length / 2.0, "step length");
+    within(
+        mean("speed"),
+        params.stride_length * params.cadence / 120.0,
+        "speed",
+    );
+    within(
+        mean("step_length"),
+        params.stride_length / 2.0,
+        "step length",
+    );
     within(mean("step_time"), 60.0 / params.cadence, "step time");
     let stance = stance_from_frames(&model, &cycle, options.contact_height);
     within(mean("stance"), stance, "stance");
     assert!(a.cycles.iter().filter(|c| c.side == Side::Left).count() >= 4);
     // Symmetric by construction.
-    assert!(a.spatiotemporal.get("step_length").unwrap().symmetry_index.unwrap().abs() < 2.0);
+    assert!(
+        a.spatiotemporal
+            .get("step_length")
+            .unwrap()
+            .symmetry_index
+            .unwrap()
+            .abs()
+            < 2.0
+    );
     println!(
         "stride {:.4} m, cadence {:.2} /min, stance {:.2} % (frames: {stance:.2} %), GPS {:.2} deg",
         mean("stride_length"),
@@ -100,12 +129,18 @@ fn a_run_folder_round_trips_and_the_report_and_exports_are_written() {
     ] {
         assert!(out.join(f).exists(), "{f} missing");
     }
-    let json: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert!(json["gps"]["overall"].as_f64().unwrap() > 0.0);
     // BVH re-imported: same frame count, the poses back.
     let bvh = motion::bvh::Bvh::load(&out.join("motion.bvh")).unwrap();
     assert_eq!(bvh.frames().len(), t.len());
-    let qs = motion::bvh::bvh_to_configurations(&model, &bvh, &motion::bvh::BvhMapping::same_names(&model, motion::bvh::CENTIMETRE)).unwrap();
+    let qs = motion::bvh::bvh_to_configurations(
+        &model,
+        &bvh,
+        &motion::bvh::BvhMapping::same_names(&model, motion::bvh::CENTIMETRE),
+    )
+    .unwrap();
     let mut d = vec![0.0; model.nv];
     skeleton::difference(&model, &qs[7], &t.q[7], &mut d);
     assert!(d.iter().all(|x| x.abs() < 1e-4), "{d:?}");
@@ -118,7 +153,11 @@ fn a_run_folder_round_trips_and_the_report_and_exports_are_written() {
     let reader = ch.reader(|b| Some(&buffers[b.index()]));
     assert_eq!(reader.read_inputs().unwrap().count(), t.len());
     // OpenSim files parse with their headers.
-    let grf = gait_analysis::opensim::read_storage(&std::fs::read_to_string(out.join("grf.sto")).unwrap(), "grf.sto").unwrap();
+    let grf = gait_analysis::opensim::read_storage(
+        &std::fs::read_to_string(out.join("grf.sto")).unwrap(),
+        "grf.sto",
+    )
+    .unwrap();
     assert_eq!(grf.rows.len(), t.len());
     assert!(grf.columns.contains(&"l_ground_force_vy".to_string()));
     let _ = std::fs::remove_dir_all(&dir);
@@ -155,17 +194,32 @@ fn figures(model: &Model, cycle: &motion::reference_gait::ReferenceCycle) -> Fig
     let norms = Norms::shipped().unwrap();
     let t = playback(model, cycle, 10.0, PlaybackOptions::default()).unwrap();
     let a = analyse(model, &t, &norms, "reference gait").unwrap();
-    let curve = |name: &str, side: Side| a.kinetics.iter().find(|c| c.name == name && c.side == side).unwrap().mean.clone();
+    let curve = |name: &str, side: Side| {
+        a.kinetics
+            .iter()
+            .find(|c| c.name == name && c.side == side)
+            .unwrap()
+            .mean
+            .clone()
+    };
     let toe_off = a.toe_off_percent.values().sum::<f64>() / a.toe_off_percent.len() as f64;
-    let (mut peaks, mut valley, mut fore_aft, mut lateral, mut lateral_mean) = ([0.0; 2], 0.0, [0.0; 2], 0.0f64, 0.0);
+    let (mut peaks, mut valley, mut fore_aft, mut lateral, mut lateral_mean) =
+        ([0.0; 2], 0.0, [0.0; 2], 0.0f64, 0.0);
     for s in Side::BOTH {
         let to = a.toe_off_percent[s.name()].round() as usize;
         let vertical = curve("grf_vertical", s);
-        let argmax = |r: std::ops::Range<usize>| r.max_by(|&i, &j| vertical[i].total_cmp(&vertical[j])).unwrap();
+        let argmax = |r: std::ops::Range<usize>| {
+            r.max_by(|&i, &j| vertical[i].total_cmp(&vertical[j]))
+                .unwrap()
+        };
         let (p1, p2) = (argmax(0..to / 2), argmax(to / 2..to));
         peaks[0] += 0.5 * vertical[p1];
         peaks[1] += 0.5 * vertical[p2];
-        valley += 0.5 * vertical[p1..=p2].iter().copied().fold(f64::INFINITY, f64::min);
+        valley += 0.5
+            * vertical[p1..=p2]
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min);
         let anterior = curve("grf_anterior", s);
         fore_aft[0] += 0.5 * anterior.iter().copied().fold(f64::INFINITY, f64::min);
         fore_aft[1] += 0.5 * anterior.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -176,13 +230,32 @@ fn figures(model: &Model, cycle: &motion::reference_gait::ReferenceCycle) -> Fig
     }
     let mut inside_band = Vec::new();
     for c in &a.kinematics {
-        let Some(band) = gait_analysis::angles::Variable::from_name(&c.name).and_then(|v| norms.band(v, c.mean.len())) else {
+        let Some(band) = gait_analysis::angles::Variable::from_name(&c.name)
+            .and_then(|v| norms.band(v, c.mean.len()))
+        else {
             continue;
         };
-        let inside = c.mean.iter().zip(band.mean.iter().zip(&band.sd)).filter(|(x, (m, sd))| (*x - *m).abs() <= **sd).count();
-        inside_band.push((format!("{} {}", c.side.name(), c.name), inside as f64 / c.mean.len() as f64));
+        let inside = c
+            .mean
+            .iter()
+            .zip(band.mean.iter().zip(&band.sd))
+            .filter(|(x, (m, sd))| (*x - *m).abs() <= **sd)
+            .count();
+        inside_band.push((
+            format!("{} {}", c.side.name(), c.name),
+            inside as f64 / c.mean.len() as f64,
+        ));
     }
-    Figures { peaks, valley, fore_aft, lateral, lateral_mean, toe_off, residual: a.residual_force_rms, inside_band }
+    Figures {
+        peaks,
+        valley,
+        fore_aft,
+        lateral,
+        lateral_mean,
+        toe_off,
+        residual: a.residual_force_rms,
+        inside_band,
+    }
 }
 
 /// The ground force the shipped (balanced) cycle's centre-of-mass motion
@@ -198,7 +271,14 @@ fn figures(model: &Model, cycle: &motion::reference_gait::ReferenceCycle) -> Fig
 #[test]
 fn the_implied_ground_force_has_the_human_shape() {
     let (model, balanced, _) = setup();
-    let planted = reference_cycle(&model, &GaitParams { balance: None, ..Default::default() }).unwrap();
+    let planted = reference_cycle(
+        &model,
+        &GaitParams {
+            balance: None,
+            ..Default::default()
+        },
+    )
+    .unwrap();
     for (name, cycle) in [("planted-root", &planted), ("balanced", &balanced)] {
         let f = figures(&model, cycle);
         println!(
@@ -219,12 +299,30 @@ fn the_implied_ground_force_has_the_human_shape() {
         }
     }
     let f = figures(&model, &balanced);
-    assert!(f.peaks.iter().all(|p| (100.0..=135.0).contains(p)), "vertical peaks {:?}", f.peaks);
+    assert!(
+        f.peaks.iter().all(|p| (100.0..=135.0).contains(p)),
+        "vertical peaks {:?}",
+        f.peaks
+    );
     assert!((60.0..=92.0).contains(&f.valley), "valley {}", f.valley);
-    assert!(f.fore_aft[0] < -5.0 && f.fore_aft[1] > 5.0 && f.fore_aft.iter().all(|x| x.abs() <= 30.0), "fore-aft {:?}", f.fore_aft);
-    assert!(f.lateral <= 12.0 && f.lateral_mean > 0.0, "medio-lateral {} (mean {})", f.lateral, f.lateral_mean);
+    assert!(
+        f.fore_aft[0] < -5.0 && f.fore_aft[1] > 5.0 && f.fore_aft.iter().all(|x| x.abs() <= 30.0),
+        "fore-aft {:?}",
+        f.fore_aft
+    );
+    assert!(
+        f.lateral <= 12.0 && f.lateral_mean > 0.0,
+        "medio-lateral {} (mean {})",
+        f.lateral,
+        f.lateral_mean
+    );
     assert!((57.0..=64.0).contains(&f.toe_off), "toe-off {}", f.toe_off);
     assert!(f.residual < 20.0, "root residual {}", f.residual);
     let inside = f.inside_mean();
-    assert!(inside >= 0.9, "joint curves inside ±1 SD over {:.1} % of the cycle: {:?}", 100.0 * inside, f.inside_band);
+    assert!(
+        inside >= 0.9,
+        "joint curves inside ±1 SD over {:.1} % of the cycle: {:?}",
+        100.0 * inside,
+        f.inside_band
+    );
 }

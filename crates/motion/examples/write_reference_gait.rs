@@ -11,7 +11,12 @@ use std::path::PathBuf;
 const DECIMALS: usize = 6;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let out = std::env::args().nth(1).map(PathBuf::from).unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/reference_gait.bvh"));
+    let out = std::env::args()
+        .nth(1)
+        .map(PathBuf::from)
+        .unwrap_or_else(|| {
+            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/reference_gait.bvh")
+        });
     let model = humanoid();
     let cycle = reference_cycle(&model, &GaitParams::default())?;
     cycle.to_bvh(&model)?.save(&out, DECIMALS)?;

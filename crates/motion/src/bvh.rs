@@ -88,7 +88,14 @@ pub enum Channel {
 }
 
 impl Channel {
-    const ALL: [Channel; 6] = [Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Xrotation, Channel::Yrotation, Channel::Zrotation];
+    const ALL: [Channel; 6] = [
+        Channel::Xposition,
+        Channel::Yposition,
+        Channel::Zposition,
+        Channel::Xrotation,
+        Channel::Yrotation,
+        Channel::Zrotation,
+    ];
 
     /// The channel's name in BVH files, e.g. `Zrotation`.
     pub fn name(self) -> &'static str {
@@ -113,7 +120,10 @@ impl Channel {
 
     /// True for the rotation channels.
     pub fn is_rotation(self) -> bool {
-        matches!(self, Channel::Xrotation | Channel::Yrotation | Channel::Zrotation)
+        matches!(
+            self,
+            Channel::Xrotation | Channel::Yrotation | Channel::Zrotation
+        )
     }
 
     fn from_name(s: &str) -> Option<Channel> {
@@ -153,35 +163,68 @@ pub struct Bvh {
 
 impl Bvh {
     /// Builds a clip from its parts; `source` names it in messages.
-    pub fn new(joints: Vec<BvhJoint>, frame_time: f64, frames: Vec<Vec<f64>>, source: &str) -> Result<Bvh, BvhError> {
-        let invalid = |message: String| BvhError::Invalid { file: source.to_string(), message };
+    pub fn new(
+        joints: Vec<BvhJoint>,
+        frame_time: f64,
+        frames: Vec<Vec<f64>>,
+        source: &str,
+    ) -> Result<Bvh, BvhError> {
+        let invalid = |message: String| BvhError::Invalid {
+            file: source.to_string(),
+            message,
+        };
         if joints.is_empty() {
             return Err(invalid("the hierarchy has no joints".into()));
         }
         // Depth-first order: each joint's parent is the previous joint or one of its ancestors.
         for (i, j) in joints.iter().enumerate() {
             if j.name.is_empty() || j.name.chars().any(char::is_whitespace) {
-                return Err(invalid(format!("joint #{i}: name '{}' must be one non-empty token", j.name)));
+                return Err(invalid(format!(
+                    "joint #{i}: name '{}' must be one non-empty token",
+                    j.name
+                )));
             }
             if joints[..i].iter().any(|o| o.name == j.name) {
                 return Err(invalid(format!("joint '{}': duplicate name", j.name)));
             }
             match (i, j.parent) {
                 (0, None) => {}
-                (0, Some(_)) => return Err(invalid(format!("joint '{}': the first joint must be the root", j.name))),
-                (_, None) => return Err(invalid(format!("joint '{}': only the first joint may be a root", j.name))),
+                (0, Some(_)) => {
+                    return Err(invalid(format!(
+                        "joint '{}': the first joint must be the root",
+                        j.name
+                    )));
+                }
+                (_, None) => {
+                    return Err(invalid(format!(
+                        "joint '{}': only the first joint may be a root",
+                        j.name
+                    )));
+                }
                 (_, Some(p)) => {
                     let mut chain = Some(i - 1);
                     while let Some(c) = chain.filter(|&c| c != p) {
                         chain = joints[c].parent;
                     }
                     if chain != Some(p) {
-                        return Err(invalid(format!("joint '{}': parent #{p} breaks the depth-first joint order", j.name)));
+                        return Err(invalid(format!(
+                            "joint '{}': parent #{p} breaks the depth-first joint order",
+                            j.name
+                        )));
                     }
                 }
             }
-            if let Some(c) = j.channels.iter().enumerate().find_map(|(k, c)| j.channels[..k].contains(c).then_some(c)) {
-                return Err(invalid(format!("joint '{}': channel {} repeated", j.name, c.name())));
+            if let Some(c) = j
+                .channels
+                .iter()
+                .enumerate()
+                .find_map(|(k, c)| j.channels[..k].contains(c).then_some(c))
+            {
+                return Err(invalid(format!(
+                    "joint '{}': channel {} repeated",
+                    j.name,
+                    c.name()
+                )));
             }
             let finite = j.offset.is_finite() && j.end_site.is_none_or(|e| e.is_finite());
             if !finite {
@@ -189,25 +232,43 @@ impl Bvh {
             }
         }
         if !(frame_time.is_finite() && frame_time > 0.0) {
-            return Err(invalid(format!("frame time must be positive, got {frame_time}")));
+            return Err(invalid(format!(
+                "frame time must be positive, got {frame_time}"
+            )));
         }
         let first_channel = channel_starts(&joints);
         let n = first_channel[joints.len()];
         for (f, row) in frames.iter().enumerate() {
             if row.len() != n {
-                return Err(invalid(format!("frame {f} has {} values, the hierarchy has {n} channels", row.len())));
+                return Err(invalid(format!(
+                    "frame {f} has {} values, the hierarchy has {n} channels",
+                    row.len()
+                )));
             }
             if let Some(k) = row.iter().position(|v| !v.is_finite()) {
-                return Err(invalid(format!("frame {f}: value #{} is {}", k + 1, row[k])));
+                return Err(invalid(format!(
+                    "frame {f}: value #{} is {}",
+                    k + 1,
+                    row[k]
+                )));
             }
         }
-        Ok(Bvh { joints, first_channel, frame_time, frames, source: source.to_string() })
+        Ok(Bvh {
+            joints,
+            first_channel,
+            frame_time,
+            frames,
+            source: source.to_string(),
+        })
     }
 
     /// Reads a BVH file.
     pub fn load(path: &Path) -> Result<Bvh, BvhError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| BvhError::Io { file: file.clone(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| BvhError::Io {
+            file: file.clone(),
+            message: e.to_string(),
+        })?;
         Bvh::parse(&text, &file)
     }
 
@@ -229,7 +290,10 @@ impl Bvh {
                 open.pop();
                 let pad = "\t".repeat(open.len());
                 if let Some(e) = self.joints[j].end_site {
-                    out.push_str(&format!("{pad}\tEnd Site\n{pad}\t{{\n{pad}\t\tOFFSET {}\n{pad}\t}}\n", vec3(e)));
+                    out.push_str(&format!(
+                        "{pad}\tEnd Site\n{pad}\t{{\n{pad}\t\tOFFSET {}\n{pad}\t}}\n",
+                        vec3(e)
+                    ));
                 }
                 out.push_str(&format!("{pad}}}\n"));
             }
@@ -238,13 +302,26 @@ impl Bvh {
             close(&mut out, &mut open, j.parent);
             let pad = "\t".repeat(open.len());
             let kind = if j.parent.is_none() { "ROOT" } else { "JOINT" };
-            out.push_str(&format!("{pad}{kind} {}\n{pad}{{\n{pad}\tOFFSET {}\n", j.name, vec3(j.offset)));
+            out.push_str(&format!(
+                "{pad}{kind} {}\n{pad}{{\n{pad}\tOFFSET {}\n",
+                j.name,
+                vec3(j.offset)
+            ));
             let names: Vec<&str> = j.channels.iter().map(|c| c.name()).collect();
-            out.push_str(&format!("{pad}\tCHANNELS {}{}{}\n", names.len(), if names.is_empty() { "" } else { " " }, names.join(" ")));
+            out.push_str(&format!(
+                "{pad}\tCHANNELS {}{}{}\n",
+                names.len(),
+                if names.is_empty() { "" } else { " " },
+                names.join(" ")
+            ));
             open.push(i);
         }
         close(&mut out, &mut open, None);
-        out.push_str(&format!("MOTION\nFrames: {}\nFrame Time: {}\n", self.frames.len(), self.frame_time));
+        out.push_str(&format!(
+            "MOTION\nFrames: {}\nFrame Time: {}\n",
+            self.frames.len(),
+            self.frame_time
+        ));
         for row in &self.frames {
             let cells: Vec<String> = row.iter().map(|&v| num(v)).collect();
             out.push_str(&cells.join(" "));
@@ -255,7 +332,10 @@ impl Bvh {
 
     /// Writes [`Bvh::to_text`] to `path`.
     pub fn save(&self, path: &Path, decimals: usize) -> Result<(), BvhError> {
-        std::fs::write(path, self.to_text(decimals)).map_err(|e| BvhError::Io { file: path.display().to_string(), message: e.to_string() })
+        std::fs::write(path, self.to_text(decimals)).map_err(|e| BvhError::Io {
+            file: path.display().to_string(),
+            message: e.to_string(),
+        })
     }
 
     /// The joints in depth-first file order.
@@ -301,14 +381,20 @@ impl Bvh {
             .iter()
             .zip(values)
             .filter(|(c, _)| c.is_rotation())
-            .fold(DQuat::IDENTITY, |r, (c, v)| r * DQuat::from_axis_angle(c.axis(), v.to_radians()))
+            .fold(DQuat::IDENTITY, |r, (c, v)| {
+                r * DQuat::from_axis_angle(c.axis(), v.to_radians())
+            })
     }
 
     /// Local translation of `joint` in `frame` (file unit): its offset with
     /// the components that have position channels replaced by their values.
     pub fn local_translation(&self, joint: usize, frame: usize) -> DVec3 {
         let mut p = self.joints[joint].offset;
-        for (c, &v) in self.joints[joint].channels.iter().zip(self.joint_values(joint, frame)) {
+        for (c, &v) in self.joints[joint]
+            .channels
+            .iter()
+            .zip(self.joint_values(joint, frame))
+        {
             match c {
                 Channel::Xposition => p.x = v,
                 Channel::Yposition => p.y = v,
@@ -324,7 +410,10 @@ impl Bvh {
     pub fn world_transforms(&self, frame: usize, length_scale: f64) -> Vec<Transform> {
         let mut out: Vec<Transform> = Vec::with_capacity(self.joints.len());
         for (i, j) in self.joints.iter().enumerate() {
-            let local = Transform::new(DMat3::from_quat(self.local_rotation(i, frame)), self.local_translation(i, frame) * length_scale);
+            let local = Transform::new(
+                DMat3::from_quat(self.local_rotation(i, frame)),
+                self.local_translation(i, frame) * length_scale,
+            );
             let world = match j.parent {
                 Some(p) => out[p].compose(&local),
                 None => local,
@@ -372,13 +461,31 @@ struct Parser<'a> {
 
 impl<'a> Parser<'a> {
     fn new(text: &'a str, source: &'a str) -> Self {
-        let tokens: Vec<Token> = text.lines().enumerate().flat_map(|(i, l)| l.split_whitespace().map(move |t| Token { line: i + 1, text: t })).collect();
+        let tokens: Vec<Token> = text
+            .lines()
+            .enumerate()
+            .flat_map(|(i, l)| {
+                l.split_whitespace().map(move |t| Token {
+                    line: i + 1,
+                    text: t,
+                })
+            })
+            .collect();
         let last_line = text.lines().count().max(1);
-        Parser { tokens, pos: 0, source, last_line }
+        Parser {
+            tokens,
+            pos: 0,
+            source,
+            last_line,
+        }
     }
 
     fn error(&self, line: usize, message: String) -> BvhError {
-        BvhError::Parse { file: self.source.to_string(), line, message }
+        BvhError::Parse {
+            file: self.source.to_string(),
+            line,
+            message,
+        }
     }
 
     /// The next token's line and text.
@@ -388,13 +495,20 @@ impl<'a> Parser<'a> {
                 self.pos += 1;
                 Ok((t.line, t.text))
             }
-            None => Err(self.error(self.last_line, format!("unexpected end of file, expected {expected}"))),
+            None => Err(self.error(
+                self.last_line,
+                format!("unexpected end of file, expected {expected}"),
+            )),
         }
     }
 
     fn expect(&mut self, word: &str) -> Result<usize, BvhError> {
         let (line, text) = self.next(&format!("'{word}'"))?;
-        if text == word { Ok(line) } else { Err(self.error(line, format!("expected '{word}', found '{text}'"))) }
+        if text == word {
+            Ok(line)
+        } else {
+            Err(self.error(line, format!("expected '{word}', found '{text}'")))
+        }
     }
 
     fn number(&mut self, what: &str) -> Result<f64, BvhError> {
@@ -406,18 +520,32 @@ impl<'a> Parser<'a> {
     }
 
     fn vec3(&mut self, what: &str) -> Result<DVec3, BvhError> {
-        Ok(DVec3::new(self.number(&format!("{what} x"))?, self.number(&format!("{what} y"))?, self.number(&format!("{what} z"))?))
+        Ok(DVec3::new(
+            self.number(&format!("{what} x"))?,
+            self.number(&format!("{what} y"))?,
+            self.number(&format!("{what} z"))?,
+        ))
     }
 
     /// Reads a joint name and the opening brace, and appends the joint.
-    fn open_joint(&mut self, joints: &mut Vec<BvhJoint>, parent: Option<usize>) -> Result<usize, BvhError> {
+    fn open_joint(
+        &mut self,
+        joints: &mut Vec<BvhJoint>,
+        parent: Option<usize>,
+    ) -> Result<usize, BvhError> {
         let (line, name) = self.next("a joint name")?;
         let name = name.to_string();
         if joints.iter().any(|j| j.name == name) {
             return Err(self.error(line, format!("duplicate joint name '{name}'")));
         }
         self.expect("{")?;
-        joints.push(BvhJoint { name, parent, offset: DVec3::ZERO, channels: Vec::new(), end_site: None });
+        joints.push(BvhJoint {
+            name,
+            parent,
+            offset: DVec3::ZERO,
+            channels: Vec::new(),
+            end_site: None,
+        });
         Ok(line)
     }
 
@@ -429,7 +557,10 @@ impl<'a> Parser<'a> {
         // Per open joint: its index, the line it starts on and whether its OFFSET was read.
         let mut stack: Vec<(usize, usize, bool)> = vec![(0, root_line, false)];
         while let Some(&(top, start, has_offset)) = stack.last() {
-            let (line, word) = self.next(&format!("the closing '}}' of joint '{}' (opened on line {start})", joints[top].name))?;
+            let (line, word) = self.next(&format!(
+                "the closing '}}' of joint '{}' (opened on line {start})",
+                joints[top].name
+            ))?;
             let name = joints[top].name.clone();
             match word {
                 "OFFSET" => {
@@ -443,7 +574,9 @@ impl<'a> Parser<'a> {
                 }
                 "CHANNELS" => {
                     if !joints[top].channels.is_empty() {
-                        return Err(self.error(line, format!("joint '{name}' has a second CHANNELS line")));
+                        return Err(
+                            self.error(line, format!("joint '{name}' has a second CHANNELS line"))
+                        );
                     }
                     let (nline, ntext) = self.next("the channel count")?;
                     let count = ntext
@@ -456,7 +589,10 @@ impl<'a> Parser<'a> {
                         let ch = Channel::from_name(ctext)
                             .ok_or_else(|| self.error(cline, format!("joint '{name}': unknown channel '{ctext}' (expected X/Y/Z + position/rotation)")))?;
                         if joints[top].channels.contains(&ch) {
-                            return Err(self.error(cline, format!("joint '{name}': channel {ctext} repeated")));
+                            return Err(self.error(
+                                cline,
+                                format!("joint '{name}': channel {ctext} repeated"),
+                            ));
                         }
                         joints[top].channels.push(ch);
                     }
@@ -468,7 +604,9 @@ impl<'a> Parser<'a> {
                 "End" => {
                     self.expect("Site")?;
                     if joints[top].end_site.is_some() {
-                        return Err(self.error(line, format!("joint '{name}' has a second End Site")));
+                        return Err(
+                            self.error(line, format!("joint '{name}' has a second End Site"))
+                        );
                     }
                     self.expect("{")?;
                     self.expect("OFFSET")?;
@@ -477,7 +615,8 @@ impl<'a> Parser<'a> {
                 }
                 "}" => {
                     if !has_offset {
-                        return Err(self.error(line, format!("joint '{name}' (line {start}) has no OFFSET")));
+                        return Err(self
+                            .error(line, format!("joint '{name}' (line {start}) has no OFFSET")));
                     }
                     stack.pop();
                 }
@@ -489,17 +628,35 @@ impl<'a> Parser<'a> {
         let (line, word) = self.next("'MOTION'")?;
         match word {
             "MOTION" => {}
-            "ROOT" => return Err(self.error(line, "a second ROOT: only one hierarchy per file is supported".into())),
-            other => return Err(self.error(line, format!("expected 'MOTION' after the hierarchy, found '{other}'"))),
+            "ROOT" => {
+                return Err(self.error(
+                    line,
+                    "a second ROOT: only one hierarchy per file is supported".into(),
+                ));
+            }
+            other => {
+                return Err(self.error(
+                    line,
+                    format!("expected 'MOTION' after the hierarchy, found '{other}'"),
+                ));
+            }
         }
         self.expect("Frames:")?;
         let (fline, ftext) = self.next("the frame count")?;
-        let nframes = ftext.parse::<usize>().map_err(|_| self.error(fline, format!("frame count '{ftext}' is not a non-negative integer")))?;
+        let nframes = ftext.parse::<usize>().map_err(|_| {
+            self.error(
+                fline,
+                format!("frame count '{ftext}' is not a non-negative integer"),
+            )
+        })?;
         self.expect("Frame")?;
         let tline = self.expect("Time:")?;
         let frame_time = self.number("Frame Time")?;
         if frame_time <= 0.0 {
-            return Err(self.error(tline, format!("Frame Time must be positive, got {frame_time}")));
+            return Err(self.error(
+                tline,
+                format!("Frame Time must be positive, got {frame_time}"),
+            ));
         }
         let first_channel = channel_starts(&joints);
         let nch = first_channel[joints.len()];
@@ -511,14 +668,33 @@ impl<'a> Parser<'a> {
             while let Some(t) = rest.next_if(|t| t.line == line) {
                 match t.text.parse::<f64>() {
                     Ok(v) if v.is_finite() => row.push(v),
-                    _ => return Err(self.error(line, format!("value #{} '{}' is not a finite number", row.len() + 1, t.text))),
+                    _ => {
+                        return Err(self.error(
+                            line,
+                            format!(
+                                "value #{} '{}' is not a finite number",
+                                row.len() + 1,
+                                t.text
+                            ),
+                        ));
+                    }
                 }
             }
             if row.len() != nch {
-                return Err(self.error(line, format!("frame {} has {} values, the hierarchy declares {nch} channels", frames.len(), row.len())));
+                return Err(self.error(
+                    line,
+                    format!(
+                        "frame {} has {} values, the hierarchy declares {nch} channels",
+                        frames.len(),
+                        row.len()
+                    ),
+                ));
             }
             if frames.len() == nframes {
-                return Err(self.error(line, format!("more frame rows than the {nframes} declared by 'Frames:'")));
+                return Err(self.error(
+                    line,
+                    format!("more frame rows than the {nframes} declared by 'Frames:'"),
+                ));
             }
             frames.push(row);
         }
@@ -526,9 +702,21 @@ impl<'a> Parser<'a> {
             frames = vec![Vec::new(); nframes];
         }
         if frames.len() != nframes {
-            return Err(self.error(self.last_line, format!("'Frames: {nframes}' but the file has {} frame rows", frames.len())));
+            return Err(self.error(
+                self.last_line,
+                format!(
+                    "'Frames: {nframes}' but the file has {} frame rows",
+                    frames.len()
+                ),
+            ));
         }
-        Ok(Bvh { joints, first_channel, frame_time, frames, source: self.source.to_string() })
+        Ok(Bvh {
+            joints,
+            first_channel,
+            frame_time,
+            frames,
+            source: self.source.to_string(),
+        })
     }
 }
 
@@ -556,20 +744,39 @@ impl BvhMapping {
             ("Neck".to_string(), "Character1_Neck".to_string()),
         ];
         for (suffix, side) in [("R", "Right"), ("L", "Left")] {
-            for (body, bvh) in
-                [("Femur", "UpLeg"), ("Tibia", "Leg"), ("Talus", "Foot"), ("Shoulder", "Shoulder"), ("Arm", "Arm"), ("ForeArm", "ForeArm"), ("Hand", "Hand")]
-            {
+            for (body, bvh) in [
+                ("Femur", "UpLeg"),
+                ("Tibia", "Leg"),
+                ("Talus", "Foot"),
+                ("Shoulder", "Shoulder"),
+                ("Arm", "Arm"),
+                ("ForeArm", "ForeArm"),
+                ("Hand", "Hand"),
+            ] {
                 joints.push((format!("{body}{suffix}"), format!("Character1_{side}{bvh}")));
             }
         }
-        BvhMapping { joints, length_scale: CENTIMETRE, align_rest: false }
+        BvhMapping {
+            joints,
+            length_scale: CENTIMETRE,
+            align_rest: false,
+        }
     }
 
     /// Every body of `model` driven by the BVH joint of the same name (the
     /// clips [`configurations_to_bvh`] writes), bodies with a fixed joint left out.
     pub fn same_names(model: &Model, length_scale: f64) -> BvhMapping {
-        let joints = model.bodies.iter().filter(|b| b.joint != JointKind::Fixed).map(|b| (b.name.clone(), b.name.clone())).collect();
-        BvhMapping { joints, length_scale, align_rest: false }
+        let joints = model
+            .bodies
+            .iter()
+            .filter(|b| b.joint != JointKind::Fixed)
+            .map(|b| (b.name.clone(), b.name.clone()))
+            .collect();
+        BvhMapping {
+            joints,
+            length_scale,
+            align_rest: false,
+        }
     }
 }
 
@@ -580,7 +787,12 @@ impl BvhMapping {
 /// rotation channels zero); `C` is the least-squares rotation between the
 /// two sets of directions (the shortest arc for one direction, identity for
 /// none and for the root).
-fn rest_alignment(model: &Model, bvh: &Bvh, mapping: &BvhMapping, pairs: &[(usize, usize)]) -> Vec<DQuat> {
+fn rest_alignment(
+    model: &Model,
+    bvh: &Bvh,
+    mapping: &BvhMapping,
+    pairs: &[(usize, usize)],
+) -> Vec<DQuat> {
     let mut data = skeleton::Data::new(model);
     skeleton::forward_kinematics_positions(model, &mut data, &model.neutral());
     let mut rest = vec![DVec3::ZERO; bvh.joints().len()];
@@ -590,9 +802,13 @@ fn rest_alignment(model: &Model, bvh: &Bvh, mapping: &BvhMapping, pairs: &[(usiz
     let joint_of = |b: usize| pairs.iter().find(|(body, _)| *body == b).map(|p| p.1);
     (0..model.nbodies())
         .map(|b| {
-            let Some(j) = joint_of(b).filter(|_| b != 0) else { return DQuat::IDENTITY };
+            let Some(j) = joint_of(b).filter(|_| b != 0) else {
+                return DQuat::IDENTITY;
+            };
             // The nearest mapped descendant in each branch below b.
-            let mut stack: Vec<usize> = (0..model.nbodies()).filter(|&c| model.bodies[c].parent == Some(b)).collect();
+            let mut stack: Vec<usize> = (0..model.nbodies())
+                .filter(|&c| model.bodies[c].parent == Some(b))
+                .collect();
             let mut dirs = vec![];
             while let Some(c) = stack.pop() {
                 match joint_of(c) {
@@ -601,12 +817,16 @@ fn rest_alignment(model: &Model, bvh: &Bvh, mapping: &BvhMapping, pairs: &[(usiz
                         let theirs = (rest[jc] - rest[j]) * mapping.length_scale;
                         if ours.length() > 1e-9
                             && theirs.length() > 1e-9
-                            && !dirs.iter().any(|(_, t): &(DVec3, DVec3)| (*t - theirs.normalize()).length() < 1e-9)
+                            && !dirs.iter().any(|(_, t): &(DVec3, DVec3)| {
+                                (*t - theirs.normalize()).length() < 1e-9
+                            })
                         {
                             dirs.push((ours.normalize(), theirs.normalize()));
                         }
                     }
-                    _ => stack.extend((0..model.nbodies()).filter(|&g| model.bodies[g].parent == Some(c))),
+                    _ => stack.extend(
+                        (0..model.nbodies()).filter(|&g| model.bodies[g].parent == Some(c)),
+                    ),
                 }
             }
             match dirs.len() {
@@ -652,17 +872,38 @@ fn best_rotation(pairs: &[(DVec3, DVec3)]) -> DQuat {
 }
 
 /// The configuration of `model` in every frame of `bvh` (see the module docs).
-pub fn bvh_to_configurations(model: &Model, bvh: &Bvh, mapping: &BvhMapping) -> Result<Vec<Vec<f64>>, BvhError> {
-    let invalid = |message: String| BvhError::Invalid { file: bvh.source().to_string(), message };
+pub fn bvh_to_configurations(
+    model: &Model,
+    bvh: &Bvh,
+    mapping: &BvhMapping,
+) -> Result<Vec<Vec<f64>>, BvhError> {
+    let invalid = |message: String| BvhError::Invalid {
+        file: bvh.source().to_string(),
+        message,
+    };
     if !(mapping.length_scale.is_finite() && mapping.length_scale > 0.0) {
-        return Err(invalid(format!("mapping length_scale must be positive, got {}", mapping.length_scale)));
+        return Err(invalid(format!(
+            "mapping length_scale must be positive, got {}",
+            mapping.length_scale
+        )));
     }
     let mut pairs = Vec::with_capacity(mapping.joints.len());
     for (body, joint) in &mapping.joints {
-        let b = model.body_index(body).ok_or_else(|| invalid(format!("mapping names body '{body}', which model {} lacks", model.source)))?;
-        let j = bvh.joint_index(joint).ok_or_else(|| invalid(format!("mapping drives body '{body}' by joint '{joint}', which the clip lacks")))?;
+        let b = model.body_index(body).ok_or_else(|| {
+            invalid(format!(
+                "mapping names body '{body}', which model {} lacks",
+                model.source
+            ))
+        })?;
+        let j = bvh.joint_index(joint).ok_or_else(|| {
+            invalid(format!(
+                "mapping drives body '{body}' by joint '{joint}', which the clip lacks"
+            ))
+        })?;
         if model.bodies[b].joint == JointKind::Fixed {
-            return Err(invalid(format!("mapping drives body '{body}', whose joint is fixed")));
+            return Err(invalid(format!(
+                "mapping drives body '{body}', whose joint is fixed"
+            )));
         }
         pairs.push((b, j));
     }
@@ -683,7 +924,9 @@ pub fn bvh_to_configurations(model: &Model, bvh: &Bvh, mapping: &BvhMapping) -> 
                         let r = rot.normalize();
                         q[k..k + 7].copy_from_slice(&[p.x, p.y, p.z, r.x, r.y, r.z, r.w]);
                     }
-                    JointKind::Ball => q[k..k + 4].copy_from_slice(&joint_rot.normalize().to_array()),
+                    JointKind::Ball => {
+                        q[k..k + 4].copy_from_slice(&joint_rot.normalize().to_array())
+                    }
                     JointKind::Revolute { axis } => q[k] = axis.dot(quat_log(joint_rot)),
                     JointKind::Fixed => {}
                 }
@@ -699,7 +942,12 @@ pub fn bvh_to_configurations(model: &Model, bvh: &Bvh, mapping: &BvhMapping) -> 
 /// alignment `C` (so `W_body = W_joint C R⁰`, `R⁰` the body's zero-pose world
 /// rotation); unmapped bodies keep a zero joint rotation; each joint then
 /// takes the local rotation that gives its body that world rotation.
-fn aligned_configurations(model: &Model, bvh: &Bvh, mapping: &BvhMapping, pairs: &[(usize, usize)]) -> Vec<Vec<f64>> {
+fn aligned_configurations(
+    model: &Model,
+    bvh: &Bvh,
+    mapping: &BvhMapping,
+    pairs: &[(usize, usize)],
+) -> Vec<Vec<f64>> {
     let align = rest_alignment(model, bvh, mapping, pairs);
     let mut data = skeleton::Data::new(model);
     skeleton::forward_kinematics_positions(model, &mut data, &model.neutral());
@@ -712,13 +960,26 @@ fn aligned_configurations(model: &Model, bvh: &Bvh, mapping: &BvhMapping, pairs:
             for (b, body) in model.bodies.iter().enumerate() {
                 let parent = body.parent.map_or(DQuat::IDENTITY, |p| world[p]);
                 let frame = parent * DQuat::from_mat3(&body.placement.rot);
-                let target = pairs.iter().find(|(pb, _)| *pb == b).map(|&(_, j)| DQuat::from_mat3(&world_bvh[j].rot) * align[b] * rest[b]);
-                let joint_rot = target.map_or(DQuat::IDENTITY, |t| (frame.inverse() * t).normalize());
+                let target = pairs
+                    .iter()
+                    .find(|(pb, _)| *pb == b)
+                    .map(|&(_, j)| DQuat::from_mat3(&world_bvh[j].rot) * align[b] * rest[b]);
+                let joint_rot =
+                    target.map_or(DQuat::IDENTITY, |t| (frame.inverse() * t).normalize());
                 let k = body.idx_q;
                 match body.joint {
                     JointKind::Free => {
-                        let p = world_bvh[pairs.iter().find(|(pb, _)| *pb == b).map_or(0, |p| p.1)].pos;
-                        q[k..k + 7].copy_from_slice(&[p.x, p.y, p.z, joint_rot.x, joint_rot.y, joint_rot.z, joint_rot.w]);
+                        let p =
+                            world_bvh[pairs.iter().find(|(pb, _)| *pb == b).map_or(0, |p| p.1)].pos;
+                        q[k..k + 7].copy_from_slice(&[
+                            p.x,
+                            p.y,
+                            p.z,
+                            joint_rot.x,
+                            joint_rot.y,
+                            joint_rot.z,
+                            joint_rot.w,
+                        ]);
                     }
                     JointKind::Ball => q[k..k + 4].copy_from_slice(&joint_rot.to_array()),
                     JointKind::Revolute { axis } => q[k] = axis.dot(quat_log(joint_rot)),
@@ -739,10 +1000,20 @@ fn aligned_configurations(model: &Model, bvh: &Bvh, mapping: &BvhMapping, pairs:
 /// every other joint; lengths in units of `length_scale` metres. Leaf bodies
 /// get an End Site at twice their centre of mass (the far end of a uniform
 /// segment) so that viewers draw their bones.
-pub fn configurations_to_bvh(model: &Model, frames: &[Vec<f64>], frame_time: f64, length_scale: f64) -> Result<Bvh, BvhError> {
-    let invalid = |message: String| BvhError::Invalid { file: model.source.clone(), message };
+pub fn configurations_to_bvh(
+    model: &Model,
+    frames: &[Vec<f64>],
+    frame_time: f64,
+    length_scale: f64,
+) -> Result<Bvh, BvhError> {
+    let invalid = |message: String| BvhError::Invalid {
+        file: model.source.clone(),
+        message,
+    };
     if !(length_scale.is_finite() && length_scale > 0.0) {
-        return Err(invalid(format!("length_scale must be positive, got {length_scale}")));
+        return Err(invalid(format!(
+            "length_scale must be positive, got {length_scale}"
+        )));
     }
     let order = depth_first_order(model);
     let joints: Vec<BvhJoint> = order
@@ -751,12 +1022,21 @@ pub fn configurations_to_bvh(model: &Model, frames: &[Vec<f64>], frame_time: f64
             let body = &model.bodies[b];
             let is_leaf = !model.bodies.iter().any(|c| c.parent == Some(b));
             let channels = match body.joint {
-                JointKind::Free => vec![Channel::Xposition, Channel::Yposition, Channel::Zposition, Channel::Zrotation, Channel::Xrotation, Channel::Yrotation],
+                JointKind::Free => vec![
+                    Channel::Xposition,
+                    Channel::Yposition,
+                    Channel::Zposition,
+                    Channel::Zrotation,
+                    Channel::Xrotation,
+                    Channel::Yrotation,
+                ],
                 _ => vec![Channel::Zrotation, Channel::Xrotation, Channel::Yrotation],
             };
             BvhJoint {
                 name: body.name.clone(),
-                parent: body.parent.map(|p| order.iter().position(|&o| o == p).unwrap_or_default()),
+                parent: body
+                    .parent
+                    .map(|p| order.iter().position(|&o| o == p).unwrap_or_default()),
                 offset: body.placement.pos / length_scale,
                 channels,
                 end_site: is_leaf.then(|| body.inertia.com * (2.0 / length_scale)),
@@ -765,7 +1045,9 @@ pub fn configurations_to_bvh(model: &Model, frames: &[Vec<f64>], frame_time: f64
         .collect();
     let mut rows = Vec::with_capacity(frames.len());
     for (f, q) in frames.iter().enumerate() {
-        model.check_configuration(q).map_err(|e| invalid(format!("frame {f}: {e}")))?;
+        model
+            .check_configuration(q)
+            .map_err(|e| invalid(format!("frame {f}: {e}")))?;
         let mut row = Vec::with_capacity(6 + 3 * order.len());
         for &b in &order {
             let body = &model.bodies[b];
@@ -787,7 +1069,11 @@ fn depth_first_order(model: &Model) -> Vec<usize> {
     let mut stack = vec![0];
     while let Some(b) = stack.pop() {
         order.push(b);
-        stack.extend((0..model.nbodies()).rev().filter(|&c| model.bodies[c].parent == Some(b)));
+        stack.extend(
+            (0..model.nbodies())
+                .rev()
+                .filter(|&c| model.bodies[c].parent == Some(b)),
+        );
     }
     order
 }

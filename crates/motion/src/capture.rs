@@ -83,14 +83,19 @@
 use crate::bvh::{Bvh, BvhMapping};
 use crate::reference_gait::{ReferenceCycle, interpolate};
 use glam::{DQuat, DVec3};
-use skeleton::{Data, JointKind, JointVector, Model, difference, forward_kinematics_positions, integrate_in_place};
+use skeleton::{
+    Data, JointKind, JointVector, Model, difference, forward_kinematics_positions,
+    integrate_in_place,
+};
 use thiserror::Error;
 
 /// Errors of making a reference cycle from a capture; each names the file.
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum CaptureError {
     /// The clip lacks joints the model needs.
-    #[error("{file}: no BVH joint for {missing} (joints of the clip: {joints}; the accepted names are listed in motion::capture)")]
+    #[error(
+        "{file}: no BVH joint for {missing} (joints of the clip: {joints}; the accepted names are listed in motion::capture)"
+    )]
     MissingJoints {
         /// The clip.
         file: String,
@@ -108,7 +113,9 @@ pub enum CaptureError {
         why: String,
     },
     /// The stance foot slides more than allowed.
-    #[error("{file}: the {foot} foot slides {slide_mm:.1} mm during a stance of the best cycle (frames {from}–{to}); the limit is {limit_mm:.1} mm")]
+    #[error(
+        "{file}: the {foot} foot slides {slide_mm:.1} mm during a stance of the best cycle (frames {from}–{to}); the limit is {limit_mm:.1} mm"
+    )]
     Sliding {
         /// The clip.
         file: String,
@@ -150,7 +157,13 @@ pub struct CaptureOptions {
 
 impl Default for CaptureOptions {
     fn default() -> Self {
-        CaptureOptions { symmetrise: false, max_slide: 0.03, contact_height: 0.02, contact_speed: 0.5, min_contact_frames: 3 }
+        CaptureOptions {
+            symmetrise: false,
+            max_slide: 0.03,
+            contact_height: 0.02,
+            contact_speed: 0.5,
+            min_contact_frames: 3,
+        }
     }
 }
 
@@ -196,7 +209,10 @@ fn name_table() -> Vec<(String, Vec<String>)> {
     for (s, side) in [("L", "Left"), ("R", "Right")] {
         for (bodies, names) in &limbs {
             for body in *bodies {
-                table.push((format!("{body}{s}"), names.iter().map(|n| format!("{side}{n}")).collect()));
+                table.push((
+                    format!("{body}{s}"),
+                    names.iter().map(|n| format!("{side}{n}")).collect(),
+                ));
             }
         }
     }
@@ -206,11 +222,15 @@ fn name_table() -> Vec<(String, Vec<String>)> {
 /// A joint name without its namespace and `Character1_` prefix, lower case.
 fn bare_name(name: &str) -> String {
     let name = name.rsplit(':').next().unwrap_or(name);
-    name.strip_prefix("Character1_").unwrap_or(name).to_lowercase()
+    name.strip_prefix("Character1_")
+        .unwrap_or(name)
+        .to_lowercase()
 }
 
 /// The bodies of `model` that must be driven: the pelvis and both legs.
-const REQUIRED: [&str; 7] = ["Pelvis", "FemurL", "TibiaL", "TalusL", "FemurR", "TibiaR", "TalusR"];
+const REQUIRED: [&str; 7] = [
+    "Pelvis", "FemurL", "TibiaL", "TalusL", "FemurR", "TibiaR", "TalusR",
+];
 
 /// The joint mapping of `bvh` onto `model` by name (module docs), with
 /// `length_scale` 1 (see [`leg_length_scale`]).
@@ -223,40 +243,79 @@ pub fn capture_mapping(model: &Model, bvh: &Bvh) -> Result<BvhMapping, CaptureEr
             continue;
         }
         let own = body.to_lowercase();
-        let found = std::iter::once(&own).chain(accepted.iter()).find_map(|n| names.iter().position(|j| *j == n.to_lowercase()));
+        let found = std::iter::once(&own)
+            .chain(accepted.iter())
+            .find_map(|n| names.iter().position(|j| *j == n.to_lowercase()));
         match found {
             Some(j) => joints.push((body, bvh.joints()[j].name.clone())),
-            None if REQUIRED.contains(&body.as_str()) => missing.push(format!("{body} ({})", accepted.join(", "))),
+            None if REQUIRED.contains(&body.as_str()) => {
+                missing.push(format!("{body} ({})", accepted.join(", ")))
+            }
             None => {}
         }
     }
     if !missing.is_empty() {
-        let joints = bvh.joints().iter().map(|j| j.name.as_str()).collect::<Vec<_>>().join(", ");
-        return Err(CaptureError::MissingJoints { file: bvh.source().to_string(), missing: missing.join("; "), joints });
+        let joints = bvh
+            .joints()
+            .iter()
+            .map(|j| j.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ");
+        return Err(CaptureError::MissingJoints {
+            file: bvh.source().to_string(),
+            missing: missing.join("; "),
+            joints,
+        });
     }
-    Ok(BvhMapping { joints, length_scale: 1.0, align_rest: true })
+    Ok(BvhMapping {
+        joints,
+        length_scale: 1.0,
+        align_rest: true,
+    })
 }
 
 /// Metres of `model` per length unit of `bvh`: the model's leg length over
 /// the clip's (module docs), for a `mapping` from [`capture_mapping`].
-pub fn leg_length_scale(model: &Model, bvh: &Bvh, mapping: &BvhMapping) -> Result<f64, CaptureError> {
-    let joint_of = |body: &str| mapping.joints.iter().find(|(b, _)| b == body).and_then(|(_, j)| bvh.joint_index(j));
+pub fn leg_length_scale(
+    model: &Model,
+    bvh: &Bvh,
+    mapping: &BvhMapping,
+) -> Result<f64, CaptureError> {
+    let joint_of = |body: &str| {
+        mapping
+            .joints
+            .iter()
+            .find(|(b, _)| b == body)
+            .and_then(|(_, j)| bvh.joint_index(j))
+    };
     let (mut clip, mut ours) = (0.0, 0.0);
     for s in ["L", "R"] {
         for body in [format!("Tibia{s}"), format!("Talus{s}")] {
-            let j = joint_of(&body).ok_or_else(|| invalid(bvh, format!("no joint mapped to {body}")))?;
+            let j = joint_of(&body)
+                .ok_or_else(|| invalid(bvh, format!("no joint mapped to {body}")))?;
             clip += bvh.joints()[j].offset.length();
-            ours += model.bodies[model.body_index(&body).expect("mapped bodies exist")].placement.pos.length();
+            ours += model.bodies[model.body_index(&body).expect("mapped bodies exist")]
+                .placement
+                .pos
+                .length();
         }
     }
     if !(clip.is_finite() && clip > 0.0) {
-        return Err(invalid(bvh, format!("the legs' joint offsets have zero length ({clip}): the clip's leg length is unknown")));
+        return Err(invalid(
+            bvh,
+            format!(
+                "the legs' joint offsets have zero length ({clip}): the clip's leg length is unknown"
+            ),
+        ));
     }
     Ok(ours / clip)
 }
 
 fn invalid(bvh: &Bvh, message: String) -> CaptureError {
-    CaptureError::Invalid { file: bvh.source().to_string(), message }
+    CaptureError::Invalid {
+        file: bvh.source().to_string(),
+        message,
+    }
 }
 
 /// The strikes among a foot's contact `runs`: the first frame of each run
@@ -301,7 +360,11 @@ fn corner_tracks(model: &Model, frames: &[Vec<f64>]) -> Vec<Vec<DVec3>> {
         .iter()
         .map(|q| {
             forward_kinematics_positions(model, &mut data, q);
-            data.contact.points.iter().map(|p| data.pose[p.body].point_to_parent(p.local)).collect()
+            data.contact
+                .points
+                .iter()
+                .map(|p| data.pose[p.body].point_to_parent(p.local))
+                .collect()
         })
         .collect()
 }
@@ -322,13 +385,23 @@ const SLIDE_TOUCH: f64 = 0.005;
 /// apart), the largest horizontal slide of a corner while it touches: within
 /// [`SLIDE_TOUCH`] of `ground`, slower than `opts.contact_speed`, in a frame
 /// where the foot is on the ground (`on`).
-fn stance_slide(tracks: &[Vec<DVec3>], on: &[bool], corners: &[usize], ground: f64, dt: f64, opts: &CaptureOptions) -> f64 {
+fn stance_slide(
+    tracks: &[Vec<DVec3>],
+    on: &[bool],
+    corners: &[usize],
+    ground: f64,
+    dt: f64,
+    opts: &CaptureOptions,
+) -> f64 {
     let mut slide = 0.0f64;
     for &c in corners {
         let mut start: Option<DVec3> = None;
         for (f, (frame, &on)) in tracks.iter().zip(on).enumerate() {
             let p = frame[c];
-            if on && p.y - ground <= SLIDE_TOUCH && horizontal_speed(tracks, f, c, dt) < opts.contact_speed {
+            if on
+                && p.y - ground <= SLIDE_TOUCH
+                && horizontal_speed(tracks, f, c, dt) < opts.contact_speed
+            {
                 let s = *start.get_or_insert(p);
                 slide = slide.max(DVec3::new(p.x - s.x, 0.0, p.z - s.z).length());
             } else {
@@ -344,12 +417,19 @@ fn foot_corners(model: &Model) -> Result<[Vec<usize>; 2], String> {
     let data = Data::new(model);
     let corners = ["TalusL", "TalusR"].map(|name| {
         model.body_index(name).map_or(vec![], |foot| {
-            let below = |b: usize| std::iter::successors(Some(b), |&x| model.bodies[x].parent).any(|a| a == foot);
-            (0..data.contact.points.len()).filter(|&c| below(data.contact.points[c].body)).collect()
+            let below = |b: usize| {
+                std::iter::successors(Some(b), |&x| model.bodies[x].parent).any(|a| a == foot)
+            };
+            (0..data.contact.points.len())
+                .filter(|&c| below(data.contact.points[c].body))
+                .collect()
         })
     });
     if corners.iter().any(Vec::is_empty) {
-        return Err(format!("model {} has no contact boxes on a foot", model.source));
+        return Err(format!(
+            "model {} has no contact boxes on a foot",
+            model.source
+        ));
     }
     Ok(corners)
 }
@@ -358,7 +438,15 @@ fn foot_corners(model: &Model) -> Result<[Vec<usize>; 2], String> {
 /// corner's height (a walking foot is on the ground ≈ 60 % of the time; the
 /// dips of push-off below the stance height are left out).
 fn foot_ground(tracks: &[Vec<DVec3>], corners: &[usize]) -> f64 {
-    let mut lowest: Vec<f64> = tracks.iter().map(|f| corners.iter().map(|&c| f[c].y).fold(f64::INFINITY, f64::min)).collect();
+    let mut lowest: Vec<f64> = tracks
+        .iter()
+        .map(|f| {
+            corners
+                .iter()
+                .map(|&c| f[c].y)
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
     lowest.sort_by(f64::total_cmp);
     lowest[(0.4 * (lowest.len() - 1) as f64).round() as usize]
 }
@@ -371,18 +459,32 @@ struct Contacts {
     runs: [Vec<(usize, usize)>; 2],
 }
 
-fn contacts(model: &Model, frames: &[Vec<f64>], corners: &[Vec<usize>; 2], dt: f64, opts: &CaptureOptions) -> Contacts {
+fn contacts(
+    model: &Model,
+    frames: &[Vec<f64>],
+    corners: &[Vec<usize>; 2],
+    dt: f64,
+    opts: &CaptureOptions,
+) -> Contacts {
     let tracks = corner_tracks(model, frames);
     let ground = [0, 1].map(|side| foot_ground(&tracks, &corners[side]));
     let on = [0, 1].map(|side| {
         (0..frames.len())
             .map(|f| {
-                corners[side].iter().any(|&c| tracks[f][c].y - ground[side] < opts.contact_height && horizontal_speed(&tracks, f, c, dt) < opts.contact_speed)
+                corners[side].iter().any(|&c| {
+                    tracks[f][c].y - ground[side] < opts.contact_height
+                        && horizontal_speed(&tracks, f, c, dt) < opts.contact_speed
+                })
             })
             .collect::<Vec<bool>>()
     });
     let runs = [0, 1].map(|side| contact_runs(&on[side], opts.min_contact_frames));
-    Contacts { tracks, ground, on, runs }
+    Contacts {
+        tracks,
+        ground,
+        on,
+        runs,
+    }
 }
 
 /// The largest RMS joint-angle difference between the last and the first
@@ -414,7 +516,8 @@ fn repeated_if_cyclic(model: &Model, frames: &[Vec<f64>]) -> Option<Vec<Vec<f64>
     let names = ["TalusL", "TalusR"];
     let motion = names.map(|t| {
         let (a, b, c, d) = (talus(0, t), talus(1, t), talus(n - 2, t), talus(n - 1, t));
-        DVec3::new(b.x - a.x, 0.0, b.z - a.z).length() + DVec3::new(d.x - c.x, 0.0, d.z - c.z).length()
+        DVec3::new(b.x - a.x, 0.0, b.z - a.z).length()
+            + DVec3::new(d.x - c.x, 0.0, d.z - c.z).length()
     });
     let planted = names[if motion[0] <= motion[1] { 0 } else { 1 }];
     let (end, start) = (talus(n - 1, planted), talus(0, planted));
@@ -442,14 +545,21 @@ fn lock_stance_feet(frames: &mut [Vec<f64>], c: &Contacts, corners: &[Vec<usize>
         let steps: Vec<DVec3> = (0..2)
             .filter(|&side| c.on[side][f] && c.on[side][f + 1])
             .map(|side| {
-                let lowest = *corners[side].iter().min_by(|&&a, &&b| c.tracks[f][a].y.total_cmp(&c.tracks[f][b].y)).expect("corners");
+                let lowest = *corners[side]
+                    .iter()
+                    .min_by(|&&a, &&b| c.tracks[f][a].y.total_cmp(&c.tracks[f][b].y))
+                    .expect("corners");
                 // The corner's motion relative to the root, horizontal.
                 let rel = |g: usize| c.tracks[g][lowest] - original[g];
                 let d = rel(f) - rel(f + 1);
                 DVec3::new(d.x, 0.0, d.z)
             })
             .collect();
-        let step = if steps.is_empty() { original[f + 1] - original[f] } else { steps.iter().sum::<DVec3>() / steps.len() as f64 };
+        let step = if steps.is_empty() {
+            original[f + 1] - original[f]
+        } else {
+            steps.iter().sum::<DVec3>() / steps.len() as f64
+        };
         frames[f][0] = position.x;
         frames[f][2] = position.z;
         position += step;
@@ -460,15 +570,23 @@ fn lock_stance_feet(frames: &mut [Vec<f64>], c: &Contacts, corners: &[Vec<usize>
 }
 
 /// The reference cycle of a motion-capture walk `bvh` on `model` (module docs).
-pub fn captured_cycle(model: &Model, bvh: &Bvh, opts: &CaptureOptions) -> Result<CapturedCycle, CaptureError> {
+pub fn captured_cycle(
+    model: &Model,
+    bvh: &Bvh,
+    opts: &CaptureOptions,
+) -> Result<CapturedCycle, CaptureError> {
     let file = bvh.source().to_string();
     let mut mapping = capture_mapping(model, bvh)?;
     let scale = leg_length_scale(model, bvh, &mapping)?;
     mapping.length_scale = scale;
-    let mut frames = crate::bvh::bvh_to_configurations(model, bvh, &mapping).map_err(|e| invalid(bvh, e.to_string()))?;
+    let mut frames = crate::bvh::bvh_to_configurations(model, bvh, &mapping)
+        .map_err(|e| invalid(bvh, e.to_string()))?;
     let dt = bvh.frame_time();
     if frames.len() < 4 {
-        return Err(CaptureError::NoCycle { file, why: format!("the clip has {} frames", frames.len()) });
+        return Err(CaptureError::NoCycle {
+            file,
+            why: format!("the clip has {} frames", frames.len()),
+        });
     }
     let corners = foot_corners(model).map_err(|m| invalid(bvh, m))?;
     let mut found = contacts(model, &frames, &corners, dt, opts);
@@ -480,7 +598,12 @@ pub fn captured_cycle(model: &Model, bvh: &Bvh, opts: &CaptureOptions) -> Result
         found = contacts(model, &frames, &corners, dt, opts);
     }
     lock_stance_feet(&mut frames, &found, &corners);
-    let Contacts { tracks, ground, on, runs } = contacts(model, &frames, &corners, dt, opts);
+    let Contacts {
+        tracks,
+        ground,
+        on,
+        runs,
+    } = contacts(model, &frames, &corners, dt, opts);
     let strikes = strikes_of(&runs[0], opts.min_contact_frames);
     let right_strikes = strikes_of(&runs[1], opts.min_contact_frames);
     if strikes.len() < 2 {
@@ -500,16 +623,33 @@ pub fn captured_cycle(model: &Model, bvh: &Bvh, opts: &CaptureOptions) -> Result
     for w in strikes.windows(2) {
         let (a, b) = (w[0], w[1]);
         // A walking cycle: the right strike between 30 and 70 % of it.
-        let Some(&right) = right_strikes.iter().find(|&&r| (r as f64 - a as f64) / (b - a) as f64 > 0.3 && (r as f64 - a as f64) / ((b - a) as f64) < 0.7)
-        else {
+        let Some(&right) = right_strikes.iter().find(|&&r| {
+            (r as f64 - a as f64) / (b - a) as f64 > 0.3
+                && (r as f64 - a as f64) / ((b - a) as f64) < 0.7
+        }) else {
             continue;
         };
-        let slide = [0, 1].map(|side| stance_slide(&tracks[a..=b], &on[side][a..=b], &corners[side], ground[side], dt, opts));
+        let slide = [0, 1].map(|side| {
+            stance_slide(
+                &tracks[a..=b],
+                &on[side][a..=b],
+                &corners[side],
+                ground[side],
+                dt,
+                opts,
+            )
+        });
         candidates.push((a, b, right, slide));
     }
-    let Some(&(a, b, right, slide)) = candidates.iter().min_by(|x, y| x.3[0].max(x.3[1]).total_cmp(&y.3[0].max(y.3[1]))) else {
+    let Some(&(a, b, right, slide)) = candidates
+        .iter()
+        .min_by(|x, y| x.3[0].max(x.3[1]).total_cmp(&y.3[0].max(y.3[1])))
+    else {
         return Err(CaptureError::NoCycle {
-            file, why: format!("no right-foot strike at 30–70 % of a cycle between the left strikes at frames {strikes:?}")
+            file,
+            why: format!(
+                "no right-foot strike at 30–70 % of a cycle between the left strikes at frames {strikes:?}"
+            ),
         });
     };
     let worst = if slide[0] >= slide[1] { 0 } else { 1 };
@@ -526,23 +666,51 @@ pub fn captured_cycle(model: &Model, bvh: &Bvh, opts: &CaptureOptions) -> Result
     let n_clip = b - a;
     let phase_of = |f: usize| (f as f64 - a as f64) / n_clip as f64;
     // Each foot's stance: from its strike to the frame after its run ends.
-    let stance =
-        [(0, a), (1, right)].map(|(side, strike)| runs[side].iter().find(|r| r.0 == strike).map_or(f64::NAN, |r| (r.1 + 1 - strike) as f64 / n_clip as f64));
-    let cycle = periodic_cycle(model, &frames[a..=b], dt, opts.symmetrise, &corners).map_err(|m| invalid(bvh, m))?;
-    Ok(CapturedCycle { cycle, strikes: (a, b), right_strike: phase_of(right), stance, slide, length_scale: scale })
+    let stance = [(0, a), (1, right)].map(|(side, strike)| {
+        runs[side]
+            .iter()
+            .find(|r| r.0 == strike)
+            .map_or(f64::NAN, |r| (r.1 + 1 - strike) as f64 / n_clip as f64)
+    });
+    let cycle = periodic_cycle(model, &frames[a..=b], dt, opts.symmetrise, &corners)
+        .map_err(|m| invalid(bvh, m))?;
+    Ok(CapturedCycle {
+        cycle,
+        strikes: (a, b),
+        right_strike: phase_of(right),
+        stance,
+        slide,
+        length_scale: scale,
+    })
 }
 
 /// The periodic cycle of `clip` (its first and last frames one cycle apart),
 /// steps 1–5 of the module docs.
-fn periodic_cycle(model: &Model, clip: &[Vec<f64>], dt: f64, symmetrise: bool, corners: &[Vec<usize>; 2]) -> Result<ReferenceCycle, String> {
+fn periodic_cycle(
+    model: &Model,
+    clip: &[Vec<f64>],
+    dt: f64,
+    symmetrise: bool,
+    corners: &[Vec<usize>; 2],
+) -> Result<ReferenceCycle, String> {
     if model.bodies[0].joint != JointKind::Free {
-        return Err(format!("model {}: the root joint is not free", model.source));
+        return Err(format!(
+            "model {}: the root joint is not free",
+            model.source
+        ));
     }
     let n_clip = clip.len() - 1;
     // 1. Heading: the root's travel along +z.
-    let travel = DVec3::new(clip[n_clip][0] - clip[0][0], 0.0, clip[n_clip][2] - clip[0][2]);
+    let travel = DVec3::new(
+        clip[n_clip][0] - clip[0][0],
+        0.0,
+        clip[n_clip][2] - clip[0][2],
+    );
     if travel.length() < 1e-3 {
-        return Err(format!("the root travels {:.1} mm over the cycle: not a walk", travel.length() * 1e3));
+        return Err(format!(
+            "the root travels {:.1} mm over the cycle: not a walk",
+            travel.length() * 1e3
+        ));
     }
     let heading = DQuat::from_rotation_y(f64::atan2(-travel.x, travel.z));
     let origin = DVec3::new(clip[0][0], 0.0, clip[0][2]);
@@ -562,7 +730,8 @@ fn periodic_cycle(model: &Model, clip: &[Vec<f64>], dt: f64, symmetrise: bool, c
     end[2] -= stride;
     let mut gap = vec![0.0; model.nv];
     difference(model, &frames[0], &end, &mut gap);
-    let turn = DQuat::from_xyzw(end[3], end[4], end[5], end[6]) * DQuat::from_xyzw(frames[0][3], frames[0][4], frames[0][5], frames[0][6]).inverse();
+    let turn = DQuat::from_xyzw(end[3], end[4], end[5], end[6])
+        * DQuat::from_xyzw(frames[0][3], frames[0][4], frames[0][5], frames[0][6]).inverse();
     let (dx, dy) = (end[0] - frames[0][0], end[1] - frames[0][1]);
     for (k, q) in frames.iter_mut().enumerate() {
         let t = k as f64 / n_clip as f64;
@@ -572,7 +741,9 @@ fn periodic_cycle(model: &Model, clip: &[Vec<f64>], dt: f64, symmetrise: bool, c
         integrate_in_place(model, q, &joints, 1.0);
         q[0] -= t * dx;
         q[1] -= t * dy;
-        let r = (DQuat::IDENTITY.slerp(turn, t).inverse() * DQuat::from_xyzw(q[3], q[4], q[5], q[6])).normalize();
+        let r = (DQuat::IDENTITY.slerp(turn, t).inverse()
+            * DQuat::from_xyzw(q[3], q[4], q[5], q[6]))
+        .normalize();
         q[3..7].copy_from_slice(&r.to_array());
     }
     frames.pop();
@@ -593,17 +764,27 @@ fn periodic_cycle(model: &Model, clip: &[Vec<f64>], dt: f64, symmetrise: bool, c
             interpolate(model, &unrolled(i as i64), &unrolled(i as i64 + 1), x - i)
         })
         .collect();
-    let mut cycle = ReferenceCycle { frames: resampled, frame_time: period / n as f64, stride, hip_excursion_scale: 1.0 };
+    let mut cycle = ReferenceCycle {
+        frames: resampled,
+        frame_time: period / n as f64,
+        stride,
+        hip_excursion_scale: 1.0,
+    };
     // 4. Symmetric.
     if symmetrise {
-        model.mirror_available().map_err(|e| format!("--symmetrise needs a left/right symmetric model: {e}"))?;
+        model
+            .mirror_available()
+            .map_err(|e| format!("--symmetrise needs a left/right symmetric model: {e}"))?;
         let half = n / 2;
         let mirrored = |k: usize| -> Result<Vec<f64>, String> {
-            let mut q = model.mirror(&cycle.frame((k + half) as i64), JointVector::Configuration)?;
+            let mut q =
+                model.mirror(&cycle.frame((k + half) as i64), JointVector::Configuration)?;
             q[2] -= stride / 2.0;
             Ok(q)
         };
-        let first: Vec<Vec<f64>> = (0..half).map(|k| Ok(interpolate(model, &cycle.frames[k], &mirrored(k)?, 0.5))).collect::<Result<_, String>>()?;
+        let first: Vec<Vec<f64>> = (0..half)
+            .map(|k| Ok(interpolate(model, &cycle.frames[k], &mirrored(k)?, 0.5)))
+            .collect::<Result<_, String>>()?;
         let second: Vec<Vec<f64>> = first
             .iter()
             .map(|q| {
@@ -622,8 +803,15 @@ fn periodic_cycle(model: &Model, clip: &[Vec<f64>], dt: f64, symmetrise: bool, c
 }
 
 /// [`captured_cycle`] of the BVH file at `path`.
-pub fn load_captured_cycle(model: &Model, path: &std::path::Path, opts: &CaptureOptions) -> Result<CapturedCycle, CaptureError> {
-    let bvh = Bvh::load(path).map_err(|e| CaptureError::Invalid { file: path.display().to_string(), message: e.to_string() })?;
+pub fn load_captured_cycle(
+    model: &Model,
+    path: &std::path::Path,
+    opts: &CaptureOptions,
+) -> Result<CapturedCycle, CaptureError> {
+    let bvh = Bvh::load(path).map_err(|e| CaptureError::Invalid {
+        file: path.display().to_string(),
+        message: e.to_string(),
+    })?;
     captured_cycle(model, &bvh, opts)
 }
 

@@ -170,13 +170,22 @@ pub struct Balance {
 
 impl Default for Balance {
     fn default() -> Self {
-        Balance { com: ComMotion::default(), planted: 0.54 }
+        Balance {
+            com: ComMotion::default(),
+            planted: 0.54,
+        }
     }
 }
 
 impl Default for GaitParams {
     fn default() -> Self {
-        GaitParams { cadence: 110.0, stride_length: 1.35, frame_rate: 120.0, curves: GaitCurves::default(), balance: Some(Balance::default()) }
+        GaitParams {
+            cadence: 110.0,
+            stride_length: 1.35,
+            frame_rate: 120.0,
+            curves: GaitCurves::default(),
+            balance: Some(Balance::default()),
+        }
     }
 }
 
@@ -208,7 +217,9 @@ pub enum GaitError {
         message: String,
     },
     /// A generated frame leaves a joint's limits.
-    #[error("{model}: frame {frame}: DoF {dof} = {value:.4} rad is outside its limits [{lower}, {upper}]")]
+    #[error(
+        "{model}: frame {frame}: DoF {dof} = {value:.4} rad is outside its limits [{lower}, {upper}]"
+    )]
     JointLimit {
         /// Model source.
         model: String,
@@ -275,7 +286,11 @@ impl PeriodicSpline {
         let y: Vec<f64> = knots.iter().map(|k| k.1).collect();
         let n = x.len();
         let h = |i: usize| {
-            if i + 1 < n { x[i + 1] - x[i] } else { x[0] + 1.0 - x[n - 1] }
+            if i + 1 < n {
+                x[i + 1] - x[i]
+            } else {
+                x[0] + 1.0 - x[n - 1]
+            }
         };
         let slope = |i: usize| (y[(i + 1) % n] - y[i]) / h(i);
         // Cyclic tridiagonal system h₋ M₋ + 2(h₋ + h) M + h M₊ = 6 (slope − slope₋),
@@ -293,7 +308,10 @@ impl PeriodicSpline {
             let pivot = &done[c];
             for row in rest {
                 let f = row[c] / pivot[c];
-                row[c..].iter_mut().zip(&pivot[c..]).for_each(|(x, p)| *x -= f * p);
+                row[c..]
+                    .iter_mut()
+                    .zip(&pivot[c..])
+                    .for_each(|(x, p)| *x -= f * p);
             }
         }
         let mut m = vec![0.0; n];
@@ -318,7 +336,9 @@ impl PeriodicSpline {
         let t = if t < x0 { t + 1.0 } else { t };
         let h = x1 - x0;
         let (a, b) = (x1 - t, t - x0);
-        (self.m[i] * a * a * a + self.m[j] * b * b * b) / (6.0 * h) + (self.y[i] / h - self.m[i] * h / 6.0) * a + (self.y[j] / h - self.m[j] * h / 6.0) * b
+        (self.m[i] * a * a * a + self.m[j] * b * b * b) / (6.0 * h)
+            + (self.y[i] / h - self.m[i] * h / 6.0) * a
+            + (self.y[j] / h - self.m[j] * h / 6.0) * b
     }
 }
 
@@ -379,9 +399,38 @@ impl Default for GaitCurves {
     /// docs, step 5).
     fn default() -> Self {
         GaitCurves {
-            hip_flexion: vec![(0.0, 32.5), (10.0, 26.0), (20.0, 16.0), (30.0, 8.0), (40.0, 2.0), (52.0, -4.5), (62.0, -1.5), (75.0, 21.0), (88.0, 35.0)],
-            hip_adduction: vec![(0.0, 0.0), (18.0, 9.0), (30.0, 10.5), (40.0, 3.0), (50.0, -2.5), (58.0, -4.0), (68.0, -6.0), (88.0, -4.0)],
-            knee_flexion: vec![(0.0, 6.0), (14.0, 20.0), (40.0, 9.5), (50.0, 19.5), (60.0, 40.0), (72.0, 58.0), (80.0, 53.0), (88.0, 24.5), (96.0, 4.5)],
+            hip_flexion: vec![
+                (0.0, 32.5),
+                (10.0, 26.0),
+                (20.0, 16.0),
+                (30.0, 8.0),
+                (40.0, 2.0),
+                (52.0, -4.5),
+                (62.0, -1.5),
+                (75.0, 21.0),
+                (88.0, 35.0),
+            ],
+            hip_adduction: vec![
+                (0.0, 0.0),
+                (18.0, 9.0),
+                (30.0, 10.5),
+                (40.0, 3.0),
+                (50.0, -2.5),
+                (58.0, -4.0),
+                (68.0, -6.0),
+                (88.0, -4.0),
+            ],
+            knee_flexion: vec![
+                (0.0, 6.0),
+                (14.0, 20.0),
+                (40.0, 9.5),
+                (50.0, 19.5),
+                (60.0, 40.0),
+                (72.0, 58.0),
+                (80.0, 53.0),
+                (88.0, 24.5),
+                (96.0, 4.5),
+            ],
             ankle_dorsiflexion: vec![
                 (0.0, -3.5),
                 (6.0, -3.5),
@@ -395,7 +444,15 @@ impl Default for GaitCurves {
                 (80.0, 1.0),
                 (90.0, 5.5),
             ],
-            toe_extension: vec![(0.0, 0.0), (30.0, 1.0), (45.0, 13.0), (57.0, 29.5), (65.0, 20.0), (80.0, 5.0), (92.0, 0.5)],
+            toe_extension: vec![
+                (0.0, 0.0),
+                (30.0, 1.0),
+                (45.0, 13.0),
+                (57.0, 29.5),
+                (65.0, 20.0),
+                (80.0, 5.0),
+                (92.0, 0.5),
+            ],
             pelvic_obliquity: vec![(0.0, 0.0), (17.0, 6.5), (35.0, -0.5)],
             pelvis_rotation: vec![(0.0, 4.5), (25.0, 0.0)],
             pelvic_tilt: vec![(0.0, 10.0), (20.0, 7.0), (35.0, 11.0), (45.0, 10.0)],
@@ -418,23 +475,41 @@ enum Span {
 }
 
 /// A curve's knots over the whole cycle after checking them.
-fn full_knots(name: &'static str, knots: &[(f64, f64)], span: Span) -> Result<Vec<(f64, f64)>, GaitError> {
-    let bad = |message: String| GaitError::Parameter { field: name, message };
+fn full_knots(
+    name: &'static str,
+    knots: &[(f64, f64)],
+    span: Span,
+) -> Result<Vec<(f64, f64)>, GaitError> {
+    let bad = |message: String| GaitError::Parameter {
+        field: name,
+        message,
+    };
     let end = if span == Span::Full { 100.0 } else { 50.0 };
     let needed = if span == Span::Full { 3 } else { 2 };
     if knots.len() < needed {
-        return Err(bad(format!("needs at least {needed} knots, got {}", knots.len())));
+        return Err(bad(format!(
+            "needs at least {needed} knots, got {}",
+            knots.len()
+        )));
     }
     for (i, &(p, v)) in knots.iter().enumerate() {
         if !(p.is_finite() && v.is_finite() && (0.0..end).contains(&p)) {
-            return Err(bad(format!("knot {i} ({p}, {v}): percent must be in [0, {end}) and the value finite")));
+            return Err(bad(format!(
+                "knot {i} ({p}, {v}): percent must be in [0, {end}) and the value finite"
+            )));
         }
         if i > 0 && p <= knots[i - 1].0 {
             return Err(bad(format!("knot {i}: percent {p} does not increase")));
         }
     }
-    let second = knots.iter().map(|&(p, v)| (p + 50.0, if span == Span::HalfNegated { -v } else { v }));
-    Ok(if span == Span::Full { knots.to_vec() } else { knots.iter().copied().chain(second).collect() })
+    let second = knots
+        .iter()
+        .map(|&(p, v)| (p + 50.0, if span == Span::HalfNegated { -v } else { v }));
+    Ok(if span == Span::Full {
+        knots.to_vec()
+    } else {
+        knots.iter().copied().chain(second).collect()
+    })
 }
 
 /// The curves as splines (degrees over the ipsilateral cycle).
@@ -457,18 +532,35 @@ struct Curves {
 
 impl Curves {
     fn new(c: &GaitCurves) -> Result<Curves, GaitError> {
-        let spline = |name, knots: &[(f64, f64)], span| full_knots(name, knots, span).map(|k| PeriodicSpline::new(&k));
+        let spline = |name, knots: &[(f64, f64)], span| {
+            full_knots(name, knots, span).map(|k| PeriodicSpline::new(&k))
+        };
         let hip_flexion = spline("curves.hip_flexion", &c.hip_flexion, Span::Full)?;
         let samples = 1000;
-        let hip_mean = (0..samples).map(|k| hip_flexion.eval(k as f64 / samples as f64)).sum::<f64>() / samples as f64;
+        let hip_mean = (0..samples)
+            .map(|k| hip_flexion.eval(k as f64 / samples as f64))
+            .sum::<f64>()
+            / samples as f64;
         Ok(Curves {
             hip_flexion,
             hip_adduction: spline("curves.hip_adduction", &c.hip_adduction, Span::Full)?,
             knee_flexion: spline("curves.knee_flexion", &c.knee_flexion, Span::Full)?,
-            ankle_dorsiflexion: spline("curves.ankle_dorsiflexion", &c.ankle_dorsiflexion, Span::Full)?,
+            ankle_dorsiflexion: spline(
+                "curves.ankle_dorsiflexion",
+                &c.ankle_dorsiflexion,
+                Span::Full,
+            )?,
             toe_extension: spline("curves.toe_extension", &c.toe_extension, Span::Full)?,
-            pelvic_obliquity: spline("curves.pelvic_obliquity", &c.pelvic_obliquity, Span::HalfNegated)?,
-            pelvis_rotation: spline("curves.pelvis_rotation", &c.pelvis_rotation, Span::HalfNegated)?,
+            pelvic_obliquity: spline(
+                "curves.pelvic_obliquity",
+                &c.pelvic_obliquity,
+                Span::HalfNegated,
+            )?,
+            pelvis_rotation: spline(
+                "curves.pelvis_rotation",
+                &c.pelvis_rotation,
+                Span::HalfNegated,
+            )?,
             pelvic_tilt: spline("curves.pelvic_tilt", &c.pelvic_tilt, Span::HalfRepeated)?,
             shoulder_flexion: spline("curves.shoulder_flexion", &c.shoulder_flexion, Span::Full)?,
             elbow_flexion: spline("curves.elbow_flexion", &c.elbow_flexion, Span::Full)?,
@@ -476,7 +568,10 @@ impl Curves {
             toe_out: if c.toe_out.is_finite() && c.toe_out.abs() <= 30.0 {
                 c.toe_out
             } else {
-                return Err(GaitError::Parameter { field: "curves.toe_out", message: format!("must be within ±30°, got {}", c.toe_out) });
+                return Err(GaitError::Parameter {
+                    field: "curves.toe_out",
+                    message: format!("must be within ±30°, got {}", c.toe_out),
+                });
             },
         })
     }
@@ -508,12 +603,20 @@ struct Rig {
 
 impl Rig {
     fn new(model: &Model) -> Result<Rig, GaitError> {
-        let fail = |message: String| GaitError::Model { model: model.source.clone(), message };
+        let fail = |message: String| GaitError::Model {
+            model: model.source.clone(),
+            message,
+        };
         let body = |name: &str, kind: &str| -> Result<usize, GaitError> {
-            let i = model.body_index(name).ok_or_else(|| fail(format!("the reference gait needs a body '{name}'")))?;
+            let i = model
+                .body_index(name)
+                .ok_or_else(|| fail(format!("the reference gait needs a body '{name}'")))?;
             let b = &model.bodies[i];
             if b.joint.name() != kind {
-                return Err(fail(format!("body '{name}' has a {} joint, the reference gait needs {kind}", b.joint.name())));
+                return Err(fail(format!(
+                    "body '{name}' has a {} joint, the reference gait needs {kind}",
+                    b.joint.name()
+                )));
             }
             Ok(i)
         };
@@ -531,8 +634,17 @@ impl Rig {
         if body("Pelvis", "free")? != 0 {
             return Err(fail("the root must be 'Pelvis'".into()));
         }
-        if let Some(b) = model.bodies.iter().find(|b| (b.placement.rot - DMat3::IDENTITY).abs().to_cols_array().iter().any(|v| *v > 1e-9)) {
-            return Err(fail(format!("joint frame of body '{}' is not world-aligned at the zero pose", b.name)));
+        if let Some(b) = model.bodies.iter().find(|b| {
+            (b.placement.rot - DMat3::IDENTITY)
+                .abs()
+                .to_cols_array()
+                .iter()
+                .any(|v| *v > 1e-9)
+        }) {
+            return Err(fail(format!(
+                "joint frame of body '{}' is not world-aligned at the zero pose",
+                b.name
+            )));
         }
         let limb = |s: &str, lateral: f64| -> Result<Limb, GaitError> {
             Ok(Limb {
@@ -541,7 +653,10 @@ impl Rig {
                 talus: body(&format!("Talus{s}"), "ball")?,
                 arm: body(&format!("Arm{s}"), "ball")?,
                 forearm: body(&format!("ForeArm{s}"), "revolute")?,
-                toes: [body(&format!("FootPinky{s}"), "revolute")?, body(&format!("FootThumb{s}"), "revolute")?],
+                toes: [
+                    body(&format!("FootPinky{s}"), "revolute")?,
+                    body(&format!("FootThumb{s}"), "revolute")?,
+                ],
                 lateral,
             })
         };
@@ -556,12 +671,27 @@ impl Rig {
             }
         };
         let points = Data::new(model).contact.points;
-        let foot = |talus: usize| -> Vec<usize> { points.iter().enumerate().filter(|(_, p)| descends_from(p.body, talus)).map(|(i, _)| i).collect() };
+        let foot = |talus: usize| -> Vec<usize> {
+            points
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| descends_from(p.body, talus))
+                .map(|(i, _)| i)
+                .collect()
+        };
         let foot_points = [foot(limbs[0].talus), foot(limbs[1].talus)];
         if let Some(side) = foot_points.iter().position(Vec::is_empty) {
-            return Err(fail(format!("foot '{}' has no contact boxes", model.bodies[limbs[side].talus].name)));
+            return Err(fail(format!(
+                "foot '{}' has no contact boxes",
+                model.bodies[limbs[side].talus].name
+            )));
         }
-        Ok(Rig { limbs, spine: body("Spine", "ball")?, torso: body("Torso", "ball")?, foot_points })
+        Ok(Rig {
+            limbs,
+            spine: body("Spine", "ball")?,
+            torso: body("Torso", "ball")?,
+            foot_points,
+        })
     }
 }
 
@@ -575,11 +705,18 @@ fn rx(deg: f64) -> DQuat {
 
 /// The configuration at `phase` (cycles from the left initial contact) with
 /// the root at the world origin and the hip excursion scaled by `hip_scale`.
-fn joint_configuration(model: &Model, rig: &Rig, curves: &Curves, phase: f64, hip_scale: f64) -> Vec<f64> {
+fn joint_configuration(
+    model: &Model,
+    rig: &Rig,
+    curves: &Curves,
+    phase: f64,
+    hip_scale: f64,
+) -> Vec<f64> {
     let mut q = model.neutral();
     let rotation = curves.pelvis_rotation.eval(phase).to_radians();
-    let pelvis =
-        DQuat::from_rotation_y(-rotation) * DQuat::from_rotation_z(curves.pelvic_obliquity.eval(phase).to_radians()) * rx(curves.pelvic_tilt.eval(phase));
+    let pelvis = DQuat::from_rotation_y(-rotation)
+        * DQuat::from_rotation_z(curves.pelvic_obliquity.eval(phase).to_radians())
+        * rx(curves.pelvic_tilt.eval(phase));
     q[..3].fill(0.0);
     set_quat(&mut q[3..], pelvis);
     let half_undo = quat_exp(quat_log(pelvis) * -0.5);
@@ -591,11 +728,19 @@ fn joint_configuration(model: &Model, rig: &Rig, curves: &Curves, phase: f64, hi
         let adduction = curves.hip_adduction.eval(p);
         // The femur's long-axis rotation undoes the pelvis rotation, so that
         // the stance foot does not twist on the ground.
-        let hip = rx(-flexion) * DQuat::from_rotation_z(-limb.lateral * adduction.to_radians()) * DQuat::from_rotation_y(rotation);
+        let hip = rx(-flexion)
+            * DQuat::from_rotation_z(-limb.lateral * adduction.to_radians())
+            * DQuat::from_rotation_y(rotation);
         set_quat(&mut q[model.bodies[limb.femur].idx_q..], hip);
         let toe_out = DQuat::from_rotation_y(limb.lateral * curves.toe_out.to_radians());
-        set_quat(&mut q[model.bodies[limb.talus].idx_q..], rx(-curves.ankle_dorsiflexion.eval(p)) * toe_out);
-        set_quat(&mut q[model.bodies[limb.arm].idx_q..], rx(-curves.shoulder_flexion.eval(p)));
+        set_quat(
+            &mut q[model.bodies[limb.talus].idx_q..],
+            rx(-curves.ankle_dorsiflexion.eval(p)) * toe_out,
+        );
+        set_quat(
+            &mut q[model.bodies[limb.arm].idx_q..],
+            rx(-curves.shoulder_flexion.eval(p)),
+        );
         set_revolute(model, &mut q, limb.tibia, curves.knee_flexion.eval(p));
         set_revolute(model, &mut q, limb.forearm, -curves.elbow_flexion.eval(p));
         for toe in limb.toes {
@@ -627,10 +772,15 @@ fn is_sagittal_hinge(model: &Model, b: usize) -> bool {
 /// error when the model does not have the humanoid structure the reference gait needs.
 pub fn hinges_held_at_neutral(model: &Model) -> Result<Vec<String>, GaitError> {
     let rig = Rig::new(model)?;
-    let hinges = rig.limbs.iter().flat_map(|l| [l.forearm, l.toes[0], l.toes[1]]);
+    let hinges = rig
+        .limbs
+        .iter()
+        .flat_map(|l| [l.forearm, l.toes[0], l.toes[1]]);
     Ok(hinges
         .filter_map(|b| match model.bodies[b].joint {
-            JointKind::Revolute { axis } if !is_sagittal_hinge(model, b) => Some(format!("{} (axis {axis})", model.bodies[b].name)),
+            JointKind::Revolute { axis } if !is_sagittal_hinge(model, b) => {
+                Some(format!("{} (axis {axis})", model.bodies[b].name))
+            }
             _ => None,
         })
         .collect())
@@ -641,7 +791,11 @@ fn foot_corners(model: &Model, rig: &Rig, data: &mut Data, q: &[f64]) -> [Vec<DV
     forward_kinematics_positions(model, data, q);
     let points = &data.contact.points;
     let poses = &data.pose;
-    let corners = |idx: &[usize]| idx.iter().map(|&i| poses[points[i].body].point_to_parent(points[i].local)).collect();
+    let corners = |idx: &[usize]| {
+        idx.iter()
+            .map(|&i| poses[points[i].body].point_to_parent(points[i].local))
+            .collect()
+    };
     [corners(&rig.foot_points[0]), corners(&rig.foot_points[1])]
 }
 
@@ -658,7 +812,11 @@ fn left_stance_weight(feet: &[Vec<DVec3>; 2]) -> f64 {
 /// Displacement, from one frame to the next, of a foot's pivot: the
 /// soft-minimum-by-height average of its corners.
 fn pivot_displacement(before: &[DVec3], after: &[DVec3], softness: f64) -> DVec3 {
-    let mid: Vec<f64> = before.iter().zip(after).map(|(a, b)| 0.5 * (a.y + b.y)).collect();
+    let mid: Vec<f64> = before
+        .iter()
+        .zip(after)
+        .map(|(a, b)| 0.5 * (a.y + b.y))
+        .collect();
     let floor = mid.iter().copied().fold(f64::INFINITY, f64::min);
     let (mut sum, mut weight) = (DVec3::ZERO, 0.0);
     for ((a, b), y) in before.iter().zip(after).zip(&mid) {
@@ -674,13 +832,16 @@ fn pivot_displacement(before: &[DVec3], after: &[DVec3], softness: f64) -> DVec3
 /// stance foot planted (see the module docs); the first root is at x = z = 0.
 fn root_track(model: &Model, rig: &Rig, poses: &[Vec<f64>]) -> Vec<DVec3> {
     let mut data = Data::new(model);
-    let feet: Vec<[Vec<DVec3>; 2]> = poses.iter().map(|q| foot_corners(model, rig, &mut data, q)).collect();
+    let feet: Vec<[Vec<DVec3>; 2]> = poses
+        .iter()
+        .map(|q| foot_corners(model, rig, &mut data, q))
+        .collect();
     let height = |f: &[Vec<DVec3>; 2]| -lowest(&f[0]).min(lowest(&f[1]));
     let mut track = vec![DVec3::new(0.0, height(&feet[0]), 0.0)];
     for k in 0..poses.len() - 1 {
         let w = 0.5 * (left_stance_weight(&feet[k]) + left_stance_weight(&feet[k + 1]));
-        let d =
-            pivot_displacement(&feet[k][0], &feet[k + 1][0], PIVOT_SOFTNESS) * w + pivot_displacement(&feet[k][1], &feet[k + 1][1], PIVOT_SOFTNESS) * (1.0 - w);
+        let d = pivot_displacement(&feet[k][0], &feet[k + 1][0], PIVOT_SOFTNESS) * w
+            + pivot_displacement(&feet[k][1], &feet[k + 1][1], PIVOT_SOFTNESS) * (1.0 - w);
         let prev = track[k];
         track.push(DVec3::new(prev.x - d.x, height(&feet[k + 1]), prev.z - d.z));
     }
@@ -698,7 +859,14 @@ fn check_limits(model: &Model, q: &[f64], frame: usize) -> Result<(), GaitError>
         for (k, value) in values.into_iter().enumerate() {
             let (lower, upper) = (model.dofs.lower[b.idx_v + k], model.dofs.upper[b.idx_v + k]);
             if !(lower..=upper).contains(&value) {
-                return Err(GaitError::JointLimit { model: model.source.clone(), frame, dof: model.dof_name(b.idx_v + k), value, lower, upper });
+                return Err(GaitError::JointLimit {
+                    model: model.source.clone(),
+                    frame,
+                    dof: model.dof_name(b.idx_v + k),
+                    value,
+                    lower,
+                    upper,
+                });
             }
         }
     }
@@ -708,7 +876,14 @@ fn check_limits(model: &Model, q: &[f64], frame: usize) -> Result<(), GaitError>
 /// Generates one reference gait cycle for `model` (see the module docs).
 pub fn reference_cycle(model: &Model, params: &GaitParams) -> Result<ReferenceCycle, GaitError> {
     let positive = |field: &'static str, v: f64| {
-        if v.is_finite() && v > 0.0 { Ok(()) } else { Err(GaitError::Parameter { field, message: format!("must be positive and finite, got {v}") }) }
+        if v.is_finite() && v > 0.0 {
+            Ok(())
+        } else {
+            Err(GaitError::Parameter {
+                field,
+                message: format!("must be positive and finite, got {v}"),
+            })
+        }
     };
     positive("cadence", params.cadence)?;
     positive("stride_length", params.stride_length)?;
@@ -716,18 +891,31 @@ pub fn reference_cycle(model: &Model, params: &GaitParams) -> Result<ReferenceCy
     if let Some(b) = &params.balance {
         b.com.check()?;
         if !(0.4..=0.75).contains(&b.planted) {
-            return Err(GaitError::Parameter { field: "balance.planted", message: format!("must be within [0.4, 0.75] of the cycle, got {}", b.planted) });
+            return Err(GaitError::Parameter {
+                field: "balance.planted",
+                message: format!("must be within [0.4, 0.75] of the cycle, got {}", b.planted),
+            });
         }
     }
     let period = 120.0 / params.cadence;
     let half = (period * params.frame_rate / 2.0).round();
     if !(8.0..=50_000.0).contains(&half) {
-        return Err(GaitError::Parameter { field: "frame_rate", message: format!("gives {} frames per cycle; 16 to 100000 are supported", 2.0 * half) });
+        return Err(GaitError::Parameter {
+            field: "frame_rate",
+            message: format!(
+                "gives {} frames per cycle; 16 to 100000 are supported",
+                2.0 * half
+            ),
+        });
     }
     let n = 2 * half as usize;
     let rig = Rig::new(model)?;
     let curves = Curves::new(&params.curves)?;
-    let poses = |scale: f64| -> Vec<Vec<f64>> { (0..=n).map(|k| joint_configuration(model, &rig, &curves, k as f64 / n as f64, scale)).collect() };
+    let poses = |scale: f64| -> Vec<Vec<f64>> {
+        (0..=n)
+            .map(|k| joint_configuration(model, &rig, &curves, k as f64 / n as f64, scale))
+            .collect()
+    };
     let stride_of = |scale: f64| {
         let track = root_track(model, &rig, &poses(scale));
         track[n].z - track[0].z
@@ -741,17 +929,28 @@ pub fn reference_cycle(model: &Model, params: &GaitParams) -> Result<ReferenceCy
             break;
         }
         if f1 == f0 {
-            return Err(GaitError::Stride { requested: target, message: format!("the stride does not change with the hip excursion near scale {s1}") });
+            return Err(GaitError::Stride {
+                requested: target,
+                message: format!(
+                    "the stride does not change with the hip excursion near scale {s1}"
+                ),
+            });
         }
         let s2 = s1 - f1 * (s1 - s0) / (f1 - f0);
         if !(0.2..=3.0).contains(&s2) {
-            return Err(GaitError::Stride { requested: target, message: format!("it needs the hip excursion scaled by {s2:.2} (0.2 to 3 allowed)") });
+            return Err(GaitError::Stride {
+                requested: target,
+                message: format!("it needs the hip excursion scaled by {s2:.2} (0.2 to 3 allowed)"),
+            });
         }
         (s0, f0, s1) = (s1, f1, s2);
         f1 = stride_of(s1) - target;
     }
     if f1.abs() > 1e-6 * target {
-        return Err(GaitError::Stride { requested: target, message: format!("the search stopped {f1:.2e} m short at hip excursion scale {s1}") });
+        return Err(GaitError::Stride {
+            requested: target,
+            message: format!("the search stopped {f1:.2e} m short at hip excursion scale {s1}"),
+        });
     }
     let Some(balance) = params.balance else {
         let mut frames = poses(s1);
@@ -763,27 +962,51 @@ pub fn reference_cycle(model: &Model, params: &GaitParams) -> Result<ReferenceCy
             q[..3].copy_from_slice(&[p.x + centre, p.y, p.z]);
             check_limits(model, q, k)?;
         }
-        return Ok(ReferenceCycle { frames, frame_time: period / n as f64, stride: track[n].z - track[0].z, hip_excursion_scale: s1 });
+        return Ok(ReferenceCycle {
+            frames,
+            frame_time: period / n as f64,
+            stride: track[n].z - track[0].z,
+            hip_excursion_scale: s1,
+        });
     };
     let mut curve_poses = poses(s1);
     let track = root_track(model, &rig, &curve_poses);
     curve_poses.truncate(n);
     let height = mean_height(model, &curve_poses, &track);
     let gravity = model.gravity.length();
-    let mut frames =
-        plant_and_balance(model, &rig, &curve_poses, &CyclePlan { height, period, stride: target, planted: balance.planted, com: balance.com, gravity })?;
+    let mut frames = plant_and_balance(
+        model,
+        &rig,
+        &curve_poses,
+        &CyclePlan {
+            height,
+            period,
+            stride: target,
+            planted: balance.planted,
+            com: balance.com,
+            gravity,
+        },
+    )?;
     // Frame k + N/2 is the mirror image of frame k, half a stride further on.
     for k in 0..n / 2 {
         let mut m = model
             .mirror(&frames[k], skeleton::mirror::JointVector::Configuration)
-            .map_err(|message| GaitError::Model { model: model.source.clone(), message })?;
+            .map_err(|message| GaitError::Model {
+                model: model.source.clone(),
+                message,
+            })?;
         m[2] += 0.5 * target;
         frames[k + n / 2] = m;
     }
     for (k, q) in frames.iter().enumerate() {
         check_limits(model, q, k)?;
     }
-    Ok(ReferenceCycle { frames, frame_time: period / n as f64, stride: target, hip_excursion_scale: s1 })
+    Ok(ReferenceCycle {
+        frames,
+        frame_time: period / n as f64,
+        stride: target,
+        hip_excursion_scale: s1,
+    })
 }
 
 /// Centre-of-mass motion of the balanced cycle (module docs, step 4), given
@@ -809,7 +1032,12 @@ pub struct ComMotion {
 impl Default for ComMotion {
     /// Healthy adult walking (sources in the module docs).
     fn default() -> Self {
-        ComMotion { vertical_sway: 0.015, fore_aft_force: 0.17, lateral_sway: 0.02, lowest_phase: 0.05 }
+        ComMotion {
+            vertical_sway: 0.015,
+            fore_aft_force: 0.17,
+            lateral_sway: 0.02,
+            lowest_phase: 0.05,
+        }
     }
 }
 
@@ -819,7 +1047,14 @@ impl ComMotion {
             if range.contains(&v) {
                 Ok(())
             } else {
-                Err(GaitError::Parameter { field, message: format!("must be within [{}, {}], got {v}", range.start(), range.end()) })
+                Err(GaitError::Parameter {
+                    field,
+                    message: format!(
+                        "must be within [{}, {}], got {v}",
+                        range.start(),
+                        range.end()
+                    ),
+                })
             }
         };
         bad("com.vertical_sway", self.vertical_sway, 0.0..=0.05)?;
@@ -890,7 +1125,10 @@ fn solve7(mut a: [[f64; 8]; 7]) -> [f64; 7] {
         let pivot = &done[c];
         for row in rest {
             let f = row[c] / pivot[c];
-            row[c..].iter_mut().zip(&pivot[c..]).for_each(|(x, p)| *x -= f * p);
+            row[c..]
+                .iter_mut()
+                .zip(&pivot[c..])
+                .for_each(|(x, p)| *x -= f * p);
         }
     }
     let mut x = [0.0; 7];
@@ -938,7 +1176,14 @@ fn apply_leg(model: &Model, limb: &Limb, q: &mut [f64], change: &LegChange) {
 /// One Gauss–Newton step of the leg solve: the change that brings the talus
 /// (pose in `data`, after forward kinematics of the changed configuration)
 /// to `target` (world pose relative to the root origin) with the smallest weighted angle change.
-fn leg_step(model: &Model, limb: &Limb, data: &Data, q: &[f64], change: &LegChange, target: &(DMat3, DVec3)) -> LegChange {
+fn leg_step(
+    model: &Model,
+    limb: &Limb,
+    data: &Data,
+    q: &[f64],
+    change: &LegChange,
+    target: &(DMat3, DVec3),
+) -> LegChange {
     let talus = &data.pose[limb.talus];
     let (rot, pos) = target;
     let mut residual = [0.0; 6];
@@ -968,13 +1213,15 @@ fn leg_step(model: &Model, limb: &Limb, data: &Data, q: &[f64], change: &LegChan
             a[i][j] = l2 * (0..6).map(|r| jac[i][r] * jac[j][r]).sum::<f64>();
         }
         a[i][i] += LEG_WEIGHTS[i] * LEG_WEIGHTS[i];
-        a[i][7] = -(l2 * (0..6).map(|r| jac[i][r] * residual[r]).sum::<f64>() + LEG_WEIGHTS[i] * LEG_WEIGHTS[i] * change[i]);
+        a[i][7] = -(l2 * (0..6).map(|r| jac[i][r] * residual[r]).sum::<f64>()
+            + LEG_WEIGHTS[i] * LEG_WEIGHTS[i] * change[i]);
     }
     // A knee straighter than KNEE_MIN_FLEXION costs a smooth barrier
     // (softplus), so the foot stops short of its target instead.
     if let JointKind::Revolute { axis } = model.bodies[limb.tibia].joint {
         // Flexion about world +x is the angle times the axis' x component (see `set_revolute`).
-        let below = (KNEE_MIN_FLEXION - q[model.bodies[limb.tibia].idx_q] * axis.x) / KNEE_BARRIER_WIDTH;
+        let below =
+            (KNEE_MIN_FLEXION - q[model.bodies[limb.tibia].idx_q] * axis.x) / KNEE_BARRIER_WIDTH;
         let r = KNEE_BARRIER_WEIGHT * KNEE_BARRIER_WIDTH * below.exp().ln_1p();
         let dr = -KNEE_BARRIER_WEIGHT * axis.x / (1.0 + (-below).exp());
         a[3][3] += dr * dr;
@@ -994,11 +1241,18 @@ fn leg_step(model: &Model, limb: &Limb, data: &Data, q: &[f64], change: &LegChan
 /// `plan.com`, the stance legs changed so that each stance foot rolls on the
 /// ground from its initial contact to toe-off, the swing legs' changes
 /// blended between (see the module docs).
-fn plant_and_balance(model: &Model, rig: &Rig, curves: &[Vec<f64>], plan: &CyclePlan) -> Result<Vec<Vec<f64>>, GaitError> {
+fn plant_and_balance(
+    model: &Model,
+    rig: &Rig,
+    curves: &[Vec<f64>],
+    plan: &CyclePlan,
+) -> Result<Vec<Vec<f64>>, GaitError> {
     let n = curves.len();
     let mut data = Data::new(model);
     let com_path = |k: usize| {
-        plan.com.oscillation(k as f64 / n as f64, plan.period, plan.stride, plan.gravity) + DVec3::new(0.0, plan.height, plan.stride * k as f64 / n as f64)
+        plan.com
+            .oscillation(k as f64 / n as f64, plan.period, plan.stride, plan.gravity)
+            + DVec3::new(0.0, plan.height, plan.stride * k as f64 / n as f64)
     };
     // Curve poses: foot corners, talus poses and the centre of mass, all relative to the root origin.
     let mut feet = Vec::with_capacity(n);
@@ -1006,7 +1260,11 @@ fn plant_and_balance(model: &Model, rig: &Rig, curves: &[Vec<f64>], plan: &Cycle
     let mut com = Vec::with_capacity(n);
     for q in curves {
         feet.push(foot_corners(model, rig, &mut data, q));
-        talus.push(rig.limbs.each_ref().map(|l| (data.pose[l.talus].rot, data.pose[l.talus].pos)));
+        talus.push(
+            rig.limbs
+                .each_ref()
+                .map(|l| (data.pose[l.talus].rot, data.pose[l.talus].pos)),
+        );
         com.push(skeleton::kinematics::center_of_mass(model, &data));
     }
     // Stance frames of each foot, unrolled from its initial contact: the left
@@ -1021,17 +1279,24 @@ fn plant_and_balance(model: &Model, rig: &Rig, curves: &[Vec<f64>], plan: &Cycle
             let k = j % n;
             offset[i].y = -lowest(&feet[k][side]);
             if i > 0 {
-                let d = pivot_displacement(&feet[(j - 1) % n][side], &feet[k][side], PIVOT_SOFTNESS);
+                let d =
+                    pivot_displacement(&feet[(j - 1) % n][side], &feet[k][side], PIVOT_SOFTNESS);
                 offset[i].x = offset[i - 1].x - d.x;
                 offset[i].z = offset[i - 1].z - d.z;
             }
         }
         // Placed where, on average over the stance, the curve pose with the root under the centre-of-mass path puts it.
-        let root = |j: usize| com_path(j % n) + DVec3::new(0.0, 0.0, plan.stride * (j / n) as f64) - com[j % n];
-        let mismatch = unrolled(side).zip(&offset).fold(DVec3::ZERO, |s, (j, o)| s + (*o - root(j))) / (stance_frames + 1) as f64;
+        let root = |j: usize| {
+            com_path(j % n) + DVec3::new(0.0, 0.0, plan.stride * (j / n) as f64) - com[j % n]
+        };
+        let mismatch = unrolled(side)
+            .zip(&offset)
+            .fold(DVec3::ZERO, |s, (j, o)| s + (*o - root(j)))
+            / (stance_frames + 1) as f64;
         for (j, o) in unrolled(side).zip(&offset) {
             let k = j % n;
-            let shift = DVec3::new(mismatch.x, 0.0, mismatch.z) + DVec3::new(0.0, 0.0, plan.stride * (j / n) as f64);
+            let shift = DVec3::new(mismatch.x, 0.0, mismatch.z)
+                + DVec3::new(0.0, 0.0, plan.stride * (j / n) as f64);
             targets[side][k] = Some((talus[k][side].0, talus[k][side].1 + *o - shift));
         }
         // Take-off and landing: over the first and last LANDING_FRAMES of the
@@ -1039,18 +1304,36 @@ fn plant_and_balance(model: &Model, rig: &Rig, curves: &[Vec<f64>], plan: &Cycle
         // first (heel) moves straight up or down, LANDING_DROP per frame.
         let first = side * n / 2;
         for (anchor, frames) in [
-            (first + stance_frames, (1..=LANDING_FRAMES).map(|l| (l, first + stance_frames + l)).collect::<Vec<_>>()),
-            (first + n, (1..=LANDING_FRAMES).map(|l| (l, first + n - l)).collect()),
+            (
+                first + stance_frames,
+                (1..=LANDING_FRAMES)
+                    .map(|l| (l, first + stance_frames + l))
+                    .collect::<Vec<_>>(),
+            ),
+            (
+                first + n,
+                (1..=LANDING_FRAMES).map(|l| (l, first + n - l)).collect(),
+            ),
         ] {
             let a = anchor % n;
-            let Some((_, talus_at)) = targets[side][a] else { continue };
-            let corner = (0..feet[a][side].len()).min_by(|&i, &j| feet[a][side][i].y.total_cmp(&feet[a][side][j].y)).unwrap_or(0);
+            let Some((_, talus_at)) = targets[side][a] else {
+                continue;
+            };
+            let corner = (0..feet[a][side].len())
+                .min_by(|&i, &j| feet[a][side][i].y.total_cmp(&feet[a][side][j].y))
+                .unwrap_or(0);
             // The corner's place, in the coordinates of the unrolled motion.
-            let place = talus_at - talus[a][side].1 + feet[a][side][corner] + DVec3::new(0.0, 0.0, plan.stride * (anchor / n) as f64);
+            let place = talus_at - talus[a][side].1
+                + feet[a][side][corner]
+                + DVec3::new(0.0, 0.0, plan.stride * (anchor / n) as f64);
             for (l, j) in frames {
                 let k = j % n;
-                let lifted = place + DVec3::new(0.0, LANDING_DROP * l as f64, -plan.stride * (j / n) as f64);
-                targets[side][k] = Some((talus[k][side].0, talus[k][side].1 + lifted - feet[k][side][corner]));
+                let lifted =
+                    place + DVec3::new(0.0, LANDING_DROP * l as f64, -plan.stride * (j / n) as f64);
+                targets[side][k] = Some((
+                    talus[k][side].0,
+                    talus[k][side].1 + lifted - feet[k][side][corner],
+                ));
             }
         }
     }
@@ -1073,8 +1356,19 @@ fn plant_and_balance(model: &Model, rig: &Rig, curves: &[Vec<f64>], plan: &Cycle
                 root = new_root;
                 for side in 0..2 {
                     if let Some((rot, pos)) = &targets[side][k] {
-                        let next = leg_step(model, &rig.limbs[side], &data, &q, &c[side], &(*rot, *pos - root));
-                        moved = moved.max(next.iter().zip(&c[side]).fold(0.0f64, |m, (a, b)| m.max((a - b).abs())));
+                        let next = leg_step(
+                            model,
+                            &rig.limbs[side],
+                            &data,
+                            &q,
+                            &c[side],
+                            &(*rot, *pos - root),
+                        );
+                        moved = moved.max(
+                            next.iter()
+                                .zip(&c[side])
+                                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs())),
+                        );
                         c[side] = next;
                     }
                 }
@@ -1099,7 +1393,10 @@ fn plant_and_balance(model: &Model, rig: &Rig, curves: &[Vec<f64>], plan: &Cycle
                 // leg swings through mid-swing on its curves (the toe clearance they give).
                 let t = (j - last) as f64 / span;
                 let smooth = |x: f64| x * x * (3.0 - 2.0 * x);
-                let (out, into) = (1.0 - smooth((2.0 * t).min(1.0)), smooth((2.0 * t - 1.0).max(0.0)));
+                let (out, into) = (
+                    1.0 - smooth((2.0 * t).min(1.0)),
+                    smooth((2.0 * t - 1.0).max(0.0)),
+                );
                 changes[j % n][side] = std::array::from_fn(|i| out * d0[i] + into * d1[i]);
             }
         }
@@ -1122,7 +1419,12 @@ const SWEEPS: usize = 4;
 /// angles linearly, quaternions by slerp; `t` ∈ [0, 1].
 pub fn interpolate(model: &Model, q0: &[f64], q1: &[f64], t: f64) -> Vec<f64> {
     let mut out = q0.to_vec();
-    let slerp = |a: &[f64], b: &[f64]| DQuat::from_slice(a).slerp(DQuat::from_slice(b), t).normalize().to_array();
+    let slerp = |a: &[f64], b: &[f64]| {
+        DQuat::from_slice(a)
+            .slerp(DQuat::from_slice(b), t)
+            .normalize()
+            .to_array()
+    };
     for b in &model.bodies {
         let k = b.idx_q;
         match b.joint {
@@ -1170,7 +1472,12 @@ impl ReferenceCycle {
     pub fn pose_at(&self, model: &Model, phase: f64) -> Vec<f64> {
         let x = phase * self.frames.len() as f64;
         let k = x.floor();
-        interpolate(model, &self.frame(k as i64), &self.frame(k as i64 + 1), x - k)
+        interpolate(
+            model,
+            &self.frame(k as i64),
+            &self.frame(k as i64 + 1),
+            x - k,
+        )
     }
 
     /// The velocity (layout of `v`) at `phase`: the central difference on the
@@ -1178,7 +1485,12 @@ impl ReferenceCycle {
     pub fn velocity_at(&self, model: &Model, phase: f64) -> Vec<f64> {
         let h = 1.0 / self.frames.len() as f64;
         let mut v = vec![0.0; model.nv];
-        difference(model, &self.pose_at(model, phase - h), &self.pose_at(model, phase + h), &mut v);
+        difference(
+            model,
+            &self.pose_at(model, phase - h),
+            &self.pose_at(model, phase + h),
+            &mut v,
+        );
         v.iter_mut().for_each(|x| *x /= 2.0 * self.frame_time);
         v
     }
@@ -1191,7 +1503,9 @@ impl ReferenceCycle {
     pub fn scaled(&self, stride_ratio: f64, cadence_ratio: f64) -> ReferenceCycle {
         let mut out = self.clone();
         let z0 = self.frames[0][2];
-        out.frames.iter_mut().for_each(|q| q[2] = z0 + (q[2] - z0) * stride_ratio);
+        out.frames
+            .iter_mut()
+            .for_each(|q| q[2] = z0 + (q[2] - z0) * stride_ratio);
         out.stride *= stride_ratio;
         out.frame_time /= cadence_ratio;
         out
@@ -1205,10 +1519,19 @@ impl ReferenceCycle {
         let track: Vec<Vec<DVec3>> = (0..2 * n)
             .map(|k| {
                 forward_kinematics_positions(model, &mut data, &self.frame(k));
-                data.contact.points.iter().map(|p| data.pose[p.body].point_to_parent(p.local)).collect()
+                data.contact
+                    .points
+                    .iter()
+                    .map(|p| data.pose[p.body].point_to_parent(p.local))
+                    .collect()
             })
             .collect();
-        let mut contact = FootContact { slide: 0.0, runs: 0, penetration: 0.0, ground_gap: 0.0 };
+        let mut contact = FootContact {
+            slide: 0.0,
+            runs: 0,
+            penetration: 0.0,
+            ground_gap: 0.0,
+        };
         for c in 0..track[0].len() {
             let mut start: Option<DVec3> = None;
             for frame in &track {
@@ -1219,13 +1542,18 @@ impl ReferenceCycle {
                         contact.runs += 1;
                         p
                     });
-                    contact.slide = contact.slide.max(DVec3::new(p.x - s.x, 0.0, p.z - s.z).length());
+                    contact.slide = contact
+                        .slide
+                        .max(DVec3::new(p.x - s.x, 0.0, p.z - s.z).length());
                 } else {
                     start = None;
                 }
             }
         }
-        contact.ground_gap = track.iter().map(|f| f.iter().map(|p| p.y).fold(f64::INFINITY, f64::min)).fold(0.0f64, |m, y| m.max(y.abs()));
+        contact.ground_gap = track
+            .iter()
+            .map(|f| f.iter().map(|p| p.y).fold(f64::INFINITY, f64::min))
+            .fold(0.0f64, |m, y| m.max(y.abs()));
         contact
     }
 

@@ -33,7 +33,13 @@ fn capture_name(body: &str) -> String {
 
 /// `cycles` cycles of `cycle` from phase `start`, as a BVH clip in centimetres
 /// with capture-style joint names; `edit` changes each configuration (frame index, q).
-fn clip(model: &Model, cycle: &ReferenceCycle, start: f64, cycles: f64, edit: &dyn Fn(usize, &mut Vec<f64>)) -> Bvh {
+fn clip(
+    model: &Model,
+    cycle: &ReferenceCycle,
+    start: f64,
+    cycles: f64,
+    edit: &dyn Fn(usize, &mut Vec<f64>),
+) -> Bvh {
     let n = cycle.frames.len() as f64;
     let count = (cycles * n).round() as usize;
     let frames: Vec<Vec<f64>> = (0..count)
@@ -45,8 +51,16 @@ fn clip(model: &Model, cycle: &ReferenceCycle, start: f64, cycles: f64, edit: &d
         .collect();
     let bvh = configurations_to_bvh(model, &frames, cycle.frame_time, CENTIMETRE).unwrap();
     let mut joints = bvh.joints().to_vec();
-    joints.iter_mut().for_each(|j| j.name = capture_name(&j.name));
-    Bvh::new(joints, bvh.frame_time(), bvh.frames().to_vec(), "synthetic_walk.bvh").unwrap()
+    joints
+        .iter_mut()
+        .for_each(|j| j.name = capture_name(&j.name));
+    Bvh::new(
+        joints,
+        bvh.frame_time(),
+        bvh.frames().to_vec(),
+        "synthetic_walk.bvh",
+    )
+    .unwrap()
 }
 
 fn setup() -> (Model, ReferenceCycle) {
@@ -73,17 +87,37 @@ fn a_cycle_is_cut_at_two_left_strikes() {
     let got = captured_cycle(&model, &bvh, &CaptureOptions::default()).unwrap();
     let want = [0.7, 1.7].map(|p| p * n as f64);
     let (a, b) = got.strikes;
-    assert!((a as f64 - want[0]).abs() <= 3.0 && (b as f64 - want[1]).abs() <= 3.0, "strikes {a}, {b}; the walk's {want:?}");
-    assert!((got.length_scale - CENTIMETRE).abs() < 1e-12, "the clip is the model in cm: scale {}", got.length_scale);
+    assert!(
+        (a as f64 - want[0]).abs() <= 3.0 && (b as f64 - want[1]).abs() <= 3.0,
+        "strikes {a}, {b}; the walk's {want:?}"
+    );
+    assert!(
+        (got.length_scale - CENTIMETRE).abs() < 1e-12,
+        "the clip is the model in cm: scale {}",
+        got.length_scale
+    );
     let c = &got.cycle;
     assert_eq!(c.frames.len() % 2, 0);
     // The stride within 1 %: the root path is the one that keeps the grounded feet from slipping (the generated cycle's slip ≤ 5 mm).
-    assert!((c.period() - cycle.period()).abs() < 1e-9 && (c.stride / cycle.stride - 1.0).abs() < 0.01, "period {} stride {}", c.period(), c.stride);
-    assert!((got.right_strike - 0.5).abs() < 0.03, "right strike at {}", got.right_strike);
+    assert!(
+        (c.period() - cycle.period()).abs() < 1e-9 && (c.stride / cycle.stride - 1.0).abs() < 0.01,
+        "period {} stride {}",
+        c.period(),
+        c.stride
+    );
+    assert!(
+        (got.right_strike - 0.5).abs() < 0.03,
+        "right strike at {}",
+        got.right_strike
+    );
     // The generated cycle slides ≤ 5 mm at a 5 mm touch band; the 2 cm band also counts corners about to touch.
     assert!(got.slide.iter().all(|s| *s < 0.02), "slide {:?}", got.slide);
     // The generated cycle's stance, from its own contact bands.
-    assert!(got.stance.iter().all(|s| (0.55..0.68).contains(s)), "stance {:?}", got.stance);
+    assert!(
+        got.stance.iter().all(|s| (0.55..0.68).contains(s)),
+        "stance {:?}",
+        got.stance
+    );
     // The motion is the walk's: the joint angles one cycle in agree with the generated ones (shifted by the strike's frame).
     let offset = (a as f64 - want[0]) / n as f64;
     for k in (0..c.frames.len()).step_by(7) {
@@ -103,18 +137,34 @@ fn symmetrised_cycles_have_the_half_cycle_symmetry() {
     // An asymmetric walk: the right knee bends 0.1 rad more throughout.
     let knee = model.bodies[model.body_index("TibiaR").unwrap()].idx_q;
     let bvh = clip(&model, &cycle, 0.3, 2.6, &|_, q| q[knee] += 0.1);
-    let opts = CaptureOptions { symmetrise: true, ..Default::default() };
+    let opts = CaptureOptions {
+        symmetrise: true,
+        ..Default::default()
+    };
     let c = captured_cycle(&model, &bvh, &opts).unwrap().cycle;
     let half = c.frames.len() / 2;
     for k in 0..half {
-        let mut m = model.mirror(&c.frames[k], JointVector::Configuration).unwrap();
+        let mut m = model
+            .mirror(&c.frames[k], JointVector::Configuration)
+            .unwrap();
         m[2] += c.stride / 2.0;
         let e = gap(&model, &m, &c.frames[k + half]);
-        assert!(e < 1e-9, "frame {}: off the mirror of frame {k} by {e}", k + half);
+        assert!(
+            e < 1e-9,
+            "frame {}: off the mirror of frame {k} by {e}",
+            k + half
+        );
     }
-    let plain = captured_cycle(&model, &bvh, &CaptureOptions::default()).unwrap().cycle;
-    let mirrored = model.mirror(&plain.frames[0], JointVector::Configuration).unwrap();
-    assert!(gap(&model, &mirrored, &plain.frame(half as i64)) > 0.05, "without symmetrise the asymmetry stays");
+    let plain = captured_cycle(&model, &bvh, &CaptureOptions::default())
+        .unwrap()
+        .cycle;
+    let mirrored = model
+        .mirror(&plain.frames[0], JointVector::Configuration)
+        .unwrap();
+    assert!(
+        gap(&model, &mirrored, &plain.frame(half as i64)) > 0.05,
+        "without symmetrise the asymmetry stays"
+    );
 }
 
 /// The clip's length unit and leg length are taken out: a clip of the same
@@ -126,11 +176,26 @@ fn the_root_path_is_scaled_by_leg_length() {
     // The same clip in millimetres.
     let mut joints = bvh.joints().to_vec();
     joints.iter_mut().for_each(|j| j.offset *= 10.0);
-    let root_channels = joints[0].channels.iter().filter(|c| !c.is_rotation()).count();
-    let frames: Vec<Vec<f64>> =
-        bvh.frames().iter().map(|f| f.iter().enumerate().map(|(i, x)| if i < root_channels { x * 10.0 } else { *x }).collect()).collect();
+    let root_channels = joints[0]
+        .channels
+        .iter()
+        .filter(|c| !c.is_rotation())
+        .count();
+    let frames: Vec<Vec<f64>> = bvh
+        .frames()
+        .iter()
+        .map(|f| {
+            f.iter()
+                .enumerate()
+                .map(|(i, x)| if i < root_channels { x * 10.0 } else { *x })
+                .collect()
+        })
+        .collect();
     let mm = Bvh::new(joints, bvh.frame_time(), frames, "walk_mm.bvh").unwrap();
-    let (a, b) = (captured_cycle(&model, &bvh, &Default::default()).unwrap(), captured_cycle(&model, &mm, &Default::default()).unwrap());
+    let (a, b) = (
+        captured_cycle(&model, &bvh, &Default::default()).unwrap(),
+        captured_cycle(&model, &mm, &Default::default()).unwrap(),
+    );
     assert!((b.length_scale * 10.0 - a.length_scale).abs() < 1e-12);
     assert!((a.cycle.stride - b.cycle.stride).abs() < 1e-9);
 }
@@ -142,24 +207,53 @@ fn unusable_clips_are_refused_with_the_reason() {
     // Missing joints.
     let bvh = clip(&model, &cycle, 0.3, 2.6, &|_, _| {});
     let mut joints = bvh.joints().to_vec();
-    joints.iter_mut().filter(|j| j.name == "mixamorig:LeftFoot").for_each(|j| j.name = "mixamorig:LeftPaw".into());
+    joints
+        .iter_mut()
+        .filter(|j| j.name == "mixamorig:LeftFoot")
+        .for_each(|j| j.name = "mixamorig:LeftPaw".into());
     let renamed = Bvh::new(joints, bvh.frame_time(), bvh.frames().to_vec(), "pawed.bvh").unwrap();
     let e = captured_cycle(&model, &renamed, &Default::default()).unwrap_err();
     assert!(matches!(e, CaptureError::MissingJoints { .. }), "{e}");
     let msg = e.to_string();
-    assert!(msg.contains("pawed.bvh") && msg.contains("TalusL") && msg.contains("LeftFoot"), "{msg}");
+    assert!(
+        msg.contains("pawed.bvh") && msg.contains("TalusL") && msg.contains("LeftFoot"),
+        "{msg}"
+    );
     // Less than a cycle.
     let short = clip(&model, &cycle, 0.3, 0.9, &|_, _| {});
     let e = captured_cycle(&model, &short, &Default::default()).unwrap_err();
-    assert!(matches!(e, CaptureError::NoCycle { .. }) && e.to_string().contains("synthetic_walk.bvh"), "{e}");
+    assert!(
+        matches!(e, CaptureError::NoCycle { .. }) && e.to_string().contains("synthetic_walk.bvh"),
+        "{e}"
+    );
     // Sliding feet: what slides after the root path is fitted to the grounded feet (the generated cycle's
     // corners: a few mm) against a 1 mm limit.
     let bvh = clip(&model, &cycle, 0.3, 2.6, &|_, _| {});
-    let e = captured_cycle(&model, &bvh, &CaptureOptions { max_slide: 0.001, ..Default::default() }).unwrap_err();
-    let CaptureError::Sliding { slide_mm, limit_mm, .. } = &e else { panic!("expected a slide error, got {e}") };
-    assert!(*slide_mm > *limit_mm && e.to_string().contains("synthetic_walk.bvh") && e.to_string().contains("foot slides"), "{e}");
+    let e = captured_cycle(
+        &model,
+        &bvh,
+        &CaptureOptions {
+            max_slide: 0.001,
+            ..Default::default()
+        },
+    )
+    .unwrap_err();
+    let CaptureError::Sliding {
+        slide_mm, limit_mm, ..
+    } = &e
+    else {
+        panic!("expected a slide error, got {e}")
+    };
+    assert!(
+        *slide_mm > *limit_mm
+            && e.to_string().contains("synthetic_walk.bvh")
+            && e.to_string().contains("foot slides"),
+        "{e}"
+    );
     // Standing still.
-    let standing = clip(&model, &cycle, 0.3, 2.6, &|_, q| q.copy_from_slice(&model.neutral()));
+    let standing = clip(&model, &cycle, 0.3, 2.6, &|_, q| {
+        q.copy_from_slice(&model.neutral())
+    });
     let e = captured_cycle(&model, &standing, &Default::default()).unwrap_err();
     assert!(e.to_string().contains("synthetic_walk.bvh"), "{e}");
 }

@@ -27,7 +27,10 @@ pub struct ActivationDynamics {
 
 impl Default for ActivationDynamics {
     fn default() -> Self {
-        ActivationDynamics { tau_activation: 0.010, tau_deactivation: 0.040 }
+        ActivationDynamics {
+            tau_activation: 0.010,
+            tau_deactivation: 0.040,
+        }
     }
 }
 
@@ -35,19 +38,41 @@ impl ActivationDynamics {
     /// The time constant τ(u, a), s.
     #[inline]
     pub fn time_constant(&self, excitation: f64, activation: f64) -> f64 {
-        if excitation > activation { self.tau_activation * (0.5 + 1.5 * activation) } else { self.tau_deactivation / (0.5 + 1.5 * activation) }
+        if excitation > activation {
+            self.tau_activation * (0.5 + 1.5 * activation)
+        } else {
+            self.tau_deactivation / (0.5 + 1.5 * activation)
+        }
     }
 
     /// Advances `activation` by `h` seconds under `excitation` (both length M,
     /// values in [0, 1]). Allocation-free.
-    pub fn step(&self, excitation: &[f64], activation: &mut [f64], h: f64) -> Result<(), MuscleError> {
+    pub fn step(
+        &self,
+        excitation: &[f64],
+        activation: &mut [f64],
+        h: f64,
+    ) -> Result<(), MuscleError> {
         if excitation.len() != activation.len() {
-            return Err(MuscleError::Shape { what: "excitation", got: excitation.len(), expected: activation.len() });
+            return Err(MuscleError::Shape {
+                what: "excitation",
+                got: excitation.len(),
+                expected: activation.len(),
+            });
         }
         if !(h.is_finite() && h >= 0.0) {
-            return Err(MuscleError::Value { what: "time step", index: 0, value: h, reason: "must be finite and ≥ 0" });
+            return Err(MuscleError::Value {
+                what: "time step",
+                index: 0,
+                value: h,
+                reason: "must be finite and ≥ 0",
+            });
         }
-        if !(self.tau_activation > 0.0 && self.tau_deactivation > 0.0 && self.tau_activation.is_finite() && self.tau_deactivation.is_finite()) {
+        if !(self.tau_activation > 0.0
+            && self.tau_deactivation > 0.0
+            && self.tau_activation.is_finite()
+            && self.tau_deactivation.is_finite())
+        {
             return Err(MuscleError::Usage(format!(
                 "activation time constants must be positive and finite, got {} and {}",
                 self.tau_activation, self.tau_deactivation
@@ -104,8 +129,14 @@ mod tests {
     fn bad_inputs_are_errors() {
         let d = ActivationDynamics::default();
         let mut a = [0.5];
-        assert!(matches!(d.step(&[1.5], &mut a, 0.01), Err(MuscleError::Value { .. })));
-        assert!(matches!(d.step(&[0.5, 0.5], &mut a, 0.01), Err(MuscleError::Shape { .. })));
+        assert!(matches!(
+            d.step(&[1.5], &mut a, 0.01),
+            Err(MuscleError::Value { .. })
+        ));
+        assert!(matches!(
+            d.step(&[0.5, 0.5], &mut a, 0.01),
+            Err(MuscleError::Shape { .. })
+        ));
         assert!(d.step(&[0.5], &mut a, f64::NAN).is_err());
     }
 }

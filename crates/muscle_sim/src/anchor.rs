@@ -46,8 +46,19 @@ impl Anchor {
     /// Builds the anchor of a waypoint at world position `p` (zero pose) named
     /// on body `named`. `interior` selects the via-point rule; `poses` are the
     /// link poses at the neutral configuration.
-    pub(crate) fn new(model: &Model, poses: &[Transform], named: usize, p: DVec3, interior: bool, radius: f64) -> Anchor {
-        let rigid = |b: usize| Anchor { body: b, local: poses[b].point_to_child(p), blend: None };
+    pub(crate) fn new(
+        model: &Model,
+        poses: &[Transform],
+        named: usize,
+        p: DVec3,
+        interior: bool,
+        radius: f64,
+    ) -> Anchor {
+        let rigid = |b: usize| Anchor {
+            body: b,
+            local: poses[b].point_to_child(p),
+            blend: None,
+        };
         if !interior {
             return rigid(named);
         }
@@ -70,7 +81,11 @@ impl Anchor {
         Anchor {
             body: nearest,
             local: poses[nearest].point_to_child(p),
-            blend: Some(Blend { weight: w0 / (w0 + w1), body: parent, local: poses[parent].point_to_child(p) }),
+            blend: Some(Blend {
+                weight: w0 / (w0 + w1),
+                body: parent,
+                local: poses[parent].point_to_child(p),
+            }),
         }
     }
 

@@ -46,7 +46,10 @@ impl CholeskyPattern {
         let mut perm = Vec::with_capacity(n);
         for _ in 0..n {
             let degree = |i: usize| (0..n).filter(|&j| !eliminated[j] && adj[i][j]).count();
-            let next = (0..n).filter(|&i| !eliminated[i]).min_by_key(|&i| (degree(i), i)).unwrap_or(0);
+            let next = (0..n)
+                .filter(|&i| !eliminated[i])
+                .min_by_key(|&i| (degree(i), i))
+                .unwrap_or(0);
             let nbrs: Vec<usize> = (0..n).filter(|&j| !eliminated[j] && adj[next][j]).collect();
             for &a in &nbrs {
                 for &b in &nbrs {
@@ -83,7 +86,15 @@ impl CholeskyPattern {
             }
             col_start.push(col_rows.len());
         }
-        CholeskyPattern { n, perm, inv, row_start, cols, col_start, col_rows }
+        CholeskyPattern {
+            n,
+            perm,
+            inv,
+            row_start,
+            cols,
+            col_start,
+            col_rows,
+        }
     }
 
     /// Matrix size.
@@ -221,7 +232,8 @@ mod tests {
         let mut a = vec![0.0; n * n];
         for i in 0..n {
             for j in 0..=i {
-                a[p.position(i).max(p.position(j)) * n + p.position(i).min(p.position(j))] = g[i * n + j];
+                a[p.position(i).max(p.position(j)) * n + p.position(i).min(p.position(j))] =
+                    g[i * n + j];
             }
         }
         p.factor(&mut a).unwrap();
@@ -257,8 +269,13 @@ mod tests {
         let xc = column(3.0);
         let xtx: f64 = (0..n).map(|k| xc[k] * x[k]).sum();
         for i in 0..n {
-            let gx: f64 = (0..n).map(|j| g[i * n + j] * x[p.position(j)]).sum::<f64>() + xc[p.position(i)] * xtx;
-            assert!((gx - b[i]).abs() < 1e-10, "updated row {i}: {gx} vs {}", b[i]);
+            let gx: f64 = (0..n).map(|j| g[i * n + j] * x[p.position(j)]).sum::<f64>()
+                + xc[p.position(i)] * xtx;
+            assert!(
+                (gx - b[i]).abs() < 1e-10,
+                "updated row {i}: {gx} vs {}",
+                b[i]
+            );
         }
         p.modify(&mut a, &mut column(3.0), false).unwrap();
         for (u, v) in a.iter().zip(&factor0) {

@@ -26,9 +26,14 @@ use skeleton::{Force, JointKind};
 
 /// Computes J^c, F^p and s_joint from the geometry and forces of the last
 /// [`crate::update()`]. Allocation-free.
-pub fn coordination_data<'a>(model: &'a MuscleModel, data: &'a mut MuscleData) -> Result<Coordination<'a>, MuscleError> {
+pub fn coordination_data<'a>(
+    model: &'a MuscleModel,
+    data: &'a mut MuscleData,
+) -> Result<Coordination<'a>, MuscleError> {
     if !data.stage.has_fibres() {
-        return Err(MuscleError::Usage("coordination_data needs the muscle state: call update first".into()));
+        return Err(MuscleError::Usage(
+            "coordination_data needs the muscle state: call update first".into(),
+        ));
     }
     let bodies = &model.skeleton.bodies;
     data.passive.iter_mut().for_each(|x| *x = 0.0);
@@ -88,9 +93,15 @@ pub struct Coordination<'a> {
 
 impl<'a> Coordination<'a> {
     /// The view of data whose coordination data is current (after [`coordination_data`]).
-    pub fn of(model: &'a MuscleModel, data: &'a MuscleData) -> Result<Coordination<'a>, MuscleError> {
+    pub fn of(
+        model: &'a MuscleModel,
+        data: &'a MuscleData,
+    ) -> Result<Coordination<'a>, MuscleError> {
         if data.stage != Stage::Coordinated {
-            return Err(MuscleError::Usage("no coordination data for the current state: call coordination_data after update".into()));
+            return Err(MuscleError::Usage(
+                "no coordination data for the current state: call coordination_data after update"
+                    .into(),
+            ));
         }
         Ok(Coordination { model, data })
     }
@@ -126,10 +137,18 @@ impl<'a> Coordination<'a> {
     pub fn torque(&self, activations: &[f64], out: &mut [f64]) -> Result<(), MuscleError> {
         let m = self.model.units.len();
         if activations.len() != m {
-            return Err(MuscleError::Shape { what: "activations", got: activations.len(), expected: m });
+            return Err(MuscleError::Shape {
+                what: "activations",
+                got: activations.len(),
+                expected: m,
+            });
         }
         if out.len() != self.data.passive.len() {
-            return Err(MuscleError::Shape { what: "torque output", got: out.len(), expected: self.data.passive.len() });
+            return Err(MuscleError::Shape {
+                what: "torque output",
+                got: out.len(),
+                expected: self.data.passive.len(),
+            });
         }
         out.copy_from_slice(&self.data.passive);
         for (u, &a) in self.model.units.iter().zip(activations) {
@@ -145,7 +164,11 @@ impl<'a> Coordination<'a> {
         let m = self.model.units.len();
         let n = self.model.n_actuated();
         if out.len() != n * m {
-            return Err(MuscleError::Shape { what: "dense J^c output", got: out.len(), expected: n * m });
+            return Err(MuscleError::Shape {
+                what: "dense J^c output",
+                got: out.len(),
+                expected: n * m,
+            });
         }
         out.iter_mut().for_each(|x| *x = 0.0);
         for (mi, u) in self.model.units.iter().enumerate() {

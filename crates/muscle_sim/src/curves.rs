@@ -42,7 +42,12 @@ pub struct GaitNetCurves {
 impl Default for GaitNetCurves {
     /// The Generative GaitNet constants: γ = 0.45, k_pe = 5.5, e_mo = 0.3, no cap.
     fn default() -> Self {
-        GaitNetCurves { gamma: 0.45, k_pe: 5.5, e_mo: 0.3, passive_cap_beyond: f64::INFINITY }
+        GaitNetCurves {
+            gamma: 0.45,
+            k_pe: 5.5,
+            e_mo: 0.3,
+            passive_cap_beyond: f64::INFINITY,
+        }
     }
 }
 
@@ -62,13 +67,22 @@ impl GaitNetCurves {
 
     /// Checks that the constants are positive and finite and the cap starts beyond 1.
     pub(crate) fn validate(&self) -> Result<(), String> {
-        for (name, v) in [("gamma", self.gamma), ("k_pe", self.k_pe), ("e_mo", self.e_mo)] {
+        for (name, v) in [
+            ("gamma", self.gamma),
+            ("k_pe", self.k_pe),
+            ("e_mo", self.e_mo),
+        ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("GaitNet curve constant {name} must be positive and finite, got {v}"));
+                return Err(format!(
+                    "GaitNet curve constant {name} must be positive and finite, got {v}"
+                ));
             }
         }
         if self.passive_cap_beyond.is_nan() || self.passive_cap_beyond <= 1.0 {
-            return Err(format!("GaitNet curve constant passive_cap_beyond must exceed 1 (or be ∞), got {}", self.passive_cap_beyond));
+            return Err(format!(
+                "GaitNet curve constant passive_cap_beyond must exceed 1 (or be ∞), got {}",
+                self.passive_cap_beyond
+            ));
         }
         Ok(())
     }
@@ -89,7 +103,11 @@ pub(crate) struct PassiveCurve {
 impl PassiveCurve {
     /// The curve of shape factor `k` and strain `e` at f_max, constant beyond `cap_beyond`.
     pub(crate) fn new(k: f64, e: f64, cap_beyond: f64) -> PassiveCurve {
-        PassiveCurve { rate: k / e, scale: 1.0 / (k.exp() - 1.0), cap_beyond }
+        PassiveCurve {
+            rate: k / e,
+            scale: 1.0 / (k.exp() - 1.0),
+            cap_beyond,
+        }
     }
 
     /// The multiplier at normalised fibre length `x`.
@@ -107,14 +125,25 @@ impl PassiveCurve {
 
     /// [`PassiveCurve::eval_with_slope`] in every lane.
     #[inline(always)]
-    pub(crate) fn eval_with_slope_lanes<const N: usize>(&self, x: [f64; N]) -> ([f64; N], [f64; N]) {
+    pub(crate) fn eval_with_slope_lanes<const N: usize>(
+        &self,
+        x: [f64; N],
+    ) -> ([f64; N], [f64; N]) {
         let e = lanes::exp(x.map(|x| self.rate * (x.min(self.cap_beyond) - 1.0)));
         let mut value = [0.0; N];
         let mut slope = [0.0; N];
         for i in 0..N {
             let below = x[i] < 1.0;
-            value[i] = if below { 0.0 } else { (e[i] - 1.0) * self.scale };
-            slope[i] = if below || x[i] >= self.cap_beyond { 0.0 } else { self.rate * e[i] * self.scale };
+            value[i] = if below {
+                0.0
+            } else {
+                (e[i] - 1.0) * self.scale
+            };
+            slope[i] = if below || x[i] >= self.cap_beyond {
+                0.0
+            } else {
+                self.rate * e[i] * self.scale
+            };
         }
         (value, slope)
     }
@@ -144,14 +173,34 @@ impl Gauss {
 /// De Groote et al. (2016) active force–length terms (supplement, Eq. S2);
 /// b11 normalised so that the sum is exactly 1 at `l̃ = 1` (as in OpenSim).
 const DE_GROOTE_FL: [Gauss; 3] = [
-    Gauss { b1: 0.815_067_113_424_354_2, b2: 1.055_033_428_970_575, b3: 0.162_384_573_599_574, b4: 0.063_303_448_465_465 },
-    Gauss { b1: 0.433_004_984_392_647, b2: 0.716_775_413_397_760, b3: -0.029_947_116_970_696, b4: 0.200_356_847_296_188 },
-    Gauss { b1: 0.1, b2: 1.0, b3: 0.353_553_390_593_274, b4: 0.0 },
+    Gauss {
+        b1: 0.815_067_113_424_354_2,
+        b2: 1.055_033_428_970_575,
+        b3: 0.162_384_573_599_574,
+        b4: 0.063_303_448_465_465,
+    },
+    Gauss {
+        b1: 0.433_004_984_392_647,
+        b2: 0.716_775_413_397_760,
+        b3: -0.029_947_116_970_696,
+        b4: 0.200_356_847_296_188,
+    },
+    Gauss {
+        b1: 0.1,
+        b2: 1.0,
+        b3: 0.353_553_390_593_274,
+        b4: 0.0,
+    },
 ];
 
 /// De Groote et al. (2016) force–velocity constants (Eq. S4): d2, d3 as
 /// published; d1, d4 re-solved (OpenSim) so that `f_V(−1) = 0`, `f_V(0) = 1`.
-const DE_GROOTE_FV: [f64; 4] = [-0.321_134_612_798_980_8, -8.149, -0.374, 0.882_532_773_324_991_2];
+const DE_GROOTE_FV: [f64; 4] = [
+    -0.321_134_612_798_980_8,
+    -8.149,
+    -0.374,
+    0.882_532_773_324_991_2,
+];
 
 /// The De Groote et al. (2016) curves.
 ///
@@ -175,7 +224,11 @@ pub struct DeGrooteCurves {
 impl Default for DeGrooteCurves {
     /// k_pe = 4, e0 = 0.6 (De Groote et al. 2016, Eq. S3), no cap.
     fn default() -> Self {
-        DeGrooteCurves { k_pe: 4.0, e0: 0.6, passive_cap_beyond: f64::INFINITY }
+        DeGrooteCurves {
+            k_pe: 4.0,
+            e0: 0.6,
+            passive_cap_beyond: f64::INFINITY,
+        }
     }
 }
 
@@ -195,7 +248,10 @@ impl DeGrooteCurves {
 
     /// [`DeGrooteCurves::active_force_length_with_slope`] in every lane.
     #[inline(always)]
-    pub(crate) fn active_force_length_with_slope_lanes<const N: usize>(&self, l: [f64; N]) -> ([f64; N], [f64; N]) {
+    pub(crate) fn active_force_length_with_slope_lanes<const N: usize>(
+        &self,
+        l: [f64; N],
+    ) -> ([f64; N], [f64; N]) {
         let mut value = [0.0; N];
         let mut slope = [0.0; N];
         for g in &DE_GROOTE_FL {
@@ -230,11 +286,16 @@ impl DeGrooteCurves {
     pub(crate) fn validate(&self) -> Result<(), String> {
         for (name, v) in [("k_pe", self.k_pe), ("e0", self.e0)] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(format!("De Groote curve constant {name} must be positive and finite, got {v}"));
+                return Err(format!(
+                    "De Groote curve constant {name} must be positive and finite, got {v}"
+                ));
             }
         }
         if self.passive_cap_beyond.is_nan() || self.passive_cap_beyond <= 1.0 {
-            return Err(format!("De Groote curve constant passive_cap_beyond must exceed 1 (or be ∞), got {}", self.passive_cap_beyond));
+            return Err(format!(
+                "De Groote curve constant passive_cap_beyond must exceed 1 (or be ∞), got {}",
+                self.passive_cap_beyond
+            ));
         }
         Ok(())
     }
@@ -256,26 +317,56 @@ mod tests {
         assert_eq!(c.passive_force_length(1.0), 0.0);
         assert!((c.passive_force_length(1.3) - 1.0).abs() < 1e-14);
         // MASS constants reach f_max at 1.6.
-        let m = GaitNetCurves { gamma: 0.5, k_pe: 4.0, e_mo: 0.6, ..GaitNetCurves::default() };
+        let m = GaitNetCurves {
+            gamma: 0.5,
+            k_pe: 4.0,
+            e_mo: 0.6,
+            ..GaitNetCurves::default()
+        };
         assert!((m.passive_force_length(1.6) - 1.0).abs() < 1e-14);
         // Capped beyond 1.5: continuous, constant after.
-        let capped = GaitNetCurves { passive_cap_beyond: 1.5, ..m };
+        let capped = GaitNetCurves {
+            passive_cap_beyond: 1.5,
+            ..m
+        };
         let at = m.passive_force_length(1.5);
         assert!((at - 0.5043).abs() < 1e-3, "{at}");
         assert_eq!(capped.passive_force_length(1.5), at);
         assert_eq!(capped.passive_force_length(2.5), at);
-        assert_eq!(capped.passive_force_length(1.2), m.passive_force_length(1.2));
-        assert!(GaitNetCurves { passive_cap_beyond: 1.0, ..m }.validate().is_err());
+        assert_eq!(
+            capped.passive_force_length(1.2),
+            m.passive_force_length(1.2)
+        );
+        assert!(
+            GaitNetCurves {
+                passive_cap_beyond: 1.0,
+                ..m
+            }
+            .validate()
+            .is_err()
+        );
     }
 
     #[test]
     fn de_groote_anchor_points() {
         let c = DeGrooteCurves::default();
-        assert!((c.active_force_length(1.0) - 1.0).abs() < 1e-12, "f_L(1) = {}", c.active_force_length(1.0));
+        assert!(
+            (c.active_force_length(1.0) - 1.0).abs() < 1e-12,
+            "f_L(1) = {}",
+            c.active_force_length(1.0)
+        );
         // The curve peaks near 1 and is small at 0.5 and 1.5 (published shape).
         assert!(c.active_force_length(0.5) < 0.3 && c.active_force_length(1.5) < 0.3);
-        assert!((c.force_velocity(0.0) - 1.0).abs() < 1e-12, "f_V(0) = {}", c.force_velocity(0.0));
-        assert!(c.force_velocity(-1.0).abs() < 1e-12, "f_V(-1) = {}", c.force_velocity(-1.0));
+        assert!(
+            (c.force_velocity(0.0) - 1.0).abs() < 1e-12,
+            "f_V(0) = {}",
+            c.force_velocity(0.0)
+        );
+        assert!(
+            c.force_velocity(-1.0).abs() < 1e-12,
+            "f_V(-1) = {}",
+            c.force_velocity(-1.0)
+        );
         let ecc = c.force_velocity(1.0);
         assert!((ecc - 1.794).abs() < 5e-3, "eccentric plateau {ecc}");
         assert_eq!(c.passive_force_length(0.95), 0.0);
@@ -291,7 +382,10 @@ mod tests {
 
     #[test]
     fn slopes_match_finite_differences() {
-        let c = DeGrooteCurves { passive_cap_beyond: 1.5, ..DeGrooteCurves::default() };
+        let c = DeGrooteCurves {
+            passive_cap_beyond: 1.5,
+            ..DeGrooteCurves::default()
+        };
         let passive = PassiveCurve::new(c.k_pe, c.e0, c.passive_cap_beyond);
         let h = 1e-6;
         for i in 0..=60 {
@@ -299,12 +393,18 @@ mod tests {
             let (f, df) = c.active_force_length_with_slope(l);
             assert!((f - c.active_force_length(l)).abs() < 1e-15);
             let fd = (c.active_force_length(l + h) - c.active_force_length(l - h)) / (2.0 * h);
-            assert!((df - fd).abs() < 1e-6, "f_L'({l}) = {df}, finite difference {fd}");
+            assert!(
+                (df - fd).abs() < 1e-6,
+                "f_L'({l}) = {df}, finite difference {fd}"
+            );
             let (p, dp) = passive.eval_with_slope(l);
             assert_eq!(p, passive.eval(l));
             if (l - 1.0).abs() > 2.0 * h && (l - 1.5).abs() > 2.0 * h {
                 let fd = (passive.eval(l + h) - passive.eval(l - h)) / (2.0 * h);
-                assert!((dp - fd).abs() < 1e-5 * (1.0 + fd.abs()), "f_P'({l}) = {dp}, finite difference {fd}");
+                assert!(
+                    (dp - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                    "f_P'({l}) = {dp}, finite difference {fd}"
+                );
             }
         }
     }

@@ -103,7 +103,13 @@ impl Bhargava2004 {
     /// Energy rates of every unit at the last [`crate::update()`] into `out`
     /// (length M); returns the total, W. `excitation` (length M, in [0, 1])
     /// drives the heat terms; `None` uses the activations.
-    pub fn rates(&self, model: &MuscleModel, data: &MuscleData, excitation: Option<&[f64]>, out: &mut [EnergyRate]) -> Result<f64, MuscleError> {
+    pub fn rates(
+        &self,
+        model: &MuscleModel,
+        data: &MuscleData,
+        excitation: Option<&[f64]>,
+        out: &mut [EnergyRate],
+    ) -> Result<f64, MuscleError> {
         let m = model.units.len();
         if data.stage == Stage::Empty || !data.forces_current {
             return Err(MuscleError::Usage(
@@ -111,11 +117,19 @@ impl Bhargava2004 {
             ));
         }
         if out.len() != m {
-            return Err(MuscleError::Shape { what: "energy output", got: out.len(), expected: m });
+            return Err(MuscleError::Shape {
+                what: "energy output",
+                got: out.len(),
+                expected: m,
+            });
         }
         if let Some(u) = excitation {
             if u.len() != m {
-                return Err(MuscleError::Shape { what: "excitation", got: u.len(), expected: m });
+                return Err(MuscleError::Shape {
+                    what: "excitation",
+                    got: u.len(),
+                    expected: m,
+                });
             }
             check_unit_interval("excitation", u)?;
         }
@@ -133,10 +147,16 @@ impl Bhargava2004 {
             let f_ce = f_iso * s.f_v;
             let f_fiber = f_ce + s.f_p * f_max;
             let v = s.fiber_velocity;
-            let alpha = if v <= 0.0 { 0.16 * f_iso + 0.18 * f_fiber } else { 0.157 * f_fiber };
+            let alpha = if v <= 0.0 {
+                0.16 * f_iso + 0.18 * f_fiber
+            } else {
+                0.157 * f_fiber
+            };
             let e = EnergyRate {
                 activation: mass * (self.activation_slow * slow + self.activation_fast * fast),
-                maintenance: mass * maintenance_length_factor(s.norm_length) * (self.maintenance_slow * slow + self.maintenance_fast * fast),
+                maintenance: mass
+                    * maintenance_length_factor(s.norm_length)
+                    * (self.maintenance_slow * slow + self.maintenance_fast * fast),
                 shortening: -alpha * v,
                 work: -f_ce * v,
             };
@@ -158,7 +178,15 @@ mod tests {
 
     #[test]
     fn maintenance_factor_is_the_published_polyline() {
-        for (x, y) in [(-1.0, 0.5), (0.25, 0.5), (0.75, 0.75), (1.0, 1.0), (1.25, 0.5), (1.5, 0.0), (3.0, 0.0)] {
+        for (x, y) in [
+            (-1.0, 0.5),
+            (0.25, 0.5),
+            (0.75, 0.75),
+            (1.0, 1.0),
+            (1.25, 0.5),
+            (1.5, 0.0),
+            (3.0, 0.0),
+        ] {
             assert!((maintenance_length_factor(x) - y).abs() < 1e-15, "L({x})");
         }
     }

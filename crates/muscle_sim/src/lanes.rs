@@ -61,8 +61,21 @@ pub(crate) fn exp<const N: usize>(x: [f64; N]) -> [f64; N] {
     for i in 0..N {
         let r = r[i];
         let (r2, r4) = (r * r, r * r * (r * r));
-        let pairs = [c[0] + c[1] * r, c[2] + c[3] * r, c[4] + c[5] * r, c[6] + c[7] * r, c[8] + c[9] * r, c[10] + c[11] * r, c[12] + c[13] * r];
-        let quads = [pairs[0] + pairs[1] * r2, pairs[2] + pairs[3] * r2, pairs[4] + pairs[5] * r2, pairs[6]];
+        let pairs = [
+            c[0] + c[1] * r,
+            c[2] + c[3] * r,
+            c[4] + c[5] * r,
+            c[6] + c[7] * r,
+            c[8] + c[9] * r,
+            c[10] + c[11] * r,
+            c[12] + c[13] * r,
+        ];
+        let quads = [
+            pairs[0] + pairs[1] * r2,
+            pairs[2] + pairs[3] * r2,
+            pairs[4] + pairs[5] * r2,
+            pairs[6],
+        ];
         p[i] = (quads[0] + quads[1] * r4) + (quads[2] + quads[3] * r4) * (r4 * r4);
     }
     let mut out = [0.0; N];
@@ -75,7 +88,11 @@ pub(crate) fn exp<const N: usize>(x: [f64; N]) -> [f64; N] {
         let s2 = f64::from_bits(((k - half + 1023) << 52) as u64);
         let y = p[i] * s1 * s2;
         let y = if x[i] < EXP_UNDERFLOW { 0.0 } else { y };
-        let y = if x[i] > EXP_OVERFLOW { f64::INFINITY } else { y };
+        let y = if x[i] > EXP_OVERFLOW {
+            f64::INFINITY
+        } else {
+            y
+        };
         out[i] = if x[i].is_nan() { x[i] } else { y };
     }
     out
@@ -117,9 +134,15 @@ mod tests {
             worst = worst.max(((ours - libm) / libm).abs());
         }
         for x in [-1e-300, 0.0, 1e-300, 1e-10, -0.3465, 0.3466, 1.0, -1.0] {
-            assert!(((exp1(x) - x.exp()) / x.exp()).abs() <= EXP_RELATIVE_TOLERANCE, "{x}");
+            assert!(
+                ((exp1(x) - x.exp()) / x.exp()).abs() <= EXP_RELATIVE_TOLERANCE,
+                "{x}"
+            );
         }
-        assert!(worst <= EXP_RELATIVE_TOLERANCE, "worst relative departure {worst:e}");
+        assert!(
+            worst <= EXP_RELATIVE_TOLERANCE,
+            "worst relative departure {worst:e}"
+        );
         assert_eq!(exp1(0.0), 1.0);
         assert_eq!(exp1(-1000.0), 0.0);
         assert_eq!(exp1(f64::NEG_INFINITY), 0.0);

@@ -27,7 +27,8 @@
 use crate::curves::{DeGrooteCurves, GaitNetCurves, PassiveCurve};
 use crate::lanes;
 use crate::tendon::{
-    Balance, BalanceTask, ElasticTendon, FibreCurves, Solved, balance, cold_start, is_slack_at_rest, max_projection, slack_balance, solve_batch, solve_one,
+    Balance, BalanceTask, ElasticTendon, FibreCurves, Solved, balance, cold_start,
+    is_slack_at_rest, max_projection, slack_balance, solve_batch, solve_one,
 };
 
 /// The physiological force law (De Groote et al. 2016 curves, pennation, force–velocity).
@@ -45,7 +46,11 @@ pub struct PhysiologicalLaw {
 impl Default for PhysiologicalLaw {
     /// De Groote et al. 2016's curves, v_max = 10 l_opt/s, rigid tendons.
     fn default() -> Self {
-        PhysiologicalLaw { curves: DeGrooteCurves::default(), max_contraction_velocity: 10.0, tendon: None }
+        PhysiologicalLaw {
+            curves: DeGrooteCurves::default(),
+            max_contraction_velocity: 10.0,
+            tendon: None,
+        }
     }
 }
 
@@ -74,7 +79,10 @@ impl ForceLaw {
             ForceLaw::Physiological(p) => {
                 p.curves.validate()?;
                 if !(p.max_contraction_velocity.is_finite() && p.max_contraction_velocity > 0.0) {
-                    return Err(format!("max_contraction_velocity must be positive, got {}", p.max_contraction_velocity));
+                    return Err(format!(
+                        "max_contraction_velocity must be positive, got {}",
+                        p.max_contraction_velocity
+                    ));
                 }
                 p.tendon.as_ref().map_or(Ok(()), ElasticTendon::validate)
             }
@@ -99,7 +107,12 @@ impl MtuParams {
     /// The parameters of a unit with pennation angle `pennation` (rad) at the
     /// optimal fibre length; forces in N, lengths in m.
     pub fn new(f_max: f64, l_opt: f64, l_slack: f64, pennation: f64) -> MtuParams {
-        MtuParams { f_max, l_opt, l_slack, pennation_height: l_opt * pennation.sin() }
+        MtuParams {
+            f_max,
+            l_opt,
+            l_slack,
+            pennation_height: l_opt * pennation.sin(),
+        }
     }
 }
 
@@ -150,9 +163,14 @@ impl ForceLaw {
     pub(crate) fn prepare(&self) -> PreparedLaw {
         let passive = match self {
             ForceLaw::GaitNet(c) => PassiveCurve::new(c.k_pe, c.e_mo, c.passive_cap_beyond),
-            ForceLaw::Physiological(p) => PassiveCurve::new(p.curves.k_pe, p.curves.e0, p.curves.passive_cap_beyond),
+            ForceLaw::Physiological(p) => {
+                PassiveCurve::new(p.curves.k_pe, p.curves.e0, p.curves.passive_cap_beyond)
+            }
         };
-        PreparedLaw { law: *self, passive }
+        PreparedLaw {
+            law: *self,
+            passive,
+        }
     }
 
     /// Evaluates the law for a unit with parameters `p` at path length
@@ -176,29 +194,68 @@ impl ForceLaw {
     /// the cold start), and receives where it ended, to start a call at
     /// nearby parameters from: the roots are the cold solve's to within the
     /// balance's tolerance.
-    pub fn isometric_norm_lengths(&self, p: &MtuParams, lengths: &[f64], projections: &mut [f64]) -> Vec<f64> {
-        assert_eq!(lengths.len(), projections.len(), "one start projection per path length");
+    pub fn isometric_norm_lengths(
+        &self,
+        p: &MtuParams,
+        lengths: &[f64],
+        projections: &mut [f64],
+    ) -> Vec<f64> {
+        assert_eq!(
+            lengths.len(),
+            projections.len(),
+            "one start projection per path length"
+        );
         let prepared = self.prepare();
-        let Some((law, tendon)) = prepared.elastic_tendon().filter(|(_, t)| !t.is_rigid_for(p)) else {
-            return lengths.iter().map(|&l| prepared.evaluate(p, l, 0.0).norm_length).collect();
+        let Some((law, tendon)) = prepared
+            .elastic_tendon()
+            .filter(|(_, t)| !t.is_rigid_for(p))
+        else {
+            return lengths
+                .iter()
+                .map(|&l| prepared.evaluate(p, l, 0.0).norm_length)
+                .collect();
         };
-        let curves = FibreCurves { active: &law.curves, passive: &prepared.passive, tendon };
-        let pulling: Vec<usize> = (0..lengths.len()).filter(|&k| lengths[k] > p.l_slack * tendon.slack_end()).collect();
+        let curves = FibreCurves {
+            active: &law.curves,
+            passive: &prepared.passive,
+            tendon,
+        };
+        let pulling: Vec<usize> = (0..lengths.len())
+            .filter(|&k| lengths[k] > p.l_slack * tendon.slack_end())
+            .collect();
         let tasks: Vec<BalanceTask> = pulling
             .iter()
             .map(|&k| {
                 let (length, start) = (lengths[k], projections[k]);
                 let inside = start > 0.0 && start < max_projection(tendon, p, length);
-                BalanceTask { params: *p, length, drive: 1.0, start: if inside { start } else { cold_start(&curves, p, length, 1.0) } }
+                BalanceTask {
+                    params: *p,
+                    length,
+                    drive: 1.0,
+                    start: if inside {
+                        start
+                    } else {
+                        cold_start(&curves, p, length, 1.0)
+                    },
+                }
             })
             .collect();
         let mut solved = vec![Solved::default(); tasks.len()];
         solve_batch::<true>(&curves, &tasks, &mut solved);
-        let mut out: Vec<f64> = lengths.iter().map(|_| slack_tendon_state(p).norm_length).collect();
+        let mut out: Vec<f64> = lengths
+            .iter()
+            .map(|_| slack_tendon_state(p).norm_length)
+            .collect();
         for ((&k, task), solved) in pulling.iter().zip(&tasks).zip(&mut solved) {
             if solved.bisected || !solved.stable {
                 // As a warm start elsewhere: the cold start's root.
-                *solved = solve_one(&curves, &BalanceTask { start: cold_start(&curves, p, task.length, 1.0), ..*task });
+                *solved = solve_one(
+                    &curves,
+                    &BalanceTask {
+                        start: cold_start(&curves, p, task.length, 1.0),
+                        ..*task
+                    },
+                );
             }
             out[k] = solved.balance.norm_length;
             projections[k] = solved.balance.projection;
@@ -235,15 +292,26 @@ impl PreparedLaw {
                     passive_force: p.f_max * f_p,
                 }
             }
-            ForceLaw::Physiological(PhysiologicalLaw { tendon: Some(tendon), .. }) if !tendon.is_rigid_for(p) => self.elastic(tendon, p, length, velocity),
-            ForceLaw::Physiological(law) => self.rigid_physiological(law, &[*p], &[length], &[velocity])[0],
+            ForceLaw::Physiological(PhysiologicalLaw {
+                tendon: Some(tendon),
+                ..
+            }) if !tendon.is_rigid_for(p) => self.elastic(tendon, p, length, velocity),
+            ForceLaw::Physiological(law) => {
+                self.rigid_physiological(law, &[*p], &[length], &[velocity])[0]
+            }
         }
     }
 
     /// The physiological law with a rigid tendon for `N` units at once (one
     /// unit is the single lane: the same bits).
     #[inline(always)]
-    fn rigid_physiological<const N: usize>(&self, law: &PhysiologicalLaw, p: &[MtuParams; N], length: &[f64; N], velocity: &[f64; N]) -> [FiberState; N] {
+    fn rigid_physiological<const N: usize>(
+        &self,
+        law: &PhysiologicalLaw,
+        p: &[MtuParams; N],
+        length: &[f64; N],
+        velocity: &[f64; N],
+    ) -> [FiberState; N] {
         let mut x = [0.0; N];
         let mut l_m = [0.0; N];
         let mut l = [0.0; N];
@@ -259,11 +327,19 @@ impl PreparedLaw {
             let (p, h) = (&p[i], p[i].pennation_height);
             if x[i] <= 0.0 {
                 // Slack tendon: the fibre cannot transmit force.
-                return FiberState { norm_length: h / p.l_opt, rest_norm_length: h / p.l_opt, f_v: 1.0, ..FiberState::default() };
+                return FiberState {
+                    norm_length: h / p.l_opt,
+                    rest_norm_length: h / p.l_opt,
+                    f_v: 1.0,
+                    ..FiberState::default()
+                };
             }
             let cos_a = x[i] / l_m[i];
             let v_m = velocity[i] * cos_a;
-            let f_v = law.curves.force_velocity(v_m / (law.max_contraction_velocity * p.l_opt)).max(0.0);
+            let f_v = law
+                .curves
+                .force_velocity(v_m / (law.max_contraction_velocity * p.l_opt))
+                .max(0.0);
             FiberState {
                 norm_length: l[i],
                 rest_norm_length: l[i],
@@ -283,18 +359,35 @@ impl PreparedLaw {
     /// The elastic tendon of a physiological law that has one.
     fn elastic_tendon(&self) -> Option<(&PhysiologicalLaw, &ElasticTendon)> {
         match &self.law {
-            ForceLaw::Physiological(law @ PhysiologicalLaw { tendon: Some(tendon), .. }) => Some((law, tendon)),
+            ForceLaw::Physiological(
+                law @ PhysiologicalLaw {
+                    tendon: Some(tendon),
+                    ..
+                },
+            ) => Some((law, tendon)),
             _ => None,
         }
     }
 
     /// The physiological law with an elastic tendon ([`crate::tendon`]).
-    fn elastic(&self, tendon: &ElasticTendon, p: &MtuParams, length: f64, velocity: f64) -> FiberState {
-        let ForceLaw::Physiological(law) = &self.law else { unreachable!("elastic tendons belong to the physiological law") };
+    fn elastic(
+        &self,
+        tendon: &ElasticTendon,
+        p: &MtuParams,
+        length: f64,
+        velocity: f64,
+    ) -> FiberState {
+        let ForceLaw::Physiological(law) = &self.law else {
+            unreachable!("elastic tendons belong to the physiological law")
+        };
         if length <= p.l_slack * tendon.slack_end() {
             return slack_tendon_state(p);
         }
-        let curves = FibreCurves { active: &law.curves, passive: &self.passive, tendon };
+        let curves = FibreCurves {
+            active: &law.curves,
+            passive: &self.passive,
+            tendon,
+        };
         let rest = balance(&curves, p, length, 0.0, None);
         let isometric = balance(&curves, p, length, 1.0, None);
         let (v_m, f_v) = fibre_velocity(law, p, &isometric, velocity);
@@ -329,7 +422,11 @@ impl PreparedLaw {
             }
             return;
         };
-        let curves = FibreCurves { active: &law.curves, passive: &self.passive, tendon };
+        let curves = FibreCurves {
+            active: &law.curves,
+            passive: &self.passive,
+            tendon,
+        };
         ws.clear();
         // 1. Rigid and slack units at once; the elastic ones' balances at rest and at full activation as tasks.
         for mi in 0..length.len() {
@@ -345,21 +442,52 @@ impl PreparedLaw {
             }
             let x_max = max_projection(tendon, p, l);
             let warm = ws.warm[mi];
-            let predicted = |(x, share): (f64, f64), from: f64| Some(x + share * (l - from)).filter(|x| *x > 0.0 && *x < x_max);
+            let predicted = |(x, share): (f64, f64), from: f64| {
+                Some(x + share * (l - from)).filter(|x| *x > 0.0 && *x < x_max)
+            };
             let rest = (!is_slack_at_rest(p, x_max)).then(|| {
                 let warm_start = warm.and_then(|w| w.rest.and_then(|r| predicted(r, w.length)));
                 let start = warm_start.unwrap_or_else(|| cold_start(&curves, p, l, 0.0));
-                ws.rest.push(BalanceTask { params: *p, length: l, drive: 0.0, start }, warm_start.is_some())
+                ws.rest.push(
+                    BalanceTask {
+                        params: *p,
+                        length: l,
+                        drive: 0.0,
+                        start,
+                    },
+                    warm_start.is_some(),
+                )
             });
             let warm_start = warm.and_then(|w| predicted(w.isometric, w.length));
             let start = warm_start.unwrap_or_else(|| cold_start(&curves, p, l, 1.0));
-            let isometric = ws.isometric.push(BalanceTask { params: *p, length: l, drive: 1.0, start }, warm_start.is_some());
-            ws.elastic.push(ElasticUnit { unit: mi, rest, isometric, full: FullSource::Isometric, v_m: 0.0, f_v: 1.0 });
+            let isometric = ws.isometric.push(
+                BalanceTask {
+                    params: *p,
+                    length: l,
+                    drive: 1.0,
+                    start,
+                },
+                warm_start.is_some(),
+            );
+            ws.elastic.push(ElasticUnit {
+                unit: mi,
+                rest,
+                isometric,
+                full: FullSource::Isometric,
+                v_m: 0.0,
+                f_v: 1.0,
+            });
         }
         for group in ws.rigid.chunks(lanes::WIDTH) {
             // A partial group's free lanes repeat its last unit.
-            let unit: [usize; lanes::WIDTH] = std::array::from_fn(|i| group[i.min(group.len() - 1)]);
-            let states = self.rigid_physiological(law, &unit.map(&params), &unit.map(|mi| length[mi]), &unit.map(|mi| velocity[mi]));
+            let unit: [usize; lanes::WIDTH] =
+                std::array::from_fn(|i| group[i.min(group.len() - 1)]);
+            let states = self.rigid_physiological(
+                law,
+                &unit.map(&params),
+                &unit.map(|mi| length[mi]),
+                &unit.map(|mi| velocity[mi]),
+            );
             for (&mi, state) in group.iter().zip(states) {
                 fiber[mi] = state;
             }
@@ -374,9 +502,21 @@ impl PreparedLaw {
                 FullBalance::From(start) => {
                     let (p, l) = (params(e.unit), length[e.unit]);
                     let x_max = max_projection(tendon, &p, l);
-                    let start = if start > 0.0 && start < x_max { start } else { cold_start(&curves, &p, l, e.f_v) };
+                    let start = if start > 0.0 && start < x_max {
+                        start
+                    } else {
+                        cold_start(&curves, &p, l, e.f_v)
+                    };
                     // Started as the scalar path starts it, from the isometric balance: not a warm start.
-                    FullSource::Task(ws.full.push(BalanceTask { params: p, length: l, drive: e.f_v, start }, false))
+                    FullSource::Task(ws.full.push(
+                        BalanceTask {
+                            params: p,
+                            length: l,
+                            drive: e.f_v,
+                            start,
+                        },
+                        false,
+                    ))
                 }
                 FullBalance::Isometric => FullSource::Isometric,
                 FullBalance::Rest => FullSource::Rest,
@@ -387,7 +527,10 @@ impl PreparedLaw {
         for e in &ws.elastic {
             let p = &params(e.unit);
             let iso = ws.isometric.solved[e.isometric].balance;
-            let rest = e.rest.map_or_else(|| slack_balance(p, max_projection(tendon, p, length[e.unit])), |k| ws.rest.solved[k].balance);
+            let rest = e.rest.map_or_else(
+                || slack_balance(p, max_projection(tendon, p, length[e.unit])),
+                |k| ws.rest.solved[k].balance,
+            );
             let full = match e.full {
                 FullSource::Task(k) => ws.full.solved[k].balance,
                 FullSource::Rest => rest_as_full(law, &rest),
@@ -406,15 +549,30 @@ impl PreparedLaw {
 /// The fibre state of a unit whose tendon is slack: the fibre cannot transmit force.
 fn slack_tendon_state(p: &MtuParams) -> FiberState {
     let slack = p.pennation_height / p.l_opt;
-    FiberState { norm_length: slack, rest_norm_length: slack, f_v: 1.0, ..FiberState::default() }
+    FiberState {
+        norm_length: slack,
+        rest_norm_length: slack,
+        f_v: 1.0,
+        ..FiberState::default()
+    }
 }
 
 /// The fibre velocity `v_M` (m/s) of an elastic unit lengthening at
 /// `velocity` (its share of the path's at the isometric balance) and the
 /// force–velocity multiplier there (0 beyond the maximal shortening speed).
-fn fibre_velocity(law: &PhysiologicalLaw, p: &MtuParams, isometric: &Balance, velocity: f64) -> (f64, f64) {
+fn fibre_velocity(
+    law: &PhysiologicalLaw,
+    p: &MtuParams,
+    isometric: &Balance,
+    velocity: f64,
+) -> (f64, f64) {
     let v_m = isometric.cos_pennation * isometric.fibre_share * velocity;
-    (v_m, law.curves.force_velocity(v_m / (law.max_contraction_velocity * p.l_opt)).max(0.0))
+    (
+        v_m,
+        law.curves
+            .force_velocity(v_m / (law.max_contraction_velocity * p.l_opt))
+            .max(0.0),
+    )
 }
 
 /// How the balance at the drive f_V is had.
@@ -439,7 +597,10 @@ fn full_balance_start(isometric: &Balance, v_m: f64, f_v: f64) -> FullBalance {
 
 /// The rest balance as the balance at drive 0, with the active multiplier at its fibre length.
 fn rest_as_full(law: &PhysiologicalLaw, rest: &Balance) -> Balance {
-    Balance { f_l: law.curves.active_force_length(rest.norm_length), ..*rest }
+    Balance {
+        f_l: law.curves.active_force_length(rest.norm_length),
+        ..*rest
+    }
 }
 
 /// The fibre state of an elastic unit from its balances at rest and at the drive f_V.
@@ -498,7 +659,11 @@ struct TaskList {
 
 impl TaskList {
     fn with_capacity(m: usize) -> TaskList {
-        TaskList { tasks: Vec::with_capacity(m), warm: Vec::with_capacity(m), solved: Vec::with_capacity(m) }
+        TaskList {
+            tasks: Vec::with_capacity(m),
+            warm: Vec::with_capacity(m),
+            solved: Vec::with_capacity(m),
+        }
     }
 
     fn clear(&mut self) {
@@ -573,7 +738,12 @@ mod tests {
     use super::*;
 
     fn params() -> MtuParams {
-        MtuParams { f_max: 1000.0, l_opt: 0.1, l_slack: 0.2, pennation_height: 0.0 }
+        MtuParams {
+            f_max: 1000.0,
+            l_opt: 0.1,
+            l_slack: 0.2,
+            pennation_height: 0.0,
+        }
     }
 
     #[test]
@@ -592,7 +762,10 @@ mod tests {
     fn pennation_and_force_velocity() {
         let law = ForceLaw::Physiological(PhysiologicalLaw::default());
         let alpha0: f64 = 0.3;
-        let p = MtuParams { pennation_height: 0.1 * alpha0.sin(), ..params() };
+        let p = MtuParams {
+            pennation_height: 0.1 * alpha0.sin(),
+            ..params()
+        };
         // At optimal fibre length the pennation angle is α_opt.
         let s = law.evaluate(&p, 0.2 + 0.1 * alpha0.cos(), 0.0);
         assert!((s.norm_length - 1.0).abs() < 1e-12);
@@ -612,18 +785,39 @@ mod tests {
     #[test]
     fn a_stiff_elastic_tendon_is_the_rigid_tendon() {
         let rigid = PhysiologicalLaw::default();
-        let tendon = ElasticTendon { stiffness: 1e6, ..ElasticTendon::default() };
-        let stiff = ForceLaw::Physiological(PhysiologicalLaw { tendon: Some(tendon), ..rigid });
+        let tendon = ElasticTendon {
+            stiffness: 1e6,
+            ..ElasticTendon::default()
+        };
+        let stiff = ForceLaw::Physiological(PhysiologicalLaw {
+            tendon: Some(tendon),
+            ..rigid
+        });
         let alpha: f64 = 0.2;
-        let p = MtuParams { f_max: 1000.0, l_opt: 0.05, l_slack: 0.25, pennation_height: 0.05 * alpha.sin() };
+        let p = MtuParams {
+            f_max: 1000.0,
+            l_opt: 0.05,
+            l_slack: 0.25,
+            pennation_height: 0.05 * alpha.sin(),
+        };
         // The stiff tendon carries force from l_s · slack_end on: the rigid tendon of that length.
-        let p_rigid = MtuParams { l_slack: 0.25 * tendon.slack_end(), ..p };
+        let p_rigid = MtuParams {
+            l_slack: 0.25 * tendon.slack_end(),
+            ..p
+        };
         for length in [0.27, 0.29, 0.30, 0.31] {
             for velocity in [-0.2, 0.0, 0.1] {
-                let (e, r) = (stiff.evaluate(&p, length, velocity), ForceLaw::Physiological(rigid).evaluate(&p_rigid, length, velocity));
-                assert!((e.norm_length - r.norm_length).abs() < 1e-4, "L {length}: {e:?} {r:?}");
+                let (e, r) = (
+                    stiff.evaluate(&p, length, velocity),
+                    ForceLaw::Physiological(rigid).evaluate(&p_rigid, length, velocity),
+                );
                 assert!(
-                    (e.active_force - r.active_force).abs() < 0.5 && (e.passive_force - r.passive_force).abs() < 0.5,
+                    (e.norm_length - r.norm_length).abs() < 1e-4,
+                    "L {length}: {e:?} {r:?}"
+                );
+                assert!(
+                    (e.active_force - r.active_force).abs() < 0.5
+                        && (e.passive_force - r.passive_force).abs() < 0.5,
                     "L {length}, v {velocity}: {e:?} {r:?}"
                 );
             }
@@ -635,13 +829,25 @@ mod tests {
         use crate::tendon::{FibreCurves, balance};
         let law = PhysiologicalLaw {
             tendon: Some(ElasticTendon::default()),
-            curves: DeGrooteCurves { passive_cap_beyond: 1.5, ..DeGrooteCurves::default() },
+            curves: DeGrooteCurves {
+                passive_cap_beyond: 1.5,
+                ..DeGrooteCurves::default()
+            },
             ..PhysiologicalLaw::default()
         };
         let prepared = ForceLaw::Physiological(law).prepare();
-        let curves = FibreCurves { active: &law.curves, passive: &prepared.passive, tendon: law.tendon.as_ref().unwrap() };
+        let curves = FibreCurves {
+            active: &law.curves,
+            passive: &prepared.passive,
+            tendon: law.tendon.as_ref().unwrap(),
+        };
         // A soleus-like unit over its working range: 5 cm fibres on a 25 cm tendon.
-        let p = MtuParams { f_max: 1000.0, l_opt: 0.05, l_slack: 0.25, pennation_height: 0.05 * 0.4f64.sin() };
+        let p = MtuParams {
+            f_max: 1000.0,
+            l_opt: 0.05,
+            l_slack: 0.25,
+            pennation_height: 0.05 * 0.4f64.sin(),
+        };
         let mut worst: f64 = 0.0;
         for i in 0..=40 {
             let length = 0.27 + i as f64 * 0.001;
@@ -650,14 +856,19 @@ mod tests {
             let rest = balance(&curves, &p, length, 0.0, None);
             assert!(s.active_force >= 0.0 && s.passive_force >= 0.0, "{s:?}");
             assert!(
-                (s.active_force + s.passive_force - p.f_max * full.force).abs() < 1e-9 && (s.passive_force - p.f_max * rest.force).abs() < 1e-9,
+                (s.active_force + s.passive_force - p.f_max * full.force).abs() < 1e-9
+                    && (s.passive_force - p.f_max * rest.force).abs() < 1e-9,
                 "L {length}: {s:?} {full:?} {rest:?}"
             );
             // The exact balance at half activation against the linear force.
             let half = balance(&curves, &p, length, 0.5, None);
-            worst = worst.max((p.f_max * half.force - (0.5 * s.active_force + s.passive_force)).abs() / p.f_max);
+            worst = worst.max(
+                (p.f_max * half.force - (0.5 * s.active_force + s.passive_force)).abs() / p.f_max,
+            );
         }
-        eprintln!("largest departure of the linear force from the balance at a = 0.5: {worst:.4} f_max");
+        eprintln!(
+            "largest departure of the linear force from the balance at a = 0.5: {worst:.4} f_max"
+        );
         // Measured: 0.051 f_max (the module docs quote it).
         assert!(worst < 0.06, "{worst}");
     }
@@ -672,7 +883,10 @@ mod tests {
     fn batched_units_are_the_scalar_law_cold_and_its_root_warm() {
         let law = PhysiologicalLaw {
             tendon: Some(ElasticTendon::default()),
-            curves: DeGrooteCurves { passive_cap_beyond: 1.5, ..DeGrooteCurves::default() },
+            curves: DeGrooteCurves {
+                passive_cap_beyond: 1.5,
+                ..DeGrooteCurves::default()
+            },
             ..PhysiologicalLaw::default()
         };
         let prepared = ForceLaw::Physiological(law).prepare();
@@ -684,7 +898,17 @@ mod tests {
             })
             .collect();
         let velocity: Vec<f64> = (0..9).map(|i| 0.05 * (i as f64 - 4.0)).collect();
-        let lengths = |t: f64| -> Vec<f64> { (0..9).map(|i| if i == 8 { 0.1 } else { units[i].l_slack + 0.06 + 0.01 * t }).collect() };
+        let lengths = |t: f64| -> Vec<f64> {
+            (0..9)
+                .map(|i| {
+                    if i == 8 {
+                        0.1
+                    } else {
+                        units[i].l_slack + 0.06 + 0.01 * t
+                    }
+                })
+                .collect()
+        };
         let mut ws = LawWorkspace::new(units.len());
         let mut fiber = vec![FiberState::default(); units.len()];
         for t in 0..5 {
@@ -699,7 +923,8 @@ mod tests {
                     let tol = WARM_FORCE_TOLERANCE * p.f_max;
                     let (f, s) = (&fiber[mi], &scalar);
                     assert!(
-                        (f.active_force - s.active_force).abs() < tol && (f.passive_force - s.passive_force).abs() < tol,
+                        (f.active_force - s.active_force).abs() < tol
+                            && (f.passive_force - s.passive_force).abs() < tol,
                         "unit {mi}, step {t}: {f:?} {s:?}"
                     );
                 }
@@ -709,10 +934,16 @@ mod tests {
 
     #[test]
     fn the_isometric_fibre_length_is_the_evaluated_one() {
-        let law = ForceLaw::Physiological(PhysiologicalLaw { tendon: Some(ElasticTendon::default()), ..PhysiologicalLaw::default() });
+        let law = ForceLaw::Physiological(PhysiologicalLaw {
+            tendon: Some(ElasticTendon::default()),
+            ..PhysiologicalLaw::default()
+        });
         for (l_slack, length) in [(0.25, 0.31), (0.25, 0.2), (0.03, 0.1)] {
             let p = MtuParams::new(900.0, 0.06, l_slack, 0.2);
-            assert_eq!(law.isometric_norm_length(&p, length), law.evaluate(&p, length, 0.0).norm_length);
+            assert_eq!(
+                law.isometric_norm_length(&p, length),
+                law.evaluate(&p, length, 0.0).norm_length
+            );
         }
     }
 }

@@ -107,7 +107,11 @@ pub use energy::{Bhargava2004, EnergyRate, effort};
 pub use error::MuscleError;
 pub use law::{FiberState, ForceLaw, MtuParams, PhysiologicalLaw};
 pub use mass_xml::{load_mass_muscles, parse_mass_muscles};
-pub use model::{Condition, MuscleModel, MuscleOptions, MuscleSpec, MuscleUnit, ViaPointForces, WaypointSpec};
+pub use model::{
+    Condition, MuscleModel, MuscleOptions, MuscleSpec, MuscleUnit, ViaPointForces, WaypointSpec,
+};
 pub use solver::{SolveReport, SolverOptions, solve};
 pub use tendon::ElasticTendon;
-pub use update::{set_activations, update, update_fibres, update_from_kinematics, update_geometry, update_paths};
+pub use update::{
+    set_activations, update, update_fibres, update_from_kinematics, update_geometry, update_paths,
+};

@@ -84,7 +84,11 @@ pub struct MuscleOptions {
 impl Default for MuscleOptions {
     /// The GaitNet law, blended via-point forces, a 0.08 m blend radius.
     fn default() -> Self {
-        MuscleOptions { law: ForceLaw::default(), via_point_forces: ViaPointForces::default(), blend_radius: DEFAULT_BLEND_RADIUS }
+        MuscleOptions {
+            law: ForceLaw::default(),
+            via_point_forces: ViaPointForces::default(),
+            blend_radius: DEFAULT_BLEND_RADIUS,
+        }
     }
 }
 
@@ -101,7 +105,10 @@ pub struct Condition {
 impl Default for Condition {
     /// A healthy unit (1, 1).
     fn default() -> Self {
-        Condition { weakness: 1.0, contracture: 1.0 }
+        Condition {
+            weakness: 1.0,
+            contracture: 1.0,
+        }
     }
 }
 
@@ -109,10 +116,20 @@ impl Condition {
     /// Checks the ranges; the error names the muscle and the value.
     pub fn validate(&self, muscle: &str) -> Result<(), MuscleError> {
         if !(self.weakness > 0.0 && self.weakness <= 1.0) {
-            return Err(MuscleError::Condition { muscle: muscle.to_string(), parameter: "weakness", value: self.weakness, range: "(0, 1]" });
+            return Err(MuscleError::Condition {
+                muscle: muscle.to_string(),
+                parameter: "weakness",
+                value: self.weakness,
+                range: "(0, 1]",
+            });
         }
         if !(0.5..=1.0).contains(&self.contracture) {
-            return Err(MuscleError::Condition { muscle: muscle.to_string(), parameter: "contracture", value: self.contracture, range: "[0.5, 1]" });
+            return Err(MuscleError::Condition {
+                muscle: muscle.to_string(),
+                parameter: "contracture",
+                value: self.contracture,
+                range: "[0.5, 1]",
+            });
         }
         Ok(())
     }
@@ -175,7 +192,12 @@ impl MuscleUnit {
     fn apply_condition(&mut self) {
         let c = self.condition;
         let l_opt = self.l_opt * c.contracture;
-        self.params = MtuParams::new(self.f_max * c.weakness, l_opt, self.l_slack * c.contracture, self.pennation);
+        self.params = MtuParams::new(
+            self.f_max * c.weakness,
+            l_opt,
+            self.l_slack * c.contracture,
+            self.pennation,
+        );
     }
 }
 
@@ -205,7 +227,12 @@ pub struct MuscleModel {
 /// Checks that every entry of `x` is finite and in [0, 1].
 pub(crate) fn check_unit_interval(what: &'static str, x: &[f64]) -> Result<(), MuscleError> {
     match x.iter().position(|v| !(0.0..=1.0).contains(v)) {
-        Some(i) => Err(MuscleError::Value { what, index: i, value: x[i], reason: "must be in [0, 1]" }),
+        Some(i) => Err(MuscleError::Value {
+            what,
+            index: i,
+            value: x[i],
+            reason: "must be in [0, 1]",
+        }),
         None => Ok(()),
     }
 }
@@ -213,17 +240,30 @@ pub(crate) fn check_unit_interval(what: &'static str, x: &[f64]) -> Result<(), M
 impl MuscleModel {
     /// Builds a model from unit descriptions against `skeleton`. `source`
     /// names the origin of the specs in error messages (a file name or `<memory>`).
-    pub fn new(skeleton: &Model, specs: &[MuscleSpec], options: MuscleOptions, source: &str) -> Result<MuscleModel, MuscleError> {
-        let invalid = |line: Option<u32>, element: String, attribute: &str, message: String| MuscleError::Invalid {
-            file: source.to_string(),
-            line,
-            element,
-            attribute: attribute.to_string(),
-            message,
+    pub fn new(
+        skeleton: &Model,
+        specs: &[MuscleSpec],
+        options: MuscleOptions,
+        source: &str,
+    ) -> Result<MuscleModel, MuscleError> {
+        let invalid = |line: Option<u32>, element: String, attribute: &str, message: String| {
+            MuscleError::Invalid {
+                file: source.to_string(),
+                line,
+                element,
+                attribute: attribute.to_string(),
+                message,
+            }
         };
-        options.law.validate().map_err(|m| MuscleError::Usage(format!("{source}: {m}")))?;
+        options
+            .law
+            .validate()
+            .map_err(|m| MuscleError::Usage(format!("{source}: {m}")))?;
         if !(options.blend_radius.is_finite() && options.blend_radius >= 0.0) {
-            return Err(MuscleError::Usage(format!("{source}: blend radius must be finite and ≥ 0, got {}", options.blend_radius)));
+            return Err(MuscleError::Usage(format!(
+                "{source}: blend radius must be finite and ≥ 0, got {}",
+                options.blend_radius
+            )));
         }
         let mut sk = Data::new(skeleton);
         let q0 = skeleton.neutral();
@@ -246,52 +286,122 @@ impl MuscleModel {
             source: source.to_string(),
         };
         for (ui, s) in specs.iter().enumerate() {
-            let element = if s.name.is_empty() { format!("Unit #{}", ui + 1) } else { format!("Unit '{}'", s.name) };
+            let element = if s.name.is_empty() {
+                format!("Unit #{}", ui + 1)
+            } else {
+                format!("Unit '{}'", s.name)
+            };
             if s.name.is_empty() {
                 return Err(invalid(s.line, element, "name", "empty name".into()));
             }
             if let Some(prev) = model.units.iter().position(|u| u.name == s.name) {
-                return Err(invalid(s.line, element, "name", format!("duplicate unit name (also unit #{})", prev + 1)));
+                return Err(invalid(
+                    s.line,
+                    element,
+                    "name",
+                    format!("duplicate unit name (also unit #{})", prev + 1),
+                ));
             }
             let positive = |v: f64, attr: &str, what: &str| -> Result<(), MuscleError> {
                 if v.is_finite() && v > 0.0 {
                     Ok(())
                 } else {
-                    Err(invalid(s.line, element.clone(), attr, format!("{what} must be positive and finite, got {v}")))
+                    Err(invalid(
+                        s.line,
+                        element.clone(),
+                        attr,
+                        format!("{what} must be positive and finite, got {v}"),
+                    ))
                 }
             };
             positive(s.f_max, "f0", "maximal isometric force")?;
             positive(s.lm, "lm", "optimal fibre length fraction")?;
             if !(s.lt.is_finite() && s.lt >= 0.0) {
-                return Err(invalid(s.line, element, "lt", format!("tendon slack length fraction must be finite and ≥ 0, got {}", s.lt)));
+                return Err(invalid(
+                    s.line,
+                    element,
+                    "lt",
+                    format!(
+                        "tendon slack length fraction must be finite and ≥ 0, got {}",
+                        s.lt
+                    ),
+                ));
             }
             if !(s.pennation >= 0.0 && s.pennation < std::f64::consts::FRAC_PI_2) {
-                return Err(invalid(s.line, element, "pen_angle", format!("pennation angle must be in [0, π/2) rad, got {}", s.pennation)));
+                return Err(invalid(
+                    s.line,
+                    element,
+                    "pen_angle",
+                    format!(
+                        "pennation angle must be in [0, π/2) rad, got {}",
+                        s.pennation
+                    ),
+                ));
             }
             if !(0.0..=1.0).contains(&s.type1_fraction) {
-                return Err(invalid(s.line, element, "type1_fraction", format!("slow-twitch fraction must be in [0, 1], got {}", s.type1_fraction)));
+                return Err(invalid(
+                    s.line,
+                    element,
+                    "type1_fraction",
+                    format!(
+                        "slow-twitch fraction must be in [0, 1], got {}",
+                        s.type1_fraction
+                    ),
+                ));
             }
             if s.waypoints.len() < 2 {
-                return Err(invalid(s.line, element, "Waypoint", format!("a unit needs at least 2 waypoints, got {}", s.waypoints.len())));
+                return Err(invalid(
+                    s.line,
+                    element,
+                    "Waypoint",
+                    format!(
+                        "a unit needs at least 2 waypoints, got {}",
+                        s.waypoints.len()
+                    ),
+                ));
             }
             let a0 = model.anchors.len();
             let n = s.waypoints.len();
             let mut rest_length = 0.0;
             for (k, w) in s.waypoints.iter().enumerate() {
                 let we = format!("{element} / Waypoint #{}", k + 1);
-                let body = skeleton.body_index(&w.body).ok_or_else(|| invalid(w.line, we.clone(), "body", format!("unknown body '{}'", w.body)))?;
+                let body = skeleton.body_index(&w.body).ok_or_else(|| {
+                    invalid(
+                        w.line,
+                        we.clone(),
+                        "body",
+                        format!("unknown body '{}'", w.body),
+                    )
+                })?;
                 if !w.position.is_finite() {
-                    return Err(invalid(w.line, we, "p", format!("non-finite position {:?}", w.position)));
+                    return Err(invalid(
+                        w.line,
+                        we,
+                        "p",
+                        format!("non-finite position {:?}", w.position),
+                    ));
                 }
                 if k > 0 {
                     let d = (w.position - s.waypoints[k - 1].position).length();
                     if d < 1e-9 {
-                        return Err(invalid(w.line, we, "p", format!("coincides with waypoint #{k} (segment length {d:.3e} m)")));
+                        return Err(invalid(
+                            w.line,
+                            we,
+                            "p",
+                            format!("coincides with waypoint #{k} (segment length {d:.3e} m)"),
+                        ));
                     }
                     rest_length += d;
                 }
                 let interior = k > 0 && k + 1 < n;
-                model.anchors.push(Anchor::new(skeleton, poses, body, w.position, interior, options.blend_radius));
+                model.anchors.push(Anchor::new(
+                    skeleton,
+                    poses,
+                    body,
+                    w.position,
+                    interior,
+                    options.blend_radius,
+                ));
             }
             let mut unit = MuscleUnit {
                 name: s.name.clone(),
@@ -304,22 +414,43 @@ impl MuscleModel {
                 anchors: a0..model.anchors.len(),
                 twin: None,
                 condition: Condition::default(),
-                params: MtuParams { f_max: 0.0, l_opt: 0.0, l_slack: 0.0, pennation_height: 0.0 },
+                params: MtuParams {
+                    f_max: 0.0,
+                    l_opt: 0.0,
+                    l_slack: 0.0,
+                    pennation_height: 0.0,
+                },
                 touched: 0..0,
                 joints: 0..0,
                 slots: 0..0,
             };
             unit.apply_condition();
-            model.layout_unit(&mut unit).map_err(|m| invalid(s.line, element, "Waypoint", m))?;
+            model
+                .layout_unit(&mut unit)
+                .map_err(|m| invalid(s.line, element, "Waypoint", m))?;
             model.units.push(unit);
         }
         for i in 0..model.units.len() {
-            model.units[i].twin = skeleton::mirror::twin_name(&model.units[i].name).and_then(|t| model.units.iter().position(|u| u.name == t));
+            model.units[i].twin = skeleton::mirror::twin_name(&model.units[i].name)
+                .and_then(|t| model.units.iter().position(|u| u.name == t));
         }
         let n_act = skeleton.nv - root_nv;
-        let cliques: Vec<Vec<usize>> = model.units.iter().map(|u| model.slot_dofs[u.slots.clone()].iter().map(|d| d - root_nv).collect()).collect();
+        let cliques: Vec<Vec<usize>> = model
+            .units
+            .iter()
+            .map(|u| {
+                model.slot_dofs[u.slots.clone()]
+                    .iter()
+                    .map(|d| d - root_nv)
+                    .collect()
+            })
+            .collect();
         model.pattern = CholeskyPattern::new(n_act, cliques.iter().map(|c| c.as_slice()));
-        model.slot_pos = model.slot_dofs.iter().map(|&d| model.pattern.position(d - root_nv)).collect();
+        model.slot_pos = model
+            .slot_dofs
+            .iter()
+            .map(|&d| model.pattern.position(d - root_nv))
+            .collect();
         Ok(model)
     }
 
@@ -330,13 +461,14 @@ impl MuscleModel {
     fn layout_unit(&mut self, unit: &mut MuscleUnit) -> Result<(), String> {
         let bodies = &self.skeleton.bodies;
         let t0 = self.touched.len();
-        let slot_of = |touched: &mut Vec<usize>, b: usize| match touched[t0..].iter().position(|&x| x == b) {
-            Some(i) => i,
-            None => {
-                touched.push(b);
-                touched.len() - 1 - t0
-            }
-        };
+        let slot_of =
+            |touched: &mut Vec<usize>, b: usize| match touched[t0..].iter().position(|&x| x == b) {
+                Some(i) => i,
+                None => {
+                    touched.push(b);
+                    touched.len() - 1 - t0
+                }
+            };
         for a in &self.anchors[unit.anchors.clone()] {
             let s0 = slot_of(&mut self.touched, a.body);
             let s1 = match (self.options.via_point_forces, &a.blend) {
@@ -347,7 +479,10 @@ impl MuscleModel {
         }
         let touched = &self.touched[t0..];
         if touched.len() > MAX_TOUCHED_BODIES {
-            return Err(format!("the path touches {} bodies, at most {MAX_TOUCHED_BODIES} are supported", touched.len()));
+            return Err(format!(
+                "the path touches {} bodies, at most {MAX_TOUCHED_BODIES} are supported",
+                touched.len()
+            ));
         }
         let chain = |mut b: usize| {
             let mut c = vec![b];
@@ -359,7 +494,11 @@ impl MuscleModel {
         };
         // Lowest common ancestor: the deepest body on every touched body's chain.
         let chains: Vec<Vec<usize>> = touched.iter().map(|&b| chain(b)).collect();
-        let lca = chains[0].iter().copied().find(|b| chains.iter().all(|c| c.contains(b))).unwrap_or(0);
+        let lca = chains[0]
+            .iter()
+            .copied()
+            .find(|b| chains.iter().all(|c| c.contains(b)))
+            .unwrap_or(0);
         let mut spanned: Vec<(usize, u32)> = Vec::new();
         for (t, c) in chains.iter().enumerate() {
             for &b in c.iter().take_while(|&&b| b != lca) {
@@ -373,14 +512,22 @@ impl MuscleModel {
         spanned.sort_by_key(|(b, _)| *b);
         if spanned.is_empty() {
             let names: Vec<&str> = touched.iter().map(|&b| bodies[b].name.as_str()).collect();
-            return Err(format!("the path spans no joint with degrees of freedom (force-bearing bodies: {})", names.join(", ")));
+            return Err(format!(
+                "the path spans no joint with degrees of freedom (force-bearing bodies: {})",
+                names.join(", ")
+            ));
         }
         let j0 = self.joints.len();
         let s0 = self.slot_dofs.len();
         for (b, mask) in spanned {
-            self.joints.push(SpannedJoint { body: b, mask, slot: self.slot_dofs.len() });
+            self.joints.push(SpannedJoint {
+                body: b,
+                mask,
+                slot: self.slot_dofs.len(),
+            });
             let body = &bodies[b];
-            self.slot_dofs.extend(body.idx_v..body.idx_v + body.joint.nv());
+            self.slot_dofs
+                .extend(body.idx_v..body.idx_v + body.joint.nv());
         }
         unit.touched = t0..self.touched.len();
         unit.joints = j0..self.joints.len();
@@ -452,7 +599,11 @@ impl MuscleModel {
     /// Sets the condition of unit `m`; out-of-range values are an error naming the muscle.
     pub fn set_condition(&mut self, m: usize, condition: Condition) -> Result<(), MuscleError> {
         let count = self.units.len();
-        let unit = self.units.get_mut(m).ok_or_else(|| MuscleError::Usage(format!("unit index {m} out of range (model has {count} units)")))?;
+        let unit = self.units.get_mut(m).ok_or_else(|| {
+            MuscleError::Usage(format!(
+                "unit index {m} out of range (model has {count} units)"
+            ))
+        })?;
         condition.validate(&unit.name)?;
         unit.condition = condition;
         unit.apply_condition();
@@ -460,14 +611,29 @@ impl MuscleModel {
     }
 
     /// Sets all conditions (each slice of length M). Nothing changes unless all are valid.
-    pub fn set_conditions(&mut self, weakness: &[f64], contracture: &[f64]) -> Result<(), MuscleError> {
+    pub fn set_conditions(
+        &mut self,
+        weakness: &[f64],
+        contracture: &[f64],
+    ) -> Result<(), MuscleError> {
         let m = self.units.len();
         for (what, x) in [("weakness", weakness), ("contracture", contracture)] {
             if x.len() != m {
-                return Err(MuscleError::Shape { what, got: x.len(), expected: m });
+                return Err(MuscleError::Shape {
+                    what,
+                    got: x.len(),
+                    expected: m,
+                });
             }
         }
-        let conditions: Vec<Condition> = weakness.iter().zip(contracture).map(|(&w, &c)| Condition { weakness: w, contracture: c }).collect();
+        let conditions: Vec<Condition> = weakness
+            .iter()
+            .zip(contracture)
+            .map(|(&w, &c)| Condition {
+                weakness: w,
+                contracture: c,
+            })
+            .collect();
         for (u, c) in self.units.iter().zip(&conditions) {
             c.validate(&u.name)?;
         }

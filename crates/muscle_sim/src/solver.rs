@@ -97,7 +97,13 @@ pub struct SolverOptions {
 
 impl Default for SolverOptions {
     fn default() -> Self {
-        SolverOptions { regularization: 1e-4, tolerance: 1e-9, max_iterations: 1000, warm_start: true, block_pivoting: true }
+        SolverOptions {
+            regularization: 1e-4,
+            tolerance: 1e-9,
+            max_iterations: 1000,
+            warm_start: true,
+            block_pivoting: true,
+        }
     }
 }
 
@@ -162,7 +168,10 @@ impl SolverWorkspace {
             rhs: vec![0.0; n],
             a: vec![0.0; m],
             dir: vec![0.0; m],
-            units: UnitScales { inv_h: vec![0.0; m], col_norm: vec![0.0; m] },
+            units: UnitScales {
+                inv_h: vec![0.0; m],
+                col_norm: vec![0.0; m],
+            },
             scaled: vec![0.0; m],
             fixed: vec![false; m],
             dropped: vec![false; m],
@@ -219,7 +228,13 @@ impl FaceFactor {
     }
 
     /// Brings L to the free set `!fixed` and lists its units.
-    fn prepare(&mut self, p: &Problem, pattern: &CholeskyPattern, w: f64, fixed: &[bool]) -> Result<(), usize> {
+    fn prepare(
+        &mut self,
+        p: &Problem,
+        pattern: &CholeskyPattern,
+        w: f64,
+        fixed: &[bool],
+    ) -> Result<(), usize> {
         self.bring_to(p, pattern, w, fixed)?;
         // The free units listed without a branch per unit (free and held alternate unpredictably).
         self.free_units.resize(fixed.len(), 0);
@@ -235,10 +250,23 @@ impl FaceFactor {
     /// Brings L to the free set `!fixed`: by rank-one modifications when at
     /// most [`MODIFY_AT_MOST`] units change, else (or when a downdate fails) by
     /// assembling and factorising the matrix.
-    fn bring_to(&mut self, p: &Problem, pattern: &CholeskyPattern, w: f64, fixed: &[bool]) -> Result<(), usize> {
+    fn bring_to(
+        &mut self,
+        p: &Problem,
+        pattern: &CholeskyPattern,
+        w: f64,
+        fixed: &[bool],
+    ) -> Result<(), usize> {
         if self.valid {
-            let changes = fixed.iter().zip(&self.free).filter(|(f, fr)| **f == **fr).count();
-            if changes <= MODIFY_AT_MOST && self.modifications + changes <= REFACTOR_AFTER && self.modify(p, pattern, fixed).is_ok() {
+            let changes = fixed
+                .iter()
+                .zip(&self.free)
+                .filter(|(f, fr)| **f == **fr)
+                .count();
+            if changes <= MODIFY_AT_MOST
+                && self.modifications + changes <= REFACTOR_AFTER
+                && self.modify(p, pattern, fixed).is_ok()
+            {
                 return Ok(());
             }
         }
@@ -270,7 +298,12 @@ impl FaceFactor {
     }
 
     /// Adds the columns of newly freed units and removes those of newly held ones.
-    fn modify(&mut self, p: &Problem, pattern: &CholeskyPattern, fixed: &[bool]) -> Result<(), usize> {
+    fn modify(
+        &mut self,
+        p: &Problem,
+        pattern: &CholeskyPattern,
+        fixed: &[bool],
+    ) -> Result<(), usize> {
         for (mi, &fx) in fixed.iter().enumerate() {
             if fx != self.free[mi] {
                 continue;
@@ -300,29 +333,56 @@ impl FaceFactor {
 /// root's entries are ignored) with the coordination data of the current state
 /// (after [`crate::coordination_data`]). The activations are then in
 /// [`MuscleData::coordination_solution`]. Allocation-free.
-pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: &SolverOptions) -> Result<SolveReport, MuscleError> {
+pub fn solve(
+    model: &MuscleModel,
+    data: &mut MuscleData,
+    tau_des: &[f64],
+    opts: &SolverOptions,
+) -> Result<SolveReport, MuscleError> {
     let nv = model.skeleton.nv;
     if tau_des.len() != nv {
-        return Err(MuscleError::Shape { what: "tau_des", got: tau_des.len(), expected: nv });
+        return Err(MuscleError::Shape {
+            what: "tau_des",
+            got: tau_des.len(),
+            expected: nv,
+        });
     }
     if let Some(i) = tau_des.iter().position(|x| !x.is_finite()) {
-        return Err(MuscleError::Value { what: "tau_des", index: i, value: tau_des[i], reason: "not finite" });
+        return Err(MuscleError::Value {
+            what: "tau_des",
+            index: i,
+            value: tau_des[i],
+            reason: "not finite",
+        });
     }
     if !(opts.regularization.is_finite() && opts.regularization > 0.0) {
-        return Err(MuscleError::Usage(format!("the regularisation must be positive and finite, got {}", opts.regularization)));
+        return Err(MuscleError::Usage(format!(
+            "the regularisation must be positive and finite, got {}",
+            opts.regularization
+        )));
     }
     if !(opts.tolerance.is_finite() && opts.tolerance > 0.0) {
-        return Err(MuscleError::Usage(format!("the KKT tolerance must be positive and finite, got {}", opts.tolerance)));
+        return Err(MuscleError::Usage(format!(
+            "the KKT tolerance must be positive and finite, got {}",
+            opts.tolerance
+        )));
     }
     if data.stage != Stage::Coordinated {
-        return Err(MuscleError::Usage("solve needs the coordination data: call update, then coordination_data".into()));
+        return Err(MuscleError::Usage(
+            "solve needs the coordination data: call update, then coordination_data".into(),
+        ));
     }
     let pattern = &model.pattern;
     let n = pattern.n();
     let m = model.units.len();
     let root = model.root_nv;
     let ws = &mut data.solver;
-    let p = Problem { units: &model.units, jc: &data.jc, pos: &model.slot_pos, n };
+    let p = Problem {
+        units: &model.units,
+        jc: &data.jc,
+        pos: &model.slot_pos,
+        n,
+    };
     for k in 0..n {
         ws.b[pattern.position(k)] = tau_des[root + k] - data.passive[root + k];
     }
@@ -333,7 +393,11 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
         ws.units.col_norm[mi] = c.sqrt();
         frob += c;
     }
-    let w = if frob > 0.0 { opts.regularization * frob / m.max(1) as f64 } else { opts.regularization };
+    let w = if frob > 0.0 {
+        opts.regularization * frob / m.max(1) as f64
+    } else {
+        opts.regularization
+    };
     for (inv_h, &norm) in ws.units.inv_h.iter_mut().zip(&ws.units.col_norm) {
         *inv_h = 1.0 / (norm * norm + w);
     }
@@ -341,16 +405,35 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
     // J and w change between solves: the first face of this one is factorised afresh.
     ws.face.invalidate();
     ws.face.factorizations = 0;
-    let pivot_error = |k: usize| MuscleError::Usage(format!("coordination solve: non-positive pivot at DoF {}", root + pattern.original(k)));
+    let pivot_error = |k: usize| {
+        MuscleError::Usage(format!(
+            "coordination solve: non-positive pivot at DoF {}",
+            root + pattern.original(k)
+        ))
+    };
     if !warm_started {
         // Cold start: the unconstrained minimiser clipped to the box.
         ws.fixed.iter_mut().for_each(|f| *f = false);
-        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.a, &mut ws.rhs, &mut ws.r_face, &mut ws.face).map_err(pivot_error)?;
+        p.face_newton(
+            pattern,
+            w,
+            &ws.b,
+            &ws.fixed,
+            &mut ws.a,
+            &mut ws.rhs,
+            &mut ws.r_face,
+            &mut ws.face,
+        )
+        .map_err(pivot_error)?;
         ws.a.iter_mut().for_each(|a| *a = a.clamp(0.0, 1.0));
     }
     hold_units_at_bounds(&ws.a, &mut ws.fixed);
-    let mut run = Run { iterations: 0, kkt: f64::INFINITY };
-    let solved = opts.block_pivoting && block_pivoting(&p, pattern, w, ws, opts, &mut run).map_err(pivot_error)?;
+    let mut run = Run {
+        iterations: 0,
+        kkt: f64::INFINITY,
+    };
+    let solved = opts.block_pivoting
+        && block_pivoting(&p, pattern, w, ws, opts, &mut run).map_err(pivot_error)?;
     let pivoting_iterations = run.iterations;
     if !solved {
         // Phase 2 starts at the feasible point clip(c) with the units at a bound held.
@@ -383,15 +466,33 @@ pub fn solve(model: &MuscleModel, data: &mut MuscleData, tau_des: &[f64], opts: 
 /// times). Returns whether it reached the KKT point (`run.kkt` then holds its
 /// residual); otherwise `ws.a` is the feasible point clip(c) to go on from.
 /// The error is a non-positive pivot's (permuted) DoF.
-fn block_pivoting(p: &Problem, pattern: &CholeskyPattern, w: f64, ws: &mut SolverWorkspace, opts: &SolverOptions, run: &mut Run) -> Result<bool, usize> {
+fn block_pivoting(
+    p: &Problem,
+    pattern: &CholeskyPattern,
+    w: f64,
+    ws: &mut SolverWorkspace,
+    opts: &SolverOptions,
+    run: &mut Run,
+) -> Result<bool, usize> {
     let m = p.units.len();
     let mut last_changes = usize::MAX;
     while run.iterations < opts.max_iterations {
         run.iterations += 1;
         ws.dir.copy_from_slice(&ws.a);
-        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.r_face, &mut ws.face)?;
+        p.face_newton(
+            pattern,
+            w,
+            &ws.b,
+            &ws.fixed,
+            &mut ws.dir,
+            &mut ws.rhs,
+            &mut ws.r_face,
+            &mut ws.face,
+        )?;
         // The held units' gradients first: the free ones matter only once nothing changes.
-        let kkt_held = p.kkt(&ws.dir, w, &ws.units, &ws.r_face, &mut ws.scaled, |mi| ws.fixed[mi]);
+        let kkt_held = p.kkt(&ws.dir, w, &ws.units, &ws.r_face, &mut ws.scaled, |mi| {
+            ws.fixed[mi]
+        });
         let mut changes = 0;
         for mi in 0..m {
             if ws.fixed[mi] {
@@ -414,7 +515,9 @@ fn block_pivoting(p: &Problem, pattern: &CholeskyPattern, w: f64, ws: &mut Solve
             // c is in the box and no held unit wants to leave: the KKT point
             // unless the factor drifted (then phase 2 solves the face again).
             std::mem::swap(&mut ws.r, &mut ws.r_face);
-            run.kkt = kkt_held.max(p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |mi| !ws.fixed[mi]));
+            run.kkt = kkt_held.max(p.kkt(&ws.a, w, &ws.units, &ws.r, &mut ws.scaled, |mi| {
+                !ws.fixed[mi]
+            }));
             return Ok(run.kkt <= opts.tolerance);
         }
         if changes >= last_changes {
@@ -435,7 +538,14 @@ struct Run {
 /// with the units at a bound held and `ws.r` its residual; from here on `r`
 /// follows a: recomputed at face minimisers, carried along the path steps.
 /// Counts its face solves into `run`; the error is a non-positive pivot's (permuted) DoF.
-fn primal_active_set(p: &Problem, pattern: &CholeskyPattern, w: f64, ws: &mut SolverWorkspace, opts: &SolverOptions, run: &mut Run) -> Result<(), usize> {
+fn primal_active_set(
+    p: &Problem,
+    pattern: &CholeskyPattern,
+    w: f64,
+    ws: &mut SolverWorkspace,
+    opts: &SolverOptions,
+    run: &mut Run,
+) -> Result<(), usize> {
     let m = p.units.len();
     let mut drop_limit = m;
     let mut last_dropped = m;
@@ -445,7 +555,16 @@ fn primal_active_set(p: &Problem, pattern: &CholeskyPattern, w: f64, ws: &mut So
         // Minimiser on the current face, then the ratio test towards it.
         run.iterations += 1;
         ws.dir.copy_from_slice(&ws.a);
-        p.face_newton(pattern, w, &ws.b, &ws.fixed, &mut ws.dir, &mut ws.rhs, &mut ws.r_face, &mut ws.face)?;
+        p.face_newton(
+            pattern,
+            w,
+            &ws.b,
+            &ws.fixed,
+            &mut ws.dir,
+            &mut ws.rhs,
+            &mut ws.r_face,
+            &mut ws.face,
+        )?;
         let mut alpha = 1.0f64;
         for &mi in &ws.face.free_units {
             let (a, c) = (ws.a[mi], ws.dir[mi]);
@@ -458,8 +577,16 @@ fn primal_active_set(p: &Problem, pattern: &CholeskyPattern, w: f64, ws: &mut So
         if alpha < 1.0 {
             // The first minimiser of f along the projected path from a towards
             // the face minimiser: it holds every unit whose bound it passes.
-            let (t_star, passed, blocked_dropped) =
-                p.path_search(w, &ws.face.free_units, &ws.dropped, &ws.a, &mut ws.dir, &mut ws.breaks, &mut ws.r, &mut ws.r_face);
+            let (t_star, passed, blocked_dropped) = p.path_search(
+                w,
+                &ws.face.free_units,
+                &ws.dropped,
+                &ws.a,
+                &mut ws.dir,
+                &mut ws.breaks,
+                &mut ws.r,
+                &mut ws.r_face,
+            );
             for &mi in &ws.face.free_units {
                 let a = (ws.a[mi] + t_star * ws.dir[mi]).clamp(0.0, 1.0);
                 ws.a[mi] = a;
@@ -495,7 +622,9 @@ fn primal_active_set(p: &Problem, pattern: &CholeskyPattern, w: f64, ws: &mut So
         }
         // How far a held unit's gradient points into the box, on the KKT residual's scale.
         let scaled_grad = |mi: usize| ws.scaled[mi];
-        if !ws.face.fresh() && (0..m).any(|mi| !ws.fixed[mi] && scaled_grad(mi).abs() > opts.tolerance) {
+        if !ws.face.fresh()
+            && (0..m).any(|mi| !ws.fixed[mi] && scaled_grad(mi).abs() > opts.tolerance)
+        {
             // The modified factor drifted by rounding: solve this face again with a fresh one.
             ws.face.invalidate();
             continue;
@@ -507,9 +636,11 @@ fn primal_active_set(p: &Problem, pattern: &CholeskyPattern, w: f64, ws: &mut So
         }
         blocked_since_drop = false;
         ws.order.clear();
-        ws.order.extend((0..m).filter(|&mi| ws.fixed[mi] && wrong(mi) > opts.tolerance));
+        ws.order
+            .extend((0..m).filter(|&mi| ws.fixed[mi] && wrong(mi) > opts.tolerance));
         if ws.order.len() > drop_limit {
-            ws.order.select_nth_unstable_by(drop_limit - 1, |&x, &y| wrong(y).total_cmp(&wrong(x)));
+            ws.order
+                .select_nth_unstable_by(drop_limit - 1, |&x, &y| wrong(y).total_cmp(&wrong(x)));
             ws.order.truncate(drop_limit);
         }
         let dropped = ws.order.len();
@@ -602,7 +733,11 @@ impl Problem<'_> {
             if d == 0.0 {
                 continue;
             }
-            let t = if d < 0.0 { a[mi] / -d } else { (1.0 - a[mi]) / d };
+            let t = if d < 0.0 {
+                a[mi] / -d
+            } else {
+                (1.0 - a[mi]) / d
+            };
             if t < 1.0 {
                 breaks.push((t, mi));
             }
@@ -643,7 +778,9 @@ impl Problem<'_> {
                 passed += 1;
             }
         };
-        r.iter_mut().zip(q.iter()).for_each(|(r, q)| *r += (t_star - t) * q);
+        r.iter_mut()
+            .zip(q.iter())
+            .for_each(|(r, q)| *r += (t_star - t) * q);
         (t_star, passed, blocked)
     }
 
@@ -664,7 +801,15 @@ impl Problem<'_> {
     /// `g_m = J_mᵀ r + w a_m` and the scaled KKT residual
     /// `max |a_m − clip(a_m − g_m/h_m)| / (1 + ‖J_m‖ ‖r‖ / h_m)`.
     /// `scaled[m]` receives `g_m / h_m / (1 + ‖J_m‖ ‖r‖ / h_m)`.
-    fn kkt(&self, a: &[f64], w: f64, units: &UnitScales, r: &[f64], scaled: &mut [f64], include: impl Fn(usize) -> bool) -> f64 {
+    fn kkt(
+        &self,
+        a: &[f64],
+        w: f64,
+        units: &UnitScales,
+        r: &[f64],
+        scaled: &mut [f64],
+        include: impl Fn(usize) -> bool,
+    ) -> f64 {
         let r_norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
         let mut kkt = 0.0f64;
         for (mi, &am) in a.iter().enumerate() {

@@ -73,7 +73,10 @@ pub struct ElasticTendon {
 impl Default for ElasticTendon {
     /// k_T = 35, rigid below one optimal fibre length.
     fn default() -> Self {
-        ElasticTendon { stiffness: 35.0, rigid_below: 1.0 }
+        ElasticTendon {
+            stiffness: 35.0,
+            rigid_below: 1.0,
+        }
     }
 }
 
@@ -119,10 +122,16 @@ impl ElasticTendon {
     /// Checks the constants.
     pub(crate) fn validate(&self) -> Result<(), String> {
         if !(self.stiffness.is_finite() && self.stiffness > 0.0) {
-            return Err(format!("tendon stiffness must be positive and finite, got {}", self.stiffness));
+            return Err(format!(
+                "tendon stiffness must be positive and finite, got {}",
+                self.stiffness
+            ));
         }
         if !(self.rigid_below.is_finite() && self.rigid_below >= 0.0) {
-            return Err(format!("tendon rigid_below must be finite and ≥ 0, got {}", self.rigid_below));
+            return Err(format!(
+                "tendon rigid_below must be finite and ≥ 0, got {}",
+                self.rigid_below
+            ));
         }
         Ok(())
     }
@@ -224,7 +233,11 @@ struct FibreLanes<const N: usize> {
 /// with `drive = a f_V` (`ACTIVE` false: no drive, the active curve is not
 /// evaluated), its slope in x, and the fibre figures, per lane.
 #[inline(always)]
-fn fibre<const N: usize, const ACTIVE: bool>(c: &FibreCurves, t: &TaskLanes<N>, x: &[f64; N]) -> FibreLanes<N> {
+fn fibre<const N: usize, const ACTIVE: bool>(
+    c: &FibreCurves,
+    t: &TaskLanes<N>,
+    x: &[f64; N],
+) -> FibreLanes<N> {
     let mut inv_l_m = [0.0; N];
     let mut l = [0.0; N];
     let mut cos_a = [0.0; N];
@@ -234,7 +247,11 @@ fn fibre<const N: usize, const ACTIVE: bool>(c: &FibreCurves, t: &TaskLanes<N>, 
         cos_a[i] = x[i] * inv_l_m[i];
         l[i] = l_m * t.inv_l_opt[i];
     }
-    let (f_l, df_l) = if ACTIVE { c.active.active_force_length_with_slope_lanes(l) } else { ([0.0; N], [0.0; N]) };
+    let (f_l, df_l) = if ACTIVE {
+        c.active.active_force_length_with_slope_lanes(l)
+    } else {
+        ([0.0; N], [0.0; N])
+    };
     let (f_p, df_p) = c.passive.eval_with_slope_lanes(l);
     let mut force = [0.0; N];
     let mut slope = [0.0; N];
@@ -242,10 +259,18 @@ fn fibre<const N: usize, const ACTIVE: bool>(c: &FibreCurves, t: &TaskLanes<N>, 
         let along = t.drive[i] * f_l[i] + f_p[i];
         // dl̃/dx = cos α / l_opt, d cos α / dx = h² / l_M³.
         let inv_l_m3 = inv_l_m[i] * inv_l_m[i] * inv_l_m[i];
-        slope[i] = (t.drive[i] * df_l[i] + df_p[i]) * cos_a[i] * cos_a[i] * t.inv_l_opt[i] + along * t.h2[i] * inv_l_m3;
+        slope[i] = (t.drive[i] * df_l[i] + df_p[i]) * cos_a[i] * cos_a[i] * t.inv_l_opt[i]
+            + along * t.h2[i] * inv_l_m3;
         force[i] = along * cos_a[i];
     }
-    FibreLanes { force, slope, norm_length: l, cos_pennation: cos_a, f_l, f_p }
+    FibreLanes {
+        force,
+        slope,
+        norm_length: l,
+        cos_pennation: cos_a,
+        f_l,
+        f_p,
+    }
 }
 
 /// Where the balance of a unit of parameters `p` at path length `length`
@@ -256,8 +281,20 @@ fn fibre<const N: usize, const ACTIVE: bool>(c: &FibreCurves, t: &TaskLanes<N>, 
 /// [`is_slack_at_rest`].
 pub(crate) fn cold_start(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64) -> f64 {
     let x_max = max_projection(c.tendon, p, length);
-    let task = TaskLanes::new(c.tendon, &[BalanceTask { params: *p, length, drive, start: x_max }]);
-    let fib_hi = if drive == 0.0 { fibre::<1, false>(c, &task, &[x_max]).force[0] } else { fibre::<1, true>(c, &task, &[x_max]).force[0] };
+    let task = TaskLanes::new(
+        c.tendon,
+        &[BalanceTask {
+            params: *p,
+            length,
+            drive,
+            start: x_max,
+        }],
+    );
+    let fib_hi = if drive == 0.0 {
+        fibre::<1, false>(c, &task, &[x_max]).force[0]
+    } else {
+        fibre::<1, true>(c, &task, &[x_max]).force[0]
+    };
     let x = x_max - p.l_slack * (c.tendon.length_at(fib_hi) - c.tendon.slack_end());
     if x > 0.0 && x < x_max { x } else { 0.5 * x_max }
 }
@@ -273,7 +310,13 @@ pub(crate) fn is_slack_at_rest(p: &MtuParams, x_max: f64) -> bool {
 /// The balance of a slack fibre without drive: the tendon at its slack end, no force.
 pub(crate) fn slack_balance(p: &MtuParams, x_max: f64) -> Balance {
     let l_m = (x_max * x_max + p.pennation_height * p.pennation_height).sqrt();
-    Balance { norm_length: l_m / p.l_opt, cos_pennation: x_max / l_m, fibre_share: 1.0, projection: x_max, ..Balance::default() }
+    Balance {
+        norm_length: l_m / p.l_opt,
+        cos_pennation: x_max / l_m,
+        fibre_share: 1.0,
+        projection: x_max,
+        ..Balance::default()
+    }
 }
 
 /// The balances of `N` tasks at once (module docs): Newton's method on the
@@ -282,7 +325,10 @@ pub(crate) fn slack_balance(p: &MtuParams, x_max: f64) -> Balance {
 /// on its own test; lanes that stopped are carried along unchanged.
 /// `ACTIVE` false: every task has drive 0.
 #[inline(always)]
-fn solve_lanes<const N: usize, const ACTIVE: bool>(c: &FibreCurves, t: &[BalanceTask; N]) -> [Solved; N] {
+fn solve_lanes<const N: usize, const ACTIVE: bool>(
+    c: &FibreCurves,
+    t: &[BalanceTask; N],
+) -> [Solved; N] {
     // Whole-lane steps without branches (selects), so that the compiler vectorises them.
     let k = TaskLanes::new(c.tendon, t);
     let mut x = t.map(|t| t.start);
@@ -296,7 +342,14 @@ fn solve_lanes<const N: usize, const ACTIVE: bool>(c: &FibreCurves, t: &[Balance
     let mut live = [true; N];
     let mut bisected = [false; N];
     // The figures of each lane's last evaluation while it was live.
-    let mut out = FibreLanes { force: [0.0; N], slope: [0.0; N], norm_length: [0.0; N], cos_pennation: [0.0; N], f_l: [0.0; N], f_p: [0.0; N] };
+    let mut out = FibreLanes {
+        force: [0.0; N],
+        slope: [0.0; N],
+        norm_length: [0.0; N],
+        cos_pennation: [0.0; N],
+        f_l: [0.0; N],
+        f_p: [0.0; N],
+    };
     let mut at = [0.0; N];
     let mut k_t = [0.0; N];
     for _ in 0..MAX_ITERATIONS {
@@ -312,8 +365,16 @@ fn solve_lanes<const N: usize, const ACTIVE: bool>(c: &FibreCurves, t: &[Balance
             // conditioned than a stiff tendon's near it.
             out.force[i] = if live_i { fib.force[i] } else { out.force[i] };
             out.slope[i] = if live_i { fib.slope[i] } else { out.slope[i] };
-            out.norm_length[i] = if live_i { fib.norm_length[i] } else { out.norm_length[i] };
-            out.cos_pennation[i] = if live_i { fib.cos_pennation[i] } else { out.cos_pennation[i] };
+            out.norm_length[i] = if live_i {
+                fib.norm_length[i]
+            } else {
+                out.norm_length[i]
+            };
+            out.cos_pennation[i] = if live_i {
+                fib.cos_pennation[i]
+            } else {
+                out.cos_pennation[i]
+            };
             out.f_l[i] = if live_i { fib.f_l[i] } else { out.f_l[i] };
             out.f_p[i] = if live_i { fib.f_p[i] } else { out.f_p[i] };
             at[i] = if live_i { x[i] } else { at[i] };
@@ -325,12 +386,23 @@ fn solve_lanes<const N: usize, const ACTIVE: bool>(c: &FibreCurves, t: &[Balance
             // evaluation is then past it, so the result is a smooth function of
             // the length to rounding, not of where the iteration stopped).
             let going = live_i && !(g.abs() < FORCE_TOLERANCE || step[i].abs() < TOLERANCE_M);
-            let (lo_i, hi_i) = if g > 0.0 { (x[i], hi[i]) } else { (lo[i], x[i]) };
+            let (lo_i, hi_i) = if g > 0.0 {
+                (x[i], hi[i])
+            } else {
+                (lo[i], x[i])
+            };
             let dg = -kt - fib.slope[i];
             let newton = x[i] - g / dg;
-            let take_newton = dg < 0.0 && newton > lo_i && newton < hi_i && (2.0 * g).abs() <= (step_before[i] * dg).abs();
+            let take_newton = dg < 0.0
+                && newton > lo_i
+                && newton < hi_i
+                && (2.0 * g).abs() <= (step_before[i] * dg).abs();
             let half = 0.5 * (hi_i - lo_i);
-            let (next_step, next_x) = if take_newton { (newton - x[i], newton) } else { (half, lo_i + half) };
+            let (next_step, next_x) = if take_newton {
+                (newton - x[i], newton)
+            } else {
+                (half, lo_i + half)
+            };
             lo[i] = if going { lo_i } else { lo[i] };
             hi[i] = if going { hi_i } else { hi[i] };
             step_before[i] = if going { step[i] } else { step_before[i] };
@@ -354,12 +426,24 @@ fn solve_lanes<const N: usize, const ACTIVE: bool>(c: &FibreCurves, t: &[Balance
             cos_pennation,
             f_l: out.f_l[i],
             f_p: out.f_p[i],
-            fibre_share: if stable && (0.0..=1.0).contains(&share) { share } else { 1.0 },
+            fibre_share: if stable && (0.0..=1.0).contains(&share) {
+                share
+            } else {
+                1.0
+            },
             projection: at[i],
             // Implicit differentiation of g(x, drive) = 0: ∂x/∂drive = −f_L cos α / (k_T + k_F).
-            drive_slope: if stable { -out.f_l[i] * cos_pennation / (k_t + k_f) } else { 0.0 },
+            drive_slope: if stable {
+                -out.f_l[i] * cos_pennation / (k_t + k_f)
+            } else {
+                0.0
+            },
         };
-        Solved { balance, bisected: bisected[i], stable }
+        Solved {
+            balance,
+            bisected: bisected[i],
+            stable,
+        }
     })
 }
 
@@ -367,25 +451,50 @@ fn solve_lanes<const N: usize, const ACTIVE: bool>(c: &FibreCurves, t: &[Balance
 /// beyond the tendon's slack end) with the active fibre force scaled by
 /// `drive = a f_V` (module docs), from `start` (m) when it is inside the
 /// bracket, else from [`cold_start`].
-pub(crate) fn balance(c: &FibreCurves, p: &MtuParams, length: f64, drive: f64, start: Option<f64>) -> Balance {
+pub(crate) fn balance(
+    c: &FibreCurves,
+    p: &MtuParams,
+    length: f64,
+    drive: f64,
+    start: Option<f64>,
+) -> Balance {
     let x_max = max_projection(c.tendon, p, length);
     debug_assert!(x_max > 0.0);
     if drive == 0.0 && is_slack_at_rest(p, x_max) {
         return slack_balance(p, x_max);
     }
-    let start = start.filter(|x| *x > 0.0 && *x < x_max).unwrap_or_else(|| cold_start(c, p, length, drive));
-    solve_one(c, &BalanceTask { params: *p, length, drive, start }).balance
+    let start = start
+        .filter(|x| *x > 0.0 && *x < x_max)
+        .unwrap_or_else(|| cold_start(c, p, length, drive));
+    solve_one(
+        c,
+        &BalanceTask {
+            params: *p,
+            length,
+            drive,
+            start,
+        },
+    )
+    .balance
 }
 
 /// The balance of one task (the batch kernel's single lane).
 pub(crate) fn solve_one(c: &FibreCurves, task: &BalanceTask) -> Solved {
-    if task.drive == 0.0 { solve_lanes::<1, false>(c, &[*task])[0] } else { solve_lanes::<1, true>(c, &[*task])[0] }
+    if task.drive == 0.0 {
+        solve_lanes::<1, false>(c, &[*task])[0]
+    } else {
+        solve_lanes::<1, true>(c, &[*task])[0]
+    }
 }
 
 /// The balances of `tasks` into `out` (same length), [`lanes::WIDTH`] at a
 /// time, on the AVX2 build of the kernel where the CPU has it (the same
 /// bits: see [`crate::lanes`]). `ACTIVE` false: every task has drive 0.
-pub(crate) fn solve_batch<const ACTIVE: bool>(c: &FibreCurves, tasks: &[BalanceTask], out: &mut [Solved]) {
+pub(crate) fn solve_batch<const ACTIVE: bool>(
+    c: &FibreCurves,
+    tasks: &[BalanceTask],
+    out: &mut [Solved],
+) {
     debug_assert_eq!(tasks.len(), out.len());
     #[cfg(target_arch = "x86_64")]
     if lanes::avx2_available() {
@@ -398,15 +507,26 @@ pub(crate) fn solve_batch<const ACTIVE: bool>(c: &FibreCurves, tasks: &[BalanceT
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2")]
-fn solve_batch_avx2<const ACTIVE: bool>(c: &FibreCurves, tasks: &[BalanceTask], out: &mut [Solved]) {
+fn solve_batch_avx2<const ACTIVE: bool>(
+    c: &FibreCurves,
+    tasks: &[BalanceTask],
+    out: &mut [Solved],
+) {
     solve_batch_lanes::<ACTIVE>(c, tasks, out);
 }
 
 #[inline(always)]
-fn solve_batch_lanes<const ACTIVE: bool>(c: &FibreCurves, tasks: &[BalanceTask], out: &mut [Solved]) {
+fn solve_batch_lanes<const ACTIVE: bool>(
+    c: &FibreCurves,
+    tasks: &[BalanceTask],
+    out: &mut [Solved],
+) {
     const W: usize = lanes::WIDTH;
     let full = tasks.len() / W * W;
-    for (chunk, solved) in tasks[..full].chunks_exact(W).zip(out[..full].chunks_exact_mut(W)) {
+    for (chunk, solved) in tasks[..full]
+        .chunks_exact(W)
+        .zip(out[..full].chunks_exact_mut(W))
+    {
         let group: [BalanceTask; W] = chunk.try_into().expect("chunks of the lane width");
         solved.copy_from_slice(&solve_lanes::<W, ACTIVE>(c, &group));
     }
@@ -427,7 +547,11 @@ mod tests {
     fn the_tendon_curve_has_the_published_shape() {
         let t = ElasticTendon::default();
         // Slack below 0.14 % strain, f_max at 4.7 % (De Groote et al. 2016: k_T = 35).
-        assert!((t.slack_end() - 1.001_376).abs() < 1e-5, "{}", t.slack_end());
+        assert!(
+            (t.slack_end() - 1.001_376).abs() < 1e-5,
+            "{}",
+            t.slack_end()
+        );
         assert_eq!(t.force(1.0), 0.0);
         let at_f_max = t.length_at(1.0);
         assert!((t.force(at_f_max) - 1.0).abs() < 1e-12);
@@ -442,17 +566,32 @@ mod tests {
         let active = DeGrooteCurves::default();
         let passive = PassiveCurve::new(active.k_pe, active.e0, f64::INFINITY);
         let tendon = ElasticTendon::default();
-        let c = FibreCurves { active: &active, passive: &passive, tendon: &tendon };
+        let c = FibreCurves {
+            active: &active,
+            passive: &passive,
+            tendon: &tendon,
+        };
         let alpha: f64 = 0.3;
         // A soleus-like unit: 5 cm fibres, 25 cm tendon.
-        let p = MtuParams { f_max: 1000.0, l_opt: 0.05, l_slack: 0.25, pennation_height: 0.05 * alpha.sin() };
+        let p = MtuParams {
+            f_max: 1000.0,
+            l_opt: 0.05,
+            l_slack: 0.25,
+            pennation_height: 0.05 * alpha.sin(),
+        };
         for length in [0.28, 0.29, 0.30, 0.31, 0.32] {
             for drive in [0.0, 0.4, 1.0] {
                 let b = balance(&c, &p, length, drive, None);
                 let x = b.norm_length * p.l_opt * b.cos_pennation;
                 let tendon_force = tendon.force((length - x) / p.l_slack);
-                let fibre_force = (drive * active.active_force_length(b.norm_length) + passive.eval(b.norm_length)) * b.cos_pennation;
-                assert!((b.force - tendon_force).abs() < 1e-9 && (tendon_force - fibre_force).abs() < 1e-8, "L {length}, drive {drive}: {b:?}");
+                let fibre_force = (drive * active.active_force_length(b.norm_length)
+                    + passive.eval(b.norm_length))
+                    * b.cos_pennation;
+                assert!(
+                    (b.force - tendon_force).abs() < 1e-9
+                        && (tendon_force - fibre_force).abs() < 1e-8,
+                    "L {length}, drive {drive}: {b:?}"
+                );
                 assert!((0.0..=1.0).contains(&b.fibre_share));
             }
         }
@@ -465,8 +604,16 @@ mod tests {
         // The drive slope predicts the balance at another drive to first order.
         let (drive, exact) = (0.9, balance(&c, &p, 0.30, 0.9, None));
         let predicted = full.projection + (drive - 1.0) * full.drive_slope;
-        assert!(full.drive_slope < 0.0 && (predicted - exact.projection).abs() < 0.1 * (full.projection - exact.projection).abs(), "{predicted} {exact:?}");
-        assert!(full.force > rest.force && full.norm_length < rest.norm_length, "{rest:?} {full:?}");
+        assert!(
+            full.drive_slope < 0.0
+                && (predicted - exact.projection).abs()
+                    < 0.1 * (full.projection - exact.projection).abs(),
+            "{predicted} {exact:?}"
+        );
+        assert!(
+            full.force > rest.force && full.norm_length < rest.norm_length,
+            "{rest:?} {full:?}"
+        );
     }
 
     #[test]
@@ -474,13 +621,27 @@ mod tests {
         let active = DeGrooteCurves::default();
         let passive = PassiveCurve::new(active.k_pe, active.e0, 1.5);
         let tendon = ElasticTendon::default();
-        let c = FibreCurves { active: &active, passive: &passive, tendon: &tendon };
+        let c = FibreCurves {
+            active: &active,
+            passive: &passive,
+            tendon: &tendon,
+        };
         let tasks: Vec<BalanceTask> = (0..11)
             .map(|i| {
-                let p = MtuParams { f_max: 1000.0, l_opt: 0.04 + 0.004 * i as f64, l_slack: 0.25, pennation_height: 0.01 };
+                let p = MtuParams {
+                    f_max: 1000.0,
+                    l_opt: 0.04 + 0.004 * i as f64,
+                    l_slack: 0.25,
+                    pennation_height: 0.01,
+                };
                 let length = 0.27 + 0.005 * i as f64;
                 let drive = [0.3, 1.0, 0.7][i % 3];
-                BalanceTask { params: p, length, drive, start: cold_start(&c, &p, length, drive) }
+                BalanceTask {
+                    params: p,
+                    length,
+                    drive,
+                    start: cold_start(&c, &p, length, drive),
+                }
             })
             .collect();
         let mut batched = vec![Solved::default(); tasks.len()];

@@ -21,7 +21,10 @@ use skeleton::Force;
 
 #[inline]
 fn wrench(p: DVec3, d: DVec3) -> Force {
-    Force { n: p.cross(d), f: d }
+    Force {
+        n: p.cross(d),
+        f: d,
+    }
 }
 
 /// Updates the muscle state from a skeleton workspace whose poses and
@@ -30,7 +33,12 @@ fn wrench(p: DVec3, d: DVec3) -> Force {
 /// external forces (link frame, about the link origin) to pass to
 /// `skeleton::aba` or `skeleton::step`. Allocation-free. A non-finite tendon
 /// force (an overflowing passive curve) is an error naming the unit's index.
-pub fn update_from_kinematics<'a>(model: &MuscleModel, data: &'a mut MuscleData, sk: &skeleton::Data, activations: &[f64]) -> Result<&'a [Force], MuscleError> {
+pub fn update_from_kinematics<'a>(
+    model: &MuscleModel,
+    data: &'a mut MuscleData,
+    sk: &skeleton::Data,
+    activations: &[f64],
+) -> Result<&'a [Force], MuscleError> {
     update_geometry(model, data, sk)?;
     set_activations(model, data, activations)
 }
@@ -40,7 +48,11 @@ pub fn update_from_kinematics<'a>(model: &MuscleModel, data: &'a mut MuscleData,
 /// per-unit-tension wrenches, enough for [`crate::coordination_data`]. The
 /// forces follow with [`set_activations`] (for a coordination step, whose
 /// activations are solved at this state). Allocation-free.
-pub fn update_geometry(model: &MuscleModel, data: &mut MuscleData, sk: &skeleton::Data) -> Result<(), MuscleError> {
+pub fn update_geometry(
+    model: &MuscleModel,
+    data: &mut MuscleData,
+    sk: &skeleton::Data,
+) -> Result<(), MuscleError> {
     update_paths(model, data, sk)?;
     update_fibres(model, data)
 }
@@ -50,9 +62,18 @@ pub fn update_geometry(model: &MuscleModel, data: &mut MuscleData, sk: &skeleton
 /// again after [`MuscleModel::set_conditions`]. Allocation-free.
 pub fn update_fibres(model: &MuscleModel, data: &mut MuscleData) -> Result<(), MuscleError> {
     if data.stage == Stage::Empty {
-        return Err(MuscleError::Usage("update_fibres needs the paths of the current state: call update_paths or update first".into()));
+        return Err(MuscleError::Usage(
+            "update_fibres needs the paths of the current state: call update_paths or update first"
+                .into(),
+        ));
     }
-    model.law.evaluate_units(|mi| model.units[mi].params, &data.length, &data.velocity, &mut data.fiber, &mut data.law);
+    model.law.evaluate_units(
+        |mi| model.units[mi].params,
+        &data.length,
+        &data.velocity,
+        &mut data.fiber,
+        &mut data.law,
+    );
     data.stage = Stage::Updated;
     data.forces_current = false;
     Ok(())
@@ -62,10 +83,18 @@ pub fn update_fibres(model: &MuscleModel, data: &mut MuscleData) -> Result<(), M
 /// lengthening velocities and per-unit-tension wrenches from a skeleton
 /// workspace whose poses and velocities are current; the fibre states follow
 /// with [`update_fibres`]. Allocation-free.
-pub fn update_paths(model: &MuscleModel, data: &mut MuscleData, sk: &skeleton::Data) -> Result<(), MuscleError> {
+pub fn update_paths(
+    model: &MuscleModel,
+    data: &mut MuscleData,
+    sk: &skeleton::Data,
+) -> Result<(), MuscleError> {
     let nb = model.skeleton.nbodies();
     if sk.pose.len() != nb || sk.vel.len() != nb {
-        return Err(MuscleError::Shape { what: "skeleton data bodies", got: sk.pose.len(), expected: nb });
+        return Err(MuscleError::Shape {
+            what: "skeleton data bodies",
+            got: sk.pose.len(),
+            expected: nb,
+        });
     }
     data.stage = Stage::Empty;
     data.forces_current = false;
@@ -94,7 +123,11 @@ pub fn update_paths(model: &MuscleModel, data: &mut MuscleData, sk: &skeleton::D
             let d = data.points[ai + 1] - data.points[ai];
             let l = d.length();
             length += l;
-            data.seg_dir[ai] = if l > 1e-12 { d * l.recip() } else { DVec3::ZERO };
+            data.seg_dir[ai] = if l > 1e-12 {
+                d * l.recip()
+            } else {
+                DVec3::ZERO
+            };
         }
         data.seg_dir[ar.end - 1] = DVec3::ZERO;
         data.length[mi] = length;
@@ -143,14 +176,24 @@ pub fn update_paths(model: &MuscleModel, data: &mut MuscleData, sk: &skeleton::D
 /// geometry and fibre states, without recomputing paths (for a coordination
 /// step, whose new activations act at the state just updated). Returns the
 /// per-body external forces. Coordination data stay valid.
-pub fn set_activations<'a>(model: &MuscleModel, data: &'a mut MuscleData, activations: &[f64]) -> Result<&'a [Force], MuscleError> {
+pub fn set_activations<'a>(
+    model: &MuscleModel,
+    data: &'a mut MuscleData,
+    activations: &[f64],
+) -> Result<&'a [Force], MuscleError> {
     let m = model.units.len();
     if activations.len() != m {
-        return Err(MuscleError::Shape { what: "activations", got: activations.len(), expected: m });
+        return Err(MuscleError::Shape {
+            what: "activations",
+            got: activations.len(),
+            expected: m,
+        });
     }
     check_unit_interval("activations", activations)?;
     if !data.stage.has_fibres() {
-        return Err(MuscleError::Usage("set_activations needs the geometry of the current state: call update first".into()));
+        return Err(MuscleError::Usage(
+            "set_activations needs the geometry of the current state: call update first".into(),
+        ));
     }
     if let Err(e) = apply_activations(model, data, activations) {
         data.stage = Stage::Empty;
@@ -162,7 +205,11 @@ pub fn set_activations<'a>(model: &MuscleModel, data: &'a mut MuscleData, activa
 
 /// Tendon forces `a f_active + f_passive` from the stored fibre states, and
 /// the resulting link-frame body forces from the stored per-unit-tension wrenches.
-fn apply_activations(model: &MuscleModel, data: &mut MuscleData, activations: &[f64]) -> Result<(), MuscleError> {
+fn apply_activations(
+    model: &MuscleModel,
+    data: &mut MuscleData,
+    activations: &[f64],
+) -> Result<(), MuscleError> {
     data.wrench.iter_mut().for_each(|w| *w = Force::ZERO);
     for (mi, unit) in model.units.iter().enumerate() {
         let fiber = &data.fiber[mi];
@@ -176,7 +223,10 @@ fn apply_activations(model: &MuscleModel, data: &mut MuscleData, activations: &[
                 reason: "not finite: the path is stretched far beyond its rest length",
             });
         }
-        for (&b, w) in model.touched[unit.touched.clone()].iter().zip(&data.unit_wrench[unit.touched.clone()]) {
+        for (&b, w) in model.touched[unit.touched.clone()]
+            .iter()
+            .zip(&data.unit_wrench[unit.touched.clone()])
+        {
             data.wrench[b] += *w * force;
         }
         data.activation[mi] = a;
@@ -200,17 +250,38 @@ pub fn update<'a>(
 ) -> Result<&'a [Force], MuscleError> {
     let skel = &model.skeleton;
     if q.len() != skel.nq {
-        return Err(MuscleError::Shape { what: "q", got: q.len(), expected: skel.nq });
+        return Err(MuscleError::Shape {
+            what: "q",
+            got: q.len(),
+            expected: skel.nq,
+        });
     }
     if v.len() != skel.nv {
-        return Err(MuscleError::Shape { what: "v", got: v.len(), expected: skel.nv });
+        return Err(MuscleError::Shape {
+            what: "v",
+            got: v.len(),
+            expected: skel.nv,
+        });
     }
     if let Some(i) = q.iter().chain(v).position(|x| !x.is_finite()) {
-        let (what, index, value) = if i < q.len() { ("q", i, q[i]) } else { ("v", i - q.len(), v[i - q.len()]) };
-        return Err(MuscleError::Value { what, index, value, reason: "not finite" });
+        let (what, index, value) = if i < q.len() {
+            ("q", i, q[i])
+        } else {
+            ("v", i - q.len(), v[i - q.len()])
+        };
+        return Err(MuscleError::Value {
+            what,
+            index,
+            value,
+            reason: "not finite",
+        });
     }
     if sk.pose.len() != skel.nbodies() {
-        return Err(MuscleError::Shape { what: "skeleton data bodies", got: sk.pose.len(), expected: skel.nbodies() });
+        return Err(MuscleError::Shape {
+            what: "skeleton data bodies",
+            got: sk.pose.len(),
+            expected: skel.nbodies(),
+        });
     }
     skeleton::forward_kinematics(skel, sk, q, v);
     update_from_kinematics(model, data, sk, activations)

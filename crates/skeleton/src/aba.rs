@@ -11,7 +11,14 @@ use glam::{DMat3, DVec3};
 /// (length nv; the root's entries are a body-frame force and moment) and
 /// optional external spatial forces `fext` on each body (link frame, about the
 /// link origin). Gravity is `model.gravity`.
-pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], v: &[f64], tau: &[f64], fext: Option<&[Force]>) -> &'a [f64] {
+pub fn aba<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    fext: Option<&[Force]>,
+) -> &'a [f64] {
     link_velocities(model, data, q, v);
     aba_from_kinematics(model, data, v, tau, fext, None, None);
     &data.ddq
@@ -20,7 +27,15 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], v: &[f64], tau: &[f
 /// `aba` with a joint-space diagonal `armature` (length nv) added to the mass
 /// matrix: solves `(M + diag(armature)) q̈ = τ − C(q, v) + Jᵀ f_ext`. Used for
 /// stable PD and implicit damping.
-pub fn aba_with_armature<'a>(model: &Model, data: &'a mut Data, q: &[f64], v: &[f64], tau: &[f64], fext: Option<&[Force]>, armature: &[f64]) -> &'a [f64] {
+pub fn aba_with_armature<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    tau: &[f64],
+    fext: Option<&[Force]>,
+    armature: &[f64],
+) -> &'a [f64] {
     link_velocities(model, data, q, v);
     aba_from_kinematics(model, data, v, tau, fext, Some(armature), None);
     &data.ddq
@@ -90,7 +105,11 @@ pub(crate) fn aba_from_kinematics(
                 if b.parent.is_none() {
                     continue;
                 }
-                let ia_a = SpatialMatrix { a: ia.a - outer(u.n, u.n) * dinv, b: ia.b - outer(u.n, u.f) * dinv, c: ia.c - outer(u.f, u.f) * dinv };
+                let ia_a = SpatialMatrix {
+                    a: ia.a - outer(u.n, u.n) * dinv,
+                    b: ia.b - outer(u.n, u.f) * dinv,
+                    c: ia.c - outer(u.f, u.f) * dinv,
+                };
                 let pa_a = pa + ia_a.mul_motion(&data.c[i]) + u * (uu * dinv);
                 (ia_a, pa_a)
             }
@@ -108,7 +127,11 @@ pub(crate) fn aba_from_kinematics(
                     continue;
                 }
                 let a_dinv = ia.a * dinv;
-                let ia_a = SpatialMatrix { a: ia.a - a_dinv * ia.a, b: ia.b - a_dinv * ia.b, c: ia.c - ia.b.transpose() * dinv * ia.b };
+                let ia_a = SpatialMatrix {
+                    a: ia.a - a_dinv * ia.a,
+                    b: ia.b - a_dinv * ia.b,
+                    c: ia.c - ia.b.transpose() * dinv * ia.b,
+                };
                 let x = dinv * uu;
                 let pa_a = pa + ia_a.mul_motion(&data.c[i]) + Force::new(ia.a * x, uf * x);
                 (ia_a, pa_a)
@@ -138,7 +161,8 @@ pub(crate) fn aba_from_kinematics(
             JointKind::Fixed => a,
             JointKind::Revolute { axis } => {
                 let aj = &data.aba_joint[i];
-                let qdd = aj.dinv.x_axis.x * (aj.u.x - aj.un.x_axis.dot(a.w) - aj.uf.x_axis.dot(a.v));
+                let qdd =
+                    aj.dinv.x_axis.x * (aj.u.x - aj.un.x_axis.dot(a.w) - aj.uf.x_axis.dot(a.v));
                 data.ddq[k] = qdd;
                 a + Motion::new(axis * qdd, DVec3::ZERO)
             }
@@ -150,12 +174,25 @@ pub(crate) fn aba_from_kinematics(
             }
             JointKind::Free => {
                 let ia = &data.ia[i];
-                let rhs =
-                    Force::new(DVec3::new(tau[k + 3], tau[k + 4], tau[k + 5]), DVec3::new(tau[k], tau[k + 1], tau[k + 2])) - data.pa[i] - ia.mul_motion(&a);
-                let arm6 = [arm(k), arm(k + 1), arm(k + 2), arm(k + 3), arm(k + 4), arm(k + 5)];
+                let rhs = Force::new(
+                    DVec3::new(tau[k + 3], tau[k + 4], tau[k + 5]),
+                    DVec3::new(tau[k], tau[k + 1], tau[k + 2]),
+                ) - data.pa[i]
+                    - ia.mul_motion(&a);
+                let arm6 = [
+                    arm(k),
+                    arm(k + 1),
+                    arm(k + 2),
+                    arm(k + 3),
+                    arm(k + 4),
+                    arm(k + 5),
+                ];
                 let qdd = solve_free_joint(ia, arm6, rhs);
                 data.ddq[k..k + 6].copy_from_slice(&qdd);
-                a + Motion::new(DVec3::new(qdd[3], qdd[4], qdd[5]), DVec3::new(qdd[0], qdd[1], qdd[2]))
+                a + Motion::new(
+                    DVec3::new(qdd[3], qdd[4], qdd[5]),
+                    DVec3::new(qdd[0], qdd[1], qdd[2]),
+                )
             }
         };
     }
@@ -165,7 +202,11 @@ pub(crate) fn aba_from_kinematics(
 /// order is (linear, angular): a 6×6 dense Cholesky solve.
 fn solve_free_joint(ia: &SpatialMatrix, arm: [f64; 6], rhs: Force) -> [f64; 6] {
     let mut m = [[0.0f64; 6]; 6];
-    let (a, b, c) = (ia.a.to_cols_array_2d(), ia.b.to_cols_array_2d(), ia.c.to_cols_array_2d());
+    let (a, b, c) = (
+        ia.a.to_cols_array_2d(),
+        ia.b.to_cols_array_2d(),
+        ia.c.to_cols_array_2d(),
+    );
     for r in 0..3 {
         for col in 0..3 {
             // [[C, Bᵀ], [B, A]] in (linear, angular) order; glam arrays are column-major.
@@ -189,7 +230,10 @@ fn cholesky_solve6(m: &mut [[f64; 6]; 6], x: &mut [f64; 6]) {
         let d = m[j][..j].iter().fold(m[j][j], |d, x| d - x * x).sqrt();
         m[j][j] = d;
         for i in j + 1..6 {
-            let s = m[i][..j].iter().zip(&m[j][..j]).fold(m[i][j], |s, (a, b)| s - a * b);
+            let s = m[i][..j]
+                .iter()
+                .zip(&m[j][..j])
+                .fold(m[i][j], |s, (a, b)| s - a * b);
             m[i][j] = s / d;
         }
     }

@@ -9,7 +9,9 @@
 //! (2009), "Biomechanics and Motor Control of Human Movement", Fig. 4.1.
 //! Segments are uniform boxes; a finer anatomical model is a separate asset.
 
-use crate::model::{BodySpec, BoxSpec, JointSpec, Model, PoseSpec, STANDARD_GRAVITY, Solid, SolidSpec};
+use crate::model::{
+    BodySpec, BoxSpec, JointSpec, Model, PoseSpec, STANDARD_GRAVITY, Solid, SolidSpec,
+};
 use glam::DVec3;
 
 /// Stature of the built-in subject, m.
@@ -36,13 +38,27 @@ struct Seg {
 }
 
 fn pose(p: DVec3) -> PoseSpec {
-    PoseSpec { rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]], translation: p.to_array() }
+    PoseSpec {
+        rotation: [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]],
+        translation: p.to_array(),
+    }
 }
 
 fn right_side() -> Vec<Seg> {
     const I: [f64; 3] = [f64::INFINITY; 3];
     const NI: [f64; 3] = [f64::NEG_INFINITY; 3];
-    let seg = |name: &str, parent: &str, kind, axis, joint, centre, size, mass, lower, upper, kp, contact| Seg {
+    let seg = |name: &str,
+               parent: &str,
+               kind,
+               axis,
+               joint,
+               centre,
+               size,
+               mass,
+               lower,
+               upper,
+               kp,
+               contact| Seg {
         name: name.to_string(),
         parent: Some(parent.to_string()),
         kind,
@@ -259,10 +275,20 @@ fn right_side() -> Vec<Seg> {
 fn mirrored(s: &Seg) -> Option<Seg> {
     let to_left = |n: &str| n.strip_suffix('R').map(|base| format!("{base}L"));
     let name = to_left(&s.name)?;
-    let parent = s.parent.as_deref().map(|p| to_left(p).unwrap_or_else(|| p.to_string()));
+    let parent = s
+        .parent
+        .as_deref()
+        .map(|p| to_left(p).unwrap_or_else(|| p.to_string()));
     let m = |v: [f64; 3]| [-v[0], v[1], v[2]];
     // Rotation-vector limits mirror as pseudo-vectors: x kept, y and z negated (bounds swap).
-    let (lower, upper) = if s.kind == "ball" { ([s.lower[0], -s.upper[1], -s.upper[2]], [s.upper[0], -s.lower[1], -s.lower[2]]) } else { (s.lower, s.upper) };
+    let (lower, upper) = if s.kind == "ball" {
+        (
+            [s.lower[0], -s.upper[1], -s.upper[2]],
+            [s.upper[0], -s.lower[1], -s.lower[2]],
+        )
+    } else {
+        (s.lower, s.upper)
+    };
     Some(Seg {
         name,
         parent,
@@ -293,7 +319,13 @@ pub fn humanoid_specs() -> Vec<BodySpec> {
         order.push(&right[10 + k]);
     }
     order.extend(&arms);
-    let joint_of = |name: &str| order.iter().find(|s| s.name == name).map(|s| DVec3::from_array(s.joint) * HEIGHT).expect("parent listed");
+    let joint_of = |name: &str| {
+        order
+            .iter()
+            .find(|s| s.name == name)
+            .map(|s| DVec3::from_array(s.joint) * HEIGHT)
+            .expect("parent listed")
+    };
     order
         .iter()
         .map(|s| {
@@ -325,8 +357,18 @@ pub fn humanoid_specs() -> Vec<BodySpec> {
                 mass: s.mass * MASS,
                 com: centre.to_array(),
                 inertia: None,
-                solid: Some(SolidSpec { shape: Solid::Box { size }, pose: pose(centre) }),
-                contact_boxes: if s.contact { vec![BoxSpec { size, pose: pose(centre) }] } else { vec![] },
+                solid: Some(SolidSpec {
+                    shape: Solid::Box { size },
+                    pose: pose(centre),
+                }),
+                contact_boxes: if s.contact {
+                    vec![BoxSpec {
+                        size,
+                        pose: pose(centre),
+                    }]
+                } else {
+                    vec![]
+                },
                 mesh: None,
             }
         })
@@ -335,5 +377,10 @@ pub fn humanoid_specs() -> Vec<BodySpec> {
 
 /// The built-in humanoid model.
 pub fn humanoid() -> Model {
-    Model::from_specs(&humanoid_specs(), DVec3::new(0.0, -STANDARD_GRAVITY, 0.0), "<built-in humanoid>").expect("the built-in humanoid is valid")
+    Model::from_specs(
+        &humanoid_specs(),
+        DVec3::new(0.0, -STANDARD_GRAVITY, 0.0),
+        "<built-in humanoid>",
+    )
+    .expect("the built-in humanoid is valid")
 }

@@ -95,7 +95,15 @@ pub fn difference(model: &Model, q0: &[f64], q1: &[f64], out: &mut [f64]) {
                 let r0 = read_quat(&q0[iq + 3..]);
                 let r1 = read_quat(&q1[iq + 3..]);
                 let w = quat_log(r0.inverse() * r1);
-                let d = screw_translation_inverse(w, r0.inverse() * DVec3::new(q1[iq] - q0[iq], q1[iq + 1] - q0[iq + 1], q1[iq + 2] - q0[iq + 2]));
+                let d = screw_translation_inverse(
+                    w,
+                    r0.inverse()
+                        * DVec3::new(
+                            q1[iq] - q0[iq],
+                            q1[iq + 1] - q0[iq + 1],
+                            q1[iq + 2] - q0[iq + 2],
+                        ),
+                );
                 out[iv..iv + 3].copy_from_slice(&d.to_array());
                 out[iv + 3..iv + 6].copy_from_slice(&w.to_array());
             }
@@ -150,7 +158,12 @@ pub fn random_configuration(model: &Model, rng: &mut SplitMix64, max_angle: f64)
     for b in &model.bodies {
         let iq = b.idx_q;
         let mut rot = || {
-            let axis = DVec3::new(rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)).normalize_or(DVec3::X);
+            let axis = DVec3::new(
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+                rng.uniform(-1.0, 1.0),
+            )
+            .normalize_or(DVec3::X);
             quat_exp(axis * rng.uniform(-max_angle, max_angle))
         };
         match b.joint {
@@ -190,7 +203,12 @@ mod tests {
             let mut d = vec![0.0; model.nv];
             difference(&model, &q0, &q1, &mut d);
             for k in 0..model.nv {
-                assert!((d[k] - 0.7 * v[k]).abs() < 1e-10, "DoF {k}: {} vs {}", d[k], 0.7 * v[k]);
+                assert!(
+                    (d[k] - 0.7 * v[k]).abs() < 1e-10,
+                    "DoF {k}: {} vs {}",
+                    d[k],
+                    0.7 * v[k]
+                );
             }
         }
     }

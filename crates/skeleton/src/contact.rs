@@ -37,7 +37,10 @@ pub struct Ground {
 
 impl Default for Ground {
     fn default() -> Self {
-        Ground { normal: DVec3::Y, offset: 0.0 }
+        Ground {
+            normal: DVec3::Y,
+            offset: 0.0,
+        }
     }
 }
 
@@ -45,7 +48,10 @@ impl Ground {
     /// A plane through the origin inclined by `angle` rad about the world x axis
     /// (descending toward +z for a positive angle).
     pub fn inclined(angle: f64) -> Ground {
-        Ground { normal: DVec3::new(0.0, angle.cos(), angle.sin()), offset: 0.0 }
+        Ground {
+            normal: DVec3::new(0.0, angle.cos(), angle.sin()),
+            offset: 0.0,
+        }
     }
 }
 
@@ -66,7 +72,13 @@ pub struct ContactParams {
 
 impl Default for ContactParams {
     fn default() -> Self {
-        ContactParams { stiffness: 5.0e4, damping: 300.0, friction: 1.0, tangential_stiffness: 5.0e4, tangential_damping: 300.0 }
+        ContactParams {
+            stiffness: 5.0e4,
+            damping: 300.0,
+            friction: 1.0,
+            tangential_stiffness: 5.0e4,
+            tangential_damping: 300.0,
+        }
     }
 }
 
@@ -134,7 +146,10 @@ impl ContactState {
                     point_entry.push(bodies.len());
                 }
             }
-            bodies.push(BodyContact { body: i, ..Default::default() });
+            bodies.push(BodyContact {
+                body: i,
+                ..Default::default()
+            });
         }
         ContactState {
             anchors: vec![None; points.len()],
@@ -151,7 +166,10 @@ impl ContactState {
     pub fn reset(&mut self) {
         self.anchors.iter_mut().for_each(|a| *a = None);
         for b in &mut self.bodies {
-            *b = BodyContact { body: b.body, ..Default::default() };
+            *b = BodyContact {
+                body: b.body,
+                ..Default::default()
+            };
         }
     }
 
@@ -166,7 +184,13 @@ impl ContactState {
 /// acceleration-independent part of their forces to `data.fext` (link frames)
 /// and their linearised stiffness to `data.contact.added_inertia`. Updates
 /// stick anchors. `gravity` is the model's, `h` the step.
-pub fn prepare_contact(data: &mut Data, ground: &Ground, params: &ContactParams, gravity: DVec3, h: f64) {
+pub fn prepare_contact(
+    data: &mut Data,
+    ground: &Ground,
+    params: &ContactParams,
+    gravity: DVec3,
+    h: f64,
+) {
     let cs = &mut data.contact;
     cs.active.clear();
     for b in &cs.bodies {
@@ -175,7 +199,12 @@ pub fn prepare_contact(data: &mut Data, ground: &Ground, params: &ContactParams,
     let n = ground.normal;
     let nn = outer(n, n);
     let tangent_projector = DMat3::IDENTITY - nn;
-    let (k, d, kt, dt) = (params.stiffness, params.damping, params.tangential_stiffness, params.tangential_damping);
+    let (k, d, kt, dt) = (
+        params.stiffness,
+        params.damping,
+        params.tangential_stiffness,
+        params.tangential_damping,
+    );
     for (idx, pt) in cs.points.iter().enumerate() {
         let x = &data.pose[pt.body];
         let p = x.point_to_parent(pt.local);
@@ -215,7 +244,12 @@ pub fn prepare_contact(data: &mut Data, ground: &Ground, params: &ContactParams,
         let rt = x.rot.transpose();
         data.fext[pt.body] += Force::at_point(pt.local, rt * f_known);
         cs.added_inertia[pt.body] += point_inertia(rt * c_world * x.rot, pt.local);
-        cs.active.push(ActivePoint { point: idx, c_world, f_known, depth });
+        cs.active.push(ActivePoint {
+            point: idx,
+            c_world,
+            f_known,
+            depth,
+        });
     }
 }
 
@@ -223,7 +257,11 @@ pub fn prepare_contact(data: &mut Data, ground: &Ground, params: &ContactParams,
 /// the spatial force `−(this) a` is the point force `−c a_p` with `a_p = a.v + a.w × r`.
 fn point_inertia(c: DMat3, r: DVec3) -> SpatialMatrix {
     let rx = skew(r);
-    SpatialMatrix { a: -(rx * c * rx), b: rx * c, c }
+    SpatialMatrix {
+        a: -(rx * c * rx),
+        b: rx * c,
+        c,
+    }
 }
 
 /// Stage 2, after the dynamics solve: the actual contact forces from the
@@ -233,7 +271,10 @@ pub(crate) fn finish_contact(data: &mut Data, acc: &[crate::spatial::Motion], gr
     let cs = &mut data.contact;
     cs.cop_weight.iter_mut().for_each(|w| *w = 0.0);
     for b in cs.bodies.iter_mut() {
-        *b = BodyContact { body: b.body, ..Default::default() };
+        *b = BodyContact {
+            body: b.body,
+            ..Default::default()
+        };
     }
     let n = ground.normal;
     for ap in &cs.active {

@@ -22,7 +22,13 @@ fn put_block(m: &mut [f64], nv: usize, r0: usize, c0: usize, block: &DMat3, mirr
 
 /// The three columns of a ball joint's DoFs, propagated to the root as one
 /// 6×3 block `(n, f)` of force columns: cheaper than three single columns.
-fn ball_columns(model: &Model, x_parent: &[Transform], m: &mut [f64], i: usize, ic: &OriginInertia) {
+fn ball_columns(
+    model: &Model,
+    x_parent: &[Transform],
+    m: &mut [f64],
+    i: usize,
+    ic: &OriginInertia,
+) {
     let nv = model.nv;
     // Ic S for S = [I; 0]: moments I_o, forces −[h]×.
     let mut fn_ = ic.i_o;
@@ -35,7 +41,8 @@ fn ball_columns(model: &Model, x_parent: &[Transform], m: &mut [f64], i: usize, 
         j = p;
         ff = x.rot * ff;
         let p = x.pos;
-        fn_ = x.rot * fn_ + DMat3::from_cols(p.cross(ff.x_axis), p.cross(ff.y_axis), p.cross(ff.z_axis));
+        fn_ = x.rot * fn_
+            + DMat3::from_cols(p.cross(ff.x_axis), p.cross(ff.y_axis), p.cross(ff.z_axis));
         let bj = &model.bodies[j];
         let r0 = bj.idx_v;
         match bj.joint {

@@ -93,15 +93,28 @@ impl Data {
             contact: ContactState::new(model),
             body_inertia: model.bodies.iter().map(|b| b.inertia.to_matrix()).collect(),
             ia: vec![SpatialMatrix::ZERO; nb],
-            composite: model.bodies.iter().map(|b| OriginInertia::from_rigid(&b.inertia)).collect(),
-            body_origin_inertia: model.bodies.iter().map(|b| OriginInertia::from_rigid(&b.inertia)).collect(),
+            composite: model
+                .bodies
+                .iter()
+                .map(|b| OriginInertia::from_rigid(&b.inertia))
+                .collect(),
+            body_origin_inertia: model
+                .bodies
+                .iter()
+                .map(|b| OriginInertia::from_rigid(&b.inertia))
+                .collect(),
             pa: vec![Force::ZERO; nb],
             c: vec![Motion::ZERO; nb],
             aba_joint: vec![AbaJoint::default(); nb],
             forces: vec![Force::ZERO; nb],
             scratch_nv: vec![0.0; nv],
             armature: vec![0.0; nv],
-            pd: PdScratch { q_pred: vec![0.0; model.nq], err: vec![0.0; nv], arm: vec![0.0; nv], rhs: vec![0.0; nv] },
+            pd: PdScratch {
+                q_pred: vec![0.0; model.nq],
+                err: vec![0.0; nv],
+                arm: vec![0.0; nv],
+                rhs: vec![0.0; nv],
+            },
             next_q: vec![0.0; model.nq],
             next_v: vec![0.0; nv],
         }

@@ -85,7 +85,13 @@ pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) 
 
 /// Like [`forward_kinematics`], and also the body-frame spatial accelerations
 /// (`data.acc`, without gravity) for joint accelerations `a`.
-pub fn forward_kinematics_acceleration(model: &Model, data: &mut Data, q: &[f64], v: &[f64], a: &[f64]) {
+pub fn forward_kinematics_acceleration(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+) {
     forward_kinematics(model, data, q, v);
     for (i, b) in model.bodies.iter().enumerate() {
         let vj = joint_velocity(&b.joint, &v[b.idx_v..]);
@@ -143,12 +149,22 @@ pub fn angular_momentum_about_com(model: &Model, data: &Data) -> DVec3 {
 
 /// Kinetic energy, J (needs velocities).
 pub fn kinetic_energy(model: &Model, data: &Data) -> f64 {
-    model.bodies.iter().zip(&data.vel).map(|(b, v)| b.inertia.kinetic_energy(v)).sum()
+    model
+        .bodies
+        .iter()
+        .zip(&data.vel)
+        .map(|(b, v)| b.inertia.kinetic_energy(v))
+        .sum()
 }
 
 /// Gravitational potential energy relative to the world origin, J (needs poses).
 pub fn potential_energy(model: &Model, data: &Data) -> f64 {
-    model.bodies.iter().zip(&data.pose).map(|(b, x)| -b.inertia.mass * model.gravity.dot(x.point_to_parent(b.inertia.com))).sum()
+    model
+        .bodies
+        .iter()
+        .zip(&data.pose)
+        .map(|(b, x)| -b.inertia.mass * model.gravity.dot(x.point_to_parent(b.inertia.com)))
+        .sum()
 }
 
 /// Spatial motion of DoF `k`'s unit velocity in world coordinates (about the world origin).

@@ -46,19 +46,24 @@ pub mod spatial;
 pub mod step;
 
 pub use aba::{aba, aba_with_armature};
-pub use configuration::{SplitMix64, difference, integrate, integrate_in_place, random_configuration, random_vector};
+pub use configuration::{
+    SplitMix64, difference, integrate, integrate_in_place, random_configuration, random_vector,
+};
 pub use contact::{BodyContact, ContactParams, Ground};
 pub use crba::{crba, factorize_mass_matrix, solve_mass_matrix};
 pub use data::Data;
 pub use kinematics::{
-    angular_momentum_about_com, body_jacobian, center_of_mass, center_of_mass_acceleration, center_of_mass_velocity, forward_kinematics,
-    forward_kinematics_acceleration, forward_kinematics_positions, kinetic_energy, momentum, point_jacobian, potential_energy,
+    angular_momentum_about_com, body_jacobian, center_of_mass, center_of_mass_acceleration,
+    center_of_mass_velocity, forward_kinematics, forward_kinematics_acceleration,
+    forward_kinematics_positions, kinetic_energy, momentum, point_jacobian, potential_energy,
 };
 pub use mirror::{JointVector, Side};
 pub use model::{Body, BodySpec, JointKind, Model, ModelError};
 pub use model_file::{ModelFile, load_model};
 pub use passive::LimitParams;
-pub use pd::{stable_pd, stable_pd_prepared, stable_pd_prepared_tracking, stable_pd_prepared_tracking_into};
+pub use pd::{
+    stable_pd, stable_pd_prepared, stable_pd_prepared_tracking, stable_pd_prepared_tracking_into,
+};
 pub use rnea::rnea;
 pub use spatial::{Force, Motion, RigidInertia, SpatialMatrix, Transform};
 pub use step::{SimError, StepConfig, check_state, finish_step, prepare_step, step};

@@ -17,7 +17,9 @@ const M: DMat3 = DMat3::from_cols(DVec3::new(-1.0, 0.0, 0.0), DVec3::Y, DVec3::Z
 /// The side of a name with the unit convention's prefix (`L_…` left, `R_…`
 /// right) and the rest of the name; `None` without such a prefix.
 pub fn split_side_prefix(name: &str) -> Option<(Side, &str)> {
-    name.strip_prefix("L_").map(|rest| (Side::Left, rest)).or_else(|| name.strip_prefix("R_").map(|rest| (Side::Right, rest)))
+    name.strip_prefix("L_")
+        .map(|rest| (Side::Left, rest))
+        .or_else(|| name.strip_prefix("R_").map(|rest| (Side::Right, rest)))
 }
 
 /// A side of the body (the subject's left is +x; crate docs).
@@ -91,16 +93,28 @@ pub(crate) fn build_mirror_map(model: &Model) -> Result<Vec<MirrorPair>, String>
     let mut map = Vec::with_capacity(model.nbodies());
     for (i, b) in model.bodies.iter().enumerate() {
         let twin = match twin_name(&b.name) {
-            Some(t) => model.body_index(&t).ok_or_else(|| format!("body '{}' has no twin '{t}'", b.name))?,
+            Some(t) => model
+                .body_index(&t)
+                .ok_or_else(|| format!("body '{}' has no twin '{t}'", b.name))?,
             None => i,
         };
         let t = &model.bodies[twin];
-        let parent_twin = b.parent.map(|p| twin_name(&model.bodies[p].name).and_then(|n| model.body_index(&n)).unwrap_or(p));
+        let parent_twin = b.parent.map(|p| {
+            twin_name(&model.bodies[p].name)
+                .and_then(|n| model.body_index(&n))
+                .unwrap_or(p)
+        });
         if t.parent != parent_twin {
-            return Err(format!("bodies '{}' and '{}' have parents that are not twins", b.name, t.name));
+            return Err(format!(
+                "bodies '{}' and '{}' have parents that are not twins",
+                b.name, t.name
+            ));
         }
         if !rot_close(&t.placement.rot, &(M * b.placement.rot * M)) {
-            return Err(format!("joint frames of '{}' and '{}' are not mirror images", b.name, t.name));
+            return Err(format!(
+                "joint frames of '{}' and '{}' are not mirror images",
+                b.name, t.name
+            ));
         }
         let revolute_sign = match (b.joint, t.joint) {
             (JointKind::Revolute { axis: a }, JointKind::Revolute { axis: at }) => {
@@ -110,13 +124,24 @@ pub(crate) fn build_mirror_map(model: &Model) -> Result<Vec<MirrorPair>, String>
                 } else if (m + at).length() < 1e-6 {
                     -1.0
                 } else {
-                    return Err(format!("revolute axes of '{}' and '{}' are not mirror images", b.name, t.name));
+                    return Err(format!(
+                        "revolute axes of '{}' and '{}' are not mirror images",
+                        b.name, t.name
+                    ));
                 }
             }
             (x, y) if std::mem::discriminant(&x) == std::mem::discriminant(&y) => 1.0,
-            _ => return Err(format!("bodies '{}' and '{}' have different joint types", b.name, t.name)),
+            _ => {
+                return Err(format!(
+                    "bodies '{}' and '{}' have different joint types",
+                    b.name, t.name
+                ));
+            }
         };
-        map.push(MirrorPair { twin, revolute_sign });
+        map.push(MirrorPair {
+            twin,
+            revolute_sign,
+        });
     }
     Ok(map)
 }
@@ -143,10 +168,20 @@ impl Model {
     /// Mirrors a configuration (`kind = Configuration`, length nq) or a joint-space
     /// velocity/acceleration/force (`kind = Tangent`, length nv) about the sagittal plane.
     pub fn mirror(&self, x: &[f64], kind: JointVector) -> Result<Vec<f64>, String> {
-        let map = self.mirror.as_ref().ok_or_else(|| self.mirror_error.clone().unwrap_or_default())?;
-        let expected = if kind == JointVector::Configuration { self.nq } else { self.nv };
+        let map = self
+            .mirror
+            .as_ref()
+            .ok_or_else(|| self.mirror_error.clone().unwrap_or_default())?;
+        let expected = if kind == JointVector::Configuration {
+            self.nq
+        } else {
+            self.nv
+        };
         if x.len() != expected {
-            return Err(format!("vector has length {}, expected {expected}", x.len()));
+            return Err(format!(
+                "vector has length {}, expected {expected}",
+                x.len()
+            ));
         }
         let mut out = vec![0.0; x.len()];
         for (b, pair) in self.bodies.iter().zip(map) {
@@ -158,10 +193,18 @@ impl Model {
             let s = &x[src..];
             let d = &mut out[dst..];
             match (b.joint, kind) {
-                (JointKind::Free, JointVector::Configuration) => d[..7].copy_from_slice(&[-s[0], s[1], s[2], s[3], -s[4], -s[5], s[6]]),
-                (JointKind::Free, JointVector::Tangent) => d[..6].copy_from_slice(&[-s[0], s[1], s[2], s[3], -s[4], -s[5]]),
-                (JointKind::Ball, JointVector::Configuration) => d[..4].copy_from_slice(&[s[0], -s[1], -s[2], s[3]]),
-                (JointKind::Ball, JointVector::Tangent) => d[..3].copy_from_slice(&[s[0], -s[1], -s[2]]),
+                (JointKind::Free, JointVector::Configuration) => {
+                    d[..7].copy_from_slice(&[-s[0], s[1], s[2], s[3], -s[4], -s[5], s[6]])
+                }
+                (JointKind::Free, JointVector::Tangent) => {
+                    d[..6].copy_from_slice(&[-s[0], s[1], s[2], s[3], -s[4], -s[5]])
+                }
+                (JointKind::Ball, JointVector::Configuration) => {
+                    d[..4].copy_from_slice(&[s[0], -s[1], -s[2], s[3]])
+                }
+                (JointKind::Ball, JointVector::Tangent) => {
+                    d[..3].copy_from_slice(&[s[0], -s[1], -s[2]])
+                }
                 (JointKind::Revolute { .. }, _) => d[0] = pair.revolute_sign * s[0],
                 (JointKind::Fixed, _) => {}
             }

@@ -80,7 +80,11 @@ impl BoxShape {
         let h = self.size * 0.5;
         let mut out = [DVec3::ZERO; 8];
         for (i, c) in out.iter_mut().enumerate() {
-            let s = DVec3::new(if i & 1 == 0 { -h.x } else { h.x }, if i & 2 == 0 { -h.y } else { h.y }, if i & 4 == 0 { -h.z } else { h.z });
+            let s = DVec3::new(
+                if i & 1 == 0 { -h.x } else { h.x },
+                if i & 2 == 0 { -h.y } else { h.y },
+                if i & 4 == 0 { -h.z } else { h.z },
+            );
             *c = self.pose.point_to_parent(s);
         }
         out
@@ -114,16 +118,22 @@ impl Solid {
     /// Principal moments of inertia (kg·m²) about the solid's centre for the given mass.
     pub fn principal_inertia(&self, mass: f64) -> DVec3 {
         match *self {
-            Solid::Box { size: [x, y, z] } => DVec3::new(y * y + z * z, x * x + z * z, x * x + y * y) * (mass / 12.0),
+            Solid::Box { size: [x, y, z] } => {
+                DVec3::new(y * y + z * z, x * x + z * z, x * x + y * y) * (mass / 12.0)
+            }
             Solid::Sphere { radius } => DVec3::splat(0.4 * mass * radius * radius),
-            Solid::Capsule { radius: r, height: h } => {
+            Solid::Capsule {
+                radius: r,
+                height: h,
+            } => {
                 // Split the mass by volume between the cylinder and the two hemispheres.
                 let vc = std::f64::consts::PI * r * r * h;
                 let vs = 4.0 / 3.0 * std::f64::consts::PI * r * r * r;
                 let mc = mass * vc / (vc + vs);
                 let ms = mass - mc;
                 let axial = mc * r * r / 2.0 + ms * 0.4 * r * r;
-                let trans = mc * (3.0 * r * r + h * h) / 12.0 + ms * (0.4 * r * r + h * h / 4.0 + 3.0 * h * r / 8.0);
+                let trans = mc * (3.0 * r * r + h * h) / 12.0
+                    + ms * (0.4 * r * r + h * h / 4.0 + 3.0 * h * r / 8.0);
                 DVec3::new(trans, axial, trans)
             }
         }
@@ -199,8 +209,18 @@ pub enum ModelError {
 }
 
 impl ModelError {
-    pub(crate) fn invalid(file: &str, entry: &str, field: &str, message: impl Into<String>) -> Self {
-        ModelError::Invalid { file: file.to_string(), entry: entry.to_string(), field: field.to_string(), message: message.into() }
+    pub(crate) fn invalid(
+        file: &str,
+        entry: &str,
+        field: &str,
+        message: impl Into<String>,
+    ) -> Self {
+        ModelError::Invalid {
+            file: file.to_string(),
+            entry: entry.to_string(),
+            field: field.to_string(),
+            message: message.into(),
+        }
     }
 }
 
@@ -334,21 +354,46 @@ impl PoseSpec {
     /// Converts a transform to its file form.
     pub fn from_transform(t: &Transform) -> Self {
         let r = t.rot.transpose().to_cols_array_2d(); // rows of rot
-        PoseSpec { rotation: r, translation: t.pos.to_array() }
+        PoseSpec {
+            rotation: r,
+            translation: t.pos.to_array(),
+        }
     }
 
     /// Converts to a transform, checking that the rotation is orthonormal.
-    pub fn to_transform(&self, file: &str, entry: &str, field: &str) -> Result<Transform, ModelError> {
-        let all = self.rotation.iter().flatten().chain(self.translation.iter());
+    pub fn to_transform(
+        &self,
+        file: &str,
+        entry: &str,
+        field: &str,
+    ) -> Result<Transform, ModelError> {
+        let all = self
+            .rotation
+            .iter()
+            .flatten()
+            .chain(self.translation.iter());
         if all.clone().any(|v| !v.is_finite()) {
             return Err(ModelError::invalid(file, entry, field, "non-finite number"));
         }
         let rot = DMat3::from_cols_array_2d(&self.rotation).transpose();
-        let err = (rot * rot.transpose() - DMat3::IDENTITY).to_cols_array().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let err = (rot * rot.transpose() - DMat3::IDENTITY)
+            .to_cols_array()
+            .iter()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
         if err > 1e-6 || rot.determinant() < 0.0 {
-            return Err(ModelError::invalid(file, entry, field, format!("rotation is not a proper orthonormal matrix (orthogonality error {err:.3e})")));
+            return Err(ModelError::invalid(
+                file,
+                entry,
+                field,
+                format!(
+                    "rotation is not a proper orthonormal matrix (orthogonality error {err:.3e})"
+                ),
+            ));
         }
-        Ok(Transform::new(orthonormalize(rot), DVec3::from_array(self.translation)))
+        Ok(Transform::new(
+            orthonormalize(rot),
+            DVec3::from_array(self.translation),
+        ))
     }
 }
 
@@ -388,29 +433,65 @@ pub fn rotation_log(r: DMat3) -> DVec3 {
 impl Model {
     /// Builds a model from body descriptions (parents must precede children).
     /// `source` names the file for error messages.
-    pub fn from_specs(specs: &[BodySpec], gravity: DVec3, source: &str) -> Result<Model, ModelError> {
+    pub fn from_specs(
+        specs: &[BodySpec],
+        gravity: DVec3,
+        source: &str,
+    ) -> Result<Model, ModelError> {
         let mut bodies: Vec<Body> = Vec::with_capacity(specs.len());
-        let mut dofs = DofProperties { lower: vec![], upper: vec![], kp: vec![], kv: vec![], damping: vec![] };
+        let mut dofs = DofProperties {
+            lower: vec![],
+            upper: vec![],
+            kp: vec![],
+            kv: vec![],
+            damping: vec![],
+        };
         let (mut nq, mut nv) = (0usize, 0usize);
         if specs.is_empty() {
-            return Err(ModelError::invalid(source, "model", "bodies", "the model has no bodies"));
+            return Err(ModelError::invalid(
+                source,
+                "model",
+                "bodies",
+                "the model has no bodies",
+            ));
         }
         for (i, s) in specs.iter().enumerate() {
             let entry = format!("body '{}'", s.name);
             if s.name.is_empty() {
-                return Err(ModelError::invalid(source, &format!("body #{i}"), "name", "empty name"));
+                return Err(ModelError::invalid(
+                    source,
+                    &format!("body #{i}"),
+                    "name",
+                    "empty name",
+                ));
             }
             if bodies.iter().any(|b| b.name == s.name) {
-                return Err(ModelError::invalid(source, &entry, "name", "duplicate body name"));
+                return Err(ModelError::invalid(
+                    source,
+                    &entry,
+                    "name",
+                    "duplicate body name",
+                ));
             }
             let parent = match &s.parent {
                 None => None,
                 Some(p) => Some(bodies.iter().position(|b| &b.name == p).ok_or_else(|| {
-                    ModelError::invalid(source, &entry, "parent", format!("unknown parent '{p}' (parents must be listed before their children)"))
+                    ModelError::invalid(
+                        source,
+                        &entry,
+                        "parent",
+                        format!(
+                            "unknown parent '{p}' (parents must be listed before their children)"
+                        ),
+                    )
                 })?),
             };
             if (i == 0) != parent.is_none() {
-                let msg = if i == 0 { "the first body must be the root (no parent)" } else { "only the first body may have no parent" };
+                let msg = if i == 0 {
+                    "the first body must be the root (no parent)"
+                } else {
+                    "only the first body may have no parent"
+                };
                 return Err(ModelError::invalid(source, &entry, "parent", msg));
             }
             let kind = match s.joint.kind.as_str() {
@@ -418,35 +499,72 @@ impl Model {
                 "ball" => JointKind::Ball,
                 "fixed" => JointKind::Fixed,
                 "revolute" => {
-                    let a = s.joint.axis.ok_or_else(|| ModelError::invalid(source, &entry, "joint.axis", "a revolute joint needs an axis"))?;
+                    let a = s.joint.axis.ok_or_else(|| {
+                        ModelError::invalid(
+                            source,
+                            &entry,
+                            "joint.axis",
+                            "a revolute joint needs an axis",
+                        )
+                    })?;
                     let a = DVec3::from_array(a);
                     if !a.is_finite() || a.length() < 1e-9 {
-                        return Err(ModelError::invalid(source, &entry, "joint.axis", format!("axis {a:?} is not a non-zero finite vector")));
+                        return Err(ModelError::invalid(
+                            source,
+                            &entry,
+                            "joint.axis",
+                            format!("axis {a:?} is not a non-zero finite vector"),
+                        ));
                     }
-                    JointKind::Revolute { axis: a.normalize() }
+                    JointKind::Revolute {
+                        axis: a.normalize(),
+                    }
                 }
                 other => {
                     return Err(ModelError::invalid(
                         source,
                         &entry,
                         "joint.type",
-                        format!("unknown joint type '{other}' (expected free, ball, revolute or fixed)"),
+                        format!(
+                            "unknown joint type '{other}' (expected free, ball, revolute or fixed)"
+                        ),
                     ));
                 }
             };
             if kind == JointKind::Free && parent.is_some() {
-                return Err(ModelError::invalid(source, &entry, "joint.type", "a free joint is only allowed on the root"));
+                return Err(ModelError::invalid(
+                    source,
+                    &entry,
+                    "joint.type",
+                    "a free joint is only allowed on the root",
+                ));
             }
-            let placement = s.joint.placement.to_transform(source, &entry, "joint.placement")?;
+            let placement = s
+                .joint
+                .placement
+                .to_transform(source, &entry, "joint.placement")?;
             if !(s.mass.is_finite() && s.mass > 0.0) {
-                return Err(ModelError::invalid(source, &entry, "mass", format!("mass must be positive and finite, got {}", s.mass)));
+                return Err(ModelError::invalid(
+                    source,
+                    &entry,
+                    "mass",
+                    format!("mass must be positive and finite, got {}", s.mass),
+                ));
             }
             let com = DVec3::from_array(s.com);
             if !com.is_finite() {
-                return Err(ModelError::invalid(source, &entry, "com", "non-finite centre of mass"));
+                return Err(ModelError::invalid(
+                    source,
+                    &entry,
+                    "com",
+                    "non-finite centre of mass",
+                ));
             }
             let solid = match &s.solid {
-                Some(sd) => Some((sd.shape, sd.pose.to_transform(source, &entry, "solid.pose")?)),
+                Some(sd) => Some((
+                    sd.shape,
+                    sd.pose.to_transform(source, &entry, "solid.pose")?,
+                )),
                 None => None,
             };
             let inertia_com = match (&s.inertia, &solid) {
@@ -456,17 +574,35 @@ impl Model {
                     pose.rot * DMat3::from_diagonal(d) * pose.rot.transpose()
                 }
                 (None, None) => {
-                    return Err(ModelError::invalid(source, &entry, "inertia", "give either `inertia` or a `solid` to derive it from"));
+                    return Err(ModelError::invalid(
+                        source,
+                        &entry,
+                        "inertia",
+                        "give either `inertia` or a `solid` to derive it from",
+                    ));
                 }
             };
-            check_inertia(&inertia_com).map_err(|m| ModelError::invalid(source, &entry, "inertia", m))?;
+            check_inertia(&inertia_com)
+                .map_err(|m| ModelError::invalid(source, &entry, "inertia", m))?;
             let mut contact_boxes = Vec::new();
             for (k, b) in s.contact_boxes.iter().enumerate() {
                 let size = DVec3::from_array(b.size);
                 if !(size.is_finite() && size.min_element() > 0.0) {
-                    return Err(ModelError::invalid(source, &entry, &format!("contact_boxes[{k}].size"), format!("box size must be positive, got {size:?}")));
+                    return Err(ModelError::invalid(
+                        source,
+                        &entry,
+                        &format!("contact_boxes[{k}].size"),
+                        format!("box size must be positive, got {size:?}"),
+                    ));
                 }
-                contact_boxes.push(BoxShape { pose: b.pose.to_transform(source, &entry, &format!("contact_boxes[{k}].pose"))?, size });
+                contact_boxes.push(BoxShape {
+                    pose: b.pose.to_transform(
+                        source,
+                        &entry,
+                        &format!("contact_boxes[{k}].pose"),
+                    )?,
+                    size,
+                });
             }
             let n = kind.nv();
             let lim = |v: &Vec<f64>, field: &str, default: f64| -> Result<Vec<f64>, ModelError> {
@@ -474,26 +610,55 @@ impl Model {
                     0 => Ok(vec![default; n]),
                     1 if n > 0 => Ok(vec![v[0]; n]),
                     l if l == n => Ok(v.clone()),
-                    l => Err(ModelError::invalid(source, &entry, field, format!("expected {n} values (or 1), got {l}"))),
+                    l => Err(ModelError::invalid(
+                        source,
+                        &entry,
+                        field,
+                        format!("expected {n} values (or 1), got {l}"),
+                    )),
                 }
             };
             let lower = lim(&s.joint.lower, "joint.lower", f64::NEG_INFINITY)?;
             let upper = lim(&s.joint.upper, "joint.upper", f64::INFINITY)?;
             let kp = lim(&s.joint.kp, "joint.kp", 0.0)?;
-            let kv = if s.joint.kv.is_empty() { kp.iter().map(|k| (2.0 * k).sqrt()).collect() } else { lim(&s.joint.kv, "joint.kv", 0.0)? };
+            let kv = if s.joint.kv.is_empty() {
+                kp.iter().map(|k| (2.0 * k).sqrt()).collect()
+            } else {
+                lim(&s.joint.kv, "joint.kv", 0.0)?
+            };
             for d in 0..n {
                 if lower[d].is_nan() || upper[d].is_nan() || lower[d] > upper[d] {
-                    return Err(ModelError::invalid(source, &entry, "joint.lower", format!("DoF {d}: lower {} > upper {}", lower[d], upper[d])));
+                    return Err(ModelError::invalid(
+                        source,
+                        &entry,
+                        "joint.lower",
+                        format!("DoF {d}: lower {} > upper {}", lower[d], upper[d]),
+                    ));
                 }
                 if !(kp[d].is_finite() && kp[d] >= 0.0) {
-                    return Err(ModelError::invalid(source, &entry, "joint.kp", format!("DoF {d}: gain must be finite and ≥ 0, got {}", kp[d])));
+                    return Err(ModelError::invalid(
+                        source,
+                        &entry,
+                        "joint.kp",
+                        format!("DoF {d}: gain must be finite and ≥ 0, got {}", kp[d]),
+                    ));
                 }
                 if !(kv[d].is_finite() && kv[d] >= 0.0) {
-                    return Err(ModelError::invalid(source, &entry, "joint.kv", format!("DoF {d}: gain must be finite and ≥ 0, got {}", kv[d])));
+                    return Err(ModelError::invalid(
+                        source,
+                        &entry,
+                        "joint.kv",
+                        format!("DoF {d}: gain must be finite and ≥ 0, got {}", kv[d]),
+                    ));
                 }
             }
             if !(s.joint.damping.is_finite() && s.joint.damping >= 0.0) {
-                return Err(ModelError::invalid(source, &entry, "joint.damping", format!("damping must be finite and ≥ 0, got {}", s.joint.damping)));
+                return Err(ModelError::invalid(
+                    source,
+                    &entry,
+                    "joint.damping",
+                    format!("damping must be finite and ≥ 0, got {}", s.joint.damping),
+                ));
             }
             dofs.lower.extend(lower);
             dofs.upper.extend(upper);
@@ -505,7 +670,11 @@ impl Model {
                 parent,
                 joint: kind,
                 placement,
-                inertia: RigidInertia { mass: s.mass, com, inertia_com },
+                inertia: RigidInertia {
+                    mass: s.mass,
+                    com,
+                    inertia_com,
+                },
                 contact_boxes,
                 solid,
                 mesh: s.mesh.clone(),
@@ -516,17 +685,37 @@ impl Model {
             nv += n;
         }
         if !gravity.is_finite() {
-            return Err(ModelError::invalid(source, "model", "gravity", "non-finite gravity"));
+            return Err(ModelError::invalid(
+                source,
+                "model",
+                "gravity",
+                "non-finite gravity",
+            ));
         }
         let mut dof_parent = vec![usize::MAX; nv];
         let mut dof_body = vec![0; nv];
         for (i, b) in bodies.iter().enumerate() {
             for k in 0..b.joint.nv() {
                 dof_body[b.idx_v + k] = i;
-                dof_parent[b.idx_v + k] = if k > 0 { b.idx_v + k - 1 } else { last_dof_of_ancestors(&bodies, i) };
+                dof_parent[b.idx_v + k] = if k > 0 {
+                    b.idx_v + k - 1
+                } else {
+                    last_dof_of_ancestors(&bodies, i)
+                };
             }
         }
-        let mut model = Model { bodies, dofs, gravity, nq, nv, dof_parent, dof_body, mirror: None, mirror_error: None, source: source.to_string() };
+        let mut model = Model {
+            bodies,
+            dofs,
+            gravity,
+            nq,
+            nv,
+            dof_parent,
+            dof_body,
+            mirror: None,
+            mirror_error: None,
+            source: source.to_string(),
+        };
         match crate::mirror::build_mirror_map(&model) {
             Ok(m) => model.mirror = Some(m),
             Err(e) => model.mirror_error = Some(e),
@@ -543,7 +732,13 @@ impl Model {
                 let n = b.joint.nv();
                 let r = k..k + n;
                 k += n;
-                let keep = |v: &[f64]| -> Vec<f64> { if v.iter().all(|x| x.is_infinite()) { vec![] } else { v.to_vec() } };
+                let keep = |v: &[f64]| -> Vec<f64> {
+                    if v.iter().all(|x| x.is_infinite()) {
+                        vec![]
+                    } else {
+                        v.to_vec()
+                    }
+                };
                 BodySpec {
                     name: b.name.clone(),
                     parent: b.parent.map(|p| self.bodies[p].name.clone()),
@@ -563,8 +758,18 @@ impl Model {
                     mass: b.inertia.mass,
                     com: b.inertia.com.to_array(),
                     inertia: Some(b.inertia.inertia_com.transpose().to_cols_array_2d()),
-                    solid: b.solid.map(|(shape, pose)| SolidSpec { shape, pose: PoseSpec::from_transform(&pose) }),
-                    contact_boxes: b.contact_boxes.iter().map(|c| BoxSpec { size: c.size.to_array(), pose: PoseSpec::from_transform(&c.pose) }).collect(),
+                    solid: b.solid.map(|(shape, pose)| SolidSpec {
+                        shape,
+                        pose: PoseSpec::from_transform(&pose),
+                    }),
+                    contact_boxes: b
+                        .contact_boxes
+                        .iter()
+                        .map(|c| BoxSpec {
+                            size: c.size.to_array(),
+                            pose: PoseSpec::from_transform(&c.pose),
+                        })
+                        .collect(),
                     mesh: b.mesh.clone(),
                 }
             })
@@ -594,7 +799,11 @@ impl Model {
     /// The name of DoF `i`, e.g. `FemurR[1]`.
     pub fn dof_name(&self, i: usize) -> String {
         let b = &self.bodies[self.dof_body[i]];
-        if b.joint.nv() == 1 { b.name.clone() } else { format!("{}[{}]", b.name, i - b.idx_v) }
+        if b.joint.nv() == 1 {
+            b.name.clone()
+        } else {
+            format!("{}[{}]", b.name, i - b.idx_v)
+        }
     }
 
     /// The neutral configuration: every joint at its zero pose, the root at its placement.
@@ -629,7 +838,9 @@ impl Model {
                 let r = DMat3::from_quat(DQuat::from_xyzw(q[k], q[k + 1], q[k + 2], q[k + 3]));
                 Transform::new(b.placement.rot * r, b.placement.pos)
             }
-            JointKind::Revolute { axis } => Transform::new(b.placement.rot * exp_so3(axis * q[k]), b.placement.pos),
+            JointKind::Revolute { axis } => {
+                Transform::new(b.placement.rot * exp_so3(axis * q[k]), b.placement.pos)
+            }
             JointKind::Fixed => b.placement,
         }
     }
@@ -637,12 +848,21 @@ impl Model {
     /// Checks a configuration vector: length, finiteness and unit quaternions (tolerance 1e-6).
     pub fn check_configuration(&self, q: &[f64]) -> Result<(), String> {
         if q.len() != self.nq {
-            return Err(format!("configuration has length {}, the model needs nq = {}", q.len(), self.nq));
+            return Err(format!(
+                "configuration has length {}, the model needs nq = {}",
+                q.len(),
+                self.nq
+            ));
         }
         for b in &self.bodies {
             let qs = &q[b.idx_q..b.idx_q + b.joint.nq()];
             if let Some(i) = qs.iter().position(|v| !v.is_finite()) {
-                return Err(format!("q[{}] (joint of '{}') is {}", b.idx_q + i, b.name, qs[i]));
+                return Err(format!(
+                    "q[{}] (joint of '{}') is {}",
+                    b.idx_q + i,
+                    b.name,
+                    qs[i]
+                ));
             }
             let quat = match b.joint {
                 JointKind::Free => Some(&qs[3..7]),
@@ -652,7 +872,10 @@ impl Model {
             if let Some(qu) = quat {
                 let n = qu.iter().map(|v| v * v).sum::<f64>().sqrt();
                 if (n - 1.0).abs() > 1e-6 {
-                    return Err(format!("quaternion of joint '{}' has norm {n}, expected 1", b.name));
+                    return Err(format!(
+                        "quaternion of joint '{}' has norm {n}, expected 1",
+                        b.name
+                    ));
                 }
             }
         }
@@ -677,17 +900,24 @@ fn check_inertia(m: &DMat3) -> Result<(), String> {
     if a.iter().any(|v| !v.is_finite()) {
         return Err("non-finite inertia".into());
     }
-    let asym = (*m - m.transpose()).to_cols_array().iter().fold(0.0f64, |x, v| x.max(v.abs()));
+    let asym = (*m - m.transpose())
+        .to_cols_array()
+        .iter()
+        .fold(0.0f64, |x, v| x.max(v.abs()));
     let scale = a.iter().fold(0.0f64, |x, v| x.max(v.abs())).max(1e-300);
     if asym > 1e-9 * scale {
-        return Err(format!("inertia matrix is not symmetric (asymmetry {asym:.3e})"));
+        return Err(format!(
+            "inertia matrix is not symmetric (asymmetry {asym:.3e})"
+        ));
     }
     // Leading principal minors (Sylvester) for positive definiteness.
     let d1 = m.x_axis.x;
     let d2 = m.x_axis.x * m.y_axis.y - m.x_axis.y * m.y_axis.x;
     let d3 = m.determinant();
     if !(d1 > 0.0 && d2 > 0.0 && d3 > 0.0) {
-        return Err(format!("inertia matrix is not positive definite (minors {d1:.3e}, {d2:.3e}, {d3:.3e})"));
+        return Err(format!(
+            "inertia matrix is not positive definite (minors {d1:.3e}, {d2:.3e}, {d3:.3e})"
+        ));
     }
     Ok(())
 }
@@ -696,5 +926,9 @@ fn check_inertia(m: &DMat3) -> Result<(), String> {
 /// in the link frame): helper for building models from shapes.
 pub fn solid_inertia(solid: &Solid, mass: f64, pose: &Transform) -> RigidInertia {
     let d = solid.principal_inertia(mass);
-    RigidInertia { mass, com: pose.pos, inertia_com: pose.rot * DMat3::from_diagonal(d) * pose.rot.transpose() }
+    RigidInertia {
+        mass,
+        com: pose.pos,
+        inertia_com: pose.rot * DMat3::from_diagonal(d) * pose.rot.transpose(),
+    }
 }

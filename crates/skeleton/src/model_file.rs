@@ -37,17 +37,38 @@ pub struct ModelFile {
 impl ModelFile {
     /// The file form of `model`.
     pub fn from_model(model: &Model) -> ModelFile {
-        ModelFile { format: FORMAT.to_string(), version: VERSION, gravity: model.gravity.to_array(), bodies: model.to_specs() }
+        ModelFile {
+            format: FORMAT.to_string(),
+            version: VERSION,
+            gravity: model.gravity.to_array(),
+            bodies: model.to_specs(),
+        }
     }
 
     /// Parses file text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<ModelFile, ModelError> {
-        let mf: ModelFile = serde_json::from_str(text).map_err(|e| ModelError::File { file: file.to_string(), message: format!("invalid model file: {e}") })?;
+        let mf: ModelFile = serde_json::from_str(text).map_err(|e| ModelError::File {
+            file: file.to_string(),
+            message: format!("invalid model file: {e}"),
+        })?;
         if mf.format != FORMAT {
-            return Err(ModelError::invalid(file, "model", "format", format!("expected \"{FORMAT}\", got \"{}\"", mf.format)));
+            return Err(ModelError::invalid(
+                file,
+                "model",
+                "format",
+                format!("expected \"{FORMAT}\", got \"{}\"", mf.format),
+            ));
         }
         if mf.version != VERSION {
-            return Err(ModelError::invalid(file, "model", "version", format!("unsupported version {} (this build reads {VERSION})", mf.version)));
+            return Err(ModelError::invalid(
+                file,
+                "model",
+                "version",
+                format!(
+                    "unsupported version {} (this build reads {VERSION})",
+                    mf.version
+                ),
+            ));
         }
         Ok(mf)
     }
@@ -67,10 +88,15 @@ impl ModelFile {
 /// MASS-XML skeleton (`.xml`).
 pub fn load_model(path: &Path) -> Result<Model, ModelError> {
     let file = path.display().to_string();
-    let is_xml = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("xml"));
+    let is_xml = path
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("xml"));
     if is_xml {
         return crate::mass_xml::load_mass_skeleton(path, &Default::default());
     }
-    let text = std::fs::read_to_string(path).map_err(|e| ModelError::File { file: file.clone(), message: format!("cannot read: {e}") })?;
+    let text = std::fs::read_to_string(path).map_err(|e| ModelError::File {
+        file: file.clone(),
+        message: format!("cannot read: {e}"),
+    })?;
     ModelFile::parse(&text, &file)?.to_model(&file)
 }

@@ -27,13 +27,24 @@ pub struct LimitParams {
 
 impl Default for LimitParams {
     fn default() -> Self {
-        LimitParams { stiffness: 1000.0, damping: 10.0 }
+        LimitParams {
+            stiffness: 1000.0,
+            damping: 10.0,
+        }
     }
 }
 
 /// Computes the passive joint forces (damping and limits) at (q, v) for a step
 /// of `h` seconds into `tau` and their implicit armature into `armature` (both length nv).
-pub fn passive_forces(model: &Model, q: &[f64], v: &[f64], h: f64, limits: Option<&LimitParams>, tau: &mut [f64], armature: &mut [f64]) {
+pub fn passive_forces(
+    model: &Model,
+    q: &[f64],
+    v: &[f64],
+    h: f64,
+    limits: Option<&LimitParams>,
+    tau: &mut [f64],
+    armature: &mut [f64],
+) {
     let d = &model.dofs;
     for k in 0..model.nv {
         tau[k] = -d.damping[k] * v[k];

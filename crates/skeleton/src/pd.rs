@@ -31,7 +31,16 @@ use crate::spatial::Force;
 /// implicitly. Gains come from `model.dofs.kp`/`kv`. Returns a vector of
 /// length nv with zero root entries.
 #[allow(clippy::too_many_arguments)]
-pub fn stable_pd(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], h: f64, tau_other: &[f64], fext: Option<&[Force]>) -> Vec<f64> {
+pub fn stable_pd(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    q_target: &[f64],
+    h: f64,
+    tau_other: &[f64],
+    fext: Option<&[Force]>,
+) -> Vec<f64> {
     forward_kinematics(model, data, q, v);
     for k in 0..model.nv {
         data.armature[k] = h * model.dofs.damping[k];
@@ -49,13 +58,28 @@ pub fn stable_pd(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target:
 /// Stable-PD torques for the step that [`crate::prepare_step`] has just set up
 /// in `data` (kinematics, external and contact forces, passive forces and
 /// their implicit armature), toward `q_target`.
-pub fn stable_pd_prepared(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], h: f64) -> Vec<f64> {
+pub fn stable_pd_prepared(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    q_target: &[f64],
+    h: f64,
+) -> Vec<f64> {
     stable_pd_prepared_tracking(model, data, q, v, q_target, None, h)
 }
 
 /// [`stable_pd_prepared`] with the damping toward the target velocity
 /// `v_target` (layout of `v`; `None`: zero) instead of toward rest.
-pub fn stable_pd_prepared_tracking(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], v_target: Option<&[f64]>, h: f64) -> Vec<f64> {
+pub fn stable_pd_prepared_tracking(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    q_target: &[f64],
+    v_target: Option<&[f64]>,
+    h: f64,
+) -> Vec<f64> {
     let mut tau = vec![0.0; model.nv];
     stable_pd_prepared_tracking_into(model, data, q, v, q_target, v_target, h, &mut tau);
     tau
@@ -79,8 +103,24 @@ pub fn stable_pd_prepared_tracking_into(
 /// Needs `data.x_parent`, `data.vel`, `data.fext`, `data.tau_passive` and
 /// `data.armature` set for the step. Writes the torques into `tau` (length nv).
 #[allow(clippy::too_many_arguments)]
-fn spd_torques(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &[f64], v_target: Option<&[f64]>, h: f64, with_contact: bool, tau: &mut [f64]) {
-    assert_eq!(tau.len(), model.nv, "stable PD: tau has length {}, the model nv {}", tau.len(), model.nv);
+fn spd_torques(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    q_target: &[f64],
+    v_target: Option<&[f64]>,
+    h: f64,
+    with_contact: bool,
+    tau: &mut [f64],
+) {
+    assert_eq!(
+        tau.len(),
+        model.nv,
+        "stable PD: tau has length {}, the model nv {}",
+        tau.len(),
+        model.nv
+    );
     let mut s = std::mem::take(&mut data.pd);
     integrate(model, q, v, h, &mut s.q_pred);
     difference(model, q_target, &s.q_pred, &mut s.err);
@@ -93,7 +133,15 @@ fn spd_torques(model: &Model, data: &mut Data, q: &[f64], v: &[f64], q_target: &
     }
     let fext = std::mem::take(&mut data.fext);
     let added = with_contact.then(|| std::mem::take(&mut data.contact.added_inertia));
-    aba_from_kinematics(model, data, v, &s.rhs, Some(&fext), Some(&s.arm), added.as_deref());
+    aba_from_kinematics(
+        model,
+        data,
+        v,
+        &s.rhs,
+        Some(&fext),
+        Some(&s.arm),
+        added.as_deref(),
+    );
     data.fext = fext;
     if let Some(a) = added {
         data.contact.added_inertia = a;

@@ -10,7 +10,14 @@ use glam::DVec3;
 /// `data.tau`) that produce accelerations `a` at (q, v) under gravity, given
 /// optional external spatial forces `fext` per body (link frame).
 /// `rnea(q, v, 0)` is the bias vector `C(q, v)` (Coriolis, centrifugal, gravity).
-pub fn rnea<'a>(model: &Model, data: &'a mut Data, q: &[f64], v: &[f64], a: &[f64], fext: Option<&[Force]>) -> &'a [f64] {
+pub fn rnea<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    v: &[f64],
+    a: &[f64],
+    fext: Option<&[Force]>,
+) -> &'a [f64] {
     let a_world = Motion::new(DVec3::ZERO, -model.gravity);
     for (i, b) in model.bodies.iter().enumerate() {
         let x = model.joint_transform(i, q);
@@ -18,7 +25,10 @@ pub fn rnea<'a>(model: &Model, data: &'a mut Data, q: &[f64], v: &[f64], a: &[f6
         let vj = joint_velocity(&b.joint, &v[b.idx_v..]);
         let aj = joint_velocity(&b.joint, &a[b.idx_v..]);
         let (vp, ap) = match b.parent {
-            Some(p) => (x.motion_to_child(&data.vel[p]), x.motion_to_child(&data.c[p])),
+            Some(p) => (
+                x.motion_to_child(&data.vel[p]),
+                x.motion_to_child(&data.c[p]),
+            ),
             None => (Motion::ZERO, x.motion_to_child(&a_world)),
         };
         let vel = vp + vj;

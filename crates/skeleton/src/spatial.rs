@@ -12,7 +12,11 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 /// Skew-symmetric matrix `[v]×` with `[v]× w = v × w`.
 #[inline]
 pub fn skew(v: DVec3) -> DMat3 {
-    DMat3::from_cols(DVec3::new(0.0, v.z, -v.y), DVec3::new(-v.z, 0.0, v.x), DVec3::new(v.y, -v.x, 0.0))
+    DMat3::from_cols(
+        DVec3::new(0.0, v.z, -v.y),
+        DVec3::new(-v.z, 0.0, v.x),
+        DVec3::new(v.y, -v.x, 0.0),
+    )
 }
 
 /// Outer product `a bᵀ`.
@@ -42,7 +46,10 @@ pub struct Force {
 
 impl Motion {
     /// The zero motion.
-    pub const ZERO: Motion = Motion { w: DVec3::ZERO, v: DVec3::ZERO };
+    pub const ZERO: Motion = Motion {
+        w: DVec3::ZERO,
+        v: DVec3::ZERO,
+    };
 
     /// Builds a motion from its angular and linear parts.
     #[inline]
@@ -53,13 +60,19 @@ impl Motion {
     /// Spatial cross product for motions, `self ×ₘ m`.
     #[inline]
     pub fn cross_motion(&self, m: &Motion) -> Motion {
-        Motion { w: self.w.cross(m.w), v: self.w.cross(m.v) + self.v.cross(m.w) }
+        Motion {
+            w: self.w.cross(m.w),
+            v: self.w.cross(m.v) + self.v.cross(m.w),
+        }
     }
 
     /// Spatial cross product for forces, `self ×* f`.
     #[inline]
     pub fn cross_force(&self, f: &Force) -> Force {
-        Force { n: self.w.cross(f.n) + self.v.cross(f.f), f: self.w.cross(f.f) }
+        Force {
+            n: self.w.cross(f.n) + self.v.cross(f.f),
+            f: self.w.cross(f.f),
+        }
     }
 
     /// Power (scalar product) of this motion with a force, in W.
@@ -77,7 +90,10 @@ impl Motion {
 
 impl Force {
     /// The zero force.
-    pub const ZERO: Force = Force { n: DVec3::ZERO, f: DVec3::ZERO };
+    pub const ZERO: Force = Force {
+        n: DVec3::ZERO,
+        f: DVec3::ZERO,
+    };
 
     /// Builds a force from its moment and linear parts.
     #[inline]
@@ -98,14 +114,20 @@ macro_rules! spatial_ops {
             type Output = $t;
             #[inline]
             fn add(self, o: $t) -> $t {
-                $t { $a: self.$a + o.$a, $b: self.$b + o.$b }
+                $t {
+                    $a: self.$a + o.$a,
+                    $b: self.$b + o.$b,
+                }
             }
         }
         impl Sub for $t {
             type Output = $t;
             #[inline]
             fn sub(self, o: $t) -> $t {
-                $t { $a: self.$a - o.$a, $b: self.$b - o.$b }
+                $t {
+                    $a: self.$a - o.$a,
+                    $b: self.$b - o.$b,
+                }
             }
         }
         impl AddAssign for $t {
@@ -126,14 +148,20 @@ macro_rules! spatial_ops {
             type Output = $t;
             #[inline]
             fn neg(self) -> $t {
-                $t { $a: -self.$a, $b: -self.$b }
+                $t {
+                    $a: -self.$a,
+                    $b: -self.$b,
+                }
             }
         }
         impl Mul<f64> for $t {
             type Output = $t;
             #[inline]
             fn mul(self, s: f64) -> $t {
-                $t { $a: self.$a * s, $b: self.$b * s }
+                $t {
+                    $a: self.$a * s,
+                    $b: self.$b * s,
+                }
             }
         }
     };
@@ -162,7 +190,10 @@ impl Default for Transform {
 
 impl Transform {
     /// The identity transform.
-    pub const IDENTITY: Transform = Transform { rot: DMat3::IDENTITY, pos: DVec3::ZERO };
+    pub const IDENTITY: Transform = Transform {
+        rot: DMat3::IDENTITY,
+        pos: DVec3::ZERO,
+    };
 
     /// Builds a transform from an orientation and a position.
     #[inline]
@@ -174,14 +205,20 @@ impl Transform {
     /// child's pose in this frame (`self`) and the grandchild's pose in the child.
     #[inline]
     pub fn compose(&self, child: &Transform) -> Transform {
-        Transform { rot: self.rot * child.rot, pos: self.pos + self.rot * child.pos }
+        Transform {
+            rot: self.rot * child.rot,
+            pos: self.pos + self.rot * child.pos,
+        }
     }
 
     /// The inverse transform (parent pose in the child frame).
     #[inline]
     pub fn inverse(&self) -> Transform {
         let rt = self.rot.transpose();
-        Transform { rot: rt, pos: -(rt * self.pos) }
+        Transform {
+            rot: rt,
+            pos: -(rt * self.pos),
+        }
     }
 
     /// Maps a point from child to parent coordinates.
@@ -200,28 +237,40 @@ impl Transform {
     #[inline]
     pub fn motion_to_child(&self, m: &Motion) -> Motion {
         let rt = self.rot.transpose();
-        Motion { w: rt * m.w, v: rt * (m.v - self.pos.cross(m.w)) }
+        Motion {
+            w: rt * m.w,
+            v: rt * (m.v - self.pos.cross(m.w)),
+        }
     }
 
     /// Expresses a child-frame motion in the parent frame (`X⁻¹ m`).
     #[inline]
     pub fn motion_to_parent(&self, m: &Motion) -> Motion {
         let w = self.rot * m.w;
-        Motion { w, v: self.rot * m.v + self.pos.cross(w) }
+        Motion {
+            w,
+            v: self.rot * m.v + self.pos.cross(w),
+        }
     }
 
     /// Expresses a child-frame force in the parent frame (`Xᵀ f`).
     #[inline]
     pub fn force_to_parent(&self, f: &Force) -> Force {
         let ff = self.rot * f.f;
-        Force { n: self.rot * f.n + self.pos.cross(ff), f: ff }
+        Force {
+            n: self.rot * f.n + self.pos.cross(ff),
+            f: ff,
+        }
     }
 
     /// Expresses a parent-frame force in the child frame (`X* f`).
     #[inline]
     pub fn force_to_child(&self, f: &Force) -> Force {
         let rt = self.rot.transpose();
-        Force { n: rt * (f.n - self.pos.cross(f.f)), f: rt * f.f }
+        Force {
+            n: rt * (f.n - self.pos.cross(f.f)),
+            f: rt * f.f,
+        }
     }
 }
 
@@ -243,13 +292,20 @@ impl RigidInertia {
     #[inline]
     pub fn mul_motion(&self, m: &Motion) -> Force {
         let p = (m.v + m.w.cross(self.com)) * self.mass;
-        Force { n: self.inertia_com * m.w + self.com.cross(p), f: p }
+        Force {
+            n: self.inertia_com * m.w + self.com.cross(p),
+            f: p,
+        }
     }
 
     /// The same inertia as a general symmetric 6×6 block matrix.
     pub fn to_matrix(&self) -> SpatialMatrix {
         let cx = skew(self.com);
-        SpatialMatrix { a: self.inertia_com - cx * cx * self.mass, b: cx * self.mass, c: DMat3::from_diagonal(DVec3::splat(self.mass)) }
+        SpatialMatrix {
+            a: self.inertia_com - cx * cx * self.mass,
+            b: cx * self.mass,
+            c: DMat3::from_diagonal(DVec3::splat(self.mass)),
+        }
     }
 
     /// Kinetic energy `½ mᵀ I m`, J.
@@ -277,13 +333,20 @@ impl OriginInertia {
     /// From mass, centre of mass and inertia about the centre of mass.
     pub fn from_rigid(r: &RigidInertia) -> Self {
         let cx = skew(r.com);
-        OriginInertia { mass: r.mass, h: r.com * r.mass, i_o: r.inertia_com - cx * cx * r.mass }
+        OriginInertia {
+            mass: r.mass,
+            h: r.com * r.mass,
+            i_o: r.inertia_com - cx * cx * r.mass,
+        }
     }
 
     /// Momentum `I m` of a motion.
     #[inline]
     pub fn mul_motion(&self, m: &Motion) -> Force {
-        Force { n: self.i_o * m.w + self.h.cross(m.v), f: m.v * self.mass - self.h.cross(m.w) }
+        Force {
+            n: self.i_o * m.w + self.h.cross(m.v),
+            f: m.v * self.mass - self.h.cross(m.w),
+        }
     }
 
     /// Re-expresses a child-frame inertia in the parent frame (`x`: the child's pose in the parent).
@@ -292,8 +355,15 @@ impl OriginInertia {
         let (r, p) = (x.rot, x.pos);
         let rh = r * self.h;
         let diag = self.mass * p.length_squared() + 2.0 * p.dot(rh);
-        let i_o = r * self.i_o * r.transpose() + DMat3::from_diagonal(DVec3::splat(diag)) - outer(p, p) * self.mass - outer(rh, p) - outer(p, rh);
-        OriginInertia { mass: self.mass, h: rh + p * self.mass, i_o }
+        let i_o = r * self.i_o * r.transpose() + DMat3::from_diagonal(DVec3::splat(diag))
+            - outer(p, p) * self.mass
+            - outer(rh, p)
+            - outer(p, rh);
+        OriginInertia {
+            mass: self.mass,
+            h: rh + p * self.mass,
+            i_o,
+        }
     }
 }
 
@@ -327,12 +397,19 @@ impl Default for SpatialMatrix {
 
 impl SpatialMatrix {
     /// The zero matrix.
-    pub const ZERO: SpatialMatrix = SpatialMatrix { a: DMat3::ZERO, b: DMat3::ZERO, c: DMat3::ZERO };
+    pub const ZERO: SpatialMatrix = SpatialMatrix {
+        a: DMat3::ZERO,
+        b: DMat3::ZERO,
+        c: DMat3::ZERO,
+    };
 
     /// Matrix–motion product.
     #[inline]
     pub fn mul_motion(&self, m: &Motion) -> Force {
-        Force { n: self.a * m.w + self.b * m.v, f: self.b.transpose() * m.w + self.c * m.v }
+        Force {
+            n: self.a * m.w + self.b * m.v,
+            f: self.b.transpose() * m.w + self.c * m.v,
+        }
     }
 
     /// Re-expresses a child-frame inertia in the parent frame, `Xᵀ I X`,
@@ -347,7 +424,11 @@ impl SpatialMatrix {
         let px = skew(x.pos);
         let pxc = px * c;
         let bpx = b * px;
-        SpatialMatrix { a: a - bpx - bpx.transpose() - pxc * px, b: b + pxc, c }
+        SpatialMatrix {
+            a: a - bpx - bpx.transpose() - pxc * px,
+            b: b + pxc,
+            c,
+        }
     }
 }
 
@@ -355,7 +436,11 @@ impl Add for SpatialMatrix {
     type Output = SpatialMatrix;
     #[inline]
     fn add(self, o: SpatialMatrix) -> SpatialMatrix {
-        SpatialMatrix { a: self.a + o.a, b: self.b + o.b, c: self.c + o.c }
+        SpatialMatrix {
+            a: self.a + o.a,
+            b: self.b + o.b,
+            c: self.c + o.c,
+        }
     }
 }
 
@@ -392,7 +477,10 @@ mod tests {
 
     #[test]
     fn transform_duality() {
-        let x = Transform::new(exp_so3(DVec3::new(0.3, -0.2, 0.9)), DVec3::new(0.1, 0.5, -0.3));
+        let x = Transform::new(
+            exp_so3(DVec3::new(0.3, -0.2, 0.9)),
+            DVec3::new(0.1, 0.5, -0.3),
+        );
         let m = Motion::new(DVec3::new(1.0, 2.0, -0.5), DVec3::new(-0.3, 0.2, 0.7));
         let f = Force::new(DVec3::new(0.4, -1.0, 2.0), DVec3::new(3.0, 0.1, -0.2));
         // Power is frame independent: (X m)·(X* f) = m·f.
@@ -407,15 +495,24 @@ mod tests {
 
     #[test]
     fn inertia_to_parent_matches_transforms() {
-        let x = Transform::new(exp_so3(DVec3::new(-0.7, 0.2, 0.4)), DVec3::new(0.3, -0.1, 0.25));
-        let body = RigidInertia { mass: 2.5, com: DVec3::new(0.05, -0.2, 0.01), inertia_com: DMat3::from_diagonal(DVec3::new(0.03, 0.01, 0.02)) };
+        let x = Transform::new(
+            exp_so3(DVec3::new(-0.7, 0.2, 0.4)),
+            DVec3::new(0.3, -0.1, 0.25),
+        );
+        let body = RigidInertia {
+            mass: 2.5,
+            com: DVec3::new(0.05, -0.2, 0.01),
+            inertia_com: DMat3::from_diagonal(DVec3::new(0.03, 0.01, 0.02)),
+        };
         let ip = body.to_matrix().to_parent(&x);
         let m = Motion::new(DVec3::new(0.2, -1.0, 0.5), DVec3::new(1.0, 0.3, -0.4));
         // Xᵀ I X m computed two ways.
         let direct = x.force_to_parent(&body.mul_motion(&x.motion_to_child(&m)));
         let via = ip.mul_motion(&m);
         assert!(close(direct.n, via.n) && close(direct.f, via.f));
-        let oi = OriginInertia::from_rigid(&body).to_parent(&x).mul_motion(&m);
+        let oi = OriginInertia::from_rigid(&body)
+            .to_parent(&x)
+            .mul_motion(&m);
         assert!(close(oi.n, via.n) && close(oi.f, via.f));
         let dm = body.to_matrix().mul_motion(&m);
         let dr = body.mul_motion(&m);

@@ -63,7 +63,9 @@ pub enum SimError {
         value: f64,
     },
     /// A velocity exceeded `max_speed`: the simulation blew up.
-    #[error("simulation exploded: velocity {value} at DoF {dof} ({dof_name}, body '{body}') exceeds {limit}")]
+    #[error(
+        "simulation exploded: velocity {value} at DoF {dof} ({dof_name}, body '{body}') exceeds {limit}"
+    )]
     Exploded {
         /// Body name.
         body: String,
@@ -89,7 +91,13 @@ pub enum SimError {
 }
 
 fn non_finite(model: &Model, quantity: &'static str, dof: usize, value: f64) -> SimError {
-    SimError::NonFinite { quantity, body: model.bodies[model.dof_body[dof]].name.clone(), dof, dof_name: model.dof_name(dof), value }
+    SimError::NonFinite {
+        quantity,
+        body: model.bodies[model.dof_body[dof]].name.clone(),
+        dof,
+        dof_name: model.dof_name(dof),
+        value,
+    }
 }
 
 /// Checks that `v` is finite and below `max_speed`, and `q` finite.
@@ -126,7 +134,15 @@ pub fn check_state(model: &Model, q: &[f64], v: &[f64], max_speed: f64) -> Resul
 /// step's contact forces (`data.contact.bodies`, and in `data.fext` with the
 /// caller's) and passive forces (`data.tau_passive`). On error (q, v) are left
 /// as they were before the step.
-pub fn step(model: &Model, data: &mut Data, q: &mut [f64], v: &mut [f64], tau: &[f64], fext: Option<&[Force]>, cfg: &StepConfig) -> Result<(), SimError> {
+pub fn step(
+    model: &Model,
+    data: &mut Data,
+    q: &mut [f64],
+    v: &mut [f64],
+    tau: &[f64],
+    fext: Option<&[Force]>,
+    cfg: &StepConfig,
+) -> Result<(), SimError> {
     prepare_step(model, data, q, v, fext, cfg)?;
     finish_step(model, data, q, v, tau, cfg)
 }
@@ -134,16 +150,31 @@ pub fn step(model: &Model, data: &mut Data, q: &mut [f64], v: &mut [f64], tau: &
 /// Stages 1–3 of a step: kinematics, external and contact forces, passive
 /// forces. Controllers that need the step's forces (stable PD, muscle
 /// coordination) run between this and [`finish_step`].
-pub fn prepare_step(model: &Model, data: &mut Data, q: &[f64], v: &[f64], fext: Option<&[Force]>, cfg: &StepConfig) -> Result<(), SimError> {
+pub fn prepare_step(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    v: &[f64],
+    fext: Option<&[Force]>,
+    cfg: &StepConfig,
+) -> Result<(), SimError> {
     for (what, got, expected) in [("q", q.len(), model.nq), ("v", v.len(), model.nv)] {
         if got != expected {
-            return Err(SimError::Shape { what, got, expected });
+            return Err(SimError::Shape {
+                what,
+                got,
+                expected,
+            });
         }
     }
     if let Some(f) = fext
         && f.len() != model.nbodies()
     {
-        return Err(SimError::Shape { what: "fext", got: f.len(), expected: model.nbodies() });
+        return Err(SimError::Shape {
+            what: "fext",
+            got: f.len(),
+            expected: model.nbodies(),
+        });
     }
     check_state(model, q, v, f64::INFINITY)?;
     // 1. Kinematics.
@@ -157,17 +188,36 @@ pub fn prepare_step(model: &Model, data: &mut Data, q: &[f64], v: &[f64], fext: 
         prepare_contact(data, ground, &cfg.contact, model.gravity, cfg.h);
     }
     // 3. Passive forces and their implicit armature.
-    passive_forces(model, q, v, cfg.h, cfg.limits.as_ref(), &mut data.tau_passive, &mut data.armature);
+    passive_forces(
+        model,
+        q,
+        v,
+        cfg.h,
+        cfg.limits.as_ref(),
+        &mut data.tau_passive,
+        &mut data.armature,
+    );
     Ok(())
 }
 
 /// Stages 4–6 of a step set up by [`prepare_step`] with the same (q, v) and
 /// `cfg`: forward dynamics under joint forces `tau`, contact forces,
 /// integration and the state check.
-pub fn finish_step(model: &Model, data: &mut Data, q: &mut [f64], v: &mut [f64], tau: &[f64], cfg: &StepConfig) -> Result<(), SimError> {
+pub fn finish_step(
+    model: &Model,
+    data: &mut Data,
+    q: &mut [f64],
+    v: &mut [f64],
+    tau: &[f64],
+    cfg: &StepConfig,
+) -> Result<(), SimError> {
     let nv = model.nv;
     if tau.len() != nv {
-        return Err(SimError::Shape { what: "tau", got: tau.len(), expected: nv });
+        return Err(SimError::Shape {
+            what: "tau",
+            got: tau.len(),
+            expected: nv,
+        });
     }
     if let Some(k) = tau.iter().position(|t| !t.is_finite()) {
         return Err(non_finite(model, "joint force", k, tau[k]));
@@ -179,8 +229,19 @@ pub fn finish_step(model: &Model, data: &mut Data, q: &mut [f64], v: &mut [f64],
     // 4. Forward dynamics, then the actual contact forces.
     let fext_all = std::mem::take(&mut data.fext);
     let armature = std::mem::take(&mut data.armature);
-    let added = cfg.ground.is_some().then(|| std::mem::take(&mut data.contact.added_inertia));
-    aba_from_kinematics(model, data, v, &rhs, Some(&fext_all), Some(&armature), added.as_deref());
+    let added = cfg
+        .ground
+        .is_some()
+        .then(|| std::mem::take(&mut data.contact.added_inertia));
+    aba_from_kinematics(
+        model,
+        data,
+        v,
+        &rhs,
+        Some(&fext_all),
+        Some(&armature),
+        added.as_deref(),
+    );
     data.fext = fext_all;
     data.armature = armature;
     data.scratch_nv = rhs;
@@ -191,7 +252,10 @@ pub fn finish_step(model: &Model, data: &mut Data, q: &mut [f64], v: &mut [f64],
         data.c = acc;
     }
     // 5. Semi-implicit Euler on the manifold.
-    let (mut q_new, mut v_new) = (std::mem::take(&mut data.next_q), std::mem::take(&mut data.next_v));
+    let (mut q_new, mut v_new) = (
+        std::mem::take(&mut data.next_q),
+        std::mem::take(&mut data.next_v),
+    );
     v_new.copy_from_slice(v);
     for (x, a) in v_new.iter_mut().zip(&data.ddq) {
         *x += cfg.h * a;

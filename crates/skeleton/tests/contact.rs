@@ -10,7 +10,12 @@ use skeleton::*;
 fn place_on_ground(model: &Model, q: &mut [f64]) {
     let mut data = Data::new(model);
     forward_kinematics_positions(model, &mut data, q);
-    let lowest = data.contact.points.iter().map(|p| data.pose[p.body].point_to_parent(p.local).y).fold(f64::INFINITY, f64::min);
+    let lowest = data
+        .contact
+        .points
+        .iter()
+        .map(|p| data.pose[p.body].point_to_parent(p.local).y)
+        .fold(f64::INFINITY, f64::min);
     q[1] -= lowest;
 }
 
@@ -25,7 +30,11 @@ struct StandResult {
 fn stand(model: &Model, seconds: f64, gain_scale: f64) -> StandResult {
     let mut model = model.clone();
     model.dofs.kp.iter_mut().for_each(|k| *k *= gain_scale);
-    model.dofs.kv.iter_mut().for_each(|k| *k *= gain_scale.sqrt());
+    model
+        .dofs
+        .kv
+        .iter_mut()
+        .for_each(|k| *k *= gain_scale.sqrt());
     let mut data = Data::new(&model);
     let mut q = model.neutral();
     place_on_ground(&model, &mut q);
@@ -51,7 +60,13 @@ fn stand(model: &Model, seconds: f64, gain_scale: f64) -> StandResult {
             for (a, b) in now.iter().zip(start.iter()) {
                 drift = drift.max(DVec3::new(a.x - b.x, 0.0, a.z - b.z).length());
             }
-            max_pen = max_pen.max(data.contact.bodies.iter().map(|b| b.max_penetration).fold(0.0, f64::max));
+            max_pen = max_pen.max(
+                data.contact
+                    .bodies
+                    .iter()
+                    .map(|b| b.max_penetration)
+                    .fold(0.0, f64::max),
+            );
             let mut e = vec![0.0; model.nv];
             difference(&model, &target, &q, &mut e);
             joint_err = joint_err.max(e[6..].iter().fold(0.0f64, |m, x| m.max(x.abs())));
@@ -63,7 +78,13 @@ fn stand(model: &Model, seconds: f64, gain_scale: f64) -> StandResult {
             support = data.contact.total_force().y / (model.total_mass() * 9.81);
         }
     }
-    StandResult { max_penetration: max_pen, foot_drift: drift, max_joint_error: joint_err, max_pose_change: pose_change, support }
+    StandResult {
+        max_penetration: max_pen,
+        foot_drift: drift,
+        max_joint_error: joint_err,
+        max_pose_change: pose_change,
+        support,
+    }
 }
 
 /// The 72.9 kg GaitNet skeleton (or the built-in humanoid without the shared
@@ -98,11 +119,27 @@ fn check_standing(name: &str, model: &Model) {
         r.max_pose_change,
         r.support
     );
-    assert!(r.max_penetration <= 5e-3, "{name}: penetration {}", r.max_penetration);
+    assert!(
+        r.max_penetration <= 5e-3,
+        "{name}: penetration {}",
+        r.max_penetration
+    );
     assert!(r.foot_drift <= 1e-3, "{name}: foot drift {}", r.foot_drift);
-    assert!(r.max_joint_error < 0.1, "{name}: PD sag {} rad", r.max_joint_error);
-    assert!(r.max_pose_change < 0.05, "{name}: pose not held ({})", r.max_pose_change);
-    assert!((r.support - 1.0).abs() < 0.02, "{name}: ground carries {} body weights", r.support);
+    assert!(
+        r.max_joint_error < 0.1,
+        "{name}: PD sag {} rad",
+        r.max_joint_error
+    );
+    assert!(
+        r.max_pose_change < 0.05,
+        "{name}: pose not held ({})",
+        r.max_pose_change
+    );
+    assert!(
+        (r.support - 1.0).abs() < 0.02,
+        "{name}: ground carries {} body weights",
+        r.support
+    );
 }
 
 fn box_model() -> Model {
@@ -110,12 +147,29 @@ fn box_model() -> Model {
     let spec = BodySpec {
         name: "box".into(),
         parent: None,
-        joint: JointSpec { kind: "free".into(), axis: None, placement: id, lower: vec![], upper: vec![], kp: vec![], kv: vec![], damping: 0.0 },
+        joint: JointSpec {
+            kind: "free".into(),
+            axis: None,
+            placement: id,
+            lower: vec![],
+            upper: vec![],
+            kp: vec![],
+            kv: vec![],
+            damping: 0.0,
+        },
         mass: 2.0,
         com: [0.0; 3],
         inertia: None,
-        solid: Some(SolidSpec { shape: Solid::Box { size: [0.2, 0.1, 0.3] }, pose: id }),
-        contact_boxes: vec![BoxSpec { size: [0.2, 0.1, 0.3], pose: id }],
+        solid: Some(SolidSpec {
+            shape: Solid::Box {
+                size: [0.2, 0.1, 0.3],
+            },
+            pose: id,
+        }),
+        contact_boxes: vec![BoxSpec {
+            size: [0.2, 0.1, 0.3],
+            pose: id,
+        }],
         mesh: None,
     };
     Model::from_specs(&[spec], DVec3::new(0.0, -9.81, 0.0), "<box>").unwrap()
@@ -127,7 +181,14 @@ fn slide(mu: f64, angle: f64, t: f64) -> (f64, f64) {
     let model = box_model();
     let mut data = Data::new(&model);
     let ground = Ground::inclined(angle);
-    let cfg = StepConfig { ground: Some(ground), contact: ContactParams { friction: mu, ..Default::default() }, ..Default::default() };
+    let cfg = StepConfig {
+        ground: Some(ground),
+        contact: ContactParams {
+            friction: mu,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
     // Box axes aligned with the slope: rotate about x by `angle`.
     let r = DMat3::from_axis_angle(DVec3::X, angle);
     let quat = glam::DQuat::from_mat3(&r);
@@ -166,5 +227,8 @@ fn box_slides_on_slope_with_mu_02() {
     // With s(t) = v0 t + a t²/2 from the same start: a = (s(2t) − 2 s(t)) / t².
     let a = (d2 - 2.0 * d1) / (t * t);
     eprintln!("μ = 0.2 on 20°: measured a = {a:.4} m/s², expected {model_a:.4}");
-    assert!((a - model_a).abs() <= 0.05 * model_a, "a = {a}, expected {model_a}");
+    assert!(
+        (a - model_a).abs() <= 0.05 * model_a,
+        "a = {a}, expected {model_a}"
+    );
 }

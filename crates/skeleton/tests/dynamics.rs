@@ -11,7 +11,10 @@ fn models() -> Vec<(String, Model)> {
     let mut rng = SplitMix64::new(7);
     for k in 0..5 {
         let n = 3 + (rng.next_u64() % 28) as usize;
-        out.push((format!("random tree {k} ({n} bodies)"), random_tree(&mut rng, n)));
+        out.push((
+            format!("random tree {k} ({n} bodies)"),
+            random_tree(&mut rng, n),
+        ));
     }
     out
 }
@@ -45,7 +48,8 @@ fn check_aba_against_crba_and_rnea(models: Vec<(String, Model)>) {
             // CRBA⁻¹ (τ − RNEA(q, v, 0, fext)).
             let bias = rnea(&model, &mut data, &q, &v, &vec![0.0; nv], Some(&fext)).to_vec();
             crba(&model, &mut data, &q);
-            factorize_mass_matrix(&model, &mut data, &[]).expect("mass matrix is positive definite");
+            factorize_mass_matrix(&model, &mut data, &[])
+                .expect("mass matrix is positive definite");
             let mut x: Vec<f64> = tau.iter().zip(&bias).map(|(t, b)| t - b).collect();
             solve_mass_matrix(&model, &data, &mut x);
             let e1 = rel_err(&qdd, &x);
@@ -54,7 +58,10 @@ fn check_aba_against_crba_and_rnea(models: Vec<(String, Model)>) {
             let e2 = rel_err(&tau_back, &tau);
             worst = (worst.0.max(e1), worst.1.max(e2));
         }
-        eprintln!("{name}: max rel err ABA vs CRBA solve {:.2e}, RNEA(ABA) vs tau {:.2e}", worst.0, worst.1);
+        eprintln!(
+            "{name}: max rel err ABA vs CRBA solve {:.2e}, RNEA(ABA) vs tau {:.2e}",
+            worst.0, worst.1
+        );
         assert!(worst.0 <= 1e-9 && worst.1 <= 1e-9, "{name}: {worst:?}");
     }
 }
@@ -72,7 +79,11 @@ fn crba_is_symmetric_and_matches_rnea_columns() {
     for j in 0..nv {
         let mut e = vec![0.0; nv];
         e[j] = 1.0;
-        let col: Vec<f64> = rnea(&model, &mut data, &q, &zero, &e, None).iter().zip(&g).map(|(a, b)| a - b).collect();
+        let col: Vec<f64> = rnea(&model, &mut data, &q, &zero, &e, None)
+            .iter()
+            .zip(&g)
+            .map(|(a, b)| a - b)
+            .collect();
         for i in 0..nv {
             assert!((m[i * nv + j] - col[i]).abs() < 1e-10, "M[{i},{j}]");
             assert!((m[i * nv + j] - m[j * nv + i]).abs() < 1e-12);
@@ -99,7 +110,10 @@ fn check_free_fall(models: Vec<(String, Model)>) {
             let qdd = aba(&model, &mut data, &q, &v, &tau, None).to_vec();
             forward_kinematics_acceleration(&model, &mut data, &q, &v, &qdd);
             let a = center_of_mass_acceleration(&model, &data);
-            assert!((a - model.gravity).length() < 1e-10, "{name}: COM acceleration {a:?}");
+            assert!(
+                (a - model.gravity).length() < 1e-10,
+                "{name}: COM acceleration {a:?}"
+            );
         }
     }
 }
@@ -148,16 +162,33 @@ fn drift_without_gravity(model: &Model, h: f64, steps: usize) -> (f64, f64, f64)
     let mut rng = SplitMix64::new(9);
     let mut q = random_configuration(&model, &mut rng, 1.0);
     let mut v = random_vector(&mut rng, model.nv, 1.0);
-    let cfg = StepConfig { h, ground: None, limits: None, ..Default::default() };
+    let cfg = StepConfig {
+        h,
+        ground: None,
+        limits: None,
+        ..Default::default()
+    };
     forward_kinematics(&model, &mut data, &q, &v);
-    let (p0, l0, k0) = (momentum(&model, &data).f, angular_momentum_about_com(&model, &data), kinetic_energy(&model, &data));
+    let (p0, l0, k0) = (
+        momentum(&model, &data).f,
+        angular_momentum_about_com(&model, &data),
+        kinetic_energy(&model, &data),
+    );
     let tau = vec![0.0; model.nv];
     for _ in 0..steps {
         step(&model, &mut data, &mut q, &mut v, &tau, None, &cfg).unwrap();
     }
     forward_kinematics(&model, &mut data, &q, &v);
-    let (p1, l1, k1) = (momentum(&model, &data).f, angular_momentum_about_com(&model, &data), kinetic_energy(&model, &data));
-    ((p1 - p0).length() / p0.length(), (l1 - l0).length() / l0.length(), (k1 - k0).abs() / k0)
+    let (p1, l1, k1) = (
+        momentum(&model, &data).f,
+        angular_momentum_about_com(&model, &data),
+        kinetic_energy(&model, &data),
+    );
+    (
+        (p1 - p0).length() / p0.length(),
+        (l1 - l0).length() / l0.length(),
+        (k1 - k0).abs() / k0,
+    )
 }
 
 /// Without gravity, contact or damping, momentum and kinetic energy are
@@ -181,7 +212,11 @@ fn check_drift_order(models: Vec<(String, Model)>) {
         );
         for (x, y) in [(a.0, b.0), (a.1, b.1), (a.2, b.2)] {
             assert!(x < 1e-2, "{name}: drift {x}");
-            assert!((x / y - 2.0).abs() < 0.2, "{name}: drift ratio {} is not first order", x / y);
+            assert!(
+                (x / y - 2.0).abs() < 0.2,
+                "{name}: drift ratio {} is not first order",
+                x / y
+            );
         }
     }
 }
@@ -190,7 +225,12 @@ fn check_drift_order(models: Vec<(String, Model)>) {
 /// (alternating with revolute ones), pinned at the top.
 fn pendulum_chain(n: usize) -> Model {
     use skeleton::model::{JointSpec, PoseSpec, Solid, SolidSpec};
-    let pose = |y: f64| PoseSpec::from_transform(&Transform::new(glam::DMat3::IDENTITY, DVec3::new(0.0, y, 0.0)));
+    let pose = |y: f64| {
+        PoseSpec::from_transform(&Transform::new(
+            glam::DMat3::IDENTITY,
+            DVec3::new(0.0, y, 0.0),
+        ))
+    };
     let specs: Vec<BodySpec> = (0..n)
         .map(|i| BodySpec {
             name: format!("link{i}"),
@@ -208,7 +248,12 @@ fn pendulum_chain(n: usize) -> Model {
             mass: 1.0,
             com: [0.0, -0.15, 0.0],
             inertia: None,
-            solid: Some(SolidSpec { shape: Solid::Box { size: [0.08, 0.3, 0.08] }, pose: pose(-0.15) }),
+            solid: Some(SolidSpec {
+                shape: Solid::Box {
+                    size: [0.08, 0.3, 0.08],
+                },
+                pose: pose(-0.15),
+            }),
             contact_boxes: vec![],
             mesh: None,
         })
@@ -221,7 +266,12 @@ fn max_energy_error(model: &Model, h: f64, seconds: f64) -> (f64, f64) {
     let mut rng = SplitMix64::new(21);
     let mut q = random_configuration(model, &mut rng, 1.0);
     let mut v = random_vector(&mut rng, model.nv, 1.0);
-    let cfg = StepConfig { h, ground: None, limits: None, ..Default::default() };
+    let cfg = StepConfig {
+        h,
+        ground: None,
+        limits: None,
+        ..Default::default()
+    };
     let tau = vec![0.0; model.nv];
     forward_kinematics(model, &mut data, &q, &v);
     let e0 = kinetic_energy(model, &data) + potential_energy(model, &data);
@@ -254,7 +304,10 @@ fn energy_error_bounded_under_gravity() {
     eprintln!(
         "double pendulum: max |ΔE| over 10 s: {e480:.3e} J at 480 Hz, {e960:.3e} J at 960 Hz; max kinetic energy {kmax:.3e} J, energy scale {scale:.2} J"
     );
-    assert!(e480 / scale < 5e-2, "energy error {e480} J vs scale {scale} J");
+    assert!(
+        e480 / scale < 5e-2,
+        "energy error {e480} J vs scale {scale} J"
+    );
     assert!(e960 < 0.6 * e480, "energy error does not shrink with h");
 }
 

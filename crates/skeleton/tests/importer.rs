@@ -13,7 +13,11 @@ fn gaitnet_skeleton_loads() {
     assert_eq!(model.nq, 71);
     assert_eq!(model.nv, 56);
     assert_eq!(model.n_actuated(), 50);
-    assert!((model.total_mass() - 72.9).abs() < 1e-9, "mass {}", model.total_mass());
+    assert!(
+        (model.total_mass() - 72.9).abs() < 1e-9,
+        "mass {}",
+        model.total_mass()
+    );
     // The neutral configuration reproduces the file's zero pose.
     let mut data = Data::new(&model);
     forward_kinematics_positions(&model, &mut data, &model.neutral());
@@ -36,7 +40,10 @@ fn femur_dof(model: &Model) -> usize {
 fn json_round_trip_preserves_the_model() {
     let model = builtin::humanoid();
     let text = ModelFile::from_model(&model).to_json();
-    let back = ModelFile::parse(&text, "mem.json").unwrap().to_model("mem.json").unwrap();
+    let back = ModelFile::parse(&text, "mem.json")
+        .unwrap()
+        .to_model("mem.json")
+        .unwrap();
     assert_eq!(back.nv, model.nv);
     let mut rng = SplitMix64::new(1);
     let (mut d1, mut d2) = (Data::new(&model), Data::new(&back));
@@ -68,7 +75,9 @@ const GOOD: &str = r#"<Skeleton name="T">
 </Skeleton>"#;
 
 fn err(text: &str) -> String {
-    parse_mass_skeleton(text, "broken.xml", &Default::default()).expect_err("must fail").to_string()
+    parse_mass_skeleton(text, "broken.xml", &Default::default())
+        .expect_err("must fail")
+        .to_string()
 }
 
 #[test]
@@ -81,20 +90,54 @@ fn small_file_loads() {
 #[test]
 fn broken_files_give_named_errors() {
     let cases = [
-        (GOOD.replace("mass=\"3.0\"", "mass=\"-3\""), ["broken.xml", "Node 'Leg' / Body", "mass", "-3"].as_slice()),
-        (GOOD.replace("mass=\"3.0\"", "mass=\"abc\""), &["Node 'Leg' / Body", "mass", "'abc'"]),
-        (GOOD.replace("parent=\"Root\"", "parent=\"Nope\""), &["Node 'Leg'", "parent", "Nope"]),
-        (GOOD.replace("type=\"Revolute\"", "type=\"Planar\""), &["Node 'Leg' / Joint", "type", "Planar"]),
-        (GOOD.replace("axis=\"1 0 0\" ", ""), &["Node 'Leg' / Joint", "axis", "missing"]),
-        (GOOD.replace("translation=\"0 0.7 0\"", "translation=\"0 0.7\""), &["Transformation", "translation", "expected 3"]),
         (
-            GOOD.replace("linear=\"1 0 0 0 1 0 0 0 1\" translation=\"0 0.9 0\"", "linear=\"1 0 0 0 0 0 0 0 1\" translation=\"0 0.9 0\""),
+            GOOD.replace("mass=\"3.0\"", "mass=\"-3\""),
+            ["broken.xml", "Node 'Leg' / Body", "mass", "-3"].as_slice(),
+        ),
+        (
+            GOOD.replace("mass=\"3.0\"", "mass=\"abc\""),
+            &["Node 'Leg' / Body", "mass", "'abc'"],
+        ),
+        (
+            GOOD.replace("parent=\"Root\"", "parent=\"Nope\""),
+            &["Node 'Leg'", "parent", "Nope"],
+        ),
+        (
+            GOOD.replace("type=\"Revolute\"", "type=\"Planar\""),
+            &["Node 'Leg' / Joint", "type", "Planar"],
+        ),
+        (
+            GOOD.replace("axis=\"1 0 0\" ", ""),
+            &["Node 'Leg' / Joint", "axis", "missing"],
+        ),
+        (
+            GOOD.replace("translation=\"0 0.7 0\"", "translation=\"0 0.7\""),
+            &["Transformation", "translation", "expected 3"],
+        ),
+        (
+            GOOD.replace(
+                "linear=\"1 0 0 0 1 0 0 0 1\" translation=\"0 0.9 0\"",
+                "linear=\"1 0 0 0 0 0 0 0 1\" translation=\"0 0.9 0\"",
+            ),
             &["Transformation", "linear", "singular"],
         ),
-        (GOOD.replace("kp=\"100\"", "kp=\"100 3\""), &["Joint", "kp", "expected 1 or 1"]),
-        (GOOD.replace("lower=\"-1\"", "lower=\"2\""), &["Leg", "lower", "lower 2 > upper 1"]),
-        (GOOD.replace("</Skeleton>", ""), &["broken.xml", "XML error"]),
-        (GOOD.replace("<Skeleton name=\"T\">", "<Skelet name=\"T\">").replace("</Skeleton>", "</Skelet>"), &["<Skelet>", "root element"]),
+        (
+            GOOD.replace("kp=\"100\"", "kp=\"100 3\""),
+            &["Joint", "kp", "expected 1 or 1"],
+        ),
+        (
+            GOOD.replace("lower=\"-1\"", "lower=\"2\""),
+            &["Leg", "lower", "lower 2 > upper 1"],
+        ),
+        (
+            GOOD.replace("</Skeleton>", ""),
+            &["broken.xml", "XML error"],
+        ),
+        (
+            GOOD.replace("<Skeleton name=\"T\">", "<Skelet name=\"T\">")
+                .replace("</Skeleton>", "</Skelet>"),
+            &["<Skelet>", "root element"],
+        ),
     ];
     for (text, needles) in cases {
         let e = err(&text);
@@ -108,11 +151,22 @@ fn broken_files_give_named_errors() {
 fn bad_json_gives_named_errors() {
     let model = builtin::humanoid();
     let good = ModelFile::from_model(&model).to_json();
-    let e = ModelFile::parse(&good.replacen("\"mass\": ", "\"mas\": ", 1), "m.json").unwrap_err().to_string();
+    let e = ModelFile::parse(&good.replacen("\"mass\": ", "\"mas\": ", 1), "m.json")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("m.json") && e.contains("mas"), "{e}");
     let bad_mass = good.replacen("\"mass\": 8.", "\"mass\": -8.", 1);
-    let e = ModelFile::parse(&bad_mass, "m.json").unwrap().to_model("m.json").unwrap_err().to_string();
-    assert!(e.contains("body 'Pelvis'") && e.contains("mass") && e.contains("-8"), "{e}");
-    let e = ModelFile::parse(&good.replace("\"version\": 1", "\"version\": 9"), "m.json").unwrap_err().to_string();
+    let e = ModelFile::parse(&bad_mass, "m.json")
+        .unwrap()
+        .to_model("m.json")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("body 'Pelvis'") && e.contains("mass") && e.contains("-8"),
+        "{e}"
+    );
+    let e = ModelFile::parse(&good.replace("\"version\": 1", "\"version\": 9"), "m.json")
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("version") && e.contains('9'), "{e}");
 }

@@ -7,7 +7,9 @@ use skeleton::*;
 
 fn mat_vec(j: &[f64], rows: usize, v: &[f64]) -> Vec<f64> {
     let n = v.len();
-    (0..rows).map(|r| (0..n).map(|c| j[r * n + c] * v[c]).sum()).collect()
+    (0..rows)
+        .map(|r| (0..n).map(|c| j[r * n + c] * v[c]).sum())
+        .collect()
 }
 
 #[test]
@@ -30,7 +32,10 @@ fn jacobians_map_joint_velocities_to_body_and_point_velocities() {
             let vp = mat_vec(&jp, 3, &v);
             let x = data.pose[body];
             let world = x.rot * (m.v + m.w.cross(local));
-            assert!(rel_err(&vp, &world.to_array()) < 1e-12, "point Jacobian of {body}");
+            assert!(
+                rel_err(&vp, &world.to_array()) < 1e-12,
+                "point Jacobian of {body}"
+            );
         }
         // COM velocity by finite differences of the COM along v.
         let h = 1e-6;

@@ -8,7 +8,9 @@ use skeleton::*;
 #[test]
 fn aba_commutes_with_mirror_on_a_symmetric_model() {
     let model = builtin::humanoid();
-    model.mirror_available().expect("built-in humanoid is symmetric");
+    model
+        .mirror_available()
+        .expect("built-in humanoid is symmetric");
     let mut data = Data::new(&model);
     let mut rng = SplitMix64::new(17);
     let mut worst = 0.0f64;
@@ -21,7 +23,10 @@ fn aba_commutes_with_mirror_on_a_symmetric_model() {
         let vm = model.mirror(&v, JointVector::Tangent).unwrap();
         let tm = model.mirror(&tau, JointVector::Tangent).unwrap();
         let am = aba(&model, &mut data, &qm, &vm, &tm, None).to_vec();
-        worst = worst.max(rel_err(&am, &model.mirror(&a, JointVector::Tangent).unwrap()));
+        worst = worst.max(rel_err(
+            &am,
+            &model.mirror(&a, JointVector::Tangent).unwrap(),
+        ));
     }
     eprintln!("built-in humanoid: max rel err of aba(mirror) vs mirror(aba): {worst:.2e}");
     assert!(worst < 1e-10, "{worst}");
@@ -40,10 +45,16 @@ fn mirror_reflects_body_positions() {
     let poses = data.pose.clone();
     forward_kinematics_positions(&model, &mut data, &qm);
     for (i, b) in model.bodies.iter().enumerate() {
-        let twin = skeleton::mirror::twin_name(&b.name).and_then(|n| model.body_index(&n)).unwrap_or(i);
+        let twin = skeleton::mirror::twin_name(&b.name)
+            .and_then(|n| model.body_index(&n))
+            .unwrap_or(i);
         let p = poses[twin].pos;
         let pm = data.pose[i].pos;
-        assert!((pm - glam::DVec3::new(-p.x, p.y, p.z)).length() < 1e-12, "{}", b.name);
+        assert!(
+            (pm - glam::DVec3::new(-p.x, p.y, p.z)).length() < 1e-12,
+            "{}",
+            b.name
+        );
     }
 }
 
@@ -53,7 +64,9 @@ fn mirror_reflects_body_positions() {
 #[ignore = "needs ../shared/anchors/gaitnet"]
 fn gaitnet_skeleton_is_symmetric() {
     let model = gaitnet_model();
-    model.mirror_available().expect("GaitNet joint structure is symmetric");
+    model
+        .mirror_available()
+        .expect("GaitNet joint structure is symmetric");
     let mut data = Data::new(&model);
     let mut rng = SplitMix64::new(4);
     let mut worst = 0.0f64;
@@ -71,7 +84,10 @@ fn gaitnet_skeleton_is_symmetric() {
             None,
         )
         .to_vec();
-        worst = worst.max(rel_err(&am, &model.mirror(&a, JointVector::Tangent).unwrap()));
+        worst = worst.max(rel_err(
+            &am,
+            &model.mirror(&a, JointVector::Tangent).unwrap(),
+        ));
     }
     eprintln!("GaitNet skeleton: max rel err of aba(mirror) vs mirror(aba): {worst:.2e}");
     assert!(worst < 1e-10, "{worst}");
@@ -79,7 +95,13 @@ fn gaitnet_skeleton_is_symmetric() {
 
 #[test]
 fn twin_names() {
-    assert_eq!(skeleton::mirror::twin_name("FemurR").as_deref(), Some("FemurL"));
-    assert_eq!(skeleton::mirror::twin_name("L_Gluteus").as_deref(), Some("R_Gluteus"));
+    assert_eq!(
+        skeleton::mirror::twin_name("FemurR").as_deref(),
+        Some("FemurL")
+    );
+    assert_eq!(
+        skeleton::mirror::twin_name("L_Gluteus").as_deref(),
+        Some("R_Gluteus")
+    );
     assert_eq!(skeleton::mirror::twin_name("Pelvis"), None);
 }

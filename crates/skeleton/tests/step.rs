@@ -40,13 +40,19 @@ fn joint_limit_stops_a_driven_knee() {
     let mut tau = vec![0.0; model.nv];
     // A constant 20 N·m flexion torque against the 1000 N·m/rad limit spring: rests 0.02 rad beyond.
     tau[knee] = 20.0;
-    let cfg = StepConfig { ground: None, ..Default::default() };
+    let cfg = StepConfig {
+        ground: None,
+        ..Default::default()
+    };
     for _ in 0..2400 {
         step(&model, &mut data, &mut q, &mut v, &tau, None, &cfg).unwrap();
     }
     let angle = q[model.bodies[model.body_index("TibiaR").unwrap()].idx_q];
     let expected = upper + 20.0 / LimitParams::default().stiffness;
-    assert!((angle - expected).abs() < 2e-3, "knee at {angle}, expected ≈ {expected}");
+    assert!(
+        (angle - expected).abs() < 2e-3,
+        "knee at {angle}, expected ≈ {expected}"
+    );
     assert!(v[knee].abs() < 1e-3);
 }
 
@@ -60,9 +66,21 @@ fn non_finite_torque_is_reported_with_body_and_dof() {
     let knee = model.bodies[model.body_index("TibiaL").unwrap()].idx_v;
     tau[knee] = f64::NAN;
     let q0 = q.clone();
-    let e = step(&model, &mut data, &mut q, &mut v, &tau, None, &StepConfig::default()).unwrap_err();
+    let e = step(
+        &model,
+        &mut data,
+        &mut q,
+        &mut v,
+        &tau,
+        None,
+        &StepConfig::default(),
+    )
+    .unwrap_err();
     let msg = e.to_string();
-    assert!(msg.contains("TibiaL") && msg.contains(&format!("DoF {knee}")) && msg.contains("NaN"), "{msg}");
+    assert!(
+        msg.contains("TibiaL") && msg.contains(&format!("DoF {knee}")) && msg.contains("NaN"),
+        "{msg}"
+    );
     assert_eq!(q, q0, "state untouched on error");
 }
 
@@ -75,12 +93,33 @@ fn exploding_state_is_detected() {
     let mut tau = vec![0.0; model.nv];
     let hand = model.bodies[model.body_index("HandR").unwrap()].idx_v;
     tau[hand] = 1e9;
-    let e = step(&model, &mut data, &mut q, &mut v, &tau, None, &StepConfig::default()).unwrap_err();
+    let e = step(
+        &model,
+        &mut data,
+        &mut q,
+        &mut v,
+        &tau,
+        None,
+        &StepConfig::default(),
+    )
+    .unwrap_err();
     assert!(matches!(e, SimError::Exploded { .. }), "{e}");
-    assert!(e.to_string().contains("exceeds 500") && e.to_string().contains("body '"), "{e}");
+    assert!(
+        e.to_string().contains("exceeds 500") && e.to_string().contains("body '"),
+        "{e}"
+    );
     // A NaN state given as input is rejected before stepping.
     v[3] = f64::INFINITY;
-    let e = step(&model, &mut data, &mut q, &mut v, &vec![0.0; model.nv], None, &StepConfig::default()).unwrap_err();
+    let e = step(
+        &model,
+        &mut data,
+        &mut q,
+        &mut v,
+        &vec![0.0; model.nv],
+        None,
+        &StepConfig::default(),
+    )
+    .unwrap_err();
     assert!(e.to_string().contains("Pelvis"), "{e}");
 }
 
@@ -90,8 +129,24 @@ fn wrong_lengths_are_errors() {
     let mut data = Data::new(&model);
     let mut q = model.neutral();
     let mut v = vec![0.0; model.nv];
-    let e = step(&model, &mut data, &mut q, &mut v, &[0.0; 3], None, &StepConfig::default()).unwrap_err();
-    assert_eq!(e, SimError::Shape { what: "tau", got: 3, expected: model.nv });
+    let e = step(
+        &model,
+        &mut data,
+        &mut q,
+        &mut v,
+        &[0.0; 3],
+        None,
+        &StepConfig::default(),
+    )
+    .unwrap_err();
+    assert_eq!(
+        e,
+        SimError::Shape {
+            what: "tau",
+            got: 3,
+            expected: model.nv
+        }
+    );
 }
 
 /// Stable PD toward a target velocity: a zero target is the plain
@@ -111,11 +166,26 @@ fn a_target_velocity_shifts_the_damping_toward_it() {
     let cfg = StepConfig::default();
     prepare_step(&model, &mut data, &q, &v, None, &cfg).unwrap();
     let plain = stable_pd_prepared(&model, &mut data, &q, &v, &target, cfg.h);
-    let zero = stable_pd_prepared_tracking(&model, &mut data, &q, &v, &target, Some(&vec![0.0; model.nv]), cfg.h);
-    assert!(plain.iter().zip(&zero).all(|(a, b)| a.to_bits() == b.to_bits()));
-    let once = stable_pd_prepared_tracking(&model, &mut data, &q, &v, &target, Some(&v_target), cfg.h);
+    let zero = stable_pd_prepared_tracking(
+        &model,
+        &mut data,
+        &q,
+        &v,
+        &target,
+        Some(&vec![0.0; model.nv]),
+        cfg.h,
+    );
+    assert!(
+        plain
+            .iter()
+            .zip(&zero)
+            .all(|(a, b)| a.to_bits() == b.to_bits())
+    );
+    let once =
+        stable_pd_prepared_tracking(&model, &mut data, &q, &v, &target, Some(&v_target), cfg.h);
     let doubled: Vec<f64> = v_target.iter().map(|x| 2.0 * x).collect();
-    let twice = stable_pd_prepared_tracking(&model, &mut data, &q, &v, &target, Some(&doubled), cfg.h);
+    let twice =
+        stable_pd_prepared_tracking(&model, &mut data, &q, &v, &target, Some(&doubled), cfg.h);
     let shift: Vec<f64> = once.iter().zip(&plain).map(|(a, b)| a - b).collect();
     let scale = shift.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     for ((t, p), s) in twice.iter().zip(&plain).zip(&shift) {

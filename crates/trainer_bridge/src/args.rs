@@ -21,7 +21,13 @@ pub struct Arg {
 pub fn shape_str(shape: &[usize]) -> String {
     match shape {
         [n] => format!("({n},)"),
-        s => format!("({})", s.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", ")),
+        s => format!(
+            "({})",
+            s.iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
     }
 }
 
@@ -40,7 +46,11 @@ impl Arg {
     /// Checks the shape exactly; `what` explains the expected sizes (e.g. `"nv"`).
     pub fn expect_shape(&self, shape: &[usize], what: &str) -> Result<&[f64], ArgError> {
         if self.shape != shape {
-            return Err(self.error(format!("has shape {}, expected {} ({what})", shape_str(&self.shape), shape_str(shape))));
+            return Err(self.error(format!(
+                "has shape {}, expected {} ({what})",
+                shape_str(&self.shape),
+                shape_str(shape)
+            )));
         }
         Ok(&self.data)
     }
@@ -48,7 +58,11 @@ impl Arg {
     /// Checks that every entry is finite; `label(i)` names entry `i` (flat index) in the message.
     pub fn expect_finite(&self, label: impl Fn(usize) -> String) -> Result<(), ArgError> {
         match self.data.iter().position(|x| !x.is_finite()) {
-            Some(i) => Err(self.error(format!("{} is {} (entries must be finite)", label(i), self.data[i]))),
+            Some(i) => Err(self.error(format!(
+                "{} is {} (entries must be finite)",
+                label(i),
+                self.data[i]
+            ))),
             None => Ok(()),
         }
     }
@@ -70,18 +84,38 @@ impl Arg {
                 r /= d;
             }
         }
-        format!("[{}]", idx.iter().map(|d| d.to_string()).collect::<Vec<_>>().join(", "))
+        format!(
+            "[{}]",
+            idx.iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
     }
 }
 
 /// Checks a scalar argument is finite and strictly positive.
 pub fn positive(name: &str, x: f64) -> Result<f64, ArgError> {
-    if x.is_finite() && x > 0.0 { Ok(x) } else { Err(ArgError::new(name, format!("must be finite and > 0, got {x}"))) }
+    if x.is_finite() && x > 0.0 {
+        Ok(x)
+    } else {
+        Err(ArgError::new(
+            name,
+            format!("must be finite and > 0, got {x}"),
+        ))
+    }
 }
 
 /// Checks a scalar argument is finite and non-negative.
 pub fn non_negative(name: &str, x: f64) -> Result<f64, ArgError> {
-    if x.is_finite() && x >= 0.0 { Ok(x) } else { Err(ArgError::new(name, format!("must be finite and >= 0, got {x}"))) }
+    if x.is_finite() && x >= 0.0 {
+        Ok(x)
+    } else {
+        Err(ArgError::new(
+            name,
+            format!("must be finite and >= 0, got {x}"),
+        ))
+    }
 }
 
 #[cfg(test)]
@@ -91,11 +125,25 @@ mod tests {
     #[test]
     fn shape_and_finiteness_messages() {
         let a = Arg::vector("v", vec![0.0, f64::NAN, 1.0]);
-        assert_eq!(a.finite_vector(4, "nv").unwrap_err().to_string(), "argument 'v': has shape (3,), expected (4,) (nv)");
-        assert_eq!(a.finite_vector(3, "nv").unwrap_err().to_string(), "argument 'v': entry 1 is NaN (entries must be finite)");
-        let m = Arg { name: "fext", data: vec![0.0; 6], shape: vec![2, 3] };
+        assert_eq!(
+            a.finite_vector(4, "nv").unwrap_err().to_string(),
+            "argument 'v': has shape (3,), expected (4,) (nv)"
+        );
+        assert_eq!(
+            a.finite_vector(3, "nv").unwrap_err().to_string(),
+            "argument 'v': entry 1 is NaN (entries must be finite)"
+        );
+        let m = Arg {
+            name: "fext",
+            data: vec![0.0; 6],
+            shape: vec![2, 3],
+        };
         assert_eq!(m.index_str(4), "[1, 1]");
-        assert!(Arg::vector("q", vec![1.0, 2.0]).finite_vector(2, "nq").is_ok());
+        assert!(
+            Arg::vector("q", vec![1.0, 2.0])
+                .finite_vector(2, "nq")
+                .is_ok()
+        );
     }
 
     #[test]

@@ -38,7 +38,10 @@ impl Network for Supplied {
     }
 
     fn forward(&mut self, _input: &[f64]) -> Result<Vec<f64>, String> {
-        self.action.lock().map(|a| a.clone()).map_err(|_| "supplied action lock poisoned".to_string())
+        self.action
+            .lock()
+            .map(|a| a.clone())
+            .map_err(|_| "supplied action lock poisoned".to_string())
     }
 }
 
@@ -158,60 +161,108 @@ impl EnvBatch {
             None => anatomy::Anatomy::shipped(),
         }
         .map_err(|e| e.to_string())?;
-        let unit_names: Vec<String> = anatomy.muscles.units().iter().map(|u| u.name.clone()).collect();
+        let unit_names: Vec<String> = anatomy
+            .muscles
+            .units()
+            .iter()
+            .map(|u| u.name.clone())
+            .collect();
         let mut domain = config.domain.clone();
         domain.muscles = config
             .domain_muscles
             .iter()
             .map(|m| {
-                unit_names
-                    .iter()
-                    .position(|u| u == m)
-                    .ok_or_else(|| format!("VecEnv config: field `domain.muscles`: {}: no muscle unit named '{m}'", anatomy.skeleton.source))
+                unit_names.iter().position(|u| u == m).ok_or_else(|| {
+                    format!(
+                        "VecEnv config: field `domain.muscles`: {}: no muscle unit named '{m}'",
+                        anatomy.skeleton.source
+                    )
+                })
             })
             .collect::<Result<_, _>>()?;
         let sampling = config.sampling.resolve(&unit_names)?;
         let muscles = &anatomy.muscles;
         let root = muscles.root_dofs();
-        let pattern = (0..muscles.len()).flat_map(|m| muscles.related_dofs(m).iter().map(move |d| (m, d - root))).collect();
+        let pattern = (0..muscles.len())
+            .flat_map(|m| muscles.related_dofs(m).iter().map(move |d| (m, d - root)))
+            .collect();
         let mut env_config = config.env.clone();
         if let Some(r) = &config.reference {
             let captured =
-                motion::capture::load_captured_cycle(&anatomy.skeleton, &r.bvh, &r.options).map_err(|e| format!("VecEnv config: field `reference`: {e}"))?;
+                motion::capture::load_captured_cycle(&anatomy.skeleton, &r.bvh, &r.options)
+                    .map_err(|e| format!("VecEnv config: field `reference`: {e}"))?;
             env_config = env_config.with_captured_reference(captured.cycle);
         }
-        let threads = if config.threads == 0 { std::thread::available_parallelism().map_or(1, |t| t.get()) } else { config.threads };
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| format!("VecEnv: thread pool: {e}"))?;
+        let threads = if config.threads == 0 {
+            std::thread::available_parallelism().map_or(1, |t| t.get())
+        } else {
+            config.threads
+        };
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .map_err(|e| format!("VecEnv: thread pool: {e}"))?;
         let n_actuated = anatomy.skeleton.n_actuated();
         let slots: Vec<Slot> = pool.install(|| {
             (0..n)
                 .into_par_iter()
                 .map(|i| {
-                    let mut env = Env::with_anatomy(anatomy.clone(), env_config.clone(), domain.clone()).map_err(|e| env_err(i, e))?;
+                    let mut env =
+                        Env::with_anatomy(anatomy.clone(), env_config.clone(), domain.clone())
+                            .map_err(|e| env_err(i, e))?;
                     if let Some(path) = &config.muscle_network {
-                        let nets = muscle_network(path, &anatomy.muscles).map_err(|e| format!("VecEnv config: field `muscle_network`: {e}"))?;
+                        let nets = muscle_network(path, &anatomy.muscles)
+                            .map_err(|e| format!("VecEnv config: field `muscle_network`: {e}"))?;
                         env.set_muscle_networks(nets).map_err(|e| env_err(i, e))?;
                     }
                     let cascade = match &config.cascade {
                         None => None,
-                        Some(c) => Some(Self::cascade(&env, c, &domain, &unit_names).map_err(|e| env_err(i, e))?),
+                        Some(c) => Some(
+                            Self::cascade(&env, c, &domain, &unit_names)
+                                .map_err(|e| env_err(i, e))?,
+                        ),
                     };
-                    Ok(Slot { env, rng: SplitMix64::new(0), cascade, episode_return: 0.0, episode_length: 0 })
+                    Ok(Slot {
+                        env,
+                        rng: SplitMix64::new(0),
+                        cascade,
+                        episode_return: 0.0,
+                        episode_length: 0,
+                    })
                 })
                 .collect::<Result<_, String>>()
         })?;
         let mut slots = slots;
         if config.record_coordination > 0 {
-            slots.iter_mut().for_each(|s| s.env.record_coordination(Some(config.record_coordination)));
+            slots
+                .iter_mut()
+                .for_each(|s| s.env.record_coordination(Some(config.record_coordination)));
         }
         let obs_dim = slots[0].env.layout().dim();
         let action_dim = n_actuated + 1 + usize::from(config.cascade.is_some());
         let network_coordinator = config.muscle_network.is_some();
-        Ok(EnvBatch { slots, pool, domain, sampling, obs_dim, action_dim, n_actuated, pattern, unit_names, started: false, network_coordinator })
+        Ok(EnvBatch {
+            slots,
+            pool,
+            domain,
+            sampling,
+            obs_dim,
+            action_dim,
+            n_actuated,
+            pattern,
+            unit_names,
+            started: false,
+            network_coordinator,
+        })
     }
 
     /// The frozen networks of the manifest plus the trained node subsuming `children`.
-    fn cascade(env: &Env, c: &crate::batch_config::CascadeConfig, domain: &Domain, unit_names: &[String]) -> Result<Cascade, String> {
+    fn cascade(
+        env: &Env,
+        c: &crate::batch_config::CascadeConfig,
+        domain: &Domain,
+        unit_names: &[String],
+    ) -> Result<Cascade, String> {
         let loaded = csn_runtime::manifest::load_csn(&c.manifest, env.model(), unit_names, 1)?;
         let frozen: Vec<String> = loaded.csn.nodes().iter().map(|n| n.name.clone()).collect();
         let children = c
@@ -226,11 +277,22 @@ impl EnvBatch {
         let n_act = env.model().n_actuated();
         let supplied = Arc::new(Mutex::new(vec![0.0; n_act + 2]));
         let mut nodes = loaded.csn.into_nodes();
-        nodes.push(Node { name: "trained".into(), children, policy: Box::new(Supplied { n_in: env.layout().dim(), action: supplied.clone() }) });
+        nodes.push(Node {
+            name: "trained".into(),
+            children,
+            policy: Box::new(Supplied {
+                n_in: env.layout().dim(),
+                action: supplied.clone(),
+            }),
+        });
         let csn = Csn::new(nodes, n_act, Confidence::default()).map_err(|e| e.to_string())?;
         let mut domains = loaded.domains;
         domains.push(domain.clone());
-        Ok(Cascade { csn, domains, supplied })
+        Ok(Cascade {
+            csn,
+            domains,
+            supplied,
+        })
     }
 
     /// Number of environments.
@@ -295,26 +357,40 @@ impl EnvBatch {
         }
         let (domain, sampling, d) = (&self.domain, &self.sampling, self.obs_dim);
         self.pool.install(|| {
-            self.slots.par_iter_mut().zip(obs.par_chunks_mut(d)).enumerate().try_for_each(|(i, (s, row))| {
-                let state = s.begin(domain, sampling).map_err(|e| env_err(i, e))?;
-                write_row(row, &state);
-                Ok::<(), String>(())
-            })
+            self.slots
+                .par_iter_mut()
+                .zip(obs.par_chunks_mut(d))
+                .enumerate()
+                .try_for_each(|(i, (s, row))| {
+                    let state = s.begin(domain, sampling).map_err(|e| env_err(i, e))?;
+                    write_row(row, &state);
+                    Ok::<(), String>(())
+                })
         })?;
         self.started = true;
         Ok(())
     }
 
     fn check_len(&self, what: &str, got: usize, expected: usize) -> Result<(), String> {
-        if got == expected { Ok(()) } else { Err(format!("{what} has {got} entries, expected {expected}")) }
+        if got == expected {
+            Ok(())
+        } else {
+            Err(format!("{what} has {got} entries, expected {expected}"))
+        }
     }
 
     /// Steps every environment with its row of `actions` (n × action_dim)
     /// in parallel, writing `rows` (one per environment) and auto-resetting
     /// ended episodes.
-    pub fn step(&mut self, actions: &[f32], rows: Vec<Row<'_>>) -> Result<Vec<StepInfo>, BatchStepError> {
+    pub fn step(
+        &mut self,
+        actions: &[f32],
+        rows: Vec<Row<'_>>,
+    ) -> Result<Vec<StepInfo>, BatchStepError> {
         if !self.started {
-            return Err("VecEnv.step before reset: call reset(seed) first".to_string().into());
+            return Err("VecEnv.step before reset: call reset(seed) first"
+                .to_string()
+                .into());
         }
         let (n, a) = (self.slots.len(), self.action_dim);
         self.check_len("actions", actions.len(), n * a)?;
@@ -322,7 +398,13 @@ impl EnvBatch {
             return Err(format!("{} output rows for {n} environments", rows.len()).into());
         }
         if let Some(k) = actions.iter().position(|x| !x.is_finite()) {
-            return Err(format!("actions[{}, {}] is {} (actions must be finite)", k / a, k % a, actions[k]).into());
+            return Err(format!(
+                "actions[{}, {}] is {} (actions must be finite)",
+                k / a,
+                k % a,
+                actions[k]
+            )
+            .into());
         }
         let (domain, sampling) = (&self.domain, &self.sampling);
         self.pool.install(|| {
@@ -333,7 +415,9 @@ impl EnvBatch {
                 .enumerate()
                 .map(|(i, ((s, row), act))| {
                     s.step(act, row, domain, sampling).map_err(|e| match e {
-                        EnvError::Policy(_) | EnvError::Simulation { .. } => BatchStepError::Simulation(env_err(i, e)),
+                        EnvError::Policy(_) | EnvError::Simulation { .. } => {
+                            BatchStepError::Simulation(env_err(i, e))
+                        }
                         other => BatchStepError::Input(env_err(i, other)),
                     })
                 })
@@ -347,19 +431,30 @@ impl EnvBatch {
     /// (config `muscle_network`).
     pub fn set_muscle_network(&mut self, path: &Path) -> Result<(), String> {
         if !self.network_coordinator {
-            return Err(format!("{}: this batch coordinates with the exact QP; build it with config `muscle_network` to use a network", path.display()));
+            return Err(format!(
+                "{}: this batch coordinates with the exact QP; build it with config `muscle_network` to use a network",
+                path.display()
+            ));
         }
         for (i, slot) in self.slots.iter_mut().enumerate() {
-            let muscles = slot.env.muscles().ok_or_else(|| env_err(i, "a muscle network needs a muscle model"))?;
+            let muscles = slot
+                .env
+                .muscles()
+                .ok_or_else(|| env_err(i, "a muscle network needs a muscle model"))?;
             let nets = muscle_network(path, muscles)?;
-            slot.env.set_muscle_networks(nets).map_err(|e| env_err(i, e))?;
+            slot.env
+                .set_muscle_networks(nets)
+                .map_err(|e| env_err(i, e))?;
         }
         Ok(())
     }
 
     /// The coordination problems recorded since the last call, environment by environment.
     pub fn take_coordination_samples(&mut self) -> Vec<csn_runtime::CoordinationSample> {
-        self.slots.iter_mut().flat_map(|s| s.env.take_coordination_samples()).collect()
+        self.slots
+            .iter_mut()
+            .flat_map(|s| s.env.take_coordination_samples())
+            .collect()
     }
 }
 
@@ -373,11 +468,19 @@ impl Slot {
         self.env.reset(conditions, phase)
     }
 
-    fn step(&mut self, action: &[f32], row: Row<'_>, domain: &Domain, sampling: &Sampling) -> Result<StepInfo, EnvError> {
+    fn step(
+        &mut self,
+        action: &[f32],
+        row: Row<'_>,
+        domain: &Domain,
+        sampling: &Sampling,
+    ) -> Result<StepInfo, EnvError> {
         let action: Vec<f64> = action.iter().map(|&x| f64::from(x)).collect();
         let (out, alpha) = match &mut self.cascade {
             Some(c) => {
-                *c.supplied.lock().map_err(|_| EnvError::Input("supplied action lock poisoned".into()))? = action;
+                *c.supplied
+                    .lock()
+                    .map_err(|_| EnvError::Input("supplied action lock poisoned".into()))? = action;
                 let (out, decision) = self.env.step_csn(&mut c.csn, &c.domains)?;
                 (out, decision.alpha.last().copied())
             }
@@ -397,6 +500,13 @@ impl Slot {
         } else {
             write_row(row.obs, &out.state);
         }
-        Ok(StepInfo { reward: out.reward, termination: out.terminated, truncated: out.truncated, episode, alpha, unconverged_solves: out.unconverged_solves })
+        Ok(StepInfo {
+            reward: out.reward,
+            termination: out.terminated,
+            truncated: out.truncated,
+            episode,
+            alpha,
+            unconverged_solves: out.unconverged_solves,
+        })
     }
 }

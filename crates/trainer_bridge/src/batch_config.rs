@@ -31,7 +31,9 @@
 //! labelled by the exact QP at the states the network leads to (DAgger).
 //! Errors name the field and the value.
 
-use csn_runtime::{Actuation, Conditions, Coordinator, Domain, EnvConfig, Range, Sampling, TorqueCapacity};
+use csn_runtime::{
+    Actuation, Conditions, Coordinator, Domain, EnvConfig, Range, Sampling, TorqueCapacity,
+};
 use motion::capture::CaptureOptions;
 use serde_json::{Map, Value};
 use std::path::PathBuf;
@@ -94,7 +96,9 @@ impl SamplingConfig {
         match self {
             SamplingConfig::Ready(s) => Ok(s.clone()),
             SamplingConfig::Fixed(text) => {
-                Conditions::from_json(text, "VecEnv config field `sampling.fixed`", unit_names).map(Sampling::Fixed).map_err(|e| e.to_string())
+                Conditions::from_json(text, "VecEnv config field `sampling.fixed`", unit_names)
+                    .map(Sampling::Fixed)
+                    .map_err(|e| e.to_string())
             }
         }
     }
@@ -105,42 +109,75 @@ fn err(field: &str, message: impl std::fmt::Display) -> String {
 }
 
 fn number(v: &Value, field: &str) -> Result<f64, String> {
-    v.as_f64().filter(|x| x.is_finite()).ok_or_else(|| err(field, format!("expected a finite number, got {v}")))
+    v.as_f64()
+        .filter(|x| x.is_finite())
+        .ok_or_else(|| err(field, format!("expected a finite number, got {v}")))
 }
 
 fn boolean(v: &Value, field: &str) -> Result<bool, String> {
-    v.as_bool().ok_or_else(|| err(field, format!("expected true or false, got {v}")))
+    v.as_bool()
+        .ok_or_else(|| err(field, format!("expected true or false, got {v}")))
 }
 
 fn count(v: &Value, field: &str) -> Result<usize, String> {
-    v.as_u64().map(|x| x as usize).ok_or_else(|| err(field, format!("expected a non-negative integer, got {v}")))
+    v.as_u64()
+        .map(|x| x as usize)
+        .ok_or_else(|| err(field, format!("expected a non-negative integer, got {v}")))
 }
 
 fn string(v: &Value, field: &str) -> Result<String, String> {
-    v.as_str().map(str::to_string).ok_or_else(|| err(field, format!("expected a string, got {v}")))
+    v.as_str()
+        .map(str::to_string)
+        .ok_or_else(|| err(field, format!("expected a string, got {v}")))
 }
 
 fn names(v: &Value, field: &str) -> Result<Vec<String>, String> {
-    let list = v.as_array().ok_or_else(|| err(field, format!("expected a list of names, got {v}")))?;
-    list.iter().enumerate().map(|(i, x)| string(x, &format!("{field}[{i}]"))).collect()
+    let list = v
+        .as_array()
+        .ok_or_else(|| err(field, format!("expected a list of names, got {v}")))?;
+    list.iter()
+        .enumerate()
+        .map(|(i, x)| string(x, &format!("{field}[{i}]")))
+        .collect()
 }
 
 /// A `[lo, hi]` range inside `allowed`.
 fn range(v: &Value, field: &str, allowed: Range) -> Result<Range, String> {
-    let pair = v.as_array().filter(|a| a.len() == 2).ok_or_else(|| err(field, format!("expected [lo, hi], got {v}")))?;
+    let pair = v
+        .as_array()
+        .filter(|a| a.len() == 2)
+        .ok_or_else(|| err(field, format!("expected [lo, hi], got {v}")))?;
     let (lo, hi) = (number(&pair[0], field)?, number(&pair[1], field)?);
     if !(lo <= hi && lo >= allowed.lo && hi <= allowed.hi) {
-        return Err(err(field, format!("[{lo}, {hi}] is not an interval inside [{}, {}]", allowed.lo, allowed.hi)));
+        return Err(err(
+            field,
+            format!(
+                "[{lo}, {hi}] is not an interval inside [{}, {}]",
+                allowed.lo, allowed.hi
+            ),
+        ));
     }
     Ok(Range { lo, hi })
 }
 
 /// Calls `f` for each key of `obj`, refusing keys outside `known`.
-fn fields(obj: &Map<String, Value>, prefix: &str, known: &[&str], mut f: impl FnMut(&str, &Value, &str) -> Result<(), String>) -> Result<(), String> {
+fn fields(
+    obj: &Map<String, Value>,
+    prefix: &str,
+    known: &[&str],
+    mut f: impl FnMut(&str, &Value, &str) -> Result<(), String>,
+) -> Result<(), String> {
     for (key, value) in obj {
-        let field = if prefix.is_empty() { key.clone() } else { format!("{prefix}.{key}") };
+        let field = if prefix.is_empty() {
+            key.clone()
+        } else {
+            format!("{prefix}.{key}")
+        };
         if !known.contains(&key.as_str()) {
-            return Err(err(&field, format!("unknown key (known: {})", known.join(", "))));
+            return Err(err(
+                &field,
+                format!("unknown key (known: {})", known.join(", ")),
+            ));
         }
         f(key, value, &field)?;
     }
@@ -148,18 +185,38 @@ fn fields(obj: &Map<String, Value>, prefix: &str, known: &[&str], mut f: impl Fn
 }
 
 fn domain(v: &Value, d: &mut Domain, muscles: &mut Vec<String>) -> Result<(), String> {
-    let obj = v.as_object().ok_or_else(|| err("domain", format!("expected an object, got {v}")))?;
-    fields(obj, "domain", &["body", "stride", "cadence", "muscles", "weakness", "contracture"], |key, value, field| {
-        match key {
-            "body" => d.body = boolean(value, field)?,
-            "stride" => d.stride = range(value, field, csn_runtime::conditions::STRIDE_RANGE)?,
-            "cadence" => d.cadence = range(value, field, csn_runtime::conditions::CADENCE_RANGE)?,
-            "weakness" => d.weakness = range(value, field, csn_runtime::conditions::WEAKNESS_RANGE)?,
-            "contracture" => d.contracture = range(value, field, csn_runtime::conditions::CONTRACTURE_RANGE)?,
-            _ => *muscles = names(value, field)?,
-        }
-        Ok(())
-    })
+    let obj = v
+        .as_object()
+        .ok_or_else(|| err("domain", format!("expected an object, got {v}")))?;
+    fields(
+        obj,
+        "domain",
+        &[
+            "body",
+            "stride",
+            "cadence",
+            "muscles",
+            "weakness",
+            "contracture",
+        ],
+        |key, value, field| {
+            match key {
+                "body" => d.body = boolean(value, field)?,
+                "stride" => d.stride = range(value, field, csn_runtime::conditions::STRIDE_RANGE)?,
+                "cadence" => {
+                    d.cadence = range(value, field, csn_runtime::conditions::CADENCE_RANGE)?
+                }
+                "weakness" => {
+                    d.weakness = range(value, field, csn_runtime::conditions::WEAKNESS_RANGE)?
+                }
+                "contracture" => {
+                    d.contracture = range(value, field, csn_runtime::conditions::CONTRACTURE_RANGE)?
+                }
+                _ => *muscles = names(value, field)?,
+            }
+            Ok(())
+        },
+    )
 }
 
 fn sampling(v: &Value) -> Result<SamplingConfig, String> {
@@ -168,44 +225,89 @@ fn sampling(v: &Value) -> Result<SamplingConfig, String> {
         Value::Object(o) if o.len() == 1 && o.contains_key("corners_plus_noise") => {
             let sd = number(&o["corners_plus_noise"], "sampling.corners_plus_noise")?;
             if sd < 0.0 {
-                return Err(err("sampling.corners_plus_noise", format!("the noise sd must be >= 0, got {sd}")));
+                return Err(err(
+                    "sampling.corners_plus_noise",
+                    format!("the noise sd must be >= 0, got {sd}"),
+                ));
             }
             Ok(SamplingConfig::Ready(Sampling::CornersPlusNoise { sd }))
         }
-        Value::Object(o) if o.len() == 1 && o.contains_key("fixed") => Ok(SamplingConfig::Fixed(o["fixed"].to_string())),
-        other => Err(err("sampling", format!("expected \"uniform\", {{\"corners_plus_noise\": sd}} or {{\"fixed\": conditions}}, got {other}"))),
+        Value::Object(o) if o.len() == 1 && o.contains_key("fixed") => {
+            Ok(SamplingConfig::Fixed(o["fixed"].to_string()))
+        }
+        other => Err(err(
+            "sampling",
+            format!(
+                "expected \"uniform\", {{\"corners_plus_noise\": sd}} or {{\"fixed\": conditions}}, got {other}"
+            ),
+        )),
     }
 }
 
 fn cascade(v: &Value) -> Result<CascadeConfig, String> {
-    let obj = v.as_object().ok_or_else(|| err("cascade", format!("expected an object, got {v}")))?;
+    let obj = v
+        .as_object()
+        .ok_or_else(|| err("cascade", format!("expected an object, got {v}")))?;
     let (mut manifest, mut children) = (None, None);
-    fields(obj, "cascade", &["manifest", "children"], |key, value, field| {
-        match key {
-            "manifest" => manifest = Some(PathBuf::from(string(value, field)?)),
-            _ => children = Some(names(value, field)?),
-        }
-        Ok(())
+    fields(
+        obj,
+        "cascade",
+        &["manifest", "children"],
+        |key, value, field| {
+            match key {
+                "manifest" => manifest = Some(PathBuf::from(string(value, field)?)),
+                _ => children = Some(names(value, field)?),
+            }
+            Ok(())
+        },
+    )?;
+    let manifest = manifest.ok_or_else(|| {
+        err(
+            "cascade.manifest",
+            "missing (the CSN manifest of the frozen networks)",
+        )
     })?;
-    let manifest = manifest.ok_or_else(|| err("cascade.manifest", "missing (the CSN manifest of the frozen networks)"))?;
-    let children = children.ok_or_else(|| err("cascade.children", "missing (names of the frozen networks the trained one subsumes)"))?;
+    let children = children.ok_or_else(|| {
+        err(
+            "cascade.children",
+            "missing (names of the frozen networks the trained one subsumes)",
+        )
+    })?;
     if children.is_empty() {
-        return Err(err("cascade.children", "must name at least one frozen network"));
+        return Err(err(
+            "cascade.children",
+            "must name at least one frozen network",
+        ));
     }
     Ok(CascadeConfig { manifest, children })
 }
 
 fn reference(v: &Value) -> Result<ReferenceConfig, String> {
-    let obj = v.as_object().ok_or_else(|| err("reference", format!("expected an object, got {v}")))?;
+    let obj = v
+        .as_object()
+        .ok_or_else(|| err("reference", format!("expected an object, got {v}")))?;
     let (mut bvh, mut options) = (None, CaptureOptions::default());
-    fields(obj, "reference", &["bvh", "symmetrise", "max_slide"], |key, value, field| {
-        match key {
-            "bvh" => bvh = Some(PathBuf::from(string(value, field)?)),
-            "symmetrise" => options.symmetrise = boolean(value, field)?,
-            _ => options.max_slide = number(value, field).and_then(|x| if x > 0.0 { Ok(x) } else { Err(err(field, format!("must be > 0 m, got {x}"))) })?,
-        }
-        Ok(())
-    })?;
+    fields(
+        obj,
+        "reference",
+        &["bvh", "symmetrise", "max_slide"],
+        |key, value, field| {
+            match key {
+                "bvh" => bvh = Some(PathBuf::from(string(value, field)?)),
+                "symmetrise" => options.symmetrise = boolean(value, field)?,
+                _ => {
+                    options.max_slide = number(value, field).and_then(|x| {
+                        if x > 0.0 {
+                            Ok(x)
+                        } else {
+                            Err(err(field, format!("must be > 0 m, got {x}")))
+                        }
+                    })?
+                }
+            }
+            Ok(())
+        },
+    )?;
     let bvh = bvh.ok_or_else(|| err("reference.bvh", "missing (the motion-capture walk, BVH)"))?;
     Ok(ReferenceConfig { bvh, options })
 }
@@ -213,8 +315,11 @@ fn reference(v: &Value) -> Result<ReferenceConfig, String> {
 impl BatchConfig {
     /// Parses the JSON text of a configuration.
     pub fn from_json(text: &str) -> Result<BatchConfig, String> {
-        let v: Value = serde_json::from_str(text).map_err(|e| format!("VecEnv config: invalid JSON: {e}"))?;
-        let obj = v.as_object().ok_or_else(|| format!("VecEnv config: expected an object, got {v}"))?;
+        let v: Value =
+            serde_json::from_str(text).map_err(|e| format!("VecEnv config: invalid JSON: {e}"))?;
+        let obj = v
+            .as_object()
+            .ok_or_else(|| format!("VecEnv config: expected an object, got {v}"))?;
         let mut c = BatchConfig {
             model: None,
             env: EnvConfig::default(),
@@ -249,52 +354,106 @@ impl BatchConfig {
             "muscle_network",
             "reference",
         ];
-        let positive =
-            |value: &Value, field: &str| number(value, field).and_then(|x| if x > 0.0 { Ok(x) } else { Err(err(field, format!("must be > 0, got {x}"))) });
+        let positive = |value: &Value, field: &str| {
+            number(value, field).and_then(|x| {
+                if x > 0.0 {
+                    Ok(x)
+                } else {
+                    Err(err(field, format!("must be > 0, got {x}")))
+                }
+            })
+        };
         fields(obj, "", &known, |key, value, field| {
             match key {
                 "actuation" => {
                     c.env.actuation = match value.as_str() {
                         Some("muscles") => Actuation::Muscles,
                         Some("torques") => Actuation::Torques,
-                        _ => return Err(err(field, format!("expected \"muscles\" or \"torques\", got {value}"))),
+                        _ => {
+                            return Err(err(
+                                field,
+                                format!("expected \"muscles\" or \"torques\", got {value}"),
+                            ));
+                        }
                     }
                 }
-                "model" => c.model = if value.is_null() { None } else { Some(PathBuf::from(string(value, field)?)) },
+                "model" => {
+                    c.model = if value.is_null() {
+                        None
+                    } else {
+                        Some(PathBuf::from(string(value, field)?))
+                    }
+                }
                 "horizon" => c.env.horizon = positive(value, field)?,
                 "action_scale" => c.env.action_scale = positive(value, field)?,
                 "phase_scale" => c.env.phase_scale = positive(value, field)?,
                 "fall_height_ratio" => {
-                    c.env.fall_height_ratio = number(value, field)
-                        .and_then(|r| if (0.0..1.0).contains(&r) { Ok(r) } else { Err(err(field, format!("must be in [0, 1), got {r}"))) })?
+                    c.env.fall_height_ratio = number(value, field).and_then(|r| {
+                        if (0.0..1.0).contains(&r) {
+                            Ok(r)
+                        } else {
+                            Err(err(field, format!("must be in [0, 1), got {r}")))
+                        }
+                    })?
                 }
                 "max_trunk_tilt" => c.env.max_trunk_tilt = positive(value, field)?,
                 "torque_capacity" => {
                     c.env.torque_capacity = match value.as_str() {
                         Some("control_step") => TorqueCapacity::EveryControlStep,
                         Some("simulation_step") => TorqueCapacity::EverySimulationStep,
-                        _ => return Err(err(field, format!("expected \"control_step\" or \"simulation_step\", got {value}"))),
+                        _ => {
+                            return Err(err(
+                                field,
+                                format!(
+                                    "expected \"control_step\" or \"simulation_step\", got {value}"
+                                ),
+                            ));
+                        }
                     }
                 }
                 "sim_hz" => c.env.sim_hz = number(value, field)?,
                 "control_hz" => c.env.control_hz = number(value, field)?,
                 "coordination_every" => c.env.coordination_every = count(value, field)?,
                 "mirror" => c.env.mirror = boolean(value, field)?,
-                "pose_optimization" => c.env.pose_optimization = boolean(value, field)?.then(Default::default),
+                "pose_optimization" => {
+                    c.env.pose_optimization = boolean(value, field)?.then(Default::default)
+                }
                 "domain" => domain(value, &mut c.domain, &mut c.domain_muscles)?,
                 "sampling" => c.sampling = sampling(value)?,
-                "cascade" => c.cascade = if value.is_null() { None } else { Some(cascade(value)?) },
+                "cascade" => {
+                    c.cascade = if value.is_null() {
+                        None
+                    } else {
+                        Some(cascade(value)?)
+                    }
+                }
                 "threads" => c.threads = count(value, field)?,
-                "reference" => c.reference = if value.is_null() { None } else { Some(reference(value)?) },
+                "reference" => {
+                    c.reference = if value.is_null() {
+                        None
+                    } else {
+                        Some(reference(value)?)
+                    }
+                }
                 "muscle_network" => {
-                    c.muscle_network = if value.is_null() { None } else { Some(PathBuf::from(string(value, field)?)) };
-                    c.env.coordinator = if c.muscle_network.is_some() { Coordinator::Network } else { Coordinator::ExactQp };
+                    c.muscle_network = if value.is_null() {
+                        None
+                    } else {
+                        Some(PathBuf::from(string(value, field)?))
+                    };
+                    c.env.coordinator = if c.muscle_network.is_some() {
+                        Coordinator::Network
+                    } else {
+                        Coordinator::ExactQp
+                    };
                 }
                 _ => c.record_coordination = count(value, field)?,
             }
             Ok(())
         })?;
-        c.env.substeps().map_err(|e| format!("VecEnv config: {e}"))?;
+        c.env
+            .substeps()
+            .map_err(|e| format!("VecEnv config: {e}"))?;
         Ok(c)
     }
 }
@@ -306,15 +465,24 @@ mod tests {
     #[test]
     fn defaults_and_fields() {
         let c = BatchConfig::from_json("{}").unwrap();
-        assert_eq!((c.env.clone(), c.domain.clone(), c.threads), (EnvConfig::default(), Domain::gait_only(), 0));
+        assert_eq!(
+            (c.env.clone(), c.domain.clone(), c.threads),
+            (EnvConfig::default(), Domain::gait_only(), 0)
+        );
         let c = BatchConfig::from_json(
             r#"{"actuation": "torques", "horizon": 4, "domain": {"stride": [0.9, 1.1], "muscles": ["L_Soleus"]}, "sampling": {"corners_plus_noise": 0.02}}"#,
         )
         .unwrap();
         assert_eq!(c.env.actuation, Actuation::Torques);
-        assert_eq!((c.env.horizon, c.domain.stride.lo, c.domain.stride.hi), (4.0, 0.9, 1.1));
+        assert_eq!(
+            (c.env.horizon, c.domain.stride.lo, c.domain.stride.hi),
+            (4.0, 0.9, 1.1)
+        );
         assert_eq!(c.domain_muscles, vec!["L_Soleus".to_string()]);
-        assert_eq!(c.sampling, SamplingConfig::Ready(Sampling::CornersPlusNoise { sd: 0.02 }));
+        assert_eq!(
+            c.sampling,
+            SamplingConfig::Ready(Sampling::CornersPlusNoise { sd: 0.02 })
+        );
     }
 
     #[test]
@@ -322,22 +490,51 @@ mod tests {
         let e = BatchConfig::from_json(r#"{"actuaton": "torques"}"#).unwrap_err();
         assert!(e.contains("`actuaton`") && e.contains("unknown key"), "{e}");
         let e = BatchConfig::from_json(r#"{"domain": {"stride": [0.5, 1.0]}}"#).unwrap_err();
-        assert!(e.contains("`domain.stride`") && e.contains("[0.5, 1]"), "{e}");
+        assert!(
+            e.contains("`domain.stride`") && e.contains("[0.5, 1]"),
+            "{e}"
+        );
         let c =
             BatchConfig::from_json(r#"{"phase_scale": 0.002, "fall_height_ratio": 0.7, "max_trunk_tilt": 0.9, "torque_capacity": "simulation_step"}"#).unwrap();
-        assert_eq!((c.env.phase_scale, c.env.fall_height_ratio, c.env.max_trunk_tilt), (0.002, 0.7, 0.9));
+        assert_eq!(
+            (
+                c.env.phase_scale,
+                c.env.fall_height_ratio,
+                c.env.max_trunk_tilt
+            ),
+            (0.002, 0.7, 0.9)
+        );
         assert_eq!(c.env.torque_capacity, TorqueCapacity::EverySimulationStep);
         let e = BatchConfig::from_json(r#"{"fall_height_ratio": 1.2}"#).unwrap_err();
-        assert!(e.contains("`fall_height_ratio`") && e.contains("1.2"), "{e}");
+        assert!(
+            e.contains("`fall_height_ratio`") && e.contains("1.2"),
+            "{e}"
+        );
         let e = BatchConfig::from_json(r#"{"torque_capacity": "sometimes"}"#).unwrap_err();
-        assert!(e.contains("`torque_capacity`") && e.contains("sometimes"), "{e}");
-        let c = BatchConfig::from_json(r#"{"reference": {"bvh": "walk.bvh", "symmetrise": true}, "muscle_network": "m.onnx"}"#).unwrap();
+        assert!(
+            e.contains("`torque_capacity`") && e.contains("sometimes"),
+            "{e}"
+        );
+        let c = BatchConfig::from_json(
+            r#"{"reference": {"bvh": "walk.bvh", "symmetrise": true}, "muscle_network": "m.onnx"}"#,
+        )
+        .unwrap();
         let r = c.reference.unwrap();
-        assert_eq!((r.bvh, r.options.symmetrise), (PathBuf::from("walk.bvh"), true));
-        assert_eq!((c.muscle_network, c.env.coordinator), (Some(PathBuf::from("m.onnx")), Coordinator::Network));
+        assert_eq!(
+            (r.bvh, r.options.symmetrise),
+            (PathBuf::from("walk.bvh"), true)
+        );
+        assert_eq!(
+            (c.muscle_network, c.env.coordinator),
+            (Some(PathBuf::from("m.onnx")), Coordinator::Network)
+        );
         let e = BatchConfig::from_json(r#"{"reference": {"symmetrise": true}}"#).unwrap_err();
-        assert!(e.contains("`reference.bvh`") && e.contains("missing"), "{e}");
-        let e = BatchConfig::from_json(r#"{"reference": {"bvh": "w.bvh", "max_slide": 0}}"#).unwrap_err();
+        assert!(
+            e.contains("`reference.bvh`") && e.contains("missing"),
+            "{e}"
+        );
+        let e = BatchConfig::from_json(r#"{"reference": {"bvh": "w.bvh", "max_slide": 0}}"#)
+            .unwrap_err();
         assert!(e.contains("`reference.max_slide`"), "{e}");
         let e = BatchConfig::from_json(r#"{"horizon": -1}"#).unwrap_err();
         assert!(e.contains("`horizon`") && e.contains("-1"), "{e}");

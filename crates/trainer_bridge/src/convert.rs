@@ -13,10 +13,17 @@ use pyo3::prelude::*;
 
 /// Reads argument `name` as a float64 array.
 pub fn arg(obj: &Bound<'_, PyAny>, name: &'static str) -> PyResult<Arg> {
-    let arr: PyArrayLike<'_, f64, IxDyn, AllowTypeChange> =
-        obj.extract().map_err(|e: PyErr| PyValueError::new_err(format!("argument '{name}': cannot be read as a float64 array: {e}")))?;
+    let arr: PyArrayLike<'_, f64, IxDyn, AllowTypeChange> = obj.extract().map_err(|e: PyErr| {
+        PyValueError::new_err(format!(
+            "argument '{name}': cannot be read as a float64 array: {e}"
+        ))
+    })?;
     let view = arr.as_array();
-    Ok(Arg { name, shape: view.shape().to_vec(), data: view.iter().copied().collect() })
+    Ok(Arg {
+        name,
+        shape: view.shape().to_vec(),
+        data: view.iter().copied().collect(),
+    })
 }
 
 /// Reads an optional argument (`None` stays `None`).
@@ -33,11 +40,22 @@ pub fn array1<'py>(py: Python<'py>, v: Vec<f64>) -> Bound<'py, PyArray1<f64>> {
 }
 
 /// A 2-D array of shape (rows, cols) from row-major data.
-pub fn array2<'py>(py: Python<'py>, v: Vec<f64>, rows: usize, cols: usize) -> PyResult<Bound<'py, PyArray2<f64>>> {
+pub fn array2<'py>(
+    py: Python<'py>,
+    v: Vec<f64>,
+    rows: usize,
+    cols: usize,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
     PyArray1::from_vec(py, v).reshape([rows, cols])
 }
 
 /// A 3-D array of shape (a, b, c) from row-major data.
-pub fn array3<'py>(py: Python<'py>, v: Vec<f64>, a: usize, b: usize, c: usize) -> PyResult<Bound<'py, PyArray3<f64>>> {
+pub fn array3<'py>(
+    py: Python<'py>,
+    v: Vec<f64>,
+    a: usize,
+    b: usize,
+    c: usize,
+) -> PyResult<Bound<'py, PyArray3<f64>>> {
     PyArray1::from_vec(py, v).reshape([a, b, c])
 }

@@ -18,11 +18,20 @@ pub fn body_dict<'py>(py: Python<'py>, model: &Model, i: usize) -> PyResult<Boun
         JointKind::Revolute { axis } => d.set_item("axis", array1(py, axis.to_array().to_vec()))?,
         _ => d.set_item("axis", py.None())?,
     }
-    d.set_item("placement_rotation", array2(py, mat3_row_major(&b.placement.rot).to_vec(), 3, 3)?)?;
-    d.set_item("placement_translation", array1(py, b.placement.pos.to_array().to_vec()))?;
+    d.set_item(
+        "placement_rotation",
+        array2(py, mat3_row_major(&b.placement.rot).to_vec(), 3, 3)?,
+    )?;
+    d.set_item(
+        "placement_translation",
+        array1(py, b.placement.pos.to_array().to_vec()),
+    )?;
     d.set_item("mass", b.inertia.mass)?;
     d.set_item("com", array1(py, b.inertia.com.to_array().to_vec()))?;
-    d.set_item("inertia", array2(py, mat3_row_major(&b.inertia.inertia_com).to_vec(), 3, 3)?)?;
+    d.set_item(
+        "inertia",
+        array2(py, mat3_row_major(&b.inertia.inertia_com).to_vec(), 3, 3)?,
+    )?;
     d.set_item("idx_q", b.idx_q)?;
     d.set_item("idx_v", b.idx_v)?;
     d.set_item("nq", b.joint.nq())?;
@@ -37,7 +46,10 @@ pub fn body_dict<'py>(py: Python<'py>, model: &Model, i: usize) -> PyResult<Boun
     let boxes = PyList::empty(py);
     for bx in &b.contact_boxes {
         let e = PyDict::new(py);
-        e.set_item("rotation", array2(py, mat3_row_major(&bx.pose.rot).to_vec(), 3, 3)?)?;
+        e.set_item(
+            "rotation",
+            array2(py, mat3_row_major(&bx.pose.rot).to_vec(), 3, 3)?,
+        )?;
         e.set_item("translation", array1(py, bx.pose.pos.to_array().to_vec()))?;
         e.set_item("size", array1(py, bx.size.to_array().to_vec()))?;
         boxes.append(e)?;

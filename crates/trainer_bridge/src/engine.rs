@@ -48,13 +48,18 @@ pub fn mat3_from_row_major(r: &[f64]) -> DMat3 {
 
 /// Spatial forces from rows `[moment (3), force (3)]`, one row per body.
 pub fn forces_from_rows(rows: &[f64]) -> Vec<Force> {
-    rows.chunks_exact(6).map(|r| Force::new(DVec3::new(r[0], r[1], r[2]), DVec3::new(r[3], r[4], r[5]))).collect()
+    rows.chunks_exact(6)
+        .map(|r| Force::new(DVec3::new(r[0], r[1], r[2]), DVec3::new(r[3], r[4], r[5])))
+        .collect()
 }
 
 impl Engine {
     /// Wraps a model.
     pub fn new(model: Model) -> Engine {
-        Engine { model, pool: Mutex::new(Vec::new()) }
+        Engine {
+            model,
+            pool: Mutex::new(Vec::new()),
+        }
     }
 
     /// Runs `f` with a workspace from the pool (a new one when the pool is empty).
@@ -88,7 +93,13 @@ impl Engine {
     pub fn external_forces(&self, a: Option<&Arg>) -> Result<Option<Vec<Force>>, ArgError> {
         let Some(a) = a else { return Ok(None) };
         let rows = a.expect_shape(&[self.model.nbodies(), 6], "nbodies, 6")?;
-        a.expect_finite(|i| format!("entry {} (body '{}')", a.index_str(i), self.model.bodies[i / 6].name))?;
+        a.expect_finite(|i| {
+            format!(
+                "entry {} (body '{}')",
+                a.index_str(i),
+                self.model.bodies[i / 6].name
+            )
+        })?;
         Ok(Some(forces_from_rows(rows)))
     }
 
@@ -103,7 +114,10 @@ impl Engine {
                 rotations.extend(mat3_row_major(&x.rot));
                 positions.extend(x.pos.to_array());
             }
-            Poses { rotations, positions }
+            Poses {
+                rotations,
+                positions,
+            }
         }))
     }
 
@@ -112,19 +126,34 @@ impl Engine {
         let (q, v) = (self.configuration(q)?, self.tangent(v)?);
         Ok(self.with_data(|m, d| {
             skeleton::forward_kinematics(m, d, q, v);
-            d.vel.iter().flat_map(|s| s.w.to_array().into_iter().chain(s.v.to_array())).collect()
+            d.vel
+                .iter()
+                .flat_map(|s| s.w.to_array().into_iter().chain(s.v.to_array()))
+                .collect()
         }))
     }
 
     /// Forward dynamics by ABA.
-    pub fn aba(&self, q: &Arg, v: &Arg, tau: &Arg, fext: Option<&Arg>) -> Result<Vec<f64>, ArgError> {
+    pub fn aba(
+        &self,
+        q: &Arg,
+        v: &Arg,
+        tau: &Arg,
+        fext: Option<&Arg>,
+    ) -> Result<Vec<f64>, ArgError> {
         let (q, v, tau) = (self.configuration(q)?, self.tangent(v)?, self.tangent(tau)?);
         let fext = self.external_forces(fext)?;
         Ok(self.with_data(|m, d| skeleton::aba(m, d, q, v, tau, fext.as_deref()).to_vec()))
     }
 
     /// Inverse dynamics by RNEA.
-    pub fn rnea(&self, q: &Arg, v: &Arg, a: &Arg, fext: Option<&Arg>) -> Result<Vec<f64>, ArgError> {
+    pub fn rnea(
+        &self,
+        q: &Arg,
+        v: &Arg,
+        a: &Arg,
+        fext: Option<&Arg>,
+    ) -> Result<Vec<f64>, ArgError> {
         let (q, v, a) = (self.configuration(q)?, self.tangent(v)?, self.tangent(a)?);
         let fext = self.external_forces(fext)?;
         Ok(self.with_data(|m, d| skeleton::rnea(m, d, q, v, a, fext.as_deref()).to_vec()))
@@ -137,8 +166,20 @@ impl Engine {
     }
 
     /// Stable-PD joint torques toward `q_target` for a step of `h` seconds.
-    pub fn stable_pd(&self, q: &Arg, v: &Arg, q_target: &Arg, h: f64, tau_other: Option<&Arg>, fext: Option<&Arg>) -> Result<Vec<f64>, ArgError> {
-        let (q, v, qt) = (self.configuration(q)?, self.tangent(v)?, self.configuration(q_target)?);
+    pub fn stable_pd(
+        &self,
+        q: &Arg,
+        v: &Arg,
+        q_target: &Arg,
+        h: f64,
+        tau_other: Option<&Arg>,
+        fext: Option<&Arg>,
+    ) -> Result<Vec<f64>, ArgError> {
+        let (q, v, qt) = (
+            self.configuration(q)?,
+            self.tangent(v)?,
+            self.configuration(q_target)?,
+        );
         let h = positive("h", h)?;
         let other = match tau_other {
             Some(t) => self.tangent(t)?.to_vec(),
@@ -160,13 +201,24 @@ impl Engine {
     /// The step settings for time step `h`, with or without ground contact.
     pub fn step_config(h: f64, contact: bool) -> Result<StepConfig, ArgError> {
         let h = positive("h", h)?;
-        Ok(StepConfig { h, ground: contact.then(Ground::default), ..StepConfig::default() })
+        Ok(StepConfig {
+            h,
+            ground: contact.then(Ground::default),
+            ..StepConfig::default()
+        })
     }
 
     /// One stateless step from (q, v): contact stick anchors start fresh.
     /// `tau` must have length nv; its finiteness is checked by the simulator
     /// (a non-finite entry is a [`StepError::Sim`]).
-    pub fn step(&self, q: &Arg, v: &Arg, tau: &Arg, fext: Option<&Arg>, cfg: &StepConfig) -> Result<(Vec<f64>, Vec<f64>), StepError> {
+    pub fn step(
+        &self,
+        q: &Arg,
+        v: &Arg,
+        tau: &Arg,
+        fext: Option<&Arg>,
+        cfg: &StepConfig,
+    ) -> Result<(Vec<f64>, Vec<f64>), StepError> {
         let (mut q, mut v) = (self.configuration(q)?.to_vec(), self.tangent(v)?.to_vec());
         let tau = tau.expect_shape(&[self.model.nv], "nv")?;
         let fext = self.external_forces(fext)?;
@@ -182,15 +234,28 @@ impl Engine {
         let (jv, xs) = match kind {
             "q" => (JointVector::Configuration, self.configuration(x)?),
             "v" => (JointVector::Tangent, self.tangent(x)?),
-            other => return Err(ArgError::new("kind", format!("must be \"q\" (configuration) or \"v\" (velocity, acceleration or force), got {other:?}"))),
+            other => {
+                return Err(ArgError::new(
+                    "kind",
+                    format!(
+                        "must be \"q\" (configuration) or \"v\" (velocity, acceleration or force), got {other:?}"
+                    ),
+                ));
+            }
         };
-        self.model.mirror(xs, jv).map_err(|m| x.error(format!("cannot mirror: {m}")))
+        self.model
+            .mirror(xs, jv)
+            .map_err(|m| x.error(format!("cannot mirror: {m}")))
     }
 
     /// A reproducible random configuration (see [`skeleton::random_configuration`]).
     pub fn random_configuration(&self, seed: u64, max_angle: f64) -> Result<Vec<f64>, ArgError> {
         let max_angle = non_negative("max_angle", max_angle)?;
-        Ok(skeleton::random_configuration(&self.model, &mut SplitMix64::new(seed), max_angle))
+        Ok(skeleton::random_configuration(
+            &self.model,
+            &mut SplitMix64::new(seed),
+            max_angle,
+        ))
     }
 }
 
@@ -204,7 +269,11 @@ mod tests {
 
     #[test]
     fn row_major_round_trip() {
-        let m = DMat3::from_cols(DVec3::new(1.0, 2.0, 3.0), DVec3::new(4.0, 5.0, 6.0), DVec3::new(7.0, 8.0, 9.0));
+        let m = DMat3::from_cols(
+            DVec3::new(1.0, 2.0, 3.0),
+            DVec3::new(4.0, 5.0, 6.0),
+            DVec3::new(7.0, 8.0, 9.0),
+        );
         let r = mat3_row_major(&m);
         assert_eq!(r, [1.0, 4.0, 7.0, 2.0, 5.0, 8.0, 3.0, 6.0, 9.0]);
         assert_eq!(mat3_from_row_major(&r), m);
@@ -213,7 +282,13 @@ mod tests {
     #[test]
     fn forces_are_moment_then_force() {
         let f = forces_from_rows(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
-        assert_eq!(f, vec![Force::new(DVec3::new(1.0, 2.0, 3.0), DVec3::new(4.0, 5.0, 6.0))]);
+        assert_eq!(
+            f,
+            vec![Force::new(
+                DVec3::new(1.0, 2.0, 3.0),
+                DVec3::new(4.0, 5.0, 6.0)
+            )]
+        );
     }
 
     #[test]
@@ -232,10 +307,20 @@ mod tests {
         let mut nan = vec![0.0; nv];
         nan[7] = f64::NAN;
         let err = e.rnea(&q, &Arg::vector("v", nan), &v, None).unwrap_err();
-        assert!(err.to_string().starts_with("argument 'v': entry 7 ("), "{err}");
-        let fext = Arg { name: "fext", data: vec![0.0; 6], shape: vec![1, 6] };
+        assert!(
+            err.to_string().starts_with("argument 'v': entry 7 ("),
+            "{err}"
+        );
+        let fext = Arg {
+            name: "fext",
+            data: vec![0.0; 6],
+            shape: vec![1, 6],
+        };
         assert_eq!(e.aba(&q, &v, &v, Some(&fext)).unwrap_err().arg, "fext");
-        assert_eq!(e.stable_pd(&q, &v, &q, 0.0, None, None).unwrap_err().arg, "h");
+        assert_eq!(
+            e.stable_pd(&q, &v, &q, 0.0, None, None).unwrap_err().arg,
+            "h"
+        );
         assert_eq!(e.mirror(&q, "x").unwrap_err().arg, "kind");
         assert!(e.random_configuration(1, f64::NAN).is_err());
     }
@@ -248,7 +333,11 @@ mod tests {
         let q = Arg::vector("q", e.random_configuration(3, 0.8).unwrap());
         let v = Arg::vector("v", skeleton::random_vector(&mut rng, nv, 1.0));
         let tau = Arg::vector("tau", skeleton::random_vector(&mut rng, nv, 10.0));
-        let fext = Arg { name: "fext", data: skeleton::random_vector(&mut rng, 6 * e.model.nbodies(), 5.0), shape: vec![e.model.nbodies(), 6] };
+        let fext = Arg {
+            name: "fext",
+            data: skeleton::random_vector(&mut rng, 6 * e.model.nbodies(), 5.0),
+            shape: vec![e.model.nbodies(), 6],
+        };
         let a = e.aba(&q, &v, &tau, Some(&fext)).unwrap();
         let back = e.rnea(&q, &v, &Arg::vector("a", a), Some(&fext)).unwrap();
         for (x, y) in back.iter().zip(&tau.data) {
@@ -269,7 +358,12 @@ mod tests {
         let p = e.fk(&Arg::vector("q", q0.clone())).unwrap();
         assert_eq!(p.rotations.len(), 9 * e.model.nbodies());
         assert_eq!(&p.positions[..3], &q0[..3]);
-        let vel = e.fk_velocity(&Arg::vector("q", q0), &Arg::vector("v", vec![0.0; e.model.nv])).unwrap();
+        let vel = e
+            .fk_velocity(
+                &Arg::vector("q", q0),
+                &Arg::vector("v", vec![0.0; e.model.nv]),
+            )
+            .unwrap();
         assert!(vel.iter().all(|x| *x == 0.0));
     }
 
@@ -281,8 +375,19 @@ mod tests {
         let mut t = vec![0.0; e.model.nv];
         t[10] = f64::NAN;
         let cfg = Engine::step_config(1.0 / 480.0, true).unwrap();
-        assert!(matches!(e.step(&q, &v, &Arg::vector("tau", t), None, &cfg), Err(StepError::Sim(_))));
-        let (q1, v1) = e.step(&q, &v, &Arg::vector("tau", vec![0.0; e.model.nv]), None, &cfg).unwrap();
+        assert!(matches!(
+            e.step(&q, &v, &Arg::vector("tau", t), None, &cfg),
+            Err(StepError::Sim(_))
+        ));
+        let (q1, v1) = e
+            .step(
+                &q,
+                &v,
+                &Arg::vector("tau", vec![0.0; e.model.nv]),
+                None,
+                &cfg,
+            )
+            .unwrap();
         assert_eq!((q1.len(), v1.len()), (e.model.nq, e.model.nv));
         assert!(Engine::step_config(-1.0, true).is_err());
     }

@@ -37,7 +37,10 @@ pub struct ArgError {
 impl ArgError {
     /// Builds the error for argument `arg`.
     pub fn new(arg: &str, message: impl Into<String>) -> Self {
-        ArgError { arg: arg.to_string(), message: message.into() }
+        ArgError {
+            arg: arg.to_string(),
+            message: message.into(),
+        }
     }
 }
 
@@ -140,6 +143,9 @@ mod tests {
     #[test]
     fn arg_error_names_the_argument() {
         let e = ArgError::new("tau", "has length 3, expected nv = 56");
-        assert_eq!(e.to_string(), "argument 'tau': has length 3, expected nv = 56");
+        assert_eq!(
+            e.to_string(),
+            "argument 'tau': has length 3, expected nv = 56"
+        );
     }
 }

@@ -69,11 +69,17 @@ fn gaitnet(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<onnx_policy::PyOnnxPolicy>()?;
     m.add_class::<onnx_muscle::PyOnnxMuscleNetwork>()?;
     m.add_function(wrap_pyfunction!(musculoskeletal::load_musculoskeletal, m)?)?;
-    m.add("SimulationError", m.py().get_type::<errors::SimulationError>())?;
+    m.add(
+        "SimulationError",
+        m.py().get_type::<errors::SimulationError>(),
+    )?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("DEFAULT_TIME_STEP", 1.0 / 480.0)?;
     // The CPU's int8 kernels as csn_runtime::int8_weights sees them: `vnni`,
     // `saturating_pairs` (x86-64 without VNNI: full-range int8 weights refused) or `other`.
-    m.add("INT8_KERNELS", csn_runtime::int8_weights::Int8Kernels::detect().name())?;
+    m.add(
+        "INT8_KERNELS",
+        csn_runtime::int8_weights::Int8Kernels::detect().name(),
+    )?;
     Ok(())
 }

@@ -56,16 +56,24 @@ impl PyModel {
     #[staticmethod]
     fn load(path: PathBuf) -> PyResult<PyModel> {
         if !path.exists() {
-            return Err(PyFileNotFoundError::new_err(format!("model file not found: {}", path.display())));
+            return Err(PyFileNotFoundError::new_err(format!(
+                "model file not found: {}",
+                path.display()
+            )));
         }
-        let model = skeleton::load_model(&path).map_err(|e| PyValueError::new_err(e.to_string()))?;
-        Ok(PyModel { engine: Arc::new(Engine::new(model)) })
+        let model =
+            skeleton::load_model(&path).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        Ok(PyModel {
+            engine: Arc::new(Engine::new(model)),
+        })
     }
 
     /// The built-in 23-body humanoid (168.7 cm, 72.9 kg; nq = 71, nv = 56).
     #[staticmethod]
     fn builtin() -> PyModel {
-        PyModel { engine: Arc::new(Engine::new(skeleton::builtin::humanoid())) }
+        PyModel {
+            engine: Arc::new(Engine::new(skeleton::builtin::humanoid())),
+        }
     }
 
     /// Number of configuration coordinates (length of ``q``).
@@ -101,7 +109,9 @@ impl PyModel {
     /// DoF names in ``v`` order, e.g. ``"FemurR[1]"`` for a ball joint's second DoF.
     #[getter]
     fn dof_names(&self) -> Vec<String> {
-        (0..self.model().nv).map(|i| self.model().dof_name(i)).collect()
+        (0..self.model().nv)
+            .map(|i| self.model().dof_name(i))
+            .collect()
     }
 
     /// Total mass, kg.
@@ -135,8 +145,16 @@ impl PyModel {
     /// integer) seeds a SplitMix64 generator, so a seed gives the same ``q``
     /// on every platform.
     #[pyo3(signature = (seed, max_angle = 0.5))]
-    fn random_configuration<'py>(&self, py: Python<'py>, seed: u64, max_angle: f64) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        Ok(array1(py, self.engine.random_configuration(seed, max_angle)?))
+    fn random_configuration<'py>(
+        &self,
+        py: Python<'py>,
+        seed: u64,
+        max_angle: f64,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
+        Ok(array1(
+            py,
+            self.engine.random_configuration(seed, max_angle)?,
+        ))
     }
 
     /// Everything needed to rebuild the model elsewhere: a list with one dict
@@ -173,17 +191,29 @@ impl PyModel {
     /// link-frame point p is at ``rotations[i] @ p + positions[i]``) and
     /// ``positions`` (nbodies, 3) the link origins in m.
     #[allow(clippy::type_complexity)]
-    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<(Bound<'py, PyArray3<f64>>, Bound<'py, PyArray2<f64>>)> {
+    fn fk<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<(Bound<'py, PyArray3<f64>>, Bound<'py, PyArray2<f64>>)> {
         let q = arg(q, "q")?;
         let p = py.detach(|| self.engine.fk(&q))?;
         let nb = self.model().nbodies();
-        Ok((array3(py, p.rotations, nb, 3, 3)?, array2(py, p.positions, nb, 3)?))
+        Ok((
+            array3(py, p.rotations, nb, 3, 3)?,
+            array2(py, p.positions, nb, 3)?,
+        ))
     }
 
     /// Body velocities: the spatial velocity of each body in its own link
     /// frame, shape (nbodies, 6), rows ``[ω (rad/s); v (m/s)]`` with ``v`` the
     /// velocity of the link origin (Pinocchio's ``data.v[i]`` with the halves swapped).
-    fn fk_velocity<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn fk_velocity<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let (q, v) = (arg(q, "q")?, arg(v, "v")?);
         let out = py.detach(|| self.engine.fk_velocity(&q, &v))?;
         array2(py, out, self.model().nbodies(), 6)
@@ -204,8 +234,16 @@ impl PyModel {
         tau: &Bound<'py, PyAny>,
         fext: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (q, v, tau, fext) = (arg(q, "q")?, arg(v, "v")?, arg(tau, "tau")?, opt_arg(fext, "fext")?);
-        Ok(array1(py, py.detach(|| self.engine.aba(&q, &v, &tau, fext.as_ref()))?))
+        let (q, v, tau, fext) = (
+            arg(q, "q")?,
+            arg(v, "v")?,
+            arg(tau, "tau")?,
+            opt_arg(fext, "fext")?,
+        );
+        Ok(array1(
+            py,
+            py.detach(|| self.engine.aba(&q, &v, &tau, fext.as_ref()))?,
+        ))
     }
 
     /// Inverse dynamics (recursive Newton–Euler): the joint forces ``tau``
@@ -222,14 +260,26 @@ impl PyModel {
         a: &Bound<'py, PyAny>,
         fext: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
-        let (q, v, a, fext) = (arg(q, "q")?, arg(v, "v")?, arg(a, "a")?, opt_arg(fext, "fext")?);
-        Ok(array1(py, py.detach(|| self.engine.rnea(&q, &v, &a, fext.as_ref()))?))
+        let (q, v, a, fext) = (
+            arg(q, "q")?,
+            arg(v, "v")?,
+            arg(a, "a")?,
+            opt_arg(fext, "fext")?,
+        );
+        Ok(array1(
+            py,
+            py.detach(|| self.engine.rnea(&q, &v, &a, fext.as_ref()))?,
+        ))
     }
 
     /// The joint-space mass matrix M(q) (composite-rigid-body algorithm),
     /// shape (nv, nv), both triangles filled (symmetric up to rounding; kg,
     /// kg·m, kg·m² by block).
-    fn crba<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    fn crba<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let q = arg(q, "q")?;
         let nv = self.model().nv;
         array2(py, py.detach(|| self.engine.crba(&q))?, nv, nv)
@@ -256,13 +306,26 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, v, qt) = (arg(q, "q")?, arg(v, "v")?, arg(q_target, "q_target")?);
         let (other, fext) = (opt_arg(tau_other, "tau_other")?, opt_arg(fext, "fext")?);
-        Ok(array1(py, py.detach(|| self.engine.stable_pd(&q, &v, &qt, h, other.as_ref(), fext.as_ref()))?))
+        Ok(array1(
+            py,
+            py.detach(|| {
+                self.engine
+                    .stable_pd(&q, &v, &qt, h, other.as_ref(), fext.as_ref())
+            })?,
+        ))
     }
 
     /// Centre of mass of the whole model in world coordinates, m, shape (3,).
-    fn center_of_mass<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn center_of_mass<'py>(
+        &self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let q = arg(q, "q")?;
-        Ok(array1(py, py.detach(|| self.engine.center_of_mass(&q))?.to_vec()))
+        Ok(array1(
+            py,
+            py.detach(|| self.engine.center_of_mass(&q))?.to_vec(),
+        ))
     }
 
     /// One semi-implicit Euler step of ``h`` s (default 1/480) from (``q``,
@@ -289,7 +352,12 @@ impl PyModel {
         contact: bool,
         fext: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<f64>>)> {
-        let (q, v, tau, fext) = (arg(q, "q")?, arg(v, "v")?, arg(tau, "tau")?, opt_arg(fext, "fext")?);
+        let (q, v, tau, fext) = (
+            arg(q, "q")?,
+            arg(v, "v")?,
+            arg(tau, "tau")?,
+            opt_arg(fext, "fext")?,
+        );
         let cfg = Engine::step_config(h, contact)?;
         let (q1, v1) = py.detach(|| self.engine.step(&q, &v, &tau, fext.as_ref(), &cfg))?;
         Ok((array1(py, q1), array1(py, v1)))
@@ -300,7 +368,12 @@ impl PyModel {
     /// joint-force vector (nv,). Raises ``ValueError`` when the model is not
     /// left/right symmetric.
     #[pyo3(signature = (x, kind = "q"))]
-    fn mirror<'py>(&self, py: Python<'py>, x: &Bound<'py, PyAny>, kind: &str) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn mirror<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+        kind: &str,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let x = arg(x, "x")?;
         let kind = kind.to_string();
         Ok(array1(py, py.detach(|| self.engine.mirror(&x, &kind))?))
@@ -308,6 +381,13 @@ impl PyModel {
 
     fn __repr__(&self) -> String {
         let m = self.model();
-        format!("gaitnet.Model(source={:?}, nbodies={}, nq={}, nv={}, total_mass={:.3} kg)", m.source, m.nbodies(), m.nq, m.nv, m.total_mass())
+        format!(
+            "gaitnet.Model(source={:?}, nbodies={}, nq={}, nv={}, total_mass={:.3} kg)",
+            m.source,
+            m.nbodies(),
+            m.nq,
+            m.nv,
+            m.total_mass()
+        )
     }
 }

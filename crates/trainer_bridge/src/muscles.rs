@@ -71,20 +71,34 @@ impl PyMuscles {
     /// invalid (e.g. an unknown body or a non-positive ``f0``).
     #[staticmethod]
     #[pyo3(signature = (path, model, law = "gaitnet", via_point_forces = "blended", blend_radius = 0.08))]
-    fn load(py: Python<'_>, path: PathBuf, model: &Bound<'_, PyModel>, law: &str, via_point_forces: &str, blend_radius: f64) -> PyResult<PyMuscles> {
+    fn load(
+        py: Python<'_>,
+        path: PathBuf,
+        model: &Bound<'_, PyModel>,
+        law: &str,
+        via_point_forces: &str,
+        blend_radius: f64,
+    ) -> PyResult<PyMuscles> {
         if !path.exists() {
-            return Err(PyFileNotFoundError::new_err(format!("muscle file not found: {}", path.display())));
+            return Err(PyFileNotFoundError::new_err(format!(
+                "muscle file not found: {}",
+                path.display()
+            )));
         }
         let options = muscle_options(law, via_point_forces, blend_radius)?;
         let skeleton = model.get().engine.clone();
-        let engine = py.detach(|| MuscleEngine::load(&path, skeleton, options)).map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let engine = py
+            .detach(|| MuscleEngine::load(&path, skeleton, options))
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(PyMuscles { engine })
     }
 
     /// The skeleton ``Model`` the muscles were loaded for.
     #[getter]
     fn model(&self) -> PyModel {
-        PyModel { engine: self.engine.skeleton.clone() }
+        PyModel {
+            engine: self.engine.skeleton.clone(),
+        }
     }
 
     /// Where the muscles came from (the file name).
@@ -106,39 +120,84 @@ impl PyMuscles {
     /// Unit names, in file order (unique).
     #[getter]
     fn names(&self) -> Vec<String> {
-        self.engine.muscles.units().iter().map(|u| u.name.clone()).collect()
+        self.engine
+            .muscles
+            .units()
+            .iter()
+            .map(|u| u.name.clone())
+            .collect()
     }
 
     /// Index of each unit's left/right mirror twin (by name: ``L_``/``R_``
     /// prefixes), or -1 when it has none, shape (M,), int64.
     #[getter]
     fn twins<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        PyArray1::from_vec(py, self.engine.muscles.units().iter().map(|u| u.twin.map_or(-1, |t| t as i64)).collect())
+        PyArray1::from_vec(
+            py,
+            self.engine
+                .muscles
+                .units()
+                .iter()
+                .map(|u| u.twin.map_or(-1, |t| t as i64))
+                .collect(),
+        )
     }
 
     /// Reference maximal isometric forces f_max, N, shape (M,) (before weakness).
     #[getter]
     fn f_max<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array1(py, self.engine.muscles.units().iter().map(|u| u.f_max).collect())
+        array1(
+            py,
+            self.engine
+                .muscles
+                .units()
+                .iter()
+                .map(|u| u.f_max)
+                .collect(),
+        )
     }
 
     /// Zero-pose path lengths L0, m, shape (M,): the path length at
     /// ``model.neutral()``, to which ``lm`` and ``lt`` are relative.
     #[getter]
     fn rest_lengths<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array1(py, self.engine.muscles.units().iter().map(|u| u.rest_length).collect())
+        array1(
+            py,
+            self.engine
+                .muscles
+                .units()
+                .iter()
+                .map(|u| u.rest_length)
+                .collect(),
+        )
     }
 
     /// Reference optimal fibre lengths ``lm * L0``, m, shape (M,) (before contracture).
     #[getter]
     fn optimal_fiber_lengths<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array1(py, self.engine.muscles.units().iter().map(|u| u.l_opt).collect())
+        array1(
+            py,
+            self.engine
+                .muscles
+                .units()
+                .iter()
+                .map(|u| u.l_opt)
+                .collect(),
+        )
     }
 
     /// Reference tendon slack lengths ``lt * L0``, m, shape (M,) (before contracture).
     #[getter]
     fn tendon_slack_lengths<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        array1(py, self.engine.muscles.units().iter().map(|u| u.l_slack).collect())
+        array1(
+            py,
+            self.engine
+                .muscles
+                .units()
+                .iter()
+                .map(|u| u.l_slack)
+                .collect(),
+        )
     }
 
     /// The DoFs each unit spans: a list of M int64 arrays of indices into
@@ -148,7 +207,12 @@ impl PyMuscles {
     #[getter]
     fn related_dofs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         let m = &self.engine.muscles;
-        PyList::new(py, (0..m.len()).map(|i| PyArray1::from_vec(py, m.related_dofs(i).iter().map(|&d| d as i64).collect())))
+        PyList::new(
+            py,
+            (0..m.len()).map(|i| {
+                PyArray1::from_vec(py, m.related_dofs(i).iter().map(|&d| d as i64).collect())
+            }),
+        )
     }
 
     /// Total number of related DoFs over all units (length of ``Jc_packed``).
@@ -188,8 +252,15 @@ impl PyMuscles {
     /// unless every value is valid; an out-of-range or non-finite value
     /// raises ``ValueError`` naming the argument, the muscle and the value.
     #[pyo3(signature = (weakness = None, contracture = None))]
-    fn set_conditions(&mut self, weakness: Option<&Bound<'_, PyAny>>, contracture: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
-        let (w, c) = (opt_arg(weakness, "weakness")?, opt_arg(contracture, "contracture")?);
+    fn set_conditions(
+        &mut self,
+        weakness: Option<&Bound<'_, PyAny>>,
+        contracture: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
+        let (w, c) = (
+            opt_arg(weakness, "weakness")?,
+            opt_arg(contracture, "contracture")?,
+        );
         Ok(self.engine.set_conditions(w.as_ref(), c.as_ref())?)
     }
 
@@ -205,7 +276,13 @@ impl PyMuscles {
     ///   frame, the ``fext`` argument of ``Model.aba``/``step``/``rnea``. Its
     ///   generalised force is ``rnea(q, v, 0) - rnea(q, v, 0, fext) = Jc a +
     ///   Fp`` (zero on the root DoFs: muscle forces are internal).
-    fn update<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>, a: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    fn update<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let (q, v, a) = (arg(q, "q")?, arg(v, "v")?, arg(a, "a")?);
         let engine = &mut self.engine;
         let out = py.detach(|| engine.update(&q, &v, &a))?;
@@ -237,7 +314,12 @@ impl PyMuscles {
     ///   entries, ≥ 0) and ``F^p`` (= ``Fp``): the least and most torque the
     ///   muscles around a DoF produce when each is off or fully on, minus the
     ///   passive part.
-    fn coordination<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    fn coordination<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         let (q, v) = (arg(q, "q")?, arg(v, "v")?);
         let engine = &mut self.engine;
         let out = py.detach(|| engine.coordination(&q, &v))?;
@@ -253,7 +335,13 @@ impl PyMuscles {
 
     /// The generalised muscle force ``Jc a + Fp`` at (``q``, ``v``) for
     /// activations ``a`` (M,), shape (nv,), N·m; the root entries are zero.
-    fn torque<'py>(&mut self, py: Python<'py>, q: &Bound<'py, PyAny>, v: &Bound<'py, PyAny>, a: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn torque<'py>(
+        &mut self,
+        py: Python<'py>,
+        q: &Bound<'py, PyAny>,
+        v: &Bound<'py, PyAny>,
+        a: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let (q, v, a) = (arg(q, "q")?, arg(v, "v")?, arg(a, "a")?);
         let engine = &mut self.engine;
         Ok(array1(py, py.detach(|| engine.torque(&q, &v, &a))?))
@@ -331,23 +419,49 @@ impl PyMuscles {
         a: &Bound<'py, PyAny>,
         excitation: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let (q, v, a, u) = (arg(q, "q")?, arg(v, "v")?, arg(a, "a")?, opt_arg(excitation, "excitation")?);
+        let (q, v, a, u) = (
+            arg(q, "q")?,
+            arg(v, "v")?,
+            arg(a, "a")?,
+            opt_arg(excitation, "excitation")?,
+        );
         let engine = &mut self.engine;
         let out = py.detach(|| engine.energy(&q, &v, &a, u.as_ref()))?;
         let d = dict(py);
         d.set_item("effort", out.effort)?;
         d.set_item("metabolic_rate", out.metabolic_rate)?;
-        d.set_item("activation_heat", array1(py, out.rates.iter().map(|r| r.activation).collect()))?;
-        d.set_item("maintenance_heat", array1(py, out.rates.iter().map(|r| r.maintenance).collect()))?;
-        d.set_item("shortening_heat", array1(py, out.rates.iter().map(|r| r.shortening).collect()))?;
-        d.set_item("work_rate", array1(py, out.rates.iter().map(|r| r.work).collect()))?;
-        d.set_item("rate", array1(py, out.rates.iter().map(|r| r.total()).collect()))?;
+        d.set_item(
+            "activation_heat",
+            array1(py, out.rates.iter().map(|r| r.activation).collect()),
+        )?;
+        d.set_item(
+            "maintenance_heat",
+            array1(py, out.rates.iter().map(|r| r.maintenance).collect()),
+        )?;
+        d.set_item(
+            "shortening_heat",
+            array1(py, out.rates.iter().map(|r| r.shortening).collect()),
+        )?;
+        d.set_item(
+            "work_rate",
+            array1(py, out.rates.iter().map(|r| r.work).collect()),
+        )?;
+        d.set_item(
+            "rate",
+            array1(py, out.rates.iter().map(|r| r.total()).collect()),
+        )?;
         d.set_item("mass", array1(py, out.mass))?;
         Ok(d)
     }
 
     fn __repr__(&self) -> String {
         let m = &self.engine.muscles;
-        format!("gaitnet.Muscles(source={:?}, n={}, n_actuated={}, total_related_dofs={})", m.source(), m.len(), m.n_actuated(), m.total_related_dofs())
+        format!(
+            "gaitnet.Muscles(source={:?}, n={}, n_actuated={}, total_related_dofs={})",
+            m.source(),
+            m.len(),
+            m.n_actuated(),
+            m.total_related_dofs()
+        )
     }
 }

@@ -18,14 +18,25 @@ use std::sync::Arc;
 /// file, entry and field for an invalid one.
 #[pyfunction]
 #[pyo3(signature = (path = None))]
-pub fn load_musculoskeletal(py: Python<'_>, path: Option<PathBuf>) -> PyResult<(PyModel, PyMuscles)> {
+pub fn load_musculoskeletal(
+    py: Python<'_>,
+    path: Option<PathBuf>,
+) -> PyResult<(PyModel, PyMuscles)> {
     let anatomy = match path {
-        Some(path) if !path.exists() => return Err(PyFileNotFoundError::new_err(format!("model file not found: {}", path.display()))),
+        Some(path) if !path.exists() => {
+            return Err(PyFileNotFoundError::new_err(format!(
+                "model file not found: {}",
+                path.display()
+            )));
+        }
         Some(path) => py.detach(|| anatomy::Anatomy::load(&path)),
         None => py.detach(anatomy::Anatomy::shipped),
     }
     .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let skeleton = Arc::new(Engine::new(anatomy.skeleton));
     let muscles = MuscleEngine::new(anatomy.muscles, skeleton.clone());
-    Ok((PyModel { engine: skeleton }, PyMuscles::from_engine(muscles)))
+    Ok((
+        PyModel { engine: skeleton },
+        PyMuscles::from_engine(muscles),
+    ))
 }

@@ -25,11 +25,26 @@ pub struct PyOnnxMuscleNetwork {
 #[pymethods]
 impl PyOnnxMuscleNetwork {
     #[new]
-    fn new(path: PathBuf, n_packed: usize, n_actuated: usize, n_units: usize) -> PyResult<PyOnnxMuscleNetwork> {
-        let net = OnnxNetwork::load_named(&path, muscle_net::INPUT_NAME, muscle_net::OUTPUT_NAME, n_packed + 2 * n_actuated, n_units, 1)
-            .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    fn new(
+        path: PathBuf,
+        n_packed: usize,
+        n_actuated: usize,
+        n_units: usize,
+    ) -> PyResult<PyOnnxMuscleNetwork> {
+        let net = OnnxNetwork::load_named(
+            &path,
+            muscle_net::INPUT_NAME,
+            muscle_net::OUTPUT_NAME,
+            n_packed + 2 * n_actuated,
+            n_units,
+            1,
+        )
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let nets = MuscleNetworks::new(vec![Box::new(net)]).map_err(PyValueError::new_err)?;
-        Ok(PyOnnxMuscleNetwork { nets: Mutex::new(nets), dims: [n_packed, n_actuated, n_units] })
+        Ok(PyOnnxMuscleNetwork {
+            nets: Mutex::new(nets),
+            dims: [n_packed, n_actuated, n_units],
+        })
     }
 
     /// Activations for each row of ``jc_packed`` (rows, n_packed),
@@ -44,9 +59,18 @@ impl PyOnnxMuscleNetwork {
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let [n_packed, n_act, n_units] = self.dims;
         let (jc, fp, tau) = (jc_packed.as_array(), passive.as_array(), tau_des.as_array());
-        for (name, a, cols) in [("jc_packed", &jc, n_packed), ("passive", &fp, n_act), ("tau_des", &tau, n_act)] {
+        for (name, a, cols) in [
+            ("jc_packed", &jc, n_packed),
+            ("passive", &fp, n_act),
+            ("tau_des", &tau, n_act),
+        ] {
             if a.ncols() != cols || a.nrows() != jc.nrows() {
-                return Err(PyValueError::new_err(format!("argument '{name}': has shape ({}, {}), expected ({}, {cols})", a.nrows(), a.ncols(), jc.nrows())));
+                return Err(PyValueError::new_err(format!(
+                    "argument '{name}': has shape ({}, {}), expected ({}, {cols})",
+                    a.nrows(),
+                    a.ncols(),
+                    jc.nrows()
+                )));
             }
         }
         let rows = jc.nrows();
@@ -54,7 +78,12 @@ impl PyOnnxMuscleNetwork {
         let mut out = vec![0.0; rows * n_units];
         let nets = self.nets.get_mut().unwrap_or_else(|p| p.into_inner());
         for (r, a) in out.chunks_mut(n_units).enumerate() {
-            pack_input(&jc.row(r).to_vec(), &fp.row(r).to_vec(), &tau.row(r).to_vec(), &mut x);
+            pack_input(
+                &jc.row(r).to_vec(),
+                &fp.row(r).to_vec(),
+                &tau.row(r).to_vec(),
+                &mut x,
+            );
             nets.evaluate_packed(&x, a).map_err(PyValueError::new_err)?;
         }
         numpy::PyArray1::from_vec(py, out).reshape([rows, n_units])

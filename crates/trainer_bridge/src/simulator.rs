@@ -43,7 +43,10 @@ impl Simulator {
         self.time = 0.0;
         self.data.contact.reset();
         self.data.tau_passive.iter_mut().for_each(|t| *t = 0.0);
-        self.data.fext.iter_mut().for_each(|f| *f = skeleton::Force::ZERO);
+        self.data
+            .fext
+            .iter_mut()
+            .for_each(|f| *f = skeleton::Force::ZERO);
         Ok(())
     }
 }
@@ -52,11 +55,24 @@ impl Simulator {
 impl Simulator {
     #[new]
     #[pyo3(signature = (model, q = None, v = None, h = 1.0 / 480.0, contact = true))]
-    fn new(model: &Bound<'_, PyModel>, q: Option<&Bound<'_, PyAny>>, v: Option<&Bound<'_, PyAny>>, h: f64, contact: bool) -> PyResult<Simulator> {
+    fn new(
+        model: &Bound<'_, PyModel>,
+        q: Option<&Bound<'_, PyAny>>,
+        v: Option<&Bound<'_, PyAny>>,
+        h: f64,
+        contact: bool,
+    ) -> PyResult<Simulator> {
         let engine = model.get().engine.clone();
         let cfg = Engine::step_config(h, contact)?;
         let data = Data::new(&engine.model);
-        let mut sim = Simulator { q: vec![], v: vec![], data, cfg, time: 0.0, engine };
+        let mut sim = Simulator {
+            q: vec![],
+            v: vec![],
+            data,
+            cfg,
+            time: 0.0,
+            engine,
+        };
         sim.set_state(opt_arg(q, "q")?, opt_arg(v, "v")?)?;
         Ok(sim)
     }
@@ -64,7 +80,9 @@ impl Simulator {
     /// The model being simulated.
     #[getter]
     fn model(&self) -> PyModel {
-        PyModel { engine: self.engine.clone() }
+        PyModel {
+            engine: self.engine.clone(),
+        }
     }
 
     /// Current configuration, shape (nq,) (a copy). Assigning validates it.
@@ -114,7 +132,11 @@ impl Simulator {
     /// Resets the state to ``q`` (default neutral) and ``v`` (default zero),
     /// the time to 0 and forgets contact anchors and last-step forces.
     #[pyo3(signature = (q = None, v = None))]
-    fn reset(&mut self, q: Option<&Bound<'_, PyAny>>, v: Option<&Bound<'_, PyAny>>) -> PyResult<()> {
+    fn reset(
+        &mut self,
+        q: Option<&Bound<'_, PyAny>>,
+        v: Option<&Bound<'_, PyAny>>,
+    ) -> PyResult<()> {
         self.set_state(opt_arg(q, "q")?, opt_arg(v, "v")?)
     }
 
@@ -124,9 +146,22 @@ impl Simulator {
     /// ``SimulationError`` (a ``RuntimeError``) when ``tau`` is non-finite or
     /// the state blows up; the state is then the one before the failed step.
     #[pyo3(signature = (tau, fext = None, n = 1))]
-    fn step(&mut self, py: Python<'_>, tau: &Bound<'_, PyAny>, fext: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<()> {
+    fn step(
+        &mut self,
+        py: Python<'_>,
+        tau: &Bound<'_, PyAny>,
+        fext: Option<&Bound<'_, PyAny>>,
+        n: usize,
+    ) -> PyResult<()> {
         let (tau, fext) = (arg(tau, "tau")?, opt_arg(fext, "fext")?);
-        let Simulator { engine, data, q, v, cfg, time } = self;
+        let Simulator {
+            engine,
+            data,
+            q,
+            v,
+            cfg,
+            time,
+        } = self;
         py.detach(|| -> Result<(), StepError> {
             let tau = tau.expect_shape(&[engine.model.nv], "nv")?;
             let fext = engine.external_forces(fext.as_ref())?;
@@ -143,13 +178,33 @@ impl Simulator {
     /// state for the next step, accounting for the last step's passive joint
     /// forces and external (contact and caller) forces, as the GaitNet
     /// controller does. See ``Model.stable_pd``.
-    fn stable_pd<'py>(&mut self, py: Python<'py>, q_target: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    fn stable_pd<'py>(
+        &mut self,
+        py: Python<'py>,
+        q_target: &Bound<'py, PyAny>,
+    ) -> PyResult<Bound<'py, PyArray1<f64>>> {
         let qt = arg(q_target, "q_target")?;
-        let Simulator { engine, data, q, v, cfg, .. } = self;
+        let Simulator {
+            engine,
+            data,
+            q,
+            v,
+            cfg,
+            ..
+        } = self;
         let tau = py.detach(|| -> Result<Vec<f64>, StepError> {
             let qt = engine.configuration(&qt)?;
             let (other, fext) = (data.tau_passive.clone(), data.fext.clone());
-            Ok(skeleton::stable_pd(&engine.model, data, q, v, qt, cfg.h, &other, Some(&fext)))
+            Ok(skeleton::stable_pd(
+                &engine.model,
+                data,
+                q,
+                v,
+                qt,
+                cfg.h,
+                &other,
+                Some(&fext),
+            ))
         })?;
         Ok(array1(py, tau))
     }
@@ -173,6 +228,12 @@ impl Simulator {
     }
 
     fn __repr__(&self) -> String {
-        format!("gaitnet.Simulator(model={:?}, h={}, contact={}, time={:.6})", self.engine.model.source, self.cfg.h, self.cfg.ground.is_some(), self.time)
+        format!(
+            "gaitnet.Simulator(model={:?}, h={}, contact={}, time={:.6})",
+            self.engine.model.source,
+            self.cfg.h,
+            self.cfg.ground.is_some(),
+            self.time
+        )
     }
 }

@@ -73,9 +73,19 @@ impl Meta {
             obs_dim: b.obs_dim(),
             action_dim: b.action_dim(),
             n_actuated: b.n_actuated(),
-            layout: b.layout().blocks.iter().map(|x| (x.name.to_string(), x.offset, x.len, x.scale)).collect(),
+            layout: b
+                .layout()
+                .blocks
+                .iter()
+                .map(|x| (x.name.to_string(), x.offset, x.len, x.scale))
+                .collect(),
             muscle_names: b.unit_names().to_vec(),
-            domain_muscles: b.domain().muscles.iter().map(|&m| b.unit_names()[m].clone()).collect(),
+            domain_muscles: b
+                .domain()
+                .muscles
+                .iter()
+                .map(|&m| b.unit_names()[m].clone())
+                .collect(),
             pattern: b.coordination_pattern().to_vec(),
         }
     }
@@ -177,9 +187,15 @@ impl PyVecEnv {
     /// ``(unit, actuated_dof)`` int64 arrays, one entry per packed J^c entry
     /// (the layout of ``coordination_samples()["jc_packed"]``).
     #[getter]
-    fn coordination_pattern<'py>(&self, py: Python<'py>) -> (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>) {
+    fn coordination_pattern<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>) {
         let p = &self.meta.pattern;
-        (PyArray1::from_iter(py, p.iter().map(|x| x.0 as i64)), PyArray1::from_iter(py, p.iter().map(|x| x.1 as i64)))
+        (
+            PyArray1::from_iter(py, p.iter().map(|x| x.0 as i64)),
+            PyArray1::from_iter(py, p.iter().map(|x| x.1 as i64)),
+        )
     }
 
     /// The left/right reflection the environments mirror states with:
@@ -189,7 +205,14 @@ impl PyVecEnv {
     /// reflects to ``dof_signs * x[dof_twins]``. ``ValueError`` when the model
     /// is not left/right symmetric.
     #[allow(clippy::type_complexity)]
-    fn mirror_maps<'py>(&mut self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<f64>>)> {
+    fn mirror_maps<'py>(
+        &mut self,
+        py: Python<'py>,
+    ) -> PyResult<(
+        Bound<'py, PyArray1<i64>>,
+        Bound<'py, PyArray1<i64>>,
+        Bound<'py, PyArray1<f64>>,
+    )> {
         let m = self.batch_mut().mirror().map_err(value_error)?;
         Ok((
             PyArray1::from_iter(py, m.unit_twin.iter().map(|&u| u as i64)),
@@ -201,13 +224,18 @@ impl PyVecEnv {
     /// Resets every environment (seeded: environment i draws from the i-th
     /// stream of ``seed``) and returns ``(obs, info)``.
     #[pyo3(signature = (seed = 0))]
-    fn reset<'py>(&mut self, py: Python<'py>, seed: u64) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
+    fn reset<'py>(
+        &mut self,
+        py: Python<'py>,
+        seed: u64,
+    ) -> PyResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyDict>)> {
         let obs = self.obs.bind(py).clone();
         {
             let mut rw = obs.readwrite();
             let slice = rw.as_slice_mut().map_err(|e| value_error(e.to_string()))?;
             let batch = self.batch_mut();
-            py.detach(|| batch.reset(seed, slice)).map_err(value_error)?;
+            py.detach(|| batch.reset(seed, slice))
+                .map_err(value_error)?;
         }
         Ok((obs, PyDict::new(py)))
     }
@@ -223,13 +251,21 @@ impl PyVecEnv {
     /// their tolerance) and, in a cascade, ``alpha`` (the trained node's
     /// confidence). A policy or simulation step that fails for a reason other
     /// than instability (which is a termination) raises ``SimulationError``.
-    fn step<'py>(&mut self, py: Python<'py>, actions: PyArrayLike2<'py, f32, AllowTypeChange>) -> PyResult<Bound<'py, PyAny>> {
+    fn step<'py>(
+        &mut self,
+        py: Python<'py>,
+        actions: PyArrayLike2<'py, f32, AllowTypeChange>,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let (n, a) = (self.meta.num_envs, self.meta.action_dim);
         let shape = actions.as_array().shape().to_vec();
         if shape != [n, a] {
             return Err(value_error(format!(
                 "argument 'actions': has shape ({}), expected ({n}, {a}) (num_envs, action_dim)",
-                shape.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ")
+                shape
+                    .iter()
+                    .map(|x| x.to_string())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )));
         }
         let owned;
@@ -248,8 +284,13 @@ impl PyVecEnv {
             self.truncated.bind(py).clone(),
         );
         let infos: Vec<StepInfo> = {
-            let (mut o, mut f, mut r, mut te, mut tr) =
-                (obs.readwrite(), final_obs.readwrite(), reward.readwrite(), terminated.readwrite(), truncated.readwrite());
+            let (mut o, mut f, mut r, mut te, mut tr) = (
+                obs.readwrite(),
+                final_obs.readwrite(),
+                reward.readwrite(),
+                terminated.readwrite(),
+                truncated.readwrite(),
+            );
             let contiguous = |e: numpy::AsSliceError| value_error(e.to_string());
             let d = self.meta.obs_dim;
             let rows: Vec<Row<'_>> = o
@@ -260,13 +301,22 @@ impl PyVecEnv {
                 .zip(r.as_slice_mut().map_err(contiguous)?)
                 .zip(te.as_slice_mut().map_err(contiguous)?)
                 .zip(tr.as_slice_mut().map_err(contiguous)?)
-                .map(|((((obs, final_obs), reward), terminated), truncated)| Row { obs, final_obs, reward, terminated, truncated })
+                .map(
+                    |((((obs, final_obs), reward), terminated), truncated)| Row {
+                        obs,
+                        final_obs,
+                        reward,
+                        terminated,
+                        truncated,
+                    },
+                )
                 .collect();
             let batch = self.batch_mut();
-            py.detach(|| batch.step(actions, rows)).map_err(|e| match e {
-                BatchStepError::Input(m) => value_error(m),
-                BatchStepError::Simulation(m) => SimulationError::new_err(m),
-            })?
+            py.detach(|| batch.step(actions, rows))
+                .map_err(|e| match e {
+                    BatchStepError::Input(m) => value_error(m),
+                    BatchStepError::Simulation(m) => SimulationError::new_err(m),
+                })?
         };
         let info = PyDict::new(py);
         let terms: [(&str, Term); 4] = [
@@ -278,23 +328,51 @@ impl PyVecEnv {
         for (name, f) in terms {
             info.set_item(name, PyArray1::from_iter(py, infos.iter().map(f)))?;
         }
-        info.set_item("unconverged_solves", PyArray1::from_iter(py, infos.iter().map(|i| i.unconverged_solves as i64)))?;
-        info.set_item("termination", PyList::new(py, infos.iter().map(|i| termination_name(&i.termination)))?)?;
+        info.set_item(
+            "unconverged_solves",
+            PyArray1::from_iter(py, infos.iter().map(|i| i.unconverged_solves as i64)),
+        )?;
+        info.set_item(
+            "termination",
+            PyList::new(py, infos.iter().map(|i| termination_name(&i.termination)))?,
+        )?;
         info.set_item("final_obs", &final_obs)?;
-        info.set_item("_final_obs", PyArray1::from_iter(py, infos.iter().map(|i| i.episode.is_some())))?;
-        info.set_item("episode_return", PyArray1::from_iter(py, infos.iter().map(|i| i.episode.map_or(f64::NAN, |e| e.0))))?;
-        info.set_item("episode_length", PyArray1::from_iter(py, infos.iter().map(|i| i.episode.map_or(0, |e| e.1 as i64))))?;
+        info.set_item(
+            "_final_obs",
+            PyArray1::from_iter(py, infos.iter().map(|i| i.episode.is_some())),
+        )?;
+        info.set_item(
+            "episode_return",
+            PyArray1::from_iter(
+                py,
+                infos.iter().map(|i| i.episode.map_or(f64::NAN, |e| e.0)),
+            ),
+        )?;
+        info.set_item(
+            "episode_length",
+            PyArray1::from_iter(
+                py,
+                infos.iter().map(|i| i.episode.map_or(0, |e| e.1 as i64)),
+            ),
+        )?;
         if infos.iter().any(|i| i.alpha.is_some()) {
-            info.set_item("alpha", PyArray1::from_iter(py, infos.iter().map(|i| i.alpha.unwrap_or(f64::NAN))))?;
+            info.set_item(
+                "alpha",
+                PyArray1::from_iter(py, infos.iter().map(|i| i.alpha.unwrap_or(f64::NAN))),
+            )?;
         }
-        Ok((obs, reward, terminated, truncated, info).into_pyobject(py)?.into_any())
+        Ok((obs, reward, terminated, truncated, info)
+            .into_pyobject(py)?
+            .into_any())
     }
 
     /// Installs the ONNX muscle network at ``path`` as every environment's
     /// network coordinator; episodes go on. The VecEnv must have been made
     /// with one (config ``muscle_network``).
     fn set_muscle_network(&mut self, path: std::path::PathBuf) -> PyResult<()> {
-        self.batch_mut().set_muscle_network(&path).map_err(value_error)
+        self.batch_mut()
+            .set_muscle_network(&path)
+            .map_err(value_error)
     }
 
     /// The coordination problems recorded since the last call (config
@@ -305,13 +383,24 @@ impl PyVecEnv {
     /// the exact QP's solution.
     fn coordination_samples<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         let samples = self.batch_mut().take_coordination_samples();
-        let (p, k, m) = (self.meta.pattern.len(), self.meta.n_actuated, self.meta.muscle_names.len());
+        let (p, k, m) = (
+            self.meta.pattern.len(),
+            self.meta.n_actuated,
+            self.meta.muscle_names.len(),
+        );
         let out = PyDict::new(py);
-        let fields: [(&str, usize, SampleField); 4] =
-            [("jc_packed", p, |s| &s.jc_packed), ("passive", k, |s| &s.passive), ("tau_des", k, |s| &s.tau_des), ("activations", m, |s| &s.activations)];
+        let fields: [(&str, usize, SampleField); 4] = [
+            ("jc_packed", p, |s| &s.jc_packed),
+            ("passive", k, |s| &s.passive),
+            ("tau_des", k, |s| &s.tau_des),
+            ("activations", m, |s| &s.activations),
+        ];
         for (name, cols, f) in fields {
             let flat: Vec<f64> = samples.iter().flat_map(|s| f(s).iter().copied()).collect();
-            out.set_item(name, PyArray1::from_vec(py, flat).reshape([samples.len(), cols])?)?;
+            out.set_item(
+                name,
+                PyArray1::from_vec(py, flat).reshape([samples.len(), cols])?,
+            )?;
         }
         Ok(out)
     }

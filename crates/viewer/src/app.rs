@@ -67,13 +67,18 @@ impl Stats {
     /// Frames per second over the recent frames.
     pub fn fps(&self) -> f64 {
         let n = self.frame_times.len();
-        if n == 0 { 0.0 } else { n as f64 / self.frame_times.iter().sum::<f64>() }
+        if n == 0 {
+            0.0
+        } else {
+            n as f64 / self.frame_times.iter().sum::<f64>()
+        }
     }
 
     fn frame(&mut self) {
         let now = Instant::now();
         if let Some(t) = self.last_frame {
-            self.frame_times.push_back(now.duration_since(t).as_secs_f64());
+            self.frame_times
+                .push_back(now.duration_since(t).as_secs_f64());
             if self.frame_times.len() > 120 {
                 self.frame_times.pop_front();
             }
@@ -124,7 +129,13 @@ pub struct ViewerApp {
 impl ViewerApp {
     /// The app around a running simulation of `anatomy` started with `conditions`.
     /// Fails when the shipped gait norms cannot be read (the message names the file).
-    pub fn new(anatomy: &Anatomy, conditions: Conditions, sim: Simulation, backend: ViewBackend, preset: &str) -> Result<ViewerApp, String> {
+    pub fn new(
+        anatomy: &Anatomy,
+        conditions: Conditions,
+        sim: Simulation,
+        backend: ViewBackend,
+        preset: &str,
+    ) -> Result<ViewerApp, String> {
         let drive = sim.drive();
         let norms = Norms::shipped().map_err(|e| e.to_string())?;
         Ok(ViewerApp {
@@ -153,7 +164,11 @@ impl ViewerApp {
             notice: String::new(),
             error: String::new(),
             stats: Stats::default(),
-            muscle_of_unit: anatomy.units.iter().map(|u| (u.muscle.clone(), u.side == Side::Left)).collect(),
+            muscle_of_unit: anatomy
+                .units
+                .iter()
+                .map(|u| (u.muscle.clone(), u.side == Side::Left))
+                .collect(),
             view_size: [0, 0],
         })
     }
@@ -162,7 +177,10 @@ impl ViewerApp {
     pub fn send_conditions(&mut self) {
         self.version += 1;
         self.sent.push_back((self.version, Instant::now()));
-        self.sim.send(Command::SetConditions(self.editor.conditions.clone(), self.version));
+        self.sim.send(Command::SetConditions(
+            self.editor.conditions.clone(),
+            self.version,
+        ));
     }
 
     /// Follows `path`: each change that reads as valid conditions is applied;
@@ -174,7 +192,9 @@ impl ViewerApp {
 
     /// Looks at the watched conditions file, at most every [`WATCH_INTERVAL_S`].
     fn poll_watch(&mut self) {
-        let Some((watch, last)) = &mut self.watch else { return };
+        let Some((watch, last)) = &mut self.watch else {
+            return;
+        };
         if last.elapsed().as_secs_f64() < WATCH_INTERVAL_S {
             return;
         }
@@ -212,14 +232,21 @@ impl ViewerApp {
                     self.camera.track(s.com);
                     self.latest = Some(*s);
                 }
-                Event::Applied { version, seconds, cpu_seconds, at } => {
+                Event::Applied {
+                    version,
+                    seconds,
+                    cpu_seconds,
+                    at,
+                } => {
                     while let Some(&(v, t)) = self.sent.front() {
                         if v > version {
                             break;
                         }
                         self.sent.pop_front();
                         if v == version {
-                            self.stats.latencies.push(at.duration_since(t).as_secs_f64());
+                            self.stats
+                                .latencies
+                                .push(at.duration_since(t).as_secs_f64());
                             self.stats.shown_latencies.push(t.elapsed().as_secs_f64());
                             self.stats.apply_times.push(seconds);
                             self.stats.apply_cpu_times.extend(cpu_seconds);
@@ -235,11 +262,17 @@ impl ViewerApp {
     fn controls(&mut self, ui: &mut egui::Ui) {
         ui.heading("Simulation");
         ui.horizontal(|ui| {
-            if ui.button(if self.playing { "pause" } else { "play" }).clicked() {
+            if ui
+                .button(if self.playing { "pause" } else { "play" })
+                .clicked()
+            {
                 self.playing = !self.playing;
                 self.sim.send(Command::Play(self.playing));
             }
-            if ui.add_enabled(!self.playing, egui::Button::new("step")).clicked() {
+            if ui
+                .add_enabled(!self.playing, egui::Button::new("step"))
+                .clicked()
+            {
                 self.sim.send(Command::Step);
             }
             if ui.button("reset").clicked() {
@@ -247,7 +280,14 @@ impl ViewerApp {
                 self.cycles.clear();
             }
         });
-        if ui.add(egui::Slider::new(&mut self.speed, SPEED_RANGE.0..=SPEED_RANGE.1).logarithmic(true).text("speed ×")).changed() {
+        if ui
+            .add(
+                egui::Slider::new(&mut self.speed, SPEED_RANGE.0..=SPEED_RANGE.1)
+                    .logarithmic(true)
+                    .text("speed ×"),
+            )
+            .changed()
+        {
             self.sim.send(Command::Speed(self.speed));
         }
         ui.horizontal(|ui| {
@@ -262,7 +302,11 @@ impl ViewerApp {
             let before = self.actuation;
             ui.label("coordination");
             ui.radio_value(&mut self.actuation, Actuation::Muscles, "muscles, exact QP");
-            ui.radio_value(&mut self.actuation, Actuation::Torques, "torques (capacity-clipped PD)");
+            ui.radio_value(
+                &mut self.actuation,
+                Actuation::Torques,
+                "torques (capacity-clipped PD)",
+            );
             if self.actuation != before {
                 self.sim.send(Command::Actuation(self.actuation));
             }
@@ -273,29 +317,50 @@ impl ViewerApp {
         });
         ui.horizontal(|ui| {
             if ui.button("load policy").clicked() {
-                self.sim.send(Command::LoadPolicy(PathBuf::from(&self.policy_path)));
+                self.sim
+                    .send(Command::LoadPolicy(PathBuf::from(&self.policy_path)));
                 self.policy_loaded = true;
                 self.drive = Drive::Simulate;
             }
-            if ui.add_enabled(self.policy_loaded, egui::Button::new("unload")).clicked() {
+            if ui
+                .add_enabled(self.policy_loaded, egui::Button::new("unload"))
+                .clicked()
+            {
                 self.sim.send(Command::UnloadPolicy);
                 self.policy_loaded = false;
             }
         });
         if let Some(s) = &self.latest {
             ui.colored_label(
-                if s.controller.starts_with("no policy") { egui::Color32::from_rgb(200, 120, 0) } else { ui.visuals().text_color() },
+                if s.controller.starts_with("no policy") {
+                    egui::Color32::from_rgb(200, 120, 0)
+                } else {
+                    ui.visuals().text_color()
+                },
                 &s.controller,
             );
             ui.label(format!(
                 "t = {:.2} s   phase {:.2}   real-time factor {:.2} (compute capacity {:.1}× real time)",
                 s.time, s.phase, s.real_time_factor, s.compute_factor
             ));
-            ui.label(format!("mass {:.1} kg   height {:.3} m   {:.0} FPS", s.mass, s.height, self.stats.fps()));
+            ui.label(format!(
+                "mass {:.1} kg   height {:.3} m   {:.0} FPS",
+                s.mass,
+                s.height,
+                self.stats.fps()
+            ));
             let r = s.rewards;
-            ui.label(format!("reward {:.3} = head {:.3} · stride {:.3} · speed {:.3} · energy {:.3}", r.total, r.head, r.stride, r.velocity, r.energy));
-            if let (Some(l), Some(a)) = (self.stats.latencies.last(), self.stats.apply_times.last()) {
-                ui.label(format!("last change: {:.1} ms to take effect ({:.1} ms applying)", l * 1e3, a * 1e3));
+            ui.label(format!(
+                "reward {:.3} = head {:.3} · stride {:.3} · speed {:.3} · energy {:.3}",
+                r.total, r.head, r.stride, r.velocity, r.energy
+            ));
+            if let (Some(l), Some(a)) = (self.stats.latencies.last(), self.stats.apply_times.last())
+            {
+                ui.label(format!(
+                    "last change: {:.1} ms to take effect ({:.1} ms applying)",
+                    l * 1e3,
+                    a * 1e3
+                ));
             }
             if !s.message.is_empty() {
                 ui.label(&s.message);
@@ -309,13 +374,15 @@ impl ViewerApp {
     fn presets(&mut self, ui: &mut egui::Ui) {
         ui.heading("Presets (paper §6.1)");
         let mut chosen = None;
-        egui::ComboBox::from_label("preset").selected_text(&self.preset).show_ui(ui, |ui| {
-            for name in PRESETS {
-                if ui.selectable_label(self.preset == name, name).clicked() {
-                    chosen = Some(name);
+        egui::ComboBox::from_label("preset")
+            .selected_text(&self.preset)
+            .show_ui(ui, |ui| {
+                for name in PRESETS {
+                    if ui.selectable_label(self.preset == name, name).clicked() {
+                        chosen = Some(name);
+                    }
                 }
-            }
-        });
+            });
         if let Some(name) = chosen {
             self.preset = name.to_string();
             match preset(name, &self.anatomy) {
@@ -338,20 +405,28 @@ impl ViewerApp {
         ui.horizontal(|ui| {
             if ui.button("save").clicked() {
                 let p = PathBuf::from(&self.conditions_path);
-                match export::save_conditions(&self.editor.conditions, self.editor.unit_names(), &p) {
+                match export::save_conditions(&self.editor.conditions, self.editor.unit_names(), &p)
+                {
                     Ok(()) => self.notice = format!("wrote {}", p.display()),
                     Err(e) => self.error = e,
                 }
             }
             let mut watching = self.watch.is_some();
-            if ui.checkbox(&mut watching, "watch").on_hover_text("apply the file whenever it changes").changed() {
+            if ui
+                .checkbox(&mut watching, "watch")
+                .on_hover_text("apply the file whenever it changes")
+                .changed()
+            {
                 match watching {
                     true => self.watch_conditions(&PathBuf::from(&self.conditions_path)),
                     false => self.watch = None,
                 }
             }
             if ui.button("load").clicked() {
-                match export::load_conditions(&PathBuf::from(&self.conditions_path), self.editor.unit_names()) {
+                match export::load_conditions(
+                    &PathBuf::from(&self.conditions_path),
+                    self.editor.unit_names(),
+                ) {
                     Ok(c) => {
                         self.editor.conditions = c;
                         self.send_conditions();
@@ -366,14 +441,23 @@ impl ViewerApp {
         });
         if ui.button("export run: report, BVH, glTF").clicked() {
             let dir = PathBuf::from(&self.export_dir);
-            let result = std::fs::create_dir_all(&dir).map_err(|e| format!("{}: cannot create: {e}", dir.display())).and_then(|()| {
-                self.sim.send(Command::Export(dir.clone(), Box::new(self.norms.clone())));
-                export::save_conditions(&self.editor.conditions, self.editor.unit_names(), &dir.join("conditions.json"))
-            });
+            let result = std::fs::create_dir_all(&dir)
+                .map_err(|e| format!("{}: cannot create: {e}", dir.display()))
+                .and_then(|()| {
+                    self.sim
+                        .send(Command::Export(dir.clone(), Box::new(self.norms.clone())));
+                    export::save_conditions(
+                        &self.editor.conditions,
+                        self.editor.unit_names(),
+                        &dir.join("conditions.json"),
+                    )
+                });
             match result {
                 Ok(()) => {
-                    self.notice =
-                        format!("exporting the run to {} (index.html, report.json, motion.bvh, motion.glb, conditions.json; errors show here)", dir.display())
+                    self.notice = format!(
+                        "exporting the run to {} (index.html, report.json, motion.bvh, motion.glb, conditions.json; errors show here)",
+                        dir.display()
+                    )
                 }
                 Err(e) => self.error = e,
             }
@@ -411,13 +495,18 @@ impl ViewerApp {
         let size = ui.available_size();
         let (rect, response) = ui.allocate_exact_size(size, egui::Sense::click_and_drag());
         let ppp = ui.ctx().pixels_per_point();
-        let px = [(rect.width() * ppp).round().max(1.0) as u32, (rect.height() * ppp).round().max(1.0) as u32];
+        let px = [
+            (rect.width() * ppp).round().max(1.0) as u32,
+            (rect.height() * ppp).round().max(1.0) as u32,
+        ];
         self.view_size = px;
         if response.dragged_by(egui::PointerButton::Primary) {
             let d = response.drag_delta();
             self.camera.orbit(d.x, d.y);
         }
-        if response.dragged_by(egui::PointerButton::Secondary) || response.dragged_by(egui::PointerButton::Middle) {
+        if response.dragged_by(egui::PointerButton::Secondary)
+            || response.dragged_by(egui::PointerButton::Middle)
+        {
             let d = response.drag_delta();
             self.camera.follow = false;
             self.camera.pan(d.x * ppp, d.y * ppp, px[1] as f32);
@@ -442,22 +531,45 @@ impl ViewerApp {
         match &mut self.backend {
             ViewBackend::Wgpu => {
                 ui.painter()
-                    .add(eframe::egui_wgpu::Callback::new_paint_callback(rect, ViewportCallback { scene: Arc::new(scene), camera: self.camera, size: px }));
+                    .add(eframe::egui_wgpu::Callback::new_paint_callback(
+                        rect,
+                        ViewportCallback {
+                            scene: Arc::new(scene),
+                            camera: self.camera,
+                            size: px,
+                        },
+                    ));
             }
-            ViewBackend::Offscreen { renderer, texture } => match renderer.render(&scene, &self.camera, px[0], px[1]) {
-                Ok(img) => {
-                    let color = egui::ColorImage::from_rgba_unmultiplied([img.width() as usize, img.height() as usize], img.as_raw());
-                    let tex = match texture {
-                        Some(t) => {
-                            t.set(color, egui::TextureOptions::LINEAR);
-                            t.clone()
-                        }
-                        None => texture.insert(ui.ctx().load_texture("viewer scene", color, egui::TextureOptions::LINEAR)).clone(),
-                    };
-                    ui.painter().image(tex.id(), rect, egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)), egui::Color32::WHITE);
+            ViewBackend::Offscreen { renderer, texture } => {
+                match renderer.render(&scene, &self.camera, px[0], px[1]) {
+                    Ok(img) => {
+                        let color = egui::ColorImage::from_rgba_unmultiplied(
+                            [img.width() as usize, img.height() as usize],
+                            img.as_raw(),
+                        );
+                        let tex = match texture {
+                            Some(t) => {
+                                t.set(color, egui::TextureOptions::LINEAR);
+                                t.clone()
+                            }
+                            None => texture
+                                .insert(ui.ctx().load_texture(
+                                    "viewer scene",
+                                    color,
+                                    egui::TextureOptions::LINEAR,
+                                ))
+                                .clone(),
+                        };
+                        ui.painter().image(
+                            tex.id(),
+                            rect,
+                            egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0)),
+                            egui::Color32::WHITE,
+                        );
+                    }
+                    Err(e) => self.error = e,
                 }
-                Err(e) => self.error = e,
-            },
+            }
             ViewBackend::Unavailable(why) => {
                 ui.painter().text(
                     rect.center(),
@@ -474,33 +586,41 @@ impl ViewerApp {
     pub fn draw(&mut self, ui: &mut egui::Ui) {
         self.stats.frame();
         self.poll();
-        egui::Panel::left("controls").resizable(true).default_size(380.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                self.controls(ui);
-                ui.separator();
-                self.presets(ui);
-                ui.separator();
-                ui.heading("Conditions");
-                let mut changed = self.editor.body_ui(ui);
-                ui.separator();
-                ui.label("Muscles (weakness scales f_max; contracture scales l_opt and l_slack)");
-                changed |= self.editor.muscles_ui(ui);
-                if changed {
-                    self.send_conditions();
-                }
-                ui.separator();
-                self.files(ui);
+        egui::Panel::left("controls")
+            .resizable(true)
+            .default_size(380.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    self.controls(ui);
+                    ui.separator();
+                    self.presets(ui);
+                    ui.separator();
+                    ui.heading("Conditions");
+                    let mut changed = self.editor.body_ui(ui);
+                    ui.separator();
+                    ui.label(
+                        "Muscles (weakness scales f_max; contracture scales l_opt and l_slack)",
+                    );
+                    changed |= self.editor.muscles_ui(ui);
+                    if changed {
+                        self.send_conditions();
+                    }
+                    ui.separator();
+                    self.files(ui);
+                });
             });
-        });
-        egui::Panel::right("plots").resizable(true).default_size(360.0).show(ui, |ui| {
-            egui::ScrollArea::vertical().show(ui, |ui| {
-                plots::cycle_plots(ui, &self.cycles);
-                if let Some(s) = &self.latest {
-                    plots::activation_bars(ui, s, &self.muscle_of_unit);
-                    plots::torque_plot(ui, s);
-                }
+        egui::Panel::right("plots")
+            .resizable(true)
+            .default_size(360.0)
+            .show(ui, |ui| {
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    plots::cycle_plots(ui, &self.cycles);
+                    if let Some(s) = &self.latest {
+                        plots::activation_bars(ui, s, &self.muscle_of_unit);
+                        plots::torque_plot(ui, s);
+                    }
+                });
             });
-        });
         egui::CentralPanel::default().show(ui, |ui| {
             self.view_options(ui);
             self.view(ui);
@@ -510,20 +630,28 @@ impl ViewerApp {
 }
 
 /// Asks the window for a screenshot, written as PNG to `path`; `done` is set once written.
-pub fn request_screenshot(ctx: &egui::Context, path: PathBuf, done: Option<Sender<ScreenshotResult>>) {
-    ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(egui::ScreenshotCallback::new(move |img| {
-        let rgba: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
-        let result =
-            image::RgbaImage::from_raw(img.size[0] as u32, img.size[1] as u32, rgba).ok_or_else(|| "screenshot has the wrong size".to_string()).and_then(|i| {
-                if let Some(dir) = path.parent() {
-                    std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
-                }
-                export::save_png(&i, &path)
-            });
-        if let Some(d) = done {
-            let _ = d.send(result);
-        }
-    })));
+pub fn request_screenshot(
+    ctx: &egui::Context,
+    path: PathBuf,
+    done: Option<Sender<ScreenshotResult>>,
+) {
+    ctx.send_viewport_cmd(egui::ViewportCommand::Screenshot(
+        egui::ScreenshotCallback::new(move |img| {
+            let rgba: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
+            let result = image::RgbaImage::from_raw(img.size[0] as u32, img.size[1] as u32, rgba)
+                .ok_or_else(|| "screenshot has the wrong size".to_string())
+                .and_then(|i| {
+                    if let Some(dir) = path.parent() {
+                        std::fs::create_dir_all(dir)
+                            .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+                    }
+                    export::save_png(&i, &path)
+                });
+            if let Some(d) = done {
+                let _ = d.send(result);
+            }
+        }),
+    ));
 }
 
 impl eframe::App for ViewerApp {
@@ -534,6 +662,15 @@ impl eframe::App for ViewerApp {
 
 /// Loads the bone meshes of the shipped model (`assets/bones.glb`).
 pub fn shipped_bone_meshes(anatomy: &Anatomy) -> Result<Vec<MeshData>, String> {
-    let names: Vec<String> = anatomy.skeleton.bodies.iter().map(|b| b.name.clone()).collect();
-    crate::meshes::parse_bone_meshes(anatomy::SHIPPED_MESHES_GLB, &anatomy::shipped_meshes_path().display().to_string(), &names)
+    let names: Vec<String> = anatomy
+        .skeleton
+        .bodies
+        .iter()
+        .map(|b| b.name.clone())
+        .collect();
+    crate::meshes::parse_bone_meshes(
+        anatomy::SHIPPED_MESHES_GLB,
+        &anatomy::shipped_meshes_path().display().to_string(),
+        &names,
+    )
 }

@@ -13,7 +13,12 @@ const DISTANCE: (f32, f32) = (0.5, 30.0);
 fn perspective(fov_y: f32, aspect: f32, near: f32, far: f32) -> Mat4 {
     let f = 1.0 / (0.5 * fov_y).tan();
     let r = far / (near - far);
-    Mat4::from_cols(Vec4::new(f / aspect, 0.0, 0.0, 0.0), Vec4::new(0.0, f, 0.0, 0.0), Vec4::new(0.0, 0.0, r, -1.0), Vec4::new(0.0, 0.0, r * near, 0.0))
+    Mat4::from_cols(
+        Vec4::new(f / aspect, 0.0, 0.0, 0.0),
+        Vec4::new(0.0, f, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, r, -1.0),
+        Vec4::new(0.0, 0.0, r * near, 0.0),
+    )
 }
 
 /// World → view transform of an eye looking at `target` with +y up (view looks along −z).
@@ -47,7 +52,13 @@ pub struct Camera {
 impl Default for Camera {
     /// A three-quarter view from the subject's front right (walking to the screen's right), following.
     fn default() -> Self {
-        Camera { target: Vec3::new(0.0, 0.9, 0.0), yaw: 2.5, pitch: 0.18, distance: 3.6, follow: true }
+        Camera {
+            target: Vec3::new(0.0, 0.9, 0.0),
+            yaw: 2.5,
+            pitch: 0.18,
+            distance: 3.6,
+            follow: true,
+        }
     }
 }
 
@@ -99,7 +110,10 @@ mod tests {
 
     #[test]
     fn the_target_projects_to_the_centre_and_up_is_up() {
-        let c = Camera { target: Vec3::new(1.0, 0.9, 2.0), ..Camera::default() };
+        let c = Camera {
+            target: Vec3::new(1.0, 0.9, 2.0),
+            ..Camera::default()
+        };
         let m = c.view_proj(16.0 / 9.0);
         let ndc = |p: Vec3| {
             let h = m * p.extend(1.0);

@@ -34,7 +34,11 @@ pub struct ConditionsEditor {
 
 fn slider(ui: &mut egui::Ui, label: &str, value: &mut f64, range: Range) -> bool {
     ui.horizontal(|ui| {
-        let s = ui.add(egui::Slider::new(value, range.lo..=range.hi).text(label).fixed_decimals(3));
+        let s = ui.add(
+            egui::Slider::new(value, range.lo..=range.hi)
+                .text(label)
+                .fixed_decimals(3),
+        );
         s.changed()
     })
     .inner
@@ -45,14 +49,33 @@ impl ConditionsEditor {
     pub fn new(anatomy: &Anatomy, conditions: Conditions) -> ConditionsEditor {
         let mut regions: BTreeMap<String, BTreeMap<String, Vec<usize>>> = BTreeMap::new();
         for (i, u) in anatomy.units.iter().enumerate() {
-            let region = u.functions.first().map_or("other", |f| f.joint.name).to_string();
-            regions.entry(region).or_default().entry(u.muscle.clone()).or_default().push(i);
+            let region = u
+                .functions
+                .first()
+                .map_or("other", |f| f.joint.name)
+                .to_string();
+            regions
+                .entry(region)
+                .or_default()
+                .entry(u.muscle.clone())
+                .or_default()
+                .push(i);
         }
-        let mut regions: BTreeMap<String, Vec<MuscleGroup>> =
-            regions.into_iter().map(|(r, ms)| (r, ms.into_iter().map(|(muscle, units)| MuscleGroup { muscle, units }).collect())).collect();
+        let mut regions: BTreeMap<String, Vec<MuscleGroup>> = regions
+            .into_iter()
+            .map(|(r, ms)| {
+                (
+                    r,
+                    ms.into_iter()
+                        .map(|(muscle, units)| MuscleGroup { muscle, units })
+                        .collect(),
+                )
+            })
+            .collect();
         // Left units before right ones.
         for g in regions.values_mut().flatten() {
-            g.units.sort_by_key(|&u| (anatomy.units[u].side != Side::Left, u));
+            g.units
+                .sort_by_key(|&u| (anatomy.units[u].side != Side::Left, u));
         }
         let units = anatomy.muscles.units();
         ConditionsEditor {
@@ -95,11 +118,17 @@ impl ConditionsEditor {
         changed |= slider(ui, "cadence", &mut self.conditions.cadence, CADENCE_RANGE);
         ui.separator();
         ui.label("Body (segment ratios; the model is rescaled and retargeted in place)");
-        for (p, v) in BODY_PARAMETERS.iter().zip(self.conditions.body.values.iter_mut()) {
+        for (p, v) in BODY_PARAMETERS
+            .iter()
+            .zip(self.conditions.body.values.iter_mut())
+        {
             changed |= slider(ui, p.name.trim_start_matches("body."), v, p.range);
         }
         ui.label("Footwear (insole thickness under each foot, m)");
-        for (name, t) in INSOLE_NAMES.iter().zip(self.conditions.footwear.insole.iter_mut()) {
+        for (name, t) in INSOLE_NAMES
+            .iter()
+            .zip(self.conditions.footwear.insole.iter_mut())
+        {
             changed |= slider(ui, name.trim_start_matches("footwear."), t, INSOLE_RANGE);
         }
         changed
@@ -116,7 +145,10 @@ impl ConditionsEditor {
             ui.checkbox(&mut self.link_sides, "link left/right");
             if ui.button("reset muscles").clicked() {
                 self.conditions.weakness.iter_mut().for_each(|w| *w = 1.0);
-                self.conditions.contracture.iter_mut().for_each(|c| *c = 1.0);
+                self.conditions
+                    .contracture
+                    .iter_mut()
+                    .for_each(|c| *c = 1.0);
                 changed = true;
             }
         });
@@ -127,34 +159,54 @@ impl ConditionsEditor {
                 needle.is_empty()
                     || region.contains(&needle)
                     || g.muscle.to_lowercase().contains(&needle)
-                    || g.units.iter().any(|&u| self.unit_names[u].to_lowercase().contains(&needle))
+                    || g.units
+                        .iter()
+                        .any(|&u| self.unit_names[u].to_lowercase().contains(&needle))
             };
             let shown: Vec<&MuscleGroup> = groups.iter().filter(|g| matches(g)).collect();
             if shown.is_empty() {
                 continue;
             }
-            let altered = shown.iter().flat_map(|g| &g.units).filter(|&&u| self.conditions.weakness[u] != 1.0 || self.conditions.contracture[u] != 1.0).count();
+            let altered = shown
+                .iter()
+                .flat_map(|g| &g.units)
+                .filter(|&&u| {
+                    self.conditions.weakness[u] != 1.0 || self.conditions.contracture[u] != 1.0
+                })
+                .count();
             let title = if altered > 0 {
-                format!("{region} ({} muscles, {altered} units changed)", shown.len())
+                format!(
+                    "{region} ({} muscles, {altered} units changed)",
+                    shown.len()
+                )
             } else {
                 format!("{region} ({} muscles)", shown.len())
             };
-            egui::CollapsingHeader::new(title).id_salt(region).default_open(!needle.is_empty()).show(ui, |ui| {
-                for g in shown {
-                    egui::CollapsingHeader::new(&g.muscle).id_salt((region, &g.muscle)).default_open(!needle.is_empty()).show(ui, |ui| {
-                        for &u in &g.units {
-                            ui.label(&self.unit_names[u]);
-                            let (mut w, mut c) = (self.conditions.weakness[u], self.conditions.contracture[u]);
-                            if slider(ui, "weakness", &mut w, WEAKNESS_RANGE) {
-                                edits.push((u, false, w));
-                            }
-                            if slider(ui, "contracture", &mut c, CONTRACTURE_RANGE) {
-                                edits.push((u, true, c));
-                            }
-                        }
-                    });
-                }
-            });
+            egui::CollapsingHeader::new(title)
+                .id_salt(region)
+                .default_open(!needle.is_empty())
+                .show(ui, |ui| {
+                    for g in shown {
+                        egui::CollapsingHeader::new(&g.muscle)
+                            .id_salt((region, &g.muscle))
+                            .default_open(!needle.is_empty())
+                            .show(ui, |ui| {
+                                for &u in &g.units {
+                                    ui.label(&self.unit_names[u]);
+                                    let (mut w, mut c) = (
+                                        self.conditions.weakness[u],
+                                        self.conditions.contracture[u],
+                                    );
+                                    if slider(ui, "weakness", &mut w, WEAKNESS_RANGE) {
+                                        edits.push((u, false, w));
+                                    }
+                                    if slider(ui, "contracture", &mut c, CONTRACTURE_RANGE) {
+                                        edits.push((u, true, c));
+                                    }
+                                }
+                            });
+                    }
+                });
         }
         for (u, contracture, v) in edits {
             self.set_unit(u, contracture, v);
@@ -177,9 +229,15 @@ mod tests {
         let l = a.muscles.unit_index("L_soleus_1").unwrap();
         let r = a.muscles.unit_index("R_soleus_1").unwrap();
         e.set_unit(l, false, 0.4);
-        assert_eq!((e.conditions.weakness[l], e.conditions.weakness[r]), (0.4, 0.4));
+        assert_eq!(
+            (e.conditions.weakness[l], e.conditions.weakness[r]),
+            (0.4, 0.4)
+        );
         e.link_sides = false;
         e.set_unit(r, true, 0.7);
-        assert_eq!((e.conditions.contracture[l], e.conditions.contracture[r]), (1.0, 0.7));
+        assert_eq!(
+            (e.conditions.contracture[l], e.conditions.contracture[r]),
+            (1.0, 0.7)
+        );
     }
 }

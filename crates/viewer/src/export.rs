@@ -9,7 +9,8 @@ use std::path::Path;
 /// Writes `c` to `path` in the command line's format.
 pub fn save_conditions(c: &Conditions, unit_names: &[String], path: &Path) -> Result<(), String> {
     let text = serde_json::to_string_pretty(&c.to_json(unit_names)).map_err(|e| e.to_string())?;
-    gait_analysis::output::write_atomically(path, (text + "\n").as_bytes()).map_err(|e| e.to_string())
+    gait_analysis::output::write_atomically(path, (text + "\n").as_bytes())
+        .map_err(|e| e.to_string())
 }
 
 /// Reads conditions from `path` (errors name the file and entry).
@@ -22,7 +23,9 @@ pub fn load_conditions(path: &Path, unit_names: &[String]) -> Result<Conditions,
 /// Writes an RGBA image as PNG.
 pub fn save_png(image: &image::RgbaImage, path: &Path) -> Result<(), String> {
     let mut png = std::io::Cursor::new(Vec::new());
-    image.write_to(&mut png, image::ImageFormat::Png).map_err(|e| format!("{}: cannot encode PNG: {e}", path.display()))?;
+    image
+        .write_to(&mut png, image::ImageFormat::Png)
+        .map_err(|e| format!("{}: cannot encode PNG: {e}", path.display()))?;
     gait_analysis::output::write_atomically(path, png.get_ref()).map_err(|e| e.to_string())
 }
 

@@ -13,7 +13,12 @@ use gait_analysis::events::{EventDetector, EventKind, EventOptions};
 use gait_analysis::norms::{Band, Norms};
 
 /// The variables plotted over the cycle (degrees, clinical conventions of `gait_analysis::angles`).
-pub const VARIABLES: [Variable; 4] = [Variable::HipFlexion, Variable::KneeFlexion, Variable::AnkleDorsiflexion, Variable::PelvisTilt];
+pub const VARIABLES: [Variable; 4] = [
+    Variable::HipFlexion,
+    Variable::KneeFlexion,
+    Variable::AnkleDorsiflexion,
+    Variable::PelvisTilt,
+];
 
 /// Longest history kept while no stride completes (standing, falling), s.
 const MAX_HISTORY: f64 = 10.0;
@@ -41,7 +46,11 @@ impl GaitCycles {
     pub fn new(norms: &Norms) -> Result<GaitCycles, String> {
         let bands = VARIABLES
             .iter()
-            .map(|&v| norms.band(v, PLOT_POINTS).ok_or_else(|| format!("the gait norms have no curve '{}'", v.name())))
+            .map(|&v| {
+                norms
+                    .band(v, PLOT_POINTS)
+                    .ok_or_else(|| format!("the gait norms have no curve '{}'", v.name()))
+            })
             .collect::<Result<_, _>>()?;
         Ok(GaitCycles::with_bands(bands))
     }
@@ -60,8 +69,10 @@ impl GaitCycles {
             }
             if let Some(cycle) = self.tracker.push(event) {
                 let side = cycle.side.index();
-                let curves: Result<Vec<Vec<f64>>, _> =
-                    self.values[side].iter().map(|v| normalise(&self.times, v, cycle.start, cycle.end, PLOT_POINTS)).collect();
+                let curves: Result<Vec<Vec<f64>>, _> = self.values[side]
+                    .iter()
+                    .map(|v| normalise(&self.times, v, cycle.start, cycle.end, PLOT_POINTS))
+                    .collect();
                 // A stride that started before the kept history (after trimming) cannot be resampled and is skipped.
                 if let Ok(c) = curves
                     && let Ok(c) = <[Vec<f64>; 4]>::try_from(c)
@@ -111,7 +122,12 @@ impl GaitCycles {
 
     /// Points (percent, degrees) of `VARIABLES[k]` over the last complete stride of `side`; empty before one.
     pub fn curve(&self, k: usize, side: Side) -> Vec<[f64; 2]> {
-        self.last[side.index()].as_ref().map_or_else(Vec::new, |c| c[k].iter().enumerate().map(|(i, &y)| [percent(i), y]).collect())
+        self.last[side.index()].as_ref().map_or_else(Vec::new, |c| {
+            c[k].iter()
+                .enumerate()
+                .map(|(i, &y)| [percent(i), y])
+                .collect()
+        })
     }
 
     /// The normative band of `VARIABLES[k]` on the [`PLOT_POINTS`] grid.
@@ -150,7 +166,11 @@ mod tests {
         // Strides complete once the first initial contact after the start has a successor.
         let expected = (4.0 / period).floor() as usize - 1;
         for side in 0..2 {
-            assert!(cycles.completed[side] >= expected, "side {side}: {} strides in 4 s of a {period:.2} s cycle", cycles.completed[side]);
+            assert!(
+                cycles.completed[side] >= expected,
+                "side {side}: {} strides in 4 s of a {period:.2} s cycle",
+                cycles.completed[side]
+            );
         }
         for side in Side::BOTH {
             let knee = cycles.curve(1, side);
@@ -158,10 +178,28 @@ mod tests {
             assert_eq!((knee[0][0], knee[PLOT_POINTS - 1][0]), (0.0, 100.0));
             // Peak swing knee flexion of the reference gait lies in the second half of the stride, near the norm's peak.
             let band = cycles.band(1);
-            let (i_peak, _) = knee.iter().enumerate().max_by(|a, b| a.1[1].total_cmp(&b.1[1])).unwrap();
-            let (i_norm, _) = band.mean.iter().enumerate().max_by(|a, b| a.1.total_cmp(b.1)).unwrap();
-            assert!(i_peak.abs_diff(i_norm) <= 10, "{side:?}: knee peak at {i_peak} %, norm at {i_norm} %");
-            let rms = (knee.iter().zip(&band.mean).map(|(k, m)| (k[1] - m).powi(2)).sum::<f64>() / PLOT_POINTS as f64).sqrt();
+            let (i_peak, _) = knee
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1[1].total_cmp(&b.1[1]))
+                .unwrap();
+            let (i_norm, _) = band
+                .mean
+                .iter()
+                .enumerate()
+                .max_by(|a, b| a.1.total_cmp(b.1))
+                .unwrap();
+            assert!(
+                i_peak.abs_diff(i_norm) <= 10,
+                "{side:?}: knee peak at {i_peak} %, norm at {i_norm} %"
+            );
+            let rms = (knee
+                .iter()
+                .zip(&band.mean)
+                .map(|(k, m)| (k[1] - m).powi(2))
+                .sum::<f64>()
+                / PLOT_POINTS as f64)
+                .sqrt();
             assert!(rms < 10.0, "{side:?}: knee RMS {rms:.1}° from the norm");
         }
         let mut cleared = cycles.clone();
@@ -176,13 +214,28 @@ mod tests {
         let (sim, _) = playback(3.0);
         let dir = std::env::temp_dir().join(format!("viewer-export-{}", std::process::id()));
         sim.export(&dir, &Norms::shipped().unwrap()).unwrap();
-        for f in ["index.html", "report.json", "kinematics.csv", "events.csv", "motion.bvh", "motion.glb"] {
-            assert!(std::fs::metadata(dir.join(f)).is_ok_and(|m| m.len() > 0), "{f} missing");
+        for f in [
+            "index.html",
+            "report.json",
+            "kinematics.csv",
+            "events.csv",
+            "motion.bvh",
+            "motion.glb",
+        ] {
+            assert!(
+                std::fs::metadata(dir.join(f)).is_ok_and(|m| m.len() > 0),
+                "{f} missing"
+            );
         }
         let glb = std::fs::read(dir.join("motion.glb")).unwrap();
         assert_eq!(&glb[..4], b"glTF");
-        let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
-        assert!(report["cycles"].as_array().is_some_and(|c| !c.is_empty()), "no cycles in the report");
+        let report: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap())
+                .unwrap();
+        assert!(
+            report["cycles"].as_array().is_some_and(|c| !c.is_empty()),
+            "no cycles in the report"
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

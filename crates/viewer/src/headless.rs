@@ -11,7 +11,9 @@ use crate::snapshot::Snapshot;
 /// and returns the final snapshot.
 pub fn simulate(sim: &mut Simulation, seconds: f64) -> Result<Snapshot, String> {
     if !(seconds.is_finite() && seconds >= 0.0) {
-        return Err(format!("--seconds must be a non-negative number, got {seconds}"));
+        return Err(format!(
+            "--seconds must be a non-negative number, got {seconds}"
+        ));
     }
     let steps = (seconds / sim.dt()).round() as usize;
     let t = std::time::Instant::now();
@@ -19,12 +21,22 @@ pub fn simulate(sim: &mut Simulation, seconds: f64) -> Result<Snapshot, String> 
         sim.advance()?;
     }
     let compute = t.elapsed().as_secs_f64();
-    let factor = if compute > 0.0 { sim.time() / compute } else { 0.0 };
+    let factor = if compute > 0.0 {
+        sim.time() / compute
+    } else {
+        0.0
+    };
     Ok(sim.snapshot(factor, factor))
 }
 
 /// Renders `snapshot` at `width` × `height` from the default camera following the body.
-pub fn render(renderer: &mut Offscreen, snapshot: &Snapshot, options: &ViewOptions, width: u32, height: u32) -> Result<image::RgbaImage, String> {
+pub fn render(
+    renderer: &mut Offscreen,
+    snapshot: &Snapshot,
+    options: &ViewOptions,
+    width: u32,
+    height: u32,
+) -> Result<image::RgbaImage, String> {
     let mut camera = Camera::default();
     camera.track(snapshot.com);
     let scene = Scene::build(snapshot, options, camera.target);

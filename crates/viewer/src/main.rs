@@ -37,7 +37,10 @@ enum CoordinatorKind {
 }
 
 #[derive(Parser, Debug)]
-#[command(name = "viewer", about = "Real-time musculoskeletal gait viewer (GaitNet-rs)")]
+#[command(
+    name = "viewer",
+    about = "Real-time musculoskeletal gait viewer (GaitNet-rs)"
+)]
 struct Args {
     /// Musculoskeletal model file (the project's JSON, e.g. from `gaitnet convert`); default: the shipped model.
     #[arg(long)]
@@ -102,13 +105,21 @@ fn run(args: Args) -> Result<(), String> {
         None => anatomy::Anatomy::shipped(),
     }
     .map_err(|e| e.to_string())?;
-    let names: Vec<String> = anatomy.muscles.units().iter().map(|u| u.name.clone()).collect();
+    let names: Vec<String> = anatomy
+        .muscles
+        .units()
+        .iter()
+        .map(|u| u.name.clone())
+        .collect();
     let preset_name = args.preset.clone().unwrap_or_else(|| "healthy".into());
     let conditions = match &args.conditions {
         Some(p) => viewer::export::load_conditions(p, &names)?,
         None => {
             if !PRESETS.contains(&preset_name.as_str()) {
-                return Err(format!("unknown preset '{preset_name}' (known: {})", PRESETS.join(", ")));
+                return Err(format!(
+                    "unknown preset '{preset_name}' (known: {})",
+                    PRESETS.join(", ")
+                ));
             }
             csn_runtime::presets::preset(&preset_name, &anatomy)?
         }
@@ -118,9 +129,17 @@ fn run(args: Args) -> Result<(), String> {
         sim.set_network_coordinator(false)?;
     }
     if let Some(path) = &args.reference {
-        let opts = motion::capture::CaptureOptions { symmetrise: args.symmetrise, ..Default::default() };
-        let captured = motion::capture::load_captured_cycle(&anatomy.skeleton, path, &opts).map_err(|e| e.to_string())?;
-        eprintln!("viewer: reference {}: {}", path.display(), captured.describe());
+        let opts = motion::capture::CaptureOptions {
+            symmetrise: args.symmetrise,
+            ..Default::default()
+        };
+        let captured = motion::capture::load_captured_cycle(&anatomy.skeleton, path, &opts)
+            .map_err(|e| e.to_string())?;
+        eprintln!(
+            "viewer: reference {}: {}",
+            path.display(),
+            captured.describe()
+        );
         sim.set_reference(Some(captured.cycle))?;
     }
     match (&args.policy, &args.model) {
@@ -135,10 +154,19 @@ fn run(args: Args) -> Result<(), String> {
     let bones = shipped_bone_meshes(&anatomy)?;
     if args.headless {
         let seconds = args.seconds.unwrap_or(3.0);
-        let path = args.screenshot.as_ref().ok_or("--headless needs --screenshot")?;
+        let path = args
+            .screenshot
+            .as_ref()
+            .ok_or("--headless needs --screenshot")?;
         let snapshot = viewer::headless::simulate(&mut sim, seconds)?;
         let mut renderer = Offscreen::new(&bones, false)?;
-        let image = viewer::headless::render(&mut renderer, &snapshot, &ViewOptions::default(), args.width, args.height)?;
+        let image = viewer::headless::render(
+            &mut renderer,
+            &snapshot,
+            &ViewOptions::default(),
+            args.width,
+            args.height,
+        )?;
         viewer::export::save_png(&image, path)?;
         eprintln!(
             "viewer: {} after {:.2} s simulated ({:.1}× real time), rendered with {}, wrote {}",
@@ -151,7 +179,9 @@ fn run(args: Args) -> Result<(), String> {
         return Ok(());
     }
     let options = eframe::NativeOptions {
-        viewport: eframe::egui::ViewportBuilder::default().with_inner_size([args.width as f32, args.height as f32]).with_title("GaitNet-rs viewer"),
+        viewport: eframe::egui::ViewportBuilder::default()
+            .with_inner_size([args.width as f32, args.height as f32])
+            .with_title("GaitNet-rs viewer"),
         renderer: match args.renderer {
             RendererKind::Wgpu => eframe::Renderer::Wgpu,
             RendererKind::Glow => eframe::Renderer::Glow,
@@ -177,10 +207,15 @@ fn run(args: Args) -> Result<(), String> {
                         WgpuViewport::install(state, &bones);
                         ViewBackend::Wgpu
                     }
-                    None => ViewBackend::Unavailable("eframe started without a wgpu render state".into()),
+                    None => ViewBackend::Unavailable(
+                        "eframe started without a wgpu render state".into(),
+                    ),
                 },
                 RendererKind::Glow => match Offscreen::new(&bones, true) {
-                    Ok(r) => ViewBackend::Offscreen { renderer: Box::new(r), texture: None },
+                    Ok(r) => ViewBackend::Offscreen {
+                        renderer: Box::new(r),
+                        texture: None,
+                    },
                     Err(e) => ViewBackend::Unavailable(e),
                 },
             };

@@ -26,30 +26,63 @@ pub fn load_bone_meshes(path: &Path, body_names: &[String]) -> Result<Vec<MeshDa
 }
 
 /// The meshes of the named bodies from `.glb` bytes; `file` names them in errors.
-pub fn parse_bone_meshes(bytes: &[u8], file: &str, body_names: &[String]) -> Result<Vec<MeshData>, String> {
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| format!("{file}: not a glTF binary: {e}"))?;
-    let blob = gltf.blob.as_deref().ok_or_else(|| format!("{file}: no binary chunk"))?;
+pub fn parse_bone_meshes(
+    bytes: &[u8],
+    file: &str,
+    body_names: &[String],
+) -> Result<Vec<MeshData>, String> {
+    let gltf =
+        gltf::Gltf::from_slice(bytes).map_err(|e| format!("{file}: not a glTF binary: {e}"))?;
+    let blob = gltf
+        .blob
+        .as_deref()
+        .ok_or_else(|| format!("{file}: no binary chunk"))?;
     body_names
         .iter()
         .map(|name| {
-            let node = gltf.nodes().find(|n| n.name() == Some(name)).ok_or_else(|| format!("{file}: no node for body '{name}'"))?;
-            let mesh = node.mesh().ok_or_else(|| format!("{file}: node '{name}' has no mesh"))?;
+            let node = gltf
+                .nodes()
+                .find(|n| n.name() == Some(name))
+                .ok_or_else(|| format!("{file}: no node for body '{name}'"))?;
+            let mesh = node
+                .mesh()
+                .ok_or_else(|| format!("{file}: node '{name}' has no mesh"))?;
             let mut out = MeshData::default();
             for p in mesh.primitives() {
                 let reader = p.reader(|_| Some(blob));
                 let base = out.positions.len() as u32;
-                let positions: Vec<[f32; 3]> = reader.read_positions().ok_or_else(|| format!("{file}: mesh '{name}': no POSITION"))?.collect();
-                let normals: Vec<[f32; 3]> = reader.read_normals().ok_or_else(|| format!("{file}: mesh '{name}': no NORMAL"))?.collect();
+                let positions: Vec<[f32; 3]> = reader
+                    .read_positions()
+                    .ok_or_else(|| format!("{file}: mesh '{name}': no POSITION"))?
+                    .collect();
+                let normals: Vec<[f32; 3]> = reader
+                    .read_normals()
+                    .ok_or_else(|| format!("{file}: mesh '{name}': no NORMAL"))?
+                    .collect();
                 if normals.len() != positions.len() {
-                    return Err(format!("{file}: mesh '{name}': {} normals for {} positions", normals.len(), positions.len()));
+                    return Err(format!(
+                        "{file}: mesh '{name}': {} normals for {} positions",
+                        normals.len(),
+                        positions.len()
+                    ));
                 }
-                let indices = reader.read_indices().ok_or_else(|| format!("{file}: mesh '{name}': no indices"))?.into_u32();
+                let indices = reader
+                    .read_indices()
+                    .ok_or_else(|| format!("{file}: mesh '{name}': no indices"))?
+                    .into_u32();
                 out.indices.extend(indices.map(|i| base + i));
                 out.positions.extend(positions);
                 out.normals.extend(normals);
             }
-            if let Some(bad) = out.indices.iter().find(|&&i| i as usize >= out.positions.len()) {
-                return Err(format!("{file}: mesh '{name}': index {bad} out of {} vertices", out.positions.len()));
+            if let Some(bad) = out
+                .indices
+                .iter()
+                .find(|&&i| i as usize >= out.positions.len())
+            {
+                return Err(format!(
+                    "{file}: mesh '{name}': index {bad} out of {} vertices",
+                    out.positions.len()
+                ));
             }
             Ok(out)
         })
@@ -84,7 +117,11 @@ pub fn cylinder() -> MeshData {
         }
         for k in 0..SIDES as u32 {
             let (a, b) = (centre + 1 + k, centre + 1 + (k + 1) % SIDES as u32);
-            if n > 0.0 { m.indices.extend([centre, a, b]) } else { m.indices.extend([centre, b, a]) }
+            if n > 0.0 {
+                m.indices.extend([centre, a, b])
+            } else {
+                m.indices.extend([centre, b, a])
+            }
         }
     }
     m
@@ -107,7 +144,8 @@ pub fn cone() -> MeshData {
     m.positions.push([0.0, 0.0, 0.0]);
     m.normals.push([0.0, 0.0, -1.0]);
     for k in 0..SIDES as u32 {
-        m.indices.extend([centre, 2 * ((k + 1) % SIDES as u32), 2 * k]);
+        m.indices
+            .extend([centre, 2 * ((k + 1) % SIDES as u32), 2 * k]);
     }
     m
 }
@@ -153,7 +191,11 @@ pub fn cube() -> MeshData {
                 m.normals.push(n);
             }
             // (u, v, axis) is right-handed: counter-clockwise in (u, v) faces +axis.
-            let quad = if sign > 0.0 { [0, 1, 2, 0, 2, 3] } else { [0, 2, 1, 0, 3, 2] };
+            let quad = if sign > 0.0 {
+                [0, 1, 2, 0, 2, 3]
+            } else {
+                [0, 2, 1, 0, 3, 2]
+            };
             m.indices.extend(quad.iter().map(|k| base + k));
         }
     }
@@ -163,7 +205,12 @@ pub fn cube() -> MeshData {
 /// Unit square in the ground plane, x, z ∈ [−1, 1], normal +y.
 pub fn quad() -> MeshData {
     MeshData {
-        positions: vec![[-1.0, 0.0, -1.0], [1.0, 0.0, -1.0], [1.0, 0.0, 1.0], [-1.0, 0.0, 1.0]],
+        positions: vec![
+            [-1.0, 0.0, -1.0],
+            [1.0, 0.0, -1.0],
+            [1.0, 0.0, 1.0],
+            [-1.0, 0.0, 1.0],
+        ],
         normals: vec![[0.0, 1.0, 0.0]; 4],
         indices: vec![0, 2, 1, 0, 3, 2],
     }
@@ -183,7 +230,10 @@ mod tests {
                 continue;
             }
             let mid = (a + b + c) / 3.0;
-            assert!(n.dot(mid - centre(mid)) > 0.0, "triangle {t:?} faces inwards");
+            assert!(
+                n.dot(mid - centre(mid)) > 0.0,
+                "triangle {t:?} faces inwards"
+            );
         }
     }
 
@@ -210,7 +260,8 @@ mod tests {
         let meshes = load_bone_meshes(&anatomy::shipped_meshes_path(), &names).unwrap();
         assert_eq!(meshes.len(), names.len());
         assert!(meshes.iter().all(|m| m.indices.len() >= 36));
-        let err = load_bone_meshes(&anatomy::shipped_meshes_path(), &["Tail".to_string()]).unwrap_err();
+        let err =
+            load_bone_meshes(&anatomy::shipped_meshes_path(), &["Tail".to_string()]).unwrap_err();
         assert!(err.contains("bones.glb") && err.contains("'Tail'"), "{err}");
     }
 }

@@ -33,19 +33,39 @@ impl Offscreen {
         )
         .map_err(|e| format!("no wgpu adapter ({e}); on a machine without a GPU install lavapipe: apt-get install mesa-vulkan-drivers libvulkan1"))?;
         let info = adapter.get_info();
-        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor { label: Some("viewer offscreen"), ..Default::default() }))
-            .map_err(|e| format!("wgpu adapter {}: cannot open a device: {e}", info.name))?;
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("viewer offscreen"),
+            ..Default::default()
+        }))
+        .map_err(|e| format!("wgpu adapter {}: cannot open a device: {e}", info.name))?;
         let renderer = Renderer::new(&device, bones, crate::render::samples_for(&info));
-        Ok(Offscreen { device, queue, renderer, adapter: format!("{} ({:?})", info.name, info.backend) })
+        Ok(Offscreen {
+            device,
+            queue,
+            renderer,
+            adapter: format!("{} ({:?})", info.name, info.backend),
+        })
     }
 
     /// Renders `scene` seen by `camera` at `width` × `height` and reads it back.
-    pub fn render(&mut self, scene: &Scene, camera: &Camera, width: u32, height: u32) -> Result<image::RgbaImage, String> {
-        self.renderer.prepare(&self.device, &self.queue, scene, camera, [width, height]);
-        let mut encoder = self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("offscreen") });
+    pub fn render(
+        &mut self,
+        scene: &Scene,
+        camera: &Camera,
+        width: u32,
+        height: u32,
+    ) -> Result<image::RgbaImage, String> {
+        self.renderer
+            .prepare(&self.device, &self.queue, scene, camera, [width, height]);
+        let mut encoder = self
+            .device
+            .create_command_encoder(&wgpu::CommandEncoderDescriptor {
+                label: Some("offscreen"),
+            });
         self.renderer.encode(&mut encoder);
         let (texture, _, [w, h], _) = self.renderer.output().ok_or("renderer has no target")?;
-        let row = (w * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT) * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+        let row = (w * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
+            * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
             label: Some("readback"),
             size: u64::from(row * h),
@@ -54,20 +74,36 @@ impl Offscreen {
         });
         encoder.copy_texture_to_buffer(
             texture.as_image_copy(),
-            wgpu::TexelCopyBufferInfo { buffer: &buffer, layout: wgpu::TexelCopyBufferLayout { offset: 0, bytes_per_row: Some(row), rows_per_image: Some(h) } },
-            wgpu::Extent3d { width: w, height: h, depth_or_array_layers: 1 },
+            wgpu::TexelCopyBufferInfo {
+                buffer: &buffer,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(row),
+                    rows_per_image: Some(h),
+                },
+            },
+            wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
         );
         self.queue.submit([encoder.finish()]);
         let slice = buffer.slice(..);
         slice.map_async(wgpu::MapMode::Read, |_| {});
-        self.device.poll(wgpu::PollType::wait_indefinitely()).map_err(|e| format!("waiting for the GPU: {e}"))?;
-        let mapped = slice.get_mapped_range().map_err(|e| format!("reading the image back: {e}"))?;
+        self.device
+            .poll(wgpu::PollType::wait_indefinitely())
+            .map_err(|e| format!("waiting for the GPU: {e}"))?;
+        let mapped = slice
+            .get_mapped_range()
+            .map_err(|e| format!("reading the image back: {e}"))?;
         let mut pixels = Vec::with_capacity((w * h * 4) as usize);
         for y in 0..h as usize {
             pixels.extend_from_slice(&mapped[y * row as usize..y * row as usize + 4 * w as usize]);
         }
         drop(mapped);
         buffer.unmap();
-        image::RgbaImage::from_raw(w, h, pixels).ok_or_else(|| "read-back has the wrong size".to_string())
+        image::RgbaImage::from_raw(w, h, pixels)
+            .ok_or_else(|| "read-back has the wrong size".to_string())
     }
 }

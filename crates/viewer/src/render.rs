@@ -21,7 +21,11 @@ const GPU_SAMPLES: u32 = 4;
 /// Samples per pixel for an adapter: [`GPU_SAMPLES`], or 1 on a software
 /// rasteriser (`DeviceType::Cpu`, e.g. lavapipe or llvmpipe).
 pub fn samples_for(info: &wgpu::AdapterInfo) -> u32 {
-    if info.device_type == wgpu::DeviceType::Cpu { 1 } else { GPU_SAMPLES }
+    if info.device_type == wgpu::DeviceType::Cpu {
+        1
+    } else {
+        GPU_SAMPLES
+    }
 }
 /// Direction toward the light (world), normalised in the shader's use.
 const LIGHT: Vec3 = Vec3::new(-0.35, 0.85, 0.4);
@@ -48,7 +52,15 @@ struct GpuMesh {
 
 impl GpuMesh {
     fn new(device: &wgpu::Device, m: &MeshData) -> GpuMesh {
-        let v: Vec<Vertex> = m.positions.iter().zip(&m.normals).map(|(p, n)| Vertex { position: *p, normal: *n }).collect();
+        let v: Vec<Vertex> = m
+            .positions
+            .iter()
+            .zip(&m.normals)
+            .map(|(p, n)| Vertex {
+                position: *p,
+                normal: *n,
+            })
+            .collect();
         GpuMesh {
             vertices: device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
                 label: Some("mesh vertices"),
@@ -85,13 +97,27 @@ struct Stream {
 impl Stream {
     fn new(device: &wgpu::Device, label: &'static str, usage: wgpu::BufferUsages) -> Stream {
         let usage = usage | wgpu::BufferUsages::COPY_DST;
-        Stream { buffer: device.create_buffer(&wgpu::BufferDescriptor { label: Some(label), size: 4096, usage, mapped_at_creation: false }), usage, label }
+        Stream {
+            buffer: device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: 4096,
+                usage,
+                mapped_at_creation: false,
+            }),
+            usage,
+            label,
+        }
     }
 
     fn write(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, bytes: &[u8]) {
         if bytes.len() as u64 > self.buffer.size() {
             let size = (bytes.len() as u64).next_power_of_two();
-            self.buffer = device.create_buffer(&wgpu::BufferDescriptor { label: Some(self.label), size, usage: self.usage, mapped_at_creation: false });
+            self.buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(self.label),
+                size,
+                usage: self.usage,
+                mapped_at_creation: false,
+            });
         }
         if !bytes.is_empty() {
             queue.write_buffer(&self.buffer, 0, bytes);
@@ -136,14 +162,21 @@ impl Renderer {
             entries: &[wgpu::BindGroupLayoutEntry {
                 binding: 0,
                 visibility: wgpu::ShaderStages::VERTEX | wgpu::ShaderStages::FRAGMENT,
-                ty: wgpu::BindingType::Buffer { ty: wgpu::BufferBindingType::Uniform, has_dynamic_offset: false, min_binding_size: None },
+                ty: wgpu::BindingType::Buffer {
+                    ty: wgpu::BufferBindingType::Uniform,
+                    has_dynamic_offset: false,
+                    min_binding_size: None,
+                },
                 count: None,
             }],
         });
         let globals_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("globals"),
             layout: &layout,
-            entries: &[wgpu::BindGroupEntry { binding: 0, resource: globals.as_entire_binding() }],
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: globals.as_entire_binding(),
+            }],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("viewer scene"),
@@ -160,34 +193,68 @@ impl Renderer {
             step_mode: wgpu::VertexStepMode::Instance,
             attributes: &wgpu::vertex_attr_array![2 => Float32x4, 3 => Float32x4, 4 => Float32x4, 5 => Float32x4, 6 => Float32x4],
         };
-        let pipeline = |topology, entry: &str, buffers: &[Option<wgpu::VertexBufferLayout>], label| {
-            device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-                label: Some(label),
-                layout: Some(&pipeline_layout),
-                vertex: wgpu::VertexState { module: &module, entry_point: Some(entry), buffers, compilation_options: Default::default() },
-                primitive: wgpu::PrimitiveState { topology, cull_mode: None, ..Default::default() },
-                depth_stencil: Some(wgpu::DepthStencilState {
-                    format: DEPTH_FORMAT,
-                    depth_write_enabled: Some(true),
-                    depth_compare: Some(wgpu::CompareFunction::Less),
-                    stencil: Default::default(),
-                    bias: Default::default(),
-                }),
-                multisample: wgpu::MultisampleState { count: samples, mask: !0, alpha_to_coverage_enabled: false },
-                fragment: Some(wgpu::FragmentState {
-                    module: &module,
-                    entry_point: Some("fs_main"),
-                    targets: &[Some(wgpu::ColorTargetState { format: COLOR_FORMAT, blend: None, write_mask: wgpu::ColorWrites::ALL })],
-                    compilation_options: Default::default(),
-                }),
-                multiview_mask: None,
-                cache: None,
-            })
-        };
-        let triangles = pipeline(wgpu::PrimitiveTopology::TriangleList, "vs_main", &[Some(vertex_layout.clone()), Some(instance_layout)], "viewer triangles");
-        let lines = pipeline(wgpu::PrimitiveTopology::LineList, "vs_line", &[Some(vertex_layout)], "viewer lines");
+        let pipeline =
+            |topology, entry: &str, buffers: &[Option<wgpu::VertexBufferLayout>], label| {
+                device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+                    label: Some(label),
+                    layout: Some(&pipeline_layout),
+                    vertex: wgpu::VertexState {
+                        module: &module,
+                        entry_point: Some(entry),
+                        buffers,
+                        compilation_options: Default::default(),
+                    },
+                    primitive: wgpu::PrimitiveState {
+                        topology,
+                        cull_mode: None,
+                        ..Default::default()
+                    },
+                    depth_stencil: Some(wgpu::DepthStencilState {
+                        format: DEPTH_FORMAT,
+                        depth_write_enabled: Some(true),
+                        depth_compare: Some(wgpu::CompareFunction::Less),
+                        stencil: Default::default(),
+                        bias: Default::default(),
+                    }),
+                    multisample: wgpu::MultisampleState {
+                        count: samples,
+                        mask: !0,
+                        alpha_to_coverage_enabled: false,
+                    },
+                    fragment: Some(wgpu::FragmentState {
+                        module: &module,
+                        entry_point: Some("fs_main"),
+                        targets: &[Some(wgpu::ColorTargetState {
+                            format: COLOR_FORMAT,
+                            blend: None,
+                            write_mask: wgpu::ColorWrites::ALL,
+                        })],
+                        compilation_options: Default::default(),
+                    }),
+                    multiview_mask: None,
+                    cache: None,
+                })
+            };
+        let triangles = pipeline(
+            wgpu::PrimitiveTopology::TriangleList,
+            "vs_main",
+            &[Some(vertex_layout.clone()), Some(instance_layout)],
+            "viewer triangles",
+        );
+        let lines = pipeline(
+            wgpu::PrimitiveTopology::LineList,
+            "vs_line",
+            &[Some(vertex_layout)],
+            "viewer lines",
+        );
         let mut meshes: Vec<GpuMesh> = bones.iter().map(|m| GpuMesh::new(device, m)).collect();
-        for m in [meshes::cylinder(), meshes::sphere(), meshes::cone(), meshes::cube(), meshes::quad()] {
+        for m in [
+            meshes::cylinder(),
+            meshes::sphere(),
+            meshes::cone(),
+            meshes::cube(),
+            meshes::quad(),
+        ] {
             meshes.push(GpuMesh::new(device, &m));
         }
         Renderer {
@@ -220,17 +287,31 @@ impl Renderer {
 
     /// Uploads `scene` seen by `camera` for an image of `size` pixels
     /// (recreating the target when the size changed).
-    pub fn prepare(&mut self, device: &wgpu::Device, queue: &wgpu::Queue, scene: &Scene, camera: &Camera, size: [u32; 2]) {
+    pub fn prepare(
+        &mut self,
+        device: &wgpu::Device,
+        queue: &wgpu::Queue,
+        scene: &Scene,
+        camera: &Camera,
+        size: [u32; 2],
+    ) {
         let size = [size[0].max(1), size[1].max(1)];
         if self.target.as_ref().is_none_or(|t| t.size != size) {
             self.target = Some(create_target(device, size, self.samples));
             self.generation += 1;
         }
         let view_proj = camera.view_proj(size[0] as f32 / size[1] as f32);
-        let g = Globals { view_proj: view_proj.to_cols_array_2d(), light: LIGHT.normalize().extend(0.0).to_array() };
+        let g = Globals {
+            view_proj: view_proj.to_cols_array_2d(),
+            light: LIGHT.normalize().extend(0.0).to_array(),
+        };
         queue.write_buffer(&self.globals, 0, bytemuck::bytes_of(&g));
         // Group instances by mesh, keeping the scene's order within each mesh.
-        let mut order: Vec<(usize, Instance)> = scene.instances.iter().filter_map(|(s, i)| self.mesh_index(*s).map(|m| (m, *i))).collect();
+        let mut order: Vec<(usize, Instance)> = scene
+            .instances
+            .iter()
+            .filter_map(|(s, i)| self.mesh_index(*s).map(|m| (m, *i)))
+            .collect();
         order.sort_by_key(|(m, _)| *m);
         self.draws.clear();
         for (k, (m, _)) in order.iter().enumerate() {
@@ -240,11 +321,20 @@ impl Renderer {
             }
         }
         let data: Vec<Instance> = order.into_iter().map(|(_, i)| i).collect();
-        self.instances.write(device, queue, bytemuck::cast_slice(&data));
+        self.instances
+            .write(device, queue, bytemuck::cast_slice(&data));
         // Lines: position and colour per vertex (the normal slot carries the colour).
-        let lines: Vec<Vertex> = scene.lines.iter().map(|(p, c)| Vertex { position: *p, normal: [c[0], c[1], c[2]] }).collect();
+        let lines: Vec<Vertex> = scene
+            .lines
+            .iter()
+            .map(|(p, c)| Vertex {
+                position: *p,
+                normal: [c[0], c[1], c[2]],
+            })
+            .collect();
         self.line_count = lines.len() as u32 & !1;
-        self.line_vertices.write(device, queue, bytemuck::cast_slice(&lines));
+        self.line_vertices
+            .write(device, queue, bytemuck::cast_slice(&lines));
     }
 
     /// Records the scene pass (after [`Renderer::prepare`]) into `encoder`.
@@ -259,12 +349,19 @@ impl Renderer {
                 resolve_target: t.msaa.as_ref().map(|_| &t.resolved_view),
                 ops: wgpu::Operations {
                     load: wgpu::LoadOp::Clear(wgpu::Color { r, g, b, a }),
-                    store: if t.msaa.is_some() { wgpu::StoreOp::Discard } else { wgpu::StoreOp::Store },
+                    store: if t.msaa.is_some() {
+                        wgpu::StoreOp::Discard
+                    } else {
+                        wgpu::StoreOp::Store
+                    },
                 },
             })],
             depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
                 view: &t.depth,
-                depth_ops: Some(wgpu::Operations { load: wgpu::LoadOp::Clear(1.0), store: wgpu::StoreOp::Discard }),
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
                 stencil_ops: None,
             }),
             timestamp_writes: None,
@@ -290,12 +387,18 @@ impl Renderer {
     /// The resolved image of the last pass, with its size and a number that
     /// changes whenever the texture is recreated.
     pub fn output(&self) -> Option<(&wgpu::Texture, &wgpu::TextureView, [u32; 2], u64)> {
-        self.target.as_ref().map(|t| (&t.resolved, &t.resolved_view, t.size, self.generation))
+        self.target
+            .as_ref()
+            .map(|t| (&t.resolved, &t.resolved_view, t.size, self.generation))
     }
 }
 
 fn create_target(device: &wgpu::Device, size: [u32; 2], samples: u32) -> Target {
-    let extent = wgpu::Extent3d { width: size[0], height: size[1], depth_or_array_layers: 1 };
+    let extent = wgpu::Extent3d {
+        width: size[0],
+        height: size[1],
+        depth_or_array_layers: 1,
+    };
     let texture = |label, format, samples, usage| {
         device.create_texture(&wgpu::TextureDescriptor {
             label: Some(label),
@@ -308,10 +411,36 @@ fn create_target(device: &wgpu::Device, size: [u32; 2], samples: u32) -> Target 
             view_formats: &[],
         })
     };
-    let msaa = (samples > 1).then(|| texture("scene msaa", COLOR_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT).create_view(&Default::default()));
-    let depth = texture("scene depth", DEPTH_FORMAT, samples, wgpu::TextureUsages::RENDER_ATTACHMENT).create_view(&Default::default());
-    let resolved =
-        texture("scene", COLOR_FORMAT, 1, wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_SRC);
+    let msaa = (samples > 1).then(|| {
+        texture(
+            "scene msaa",
+            COLOR_FORMAT,
+            samples,
+            wgpu::TextureUsages::RENDER_ATTACHMENT,
+        )
+        .create_view(&Default::default())
+    });
+    let depth = texture(
+        "scene depth",
+        DEPTH_FORMAT,
+        samples,
+        wgpu::TextureUsages::RENDER_ATTACHMENT,
+    )
+    .create_view(&Default::default());
+    let resolved = texture(
+        "scene",
+        COLOR_FORMAT,
+        1,
+        wgpu::TextureUsages::RENDER_ATTACHMENT
+            | wgpu::TextureUsages::TEXTURE_BINDING
+            | wgpu::TextureUsages::COPY_SRC,
+    );
     let resolved_view = resolved.create_view(&Default::default());
-    Target { size, msaa, depth, resolved, resolved_view }
+    Target {
+        size,
+        msaa,
+        depth,
+        resolved,
+        resolved_view,
+    }
 }

@@ -80,7 +80,10 @@ impl Pacing {
         let (t0, s0, c0) = self.window[0];
         let wall = now.duration_since(t0).as_secs_f64();
         let (sim, cpu) = (sim_time - s0, self.compute - c0);
-        (if wall > 0.0 { sim / wall } else { 0.0 }, if cpu > 0.0 { sim / cpu } else { 0.0 })
+        (
+            if wall > 0.0 { sim / wall } else { 0.0 },
+            if cpu > 0.0 { sim / cpu } else { 0.0 },
+        )
     }
 }
 
@@ -96,9 +99,15 @@ impl SimThread {
     pub fn spawn(sim: Simulation) -> SimThread {
         let (commands, command_rx) = channel();
         let (event_tx, events) = channel();
-        let handle =
-            std::thread::Builder::new().name("simulation".into()).spawn(move || run(sim, command_rx, event_tx)).expect("spawning the simulation thread");
-        SimThread { commands, events, handle: Some(handle) }
+        let handle = std::thread::Builder::new()
+            .name("simulation".into())
+            .spawn(move || run(sim, command_rx, event_tx))
+            .expect("spawning the simulation thread");
+        SimThread {
+            commands,
+            events,
+            handle: Some(handle),
+        }
     }
 
     /// Sends a command (never blocks; ignored once the thread has stopped).
@@ -139,9 +148,18 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
     let mut playing = true;
     let mut speed = 1.0;
     let mut origin = (Instant::now(), sim.time());
-    let mut pacing = Pacing { window: VecDeque::new(), compute: 0.0 };
+    let mut pacing = Pacing {
+        window: VecDeque::new(),
+        compute: 0.0,
+    };
     let mut factors = (0.0, 0.0);
-    let publish = |sim: &mut Simulation, factors: (f64, f64)| events.send(Event::Snapshot(Box::new(sim.snapshot(factors.0, factors.1)))).is_ok();
+    let publish = |sim: &mut Simulation, factors: (f64, f64)| {
+        events
+            .send(Event::Snapshot(Box::new(
+                sim.snapshot(factors.0, factors.1),
+            )))
+            .is_ok()
+    };
     if !publish(&mut sim, factors) {
         return;
     }
@@ -173,7 +191,12 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
                     let (t, cpu) = (Instant::now(), thread_cpu_time());
                     sim.set_conditions(conditions, version).map(|()| {
                         let cpu_seconds = thread_cpu_time().zip(cpu).map(|(b, a)| b - a);
-                        let _ = events.send(Event::Applied { version, seconds: t.elapsed().as_secs_f64(), cpu_seconds, at: Instant::now() });
+                        let _ = events.send(Event::Applied {
+                            version,
+                            seconds: t.elapsed().as_secs_f64(),
+                            cpu_seconds,
+                            at: Instant::now(),
+                        });
                     })
                 }
                 Command::Play(p) => {
@@ -187,7 +210,10 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
                         speed = s;
                         Ok(())
                     } else {
-                        Err(format!("speed {s} is outside [{}, {}]", SPEED_RANGE.0, SPEED_RANGE.1))
+                        Err(format!(
+                            "speed {s} is outside [{}, {}]",
+                            SPEED_RANGE.0, SPEED_RANGE.1
+                        ))
                     }
                 }
                 Command::Drive(d) => sim.set_drive(d),
@@ -212,7 +238,9 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
         }
         let due = origin.1 + origin.0.elapsed().as_secs_f64() * speed;
         if sim.time() + sim.dt() > due {
-            std::thread::sleep(Duration::from_secs_f64(((sim.time() + sim.dt() - due) / speed).min(0.002)));
+            std::thread::sleep(Duration::from_secs_f64(
+                ((sim.time() + sim.dt() - due) / speed).min(0.002),
+            ));
             continue;
         }
         let t = Instant::now();
@@ -234,7 +262,10 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
 /// CPU time consumed by the calling thread, s.
 #[cfg(unix)]
 fn thread_cpu_time() -> Option<f64> {
-    let mut t = libc::timespec { tv_sec: 0, tv_nsec: 0 };
+    let mut t = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
     // SAFETY: `t` is a valid, writable timespec; the call only writes it.
     let ok = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut t) } == 0;
     ok.then_some(t.tv_sec as f64 + 1e-9 * t.tv_nsec as f64)

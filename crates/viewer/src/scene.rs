@@ -18,7 +18,10 @@ pub struct Instance {
 
 impl Instance {
     fn new(m: Mat4, color: [f32; 4]) -> Instance {
-        Instance { model: m.to_cols_array_2d(), color }
+        Instance {
+            model: m.to_cols_array_2d(),
+            color,
+        }
     }
 }
 
@@ -58,7 +61,14 @@ pub struct ViewOptions {
 
 impl Default for ViewOptions {
     fn default() -> Self {
-        ViewOptions { bones: true, muscles: true, passive: false, ghost: false, contacts: true, markers: true }
+        ViewOptions {
+            bones: true,
+            muscles: true,
+            passive: false,
+            ghost: false,
+            contacts: true,
+            markers: true,
+        }
     }
 }
 
@@ -92,7 +102,11 @@ const GRID_LINES: i32 = 24;
 /// Colour of a muscle: activation (or passive force over f_max in the
 /// passive view) in [0, 1] blended from relaxed to active (or passive).
 pub fn muscle_colour(activation: f32, passive_force: f32, passive_view: bool) -> [f32; 4] {
-    let (x, hot) = if passive_view { (passive_force, MUSCLE_PASSIVE) } else { (activation, MUSCLE_ACTIVE) };
+    let (x, hot) = if passive_view {
+        (passive_force, MUSCLE_PASSIVE)
+    } else {
+        (activation, MUSCLE_ACTIVE)
+    };
     let t = x.clamp(0.0, 1.0);
     let c: [f32; 3] = std::array::from_fn(|k| MUSCLE_RELAXED[k] + t * (hot[k] - MUSCLE_RELAXED[k]));
     [c[0], c[1], c[2], 1.0]
@@ -102,11 +116,22 @@ pub fn muscle_colour(activation: f32, passive_force: f32, passive_view: bool) ->
 fn segment(a: Vec3, b: Vec3, radius: f32) -> Option<Mat4> {
     let d = b - a;
     let len = d.length();
-    (len > 1e-6).then(|| Mat4::from_scale_rotation_translation(Vec3::new(radius, radius, len), Quat::from_rotation_arc(Vec3::Z, d / len), a))
+    (len > 1e-6).then(|| {
+        Mat4::from_scale_rotation_translation(
+            Vec3::new(radius, radius, len),
+            Quat::from_rotation_arc(Vec3::Z, d / len),
+            a,
+        )
+    })
 }
 
 fn body_matrix(p: &BodyPose) -> Mat4 {
-    Mat4::from_cols(p.rot.x_axis.extend(0.0), p.rot.y_axis.extend(0.0), p.rot.z_axis.extend(0.0), p.pos.extend(1.0)) * Mat4::from_scale(Vec3::splat(p.scale))
+    Mat4::from_cols(
+        p.rot.x_axis.extend(0.0),
+        p.rot.y_axis.extend(0.0),
+        p.rot.z_axis.extend(0.0),
+        p.pos.extend(1.0),
+    ) * Mat4::from_scale(Vec3::splat(p.scale))
 }
 
 /// A frame's geometry: triangle instances per shape and unlit line segments.
@@ -129,15 +154,25 @@ impl Scene {
         let centre = (focus / GRID_STEP).round() * GRID_STEP;
         scene.push(
             Shape::Quad,
-            Mat4::from_scale_rotation_translation(Vec3::splat(GRID_STEP * GRID_LINES as f32), Quat::IDENTITY, Vec3::new(centre.x, -0.002, centre.z)),
+            Mat4::from_scale_rotation_translation(
+                Vec3::splat(GRID_STEP * GRID_LINES as f32),
+                Quat::IDENTITY,
+                Vec3::new(centre.x, -0.002, centre.z),
+            ),
             GROUND,
         );
         let half = GRID_STEP * GRID_LINES as f32;
         for k in -GRID_LINES..=GRID_LINES {
             let o = k as f32 * GRID_STEP;
             for (a, b) in [
-                (Vec3::new(centre.x + o, 0.0, centre.z - half), Vec3::new(centre.x + o, 0.0, centre.z + half)),
-                (Vec3::new(centre.x - half, 0.0, centre.z + o), Vec3::new(centre.x + half, 0.0, centre.z + o)),
+                (
+                    Vec3::new(centre.x + o, 0.0, centre.z - half),
+                    Vec3::new(centre.x + o, 0.0, centre.z + half),
+                ),
+                (
+                    Vec3::new(centre.x - half, 0.0, centre.z + o),
+                    Vec3::new(centre.x + half, 0.0, centre.z + o),
+                ),
             ] {
                 scene.lines.push((a.to_array(), GRID));
                 scene.lines.push((b.to_array(), GRID));
@@ -151,8 +186,12 @@ impl Scene {
         for sole in &s.soles {
             scene.push(
                 Shape::Cube,
-                Mat4::from_cols(sole.rot.x_axis.extend(0.0), sole.rot.y_axis.extend(0.0), sole.rot.z_axis.extend(0.0), sole.centre.extend(1.0))
-                    * Mat4::from_scale(sole.size),
+                Mat4::from_cols(
+                    sole.rot.x_axis.extend(0.0),
+                    sole.rot.y_axis.extend(0.0),
+                    sole.rot.z_axis.extend(0.0),
+                    sole.centre.extend(1.0),
+                ) * Mat4::from_scale(sole.size),
                 SOLE,
             );
         }
@@ -185,7 +224,11 @@ impl Scene {
             }
         }
         if options.markers {
-            scene.push(Shape::Sphere, Mat4::from_scale_rotation_translation(Vec3::splat(0.035), Quat::IDENTITY, s.com), COM);
+            scene.push(
+                Shape::Sphere,
+                Mat4::from_scale_rotation_translation(Vec3::splat(0.035), Quat::IDENTITY, s.com),
+                COM,
+            );
             scene.lines.push((s.com.to_array(), COM));
             scene.lines.push(([s.com.x, 0.0, s.com.z], COM));
             if let Some(t) = segment(s.foothold, s.foothold + Vec3::Y * 0.006, 0.07) {
@@ -202,7 +245,8 @@ mod tests {
 
     #[test]
     fn muscle_colour_follows_activation_and_the_passive_toggle() {
-        let close = |a: [f32; 4], b: [f32; 3]| a[..3].iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-6);
+        let close =
+            |a: [f32; 4], b: [f32; 3]| a[..3].iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-6);
         assert!(close(muscle_colour(0.0, 0.0, false), MUSCLE_RELAXED));
         assert!(close(muscle_colour(1.0, 0.0, false), MUSCLE_ACTIVE));
         assert!(close(muscle_colour(1.0, 0.0, true), MUSCLE_RELAXED));

@@ -40,7 +40,11 @@ pub struct ScriptedApp {
 }
 
 fn mean(x: &[f64]) -> f64 {
-    if x.is_empty() { 0.0 } else { x.iter().sum::<f64>() / x.len() as f64 }
+    if x.is_empty() {
+        0.0
+    } else {
+        x.iter().sum::<f64>() / x.len() as f64
+    }
 }
 
 fn max(x: &[f64]) -> f64 {
@@ -50,7 +54,16 @@ fn max(x: &[f64]) -> f64 {
 impl ScriptedApp {
     /// Wraps `app` with `script`.
     pub fn new(app: ViewerApp, script: Script) -> ScriptedApp {
-        ScriptedApp { app, script, start: Instant::now(), next_change: WARM_UP, frames: 0, real_time: vec![], shot: None, finished: false }
+        ScriptedApp {
+            app,
+            script,
+            start: Instant::now(),
+            next_change: WARM_UP,
+            frames: 0,
+            real_time: vec![],
+            shot: None,
+            finished: false,
+        }
     }
 
     fn report(&self, elapsed: f64) -> serde_json::Value {
@@ -91,7 +104,9 @@ impl eframe::App for ScriptedApp {
         if self.script.change_body && elapsed >= self.next_change && elapsed < self.script.seconds {
             let b = &mut self.app.editor.conditions.body;
             let now = b.get("body.thigh_l").unwrap_or(1.0);
-            if b.set("body.thigh_l", if now == 1.0 { 0.95 } else { 1.0 }).is_ok() {
+            if b.set("body.thigh_l", if now == 1.0 { 0.95 } else { 1.0 })
+                .is_ok()
+            {
                 self.app.send_conditions();
             }
             self.next_change += 0.5;
@@ -114,7 +129,10 @@ impl eframe::App for ScriptedApp {
             _ => {}
         }
         self.finished = true;
-        println!("{}", serde_json::to_string_pretty(&self.report(elapsed)).unwrap_or_default());
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&self.report(elapsed)).unwrap_or_default()
+        );
         ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
     }
 }

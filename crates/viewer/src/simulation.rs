@@ -8,8 +8,13 @@
 
 use crate::snapshot::{BodyPose, ContactForce, JointTorque, MusclePath, Rewards, Snapshot, Sole};
 use anatomy::{Anatomy, BODY_PARAMETERS};
-use csn_runtime::manifest::{LoadedCsn, lists_muscle_networks, load_csn, load_muscle_networks, shipped_policy};
-use csn_runtime::{Actuation, Conditions, Coordinator, Domain, Env, EnvConfig, MuscleNetworks, PhaseClock, StepOutcome};
+use csn_runtime::manifest::{
+    LoadedCsn, lists_muscle_networks, load_csn, load_muscle_networks, shipped_policy,
+};
+use csn_runtime::{
+    Actuation, Conditions, Coordinator, Domain, Env, EnvConfig, MuscleNetworks, PhaseClock,
+    StepOutcome,
+};
 use gait_analysis::angles::ClinicalRig;
 use gait_analysis::norms::Norms;
 use gait_analysis::playback::{PlaybackOptions, foot_points, low_corners};
@@ -55,13 +60,25 @@ impl Rig {
             })
             .collect();
         let foot_points = foot_points(model, &clinical);
-        Ok(Rig { clinical, foot_of, foot_points })
+        Ok(Rig {
+            clinical,
+            foot_of,
+            foot_points,
+        })
     }
 }
 
 /// Display placement of every body at FK `data`, scaled by `scales`.
 fn poses(data: &Data, scales: &[f32]) -> Vec<BodyPose> {
-    data.pose.iter().zip(scales).map(|(x, &scale)| BodyPose { rot: x.rot.as_mat3(), pos: x.pos.as_vec3(), scale }).collect()
+    data.pose
+        .iter()
+        .zip(scales)
+        .map(|(x, &scale)| BodyPose {
+            rot: x.rot.as_mat3(),
+            pos: x.pos.as_vec3(),
+            scale,
+        })
+        .collect()
 }
 
 /// The environment with the viewer's controller and its readouts.
@@ -106,7 +123,12 @@ pub const MAX_FRAMES: usize = 18_000;
 /// starting from the reference pose and velocity as training does; with a
 /// captured `reference` cycle (`motion::capture`) instead of the generated one.
 pub fn env_config(actuation: Actuation, reference: Option<&ReferenceCycle>) -> EnvConfig {
-    let cfg = EnvConfig { actuation, horizon: f64::INFINITY, pose_optimization: None, ..EnvConfig::default() };
+    let cfg = EnvConfig {
+        actuation,
+        horizon: f64::INFINITY,
+        pose_optimization: None,
+        ..EnvConfig::default()
+    };
     match reference {
         Some(cycle) => cfg.with_captured_reference(cycle.clone()),
         None => cfg,
@@ -115,12 +137,18 @@ pub fn env_config(actuation: Actuation, reference: Option<&ReferenceCycle>) -> E
 
 /// The environment of `anatomy` in `actuation` mode, coordinated in muscle
 /// mode by `muscle_networks` where given (the network coordinator), else by the exact QP.
-fn build_env(anatomy: &Anatomy, actuation: Actuation, reference: Option<&ReferenceCycle>, muscle_networks: Option<MuscleNetworks>) -> Result<Env, String> {
+fn build_env(
+    anatomy: &Anatomy,
+    actuation: Actuation,
+    reference: Option<&ReferenceCycle>,
+    muscle_networks: Option<MuscleNetworks>,
+) -> Result<Env, String> {
     let mut cfg = env_config(actuation, reference);
     if muscle_networks.is_some() {
         cfg.coordinator = Coordinator::Network;
     }
-    let mut env = Env::with_anatomy(anatomy.clone(), cfg, Domain::body_and_gait()).map_err(|e| e.to_string())?;
+    let mut env = Env::with_anatomy(anatomy.clone(), cfg, Domain::body_and_gait())
+        .map_err(|e| e.to_string())?;
     if let Some(nets) = muscle_networks {
         env.set_muscle_networks(nets).map_err(|e| e.to_string())?;
     }
@@ -131,7 +159,11 @@ impl Simulation {
     /// A simulation of `anatomy` with `conditions`, started at phase 0 in
     /// kinematic playback (no policy is loaded yet; [`Simulation::load_policy`]
     /// switches to physics).
-    pub fn new(anatomy: Anatomy, conditions: Conditions, actuation: Actuation) -> Result<Simulation, String> {
+    pub fn new(
+        anatomy: Anatomy,
+        conditions: Conditions,
+        actuation: Actuation,
+    ) -> Result<Simulation, String> {
         let env = build_env(&anatomy, actuation, None, None)?;
         let rig = Rig::new(&anatomy.skeleton)?;
         let data = Data::new(&anatomy.skeleton);
@@ -179,7 +211,9 @@ impl Simulation {
 
     /// A new episode at phase 0 with the current conditions, the run's time kept.
     fn restart(&mut self) -> Result<(), String> {
-        self.env.reset(self.conditions.clone(), 0.0).map_err(|e| e.to_string())?;
+        self.env
+            .reset(self.conditions.clone(), 0.0)
+            .map_err(|e| e.to_string())?;
         self.last_rewards = Rewards::default();
         self.model_changed()
     }
@@ -187,7 +221,8 @@ impl Simulation {
     /// Refreshes what depends on the model's proportions and footwear.
     fn model_changed(&mut self) -> Result<(), String> {
         let model = self.env.model();
-        self.soles = anatomy::footwear::insole_slabs(model, &self.conditions.footwear).map_err(|e| e.to_string())?;
+        self.soles = anatomy::footwear::insole_slabs(model, &self.conditions.footwear)
+            .map_err(|e| e.to_string())?;
         self.data = Data::new(model);
         self.ghost_data = Data::new(model);
         self.mass = model.total_mass();
@@ -225,8 +260,11 @@ impl Simulation {
     /// Applies `conditions` to the running simulation at once (body changes
     /// rescale and retarget in place); `version` is echoed in the snapshots.
     pub fn set_conditions(&mut self, conditions: Conditions, version: u64) -> Result<(), String> {
-        let shape_changed = conditions.body != self.conditions.body || conditions.footwear != self.conditions.footwear;
-        self.env.set_conditions(conditions.clone()).map_err(|e| e.to_string())?;
+        let shape_changed = conditions.body != self.conditions.body
+            || conditions.footwear != self.conditions.footwear;
+        self.env
+            .set_conditions(conditions.clone())
+            .map_err(|e| e.to_string())?;
         self.conditions = conditions;
         self.conditions_version = version;
         if shape_changed {
@@ -260,7 +298,9 @@ impl Simulation {
     pub fn set_actuation(&mut self, actuation: Actuation) -> Result<(), String> {
         if actuation != self.actuation {
             let shipped = shipped_policy(actuation);
-            let users_policy = self.policy.as_ref().is_some_and(|(p, _)| shipped_policy(self.actuation).is_none_or(|s| Path::new(p) != s));
+            let users_policy = self.policy.as_ref().is_some_and(|(p, _)| {
+                shipped_policy(self.actuation).is_none_or(|s| Path::new(p) != s)
+            });
             self.actuation = actuation;
             if let (false, Some(shipped)) = (users_policy, &shipped) {
                 return self.load_policy(shipped);
@@ -287,7 +327,9 @@ impl Simulation {
 
     /// Loads the shipped policy of the current actuation mode, if there is one (returns whether it did).
     pub fn load_shipped_policy(&mut self) -> Result<bool, String> {
-        let Some(shipped) = shipped_policy(self.actuation) else { return Ok(false) };
+        let Some(shipped) = shipped_policy(self.actuation) else {
+            return Ok(false);
+        };
         self.load_policy(&shipped)?;
         Ok(true)
     }
@@ -327,8 +369,14 @@ impl Simulation {
     /// The environment for the current mode, reference and coordinator.
     fn rebuild_env(&mut self) -> Result<(), String> {
         let nets = match (&self.policy, self.actuation, self.prefer_network) {
-            (Some((path, _)), Actuation::Muscles, true) if lists_muscle_networks(Path::new(path))? => {
-                Some(load_muscle_networks(Path::new(path), &self.anatomy.muscles, 1)?)
+            (Some((path, _)), Actuation::Muscles, true)
+                if lists_muscle_networks(Path::new(path))? =>
+            {
+                Some(load_muscle_networks(
+                    Path::new(path),
+                    &self.anatomy.muscles,
+                    1,
+                )?)
             }
             _ => None,
         };
@@ -372,15 +420,27 @@ impl Simulation {
             Drive::Playback => self.playback(dt),
             Drive::Simulate => {
                 let outcome: StepOutcome = match &mut self.policy {
-                    Some((_, loaded)) => self.env.step_csn(&mut loaded.csn, &loaded.domains).map(|(o, _)| o),
+                    Some((_, loaded)) => self
+                        .env
+                        .step_csn(&mut loaded.csn, &loaded.domains)
+                        .map(|(o, _)| o),
                     None => self.env.step(&vec![0.0; self.env.action_dim()]),
                 }
                 .map_err(|e| e.to_string())?;
                 let r = outcome.reward;
-                self.last_rewards = Rewards { head: r.head, stride: r.stride, velocity: r.velocity, energy: r.energy, total: r.total };
+                self.last_rewards = Rewards {
+                    head: r.head,
+                    stride: r.stride,
+                    velocity: r.velocity,
+                    energy: r.energy,
+                    total: r.total,
+                };
                 if let Some(t) = outcome.terminated {
                     self.falls += 1;
-                    self.message = format!("t = {:.2} s: episode ended ({t}); restarted (ended {} times)", self.time, self.falls);
+                    self.message = format!(
+                        "t = {:.2} s: episode ended ({t}); restarted (ended {} times)",
+                        self.time, self.falls
+                    );
                     self.restart()?;
                 }
                 Ok(())
@@ -397,11 +457,23 @@ impl Simulation {
     fn new_recording(&self) -> Trajectory {
         let model = self.env.model();
         let contacts: Vec<String> = match self.drive {
-            Drive::Simulate => self.env.contacts().iter().map(|c| model.bodies[c.body].name.clone()).collect(),
-            Drive::Playback => Side::BOTH.map(|s| model.bodies[self.rig.clinical.foot(s)].name.clone()).to_vec(),
+            Drive::Simulate => self
+                .env
+                .contacts()
+                .iter()
+                .map(|c| model.bodies[c.body].name.clone())
+                .collect(),
+            Drive::Playback => Side::BOTH
+                .map(|s| model.bodies[self.rig.clinical.foot(s)].name.clone())
+                .to_vec(),
         };
         let muscles = self.env.muscles().is_some();
-        Trajectory::new(&contacts, muscles.then(|| self.env.muscle_names()), muscles, false)
+        Trajectory::new(
+            &contacts,
+            muscles.then(|| self.env.muscle_names()),
+            muscles,
+            false,
+        )
     }
 
     /// Appends the current state to the recording (dropping the oldest second beyond [`MAX_FRAMES`]).
@@ -415,7 +487,9 @@ impl Simulation {
         let (q, _) = self.env.state_qv();
         r.push_frame(self.time, clock.phi, clock.cycle, q);
         match self.drive {
-            Drive::Simulate => r.push_contacts(self.env.contacts().iter().map(|c| (c.force, c.cop))),
+            Drive::Simulate => {
+                r.push_contacts(self.env.contacts().iter().map(|c| (c.force, c.cop)))
+            }
             Drive::Playback => {
                 let model = self.env.model();
                 skeleton::forward_kinematics_positions(model, &mut self.data, q);
@@ -423,14 +497,22 @@ impl Simulation {
                 let height = PlaybackOptions::default().contact_height;
                 let contacts = Side::BOTH.map(|side| {
                     let low = low_corners(&self.data, &self.rig.foot_points[side.index()], height);
-                    let cop = if low.is_empty() { DVec3::ZERO } else { low.iter().sum::<DVec3>() / low.len() as f64 };
-                    (DVec3::new(0.0, force[side.index()], 0.0), DVec3::new(cop.x, 0.0, cop.z))
+                    let cop = if low.is_empty() {
+                        DVec3::ZERO
+                    } else {
+                        low.iter().sum::<DVec3>() / low.len() as f64
+                    };
+                    (
+                        DVec3::new(0.0, force[side.index()], 0.0),
+                        DVec3::new(cop.x, 0.0, cop.z),
+                    )
                 });
                 self.recording.push_contacts(contacts);
             }
         }
         if let Some(md) = self.env.muscle_data() {
-            self.recording.push_muscles(self.env.activations(), md.forces());
+            self.recording
+                .push_muscles(self.env.activations(), md.forces());
         }
     }
 
@@ -448,12 +530,18 @@ impl Simulation {
             return Err("nothing recorded yet".into());
         }
         let model = self.env.model();
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
         match analyse(model, &self.recording, norms, "viewer run") {
-            Ok(analysis) => write_report(&analysis, model, &self.recording, norms, dir).map_err(|e| e.to_string()),
+            Ok(analysis) => write_report(&analysis, model, &self.recording, norms, dir)
+                .map_err(|e| e.to_string()),
             Err(e) => {
-                gait_analysis::export::write_exports(model, &self.recording, dir).map_err(|e| e.to_string())?;
-                Err(format!("{}: wrote the motion exports but no report: {e}", dir.display()))
+                gait_analysis::export::write_exports(model, &self.recording, dir)
+                    .map_err(|e| e.to_string())?;
+                Err(format!(
+                    "{}: wrote the motion exports but no report: {e}",
+                    dir.display()
+                ))
             }
         }
     }
@@ -461,19 +549,33 @@ impl Simulation {
     /// One control step of kinematic playback: the reference pose at the
     /// advanced phase, lowered so its lowest contact point touches the ground.
     fn playback(&mut self, dt: f64) -> Result<(), String> {
-        let reference = self.env.reference().ok_or("no reference cycle (the episode was not started)")?;
+        let reference = self
+            .env
+            .reference()
+            .ok_or("no reference cycle (the episode was not started)")?;
         self.playback_phase += dt / reference.period();
         let model = self.env.model();
         let mut q = reference.pose_at(model, self.playback_phase);
         let v = reference.velocity_at(model, self.playback_phase);
         skeleton::forward_kinematics_positions(model, &mut self.data, &q);
-        let lowest = self.data.contact.points.iter().map(|p| self.data.pose[p.body].point_to_parent(p.local).y).fold(f64::INFINITY, f64::min);
+        let lowest = self
+            .data
+            .contact
+            .points
+            .iter()
+            .map(|p| self.data.pose[p.body].point_to_parent(p.local).y)
+            .fold(f64::INFINITY, f64::min);
         if lowest.is_finite() {
             q[1] -= lowest;
         }
-        let clock =
-            PhaseClock { cycle: self.playback_phase.floor() as i64, t_hat: self.playback_phase.rem_euclid(1.0), phi: self.playback_phase.rem_euclid(1.0) };
-        self.env.set_state(&q, &v, clock).map_err(|e| e.to_string())?;
+        let clock = PhaseClock {
+            cycle: self.playback_phase.floor() as i64,
+            t_hat: self.playback_phase.rem_euclid(1.0),
+            phi: self.playback_phase.rem_euclid(1.0),
+        };
+        self.env
+            .set_state(&q, &v, clock)
+            .map_err(|e| e.to_string())?;
         self.last_rewards = Rewards::default();
         Ok(())
     }
@@ -504,7 +606,10 @@ impl Simulation {
                     .iter()
                     .enumerate()
                     .map(|(i, u)| MusclePath {
-                        points: points[u.anchors.clone()].iter().map(|p| p.as_vec3()).collect(),
+                        points: points[u.anchors.clone()]
+                            .iter()
+                            .map(|p| p.as_vec3())
+                            .collect(),
                         activation: a[i] as f32,
                         passive: (fibres[i].passive_force / u.params().f_max).max(0.0) as f32,
                     })
@@ -522,7 +627,10 @@ impl Simulation {
                 if let Some(g) = grf.get_mut(self.rig.foot_of[c.body]) {
                     *g += c.force.y;
                 }
-                ContactForce { cop: c.cop.as_vec3(), force: c.force.as_vec3() }
+                ContactForce {
+                    cop: c.cop.as_vec3(),
+                    force: c.force.as_vec3(),
+                }
             })
             .collect();
         let vertical_force = match self.drive {
@@ -542,7 +650,11 @@ impl Simulation {
                 .iter()
                 .map(|(b, slab)| {
                     let x = &self.data.pose[*b];
-                    Sole { rot: (x.rot * slab.pose.rot).as_mat3(), centre: x.point_to_parent(slab.pose.pos).as_vec3(), size: slab.size.as_vec3() }
+                    Sole {
+                        rot: (x.rot * slab.pose.rot).as_mat3(),
+                        centre: x.point_to_parent(slab.pose.pos).as_vec3(),
+                        size: slab.size.as_vec3(),
+                    }
                 })
                 .collect(),
             contacts,
@@ -568,7 +680,11 @@ impl Simulation {
     /// weight shared equally by the feet in contact, N.
     fn playback_contact_force(&self) -> [f64; 2] {
         let height = PlaybackOptions::default().contact_height;
-        let contact = self.rig.foot_points.each_ref().map(|p| !low_corners(&self.data, p, height).is_empty());
+        let contact = self
+            .rig
+            .foot_points
+            .each_ref()
+            .map(|p| !low_corners(&self.data, p, height).is_empty());
         let n = contact.iter().filter(|&&c| c).count().max(1) as f64;
         let weight = -self.mass * self.env.model().gravity.y;
         contact.map(|c| if c { weight / n } else { 0.0 })
@@ -576,9 +692,16 @@ impl Simulation {
 
     /// Sagittal (about +x) capacity and production at hip, knee and ankle.
     fn torques(&self) -> Vec<JointTorque> {
-        const NAMES: [[&str; 3]; 2] = [["hip L", "knee L", "ankle L"], ["hip R", "knee R", "ankle R"]];
-        let (Some(m), Some(md)) = (self.env.muscles(), self.env.muscle_data()) else { return vec![] };
-        let Ok(c) = muscle_sim::Coordination::of(m, md) else { return vec![] };
+        const NAMES: [[&str; 3]; 2] = [
+            ["hip L", "knee L", "ankle L"],
+            ["hip R", "knee R", "ankle R"],
+        ];
+        let (Some(m), Some(md)) = (self.env.muscles(), self.env.muscle_data()) else {
+            return vec![];
+        };
+        let Ok(c) = muscle_sim::Coordination::of(m, md) else {
+            return vec![];
+        };
         let model = self.env.model();
         let mut tau = vec![0.0; model.nv];
         if c.torque(self.env.activations(), &mut tau).is_err() {
@@ -587,7 +710,11 @@ impl Simulation {
         let root = model.bodies[0].joint.nv();
         let s = c.s_joint();
         let mut out = vec![];
-        for (leg, names) in Side::BOTH.map(|s| self.rig.clinical.leg(s)).iter().zip(NAMES) {
+        for (leg, names) in Side::BOTH
+            .map(|s| self.rig.clinical.leg(s))
+            .iter()
+            .zip(NAMES)
+        {
             for (&b, name) in leg.iter().zip(names) {
                 // The sagittal DoF is the first of the joint (ball: local x; revolute: its ±x axis).
                 let dof = model.bodies[b].idx_v;
@@ -596,8 +723,17 @@ impl Simulation {
                     _ => 1.0,
                 };
                 let [lo, hi, p] = s[dof - root];
-                let (lo, hi) = if sign > 0.0 { (lo + p, hi + p) } else { (-(hi + p), -(lo + p)) };
-                out.push(JointTorque { name, min: lo, max: hi, actual: sign * tau[dof] });
+                let (lo, hi) = if sign > 0.0 {
+                    (lo + p, hi + p)
+                } else {
+                    (-(hi + p), -(lo + p))
+                };
+                out.push(JointTorque {
+                    name,
+                    min: lo,
+                    max: hi,
+                    actual: sign * tau[dof],
+                });
             }
         }
         out

@@ -57,22 +57,47 @@ impl WgpuViewport {
         let blit = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
             label: Some("viewer blit"),
             layout: Some(&pipeline_layout),
-            vertex: wgpu::VertexState { module: &module, entry_point: Some("vs_main"), buffers: &[], compilation_options: Default::default() },
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                buffers: &[],
+                compilation_options: Default::default(),
+            },
             primitive: wgpu::PrimitiveState::default(),
             depth_stencil: None,
             multisample: wgpu::MultisampleState::default(),
             fragment: Some(wgpu::FragmentState {
                 module: &module,
-                entry_point: Some(if state.target_format.is_srgb() { "fs_linear" } else { "fs_gamma" }),
-                targets: &[Some(wgpu::ColorTargetState { format: state.target_format, blend: None, write_mask: wgpu::ColorWrites::ALL })],
+                entry_point: Some(if state.target_format.is_srgb() {
+                    "fs_linear"
+                } else {
+                    "fs_gamma"
+                }),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: state.target_format,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
                 compilation_options: Default::default(),
             }),
             multiview_mask: None,
             cache: None,
         });
-        let sampler = device.create_sampler(&wgpu::SamplerDescriptor { label: Some("viewer blit"), ..Default::default() });
-        let resources =
-            WgpuViewport { renderer: Renderer::new(device, bones, crate::render::samples_for(&state.adapter.get_info())), blit, layout, sampler, group: None };
+        let sampler = device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("viewer blit"),
+            ..Default::default()
+        });
+        let resources = WgpuViewport {
+            renderer: Renderer::new(
+                device,
+                bones,
+                crate::render::samples_for(&state.adapter.get_info()),
+            ),
+            blit,
+            layout,
+            sampler,
+            group: None,
+        };
         state.renderer.write().callback_resources.insert(resources);
     }
 }
@@ -96,8 +121,11 @@ impl CallbackTrait for ViewportCallback {
         encoder: &mut wgpu::CommandEncoder,
         resources: &mut CallbackResources,
     ) -> Vec<wgpu::CommandBuffer> {
-        let Some(v) = resources.get_mut::<WgpuViewport>() else { return vec![] };
-        v.renderer.prepare(device, queue, &self.scene, &self.camera, self.size);
+        let Some(v) = resources.get_mut::<WgpuViewport>() else {
+            return vec![];
+        };
+        v.renderer
+            .prepare(device, queue, &self.scene, &self.camera, self.size);
         v.renderer.encode(encoder);
         if let Some((_, view, _, generation)) = v.renderer.output()
             && v.group.as_ref().is_none_or(|(g, _)| *g != generation)
@@ -106,8 +134,14 @@ impl CallbackTrait for ViewportCallback {
                 label: Some("viewer blit"),
                 layout: &v.layout,
                 entries: &[
-                    wgpu::BindGroupEntry { binding: 0, resource: wgpu::BindingResource::TextureView(view) },
-                    wgpu::BindGroupEntry { binding: 1, resource: wgpu::BindingResource::Sampler(&v.sampler) },
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: wgpu::BindingResource::TextureView(view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::Sampler(&v.sampler),
+                    },
                 ],
             });
             v.group = Some((generation, group));
@@ -115,8 +149,15 @@ impl CallbackTrait for ViewportCallback {
         vec![]
     }
 
-    fn paint(&self, _info: eframe::egui::PaintCallbackInfo, pass: &mut wgpu::RenderPass<'static>, resources: &CallbackResources) {
-        let Some(v) = resources.get::<WgpuViewport>() else { return };
+    fn paint(
+        &self,
+        _info: eframe::egui::PaintCallbackInfo,
+        pass: &mut wgpu::RenderPass<'static>,
+        resources: &CallbackResources,
+    ) {
+        let Some(v) = resources.get::<WgpuViewport>() else {
+            return;
+        };
         let Some((_, group)) = &v.group else { return };
         pass.set_pipeline(&v.blit);
         pass.set_bind_group(0, group, &[]);

@@ -19,7 +19,10 @@ pub struct ConditionsWatch {
 impl ConditionsWatch {
     /// Watches `path`; its present content counts as already applied.
     pub fn new(path: &Path) -> ConditionsWatch {
-        ConditionsWatch { path: path.to_path_buf(), seen: read(path) }
+        ConditionsWatch {
+            path: path.to_path_buf(),
+            seen: read(path),
+        }
     }
 
     /// The watched file.
@@ -38,8 +41,11 @@ impl ConditionsWatch {
         let file = self.path.display().to_string();
         Some(match &self.seen {
             Ok(bytes) => {
-                let text = std::str::from_utf8(bytes).map_err(|e| format!("{file}: not UTF-8 text: {e}"));
-                text.and_then(|t| Conditions::from_json(t, &file, unit_names).map_err(|e| e.to_string()))
+                let text =
+                    std::str::from_utf8(bytes).map_err(|e| format!("{file}: not UTF-8 text: {e}"));
+                text.and_then(|t| {
+                    Conditions::from_json(t, &file, unit_names).map_err(|e| e.to_string())
+                })
             }
             Err(e) => Err(e.clone()),
         })
@@ -62,7 +68,10 @@ mod tests {
         let path = dir.join("c.json");
         std::fs::write(&path, r#"{"gait": {"stride": 1.1}}"#).unwrap();
         let mut watch = ConditionsWatch::new(&path);
-        assert!(watch.poll(&names).is_none(), "the content at the start is already applied");
+        assert!(
+            watch.poll(&names).is_none(),
+            "the content at the start is already applied"
+        );
 
         std::fs::write(&path, r#"{"weakness": {"R_Soleus": 0.4}}"#).unwrap();
         let c = watch.poll(&names).unwrap().unwrap();
@@ -73,10 +82,16 @@ mod tests {
         std::fs::write(&path, r#"{"weakness": {"R_Sol"#).unwrap();
         let e = watch.poll(&names).unwrap().unwrap_err();
         assert!(e.contains("c.json"), "{e}");
-        assert!(watch.poll(&names).is_none(), "the same bad content is reported once");
+        assert!(
+            watch.poll(&names).is_none(),
+            "the same bad content is reported once"
+        );
         std::fs::write(&path, r#"{"weakness": {"R_Soleus": 7}}"#).unwrap();
         let e = watch.poll(&names).unwrap().unwrap_err();
-        assert!(e.contains("c.json") && e.contains("weakness.R_Soleus"), "{e}");
+        assert!(
+            e.contains("c.json") && e.contains("weakness.R_Soleus"),
+            "{e}"
+        );
         std::fs::remove_file(&path).unwrap();
         let e = watch.poll(&names).unwrap().unwrap_err();
         assert!(e.contains("c.json: cannot read"), "{e}");

@@ -13,26 +13,62 @@ fn walks_three_seconds(sim: &mut Simulation) {
         sim.advance().unwrap();
     }
     let advance = sim.env().state_qv().0[2] - z0;
-    assert!(advance > 0.5 * 1.2375 * 3.0, "{}: the pelvis advanced {advance} m in 3 s", sim.controller());
+    assert!(
+        advance > 0.5 * 1.2375 * 3.0,
+        "{}: the pelvis advanced {advance} m in 3 s",
+        sim.controller()
+    );
 }
 
 #[test]
 fn each_mode_takes_its_shipped_policy_and_walks() {
     let a = anatomy::Anatomy::shipped().unwrap();
-    let mut sim = Simulation::new(a.clone(), Conditions::healthy(a.units.len()), Actuation::Muscles).unwrap();
-    assert!(sim.controller().starts_with("no policy loaded"), "{}", sim.controller());
+    let mut sim = Simulation::new(
+        a.clone(),
+        Conditions::healthy(a.units.len()),
+        Actuation::Muscles,
+    )
+    .unwrap();
+    assert!(
+        sim.controller().starts_with("no policy loaded"),
+        "{}",
+        sim.controller()
+    );
     assert!(sim.load_shipped_policy().unwrap());
-    assert!(sim.controller().starts_with("the shipped GaitNet policy, muscle regression network"), "{}", sim.controller());
+    assert!(
+        sim.controller()
+            .starts_with("the shipped GaitNet policy, muscle regression network"),
+        "{}",
+        sim.controller()
+    );
     assert!(sim.network_coordinator());
     walks_three_seconds(&mut sim);
     sim.set_network_coordinator(false).unwrap();
-    assert!(sim.controller().starts_with("the shipped GaitNet policy, exact coordination QP"), "{}", sim.controller());
+    assert!(
+        sim.controller()
+            .starts_with("the shipped GaitNet policy, exact coordination QP"),
+        "{}",
+        sim.controller()
+    );
     walks_three_seconds(&mut sim);
     sim.set_actuation(Actuation::Torques).unwrap();
-    assert!(sim.controller().starts_with("the shipped torque-mode CSN policy"), "{}", sim.controller());
+    assert!(
+        sim.controller()
+            .starts_with("the shipped torque-mode CSN policy"),
+        "{}",
+        sim.controller()
+    );
     walks_three_seconds(&mut sim);
     sim.set_actuation(Actuation::Muscles).unwrap();
-    assert!(sim.controller().starts_with("the shipped GaitNet policy"), "{}", sim.controller());
+    assert!(
+        sim.controller().starts_with("the shipped GaitNet policy"),
+        "{}",
+        sim.controller()
+    );
     sim.unload_policy().unwrap();
-    assert!(sim.controller().starts_with("no policy loaded"), "{}", sim.controller());
+    assert!(
+        sim.controller().starts_with("no policy loaded"),
+        "{}",
+        sim.controller()
+    );
 }

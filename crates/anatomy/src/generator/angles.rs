@@ -36,13 +36,22 @@ const SWEEP_STEPS: usize = 90;
 /// The model file of `layout` with each action's fit activation calibrated (module docs).
 pub(super) fn calibrate(layout: &Layout) -> Result<ModelFile, String> {
     let rows = &layout.rows;
-    let groups: Vec<Vec<usize>> = rows.iter().map(strength::groups_of).collect::<Result<_, _>>()?;
+    let groups: Vec<Vec<usize>> = rows
+        .iter()
+        .map(strength::groups_of)
+        .collect::<Result<_, _>>()?;
     let n = ANDERSON2007.len();
     // Inverse-variance weights of the actions (SD = a quarter of the mean ± 2 SD band, deg⁻²).
-    let weight: Vec<f64> = ANDERSON2007.iter().map(|b| (4.0 / (b.peak_at_deg.1 - b.peak_at_deg.0)).powi(2)).collect();
+    let weight: Vec<f64> = ANDERSON2007
+        .iter()
+        .map(|b| (4.0 / (b.peak_at_deg.1 - b.peak_at_deg.0)).powi(2))
+        .collect();
     let all: Vec<usize> = (0..n).collect();
     let per_row = |a: &[f64]| -> Vec<f64> {
-        let mean = |g: &[usize]| g.iter().map(|&k| weight[k] * a[k]).sum::<f64>() / g.iter().map(|&k| weight[k]).sum::<f64>();
+        let mean = |g: &[usize]| {
+            g.iter().map(|&k| weight[k] * a[k]).sum::<f64>()
+                / g.iter().map(|&k| weight[k]).sum::<f64>()
+        };
         rows.iter()
             .zip(&groups)
             .map(|(r, g)| match (is_leg_row(r), g.is_empty()) {
@@ -58,15 +67,34 @@ pub(super) fn calibrate(layout: &Layout) -> Result<ModelFile, String> {
         let anatomy = Anatomy::from_file(file.clone(), "<generator>").map_err(|e| e.to_string())?;
         let errors = ANDERSON2007
             .iter()
-            .map(|b| capacity(&anatomy, b.action, Side::Right, Some(b.sweep_deg), SWEEP_STEPS).map(|c| c.at_deg - b.peak_mean_deg))
+            .map(|b| {
+                capacity(
+                    &anatomy,
+                    b.action,
+                    Side::Right,
+                    Some(b.sweep_deg),
+                    SWEEP_STEPS,
+                )
+                .map(|c| c.at_deg - b.peak_mean_deg)
+            })
             .collect::<Result<Vec<_>, String>>()?;
         Ok((file, errors))
     };
     let (mut lo, mut hi) = (vec![0.0; n], vec![1.0; n]);
     let (mut e_lo, mut e_hi) = (evaluate(&lo)?.1, evaluate(&hi)?.1);
-    let bracketed: Vec<bool> = (0..n).map(|k| e_lo[k].signum() != e_hi[k].signum()).collect();
+    let bracketed: Vec<bool> = (0..n)
+        .map(|k| e_lo[k].signum() != e_hi[k].signum())
+        .collect();
     for _ in 0..STEPS {
-        let mid: Vec<f64> = (0..n).map(|k| if bracketed[k] { 0.5 * (lo[k] + hi[k]) } else { lo[k] }).collect();
+        let mid: Vec<f64> = (0..n)
+            .map(|k| {
+                if bracketed[k] {
+                    0.5 * (lo[k] + hi[k])
+                } else {
+                    lo[k]
+                }
+            })
+            .collect();
         let (_, e) = evaluate(&mid)?;
         for k in (0..n).filter(|&k| bracketed[k]) {
             if e[k].signum() == e_lo[k].signum() {
@@ -77,7 +105,15 @@ pub(super) fn calibrate(layout: &Layout) -> Result<ModelFile, String> {
         }
     }
     // The end of each bracket (or of [0, 1]) closest to the mean.
-    let a: Vec<f64> = (0..n).map(|k| if e_lo[k].abs() <= e_hi[k].abs() { lo[k] } else { hi[k] }).collect();
+    let a: Vec<f64> = (0..n)
+        .map(|k| {
+            if e_lo[k].abs() <= e_hi[k].abs() {
+                lo[k]
+            } else {
+                hi[k]
+            }
+        })
+        .collect();
     let (mut file, _) = evaluate(&a)?;
     for (r, a) in rows.iter().zip(per_row(&a)).filter(|(r, _)| is_leg_row(r)) {
         for m in strength::units_of(&mut file, r) {

@@ -42,7 +42,12 @@ pub(super) const ROWS: &[Row] = &[
         9.5,
         0.51,
         &["knee: flexion [0, 90]", "ankle: plantarflexion"],
-        &[P("Femur", -0.025, -0.37, -0.02), P("Femur", -0.025, -0.405, -0.033), P("Tibia", -0.01, -0.30, -0.045), ACHILLES],
+        &[
+            P("Femur", -0.025, -0.37, -0.02),
+            P("Femur", -0.025, -0.405, -0.033),
+            P("Tibia", -0.01, -0.30, -0.045),
+            ACHILLES,
+        ],
     ),
     row(
         "gastrocnemius_medial_2",
@@ -53,7 +58,12 @@ pub(super) const ROWS: &[Row] = &[
         9.5,
         0.51,
         &["knee: flexion [0, 90]", "ankle: plantarflexion"],
-        &[P("Femur", -0.035, -0.375, -0.015), P("Femur", -0.035, -0.405, -0.033), P("Tibia", -0.015, -0.30, -0.045), P("Talus", -0.005, -0.025, -0.05)],
+        &[
+            P("Femur", -0.035, -0.375, -0.015),
+            P("Femur", -0.035, -0.405, -0.033),
+            P("Tibia", -0.015, -0.30, -0.045),
+            P("Talus", -0.005, -0.025, -0.05),
+        ],
     ),
     row(
         "gastrocnemius_lateral_1",
@@ -64,7 +74,12 @@ pub(super) const ROWS: &[Row] = &[
         12.0,
         0.47,
         &["knee: flexion [0, 90]", "ankle: plantarflexion"],
-        &[P("Femur", 0.025, -0.37, -0.02), P("Femur", 0.025, -0.405, -0.033), P("Tibia", 0.01, -0.30, -0.045), ACHILLES],
+        &[
+            P("Femur", 0.025, -0.37, -0.02),
+            P("Femur", 0.025, -0.405, -0.033),
+            P("Tibia", 0.01, -0.30, -0.045),
+            ACHILLES,
+        ],
     ),
     row(
         "gastrocnemius_lateral_2",
@@ -75,7 +90,12 @@ pub(super) const ROWS: &[Row] = &[
         12.0,
         0.47,
         &["knee: flexion [0, 90]", "ankle: plantarflexion"],
-        &[P("Femur", 0.035, -0.375, -0.015), P("Femur", 0.035, -0.405, -0.033), P("Tibia", 0.015, -0.30, -0.045), P("Talus", 0.005, -0.025, -0.05)],
+        &[
+            P("Femur", 0.035, -0.375, -0.015),
+            P("Femur", 0.035, -0.405, -0.033),
+            P("Tibia", 0.015, -0.30, -0.045),
+            P("Talus", 0.005, -0.025, -0.05),
+        ],
     ),
     row(
         "soleus_1",
@@ -86,7 +106,11 @@ pub(super) const ROWS: &[Row] = &[
         21.9,
         0.8,
         &["ankle: plantarflexion"],
-        &[P("Tibia", 0.04, -0.09, -0.02), P("Tibia", 0.005, -0.30, -0.04), ACHILLES],
+        &[
+            P("Tibia", 0.04, -0.09, -0.02),
+            P("Tibia", 0.005, -0.30, -0.04),
+            ACHILLES,
+        ],
     ),
     row(
         "soleus_2",
@@ -97,7 +121,11 @@ pub(super) const ROWS: &[Row] = &[
         21.9,
         0.8,
         &["ankle: plantarflexion"],
-        &[P("Tibia", 0.0, -0.15, -0.025), P("Tibia", 0.0, -0.30, -0.04), ACHILLES],
+        &[
+            P("Tibia", 0.0, -0.15, -0.025),
+            P("Tibia", 0.0, -0.30, -0.04),
+            ACHILLES,
+        ],
     ),
     row(
         "soleus_3",
@@ -108,7 +136,11 @@ pub(super) const ROWS: &[Row] = &[
         21.9,
         0.8,
         &["ankle: plantarflexion"],
-        &[P("Tibia", -0.02, -0.20, -0.02), P("Tibia", -0.005, -0.30, -0.04), ACHILLES],
+        &[
+            P("Tibia", -0.02, -0.20, -0.02),
+            P("Tibia", -0.005, -0.30, -0.04),
+            ACHILLES,
+        ],
     ),
     row(
         "plantaris",
@@ -119,7 +151,11 @@ pub(super) const ROWS: &[Row] = &[
         4.0,
         0.5,
         &["knee: flexion", "ankle: plantarflexion"],
-        &[P("Femur", 0.03, -0.365, -0.022), P("Tibia", 0.0, -0.30, -0.045), P("Talus", -0.005, -0.025, -0.052)],
+        &[
+            P("Femur", 0.03, -0.365, -0.022),
+            P("Tibia", 0.0, -0.30, -0.045),
+            P("Talus", -0.005, -0.025, -0.052),
+        ],
     ),
     row(
         "tibialis_anterior_1",
@@ -130,7 +166,11 @@ pub(super) const ROWS: &[Row] = &[
         11.2,
         0.73,
         &["ankle: dorsiflexion", "ankle: inversion"],
-        &[P("Tibia", 0.025, -0.10, 0.02), P("Tibia", 0.0, -0.385, 0.03), P("Talus", -0.025, -0.045, 0.07)],
+        &[
+            P("Tibia", 0.025, -0.10, 0.02),
+            P("Tibia", 0.0, -0.385, 0.03),
+            P("Talus", -0.025, -0.045, 0.07),
+        ],
     ),
     row(
         "tibialis_anterior_2",
@@ -141,7 +181,11 @@ pub(super) const ROWS: &[Row] = &[
         11.2,
         0.73,
         &["ankle: dorsiflexion", "ankle: inversion"],
-        &[P("Tibia", 0.02, -0.20, 0.025), P("Tibia", -0.002, -0.385, 0.03), P("Talus", -0.025, -0.048, 0.065)],
+        &[
+            P("Tibia", 0.02, -0.20, 0.025),
+            P("Tibia", -0.002, -0.385, 0.03),
+            P("Talus", -0.025, -0.048, 0.065),
+        ],
     ),
     row(
         "tibialis_posterior",
@@ -152,7 +196,12 @@ pub(super) const ROWS: &[Row] = &[
         13.0,
         0.5,
         &["ankle: plantarflexion", "ankle: inversion"],
-        &[P("Tibia", 0.01, -0.12, -0.02), P("Tibia", -0.025, -0.39, -0.025), P("Talus", -0.025, -0.035, -0.015), P("Talus", -0.03, -0.04, 0.045)],
+        &[
+            P("Tibia", 0.01, -0.12, -0.02),
+            P("Tibia", -0.025, -0.39, -0.025),
+            P("Talus", -0.025, -0.035, -0.015),
+            P("Talus", -0.03, -0.04, 0.045),
+        ],
     ),
     row(
         "peroneus_longus",
@@ -180,7 +229,12 @@ pub(super) const ROWS: &[Row] = &[
         11.8,
         0.5,
         &["ankle: plantarflexion", "ankle: eversion"],
-        &[P("Tibia", 0.04, -0.25, -0.01), P("Tibia", 0.028, -0.395, -0.022), P("Talus", 0.025, -0.04, -0.008), P("Talus", 0.035, -0.05, 0.06)],
+        &[
+            P("Tibia", 0.04, -0.25, -0.01),
+            P("Tibia", 0.028, -0.395, -0.022),
+            P("Talus", 0.025, -0.04, -0.008),
+            P("Talus", 0.035, -0.05, 0.06),
+        ],
     ),
     row(
         "peroneus_tertius",
@@ -191,7 +245,11 @@ pub(super) const ROWS: &[Row] = &[
         13.0,
         0.5,
         &["ankle: dorsiflexion", "ankle: eversion"],
-        &[P("Tibia", 0.035, -0.28, 0.02), P("Tibia", 0.03, -0.385, 0.03), P("Talus", 0.04, -0.04, 0.08)],
+        &[
+            P("Tibia", 0.035, -0.28, 0.02),
+            P("Tibia", 0.03, -0.385, 0.03),
+            P("Talus", 0.04, -0.04, 0.08),
+        ],
     ),
     row(
         "extensor_digitorum_longus_1",
@@ -202,7 +260,12 @@ pub(super) const ROWS: &[Row] = &[
         12.5,
         0.5,
         &["ankle: dorsiflexion", "lateral toes: extension"],
-        &[P("Tibia", 0.03, -0.10, 0.01), P("Tibia", 0.015, -0.385, 0.03), P("Talus", 0.017, -0.03, 0.10), P("FootPinky", 0.0, 0.006, 0.035)],
+        &[
+            P("Tibia", 0.03, -0.10, 0.01),
+            P("Tibia", 0.015, -0.385, 0.03),
+            P("Talus", 0.017, -0.03, 0.10),
+            P("FootPinky", 0.0, 0.006, 0.035),
+        ],
     ),
     row(
         "extensor_digitorum_longus_2",
@@ -213,7 +276,12 @@ pub(super) const ROWS: &[Row] = &[
         12.5,
         0.5,
         &["ankle: dorsiflexion", "medial toes: extension"],
-        &[P("Tibia", 0.03, -0.16, 0.012), P("Tibia", 0.012, -0.385, 0.03), P("Talus", -0.012, -0.03, 0.10), P("FootThumb", 0.01, 0.006, 0.035)],
+        &[
+            P("Tibia", 0.03, -0.16, 0.012),
+            P("Tibia", 0.012, -0.385, 0.03),
+            P("Talus", -0.012, -0.03, 0.10),
+            P("FootThumb", 0.01, 0.006, 0.035),
+        ],
     ),
     row(
         "extensor_hallucis_longus",
@@ -224,7 +292,12 @@ pub(super) const ROWS: &[Row] = &[
         11.3,
         0.5,
         &["ankle: dorsiflexion", "medial toes: extension"],
-        &[P("Tibia", 0.025, -0.20, 0.015), P("Tibia", 0.005, -0.385, 0.032), P("Talus", -0.02, -0.03, 0.10), P("FootThumb", 0.0, 0.006, 0.04)],
+        &[
+            P("Tibia", 0.025, -0.20, 0.015),
+            P("Tibia", 0.005, -0.385, 0.032),
+            P("Talus", -0.02, -0.03, 0.10),
+            P("FootThumb", 0.0, 0.006, 0.04),
+        ],
     ),
     row(
         "flexor_digitorum_longus_1",
@@ -286,7 +359,11 @@ pub(super) const ROWS: &[Row] = &[
         10.0,
         0.45,
         &["lateral toes: extension"],
-        &[P("Talus", 0.03, -0.045, 0.01), P("Talus", 0.017, -0.033, 0.105), P("FootPinky", 0.0, 0.006, 0.03)],
+        &[
+            P("Talus", 0.03, -0.045, 0.01),
+            P("Talus", 0.017, -0.033, 0.105),
+            P("FootPinky", 0.0, 0.006, 0.03),
+        ],
     ),
     row(
         "flexor_digitorum_brevis",
@@ -297,7 +374,11 @@ pub(super) const ROWS: &[Row] = &[
         10.0,
         0.5,
         &["lateral toes: flexion"],
-        &[P("Talus", 0.0, -0.06, -0.04), P("Talus", 0.015, -0.062, 0.10), P("FootPinky", 0.0, -0.012, 0.03)],
+        &[
+            P("Talus", 0.0, -0.06, -0.04),
+            P("Talus", 0.015, -0.062, 0.10),
+            P("FootPinky", 0.0, -0.012, 0.03),
+        ],
     ),
     row(
         "abductor_hallucis",
@@ -308,7 +389,11 @@ pub(super) const ROWS: &[Row] = &[
         15.0,
         0.5,
         &["medial toes: flexion"],
-        &[P("Talus", -0.025, -0.055, -0.04), P("Talus", -0.03, -0.06, 0.10), P("FootThumb", -0.01, -0.01, 0.015)],
+        &[
+            P("Talus", -0.025, -0.055, -0.04),
+            P("Talus", -0.03, -0.06, 0.10),
+            P("FootThumb", -0.01, -0.01, 0.015),
+        ],
     ),
     row(
         "flexor_hallucis_brevis",
@@ -319,6 +404,10 @@ pub(super) const ROWS: &[Row] = &[
         15.0,
         0.5,
         &["medial toes: flexion"],
-        &[P("Talus", -0.015, -0.06, 0.04), P("Talus", -0.02, -0.062, 0.105), P("FootThumb", 0.0, -0.012, 0.02)],
+        &[
+            P("Talus", -0.015, -0.06, 0.04),
+            P("Talus", -0.02, -0.062, 0.105),
+            P("FootThumb", 0.0, -0.012, 0.02),
+        ],
     ),
 ];

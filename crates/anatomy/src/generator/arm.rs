@@ -26,7 +26,11 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["elbow: flexion"],
-        &[P("Shoulder", 0.145, 0.015, 0.0), P("Arm", 0.012, 0.0, 0.028), P("ForeArm", 0.005, -0.035, 0.02)],
+        &[
+            P("Shoulder", 0.145, 0.015, 0.0),
+            P("Arm", 0.012, 0.0, 0.028),
+            P("ForeArm", 0.005, -0.035, 0.02),
+        ],
     ),
     row(
         "biceps_brachii_short",
@@ -37,7 +41,11 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["elbow: flexion", "shoulder: flexion [-55, 86]"],
-        &[P("Shoulder", 0.125, -0.01, 0.035), P("Arm", -0.005, -0.10, 0.03), P("ForeArm", 0.003, -0.035, 0.02)],
+        &[
+            P("Shoulder", 0.125, -0.01, 0.035),
+            P("Arm", -0.005, -0.10, 0.03),
+            P("ForeArm", 0.003, -0.035, 0.02),
+        ],
     ),
     row(
         "brachialis_1",
@@ -59,7 +67,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["elbow: flexion"],
-        &[P("Arm", 0.005, -0.22, 0.018), P("ForeArm", -0.002, -0.032, 0.012)],
+        &[
+            P("Arm", 0.005, -0.22, 0.018),
+            P("ForeArm", -0.002, -0.032, 0.012),
+        ],
     ),
     row(
         "brachioradialis",
@@ -70,7 +81,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["elbow: flexion"],
-        &[P("Arm", 0.03, -0.25, 0.005), P("ForeArm", 0.0, -0.23, 0.025)],
+        &[
+            P("Arm", 0.03, -0.25, 0.005),
+            P("ForeArm", 0.0, -0.23, 0.025),
+        ],
     ),
     row(
         "triceps_long",
@@ -81,7 +95,10 @@ pub(super) const ROWS: &[Row] = &[
         12.0,
         0.4,
         &["elbow: extension"],
-        &[P("Shoulder", 0.14, -0.03, -0.01), P("ForeArm", 0.0, 0.022, -0.016)],
+        &[
+            P("Shoulder", 0.14, -0.03, -0.01),
+            P("ForeArm", 0.0, 0.022, -0.016),
+        ],
     ),
     row(
         "triceps_lateral",
@@ -92,7 +109,10 @@ pub(super) const ROWS: &[Row] = &[
         9.0,
         0.4,
         &["elbow: extension"],
-        &[P("Arm", 0.015, -0.08, -0.02), P("ForeArm", 0.005, 0.022, -0.016)],
+        &[
+            P("Arm", 0.015, -0.08, -0.02),
+            P("ForeArm", 0.005, 0.022, -0.016),
+        ],
     ),
     row(
         "triceps_medial",
@@ -103,7 +123,10 @@ pub(super) const ROWS: &[Row] = &[
         9.0,
         0.4,
         &["elbow: extension"],
-        &[P("Arm", -0.005, -0.18, -0.02), P("ForeArm", -0.005, 0.022, -0.016)],
+        &[
+            P("Arm", -0.005, -0.18, -0.02),
+            P("ForeArm", -0.005, 0.022, -0.016),
+        ],
     ),
     row(
         "pronator_teres",
@@ -114,7 +137,10 @@ pub(super) const ROWS: &[Row] = &[
         10.0,
         0.5,
         &["elbow: flexion"],
-        &[P("Arm", -0.04, -0.295, 0.008), P("ForeArm", 0.01, -0.12, 0.02)],
+        &[
+            P("Arm", -0.04, -0.295, 0.008),
+            P("ForeArm", 0.01, -0.12, 0.02),
+        ],
     ),
     row(
         "flexor_carpi_radialis",
@@ -125,7 +151,11 @@ pub(super) const ROWS: &[Row] = &[
         3.0,
         0.5,
         &["wrist: flexion", "wrist: radial deviation"],
-        &[P("Arm", -0.04, -0.305, 0.005), P("ForeArm", -0.01, -0.22, 0.015), P("Hand", -0.01, -0.03, 0.015)],
+        &[
+            P("Arm", -0.04, -0.305, 0.005),
+            P("ForeArm", -0.01, -0.22, 0.015),
+            P("Hand", -0.01, -0.03, 0.015),
+        ],
     ),
     row(
         "flexor_carpi_ulnaris",
@@ -136,7 +166,11 @@ pub(super) const ROWS: &[Row] = &[
         12.0,
         0.5,
         &["wrist: flexion", "wrist: ulnar deviation"],
-        &[P("Arm", -0.04, -0.31, -0.005), P("ForeArm", -0.01, -0.22, -0.015), P("Hand", -0.012, -0.015, -0.015)],
+        &[
+            P("Arm", -0.04, -0.31, -0.005),
+            P("ForeArm", -0.01, -0.22, -0.015),
+            P("Hand", -0.012, -0.015, -0.015),
+        ],
     ),
     row(
         "palmaris_longus",
@@ -147,7 +181,11 @@ pub(super) const ROWS: &[Row] = &[
         4.0,
         0.5,
         &["wrist: flexion"],
-        &[P("Arm", -0.04, -0.308, 0.0), P("ForeArm", -0.014, -0.22, 0.0), P("Hand", -0.015, -0.04, 0.0)],
+        &[
+            P("Arm", -0.04, -0.308, 0.0),
+            P("ForeArm", -0.014, -0.22, 0.0),
+            P("Hand", -0.015, -0.04, 0.0),
+        ],
     ),
     row(
         "extensor_carpi_radialis_longus",
@@ -158,7 +196,11 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["wrist: extension", "wrist: radial deviation"],
-        &[P("Arm", 0.035, -0.28, 0.005), P("ForeArm", 0.01, -0.22, 0.015), P("Hand", 0.01, -0.03, 0.015)],
+        &[
+            P("Arm", 0.035, -0.28, 0.005),
+            P("ForeArm", 0.01, -0.22, 0.015),
+            P("Hand", 0.01, -0.03, 0.015),
+        ],
     ),
     row(
         "extensor_carpi_radialis_brevis",
@@ -169,7 +211,11 @@ pub(super) const ROWS: &[Row] = &[
         9.0,
         0.5,
         &["wrist: extension", "wrist: radial deviation [-46, 35]"],
-        &[P("Arm", 0.035, -0.31, 0.0), P("ForeArm", 0.01, -0.22, 0.01), P("Hand", 0.01, -0.03, 0.008)],
+        &[
+            P("Arm", 0.035, -0.31, 0.0),
+            P("ForeArm", 0.01, -0.22, 0.01),
+            P("Hand", 0.01, -0.03, 0.008),
+        ],
     ),
     row(
         "extensor_carpi_ulnaris",
@@ -180,7 +226,11 @@ pub(super) const ROWS: &[Row] = &[
         4.0,
         0.5,
         &["wrist: extension", "wrist: ulnar deviation"],
-        &[P("Arm", 0.035, -0.312, -0.005), P("ForeArm", 0.01, -0.22, -0.015), P("Hand", 0.008, -0.02, -0.018)],
+        &[
+            P("Arm", 0.035, -0.312, -0.005),
+            P("ForeArm", 0.01, -0.22, -0.015),
+            P("Hand", 0.008, -0.02, -0.018),
+        ],
     ),
     row(
         "flexor_digitorum_superficialis",
@@ -191,7 +241,12 @@ pub(super) const ROWS: &[Row] = &[
         5.0,
         0.5,
         &["wrist: flexion"],
-        &[P("Arm", -0.04, -0.306, 0.002), P("ForeArm", -0.012, -0.22, 0.0), P("Hand", -0.012, -0.02, 0.0), P("Hand", -0.02, -0.12, 0.0)],
+        &[
+            P("Arm", -0.04, -0.306, 0.002),
+            P("ForeArm", -0.012, -0.22, 0.0),
+            P("Hand", -0.012, -0.02, 0.0),
+            P("Hand", -0.02, -0.12, 0.0),
+        ],
     ),
     row(
         "flexor_digitorum_profundus",
@@ -202,7 +257,12 @@ pub(super) const ROWS: &[Row] = &[
         7.0,
         0.5,
         &["wrist: flexion"],
-        &[P("ForeArm", -0.01, -0.04, -0.01), P("ForeArm", -0.011, -0.22, -0.002), P("Hand", -0.011, -0.02, -0.002), P("Hand", -0.02, -0.125, 0.0)],
+        &[
+            P("ForeArm", -0.01, -0.04, -0.01),
+            P("ForeArm", -0.011, -0.22, -0.002),
+            P("Hand", -0.011, -0.02, -0.002),
+            P("Hand", -0.02, -0.125, 0.0),
+        ],
     ),
     row(
         "extensor_digitorum",
@@ -213,7 +273,12 @@ pub(super) const ROWS: &[Row] = &[
         3.0,
         0.5,
         &["wrist: extension"],
-        &[P("Arm", 0.035, -0.311, 0.0), P("ForeArm", 0.012, -0.22, 0.0), P("Hand", 0.015, -0.02, 0.0), P("Hand", 0.012, -0.12, 0.0)],
+        &[
+            P("Arm", 0.035, -0.311, 0.0),
+            P("ForeArm", 0.012, -0.22, 0.0),
+            P("Hand", 0.015, -0.02, 0.0),
+            P("Hand", 0.012, -0.12, 0.0),
+        ],
     ),
     row(
         "abductor_pollicis_longus",
@@ -224,7 +289,11 @@ pub(super) const ROWS: &[Row] = &[
         7.5,
         0.5,
         &["wrist: radial deviation"],
-        &[P("ForeArm", 0.005, -0.12, 0.0), P("ForeArm", 0.0, -0.225, 0.022), P("Hand", 0.0, -0.02, 0.03)],
+        &[
+            P("ForeArm", 0.005, -0.12, 0.0),
+            P("ForeArm", 0.0, -0.225, 0.022),
+            P("Hand", 0.0, -0.02, 0.03),
+        ],
     ),
     row(
         "extensor_pollicis_longus",
@@ -235,7 +304,11 @@ pub(super) const ROWS: &[Row] = &[
         6.0,
         0.5,
         &["wrist: extension"],
-        &[P("ForeArm", 0.01, -0.13, -0.005), P("ForeArm", 0.012, -0.225, 0.01), P("Hand", 0.005, -0.05, 0.035)],
+        &[
+            P("ForeArm", 0.01, -0.13, -0.005),
+            P("ForeArm", 0.012, -0.225, 0.01),
+            P("Hand", 0.005, -0.05, 0.035),
+        ],
     ),
     row(
         "flexor_pollicis_longus",
@@ -246,6 +319,10 @@ pub(super) const ROWS: &[Row] = &[
         7.0,
         0.5,
         &["wrist: flexion"],
-        &[P("ForeArm", -0.005, -0.12, 0.01), P("ForeArm", -0.012, -0.225, 0.008), P("Hand", -0.01, -0.06, 0.035)],
+        &[
+            P("ForeArm", -0.005, -0.12, 0.01),
+            P("ForeArm", -0.012, -0.225, 0.008),
+            P("Hand", -0.01, -0.06, 0.035),
+        ],
     ),
 ];

@@ -35,8 +35,16 @@ pub(super) const ROWS: &[Row] = &[
         0.1470,
         20.3,
         0.52,
-        &["hip: extension [-103, 34]", "hip: abduction [-38, 29]", "hip: external rotation"],
-        &[P("Pelvis", 0.11, 0.055, -0.055), P("Pelvis", 0.13, -0.06, -0.07), P("Femur", 0.065, -0.085, -0.015)],
+        &[
+            "hip: extension [-103, 34]",
+            "hip: abduction [-38, 29]",
+            "hip: external rotation",
+        ],
+        &[
+            P("Pelvis", 0.11, 0.055, -0.055),
+            P("Pelvis", 0.13, -0.06, -0.07),
+            P("Femur", 0.065, -0.085, -0.015),
+        ],
     ),
     row(
         "gluteus_maximus_2",
@@ -46,8 +54,16 @@ pub(super) const ROWS: &[Row] = &[
         0.1470,
         20.3,
         0.52,
-        &["hip: extension [-103, 34]", "hip: abduction [-31, 29]", "hip: external rotation"],
-        &[P("Pelvis", 0.08, 0.05, -0.075), P("Pelvis", 0.12, -0.065, -0.075), P("Femur", 0.06, -0.095, -0.015)],
+        &[
+            "hip: extension [-103, 34]",
+            "hip: abduction [-31, 29]",
+            "hip: external rotation",
+        ],
+        &[
+            P("Pelvis", 0.08, 0.05, -0.075),
+            P("Pelvis", 0.12, -0.065, -0.075),
+            P("Femur", 0.06, -0.095, -0.015),
+        ],
     ),
     row(
         "gluteus_maximus_3",
@@ -58,7 +74,11 @@ pub(super) const ROWS: &[Row] = &[
         21.0,
         0.52,
         &["hip: extension", "hip: external rotation"],
-        &[P("Pelvis", 0.045, 0.02, -0.09), P("Pelvis", 0.105, -0.075, -0.08), P("Femur", 0.05, -0.10, -0.02)],
+        &[
+            P("Pelvis", 0.045, 0.02, -0.09),
+            P("Pelvis", 0.105, -0.075, -0.08),
+            P("Femur", 0.05, -0.10, -0.02),
+        ],
     ),
     row(
         "gluteus_maximus_4",
@@ -69,7 +89,11 @@ pub(super) const ROWS: &[Row] = &[
         21.0,
         0.52,
         &["hip: extension", "hip: external rotation"],
-        &[P("Pelvis", 0.03, -0.02, -0.095), P("Pelvis", 0.09, -0.085, -0.08), P("Femur", 0.045, -0.11, -0.02)],
+        &[
+            P("Pelvis", 0.03, -0.02, -0.095),
+            P("Pelvis", 0.09, -0.085, -0.08),
+            P("Femur", 0.045, -0.11, -0.02),
+        ],
     ),
     row(
         "gluteus_maximus_5",
@@ -80,7 +104,11 @@ pub(super) const ROWS: &[Row] = &[
         21.9,
         0.52,
         &["hip: extension", "hip: adduction", "hip: external rotation"],
-        &[P("Pelvis", 0.02, -0.05, -0.09), P("Pelvis", 0.075, -0.10, -0.075), P("Femur", 0.04, -0.12, -0.02)],
+        &[
+            P("Pelvis", 0.02, -0.05, -0.09),
+            P("Pelvis", 0.075, -0.10, -0.075),
+            P("Femur", 0.04, -0.12, -0.02),
+        ],
     ),
     row(
         "gluteus_maximus_6",
@@ -91,7 +119,11 @@ pub(super) const ROWS: &[Row] = &[
         21.9,
         0.52,
         &["hip: extension", "hip: adduction", "hip: external rotation"],
-        &[P("Pelvis", 0.01, -0.075, -0.08), P("Pelvis", 0.065, -0.115, -0.07), P("Femur", 0.04, -0.13, -0.02)],
+        &[
+            P("Pelvis", 0.01, -0.075, -0.08),
+            P("Pelvis", 0.065, -0.115, -0.07),
+            P("Femur", 0.04, -0.13, -0.02),
+        ],
     ),
     row(
         "gluteus_medius_1",
@@ -102,7 +134,10 @@ pub(super) const ROWS: &[Row] = &[
         18.1,
         0.5,
         &["hip: abduction", "hip: internal rotation [-46, 23]"],
-        &[P("Pelvis", 0.135, 0.045, 0.03), P("Femur", 0.065, -0.005, 0.01)],
+        &[
+            P("Pelvis", 0.135, 0.045, 0.03),
+            P("Femur", 0.065, -0.005, 0.01),
+        ],
     ),
     row(
         "gluteus_medius_2",
@@ -113,7 +148,10 @@ pub(super) const ROWS: &[Row] = &[
         18.1,
         0.5,
         &["hip: abduction"],
-        &[P("Pelvis", 0.14, 0.06, -0.01), P("Femur", 0.065, -0.005, -0.005)],
+        &[
+            P("Pelvis", 0.14, 0.06, -0.01),
+            P("Femur", 0.065, -0.005, -0.005),
+        ],
     ),
     row(
         "gluteus_medius_3",
@@ -123,8 +161,15 @@ pub(super) const ROWS: &[Row] = &[
         0.0781,
         18.1,
         0.5,
-        &["hip: abduction", "hip: extension [-103, 34]", "hip: external rotation"],
-        &[P("Pelvis", 0.11, 0.05, -0.06), P("Femur", 0.06, -0.005, -0.02)],
+        &[
+            "hip: abduction",
+            "hip: extension [-103, 34]",
+            "hip: external rotation",
+        ],
+        &[
+            P("Pelvis", 0.11, 0.05, -0.06),
+            P("Femur", 0.06, -0.005, -0.02),
+        ],
     ),
     row(
         "gluteus_minimus_1",
@@ -135,7 +180,10 @@ pub(super) const ROWS: &[Row] = &[
         10.0,
         0.5,
         &["hip: abduction", "hip: internal rotation [-46, 19]"],
-        &[P("Pelvis", 0.13, 0.01, 0.035), P("Femur", 0.06, -0.01, 0.02)],
+        &[
+            P("Pelvis", 0.13, 0.01, 0.035),
+            P("Femur", 0.06, -0.01, 0.02),
+        ],
     ),
     row(
         "gluteus_minimus_2",
@@ -146,7 +194,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["hip: abduction"],
-        &[P("Pelvis", 0.135, 0.02, 0.0), P("Femur", 0.06, -0.005, 0.01)],
+        &[
+            P("Pelvis", 0.135, 0.02, 0.0),
+            P("Femur", 0.06, -0.005, 0.01),
+        ],
     ),
     row(
         "gluteus_minimus_3",
@@ -157,7 +208,10 @@ pub(super) const ROWS: &[Row] = &[
         1.0,
         0.5,
         &["hip: abduction"],
-        &[P("Pelvis", 0.125, 0.015, -0.035), P("Femur", 0.06, -0.005, 0.0)],
+        &[
+            P("Pelvis", 0.125, 0.015, -0.035),
+            P("Femur", 0.06, -0.005, 0.0),
+        ],
     ),
     row(
         "iliacus_1",
@@ -168,7 +222,11 @@ pub(super) const ROWS: &[Row] = &[
         16.0,
         0.5,
         &["hip: flexion"],
-        &[P("Pelvis", 0.095, 0.035, 0.015), P("Pelvis", 0.085, -0.03, 0.055), P("Femur", 0.02, -0.07, -0.012)],
+        &[
+            P("Pelvis", 0.095, 0.035, 0.015),
+            P("Pelvis", 0.085, -0.03, 0.055),
+            P("Femur", 0.02, -0.07, -0.012),
+        ],
     ),
     row(
         "iliacus_2",
@@ -179,7 +237,11 @@ pub(super) const ROWS: &[Row] = &[
         16.0,
         0.5,
         &["hip: flexion"],
-        &[P("Pelvis", 0.12, 0.045, -0.005), P("Pelvis", 0.09, -0.03, 0.05), P("Femur", 0.022, -0.068, -0.012)],
+        &[
+            P("Pelvis", 0.12, 0.045, -0.005),
+            P("Pelvis", 0.09, -0.03, 0.05),
+            P("Femur", 0.022, -0.068, -0.012),
+        ],
     ),
     row(
         "psoas_1",
@@ -190,7 +252,11 @@ pub(super) const ROWS: &[Row] = &[
         12.3,
         0.5,
         &["hip: flexion"],
-        &[P("Spine", 0.03, 0.10, 0.0), P("Pelvis", 0.08, -0.035, 0.05), P("Femur", 0.02, -0.065, -0.015)],
+        &[
+            P("Spine", 0.03, 0.10, 0.0),
+            P("Pelvis", 0.08, -0.035, 0.05),
+            P("Femur", 0.02, -0.065, -0.015),
+        ],
     ),
     row(
         "psoas_2",
@@ -201,7 +267,11 @@ pub(super) const ROWS: &[Row] = &[
         12.3,
         0.5,
         &["hip: flexion"],
-        &[P("Spine", 0.035, 0.02, 0.01), P("Pelvis", 0.078, -0.035, 0.048), P("Femur", 0.02, -0.067, -0.015)],
+        &[
+            P("Spine", 0.035, 0.02, 0.01),
+            P("Pelvis", 0.078, -0.035, 0.048),
+            P("Femur", 0.02, -0.067, -0.015),
+        ],
     ),
     row(
         "tensor_fasciae_latae",
@@ -211,8 +281,16 @@ pub(super) const ROWS: &[Row] = &[
         0.0931,
         3.0,
         0.5,
-        &["hip: flexion", "hip: abduction", "hip: internal rotation [-46, 38]"],
-        &[P("Pelvis", 0.125, 0.02, 0.055), P("Femur", 0.075, -0.06, 0.02), P("Tibia", 0.04, -0.03, 0.02)],
+        &[
+            "hip: flexion",
+            "hip: abduction",
+            "hip: internal rotation [-46, 38]",
+        ],
+        &[
+            P("Pelvis", 0.125, 0.02, 0.055),
+            P("Femur", 0.075, -0.06, 0.02),
+            P("Tibia", 0.04, -0.03, 0.02),
+        ],
     ),
     row(
         "sartorius",
@@ -223,7 +301,12 @@ pub(super) const ROWS: &[Row] = &[
         1.5,
         0.5,
         &["hip: flexion", "knee: flexion"],
-        &[P("Pelvis", 0.115, 0.015, 0.065), P("Femur", -0.04, -0.36, -0.01), P("Tibia", -0.04, -0.04, -0.015), P("Tibia", -0.025, -0.085, 0.025)],
+        &[
+            P("Pelvis", 0.115, 0.015, 0.065),
+            P("Femur", -0.04, -0.36, -0.01),
+            P("Tibia", -0.04, -0.04, -0.015),
+            P("Tibia", -0.025, -0.085, 0.025),
+        ],
     ),
     row(
         "adductor_longus_1",
@@ -234,7 +317,10 @@ pub(super) const ROWS: &[Row] = &[
         7.9,
         0.5,
         &["hip: adduction"],
-        &[P("Pelvis", 0.025, -0.075, 0.055), P("Femur", 0.03, -0.18, -0.015)],
+        &[
+            P("Pelvis", 0.025, -0.075, 0.055),
+            P("Femur", 0.03, -0.18, -0.015),
+        ],
     ),
     row(
         "adductor_longus_2",
@@ -245,7 +331,10 @@ pub(super) const ROWS: &[Row] = &[
         7.9,
         0.5,
         &["hip: adduction"],
-        &[P("Pelvis", 0.03, -0.08, 0.05), P("Femur", 0.025, -0.24, -0.02)],
+        &[
+            P("Pelvis", 0.03, -0.08, 0.05),
+            P("Femur", 0.025, -0.24, -0.02),
+        ],
     ),
     row(
         "adductor_brevis_1",
@@ -256,7 +345,10 @@ pub(super) const ROWS: &[Row] = &[
         6.6,
         0.5,
         &["hip: adduction"],
-        &[P("Pelvis", 0.035, -0.095, 0.035), P("Femur", 0.035, -0.11, -0.02)],
+        &[
+            P("Pelvis", 0.035, -0.095, 0.035),
+            P("Femur", 0.035, -0.11, -0.02),
+        ],
     ),
     row(
         "adductor_brevis_2",
@@ -267,7 +359,10 @@ pub(super) const ROWS: &[Row] = &[
         6.6,
         0.5,
         &["hip: adduction"],
-        &[P("Pelvis", 0.04, -0.10, 0.03), P("Femur", 0.03, -0.15, -0.02)],
+        &[
+            P("Pelvis", 0.04, -0.10, 0.03),
+            P("Femur", 0.03, -0.15, -0.02),
+        ],
     ),
     row(
         "adductor_magnus_1",
@@ -278,7 +373,10 @@ pub(super) const ROWS: &[Row] = &[
         17.8,
         0.5,
         &["hip: adduction"],
-        &[P("Pelvis", 0.04, -0.115, 0.02), P("Femur", 0.04, -0.10, -0.025)],
+        &[
+            P("Pelvis", 0.04, -0.115, 0.02),
+            P("Femur", 0.04, -0.10, -0.025),
+        ],
     ),
     row(
         "adductor_magnus_2",
@@ -289,7 +387,10 @@ pub(super) const ROWS: &[Row] = &[
         11.9,
         0.5,
         &["hip: adduction"],
-        &[P("Pelvis", 0.05, -0.125, 0.0), P("Femur", 0.03, -0.20, -0.025)],
+        &[
+            P("Pelvis", 0.05, -0.125, 0.0),
+            P("Femur", 0.03, -0.20, -0.025),
+        ],
     ),
     row(
         "adductor_magnus_3",
@@ -300,7 +401,10 @@ pub(super) const ROWS: &[Row] = &[
         11.2,
         0.5,
         &["hip: adduction [-46, 25]"],
-        &[P("Pelvis", 0.055, -0.125, -0.025), P("Femur", 0.02, -0.28, -0.025)],
+        &[
+            P("Pelvis", 0.055, -0.125, -0.025),
+            P("Femur", 0.02, -0.28, -0.025),
+        ],
     ),
     row(
         "adductor_magnus_4",
@@ -311,7 +415,10 @@ pub(super) const ROWS: &[Row] = &[
         9.6,
         0.5,
         &["hip: adduction [-46, 17]", "hip: extension [-115, 26]"],
-        &[P("Pelvis", 0.06, -0.12, -0.04), P("Femur", -0.03, -0.37, -0.01)],
+        &[
+            P("Pelvis", 0.06, -0.12, -0.04),
+            P("Femur", -0.03, -0.37, -0.01),
+        ],
     ),
     row(
         "gracilis",
@@ -322,7 +429,11 @@ pub(super) const ROWS: &[Row] = &[
         9.9,
         0.5,
         &["hip: adduction", "knee: flexion"],
-        &[P("Pelvis", 0.035, -0.11, 0.025), P("Tibia", -0.04, -0.04, -0.02), P("Tibia", -0.025, -0.08, 0.02)],
+        &[
+            P("Pelvis", 0.035, -0.11, 0.025),
+            P("Tibia", -0.04, -0.04, -0.02),
+            P("Tibia", -0.025, -0.08, 0.02),
+        ],
     ),
     row(
         "pectineus_1",
@@ -333,7 +444,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["hip: flexion [-73, 34]", "hip: adduction"],
-        &[P("Pelvis", 0.045, -0.065, 0.05), P("Femur", 0.02, -0.08, -0.005)],
+        &[
+            P("Pelvis", 0.045, -0.065, 0.05),
+            P("Femur", 0.02, -0.08, -0.005),
+        ],
     ),
     row(
         "pectineus_2",
@@ -344,7 +458,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["hip: flexion [-86, 34]", "hip: adduction"],
-        &[P("Pelvis", 0.06, -0.055, 0.048), P("Femur", 0.022, -0.09, -0.008)],
+        &[
+            P("Pelvis", 0.06, -0.055, 0.048),
+            P("Femur", 0.022, -0.09, -0.008),
+        ],
     ),
     row(
         "piriformis",
@@ -355,7 +472,11 @@ pub(super) const ROWS: &[Row] = &[
         10.0,
         0.5,
         &["hip: external rotation", "hip: abduction"],
-        &[P("Pelvis", 0.03, -0.02, -0.06), P("Pelvis", 0.075, -0.03, -0.065), P("Femur", 0.055, 0.005, -0.01)],
+        &[
+            P("Pelvis", 0.03, -0.02, -0.06),
+            P("Pelvis", 0.075, -0.03, -0.065),
+            P("Femur", 0.055, 0.005, -0.01),
+        ],
     ),
     row(
         "gemellus_superior",
@@ -366,7 +487,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["hip: external rotation"],
-        &[P("Pelvis", 0.05, -0.075, -0.05), P("Femur", 0.045, -0.01, -0.02)],
+        &[
+            P("Pelvis", 0.05, -0.075, -0.05),
+            P("Femur", 0.045, -0.01, -0.02),
+        ],
     ),
     row(
         "gemellus_inferior",
@@ -377,7 +501,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["hip: external rotation"],
-        &[P("Pelvis", 0.06, -0.095, -0.05), P("Femur", 0.045, -0.015, -0.02)],
+        &[
+            P("Pelvis", 0.06, -0.095, -0.05),
+            P("Femur", 0.045, -0.015, -0.02),
+        ],
     ),
     row(
         "obturator_internus",
@@ -388,7 +515,11 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["hip: external rotation"],
-        &[P("Pelvis", 0.04, -0.085, 0.01), P("Pelvis", 0.055, -0.08, -0.055), P("Femur", 0.045, -0.012, -0.02)],
+        &[
+            P("Pelvis", 0.04, -0.085, 0.01),
+            P("Pelvis", 0.055, -0.08, -0.055),
+            P("Femur", 0.045, -0.012, -0.02),
+        ],
     ),
     row(
         "obturator_externus",
@@ -399,7 +530,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["hip: external rotation [-46, 10]", "hip: adduction"],
-        &[P("Pelvis", 0.04, -0.10, 0.015), P("Femur", 0.04, -0.02, -0.045)],
+        &[
+            P("Pelvis", 0.04, -0.10, 0.015),
+            P("Femur", 0.04, -0.02, -0.045),
+        ],
     ),
     row(
         "quadratus_femoris",
@@ -410,6 +544,9 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["hip: external rotation", "hip: adduction"],
-        &[P("Pelvis", 0.075, -0.105, -0.05), P("Femur", 0.045, -0.04, -0.03)],
+        &[
+            P("Pelvis", 0.075, -0.105, -0.05),
+            P("Femur", 0.045, -0.04, -0.03),
+        ],
     ),
 ];

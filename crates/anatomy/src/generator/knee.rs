@@ -58,7 +58,12 @@ pub(super) const ROWS: &[Row] = &[
         5.0,
         0.38,
         &["hip: flexion [-103, 34]", "knee: extension"],
-        &[P("Pelvis", 0.095, -0.03, 0.045), P("Femur", 0.005, -0.333, 0.045), PATELLA, TUBEROSITY],
+        &[
+            P("Pelvis", 0.095, -0.03, 0.045),
+            P("Femur", 0.005, -0.333, 0.045),
+            PATELLA,
+            TUBEROSITY,
+        ],
     ),
     row(
         "vastus_lateralis_1",
@@ -69,7 +74,12 @@ pub(super) const ROWS: &[Row] = &[
         14.5,
         0.42,
         &["knee: extension"],
-        &[P("Femur", 0.055, -0.06, 0.01), P("Femur", 0.015, -0.333, 0.043), PATELLA, TUBEROSITY],
+        &[
+            P("Femur", 0.055, -0.06, 0.01),
+            P("Femur", 0.015, -0.333, 0.043),
+            PATELLA,
+            TUBEROSITY,
+        ],
     ),
     row(
         "vastus_lateralis_2",
@@ -80,7 +90,12 @@ pub(super) const ROWS: &[Row] = &[
         14.5,
         0.42,
         &["knee: extension"],
-        &[P("Femur", 0.05, -0.15, 0.0), P("Femur", 0.015, -0.333, 0.043), PATELLA, TUBEROSITY],
+        &[
+            P("Femur", 0.05, -0.15, 0.0),
+            P("Femur", 0.015, -0.333, 0.043),
+            PATELLA,
+            TUBEROSITY,
+        ],
     ),
     row(
         "vastus_lateralis_3",
@@ -91,7 +106,12 @@ pub(super) const ROWS: &[Row] = &[
         14.5,
         0.42,
         &["knee: extension"],
-        &[P("Femur", 0.045, -0.24, 0.0), P("Femur", 0.015, -0.333, 0.043), PATELLA, TUBEROSITY],
+        &[
+            P("Femur", 0.045, -0.24, 0.0),
+            P("Femur", 0.015, -0.333, 0.043),
+            PATELLA,
+            TUBEROSITY,
+        ],
     ),
     row(
         "vastus_medialis_1",
@@ -102,7 +122,12 @@ pub(super) const ROWS: &[Row] = &[
         24.2,
         0.52,
         &["knee: extension"],
-        &[P("Femur", 0.01, -0.17, -0.015), P("Femur", -0.015, -0.333, 0.043), PATELLA, TUBEROSITY],
+        &[
+            P("Femur", 0.01, -0.17, -0.015),
+            P("Femur", -0.015, -0.333, 0.043),
+            PATELLA,
+            TUBEROSITY,
+        ],
     ),
     row(
         "vastus_medialis_2",
@@ -113,7 +138,12 @@ pub(super) const ROWS: &[Row] = &[
         24.2,
         0.52,
         &["knee: extension"],
-        &[P("Femur", -0.005, -0.26, -0.01), P("Femur", -0.02, -0.333, 0.04), PATELLA, TUBEROSITY],
+        &[
+            P("Femur", -0.005, -0.26, -0.01),
+            P("Femur", -0.02, -0.333, 0.04),
+            PATELLA,
+            TUBEROSITY,
+        ],
     ),
     row(
         "vastus_intermedius_1",
@@ -146,7 +176,10 @@ pub(super) const ROWS: &[Row] = &[
         14.6,
         0.5,
         &["hip: extension", "knee: flexion"],
-        &[P("Pelvis", 0.07, -0.11, -0.05), P("Tibia", -0.03, -0.045, -0.022)],
+        &[
+            P("Pelvis", 0.07, -0.11, -0.05),
+            P("Tibia", -0.03, -0.045, -0.022),
+        ],
     ),
     row(
         "semimembranosus_2",
@@ -157,7 +190,10 @@ pub(super) const ROWS: &[Row] = &[
         14.6,
         0.5,
         &["hip: extension", "knee: flexion"],
-        &[P("Pelvis", 0.075, -0.105, -0.045), P("Tibia", -0.035, -0.045, -0.02)],
+        &[
+            P("Pelvis", 0.075, -0.105, -0.045),
+            P("Tibia", -0.035, -0.045, -0.02),
+        ],
     ),
     row(
         "semitendinosus",
@@ -168,7 +204,11 @@ pub(super) const ROWS: &[Row] = &[
         13.8,
         0.5,
         &["hip: extension [-115, 33]", "knee: flexion"],
-        &[P("Pelvis", 0.06, -0.12, -0.05), P("Tibia", -0.035, -0.05, -0.022), P("Tibia", -0.025, -0.075, 0.02)],
+        &[
+            P("Pelvis", 0.06, -0.12, -0.05),
+            P("Tibia", -0.035, -0.05, -0.022),
+            P("Tibia", -0.025, -0.075, 0.02),
+        ],
     ),
     row(
         "biceps_femoris_long",
@@ -179,7 +219,10 @@ pub(super) const ROWS: &[Row] = &[
         10.1,
         0.6,
         &["hip: extension", "knee: flexion"],
-        &[P("Pelvis", 0.062, -0.118, -0.05), P("Tibia", 0.045, -0.055, -0.015)],
+        &[
+            P("Pelvis", 0.062, -0.118, -0.05),
+            P("Tibia", 0.045, -0.055, -0.015),
+        ],
     ),
     row(
         "biceps_femoris_short_1",
@@ -190,7 +233,10 @@ pub(super) const ROWS: &[Row] = &[
         15.1,
         0.6,
         &["knee: flexion"],
-        &[P("Femur", 0.035, -0.20, -0.025), P("Tibia", 0.045, -0.055, -0.015)],
+        &[
+            P("Femur", 0.035, -0.20, -0.025),
+            P("Tibia", 0.045, -0.055, -0.015),
+        ],
     ),
     row(
         "biceps_femoris_short_2",
@@ -201,7 +247,10 @@ pub(super) const ROWS: &[Row] = &[
         15.1,
         0.6,
         &["knee: flexion"],
-        &[P("Femur", 0.03, -0.27, -0.025), P("Tibia", 0.045, -0.06, -0.015)],
+        &[
+            P("Femur", 0.03, -0.27, -0.025),
+            P("Tibia", 0.045, -0.06, -0.015),
+        ],
     ),
     row(
         "popliteus",
@@ -212,6 +261,9 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["knee: flexion"],
-        &[P("Femur", 0.035, -0.39, -0.005), P("Tibia", -0.02, -0.065, -0.025)],
+        &[
+            P("Femur", 0.035, -0.39, -0.005),
+            P("Tibia", -0.02, -0.065, -0.025),
+        ],
     ),
 ];

@@ -66,10 +66,16 @@ pub mod strength;
 mod trunk;
 
 use crate::analysis::single_dof_pose;
-use crate::format::{CurvesEntry, ElasticTendonEntry, FORMAT, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side, VERSION, WaypointEntry};
+use crate::format::{
+    CurvesEntry, ElasticTendonEntry, FORMAT, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side,
+    VERSION, WaypointEntry,
+};
 use crate::gait_cycle::GaitCycle;
 use glam::DVec3;
-use muscle_sim::{ForceLaw, MtuParams, MuscleData, MuscleModel, MuscleOptions, MuscleSpec, PhysiologicalLaw, WaypointSpec};
+use muscle_sim::{
+    ForceLaw, MtuParams, MuscleData, MuscleModel, MuscleOptions, MuscleSpec, PhysiologicalLaw,
+    WaypointSpec,
+};
 use skeleton::{Data, Model, builtin};
 
 /// A literature source of muscle parameters.
@@ -115,19 +121,40 @@ pub const RAJAGOPAL_LAI: Source = Source {
     stature: 1.70,
 };
 /// Arnold et al. 2010 lower limb.
-pub const ARNOLD2010: Source = Source { citation: "Arnold et al. 2010, Ann Biomed Eng 38(2):269-279", stature: 1.70 };
+pub const ARNOLD2010: Source = Source {
+    citation: "Arnold et al. 2010, Ann Biomed Eng 38(2):269-279",
+    stature: 1.70,
+};
 /// Horsman et al. 2007 (Twente Lower Extremity Model), for the small hip rotators absent from Delp 1990.
-pub const HORSMAN2007: Source = Source { citation: "Horsman et al. 2007, Clin Biomech 22(2):239-247 (TLEM, PCSA x 61 N/cm2)", stature: 1.74 };
+pub const HORSMAN2007: Source = Source {
+    citation: "Horsman et al. 2007, Clin Biomech 22(2):239-247 (TLEM, PCSA x 61 N/cm2)",
+    stature: 1.74,
+};
 /// Christophy et al. 2012 lumbar spine.
-pub const CHRISTOPHY2012: Source = Source { citation: "Christophy et al. 2012, Biomech Model Mechanobiol 11:19-34 (fascicles lumped)", stature: 1.75 };
+pub const CHRISTOPHY2012: Source = Source {
+    citation: "Christophy et al. 2012, Biomech Model Mechanobiol 11:19-34 (fascicles lumped)",
+    stature: 1.75,
+};
 /// Anderson & Pandy 1999 lumped back and abdominal muscles (gait2392 torso).
-pub const ANDERSON1999: Source = Source { citation: "Anderson & Pandy 1999, Comput Methods Biomech Biomed Eng 2:201-231 (gait2392 torso)", stature: 1.80 };
+pub const ANDERSON1999: Source = Source {
+    citation: "Anderson & Pandy 1999, Comput Methods Biomech Biomed Eng 2:201-231 (gait2392 torso)",
+    stature: 1.80,
+};
 /// Vasavada, Li & Delp 1998 neck.
-pub const VASAVADA1998: Source = Source { citation: "Vasavada, Li & Delp 1998, Spine 23(4):412-422", stature: 1.75 };
+pub const VASAVADA1998: Source = Source {
+    citation: "Vasavada, Li & Delp 1998, Spine 23(4):412-422",
+    stature: 1.75,
+};
 /// Garner & Pandy 2001 shoulder girdle.
-pub const GARNER2001: Source = Source { citation: "Garner & Pandy 2001, Comput Methods Biomech Biomed Eng 4(2):93-126", stature: 1.80 };
+pub const GARNER2001: Source = Source {
+    citation: "Garner & Pandy 2001, Comput Methods Biomech Biomed Eng 4(2):93-126",
+    stature: 1.80,
+};
 /// Holzbaur, Murray & Delp 2005 upper limb.
-pub const HOLZBAUR2005: Source = Source { citation: "Holzbaur, Murray & Delp 2005, Ann Biomed Eng 33(6):829-840", stature: 1.75 };
+pub const HOLZBAUR2005: Source = Source {
+    citation: "Holzbaur, Murray & Delp 2005, Ann Biomed Eng 33(6):829-840",
+    stature: 1.75,
+};
 
 /// A landmark: a body (without side suffix) and `(lat, up, fwd)` in its link frame, m.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -169,12 +196,31 @@ pub(crate) const fn row(
     functions: &'static [&'static str],
     path: &'static [P],
 ) -> Row {
-    Row { name, muscle, source, f_max, l_opt, pennation_deg, type1, functions, path }
+    Row {
+        name,
+        muscle,
+        source,
+        f_max,
+        l_opt,
+        pennation_deg,
+        type1,
+        functions,
+        path,
+    }
 }
 
 /// Every table, in the order the units appear in the file.
 pub fn rows() -> Vec<Row> {
-    [hip::ROWS, knee::ROWS, ankle_foot::ROWS, trunk::ROWS, neck::ROWS, shoulder::ROWS, arm::ROWS].concat()
+    [
+        hip::ROWS,
+        knee::ROWS,
+        ankle_foot::ROWS,
+        trunk::ROWS,
+        neck::ROWS,
+        shoulder::ROWS,
+        arm::ROWS,
+    ]
+    .concat()
 }
 
 /// The band of normalised fibre lengths a unit must stay in over standing
@@ -228,7 +274,10 @@ pub fn physiological_law() -> GeneratedLaw {
         passive_strain_at_f_max: 0.6,
         passive_cap_beyond: 1.5,
         max_contraction_velocity: 10.0,
-        elastic_tendon: Some(ElasticTendonEntry { stiffness: 35.0, rigid_below_fibre_lengths: 1.0 }),
+        elastic_tendon: Some(ElasticTendonEntry {
+            stiffness: 35.0,
+            rigid_below_fibre_lengths: 1.0,
+        }),
     })
 }
 
@@ -247,7 +296,12 @@ pub fn rigid_tendon_law() -> GeneratedLaw {
 /// working range, at 0.5 f_max, so that extreme poses give bounded forces
 /// (the skeleton's joint-limit springs resist beyond the range of motion).
 pub fn gaitnet_curves() -> CurvesEntry {
-    CurvesEntry { active_width: 0.45, passive_shape: 4.0, passive_strain_at_f_max: 0.6, passive_cap_beyond: 1.5 }
+    CurvesEntry {
+        active_width: 0.45,
+        passive_shape: 4.0,
+        passive_strain_at_f_max: 0.6,
+        passive_cap_beyond: 1.5,
+    }
 }
 
 /// The tendon slack length (m) of a leg unit with optimal fibre length
@@ -305,7 +359,11 @@ pub fn fit_tendon_slack_length(
         0.5 * (a + b)
     };
     // The top where the rule prefers it; 0 when the path is too short for that.
-    let mut l_s = if excess(0.0) > 0.0 { root(&excess, 0.0) } else { 0.0 };
+    let mut l_s = if excess(0.0) > 0.0 {
+        root(&excess, 0.0)
+    } else {
+        0.0
+    };
     // Within the band wherever that placement leaves it: at full activation
     // at least its bottom while active (a shorter tendon where not), at rest
     // at most its top (a longer tendon where not; an elastic tendon lets the
@@ -352,7 +410,9 @@ fn neutral_rule(l0: f64, stretch: f64, l_opt: f64, pennation: f64) -> (f64, f64)
 
 /// Whether a table row is a leg unit (a path point on a femur, tibia, foot or toe).
 fn is_leg_row(r: &Row) -> bool {
-    r.path.iter().any(|p| matches!(p.0, "Femur" | "Tibia" | "Talus" | "FootThumb" | "FootPinky"))
+    r.path
+        .iter()
+        .any(|p| matches!(p.0, "Femur" | "Tibia" | "Talus" | "FootThumb" | "FootPinky"))
 }
 
 /// Normative gait range of DoF `dof` of the joint of body `base` (no side
@@ -383,17 +443,30 @@ pub fn functional_range(base: &str, dof: usize) -> (f64, f64) {
 
 /// The body name without its side suffix.
 pub fn base_name(name: &str) -> &str {
-    name.strip_suffix('R').or_else(|| name.strip_suffix('L')).filter(|b| !b.is_empty() && b.ends_with(|c: char| c.is_ascii_lowercase())).unwrap_or(name)
+    name.strip_suffix('R')
+        .or_else(|| name.strip_suffix('L'))
+        .filter(|b| !b.is_empty() && b.ends_with(|c: char| c.is_ascii_lowercase()))
+        .unwrap_or(name)
 }
 
 fn sided(skel: &Model, base: &str, side: Side) -> String {
     let suffixed = format!("{base}{}", if side == Side::Left { 'L' } else { 'R' });
-    if skel.body_index(&suffixed).is_some() { suffixed } else { base.to_string() }
+    if skel.body_index(&suffixed).is_some() {
+        suffixed
+    } else {
+        base.to_string()
+    }
 }
 
 fn waypoints(skel: &Model, r: &Row, side: Side) -> Vec<WaypointEntry> {
     let s = if side == Side::Left { 1.0 } else { -1.0 };
-    r.path.iter().map(|p| WaypointEntry { body: sided(skel, p.0, side), point: [s * p.1, p.2, p.3] }).collect()
+    r.path
+        .iter()
+        .map(|p| WaypointEntry {
+            body: sided(skel, p.0, side),
+            point: [s * p.1, p.2, p.3],
+        })
+        .collect()
 }
 
 fn round(x: f64, unit: f64) -> f64 {
@@ -407,11 +480,17 @@ fn round(x: f64, unit: f64) -> f64 {
 /// neither the rounding nor a retargeting's rounding errors change its class.
 fn round_slack_length(law: &ForceLaw, l_opt: f64, l_slack: f64, pennation: f64) -> f64 {
     let rigid = |l_s: f64| match law {
-        ForceLaw::Physiological(PhysiologicalLaw { tendon: Some(t), .. }) => t.is_rigid_for(&MtuParams::new(1.0, l_opt, l_s, pennation)),
+        ForceLaw::Physiological(PhysiologicalLaw {
+            tendon: Some(t), ..
+        }) => t.is_rigid_for(&MtuParams::new(1.0, l_opt, l_s, pennation)),
         _ => true,
     };
     let nearest = round(l_slack, 1e-5);
-    if rigid(nearest - 1e-5) && !rigid(nearest) { nearest - 1e-5 } else { nearest }
+    if rigid(nearest - 1e-5) && !rigid(nearest) {
+        nearest - 1e-5
+    } else {
+        nearest
+    }
 }
 
 /// The (body, DoF within its joint) of every velocity index.
@@ -461,21 +540,32 @@ pub fn generate_with(law: &GeneratedLaw) -> Result<ModelFile, String> {
             waypoints: waypoints(&skel, r, Side::Right)
                 .iter()
                 .map(|w| {
-                    let b = skel.body_index(&w.body).unwrap_or_else(|| panic!("table row '{}': unknown body '{}'", r.name, w.body));
-                    WaypointSpec { body: w.body.clone(), position: data.pose[b].point_to_parent(DVec3::from_array(w.point)), line: None }
+                    let b = skel.body_index(&w.body).unwrap_or_else(|| {
+                        panic!("table row '{}': unknown body '{}'", r.name, w.body)
+                    });
+                    WaypointSpec {
+                        body: w.body.clone(),
+                        position: data.pose[b].point_to_parent(DVec3::from_array(w.point)),
+                        line: None,
+                    }
                 })
                 .collect(),
             line: None,
         })
         .collect();
-    let options = MuscleOptions { blend_radius: 0.0, ..MuscleOptions::default() };
-    let mm = MuscleModel::new(&skel, &specs, options, "<generator>").unwrap_or_else(|e| panic!("generator tables: {e}"));
+    let options = MuscleOptions {
+        blend_radius: 0.0,
+        ..MuscleOptions::default()
+    };
+    let mm = MuscleModel::new(&skel, &specs, options, "<generator>")
+        .unwrap_or_else(|e| panic!("generator tables: {e}"));
     let lengths_at = |q: &[f64]| -> Vec<f64> {
         let mut md = MuscleData::new(&mm);
         let mut sd = Data::new(&skel);
         let zero_v = vec![0.0; skel.nv];
         let a = vec![0.0; mm.len()];
-        muscle_sim::update(&mm, &mut md, &mut sd, q, &zero_v, &a).expect("gait-cycle and functional-range poses are finite");
+        muscle_sim::update(&mm, &mut md, &mut sd, q, &zero_v, &a)
+            .expect("gait-cycle and functional-range poses are finite");
         md.lengths().to_vec()
     };
     let l0 = lengths_at(&skel.neutral());
@@ -499,7 +589,10 @@ pub fn generate_with(law: &GeneratedLaw) -> Result<ModelFile, String> {
     for (v, &(b, k)) in owner.iter().enumerate().skip(root_nv) {
         let base = base_name(&skel.bodies[b].name);
         let (lo, hi) = functional_range(base, k);
-        let (at_lo, at_hi) = (lengths_at(&single_dof_pose(&skel, b, k, lo)), lengths_at(&single_dof_pose(&skel, b, k, hi)));
+        let (at_lo, at_hi) = (
+            lengths_at(&single_dof_pose(&skel, b, k, lo)),
+            lengths_at(&single_dof_pose(&skel, b, k, hi)),
+        );
         for m in 0..rows.len() {
             if mm.related_dofs(m).contains(&v) {
                 let longer = (at_lo[m] - l0[m]).max(at_hi[m] - l0[m]).max(0.0);
@@ -516,9 +609,22 @@ pub fn generate_with(law: &GeneratedLaw) -> Result<ModelFile, String> {
         GeneratedLaw::Physiological(p) => crate::model::physiological_law(p),
     }
     .map_err(|(field, e)| format!("the generator's law, {field}: {e}"))?;
-    let layout = Layout { rows, skel, bodies, l0, l_lo, l_hi, stretch, law, force_length_curves, physiological_law };
+    let layout = Layout {
+        rows,
+        skel,
+        bodies,
+        l0,
+        l_lo,
+        l_hi,
+        stretch,
+        law,
+        force_length_curves,
+        physiological_law,
+    };
     match &layout.law {
-        ForceLaw::Physiological(PhysiologicalLaw { tendon: Some(_), .. }) => angles::calibrate(&layout),
+        ForceLaw::Physiological(PhysiologicalLaw {
+            tendon: Some(_), ..
+        }) => angles::calibrate(&layout),
         _ => layout.build(&vec![0.0; layout.rows.len()]),
     }
 }
@@ -543,7 +649,18 @@ impl Layout {
     /// The model file with the leg rows' ranges placed at `fit_activation`
     /// (per row), strength calibrated.
     fn build(&self, fit_activation: &[f64]) -> Result<ModelFile, String> {
-        let Layout { rows, skel, bodies, l0, l_lo, l_hi, stretch, law, force_length_curves, physiological_law } = self;
+        let Layout {
+            rows,
+            skel,
+            bodies,
+            l0,
+            l_lo,
+            l_hi,
+            stretch,
+            law,
+            force_length_curves,
+            physiological_law,
+        } = self;
         let mut muscles = Vec::with_capacity(2 * rows.len());
         let mut errors = Vec::new();
         for (m, r) in rows.iter().enumerate() {
@@ -556,7 +673,11 @@ impl Layout {
                     (s.rest_norm_length, s.norm_length)
                 };
                 match fit_tendon_slack_length(l_lo[m], l_hi[m], l_opt, fit_activation[m], fibre) {
-                    Ok((l_slack, _)) => (l_opt, l_slack, "fitted over standing and the normative gait cycle"),
+                    Ok((l_slack, _)) => (
+                        l_opt,
+                        l_slack,
+                        "fitted over standing and the normative gait cycle",
+                    ),
                     Err(e) => {
                         errors.push(format!("{}: {e}", r.name));
                         continue;
@@ -564,7 +685,11 @@ impl Layout {
                 }
             } else {
                 let (l_opt, l_slack) = neutral_rule(l0[m], stretch[m], scaled_l_opt, pennation);
-                (round(l_opt, 1e-5), l_slack, "fitted to this path at the neutral pose")
+                (
+                    round(l_opt, 1e-5),
+                    l_slack,
+                    "fitted to this path at the neutral pose",
+                )
             };
             let source = format!(
                 "{}: f_max, l_opt (x stature ratio {:.3}), pennation; tendon slack length {rule} (anatomy::generator)",
@@ -589,7 +714,12 @@ impl Layout {
             }
         }
         if !errors.is_empty() {
-            return Err(format!("{} table rows cannot keep their fibres in the band {:?}:\n  {}", errors.len(), FIBRE_BAND, errors.join("\n  ")));
+            return Err(format!(
+                "{} table rows cannot keep their fibres in the band {:?}:\n  {}",
+                errors.len(),
+                FIBRE_BAND,
+                errors.join("\n  ")
+            ));
         }
         let mut model = ModelFile {
             format: FORMAT.to_string(),
@@ -619,9 +749,17 @@ mod tests {
     fn the_fit_places_the_range_or_fails_loudly() {
         // Small excursion (0.05 l_opt): centred on 0.95.
         let rigid = |l_s: f64, l: f64| ((l - l_s) / 0.1, (l - l_s) / 0.1);
-        let fit = |lo: f64, hi: f64, l_opt: f64| fit_tendon_slack_length(lo, hi, l_opt, 0.0, |l_s, l| ((l - l_s) / l_opt, (l - l_s) / l_opt));
+        let fit = |lo: f64, hi: f64, l_opt: f64| {
+            fit_tendon_slack_length(lo, hi, l_opt, 0.0, |l_s, l| {
+                ((l - l_s) / l_opt, (l - l_s) / l_opt)
+            })
+        };
         let (l_s, (lo, hi)) = fit_tendon_slack_length(0.30, 0.305, 0.1, 1.0, rigid).unwrap();
-        assert!((lo - 0.925).abs() < 1e-9 && (hi - 0.975).abs() < 1e-9 && (l_s - (0.305 - 0.0975)).abs() < 1e-12);
+        assert!(
+            (lo - 0.925).abs() < 1e-9
+                && (hi - 0.975).abs() < 1e-9
+                && (l_s - (0.305 - 0.0975)).abs() < 1e-12
+        );
         // 0.2 l_opt: top at 1.0.
         let (_, (lo, hi)) = fit(0.30, 0.32, 0.1).unwrap();
         assert!((hi - 1.0).abs() < 1e-9 && (lo - 0.8).abs() < 1e-9);

@@ -21,8 +21,15 @@ pub(super) const ROWS: &[Row] = &[
         0.13,
         0.0,
         0.5,
-        &["neck: flexion", "neck: lateral bending", "neck: contralateral rotation"],
-        &[P("Torso", 0.015, 0.20, 0.095), P("Head", 0.05, 0.015, -0.015)],
+        &[
+            "neck: flexion",
+            "neck: lateral bending",
+            "neck: contralateral rotation",
+        ],
+        &[
+            P("Torso", 0.015, 0.20, 0.095),
+            P("Head", 0.05, 0.015, -0.015),
+        ],
     ),
     row(
         "sternocleidomastoid_clavicular",
@@ -33,7 +40,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["neck: flexion", "neck: lateral bending", "head: extension"],
-        &[P("Torso", 0.045, 0.21, 0.045), P("Head", 0.055, 0.01, -0.015)],
+        &[
+            P("Torso", 0.045, 0.21, 0.045),
+            P("Head", 0.055, 0.01, -0.015),
+        ],
     ),
     row(
         "splenius_capitis",
@@ -43,8 +53,17 @@ pub(super) const ROWS: &[Row] = &[
         0.12,
         0.0,
         0.5,
-        &["neck: extension", "neck: lateral bending", "neck: ipsilateral rotation [-18, 34]", "head: extension"],
-        &[P("Torso", 0.0, 0.19, -0.07), P("Neck", 0.015, 0.03, -0.04), P("Head", 0.05, 0.025, -0.035)],
+        &[
+            "neck: extension",
+            "neck: lateral bending",
+            "neck: ipsilateral rotation [-18, 34]",
+            "head: extension",
+        ],
+        &[
+            P("Torso", 0.0, 0.19, -0.07),
+            P("Neck", 0.015, 0.03, -0.04),
+            P("Head", 0.05, 0.025, -0.035),
+        ],
     ),
     row(
         "splenius_cervicis",
@@ -66,7 +85,11 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["neck: extension", "head: extension"],
-        &[P("Torso", 0.025, 0.17, -0.05), P("Neck", 0.02, 0.03, -0.04), P("Head", 0.02, 0.03, -0.07)],
+        &[
+            P("Torso", 0.025, 0.17, -0.05),
+            P("Neck", 0.02, 0.03, -0.04),
+            P("Head", 0.02, 0.03, -0.07),
+        ],
     ),
     row(
         "semispinalis_cervicis",
@@ -79,7 +102,17 @@ pub(super) const ROWS: &[Row] = &[
         &["neck: extension"],
         &[P("Torso", 0.025, 0.15, -0.05), P("Neck", 0.0, 0.055, -0.04)],
     ),
-    row("longus_colli", "longus colli", VASAVADA1998, 60.0, 0.08, 0.0, 0.5, &["neck: flexion"], &[P("Torso", 0.01, 0.19, 0.02), P("Neck", 0.005, 0.05, 0.02)]),
+    row(
+        "longus_colli",
+        "longus colli",
+        VASAVADA1998,
+        60.0,
+        0.08,
+        0.0,
+        0.5,
+        &["neck: flexion"],
+        &[P("Torso", 0.01, 0.19, 0.02), P("Neck", 0.005, 0.05, 0.02)],
+    ),
     row(
         "longus_capitis",
         "longus capitis",
@@ -122,7 +155,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["neck: lateral bending"],
-        &[P("Torso", 0.07, 0.19, -0.02), P("Neck", 0.035, 0.025, -0.01)],
+        &[
+            P("Torso", 0.07, 0.19, -0.02),
+            P("Neck", 0.035, 0.025, -0.01),
+        ],
     ),
     row(
         "rectus_capitis_posterior_major",

@@ -30,7 +30,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["shoulder girdle: elevation"],
-        &[P("Head", 0.02, 0.04, -0.075), P("Shoulder", 0.135, 0.02, 0.0)],
+        &[
+            P("Head", 0.02, 0.04, -0.075),
+            P("Shoulder", 0.135, 0.02, 0.0),
+        ],
     ),
     row(
         "trapezius_middle",
@@ -41,7 +44,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["shoulder girdle: retraction"],
-        &[P("Torso", 0.0, 0.19, -0.07), P("Shoulder", 0.13, 0.015, -0.05)],
+        &[
+            P("Torso", 0.0, 0.19, -0.07),
+            P("Shoulder", 0.13, 0.015, -0.05),
+        ],
     ),
     row(
         "trapezius_lower",
@@ -52,7 +58,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["shoulder girdle: depression", "shoulder girdle: retraction"],
-        &[P("Torso", 0.0, 0.08, -0.095), P("Shoulder", 0.06, 0.0, -0.10)],
+        &[
+            P("Torso", 0.0, 0.08, -0.095),
+            P("Shoulder", 0.06, 0.0, -0.10),
+        ],
     ),
     row(
         "rhomboid_major",
@@ -63,7 +72,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["shoulder girdle: retraction"],
-        &[P("Torso", 0.0, 0.16, -0.08), P("Shoulder", 0.05, -0.07, -0.10)],
+        &[
+            P("Torso", 0.0, 0.16, -0.08),
+            P("Shoulder", 0.05, -0.07, -0.10),
+        ],
     ),
     row(
         "rhomboid_minor",
@@ -74,7 +86,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["shoulder girdle: retraction"],
-        &[P("Torso", 0.0, 0.22, -0.065), P("Shoulder", 0.045, 0.0, -0.10)],
+        &[
+            P("Torso", 0.0, 0.22, -0.065),
+            P("Shoulder", 0.045, 0.0, -0.10),
+        ],
     ),
     row(
         "levator_scapulae",
@@ -85,7 +100,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["shoulder girdle: elevation"],
-        &[P("Neck", 0.035, 0.04, 0.0), P("Shoulder", 0.05, 0.03, -0.09)],
+        &[
+            P("Neck", 0.035, 0.04, 0.0),
+            P("Shoulder", 0.05, 0.03, -0.09),
+        ],
     ),
     row(
         "serratus_anterior_1",
@@ -96,7 +114,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["shoulder girdle: protraction"],
-        &[P("Torso", 0.10, 0.18, 0.03), P("Shoulder", 0.055, 0.02, -0.085)],
+        &[
+            P("Torso", 0.10, 0.18, 0.03),
+            P("Shoulder", 0.055, 0.02, -0.085),
+        ],
     ),
     row(
         "serratus_anterior_2",
@@ -107,7 +128,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["shoulder girdle: protraction"],
-        &[P("Torso", 0.13, 0.12, 0.03), P("Shoulder", 0.05, -0.06, -0.09)],
+        &[
+            P("Torso", 0.13, 0.12, 0.03),
+            P("Shoulder", 0.05, -0.06, -0.09),
+        ],
     ),
     row(
         "serratus_anterior_3",
@@ -118,7 +142,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["shoulder girdle: protraction"],
-        &[P("Torso", 0.13, 0.05, 0.02), P("Shoulder", 0.065, -0.12, -0.085)],
+        &[
+            P("Torso", 0.13, 0.05, 0.02),
+            P("Shoulder", 0.065, -0.12, -0.085),
+        ],
     ),
     row(
         "pectoralis_minor",
@@ -128,8 +155,14 @@ pub(super) const ROWS: &[Row] = &[
         0.12,
         0.0,
         0.5,
-        &["shoulder girdle: depression", "shoulder girdle: protraction"],
-        &[P("Torso", 0.07, 0.15, 0.10), P("Shoulder", 0.125, -0.01, 0.035)],
+        &[
+            "shoulder girdle: depression",
+            "shoulder girdle: protraction",
+        ],
+        &[
+            P("Torso", 0.07, 0.15, 0.10),
+            P("Shoulder", 0.125, -0.01, 0.035),
+        ],
     ),
     row(
         "subclavius",
@@ -140,7 +173,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["shoulder girdle: depression"],
-        &[P("Torso", 0.05, 0.20, 0.04), P("Shoulder", 0.09, -0.002, 0.02)],
+        &[
+            P("Torso", 0.05, 0.20, 0.04),
+            P("Shoulder", 0.09, -0.002, 0.02),
+        ],
     ),
     row(
         "deltoid_anterior_1",
@@ -151,7 +187,11 @@ pub(super) const ROWS: &[Row] = &[
         22.0,
         0.57,
         &["shoulder: flexion [-63, 86]"],
-        &[P("Shoulder", 0.13, 0.015, 0.03), P("Arm", 0.02, -0.03, 0.035), P("Arm", 0.02, -0.13, 0.005)],
+        &[
+            P("Shoulder", 0.13, 0.015, 0.03),
+            P("Arm", 0.02, -0.03, 0.035),
+            P("Arm", 0.02, -0.13, 0.005),
+        ],
     ),
     row(
         "deltoid_anterior_2",
@@ -162,7 +202,11 @@ pub(super) const ROWS: &[Row] = &[
         22.0,
         0.57,
         &["shoulder: flexion [-83, 86]"],
-        &[P("Shoulder", 0.145, 0.018, 0.02), P("Arm", 0.027, -0.03, 0.03), P("Arm", 0.022, -0.13, 0.005)],
+        &[
+            P("Shoulder", 0.145, 0.018, 0.02),
+            P("Arm", 0.027, -0.03, 0.03),
+            P("Arm", 0.022, -0.13, 0.005),
+        ],
     ),
     row(
         "deltoid_middle",
@@ -173,7 +217,11 @@ pub(super) const ROWS: &[Row] = &[
         15.0,
         0.57,
         &["shoulder: abduction [-88, 17]"],
-        &[P("Shoulder", 0.17, 0.02, -0.005), P("Arm", 0.04, -0.03, 0.0), P("Arm", 0.022, -0.13, 0.0)],
+        &[
+            P("Shoulder", 0.17, 0.02, -0.005),
+            P("Arm", 0.04, -0.03, 0.0),
+            P("Arm", 0.022, -0.13, 0.0),
+        ],
     ),
     row(
         "deltoid_posterior_1",
@@ -183,8 +231,15 @@ pub(super) const ROWS: &[Row] = &[
         0.1367,
         18.0,
         0.57,
-        &["shoulder: extension [-109, 66]", "shoulder: external rotation [-56, 86]"],
-        &[P("Shoulder", 0.13, 0.015, -0.05), P("Arm", 0.02, -0.04, -0.032), P("Arm", 0.018, -0.13, -0.003)],
+        &[
+            "shoulder: extension [-109, 66]",
+            "shoulder: external rotation [-56, 86]",
+        ],
+        &[
+            P("Shoulder", 0.13, 0.015, -0.05),
+            P("Arm", 0.02, -0.04, -0.032),
+            P("Arm", 0.018, -0.13, -0.003),
+        ],
     ),
     row(
         "deltoid_posterior_2",
@@ -194,8 +249,15 @@ pub(super) const ROWS: &[Row] = &[
         0.1367,
         18.0,
         0.57,
-        &["shoulder: extension [-115, 60]", "shoulder: external rotation [-55, 86]"],
-        &[P("Shoulder", 0.11, 0.01, -0.07), P("Arm", 0.015, -0.045, -0.032), P("Arm", 0.016, -0.13, -0.004)],
+        &[
+            "shoulder: extension [-115, 60]",
+            "shoulder: external rotation [-55, 86]",
+        ],
+        &[
+            P("Shoulder", 0.11, 0.01, -0.07),
+            P("Arm", 0.015, -0.045, -0.032),
+            P("Arm", 0.016, -0.13, -0.004),
+        ],
     ),
     row(
         "supraspinatus",
@@ -206,7 +268,11 @@ pub(super) const ROWS: &[Row] = &[
         7.0,
         0.5,
         &["shoulder: abduction [-44, 17]"],
-        &[P("Shoulder", 0.08, 0.02, -0.085), P("Shoulder", 0.155, 0.03, -0.005), P("Arm", 0.02, 0.02, 0.005)],
+        &[
+            P("Shoulder", 0.08, 0.02, -0.085),
+            P("Shoulder", 0.155, 0.03, -0.005),
+            P("Arm", 0.02, 0.02, 0.005),
+        ],
     ),
     row(
         "infraspinatus_1",
@@ -217,7 +283,11 @@ pub(super) const ROWS: &[Row] = &[
         18.5,
         0.5,
         &["shoulder: external rotation [-50, 86]"],
-        &[P("Shoulder", 0.10, -0.05, -0.095), P("Arm", 0.012, -0.01, -0.03), P("Arm", 0.025, 0.0, -0.012)],
+        &[
+            P("Shoulder", 0.10, -0.05, -0.095),
+            P("Arm", 0.012, -0.01, -0.03),
+            P("Arm", 0.025, 0.0, -0.012),
+        ],
     ),
     row(
         "infraspinatus_2",
@@ -228,7 +298,11 @@ pub(super) const ROWS: &[Row] = &[
         18.5,
         0.5,
         &["shoulder: external rotation [-53, 86]"],
-        &[P("Shoulder", 0.09, -0.08, -0.09), P("Arm", 0.01, -0.02, -0.03), P("Arm", 0.025, -0.008, -0.013)],
+        &[
+            P("Shoulder", 0.09, -0.08, -0.09),
+            P("Arm", 0.01, -0.02, -0.03),
+            P("Arm", 0.025, -0.008, -0.013),
+        ],
     ),
     row(
         "teres_minor",
@@ -239,7 +313,11 @@ pub(super) const ROWS: &[Row] = &[
         24.0,
         0.5,
         &["shoulder: external rotation [-45, 86]"],
-        &[P("Shoulder", 0.12, -0.07, -0.075), P("Arm", 0.012, -0.025, -0.03), P("Arm", 0.025, -0.015, -0.015)],
+        &[
+            P("Shoulder", 0.12, -0.07, -0.075),
+            P("Arm", 0.012, -0.025, -0.03),
+            P("Arm", 0.025, -0.015, -0.015),
+        ],
     ),
     row(
         "teres_major",
@@ -249,8 +327,15 @@ pub(super) const ROWS: &[Row] = &[
         0.1624,
         16.0,
         0.5,
-        &["shoulder: extension [-115, 43]", "shoulder: adduction", "shoulder: internal rotation [-41, 86]"],
-        &[P("Shoulder", 0.075, -0.125, -0.085), P("Arm", 0.0, -0.05, 0.01)],
+        &[
+            "shoulder: extension [-115, 43]",
+            "shoulder: adduction",
+            "shoulder: internal rotation [-41, 86]",
+        ],
+        &[
+            P("Shoulder", 0.075, -0.125, -0.085),
+            P("Arm", 0.0, -0.05, 0.01),
+        ],
     ),
     row(
         "subscapularis_1",
@@ -261,7 +346,11 @@ pub(super) const ROWS: &[Row] = &[
         20.0,
         0.5,
         &["shoulder: internal rotation [-42, 86]"],
-        &[P("Shoulder", 0.09, -0.04, -0.075), P("Arm", -0.002, -0.01, 0.032), P("Arm", 0.008, 0.0, 0.022)],
+        &[
+            P("Shoulder", 0.09, -0.04, -0.075),
+            P("Arm", -0.002, -0.01, 0.032),
+            P("Arm", 0.008, 0.0, 0.022),
+        ],
     ),
     row(
         "subscapularis_2",
@@ -272,7 +361,11 @@ pub(super) const ROWS: &[Row] = &[
         20.0,
         0.5,
         &["shoulder: internal rotation [-45, 86]"],
-        &[P("Shoulder", 0.085, -0.08, -0.075), P("Arm", -0.002, -0.02, 0.03), P("Arm", 0.008, -0.008, 0.022)],
+        &[
+            P("Shoulder", 0.085, -0.08, -0.075),
+            P("Arm", -0.002, -0.02, 0.03),
+            P("Arm", 0.008, -0.008, 0.022),
+        ],
     ),
     row(
         "pectoralis_major_clavicular",
@@ -282,8 +375,15 @@ pub(super) const ROWS: &[Row] = &[
         0.1442,
         17.0,
         0.5,
-        &["shoulder: flexion [-88, 86]", "shoulder: adduction [-71, 17]", "shoulder: internal rotation [-60, 86]"],
-        &[P("Shoulder", 0.06, 0.005, 0.015), P("Arm", 0.015, -0.06, 0.02)],
+        &[
+            "shoulder: flexion [-88, 86]",
+            "shoulder: adduction [-71, 17]",
+            "shoulder: internal rotation [-60, 86]",
+        ],
+        &[
+            P("Shoulder", 0.06, 0.005, 0.015),
+            P("Arm", 0.015, -0.06, 0.02),
+        ],
     ),
     row(
         "pectoralis_major_sternal_1",
@@ -293,7 +393,10 @@ pub(super) const ROWS: &[Row] = &[
         0.1385,
         26.0,
         0.5,
-        &["shoulder: adduction [-94, 17]", "shoulder: internal rotation [-80, 86]"],
+        &[
+            "shoulder: adduction [-94, 17]",
+            "shoulder: internal rotation [-80, 86]",
+        ],
         &[P("Torso", 0.015, 0.14, 0.11), P("Arm", 0.015, -0.055, 0.02)],
     ),
     row(
@@ -304,7 +407,10 @@ pub(super) const ROWS: &[Row] = &[
         0.1815,
         25.0,
         0.5,
-        &["shoulder: adduction [-111, 17]", "shoulder: internal rotation [-82, 86]"],
+        &[
+            "shoulder: adduction [-111, 17]",
+            "shoulder: internal rotation [-82, 86]",
+        ],
         &[P("Torso", 0.03, 0.08, 0.105), P("Arm", 0.015, -0.05, 0.02)],
     ),
     row(
@@ -315,8 +421,16 @@ pub(super) const ROWS: &[Row] = &[
         0.2543,
         25.0,
         0.5,
-        &["shoulder: extension [-115, 43]", "shoulder: adduction", "shoulder: internal rotation [-28, 86]"],
-        &[P("Torso", 0.0, 0.05, -0.10), P("Torso", 0.13, 0.10, -0.07), P("Arm", 0.0, -0.05, 0.005)],
+        &[
+            "shoulder: extension [-115, 43]",
+            "shoulder: adduction",
+            "shoulder: internal rotation [-28, 86]",
+        ],
+        &[
+            P("Torso", 0.0, 0.05, -0.10),
+            P("Torso", 0.13, 0.10, -0.07),
+            P("Arm", 0.0, -0.05, 0.005),
+        ],
     ),
     row(
         "latissimus_dorsi_2",
@@ -326,8 +440,16 @@ pub(super) const ROWS: &[Row] = &[
         0.2324,
         19.0,
         0.5,
-        &["shoulder: extension [-115, 31]", "shoulder: adduction [-143, 13]", "shoulder: internal rotation [-26, 86]"],
-        &[P("Spine", 0.02, 0.08, -0.08), P("Torso", 0.14, 0.06, -0.06), P("Arm", 0.0, -0.055, 0.005)],
+        &[
+            "shoulder: extension [-115, 31]",
+            "shoulder: adduction [-143, 13]",
+            "shoulder: internal rotation [-26, 86]",
+        ],
+        &[
+            P("Spine", 0.02, 0.08, -0.08),
+            P("Torso", 0.14, 0.06, -0.06),
+            P("Arm", 0.0, -0.055, 0.005),
+        ],
     ),
     row(
         "latissimus_dorsi_3",
@@ -338,7 +460,11 @@ pub(super) const ROWS: &[Row] = &[
         21.0,
         0.5,
         &["shoulder: adduction [-143, 9]"],
-        &[P("Pelvis", 0.08, 0.055, -0.06), P("Torso", 0.15, 0.02, -0.04), P("Arm", 0.002, -0.06, 0.005)],
+        &[
+            P("Pelvis", 0.08, 0.055, -0.06),
+            P("Torso", 0.15, 0.02, -0.04),
+            P("Arm", 0.002, -0.06, 0.005),
+        ],
     ),
     row(
         "coracobrachialis",
@@ -348,7 +474,13 @@ pub(super) const ROWS: &[Row] = &[
         0.0932,
         0.0,
         0.5,
-        &["shoulder: flexion [-70, 86]", "shoulder: adduction [-110, 17]"],
-        &[P("Shoulder", 0.125, -0.01, 0.035), P("Arm", -0.01, -0.15, 0.005)],
+        &[
+            "shoulder: flexion [-70, 86]",
+            "shoulder: adduction [-110, 17]",
+        ],
+        &[
+            P("Shoulder", 0.125, -0.01, 0.035),
+            P("Arm", -0.01, -0.15, 0.005),
+        ],
     ),
 ];

@@ -62,7 +62,19 @@ pub struct Calibration {
 /// The peak maximal isometric torque of each action of [`ANDERSON2007`], right side, N·m.
 fn peaks(model: &ModelFile) -> Result<Vec<f64>, String> {
     let anatomy = Anatomy::from_file(model.clone(), "<generator>").map_err(|e| e.to_string())?;
-    ANDERSON2007.iter().map(|band| capacity(&anatomy, band.action, Side::Right, Some(band.sweep_deg), SWEEP_STEPS).map(|c| c.peak_nm)).collect()
+    ANDERSON2007
+        .iter()
+        .map(|band| {
+            capacity(
+                &anatomy,
+                band.action,
+                Side::Right,
+                Some(band.sweep_deg),
+                SWEEP_STEPS,
+            )
+            .map(|c| c.peak_nm)
+        })
+        .collect()
 }
 
 /// Which actions of [`ANDERSON2007`] a row's annotations name.
@@ -81,7 +93,11 @@ pub(super) fn groups_of(row: &Row) -> Result<Vec<usize>, String> {
 /// each leg unit's factor in its `source`: the units of table row `r` are
 /// `R_`/`L_` and its name, `is_leg` says which rows are leg rows. An error
 /// when the iteration does not reach [`TOLERANCE`].
-pub fn calibrate(model: &mut ModelFile, rows: &[Row], is_leg: impl Fn(&Row) -> bool) -> Result<Calibration, String> {
+pub fn calibrate(
+    model: &mut ModelFile,
+    rows: &[Row],
+    is_leg: impl Fn(&Row) -> bool,
+) -> Result<Calibration, String> {
     let groups: Vec<Vec<usize>> = rows.iter().map(groups_of).collect::<Result<_, _>>()?;
     let base_f_max: Vec<f64> = rows.iter().map(|r| r.f_max).collect();
     let target: Vec<f64> = ANDERSON2007.iter().map(|b| b.mean_nm()).collect();
@@ -96,18 +112,43 @@ pub fn calibrate(model: &mut ModelFile, rows: &[Row], is_leg: impl Fn(&Row) -> b
         factors = unit_factors(rows, &groups, &log_group, &is_leg);
         apply(model, rows, &base_f_max, &factors);
         now = peaks(model)?;
-        if now.iter().zip(&target).all(|(p, t)| (p / t - 1.0).abs() <= TOLERANCE) {
+        if now
+            .iter()
+            .zip(&target)
+            .all(|(p, t)| (p / t - 1.0).abs() <= TOLERANCE)
+        {
             annotate(model, rows, &factors, &is_leg);
-            return Ok(Calibration { factors, peaks_nm: before.into_iter().zip(now).collect(), iterations: iteration });
+            return Ok(Calibration {
+                factors,
+                peaks_nm: before.into_iter().zip(now).collect(),
+                iterations: iteration,
+            });
         }
     }
-    let off: Vec<String> = ANDERSON2007.iter().zip(now.iter().zip(&target)).map(|(b, (p, t))| format!("{} {p:.1} N·m (target {t:.1})", b.action)).collect();
-    Err(format!("strength calibration did not converge in {MAX_ITERATIONS} iterations: {}", off.join(", ")))
+    let off: Vec<String> = ANDERSON2007
+        .iter()
+        .zip(now.iter().zip(&target))
+        .map(|(b, (p, t))| format!("{} {p:.1} N·m (target {t:.1})", b.action))
+        .collect();
+    Err(format!(
+        "strength calibration did not converge in {MAX_ITERATIONS} iterations: {}",
+        off.join(", ")
+    ))
 }
 
 /// Per-row factors from the actions' log factors (module docs).
-fn unit_factors(rows: &[Row], groups: &[Vec<usize>], log_group: &[f64], is_leg: &impl Fn(&Row) -> bool) -> Vec<f64> {
-    let own: Vec<Option<f64>> = groups.iter().map(|g| (!g.is_empty()).then(|| g.iter().map(|&k| log_group[k]).sum::<f64>() / g.len() as f64)).collect();
+fn unit_factors(
+    rows: &[Row],
+    groups: &[Vec<usize>],
+    log_group: &[f64],
+    is_leg: &impl Fn(&Row) -> bool,
+) -> Vec<f64> {
+    let own: Vec<Option<f64>> = groups
+        .iter()
+        .map(|g| {
+            (!g.is_empty()).then(|| g.iter().map(|&k| log_group[k]).sum::<f64>() / g.len() as f64)
+        })
+        .collect();
     let (mut sum, mut weight) = (0.0, 0.0);
     for (r, l) in rows.iter().zip(&own) {
         if let Some(l) = l {
@@ -116,12 +157,27 @@ fn unit_factors(rows: &[Row], groups: &[Vec<usize>], log_group: &[f64], is_leg: 
         }
     }
     let shared = sum / weight;
-    rows.iter().zip(&own).map(|(r, l)| if is_leg(r) { l.unwrap_or(shared).exp() } else { 1.0 }).collect()
+    rows.iter()
+        .zip(&own)
+        .map(|(r, l)| {
+            if is_leg(r) {
+                l.unwrap_or(shared).exp()
+            } else {
+                1.0
+            }
+        })
+        .collect()
 }
 
 /// The units (both sides) of table row `r`.
-pub(super) fn units_of<'a>(model: &'a mut ModelFile, r: &'a Row) -> impl Iterator<Item = &'a mut MuscleEntry> {
-    model.muscles.iter_mut().filter(move |m| crate::physiology::base_unit(&m.name) == r.name)
+pub(super) fn units_of<'a>(
+    model: &'a mut ModelFile,
+    r: &'a Row,
+) -> impl Iterator<Item = &'a mut MuscleEntry> {
+    model
+        .muscles
+        .iter_mut()
+        .filter(move |m| crate::physiology::base_unit(&m.name) == r.name)
 }
 
 /// Writes `base_f_max[i] · factors[i]` into both sides' units of row `i`.

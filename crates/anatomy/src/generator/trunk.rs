@@ -28,7 +28,11 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.46,
         &["lumbar: flexion", "thoracic: flexion"],
-        &[P("Pelvis", 0.025, -0.07, 0.06), P("Spine", 0.03, 0.06, 0.10), P("Torso", 0.05, 0.06, 0.11)],
+        &[
+            P("Pelvis", 0.025, -0.07, 0.06),
+            P("Spine", 0.03, 0.06, 0.10),
+            P("Torso", 0.05, 0.06, 0.11),
+        ],
     ),
     row(
         "rectus_abdominis_2",
@@ -39,7 +43,11 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.46,
         &["lumbar: flexion", "thoracic: flexion"],
-        &[P("Pelvis", 0.035, -0.065, 0.06), P("Spine", 0.05, 0.07, 0.095), P("Torso", 0.08, 0.04, 0.105)],
+        &[
+            P("Pelvis", 0.035, -0.065, 0.06),
+            P("Spine", 0.05, 0.07, 0.095),
+            P("Torso", 0.08, 0.04, 0.105),
+        ],
     ),
     row(
         "external_oblique_1",
@@ -60,8 +68,16 @@ pub(super) const ROWS: &[Row] = &[
         0.12,
         0.0,
         0.58,
-        &["lumbar: flexion", "lumbar: lateral bending", "lumbar: contralateral rotation"],
-        &[P("Torso", 0.14, 0.10, 0.05), P("Spine", 0.09, 0.07, 0.09), P("Pelvis", 0.03, -0.06, 0.065)],
+        &[
+            "lumbar: flexion",
+            "lumbar: lateral bending",
+            "lumbar: contralateral rotation",
+        ],
+        &[
+            P("Torso", 0.14, 0.10, 0.05),
+            P("Spine", 0.09, 0.07, 0.09),
+            P("Pelvis", 0.03, -0.06, 0.065),
+        ],
     ),
     row(
         "external_oblique_3",
@@ -71,8 +87,15 @@ pub(super) const ROWS: &[Row] = &[
         0.12,
         0.0,
         0.58,
-        &["lumbar: flexion", "lumbar: contralateral rotation [-23, 10]"],
-        &[P("Torso", 0.12, 0.14, 0.085), P("Spine", 0.05, 0.10, 0.10), P("Pelvis", 0.02, -0.055, 0.065)],
+        &[
+            "lumbar: flexion",
+            "lumbar: contralateral rotation [-23, 10]",
+        ],
+        &[
+            P("Torso", 0.12, 0.14, 0.085),
+            P("Spine", 0.05, 0.10, 0.10),
+            P("Pelvis", 0.02, -0.055, 0.065),
+        ],
     ),
     row(
         "internal_oblique_1",
@@ -93,8 +116,16 @@ pub(super) const ROWS: &[Row] = &[
         0.10,
         0.0,
         0.5,
-        &["lumbar: flexion", "lumbar: lateral bending", "lumbar: ipsilateral rotation"],
-        &[P("Pelvis", 0.135, 0.05, 0.03), P("Spine", 0.07, 0.10, 0.09), P("Torso", 0.08, 0.02, 0.10)],
+        &[
+            "lumbar: flexion",
+            "lumbar: lateral bending",
+            "lumbar: ipsilateral rotation",
+        ],
+        &[
+            P("Pelvis", 0.135, 0.05, 0.03),
+            P("Spine", 0.07, 0.10, 0.09),
+            P("Torso", 0.08, 0.02, 0.10),
+        ],
     ),
     row(
         "internal_oblique_3",
@@ -105,7 +136,11 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["lumbar: flexion", "lumbar: ipsilateral rotation"],
-        &[P("Pelvis", 0.12, 0.03, 0.055), P("Spine", 0.04, 0.09, 0.10), P("Torso", 0.05, 0.04, 0.11)],
+        &[
+            P("Pelvis", 0.12, 0.03, 0.055),
+            P("Spine", 0.04, 0.09, 0.10),
+            P("Torso", 0.05, 0.04, 0.11),
+        ],
     ),
     row(
         "iliocostalis_lumborum_1",
@@ -116,7 +151,11 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.58,
         &["lumbar: extension", "lumbar: lateral bending"],
-        &[P("Pelvis", 0.07, 0.05, -0.075), P("Spine", 0.055, 0.08, -0.075), P("Torso", 0.065, 0.06, -0.10)],
+        &[
+            P("Pelvis", 0.07, 0.05, -0.075),
+            P("Spine", 0.055, 0.08, -0.075),
+            P("Torso", 0.065, 0.06, -0.10),
+        ],
     ),
     row(
         "iliocostalis_lumborum_2",
@@ -127,7 +166,11 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.58,
         &["lumbar: extension", "lumbar: lateral bending"],
-        &[P("Pelvis", 0.08, 0.055, -0.07), P("Spine", 0.065, 0.07, -0.07), P("Torso", 0.08, 0.02, -0.09)],
+        &[
+            P("Pelvis", 0.08, 0.055, -0.07),
+            P("Spine", 0.065, 0.07, -0.07),
+            P("Torso", 0.08, 0.02, -0.09),
+        ],
     ),
     row(
         "longissimus_thoracis_1",
@@ -138,7 +181,11 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.58,
         &["lumbar: extension", "thoracic: extension"],
-        &[P("Pelvis", 0.03, 0.02, -0.085), P("Spine", 0.035, 0.08, -0.065), P("Torso", 0.03, 0.12, -0.075)],
+        &[
+            P("Pelvis", 0.03, 0.02, -0.085),
+            P("Spine", 0.035, 0.08, -0.065),
+            P("Torso", 0.03, 0.12, -0.075),
+        ],
     ),
     row(
         "longissimus_thoracis_2",
@@ -149,7 +196,11 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.58,
         &["lumbar: extension", "thoracic: extension"],
-        &[P("Pelvis", 0.04, 0.03, -0.085), P("Spine", 0.04, 0.10, -0.065), P("Torso", 0.035, 0.18, -0.07)],
+        &[
+            P("Pelvis", 0.04, 0.03, -0.085),
+            P("Spine", 0.04, 0.10, -0.065),
+            P("Torso", 0.035, 0.18, -0.07),
+        ],
     ),
     row(
         "longissimus_lumborum",
@@ -160,7 +211,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.58,
         &["lumbar: extension"],
-        &[P("Pelvis", 0.045, 0.04, -0.08), P("Spine", 0.03, 0.09, -0.04)],
+        &[
+            P("Pelvis", 0.045, 0.04, -0.08),
+            P("Spine", 0.03, 0.09, -0.04),
+        ],
     ),
     row(
         "spinalis_thoracis",
@@ -171,7 +225,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.58,
         &["thoracic: extension"],
-        &[P("Spine", 0.01, 0.12, -0.07), P("Torso", 0.01, 0.15, -0.075)],
+        &[
+            P("Spine", 0.01, 0.12, -0.07),
+            P("Torso", 0.01, 0.15, -0.075),
+        ],
     ),
     row(
         "multifidus_1",
@@ -182,7 +239,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.58,
         &["lumbar: extension"],
-        &[P("Pelvis", 0.02, 0.0, -0.08), P("Spine", 0.005, 0.06, -0.06)],
+        &[
+            P("Pelvis", 0.02, 0.0, -0.08),
+            P("Spine", 0.005, 0.06, -0.06),
+        ],
     ),
     row(
         "multifidus_2",
@@ -193,7 +253,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.58,
         &["lumbar: extension"],
-        &[P("Pelvis", 0.04, 0.02, -0.085), P("Spine", 0.008, 0.13, -0.06)],
+        &[
+            P("Pelvis", 0.04, 0.02, -0.085),
+            P("Spine", 0.008, 0.13, -0.06),
+        ],
     ),
     row(
         "multifidus_3",
@@ -204,7 +267,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.58,
         &["thoracic: extension"],
-        &[P("Spine", 0.02, 0.12, -0.045), P("Torso", 0.005, 0.05, -0.065)],
+        &[
+            P("Spine", 0.02, 0.12, -0.045),
+            P("Torso", 0.005, 0.05, -0.065),
+        ],
     ),
     row(
         "quadratus_lumborum_1",
@@ -215,7 +281,10 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["lumbar: lateral bending"],
-        &[P("Pelvis", 0.075, 0.055, -0.04), P("Spine", 0.045, 0.10, -0.02)],
+        &[
+            P("Pelvis", 0.075, 0.055, -0.04),
+            P("Spine", 0.045, 0.10, -0.02),
+        ],
     ),
     row(
         "quadratus_lumborum_2",
@@ -226,6 +295,9 @@ pub(super) const ROWS: &[Row] = &[
         0.0,
         0.5,
         &["lumbar: lateral bending", "thoracic: lateral bending"],
-        &[P("Pelvis", 0.08, 0.055, -0.035), P("Torso", 0.065, 0.005, -0.04)],
+        &[
+            P("Pelvis", 0.08, 0.055, -0.035),
+            P("Torso", 0.065, 0.005, -0.04),
+        ],
     ),
 ];

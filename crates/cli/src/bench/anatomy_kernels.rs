@@ -21,7 +21,10 @@ impl Kernel for LoadModel {
         200
     }
     fn run(&mut self, _i: usize) -> Result<(), String> {
-        black_box(Anatomy::parse(&self.text, "model.json").map_err(|e| format!("the shipped model parses: {e}"))?);
+        black_box(
+            Anatomy::parse(&self.text, "model.json")
+                .map_err(|e| format!("the shipped model parses: {e}"))?,
+        );
         Ok(())
     }
 }
@@ -42,7 +45,11 @@ impl Kernel for Retarget {
         200
     }
     fn run(&mut self, _i: usize) -> Result<(), String> {
-        black_box(self.retargeter.scale(&self.params, &Footwear::default()).map_err(|e| format!("the bench proportions are in range: {e}"))?);
+        black_box(
+            self.retargeter
+                .scale(&self.params, &Footwear::default())
+                .map_err(|e| format!("the bench proportions are in range: {e}"))?,
+        );
         Ok(())
     }
 }
@@ -50,10 +57,19 @@ impl Kernel for Retarget {
 /// Model load and retargeting on the shipped model (three body parameters off 1).
 pub fn kernels() -> Result<Vec<Box<dyn Kernel>>, String> {
     let text = anatomy::SHIPPED_MODEL_JSON.to_string();
-    let retargeter = Retargeter::new(Anatomy::parse(&text, "model.json").map_err(|e| e.to_string())?).map_err(|e| e.to_string())?;
+    let retargeter =
+        Retargeter::new(Anatomy::parse(&text, "model.json").map_err(|e| e.to_string())?)
+            .map_err(|e| e.to_string())?;
     let mut params = BodyParameters::default();
-    for (name, v) in [("body.thigh_l", 1.08), ("body.shank_r", 0.93), ("body.torso", 1.1)] {
+    for (name, v) in [
+        ("body.thigh_l", 1.08),
+        ("body.shank_r", 0.93),
+        ("body.torso", 1.1),
+    ] {
         params.set(name, v).map_err(|e| e.to_string())?;
     }
-    Ok(vec![Box::new(LoadModel { text }), Box::new(Retarget { retargeter, params })])
+    Ok(vec![
+        Box::new(LoadModel { text }),
+        Box::new(Retarget { retargeter, params }),
+    ])
 }

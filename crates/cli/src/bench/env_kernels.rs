@@ -34,16 +34,24 @@ impl Kernel for ControlStep {
     }
     fn prepare(&mut self, _i: usize) -> Result<(), String> {
         if self.ended || self.steps_since_reset >= 8 {
-            self.env.reset(self.conditions.clone(), 0.1).map_err(|e| format!("reset: {e}"))?;
+            self.env
+                .reset(self.conditions.clone(), 0.1)
+                .map_err(|e| format!("reset: {e}"))?;
             // The first step after a reset solves the QP cold: keep it untimed.
-            self.env.step(&self.action).map_err(|e| format!("control step: {e}"))?;
+            self.env
+                .step(&self.action)
+                .map_err(|e| format!("control step: {e}"))?;
             self.steps_since_reset = 1;
             self.ended = false;
         }
         Ok(())
     }
     fn run(&mut self, _i: usize) -> Result<(), String> {
-        let out = black_box(self.env.step(&self.action).map_err(|e| format!("control step: {e}"))?);
+        let out = black_box(
+            self.env
+                .step(&self.action)
+                .map_err(|e| format!("control step: {e}"))?,
+        );
         self.qp.solves += out.qp.solves;
         self.qp.face_solves += out.qp.face_solves;
         self.qp.factorizations += out.qp.factorizations;
@@ -57,20 +65,40 @@ impl Kernel for ControlStep {
             return Vec::new();
         }
         vec![
-            (format!("{}_face_solves_per_qp", self.key), q.face_solves as f64 / q.solves as f64),
-            (format!("{}_factorizations_per_qp", self.key), q.factorizations as f64 / q.solves as f64),
+            (
+                format!("{}_face_solves_per_qp", self.key),
+                q.face_solves as f64 / q.solves as f64,
+            ),
+            (
+                format!("{}_factorizations_per_qp", self.key),
+                q.factorizations as f64 / q.solves as f64,
+            ),
         ]
     }
 }
 
 /// The torque-mode and muscle-mode control steps on `anatomy`, and the
 /// muscle-mode one on `rigid` (a rigid-tendon variant) when given.
-pub fn kernels(anatomy: &anatomy::Anatomy, rigid: Option<&anatomy::Anatomy>) -> Result<Vec<Box<dyn Kernel>>, String> {
-    let add = |key, name, actuation, a: &anatomy::Anatomy, muscles: Option<muscle_sim::MuscleModel>| -> Result<Box<dyn Kernel>, String> {
+pub fn kernels(
+    anatomy: &anatomy::Anatomy,
+    rigid: Option<&anatomy::Anatomy>,
+) -> Result<Vec<Box<dyn Kernel>>, String> {
+    let add = |key,
+               name,
+               actuation,
+               a: &anatomy::Anatomy,
+               muscles: Option<muscle_sim::MuscleModel>|
+     -> Result<Box<dyn Kernel>, String> {
         let n = muscles.as_ref().map_or(0, |m| m.len());
-        let cfg = EnvConfig { actuation, pose_optimization: None, ..Default::default() };
-        let mut env = Env::new(a.skeleton.clone(), muscles, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
-        env.reset(Conditions::healthy(n), 0.1).map_err(|e| e.to_string())?;
+        let cfg = EnvConfig {
+            actuation,
+            pose_optimization: None,
+            ..Default::default()
+        };
+        let mut env = Env::new(a.skeleton.clone(), muscles, cfg, Domain::gait_only())
+            .map_err(|e| e.to_string())?;
+        env.reset(Conditions::healthy(n), 0.1)
+            .map_err(|e| e.to_string())?;
         let action = vec![0.0; env.action_dim()];
         Ok(Box::new(ControlStep {
             key,
@@ -84,11 +112,29 @@ pub fn kernels(anatomy: &anatomy::Anatomy, rigid: Option<&anatomy::Anatomy>) -> 
         }))
     };
     let mut out = vec![
-        add("env_step_torque", "env control step, torque mode (16 × stable PD + step)", Actuation::Torques, anatomy, None)?,
-        add("env_step_muscle", "env control step, muscle mode (16 steps, 8 QPs)", Actuation::Muscles, anatomy, Some(anatomy.muscles.clone()))?,
+        add(
+            "env_step_torque",
+            "env control step, torque mode (16 × stable PD + step)",
+            Actuation::Torques,
+            anatomy,
+            None,
+        )?,
+        add(
+            "env_step_muscle",
+            "env control step, muscle mode (16 steps, 8 QPs)",
+            Actuation::Muscles,
+            anatomy,
+            Some(anatomy.muscles.clone()),
+        )?,
     ];
     if let Some(r) = rigid {
-        out.push(add("env_step_muscle_rigid", "the same, rigid-tendon variant", Actuation::Muscles, r, Some(r.muscles.clone()))?);
+        out.push(add(
+            "env_step_muscle_rigid",
+            "the same, rigid-tendon variant",
+            Actuation::Muscles,
+            r,
+            Some(r.muscles.clone()),
+        )?);
     }
     Ok(out)
 }
@@ -111,18 +157,39 @@ impl Kernel for CsnDecision {
         20
     }
     fn run(&mut self, _i: usize) -> Result<(), String> {
-        black_box(self.csn.decide(&self.states, |_, _| 0.0).map_err(|e| format!("CSN decision: {e}"))?);
+        black_box(
+            self.csn
+                .decide(&self.states, |_, _| 0.0)
+                .map_err(|e| format!("CSN decision: {e}"))?,
+        );
         Ok(())
     }
 }
 
 /// The CSN decision kernel for the manifest at `path`, with states of an environment on `model`.
-pub fn csn_kernel(path: &std::path::Path, model: &skeleton::Model, onnx_threads: usize, network_threads: usize) -> Result<Box<dyn Kernel>, String> {
+pub fn csn_kernel(
+    path: &std::path::Path,
+    model: &skeleton::Model,
+    onnx_threads: usize,
+    network_threads: usize,
+) -> Result<Box<dyn Kernel>, String> {
     let mut loaded = csn_runtime::manifest::load_csn(path, model, &[], onnx_threads)?;
-    loaded.csn.set_threads(network_threads).map_err(|e| e.to_string())?;
-    let cfg = EnvConfig { actuation: Actuation::Torques, pose_optimization: None, ..Default::default() };
-    let mut env = Env::new(model.clone(), None, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
-    env.reset(Conditions::healthy(0), 0.1).map_err(|e| e.to_string())?;
+    loaded
+        .csn
+        .set_threads(network_threads)
+        .map_err(|e| e.to_string())?;
+    let cfg = EnvConfig {
+        actuation: Actuation::Torques,
+        pose_optimization: None,
+        ..Default::default()
+    };
+    let mut env =
+        Env::new(model.clone(), None, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
+    env.reset(Conditions::healthy(0), 0.1)
+        .map_err(|e| e.to_string())?;
     let states = loaded.domains.iter().map(|d| env.state_for(d)).collect();
-    Ok(Box::new(CsnDecision { csn: loaded.csn, states }))
+    Ok(Box::new(CsnDecision {
+        csn: loaded.csn,
+        states,
+    }))
 }

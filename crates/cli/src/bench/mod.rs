@@ -94,7 +94,9 @@ pub trait Kernel {
 
 fn time_round(k: &mut dyn Kernel, calls: usize) -> Result<f64, String> {
     let calls = (calls / k.calls_divisor()).max(1);
-    let failed = |k: &dyn Kernel, c: usize, e: String| format!("bench kernel '{}' ({}), call {c}: {e}", k.key(), k.name());
+    let failed = |k: &dyn Kernel, c: usize, e: String| {
+        format!("bench kernel '{}' ({}), call {c}: {e}", k.key(), k.name())
+    };
     if k.has_prepare() {
         let mut total = 0.0;
         for c in 0..calls {
@@ -124,7 +126,10 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         (None, Some(_)) => None,
     };
     let muscles = match &muscle_path {
-        Some(p) => Some(muscle_sim::load_mass_muscles(p, &model, Default::default()).map_err(|e| e.to_string())?),
+        Some(p) => Some(
+            muscle_sim::load_mass_muscles(p, &model, Default::default())
+                .map_err(|e| e.to_string())?,
+        ),
         None => None,
     };
     // The environment runs on a musculoskeletal model of the project's format
@@ -142,8 +147,11 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         let rigid = match &args.rigid_model {
             Some(path) => anatomy::Anatomy::load(path).map_err(|e| e.to_string())?,
             None => {
-                let file = anatomy::generator::generate_with(&anatomy::generator::rigid_tendon_law()).map_err(|e| format!("the rigid-tendon variant: {e}"))?;
-                anatomy::Anatomy::from_file(file, "rigid-tendon variant of the shipped model").map_err(|e| e.to_string())?
+                let file =
+                    anatomy::generator::generate_with(&anatomy::generator::rigid_tendon_law())
+                        .map_err(|e| format!("the rigid-tendon variant: {e}"))?;
+                anatomy::Anatomy::from_file(file, "rigid-tendon variant of the shipped model")
+                    .map_err(|e| e.to_string())?
             }
         };
         variants.push(("rigid", rigid));
@@ -152,18 +160,33 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     if let Some(m) = &muscles {
         kernels.extend(muscle_kernels::kernels(&model, m, args.seed)?);
     }
-    let rigid = variants.iter().find(|(label, _)| *label == "rigid").map(|(_, a)| a);
+    let rigid = variants
+        .iter()
+        .find(|(label, _)| *label == "rigid")
+        .map(|(_, a)| a);
     kernels.extend(env_kernels::kernels(&env_anatomy, rigid)?);
     kernels.extend(stage_kernels::kernels(&variants, args.seed)?);
     kernels.extend(anatomy_kernels::kernels()?);
     let env_model = &env_anatomy.skeleton;
     if let Some(path) = &args.csn {
-        kernels.push(env_kernels::csn_kernel(path, env_model, args.onnx_threads, args.csn_threads)?);
+        kernels.push(env_kernels::csn_kernel(
+            path,
+            env_model,
+            args.onnx_threads,
+            args.csn_threads,
+        )?);
     }
     if !args.only.is_empty() {
-        if let Some(k) = args.only.iter().find(|k| !kernels.iter().any(|x| x.key() == k.as_str())) {
+        if let Some(k) = args
+            .only
+            .iter()
+            .find(|k| !kernels.iter().any(|x| x.key() == k.as_str()))
+        {
             let keys: Vec<&str> = kernels.iter().map(|x| x.key()).collect();
-            return Err(format!("--only: unknown kernel '{k}' (known: {})", keys.join(", ")));
+            return Err(format!(
+                "--only: unknown kernel '{k}' (known: {})",
+                keys.join(", ")
+            ));
         }
         kernels.retain(|k| args.only.iter().any(|o| o == k.key()));
     }
@@ -210,13 +233,30 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         }
         println!("{}", serde_json::Value::Object(obj));
     } else {
-        println!("model: {label} (nq = {}, nv = {}, {} bodies)", model.nq, model.nv, model.nbodies());
+        println!(
+            "model: {label} (nq = {}, nv = {}, {} bodies)",
+            model.nq,
+            model.nv,
+            model.nbodies()
+        );
         println!("muscles: {muscle_label}");
         println!("environment kernels: {env_label}");
-        println!("{} interleaved rounds × {} calls, one thread\n", args.rounds, args.calls);
-        println!("{:<58} {:>20} {:>11} {:>11}", "kernel", "key", "median µs", "min µs");
+        println!(
+            "{} interleaved rounds × {} calls, one thread\n",
+            args.rounds, args.calls
+        );
+        println!(
+            "{:<58} {:>20} {:>11} {:>11}",
+            "kernel", "key", "median µs", "min µs"
+        );
         for (kernel, (median, min)) in kernels.iter().zip(&stats) {
-            println!("{:<58} {:>20} {:>11.3} {:>11.3}", kernel.name(), kernel.key(), median, min);
+            println!(
+                "{:<58} {:>20} {:>11.3} {:>11.3}",
+                kernel.name(),
+                kernel.key(),
+                median,
+                min
+            );
         }
         let notes: Vec<(String, f64)> = kernels.iter().flat_map(|k| k.notes()).collect();
         if !notes.is_empty() {

@@ -18,7 +18,11 @@ pub(super) struct Trajectory {
 }
 
 impl Trajectory {
-    pub(super) fn new(model: &Model, muscles: &MuscleModel, seed: u64) -> Result<Trajectory, String> {
+    pub(super) fn new(
+        model: &Model,
+        muscles: &MuscleModel,
+        seed: u64,
+    ) -> Result<Trajectory, String> {
         let mut rng = SplitMix64::new(seed);
         let v = random_vector(&mut rng, model.nv, 0.5);
         let a: Vec<f64> = (0..muscles.len()).map(|_| rng.uniform(0.0, 0.3)).collect();
@@ -72,8 +76,25 @@ pub(super) struct MuscleStage<'a> {
 
 impl<'a> MuscleStage<'a> {
     /// The `stage` kernel of `muscles` on `model` along `traj`, reported as `key` and `name`.
-    pub(super) fn new(stage: Stage, key: String, name: String, model: &'a Model, muscles: &'a MuscleModel, traj: Rc<Trajectory>) -> MuscleStage<'a> {
-        MuscleStage { stage, key, name, model, muscles, md: MuscleData::new(muscles), sd: Data::new(model), traj, solves: (0, 0, 0) }
+    pub(super) fn new(
+        stage: Stage,
+        key: String,
+        name: String,
+        model: &'a Model,
+        muscles: &'a MuscleModel,
+        traj: Rc<Trajectory>,
+    ) -> MuscleStage<'a> {
+        MuscleStage {
+            stage,
+            key,
+            name,
+            model,
+            muscles,
+            md: MuscleData::new(muscles),
+            sd: Data::new(model),
+            traj,
+            solves: (0, 0, 0),
+        }
     }
 }
 
@@ -88,20 +109,27 @@ impl Kernel for MuscleStage<'_> {
         true
     }
     fn calls_divisor(&self) -> usize {
-        if self.stage == Stage::SolveCold { 50 } else { 1 }
+        if self.stage == Stage::SolveCold {
+            50
+        } else {
+            1
+        }
     }
     fn prepare(&mut self, i: usize) -> Result<(), String> {
         let t = &self.traj;
         forward_kinematics(self.model, &mut self.sd, &t.q[i], &t.v);
         match self.stage {
             Stage::Update | Stage::Paths => {}
-            Stage::Fibres => muscle_sim::update_paths(self.muscles, &mut self.md, &self.sd).map_err(|e| format!("muscle paths: {e}"))?,
+            Stage::Fibres => muscle_sim::update_paths(self.muscles, &mut self.md, &self.sd)
+                .map_err(|e| format!("muscle paths: {e}"))?,
             Stage::Jacobian | Stage::SolveWarm | Stage::SolveCold => {
-                muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a).map_err(|e| format!("muscle update: {e}"))?;
+                muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a)
+                    .map_err(|e| format!("muscle update: {e}"))?;
             }
         }
         if matches!(self.stage, Stage::SolveWarm | Stage::SolveCold) {
-            muscle_sim::coordination_data(self.muscles, &mut self.md).map_err(|e| format!("coordination data: {e}"))?;
+            muscle_sim::coordination_data(self.muscles, &mut self.md)
+                .map_err(|e| format!("coordination data: {e}"))?;
         }
         if self.stage == Stage::SolveCold {
             self.md.reset_warm_start();
@@ -112,17 +140,34 @@ impl Kernel for MuscleStage<'_> {
         let t = &self.traj;
         match self.stage {
             Stage::Update => {
-                black_box(muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a).map_err(|e| format!("muscle update: {e}"))?);
+                black_box(
+                    muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a)
+                        .map_err(|e| format!("muscle update: {e}"))?,
+                );
             }
-            Stage::Paths => muscle_sim::update_paths(self.muscles, &mut self.md, &self.sd).map_err(|e| format!("muscle paths: {e}"))?,
-            Stage::Fibres => muscle_sim::update_fibres(self.muscles, &mut self.md).map_err(|e| format!("fibre states: {e}"))?,
+            Stage::Paths => muscle_sim::update_paths(self.muscles, &mut self.md, &self.sd)
+                .map_err(|e| format!("muscle paths: {e}"))?,
+            Stage::Fibres => muscle_sim::update_fibres(self.muscles, &mut self.md)
+                .map_err(|e| format!("fibre states: {e}"))?,
             Stage::Jacobian => {
-                black_box(muscle_sim::coordination_data(self.muscles, &mut self.md).map_err(|e| format!("coordination data: {e}"))?);
+                black_box(
+                    muscle_sim::coordination_data(self.muscles, &mut self.md)
+                        .map_err(|e| format!("coordination data: {e}"))?,
+                );
             }
             Stage::SolveWarm | Stage::SolveCold => {
-                let report =
-                    muscle_sim::solve(self.muscles, &mut self.md, &t.tau_des[i], &SolverOptions::default()).map_err(|e| format!("coordination solve: {e}"))?;
-                self.solves = (self.solves.0 + 1, self.solves.1 + report.iterations, self.solves.2 + report.factorizations);
+                let report = muscle_sim::solve(
+                    self.muscles,
+                    &mut self.md,
+                    &t.tau_des[i],
+                    &SolverOptions::default(),
+                )
+                .map_err(|e| format!("coordination solve: {e}"))?;
+                self.solves = (
+                    self.solves.0 + 1,
+                    self.solves.1 + report.iterations,
+                    self.solves.2 + report.factorizations,
+                );
             }
         }
         Ok(())
@@ -133,8 +178,14 @@ impl Kernel for MuscleStage<'_> {
             return Vec::new();
         }
         vec![
-            (format!("{}_face_solves_per_solve", self.key), iterations as f64 / n as f64),
-            (format!("{}_factorizations_per_solve", self.key), factorizations as f64 / n as f64),
+            (
+                format!("{}_face_solves_per_solve", self.key),
+                iterations as f64 / n as f64,
+            ),
+            (
+                format!("{}_factorizations_per_solve", self.key),
+                factorizations as f64 / n as f64,
+            ),
         ]
     }
 }
@@ -164,25 +215,59 @@ impl Kernel for MuscleStep<'_> {
         self.q.copy_from_slice(&self.standing.q);
         self.v.copy_from_slice(&self.standing.v);
         let zero = &self.standing.tau;
-        prepare_step(self.model, &mut self.sd, &self.q, &self.v, None, &self.cfg).map_err(|e| format!("prepare: {e}"))?;
-        let fm = muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &self.a).map_err(|e| format!("muscle update: {e}"))?;
+        prepare_step(self.model, &mut self.sd, &self.q, &self.v, None, &self.cfg)
+            .map_err(|e| format!("prepare: {e}"))?;
+        let fm = muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &self.a)
+            .map_err(|e| format!("muscle update: {e}"))?;
         for (f, m) in self.sd.fext.iter_mut().zip(fm) {
             *f += *m;
         }
-        finish_step(self.model, &mut self.sd, &mut self.q, &mut self.v, zero, &self.cfg).map_err(|e| format!("muscle step: {e}"))?;
+        finish_step(
+            self.model,
+            &mut self.sd,
+            &mut self.q,
+            &mut self.v,
+            zero,
+            &self.cfg,
+        )
+        .map_err(|e| format!("muscle step: {e}"))?;
         Ok(())
     }
 }
 
-pub fn kernels<'a>(model: &'a Model, muscles: &'a MuscleModel, seed: u64) -> Result<Vec<Box<dyn Kernel + 'a>>, String> {
+pub fn kernels<'a>(
+    model: &'a Model,
+    muscles: &'a MuscleModel,
+    seed: u64,
+) -> Result<Vec<Box<dyn Kernel + 'a>>, String> {
     let traj = Rc::new(Trajectory::new(model, muscles, seed)?);
-    let stage =
-        |stage, key: &str, name: &str| -> Box<dyn Kernel + 'a> { Box::new(MuscleStage::new(stage, key.into(), name.into(), model, muscles, traj.clone())) };
+    let stage = |stage, key: &str, name: &str| -> Box<dyn Kernel + 'a> {
+        Box::new(MuscleStage::new(
+            stage,
+            key.into(),
+            name.into(),
+            model,
+            muscles,
+            traj.clone(),
+        ))
+    };
     let mut out = vec![
-        stage(Stage::Update, "muscle_update", "muscle update (lengths, velocities, forces, wrenches)"),
+        stage(
+            Stage::Update,
+            "muscle_update",
+            "muscle update (lengths, velocities, forces, wrenches)",
+        ),
         stage(Stage::Jacobian, "muscle_jacobian", "J^c + F^p + s_joint"),
-        stage(Stage::SolveWarm, "coordination", "coordination QP, warm-started along a trajectory"),
-        stage(Stage::SolveCold, "coordination_cold", "coordination QP, cold start"),
+        stage(
+            Stage::SolveWarm,
+            "coordination",
+            "coordination QP, warm-started along a trajectory",
+        ),
+        stage(
+            Stage::SolveCold,
+            "coordination_cold",
+            "coordination QP, cold start",
+        ),
     ];
     let cfg = StepConfig::default();
     let mut standing = Standing::settle(model, &cfg)?;
@@ -191,6 +276,16 @@ pub fn kernels<'a>(model: &'a Model, muscles: &'a MuscleModel, seed: u64) -> Res
     let mut rng = SplitMix64::new(seed ^ 0x5eed);
     let a = (0..muscles.len()).map(|_| rng.uniform(0.0, 0.1)).collect();
     let (q, v) = (standing.q.clone(), standing.v.clone());
-    out.push(Box::new(MuscleStep { model, muscles, md: MuscleData::new(muscles), sd: Data::new(model), standing, a, q, v, cfg }));
+    out.push(Box::new(MuscleStep {
+        model,
+        muscles,
+        md: MuscleData::new(muscles),
+        sd: Data::new(model),
+        standing,
+        a,
+        q,
+        v,
+        cfg,
+    }));
     Ok(out)
 }

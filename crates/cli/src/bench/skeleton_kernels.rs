@@ -15,9 +15,15 @@ struct States {
 impl States {
     fn new(model: &Model, seed: u64) -> States {
         let mut rng = SplitMix64::new(seed);
-        let q = (0..INPUTS).map(|_| random_configuration(model, &mut rng, 1.0)).collect();
-        let v = (0..INPUTS).map(|_| random_vector(&mut rng, model.nv, 2.0)).collect();
-        let tau = (0..INPUTS).map(|_| random_vector(&mut rng, model.nv, 20.0)).collect();
+        let q = (0..INPUTS)
+            .map(|_| random_configuration(model, &mut rng, 1.0))
+            .collect();
+        let v = (0..INPUTS)
+            .map(|_| random_vector(&mut rng, model.nv, 2.0))
+            .collect();
+        let tau = (0..INPUTS)
+            .map(|_| random_vector(&mut rng, model.nv, 20.0))
+            .collect();
         States { q, v, tau }
     }
 }
@@ -35,7 +41,12 @@ impl Standing {
         let mut data = Data::new(model);
         let mut q = model.neutral();
         forward_kinematics_positions(model, &mut data, &q);
-        let lowest = data.contact.points.iter().map(|p| data.pose[p.body].point_to_parent(p.local).y).fold(f64::INFINITY, f64::min);
+        let lowest = data
+            .contact
+            .points
+            .iter()
+            .map(|p| data.pose[p.body].point_to_parent(p.local).y)
+            .fold(f64::INFINITY, f64::min);
         if !lowest.is_finite() {
             return Err("the model has no contact boxes to stand on".into());
         }
@@ -46,7 +57,8 @@ impl Standing {
         for _ in 0..240 {
             prepare_step(model, &mut data, &q, &v, None, cfg).map_err(|e| e.to_string())?;
             tau = stable_pd_prepared(model, &mut data, &q, &v, &target, cfg.h);
-            finish_step(model, &mut data, &mut q, &mut v, &tau, cfg).map_err(|e| format!("settling the standing pose: {e}"))?;
+            finish_step(model, &mut data, &mut q, &mut v, &tau, cfg)
+                .map_err(|e| format!("settling the standing pose: {e}"))?;
         }
         Ok(Standing { q, v, tau })
     }
@@ -94,7 +106,16 @@ impl Kernel for StandingStep<'_> {
     fn run(&mut self, _i: usize) -> Result<(), String> {
         self.q.copy_from_slice(&self.standing.q);
         self.v.copy_from_slice(&self.standing.v);
-        step(self.model, &mut self.data, &mut self.q, &mut self.v, &self.standing.tau, None, &self.cfg).map_err(|e| format!("standing step: {e}"))?;
+        step(
+            self.model,
+            &mut self.data,
+            &mut self.q,
+            &mut self.v,
+            &self.standing.tau,
+            None,
+            &self.cfg,
+        )
+        .map_err(|e| format!("standing step: {e}"))?;
         Ok(())
     }
 }
@@ -157,6 +178,13 @@ pub fn kernels(model: &Model, seed: u64) -> Result<Vec<Box<dyn Kernel + '_>>, St
         }),
     ];
     let (q, v) = (standing.q.clone(), standing.v.clone());
-    out.push(Box::new(StandingStep { model, data: data(), standing, q, v, cfg }));
+    out.push(Box::new(StandingStep {
+        model,
+        data: data(),
+        standing,
+        q,
+        v,
+        cfg,
+    }));
     Ok(out)
 }

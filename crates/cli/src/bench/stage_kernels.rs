@@ -35,34 +35,84 @@ impl Kernel for PdStep<'_> {
     fn run(&mut self, _i: usize) -> Result<(), String> {
         self.q.copy_from_slice(&self.standing.q);
         self.v.copy_from_slice(&self.standing.v);
-        prepare_step(self.model, &mut self.sd, &self.q, &self.v, None, &self.cfg).map_err(|e| format!("prepare: {e}"))?;
-        skeleton::stable_pd_prepared_tracking_into(self.model, &mut self.sd, &self.q, &self.v, &self.standing.q, None, self.cfg.h, &mut self.tau);
-        finish_step(self.model, &mut self.sd, &mut self.q, &mut self.v, &self.tau, &self.cfg).map_err(|e| format!("PD step: {e}"))?;
+        prepare_step(self.model, &mut self.sd, &self.q, &self.v, None, &self.cfg)
+            .map_err(|e| format!("prepare: {e}"))?;
+        skeleton::stable_pd_prepared_tracking_into(
+            self.model,
+            &mut self.sd,
+            &self.q,
+            &self.v,
+            &self.standing.q,
+            None,
+            self.cfg.h,
+            &mut self.tau,
+        );
+        finish_step(
+            self.model,
+            &mut self.sd,
+            &mut self.q,
+            &mut self.v,
+            &self.tau,
+            &self.cfg,
+        )
+        .map_err(|e| format!("PD step: {e}"))?;
         Ok(())
     }
 }
 
 /// The stage kernels of each `(label, model)` variant, then the PD step on the first's skeleton.
-pub fn kernels<'a>(variants: &'a [(&'static str, anatomy::Anatomy)], seed: u64) -> Result<Vec<Box<dyn Kernel + 'a>>, String> {
+pub fn kernels<'a>(
+    variants: &'a [(&'static str, anatomy::Anatomy)],
+    seed: u64,
+) -> Result<Vec<Box<dyn Kernel + 'a>>, String> {
     let mut out: Vec<Box<dyn Kernel + 'a>> = Vec::new();
     for (label, anatomy) in variants {
         let (model, muscles) = (&anatomy.skeleton, &anatomy.muscles);
         let traj = Rc::new(Trajectory::new(model, muscles, seed)?);
         let stages = [
-            (Stage::Paths, "paths", "path geometry, lengths, velocities, wrenches"),
-            (Stage::Fibres, "fibres", "force law (fibre states, tendon balances)"),
+            (
+                Stage::Paths,
+                "paths",
+                "path geometry, lengths, velocities, wrenches",
+            ),
+            (
+                Stage::Fibres,
+                "fibres",
+                "force law (fibre states, tendon balances)",
+            ),
             (Stage::Jacobian, "jacobian", "J^c + F^p + s_joint"),
-            (Stage::SolveWarm, "coordination", "coordination QP, warm along a trajectory"),
+            (
+                Stage::SolveWarm,
+                "coordination",
+                "coordination QP, warm along a trajectory",
+            ),
         ];
         for (stage, key, name) in stages {
-            out.push(Box::new(MuscleStage::new(stage, format!("{key}_{label}"), format!("{label}: {name}"), model, muscles, traj.clone())));
+            out.push(Box::new(MuscleStage::new(
+                stage,
+                format!("{key}_{label}"),
+                format!("{label}: {name}"),
+                model,
+                muscles,
+                traj.clone(),
+            )));
         }
     }
-    let Some((_, first)) = variants.first() else { return Ok(out) };
+    let Some((_, first)) = variants.first() else {
+        return Ok(out);
+    };
     let model = &first.skeleton;
     let cfg = StepConfig::default();
     let standing = Standing::settle(model, &cfg)?;
     let (q, v, tau) = (standing.q.clone(), standing.v.clone(), vec![0.0; model.nv]);
-    out.push(Box::new(PdStep { model, sd: Data::new(model), standing, q, v, tau, cfg }));
+    out.push(Box::new(PdStep {
+        model,
+        sd: Data::new(model),
+        standing,
+        q,
+        v,
+        tau,
+        cfg,
+    }));
     Ok(out)
 }

@@ -43,7 +43,13 @@ pub(super) struct Actuator {
 /// Brings the muscle state to the skeleton state `sk` (kinematics current),
 /// unless it is `current` already: with the forces of `activations`, or
 /// without forces (geometry only) when the activations are solved next.
-fn update_muscles(m: &MuscleModel, md: &mut MuscleData, sk: &Data, activations: Option<&[f64]>, current: bool) -> Result<(), String> {
+fn update_muscles(
+    m: &MuscleModel,
+    md: &mut MuscleData,
+    sk: &Data,
+    activations: Option<&[f64]>,
+    current: bool,
+) -> Result<(), String> {
     match (current, activations) {
         (true, _) => Ok(()),
         (false, Some(a)) => muscle_sim::update_from_kinematics(m, md, sk, a).map(|_| ()),
@@ -53,8 +59,17 @@ fn update_muscles(m: &MuscleModel, md: &mut MuscleData, sk: &Data, activations: 
 }
 
 /// The coordination data of the muscle state, computed unless `current` already.
-fn coordination<'a>(m: &'a MuscleModel, md: &'a mut MuscleData, current: bool) -> Result<muscle_sim::Coordination<'a>, String> {
-    if current { muscle_sim::Coordination::of(m, md) } else { muscle_sim::coordination_data(m, md) }.map_err(|e| e.to_string())
+fn coordination<'a>(
+    m: &'a MuscleModel,
+    md: &'a mut MuscleData,
+    current: bool,
+) -> Result<muscle_sim::Coordination<'a>, String> {
+    if current {
+        muscle_sim::Coordination::of(m, md)
+    } else {
+        muscle_sim::coordination_data(m, md)
+    }
+    .map_err(|e| e.to_string())
 }
 
 impl Actuator {
@@ -77,7 +92,8 @@ impl Actuator {
     /// coordination data for s_joint) at the kinematics of `data`.
     pub fn refresh(&mut self, data: &Data) -> Result<(), String> {
         if let (Some(m), Some(md)) = (&self.muscles, &mut self.muscle_data) {
-            muscle_sim::update_from_kinematics(m, md, data, &self.activations).map_err(|e| e.to_string())?;
+            muscle_sim::update_from_kinematics(m, md, data, &self.activations)
+                .map_err(|e| e.to_string())?;
             muscle_sim::coordination_data(m, md).map_err(|e| e.to_string())?;
             self.current = true;
         }
@@ -87,7 +103,9 @@ impl Actuator {
     /// The joint capacity s_joint of the last muscle update, per actuated DoF (zeros without muscles).
     pub fn joint_capacity(&self, n_actuated: usize) -> Vec<[f64; 3]> {
         match (&self.muscles, &self.muscle_data) {
-            (Some(m), Some(md)) => muscle_sim::Coordination::of(m, md).map(|c| c.s_joint().to_vec()).unwrap_or_else(|_| vec![[0.0; 3]; n_actuated]),
+            (Some(m), Some(md)) => muscle_sim::Coordination::of(m, md)
+                .map(|c| c.s_joint().to_vec())
+                .unwrap_or_else(|_| vec![[0.0; 3]; n_actuated]),
             _ => vec![[0.0; 3]; n_actuated],
         }
     }
@@ -118,14 +136,32 @@ impl Actuator {
         match (config.actuation, &self.muscles, &mut self.muscle_data) {
             (Actuation::Muscles, Some(m), Some(md)) => {
                 let coordinate = s.is_multiple_of(config.coordination_every);
-                update_muscles(m, md, data, (!coordinate).then_some(&self.activations[..]), current)?;
+                update_muscles(
+                    m,
+                    md,
+                    data,
+                    (!coordinate).then_some(&self.activations[..]),
+                    current,
+                )?;
                 if coordinate {
                     // τ_des, in the torque buffer until the forces replace it.
-                    skeleton::stable_pd_prepared_tracking_into(model, data, q, v, target, target_velocity, h, tau);
+                    skeleton::stable_pd_prepared_tracking_into(
+                        model,
+                        data,
+                        q,
+                        v,
+                        target,
+                        target_velocity,
+                        h,
+                        tau,
+                    );
                     let tau_des = &tau[..];
                     let root = model.bodies[0].joint.nv();
                     let c = coordination(m, md, current)?;
-                    let keep = self.coordination_log.as_mut().is_some_and(CoordinationLog::keeps_next);
+                    let keep = self
+                        .coordination_log
+                        .as_mut()
+                        .is_some_and(CoordinationLog::keeps_next);
                     let network = match (config.coordinator, &mut self.networks) {
                         (Coordinator::Network, Some(nets)) => {
                             nets.evaluate(c, tau_des, root, &mut self.activations)?;
@@ -135,13 +171,19 @@ impl Actuator {
                     };
                     // The exact QP: the coordinator, or the label of a kept problem under the network.
                     if !network || keep {
-                        let report = muscle_sim::solve(m, md, tau_des, &SolverOptions::default()).map_err(|e| e.to_string())?;
+                        let report = muscle_sim::solve(m, md, tau_des, &SolverOptions::default())
+                            .map_err(|e| e.to_string())?;
                         self.qp.solves += 1;
                         self.qp.face_solves += report.iterations;
                         self.qp.factorizations += report.factorizations;
                         let solved = report.converged;
                         if let (true, Some(log)) = (keep, &mut self.coordination_log) {
-                            log.push(muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?, tau_des, md.coordination_solution(), root);
+                            log.push(
+                                muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?,
+                                tau_des,
+                                md.coordination_solution(),
+                                root,
+                            );
                         }
                         if !network {
                             converged = solved;
@@ -149,7 +191,8 @@ impl Actuator {
                         }
                     }
                     // The forces of the new activations, at the geometry of this state.
-                    muscle_sim::set_activations(m, md, &self.activations).map_err(|e| e.to_string())?;
+                    muscle_sim::set_activations(m, md, &self.activations)
+                        .map_err(|e| e.to_string())?;
                 }
                 let fm = md.fext();
                 for (f, g) in data.fext.iter_mut().zip(fm) {
@@ -160,18 +203,37 @@ impl Actuator {
             (_, Some(m), Some(md)) => {
                 // Torque mode with muscles: stable PD clipped to what the muscles could produce,
                 // their capacity taken at the control step's start (or at every sub-step).
-                skeleton::stable_pd_prepared_tracking_into(model, data, q, v, target, target_velocity, h, tau);
+                skeleton::stable_pd_prepared_tracking_into(
+                    model,
+                    data,
+                    q,
+                    v,
+                    target,
+                    target_velocity,
+                    h,
+                    tau,
+                );
                 if s == 0 || config.torque_capacity == TorqueCapacity::EverySimulationStep {
                     update_muscles(m, md, data, Some(&self.activations), current)?;
                     self.torque_capacity.clear();
-                    self.torque_capacity.extend_from_slice(coordination(m, md, current)?.s_joint());
+                    self.torque_capacity
+                        .extend_from_slice(coordination(m, md, current)?.s_joint());
                 }
                 let root = model.bodies[0].joint.nv();
                 for (t, [lo, hi, p]) in tau[root..].iter_mut().zip(&self.torque_capacity) {
                     *t = t.clamp(lo + p, hi + p);
                 }
             }
-            _ => skeleton::stable_pd_prepared_tracking_into(model, data, q, v, target, target_velocity, h, tau),
+            _ => skeleton::stable_pd_prepared_tracking_into(
+                model,
+                data,
+                q,
+                v,
+                target,
+                target_velocity,
+                h,
+                tau,
+            ),
         }
         Ok(converged)
     }

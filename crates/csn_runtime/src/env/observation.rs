@@ -45,13 +45,23 @@ struct View<'a> {
 fn mirrored_body(b: &anatomy::BodyParameters) -> [f64; 10] {
     let names = anatomy::scaling::BODY_PARAMETERS.map(|p| p.name);
     names.map(|n| {
-        let twin = n.strip_suffix("_l").map(|s| format!("{s}_r")).or_else(|| n.strip_suffix("_r").map(|s| format!("{s}_l"))).unwrap_or_else(|| n.to_string());
+        let twin = n
+            .strip_suffix("_l")
+            .map(|s| format!("{s}_r"))
+            .or_else(|| n.strip_suffix("_r").map(|s| format!("{s}_l")))
+            .unwrap_or_else(|| n.to_string());
         b.values[names.iter().position(|x| *x == twin).unwrap_or(0)]
     })
 }
 
 /// Assembles the state from the kinematics in `data` and the non-kinematic parts in `view`.
-fn state_vector(model: &Model, data: &Data, view: &View, gait: [f64; 3], layout: &StateLayout) -> Vec<f64> {
+fn state_vector(
+    model: &Model,
+    data: &Data,
+    view: &View,
+    gait: [f64; 3],
+    layout: &StateLayout,
+) -> Vec<f64> {
     let com = center_of_mass(model, data);
     let com_vel = center_of_mass_velocity(model, data);
     let body_vel = |b: usize| {
@@ -61,17 +71,46 @@ fn state_vector(model: &Model, data: &Data, view: &View, gait: [f64; 3], layout:
     let mut w = StateWriter::new(layout);
     w.block("com_velocity", com_vel.to_array());
     w.block("com_height", [com.y]);
-    let coms: Vec<DVec3> = (0..model.nbodies()).map(|b| data.pose[b].point_to_parent(model.bodies[b].inertia.com)).collect();
-    w.block("body_positions", coms.iter().flat_map(|c| (*c - com).to_array()));
-    w.block("body_orientations", data.pose.iter().flat_map(|x| x.rot.x_axis.to_array().into_iter().chain(x.rot.y_axis.to_array())));
-    w.block("body_velocities", (0..model.nbodies()).flat_map(|b| (body_vel(b) - com_vel).to_array()));
-    w.block("body_angular_velocities", data.pose.iter().zip(&data.vel).flat_map(|(x, v)| (x.rot * v.w).to_array()));
+    let coms: Vec<DVec3> = (0..model.nbodies())
+        .map(|b| data.pose[b].point_to_parent(model.bodies[b].inertia.com))
+        .collect();
+    w.block(
+        "body_positions",
+        coms.iter().flat_map(|c| (*c - com).to_array()),
+    );
+    w.block(
+        "body_orientations",
+        data.pose.iter().flat_map(|x| {
+            x.rot
+                .x_axis
+                .to_array()
+                .into_iter()
+                .chain(x.rot.y_axis.to_array())
+        }),
+    );
+    w.block(
+        "body_velocities",
+        (0..model.nbodies()).flat_map(|b| (body_vel(b) - com_vel).to_array()),
+    );
+    w.block(
+        "body_angular_velocities",
+        data.pose
+            .iter()
+            .zip(&data.vel)
+            .flat_map(|(x, v)| (x.rot * v.w).to_array()),
+    );
     w.block("joint_capacity", view.capacity.iter().flat_map(|s| *s));
     let h = view.foothold - com;
     let [stride, cadence, speed] = gait;
-    w.block("gait", [view.phi, view.t_hat, stride, cadence, speed, h.x, h.y, h.z]);
+    w.block(
+        "gait",
+        [view.phi, view.t_hat, stride, cadence, speed, h.x, h.y, h.z],
+    );
     w.block("body", view.body.iter().copied());
-    w.block("conditions", view.weakness.iter().chain(view.contracture).copied());
+    w.block(
+        "conditions",
+        view.weakness.iter().chain(view.contracture).copied(),
+    );
     w.finish()
 }
 
@@ -86,7 +125,11 @@ pub(super) struct Observer {
 impl Observer {
     /// An observer of `model`, mirroring with `mirror` when given.
     pub fn new(model: &Model, mirror: Option<Mirror>) -> Observer {
-        Observer { mirror, mirror_data: Data::new(model), mirrored: false }
+        Observer {
+            mirror,
+            mirror_data: Data::new(model),
+            mirrored: false,
+        }
     }
 
     /// Follows a rebuilt model (body proportions changed).
@@ -107,8 +150,14 @@ impl Observer {
         let foothold = scene.foothold;
         match (&self.mirror, self.mirrored) {
             (Some(m), true) => {
-                let q = scene.model.mirror(scene.qv.0, skeleton::JointVector::Configuration).expect("mirror checked at construction");
-                let v = scene.model.mirror(scene.qv.1, skeleton::JointVector::Tangent).expect("mirror checked at construction");
+                let q = scene
+                    .model
+                    .mirror(scene.qv.0, skeleton::JointVector::Configuration)
+                    .expect("mirror checked at construction");
+                let v = scene
+                    .model
+                    .mirror(scene.qv.1, skeleton::JointVector::Tangent)
+                    .expect("mirror checked at construction");
                 forward_kinematics(scene.model, &mut self.mirror_data, &q, &v);
                 let w_all = m.units(&c.weakness);
                 let c_all = m.units(&c.contracture);
@@ -128,8 +177,17 @@ impl Observer {
             }
             _ => {
                 let weakness: Vec<f64> = domain.muscles.iter().map(|&m| c.weakness[m]).collect();
-                let contracture: Vec<f64> = domain.muscles.iter().map(|&m| c.contracture[m]).collect();
-                let view = View { capacity: scene.capacity, phi, t_hat, foothold, weakness: &weakness, contracture: &contracture, body: c.body.values };
+                let contracture: Vec<f64> =
+                    domain.muscles.iter().map(|&m| c.contracture[m]).collect();
+                let view = View {
+                    capacity: scene.capacity,
+                    phi,
+                    t_hat,
+                    foothold,
+                    weakness: &weakness,
+                    contracture: &contracture,
+                    body: c.body.values,
+                };
                 state_vector(scene.model, scene.data, &view, scene.gait, layout)
             }
         }

@@ -62,7 +62,14 @@ impl GaitTracker {
 
     /// The desired foothold of foot `left` after the other foot landed at `from`:
     /// one step (half a stride, `stride` in m) ahead, at the foot's own lateral position.
-    fn foothold_after(&self, model: &Model, data: &Data, from: DVec3, left: bool, stride: f64) -> DVec3 {
+    fn foothold_after(
+        &self,
+        model: &Model,
+        data: &Data,
+        from: DVec3,
+        left: bool,
+        stride: f64,
+    ) -> DVec3 {
         let lateral = self.foot_position(model, data, left).x;
         DVec3::new(lateral, 0.0, from.z + 0.5 * stride)
     }
@@ -107,7 +114,11 @@ impl GaitTracker {
             self.next_foothold = self.foothold_after(model, data, landed, !left, stride);
         }
         let foot = self.foot_position(model, data, left);
-        let in_contact = data.contact.bodies.iter().any(|b| b.body == self.foot(left) && b.points > 0);
+        let in_contact = data
+            .contact
+            .bodies
+            .iter()
+            .any(|b| b.body == self.foot(left) && b.points > 0);
         let mut foothold_error = foot - self.foothold_target;
         foothold_error.x = 0.0;
         if in_contact {
@@ -127,7 +138,13 @@ impl GaitTracker {
         } else {
             DVec3::ZERO
         };
-        RewardInputs { head_acceleration, head_angle, foothold_error, velocity_error, activation_sq }
+        RewardInputs {
+            head_acceleration,
+            head_angle,
+            foothold_error,
+            velocity_error,
+            activation_sq,
+        }
     }
 
     /// A fall or a tilt of the state of `data` (kinematics current), if any.
@@ -135,7 +152,10 @@ impl GaitTracker {
         let com = center_of_mass(model, data);
         let threshold = config.fall_height_ratio * self.start_com_height;
         if com.y < threshold {
-            return Some(Termination::Fall { com_height: com.y, threshold });
+            return Some(Termination::Fall {
+                com_height: com.y,
+                threshold,
+            });
         }
         let trunk = body_com(model, data, self.head) - body_com(model, data, 0);
         let angle = trunk.angle_between(DVec3::Y);

@@ -32,7 +32,10 @@ const RIGHT_UNITS: &[TestUnit] = &[
         lm: 0.9,
         lt: 0.15,
         pennation: 0.1,
-        points: &[("Pelvis", [-0.07, 0.99, 0.06]), ("FemurR", [-0.08, 0.80, 0.03])],
+        points: &[
+            ("Pelvis", [-0.07, 0.99, 0.06]),
+            ("FemurR", [-0.08, 0.80, 0.03]),
+        ],
     },
     // Crosses hip and knee; its third point lies near the knee and is blended Tibia/Femur.
     TestUnit {
@@ -41,7 +44,12 @@ const RIGHT_UNITS: &[TestUnit] = &[
         lm: 0.8,
         lt: 0.25,
         pennation: 0.2,
-        points: &[("Pelvis", [-0.07, 0.96, 0.07]), ("FemurR", [-0.085, 0.70, 0.06]), ("FemurR", [-0.088, 0.50, 0.05]), ("TibiaR", [-0.088, 0.42, 0.045])],
+        points: &[
+            ("Pelvis", [-0.07, 0.96, 0.07]),
+            ("FemurR", [-0.085, 0.70, 0.06]),
+            ("FemurR", [-0.088, 0.50, 0.05]),
+            ("TibiaR", [-0.088, 0.42, 0.045]),
+        ],
     },
     TestUnit {
         name: "R_Hamstring",
@@ -49,7 +57,10 @@ const RIGHT_UNITS: &[TestUnit] = &[
         lm: 0.7,
         lt: 0.35,
         pennation: 0.15,
-        points: &[("Pelvis", [-0.06, 0.92, -0.07]), ("TibiaR", [-0.095, 0.43, -0.035])],
+        points: &[
+            ("Pelvis", [-0.06, 0.92, -0.07]),
+            ("TibiaR", [-0.095, 0.43, -0.035]),
+        ],
     },
     // Knee and ankle, a rigid via point on the shank.
     TestUnit {
@@ -58,7 +69,11 @@ const RIGHT_UNITS: &[TestUnit] = &[
         lm: 0.5,
         lt: 0.5,
         pennation: 0.3,
-        points: &[("FemurR", [-0.09, 0.52, -0.04]), ("TibiaR", [-0.09, 0.30, -0.05]), ("TalusR", [-0.088, 0.045, -0.06])],
+        points: &[
+            ("FemurR", [-0.09, 0.52, -0.04]),
+            ("TibiaR", [-0.09, 0.30, -0.05]),
+            ("TalusR", [-0.088, 0.045, -0.06]),
+        ],
     },
     // Passively loaded at the zero pose ((1 − lt)/lm > 1).
     TestUnit {
@@ -67,7 +82,10 @@ const RIGHT_UNITS: &[TestUnit] = &[
         lm: 0.6,
         lt: 0.35,
         pennation: 0.4,
-        points: &[("TibiaR", [-0.09, 0.33, -0.03]), ("TalusR", [-0.088, 0.045, -0.06])],
+        points: &[
+            ("TibiaR", [-0.09, 0.33, -0.03]),
+            ("TalusR", [-0.088, 0.045, -0.06]),
+        ],
     },
     // Dorsiflexor with a blended via point at the ankle.
     TestUnit {
@@ -76,7 +94,11 @@ const RIGHT_UNITS: &[TestUnit] = &[
         lm: 0.7,
         lt: 0.3,
         pennation: 0.1,
-        points: &[("TibiaR", [-0.075, 0.33, 0.03]), ("TibiaR", [-0.08, 0.10, 0.05]), ("TalusR", [-0.085, 0.03, 0.12])],
+        points: &[
+            ("TibiaR", [-0.075, 0.33, 0.03]),
+            ("TibiaR", [-0.08, 0.10, 0.05]),
+            ("TalusR", [-0.085, 0.03, 0.12]),
+        ],
     },
     // Ankle and toe.
     TestUnit {
@@ -85,14 +107,48 @@ const RIGHT_UNITS: &[TestUnit] = &[
         lm: 0.6,
         lt: 0.4,
         pennation: 0.05,
-        points: &[("TibiaR", [-0.07, 0.25, 0.035]), ("TalusR", [-0.07, 0.04, 0.10]), ("FootThumbR", [-0.068, 0.02, 0.17])],
+        points: &[
+            ("TibiaR", [-0.07, 0.25, 0.035]),
+            ("TalusR", [-0.07, 0.04, 0.10]),
+            ("FootThumbR", [-0.068, 0.02, 0.17]),
+        ],
     },
     // Two ball joints of the trunk (Spine, Torso).
-    TestUnit { name: "R_Oblique", f_max: 600.0, lm: 1.0, lt: 0.1, pennation: 0.0, points: &[("Pelvis", [-0.10, 1.00, 0.05]), ("Torso", [-0.05, 1.22, 0.08])] },
+    TestUnit {
+        name: "R_Oblique",
+        f_max: 600.0,
+        lm: 1.0,
+        lt: 0.1,
+        pennation: 0.0,
+        points: &[
+            ("Pelvis", [-0.10, 1.00, 0.05]),
+            ("Torso", [-0.05, 1.22, 0.08]),
+        ],
+    },
     // Elbow (revolute about −x).
-    TestUnit { name: "R_Biceps", f_max: 500.0, lm: 0.8, lt: 0.2, pennation: 0.0, points: &[("ArmR", [-0.18, 1.33, 0.03]), ("ForeArmR", [-0.18, 1.00, 0.03])] },
+    TestUnit {
+        name: "R_Biceps",
+        f_max: 500.0,
+        lm: 0.8,
+        lt: 0.2,
+        pennation: 0.0,
+        points: &[
+            ("ArmR", [-0.18, 1.33, 0.03]),
+            ("ForeArmR", [-0.18, 1.00, 0.03]),
+        ],
+    },
     // Shoulder girdle and shoulder (two ball joints).
-    TestUnit { name: "R_Deltoid", f_max: 700.0, lm: 0.9, lt: 0.15, pennation: 0.25, points: &[("Torso", [-0.05, 1.35, 0.05]), ("ArmR", [-0.19, 1.30, 0.02])] },
+    TestUnit {
+        name: "R_Deltoid",
+        f_max: 700.0,
+        lm: 0.9,
+        lt: 0.15,
+        pennation: 0.25,
+        points: &[
+            ("Torso", [-0.05, 1.35, 0.05]),
+            ("ArmR", [-0.19, 1.30, 0.02]),
+        ],
+    },
 ];
 
 fn mirror_body(name: &str) -> String {
@@ -116,8 +172,21 @@ pub fn humanoid_specs() -> Vec<MuscleSpec> {
                     line: None,
                 })
                 .collect();
-            let name = if left { u.name.replacen("R_", "L_", 1) } else { u.name.to_string() };
-            out.push(MuscleSpec { name, f_max: u.f_max, lm: u.lm, lt: u.lt, pennation: u.pennation, type1_fraction: 0.5, waypoints, line: None });
+            let name = if left {
+                u.name.replacen("R_", "L_", 1)
+            } else {
+                u.name.to_string()
+            };
+            out.push(MuscleSpec {
+                name,
+                f_max: u.f_max,
+                lm: u.lm,
+                lt: u.lt,
+                pennation: u.pennation,
+                type1_fraction: 0.5,
+                waypoints,
+                line: None,
+            });
         }
     }
     out
@@ -126,7 +195,8 @@ pub fn humanoid_specs() -> Vec<MuscleSpec> {
 /// The built-in humanoid with the test muscles.
 pub fn humanoid(options: MuscleOptions) -> (Model, MuscleModel) {
     let skel = skeleton::builtin::humanoid();
-    let muscles = MuscleModel::new(&skel, &humanoid_specs(), options, "<test muscles>").expect("test muscles are valid");
+    let muscles = MuscleModel::new(&skel, &humanoid_specs(), options, "<test muscles>")
+        .expect("test muscles are valid");
     (skel, muscles)
 }
 
@@ -135,8 +205,13 @@ pub fn humanoid(options: MuscleOptions) -> (Model, MuscleModel) {
 pub fn gaitnet(options: MuscleOptions) -> (Model, MuscleModel) {
     let dir = gaitnet_dir();
     let (sk, mu) = (dir.join("skeleton_v11.xml"), dir.join("muscle_v6.xml"));
-    assert!(sk.exists() && mu.exists(), "{} is absent: this test needs the shared reference folder", dir.display());
-    let skel = skeleton::mass_xml::load_mass_skeleton(&sk, &Default::default()).expect("GaitNet skeleton loads");
+    assert!(
+        sk.exists() && mu.exists(),
+        "{} is absent: this test needs the shared reference folder",
+        dir.display()
+    );
+    let skel = skeleton::mass_xml::load_mass_skeleton(&sk, &Default::default())
+        .expect("GaitNet skeleton loads");
     let muscles = muscle_sim::load_mass_muscles(&mu, &skel, options).expect("GaitNet muscles load");
     (skel, muscles)
 }
@@ -151,7 +226,9 @@ pub fn lengths_at(skel: &Model, muscles: &MuscleModel, q: &[f64]) -> Vec<f64> {
         .iter()
         .map(|u| {
             let a = &muscles.anchors()[u.anchors.clone()];
-            a.windows(2).map(|w| (w[1].world(&sd.pose) - w[0].world(&sd.pose)).length()).sum()
+            a.windows(2)
+                .map(|w| (w[1].world(&sd.pose) - w[0].world(&sd.pose)).length())
+                .sum()
         })
         .collect()
 }

@@ -1,7 +1,9 @@
 //! Weakness and contracture.
 
 use super::common::*;
-use muscle_sim::{Condition, Coordination, ForceLaw, MuscleData, MuscleError, MuscleModel, MuscleOptions};
+use muscle_sim::{
+    Condition, Coordination, ForceLaw, MuscleData, MuscleError, MuscleModel, MuscleOptions,
+};
 use skeleton::{Model, model::quat_exp};
 
 /// The v-index of the right ankle's rotation about x (plantarflexion positive:
@@ -15,7 +17,13 @@ fn ankle_capacity(muscles: &MuscleModel, q: &[f64]) -> ([f64; 3], Vec<f64>) {
     let skel = muscles.skeleton();
     let k = ankle_dof(skel);
     let mut md = MuscleData::new(muscles);
-    coordinate(muscles, &mut md, q, &vec![0.0; skel.nv], &vec![0.0; muscles.len()]);
+    coordinate(
+        muscles,
+        &mut md,
+        q,
+        &vec![0.0; skel.nv],
+        &vec![0.0; muscles.len()],
+    );
     let c = Coordination::of(muscles, &md).unwrap();
     let entries = (0..muscles.len())
         .map(|m| {
@@ -30,19 +38,44 @@ fn check_weakness(muscles: &mut MuscleModel, expect: &[&str]) {
     let q = muscles.skeleton().neutral();
     let (healthy, entries) = ankle_capacity(muscles, &q);
     let plantarflexors: Vec<usize> = (0..muscles.len()).filter(|&m| entries[m] > 0.0).collect();
-    let names: Vec<&str> = plantarflexors.iter().map(|&m| muscles.units()[m].name.as_str()).collect();
+    let names: Vec<&str> = plantarflexors
+        .iter()
+        .map(|&m| muscles.units()[m].name.as_str())
+        .collect();
     for e in expect {
-        assert!(names.iter().any(|n| n.contains(e)), "{e} should plantarflex the right ankle (plantarflexors: {names:?})");
+        assert!(
+            names.iter().any(|n| n.contains(e)),
+            "{e} should plantarflex the right ankle (plantarflexors: {names:?})"
+        );
     }
     for &m in &plantarflexors {
-        muscles.set_condition(m, Condition { weakness: 0.05, contracture: 1.0 }).unwrap();
+        muscles
+            .set_condition(
+                m,
+                Condition {
+                    weakness: 0.05,
+                    contracture: 1.0,
+                },
+            )
+            .unwrap();
     }
     let (weak, _) = ankle_capacity(muscles, &q);
     assert!(healthy[1] > 0.0);
-    assert!((weak[1] - 0.05 * healthy[1]).abs() < 1e-12 * healthy[1], "max plantarflexion torque {} → {}", healthy[1], weak[1]);
+    assert!(
+        (weak[1] - 0.05 * healthy[1]).abs() < 1e-12 * healthy[1],
+        "max plantarflexion torque {} → {}",
+        healthy[1],
+        weak[1]
+    );
     // The dorsiflexion capacity (sum of the negative entries) is untouched.
     assert!((weak[0] - healthy[0]).abs() < 1e-12 * healthy[0].abs().max(1.0));
-    eprintln!("{}: max plantarflexion torque {:.1} → {:.2} N·m ({} plantarflexors)", muscles.source(), healthy[1], weak[1], plantarflexors.len());
+    eprintln!(
+        "{}: max plantarflexion torque {:.1} → {:.2} N·m ({} plantarflexors)",
+        muscles.source(),
+        healthy[1],
+        weak[1],
+        plantarflexors.len()
+    );
     for &m in &plantarflexors {
         muscles.set_condition(m, Condition::default()).unwrap();
     }
@@ -72,34 +105,69 @@ fn check_contracture(muscles: &mut MuscleModel) {
     let plantarflexors: Vec<usize> = (0..muscles.len()).filter(|&m| entries[m] > 0.0).collect();
     let passive = |muscles: &MuscleModel| {
         let mut md = MuscleData::new(muscles);
-        coordinate(muscles, &mut md, &q, &vec![0.0; skel.nv], &vec![0.0; muscles.len()]);
+        coordinate(
+            muscles,
+            &mut md,
+            &q,
+            &vec![0.0; skel.nv],
+            &vec![0.0; muscles.len()],
+        );
         let c = Coordination::of(muscles, &md).unwrap();
         let forces: Vec<f64> = md.fiber_states().iter().map(|s| s.passive_force).collect();
         (c.passive()[ankle_dof(&skel)], forces)
     };
     let (tau0, f0) = passive(muscles);
     for &m in &plantarflexors {
-        muscles.set_condition(m, Condition { weakness: 1.0, contracture: 0.8 }).unwrap();
+        muscles
+            .set_condition(
+                m,
+                Condition {
+                    weakness: 1.0,
+                    contracture: 0.8,
+                },
+            )
+            .unwrap();
         let u = &muscles.units()[m];
-        assert!((u.params().l_opt - 0.8 * u.l_opt).abs() < 1e-15 && (u.params().l_slack - 0.8 * u.l_slack).abs() < 1e-15);
+        assert!(
+            (u.params().l_opt - 0.8 * u.l_opt).abs() < 1e-15
+                && (u.params().l_slack - 0.8 * u.l_slack).abs() < 1e-15
+        );
     }
     let (tau1, f1) = passive(muscles);
     for m in 0..muscles.len() {
         if plantarflexors.contains(&m) {
-            assert!(f1[m] >= f0[m], "unit {}: passive force {} → {}", muscles.units()[m].name, f0[m], f1[m]);
+            assert!(
+                f1[m] >= f0[m],
+                "unit {}: passive force {} → {}",
+                muscles.units()[m].name,
+                f0[m],
+                f1[m]
+            );
         } else {
             assert_eq!(f1[m], f0[m]);
         }
     }
     assert!(plantarflexors.iter().any(|&m| f1[m] > f0[m]));
-    assert!(tau1 > tau0 + 1.0, "passive plantarflexion torque {tau0} → {tau1} N·m");
-    eprintln!("{}: passive plantarflexion torque at 0.25 rad dorsiflexion {tau0:.2} → {tau1:.2} N·m", muscles.source());
+    assert!(
+        tau1 > tau0 + 1.0,
+        "passive plantarflexion torque {tau0} → {tau1} N·m"
+    );
+    eprintln!(
+        "{}: passive plantarflexion torque at 0.25 rad dorsiflexion {tau0:.2} → {tau1:.2} N·m",
+        muscles.source()
+    );
 }
 
 #[test]
 fn contracture_raises_the_passive_torque() {
-    for law in [ForceLaw::default(), ForceLaw::Physiological(Default::default())] {
-        let (_, mut muscles) = humanoid(MuscleOptions { law, ..Default::default() });
+    for law in [
+        ForceLaw::default(),
+        ForceLaw::Physiological(Default::default()),
+    ] {
+        let (_, mut muscles) = humanoid(MuscleOptions {
+            law,
+            ..Default::default()
+        });
         check_contracture(&mut muscles);
     }
 }
@@ -107,8 +175,14 @@ fn contracture_raises_the_passive_torque() {
 #[test]
 #[ignore = "needs ../shared/anchors/gaitnet"]
 fn contracture_raises_the_passive_torque_on_gaitnet() {
-    for law in [ForceLaw::default(), ForceLaw::Physiological(Default::default())] {
-        let (_, mut muscles) = gaitnet(MuscleOptions { law, ..Default::default() });
+    for law in [
+        ForceLaw::default(),
+        ForceLaw::Physiological(Default::default()),
+    ] {
+        let (_, mut muscles) = gaitnet(MuscleOptions {
+            law,
+            ..Default::default()
+        });
         check_contracture(&mut muscles);
     }
 }
@@ -116,9 +190,26 @@ fn contracture_raises_the_passive_torque_on_gaitnet() {
 #[test]
 fn out_of_range_conditions_are_errors() {
     let (_, mut muscles) = humanoid(MuscleOptions::default());
-    for (w, c, param) in [(0.0, 1.0, "weakness"), (1.2, 1.0, "weakness"), (f64::NAN, 1.0, "weakness"), (0.5, 0.45, "contracture"), (0.5, 1.01, "contracture")] {
-        match muscles.set_condition(4, Condition { weakness: w, contracture: c }) {
-            Err(MuscleError::Condition { muscle, parameter, value, .. }) => {
+    for (w, c, param) in [
+        (0.0, 1.0, "weakness"),
+        (1.2, 1.0, "weakness"),
+        (f64::NAN, 1.0, "weakness"),
+        (0.5, 0.45, "contracture"),
+        (0.5, 1.01, "contracture"),
+    ] {
+        match muscles.set_condition(
+            4,
+            Condition {
+                weakness: w,
+                contracture: c,
+            },
+        ) {
+            Err(MuscleError::Condition {
+                muscle,
+                parameter,
+                value,
+                ..
+            }) => {
                 assert_eq!(muscle, "R_Soleus");
                 assert_eq!(parameter, param);
                 assert!(value == if param == "weakness" { w } else { c } || value.is_nan());
@@ -131,9 +222,23 @@ fn out_of_range_conditions_are_errors() {
     let mut weak = vec![0.5; m];
     weak[7] = -0.1;
     let err = muscles.set_conditions(&weak, &vec![1.0; m]).unwrap_err();
-    assert!(err.to_string().contains(&muscles.units()[7].name) && err.to_string().contains("-0.1"), "{err}");
+    assert!(
+        err.to_string().contains(&muscles.units()[7].name) && err.to_string().contains("-0.1"),
+        "{err}"
+    );
     // Nothing was applied.
-    assert!(muscles.units().iter().all(|u| u.condition() == Condition::default()));
-    assert!(matches!(muscles.set_conditions(&weak[1..], &vec![1.0; m]), Err(MuscleError::Shape { .. })));
-    assert!(matches!(muscles.set_condition(999, Condition::default()), Err(MuscleError::Usage(_))));
+    assert!(
+        muscles
+            .units()
+            .iter()
+            .all(|u| u.condition() == Condition::default())
+    );
+    assert!(matches!(
+        muscles.set_conditions(&weak[1..], &vec![1.0; m]),
+        Err(MuscleError::Shape { .. })
+    ));
+    assert!(matches!(
+        muscles.set_condition(999, Condition::default()),
+        Err(MuscleError::Usage(_))
+    ));
 }

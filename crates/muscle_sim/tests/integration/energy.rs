@@ -1,12 +1,19 @@
 //! Bhargava et al. (2004) metabolic rate and the effort Σa².
 
 use glam::DVec3;
-use muscle_sim::{Bhargava2004, EnergyRate, ForceLaw, MuscleData, MuscleModel, MuscleOptions, MuscleSpec, WaypointSpec};
+use muscle_sim::{
+    Bhargava2004, EnergyRate, ForceLaw, MuscleData, MuscleModel, MuscleOptions, MuscleSpec,
+    WaypointSpec,
+};
 
 /// One hip unit whose fibre is at its optimal length at the zero pose (lm = 1 − lt).
 fn single_unit(law: ForceLaw) -> MuscleModel {
     let skel = skeleton::builtin::humanoid();
-    let wp = |body: &str, p: [f64; 3]| WaypointSpec { body: body.into(), position: DVec3::from_array(p), line: None };
+    let wp = |body: &str, p: [f64; 3]| WaypointSpec {
+        body: body.into(),
+        position: DVec3::from_array(p),
+        line: None,
+    };
     let spec = MuscleSpec {
         name: "R_Iliacus".into(),
         f_max: 1000.0,
@@ -14,10 +21,22 @@ fn single_unit(law: ForceLaw) -> MuscleModel {
         lt: 0.2,
         pennation: 0.0,
         type1_fraction: 0.5,
-        waypoints: vec![wp("Pelvis", [-0.07, 0.99, 0.06]), wp("FemurR", [-0.08, 0.80, 0.03])],
+        waypoints: vec![
+            wp("Pelvis", [-0.07, 0.99, 0.06]),
+            wp("FemurR", [-0.08, 0.80, 0.03]),
+        ],
         line: None,
     };
-    MuscleModel::new(&skel, &[spec], MuscleOptions { law, ..Default::default() }, "<energy test>").unwrap()
+    MuscleModel::new(
+        &skel,
+        &[spec],
+        MuscleOptions {
+            law,
+            ..Default::default()
+        },
+        "<energy test>",
+    )
+    .unwrap()
 }
 
 fn rates(muscles: &MuscleModel, v: &[f64], a: f64, u: Option<f64>) -> (EnergyRate, MuscleData) {
@@ -27,7 +46,9 @@ fn rates(muscles: &MuscleModel, v: &[f64], a: f64, u: Option<f64>) -> (EnergyRat
     muscle_sim::update(muscles, &mut md, &mut sd, &skel.neutral(), v, &[a]).unwrap();
     let mut out = [EnergyRate::default()];
     let ex = u.map(|x| [x]);
-    let total = Bhargava2004::default().rates(muscles, &md, ex.as_ref().map(|x| x.as_slice()), &mut out).unwrap();
+    let total = Bhargava2004::default()
+        .rates(muscles, &md, ex.as_ref().map(|x| x.as_slice()), &mut out)
+        .unwrap();
     assert!((total - out[0].total()).abs() < 1e-12);
     (out[0], md)
 }
@@ -55,10 +76,17 @@ fn bhargava_rates_at_published_operating_points() {
     v[k] = -2.0;
     let (e, md) = rates(&muscles, &v, 0.6, Some(0.8));
     let s = md.fiber_states()[0];
-    assert!(s.fiber_velocity < 0.0, "the unit must shorten, v = {}", s.fiber_velocity);
+    assert!(
+        s.fiber_velocity < 0.0,
+        "the unit must shorten, v = {}",
+        s.fiber_velocity
+    );
     let f_iso = 0.6 * s.f_l * 1000.0;
     let f = f_iso * s.f_v + s.f_p * 1000.0;
-    assert!((e.shortening - (-(0.16 * f_iso + 0.18 * f) * s.fiber_velocity)).abs() < 1e-9 && e.shortening > 0.0);
+    assert!(
+        (e.shortening - (-(0.16 * f_iso + 0.18 * f) * s.fiber_velocity)).abs() < 1e-9
+            && e.shortening > 0.0
+    );
     assert!((e.work - (-f_iso * s.f_v * s.fiber_velocity)).abs() < 1e-9 && e.work > 0.0);
     let slow = 0.5 * (0.8 * std::f64::consts::FRAC_PI_2).sin();
     let fast = 0.5 * (1.0 - (0.8 * std::f64::consts::FRAC_PI_2).cos());

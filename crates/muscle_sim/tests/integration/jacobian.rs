@@ -16,7 +16,10 @@ fn fd_moment_arms(skel: &Model, muscles: &MuscleModel, q: &[f64], eps: f64) -> V
         e[k] = 1.0;
         skeleton::integrate(skel, q, &e, eps, &mut qp);
         skeleton::integrate(skel, q, &e, -eps, &mut qm);
-        let (lp, lm) = (lengths_at(skel, muscles, &qp), lengths_at(skel, muscles, &qm));
+        let (lp, lm) = (
+            lengths_at(skel, muscles, &qp),
+            lengths_at(skel, muscles, &qm),
+        );
         for m in 0..muscles.len() {
             out[m][k] = -(lp[m] - lm[m]) / (2.0 * eps);
         }
@@ -71,7 +74,9 @@ fn check_model(skel: &Model, muscles: &MuscleModel, poses: usize, seed: u64) -> 
         for m in 0..muscles.len() {
             let r = full_moment_arms(muscles, &md, m);
             let unit = &muscles.units()[m];
-            let has_blend = muscles.anchors()[unit.anchors.clone()].iter().any(|a| a.blend.is_some());
+            let has_blend = muscles.anchors()[unit.anchors.clone()]
+                .iter()
+                .any(|a| a.blend.is_some());
             if blended || !has_blend {
                 let scale = max_abs(&fd[m]).max(max_abs(&r));
                 for k in 0..skel.nv {
@@ -88,7 +93,13 @@ fn check_model(skel: &Model, muscles: &MuscleModel, poses: usize, seed: u64) -> 
                 // DoFs outside the related set do not change the length.
                 let related = muscles.related_dofs(m);
                 for k in (0..skel.nv).filter(|k| !related.contains(k)) {
-                    assert!(fd[m][k].abs() < 1e-8, "unit {} DoF {} not related but ∂L/∂q = {}", unit.name, skel.dof_name(k), fd[m][k]);
+                    assert!(
+                        fd[m][k].abs() < 1e-8,
+                        "unit {} DoF {} not related but ∂L/∂q = {}",
+                        unit.name,
+                        skel.dof_name(k),
+                        fd[m][k]
+                    );
                 }
                 n_fd += 1;
             }
@@ -120,12 +131,19 @@ fn check_model(skel: &Model, muscles: &MuscleModel, poses: usize, seed: u64) -> 
         let mut qm = vec![0.0; skel.nq];
         skeleton::integrate(skel, &q, &v, eps, &mut qp);
         skeleton::integrate(skel, &q, &v, -eps, &mut qm);
-        let (lp, lm) = (lengths_at(skel, muscles, &qp), lengths_at(skel, muscles, &qm));
+        let (lp, lm) = (
+            lengths_at(skel, muscles, &qp),
+            lengths_at(skel, muscles, &qm),
+        );
         let l0 = lengths_at(skel, muscles, &q);
         for m in 0..muscles.len() {
             let fd_vel = (lp[m] - lm[m]) / (2.0 * eps);
             let vel = md.velocities()[m];
-            assert!((vel - fd_vel).abs() <= 1e-6 * fd_vel.abs().max(1e-3), "unit {}: L̇ {vel} vs {fd_vel}", muscles.units()[m].name);
+            assert!(
+                (vel - fd_vel).abs() <= 1e-6 * fd_vel.abs().max(1e-3),
+                "unit {}: L̇ {vel} vs {fd_vel}",
+                muscles.units()[m].name
+            );
             assert!((md.lengths()[m] - l0[m]).abs() < 1e-13);
         }
     }
@@ -135,9 +153,19 @@ fn check_model(skel: &Model, muscles: &MuscleModel, poses: usize, seed: u64) -> 
 #[test]
 fn jc_matches_length_gradient_on_test_muscles() {
     for mode in [ViaPointForces::Blended, ViaPointForces::PrimaryBody] {
-        let (skel, muscles) = humanoid(MuscleOptions { via_point_forces: mode, ..Default::default() });
-        let blends = muscles.anchors().iter().filter(|a| a.blend.is_some()).count();
-        assert_eq!(blends, 6, "three blended via points per side (knee, ankle, toe)");
+        let (skel, muscles) = humanoid(MuscleOptions {
+            via_point_forces: mode,
+            ..Default::default()
+        });
+        let blends = muscles
+            .anchors()
+            .iter()
+            .filter(|a| a.blend.is_some())
+            .count();
+        assert_eq!(
+            blends, 6,
+            "three blended via points per side (knee, ankle, toe)"
+        );
         let (n_fd, n_ref) = check_model(&skel, &muscles, 6, 11);
         match mode {
             ViaPointForces::Blended => assert_eq!(n_fd, 6 * muscles.len()),
@@ -153,9 +181,14 @@ fn jc_matches_length_gradient_on_test_muscles() {
 #[ignore = "needs ../shared/anchors/gaitnet"]
 fn jc_matches_length_gradient_on_gaitnet() {
     for mode in [ViaPointForces::Blended, ViaPointForces::PrimaryBody] {
-        let (skel, muscles) = gaitnet(MuscleOptions { via_point_forces: mode, ..Default::default() });
+        let (skel, muscles) = gaitnet(MuscleOptions {
+            via_point_forces: mode,
+            ..Default::default()
+        });
         let (n_fd, n_ref) = check_model(&skel, &muscles, 2, 5);
-        eprintln!("GaitNet {mode:?}: {n_fd} unit checks against finite differences, {n_ref} against the dense reference");
+        eprintln!(
+            "GaitNet {mode:?}: {n_fd} unit checks against finite differences, {n_ref} against the dense reference"
+        );
         assert!(n_fd > 0);
     }
 }

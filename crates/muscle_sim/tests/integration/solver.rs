@@ -2,7 +2,9 @@
 //! independent projected-gradient solver, warm starts.
 
 use super::common::*;
-use muscle_sim::{Coordination, MuscleData, MuscleError, MuscleModel, MuscleOptions, SolveReport, SolverOptions};
+use muscle_sim::{
+    Coordination, MuscleData, MuscleError, MuscleModel, MuscleOptions, SolveReport, SolverOptions,
+};
 use skeleton::{Model, SplitMix64};
 
 /// The dense problem: J (n × M row-major), b = τ_des − F^p on the actuated DoFs.
@@ -12,7 +14,9 @@ fn dense_problem(muscles: &MuscleModel, md: &MuscleData, tau_des: &[f64]) -> (Ve
     let mut j = vec![0.0; n * m];
     c.dense_actuated(&mut j).unwrap();
     let root = muscles.root_dofs();
-    let b = (0..n).map(|k| tau_des[root + k] - c.passive()[root + k]).collect();
+    let b = (0..n)
+        .map(|k| tau_des[root + k] - c.passive()[root + k])
+        .collect();
     (j, b)
 }
 
@@ -21,10 +25,16 @@ fn dense_problem(muscles: &MuscleModel, md: &MuscleData, tau_des: &[f64]) -> (Ve
 /// to the size of the gradient's terms (1 + ‖J_m‖ ‖r‖ / (‖J_m‖² + w)).
 fn assert_kkt(j: &[f64], b: &[f64], w: f64, a: &[f64], tol: f64) {
     let (n, m) = (b.len(), a.len());
-    let r: Vec<f64> = (0..n).map(|k| (0..m).map(|i| j[k * m + i] * a[i]).sum::<f64>() - b[k]).collect();
+    let r: Vec<f64> = (0..n)
+        .map(|k| (0..m).map(|i| j[k * m + i] * a[i]).sum::<f64>() - b[k])
+        .collect();
     let r_norm = r.iter().map(|x| x * x).sum::<f64>().sqrt();
     for i in 0..m {
-        assert!((0.0..=1.0).contains(&a[i]), "a[{i}] = {} outside the box", a[i]);
+        assert!(
+            (0.0..=1.0).contains(&a[i]),
+            "a[{i}] = {} outside the box",
+            a[i]
+        );
         let norm2: f64 = (0..n).map(|k| j[k * m + i] * j[k * m + i]).sum();
         let t = tol * (1.0 + norm2.sqrt() * r_norm / (norm2 + w));
         let g = ((0..n).map(|k| j[k * m + i] * r[k]).sum::<f64>() + w * a[i]) / (norm2 + w);
@@ -33,7 +43,11 @@ fn assert_kkt(j: &[f64], b: &[f64], w: f64, a: &[f64], tol: f64) {
         } else if a[i] == 1.0 {
             assert!(g <= t, "a[{i}] = 1 but the gradient {g} points inside");
         } else {
-            assert!(g.abs() <= t, "a[{i}] = {} free but the gradient is {g}", a[i]);
+            assert!(
+                g.abs() <= t,
+                "a[{i}] = {} free but the gradient is {g}",
+                a[i]
+            );
         }
     }
 }
@@ -42,15 +56,23 @@ fn assert_kkt(j: &[f64], b: &[f64], w: f64, a: &[f64], tol: f64) {
 fn reference_solution(j: &[f64], b: &[f64], w: f64, m: usize) -> Vec<f64> {
     let n = b.len();
     let grad = |a: &[f64]| -> Vec<f64> {
-        let r: Vec<f64> = (0..n).map(|k| (0..m).map(|i| j[k * m + i] * a[i]).sum::<f64>() - b[k]).collect();
-        (0..m).map(|i| (0..n).map(|k| j[k * m + i] * r[k]).sum::<f64>() + w * a[i]).collect()
+        let r: Vec<f64> = (0..n)
+            .map(|k| (0..m).map(|i| j[k * m + i] * a[i]).sum::<f64>() - b[k])
+            .collect();
+        (0..m)
+            .map(|i| (0..n).map(|k| j[k * m + i] * r[k]).sum::<f64>() + w * a[i])
+            .collect()
     };
     // Lipschitz constant by power iteration on JᵀJ + wI.
     let mut x = vec![1.0; m];
     let mut lip = 1.0;
     for _ in 0..200 {
-        let jx: Vec<f64> = (0..n).map(|k| (0..m).map(|i| j[k * m + i] * x[i]).sum()).collect();
-        let y: Vec<f64> = (0..m).map(|i| (0..n).map(|k| j[k * m + i] * jx[k]).sum::<f64>() + w * x[i]).collect();
+        let jx: Vec<f64> = (0..n)
+            .map(|k| (0..m).map(|i| j[k * m + i] * x[i]).sum())
+            .collect();
+        let y: Vec<f64> = (0..m)
+            .map(|i| (0..n).map(|k| j[k * m + i] * jx[k]).sum::<f64>() + w * x[i])
+            .collect();
         lip = y.iter().map(|v| v * v).sum::<f64>().sqrt();
         x = y.iter().map(|v| v / lip).collect();
     }
@@ -61,21 +83,33 @@ fn reference_solution(j: &[f64], b: &[f64], w: f64, m: usize) -> Vec<f64> {
     let mut y = a.clone();
     for _ in 0..200_000 {
         let g = grad(&y);
-        let next: Vec<f64> = (0..m).map(|i| (y[i] - g[i] / lip).clamp(0.0, 1.0)).collect();
+        let next: Vec<f64> = (0..m)
+            .map(|i| (y[i] - g[i] / lip).clamp(0.0, 1.0))
+            .collect();
         y = (0..m).map(|i| next[i] + beta * (next[i] - a[i])).collect();
         a = next;
     }
     a
 }
 
-fn run(muscles: &MuscleModel, md: &mut MuscleData, tau: &[f64], opts: &SolverOptions) -> SolveReport {
+fn run(
+    muscles: &MuscleModel,
+    md: &mut MuscleData,
+    tau: &[f64],
+    opts: &SolverOptions,
+) -> SolveReport {
     let r = muscle_sim::solve(muscles, md, tau, opts).unwrap();
     assert!(r.converged, "{r:?}");
     r
 }
 
 /// τ_des = J^c a_true + F^p (feasible) and a torque three times beyond the capacity (infeasible).
-fn instances(skel: &Model, muscles: &MuscleModel, md: &mut MuscleData, rng: &mut SplitMix64) -> Vec<(Vec<f64>, bool)> {
+fn instances(
+    skel: &Model,
+    muscles: &MuscleModel,
+    md: &mut MuscleData,
+    rng: &mut SplitMix64,
+) -> Vec<(Vec<f64>, bool)> {
     let q = skeleton::random_configuration(skel, rng, 0.5);
     let v = skeleton::random_vector(rng, skel.nv, 0.5);
     let a = activations(rng, muscles.len(), 0.0, 0.5);
@@ -87,7 +121,12 @@ fn instances(skel: &Model, muscles: &MuscleModel, md: &mut MuscleData, rng: &mut
     let root = muscles.root_dofs();
     let mut infeasible = vec![0.0; skel.nv];
     for (k, s) in c.s_joint().iter().enumerate() {
-        infeasible[root + k] = 3.0 * if rng.uniform(0.0, 1.0) < 0.5 { s[0] } else { s[1] } + s[2];
+        infeasible[root + k] =
+            3.0 * if rng.uniform(0.0, 1.0) < 0.5 {
+                s[0]
+            } else {
+                s[1]
+            } + s[2];
     }
     vec![(feasible, true), (infeasible, false)]
 }
@@ -108,39 +147,78 @@ fn check_model(skel: &Model, muscles: &MuscleModel, seed: u64, with_reference: b
             // The reported residual is the true one.
             let n = b.len();
             let m = a.len();
-            let res = (0..n).map(|k| ((0..m).map(|i| j[k * m + i] * a[i]).sum::<f64>() - b[k]).powi(2)).sum::<f64>().sqrt();
-            assert!((res - r.residual_torque).abs() <= 1e-9 * res.max(1.0), "{res} vs {}", r.residual_torque);
+            let res = (0..n)
+                .map(|k| ((0..m).map(|i| j[k * m + i] * a[i]).sum::<f64>() - b[k]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            assert!(
+                (res - r.residual_torque).abs() <= 1e-9 * res.max(1.0),
+                "{res} vs {}",
+                r.residual_torque
+            );
             // The primal method alone reaches the same minimiser.
             let solution = md.coordination_solution().to_vec();
             md.reset_warm_start();
-            let primal = run(muscles, &mut md, &tau, &SolverOptions { block_pivoting: false, ..opts });
+            let primal = run(
+                muscles,
+                &mut md,
+                &tau,
+                &SolverOptions {
+                    block_pivoting: false,
+                    ..opts
+                },
+            );
             assert_eq!(primal.pivoting_iterations, 0);
             for (x, y) in solution.iter().zip(md.coordination_solution()) {
-                assert!((x - y).abs() < 1e-8, "with and without block pivoting: {x} vs {y}");
+                assert!(
+                    (x - y).abs() < 1e-8,
+                    "with and without block pivoting: {x} vs {y}"
+                );
             }
             phases[usize::from(r.iterations > r.pivoting_iterations)] += 1;
             let bnorm = b.iter().map(|x| x * x).sum::<f64>().sqrt();
             if feasible {
-                eprintln!("feasible instance: residual {:.3e} of ‖b‖ = {bnorm:.1} N·m, {} iterations", r.residual_torque / bnorm, r.iterations);
-                assert!(r.residual_torque < 5e-3 * bnorm, "feasible instance left {} of {bnorm} N·m", r.residual_torque);
+                eprintln!(
+                    "feasible instance: residual {:.3e} of ‖b‖ = {bnorm:.1} N·m, {} iterations",
+                    r.residual_torque / bnorm,
+                    r.iterations
+                );
+                assert!(
+                    r.residual_torque < 5e-3 * bnorm,
+                    "feasible instance left {} of {bnorm} N·m",
+                    r.residual_torque
+                );
             } else {
-                assert!(r.at_upper > 0 && r.residual_torque > 0.1 * bnorm, "infeasible instance: {r:?}");
+                assert!(
+                    r.at_upper > 0 && r.residual_torque > 0.1 * bnorm,
+                    "infeasible instance: {r:?}"
+                );
             }
             if with_reference {
                 // A stronger regularisation keeps the first-order reference fast; same problem otherwise.
-                let opts = SolverOptions { regularization: 1e-2, ..Default::default() };
+                let opts = SolverOptions {
+                    regularization: 1e-2,
+                    ..Default::default()
+                };
                 md.reset_warm_start();
                 let r = run(muscles, &mut md, &tau, &opts);
                 let reference = reference_solution(&j, &b, r.regularization, m);
                 for i in 0..m {
                     let ai = md.coordination_solution()[i];
-                    assert!((ai - reference[i]).abs() < 1e-7, "unit {i}: {ai} vs reference {}", reference[i]);
+                    assert!(
+                        (ai - reference[i]).abs() < 1e-7,
+                        "unit {i}: {ai} vs reference {}",
+                        reference[i]
+                    );
                 }
             }
         }
     }
     // Both paths of the solver were taken.
-    assert!(phases[0] > 0 && phases[1] > 0, "solves ending in block pivoting / going on to the primal method: {phases:?}");
+    assert!(
+        phases[0] > 0 && phases[1] > 0,
+        "solves ending in block pivoting / going on to the primal method: {phases:?}"
+    );
 }
 
 #[test]
@@ -174,16 +252,29 @@ fn warm_vs_cold(skel: &Model, muscles: &MuscleModel, seed: u64) -> (usize, usize
         coordinate(muscles, &mut cold_md, &q, &v, &a);
         coordinate(muscles, &mut warm_md, &q, &v, &a);
         let mut tau = vec![0.0; skel.nv];
-        let a_t: Vec<f64> = a_true.iter().map(|x| (x + 0.01 * step as f64).min(1.0)).collect();
-        Coordination::of(muscles, &cold_md).unwrap().torque(&a_t, &mut tau).unwrap();
+        let a_t: Vec<f64> = a_true
+            .iter()
+            .map(|x| (x + 0.01 * step as f64).min(1.0))
+            .collect();
+        Coordination::of(muscles, &cold_md)
+            .unwrap()
+            .torque(&a_t, &mut tau)
+            .unwrap();
         // Partly beyond the capacity, so that bounds are active.
         tau.iter_mut().for_each(|t| *t *= 1.5);
         cold_md.reset_warm_start();
         let cold = run(muscles, &mut cold_md, &tau, &SolverOptions::default());
         let warm = run(muscles, &mut warm_md, &tau, &SolverOptions::default());
         assert!(!cold.warm_started && warm.warm_started == (step > 0));
-        for (x, y) in warm_md.coordination_solution().iter().zip(cold_md.coordination_solution()) {
-            assert!((x - y).abs() < 1e-8, "warm and cold solutions differ: {x} vs {y}");
+        for (x, y) in warm_md
+            .coordination_solution()
+            .iter()
+            .zip(cold_md.coordination_solution())
+        {
+            assert!(
+                (x - y).abs() < 1e-8,
+                "warm and cold solutions differ: {x} vs {y}"
+            );
         }
         if step > 0 {
             cold_total += cold.iterations;
@@ -215,14 +306,29 @@ fn solve_rejects_bad_calls() {
     let (skel, muscles) = humanoid(MuscleOptions::default());
     let mut md = MuscleData::new(&muscles);
     let tau = vec![0.0; skel.nv];
-    assert!(matches!(muscle_sim::solve(&muscles, &mut md, &tau, &SolverOptions::default()), Err(MuscleError::Usage(_))));
+    assert!(matches!(
+        muscle_sim::solve(&muscles, &mut md, &tau, &SolverOptions::default()),
+        Err(MuscleError::Usage(_))
+    ));
     let q = skel.neutral();
     let v = vec![0.0; skel.nv];
     coordinate(&muscles, &mut md, &q, &v, &vec![0.0; muscles.len()]);
-    assert!(matches!(muscle_sim::solve(&muscles, &mut md, &tau[1..], &SolverOptions::default()), Err(MuscleError::Shape { .. })));
+    assert!(matches!(
+        muscle_sim::solve(&muscles, &mut md, &tau[1..], &SolverOptions::default()),
+        Err(MuscleError::Shape { .. })
+    ));
     let mut bad = tau.clone();
     bad[10] = f64::NAN;
-    assert!(matches!(muscle_sim::solve(&muscles, &mut md, &bad, &SolverOptions::default()), Err(MuscleError::Value { index: 10, .. })));
-    let opts = SolverOptions { regularization: 0.0, ..Default::default() };
-    assert!(matches!(muscle_sim::solve(&muscles, &mut md, &tau, &opts), Err(MuscleError::Usage(_))));
+    assert!(matches!(
+        muscle_sim::solve(&muscles, &mut md, &bad, &SolverOptions::default()),
+        Err(MuscleError::Value { index: 10, .. })
+    ));
+    let opts = SolverOptions {
+        regularization: 0.0,
+        ..Default::default()
+    };
+    assert!(matches!(
+        muscle_sim::solve(&muscles, &mut md, &tau, &opts),
+        Err(MuscleError::Usage(_))
+    ));
 }
