@@ -17,7 +17,7 @@
 //!    ([`CYCLE_PASSIVE_BOUND_NM_PER_KG`]).
 //!
 //! Beyond the range of motion the skeleton's joint-limit springs resist
-//! (one-sided, 1000 N·m/rad; README, "Joint limits"); the muscles' passive
+//! (one-sided, 1000 N·m/rad; `docs/design.md`, "Joint limits"); the muscles' passive
 //! force is capped at 1.5 l_opt ([`crate::generator::physiological_law`]).
 //! Anderson et al. 2007's passive joint-torque terms are not modelled.
 //!
