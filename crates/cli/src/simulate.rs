@@ -172,20 +172,25 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         ),
         None => println!("controller: zero action (the reference tracked by stable PD)"),
     }
-    let mut cascade = match &policy {
-        Some(p) => Some(csn_runtime::manifest::load_csn(
+    let coordination = match coordinator {
+        Coordinator::ExactQp => csn_runtime::Coordination::ExactQp,
+        Coordinator::Network => csn_runtime::Coordination::Network,
+    };
+    let muscle_model = (actuation == Actuation::Muscles).then_some(&anatomy.muscles);
+    let mut controller = match &policy {
+        Some(p) => Some(csn_runtime::Controller::load(
             p,
             &model,
-            &unit_names,
+            muscle_model,
+            coordination,
             args.onnx_threads,
         )?),
+        None if coordinator == Coordinator::Network => {
+            return Err("--coordinator network needs a policy manifest whose networks list muscle networks (field `muscle`)".into());
+        }
         None => None,
     };
-    let muscle_networks = match (coordinator, &policy) {
-        (Coordinator::ExactQp, _) => None,
-        (Coordinator::Network, None) => return Err("--coordinator network needs a policy manifest whose networks list muscle networks (field `muscle`)".into()),
-        (Coordinator::Network, Some(p)) => Some(csn_runtime::manifest::load_muscle_networks(p, &anatomy.muscles, args.onnx_threads)?),
-    };
+    let muscle_networks = controller.as_mut().and_then(|c| c.muscle_networks.take());
     let held = motion::reference_gait::hinges_held_at_neutral(&model).unwrap_or_default();
     if !held.is_empty() {
         println!(
@@ -232,8 +237,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
             end = RunEnd::Interrupted;
             break;
         }
-        let step = match &mut cascade {
-            Some(c) => env.step_csn(&mut c.csn, &c.domains).map(|(out, _)| out),
+        let step = match &mut controller {
+            Some(c) => env
+                .step_csn(&mut c.cascade.csn, &c.cascade.domains)
+                .map(|(out, _)| out),
             None => env.step(&zero),
         };
         let out = match step {

@@ -16,8 +16,10 @@
 use crate::interrupt::StopFlag;
 use anatomy::scaling::BODY_PARAMETERS;
 use clap::Args;
-use csn_runtime::manifest::LoadedCsn;
-use csn_runtime::{Actuation, Conditions, Coordinator, Domain, Env, EnvConfig, Termination};
+use csn_runtime::{
+    Actuation, Conditions, Controller, Coordination, Coordinator, Domain, Env, EnvConfig,
+    Termination,
+};
 use serde_json::{Value, json};
 use skeleton::SplitMix64;
 use std::collections::BTreeMap;
@@ -114,7 +116,7 @@ struct Rig {
     anatomy: anatomy::Anatomy,
     qp: Env,
     network: Env,
-    controller: LoadedCsn,
+    controller: Controller,
 }
 
 impl Rig {
@@ -126,8 +128,17 @@ impl Rig {
             .iter()
             .map(|u| u.name.clone())
             .collect();
-        let controller = csn_runtime::manifest::load_csn(manifest, &anatomy.skeleton, &units, 1)?;
-        let networks = csn_runtime::manifest::load_muscle_networks(manifest, &anatomy.muscles, 1)?;
+        let mut controller = Controller::load(
+            manifest,
+            &anatomy.skeleton,
+            Some(&anatomy.muscles),
+            Coordination::Network,
+            1,
+        )?;
+        let networks = controller
+            .muscle_networks
+            .take()
+            .ok_or("the network coordination loaded no muscle networks")?;
         let env = |anatomy, coordinator| {
             let cfg = EnvConfig {
                 actuation: Actuation::Muscles,
@@ -198,7 +209,10 @@ impl Rig {
                 episode.ending = Ending::new("interrupted", "");
                 break;
             }
-            let out = match env.step_csn(&mut self.controller.csn, &self.controller.domains) {
+            let out = match env.step_csn(
+                &mut self.controller.cascade.csn,
+                &self.controller.cascade.domains,
+            ) {
                 Ok((out, _)) => out,
                 Err(e) => {
                     episode.ending = Ending::new("error", e.to_string());

@@ -41,6 +41,7 @@
 
 pub mod conditions;
 pub mod config;
+pub mod controller;
 pub mod coordination_log;
 pub mod csn;
 pub mod data;
@@ -59,6 +60,7 @@ pub mod target;
 
 pub use conditions::{Conditions, Domain, Range, Sampling};
 pub use config::{Actuation, Coordinator, EnvConfig, PdTargetVelocity, TorqueCapacity};
+pub use controller::{Controller, Coordination};
 pub use coordination_log::CoordinationSample;
 pub use csn::{Csn, CsnError, Decision, Network, Node};
 pub use env::{Env, EnvError, QpEffort, StepOutcome, Termination};

@@ -218,7 +218,7 @@ impl EnvBatch {
                     let cascade = match &config.cascade {
                         None => None,
                         Some(c) => Some(
-                            Self::cascade(&env, c, &domain, &unit_names)
+                            Self::cascade(&env, c, &domain, &anatomy.muscles)
                                 .map_err(|e| env_err(i, e))?,
                         ),
                     };
@@ -261,9 +261,16 @@ impl EnvBatch {
         env: &Env,
         c: &crate::batch_config::CascadeConfig,
         domain: &Domain,
-        unit_names: &[String],
+        muscles: &MuscleModel,
     ) -> Result<Cascade, String> {
-        let loaded = csn_runtime::manifest::load_csn(&c.manifest, env.model(), unit_names, 1)?;
+        let controller = csn_runtime::Controller::load(
+            &c.manifest,
+            env.model(),
+            Some(muscles),
+            csn_runtime::Coordination::ExactQp,
+            1,
+        )?;
+        let loaded = controller.cascade;
         let frozen: Vec<String> = loaded.csn.nodes().iter().map(|n| n.name.clone()).collect();
         let children = c
             .children

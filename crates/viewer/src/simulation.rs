@@ -8,12 +8,10 @@
 
 use crate::snapshot::{BodyPose, ContactForce, JointTorque, MusclePath, Rewards, Snapshot, Sole};
 use anatomy::{Anatomy, BODY_PARAMETERS};
-use csn_runtime::manifest::{
-    LoadedCsn, lists_muscle_networks, load_csn, load_muscle_networks, shipped_policy,
-};
+use csn_runtime::manifest::shipped_policy;
 use csn_runtime::{
-    Actuation, Conditions, Coordinator, Domain, Env, EnvConfig, MuscleNetworks, PhaseClock,
-    StepOutcome,
+    Actuation, Conditions, Controller, Coordination, Coordinator, Domain, Env, EnvConfig,
+    MuscleNetworks, PhaseClock, StepOutcome,
 };
 use gait_analysis::angles::ClinicalRig;
 use gait_analysis::norms::Norms;
@@ -87,7 +85,7 @@ pub struct Simulation {
     anatomy: Anatomy,
     conditions: Conditions,
     conditions_version: u64,
-    policy: Option<(String, LoadedCsn)>,
+    policy: Option<Controller>,
     drive: Drive,
     actuation: Actuation,
     rig: Rig,
@@ -298,9 +296,10 @@ impl Simulation {
     pub fn set_actuation(&mut self, actuation: Actuation) -> Result<(), String> {
         if actuation != self.actuation {
             let shipped = shipped_policy(actuation);
-            let users_policy = self.policy.as_ref().is_some_and(|(p, _)| {
-                shipped_policy(self.actuation).is_none_or(|s| Path::new(p) != s)
-            });
+            let users_policy = self
+                .policy
+                .as_ref()
+                .is_some_and(|c| shipped_policy(self.actuation).is_none_or(|s| c.manifest != s));
             self.actuation = actuation;
             if let (false, Some(shipped)) = (users_policy, &shipped) {
                 return self.load_policy(shipped);
@@ -336,9 +335,7 @@ impl Simulation {
 
     /// Loads a CSN manifest (ONNX policies) and restarts with it.
     pub fn load_policy(&mut self, path: &Path) -> Result<(), String> {
-        let names = self.env.muscle_names();
-        let loaded = load_csn(path, &self.anatomy.skeleton, &names, 1)?;
-        self.policy = Some((path.display().to_string(), loaded));
+        self.policy = Some(self.load_controller(path)?);
         self.rebuild_env()?;
         self.drive = Drive::Simulate;
         self.restart()?;
@@ -366,20 +363,26 @@ impl Simulation {
         self.network_coordinator
     }
 
-    /// The environment for the current mode, reference and coordinator.
-    fn rebuild_env(&mut self) -> Result<(), String> {
-        let nets = match (&self.policy, self.actuation, self.prefer_network) {
-            (Some((path, _)), Actuation::Muscles, true)
-                if lists_muscle_networks(Path::new(path))? =>
-            {
-                Some(load_muscle_networks(
-                    Path::new(path),
-                    &self.anatomy.muscles,
-                    1,
-                )?)
-            }
-            _ => None,
+    /// The controller of `path` for the current mode and coordinator choice.
+    fn load_controller(&self, path: &Path) -> Result<Controller, String> {
+        let (muscles, coordination) = match (self.actuation, self.prefer_network) {
+            (Actuation::Torques, _) => (None, Coordination::ExactQp),
+            (Actuation::Muscles, true) => (
+                Some(&self.anatomy.muscles),
+                Coordination::NetworkWhereListed,
+            ),
+            (Actuation::Muscles, false) => (Some(&self.anatomy.muscles), Coordination::ExactQp),
         };
+        Controller::load(path, &self.anatomy.skeleton, muscles, coordination, 1)
+    }
+
+    /// The environment for the current mode, reference and coordinator (the
+    /// policy reloaded for them: an environment owns its muscle networks).
+    fn rebuild_env(&mut self) -> Result<(), String> {
+        if let Some(path) = self.policy.as_ref().map(|c| c.manifest.clone()) {
+            self.policy = Some(self.load_controller(&path)?);
+        }
+        let nets = self.policy.as_mut().and_then(|c| c.muscle_networks.take());
         self.network_coordinator = nets.is_some();
         self.env = build_env(&self.anatomy, self.actuation, self.reference.as_ref(), nets)?;
         Ok(())
@@ -393,13 +396,16 @@ impl Simulation {
                     .to_string()
             }
             (Drive::Playback, Some(_)) => "kinematic playback of the reference gait (no physics)".to_string(),
-            (Drive::Simulate, Some((path, _))) if shipped_policy(self.actuation).is_some_and(|s| Path::new(path) == s) => match self.actuation {
-                Actuation::Muscles if self.network_coordinator => format!("the shipped GaitNet policy, muscle regression network ({path})"),
-                Actuation::Muscles => format!("the shipped GaitNet policy, exact coordination QP ({path})"),
-                Actuation::Torques => format!("the shipped torque-mode CSN policy ({path})"),
+            (Drive::Simulate, Some(c)) if shipped_policy(self.actuation).is_some_and(|s| c.manifest == s) => {
+                let path = c.manifest.display();
+                match self.actuation {
+                    Actuation::Muscles if self.network_coordinator => format!("the shipped GaitNet policy, muscle regression network ({path})"),
+                    Actuation::Muscles => format!("the shipped GaitNet policy, exact coordination QP ({path})"),
+                    Actuation::Torques => format!("the shipped torque-mode CSN policy ({path})"),
+                }
             },
-            (Drive::Simulate, Some((path, _))) if self.network_coordinator => format!("CSN policy {path}, its muscle regression networks"),
-            (Drive::Simulate, Some((path, _))) => format!("CSN policy {path}"),
+            (Drive::Simulate, Some(c)) if self.network_coordinator => format!("CSN policy {}, its muscle regression networks", c.manifest.display()),
+            (Drive::Simulate, Some(c)) => format!("CSN policy {}", c.manifest.display()),
             (Drive::Simulate, None) => {
                 "no policy loaded: zero-action controller (reference tracked by stable PD; falls within about a second, then restarts)".to_string()
             }
@@ -420,9 +426,9 @@ impl Simulation {
             Drive::Playback => self.playback(dt),
             Drive::Simulate => {
                 let outcome: StepOutcome = match &mut self.policy {
-                    Some((_, loaded)) => self
+                    Some(c) => self
                         .env
-                        .step_csn(&mut loaded.csn, &loaded.domains)
+                        .step_csn(&mut c.cascade.csn, &c.cascade.domains)
                         .map(|(o, _)| o),
                     None => self.env.step(&vec![0.0; self.env.action_dim()]),
                 }
