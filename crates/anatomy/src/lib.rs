@@ -9,8 +9,6 @@
 //! - [`generator`]: the shipped model, generated from readable landmark
 //!   tables (one module per region) on the built-in skeleton.
 //! - [`functions`]: the vocabulary of function annotations and their signs.
-//! - [`meshes`]: procedural bone meshes for display, per body in its link frame.
-//! - [`glb`]: the glTF binary writer of the meshes (`assets/bones.glb`).
 //! - [`gait_cycle`]: the normative gait cycle (`assets/gait_norms.json`) as skeleton poses.
 //! - [`physiology`]: the fitness-to-walk figures of a model (peak torques against
 //!   Anderson et al. 2007, fibre lengths over the gait cycle, passive torques).
@@ -33,8 +31,6 @@ pub mod format;
 pub mod functions;
 pub mod gait_cycle;
 pub mod generator;
-pub mod glb;
-pub mod meshes;
 pub mod model;
 pub mod physiology;
 pub mod retarget;
@@ -45,8 +41,6 @@ pub use error::AnatomyError;
 pub use footwear::Footwear;
 pub use format::{ModelFile, MuscleEntry, Side};
 pub use functions::Function;
-pub use glb::{SHIPPED_MESHES_GLB, shipped_meshes_path, to_glb, write_glb};
-pub use meshes::{BoneMesh, bone_meshes};
 pub use model::{Anatomy, SHIPPED_MODEL_JSON, UnitInfo, shipped_model_path};
 pub use retarget::Retargeter;
 pub use scaling::{BODY_PARAMETERS, BodyParameter, BodyParameters};

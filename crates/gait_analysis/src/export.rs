@@ -1,7 +1,7 @@
 //! Motion exports of a trajectory into a report folder: BVH
 //! (`motion.bvh`, via `motion::bvh`, centimetres), glTF binary with one
 //! animated node per body and its bone mesh (`motion.glb`, via
-//! `anatomy::glb`), OpenSim `kinematics.mot`, `grf.sto` and
+//! `anatomy_meshes::glb`), OpenSim `kinematics.mot`, `grf.sto` and
 //! `activations.sto` ([`crate::opensim`]), and the per-frame clinical angles
 //! as CSV (`angles.csv`: `time`, then `<variable>_<side>` in degrees).
 
@@ -11,7 +11,7 @@ use crate::error::AnalysisError;
 use crate::feet::foot_contacts;
 use crate::opensim::{activations_sto, grf_sto, kinematics_mot};
 use crate::trajectory::Trajectory;
-use anatomy::glb::NodeAnimation;
+use anatomy_meshes::glb::NodeAnimation;
 use motion::bvh::{CENTIMETRE, configurations_to_bvh};
 use skeleton::{Data, Model, forward_kinematics_positions};
 use std::fmt::Write as _;
@@ -19,7 +19,7 @@ use std::path::Path;
 
 /// The glTF binary of `trajectory`: bone meshes of `model` moved through its frames.
 pub fn glb_bytes(model: &Model, trajectory: &Trajectory) -> Result<Vec<u8>, AnalysisError> {
-    let meshes = anatomy::meshes::bone_meshes(model, &model.source)
+    let meshes = anatomy_meshes::meshes::bone_meshes(model, &model.source)
         .map_err(|e| AnalysisError::Input(e.to_string()))?;
     let mut data = Data::new(model);
     let poses = trajectory
@@ -30,7 +30,7 @@ pub fn glb_bytes(model: &Model, trajectory: &Trajectory) -> Result<Vec<u8>, Anal
             data.pose.clone()
         })
         .collect();
-    anatomy::glb::to_glb_animated(
+    anatomy_meshes::glb::to_glb_animated(
         &meshes,
         &NodeAnimation {
             times: trajectory.time.clone(),

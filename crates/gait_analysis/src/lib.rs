@@ -29,7 +29,7 @@
 //! 8. Files are written atomically ([`output`]): a kill or a full disk
 //!    leaves the previous file or the new one, never a torn one.
 //! 9. Exports: [`export`] (BVH, CSV), [`opensim`] (`.mot`, `.sto`), glTF
-//!    binary with node animation (`anatomy::glb::to_glb_animated`, via [`export::write_glb`]).
+//!    binary with node animation (`anatomy_meshes::glb::to_glb_animated`, via [`export::write_glb`]).
 //!
 //! [`playback`] turns the kinematic reference gait into a trajectory (no
 //! physics; contact from foot height, forces from the centre-of-mass

@@ -669,8 +669,8 @@ pub fn shipped_bone_meshes(anatomy: &Anatomy) -> Result<Vec<MeshData>, String> {
         .map(|b| b.name.clone())
         .collect();
     crate::meshes::parse_bone_meshes(
-        anatomy::SHIPPED_MESHES_GLB,
-        &anatomy::shipped_meshes_path().display().to_string(),
+        anatomy_meshes::SHIPPED_MESHES_GLB,
+        &anatomy_meshes::shipped_meshes_path().display().to_string(),
         &names,
     )
 }

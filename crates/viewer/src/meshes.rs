@@ -1,5 +1,5 @@
 //! Triangle meshes the renderer draws: the bone meshes of `assets/bones.glb`
-//! (one per body, in its link frame, m; written by `anatomy::glb`) and unit
+//! (one per body, in its link frame, m; written by `anatomy_meshes::glb`) and unit
 //! primitives (cylinder, sphere, cone, box, ground quad) placed by instance transforms.
 
 use std::f32::consts::TAU;
@@ -257,11 +257,14 @@ mod tests {
     fn shipped_bone_meshes_load_for_every_body() {
         let a = anatomy::Anatomy::shipped().unwrap();
         let names: Vec<String> = a.skeleton.bodies.iter().map(|b| b.name.clone()).collect();
-        let meshes = load_bone_meshes(&anatomy::shipped_meshes_path(), &names).unwrap();
+        let meshes = load_bone_meshes(&anatomy_meshes::shipped_meshes_path(), &names).unwrap();
         assert_eq!(meshes.len(), names.len());
         assert!(meshes.iter().all(|m| m.indices.len() >= 36));
-        let err =
-            load_bone_meshes(&anatomy::shipped_meshes_path(), &["Tail".to_string()]).unwrap_err();
+        let err = load_bone_meshes(
+            &anatomy_meshes::shipped_meshes_path(),
+            &["Tail".to_string()],
+        )
+        .unwrap_err();
         assert!(err.contains("bones.glb") && err.contains("'Tail'"), "{err}");
     }
 }

@@ -1,5 +1,5 @@
 //! Regenerates the shipped bone meshes `assets/bones.glb` from the shipped
-//! model: `cargo run -p anatomy --release --example write_meshes`.
+//! model: `cargo run -p anatomy_meshes --release --example write_meshes`.
 fn main() {
     if let Err(e) = run() {
         eprintln!("{e}");
@@ -7,15 +7,15 @@ fn main() {
     }
 }
 
-fn run() -> Result<(), anatomy::AnatomyError> {
+fn run() -> Result<(), Box<dyn std::error::Error>> {
     let model = anatomy::Anatomy::shipped()?;
-    let meshes = anatomy::bone_meshes(
+    let meshes = anatomy_meshes::bone_meshes(
         &model.skeleton,
         &anatomy::shipped_model_path().display().to_string(),
     )?;
-    let path = anatomy::shipped_meshes_path();
-    anatomy::write_glb(&meshes, &path)?;
-    let triangles: usize = meshes.iter().map(anatomy::BoneMesh::triangles).sum();
+    let path = anatomy_meshes::shipped_meshes_path();
+    anatomy_meshes::write_glb(&meshes, &path)?;
+    let triangles: usize = meshes.iter().map(anatomy_meshes::BoneMesh::triangles).sum();
     println!(
         "wrote {} ({} meshes, {triangles} triangles)",
         path.display(),

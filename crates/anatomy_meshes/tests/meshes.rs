@@ -1,7 +1,8 @@
 //! The shipped bone meshes (`assets/bones.glb`): current with the generator,
 //! readable by the `gltf` crate, and geometrically plausible.
 
-use anatomy::{Anatomy, BoneMesh, bone_meshes, shipped_meshes_path, to_glb};
+use anatomy::Anatomy;
+use anatomy_meshes::{BoneMesh, bone_meshes, shipped_meshes_path, to_glb};
 use glam::{Quat, Vec3};
 use skeleton::model::Solid;
 
