@@ -34,7 +34,8 @@ pub enum AnatomyError {
 }
 
 impl AnatomyError {
-    pub(crate) fn invalid(
+    /// An invalid value in a model: the file, the entry (body or muscle) and the field named.
+    pub fn invalid(
         file: &str,
         entry: impl Into<String>,
         field: impl Into<String>,
@@ -48,7 +49,8 @@ impl AnatomyError {
         })
     }
 
-    pub(crate) fn file(file: &str, message: impl Into<String>) -> Self {
+    /// A file that cannot be read or written, or a problem with it as a whole.
+    pub fn file(file: &str, message: impl Into<String>) -> Self {
         AnatomyError::Model(skeleton::ModelError::File {
             file: file.to_string(),
             message: message.into(),

@@ -1,17 +1,15 @@
-//! # anatomy — the project's full-body musculoskeletal model
+//! # anatomy — the project's full-body musculoskeletal model at run time
+//!
+//! What the environment, the viewer and the trainer need of a model; the
+//! generator of the shipped model, its fitness check and the MASS-XML
+//! importer are `anatomy_builder`'s.
 //!
 //! - [`format`]: the model file (versioned JSON: skeleton bodies and
 //!   musculotendon units with link-frame waypoints, parameters in SI units,
 //!   sources and function annotations).
 //! - [`model`]: loading a file into a skeleton and a muscle model
 //!   ([`Anatomy`]), with errors that name the file, entry and field.
-//! - [`convert`]: MASS-XML (skeleton + muscles) to the file format.
-//! - [`generator`]: the shipped model, generated from readable landmark
-//!   tables (one module per region) on the built-in skeleton.
 //! - [`functions`]: the vocabulary of function annotations and their signs.
-//! - [`gait_cycle`]: the normative gait cycle (`assets/gait_norms.json`) as skeleton poses.
-//! - [`physiology`]: the fitness-to-walk figures of a model (peak torques against
-//!   Anderson et al. 2007, fibre lengths over the gait cycle, passive torques).
 //! - [`analysis`]: moment arms, maximal isometric and passive joint torques,
 //!   segment masses: what the validation tests and `gaitnet model` report.
 //! - [`scaling`]: body parameters C_body and the scaling of a model by them.
@@ -24,15 +22,11 @@
 
 pub mod analysis;
 pub mod conditions;
-pub mod convert;
 pub mod error;
 pub mod footwear;
 pub mod format;
 pub mod functions;
-pub mod gait_cycle;
-pub mod generator;
 pub mod model;
-pub mod physiology;
 pub mod retarget;
 pub mod scaling;
 

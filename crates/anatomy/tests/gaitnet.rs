@@ -5,8 +5,8 @@
 
 use anatomy::Anatomy;
 use anatomy::analysis::{CAPACITY_ACTIONS, capacity, segment_masses};
-use anatomy::convert::convert_mass;
 use anatomy::format::Side;
+use anatomy_builder::convert::convert_mass;
 use std::path::PathBuf;
 
 /// The GaitNet skeleton and muscle files (panics naming the folder when absent).
@@ -101,7 +101,7 @@ fn comparison_against_gaitnet() {
     }
 }
 
-/// The fitness figures of `anatomy::physiology` on the converted GaitNet
+/// The fitness figures of `anatomy_builder::physiology` on the converted GaitNet
 /// model (printed as a yardstick; its units have other names, so no moment
 /// arms): the check runs on a foreign model and finds its leg units.
 #[test]
@@ -109,7 +109,7 @@ fn comparison_against_gaitnet() {
 fn fitness_figures_of_the_gaitnet_model() {
     let (s, m) = gaitnet_files();
     let converted = Anatomy::from_file(convert_mass(&s, &m).unwrap(), "converted.json").unwrap();
-    let r = anatomy::physiology::check(&converted).unwrap();
+    let r = anatomy_builder::physiology::check(&converted).unwrap();
     for t in &r.torques {
         eprintln!(
             "GaitNet {:24} {:6.1} N·m at {:6.1}°",

@@ -2,7 +2,8 @@
 //! time, left/right symmetry, and load errors that name file, entry and field.
 
 use anatomy::format::Side;
-use anatomy::{Anatomy, generator, shipped_model_path};
+use anatomy::{Anatomy, shipped_model_path};
+use anatomy_builder::generator;
 
 #[test]
 fn shipped_file_is_what_the_generator_writes() {
@@ -13,7 +14,7 @@ fn shipped_file_is_what_the_generator_writes() {
         .to_json();
     assert!(
         shipped == generated,
-        "assets/model.json is stale: run `cargo run -p anatomy --example write_model`"
+        "assets/model.json is stale: run `cargo run -p anatomy_builder --example write_model`"
     );
 }
 

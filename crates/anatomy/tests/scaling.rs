@@ -521,7 +521,7 @@ fn an_insole_lifts_its_foot_and_compensates_a_shorter_leg() {
 /// unit's fibre length over the normative gait cycle stays in 0.5–1.3 l_opt
 /// (0.5 while active), the passive torque at 90 % of the ROM ends below
 /// 200 N·m and the six peak isometric torques inside Anderson 2007's bands
-/// scaled to the body's mass × height (`anatomy::physiology`). Moment arms,
+/// scaled to the body's mass × height (`anatomy_builder::physiology`). Moment arms,
 /// the angles of the peaks (see `validation.rs`) and the cycle's passive
 /// torque are printed, not held to the average adult's bands: they grow with
 /// the segment (moment arms ∝ s, passive torques ∝ s³ with the retargeting's
@@ -529,7 +529,7 @@ fn an_insole_lifts_its_foot_and_compensates_a_shorter_leg() {
 /// millimetres and brings the swing-phase passive knee torque to 23–23.5 N·m.
 #[test]
 fn retargeted_models_keep_the_fitness_figures() {
-    use anatomy::physiology::{self, Check};
+    use anatomy_builder::physiology::{self, Check};
     let r = retargeter();
     let mut cases: Vec<(String, BodyParameters)> = Vec::new();
     for (i, p) in BODY_PARAMETERS.iter().enumerate() {

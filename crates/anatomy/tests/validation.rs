@@ -5,9 +5,9 @@ use anatomy::analysis::{
     Evaluator, capacity, function_dof, max_active_torque, moment_arm, single_dof_pose,
 };
 use anatomy::format::Side;
-use anatomy::generator::{self, functional_range};
-use anatomy::physiology::{self, Check};
 use anatomy::{Anatomy, Function};
+use anatomy_builder::generator::{self, functional_range};
+use anatomy_builder::physiology::{self, Check};
 
 fn shipped() -> Anatomy {
     Anatomy::shipped().expect("assets/model.json loads")
@@ -304,7 +304,7 @@ fn failures_of(r: &physiology::Report, checks: &[Check]) -> Vec<String> {
 }
 
 /// The geometry figures of `gaitnet model check` on the shipped model, each
-/// against its published band (`anatomy::physiology`): moment arms at three
+/// against its published band (`anatomy_builder::physiology`): moment arms at three
 /// angles of the knee and hip, every leg unit's normalised fibre length over
 /// standing and the normative gait cycle inside 0.5–1.3 l_opt (the longest
 /// at rest; the shortest at full activation, and only while active),
@@ -339,9 +339,9 @@ fn the_shipped_model_walks_with_physiological_fibres_and_passive_torques() {
 }
 
 /// Peak maximal isometric leg torques against dynamometry: the six sagittal
-/// actions within Anderson et al. 2007's mean ± 2 SD (`anatomy::physiology`;
+/// actions within Anderson et al. 2007's mean ± 2 SD (`anatomy_builder::physiology`;
 /// the generator calibrates the leg units' f_max to the means,
-/// `anatomy::generator::strength`, so this holds the shipped file to that
+/// `anatomy_builder::generator::strength`, so this holds the shipped file to that
 /// calibration), and hip adduction, which is not calibrated, in its
 /// published range (abduction and the ankle's frontal actions: the ignored
 /// test below).
@@ -377,8 +377,8 @@ const ANKLE_FRONTAL_BANDS: &[(&str, (f64, f64), f64, f64)] = &[
 
 /// The angles of the six sagittal peaks inside Anderson et al. 2007's
 /// mean ± 2 SD (their Table 3, young men;
-/// `anatomy::physiology::ANDERSON2007`). The elastic tendons and the
-/// calibrated operating ranges (`anatomy::generator::angles`) put the
+/// `anatomy_builder::physiology::ANDERSON2007`). The elastic tendons and the
+/// calibrated operating ranges (`anatomy_builder::generator::angles`) put the
 /// ankle's peaks in band, which the rigid-tendon variant cannot; the
 /// vasti's fibre lengths (Lai et al. 2017) and the patellar moment arm
 /// (Buford et al. 1997) put the knee extensors' there.
@@ -426,7 +426,7 @@ fn frontal_strength_and_hip_balance_match_dynamometry() {
 }
 
 /// The rigid-tendon variant the generator also writes
-/// (`anatomy::generator::rigid_tendon_law`, the GaitNet-compatible law):
+/// (`anatomy_builder::generator::rigid_tendon_law`, the GaitNet-compatible law):
 /// its tendon slack lengths fitted on `l̃ = (L − l_s) / l_opt` keep every
 /// leg unit's fibre in the band, its strength is calibrated, its moment
 /// arms and passive torques pass as the shipped model's do, and its

@@ -17,12 +17,12 @@
 //! `cargo run -p anatomy_meshes --release --example write_meshes`.
 
 use crate::meshes::BoneMesh;
+use anatomy::AnatomyError;
 use glam::DQuat;
 use gltf_json::validation::{Checked::Valid, USize64};
 use gltf_json::{
     Accessor, Animation, Buffer, Index, Mesh, Node, Root, Scene, accessor, animation, buffer, mesh,
 };
-use skeleton::ModelError;
 use skeleton::Transform;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -46,14 +46,17 @@ pub struct NodeAnimation {
 }
 
 /// The `.glb` bytes of `meshes`.
-pub fn to_glb(meshes: &[BoneMesh]) -> Result<Vec<u8>, ModelError> {
+pub fn to_glb(meshes: &[BoneMesh]) -> Result<Vec<u8>, AnatomyError> {
     build(meshes, None)
 }
 
 /// The `.glb` bytes of `meshes` with their nodes animated by `motion`
 /// (nodes start at the first key's poses).
-pub fn to_glb_animated(meshes: &[BoneMesh], motion: &NodeAnimation) -> Result<Vec<u8>, ModelError> {
-    let bad = |m: String| crate::file_error("<node animation>", m);
+pub fn to_glb_animated(
+    meshes: &[BoneMesh],
+    motion: &NodeAnimation,
+) -> Result<Vec<u8>, AnatomyError> {
+    let bad = |m: String| AnatomyError::file("<node animation>", m);
     if motion.times.is_empty() || motion.times.len() != motion.poses.len() {
         return Err(bad(format!(
             "{} key times and {} pose sets (need equal, at least one)",
@@ -82,7 +85,7 @@ pub fn to_glb_animated(meshes: &[BoneMesh], motion: &NodeAnimation) -> Result<Ve
     build(meshes, Some(motion))
 }
 
-fn build(meshes: &[BoneMesh], motion: Option<&NodeAnimation>) -> Result<Vec<u8>, ModelError> {
+fn build(meshes: &[BoneMesh], motion: Option<&NodeAnimation>) -> Result<Vec<u8>, AnatomyError> {
     let mut root = Root {
         asset: gltf_json::Asset {
             generator: Some("anatomy_meshes::glb (procedural bone meshes)".to_string()),
@@ -204,7 +207,7 @@ fn build(meshes: &[BoneMesh], motion: Option<&NodeAnimation>) -> Result<Vec<u8>,
     });
     root.scene = Some(scene);
     let json = root.to_vec().map_err(|e| {
-        crate::file_error(
+        AnatomyError::file(
             "<bone meshes>",
             format!("cannot serialise the glTF JSON: {e}"),
         )
@@ -213,10 +216,10 @@ fn build(meshes: &[BoneMesh], motion: Option<&NodeAnimation>) -> Result<Vec<u8>,
 }
 
 /// Writes `meshes` as a `.glb` file.
-pub fn write_glb(meshes: &[BoneMesh], path: &Path) -> Result<(), ModelError> {
+pub fn write_glb(meshes: &[BoneMesh], path: &Path) -> Result<(), AnatomyError> {
     let bytes = to_glb(meshes)?;
     std::fs::write(path, bytes)
-        .map_err(|e| crate::file_error(&path.display().to_string(), format!("cannot write: {e}")))
+        .map_err(|e| AnatomyError::file(&path.display().to_string(), format!("cannot write: {e}")))
 }
 
 /// One animation with a translation and a rotation channel per node.

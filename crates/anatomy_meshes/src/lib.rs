@@ -9,7 +9,7 @@
 //!   with node animation (a simulated motion).
 //!
 //! Conventions are the skeleton crate's (SI units, y up, z forward, x to the
-//! subject's left). Errors are the skeleton's `ModelError`, naming the file,
+//! subject's left). Errors are `anatomy::AnatomyError`, naming the file,
 //! the body and the field.
 
 pub mod glb;
@@ -17,28 +17,3 @@ pub mod meshes;
 
 pub use glb::{SHIPPED_MESHES_GLB, shipped_meshes_path, to_glb, write_glb};
 pub use meshes::{BoneMesh, bone_meshes};
-
-use skeleton::ModelError;
-
-/// A file that cannot be written or read back, named.
-pub(crate) fn file_error(file: &str, message: impl Into<String>) -> ModelError {
-    ModelError::File {
-        file: file.to_string(),
-        message: message.into(),
-    }
-}
-
-/// A body whose geometry gives no mesh: file, body and field named.
-pub(crate) fn invalid(
-    file: &str,
-    entry: impl Into<String>,
-    field: impl Into<String>,
-    message: impl Into<String>,
-) -> ModelError {
-    ModelError::Invalid {
-        file: file.to_string(),
-        entry: entry.into(),
-        field: field.into(),
-        message: message.into(),
-    }
-}

@@ -29,8 +29,8 @@
 //! The shipped `assets/bones.glb` is written from the shipped model by
 //! `cargo run -p anatomy_meshes --release --example write_meshes` (see [`crate::glb`]).
 
+use anatomy::AnatomyError;
 use glam::DVec3;
-use skeleton::ModelError;
 use skeleton::model::{BoxShape, Solid};
 use skeleton::spatial::Transform;
 use skeleton::{Data, Model};
@@ -77,7 +77,7 @@ impl BoneMesh {
 /// The display meshes of every body of `model`, in body order. `file` names
 /// the model in errors (a body with neither a solid nor a contact box has
 /// nothing to size its mesh by).
-pub fn bone_meshes(model: &Model, file: &str) -> Result<Vec<BoneMesh>, ModelError> {
+pub fn bone_meshes(model: &Model, file: &str) -> Result<Vec<BoneMesh>, AnatomyError> {
     let mut data = Data::new(model);
     skeleton::forward_kinematics_positions(model, &mut data, &model.neutral());
     let children =
@@ -89,7 +89,7 @@ pub fn bone_meshes(model: &Model, file: &str) -> Result<Vec<BoneMesh>, ModelErro
         .map(|(b, body)| {
             let kids: Vec<usize> = children(b).collect();
             let extent = extent_box(model, b).ok_or_else(|| {
-                crate::invalid(
+                AnatomyError::invalid(
                     file,
                     format!("body '{}'", body.name),
                     "solid",
@@ -163,10 +163,15 @@ struct Rings {
 impl Rings {
     /// Triangulates (quads between rings, fans at the poles), orients the
     /// triangles outwards and computes the vertex normals.
-    fn into_mesh(self, body: &str, neutral: Transform, file: &str) -> Result<BoneMesh, ModelError> {
+    fn into_mesh(
+        self,
+        body: &str,
+        neutral: Transform,
+        file: &str,
+    ) -> Result<BoneMesh, AnatomyError> {
         let n = self.rings.len() * AROUND + 2;
         if n > usize::from(u16::MAX) {
-            return Err(crate::invalid(
+            return Err(AnatomyError::invalid(
                 file,
                 format!("body '{body}'"),
                 "mesh",

@@ -14,8 +14,8 @@ pub struct ConvertArgs {
 }
 
 pub fn run(args: &ConvertArgs) -> Result<(), String> {
-    let file =
-        anatomy::convert::convert_mass(&args.skeleton, &args.muscles).map_err(|e| e.to_string())?;
+    let file = anatomy_builder::convert::convert_mass(&args.skeleton, &args.muscles)
+        .map_err(|e| e.to_string())?;
     // Check that the result loads before writing it.
     let model = anatomy::Anatomy::from_file(file.clone(), &args.out.display().to_string())
         .map_err(|e| e.to_string())?;

@@ -4,7 +4,7 @@
 use crate::models::load_anatomy;
 use anatomy::analysis::{CAPACITY_ACTIONS, capacity, segment_masses};
 use anatomy::format::Side;
-use anatomy::physiology;
+use anatomy_builder::physiology;
 use clap::{Args, Subcommand};
 
 #[derive(Args)]
@@ -26,7 +26,7 @@ enum ModelCommand {
     /// Is the model fit to walk? Peak isometric torques against Anderson et al.
     /// 2007, moment arms, every leg unit's fibre length over the normative
     /// gait cycle, passive torques near the ROM ends and over the cycle
-    /// (`anatomy::physiology`), each against its published band.
+    /// (`anatomy_builder::physiology`), each against its published band.
     Check {
         /// Model file, or `gaitnet` for the GaitNet files of the shared folder (default: the shipped model).
         path: Option<String>,
@@ -125,7 +125,7 @@ fn check(path: Option<&str>, json: bool) -> Result<(), String> {
             m.band.band_mm.1
         );
     }
-    let (lo, hi) = anatomy::generator::FIBRE_BAND;
+    let (lo, hi) = anatomy_builder::generator::FIBRE_BAND;
     println!(
         "normalised fibre length over standing and the normative gait cycle (band {lo}–{hi}; the lower bound while active)"
     );

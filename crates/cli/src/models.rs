@@ -59,7 +59,7 @@ pub fn load_anatomy(arg: Option<&str>) -> Result<(Anatomy, String), String> {
             let (Some(s), Some(m)) = (shared_gaitnet_skeleton(), shared_gaitnet_muscles()) else {
                 return Err("the GaitNet files (shared/anchors/gaitnet) are not present".into());
             };
-            let file = anatomy::convert::convert_mass(&s, &m).map_err(|e| e.to_string())?;
+            let file = anatomy_builder::convert::convert_mass(&s, &m).map_err(|e| e.to_string())?;
             Ok((
                 Anatomy::from_file(file, &m.display().to_string()).map_err(|e| e.to_string())?,
                 "GaitNet".to_string(),

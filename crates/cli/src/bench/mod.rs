@@ -147,9 +147,10 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         let rigid = match &args.rigid_model {
             Some(path) => anatomy::Anatomy::load(path).map_err(|e| e.to_string())?,
             None => {
-                let file =
-                    anatomy::generator::generate_with(&anatomy::generator::rigid_tendon_law())
-                        .map_err(|e| format!("the rigid-tendon variant: {e}"))?;
+                let file = anatomy_builder::generator::generate_with(
+                    &anatomy_builder::generator::rigid_tendon_law(),
+                )
+                .map_err(|e| format!("the rigid-tendon variant: {e}"))?;
                 anatomy::Anatomy::from_file(file, "rigid-tendon variant of the shipped model")
                     .map_err(|e| e.to_string())?
             }

@@ -10,8 +10,8 @@
 //! carry no function annotations, so `functions` is empty; the blend radius
 //! is the MASS rule's 0.08 m, so the converted model simulates like the original.
 
-use crate::error::AnatomyError;
-use crate::format::{FORMAT, ModelFile, MuscleEntry, Side, VERSION, WaypointEntry};
+use anatomy::AnatomyError;
+use anatomy::format::{FORMAT, ModelFile, MuscleEntry, Side, VERSION, WaypointEntry};
 use muscle_sim::model::DEFAULT_BLEND_RADIUS;
 use skeleton::Data;
 use std::path::Path;

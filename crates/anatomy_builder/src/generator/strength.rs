@@ -35,11 +35,11 @@
 //! f_max) are in each unit's `source` in the model file.
 
 use super::Row;
-use crate::analysis::capacity;
-use crate::format::{ModelFile, MuscleEntry, Side};
-use crate::functions::Function;
-use crate::model::Anatomy;
 use crate::physiology::ANDERSON2007;
+use anatomy::analysis::capacity;
+use anatomy::format::{ModelFile, MuscleEntry, Side};
+use anatomy::functions::Function;
+use anatomy::model::Anatomy;
 
 /// Calibration stops when every action's peak torque is within this relative error of its target.
 pub const TOLERANCE: f64 = 0.005;
@@ -193,7 +193,7 @@ fn apply(model: &mut ModelFile, rows: &[Row], base_f_max: &[f64], factors: &[f64
 fn annotate(model: &mut ModelFile, rows: &[Row], factors: &[f64], is_leg: &impl Fn(&Row) -> bool) {
     for (r, factor) in rows.iter().zip(factors).filter(|(r, _)| is_leg(r)) {
         for m in units_of(model, r) {
-            m.source.push_str(&format!("; f_max x {factor:.3}, strength calibrated to Anderson et al. 2007 (anatomy::generator::strength)"));
+            m.source.push_str(&format!("; f_max x {factor:.3}, strength calibrated to Anderson et al. 2007 (anatomy_builder::generator::strength)"));
         }
     }
 }

@@ -24,12 +24,12 @@
 //! Angles are the DoF coordinates of the right side (hip flexion negative,
 //! knee flexion positive, ankle plantarflexion positive), in degrees.
 
-use crate::analysis::{Evaluator, capacity, moment_arm, single_dof_pose};
-use crate::format::Side;
-use crate::functions::Function;
 use crate::gait_cycle::{GaitCycle, SAMPLES};
 use crate::generator::FIBRE_BAND;
-use crate::model::{Anatomy, body_extent};
+use anatomy::analysis::{Evaluator, capacity, moment_arm, single_dof_pose};
+use anatomy::format::Side;
+use anatomy::functions::Function;
+use anatomy::model::{Anatomy, body_extent};
 use serde_json::{Value, json};
 
 /// A published band of a peak maximal isometric joint torque.

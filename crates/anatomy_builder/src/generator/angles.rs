@@ -23,10 +23,10 @@
 //! laws skip this (`a` changes nothing there).
 
 use super::{Layout, is_leg_row, strength};
-use crate::analysis::capacity;
-use crate::format::{ModelFile, Side};
-use crate::model::Anatomy;
 use crate::physiology::ANDERSON2007;
+use anatomy::analysis::capacity;
+use anatomy::format::{ModelFile, Side};
+use anatomy::model::Anatomy;
 
 /// Bisection steps per action (a resolution of 1/64 in `a`).
 const STEPS: usize = 6;
@@ -118,7 +118,7 @@ pub(super) fn calibrate(layout: &Layout) -> Result<ModelFile, String> {
     for (r, a) in rows.iter().zip(per_row(&a)).filter(|(r, _)| is_leg_row(r)) {
         for m in strength::units_of(&mut file, r) {
             m.source.push_str(&format!(
-                "; fibre range placed at activation {a:.3}, calibrated to the angles of peak torque of Anderson et al. 2007 (anatomy::generator::angles)"
+                "; fibre range placed at activation {a:.3}, calibrated to the angles of peak torque of Anderson et al. 2007 (anatomy_builder::generator::angles)"
             ));
         }
     }
