@@ -113,12 +113,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     } else {
         Actuation::Muscles
     };
-    let unit_names: Vec<String> = anatomy
-        .muscles
-        .units()
-        .iter()
-        .map(|u| u.name.clone())
-        .collect();
+    let unit_names: Vec<String> = anatomy.muscles.unit_names();
     let conditions = match (&args.conditions, &args.preset, args.domain_sample) {
         (_, Some(name), _) => csn_runtime::presets::preset(name, &anatomy)?,
         (Some(p), None, _) => {

@@ -122,12 +122,7 @@ struct Rig {
 impl Rig {
     fn new(manifest: &Path, horizon: f64) -> Result<Rig, String> {
         let anatomy = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
-        let units: Vec<String> = anatomy
-            .muscles
-            .units()
-            .iter()
-            .map(|u| u.name.clone())
-            .collect();
+        let units: Vec<String> = anatomy.muscles.unit_names();
         let mut controller = Controller::load(
             manifest,
             &anatomy.skeleton,

@@ -43,9 +43,7 @@ impl Controller {
         coordination: Coordination,
         threads: usize,
     ) -> Result<Controller, String> {
-        let unit_names: Vec<String> = muscles.map_or_else(Vec::new, |m| {
-            m.units().iter().map(|u| u.name.clone()).collect()
-        });
+        let unit_names: Vec<String> = muscles.map_or_else(Vec::new, |m| m.unit_names());
         let cascade = load_csn(manifest, model, &unit_names, threads)?;
         let muscle_networks = match (coordination, muscles) {
             (Coordination::ExactQp, _) | (_, None) => None,

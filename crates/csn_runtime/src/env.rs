@@ -226,9 +226,7 @@ impl Env {
             h: 1.0 / config.sim_hz,
             ..config.step
         };
-        let unit_names: Vec<String> = muscles.as_ref().map_or(vec![], |m| {
-            m.units().iter().map(|u| u.name.clone()).collect()
-        });
+        let unit_names: Vec<String> = muscles.as_ref().map_or(vec![], |m| m.unit_names());
         let mirror = if config.mirror {
             Some(
                 Mirror::new(&model, &unit_names)
@@ -348,9 +346,10 @@ impl Env {
     }
 
     fn unit_names(&self) -> Vec<String> {
-        self.actuator.muscles.as_ref().map_or(vec![], |m| {
-            m.units().iter().map(|u| u.name.clone()).collect()
-        })
+        self.actuator
+            .muscles
+            .as_ref()
+            .map_or(vec![], |m| m.unit_names())
     }
 
     /// Target walking speed, m/s.

@@ -150,7 +150,7 @@ mod tests {
         let a = Anatomy::shipped().unwrap();
         for name in PRESETS {
             let c = preset(name, &a).unwrap();
-            let names: Vec<String> = a.muscles.units().iter().map(|u| u.name.clone()).collect();
+            let names: Vec<String> = a.muscles.unit_names();
             c.validate(&names).unwrap();
         }
         let fd = preset("foot_drop", &a).unwrap();

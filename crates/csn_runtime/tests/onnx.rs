@@ -139,7 +139,7 @@ fn muscle_networks_drive_the_environment() {
     let anatomy = anatomy::Anatomy::shipped().unwrap();
     let model = anatomy.skeleton.clone();
     let muscles = anatomy.muscles.clone();
-    let names: Vec<String> = muscles.units().iter().map(|u| u.name.clone()).collect();
+    let names: Vec<String> = muscles.unit_names();
     let (n_state, n_act) = (
         StateLayout::new(model.nbodies(), model.n_actuated(), 0).dim(),
         model.n_actuated(),

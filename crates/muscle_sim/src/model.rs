@@ -545,6 +545,11 @@ impl MuscleModel {
         &self.units
     }
 
+    /// The units' names, in unit order (the names conditions files and manifests use).
+    pub fn unit_names(&self) -> Vec<String> {
+        self.units.iter().map(|u| u.name.clone()).collect()
+    }
+
     /// Number of units M.
     pub fn len(&self) -> usize {
         self.units.len()

@@ -161,12 +161,7 @@ impl EnvBatch {
             None => anatomy::Anatomy::shipped(),
         }
         .map_err(|e| e.to_string())?;
-        let unit_names: Vec<String> = anatomy
-            .muscles
-            .units()
-            .iter()
-            .map(|u| u.name.clone())
-            .collect();
+        let unit_names: Vec<String> = anatomy.muscles.unit_names();
         let mut domain = config.domain.clone();
         domain.muscles = config
             .domain_muscles

@@ -120,12 +120,7 @@ impl PyMuscles {
     /// Unit names, in file order (unique).
     #[getter]
     fn names(&self) -> Vec<String> {
-        self.engine
-            .muscles
-            .units()
-            .iter()
-            .map(|u| u.name.clone())
-            .collect()
+        self.engine.muscles.unit_names()
     }
 
     /// Index of each unit's left/right mirror twin (by name: ``L_``/``R_``

@@ -36,7 +36,7 @@ mod tests {
     #[test]
     fn conditions_round_trip_through_the_cli_format() {
         let a = anatomy::Anatomy::shipped().unwrap();
-        let names: Vec<String> = a.muscles.units().iter().map(|u| u.name.clone()).collect();
+        let names: Vec<String> = a.muscles.unit_names();
         let mut c = Conditions::healthy(names.len());
         c.stride = 1.1;
         c.body.set("body.shank_l", 0.92).unwrap();

@@ -105,12 +105,7 @@ fn run(args: Args) -> Result<(), String> {
         None => anatomy::Anatomy::shipped(),
     }
     .map_err(|e| e.to_string())?;
-    let names: Vec<String> = anatomy
-        .muscles
-        .units()
-        .iter()
-        .map(|u| u.name.clone())
-        .collect();
+    let names: Vec<String> = anatomy.muscles.unit_names();
     let preset_name = args.preset.clone().unwrap_or_else(|| "healthy".into());
     let conditions = match &args.conditions {
         Some(p) => viewer::export::load_conditions(p, &names)?,
