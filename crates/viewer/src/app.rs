@@ -111,6 +111,8 @@ pub struct ViewerApp {
     speed: f64,
     drive: Drive,
     actuation: Actuation,
+    /// The coordinator asked for in muscle mode (the status line says the one in use).
+    prefer_network: bool,
     preset: String,
     policy_path: String,
     policy_loaded: bool,
@@ -137,6 +139,7 @@ impl ViewerApp {
         preset: &str,
     ) -> Result<ViewerApp, String> {
         let drive = sim.drive();
+        let prefer_network = sim.network_coordinator();
         let norms = Norms::shipped().map_err(|e| e.to_string())?;
         Ok(ViewerApp {
             sim: SimThread::spawn(sim),
@@ -155,6 +158,7 @@ impl ViewerApp {
             speed: 1.0,
             drive,
             actuation: Actuation::Muscles,
+            prefer_network,
             preset: preset.to_string(),
             policy_path: String::new(),
             policy_loaded: false,
@@ -300,8 +304,8 @@ impl ViewerApp {
         });
         ui.horizontal(|ui| {
             let before = self.actuation;
-            ui.label("coordination");
-            ui.radio_value(&mut self.actuation, Actuation::Muscles, "muscles, exact QP");
+            ui.label("actuation");
+            ui.radio_value(&mut self.actuation, Actuation::Muscles, "muscles");
             ui.radio_value(
                 &mut self.actuation,
                 Actuation::Torques,
@@ -310,6 +314,18 @@ impl ViewerApp {
             if self.actuation != before {
                 self.sim.send(Command::Actuation(self.actuation));
             }
+        });
+        ui.add_enabled_ui(self.actuation == Actuation::Muscles, |ui| {
+            ui.horizontal(|ui| {
+                let before = self.prefer_network;
+                ui.label("coordinator");
+                ui.radio_value(&mut self.prefer_network, true, "muscle network")
+                    .on_hover_text("the policy's muscle regression networks, where its manifest lists them; else the exact QP");
+                ui.radio_value(&mut self.prefer_network, false, "exact QP");
+                if self.prefer_network != before {
+                    self.sim.send(Command::NetworkCoordinator(self.prefer_network));
+                }
+            });
         });
         ui.horizontal(|ui| {
             ui.label("policy (CSN manifest)");

@@ -32,8 +32,10 @@ pub enum Command {
     Speed(f64),
     /// Physics or reference playback.
     Drive(Drive),
-    /// Muscles (exact QP) or capacity-clipped torques.
+    /// Muscles or capacity-clipped torques.
     Actuation(Actuation),
+    /// In muscle mode: the policy's muscle networks where its manifest lists them (true) or the exact QP.
+    NetworkCoordinator(bool),
     /// Load a CSN manifest.
     LoadPolicy(PathBuf),
     /// Drop the policy (zero-action controller).
@@ -218,6 +220,7 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
                 }
                 Command::Drive(d) => sim.set_drive(d),
                 Command::Actuation(a) => sim.set_actuation(a),
+                Command::NetworkCoordinator(prefer) => sim.set_network_coordinator(prefer),
                 Command::LoadPolicy(p) => sim.load_policy(&p),
                 Command::UnloadPolicy => sim.unload_policy(),
                 Command::Export(dir, norms) => sim.export(&dir, &norms),
