@@ -142,13 +142,14 @@ fn a_policy_that_turns_nan_mid_run_keeps_the_steps_before_it() {
     );
     let args = [layout.dim(), model.n_actuated(), phase].map(|n| n.to_string());
     let made = Command::new(&python)
-        .arg(root.join("python_train/make_test_networks.py"))
+        .current_dir(root.join("python_train"))
+        .args(["-m", "gaitnet_train.make_test_networks"])
         .arg(&nets)
         .arg("--nan-policy")
         .args(args)
         .status()
         .unwrap();
-    assert!(made.success(), "make_test_networks.py failed");
+    assert!(made.success(), "gaitnet_train.make_test_networks failed");
     let run = scratch("nan-run");
     let o = gaitnet()
         .args(["simulate", "--seconds", "3", "--phase", "0.3", "--policy"])

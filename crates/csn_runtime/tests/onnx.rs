@@ -1,5 +1,5 @@
 //! ONNX policies: outputs against numpy, contract violations named.
-//! The networks are written by `python_train/make_test_networks.py` with the
+//! The networks are written by `gaitnet_train.make_test_networks` with the
 //! project's virtual environment; the tests fail, saying what is missing, without
 //! it or the ONNX Runtime library (`scripts/setup.sh` installs both).
 
@@ -25,12 +25,13 @@ fn networks(extra: &[String]) -> PathBuf {
         extra.len()
     ));
     let status = Command::new(&python)
-        .arg(root.join("python_train/make_test_networks.py"))
+        .current_dir(root.join("python_train"))
+        .args(["-m", "gaitnet_train.make_test_networks"])
         .arg(&dir)
         .args(extra)
         .status()
         .expect("python runs");
-    assert!(status.success(), "make_test_networks.py failed");
+    assert!(status.success(), "gaitnet_train.make_test_networks failed");
     dir
 }
 

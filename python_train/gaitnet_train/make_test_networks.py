@@ -1,9 +1,9 @@
 """Writes small ONNX networks for the runtime's contract tests.
 
-Usage: python make_test_networks.py OUT_DIR [--csn N_STATE N_ACTUATED]
-       python make_test_networks.py OUT_DIR --paper-csn N_STATE N_ACTUATED [--quantize int8]
-       python make_test_networks.py OUT_DIR --muscle N_STATE N_ACTUATED N_COORDINATION N_UNITS
-       python make_test_networks.py OUT_DIR --nan-policy N_STATE N_ACTUATED PHASE_INDEX
+Usage: gaitnet-make-test-networks OUT_DIR [--csn N_STATE N_ACTUATED]
+       gaitnet-make-test-networks OUT_DIR --paper-csn N_STATE N_ACTUATED [--quantize int8]
+       gaitnet-make-test-networks OUT_DIR --muscle N_STATE N_ACTUATED N_COORDINATION N_UNITS
+       gaitnet-make-test-networks OUT_DIR --nan-policy N_STATE N_ACTUATED PHASE_INDEX
 
 Files written (seeded, deterministic):
 - mlp.onnx: obs [batch, 7] -> Gemm -> tanh -> Gemm -> action [batch, 4], and
@@ -186,7 +186,7 @@ def mlp(n_in, n_hidden, n_out, rng, input_name="obs", output_name="action"):
     return model, (w1, b1, w2, b2)
 
 
-def main(out):
+def contract_networks(out):
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     rng = np.random.default_rng(7)
@@ -217,7 +217,7 @@ def cascade(out, n_state, n_act):
     (out / "csn.json").write_text(json.dumps(manifest, indent=2))
 
 
-if __name__ == "__main__":
+def main():
     ap = argparse.ArgumentParser(description="Writes small ONNX networks for the runtime's contract tests.")
     ap.add_argument("out_dir")
     shape = ap.add_mutually_exclusive_group()
@@ -236,6 +236,10 @@ if __name__ == "__main__":
     elif args.nan_policy:
         nan_policy(args.out_dir, *args.nan_policy)
     else:
-        main(args.out_dir)
+        contract_networks(args.out_dir)
         if args.csn:
             cascade(args.out_dir, *args.csn)
+
+
+if __name__ == "__main__":
+    main()

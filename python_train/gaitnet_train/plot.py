@@ -1,7 +1,7 @@
 """Plots a run's learning curve from its progress.csv: mean episode length
 and return against samples.
 
-    python plot.py runs/torque_pi0 [runs/muscle_pi0 ...] --out curve.png
+    gaitnet-plot runs/torque_pi0 [runs/muscle_pi0 ...] --out curve.png
 """
 import argparse
 import csv

@@ -4,7 +4,7 @@ run ended, how long it stayed up, and the report's speed, cadence and
 left/right step-length symmetry index and Gait Profile Score, the speed and
 cadence against those of the run's reference gait (``summary.json``).
 
-    python evaluate.py --policy runs/torque_walk/onnx/csn.json [--torque | --coordinator network] [--seconds 10]
+    gaitnet-evaluate --policy runs/torque_walk/onnx/csn.json [--torque | --coordinator network] [--seconds 10]
         [--out /tmp/eval] [--json summary.json] [--conditions FILE]
 
 Needs the release build of the ``gaitnet`` command (``cargo build --release -p gaitnet-cli``).
@@ -15,7 +15,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 GAITNET = ROOT / "target" / "release" / "gaitnet"
 
 def row(report, name):

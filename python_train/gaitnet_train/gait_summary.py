@@ -8,7 +8,7 @@ Score), the Gait Profile Score, the vertical GRF peaks and trough, the ankle
 push-off power burst, and the agreement of each main muscle's on/off timing with
 its EMG window.
 
-    python gait_summary.py RUN/report/report.json [--markdown]
+    gaitnet-gait-summary RUN/report/report.json [--markdown]
 
 The normative curve is the file's knots (`assets/gait_norms.json`) joined by
 straight lines and sampled where the report samples the cycle (101 points),
@@ -20,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 SAGITTAL = ("hip_flexion", "knee_flexion", "ankle_dorsiflexion")
 
 

@@ -4,7 +4,7 @@ goals drawn as training draws them), one start phase, then one table: the
 conditions, how each run ended, how long it stayed up and the report's speed
 against the conditions' reference speed.
 
-    python evaluate_domain.py --policy ../assets/policies/gaitnet/csn.json [--torque]
+    gaitnet-evaluate-domain --policy assets/policies/gaitnet/csn.json [--torque]
         [--coordinator network] [--samples 20] [--seconds 10] [--phase 0.1] [--json out.json]
 
 Needs the release build of the ``gaitnet`` command (``cargo build --release -p gaitnet-cli``).
@@ -15,7 +15,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-from evaluate import GAITNET, add_controller_arguments, controller_flags, row
+from gaitnet_train.evaluate import GAITNET, add_controller_arguments, controller_flags, row
 
 
 def run_sample(args, seed, out):

@@ -5,24 +5,22 @@ alone (zero actions, falls and auto-resets included) and with a 3 x 512
 policy sampled in the loop, as in training. Release build of the extension
 required.
 
-    python throughput.py [--envs 16] [--seconds 20] [--threads 2] [--json out.json]
+    gaitnet-throughput [--envs 16] [--seconds 20] [--threads 2] [--json out.json]
 """
 import argparse
 import json
 import os
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import torch
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-import gaitnet  # noqa: E402
-from gaitnet_train.networks import Policy  # noqa: E402
+import gaitnet
+from gaitnet_train.networks import Policy
 
 
-SHIPPED_MUSCLE_NETWORK = Path(__file__).resolve().parent.parent / "assets" / "policies" / "gaitnet" / "base.muscle.onnx"
+SHIPPED_MUSCLE_NETWORK = Path(__file__).resolve().parents[2] / "assets" / "policies" / "gaitnet" / "base.muscle.onnx"
 
 
 def measure(actuation, envs, seconds, threads, with_policy, muscle_network=None):
