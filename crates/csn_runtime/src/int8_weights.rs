@@ -5,12 +5,10 @@
 //! AVX2's `vpmaddubsw`, which adds two u8 × s8 products into a *saturating*
 //! int16: 255 · (|w₁| + |w₂|) overflows 32 767 once |w₁| + |w₂| > 128, so
 //! full-range int8 weights (−128…127) give wrong sums and weights with
-//! |w| ≤ 64 exact ones. On an AMD EPYC with
-//! AVX2 and no VNNI a 3 × 512 policy with full-range weights measured a
-//! largest action error of 20 % of the action range (RMS 3.8 %) against
-//! float32; with 7-bit weights (−64…64, ONNX Runtime's "reduce range", what
-//! `python_train/gaitnet_train/quantize.py` writes) 2.1 % (RMS 0.5 %), the
-//! same as on a VNNI machine.
+//! |w| ≤ 64 exact ones. On such a CPU full-range weights put a policy's
+//! actions far off float32's, while 7-bit weights (−64…64, ONNX Runtime's
+//! "reduce range", what `python_train/gaitnet_train/quantize.py` writes)
+//! match a VNNI machine's (the measured errors are in `docs/benchmark.md`).
 //!
 //! [`check`] reads the int8 initializers of an ONNX file (a minimal protobuf
 //! walk: `ModelProto.graph` → `GraphProto.initializer` → `TensorProto`) and

@@ -9,7 +9,7 @@
 //! 0.75, Trendelenburg = left gluteus medius/minimus weakness 0.1, waddling =
 //! the same on both sides, leg-length discrepancy = the left shank (4 cm) or
 //! the left thigh and shank (8 cm) scaled so that the leg is exactly that much
-//! shorter at the neutral pose (ratios 0.904 and 0.903 on the shipped model),
+//! shorter at the neutral pose (the ratios are solved for the model at hand),
 //! and the 8 cm case compensated by an 8 cm insole under the left foot.
 
 use crate::conditions::Conditions;

@@ -578,10 +578,7 @@ fn tilt_and_relative_fall_terminate() {
 /// Torque mode's capacity clip taken once per control step against the clip
 /// of every simulation step, on the shipped model from the reference state:
 /// the joint coordinates (angles; ball-joint quaternion entries) stay within
-/// 0.15 of each other over 0.2 s. Measured: 0.102 on the shipped model (the
-/// physiological law's capacity moves within a control step with the fibre
-/// velocity and the tendon's stretch; 3.7·10⁻² on the gait2392-based model
-/// shipped before); 1.8·10⁻³ on the rigid-tendon GaitNet law.
+/// [`CLIP_TRACKING_TOLERANCE`] of each other over 0.2 s.
 #[test]
 fn torque_capacity_per_control_step_tracks_the_per_step_clip() {
     let a = anatomy::Anatomy::shipped().unwrap();
@@ -614,9 +611,17 @@ fn torque_capacity_per_control_step_tracks_the_per_step_clip() {
         .flat_map(|(x, y)| x[7..].iter().zip(&y[7..]).map(|(a, b)| (a - b).abs()))
         .fold(0.0, f64::max);
     println!("largest configuration difference over 0.2 s: {worst:.2e}");
-    assert!(worst < 0.15, "{worst}");
+    assert!(worst < CLIP_TRACKING_TOLERANCE, "{worst}");
     assert!(once != every, "the two clips are different computations");
 }
+
+/// How far (rad, or quaternion entries) the once-per-control-step clip may
+/// lead the body from the per-step clip in six control steps. They part
+/// because the elastic tendons' capacity moves within a control step with
+/// the fibre velocity and the tendon's stretch, which a clip taken once per
+/// step does not follow; a regression bound, above what the shipped model
+/// gives (`docs/design.md`), so that a change parting them further fails.
+const CLIP_TRACKING_TOLERANCE: f64 = 0.15;
 
 /// The built-in humanoid with both knee axes tilted 8° out of ±x about the
 /// vertical, mirror images of each other (as another lab's knee axes may be).
