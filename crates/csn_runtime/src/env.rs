@@ -354,7 +354,7 @@ impl Env {
 
     /// Target walking speed, m/s.
     pub fn target_speed(&self) -> f64 {
-        self.stride() * self.cadence() / 120.0
+        self.stride() * self.cadence() / (motion::reference_gait::STEPS_PER_STRIDE * 60.0)
     }
 
     /// Desired stride, m: the reference stride × the stride ratio × the leg-length scale.
@@ -565,7 +565,7 @@ impl Env {
             ));
         }
         let dt = 1.0 / self.config.control_hz;
-        let period = 120.0 / self.cadence();
+        let period = motion::reference_gait::stride_period(self.cadence());
         // 1. Phase and PD target.
         self.clock
             .advance(dt / period, action[n_act] * self.config.phase_scale);

@@ -144,7 +144,7 @@ pub fn spatiotemporal(
         let stride = a1[2] - a0[2];
         let mut put = |k: &'static str, v: f64| values[s.index()].entry(k).or_default().push(v);
         put("speed", stride / t);
-        put("cadence", 120.0 / t);
+        put("cadence", motion::reference_gait::cadence_of_stride(t));
         put("stride_length", stride);
         put("stride_time", t);
         if let Some(prev) = previous_contact(cycles, o, c.start) {

@@ -695,6 +695,19 @@ impl Rig {
     }
 }
 
+/// Steps in a stride (gait cycle): one per foot.
+pub const STEPS_PER_STRIDE: f64 = 2.0;
+
+/// Seconds per stride at `cadence` steps per minute.
+pub fn stride_period(cadence: f64) -> f64 {
+    STEPS_PER_STRIDE * 60.0 / cadence
+}
+
+/// Steps per minute of strides lasting `period` seconds ([`stride_period`]'s inverse).
+pub fn cadence_of_stride(period: f64) -> f64 {
+    STEPS_PER_STRIDE * 60.0 / period
+}
+
 fn set_quat(q: &mut [f64], r: DQuat) {
     q[..4].copy_from_slice(&r.to_array());
 }
@@ -897,7 +910,7 @@ pub fn reference_cycle(model: &Model, params: &GaitParams) -> Result<ReferenceCy
             });
         }
     }
-    let period = 120.0 / params.cadence;
+    let period = stride_period(params.cadence);
     let half = (period * params.frame_rate / 2.0).round();
     if !(8.0..=50_000.0).contains(&half) {
         return Err(GaitError::Parameter {
@@ -1450,7 +1463,7 @@ impl ReferenceCycle {
 
     /// Cadence, steps per minute (two steps per cycle).
     pub fn cadence(&self) -> f64 {
-        120.0 / self.period()
+        cadence_of_stride(self.period())
     }
 
     /// Average forward speed, m/s.

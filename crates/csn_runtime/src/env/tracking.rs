@@ -127,7 +127,7 @@ impl GaitTracker {
         // Speed: COM displacement over the last gait cycle (or since the start, once a quarter cycle has passed).
         let com = center_of_mass(model, data);
         self.com_history.push_back(com);
-        let window = (120.0 / cadence / dt).round() as usize;
+        let window = (motion::reference_gait::stride_period(cadence) / dt).round() as usize;
         while self.com_history.len() > window + 1 {
             self.com_history.pop_front();
         }
