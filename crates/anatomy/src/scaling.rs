@@ -229,15 +229,5 @@ fn scale_body(spec: &mut BodySpec, r: f64) {
 fn lowest_contact_point(model: &Model) -> Option<f64> {
     let mut data = Data::new(model);
     skeleton::forward_kinematics_positions(model, &mut data, &model.neutral());
-    model
-        .bodies
-        .iter()
-        .zip(&data.pose)
-        .flat_map(|(body, pose)| {
-            body.contact_boxes
-                .iter()
-                .flat_map(|bx| bx.corners())
-                .map(|c| pose.point_to_parent(c).y)
-        })
-        .reduce(f64::min)
+    data.contact.lowest_height(&data.pose)
 }

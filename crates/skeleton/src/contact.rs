@@ -177,6 +177,15 @@ impl ContactState {
     pub fn total_force(&self) -> DVec3 {
         self.bodies.iter().map(|b| b.force).sum()
     }
+
+    /// Height (world y) of the lowest contact point at the `poses` forward
+    /// kinematics left in [`crate::Data`], m; `None` without contact boxes.
+    pub fn lowest_height(&self, poses: &[crate::Transform]) -> Option<f64> {
+        self.points
+            .iter()
+            .map(|p| poses[p.body].point_to_parent(p.local).y)
+            .reduce(f64::min)
+    }
 }
 
 /// Stage 1 of the implicit contact evaluation, after forward kinematics:

@@ -113,6 +113,17 @@ pub fn center_of_mass(model: &Model, data: &Data) -> DVec3 {
     s / model.total_mass()
 }
 
+/// World position of body `b`'s centre of mass, m (needs poses).
+pub fn body_center_of_mass(model: &Model, data: &Data, b: usize) -> DVec3 {
+    data.pose[b].point_to_parent(model.bodies[b].inertia.com)
+}
+
+/// World velocity of body `b`'s centre of mass, m/s (needs poses and velocities).
+pub fn body_center_of_mass_velocity(model: &Model, data: &Data, b: usize) -> DVec3 {
+    let (x, vel, c) = (&data.pose[b], &data.vel[b], model.bodies[b].inertia.com);
+    x.rot * (vel.v + vel.w.cross(c))
+}
+
 /// Velocity of the centre of mass in world coordinates, m/s (needs poses and velocities).
 pub fn center_of_mass_velocity(model: &Model, data: &Data) -> DVec3 {
     momentum(model, data).f / model.total_mass()

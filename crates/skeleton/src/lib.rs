@@ -53,9 +53,10 @@ pub use contact::{BodyContact, ContactParams, Ground};
 pub use crba::{crba, factorize_mass_matrix, solve_mass_matrix};
 pub use data::Data;
 pub use kinematics::{
-    angular_momentum_about_com, body_jacobian, center_of_mass, center_of_mass_acceleration,
-    center_of_mass_velocity, forward_kinematics, forward_kinematics_acceleration,
-    forward_kinematics_positions, kinetic_energy, momentum, point_jacobian, potential_energy,
+    angular_momentum_about_com, body_center_of_mass, body_center_of_mass_velocity, body_jacobian,
+    center_of_mass, center_of_mass_acceleration, center_of_mass_velocity, forward_kinematics,
+    forward_kinematics_acceleration, forward_kinematics_positions, kinetic_energy, momentum,
+    point_jacobian, potential_energy,
 };
 pub use mirror::{JointVector, Side};
 pub use model::{Body, BodySpec, JointKind, Model, ModelError};

@@ -564,14 +564,7 @@ impl Simulation {
         let mut q = reference.pose_at(model, self.playback_phase);
         let v = reference.velocity_at(model, self.playback_phase);
         skeleton::forward_kinematics_positions(model, &mut self.data, &q);
-        let lowest = self
-            .data
-            .contact
-            .points
-            .iter()
-            .map(|p| self.data.pose[p.body].point_to_parent(p.local).y)
-            .fold(f64::INFINITY, f64::min);
-        if lowest.is_finite() {
+        if let Some(lowest) = self.data.contact.lowest_height(&self.data.pose) {
             q[1] -= lowest;
         }
         let clock = PhaseClock {

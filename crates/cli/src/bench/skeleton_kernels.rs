@@ -43,13 +43,8 @@ impl Standing {
         forward_kinematics_positions(model, &mut data, &q);
         let lowest = data
             .contact
-            .points
-            .iter()
-            .map(|p| data.pose[p.body].point_to_parent(p.local).y)
-            .fold(f64::INFINITY, f64::min);
-        if !lowest.is_finite() {
-            return Err("the model has no contact boxes to stand on".into());
-        }
+            .lowest_height(&data.pose)
+            .ok_or("the model has no contact boxes to stand on")?;
         q[1] -= lowest;
         let target = q.clone();
         let mut v = vec![0.0; model.nv];

@@ -64,15 +64,12 @@ fn state_vector(
 ) -> Vec<f64> {
     let com = center_of_mass(model, data);
     let com_vel = center_of_mass_velocity(model, data);
-    let body_vel = |b: usize| {
-        let (x, vel, c) = (&data.pose[b], &data.vel[b], model.bodies[b].inertia.com);
-        x.rot * (vel.v + vel.w.cross(c))
-    };
+    let body_vel = |b: usize| skeleton::body_center_of_mass_velocity(model, data, b);
     let mut w = StateWriter::new(layout);
     w.block("com_velocity", com_vel.to_array());
     w.block("com_height", [com.y]);
     let coms: Vec<DVec3> = (0..model.nbodies())
-        .map(|b| data.pose[b].point_to_parent(model.bodies[b].inertia.com))
+        .map(|b| skeleton::body_center_of_mass(model, data, b))
         .collect();
     w.block(
         "body_positions",

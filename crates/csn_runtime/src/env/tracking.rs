@@ -6,19 +6,11 @@ use super::Termination;
 use crate::config::EnvConfig;
 use crate::reward::RewardInputs;
 use glam::DVec3;
-use skeleton::{Data, Model, center_of_mass};
+use skeleton::{
+    Data, Model, body_center_of_mass as body_com,
+    body_center_of_mass_velocity as body_com_velocity, center_of_mass,
+};
 use std::collections::VecDeque;
-
-/// World COM velocity of body `b`, m/s.
-fn body_com_velocity(model: &Model, data: &Data, b: usize) -> DVec3 {
-    let (x, vel, c) = (&data.pose[b], &data.vel[b], model.bodies[b].inertia.com);
-    x.rot * (vel.v + vel.w.cross(c))
-}
-
-/// World COM of body `b`, m.
-fn body_com(model: &Model, data: &Data, b: usize) -> DVec3 {
-    data.pose[b].point_to_parent(model.bodies[b].inertia.com)
-}
 
 /// The gait measured over an episode.
 pub(super) struct GaitTracker {
