@@ -3,5 +3,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh run
+# A Rust toolchain that setup.sh installed with rustup lives in ~/.cargo/bin.
+command -v cargo >/dev/null || export PATH="$HOME/.cargo/bin:$PATH"
 cargo build --release --workspace
 ./target/release/gaitnet bench "$@"

@@ -16,8 +16,11 @@ case "$profile" in
     *) echo "usage: scripts/setup.sh [run|test] (got '$profile')" >&2; exit 2 ;;
 esac
 
+# Rust from rustup (Debian's packaged rustc is too old), where no cargo is found.
+[ -x "$HOME/.cargo/bin/cargo" ] && export PATH="$HOME/.cargo/bin:$PATH"
 need_apt=()
 command -v cc >/dev/null || need_apt+=(build-essential)
+command -v cargo >/dev/null || command -v curl >/dev/null || need_apt+=(curl ca-certificates)
 python3 -c "import venv, ensurepip" 2>/dev/null || need_apt+=(python3-venv)
 # The report figures' font (gait_analysis::plots).
 [ -f /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf ] || need_apt+=(fonts-dejavu-core)
@@ -30,13 +33,34 @@ if [ ${#need_apt[@]} -gt 0 ]; then
     $SUDO apt-get update -q
     $SUDO apt-get install -y -q "${need_apt[@]}"
 fi
-command -v cargo >/dev/null || { echo "setup: cargo not found; install Rust >= the workspace's rust-version (https://rustup.rs) first" >&2; exit 1; }
+if ! command -v cargo >/dev/null; then
+    echo "setup: installing Rust (rustup: stable, with rustfmt and clippy) into ~/.cargo"
+    # rustup-init knows what to do by its file name.
+    init_dir=$(mktemp -d)
+    curl --proto '=https' --tlsv1.2 -sSf -o "$init_dir/rustup-init" \
+        "https://static.rust-lang.org/rustup/dist/$(uname -m)-unknown-linux-gnu/rustup-init"
+    chmod +x "$init_dir/rustup-init"
+    "$init_dir/rustup-init" -y -q --profile minimal --default-toolchain stable --component rustfmt,clippy
+    rm -rf "$init_dir"
+    export PATH="$HOME/.cargo/bin:$PATH"
+fi
+# The format and lint gates' components, where rustup manages the toolchain.
+if command -v rustup >/dev/null; then
+    cargo fmt --version >/dev/null 2>&1 || rustup component add rustfmt
+    cargo clippy --version >/dev/null 2>&1 || rustup component add clippy
+fi
 # The workspace's minimum Rust (Cargo.toml's rust-version) against the installed rustc.
 need_rust=$(sed -n 's/^rust-version *= *"\([0-9.]*\)".*/\1/p' Cargo.toml)
 have_rust=$(rustc --version | awk '{print $2}')
 if [ "$(printf '%s\n%s\n' "$need_rust" "$have_rust" | sort -V | head -n1)" != "$need_rust" ]; then
-    echo "setup: rustc $have_rust is older than the $need_rust this workspace needs (Cargo.toml rust-version); update it with 'rustup update' or install from https://rustup.rs" >&2
-    exit 1
+    if command -v rustup >/dev/null; then
+        echo "setup: rustc $have_rust is older than the $need_rust this workspace needs (Cargo.toml rust-version): rustup update stable"
+        rustup update stable
+        rustup default stable
+    else
+        echo "setup: rustc $have_rust is older than the $need_rust this workspace needs (Cargo.toml rust-version), and no rustup manages it: install Rust from https://rustup.rs" >&2
+        exit 1
+    fi
 fi
 
 if [ ! -x .venv/bin/python ]; then

@@ -10,6 +10,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
+# A Rust toolchain that setup.sh installed with rustup lives in ~/.cargo/bin.
+command -v cargo >/dev/null || export PATH="$HOME/.cargo/bin:$PATH"
 cargo fmt --all --check
 cargo clippy --release --workspace --all-targets -- -D warnings
 cargo build --release --workspace
