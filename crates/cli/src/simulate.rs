@@ -298,7 +298,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         "model": model.source,
         "policy": policy.as_ref().map(|p| p.display().to_string()),
         "actuation": if actuation == Actuation::Muscles { "muscles" } else { "torques" },
-        "coordinator": if coordinator == Coordinator::Network { "network" } else { "qp" },
+        "coordinator": coordinator.name(),
         "muscles": unit_names.len(),
         "conditions": conditions.to_json(&unit_names),
         "reference_source": args.reference.as_ref().map_or_else(|| "generated".to_string(), |p| p.display().to_string()),

@@ -85,12 +85,7 @@ impl Ending {
     }
 
     fn from_termination(t: &Termination) -> Ending {
-        let kind = match t {
-            Termination::Fall { .. } => "fall",
-            Termination::Tilt { .. } => "tilt",
-            Termination::Instability(_) => "instability",
-        };
-        Ending::new(kind, t.to_string())
+        Ending::new(t.kind(), t.to_string())
     }
 
     /// Horizon and named terminations are how an episode should end.
@@ -109,9 +104,7 @@ struct Episode {
 
 /// The environments (one per coordinator) and the controller they share.
 struct Rig {
-    manifest: PathBuf,
     horizon: f64,
-    units: Vec<String>,
     /// The shipped model, for the presets.
     anatomy: anatomy::Anatomy,
     qp: Env,
@@ -122,7 +115,6 @@ struct Rig {
 impl Rig {
     fn new(manifest: &Path, horizon: f64) -> Result<Rig, String> {
         let anatomy = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
-        let units: Vec<String> = anatomy.muscles.unit_names();
         let mut controller = Controller::load(
             manifest,
             &anatomy.skeleton,
@@ -149,9 +141,7 @@ impl Rig {
             .set_muscle_networks(networks)
             .map_err(|e| e.to_string())?;
         Ok(Rig {
-            manifest: manifest.to_path_buf(),
             horizon,
-            units,
             anatomy,
             qp,
             network,
@@ -169,7 +159,7 @@ impl Rig {
                     .downcast_ref::<String>()
                     .cloned()
                     .or_else(|| payload.downcast_ref::<&str>().map(|s| s.to_string()));
-                *self = Rig::new(&self.manifest, self.horizon)?;
+                *self = Rig::new(&self.controller.manifest.clone(), self.horizon)?;
                 let ending = Ending::new(
                     "panic",
                     message.unwrap_or_else(|| "a panic without a message".into()),
@@ -237,13 +227,6 @@ impl Rig {
             }
         }
         episode
-    }
-}
-
-fn coordinator_name(c: Coordinator) -> &'static str {
-    match c {
-        Coordinator::ExactQp => "qp",
-        Coordinator::Network => "network",
     }
 }
 
@@ -343,7 +326,7 @@ impl Tally {
         *self.ended.entry(episode.ending.kind).or_default() += 1;
         let c = self
             .by_coordinator
-            .entry(coordinator_name(plan.coordinator))
+            .entry(plan.coordinator.name())
             .or_default();
         (c.0, c.1) = (c.0 + 1, c.1 + episode.simulated_s);
         *self
@@ -358,7 +341,7 @@ impl Tally {
                 self.problems.push(json!({
                     "episode": self.episodes - 1,
                     "label": plan.label,
-                    "coordinator": coordinator_name(plan.coordinator),
+                    "coordinator": plan.coordinator.name(),
                     "phase": plan.phase,
                     "conditions": plan.conditions.to_json(units),
                     "ended_by": episode.ending.kind,
@@ -433,7 +416,7 @@ pub fn run(args: &SoakArgs) -> Result<(), String> {
     if args.corners {
         return corners(args, &mut rig, &stop);
     }
-    let units = rig.units.clone();
+    let units = rig.anatomy.muscles.unit_names();
     let mut rng = SplitMix64::new(args.seed);
     let (t0, mut tally) = (Instant::now(), Tally::default());
     let (mut next_sample, mut next_summary) = (0.0, SUMMARY_EVERY_S);
@@ -490,7 +473,7 @@ pub fn run(args: &SoakArgs) -> Result<(), String> {
 
 /// `--corners`: one episode per corner and coordinator, a table printed and written.
 fn corners(args: &SoakArgs, rig: &mut Rig, stop: &StopFlag) -> Result<(), String> {
-    let units = rig.units.clone();
+    let units = rig.anatomy.muscles.unit_names();
     let t0 = Instant::now();
     let mut rows = vec![];
     let mut problems = 0;
@@ -509,12 +492,12 @@ fn corners(args: &SoakArgs, rig: &mut Rig, stop: &StopFlag) -> Result<(), String
         println!(
             "| {} | {} | {ended} | {:.2} |",
             plan.label,
-            coordinator_name(plan.coordinator),
+            plan.coordinator.name(),
             episode.simulated_s
         );
         rows.push(json!({
             "condition": plan.label,
-            "coordinator": coordinator_name(plan.coordinator),
+            "coordinator": plan.coordinator.name(),
             "ended_by": episode.ending.kind,
             "detail": episode.ending.detail,
             "simulated_s": episode.simulated_s,

@@ -29,6 +29,16 @@ pub enum Coordinator {
     Network,
 }
 
+impl Coordinator {
+    /// Its short name in run summaries: `qp` or `network`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Coordinator::ExactQp => "qp",
+            Coordinator::Network => "network",
+        }
+    }
+}
+
 /// When torque mode takes the muscles' joint capacity that clips its torques.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum TorqueCapacity {

@@ -3,7 +3,6 @@
 //! of policies with each network's domain, and, where the coordination asks
 //! for them, the manifest's muscle networks.
 
-use crate::config::Coordinator;
 use crate::manifest::{LoadedCsn, lists_muscle_networks, load_csn, load_muscle_networks};
 use crate::muscle_net::MuscleNetworks;
 use muscle_sim::MuscleModel;
@@ -58,13 +57,5 @@ impl Controller {
             cascade,
             muscle_networks,
         })
-    }
-
-    /// The coordinator an environment runs this controller with.
-    pub fn coordinator(&self) -> Coordinator {
-        match self.muscle_networks {
-            Some(_) => Coordinator::Network,
-            None => Coordinator::ExactQp,
-        }
     }
 }

@@ -63,6 +63,17 @@ pub enum Termination {
     Instability(String),
 }
 
+impl Termination {
+    /// The termination's name without its figures: `fall`, `tilt` or `instability`.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            Termination::Fall { .. } => "fall",
+            Termination::Tilt { .. } => "tilt",
+            Termination::Instability(_) => "instability",
+        }
+    }
+}
+
 impl std::fmt::Display for Termination {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {

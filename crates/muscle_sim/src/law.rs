@@ -824,17 +824,23 @@ mod tests {
         }
     }
 
-    #[test]
-    fn an_elastic_tendon_is_affine_in_activation_between_its_balances() {
-        use crate::tendon::{FibreCurves, balance};
-        let law = PhysiologicalLaw {
+    /// The physiological law with an elastic tendon and the passive force
+    /// capped beyond 1.5 l_opt, as the shipped model has it.
+    fn elastic_law() -> PhysiologicalLaw {
+        PhysiologicalLaw {
             tendon: Some(ElasticTendon::default()),
             curves: DeGrooteCurves {
                 passive_cap_beyond: 1.5,
                 ..DeGrooteCurves::default()
             },
             ..PhysiologicalLaw::default()
-        };
+        }
+    }
+
+    #[test]
+    fn an_elastic_tendon_is_affine_in_activation_between_its_balances() {
+        use crate::tendon::{FibreCurves, balance};
+        let law = elastic_law();
         let prepared = ForceLaw::Physiological(law).prepare();
         let curves = FibreCurves {
             active: &law.curves,
@@ -881,14 +887,7 @@ mod tests {
 
     #[test]
     fn batched_units_are_the_scalar_law_cold_and_its_root_warm() {
-        let law = PhysiologicalLaw {
-            tendon: Some(ElasticTendon::default()),
-            curves: DeGrooteCurves {
-                passive_cap_beyond: 1.5,
-                ..DeGrooteCurves::default()
-            },
-            ..PhysiologicalLaw::default()
-        };
+        let law = elastic_law();
         let prepared = ForceLaw::Physiological(law).prepare();
         // Elastic units of several proportions, one rigid (l_s < l_opt), one whose tendon goes slack.
         let units: Vec<MtuParams> = (0..9)

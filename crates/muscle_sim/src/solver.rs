@@ -460,6 +460,27 @@ pub fn solve(
     })
 }
 
+/// The minimiser on the current face into `ws.dir`, starting from `ws.a`
+/// (the held units keep their bounds); the error is a non-positive pivot's (permuted) DoF.
+fn face_direction(
+    p: &Problem,
+    pattern: &CholeskyPattern,
+    w: f64,
+    ws: &mut SolverWorkspace,
+) -> Result<(), usize> {
+    ws.dir.copy_from_slice(&ws.a);
+    p.face_newton(
+        pattern,
+        w,
+        &ws.b,
+        &ws.fixed,
+        &mut ws.dir,
+        &mut ws.rhs,
+        &mut ws.r_face,
+        &mut ws.face,
+    )
+}
+
 /// Phase 1, block pivoting, from the feasible point `ws.a` with the units at
 /// a bound held: every unit whose status is wrong at the face minimiser c
 /// changes at once, while the number of changes falls (so at most M + 1
@@ -478,17 +499,7 @@ fn block_pivoting(
     let mut last_changes = usize::MAX;
     while run.iterations < opts.max_iterations {
         run.iterations += 1;
-        ws.dir.copy_from_slice(&ws.a);
-        p.face_newton(
-            pattern,
-            w,
-            &ws.b,
-            &ws.fixed,
-            &mut ws.dir,
-            &mut ws.rhs,
-            &mut ws.r_face,
-            &mut ws.face,
-        )?;
+        face_direction(p, pattern, w, ws)?;
         // The held units' gradients first: the free ones matter only once nothing changes.
         let kkt_held = p.kkt(&ws.dir, w, &ws.units, &ws.r_face, &mut ws.scaled, |mi| {
             ws.fixed[mi]
@@ -554,17 +565,7 @@ fn primal_active_set(
     while run.iterations < opts.max_iterations {
         // Minimiser on the current face, then the ratio test towards it.
         run.iterations += 1;
-        ws.dir.copy_from_slice(&ws.a);
-        p.face_newton(
-            pattern,
-            w,
-            &ws.b,
-            &ws.fixed,
-            &mut ws.dir,
-            &mut ws.rhs,
-            &mut ws.r_face,
-            &mut ws.face,
-        )?;
+        face_direction(p, pattern, w, ws)?;
         let mut alpha = 1.0f64;
         for &mi in &ws.face.free_units {
             let (a, c) = (ws.a[mi], ws.dir[mi]);

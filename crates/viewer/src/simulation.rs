@@ -21,7 +21,7 @@ use gait_analysis::{Side, Trajectory};
 use glam::{DVec3, Vec3};
 use motion::reference_gait::ReferenceCycle;
 use skeleton::{Data, Model};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// What drives the body.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -335,8 +335,7 @@ impl Simulation {
 
     /// Loads a CSN manifest (ONNX policies) and restarts with it.
     pub fn load_policy(&mut self, path: &Path) -> Result<(), String> {
-        self.policy = Some(self.load_controller(path)?);
-        self.rebuild_env()?;
+        self.rebuild_env_for(Some(path.to_path_buf()))?;
         self.drive = Drive::Simulate;
         self.restart()?;
         self.recording = self.new_recording();
@@ -345,8 +344,7 @@ impl Simulation {
 
     /// Drops the policy: the zero-action controller (exact QP in muscle mode) drives the body.
     pub fn unload_policy(&mut self) -> Result<(), String> {
-        self.policy = None;
-        self.rebuild_env()?;
+        self.rebuild_env_for(None)?;
         self.restart()
     }
 
@@ -376,12 +374,17 @@ impl Simulation {
         Controller::load(path, &self.anatomy.skeleton, muscles, coordination, 1)
     }
 
-    /// The environment for the current mode, reference and coordinator (the
-    /// policy reloaded for them: an environment owns its muscle networks).
+    /// The environment for the current mode, reference and coordinator, with the policy in use.
     fn rebuild_env(&mut self) -> Result<(), String> {
-        if let Some(path) = self.policy.as_ref().map(|c| c.manifest.clone()) {
-            self.policy = Some(self.load_controller(&path)?);
-        }
+        let manifest = self.policy.as_ref().map(|c| c.manifest.clone());
+        self.rebuild_env_for(manifest)
+    }
+
+    /// The environment for the current mode, reference and coordinator, driven
+    /// by the policy of `manifest` (loaded for them: an environment owns its
+    /// muscle networks) or by none.
+    fn rebuild_env_for(&mut self, manifest: Option<PathBuf>) -> Result<(), String> {
+        self.policy = manifest.map(|p| self.load_controller(&p)).transpose()?;
         let nets = self.policy.as_mut().and_then(|c| c.muscle_networks.take());
         self.network_coordinator = nets.is_some();
         self.env = build_env(&self.anatomy, self.actuation, self.reference.as_ref(), nets)?;
