@@ -40,6 +40,9 @@
 //!   closer than this to a joint origin are blended between the two bodies
 //!   (the MASS rule); 0 keeps every via point rigid on its body, as the
 //!   shipped model's via points are placed as bone-fixed wrapping points.
+//! - `ground_contact` (optional, [`GroundContactEntry`]): the penalty contact
+//!   law of every contact point of the soles (the heel pad's and the shoe's
+//!   compliance belongs to the body); absent, the simulator's default law.
 //!
 //! Unknown fields are errors.
 
@@ -164,6 +167,26 @@ pub struct ElasticTendonEntry {
     pub rigid_below_fibre_lengths: f64,
 }
 
+/// The ground-contact law of the model's contact points
+/// (`skeleton::ContactParams`: a linear spring–damper along the normal,
+/// a stick spring–damper capped by Coulomb friction along the ground).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GroundContactEntry {
+    /// Normal stiffness per contact point, N/m.
+    pub stiffness_n_per_m: f64,
+    /// Normal damping per contact point, N·s/m.
+    pub damping_n_s_per_m: f64,
+    /// Coulomb friction coefficient.
+    pub friction: f64,
+    /// Tangential (stick) stiffness per contact point, N/m.
+    pub tangential_stiffness_n_per_m: f64,
+    /// Tangential damping per contact point, N·s/m.
+    pub tangential_damping_n_s_per_m: f64,
+    /// Where the values come from.
+    pub source: String,
+}
+
 /// The top-level object of a model file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -184,6 +207,9 @@ pub struct ModelFile {
     /// The physiological law instead (exclusive with `force_length_curves`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub physiological_law: Option<PhysiologicalLawEntry>,
+    /// The ground-contact law (absent: the simulator's default).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground_contact: Option<GroundContactEntry>,
     /// Bodies, parents first.
     pub bodies: Vec<BodySpec>,
     /// Musculotendon units.

@@ -33,7 +33,7 @@ pub mod scaling;
 pub use conditions::{ConditionEntry, Range, anatomy_conditions, gait_conditions};
 pub use error::AnatomyError;
 pub use footwear::Footwear;
-pub use format::{ModelFile, MuscleEntry, Side};
+pub use format::{GroundContactEntry, ModelFile, MuscleEntry, Side};
 pub use functions::Function;
 pub use model::{Anatomy, SHIPPED_MODEL_JSON, UnitInfo, shipped_model_path};
 pub use retarget::Retargeter;

@@ -3,7 +3,8 @@
 
 use crate::error::AnatomyError;
 use crate::format::{
-    CurvesEntry, FORMAT, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side, VERSION,
+    CurvesEntry, FORMAT, GroundContactEntry, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side,
+    VERSION,
 };
 use crate::functions::Function;
 use glam::DVec3;
@@ -11,7 +12,7 @@ use muscle_sim::{
     DeGrooteCurves, ElasticTendon, ForceLaw, GaitNetCurves, MuscleModel, MuscleOptions, MuscleSpec,
     PhysiologicalLaw, WaypointSpec,
 };
-use skeleton::{Data, Model, model::Solid};
+use skeleton::{ContactParams, Data, Model, model::Solid};
 use std::path::{Path, PathBuf};
 
 /// What the file says about one unit beyond its engine parameters.
@@ -40,6 +41,8 @@ pub struct Anatomy {
     pub muscles: MuscleModel,
     /// Per unit, in the order of `muscles`.
     pub units: Vec<UnitInfo>,
+    /// The file's ground-contact law (`None`: the simulator's default).
+    pub ground_contact: Option<ContactParams>,
 }
 
 /// Path of the shipped model, `assets/model.json` in the source checkout
@@ -109,6 +112,12 @@ impl Anatomy {
             ));
         }
         let law = force_law(&mf).map_err(|(field, msg)| bad("model", &field, msg))?;
+        let ground_contact = mf
+            .ground_contact
+            .as_ref()
+            .map(ground_contact)
+            .transpose()
+            .map_err(|(field, msg)| bad("model", &field, msg))?;
         if !DVec3::from_array(mf.gravity).is_finite() {
             return Err(bad(
                 "model",
@@ -176,6 +185,7 @@ impl Anatomy {
             specs,
             muscles,
             units,
+            ground_contact,
         })
     }
 
@@ -324,6 +334,35 @@ pub fn physiological_law(p: &PhysiologicalLawEntry) -> Result<ForceLaw, (String,
         max_contraction_velocity: p.max_contraction_velocity,
         tendon,
     }))
+}
+
+/// The contact law of a file's `ground_contact` entry; an error names the field and the value.
+pub fn ground_contact(g: &GroundContactEntry) -> Result<ContactParams, (String, String)> {
+    let f = |name: &str| format!("ground_contact.{name}");
+    positive(f("stiffness_n_per_m"), g.stiffness_n_per_m)?;
+    positive(
+        f("tangential_stiffness_n_per_m"),
+        g.tangential_stiffness_n_per_m,
+    )?;
+    for (name, v) in [
+        ("damping_n_s_per_m", g.damping_n_s_per_m),
+        ("friction", g.friction),
+        (
+            "tangential_damping_n_s_per_m",
+            g.tangential_damping_n_s_per_m,
+        ),
+    ] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err((f(name), format!("must be finite and ≥ 0, got {v}")));
+        }
+    }
+    Ok(ContactParams {
+        stiffness: g.stiffness_n_per_m,
+        damping: g.damping_n_s_per_m,
+        friction: g.friction,
+        tangential_stiffness: g.tangential_stiffness_n_per_m,
+        tangential_damping: g.tangential_damping_n_s_per_m,
+    })
 }
 
 fn positive(field: String, v: f64) -> Result<(), (String, String)> {

@@ -84,6 +84,7 @@ pub fn convert_mass(skeleton_xml: &Path, muscle_xml: &Path) -> Result<ModelFile,
         via_point_blend_radius: DEFAULT_BLEND_RADIUS,
         force_length_curves: None,
         physiological_law: None,
+        ground_contact: None,
         bodies: skel.to_specs(),
         muscles,
     })

@@ -259,7 +259,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         let clock = env.clock();
         let (q, _) = env.state_qv();
         traj.push_frame(t, clock.phi, clock.cycle, q);
-        traj.push_contacts(env.contacts().iter().map(|c| (c.force, c.cop)));
+        traj.push_contacts(env.control_step_contacts().iter().map(|c| (c.force, c.cop)));
         if let (Some(md), Some(power)) = (env.muscle_data(), power) {
             traj.push_muscles(env.activations(), md.forces());
             traj.metabolic_power

@@ -21,6 +21,7 @@
 //! mirrored for φ ≥ 0.5). The reward's formula is [`crate::reward`].
 
 mod actuation;
+mod ground_force;
 mod observation;
 mod tracking;
 
@@ -36,6 +37,7 @@ use crate::state::StateLayout;
 use crate::target::displace;
 use actuation::Actuator;
 use glam::DVec3;
+use ground_force::MeanGroundForce;
 use motion::reference_gait::{GaitParams, ReferenceCycle, reference_cycle};
 use muscle_sim::{MuscleData, MuscleModel};
 use observation::{Observer, Scene};
@@ -190,6 +192,8 @@ pub struct Env {
     layout: StateLayout,
     data: Data,
     actuator: Actuator,
+    /// The ground force of the last control step, averaged over its simulation steps.
+    ground_force: MeanGroundForce,
     reference: Option<ReferenceCycle>,
     /// The last generated cycle on the base body, before the leg scale, and its (stride, cadence) ratios.
     base_reference: Option<((f64, f64), ReferenceCycle)>,
@@ -249,6 +253,7 @@ impl Env {
         Ok(Env {
             data: Data::new(&model),
             actuator: Actuator::new(muscles),
+            ground_force: MeanGroundForce::default(),
             conditions: Conditions::healthy(n_units),
             q: model.neutral(),
             v: vec![0.0; model.nv],
@@ -271,12 +276,16 @@ impl Env {
 
     /// Creates the environment for a musculoskeletal model whose body
     /// proportions the conditions may change: at reset the model is scaled
-    /// and its muscles retargeted (`anatomy::Retargeter`, a few ms).
+    /// and its muscles retargeted (`anatomy::Retargeter`, a few ms). The
+    /// model file's ground-contact law, where it states one, replaces `config.step.contact`.
     pub fn with_anatomy(
         anatomy: anatomy::Anatomy,
-        config: EnvConfig,
+        mut config: EnvConfig,
         domain: Domain,
     ) -> Result<Env, EnvError> {
+        if let Some(contact) = anatomy.ground_contact {
+            config.step.contact = contact;
+        }
         let mut env = Env::new(
             anatomy.skeleton.clone(),
             Some(anatomy.muscles.clone()),
@@ -334,6 +343,15 @@ impl Env {
     /// Ground contact of the last simulation step, per contact body.
     pub fn contacts(&self) -> &[skeleton::BodyContact] {
         &self.data.contact.bodies
+    }
+
+    /// Ground contact of the last control step, per contact body: force and
+    /// centre of pressure averaged over its simulation steps (the impulse over
+    /// the control period; the centre weighted by each step's normal force),
+    /// what a force plate read at the control rate records. Before the first
+    /// step: empty.
+    pub fn control_step_contacts(&self) -> &[skeleton::BodyContact] {
+        self.ground_force.contacts()
     }
 
     /// Names of the muscle units (empty without muscles).
@@ -598,9 +616,15 @@ impl Env {
         let mut failure = None;
         let mut unconverged_solves = 0;
         self.actuator.qp = QpEffort::default();
+        self.ground_force.start(&self.data.contact.bodies);
+        let ground_normal = self.step_config.ground.map_or(DVec3::Y, |g| g.normal);
         for s in 0..self.substeps {
             match self.simulation_step(&target, target_velocity.as_deref(), s) {
-                Ok(converged) => unconverged_solves += usize::from(!converged),
+                Ok(converged) => {
+                    unconverged_solves += usize::from(!converged);
+                    self.ground_force
+                        .add(&self.data.contact.bodies, ground_normal);
+                }
                 Err(StepFailure::Unstable(e)) => {
                     failure = Some(Termination::Instability(e));
                     break;
@@ -616,6 +640,7 @@ impl Env {
             let a = &self.actuator.activations;
             activation_sq += a.iter().map(|a| a * a).sum::<f64>() / a.len().max(1) as f64;
         }
+        self.ground_force.finish();
         self.time += dt;
         // 3. Reward and termination.
         forward_kinematics(&self.model, &mut self.data, &self.q, &self.v);

@@ -496,9 +496,12 @@ impl Simulation {
         let (q, _) = self.env.state_qv();
         r.push_frame(self.time, clock.phi, clock.cycle, q);
         match self.drive {
-            Drive::Simulate => {
-                r.push_contacts(self.env.contacts().iter().map(|c| (c.force, c.cop)))
-            }
+            Drive::Simulate => r.push_contacts(
+                self.env
+                    .control_step_contacts()
+                    .iter()
+                    .map(|c| (c.force, c.cop)),
+            ),
             Drive::Playback => {
                 let model = self.env.model();
                 skeleton::forward_kinematics_positions(model, &mut self.data, q);

@@ -58,6 +58,7 @@
 pub mod angles;
 mod ankle_foot;
 mod arm;
+pub mod body;
 mod hip;
 mod knee;
 mod neck;
@@ -522,8 +523,10 @@ pub fn generate_with(law: &GeneratedLaw) -> Result<ModelFile, String> {
         GeneratedLaw::GaitNet(c) => (Some(c.clone()), None),
         GeneratedLaw::Physiological(p) => (None, Some(p.clone())),
     };
-    let bodies = builtin::humanoid_specs();
-    let skel = builtin::humanoid();
+    let bodies = body::skeleton_specs();
+    let gravity = DVec3::new(0.0, -skeleton::model::STANDARD_GRAVITY, 0.0);
+    let skel =
+        Model::from_specs(&bodies, gravity, "the shipped skeleton").map_err(|e| e.to_string())?;
     let rows = rows();
     // Right-side units with placeholder lengths, to measure the paths.
     let mut data = Data::new(&skel);
@@ -733,6 +736,7 @@ impl Layout {
             via_point_blend_radius: 0.0,
             force_length_curves: force_length_curves.clone(),
             physiological_law: physiological_law.clone(),
+            ground_contact: Some(body::ground_contact()),
             bodies: bodies.clone(),
             muscles,
         };
