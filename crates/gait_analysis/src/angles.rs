@@ -16,6 +16,8 @@
 //!   on the right.
 //! - **Trunk** relative to the pelvis (thorax = the `Torso` body), the same
 //!   sequence and signs: forward tilt, ipsilateral side up, ipsilateral side forward.
+//! - **Trunk lateral lean** (thorax relative to the world, the pelvis's
+//!   sequence): `−s·ζ`, leaning toward the ipsilateral side positive.
 //! - **Hip** (femur relative to pelvis), **knee** (tibia relative to femur),
 //!   **ankle** (talus relative to tibia): `R = Rx(α)·Rz(β)·Ry(γ)`; sagittal =
 //!   `−α` for hip flexion, `+α` for knee flexion, `−α` for ankle
@@ -79,11 +81,13 @@ pub enum Variable {
     TrunkObliquity,
     /// Trunk rotation relative to the pelvis, ipsilateral side forward (+).
     TrunkRotation,
+    /// Trunk (thorax) lateral lean in the lab frame, toward the ipsilateral side (+).
+    TrunkLateralLean,
 }
 
 impl Variable {
     /// Every variable, in the order of [`Angles`] rows.
-    pub const ALL: [Variable; 16] = [
+    pub const ALL: [Variable; 17] = [
         Variable::PelvisTilt,
         Variable::PelvisObliquity,
         Variable::PelvisRotation,
@@ -100,6 +104,7 @@ impl Variable {
         Variable::TrunkTilt,
         Variable::TrunkObliquity,
         Variable::TrunkRotation,
+        Variable::TrunkLateralLean,
     ];
 
     /// The nine variables of the Gait Profile Score (Baker et al. 2009).
@@ -139,6 +144,7 @@ impl Variable {
             "trunk_tilt",
             "trunk_obliquity",
             "trunk_rotation",
+            "trunk_lateral_lean",
         ][self.index()]
     }
 
@@ -166,6 +172,7 @@ impl Variable {
             "Trunk tilt (fwd +)",
             "Trunk obliquity (up +)",
             "Trunk rotation (fwd +)",
+            "Trunk lean, lab (ipsi +)",
         ][self.index()]
     }
 
@@ -176,9 +183,8 @@ impl Variable {
             PelvisTilt | HipFlexion | KneeFlexion | AnkleDorsiflexion | TrunkTilt => {
                 Plane::Sagittal
             }
-            PelvisObliquity | HipAdduction | KneeAdduction | AnkleInversion | TrunkObliquity => {
-                Plane::Frontal
-            }
+            PelvisObliquity | HipAdduction | KneeAdduction | AnkleInversion | TrunkObliquity
+            | TrunkLateralLean => Plane::Frontal,
             PelvisRotation | HipRotation | KneeRotation | AnkleRotation | FootProgression
             | TrunkRotation => Plane::Transverse,
         }
@@ -186,7 +192,7 @@ impl Variable {
 }
 
 /// Angles of one side at one frame, degrees, indexed by [`Variable::index`].
-pub type Angles = [f64; 16];
+pub type Angles = [f64; 17];
 
 /// The segments the clinical angles need, with their neutral-pose orientations.
 #[derive(Clone, Debug)]
@@ -260,15 +266,17 @@ impl ClinicalRig {
     /// The angles of both sides from the world poses in `data` (after forward kinematics).
     pub fn angles(&self, data: &Data) -> [Angles; 2] {
         let pelvis = self.segment(data, self.pelvis);
-        let trunk = pelvis.transpose() * self.segment(data, self.torso);
+        let thorax = self.segment(data, self.torso);
+        let trunk = pelvis.transpose() * thorax;
         let yzx = |r: DMat3| DQuat::from_mat3(&r).to_euler(EulerRot::YZX);
         let xzy = |r: DMat3| DQuat::from_mat3(&r).to_euler(EulerRot::XZY);
         let (py, pz, px) = yzx(pelvis);
         let (ty, tz, tx) = yzx(trunk);
+        let (_, lean, _) = yzx(thorax);
         Side::BOTH.map(|side| {
             let s = side.lateral();
             let [femur, tibia, talus] = self.legs[side.index()].map(|b| self.segment(data, b));
-            let mut a = [0.0; 16];
+            let mut a = [0.0; Variable::ALL.len()];
             let mut put = |v: Variable, rad: f64| a[v.index()] = rad.to_degrees();
             put(Variable::PelvisTilt, px);
             put(Variable::PelvisObliquity, s * pz);
@@ -276,6 +284,7 @@ impl ClinicalRig {
             put(Variable::TrunkTilt, tx);
             put(Variable::TrunkObliquity, s * tz);
             put(Variable::TrunkRotation, -s * ty);
+            put(Variable::TrunkLateralLean, -s * lean);
             let joints = [
                 (
                     pelvis,
@@ -449,6 +458,11 @@ mod tests {
             assert!((a[side.index()][Variable::PelvisTilt.index()] - 12.0).abs() < 1e-9);
             assert!(
                 (a[side.index()][Variable::PelvisObliquity.index()] - 4.0 * side.lateral()).abs()
+                    < 1e-9
+            );
+            // The thorax goes with the pelvis: in the lab it leans toward the right, 4°.
+            assert!(
+                (a[side.index()][Variable::TrunkLateralLean.index()] + 4.0 * side.lateral()).abs()
                     < 1e-9
             );
         }

@@ -7,10 +7,16 @@
 //! { "format": "gaitnet-gait-norms", "version": 1, "description": "…", "sources": { "key": "citation" },
 //!   "kinematics": { "knee_flexion": { "sources": ["key"], "knots": [[percent, mean_deg, sd_deg], …] } },
 //!   "spatiotemporal": { "speed": { "mean": 1.37, "sd": 0.14, "unit": "m/s", "source": "key" } },
-//!   "emg": [ { "muscle": "soleus", "model_muscles": ["soleus"], "on": [[7, 52]], "phases": "…", "source": "key" } ] }
+//!   "emg": [ { "muscle": "soleus", "model_muscles": ["soleus"], "on": [[7, 52]], "phases": "…", "source": "key" } ],
+//!   "kinetics": { "grf_vertical": { "unit": "% BW", "source": "key", "convention": "…",
+//!                                   "knots": [[percent, mean, sd], …] } } }
 //! ```
-//! Curves are periodic cubic splines through the knots (percent strictly
-//! increasing in [0, 100)), the SD likewise; the nine GPS variables are required.
+//! Kinematic curves are periodic cubic splines through the knots (percent
+//! strictly increasing in [0, 100)), the SD likewise; the nine GPS variables
+//! are required. Kinetic curves (optional; the series of
+//! [`KINETIC_SERIES`], in its units) are interpolated linearly between their
+//! knots, periodically, as a ground force that is zero through swing would
+//! ring under a spline; their SD may be 0 (swing).
 
 use crate::angles::Variable;
 use crate::error::AnalysisError;
@@ -70,6 +76,35 @@ pub struct EmgNorm {
     pub source: String,
 }
 
+/// One normative kinetic curve in the file.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct KineticEntry {
+    /// Unit, as the report gives the series (`% BW`, `N·m/kg`, `W/kg`).
+    pub unit: String,
+    /// Key into `sources`.
+    pub source: String,
+    /// Sign convention and how the source's numbers were brought to it.
+    pub convention: String,
+    /// `[percent of cycle, mean, sd]`.
+    pub knots: Vec<[f64; 3]>,
+}
+
+/// The kinetic series of the report with their units: ground force per foot,
+/// joint moments and powers per side.
+pub const KINETIC_SERIES: [(&str, &str); 10] = [
+    ("grf_anterior", "% BW"),
+    ("grf_vertical", "% BW"),
+    ("grf_medial", "% BW"),
+    ("hip_extensor_moment", "N·m/kg"),
+    ("hip_abductor_moment", "N·m/kg"),
+    ("knee_extensor_moment", "N·m/kg"),
+    ("ankle_plantarflexor_moment", "N·m/kg"),
+    ("hip_power", "W/kg"),
+    ("knee_power", "W/kg"),
+    ("ankle_power", "W/kg"),
+];
+
 /// The file's top level.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -88,6 +123,9 @@ pub struct NormsFile {
     pub spatiotemporal: BTreeMap<String, ScalarNorm>,
     /// EMG timing.
     pub emg: Vec<EmgNorm>,
+    /// Kinetic curves by series name ([`KINETIC_SERIES`]; absent: none).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub kinetics: BTreeMap<String, KineticEntry>,
 }
 
 /// A normative mean ± SD on a cycle grid.
@@ -105,6 +143,25 @@ pub struct Norms {
     /// The file's content.
     pub file: NormsFile,
     curves: BTreeMap<Variable, (PeriodicSpline, PeriodicSpline)>,
+}
+
+/// Periodic linear interpolation of knots `[percent, mean, sd]` at `percent` in [0, 100].
+fn interpolate(knots: &[[f64; 3]], percent: f64) -> (f64, f64) {
+    let n = knots.len();
+    let next = knots.iter().position(|k| k[0] > percent).unwrap_or(n);
+    let (a, b) = match next {
+        0 => (knots[n - 1], knots[0]),
+        k if k == n => (knots[n - 1], knots[0]),
+        k => (knots[k - 1], knots[k]),
+    };
+    // The span from a to b, wrapping through 100 % when b comes first.
+    let span = (b[0] - a[0]).rem_euclid(100.0);
+    let t = if span > 0.0 {
+        (percent - a[0]).rem_euclid(100.0) / span
+    } else {
+        0.0
+    };
+    (a[1] + t * (b[1] - a[1]), a[2] + t * (b[2] - a[2]))
 }
 
 impl Norms {
@@ -215,7 +272,60 @@ impl Norms {
                 ));
             }
         }
+        for (name, k) in &f.kinetics {
+            let field = |what: &str| format!("kinetics.{name}.{what}");
+            let Some((_, unit)) = KINETIC_SERIES.iter().find(|(n, _)| n == name) else {
+                return Err(AnalysisError::file(
+                    file,
+                    format!("kinetics.{name}: unknown series"),
+                ));
+            };
+            if k.unit != *unit {
+                return Err(AnalysisError::file(
+                    file,
+                    format!("{}: expected \"{unit}\", got \"{}\"", field("unit"), k.unit),
+                ));
+            }
+            if !f.sources.contains_key(&k.source) {
+                return Err(AnalysisError::file(
+                    file,
+                    format!("{}: '{}' is not in sources", field("source"), k.source),
+                ));
+            }
+            if k.knots.is_empty() {
+                return Err(AnalysisError::file(
+                    file,
+                    format!("{}: empty", field("knots")),
+                ));
+            }
+            for (i, kn) in k.knots.iter().enumerate() {
+                let ordered = i == 0 || kn[0] > k.knots[i - 1][0];
+                if !(0.0..100.0).contains(&kn[0])
+                    || !ordered
+                    || !kn.iter().all(|x| x.is_finite())
+                    || kn[2] < 0.0
+                {
+                    return Err(AnalysisError::file(
+                        file,
+                        format!(
+                            "{}[{i}] = {kn:?}: percent must increase within [0, 100), values be finite, sd ≥ 0",
+                            field("knots")
+                        ),
+                    ));
+                }
+            }
+        }
         Ok(Norms { file: f, curves })
+    }
+
+    /// Mean ± SD of the kinetic series `name` at `points` evenly spaced
+    /// cycle percents from 0 to 100 inclusive (`None` without a curve for it).
+    pub fn kinetic_band(&self, name: &str, points: usize) -> Option<Band> {
+        let k = self.file.kinetics.get(name)?;
+        let (mean, sd) = (0..points)
+            .map(|i| interpolate(&k.knots, 100.0 * i as f64 / (points.max(2) - 1) as f64))
+            .unzip();
+        Some(Band { mean, sd })
     }
 
     /// The variables with a normative curve.
@@ -256,6 +366,22 @@ mod tests {
     }
 
     #[test]
+    fn kinetic_curves_interpolate_linearly_and_wrap_through_100() {
+        let knots = [[10.0, 1.0, 0.1], [20.0, 3.0, 0.3], [90.0, 5.0, 0.0]];
+        assert_eq!(interpolate(&knots, 15.0), (2.0, 0.2));
+        assert_eq!(interpolate(&knots, 20.0), (3.0, 0.3));
+        // From 90 % through 100 % to 10 %: 20 points of span.
+        let (m, s) = interpolate(&knots, 0.0);
+        assert!((m - 3.0).abs() < 1e-12 && (s - 0.05).abs() < 1e-12, "{m} {s}");
+        let (m, _) = interpolate(&knots, 95.0);
+        assert!((m - 4.0).abs() < 1e-12, "{m}");
+        let n = Norms::shipped().unwrap();
+        let v = n.kinetic_band("grf_vertical", 101).unwrap();
+        assert_eq!(v.mean.len(), 101);
+        assert!((v.mean[0] - v.mean[100]).abs() < 1e-12, "periodic");
+    }
+
+    #[test]
     fn bad_entries_name_the_field() {
         let text = std::fs::read_to_string(shipped_norms_path()).unwrap();
         let bad = text.replace("[72, 62.0, 5.5]", "[72, 62.0, -1]");
@@ -264,6 +390,12 @@ mod tests {
             e.contains("n.json") && e.contains("kinematics.knee_flexion.knots[7]"),
             "{e}"
         );
+        let bad = text.replace(
+            "\"ankle_power\": { \"unit\": \"W/kg\"",
+            "\"ankle_power\": { \"unit\": \"W\"",
+        );
+        let e = Norms::parse(&bad, "n.json").unwrap_err().to_string();
+        assert!(e.contains("kinetics.ankle_power.unit") && e.contains("\"W\""), "{e}");
         let bad = text.replace("\"foot_progression\": {", "\"foot_progressio\": {");
         assert!(
             Norms::parse(&bad, "n.json")

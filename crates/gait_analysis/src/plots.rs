@@ -5,7 +5,8 @@
 //! - `kinematics.png`: rows pelvis, hip, knee, ankle, foot, trunk; columns
 //!   sagittal, frontal, transverse.
 //! - `kinetics.png`: GRF (% BW: anterior, vertical, medial), moments
-//!   (N·m/kg: hip and knee extensor, ankle plantarflexor), powers (W/kg).
+//!   (N·m/kg: hip and knee extensor, ankle plantarflexor), powers (W/kg),
+//!   the hip abductor moment; norm bands where the norms file has them.
 //! - `muscles.png`: activation of the EMG-normed muscles with the EMG on
 //!   windows as grey bars along the bottom.
 //! - `gps.png`: the Movement Analysis Profile (GVS bars per side) and the GPS.
@@ -198,7 +199,7 @@ pub fn write_figures(
             Some(AnkleInversion),
             Some(AnkleRotation),
         ],
-        [None, None, Some(FootProgression)],
+        [None, Some(TrunkLateralLean), Some(FootProgression)],
         [Some(TrunkTilt), Some(TrunkObliquity), Some(TrunkRotation)],
     ];
     let panels: Vec<Option<Panel>> = layout
@@ -230,6 +231,7 @@ pub fn write_figures(
         ("hip_power", "Hip power [W/kg]"),
         ("knee_power", "Knee power [W/kg]"),
         ("ankle_power", "Ankle power [W/kg]"),
+        ("hip_abductor_moment", "Hip moment, abd + [N·m/kg]"),
     ];
     let panels: Vec<Option<Panel>> = kinetic
         .iter()
@@ -237,14 +239,15 @@ pub fn write_figures(
             Some(Panel {
                 title: t.to_string(),
                 curves: curves(a, n),
-                band: None,
+                band: norms.kinetic_band(n, PLOT_POINTS).map(|b| (b.mean, b.sd)),
                 toe_off: toe_offs(a),
                 emg: vec![],
             })
         })
+        .chain([None, None])
         .collect();
     names.push("kinetics.png".into());
-    grid_figure(&dir.join(&names[1]), 3, 3, &panels)?;
+    grid_figure(&dir.join(&names[1]), 4, 3, &panels)?;
 
     if !a.emg.is_empty() {
         let mut panels = Vec::new();

@@ -14,7 +14,7 @@ use crate::kinetics::{SERIES, grf_percent_bw, inverse_dynamics};
 use crate::muscles::{
     agreement, cost_of_transport, flags_of_windows, group_mean, group_units, on_flags, windows,
 };
-use crate::norms::{Norms, ScalarNorm};
+use crate::norms::{Band, Norms, ScalarNorm};
 use crate::spatiotemporal::{FootKinematics, Spatiotemporal, spatiotemporal};
 use crate::trajectory::Trajectory;
 use serde::Serialize;
@@ -55,6 +55,42 @@ pub struct EmgComparison {
     pub agreement: f64,
 }
 
+/// How a kinetic curve of one side compares with its normative band.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct NormScore {
+    /// Series name, e.g. `grf_vertical`.
+    pub name: String,
+    /// Side.
+    pub side: Side,
+    /// Pearson correlation of the mean curve with the normative mean over the cycle.
+    pub correlation: f64,
+    /// RMS over the cycle of (mean − normative mean), in units of the band's RMS SD.
+    pub rms_in_sd: f64,
+}
+
+impl NormScore {
+    /// The score of `curve` against `band` (same grid).
+    fn of(curve: &Curve, band: &Band) -> NormScore {
+        let n = curve.mean.len() as f64;
+        let avg = |x: &[f64]| x.iter().sum::<f64>() / n;
+        let (ma, mb) = (avg(&curve.mean), avg(&band.mean));
+        let (mut sab, mut saa, mut sbb) = (0.0, 0.0, 0.0);
+        for (a, b) in curve.mean.iter().zip(&band.mean) {
+            sab += (a - ma) * (b - mb);
+            saa += (a - ma) * (a - ma);
+            sbb += (b - mb) * (b - mb);
+        }
+        let rms = |x: &mut dyn Iterator<Item = f64>| (x.map(|v| v * v).sum::<f64>() / n).sqrt();
+        let deviation = rms(&mut curve.mean.iter().zip(&band.mean).map(|(a, b)| a - b));
+        NormScore {
+            name: curve.name.clone(),
+            side: curve.side,
+            correlation: sab / (saa * sbb).sqrt(),
+            rms_in_sd: deviation / rms(&mut band.sd.iter().copied()),
+        }
+    }
+}
+
 /// Everything the report shows.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Analysis {
@@ -80,6 +116,8 @@ pub struct Analysis {
     pub kinematics: Vec<Curve>,
     /// GRF (% BW), joint moments (N·m/kg) and powers (W/kg).
     pub kinetics: Vec<Curve>,
+    /// The kinetic curves with a normative band, scored against it.
+    pub kinetics_scores: Vec<NormScore>,
     /// Activation per anatomical muscle (0–1).
     pub muscles: Vec<Curve>,
     /// Activation timing against EMG.
@@ -332,6 +370,15 @@ pub fn analyse(
         }
     }
 
+    let kinetics_scores = kinetics
+        .iter()
+        .filter_map(|c| {
+            norms
+                .kinetic_band(&c.name, PLOT_POINTS)
+                .map(|b| NormScore::of(c, &b))
+        })
+        .collect();
+
     let (mut muscles, mut emg) = (Vec::new(), Vec::new());
     if let Some(m) = &trajectory.muscles {
         let groups = group_units(&m.names);
@@ -410,6 +457,7 @@ pub fn analyse(
         spatiotemporal_norms: norms.file.spatiotemporal.clone(),
         kinematics,
         kinetics,
+        kinetics_scores,
         muscles,
         emg,
         gps,
@@ -567,6 +615,20 @@ fn index_html(a: &Analysis, figures: &[String], exports: &[String]) -> String {
         );
     }
     h.push_str("</table>\n");
+    if !a.kinetics_scores.is_empty() {
+        h.push_str("<h2>Kinetics against the norms</h2>\n<table><tr><th>series</th><th>side</th><th>correlation</th><th>RMS deviation, band SDs</th></tr>\n");
+        for k in &a.kinetics_scores {
+            let _ = writeln!(
+                h,
+                "<tr><th>{}</th><td>{}</td><td>{:.3}</td><td>{:.2}</td></tr>",
+                k.name,
+                k.side.name(),
+                k.correlation,
+                k.rms_in_sd
+            );
+        }
+        h.push_str("</table>\n");
+    }
     if let Some(c) = a.cost_of_transport {
         let _ = writeln!(h, "<p>Metabolic cost of transport: {c:.2} J/(kg·m).</p>");
     }
