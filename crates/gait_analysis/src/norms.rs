@@ -372,7 +372,10 @@ mod tests {
         assert_eq!(interpolate(&knots, 20.0), (3.0, 0.3));
         // From 90 % through 100 % to 10 %: 20 points of span.
         let (m, s) = interpolate(&knots, 0.0);
-        assert!((m - 3.0).abs() < 1e-12 && (s - 0.05).abs() < 1e-12, "{m} {s}");
+        assert!(
+            (m - 3.0).abs() < 1e-12 && (s - 0.05).abs() < 1e-12,
+            "{m} {s}"
+        );
         let (m, _) = interpolate(&knots, 95.0);
         assert!((m - 4.0).abs() < 1e-12, "{m}");
         let n = Norms::shipped().unwrap();
@@ -395,7 +398,10 @@ mod tests {
             "\"ankle_power\": { \"unit\": \"W\"",
         );
         let e = Norms::parse(&bad, "n.json").unwrap_err().to_string();
-        assert!(e.contains("kinetics.ankle_power.unit") && e.contains("\"W\""), "{e}");
+        assert!(
+            e.contains("kinetics.ankle_power.unit") && e.contains("\"W\""),
+            "{e}"
+        );
         let bad = text.replace("\"foot_progression\": {", "\"foot_progressio\": {");
         assert!(
             Norms::parse(&bad, "n.json")

@@ -2,8 +2,9 @@
 //! each snapshot's vertical foot forces ([`EventDetector`]), strides cut
 //! from initial contact to the next ipsilateral one ([`CycleTracker`]), the
 //! clinical angles of the last complete stride of each side resampled over
-//! 0–100 % ([`normalise`]), and the normative mean ± SD of
-//! `assets/gait_norms.json` ([`Norms::band`]) on the same grid.
+//! 0–100 % ([`normalise`]), with the vertical ground force of each foot,
+//! and the normative mean ± SD of `assets/gait_norms.json`
+//! ([`Norms::band`], [`Norms::kinetic_band`]) on the same grid.
 
 use crate::snapshot::Snapshot;
 use gait_analysis::Side;
@@ -12,12 +13,32 @@ use gait_analysis::cycles::{CycleTracker, PLOT_POINTS, normalise};
 use gait_analysis::events::{EventDetector, EventKind, EventOptions};
 use gait_analysis::norms::{Band, Norms};
 
-/// The variables plotted over the cycle (degrees, clinical conventions of `gait_analysis::angles`).
-pub const VARIABLES: [Variable; 4] = [
-    Variable::HipFlexion,
-    Variable::KneeFlexion,
-    Variable::AnkleDorsiflexion,
-    Variable::PelvisTilt,
+/// A series plotted over the cycle.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Series {
+    /// A clinical angle, degrees (conventions of `gait_analysis::angles`).
+    Angle(Variable),
+    /// The foot's vertical ground force, % body weight.
+    VerticalGrf,
+}
+
+impl Series {
+    /// Plot title with the unit.
+    pub fn title(self) -> String {
+        match self {
+            Series::Angle(v) => format!("{} (°)", v.label()),
+            Series::VerticalGrf => "Vertical ground force (% BW)".into(),
+        }
+    }
+}
+
+/// The series plotted over the cycle.
+pub const SERIES: [Series; 5] = [
+    Series::Angle(Variable::HipFlexion),
+    Series::Angle(Variable::KneeFlexion),
+    Series::Angle(Variable::AnkleDorsiflexion),
+    Series::Angle(Variable::PelvisTilt),
+    Series::VerticalGrf,
 ];
 
 /// Longest history kept while no stride completes (standing, falling), s.
@@ -30,26 +51,31 @@ pub struct GaitCycles {
     tracker: CycleTracker,
     /// Sample times, s.
     times: Vec<f64>,
-    /// Per side, per entry of [`VARIABLES`]: the samples, degrees.
-    values: [[Vec<f64>; 4]; 2],
+    /// Per side, per entry of [`SERIES`]: the samples.
+    values: [[Vec<f64>; SERIES.len()]; 2],
     /// Latest initial contact per side, s.
     last_contact: [Option<f64>; 2],
     /// Per side: the last complete stride, [`PLOT_POINTS`] samples per variable.
-    last: [Option<[Vec<f64>; 4]>; 2],
+    last: [Option<[Vec<f64>; SERIES.len()]>; 2],
     /// Completed strides per side.
     pub completed: [usize; 2],
     bands: Vec<Band>,
 }
 
 impl GaitCycles {
-    /// Empty, with the normative bands of `norms` (errors name a variable the file lacks).
+    /// Empty, with the normative bands of `norms` (errors name a curve the file lacks).
     pub fn new(norms: &Norms) -> Result<GaitCycles, String> {
-        let bands = VARIABLES
+        let bands = SERIES
             .iter()
-            .map(|&v| {
-                norms
-                    .band(v, PLOT_POINTS)
-                    .ok_or_else(|| format!("the gait norms have no curve '{}'", v.name()))
+            .map(|&series| {
+                let (band, name) = match series {
+                    Series::Angle(v) => (norms.band(v, PLOT_POINTS), v.name()),
+                    Series::VerticalGrf => (
+                        norms.kinetic_band("grf_vertical", PLOT_POINTS),
+                        "grf_vertical",
+                    ),
+                };
+                band.ok_or_else(|| format!("the gait norms have no curve '{name}'"))
             })
             .collect::<Result<_, _>>()?;
         Ok(GaitCycles::with_bands(bands))
@@ -58,9 +84,14 @@ impl GaitCycles {
     /// Files a snapshot (times must increase; see [`GaitCycles::clear`]).
     pub fn push(&mut self, s: &Snapshot) {
         self.times.push(s.time);
+        let weight = s.mass * skeleton::model::STANDARD_GRAVITY;
         for side in Side::BOTH {
-            for (k, v) in VARIABLES.iter().enumerate() {
-                self.values[side.index()][k].push(s.angles[side.index()][v.index()]);
+            let i = side.index();
+            for (k, series) in SERIES.iter().enumerate() {
+                self.values[i][k].push(match series {
+                    Series::Angle(v) => s.angles[i][v.index()],
+                    Series::VerticalGrf => 100.0 * s.vertical_force[i] / weight,
+                });
             }
         }
         for event in self.detector.push(s.time, s.vertical_force) {
@@ -75,7 +106,7 @@ impl GaitCycles {
                     .collect();
                 // A stride that started before the kept history (after trimming) cannot be resampled and is skipped.
                 if let Ok(c) = curves
-                    && let Ok(c) = <[Vec<f64>; 4]>::try_from(c)
+                    && let Ok(c) = <[Vec<f64>; SERIES.len()]>::try_from(c)
                 {
                     self.last[side] = Some(c);
                     self.completed[side] += 1;
@@ -120,7 +151,7 @@ impl GaitCycles {
         }
     }
 
-    /// Points (percent, degrees) of `VARIABLES[k]` over the last complete stride of `side`; empty before one.
+    /// Points (percent, value) of `SERIES[k]` over the last complete stride of `side`; empty before one.
     pub fn curve(&self, k: usize, side: Side) -> Vec<[f64; 2]> {
         self.last[side.index()].as_ref().map_or_else(Vec::new, |c| {
             c[k].iter()
@@ -130,7 +161,7 @@ impl GaitCycles {
         })
     }
 
-    /// The normative band of `VARIABLES[k]` on the [`PLOT_POINTS`] grid.
+    /// The normative band of `SERIES[k]` on the [`PLOT_POINTS`] grid.
     pub fn band(&self, k: usize) -> &Band {
         &self.bands[k]
     }
@@ -201,6 +232,22 @@ mod tests {
                 / PLOT_POINTS as f64)
                 .sqrt();
             assert!(rms < 10.0, "{side:?}: knee RMS {rms:.1}° from the norm");
+        }
+        // In reference playback the feet share the body weight: a foot alone in stance carries all of it.
+        let grf = SERIES
+            .iter()
+            .position(|&s| s == Series::VerticalGrf)
+            .unwrap();
+        for side in Side::BOTH {
+            let peak = cycles
+                .curve(grf, side)
+                .iter()
+                .map(|p| p[1])
+                .fold(0.0, f64::max);
+            assert!(
+                (99.0..=101.0).contains(&peak),
+                "{side:?}: vertical GRF peak {peak:.1} % BW"
+            );
         }
         let mut cleared = cycles.clone();
         cleared.clear();

@@ -2,7 +2,7 @@
 //! normative band, activation bars of the main
 //! leg muscles, and sagittal joint torque capacity vs the muscles' torque.
 
-use crate::gait_cycle::{GaitCycles, VARIABLES, percent};
+use crate::gait_cycle::{GaitCycles, SERIES, percent};
 use crate::snapshot::Snapshot;
 use eframe::egui::{self, Color32};
 use egui_plot::{Bar, BarChart, FilledArea, Legend, Line, Plot, PlotPoints};
@@ -26,10 +26,10 @@ pub const MAIN_MUSCLES: [&str; 10] = [
     "soleus",
 ];
 
-/// One gait-cycle plot of `VARIABLES[k]`: the last complete stride of each
+/// One gait-cycle plot of `SERIES[k]`: the last complete stride of each
 /// side against the normative mean ± 1 SD.
 pub fn cycle_plot(ui: &mut egui::Ui, cycles: &GaitCycles, k: usize, height: f32) {
-    let title = format!("{} (°)", VARIABLES[k].label());
+    let title = SERIES[k].title();
     ui.label(&title);
     Plot::new(&title)
         .height(height)
@@ -54,7 +54,7 @@ pub fn cycle_plots(ui: &mut egui::Ui, cycles: &GaitCycles) {
         "% gait cycle, initial contact to initial contact (strides from the foot forces: left {}, right {}); grey: normative mean ± SD",
         cycles.completed[0], cycles.completed[1]
     ));
-    for k in 0..VARIABLES.len() {
+    for k in 0..SERIES.len() {
         cycle_plot(ui, cycles, k, 110.0);
     }
 }

@@ -625,7 +625,7 @@ impl Simulation {
         let mut grf = [0.0; 2];
         let contacts = self
             .env
-            .contacts()
+            .control_step_contacts()
             .iter()
             .filter(|c| c.points > 0)
             .map(|c| {

@@ -92,7 +92,7 @@ pub struct Snapshot {
     pub muscles: Vec<MusclePath>,
     /// Insoles under the feet (none barefoot).
     pub soles: Vec<Sole>,
-    /// Ground forces of the contact bodies in touch.
+    /// Ground forces of the contact bodies in touch (means over the control step).
     pub contacts: Vec<ContactForce>,
     /// Whole-body centre of mass, m.
     pub com: Vec3,
@@ -101,7 +101,7 @@ pub struct Snapshot {
     /// Left and right clinical joint angles, degrees (`gait_analysis::angles`, indexed by `Variable::index`).
     pub angles: [gait_analysis::angles::Angles; 2],
     /// Vertical ground force under the left and right foot, N, the gait
-    /// events are detected on: simulated contact forces, or in reference
+    /// events are detected on: simulated contact forces (means over the control step), or in reference
     /// playback the body weight shared by the feet in contact.
     pub vertical_force: [f64; 2],
     /// Sagittal torque capacity and production of hip, knee and ankle, left then right.
