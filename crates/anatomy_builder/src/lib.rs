@@ -16,4 +16,5 @@
 pub mod convert;
 pub mod gait_cycle;
 pub mod generator;
+pub mod moment_arm_reference;
 pub mod physiology;
