@@ -1,21 +1,42 @@
 //! Pathology presets (paper §6.1) as conditions for a musculoskeletal model.
 //!
 //! Muscles are selected by their anatomical name in the model file, so the
-//! presets work on any model with those muscles. Values the paper gives are
-//! used as such (foot drop: dorsiflexor weakness 0.05; equinus: triceps surae
-//! contracture 0.8; lumbar hyperlordosis: psoas contracture 0.65); the
-//! others are documented choices: stiff knee = rectus femoris contracture 0.8
-//! (the spastic rectus of stiff-knee gait), crouch = hamstring contracture
-//! 0.75, Trendelenburg = left gluteus medius/minimus weakness 0.1, waddling =
-//! the same on both sides, leg-length discrepancy = the left shank (4 cm) or
-//! the left thigh and shank (8 cm) scaled so that the leg is exactly that much
-//! shorter at the neutral pose (the ratios are solved for the model at hand),
-//! and the 8 cm case compensated by an 8 cm insole under the left foot.
+//! presets work on any model with those muscles. The presets take the
+//! paper's muscles and values:
+//!
+//! - foot drop: tibialis anterior, extensor hallucis longus and extensor
+//!   digitorum longus weakened to 0.05;
+//! - equinus: gastrocnemius and soleus contracture 0.8;
+//! - lumbar hyperlordosis: psoas major contracture 0.65;
+//! - stiff knee: contracture of the vasti 0.87, tibialis posterior 0.78,
+//!   peroneus tertius 0.71, the gluteals (maximus, medius, minimus) 0.85 and
+//!   extensor digiti minimi 0.87;
+//! - crouch: contracture of adductor brevis 0.7, psoas major 0.65, biceps
+//!   femoris short head 0.65, extensor digitorum longus 0.8, extensor
+//!   hallucis longus 0.75, flexor digiti minimi brevis 0.78, tibialis
+//!   anterior 0.8 and tibialis posterior 0.78.
+//!
+//! Two of the paper's muscles are not in the shipped model and a neighbour
+//! stands in, at the paper's value ([`STAND_INS`]): extensor digiti minimi, a
+//! forearm extensor of the little finger that joins the extensor digitorum
+//! (stand-in: extensor digitorum), and flexor digiti minimi brevis, the
+//! flexor of the fifth toe's metatarsophalangeal joint (stand-in: flexor
+//! digitorum brevis, the short flexor of the lateral four toes).
+//!
+//! Where the paper gives no value the presets make documented choices:
+//! Trendelenburg = left gluteus medius/minimus weakness 0.1, waddling = the
+//! same on both sides; leg-length discrepancy = the left shank (4 cm) or the
+//! left thigh and shank (8 cm) scaled so that the leg is exactly that much
+//! shorter at the neutral pose (the ratios are solved for the model at
+//! hand), and the 8 cm case compensated by an 8 cm insole under the left
+//! foot. The clinical variants of two presets keep their own names:
+//! `stiff_knee_rectus_femoris` (rectus femoris contracture 0.8, the spastic
+//! rectus of stiff-knee gait) and `crouch_hamstrings` (hamstring contracture 0.75).
 
 use crate::conditions::Conditions;
 use anatomy::{Anatomy, Side};
 
-/// One preset: which muscles, what change.
+/// One change of a preset: which muscles (on which side; `None`: both), what change.
 struct Change {
     muscles: &'static [&'static str],
     side: Option<Side>,
@@ -23,17 +44,44 @@ struct Change {
     contracture: Option<f64>,
 }
 
-const DORSIFLEXORS: &[&str] = &[
+impl Change {
+    const fn contracture(muscles: &'static [&'static str], value: f64) -> Change {
+        Change {
+            muscles,
+            side: None,
+            weakness: None,
+            contracture: Some(value),
+        }
+    }
+
+    const fn weakness(muscles: &'static [&'static str], side: Option<Side>, value: f64) -> Change {
+        Change {
+            muscles,
+            side,
+            weakness: Some(value),
+            contracture: None,
+        }
+    }
+}
+
+/// The paper's muscles the shipped model lacks, and the muscle that stands in for each.
+pub const STAND_INS: [(&str, &str); 2] = [
+    ("extensor digiti minimi", "extensor digitorum"),
+    ("flexor digiti minimi brevis", "flexor digitorum brevis"),
+];
+
+const FOOT_DROP: &[&str] = &[
     "tibialis anterior",
-    "extensor digitorum longus",
     "extensor hallucis longus",
-    "peroneus tertius",
+    "extensor digitorum longus",
 ];
 const TRICEPS_SURAE: &[&str] = &[
     "gastrocnemius medial head",
     "gastrocnemius lateral head",
     "soleus",
 ];
+const VASTI: &[&str] = &["vastus lateralis", "vastus medialis", "vastus intermedius"];
+const GLUTEALS: &[&str] = &["gluteus maximus", "gluteus medius", "gluteus minimus"];
 const HAMSTRINGS: &[&str] = &[
     "semimembranosus",
     "semitendinosus",
@@ -42,7 +90,7 @@ const HAMSTRINGS: &[&str] = &[
 const HIP_ABDUCTORS: &[&str] = &["gluteus medius", "gluteus minimus"];
 
 /// Names of the presets.
-pub const PRESETS: [&str; 11] = [
+pub const PRESETS: [&str; 13] = [
     "healthy",
     "foot_drop",
     "equinus",
@@ -54,41 +102,69 @@ pub const PRESETS: [&str; 11] = [
     "leg_length_4cm",
     "leg_length_8cm",
     "leg_length_8cm_insole",
+    "stiff_knee_rectus_femoris",
+    "crouch_hamstrings",
 ];
 
-/// The conditions of preset `name` for `anatomy` (gait at the reference).
-pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
-    let change = |muscles, side, weakness, contracture| {
-        vec![Change {
-            muscles,
-            side,
-            weakness,
-            contracture,
-        }]
-    };
-    let changes: Vec<Change> = match name {
-        "healthy" => vec![],
-        "foot_drop" => change(DORSIFLEXORS, None, Some(0.05), None),
-        "equinus" => change(TRICEPS_SURAE, None, None, Some(0.8)),
-        "lumbar_hyperlordosis" => change(&["psoas major"], None, None, Some(0.65)),
-        "stiff_knee" => change(&["rectus femoris"], None, None, Some(0.8)),
-        "crouch" => change(HAMSTRINGS, None, None, Some(0.75)),
-        "trendelenburg" => change(HIP_ABDUCTORS, Some(Side::Left), Some(0.1), None),
-        "waddling" => change(HIP_ABDUCTORS, None, Some(0.1), None),
-        "leg_length_4cm" | "leg_length_8cm" | "leg_length_8cm_insole" => vec![],
+/// The muscle changes of preset `name` (empty for healthy and the leg-length presets).
+fn changes(name: &str) -> Result<Vec<Change>, String> {
+    Ok(match name {
+        "healthy" | "leg_length_4cm" | "leg_length_8cm" | "leg_length_8cm_insole" => vec![],
+        "foot_drop" => vec![Change::weakness(FOOT_DROP, None, 0.05)],
+        "equinus" => vec![Change::contracture(TRICEPS_SURAE, 0.8)],
+        "lumbar_hyperlordosis" => vec![Change::contracture(&["psoas major"], 0.65)],
+        "stiff_knee" => vec![
+            Change::contracture(VASTI, 0.87),
+            Change::contracture(&["tibialis posterior"], 0.78),
+            Change::contracture(&["peroneus tertius"], 0.71),
+            Change::contracture(GLUTEALS, 0.85),
+            Change::contracture(&["extensor digiti minimi"], 0.87),
+        ],
+        "crouch" => vec![
+            Change::contracture(&["adductor brevis"], 0.7),
+            Change::contracture(&["psoas major"], 0.65),
+            Change::contracture(&["biceps femoris short head"], 0.65),
+            Change::contracture(&["extensor digitorum longus"], 0.8),
+            Change::contracture(&["extensor hallucis longus"], 0.75),
+            Change::contracture(&["flexor digiti minimi brevis"], 0.78),
+            Change::contracture(&["tibialis anterior"], 0.8),
+            Change::contracture(&["tibialis posterior"], 0.78),
+        ],
+        "trendelenburg" => vec![Change::weakness(HIP_ABDUCTORS, Some(Side::Left), 0.1)],
+        "waddling" => vec![Change::weakness(HIP_ABDUCTORS, None, 0.1)],
+        "stiff_knee_rectus_femoris" => vec![Change::contracture(&["rectus femoris"], 0.8)],
+        "crouch_hamstrings" => vec![Change::contracture(HAMSTRINGS, 0.75)],
         _ => {
             return Err(format!(
                 "unknown preset '{name}' (known: {})",
                 PRESETS.join(", ")
             ));
         }
-    };
+    })
+}
+
+/// The model's muscle for a muscle a preset names: itself, or its stand-in when the model lacks it.
+fn present_or_stand_in<'a>(muscle: &'a str, anatomy: &Anatomy) -> &'a str {
+    let present = |m: &str| anatomy.units.iter().any(|u| u.muscle == m);
+    match STAND_INS.iter().find(|(lacking, _)| *lacking == muscle) {
+        Some((_, stand_in)) if !present(muscle) => stand_in,
+        _ => muscle,
+    }
+}
+
+/// The conditions of preset `name` for `anatomy` (gait at the reference).
+pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
+    let changes = changes(name)?;
     let mut c = Conditions::healthy(anatomy.units.len());
     for ch in &changes {
+        let muscles: Vec<&str> = ch
+            .muscles
+            .iter()
+            .map(|m| present_or_stand_in(m, anatomy))
+            .collect();
         let mut matched = 0;
         for (m, unit) in anatomy.units.iter().enumerate() {
-            if ch.muscles.contains(&unit.muscle.as_str()) && ch.side.is_none_or(|s| s == unit.side)
-            {
+            if muscles.contains(&unit.muscle.as_str()) && ch.side.is_none_or(|s| s == unit.side) {
                 if let Some(w) = ch.weakness {
                     c.weakness[m] = w;
                 }
@@ -161,7 +237,46 @@ mod tests {
             .filter(|(_, w)| **w == 0.05)
             .map(|(u, _)| u.muscle.as_str())
             .collect();
-        assert!(!weak.is_empty() && weak.iter().all(|m| DORSIFLEXORS.contains(m)));
+        assert!(!weak.is_empty() && weak.iter().all(|m| FOOT_DROP.contains(m)));
+        // The paper's stiff knee: five values, the lacking forearm extensor by its stand-in.
+        let sk = preset("stiff_knee", &a).unwrap();
+        let contracture_of = |c: &Conditions, muscle: &str| -> Vec<f64> {
+            a.units
+                .iter()
+                .zip(&c.contracture)
+                .filter(|(u, _)| u.muscle == muscle)
+                .map(|(_, x)| *x)
+                .collect()
+        };
+        for (muscle, value) in [
+            ("vastus lateralis", 0.87),
+            ("tibialis posterior", 0.78),
+            ("peroneus tertius", 0.71),
+            ("gluteus maximus", 0.85),
+            ("extensor digitorum", 0.87),
+        ] {
+            let x = contracture_of(&sk, muscle);
+            assert!(
+                !x.is_empty() && x.iter().all(|x| *x == value),
+                "{muscle}: {x:?}"
+            );
+        }
+        assert!(
+            contracture_of(&sk, "rectus femoris")
+                .iter()
+                .all(|x| *x == 1.0)
+        );
+        let crouch = preset("crouch", &a).unwrap();
+        assert!(
+            contracture_of(&crouch, "flexor digitorum brevis")
+                .iter()
+                .all(|x| *x == 0.78)
+        );
+        assert!(
+            contracture_of(&crouch, "semitendinosus")
+                .iter()
+                .all(|x| *x == 1.0)
+        );
         let t = preset("trendelenburg", &a).unwrap();
         assert!(a.units.iter().zip(&t.weakness).all(|(u, w)| (*w < 1.0)
             == (HIP_ABDUCTORS.contains(&u.muscle.as_str()) && u.side == Side::Left)));
