@@ -77,6 +77,7 @@ pub mod output;
 pub mod playback;
 pub mod plots;
 pub mod report;
+pub mod signatures;
 pub mod spatiotemporal;
 pub mod trajectory;
 

@@ -7,7 +7,7 @@ use crate::Side;
 use crate::angles::{Angles, ClinicalRig, Variable};
 use crate::cycles::{Cycle, INDEX_POINTS, PLOT_POINTS, mean_sd, normalise, segment_cycles};
 use crate::error::AnalysisError;
-use crate::events::{EventOptions, GaitEvent, detect_events};
+use crate::events::{EventKind, EventOptions, GaitEvent, detect_events};
 use crate::feet::foot_contacts;
 use crate::gps::{Profile, profile};
 use crate::kinetics::{SERIES, grf_percent_bw, inverse_dynamics};
@@ -15,6 +15,7 @@ use crate::muscles::{
     agreement, cost_of_transport, flags_of_windows, group_mean, group_units, on_flags, windows,
 };
 use crate::norms::{Band, Norms, ScalarNorm};
+use crate::signatures::{FootStrike, Signature, signatures};
 use crate::spatiotemporal::{FootKinematics, Spatiotemporal, spatiotemporal};
 use crate::trajectory::Trajectory;
 use serde::Serialize;
@@ -122,6 +123,10 @@ pub struct Analysis {
     pub muscles: Vec<Curve>,
     /// Activation timing against EMG.
     pub emg: Vec<EmgComparison>,
+    /// Clinical signatures beside their norms.
+    pub signatures: Vec<Signature>,
+    /// Which part of each foot meets the ground first.
+    pub foot_strike: Vec<FootStrike>,
     /// Gait Profile Score.
     pub gps: Profile,
     /// Metabolic cost of transport, J/(kg·m), when metabolic power was recorded.
@@ -173,6 +178,35 @@ impl FootKinematics for Feet<'_> {
             inside.iter().sum::<f64>() / inside.len() as f64
         }
     }
+}
+
+/// The stance the signatures' norms take where the norms file has none, percent of the cycle.
+const DEFAULT_NORM_STANCE: f64 = 60.0;
+
+/// The foot's length at the neutral pose, m: from its heel to the foremost
+/// contact corner of the foot and its toes along the walking direction.
+fn foot_length(model: &Model, rig: &ClinicalRig, side: Side) -> f64 {
+    let mut data = Data::new(model);
+    forward_kinematics_positions(model, &mut data, &model.neutral());
+    let talus = rig.foot(side);
+    let on_foot = |mut b: usize| loop {
+        if b == talus {
+            return true;
+        }
+        match model.bodies[b].parent {
+            Some(p) => b = p,
+            None => return false,
+        }
+    };
+    let front = data
+        .contact
+        .points
+        .iter()
+        .filter(|p| on_foot(p.body))
+        .map(|p| data.pose[p.body].point_to_parent(p.local).z)
+        .fold(f64::NEG_INFINITY, f64::max);
+    let heel = data.pose[talus].point_to_parent(heel_point(model, talus)).z;
+    front - heel
 }
 
 /// The heel of foot body `talus`, in its link frame: the mean of its
@@ -265,6 +299,7 @@ pub fn analyse(
     let mut angles: Vec<[Angles; 2]> = Vec::with_capacity(trajectory.len());
     let heels = Side::BOTH.map(|s| heel_point(model, rig.foot(s)));
     let mut heel = [vec![], vec![]];
+    let mut foot_axis = [vec![], vec![]];
     for q in &trajectory.q {
         angles.push(rig.angles_at(model, &mut data, q));
         for s in Side::BOTH {
@@ -273,6 +308,7 @@ pub fn analyse(
                     .point_to_parent(heels[s.index()])
                     .to_array(),
             );
+            foot_axis[s.index()].push(rig.foot_axis(&data, s));
         }
     }
     let per_side = |v: Variable, s: Side| -> Vec<f64> {
@@ -328,6 +364,27 @@ pub fn analyse(
         }
     }
     let gps = profile(&gps_cycles, norms)?;
+    let toe_off = Side::BOTH.map(|s| toe_off_percent.get(s.name()).copied());
+    let norm_stance = norms.scalar("stance").map_or(DEFAULT_NORM_STANCE, |n| n.mean);
+    let signatures = signatures(&kinematics, toe_off, norms, norm_stance);
+    let foot_strike = Side::BOTH
+        .into_iter()
+        .filter_map(|s| {
+            let length = foot_length(model, &rig, s);
+            let fractions: Vec<f64> = events
+                .iter()
+                .filter(|e| e.side == s && e.kind == EventKind::InitialContact)
+                .filter_map(|e| {
+                    let k = (0..time.len())
+                        .find(|&k| time[k] >= e.time && feet[s.index()].force[k].y > 0.0)?;
+                    let heel = glam::DVec3::from_array(foot_kin.heel[s.index()][k]);
+                    let forward = (feet[s.index()].cop[k] - heel).dot(foot_axis[s.index()][k]);
+                    Some(forward / length)
+                })
+                .collect();
+            FootStrike::of(s, &fractions)
+        })
+        .collect();
 
     let kin = inverse_dynamics(model, &rig, trajectory)?;
     let mut kinetics = Vec::new();
@@ -460,6 +517,8 @@ pub fn analyse(
         kinetics_scores,
         muscles,
         emg,
+        signatures,
+        foot_strike,
         gps,
         cost_of_transport: cost,
         residual_force_rms,
@@ -553,7 +612,7 @@ pub fn write_report(
             "{},{},{}",
             e.time,
             e.side.name(),
-            if e.kind == crate::events::EventKind::InitialContact {
+            if e.kind == EventKind::InitialContact {
                 "initial_contact"
             } else {
                 "toe_off"
@@ -615,6 +674,36 @@ fn index_html(a: &Analysis, figures: &[String], exports: &[String]) -> String {
         );
     }
     h.push_str("</table>\n");
+    if !a.signatures.is_empty() {
+        h.push_str("<h2>Clinical signatures</h2>\n<table><tr><th>signature</th><th>unit</th><th>side</th><th>simulated</th><th>norm</th></tr>\n");
+        for g in &a.signatures {
+            let norm = g.norm.map_or("–".to_string(), |(m, sd)| match sd {
+                Some(sd) => format!("{m:.1} ± {sd:.1}"),
+                None => format!("{m:.1}"),
+            });
+            let _ = writeln!(
+                h,
+                "<tr><th>{}</th><td>{}</td><td>{}</td><td>{:.1}</td><td>{norm}</td></tr>",
+                g.name,
+                html(g.unit),
+                g.side.map_or("both", |s| s.name()),
+                g.value
+            );
+        }
+        h.push_str("</table>\n<p>First contact (initial contacts by the part of the foot under the centre of pressure; healthy: the heel):");
+        for f in &a.foot_strike {
+            let _ = write!(
+                h,
+                " {} heel {}, midfoot {}, forefoot {} (mean {:.2} of the foot's length);",
+                f.side.name(),
+                f.heel,
+                f.midfoot,
+                f.forefoot,
+                f.mean_fraction
+            );
+        }
+        h.push_str("</p>\n");
+    }
     if !a.kinetics_scores.is_empty() {
         h.push_str("<h2>Kinetics against the norms</h2>\n<table><tr><th>series</th><th>side</th><th>correlation</th><th>RMS deviation, band SDs</th></tr>\n");
         for k in &a.kinetics_scores {

@@ -1,0 +1,252 @@
+//! Clinical signatures: the figures by which the paper's pathologies are
+//! recognised, read off the mean cycle of each side, each beside the same
+//! figure of the normative curves.
+//!
+//! Over the 101-point mean curves of [`crate::report::Curve`], with the side's
+//! mean toe-off `TO` (percent of the cycle):
+//! - knee: minimum knee flexion in stance (0 … TO), peak knee flexion in swing (TO … 100);
+//! - ankle: mean dorsiflexion over 0–10 %, peak dorsiflexion in stance, the
+//!   angle at mid-swing ((TO + 100) / 2);
+//! - pelvis and trunk: the ranges of pelvic obliquity and of the trunk's
+//!   lateral lean in the lab, the maximum anterior pelvic tilt;
+//! - hip: peak hip extension in stance (the negated minimum of hip flexion);
+//! - stance: stance per side (TO) and the difference left − right.
+//!
+//! The norm of each comes from the normative mean curve with the norm's
+//! stance for TO; its SD is the band's at the extremum (the mean SD over a
+//! window), none for ranges and differences. [`FootStrike`] tells which part
+//! of the foot meets the ground first at each initial contact.
+
+use crate::Side;
+use crate::angles::Variable;
+use crate::norms::{Band, Norms};
+use crate::report::Curve;
+use serde::Serialize;
+
+/// A signature of one side (`None`: of both) beside its norm.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Signature {
+    /// Name, e.g. `min_stance_knee_flexion`.
+    pub name: &'static str,
+    /// Unit (`deg` or `% GC`).
+    pub unit: &'static str,
+    /// The side, `None` for a figure of both sides.
+    pub side: Option<Side>,
+    /// The simulated figure.
+    pub value: f64,
+    /// The same figure of the norms: mean, and SD where one applies.
+    pub norm: Option<(f64, Option<f64>)>,
+}
+
+/// What one curve gives: the value on the grid and, on a band, the SD that goes with it.
+#[derive(Clone, Copy)]
+enum Reading {
+    /// Minimum over percents [from, to].
+    Min(f64, f64),
+    /// Maximum over percents [from, to].
+    Max(f64, f64),
+    /// Mean over percents [from, to].
+    Mean(f64, f64),
+    /// The value at a percent.
+    At(f64),
+    /// Maximum − minimum over the cycle.
+    Range,
+}
+
+impl Reading {
+    /// The reading of `mean` (and its SD from `sd`, where it applies) on the 0–100 % grid.
+    fn of(self, mean: &[f64], sd: Option<&[f64]>) -> (f64, Option<f64>) {
+        let last = mean.len() - 1;
+        let index = |p: f64| ((p / 100.0 * last as f64).round() as usize).min(last);
+        let window = |a: f64, b: f64| index(a)..=index(b).max(index(a));
+        let extremum = |a: f64, b: f64, larger: bool| {
+            window(a, b)
+                .max_by(|&i, &j| {
+                    let o = mean[i].total_cmp(&mean[j]);
+                    if larger { o } else { o.reverse() }
+                })
+                .unwrap_or(0)
+        };
+        let sd_at = |i: usize| sd.map(|s| s[i]);
+        match self {
+            Reading::Min(a, b) => {
+                let i = extremum(a, b, false);
+                (mean[i], sd_at(i))
+            }
+            Reading::Max(a, b) => {
+                let i = extremum(a, b, true);
+                (mean[i], sd_at(i))
+            }
+            Reading::Mean(a, b) => {
+                let w = window(a, b);
+                let n = w.clone().count() as f64;
+                let avg = |x: &[f64]| w.clone().map(|i| x[i]).sum::<f64>() / n;
+                (avg(mean), sd.map(avg))
+            }
+            Reading::At(p) => (mean[index(p)], sd_at(index(p))),
+            Reading::Range => {
+                let (lo, hi) = mean
+                    .iter()
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| (l.min(x), h.max(x)));
+                (hi - lo, None)
+            }
+        }
+    }
+}
+
+/// The angle signatures: name, variable, sign (−1 reads the negated curve), reading given TO.
+fn definitions(to: f64) -> [(&'static str, Variable, f64, Reading); 9] {
+    use Variable::*;
+    [
+        ("min_stance_knee_flexion", KneeFlexion, 1.0, Reading::Min(0.0, to)),
+        ("peak_swing_knee_flexion", KneeFlexion, 1.0, Reading::Max(to, 100.0)),
+        ("mean_ankle_dorsiflexion_0_10", AnkleDorsiflexion, 1.0, Reading::Mean(0.0, 10.0)),
+        ("peak_stance_dorsiflexion", AnkleDorsiflexion, 1.0, Reading::Max(0.0, to)),
+        ("mid_swing_ankle_dorsiflexion", AnkleDorsiflexion, 1.0, Reading::At((to + 100.0) / 2.0)),
+        ("pelvic_obliquity_range", PelvisObliquity, 1.0, Reading::Range),
+        ("trunk_lateral_lean_range", TrunkLateralLean, 1.0, Reading::Range),
+        ("max_anterior_pelvic_tilt", PelvisTilt, 1.0, Reading::Max(0.0, 100.0)),
+        ("peak_stance_hip_extension", HipFlexion, -1.0, Reading::Max(0.0, to)),
+    ]
+}
+
+/// The signatures of `kinematics` (the report's curves) with the sides' mean
+/// toe-off percents `toe_off` (left, right), against `norms` (the norm's
+/// stance mean `norm_stance`, percent, for its toe-off).
+pub fn signatures(
+    kinematics: &[Curve],
+    toe_off: [Option<f64>; 2],
+    norms: &Norms,
+    norm_stance: f64,
+) -> Vec<Signature> {
+    let mut out = Vec::new();
+    for side in Side::BOTH {
+        let Some(to) = toe_off[side.index()] else {
+            continue;
+        };
+        let norm_definitions = definitions(norm_stance);
+        for ((name, v, sign, reading), (_, _, _, norm_reading)) in
+            definitions(to).into_iter().zip(norm_definitions)
+        {
+            let Some(c) = kinematics
+                .iter()
+                .find(|c| c.name == v.name() && c.side == side)
+            else {
+                continue;
+            };
+            let signed = |x: &[f64]| x.iter().map(|x| sign * x).collect::<Vec<_>>();
+            let (value, _) = reading.of(&signed(&c.mean), None);
+            let norm = norms.band(v, c.mean.len()).map(|Band { mean, sd }| {
+                norm_reading.of(&signed(&mean), Some(&sd))
+            });
+            out.push(Signature {
+                name,
+                unit: "deg",
+                side: Some(side),
+                value,
+                norm,
+            });
+        }
+        out.push(Signature {
+            name: "stance",
+            unit: "% GC",
+            side: Some(side),
+            value: to,
+            norm: Some((norm_stance, None)),
+        });
+    }
+    if let [Some(l), Some(r)] = toe_off {
+        out.push(Signature {
+            name: "stance_difference_left_minus_right",
+            unit: "% GC",
+            side: None,
+            value: l - r,
+            norm: Some((0.0, None)),
+        });
+    }
+    out
+}
+
+/// Which part of the foot meets the ground first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum StrikePart {
+    /// The rear third of the foot (a heel strike).
+    Heel,
+    /// The middle third (a flat foot).
+    Midfoot,
+    /// The front third (forefoot or toes).
+    Forefoot,
+}
+
+/// The rear and front boundaries of the midfoot, fractions of the foot's
+/// length from the heel (thirds, as clinicians split the foot into rear-,
+/// mid- and forefoot for the strike pattern).
+const MIDFOOT: (f64, f64) = (1.0 / 3.0, 2.0 / 3.0);
+
+impl StrikePart {
+    /// The part under a centre of pressure `fraction` of the foot's length in front of the heel.
+    pub fn at(fraction: f64) -> StrikePart {
+        if fraction < MIDFOOT.0 {
+            StrikePart::Heel
+        } else if fraction > MIDFOOT.1 {
+            StrikePart::Forefoot
+        } else {
+            StrikePart::Midfoot
+        }
+    }
+}
+
+/// The first-contact parts of one side's initial contacts.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FootStrike {
+    /// The side.
+    pub side: Side,
+    /// Initial contacts that met the ground with the heel, the midfoot, the forefoot.
+    pub heel: usize,
+    /// See `heel`.
+    pub midfoot: usize,
+    /// See `heel`.
+    pub forefoot: usize,
+    /// The centre of pressure of the first contact frame, mean over contacts, fraction of the foot's length from the heel.
+    pub mean_fraction: f64,
+}
+
+impl FootStrike {
+    /// Counts the parts of `fractions` (one per initial contact) of `side`; `None` without contacts.
+    pub fn of(side: Side, fractions: &[f64]) -> Option<FootStrike> {
+        if fractions.is_empty() {
+            return None;
+        }
+        let count = |p: StrikePart| fractions.iter().filter(|&&f| StrikePart::at(f) == p).count();
+        Some(FootStrike {
+            side,
+            heel: count(StrikePart::Heel),
+            midfoot: count(StrikePart::Midfoot),
+            forefoot: count(StrikePart::Forefoot),
+            mean_fraction: fractions.iter().sum::<f64>() / fractions.len() as f64,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn readings_take_extrema_windows_and_ranges_on_the_grid() {
+        let mean: Vec<f64> = (0..=100).map(|i| (i as f64 - 30.0).abs()).collect();
+        let sd: Vec<f64> = (0..=100).map(|i| i as f64 / 100.0).collect();
+        assert_eq!(Reading::Min(0.0, 60.0).of(&mean, Some(&sd)), (0.0, Some(0.3)));
+        assert_eq!(Reading::Max(60.0, 100.0).of(&mean, None), (70.0, None));
+        let (m, s) = Reading::Mean(0.0, 10.0).of(&mean, Some(&sd));
+        assert!((m - 25.0).abs() < 1e-12 && (s.unwrap() - 0.05).abs() < 1e-12);
+        assert_eq!(Reading::At(80.0).of(&mean, None).0, 50.0);
+        assert_eq!(Reading::Range.of(&mean, Some(&sd)), (70.0, None));
+        assert_eq!(StrikePart::at(0.1), StrikePart::Heel);
+        assert_eq!(StrikePart::at(0.5), StrikePart::Midfoot);
+        assert_eq!(StrikePart::at(0.8), StrikePart::Forefoot);
+        let s = FootStrike::of(Side::Left, &[0.1, 0.2, 0.9]).unwrap();
+        assert_eq!((s.heel, s.midfoot, s.forefoot), (2, 0, 1));
+    }
+}
