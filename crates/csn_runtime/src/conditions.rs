@@ -281,6 +281,27 @@ pub struct Domain {
     pub weakness: Range,
     /// Contracture range of the varying units.
     pub contracture: Range,
+    /// How the varying units' conditions are drawn.
+    pub muscle_draw: MuscleDraw,
+    /// Insole thickness range, m, under one foot chosen at random (`None`: barefoot).
+    pub insole: Option<Range>,
+}
+
+/// How a domain draws the conditions of its varying units.
+#[derive(Clone, Debug, PartialEq)]
+pub enum MuscleDraw {
+    /// Each unit its own weakness and contracture.
+    PerUnit,
+    /// One weakness and one contracture per anatomical muscle: `groups[g]`
+    /// lists the muscle's varying units on the left and on the right side.
+    /// With probability `unilateral` the draw acts on one side only (chosen
+    /// at random; the other stays healthy), otherwise on both.
+    PerMuscle {
+        /// Per muscle: its units (left, right).
+        groups: Vec<[Vec<usize>; 2]>,
+        /// Probability of a one-sided condition, in [0, 1].
+        unilateral: f64,
+    },
 }
 
 impl Domain {
@@ -301,6 +322,8 @@ impl Domain {
             muscles: vec![],
             weakness: WEAKNESS_RANGE,
             contracture: CONTRACTURE_RANGE,
+            muscle_draw: MuscleDraw::PerUnit,
+            insole: None,
         }
     }
 }
@@ -351,9 +374,37 @@ impl Domain {
         }
         c.stride = draw(&self.stride, rng, sampling);
         c.cadence = draw(&self.cadence, rng, sampling);
-        for &m in &self.muscles {
-            c.weakness[m] = draw(&self.weakness, rng, sampling);
-            c.contracture[m] = draw(&self.contracture, rng, sampling);
+        match &self.muscle_draw {
+            MuscleDraw::PerUnit => {
+                for &m in &self.muscles {
+                    c.weakness[m] = draw(&self.weakness, rng, sampling);
+                    c.contracture[m] = draw(&self.contracture, rng, sampling);
+                }
+            }
+            MuscleDraw::PerMuscle { groups, unilateral } => {
+                for sides in groups {
+                    let (w, x) = (
+                        draw(&self.weakness, rng, sampling),
+                        draw(&self.contracture, rng, sampling),
+                    );
+                    let both = sides.iter().all(|s| !s.is_empty());
+                    let only = (both && rng.uniform(0.0, 1.0) < *unilateral)
+                        .then(|| (rng.next_u64() & 1) as usize);
+                    for (side, units) in sides.iter().enumerate() {
+                        if only.is_some_and(|o| o != side) {
+                            continue;
+                        }
+                        for &m in units {
+                            c.weakness[m] = w;
+                            c.contracture[m] = x;
+                        }
+                    }
+                }
+            }
+        }
+        if let Some(r) = &self.insole {
+            let side = (rng.next_u64() & 1) as usize;
+            c.footwear.insole[side] = draw(r, rng, sampling);
         }
         c
     }
@@ -443,5 +494,43 @@ mod tests {
             a.validate(&names).unwrap();
             assert_eq!(a.weakness[1], 1.0);
         }
+    }
+
+    #[test]
+    fn per_muscle_draws_share_a_value_and_may_spare_one_side() {
+        // Units 0, 1 a muscle's left lines, 2 its right; unit 3 a one-sided muscle; 4 stays healthy.
+        let groups = vec![[vec![0, 1], vec![2]], [vec![3], vec![]]];
+        let d = |unilateral| Domain {
+            muscles: vec![0, 1, 2, 3],
+            muscle_draw: MuscleDraw::PerMuscle {
+                groups: groups.clone(),
+                unilateral,
+            },
+            insole: Some(Range::new(0.0, 0.08)),
+            ..Domain::gait_only()
+        };
+        let mut one_sided = 0;
+        for seed in 0..200 {
+            let c = d(0.5).sample(5, &mut SplitMix64::new(seed), &Sampling::Uniform);
+            assert_eq!(
+                c.weakness[0], c.weakness[1],
+                "a muscle's lines share the draw"
+            );
+            assert_eq!(c.weakness[4], 1.0);
+            let (left, right) = (c.weakness[0] < 1.0, c.weakness[2] < 1.0);
+            assert!(left || right);
+            if left != right {
+                one_sided += 1;
+            } else {
+                assert_eq!(c.weakness[0], c.weakness[2]);
+            }
+            assert!(c.footwear.insole.iter().filter(|t| **t > 0.0).count() <= 1);
+            let bilateral = d(0.0).sample(5, &mut SplitMix64::new(seed), &Sampling::Uniform);
+            assert_eq!(bilateral.weakness[0], bilateral.weakness[2]);
+        }
+        assert!(
+            (70..130).contains(&one_sided),
+            "{one_sided} of 200 one-sided"
+        );
     }
 }

@@ -365,7 +365,9 @@ pub fn analyse(
     }
     let gps = profile(&gps_cycles, norms)?;
     let toe_off = Side::BOTH.map(|s| toe_off_percent.get(s.name()).copied());
-    let norm_stance = norms.scalar("stance").map_or(DEFAULT_NORM_STANCE, |n| n.mean);
+    let norm_stance = norms
+        .scalar("stance")
+        .map_or(DEFAULT_NORM_STANCE, |n| n.mean);
     let signatures = signatures(&kinematics, toe_off, norms, norm_stance);
     let foot_strike = Side::BOTH
         .into_iter()

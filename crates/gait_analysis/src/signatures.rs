@@ -87,7 +87,9 @@ impl Reading {
             Reading::Range => {
                 let (lo, hi) = mean
                     .iter()
-                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| (l.min(x), h.max(x)));
+                    .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &x| {
+                        (l.min(x), h.max(x))
+                    });
                 (hi - lo, None)
             }
         }
@@ -98,15 +100,60 @@ impl Reading {
 fn definitions(to: f64) -> [(&'static str, Variable, f64, Reading); 9] {
     use Variable::*;
     [
-        ("min_stance_knee_flexion", KneeFlexion, 1.0, Reading::Min(0.0, to)),
-        ("peak_swing_knee_flexion", KneeFlexion, 1.0, Reading::Max(to, 100.0)),
-        ("mean_ankle_dorsiflexion_0_10", AnkleDorsiflexion, 1.0, Reading::Mean(0.0, 10.0)),
-        ("peak_stance_dorsiflexion", AnkleDorsiflexion, 1.0, Reading::Max(0.0, to)),
-        ("mid_swing_ankle_dorsiflexion", AnkleDorsiflexion, 1.0, Reading::At((to + 100.0) / 2.0)),
-        ("pelvic_obliquity_range", PelvisObliquity, 1.0, Reading::Range),
-        ("trunk_lateral_lean_range", TrunkLateralLean, 1.0, Reading::Range),
-        ("max_anterior_pelvic_tilt", PelvisTilt, 1.0, Reading::Max(0.0, 100.0)),
-        ("peak_stance_hip_extension", HipFlexion, -1.0, Reading::Max(0.0, to)),
+        (
+            "min_stance_knee_flexion",
+            KneeFlexion,
+            1.0,
+            Reading::Min(0.0, to),
+        ),
+        (
+            "peak_swing_knee_flexion",
+            KneeFlexion,
+            1.0,
+            Reading::Max(to, 100.0),
+        ),
+        (
+            "mean_ankle_dorsiflexion_0_10",
+            AnkleDorsiflexion,
+            1.0,
+            Reading::Mean(0.0, 10.0),
+        ),
+        (
+            "peak_stance_dorsiflexion",
+            AnkleDorsiflexion,
+            1.0,
+            Reading::Max(0.0, to),
+        ),
+        (
+            "mid_swing_ankle_dorsiflexion",
+            AnkleDorsiflexion,
+            1.0,
+            Reading::At((to + 100.0) / 2.0),
+        ),
+        (
+            "pelvic_obliquity_range",
+            PelvisObliquity,
+            1.0,
+            Reading::Range,
+        ),
+        (
+            "trunk_lateral_lean_range",
+            TrunkLateralLean,
+            1.0,
+            Reading::Range,
+        ),
+        (
+            "max_anterior_pelvic_tilt",
+            PelvisTilt,
+            1.0,
+            Reading::Max(0.0, 100.0),
+        ),
+        (
+            "peak_stance_hip_extension",
+            HipFlexion,
+            -1.0,
+            Reading::Max(0.0, to),
+        ),
     ]
 }
 
@@ -136,9 +183,9 @@ pub fn signatures(
             };
             let signed = |x: &[f64]| x.iter().map(|x| sign * x).collect::<Vec<_>>();
             let (value, _) = reading.of(&signed(&c.mean), None);
-            let norm = norms.band(v, c.mean.len()).map(|Band { mean, sd }| {
-                norm_reading.of(&signed(&mean), Some(&sd))
-            });
+            let norm = norms
+                .band(v, c.mean.len())
+                .map(|Band { mean, sd }| norm_reading.of(&signed(&mean), Some(&sd)));
             out.push(Signature {
                 name,
                 unit: "deg",
@@ -218,7 +265,12 @@ impl FootStrike {
         if fractions.is_empty() {
             return None;
         }
-        let count = |p: StrikePart| fractions.iter().filter(|&&f| StrikePart::at(f) == p).count();
+        let count = |p: StrikePart| {
+            fractions
+                .iter()
+                .filter(|&&f| StrikePart::at(f) == p)
+                .count()
+        };
         Some(FootStrike {
             side,
             heel: count(StrikePart::Heel),
@@ -237,7 +289,10 @@ mod tests {
     fn readings_take_extrema_windows_and_ranges_on_the_grid() {
         let mean: Vec<f64> = (0..=100).map(|i| (i as f64 - 30.0).abs()).collect();
         let sd: Vec<f64> = (0..=100).map(|i| i as f64 / 100.0).collect();
-        assert_eq!(Reading::Min(0.0, 60.0).of(&mean, Some(&sd)), (0.0, Some(0.3)));
+        assert_eq!(
+            Reading::Min(0.0, 60.0).of(&mean, Some(&sd)),
+            (0.0, Some(0.3))
+        );
         assert_eq!(Reading::Max(60.0, 100.0).of(&mean, None), (70.0, None));
         let (m, s) = Reading::Mean(0.0, 10.0).of(&mean, Some(&sd));
         assert!((m - 25.0).abs() < 1e-12 && (s.unwrap() - 0.05).abs() < 1e-12);

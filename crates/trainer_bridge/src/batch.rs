@@ -15,7 +15,9 @@
 
 use crate::batch_config::BatchConfig;
 use csn_runtime::csn::{Confidence, Network, Node};
-use csn_runtime::{Csn, Domain, Env, EnvError, MuscleNetworks, RewardTerms, Sampling, Termination};
+use csn_runtime::{
+    Csn, Domain, Env, EnvError, MuscleDraw, MuscleNetworks, RewardTerms, Sampling, Termination,
+};
 use muscle_sim::MuscleModel;
 use rayon::prelude::*;
 use skeleton::SplitMix64;
@@ -149,6 +151,24 @@ fn write_row(dst: &mut [f32], src: &[f64]) {
     }
 }
 
+/// The units of `units` grouped by anatomical muscle, each group's (left, right) units.
+fn muscle_groups(anatomy: &anatomy::Anatomy, units: &[usize]) -> Vec<[Vec<usize>; 2]> {
+    let mut groups: Vec<(&str, [Vec<usize>; 2])> = Vec::new();
+    for &m in units {
+        let info = &anatomy.units[m];
+        let side = usize::from(info.side != anatomy::Side::Left);
+        let k = match groups.iter().position(|(name, _)| *name == info.muscle) {
+            Some(k) => k,
+            None => {
+                groups.push((&info.muscle, [vec![], vec![]]));
+                groups.len() - 1
+            }
+        };
+        groups[k].1[side].push(m);
+    }
+    groups.into_iter().map(|(_, g)| g).collect()
+}
+
 impl EnvBatch {
     /// Builds `n` environments for `config` (model loaded once, each
     /// environment its own copy). Call [`EnvBatch::reset`] before stepping.
@@ -175,6 +195,12 @@ impl EnvBatch {
                 })
             })
             .collect::<Result<_, _>>()?;
+        if let Some(unilateral) = config.per_muscle {
+            domain.muscle_draw = MuscleDraw::PerMuscle {
+                groups: muscle_groups(&anatomy, &domain.muscles),
+                unilateral,
+            };
+        }
         let sampling = config.sampling.resolve(&unit_names)?;
         let muscles = &anatomy.muscles;
         let root = muscles.root_dofs();

@@ -11,7 +11,10 @@
 //!   "fall_height_ratio": 0.8, "max_trunk_tilt": 1.0, // termination: COM height / start, rad
 //!   "torque_capacity": "control_step",               // or "simulation_step"
 //!   "domain": { "body": false, "stride": [0.75, 1.25], "cadence": [0.75, 1.25],
-//!               "muscles": ["L_Soleus", "R_Soleus"], "weakness": [0.2, 1.0], "contracture": [0.7, 1.0] },
+//!               "muscles": ["L_Soleus", "R_Soleus"], "weakness": [0.2, 1.0], "contracture": [0.7, 1.0],
+//!               "per_muscle": false,          // one draw per anatomical muscle instead of per unit
+//!               "unilateral": 0.5,            // with per_muscle: probability that only one side takes it
+//!               "insole": [0.0, 0.08] },      // m, under one foot at random (absent: barefoot)
 //!   "sampling": "uniform",             // or {"corners_plus_noise": 0.025} or {"fixed": <conditions JSON>}
 //!   "cascade": { "manifest": "runs/pi0/csn.json", "children": ["base"] },
 //!   "threads": 0,                      // worker threads; 0: one per core
@@ -67,6 +70,9 @@ pub struct BatchConfig {
     pub domain_muscles: Vec<String>,
     /// The domain, `muscles` still empty (see `domain_muscles`).
     pub domain: Domain,
+    /// With one draw per anatomical muscle: the probability of a one-sided
+    /// condition (the groups are formed from the model at construction); `None`: per unit.
+    pub per_muscle: Option<f64>,
     /// Sampling scheme; `Fixed` conditions are parsed once the muscle names are known.
     pub sampling: SamplingConfig,
     /// Frozen networks, if the trained network is a cascade child.
@@ -184,10 +190,12 @@ fn fields(
     Ok(())
 }
 
-fn domain(v: &Value, d: &mut Domain, muscles: &mut Vec<String>) -> Result<(), String> {
+fn domain(v: &Value, c: &mut BatchConfig) -> Result<(), String> {
     let obj = v
         .as_object()
         .ok_or_else(|| err("domain", format!("expected an object, got {v}")))?;
+    let (mut per_muscle, mut unilateral) = (false, None);
+    let (d, muscles) = (&mut c.domain, &mut c.domain_muscles);
     fields(
         obj,
         "domain",
@@ -198,6 +206,9 @@ fn domain(v: &Value, d: &mut Domain, muscles: &mut Vec<String>) -> Result<(), St
             "muscles",
             "weakness",
             "contracture",
+            "per_muscle",
+            "unilateral",
+            "insole",
         ],
         |key, value, field| {
             match key {
@@ -212,11 +223,28 @@ fn domain(v: &Value, d: &mut Domain, muscles: &mut Vec<String>) -> Result<(), St
                 "contracture" => {
                     d.contracture = range(value, field, csn_runtime::conditions::CONTRACTURE_RANGE)?
                 }
+                "per_muscle" => per_muscle = boolean(value, field)?,
+                "unilateral" => {
+                    let p = number(value, field)?;
+                    if !(0.0..=1.0).contains(&p) {
+                        return Err(err(field, format!("a probability in [0, 1], got {p}")));
+                    }
+                    unilateral = Some(p);
+                }
+                "insole" => d.insole = Some(range(value, field, anatomy::footwear::INSOLE_RANGE)?),
                 _ => *muscles = names(value, field)?,
             }
             Ok(())
         },
-    )
+    )?;
+    if unilateral.is_some() && !per_muscle {
+        return Err(err(
+            "domain.unilateral",
+            "needs \"per_muscle\": true (a side is a muscle's, not a unit's)",
+        ));
+    }
+    c.per_muscle = per_muscle.then_some(unilateral.unwrap_or(0.0));
+    Ok(())
 }
 
 fn sampling(v: &Value) -> Result<SamplingConfig, String> {
@@ -325,6 +353,7 @@ impl BatchConfig {
             env: EnvConfig::default(),
             domain_muscles: vec![],
             domain: Domain::gait_only(),
+            per_muscle: None,
             sampling: SamplingConfig::Ready(Sampling::Uniform),
             cascade: None,
             threads: 0,
@@ -418,7 +447,7 @@ impl BatchConfig {
                 "pose_optimization" => {
                     c.env.pose_optimization = boolean(value, field)?.then(Default::default)
                 }
-                "domain" => domain(value, &mut c.domain, &mut c.domain_muscles)?,
+                "domain" => domain(value, &mut c)?,
                 "sampling" => c.sampling = sampling(value)?,
                 "cascade" => {
                     c.cascade = if value.is_null() {
@@ -489,6 +518,20 @@ mod tests {
     fn errors_name_field_and_value() {
         let e = BatchConfig::from_json(r#"{"actuaton": "torques"}"#).unwrap_err();
         assert!(e.contains("`actuaton`") && e.contains("unknown key"), "{e}");
+        let c = BatchConfig::from_json(
+            r#"{"domain": {"muscles": ["L_Soleus"], "per_muscle": true, "unilateral": 0.25, "insole": [0.0, 0.05]}}"#,
+        )
+        .unwrap();
+        assert_eq!(c.per_muscle, Some(0.25));
+        assert_eq!(c.domain.insole, Some(Range { lo: 0.0, hi: 0.05 }));
+        let e = BatchConfig::from_json(r#"{"domain": {"unilateral": 0.5}}"#).unwrap_err();
+        assert!(
+            e.contains("`domain.unilateral`") && e.contains("per_muscle"),
+            "{e}"
+        );
+        let e = BatchConfig::from_json(r#"{"domain": {"per_muscle": true, "unilateral": 2}}"#)
+            .unwrap_err();
+        assert!(e.contains("[0, 1], got 2"), "{e}");
         let e = BatchConfig::from_json(r#"{"domain": {"stride": [0.5, 1.0]}}"#).unwrap_err();
         assert!(
             e.contains("`domain.stride`") && e.contains("[0.5, 1]"),
