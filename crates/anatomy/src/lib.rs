@@ -16,6 +16,7 @@
 //! - [`footwear`]: insoles under the feet (leg-length compensation).
 //! - [`retarget`]: musculature retargeting of a scaled model ([`Retargeter`]).
 //! - [`conditions`]: the condition vector (C_anatomy, C_gait): names, ranges, defaults.
+//! - [`osim`]: the model as an OpenSim 4.x model file (`.osim`).
 //!
 //! Conventions are the skeleton crate's (SI units, y up, z forward, x to the
 //! subject's left).
@@ -27,6 +28,7 @@ pub mod footwear;
 pub mod format;
 pub mod functions;
 pub mod model;
+pub mod osim;
 pub mod retarget;
 pub mod scaling;
 

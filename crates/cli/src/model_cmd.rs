@@ -1,11 +1,12 @@
 //! `gaitnet model`: describe a musculoskeletal model, check whether it is fit
-//! to walk, or compare two.
+//! to walk, compare two, or export one for OpenSim.
 
 use crate::models::load_anatomy;
 use anatomy::analysis::{CAPACITY_ACTIONS, capacity, segment_masses};
 use anatomy::format::Side;
 use anatomy_builder::physiology;
 use clap::{Args, Subcommand};
+use std::path::{Path, PathBuf};
 
 #[derive(Args)]
 pub struct ModelArgs {
@@ -42,6 +43,15 @@ enum ModelCommand {
         /// Second model file (or `gaitnet`).
         b: String,
     },
+    /// Write the model as an OpenSim 4.x model file (bodies, joints,
+    /// DeGrooteFregly2016 muscles; docs/opensim.md lists the mappings).
+    Export {
+        /// The OpenSim model file to write (.osim).
+        #[arg(long)]
+        osim: PathBuf,
+        /// Model file, or `gaitnet` for the GaitNet files of the shared folder (default: the shipped model).
+        path: Option<String>,
+    },
 }
 
 pub fn run(args: &ModelArgs) -> Result<(), String> {
@@ -49,6 +59,7 @@ pub fn run(args: &ModelArgs) -> Result<(), String> {
         ModelCommand::Info { path, json } => info(path.as_deref(), *json),
         ModelCommand::Check { path, json } => check(path.as_deref(), *json),
         ModelCommand::Compare { a, b } => compare(a, b),
+        ModelCommand::Export { osim, path } => export(path.as_deref(), osim),
     }
 }
 
@@ -74,6 +85,23 @@ fn info(path: Option<&str>, json: bool) -> Result<(), String> {
         println!("mass      {mass:.2} kg");
         println!("height    {height:.3} m");
         println!("{}", a.file.description);
+    }
+    Ok(())
+}
+
+fn export(path: Option<&str>, osim: &Path) -> Result<(), String> {
+    let (a, label) = load_anatomy(path)?;
+    gait_analysis::output::write_atomically(osim, anatomy::osim::osim_model(&a).as_bytes())
+        .map_err(|e| e.to_string())?;
+    println!(
+        "wrote {}: {label}, {} bodies, {} coordinates, {} muscles; approximations:",
+        osim.display(),
+        a.skeleton.nbodies(),
+        a.skeleton.nv,
+        a.muscles.len()
+    );
+    for line in anatomy::osim::approximations(&a) {
+        println!("  - {line}");
     }
     Ok(())
 }
