@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up and runs every test: the format and lint gates, Rust unit and
 # integration tests (release profile), then the Python module and its tests
-# (Pinocchio cross-check).
+# (Pinocchio and OpenSim cross-checks; the OpenSim one exports with the
+# release `gaitnet` command built here).
 #
 # Tests that need the original's model files (the shared reference folder
 # beside the checkout, ../shared/anchors/gaitnet) are #[ignore]d: a clone

@@ -32,9 +32,11 @@
 //!   passive strain at f_max, the maximal contraction velocity (l_opt/s),
 //!   `tendon_strain_at_one_norm_force` = the strain at which our tendon
 //!   carries f_max (4.736 % for k_T = 35), `ignore_tendon_compliance` for
-//!   rigid tendons, and `ignore_activation_dynamics` (the controller's
-//!   output is the activation; the time constants are
-//!   `muscle_sim::ActivationDynamics`' for tools that switch it on).
+//!   rigid tendons, and OpenSim's activation dynamics with the time
+//!   constants of `muscle_sim::ActivationDynamics` (10 ms, 40 ms; its law is
+//!   De Groote et al.'s, not our optional Winters form). Our controller
+//!   outputs activations: `ignore_activation_dynamics` reproduces that, but
+//!   OpenSim's explicit elastic-tendon dynamics then fail at zero excitation.
 //!
 //! Not exported: contact boxes, the ground-contact law, PD gains, joint
 //! damping and the limit penalties, meshes.
@@ -119,6 +121,11 @@ pub fn approximations(anatomy: &Anatomy) -> Vec<String> {
          damping, contact boxes and the ground-contact law are not exported"
             .to_string(),
     );
+    out.push(
+        "activation dynamics: OpenSim's (De Groote et al.'s law, our time constants); our \
+         controller outputs activations directly"
+            .to_string(),
+    );
     match force_law(&anatomy.file).expect("the file was checked at load") {
         ForceLaw::Physiological(law) => {
             out.push(format!(
@@ -135,8 +142,7 @@ pub fn approximations(anatomy: &Anatomy) -> Vec<String> {
             if law.tendon.is_some() {
                 out.push(
                     "elastic tendons: OpenSim rescales De Groote et al.'s tendon curve to vanish \
-                     at the slack length, reaching f_max at the same strain (within 0.01 f_max \
-                     of ours below f_max)"
+                     at the slack length and reach f_max at the same strain as ours"
                         .to_string(),
                 );
             }
@@ -392,7 +398,6 @@ fn muscles(x: &mut Xml, anatomy: &Anatomy) {
         if let Some(t) = &tendon {
             x.leaf("tendon_strain_at_one_norm_force", t.length_at(1.0) - 1.0);
         }
-        x.leaf("ignore_activation_dynamics", true);
         x.leaf("activation_time_constant", activation.tau_activation);
         x.leaf("deactivation_time_constant", activation.tau_deactivation);
         x.leaf("fiber_damping", 0);
