@@ -10,7 +10,7 @@
 //! - **Bodies**: the skeleton's mass, centre of mass and inertia about it
 //!   (link-frame axes; derived from the solids where the file gives none).
 //! - **Joints** (`<child>_joint`): the parent frame is an offset frame at the
-//!   joint placement, the child frame the body itself.
+//!   joint placement (the free root's: ground itself), the child frame the body.
 //!   - free root: a CustomJoint on ground, rotations about ground's y, z, x
 //!     (`<body>_ry`, `_rz`, `_rx`: the pelvis sequence of
 //!     `gait_analysis::angles`), then translations along x, y, z (`_tx`, `_ty`, `_tz`);
@@ -48,7 +48,7 @@ use skeleton::{JointKind, Model, Transform};
 use std::f64::consts::PI;
 use std::fmt::{Display, Write as _};
 
-/// The document version written: OpenSim 4.0's, which every 4.x reads.
+/// The document version written: OpenSim 4.0's format (4.6 reads it, upgrading on load).
 const DOCUMENT_VERSION: u32 = 40000;
 /// Half-width of the range of the root's translations, m.
 const ROOT_TRANSLATION_RANGE_M: f64 = 50.0;

@@ -7,6 +7,9 @@
 //!   per velocity DoF ([`Model::dof_name`]): root translation (m), root and
 //!   ball-joint rotation vectors (exponential map, the model's limit
 //!   convention) and revolute angles, in degrees. [`configurations_from_mot`] inverts it.
+//!   The model exported by `gaitnet model export --osim` (`anatomy::osim`)
+//!   names its revolute coordinates as these columns; its root and ball-joint
+//!   coordinates are Euler angles (`<body>_rx`, ...), not these rotation vectors.
 //! - [`activations_sto`]: one column per muscle unit.
 //! - [`grf_sto`]: per foot (`l_`, `r_` prefixes) `ground_force_v{x,y,z}`
 //!   (N), `ground_force_p{x,y,z}` (COP, m) and `ground_torque_{x,y,z}`
