@@ -2,6 +2,8 @@
 //! reads it ([`osim_model`]), for a gait lab's own tools (scaling, inverse
 //! kinematics, static optimisation, Moco). `docs/opensim.md` has the table
 //! of mappings; [`approximations`] lists those that are not exact for a model.
+//! [`osim_skeleton`] writes a skeleton without muscles; [`coordinate_values`]
+//! turns a configuration into the export's coordinates (a report's `coordinates.mot`).
 //!
 //! Frames: each OpenSim body frame is the body's link frame and ground is
 //! the world (y up, walking along +z, x to the subject's left), so every
@@ -55,17 +57,37 @@ const ROOT_TRANSLATION_RANGE_M: f64 = 50.0;
 
 /// The `.osim` text of `anatomy` (see the module docs).
 pub fn osim_model(anatomy: &Anatomy) -> String {
-    let model = &anatomy.skeleton;
+    document(
+        &anatomy.skeleton,
+        &anatomy.file.description,
+        &approximations(anatomy),
+        Some(anatomy),
+    )
+}
+
+/// The `.osim` text of the skeleton `model` alone, without muscles (a
+/// skeleton with no muscle file, such as a run's `model.json`); `credits` describes it.
+pub fn osim_skeleton(model: &Model, credits: &str) -> String {
+    document(model, credits, &skeleton_approximations(model), None)
+}
+
+/// The document of skeleton `model`, with the muscles of `anatomy` when given.
+fn document(
+    model: &Model,
+    credits: &str,
+    approximations: &[String],
+    anatomy: Option<&Anatomy>,
+) -> String {
     let mut x = Xml::default();
     x.line(r#"<?xml version="1.0" encoding="UTF-8" ?>"#);
     x.open(&format!(r#"OpenSimDocument Version="{DOCUMENT_VERSION}""#));
     x.open(r#"Model name="gaitnet""#);
     x.line("<!--Approximations of this export (docs/opensim.md):");
-    for a in approximations(anatomy) {
+    for a in approximations {
         x.line(&format!("  - {}", a.replace("--", "- -")));
     }
     x.line("-->");
-    x.leaf("credits", escape(&anatomy.file.description));
+    x.leaf("credits", escape(credits));
     x.leaf("length_units", "meters");
     x.leaf("force_units", "N");
     x.leaf("gravity", v3(model.gravity));
@@ -95,11 +117,13 @@ pub fn osim_model(anatomy: &Anatomy) -> String {
     }
     x.close("objects");
     x.close("JointSet");
-    x.open(r#"ForceSet name="forceset""#);
-    x.open("objects");
-    muscles(&mut x, anatomy);
-    x.close("objects");
-    x.close("ForceSet");
+    if let Some(anatomy) = anatomy {
+        x.open(r#"ForceSet name="forceset""#);
+        x.open("objects");
+        muscles(&mut x, anatomy);
+        x.close("objects");
+        x.close("ForceSet");
+    }
     x.close("Model");
     x.close("OpenSimDocument");
     x.s
@@ -107,20 +131,7 @@ pub fn osim_model(anatomy: &Anatomy) -> String {
 
 /// What of `anatomy` the export maps only approximately, one sentence each.
 pub fn approximations(anatomy: &Anatomy) -> Vec<String> {
-    let model = &anatomy.skeleton;
-    let mut out = Vec::new();
-    if model.bodies.iter().any(|b| b.joint == JointKind::Ball) {
-        out.push(
-            "ball joints are three Euler coordinates (about x, z, y); their ranges are the \
-             exponential-map limits of the same axes, exact only for a rotation about one axis"
-                .to_string(),
-        );
-    }
-    out.push(
-        "joint limits are penalties here, so coordinates are unclamped; PD gains, joint \
-         damping, contact boxes and the ground-contact law are not exported"
-            .to_string(),
-    );
+    let mut out = skeleton_approximations(&anatomy.skeleton);
     out.push(
         "activation dynamics: OpenSim's (De Groote et al.'s law, our time constants); our \
          controller outputs activations directly"
@@ -173,6 +184,76 @@ pub fn approximations(anatomy: &Anatomy) -> Vec<String> {
             blended.len(),
             blended.join(", ")
         ));
+    }
+    out
+}
+
+/// What of the skeleton `model` the export maps only approximately.
+fn skeleton_approximations(model: &Model) -> Vec<String> {
+    let mut out = Vec::new();
+    if model.bodies.iter().any(|b| b.joint == JointKind::Ball) {
+        out.push(
+            "ball joints are three Euler coordinates (about x, z, y); their ranges are the \
+             exponential-map limits of the same axes, exact only for a rotation about one axis"
+                .to_string(),
+        );
+    }
+    out.push(
+        "joint limits are penalties here, so coordinates are unclamped; PD gains, joint \
+         damping, contact boxes and the ground-contact law are not exported"
+            .to_string(),
+    );
+    out
+}
+
+/// One coordinate of the export.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExportCoordinate {
+    /// Its name: `Pelvis_ry`, `FemurR_rx`, `TibiaR`, ...
+    pub name: String,
+    /// A rotation (rad; degrees in a `.mot`), else a translation (m).
+    pub rotation: bool,
+}
+
+/// The coordinates of `model`'s export in the file's order (bodies in
+/// order, each joint's rotations then translations), the order of [`coordinate_values`].
+pub fn export_coordinates(model: &Model) -> Vec<ExportCoordinate> {
+    (0..model.nbodies())
+        .filter_map(|b| spatial_transform(model, b))
+        .flat_map(|axes| {
+            axes.into_iter().enumerate().filter_map(|(k, a)| {
+                a.coordinate.map(|c| ExportCoordinate {
+                    name: c.name,
+                    rotation: k < 3,
+                })
+            })
+        })
+        .collect()
+}
+
+/// The export's coordinate values at configuration `q` of `model` (rad,
+/// m), in the order of [`export_coordinates`]: the inverse of how the
+/// CustomJoints compose them. Free root: the angles (y, z, x) of its world
+/// quaternion, `R = Ry·Rz·Rx`, then its world position; ball: the angles
+/// (x, z, y) of its quaternion, `R = Rx·Rz·Ry`; revolute: the angle. The
+/// Euler angles are the principal ones (the middle one within ±π/2).
+pub fn coordinate_values(model: &Model, q: &[f64]) -> Vec<f64> {
+    let quat = |s: &[f64]| DQuat::from_slice(s).normalize();
+    let mut out = Vec::with_capacity(model.nv);
+    for b in &model.bodies {
+        let k = b.idx_q;
+        match b.joint {
+            JointKind::Free => {
+                let (ry, rz, rx) = quat(&q[k + 3..k + 7]).to_euler(EulerRot::YZX);
+                out.extend([ry, rz, rx, q[k], q[k + 1], q[k + 2]]);
+            }
+            JointKind::Ball => {
+                let (rx, rz, ry) = quat(&q[k..k + 4]).to_euler(EulerRot::XZY);
+                out.extend([rx, rz, ry]);
+            }
+            JointKind::Revolute { .. } => out.push(q[k]),
+            JointKind::Fixed => {}
+        }
     }
     out
 }
@@ -490,5 +571,29 @@ mod tests {
         assert!(text.contains("<tendon_strain_at_one_norm_force>0.04735947"));
         let opened = count("<") - count("</") - count("<?") - count("<!--");
         assert_eq!(opened, count("</"), "unbalanced elements");
+    }
+
+    #[test]
+    fn coordinate_values_compose_back_to_the_configuration() {
+        let model = Anatomy::shipped().unwrap().skeleton;
+        let names = export_coordinates(&model);
+        assert_eq!(names.len(), model.nv);
+        assert_eq!(names[0].name, "Pelvis_ry");
+        assert!(!names[3].rotation && names[6].rotation);
+        let mut q = model.neutral();
+        q[..3].copy_from_slice(&[0.1, 0.9, 2.0]);
+        let turn = |axis: DVec3, angle: f64| DQuat::from_axis_angle(axis.normalize(), angle);
+        q[3..7].copy_from_slice(&turn(DVec3::new(0.2, 1.0, -0.3), 0.7).to_array());
+        let femur = &model.bodies[model.body_index("FemurR").unwrap()];
+        let f = turn(DVec3::new(1.0, -0.4, 0.5), -0.9);
+        q[femur.idx_q..femur.idx_q + 4].copy_from_slice(&f.to_array());
+        let c = coordinate_values(&model, &q);
+        let [x, y, z] = [DVec3::X, DVec3::Y, DVec3::Z];
+        let root = turn(y, c[0]) * turn(z, c[1]) * turn(x, c[2]);
+        assert!(root.dot(DQuat::from_slice(&q[3..7])).abs() > 1.0 - 1e-12);
+        assert_eq!(&c[3..6], &q[..3]);
+        let i = names.iter().position(|n| n.name == "FemurR_rx").unwrap();
+        let ball = turn(x, c[i]) * turn(z, c[i + 1]) * turn(y, c[i + 2]);
+        assert!(ball.dot(f).abs() > 1.0 - 1e-12, "{ball:?} vs {f:?}");
     }
 }
