@@ -2,14 +2,16 @@
 //! (`motion.bvh`, via `motion::bvh`, centimetres), glTF binary with one
 //! animated node per body and its bone mesh (`motion.glb`, via
 //! `anatomy_meshes::glb`), OpenSim `kinematics.mot`, `grf.sto` and
-//! `activations.sto` ([`crate::opensim`]), and the per-frame clinical angles
-//! as CSV (`angles.csv`: `time`, then `<variable>_<side>` in degrees).
+//! `activations.sto` ([`crate::opensim`]), the per-frame clinical angles
+//! as CSV (`angles.csv`: `time`, then `<variable>_<side>` in degrees), and
+//! the OpenSim-ready set in `opensim/` ([`crate::opensim_set`]).
 
 use crate::Side;
 use crate::angles::{ClinicalRig, Variable};
 use crate::error::AnalysisError;
 use crate::feet::foot_contacts;
 use crate::opensim::{activations_sto, grf_sto, kinematics_mot};
+use crate::opensim_set::write_opensim_set;
 use crate::trajectory::Trajectory;
 use anatomy_meshes::glb::NodeAnimation;
 use motion::bvh::{CENTIMETRE, configurations_to_bvh};
@@ -79,10 +81,8 @@ pub fn write_exports(
         kinematics_mot(model, &trajectory.time, &trajectory.q).as_bytes(),
     )?;
     let rig = ClinicalRig::new(model)?;
-    write(
-        "grf.sto",
-        grf_sto(&trajectory.time, &foot_contacts(model, &rig, trajectory)?).as_bytes(),
-    )?;
+    let feet = foot_contacts(model, &rig, trajectory)?;
+    write("grf.sto", grf_sto(&trajectory.time, &feet).as_bytes())?;
     write("angles.csv", angles_csv(model, trajectory)?.as_bytes())?;
     let mut names: Vec<String> = [
         "motion.bvh",
@@ -100,5 +100,6 @@ pub fn write_exports(
         )?;
         names.push("activations.sto".into());
     }
+    names.extend(write_opensim_set(model, &rig, trajectory, &feet, dir)?);
     Ok(names)
 }

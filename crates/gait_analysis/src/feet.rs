@@ -1,6 +1,6 @@
 //! Ground contact per foot: the contact bodies of a foot (its talus and
 //! the talus's descendants, the toes) summed, the centre of pressure
-//! averaged by vertical force.
+//! averaged by vertical force, and the free moment that keeps the sum exact.
 
 use crate::Side;
 use crate::angles::ClinicalRig;
@@ -14,8 +14,13 @@ use skeleton::Model;
 pub struct FootContact {
     /// World ground force on the foot, N.
     pub force: Vec<DVec3>,
-    /// Centre of pressure on the ground, world, m (the origin where the vertical force is not positive).
+    /// Centre of pressure on the ground, world, m: the bodies' centres of
+    /// pressure averaged by their positive vertical forces (the origin where none is positive).
     pub cop: Vec<DVec3>,
+    /// Free moment, world, N·m: with it, `force` at `cop` is the contact
+    /// bodies' loads exactly (a vertical twist, and any share of bodies pulled
+    /// by the ground's damping, negative vertical force, left out of the COP).
+    pub torque: Vec<DVec3>,
 }
 
 fn descends_from(model: &Model, mut b: usize, ancestor: usize) -> bool {
@@ -65,10 +70,12 @@ pub fn foot_contacts(
     Ok(tracks.map(|t| {
         let mut force = vec![DVec3::ZERO; n];
         let mut cop = vec![DVec3::ZERO; n];
+        let mut torque = vec![DVec3::ZERO; n];
         for k in 0..n {
-            let (mut weighted, mut fy) = (DVec3::ZERO, 0.0);
+            let (mut weighted, mut fy, mut moment) = (DVec3::ZERO, 0.0, DVec3::ZERO);
             for c in &t {
                 force[k] += c.force[k];
+                moment += c.cop[k].cross(c.force[k]);
                 if c.force[k].y > 0.0 {
                     weighted += c.cop[k] * c.force[k].y;
                     fy += c.force[k].y;
@@ -77,7 +84,8 @@ pub fn foot_contacts(
             if fy > 0.0 {
                 cop[k] = weighted / fy;
             }
+            torque[k] = moment - cop[k].cross(force[k]);
         }
-        FootContact { force, cop }
+        FootContact { force, cop, torque }
     }))
 }

@@ -28,7 +28,8 @@
 //!    folder (`report.json`, CSVs, PNGs, `index.html`).
 //! 8. Files are written atomically ([`output`]): a kill or a full disk
 //!    leaves the previous file or the new one, never a torn one.
-//! 9. Exports: [`export`] (BVH, CSV), [`opensim`] (`.mot`, `.sto`), glTF
+//! 9. Exports: [`export`] (BVH, CSV), [`opensim`] (`.mot`, `.sto`),
+//!    [`opensim_set`] (model, coordinates and external loads for OpenSim), glTF
 //!    binary with node animation (`anatomy_meshes::glb::to_glb_animated`, via [`export::write_glb`]).
 //!
 //! [`playback`] turns the kinematic reference gait into a trajectory (no
@@ -73,6 +74,7 @@ pub mod kinetics;
 pub mod muscles;
 pub mod norms;
 pub mod opensim;
+pub mod opensim_set;
 pub mod output;
 pub mod playback;
 pub mod plots;

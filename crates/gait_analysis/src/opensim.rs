@@ -10,11 +10,14 @@
 //!   The model exported by `gaitnet model export --osim` (`anatomy::osim`)
 //!   names its revolute coordinates as these columns; its root and ball-joint
 //!   coordinates are Euler angles (`<body>_rx`, ...), not these rotation vectors.
+//! - [`coordinates_mot`]: the same configurations in the exported model's
+//!   coordinates (root translation in m, Euler angles and revolute angles in degrees).
 //! - [`activations_sto`]: one column per muscle unit.
 //! - [`grf_sto`]: per foot (`l_`, `r_` prefixes) `ground_force_v{x,y,z}`
 //!   (N), `ground_force_p{x,y,z}` (COP, m) and `ground_torque_{x,y,z}`
-//!   (N·m, zero: the force acts at the COP), OpenSim's external-loads
-//!   column names; world frame y up, as OpenSim's ground.
+//!   (N·m, the free moment that makes the force at the COP the foot's
+//!   contact loads exactly, [`FootContact::torque`]), OpenSim's
+//!   external-loads column names; world frame y up, as OpenSim's ground.
 
 use crate::Side;
 use crate::error::AnalysisError;
@@ -157,6 +160,34 @@ pub fn kinematics_mot(model: &Model, time: &[f64], q: &[Vec<f64>]) -> String {
     write_storage("kinematics", true, &columns, &rows)
 }
 
+/// The `.mot` text of configurations `q` at `time` in the coordinates of
+/// the exported model (`anatomy::osim::coordinate_values`): rotations in
+/// degrees, each column unwrapped to stay continuous across frames (whole
+/// turns added where a principal angle jumps by more than 180°), translations in m.
+pub fn coordinates_mot(model: &Model, time: &[f64], q: &[Vec<f64>]) -> String {
+    let coordinates = anatomy::osim::export_coordinates(model);
+    let columns: Vec<String> = std::iter::once("time".to_string())
+        .chain(coordinates.iter().map(|c| c.name.clone()))
+        .collect();
+    let mut previous: Option<Vec<f64>> = None;
+    let rows: Vec<Vec<f64>> = time
+        .iter()
+        .zip(q)
+        .map(|(t, q)| {
+            let mut values = anatomy::osim::coordinate_values(model, q);
+            for (i, _) in coordinates.iter().enumerate().filter(|(_, c)| c.rotation) {
+                values[i] = values[i].to_degrees();
+                if let Some(p) = &previous {
+                    values[i] -= 360.0 * ((values[i] - p[i]) / 360.0).round();
+                }
+            }
+            previous = Some(values.clone());
+            std::iter::once(*t).chain(values).collect()
+        })
+        .collect();
+    write_storage("coordinates", true, &columns, &rows)
+}
+
 /// Configurations back from a [`kinematics_mot`] storage of `model`.
 pub fn configurations_from_mot(
     model: &Model,
@@ -242,7 +273,7 @@ pub fn grf_sto(time: &[f64], feet: &[FootContact; 2]) -> String {
             for f in feet {
                 r.extend(f.force[k].to_array());
                 r.extend(f.cop[k].to_array());
-                r.extend([0.0; 3]);
+                r.extend(f.torque[k].to_array());
             }
             r
         })
