@@ -3,7 +3,8 @@
 //! animated node per body and its bone mesh (`motion.glb`, via
 //! `anatomy_meshes::glb`), OpenSim `kinematics.mot`, `grf.sto` and
 //! `activations.sto` ([`crate::opensim`]), the per-frame clinical angles
-//! as CSV (`angles.csv`: `time`, then `<variable>_<side>` in degrees), and
+//! as CSV (`angles.csv`: `time`, then `<variable>_<side>` in degrees),
+//! virtual markers and force platforms as C3D (`motion.c3d`, [`crate::markers`]), and
 //! the OpenSim-ready set in `opensim/` ([`crate::opensim_set`]).
 
 use crate::Side;
@@ -84,12 +85,17 @@ pub fn write_exports(
     let feet = foot_contacts(model, &rig, trajectory)?;
     write("grf.sto", grf_sto(&trajectory.time, &feet).as_bytes())?;
     write("angles.csv", angles_csv(model, trajectory)?.as_bytes())?;
+    let c3d = crate::markers::c3d_of(model, trajectory, &feet)
+        .and_then(|c| c.to_bytes())
+        .map_err(AnalysisError::Input)?;
+    write("motion.c3d", &c3d)?;
     let mut names: Vec<String> = [
         "motion.bvh",
         "motion.glb",
         "kinematics.mot",
         "grf.sto",
         "angles.csv",
+        "motion.c3d",
     ]
     .map(String::from)
     .to_vec();

@@ -64,6 +64,7 @@
 //! ```
 
 pub mod angles;
+pub mod c3d;
 pub mod cycles;
 pub mod error;
 pub mod events;
@@ -71,6 +72,7 @@ pub mod export;
 pub mod feet;
 pub mod gps;
 pub mod kinetics;
+pub mod markers;
 pub mod muscles;
 pub mod norms;
 pub mod opensim;
