@@ -43,8 +43,14 @@ pub struct MuscleData {
     pub(crate) points: Vec<DVec3>,
     /// World positions of a blended anchor's images on its two bodies, m (unused for rigid anchors).
     pub(crate) images: Vec<[DVec3; 2]>,
-    /// Unit direction from each anchor to the next of its unit (zero for the last).
+    /// Unit direction from each anchor to the next of its unit (zero for the
+    /// last); over a wrap, the path's direction towards its first tangent point.
     pub(crate) seg_dir: Vec<DVec3>,
+    /// Per wrapping cylinder: the path's direction into the wrapped segment's
+    /// end point (the straight segment's direction when it does not wrap).
+    pub(crate) wrap_exit: Vec<DVec3>,
+    /// Per wrapping cylinder: its tangent points when the path wraps, m.
+    pub(crate) wrap_points: Vec<Option<[DVec3; 2]>>,
     /// Wrench per unit tension on each touched-body slot (world, about the origin).
     pub(crate) unit_wrench: Vec<Force>,
     pub(crate) length: Vec<f64>,
@@ -84,6 +90,8 @@ impl MuscleData {
             points: vec![DVec3::ZERO; na],
             images: vec![[DVec3::ZERO; 2]; na],
             seg_dir: vec![DVec3::ZERO; na],
+            wrap_exit: vec![DVec3::ZERO; model.wraps.len()],
+            wrap_points: vec![None; model.wraps.len()],
             unit_wrench: vec![Force::ZERO; model.touched.len()],
             length: vec![0.0; m],
             velocity: vec![0.0; m],
@@ -129,6 +137,13 @@ impl MuscleData {
     /// World position of each anchor at the last update, m (see [`MuscleModel::anchors`]).
     pub fn anchor_points(&self) -> &[DVec3] {
         &self.points
+    }
+
+    /// The tangent points of each wrapping cylinder ([`MuscleModel::wraps`])
+    /// at the last update, m: `None` where the path did not wrap. Between
+    /// them the path follows the cylinder (a helix, see [`crate::wrap`]).
+    pub fn wrap_points(&self) -> &[Option<[DVec3; 2]>] {
+        &self.wrap_points
     }
 
     /// The muscle forces on each body at the last update, in its link frame

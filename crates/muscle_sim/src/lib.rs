@@ -50,6 +50,16 @@
 //!   file, where 214 of 304 units have blended anchors, that gives generalised
 //!   forces off by a median 10 % of a unit's largest moment arm (up to 9×), and
 //!   non-conservative passive forces, so we do not default to it.
+//! - **Wrapping cylinders** ([`wrap`]): a unit may wrap over one cylinder
+//!   fixed on a body between two consecutive path points, on a given side
+//!   (the sense of turning about the axis is kept in every pose). The 2D
+//!   tangent construction in the plane across the axis, the axial offset
+//!   distributed linearly along the projected length (the cylinder's
+//!   geodesic); the path wraps when the straight segment would cut the
+//!   cylinder or pass it on the other side, the length is C¹ across
+//!   engagement. The tangent points act as momentary anchors on the
+//!   cylinder's body (a touched body of the unit), so forces and velocities
+//!   stay `−∂L/∂q` and `L̇`.
 //! - **Related DoFs** are fixed at load from the tree topology: the DoFs of
 //!   every joint between the unit's force-bearing bodies (below their lowest
 //!   common ancestor). The original thresholds |JtA| > 1e-10 at the zero pose
@@ -97,6 +107,7 @@ pub mod model;
 pub mod solver;
 pub mod tendon;
 pub mod update;
+pub mod wrap;
 
 pub use activation::ActivationDynamics;
 pub use anchor::{Anchor, Blend};
@@ -112,6 +123,7 @@ pub use model::{
 };
 pub use solver::{SolveReport, SolverOptions, solve};
 pub use tendon::ElasticTendon;
+pub use wrap::{WrapCylinder, WrapSpec};
 pub use update::{
     set_activations, update, update_fibres, update_from_kinematics, update_geometry, update_paths,
 };

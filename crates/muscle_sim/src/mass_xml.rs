@@ -157,6 +157,7 @@ pub fn parse_mass_muscles(text: &str, file: &str) -> Result<Vec<MuscleSpec>, Mus
             pennation,
             type1_fraction,
             waypoints,
+            wrap: None,
             line: Some(line(unit)),
         });
     }

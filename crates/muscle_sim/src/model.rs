@@ -11,6 +11,7 @@ use crate::anchor::Anchor;
 use crate::cholesky::CholeskyPattern;
 use crate::error::MuscleError;
 use crate::law::{ForceLaw, MtuParams, PreparedLaw};
+use crate::wrap::{WrapCylinder, WrapSpec, perpendicular, turn_of_side, wrap_segment};
 use glam::DVec3;
 use skeleton::{Data, Model};
 use std::ops::Range;
@@ -48,8 +49,36 @@ pub struct MuscleSpec {
     pub type1_fraction: f64,
     /// Waypoints from origin to insertion (at least 2).
     pub waypoints: Vec<WaypointSpec>,
+    /// A wrapping cylinder between two consecutive waypoints ([`crate::wrap`]).
+    pub wrap: Option<WrapSpec>,
     /// Line of the unit in the source file, for messages.
     pub line: Option<u32>,
+}
+
+impl MuscleSpec {
+    /// The path length at the neutral pose L0, m, over the wrapping cylinder
+    /// where the unit has one (the length the fractions `lm`, `lt` refer to).
+    /// Assumes waypoints and wrap as [`MuscleModel::new`] accepts them.
+    pub fn rest_length(&self) -> f64 {
+        let mut length = 0.0;
+        for (k, w) in self.waypoints.windows(2).enumerate() {
+            length += match &self.wrap {
+                Some(wrap) if wrap.after_waypoint == k => {
+                    wrapped_rest_length(w[0].position, w[1].position, wrap)
+                }
+                _ => (w[1].position - w[0].position).length(),
+            };
+        }
+        length
+    }
+}
+
+/// The neutral-pose length of the segment `p → s` over `wrap` (straight when it does not wrap).
+fn wrapped_rest_length(p: DVec3, s: DVec3, wrap: &WrapSpec) -> f64 {
+    let a = wrap.axis.normalize();
+    let turn = turn_of_side(p, s, a, wrap.side).unwrap_or(1.0);
+    wrap_segment(p, s, wrap.centre, a, perpendicular(a), wrap.radius, turn)
+        .map_or((s - p).length(), |w| w.length)
 }
 
 /// Which bodies receive the force of a blended via point.
@@ -167,6 +196,8 @@ pub struct MuscleUnit {
     pub anchors: Range<usize>,
     /// The mirror twin (by name), if the model has one.
     pub twin: Option<usize>,
+    /// The unit's wrapping cylinder in [`MuscleModel::wraps`], if any.
+    pub wrap: Option<usize>,
     pub(crate) condition: Condition,
     /// Parameters with the condition applied.
     pub(crate) params: MtuParams,
@@ -209,6 +240,10 @@ pub struct MuscleModel {
     pub(crate) anchors: Vec<Anchor>,
     /// Touched-body slot of each anchor's primary body and (blended forces) secondary body.
     pub(crate) anchor_slots: Vec<[usize; 2]>,
+    /// The wrapping cylinders, in unit order.
+    pub(crate) wraps: Vec<WrapCylinder>,
+    /// Touched-body slot (within its unit) of each cylinder's body.
+    pub(crate) wrap_slots: Vec<usize>,
     /// Force-bearing bodies per unit (ranges in `MuscleUnit::touched`).
     pub(crate) touched: Vec<usize>,
     pub(crate) joints: Vec<SpannedJoint>,
@@ -222,6 +257,81 @@ pub struct MuscleModel {
     /// Position in the pattern's permuted order of each related-DoF slot's actuated DoF.
     pub(crate) slot_pos: Vec<usize>,
     pub(crate) source: String,
+}
+
+/// Checks a unit's wrapping cylinder and builds it (link frame of its body);
+/// an error gives the attribute and the message. `a0` is the index of the
+/// unit's first anchor.
+fn check_wrap(
+    s: &MuscleSpec,
+    w: &WrapSpec,
+    unit: usize,
+    a0: usize,
+    skeleton: &Model,
+    poses: &[skeleton::Transform],
+) -> Result<WrapCylinder, (&'static str, String)> {
+    let body = skeleton
+        .body_index(&w.body)
+        .ok_or_else(|| ("body", format!("unknown body '{}'", w.body)))?;
+    if !w.centre.is_finite() {
+        return Err(("centre", format!("non-finite centre {:?}", w.centre)));
+    }
+    if !(w.axis.is_finite() && w.axis.length() > 1e-9) {
+        return Err(("axis", format!("the axis must be finite and non-zero, got {:?}", w.axis)));
+    }
+    if !(w.radius.is_finite() && w.radius > 0.0) {
+        return Err(("radius", format!("must be positive and finite, got {}", w.radius)));
+    }
+    let n = s.waypoints.len();
+    if w.after_waypoint + 1 >= n {
+        return Err((
+            "after_waypoint",
+            format!(
+                "the wrapped segment starts at waypoint {} (0-based), but the last segment starts at {}",
+                w.after_waypoint,
+                n - 2
+            ),
+        ));
+    }
+    let a = w.axis.normalize();
+    let (p, q) = (
+        s.waypoints[w.after_waypoint].position,
+        s.waypoints[w.after_waypoint + 1].position,
+    );
+    let turn = turn_of_side(p, q, a, w.side).ok_or_else(|| {
+        (
+            "side",
+            format!(
+                "the side {:?} must be finite and point across both the axis and the wrapped segment",
+                w.side
+            ),
+        )
+    })?;
+    for (k, x) in [(w.after_waypoint, p), (w.after_waypoint + 1, q)] {
+        let d = x - w.centre;
+        let rho = (d - a * d.dot(a)).length();
+        if rho <= w.radius {
+            return Err((
+                "radius",
+                format!(
+                    "waypoint {k} lies inside the cylinder at the neutral pose ({rho:.4} m from the axis, radius {} m)",
+                    w.radius
+                ),
+            ));
+        }
+    }
+    let rot_t = poses[body].rot.transpose();
+    let axis = rot_t * a;
+    Ok(WrapCylinder {
+        body,
+        centre: poses[body].point_to_child(w.centre),
+        axis,
+        e1: perpendicular(axis),
+        radius: w.radius,
+        turn,
+        segment: a0 + w.after_waypoint,
+        unit,
+    })
 }
 
 /// Checks that every entry of `x` is finite and in [0, 1].
@@ -275,6 +385,8 @@ impl MuscleModel {
             units: Vec::with_capacity(specs.len()),
             anchors: Vec::new(),
             anchor_slots: Vec::new(),
+            wraps: Vec::new(),
+            wrap_slots: Vec::new(),
             touched: Vec::new(),
             joints: Vec::new(),
             slot_dofs: Vec::new(),
@@ -403,6 +515,19 @@ impl MuscleModel {
                     options.blend_radius,
                 ));
             }
+            let wrap = match &s.wrap {
+                None => None,
+                Some(w) => {
+                    let cylinder = check_wrap(s, w, ui, a0, skeleton, poses).map_err(
+                        |(attribute, message)| {
+                            invalid(w.line.or(s.line), format!("{element} / Wrap"), attribute, message)
+                        },
+                    )?;
+                    rest_length = s.rest_length();
+                    model.wraps.push(cylinder);
+                    Some(model.wraps.len() - 1)
+                }
+            };
             let mut unit = MuscleUnit {
                 name: s.name.clone(),
                 f_max: s.f_max,
@@ -413,6 +538,7 @@ impl MuscleModel {
                 rest_length,
                 anchors: a0..model.anchors.len(),
                 twin: None,
+                wrap,
                 condition: Condition::default(),
                 params: MtuParams {
                     f_max: 0.0,
@@ -476,6 +602,10 @@ impl MuscleModel {
                 _ => s0,
             };
             self.anchor_slots.push([s0, s1]);
+        }
+        if let Some(w) = unit.wrap {
+            let s = slot_of(&mut self.touched, self.wraps[w].body);
+            self.wrap_slots.push(s);
         }
         let touched = &self.touched[t0..];
         if touched.len() > MAX_TOUCHED_BODIES {
@@ -563,6 +693,11 @@ impl MuscleModel {
     /// Index of the unit named `name`.
     pub fn unit_index(&self, name: &str) -> Option<usize> {
         self.units.iter().position(|u| u.name == name)
+    }
+
+    /// The wrapping cylinders; unit m's is `wraps()[i]` with `units()[m].wrap == Some(i)`.
+    pub fn wraps(&self) -> &[WrapCylinder] {
+        &self.wraps
     }
 
     /// All anchors; unit m's are `anchors()[units()[m].anchors.clone()]`.

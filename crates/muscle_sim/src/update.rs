@@ -12,10 +12,19 @@
 //! bodies): `L̇ = −Σᵢ vᵢ · dᵢ`, with `vᵢ · dᵢ = V_b · (p × dᵢ, dᵢ)` for the
 //! body's world twist `V_b`. Coincident anchors (segment shorter than 1e-12 m)
 //! carry no force.
+//!
+//! A segment over a wrapping cylinder ([`crate::wrap`]) replaces its straight
+//! length by the wrapped one, its direction at its first anchor by the
+//! path's direction towards the first tangent point, and the incoming
+//! direction at its second anchor by the path's direction from the second
+//! tangent point; the cylinder's body receives the two tangent points' forces
+//! (`−u₁` at `T₁`, `u₂` at `T₂`), its twist enters the velocity the same way.
+//! Units without a wrap compute exactly as before.
 
 use crate::data::{MuscleData, Stage};
 use crate::error::MuscleError;
 use crate::model::{MuscleModel, ViaPointForces, check_unit_interval};
+use crate::wrap::wrap_segment;
 use glam::DVec3;
 use skeleton::Force;
 
@@ -130,6 +139,28 @@ pub fn update_paths(
             };
         }
         data.seg_dir[ar.end - 1] = DVec3::ZERO;
+        if let Some(wi) = unit.wrap {
+            let w = &model.wraps[wi];
+            let k = w.segment;
+            let x = &data.pose[w.body];
+            let (p, s) = (data.points[k], data.points[k + 1]);
+            data.wrap_exit[wi] = data.seg_dir[k];
+            data.wrap_points[wi] = None;
+            if let Some(g) = wrap_segment(
+                p,
+                s,
+                x.point_to_parent(w.centre),
+                x.rot * w.axis,
+                x.rot * w.e1,
+                w.radius,
+                w.turn,
+            ) {
+                length += g.length - (s - p).length();
+                data.seg_dir[k] = g.enter;
+                data.wrap_exit[wi] = g.exit;
+                data.wrap_points[wi] = Some([g.t1, g.t2]);
+            }
+        }
         data.length[mi] = length;
     }
     for (mi, unit) in model.units.iter().enumerate() {
@@ -139,11 +170,16 @@ pub fn update_paths(
         slots.iter_mut().for_each(|w| *w = Force::ZERO);
         let mut power = 0.0;
         let mut prev = DVec3::ZERO;
+        let wrapped = unit.wrap.map_or(usize::MAX, |wi| model.wraps[wi].segment);
         for ai in ar.clone() {
             let a = &model.anchors[ai];
             let next = data.seg_dir[ai];
             let d = next - prev;
-            prev = next;
+            prev = if ai == wrapped {
+                data.wrap_exit[unit.wrap.unwrap_or(0)]
+            } else {
+                next
+            };
             let [s0, s1] = model.anchor_slots[ai];
             match &a.blend {
                 None => {
@@ -164,6 +200,14 @@ pub fn update_paths(
                     }
                 }
             }
+        }
+        if let Some(wi) = unit.wrap
+            && let Some([t1, t2]) = data.wrap_points[wi]
+        {
+            let w = &model.wraps[wi];
+            let wr = wrench(t1, -data.seg_dir[w.segment]) + wrench(t2, data.wrap_exit[wi]);
+            power += data.twist[w.body].dot(&wr);
+            slots[model.wrap_slots[wi]] += wr;
         }
         data.velocity[mi] = -power;
     }

@@ -185,6 +185,7 @@ pub fn humanoid_specs() -> Vec<MuscleSpec> {
                 pennation: u.pennation,
                 type1_fraction: 0.5,
                 waypoints,
+                wrap: None,
                 line: None,
             });
         }

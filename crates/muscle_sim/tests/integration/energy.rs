@@ -25,6 +25,7 @@ fn single_unit(law: ForceLaw) -> MuscleModel {
             wp("Pelvis", [-0.07, 0.99, 0.06]),
             wp("FemurR", [-0.08, 0.80, 0.03]),
         ],
+        wrap: None,
         line: None,
     };
     MuscleModel::new(

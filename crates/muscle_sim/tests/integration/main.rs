@@ -14,3 +14,5 @@ mod forces;
 mod jacobian;
 mod mass_xml;
 mod solver;
+mod unchanged;
+mod wrap;
