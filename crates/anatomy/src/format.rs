@@ -26,6 +26,16 @@
 //! - `pennation_rad` is the pennation angle at optimal fibre length;
 //!   `type1_fraction` the slow-twitch fibre fraction (metabolic model).
 //! - `functions`: annotations `"joint: action"` (vocabulary in [`crate::functions`]).
+//! - `wrap` (optional, [`WrapEntry`]): a wrapping cylinder between waypoints
+//!   `after_waypoint` and `after_waypoint + 1`, fixed on `body`: `centre` (a
+//!   point of the axis) and `axis` in that body's link frame (m), `radius`
+//!   (m), and `side`, a direction in the same frame: the side of the cylinder
+//!   the path passes at the neutral pose (the muscle engine keeps that sense
+//!   of turning about the axis; `muscle_sim::wrap`), e.g.
+//!   `"wrap": { "body": "FemurR", "centre": [0.0, -0.4133, 0.0], "axis": [1, 0, 0],
+//!              "radius": 0.025, "after_waypoint": 0, "side": [0, 0, -1] }`.
+//!   A left unit mirrors its right twin's cylinder with x → −x of the
+//!   centre, the axis and the side.
 //! - `force_length_curves` (optional): the constants of the GaitNet-compatible
 //!   force law's curves for this file's units ([`CurvesEntry`]); absent, the
 //!   Generative GaitNet constants (so converted MASS models behave as in GaitNet).
@@ -115,6 +125,27 @@ pub struct MuscleEntry {
     pub functions: Vec<String>,
     /// Origin, via points, insertion.
     pub waypoints: Vec<WaypointEntry>,
+    /// A wrapping cylinder between two consecutive waypoints (absent: none).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wrap: Option<WrapEntry>,
+}
+
+/// A unit's wrapping cylinder, in the link frame of its body (see the module doc).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WrapEntry {
+    /// Body the cylinder is fixed on.
+    pub body: String,
+    /// A point of the axis, m.
+    pub centre: [f64; 3],
+    /// Direction of the axis (non-zero; its sign does not matter).
+    pub axis: [f64; 3],
+    /// Radius, m.
+    pub radius: f64,
+    /// The wrapped segment runs from this waypoint (0-based) to the next.
+    pub after_waypoint: usize,
+    /// The side the path passes the cylinder at the neutral pose (a direction across the axis).
+    pub side: [f64; 3],
 }
 
 /// The constants of the GaitNet-compatible law's force–length curves

@@ -4,13 +4,13 @@
 use crate::error::AnatomyError;
 use crate::format::{
     CurvesEntry, FORMAT, GroundContactEntry, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side,
-    VERSION,
+    VERSION, WrapEntry,
 };
 use crate::functions::Function;
 use glam::DVec3;
 use muscle_sim::{
     DeGrooteCurves, ElasticTendon, ForceLaw, GaitNetCurves, MuscleModel, MuscleOptions, MuscleSpec,
-    PhysiologicalLaw, WaypointSpec,
+    PhysiologicalLaw, WaypointSpec, WrapSpec,
 };
 use skeleton::{ContactParams, Data, Model, model::Solid};
 use std::path::{Path, PathBuf};
@@ -483,7 +483,12 @@ fn check_entry(
             line: None,
         });
     }
-    let spec = MuscleSpec {
+    let wrap = m
+        .wrap
+        .as_ref()
+        .map(|w| check_wrap(w, &bad, skeleton, data, m.waypoints.len()))
+        .transpose()?;
+    let mut spec = MuscleSpec {
         name: m.name.clone(),
         f_max: m.f_max_n,
         lm: m.optimal_fibre_length_m / rest_length,
@@ -491,8 +496,14 @@ fn check_entry(
         pennation: m.pennation_rad,
         type1_fraction: m.type1_fraction,
         waypoints,
+        wrap,
         line: None,
     };
+    if spec.wrap.is_some() {
+        let rest_length = spec.rest_length();
+        spec.lm = m.optimal_fibre_length_m / rest_length;
+        spec.lt = m.tendon_slack_length_m / rest_length;
+    }
     Ok((
         spec,
         UnitInfo {
@@ -502,4 +513,63 @@ fn check_entry(
             source: m.source.clone(),
         },
     ))
+}
+
+/// Checks a unit's `wrap` entry and gives the engine's description (world
+/// coordinates at the neutral pose); an error names the field and the value.
+fn check_wrap(
+    w: &WrapEntry,
+    bad: &dyn Fn(&str, String) -> AnatomyError,
+    skeleton: &Model,
+    data: &Data,
+    n_waypoints: usize,
+) -> Result<WrapSpec, AnatomyError> {
+    let b = skeleton
+        .body_index(&w.body)
+        .ok_or_else(|| bad("wrap.body", format!("unknown body '{}'", w.body)))?;
+    let finite = |field: &str, v: [f64; 3]| {
+        if DVec3::from_array(v).is_finite() {
+            Ok(DVec3::from_array(v))
+        } else {
+            Err(bad(field, format!("non-finite {v:?}")))
+        }
+    };
+    let centre = finite("wrap.centre", w.centre)?;
+    let axis = finite("wrap.axis", w.axis)?;
+    let side = finite("wrap.side", w.side)?;
+    if axis.length() < 1e-9 {
+        return Err(bad("wrap.axis", format!("must be non-zero, got {:?}", w.axis)));
+    }
+    if !(w.radius.is_finite() && w.radius > 0.0) {
+        return Err(bad(
+            "wrap.radius",
+            format!("must be positive and finite, got {}", w.radius),
+        ));
+    }
+    if w.after_waypoint + 1 >= n_waypoints {
+        return Err(bad(
+            "wrap.after_waypoint",
+            format!(
+                "{} leaves no next waypoint (the unit has {n_waypoints})",
+                w.after_waypoint
+            ),
+        ));
+    }
+    let a = axis.normalize();
+    if (side - a * side.dot(a)).length() < 1e-6 * side.length().max(1e-300) {
+        return Err(bad(
+            "wrap.side",
+            format!("{:?} must point across the axis {:?}", w.side, w.axis),
+        ));
+    }
+    let pose = &data.pose[b];
+    Ok(WrapSpec {
+        body: w.body.clone(),
+        centre: pose.point_to_parent(centre),
+        axis: pose.rot * axis,
+        radius: w.radius,
+        after_waypoint: w.after_waypoint,
+        side: pose.rot * side,
+        line: None,
+    })
 }

@@ -5,7 +5,9 @@
 //! A ratio `r` scales everything in the link frame of its bodies by `r` in
 //! all three directions: the centre of mass, the solid (box, sphere or capsule
 //! sizes and its pose), the contact boxes, the muscle waypoints (they are
-//! fixed in bone-local coordinates, so they move with the bone) and the joint
+//! fixed in bone-local coordinates, so they move with the bone), the centre
+//! and radius of a muscle's wrapping cylinder (with the cylinder's body; its
+//! axis and side are directions, unchanged) and the joint
 //! placements of the body's children (so the segment's length, e.g. hip to
 //! knee for the thigh, scales by `r`). Mass follows volume, `m ∝ r³`; inertia
 //! is re-derived from the scaled solid (`I ∝ m·length² ∝ r⁵`), and an explicit
@@ -183,6 +185,12 @@ pub fn scale_file(
     for w in out.muscles.iter_mut().flat_map(|m| m.waypoints.iter_mut()) {
         if let Some(b) = index(&w.body) {
             scale_array(&mut w.point, ratio[b]);
+        }
+    }
+    for w in out.muscles.iter_mut().filter_map(|m| m.wrap.as_mut()) {
+        if let Some(b) = index(&w.body) {
+            scale_array(&mut w.centre, ratio[b]);
+            w.radius *= ratio[b];
         }
     }
     let gravity = DVec3::from_array(mf.gravity);

@@ -162,6 +162,22 @@ fn left_right_symmetry() {
                 q.body
             );
         }
+        let (wa, wb) = (&a.specs[m].wrap, &a.specs[u.twin.unwrap()].wrap);
+        assert_eq!(wa.is_some(), wb.is_some(), "{}", u.name);
+        if let (Some(p), Some(q)) = (wa, wb) {
+            let mirrored = |v: glam::DVec3, w: glam::DVec3| {
+                (v.x + w.x).abs() < 1e-12 && (v.y - w.y).abs() < 1e-12 && (v.z - w.z).abs() < 1e-12
+            };
+            assert!(
+                mirrored(p.centre, q.centre)
+                    && mirrored(p.axis, q.axis)
+                    && mirrored(p.side, q.side)
+                    && p.radius == q.radius
+                    && p.after_waypoint == q.after_waypoint,
+                "{}",
+                u.name
+            );
+        }
     }
 }
 
@@ -293,4 +309,39 @@ fn errors_name_file_entry_and_field() {
             && e.contains("-4"),
         "{e}"
     );
+}
+
+/// A bad `wrap` entry is an error naming the file, the muscle, the field and the value.
+#[test]
+fn wrap_entries_are_checked() {
+    let text = shipped_text();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let m = v["muscles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|m| m.get("wrap").is_some())
+        .expect("the shipped model has wrapped units");
+    let name = v["muscles"][m]["name"].as_str().unwrap().to_string();
+    let bad = |field: &str, value: serde_json::Value| {
+        let mut w = v.clone();
+        w["muscles"][m]["wrap"][field] = value;
+        error_of(&serde_json::to_string(&w).unwrap())
+    };
+    for (field, value, want) in [
+        ("radius", serde_json::json!(-0.02), "-0.02"),
+        ("body", serde_json::json!("Nowhere"), "Nowhere"),
+        ("axis", serde_json::json!([0, 0, 0]), "[0.0, 0.0, 0.0]"),
+        ("after_waypoint", serde_json::json!(7), "7"),
+        ("side", serde_json::json!([1, 0, 0]), "[1.0, 0.0, 0.0]"),
+    ] {
+        let e = bad(field, value);
+        assert!(
+            e.contains("bad.json")
+                && e.contains(&name)
+                && e.contains(&format!("wrap.{field}"))
+                && e.contains(want),
+            "{field}: {e}"
+        );
+    }
 }

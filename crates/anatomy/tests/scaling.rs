@@ -579,3 +579,24 @@ fn retargeted_models_keep_the_fitness_figures() {
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
+
+#[test]
+fn a_wrapping_cylinder_scales_with_its_body() {
+    let base = Anatomy::shipped().unwrap();
+    let p = with(&[("body.thigh_r", 1.1)]);
+    let scaled =
+        anatomy::scaling::scale_file(&base.file, &p, &Footwear::default(), "s.json").unwrap();
+    let mut checked = 0;
+    for (a, b) in base.file.muscles.iter().zip(&scaled.muscles) {
+        if let (Some(wa), Some(wb)) = (&a.wrap, &b.wrap) {
+            let r = if wa.body == "FemurR" { 1.1 } else { 1.0 };
+            assert!((wb.radius - r * wa.radius).abs() < 1e-15, "{}", a.name);
+            for k in 0..3 {
+                assert!((wb.centre[k] - r * wa.centre[k]).abs() < 1e-15, "{}", a.name);
+            }
+            assert_eq!((wa.axis, wa.side), (wb.axis, wb.side));
+            checked += usize::from(r != 1.0);
+        }
+    }
+    assert!(checked > 0, "the shipped model wraps paths over the right femur");
+}

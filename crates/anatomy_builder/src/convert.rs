@@ -70,6 +70,7 @@ pub fn convert_mass(skeleton_xml: &Path, muscle_xml: &Path) -> Result<ModelFile,
             ),
             functions: vec![],
             waypoints,
+            wrap: None,
         });
     }
     Ok(ModelFile {
