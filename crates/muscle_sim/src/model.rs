@@ -307,19 +307,6 @@ fn check_wrap(
             ),
         )
     })?;
-    for (k, x) in [(w.after_waypoint, p), (w.after_waypoint + 1, q)] {
-        let d = x - w.centre;
-        let rho = (d - a * d.dot(a)).length();
-        if rho <= w.radius {
-            return Err((
-                "radius",
-                format!(
-                    "waypoint {k} lies inside the cylinder at the neutral pose ({rho:.4} m from the axis, radius {} m)",
-                    w.radius
-                ),
-            ));
-        }
-    }
     let rot_t = poses[body].rot.transpose();
     let axis = rot_t * a;
     Ok(WrapCylinder {

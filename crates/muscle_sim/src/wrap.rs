@@ -28,8 +28,10 @@
 //! is distributed linearly along the projected length `l = l_P + r Δ + l_S`
 //! (`l_P = √(ρ_P² − r²)`): developed onto a plane, the path is one straight
 //! line, the geodesic of the cylinder (a helix on the arc), of length
-//! `√(l² + Δz²)`. When an end point lies inside the cylinder (ρ ≤ r, which
-//! the model refuses at the neutral pose) the segment stays straight.
+//! `√(l² + Δz²)`. While an end point lies inside the cylinder (ρ ≤ r) the
+//! segment stays straight, as OpenSim skips such a wrap (a scaled model
+//! whose cylinder grew with its body past a point on the next body gets
+//! there; the length jumps when the point leaves the cylinder).
 //!
 //! **Forces** (virtual work). With the tangent points taken as momentary
 //! anchors on the cylinder's body, the derivative of the length with respect

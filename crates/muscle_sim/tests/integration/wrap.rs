@@ -297,7 +297,6 @@ fn wraps_are_checked() {
     for (f, want) in [
         (&(|w: &mut WrapSpec| w.body = "Nope".into()) as &dyn Fn(&mut WrapSpec), "unknown body 'Nope'"),
         (&|w: &mut WrapSpec| w.radius = -1.0, "radius"),
-        (&|w: &mut WrapSpec| w.radius = 0.04, "inside the cylinder"),
         (&|w: &mut WrapSpec| w.after_waypoint = 1, "after_waypoint"),
         (&|w: &mut WrapSpec| w.axis = DVec3::ZERO, "axis"),
         (&|w: &mut WrapSpec| w.side = DVec3::X, "side"),
