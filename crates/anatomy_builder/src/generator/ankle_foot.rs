@@ -8,12 +8,14 @@
 //! −0.0489, 0.1198), lesser toes (FootPinky) at (0.0169, −0.0489, 0.1198);
 //! toe points are in the toe segments' frames (origin at the joint).
 //!
-//! Wrapping: the gastrocnemii run over a femur via point behind the
-//! posterior condyle (lat ±0.025–0.035, up −0.405, fwd −0.033), which keeps
-//! their knee moment arm at the published 2–3.5 cm over 0–60° flexion
-//! (Spoor et al. 1990; Buford et al. 1997; without it 4.7 cm at 60°); a
-//! fixed via point cannot wrap in deep flexion, so they are knee flexors to
-//! 90° (the annotation's range). The Achilles tendon and the triceps surae run over a via point
+//! Wrapping: the gastrocnemii arise 2.8 cm above the knee centre on the
+//! posterior femur, just above the condyles (lat ±0.025–0.035, up −0.385,
+//! fwd −0.008…−0.012), and wrap over the femoral condyles' cylinder
+//! ([`super::knee::condyles`]: about the flexion axis, radius 2.5 cm), which
+//! holds their knee moment arm at 2.5 cm near extension; in flexion the
+//! origin's height above the axis sets it (2.5–3 cm), against the
+//! reference's 2.2–2.9 cm (a fixed femur via point behind the condyle, as
+//! before, let it collapse to 2 mm at 93°). The Achilles tendon and the triceps surae run over a via point
 //! on the distal posterior tibia (0, −0.30, −0.04…−0.045); the deep flexors
 //! (tibialis posterior, FDL, FHL) pass behind the medial malleolus and under
 //! the sustentaculum tali; the peronei behind the lateral malleolus (lat 0.028) and (longus)
@@ -28,6 +30,7 @@
 //! fractions: Johnson et al. 1973 (soleus 0.8, gastrocnemius medial 0.51 and
 //! lateral 0.47, tibialis anterior 0.73, peroneus longus 0.63, EDB 0.45).
 
+use super::knee::condyles;
 use super::{GAIT2392, HORSMAN2007, P, RAJAGOPAL_LAI, Row, row};
 
 const ACHILLES: P = P("Talus", 0.0, -0.025, -0.05);
@@ -43,12 +46,12 @@ pub(super) const ROWS: &[Row] = &[
         0.51,
         &["knee: flexion [0, 90]", "ankle: plantarflexion"],
         &[
-            P("Femur", -0.025, -0.37, -0.02),
-            P("Femur", -0.025, -0.405, -0.033),
+            P("Femur", -0.025, -0.385, -0.012),
             P("Tibia", -0.01, -0.30, -0.045),
             ACHILLES,
         ],
-    ),
+    )
+    .wrapped(condyles(0)),
     row(
         "gastrocnemius_medial_2",
         "gastrocnemius medial head",
@@ -59,12 +62,12 @@ pub(super) const ROWS: &[Row] = &[
         0.51,
         &["knee: flexion [0, 90]", "ankle: plantarflexion"],
         &[
-            P("Femur", -0.035, -0.375, -0.015),
-            P("Femur", -0.035, -0.405, -0.033),
+            P("Femur", -0.035, -0.385, -0.008),
             P("Tibia", -0.015, -0.30, -0.045),
             P("Talus", -0.005, -0.025, -0.05),
         ],
-    ),
+    )
+    .wrapped(condyles(0)),
     row(
         "gastrocnemius_lateral_1",
         "gastrocnemius lateral head",
@@ -75,12 +78,12 @@ pub(super) const ROWS: &[Row] = &[
         0.47,
         &["knee: flexion [0, 90]", "ankle: plantarflexion"],
         &[
-            P("Femur", 0.025, -0.37, -0.02),
-            P("Femur", 0.025, -0.405, -0.033),
+            P("Femur", 0.025, -0.385, -0.012),
             P("Tibia", 0.01, -0.30, -0.045),
             ACHILLES,
         ],
-    ),
+    )
+    .wrapped(condyles(0)),
     row(
         "gastrocnemius_lateral_2",
         "gastrocnemius lateral head",
@@ -91,12 +94,12 @@ pub(super) const ROWS: &[Row] = &[
         0.47,
         &["knee: flexion [0, 90]", "ankle: plantarflexion"],
         &[
-            P("Femur", 0.035, -0.375, -0.015),
-            P("Femur", 0.035, -0.405, -0.033),
+            P("Femur", 0.035, -0.385, -0.008),
             P("Tibia", 0.015, -0.30, -0.045),
             P("Talus", 0.005, -0.025, -0.05),
         ],
-    ),
+    )
+    .wrapped(condyles(0)),
     row(
         "soleus_1",
         "soleus",

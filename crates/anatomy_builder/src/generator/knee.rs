@@ -18,9 +18,27 @@
 //! follows the published patellar-tendon curve: about 4 cm at full
 //! extension rising to a 4.5–5 cm peak at 30–60° (Buford et al. 1997,
 //! IEEE Trans Rehabil Eng 5:367; Herzog & Read 1993, J Anat 182:213); here
-//! 38 / 49 / 44 mm at 0 / 30 / 60° for vastus lateralis. The hamstrings
-//! end on tibia points behind and below the knee centre, placed at ≤ 206°
-//! from the long axis so that they remain flexors to full flexion.
+//! 38 / 49 / 44 mm at 0 / 30 / 60° for vastus lateralis.
+//!
+//! The hamstrings wrap over the femoral condyles ([`condyles`]): a femur
+//! cylinder about the knee's flexion axis (through the knee centre, lateral),
+//! radius 2.5 cm (the posterior condyles' flexion-facet radius, about 2.1 cm,
+//! Iwaki, Pinskerova & Freeman 2000, J Bone Joint Surg Br 82:1189, with the
+//! tendons' thickness; Rajagopal et al. 2016's `Gastroc_at_condyles_r` is a
+//! 2.5 cm cylinder at the condyles), passed posteriorly. Each hamstring then runs over a tibia point on the posterior rim of the
+//! tibial condyles, at the distance from the flexion axis that sets its
+//! moment arm in mid and deep flexion (biceps femoris long head 3.3 cm, 21°
+//! behind the tibia's long axis; short head 3.0 cm, 20°; semimembranosus
+//! 3.8 cm, 30°), before its insertion (fibular head, posteromedial tibial
+//! condyle). Semitendinosus keeps its straight path over its tibia via point
+//! (5.5 cm from the axis, 24°): its line stays outside the cylinder over the
+//! knee sweep (16 % from the reference), and wrapping it turned its hip
+//! extension moment arm negative at 33° of hip extension.
+//! While the straight line would pass the axis closer than the radius (near
+//! extension) the cylinder holds the moment arm at its radius; beyond, the
+//! tibia point sets it. Against Rajagopal–Lai–Uhlrich 2023 this replaces a
+//! moment arm that grew to 5–6 cm with flexion (straight lines to insertions
+//! 5–6 cm from the axis) by the reference's nearly constant 2–3 cm.
 //!
 //! Parameters: Rajagopal et al. 2016 with Lai et al. 2017's fibre lengths
 //! ([`RAJAGOPAL_LAI`]), rectus femoris from gait2392 ([`GAIT2392`], why
@@ -31,7 +49,27 @@
 //! vastus lateralis 0.42, vastus medialis 0.52, biceps femoris 0.6,
 //! semitendinosus 0.5).
 
-use super::{GAIT2392, HORSMAN2007, P, RAJAGOPAL_LAI, Row, row};
+use super::{GAIT2392, HORSMAN2007, P, RAJAGOPAL_LAI, Row, Wrap, row};
+
+/// The femoral condyles' wrapping cylinder for a path from waypoint `after`:
+/// about the knee's flexion axis (lateral, through the knee centre
+/// (0, −0.4133, 0)), radius 2.5 cm, passed posteriorly.
+pub(super) const fn condyles(after: usize) -> Wrap {
+    Wrap {
+        body: "Femur",
+        centre: (0.0, -0.4133, 0.0),
+        axis: (1.0, 0.0, 0.0),
+        radius: CONDYLE_RADIUS,
+        after,
+        side: (0.0, 0.0, -1.0),
+    }
+}
+
+/// Radius of the femoral condyles' wrapping cylinder, m: the posterior
+/// condyles' flexion-facet radius, about 2.1 cm (Iwaki, Pinskerova & Freeman
+/// 2000, J Bone Joint Surg Br 82:1189), with the tendons' thickness, as
+/// Rajagopal et al. 2016's `Gastroc_at_condyles_r` (2.5 cm).
+const CONDYLE_RADIUS: f64 = 0.025;
 
 const SUPRA: P = P("Femur", 0.0, -0.333, 0.045);
 const PATELLA: P = P("Tibia", 0.0, 0.0275, 0.041);
@@ -178,9 +216,11 @@ pub(super) const ROWS: &[Row] = &[
         &["hip: extension", "knee: flexion"],
         &[
             P("Pelvis", 0.07, -0.11, -0.05),
+            P("Tibia", -0.03, -0.033, -0.019),
             P("Tibia", -0.03, -0.045, -0.022),
         ],
-    ),
+    )
+    .wrapped(condyles(0)),
     row(
         "semimembranosus_2",
         "semimembranosus",
@@ -192,9 +232,11 @@ pub(super) const ROWS: &[Row] = &[
         &["hip: extension", "knee: flexion"],
         &[
             P("Pelvis", 0.075, -0.105, -0.045),
+            P("Tibia", -0.035, -0.033, -0.019),
             P("Tibia", -0.035, -0.045, -0.02),
         ],
-    ),
+    )
+    .wrapped(condyles(0)),
     row(
         "semitendinosus",
         "semitendinosus",
@@ -218,12 +260,14 @@ pub(super) const ROWS: &[Row] = &[
         0.0976,
         10.1,
         0.6,
-        &["hip: extension", "knee: flexion"],
+        &["hip: extension [-115, 30]", "knee: flexion"],
         &[
             P("Pelvis", 0.062, -0.118, -0.05),
+            P("Tibia", 0.04, -0.031, -0.012),
             P("Tibia", 0.045, -0.055, -0.015),
         ],
-    ),
+    )
+    .wrapped(condyles(0)),
     row(
         "biceps_femoris_short_1",
         "biceps femoris short head",
@@ -235,9 +279,11 @@ pub(super) const ROWS: &[Row] = &[
         &["knee: flexion"],
         &[
             P("Femur", 0.035, -0.20, -0.025),
+            P("Tibia", 0.04, -0.0282, -0.0103),
             P("Tibia", 0.045, -0.055, -0.015),
         ],
-    ),
+    )
+    .wrapped(condyles(0)),
     row(
         "biceps_femoris_short_2",
         "biceps femoris short head",
@@ -249,9 +295,11 @@ pub(super) const ROWS: &[Row] = &[
         &["knee: flexion"],
         &[
             P("Femur", 0.03, -0.27, -0.025),
+            P("Tibia", 0.04, -0.0282, -0.0103),
             P("Tibia", 0.045, -0.06, -0.015),
         ],
-    ),
+    )
+    .wrapped(condyles(0)),
     row(
         "popliteus",
         "popliteus",

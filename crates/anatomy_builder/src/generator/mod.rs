@@ -70,7 +70,7 @@ use crate::gait_cycle::GaitCycle;
 use anatomy::analysis::single_dof_pose;
 use anatomy::format::{
     CurvesEntry, ElasticTendonEntry, FORMAT, ModelFile, MuscleEntry, PhysiologicalLawEntry, Side,
-    VERSION, WaypointEntry,
+    VERSION, WaypointEntry, WrapEntry,
 };
 use glam::DVec3;
 use muscle_sim::{
@@ -161,6 +161,26 @@ pub const HOLZBAUR2005: Source = Source {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct P(pub &'static str, pub f64, pub f64, pub f64);
 
+/// A wrapping cylinder of a row: fixed on a body (without side suffix),
+/// centre `(lat, up, fwd)` and axis direction in its link frame, radius (m),
+/// the segment it wraps (from path point `after`, 0-based, to the next) and
+/// the side the path passes it at the neutral pose (a direction).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wrap {
+    /// Body without side suffix.
+    pub body: &'static str,
+    /// A point of the axis, `(lat, up, fwd)`, m.
+    pub centre: (f64, f64, f64),
+    /// Axis direction, `(lat, up, fwd)`.
+    pub axis: (f64, f64, f64),
+    /// Radius, m.
+    pub radius: f64,
+    /// The wrapped segment starts at this path point.
+    pub after: usize,
+    /// The side the path passes, `(lat, up, fwd)`.
+    pub side: (f64, f64, f64),
+}
+
 /// One table row: a right-side musculotendon line.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Row {
@@ -182,6 +202,18 @@ pub struct Row {
     pub functions: &'static [&'static str],
     /// Origin, via points, insertion.
     pub path: &'static [P],
+    /// A wrapping cylinder, if any ([`Row::wrapped`]).
+    pub wrap: Option<Wrap>,
+}
+
+impl Row {
+    /// The row with its path wrapping over `wrap`.
+    pub(crate) const fn wrapped(self, wrap: Wrap) -> Row {
+        Row {
+            wrap: Some(wrap),
+            ..self
+        }
+    }
 }
 
 /// Shorthand for a row.
@@ -207,6 +239,7 @@ pub(crate) const fn row(
         type1,
         functions,
         path,
+        wrap: None,
     }
 }
 
@@ -470,6 +503,39 @@ fn waypoints(skel: &Model, r: &Row, side: Side) -> Vec<WaypointEntry> {
         .collect()
 }
 
+/// The file's wrap entry of a row on `side` (x = −lat on the right, +lat on the left).
+fn wrap_entry(skel: &Model, r: &Row, side: Side) -> Option<WrapEntry> {
+    let s = if side == Side::Left { 1.0 } else { -1.0 };
+    let v = |(lat, up, fwd): (f64, f64, f64)| [s * lat, up, fwd];
+    r.wrap.map(|w| WrapEntry {
+        body: sided(skel, w.body, side),
+        centre: v(w.centre),
+        axis: v(w.axis),
+        radius: w.radius,
+        after_waypoint: w.after,
+        side: v(w.side),
+    })
+}
+
+/// The engine's wrap of a row's right-side unit (world coordinates at the neutral pose).
+fn wrap_spec(skel: &Model, data: &Data, r: &Row) -> Option<muscle_sim::WrapSpec> {
+    wrap_entry(skel, r, Side::Right).map(|w| {
+        let b = skel
+            .body_index(&w.body)
+            .unwrap_or_else(|| panic!("table row '{}': unknown body '{}'", r.name, w.body));
+        let pose = &data.pose[b];
+        muscle_sim::WrapSpec {
+            body: w.body,
+            centre: pose.point_to_parent(DVec3::from_array(w.centre)),
+            axis: pose.rot * DVec3::from_array(w.axis),
+            radius: w.radius,
+            after_waypoint: w.after_waypoint,
+            side: pose.rot * DVec3::from_array(w.side),
+            line: None,
+        }
+    })
+}
+
 fn round(x: f64, unit: f64) -> f64 {
     (x / unit).round() * unit
 }
@@ -553,6 +619,7 @@ pub fn generate_with(law: &GeneratedLaw) -> Result<ModelFile, String> {
                     }
                 })
                 .collect(),
+            wrap: wrap_spec(&skel, &data, r),
             line: None,
         })
         .collect();
@@ -713,6 +780,7 @@ impl Layout {
                     source: source.clone(),
                     functions: r.functions.iter().map(|f| f.to_string()).collect(),
                     waypoints: waypoints(skel, r, side),
+                    wrap: wrap_entry(skel, r, side),
                 });
             }
         }
