@@ -538,7 +538,10 @@ fn check_wrap(
     let axis = finite("wrap.axis", w.axis)?;
     let side = finite("wrap.side", w.side)?;
     if axis.length() < 1e-9 {
-        return Err(bad("wrap.axis", format!("must be non-zero, got {:?}", w.axis)));
+        return Err(bad(
+            "wrap.axis",
+            format!("must be non-zero, got {:?}", w.axis),
+        ));
     }
     if !(w.radius.is_finite() && w.radius > 0.0) {
         return Err(bad(

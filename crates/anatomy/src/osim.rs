@@ -97,6 +97,9 @@ fn document(
         let i = &b.inertia;
         let m = i.inertia_com;
         x.open(&format!(r#"Body name="{}""#, escape(&b.name)));
+        if let Some(anatomy) = anatomy {
+            wrap_objects(&mut x, anatomy, &b.name);
+        }
         x.leaf("mass", i.mass);
         x.leaf("mass_center", v3(i.com));
         x.leaf(
@@ -422,6 +425,43 @@ fn joint(x: &mut Xml, model: &Model, b: usize) {
     x.close(kind);
 }
 
+/// Axial length of an exported wrapping cylinder, m: long enough that no
+/// path leaves it along the axis (ours are infinite).
+const WRAP_CYLINDER_LENGTH_M: f64 = 1.0;
+
+/// The WrapCylinders on body `body` of the units that wrap (one per unit,
+/// named `<unit>-cylinder`): its z axis the unit's axis, its x the side the
+/// path passes at the neutral pose, wrapping restricted to the `+x` half (quadrant).
+fn wrap_objects(x: &mut Xml, anatomy: &Anatomy, body: &str) {
+    let wraps: Vec<(&str, &crate::format::WrapEntry)> = anatomy
+        .file
+        .muscles
+        .iter()
+        .filter_map(|m| m.wrap.as_ref().map(|w| (m.name.as_str(), w)))
+        .filter(|(_, w)| w.body == body)
+        .collect();
+    if wraps.is_empty() {
+        return;
+    }
+    x.open("WrapObjectSet");
+    x.open("objects");
+    for (unit, w) in wraps {
+        let z = DVec3::from_array(w.axis).normalize();
+        let side = DVec3::from_array(w.side);
+        let xa = (side - z * side.dot(z)).normalize();
+        let rot = DMat3::from_cols(xa, z.cross(xa), z);
+        x.open(&format!(r#"WrapCylinder name="{}-cylinder""#, escape(unit)));
+        x.leaf("xyz_body_rotation", v3(body_fixed_xyz(rot)));
+        x.leaf("translation", v3(DVec3::from_array(w.centre)));
+        x.leaf("quadrant", "+x");
+        x.leaf("radius", w.radius);
+        x.leaf("length", WRAP_CYLINDER_LENGTH_M);
+        x.close("WrapCylinder");
+    }
+    x.close("objects");
+    x.close("WrapObjectSet");
+}
+
 /// A PhysicalOffsetFrame at `pose` in `parent` (an absolute component path).
 fn offset_frame(x: &mut Xml, name: &str, parent: &str, pose: &Transform) {
     x.open(&format!(r#"PhysicalOffsetFrame name="{name}""#));
@@ -467,6 +507,27 @@ fn muscles(x: &mut Xml, anatomy: &Anatomy) {
         }
         x.close("objects");
         x.close("PathPointSet");
+        if let Some(w) = anatomy
+            .file
+            .muscles
+            .iter()
+            .find(|m| m.name == unit.name)
+            .and_then(|m| m.wrap.as_ref())
+        {
+            x.open("PathWrapSet");
+            x.open("objects");
+            x.open(&format!(r#"PathWrap name="{name}-wrap""#));
+            x.leaf("wrap_object", format!("{name}-cylinder"));
+            x.leaf("method", "hybrid");
+            // The wrapped segment, 1-based path points.
+            x.leaf(
+                "range",
+                format!("{} {}", w.after_waypoint + 1, w.after_waypoint + 2),
+            );
+            x.close("PathWrap");
+            x.close("objects");
+            x.close("PathWrapSet");
+        }
         x.close("GeometryPath");
         x.leaf("max_isometric_force", p.f_max);
         x.leaf("optimal_fiber_length", p.l_opt);

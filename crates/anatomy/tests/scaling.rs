@@ -592,11 +592,18 @@ fn a_wrapping_cylinder_scales_with_its_body() {
             let r = if wa.body == "FemurR" { 1.1 } else { 1.0 };
             assert!((wb.radius - r * wa.radius).abs() < 1e-15, "{}", a.name);
             for k in 0..3 {
-                assert!((wb.centre[k] - r * wa.centre[k]).abs() < 1e-15, "{}", a.name);
+                assert!(
+                    (wb.centre[k] - r * wa.centre[k]).abs() < 1e-15,
+                    "{}",
+                    a.name
+                );
             }
             assert_eq!((wa.axis, wa.side), (wb.axis, wb.side));
             checked += usize::from(r != 1.0);
         }
     }
-    assert!(checked > 0, "the shipped model wraps paths over the right femur");
+    assert!(
+        checked > 0,
+        "the shipped model wraps paths over the right femur"
+    );
 }

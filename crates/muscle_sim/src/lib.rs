@@ -123,7 +123,7 @@ pub use model::{
 };
 pub use solver::{SolveReport, SolverOptions, solve};
 pub use tendon::ElasticTendon;
-pub use wrap::{WrapCylinder, WrapSpec};
 pub use update::{
     set_activations, update, update_fibres, update_from_kinematics, update_geometry, update_paths,
 };
+pub use wrap::{WrapCylinder, WrapSpec};

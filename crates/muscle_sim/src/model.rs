@@ -277,10 +277,16 @@ fn check_wrap(
         return Err(("centre", format!("non-finite centre {:?}", w.centre)));
     }
     if !(w.axis.is_finite() && w.axis.length() > 1e-9) {
-        return Err(("axis", format!("the axis must be finite and non-zero, got {:?}", w.axis)));
+        return Err((
+            "axis",
+            format!("the axis must be finite and non-zero, got {:?}", w.axis),
+        ));
     }
     if !(w.radius.is_finite() && w.radius > 0.0) {
-        return Err(("radius", format!("must be positive and finite, got {}", w.radius)));
+        return Err((
+            "radius",
+            format!("must be positive and finite, got {}", w.radius),
+        ));
     }
     let n = s.waypoints.len();
     if w.after_waypoint + 1 >= n {
@@ -507,7 +513,12 @@ impl MuscleModel {
                 Some(w) => {
                     let cylinder = check_wrap(s, w, ui, a0, skeleton, poses).map_err(
                         |(attribute, message)| {
-                            invalid(w.line.or(s.line), format!("{element} / Wrap"), attribute, message)
+                            invalid(
+                                w.line.or(s.line),
+                                format!("{element} / Wrap"),
+                                attribute,
+                                message,
+                            )
                         },
                     )?;
                     rest_length = s.rest_length();

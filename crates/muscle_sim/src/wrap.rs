@@ -238,14 +238,39 @@ mod tests {
         let length = |x: f64| straight_or_wrapped(p, DVec3::new(x, -3.0, -0.1), 1.0);
         // Tangent at x = −1 exactly (the line x = −1 touches the circle at (−1, 0)).
         let x0 = -1.0;
-        assert!(wrap_segment(p, DVec3::new(x0 - 1e-3, -3.0, -0.1), DVec3::ZERO, DVec3::Z, DVec3::X, 1.0, 1.0).is_none());
-        assert!(wrap_segment(p, DVec3::new(x0 + 1e-3, -3.0, -0.1), DVec3::ZERO, DVec3::Z, DVec3::X, 1.0, 1.0).is_some());
+        assert!(
+            wrap_segment(
+                p,
+                DVec3::new(x0 - 1e-3, -3.0, -0.1),
+                DVec3::ZERO,
+                DVec3::Z,
+                DVec3::X,
+                1.0,
+                1.0
+            )
+            .is_none()
+        );
+        assert!(
+            wrap_segment(
+                p,
+                DVec3::new(x0 + 1e-3, -3.0, -0.1),
+                DVec3::ZERO,
+                DVec3::Z,
+                DVec3::X,
+                1.0,
+                1.0
+            )
+            .is_some()
+        );
         let h = 1e-6;
         let jump = length(x0 + h) - length(x0 - h);
         let slope_left = (length(x0 - h) - length(x0 - 3.0 * h)) / (2.0 * h);
         let slope_right = (length(x0 + 3.0 * h) - length(x0 + h)) / (2.0 * h);
         assert!((jump - 2.0 * h * slope_left).abs() < 1e-9, "{jump}");
-        assert!((slope_left - slope_right).abs() < 1e-5, "{slope_left} {slope_right}");
+        assert!(
+            (slope_left - slope_right).abs() < 1e-5,
+            "{slope_left} {slope_right}"
+        );
     }
 
     #[test]

@@ -14,7 +14,13 @@ fn figures() -> Vec<f64> {
     let mut rng = SplitMix64::new(2024);
     let root_nv = skel.bodies[0].joint.nv();
     let dq: Vec<f64> = (0..skel.nv)
-        .map(|k| if k < root_nv { 0.0 } else { rng.uniform(-0.4, 0.4) })
+        .map(|k| {
+            if k < root_nv {
+                0.0
+            } else {
+                rng.uniform(-0.4, 0.4)
+            }
+        })
         .collect();
     let mut q = vec![0.0; skel.nq];
     skeleton::integrate(&skel, &skel.neutral(), &dq, 1.0, &mut q);

@@ -158,7 +158,10 @@ fn moment_arms_equal_minus_dl_dq_over_a_knee_sweep() {
             checked[w] += usize::from(wrapped[w]);
         }
     }
-    assert!(checked.iter().all(|&n| n >= 3), "the sweep wraps each unit: {checked:?}");
+    assert!(
+        checked.iter().all(|&n| n >= 3),
+        "the sweep wraps each unit: {checked:?}"
+    );
 }
 
 #[test]
@@ -191,7 +194,12 @@ fn lengthening_velocity_is_dl_dt() {
 fn engagement(skel: &Model, muscles: &MuscleModel, w: usize, mut lo: f64, mut hi: f64) -> f64 {
     let mut md = MuscleData::new(muscles);
     let mut wraps = |knee: f64| {
-        update(muscles, &mut md, &pose(skel, knee, None), &vec![0.0; skel.nv]);
+        update(
+            muscles,
+            &mut md,
+            &pose(skel, knee, None),
+            &vec![0.0; skel.nv],
+        );
         md.wrap_points()[w].is_some()
     };
     let at_lo = wraps(lo);
@@ -215,9 +223,19 @@ fn the_wrap_engages_where_the_segment_touches_the_cylinder_and_the_length_is_c1(
     // Straight in deep flexion (the segment passes 3 cm from the knee axis),
     // wrapped at the neutral pose (it would pass 1.8 cm behind it).
     let mut md = MuscleData::new(&muscles);
-    update(&muscles, &mut md, &pose(&skel, 1.5, None), &vec![0.0; skel.nv]);
+    update(
+        &muscles,
+        &mut md,
+        &pose(&skel, 1.5, None),
+        &vec![0.0; skel.nv],
+    );
     assert!(md.wrap_points()[w].is_none());
-    update(&muscles, &mut md, &pose(&skel, 0.0, None), &vec![0.0; skel.nv]);
+    update(
+        &muscles,
+        &mut md,
+        &pose(&skel, 0.0, None),
+        &vec![0.0; skel.nv],
+    );
     let [t1, t2] = md.wrap_points()[w].expect("wraps at the neutral pose");
     let knee = DVec3::from_array(KNEE);
     for t in [t1, t2] {
@@ -243,7 +261,10 @@ fn the_wrap_engages_where_the_segment_touches_the_cylinder_and_the_length_is_c1(
     let h = 1e-5;
     let left = (l(at) - l(at - 2.0 * h)) / (2.0 * h);
     let right = (l(at + 2.0 * h) - l(at)) / (2.0 * h);
-    assert!((left - right).abs() < 1e-6, "slopes {left} and {right} m/rad");
+    assert!(
+        (left - right).abs() < 1e-6,
+        "slopes {left} and {right} m/rad"
+    );
     assert!((l(at + 1e-9) - l(at - 1e-9)).abs() < 1e-10);
 }
 
@@ -254,7 +275,12 @@ fn a_wrapped_unit_holds_its_knee_moment_arm_near_the_radius() {
     let k = knee_v(&skel);
     let mut md = MuscleData::new(&muscles);
     for knee in [-0.05, 0.1, 0.25] {
-        update(&muscles, &mut md, &pose(&skel, knee, None), &vec![0.0; skel.nv]);
+        update(
+            &muscles,
+            &mut md,
+            &pose(&skel, knee, None),
+            &vec![0.0; skel.nv],
+        );
         assert!(md.wrap_points()[muscles.units()[m].wrap.unwrap()].is_some());
         let r = full_moment_arms(&muscles, &md, m)[k].abs();
         assert!((r - RADIUS).abs() < 1e-9, "knee {knee}: {r} m");
@@ -295,13 +321,19 @@ fn wraps_are_checked() {
     };
     assert!(MuscleModel::new(&skel, &[base.clone()], MuscleOptions::default(), "w.xml").is_ok());
     for (f, want) in [
-        (&(|w: &mut WrapSpec| w.body = "Nope".into()) as &dyn Fn(&mut WrapSpec), "unknown body 'Nope'"),
+        (
+            &(|w: &mut WrapSpec| w.body = "Nope".into()) as &dyn Fn(&mut WrapSpec),
+            "unknown body 'Nope'",
+        ),
         (&|w: &mut WrapSpec| w.radius = -1.0, "radius"),
         (&|w: &mut WrapSpec| w.after_waypoint = 1, "after_waypoint"),
         (&|w: &mut WrapSpec| w.axis = DVec3::ZERO, "axis"),
         (&|w: &mut WrapSpec| w.side = DVec3::X, "side"),
     ] {
         let e = err(f);
-        assert!(e.contains(want) && e.contains("w.xml") && e.contains("R_X"), "{e}");
+        assert!(
+            e.contains(want) && e.contains("w.xml") && e.contains("R_X"),
+            "{e}"
+        );
     }
 }
