@@ -115,7 +115,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     };
     let unit_names: Vec<String> = anatomy.muscles.unit_names();
     let conditions = match (&args.conditions, &args.preset, args.domain_sample) {
-        (_, Some(name), _) => csn_runtime::presets::preset(name, &anatomy)?,
+        (_, Some(name), _) => {
+            csn_runtime::presets::preset(name, &anatomy).map_err(|e| e.to_string())?
+        }
         (Some(p), None, _) => {
             let text = std::fs::read_to_string(p)
                 .map_err(|e| format!("{}: cannot read: {e}", p.display()))?;
@@ -173,13 +175,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     };
     let muscle_model = (actuation == Actuation::Muscles).then_some(&anatomy.muscles);
     let mut controller = match &policy {
-        Some(p) => Some(csn_runtime::Controller::load(
-            p,
-            &model,
-            muscle_model,
-            coordination,
-            args.onnx_threads,
-        )?),
+        Some(p) => Some(
+            csn_runtime::Controller::load(p, &model, muscle_model, coordination, args.onnx_threads)
+                .map_err(|e| e.to_string())?,
+        ),
         None if coordinator == Coordinator::Network => {
             return Err("--coordinator network needs a policy manifest whose networks list muscle networks (field `muscle`)".into());
         }

@@ -121,7 +121,8 @@ impl Rig {
             Some(&anatomy.muscles),
             Coordination::Network,
             1,
-        )?;
+        )
+        .map_err(|e| e.to_string())?;
         let networks = controller
             .muscle_networks
             .take()
@@ -250,7 +251,7 @@ fn random_plan(i: usize, rng: &mut SplitMix64, anatomy: &anatomy::Anatomy) -> Re
             csn_runtime::presets::PRESETS[(i / PRESET_EVERY) % csn_runtime::presets::PRESETS.len()];
         (
             format!("preset {name}"),
-            csn_runtime::presets::preset(name, anatomy)?,
+            csn_runtime::presets::preset(name, anatomy).map_err(|e| e.to_string())?,
         )
     } else {
         (

@@ -20,7 +20,8 @@ fn main() -> Result<(), String> {
     })?;
     let anatomy = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
     let healthy = Conditions::healthy(anatomy.muscles.len());
-    let nets = manifest::load_muscle_networks(std::path::Path::new(path), &anatomy.muscles, 1)?;
+    let nets = manifest::load_muscle_networks(std::path::Path::new(path), &anatomy.muscles, 1)
+        .map_err(|e| e.to_string())?;
     let make = |coordinator| {
         Env::with_anatomy(
             anatomy.clone(),

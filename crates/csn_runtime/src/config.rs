@@ -157,16 +157,25 @@ impl EnvConfig {
     }
 
     /// Simulation steps per control step.
-    pub fn substeps(&self) -> Result<usize, String> {
+    pub fn substeps(&self) -> Result<usize, SubstepsError> {
         let n = self.sim_hz / self.control_hz;
         if !(n.is_finite() && n >= 1.0 && (n - n.round()).abs() < 1e-9) {
-            return Err(format!(
-                "sim_hz / control_hz = {n} is not a whole number ≥ 1"
-            ));
+            return Err(SubstepsError::Ratio(n));
         }
         if self.coordination_every == 0 {
-            return Err("coordination_every must be ≥ 1".into());
+            return Err(SubstepsError::CoordinationEvery);
         }
         Ok(n.round() as usize)
     }
+}
+
+/// Why [`EnvConfig::substeps`] has no answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum SubstepsError {
+    /// `sim_hz / control_hz` (the value) is not a whole number ≥ 1.
+    #[error("sim_hz / control_hz = {0} is not a whole number ≥ 1")]
+    Ratio(f64),
+    /// `coordination_every` is 0.
+    #[error("coordination_every must be ≥ 1")]
+    CoordinationEvery,
 }

@@ -3,7 +3,9 @@
 //! of policies with each network's domain, and, where the coordination asks
 //! for them, the manifest's muscle networks.
 
-use crate::manifest::{LoadedCsn, lists_muscle_networks, load_csn, load_muscle_networks};
+use crate::manifest::{
+    LoadedCsn, ManifestError, lists_muscle_networks, load_csn, load_muscle_networks,
+};
 use crate::muscle_net::MuscleNetworks;
 use muscle_sim::MuscleModel;
 use skeleton::Model;
@@ -41,7 +43,7 @@ impl Controller {
         muscles: Option<&MuscleModel>,
         coordination: Coordination,
         threads: usize,
-    ) -> Result<Controller, String> {
+    ) -> Result<Controller, ManifestError> {
         let unit_names: Vec<String> = muscles.map_or_else(Vec::new, |m| m.unit_names());
         let cascade = load_csn(manifest, model, &unit_names, threads)?;
         let muscle_networks = match (coordination, muscles) {

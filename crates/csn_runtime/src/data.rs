@@ -90,24 +90,51 @@ fn python_envs() -> Vec<PathBuf> {
         .collect()
 }
 
+/// Why the ONNX Runtime library was not found.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum OrtLibraryError {
+    /// `ORT_DYLIB_PATH` names a file that does not exist.
+    #[error("ORT_DYLIB_PATH={} does not exist", .0.display())]
+    EnvPathMissing(PathBuf),
+    /// No library in the data directories' `lib` folders nor in a Python environment's wheel.
+    #[error(
+        "libonnxruntime.so.* not found in [{}] nor in the onnxruntime wheel of the Python environments [{}]: install the onnxruntime wheel (scripts/setup.sh does, into .venv), or set ORT_DYLIB_PATH to site-packages/onnxruntime/capi/libonnxruntime.so.<version>",
+        list(lib_dirs),
+        list(envs)
+    )]
+    NotFound {
+        /// The `lib` folders searched.
+        lib_dirs: Vec<PathBuf>,
+        /// The Python environments searched.
+        envs: Vec<PathBuf>,
+    },
+}
+
+fn list(v: &[PathBuf]) -> String {
+    v.iter()
+        .map(|p| p.display().to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// The ONNX Runtime library by the module's rule, or an error naming where it looked.
-pub fn onnx_runtime_library() -> Result<PathBuf, String> {
+pub fn onnx_runtime_library() -> Result<PathBuf, OrtLibraryError> {
     if let Some(p) = std::env::var_os("ORT_DYLIB_PATH") {
         let p = PathBuf::from(p);
         return if p.exists() {
             Ok(p)
         } else {
-            Err(format!("ORT_DYLIB_PATH={} does not exist", p.display()))
+            Err(OrtLibraryError::EnvPathMissing(p))
         };
     }
     let lib_dirs: Vec<PathBuf> = data_dirs().into_iter().map(|d| d.join("lib")).collect();
     let envs = python_envs();
-    lib_dirs.iter().find_map(|d| library_in(d)).or_else(|| envs.iter().find_map(|e| library_in_python_env(e))).ok_or_else(|| {
-        let list = |v: &[PathBuf]| v.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ");
-        format!(
-            "libonnxruntime.so.* not found in [{}] nor in the onnxruntime wheel of the Python environments [{}]: install the onnxruntime wheel (scripts/setup.sh does, into .venv), or set ORT_DYLIB_PATH to site-packages/onnxruntime/capi/libonnxruntime.so.<version>",
-            list(&lib_dirs),
-            list(&envs)
-        )
-    })
+    lib_dirs
+        .iter()
+        .find_map(|d| library_in(d))
+        .or_else(|| envs.iter().find_map(|e| library_in_python_env(e)))
+        .ok_or_else(|| OrtLibraryError::NotFound {
+            lib_dirs: lib_dirs.clone(),
+            envs: envs.clone(),
+        })
 }

@@ -145,6 +145,12 @@ impl From<skeleton::SimError> for StepFailure {
     }
 }
 
+impl From<crate::muscle_net::MuscleNetError> for StepFailure {
+    fn from(e: crate::muscle_net::MuscleNetError) -> Self {
+        StepFailure::Error(e.to_string())
+    }
+}
+
 impl From<String> for StepFailure {
     fn from(message: String) -> Self {
         StepFailure::Error(message)
@@ -217,7 +223,9 @@ impl Env {
         config: EnvConfig,
         domain: Domain,
     ) -> Result<Env, EnvError> {
-        let substeps = config.substeps().map_err(EnvError::Config)?;
+        let substeps = config
+            .substeps()
+            .map_err(|e| EnvError::Config(e.to_string()))?;
         if config.actuation == Actuation::Muscles && muscles.is_none() {
             return Err(EnvError::Config(
                 "muscle actuation needs a muscle model".into(),
@@ -759,7 +767,9 @@ impl Env {
         if !self.running {
             return Err(EnvError::NotRunning);
         }
-        self.model.check_configuration(q).map_err(EnvError::Input)?;
+        self.model
+            .check_configuration(q)
+            .map_err(|e| EnvError::Input(e.to_string()))?;
         if v.len() != self.model.nv || v.iter().any(|x| !x.is_finite()) {
             return Err(EnvError::Input(format!(
                 "velocity must have {} finite entries",
@@ -864,7 +874,8 @@ impl Env {
             return Err(e);
         }
         if let Some(nets) = &mut self.actuator.networks {
-            nets.set_alpha(&decision.alpha).map_err(EnvError::Config)?;
+            nets.set_alpha(&decision.alpha)
+                .map_err(|e| EnvError::Config(e.to_string()))?;
         }
         let mut action = decision.joint.clone();
         action.push(decision.phase);

@@ -205,8 +205,36 @@ fn int8_tensor(message: &[u8]) -> Result<Option<Int8Tensor>, String> {
     Ok(Some(Int8Tensor { name, min, max }))
 }
 
+/// Why int8 weights cannot be read or would not compute exactly.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum Int8WeightsError {
+    /// The bytes are not a well-formed protobuf message.
+    #[error("{0}")]
+    Protobuf(String),
+    /// [`check`]: the bytes are not a readable ONNX model.
+    #[error("not a readable ONNX model: {0}")]
+    Unreadable(String),
+    /// [`check`]: a weight lies outside [`EXACT_RANGE`] for saturating kernels.
+    #[error(
+        "int8 weight `{}` spans [{}, {}], beyond the 7-bit range [{}, {}] that ONNX Runtime's int8 kernels compute exactly on this CPU ({kernels}): \
+         their int16 pair sums would saturate (action errors up to 20 % of the range measured); re-export it with 7-bit weights \
+         (python_train/gaitnet_train/quantize.py) or run the float32 network",
+        tensor.name, tensor.min, tensor.max, EXACT_RANGE.0, EXACT_RANGE.1
+    )]
+    Saturating {
+        /// The offending initializer.
+        tensor: Int8Tensor,
+        /// The CPU's kernels.
+        kernels: Int8Kernels,
+    },
+}
+
 /// The int8 initializers of the ONNX model `bytes` (a serialised `ModelProto`).
-pub fn int8_initializers(bytes: &[u8]) -> Result<Vec<Int8Tensor>, String> {
+pub fn int8_initializers(bytes: &[u8]) -> Result<Vec<Int8Tensor>, Int8WeightsError> {
+    initializers(bytes).map_err(Int8WeightsError::Protobuf)
+}
+
+fn initializers(bytes: &[u8]) -> Result<Vec<Int8Tensor>, String> {
     let mut found = Vec::new();
     let mut model = Reader::new(bytes);
     while let Some((number, field)) = model.field()? {
@@ -225,20 +253,17 @@ pub fn int8_initializers(bytes: &[u8]) -> Result<Vec<Int8Tensor>, String> {
 
 /// Refuses (with the reason) a network whose int8 weights `kernels` would
 /// compute with saturated sums; `Ok` where they compute it exactly.
-pub fn check(bytes: &[u8], kernels: Int8Kernels) -> Result<(), String> {
+pub fn check(bytes: &[u8], kernels: Int8Kernels) -> Result<(), Int8WeightsError> {
     if kernels != Int8Kernels::SaturatingPairs {
         return Ok(());
     }
-    let tensors =
-        int8_initializers(bytes).map_err(|e| format!("not a readable ONNX model: {e}"))?;
+    let tensors = initializers(bytes).map_err(Int8WeightsError::Unreadable)?;
     match tensors.iter().find(|t| !t.in_exact_range()) {
         None => Ok(()),
-        Some(t) => Err(format!(
-            "int8 weight `{}` spans [{}, {}], beyond the 7-bit range [{}, {}] that ONNX Runtime's int8 kernels compute exactly on this CPU ({kernels}): \
-             their int16 pair sums would saturate (action errors up to 20 % of the range measured); re-export it with 7-bit weights \
-             (python_train/gaitnet_train/quantize.py) or run the float32 network",
-            t.name, t.min, t.max, EXACT_RANGE.0, EXACT_RANGE.1
-        )),
+        Some(t) => Err(Int8WeightsError::Saturating {
+            tensor: t.clone(),
+            kernels,
+        }),
     }
 }
 
@@ -338,7 +363,9 @@ mod tests {
     fn full_range_weights_are_refused_only_on_saturating_kernels() {
         let full = model(&[tensor("layer.0.weight_quantized", ONNX_INT8, &[-128, 127])]);
         let reduced = model(&[tensor("layer.0.weight_quantized", ONNX_INT8, &[-64, 64])]);
-        let e = check(&full, Int8Kernels::SaturatingPairs).unwrap_err();
+        let e = check(&full, Int8Kernels::SaturatingPairs)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("`layer.0.weight_quantized` spans [-128, 127]")
                 && e.contains("without AVX512-VNNI"),
@@ -353,7 +380,9 @@ mod tests {
     #[test]
     fn truncated_files_are_errors() {
         let bytes = model(&[tensor("w", ONNX_INT8, &[1, 2, 3])]);
-        let e = check(&bytes[..bytes.len() - 2], Int8Kernels::SaturatingPairs).unwrap_err();
+        let e = check(&bytes[..bytes.len() - 2], Int8Kernels::SaturatingPairs)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.starts_with("not a readable ONNX model: field runs past the end"),
             "{e}"

@@ -51,8 +51,8 @@ pub struct LoadedCsn {
 fn indices(
     list: Option<&serde_json::Value>,
     known: &[String],
-    unknown: impl Fn(&str) -> String,
-) -> Result<Vec<usize>, Option<String>> {
+    unknown: impl Fn(&str) -> ManifestError,
+) -> Result<Vec<usize>, Option<ManifestError>> {
     let Some(list) = list else { return Ok(vec![]) };
     list.as_array()
         .ok_or(None)?
@@ -65,6 +65,47 @@ fn indices(
                 .ok_or_else(|| Some(unknown(name)))
         })
         .collect()
+}
+
+/// A manifest that cannot be read or loaded; the message names the file and,
+/// where there is one, the entry (`manifest` or the network).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ManifestError {
+    /// The file as a whole: unreadable, invalid JSON, or the cascade it forms.
+    #[error("{file}: {message}")]
+    File {
+        /// The manifest's path.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A field of the manifest or of one of its networks.
+    #[error("{file}: {entry}: {message}")]
+    Entry {
+        /// The manifest's path.
+        file: String,
+        /// `manifest` or the network (`networks[i]`, `network 'name'`).
+        entry: String,
+        /// What is wrong, with the field and value.
+        message: String,
+    },
+}
+
+impl ManifestError {
+    fn file(file: &str, message: String) -> Self {
+        ManifestError::File {
+            file: file.to_string(),
+            message,
+        }
+    }
+
+    fn entry(file: &str, entry: &str, message: String) -> Self {
+        ManifestError::Entry {
+            file: file.to_string(),
+            entry: entry.to_string(),
+            message,
+        }
+    }
 }
 
 /// The newest manifest version this runtime reads (it reads 1 ..= this).
@@ -82,56 +123,79 @@ struct Entry {
 
 /// Reads `path`, checks format and version, and returns the file name for
 /// messages and the network entries.
-fn read_entries(path: &Path) -> Result<(String, Vec<Entry>), String> {
+fn read_entries(path: &Path) -> Result<(String, Vec<Entry>), ManifestError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{file}: cannot read: {e}"))?;
-    let v: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| format!("{file}: invalid JSON: {e}"))?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| ManifestError::file(&file, format!("cannot read: {e}")))?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| ManifestError::file(&file, format!("invalid JSON: {e}")))?;
     let field = |obj: &serde_json::Value, key: &str, entry: &str| {
         obj.get(key)
             .cloned()
-            .ok_or_else(|| format!("{file}: {entry}: missing field `{key}`"))
+            .ok_or_else(|| ManifestError::entry(&file, entry, format!("missing field `{key}`")))
     };
     if field(&v, "format", "manifest")? != "gaitnet-csn" {
-        return Err(format!(
-            "{file}: manifest: field `format` must be \"gaitnet-csn\""
+        return Err(ManifestError::entry(
+            &file,
+            "manifest",
+            "field `format` must be \"gaitnet-csn\"".to_string(),
         ));
     }
     let version = field(&v, "contract_version", "manifest")?
         .as_u64()
-        .ok_or_else(|| format!("{file}: manifest: `contract_version` must be an integer"))?;
+        .ok_or_else(|| {
+            ManifestError::entry(
+                &file,
+                "manifest",
+                "`contract_version` must be an integer".to_string(),
+            )
+        })?;
     if !(1..=MANIFEST_VERSION).contains(&version) {
-        return Err(format!(
-            "{file}: manifest: contract_version {version} is not supported (this runtime reads versions 1 to {MANIFEST_VERSION})"
+        return Err(ManifestError::entry(
+            &file,
+            "manifest",
+            format!(
+                "contract_version {version} is not supported (this runtime reads versions 1 to {MANIFEST_VERSION})"
+            ),
         ));
     }
     let networks = field(&v, "networks", "manifest")?;
-    let networks = networks
-        .as_array()
-        .ok_or_else(|| format!("{file}: manifest: `networks` must be a list"))?;
+    let networks = networks.as_array().ok_or_else(|| {
+        ManifestError::entry(&file, "manifest", "`networks` must be a list".to_string())
+    })?;
     let mut entries = vec![];
     for (i, net) in networks.iter().enumerate() {
         let entry = format!("networks[{i}]");
         let name = field(net, "name", &entry)?
             .as_str()
-            .ok_or_else(|| format!("{file}: {entry}: `name` must be a string"))?
+            .ok_or_else(|| {
+                ManifestError::entry(&file, &entry, "`name` must be a string".to_string())
+            })?
             .to_string();
         let entry = format!("network '{name}'");
         let policy = field(net, "policy", &entry)?
             .as_str()
-            .ok_or_else(|| format!("{file}: {entry}: `policy` must be a file name"))?
+            .ok_or_else(|| {
+                ManifestError::entry(&file, &entry, "`policy` must be a file name".to_string())
+            })?
             .to_string();
         let muscle = match net.get("muscle") {
             None => None,
             Some(_) if version < 2 => {
-                return Err(format!(
-                    "{file}: {entry}: field `muscle` needs contract_version 2, the manifest has {version}"
+                return Err(ManifestError::entry(
+                    &file,
+                    &entry,
+                    format!("field `muscle` needs contract_version 2, the manifest has {version}"),
                 ));
             }
             Some(m) => Some(
                 m.as_str()
                     .ok_or_else(|| {
-                        format!("{file}: {entry}: `muscle` must be a file name, got {m}")
+                        ManifestError::entry(
+                            &file,
+                            &entry,
+                            format!("`muscle` must be a file name, got {m}"),
+                        )
                     })?
                     .to_string(),
             ),
@@ -149,9 +213,13 @@ fn read_entries(path: &Path) -> Result<(String, Vec<Entry>), String> {
         entries.iter().find(|e| e.muscle.is_some()),
         entries.iter().find(|e| e.muscle.is_none()),
     ) {
-        return Err(format!(
-            "{file}: {}: no field `muscle`, but {} has one (give every network a muscle network, or none)",
-            without.entry, with.entry
+        return Err(ManifestError::entry(
+            &file,
+            &without.entry,
+            format!(
+                "no field `muscle`, but {} has one (give every network a muscle network, or none)",
+                with.entry
+            ),
         ));
     }
     Ok((file, entries))
@@ -165,7 +233,7 @@ pub fn load_csn(
     model: &skeleton::Model,
     unit_names: &[String],
     threads: usize,
-) -> Result<LoadedCsn, String> {
+) -> Result<LoadedCsn, ManifestError> {
     let (file, entries) = read_entries(path)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let n_act = model.n_actuated();
@@ -181,21 +249,37 @@ pub fn load_csn(
     } in entries
     {
         let children = indices(children.as_ref(), &names, |c| {
-            format!("{file}: {entry}: child '{c}' is not listed before it")
+            ManifestError::entry(
+                &file,
+                &entry,
+                format!("child '{c}' is not listed before it"),
+            )
         })
         .map_err(|e| {
-            e.unwrap_or_else(|| format!("{file}: {entry}: `children` must be a list of names"))
+            e.unwrap_or_else(|| {
+                ManifestError::entry(
+                    &file,
+                    &entry,
+                    "`children` must be a list of names".to_string(),
+                )
+            })
         })?;
         let muscles = indices(muscles.as_ref(), unit_names, |m| {
-            format!("{file}: {entry}: unknown muscle unit '{m}'")
+            ManifestError::entry(&file, &entry, format!("unknown muscle unit '{m}'"))
         })
         .map_err(|e| {
-            e.unwrap_or_else(|| format!("{file}: {entry}: `muscles` must be a list of unit names"))
+            e.unwrap_or_else(|| {
+                ManifestError::entry(
+                    &file,
+                    &entry,
+                    "`muscles` must be a list of unit names".to_string(),
+                )
+            })
         })?;
         let n_in = StateLayout::new(model.nbodies(), n_act, muscles.len()).dim();
         let n_out = n_act + 1 + usize::from(!children.is_empty());
         let net = OnnxNetwork::load(&dir.join(&policy), n_in, n_out, threads)
-            .map_err(|e| format!("{file}: {entry}: {e}"))?;
+            .map_err(|e| ManifestError::entry(&file, &entry, e.to_string()))?;
         nodes.push(Node {
             name: name.clone(),
             children,
@@ -207,13 +291,14 @@ pub fn load_csn(
         });
         names.push(name);
     }
-    let csn = Csn::new(nodes, n_act, Confidence::default()).map_err(|e| format!("{file}: {e}"))?;
+    let csn = Csn::new(nodes, n_act, Confidence::default())
+        .map_err(|e| ManifestError::file(&file, e.to_string()))?;
     Ok(LoadedCsn { csn, domains })
 }
 
 /// True when every network of the manifest `path` lists a muscle network
 /// (what [`load_muscle_networks`] needs).
-pub fn lists_muscle_networks(path: &Path) -> Result<bool, String> {
+pub fn lists_muscle_networks(path: &Path) -> Result<bool, ManifestError> {
     Ok(read_entries(path)?.1.iter().all(|e| e.muscle.is_some()))
 }
 
@@ -224,19 +309,22 @@ pub fn load_muscle_networks(
     path: &Path,
     muscles: &muscle_sim::MuscleModel,
     threads: usize,
-) -> Result<MuscleNetworks, String> {
+) -> Result<MuscleNetworks, ManifestError> {
     let (file, entries) = read_entries(path)?;
     let dir = path.parent().unwrap_or(Path::new("."));
     let mut networks: Vec<Box<dyn crate::csn::Network>> = vec![];
     for e in &entries {
         let Some(muscle) = &e.muscle else {
-            return Err(format!(
-                "{file}: lists no muscle networks (field `muscle` of each network, contract_version 2): the network coordinator needs them"
+            return Err(ManifestError::file(
+                &file,
+                "lists no muscle networks (field `muscle` of each network, contract_version 2): the network coordinator needs them"
+                    .to_string(),
             ));
         };
-        let net = crate::muscle_net::load(&dir.join(muscle), muscles, threads)
-            .map_err(|err| format!("{file}: {}: muscle network: {err}", e.entry))?;
+        let net = crate::muscle_net::load(&dir.join(muscle), muscles, threads).map_err(|err| {
+            ManifestError::entry(&file, &e.entry, format!("muscle network: {err}"))
+        })?;
         networks.push(Box::new(net));
     }
-    MuscleNetworks::new(networks).map_err(|e| format!("{file}: {e}"))
+    MuscleNetworks::new(networks).map_err(|e| ManifestError::file(&file, e.to_string()))
 }

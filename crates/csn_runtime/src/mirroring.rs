@@ -7,6 +7,25 @@
 
 use skeleton::{JointVector, Model};
 
+/// Why the mirror maps cannot be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MirroringError {
+    /// The skeleton cannot be mirrored.
+    #[error(transparent)]
+    Model(#[from] skeleton::MirrorError),
+    /// The mirror of an actuated DoF's basis vector has no actuated entry.
+    #[error("mirror lost a DoF")]
+    LostDof,
+    /// A muscle unit's twin is not among the units.
+    #[error("muscle unit '{unit}' has no twin '{twin}'")]
+    NoTwin {
+        /// The unit.
+        unit: String,
+        /// The name its twin would have.
+        twin: String,
+    },
+}
+
 /// What the environment needs to reflect states and actions.
 #[derive(Clone, Debug)]
 pub struct Mirror {
@@ -20,7 +39,7 @@ pub struct Mirror {
 
 impl Mirror {
     /// Builds the maps; fails when the model is not left/right symmetric.
-    pub fn new(model: &Model, unit_names: &[String]) -> Result<Mirror, String> {
+    pub fn new(model: &Model, unit_names: &[String]) -> Result<Mirror, MirroringError> {
         model.mirror_available()?;
         let root = model.bodies[0].joint.nv();
         let n = model.n_actuated();
@@ -37,21 +56,24 @@ impl Mirror {
                 .skip(root)
                 .find(|(_, x)| x.abs() > 0.5)
                 .map(|(j, x)| (j - root, x.signum()))
-                .ok_or("mirror lost a DoF")?;
+                .ok_or(MirroringError::LostDof)?;
             dof_twin[j] = k;
             dof_sign[j] = s;
         }
-        let unit_twin = unit_names
-            .iter()
-            .enumerate()
-            .map(|(i, n)| match skeleton::mirror::twin_name(n) {
-                Some(t) => unit_names
-                    .iter()
-                    .position(|x| *x == t)
-                    .ok_or_else(|| format!("muscle unit '{n}' has no twin '{t}'")),
-                None => Ok(i),
-            })
-            .collect::<Result<_, _>>()?;
+        let unit_twin =
+            unit_names
+                .iter()
+                .enumerate()
+                .map(|(i, n)| match skeleton::mirror::twin_name(n) {
+                    Some(t) => unit_names.iter().position(|x| *x == t).ok_or_else(|| {
+                        MirroringError::NoTwin {
+                            unit: n.clone(),
+                            twin: t.clone(),
+                        }
+                    }),
+                    None => Ok(i),
+                })
+                .collect::<Result<_, _>>()?;
         Ok(Mirror {
             unit_twin,
             dof_sign,

@@ -57,6 +57,51 @@ pub fn load(path: &Path, muscles: &MuscleModel, threads: usize) -> Result<OnnxNe
     )
 }
 
+/// Why the muscle networks cannot be built or evaluated.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum MuscleNetError {
+    /// [`MuscleNetworks::new`] got no network.
+    #[error("muscle networks: none given")]
+    NoNetworks,
+    /// A network's (input, output) dims differ from the base network's.
+    #[error("muscle network {index}: dims {} → {}, the base network's are {} → {}", dims.0, dims.1, base.0, base.1)]
+    Dims {
+        /// Index of the network.
+        index: usize,
+        /// Its (input, output) dims.
+        dims: (usize, usize),
+        /// The base network's (input, output) dims.
+        base: (usize, usize),
+    },
+    /// The number of confidences is not the number of networks.
+    #[error("muscle networks: {got} confidences for {networks} networks")]
+    Confidences {
+        /// Confidences given.
+        got: usize,
+        /// Networks.
+        networks: usize,
+    },
+    /// A confidence is not finite.
+    #[error("muscle networks: confidence {index} is {value}")]
+    Confidence {
+        /// Index of the confidence.
+        index: usize,
+        /// Its value.
+        value: f64,
+    },
+    /// The output buffer's length is not the number of units.
+    #[error("muscle networks: {asked} activations asked for, the networks give {given}")]
+    Activations {
+        /// Activations asked for.
+        asked: usize,
+        /// Activations the networks give.
+        given: usize,
+    },
+    /// A network's evaluation failed.
+    #[error("{0}")]
+    Network(String),
+}
+
 /// The muscle networks of a cascade, one per node in node order, and the
 /// confidences they are composed with.
 pub struct MuscleNetworks {
@@ -69,9 +114,9 @@ pub struct MuscleNetworks {
 impl MuscleNetworks {
     /// The networks of nodes `0..n` (node 0 the base); all must share input
     /// and output dims.
-    pub fn new(networks: Vec<Box<dyn Network>>) -> Result<MuscleNetworks, String> {
+    pub fn new(networks: Vec<Box<dyn Network>>) -> Result<MuscleNetworks, MuscleNetError> {
         let Some(first) = networks.first() else {
-            return Err("muscle networks: none given".into());
+            return Err(MuscleNetError::NoNetworks);
         };
         let (n_in, n_out) = (first.input_dim(), first.output_dim());
         if let Some(i) = networks
@@ -79,11 +124,11 @@ impl MuscleNetworks {
             .position(|n| (n.input_dim(), n.output_dim()) != (n_in, n_out))
         {
             let n = &networks[i];
-            return Err(format!(
-                "muscle network {i}: dims {} → {}, the base network's are {n_in} → {n_out}",
-                n.input_dim(),
-                n.output_dim()
-            ));
+            return Err(MuscleNetError::Dims {
+                index: i,
+                dims: (n.input_dim(), n.output_dim()),
+                base: (n_in, n_out),
+            });
         }
         let mut alpha = vec![0.0; networks.len()];
         alpha[0] = 1.0;
@@ -116,16 +161,18 @@ impl MuscleNetworks {
     }
 
     /// Sets the confidences (one per network, the cascade's `Decision::alpha`).
-    pub fn set_alpha(&mut self, alpha: &[f64]) -> Result<(), String> {
+    pub fn set_alpha(&mut self, alpha: &[f64]) -> Result<(), MuscleNetError> {
         if alpha.len() != self.networks.len() {
-            return Err(format!(
-                "muscle networks: {} confidences for {} networks",
-                alpha.len(),
-                self.networks.len()
-            ));
+            return Err(MuscleNetError::Confidences {
+                got: alpha.len(),
+                networks: self.networks.len(),
+            });
         }
         if let Some(k) = alpha.iter().position(|a| !a.is_finite()) {
-            return Err(format!("muscle networks: confidence {k} is {}", alpha[k]));
+            return Err(MuscleNetError::Confidence {
+                index: k,
+                value: alpha[k],
+            });
         }
         self.alpha.copy_from_slice(alpha);
         Ok(())
@@ -137,20 +184,19 @@ impl MuscleNetworks {
     }
 
     /// Activations in (0, 1) for the packed input `x` ([`pack_input`]) into `out` (one per unit).
-    pub fn evaluate_packed(&mut self, x: &[f64], out: &mut [f64]) -> Result<(), String> {
+    pub fn evaluate_packed(&mut self, x: &[f64], out: &mut [f64]) -> Result<(), MuscleNetError> {
         if out.len() != self.output_dim() {
-            return Err(format!(
-                "muscle networks: {} activations asked for, the networks give {}",
-                out.len(),
-                self.output_dim()
-            ));
+            return Err(MuscleNetError::Activations {
+                asked: out.len(),
+                given: self.output_dim(),
+            });
         }
         for (i, (net, pre)) in self.networks.iter_mut().zip(&mut self.pre).enumerate() {
             // A network with no weight contributes nothing: skip its evaluation.
             *pre = if self.alpha[i] == 0.0 {
                 vec![0.0; out.len()]
             } else {
-                net.forward(x)?
+                net.forward(x).map_err(MuscleNetError::Network)?
             };
         }
         out.copy_from_slice(&compose_activations(&self.pre, &self.alpha));
@@ -166,7 +212,7 @@ impl MuscleNetworks {
         tau_des: &[f64],
         root: usize,
         out: &mut [f64],
-    ) -> Result<(), String> {
+    ) -> Result<(), MuscleNetError> {
         let mut x = std::mem::take(&mut self.input);
         pack_input(c.packed(), &c.passive()[root..], &tau_des[root..], &mut x);
         let result = self.evaluate_packed(&x, out);
@@ -234,11 +280,13 @@ mod tests {
         assert!(
             nets.set_alpha(&[1.0])
                 .unwrap_err()
+                .to_string()
                 .contains("1 confidences for 2 networks")
         );
         assert!(
             nets.evaluate_packed(&[0.5, 3.0], &mut [0.0; 3])
                 .unwrap_err()
+                .to_string()
                 .contains("3 activations")
         );
     }
@@ -255,7 +303,8 @@ mod tests {
         };
         let e = MuscleNetworks::new(vec![Box::new(a), Box::new(b)])
             .err()
-            .unwrap();
+            .unwrap()
+            .to_string();
         assert!(
             e.contains("muscle network 1") && e.contains("3 → 1") && e.contains("2 → 1"),
             "{e}"

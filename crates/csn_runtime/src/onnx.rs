@@ -74,7 +74,8 @@ pub enum OnnxError {
 fn environment() -> Result<&'static ort::environment::Environment, OnnxError> {
     static ENV: OnceLock<Result<ort::environment::Environment, OnnxError>> = OnceLock::new();
     ENV.get_or_init(|| {
-        let lib = crate::data::onnx_runtime_library().map_err(OnnxError::Runtime)?;
+        let lib =
+            crate::data::onnx_runtime_library().map_err(|e| OnnxError::Runtime(e.to_string()))?;
         ort::init_from(&lib)
             .map_err(|e| OnnxError::Runtime(format!("{}: {e}", lib.display())))?
             .with_name("gaitnet")
@@ -154,9 +155,9 @@ impl OnnxNetwork {
             file: file.clone(),
             message: e.to_string(),
         })?;
-        int8_weights::check(&bytes, Int8Kernels::detect()).map_err(|message| OnnxError::File {
+        int8_weights::check(&bytes, Int8Kernels::detect()).map_err(|e| OnnxError::File {
             file: file.clone(),
-            message,
+            message: e.to_string(),
         })?;
         let session = Session::builder(env)
             .map_err(ferr)?

@@ -64,6 +64,33 @@ impl Change {
     }
 }
 
+/// Why a preset cannot be applied.
+#[derive(Debug, thiserror::Error)]
+pub enum PresetError {
+    /// No preset has this name.
+    #[error("unknown preset '{0}' (known: {known})", known = PRESETS.join(", "))]
+    Unknown(String),
+    /// The model has none of the muscles a change of the preset names.
+    #[error("preset '{preset}': the model has none of the muscles {muscles:?}")]
+    NoMuscles {
+        /// The preset.
+        preset: String,
+        /// The muscles of the change.
+        muscles: &'static [&'static str],
+    },
+    /// A leg-length preset needs a body the model lacks.
+    #[error("the leg-length presets need a body '{0}'")]
+    NoBody(String),
+    /// A body parameter could not be set.
+    #[error("preset '{preset}': {source}")]
+    Body {
+        /// The preset.
+        preset: String,
+        /// The error setting the parameter.
+        source: Box<anatomy::AnatomyError>,
+    },
+}
+
 /// The paper's muscles the shipped model lacks, and the muscle that stands in for each.
 pub const STAND_INS: [(&str, &str); 2] = [
     ("extensor digiti minimi", "extensor digitorum"),
@@ -107,7 +134,7 @@ pub const PRESETS: [&str; 13] = [
 ];
 
 /// The muscle changes of preset `name` (empty for healthy and the leg-length presets).
-fn changes(name: &str) -> Result<Vec<Change>, String> {
+fn changes(name: &str) -> Result<Vec<Change>, PresetError> {
     Ok(match name {
         "healthy" | "leg_length_4cm" | "leg_length_8cm" | "leg_length_8cm_insole" => vec![],
         "foot_drop" => vec![Change::weakness(FOOT_DROP, None, 0.05)],
@@ -135,10 +162,7 @@ fn changes(name: &str) -> Result<Vec<Change>, String> {
         "stiff_knee_rectus_femoris" => vec![Change::contracture(&["rectus femoris"], 0.8)],
         "crouch_hamstrings" => vec![Change::contracture(HAMSTRINGS, 0.75)],
         _ => {
-            return Err(format!(
-                "unknown preset '{name}' (known: {})",
-                PRESETS.join(", ")
-            ));
+            return Err(PresetError::Unknown(name.to_string()));
         }
     })
 }
@@ -153,7 +177,7 @@ fn present_or_stand_in<'a>(muscle: &'a str, anatomy: &Anatomy) -> &'a str {
 }
 
 /// The conditions of preset `name` for `anatomy` (gait at the reference).
-pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
+pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, PresetError> {
     let changes = changes(name)?;
     let mut c = Conditions::healthy(anatomy.units.len());
     for ch in &changes {
@@ -175,10 +199,10 @@ pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
             }
         }
         if matched == 0 {
-            return Err(format!(
-                "preset '{name}': the model has none of the muscles {:?}",
-                ch.muscles
-            ));
+            return Err(PresetError::NoMuscles {
+                preset: name.to_string(),
+                muscles: ch.muscles,
+            });
         }
     }
     // The shortened segments (body parameter, and the body whose joint ends the segment) and by how much, m.
@@ -194,11 +218,14 @@ pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
         let length = segments
             .iter()
             .map(|(_, end)| joint_drop(anatomy, end))
-            .sum::<Result<f64, String>>()?;
+            .sum::<Result<f64, PresetError>>()?;
         for (p, _) in segments {
             c.body
                 .set(p, 1.0 - shortening / length)
-                .map_err(|e| format!("preset '{name}': {e}"))?;
+                .map_err(|source| PresetError::Body {
+                    preset: name.to_string(),
+                    source: Box::new(source),
+                })?;
         }
     }
     if name == "leg_length_8cm_insole" {
@@ -209,11 +236,11 @@ pub fn preset(name: &str, anatomy: &Anatomy) -> Result<Conditions, String> {
 
 /// How far the joint of `body` lies below its parent's origin at the neutral pose, m
 /// (the vertical length of the segment it ends: the thigh for `TibiaL`).
-fn joint_drop(anatomy: &Anatomy, body: &str) -> Result<f64, String> {
+fn joint_drop(anatomy: &Anatomy, body: &str) -> Result<f64, PresetError> {
     let model = &anatomy.skeleton;
     let b = model
         .body_index(body)
-        .ok_or_else(|| format!("the leg-length presets need a body '{body}'"))?;
+        .ok_or_else(|| PresetError::NoBody(body.to_string()))?;
     Ok(-model.bodies[b].placement.pos.y)
 }
 
@@ -297,6 +324,11 @@ mod tests {
         let insole = preset("leg_length_8cm_insole", &a).unwrap();
         assert_eq!(insole.body, eight.body);
         assert_eq!(insole.footwear.insole, [0.08, 0.0]);
-        assert!(preset("nope", &a).unwrap_err().contains("unknown preset"));
+        assert!(
+            preset("nope", &a)
+                .unwrap_err()
+                .to_string()
+                .contains("unknown preset")
+        );
     }
 }

@@ -123,7 +123,8 @@ fn manifest_cascade_drives_the_environment() {
     std::fs::write(dir.join("bad.json"), bad.to_string()).unwrap();
     let e = csn_runtime::manifest::load_csn(&dir.join("bad.json"), &model, &[], 1)
         .err()
-        .unwrap();
+        .unwrap()
+        .to_string();
     assert!(
         e.contains("bad.json") && e.contains("network 'child'") && e.contains("'nope'"),
         "{e}"
@@ -271,7 +272,8 @@ fn muscle_networks_drive_the_environment() {
     let wrong = edit(&|v| v["networks"][1]["muscle"] = "muscle_wrong_dim.onnx".into());
     let e = manifest::load_muscle_networks(&wrong, &muscles, 1)
         .err()
-        .unwrap();
+        .unwrap()
+        .to_string();
     assert!(
         e.contains("edited.json")
             && e.contains("network 'child'")
@@ -282,7 +284,8 @@ fn muscle_networks_drive_the_environment() {
     let narrow = edit(&|v| v["networks"][0]["muscle"] = "muscle_wrong_width.onnx".into());
     let e = manifest::load_muscle_networks(&narrow, &muscles, 1)
         .err()
-        .unwrap();
+        .unwrap()
+        .to_string();
     let units = muscles.len();
     assert!(
         e.contains("network 'base'")
@@ -295,7 +298,8 @@ fn muscle_networks_drive_the_environment() {
     let missing = edit(&|v| v["networks"][1]["muscle"] = "gone.onnx".into());
     let e = manifest::load_muscle_networks(&missing, &muscles, 1)
         .err()
-        .unwrap();
+        .unwrap()
+        .to_string();
     assert!(
         e.contains("edited.json") && e.contains("network 'child'") && e.contains("gone.onnx"),
         "{e}"
@@ -303,19 +307,26 @@ fn muscle_networks_drive_the_environment() {
     let missing = edit(&|v| v["networks"][0]["policy"] = "gone.onnx".into());
     let e = manifest::load_csn(&missing, &model, &names, 1)
         .err()
-        .unwrap();
+        .unwrap()
+        .to_string();
     assert!(
         e.contains("edited.json") && e.contains("network 'base'") && e.contains("gone.onnx"),
         "{e}"
     );
     let v1 = edit(&|v| v["contract_version"] = 1.into());
-    let e = manifest::load_csn(&v1, &model, &names, 1).err().unwrap();
+    let e = manifest::load_csn(&v1, &model, &names, 1)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(
         e.contains("network 'base'") && e.contains("`muscle` needs contract_version 2"),
         "{e}"
     );
     let mixed = edit(&|v| drop(v["networks"][1].as_object_mut().unwrap().remove("muscle")));
-    let e = manifest::load_csn(&mixed, &model, &names, 1).err().unwrap();
+    let e = manifest::load_csn(&mixed, &model, &names, 1)
+        .err()
+        .unwrap()
+        .to_string();
     assert!(
         e.contains("network 'child': no field `muscle`") && e.contains("network 'base' has one"),
         "{e}"
@@ -336,7 +347,8 @@ fn muscle_networks_drive_the_environment() {
     );
     let e = manifest::load_muscle_networks(&plain, &muscles, 1)
         .err()
-        .unwrap();
+        .unwrap()
+        .to_string();
     assert!(e.contains("lists no muscle networks"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }

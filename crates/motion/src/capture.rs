@@ -777,8 +777,9 @@ fn periodic_cycle(
             .map_err(|e| format!("--symmetrise needs a left/right symmetric model: {e}"))?;
         let half = n / 2;
         let mirrored = |k: usize| -> Result<Vec<f64>, String> {
-            let mut q =
-                model.mirror(&cycle.frame((k + half) as i64), JointVector::Configuration)?;
+            let mut q = model
+                .mirror(&cycle.frame((k + half) as i64), JointVector::Configuration)
+                .map_err(|e| e.to_string())?;
             q[2] -= stride / 2.0;
             Ok(q)
         };
@@ -788,7 +789,9 @@ fn periodic_cycle(
         let second: Vec<Vec<f64>> = first
             .iter()
             .map(|q| {
-                let mut m = model.mirror(q, JointVector::Configuration)?;
+                let mut m = model
+                    .mirror(q, JointVector::Configuration)
+                    .map_err(|e| e.to_string())?;
                 m[2] += stride / 2.0;
                 Ok(m)
             })

@@ -1004,9 +1004,9 @@ pub fn reference_cycle(model: &Model, params: &GaitParams) -> Result<ReferenceCy
     for k in 0..n / 2 {
         let mut m = model
             .mirror(&frames[k], skeleton::mirror::JointVector::Configuration)
-            .map_err(|message| GaitError::Model {
+            .map_err(|e| GaitError::Model {
                 model: model.source.clone(),
-                message,
+                message: e.to_string(),
             })?;
         m[2] += 0.5 * target;
         frames[k + n / 2] = m;

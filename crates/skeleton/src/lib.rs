@@ -58,8 +58,8 @@ pub use kinematics::{
     forward_kinematics_acceleration, forward_kinematics_positions, kinetic_energy, momentum,
     point_jacobian, potential_energy,
 };
-pub use mirror::{JointVector, Side};
-pub use model::{Body, BodySpec, JointKind, Model, ModelError};
+pub use mirror::{JointVector, MirrorError, Side};
+pub use model::{Body, BodySpec, ConfigurationError, JointKind, Model, ModelError};
 pub use model_file::{ModelFile, load_model};
 pub use passive::LimitParams;
 pub use pd::{

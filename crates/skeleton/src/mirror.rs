@@ -22,6 +22,22 @@ pub fn split_side_prefix(name: &str) -> Option<(Side, &str)> {
         .or_else(|| name.strip_prefix("R_").map(|rest| (Side::Right, rest)))
 }
 
+/// Why [`Model::mirror`] cannot mirror a vector.
+#[derive(Debug, thiserror::Error, Clone, PartialEq)]
+pub enum MirrorError {
+    /// The model is not left/right symmetric; the message says where.
+    #[error("{0}")]
+    Unavailable(String),
+    /// The vector has the wrong length for its kind.
+    #[error("vector has length {got}, expected {expected}")]
+    Length {
+        /// Length given.
+        got: usize,
+        /// Length nq or nv.
+        expected: usize,
+    },
+}
+
 /// A side of the body (the subject's left is +x; crate docs).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
@@ -158,30 +174,29 @@ pub enum JointVector {
 impl Model {
     /// True when the model is left/right symmetric in its joint structure, so
     /// that [`Model::mirror`] is available.
-    pub fn mirror_available(&self) -> Result<(), String> {
+    pub fn mirror_available(&self) -> Result<(), MirrorError> {
         match &self.mirror_error {
-            Some(e) => Err(e.clone()),
+            Some(e) => Err(MirrorError::Unavailable(e.clone())),
             None => Ok(()),
         }
     }
 
     /// Mirrors a configuration (`kind = Configuration`, length nq) or a joint-space
     /// velocity/acceleration/force (`kind = Tangent`, length nv) about the sagittal plane.
-    pub fn mirror(&self, x: &[f64], kind: JointVector) -> Result<Vec<f64>, String> {
-        let map = self
-            .mirror
-            .as_ref()
-            .ok_or_else(|| self.mirror_error.clone().unwrap_or_default())?;
+    pub fn mirror(&self, x: &[f64], kind: JointVector) -> Result<Vec<f64>, MirrorError> {
+        let map = self.mirror.as_ref().ok_or_else(|| {
+            MirrorError::Unavailable(self.mirror_error.clone().unwrap_or_default())
+        })?;
         let expected = if kind == JointVector::Configuration {
             self.nq
         } else {
             self.nv
         };
         if x.len() != expected {
-            return Err(format!(
-                "vector has length {}, expected {expected}",
-                x.len()
-            ));
+            return Err(MirrorError::Length {
+                got: x.len(),
+                expected,
+            });
         }
         let mut out = vec![0.0; x.len()];
         for (b, pair) in self.bodies.iter().zip(map) {

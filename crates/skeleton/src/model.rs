@@ -208,6 +208,37 @@ pub enum ModelError {
     },
 }
 
+/// A configuration vector that [`Model::check_configuration`] rejects.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ConfigurationError {
+    /// The vector does not have length nq.
+    #[error("configuration has length {got}, the model needs nq = {nq}")]
+    Length {
+        /// Length given.
+        got: usize,
+        /// Length the model needs.
+        nq: usize,
+    },
+    /// An entry is NaN or infinite.
+    #[error("q[{index}] (joint of '{body}') is {value}")]
+    NonFinite {
+        /// Index into q.
+        index: usize,
+        /// Body whose joint the entry belongs to.
+        body: String,
+        /// The offending value.
+        value: f64,
+    },
+    /// A free or ball joint's quaternion is not of unit norm.
+    #[error("quaternion of joint '{body}' has norm {norm}, expected 1")]
+    QuaternionNorm {
+        /// Body whose joint the quaternion belongs to.
+        body: String,
+        /// The quaternion's norm.
+        norm: f64,
+    },
+}
+
 impl ModelError {
     pub(crate) fn invalid(
         file: &str,
@@ -846,23 +877,21 @@ impl Model {
     }
 
     /// Checks a configuration vector: length, finiteness and unit quaternions (tolerance 1e-6).
-    pub fn check_configuration(&self, q: &[f64]) -> Result<(), String> {
+    pub fn check_configuration(&self, q: &[f64]) -> Result<(), ConfigurationError> {
         if q.len() != self.nq {
-            return Err(format!(
-                "configuration has length {}, the model needs nq = {}",
-                q.len(),
-                self.nq
-            ));
+            return Err(ConfigurationError::Length {
+                got: q.len(),
+                nq: self.nq,
+            });
         }
         for b in &self.bodies {
             let qs = &q[b.idx_q..b.idx_q + b.joint.nq()];
             if let Some(i) = qs.iter().position(|v| !v.is_finite()) {
-                return Err(format!(
-                    "q[{}] (joint of '{}') is {}",
-                    b.idx_q + i,
-                    b.name,
-                    qs[i]
-                ));
+                return Err(ConfigurationError::NonFinite {
+                    index: b.idx_q + i,
+                    body: b.name.clone(),
+                    value: qs[i],
+                });
             }
             let quat = match b.joint {
                 JointKind::Free => Some(&qs[3..7]),
@@ -872,10 +901,10 @@ impl Model {
             if let Some(qu) = quat {
                 let n = qu.iter().map(|v| v * v).sum::<f64>().sqrt();
                 if (n - 1.0).abs() > 1e-6 {
-                    return Err(format!(
-                        "quaternion of joint '{}' has norm {n}, expected 1",
-                        b.name
-                    ));
+                    return Err(ConfigurationError::QuaternionNorm {
+                        body: b.name.clone(),
+                        norm: n,
+                    });
                 }
             }
         }

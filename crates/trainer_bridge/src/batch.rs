@@ -13,7 +13,7 @@
 //! environment (ONNX Runtime, one intra-op thread) and the trained network's
 //! action joins theirs as one more node of the cascade (Algorithm 1, Eq. 13).
 
-use crate::batch_config::BatchConfig;
+use crate::batch_config::{BatchConfig, BatchConfigError};
 use csn_runtime::csn::{Confidence, Network, Node};
 use csn_runtime::{
     Csn, Domain, Env, EnvError, MuscleDraw, MuscleNetworks, RewardTerms, Sampling, Termination,
@@ -135,14 +135,77 @@ pub struct EnvBatch {
     network_coordinator: bool,
 }
 
-fn env_err(i: usize, e: impl std::fmt::Display) -> String {
-    format!("environment {i}: {e}")
+/// Why a batch cannot be built, reset or given a muscle network.
+#[derive(Debug, thiserror::Error)]
+pub enum BatchError {
+    /// `n` was 0.
+    #[error("VecEnv: the number of environments must be at least 1")]
+    NoEnvironments,
+    /// The model could not be loaded.
+    #[error("{0}")]
+    Model(String),
+    /// The configuration does not fit the model.
+    #[error(transparent)]
+    Config(#[from] BatchConfigError),
+    /// The thread pool could not be built.
+    #[error("VecEnv: thread pool: {0}")]
+    ThreadPool(String),
+    /// One environment failed.
+    #[error("environment {index}: {message}")]
+    Environment {
+        /// Index of the environment.
+        index: usize,
+        /// What failed.
+        message: String,
+    },
+    /// A buffer has the wrong length.
+    #[error("{what} has {got} entries, expected {expected}")]
+    Length {
+        /// The buffer (`obs`, `actions`).
+        what: String,
+        /// Its length.
+        got: usize,
+        /// The length it needs.
+        expected: usize,
+    },
+    /// The model is not left/right symmetric.
+    #[error(transparent)]
+    Mirror(#[from] csn_runtime::mirroring::MirroringError),
+    /// The cascade's manifest could not be loaded.
+    #[error(transparent)]
+    Manifest(#[from] csn_runtime::manifest::ManifestError),
+    /// The cascade with the trained node is invalid.
+    #[error("{0}")]
+    Cascade(String),
+    /// The muscle network could not be loaded.
+    #[error("{0}")]
+    MuscleNetwork(String),
+    /// [`EnvBatch::set_muscle_network`] on a batch built without one.
+    #[error("{}: this batch coordinates with the exact QP; build it with config `muscle_network` to use a network", path.display())]
+    ExactQp {
+        /// The network given.
+        path: std::path::PathBuf,
+    },
+}
+
+impl From<BatchError> for BatchStepError {
+    fn from(e: BatchError) -> Self {
+        BatchStepError::Input(e.to_string())
+    }
+}
+
+fn env_err(i: usize, e: impl std::fmt::Display) -> BatchError {
+    BatchError::Environment {
+        index: i,
+        message: e.to_string(),
+    }
 }
 
 /// The ONNX muscle network at `path` as a one-network coordinator for `muscles`.
-fn muscle_network(path: &Path, muscles: &MuscleModel) -> Result<MuscleNetworks, String> {
-    let net = csn_runtime::muscle_net::load(path, muscles, 1).map_err(|e| e.to_string())?;
-    MuscleNetworks::new(vec![Box::new(net)])
+fn muscle_network(path: &Path, muscles: &MuscleModel) -> Result<MuscleNetworks, BatchError> {
+    let net = csn_runtime::muscle_net::load(path, muscles, 1)
+        .map_err(|e| BatchError::MuscleNetwork(e.to_string()))?;
+    MuscleNetworks::new(vec![Box::new(net)]).map_err(|e| BatchError::MuscleNetwork(e.to_string()))
 }
 
 fn write_row(dst: &mut [f32], src: &[f64]) {
@@ -172,27 +235,28 @@ fn muscle_groups(anatomy: &anatomy::Anatomy, units: &[usize]) -> Vec<[Vec<usize>
 impl EnvBatch {
     /// Builds `n` environments for `config` (model loaded once, each
     /// environment its own copy). Call [`EnvBatch::reset`] before stepping.
-    pub fn new(n: usize, config: &BatchConfig) -> Result<EnvBatch, String> {
+    pub fn new(n: usize, config: &BatchConfig) -> Result<EnvBatch, BatchError> {
         if n == 0 {
-            return Err("VecEnv: the number of environments must be at least 1".into());
+            return Err(BatchError::NoEnvironments);
         }
         let anatomy = match &config.model {
             Some(path) => anatomy::Anatomy::load(path),
             None => anatomy::Anatomy::shipped(),
         }
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| BatchError::Model(e.to_string()))?;
         let unit_names: Vec<String> = anatomy.muscles.unit_names();
         let mut domain = config.domain.clone();
         domain.muscles = config
             .domain_muscles
             .iter()
             .map(|m| {
-                unit_names.iter().position(|u| u == m).ok_or_else(|| {
-                    format!(
-                        "VecEnv config: field `domain.muscles`: {}: no muscle unit named '{m}'",
-                        anatomy.skeleton.source
-                    )
-                })
+                unit_names
+                    .iter()
+                    .position(|u| u == m)
+                    .ok_or_else(|| BatchConfigError::Field {
+                        field: "domain.muscles".into(),
+                        message: format!("{}: no muscle unit named '{m}'", anatomy.skeleton.source),
+                    })
             })
             .collect::<Result<_, _>>()?;
         if let Some(unilateral) = config.per_muscle {
@@ -211,7 +275,10 @@ impl EnvBatch {
         if let Some(r) = &config.reference {
             let captured =
                 motion::capture::load_captured_cycle(&anatomy.skeleton, &r.bvh, &r.options)
-                    .map_err(|e| format!("VecEnv config: field `reference`: {e}"))?;
+                    .map_err(|e| BatchConfigError::Field {
+                        field: "reference".into(),
+                        message: e.to_string(),
+                    })?;
             env_config = env_config.with_captured_reference(captured.cycle);
         }
         let threads = if config.threads == 0 {
@@ -222,7 +289,7 @@ impl EnvBatch {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
-            .map_err(|e| format!("VecEnv: thread pool: {e}"))?;
+            .map_err(|e| BatchError::ThreadPool(e.to_string()))?;
         let n_actuated = anatomy.skeleton.n_actuated();
         let slots: Vec<Slot> = pool.install(|| {
             (0..n)
@@ -232,8 +299,12 @@ impl EnvBatch {
                         Env::with_anatomy(anatomy.clone(), env_config.clone(), domain.clone())
                             .map_err(|e| env_err(i, e))?;
                     if let Some(path) = &config.muscle_network {
-                        let nets = muscle_network(path, &anatomy.muscles)
-                            .map_err(|e| format!("VecEnv config: field `muscle_network`: {e}"))?;
+                        let nets = muscle_network(path, &anatomy.muscles).map_err(|e| {
+                            BatchConfigError::Field {
+                                field: "muscle_network".into(),
+                                message: e.to_string(),
+                            }
+                        })?;
                         env.set_muscle_networks(nets).map_err(|e| env_err(i, e))?;
                     }
                     let cascade = match &config.cascade {
@@ -251,7 +322,7 @@ impl EnvBatch {
                         episode_length: 0,
                     })
                 })
-                .collect::<Result<_, String>>()
+                .collect::<Result<_, BatchError>>()
         })?;
         let mut slots = slots;
         if config.record_coordination > 0 {
@@ -283,7 +354,7 @@ impl EnvBatch {
         c: &crate::batch_config::CascadeConfig,
         domain: &Domain,
         muscles: &MuscleModel,
-    ) -> Result<Cascade, String> {
+    ) -> Result<Cascade, BatchError> {
         let controller = csn_runtime::Controller::load(
             &c.manifest,
             env.model(),
@@ -297,9 +368,17 @@ impl EnvBatch {
             .children
             .iter()
             .map(|name| {
-                frozen.iter().position(|f| f == name).ok_or_else(|| {
-                    format!("VecEnv config: field `cascade.children`: '{name}' is not a network of {} (it has {})", c.manifest.display(), frozen.join(", "))
-                })
+                frozen
+                    .iter()
+                    .position(|f| f == name)
+                    .ok_or_else(|| BatchConfigError::Field {
+                        field: "cascade.children".into(),
+                        message: format!(
+                            "'{name}' is not a network of {} (it has {})",
+                            c.manifest.display(),
+                            frozen.join(", ")
+                        ),
+                    })
             })
             .collect::<Result<Vec<_>, _>>()?;
         let n_act = env.model().n_actuated();
@@ -313,7 +392,8 @@ impl EnvBatch {
                 action: supplied.clone(),
             }),
         });
-        let csn = Csn::new(nodes, n_act, Confidence::default()).map_err(|e| e.to_string())?;
+        let csn = Csn::new(nodes, n_act, Confidence::default())
+            .map_err(|e| BatchError::Cascade(e.to_string()))?;
         let mut domains = loaded.domains;
         domains.push(domain.clone());
         Ok(Cascade {
@@ -356,8 +436,11 @@ impl EnvBatch {
     /// The environments' left/right reflection maps (the model's structure,
     /// the same for every body of the domain); an error when the model is not
     /// left/right symmetric.
-    pub fn mirror(&self) -> Result<csn_runtime::mirroring::Mirror, String> {
-        csn_runtime::mirroring::Mirror::new(self.slots[0].env.model(), &self.unit_names)
+    pub fn mirror(&self) -> Result<csn_runtime::mirroring::Mirror, BatchError> {
+        Ok(csn_runtime::mirroring::Mirror::new(
+            self.slots[0].env.model(),
+            &self.unit_names,
+        )?)
     }
 
     /// (unit, actuated DoF) of each entry of a packed J^c.
@@ -377,7 +460,7 @@ impl EnvBatch {
 
     /// Resets every environment: environment i's random stream is the i-th
     /// draw of `SplitMix64(seed)`; conditions from the domain, start phase uniform. `obs` is n × obs_dim.
-    pub fn reset(&mut self, seed: u64, obs: &mut [f32]) -> Result<(), String> {
+    pub fn reset(&mut self, seed: u64, obs: &mut [f32]) -> Result<(), BatchError> {
         self.check_len("obs", obs.len(), self.slots.len() * self.obs_dim)?;
         let mut master = SplitMix64::new(seed);
         for s in &mut self.slots {
@@ -392,18 +475,22 @@ impl EnvBatch {
                 .try_for_each(|(i, (s, row))| {
                     let state = s.begin(domain, sampling).map_err(|e| env_err(i, e))?;
                     write_row(row, &state);
-                    Ok::<(), String>(())
+                    Ok::<(), BatchError>(())
                 })
         })?;
         self.started = true;
         Ok(())
     }
 
-    fn check_len(&self, what: &str, got: usize, expected: usize) -> Result<(), String> {
+    fn check_len(&self, what: &str, got: usize, expected: usize) -> Result<(), BatchError> {
         if got == expected {
             Ok(())
         } else {
-            Err(format!("{what} has {got} entries, expected {expected}"))
+            Err(BatchError::Length {
+                what: what.to_string(),
+                got,
+                expected,
+            })
         }
     }
 
@@ -444,9 +531,9 @@ impl EnvBatch {
                 .map(|(i, ((s, row), act))| {
                     s.step(act, row, domain, sampling).map_err(|e| match e {
                         EnvError::Policy(_) | EnvError::Simulation { .. } => {
-                            BatchStepError::Simulation(env_err(i, e))
+                            BatchStepError::Simulation(env_err(i, e).to_string())
                         }
-                        other => BatchStepError::Input(env_err(i, other)),
+                        other => BatchStepError::Input(env_err(i, other).to_string()),
                     })
                 })
                 .collect()
@@ -457,12 +544,11 @@ impl EnvBatch {
     /// network coordinator, episodes going on (a muscle network trained
     /// alongside the policy); the batch must have been built with one
     /// (config `muscle_network`).
-    pub fn set_muscle_network(&mut self, path: &Path) -> Result<(), String> {
+    pub fn set_muscle_network(&mut self, path: &Path) -> Result<(), BatchError> {
         if !self.network_coordinator {
-            return Err(format!(
-                "{}: this batch coordinates with the exact QP; build it with config `muscle_network` to use a network",
-                path.display()
-            ));
+            return Err(BatchError::ExactQp {
+                path: path.to_path_buf(),
+            });
         }
         for (i, slot) in self.slots.iter_mut().enumerate() {
             let muscles = slot

@@ -98,46 +98,74 @@ pub enum SamplingConfig {
 
 impl SamplingConfig {
     /// The sampling for a model with muscle units `unit_names`.
-    pub fn resolve(&self, unit_names: &[String]) -> Result<Sampling, String> {
+    pub fn resolve(&self, unit_names: &[String]) -> Result<Sampling, BatchConfigError> {
         match self {
             SamplingConfig::Ready(s) => Ok(s.clone()),
             SamplingConfig::Fixed(text) => {
                 Conditions::from_json(text, "VecEnv config field `sampling.fixed`", unit_names)
                     .map(Sampling::Fixed)
-                    .map_err(|e| e.to_string())
+                    .map_err(|e| BatchConfigError::Sampling(e.to_string()))
             }
         }
     }
 }
 
-fn err(field: &str, message: impl std::fmt::Display) -> String {
-    format!("VecEnv config: field `{field}`: {message}")
+/// A VecEnv configuration that cannot be used: which field, and what is wrong.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum BatchConfigError {
+    /// The text is not JSON.
+    #[error("VecEnv config: invalid JSON: {0}")]
+    Json(String),
+    /// The JSON value (shown) is not an object.
+    #[error("VecEnv config: expected an object, got {0}")]
+    NotAnObject(String),
+    /// A field has an invalid value, or is unknown or missing.
+    #[error("VecEnv config: field `{field}`: {message}")]
+    Field {
+        /// The field's path (`domain.stride`).
+        field: String,
+        /// What is wrong, with the value.
+        message: String,
+    },
+    /// The fixed conditions of `sampling.fixed` do not fit the model.
+    #[error("{0}")]
+    Sampling(String),
+    /// The simulation and control rates do not fit together.
+    #[error("VecEnv config: {0}")]
+    Substeps(#[from] csn_runtime::config::SubstepsError),
 }
 
-fn number(v: &Value, field: &str) -> Result<f64, String> {
+fn err(field: &str, message: impl std::fmt::Display) -> BatchConfigError {
+    BatchConfigError::Field {
+        field: field.to_string(),
+        message: message.to_string(),
+    }
+}
+
+fn number(v: &Value, field: &str) -> Result<f64, BatchConfigError> {
     v.as_f64()
         .filter(|x| x.is_finite())
         .ok_or_else(|| err(field, format!("expected a finite number, got {v}")))
 }
 
-fn boolean(v: &Value, field: &str) -> Result<bool, String> {
+fn boolean(v: &Value, field: &str) -> Result<bool, BatchConfigError> {
     v.as_bool()
         .ok_or_else(|| err(field, format!("expected true or false, got {v}")))
 }
 
-fn count(v: &Value, field: &str) -> Result<usize, String> {
+fn count(v: &Value, field: &str) -> Result<usize, BatchConfigError> {
     v.as_u64()
         .map(|x| x as usize)
         .ok_or_else(|| err(field, format!("expected a non-negative integer, got {v}")))
 }
 
-fn string(v: &Value, field: &str) -> Result<String, String> {
+fn string(v: &Value, field: &str) -> Result<String, BatchConfigError> {
     v.as_str()
         .map(str::to_string)
         .ok_or_else(|| err(field, format!("expected a string, got {v}")))
 }
 
-fn names(v: &Value, field: &str) -> Result<Vec<String>, String> {
+fn names(v: &Value, field: &str) -> Result<Vec<String>, BatchConfigError> {
     let list = v
         .as_array()
         .ok_or_else(|| err(field, format!("expected a list of names, got {v}")))?;
@@ -148,7 +176,7 @@ fn names(v: &Value, field: &str) -> Result<Vec<String>, String> {
 }
 
 /// A `[lo, hi]` range inside `allowed`.
-fn range(v: &Value, field: &str, allowed: Range) -> Result<Range, String> {
+fn range(v: &Value, field: &str, allowed: Range) -> Result<Range, BatchConfigError> {
     let pair = v
         .as_array()
         .filter(|a| a.len() == 2)
@@ -171,8 +199,8 @@ fn fields(
     obj: &Map<String, Value>,
     prefix: &str,
     known: &[&str],
-    mut f: impl FnMut(&str, &Value, &str) -> Result<(), String>,
-) -> Result<(), String> {
+    mut f: impl FnMut(&str, &Value, &str) -> Result<(), BatchConfigError>,
+) -> Result<(), BatchConfigError> {
     for (key, value) in obj {
         let field = if prefix.is_empty() {
             key.clone()
@@ -190,7 +218,7 @@ fn fields(
     Ok(())
 }
 
-fn domain(v: &Value, c: &mut BatchConfig) -> Result<(), String> {
+fn domain(v: &Value, c: &mut BatchConfig) -> Result<(), BatchConfigError> {
     let obj = v
         .as_object()
         .ok_or_else(|| err("domain", format!("expected an object, got {v}")))?;
@@ -247,7 +275,7 @@ fn domain(v: &Value, c: &mut BatchConfig) -> Result<(), String> {
     Ok(())
 }
 
-fn sampling(v: &Value) -> Result<SamplingConfig, String> {
+fn sampling(v: &Value) -> Result<SamplingConfig, BatchConfigError> {
     match v {
         Value::String(s) if s == "uniform" => Ok(SamplingConfig::Ready(Sampling::Uniform)),
         Value::Object(o) if o.len() == 1 && o.contains_key("corners_plus_noise") => {
@@ -272,7 +300,7 @@ fn sampling(v: &Value) -> Result<SamplingConfig, String> {
     }
 }
 
-fn cascade(v: &Value) -> Result<CascadeConfig, String> {
+fn cascade(v: &Value) -> Result<CascadeConfig, BatchConfigError> {
     let obj = v
         .as_object()
         .ok_or_else(|| err("cascade", format!("expected an object, got {v}")))?;
@@ -310,7 +338,7 @@ fn cascade(v: &Value) -> Result<CascadeConfig, String> {
     Ok(CascadeConfig { manifest, children })
 }
 
-fn reference(v: &Value) -> Result<ReferenceConfig, String> {
+fn reference(v: &Value) -> Result<ReferenceConfig, BatchConfigError> {
     let obj = v
         .as_object()
         .ok_or_else(|| err("reference", format!("expected an object, got {v}")))?;
@@ -342,12 +370,12 @@ fn reference(v: &Value) -> Result<ReferenceConfig, String> {
 
 impl BatchConfig {
     /// Parses the JSON text of a configuration.
-    pub fn from_json(text: &str) -> Result<BatchConfig, String> {
+    pub fn from_json(text: &str) -> Result<BatchConfig, BatchConfigError> {
         let v: Value =
-            serde_json::from_str(text).map_err(|e| format!("VecEnv config: invalid JSON: {e}"))?;
+            serde_json::from_str(text).map_err(|e| BatchConfigError::Json(e.to_string()))?;
         let obj = v
             .as_object()
-            .ok_or_else(|| format!("VecEnv config: expected an object, got {v}"))?;
+            .ok_or_else(|| BatchConfigError::NotAnObject(v.to_string()))?;
         let mut c = BatchConfig {
             model: None,
             env: EnvConfig::default(),
@@ -480,9 +508,7 @@ impl BatchConfig {
             }
             Ok(())
         })?;
-        c.env
-            .substeps()
-            .map_err(|e| format!("VecEnv config: {e}"))?;
+        c.env.substeps()?;
         Ok(c)
     }
 }
@@ -516,7 +542,9 @@ mod tests {
 
     #[test]
     fn errors_name_field_and_value() {
-        let e = BatchConfig::from_json(r#"{"actuaton": "torques"}"#).unwrap_err();
+        let e = BatchConfig::from_json(r#"{"actuaton": "torques"}"#)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`actuaton`") && e.contains("unknown key"), "{e}");
         let c = BatchConfig::from_json(
             r#"{"domain": {"muscles": ["L_Soleus"], "per_muscle": true, "unilateral": 0.25, "insole": [0.0, 0.05]}}"#,
@@ -524,15 +552,20 @@ mod tests {
         .unwrap();
         assert_eq!(c.per_muscle, Some(0.25));
         assert_eq!(c.domain.insole, Some(Range { lo: 0.0, hi: 0.05 }));
-        let e = BatchConfig::from_json(r#"{"domain": {"unilateral": 0.5}}"#).unwrap_err();
+        let e = BatchConfig::from_json(r#"{"domain": {"unilateral": 0.5}}"#)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("`domain.unilateral`") && e.contains("per_muscle"),
             "{e}"
         );
         let e = BatchConfig::from_json(r#"{"domain": {"per_muscle": true, "unilateral": 2}}"#)
-            .unwrap_err();
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("[0, 1], got 2"), "{e}");
-        let e = BatchConfig::from_json(r#"{"domain": {"stride": [0.5, 1.0]}}"#).unwrap_err();
+        let e = BatchConfig::from_json(r#"{"domain": {"stride": [0.5, 1.0]}}"#)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("`domain.stride`") && e.contains("[0.5, 1]"),
             "{e}"
@@ -548,12 +581,16 @@ mod tests {
             (0.002, 0.7, 0.9)
         );
         assert_eq!(c.env.torque_capacity, TorqueCapacity::EverySimulationStep);
-        let e = BatchConfig::from_json(r#"{"fall_height_ratio": 1.2}"#).unwrap_err();
+        let e = BatchConfig::from_json(r#"{"fall_height_ratio": 1.2}"#)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("`fall_height_ratio`") && e.contains("1.2"),
             "{e}"
         );
-        let e = BatchConfig::from_json(r#"{"torque_capacity": "sometimes"}"#).unwrap_err();
+        let e = BatchConfig::from_json(r#"{"torque_capacity": "sometimes"}"#)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("`torque_capacity`") && e.contains("sometimes"),
             "{e}"
@@ -571,21 +608,32 @@ mod tests {
             (c.muscle_network, c.env.coordinator),
             (Some(PathBuf::from("m.onnx")), Coordinator::Network)
         );
-        let e = BatchConfig::from_json(r#"{"reference": {"symmetrise": true}}"#).unwrap_err();
+        let e = BatchConfig::from_json(r#"{"reference": {"symmetrise": true}}"#)
+            .unwrap_err()
+            .to_string();
         assert!(
             e.contains("`reference.bvh`") && e.contains("missing"),
             "{e}"
         );
         let e = BatchConfig::from_json(r#"{"reference": {"bvh": "w.bvh", "max_slide": 0}}"#)
-            .unwrap_err();
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`reference.max_slide`"), "{e}");
-        let e = BatchConfig::from_json(r#"{"horizon": -1}"#).unwrap_err();
+        let e = BatchConfig::from_json(r#"{"horizon": -1}"#)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`horizon`") && e.contains("-1"), "{e}");
-        let e = BatchConfig::from_json(r#"{"control_hz": 7}"#).unwrap_err();
+        let e = BatchConfig::from_json(r#"{"control_hz": 7}"#)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("whole number"), "{e}");
-        let e = BatchConfig::from_json(r#"{"cascade": {"manifest": "csn.json"}}"#).unwrap_err();
+        let e = BatchConfig::from_json(r#"{"cascade": {"manifest": "csn.json"}}"#)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`cascade.children`"), "{e}");
-        let e = BatchConfig::from_json(r#"{"sampling": "corners"}"#).unwrap_err();
+        let e = BatchConfig::from_json(r#"{"sampling": "corners"}"#)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("`sampling`") && e.contains("\"corners\""), "{e}");
     }
 }

@@ -77,7 +77,9 @@ impl Engine {
     /// A configuration argument: length nq, finite, unit quaternions (tolerance 1e-6).
     pub fn configuration<'a>(&self, a: &'a Arg) -> Result<&'a [f64], ArgError> {
         let q = a.expect_shape(&[self.model.nq], "nq")?;
-        self.model.check_configuration(q).map_err(|m| a.error(m))?;
+        self.model
+            .check_configuration(q)
+            .map_err(|m| a.error(m.to_string()))?;
         Ok(q)
     }
 

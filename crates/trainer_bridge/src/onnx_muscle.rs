@@ -40,7 +40,8 @@ impl PyOnnxMuscleNetwork {
             1,
         )
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
-        let nets = MuscleNetworks::new(vec![Box::new(net)]).map_err(PyValueError::new_err)?;
+        let nets = MuscleNetworks::new(vec![Box::new(net)])
+            .map_err(|e| PyValueError::new_err(e.to_string()))?;
         Ok(PyOnnxMuscleNetwork {
             nets: Mutex::new(nets),
             dims: [n_packed, n_actuated, n_units],
@@ -84,7 +85,8 @@ impl PyOnnxMuscleNetwork {
                 &tau.row(r).to_vec(),
                 &mut x,
             );
-            nets.evaluate_packed(&x, a).map_err(PyValueError::new_err)?;
+            nets.evaluate_packed(&x, a)
+                .map_err(|e| PyValueError::new_err(e.to_string()))?;
         }
         numpy::PyArray1::from_vec(py, out).reshape([rows, n_units])
     }

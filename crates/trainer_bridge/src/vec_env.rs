@@ -98,8 +98,8 @@ impl PyVecEnv {
     }
 }
 
-fn value_error(e: String) -> PyErr {
-    PyValueError::new_err(e)
+fn value_error(e: impl std::fmt::Display) -> PyErr {
+    PyValueError::new_err(e.to_string())
 }
 
 /// The config as JSON text: a str as is, anything else through `json.dumps`.

@@ -407,7 +407,7 @@ impl ViewerApp {
                     self.send_conditions();
                     self.cycles.clear();
                 }
-                Err(e) => self.error = e,
+                Err(e) => self.error = e.to_string(),
             }
         }
     }
@@ -475,7 +475,7 @@ impl ViewerApp {
                         dir.display()
                     )
                 }
-                Err(e) => self.error = e,
+                Err(e) => self.error = e.to_string(),
             }
         }
         if ui.button("screenshot (window PNG)").clicked() {

@@ -116,7 +116,7 @@ fn run(args: Args) -> Result<(), String> {
                     PRESETS.join(", ")
                 ));
             }
-            csn_runtime::presets::preset(&preset_name, &anatomy)?
+            csn_runtime::presets::preset(&preset_name, &anatomy).map_err(|e| e.to_string())?
         }
     };
     let mut sim = Simulation::new(anatomy.clone(), conditions.clone(), Actuation::Muscles)?;

@@ -372,6 +372,7 @@ impl Simulation {
             (Actuation::Muscles, false) => (Some(&self.anatomy.muscles), Coordination::ExactQp),
         };
         Controller::load(path, &self.anatomy.skeleton, muscles, coordination, 1)
+            .map_err(|e| e.to_string())
     }
 
     /// The environment for the current mode, reference and coordinator, with the policy in use.

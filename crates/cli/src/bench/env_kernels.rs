@@ -173,7 +173,8 @@ pub fn csn_kernel(
     onnx_threads: usize,
     network_threads: usize,
 ) -> Result<Box<dyn Kernel>, String> {
-    let mut loaded = csn_runtime::manifest::load_csn(path, model, &[], onnx_threads)?;
+    let mut loaded = csn_runtime::manifest::load_csn(path, model, &[], onnx_threads)
+        .map_err(|e| e.to_string())?;
     loaded
         .csn
         .set_threads(network_threads)
