@@ -39,6 +39,9 @@ pub struct C3dFile {
     pub software: String,
 }
 
+/// A parameter group: its id, name and parameters (name, data).
+type Group<'a> = (i8, &'static str, Vec<(&'static str, Data<'a>)>);
+
 /// A parameter's data.
 enum Data<'a> {
     Int(Vec<i16>, Vec<u8>),
@@ -151,7 +154,7 @@ impl C3dFile {
         let mm = ["mm".to_string()];
         // The data start block depends on the parameter section's length: lay it out twice.
         let section = |data_start: i16| {
-            let groups: Vec<(i8, &str, Vec<(&str, Data)>)> = vec![
+            let groups: Vec<Group> = vec![
                 (
                     1,
                     "POINT",

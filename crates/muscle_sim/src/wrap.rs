@@ -115,6 +115,10 @@ pub(crate) fn perpendicular(a: DVec3) -> DVec3 {
     a.cross(other).normalize()
 }
 
+/// Below this fraction of |side| |s − p| the side is taken as along the axis
+/// or the segment (no sense of turning: the rounding level of the products).
+const SIDE_ACROSS_AT_LEAST: f64 = 1e-6;
+
 /// The sense of turning σ = ±1 of a path passing on side `side` of an axis
 /// `axis` while running from `p` to `s`, or `None` when the side is (nearly)
 /// along the axis or along the segment.
@@ -123,7 +127,7 @@ pub fn turn_of_side(p: DVec3, s: DVec3, axis: DVec3, side: DVec3) -> Option<f64>
     let d = side - a * side.dot(a);
     let t = s - p;
     let x = d.cross(t).dot(a);
-    if !(x.abs() > 1e-6 * side.length() * t.length()) {
+    if x.is_nan() || x.abs() <= SIDE_ACROSS_AT_LEAST * side.length() * t.length() {
         return None;
     }
     Some(x.signum())

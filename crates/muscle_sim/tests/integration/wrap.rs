@@ -319,7 +319,15 @@ fn wraps_are_checked() {
             .unwrap_err()
             .to_string()
     };
-    assert!(MuscleModel::new(&skel, &[base.clone()], MuscleOptions::default(), "w.xml").is_ok());
+    assert!(
+        MuscleModel::new(
+            &skel,
+            std::slice::from_ref(&base),
+            MuscleOptions::default(),
+            "w.xml"
+        )
+        .is_ok()
+    );
     for (f, want) in [
         (
             &(|w: &mut WrapSpec| w.body = "Nope".into()) as &dyn Fn(&mut WrapSpec),
