@@ -23,7 +23,8 @@ pub struct FootContact {
     pub torque: Vec<DVec3>,
 }
 
-fn descends_from(model: &Model, mut b: usize, ancestor: usize) -> bool {
+/// Whether body `b` is `ancestor` or lies below it in the tree.
+pub(crate) fn descends_from(model: &Model, mut b: usize, ancestor: usize) -> bool {
     loop {
         if b == ancestor {
             return true;

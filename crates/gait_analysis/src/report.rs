@@ -189,20 +189,11 @@ fn foot_length(model: &Model, rig: &ClinicalRig, side: Side) -> f64 {
     let mut data = Data::new(model);
     forward_kinematics_positions(model, &mut data, &model.neutral());
     let talus = rig.foot(side);
-    let on_foot = |mut b: usize| loop {
-        if b == talus {
-            return true;
-        }
-        match model.bodies[b].parent {
-            Some(p) => b = p,
-            None => return false,
-        }
-    };
     let front = data
         .contact
         .points
         .iter()
-        .filter(|p| on_foot(p.body))
+        .filter(|p| crate::feet::descends_from(model, p.body, talus))
         .map(|p| data.pose[p.body].point_to_parent(p.local).z)
         .fold(f64::NEG_INFINITY, f64::max);
     let heel = data.pose[talus].point_to_parent(heel_point(model, talus)).z;
