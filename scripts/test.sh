@@ -19,8 +19,7 @@ cargo build --release --workspace
 cargo test --release --workspace
 if [ -d ../shared/anchors/gaitnet ]; then
     echo "test.sh: ../shared/anchors/gaitnet is present: running the tests that need it"
-    # The one ignored test that does not need it is an open physiology question (issue in its reason).
-    cargo test --release --workspace -- --ignored --skip frontal_strength_and_hip_balance_match_dynamometry
+    cargo test --release --workspace -- --ignored
 else
     echo "test.sh: ../shared/anchors/gaitnet is absent: the tests that need it stay ignored (see the 'ignored' counts above)"
 fi

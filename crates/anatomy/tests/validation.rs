@@ -160,28 +160,32 @@ fn maximal_isometric_arm_torques_are_in_published_ranges() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
+/// The peak torque (N·m) of `action` over `range` (deg), with both sides
+/// agreeing, printed beside its published range `lo`–`hi`.
+fn peak_torque(a: &Anatomy, action: &str, range: (f64, f64), (lo, hi): (f64, f64)) -> f64 {
+    let c = capacity(a, action, Side::Right, Some(range), 40).unwrap();
+    let l = capacity(a, action, Side::Left, Some(range), 40).unwrap();
+    assert!(
+        (c.peak_nm - l.peak_nm).abs() < 1e-6 * c.peak_nm,
+        "{action}: left {} vs right {}",
+        l.peak_nm,
+        c.peak_nm
+    );
+    eprintln!(
+        "{action:24} {:6.1} N·m at {:6.1}° (published {lo:.0}–{hi:.0})",
+        c.peak_nm, c.at_deg
+    );
+    c.peak_nm
+}
+
 /// The peak torques of `(action, swept range (deg), published low, high (N·m))`
-/// outside their ranges (both sides must agree).
+/// outside their ranges.
 fn torque_failures(a: &Anatomy, table: &[(&str, (f64, f64), f64, f64)]) -> Vec<String> {
     let mut failures = Vec::new();
     for &(action, range, lo, hi) in table {
-        let c = capacity(a, action, Side::Right, Some(range), 40).unwrap();
-        let l = capacity(a, action, Side::Left, Some(range), 40).unwrap();
-        assert!(
-            (c.peak_nm - l.peak_nm).abs() < 1e-6 * c.peak_nm,
-            "{action}: left {} vs right {}",
-            l.peak_nm,
-            c.peak_nm
-        );
-        eprintln!(
-            "{action:24} {:6.1} N·m at {:6.1}° (published {lo:.0}–{hi:.0})",
-            c.peak_nm, c.at_deg
-        );
-        if !(lo..=hi).contains(&c.peak_nm) {
-            failures.push(format!(
-                "{action}: {:.1} N·m outside [{lo}, {hi}]",
-                c.peak_nm
-            ));
+        let peak = peak_torque(a, action, range, (lo, hi));
+        if !(lo..=hi).contains(&peak) {
+            failures.push(format!("{action}: {peak:.1} N·m outside [{lo}, {hi}]"));
         }
     }
     failures
@@ -343,8 +347,8 @@ fn the_shipped_model_walks_with_physiological_fibres_and_passive_torques() {
 /// the generator calibrates the leg units' f_max to the means,
 /// `anatomy_builder::generator::strength`, so this holds the shipped file to that
 /// calibration), and hip adduction, which is not calibrated, in its
-/// published range (abduction and the ankle's frontal actions: the ignored
-/// test below).
+/// published range (the other frontal actions:
+/// `frontal_strength_departures_are_the_known_ones`).
 #[test]
 fn peak_isometric_leg_torques_match_dynamometry() {
     let a = shipped();
@@ -391,36 +395,121 @@ fn peak_torque_angles_match_dynamometry() {
     assert!(failures.is_empty(), "{failures:#?}");
 }
 
-/// The frontal-plane figures the shipped model does not reach yet: hip
-/// abduction strength ([`HIP_ABDUCTION_BAND`]), ankle inversion and
-/// eversion strength ([`ANKLE_FRONTAL_BANDS`]), and the hip
+/// The frontal-plane figures that depart from their published ranges, with
+/// the value measured when each was listed: (model, figure, value). None of
+/// these actions is calibrated. The shipped model's hip abductors name no
+/// action of Anderson et al. and take the mean strength factor of all six;
+/// its invertors and evertors (tibialis posterior, the peronei: tendons
+/// 5–13 times their fibres, whose stretch at full activation shortens the
+/// fibres by up to 0.6 l_opt) are weak; the rigid-tendon variant's evertors
+/// take the mean strength factor of the calibrated actions, which the knee
+/// wraps' hamstring and gastrocnemius moment arms moved (in band before).
+/// docs/physiology.md, "Frontal-plane strength".
+const KNOWN_FRONTAL_DEPARTURES: &[(&str, &str, f64)] = &[
+    ("shipped", "hip: abduction", 77.7),
+    ("shipped", "ankle: inversion", 16.6),
+    ("shipped", "ankle: eversion", 10.6),
+    ("shipped", "hip adduction/abduction ratio", 2.04),
+    ("rigid-tendon", "ankle: eversion", 14.6),
+    ("rigid-tendon", "hip adduction/abduction ratio", 1.79),
+];
+
+/// How far a listed departure's figure may move before the list must be
+/// updated: the figures are deterministic, so a larger change means the
+/// model changed and the departure is to be measured and stated anew.
+const DEPARTURE_LEDGER_TOLERANCE: f64 = 0.05;
+
+/// One frontal-plane figure of a model against its published range.
+struct FrontalFigure {
+    model: &'static str,
+    name: String,
+    value: f64,
+    band: (f64, f64),
+}
+
+/// The frontal-plane figures of `a`: hip abduction and adduction torques
+/// ([`HIP_ABDUCTION_BAND`], [`HIP_ADDUCTION_BAND`]), ankle inversion and
+/// eversion torques ([`ANKLE_FRONTAL_BANDS`]), and the hip
 /// adduction/abduction ratio of healthy adults, 1.0–1.5 (Thorborg et al.
 /// 2010 Scand J Med Sci Sports 20:493; the review of Marušič et al. 2024,
 /// Isokinet Exerc Sci 32:1–10, over 40 studies: healthy non-athletic men
-/// adduct and abduct equally, male athletes adduct more strongly). None of
-/// these actions is calibrated. Ignored: hip abduction gives 79.2 N·m (the
-/// abductors name no action of Anderson et al. and take the mean strength
-/// factor of all six); the invertors and evertors (tibialis posterior, the
-/// peronei: tendons 5–13 times their fibres, whose stretch at full
-/// activation shortens the fibres by up to 0.6 l_opt) give 16.6 and
-/// 10.6 N·m; the ratio is 2.04. Run with `--ignored` to see the figures.
+/// adduct and abduct equally, male athletes adduct more strongly).
+fn frontal_figures(model: &'static str, a: &Anatomy) -> Vec<FrontalFigure> {
+    let mut out: Vec<FrontalFigure> = [HIP_ABDUCTION_BAND, HIP_ADDUCTION_BAND]
+        .iter()
+        .chain(ANKLE_FRONTAL_BANDS)
+        .map(|&(action, range, lo, hi)| FrontalFigure {
+            model,
+            name: action.to_string(),
+            value: peak_torque(a, action, range, (lo, hi)),
+            band: (lo, hi),
+        })
+        .collect();
+    let ratio = out[1].value / out[0].value;
+    out.push(FrontalFigure {
+        model,
+        name: "hip adduction/abduction ratio".to_string(),
+        value: ratio,
+        band: (1.0, 1.5),
+    });
+    out
+}
+
+/// Every frontal-plane figure of the shipped model and of its rigid-tendon
+/// variant is in its published range or is a listed departure at its listed
+/// value ([`KNOWN_FRONTAL_DEPARTURES`]); a listed figure that reaches its
+/// range fails too, so that the list shrinks when the model improves.
 #[test]
-#[ignore = "hip abduction 77.7 N·m (80–220), ankle inversion 16.6 N·m (20–70), eversion 10.6 N·m (15–60), hip adduction/abduction 2.04 (1.0–1.5): open"]
-fn frontal_strength_and_hip_balance_match_dynamometry() {
-    let a = shipped();
-    let mut failures = torque_failures(&a, &[HIP_ABDUCTION_BAND]);
-    failures.extend(torque_failures(&a, ANKLE_FRONTAL_BANDS));
-    let ratio = capacity(&a, "hip: adduction", Side::Right, Some((-10.0, 10.0)), 40)
-        .unwrap()
-        .peak_nm
-        / capacity(&a, "hip: abduction", Side::Right, Some((-10.0, 10.0)), 40)
-            .unwrap()
-            .peak_nm;
-    eprintln!("hip adduction/abduction ratio {ratio:.2}");
-    if !(1.0..=1.5).contains(&ratio) {
-        failures.push(format!(
-            "hip adduction/abduction ratio {ratio:.2} outside 1.0–1.5"
-        ));
+fn frontal_strength_departures_are_the_known_ones() {
+    let rigid = generator::generate_with(&generator::rigid_tendon_law())
+        .expect("the rigid-tendon variant generates");
+    let rigid = Anatomy::from_file(rigid, "<rigid-tendon variant>").unwrap();
+    let mut figures = frontal_figures("shipped", &shipped());
+    figures.extend(frontal_figures("rigid-tendon", &rigid));
+    let mut failures = Vec::new();
+    for f in &figures {
+        let in_band = (f.band.0..=f.band.1).contains(&f.value);
+        let listed = KNOWN_FRONTAL_DEPARTURES
+            .iter()
+            .find(|(m, n, _)| *m == f.model && *n == f.name);
+        eprintln!(
+            "{:12} {:30} {:7.2} (published {}–{}){}",
+            f.model,
+            f.name,
+            f.value,
+            f.band.0,
+            f.band.1,
+            if listed.is_some() {
+                ", a known departure"
+            } else {
+                ""
+            }
+        );
+        match (in_band, listed) {
+            (true, None) => {}
+            (false, None) => failures.push(format!(
+                "{} {}: {:.2} outside {}–{} (not a known departure)",
+                f.model, f.name, f.value, f.band.0, f.band.1
+            )),
+            (true, Some(_)) => failures.push(format!(
+                "{} {}: {:.2} now in {}–{}: remove it from the known departures",
+                f.model, f.name, f.value, f.band.0, f.band.1
+            )),
+            (false, Some(&(_, _, was))) => {
+                if (f.value - was).abs() > DEPARTURE_LEDGER_TOLERANCE * was {
+                    failures.push(format!(
+                        "{} {}: {:.2}, listed at {was}: measure and state it anew",
+                        f.model, f.name, f.value
+                    ));
+                }
+            }
+        }
+    }
+    for (m, n, _) in KNOWN_FRONTAL_DEPARTURES {
+        assert!(
+            figures.iter().any(|f| f.model == *m && f.name == *n),
+            "{m} {n}: listed but not measured"
+        );
     }
     assert!(failures.is_empty(), "{failures:#?}");
 }
@@ -439,7 +528,7 @@ fn the_rigid_tendon_variant_keeps_fibres_strength_and_passive_torques_in_band() 
     let a = Anatomy::from_file(file, "<rigid-tendon variant>").unwrap();
     let r = physiology::check(&a).unwrap();
     print_report(&r);
-    let mut failures = failures_of(
+    let failures = failures_of(
         &r,
         &[
             Check::Strength,
@@ -449,25 +538,5 @@ fn the_rigid_tendon_variant_keeps_fibres_strength_and_passive_torques_in_band() 
             Check::PassiveGaitCycle,
         ],
     );
-    // With rigid tendons the invertors are strong enough.
-    failures.extend(torque_failures(
-        &a,
-        &[HIP_ABDUCTION_BAND, HIP_ADDUCTION_BAND],
-    ));
-    failures.extend(torque_failures(&a, &ANKLE_FRONTAL_BANDS[..1]));
-    assert!(failures.is_empty(), "{failures:#?}");
-}
-
-/// The rigid-tendon variant's eversion: 14.6 N·m against 15–60 since the
-/// knee paths wrap over the femoral condyles (the evertors take the mean
-/// strength factor of the calibrated actions, which the new hamstring and
-/// gastrocnemius moment arms moved); in band before. Run with `--ignored`.
-#[test]
-#[ignore = "rigid-tendon variant: ankle eversion 14.6 N·m (15–60): open"]
-fn the_rigid_tendon_variant_everts_with_published_strength() {
-    let file = generator::generate_with(&generator::rigid_tendon_law())
-        .expect("the rigid-tendon variant generates");
-    let a = Anatomy::from_file(file, "<rigid-tendon variant>").unwrap();
-    let failures = torque_failures(&a, &ANKLE_FRONTAL_BANDS[1..]);
     assert!(failures.is_empty(), "{failures:#?}");
 }
