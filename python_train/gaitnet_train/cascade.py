@@ -6,8 +6,10 @@ The config lists the networks children first. Each has a ``name``,
 ``children`` (names listed before it), ``muscles`` (shell patterns over the
 model's unit names: its domain's varying units) and ``experiment`` (an
 experiment config for ``gaitnet_train.train``, relative to the cascade
-config) with optional ``overrides`` merged into it. The base network
-(no children) trains alone; every other network trains with the networks
+config) with optional ``overrides`` merged into it; or, instead of
+``experiment``, ``manifest``: the CSN manifest (relative to the cascade config)
+of networks trained before, e.g. the shipped base, which the next network
+freezes as it is. The base network (no children) trains alone; every other network trains with the networks
 before it frozen in the environment (their exported manifest), its action
 overlaid per Eq. 13 with its own β; its export appends it to the manifest,
 which the next network freezes in turn. The last manifest is the cascade."""
@@ -56,6 +58,14 @@ def level_configs(cascade_path, out):
             raise ValueError(f"{cascade_path}: networks[{i}] '{name}': children {missing} are not listed before it")
         if (not children) != (i == 0):
             raise ValueError(f"{cascade_path}: networks[{i}] '{name}': the first network, and only it, is the base (no children)")
+        if "manifest" in net:
+            if "experiment" in net:
+                raise ValueError(f"{cascade_path}: networks[{i}] '{name}': give `experiment` (to train it) or `manifest` (trained before), not both")
+            manifest = cascade_path.parent / net["manifest"]
+            if not manifest.exists():
+                raise ValueError(f"{cascade_path}: networks[{i}] '{name}': manifest {manifest} does not exist")
+            seen.append(name)
+            continue
         cfg = merge(train.load_config(cascade_path.parent / net["experiment"]), net.get("overrides", {}))
         env = cfg["env"]
         env.setdefault("domain", {})["muscles"] = expand_muscles(net.get("muscles", []), names)

@@ -42,11 +42,12 @@ def controller_flags(args):
     return flags
 
 
-def run_phase(args, phase, out):
+def run_phase(args, phase, out, conditions=()):
+    """``gaitnet simulate`` from ``phase`` with the report, under the
+    conditions flags ``conditions`` (e.g. ``["--preset", "crouch"]``); the
+    run's result, with the report's signatures when it has them."""
     cmd = [str(GAITNET), "simulate", "--seconds", str(args.seconds), "--phase", f"{phase:.1f}", "--out", str(out), "--report"]
-    cmd += controller_flags(args)
-    if args.conditions:
-        cmd += ["--conditions", str(args.conditions)]
+    cmd += controller_flags(args) + list(conditions)
     done = subprocess.run(cmd, capture_output=True, text=True)
     summary = json.loads((out / "summary.json").read_text()) if (out / "summary.json").exists() else None
     result = {"phase": phase, "exit_code": done.returncode}
@@ -64,6 +65,8 @@ def run_phase(args, phase, out):
         step = row(report, "step_length")
         result["step_symmetry_index"] = step.get("symmetry_index") if step else None
         result["gait_profile_score"] = report["gps"]["overall"] if report.get("gps") else None
+        result["signatures"] = report.get("signatures", [])
+        result["foot_strike"] = report.get("foot_strike")
     else:
         result["report_error"] = done.stderr.strip()[-400:]
     return result
@@ -79,7 +82,8 @@ def main():
     a = ap.parse_args()
     if not GAITNET.exists():
         sys.exit(f"{GAITNET} not found: cargo build --release -p gaitnet-cli")
-    results = [run_phase(a, p / 10, Path(a.out) / f"phase_{p}") for p in range(10)]
+    conditions = ["--conditions", str(a.conditions)] if a.conditions else []
+    results = [run_phase(a, p / 10, Path(a.out) / f"phase_{p}", conditions) for p in range(10)]
     print("each run against the reference gait of its conditions (summary.json: reference)")
     print("phase  stayed up  ended by                          speed (of ref)   cadence (of ref)  step SI %  GPS °")
     fmt = lambda v, ref: f"{v:.3f} ({v / ref:5.1%})" if v is not None else "   -          "

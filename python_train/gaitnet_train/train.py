@@ -19,7 +19,8 @@ per rollout segment: environments are reset at a segment's start and
 episodes continue across its iterations; checkpoints at segment ends),
 ``iterations``, ``env`` (the
 ``VecEnv`` config), ``ppo`` (``ppo.PPOConfig`` fields), ``policy``
-(``widths``, ``log_std``), ``torch_threads``, ``muscle_net`` (``null`` or
+(``widths``, ``log_std``, ``zero_output``: start with a zero output layer,
+so that a cascade child's first action is its parents' alone), ``torch_threads``, ``muscle_net`` (``null`` or
 ``every_qp``, ``epochs``, ``lr``, ``capacity``, ``mirror``: also fit the
 mirror image of every recorded problem, default false), ``network`` (``name``,
 ``children`` and ``muscles`` for the manifest), ``init_from`` (``null`` or
@@ -142,6 +143,11 @@ class Trainer:
         self.policy_args = (obs_dim, action_dim, tuple(pc["widths"]), pc["log_std"])
         self.value_args = (obs_dim, tuple(pc["widths"]))
         self.policy, self.value = Policy(*self.policy_args), Value(*self.value_args)
+        if pc.get("zero_output", False):
+            # A cascade child that starts as "no correction": its action adds nothing to its parents' until it learns one.
+            out_layer = self.policy.mean[-1]
+            torch.nn.init.zeros_(out_layer.weight)
+            torch.nn.init.zeros_(out_layer.bias)
         if ray_address:
             self.sampler.start(self.policy_args, self.value_args)
         self.ppo = PPO(self.policy, self.value, PPOConfig.from_dict(config["ppo"]))

@@ -7,6 +7,7 @@ problem of the mirrored state."""
 import copy
 import csv
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,6 +15,7 @@ import torch
 
 import gaitnet
 
+from gaitnet_train import cascade as cascade_configs
 from gaitnet_train import checkpoint, export, train
 from gaitnet_train.muscle_net import CoordinationMirror, MuscleTrainer
 from gaitnet_train.networks import Policy, Value
@@ -142,6 +144,29 @@ def test_cascade_child_trains_over_a_frozen_parent(tmp_path):
         assert check(info["alpha"]).all(), (weakness, info["alpha"])
     with pytest.raises(ValueError, match="'knee' is not a network of"):
         gaitnet.VecEnv(1, dict(cfg, cascade={"manifest": str(tmp_path / "csn.json"), "children": ["knee"]}))
+
+
+def test_the_shipped_cascade_config_trains_its_children_over_the_shipped_base():
+    """configs/cascade_figure3.json: the base is the shipped policy (a manifest, not trained again),
+    each child a zero-output start over it, its domain drawn per muscle, sparsely."""
+    path = Path(__file__).resolve().parents[2] / "python_train" / "configs" / "cascade_figure3.json"
+    levels = cascade_configs.level_configs(path, "/tmp/unused")
+    assert [name for name, _, _ in levels] == ["knee_ankle", "hip", "lower_body"]
+    first = levels[0][1]
+    assert Path(first["env"]["cascade"]["manifest"]).resolve() == (path.parents[2] / "assets" / "policies" / "gaitnet" / "csn.json").resolve()
+    assert levels[1][1]["env"]["cascade"]["manifest"].endswith("knee_ankle/onnx/csn.json")
+    assert levels[2][1]["network"]["children"] == ["hip", "knee_ankle"]
+    for _, cfg, _ in levels:
+        d = cfg["env"]["domain"]
+        assert d["per_muscle"] and 0.0 < d["affected"] < 1.0 and cfg["policy"]["zero_output"]
+        assert any(m.startswith("L_") for m in d["muscles"]) and any(m.startswith("R_") for m in d["muscles"])
+
+
+def test_a_zero_output_child_starts_as_its_parents(tmp_path):
+    cfg = tiny_config(policy={"widths": [16], "log_std": 0.0, "zero_output": True})
+    trainer = train.Trainer(train.load_config_dict(cfg), tmp_path)
+    obs = torch.randn(4, trainer.policy_args[0])
+    assert torch.count_nonzero(trainer.policy(obs)) == 0
 
 
 def test_checkpoint_resume_gives_the_same_next_update(tmp_path):

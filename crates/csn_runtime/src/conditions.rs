@@ -294,13 +294,17 @@ pub enum MuscleDraw {
     PerUnit,
     /// One weakness and one contracture per anatomical muscle: `groups[g]`
     /// lists the muscle's varying units on the left and on the right side.
-    /// With probability `unilateral` the draw acts on one side only (chosen
-    /// at random; the other stays healthy), otherwise on both.
+    /// Each muscle is affected with probability `affected`; an affected
+    /// muscle's draw acts, with probability `unilateral`, on one side only
+    /// (chosen at random; the other stays healthy), otherwise on both.
     PerMuscle {
         /// Per muscle: its units (left, right).
         groups: Vec<[Vec<usize>; 2]>,
         /// Probability of a one-sided condition, in [0, 1].
         unilateral: f64,
+        /// Probability that a muscle takes a draw at all, in [0, 1]; the
+        /// others stay healthy (a pathology touches a few muscles).
+        affected: f64,
     },
 }
 
@@ -381,8 +385,16 @@ impl Domain {
                     c.contracture[m] = draw(&self.contracture, rng, sampling);
                 }
             }
-            MuscleDraw::PerMuscle { groups, unilateral } => {
+            MuscleDraw::PerMuscle {
+                groups,
+                unilateral,
+                affected,
+            } => {
                 for sides in groups {
+                    // No draw when every muscle is affected: the same seeds give the same conditions as before.
+                    if *affected < 1.0 && rng.uniform(0.0, 1.0) >= *affected {
+                        continue;
+                    }
                     let (w, x) = (
                         draw(&self.weakness, rng, sampling),
                         draw(&self.contracture, rng, sampling),
@@ -505,6 +517,7 @@ mod tests {
             muscle_draw: MuscleDraw::PerMuscle {
                 groups: groups.clone(),
                 unilateral,
+                affected: 1.0,
             },
             insole: Some(Range::new(0.0, 0.08)),
             ..Domain::gait_only()
@@ -531,6 +544,34 @@ mod tests {
         assert!(
             (70..130).contains(&one_sided),
             "{one_sided} of 200 one-sided"
+        );
+    }
+
+    #[test]
+    fn per_muscle_draws_affect_a_fraction_of_the_muscles() {
+        let groups: Vec<[Vec<usize>; 2]> =
+            (0..10).map(|g| [vec![2 * g], vec![2 * g + 1]]).collect();
+        let d = Domain {
+            muscles: (0..20).collect(),
+            muscle_draw: MuscleDraw::PerMuscle {
+                groups,
+                unilateral: 0.0,
+                affected: 0.3,
+            },
+            ..Domain::gait_only()
+        };
+        let mut affected = 0;
+        for seed in 0..100 {
+            let c = d.sample(20, &mut SplitMix64::new(seed), &Sampling::Uniform);
+            for g in 0..10 {
+                assert_eq!(c.weakness[2 * g], c.weakness[2 * g + 1], "bilateral draws");
+                affected += usize::from(c.weakness[2 * g] < 1.0);
+            }
+        }
+        // 1000 muscles at p = 0.3: 300 ± 14.5 (1 SD); the band is ±4 SD.
+        assert!(
+            (242..358).contains(&affected),
+            "{affected} of 1000 affected"
         );
     }
 }

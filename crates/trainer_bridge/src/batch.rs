@@ -259,10 +259,11 @@ impl EnvBatch {
                     })
             })
             .collect::<Result<_, _>>()?;
-        if let Some(unilateral) = config.per_muscle {
+        if let Some(draw) = config.per_muscle {
             domain.muscle_draw = MuscleDraw::PerMuscle {
                 groups: muscle_groups(&anatomy, &domain.muscles),
-                unilateral,
+                unilateral: draw.unilateral,
+                affected: draw.affected,
             };
         }
         let sampling = config.sampling.resolve(&unit_names)?;

@@ -14,6 +14,7 @@
 //!               "muscles": ["L_Soleus", "R_Soleus"], "weakness": [0.2, 1.0], "contracture": [0.7, 1.0],
 //!               "per_muscle": false,          // one draw per anatomical muscle instead of per unit
 //!               "unilateral": 0.5,            // with per_muscle: probability that only one side takes it
+//!               "affected": 0.25,             // with per_muscle: probability that a muscle takes a draw at all
 //!               "insole": [0.0, 0.08] },      // m, under one foot at random (absent: barefoot)
 //!   "sampling": "uniform",             // or {"corners_plus_noise": 0.025} or {"fixed": <conditions JSON>}
 //!   "cascade": { "manifest": "runs/pi0/csn.json", "children": ["base"] },
@@ -59,6 +60,15 @@ pub struct ReferenceConfig {
     pub options: CaptureOptions,
 }
 
+/// The probabilities of a per-muscle draw (`csn_runtime::MuscleDraw::PerMuscle`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PerMuscleDraw {
+    /// Probability that an affected muscle's draw acts on one side only.
+    pub unilateral: f64,
+    /// Probability that a muscle is affected at all.
+    pub affected: f64,
+}
+
 /// Everything a batch needs besides its size.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BatchConfig {
@@ -70,9 +80,9 @@ pub struct BatchConfig {
     pub domain_muscles: Vec<String>,
     /// The domain, `muscles` still empty (see `domain_muscles`).
     pub domain: Domain,
-    /// With one draw per anatomical muscle: the probability of a one-sided
-    /// condition (the groups are formed from the model at construction); `None`: per unit.
-    pub per_muscle: Option<f64>,
+    /// With one draw per anatomical muscle (the groups are formed from the
+    /// model at construction); `None`: per unit.
+    pub per_muscle: Option<PerMuscleDraw>,
     /// Sampling scheme; `Fixed` conditions are parsed once the muscle names are known.
     pub sampling: SamplingConfig,
     /// Frozen networks, if the trained network is a cascade child.
@@ -222,7 +232,7 @@ fn domain(v: &Value, c: &mut BatchConfig) -> Result<(), BatchConfigError> {
     let obj = v
         .as_object()
         .ok_or_else(|| err("domain", format!("expected an object, got {v}")))?;
-    let (mut per_muscle, mut unilateral) = (false, None);
+    let (mut per_muscle, mut unilateral, mut affected) = (false, None, None);
     let (d, muscles) = (&mut c.domain, &mut c.domain_muscles);
     fields(
         obj,
@@ -236,6 +246,7 @@ fn domain(v: &Value, c: &mut BatchConfig) -> Result<(), BatchConfigError> {
             "contracture",
             "per_muscle",
             "unilateral",
+            "affected",
             "insole",
         ],
         |key, value, field| {
@@ -252,27 +263,35 @@ fn domain(v: &Value, c: &mut BatchConfig) -> Result<(), BatchConfigError> {
                     d.contracture = range(value, field, csn_runtime::conditions::CONTRACTURE_RANGE)?
                 }
                 "per_muscle" => per_muscle = boolean(value, field)?,
-                "unilateral" => {
-                    let p = number(value, field)?;
-                    if !(0.0..=1.0).contains(&p) {
-                        return Err(err(field, format!("a probability in [0, 1], got {p}")));
-                    }
-                    unilateral = Some(p);
-                }
+                "unilateral" => unilateral = Some(probability(value, field)?),
+                "affected" => affected = Some(probability(value, field)?),
                 "insole" => d.insole = Some(range(value, field, anatomy::footwear::INSOLE_RANGE)?),
                 _ => *muscles = names(value, field)?,
             }
             Ok(())
         },
     )?;
-    if unilateral.is_some() && !per_muscle {
-        return Err(err(
-            "domain.unilateral",
-            "needs \"per_muscle\": true (a side is a muscle's, not a unit's)",
-        ));
+    for (key, given) in [("unilateral", unilateral), ("affected", affected)] {
+        if given.is_some() && !per_muscle {
+            return Err(err(
+                &format!("domain.{key}"),
+                "needs \"per_muscle\": true (it draws per muscle, not per unit)",
+            ));
+        }
     }
-    c.per_muscle = per_muscle.then_some(unilateral.unwrap_or(0.0));
+    c.per_muscle = per_muscle.then_some(PerMuscleDraw {
+        unilateral: unilateral.unwrap_or(0.0),
+        affected: affected.unwrap_or(1.0),
+    });
     Ok(())
+}
+
+fn probability(v: &Value, field: &str) -> Result<f64, BatchConfigError> {
+    let p = number(v, field)?;
+    if !(0.0..=1.0).contains(&p) {
+        return Err(err(field, format!("a probability in [0, 1], got {p}")));
+    }
+    Ok(p)
 }
 
 fn sampling(v: &Value) -> Result<SamplingConfig, BatchConfigError> {
@@ -547,10 +566,16 @@ mod tests {
             .to_string();
         assert!(e.contains("`actuaton`") && e.contains("unknown key"), "{e}");
         let c = BatchConfig::from_json(
-            r#"{"domain": {"muscles": ["L_Soleus"], "per_muscle": true, "unilateral": 0.25, "insole": [0.0, 0.05]}}"#,
+            r#"{"domain": {"muscles": ["L_Soleus"], "per_muscle": true, "unilateral": 0.25, "affected": 0.5, "insole": [0.0, 0.05]}}"#,
         )
         .unwrap();
-        assert_eq!(c.per_muscle, Some(0.25));
+        assert_eq!(
+            c.per_muscle,
+            Some(PerMuscleDraw {
+                unilateral: 0.25,
+                affected: 0.5
+            })
+        );
         assert_eq!(c.domain.insole, Some(Range { lo: 0.0, hi: 0.05 }));
         let e = BatchConfig::from_json(r#"{"domain": {"unilateral": 0.5}}"#)
             .unwrap_err()
@@ -559,6 +584,10 @@ mod tests {
             e.contains("`domain.unilateral`") && e.contains("per_muscle"),
             "{e}"
         );
+        let e = BatchConfig::from_json(r#"{"domain": {"affected": 0.5}}"#)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("`domain.affected`"), "{e}");
         let e = BatchConfig::from_json(r#"{"domain": {"per_muscle": true, "unilateral": 2}}"#)
             .unwrap_err()
             .to_string();
