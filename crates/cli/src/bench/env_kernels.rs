@@ -90,11 +90,15 @@ pub fn kernels(
                muscles: Option<muscle_sim::MuscleModel>|
      -> Result<Box<dyn Kernel>, String> {
         let n = muscles.as_ref().map_or(0, |m| m.len());
-        let cfg = EnvConfig {
+        let mut cfg = EnvConfig {
             actuation,
             pose_optimization: None,
             ..Default::default()
         };
+        // The model file's soles, as every run of the model has them (`Env::with_anatomy`).
+        if let Some(contact) = a.ground_contact {
+            cfg.step.contact = contact;
+        }
         let mut env = Env::new(a.skeleton.clone(), muscles, cfg, Domain::gait_only())
             .map_err(|e| e.to_string())?;
         env.reset(Conditions::healthy(n), 0.1)
