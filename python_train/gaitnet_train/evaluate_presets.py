@@ -1,8 +1,9 @@
 """Judges a policy on the pathology presets (paper §6.1) as users see it:
 ``gaitnet simulate --preset NAME`` from start phases 0.0, 0.1, ..., then one
-table: how many runs walked the whole time, the shortest time up, and the
+table: how many runs walked the whole time, the shortest time up, the
 report's clinical signatures of the run from phase 0.1 (the ones each
-preset is known by, left / right, with the healthy norm's mean beside them).
+preset is known by, left / right, with the healthy norm's mean beside them)
+and whether the preset's published signature (``CRITERIA``) shows.
 
     gaitnet-evaluate-presets --policy assets/policies/gaitnet/csn.json [--coordinator network]
         [--presets foot_drop,equinus] [--phases 10] [--seconds 10] [--json out.json]
@@ -29,6 +30,67 @@ PRESETS = {
     "leg_length_4cm": ["stance"],
     "leg_length_8cm": ["stance"],
     "leg_length_8cm_insole": ["stance"],
+}
+
+
+def values(run, name):
+    """The (left, right) values of signature ``name`` in the run's report, or None."""
+    by = {(s["name"], s["side"]): s["value"] for s in run.get("signatures", [])}
+    left, right = by.get((name, "left")), by.get((name, "right"))
+    return None if left is None or right is None else (left, right)
+
+
+def first_strike(run):
+    """Per side, the part of the foot that struck first most often (heel, midfoot, forefoot), or None."""
+    strike = run.get("foot_strike")
+    if not strike:
+        return None
+    return [max(("heel", "midfoot", "forefoot"), key=lambda part: f.get(part, 0)) for f in strike]
+
+
+def stance_long_minus_short(run):
+    """Stance % of the long (right) leg minus the short (left) one's: the presets shorten the left leg."""
+    s = values(run, "stance")
+    return None if s is None else s[1] - s[0]
+
+
+def _either(v, test):
+    return v is not None and (test(v[0]) or test(v[1]))
+
+
+def _both(v, test):
+    return v is not None and test(v[0]) and test(v[1])
+
+
+#: The published signature of each preset, as a test on the phase-0.1 run (and the healthy run
+#: for the criteria relative to healthy) and the text of the criterion with its source. Values are
+#: the literature's and are not fitted to the model.
+CRITERIA = {
+    "foot_drop": ("mean ankle over 0-10 % < -5.8° or mid-swing ankle < -5.8° (patients -10.4 ± 5.7°, controls -2.4 ± 1.5°)",
+                  lambda r, h: _either(values(r, "mean_ankle_dorsiflexion_0_10"), lambda x: x < -5.8)
+                  or _either(values(r, "mid_swing_ankle_dorsiflexion"), lambda x: x < -5.8)),
+    "equinus": ("peak stance dorsiflexion < 0° and the forefoot strikes first",
+                lambda r, h: _either(values(r, "peak_stance_dorsiflexion"), lambda x: x < 0.0)
+                and "forefoot" in (first_strike(r) or [])),
+    "lumbar_hyperlordosis": ("max anterior pelvic tilt ≥ healthy + 5° and peak stance hip extension ≤ healthy - 5° (Choi et al. 2011)",
+                             lambda r, h: None not in (values(r, "max_anterior_pelvic_tilt"), values(h, "max_anterior_pelvic_tilt"))
+                             and max(values(r, "max_anterior_pelvic_tilt")) >= max(values(h, "max_anterior_pelvic_tilt")) + 5.0
+                             and None not in (values(r, "peak_stance_hip_extension"), values(h, "peak_stance_hip_extension"))
+                             and min(values(r, "peak_stance_hip_extension")) <= min(values(h, "peak_stance_hip_extension")) - 5.0),
+    "stiff_knee": ("peak swing knee flexion < 40° (Chantraine et al. 2022)",
+                   lambda r, h: _either(values(r, "peak_swing_knee_flexion"), lambda x: x < 40.0)),
+    "crouch": ("knee flexion > 19° throughout stance",
+               lambda r, h: _either(values(r, "min_stance_knee_flexion"), lambda x: x > 19.0)),
+    "trendelenburg": ("pelvic obliquity range > 12.4° (the drop side and the trunk's lean side are not checked here)",
+                      lambda r, h: _either(values(r, "pelvic_obliquity_range"), lambda x: x > 12.4)),
+    "waddling": ("trunk lateral lean range (lab) > 6.1° on both sides (healthy 3.3 ± 1.4°, Chung et al. 2010)",
+                 lambda r, h: _both(values(r, "trunk_lateral_lean_range"), lambda x: x > 6.1)),
+    "leg_length_4cm": ("the long leg's stance is longer",
+                       lambda r, h: (stance_long_minus_short(r) or 0.0) > 0.0),
+    "leg_length_8cm": ("the long leg's stance is longer by 5-20 % of the cycle",
+                       lambda r, h: 5.0 <= (stance_long_minus_short(r) or 0.0) <= 20.0),
+    "leg_length_8cm_insole": ("stance difference < 3 % of the cycle",
+                              lambda r, h: stance_long_minus_short(r) is not None and abs(stance_long_minus_short(r)) < 3.0),
 }
 
 
@@ -66,14 +128,19 @@ def main():
     if unknown:
         sys.exit(f"--presets: unknown {unknown} (known: {', '.join(PRESETS)})")
     table = []
-    print(f"preset                  walked  shortest up  signatures from phase 0.1")
+    healthy = run_phase(a, 0.1, Path(a.out) / "healthy_0.1", ["--preset", "healthy"])
+    print("preset                  walked  shortest up  signature  signatures from phase 0.1")
     for name in names:
         runs = [run_phase(a, p / a.phases, Path(a.out) / name / f"phase_{p}", ["--preset", name]) for p in range(a.phases)]
         walked = sum(1 for r in runs if r.get("ended_by") == "horizon")
         shortest = min((r.get("simulated_s", 0.0) for r in runs), default=0.0)
-        at_01 = next((r for r in runs if abs(r["phase"] - 0.1) < 1e-9), runs[0])
-        print(f"{name:22s}  {walked:2d}/{len(runs):<3d}  {shortest:7.2f} s    {signature_text(at_01, PRESETS[name])}", flush=True)
-        table.append({"preset": name, "walked": walked, "phases": len(runs), "runs": runs})
+        at_01 = next((r for r in runs if abs(r["phase"] - 0.1) < 1e-9), None) or run_phase(a, 0.1, Path(a.out) / name / "phase_0.1", ["--preset", name])
+        criterion = CRITERIA.get(name)
+        shows = None if criterion is None or at_01.get("ended_by") != "horizon" else bool(criterion[1](at_01, healthy))
+        mark = {None: "-", True: "shows", False: "absent"}[shows]
+        print(f"{name:22s}  {walked:2d}/{len(runs):<3d}  {shortest:7.2f} s    {mark:9s}  {signature_text(at_01, PRESETS[name])}", flush=True)
+        table.append({"preset": name, "walked": walked, "phases": len(runs), "signature": criterion[0] if criterion else None,
+                      "signature_shows": shows, "at_phase_0.1": at_01, "runs": runs})
     if a.json:
         Path(a.json).write_text(json.dumps({"presets": table}, indent=2) + "\n")
 
