@@ -195,7 +195,9 @@ fn fit(x: &[f64], lengths: &[f64], fallback_l_opt: f64) -> (f64, f64) {
 /// Gauss–Newton refinement of `(l_opt, l_s)` on `law`'s fibre length at full
 /// activation against `targets` at path lengths `lengths` (module docs): at
 /// most [`REFINEMENT_STEPS`] steps, none where the start already matches to
-/// 1e-12 l_opt (the unscaled body, an insole). The data can leave a valley
+/// 1e-12 l_opt (the unscaled body, an insole); each step costs three
+/// evaluations of the fibre lengths at the poses (the Jacobian by forward
+/// differences of 1e-6 l_opt, and the step's cost). The data can leave a valley
 /// in which l_opt and l_s trade off with no change of the fit (a unit of
 /// small excursion), so a weak pull toward the start,
 /// `1e-8 · n · |Δp|² / l_opt²` (n poses; 1e-14 of the error for a change of
@@ -219,30 +221,30 @@ fn refine(
     };
     let mu = 1e-8 * lengths.len() as f64 / (start.0 * start.0);
     let pull = |p: (f64, f64)| mu * ((p.0 - start.0).powi(2) + (p.1 - start.1).powi(2));
-    let cost = |p: (f64, f64)| {
-        fibres(p)
-            .iter()
+    let cost = |p: (f64, f64), at: &[f64]| {
+        at.iter()
             .zip(targets)
             .map(|(f, t)| (f - t).powi(2))
             .sum::<f64>()
             + pull(p)
     };
-    let (mut p, mut best) = (start, cost(start));
+    let mut p = start;
+    let mut at = fibres(p);
+    let mut best = cost(p, &at);
     if best <= 1e-24 * lengths.len() as f64 {
         return start;
     }
     for _ in 0..REFINEMENT_STEPS {
         let h = 1e-6 * p.0;
-        // Normal equations of the linearised residuals (central differences) and the pull.
+        // Normal equations of the linearised residuals (forward differences from the
+        // fibre lengths at p, which the last step's cost evaluated) and the pull.
         let (mut a, mut b, mut c, mut g0, mut g1) =
             (mu, 0.0, mu, mu * (p.0 - start.0), mu * (p.1 - start.1));
-        let at = fibres(p);
-        let (up0, down0) = (fibres((p.0 + h, p.1)), fibres((p.0 - h, p.1)));
-        let (up1, down1) = (fibres((p.0, p.1 + h)), fibres((p.0, p.1 - h)));
+        let (up0, up1) = (fibres((p.0 + h, p.1)), fibres((p.0, p.1 + h)));
         for (k, t) in targets.iter().enumerate() {
             let r = at[k] - t;
-            let j0 = (up0[k] - down0[k]) / (2.0 * h);
-            let j1 = (up1[k] - down1[k]) / (2.0 * h);
+            let j0 = (up0[k] - at[k]) / h;
+            let j1 = (up1[k] - at[k]) / h;
             (a, b, c, g0, g1) = (
                 a + j0 * j0,
                 b + j0 * j1,
@@ -254,12 +256,16 @@ fn refine(
         let det = a * c - b * b;
         let step = (-(c * g0 - b * g1) / det, -(a * g1 - b * g0) / det);
         let next = (p.0 + step.0, (p.1 + step.1).max(0.0));
-        let next_cost = cost(next);
-        // A gain below 1e-9 of the sum is rounding: stop there.
-        if !(next.0 > 0.0 && next_cost < best * (1.0 - 1e-9)) {
+        if !(next.0 > 0.0) {
             break;
         }
-        (p, best) = (next, next_cost);
+        let next_at = fibres(next);
+        let next_cost = cost(next, &next_at);
+        // A gain below 1e-9 of the sum is rounding: stop there.
+        if !(next_cost < best * (1.0 - 1e-9)) {
+            break;
+        }
+        (p, at, best) = (next, next_at, next_cost);
     }
     p
 }
