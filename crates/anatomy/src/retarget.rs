@@ -256,16 +256,16 @@ fn refine(
         let det = a * c - b * b;
         let step = (-(c * g0 - b * g1) / det, -(a * g1 - b * g0) / det);
         let next = (p.0 + step.0, (p.1 + step.1).max(0.0));
-        if !(next.0 > 0.0) {
-            break;
+        if next.0 > 0.0 {
+            let next_at = fibres(next);
+            let next_cost = cost(next, &next_at);
+            // A gain below 1e-9 of the sum is rounding: stop there.
+            if next_cost < best * (1.0 - 1e-9) {
+                (p, at, best) = (next, next_at, next_cost);
+                continue;
+            }
         }
-        let next_at = fibres(next);
-        let next_cost = cost(next, &next_at);
-        // A gain below 1e-9 of the sum is rounding: stop there.
-        if !(next_cost < best * (1.0 - 1e-9)) {
-            break;
-        }
-        (p, at, best) = (next, next_at, next_cost);
+        break;
     }
     p
 }
