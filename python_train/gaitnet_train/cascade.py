@@ -12,7 +12,12 @@ of networks trained before, e.g. the shipped base, which the next network
 freezes as it is. The base network (no children) trains alone; every other network trains with the networks
 before it frozen in the environment (their exported manifest), its action
 overlaid per Eq. 13 with its own β; its export appends it to the manifest,
-which the next network freezes in turn. The last manifest is the cascade."""
+which the next network freezes in turn. The last manifest is the cascade.
+
+``--torque-pretrain`` trains a network in torque mode first (its frozen
+networks drive stable PD whose torques are clipped to the muscles'
+capacity under the drawn conditions), several times faster than muscle
+mode; the muscle-mode run of the same network then starts from it."""
 import argparse
 import copy
 import fnmatch
@@ -81,6 +86,22 @@ def level_configs(cascade_path, out):
     return levels
 
 
+def with_pretraining(cfg, run_dir, torque_pretrain):
+    """The config and run folder of a network's run: with ``torque_pretrain`` its
+    torque-mode pretraining (``<name>_torque``, no muscle network); otherwise the
+    muscle-mode run, which starts from the pretraining's checkpoint where one
+    exists and the config names no other start."""
+    pretrain_dir = run_dir.with_name(run_dir.name + "_torque")
+    if torque_pretrain:
+        cfg = merge(cfg, {"env": {"actuation": "torques"}})
+        cfg["muscle_net"] = None
+        return cfg, pretrain_dir
+    start = pretrain_dir / "checkpoint.pt"
+    if start.exists() and not cfg.get("init_from"):
+        cfg = dict(cfg, init_from=str(start))
+    return cfg, run_dir
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--config", required=True, help="cascade config (JSON)")
@@ -88,10 +109,13 @@ def main(argv=None):
     ap.add_argument("--only", help="train only this network (the ones before it must have been exported)")
     ap.add_argument("--resume", action="store_true", help="continue each run from its checkpoint")
     ap.add_argument("--minutes", type=float, help="wall-time limit per network")
+    ap.add_argument("--torque-pretrain", action="store_true",
+                    help="train in torque mode (stable PD clipped to the muscles' capacity, several times faster) into <out>/<name>_torque")
     a = ap.parse_args(argv)
     for name, cfg, run_dir in level_configs(a.config, a.out):
         if a.only and name != a.only:
             continue
+        cfg, run_dir = with_pretraining(cfg, run_dir, a.torque_pretrain)
         trainer = train.run(cfg, run_dir, resume=a.resume, minutes=a.minutes)
         print(f"{name}: wrote {trainer.export()}")
     return 0

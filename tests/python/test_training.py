@@ -162,6 +162,19 @@ def test_the_shipped_cascade_config_trains_its_children_over_the_shipped_base():
         assert any(m.startswith("L_") for m in d["muscles"]) and any(m.startswith("R_") for m in d["muscles"])
 
 
+def test_torque_pretraining_runs_beside_and_starts_the_muscle_run(tmp_path):
+    cfg = train.load_config_dict({"env": {"actuation": "muscles"}, "muscle_net": {"every_qp": 4}})
+    pre, pre_dir = cascade_configs.with_pretraining(cfg, tmp_path / "knee_ankle", True)
+    assert pre_dir == tmp_path / "knee_ankle_torque"
+    assert pre["env"]["actuation"] == "torques" and pre["muscle_net"] is None and cfg["env"]["actuation"] == "muscles"
+    muscle, muscle_dir = cascade_configs.with_pretraining(cfg, tmp_path / "knee_ankle", False)
+    assert muscle_dir == tmp_path / "knee_ankle" and muscle["init_from"] is None
+    pre_dir.mkdir()
+    (pre_dir / "checkpoint.pt").write_bytes(b"")
+    muscle, _ = cascade_configs.with_pretraining(cfg, tmp_path / "knee_ankle", False)
+    assert muscle["init_from"] == str(pre_dir / "checkpoint.pt")
+
+
 def test_a_zero_output_child_starts_as_its_parents(tmp_path):
     cfg = tiny_config(policy={"widths": [16], "log_std": 0.0, "zero_output": True})
     trainer = train.Trainer(train.load_config_dict(cfg), tmp_path)
