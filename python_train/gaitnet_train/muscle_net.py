@@ -15,6 +15,9 @@ from torch import nn
 from .networks import ObsNormalizer, mlp
 
 FIELDS = ("jc_packed", "passive", "tau_des", "activations")
+#: What a cascade child's muscle network is trained beside (``VecEnv`` records them under a
+#: cascade): its node's confidence and the frozen nodes' summed pre-sigmoid outputs.
+RESIDUAL_FIELDS = ("alpha", "frozen_logits")
 
 
 class MuscleNet(nn.Module):
@@ -30,8 +33,12 @@ class MuscleNet(nn.Module):
     def features(jc, passive, tau_des):
         return torch.cat([jc, passive, tau_des], dim=-1)
 
+    def logits(self, jc, passive, tau_des):
+        """The pre-sigmoid outputs (what the exported graph gives)."""
+        return self.net(self.normalizer(self.features(jc, passive, tau_des)))
+
     def forward(self, jc, passive, tau_des):
-        return torch.sigmoid(self.net(self.normalizer(self.features(jc, passive, tau_des))))
+        return torch.sigmoid(self.logits(jc, passive, tau_des))
 
 
 class CoordinationMirror:
@@ -93,6 +100,10 @@ def torque(jc, passive, activations, units, dofs):
 class MuscleTrainer:
     """Fits a ``MuscleNet`` to a bounded buffer of recorded QP solutions
     (with ``mirror``, a ``CoordinationMirror``, and of their mirror images).
+    With ``residual`` the network is a cascade child's: its activations are
+    ``sigmoid(frozen_logits + alpha · z)`` of its pre-sigmoid output ``z``,
+    the frozen networks' summed logits and its confidence recorded with each
+    problem (``RESIDUAL_FIELDS``), as the runtime composes them.
 
     The buffer is not part of ``state_dict`` (one iteration's problems are
     tens of MB): with ``capacity`` at most the problems one iteration
@@ -101,13 +112,17 @@ class MuscleTrainer:
     resumed run has lost. A resumed muscle network therefore differs from an
     uninterrupted one (the policy, trained on the exact QP, does not)."""
 
-    def __init__(self, pattern, n_dofs, n_units, lr=1e-4, capacity=20000, torque_weight=1.0, torque_scale=10.0, minibatch=128, mirror=None):
+    def __init__(self, pattern, n_dofs, n_units, lr=1e-4, capacity=20000, torque_weight=1.0, torque_scale=10.0, minibatch=128, mirror=None,
+                 residual=False):
+        if residual and mirror is not None:
+            raise ValueError("a cascade child's muscle network (residual) cannot fit mirrored problems: the frozen networks' outputs on them were not recorded")
         self.units, self.dofs = (torch.as_tensor(p, dtype=torch.long) for p in pattern)
-        self.mirror = mirror
+        self.mirror, self.residual = mirror, residual
+        self.fields = FIELDS + (RESIDUAL_FIELDS if residual else ())
         self.net = MuscleNet(len(self.units), n_dofs, n_units)
         self.optimizer = torch.optim.Adam(self.net.parameters(), lr=lr)
         self.capacity, self.torque_weight, self.torque_scale, self.minibatch = capacity, torque_weight, torque_scale, minibatch
-        self.buffer = {k: np.zeros((0, 0), np.float32) for k in FIELDS}
+        self.buffer = {k: np.zeros((0, 0), np.float32) for k in self.fields}
         self.fits = 0
 
     def with_mirrors(self, samples):
@@ -118,7 +133,10 @@ class MuscleTrainer:
         """Appends recorded samples (dict of arrays, ``FIELDS``) and, with a
         ``mirror``, their mirrors, dropping the oldest beyond capacity."""
         samples = self.with_mirrors(samples)
-        for k in FIELDS:
+        missing = [k for k in self.fields if k not in samples]
+        if missing:
+            raise ValueError(f"coordination samples lack {missing}: a cascade child's muscle network needs the frozen networks' outputs (a manifest with muscle networks)")
+        for k in self.fields:
             new = np.asarray(samples[k], np.float32)
             old = self.buffer[k] if self.buffer[k].size else np.zeros((0, new.shape[1]), np.float32)
             self.buffer[k] = np.concatenate([old, new])[-self.capacity:]
@@ -131,14 +149,23 @@ class MuscleTrainer:
     def __len__(self):
         return self.buffer["activations"].shape[0]
 
-    def loss(self, jc, passive, tau_des, target):
-        a = self.net(jc, passive, tau_des)
-        act = (a - target).square().mean()
-        tq = ((torque(jc, passive, a, self.units, self.dofs) - tau_des) / self.torque_scale).square().mean()
+    def activations(self, t):
+        """The activations the network gives on the problems of ``t`` (tensors by field): alone,
+        or as a cascade child, ``sigmoid(frozen_logits + alpha · its pre-sigmoid output)``."""
+        jc, passive, tau_des = t["jc_packed"], t["passive"], t["tau_des"]
+        if self.residual:
+            return torch.sigmoid(t["frozen_logits"] + t["alpha"] * self.net.logits(jc, passive, tau_des))
+        return self.net(jc, passive, tau_des)
+
+    def loss(self, t):
+        """Activation MSE against the QP plus the weighted, scaled torque error, on ``t``."""
+        a = self.activations(t)
+        act = (a - t["activations"]).square().mean()
+        tq = ((torque(t["jc_packed"], t["passive"], a, self.units, self.dofs) - t["tau_des"]) / self.torque_scale).square().mean()
         return act + self.torque_weight * tq
 
     def _adam_step(self, t, i):
-        loss = self.loss(t["jc_packed"][i], t["passive"][i], t["tau_des"][i], t["activations"][i])
+        loss = self.loss({k: v[i] for k, v in t.items()})
         self.optimizer.zero_grad()
         loss.backward()
         self.optimizer.step()
@@ -167,8 +194,9 @@ class MuscleTrainer:
     def accuracy(self, samples):
         """Against the exact QP on ``samples``: mean and max absolute activation
         error, the network's torque residual RMS and the QP's, N·m."""
-        jc, passive, tau_des, target = (torch.as_tensor(np.asarray(samples[k], np.float32)) for k in FIELDS)
-        a = self.net(jc, passive, tau_des)
+        t = {k: torch.as_tensor(np.asarray(samples[k], np.float32)) for k in self.fields}
+        jc, passive, tau_des, target = (t[k] for k in FIELDS)
+        a = self.activations(t)
         err = (a - target).abs()
         rms = lambda x: float(x.square().mean().sqrt())
         return {

@@ -126,8 +126,12 @@ class Trainer:
         if m:
             env_cfg["record_coordination"] = m["every_qp"]
             probe = gaitnet.VecEnv(1, dict(env_cfg, threads=1))
+            # A cascade child's muscle network adds to the frozen networks' (paper §5).
+            residual = bool(env_cfg.get("cascade"))
             self.muscle = MuscleTrainer(probe.coordination_pattern, probe.n_actuated, len(probe.muscle_names), lr=m.get("lr", 1e-4), capacity=m.get("capacity", 20000),
-                                        mirror=CoordinationMirror.of(probe) if m.get("mirror", False) else None)
+                                        mirror=CoordinationMirror.of(probe) if m.get("mirror", False) else None, residual=residual)
+            if residual and m.get("coordinator", "qp") == "network":
+                raise ValueError("config field `muscle_net.coordinator`: a cascade child's muscle network trains beside the exact QP (\"qp\"); the environments cannot compose it with the frozen networks yet")
             if m.get("coordinator", "qp") not in ("qp", "network"):
                 raise ValueError(f"config field `muscle_net.coordinator`: expected \"qp\" or \"network\", got {m['coordinator']!r}")
         self.network_coordinator = bool(m) and m.get("coordinator", "qp") == "network"

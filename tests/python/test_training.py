@@ -107,6 +107,43 @@ def test_the_mirror_of_a_coordination_problem_is_the_mirrored_states_problem():
     assert augmented["activations"].shape == (2, len(muscles.names))
 
 
+def test_a_cascade_child_muscle_network_adds_to_the_frozen_ones(tmp_path):
+    """Under a cascade with muscle networks, recorded problems carry the child's alpha and the frozen
+    networks' summed logits, as the runtime composes them; the child's network fits on top of them."""
+    muscle_cfg = {"actuation": "muscles", "horizon": 0.5, "pose_optimization": False, "threads": 2}
+    base_env = gaitnet.VecEnv(1, muscle_cfg)
+    torch.manual_seed(4)
+    export.export_policy(Policy(base_env.obs_dim, base_env.action_dim, (32,)), tmp_path / "base.onnx")
+    base_muscle = MuscleTrainer(base_env.coordination_pattern, base_env.n_actuated, len(base_env.muscle_names)).net
+    export.export_muscle_net(base_muscle, tmp_path / "base.muscle.onnx")
+    export.write_manifest(tmp_path / "csn.json", [{"name": "base", "policy": "base.onnx", "muscle": "base.muscle.onnx", "children": [], "muscles": []}])
+    muscles = [f"{s}_{m}" for s in "LR" for m in ("soleus_1", "soleus_2", "soleus_3", "gastrocnemius_medial_1", "gastrocnemius_lateral_1")]
+    fixed = {"weakness": {m: 0.2 for m in muscles}}
+    cfg = dict(muscle_cfg, domain={"muscles": muscles}, sampling={"fixed": fixed}, record_coordination=4,
+               cascade={"manifest": str(tmp_path / "csn.json"), "children": ["base"]})
+    env = gaitnet.VecEnv(2, cfg)
+    env.reset(0)
+    alphas = []
+    for _ in range(2):
+        *_, info = env.step(np.zeros((2, env.action_dim), np.float32))
+        alphas.append(info["alpha"])
+    samples = env.coordination_samples()
+    assert samples["frozen_logits"].shape == samples["activations"].shape and samples["alpha"].shape == (samples["activations"].shape[0], 1)
+    assert set(np.round(samples["alpha"].ravel(), 9)) <= set(np.round(np.concatenate(alphas), 9))
+    t = {k: torch.as_tensor(np.asarray(samples[k], np.float32)) for k in ("jc_packed", "passive", "tau_des")}
+    with torch.no_grad():
+        want = base_muscle.logits(t["jc_packed"], t["passive"], t["tau_des"]).numpy()
+    assert np.abs(samples["frozen_logits"] - want).max() < 1e-3 * max(1.0, np.abs(want).max())
+    child = MuscleTrainer(env.coordination_pattern, env.n_actuated, len(env.muscle_names), lr=1e-3, minibatch=16, residual=True)
+    child.add(samples)
+    before = child.accuracy(samples)["activation_error_mean"]
+    child.fit(60, np.random.default_rng(0))
+    assert child.accuracy(samples)["activation_error_mean"] < before
+    with pytest.raises(ValueError, match="frozen networks"):
+        MuscleTrainer(env.coordination_pattern, env.n_actuated, len(env.muscle_names), residual=True).add(
+            {k: v for k, v in samples.items() if k != "frozen_logits"})
+
+
 def test_export_runs_in_the_rust_runtime_equal_to_torch(tmp_path, policy_on_env_states):
     env = gaitnet.VecEnv(3, TORQUE)
     policy, states = policy_on_env_states(env, 1, 2, 3)

@@ -123,7 +123,7 @@ pub struct Csn {
     pool: Option<rayon::ThreadPool>,
 }
 
-fn sigmoid(x: f64) -> f64 {
+pub(crate) fn sigmoid(x: f64) -> f64 {
     1.0 / (1.0 + (-x).exp())
 }
 
@@ -299,9 +299,17 @@ fn evaluate_all(
 
 /// Composes muscle-network outputs: `sigmoid(Σ α_n z_n)` of the pre-sigmoid outputs `z_n`.
 pub fn compose_activations(pre_sigmoid: &[Vec<f64>], alpha: &[f64]) -> Vec<f64> {
+    compose_logits(pre_sigmoid, alpha)
+        .into_iter()
+        .map(sigmoid)
+        .collect()
+}
+
+/// The summed pre-sigmoid outputs `Σ α_n z_n` of muscle networks, one per unit.
+pub fn compose_logits(pre_sigmoid: &[Vec<f64>], alpha: &[f64]) -> Vec<f64> {
     let m = pre_sigmoid.first().map_or(0, Vec::len);
     (0..m)
-        .map(|k| sigmoid(pre_sigmoid.iter().zip(alpha).map(|(z, a)| a * z[k]).sum()))
+        .map(|k| pre_sigmoid.iter().zip(alpha).map(|(z, a)| a * z[k]).sum())
         .collect()
 }
 

@@ -19,7 +19,7 @@
 //! ([`crate::csn::compose_activations`]). Until a decision sets α
 //! ([`MuscleNetworks::set_alpha`]) the base network acts alone (α = 1, 0, …).
 
-use crate::csn::{Network, compose_activations};
+use crate::csn::{Network, compose_logits, sigmoid};
 use crate::onnx::{OnnxError, OnnxNetwork};
 use muscle_sim::{Coordination, MuscleModel};
 use std::path::Path;
@@ -185,6 +185,14 @@ impl MuscleNetworks {
 
     /// Activations in (0, 1) for the packed input `x` ([`pack_input`]) into `out` (one per unit).
     pub fn evaluate_packed(&mut self, x: &[f64], out: &mut [f64]) -> Result<(), MuscleNetError> {
+        self.logits_packed(x, out)?;
+        out.iter_mut().for_each(|z| *z = sigmoid(*z));
+        Ok(())
+    }
+
+    /// The composed pre-sigmoid outputs `Σ α_n z_n` for the packed input `x`
+    /// into `out` (one per unit): what a network trained on top of these adds to.
+    pub fn logits_packed(&mut self, x: &[f64], out: &mut [f64]) -> Result<(), MuscleNetError> {
         if out.len() != self.output_dim() {
             return Err(MuscleNetError::Activations {
                 asked: out.len(),
@@ -199,7 +207,7 @@ impl MuscleNetworks {
                 net.forward(x).map_err(MuscleNetError::Network)?
             };
         }
-        out.copy_from_slice(&compose_activations(&self.pre, &self.alpha));
+        out.copy_from_slice(&compose_logits(&self.pre, &self.alpha));
         Ok(())
     }
 

@@ -52,6 +52,24 @@ struct Cascade {
     csn: Csn,
     domains: Vec<Domain>,
     supplied: Arc<Mutex<Vec<f64>>>,
+    /// The frozen nodes' muscle networks, when the manifest lists them and
+    /// coordination problems are recorded: what the trained node's muscle
+    /// network adds to ([`RecordedProblem::frozen_logits`]).
+    frozen_muscles: Option<MuscleNetworks>,
+}
+
+/// A recorded coordination problem with what a muscle network trained on it
+/// composes with: in a cascade the trained node's network adds `alpha` times
+/// its pre-sigmoid output to `frozen_logits` (paper §5, logit sums).
+#[derive(Clone, Debug, PartialEq)]
+pub struct RecordedProblem {
+    /// The problem and the exact QP's solution.
+    pub sample: csn_runtime::CoordinationSample,
+    /// Confidence α of the trained node in the problem's control step (1 without a cascade).
+    pub alpha: f64,
+    /// `Σ α_n z_n` of the frozen nodes' muscle networks on the problem, one
+    /// per unit (empty without a cascade or when its networks list none).
+    pub frozen_logits: Vec<f64>,
 }
 
 /// One environment and its bookkeeping.
@@ -59,6 +77,8 @@ struct Slot {
     env: Env,
     rng: SplitMix64,
     cascade: Option<Cascade>,
+    /// Problems recorded under a cascade, stamped with their control step's confidences.
+    recorded: Vec<RecordedProblem>,
     episode_return: f64,
     episode_length: u64,
 }
@@ -208,6 +228,20 @@ fn muscle_network(path: &Path, muscles: &MuscleModel) -> Result<MuscleNetworks, 
     MuscleNetworks::new(vec![Box::new(net)]).map_err(|e| BatchError::MuscleNetwork(e.to_string()))
 }
 
+/// `Σ α_n z_n` of the frozen muscle networks `nets` (confidences `alpha`) on a recorded problem.
+fn frozen_logits(
+    nets: &mut MuscleNetworks,
+    alpha: &[f64],
+    s: &csn_runtime::CoordinationSample,
+) -> Result<Vec<f64>, csn_runtime::muscle_net::MuscleNetError> {
+    nets.set_alpha(alpha)?;
+    let mut x = Vec::with_capacity(nets.input_dim());
+    csn_runtime::muscle_net::pack_input(&s.jc_packed, &s.passive, &s.tau_des, &mut x);
+    let mut out = vec![0.0; nets.output_dim()];
+    nets.logits_packed(&x, &mut out)?;
+    Ok(out)
+}
+
 fn write_row(dst: &mut [f32], src: &[f64]) {
     for (d, s) in dst.iter_mut().zip(src) {
         *d = *s as f32;
@@ -311,14 +345,21 @@ impl EnvBatch {
                     let cascade = match &config.cascade {
                         None => None,
                         Some(c) => Some(
-                            Self::cascade(&env, c, &domain, &anatomy.muscles)
-                                .map_err(|e| env_err(i, e))?,
+                            Self::cascade(
+                                &env,
+                                c,
+                                &domain,
+                                &anatomy.muscles,
+                                config.record_coordination > 0,
+                            )
+                            .map_err(|e| env_err(i, e))?,
                         ),
                     };
                     Ok(Slot {
                         env,
                         rng: SplitMix64::new(0),
                         cascade,
+                        recorded: Vec::new(),
                         episode_return: 0.0,
                         episode_length: 0,
                     })
@@ -349,18 +390,25 @@ impl EnvBatch {
         })
     }
 
-    /// The frozen networks of the manifest plus the trained node subsuming `children`.
+    /// The frozen networks of the manifest plus the trained node subsuming
+    /// `children`; with `recording`, the frozen muscle networks the manifest lists.
     fn cascade(
         env: &Env,
         c: &crate::batch_config::CascadeConfig,
         domain: &Domain,
         muscles: &MuscleModel,
+        recording: bool,
     ) -> Result<Cascade, BatchError> {
+        let coordination = if recording {
+            csn_runtime::Coordination::NetworkWhereListed
+        } else {
+            csn_runtime::Coordination::ExactQp
+        };
         let controller = csn_runtime::Controller::load(
             &c.manifest,
             env.model(),
             Some(muscles),
-            csn_runtime::Coordination::ExactQp,
+            coordination,
             1,
         )?;
         let loaded = controller.cascade;
@@ -401,6 +449,7 @@ impl EnvBatch {
             csn,
             domains,
             supplied,
+            frozen_muscles: controller.muscle_networks,
         })
     }
 
@@ -565,10 +614,20 @@ impl EnvBatch {
     }
 
     /// The coordination problems recorded since the last call, environment by environment.
-    pub fn take_coordination_samples(&mut self) -> Vec<csn_runtime::CoordinationSample> {
+    pub fn take_coordination_samples(&mut self) -> Vec<RecordedProblem> {
         self.slots
             .iter_mut()
-            .flat_map(|s| s.env.take_coordination_samples())
+            .flat_map(|s| {
+                let mut out = std::mem::take(&mut s.recorded);
+                out.extend(s.env.take_coordination_samples().into_iter().map(|sample| {
+                    RecordedProblem {
+                        sample,
+                        alpha: 1.0,
+                        frozen_logits: Vec::new(),
+                    }
+                }));
+                out
+            })
             .collect()
     }
 }
@@ -597,7 +656,25 @@ impl Slot {
                     .lock()
                     .map_err(|_| EnvError::Input("supplied action lock poisoned".into()))? = action;
                 let (out, decision) = self.env.step_csn(&mut c.csn, &c.domains)?;
-                (out, decision.alpha.last().copied())
+                let alpha = decision.alpha.last().copied();
+                let frozen = &decision.alpha[..decision.alpha.len() - 1];
+                for sample in self.env.take_coordination_samples() {
+                    let frozen_logits = match &mut c.frozen_muscles {
+                        Some(nets) => frozen_logits(nets, frozen, &sample).map_err(|e| {
+                            EnvError::Policy(csn_runtime::CsnError::Evaluation {
+                                node: "frozen muscle networks".into(),
+                                message: e.to_string(),
+                            })
+                        })?,
+                        None => Vec::new(),
+                    };
+                    self.recorded.push(RecordedProblem {
+                        sample,
+                        alpha: alpha.unwrap_or(1.0),
+                        frozen_logits,
+                    });
+                }
+                (out, alpha)
             }
             None => (self.env.step(&action)?, None),
         };

@@ -52,7 +52,7 @@ pub struct PyVecEnv {
 /// One reward term of a step's info.
 type Term = fn(&StepInfo) -> f64;
 /// One array of a coordination sample.
-type SampleField = fn(&csn_runtime::CoordinationSample) -> &[f64];
+type SampleField = fn(&crate::batch::RecordedProblem) -> &[f64];
 
 /// What the getters report, fixed at construction.
 struct Meta {
@@ -382,7 +382,7 @@ impl PyVecEnv {
     /// ``tau_des`` (N, actuated DoFs) (N·m) and ``activations`` (N, units),
     /// the exact QP's solution.
     fn coordination_samples<'py>(&mut self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let samples = self.batch_mut().take_coordination_samples();
+        let recorded = self.batch_mut().take_coordination_samples();
         let (p, k, m) = (
             self.meta.pattern.len(),
             self.meta.n_actuated,
@@ -390,16 +390,31 @@ impl PyVecEnv {
         );
         let out = PyDict::new(py);
         let fields: [(&str, usize, SampleField); 4] = [
-            ("jc_packed", p, |s| &s.jc_packed),
-            ("passive", k, |s| &s.passive),
-            ("tau_des", k, |s| &s.tau_des),
-            ("activations", m, |s| &s.activations),
+            ("jc_packed", p, |r| &r.sample.jc_packed),
+            ("passive", k, |r| &r.sample.passive),
+            ("tau_des", k, |r| &r.sample.tau_des),
+            ("activations", m, |r| &r.sample.activations),
         ];
         for (name, cols, f) in fields {
-            let flat: Vec<f64> = samples.iter().flat_map(|s| f(s).iter().copied()).collect();
+            let flat: Vec<f64> = recorded.iter().flat_map(|r| f(r).iter().copied()).collect();
             out.set_item(
                 name,
-                PyArray1::from_vec(py, flat).reshape([samples.len(), cols])?,
+                PyArray1::from_vec(py, flat).reshape([recorded.len(), cols])?,
+            )?;
+        }
+        let alpha: Vec<f64> = recorded.iter().map(|r| r.alpha).collect();
+        out.set_item(
+            "alpha",
+            PyArray1::from_vec(py, alpha).reshape([recorded.len(), 1])?,
+        )?;
+        if !recorded.is_empty() && recorded.iter().all(|r| !r.frozen_logits.is_empty()) {
+            let flat: Vec<f64> = recorded
+                .iter()
+                .flat_map(|r| r.frozen_logits.iter().copied())
+                .collect();
+            out.set_item(
+                "frozen_logits",
+                PyArray1::from_vec(py, flat).reshape([recorded.len(), m])?,
             )?;
         }
         Ok(out)
