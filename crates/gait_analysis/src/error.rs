@@ -28,3 +28,12 @@ impl AnalysisError {
         }
     }
 }
+
+impl From<motion::storage::StorageError> for AnalysisError {
+    fn from(e: motion::storage::StorageError) -> AnalysisError {
+        AnalysisError::File {
+            file: e.file,
+            message: e.message,
+        }
+    }
+}

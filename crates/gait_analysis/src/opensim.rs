@@ -1,7 +1,8 @@
 //! OpenSim storage files: `.mot` (kinematics, angles in degrees) and
 //! `.sto` (activations, ground reaction forces), tab-separated with the
 //! OpenSim header (`name`, `version=1`, `nRows`, `nColumns`, `inDegrees`,
-//! `endheader`), and a reader for them.
+//! `endheader`). The format's reader and writer are `motion::storage`'s
+//! ([`read_storage`], [`Storage`], re-exported here).
 //!
 //! - [`kinematics_mot`]: the model's generalised coordinates, one column
 //!   per velocity DoF ([`Model::dof_name`]): root translation (m), root and
@@ -24,109 +25,10 @@ use crate::error::AnalysisError;
 use crate::feet::FootContact;
 use crate::trajectory::MuscleTracks;
 use glam::{DQuat, DVec3};
+use motion::storage::write_storage;
+pub use motion::storage::{Storage, StorageError, read_storage};
 use skeleton::{JointKind, Model};
 use std::fmt::Write as _;
-
-/// A parsed storage file.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Storage {
-    /// The first header line.
-    pub name: String,
-    /// Whether angles are in degrees (`inDegrees=yes`).
-    pub in_degrees: bool,
-    /// Column labels, `time` first.
-    pub columns: Vec<String>,
-    /// Rows of values.
-    pub rows: Vec<Vec<f64>>,
-}
-
-fn write_storage(name: &str, in_degrees: bool, columns: &[String], rows: &[Vec<f64>]) -> String {
-    let mut s = format!(
-        "{name}\nversion=1\nnRows={}\nnColumns={}\ninDegrees={}\nendheader\n",
-        rows.len(),
-        columns.len(),
-        if in_degrees { "yes" } else { "no" }
-    );
-    s.push_str(&columns.join("\t"));
-    s.push('\n');
-    for r in rows {
-        let cells: Vec<String> = r.iter().map(|v| format!("{v}")).collect();
-        s.push_str(&cells.join("\t"));
-        s.push('\n');
-    }
-    s
-}
-
-/// Parses `.mot`/`.sto` text; `file` names it in errors. Checks `nRows` and `nColumns`.
-pub fn read_storage(text: &str, file: &str) -> Result<Storage, AnalysisError> {
-    let mut lines = text.lines();
-    let name = lines
-        .next()
-        .ok_or_else(|| AnalysisError::file(file, "empty file"))?
-        .trim()
-        .to_string();
-    let (mut rows_n, mut cols_n, mut in_degrees) = (None, None, false);
-    for line in lines.by_ref() {
-        let line = line.trim();
-        if line == "endheader" {
-            break;
-        }
-        if let Some((k, v)) = line.split_once('=') {
-            let int = || {
-                v.trim().parse::<usize>().map_err(|_| {
-                    AnalysisError::file(file, format!("header {k}: '{v}' is not a count"))
-                })
-            };
-            match k.trim() {
-                "nRows" => rows_n = Some(int()?),
-                "nColumns" => cols_n = Some(int()?),
-                "inDegrees" => in_degrees = v.trim() == "yes",
-                _ => {}
-            }
-        }
-    }
-    let columns: Vec<String> = lines
-        .next()
-        .ok_or_else(|| AnalysisError::file(file, "no column labels after endheader"))?
-        .split('\t')
-        .map(|s| s.trim().to_string())
-        .collect();
-    let mut rows = Vec::new();
-    for (i, line) in lines.enumerate().filter(|(_, l)| !l.trim().is_empty()) {
-        let r: Vec<f64> = line
-            .split('\t')
-            .map(|c| c.trim().parse::<f64>())
-            .collect::<Result<_, _>>()
-            .map_err(|e| AnalysisError::file(file, format!("data row {i}: {e}")))?;
-        if r.len() != columns.len() {
-            return Err(AnalysisError::file(
-                file,
-                format!(
-                    "data row {i}: {} values for {} columns",
-                    r.len(),
-                    columns.len()
-                ),
-            ));
-        }
-        rows.push(r);
-    }
-    if rows_n != Some(rows.len()) || cols_n != Some(columns.len()) {
-        return Err(AnalysisError::file(
-            file,
-            format!(
-                "header nRows={rows_n:?} nColumns={cols_n:?}, the data have {} rows of {} columns",
-                rows.len(),
-                columns.len()
-            ),
-        ));
-    }
-    Ok(Storage {
-        name,
-        in_degrees,
-        columns,
-        rows,
-    })
-}
 
 /// The `.mot` text of configurations `q` at `time` (see the module docs).
 pub fn kinematics_mot(model: &Model, time: &[f64], q: &[Vec<f64>]) -> String {
@@ -197,7 +99,7 @@ pub fn configurations_from_mot(
     let expected: Vec<String> = std::iter::once("time".to_string())
         .chain((0..model.nv).map(|i| model.dof_name(i)))
         .collect();
-    if s.columns != expected || !s.in_degrees {
+    if s.columns != expected || s.in_degrees != Some(true) {
         return Err(AnalysisError::file(
             file,
             format!(
@@ -297,7 +199,7 @@ mod tests {
         assert_eq!(s.columns.len(), 1 + model.nv);
         assert_eq!(s.columns[0], "time");
         assert_eq!(s.rows.len(), cycle.frames.len());
-        assert!(s.in_degrees);
+        assert_eq!(s.in_degrees, Some(true));
         let back = configurations_from_mot(&model, &s, "k.mot").unwrap();
         for (a, b) in back.iter().zip(&cycle.frames) {
             let mut d = vec![0.0; model.nv];

@@ -9,6 +9,7 @@
 //! - [`capture`]: a motion-capture walk (BVH) as a reference cycle: joint
 //!   mapping by name, scale by leg length, one cycle cut between two left
 //!   strikes, made periodic (and symmetric on request) and checked.
+//! - [`storage`]: OpenSim storage files (`.mot`, `.sto`): reader and writer.
 //!
 //! Frames and units are `skeleton`'s (SI, right-handed, y up, walking along
 //! +z; see its crate docs); BVH files are read and written in their own
@@ -17,3 +18,4 @@
 pub mod bvh;
 pub mod capture;
 pub mod reference_gait;
+pub mod storage;
