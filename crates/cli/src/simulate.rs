@@ -39,6 +39,15 @@ pub enum CoordinatorArg {
     Network,
 }
 
+/// `--mot-convention`: the sign convention of an OpenSim `.mot` reference.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum MotConventionArg {
+    /// Rajagopal et al. 2016 (and 2015, and Rajagopal–Lai–Uhlrich 2023): knee flexion positive.
+    Rajagopal,
+    /// gait2392 / gait2354 (and Hamner 2010): knee flexion negative.
+    Gait2392,
+}
+
 #[derive(Args)]
 pub struct SimulateArgs {
     /// Musculoskeletal model file (the project's JSON; `gaitnet convert` brings
@@ -92,14 +101,22 @@ pub struct SimulateArgs {
     /// Write the clinical gait report into OUT/report afterwards.
     #[arg(long)]
     report: bool,
-    /// A motion-capture walk (BVH) as the reference motion instead of the
-    /// generated cycle: one cycle cut from it and retargeted onto the model
-    /// (joint names, scale and checks: the `motion::capture` docs).
+    /// A walk as the reference motion instead of the generated cycle, read
+    /// by its extension: a motion-capture clip (`.bvh`) or an OpenSim
+    /// inverse-kinematics result (`.mot`, coordinates of the Rajagopal or
+    /// gait2392/gait2354 models); one cycle cut from it and retargeted onto
+    /// the model (joint and coordinate names, scale and checks: the
+    /// `motion::capture` docs).
     #[arg(long)]
     reference: Option<PathBuf>,
     /// With --reference: make the captured cycle left/right symmetric.
     #[arg(long, requires = "reference")]
     symmetrise: bool,
+    /// With a `.mot` --reference: the sign convention of its knee and toe
+    /// coordinates; by default the model named in its header, else the sign
+    /// of its knee flexion.
+    #[arg(long, requires = "reference", value_enum)]
+    mot_convention: Option<MotConventionArg>,
 }
 
 pub fn run(args: &SimulateArgs) -> Result<(), String> {
@@ -146,6 +163,10 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     if let Some(path) = &args.reference {
         let opts = CaptureOptions {
             symmetrise: args.symmetrise,
+            opensim_convention: args.mot_convention.map(|c| match c {
+                MotConventionArg::Rajagopal => motion::opensim::Convention::Rajagopal,
+                MotConventionArg::Gait2392 => motion::opensim::Convention::Gait2392,
+            }),
             ..Default::default()
         };
         let captured = load_captured_cycle(&model, path, &opts).map_err(|e| e.to_string())?;

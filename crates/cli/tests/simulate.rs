@@ -394,6 +394,42 @@ fn a_captured_walk_is_the_reference_of_a_playback() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// `--reference` reads by extension: a file neither `.bvh` nor `.mot` is
+/// refused, naming it and the formats; a `.mot` without the required
+/// coordinates is refused, naming the column.
+#[test]
+fn a_reference_is_read_by_its_extension() {
+    let dir = std::env::temp_dir().join(format!("gaitnet-reference-ext-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let run = |name: &str, text: &str| {
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
+            .args(["simulate", "--playback", "--reference"])
+            .arg(&path)
+            .arg("--out")
+            .arg(dir.join("run"))
+            .output()
+            .unwrap();
+        assert!(!o.status.success());
+        String::from_utf8_lossy(&o.stderr).to_string()
+    };
+    let err = run("walk.trc", "");
+    assert!(
+        err.contains("walk.trc") && err.contains(".bvh") && err.contains(".mot"),
+        "{err}"
+    );
+    let err = run(
+        "legs.mot",
+        "Coordinates\ninDegrees=yes\nendheader\ntime\tpelvis_tilt\n0\t0\n0.01\t0\n",
+    );
+    assert!(
+        err.contains("legs.mot") && err.contains("no column pelvis_list"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// A real motion-capture walk, GaitNet's walk.bvh (one 1.1 s cycle at
 /// 120 Hz): the report's cadence is the clip's, 109.1 steps/min, and its
 /// stance is within a frame or two of the capture's contact rule.

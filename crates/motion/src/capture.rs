@@ -1,6 +1,8 @@
-//! Motion-capture walks as reference cycles: a BVH clip retargeted onto a
-//! model, one gait cycle cut between two consecutive left-foot strikes, made
-//! periodic (and left/right symmetric on request), and checked.
+//! Motion-capture walks as reference cycles: a BVH clip or an OpenSim
+//! inverse-kinematics result retargeted onto a model, one gait cycle cut
+//! between two consecutive left-foot strikes, made periodic (and left/right
+//! symmetric on request), and checked. [`load_captured_cycle`] reads a file
+//! by its extension: `.bvh` or `.mot`.
 //!
 //! ## Joint mapping by name ([`capture_mapping`])
 //! A BVH joint's name, after dropping a namespace up to its last `:`
@@ -31,7 +33,84 @@
 //! as [`crate::bvh::bvh_to_configurations`] does, so the clip's rest pose
 //! must be the model's zero pose (legs straight down, y up).
 //!
-//! ## Scale
+//! ## OpenSim coordinates (`.mot`, [`captured_cycle_from_coordinates`])
+//! An inverse-kinematics result of OpenSim ([`crate::storage`] reads the
+//! file: a `time` column and the coordinates, `inDegrees=yes` or `=no`
+//! required) of the common full-body models, Rajagopal et al. 2016 (and its
+//! 2015 release and the Rajagopal–Lai–Uhlrich 2023 model), gait2392 and
+//! gait2354 (and Hamner et al. 2010, which shares gait2392's), is mapped
+//! onto the model by coordinate name ([`crate::opensim`]). OpenSim's frame
+//! has x forward, y up, z to the right; an axis `(x, y, z)` of OpenSim's is
+//! `(−z, y, x)` of ours, and each model's zero pose is taken for the other's
+//! (legs straight down, arms hanging, feet forward), so the offsets between
+//! the two models' segment frames (the OpenSim pelvis frame against the
+//! plane of the iliac spines, say) carry over into the angles. Each joint's
+//! rotation is its coordinates' rotations composed body-fixed in the order
+//! listed, as OpenSim's joints compose them, about these axes of ours for
+//! the right side (the left side's mirror: the y and z components of every
+//! axis turn over, so equal values are mirror-image motions, as in the
+//! OpenSim models); the oblique axes are those of the models' files at the
+//! zero pose (all five share them).
+//!
+//! | OpenSim coordinates | model joint | axes (ours, right side) |
+//! |---|---|---|
+//! | `pelvis_tilt`, `pelvis_list`, `pelvis_rotation` | root rotation (`Pelvis`) | −x, +z, +y |
+//! | `pelvis_tx`, `pelvis_ty`, `pelvis_tz` | root position, m | along +z, +y, −x |
+//! | `hip_flexion_{r,l}`, `hip_adduction_{r,l}`, `hip_rotation_{r,l}` | `Femur{R,L}` | −x, +z, +y |
+//! | `knee_angle_{r,l}` | `Tibia{R,L}` (hinge) | +x (Rajagopal), −x (gait2392) |
+//! | `ankle_angle_{r,l}`, `subtalar_angle_{r,l}` | `Talus{R,L}` | (−0.979, −0.174, −0.105), (0.121, 0.605, 0.787) |
+//! | `mtp_angle_{r,l}` | `FootThumb{R,L}` and `FootPinky{R,L}` (hinges, each the whole angle) | +x (Rajagopal), −x (gait2392), 35.5° oblique in the files |
+//! | `lumbar_extension`, `lumbar_bending`, `lumbar_rotation` | `Spine` and `Torso`, half the rotation each | −x, +z, +y |
+//! | `arm_flex_{r,l}`, `arm_add_{r,l}`, `arm_rot_{r,l}` | `Arm{R,L}` (`Shoulder{R,L}` stays at zero) | −x, +z, +y |
+//! | `elbow_flex_{r,l}` | `ForeArm{R,L}` (hinge) | (−0.974, 0.022, 0.226) |
+//! | `pro_sup_{r,l}`, `wrist_flex_{r,l}`, `wrist_dev_{r,l}` | `Hand{R,L}` (forearm rotation lumped into the wrist) | (−0.002, 0.998, 0.056), −x, +z |
+//!
+//! A hinge of ours takes the whole angle of its coordinate, with the sign of
+//! the cosine between the two axes (within 45°). The pelvis rows make
+//! anterior tilt *negative* `pelvis_tilt`; the hips', ankles' and arms' rows
+//! make flexion, adduction, internal rotation, dorsiflexion and inversion
+//! positive on both sides, our clinical senses. Our hand's zero pose is the
+//! neutral forearm (palm facing the thigh), which is `pro_sup` = 90° in
+//! Rajagopal's model (0°: palm forward), so the hand turns by the rotation
+//! from that pose. A coordinate the file lacks takes its value at our zero
+//! pose (0; `pro_sup` 90°); the pelvis's six, both hips', knees' and
+//! ankles' are required, and a file without one is refused, naming the
+//! column ([`CaptureError::MissingColumns`]). Columns of joints the model
+//! lacks (`knee_angle_r_beta` of Rajagopal's patella, any coordinate
+//! not in the table) are ignored; [`CapturedCycle::describe`] lists them, the joints
+//! left at the zero pose, the convention and why. Our ball ankle's rotation
+//! about the shank (the generated cycle's 7° toe-out) has no coordinate in
+//! these models, whose two ankle axes carry two of its three rotations.
+//!
+//! **Convention.** The two families' knees and toes turn in opposite senses
+//! (gait2392's `knee_angle` is negative in flexion, Rajagopal's positive;
+//! gait2392's `mtp_angle` is positive in toe extension, Rajagopal's in
+//! flexion; the other coordinates agree). It is
+//! [`CaptureOptions::opensim_convention`] when given (`gaitnet simulate
+//! --mot-convention`); else the model named in the file's header (`Rajagopal`,
+//! or `gait2392`, `gait2354`, `3DGaitModel2392`, `Hamner`: OpenSim's
+//! inverse-kinematics tool writes none); else the knees' sign over the clip:
+//! a walk flexes both knees past 20° in one sense and less than 10° in the
+//! other ([`crate::opensim::KNEE_FLEXION_SEEN_DEG`]). A header that names
+//! one family while the knees flex in the other's sense, or knees that say
+//! neither, are an error asking for the option.
+//!
+//! **Time.** Frames are the rows, their time step the `time` column's: steps
+//! within 1 % of the median step ([`crate::opensim::UNIFORM_SAMPLING_TOLERANCE`])
+//! are taken as uniform, else the rows are linearly resampled at the median
+//! step (dropped frames) and the note says so; time that does not increase
+//! is an error.
+//!
+//! **Scale.** The file's lengths are metres, so the length scale is 1: the
+//! root's horizontal path is then fitted to the grounded feet as a BVH
+//! clip's (below), which gives the model's own stride for the subject's
+//! joint angles, and the vertical path keeps the subject's excursions, the
+//! feet put on the ground by step 5.
+//!
+//! From here on a `.mot` file's configurations are cut, checked and
+//! symmetrised exactly as a BVH clip's ("clip frames" are its rows).
+//!
+//! ## Scale (BVH)
 //! The root path is scaled by the model's leg length over the clip's (thigh
 //! plus shank: the knee and ankle offsets of the clip, the tibia and talus
 //! joint placements of the model, each the mean of both sides), which also
@@ -81,7 +160,9 @@
 //! Errors name the file and what is wrong.
 
 use crate::bvh::{Bvh, BvhMapping};
+use crate::opensim::{Convention, configurations_from_coordinates};
 use crate::reference_gait::{ReferenceCycle, interpolate};
+use crate::storage::Storage;
 use glam::{DQuat, DVec3};
 use skeleton::{
     Data, JointKind, JointVector, Model, difference, forward_kinematics_positions,
@@ -103,6 +184,18 @@ pub enum CaptureError {
         missing: String,
         /// The clip's joint names.
         joints: String,
+    },
+    /// An OpenSim coordinates file lacks coordinates the model needs.
+    #[error(
+        "{file}: no column {missing} (the required OpenSim coordinates are listed in motion::capture; the file's columns: {columns})"
+    )]
+    MissingColumns {
+        /// The file.
+        file: String,
+        /// The required coordinates it lacks.
+        missing: String,
+        /// Its column labels after `time`.
+        columns: String,
     },
     /// No complete cycle between two left-foot strikes.
     #[error("{file}: no gait cycle found: {why}")]
@@ -140,7 +233,7 @@ pub enum CaptureError {
     },
 }
 
-/// Settings of [`captured_cycle`].
+/// Settings of [`captured_cycle`] and [`captured_cycle_from_coordinates`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CaptureOptions {
     /// Make the cycle left/right symmetric (see the module docs).
@@ -153,6 +246,8 @@ pub struct CaptureOptions {
     pub contact_speed: f64,
     /// Shorter contact runs are ignored, frames.
     pub min_contact_frames: usize,
+    /// The sign convention of an OpenSim coordinates file; `None`: found from the file (module docs).
+    pub opensim_convention: Option<Convention>,
 }
 
 impl Default for CaptureOptions {
@@ -163,6 +258,7 @@ impl Default for CaptureOptions {
             contact_height: 0.02,
             contact_speed: 0.5,
             min_contact_frames: 3,
+            opensim_convention: None,
         }
     }
 }
@@ -182,6 +278,8 @@ pub struct CapturedCycle {
     pub slide: [f64; 2],
     /// Metres of model per clip length unit.
     pub length_scale: f64,
+    /// What the file's reader decided (an OpenSim file's convention, ignored coordinates, resampling).
+    pub notes: Vec<String>,
 }
 
 /// The model bodies and the BVH names that drive them (see the module docs).
@@ -575,20 +673,79 @@ pub fn captured_cycle(
     bvh: &Bvh,
     opts: &CaptureOptions,
 ) -> Result<CapturedCycle, CaptureError> {
-    let file = bvh.source().to_string();
     let mut mapping = capture_mapping(model, bvh)?;
     let scale = leg_length_scale(model, bvh, &mapping)?;
     mapping.length_scale = scale;
-    let mut frames = crate::bvh::bvh_to_configurations(model, bvh, &mapping)
+    let frames = crate::bvh::bvh_to_configurations(model, bvh, &mapping)
         .map_err(|e| invalid(bvh, e.to_string()))?;
-    let dt = bvh.frame_time();
+    let clip = Clip {
+        file: bvh.source(),
+        frames,
+        dt: bvh.frame_time(),
+        length_scale: scale,
+        notes: vec![],
+    };
+    cycle_of_clip(model, clip, opts)
+}
+
+/// The reference cycle of an OpenSim inverse-kinematics result `s` (read
+/// from `file`) on `model` (module docs): its coordinates mapped onto the
+/// model's joints ([`crate::opensim`]), then cut as a BVH clip's frames are.
+pub fn captured_cycle_from_coordinates(
+    model: &Model,
+    s: &Storage,
+    file: &str,
+    opts: &CaptureOptions,
+) -> Result<CapturedCycle, CaptureError> {
+    let read = configurations_from_coordinates(model, s, file, opts.opensim_convention)?;
+    let clip = Clip {
+        file,
+        frames: read.frames,
+        dt: read.frame_time,
+        length_scale: 1.0,
+        notes: read.notes,
+    };
+    cycle_of_clip(model, clip, opts)
+}
+
+/// Configurations of a motion, `dt` apart, for the cycle search.
+struct Clip<'a> {
+    /// The file, for errors.
+    file: &'a str,
+    frames: Vec<Vec<f64>>,
+    dt: f64,
+    /// Metres of model per clip length unit (reported).
+    length_scale: f64,
+    /// What the reader decided (reported).
+    notes: Vec<String>,
+}
+
+/// The cycle of `clip`: strikes, stance locking, the least sliding cycle,
+/// checks, and [`periodic_cycle`] (module docs).
+fn cycle_of_clip(
+    model: &Model,
+    clip: Clip,
+    opts: &CaptureOptions,
+) -> Result<CapturedCycle, CaptureError> {
+    let Clip {
+        file,
+        mut frames,
+        dt,
+        length_scale: scale,
+        notes,
+    } = clip;
+    let invalid = |message: String| CaptureError::Invalid {
+        file: file.to_string(),
+        message,
+    };
+    let file = file.to_string();
     if frames.len() < 4 {
         return Err(CaptureError::NoCycle {
             file,
             why: format!("the clip has {} frames", frames.len()),
         });
     }
-    let corners = foot_corners(model).map_err(|m| invalid(bvh, m))?;
+    let corners = foot_corners(model).map_err(invalid)?;
     let mut found = contacts(model, &frames, &corners, dt, opts);
     let left_strikes = |c: &Contacts| strikes_of(&c.runs[0], opts.min_contact_frames).len();
     if left_strikes(&found) < 2
@@ -672,8 +829,8 @@ pub fn captured_cycle(
             .find(|r| r.0 == strike)
             .map_or(f64::NAN, |r| (r.1 + 1 - strike) as f64 / n_clip as f64)
     });
-    let cycle = periodic_cycle(model, &frames[a..=b], dt, opts.symmetrise, &corners)
-        .map_err(|m| invalid(bvh, m))?;
+    let cycle =
+        periodic_cycle(model, &frames[a..=b], dt, opts.symmetrise, &corners).map_err(invalid)?;
     Ok(CapturedCycle {
         cycle,
         strikes: (a, b),
@@ -681,6 +838,7 @@ pub fn captured_cycle(
         stance,
         slide,
         length_scale: scale,
+        notes,
     })
 }
 
@@ -805,24 +963,45 @@ fn periodic_cycle(
     Ok(cycle)
 }
 
-/// [`captured_cycle`] of the BVH file at `path`.
+/// The reference cycle of the walk in the file at `path`, read by its
+/// extension: BVH (`.bvh`, [`captured_cycle`]) or OpenSim coordinates
+/// (`.mot`, [`captured_cycle_from_coordinates`]).
 pub fn load_captured_cycle(
     model: &Model,
     path: &std::path::Path,
     opts: &CaptureOptions,
 ) -> Result<CapturedCycle, CaptureError> {
-    let bvh = Bvh::load(path).map_err(|e| CaptureError::Invalid {
-        file: path.display().to_string(),
-        message: e.to_string(),
-    })?;
-    captured_cycle(model, &bvh, opts)
+    let file = path.display().to_string();
+    let unreadable = |message: String| CaptureError::Invalid {
+        file: file.clone(),
+        message,
+    };
+    let extension = path
+        .extension()
+        .map(|e| e.to_string_lossy().to_ascii_lowercase());
+    match extension.as_deref() {
+        Some("bvh") => {
+            let bvh = Bvh::load(path).map_err(|e| unreadable(e.to_string()))?;
+            captured_cycle(model, &bvh, opts)
+        }
+        Some("mot") => {
+            let s = crate::storage::load_storage(path).map_err(|e| unreadable(e.message))?;
+            captured_cycle_from_coordinates(model, &s, &file, opts)
+        }
+        other => Err(unreadable(format!(
+            "{}: a reference walk is a BVH clip (.bvh) or OpenSim coordinates (.mot)",
+            other.map_or("no file extension".to_string(), |e| format!(
+                "unknown file extension .{e}"
+            ))
+        ))),
+    }
 }
 
 impl CapturedCycle {
     /// One line on what was cut: frames, cadence, stride, speed, stance, slide.
     pub fn describe(&self) -> String {
         let c = &self.cycle;
-        format!(
+        let mut line = format!(
             "cycle between the left strikes at clip frames {} and {}: {:.1} steps/min, stride {:.3} m, {:.2} m/s, right strike at {:.1} %, stance left {:.1} % right {:.1} %, stance slide left {:.1} mm right {:.1} mm",
             self.strikes.0,
             self.strikes.1,
@@ -834,6 +1013,11 @@ impl CapturedCycle {
             100.0 * self.stance[1],
             1e3 * self.slide[0],
             1e3 * self.slide[1]
-        )
+        );
+        for note in &self.notes {
+            line.push_str("; ");
+            line.push_str(note);
+        }
+        line
     }
 }

@@ -22,7 +22,8 @@
 //!   "record_coordination": 0,          // keep every k-th coordination problem (muscle mode); 0: off
 //!   "muscle_network": null,            // an ONNX muscle network: the network coordinator drives the muscles
 //!   "reference": null }                // or {"bvh": "walk.bvh", "symmetrise": false, "max_slide": 0.03}:
-//!                                      // a motion-capture walk as the reference (motion::capture)
+//!                                      // a motion-capture walk as the reference (motion::capture;
+//!                                      // the file a .bvh clip or an OpenSim .mot, by its extension)
 //! ```
 //!
 //! Every key is optional; omitted ones take the environment's defaults
@@ -54,7 +55,7 @@ pub struct CascadeConfig {
 /// A motion-capture walk as the reference motion.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ReferenceConfig {
-    /// The BVH file.
+    /// The walk's file: a BVH clip or OpenSim coordinates (`.mot`), read by its extension.
     pub bvh: PathBuf,
     /// Symmetrising and checks.
     pub options: CaptureOptions,
@@ -383,7 +384,12 @@ fn reference(v: &Value) -> Result<ReferenceConfig, BatchConfigError> {
             Ok(())
         },
     )?;
-    let bvh = bvh.ok_or_else(|| err("reference.bvh", "missing (the motion-capture walk, BVH)"))?;
+    let bvh = bvh.ok_or_else(|| {
+        err(
+            "reference.bvh",
+            "missing (the motion-capture walk, .bvh or OpenSim .mot)",
+        )
+    })?;
     Ok(ReferenceConfig { bvh, options })
 }
 

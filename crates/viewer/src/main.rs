@@ -84,7 +84,8 @@ struct Args {
     /// networks, where its manifest lists them; else the QP) or `qp` (the exact coordination QP).
     #[arg(long, value_enum, default_value = "network")]
     coordinator: CoordinatorKind,
-    /// A motion-capture walk (BVH) as the reference motion (see `gaitnet simulate --reference`).
+    /// A motion-capture walk (`.bvh`) or an OpenSim inverse-kinematics result
+    /// (`.mot`) as the reference motion (see `gaitnet simulate --reference`).
     #[arg(long)]
     reference: Option<PathBuf>,
     /// With --reference: make the captured cycle left/right symmetric.
