@@ -127,7 +127,12 @@
 //! heel touches at 120 Hz) that follows at least `min_contact_frames` frames
 //! off the ground (a shorter gap, as a toe rising slowly after a frame above
 //! the speed limit, is not a swing). The cycle runs from a left strike to the next
-//! one with a right strike at 30–70 % of it. Before the cycles are cut, the
+//! one with a right strike at 30–70 % of it. A treadmill walk (its feet near
+//! the ground, within `contact_height` of their ground level, moving by the
+//! median of their horizontal velocities faster than `contact_speed`, while
+//! its root travels less than a quarter of that speed; OpenSim's own example
+//! walks are such) first has the belt's motion, the opposite of that
+//! velocity, added to its root path, and the note says so. Before the cycles are cut, the
 //! root's horizontal path is made to keep the grounded feet from slipping
 //! (segment proportions that differ from the subject's make a rotation
 //! retarget slide its feet): from frame to frame the root moves opposite to
@@ -667,6 +672,65 @@ fn lock_stance_feet(frames: &mut [Vec<f64>], c: &Contacts, corners: &[Vec<usize>
     frames[last][2] = position.z;
 }
 
+/// A walk is taken for a treadmill walk when its root travels slower than
+/// this fraction of the speed at which its feet near the ground move.
+const TREADMILL_TRAVEL_FRACTION: f64 = 0.25;
+
+/// A treadmill walk made an overground one (module docs): where the feet
+/// near the ground (a corner within `contact_height` of its foot's ground
+/// level) move, by the median of their horizontal velocities, faster than
+/// `contact_speed` while the root travels less than
+/// [`TREADMILL_TRAVEL_FRACTION`] of that, the root moves on by the opposite
+/// of that velocity; with a note saying so.
+fn off_the_treadmill(
+    model: &Model,
+    frames: &mut [Vec<f64>],
+    corners: &[Vec<usize>; 2],
+    dt: f64,
+    opts: &CaptureOptions,
+) -> Option<String> {
+    let tracks = corner_tracks(model, frames);
+    let (mut vx, mut vz) = (vec![], vec![]);
+    for side in corners {
+        let ground = foot_ground(&tracks, side);
+        for f in 0..tracks.len() {
+            for &c in side {
+                if tracks[f][c].y - ground < opts.contact_height {
+                    let (a, b) = (f.saturating_sub(1), (f + 1).min(tracks.len() - 1));
+                    let v = (tracks[b][c] - tracks[a][c]) / (dt * (b - a).max(1) as f64);
+                    vx.push(v.x);
+                    vz.push(v.z);
+                }
+            }
+        }
+    }
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v.get(v.len() / 2).copied()
+    };
+    let belt = DVec3::new(median(&mut vx)?, 0.0, median(&mut vz)?);
+    let n = frames.len() - 1;
+    let travel = DVec3::new(
+        frames[n][0] - frames[0][0],
+        0.0,
+        frames[n][2] - frames[0][2],
+    );
+    let travel_speed = travel.length() / (n as f64 * dt);
+    if belt.length() <= opts.contact_speed
+        || travel_speed >= TREADMILL_TRAVEL_FRACTION * belt.length()
+    {
+        return None;
+    }
+    for (k, q) in frames.iter_mut().enumerate() {
+        q[0] -= belt.x * k as f64 * dt;
+        q[2] -= belt.z * k as f64 * dt;
+    }
+    Some(format!(
+        "a treadmill walk (the root travels {travel_speed:.2} m/s, the feet on the ground {:.2} m/s): the belt's motion added to the root path",
+        belt.length()
+    ))
+}
+
 /// The reference cycle of a motion-capture walk `bvh` on `model` (module docs).
 pub fn captured_cycle(
     model: &Model,
@@ -732,7 +796,7 @@ fn cycle_of_clip(
         mut frames,
         dt,
         length_scale: scale,
-        notes,
+        mut notes,
     } = clip;
     let invalid = |message: String| CaptureError::Invalid {
         file: file.to_string(),
@@ -746,6 +810,7 @@ fn cycle_of_clip(
         });
     }
     let corners = foot_corners(model).map_err(invalid)?;
+    notes.extend(off_the_treadmill(model, &mut frames, &corners, dt, opts));
     let mut found = contacts(model, &frames, &corners, dt, opts);
     let left_strikes = |c: &Contacts| strikes_of(&c.runs[0], opts.min_contact_frames).len();
     if left_strikes(&found) < 2

@@ -518,3 +518,41 @@ fn uneven_rows_are_resampled() {
     assert!((got.cycle.cadence() / cycle.cadence() - 1.0).abs() < 0.01);
     assert!((got.cycle.stride / cycle.stride - 1.0).abs() < STRIDE_TOLERANCE);
 }
+
+/// A treadmill walk (the root held in place, the stance feet moving back at
+/// the walking speed) is walked overground: the same cadence and stride.
+#[test]
+fn a_treadmill_walk_is_walked_overground() {
+    let (model, cycle) = setup();
+    let text = mot(&model, &cycle, 0.3, 2.6, Convention::Rajagopal);
+    let s = read_storage(&text, "x").unwrap();
+    let tx = s.column("pelvis_tx").unwrap();
+    let speed = cycle.speed();
+    let rows: Vec<Vec<f64>> = s
+        .rows
+        .iter()
+        .map(|r| {
+            let mut r = r.clone();
+            r[tx] -= speed * r[0];
+            r
+        })
+        .collect();
+    let got = load(
+        "treadmill.mot",
+        &write_storage("Coordinates", true, &s.columns, &rows),
+        &CaptureOptions::default(),
+    )
+    .unwrap();
+    assert!(
+        got.describe().contains("a treadmill walk"),
+        "{}",
+        got.describe()
+    );
+    assert!((got.cycle.cadence() / cycle.cadence() - 1.0).abs() < CADENCE_TOLERANCE);
+    assert!(
+        (got.cycle.stride / cycle.stride - 1.0).abs() < STRIDE_TOLERANCE,
+        "stride {} against {}",
+        got.cycle.stride,
+        cycle.stride
+    );
+}
