@@ -8,6 +8,7 @@
 //! units whose moment arm has that sign of `r · f_max · f_L(l̃)` (the row
 //! sums `F^c_max`, `F^c_min` of J^c, Park et al. 2022 §4.2); passive torque is F^p.
 
+use crate::AnatomyError;
 use crate::format::Side;
 use crate::functions::Function;
 use crate::model::Anatomy;
@@ -176,13 +177,13 @@ pub fn capacity(
     side: Side,
     range_deg: Option<(f64, f64)>,
     steps: usize,
-) -> Result<Capacity, String> {
+) -> Result<Capacity, AnatomyError> {
     let mut f = Function::parse(action)?;
     f.range_deg = range_deg;
     let skel = &anatomy.skeleton;
     let b = skel
         .body_index(&f.body(side))
-        .ok_or_else(|| format!("the skeleton has no body '{}'", f.body(side)))?;
+        .ok_or_else(|| AnatomyError::NoBody(f.body(side)))?;
     let dof = skel.bodies[b].idx_v + f.dof;
     let (lo, hi) = f.range(
         side,
@@ -199,7 +200,7 @@ pub fn capacity(
     for i in 0..=steps {
         let angle = lo + (hi - lo) * i as f64 / steps as f64;
         let q = single_dof_pose(skel, b, f.dof, angle);
-        let c = ev.at(&q).map_err(|e| e.to_string())?;
+        let c = ev.at(&q)?;
         let t = max_active_torque(&c, anatomy, dof, f.sign(side));
         if t > best.peak_nm {
             best.peak_nm = t;

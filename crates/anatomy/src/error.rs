@@ -31,6 +31,29 @@ pub enum AnatomyError {
     /// The reference gait cycle (the retargeting poses) could not be generated.
     #[error(transparent)]
     Gait(#[from] motion::reference_gait::GaitError),
+    /// A function annotation is not of the form `"joint: action"` or
+    /// `"joint: action [lo, hi]"`.
+    #[error("'{text}': {problem}")]
+    Annotation {
+        /// The annotation.
+        text: String,
+        /// What is wrong with its form.
+        problem: &'static str,
+    },
+    /// A function annotation names a joint the vocabulary lacks.
+    #[error("unknown joint '{0}' (known: {known})", known = crate::functions::known_joints())]
+    UnknownJoint(String),
+    /// A function annotation names an action its joint lacks.
+    #[error("unknown action '{action}' of the {} (known: {})", joint.name, crate::functions::known_actions(joint))]
+    UnknownAction {
+        /// The joint named.
+        joint: &'static crate::functions::Joint,
+        /// The action named.
+        action: String,
+    },
+    /// The skeleton has no body of this name.
+    #[error("the skeleton has no body '{0}'")]
+    NoBody(String),
 }
 
 impl AnatomyError {

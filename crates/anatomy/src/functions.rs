@@ -40,6 +40,7 @@
 //! `"shoulder: flexion [-65, 86]"` (for the left side the range of a ball
 //! joint's y or z component mirrors to `[-86, 65]`).
 
+use crate::AnatomyError;
 use crate::format::Side;
 
 /// One joint an annotation can name.
@@ -203,16 +204,20 @@ pub struct Function {
 
 impl Function {
     /// Parses `"joint: action"` or `"joint: action [lo, hi]"`; the error lists what is accepted.
-    pub fn parse(text: &str) -> Result<Function, String> {
+    pub fn parse(text: &str) -> Result<Function, AnatomyError> {
+        let annotation = |problem| AnatomyError::Annotation {
+            text: text.to_string(),
+            problem,
+        };
         let (j, a) = text
             .split_once(':')
-            .ok_or_else(|| format!("'{text}' is not of the form \"joint: action\""))?;
+            .ok_or_else(|| annotation("not of the form \"joint: action\""))?;
         let (j, mut a) = (j.trim(), a.trim());
         let mut range_deg = None;
         if let Some(open) = a.find('[') {
-            let inner = a[open + 1..].strip_suffix(']').ok_or_else(|| {
-                format!("'{text}': a range must end the annotation, as in [-60, 30]")
-            })?;
+            let inner = a[open + 1..]
+                .strip_suffix(']')
+                .ok_or_else(|| annotation("a range must end the annotation, as in [-60, 30]"))?;
             let parts: Vec<&str> = inner.split(',').map(str::trim).collect();
             let nums: Result<Vec<f64>, _> = parts.iter().map(|p| p.parse::<f64>()).collect();
             match nums.as_deref() {
@@ -220,31 +225,26 @@ impl Function {
                     range_deg = Some((*lo, *hi))
                 }
                 _ => {
-                    return Err(format!(
-                        "'{text}': the range must be two increasing numbers of degrees, as in [-60, 30]"
+                    return Err(annotation(
+                        "the range must be two increasing numbers of degrees, as in [-60, 30]",
                     ));
                 }
             }
             a = a[..open].trim();
         }
-        let joint = JOINTS.iter().find(|x| x.name == j).ok_or_else(|| {
-            format!(
-                "unknown joint '{j}' (known: {})",
-                JOINTS.iter().map(|x| x.name).collect::<Vec<_>>().join(", ")
-            )
-        })?;
+        let joint = JOINTS
+            .iter()
+            .find(|x| x.name == j)
+            .ok_or_else(|| AnatomyError::UnknownJoint(j.to_string()))?;
         let &(action, dof, sign_right) =
-            joint.actions.iter().find(|x| x.0 == a).ok_or_else(|| {
-                format!(
-                    "unknown action '{a}' of the {j} (known: {})",
-                    joint
-                        .actions
-                        .iter()
-                        .map(|x| x.0)
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )
-            })?;
+            joint
+                .actions
+                .iter()
+                .find(|x| x.0 == a)
+                .ok_or_else(|| AnatomyError::UnknownAction {
+                    joint,
+                    action: a.to_string(),
+                })?;
         Ok(Function {
             joint,
             action,
@@ -293,6 +293,21 @@ impl Function {
     }
 }
 
+/// The joints annotations can name, for error messages.
+pub(crate) fn known_joints() -> String {
+    JOINTS.iter().map(|x| x.name).collect::<Vec<_>>().join(", ")
+}
+
+/// The actions of `joint`, for error messages.
+pub(crate) fn known_actions(joint: &Joint) -> String {
+    joint
+        .actions
+        .iter()
+        .map(|x| x.0)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -316,16 +331,19 @@ mod tests {
         assert!(
             Function::parse("hip flexion")
                 .unwrap_err()
+                .to_string()
                 .contains("joint: action")
         );
         assert!(
             Function::parse("hip: plantarflexion")
                 .unwrap_err()
+                .to_string()
                 .contains("known: flexion")
         );
         assert!(
             Function::parse("hop: flexion")
                 .unwrap_err()
+                .to_string()
                 .contains("unknown joint 'hop'")
         );
         let r = Function::parse("shoulder: internal rotation [-40, 86]").unwrap();
@@ -338,11 +356,13 @@ mod tests {
         assert!(
             Function::parse("hip: flexion [30, -10]")
                 .unwrap_err()
+                .to_string()
                 .contains("increasing")
         );
         assert!(
             Function::parse("hip: flexion [30")
                 .unwrap_err()
+                .to_string()
                 .contains("must end")
         );
     }

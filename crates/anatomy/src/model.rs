@@ -436,7 +436,9 @@ fn check_entry(
         .functions
         .iter()
         .enumerate()
-        .map(|(k, f)| Function::parse(f).map_err(|e| bad(&format!("functions[{k}]"), e)))
+        .map(|(k, f)| {
+            Function::parse(f).map_err(|e| bad(&format!("functions[{k}]"), e.to_string()))
+        })
         .collect::<Result<Vec<_>, _>>()?;
     if m.waypoints.len() < 2 {
         return Err(bad(

@@ -18,6 +18,7 @@
 //! `model_muscles`. Muscles the file has no entry for take a synergist's
 //! windows where the timing is the same ([`SYNERGISTS`]); others have none.
 
+use crate::BuilderError;
 use glam::DQuat;
 use motion::reference_gait::PeriodicSpline;
 use skeleton::{JointKind, Model};
@@ -80,26 +81,34 @@ impl GaitCycle {
     }
 
     /// Reads the mean curves from gait-norms JSON text (the format of `gait_analysis::norms`).
-    pub fn parse(text: &str) -> Result<GaitCycle, String> {
-        let v: serde_json::Value =
-            serde_json::from_str(text).map_err(|e| format!("gait norms: invalid JSON: {e}"))?;
+    pub fn parse(text: &str) -> Result<GaitCycle, BuilderError> {
+        let v: serde_json::Value = serde_json::from_str(text).map_err(BuilderError::NormsJson)?;
         let curves = CURVES
             .iter()
             .map(|name| {
-                let knots = v["kinematics"][name]["knots"].as_array().ok_or_else(|| format!("gait norms: no kinematics.{name}.knots"))?;
+                let field = format!("kinematics.{name}.knots");
+                let bad = |message: String| BuilderError::Norms {
+                    field: field.clone(),
+                    message,
+                };
+                let knots = v["kinematics"][name]["knots"]
+                    .as_array()
+                    .ok_or_else(|| bad("missing".into()))?;
                 let knots = knots
                     .iter()
                     .map(|k| match (k[0].as_f64(), k[1].as_f64()) {
-                        (Some(p), Some(mean)) if (0.0..100.0).contains(&p) && mean.is_finite() => Ok((p, mean.to_radians())),
-                        _ => Err(format!("gait norms: kinematics.{name}.knots: bad knot {k}")),
+                        (Some(p), Some(mean)) if (0.0..100.0).contains(&p) && mean.is_finite() => {
+                            Ok((p, mean.to_radians()))
+                        }
+                        _ => Err(bad(format!("bad knot {k}"))),
                     })
                     .collect::<Result<Vec<_>, _>>()?;
                 if knots.is_empty() || knots.windows(2).any(|w| w[1].0 <= w[0].0) {
-                    return Err(format!("gait norms: kinematics.{name}.knots must be non-empty with increasing percents"));
+                    return Err(bad("must be non-empty with increasing percents".into()));
                 }
                 Ok(PeriodicSpline::new(&knots))
             })
-            .collect::<Result<Vec<_>, String>>()?;
+            .collect::<Result<Vec<_>, BuilderError>>()?;
         let mut emg = Vec::new();
         for (i, e) in v["emg"]
             .as_array()
@@ -107,10 +116,9 @@ impl GaitCycle {
             .iter()
             .enumerate()
         {
-            let bad = || {
-                format!(
-                    "gait norms: emg[{i}] needs model_muscles (strings) and on ([from, to] percents)"
-                )
+            let bad = || BuilderError::Norms {
+                field: format!("emg[{i}]"),
+                message: "needs model_muscles (strings) and on ([from, to] percents)".into(),
             };
             let windows = e["on"]
                 .as_array()
@@ -160,7 +168,7 @@ impl GaitCycle {
 
     /// The configuration at `phase` of the right leg's cycle (the left leg at
     /// `phase + ½`), the rest of `model` neutral.
-    pub fn pose(&self, model: &Model, phase: f64) -> Result<Vec<f64>, String> {
+    pub fn pose(&self, model: &Model, phase: f64) -> Result<Vec<f64>, BuilderError> {
         let mut q = model.neutral();
         for (suffix, s, offset) in [('R', 1.0, 0.0), ('L', -1.0, 0.5)] {
             let a = self.angles(phase + offset);
@@ -180,37 +188,39 @@ impl GaitCycle {
     }
 
     /// [`SAMPLES`] poses evenly spaced over the cycle.
-    pub fn poses(&self, model: &Model) -> Result<Vec<Vec<f64>>, String> {
+    pub fn poses(&self, model: &Model) -> Result<Vec<Vec<f64>>, BuilderError> {
         (0..SAMPLES)
             .map(|i| self.pose(model, i as f64 / SAMPLES as f64))
             .collect()
     }
 }
 
-fn joint_of<'m>(model: &'m Model, body: &str) -> Result<&'m skeleton::model::Body, String> {
+fn joint_of<'m>(model: &'m Model, body: &str) -> Result<&'m skeleton::model::Body, BuilderError> {
     let b = model
         .body_index(body)
-        .ok_or_else(|| format!("the skeleton has no body '{body}' for the gait cycle"))?;
+        .ok_or_else(|| BuilderError::GaitCycleBody(body.to_string()))?;
     Ok(&model.bodies[b])
 }
 
-fn set_ball(model: &Model, q: &mut [f64], body: &str, r: DQuat) -> Result<(), String> {
+fn set_ball(model: &Model, q: &mut [f64], body: &str, r: DQuat) -> Result<(), BuilderError> {
     let b = joint_of(model, body)?;
     if !matches!(b.joint, JointKind::Ball) {
-        return Err(format!(
-            "body '{body}' has no ball joint for the gait cycle"
-        ));
+        return Err(BuilderError::GaitCycleJoint {
+            body: body.to_string(),
+            joint: "ball",
+        });
     }
     q[b.idx_q..b.idx_q + 4].copy_from_slice(&[r.x, r.y, r.z, r.w]);
     Ok(())
 }
 
-fn set_hinge(model: &Model, q: &mut [f64], body: &str, angle: f64) -> Result<(), String> {
+fn set_hinge(model: &Model, q: &mut [f64], body: &str, angle: f64) -> Result<(), BuilderError> {
     let b = joint_of(model, body)?;
     if !matches!(b.joint, JointKind::Revolute { .. }) {
-        return Err(format!(
-            "body '{body}' has no hinge joint for the gait cycle"
-        ));
+        return Err(BuilderError::GaitCycleJoint {
+            body: body.to_string(),
+            joint: "hinge",
+        });
     }
     q[b.idx_q] = angle;
     Ok(())

@@ -14,7 +14,10 @@
 //! subject's left).
 
 pub mod convert;
+pub mod error;
 pub mod gait_cycle;
 pub mod generator;
 pub mod moment_arm_reference;
 pub mod physiology;
+
+pub use error::BuilderError;

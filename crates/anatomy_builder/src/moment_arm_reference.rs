@@ -13,8 +13,9 @@
 //! RMS over those angles of (ours − reference), over the RMS of the
 //! reference: 0.3 is "within 30 % RMS of its size".
 
-use anatomy::Anatomy;
+use crate::BuilderError;
 use anatomy::analysis::{Evaluator, moment_arm, single_dof_pose};
+use anatomy::{Anatomy, AnatomyError};
 use serde::Deserialize;
 
 /// The reference file, built in.
@@ -102,9 +103,9 @@ pub struct PairComparison {
 
 /// Compares the right leg of `anatomy` with the reference, every pair whose
 /// reference moment arm has an RMS of at least [`MIN_REFERENCE_RMS_MM`].
-pub fn compare(anatomy: &Anatomy) -> Result<Vec<PairComparison>, String> {
-    let file: ReferenceFile = serde_json::from_str(REFERENCE_JSON)
-        .map_err(|e| format!("the moment-arm reference: {e}"))?;
+pub fn compare(anatomy: &Anatomy) -> Result<Vec<PairComparison>, BuilderError> {
+    let file: ReferenceFile =
+        serde_json::from_str(REFERENCE_JSON).map_err(BuilderError::MomentArmReference)?;
     let skel = &anatomy.skeleton;
     let mut ev = Evaluator::new(anatomy);
     let mut out = Vec::new();
@@ -117,7 +118,7 @@ pub fn compare(anatomy: &Anatomy) -> Result<Vec<PairComparison>, String> {
             .map(|(m, _)| m)
             .collect();
         if units.is_empty() {
-            return Err(format!("the model has no right-side units of '{ours}'"));
+            return Err(BuilderError::NoRightUnits(ours));
         }
         for &(coordinate, body, dof, sign) in COORDINATES {
             let lines: Vec<&ReferencePair> = file
@@ -128,7 +129,7 @@ pub fn compare(anatomy: &Anatomy) -> Result<Vec<PairComparison>, String> {
             let Some(first) = lines.first() else { continue };
             let b = skel
                 .body_index(&format!("{body}R"))
-                .ok_or_else(|| format!("the skeleton has no body '{body}R'"))?;
+                .ok_or_else(|| AnatomyError::NoBody(format!("{body}R")))?;
             let v = skel.bodies[b].idx_v + dof;
             let (lo, hi) = (skel.dofs.lower[v], skel.dofs.upper[v]);
             let (mut angles, mut ours_mm, mut reference_mm) = (vec![], vec![], vec![]);
@@ -137,9 +138,7 @@ pub fn compare(anatomy: &Anatomy) -> Result<Vec<PairComparison>, String> {
                 if !(lo..=hi).contains(&q) {
                     continue;
                 }
-                let c = ev
-                    .at(&single_dof_pose(skel, b, dof, q))
-                    .map_err(|e| e.to_string())?;
+                let c = ev.at(&single_dof_pose(skel, b, dof, q))?;
                 let mean = units
                     .iter()
                     .map(|&m| moment_arm(&c, anatomy, m, v))

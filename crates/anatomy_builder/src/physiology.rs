@@ -24,8 +24,10 @@
 //! Angles are the DoF coordinates of the right side (hip flexion negative,
 //! knee flexion positive, ankle plantarflexion positive), in degrees.
 
+use crate::BuilderError;
 use crate::gait_cycle::{GaitCycle, SAMPLES};
 use crate::generator::FIBRE_BAND;
+use anatomy::AnatomyError;
 use anatomy::analysis::{Evaluator, capacity, moment_arm, single_dof_pose};
 use anatomy::format::Side;
 use anatomy::functions::Function;
@@ -551,7 +553,7 @@ pub(crate) fn base_unit(name: &str) -> &str {
 
 /// Computes every figure of `anatomy` (right-side torques and moment arms;
 /// fibre lengths of both legs' units).
-pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
+pub fn check(anatomy: &Anatomy) -> Result<Report, BuilderError> {
     let skel = &anatomy.skeleton;
     let reference = skeleton::builtin::humanoid();
     let strength_scale =
@@ -571,7 +573,7 @@ pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
                 at_deg: c.at_deg,
             })
         })
-        .collect::<Result<Vec<_>, String>>()?;
+        .collect::<Result<Vec<_>, AnatomyError>>()?;
     let mut ev = Evaluator::new(anatomy);
     let mut moment_arms = Vec::new();
     for band in MOMENT_ARMS {
@@ -580,15 +582,13 @@ pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
             Some(m) => {
                 let b = skel
                     .body_index(&f.body(Side::Right))
-                    .ok_or_else(|| format!("the skeleton has no body '{}'", f.body(Side::Right)))?;
-                let c = ev
-                    .at(&single_dof_pose(
-                        skel,
-                        b,
-                        f.dof,
-                        band.angle_deg.to_radians(),
-                    ))
-                    .map_err(|e| e.to_string())?;
+                    .ok_or_else(|| AnatomyError::NoBody(f.body(Side::Right)))?;
+                let c = ev.at(&single_dof_pose(
+                    skel,
+                    b,
+                    f.dof,
+                    band.angle_deg.to_radians(),
+                ))?;
                 Some(
                     moment_arm(&c, anatomy, m, skel.bodies[b].idx_v + f.dof)
                         * f.sign(Side::Right)
@@ -626,7 +626,7 @@ pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
             .map(|(i, q)| (Some(i as f64 / SAMPLES as f64), q)),
     );
     for (phase, q) in poses {
-        let l = ev.fibre_length_pairs(&q).map_err(|e| e.to_string())?;
+        let l = ev.fibre_length_pairs(&q)?;
         for (f, &m) in fibres.iter_mut().zip(&legs) {
             let (rest, full) = l[m];
             f.min = f.min.min(full);
@@ -643,7 +643,7 @@ pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
             }
         }
         if let Some(p) = phase {
-            let c = ev.at(&q).map_err(|e| e.to_string())?;
+            let c = ev.at(&q)?;
             for &v in &leg_dofs {
                 let t = c.passive()[v].abs();
                 if t > cycle_passive.0 {
@@ -663,9 +663,7 @@ pub fn check(anatomy: &Anatomy) -> Result<Report, String> {
                 continue;
             }
             let angle = 0.9 * end.clamp(-std::f64::consts::PI, std::f64::consts::PI);
-            let c = ev
-                .at(&single_dof_pose(skel, b, dof, angle))
-                .map_err(|e| e.to_string())?;
+            let c = ev.at(&single_dof_pose(skel, b, dof, angle))?;
             rom_ends.push(PassiveFigure {
                 dof: skel.dof_name(v),
                 at_deg: angle.to_degrees(),

@@ -2,6 +2,7 @@
 
 mod bench;
 mod convert;
+mod error;
 mod interrupt;
 mod model_cmd;
 mod models;

@@ -1,6 +1,7 @@
 //! `gaitnet model`: describe a musculoskeletal model, check whether it is fit
 //! to walk, compare two, or export one for OpenSim.
 
+use crate::error::CliError;
 use crate::models::load_anatomy;
 use anatomy::analysis::{CAPACITY_ACTIONS, capacity, segment_masses};
 use anatomy::format::Side;
@@ -54,7 +55,7 @@ enum ModelCommand {
     },
 }
 
-pub fn run(args: &ModelArgs) -> Result<(), String> {
+pub fn run(args: &ModelArgs) -> Result<(), CliError> {
     match &args.command {
         ModelCommand::Info { path, json } => info(path.as_deref(), *json),
         ModelCommand::Check { path, json } => check(path.as_deref(), *json),
@@ -63,7 +64,7 @@ pub fn run(args: &ModelArgs) -> Result<(), String> {
     }
 }
 
-fn info(path: Option<&str>, json: bool) -> Result<(), String> {
+fn info(path: Option<&str>, json: bool) -> Result<(), CliError> {
     let (a, label) = load_anatomy(path)?;
     let s = &a.skeleton;
     let (mtus, legs, mass, height) = (
@@ -89,10 +90,9 @@ fn info(path: Option<&str>, json: bool) -> Result<(), String> {
     Ok(())
 }
 
-fn export(path: Option<&str>, osim: &Path) -> Result<(), String> {
+fn export(path: Option<&str>, osim: &Path) -> Result<(), CliError> {
     let (a, label) = load_anatomy(path)?;
-    gait_analysis::output::write_atomically(osim, anatomy::osim::osim_model(&a).as_bytes())
-        .map_err(|e| e.to_string())?;
+    gait_analysis::output::write_atomically(osim, anatomy::osim::osim_model(&a).as_bytes())?;
     println!(
         "wrote {}: {label}, {} bodies, {} coordinates, {} muscles; approximations:",
         osim.display(),
@@ -106,9 +106,12 @@ fn export(path: Option<&str>, osim: &Path) -> Result<(), String> {
     Ok(())
 }
 
-fn check(path: Option<&str>, json: bool) -> Result<(), String> {
+fn check(path: Option<&str>, json: bool) -> Result<(), CliError> {
     let (a, label) = load_anatomy(path)?;
-    let r = physiology::check(&a).map_err(|e| format!("{label}: {e}"))?;
+    let r = physiology::check(&a).map_err(|source| CliError::ModelCheck {
+        label: label.clone(),
+        source: Box::new(source),
+    })?;
     if json {
         println!("{}", r.to_json());
         return Ok(());
@@ -201,7 +204,7 @@ fn check(path: Option<&str>, json: bool) -> Result<(), String> {
     Ok(())
 }
 
-fn compare(a: &str, b: &str) -> Result<(), String> {
+fn compare(a: &str, b: &str) -> Result<(), CliError> {
     let (ma, la) = load_anatomy(Some(a))?;
     let (mb, lb) = load_anatomy(Some(b))?;
     println!("{:28} {:>14} {:>14}", "", la, lb);

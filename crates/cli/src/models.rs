@@ -1,5 +1,6 @@
 //! Where the command finds models.
 
+use crate::error::CliError;
 use anatomy::Anatomy;
 use skeleton::{Model, builtin, load_model};
 use std::path::{Path, PathBuf};
@@ -29,17 +30,11 @@ fn shared_gaitnet_file(name: &str) -> Option<PathBuf> {
 /// Loads `path` (MASS XML or the project's JSON), or the default: the
 /// GaitNet skeleton when the shared folder is present, else the built-in humanoid.
 /// Returns the model and a label for reports.
-pub fn load_or_default(path: Option<&Path>) -> Result<(Model, String), String> {
+pub fn load_or_default(path: Option<&Path>) -> Result<(Model, String), CliError> {
     match path {
-        Some(p) => Ok((
-            load_model(p).map_err(|e| e.to_string())?,
-            p.display().to_string(),
-        )),
+        Some(p) => Ok((load_model(p)?, p.display().to_string())),
         None => match shared_gaitnet_skeleton() {
-            Some(p) => Ok((
-                load_model(&p).map_err(|e| e.to_string())?,
-                p.display().to_string(),
-            )),
+            Some(p) => Ok((load_model(&p)?, p.display().to_string())),
             None => Ok((builtin::humanoid(), "built-in humanoid".to_string())),
         },
     }
@@ -49,25 +44,19 @@ pub fn load_or_default(path: Option<&Path>) -> Result<(Model, String), String> {
 /// word `gaitnet` for the GaitNet MASS files of the shared reference folder
 /// (converted in memory), or, when `None`, the shipped `assets/model.json`.
 /// Returns the model and a label for reports.
-pub fn load_anatomy(arg: Option<&str>) -> Result<(Anatomy, String), String> {
+pub fn load_anatomy(arg: Option<&str>) -> Result<(Anatomy, String), CliError> {
     match arg {
-        None => Ok((
-            Anatomy::shipped().map_err(|e| e.to_string())?,
-            "shipped model".to_string(),
-        )),
+        None => Ok((Anatomy::shipped()?, "shipped model".to_string())),
         Some("gaitnet") => {
             let (Some(s), Some(m)) = (shared_gaitnet_skeleton(), shared_gaitnet_muscles()) else {
-                return Err("the GaitNet files (shared/anchors/gaitnet) are not present".into());
+                return Err(CliError::NoGaitnetFiles);
             };
-            let file = anatomy_builder::convert::convert_mass(&s, &m).map_err(|e| e.to_string())?;
+            let file = anatomy_builder::convert::convert_mass(&s, &m)?;
             Ok((
-                Anatomy::from_file(file, &m.display().to_string()).map_err(|e| e.to_string())?,
+                Anatomy::from_file(file, &m.display().to_string())?,
                 "GaitNet".to_string(),
             ))
         }
-        Some(p) => Ok((
-            Anatomy::load(Path::new(p)).map_err(|e| e.to_string())?,
-            p.to_string(),
-        )),
+        Some(p) => Ok((Anatomy::load(Path::new(p))?, p.to_string())),
     }
 }

@@ -3,6 +3,7 @@
 //! `RUN_DIR/report` or `--out`: `report.json`, CSV tables, PNG figures,
 //! motion exports and `index.html` (see the `gait_analysis` crate).
 
+use crate::error::CliError;
 use clap::Args;
 use gait_analysis::Trajectory;
 use gait_analysis::norms::Norms;
@@ -22,30 +23,30 @@ pub struct ReportArgs {
 }
 
 /// Analyses `run_dir` and writes the report into `out`; prints a summary line.
-pub fn report(run_dir: &Path, out: &Path, norms: Option<&Path>) -> Result<(), String> {
-    let (trajectory, model) = Trajectory::read(run_dir).map_err(|e| e.to_string())?;
+pub fn report(run_dir: &Path, out: &Path, norms: Option<&Path>) -> Result<(), CliError> {
+    let (trajectory, model) = Trajectory::read(run_dir)?;
     let norms = match norms {
         Some(p) => Norms::load(p),
         None => Norms::shipped(),
-    }
-    .map_err(|e| e.to_string())?;
+    }?;
     let cut_short = cut_short(run_dir)?;
     let analysis = match analyse(&model, &trajectory, &norms, &run_dir.display().to_string()) {
         Ok(analysis) => analysis,
-        Err(e) => {
-            return Err(match &cut_short {
-                Some(how) => format!(
-                    "{}: the run was {how}, before a full gait cycle could be analysed ({e})",
-                    run_dir.display()
-                ),
-                None => e.to_string(),
+        Err(source) => {
+            return Err(match cut_short {
+                Some(how) => CliError::CutShort {
+                    run_dir: run_dir.to_path_buf(),
+                    how,
+                    source,
+                },
+                None => source.into(),
             });
         }
     };
     if let Some(how) = &cut_short {
         println!("note: the run was {how}; the report covers the cycles simulated before it");
     }
-    write_report(&analysis, &model, &trajectory, &norms, out).map_err(|e| e.to_string())?;
+    write_report(&analysis, &model, &trajectory, &norms, out)?;
     let st = |n: &str| {
         analysis
             .spatiotemporal
@@ -69,13 +70,13 @@ pub fn report(run_dir: &Path, out: &Path, norms: Option<&Path>) -> Result<(), St
 /// How the run in `run_dir` was cut short ("interrupted at t = 1.03 s",
 /// "stopped by an error at …"), from its `summary.json`; `None` when it ran
 /// to its horizon or termination, or has no summary (a folder written by another tool).
-fn cut_short(run_dir: &Path) -> Result<Option<String>, String> {
+fn cut_short(run_dir: &Path) -> Result<Option<String>, CliError> {
     let path = run_dir.join("summary.json");
     let Ok(text) = std::fs::read_to_string(&path) else {
         return Ok(None);
     };
-    let summary: serde_json::Value = serde_json::from_str(&text)
-        .map_err(|e| format!("{}: invalid JSON: {e}", path.display()))?;
+    let summary: serde_json::Value =
+        serde_json::from_str(&text).map_err(|source| CliError::InvalidJson { path, source })?;
     let at = summary["simulated_s"].as_f64().unwrap_or(0.0);
     Ok(match summary["ended_by"].as_str() {
         Some("interrupted") => Some(format!("interrupted at t = {at:.2} s")),
@@ -87,7 +88,7 @@ fn cut_short(run_dir: &Path) -> Result<Option<String>, String> {
     })
 }
 
-pub fn run(args: &ReportArgs) -> Result<(), String> {
+pub fn run(args: &ReportArgs) -> Result<(), CliError> {
     let out = args
         .out
         .clone()

@@ -28,6 +28,7 @@ use std::fmt::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
+use crate::error::CliError;
 use crate::interrupt::StopFlag;
 
 /// `--coordinator`: who sets the activations in muscle mode.
@@ -102,9 +103,12 @@ pub struct SimulateArgs {
     symmetrise: bool,
 }
 
-pub fn run(args: &SimulateArgs) -> Result<(), String> {
+pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     if !(args.seconds.is_finite() && args.seconds > 0.0) {
-        return Err(format!("--seconds must be positive, got {}", args.seconds));
+        return Err(CliError::NotPositive {
+            flag: "--seconds",
+            value: args.seconds,
+        });
     }
     let (anatomy, _) = crate::models::load_anatomy(args.model.as_deref())?;
     let model = anatomy.skeleton.clone();
@@ -115,14 +119,13 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     };
     let unit_names: Vec<String> = anatomy.muscles.unit_names();
     let conditions = match (&args.conditions, &args.preset, args.domain_sample) {
-        (_, Some(name), _) => {
-            csn_runtime::presets::preset(name, &anatomy).map_err(|e| e.to_string())?
-        }
+        (_, Some(name), _) => csn_runtime::presets::preset(name, &anatomy)?,
         (Some(p), None, _) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| format!("{}: cannot read: {e}", p.display()))?;
-            Conditions::from_json(&text, &p.display().to_string(), &unit_names)
-                .map_err(|e| e.to_string())?
+            let text = std::fs::read_to_string(p).map_err(|source| CliError::Read {
+                path: p.clone(),
+                source,
+            })?;
+            Conditions::from_json(&text, &p.display().to_string(), &unit_names)?
         }
         (None, None, Some(seed)) => Domain::body_and_gait().sample(
             unit_names.len(),
@@ -148,7 +151,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
             symmetrise: args.symmetrise,
             ..Default::default()
         };
-        let captured = load_captured_cycle(&model, path, &opts).map_err(|e| e.to_string())?;
+        let captured = load_captured_cycle(&model, path, &opts)?;
         println!("reference: {}: {}", path.display(), captured.describe());
         cfg = cfg.with_captured_reference(captured.cycle);
     }
@@ -175,12 +178,15 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     };
     let muscle_model = (actuation == Actuation::Muscles).then_some(&anatomy.muscles);
     let mut controller = match &policy {
-        Some(p) => Some(
-            csn_runtime::Controller::load(p, &model, muscle_model, coordination, args.onnx_threads)
-                .map_err(|e| e.to_string())?,
-        ),
+        Some(p) => Some(csn_runtime::Controller::load(
+            p,
+            &model,
+            muscle_model,
+            coordination,
+            args.onnx_threads,
+        )?),
         None if coordinator == Coordinator::Network => {
-            return Err("--coordinator network needs a policy manifest whose networks list muscle networks (field `muscle`)".into());
+            return Err(CliError::NetworkWithoutPolicy);
         }
         None => None,
     };
@@ -192,14 +198,12 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
             held.join(", ")
         );
     }
-    let mut env =
-        Env::with_anatomy(anatomy, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
+    let mut env = Env::with_anatomy(anatomy, cfg, Domain::gait_only())?;
     if let Some(nets) = muscle_networks {
-        env.set_muscle_networks(nets).map_err(|e| e.to_string())?;
+        env.set_muscle_networks(nets)?;
     }
-    env.reset(conditions.clone(), args.phase)
-        .map_err(|e| e.to_string())?;
-    gait_analysis::output::check_writable(&args.out).map_err(|e| e.to_string())?;
+    env.reset(conditions.clone(), args.phase)?;
+    gait_analysis::output::check_writable(&args.out)?;
     let stop = StopFlag::install()?;
 
     let contact_names: Vec<String> = env
@@ -219,10 +223,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let mut rewards = String::from("time,head,stride,velocity,energy,total\n");
     let steps = (args.seconds * control_hz).round() as u64;
     let bar = ProgressBar::new(steps);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {pos}/{len} control steps {elapsed}")
-            .map_err(|e| e.to_string())?,
-    );
+    bar.set_style(ProgressStyle::with_template(
+        "{bar:40} {pos}/{len} control steps {elapsed}",
+    )?);
     let zero = vec![0.0; env.action_dim()];
     let (mut end, mut reward_sum, mut n, mut unconverged) = (RunEnd::Horizon, 0.0, 0u64, 0usize);
     let t0 = Instant::now();
@@ -240,7 +243,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         let out = match step {
             Ok(out) => out,
             Err(e) => {
-                end = RunEnd::Failed(e.to_string());
+                end = RunEnd::Failed(e.into());
                 break;
             }
         };
@@ -248,7 +251,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
             (Some(m), Some(md)) => match energy.rates(m, md, None, &mut rates) {
                 Ok(power) => Some(power),
                 Err(e) => {
-                    end = RunEnd::Failed(e.to_string());
+                    end = RunEnd::Failed(e.into());
                     break;
                 }
             },
@@ -288,10 +291,8 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     let simulated = traj.time.last().copied().unwrap_or(0.0);
     let write = |name: &str, text: &str| {
         gait_analysis::output::write_atomically(&args.out.join(name), text.as_bytes())
-            .map_err(|e| e.to_string())
     };
-    traj.write(env.model(), &args.out)
-        .map_err(|e| e.to_string())?;
+    traj.write(env.model(), &args.out)?;
     write("rewards.csv", &rewards)?;
     let summary = serde_json::json!({
         "model": model.source,
@@ -311,7 +312,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         "simulated_s": simulated,
         "control_steps": n,
         "ended_by": end.label(),
-        "error": match &end { RunEnd::Failed(m) => Some(m.as_str()), _ => None },
+        "error": match &end { RunEnd::Failed(e) => Some(e.to_string()), _ => None },
         "unconverged_qp_solves": unconverged,
         "mean_reward": if n > 0 { reward_sum / n as f64 } else { 0.0 },
         "real_time_factor": simulated / wall,
@@ -319,7 +320,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
     // summary.json last: its presence marks a run folder whose other files are complete.
     write(
         "summary.json",
-        &serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?,
+        &serde_json::to_string_pretty(&summary).map_err(CliError::Encode)?,
     )?;
     println!(
         "simulated {simulated:.2} s in {wall:.2} s ({:.1}x real time), ended by {}; wrote {}",
@@ -333,14 +334,17 @@ pub fn run(args: &SimulateArgs) -> Result<(), String> {
         );
     }
     match end {
-        RunEnd::Failed(message) => Err(format!(
-            "the simulation failed at t = {simulated:.4} s: {message} (the {n} control steps before it are in {})",
-            args.out.display()
-        )),
-        RunEnd::Interrupted => Err(format!(
-            "interrupted at t = {simulated:.4} s; the {n} control steps simulated are in {}",
-            args.out.display()
-        )),
+        RunEnd::Failed(e) => Err(CliError::SimulationFailed {
+            time: simulated,
+            steps: n,
+            out: args.out.clone(),
+            source: Box::new(e),
+        }),
+        RunEnd::Interrupted => Err(CliError::Interrupted {
+            time: simulated,
+            steps: n,
+            out: args.out.clone(),
+        }),
         _ => finish(args),
     }
 }
@@ -353,8 +357,8 @@ enum RunEnd {
     Terminated(Termination),
     /// SIGINT, SIGTERM or SIGHUP.
     Interrupted,
-    /// A step failed (policy, coordination, muscle network): the message.
-    Failed(String),
+    /// A step failed (policy, coordination, muscle network), or its metabolic rates.
+    Failed(CliError),
 }
 
 impl RunEnd {
@@ -387,7 +391,7 @@ fn controller_policy(args: &SimulateArgs) -> Option<PathBuf> {
 }
 
 /// `--report`: the gait report of the run just written.
-fn finish(args: &SimulateArgs) -> Result<(), String> {
+fn finish(args: &SimulateArgs) -> Result<(), CliError> {
     if args.report {
         crate::report::report(&args.out, &args.out.join("report"), None)
     } else {
@@ -401,9 +405,9 @@ fn play(
     model: &skeleton::Model,
     conditions: &Conditions,
     cfg: &EnvConfig,
-) -> Result<(), String> {
+) -> Result<(), CliError> {
     if conditions.body != anatomy::BodyParameters::default() || !conditions.footwear.is_barefoot() {
-        return Err("--playback plays the reference body: body-proportion and footwear conditions need the simulation".into());
+        return Err(CliError::PlaybackConditions);
     }
     let cadence = cfg.reference_cadence * conditions.cadence;
     let cycle = match &cfg.reference_capture {
@@ -415,8 +419,7 @@ fn play(
                 stride_length: cfg.reference_stride * conditions.stride,
                 ..Default::default()
             },
-        )
-        .map_err(|e| e.to_string())?,
+        )?,
     };
     // A captured cycle's feet are in contact by the capture's rule (2 cm band, slow), not the generated cycle's 1 cm band.
     let options = match &cfg.reference_capture {
@@ -431,8 +434,8 @@ fn play(
         }
         None => PlaybackOptions::default(),
     };
-    let traj = playback(model, &cycle, args.seconds, options).map_err(|e| e.to_string())?;
-    traj.write(model, &args.out).map_err(|e| e.to_string())?;
+    let traj = playback(model, &cycle, args.seconds, options)?;
+    traj.write(model, &args.out)?;
     let summary = serde_json::json!({
         "model": model.source,
         "playback": "kinematic reference gait",
@@ -442,9 +445,8 @@ fn play(
         "simulated_s": traj.duration(),
         "frames": traj.len(),
     });
-    let text = serde_json::to_string_pretty(&summary).map_err(|e| e.to_string())?;
-    gait_analysis::output::write_atomically(&args.out.join("summary.json"), text.as_bytes())
-        .map_err(|e| e.to_string())?;
+    let text = serde_json::to_string_pretty(&summary).map_err(CliError::Encode)?;
+    gait_analysis::output::write_atomically(&args.out.join("summary.json"), text.as_bytes())?;
     println!(
         "played {:.2} s of the reference gait ({} frames); wrote {}",
         traj.duration(),

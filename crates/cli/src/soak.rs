@@ -13,6 +13,7 @@
 //! every body proportion at its minimum and maximum with the others at 1,
 //! and the four stride × cadence corners.
 
+use crate::error::CliError;
 use crate::interrupt::StopFlag;
 use anatomy::scaling::BODY_PARAMETERS;
 use clap::Args;
@@ -113,20 +114,22 @@ struct Rig {
 }
 
 impl Rig {
-    fn new(manifest: &Path, horizon: f64) -> Result<Rig, String> {
-        let anatomy = anatomy::Anatomy::shipped().map_err(|e| e.to_string())?;
+    fn new(manifest: &Path, horizon: f64) -> Result<Rig, CliError> {
+        let anatomy = anatomy::Anatomy::shipped()?;
         let mut controller = Controller::load(
             manifest,
             &anatomy.skeleton,
             Some(&anatomy.muscles),
             Coordination::Network,
             1,
-        )
-        .map_err(|e| e.to_string())?;
-        let networks = controller
-            .muscle_networks
-            .take()
-            .ok_or("the network coordination loaded no muscle networks")?;
+        )?;
+        let networks =
+            controller
+                .muscle_networks
+                .take()
+                .ok_or_else(|| CliError::NoMuscleNetworks {
+                    manifest: manifest.to_path_buf(),
+                })?;
         let env = |anatomy, coordinator| {
             let cfg = EnvConfig {
                 actuation: Actuation::Muscles,
@@ -134,13 +137,11 @@ impl Rig {
                 horizon,
                 ..Default::default()
             };
-            Env::with_anatomy(anatomy, cfg, Domain::gait_only()).map_err(|e| e.to_string())
+            Env::with_anatomy(anatomy, cfg, Domain::gait_only())
         };
         let qp = env(anatomy.clone(), Coordinator::ExactQp)?;
         let mut network = env(anatomy.clone(), Coordinator::Network)?;
-        network
-            .set_muscle_networks(networks)
-            .map_err(|e| e.to_string())?;
+        network.set_muscle_networks(networks)?;
         Ok(Rig {
             horizon,
             anatomy,
@@ -151,7 +152,7 @@ impl Rig {
     }
 
     /// Runs `plan` to its end; a panic is caught and the rig rebuilt.
-    fn run(&mut self, plan: &Plan, stop: &StopFlag) -> Result<Episode, String> {
+    fn run(&mut self, plan: &Plan, stop: &StopFlag) -> Result<Episode, CliError> {
         let outcome = catch_unwind(AssertUnwindSafe(|| self.episode(plan, stop)));
         match outcome {
             Ok(episode) => Ok(episode),
@@ -240,7 +241,11 @@ fn resident_mb() -> Option<f64> {
 }
 
 /// The `i`-th episode of a random soak.
-fn random_plan(i: usize, rng: &mut SplitMix64, anatomy: &anatomy::Anatomy) -> Result<Plan, String> {
+fn random_plan(
+    i: usize,
+    rng: &mut SplitMix64,
+    anatomy: &anatomy::Anatomy,
+) -> Result<Plan, CliError> {
     let coordinator = if i.is_multiple_of(2) {
         Coordinator::ExactQp
     } else {
@@ -251,7 +256,7 @@ fn random_plan(i: usize, rng: &mut SplitMix64, anatomy: &anatomy::Anatomy) -> Re
             csn_runtime::presets::PRESETS[(i / PRESET_EVERY) % csn_runtime::presets::PRESETS.len()];
         (
             format!("preset {name}"),
-            csn_runtime::presets::preset(name, anatomy).map_err(|e| e.to_string())?,
+            csn_runtime::presets::preset(name, anatomy)?,
         )
     } else {
         (
@@ -392,25 +397,27 @@ impl Tally {
     }
 }
 
-fn write_summary(path: &Path, summary: &Value) -> Result<(), String> {
-    let text = serde_json::to_string_pretty(summary).map_err(|e| e.to_string())?;
-    gait_analysis::output::write_atomically(path, text.as_bytes()).map_err(|e| e.to_string())
+fn write_summary(path: &Path, summary: &Value) -> Result<(), CliError> {
+    let text = serde_json::to_string_pretty(summary).map_err(CliError::Encode)?;
+    Ok(gait_analysis::output::write_atomically(
+        path,
+        text.as_bytes(),
+    )?)
 }
 
-pub fn run(args: &SoakArgs) -> Result<(), String> {
-    if !(args.horizon.is_finite() && args.horizon > 0.0) {
-        return Err(format!("--horizon must be positive, got {}", args.horizon));
-    }
-    if !(args.minutes.is_finite() && args.minutes > 0.0) {
-        return Err(format!("--minutes must be positive, got {}", args.minutes));
+pub fn run(args: &SoakArgs) -> Result<(), CliError> {
+    for (flag, value) in [("--horizon", args.horizon), ("--minutes", args.minutes)] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(CliError::NotPositive { flag, value });
+        }
     }
     let manifest = match &args.policy {
         Some(p) => p.clone(),
         None => csn_runtime::manifest::shipped_policy(Actuation::Muscles)
-            .ok_or("the shipped GaitNet policy is not in the data directory: pass --policy")?,
+            .ok_or(CliError::NoShippedPolicy)?,
     };
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        gait_analysis::output::check_writable(dir).map_err(|e| e.to_string())?;
+        gait_analysis::output::check_writable(dir)?;
     }
     let stop = StopFlag::install()?;
     let mut rig = Rig::new(&manifest, args.horizon)?;
@@ -456,24 +463,23 @@ pub fn run(args: &SoakArgs) -> Result<(), String> {
         args.out.display()
     );
     if tally.problem_count > 0 {
-        return Err(format!(
-            "{} episodes ended by an error, a panic or a non-finite state (listed in {})",
-            tally.problem_count,
-            args.out.display()
-        ));
+        return Err(CliError::Problems {
+            count: tally.problem_count,
+            what: "episodes",
+            summary: args.out.clone(),
+        });
     }
     if ended_by == "interrupted" {
-        Err(format!(
-            "interrupted; the summary so far is in {}",
-            args.out.display()
-        ))
+        Err(CliError::SoakInterrupted {
+            summary: Some(args.out.clone()),
+        })
     } else {
         Ok(())
     }
 }
 
 /// `--corners`: one episode per corner and coordinator, a table printed and written.
-fn corners(args: &SoakArgs, rig: &mut Rig, stop: &StopFlag) -> Result<(), String> {
+fn corners(args: &SoakArgs, rig: &mut Rig, stop: &StopFlag) -> Result<(), CliError> {
     let units = rig.anatomy.muscles.unit_names();
     let t0 = Instant::now();
     let mut rows = vec![];
@@ -482,7 +488,7 @@ fn corners(args: &SoakArgs, rig: &mut Rig, stop: &StopFlag) -> Result<(), String
     for plan in corner_plans(&units) {
         let episode = rig.run(&plan, stop)?;
         if episode.ending.kind == "interrupted" {
-            return Err("interrupted".into());
+            return Err(CliError::SoakInterrupted { summary: None });
         }
         problems += usize::from(episode.ending.is_problem());
         let ended = if episode.ending.detail.is_empty() {
@@ -508,10 +514,11 @@ fn corners(args: &SoakArgs, rig: &mut Rig, stop: &StopFlag) -> Result<(), String
     let summary = json!({ "horizon_s": args.horizon, "phase": 0.1, "wall_s": t0.elapsed().as_secs_f64(), "corners": rows });
     write_summary(&args.out, &summary)?;
     if problems > 0 {
-        return Err(format!(
-            "{problems} corners ended by an error, a panic or a non-finite state ({})",
-            args.out.display()
-        ));
+        return Err(CliError::Problems {
+            count: problems,
+            what: "corners",
+            summary: args.out.clone(),
+        });
     }
     Ok(())
 }

@@ -34,11 +34,42 @@ pub trait Network: Send {
     /// Output dimension.
     fn output_dim(&self) -> usize;
     /// Evaluates the network on one input.
-    fn forward(&mut self, input: &[f64]) -> Result<Vec<f64>, String>;
+    fn forward(&mut self, input: &[f64]) -> Result<Vec<f64>, NetworkError>;
+}
+
+/// Why a network could not be evaluated on an input.
+#[derive(Debug, Error)]
+pub enum NetworkError {
+    /// The input, or the output the network gave, has the wrong number of entries.
+    #[error("{network}: {what} has {got} entries, expected {expected}")]
+    Shape {
+        /// The network (its model file).
+        network: String,
+        /// `input` or `output`.
+        what: &'static str,
+        /// Entries it has.
+        got: usize,
+        /// Entries the network's dimensions call for.
+        expected: usize,
+    },
+    /// ONNX Runtime failed.
+    #[error("{network}: {what}: {source}")]
+    Runtime {
+        /// The network (its model file).
+        network: String,
+        /// What failed: making the input tensor, the run, reading the output.
+        what: &'static str,
+        /// ONNX Runtime's error.
+        #[source]
+        source: ort::Error,
+    },
+    /// A lock around the network's state was poisoned (a thread panicked holding it).
+    #[error("{0} lock poisoned")]
+    Poisoned(&'static str),
 }
 
 /// Errors of the cascade.
-#[derive(Debug, Error, Clone, PartialEq)]
+#[derive(Debug, Error)]
 pub enum CsnError {
     /// The DAG or a network's shape is inconsistent.
     #[error("CSN node '{node}': {message}")]
@@ -49,12 +80,23 @@ pub enum CsnError {
         message: String,
     },
     /// A network failed to evaluate.
-    #[error("CSN node '{node}': evaluation failed: {message}")]
+    #[error("CSN node '{node}': evaluation failed: {source}")]
     Evaluation {
         /// Node name.
         node: String,
-        /// The network's message.
-        message: String,
+        /// The network's error.
+        #[source]
+        source: NetworkError,
+    },
+    /// A network gave the wrong number of values, or a non-finite one.
+    #[error(
+        "CSN node '{node}': evaluation failed: returned {got} values (non-finite or wrong count)"
+    )]
+    Output {
+        /// Node name.
+        node: String,
+        /// Values it returned.
+        got: usize,
     },
     /// The worker threads of [`Csn::set_threads`] could not be started.
     #[error("CSN: cannot start {threads} network threads: {message}")]
@@ -240,14 +282,14 @@ impl Csn {
         // The networks are independent: evaluate them on up to `threads` threads.
         let outputs = evaluate_all(&mut self.nodes, states, self.pool.as_ref());
         for (i, (node, out)) in self.nodes.iter().zip(outputs).enumerate() {
-            let out = out.map_err(|m| CsnError::Evaluation {
+            let out = out.map_err(|source| CsnError::Evaluation {
                 node: node.name.clone(),
-                message: m,
+                source,
             })?;
             if out.len() != node.policy.output_dim() || out.iter().any(|x| !x.is_finite()) {
-                return Err(CsnError::Evaluation {
+                return Err(CsnError::Output {
                     node: node.name.clone(),
-                    message: format!("returned {} values (non-finite or wrong count)", out.len()),
+                    got: out.len(),
                 });
             }
             if i > 0 {
@@ -278,7 +320,7 @@ fn evaluate_all(
     nodes: &mut [Node],
     states: &[Vec<f64>],
     pool: Option<&rayon::ThreadPool>,
-) -> Vec<Result<Vec<f64>, String>> {
+) -> Vec<Result<Vec<f64>, NetworkError>> {
     use rayon::prelude::*;
     match pool {
         None => nodes
@@ -342,7 +384,7 @@ mod tests {
         fn output_dim(&self) -> usize {
             self.out.len()
         }
-        fn forward(&mut self, input: &[f64]) -> Result<Vec<f64>, String> {
+        fn forward(&mut self, input: &[f64]) -> Result<Vec<f64>, NetworkError> {
             assert_eq!(input.len(), self.input);
             Ok(self.out.clone())
         }

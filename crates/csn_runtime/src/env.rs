@@ -117,13 +117,28 @@ pub enum EnvError {
     /// up (which ends the episode with [`Termination::Instability`]): the
     /// coordination solve, a muscle network, the muscle model. The episode
     /// has ended.
-    #[error("simulation step at t = {time:.4} s: {message}")]
+    #[error("simulation step at t = {time:.4} s: {source}")]
     Simulation {
         /// Simulated time of the failed step, s.
         time: f64,
         /// What failed.
-        message: String,
+        #[source]
+        source: StepError,
     },
+}
+
+/// What failed in a simulation step ([`EnvError::Simulation`]).
+#[derive(Debug, Error)]
+pub enum StepError {
+    /// The skeleton refused the step (its inputs, not an instability).
+    #[error(transparent)]
+    Skeleton(skeleton::SimError),
+    /// The muscle model: an update, the coordination data or the exact QP.
+    #[error(transparent)]
+    Muscle(muscle_sim::MuscleError),
+    /// The network coordinator's muscle networks.
+    #[error(transparent)]
+    MuscleNetwork(crate::muscle_net::MuscleNetError),
 }
 
 /// Why a simulation step could not be completed.
@@ -131,7 +146,7 @@ enum StepFailure {
     /// The state became non-finite or exploded: a termination, not an error.
     Unstable(String),
     /// Anything else: an error ([`EnvError::Simulation`]).
-    Error(String),
+    Error(StepError),
 }
 
 impl From<skeleton::SimError> for StepFailure {
@@ -140,20 +155,20 @@ impl From<skeleton::SimError> for StepFailure {
             skeleton::SimError::NonFinite { .. } | skeleton::SimError::Exploded { .. } => {
                 StepFailure::Unstable(e.to_string())
             }
-            other => StepFailure::Error(other.to_string()),
+            other => StepFailure::Error(StepError::Skeleton(other)),
         }
+    }
+}
+
+impl From<muscle_sim::MuscleError> for StepFailure {
+    fn from(e: muscle_sim::MuscleError) -> Self {
+        StepFailure::Error(StepError::Muscle(e))
     }
 }
 
 impl From<crate::muscle_net::MuscleNetError> for StepFailure {
     fn from(e: crate::muscle_net::MuscleNetError) -> Self {
-        StepFailure::Error(e.to_string())
-    }
-}
-
-impl From<String> for StepFailure {
-    fn from(message: String) -> Self {
-        StepFailure::Error(message)
+        StepFailure::Error(StepError::MuscleNetwork(e))
     }
 }
 
@@ -574,7 +589,9 @@ impl Env {
     /// Updates the muscle state (forces for the current activations,
     /// coordination data for s_joint) at the current kinematics.
     fn refresh_muscles(&mut self) -> Result<(), EnvError> {
-        self.actuator.refresh(&self.data).map_err(EnvError::Input)
+        self.actuator
+            .refresh(&self.data)
+            .map_err(|e| EnvError::Input(e.to_string()))
     }
 
     /// One control step with `action` (length [`Env::action_dim`]).
@@ -637,11 +654,11 @@ impl Env {
                     failure = Some(Termination::Instability(e));
                     break;
                 }
-                Err(StepFailure::Error(message)) => {
+                Err(StepFailure::Error(source)) => {
                     self.running = false;
                     return Err(EnvError::Simulation {
                         time: self.time + s as f64 / self.config.sim_hz,
-                        message,
+                        source,
                     });
                 }
             }

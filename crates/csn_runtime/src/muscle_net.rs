@@ -19,7 +19,7 @@
 //! ([`crate::csn::compose_activations`]). Until a decision sets α
 //! ([`MuscleNetworks::set_alpha`]) the base network acts alone (α = 1, 0, …).
 
-use crate::csn::{Network, compose_activations};
+use crate::csn::{Network, NetworkError, compose_activations};
 use crate::onnx::{OnnxError, OnnxNetwork};
 use muscle_sim::{Coordination, MuscleModel};
 use std::path::Path;
@@ -58,7 +58,7 @@ pub fn load(path: &Path, muscles: &MuscleModel, threads: usize) -> Result<OnnxNe
 }
 
 /// Why the muscle networks cannot be built or evaluated.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[derive(Debug, thiserror::Error)]
 pub enum MuscleNetError {
     /// [`MuscleNetworks::new`] got no network.
     #[error("muscle networks: none given")]
@@ -98,8 +98,8 @@ pub enum MuscleNetError {
         given: usize,
     },
     /// A network's evaluation failed.
-    #[error("{0}")]
-    Network(String),
+    #[error(transparent)]
+    Network(#[from] NetworkError),
 }
 
 /// The muscle networks of a cascade, one per node in node order, and the
@@ -196,7 +196,7 @@ impl MuscleNetworks {
             *pre = if self.alpha[i] == 0.0 {
                 vec![0.0; out.len()]
             } else {
-                net.forward(x).map_err(MuscleNetError::Network)?
+                net.forward(x)?
             };
         }
         out.copy_from_slice(&compose_activations(&self.pre, &self.alpha));
@@ -238,7 +238,7 @@ mod tests {
         fn output_dim(&self) -> usize {
             self.b.len()
         }
-        fn forward(&mut self, x: &[f64]) -> Result<Vec<f64>, String> {
+        fn forward(&mut self, x: &[f64]) -> Result<Vec<f64>, NetworkError> {
             Ok(self
                 .w
                 .iter()

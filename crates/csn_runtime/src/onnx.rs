@@ -28,7 +28,7 @@
 //! (`onnxruntime/capi/libonnxruntime.so.<version>`, there is no unversioned
 //! name): taken from `ORT_DYLIB_PATH`, else searched in the project's `.venv`.
 
-use crate::csn::Network;
+use crate::csn::{Network, NetworkError};
 use crate::int8_weights::{self, Int8Kernels};
 use ort::session::Session;
 use ort::value::{TensorRef, ValueType};
@@ -235,35 +235,39 @@ impl Network for OnnxNetwork {
         self.n_out
     }
 
-    fn forward(&mut self, input: &[f64]) -> Result<Vec<f64>, String> {
+    fn forward(&mut self, input: &[f64]) -> Result<Vec<f64>, NetworkError> {
+        let file = &self.file;
+        let shape = |what, got, expected| NetworkError::Shape {
+            network: file.clone(),
+            what,
+            got,
+            expected,
+        };
+        let runtime = |what| {
+            move |source| NetworkError::Runtime {
+                network: file.clone(),
+                what,
+                source,
+            }
+        };
         if input.len() != self.n_in {
-            return Err(format!(
-                "{}: input has {} entries, expected {}",
-                self.file,
-                input.len(),
-                self.n_in
-            ));
+            return Err(shape("input", input.len(), self.n_in));
         }
         let x: Vec<f32> = input.iter().map(|v| *v as f32).collect();
         let session = self
             .session
             .get_mut()
-            .map_err(|_| "session lock poisoned".to_string())?;
+            .map_err(|_| NetworkError::Poisoned("session"))?;
         let tensor = TensorRef::from_array_view(([1usize, self.n_in], x.as_slice()))
-            .map_err(|e| e.to_string())?;
+            .map_err(runtime("cannot make the input tensor"))?;
         let outputs = session
             .run(ort::inputs![self.input => tensor])
-            .map_err(|e| format!("{}: {e}", self.file))?;
+            .map_err(runtime("cannot run the network"))?;
         let (_, y) = outputs[self.output]
             .try_extract_tensor::<f32>()
-            .map_err(|e| e.to_string())?;
+            .map_err(runtime("cannot read the output tensor"))?;
         if y.len() != self.n_out {
-            return Err(format!(
-                "{}: output has {} entries, expected {}",
-                self.file,
-                y.len(),
-                self.n_out
-            ));
+            return Err(shape("output", y.len(), self.n_out));
         }
         Ok(y.iter().map(|v| *v as f64).collect())
     }

@@ -272,7 +272,7 @@ impl Network for Linear {
     fn output_dim(&self) -> usize {
         self.output
     }
-    fn forward(&mut self, s: &[f64]) -> Result<Vec<f64>, String> {
+    fn forward(&mut self, s: &[f64]) -> Result<Vec<f64>, NetworkError> {
         Ok((0..self.output)
             .map(|o| {
                 (0..self.input)
@@ -346,7 +346,7 @@ impl Network for FailsMidRun {
     fn output_dim(&self) -> usize {
         self.inner.output
     }
-    fn forward(&mut self, s: &[f64]) -> Result<Vec<f64>, String> {
+    fn forward(&mut self, s: &[f64]) -> Result<Vec<f64>, NetworkError> {
         self.calls += 1;
         let mut out = self.inner.forward(s)?;
         if self.calls >= self.fail_at {

@@ -62,7 +62,12 @@ fn onnx_policy_matches_numpy_and_checks_its_contract() {
     }
     eprintln!("max |onnx − numpy| = {worst:.2e}");
     assert!(worst < 1e-5, "{worst}");
-    assert!(net.forward(&[0.0; 3]).unwrap_err().contains("expected 7"));
+    assert!(
+        net.forward(&[0.0; 3])
+            .unwrap_err()
+            .to_string()
+            .contains("expected 7")
+    );
 
     let err = |file: &str, n_in, n_out| match OnnxNetwork::load(&dir.join(file), n_in, n_out, 1) {
         Err(e) => e,

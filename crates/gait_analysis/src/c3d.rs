@@ -7,6 +7,8 @@
 //! Force platforms are of type 2 (six channels Fx, Fy, Fz, Mx, My, Mz in the
 //! platform's frame, moments about its origin, N and N·mm).
 
+use crate::error::AnalysisError;
+
 /// One force platform: its four corners (lab frame, mm, numbered as the
 /// format's quadrants +x+y, −x+y, −x−y, +x−y of the platform's frame), the
 /// origin offset (platform frame, mm) and its six analog channels (0-based).
@@ -105,13 +107,17 @@ fn parameter_body(data: &Data) -> Vec<u8> {
 
 impl C3dFile {
     /// Checks the shapes: every frame has every point and channel, platforms name existing channels, labels fit the format.
-    fn check(&self) -> Result<(), String> {
+    fn check(&self) -> Result<(), AnalysisError> {
         let (np, na) = (self.point_labels.len(), self.analog_labels.len());
         if self.points.iter().any(|f| f.len() != np) || self.analog.iter().any(|f| f.len() != na) {
-            return Err("C3D: every frame needs every point and analog channel".into());
+            return Err(AnalysisError::Input(
+                "C3D: every frame needs every point and analog channel".into(),
+            ));
         }
         if na > 0 && self.analog.len() != self.points.len() {
-            return Err("C3D: analog and point frames differ in number".into());
+            return Err(AnalysisError::Input(
+                "C3D: analog and point frames differ in number".into(),
+            ));
         }
         if self
             .platforms
@@ -119,7 +125,9 @@ impl C3dFile {
             .flat_map(|p| p.channels)
             .any(|c| c >= na)
         {
-            return Err("C3D: a force platform names a missing analog channel".into());
+            return Err(AnalysisError::Input(
+                "C3D: a force platform names a missing analog channel".into(),
+            ));
         }
         let long = self
             .point_labels
@@ -127,19 +135,21 @@ impl C3dFile {
             .chain(self.analog_labels.iter().map(|(l, _)| l))
             .find(|l| l.len() > 255 || !l.is_ascii());
         if let Some(l) = long {
-            return Err(format!("C3D: label '{l}' is not short ASCII"));
+            return Err(AnalysisError::Input(format!(
+                "C3D: label '{l}' is not short ASCII"
+            )));
         }
         if self.points.len() > i16::MAX as usize || np > 255 || na > 255 {
-            return Err(format!(
+            return Err(AnalysisError::Input(format!(
                 "C3D: {} frames, {np} points, {na} channels exceed this writer's 16-bit counts",
                 self.points.len()
-            ));
+            )));
         }
         Ok(())
     }
 
     /// The file's bytes.
-    pub fn to_bytes(&self) -> Result<Vec<u8>, String> {
+    pub fn to_bytes(&self) -> Result<Vec<u8>, AnalysisError> {
         self.check()?;
         let frames = self.points.len();
         let (np, na) = (self.point_labels.len(), self.analog_labels.len());

@@ -85,9 +85,7 @@ pub fn write_exports(
     let feet = foot_contacts(model, &rig, trajectory)?;
     write("grf.sto", grf_sto(&trajectory.time, &feet).as_bytes())?;
     write("angles.csv", angles_csv(model, trajectory)?.as_bytes())?;
-    let c3d = crate::markers::c3d_of(model, trajectory, &feet)
-        .and_then(|c| c.to_bytes())
-        .map_err(AnalysisError::Input)?;
+    let c3d = crate::markers::c3d_of(model, trajectory, &feet)?.to_bytes()?;
     write("motion.c3d", &c3d)?;
     let mut names: Vec<String> = [
         "motion.bvh",

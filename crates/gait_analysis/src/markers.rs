@@ -23,6 +23,7 @@
 
 use crate::Side;
 use crate::c3d::{C3dFile, ForcePlatform};
+use crate::error::AnalysisError;
 use crate::feet::FootContact;
 use crate::trajectory::Trajectory;
 use glam::DVec3;
@@ -52,7 +53,7 @@ fn lab_mm(p: DVec3) -> [f64; 3] {
 }
 
 /// The markers' labels and body-frame points on `model` (`L`/`R` prefixed).
-fn marker_set(model: &Model) -> Result<Vec<(String, usize, DVec3)>, String> {
+fn marker_set(model: &Model) -> Result<Vec<(String, usize, DVec3)>, AnalysisError> {
     let mut out = Vec::new();
     for side in Side::BOTH {
         let (prefix, suffix) = if side == Side::Left {
@@ -67,7 +68,10 @@ fn marker_set(model: &Model) -> Result<Vec<(String, usize, DVec3)>, String> {
                 format!("{body}{suffix}")
             };
             let b = model.body_index(&name).ok_or_else(|| {
-                format!("the marker set needs a body '{name}' in {}", model.source)
+                AnalysisError::Input(format!(
+                    "the marker set needs a body '{name}' in {}",
+                    model.source
+                ))
             })?;
             out.push((
                 format!("{prefix}{label}"),
@@ -85,7 +89,7 @@ pub fn c3d_of(
     model: &Model,
     trajectory: &Trajectory,
     feet: &[FootContact; 2],
-) -> Result<C3dFile, String> {
+) -> Result<C3dFile, AnalysisError> {
     let set = marker_set(model)?;
     let mut data = Data::new(model);
     let points: Vec<Vec<[f32; 3]>> = trajectory
@@ -102,7 +106,11 @@ pub fn c3d_of(
         .collect();
     let rate = match trajectory.time.as_slice() {
         [a, b, ..] => (1.0 / (b - a)) as f32,
-        _ => return Err("the C3D export needs at least two frames".into()),
+        _ => {
+            return Err(AnalysisError::Input(
+                "the C3D export needs at least two frames".into(),
+            ));
+        }
     };
     // The walkway along X: every root position, with a margin.
     let along: Vec<f64> = trajectory.q.iter().map(|q| 1e3 * q[2]).collect();

@@ -14,7 +14,7 @@
 //! action joins theirs as one more node of the cascade (Algorithm 1, Eq. 13).
 
 use crate::batch_config::{BatchConfig, BatchConfigError};
-use csn_runtime::csn::{Confidence, Network, Node};
+use csn_runtime::csn::{Confidence, Network, NetworkError, Node};
 use csn_runtime::{
     Csn, Domain, Env, EnvError, MuscleDraw, MuscleNetworks, RewardTerms, Sampling, Termination,
 };
@@ -39,11 +39,11 @@ impl Network for Supplied {
         self.action.lock().map_or(0, |a| a.len())
     }
 
-    fn forward(&mut self, _input: &[f64]) -> Result<Vec<f64>, String> {
+    fn forward(&mut self, _input: &[f64]) -> Result<Vec<f64>, NetworkError> {
         self.action
             .lock()
             .map(|a| a.clone())
-            .map_err(|_| "supplied action lock poisoned".to_string())
+            .map_err(|_| NetworkError::Poisoned("supplied action"))
     }
 }
 

@@ -56,7 +56,7 @@ impl PyOnnxPolicy {
                     .map(|r| net.forward(r))
                     .collect::<Result<Vec<_>, _>>()
             })
-            .map_err(PyValueError::new_err)?
+            .map_err(|e| PyValueError::new_err(e.to_string()))?
             .concat();
         numpy::PyArray1::from_vec(py, out).reshape([rows.len(), self.n_out])
     }

@@ -6,6 +6,7 @@
 
 use crate::camera::Camera;
 use crate::conditions_panel::ConditionsEditor;
+use crate::error::ViewerError;
 use crate::export;
 use crate::gait_cycle::GaitCycles;
 use crate::meshes::MeshData;
@@ -28,7 +29,7 @@ use std::sync::Arc;
 use std::sync::mpsc::{Receiver, Sender};
 
 /// Outcome of writing a window screenshot.
-type ScreenshotResult = Result<(), String>;
+type ScreenshotResult = Result<(), ViewerError>;
 use std::time::Instant;
 
 /// How the 3D view reaches the screen.
@@ -137,10 +138,10 @@ impl ViewerApp {
         sim: Simulation,
         backend: ViewBackend,
         preset: &str,
-    ) -> Result<ViewerApp, String> {
+    ) -> Result<ViewerApp, ViewerError> {
         let drive = sim.drive();
         let prefer_network = sim.network_coordinator();
-        let norms = Norms::shipped().map_err(|e| e.to_string())?;
+        let norms = Norms::shipped()?;
         Ok(ViewerApp {
             sim: SimThread::spawn(sim),
             anatomy: anatomy.clone(),
@@ -424,7 +425,7 @@ impl ViewerApp {
                 match export::save_conditions(&self.editor.conditions, self.editor.unit_names(), &p)
                 {
                     Ok(()) => self.notice = format!("wrote {}", p.display()),
-                    Err(e) => self.error = e,
+                    Err(e) => self.error = e.to_string(),
                 }
             }
             let mut watching = self.watch.is_some();
@@ -447,7 +448,7 @@ impl ViewerApp {
                         self.editor.conditions = c;
                         self.send_conditions();
                     }
-                    Err(e) => self.error = e,
+                    Err(e) => self.error = e.to_string(),
                 }
             }
         });
@@ -458,7 +459,10 @@ impl ViewerApp {
         if ui.button("export run: report, BVH, glTF").clicked() {
             let dir = PathBuf::from(&self.export_dir);
             let result = std::fs::create_dir_all(&dir)
-                .map_err(|e| format!("{}: cannot create: {e}", dir.display()))
+                .map_err(|source| ViewerError::CreateDir {
+                    path: dir.clone(),
+                    source,
+                })
                 .and_then(|()| {
                     self.sim
                         .send(Command::Export(dir.clone(), Box::new(self.norms.clone())));
@@ -486,7 +490,7 @@ impl ViewerApp {
         if let Ok(result) = self.screenshots.1.try_recv()
             && let Err(e) = result
         {
-            self.error = e;
+            self.error = e.to_string();
         }
         if !self.notice.is_empty() {
             ui.label(&self.notice);
@@ -583,7 +587,7 @@ impl ViewerApp {
                             egui::Color32::WHITE,
                         );
                     }
-                    Err(e) => self.error = e,
+                    Err(e) => self.error = e.to_string(),
                 }
             }
             ViewBackend::Unavailable(why) => {
@@ -655,11 +659,13 @@ pub fn request_screenshot(
         egui::ScreenshotCallback::new(move |img| {
             let rgba: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
             let result = image::RgbaImage::from_raw(img.size[0] as u32, img.size[1] as u32, rgba)
-                .ok_or_else(|| "screenshot has the wrong size".to_string())
+                .ok_or(ViewerError::ImageSize("screenshot"))
                 .and_then(|i| {
                     if let Some(dir) = path.parent() {
-                        std::fs::create_dir_all(dir)
-                            .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+                        std::fs::create_dir_all(dir).map_err(|source| ViewerError::CreateDir {
+                            path: dir.to_path_buf(),
+                            source,
+                        })?;
                     }
                     export::save_png(&i, &path)
                 });
@@ -677,7 +683,7 @@ impl eframe::App for ViewerApp {
 }
 
 /// Loads the bone meshes of the shipped model (`assets/bones.glb`).
-pub fn shipped_bone_meshes(anatomy: &Anatomy) -> Result<Vec<MeshData>, String> {
+pub fn shipped_bone_meshes(anatomy: &Anatomy) -> Result<Vec<MeshData>, ViewerError> {
     let names: Vec<String> = anatomy
         .skeleton
         .bodies

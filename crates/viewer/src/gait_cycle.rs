@@ -6,6 +6,7 @@
 //! and the normative mean ± SD of `assets/gait_norms.json`
 //! ([`Norms::band`], [`Norms::kinetic_band`]) on the same grid.
 
+use crate::error::ViewerError;
 use crate::snapshot::Snapshot;
 use gait_analysis::Side;
 use gait_analysis::angles::Variable;
@@ -64,7 +65,7 @@ pub struct GaitCycles {
 
 impl GaitCycles {
     /// Empty, with the normative bands of `norms` (errors name a curve the file lacks).
-    pub fn new(norms: &Norms) -> Result<GaitCycles, String> {
+    pub fn new(norms: &Norms) -> Result<GaitCycles, ViewerError> {
         let bands = SERIES
             .iter()
             .map(|&series| {
@@ -75,7 +76,7 @@ impl GaitCycles {
                         "grf_vertical",
                     ),
                 };
-                band.ok_or_else(|| format!("the gait norms have no curve '{name}'"))
+                band.ok_or(ViewerError::NoNormCurve(name))
             })
             .collect::<Result<_, _>>()?;
         Ok(GaitCycles::with_bands(bands))

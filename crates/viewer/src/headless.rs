@@ -2,6 +2,7 @@
 //! writes the 3D view of the final state as PNG, rendered offscreen.
 
 use crate::camera::Camera;
+use crate::error::ViewerError;
 use crate::offscreen::Offscreen;
 use crate::scene::{Scene, ViewOptions};
 use crate::simulation::Simulation;
@@ -9,11 +10,9 @@ use crate::snapshot::Snapshot;
 
 /// Runs `sim` for `seconds` (whole control steps, as fast as it computes)
 /// and returns the final snapshot.
-pub fn simulate(sim: &mut Simulation, seconds: f64) -> Result<Snapshot, String> {
+pub fn simulate(sim: &mut Simulation, seconds: f64) -> Result<Snapshot, ViewerError> {
     if !(seconds.is_finite() && seconds >= 0.0) {
-        return Err(format!(
-            "--seconds must be a non-negative number, got {seconds}"
-        ));
+        return Err(ViewerError::Seconds(seconds));
     }
     let steps = (seconds / sim.dt()).round() as usize;
     let t = std::time::Instant::now();
@@ -36,7 +35,7 @@ pub fn render(
     options: &ViewOptions,
     width: u32,
     height: u32,
-) -> Result<image::RgbaImage, String> {
+) -> Result<image::RgbaImage, ViewerError> {
     let mut camera = Camera::default();
     camera.track(snapshot.com);
     let scene = Scene::build(snapshot, options, camera.target);

@@ -16,7 +16,8 @@
 //! - [`conditions_panel`], [`plots`], [`gait_cycle`], [`export`], [`app`]:
 //!   the UI, its live gait plots and the files it writes;
 //! - [`headless`], [`script`]: `viewer --headless` and scripted window runs
-//!   (screenshots, measurements).
+//!   (screenshots, measurements);
+//! - [`error`]: what can fail, as [`error::ViewerError`].
 //!
 //! World frame as everywhere in the project: SI units, y up, walking along
 //! +z, x to the subject's left.
@@ -24,6 +25,7 @@
 pub mod app;
 pub mod camera;
 pub mod conditions_panel;
+pub mod error;
 pub mod export;
 pub mod gait_cycle;
 pub mod headless;

@@ -11,9 +11,9 @@
 
 use clap::{Parser, ValueEnum};
 use csn_runtime::Actuation;
-use csn_runtime::presets::PRESETS;
 use std::path::PathBuf;
 use viewer::app::{ViewBackend, ViewerApp, shipped_bone_meshes};
+use viewer::error::ViewerError;
 use viewer::offscreen::Offscreen;
 use viewer::scene::ViewOptions;
 use viewer::script::{Script, ScriptedApp};
@@ -92,6 +92,28 @@ struct Args {
     symmetrise: bool,
 }
 
+/// What the command can fail with: the viewer's errors, its own arguments,
+/// or the window's (`eframe::Error` is not `Send`, so it stays out of
+/// [`ViewerError`]).
+#[derive(Debug, thiserror::Error)]
+enum RunError {
+    /// Loading, simulating, rendering or writing failed.
+    #[error(transparent)]
+    Viewer(#[from] ViewerError),
+    /// `--preset` cannot be applied to the model.
+    #[error(transparent)]
+    Preset(#[from] csn_runtime::presets::PresetError),
+    /// No gait cycle could be cut from the `--reference` capture.
+    #[error(transparent)]
+    Capture(#[from] motion::capture::CaptureError),
+    /// `--headless` without `--screenshot`.
+    #[error("--headless needs --screenshot")]
+    HeadlessWithoutScreenshot,
+    /// The window could not be opened.
+    #[error("cannot open the window: {0}")]
+    Window(#[source] eframe::Error),
+}
+
 fn main() {
     if let Err(e) = run(Args::parse()) {
         eprintln!("viewer: {e}");
@@ -99,25 +121,17 @@ fn main() {
     }
 }
 
-fn run(args: Args) -> Result<(), String> {
+fn run(args: Args) -> Result<(), RunError> {
     let anatomy = match &args.model {
         Some(path) => anatomy::Anatomy::load(path),
         None => anatomy::Anatomy::shipped(),
     }
-    .map_err(|e| e.to_string())?;
+    .map_err(ViewerError::from)?;
     let names: Vec<String> = anatomy.muscles.unit_names();
     let preset_name = args.preset.clone().unwrap_or_else(|| "healthy".into());
     let conditions = match &args.conditions {
         Some(p) => viewer::export::load_conditions(p, &names)?,
-        None => {
-            if !PRESETS.contains(&preset_name.as_str()) {
-                return Err(format!(
-                    "unknown preset '{preset_name}' (known: {})",
-                    PRESETS.join(", ")
-                ));
-            }
-            csn_runtime::presets::preset(&preset_name, &anatomy).map_err(|e| e.to_string())?
-        }
+        None => csn_runtime::presets::preset(&preset_name, &anatomy)?,
     };
     let mut sim = Simulation::new(anatomy.clone(), conditions.clone(), Actuation::Muscles)?;
     if args.coordinator == CoordinatorKind::Qp {
@@ -128,8 +142,7 @@ fn run(args: Args) -> Result<(), String> {
             symmetrise: args.symmetrise,
             ..Default::default()
         };
-        let captured = motion::capture::load_captured_cycle(&anatomy.skeleton, path, &opts)
-            .map_err(|e| e.to_string())?;
+        let captured = motion::capture::load_captured_cycle(&anatomy.skeleton, path, &opts)?;
         eprintln!(
             "viewer: reference {}: {}",
             path.display(),
@@ -152,7 +165,7 @@ fn run(args: Args) -> Result<(), String> {
         let path = args
             .screenshot
             .as_ref()
-            .ok_or("--headless needs --screenshot")?;
+            .ok_or(RunError::HeadlessWithoutScreenshot)?;
         let snapshot = viewer::headless::simulate(&mut sim, seconds)?;
         let mut renderer = Offscreen::new(&bones, false)?;
         let image = viewer::headless::render(
@@ -211,7 +224,7 @@ fn run(args: Args) -> Result<(), String> {
                         renderer: Box::new(r),
                         texture: None,
                     },
-                    Err(e) => ViewBackend::Unavailable(e),
+                    Err(e) => ViewBackend::Unavailable(e.to_string()),
                 },
             };
             let mut app = ViewerApp::new(&anatomy, conditions, sim, backend, &preset_name)?;
@@ -224,5 +237,5 @@ fn run(args: Args) -> Result<(), String> {
             })
         }),
     )
-    .map_err(|e| format!("cannot open the window: {e}"))
+    .map_err(RunError::Window)
 }

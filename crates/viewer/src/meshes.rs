@@ -2,6 +2,7 @@
 //! (one per body, in its link frame, m; written by `anatomy_meshes::glb`) and unit
 //! primitives (cylinder, sphere, cone, box, ground quad) placed by instance transforms.
 
+use crate::error::ViewerError;
 use std::f32::consts::TAU;
 use std::path::Path;
 
@@ -19,10 +20,12 @@ pub struct MeshData {
 /// Loads the bone meshes of `path` for the bodies `body_names`, in that
 /// order: each body's mesh is the glTF mesh of the node named as the body.
 /// A body without a node is an error naming the file and the body.
-pub fn load_bone_meshes(path: &Path, body_names: &[String]) -> Result<Vec<MeshData>, String> {
-    let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| format!("{file}: cannot read: {e}"))?;
-    parse_bone_meshes(&bytes, &file, body_names)
+pub fn load_bone_meshes(path: &Path, body_names: &[String]) -> Result<Vec<MeshData>, ViewerError> {
+    let bytes = std::fs::read(path).map_err(|source| ViewerError::Read {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_bone_meshes(&bytes, &path.display().to_string(), body_names)
 }
 
 /// The meshes of the named bodies from `.glb` bytes; `file` names them in errors.
@@ -30,59 +33,68 @@ pub fn parse_bone_meshes(
     bytes: &[u8],
     file: &str,
     body_names: &[String],
-) -> Result<Vec<MeshData>, String> {
-    let gltf =
-        gltf::Gltf::from_slice(bytes).map_err(|e| format!("{file}: not a glTF binary: {e}"))?;
+) -> Result<Vec<MeshData>, ViewerError> {
+    let gltf = gltf::Gltf::from_slice(bytes).map_err(|source| ViewerError::Gltf {
+        file: file.to_string(),
+        source,
+    })?;
     let blob = gltf
         .blob
         .as_deref()
-        .ok_or_else(|| format!("{file}: no binary chunk"))?;
+        .ok_or_else(|| ViewerError::NoBinaryChunk {
+            file: file.to_string(),
+        })?;
     body_names
         .iter()
         .map(|name| {
+            let bad = |message: String| ViewerError::BoneMesh {
+                file: file.to_string(),
+                body: name.clone(),
+                message,
+            };
             let node = gltf
                 .nodes()
                 .find(|n| n.name() == Some(name))
-                .ok_or_else(|| format!("{file}: no node for body '{name}'"))?;
+                .ok_or_else(|| bad("no node of that name".into()))?;
             let mesh = node
                 .mesh()
-                .ok_or_else(|| format!("{file}: node '{name}' has no mesh"))?;
+                .ok_or_else(|| bad("its node has no mesh".into()))?;
             let mut out = MeshData::default();
             for p in mesh.primitives() {
                 let reader = p.reader(|_| Some(blob));
                 let base = out.positions.len() as u32;
                 let positions: Vec<[f32; 3]> = reader
                     .read_positions()
-                    .ok_or_else(|| format!("{file}: mesh '{name}': no POSITION"))?
+                    .ok_or_else(|| bad("no POSITION".into()))?
                     .collect();
                 let normals: Vec<[f32; 3]> = reader
                     .read_normals()
-                    .ok_or_else(|| format!("{file}: mesh '{name}': no NORMAL"))?
+                    .ok_or_else(|| bad("no NORMAL".into()))?
                     .collect();
                 if normals.len() != positions.len() {
-                    return Err(format!(
-                        "{file}: mesh '{name}': {} normals for {} positions",
+                    return Err(bad(format!(
+                        "{} normals for {} positions",
                         normals.len(),
                         positions.len()
-                    ));
+                    )));
                 }
                 let indices = reader
                     .read_indices()
-                    .ok_or_else(|| format!("{file}: mesh '{name}': no indices"))?
+                    .ok_or_else(|| bad("no indices".into()))?
                     .into_u32();
                 out.indices.extend(indices.map(|i| base + i));
                 out.positions.extend(positions);
                 out.normals.extend(normals);
             }
-            if let Some(bad) = out
+            if let Some(bad_index) = out
                 .indices
                 .iter()
                 .find(|&&i| i as usize >= out.positions.len())
             {
-                return Err(format!(
-                    "{file}: mesh '{name}': index {bad} out of {} vertices",
+                return Err(bad(format!(
+                    "index {bad_index} out of {} vertices",
                     out.positions.len()
-                ));
+                )));
             }
             Ok(out)
         })
@@ -264,7 +276,8 @@ mod tests {
             &anatomy_meshes::shipped_meshes_path(),
             &["Tail".to_string()],
         )
-        .unwrap_err();
+        .unwrap_err()
+        .to_string();
         assert!(err.contains("bones.glb") && err.contains("'Tail'"), "{err}");
     }
 }

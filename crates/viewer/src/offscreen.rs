@@ -4,6 +4,7 @@
 //! glow (OpenGL) window path, and by the tests.
 
 use crate::camera::Camera;
+use crate::error::ViewerError;
 use crate::meshes::MeshData;
 use crate::render::Renderer;
 use crate::scene::Scene;
@@ -22,22 +23,26 @@ impl Offscreen {
     /// `primary_only` leaves out the OpenGL backend (needed next to a glow
     /// window, whose GL context is current on this thread). Errs, saying so,
     /// when the machine has no adapter.
-    pub fn new(bones: &[MeshData], primary_only: bool) -> Result<Offscreen, String> {
+    pub fn new(bones: &[MeshData], primary_only: bool) -> Result<Offscreen, ViewerError> {
         let mut desc = wgpu::InstanceDescriptor::new_without_display_handle_from_env();
         if primary_only {
             desc.backends &= wgpu::Backends::PRIMARY;
         }
         let instance = wgpu::Instance::new(desc);
-        let adapter = pollster::block_on(
-            instance.request_adapter(&wgpu::RequestAdapterOptions { power_preference: wgpu::PowerPreference::HighPerformance, ..Default::default() }),
-        )
-        .map_err(|e| format!("no wgpu adapter ({e}); on a machine without a GPU install lavapipe: apt-get install mesa-vulkan-drivers libvulkan1"))?;
+        let adapter = pollster::block_on(instance.request_adapter(&wgpu::RequestAdapterOptions {
+            power_preference: wgpu::PowerPreference::HighPerformance,
+            ..Default::default()
+        }))
+        .map_err(ViewerError::NoAdapter)?;
         let info = adapter.get_info();
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("viewer offscreen"),
             ..Default::default()
         }))
-        .map_err(|e| format!("wgpu adapter {}: cannot open a device: {e}", info.name))?;
+        .map_err(|source| ViewerError::NoDevice {
+            adapter: info.name.clone(),
+            source,
+        })?;
         let renderer = Renderer::new(&device, bones, crate::render::samples_for(&info));
         Ok(Offscreen {
             device,
@@ -54,7 +59,7 @@ impl Offscreen {
         camera: &Camera,
         width: u32,
         height: u32,
-    ) -> Result<image::RgbaImage, String> {
+    ) -> Result<image::RgbaImage, ViewerError> {
         self.renderer
             .prepare(&self.device, &self.queue, scene, camera, [width, height]);
         let mut encoder = self
@@ -63,7 +68,7 @@ impl Offscreen {
                 label: Some("offscreen"),
             });
         self.renderer.encode(&mut encoder);
-        let (texture, _, [w, h], _) = self.renderer.output().ok_or("renderer has no target")?;
+        let (texture, _, [w, h], _) = self.renderer.output().ok_or(ViewerError::NoTarget)?;
         let row = (w * 4).div_ceil(wgpu::COPY_BYTES_PER_ROW_ALIGNMENT)
             * wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
         let buffer = self.device.create_buffer(&wgpu::BufferDescriptor {
@@ -93,17 +98,14 @@ impl Offscreen {
         slice.map_async(wgpu::MapMode::Read, |_| {});
         self.device
             .poll(wgpu::PollType::wait_indefinitely())
-            .map_err(|e| format!("waiting for the GPU: {e}"))?;
-        let mapped = slice
-            .get_mapped_range()
-            .map_err(|e| format!("reading the image back: {e}"))?;
+            .map_err(ViewerError::Poll)?;
+        let mapped = slice.get_mapped_range().map_err(ViewerError::ReadBack)?;
         let mut pixels = Vec::with_capacity((w * h * 4) as usize);
         for y in 0..h as usize {
             pixels.extend_from_slice(&mapped[y * row as usize..y * row as usize + 4 * w as usize]);
         }
         drop(mapped);
         buffer.unmap();
-        image::RgbaImage::from_raw(w, h, pixels)
-            .ok_or_else(|| "read-back has the wrong size".to_string())
+        image::RgbaImage::from_raw(w, h, pixels).ok_or(ViewerError::ImageSize("read-back"))
     }
 }

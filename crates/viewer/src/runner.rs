@@ -3,6 +3,7 @@
 //! UI talks to it only through channels (`send` never blocks, `poll` never
 //! waits), so neither side ever blocks the other.
 
+use crate::error::ViewerError;
 use crate::simulation::{Drive, Simulation};
 use crate::snapshot::Snapshot;
 use csn_runtime::{Actuation, Conditions};
@@ -212,10 +213,7 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
                         speed = s;
                         Ok(())
                     } else {
-                        Err(format!(
-                            "speed {s} is outside [{}, {}]",
-                            SPEED_RANGE.0, SPEED_RANGE.1
-                        ))
+                        Err(ViewerError::Speed(s))
                     }
                 }
                 Command::Drive(d) => sim.set_drive(d),
@@ -226,7 +224,7 @@ fn run(mut sim: Simulation, commands: Receiver<Command>, events: Sender<Event>) 
                 Command::Export(dir, norms) => sim.export(&dir, &norms),
             };
             if let Err(e) = result {
-                let _ = events.send(Event::Error(e));
+                let _ = events.send(Event::Error(e.to_string()));
             }
             changed = true;
         }

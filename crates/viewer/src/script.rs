@@ -5,6 +5,7 @@
 //! rescale time), optionally save a window screenshot, and close.
 
 use crate::app::{ViewerApp, request_screenshot};
+use crate::error::ViewerError;
 use eframe::egui;
 use serde_json::json;
 use std::path::PathBuf;
@@ -35,7 +36,7 @@ pub struct ScriptedApp {
     next_change: f64,
     frames: usize,
     real_time: Vec<f64>,
-    shot: Option<Receiver<Result<(), String>>>,
+    shot: Option<Receiver<Result<(), ViewerError>>>,
     finished: bool,
 }
 

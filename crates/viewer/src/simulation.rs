@@ -6,6 +6,7 @@
 //! turns the state into what the UI draws. Deterministic: the same
 //! conditions and commands give the same snapshots bit for bit.
 
+use crate::error::ViewerError;
 use crate::snapshot::{BodyPose, ContactForce, JointTorque, MusclePath, Rewards, Snapshot, Sole};
 use anatomy::{Anatomy, BODY_PARAMETERS};
 use csn_runtime::manifest::shipped_policy;
@@ -43,8 +44,8 @@ struct Rig {
 }
 
 impl Rig {
-    fn new(model: &Model) -> Result<Rig, String> {
-        let clinical = ClinicalRig::new(model).map_err(|e| e.to_string())?;
+    fn new(model: &Model) -> Result<Rig, ViewerError> {
+        let clinical = ClinicalRig::new(model)?;
         let foot_of = (0..model.nbodies())
             .map(|b| {
                 let mut c = Some(b);
@@ -140,15 +141,14 @@ fn build_env(
     actuation: Actuation,
     reference: Option<&ReferenceCycle>,
     muscle_networks: Option<MuscleNetworks>,
-) -> Result<Env, String> {
+) -> Result<Env, ViewerError> {
     let mut cfg = env_config(actuation, reference);
     if muscle_networks.is_some() {
         cfg.coordinator = Coordinator::Network;
     }
-    let mut env = Env::with_anatomy(anatomy.clone(), cfg, Domain::body_and_gait())
-        .map_err(|e| e.to_string())?;
+    let mut env = Env::with_anatomy(anatomy.clone(), cfg, Domain::body_and_gait())?;
     if let Some(nets) = muscle_networks {
-        env.set_muscle_networks(nets).map_err(|e| e.to_string())?;
+        env.set_muscle_networks(nets)?;
     }
     Ok(env)
 }
@@ -161,7 +161,7 @@ impl Simulation {
         anatomy: Anatomy,
         conditions: Conditions,
         actuation: Actuation,
-    ) -> Result<Simulation, String> {
+    ) -> Result<Simulation, ViewerError> {
         let env = build_env(&anatomy, actuation, None, None)?;
         let rig = Rig::new(&anatomy.skeleton)?;
         let data = Data::new(&anatomy.skeleton);
@@ -197,7 +197,7 @@ impl Simulation {
     }
 
     /// Starts the episode again with the current conditions (time back to 0).
-    pub fn reset(&mut self) -> Result<(), String> {
+    pub fn reset(&mut self) -> Result<(), ViewerError> {
         self.time = 0.0;
         self.playback_phase = 0.0;
         self.falls = 0;
@@ -208,19 +208,16 @@ impl Simulation {
     }
 
     /// A new episode at phase 0 with the current conditions, the run's time kept.
-    fn restart(&mut self) -> Result<(), String> {
-        self.env
-            .reset(self.conditions.clone(), 0.0)
-            .map_err(|e| e.to_string())?;
+    fn restart(&mut self) -> Result<(), ViewerError> {
+        self.env.reset(self.conditions.clone(), 0.0)?;
         self.last_rewards = Rewards::default();
         self.model_changed()
     }
 
     /// Refreshes what depends on the model's proportions and footwear.
-    fn model_changed(&mut self) -> Result<(), String> {
+    fn model_changed(&mut self) -> Result<(), ViewerError> {
         let model = self.env.model();
-        self.soles = anatomy::footwear::insole_slabs(model, &self.conditions.footwear)
-            .map_err(|e| e.to_string())?;
+        self.soles = anatomy::footwear::insole_slabs(model, &self.conditions.footwear)?;
         self.data = Data::new(model);
         self.ghost_data = Data::new(model);
         self.mass = model.total_mass();
@@ -257,12 +254,14 @@ impl Simulation {
 
     /// Applies `conditions` to the running simulation at once (body changes
     /// rescale and retarget in place); `version` is echoed in the snapshots.
-    pub fn set_conditions(&mut self, conditions: Conditions, version: u64) -> Result<(), String> {
+    pub fn set_conditions(
+        &mut self,
+        conditions: Conditions,
+        version: u64,
+    ) -> Result<(), ViewerError> {
         let shape_changed = conditions.body != self.conditions.body
             || conditions.footwear != self.conditions.footwear;
-        self.env
-            .set_conditions(conditions.clone())
-            .map_err(|e| e.to_string())?;
+        self.env.set_conditions(conditions.clone())?;
         self.conditions = conditions;
         self.conditions_version = version;
         if shape_changed {
@@ -277,7 +276,7 @@ impl Simulation {
     }
 
     /// Switches between physics and reference playback.
-    pub fn set_drive(&mut self, drive: Drive) -> Result<(), String> {
+    pub fn set_drive(&mut self, drive: Drive) -> Result<(), ViewerError> {
         if drive != self.drive {
             self.drive = drive;
             self.playback_phase = self.env.clock().reference_phase().rem_euclid(1.0);
@@ -293,7 +292,7 @@ impl Simulation {
     /// capacity-clipped joint torques) and restarts. Without a policy of the
     /// user's (none, or the other mode's shipped one) it takes the new mode's
     /// shipped policy where it exists (unload it for the zero-action controller).
-    pub fn set_actuation(&mut self, actuation: Actuation) -> Result<(), String> {
+    pub fn set_actuation(&mut self, actuation: Actuation) -> Result<(), ViewerError> {
         if actuation != self.actuation {
             let shipped = shipped_policy(actuation);
             let users_policy = self
@@ -316,7 +315,7 @@ impl Simulation {
 
     /// Uses the captured `cycle` (on the reference body, `motion::capture`) as
     /// the reference motion, or the generated cycle again with `None`; restarts.
-    pub fn set_reference(&mut self, cycle: Option<ReferenceCycle>) -> Result<(), String> {
+    pub fn set_reference(&mut self, cycle: Option<ReferenceCycle>) -> Result<(), ViewerError> {
         self.reference = cycle;
         self.rebuild_env()?;
         self.restart()?;
@@ -325,7 +324,7 @@ impl Simulation {
     }
 
     /// Loads the shipped policy of the current actuation mode, if there is one (returns whether it did).
-    pub fn load_shipped_policy(&mut self) -> Result<bool, String> {
+    pub fn load_shipped_policy(&mut self) -> Result<bool, ViewerError> {
         let Some(shipped) = shipped_policy(self.actuation) else {
             return Ok(false);
         };
@@ -334,7 +333,7 @@ impl Simulation {
     }
 
     /// Loads a CSN manifest (ONNX policies) and restarts with it.
-    pub fn load_policy(&mut self, path: &Path) -> Result<(), String> {
+    pub fn load_policy(&mut self, path: &Path) -> Result<(), ViewerError> {
         self.rebuild_env_for(Some(path.to_path_buf()))?;
         self.drive = Drive::Simulate;
         self.restart()?;
@@ -343,14 +342,14 @@ impl Simulation {
     }
 
     /// Drops the policy: the zero-action controller (exact QP in muscle mode) drives the body.
-    pub fn unload_policy(&mut self) -> Result<(), String> {
+    pub fn unload_policy(&mut self) -> Result<(), ViewerError> {
         self.rebuild_env_for(None)?;
         self.restart()
     }
 
     /// Chooses the muscle coordinator: the policy's muscle networks where its
     /// manifest lists them (`true`, the default) or the exact QP; restarts.
-    pub fn set_network_coordinator(&mut self, prefer: bool) -> Result<(), String> {
+    pub fn set_network_coordinator(&mut self, prefer: bool) -> Result<(), ViewerError> {
         self.prefer_network = prefer;
         self.rebuild_env()?;
         self.restart()
@@ -362,7 +361,7 @@ impl Simulation {
     }
 
     /// The controller of `path` for the current mode and coordinator choice.
-    fn load_controller(&self, path: &Path) -> Result<Controller, String> {
+    fn load_controller(&self, path: &Path) -> Result<Controller, ViewerError> {
         let (muscles, coordination) = match (self.actuation, self.prefer_network) {
             (Actuation::Torques, _) => (None, Coordination::ExactQp),
             (Actuation::Muscles, true) => (
@@ -371,12 +370,17 @@ impl Simulation {
             ),
             (Actuation::Muscles, false) => (Some(&self.anatomy.muscles), Coordination::ExactQp),
         };
-        Controller::load(path, &self.anatomy.skeleton, muscles, coordination, 1)
-            .map_err(|e| e.to_string())
+        Ok(Controller::load(
+            path,
+            &self.anatomy.skeleton,
+            muscles,
+            coordination,
+            1,
+        )?)
     }
 
     /// The environment for the current mode, reference and coordinator, with the policy in use.
-    fn rebuild_env(&mut self) -> Result<(), String> {
+    fn rebuild_env(&mut self) -> Result<(), ViewerError> {
         let manifest = self.policy.as_ref().map(|c| c.manifest.clone());
         self.rebuild_env_for(manifest)
     }
@@ -384,7 +388,7 @@ impl Simulation {
     /// The environment for the current mode, reference and coordinator, driven
     /// by the policy of `manifest` (loaded for them: an environment owns its
     /// muscle networks) or by none.
-    fn rebuild_env_for(&mut self, manifest: Option<PathBuf>) -> Result<(), String> {
+    fn rebuild_env_for(&mut self, manifest: Option<PathBuf>) -> Result<(), ViewerError> {
         self.policy = manifest.map(|p| self.load_controller(&p)).transpose()?;
         let nets = self.policy.as_mut().and_then(|c| c.muscle_networks.take());
         self.network_coordinator = nets.is_some();
@@ -423,7 +427,7 @@ impl Simulation {
 
     /// Advances one control step. A fall or instability restarts the episode
     /// with the same conditions and says so in the message.
-    pub fn advance(&mut self) -> Result<(), String> {
+    pub fn advance(&mut self) -> Result<(), ViewerError> {
         let dt = self.dt();
         self.time += dt;
         let result = match self.drive {
@@ -435,8 +439,7 @@ impl Simulation {
                         .step_csn(&mut c.cascade.csn, &c.cascade.domains)
                         .map(|(o, _)| o),
                     None => self.env.step(&vec![0.0; self.env.action_dim()]),
-                }
-                .map_err(|e| e.to_string())?;
+                }?;
                 let r = outcome.reward;
                 self.last_rewards = Rewards {
                     head: r.head,
@@ -538,34 +541,31 @@ impl Simulation {
     /// the motion exports (BVH, animated glTF, OpenSim files, angles CSV) and,
     /// when the run has complete gait cycles, the full report folder
     /// (`report.json`, CSVs, figures, `index.html`) against `norms`.
-    pub fn export(&self, dir: &Path, norms: &Norms) -> Result<(), String> {
+    pub fn export(&self, dir: &Path, norms: &Norms) -> Result<(), ViewerError> {
         if self.recording.len() < 2 {
-            return Err("nothing recorded yet".into());
+            return Err(ViewerError::NothingRecorded);
         }
         let model = self.env.model();
-        std::fs::create_dir_all(dir)
-            .map_err(|e| format!("{}: cannot create: {e}", dir.display()))?;
+        std::fs::create_dir_all(dir).map_err(|source| ViewerError::CreateDir {
+            path: dir.to_path_buf(),
+            source,
+        })?;
         match analyse(model, &self.recording, norms, "viewer run") {
-            Ok(analysis) => write_report(&analysis, model, &self.recording, norms, dir)
-                .map_err(|e| e.to_string()),
-            Err(e) => {
-                gait_analysis::export::write_exports(model, &self.recording, dir)
-                    .map_err(|e| e.to_string())?;
-                Err(format!(
-                    "{}: wrote the motion exports but no report: {e}",
-                    dir.display()
-                ))
+            Ok(analysis) => Ok(write_report(&analysis, model, &self.recording, norms, dir)?),
+            Err(source) => {
+                gait_analysis::export::write_exports(model, &self.recording, dir)?;
+                Err(ViewerError::NoReport {
+                    dir: dir.to_path_buf(),
+                    source,
+                })
             }
         }
     }
 
     /// One control step of kinematic playback: the reference pose at the
     /// advanced phase, lowered so its lowest contact point touches the ground.
-    fn playback(&mut self, dt: f64) -> Result<(), String> {
-        let reference = self
-            .env
-            .reference()
-            .ok_or("no reference cycle (the episode was not started)")?;
+    fn playback(&mut self, dt: f64) -> Result<(), ViewerError> {
+        let reference = self.env.reference().ok_or(ViewerError::NoReference)?;
         self.playback_phase += dt / reference.period();
         let model = self.env.model();
         let mut q = reference.pose_at(model, self.playback_phase);
@@ -579,9 +579,7 @@ impl Simulation {
             t_hat: self.playback_phase.rem_euclid(1.0),
             phi: self.playback_phase.rem_euclid(1.0),
         };
-        self.env
-            .set_state(&q, &v, clock)
-            .map_err(|e| e.to_string())?;
+        self.env.set_state(&q, &v, clock)?;
         self.last_rewards = Rewards::default();
         Ok(())
     }

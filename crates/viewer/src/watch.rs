@@ -3,6 +3,7 @@
 //! file, a typo, a removed file) is reported, naming the file and the
 //! entry, and the conditions in use stay as they are.
 
+use crate::error::ViewerError;
 use csn_runtime::Conditions;
 use std::path::{Path, PathBuf};
 
@@ -12,8 +13,9 @@ pub const WATCH_INTERVAL_S: f64 = 0.5;
 /// The watched file and what it held when last looked at.
 pub struct ConditionsWatch {
     path: PathBuf,
-    /// Content seen last (`Err`: why it could not be read), so that each change is reported once.
-    seen: Result<Vec<u8>, String>,
+    /// Content seen last (`Err`: the kind of error that kept it from being
+    /// read), so that each change is reported once.
+    seen: Result<Vec<u8>, std::io::ErrorKind>,
 }
 
 impl ConditionsWatch {
@@ -21,7 +23,7 @@ impl ConditionsWatch {
     pub fn new(path: &Path) -> ConditionsWatch {
         ConditionsWatch {
             path: path.to_path_buf(),
-            seen: read(path),
+            seen: std::fs::read(path).map_err(|e| e.kind()),
         }
     }
 
@@ -32,28 +34,35 @@ impl ConditionsWatch {
 
     /// `None` while the file is unchanged; after a change, the conditions it
     /// now holds, or the error that keeps them from being used.
-    pub fn poll(&mut self, unit_names: &[String]) -> Option<Result<Conditions, String>> {
-        let now = read(&self.path);
-        if now == self.seen {
+    pub fn poll(&mut self, unit_names: &[String]) -> Option<Result<Conditions, ViewerError>> {
+        let now = std::fs::read(&self.path);
+        let unchanged = match (&now, &self.seen) {
+            (Ok(now), Ok(seen)) => now == seen,
+            (Err(now), Err(seen)) => now.kind() == *seen,
+            _ => false,
+        };
+        if unchanged {
             return None;
         }
-        self.seen = now;
-        let file = self.path.display().to_string();
-        Some(match &self.seen {
+        let path = self.path.clone();
+        Some(match now {
             Ok(bytes) => {
-                let text =
-                    std::str::from_utf8(bytes).map_err(|e| format!("{file}: not UTF-8 text: {e}"));
-                text.and_then(|t| {
-                    Conditions::from_json(t, &file, unit_names).map_err(|e| e.to_string())
-                })
+                let conditions = match std::str::from_utf8(&bytes) {
+                    Ok(text) => {
+                        Conditions::from_json(text, &path.display().to_string(), unit_names)
+                            .map_err(ViewerError::from)
+                    }
+                    Err(source) => Err(ViewerError::NotUtf8 { path, source }),
+                };
+                self.seen = Ok(bytes);
+                conditions
             }
-            Err(e) => Err(e.clone()),
+            Err(source) => {
+                self.seen = Err(source.kind());
+                Err(ViewerError::Read { path, source })
+            }
         })
     }
-}
-
-fn read(path: &Path) -> Result<Vec<u8>, String> {
-    std::fs::read(path).map_err(|e| format!("{}: cannot read: {e}", path.display()))
 }
 
 #[cfg(test)]
@@ -80,20 +89,20 @@ mod tests {
 
         // Half-written, then a bad entry, then gone: each reported once, naming the file.
         std::fs::write(&path, r#"{"weakness": {"R_Sol"#).unwrap();
-        let e = watch.poll(&names).unwrap().unwrap_err();
+        let e = watch.poll(&names).unwrap().unwrap_err().to_string();
         assert!(e.contains("c.json"), "{e}");
         assert!(
             watch.poll(&names).is_none(),
             "the same bad content is reported once"
         );
         std::fs::write(&path, r#"{"weakness": {"R_Soleus": 7}}"#).unwrap();
-        let e = watch.poll(&names).unwrap().unwrap_err();
+        let e = watch.poll(&names).unwrap().unwrap_err().to_string();
         assert!(
             e.contains("c.json") && e.contains("weakness.R_Soleus"),
             "{e}"
         );
         std::fs::remove_file(&path).unwrap();
-        let e = watch.poll(&names).unwrap().unwrap_err();
+        let e = watch.poll(&names).unwrap().unwrap_err().to_string();
         assert!(e.contains("c.json: cannot read"), "{e}");
         assert!(watch.poll(&names).is_none());
 

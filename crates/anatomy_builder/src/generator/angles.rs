@@ -23,7 +23,9 @@
 //! laws skip this (`a` changes nothing there).
 
 use super::{Layout, is_leg_row, strength};
+use crate::BuilderError;
 use crate::physiology::ANDERSON2007;
+use anatomy::AnatomyError;
 use anatomy::analysis::capacity;
 use anatomy::format::{ModelFile, Side};
 use anatomy::model::Anatomy;
@@ -34,7 +36,7 @@ const STEPS: usize = 6;
 const SWEEP_STEPS: usize = 90;
 
 /// The model file of `layout` with each action's fit activation calibrated (module docs).
-pub(super) fn calibrate(layout: &Layout) -> Result<ModelFile, String> {
+pub(super) fn calibrate(layout: &Layout) -> Result<ModelFile, BuilderError> {
     let rows = &layout.rows;
     let groups: Vec<Vec<usize>> = rows
         .iter()
@@ -62,9 +64,9 @@ pub(super) fn calibrate(layout: &Layout) -> Result<ModelFile, String> {
             .collect()
     };
     // The model and each action's angle-of-peak error (deg) at fit activations `a`.
-    let evaluate = |a: &[f64]| -> Result<(ModelFile, Vec<f64>), String> {
+    let evaluate = |a: &[f64]| -> Result<(ModelFile, Vec<f64>), BuilderError> {
         let file = layout.build(&per_row(a))?;
-        let anatomy = Anatomy::from_file(file.clone(), "<generator>").map_err(|e| e.to_string())?;
+        let anatomy = Anatomy::from_file(file.clone(), "<generator>")?;
         let errors = ANDERSON2007
             .iter()
             .map(|b| {
@@ -77,7 +79,7 @@ pub(super) fn calibrate(layout: &Layout) -> Result<ModelFile, String> {
                 )
                 .map(|c| c.at_deg - b.peak_mean_deg)
             })
-            .collect::<Result<Vec<_>, String>>()?;
+            .collect::<Result<Vec<_>, AnatomyError>>()?;
         Ok((file, errors))
     };
     let (mut lo, mut hi) = (vec![0.0; n], vec![1.0; n]);

@@ -66,6 +66,7 @@ mod shoulder;
 pub mod strength;
 mod trunk;
 
+use crate::BuilderError;
 use crate::gait_cycle::GaitCycle;
 use anatomy::analysis::single_dof_pose;
 use anatomy::format::{
@@ -355,7 +356,7 @@ pub fn fit_tendon_slack_length(
     l_opt: f64,
     fit_activation: f64,
     fibre: impl Fn(f64, f64) -> (f64, f64),
-) -> Result<(f64, (f64, f64)), String> {
+) -> Result<(f64, (f64, f64)), BuilderError> {
     let (lo, hi) = (FIBRE_BAND.0 + FIT_MARGIN, FIBRE_BAND.1 - FIT_MARGIN);
     // The preferred top of the range at full activation for an excursion `e` (optimal lengths).
     let preferred_top = |e: f64| {
@@ -414,17 +415,20 @@ pub fn fit_tendon_slack_length(
     let e = placed(l_s, l_hi) - placed(l_s, l_lo_active);
     const EPS: f64 = 1e-9;
     if preferred_top(e) > hi + EPS {
-        return Err(format!(
-            "path excursion {:.1} mm is {e:.2} optimal fibre lengths ({:.1} mm), more than the band {lo}–{hi} allows",
-            (l_hi - l_lo_active) * 1e3,
-            l_opt * 1e3
-        ));
+        return Err(BuilderError::Excursion {
+            excursion_mm: (l_hi - l_lo_active) * 1e3,
+            excursion: e,
+            l_opt_mm: l_opt * 1e3,
+            lo,
+            hi,
+        });
     }
     if bottom < lo - EPS {
-        return Err(format!(
-            "the path ({:.1} mm at the longest) is too short or the tendon too elastic: the fibre is {top:.2} l_opt at the longest, {bottom:.2} at the shortest while active (both at full activation)",
-            l_hi * 1e3,
-        ));
+        return Err(BuilderError::PathTooShort {
+            longest_mm: l_hi * 1e3,
+            longest: top,
+            shortest: bottom,
+        });
     }
     let rest_top = fibre(l_s, l_hi).0;
     Ok((l_s, (bottom, rest_top)))
@@ -578,21 +582,20 @@ fn moved_by_gait_cycle(base: &str, dof: usize) -> bool {
 
 /// Generates the shipped model ([`shipped_law`]); an error lists every unit
 /// whose fibre lengths cannot be placed in [`FIBRE_BAND`].
-pub fn generate() -> Result<ModelFile, String> {
+pub fn generate() -> Result<ModelFile, BuilderError> {
     generate_with(&shipped_law())
 }
 
 /// Generates the model with the force law `law` (tendon slack lengths fitted
 /// with that law's fibre lengths, strength calibrated with its torques).
-pub fn generate_with(law: &GeneratedLaw) -> Result<ModelFile, String> {
+pub fn generate_with(law: &GeneratedLaw) -> Result<ModelFile, BuilderError> {
     let (force_length_curves, physiological_law) = match law {
         GeneratedLaw::GaitNet(c) => (Some(c.clone()), None),
         GeneratedLaw::Physiological(p) => (None, Some(p.clone())),
     };
     let bodies = body::skeleton_specs();
     let gravity = DVec3::new(0.0, -skeleton::model::STANDARD_GRAVITY, 0.0);
-    let skel =
-        Model::from_specs(&bodies, gravity, "the shipped skeleton").map_err(|e| e.to_string())?;
+    let skel = Model::from_specs(&bodies, gravity, "the shipped skeleton")?;
     let rows = rows();
     // Right-side units with placeholder lengths, to measure the paths.
     let mut data = Data::new(&skel);
@@ -678,7 +681,7 @@ pub fn generate_with(law: &GeneratedLaw) -> Result<ModelFile, String> {
         GeneratedLaw::GaitNet(c) => anatomy::model::gaitnet_law(c),
         GeneratedLaw::Physiological(p) => anatomy::model::physiological_law(p),
     }
-    .map_err(|(field, e)| format!("the generator's law, {field}: {e}"))?;
+    .map_err(|(field, message)| BuilderError::Law { field, message })?;
     let layout = Layout {
         rows,
         skel,
@@ -718,7 +721,7 @@ struct Layout {
 impl Layout {
     /// The model file with the leg rows' ranges placed at `fit_activation`
     /// (per row), strength calibrated.
-    fn build(&self, fit_activation: &[f64]) -> Result<ModelFile, String> {
+    fn build(&self, fit_activation: &[f64]) -> Result<ModelFile, BuilderError> {
         let Layout {
             rows,
             skel,
@@ -749,7 +752,7 @@ impl Layout {
                         "fitted over standing and the normative gait cycle",
                     ),
                     Err(e) => {
-                        errors.push(format!("{}: {e}", r.name));
+                        errors.push((r.name, e));
                         continue;
                     }
                 }
@@ -785,12 +788,10 @@ impl Layout {
             }
         }
         if !errors.is_empty() {
-            return Err(format!(
-                "{} table rows cannot keep their fibres in the band {:?}:\n  {}",
-                errors.len(),
-                FIBRE_BAND,
-                errors.join("\n  ")
-            ));
+            return Err(BuilderError::Unfitted {
+                band: FIBRE_BAND,
+                rows: errors,
+            });
         }
         let mut model = ModelFile {
             format: FORMAT.to_string(),
@@ -839,9 +840,9 @@ mod tests {
         let (_, (lo, hi)) = fit(0.30, 0.37, 0.1).unwrap();
         assert!((lo - 0.53).abs() < 1e-9 && (hi - 1.23).abs() < 1e-9);
         // More than the band allows, and a path too short for the fibre: errors naming the figures.
-        let e = fit(0.30, 0.38, 0.1).unwrap_err();
+        let e = fit(0.30, 0.38, 0.1).unwrap_err().to_string();
         assert!(e.contains("0.80 optimal fibre lengths"), "{e}");
-        let e = fit(0.050, 0.060, 0.1).unwrap_err();
+        let e = fit(0.050, 0.060, 0.1).unwrap_err().to_string();
         assert!(e.contains("too short"), "{e}");
         // A short path that fits without a tendon.
         let (l_s, (_, hi)) = fit(0.085, 0.1, 0.1).unwrap();

@@ -35,7 +35,9 @@
 //! f_max) are in each unit's `source` in the model file.
 
 use super::Row;
+use crate::BuilderError;
 use crate::physiology::ANDERSON2007;
+use anatomy::AnatomyError;
 use anatomy::analysis::capacity;
 use anatomy::format::{ModelFile, MuscleEntry, Side};
 use anatomy::functions::Function;
@@ -60,8 +62,8 @@ pub struct Calibration {
 }
 
 /// The peak maximal isometric torque of each action of [`ANDERSON2007`], right side, N·m.
-fn peaks(model: &ModelFile) -> Result<Vec<f64>, String> {
-    let anatomy = Anatomy::from_file(model.clone(), "<generator>").map_err(|e| e.to_string())?;
+fn peaks(model: &ModelFile) -> Result<Vec<f64>, AnatomyError> {
+    let anatomy = Anatomy::from_file(model.clone(), "<generator>")?;
     ANDERSON2007
         .iter()
         .map(|band| {
@@ -78,7 +80,7 @@ fn peaks(model: &ModelFile) -> Result<Vec<f64>, String> {
 }
 
 /// Which actions of [`ANDERSON2007`] a row's annotations name.
-pub(super) fn groups_of(row: &Row) -> Result<Vec<usize>, String> {
+pub(super) fn groups_of(row: &Row) -> Result<Vec<usize>, AnatomyError> {
     let mut out = Vec::new();
     for text in row.functions {
         let f = Function::parse(text)?;
@@ -97,7 +99,7 @@ pub fn calibrate(
     model: &mut ModelFile,
     rows: &[Row],
     is_leg: impl Fn(&Row) -> bool,
-) -> Result<Calibration, String> {
+) -> Result<Calibration, BuilderError> {
     let groups: Vec<Vec<usize>> = rows.iter().map(groups_of).collect::<Result<_, _>>()?;
     let base_f_max: Vec<f64> = rows.iter().map(|r| r.f_max).collect();
     let target: Vec<f64> = ANDERSON2007.iter().map(|b| b.mean_nm()).collect();
@@ -125,15 +127,14 @@ pub fn calibrate(
             });
         }
     }
-    let off: Vec<String> = ANDERSON2007
-        .iter()
-        .zip(now.iter().zip(&target))
-        .map(|(b, (p, t))| format!("{} {p:.1} N·m (target {t:.1})", b.action))
-        .collect();
-    Err(format!(
-        "strength calibration did not converge in {MAX_ITERATIONS} iterations: {}",
-        off.join(", ")
-    ))
+    Err(BuilderError::Calibration {
+        iterations: MAX_ITERATIONS,
+        peaks: ANDERSON2007
+            .iter()
+            .zip(now.iter().zip(&target))
+            .map(|(b, (p, t))| (b.action, *p, *t))
+            .collect(),
+    })
 }
 
 /// Per-row factors from the actions' log factors (module docs).

@@ -3,6 +3,7 @@
 //! (skeleton, muscle paths and parameters retargeted), as a slider change does.
 
 use super::Kernel;
+use crate::error::CliError;
 use anatomy::{Anatomy, BodyParameters, Footwear, Retargeter};
 use std::hint::black_box;
 
@@ -20,10 +21,10 @@ impl Kernel for LoadModel {
     fn calls_divisor(&self) -> usize {
         200
     }
-    fn run(&mut self, _i: usize) -> Result<(), String> {
+    fn run(&mut self, _i: usize) -> Result<(), CliError> {
         black_box(
             Anatomy::parse(&self.text, "model.json")
-                .map_err(|e| format!("the shipped model parses: {e}"))?,
+                .map_err(CliError::at("the shipped model parses"))?,
         );
         Ok(())
     }
@@ -44,29 +45,27 @@ impl Kernel for Retarget {
     fn calls_divisor(&self) -> usize {
         200
     }
-    fn run(&mut self, _i: usize) -> Result<(), String> {
+    fn run(&mut self, _i: usize) -> Result<(), CliError> {
         black_box(
             self.retargeter
                 .scale(&self.params, &Footwear::default())
-                .map_err(|e| format!("the bench proportions are in range: {e}"))?,
+                .map_err(CliError::at("the bench proportions are in range"))?,
         );
         Ok(())
     }
 }
 
 /// Model load and retargeting on the shipped model (three body parameters off 1).
-pub fn kernels() -> Result<Vec<Box<dyn Kernel>>, String> {
+pub fn kernels() -> Result<Vec<Box<dyn Kernel>>, CliError> {
     let text = anatomy::SHIPPED_MODEL_JSON.to_string();
-    let retargeter =
-        Retargeter::new(Anatomy::parse(&text, "model.json").map_err(|e| e.to_string())?)
-            .map_err(|e| e.to_string())?;
+    let retargeter = Retargeter::new(Anatomy::parse(&text, "model.json")?)?;
     let mut params = BodyParameters::default();
     for (name, v) in [
         ("body.thigh_l", 1.08),
         ("body.shank_r", 0.93),
         ("body.torso", 1.1),
     ] {
-        params.set(name, v).map_err(|e| e.to_string())?;
+        params.set(name, v)?;
     }
     Ok(vec![
         Box::new(LoadModel { text }),

@@ -4,6 +4,7 @@
 //! controller falls, the episode is reset outside the timed region.
 
 use super::Kernel;
+use crate::error::CliError;
 use csn_runtime::{Actuation, Conditions, Domain, Env, EnvConfig, QpEffort};
 use std::hint::black_box;
 
@@ -32,25 +33,25 @@ impl Kernel for ControlStep {
     fn calls_divisor(&self) -> usize {
         20
     }
-    fn prepare(&mut self, _i: usize) -> Result<(), String> {
+    fn prepare(&mut self, _i: usize) -> Result<(), CliError> {
         if self.ended || self.steps_since_reset >= 8 {
             self.env
                 .reset(self.conditions.clone(), 0.1)
-                .map_err(|e| format!("reset: {e}"))?;
+                .map_err(CliError::at("reset"))?;
             // The first step after a reset solves the QP cold: keep it untimed.
             self.env
                 .step(&self.action)
-                .map_err(|e| format!("control step: {e}"))?;
+                .map_err(CliError::at("control step"))?;
             self.steps_since_reset = 1;
             self.ended = false;
         }
         Ok(())
     }
-    fn run(&mut self, _i: usize) -> Result<(), String> {
+    fn run(&mut self, _i: usize) -> Result<(), CliError> {
         let out = black_box(
             self.env
                 .step(&self.action)
-                .map_err(|e| format!("control step: {e}"))?,
+                .map_err(CliError::at("control step"))?,
         );
         self.qp.solves += out.qp.solves;
         self.qp.face_solves += out.qp.face_solves;
@@ -82,23 +83,21 @@ impl Kernel for ControlStep {
 pub fn kernels(
     anatomy: &anatomy::Anatomy,
     rigid: Option<&anatomy::Anatomy>,
-) -> Result<Vec<Box<dyn Kernel>>, String> {
+) -> Result<Vec<Box<dyn Kernel>>, CliError> {
     let add = |key,
                name,
                actuation,
                a: &anatomy::Anatomy,
                muscles: Option<muscle_sim::MuscleModel>|
-     -> Result<Box<dyn Kernel>, String> {
+     -> Result<Box<dyn Kernel>, CliError> {
         let n = muscles.as_ref().map_or(0, |m| m.len());
         let cfg = EnvConfig {
             actuation,
             pose_optimization: None,
             ..Default::default()
         };
-        let mut env = Env::new(a.skeleton.clone(), muscles, cfg, Domain::gait_only())
-            .map_err(|e| e.to_string())?;
-        env.reset(Conditions::healthy(n), 0.1)
-            .map_err(|e| e.to_string())?;
+        let mut env = Env::new(a.skeleton.clone(), muscles, cfg, Domain::gait_only())?;
+        env.reset(Conditions::healthy(n), 0.1)?;
         let action = vec![0.0; env.action_dim()];
         Ok(Box::new(ControlStep {
             key,
@@ -156,11 +155,11 @@ impl Kernel for CsnDecision {
     fn calls_divisor(&self) -> usize {
         20
     }
-    fn run(&mut self, _i: usize) -> Result<(), String> {
+    fn run(&mut self, _i: usize) -> Result<(), CliError> {
         black_box(
             self.csn
                 .decide(&self.states, |_, _| 0.0)
-                .map_err(|e| format!("CSN decision: {e}"))?,
+                .map_err(CliError::at("CSN decision"))?,
         );
         Ok(())
     }
@@ -172,22 +171,16 @@ pub fn csn_kernel(
     model: &skeleton::Model,
     onnx_threads: usize,
     network_threads: usize,
-) -> Result<Box<dyn Kernel>, String> {
-    let mut loaded = csn_runtime::manifest::load_csn(path, model, &[], onnx_threads)
-        .map_err(|e| e.to_string())?;
-    loaded
-        .csn
-        .set_threads(network_threads)
-        .map_err(|e| e.to_string())?;
+) -> Result<Box<dyn Kernel>, CliError> {
+    let mut loaded = csn_runtime::manifest::load_csn(path, model, &[], onnx_threads)?;
+    loaded.csn.set_threads(network_threads)?;
     let cfg = EnvConfig {
         actuation: Actuation::Torques,
         pose_optimization: None,
         ..Default::default()
     };
-    let mut env =
-        Env::new(model.clone(), None, cfg, Domain::gait_only()).map_err(|e| e.to_string())?;
-    env.reset(Conditions::healthy(0), 0.1)
-        .map_err(|e| e.to_string())?;
+    let mut env = Env::new(model.clone(), None, cfg, Domain::gait_only())?;
+    env.reset(Conditions::healthy(0), 0.1)?;
     let states = loaded.domains.iter().map(|d| env.state_for(d)).collect();
     Ok(Box::new(CsnDecision {
         csn: loaded.csn,

@@ -12,6 +12,7 @@ mod muscle_kernels;
 mod skeleton_kernels;
 mod stage_kernels;
 
+use crate::error::CliError;
 use crate::models::{load_or_default, shared_gaitnet_muscles};
 use clap::Args;
 use std::path::PathBuf;
@@ -76,7 +77,7 @@ pub trait Kernel {
         Vec::new()
     }
     /// Untimed set-up before call `i`; kernels that override it return true from `has_prepare`.
-    fn prepare(&mut self, _i: usize) -> Result<(), String> {
+    fn prepare(&mut self, _i: usize) -> Result<(), CliError> {
         Ok(())
     }
     /// Whether `prepare` does anything (then calls are timed one by one).
@@ -89,13 +90,16 @@ pub trait Kernel {
     }
     /// The timed call on input `i`; an error (a model that fails, e.g. blows
     /// up) ends the benchmark with it.
-    fn run(&mut self, i: usize) -> Result<(), String>;
+    fn run(&mut self, i: usize) -> Result<(), CliError>;
 }
 
-fn time_round(k: &mut dyn Kernel, calls: usize) -> Result<f64, String> {
+fn time_round(k: &mut dyn Kernel, calls: usize) -> Result<f64, CliError> {
     let calls = (calls / k.calls_divisor()).max(1);
-    let failed = |k: &dyn Kernel, c: usize, e: String| {
-        format!("bench kernel '{}' ({}), call {c}: {e}", k.key(), k.name())
+    let failed = |k: &dyn Kernel, c: usize, e: CliError| CliError::Kernel {
+        key: k.key().to_string(),
+        name: k.name().to_string(),
+        call: c,
+        source: Box::new(e),
     };
     if k.has_prepare() {
         let mut total = 0.0;
@@ -115,9 +119,11 @@ fn time_round(k: &mut dyn Kernel, calls: usize) -> Result<f64, String> {
     }
 }
 
-pub fn run(args: &BenchArgs) -> Result<(), String> {
-    if args.rounds == 0 || args.calls == 0 {
-        return Err("--rounds and --calls must be positive".into());
+pub fn run(args: &BenchArgs) -> Result<(), CliError> {
+    for (flag, value) in [("--rounds", args.rounds), ("--calls", args.calls)] {
+        if value == 0 {
+            return Err(CliError::NotPositive { flag, value: 0.0 });
+        }
     }
     let (model, label) = load_or_default(args.model.as_deref())?;
     let muscle_path = match (&args.muscles, &args.model) {
@@ -126,10 +132,11 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
         (None, Some(_)) => None,
     };
     let muscles = match &muscle_path {
-        Some(p) => Some(
-            muscle_sim::load_mass_muscles(p, &model, Default::default())
-                .map_err(|e| e.to_string())?,
-        ),
+        Some(p) => Some(muscle_sim::load_mass_muscles(
+            p,
+            &model,
+            Default::default(),
+        )?),
         None => None,
     };
     // The environment runs on a musculoskeletal model of the project's format
@@ -138,21 +145,19 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
     let env_anatomy = match &args.env_model {
         Some(path) => anatomy::Anatomy::load(path),
         None => anatomy::Anatomy::shipped(),
-    }
-    .map_err(|e| e.to_string())?;
+    }?;
     // The muscle step's stages, on the environment model and its rigid-tendon variant.
     let wants_rigid = args.only.is_empty() || args.only.iter().any(|k| k.ends_with("_rigid"));
     let mut variants = vec![("env", env_anatomy.clone())];
     if wants_rigid {
         let rigid = match &args.rigid_model {
-            Some(path) => anatomy::Anatomy::load(path).map_err(|e| e.to_string())?,
+            Some(path) => anatomy::Anatomy::load(path)?,
             None => {
                 let file = anatomy_builder::generator::generate_with(
                     &anatomy_builder::generator::rigid_tendon_law(),
                 )
-                .map_err(|e| format!("the rigid-tendon variant: {e}"))?;
-                anatomy::Anatomy::from_file(file, "rigid-tendon variant of the shipped model")
-                    .map_err(|e| e.to_string())?
+                .map_err(CliError::at("the rigid-tendon variant"))?;
+                anatomy::Anatomy::from_file(file, "rigid-tendon variant of the shipped model")?
             }
         };
         variants.push(("rigid", rigid));
@@ -183,11 +188,10 @@ pub fn run(args: &BenchArgs) -> Result<(), String> {
             .iter()
             .find(|k| !kernels.iter().any(|x| x.key() == k.as_str()))
         {
-            let keys: Vec<&str> = kernels.iter().map(|x| x.key()).collect();
-            return Err(format!(
-                "--only: unknown kernel '{k}' (known: {})",
-                keys.join(", ")
-            ));
+            return Err(CliError::UnknownKernel {
+                key: k.clone(),
+                known: kernels.iter().map(|x| x.key().to_string()).collect(),
+            });
         }
         kernels.retain(|k| args.only.iter().any(|o| o == k.key()));
     }

@@ -3,6 +3,7 @@
 
 use super::skeleton_kernels::Standing;
 use super::{INPUTS, Kernel};
+use crate::error::CliError;
 use muscle_sim::{MuscleData, MuscleModel, SolverOptions};
 use skeleton::*;
 use std::hint::black_box;
@@ -22,7 +23,7 @@ impl Trajectory {
         model: &Model,
         muscles: &MuscleModel,
         seed: u64,
-    ) -> Result<Trajectory, String> {
+    ) -> Result<Trajectory, CliError> {
         let mut rng = SplitMix64::new(seed);
         let v = random_vector(&mut rng, model.nv, 0.5);
         let a: Vec<f64> = (0..muscles.len()).map(|_| rng.uniform(0.0, 0.3)).collect();
@@ -36,10 +37,10 @@ impl Trajectory {
         let (mut md, mut sd) = (MuscleData::new(muscles), Data::new(model));
         let mut tau_des = Vec::with_capacity(INPUTS);
         for qk in &q {
-            muscle_sim::update(muscles, &mut md, &mut sd, qk, &v, &a).map_err(|e| e.to_string())?;
-            let c = muscle_sim::coordination_data(muscles, &mut md).map_err(|e| e.to_string())?;
+            muscle_sim::update(muscles, &mut md, &mut sd, qk, &v, &a)?;
+            let c = muscle_sim::coordination_data(muscles, &mut md)?;
             let mut tau = vec![0.0; model.nv];
-            c.torque(&a_true, &mut tau).map_err(|e| e.to_string())?;
+            c.torque(&a_true, &mut tau)?;
             tau_des.push(tau.iter().map(|t| 1.3 * t).collect());
         }
         Ok(Trajectory { q, v, a, tau_des })
@@ -115,44 +116,44 @@ impl Kernel for MuscleStage<'_> {
             1
         }
     }
-    fn prepare(&mut self, i: usize) -> Result<(), String> {
+    fn prepare(&mut self, i: usize) -> Result<(), CliError> {
         let t = &self.traj;
         forward_kinematics(self.model, &mut self.sd, &t.q[i], &t.v);
         match self.stage {
             Stage::Update | Stage::Paths => {}
             Stage::Fibres => muscle_sim::update_paths(self.muscles, &mut self.md, &self.sd)
-                .map_err(|e| format!("muscle paths: {e}"))?,
+                .map_err(CliError::at("muscle paths"))?,
             Stage::Jacobian | Stage::SolveWarm | Stage::SolveCold => {
                 muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a)
-                    .map_err(|e| format!("muscle update: {e}"))?;
+                    .map_err(CliError::at("muscle update"))?;
             }
         }
         if matches!(self.stage, Stage::SolveWarm | Stage::SolveCold) {
             muscle_sim::coordination_data(self.muscles, &mut self.md)
-                .map_err(|e| format!("coordination data: {e}"))?;
+                .map_err(CliError::at("coordination data"))?;
         }
         if self.stage == Stage::SolveCold {
             self.md.reset_warm_start();
         }
         Ok(())
     }
-    fn run(&mut self, i: usize) -> Result<(), String> {
+    fn run(&mut self, i: usize) -> Result<(), CliError> {
         let t = &self.traj;
         match self.stage {
             Stage::Update => {
                 black_box(
                     muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &t.a)
-                        .map_err(|e| format!("muscle update: {e}"))?,
+                        .map_err(CliError::at("muscle update"))?,
                 );
             }
             Stage::Paths => muscle_sim::update_paths(self.muscles, &mut self.md, &self.sd)
-                .map_err(|e| format!("muscle paths: {e}"))?,
+                .map_err(CliError::at("muscle paths"))?,
             Stage::Fibres => muscle_sim::update_fibres(self.muscles, &mut self.md)
-                .map_err(|e| format!("fibre states: {e}"))?,
+                .map_err(CliError::at("fibre states"))?,
             Stage::Jacobian => {
                 black_box(
                     muscle_sim::coordination_data(self.muscles, &mut self.md)
-                        .map_err(|e| format!("coordination data: {e}"))?,
+                        .map_err(CliError::at("coordination data"))?,
                 );
             }
             Stage::SolveWarm | Stage::SolveCold => {
@@ -162,7 +163,7 @@ impl Kernel for MuscleStage<'_> {
                     &t.tau_des[i],
                     &SolverOptions::default(),
                 )
-                .map_err(|e| format!("coordination solve: {e}"))?;
+                .map_err(CliError::at("coordination solve"))?;
                 self.solves = (
                     self.solves.0 + 1,
                     self.solves.1 + report.iterations,
@@ -211,14 +212,14 @@ impl Kernel for MuscleStep<'_> {
     fn name(&self) -> &str {
         "480 Hz step standing with all muscles (+ contact)"
     }
-    fn run(&mut self, _i: usize) -> Result<(), String> {
+    fn run(&mut self, _i: usize) -> Result<(), CliError> {
         self.q.copy_from_slice(&self.standing.q);
         self.v.copy_from_slice(&self.standing.v);
         let zero = &self.standing.tau;
         prepare_step(self.model, &mut self.sd, &self.q, &self.v, None, &self.cfg)
-            .map_err(|e| format!("prepare: {e}"))?;
+            .map_err(CliError::at("prepare"))?;
         let fm = muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &self.a)
-            .map_err(|e| format!("muscle update: {e}"))?;
+            .map_err(CliError::at("muscle update"))?;
         for (f, m) in self.sd.fext.iter_mut().zip(fm) {
             *f += *m;
         }
@@ -230,7 +231,7 @@ impl Kernel for MuscleStep<'_> {
             zero,
             &self.cfg,
         )
-        .map_err(|e| format!("muscle step: {e}"))?;
+        .map_err(CliError::at("muscle step"))?;
         Ok(())
     }
 }
@@ -239,7 +240,7 @@ pub fn kernels<'a>(
     model: &'a Model,
     muscles: &'a MuscleModel,
     seed: u64,
-) -> Result<Vec<Box<dyn Kernel + 'a>>, String> {
+) -> Result<Vec<Box<dyn Kernel + 'a>>, CliError> {
     let traj = Rc::new(Trajectory::new(model, muscles, seed)?);
     let stage = |stage, key: &str, name: &str| -> Box<dyn Kernel + 'a> {
         Box::new(MuscleStage::new(

@@ -1,6 +1,7 @@
 //! Kernels of the skeleton crate: kinematics, dynamics, stable PD, the step.
 
 use super::{INPUTS, Kernel};
+use crate::error::CliError;
 use skeleton::*;
 use std::hint::black_box;
 use std::rc::Rc;
@@ -37,23 +38,23 @@ pub struct Standing {
 }
 
 impl Standing {
-    pub fn settle(model: &Model, cfg: &StepConfig) -> Result<Standing, String> {
+    pub fn settle(model: &Model, cfg: &StepConfig) -> Result<Standing, CliError> {
         let mut data = Data::new(model);
         let mut q = model.neutral();
         forward_kinematics_positions(model, &mut data, &q);
         let lowest = data
             .contact
             .lowest_height(&data.pose)
-            .ok_or("the model has no contact boxes to stand on")?;
+            .ok_or(CliError::NoContactBoxes)?;
         q[1] -= lowest;
         let target = q.clone();
         let mut v = vec![0.0; model.nv];
         let mut tau = vec![0.0; model.nv];
         for _ in 0..240 {
-            prepare_step(model, &mut data, &q, &v, None, cfg).map_err(|e| e.to_string())?;
+            prepare_step(model, &mut data, &q, &v, None, cfg)?;
             tau = stable_pd_prepared(model, &mut data, &q, &v, &target, cfg.h);
             finish_step(model, &mut data, &mut q, &mut v, &tau, cfg)
-                .map_err(|e| format!("settling the standing pose: {e}"))?;
+                .map_err(CliError::at("settling the standing pose"))?;
         }
         Ok(Standing { q, v, tau })
     }
@@ -75,7 +76,7 @@ impl<F: FnMut(&Model, &mut Data, &States, usize)> Kernel for Dyn<'_, F> {
     fn name(&self) -> &str {
         self.name
     }
-    fn run(&mut self, i: usize) -> Result<(), String> {
+    fn run(&mut self, i: usize) -> Result<(), CliError> {
         (self.f)(self.model, &mut self.data, &self.states, i);
         Ok(())
     }
@@ -98,7 +99,7 @@ impl Kernel for StandingStep<'_> {
     fn name(&self) -> &str {
         "480 Hz step standing (contact + ABA + integration)"
     }
-    fn run(&mut self, _i: usize) -> Result<(), String> {
+    fn run(&mut self, _i: usize) -> Result<(), CliError> {
         self.q.copy_from_slice(&self.standing.q);
         self.v.copy_from_slice(&self.standing.v);
         step(
@@ -110,12 +111,12 @@ impl Kernel for StandingStep<'_> {
             None,
             &self.cfg,
         )
-        .map_err(|e| format!("standing step: {e}"))?;
+        .map_err(CliError::at("standing step"))?;
         Ok(())
     }
 }
 
-pub fn kernels(model: &Model, seed: u64) -> Result<Vec<Box<dyn Kernel + '_>>, String> {
+pub fn kernels(model: &Model, seed: u64) -> Result<Vec<Box<dyn Kernel + '_>>, CliError> {
     let states = Rc::new(States::new(model, seed));
     let cfg = StepConfig::default();
     let standing = Standing::settle(model, &cfg)?;

@@ -10,6 +10,7 @@
 use super::Kernel;
 use super::muscle_kernels::{MuscleStage, Stage, Trajectory};
 use super::skeleton_kernels::Standing;
+use crate::error::CliError;
 use skeleton::{Data, Model, StepConfig, finish_step, prepare_step};
 use std::rc::Rc;
 
@@ -32,11 +33,11 @@ impl Kernel for PdStep<'_> {
     fn name(&self) -> &str {
         "environment skeleton: 480 Hz step, stable PD standing"
     }
-    fn run(&mut self, _i: usize) -> Result<(), String> {
+    fn run(&mut self, _i: usize) -> Result<(), CliError> {
         self.q.copy_from_slice(&self.standing.q);
         self.v.copy_from_slice(&self.standing.v);
         prepare_step(self.model, &mut self.sd, &self.q, &self.v, None, &self.cfg)
-            .map_err(|e| format!("prepare: {e}"))?;
+            .map_err(CliError::at("prepare"))?;
         skeleton::stable_pd_prepared_tracking_into(
             self.model,
             &mut self.sd,
@@ -55,7 +56,7 @@ impl Kernel for PdStep<'_> {
             &self.tau,
             &self.cfg,
         )
-        .map_err(|e| format!("PD step: {e}"))?;
+        .map_err(CliError::at("PD step"))?;
         Ok(())
     }
 }
@@ -64,7 +65,7 @@ impl Kernel for PdStep<'_> {
 pub fn kernels<'a>(
     variants: &'a [(&'static str, anatomy::Anatomy)],
     seed: u64,
-) -> Result<Vec<Box<dyn Kernel + 'a>>, String> {
+) -> Result<Vec<Box<dyn Kernel + 'a>>, CliError> {
     let mut out: Vec<Box<dyn Kernel + 'a>> = Vec::new();
     for (label, anatomy) in variants {
         let (model, muscles) = (&anatomy.skeleton, &anatomy.muscles);

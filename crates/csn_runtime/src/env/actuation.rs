@@ -13,7 +13,7 @@ use super::{QpEffort, StepFailure};
 use crate::config::{Actuation, Coordinator, EnvConfig, TorqueCapacity};
 use crate::coordination_log::CoordinationLog;
 use crate::muscle_net::MuscleNetworks;
-use muscle_sim::{MuscleData, MuscleModel, SolverOptions};
+use muscle_sim::{MuscleData, MuscleError, MuscleModel, SolverOptions};
 use skeleton::{Data, Model};
 
 /// The muscles, their state and their coordinator.
@@ -49,13 +49,12 @@ fn update_muscles(
     sk: &Data,
     activations: Option<&[f64]>,
     current: bool,
-) -> Result<(), String> {
+) -> Result<(), MuscleError> {
     match (current, activations) {
         (true, _) => Ok(()),
         (false, Some(a)) => muscle_sim::update_from_kinematics(m, md, sk, a).map(|_| ()),
         (false, None) => muscle_sim::update_geometry(m, md, sk),
     }
-    .map_err(|e| e.to_string())
 }
 
 /// The coordination data of the muscle state, computed unless `current` already.
@@ -63,13 +62,12 @@ fn coordination<'a>(
     m: &'a MuscleModel,
     md: &'a mut MuscleData,
     current: bool,
-) -> Result<muscle_sim::Coordination<'a>, String> {
+) -> Result<muscle_sim::Coordination<'a>, MuscleError> {
     if current {
         muscle_sim::Coordination::of(m, md)
     } else {
         muscle_sim::coordination_data(m, md)
     }
-    .map_err(|e| e.to_string())
 }
 
 impl Actuator {
@@ -90,11 +88,10 @@ impl Actuator {
 
     /// Updates the muscle state (forces for the current activations,
     /// coordination data for s_joint) at the kinematics of `data`.
-    pub fn refresh(&mut self, data: &Data) -> Result<(), String> {
+    pub fn refresh(&mut self, data: &Data) -> Result<(), MuscleError> {
         if let (Some(m), Some(md)) = (&self.muscles, &mut self.muscle_data) {
-            muscle_sim::update_from_kinematics(m, md, data, &self.activations)
-                .map_err(|e| e.to_string())?;
-            muscle_sim::coordination_data(m, md).map_err(|e| e.to_string())?;
+            muscle_sim::update_from_kinematics(m, md, data, &self.activations)?;
+            muscle_sim::coordination_data(m, md)?;
             self.current = true;
         }
         Ok(())
@@ -171,15 +168,14 @@ impl Actuator {
                     };
                     // The exact QP: the coordinator, or the label of a kept problem under the network.
                     if !network || keep {
-                        let report = muscle_sim::solve(m, md, tau_des, &SolverOptions::default())
-                            .map_err(|e| e.to_string())?;
+                        let report = muscle_sim::solve(m, md, tau_des, &SolverOptions::default())?;
                         self.qp.solves += 1;
                         self.qp.face_solves += report.iterations;
                         self.qp.factorizations += report.factorizations;
                         let solved = report.converged;
                         if let (true, Some(log)) = (keep, &mut self.coordination_log) {
                             log.push(
-                                muscle_sim::Coordination::of(m, md).map_err(|e| e.to_string())?,
+                                muscle_sim::Coordination::of(m, md)?,
                                 tau_des,
                                 md.coordination_solution(),
                                 root,
@@ -191,8 +187,7 @@ impl Actuator {
                         }
                     }
                     // The forces of the new activations, at the geometry of this state.
-                    muscle_sim::set_activations(m, md, &self.activations)
-                        .map_err(|e| e.to_string())?;
+                    muscle_sim::set_activations(m, md, &self.activations)?;
                 }
                 let fm = md.fext();
                 for (f, g) in data.fext.iter_mut().zip(fm) {
