@@ -96,19 +96,12 @@ pub fn kernels(
             pose_optimization: None,
             ..Default::default()
         };
-<<<<<<< HEAD
         // The model file's soles, as every run of the model has them (`Env::with_anatomy`).
         if let Some(contact) = a.ground_contact {
             cfg.step.contact = contact;
         }
-        let mut env = Env::new(a.skeleton.clone(), muscles, cfg, Domain::gait_only())
-            .map_err(|e| e.to_string())?;
-        env.reset(Conditions::healthy(n), 0.1)
-            .map_err(|e| e.to_string())?;
-=======
         let mut env = Env::new(a.skeleton.clone(), muscles, cfg, Domain::gait_only())?;
         env.reset(Conditions::healthy(n), 0.1)?;
->>>>>>> typed-errors-2
         let action = vec![0.0; env.action_dim()];
         Ok(Box::new(ControlStep {
             key,
