@@ -11,7 +11,9 @@ and whether the preset's published signature (``CRITERIA``) shows.
 Needs the release build of the ``gaitnet`` command (``cargo build --release -p gaitnet-cli``).
 """
 import argparse
+import csv
 import json
+import math
 import sys
 from pathlib import Path
 
@@ -112,6 +114,46 @@ def signature_text(run, names):
     return "; ".join(parts)
 
 
+def joint_trajectories(path):
+    """Per joint of a run's trajectory.csv (the pelvis's translation left out), its rows over time:
+    a quaternion (x, y, z, w) for a ball or free joint, a one-element angle (rad) for a hinge."""
+    with open(path) as f:
+        rows = list(csv.reader(f))
+    header, data = rows[0], [[float(x) for x in r] for r in rows[1:]]
+    joints = {}
+    for i, name in enumerate(header):
+        body, _, coord = name.partition(".")
+        if coord in ("qx", "qy", "qz", "qw", "angle"):
+            joints.setdefault(body, []).append(i)
+    return {body: [[r[i] for i in idx] for r in data] for body, idx in joints.items()}
+
+
+def joint_angle_rms(a, b):
+    """RMS over time of the angle between two runs' joint rotations, per joint (°), over their common frames."""
+    out = {}
+    for body in a:
+        n = min(len(a[body]), len(b[body]))
+        sq = []
+        for x, y in zip(a[body][:n], b[body][:n]):
+            if len(x) == 1:
+                d = x[0] - y[0]
+            else:
+                d = 2.0 * math.acos(min(1.0, abs(sum(u * v for u, v in zip(x, y)))))
+            sq.append(math.degrees(d) ** 2)
+        out[body] = math.sqrt(sum(sq) / len(sq)) if sq else float("nan")
+    return out
+
+
+def base_preservation(args, base_policy):
+    """Healthy, phase 0.1: the policy's joint angles against ``base_policy``'s (paper §6.2), RMS per joint, °."""
+    runs = {}
+    for key, policy in (("policy", args.policy), ("base", base_policy)):
+        out = Path(args.out) / f"preservation_{key}"
+        run_phase(argparse.Namespace(**{**vars(args), "policy": policy}), 0.1, out, ["--preset", "healthy"])
+        runs[key] = joint_trajectories(out / "trajectory.csv")
+    return joint_angle_rms(runs["policy"], runs["base"])
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     add_controller_arguments(ap)
@@ -120,6 +162,7 @@ def main():
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--out", default="/tmp/gaitnet_preset_eval")
     ap.add_argument("--json", help="write the table as JSON here")
+    ap.add_argument("--base", help="the base's manifest: also compare the policy's healthy joint angles with the base's (§6.2)")
     a = ap.parse_args()
     if not GAITNET.exists():
         sys.exit(f"{GAITNET} not found: cargo build --release -p gaitnet-cli")
@@ -141,8 +184,15 @@ def main():
         print(f"{name:22s}  {walked:2d}/{len(runs):<3d}  {shortest:7.2f} s    {mark:9s}  {signature_text(at_01, PRESETS[name])}", flush=True)
         table.append({"preset": name, "walked": walked, "phases": len(runs), "signature": criterion[0] if criterion else None,
                       "signature_shows": shows, "at_phase_0.1": at_01, "runs": runs})
+    preservation = None
+    if a.base:
+        per_joint = base_preservation(a, a.base)
+        overall = math.sqrt(sum(v * v for v in per_joint.values()) / len(per_joint))
+        worst = max(per_joint, key=per_joint.get)
+        preservation = {"overall_rms_deg": overall, "worst_joint": worst, "worst_rms_deg": per_joint[worst], "per_joint_rms_deg": per_joint}
+        print(f"healthy beside the base (phase 0.1): joint angles {overall:.3f}° RMS over all joints, worst {worst} {per_joint[worst]:.3f}°")
     if a.json:
-        Path(a.json).write_text(json.dumps({"presets": table}, indent=2) + "\n")
+        Path(a.json).write_text(json.dumps({"presets": table, "base_preservation": preservation}, indent=2) + "\n")
 
 
 if __name__ == "__main__":
