@@ -18,6 +18,12 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[2]
 GAITNET = ROOT / "target" / "release" / "gaitnet"
 
+def require_gaitnet():
+    """Exits with how to build it when the release ``gaitnet`` command is missing."""
+    if not GAITNET.exists():
+        sys.exit(f"{GAITNET} not found: cargo build --release -p gaitnet-cli")
+
+
 def row(report, name):
     rows = {r["name"]: r for r in report["spatiotemporal"]["rows"]}
     return rows.get(name)
@@ -80,8 +86,7 @@ def main():
     ap.add_argument("--out", default="/tmp/gaitnet_eval")
     ap.add_argument("--json", help="write the table as JSON here")
     a = ap.parse_args()
-    if not GAITNET.exists():
-        sys.exit(f"{GAITNET} not found: cargo build --release -p gaitnet-cli")
+    require_gaitnet()
     conditions = ["--conditions", str(a.conditions)] if a.conditions else []
     results = [run_phase(a, p / 10, Path(a.out) / f"phase_{p}", conditions) for p in range(10)]
     print("each run against the reference gait of its conditions (summary.json: reference)")

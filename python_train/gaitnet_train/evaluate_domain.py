@@ -12,10 +12,9 @@ Needs the release build of the ``gaitnet`` command (``cargo build --release -p g
 import argparse
 import json
 import subprocess
-import sys
 from pathlib import Path
 
-from gaitnet_train.evaluate import GAITNET, add_controller_arguments, controller_flags, row
+from gaitnet_train.evaluate import GAITNET, add_controller_arguments, controller_flags, require_gaitnet, row
 
 
 def run_sample(args, seed, out):
@@ -44,8 +43,7 @@ def main():
     ap.add_argument("--out", default="/tmp/gaitnet_domain_eval")
     ap.add_argument("--json", help="write the table as JSON here")
     a = ap.parse_args()
-    if not GAITNET.exists():
-        sys.exit(f"{GAITNET} not found: cargo build --release -p gaitnet-cli")
+    require_gaitnet()
     results = [run_sample(a, seed, Path(a.out) / f"sample_{seed}") for seed in range(1, a.samples + 1)]
     print("seed  stride cadence  body (ratios off 1)                        stayed up  ended by                    speed (of ref)")
     for r in results:

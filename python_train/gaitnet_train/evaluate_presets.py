@@ -17,7 +17,7 @@ import math
 import sys
 from pathlib import Path
 
-from gaitnet_train.evaluate import GAITNET, add_controller_arguments, run_phase
+from gaitnet_train.evaluate import require_gaitnet, add_controller_arguments, run_phase
 
 #: The paper's eleven presets (§6.1), with the signatures each is known by (docs/gait-report.md).
 PRESETS = {
@@ -164,8 +164,7 @@ def main():
     ap.add_argument("--json", help="write the table as JSON here")
     ap.add_argument("--base", help="the base's manifest: also compare the policy's healthy joint angles with the base's (§6.2)")
     a = ap.parse_args()
-    if not GAITNET.exists():
-        sys.exit(f"{GAITNET} not found: cargo build --release -p gaitnet-cli")
+    require_gaitnet()
     names = a.presets.split(",") if a.presets else list(PRESETS)
     unknown = [n for n in names if n not in PRESETS]
     if unknown:

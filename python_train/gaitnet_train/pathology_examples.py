@@ -24,7 +24,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from gaitnet_train.evaluate import GAITNET, add_controller_arguments, run_phase  # noqa: E402
+from gaitnet_train.evaluate import require_gaitnet, add_controller_arguments, run_phase  # noqa: E402
 from gaitnet_train.evaluate_presets import CRITERIA, PRESETS, signature_text  # noqa: E402
 
 #: The kinematic variables of the figure (kinematics.csv names) and their axis labels.
@@ -79,8 +79,7 @@ def main():
     ap.add_argument("--seconds", type=float, default=10.0)
     ap.add_argument("--out", default="docs/examples/pathologies")
     a = ap.parse_args()
-    if not GAITNET.exists():
-        sys.exit(f"{GAITNET} not found: cargo build --release -p gaitnet-cli")
+    require_gaitnet()
     walked = {}
     if a.evaluation:
         walked = {p["preset"]: f"{p['walked']}/{p['phases']}" for p in json.loads(Path(a.evaluation).read_text())["presets"]}
