@@ -1,7 +1,7 @@
 """The OpenSim-ready set of a report (``report/opensim/``) checked with
-OpenSim itself: a 10 s run of the shipped policy (``gaitnet simulate
---seconds 10 --report``, the release command) is played in OpenSim and its
-inverse dynamics rerun there.
+OpenSim itself: a 10 s run of the shipped policy recorded at a motion-capture
+rate (``gaitnet simulate --seconds 10 --frame-rate 120 --report``, the
+release command) is played in OpenSim and its inverse dynamics rerun there.
 
 - Every frame of ``coordinates.mot`` is set on ``model.osim`` and realised;
   every body origin sits where our forward kinematics (the ``gaitnet``
@@ -10,8 +10,8 @@ inverse dynamics rerun there.
   coordinates, its own spline derivatives, ``external_loads.xml``) gives the
   generalised forces; mapped to the report's sagittal moments and averaged
   over the report's cycles like the report, they agree with ``report.json``
-  (RMS over the cycle, of the curve's peak): ankle within 0.5 %, knee 5 %,
-  hip 10 % (the two differentiate the 30 Hz frames differently, see ``SAGITTAL``).
+  (RMS over the cycle, of the curve's peak): ankle within 0.5 %, knee and
+  hip within 5 % (see ``SAGITTAL``).
 
 Mapping of the moments (docs/opensim.md): OpenSim's generalised force of a
 coordinate is the net joint moment about that coordinate's axis, the same
@@ -42,16 +42,18 @@ from test_opensim_export import gaitnet_binary
 osim = pytest.importorskip("opensim")
 
 SECONDS = 10
+# Frames per second of the run: at the 30 Hz control rate the report's
+# central differences and OpenSim's quintic spline part just after initial
+# contact, where the impact is sharp (hip up to 8 % of the peak); 120 Hz, a
+# common motion-capture rate, resolves it (docs/opensim.md).
+FRAME_RATE_HZ = 120
 POSITION_TOL_M = 1e-3
 # Report series: (body of the joint, sign of its child-x component, bound
-# on the RMS over the cycle of (OpenSim − report) over the peak of |report|).
-# Measured (docs/opensim.md): ankle 0.07 %, knee 1.4-3.2 %, hip 4.9-6.7 %,
-# the gap growing with the mass moved and largest just after initial
-# contact: the report differentiates the 30 Hz frames by central
-# differences, OpenSim by an interpolating quintic spline, and the two
-# accelerations part where the impact is sharp.
+# on the RMS over the cycle of (OpenSim − report) over the peak of |report|):
+# the issue's 5 %; the ankle, whose moment is nearly the ground load's alone,
+# 0.5 %.
 SAGITTAL = {
-    "hip_extensor_moment": ("Femur", 1.0, 0.10),
+    "hip_extensor_moment": ("Femur", 1.0, 0.05),
     "knee_extensor_moment": ("Tibia", -1.0, 0.05),
     "ankle_plantarflexor_moment": ("Talus", 1.0, 0.005),
 }
@@ -77,7 +79,8 @@ def onnx_runtime_env():
 def run(tmp_path_factory):
     """The run folder of a 10 s simulation with its report."""
     out = tmp_path_factory.mktemp("ready_set") / "run"
-    command = [gaitnet_binary(), "simulate", "--seconds", str(SECONDS), "--out", str(out), "--report"]
+    command = [gaitnet_binary(), "simulate", "--seconds", str(SECONDS), "--frame-rate", str(FRAME_RATE_HZ)]
+    command += ["--out", str(out), "--report"]
     subprocess.run(command, check=True, env=onnx_runtime_env())
     return out
 

@@ -118,6 +118,12 @@ pub struct SimulateArgs {
     /// of its knee flexion.
     #[arg(long, requires = "reference", value_enum)]
     mot_convention: Option<MotConventionArg>,
+    /// Frames per second of the run folder's files: the control rate (30,
+    /// the default), the simulation rate (480), or a rate between whose
+    /// frames are whole simulation steps (60, 120, 160, 240). Each frame's
+    /// ground force is its mean over the frame.
+    #[arg(long, conflicts_with = "playback")]
+    frame_rate: Option<f64>,
 }
 
 pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
@@ -220,6 +226,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         );
     }
     let mut env = Env::with_anatomy(anatomy, cfg, Domain::gait_only())?;
+    if let Some(hz) = args.frame_rate {
+        env.set_frame_rate(hz)?;
+    }
     if let Some(nets) = muscle_networks {
         env.set_muscle_networks(nets)?;
     }
@@ -249,6 +258,30 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
     )?);
     let zero = vec![0.0; env.action_dim()];
     let (mut end, mut reward_sum, mut n, mut unconverged) = (RunEnd::Horizon, 0.0, 0u64, 0usize);
+    // A metabolic-rate failure inside a frame, taken after its step.
+    let energy_failure = std::cell::Cell::new(None);
+    let mut record = |env: &Env| {
+        let power = match (env.muscles(), env.muscle_data()) {
+            (Some(m), Some(md)) => match energy.rates(m, md, None, &mut rates) {
+                Ok(power) => Some(power),
+                Err(e) => {
+                    energy_failure.set(Some(e));
+                    return;
+                }
+            },
+            _ => None,
+        };
+        let clock = env.clock();
+        let (q, _) = env.state_qv();
+        traj.push_frame(env.time(), clock.phi, clock.cycle, q);
+        traj.push_contacts(env.frame_contacts().iter().map(|c| (c.force, c.cop)));
+        if let (Some(md), Some(power)) = (env.muscle_data(), power) {
+            traj.push_muscles(env.activations(), md.forces());
+            traj.metabolic_power
+                .get_or_insert_with(Vec::new)
+                .push(power);
+        }
+    };
     let t0 = Instant::now();
     for _ in 0..steps {
         if stop.raised() {
@@ -257,9 +290,9 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         }
         let step = match &mut controller {
             Some(c) => env
-                .step_csn(&mut c.cascade.csn, &c.cascade.domains)
+                .step_csn_observed(&mut c.cascade.csn, &c.cascade.domains, &mut record)
                 .map(|(out, _)| out),
-            None => env.step(&zero),
+            None => env.step_observed(&zero, &mut record),
         };
         let out = match step {
             Ok(out) => out,
@@ -268,27 +301,11 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
                 break;
             }
         };
-        let power = match (env.muscles(), env.muscle_data()) {
-            (Some(m), Some(md)) => match energy.rates(m, md, None, &mut rates) {
-                Ok(power) => Some(power),
-                Err(e) => {
-                    end = RunEnd::Failed(e.into());
-                    break;
-                }
-            },
-            _ => None,
-        };
-        let t = env.time();
-        let clock = env.clock();
-        let (q, _) = env.state_qv();
-        traj.push_frame(t, clock.phi, clock.cycle, q);
-        traj.push_contacts(env.control_step_contacts().iter().map(|c| (c.force, c.cop)));
-        if let (Some(md), Some(power)) = (env.muscle_data(), power) {
-            traj.push_muscles(env.activations(), md.forces());
-            traj.metabolic_power
-                .get_or_insert_with(Vec::new)
-                .push(power);
+        if let Some(e) = energy_failure.take() {
+            end = RunEnd::Failed(e.into());
+            break;
         }
+        let t = env.time();
         unconverged += out.unconverged_solves;
         let r = out.reward;
         let _ = writeln!(
@@ -332,6 +349,7 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         "requested_s": args.seconds,
         "simulated_s": simulated,
         "control_steps": n,
+        "frame_rate_hz": env.frame_rate(),
         "ended_by": end.label(),
         "error": match &end { RunEnd::Failed(e) => Some(e.to_string()), _ => None },
         "unconverged_qp_solves": unconverged,

@@ -45,6 +45,11 @@ use skeleton::{Data, Model, StepConfig, forward_kinematics};
 use thiserror::Error;
 use tracking::GaitTracker;
 
+/// How far from a whole number of simulation steps a frame period may be
+/// (in steps) and still count as whole: rates given in decimal, e.g. 120 Hz of
+/// 480 Hz, divide exactly up to rounding.
+const FRAME_RATE_TOLERANCE: f64 = 1e-9;
+
 /// Why an episode ended early.
 #[derive(Clone, Debug, PartialEq)]
 pub enum Termination {
@@ -213,8 +218,12 @@ pub struct Env {
     layout: StateLayout,
     data: Data,
     actuator: Actuator,
-    /// The ground force of the last control step, averaged over its simulation steps.
+    /// The ground force of the last frame, averaged over its simulation steps.
     ground_force: MeanGroundForce,
+    /// Simulation steps per recorded frame ([`Env::set_frame_rate`]; a divisor of `substeps`).
+    frame_steps: usize,
+    /// Time from the control step's start to the frame being observed, s (0 outside a step).
+    frame_offset: f64,
     reference: Option<ReferenceCycle>,
     /// The last generated cycle on the base body, before the leg scale, and its (stride, cadence) ratios.
     base_reference: Option<((f64, f64), ReferenceCycle)>,
@@ -285,6 +294,8 @@ impl Env {
             config,
             step_config,
             substeps,
+            frame_steps: substeps,
+            frame_offset: 0.0,
             domain,
             layout,
             reference: None,
@@ -368,13 +379,39 @@ impl Env {
         &self.data.contact.bodies
     }
 
-    /// Ground contact of the last control step, per contact body: force and
+    /// Ground contact of the last frame (the control step, unless
+    /// [`Env::set_frame_rate`] asked for more), per contact body: force and
     /// centre of pressure averaged over its simulation steps (the impulse over
-    /// the control period; the centre weighted by each step's normal force),
-    /// what a force plate read at the control rate records. Before the first
-    /// step: empty.
-    pub fn control_step_contacts(&self) -> &[skeleton::BodyContact] {
+    /// the frame; the centre weighted by each step's normal force), what a
+    /// force plate read at the frame rate records. Before the first step: empty.
+    pub fn frame_contacts(&self) -> &[skeleton::BodyContact] {
         self.ground_force.contacts()
+    }
+
+    /// Sets the rate of the frames [`Env::step_observed`] reports, Hz: the
+    /// control rate (the default), the simulation rate, or a rate between
+    /// whose frames divide the control step into whole simulation steps.
+    pub fn set_frame_rate(&mut self, hz: f64) -> Result<(), EnvError> {
+        let steps = self.config.sim_hz / hz;
+        let whole = steps.round();
+        if !(hz.is_finite() && hz > 0.0)
+            || (steps - whole).abs() > FRAME_RATE_TOLERANCE
+            || whole < 1.0
+            || self.substeps % whole as usize != 0
+        {
+            return Err(EnvError::Input(format!(
+                "frame rate {hz} Hz: it must divide the {} Hz simulation into whole steps, \
+                 a whole number of frames per {} Hz control step",
+                self.config.sim_hz, self.config.control_hz
+            )));
+        }
+        self.frame_steps = whole as usize;
+        Ok(())
+    }
+
+    /// The rate of the frames [`Env::step_observed`] reports, Hz.
+    pub fn frame_rate(&self) -> f64 {
+        self.config.sim_hz / self.frame_steps as f64
     }
 
     /// Names of the muscle units (empty without muscles).
@@ -392,9 +429,10 @@ impl Env {
         self.reference.as_ref()
     }
 
-    /// Simulated time since the episode started, s.
+    /// Simulated time since the episode started, s (inside
+    /// [`Env::step_observed`]'s callback: the frame's time).
     pub fn time(&self) -> f64 {
-        self.time
+        self.time + self.frame_offset
     }
 
     fn unit_names(&self) -> Vec<String> {
@@ -596,6 +634,20 @@ impl Env {
 
     /// One control step with `action` (length [`Env::action_dim`]).
     pub fn step(&mut self, action: &[f64]) -> Result<StepOutcome, EnvError> {
+        self.step_observed(action, &mut |_| {})
+    }
+
+    /// [`Env::step`], calling `on_frame` with the environment at the end of
+    /// each frame of the step ([`Env::set_frame_rate`]): its time,
+    /// configuration, activations, muscle state and the frame's mean ground
+    /// contact. The last frame is observed after the step's end (the muscle
+    /// state refreshed for the next state vector), when the step returns `Ok`;
+    /// earlier ones right after their last simulation step.
+    pub fn step_observed(
+        &mut self,
+        action: &[f64],
+        on_frame: &mut dyn FnMut(&Env),
+    ) -> Result<StepOutcome, EnvError> {
         if !self.running {
             return Err(EnvError::NotRunning);
         }
@@ -649,6 +701,14 @@ impl Env {
                     unconverged_solves += usize::from(!converged);
                     self.ground_force
                         .add(&self.data.contact.bodies, ground_normal);
+                    let done = s + 1;
+                    if done % self.frame_steps == 0 && done < self.substeps {
+                        self.ground_force.finish();
+                        self.frame_offset = done as f64 / self.config.sim_hz;
+                        on_frame(self);
+                        self.frame_offset = 0.0;
+                        self.ground_force.start(&self.data.contact.bodies);
+                    }
                 }
                 Err(StepFailure::Unstable(e)) => {
                     failure = Some(Termination::Instability(e));
@@ -678,6 +738,7 @@ impl Env {
             self.refresh_muscles()?;
         }
         let state = self.observe();
+        on_frame(self);
         Ok(StepOutcome {
             state,
             reward,
@@ -866,6 +927,16 @@ impl Env {
         csn: &mut crate::Csn,
         domains: &[Domain],
     ) -> Result<(StepOutcome, crate::Decision), EnvError> {
+        self.step_csn_observed(csn, domains, &mut |_| {})
+    }
+
+    /// [`Env::step_csn`], observing each frame as [`Env::step_observed`].
+    pub fn step_csn_observed(
+        &mut self,
+        csn: &mut crate::Csn,
+        domains: &[Domain],
+        on_frame: &mut dyn FnMut(&Env),
+    ) -> Result<(StepOutcome, crate::Decision), EnvError> {
         if domains.len() != csn.len() {
             return Err(EnvError::Input(format!(
                 "{} domains for {} networks",
@@ -896,7 +967,7 @@ impl Env {
         }
         let mut action = decision.joint.clone();
         action.push(decision.phase);
-        Ok((self.step(&action)?, decision))
+        Ok((self.step_observed(&action, on_frame)?, decision))
     }
 
     /// Installs the muscle networks of the network coordinator

@@ -680,3 +680,70 @@ fn revolute_axes_off_x_simulate() {
         }
     }
 }
+
+/// How close the mean of a control step's frame means comes to the control
+/// step's own mean: the same sums, added in another order.
+const FRAME_MEAN_TOLERANCE_N: f64 = 1e-9;
+
+#[test]
+fn frames_at_a_finer_rate_split_the_control_step() {
+    let mut coarse = torque_env(10.0);
+    let mut fine = torque_env(10.0);
+    for hz in [0.0, -30.0, f64::NAN, 100.0, 45.0, 960.0] {
+        let e = fine.set_frame_rate(hz).unwrap_err().to_string();
+        assert!(e.contains("frame rate"), "{hz}: {e}");
+    }
+    fine.set_frame_rate(120.0).unwrap();
+    assert_eq!(fine.frame_rate(), 120.0);
+    let zero = vec![0.0; coarse.action_dim()];
+    coarse.reset(Conditions::healthy(0), 0.1).unwrap();
+    fine.reset(Conditions::healthy(0), 0.1).unwrap();
+    for step in 0..20 {
+        let mut coarse_frames = vec![];
+        let out = coarse
+            .step_observed(&zero, &mut |e| {
+                coarse_frames.push((
+                    e.time(),
+                    e.state_qv().0.to_vec(),
+                    e.frame_contacts().to_vec(),
+                ))
+            })
+            .unwrap();
+        let mut frames = vec![];
+        fine.step_observed(&zero, &mut |e| {
+            frames.push((
+                e.time(),
+                e.state_qv().0.to_vec(),
+                e.frame_contacts().to_vec(),
+            ))
+        })
+        .unwrap();
+        assert_eq!(coarse_frames.len(), 1);
+        assert_eq!(frames.len(), 4, "step {step}");
+        let (t, q, contacts) = &coarse_frames[0];
+        // The last frame is the control step's end, bit for bit; the frames are evenly spaced.
+        assert_eq!(frames[3].0.to_bits(), t.to_bits());
+        assert!(
+            frames[3]
+                .1
+                .iter()
+                .zip(q)
+                .all(|(a, b)| a.to_bits() == b.to_bits())
+        );
+        for w in frames.windows(2) {
+            assert!((w[1].0 - w[0].0 - 1.0 / 120.0).abs() < 1e-12);
+        }
+        // The frames' mean forces average to the control step's.
+        for (b, c) in contacts.iter().enumerate() {
+            let mean = frames.iter().map(|f| f.2[b].force).sum::<glam::DVec3>() / 4.0;
+            assert!(
+                (mean - c.force).abs().max_element() < FRAME_MEAN_TOLERANCE_N,
+                "step {step}, body {b}"
+            );
+        }
+        if out.terminated.is_some() {
+            assert!(step > 3, "the zero action stands a few control steps");
+            break;
+        }
+    }
+}

@@ -500,12 +500,9 @@ impl Simulation {
         let (q, _) = self.env.state_qv();
         r.push_frame(self.time, clock.phi, clock.cycle, q);
         match self.drive {
-            Drive::Simulate => r.push_contacts(
-                self.env
-                    .control_step_contacts()
-                    .iter()
-                    .map(|c| (c.force, c.cop)),
-            ),
+            Drive::Simulate => {
+                r.push_contacts(self.env.frame_contacts().iter().map(|c| (c.force, c.cop)))
+            }
             Drive::Playback => {
                 let model = self.env.model();
                 skeleton::forward_kinematics_positions(model, &mut self.data, q);
@@ -624,7 +621,7 @@ impl Simulation {
         let mut grf = [0.0; 2];
         let contacts = self
             .env
-            .control_step_contacts()
+            .frame_contacts()
             .iter()
             .filter(|c| c.points > 0)
             .map(|c| {
