@@ -190,7 +190,7 @@ def test_the_shipped_cascade_config_trains_its_children_over_the_shipped_base():
     levels = cascade_configs.level_configs(path, "/tmp/unused")
     assert [name for name, _, _ in levels] == ["knee_ankle", "hip", "lower_body"]
     first = levels[0][1]
-    assert Path(first["env"]["cascade"]["manifest"]).resolve() == (path.parents[2] / "assets" / "policies" / "gaitnet" / "csn.json").resolve()
+    assert Path(first["env"]["cascade"]["manifest"]).resolve() == (path.parents[2] / "assets" / "policies" / "gaitnet" / "base.json").resolve()
     assert levels[1][1]["env"]["cascade"]["manifest"].endswith("knee_ankle/onnx/csn.json")
     assert levels[2][1]["network"]["children"] == ["hip", "knee_ankle"]
     for _, cfg, _ in levels:

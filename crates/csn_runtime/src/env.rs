@@ -397,7 +397,7 @@ impl Env {
         if !(hz.is_finite() && hz > 0.0)
             || (steps - whole).abs() > FRAME_RATE_TOLERANCE
             || whole < 1.0
-            || self.substeps % whole as usize != 0
+            || !self.substeps.is_multiple_of(whole as usize)
         {
             return Err(EnvError::Input(format!(
                 "frame rate {hz} Hz: it must divide the {} Hz simulation into whole steps, \
@@ -702,7 +702,7 @@ impl Env {
                     self.ground_force
                         .add(&self.data.contact.bodies, ground_normal);
                     let done = s + 1;
-                    if done % self.frame_steps == 0 && done < self.substeps {
+                    if done.is_multiple_of(self.frame_steps) && done < self.substeps {
                         self.ground_force.finish();
                         self.frame_offset = done as f64 / self.config.sim_hz;
                         on_frame(self);
