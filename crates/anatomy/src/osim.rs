@@ -28,8 +28,8 @@
 //!
 //!   Coordinates are unclamped (our limits are penalties, not stops);
 //!   unlimited rotations get the range ±π, the root's translations ±50 m.
-//! - **Muscles**: DeGrooteFregly2016Muscle with the unit's parameters in
-//!   effect (conditions applied), its path points on their bodies (a via
+//! - **Muscles**: DeGrooteFregly2016Muscle with the unit's reference
+//!   parameters (the model file's: conditions belong to a run), its path points on their bodies (a via
 //!   point blended between two bodies is put on its primary body), the
 //!   passive strain at f_max, the maximal contraction velocity (l_opt/s),
 //!   `tendon_strain_at_one_norm_force` = the strain at which our tendon
@@ -490,7 +490,7 @@ fn muscles(x: &mut Xml, anatomy: &Anatomy) {
     let activation = ActivationDynamics::default();
     let anchors = anatomy.muscles.anchors();
     for unit in anatomy.muscles.units() {
-        let p = unit.params();
+        let p = unit.reference_params();
         let name = escape(&unit.name);
         x.open(&format!(r#"DeGrooteFregly2016Muscle name="{name}""#));
         x.open(r#"GeometryPath name="path""#);

@@ -46,7 +46,8 @@ fn stands_five_seconds_with_passive_muscles() {
         max_passive = max_passive.max(md.forces().iter().fold(0.0f64, |m, f| m.max(f.abs())));
         prepare_step(&model, &mut data, &q, &v, Some(&fext), &cfg).unwrap();
         let tau = stable_pd_prepared(&model, &mut data, &q, &v, &target, cfg.h);
-        finish_step(&model, &mut data, &mut q, &mut v, &tau, &cfg).expect("standing stays finite");
+        finish_step(&model, &mut data, &mut q, &mut v, &tau, None, &cfg)
+            .expect("standing stays finite");
         if s as f64 * cfg.h >= 0.5 {
             difference(&model, &target, &q, &mut e);
             max_err = max_err.max(e[6..].iter().fold(0.0f64, |m, x| m.max(x.abs())));

@@ -344,6 +344,7 @@ impl Env {
             .map_err(|e| EnvError::Input(e.to_string()))?;
         self.model = scaled.skeleton;
         self.actuator.muscles = Some(scaled.muscles);
+        self.actuator.capacity_scratch = None;
         self.data = Data::new(&self.model);
         self.observer.set_model(&self.model);
         Ok(())
@@ -481,10 +482,11 @@ impl Env {
             )));
         }
         self.apply_body(&conditions)?;
-        if let Some(m) = &mut self.actuator.muscles {
-            m.set_conditions(&conditions.weakness, &conditions.contracture)
+        if let Some(m) = &self.actuator.muscles {
+            let mut md = MuscleData::new(m);
+            md.set_conditions(m, &conditions.weakness, &conditions.contracture)
                 .map_err(|e| EnvError::Input(e.to_string()))?;
-            self.actuator.muscle_data = Some(MuscleData::new(m));
+            self.actuator.muscle_data = Some(md);
         }
         self.conditions = conditions;
         let reference = self.make_reference()?;
@@ -593,12 +595,13 @@ impl Env {
             self.apply_body(&conditions)?;
             self.q[1] += before - self.lowest_contact_point();
         }
-        if let Some(m) = &mut self.actuator.muscles {
-            m.set_conditions(&conditions.weakness, &conditions.contracture)
+        if let Some(m) = &self.actuator.muscles {
+            let md = match &mut self.actuator.muscle_data {
+                Some(md) if !shape_changed => md,
+                slot => slot.insert(MuscleData::new(m)),
+            };
+            md.set_conditions(m, &conditions.weakness, &conditions.contracture)
                 .map_err(|e| EnvError::Input(e.to_string()))?;
-            if shape_changed {
-                self.actuator.muscle_data = Some(MuscleData::new(m));
-            }
         }
         self.conditions = conditions;
         if gait_changed {
@@ -770,12 +773,15 @@ impl Env {
             cfg.h,
             s,
         )?;
+        // The skeleton moves: the muscle state is the old state's from here.
+        self.actuator.invalidate();
         skeleton::finish_step(
             model,
             &mut self.data,
             &mut self.q,
             &mut self.v,
             &self.actuator.tau,
+            self.actuator.body_forces(&self.config),
             cfg,
         )?;
         Ok(converged)
@@ -868,56 +874,21 @@ impl Env {
     /// joint capacity at the current state and the capacity with the parent's
     /// extra muscles (`parent \ child`) reset to healthy. Zero without muscles.
     pub fn capacity_distance(&mut self, parent: &Domain, child: &Domain) -> Result<f64, EnvError> {
-        let (Some(m), Some(md)) = (&mut self.actuator.muscles, &mut self.actuator.muscle_data)
-        else {
+        let Some(m) = &self.actuator.muscles else {
             return Ok(0.0);
         };
-        let err = |e: muscle_sim::MuscleError| EnvError::Input(e.to_string());
-        let extra: Vec<usize> = parent
-            .muscles
-            .iter()
-            .copied()
-            .filter(|u| !child.muscles.contains(u))
-            .collect();
-        if extra.is_empty() {
-            return Ok(0.0);
-        }
-        let zero = vec![0.0; m.len()];
-        muscle_sim::update_from_kinematics(m, md, &self.data, &zero).map_err(err)?;
-        let full = muscle_sim::coordination_data(m, md)
-            .map_err(err)?
-            .s_joint()
-            .to_vec();
-        let saved: Vec<muscle_sim::Condition> =
-            extra.iter().map(|&u| m.units()[u].condition()).collect();
-        for &u in &extra {
-            m.set_condition(
-                u,
-                muscle_sim::Condition {
-                    weakness: 1.0,
-                    contracture: 1.0,
-                },
-            )
-            .map_err(err)?;
-        }
-        muscle_sim::update_from_kinematics(m, md, &self.data, &zero).map_err(err)?;
-        let without = muscle_sim::coordination_data(m, md)
-            .map_err(err)?
-            .s_joint()
-            .to_vec();
-        for (&u, c) in extra.iter().zip(saved) {
-            m.set_condition(u, c).map_err(err)?;
-        }
-        // Leave the muscle state as the simulation expects it.
-        muscle_sim::update_from_kinematics(m, md, &self.data, &self.actuator.activations)
-            .map_err(err)?;
-        muscle_sim::coordination_data(m, md).map_err(err)?;
-        Ok(crate::csn::capacity_distance(
-            &full,
-            &without,
-            &vec![1.0; full.len()],
-            crate::state::CAPACITY_SCALE,
-        ))
+        let scratch = self
+            .actuator
+            .capacity_scratch
+            .get_or_insert_with(|| MuscleData::new(m));
+        crate::capacity::capacity_distance(
+            m,
+            (&self.conditions.weakness, &self.conditions.contracture),
+            &self.data,
+            (parent, child),
+            scratch,
+        )
+        .map_err(|e| EnvError::Input(e.to_string()))
     }
 
     /// One control step driven by the cascade `csn`, whose node `i` has domain `domains[i]`:

@@ -39,6 +39,7 @@
 //!   weighted 10×, and the COM over the stance foot, within the ROM), then
 //!   lowered onto the ground.
 
+pub mod capacity;
 pub mod conditions;
 pub mod config;
 pub mod controller;

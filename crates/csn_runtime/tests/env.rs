@@ -468,12 +468,12 @@ fn conditions_change_in_place() {
     env.step(&zero).unwrap();
     let (q0, v0) = (env.state_qv().0.to_vec(), env.state_qv().1.to_vec());
     let (t0, stride0) = (env.time(), env.reference().unwrap().stride);
-    let f_max0 = env.muscles().unwrap().units()[soleus].params().f_max;
+    let f_max0 = env.muscle_data().unwrap().params()[soleus].f_max;
     let mut c = Conditions::healthy(n);
     c.weakness[soleus] = 0.5;
     env.set_conditions(c.clone()).unwrap();
     assert_eq!(
-        env.muscles().unwrap().units()[soleus].params().f_max,
+        env.muscle_data().unwrap().params()[soleus].f_max,
         0.5 * f_max0
     );
     assert_eq!(
@@ -746,4 +746,128 @@ fn frames_at_a_finer_rate_split_the_control_step() {
             break;
         }
     }
+}
+
+/// How far two capacity distances at one state may part: the second call's
+/// fibre-tendon balances start from the first's solution and end within the
+/// balance's own tolerance, not on the same bits.
+const CAPACITY_REPEAT_TOLERANCE: f64 = 1e-9;
+
+/// The capacity distance is a function of the state and the two domains: it
+/// leaves the simulation's muscle state alone, so a muscle-mode rollout that
+/// asks for it at every control step is bit-identical to one that does not,
+/// and asking twice gives the same distance.
+#[test]
+fn capacity_distance_leaves_the_simulation_alone() {
+    let a = anatomy::Anatomy::shipped().unwrap();
+    let n = a.muscles.len();
+    let soleus: Vec<usize> = a
+        .muscles
+        .unit_names()
+        .iter()
+        .enumerate()
+        .filter(|(_, name)| name.contains("soleus"))
+        .map(|(i, _)| i)
+        .collect();
+    let child = Domain::gait_only();
+    let parent = Domain {
+        muscles: soleus.clone(),
+        ..Domain::gait_only()
+    };
+    let mut conditions = Conditions::healthy(n);
+    for &u in &soleus {
+        conditions.contracture[u] = 0.85;
+    }
+    let rollout = |ask: bool| {
+        let mut env = Env::new(
+            a.skeleton.clone(),
+            Some(a.muscles.clone()),
+            EnvConfig::default(),
+            Domain::gait_only(),
+        )
+        .unwrap();
+        env.reset(conditions.clone(), 0.1).unwrap();
+        let zero = vec![0.0; env.action_dim()];
+        let mut distances = vec![];
+        let mut states = vec![];
+        for _ in 0..4 {
+            if ask {
+                let d = env.capacity_distance(&parent, &child).unwrap();
+                let again = env.capacity_distance(&parent, &child).unwrap();
+                assert!(
+                    (again - d).abs() <= CAPACITY_REPEAT_TOLERANCE * d,
+                    "{d} then {again}"
+                );
+                assert_eq!(env.capacity_distance(&child, &parent).unwrap(), 0.0);
+                distances.push(d);
+            }
+            states.push(env.step(&zero).unwrap().state);
+        }
+        (states, distances)
+    };
+    let (plain, _) = rollout(false);
+    let (asked, distances) = rollout(true);
+    assert!(
+        distances.iter().all(|d| *d > 0.0),
+        "a contracted soleus changes the capacity: {distances:?}"
+    );
+    assert!(
+        plain
+            .iter()
+            .flatten()
+            .zip(asked.iter().flatten())
+            .all(|(x, y)| x.to_bits() == y.to_bits())
+    );
+}
+
+/// [`the_step_reproduces_its_recorded_trajectories`]'s hashes (muscle mode, torque mode).
+const RECORDED_TRAJECTORY_HASHES: [u64; 2] = [0x80b0_52ad_4fa2_eeeb, 0xe167_0bf7_f2ce_b474];
+
+/// FNV-1a over the bits of every configuration of a rollout.
+fn trajectory_hash(states: &[Vec<f64>]) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for x in states.iter().flatten() {
+        for b in x.to_bits().to_le_bytes() {
+            h = (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3);
+        }
+    }
+    h
+}
+
+/// The 480 Hz data flow's regression check: up to half a second of zero
+/// action on the shipped model from phase 0.1 (until it falls), in muscle
+/// mode (exact QP) and in torque mode, gives the configurations recorded when the step seam was drawn
+/// (docs/design.md), bit for bit. A deliberate change of the physics changes
+/// these hashes: print the new ones (`--nocapture`) and say why in the commit.
+#[test]
+fn the_step_reproduces_its_recorded_trajectories() {
+    let a = anatomy::Anatomy::shipped().unwrap();
+    let n = a.muscles.len();
+    let mut hashes = vec![];
+    for actuation in [Actuation::Muscles, Actuation::Torques] {
+        let cfg = EnvConfig {
+            actuation,
+            ..Default::default()
+        };
+        let mut env = Env::new(
+            a.skeleton.clone(),
+            Some(a.muscles.clone()),
+            cfg,
+            Domain::gait_only(),
+        )
+        .unwrap();
+        env.reset(Conditions::healthy(n), 0.1).unwrap();
+        let zero = vec![0.0; env.action_dim()];
+        let mut qs = vec![];
+        for _ in 0..15 {
+            let out = env.step(&zero).unwrap();
+            qs.push(env.state_qv().0.to_vec());
+            if out.terminated.is_some() {
+                break;
+            }
+        }
+        hashes.push(trajectory_hash(&qs));
+    }
+    println!("trajectory hashes (muscles, torques): {hashes:#018x?}");
+    assert_eq!(hashes, RECORDED_TRAJECTORY_HASHES);
 }

@@ -1,8 +1,11 @@
 //! The mutable workspace of the muscle computations, sized once for one
-//! [`MuscleModel`] so that the per-step calls never allocate.
+//! [`MuscleModel`] so that the per-step calls never allocate, with the
+//! units' conditions (weakness, contracture) and the force-law parameters
+//! they give.
 
-use crate::law::{FiberState, LawWorkspace};
-use crate::model::MuscleModel;
+use crate::error::MuscleError;
+use crate::law::{FiberState, LawWorkspace, MtuParams};
+use crate::model::{Condition, MuscleModel};
 use crate::solver::SolverWorkspace;
 use glam::DVec3;
 use skeleton::{Force, Motion, Transform};
@@ -31,6 +34,10 @@ impl Stage {
 /// Mutable buffers for one [`MuscleModel`]; create one per thread with [`MuscleData::new`].
 #[derive(Clone, Debug)]
 pub struct MuscleData {
+    /// Each unit's condition.
+    pub(crate) conditions: Vec<Condition>,
+    /// Each unit's force-law parameters under its condition.
+    pub(crate) params: Vec<MtuParams>,
     /// World pose of each link (copied from the skeleton data at update).
     pub(crate) pose: Vec<Transform>,
     /// World spatial velocity of each body about the world origin.
@@ -67,6 +74,8 @@ pub struct MuscleData {
     /// (F^c_min, F^c_max, F^p) per actuated DoF.
     pub(crate) s_joint: Vec<[f64; 3]>,
     pub(crate) stage: Stage,
+    /// The skeleton moved since the last update ([`MuscleData::invalidate`]).
+    pub(crate) skeleton_moved: bool,
     /// Forces, activations and fext belong to the current geometry (false
     /// after [`crate::update_geometry`] until [`crate::set_activations`]).
     pub(crate) forces_current: bool,
@@ -83,6 +92,8 @@ impl MuscleData {
         let m = model.units.len();
         let slots = model.slot_dofs.len();
         MuscleData {
+            conditions: vec![Condition::default(); m],
+            params: model.units.iter().map(|u| u.reference).collect(),
             pose: vec![Transform::IDENTITY; nb],
             twist: vec![Motion::ZERO; nb],
             wrench: vec![Force::ZERO; nb],
@@ -103,10 +114,105 @@ impl MuscleData {
             passive: vec![0.0; model.skeleton.nv],
             s_joint: vec![[0.0; 3]; model.n_actuated()],
             stage: Stage::Empty,
+            skeleton_moved: false,
             forces_current: false,
             solver: SolverWorkspace::new(model),
             law: LawWorkspace::new(m),
         }
+    }
+
+    /// The condition of each unit.
+    pub fn conditions(&self) -> &[Condition] {
+        &self.conditions
+    }
+
+    /// The force-law parameters of each unit under its condition.
+    pub fn params(&self) -> &[MtuParams] {
+        &self.params
+    }
+
+    /// Sets every unit's condition for `model` (each slice of length M) and
+    /// the parameters they give; also after `model` replaced the one this
+    /// data was made for (a rescaled body with the same units). Nothing
+    /// changes unless all are valid; an out-of-range value is an error naming
+    /// the muscle. The paths stay; the fibre states and forces must be
+    /// updated afterwards ([`crate::update_fibres`] or a whole update).
+    pub fn set_conditions(
+        &mut self,
+        model: &MuscleModel,
+        weakness: &[f64],
+        contracture: &[f64],
+    ) -> Result<(), MuscleError> {
+        let m = model.units.len();
+        for (what, got) in [
+            ("weakness", weakness.len()),
+            ("contracture", contracture.len()),
+            ("muscle data units", self.conditions.len()),
+        ] {
+            if got != m {
+                return Err(MuscleError::Shape {
+                    what,
+                    got,
+                    expected: m,
+                });
+            }
+        }
+        for (u, (&w, &c)) in model.units.iter().zip(weakness.iter().zip(contracture)) {
+            Condition {
+                weakness: w,
+                contracture: c,
+            }
+            .validate(&u.name)?;
+        }
+        for (mi, u) in model.units.iter().enumerate() {
+            self.conditions[mi] = Condition {
+                weakness: weakness[mi],
+                contracture: contracture[mi],
+            };
+            self.params[mi] = u.params_under(self.conditions[mi]);
+        }
+        if self.stage != Stage::Empty {
+            self.stage = Stage::Paths;
+        }
+        self.forces_current = false;
+        Ok(())
+    }
+
+    /// Sets the condition of unit `m` of `model` (see [`MuscleData::set_conditions`]).
+    pub fn set_condition(
+        &mut self,
+        model: &MuscleModel,
+        m: usize,
+        condition: Condition,
+    ) -> Result<(), MuscleError> {
+        let count = model.units.len();
+        let unit = model.units.get(m).ok_or_else(|| {
+            MuscleError::Usage(format!(
+                "unit index {m} out of range (model has {count} units)"
+            ))
+        })?;
+        condition.validate(&unit.name)?;
+        self.conditions[m] = condition;
+        self.params[m] = unit.params_under(condition);
+        if self.stage != Stage::Empty {
+            self.stage = Stage::Paths;
+        }
+        self.forces_current = false;
+        Ok(())
+    }
+
+    /// Marks the muscle state as that of an earlier skeleton state (the
+    /// skeleton moved since its update): its values stay readable, and
+    /// [`MuscleData::is_current`] is false until the next update.
+    pub fn invalidate(&mut self) {
+        self.skeleton_moved = true;
+    }
+
+    /// Whether the muscle state, its forces and its coordination data are
+    /// complete and of the skeleton state they were updated at (not
+    /// invalidated since): a step starting there need not update them.
+    pub fn is_current(&self) -> bool {
+        self.stage == Stage::Coordinated && self.forces_current && !self.skeleton_moved
     }
 
     /// Path length L of each unit at the last update, m.

@@ -24,7 +24,8 @@
 
 use crate::data::{MuscleData, Stage};
 use crate::error::MuscleError;
-use crate::model::{MuscleModel, MuscleUnit, check_unit_interval};
+use crate::law::MtuParams;
+use crate::model::{MuscleModel, check_unit_interval};
 use std::f64::consts::FRAC_PI_2;
 
 /// Constants of the Bhargava et al. (2004) model.
@@ -94,9 +95,9 @@ impl EnergyRate {
 }
 
 impl Bhargava2004 {
-    /// Mass of a unit from its parameters in effect, kg.
-    pub fn muscle_mass(&self, unit: &MuscleUnit) -> f64 {
-        let p = unit.params();
+    /// Mass of a unit with force-law parameters `p` (those in effect,
+    /// [`MuscleData::params`]), kg.
+    pub fn muscle_mass(&self, p: &MtuParams) -> f64 {
         self.density * p.f_max * p.l_opt / self.specific_tension
     }
 
@@ -138,8 +139,8 @@ impl Bhargava2004 {
             let a = data.activation[mi];
             let u = excitation.map_or(a, |e| e[mi]);
             let s = &data.fiber[mi];
-            let f_max = unit.params().f_max;
-            let mass = self.muscle_mass(unit);
+            let f_max = data.params[mi].f_max;
+            let mass = self.muscle_mass(&data.params[mi]);
             let r = unit.type1_fraction;
             let slow = r * (FRAC_PI_2 * u).sin();
             let fast = (1.0 - r) * (1.0 - (FRAC_PI_2 * u).cos());

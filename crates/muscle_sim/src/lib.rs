@@ -11,10 +11,11 @@
 //! about the link origin.
 //!
 //! ## Layout
-//! An immutable [`MuscleModel`] (units, parameters, conditions, anchors,
-//! related DoFs, solver pattern) and a mutable [`MuscleData`] (lengths,
-//! velocities, forces, activations, J^c, F^p, the solver's and the elastic
-//! tendons' warm starts), as the
+//! An immutable [`MuscleModel`] (units, reference parameters, anchors,
+//! related DoFs, solver pattern) and a mutable [`MuscleData`] (the units'
+//! conditions and the parameters they give, lengths, velocities, forces,
+//! activations, J^c, F^p, the solver's and the elastic tendons' warm
+//! starts), as the
 //! skeleton crate splits `Model` and `Data`. The per-step calls
 //! ([`update()`], [`coordination_data`], [`solve`]) do not allocate.
 //!

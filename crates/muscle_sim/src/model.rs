@@ -1,11 +1,11 @@
-//! The immutable muscle model: units with their parameters and conditions,
+//! The immutable muscle model: units with their reference parameters,
 //! anchors, the bodies that receive forces and the DoFs each unit spans.
 //!
 //! A [`MuscleModel`] is built once from [`MuscleSpec`]s against a skeleton
 //! [`Model`] (it keeps a copy of that skeleton, whose kinematics it was built
-//! for). Only the conditions ([`MuscleModel::set_condition`]) change it
-//! afterwards; everything that changes while simulating lives in
-//! [`crate::MuscleData`].
+//! for) and does not change afterwards. Everything that changes while
+//! simulating lives in [`crate::MuscleData`], the units' conditions among it
+//! ([`crate::MuscleData::set_conditions`]).
 
 use crate::anchor::Anchor;
 use crate::cholesky::CholeskyPattern;
@@ -198,9 +198,8 @@ pub struct MuscleUnit {
     pub twin: Option<usize>,
     /// The unit's wrapping cylinder in [`MuscleModel::wraps`], if any.
     pub wrap: Option<usize>,
-    pub(crate) condition: Condition,
-    /// Parameters with the condition applied.
-    pub(crate) params: MtuParams,
+    /// The reference parameters as the force law takes them (a healthy unit's).
+    pub(crate) reference: MtuParams,
     /// Range in the model's touched-body list.
     pub(crate) touched: Range<usize>,
     /// Range in the model's spanned-joint list.
@@ -210,25 +209,20 @@ pub struct MuscleUnit {
 }
 
 impl MuscleUnit {
-    /// The unit's current condition.
-    pub fn condition(&self) -> Condition {
-        self.condition
+    /// The reference parameters as the force law takes them (a healthy unit's).
+    pub fn reference_params(&self) -> &MtuParams {
+        &self.reference
     }
 
-    /// Parameters in effect (reference parameters with the condition applied).
-    pub fn params(&self) -> &MtuParams {
-        &self.params
-    }
-
-    fn apply_condition(&mut self) {
-        let c = self.condition;
-        let l_opt = self.l_opt * c.contracture;
-        self.params = MtuParams::new(
+    /// The force law's parameters under `c`: f_max scaled by the weakness, the
+    /// optimal fibre length and the tendon slack length by the contracture.
+    pub fn params_under(&self, c: Condition) -> MtuParams {
+        MtuParams::new(
             self.f_max * c.weakness,
-            l_opt,
+            self.l_opt * c.contracture,
             self.l_slack * c.contracture,
             self.pennation,
-        );
+        )
     }
 }
 
@@ -537,8 +531,7 @@ impl MuscleModel {
                 anchors: a0..model.anchors.len(),
                 twin: None,
                 wrap,
-                condition: Condition::default(),
-                params: MtuParams {
+                reference: MtuParams {
                     f_max: 0.0,
                     l_opt: 0.0,
                     l_slack: 0.0,
@@ -548,7 +541,7 @@ impl MuscleModel {
                 joints: 0..0,
                 slots: 0..0,
             };
-            unit.apply_condition();
+            unit.reference = unit.params_under(Condition::default());
             model
                 .layout_unit(&mut unit)
                 .map_err(|m| invalid(s.line, element, "Waypoint", m))?;
@@ -732,53 +725,5 @@ impl MuscleModel {
     /// Where the specs came from.
     pub fn source(&self) -> &str {
         &self.source
-    }
-
-    /// Sets the condition of unit `m`; out-of-range values are an error naming the muscle.
-    pub fn set_condition(&mut self, m: usize, condition: Condition) -> Result<(), MuscleError> {
-        let count = self.units.len();
-        let unit = self.units.get_mut(m).ok_or_else(|| {
-            MuscleError::Usage(format!(
-                "unit index {m} out of range (model has {count} units)"
-            ))
-        })?;
-        condition.validate(&unit.name)?;
-        unit.condition = condition;
-        unit.apply_condition();
-        Ok(())
-    }
-
-    /// Sets all conditions (each slice of length M). Nothing changes unless all are valid.
-    pub fn set_conditions(
-        &mut self,
-        weakness: &[f64],
-        contracture: &[f64],
-    ) -> Result<(), MuscleError> {
-        let m = self.units.len();
-        for (what, x) in [("weakness", weakness), ("contracture", contracture)] {
-            if x.len() != m {
-                return Err(MuscleError::Shape {
-                    what,
-                    got: x.len(),
-                    expected: m,
-                });
-            }
-        }
-        let conditions: Vec<Condition> = weakness
-            .iter()
-            .zip(contracture)
-            .map(|(&w, &c)| Condition {
-                weakness: w,
-                contracture: c,
-            })
-            .collect();
-        for (u, c) in self.units.iter().zip(&conditions) {
-            c.validate(&u.name)?;
-        }
-        for (u, c) in self.units.iter_mut().zip(conditions) {
-            u.condition = c;
-            u.apply_condition();
-        }
-        Ok(())
     }
 }

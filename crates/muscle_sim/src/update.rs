@@ -68,7 +68,7 @@ pub fn update_geometry(
 
 /// The force law's half of [`update_geometry`]: the fibre states at the path
 /// lengths and velocities of the last [`update_paths`] (or update), e.g.
-/// again after [`MuscleModel::set_conditions`]. Allocation-free.
+/// again after [`MuscleData::set_conditions`]. Allocation-free.
 pub fn update_fibres(model: &MuscleModel, data: &mut MuscleData) -> Result<(), MuscleError> {
     if data.stage == Stage::Empty {
         return Err(MuscleError::Usage(
@@ -76,8 +76,9 @@ pub fn update_fibres(model: &MuscleModel, data: &mut MuscleData) -> Result<(), M
                 .into(),
         ));
     }
+    let params = &data.params;
     model.law.evaluate_units(
-        |mi| model.units[mi].params,
+        |mi| params[mi],
         &data.length,
         &data.velocity,
         &mut data.fiber,
@@ -106,6 +107,7 @@ pub fn update_paths(
         });
     }
     data.stage = Stage::Empty;
+    data.skeleton_moved = false;
     data.forces_current = false;
     for b in 0..nb {
         data.pose[b] = sk.pose[b];

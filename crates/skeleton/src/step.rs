@@ -144,7 +144,7 @@ pub fn step(
     cfg: &StepConfig,
 ) -> Result<(), SimError> {
     prepare_step(model, data, q, v, fext, cfg)?;
-    finish_step(model, data, q, v, tau, cfg)
+    finish_step(model, data, q, v, tau, None, cfg)
 }
 
 /// Stages 1–3 of a step: kinematics, external and contact forces, passive
@@ -201,14 +201,18 @@ pub fn prepare_step(
 }
 
 /// Stages 4–6 of a step set up by [`prepare_step`] with the same (q, v) and
-/// `cfg`: forward dynamics under joint forces `tau`, contact forces,
-/// integration and the state check.
+/// `cfg`: forward dynamics under joint forces `tau` and the actuators' body
+/// forces `actuation` (per body, link frame, about the link origin: e.g. the
+/// muscles' `MuscleData::fext`; added to the external and contact forces of
+/// [`prepare_step`], so `data.fext` holds them all after the call), contact
+/// forces, integration and the state check.
 pub fn finish_step(
     model: &Model,
     data: &mut Data,
     q: &mut [f64],
     v: &mut [f64],
     tau: &[f64],
+    actuation: Option<&[Force]>,
     cfg: &StepConfig,
 ) -> Result<(), SimError> {
     let nv = model.nv;
@@ -221,6 +225,18 @@ pub fn finish_step(
     }
     if let Some(k) = tau.iter().position(|t| !t.is_finite()) {
         return Err(non_finite(model, "joint force", k, tau[k]));
+    }
+    if let Some(f) = actuation {
+        if f.len() != model.nbodies() {
+            return Err(SimError::Shape {
+                what: "actuation body forces",
+                got: f.len(),
+                expected: model.nbodies(),
+            });
+        }
+        for (total, g) in data.fext.iter_mut().zip(f) {
+            *total += *g;
+        }
     }
     let mut rhs = std::mem::take(&mut data.scratch_nv);
     for k in 0..nv {

@@ -51,7 +51,8 @@ fn stand(model: &Model, seconds: f64, gain_scale: f64) -> StandResult {
     for s in 0..steps {
         prepare_step(&model, &mut data, &q, &v, None, &cfg).unwrap();
         let tau = stable_pd_prepared(&model, &mut data, &q, &v, &target, cfg.h);
-        finish_step(&model, &mut data, &mut q, &mut v, &tau, &cfg).expect("standing stays finite");
+        finish_step(&model, &mut data, &mut q, &mut v, &tau, None, &cfg)
+            .expect("standing stays finite");
         forward_kinematics_positions(&model, &mut data, &q);
         // Settling: the first 0.5 s load the contact springs.
         if s as f64 * cfg.h >= 0.5 {

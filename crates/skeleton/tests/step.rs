@@ -14,7 +14,7 @@ fn run(model: &Model, steps: usize) -> (Vec<f64>, Vec<f64>) {
     for _ in 0..steps {
         prepare_step(model, &mut data, &q, &v, None, &cfg).unwrap();
         let tau = stable_pd_prepared(model, &mut data, &q, &v, &target, cfg.h);
-        finish_step(model, &mut data, &mut q, &mut v, &tau, &cfg).unwrap();
+        finish_step(model, &mut data, &mut q, &mut v, &tau, None, &cfg).unwrap();
     }
     (q, v)
 }

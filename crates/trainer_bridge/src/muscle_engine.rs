@@ -27,8 +27,9 @@ use std::sync::Arc;
 pub struct MuscleEngine {
     /// The skeleton (shared with the `gaitnet.Model` it was loaded for).
     pub skeleton: Arc<Engine>,
-    /// The muscle model (its conditions change with [`MuscleEngine::set_conditions`]).
+    /// The muscle model.
     pub muscles: MuscleModel,
+    /// Its state, with the conditions of [`MuscleEngine::set_conditions`].
     data: MuscleData,
     sk: skeleton::Data,
     /// Zero activations, for the updates that only need the geometry.
@@ -305,10 +306,10 @@ impl MuscleEngine {
         let mut rates = vec![EnergyRate::default(); self.muscles.len()];
         let metabolic_rate = model.rates(&self.muscles, &self.data, u.as_deref(), &mut rates)?;
         let mass = self
-            .muscles
-            .units()
+            .data
+            .params()
             .iter()
-            .map(|u| model.muscle_mass(u))
+            .map(|p| model.muscle_mass(p))
             .collect();
         Ok(EnergyOut {
             effort: muscle_sim::effort(self.data.activations()),
@@ -320,10 +321,10 @@ impl MuscleEngine {
 
     /// The conditions in effect: (weakness, contracture), each of length M.
     pub fn conditions(&self) -> (Vec<f64>, Vec<f64>) {
-        self.muscles
-            .units()
+        self.data
+            .conditions()
             .iter()
-            .map(|u| (u.condition().weakness, u.condition().contracture))
+            .map(|c| (c.weakness, c.contracture))
             .unzip()
     }
 
@@ -342,7 +343,9 @@ impl MuscleEngine {
         if let Some(a) = contracture {
             c.copy_from_slice(a.expect_shape(&[m], "number of muscles")?);
         }
-        self.muscles.set_conditions(&w, &c).map_err(condition_error)
+        self.data
+            .set_conditions(&self.muscles, &w, &c)
+            .map_err(condition_error)
     }
 }
 

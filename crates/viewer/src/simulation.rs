@@ -612,7 +612,7 @@ impl Simulation {
                             .map(|p| p.as_vec3())
                             .collect(),
                         activation: a[i] as f32,
-                        passive: (fibres[i].passive_force / u.params().f_max).max(0.0) as f32,
+                        passive: (fibres[i].passive_force / md.params()[i].f_max).max(0.0) as f32,
                     })
                     .collect()
             }

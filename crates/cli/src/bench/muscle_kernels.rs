@@ -220,15 +220,13 @@ impl Kernel for MuscleStep<'_> {
             .map_err(CliError::at("prepare"))?;
         let fm = muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &self.a)
             .map_err(CliError::at("muscle update"))?;
-        for (f, m) in self.sd.fext.iter_mut().zip(fm) {
-            *f += *m;
-        }
         finish_step(
             self.model,
             &mut self.sd,
             &mut self.q,
             &mut self.v,
             zero,
+            Some(fm),
             &self.cfg,
         )
         .map_err(CliError::at("muscle step"))?;

@@ -53,7 +53,7 @@ impl Standing {
         for _ in 0..240 {
             prepare_step(model, &mut data, &q, &v, None, cfg)?;
             tau = stable_pd_prepared(model, &mut data, &q, &v, &target, cfg.h);
-            finish_step(model, &mut data, &mut q, &mut v, &tau, cfg)
+            finish_step(model, &mut data, &mut q, &mut v, &tau, None, cfg)
                 .map_err(CliError::at("settling the standing pose"))?;
         }
         Ok(Standing { q, v, tau })

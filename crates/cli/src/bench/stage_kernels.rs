@@ -54,6 +54,7 @@ impl Kernel for PdStep<'_> {
             &mut self.q,
             &mut self.v,
             &self.tau,
+            None,
             &self.cfg,
         )
         .map_err(CliError::at("PD step"))?;

@@ -22,12 +22,11 @@ pub(super) struct Actuator {
     pub muscles: Option<MuscleModel>,
     /// Its state.
     pub muscle_data: Option<MuscleData>,
+    /// The workspace of [`crate::capacity::capacity_distance`] (made at its
+    /// first use for the current muscle model).
+    pub capacity_scratch: Option<MuscleData>,
     /// Activations, one per unit.
     pub activations: Vec<f64>,
-    /// The muscle state (geometry, forces, coordination data) is that of the
-    /// current (q, v) and activations: set by [`Actuator::refresh`], cleared
-    /// by a simulation step, so the first step of a control step does not repeat it.
-    pub current: bool,
     /// Joint capacity s_joint of the control step's start state (torque mode: the clip of every sub-step).
     torque_capacity: Vec<[f64; 3]>,
     /// Recorded coordination problems (the muscle network's training tuples).
@@ -41,7 +40,8 @@ pub(super) struct Actuator {
 }
 
 /// Brings the muscle state to the skeleton state `sk` (kinematics current),
-/// unless it is `current` already: with the forces of `activations`, or
+/// unless it is `current` already (computed at this state and not
+/// invalidated since): with the forces of `activations`, or
 /// without forces (geometry only) when the activations are solved next.
 fn update_muscles(
     m: &MuscleModel,
@@ -75,9 +75,9 @@ impl Actuator {
     pub fn new(muscles: Option<MuscleModel>) -> Actuator {
         Actuator {
             muscle_data: muscles.as_ref().map(MuscleData::new),
+            capacity_scratch: None,
             activations: vec![0.0; muscles.as_ref().map_or(0, |m| m.len())],
             muscles,
-            current: false,
             torque_capacity: Vec::new(),
             coordination_log: None,
             networks: None,
@@ -87,14 +87,31 @@ impl Actuator {
     }
 
     /// Updates the muscle state (forces for the current activations,
-    /// coordination data for s_joint) at the kinematics of `data`.
+    /// coordination data for s_joint) at the kinematics of `data`; the
+    /// next simulation step starts from it unless it is invalidated
+    /// ([`MuscleData::invalidate`]) first.
     pub fn refresh(&mut self, data: &Data) -> Result<(), MuscleError> {
         if let (Some(m), Some(md)) = (&self.muscles, &mut self.muscle_data) {
             muscle_sim::update_from_kinematics(m, md, data, &self.activations)?;
             muscle_sim::coordination_data(m, md)?;
-            self.current = true;
         }
         Ok(())
+    }
+
+    /// The body forces of the last [`Actuator::drive`] for `skeleton::finish_step`
+    /// (muscle mode: the muscles'; otherwise none).
+    pub fn body_forces(&self, config: &EnvConfig) -> Option<&[skeleton::Force]> {
+        match (config.actuation, &self.muscle_data) {
+            (Actuation::Muscles, Some(md)) => Some(md.fext()),
+            _ => None,
+        }
+    }
+
+    /// Marks the muscle state as stale: the skeleton moved since it was computed.
+    pub fn invalidate(&mut self) {
+        if let Some(md) = &mut self.muscle_data {
+            md.invalidate();
+        }
     }
 
     /// The joint capacity s_joint of the last muscle update, per actuated DoF (zeros without muscles).
@@ -110,7 +127,7 @@ impl Actuator {
     /// Sub-step `s` of a control step, between `skeleton::prepare_step` and
     /// `skeleton::finish_step` (kinematics and contact of `data` current):
     /// sets [`Actuator::tau`], the joint torques for `finish_step` (muscle
-    /// mode: zero, the muscle forces added to `data.fext`), and returns false
+    /// mode: zero, the muscles acting by [`Actuator::body_forces`]), and returns false
     /// when an exact-QP solve did not converge. `target` / `target_velocity`
     /// (`None`: zero) are the PD target, `h` the time step, s. Allocation-free
     /// once `tau` has the model's size (the network coordinator's inference aside).
@@ -127,7 +144,11 @@ impl Actuator {
         s: usize,
     ) -> Result<bool, StepFailure> {
         let mut converged = true;
-        let current = std::mem::take(&mut self.current);
+        // The muscle state of the step's start, when a refresh computed it (the first step of a control step).
+        let current = self
+            .muscle_data
+            .as_ref()
+            .is_some_and(MuscleData::is_current);
         self.tau.resize(model.nv, 0.0);
         let tau = &mut self.tau;
         match (config.actuation, &self.muscles, &mut self.muscle_data) {
@@ -188,10 +209,6 @@ impl Actuator {
                     }
                     // The forces of the new activations, at the geometry of this state.
                     muscle_sim::set_activations(m, md, &self.activations)?;
-                }
-                let fm = md.fext();
-                for (f, g) in data.fext.iter_mut().zip(fm) {
-                    *f += *g;
                 }
                 tau.iter_mut().for_each(|t| *t = 0.0);
             }

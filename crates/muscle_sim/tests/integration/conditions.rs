@@ -12,11 +12,16 @@ fn ankle_dof(skel: &Model) -> usize {
     skel.bodies[skel.body_index("TalusR").unwrap()].idx_v
 }
 
-/// s_joint of the ankle DoF and the J^c entries of every unit on it at q.
-fn ankle_capacity(muscles: &MuscleModel, q: &[f64]) -> ([f64; 3], Vec<f64>) {
+/// s_joint of the ankle DoF and the J^c entries of every unit on it at q,
+/// with the conditions of `conditions`.
+fn ankle_capacity(
+    muscles: &MuscleModel,
+    conditions: &MuscleData,
+    q: &[f64],
+) -> ([f64; 3], Vec<f64>) {
     let skel = muscles.skeleton();
     let k = ankle_dof(skel);
-    let mut md = MuscleData::new(muscles);
+    let mut md = conditions.clone();
     coordinate(
         muscles,
         &mut md,
@@ -34,9 +39,10 @@ fn ankle_capacity(muscles: &MuscleModel, q: &[f64]) -> ([f64; 3], Vec<f64>) {
     (c.s_joint()[k - muscles.root_dofs()], entries)
 }
 
-fn check_weakness(muscles: &mut MuscleModel, expect: &[&str]) {
+fn check_weakness(muscles: &MuscleModel, expect: &[&str]) {
     let q = muscles.skeleton().neutral();
-    let (healthy, entries) = ankle_capacity(muscles, &q);
+    let mut md = MuscleData::new(muscles);
+    let (healthy, entries) = ankle_capacity(muscles, &md, &q);
     let plantarflexors: Vec<usize> = (0..muscles.len()).filter(|&m| entries[m] > 0.0).collect();
     let names: Vec<&str> = plantarflexors
         .iter()
@@ -49,17 +55,17 @@ fn check_weakness(muscles: &mut MuscleModel, expect: &[&str]) {
         );
     }
     for &m in &plantarflexors {
-        muscles
-            .set_condition(
-                m,
-                Condition {
-                    weakness: 0.05,
-                    contracture: 1.0,
-                },
-            )
-            .unwrap();
+        md.set_condition(
+            muscles,
+            m,
+            Condition {
+                weakness: 0.05,
+                contracture: 1.0,
+            },
+        )
+        .unwrap();
     }
-    let (weak, _) = ankle_capacity(muscles, &q);
+    let (weak, _) = ankle_capacity(muscles, &md, &q);
     assert!(healthy[1] > 0.0);
     assert!(
         (weak[1] - 0.05 * healthy[1]).abs() < 1e-12 * healthy[1],
@@ -76,35 +82,33 @@ fn check_weakness(muscles: &mut MuscleModel, expect: &[&str]) {
         weak[1],
         plantarflexors.len()
     );
-    for &m in &plantarflexors {
-        muscles.set_condition(m, Condition::default()).unwrap();
-    }
 }
 
 #[test]
 fn weakness_lowers_the_plantarflexion_capacity() {
-    let (_, mut muscles) = humanoid(MuscleOptions::default());
-    check_weakness(&mut muscles, &["R_Soleus", "R_Gastrocnemius"]);
+    let (_, muscles) = humanoid(MuscleOptions::default());
+    check_weakness(&muscles, &["R_Soleus", "R_Gastrocnemius"]);
 }
 
 #[test]
 #[ignore = "needs ../shared/anchors/gaitnet"]
 fn weakness_lowers_the_plantarflexion_capacity_on_gaitnet() {
-    let (_, mut muscles) = gaitnet(MuscleOptions::default());
-    check_weakness(&mut muscles, &["R_Soleus", "R_Gastrocnemius"]);
+    let (_, muscles) = gaitnet(MuscleOptions::default());
+    check_weakness(&muscles, &["R_Soleus", "R_Gastrocnemius"]);
 }
 
-fn check_contracture(muscles: &mut MuscleModel) {
+fn check_contracture(muscles: &MuscleModel) {
     let skel = muscles.skeleton().clone();
     // Ankle dorsiflexed by 0.25 rad: the plantarflexors are stretched.
     let mut q = skel.neutral();
     let iq = skel.bodies[skel.body_index("TalusR").unwrap()].idx_q;
     let r = quat_exp(glam::DVec3::new(-0.25, 0.0, 0.0));
     q[iq..iq + 4].copy_from_slice(&[r.x, r.y, r.z, r.w]);
-    let (_, entries) = ankle_capacity(muscles, &skel.neutral());
+    let mut conditions = MuscleData::new(muscles);
+    let (_, entries) = ankle_capacity(muscles, &conditions, &skel.neutral());
     let plantarflexors: Vec<usize> = (0..muscles.len()).filter(|&m| entries[m] > 0.0).collect();
-    let passive = |muscles: &MuscleModel| {
-        let mut md = MuscleData::new(muscles);
+    let passive = |conditions: &MuscleData| {
+        let mut md = conditions.clone();
         coordinate(
             muscles,
             &mut md,
@@ -116,10 +120,11 @@ fn check_contracture(muscles: &mut MuscleModel) {
         let forces: Vec<f64> = md.fiber_states().iter().map(|s| s.passive_force).collect();
         (c.passive()[ankle_dof(&skel)], forces)
     };
-    let (tau0, f0) = passive(muscles);
+    let (tau0, f0) = passive(&conditions);
     for &m in &plantarflexors {
-        muscles
+        conditions
             .set_condition(
+                muscles,
                 m,
                 Condition {
                     weakness: 1.0,
@@ -127,13 +132,12 @@ fn check_contracture(muscles: &mut MuscleModel) {
                 },
             )
             .unwrap();
-        let u = &muscles.units()[m];
+        let (u, p) = (&muscles.units()[m], &conditions.params()[m]);
         assert!(
-            (u.params().l_opt - 0.8 * u.l_opt).abs() < 1e-15
-                && (u.params().l_slack - 0.8 * u.l_slack).abs() < 1e-15
+            (p.l_opt - 0.8 * u.l_opt).abs() < 1e-15 && (p.l_slack - 0.8 * u.l_slack).abs() < 1e-15
         );
     }
-    let (tau1, f1) = passive(muscles);
+    let (tau1, f1) = passive(&conditions);
     for m in 0..muscles.len() {
         if plantarflexors.contains(&m) {
             assert!(
@@ -164,11 +168,11 @@ fn contracture_raises_the_passive_torque() {
         ForceLaw::default(),
         ForceLaw::Physiological(Default::default()),
     ] {
-        let (_, mut muscles) = humanoid(MuscleOptions {
+        let (_, muscles) = humanoid(MuscleOptions {
             law,
             ..Default::default()
         });
-        check_contracture(&mut muscles);
+        check_contracture(&muscles);
     }
 }
 
@@ -179,17 +183,18 @@ fn contracture_raises_the_passive_torque_on_gaitnet() {
         ForceLaw::default(),
         ForceLaw::Physiological(Default::default()),
     ] {
-        let (_, mut muscles) = gaitnet(MuscleOptions {
+        let (_, muscles) = gaitnet(MuscleOptions {
             law,
             ..Default::default()
         });
-        check_contracture(&mut muscles);
+        check_contracture(&muscles);
     }
 }
 
 #[test]
 fn out_of_range_conditions_are_errors() {
-    let (_, mut muscles) = humanoid(MuscleOptions::default());
+    let (_, muscles) = humanoid(MuscleOptions::default());
+    let mut md = MuscleData::new(&muscles);
     for (w, c, param) in [
         (0.0, 1.0, "weakness"),
         (1.2, 1.0, "weakness"),
@@ -197,7 +202,8 @@ fn out_of_range_conditions_are_errors() {
         (0.5, 0.45, "contracture"),
         (0.5, 1.01, "contracture"),
     ] {
-        match muscles.set_condition(
+        match md.set_condition(
+            &muscles,
             4,
             Condition {
                 weakness: w,
@@ -217,28 +223,25 @@ fn out_of_range_conditions_are_errors() {
             other => panic!("expected a condition error, got {other:?}"),
         }
     }
-    assert_eq!(muscles.units()[4].condition(), Condition::default());
+    assert_eq!(md.conditions()[4], Condition::default());
     let m = muscles.len();
     let mut weak = vec![0.5; m];
     weak[7] = -0.1;
-    let err = muscles.set_conditions(&weak, &vec![1.0; m]).unwrap_err();
+    let err = md
+        .set_conditions(&muscles, &weak, &vec![1.0; m])
+        .unwrap_err();
     assert!(
         err.to_string().contains(&muscles.units()[7].name) && err.to_string().contains("-0.1"),
         "{err}"
     );
     // Nothing was applied.
-    assert!(
-        muscles
-            .units()
-            .iter()
-            .all(|u| u.condition() == Condition::default())
-    );
+    assert!(md.conditions().iter().all(|c| *c == Condition::default()));
     assert!(matches!(
-        muscles.set_conditions(&weak[1..], &vec![1.0; m]),
+        md.set_conditions(&muscles, &weak[1..], &vec![1.0; m]),
         Err(MuscleError::Shape { .. })
     ));
     assert!(matches!(
-        muscles.set_condition(999, Condition::default()),
+        md.set_condition(&muscles, 999, Condition::default()),
         Err(MuscleError::Usage(_))
     ));
 }

@@ -60,7 +60,7 @@ fn bhargava_rates_at_published_operating_points() {
     let unit = &muscles.units()[0];
     // m = ρ f_max l_opt / σ.
     let mass = 1059.7 * 1000.0 * (0.8 * unit.rest_length) / 0.25e6;
-    assert!((Bhargava2004::default().muscle_mass(unit) - mass).abs() < 1e-15);
+    assert!((Bhargava2004::default().muscle_mass(unit.reference_params()) - mass).abs() < 1e-15);
     let nv = muscles.skeleton().nv;
     // Isometric, fully excited, at optimal length, half slow-twitch:
     // (0.5·40 + 0.5·133) + 1·(0.5·74 + 0.5·111) = 179 W/kg, no shortening heat or work.
