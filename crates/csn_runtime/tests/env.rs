@@ -17,6 +17,17 @@ fn torque_env(horizon: f64) -> Env {
     .unwrap()
 }
 
+/// An environment on the shipped model `a` (gait-only domain) with `cfg`.
+fn shipped_env(a: &anatomy::Anatomy, cfg: EnvConfig) -> Env {
+    Env::new(
+        a.skeleton.clone(),
+        Some(a.muscles.clone()),
+        cfg,
+        Domain::gait_only(),
+    )
+    .unwrap()
+}
+
 fn rollout(env: &mut Env, steps: usize) -> (Vec<Vec<f64>>, Vec<RewardTerms>) {
     let zero = vec![0.0; env.action_dim()];
     let mut states = vec![env.reset(Conditions::healthy(0), 0.1).unwrap()];
@@ -107,13 +118,7 @@ fn bad_inputs_are_errors() {
 fn muscle_mode_drives_the_skeleton_with_bounded_activations() {
     let a = anatomy::Anatomy::shipped().unwrap();
     let n = a.muscles.len();
-    let mut env = Env::new(
-        a.skeleton.clone(),
-        Some(a.muscles.clone()),
-        EnvConfig::default(),
-        Domain::gait_only(),
-    )
-    .unwrap();
+    let mut env = shipped_env(&a, EnvConfig::default());
     env.reset(Conditions::healthy(n), 0.1).unwrap();
     let zero = vec![0.0; env.action_dim()];
     let capacity = env.layout().block("joint_capacity").unwrap().clone();
@@ -779,13 +784,7 @@ fn capacity_distance_leaves_the_simulation_alone() {
         conditions.contracture[u] = 0.85;
     }
     let rollout = |ask: bool| {
-        let mut env = Env::new(
-            a.skeleton.clone(),
-            Some(a.muscles.clone()),
-            EnvConfig::default(),
-            Domain::gait_only(),
-        )
-        .unwrap();
+        let mut env = shipped_env(&a, EnvConfig::default());
         env.reset(conditions.clone(), 0.1).unwrap();
         let zero = vec![0.0; env.action_dim()];
         let mut distances = vec![];
@@ -849,13 +848,7 @@ fn the_step_reproduces_its_recorded_trajectories() {
             actuation,
             ..Default::default()
         };
-        let mut env = Env::new(
-            a.skeleton.clone(),
-            Some(a.muscles.clone()),
-            cfg,
-            Domain::gait_only(),
-        )
-        .unwrap();
+        let mut env = shipped_env(&a, cfg);
         env.reset(Conditions::healthy(n), 0.1).unwrap();
         let zero = vec![0.0; env.action_dim()];
         let mut qs = vec![];
