@@ -120,8 +120,8 @@ pub struct SimulateArgs {
     mot_convention: Option<MotConventionArg>,
     /// Frames per second of the run folder's files: the control rate (30,
     /// the default), the simulation rate (480), or a rate between whose
-    /// frames are whole simulation steps (60, 120, 160, 240). Each frame's
-    /// ground force is its mean over the frame.
+    /// frames are whole simulation steps that divide the control step
+    /// (60, 120, 240). Each frame's ground force is its mean over the frame.
     #[arg(long, conflicts_with = "playback")]
     frame_rate: Option<f64>,
 }
