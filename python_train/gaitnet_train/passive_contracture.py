@@ -74,9 +74,9 @@ def worst_passive(model, muscles, qs, units, contracture):
 
 def table(run, names, every):
     model, muscles = gaitnet.load_musculoskeletal()
-    if len(poses(run, 1)[0]) != model.nq:
-        raise SystemExit(f"{run}/trajectory.csv: its configurations are not the shipped model's ({model.nq} entries)")
     qs = poses(run, every)
+    if qs.shape[1] != model.nq:
+        raise SystemExit(f"{run}/trajectory.csv: its configurations are not the shipped model's ({model.nq} entries)")
     rows = []
     for muscle in names:
         units = left_units(muscles.names, muscle)

@@ -164,17 +164,16 @@ impl MuscleData {
             }
             .validate(&u.name)?;
         }
-        for (mi, u) in model.units.iter().enumerate() {
-            self.conditions[mi] = Condition {
-                weakness: weakness[mi],
-                contracture: contracture[mi],
-            };
-            self.params[mi] = u.params_under(self.conditions[mi]);
+        for (mi, (&w, &c)) in weakness.iter().zip(contracture).enumerate() {
+            self.apply_condition(
+                model,
+                mi,
+                Condition {
+                    weakness: w,
+                    contracture: c,
+                },
+            );
         }
-        if self.stage != Stage::Empty {
-            self.stage = Stage::Paths;
-        }
-        self.forces_current = false;
         Ok(())
     }
 
@@ -192,13 +191,19 @@ impl MuscleData {
             ))
         })?;
         condition.validate(&unit.name)?;
+        self.apply_condition(model, m, condition);
+        Ok(())
+    }
+
+    /// Puts a checked condition on unit `m`: its parameters, and the fibre
+    /// states and forces marked for recomputation (the paths stay).
+    fn apply_condition(&mut self, model: &MuscleModel, m: usize, condition: Condition) {
         self.conditions[m] = condition;
-        self.params[m] = unit.params_under(condition);
+        self.params[m] = model.units[m].params_under(condition);
         if self.stage != Stage::Empty {
             self.stage = Stage::Paths;
         }
         self.forces_current = false;
-        Ok(())
     }
 
     /// Marks the muscle state as that of an earlier skeleton state (the
