@@ -46,6 +46,13 @@ def summary(report, norms):
         band = f"{n['mean']:.2f} ({n['mean'] - 2 * n['sd']:.2f}–{n['mean'] + 2 * n['sd']:.2f})" if n else "—"
         out.append((f"{name} ({r['unit']})", f"{both_mean(r):.3f}", band))
     out.append(("toe-off, % of cycle (left / right)", f"{report['toe_off_percent']['left']:.1f} / {report['toe_off_percent']['right']:.1f}", "57–64"))
+    strikes = {f["side"]: f for f in report.get("foot_strike", [])}
+    flat = [strikes.get(s, {}).get("forefoot_contact") for s in ("left", "right")]
+    window = next((f["forefoot_contact_norm"] for f in strikes.values() if f.get("forefoot_contact_norm")), None)
+    if any(p is not None for p in flat):
+        out.append(("forefoot contact, % of cycle after initial contact (left / right)",
+                    " / ".join("—" if p is None else f"{p:.1f}" for p in flat),
+                    f"{window[0]:.0f}–{window[1]:.0f} (foot flat)" if window else "—"))
     gvs = {v: g for side in report["gps"]["sides"] for v, g in side["gvs"] if side["side"] == "left"}
     for v in SAGITTAL:
         curves = [k for k in report["kinematics"] if k["name"] == v]

@@ -90,6 +90,21 @@ pub struct KineticEntry {
     pub knots: Vec<[f64; 3]>,
 }
 
+/// The normative window of a gait event, percent of the cycle after initial contact.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EventNorm {
+    /// Earliest healthy timing, % of the cycle.
+    pub from: f64,
+    /// Latest healthy timing, % of the cycle.
+    pub to: f64,
+    /// Source key, with a note.
+    pub source: String,
+}
+
+/// The gait events a norms file may time ([`NormsFile::events`]).
+pub const EVENT_NORMS: [&str; 1] = ["forefoot_contact"];
+
 /// The kinetic series of the report with their units: ground force per foot,
 /// joint moments and powers per side.
 pub const KINETIC_SERIES: [(&str, &str); 10] = [
@@ -126,6 +141,9 @@ pub struct NormsFile {
     /// Kinetic curves by series name ([`KINETIC_SERIES`]; absent: none).
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub kinetics: BTreeMap<String, KineticEntry>,
+    /// Event timing windows by event name ([`EVENT_NORMS`]; absent: none).
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub events: BTreeMap<String, EventNorm>,
 }
 
 /// A normative mean ± SD on a cycle grid.
@@ -315,6 +333,23 @@ impl Norms {
                 }
             }
         }
+        for (name, e) in &f.events {
+            if !EVENT_NORMS.contains(&name.as_str()) {
+                return Err(AnalysisError::file(
+                    file,
+                    format!("events.{name}: unknown event (known: {EVENT_NORMS:?})"),
+                ));
+            }
+            if !(0.0 <= e.from && e.from < e.to && e.to <= 100.0) {
+                return Err(AnalysisError::file(
+                    file,
+                    format!(
+                        "events.{name}: from {} / to {} must satisfy 0 <= from < to <= 100",
+                        e.from, e.to
+                    ),
+                ));
+            }
+        }
         Ok(Norms { file: f, curves })
     }
 
@@ -348,6 +383,11 @@ impl Norms {
     pub fn scalar(&self, name: &str) -> Option<&ScalarNorm> {
         self.file.spatiotemporal.get(name)
     }
+
+    /// The timing window of event `name` ([`EVENT_NORMS`]).
+    pub fn event(&self, name: &str) -> Option<&EventNorm> {
+        self.file.events.get(name)
+    }
 }
 
 #[cfg(test)]
@@ -362,6 +402,8 @@ mod tests {
         assert!((knee.mean[0] - knee.mean[100]).abs() < 1e-9, "periodic");
         assert!(knee.sd.iter().all(|&s| s > 0.0));
         assert_eq!(n.scalar("cadence").unwrap().mean, 113.0);
+        let flat = n.event("forefoot_contact").unwrap();
+        assert_eq!((flat.from, flat.to), (7.0, 20.0));
         assert!(n.file.emg.len() >= 10);
     }
 
@@ -400,6 +442,12 @@ mod tests {
         let e = Norms::parse(&bad, "n.json").unwrap_err().to_string();
         assert!(
             e.contains("kinetics.ankle_power.unit") && e.contains("\"W\""),
+            "{e}"
+        );
+        let bad = text.replace("\"from\": 7.0", "\"from\": 25.0");
+        let e = Norms::parse(&bad, "n.json").unwrap_err().to_string();
+        assert!(
+            e.contains("events.forefoot_contact") && e.contains("25"),
             "{e}"
         );
         let bad = text.replace("\"foot_progression\": {", "\"foot_progressio\": {");

@@ -17,7 +17,7 @@ use crate::muscles::{
 use crate::norms::{Band, Norms, ScalarNorm};
 use crate::signatures::{FootStrike, Signature, signatures};
 use crate::spatiotemporal::{FootKinematics, Spatiotemporal, spatiotemporal};
-use crate::trajectory::Trajectory;
+use crate::trajectory::{ContactTrack, Trajectory};
 use serde::Serialize;
 use skeleton::{Data, Model, forward_kinematics_positions};
 use std::collections::BTreeMap;
@@ -185,6 +185,37 @@ const DEFAULT_NORM_STANCE: f64 = 60.0;
 
 /// The foot's length at the neutral pose, m: from its heel to the foremost
 /// contact corner of the foot and its toes along the walking direction.
+/// The contact tracks of `side`'s toe bodies: those below its talus, the talus itself left out.
+fn toe_tracks<'a>(
+    model: &Model,
+    rig: &ClinicalRig,
+    trajectory: &'a Trajectory,
+    side: Side,
+) -> Vec<&'a ContactTrack> {
+    let talus = rig.foot(side);
+    trajectory
+        .contacts
+        .iter()
+        .filter(|c| {
+            model
+                .body_index(&c.body)
+                .is_some_and(|b| b != talus && crate::feet::descends_from(model, b, talus))
+        })
+        .collect()
+}
+
+/// The forefoot's first load in `cycle`: the first frame from its initial
+/// contact to its toe-off at which a toe body (`toes`) pushes on the ground,
+/// % of the cycle after initial contact; `None` without toe bodies or such a frame.
+fn forefoot_contact(trajectory: &Trajectory, toes: &[&ContactTrack], cycle: &Cycle) -> Option<f64> {
+    let time = &trajectory.time;
+    let k = (0..time.len())
+        .skip_while(|&k| time[k] < cycle.start)
+        .take_while(|&k| time[k] <= cycle.toe_off)
+        .find(|&k| toes.iter().any(|c| c.force[k].y > 0.0))?;
+    Some(100.0 * (time[k] - cycle.start) / (cycle.end - cycle.start))
+}
+
 fn foot_length(model: &Model, rig: &ClinicalRig, side: Side) -> f64 {
     let mut data = Data::new(model);
     forward_kinematics_positions(model, &mut data, &model.neutral());
@@ -360,6 +391,7 @@ pub fn analyse(
         .scalar("stance")
         .map_or(DEFAULT_NORM_STANCE, |n| n.mean);
     let signatures = signatures(&kinematics, toe_off, norms, norm_stance);
+    let toes = Side::BOTH.map(|s| toe_tracks(model, &rig, trajectory, s));
     let foot_strike = Side::BOTH
         .into_iter()
         .filter_map(|s| {
@@ -375,7 +407,12 @@ pub fn analyse(
                     Some(forward / length)
                 })
                 .collect();
-            FootStrike::of(s, &fractions)
+            let forefoot: Vec<f64> = side_cycles(s)
+                .iter()
+                .filter_map(|c| forefoot_contact(trajectory, &toes[s.index()], c))
+                .collect();
+            let norm = norms.event("forefoot_contact").map(|e| (e.from, e.to));
+            FootStrike::of(s, &fractions, &forefoot, norm)
         })
         .collect();
 
@@ -695,6 +732,16 @@ fn index_html(a: &Analysis, figures: &[String], exports: &[String]) -> String {
                 f.mean_fraction
             );
         }
+        h.push_str("</p>\n<p>Forefoot contact (the toes' first load, % of the cycle after initial contact):");
+        for f in &a.foot_strike {
+            let value = f
+                .forefoot_contact
+                .map_or("none".into(), |p| format!("{p:.1}"));
+            let norm = f.forefoot_contact_norm.map_or(String::new(), |(a, b)| {
+                format!(" (healthy foot flat {a:.0}–{b:.0})")
+            });
+            let _ = write!(h, " {} {value}{norm};", f.side.name());
+        }
         h.push_str("</p>\n");
     }
     if !a.kinetics_scores.is_empty() {
@@ -751,4 +798,53 @@ fn html(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec3;
+
+    #[test]
+    fn the_forefoot_contact_is_the_toes_first_load_after_initial_contact() {
+        // 1 s cycle at 100 frames/s; the toes push from 0.12 s, leave at 0.5 s, push again at 1.05 s.
+        let time: Vec<f64> = (0..120).map(|k| k as f64 / 100.0).collect();
+        let force = time
+            .iter()
+            .map(|&t| {
+                let on = (0.12..0.5).contains(&t) || t >= 1.05;
+                DVec3::new(0.0, if on { 50.0 } else { 0.0 }, 0.0)
+            })
+            .collect();
+        let toes = ContactTrack {
+            body: "FootThumbR".into(),
+            force,
+            cop: vec![DVec3::ZERO; time.len()],
+        };
+        let trajectory = Trajectory {
+            phase: vec![0.0; time.len()],
+            cycle: vec![0; time.len()],
+            q: vec![],
+            contacts: vec![],
+            muscles: None,
+            metabolic_power: None,
+            time,
+        };
+        let cycle = |start: f64, toe_off: f64| Cycle {
+            side: Side::Right,
+            start,
+            opposite_toe_off: start + 0.1,
+            opposite_contact: start + 0.5,
+            toe_off,
+            end: start + 1.0,
+        };
+        let p = forefoot_contact(&trajectory, &[&toes], &cycle(0.0, 0.6)).unwrap();
+        assert!((p - 12.0).abs() < 1e-9, "{p}");
+        // No toe load before this cycle's toe-off: none.
+        assert_eq!(
+            forefoot_contact(&trajectory, &[&toes], &cycle(0.55, 0.9)),
+            None
+        );
+        assert_eq!(forefoot_contact(&trajectory, &[], &cycle(0.0, 0.6)), None);
+    }
 }

@@ -257,11 +257,24 @@ pub struct FootStrike {
     pub forefoot: usize,
     /// The centre of pressure of the first contact frame, mean over contacts, fraction of the foot's length from the heel.
     pub mean_fraction: f64,
+    /// When the forefoot first carries load (the first frame a toe body
+    /// pushes on the ground), % of the cycle after initial contact, mean over
+    /// the side's cycles; `None` for a foot without toe bodies or cycles.
+    pub forefoot_contact: Option<f64>,
+    /// The healthy window of `forefoot_contact` (the norms' foot flat), % of the cycle.
+    pub forefoot_contact_norm: Option<(f64, f64)>,
 }
 
 impl FootStrike {
-    /// Counts the parts of `fractions` (one per initial contact) of `side`; `None` without contacts.
-    pub fn of(side: Side, fractions: &[f64]) -> Option<FootStrike> {
+    /// Counts the parts of `fractions` (one per initial contact) of `side`,
+    /// with the forefoot's first load `forefoot` (% of the cycle, one per
+    /// cycle) and its healthy window `norm`; `None` without contacts.
+    pub fn of(
+        side: Side,
+        fractions: &[f64],
+        forefoot: &[f64],
+        norm: Option<(f64, f64)>,
+    ) -> Option<FootStrike> {
         if fractions.is_empty() {
             return None;
         }
@@ -277,6 +290,9 @@ impl FootStrike {
             midfoot: count(StrikePart::Midfoot),
             forefoot: count(StrikePart::Forefoot),
             mean_fraction: fractions.iter().sum::<f64>() / fractions.len() as f64,
+            forefoot_contact: (!forefoot.is_empty())
+                .then(|| forefoot.iter().sum::<f64>() / forefoot.len() as f64),
+            forefoot_contact_norm: norm,
         })
     }
 }
@@ -301,7 +317,11 @@ mod tests {
         assert_eq!(StrikePart::at(0.1), StrikePart::Heel);
         assert_eq!(StrikePart::at(0.5), StrikePart::Midfoot);
         assert_eq!(StrikePart::at(0.8), StrikePart::Forefoot);
-        let s = FootStrike::of(Side::Left, &[0.1, 0.2, 0.9]).unwrap();
+        let s =
+            FootStrike::of(Side::Left, &[0.1, 0.2, 0.9], &[2.0, 4.0], Some((7.0, 20.0))).unwrap();
         assert_eq!((s.heel, s.midfoot, s.forefoot), (2, 0, 1));
+        assert_eq!(s.forefoot_contact, Some(3.0));
+        let s = FootStrike::of(Side::Left, &[0.1], &[], None).unwrap();
+        assert_eq!(s.forefoot_contact, None);
     }
 }
