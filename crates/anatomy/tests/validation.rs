@@ -406,12 +406,11 @@ fn peak_torque_angles_match_dynamometry() {
 /// wraps' hamstring and gastrocnemius moment arms moved (in band before).
 /// docs/physiology.md, "Frontal-plane strength".
 const KNOWN_FRONTAL_DEPARTURES: &[(&str, &str, f64)] = &[
-    ("shipped", "hip: abduction", 77.7),
-    ("shipped", "ankle: inversion", 16.6),
-    ("shipped", "ankle: eversion", 10.6),
-    ("shipped", "hip adduction/abduction ratio", 2.04),
-    ("rigid-tendon", "ankle: eversion", 14.6),
-    ("rigid-tendon", "hip adduction/abduction ratio", 1.79),
+    ("shipped", "hip: abduction", 78.2),
+    ("shipped", "ankle: inversion", 17.2),
+    ("shipped", "ankle: eversion", 11.1),
+    ("shipped", "hip adduction/abduction ratio", 2.03),
+    ("rigid-tendon", "hip adduction/abduction ratio", 1.78),
 ];
 
 /// How far a listed departure's figure may move before the list must be

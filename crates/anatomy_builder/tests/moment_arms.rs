@@ -13,9 +13,6 @@ const KNOWN_DEPARTURES: &[(&str, &str, u32)] = &[
     ("biceps femoris long head", "hip_flexion_r", 37),
     ("biceps femoris long head", "hip_adduction_r", 59),
     ("extensor digitorum longus", "subtalar_angle_r", 65),
-    ("flexor digitorum longus", "ankle_angle_r", 131),
-    ("flexor digitorum longus", "subtalar_angle_r", 33),
-    ("flexor hallucis longus", "ankle_angle_r", 66),
     ("gastrocnemius lateral head", "subtalar_angle_r", 199),
     ("gastrocnemius medial head", "subtalar_angle_r", 197),
     ("gluteus maximus", "hip_rotation_r", 77),
@@ -27,8 +24,6 @@ const KNOWN_DEPARTURES: &[(&str, &str, u32)] = &[
     ("gracilis", "hip_flexion_r", 37),
     ("iliacus", "hip_rotation_r", 34),
     ("iliacus", "hip_adduction_r", 39),
-    ("peroneus brevis", "ankle_angle_r", 197),
-    ("peroneus longus", "ankle_angle_r", 149),
     ("piriformis", "hip_flexion_r", 94),
     ("piriformis", "hip_rotation_r", 67),
     ("piriformis", "hip_adduction_r", 46),
@@ -41,8 +36,6 @@ const KNOWN_DEPARTURES: &[(&str, &str, u32)] = &[
     ("tensor fasciae latae", "hip_flexion_r", 42),
     ("tensor fasciae latae", "hip_rotation_r", 193),
     ("tensor fasciae latae", "knee_angle_r", 225),
-    ("tibialis posterior", "ankle_angle_r", 123),
-    ("tibialis posterior", "subtalar_angle_r", 53),
 ];
 
 /// Slack on a listed departure before it counts as worse, percentage points

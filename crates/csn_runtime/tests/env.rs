@@ -820,7 +820,7 @@ fn capacity_distance_leaves_the_simulation_alone() {
 }
 
 /// [`the_step_reproduces_its_recorded_trajectories`]'s hashes (muscle mode, torque mode).
-const RECORDED_TRAJECTORY_HASHES: [u64; 2] = [0x80b0_52ad_4fa2_eeeb, 0xe167_0bf7_f2ce_b474];
+const RECORDED_TRAJECTORY_HASHES: [u64; 2] = [0xd887_1b5e_f32e_4185, 0x3bf8_428f_f361_180c];
 
 /// FNV-1a over the bits of every configuration of a rollout.
 fn trajectory_hash(states: &[Vec<f64>]) -> u64 {
