@@ -406,11 +406,10 @@ fn peak_torque_angles_match_dynamometry() {
 /// wraps' hamstring and gastrocnemius moment arms moved (in band before).
 /// docs/physiology.md, "Frontal-plane strength".
 const KNOWN_FRONTAL_DEPARTURES: &[(&str, &str, f64)] = &[
-    ("shipped", "hip: abduction", 78.2),
-    ("shipped", "ankle: inversion", 17.2),
-    ("shipped", "ankle: eversion", 11.1),
-    ("shipped", "hip adduction/abduction ratio", 2.03),
-    ("rigid-tendon", "hip adduction/abduction ratio", 1.78),
+    ("shipped", "ankle: inversion", 17.3),
+    ("shipped", "ankle: eversion", 11.2),
+    ("shipped", "hip adduction/abduction ratio", 1.80),
+    ("rigid-tendon", "hip adduction/abduction ratio", 1.53),
 ];
 
 /// How far a listed departure's figure may move before the list must be

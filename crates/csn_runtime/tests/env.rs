@@ -820,7 +820,7 @@ fn capacity_distance_leaves_the_simulation_alone() {
 }
 
 /// [`the_step_reproduces_its_recorded_trajectories`]'s hashes (muscle mode, torque mode).
-const RECORDED_TRAJECTORY_HASHES: [u64; 2] = [0xd887_1b5e_f32e_4185, 0x3bf8_428f_f361_180c];
+const RECORDED_TRAJECTORY_HASHES: [u64; 2] = [0x4424_f52d_94d7_5224, 0x0b26_af09_2947_20a0];
 
 /// FNV-1a over the bits of every configuration of a rollout.
 fn trajectory_hash(states: &[Vec<f64>]) -> u64 {

@@ -3,10 +3,15 @@
 //! right hip centre is at (lat 0.0877, up −0.0506, fwd 0). Pelvic landmarks
 //! used: ASIS (0.115, 0.015, 0.065), AIIS (0.10, −0.015, 0.055), iliac crest
 //! (0.09–0.135, 0.045–0.055), PSIS (0.045, 0.02, −0.085), sacrum and coccyx
-//! (0.01–0.03, −0.02…−0.075, −0.09), ischial tuberosity (0.065, −0.115,
-//! −0.045), pubic crest (0.025, −0.075, 0.055), pelvic brim over the hip
-//! (0.08, −0.035, 0.05). Femur points: origin at the hip centre; greater
-//! trochanter (0.06, 0, −0.01), lesser trochanter (0.02, −0.065, −0.015),
+//! (0.01–0.03, −0.02…−0.075, −0.09), ischial tuberosity (0.065–0.08,
+//! −0.085…−0.10, −0.045…−0.055: the hamstrings and the ischiocondylar
+//! adductor magnus arise 3.5–5 cm below the hip centre and 5–5.5 cm behind
+//! it), pubic crest (0.025, −0.075, 0.055), pubic body and inferior ramus
+//! (adductor brevis, gracilis and the proximal adductor magnus, 2.5–5.5 cm
+//! below the hip centre), pelvic brim over the hip (0.08, −0.035, 0.05).
+//! Femur points: origin at the hip centre; greater trochanter (0.06, 0,
+//! −0.01; the glutei medius and minimus insert on it 1.2–1.5 cm below the
+//! hip centre, from 3 cm behind to 1.3 cm in front of it), lesser trochanter (0.02, −0.065, −0.015),
 //! gluteal tuberosity (0.045, −0.09…−0.13, −0.02), linea aspera (0.02–0.035,
 //! −0.1…−0.28, −0.025), adductor tubercle (−0.03, −0.37, −0.01).
 //!
@@ -136,7 +141,7 @@ pub(super) const ROWS: &[Row] = &[
         &["hip: abduction", "hip: internal rotation [-46, 23]"],
         &[
             P("Pelvis", 0.135, 0.045, 0.03),
-            P("Femur", 0.065, -0.005, 0.01),
+            P("Femur", 0.065, -0.015, -0.01),
         ],
     ),
     row(
@@ -150,7 +155,7 @@ pub(super) const ROWS: &[Row] = &[
         &["hip: abduction"],
         &[
             P("Pelvis", 0.14, 0.06, -0.01),
-            P("Femur", 0.065, -0.005, -0.005),
+            P("Femur", 0.065, -0.015, -0.02),
         ],
     ),
     row(
@@ -163,12 +168,12 @@ pub(super) const ROWS: &[Row] = &[
         0.5,
         &[
             "hip: abduction",
-            "hip: extension [-103, 34]",
-            "hip: external rotation",
+            "hip: extension [-90, 34]",
+            "hip: external rotation [-40, 46]",
         ],
         &[
             P("Pelvis", 0.11, 0.05, -0.06),
-            P("Femur", 0.06, -0.005, -0.02),
+            P("Femur", 0.06, -0.015, -0.03),
         ],
     ),
     row(
@@ -182,7 +187,7 @@ pub(super) const ROWS: &[Row] = &[
         &["hip: abduction", "hip: internal rotation [-46, 19]"],
         &[
             P("Pelvis", 0.13, 0.01, 0.035),
-            P("Femur", 0.06, -0.01, 0.02),
+            P("Femur", 0.06, -0.015, 0.013),
         ],
     ),
     row(
@@ -196,7 +201,7 @@ pub(super) const ROWS: &[Row] = &[
         &["hip: abduction"],
         &[
             P("Pelvis", 0.135, 0.02, 0.0),
-            P("Femur", 0.06, -0.005, 0.01),
+            P("Femur", 0.06, -0.012, 0.003),
         ],
     ),
     row(
@@ -210,7 +215,7 @@ pub(super) const ROWS: &[Row] = &[
         &["hip: abduction"],
         &[
             P("Pelvis", 0.125, 0.015, -0.035),
-            P("Femur", 0.06, -0.005, 0.0),
+            P("Femur", 0.06, -0.012, -0.007),
         ],
     ),
     row(
@@ -346,7 +351,7 @@ pub(super) const ROWS: &[Row] = &[
         0.5,
         &["hip: adduction"],
         &[
-            P("Pelvis", 0.035, -0.095, 0.035),
+            P("Pelvis", 0.035, -0.075, 0.035),
             P("Femur", 0.035, -0.11, -0.02),
         ],
     ),
@@ -360,7 +365,7 @@ pub(super) const ROWS: &[Row] = &[
         0.5,
         &["hip: adduction"],
         &[
-            P("Pelvis", 0.04, -0.10, 0.03),
+            P("Pelvis", 0.04, -0.08, 0.032),
             P("Femur", 0.03, -0.15, -0.02),
         ],
     ),
@@ -374,7 +379,7 @@ pub(super) const ROWS: &[Row] = &[
         0.5,
         &["hip: adduction"],
         &[
-            P("Pelvis", 0.04, -0.115, 0.02),
+            P("Pelvis", 0.04, -0.095, 0.02),
             P("Femur", 0.04, -0.10, -0.025),
         ],
     ),
@@ -388,7 +393,7 @@ pub(super) const ROWS: &[Row] = &[
         0.5,
         &["hip: adduction"],
         &[
-            P("Pelvis", 0.05, -0.125, 0.0),
+            P("Pelvis", 0.05, -0.105, 0.0),
             P("Femur", 0.03, -0.20, -0.025),
         ],
     ),
@@ -402,7 +407,7 @@ pub(super) const ROWS: &[Row] = &[
         0.5,
         &["hip: adduction [-46, 25]"],
         &[
-            P("Pelvis", 0.055, -0.125, -0.025),
+            P("Pelvis", 0.055, -0.105, -0.025),
             P("Femur", 0.02, -0.28, -0.025),
         ],
     ),
@@ -416,7 +421,7 @@ pub(super) const ROWS: &[Row] = &[
         0.5,
         &["hip: adduction [-46, 17]", "hip: extension [-115, 26]"],
         &[
-            P("Pelvis", 0.06, -0.12, -0.04),
+            P("Pelvis", 0.062, -0.10, -0.045),
             P("Femur", -0.03, -0.37, -0.01),
         ],
     ),
@@ -430,7 +435,7 @@ pub(super) const ROWS: &[Row] = &[
         0.5,
         &["hip: adduction", "knee: flexion"],
         &[
-            P("Pelvis", 0.035, -0.11, 0.025),
+            P("Pelvis", 0.03, -0.095, 0.012),
             P("Tibia", -0.04, -0.04, -0.02),
             P("Tibia", -0.025, -0.08, 0.02),
         ],
@@ -475,7 +480,7 @@ pub(super) const ROWS: &[Row] = &[
         &[
             P("Pelvis", 0.03, -0.02, -0.06),
             P("Pelvis", 0.075, -0.03, -0.065),
-            P("Femur", 0.055, 0.005, -0.01),
+            P("Femur", 0.055, -0.008, -0.012),
         ],
     ),
     row(

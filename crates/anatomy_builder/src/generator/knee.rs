@@ -215,7 +215,7 @@ pub(super) const ROWS: &[Row] = &[
         0.5,
         &["hip: extension", "knee: flexion"],
         &[
-            P("Pelvis", 0.07, -0.11, -0.05),
+            P("Pelvis", 0.074, -0.09, -0.055),
             P("Tibia", -0.03, -0.033, -0.019),
             P("Tibia", -0.03, -0.045, -0.022),
         ],
@@ -231,7 +231,7 @@ pub(super) const ROWS: &[Row] = &[
         0.5,
         &["hip: extension", "knee: flexion"],
         &[
-            P("Pelvis", 0.075, -0.105, -0.045),
+            P("Pelvis", 0.079, -0.085, -0.05),
             P("Tibia", -0.035, -0.033, -0.019),
             P("Tibia", -0.035, -0.045, -0.02),
         ],
@@ -247,7 +247,7 @@ pub(super) const ROWS: &[Row] = &[
         0.5,
         &["hip: extension [-115, 33]", "knee: flexion"],
         &[
-            P("Pelvis", 0.06, -0.12, -0.05),
+            P("Pelvis", 0.064, -0.1, -0.055),
             P("Tibia", -0.035, -0.05, -0.022),
             P("Tibia", -0.025, -0.075, 0.02),
         ],
@@ -262,7 +262,7 @@ pub(super) const ROWS: &[Row] = &[
         0.6,
         &["hip: extension [-115, 30]", "knee: flexion"],
         &[
-            P("Pelvis", 0.062, -0.118, -0.05),
+            P("Pelvis", 0.066, -0.098, -0.055),
             P("Tibia", 0.04, -0.031, -0.012),
             P("Tibia", 0.045, -0.055, -0.015),
         ],
