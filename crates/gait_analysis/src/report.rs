@@ -183,8 +183,6 @@ impl FootKinematics for Feet<'_> {
 /// The stance the signatures' norms take where the norms file has none, percent of the cycle.
 const DEFAULT_NORM_STANCE: f64 = 60.0;
 
-/// The foot's length at the neutral pose, m: from its heel to the foremost
-/// contact corner of the foot and its toes along the walking direction.
 /// The contact tracks of `side`'s toe bodies: those below its talus, the talus itself left out.
 fn toe_tracks<'a>(
     model: &Model,
@@ -216,6 +214,8 @@ fn forefoot_contact(trajectory: &Trajectory, toes: &[&ContactTrack], cycle: &Cyc
     Some(100.0 * (time[k] - cycle.start) / (cycle.end - cycle.start))
 }
 
+/// The foot's length at the neutral pose, m: from its heel to the foremost
+/// contact corner of the foot and its toes along the walking direction.
 fn foot_length(model: &Model, rig: &ClinicalRig, side: Side) -> f64 {
     let mut data = Data::new(model);
     forward_kinematics_positions(model, &mut data, &model.neutral());
@@ -391,7 +391,6 @@ pub fn analyse(
         .scalar("stance")
         .map_or(DEFAULT_NORM_STANCE, |n| n.mean);
     let signatures = signatures(&kinematics, toe_off, norms, norm_stance);
-    let toes = Side::BOTH.map(|s| toe_tracks(model, &rig, trajectory, s));
     let foot_strike = Side::BOTH
         .into_iter()
         .filter_map(|s| {
@@ -407,9 +406,10 @@ pub fn analyse(
                     Some(forward / length)
                 })
                 .collect();
+            let toes = toe_tracks(model, &rig, trajectory, s);
             let forefoot: Vec<f64> = side_cycles(s)
                 .iter()
-                .filter_map(|c| forefoot_contact(trajectory, &toes[s.index()], c))
+                .filter_map(|c| forefoot_contact(trajectory, &toes, c))
                 .collect();
             let norm = norms.event("forefoot_contact").map(|e| (e.from, e.to));
             FootStrike::of(s, &fractions, &forefoot, norm)
