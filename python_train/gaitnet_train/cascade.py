@@ -11,8 +11,12 @@ config) with optional ``overrides`` merged into it; or, instead of
 of networks trained before, e.g. the shipped base, which the next network
 freezes as it is. The base network (no children) trains alone; every other network trains with the networks
 before it frozen in the environment (their exported manifest), its action
-overlaid per Eq. 13 with its own β; its export appends it to the manifest,
-which the next network freezes in turn. The last manifest is the cascade.
+overlaid per Eq. 13 with its own β; its export appends it to the manifest
+it froze. A network whose children come from different exports (siblings
+trained apart, e.g. at the same time) freezes their merged manifest
+(``<out>/<name>/frozen/csn.json``, written before it trains). ``--assemble
+DEST`` merges the exports of every network trained so far into one manifest:
+the cascade.
 
 ``--torque-pretrain`` trains a network in torque mode first (its frozen
 networks drive stable PD whose torques are clipped to the muscles'
@@ -27,7 +31,7 @@ from pathlib import Path
 
 import gaitnet
 
-from . import train
+from . import export, train
 
 
 def expand_muscles(patterns, names):
@@ -50,11 +54,14 @@ def merge(base, overrides):
 
 
 def level_configs(cascade_path, out):
-    """The experiment config of each network of the cascade, in order, with its run folder."""
+    """The experiment config of each network of the cascade, in order, with
+    its run folder and the manifests to merge into its frozen one before it
+    trains (empty where one manifest holds all its children)."""
     cascade_path = Path(cascade_path)
     doc = json.loads(cascade_path.read_text())
     names = gaitnet.load_musculoskeletal(doc.get("model"))[1].names
-    seen, levels, manifest = [], [], None
+    seen, levels = [], []
+    home = {}  # network name -> the manifest that holds it
     for i, net in enumerate(doc["networks"]):
         name = net["name"]
         children = net.get("children", [])
@@ -69,6 +76,7 @@ def level_configs(cascade_path, out):
             manifest = cascade_path.parent / net["manifest"]
             if not manifest.exists():
                 raise ValueError(f"{cascade_path}: networks[{i}] '{name}': manifest {manifest} does not exist")
+            home[name] = manifest
             seen.append(name)
             continue
         cfg = merge(train.load_config(cascade_path.parent / net["experiment"]), net.get("overrides", {}))
@@ -76,14 +84,27 @@ def level_configs(cascade_path, out):
         env.setdefault("domain", {})["muscles"] = expand_muscles(net.get("muscles", []), names)
         if doc.get("model"):
             env["model"] = doc["model"]
-        if children:
-            env["cascade"] = {"manifest": str(manifest), "children": children}
-        cfg["network"] = {"name": name, "children": children, "muscles": env["domain"]["muscles"]}
         run_dir = Path(out) / name
-        levels.append((name, cfg, run_dir))
-        manifest = run_dir / "onnx" / "csn.json"
+        sources = list(dict.fromkeys(home[c] for c in children))
+        merged = len(sources) > 1
+        if children:
+            frozen = run_dir / "frozen" / "csn.json" if merged else sources[0]
+            env["cascade"] = {"manifest": str(frozen), "children": children}
+        cfg["network"] = {"name": name, "children": children, "muscles": env["domain"]["muscles"]}
+        levels.append((name, cfg, run_dir, sources if merged else []))
+        home[name] = run_dir / "onnx" / "csn.json"
         seen.append(name)
     return levels
+
+
+def assemble(cascade_path, out, dest):
+    """Merges the exports of every network of the cascade trained so far
+    (``<out>/<name>/onnx/csn.json``, in config order) into ``dest``."""
+    exports = [run_dir / "onnx" / "csn.json" for _, _, run_dir, _ in level_configs(cascade_path, out)]
+    exports = [e for e in exports if e.exists()]
+    if not exports:
+        raise ValueError(f"{out}: no network of {cascade_path} has been exported yet")
+    return export.merge_manifests(exports, dest)
 
 
 def with_pretraining(cfg, run_dir, torque_pretrain):
@@ -111,10 +132,16 @@ def main(argv=None):
     ap.add_argument("--minutes", type=float, help="wall-time limit per network")
     ap.add_argument("--torque-pretrain", action="store_true",
                     help="train in torque mode (stable PD clipped to the muscles' capacity, several times faster) into <out>/<name>_torque")
+    ap.add_argument("--assemble", metavar="DEST", help="merge the exports trained so far into the cascade manifest DEST, and stop")
     a = ap.parse_args(argv)
-    for name, cfg, run_dir in level_configs(a.config, a.out):
+    if a.assemble:
+        print(f"wrote {assemble(a.config, a.out, a.assemble)}")
+        return 0
+    for name, cfg, run_dir, sources in level_configs(a.config, a.out):
         if a.only and name != a.only:
             continue
+        if sources:
+            export.merge_manifests(sources, cfg["env"]["cascade"]["manifest"])
         cfg, run_dir = with_pretraining(cfg, run_dir, a.torque_pretrain)
         trainer = train.run(cfg, run_dir, resume=a.resume, minutes=a.minutes)
         print(f"{name}: wrote {trainer.export()}")

@@ -12,6 +12,7 @@ Policies can be written with int8 weights (``quantize="int8"``,
 ``gaitnet_train.quantize``) under the same contract."""
 import json
 import logging
+import shutil
 from pathlib import Path
 
 import torch
@@ -94,6 +95,31 @@ def write_manifest(path, networks):
     version = MUSCLE_MANIFEST_VERSION if with_muscle else CONTRACT_VERSION
     doc = {"format": "gaitnet-csn", "contract_version": version, "networks": networks}
     Path(path).write_text(json.dumps(doc, indent=2) + "\n")
+
+
+def merge_manifests(sources, path):
+    """Writes at ``path`` one manifest holding every network of the manifests
+    ``sources`` (each once, in their order: a network several of them share,
+    e.g. the base, must be the same files), its network files copied beside
+    it; returns ``path``. Siblings trained apart over the same base become
+    one cascade this way."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    networks, origin = [], {}
+    for src in map(Path, sources):
+        for net in read_manifest(src):
+            files = {k: src.parent / net[k] for k in ("policy", "muscle") if k in net}
+            if net["name"] in origin:
+                first = origin[net["name"]]
+                if set(files) != set(first) or any(f.read_bytes() != first[k].read_bytes() for k, f in files.items()):
+                    raise ValueError(f"{src}: network '{net['name']}' differs from the one of the same name in an earlier manifest")
+                continue
+            origin[net["name"]] = files
+            for f in files.values():
+                shutil.copyfile(f, path.parent / f.name)
+            networks.append(dict(net, **{k: f.name for k, f in files.items()}))
+    write_manifest(path, networks)
+    return path
 
 
 def read_manifest(path):

@@ -185,18 +185,47 @@ def test_cascade_child_trains_over_a_frozen_parent(tmp_path):
 
 def test_the_shipped_cascade_config_trains_its_children_over_the_shipped_base():
     """configs/cascade_figure3.json: the base is the shipped policy (a manifest, not trained again),
-    each child a zero-output start over it, its domain drawn per muscle, sparsely."""
+    each child a zero-output start over it, its domain drawn per functional group, sparsely; the
+    siblings freeze the base alone and the lower-body network their merged exports."""
     path = Path(__file__).resolve().parents[2] / "python_train" / "configs" / "cascade_figure3.json"
     levels = cascade_configs.level_configs(path, "/tmp/unused")
-    assert [name for name, _, _ in levels] == ["knee_ankle", "hip", "lower_body"]
-    first = levels[0][1]
-    assert Path(first["env"]["cascade"]["manifest"]).resolve() == (path.parents[2] / "assets" / "policies" / "gaitnet" / "base.json").resolve()
-    assert levels[1][1]["env"]["cascade"]["manifest"].endswith("knee_ankle/onnx/csn.json")
-    assert levels[2][1]["network"]["children"] == ["hip", "knee_ankle"]
-    for _, cfg, _ in levels:
+    assert [name for name, _, _, _ in levels] == ["knee_ankle", "hip", "lower_body"]
+    base = (path.parents[2] / "assets" / "policies" / "gaitnet" / "base.json").resolve()
+    for _, cfg, _, sources in levels[:2]:
+        assert Path(cfg["env"]["cascade"]["manifest"]).resolve() == base and sources == []
+    _, lower, _, sources = levels[2]
+    assert lower["network"]["children"] == ["hip", "knee_ankle"]
+    assert lower["env"]["cascade"]["manifest"] == str(Path("/tmp/unused/lower_body/frozen/csn.json"))
+    assert sources == [Path("/tmp/unused/hip/onnx/csn.json"), Path("/tmp/unused/knee_ankle/onnx/csn.json")]
+    anatomical = {u.split("_", 1)[1].rsplit("_", 1)[0] for u in levels[2][1]["env"]["domain"]["muscles"]}
+    assert not any(m.startswith("semispinalis") for m in anatomical), "no neck muscle in a lower-body domain"
+    for _, cfg, _, _ in levels:
         d = cfg["env"]["domain"]
         assert d["per_muscle"] and 0.0 < d["affected"] < 1.0 and cfg["policy"]["zero_output"]
         assert any(m.startswith("L_") for m in d["muscles"]) and any(m.startswith("R_") for m in d["muscles"])
+        assert d["groups"] and abs(sum(d["impairment"].values()) - 1.0) < 1e-12
+        # The domain resolves against the shipped model: every group's muscles are among its units.
+        gaitnet.VecEnv(1, {k: v for k, v in cfg["env"].items() if k != "cascade"})
+
+
+def test_sibling_exports_merge_into_one_cascade(tmp_path):
+    env = gaitnet.VecEnv(1, TORQUE)
+    torch.manual_seed(3)
+    export.export_policy(Policy(env.obs_dim, env.action_dim, (8,)), tmp_path / "base.onnx")
+    base = {"name": "base", "policy": "base.onnx", "children": [], "muscles": []}
+    export.write_manifest(tmp_path / "base.json", [base])
+    for child in ("hip", "knee"):
+        d = tmp_path / child
+        d.mkdir()
+        (d / "base.onnx").write_bytes((tmp_path / "base.onnx").read_bytes())
+        (d / f"{child}.onnx").write_bytes(child.encode())
+        export.write_manifest(d / "csn.json", [base, {"name": child, "policy": f"{child}.onnx", "children": ["base"], "muscles": []}])
+    merged = export.merge_manifests([tmp_path / "hip" / "csn.json", tmp_path / "knee" / "csn.json"], tmp_path / "all" / "csn.json")
+    assert [n["name"] for n in export.read_manifest(merged)] == ["base", "hip", "knee"]
+    assert (tmp_path / "all" / "knee.onnx").read_bytes() == b"knee"
+    (tmp_path / "knee" / "base.onnx").write_bytes(b"another base")
+    with pytest.raises(ValueError, match="'base' differs"):
+        export.merge_manifests([tmp_path / "hip" / "csn.json", tmp_path / "knee" / "csn.json"], tmp_path / "bad" / "csn.json")
 
 
 def test_torque_pretraining_runs_beside_and_starts_the_muscle_run(tmp_path):

@@ -292,20 +292,67 @@ pub struct Domain {
 pub enum MuscleDraw {
     /// Each unit its own weakness and contracture.
     PerUnit,
-    /// One weakness and one contracture per anatomical muscle: `groups[g]`
-    /// lists the muscle's varying units on the left and on the right side.
-    /// Each muscle is affected with probability `affected`; an affected
-    /// muscle's draw acts, with probability `unilateral`, on one side only
-    /// (chosen at random; the other stays healthy), otherwise on both.
+    /// One weakness and one contracture per group of units (an anatomical
+    /// muscle, or a functional group of muscles): `groups[g]` lists the
+    /// group's varying units on the left and on the right side. Each group
+    /// is affected with probability `affected`; an affected group's draw
+    /// acts, with probability `unilateral`, on one side only (chosen at
+    /// random; the other stays healthy), otherwise on both, and impairs it
+    /// as `impairment` picks.
     PerMuscle {
-        /// Per muscle: its units (left, right).
+        /// Per group: its units (left, right).
         groups: Vec<[Vec<usize>; 2]>,
         /// Probability of a one-sided condition, in [0, 1].
         unilateral: f64,
-        /// Probability that a muscle takes a draw at all, in [0, 1]; the
+        /// Probability that a group takes a draw at all, in [0, 1]; the
         /// others stay healthy (a pathology touches a few muscles).
         affected: f64,
+        /// What an affected group loses: its strength, its length or both.
+        impairment: Impairment,
     },
+}
+
+/// The probabilities that an affected group is weakened only, contracted
+/// only, or both (they sum to 1). Paresis and contracture are distinct
+/// impairments in the clinic: a weak dorsiflexor (foot drop) keeps its
+/// length, a contracted triceps surae (equinus) its strength.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Impairment {
+    /// Probability of weakness alone (contracture stays 1).
+    pub weakness: f64,
+    /// Probability of contracture alone (weakness stays 1).
+    pub contracture: f64,
+    /// Probability of both.
+    pub both: f64,
+}
+
+impl Impairment {
+    /// Every affected group takes both a weakness and a contracture.
+    pub const BOTH: Impairment = Impairment {
+        weakness: 0.0,
+        contracture: 0.0,
+        both: 1.0,
+    };
+
+    /// How far the three probabilities' sum may stray from 1 (decimal fractions in a config).
+    pub const SUM_TOLERANCE: f64 = 1e-9;
+
+    /// `(weakness, contracture)` of an affected group from its drawn values `w`
+    /// and `x` (no random draw when every group takes both: the same seeds give
+    /// the same conditions as before this choice existed).
+    fn apply(&self, w: f64, x: f64, rng: &mut SplitMix64) -> (f64, f64) {
+        if self.both >= 1.0 {
+            return (w, x);
+        }
+        let u = rng.uniform(0.0, 1.0);
+        if u < self.weakness {
+            (w, 1.0)
+        } else if u < self.weakness + self.contracture {
+            (1.0, x)
+        } else {
+            (w, x)
+        }
+    }
 }
 
 impl Domain {
@@ -389,15 +436,17 @@ impl Domain {
                 groups,
                 unilateral,
                 affected,
+                impairment,
             } => {
                 for sides in groups {
                     // No draw when every muscle is affected: the same seeds give the same conditions as before.
                     if *affected < 1.0 && rng.uniform(0.0, 1.0) >= *affected {
                         continue;
                     }
-                    let (w, x) = (
+                    let (w, x) = impairment.apply(
                         draw(&self.weakness, rng, sampling),
                         draw(&self.contracture, rng, sampling),
+                        rng,
                     );
                     let both = sides.iter().all(|s| !s.is_empty());
                     let only = (both && rng.uniform(0.0, 1.0) < *unilateral)
@@ -518,6 +567,7 @@ mod tests {
                 groups: groups.clone(),
                 unilateral,
                 affected: 1.0,
+                impairment: Impairment::BOTH,
             },
             insole: Some(Range::new(0.0, 0.08)),
             ..Domain::gait_only()
@@ -548,6 +598,43 @@ mod tests {
     }
 
     #[test]
+    fn an_impairment_weakens_or_contracts_or_both() {
+        let d = Domain {
+            muscles: vec![0, 1],
+            muscle_draw: MuscleDraw::PerMuscle {
+                groups: vec![[vec![0], vec![1]]],
+                unilateral: 0.0,
+                affected: 1.0,
+                impairment: Impairment {
+                    weakness: 0.5,
+                    contracture: 0.3,
+                    both: 0.2,
+                },
+            },
+            ..Domain::gait_only()
+        };
+        let mut counts = [0; 3];
+        for seed in 0..1000 {
+            let c = d.sample(2, &mut SplitMix64::new(seed), &Sampling::Uniform);
+            let (weak, short) = (c.weakness[0] < 1.0, c.contracture[0] < 1.0);
+            assert!(weak || short, "an affected group is impaired");
+            assert_eq!(
+                (c.weakness[0], c.contracture[0]),
+                (c.weakness[1], c.contracture[1])
+            );
+            counts[match (weak, short) {
+                (true, false) => 0,
+                (false, true) => 1,
+                _ => 2,
+            }] += 1;
+        }
+        // Three-sigma bands of 1000 draws at 0.5, 0.3 and 0.2.
+        assert!((450..550).contains(&counts[0]), "{counts:?}");
+        assert!((257..343).contains(&counts[1]), "{counts:?}");
+        assert!((162..238).contains(&counts[2]), "{counts:?}");
+    }
+
+    #[test]
     fn per_muscle_draws_affect_a_fraction_of_the_muscles() {
         let groups: Vec<[Vec<usize>; 2]> =
             (0..10).map(|g| [vec![2 * g], vec![2 * g + 1]]).collect();
@@ -557,6 +644,7 @@ mod tests {
                 groups,
                 unilateral: 0.0,
                 affected: 0.3,
+                impairment: Impairment::BOTH,
             },
             ..Domain::gait_only()
         };

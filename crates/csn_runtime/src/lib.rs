@@ -59,7 +59,7 @@ pub mod reward;
 pub mod state;
 pub mod target;
 
-pub use conditions::{Conditions, Domain, MuscleDraw, Range, Sampling};
+pub use conditions::{Conditions, Domain, Impairment, MuscleDraw, Range, Sampling};
 pub use config::{Actuation, Coordinator, EnvConfig, PdTargetVelocity, TorqueCapacity};
 pub use controller::{Controller, Coordination};
 pub use coordination_log::CoordinationSample;

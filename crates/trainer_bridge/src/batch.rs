@@ -248,22 +248,44 @@ fn write_row(dst: &mut [f32], src: &[f64]) {
     }
 }
 
-/// The units of `units` grouped by anatomical muscle, each group's (left, right) units.
-fn muscle_groups(anatomy: &anatomy::Anatomy, units: &[usize]) -> Vec<[Vec<usize>; 2]> {
+/// The domain's units `units` grouped for one draw each: the muscles of one of
+/// `functional` (anatomical names) together, every other anatomical muscle
+/// alone; each group's units on the left and on the right. A functional group
+/// naming a muscle none of `units` belongs to is an error (`domain.groups`).
+fn muscle_groups(
+    anatomy: &anatomy::Anatomy,
+    units: &[usize],
+    functional: &[Vec<String>],
+) -> Result<Vec<[Vec<usize>; 2]>, BatchConfigError> {
+    for (i, group) in functional.iter().enumerate() {
+        if let Some(m) = group
+            .iter()
+            .find(|m| !units.iter().any(|&u| anatomy.units[u].muscle == **m))
+        {
+            return Err(BatchConfigError::Field {
+                field: format!("domain.groups[{i}]"),
+                message: format!("'{m}' names no muscle among the domain's units"),
+            });
+        }
+    }
     let mut groups: Vec<(&str, [Vec<usize>; 2])> = Vec::new();
     for &m in units {
         let info = &anatomy.units[m];
         let side = usize::from(info.side != anatomy::Side::Left);
-        let k = match groups.iter().position(|(name, _)| *name == info.muscle) {
+        let key = functional
+            .iter()
+            .find(|g| g.contains(&info.muscle))
+            .map_or(info.muscle.as_str(), |g| g[0].as_str());
+        let k = match groups.iter().position(|(name, _)| *name == key) {
             Some(k) => k,
             None => {
-                groups.push((&info.muscle, [vec![], vec![]]));
+                groups.push((key, [vec![], vec![]]));
                 groups.len() - 1
             }
         };
         groups[k].1[side].push(m);
     }
-    groups.into_iter().map(|(_, g)| g).collect()
+    Ok(groups.into_iter().map(|(_, g)| g).collect())
 }
 
 impl EnvBatch {
@@ -293,11 +315,12 @@ impl EnvBatch {
                     })
             })
             .collect::<Result<_, _>>()?;
-        if let Some(draw) = config.per_muscle {
+        if let Some(draw) = &config.per_muscle {
             domain.muscle_draw = MuscleDraw::PerMuscle {
-                groups: muscle_groups(&anatomy, &domain.muscles),
+                groups: muscle_groups(&anatomy, &domain.muscles, &draw.groups)?,
                 unilateral: draw.unilateral,
                 affected: draw.affected,
+                impairment: draw.impairment,
             };
         }
         let sampling = config.sampling.resolve(&unit_names)?;
@@ -700,5 +723,48 @@ impl Slot {
             alpha,
             unconverged_solves: out.unconverged_solves,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_functional_group_shares_one_draw_and_other_muscles_draw_alone() {
+        let anatomy = anatomy::Anatomy::shipped().unwrap();
+        let of = |muscles: &[&str]| -> Vec<usize> {
+            (0..anatomy.units.len())
+                .filter(|&u| muscles.contains(&anatomy.units[u].muscle.as_str()))
+                .collect()
+        };
+        let triceps = [
+            "soleus",
+            "gastrocnemius medial head",
+            "gastrocnemius lateral head",
+        ];
+        let units = of(&[&triceps[..], &["tibialis anterior"]].concat());
+        let functional = vec![triceps.iter().map(|m| m.to_string()).collect::<Vec<_>>()];
+        let groups = muscle_groups(&anatomy, &units, &functional).unwrap();
+        assert_eq!(groups.len(), 2, "the triceps surae and tibialis anterior");
+        let triceps_units = of(&triceps);
+        let [left, right] = &groups[0];
+        assert_eq!(left.len() + right.len(), triceps_units.len());
+        assert!(
+            left.iter()
+                .all(|&u| anatomy.units[u].side == anatomy::Side::Left)
+        );
+        assert!(
+            right
+                .iter()
+                .all(|&u| anatomy.units[u].side == anatomy::Side::Right)
+        );
+        let alone = muscle_groups(&anatomy, &units, &[]).unwrap();
+        assert_eq!(alone.len(), 4, "each anatomical muscle alone");
+        let e = muscle_groups(&anatomy, &of(&["soleus"]), &functional).unwrap_err();
+        assert!(
+            e.to_string().contains("domain.groups[0]") && e.to_string().contains("gastrocnemius"),
+            "{e}"
+        );
     }
 }

@@ -17,6 +17,10 @@
 //!               "per_muscle": false,          // one draw per anatomical muscle instead of per unit
 //!               "unilateral": 0.5,            // with per_muscle: probability that only one side takes it
 //!               "affected": 0.25,             // with per_muscle: probability that a muscle takes a draw at all
+//!               "groups": [["soleus", "gastrocnemius medial head"]], // with per_muscle: anatomical
+//!                                             // muscles that share one draw (the others draw alone)
+//!               "impairment": {"weakness": 0.4, "contracture": 0.4, "both": 0.2},
+//!                                             // with per_muscle: what an affected muscle loses (default: both)
 //!               "insole": [0.0, 0.08] },      // m, under one foot at random (absent: barefoot)
 //!   "sampling": "uniform",             // or {"corners_plus_noise": 0.025} or {"fixed": <conditions JSON>}
 //!   "cascade": { "manifest": "runs/pi0/csn.json", "children": ["base"] },
@@ -39,8 +43,8 @@
 //! Errors name the field and the value.
 
 use csn_runtime::{
-    Actuation, Conditions, Coordinator, Domain, EnvConfig, Range, RewardConfig, Sampling,
-    TorqueCapacity,
+    Actuation, Conditions, Coordinator, Domain, EnvConfig, Impairment, Range, RewardConfig,
+    Sampling, TorqueCapacity,
 };
 use motion::capture::CaptureOptions;
 use serde_json::{Map, Value};
@@ -64,13 +68,17 @@ pub struct ReferenceConfig {
     pub options: CaptureOptions,
 }
 
-/// The probabilities of a per-muscle draw (`csn_runtime::MuscleDraw::PerMuscle`).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// A per-muscle draw (`csn_runtime::MuscleDraw::PerMuscle`) as configured.
+#[derive(Clone, Debug, PartialEq)]
 pub struct PerMuscleDraw {
     /// Probability that an affected muscle's draw acts on one side only.
     pub unilateral: f64,
     /// Probability that a muscle is affected at all.
     pub affected: f64,
+    /// Functional groups: anatomical muscle names that share one draw.
+    pub groups: Vec<Vec<String>>,
+    /// What an affected muscle or group loses.
+    pub impairment: Impairment,
 }
 
 /// Everything a batch needs besides its size.
@@ -265,6 +273,7 @@ fn domain(v: &Value, c: &mut BatchConfig) -> Result<(), BatchConfigError> {
         .as_object()
         .ok_or_else(|| err("domain", format!("expected an object, got {v}")))?;
     let (mut per_muscle, mut unilateral, mut affected) = (false, None, None);
+    let (mut groups, mut impairment_given) = (None, None);
     let (d, muscles) = (&mut c.domain, &mut c.domain_muscles);
     fields(
         obj,
@@ -279,6 +288,8 @@ fn domain(v: &Value, c: &mut BatchConfig) -> Result<(), BatchConfigError> {
             "per_muscle",
             "unilateral",
             "affected",
+            "groups",
+            "impairment",
             "insole",
         ],
         |key, value, field| {
@@ -297,25 +308,94 @@ fn domain(v: &Value, c: &mut BatchConfig) -> Result<(), BatchConfigError> {
                 "per_muscle" => per_muscle = boolean(value, field)?,
                 "unilateral" => unilateral = Some(probability(value, field)?),
                 "affected" => affected = Some(probability(value, field)?),
+                "groups" => groups = Some(functional_groups(value, field)?),
+                "impairment" => impairment_given = Some(impairment(value, field)?),
                 "insole" => d.insole = Some(range(value, field, anatomy::footwear::INSOLE_RANGE)?),
                 _ => *muscles = names(value, field)?,
             }
             Ok(())
         },
     )?;
-    for (key, given) in [("unilateral", unilateral), ("affected", affected)] {
-        if given.is_some() && !per_muscle {
+    let given = [
+        ("unilateral", unilateral.is_some()),
+        ("affected", affected.is_some()),
+        ("groups", groups.is_some()),
+        ("impairment", impairment_given.is_some()),
+    ];
+    for (key, given) in given {
+        if given && !per_muscle {
             return Err(err(
                 &format!("domain.{key}"),
                 "needs \"per_muscle\": true (it draws per muscle, not per unit)",
             ));
         }
     }
-    c.per_muscle = per_muscle.then_some(PerMuscleDraw {
+    c.per_muscle = per_muscle.then(|| PerMuscleDraw {
         unilateral: unilateral.unwrap_or(0.0),
         affected: affected.unwrap_or(1.0),
+        groups: groups.unwrap_or_default(),
+        impairment: impairment_given.unwrap_or(Impairment::BOTH),
     });
     Ok(())
+}
+
+/// `[["soleus", "gastrocnemius medial head"], ...]`: each anatomical muscle in one group at most.
+fn functional_groups(v: &Value, field: &str) -> Result<Vec<Vec<String>>, BatchConfigError> {
+    let list = v.as_array().ok_or_else(|| {
+        err(
+            field,
+            format!("expected a list of lists of muscle names, got {v}"),
+        )
+    })?;
+    let mut groups: Vec<Vec<String>> = Vec::new();
+    for (i, g) in list.iter().enumerate() {
+        let group = names(g, &format!("{field}[{i}]"))?;
+        if let Some(m) = group
+            .iter()
+            .find(|m| groups.iter().flatten().any(|n| n == *m))
+        {
+            return Err(err(
+                &format!("{field}[{i}]"),
+                format!("'{m}' is already in an earlier group"),
+            ));
+        }
+        groups.push(group);
+    }
+    Ok(groups)
+}
+
+/// `{"weakness": p, "contracture": q, "both": r}`, probabilities summing to 1 (absent ones 0).
+fn impairment(v: &Value, field: &str) -> Result<Impairment, BatchConfigError> {
+    let obj = v
+        .as_object()
+        .ok_or_else(|| err(field, format!("expected an object, got {v}")))?;
+    let mut p = Impairment {
+        weakness: 0.0,
+        contracture: 0.0,
+        both: 0.0,
+    };
+    fields(
+        obj,
+        field,
+        &["weakness", "contracture", "both"],
+        |key, value, f| {
+            let x = probability(value, f)?;
+            match key {
+                "weakness" => p.weakness = x,
+                "contracture" => p.contracture = x,
+                _ => p.both = x,
+            }
+            Ok(())
+        },
+    )?;
+    let sum = p.weakness + p.contracture + p.both;
+    if (sum - 1.0).abs() > Impairment::SUM_TOLERANCE {
+        return Err(err(
+            field,
+            format!("the probabilities must sum to 1, got {sum}"),
+        ));
+    }
+    Ok(p)
 }
 
 fn probability(v: &Value, field: &str) -> Result<f64, BatchConfigError> {
@@ -612,8 +692,38 @@ mod tests {
             c.per_muscle,
             Some(PerMuscleDraw {
                 unilateral: 0.25,
-                affected: 0.5
+                affected: 0.5,
+                groups: vec![],
+                impairment: Impairment::BOTH,
             })
+        );
+        let grouped = BatchConfig::from_json(
+            r#"{"domain": {"per_muscle": true, "groups": [["soleus", "plantaris"]], "impairment": {"weakness": 0.5, "contracture": 0.5}}}"#,
+        )
+        .unwrap();
+        let draw = grouped.per_muscle.unwrap();
+        assert_eq!(
+            draw.groups,
+            vec![vec!["soleus".to_string(), "plantaris".to_string()]]
+        );
+        assert_eq!((draw.impairment.weakness, draw.impairment.both), (0.5, 0.0));
+        let e = BatchConfig::from_json(
+            r#"{"domain": {"per_muscle": true, "impairment": {"weakness": 0.5, "both": 0.6}}}"#,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("`domain.impairment`") && e.contains("1.1"),
+            "{e}"
+        );
+        let e = BatchConfig::from_json(
+            r#"{"domain": {"per_muscle": true, "groups": [["soleus"], ["soleus", "plantaris"]]}}"#,
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.contains("`domain.groups[1]`") && e.contains("soleus"),
+            "{e}"
         );
         assert_eq!(c.domain.insole, Some(Range { lo: 0.0, hi: 0.05 }));
         let c = BatchConfig::from_json(r#"{"impact": {"allowance": 1.2, "sigma": 0.1}}"#).unwrap();
