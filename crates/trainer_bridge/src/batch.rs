@@ -531,6 +531,17 @@ impl EnvBatch {
         &self.domain
     }
 
+    /// Conditions drawn from the domain as training draws them, seeded by
+    /// `seed` alone, in the conditions-file format (entries that differ from healthy).
+    pub fn sample_conditions(&self, seed: u64) -> serde_json::Value {
+        let c = self.domain.sample(
+            self.unit_names.len(),
+            &mut SplitMix64::new(seed),
+            &self.sampling,
+        );
+        c.to_json(&self.unit_names)
+    }
+
     /// Resets every environment: environment i's random stream is the i-th
     /// draw of `SplitMix64(seed)`; conditions from the domain, start phase uniform. `obs` is n × obs_dim.
     pub fn reset(&mut self, seed: u64, obs: &mut [f32]) -> Result<(), BatchError> {

@@ -138,6 +138,13 @@ impl PyVecEnv {
         })
     }
 
+    /// Conditions drawn from the environments' domain as training draws
+    /// them, seeded by ``seed`` alone: JSON text in the conditions-file
+    /// format of ``gaitnet simulate --conditions``.
+    fn sample_conditions(&mut self, seed: u64) -> String {
+        self.batch_mut().sample_conditions(seed).to_string()
+    }
+
     /// Number of environments.
     #[getter]
     fn num_envs(&self) -> usize {
