@@ -17,7 +17,12 @@
 //!   original computes it (the pseudo-code's comparison reads as a maximum,
 //!   which contradicts its variable name `d_min`) — and `β` the threshold
 //!   the network outputs, mapped as the original: `β = clip(0.25 + 0.05 u, 0.05, 1)`,
-//!   `k = 200`. The base network (no children) always has `α = 1`.
+//!   `k = 200`. Decision: the sigmoid is shifted and rescaled to vanish at
+//!   `d = 0` ([`Confidence::alpha`]), so that a network none of whose
+//!   conditions is present (a healthy body) adds exactly nothing and the
+//!   cascade moves as its base (§6.2); the paper's `sigmoid(−kβ)` there
+//!   (up to 4.5e-5) is enough to set a 10 s walk apart from the base's. The
+//!   base network (no children) always has `α = 1`.
 //! - **Actions** (Eq. 13, any number of levels): phase increments add,
 //!   `Δφ = Σ α_n Δφ_n`; joint displacements are summed in the tangent space,
 //!   `ΔM = Σ α_n ΔM_n`, and applied once to the reference pose, so siblings
@@ -131,6 +136,17 @@ pub struct Confidence {
     pub beta_min: f64,
     /// Upper clip of β.
     pub beta_max: f64,
+}
+
+impl Confidence {
+    /// The confidence at distance `d` from the nearest child under threshold
+    /// `beta`: `(σ(k (d − β)) − σ(−k β)) / (1 − σ(−k β))`, 0 at `d = 0`,
+    /// rising to 1 past `β`; it differs from the paper's `σ(k (d − β))` by
+    /// less than `σ(−k β)`.
+    pub fn alpha(&self, d: f64, beta: f64) -> f64 {
+        let floor = sigmoid(-self.slope * beta);
+        ((sigmoid(self.slope * (d - beta)) - floor) / (1.0 - floor)).max(0.0)
+    }
 }
 
 impl Default for Confidence {
@@ -300,7 +316,7 @@ impl Csn {
                     .iter()
                     .map(|&ch| distance(i, ch))
                     .fold(f64::INFINITY, f64::min);
-                alpha[i] = sigmoid(c.slope * (d - beta));
+                alpha[i] = c.alpha(d, beta);
             }
             for (j, o) in joint.iter_mut().zip(&out[..self.n_joint]) {
                 *j += alpha[i] * o;
@@ -432,10 +448,13 @@ mod tests {
             node("hip", vec![0], vec![5.0, 5.0, 5.0, 0.0]),
         ];
         let mut csn = Csn::new(nodes, 2, Confidence::default()).unwrap();
-        // d = 0 below β = 0.25: α = sigmoid(−50) ≈ 2e-22.
+        // d = 0 (none of the network's conditions present): α = 0, the base's action exactly.
         let d = csn.decide(&states(2), |_, _| 0.0).unwrap();
-        assert!(d.alpha[1] < 1e-20);
-        assert!((d.joint[0] - 0.1).abs() < 1e-19 && (d.phase - 0.3).abs() < 1e-19);
+        assert_eq!(d.alpha[1], 0.0);
+        assert_eq!((d.joint[0], d.joint[1], d.phase), (0.1, -0.2, 0.3));
+        // Just above 0 it is still far below the threshold.
+        let d = csn.decide(&states(2), |_, _| 0.1).unwrap();
+        assert!(d.alpha[1] > 0.0 && d.alpha[1] < 1e-12);
         // Far from its child the network is fully confident.
         let d = csn.decide(&states(2), |_, _| 1.0).unwrap();
         assert!((d.alpha[1] - 1.0).abs() < 1e-12);
