@@ -279,6 +279,10 @@ pub struct Domain {
     pub muscles: Vec<usize>,
     /// Weakness range of the varying units.
     pub weakness: Range,
+    /// Under uniform sampling a unit's weakness is `lo + (hi − lo) u^p`
+    /// for `u` uniform in [0, 1] and this exponent `p`: 1 is uniform, 2 puts
+    /// 40 % of the draws in the weakest sixth of the range (where the base fails).
+    pub weakness_exponent: f64,
     /// Contracture range of the varying units.
     pub contracture: Range,
     /// How the varying units' conditions are drawn.
@@ -372,6 +376,7 @@ impl Domain {
             cadence: CADENCE_RANGE,
             muscles: vec![],
             weakness: WEAKNESS_RANGE,
+            weakness_exponent: 1.0,
             contracture: CONTRACTURE_RANGE,
             muscle_draw: MuscleDraw::PerUnit,
             insole: None,
@@ -412,6 +417,15 @@ fn draw(r: &Range, rng: &mut SplitMix64, sampling: &Sampling) -> f64 {
 }
 
 impl Domain {
+    /// One weakness draw (see [`Domain::weakness_exponent`]).
+    fn draw_weakness(&self, rng: &mut SplitMix64, sampling: &Sampling) -> f64 {
+        let (r, p) = (&self.weakness, self.weakness_exponent);
+        match sampling {
+            Sampling::Uniform if p != 1.0 => r.lo + (r.hi - r.lo) * rng.uniform(0.0, 1.0).powf(p),
+            _ => draw(r, rng, sampling),
+        }
+    }
+
     /// Samples conditions for `n_units` muscles (seeded, deterministic).
     pub fn sample(&self, n_units: usize, rng: &mut SplitMix64, sampling: &Sampling) -> Conditions {
         if let Sampling::Fixed(c) = sampling {
@@ -428,7 +442,7 @@ impl Domain {
         match &self.muscle_draw {
             MuscleDraw::PerUnit => {
                 for &m in &self.muscles {
-                    c.weakness[m] = draw(&self.weakness, rng, sampling);
+                    c.weakness[m] = self.draw_weakness(rng, sampling);
                     c.contracture[m] = draw(&self.contracture, rng, sampling);
                 }
             }
@@ -444,7 +458,7 @@ impl Domain {
                         continue;
                     }
                     let (w, x) = impairment.apply(
-                        draw(&self.weakness, rng, sampling),
+                        self.draw_weakness(rng, sampling),
                         draw(&self.contracture, rng, sampling),
                         rng,
                     );
@@ -632,6 +646,29 @@ mod tests {
         assert!((450..550).contains(&counts[0]), "{counts:?}");
         assert!((257..343).contains(&counts[1]), "{counts:?}");
         assert!((162..238).contains(&counts[2]), "{counts:?}");
+    }
+
+    #[test]
+    fn a_weakness_exponent_draws_more_severe_weakness() {
+        let d = |p| Domain {
+            muscles: vec![0],
+            weakness_exponent: p,
+            ..Domain::gait_only()
+        };
+        let (lo, hi) = (WEAKNESS_RANGE.lo, WEAKNESS_RANGE.hi);
+        let sixth = lo + (hi - lo) / 6.0;
+        let share = |p| {
+            (0..2000)
+                .filter(|&seed| {
+                    let c = d(p).sample(1, &mut SplitMix64::new(seed), &Sampling::Uniform);
+                    assert!((lo..=hi).contains(&c.weakness[0]));
+                    c.weakness[0] < sixth
+                })
+                .count()
+        };
+        // 1/6 and sqrt(1/6) = 0.41 of 2000 draws, with three-sigma bands.
+        assert!((286..381).contains(&share(1.0)), "{}", share(1.0));
+        assert!((756..877).contains(&share(2.0)), "{}", share(2.0));
     }
 
     #[test]

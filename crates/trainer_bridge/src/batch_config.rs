@@ -14,6 +14,7 @@
 //!                                                    // body weights (absent: off)
 //!   "domain": { "body": false, "stride": [0.75, 1.25], "cadence": [0.75, 1.25],
 //!               "muscles": ["L_Soleus", "R_Soleus"], "weakness": [0.2, 1.0], "contracture": [0.7, 1.0],
+//!               "weakness_exponent": 1.0,     // weakness lo + (hi - lo) u^p under uniform sampling
 //!               "per_muscle": false,          // one draw per anatomical muscle instead of per unit
 //!               "unilateral": 0.5,            // with per_muscle: probability that only one side takes it
 //!               "affected": 0.25,             // with per_muscle: probability that a muscle takes a draw at all
@@ -284,6 +285,7 @@ fn domain(v: &Value, c: &mut BatchConfig) -> Result<(), BatchConfigError> {
             "cadence",
             "muscles",
             "weakness",
+            "weakness_exponent",
             "contracture",
             "per_muscle",
             "unilateral",
@@ -301,6 +303,13 @@ fn domain(v: &Value, c: &mut BatchConfig) -> Result<(), BatchConfigError> {
                 }
                 "weakness" => {
                     d.weakness = range(value, field, csn_runtime::conditions::WEAKNESS_RANGE)?
+                }
+                "weakness_exponent" => {
+                    let p = number(value, field)?;
+                    if !(p > 0.0 && p.is_finite()) {
+                        return Err(err(field, format!("a positive exponent, got {p}")));
+                    }
+                    d.weakness_exponent = p;
                 }
                 "contracture" => {
                     d.contracture = range(value, field, csn_runtime::conditions::CONTRACTURE_RANGE)?
