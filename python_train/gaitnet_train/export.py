@@ -97,14 +97,12 @@ def write_manifest(path, networks):
     Path(path).write_text(json.dumps(doc, indent=2) + "\n")
 
 
-def merge_manifests(sources, path):
-    """Writes at ``path`` one manifest holding every network of the manifests
-    ``sources`` (each once, in their order: a network several of them share,
-    e.g. the base, must be the same files), its network files copied beside
-    it; returns ``path``. Siblings trained apart over the same base become
-    one cascade this way."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
+def gather_networks(sources, folder):
+    """The networks of the manifests ``sources`` (each once, in their order: a
+    network several of them share, e.g. the base, must be the same files),
+    their files copied into ``folder``: manifest entries relative to it."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
     networks, origin = [], {}
     for src in map(Path, sources):
         for net in read_manifest(src):
@@ -116,9 +114,17 @@ def merge_manifests(sources, path):
                 continue
             origin[net["name"]] = files
             for f in files.values():
-                shutil.copyfile(f, path.parent / f.name)
+                shutil.copyfile(f, folder / f.name)
             networks.append(dict(net, **{k: f.name for k, f in files.items()}))
-    write_manifest(path, networks)
+    return networks
+
+
+def merge_manifests(sources, path):
+    """Writes at ``path`` one manifest holding every network of the manifests
+    ``sources`` (``gather_networks``), its files beside it; returns ``path``.
+    Siblings trained apart over the same base become one cascade this way."""
+    path = Path(path)
+    write_manifest(path, gather_networks(sources, path.parent))
     return path
 
 

@@ -56,7 +56,6 @@ import copy
 import json
 import math
 import resource
-import shutil
 import sys
 import time
 from pathlib import Path
@@ -289,15 +288,8 @@ class Trainer:
         onnx_dir = self.out / "onnx"
         onnx_dir.mkdir(parents=True, exist_ok=True)
         net = self.cfg["network"]
-        networks = []
         cascade = self.cfg["env"].get("cascade")
-        if cascade:
-            src = Path(cascade["manifest"])
-            for frozen in export.read_manifest(src):
-                for key in ("policy", "muscle"):
-                    if key in frozen:
-                        shutil.copyfile(src.parent / frozen[key], onnx_dir / frozen[key])
-                networks.append(frozen)
+        networks = export.gather_networks([cascade["manifest"]], onnx_dir) if cascade else []
         export.export_policy(policy, onnx_dir / f"{net['name']}.onnx", quantize)
         entry = {"name": net["name"], "policy": f"{net['name']}.onnx", "children": list(net.get("children", [])), "muscles": list(self.cfg["env"].get("domain", {}).get("muscles", []))}
         if self.muscle is not None and state["muscle"]:

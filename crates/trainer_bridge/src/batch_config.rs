@@ -664,6 +664,11 @@ impl BatchConfig {
 mod tests {
     use super::*;
 
+    /// The error message of an invalid config.
+    fn config_error(json: &str) -> String {
+        BatchConfig::from_json(json).unwrap_err().to_string()
+    }
+
     #[test]
     fn defaults_and_fields() {
         let c = BatchConfig::from_json("{}").unwrap();
@@ -689,9 +694,7 @@ mod tests {
 
     #[test]
     fn errors_name_field_and_value() {
-        let e = BatchConfig::from_json(r#"{"actuaton": "torques"}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"actuaton": "torques"}"#);
         assert!(e.contains("`actuaton`") && e.contains("unknown key"), "{e}");
         let c = BatchConfig::from_json(
             r#"{"domain": {"muscles": ["L_Soleus"], "per_muscle": true, "unilateral": 0.25, "affected": 0.5, "insole": [0.0, 0.05]}}"#,
@@ -716,20 +719,16 @@ mod tests {
             vec![vec!["soleus".to_string(), "plantaris".to_string()]]
         );
         assert_eq!((draw.impairment.weakness, draw.impairment.both), (0.5, 0.0));
-        let e = BatchConfig::from_json(
+        let e = config_error(
             r#"{"domain": {"per_muscle": true, "impairment": {"weakness": 0.5, "both": 0.6}}}"#,
-        )
-        .unwrap_err()
-        .to_string();
+        );
         assert!(
             e.contains("`domain.impairment`") && e.contains("1.1"),
             "{e}"
         );
-        let e = BatchConfig::from_json(
+        let e = config_error(
             r#"{"domain": {"per_muscle": true, "groups": [["soleus"], ["soleus", "plantaris"]]}}"#,
-        )
-        .unwrap_err()
-        .to_string();
+        );
         assert!(
             e.contains("`domain.groups[1]`") && e.contains("soleus"),
             "{e}"
@@ -740,32 +739,20 @@ mod tests {
             (c.env.reward.impact_allowance, c.env.reward.sigma_impact),
             (1.2, 0.1)
         );
-        let e = BatchConfig::from_json(r#"{"impact": {"sigma": 0.1}}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"impact": {"sigma": 0.1}}"#);
         assert!(e.contains("`impact.allowance`"), "{e}");
-        let e = BatchConfig::from_json(r#"{"impact": {"allowance": -1}}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"impact": {"allowance": -1}}"#);
         assert!(e.contains("`impact.allowance`") && e.contains("-1"), "{e}");
-        let e = BatchConfig::from_json(r#"{"domain": {"unilateral": 0.5}}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"domain": {"unilateral": 0.5}}"#);
         assert!(
             e.contains("`domain.unilateral`") && e.contains("per_muscle"),
             "{e}"
         );
-        let e = BatchConfig::from_json(r#"{"domain": {"affected": 0.5}}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"domain": {"affected": 0.5}}"#);
         assert!(e.contains("`domain.affected`"), "{e}");
-        let e = BatchConfig::from_json(r#"{"domain": {"per_muscle": true, "unilateral": 2}}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"domain": {"per_muscle": true, "unilateral": 2}}"#);
         assert!(e.contains("[0, 1], got 2"), "{e}");
-        let e = BatchConfig::from_json(r#"{"domain": {"stride": [0.5, 1.0]}}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"domain": {"stride": [0.5, 1.0]}}"#);
         assert!(
             e.contains("`domain.stride`") && e.contains("[0.5, 1]"),
             "{e}"
@@ -781,16 +768,12 @@ mod tests {
             (0.002, 0.7, 0.9)
         );
         assert_eq!(c.env.torque_capacity, TorqueCapacity::EverySimulationStep);
-        let e = BatchConfig::from_json(r#"{"fall_height_ratio": 1.2}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"fall_height_ratio": 1.2}"#);
         assert!(
             e.contains("`fall_height_ratio`") && e.contains("1.2"),
             "{e}"
         );
-        let e = BatchConfig::from_json(r#"{"torque_capacity": "sometimes"}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"torque_capacity": "sometimes"}"#);
         assert!(
             e.contains("`torque_capacity`") && e.contains("sometimes"),
             "{e}"
@@ -808,32 +791,20 @@ mod tests {
             (c.muscle_network, c.env.coordinator),
             (Some(PathBuf::from("m.onnx")), Coordinator::Network)
         );
-        let e = BatchConfig::from_json(r#"{"reference": {"symmetrise": true}}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"reference": {"symmetrise": true}}"#);
         assert!(
             e.contains("`reference.bvh`") && e.contains("missing"),
             "{e}"
         );
-        let e = BatchConfig::from_json(r#"{"reference": {"bvh": "w.bvh", "max_slide": 0}}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"reference": {"bvh": "w.bvh", "max_slide": 0}}"#);
         assert!(e.contains("`reference.max_slide`"), "{e}");
-        let e = BatchConfig::from_json(r#"{"horizon": -1}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"horizon": -1}"#);
         assert!(e.contains("`horizon`") && e.contains("-1"), "{e}");
-        let e = BatchConfig::from_json(r#"{"control_hz": 7}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"control_hz": 7}"#);
         assert!(e.contains("whole number"), "{e}");
-        let e = BatchConfig::from_json(r#"{"cascade": {"manifest": "csn.json"}}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"cascade": {"manifest": "csn.json"}}"#);
         assert!(e.contains("`cascade.children`"), "{e}");
-        let e = BatchConfig::from_json(r#"{"sampling": "corners"}"#)
-            .unwrap_err()
-            .to_string();
+        let e = config_error(r#"{"sampling": "corners"}"#);
         assert!(e.contains("`sampling`") && e.contains("\"corners\""), "{e}");
     }
 }
