@@ -14,7 +14,7 @@
 //!                                                    // body weights (absent: off)
 //!   "domain": { "body": false, "stride": [0.75, 1.25], "cadence": [0.75, 1.25],
 //!               "muscles": ["L_Soleus", "R_Soleus"], "weakness": [0.2, 1.0], "contracture": [0.7, 1.0],
-//!               "weakness_exponent": 1.0,     // weakness lo + (hi - lo) u^p under uniform sampling
+//!               "weakness_exponent": 1.0,     // weakness lo + (hi - lo) u^p; uniform sampling only
 //!               "per_muscle": false,          // one draw per anatomical muscle instead of per unit
 //!               "unilateral": 0.5,            // with per_muscle: probability that only one side takes it
 //!               "affected": 0.25,             // with per_muscle: probability that a muscle takes a draw at all
@@ -656,6 +656,19 @@ impl BatchConfig {
             Ok(())
         })?;
         c.env.substeps()?;
+        if c.domain.weakness_exponent != 1.0
+            && !matches!(c.sampling, SamplingConfig::Ready(Sampling::Uniform))
+        {
+            return Err(err(
+                "domain.weakness_exponent",
+                format!(
+                    "applies under uniform sampling only, got {} with `sampling` {}",
+                    c.domain.weakness_exponent,
+                    obj.get("sampling")
+                        .map_or("unset".to_string(), Value::to_string)
+                ),
+            ));
+        }
         Ok(c)
     }
 }
@@ -806,5 +819,12 @@ mod tests {
         assert!(e.contains("`cascade.children`"), "{e}");
         let e = config_error(r#"{"sampling": "corners"}"#);
         assert!(e.contains("`sampling`") && e.contains("\"corners\""), "{e}");
+        let e = config_error(
+            r#"{"domain": {"weakness_exponent": 2}, "sampling": {"corners_plus_noise": 0.02}}"#,
+        );
+        assert!(
+            e.contains("`domain.weakness_exponent`") && e.contains("corners_plus_noise"),
+            "{e}"
+        );
     }
 }
