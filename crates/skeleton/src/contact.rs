@@ -6,8 +6,14 @@
 //! articulated-body solve as an added point inertia of the body. The
 //! dynamics solve thus accounts for the springs exactly to first order, so
 //! stiff contact stays stable on light segments (toes of 0.1 kg) at 480 Hz.
-//! The normal force is not clamped after the solve; a point is active for a
-//! step when its explicit trial force is compressive.
+//! A point takes part in a step when its explicit trial force is
+//! compressive; after the solve, a point whose normal force at the end of the
+//! step would pull the body toward the ground is released and the dynamics
+//! are solved again ([`release_pulling_points`]), so every contact force of a
+//! step pushes. Without that, a light foot segment lifted quickly is held by
+//! its springs while its trial force, which sets the friction cone, is large:
+//! the sliding corners' friction then drives the segment's yaw at the step
+//! rate until the state explodes.
 //!
 //! Normal law (linear Kelvin–Voigt spring–damper, one-sided):
 //! `f_n = max(0, k δ − d v_n)`, with `δ` the penetration depth below the
@@ -271,6 +277,40 @@ fn point_inertia(c: DMat3, r: DVec3) -> SpatialMatrix {
         b: rx * c,
         c,
     }
+}
+
+/// Between the dynamics solve and stage 2: releases the touching points whose
+/// normal force at the end of the step, from the bodies' accelerations `acc`
+/// (as in [`finish_contact`]), would pull toward the ground. Their forces
+/// leave `fext` and their stiffness leaves `added` (both per body, link
+/// frames); their stick anchors are dropped. Returns how many were released:
+/// the caller solves the dynamics again when any were.
+pub(crate) fn release_pulling_points(
+    cs: &mut ContactState,
+    poses: &[crate::Transform],
+    acc: &[crate::spatial::Motion],
+    fext: &mut [Force],
+    added: &mut [SpatialMatrix],
+    ground: &Ground,
+) -> usize {
+    let before = cs.active.len();
+    let (points, anchors) = (&cs.points, &mut cs.anchors);
+    cs.active.retain(|ap| {
+        let pt = points[ap.point];
+        let x = &poses[pt.body];
+        let a = &acc[pt.body];
+        let a_point = x.rot * (a.v + a.w.cross(pt.local));
+        let f = ap.f_known - ap.c_world * a_point;
+        if ground.normal.dot(f) >= 0.0 {
+            return true;
+        }
+        let rt = x.rot.transpose();
+        fext[pt.body] -= Force::at_point(pt.local, rt * ap.f_known);
+        added[pt.body] -= point_inertia(rt * ap.c_world * x.rot, pt.local);
+        anchors[ap.point] = None;
+        false
+    });
+    before - cs.active.len()
 }
 
 /// Stage 2, after the dynamics solve: the actual contact forces from the

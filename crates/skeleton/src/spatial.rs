@@ -453,6 +453,15 @@ impl AddAssign for SpatialMatrix {
     }
 }
 
+impl SubAssign for SpatialMatrix {
+    #[inline]
+    fn sub_assign(&mut self, o: SpatialMatrix) {
+        self.a -= o.a;
+        self.b -= o.b;
+        self.c -= o.c;
+    }
+}
+
 /// Rotation matrix of the rotation vector `theta` (axis × angle, rad): the
 /// exponential map of so(3), by Rodrigues' formula.
 pub fn exp_so3(theta: DVec3) -> DMat3 {

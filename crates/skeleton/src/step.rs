@@ -4,13 +4,16 @@
 //! 2. external forces: the caller's, plus implicit penalty ground contact ([`crate::contact`]);
 //! 3. passive joint forces: damping and limit penalties, implicit ([`crate::passive`]);
 //! 4. forward dynamics by ABA with the implicit armature and the contact
-//!    stiffness as added inertia ([`crate::aba`]); then the actual contact forces;
+//!    stiffness as added inertia ([`crate::aba`]), solved again without the
+//!    contact points that would pull; then the actual contact forces;
 //! 5. `v ← v + h q̈`, then `q ← q ⊕ h v` on the manifold ([`crate::configuration`]);
 //! 6. the new state is checked: a non-finite or exploding coordinate is an error.
 
 use crate::aba::aba_from_kinematics;
 use crate::configuration::integrate_in_place;
-use crate::contact::{ContactParams, Ground, finish_contact, prepare_contact};
+use crate::contact::{
+    ContactParams, Ground, finish_contact, prepare_contact, release_pulling_points,
+};
 use crate::data::Data;
 use crate::kinematics::forward_kinematics;
 use crate::model::Model;
@@ -243,21 +246,38 @@ pub fn finish_step(
         rhs[k] = tau[k] + data.tau_passive[k];
     }
     // 4. Forward dynamics, then the actual contact forces.
-    let fext_all = std::mem::take(&mut data.fext);
+    let mut fext_all = std::mem::take(&mut data.fext);
     let armature = std::mem::take(&mut data.armature);
-    let added = cfg
+    let mut added = cfg
         .ground
         .is_some()
         .then(|| std::mem::take(&mut data.contact.added_inertia));
-    aba_from_kinematics(
-        model,
-        data,
-        v,
-        &rhs,
-        Some(&fext_all),
-        Some(&armature),
-        added.as_deref(),
-    );
+    loop {
+        aba_from_kinematics(
+            model,
+            data,
+            v,
+            &rhs,
+            Some(&fext_all),
+            Some(&armature),
+            added.as_deref(),
+        );
+        // Each pass releases at least one point or ends the loop.
+        let released = match (&cfg.ground, added.as_deref_mut()) {
+            (Some(ground), Some(added)) => release_pulling_points(
+                &mut data.contact,
+                &data.pose,
+                &data.c,
+                &mut fext_all,
+                added,
+                ground,
+            ),
+            _ => 0,
+        };
+        if released == 0 {
+            break;
+        }
+    }
     data.fext = fext_all;
     data.armature = armature;
     data.scratch_nv = rhs;

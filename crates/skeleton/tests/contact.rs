@@ -233,3 +233,33 @@ fn box_slides_on_slope_with_mu_02() {
         "a = {a}, expected {model_a}"
     );
 }
+
+/// A resting box yanked upward at `lift` body weights: every step's ground
+/// force on it pushes (never pulls), and it leaves the ground.
+#[test]
+fn ground_never_pulls_a_box_lifted_off_it() {
+    let model = box_model();
+    let mut data = Data::new(&model);
+    let cfg = StepConfig::default();
+    let mut q = vec![0.0, 0.05 - 0.001, 0.0, 0.0, 0.0, 0.0, 1.0];
+    let mut v = vec![0.0; 6];
+    let tau = vec![0.0; 6];
+    for _ in 0..(0.5 / cfg.h).round() as usize {
+        step(&model, &mut data, &mut q, &mut v, &tau, None, &cfg).unwrap();
+    }
+    let weight = model.total_mass() * 9.81;
+    assert!(
+        (data.contact.total_force().y / weight - 1.0).abs() < 0.01,
+        "the box rests on the ground"
+    );
+    let lift = 20.0;
+    let fext = [Force::at_point(DVec3::ZERO, DVec3::new(0.0, lift * weight, 0.0))];
+    let mut least = f64::INFINITY;
+    for _ in 0..(0.05 / cfg.h).round() as usize {
+        step(&model, &mut data, &mut q, &mut v, &tau, Some(&fext), &cfg).unwrap();
+        least = least.min(data.contact.total_force().y);
+    }
+    eprintln!("lifted at {lift} body weights: least ground force {least:.3} N");
+    assert!(least >= 0.0, "the ground pulled with {least} N");
+    assert!(q[1] > 0.06, "the box is still on the ground: y = {}", q[1]);
+}
