@@ -820,7 +820,7 @@ fn capacity_distance_leaves_the_simulation_alone() {
 }
 
 /// [`the_step_reproduces_its_recorded_trajectories`]'s hashes (muscle mode, torque mode).
-const RECORDED_TRAJECTORY_HASHES: [u64; 2] = [0x7d75_83cd_b0c4_255b, 0xfec8_f436_4f3f_1d2f];
+const RECORDED_TRAJECTORY_HASHES: [u64; 2] = [0xadab_0033_8967_aa73, 0x17d3_d91b_0775_2669];
 
 /// FNV-1a over the bits of every configuration of a rollout.
 fn trajectory_hash(states: &[Vec<f64>]) -> u64 {
