@@ -253,7 +253,10 @@ fn ground_never_pulls_a_box_lifted_off_it() {
         "the box rests on the ground"
     );
     let lift = 20.0;
-    let fext = [Force::at_point(DVec3::ZERO, DVec3::new(0.0, lift * weight, 0.0))];
+    let fext = [Force::at_point(
+        DVec3::ZERO,
+        DVec3::new(0.0, lift * weight, 0.0),
+    )];
     let mut least = f64::INFINITY;
     for _ in 0..(0.05 / cfg.h).round() as usize {
         step(&model, &mut data, &mut q, &mut v, &tau, Some(&fext), &cfg).unwrap();
