@@ -297,13 +297,11 @@ pub(crate) fn release_pulling_points(
     let (points, anchors) = (&cs.points, &mut cs.anchors);
     cs.active.retain(|ap| {
         let pt = points[ap.point];
-        let x = &poses[pt.body];
-        let a = &acc[pt.body];
-        let a_point = x.rot * (a.v + a.w.cross(pt.local));
-        let f = ap.f_known - ap.c_world * a_point;
+        let f = ap.f_known + acceleration_force(ap, &pt, poses, acc);
         if ground.normal.dot(f) >= 0.0 {
             return true;
         }
+        let x = &poses[pt.body];
         let rt = x.rot.transpose();
         fext[pt.body] -= Force::at_point(pt.local, rt * ap.f_known);
         added[pt.body] -= point_inertia(rt * ap.c_world * x.rot, pt.local);
@@ -311,6 +309,20 @@ pub(crate) fn release_pulling_points(
         false
     });
     before - cs.active.len()
+}
+
+/// The part of touching point `ap`'s end-of-step force that the solved
+/// accelerations `acc` set, `−C a_point` (world frame, N).
+fn acceleration_force(
+    ap: &ActivePoint,
+    pt: &ContactPoint,
+    poses: &[crate::Transform],
+    acc: &[crate::spatial::Motion],
+) -> DVec3 {
+    let x = &poses[pt.body];
+    let a = &acc[pt.body];
+    let a_point = x.rot * (a.v + a.w.cross(pt.local));
+    -(ap.c_world * a_point)
 }
 
 /// Stage 2, after the dynamics solve: the actual contact forces from the
@@ -329,9 +341,7 @@ pub(crate) fn finish_contact(data: &mut Data, acc: &[crate::spatial::Motion], gr
     for ap in &cs.active {
         let pt = cs.points[ap.point];
         let x = &data.pose[pt.body];
-        let a = &acc[pt.body];
-        let a_point = x.rot * (a.v + a.w.cross(pt.local));
-        let correction = -(ap.c_world * a_point);
+        let correction = acceleration_force(ap, &pt, &data.pose, acc);
         data.fext[pt.body] += Force::at_point(pt.local, x.rot.transpose() * correction);
         let f = ap.f_known + correction;
         let p = x.point_to_parent(pt.local);
