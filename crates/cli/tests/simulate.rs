@@ -504,3 +504,59 @@ fn shipped_policies_come_from_the_data_directory() {
     assert!(stdout.contains(&expected), "{stdout}");
     let _ = std::fs::remove_dir_all(&root);
 }
+
+/// A body whose light shoulder girdle is held by strongly active muscles:
+/// draw 22 of the lower-body child's domain (right vasti contracted to 0.70,
+/// iliopsoas weakened, the body scaled). Under the base policy with the
+/// muscles' force–velocity damping applied explicitly, the left shoulder
+/// girdle oscillated at the step rate and the run exploded at 0.03 s
+/// (docs/reliability.md); taken implicitly, it stays up for half a second.
+#[test]
+fn strongly_held_shoulder_girdle_does_not_explode() {
+    let out = std::env::temp_dir().join(format!("gaitnet-shoulder-{}", std::process::id()));
+    std::fs::create_dir_all(&out).unwrap();
+    let conditions = out.join("conditions.json");
+    std::fs::write(
+        &conditions,
+        r#"{"body": {"forearm_l": 1.0665207764923355, "forearm_r": 1.0574670147147665,
+  "head": 1.0844385321599936, "shank_l": 1.0417918007543214, "shank_r": 1.0993618850484388,
+  "thigh_l": 0.9566737490849119, "thigh_r": 1.0215614369771615, "torso": 1.1307808634275232,
+  "upper_arm_l": 0.9153097762226098, "upper_arm_r": 1.0344887971831938},
+ "contracture": {"L_psoas_1": 0.9974298372129708, "L_psoas_2": 0.9974298372129708,
+  "R_psoas_1": 0.9974298372129708, "R_psoas_2": 0.9974298372129708,
+  "R_vastus_intermedius_1": 0.6973518243670379, "R_vastus_intermedius_2": 0.6973518243670379,
+  "R_vastus_lateralis_1": 0.6973518243670379, "R_vastus_lateralis_2": 0.6973518243670379,
+  "R_vastus_lateralis_3": 0.6973518243670379, "R_vastus_medialis_1": 0.6973518243670379,
+  "R_vastus_medialis_2": 0.6973518243670379},
+ "gait": {"cadence": 1.0900366973970692, "stride": 0.9454531478584626},
+ "weakness": {"L_iliacus_1": 0.07770869071682844, "L_iliacus_2": 0.07770869071682844,
+  "L_psoas_1": 0.7860004317161583, "L_psoas_2": 0.7860004317161583,
+  "R_iliacus_1": 0.07770869071682844, "R_iliacus_2": 0.07770869071682844,
+  "R_psoas_1": 0.7860004317161583, "R_psoas_2": 0.7860004317161583}}"#,
+    )
+    .unwrap();
+    let base = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/policies/gaitnet/base.json");
+    let run = out.join("run");
+    let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
+        .args([
+            "simulate",
+            "--seconds",
+            "0.5",
+            "--phase",
+            "0.1",
+            "--conditions",
+        ])
+        .arg(&conditions)
+        .arg("--policy")
+        .arg(&base)
+        .arg("--out")
+        .arg(&run)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(run.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["ended_by"], "horizon", "{summary}");
+    let _ = std::fs::remove_dir_all(&out);
+}

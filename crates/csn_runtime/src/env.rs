@@ -784,7 +784,7 @@ impl Env {
             &mut self.q,
             &mut self.v,
             &self.actuator.tau,
-            self.actuator.body_forces(&self.config),
+            self.actuator.load(&self.config),
             cfg,
         )?;
         Ok(converged)

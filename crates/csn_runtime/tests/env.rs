@@ -820,7 +820,7 @@ fn capacity_distance_leaves_the_simulation_alone() {
 }
 
 /// [`the_step_reproduces_its_recorded_trajectories`]'s hashes (muscle mode, torque mode).
-const RECORDED_TRAJECTORY_HASHES: [u64; 2] = [0xadab_0033_8967_aa73, 0x17d3_d91b_0775_2669];
+const RECORDED_TRAJECTORY_HASHES: [u64; 2] = [0x7752_0589_2373_cd1a, 0x17d3_d91b_0775_2669];
 
 /// FNV-1a over the bits of every configuration of a rollout.
 fn trajectory_hash(states: &[Vec<f64>]) -> u64 {

@@ -21,7 +21,7 @@
 
 use crate::data::{MuscleData, Stage};
 use crate::error::MuscleError;
-use crate::model::MuscleModel;
+use crate::model::{MuscleModel, MuscleUnit};
 use skeleton::{Force, JointKind};
 
 /// Computes J^c, F^p and s_joint from the geometry and forces of the last
@@ -35,32 +35,10 @@ pub fn coordination_data<'a>(
             "coordination_data needs the muscle state: call update first".into(),
         ));
     }
-    let bodies = &model.skeleton.bodies;
     data.passive.iter_mut().for_each(|x| *x = 0.0);
     for (mi, unit) in model.units.iter().enumerate() {
-        let wrenches = &data.unit_wrench[unit.touched.clone()];
+        unit_moment_arms(model, data, unit);
         let fiber = &data.fiber[mi];
-        for j in &model.joints[unit.joints.clone()] {
-            let mut w = Force::ZERO;
-            let mut mask = j.mask;
-            while mask != 0 {
-                let t = mask.trailing_zeros() as usize;
-                w += wrenches[t];
-                mask &= mask - 1;
-            }
-            let x = &data.pose[j.body];
-            let n = w.n - x.pos.cross(w.f);
-            let s = j.slot;
-            match bodies[j.body].joint {
-                JointKind::Revolute { axis } => data.moment_arm[s] = (x.rot * axis).dot(n),
-                JointKind::Ball => {
-                    let local = x.rot.transpose() * n;
-                    data.moment_arm[s..s + 3].copy_from_slice(&local.to_array());
-                }
-                // Spanned joints always have DoFs and the free joint is the root, never spanned.
-                JointKind::Free | JointKind::Fixed => {}
-            }
-        }
         for s in unit.slots.clone() {
             let r = data.moment_arm[s];
             data.jc[s] = r * fiber.active_force;
@@ -82,6 +60,35 @@ pub fn coordination_data<'a>(
     }
     data.stage = Stage::Coordinated;
     Ok(Coordination { model, data })
+}
+
+/// Writes the moment arms `j_m = −∂L/∂q` of `unit` (m, or m/rad) on the
+/// joints it spans into its slots of `data.moment_arm`, from the
+/// per-unit-tension wrenches of the last update (see the module docs).
+pub(crate) fn unit_moment_arms(model: &MuscleModel, data: &mut MuscleData, unit: &MuscleUnit) {
+    let bodies = &model.skeleton.bodies;
+    let wrenches = &data.unit_wrench[unit.touched.clone()];
+    for j in &model.joints[unit.joints.clone()] {
+        let mut w = Force::ZERO;
+        let mut mask = j.mask;
+        while mask != 0 {
+            let t = mask.trailing_zeros() as usize;
+            w += wrenches[t];
+            mask &= mask - 1;
+        }
+        let x = &data.pose[j.body];
+        let n = w.n - x.pos.cross(w.f);
+        let s = j.slot;
+        match bodies[j.body].joint {
+            JointKind::Revolute { axis } => data.moment_arm[s] = (x.rot * axis).dot(n),
+            JointKind::Ball => {
+                let local = x.rot.transpose() * n;
+                data.moment_arm[s..s + 3].copy_from_slice(&local.to_array());
+            }
+            // Spanned joints always have DoFs and the free joint is the root, never spanned.
+            JointKind::Free | JointKind::Fixed => {}
+        }
+    }
 }
 
 /// A read-only view of the coordination data of the current state.

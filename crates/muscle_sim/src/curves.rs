@@ -275,11 +275,18 @@ impl DeGrooteCurves {
     /// Force–velocity multiplier at normalised fibre velocity `ṽ` (lengthening positive).
     #[inline]
     pub fn force_velocity(&self, v: f64) -> f64 {
+        self.force_velocity_with_slope(v).0
+    }
+
+    /// [`DeGrooteCurves::force_velocity`] and its derivative `df_V/dṽ`.
+    #[inline]
+    pub fn force_velocity_with_slope(&self, v: f64) -> (f64, f64) {
         let [d1, d2, d3, d4] = DE_GROOTE_FV;
         // asinh(s) = sign(s) ln(|s| + √(s² + 1)), without cancellation.
         let s = d2 * v + d3;
-        let asinh = (s.abs() + (s * s + 1.0).sqrt()).ln().copysign(s);
-        d1 * asinh + d4
+        let root = (s * s + 1.0).sqrt();
+        let asinh = (s.abs() + root).ln().copysign(s);
+        (d1 * asinh + d4, d1 * d2 / root)
     }
 
     /// Checks that the constants are positive and finite and the cap starts beyond 1.

@@ -7,8 +7,8 @@ use crate::error::MuscleError;
 use crate::law::{FiberState, LawWorkspace, MtuParams};
 use crate::model::{Condition, MuscleModel};
 use crate::solver::SolverWorkspace;
-use glam::DVec3;
-use skeleton::{Force, Motion, Transform};
+use glam::{DMat3, DVec3};
+use skeleton::{ActuatorLoad, Force, Motion, Transform};
 
 /// How far the per-state computations have progressed.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -73,6 +73,9 @@ pub struct MuscleData {
     pub(crate) passive: Vec<f64>,
     /// (F^c_min, F^c_max, F^p) per actuated DoF.
     pub(crate) s_joint: Vec<[f64; 3]>,
+    /// The implicit force–velocity damping of each body's joint, N·m·s/rad
+    /// ([`crate::joint_damping`]).
+    pub(crate) joint_damping: Vec<DMat3>,
     pub(crate) stage: Stage,
     /// The skeleton moved since the last update ([`MuscleData::invalidate`]).
     pub(crate) skeleton_moved: bool,
@@ -110,6 +113,7 @@ impl MuscleData {
             activation: vec![0.0; m],
             force: vec![0.0; m],
             moment_arm: vec![0.0; slots],
+            joint_damping: vec![DMat3::ZERO; nb],
             jc: vec![0.0; slots],
             passive: vec![0.0; model.skeleton.nv],
             s_joint: vec![[0.0; 3]; model.n_actuated()],
@@ -263,5 +267,22 @@ impl MuscleData {
     /// [`crate::set_activations`]).
     pub fn fext(&self) -> &[Force] {
         &self.fext
+    }
+
+    /// The implicit force–velocity damping ([`crate::damping`]) of the
+    /// forces of the last update: per body, a symmetric block for the
+    /// DoFs of its parent joint, N·m·s/rad (ball: 3×3 in the link frame;
+    /// revolute: the `x_axis.x` entry; root and fixed joints: zero).
+    pub fn joint_damping(&self) -> &[DMat3] {
+        &self.joint_damping
+    }
+
+    /// What the muscles apply over a step, for `skeleton::finish_step`: the
+    /// body forces [`MuscleData::fext`] and the damping [`MuscleData::joint_damping`].
+    pub fn actuator_load(&self) -> ActuatorLoad<'_> {
+        ActuatorLoad {
+            forces: &self.fext,
+            joint_damping: Some(&self.joint_damping),
+        }
     }
 }

@@ -139,6 +139,12 @@ pub struct FiberState {
     pub active_force: f64,
     /// Passive tendon force `f_max f_P cos α`, N (elastic tendon: `F(0)`).
     pub passive_force: f64,
+    /// `∂ active_force / ∂L̇` at the current length, N·s/m per unit
+    /// activation: the force–velocity relation's damping (0 for the GaitNet
+    /// law, a slack tendon, or beyond the maximal shortening speed; elastic
+    /// tendon: the rigid-fibre bound `f_max f_L cos α ∂f_V/∂L̇`, which the
+    /// tendon's give only lowers).
+    pub active_damping: f64,
 }
 
 impl FiberState {
@@ -290,6 +296,7 @@ impl PreparedLaw {
                     f_p,
                     active_force: p.f_max * f_l,
                     passive_force: p.f_max * f_p,
+                    active_damping: 0.0,
                 }
             }
             ForceLaw::Physiological(PhysiologicalLaw {
@@ -335,11 +342,8 @@ impl PreparedLaw {
                 };
             }
             let cos_a = x[i] / l_m[i];
-            let v_m = velocity[i] * cos_a;
-            let f_v = law
-                .curves
-                .force_velocity(v_m / (law.max_contraction_velocity * p.l_opt))
-                .max(0.0);
+            let fv = FibreVelocity::of(law, p, cos_a, velocity[i]);
+            let (v_m, f_v) = (fv.v_m, fv.f_v);
             FiberState {
                 norm_length: l[i],
                 rest_norm_length: l[i],
@@ -350,6 +354,7 @@ impl PreparedLaw {
                 f_p: f_p[i],
                 active_force: p.f_max * f_l[i] * f_v * cos_a,
                 passive_force: p.f_max * f_p[i] * cos_a,
+                active_damping: p.f_max * f_l[i] * cos_a * fv.drive_rate,
             }
         })
     }
@@ -390,13 +395,13 @@ impl PreparedLaw {
         };
         let rest = balance(&curves, p, length, 0.0, None);
         let isometric = balance(&curves, p, length, 1.0, None);
-        let (v_m, f_v) = fibre_velocity(law, p, &isometric, velocity);
-        let full = match full_balance_start(&isometric, v_m, f_v) {
+        let fv = fibre_velocity(law, p, &isometric, velocity);
+        let full = match full_balance_start(&isometric, fv.v_m, fv.f_v) {
             FullBalance::Isometric => isometric,
             FullBalance::Rest => rest_as_full(law, &rest),
-            FullBalance::From(start) => balance(&curves, p, length, f_v, Some(start)),
+            FullBalance::From(start) => balance(&curves, p, length, fv.f_v, Some(start)),
         };
-        elastic_state(p, &rest, &full, v_m, f_v)
+        elastic_state(p, &rest, &full, &fv)
     }
 
     /// [`ForceLaw::evaluate`] for every unit, of parameters `params(m)`, at
@@ -474,8 +479,7 @@ impl PreparedLaw {
                 rest,
                 isometric,
                 full: FullSource::Isometric,
-                v_m: 0.0,
-                f_v: 1.0,
+                velocity: FibreVelocity::ISOMETRIC,
             });
         }
         for group in ws.rigid.chunks(lanes::WIDTH) {
@@ -497,22 +501,22 @@ impl PreparedLaw {
         // 2. The fibre velocity from the isometric balance, then the balances at the drive f_V.
         for e in &mut ws.elastic {
             let iso = &ws.isometric.solved[e.isometric].balance;
-            (e.v_m, e.f_v) = fibre_velocity(law, &params(e.unit), iso, velocity[e.unit]);
-            e.full = match full_balance_start(iso, e.v_m, e.f_v) {
+            e.velocity = fibre_velocity(law, &params(e.unit), iso, velocity[e.unit]);
+            e.full = match full_balance_start(iso, e.velocity.v_m, e.velocity.f_v) {
                 FullBalance::From(start) => {
                     let (p, l) = (params(e.unit), length[e.unit]);
                     let x_max = max_projection(tendon, &p, l);
                     let start = if start > 0.0 && start < x_max {
                         start
                     } else {
-                        cold_start(&curves, &p, l, e.f_v)
+                        cold_start(&curves, &p, l, e.velocity.f_v)
                     };
                     // Started as the scalar path starts it, from the isometric balance: not a warm start.
                     FullSource::Task(ws.full.push(
                         BalanceTask {
                             params: p,
                             length: l,
-                            drive: e.f_v,
+                            drive: e.velocity.f_v,
                             start,
                         },
                         false,
@@ -536,7 +540,7 @@ impl PreparedLaw {
                 FullSource::Rest => rest_as_full(law, &rest),
                 FullSource::Isometric => iso,
             };
-            fiber[e.unit] = elastic_state(p, &rest, &full, e.v_m, e.f_v);
+            fiber[e.unit] = elastic_state(p, &rest, &full, &e.velocity);
             ws.warm[e.unit] = Some(WarmBalance {
                 length: length[e.unit],
                 rest: e.rest.map(|_| (rest.projection, rest.fibre_share)),
@@ -557,22 +561,58 @@ fn slack_tendon_state(p: &MtuParams) -> FiberState {
     }
 }
 
-/// The fibre velocity `v_M` (m/s) of an elastic unit lengthening at
-/// `velocity` (its share of the path's at the isometric balance) and the
-/// force–velocity multiplier there (0 beyond the maximal shortening speed).
+/// A fibre's velocity and its force–velocity multiplier.
+#[derive(Clone, Copy, Debug)]
+struct FibreVelocity {
+    /// Fibre lengthening velocity `v_M`, m/s.
+    v_m: f64,
+    /// `f_V` at `v_M` (0 beyond the maximal shortening speed).
+    f_v: f64,
+    /// `∂f_V/∂L̇`, s/m (0 where `f_V` is held at 0).
+    drive_rate: f64,
+}
+
+impl FibreVelocity {
+    /// An isometric fibre.
+    const ISOMETRIC: FibreVelocity = FibreVelocity {
+        v_m: 0.0,
+        f_v: 1.0,
+        drive_rate: 0.0,
+    };
+
+    /// The fibre of a unit with parameters `p` whose fibre moves at `share`
+    /// times the path's lengthening velocity `velocity` (m/s).
+    #[inline]
+    fn of(law: &PhysiologicalLaw, p: &MtuParams, share: f64, velocity: f64) -> FibreVelocity {
+        let scale = law.max_contraction_velocity * p.l_opt;
+        let v_m = share * velocity;
+        let (f_v, slope) = law.curves.force_velocity_with_slope(v_m / scale);
+        if f_v > 0.0 {
+            FibreVelocity {
+                v_m,
+                f_v,
+                drive_rate: slope * share / scale,
+            }
+        } else {
+            FibreVelocity {
+                v_m,
+                f_v: 0.0,
+                drive_rate: 0.0,
+            }
+        }
+    }
+}
+
+/// The fibre velocity of an elastic unit lengthening at `velocity` (m/s):
+/// its share of the path's at the isometric balance.
 fn fibre_velocity(
     law: &PhysiologicalLaw,
     p: &MtuParams,
     isometric: &Balance,
     velocity: f64,
-) -> (f64, f64) {
-    let v_m = isometric.cos_pennation * isometric.fibre_share * velocity;
-    (
-        v_m,
-        law.curves
-            .force_velocity(v_m / (law.max_contraction_velocity * p.l_opt))
-            .max(0.0),
-    )
+) -> FibreVelocity {
+    let share = isometric.cos_pennation * isometric.fibre_share;
+    FibreVelocity::of(law, p, share, velocity)
 }
 
 /// How the balance at the drive f_V is had.
@@ -604,17 +644,18 @@ fn rest_as_full(law: &PhysiologicalLaw, rest: &Balance) -> Balance {
 }
 
 /// The fibre state of an elastic unit from its balances at rest and at the drive f_V.
-fn elastic_state(p: &MtuParams, rest: &Balance, full: &Balance, v_m: f64, f_v: f64) -> FiberState {
+fn elastic_state(p: &MtuParams, rest: &Balance, full: &Balance, fv: &FibreVelocity) -> FiberState {
     FiberState {
         norm_length: full.norm_length,
         rest_norm_length: rest.norm_length,
-        fiber_velocity: v_m,
+        fiber_velocity: fv.v_m,
         cos_pennation: full.cos_pennation,
         f_l: full.f_l,
-        f_v,
+        f_v: fv.f_v,
         f_p: full.f_p,
         active_force: p.f_max * (full.force - rest.force),
         passive_force: p.f_max * rest.force,
+        active_damping: p.f_max * full.f_l * full.cos_pennation * fv.drive_rate,
     }
 }
 
@@ -636,8 +677,8 @@ struct ElasticUnit {
     isometric: usize,
     /// Where its balance at the drive f_V comes from.
     full: FullSource,
-    v_m: f64,
-    f_v: f64,
+    /// Its fibre velocity (from the isometric balance).
+    velocity: FibreVelocity,
 }
 
 /// Where an elastic unit's balance at the drive f_V comes from ([`FullBalance`], solved).

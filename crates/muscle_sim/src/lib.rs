@@ -98,6 +98,7 @@ pub mod anchor;
 mod cholesky;
 pub mod coordination;
 pub mod curves;
+pub mod damping;
 pub mod data;
 pub mod energy;
 pub mod error;

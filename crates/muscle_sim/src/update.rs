@@ -21,6 +21,7 @@
 //! (`−u₁` at `T₁`, `u₂` at `T₂`), its twist enters the velocity the same way.
 //! Units without a wrap compute exactly as before.
 
+use crate::damping::update_joint_damping;
 use crate::data::{MuscleData, Stage};
 use crate::error::MuscleError;
 use crate::model::{MuscleModel, ViaPointForces, check_unit_interval};
@@ -281,6 +282,7 @@ fn apply_activations(
     for b in 0..model.skeleton.nbodies() {
         data.fext[b] = data.pose[b].force_to_child(&data.wrench[b]);
     }
+    update_joint_damping(model, data);
     Ok(())
 }
 

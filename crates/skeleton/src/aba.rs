@@ -20,7 +20,7 @@ pub fn aba<'a>(
     fext: Option<&[Force]>,
 ) -> &'a [f64] {
     link_velocities(model, data, q, v);
-    aba_from_kinematics(model, data, v, tau, fext, None, None);
+    aba_from_kinematics(model, data, v, tau, fext, Armature::NONE, None);
     &data.ddq
 }
 
@@ -37,7 +37,11 @@ pub fn aba_with_armature<'a>(
     armature: &[f64],
 ) -> &'a [f64] {
     link_velocities(model, data, q, v);
-    aba_from_kinematics(model, data, v, tau, fext, Some(armature), None);
+    let armature = Armature {
+        diagonal: Some(armature),
+        joint_blocks: None,
+    };
+    aba_from_kinematics(model, data, v, tau, fext, armature, None);
     &data.ddq
 }
 
@@ -54,9 +58,27 @@ fn link_velocities(model: &Model, data: &mut Data, q: &[f64], v: &[f64]) {
     }
 }
 
+/// What a step's implicit terms add to the joint-space mass matrix.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Armature<'a> {
+    /// Per DoF (length nv), added to the diagonal.
+    pub diagonal: Option<&'a [f64]>,
+    /// Per body, a symmetric block for the DoFs of its parent joint (ball:
+    /// 3×3; revolute: `x_axis.x`), times a factor.
+    pub joint_blocks: Option<(&'a [DMat3], f64)>,
+}
+
+impl Armature<'_> {
+    /// Nothing added.
+    pub const NONE: Armature<'static> = Armature {
+        diagonal: None,
+        joint_blocks: None,
+    };
+}
+
 /// The ABA passes 2 and 3, given `data.x_parent` and `data.vel` for (q, v).
-/// `added_inertia` (per body, link frame) is added to the rigid-body
-/// inertias: the implicit contact stiffness. Afterwards `data.c[i]` holds
+/// `armature` is added to the mass matrix, `added_inertia` (per body, link
+/// frame) to the rigid-body inertias: the implicit contact stiffness. Afterwards `data.c[i]` holds
 /// body `i`'s spatial acceleration offset by gravity (`a − X·(0, g)`).
 pub(crate) fn aba_from_kinematics(
     model: &Model,
@@ -64,10 +86,15 @@ pub(crate) fn aba_from_kinematics(
     v: &[f64],
     tau: &[f64],
     fext: Option<&[Force]>,
-    armature: Option<&[f64]>,
+    armature: Armature,
     added_inertia: Option<&[SpatialMatrix]>,
 ) {
-    let arm = |k: usize| armature.map_or(0.0, |a| a[k]);
+    let arm = |k: usize| armature.diagonal.map_or(0.0, |a| a[k]);
+    let block = |i: usize| {
+        armature
+            .joint_blocks
+            .map_or(DMat3::ZERO, |(blocks, factor)| blocks[i] * factor)
+    };
     // Pass 1 (rest): bias accelerations, rigid-body inertias and bias forces.
     for (i, b) in model.bodies.iter().enumerate() {
         let vel = data.vel[i];
@@ -95,7 +122,7 @@ pub(crate) fn aba_from_kinematics(
             JointKind::Fixed => (ia, pa + ia.mul_motion(&data.c[i])),
             JointKind::Revolute { axis } => {
                 let u = ia.mul_motion(&Motion::new(axis, DVec3::ZERO));
-                let dinv = 1.0 / (axis.dot(u.n) + arm(k));
+                let dinv = 1.0 / (axis.dot(u.n) + arm(k) + block(i).x_axis.x);
                 let uu = tau[k] - axis.dot(pa.n);
                 let aj = &mut data.aba_joint[i];
                 aj.un.x_axis = u.n;
@@ -114,7 +141,9 @@ pub(crate) fn aba_from_kinematics(
                 (ia_a, pa_a)
             }
             JointKind::Ball => {
-                let d = ia.a + DMat3::from_diagonal(DVec3::new(arm(k), arm(k + 1), arm(k + 2)));
+                let d = ia.a
+                    + DMat3::from_diagonal(DVec3::new(arm(k), arm(k + 1), arm(k + 2)))
+                    + block(i);
                 let dinv = d.inverse();
                 let uu = DVec3::new(tau[k], tau[k + 1], tau[k + 2]) - pa.n;
                 let uf = ia.b.transpose();

@@ -67,4 +67,4 @@ pub use pd::{
 };
 pub use rnea::rnea;
 pub use spatial::{Force, Motion, RigidInertia, SpatialMatrix, Transform};
-pub use step::{SimError, StepConfig, check_state, finish_step, prepare_step, step};
+pub use step::{ActuatorLoad, SimError, StepConfig, check_state, finish_step, prepare_step, step};

@@ -18,7 +18,7 @@
 //! by the articulated-body algorithm with `h Kd + A` as armature: one ABA
 //! instead of a mass matrix and its factorisation.
 
-use crate::aba::aba_from_kinematics;
+use crate::aba::{Armature, aba_from_kinematics};
 use crate::configuration::{difference, integrate};
 use crate::data::Data;
 use crate::kinematics::forward_kinematics;
@@ -139,7 +139,10 @@ fn spd_torques(
         v,
         &s.rhs,
         Some(&fext),
-        Some(&s.arm),
+        Armature {
+            diagonal: Some(&s.arm),
+            joint_blocks: None,
+        },
         added.as_deref(),
     );
     data.fext = fext;

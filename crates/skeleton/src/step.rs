@@ -3,13 +3,14 @@
 //! 1. forward kinematics (link poses, body velocities);
 //! 2. external forces: the caller's, plus implicit penalty ground contact ([`crate::contact`]);
 //! 3. passive joint forces: damping and limit penalties, implicit ([`crate::passive`]);
-//! 4. forward dynamics by ABA with the implicit armature and the contact
-//!    stiffness as added inertia ([`crate::aba`]), solved again without the
-//!    contact points that would pull; then the actual contact forces;
+//! 4. forward dynamics by ABA with the implicit armature (passive, and the
+//!    actuators' joint damping) and the contact stiffness as added inertia
+//!    ([`crate::aba`]), solved again without the contact points that would
+//!    pull; then the actual contact forces;
 //! 5. `v ← v + h q̈`, then `q ← q ⊕ h v` on the manifold ([`crate::configuration`]);
 //! 6. the new state is checked: a non-finite or exploding coordinate is an error.
 
-use crate::aba::aba_from_kinematics;
+use crate::aba::{Armature, aba_from_kinematics};
 use crate::configuration::integrate_in_place;
 use crate::contact::{
     ContactParams, Ground, finish_contact, prepare_contact, release_pulling_points,
@@ -19,7 +20,20 @@ use crate::kinematics::forward_kinematics;
 use crate::model::Model;
 use crate::passive::{LimitParams, passive_forces};
 use crate::spatial::Force;
+use glam::DMat3;
 use thiserror::Error;
+
+/// What actuators apply over a step besides joint torques (e.g. muscles).
+#[derive(Clone, Copy, Debug)]
+pub struct ActuatorLoad<'a> {
+    /// Body forces, per body, link frame, about the link origin (N, N·m).
+    pub forces: &'a [Force],
+    /// Their damping of the joints, taken implicitly (`h D` joins the
+    /// armature): per body, a symmetric block for the DoFs of its parent
+    /// joint, N·m·s/rad (ball: 3×3 in the link frame; revolute: the
+    /// `x_axis.x` entry; root and fixed joints: unused). `None`: no damping.
+    pub joint_damping: Option<&'a [DMat3]>,
+}
 
 /// Settings of the stepping function.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -204,9 +218,9 @@ pub fn prepare_step(
 }
 
 /// Stages 4–6 of a step set up by [`prepare_step`] with the same (q, v) and
-/// `cfg`: forward dynamics under joint forces `tau` and the actuators' body
-/// forces `actuation` (per body, link frame, about the link origin: e.g. the
-/// muscles' `MuscleData::fext`; added to the external and contact forces of
+/// `cfg`: forward dynamics under joint forces `tau` and the actuators' load
+/// `actuation` (e.g. the muscles' `MuscleData::fext` and `joint_damping`;
+/// its body forces are added to the external and contact forces of
 /// [`prepare_step`], so `data.fext` holds them all after the call), contact
 /// forces, integration and the state check.
 pub fn finish_step(
@@ -215,7 +229,7 @@ pub fn finish_step(
     q: &mut [f64],
     v: &mut [f64],
     tau: &[f64],
-    actuation: Option<&[Force]>,
+    actuation: Option<ActuatorLoad>,
     cfg: &StepConfig,
 ) -> Result<(), SimError> {
     let nv = model.nv;
@@ -229,17 +243,27 @@ pub fn finish_step(
     if let Some(k) = tau.iter().position(|t| !t.is_finite()) {
         return Err(non_finite(model, "joint force", k, tau[k]));
     }
-    if let Some(f) = actuation {
-        if f.len() != model.nbodies() {
-            return Err(SimError::Shape {
-                what: "actuation body forces",
-                got: f.len(),
-                expected: model.nbodies(),
-            });
+    let mut joint_damping = None;
+    if let Some(load) = actuation {
+        for (what, got) in [
+            ("actuation body forces", load.forces.len()),
+            (
+                "actuation joint damping",
+                load.joint_damping.map_or(model.nbodies(), <[DMat3]>::len),
+            ),
+        ] {
+            if got != model.nbodies() {
+                return Err(SimError::Shape {
+                    what,
+                    got,
+                    expected: model.nbodies(),
+                });
+            }
         }
-        for (total, g) in data.fext.iter_mut().zip(f) {
+        for (total, g) in data.fext.iter_mut().zip(load.forces) {
             *total += *g;
         }
+        joint_damping = load.joint_damping.map(|d| (d, cfg.h));
     }
     let mut rhs = std::mem::take(&mut data.scratch_nv);
     for k in 0..nv {
@@ -247,7 +271,7 @@ pub fn finish_step(
     }
     // 4. Forward dynamics, then the actual contact forces.
     let mut fext_all = std::mem::take(&mut data.fext);
-    let armature = std::mem::take(&mut data.armature);
+    let diagonal = std::mem::take(&mut data.armature);
     let mut added = cfg
         .ground
         .is_some()
@@ -259,7 +283,10 @@ pub fn finish_step(
             v,
             &rhs,
             Some(&fext_all),
-            Some(&armature),
+            Armature {
+                diagonal: Some(&diagonal),
+                joint_blocks: joint_damping,
+            },
             added.as_deref(),
         );
         // Each pass releases at least one point or ends the loop.
@@ -279,7 +306,7 @@ pub fn finish_step(
         }
     }
     data.fext = fext_all;
-    data.armature = armature;
+    data.armature = diagonal;
     data.scratch_nv = rhs;
     if let (Some(ground), Some(added)) = (&cfg.ground, added) {
         data.contact.added_inertia = added;

@@ -218,7 +218,7 @@ impl Kernel for MuscleStep<'_> {
         let zero = &self.standing.tau;
         prepare_step(self.model, &mut self.sd, &self.q, &self.v, None, &self.cfg)
             .map_err(CliError::at("prepare"))?;
-        let fm = muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &self.a)
+        muscle_sim::update_from_kinematics(self.muscles, &mut self.md, &self.sd, &self.a)
             .map_err(CliError::at("muscle update"))?;
         finish_step(
             self.model,
@@ -226,7 +226,7 @@ impl Kernel for MuscleStep<'_> {
             &mut self.q,
             &mut self.v,
             zero,
-            Some(fm),
+            Some(self.md.actuator_load()),
             &self.cfg,
         )
         .map_err(CliError::at("muscle step"))?;

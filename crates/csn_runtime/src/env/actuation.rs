@@ -98,11 +98,11 @@ impl Actuator {
         Ok(())
     }
 
-    /// The body forces of the last [`Actuator::drive`] for `skeleton::finish_step`
-    /// (muscle mode: the muscles'; otherwise none).
-    pub fn body_forces(&self, config: &EnvConfig) -> Option<&[skeleton::Force]> {
+    /// The load of the last [`Actuator::drive`] for `skeleton::finish_step`
+    /// (muscle mode: the muscles' body forces and joint damping; otherwise none).
+    pub fn load(&self, config: &EnvConfig) -> Option<skeleton::ActuatorLoad<'_>> {
         match (config.actuation, &self.muscle_data) {
-            (Actuation::Muscles, Some(md)) => Some(md.fext()),
+            (Actuation::Muscles, Some(md)) => Some(md.actuator_load()),
             _ => None,
         }
     }
@@ -127,7 +127,7 @@ impl Actuator {
     /// Sub-step `s` of a control step, between `skeleton::prepare_step` and
     /// `skeleton::finish_step` (kinematics and contact of `data` current):
     /// sets [`Actuator::tau`], the joint torques for `finish_step` (muscle
-    /// mode: zero, the muscles acting by [`Actuator::body_forces`]), and returns false
+    /// mode: zero, the muscles acting by [`Actuator::load`]), and returns false
     /// when an exact-QP solve did not converge. `target` / `target_velocity`
     /// (`None`: zero) are the PD target, `h` the time step, s. Allocation-free
     /// once `tau` has the model's size (the network coordinator's inference aside).

@@ -9,6 +9,7 @@
 
 mod common;
 mod conditions;
+mod damping;
 mod energy;
 mod forces;
 mod jacobian;
