@@ -194,3 +194,57 @@ fn a_target_velocity_shifts_the_damping_toward_it() {
     let power: f64 = shift.iter().zip(&v_target).map(|(s, w)| s * w).sum();
     assert!(scale > 0.0 && power > 0.0, "{scale} {power}");
 }
+
+/// An actuator's joint damping (`ActuatorLoad::joint_damping`) is taken as
+/// implicitly as the model's own joint damping: the humanoid with its joint
+/// damping moved from the model into the load (its force −D v as joint
+/// torques, D as the blocks) follows the same trajectory.
+#[test]
+fn actuator_joint_damping_is_implicit_like_the_joint_damping() {
+    let damped = builtin::humanoid();
+    let mut undamped = damped.clone();
+    let root = damped.bodies[0].joint.nv();
+    for k in root..damped.nv {
+        undamped.dofs.damping[k] = 0.0;
+    }
+    let blocks: Vec<glam::DMat3> = damped
+        .bodies
+        .iter()
+        .map(|b| match b.joint {
+            JointKind::Revolute { .. } | JointKind::Ball => {
+                let d = &damped.dofs.damping[b.idx_v..b.idx_v + b.joint.nv()];
+                let mut diag = [0.0; 3];
+                diag[..d.len()].copy_from_slice(d);
+                glam::DMat3::from_diagonal(glam::DVec3::from_array(diag))
+            }
+            JointKind::Free | JointKind::Fixed => glam::DMat3::ZERO,
+        })
+        .collect();
+    let no_forces = vec![Force::ZERO; damped.nbodies()];
+    let mut rng = SplitMix64::new(5);
+    let start_v = random_vector(&mut rng, damped.nv, 2.0);
+    let cfg = StepConfig::default();
+    let mut end = vec![];
+    for moved in [false, true] {
+        let model = if moved { &undamped } else { &damped };
+        let mut data = Data::new(model);
+        let (mut q, mut v) = (model.neutral(), start_v.clone());
+        for _ in 0..200 {
+            prepare_step(model, &mut data, &q, &v, None, &cfg).unwrap();
+            let mut tau = vec![0.0; model.nv];
+            let load = moved.then(|| {
+                for k in root..model.nv {
+                    tau[k] = -damped.dofs.damping[k] * v[k];
+                }
+                ActuatorLoad {
+                    forces: &no_forces,
+                    joint_damping: Some(&blocks),
+                }
+            });
+            finish_step(model, &mut data, &mut q, &mut v, &tau, load, &cfg).unwrap();
+        }
+        end.push(q);
+    }
+    let err = common::rel_err(&end[0], &end[1]);
+    assert!(err < 1e-12, "relative difference {err}");
+}
