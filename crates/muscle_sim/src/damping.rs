@@ -21,7 +21,7 @@
 //! muscle forces are internal and the root has no block.
 
 use crate::coordination::unit_moment_arms;
-use crate::data::MuscleData;
+use crate::data::{MuscleData, Stage};
 use crate::model::MuscleModel;
 use glam::{DMat3, DVec3};
 use skeleton::JointKind;
@@ -32,12 +32,16 @@ use skeleton::JointKind;
 pub(crate) fn update_joint_damping(model: &MuscleModel, data: &mut MuscleData) {
     data.joint_damping.iter_mut().for_each(|b| *b = DMat3::ZERO);
     let bodies = &model.skeleton.bodies;
+    // A coordination step computed the moment arms of this geometry already.
+    let moment_arms_current = data.stage == Stage::Coordinated;
     for (mi, unit) in model.units.iter().enumerate() {
         let d = data.activation[mi] * data.fiber[mi].active_damping;
         if d <= 0.0 {
             continue;
         }
-        unit_moment_arms(model, data, unit);
+        if !moment_arms_current {
+            unit_moment_arms(model, data, unit);
+        }
         let weight = unit.joints.len() as f64 * d;
         for j in &model.joints[unit.joints.clone()] {
             let r = &data.moment_arm[j.slot..];
