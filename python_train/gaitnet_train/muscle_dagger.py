@@ -16,15 +16,21 @@ falls within a second or two. Each *round*:
 
 The network starts from the policy checkpoint's muscle network, or from
 that of ``init_muscle_from`` (optional: another run's checkpoint, e.g. a
-DAgger run's, which holds no policy). Config (JSON; every key required but
-``fit`` entries and ``init_muscle_from``):
+DAgger run's, which holds no policy). A cascade child's run (its ``env`` has
+a ``cascade``) refits the child's network on top of the frozen networks'
+(``muscle_net.MuscleTrainer`` with ``residual``): the rollouts compose them
+all, as the runtime does, and each problem keeps the frozen networks'
+summed logits and the child's confidence. Config (JSON; every key required
+but ``fit`` entries, ``init_muscle_from`` and ``network``):
 ``seed``, ``policy_checkpoint``, ``num_envs``, ``steps_per_env`` (control
 steps per round), ``every_qp``, ``action_noise`` (the policy's action noise
 as a fraction of its std; 0: the mean action, as ``gaitnet simulate``),
 ``env`` (the ``VecEnv`` config of the policy's run), ``rounds``,
 ``dataset``, ``fit`` (``steps``, ``minibatch``, ``lr``, ``mirror``: also
 fit the mirror image of every problem, ``muscle_net.CoordinationMirror``;
-default false), ``torch_threads``, ``checkpoint_rounds``. With ``mirror`` the
+default false; not for a cascade child, whose frozen networks' outputs on
+the mirrors are not recorded), ``torch_threads``, ``checkpoint_rounds``,
+``network`` (the network's name in its manifest; default ``base``). With ``mirror`` the
 log's ``mirrored_activation_error_mean`` is the network's error on the
 mirrors of the round's new problems (beside ``activation_error_mean`` on
 the problems themselves: the gap is the network's left/right asymmetry).
@@ -32,7 +38,7 @@ the problems themselves: the gap is the network's left/right asymmetry).
 Outputs in the run folder: ``progress.csv`` (one row per round),
 ``checkpoint.pt`` (network, optimiser, counters; atomic, every
 ``checkpoint_rounds`` rounds), ``dataset.npz`` (the aggregated problems at
-the same moment; large, not committed) and ``base.muscle.onnx`` (the
+the same moment; large, not committed) and ``<network>.muscle.onnx`` (the
 network after the last round). ``--resume`` continues bit for bit when
 ``dataset.npz`` is there; without it the dataset starts empty again (said on
 the console). A round depends only on the network and the round's seeds."""
@@ -62,12 +68,12 @@ COLUMNS = ["iteration", "samples", "problems", "dataset", "episodes", "failures"
 class Dataset:
     """The aggregated coordination problems: at most ``capacity``, the oldest dropped."""
 
-    def __init__(self, capacity):
-        self.capacity, self.data = capacity, None
+    def __init__(self, capacity, fields=FIELDS):
+        self.capacity, self.fields, self.data = capacity, fields, None
 
     def add(self, samples):
-        new = {k: np.asarray(samples[k], np.float32) for k in FIELDS}
-        self.data = new if self.data is None else {k: np.concatenate([self.data[k], new[k]])[-self.capacity:] for k in FIELDS}
+        new = {k: np.asarray(samples[k], np.float32) for k in self.fields}
+        self.data = new if self.data is None else {k: np.concatenate([self.data[k], new[k]])[-self.capacity:] for k in self.fields}
 
     def __len__(self):
         return 0 if self.data is None else self.data["activations"].shape[0]
@@ -79,7 +85,7 @@ class Dataset:
 
     def load(self, path):
         with np.load(path) as f:
-            self.data = {k: f[k] for k in FIELDS}
+            self.data = {k: f[k] for k in self.fields}
 
 
 def rollout(env, policy, steps, noise, seed):
@@ -118,13 +124,14 @@ class DaggerRun:
         fit = config["fit"]
         self.muscle = MuscleTrainer(probe.coordination_pattern, probe.n_actuated, len(probe.muscle_names), lr=fit.get("lr", 1e-4),
                                     capacity=0, minibatch=fit.get("minibatch", 512),
-                                    mirror=CoordinationMirror.of(probe) if fit.get("mirror", False) else None)
+                                    mirror=CoordinationMirror.of(probe) if fit.get("mirror", False) else None,
+                                    residual=bool(config["env"].get("cascade")))
         # The network to start from: the policy checkpoint's, or `init_muscle_from`'s (a DAgger run's).
         init = checkpoint.load(config["init_muscle_from"]) if config.get("init_muscle_from") else source
         self.muscle.load_state_dict(init["muscle"])
         for group in self.muscle.optimizer.param_groups:
             group["lr"] = fit.get("lr", 1e-4)
-        self.dataset = Dataset(config["dataset"])
+        self.dataset = Dataset(config["dataset"], self.muscle.fields)
         self.round, self.samples, self.problems, self.wall, self.core_seconds = 0, 0, 0, 0.0, 0.0
 
     def state(self):
@@ -204,7 +211,7 @@ def run(config, out, resume=False, minutes=None):
             r.save()
     if r.round % config["checkpoint_rounds"]:
         r.save()
-    export.export_muscle_net(r.muscle.net, out / "base.muscle.onnx")
+    export.export_muscle_net(r.muscle.net, out / f"{config.get('network', 'base')}.muscle.onnx")
     log.close()
     return r
 

@@ -42,7 +42,8 @@ policy with the muscle network in the loop). With ``"network"`` the
 environments solve the exact QP only for the recorded problems, as their
 labels (DAgger: the states the network leads to, labelled by the QP); after
 each fit the network is exported to ``coordinator.muscle.onnx`` and installed
-in the environments. The muscle network's buffer is kept in
+in the environments (a cascade child's after the frozen networks', composed
+with them by the confidences, as the runtime does). The muscle network's buffer is kept in
 ``muscle_buffer.npz`` beside the checkpoint (large, not committed):
 ``--resume`` is bit for bit with it, and without it the buffer starts empty.
 
@@ -129,8 +130,6 @@ class Trainer:
             residual = bool(env_cfg.get("cascade"))
             self.muscle = MuscleTrainer(probe.coordination_pattern, probe.n_actuated, len(probe.muscle_names), lr=m.get("lr", 1e-4), capacity=m.get("capacity", 20000),
                                         mirror=CoordinationMirror.of(probe) if m.get("mirror", False) else None, residual=residual)
-            if residual and m.get("coordinator", "qp") == "network":
-                raise ValueError("config field `muscle_net.coordinator`: a cascade child's muscle network trains beside the exact QP (\"qp\"); the environments cannot compose it with the frozen networks yet")
             if m.get("coordinator", "qp") not in ("qp", "network"):
                 raise ValueError(f"config field `muscle_net.coordinator`: expected \"qp\" or \"network\", got {m['coordinator']!r}")
         self.network_coordinator = bool(m) and m.get("coordinator", "qp") == "network"

@@ -144,6 +144,84 @@ def test_a_cascade_child_muscle_network_adds_to_the_frozen_ones(tmp_path):
             {k: v for k, v in samples.items() if k != "frozen_logits"})
 
 
+def child_muscle_net(env, bias):
+    """A muscle network whose pre-sigmoid output is ``bias`` for every unit, whatever the problem."""
+    net = MuscleTrainer(env.coordination_pattern, env.n_actuated, len(env.muscle_names)).net
+    with torch.no_grad():
+        out = net.net[-1]
+        out.weight.zero_()
+        out.bias.fill_(bias)
+    return net
+
+
+def test_a_cascade_child_muscle_network_coordinates_with_the_frozen_ones(tmp_path):
+    """With `muscle_network` under a cascade the environments compose the frozen networks' logits
+    with the child's by the decision's confidences: the child's network moves the body where its
+    confidence is 1 (weak domain muscles) and leaves it bit for bit where it is 0 (healthy ones)."""
+    muscle_cfg = {"actuation": "muscles", "horizon": 0.5, "pose_optimization": False, "threads": 2}
+    base_env = gaitnet.VecEnv(1, muscle_cfg)
+    torch.manual_seed(5)
+    export.export_policy(Policy(base_env.obs_dim, base_env.action_dim, (32,)), tmp_path / "base.onnx")
+    export.export_muscle_net(MuscleTrainer(base_env.coordination_pattern, base_env.n_actuated, len(base_env.muscle_names)).net,
+                             tmp_path / "base.muscle.onnx")
+    export.write_manifest(tmp_path / "csn.json", [{"name": "base", "policy": "base.onnx", "muscle": "base.muscle.onnx", "children": [], "muscles": []}])
+    for bias in (0.0, 3.0):
+        export.export_muscle_net(child_muscle_net(base_env, bias), tmp_path / f"child_{bias}.muscle.onnx")
+    muscles = [f"{s}_{m}" for s in "LR" for m in ("soleus_1", "soleus_2", "soleus_3", "gastrocnemius_medial_1", "gastrocnemius_lateral_1")]
+    cascade = {"manifest": str(tmp_path / "csn.json"), "children": ["base"]}
+
+    def trajectory(weakness, bias):
+        cfg = dict(muscle_cfg, domain={"muscles": muscles}, sampling={"fixed": {"weakness": {m: weakness for m in muscles}}},
+                   cascade=cascade, muscle_network=str(tmp_path / f"child_{bias}.muscle.onnx"))
+        env = gaitnet.VecEnv(1, cfg)
+        env.reset(0)
+        states, alphas = [], []
+        for _ in range(3):
+            obs, _, _, _, info = env.step(np.zeros((1, env.action_dim), np.float32))
+            states.append(obs.copy())
+            alphas.append(info["alpha"])
+        return np.concatenate(states), np.concatenate(alphas)
+
+    healthy = [trajectory(1.0, b) for b in (0.0, 3.0)]
+    assert (healthy[0][1] == 0).all() and np.array_equal(healthy[0][0], healthy[1][0])
+    weak = [trajectory(0.2, b) for b in (0.0, 3.0)]
+    assert (weak[0][1] > 0.9).all() and np.abs(weak[0][0] - weak[1][0]).max() > 1e-3
+    export.write_manifest(tmp_path / "bare.json", [{"name": "base", "policy": "base.onnx", "children": [], "muscles": []}])
+    with pytest.raises(ValueError, match="lists no muscle networks"):
+        gaitnet.VecEnv(1, dict(muscle_cfg, domain={"muscles": muscles}, muscle_network=str(tmp_path / "child_0.0.muscle.onnx"),
+                               cascade={"manifest": str(tmp_path / "bare.json"), "children": ["base"]}))
+
+
+def test_dagger_refits_a_cascade_child_muscle_network_on_top_of_the_frozen_ones(tmp_path):
+    """A DAgger round over a cascade child's checkpoint rolls the cascade out with the composed
+    networks, keeps each problem's frozen logits and confidence, and writes the child's network."""
+    from gaitnet_train import muscle_dagger
+    muscle_cfg = {"actuation": "muscles", "horizon": 0.5, "pose_optimization": False, "threads": 2}
+    base_env = gaitnet.VecEnv(1, muscle_cfg)
+    torch.manual_seed(6)
+    export.export_policy(Policy(base_env.obs_dim, base_env.action_dim, (32,)), tmp_path / "base.onnx")
+    export.export_muscle_net(MuscleTrainer(base_env.coordination_pattern, base_env.n_actuated, len(base_env.muscle_names)).net,
+                             tmp_path / "base.muscle.onnx")
+    export.write_manifest(tmp_path / "csn.json", [{"name": "base", "policy": "base.onnx", "muscle": "base.muscle.onnx", "children": [], "muscles": []}])
+    muscles = [f"{s}_{m}" for s in "LR" for m in ("soleus_1", "soleus_2", "soleus_3")]
+    env_cfg = dict(muscle_cfg, domain={"muscles": muscles, "weakness": [0.2, 0.3]},
+                   cascade={"manifest": str(tmp_path / "csn.json"), "children": ["base"]})
+    probe = gaitnet.VecEnv(1, env_cfg)
+    child = MuscleTrainer(probe.coordination_pattern, probe.n_actuated, len(probe.muscle_names), residual=True)
+    policy = Policy(probe.obs_dim, probe.action_dim, (32,))
+    checkpoint.save_atomic({"config": {"policy": {"widths": [32], "log_std": -1.0}}, "policy": policy.state_dict(),
+                            "muscle": child.state_dict()}, tmp_path / "child.pt")
+    config = {"seed": 1, "policy_checkpoint": str(tmp_path / "child.pt"), "num_envs": 2, "steps_per_env": 4, "every_qp": 2,
+              "action_noise": 0.0, "env": env_cfg, "rounds": 2, "dataset": 64, "fit": {"steps": 3, "minibatch": 4},
+              "torch_threads": 1, "checkpoint_rounds": 1, "network": "ankle"}
+    run = muscle_dagger.run(config, tmp_path / "dagger")
+    assert run.round == 2 and (tmp_path / "dagger" / "ankle.muscle.onnx").exists()
+    data = run.dataset.data
+    assert data["frozen_logits"].shape == data["activations"].shape and (data["alpha"] > 0.99).all()
+    rows = list(csv.DictReader(open(tmp_path / "dagger" / "progress.csv")))
+    assert len(rows) == 2 and all(np.isfinite(float(r["torque_residual_rms_net"])) for r in rows)
+
+
 def test_export_runs_in_the_rust_runtime_equal_to_torch(tmp_path, policy_on_env_states):
     env = gaitnet.VecEnv(3, TORQUE)
     policy, states = policy_on_env_states(env, 1, 2, 3)

@@ -140,6 +140,24 @@ impl MuscleNetworks {
         })
     }
 
+    /// Appends the network of the next node (confidence 0 until
+    /// [`MuscleNetworks::set_alpha`]); it must share the others' dims.
+    pub fn push(&mut self, network: Box<dyn Network>) -> Result<(), MuscleNetError> {
+        let dims = (network.input_dim(), network.output_dim());
+        let base = (self.input_dim(), self.output_dim());
+        if dims != base {
+            return Err(MuscleNetError::Dims {
+                index: self.networks.len(),
+                dims,
+                base,
+            });
+        }
+        self.networks.push(network);
+        self.alpha.push(0.0);
+        self.pre.push(vec![]);
+        Ok(())
+    }
+
     /// Number of networks.
     pub fn len(&self) -> usize {
         self.networks.len()
@@ -317,5 +335,22 @@ mod tests {
             e.contains("muscle network 1") && e.contains("3 → 1") && e.contains("2 → 1"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn a_pushed_network_composes_as_the_next_node() {
+        let linear = |b: f64, inputs: usize| Linear {
+            w: vec![vec![1.0; inputs]],
+            b: vec![b],
+        };
+        let mut nets = MuscleNetworks::new(vec![Box::new(linear(0.0, 2))]).unwrap();
+        let e = nets.push(Box::new(linear(0.0, 3))).unwrap_err().to_string();
+        assert!(e.contains("muscle network 1") && e.contains("3 → 1"), "{e}");
+        nets.push(Box::new(linear(2.0, 2))).unwrap();
+        assert_eq!((nets.len(), nets.alpha()), (2, &[1.0, 0.0][..]));
+        nets.set_alpha(&[1.0, 0.5]).unwrap();
+        let mut a = [0.0];
+        nets.evaluate_packed(&[0.25, 0.25], &mut a).unwrap();
+        assert!((a[0] - sigmoid(0.5 + 0.5 * 2.5)).abs() < 1e-15);
     }
 }

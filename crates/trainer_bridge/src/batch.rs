@@ -153,6 +153,8 @@ pub struct EnvBatch {
     started: bool,
     /// Built with a network coordinator (config `muscle_network`).
     network_coordinator: bool,
+    /// The frozen networks' manifest when the batch trains a cascade child (config `cascade`).
+    cascade_manifest: Option<std::path::PathBuf>,
 }
 
 /// Why a batch cannot be built, reset or given a muscle network.
@@ -221,11 +223,27 @@ fn env_err(i: usize, e: impl std::fmt::Display) -> BatchError {
     }
 }
 
-/// The ONNX muscle network at `path` as a one-network coordinator for `muscles`.
-fn muscle_network(path: &Path, muscles: &MuscleModel) -> Result<MuscleNetworks, BatchError> {
-    let net = csn_runtime::muscle_net::load(path, muscles, 1)
-        .map_err(|e| BatchError::MuscleNetwork(e.to_string()))?;
-    MuscleNetworks::new(vec![Box::new(net)]).map_err(|e| BatchError::MuscleNetwork(e.to_string()))
+/// The network coordinator for `muscles` with the trained node's ONNX muscle
+/// network at `path`: that network alone, or, training a cascade child, after
+/// the muscle networks of the frozen manifest `cascade`, one per node, so
+/// that [`Env::step_csn`] composes them all with its decision's confidences
+/// (paper §5, logit sums).
+fn coordinator_networks(
+    path: &Path,
+    cascade: Option<&Path>,
+    muscles: &MuscleModel,
+) -> Result<MuscleNetworks, BatchError> {
+    let muscle_err = |e: &dyn std::fmt::Display| BatchError::MuscleNetwork(e.to_string());
+    let trained =
+        Box::new(csn_runtime::muscle_net::load(path, muscles, 1).map_err(|e| muscle_err(&e))?);
+    match cascade {
+        None => MuscleNetworks::new(vec![trained]).map_err(|e| muscle_err(&e)),
+        Some(manifest) => {
+            let mut nets = csn_runtime::manifest::load_muscle_networks(manifest, muscles, 1)?;
+            nets.push(trained).map_err(|e| muscle_err(&e))?;
+            Ok(nets)
+        }
+    }
 }
 
 /// `Σ α_n z_n` of the frozen muscle networks `nets` (confidences `alpha`) on a recorded problem.
@@ -349,6 +367,7 @@ impl EnvBatch {
             .build()
             .map_err(|e| BatchError::ThreadPool(e.to_string()))?;
         let n_actuated = anatomy.skeleton.n_actuated();
+        let cascade_manifest = config.cascade.as_ref().map(|c| c.manifest.as_path());
         let slots: Vec<Slot> = pool.install(|| {
             (0..n)
                 .into_par_iter()
@@ -357,11 +376,10 @@ impl EnvBatch {
                         Env::with_anatomy(anatomy.clone(), env_config.clone(), domain.clone())
                             .map_err(|e| env_err(i, e))?;
                     if let Some(path) = &config.muscle_network {
-                        let nets = muscle_network(path, &anatomy.muscles).map_err(|e| {
-                            BatchConfigError::Field {
-                                field: "muscle_network".into(),
-                                message: e.to_string(),
-                            }
+                        let nets = coordinator_networks(path, cascade_manifest, &anatomy.muscles)
+                            .map_err(|e| BatchConfigError::Field {
+                            field: "muscle_network".into(),
+                            message: e.to_string(),
                         })?;
                         env.set_muscle_networks(nets).map_err(|e| env_err(i, e))?;
                     }
@@ -398,6 +416,7 @@ impl EnvBatch {
         let obs_dim = slots[0].env.layout().dim();
         let action_dim = n_actuated + 1 + usize::from(config.cascade.is_some());
         let network_coordinator = config.muscle_network.is_some();
+        let cascade_manifest = cascade_manifest.map(Path::to_path_buf);
         Ok(EnvBatch {
             slots,
             pool,
@@ -410,6 +429,7 @@ impl EnvBatch {
             unit_names,
             started: false,
             network_coordinator,
+            cascade_manifest,
         })
     }
 
@@ -625,9 +645,9 @@ impl EnvBatch {
     }
 
     /// Installs the ONNX muscle network at `path` as every environment's
-    /// network coordinator, episodes going on (a muscle network trained
-    /// alongside the policy); the batch must have been built with one
-    /// (config `muscle_network`).
+    /// network coordinator (after the frozen networks' in a cascade),
+    /// episodes going on (a muscle network trained alongside the policy); the
+    /// batch must have been built with one (config `muscle_network`).
     pub fn set_muscle_network(&mut self, path: &Path) -> Result<(), BatchError> {
         if !self.network_coordinator {
             return Err(BatchError::ExactQp {
@@ -639,7 +659,7 @@ impl EnvBatch {
                 .env
                 .muscles()
                 .ok_or_else(|| env_err(i, "a muscle network needs a muscle model"))?;
-            let nets = muscle_network(path, muscles)?;
+            let nets = coordinator_networks(path, self.cascade_manifest.as_deref(), muscles)?;
             slot.env
                 .set_muscle_networks(nets)
                 .map_err(|e| env_err(i, e))?;

@@ -39,8 +39,10 @@
 //! network joins them as a new node subsuming `children` (names in the
 //! manifest), its action composed with theirs by Eq. 13 with its own β.
 //! `muscle_network` (muscle mode) coordinates with that network instead of
-//! the exact QP; with `record_coordination` the kept problems are then
-//! labelled by the exact QP at the states the network leads to (DAgger).
+//! the exact QP; under a `cascade` it is the trained network's, composed with
+//! the frozen networks' (which the manifest must list). With
+//! `record_coordination` the kept problems are then labelled by the exact QP
+//! at the states the networks lead to (DAgger).
 //! Errors name the field and the value.
 
 use csn_runtime::{
