@@ -1,15 +1,16 @@
 """How much passive force a contracture costs over a walk: per anatomical
-muscle of the shipped model, the largest passive tendon force (zero
+muscle of a model (the shipped one by default), the largest passive tendon force (zero
 activation, at rest velocity, as a fraction of f_max) over the poses of a
 recorded walk, with the muscle's contracture set to each of a list of values
 (the other muscles healthy). The paper (Park et al. 2022, §5) bounds its
 contracture domain "based on the magnitude of passive force"; this is the
 measurement that bound rests on.
 
-    gaitnet-passive-contracture RUN [--muscles soleus gastrocnemius ...] [--every 3] [--markdown]
+    gaitnet-passive-contracture RUN [--model FILE] [--muscles soleus gastrocnemius ...] [--every 3] [--markdown]
 
-RUN is a run folder of the shipped model (`gaitnet simulate ... --out RUN`):
-its `trajectory.csv` gives the poses. A muscle is every unit whose name,
+RUN is a run folder of the model (`gaitnet simulate ... --out RUN`): its
+`trajectory.csv` gives the poses. `--model` measures another model file of
+the same skeleton (e.g. a candidate with another passive cap) on them. A muscle is every unit whose name,
 without its side prefix and line number, starts with the given name; the
 left side's units are measured (the right mirrors them).
 """
@@ -72,30 +73,31 @@ def worst_passive(model, muscles, qs, units, contracture):
     return worst / muscles.f_max[units]
 
 
-def table(run, names, every):
-    model, muscles = gaitnet.load_musculoskeletal()
+def table(run, names, every, model_file=None):
+    model, muscles = gaitnet.load_musculoskeletal(model_file)
     qs = poses(run, every)
     if qs.shape[1] != model.nq:
-        raise SystemExit(f"{run}/trajectory.csv: its configurations are not the shipped model's ({model.nq} entries)")
+        raise SystemExit(f"{run}/trajectory.csv: its configurations are not the model's ({model.nq} entries)")
     rows = []
     for muscle in names:
         units = left_units(muscles.names, muscle)
         if not units:
-            raise SystemExit(f"--muscles: no unit of the shipped model is named L_{muscle}*")
+            raise SystemExit(f"--muscles: no unit of the model is named L_{muscle}*")
         rows.append((muscle, len(units), [worst_passive(model, muscles, qs, units, c).max() for c in CONTRACTURES]))
     return len(qs), rows
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("run", help="run folder of the shipped model")
+    parser.add_argument("run", help="run folder of the model")
+    parser.add_argument("--model", help="model file (default: the shipped model)")
     parser.add_argument("--muscles", nargs="+", default=list(MUSCLES))
     parser.add_argument("--every", type=int, default=3, help="use every n-th frame (default 3)")
     parser.add_argument("--markdown", action="store_true")
     args = parser.parse_args(argv)
     if args.every < 1:
         raise SystemExit(f"--every: {args.every} is not a positive frame count")
-    n_poses, rows = table(args.run, args.muscles, args.every)
+    n_poses, rows = table(args.run, args.muscles, args.every, args.model)
     header = ["muscle (left units)"] + [f"{c:.2f}" for c in CONTRACTURES]
     lines = [f"{m} ({k})" for m, k, _ in rows]
     values = [[f"{v:.2f}" for v in w] for _, _, w in rows]
