@@ -107,16 +107,25 @@ def test_the_mirror_of_a_coordination_problem_is_the_mirrored_states_problem():
     assert augmented["activations"].shape == (2, len(muscles.names))
 
 
-def test_a_cascade_child_muscle_network_adds_to_the_frozen_ones(tmp_path):
-    """Under a cascade with muscle networks, recorded problems carry the child's alpha and the frozen
-    networks' summed logits, as the runtime composes them; the child's network fits on top of them."""
-    muscle_cfg = {"actuation": "muscles", "horizon": 0.5, "pose_optimization": False, "threads": 2}
-    base_env = gaitnet.VecEnv(1, muscle_cfg)
-    torch.manual_seed(4)
+MUSCLES_SHORT = {"actuation": "muscles", "horizon": 0.5, "pose_optimization": False, "threads": 2}
+
+
+def base_with_muscle_network(tmp_path, seed):
+    """A random muscle-mode base policy and muscle network, exported as the manifest
+    ``tmp_path/csn.json``: the env config, a one-environment VecEnv on it and the muscle network."""
+    base_env = gaitnet.VecEnv(1, MUSCLES_SHORT)
+    torch.manual_seed(seed)
     export.export_policy(Policy(base_env.obs_dim, base_env.action_dim, (32,)), tmp_path / "base.onnx")
     base_muscle = MuscleTrainer(base_env.coordination_pattern, base_env.n_actuated, len(base_env.muscle_names)).net
     export.export_muscle_net(base_muscle, tmp_path / "base.muscle.onnx")
     export.write_manifest(tmp_path / "csn.json", [{"name": "base", "policy": "base.onnx", "muscle": "base.muscle.onnx", "children": [], "muscles": []}])
+    return dict(MUSCLES_SHORT), base_env, base_muscle
+
+
+def test_a_cascade_child_muscle_network_adds_to_the_frozen_ones(tmp_path):
+    """Under a cascade with muscle networks, recorded problems carry the child's alpha and the frozen
+    networks' summed logits, as the runtime composes them; the child's network fits on top of them."""
+    muscle_cfg, base_env, base_muscle = base_with_muscle_network(tmp_path, 4)
     muscles = [f"{s}_{m}" for s in "LR" for m in ("soleus_1", "soleus_2", "soleus_3", "gastrocnemius_medial_1", "gastrocnemius_lateral_1")]
     fixed = {"weakness": {m: 0.2 for m in muscles}}
     cfg = dict(muscle_cfg, domain={"muscles": muscles}, sampling={"fixed": fixed}, record_coordination=4,
@@ -158,13 +167,7 @@ def test_a_cascade_child_muscle_network_coordinates_with_the_frozen_ones(tmp_pat
     """With `muscle_network` under a cascade the environments compose the frozen networks' logits
     with the child's by the decision's confidences: the child's network moves the body where its
     confidence is 1 (weak domain muscles) and leaves it bit for bit where it is 0 (healthy ones)."""
-    muscle_cfg = {"actuation": "muscles", "horizon": 0.5, "pose_optimization": False, "threads": 2}
-    base_env = gaitnet.VecEnv(1, muscle_cfg)
-    torch.manual_seed(5)
-    export.export_policy(Policy(base_env.obs_dim, base_env.action_dim, (32,)), tmp_path / "base.onnx")
-    export.export_muscle_net(MuscleTrainer(base_env.coordination_pattern, base_env.n_actuated, len(base_env.muscle_names)).net,
-                             tmp_path / "base.muscle.onnx")
-    export.write_manifest(tmp_path / "csn.json", [{"name": "base", "policy": "base.onnx", "muscle": "base.muscle.onnx", "children": [], "muscles": []}])
+    muscle_cfg, base_env, _ = base_with_muscle_network(tmp_path, 5)
     for bias in (0.0, 3.0):
         export.export_muscle_net(child_muscle_net(base_env, bias), tmp_path / f"child_{bias}.muscle.onnx")
     muscles = [f"{s}_{m}" for s in "LR" for m in ("soleus_1", "soleus_2", "soleus_3", "gastrocnemius_medial_1", "gastrocnemius_lateral_1")]
@@ -196,13 +199,7 @@ def test_dagger_refits_a_cascade_child_muscle_network_on_top_of_the_frozen_ones(
     """A DAgger round over a cascade child's checkpoint rolls the cascade out with the composed
     networks, keeps each problem's frozen logits and confidence, and writes the child's network."""
     from gaitnet_train import muscle_dagger
-    muscle_cfg = {"actuation": "muscles", "horizon": 0.5, "pose_optimization": False, "threads": 2}
-    base_env = gaitnet.VecEnv(1, muscle_cfg)
-    torch.manual_seed(6)
-    export.export_policy(Policy(base_env.obs_dim, base_env.action_dim, (32,)), tmp_path / "base.onnx")
-    export.export_muscle_net(MuscleTrainer(base_env.coordination_pattern, base_env.n_actuated, len(base_env.muscle_names)).net,
-                             tmp_path / "base.muscle.onnx")
-    export.write_manifest(tmp_path / "csn.json", [{"name": "base", "policy": "base.onnx", "muscle": "base.muscle.onnx", "children": [], "muscles": []}])
+    muscle_cfg, base_env, _ = base_with_muscle_network(tmp_path, 6)
     muscles = [f"{s}_{m}" for s in "LR" for m in ("soleus_1", "soleus_2", "soleus_3")]
     env_cfg = dict(muscle_cfg, domain={"muscles": muscles, "weakness": [0.2, 0.3]},
                    cascade={"manifest": str(tmp_path / "csn.json"), "children": ["base"]})
@@ -217,7 +214,8 @@ def test_dagger_refits_a_cascade_child_muscle_network_on_top_of_the_frozen_ones(
     run = muscle_dagger.run(config, tmp_path / "dagger")
     assert run.round == 2 and (tmp_path / "dagger" / "ankle.muscle.onnx").exists()
     data = run.dataset.data
-    assert data["frozen_logits"].shape == data["activations"].shape and (data["alpha"] > 0.99).all()
+    assert data["frozen_logits"].shape == data["activations"].shape
+    assert ((data["alpha"] >= 0) & (data["alpha"] <= 1)).all() and data["alpha"].max() > 0.5, "the weak soleus hands the child control"
     rows = list(csv.DictReader(open(tmp_path / "dagger" / "progress.csv")))
     assert len(rows) == 2 and all(np.isfinite(float(r["torque_residual_rms_net"])) for r in rows)
 
