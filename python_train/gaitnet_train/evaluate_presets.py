@@ -27,7 +27,7 @@ PRESETS = {
     "lumbar_hyperlordosis": ["max_anterior_pelvic_tilt", "peak_stance_hip_extension"],
     "stiff_knee": ["peak_swing_knee_flexion"],
     "crouch": ["min_stance_knee_flexion"],
-    "trendelenburg": ["pelvic_obliquity_range", "trunk_lateral_lean_range"],
+    "trendelenburg": ["pelvic_obliquity_range", "single_stance_pelvic_obliquity", "single_stance_trunk_lateral_lean"],
     "waddling": ["trunk_lateral_lean_range"],
     "leg_length_4cm": ["stance"],
     "leg_length_8cm": ["stance"],
@@ -83,8 +83,11 @@ CRITERIA = {
                    lambda r, h: _either(values(r, "peak_swing_knee_flexion"), lambda x: x < 40.0)),
     "crouch": ("knee flexion > 19° throughout stance",
                lambda r, h: _either(values(r, "min_stance_knee_flexion"), lambda x: x > 19.0)),
-    "trendelenburg": ("pelvic obliquity range > 12.4° (the drop side and the trunk's lean side are not checked here)",
-                      lambda r, h: _either(values(r, "pelvic_obliquity_range"), lambda x: x > 12.4)),
+    "trendelenburg": ("pelvic obliquity range > 12.4°, the pelvis dropping on the right (the side opposite the weak left abductors) "
+                      "during the left single stance and the trunk leaning to the left then",
+                      lambda r, h: _either(values(r, "pelvic_obliquity_range"), lambda x: x > 12.4)
+                      and (values(r, "single_stance_pelvic_obliquity") or (0.0, 0.0))[0] > 0.0
+                      and (values(r, "single_stance_trunk_lateral_lean") or (0.0, 0.0))[0] > 0.0),
     "waddling": ("trunk lateral lean range (lab) > 6.1° on both sides (healthy 3.3 ± 1.4°, Chung et al. 2010)",
                  lambda r, h: _both(values(r, "trunk_lateral_lean_range"), lambda x: x > 6.1)),
     "leg_length_4cm": ("the long leg's stance is longer",

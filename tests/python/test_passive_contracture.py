@@ -3,7 +3,9 @@ walk (here the reference gait played back for 2 s) grows as the muscle
 shortens, from almost none on the healthy muscle to the passive curve's cap
 (`passive_cap_beyond` 1.5 l_opt of the shipped model: 0.504 f_max)."""
 
+import json
 import subprocess
+from pathlib import Path
 
 import pytest
 
@@ -38,3 +40,16 @@ def test_unknown_muscles_and_folders_are_named(walk, tmp_path):
         passive_contracture.table(walk, ["biceps_brachialis"], every=1)
     with pytest.raises(SystemExit, match="trajectory.csv"):
         passive_contracture.table(tmp_path, ["soleus"], every=1)
+
+
+def test_a_candidate_model_with_a_higher_cap_is_measured_beyond_the_shipped_cap(walk, tmp_path):
+    """`--model` measures another model file: with the cap at 2.0 l_opt a soleus contracture of 0.65
+    pulls past the shipped cap, and the healthy muscle reads as on the shipped model."""
+    doc = json.loads((Path(__file__).parents[2] / "assets" / "model.json").read_text())
+    doc["physiological_law"]["passive_cap_beyond"] = 2.0
+    candidate = tmp_path / "model_cap2.json"
+    candidate.write_text(json.dumps(doc))
+    _, shipped = passive_contracture.table(walk, ["soleus"], every=4)
+    _, raised = passive_contracture.table(walk, ["soleus"], every=4, model_file=str(candidate))
+    assert raised[0][2][0] == pytest.approx(shipped[0][2][0], abs=1e-9)
+    assert raised[0][2][-1] > 2 * PASSIVE_AT_CAP, raised

@@ -15,7 +15,7 @@ use crate::muscles::{
     agreement, cost_of_transport, flags_of_windows, group_mean, group_units, on_flags, windows,
 };
 use crate::norms::{Band, Norms, ScalarNorm};
-use crate::signatures::{FootStrike, Signature, signatures};
+use crate::signatures::{FootStrike, Phases, Signature, signatures};
 use crate::spatiotemporal::{FootKinematics, Spatiotemporal, spatiotemporal};
 use crate::trajectory::{ContactTrack, Trajectory};
 use serde::Serialize;
@@ -179,9 +179,6 @@ impl FootKinematics for Feet<'_> {
         }
     }
 }
-
-/// The stance the signatures' norms take where the norms file has none, percent of the cycle.
-const DEFAULT_NORM_STANCE: f64 = 60.0;
 
 /// The contact tracks of `side`'s toe bodies: those below its talus, the talus itself left out.
 fn toe_tracks<'a>(
@@ -352,15 +349,24 @@ pub fn analyse(
     let mut kinematics = Vec::new();
     let mut gps_cycles: [Vec<[Vec<f64>; 9]>; 2] = [vec![], vec![]];
     let mut toe_off_percent = BTreeMap::new();
+    let mut phases = [None; 2];
     for s in Side::BOTH {
         let cs = side_cycles(s);
         if cs.is_empty() {
             continue;
         }
-        toe_off_percent.insert(
-            s.name().to_string(),
-            cs.iter().map(|c| c.percent(c.toe_off)).sum::<f64>() / cs.len() as f64,
-        );
+        let mean_percent = |t: fn(&Cycle) -> f64| {
+            cs.iter().map(|c| c.percent(t(c))).sum::<f64>() / cs.len() as f64
+        };
+        let side_phases = Phases {
+            toe_off: mean_percent(|c| c.toe_off),
+            single_stance: (
+                mean_percent(|c| c.opposite_toe_off),
+                mean_percent(|c| c.opposite_contact),
+            ),
+        };
+        toe_off_percent.insert(s.name().to_string(), side_phases.toe_off);
+        phases[s.index()] = Some(side_phases);
         for v in Variable::ALL {
             let (mean, sd) = cycle_curve(time, &per_side(v, s), &cs, PLOT_POINTS)?;
             kinematics.push(Curve {
@@ -386,11 +392,7 @@ pub fn analyse(
         }
     }
     let gps = profile(&gps_cycles, norms)?;
-    let toe_off = Side::BOTH.map(|s| toe_off_percent.get(s.name()).copied());
-    let norm_stance = norms
-        .scalar("stance")
-        .map_or(DEFAULT_NORM_STANCE, |n| n.mean);
-    let signatures = signatures(&kinematics, toe_off, norms, norm_stance);
+    let signatures = signatures(&kinematics, phases, norms);
     let foot_strike = Side::BOTH
         .into_iter()
         .filter_map(|s| {

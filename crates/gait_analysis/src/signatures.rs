@@ -3,17 +3,21 @@
 //! figure of the normative curves.
 //!
 //! Over the 101-point mean curves of [`crate::report::Curve`], with the side's
-//! mean toe-off `TO` (percent of the cycle):
+//! mean toe-off `TO` and single stance `OTO … OIC` (the opposite foot's toe-off
+//! to its initial contact; percents of the cycle, [`Phases`]):
 //! - knee: minimum knee flexion in stance (0 … TO), peak knee flexion in swing (TO … 100);
 //! - ankle: mean dorsiflexion over 0–10 %, peak dorsiflexion in stance, the
 //!   angle at mid-swing ((TO + 100) / 2);
 //! - pelvis and trunk: the ranges of pelvic obliquity and of the trunk's
-//!   lateral lean in the lab, the maximum anterior pelvic tilt;
+//!   lateral lean in the lab, the maximum anterior pelvic tilt, and the means
+//!   of both over single stance (the side's hemipelvis up +, the trunk leaning
+//!   toward the side +: Trendelenburg's contralateral drop and lean over the
+//!   weak side read positive on the weak side);
 //! - hip: peak hip extension in stance (the negated minimum of hip flexion);
 //! - stance: stance per side (TO) and the difference left − right.
 //!
 //! The norm of each comes from the normative mean curve with the norm's
-//! stance for TO; its SD is the band's at the extremum (the mean SD over a
+//! phases ([`Phases::of_norms`]); its SD is the band's at the extremum (the mean SD over a
 //! window), none for ranges and differences. [`FootStrike`] tells which part
 //! of the foot meets the ground first at each initial contact.
 
@@ -96,9 +100,40 @@ impl Reading {
     }
 }
 
-/// The angle signatures: name, variable, sign (−1 reads the negated curve), reading given TO.
-fn definitions(to: f64) -> [(&'static str, Variable, f64, Reading); 9] {
+/// When, in percent of one side's cycle, its foot leaves the ground and its single stance lies.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Phases {
+    /// The side's toe-off.
+    pub toe_off: f64,
+    /// Single stance: the opposite foot's toe-off and its initial contact.
+    pub single_stance: (f64, f64),
+}
+
+/// The norms' phases where `norms` lacks them: 60 % stance, single stance 10–50 % (Perry & Burnfield 2010).
+const DEFAULT_NORM_PHASES: Phases = Phases {
+    toe_off: 60.0,
+    single_stance: (10.0, 50.0),
+};
+
+impl Phases {
+    /// The normative phases: stance, initial double support and single support of `norms`.
+    pub fn of_norms(norms: &Norms) -> Phases {
+        let mean = |name: &str, default: f64| norms.scalar(name).map_or(default, |n| n.mean);
+        let d = DEFAULT_NORM_PHASES;
+        let from = mean("initial_double_support", d.single_stance.0);
+        let length = mean("single_support", d.single_stance.1 - d.single_stance.0);
+        Phases {
+            toe_off: mean("stance", d.toe_off),
+            single_stance: (from, from + length),
+        }
+    }
+}
+
+/// The angle signatures: name, variable, sign (−1 reads the negated curve), reading given the phases.
+fn definitions(phases: Phases) -> [(&'static str, Variable, f64, Reading); 11] {
     use Variable::*;
+    let to = phases.toe_off;
+    let (single_from, single_to) = phases.single_stance;
     [
         (
             "min_stance_knee_flexion",
@@ -143,6 +178,18 @@ fn definitions(to: f64) -> [(&'static str, Variable, f64, Reading); 9] {
             Reading::Range,
         ),
         (
+            "single_stance_pelvic_obliquity",
+            PelvisObliquity,
+            1.0,
+            Reading::Mean(single_from, single_to),
+        ),
+        (
+            "single_stance_trunk_lateral_lean",
+            TrunkLateralLean,
+            1.0,
+            Reading::Mean(single_from, single_to),
+        ),
+        (
             "max_anterior_pelvic_tilt",
             PelvisTilt,
             1.0,
@@ -158,22 +205,22 @@ fn definitions(to: f64) -> [(&'static str, Variable, f64, Reading); 9] {
 }
 
 /// The signatures of `kinematics` (the report's curves) with the sides' mean
-/// toe-off percents `toe_off` (left, right), against `norms` (the norm's
-/// stance mean `norm_stance`, percent, for its toe-off).
+/// phases `phases` (left, right), against `norms` (with their own phases,
+/// [`Phases::of_norms`]).
 pub fn signatures(
     kinematics: &[Curve],
-    toe_off: [Option<f64>; 2],
+    phases: [Option<Phases>; 2],
     norms: &Norms,
-    norm_stance: f64,
 ) -> Vec<Signature> {
+    let norm_phases = Phases::of_norms(norms);
     let mut out = Vec::new();
     for side in Side::BOTH {
-        let Some(to) = toe_off[side.index()] else {
+        let Some(side_phases) = phases[side.index()] else {
             continue;
         };
-        let norm_definitions = definitions(norm_stance);
-        for ((name, v, sign, reading), (_, _, _, norm_reading)) in
-            definitions(to).into_iter().zip(norm_definitions)
+        for ((name, v, sign, reading), (_, _, _, norm_reading)) in definitions(side_phases)
+            .into_iter()
+            .zip(definitions(norm_phases))
         {
             let Some(c) = kinematics
                 .iter()
@@ -198,11 +245,11 @@ pub fn signatures(
             name: "stance",
             unit: "% GC",
             side: Some(side),
-            value: to,
-            norm: Some((norm_stance, None)),
+            value: side_phases.toe_off,
+            norm: Some((norm_phases.toe_off, None)),
         });
     }
-    if let [Some(l), Some(r)] = toe_off {
+    if let [Some(l), Some(r)] = phases.map(|p| p.map(|p| p.toe_off)) {
         out.push(Signature {
             name: "stance_difference_left_minus_right",
             unit: "% GC",
@@ -323,5 +370,45 @@ mod tests {
         assert_eq!(s.forefoot_contact, Some(3.0));
         let s = FootStrike::of(Side::Left, &[0.1], &[], None).unwrap();
         assert_eq!(s.forefoot_contact, None);
+    }
+
+    #[test]
+    fn single_stance_means_take_the_side_s_window_and_the_norms_their_own() {
+        let norms = Norms::shipped().unwrap();
+        // Obliquity 5° over 20–40 % of the left cycle, 0 elsewhere: a single stance of 20–40 % reads 5°.
+        let curve = |name: &str| Curve {
+            name: name.into(),
+            unit: "deg".into(),
+            side: Side::Left,
+            mean: (0..=100)
+                .map(|i| if (20..=40).contains(&i) { 5.0 } else { 0.0 })
+                .collect(),
+            sd: vec![0.0; 101],
+            cycles: 1,
+        };
+        let kinematics = [curve("pelvis_obliquity"), curve("trunk_lateral_lean")];
+        let left = Phases {
+            toe_off: 62.0,
+            single_stance: (20.0, 40.0),
+        };
+        let out = signatures(&kinematics, [Some(left), None], &norms);
+        let value = |name: &str| out.iter().find(|s| s.name == name).unwrap();
+        for name in [
+            "single_stance_pelvic_obliquity",
+            "single_stance_trunk_lateral_lean",
+        ] {
+            assert_eq!(
+                (value(name).value, value(name).side),
+                (5.0, Some(Side::Left))
+            );
+        }
+        assert_eq!(value("pelvic_obliquity_range").value, 5.0);
+        assert_eq!(value("stance").value, 62.0);
+        assert!(
+            !out.iter()
+                .any(|s| s.side == Some(Side::Right) || s.side.is_none())
+        );
+        let norm = Phases::of_norms(&norms);
+        assert_eq!((norm.toe_off, norm.single_stance), (60.0, (10.0, 50.0)));
     }
 }
