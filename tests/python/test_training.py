@@ -259,6 +259,18 @@ def test_cascade_child_trains_over_a_frozen_parent(tmp_path):
         gaitnet.VecEnv(1, dict(cfg, cascade={"manifest": str(tmp_path / "csn.json"), "children": ["knee"]}))
 
 
+def test_a_child_inside_its_childs_domain_is_refused():
+    """A network over muscles its child already varies would have no capacity distance to it, so
+    no confidence, in any state (Algorithm 1): the environment refuses it and names the child."""
+    shipped = Path(__file__).resolve().parents[2] / "assets" / "policies" / "gaitnet" / "csn.json"
+    abductors = [f"{s}_gluteus_medius_{i}" for s in "LR" for i in (1, 2, 3)]
+    cfg = {"domain": {"muscles": abductors}, "cascade": {"manifest": str(shipped), "children": ["hip"]}}
+    with pytest.raises(ValueError, match="cascade.children.*beyond its child 'hip'"):
+        gaitnet.VecEnv(1, cfg)
+    env = gaitnet.VecEnv(1, dict(cfg, cascade=dict(cfg["cascade"], children=["base"])))
+    assert env.domain_muscles == abductors
+
+
 def test_the_shipped_cascade_config_trains_its_children_over_the_shipped_base():
     """configs/cascade_figure3.json: the base is the shipped policy (a manifest, not trained again),
     each child a zero-output start over it, its domain drawn per functional group, sparsely; the

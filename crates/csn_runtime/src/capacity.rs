@@ -12,6 +12,31 @@ use crate::conditions::Domain;
 use muscle_sim::{MuscleData, MuscleError, MuscleModel};
 use skeleton::Data;
 
+/// The units `parent`'s domain varies and `child`'s does not, in `parent`'s order.
+pub fn extra_units(parent: &Domain, child: &Domain) -> Vec<usize> {
+    parent
+        .muscles
+        .iter()
+        .copied()
+        .filter(|u| !child.muscles.contains(u))
+        .collect()
+}
+
+/// For a `parent` that varies muscle units, the first of `children` (indices
+/// into `domains`) whose domain varies every one of them: the parent's
+/// distance to it, and so its confidence, is 0 in every state (Algorithm 1
+/// takes the nearest child), so such a parent could never act. `None` for a
+/// parent varying no units (a cascade on a model without muscles).
+pub fn covering_child(parent: &Domain, children: &[usize], domains: &[Domain]) -> Option<usize> {
+    if parent.muscles.is_empty() {
+        return None;
+    }
+    children
+        .iter()
+        .copied()
+        .find(|&c| extra_units(parent, &domains[c]).is_empty())
+}
+
 /// The capacity distance between `parent` and `child` for the muscles of
 /// `model` under `weakness` and `contracture` (one per unit) at the
 /// kinematics of `sk` (poses and velocities current), computed in `scratch`
@@ -24,12 +49,7 @@ pub fn capacity_distance(
     (parent, child): (&Domain, &Domain),
     scratch: &mut MuscleData,
 ) -> Result<f64, MuscleError> {
-    let extra: Vec<usize> = parent
-        .muscles
-        .iter()
-        .copied()
-        .filter(|u| !child.muscles.contains(u))
-        .collect();
+    let extra = extra_units(parent, child);
     if extra.is_empty() {
         return Ok(0.0);
     }
@@ -52,4 +72,29 @@ pub fn capacity_distance(
         &vec![1.0; full.len()],
         crate::state::CAPACITY_SCALE,
     ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn over(muscles: &[usize]) -> Domain {
+        Domain {
+            muscles: muscles.to_vec(),
+            ..Domain::gait_only()
+        }
+    }
+
+    #[test]
+    fn a_parent_inside_a_childs_domain_is_covered() {
+        let domains = [over(&[]), over(&[1, 2, 3]), over(&[4])];
+        // Units 1 and 2 lie inside child 1's domain: never confident.
+        assert_eq!(covering_child(&over(&[2, 1]), &[0, 1], &domains), Some(1));
+        // One unit beyond every child: confident where that unit is impaired.
+        assert_eq!(covering_child(&over(&[1, 4]), &[1, 2], &domains), None);
+        assert_eq!(covering_child(&over(&[1]), &[0, 2], &domains), None);
+        // A network varying no units (a model without muscles) is left alone.
+        assert_eq!(covering_child(&over(&[]), &[0], &domains), None);
+        assert_eq!(extra_units(&over(&[3, 4, 1]), &domains[1]), vec![4]);
+    }
 }

@@ -276,7 +276,18 @@ pub fn load_csn(
                 )
             })
         })?;
-        let n_in = StateLayout::new(model.nbodies(), n_act, muscles.len()).dim();
+        let domain = Domain {
+            muscles,
+            ..Domain::gait_only()
+        };
+        if let Some(c) = crate::capacity::covering_child(&domain, &children, &domains) {
+            return Err(ManifestError::entry(
+                &file,
+                &entry,
+                never_confident(&names[c]),
+            ));
+        }
+        let n_in = StateLayout::new(model.nbodies(), n_act, domain.muscles.len()).dim();
         let n_out = n_act + 1 + usize::from(!children.is_empty());
         let net = OnnxNetwork::load(&dir.join(&policy), n_in, n_out, threads)
             .map_err(|e| ManifestError::entry(&file, &entry, e.to_string()))?;
@@ -285,15 +296,22 @@ pub fn load_csn(
             children,
             policy: Box::new(net),
         });
-        domains.push(Domain {
-            muscles,
-            ..Domain::gait_only()
-        });
+        domains.push(domain);
         names.push(name);
     }
     let csn = Csn::new(nodes, n_act, Confidence::default())
         .map_err(|e| ManifestError::file(&file, e.to_string()))?;
     Ok(LoadedCsn { csn, domains })
+}
+
+/// Why a network whose child `child` varies every muscle unit it varies is
+/// refused: its confidence would be 0 in every state.
+pub fn never_confident(child: &str) -> String {
+    format!(
+        "varies no muscle unit beyond its child '{child}', so its confidence is 0 in every state \
+         (Algorithm 1's capacity distance to the nearest child): let it subsume a network that \
+         does not vary its units, e.g. the base"
+    )
 }
 
 /// True when every network of the manifest `path` lists a muscle network

@@ -473,6 +473,17 @@ impl EnvBatch {
                     })
             })
             .collect::<Result<Vec<_>, _>>()?;
+        if let Some(ch) = csn_runtime::capacity::covering_child(domain, &children, &loaded.domains)
+        {
+            return Err(BatchConfigError::Field {
+                field: "cascade.children".into(),
+                message: format!(
+                    "the trained network {}",
+                    csn_runtime::manifest::never_confident(&frozen[ch])
+                ),
+            }
+            .into());
+        }
         let n_act = env.model().n_actuated();
         let supplied = Arc::new(Mutex::new(vec![0.0; n_act + 2]));
         let mut nodes = loaded.csn.into_nodes();
