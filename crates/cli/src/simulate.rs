@@ -203,12 +203,11 @@ pub fn run(args: &SimulateArgs) -> Result<(), CliError> {
         Coordinator::ExactQp => csn_runtime::Coordination::ExactQp,
         Coordinator::Network => csn_runtime::Coordination::Network,
     };
-    let muscle_model = (actuation == Actuation::Muscles).then_some(&anatomy.muscles);
     let mut controller = match &policy {
         Some(p) => Some(csn_runtime::Controller::load(
             p,
             &model,
-            muscle_model,
+            Some(&anatomy.muscles),
             coordination,
             args.onnx_threads,
         )?),

@@ -284,6 +284,20 @@ fn torque_mode_walks_with_the_shipped_policy() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert!(summary["policy"].is_null());
     let _ = std::fs::remove_dir_all(&out);
+    // A cascade whose children name muscle units drives torque mode too (their
+    // confidences read the muscles' capacity under the preset's weakness).
+    let cascade = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../assets/policies/gaitnet/csn.json");
+    let o = Command::new(env!("CARGO_BIN_EXE_gaitnet"))
+        .args(["simulate", "--torque", "--preset", "trendelenburg"])
+        .args(["--seconds", "0.2", "--policy"])
+        .arg(&cascade)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let _ = std::fs::remove_dir_all(&out);
 }
 
 /// The report's value `name` (mean over both sides) of `report.json`.

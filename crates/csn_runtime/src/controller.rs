@@ -34,9 +34,12 @@ pub struct Controller {
 }
 
 impl Controller {
-    /// Loads `manifest` for `model` with `muscles` (`None` in torque mode: no
-    /// muscle networks whatever `coordination` says); each network runs with
-    /// `threads` intra-op threads. Errors name the manifest, the network and the file.
+    /// Loads `manifest` for `model` with `muscles`, which resolve the networks'
+    /// muscle units (`None`: a model without muscles, whose networks may name
+    /// none, and no muscle networks whatever `coordination` says; torque mode on
+    /// a muscle model passes its muscles with [`Coordination::ExactQp`], as its
+    /// children's confidences need them); each network runs with `threads`
+    /// intra-op threads. Errors name the manifest, the network and the file.
     pub fn load(
         manifest: &Path,
         model: &Model,

@@ -362,18 +362,14 @@ impl Simulation {
 
     /// The controller of `path` for the current mode and coordinator choice.
     fn load_controller(&self, path: &Path) -> Result<Controller, ViewerError> {
-        let (muscles, coordination) = match (self.actuation, self.prefer_network) {
-            (Actuation::Torques, _) => (None, Coordination::ExactQp),
-            (Actuation::Muscles, true) => (
-                Some(&self.anatomy.muscles),
-                Coordination::NetworkWhereListed,
-            ),
-            (Actuation::Muscles, false) => (Some(&self.anatomy.muscles), Coordination::ExactQp),
+        let coordination = match (self.actuation, self.prefer_network) {
+            (Actuation::Muscles, true) => Coordination::NetworkWhereListed,
+            _ => Coordination::ExactQp,
         };
         Ok(Controller::load(
             path,
             &self.anatomy.skeleton,
-            muscles,
+            Some(&self.anatomy.muscles),
             coordination,
             1,
         )?)
